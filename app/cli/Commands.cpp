@@ -1,0 +1,253 @@
+// The verbs of isolab-cli. Each computes on its input and writes outputs atomically; errors are
+// one line on stderr naming the file and the reason, with exit status 3 (2 for usage errors).
+#include "Commands.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "Json.h"
+#include "isolab/geom/MeshIO.h"
+#include "isolab/geom/MeshMetrics.h"
+#include "isolab/volume/MarchingCubes.h"
+#include "isolab/volume/SliceImage.h"
+#include "isolab/volume/VolumeIO.h"
+
+namespace isolab::cli {
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct UsageError {
+    std::string message;
+};
+
+void fail(const std::string& message) { std::cerr << "isolab-cli: " << message << "\n"; }
+
+double parseNumber(const ParsedArgs& args, const std::string& name, double fallback) {
+    auto v = args.get(name);
+    if (!v) return fallback;
+    try {
+        std::size_t used = 0;
+        const double d = std::stod(*v, &used);
+        if (used != v->size() || !std::isfinite(d)) throw std::invalid_argument(name);
+        return d;
+    } catch (...) {
+        throw UsageError{"--" + name + " needs a number, not '" + *v + "'"};
+    }
+}
+
+int parseThreads(const ParsedArgs& args) {
+    const double t = parseNumber(args, "threads", 0);
+    if (t < 0 || t > 1024 || t != std::floor(t)) throw UsageError{"--threads needs a whole number from 0 (all cores) to 1024"};
+    return static_cast<int>(t);
+}
+
+volume::MemoryBudget parseBudget(const ParsedArgs& args) {
+    volume::MemoryBudget budget;
+    if (auto v = args.get("max-memory")) {
+        auto bytes = volume::parseMemorySize(*v);
+        if (!bytes) throw UsageError{"--max-memory: " + bytes.errorText()};
+        budget.bytes = *bytes;
+    }
+    return budget;
+}
+
+/// Progress on stderr, only when it is a terminal.
+volume::ProgressFn terminalProgress() {
+    if (!isatty(STDERR_FILENO)) return {};
+    return [](double fraction, const char* stage) {
+        std::fprintf(stderr, "\r%-12s %3d%%", stage, static_cast<int>(fraction * 100));
+        if (fraction >= 1.0) std::fprintf(stderr, "\r%-20s\r", "");
+        std::fflush(stderr);
+        return true;
+    };
+}
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+volume::ReadOptions readOptions(const ParsedArgs& args) {
+    volume::ReadOptions options;
+    options.budget = parseBudget(args);
+    options.threads = parseThreads(args);
+    if (auto uid = args.get("series")) options.seriesUid = *uid;
+    options.progress = terminalProgress();
+    return options;
+}
+
+const OptionSpec kSeries{"series", 0, true, "UID", "DICOM folder: the SeriesInstanceUID to read (default: the series with most slices)"};
+const OptionSpec kThreads{"threads", 0, true, "N", "worker threads (default 0: all cores)"};
+const OptionSpec kMaxMemory{"max-memory", 0, true, "SIZE", "memory budget, e.g. 2G or 512M (default: available physical memory)"};
+
+int runInfo(const ParsedArgs& args) {
+    const fs::path path = args.positionals[0];
+    auto loaded = volume::readVolume(path, readOptions(args));
+    if (!loaded) {
+        fail(loaded.errorText());
+        return ExitInvalidInput;
+    }
+    std::cout << volumeInfoJson(*loaded).dump(2) << std::endl;
+    return ExitOk;
+}
+
+int runIso(const ParsedArgs& args) {
+    const fs::path path = args.positionals[0];
+    const double level = parseNumber(args, "level", 0);
+    std::optional<geom::MeshFormat> format;
+    if (auto out = args.get("output")) {
+        auto f = geom::meshFormatFromPath(*out);
+        if (!f) throw UsageError{"-o: " + f.errorText()};
+        format = *f;
+    }
+    const auto start = Clock::now();
+    volume::ReadOptions options = readOptions(args);
+    auto loaded = volume::readVolume(path, options);
+    if (!loaded) {
+        fail(loaded.errorText());
+        return ExitInvalidInput;
+    }
+    const double loadSeconds = secondsSince(start);
+
+    const auto extractStart = Clock::now();
+    volume::IsoOptions iso;
+    iso.level = level;
+    iso.threads = options.threads;
+    iso.budget = options.budget;
+    iso.normals = !args.has("no-normals");
+    if (auto progress = terminalProgress()) iso.progress = [progress](double f) { return progress(f, "extracting"); };
+    auto mesh = volume::marchingCubes(loaded->volume, iso);
+    if (!mesh) {
+        fail(path.string() + ": " + mesh.errorText());
+        return ExitInvalidInput;
+    }
+    const double extractSeconds = secondsSince(extractStart);
+
+    double writeSeconds = 0;
+    if (auto out = args.get("output")) {
+        const auto writeStart = Clock::now();
+        if (auto ok = geom::writeMesh(*mesh, *out, *format); !ok) {
+            fail(ok.errorText());
+            return ExitInvalidInput;
+        }
+        writeSeconds = secondsSince(writeStart);
+    }
+    const geom::MeshTopology topology = geom::analyseTopology(*mesh);
+    const geom::Vec3d centroid = geom::enclosedCentroidMm(*mesh);
+    json j;
+    j["level"] = level;
+    j["triangles"] = mesh->triangleCount();
+    j["vertices"] = mesh->vertexCount();
+    j["area_mm2"] = geom::surfaceAreaMm2(*mesh);
+    j["volume_mm3"] = geom::enclosedVolumeMm3(*mesh);
+    j["watertight"] = topology.watertight();
+    j["manifold"] = topology.manifold();
+    j["components"] = topology.components;
+    j["boundary_edges"] = topology.boundaryEdges;
+    j["euler_characteristic"] = topology.eulerCharacteristic;
+    j["centroid_mm"] = topology.watertight() ? json::array({centroid.x, centroid.y, centroid.z}) : json(nullptr);
+    j["seconds"] = {{"load", loadSeconds}, {"extract", extractSeconds}, {"write", writeSeconds}};
+    if (auto out = args.get("output")) j["output"] = *out;
+    j["warnings"] = loaded->volume.report.warnings;
+    std::cout << j.dump(2) << std::endl;
+    return ExitOk;
+}
+
+int runSlice(const ParsedArgs& args) {
+    const fs::path path = args.positionals[0];
+    const std::string axisName = args.get("axis").value_or("axial");
+    volume::SliceAxis axis;
+    if (axisName == "axial") axis = volume::SliceAxis::Axial;
+    else if (axisName == "coronal") axis = volume::SliceAxis::Coronal;
+    else if (axisName == "sagittal") axis = volume::SliceAxis::Sagittal;
+    else throw UsageError{"--axis must be axial, coronal or sagittal, not '" + axisName + "'"};
+    const std::string out = *args.get("output");
+    if (fs::path(out).extension() != ".png") throw UsageError{"-o must name a .png file"};
+    auto loaded = volume::readVolume(path, readOptions(args));
+    if (!loaded) {
+        fail(loaded.errorText());
+        return ExitInvalidInput;
+    }
+    const volume::Volume& v = loaded->volume;
+    const auto extent = volume::patientExtentAlong(v, volume::sliceAxisNormal(axis));
+    const double position = parseNumber(args, "position", 0.5 * (extent[0] + extent[1]));
+    // Default window: CT soft tissue for HU data, else the full range.
+    const auto range = v.range();
+    const bool ct = range[0] <= -900 || (v.metadata.count("Modality") && v.metadata.at("Modality") == "CT");
+    const double window = parseNumber(args, "window", ct ? 400.0 : std::max(range[1] - range[0], 1e-6));
+    const double levelValue = parseNumber(args, "wl", ct ? 40.0 : 0.5 * (range[0] + range[1]));
+    auto image = volume::reslice(v, axis, position, parseNumber(args, "pixel-size", 0));
+    if (!image) {
+        fail(path.string() + ": " + image.errorText());
+        return ExitInvalidInput;
+    }
+    if (auto ok = volume::writeSlicePng(*image, window, levelValue, out); !ok) {
+        fail(ok.errorText());
+        return ExitInvalidInput;
+    }
+    const auto labels = volume::sliceAxisLabels(axis);
+    json j{{"output", out},
+           {"axis", axisName},
+           {"position_mm", position},
+           {"extent_mm", {extent[0], extent[1]}},
+           {"width", image->width},
+           {"height", image->height},
+           {"pixel_size_mm", image->pixelSizeMm},
+           {"window", window},
+           {"level", levelValue},
+           {"labels", {{"left", labels[0]}, {"right", labels[1]}, {"top", labels[2]}, {"bottom", labels[3]}}}};
+    std::cout << j.dump(2) << std::endl;
+    return ExitOk;
+}
+
+}  // namespace
+
+const std::vector<Verb>& verbs() {
+    static const std::vector<Verb> all{
+        {{"info", "Reads a volume (NIfTI, NRRD, MetaImage or a DICOM folder) and prints its geometry report as JSON.",
+          {"PATH"}, {kSeries, kThreads, kMaxMemory},
+          "JSON keys: format, dims, spacing, origin, direction (columns: LPS directions of i, j, k), scalar_type, range,\n"
+          "geometry {uniform, tilt_degrees, nominal_slice_spacing_mm, per_slice_positions, gaps, spacing_histogram},\n"
+          "warnings, and for DICOM folders series [{uid, description, modality, slices, rows, columns}] and selected_series."},
+         [](const ParsedArgs& a) { return runInfo(a); }},
+        {{"iso", "Extracts the isosurface at a level (marching cubes) in patient LPS mm and optionally writes it.",
+          {"PATH"},
+          {{"level", 0, true, "L", "iso value in the data's units (HU for CT)", true},
+           {"output", 'o', true, "OUT", "write the mesh: .ply (binary), .stl (binary) or .obj"},
+           kSeries, kThreads, kMaxMemory,
+           {"no-normals", 0, false, "", "skip gradient normals"}},
+          "JSON keys: triangles, vertices, area_mm2, volume_mm3, watertight, manifold, components, boundary_edges,\n"
+          "euler_characteristic, centroid_mm, seconds {load, extract, write}, output, warnings."},
+         [](const ParsedArgs& a) { return runIso(a); }},
+        {{"slice", "Writes one slice as an 8-bit PNG in true physical proportions (radiological convention).",
+          {"PATH"},
+          {{"output", 'o', true, "OUT.png", "the PNG to write", true},
+           {"axis", 0, true, "AXIS", "axial (default), coronal or sagittal"},
+           {"position", 0, true, "MM", "LPS coordinate along the axis normal (default: the middle)"},
+           {"window", 0, true, "W", "display window (default: 400 for CT, else the data range)"},
+           {"wl", 0, true, "L", "display level (default: 40 for CT, else mid-range)"},
+           {"pixel-size", 0, true, "MM", "output pixel size (default: the finest in-plane spacing)"},
+           kSeries, kThreads, kMaxMemory},
+          "Axial: screen right = patient left, down = posterior. Coronal: right = left, down = inferior.\n"
+          "Sagittal: right = posterior, down = inferior."},
+         [](const ParsedArgs& a) { return runSlice(a); }},
+    };
+    return all;
+}
+
+// Exceptions used for usage errors are caught by main (see main.cpp).
+int runVerb(const Verb& verb, const ParsedArgs& args) {
+    try {
+        return verb.run(args);
+    } catch (const UsageError& e) {
+        fail(e.message);
+        std::cerr << "run 'isolab-cli " << verb.spec.name << " --help' for usage\n";
+        return ExitUsage;
+    }
+}
+
+}  // namespace isolab::cli

@@ -1,0 +1,83 @@
+#include "CommandLine.h"
+
+#include <charconv>
+#include <cmath>
+
+#ifndef ISOLAB_VERSION
+#define ISOLAB_VERSION "unknown"
+#endif
+
+namespace isolab::app {
+
+namespace {
+
+std::optional<double> parseNumber(const std::string& text) {
+    double value = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (ec != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
+    return value;
+}
+
+}  // namespace
+
+Result<CommandLine> parseCommandLine(const std::vector<std::string>& args) {
+    CommandLine cl;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        std::string arg = args[i];
+        std::optional<std::string> inlineValue;
+        if (arg.rfind("--", 0) == 0) {
+            if (const auto eq = arg.find('='); eq != std::string::npos) {
+                inlineValue = arg.substr(eq + 1);
+                arg.resize(eq);
+            }
+        }
+        auto takeValue = [&]() -> std::optional<std::string> {
+            if (inlineValue) return inlineValue;
+            if (i + 1 < args.size()) return args[++i];
+            return std::nullopt;
+        };
+
+        if (arg == "--help" || arg == "-h") {
+            cl.help = true;
+        } else if (arg == "--version") {
+            cl.version = true;
+        } else if (arg == "--screenshot") {
+            const auto value = takeValue();
+            if (!value || value->empty()) return Result<CommandLine>::failure("--screenshot needs an output file (OUT.png)");
+            cl.screenshot = *value;
+        } else if (arg == "--level") {
+            const auto value = takeValue();
+            if (!value) return Result<CommandLine>::failure("--level needs a value");
+            const auto number = parseNumber(*value);
+            if (!number) return Result<CommandLine>::failure("--level: '" + *value + "' is not a number");
+            cl.level = *number;
+        } else if (arg.size() > 1 && arg[0] == '-' && !parseNumber(arg)) {
+            return Result<CommandLine>::failure("unknown option '" + args[i] + "'");
+        } else if (cl.path) {
+            return Result<CommandLine>::failure("only one PATH may be given ('" + *cl.path + "' and '" + arg + "')");
+        } else {
+            cl.path = arg;
+        }
+    }
+    return cl;
+}
+
+std::string usageText() {
+    return "Usage: isolab [PATH] [--screenshot OUT.png] [--level L] [--version] [--help]\n"
+           "\n"
+           "Shows a medical volume in axial, coronal and sagittal slices and as an isosurface.\n"
+           "\n"
+           "  PATH                  a volume file (.nii, .nii.gz, .nrrd, .nhdr, .mha, .mhd) or a DICOM folder\n"
+           "  --screenshot OUT.png  load PATH, render every view once, save the window as PNG and exit\n"
+           "  --level L             isosurface level in the volume's units (default: 300 HU for CT,\n"
+           "                        else the midpoint of the 1st-99th percentile range)\n"
+           "  --version             print the version and exit\n"
+           "  --help                print this help and exit\n"
+           "\n"
+           "Exit status: 0 success, 1 no display or OpenGL < 3.2, 2 usage error, 3 unreadable input.\n";
+}
+
+std::string versionText() { return std::string("isolab ") + ISOLAB_VERSION; }
+
+}  // namespace isolab::app

@@ -1,0 +1,133 @@
+#include "SurfaceView.h"
+
+#include <QVBoxLayout>
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkActor.h>
+#include <vtkAnnotatedCubeActor.h>
+#include <vtkCamera.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkNew.h>
+#include <vtkOrientationMarkerWidget.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkTextProperty.h>
+
+#include "../vtk/VtkAdaptors.h"
+
+namespace isolab::app {
+
+struct SurfaceView::Pipeline {
+    QVTKOpenGLNativeWidget* widget = nullptr;
+    vtkNew<vtkGenericOpenGLRenderWindow> renderWindow;
+    vtkNew<vtkRenderer> renderer;
+    vtkNew<vtkPolyDataMapper> mapper;
+    vtkNew<vtkActor> actor;
+    vtkNew<vtkAnnotatedCubeActor> cube;
+    vtkNew<vtkOrientationMarkerWidget> marker;
+};
+
+SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), m_pipeline(std::make_unique<Pipeline>()) {
+    auto& p = *m_pipeline;
+    p.widget = new QVTKOpenGLNativeWidget(this);
+    p.widget->setRenderWindow(p.renderWindow);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->addWidget(p.widget);
+    setMinimumSize(160, 160);
+
+    p.renderWindow->AddRenderer(p.renderer);
+    p.renderer->GradientBackgroundOn();
+    p.renderer->SetBackground(0.08, 0.09, 0.12);
+    p.renderer->SetBackground2(0.30, 0.32, 0.38);
+
+    p.mapper->ScalarVisibilityOff();
+    p.actor->SetMapper(p.mapper);
+    auto* property = p.actor->GetProperty();
+    property->SetInterpolationToPhong();
+    property->SetColor(0.93, 0.87, 0.76);  // bone
+    property->SetAmbient(0.1);
+    property->SetDiffuse(0.8);
+    property->SetSpecular(0.35);
+    property->SetSpecularPower(30);
+    p.actor->VisibilityOff();
+    p.renderer->AddActor(p.actor);
+
+    // LPS: +x left, +y posterior, +z superior.
+    p.cube->SetXPlusFaceText("L");
+    p.cube->SetXMinusFaceText("R");
+    p.cube->SetYPlusFaceText("P");
+    p.cube->SetYMinusFaceText("A");
+    p.cube->SetZPlusFaceText("S");
+    p.cube->SetZMinusFaceText("I");
+    p.cube->SetFaceTextScale(0.6);
+    p.cube->GetCubeProperty()->SetColor(0.25, 0.35, 0.55);
+    p.cube->GetTextEdgesProperty()->SetColor(0.9, 0.9, 0.9);
+    p.cube->GetXPlusFaceProperty()->SetColor(1.0, 0.45, 0.45);
+    p.cube->GetXMinusFaceProperty()->SetColor(1.0, 0.45, 0.45);
+    p.cube->GetYPlusFaceProperty()->SetColor(0.5, 1.0, 0.5);
+    p.cube->GetYMinusFaceProperty()->SetColor(0.5, 1.0, 0.5);
+    p.cube->GetZPlusFaceProperty()->SetColor(0.55, 0.7, 1.0);
+    p.cube->GetZMinusFaceProperty()->SetColor(0.55, 0.7, 1.0);
+
+    vtkNew<vtkInteractorStyleTrackballCamera> style;
+    if (auto* interactor = p.renderWindow->GetInteractor()) {
+        interactor->SetInteractorStyle(style);
+        p.marker->SetOrientationMarker(p.cube);
+        p.marker->SetInteractor(interactor);
+        p.marker->SetDefaultRenderer(p.renderer);
+        p.marker->SetViewport(0.0, 0.0, 0.22, 0.22);
+        p.marker->SetEnabled(1);
+        p.marker->InteractiveOff();
+    }
+    resetCamera();
+}
+
+SurfaceView::~SurfaceView() {
+    m_pipeline->marker->SetEnabled(0);
+}
+
+void SurfaceView::setSurface(const geom::TriangleMesh* mesh) {
+    auto& p = *m_pipeline;
+    const bool hadSurface = p.actor->GetVisibility() != 0;
+    if (!mesh || mesh->triangles.empty()) {
+        p.actor->VisibilityOff();
+        render();
+        return;
+    }
+    p.mapper->SetInputData(polyDataFromMesh(*mesh));
+    p.actor->VisibilityOn();
+    if (!hadSurface) resetCamera();
+    render();
+}
+
+void SurfaceView::resetCamera() {
+    auto& p = *m_pipeline;
+    auto* camera = p.renderer->GetActiveCamera();
+    double bounds[6] = {-1, 1, -1, 1, -1, 1};
+    if (p.actor->GetVisibility()) p.actor->GetBounds(bounds);
+    const double centre[3] = {0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5])};
+    // From the front: the camera is anterior (-P, i.e. -y in LPS) of the centre, superior (+z) up.
+    camera->SetFocalPoint(centre);
+    camera->SetPosition(centre[0], centre[1] - 1, centre[2]);
+    camera->SetViewUp(0, 0, 1);
+    p.renderer->ResetCamera(bounds);
+    p.renderer->ResetCameraClippingRange();
+}
+
+void SurfaceView::render() {
+    auto& p = *m_pipeline;
+    if (p.widget->isVisible()) p.renderWindow->Render();
+    else p.widget->update();
+}
+
+QImage SurfaceView::grabImage() {
+    m_pipeline->renderWindow->Render();
+    return m_pipeline->widget->grabFramebuffer();
+}
+
+QWidget* SurfaceView::renderWidget() const { return m_pipeline->widget; }
+
+}  // namespace isolab::app

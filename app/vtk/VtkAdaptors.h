@@ -1,0 +1,23 @@
+#pragma once
+/// @file VtkAdaptors.h
+/// @brief Conversions from Isolab's data types to VTK data objects (copies; VTK never sees the
+/// originals). Only app/vtk and app/views include VTK.
+
+#include <vtkImageData.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
+#include "isolab/geom/TriangleMesh.h"
+#include "isolab/volume/SliceImage.h"
+
+namespace isolab::app {
+
+/// Triangles with float points (LPS mm, as in the mesh) and, when the mesh has them, point normals.
+vtkSmartPointer<vtkPolyData> polyDataFromMesh(const geom::TriangleMesh& mesh);
+
+/// A slice as a 2-D image in screen millimetres: x to the right, y up, z = 0; spacing pixelSizeMm,
+/// origin (0, 0, 0) at the centre of the bottom-left pixel. Row 0 of the SliceImage (the top of the
+/// screen) becomes the highest y. One float component, NaN kept (outside the volume).
+vtkSmartPointer<vtkImageData> imageDataFromSlice(const volume::SliceImage& slice);
+
+}  // namespace isolab::app

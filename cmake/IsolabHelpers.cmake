@@ -1,0 +1,63 @@
+# Shared CMake helpers for Isolab targets.
+
+# Warnings for every Isolab target, without touching global flags.
+add_library(isolab_warnings INTERFACE)
+target_compile_options(isolab_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual
+  -Wnull-dereference -Wimplicit-fallthrough)
+
+# isolab_library(NAME ALIAS SOURCES ...): a static library with include/ as its public headers.
+function(isolab_library name alias)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LINKS;PRIVATE_LINKS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  add_library(${alias} ALIAS ${name})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_LINKS} PRIVATE isolab_warnings ${ARG_PRIVATE_LINKS})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# Collects the link closure of a target (names as written in target_link_libraries).
+function(_isolab_link_closure target out)
+  set(seen "")
+  set(todo ${target})
+  while(todo)
+    list(POP_FRONT todo t)
+    if(t IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${t})
+    if(TARGET ${t})
+      get_target_property(aliased ${t} ALIASED_TARGET)
+      if(aliased)
+        list(APPEND todo ${aliased})
+      endif()
+      get_target_property(type ${t} TYPE)
+      set(props INTERFACE_LINK_LIBRARIES)
+      if(NOT type STREQUAL "INTERFACE_LIBRARY")
+        list(APPEND props LINK_LIBRARIES)
+      endif()
+      foreach(p ${props})
+        get_target_property(libs ${t} ${p})
+        if(libs)
+          foreach(l ${libs})
+            string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" l "${l}")
+            list(APPEND todo ${l})
+          endforeach()
+        endif()
+      endforeach()
+    endif()
+  endwhile()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+
+# Fails the configure step when one of the given targets links Qt or VTK, directly or not.
+function(isolab_forbid_gui_links)
+  foreach(t ${ARGN})
+    _isolab_link_closure(${t} closure)
+    foreach(l ${closure})
+      if(l MATCHES "^(Qt5?::|VTK::|vtk)" OR l MATCHES "libQt5|libvtk")
+        message(FATAL_ERROR "Layering: ${t} links ${l}; libgeom, libvolume and data-synth must not use Qt or VTK (DESIGN.md, Boundaries)")
+      endif()
+    endforeach()
+  endforeach()
+endfunction()

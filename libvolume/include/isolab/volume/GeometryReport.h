@@ -1,0 +1,39 @@
+#pragma once
+/// @file GeometryReport.h
+/// @brief What a load found about the acquisition geometry: spacing, gaps, tilt and warnings.
+/// Computed from slice positions (ImagePositionPatient) projected on the slice normal, never from
+/// SliceThickness or GantryDetectorTilt.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "isolab/geom/Math.h"
+
+namespace isolab::volume {
+
+struct SpacingBin {
+    double spacingMm = 0;  ///< distance between neighbouring slices along the normal
+    int64_t count = 0;     ///< how many neighbour pairs have it (within 1 %)
+};
+
+struct SliceGap {
+    int64_t afterSlice = 0;        ///< the gap lies between this slice and the next
+    double spacingMm = 0;          ///< the distance there
+    double missingSlices = 0;      ///< (spacing / nominal) - 1, rounded
+};
+
+struct GeometryReport {
+    bool uniform = true;               ///< one slice spacing, no tilt
+    double nominalSliceSpacingMm = 0;  ///< the median slice spacing along the normal
+    double tiltDegrees = 0;            ///< angle between slice step and slice normal
+    std::vector<SpacingBin> spacingHistogram;
+    std::vector<SliceGap> gaps;
+    std::vector<std::string> warnings;
+};
+
+/// Analyses slice origins (voxel (0,0,k) in LPS mm, in stack order) against the slice normal.
+/// Duplicated positions, reversed steps and uneven spacing become warnings; tilt is measured.
+GeometryReport analyseSlicePositions(const std::vector<geom::Vec3d>& slicePositionsMm, const geom::Vec3d& sliceNormal);
+
+}  // namespace isolab::volume

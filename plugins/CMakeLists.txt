@@ -1,0 +1,1 @@
+# Plugins arrive with the plugin host (plugins/api); see DESIGN.md "Plugins".

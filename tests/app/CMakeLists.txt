@@ -1,0 +1,20 @@
+# test_app: the application's layers (core, VTK adaptors) in-process, and the `isolab` binary run
+# under its own Xvfb display (xvfb-run -a), so the tests need no display of their own.
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(test_app ${sources})
+target_link_libraries(test_app PRIVATE isolab_test_main isolab_app_core isolab_app_vtk Qt5::Gui isolab_warnings)
+add_dependencies(test_app isolab isolab-synth)
+
+find_program(ISOLAB_XVFB_RUN xvfb-run)
+if(NOT ISOLAB_XVFB_RUN)
+  set(ISOLAB_XVFB_RUN "")
+  message(STATUS "xvfb-run not found: the isolab screenshot tests will be skipped")
+endif()
+target_compile_definitions(test_app PRIVATE
+  ISOLAB_APP="$<TARGET_FILE:isolab>"
+  ISOLAB_SYNTH="$<TARGET_FILE:isolab-synth>"
+  ISOLAB_XVFB_RUN="${ISOLAB_XVFB_RUN}")
+
+# One Xvfb-backed test at a time: xvfb-run -a picks a free display number, but two starting at
+# once can pick the same one.
+catch_discover_tests(test_app TEST_PREFIX "app: " PROPERTIES LABELS "app" RESOURCE_LOCK "xvfb")

@@ -1,0 +1,7 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT sources)
+  return()
+endif()
+add_executable(test_libgeom ${sources})
+target_link_libraries(test_libgeom PRIVATE isolab_test_main isolab::geom nlohmann_json::nlohmann_json isolab_warnings)
+catch_discover_tests(test_libgeom TEST_PREFIX "libgeom: " PROPERTIES LABELS "libgeom")
