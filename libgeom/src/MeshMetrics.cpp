@@ -38,11 +38,15 @@ private:
     std::vector<uint32_t> m_parent;
 };
 
-/// One use of an undirected edge by a triangle: the other (larger) vertex and the corner at which
-/// the directed edge starts (3 * triangle + k for the edge t[k] -> t[(k + 1) % 3]).
+/// One use of an undirected edge (a, b), a < b, by a triangle: b and the triangle's corners
+/// (3 * triangle + k) at a and at b.
 struct EdgeUse {
     uint32_t other;
-    uint32_t corner;
+    uint32_t cornerA;
+    uint32_t cornerB;
+
+    /// Whether the triangle runs along the edge from a to b (corner b follows corner a).
+    bool forward() const { return cornerB - cornerB % 3 + (cornerA % 3 + 1) % 3 == cornerB; }
 };
 
 /// Mean of the vertices: a reference point inside (or near) the solid, so the signed tetrahedra
@@ -102,7 +106,10 @@ MeshTopology analyseTopology(const TriangleMesh& mesh) {
             const auto& t = mesh.triangles[i];
             for (uint32_t k = 0; k < 3; ++k) {
                 const uint32_t a = t[k], b = t[(k + 1) % 3];
-                uses[fill[std::min(a, b)]++] = {std::max(a, b), static_cast<uint32_t>(3 * i) + k};
+                const uint32_t cornerA = static_cast<uint32_t>(3 * i) + k;
+                const uint32_t cornerB = static_cast<uint32_t>(3 * i) + (k + 1) % 3;
+                if (a < b) uses[fill[a]++] = {b, cornerA, cornerB};
+                else uses[fill[b]++] = {a, cornerB, cornerA};
             }
         }
     }
@@ -110,10 +117,6 @@ MeshTopology analyseTopology(const TriangleMesh& mesh) {
     // Corners (triangle, vertex) joined across every shared edge: a vertex whose corners fall into
     // more than one set has incident triangles that do not form one connected fan.
     DisjointSets cornerSets(3 * triangleCount);
-    const auto cornerOf = [&mesh](uint32_t startCorner, uint32_t vertex) {
-        const uint32_t tri = startCorner / 3, k = startCorner % 3;
-        return mesh.triangles[tri][k] == vertex ? startCorner : 3 * tri + (k + 1) % 3;
-    };
     for (uint32_t a = 0; a < vertexCount; ++a) {
         const auto first = uses.begin() + bucketStart[a], last = uses.begin() + bucketStart[a + 1];
         std::sort(first, last, [](const EdgeUse& x, const EdgeUse& y) { return x.other < y.other; });
@@ -121,7 +124,6 @@ MeshTopology analyseTopology(const TriangleMesh& mesh) {
             auto end = group;
             while (end != last && end->other == group->other) ++end;
             const auto count = static_cast<std::size_t>(end - group);
-            const uint32_t b = group->other;
             ++topo.edges;
             if (count == 1) {
                 ++topo.boundaryEdges;
@@ -129,12 +131,11 @@ MeshTopology analyseTopology(const TriangleMesh& mesh) {
                 ++topo.nonManifoldEdges;
             } else {
                 // Consistent winding: the two triangles traverse the edge in opposite directions.
-                const auto startsAtA = [&mesh, a](const EdgeUse& u) { return mesh.triangles[u.corner / 3][u.corner % 3] == a; };
-                if (startsAtA(group[0]) == startsAtA(group[1])) ++topo.misorientedEdges;
+                if (group[0].forward() == group[1].forward()) ++topo.misorientedEdges;
             }
             for (auto u = group + 1; u != end; ++u) {
-                cornerSets.unite(cornerOf(group->corner, a), cornerOf(u->corner, a));
-                cornerSets.unite(cornerOf(group->corner, b), cornerOf(u->corner, b));
+                cornerSets.unite(group->cornerA, u->cornerA);
+                cornerSets.unite(group->cornerB, u->cornerB);
             }
             group = end;
         }

@@ -77,12 +77,12 @@ TEST_CASE("displayDefaults: other data use the 1st-99th percentile range", "[app
     auto v = makeVolume({100, 10, 10}, {1, 1, 1}, volume::ScalarType::Float32);
     // Values 0..99 along x, plus two outliers the percentiles must ignore.
     test::fillFromPatient<float>(v, [](const geom::Vec3d& p) { return p.x; });
-    v.dataAs<float>()[0] = -5000;
+    v.dataAs<float>()[0] = -500;  // not down to air: not taken for CT
     v.dataAs<float>()[1] = 9000;
     v.dataAs<float>()[2] = std::numeric_limits<float>::quiet_NaN();
     const auto d = displayDefaults(v);
     CHECK_FALSE(d.ct);
-    CHECK(d.stats.min == -5000);
+    CHECK(d.stats.min == -500);
     CHECK(d.stats.max == 9000);
     CHECK(d.stats.p1 == Approx(1).margin(1));
     CHECK(d.stats.p99 == Approx(98).margin(1));

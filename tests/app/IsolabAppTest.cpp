@@ -57,9 +57,11 @@ RunResult runCommand(const std::string& command, const test::TempDir& dir) {
 bool haveXvfb() { return std::string(ISOLAB_XVFB_RUN).size() > 0; }
 
 /// isolab with arguments under its own X server, with a 1600×1200 screen (the window is 1280×900).
+/// The X authority file lives in the test's folder: xvfb-run's own temporary folder clean-up can
+/// fail and would replace isolab's exit status by 5.
 RunResult runIsolabOnXvfb(const std::string& args, const test::TempDir& dir) {
-    return runCommand(std::string(ISOLAB_XVFB_RUN) + " -a -s " + quoted("-screen 0 1600x1200x24") + " " +
-                          quoted(ISOLAB_APP) + " " + args,
+    return runCommand(std::string(ISOLAB_XVFB_RUN) + " -a -f " + quoted((dir / "Xauthority").string()) + " -s " +
+                          quoted("-screen 0 1600x1200x24") + " " + quoted(ISOLAB_APP) + " " + args,
                       dir);
 }
 
