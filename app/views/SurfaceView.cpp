@@ -5,12 +5,15 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkActor.h>
 #include <vtkAnnotatedCubeActor.h>
+#include <vtkAxesActor.h>
+#include <vtkCaptionActor2D.h>
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkNew.h>
 #include <vtkOrientationMarkerWidget.h>
 #include <vtkPolyDataMapper.h>
+#include <vtkPropAssembly.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkTextProperty.h>
@@ -26,6 +29,8 @@ struct SurfaceView::Pipeline {
     vtkNew<vtkPolyDataMapper> mapper;
     vtkNew<vtkActor> actor;
     vtkNew<vtkAnnotatedCubeActor> cube;
+    vtkNew<vtkAxesActor> axes;
+    vtkNew<vtkPropAssembly> orientation;
     vtkNew<vtkOrientationMarkerWidget> marker;
 };
 
@@ -72,13 +77,30 @@ SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), m_pipeline(std::mak
     p.cube->GetZPlusFaceProperty()->SetColor(0.55, 0.7, 1.0);
     p.cube->GetZMinusFaceProperty()->SetColor(0.55, 0.7, 1.0);
 
+    // Axes from the cube's centre towards +L, +P, +S, so the front view shows more than the A face.
+    p.axes->SetXAxisLabelText("L");
+    p.axes->SetYAxisLabelText("P");
+    p.axes->SetZAxisLabelText("S");
+    p.axes->SetTotalLength(1.5, 1.5, 1.5);
+    p.axes->SetShaftTypeToCylinder();
+    p.axes->SetCylinderRadius(0.03);
+    p.axes->SetConeRadius(0.12);
+    for (auto* caption : {p.axes->GetXAxisCaptionActor2D(), p.axes->GetYAxisCaptionActor2D(), p.axes->GetZAxisCaptionActor2D()}) {
+        caption->GetCaptionTextProperty()->SetFontSize(16);
+        caption->GetCaptionTextProperty()->BoldOn();
+        caption->GetCaptionTextProperty()->ShadowOn();
+        caption->GetCaptionTextProperty()->ItalicOff();
+    }
+    p.orientation->AddPart(p.cube);
+    p.orientation->AddPart(p.axes);
+
     vtkNew<vtkInteractorStyleTrackballCamera> style;
     if (auto* interactor = p.renderWindow->GetInteractor()) {
         interactor->SetInteractorStyle(style);
-        p.marker->SetOrientationMarker(p.cube);
+        p.marker->SetOrientationMarker(p.orientation);
         p.marker->SetInteractor(interactor);
         p.marker->SetDefaultRenderer(p.renderer);
-        p.marker->SetViewport(0.0, 0.0, 0.22, 0.22);
+        p.marker->SetViewport(0.0, 0.0, 0.3, 0.3);
         p.marker->SetEnabled(1);
         p.marker->InteractiveOff();
     }

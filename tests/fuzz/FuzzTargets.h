@@ -1,0 +1,21 @@
+#pragma once
+// Fuzz targets for the parsing paths Isolab owns: volume headers (our NIfTI checks in front of ITK,
+// NRRD, MetaImage), DICOM files, mesh files and memory sizes. Each input's first byte picks the
+// file kind; the rest is the file. Built two ways: with clang's libFuzzer (ISOLAB_FUZZ=ON, see
+// tests/fuzz/CMakeLists.txt) and, in every build, replayed over the stored corpus by a Catch2 test.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace isolab::fuzz {
+
+/// The file name (extension) an input is written under, from its first byte.
+std::string fileNameFor(uint8_t selector);
+
+/// Runs one input: writes it to a scratch file and reads it back through the public readers.
+/// Returns 0 when the input was read or rejected with a message; aborts on a contract violation
+/// (a failure without a message, a result naming no file).
+int runOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
+
+}  // namespace isolab::fuzz

@@ -1,0 +1,13 @@
+// libFuzzer entry point (ISOLAB_FUZZ=ON with clang): build/fuzz/bin/fuzz_readers tests/fuzz/corpus
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include "FuzzTargets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    static const std::filesystem::path scratch =
+        std::filesystem::temp_directory_path() / ("isolab-fuzz-" + std::to_string(::getpid()));
+    return isolab::fuzz::runOne(data, size, scratch);
+}
