@@ -35,6 +35,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta ITKIOGDCM)
 find_package(GDCM 3 REQUIRED)
 find_package(OpenMesh REQUIRED)
+# OpenVDB's FindOpenVDB defines TBB::tbb itself unless TBB's config was loaded first (VTK loads it too).
+find_package(TBB CONFIG REQUIRED)
 find_package(OpenVDB REQUIRED)
 find_package(glfw3 3.3 REQUIRED)
 if(ISOLAB_BUILD_APP OR ISOLAB_BUILD_BENCH)

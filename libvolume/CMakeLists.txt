@@ -14,4 +14,5 @@ isolab_library(isolab_volume isolab::volume
   PUBLIC_LINKS isolab::geom Threads::Threads
   PRIVATE_LINKS ${ITK_LIBRARIES} gdcmMSFF gdcmDSED gdcmCommon ZLIB::ZLIB
 )
-target_include_directories(isolab_volume PRIVATE ${ITK_INCLUDE_DIRS} src)
+target_include_directories(isolab_volume SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
+target_include_directories(isolab_volume PRIVATE src)

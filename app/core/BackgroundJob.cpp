@@ -94,9 +94,10 @@ void BackgroundJob::start(const QString& name, Work work) {
             [this, generation, wasCancelled, finish = std::move(finish), error] {
                 if (generation != m_generation || wasCancelled) return;
                 m_running = false;
+                // finished() first: a Finish may open a modal dialog or start the next job.
+                emit finished();
                 if (!error.isEmpty()) emit failed(error);
                 else if (finish) finish();
-                emit finished();
             },
             Qt::QueuedConnection);
         done->store(true);

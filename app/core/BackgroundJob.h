@@ -56,7 +56,7 @@ signals:
     void started(const QString& name);
     /// permille in [0, 1000]; stage is the library's stage name or the job name.
     void progressChanged(int permille, const QString& stage);
-    /// After the Finish of a run (also when the work threw: failed() came first).
+    /// A run is over (not emitted for a superseded run); comes just before its Finish or failed().
     void finished();
     /// The work threw; message is the exception's what().
     void failed(const QString& message);

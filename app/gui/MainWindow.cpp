@@ -194,6 +194,7 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
         if (m_screenshotPending) QCoreApplication::exit(ExitInvalidInput);
         return;
     }
+    m_surfaceJob.cancel();  // a surface of the previous volume must not land on this one
     m_document.setVolume(*result);
     setWindowTitle(QStringLiteral("Isolab — %1").arg(m_document.displayName()));
     m_statusText->setText(tr("Loaded %1").arg(QString::fromStdString(path.string())));

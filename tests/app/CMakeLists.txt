@@ -2,7 +2,10 @@
 # under its own Xvfb display (xvfb-run -a), so the tests need no display of their own.
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(test_app ${sources})
-target_link_libraries(test_app PRIVATE isolab_test_main isolab_app_core isolab_app_vtk Qt5::Gui isolab_warnings)
+target_link_libraries(test_app PRIVATE isolab_test_main isolab_app_core isolab_app_vtk isolab_app_ui Qt5::Gui Qt5::Test
+  isolab_warnings)
+# The widget tests ([.gui], hidden from discovery) run in a second test_app process under Xvfb.
+vtk_module_autoinit(TARGETS test_app MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType)
 add_dependencies(test_app isolab isolab-synth)
 
 find_program(ISOLAB_XVFB_RUN xvfb-run)
@@ -13,7 +16,8 @@ endif()
 target_compile_definitions(test_app PRIVATE
   ISOLAB_APP="$<TARGET_FILE:isolab>"
   ISOLAB_SYNTH="$<TARGET_FILE:isolab-synth>"
-  ISOLAB_XVFB_RUN="${ISOLAB_XVFB_RUN}")
+  ISOLAB_XVFB_RUN="${ISOLAB_XVFB_RUN}"
+  ISOLAB_TEST_APP="$<TARGET_FILE:test_app>")
 
 # One Xvfb-backed test at a time: xvfb-run -a picks a free display number, but two starting at
 # once can pick the same one.

@@ -1,10 +1,12 @@
-# Fuzzing the parsers Isolab owns. The corpus replay runs in every build (CTest label "fuzz");
-# the libFuzzer binary needs clang, with our libraries instrumented too:
-#   cmake -S . -B build/fuzz -G Ninja -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
-#     -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined" -DISOLAB_FUZZ=ON \
-#     -DISOLAB_BUILD_APP=OFF -DISOLAB_BUILD_BENCH=OFF
-#   ninja -C build/fuzz fuzz_readers && build/fuzz/bin/fuzz_readers -max_total_time=600 NEW_DIR tests/fuzz/corpus
-# (then merge: fuzz_readers -merge=1 tests/fuzz/corpus NEW_DIR keeps the corpus minimal)
+# Fuzzing the parsers Isolab owns. The corpus replay runs in every build (CTest label "fuzz").
+# The fuzzer itself is AFL++ in its classic GCC mode (afl-g++): Debian's ITK headers accept only GCC,
+# so clang's libFuzzer cannot compile the readers, and Debian's afl-gcc-fast plugin refuses the
+# installed GCC 12 build. `scripts/setup --fuzz` installs AFL++; then:
+#   AFL_USE_ASAN=1 cmake -S . -B build/fuzz -G Ninja -DCMAKE_C_COMPILER=afl-gcc \
+#     -DCMAKE_CXX_COMPILER=afl-g++ -DISOLAB_FUZZ=ON -DISOLAB_BUILD_APP=OFF -DISOLAB_BUILD_BENCH=OFF
+#   AFL_USE_ASAN=1 ninja -C build/fuzz fuzz_readers
+#   afl-fuzz -i tests/fuzz/corpus -o build/fuzz/findings -V 600 -- build/fuzz/bin/fuzz_readers
+#   afl-cmin -i build/fuzz/findings/default/queue -o NEW -- build/fuzz/bin/fuzz_readers  (then keep NEW as the corpus)
 add_library(isolab_fuzz_targets STATIC FuzzTargets.cpp)
 target_link_libraries(isolab_fuzz_targets PUBLIC isolab::volume isolab::geom PRIVATE isolab_warnings)
 
@@ -13,12 +15,14 @@ target_link_libraries(test_fuzz_corpus PRIVATE isolab_test_main isolab_fuzz_targ
 target_compile_definitions(test_fuzz_corpus PRIVATE ISOLAB_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 catch_discover_tests(test_fuzz_corpus TEST_PREFIX "fuzz: " PROPERTIES LABELS "fuzz")
 
-option(ISOLAB_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+option(ISOLAB_FUZZ "Build the fuzz_readers harness (AFL++ afl-g++, or clang libFuzzer)" OFF)
 if(ISOLAB_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "ISOLAB_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
-  endif()
   add_executable(fuzz_readers LibFuzzerMain.cpp)
   target_link_libraries(fuzz_readers PRIVATE isolab_fuzz_targets)
-  target_link_options(fuzz_readers PRIVATE -fsanitize=fuzzer,address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    target_link_options(fuzz_readers PRIVATE -fsanitize=fuzzer)
+  else()
+    find_library(ISOLAB_AFL_DRIVER NAMES AFLDriver PATHS /usr/lib/afl REQUIRED)
+    target_link_libraries(fuzz_readers PRIVATE ${ISOLAB_AFL_DRIVER})
+  endif()
 endif()

@@ -1,4 +1,4 @@
-// libFuzzer entry point (ISOLAB_FUZZ=ON with clang): build/fuzz/bin/fuzz_readers tests/fuzz/corpus
+// Fuzzer entry point (ISOLAB_FUZZ=ON): AFL++ through libAFLDriver, or clang libFuzzer. See CMakeLists.txt.
 #include <unistd.h>
 
 #include <filesystem>

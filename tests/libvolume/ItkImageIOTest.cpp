@@ -136,7 +136,7 @@ TEST_CASE("readVolume: bad files are rejected with a message, never a crash", "[
         CAPTURE(c.name);
         const auto path = dir / c.name;
         test::writeBytes(path, c.bytes);
-        auto r = volume::readVolume(path, volume::ReadOptions{.budget = volume::MemoryBudget{1ull << 30}});
+        auto r = volume::readVolume(path, [] { volume::ReadOptions o; o.budget.bytes = 1ull << 30; return o; }());
         REQUIRE_FALSE(r);
         CHECK_THAT(r.errorText(), Catch::Contains(c.name));
         if (!c.expected.empty()) CHECK_THAT(r.errorText(), Catch::Contains(c.expected, Catch::CaseSensitive::No));

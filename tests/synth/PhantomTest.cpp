@@ -150,11 +150,13 @@ TEST_CASE("ellipsoid and torus: values and truth", "[synth][ellipsoid][torus]") 
     const auto& g = t->volume.geometry;
     const Vec3d centreVoxel = g.voxelFromPatient({0, 0, 0});
     CHECK(t->volume.value(std::lround(centreVoxel.x), std::lround(centreVoxel.y), std::lround(centreVoxel.z)) == 0);
-    // The sampled volume (coverage × voxel volume) agrees with 2π²Rr² to the smooth edge's bias.
+    // The sampled volume (coverage × voxel volume) is 2π²Rr² plus the smooth edge's curvature bias
+    // (w²/6)·∮2H dA, and ∮2H dA = A/r on a torus.
     double sum = 0;
     for (int64_t n = 0; n < t->volume.voxelCount(); ++n) sum += static_cast<const float*>(t->volume.data())[n];
     const double sampled = sum / 1000.0 * 0.8 * 0.9 * 1.7;
-    CHECK(sampled == Approx(t->truth.volumeMm3).epsilon(0.02));
+    const double w = t->truth.edgeHalfWidthMm;
+    CHECK(sampled == Approx(t->truth.volumeMm3 + w * w / 6 * t->truth.areaMm2 / 8).epsilon(0.002));
 }
 
 TEST_CASE("phantoms: bad options are rejected with a message", "[synth][options]") {
@@ -225,11 +227,25 @@ TEST_CASE("phantoms: bad options are rejected with a message", "[synth][options]
         o.budget.bytes = 64ull << 20;
         CHECK_FALSE(sphere(o));
     }
+    SECTION("ct-torso needs some length along z") {
+        PhantomOptions t = defaultOptions("ct-torso");
+        t.dims = {64, 64, 3};
+        t.spacingMm = {6, 6, 1};
+        auto p = ctTorso(t);
+        REQUIRE_FALSE(p);
+        CHECK_THAT(p.errorText(), Catch::Contains("z extent"));
+    }
     SECTION("unknown kind") {
         auto p = makePhantom("cube", o);
         REQUIRE_FALSE(p);
         CHECK_THAT(p.errorText(), Catch::Contains("cube"));
     }
+}
+
+TEST_CASE("sphere: designated initialisers read as documented", "[synth][sphere]") {
+    auto p = sphere({.radiusMm = 6, .dims = {24, 24, 12}, .spacingMm = {0.6, 0.7, 2.5}});
+    REQUIRE(p);
+    CHECK(p->truth.volumeMm3 == Approx(4.0 / 3.0 * geom::kPi * 216));
 }
 
 TEST_CASE("phantoms: uint8 primitives default to an inside value that fits", "[synth][options]") {

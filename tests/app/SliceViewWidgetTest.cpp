@@ -1,0 +1,100 @@
+// SliceView as a widget: the wheel and the keys step one voxel along the axis. The [.gui] cases
+// need a display; the visible case runs them in a second test_app process under xvfb-run.
+#include <catch2/catch.hpp>
+
+#include <QApplication>
+#include <QSurfaceFormat>
+#include <QTest>
+#include <QWheelEvent>
+
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "TestSupport.h"
+#include "views/SliceView.h"
+
+using namespace isolab;
+
+namespace {
+
+QApplication& guiApplication() {
+    static int argc = 1;
+    static char name[] = "test_app";
+    static char* argv[] = {name, nullptr};
+    // Never destroyed: tearing Qt down among the static destructors after VTK's crashes.
+    static QApplication* app = [] {
+        QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+        return new QApplication(argc, argv);
+    }();
+    return *app;
+}
+
+void wheel(QWidget* widget, int delta) {
+    const QPointF pos(widget->width() / 2.0, widget->height() / 2.0);
+    QWheelEvent event(pos, QPointF(widget->mapToGlobal(pos.toPoint())), QPoint(), QPoint(0, delta), Qt::NoButton, Qt::NoModifier,
+                      Qt::NoScrollPhase, false);
+    QApplication::sendEvent(widget, &event);
+}
+
+}  // namespace
+
+TEST_CASE("SliceView: wheel and keys step one voxel along the axis", "[.gui]") {
+    guiApplication();
+    auto allocated = volume::Volume::allocate({32, 24, 10}, volume::ScalarType::Int16);
+    REQUIRE(allocated);
+    auto v = std::move(*allocated);
+    v.geometry.spacingMm = {0.5, 0.5, 3};
+    test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) { return p.x + 10 * p.z; });
+
+    app::SliceView view(volume::SliceAxis::Axial);
+    view.resize(300, 300);
+    view.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&view));
+    view.setVolume(&v, 100, 50);
+    CHECK(view.sliceCount() == 10);
+    CHECK(view.sliceIndex() == 5);
+    CHECK(view.caption() == "axial 6/10  z = 15.0 mm");
+
+    auto* target = view.renderWidget();
+    wheel(target, 120);
+    CHECK(view.sliceIndex() == 6);
+    wheel(target, -120);
+    wheel(target, -120);
+    CHECK(view.sliceIndex() == 4);
+    QTest::keyClick(target, Qt::Key_PageUp);
+    CHECK(view.sliceIndex() == 5);
+    QTest::keyClick(target, Qt::Key_Down);
+    QTest::keyClick(target, Qt::Key_PageDown);
+    CHECK(view.sliceIndex() == 3);
+    CHECK(view.caption() == "axial 4/10  z = 9.0 mm");
+    for (int i = 0; i < 20; ++i) QTest::keyClick(target, Qt::Key_Up);
+    CHECK(view.sliceIndex() == 9);  // clamped to the last slice
+
+    const QImage pixels = view.grabImage();
+    CHECK(pixels.width() == target->width());
+    CHECK_FALSE(pixels.isNull());
+}
+
+TEST_CASE("SliceView: widget tests pass under Xvfb", "[app][xvfb]") {
+    if (std::string(ISOLAB_XVFB_RUN).empty()) {
+        WARN("xvfb-run not installed: skipped");
+        return;
+    }
+    test::TempDir dir;
+    const std::string log = (dir / "log.txt").string();
+    const std::string command = std::string(ISOLAB_XVFB_RUN) + " -a -f '" + (dir / "Xauthority").string() +
+                                "' -s '-screen 0 1024x768x24' '" + ISOLAB_TEST_APP + "' '[.gui]' >'" + log + "' 2>&1";
+    const int status = std::system(command.c_str());
+    std::ifstream in(log);
+    std::stringstream output;
+    output << in.rdbuf();
+    CAPTURE(output.str());
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);
+    CHECK_THAT(output.str(), Catch::Contains("All tests passed"));
+}

@@ -1,0 +1,83 @@
+// The foundation's acceptance check end to end: isolab-synth writes a sphere with anisotropic
+// spacing (0.6 x 0.7 x 2.5 mm) and 15 degree gantry tilt as a DICOM series; isolab-cli iso must give
+// a watertight mesh within 1 % of the true volume, centroid within 0.5 mm, every vertex within
+// 0.6 mm of the true sphere. The truth comes from the phantom's own JSON.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include "TestSupport.h"
+#include "isolab/geom/MeshIO.h"
+#include "isolab/geom/MeshMetrics.h"
+
+using namespace isolab;
+using nlohmann::json;
+
+namespace {
+int runCommand(const std::string& cmd, std::string* out = nullptr) {
+    FILE* pipe = popen((cmd + " 2>/dev/null </dev/null").c_str(), "r");
+    REQUIRE(pipe);
+    char buffer[4096];
+    std::size_t n;
+    std::string text;
+    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) text.append(buffer, n);
+    const int status = pclose(pipe);
+    if (out) *out = text;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+}  // namespace
+
+TEST_CASE("isolab-synth + isolab-cli: tilted anisotropic DICOM sphere is exact", "[cli][synth]") {
+    const auto [tilt, missing] = GENERATE(std::make_pair(15.0, std::string()), std::make_pair(0.0, std::string()),
+                                          std::make_pair(15.0, std::string("7,8,20")));
+    CAPTURE(tilt, missing);
+    test::TempDir dir;
+    const auto series = dir / "sphere-dicom";
+    std::string synthOut;
+    std::string cmd = std::string(ISOLAB_SYNTH) + " sphere -o " + series.string() +
+                      " --format dicom --dims 110,100,36 --spacing 0.6,0.7,2.5 --radius 20 --tilt " + std::to_string(tilt);
+    if (!missing.empty()) cmd += " --missing " + missing;
+    REQUIRE(runCommand(cmd, &synthOut) == 0);
+    const json synth = json::parse(synthOut);
+    REQUIRE(synth.contains("truth"));
+
+    std::string infoOut;
+    REQUIRE(runCommand(std::string(ISOLAB_CLI) + " info " + series.string(), &infoOut) == 0);
+    const json info = json::parse(infoOut);
+    CHECK(info["format"] == "dicom");
+    CHECK(info["geometry"]["tilt_degrees"].get<double>() == Approx(tilt).margin(0.01));
+    CHECK(info["geometry"]["gaps"].size() == (missing.empty() ? 0u : 2u));
+
+    const auto meshPath = dir / "sphere.ply";
+    std::string isoOut;
+    REQUIRE(runCommand(std::string(ISOLAB_CLI) + " iso " + series.string() + " --level " +
+                           std::to_string(synth["suggested_level"].get<double>()) + " -o " + meshPath.string(),
+                       &isoOut) == 0);
+    const json iso = json::parse(isoOut);
+    CHECK(iso["watertight"] == true);
+
+    // Truth from the phantom (and the analytic formula, as a check on the truth itself).
+    const double radius = 20;
+    const json& truth = synth["truth"];
+    const double trueVolume = 4.0 / 3.0 * geom::kPi * radius * radius * radius;
+    CHECK(iso["volume_mm3"].get<double>() == Approx(trueVolume).epsilon(0.01));
+    auto mesh = geom::readMesh(meshPath);
+    REQUIRE(mesh);
+    const auto topo = geom::analyseTopology(*mesh);
+    CHECK(topo.watertight());
+    CHECK(topo.manifold());
+    CHECK(topo.eulerCharacteristic == 2);
+    // Centre of the phantom: the truth's centroid.
+    const json* centroid = nullptr;
+    if (truth.contains("centroid_lps_mm")) centroid = &truth["centroid_lps_mm"];
+    else if (truth.contains("structures") && !truth["structures"].empty()) centroid = &truth["structures"][0]["centroid_lps_mm"];
+    REQUIRE(centroid != nullptr);
+    const geom::Vec3d centre{(*centroid)[0].get<double>(), (*centroid)[1].get<double>(), (*centroid)[2].get<double>()};
+    CHECK(geom::norm(geom::enclosedCentroidMm(*mesh) - centre) < 0.5);
+    double worst = 0;
+    for (const auto& p : mesh->positions)
+        worst = std::max(worst, std::abs(geom::norm(geom::Vec3d{p[0], p[1], p[2]} - centre) - radius));
+    CHECK(worst < 0.6);
+}
