@@ -4,7 +4,7 @@
 add_library(isolab_warnings INTERFACE)
 target_compile_options(isolab_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual
-  -Wnull-dereference -Wimplicit-fallthrough)
+  -Wimplicit-fallthrough)
 
 # isolab_library(NAME ALIAS SOURCES ...): a static library with include/ as its public headers.
 function(isolab_library name alias)

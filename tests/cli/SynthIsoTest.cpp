@@ -58,10 +58,10 @@ TEST_CASE("isolab-synth + isolab-cli: tilted anisotropic DICOM sphere is exact",
     const json iso = json::parse(isoOut);
     CHECK(iso["watertight"] == true);
 
-    // Truth from the phantom (and the analytic formula, as a check on the truth itself).
+    // Truth from the phantom, checked against the analytic formula first.
     const double radius = 20;
-    const json& truth = synth["truth"];
     const double trueVolume = 4.0 / 3.0 * geom::kPi * radius * radius * radius;
+    REQUIRE(synth["volume_mm3"].get<double>() == Approx(trueVolume).epsilon(1e-9));
     CHECK(iso["volume_mm3"].get<double>() == Approx(trueVolume).epsilon(0.01));
     auto mesh = geom::readMesh(meshPath);
     REQUIRE(mesh);
@@ -69,12 +69,8 @@ TEST_CASE("isolab-synth + isolab-cli: tilted anisotropic DICOM sphere is exact",
     CHECK(topo.watertight());
     CHECK(topo.manifold());
     CHECK(topo.eulerCharacteristic == 2);
-    // Centre of the phantom: the truth's centroid.
-    const json* centroid = nullptr;
-    if (truth.contains("centroid_lps_mm")) centroid = &truth["centroid_lps_mm"];
-    else if (truth.contains("structures") && !truth["structures"].empty()) centroid = &truth["structures"][0]["centroid_lps_mm"];
-    REQUIRE(centroid != nullptr);
-    const geom::Vec3d centre{(*centroid)[0].get<double>(), (*centroid)[1].get<double>(), (*centroid)[2].get<double>()};
+    const json& c = synth["centroid_lps_mm"];
+    const geom::Vec3d centre{c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
     CHECK(geom::norm(geom::enclosedCentroidMm(*mesh) - centre) < 0.5);
     double worst = 0;
     for (const auto& p : mesh->positions)

@@ -5,8 +5,8 @@
 #   AFL_USE_ASAN=1 cmake -S . -B build/fuzz -G Ninja -DCMAKE_C_COMPILER=afl-gcc \
 #     -DCMAKE_CXX_COMPILER=afl-g++ -DISOLAB_FUZZ=ON -DISOLAB_BUILD_APP=OFF -DISOLAB_BUILD_BENCH=OFF
 #   AFL_USE_ASAN=1 ninja -C build/fuzz fuzz_readers
-#   afl-fuzz -i tests/fuzz/corpus -o build/fuzz/findings -V 600 -- build/fuzz/bin/fuzz_readers
-#   afl-cmin -i build/fuzz/findings/default/queue -o NEW -- build/fuzz/bin/fuzz_readers  (then keep NEW as the corpus)
+#   afl-fuzz -i tests/fuzz/corpus -o build/fuzz/findings -V 600 -- build/fuzz/bin/fuzz_readers @@
+#   afl-cmin -i build/fuzz/findings/default/queue -o NEW -- build/fuzz/bin/fuzz_readers @@  (then keep NEW as the corpus)
 add_library(isolab_fuzz_targets STATIC FuzzTargets.cpp)
 target_link_libraries(isolab_fuzz_targets PUBLIC isolab::volume isolab::geom PRIVATE isolab_warnings)
 
@@ -17,12 +17,11 @@ catch_discover_tests(test_fuzz_corpus TEST_PREFIX "fuzz: " PROPERTIES LABELS "fu
 
 option(ISOLAB_FUZZ "Build the fuzz_readers harness (AFL++ afl-g++, or clang libFuzzer)" OFF)
 if(ISOLAB_FUZZ)
-  add_executable(fuzz_readers LibFuzzerMain.cpp)
-  target_link_libraries(fuzz_readers PRIVATE isolab_fuzz_targets)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_executable(fuzz_readers LibFuzzerMain.cpp)
     target_link_options(fuzz_readers PRIVATE -fsanitize=fuzzer)
   else()
-    find_library(ISOLAB_AFL_DRIVER NAMES AFLDriver PATHS /usr/lib/afl REQUIRED)
-    target_link_libraries(fuzz_readers PRIVATE ${ISOLAB_AFL_DRIVER})
+    add_executable(fuzz_readers AflMain.cpp)
   endif()
+  target_link_libraries(fuzz_readers PRIVATE isolab_fuzz_targets)
 endif()

@@ -77,3 +77,21 @@ TEST_CASE("round trip: a tilted, gapped DICOM series keeps its slice positions",
     CHECK(back->volume.report.gaps.size() == 2);
     fs::remove_all(folder);
 }
+
+TEST_CASE("round trip: a CT torso as DICOM with rescale intercept -1024 keeps its HU", "[synth][io][dicom]") {
+    PhantomOptions o = defaultOptions("ct-torso");
+    o.dims = {64, 64, 40};
+    o.spacingMm = {6, 6, 8};
+    auto p = ctTorso(o);
+    REQUIRE(p);
+    const fs::path folder = scratch("torso");
+    fs::remove_all(folder);
+    volume::DicomWriteOptions dicom;
+    dicom.rescaleIntercept = -1024;
+    REQUIRE(volume::writeDicomSeries(p->volume, folder, dicom));
+    auto back = volume::readVolume(folder);
+    REQUIRE(back);
+    checkSame(p->volume, back->volume);
+    CHECK(back->volume.range()[0] == -1000);
+    fs::remove_all(folder);
+}

@@ -8,6 +8,8 @@
 #include "isolab/volume/MarchingCubes.h"
 
 #include <algorithm>
+#include <condition_variable>
+#include <mutex>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -196,6 +198,8 @@ Result<TriangleMesh> marchingCubes(const Volume& volume, const IsoOptions& optio
     std::atomic<int64_t> slabsDone{0};
     std::atomic<bool> cancel{false};
     std::atomic<int> running{threads};
+    std::mutex doneMutex;
+    std::condition_variable doneSignal;
 
     volume.visit([&](const auto* data) {
         using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
@@ -204,14 +208,19 @@ Result<TriangleMesh> marchingCubes(const Volume& volume, const IsoOptions& optio
         for (int t = 1; t < threads; ++t)
             pool.emplace_back([&, t] {
                 extractor.run(chunks[static_cast<std::size_t>(t)], slabsDone, cancel);
+                std::lock_guard lock(doneMutex);
                 running.fetch_sub(1);
+                doneSignal.notify_all();
             });
-        // The calling thread works on chunk 0 and reports progress while the others finish.
+        // The calling thread works on chunk 0, then reports progress while the others finish.
         extractor.run(chunks[0], slabsDone, cancel);
         running.fetch_sub(1);
-        while (running.load() > 0) {
-            if (options.progress && !options.progress(double(slabsDone.load()) / double(slabs))) cancel = true;
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        if (options.progress) {
+            std::unique_lock lock(doneMutex);
+            while (running.load() > 0) {
+                if (!options.progress(double(slabsDone.load()) / double(slabs))) cancel = true;
+                doneSignal.wait_for(lock, std::chrono::milliseconds(20), [&] { return running.load() == 0; });
+            }
         }
         for (auto& th : pool) th.join();
     });

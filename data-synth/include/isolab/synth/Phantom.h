@@ -48,20 +48,20 @@ using geom::Vec3d;
 /// read naturally: sphere({.radiusMm = 20, .spacingMm = {0.6, 0.7, 2.5}}).
 struct PhantomOptions {
     // --- shape parameters (unset: chosen from the field of view) ---
-    std::optional<double> radiusMm{};                    ///< sphere radius (default 0.35 × smallest extent)
-    std::optional<std::array<double, 3>> radiiMm{};      ///< ellipsoid semi-axes along x, y, z (default 0.4/0.3/0.25 × extents)
-    std::optional<double> majorRadiusMm{};               ///< torus centre-circle radius (default 0.28 × smallest in-plane extent)
-    std::optional<double> minorRadiusMm{};               ///< torus tube radius (default 0.4 × major, capped by the z extent)
-    std::optional<Vec3d> shapeCentreMm{};                ///< primitive centre, LPS mm (default centreMm)
-    std::optional<double> insideValue{};                 ///< primitives: inside (default 1000; 200 for uint8)
-    std::optional<double> outsideValue{};                ///< primitives: outside (default 0)
+    std::optional<double> radiusMm{};                  ///< sphere radius (default 0.35 × smallest extent)
+    std::optional<std::array<double, 3>> radiiMm{};    ///< ellipsoid semi-axes along x, y, z (default 0.4/0.3/0.25 × extents)
+    std::optional<double> majorRadiusMm{};             ///< torus centre-circle radius (default 0.28 × smallest in-plane extent)
+    std::optional<double> minorRadiusMm{};             ///< torus tube radius (default 0.4 × major, capped by the z extent)
+    std::optional<Vec3d> shapeCentreMm{};              ///< primitive centre, LPS mm (default centreMm)
+    std::optional<double> insideValue{};               ///< primitives: inside (default 1000; 200 for uint8)
+    std::optional<double> outsideValue{};              ///< primitives: outside (default 0)
     bool contrast = false;                             ///< ct-torso: contrast-enhanced blood in the heart (300 HU)
 
     // --- grid ---
     volume::Dims dims{128, 128, 128};                  ///< full grid, before missing slices are removed
     std::array<double, 3> spacingMm{1, 1, 1};          ///< row, column, slice spacing along the normal (mm)
     double tiltDegrees = 0;                            ///< gantry tilt, |t| ≤ 60
-    std::vector<int64_t> missingSlices{};                ///< indices k of the full grid to remove
+    std::vector<int64_t> missingSlices{};              ///< indices k of the full grid to remove
     Vec3d centreMm{};                                  ///< LPS centre of the full grid
 
     // --- intensities ---
@@ -70,7 +70,7 @@ struct PhantomOptions {
     volume::ScalarType type = volume::ScalarType::Int16;
 
     // --- resources ---
-    volume::MemoryBudget budget{};                       ///< checked before the voxels are allocated
+    volume::MemoryBudget budget{};                     ///< checked before the voxels are allocated
     int threads = 0;                                   ///< 0: all hardware threads
 };
 

@@ -1,0 +1,24 @@
+// AFL++ entry point (ISOLAB_FUZZ=ON with afl-g++): fuzz_readers FILE runs one input, as in
+// `afl-fuzz ... -- fuzz_readers @@`. See CMakeLists.txt.
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+#include "FuzzTargets.h"
+
+int main(int argc, char** argv) {
+    if (argc != 2) {
+        std::fprintf(stderr, "usage: fuzz_readers INPUT_FILE\n");
+        return 2;
+    }
+    std::ifstream in(argv[1], std::ios::binary);
+    const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+    const auto scratch = std::filesystem::temp_directory_path() / ("isolab-fuzz-" + std::to_string(::getpid()));
+    const int status = isolab::fuzz::runOne(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), scratch);
+    std::error_code ec;
+    std::filesystem::remove_all(scratch, ec);
+    return status;
+}
