@@ -10,6 +10,7 @@ isolab_library(isolab_volume isolab::volume
     src/iso/CaseTable.cpp
     src/io/VolumeIO.cpp
     src/io/ItkImageIO.cpp
+    src/io/NiftiFile.cpp
     src/io/DicomSeries.cpp
   PUBLIC_LINKS isolab::geom Threads::Threads
   PRIVATE_LINKS ${ITK_LIBRARIES} gdcmMSFF gdcmDSED gdcmCommon ZLIB::ZLIB

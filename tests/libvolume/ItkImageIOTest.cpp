@@ -64,7 +64,7 @@ std::string niftiHeader(std::array<int16_t, 3> dims, std::array<float, 3> pixdim
 TEMPLATE_TEST_CASE("writeVolume/readVolume: round trips keep voxels and geometry exactly", "[libvolume][io]", uint8_t, int16_t, uint16_t, float) {
     test::TempDir dir;
     const auto original = rampVolume<TestType>({17, 13, 7});
-    for (const char* name : {"v.nii", "v.nii.gz", "v.nrrd", "v.nhdr", "v.mha", "v.mhd"}) {
+    for (const char* name : {"v.nii", "v.nii.gz", "v.nrrd", "v.nhdr", "v.mha", "w.mhd"}) {
         CAPTURE(name);
         const auto path = dir / name;
         REQUIRE(volume::writeVolume(original, path));
@@ -144,4 +144,37 @@ TEST_CASE("readVolume: bad files are rejected with a message, never a crash", "[
     auto missing = volume::readVolume(dir / "nothing-here.nii");
     REQUIRE_FALSE(missing);
     CHECK_THAT(missing.errorText(), Catch::Contains("no such file"));
+}
+
+TEST_CASE("readVolume: truncated files of every format are rejected, not zero-filled", "[libvolume][io]") {
+    test::TempDir dir;
+    const auto v = rampVolume<int16_t>({20, 16, 10});
+    for (const std::string name : {"t.nii", "t.nii.gz", "t.nrrd", "t.mha", "t.nhdr", "u.mhd"}) {
+        CAPTURE(name);
+        const auto path = dir / name;
+        REQUIRE(volume::writeVolume(v, path));
+        // Cut the file holding the voxels in half: the volume itself, or its detached data file.
+        std::filesystem::path data = path;
+        for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+            if (entry.path().stem() == path.stem() && entry.path().extension() == ".raw") data = entry.path();
+        const auto size = std::filesystem::file_size(data);
+        std::filesystem::resize_file(data, size / 2);
+        auto r = volume::readVolume(path);
+        REQUIRE_FALSE(r);
+        CHECK_THAT(r.errorText(), Catch::Contains(path.filename().string()));
+        std::filesystem::remove(data);
+        if (data != path) std::filesystem::remove(path);
+    }
+}
+
+TEST_CASE("writeVolume: a detached header never overwrites another volume's data file", "[libvolume][io]") {
+    test::TempDir dir;
+    const auto v = rampVolume<int16_t>({6, 5, 4});
+    REQUIRE(volume::writeVolume(v, dir / "same.mhd"));
+    const auto before = std::filesystem::file_size(dir / "same.raw");
+    auto clash = volume::writeVolume(rampVolume<int16_t>({9, 9, 9}), dir / "same.nhdr");
+    REQUIRE_FALSE(clash);
+    CHECK_THAT(clash.errorText(), Catch::Contains("same.raw"));
+    CHECK(std::filesystem::file_size(dir / "same.raw") == before);
+    REQUIRE(volume::readVolume(dir / "same.mhd"));
 }

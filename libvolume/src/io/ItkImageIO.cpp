@@ -3,6 +3,8 @@
 // allocated; the pixels are then read straight into the Volume's buffer.
 #include "io/ItkImageIO.h"
 
+#include "io/NiftiFile.h"
+
 #include <itkImageIOBase.h>
 #include <itkMetaImageIO.h>
 #include <itkNiftiImageIO.h>
@@ -12,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
+#include <vector>
 #include <fstream>
 #include <random>
 #include <system_error>
@@ -42,9 +46,20 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 /// ITK's messages carry file and line of ITK's source; keep only the description.
 std::string describe(const itk::ExceptionObject& e) {
-    std::string d = e.GetDescription();
-    while (!d.empty() && (d.back() == '\n' || d.back() == ' ')) d.pop_back();
-    return d.empty() ? std::string("ITK could not read it") : d;
+    // ITK's descriptions run over several lines ("ITK ERROR: NrrdImageIO(0x...): Read: ..." and the
+    // reader's own trace); keep the first and the last meaningful line, on one line.
+    std::vector<std::string> lines;
+    std::string all = e.GetDescription(), line;
+    for (std::size_t start = 0; start <= all.size();) {
+        const auto end = std::min(all.find('\n', start), all.size());
+        line = all.substr(start, end - start);
+        if (const auto p = line.find("): "); line.rfind("ITK ERROR: ", 0) == 0 && p != std::string::npos) line = line.substr(p + 3);
+        while (!line.empty() && (line.back() == ' ' || line.back() == ':' || line.back() == '\r')) line.pop_back();
+        if (!line.empty()) lines.push_back(line);
+        start = end + 1;
+    }
+    if (lines.empty()) return "ITK could not read it";
+    return lines.size() == 1 ? lines[0] : lines.front() + ": " + lines.back();
 }
 
 Result<ScalarType> scalarTypeFromItk(itk::IOComponentEnum c) {
@@ -75,82 +90,39 @@ itk::IOComponentEnum itkFromScalarType(ScalarType t) {
     return C::UCHAR;
 }
 
-/// For uncompressed single-file formats the pixels sit at the end of the file: a file shorter
-/// than the header promises is truncated. ITK would otherwise read garbage or zero-fill.
-Status checkUncompressedSize(const fs::path& path, VolumeFormat format, uint64_t pixelBytes) {
-    const std::string name = lowerName(path);
-    std::error_code ec;
-    if (format == VolumeFormat::Nifti && endsWith(name, ".nii")) {
-        std::ifstream in(path, std::ios::binary);
-        char header[348] = {};
-        in.read(header, sizeof header);
-        if (in.gcount() < 348) return Status::failure("truncated: shorter than a NIfTI header", path.string());
-        int32_t sizeofHdr = 0;
-        float voxOffset = 0;
-        std::memcpy(&sizeofHdr, header, 4);
-        std::memcpy(&voxOffset, header + 108, 4);
-        if (sizeofHdr != 348) {  // other byte order
-            auto swap = [](auto& v) {
-                auto* b = reinterpret_cast<unsigned char*>(&v);
-                std::reverse(b, b + sizeof v);
-            };
-            swap(voxOffset);
-        }
-        const auto fileSize = fs::file_size(path, ec);
-        if (ec) return Status::failure(ec.message(), path.string());
-        if (!std::isfinite(voxOffset) || voxOffset < 0) return Status::failure("invalid vox_offset in the NIfTI header", path.string());
-        const auto need = static_cast<uint64_t>(voxOffset) + pixelBytes;
-        if (fileSize < need)
-            return Status::failure("truncated: the header promises " + formatBytes(need) + " but the file has " + formatBytes(fileSize), path.string());
-    }
-    return Ok{};
-}
-
-/// ITK quietly replaces invalid NIfTI spacings (NaN, 0) by 1 mm, which would falsify the geometry,
-/// so the header fields that define it are checked here first. gzread reads plain files too.
-Status validateNiftiHeader(const fs::path& path) {
-    const std::string where = path.string();
-    gzFile in = gzopen(path.c_str(), "rb");
-    if (!in) return Status::failure("cannot open", where);
-    unsigned char h[348] = {};
-    const int got = gzread(in, h, sizeof h);
-    gzclose(in);
-    if (got < 348) return Status::failure("truncated: shorter than a NIfTI-1 header (348 bytes)", where);
-    int32_t sizeofHdr = 0;
-    std::memcpy(&sizeofHdr, h, 4);
-    const bool swapped = sizeofHdr != 348;
-    auto read = [&](std::size_t offset, auto value) {
-        std::memcpy(&value, h + offset, sizeof value);
-        if (swapped) {
-            auto* b = reinterpret_cast<unsigned char*>(&value);
-            std::reverse(b, b + sizeof value);
-        }
-        return value;
-    };
-    if (read(0, int32_t{}) != 348) return Status::failure("not a NIfTI-1 file (sizeof_hdr is not 348)", where);
-    if (std::memcmp(h + 344, "n+1", 4) != 0 && std::memcmp(h + 344, "ni1", 4) != 0)
-        return Status::failure("not a NIfTI-1 file (bad magic)", where);
-    const int16_t nd = read(40, int16_t{});
-    if (nd < 1 || nd > 7) return Status::failure("invalid dim[0] = " + std::to_string(nd) + " in the NIfTI header", where);
-    for (int d = 1; d <= nd; ++d) {
-        const int16_t n = read(40 + 2 * static_cast<std::size_t>(d), int16_t{});
-        if (n < 1) return Status::failure("dims must be positive (dim[" + std::to_string(d) + "] = " + std::to_string(n) + ")", where);
-    }
-    for (int d = 1; d <= std::min<int>(nd, 3); ++d) {
-        const float p = read(76 + 4 * static_cast<std::size_t>(d), float{});
-        if (!std::isfinite(p) || p <= 0) {
-            char buffer[160];
-            std::snprintf(buffer, sizeof buffer, "spacing pixdim[%d] = %g is invalid (must be finite and positive)", d, double(p));
-            return Status::failure(buffer, where);
+/// MetaImage with its voxels in the same file (.mha, ElementDataFile = LOCAL): the bytes after the
+/// header must hold the voxels (or CompressedDataSize bytes). metaio would read short and go on.
+Status checkMetaImageLocalData(const fs::path& path, uint64_t pixelBytes) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    uint64_t compressedSize = 0;
+    bool compressed = false;
+    while (std::getline(in, line)) {
+        const auto eq = line.find('=');
+        if (eq == std::string::npos) continue;
+        std::string key = line.substr(0, eq), value = line.substr(eq + 1);
+        auto trim = [](std::string& t) {
+            while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+            while (!t.empty() && std::isspace(static_cast<unsigned char>(t.front()))) t.erase(0, 1);
+        };
+        trim(key);
+        trim(value);
+        if (key == "CompressedData") compressed = value == "True" || value == "true";
+        if (key == "CompressedDataSize") compressedSize = std::strtoull(value.c_str(), nullptr, 10);
+        if (key == "ElementDataFile") {
+            if (value != "LOCAL" && value != "Local" && value != "local") return Ok{};
+            const auto start = static_cast<uint64_t>(in.tellg());
+            std::error_code ec;
+            const uint64_t size = fs::file_size(path, ec);
+            if (ec) return Ok{};
+            const uint64_t need = compressed ? compressedSize : pixelBytes;
+            if (size < start + need)
+                return Status::failure("truncated: the header promises " + formatBytes(need) + (compressed ? " of compressed voxels" : " of voxels") +
+                                           " but the file holds " + formatBytes(size - std::min(size, start)),
+                                       path.string());
+            return Ok{};
         }
     }
-    const int16_t qform = read(252, int16_t{}), sform = read(254, int16_t{});
-    if (qform > 0)
-        for (std::size_t o = 256; o < 280; o += 4)
-            if (!std::isfinite(read(o, float{}))) return Status::failure("the qform (orientation) holds a non-finite number", where);
-    if (sform > 0)
-        for (std::size_t o = 280; o < 328; o += 4)
-            if (!std::isfinite(read(o, float{}))) return Status::failure("the sform (orientation) holds a non-finite number", where);
     return Ok{};
 }
 
@@ -194,8 +166,12 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
     if (!fs::is_regular_file(path, ec)) return Result<Volume>::failure(fs::exists(path, ec) ? "not a regular file" : "no such file", where);
     if (fs::file_size(path, ec) == 0) return Result<Volume>::failure("empty file", where);
 
-    if (format == VolumeFormat::Nifti)
-        if (auto ok = validateNiftiHeader(path); !ok) return Result<Volume>::failureFrom(ok);
+    std::optional<NiftiHeader> nifti;
+    if (format == VolumeFormat::Nifti) {
+        auto header = readNiftiHeader(path);
+        if (!header) return Result<Volume>::failureFrom(header);
+        nifti = *header;
+    }
     itk::ImageIOBase::Pointer io = makeIo(format);
     const char* formatName = volumeFormatName(format);
     try {
@@ -215,7 +191,7 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
         if (io->GetDimensions(d) > 1) return Result<Volume>::failure(std::to_string(nd) + "-D images (time series) are not supported; extract one 3-D volume first", where);
     if (io->GetNumberOfComponents() != 1)
         return Result<Volume>::failure("has " + std::to_string(io->GetNumberOfComponents()) + " components per voxel; only scalar volumes are supported", where);
-    auto type = scalarTypeFromItk(io->GetComponentType());
+    auto type = nifti ? niftiVolumeType(*nifti) : scalarTypeFromItk(io->GetComponentType());
     if (!type) return Result<Volume>::failure(type.errorText(), where);
 
     Dims dims{1, 1, 1};
@@ -255,13 +231,19 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
                                                                          std::to_string(dims[2]) + " " + scalarTypeName(*type));
         !ok)
         return Result<Volume>::failure(ok.errorText(), where);
-    if (auto ok = checkUncompressedSize(path, format, pixelBytes); !ok) return Result<Volume>::failureFrom(ok);
+    if (nifti && nifti->dims3() != dims) return Result<Volume>::failure("ITK and the NIfTI header disagree on the dims", where);
+    if (format == VolumeFormat::MetaImage)
+        if (auto ok = checkMetaImageLocalData(path, pixelBytes); !ok) return Result<Volume>::failureFrom(ok);
     if (auto ok = checkDetachedData(path, io, pixelBytes); !ok) return Result<Volume>::failureFrom(ok);
 
     auto volume = Volume::allocate(dims, *type, options.budget);
     if (!volume) return Result<Volume>::failure(volume.errorText(), where);
     if (options.progress && !options.progress(0.1, "reading")) return Result<Volume>::failure("cancelled", where);
-    try {
+    if (nifti) {
+        std::function<bool(double)> progress;
+        if (options.progress) progress = [&](double f) { return options.progress(0.1 + 0.9 * f, "reading"); };
+        if (auto ok = readNiftiVoxels(path, *nifti, *volume, progress); !ok) return Result<Volume>::failureFrom(ok);
+    } else try {
         itk::ImageIORegion region(nd);
         for (unsigned d = 0; d < nd; ++d) {
             region.SetIndex(d, 0);
@@ -331,6 +313,13 @@ Status writeItkImage(const Volume& volume, const fs::path& path, VolumeFormat fo
         io->Write(volume.data());
     } catch (const itk::ExceptionObject& e) {
         return Status::failure("could not write: " + describe(e), where);
+    }
+    // A detached header's data file (e.g. name.raw) must not overwrite another volume's data.
+    const bool targetExisted = fs::exists(path, ec);
+    for (const auto& entry : fs::directory_iterator(temp, ec)) {
+        const fs::path destination = folder / entry.path().filename();
+        if (entry.path().filename() != path.filename() && !targetExisted && fs::exists(destination, ec))
+            return Status::failure("its data file " + destination.filename().string() + " already exists and belongs to another file; choose another name", where);
     }
     for (const auto& entry : fs::directory_iterator(temp, ec)) {
         fs::rename(entry.path(), folder / entry.path().filename(), ec);
