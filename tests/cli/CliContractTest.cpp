@@ -22,9 +22,13 @@ struct Run {
 };
 
 std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
+    std::string q(1, '\'');
+    for (char c : s) {
+        if (c == '\'') q.append("'\\''");
+        else q.push_back(c);
+    }
+    q.push_back('\'');
+    return q;
 }
 
 Run run(const std::string& program, const std::vector<std::string>& args) {
@@ -32,8 +36,8 @@ Run run(const std::string& program, const std::vector<std::string>& args) {
     static int counter = 0;
     const auto errFile = scratch / ("stderr-" + std::to_string(counter++));
     std::string cmd = quote(program);
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " 2>" + quote(errFile.string()) + " </dev/null";
+    for (const auto& a : args) cmd.append(" ").append(quote(a));
+    cmd.append(" 2>").append(quote(errFile.string())).append(" </dev/null");
     Run r;
     FILE* pipe = popen(cmd.c_str(), "r");
     REQUIRE(pipe);

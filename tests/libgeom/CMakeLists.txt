@@ -1,7 +1,1 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT sources)
-  return()
-endif()
-add_executable(test_libgeom ${sources})
-target_link_libraries(test_libgeom PRIVATE isolab_test_main isolab::geom nlohmann_json::nlohmann_json isolab_warnings)
-catch_discover_tests(test_libgeom TEST_PREFIX "libgeom: " PROPERTIES LABELS "libgeom")
+isolab_test_suite(libgeom LINKS isolab::geom)

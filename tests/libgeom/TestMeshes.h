@@ -1,4 +1,5 @@
 #pragma once
+#include "TempDir.h"
 // Small meshes with known topology and geometry, built in code, for the libgeom tests.
 
 #include <cmath>
@@ -150,26 +151,6 @@ inline void writeFileBytes(const std::filesystem::path& path, const std::string&
     }
 }
 
-/// A fresh folder under the system temp folder, removed with its contents on destruction.
-class TempFolder {
-public:
-    TempFolder() {
-        std::random_device device;
-        m_path = std::filesystem::temp_directory_path() /
-                 ("isolab-geom-test-" + std::to_string(::getpid()) + "-" + std::to_string(device()));
-        std::filesystem::create_directories(m_path);
-    }
-    ~TempFolder() {
-        std::error_code ec;
-        std::filesystem::remove_all(m_path, ec);
-    }
-    TempFolder(const TempFolder&) = delete;
-    TempFolder& operator=(const TempFolder&) = delete;
-    const std::filesystem::path& path() const { return m_path; }
-    std::filesystem::path operator/(const std::string& name) const { return m_path / name; }
-
-private:
-    std::filesystem::path m_path;
-};
+using TempFolder = isolab::test::TempDir;
 
 }  // namespace isolab::geom::test

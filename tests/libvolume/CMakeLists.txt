@@ -1,7 +1,1 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT sources)
-  return()
-endif()
-add_executable(test_libvolume ${sources})
-target_link_libraries(test_libvolume PRIVATE isolab_test_main isolab::volume nlohmann_json::nlohmann_json isolab_warnings)
-catch_discover_tests(test_libvolume TEST_PREFIX "libvolume: " PROPERTIES LABELS "libvolume")
+isolab_test_suite(libvolume LINKS isolab::volume)

@@ -1,7 +1,1 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT sources)
-  return()
-endif()
-add_executable(test_synth ${sources})
-target_link_libraries(test_synth PRIVATE isolab_test_main isolab::synth nlohmann_json::nlohmann_json isolab_warnings)
-catch_discover_tests(test_synth TEST_PREFIX "synth: " PROPERTIES LABELS "synth")
+isolab_test_suite(synth LINKS isolab::synth)

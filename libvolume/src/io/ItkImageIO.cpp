@@ -90,6 +90,11 @@ itk::IOComponentEnum itkFromScalarType(ScalarType t) {
     return C::UCHAR;
 }
 
+void trim(std::string& s) {
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.erase(0, 1);
+}
+
 /// MetaImage with its voxels in the same file (.mha, ElementDataFile = LOCAL): the bytes after the
 /// header must hold the voxels (or CompressedDataSize bytes). metaio would read short and go on.
 Status checkMetaImageLocalData(const fs::path& path, uint64_t pixelBytes) {
@@ -101,10 +106,6 @@ Status checkMetaImageLocalData(const fs::path& path, uint64_t pixelBytes) {
         const auto eq = line.find('=');
         if (eq == std::string::npos) continue;
         std::string key = line.substr(0, eq), value = line.substr(eq + 1);
-        auto trim = [](std::string& t) {
-            while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
-            while (!t.empty() && std::isspace(static_cast<unsigned char>(t.front()))) t.erase(0, 1);
-        };
         trim(key);
         trim(value);
         if (key == "CompressedData") compressed = value == "True" || value == "true";
@@ -138,10 +139,6 @@ Status checkDetachedData(const fs::path& path, itk::ImageIOBase* io, uint64_t pi
         auto eq = line.find('=');
         if (eq == std::string::npos) continue;
         std::string key = line.substr(0, eq), value = line.substr(eq + 1);
-        auto trim = [](std::string& s) {
-            while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
-            while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.erase(0, 1);
-        };
         trim(key);
         trim(value);
         if (key == "ElementDataFile") dataFile = value;

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "isolab/geom/Result.h"
 #include "isolab/volume/GeometryReport.h"
@@ -70,36 +71,29 @@ public:
     std::map<std::string, std::string> metadata;
 
 private:
+    template <class Self, class F> static decltype(auto) dispatch(Self& self, F&& f);
+
     Dims m_dims{0, 0, 0};
     ScalarType m_type = ScalarType::UInt8;
     std::shared_ptr<std::byte[]> m_data;  // shared: copies of a Volume share voxels (treat as immutable once loaded)
 };
 
-template <class F>
-decltype(auto) Volume::visit(F&& f) const {
-    switch (m_type) {
-    case ScalarType::UInt8: return f(dataAs<uint8_t>());
-    case ScalarType::Int16: return f(dataAs<int16_t>());
-    case ScalarType::UInt16: return f(dataAs<uint16_t>());
-    case ScalarType::Int32: return f(dataAs<int32_t>());
-    case ScalarType::Float32: return f(dataAs<float>());
-    case ScalarType::Float64: return f(dataAs<double>());
+template <class Self, class F>
+decltype(auto) Volume::dispatch(Self& self, F&& f) {
+    switch (self.m_type) {
+    case ScalarType::UInt8: return f(self.template dataAs<uint8_t>());
+    case ScalarType::Int16: return f(self.template dataAs<int16_t>());
+    case ScalarType::UInt16: return f(self.template dataAs<uint16_t>());
+    case ScalarType::Int32: return f(self.template dataAs<int32_t>());
+    case ScalarType::Float32: return f(self.template dataAs<float>());
+    case ScalarType::Float64: return f(self.template dataAs<double>());
     }
     ISOLAB_CHECK(false);
-    return f(dataAs<uint8_t>());
+    return f(self.template dataAs<uint8_t>());
 }
 template <class F>
-decltype(auto) Volume::visitMutable(F&& f) {
-    switch (m_type) {
-    case ScalarType::UInt8: return f(dataAs<uint8_t>());
-    case ScalarType::Int16: return f(dataAs<int16_t>());
-    case ScalarType::UInt16: return f(dataAs<uint16_t>());
-    case ScalarType::Int32: return f(dataAs<int32_t>());
-    case ScalarType::Float32: return f(dataAs<float>());
-    case ScalarType::Float64: return f(dataAs<double>());
-    }
-    ISOLAB_CHECK(false);
-    return f(dataAs<uint8_t>());
-}
+decltype(auto) Volume::visit(F&& f) const { return dispatch(*this, std::forward<F>(f)); }
+template <class F>
+decltype(auto) Volume::visitMutable(F&& f) { return dispatch(*this, std::forward<F>(f)); }
 
 }  // namespace isolab::volume
