@@ -1,5 +1,7 @@
 # isolab-cli: headless, no Qt or VTK.
-add_executable(isolab-cli cli/main.cpp cli/Commands.cpp cli/Json.cpp cli/Args.cpp)
+# Every cli/*.cpp is built; a verb in its own file registers itself (see cli/Commands.h).
+file(GLOB isolab_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(isolab-cli ${isolab_cli_sources})
 target_link_libraries(isolab-cli PRIVATE isolab::volume nlohmann_json::nlohmann_json isolab_warnings)
 target_compile_definitions(isolab-cli PRIVATE ISOLAB_VERSION="${PROJECT_VERSION}")
 install(TARGETS isolab-cli RUNTIME DESTINATION bin)

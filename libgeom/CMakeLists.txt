@@ -1,9 +1,7 @@
-# libgeom: geometry core. No Qt, no VTK (checked at configure time).
+# libgeom: geometry core. No Qt, no VTK (checked at configure time). Every src/**/*.cpp is built.
+file(GLOB_RECURSE isolab_geom_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 isolab_library(isolab_geom isolab::geom
-  SOURCES
-    src/AtomicFile.cpp
-    src/MeshIO.cpp
-    src/MeshMetrics.cpp
-    src/OpenMeshAdaptor.cpp
+  SOURCES ${isolab_geom_sources}
   PUBLIC_LINKS OpenMeshCore
 )
+target_include_directories(isolab_geom PRIVATE src)

@@ -1,17 +1,8 @@
-# libvolume: voxel core. No Qt, no VTK; ITK and GDCM stay inside src/io/*.cpp.
+# libvolume: voxel core. No Qt, no VTK; ITK, GDCM and OpenVDB stay inside src/**/*.cpp.
+# Every src/**/*.cpp is built.
+file(GLOB_RECURSE isolab_volume_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 isolab_library(isolab_volume isolab::volume
-  SOURCES
-    src/Volume.cpp
-    src/VolumeGeometry.cpp
-    src/GeometryReport.cpp
-    src/MemoryBudget.cpp
-    src/SliceImage.cpp
-    src/iso/MarchingCubes.cpp
-    src/iso/CaseTable.cpp
-    src/io/VolumeIO.cpp
-    src/io/ItkImageIO.cpp
-    src/io/NiftiFile.cpp
-    src/io/DicomSeries.cpp
+  SOURCES ${isolab_volume_sources}
   PUBLIC_LINKS isolab::geom Threads::Threads
   PRIVATE_LINKS ${ITK_LIBRARIES} gdcmMSFF gdcmDSED gdcmCommon ZLIB::ZLIB
 )

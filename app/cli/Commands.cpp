@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,12 +20,6 @@
 namespace isolab::cli {
 using nlohmann::json;
 namespace fs = std::filesystem;
-
-namespace {
-
-struct UsageError {
-    std::string message;
-};
 
 void fail(const std::string& message) { std::cerr << "isolab-cli: " << message << "\n"; }
 
@@ -80,9 +75,7 @@ volume::ReadOptions readOptions(const ParsedArgs& args) {
     return options;
 }
 
-const OptionSpec kSeries{"series", 0, true, "UID", "DICOM folder: the SeriesInstanceUID to read (default: the series with most slices)"};
-const OptionSpec kThreads{"threads", 0, true, "N", "worker threads (default 0: all cores)"};
-const OptionSpec kMaxMemory{"max-memory", 0, true, "SIZE", "memory budget, e.g. 2G or 512M (default: available physical memory)"};
+namespace {
 
 int runInfo(const ParsedArgs& args) {
     const fs::path path = args.positionals[0];
@@ -206,10 +199,19 @@ int runSlice(const ParsedArgs& args) {
 
 }  // namespace
 
-const std::vector<Verb>& verbs() {
-    static const std::vector<Verb> all{
+namespace {
+std::vector<Verb>& registeredVerbs() {
+    static std::vector<Verb> registered;
+    return registered;
+}
+}  // namespace
+
+VerbRegistration::VerbRegistration(Verb verb) { registeredVerbs().push_back(std::move(verb)); }
+
+std::vector<Verb> verbs() {
+    std::vector<Verb> all{
         {{"info", "Reads a volume (NIfTI, NRRD, MetaImage or a DICOM folder) and prints its geometry report as JSON.",
-          {"PATH"}, {kSeries, kThreads, kMaxMemory},
+          {"PATH"}, {seriesOption(), threadsOption(), maxMemoryOption()},
           "JSON keys: format, dims, spacing, origin, direction (columns: LPS directions of i, j, k), scalar_type, range,\n"
           "geometry {uniform, tilt_degrees, nominal_slice_spacing_mm, per_slice_positions, gaps, spacing_histogram},\n"
           "warnings, and for DICOM folders series [{uid, description, modality, slices, rows, columns}] and selected_series."},
@@ -218,7 +220,7 @@ const std::vector<Verb>& verbs() {
           {"PATH"},
           {{"level", 0, true, "L", "iso value in the data's units (HU for CT)", true},
            {"output", 'o', true, "OUT", "write the mesh: .ply (binary), .stl (binary) or .obj"},
-           kSeries, kThreads, kMaxMemory,
+           seriesOption(), threadsOption(), maxMemoryOption(),
            {"no-normals", 0, false, "", "skip gradient normals"}},
           "JSON keys: triangles, vertices, area_mm2, volume_mm3, watertight, manifold, components, boundary_edges,\n"
           "euler_characteristic, centroid_mm, seconds {load, extract, write}, output, warnings."},
@@ -231,11 +233,13 @@ const std::vector<Verb>& verbs() {
            {"window", 0, true, "W", "display window (default: 400 for CT, else the data range)"},
            {"wl", 0, true, "L", "display level (default: 40 for CT, else mid-range)"},
            {"pixel-size", 0, true, "MM", "output pixel size (default: the finest in-plane spacing)"},
-           kSeries, kThreads, kMaxMemory},
+           seriesOption(), threadsOption(), maxMemoryOption()},
           "Axial: screen right = patient left, down = posterior. Coronal: right = left, down = inferior.\n"
           "Sagittal: right = posterior, down = inferior."},
          [](const ParsedArgs& a) { return runSlice(a); }},
     };
+    all.insert(all.end(), registeredVerbs().begin(), registeredVerbs().end());
+    std::sort(all.begin() + 3, all.end(), [](const Verb& a, const Verb& b) { return a.spec.name < b.spec.name; });
     return all;
 }
 
