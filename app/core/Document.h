@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "DisplayDefaults.h"
+#include "ViewerState.h"
 #include "isolab/geom/Result.h"
 #include "isolab/geom/TriangleMesh.h"
 #include "isolab/volume/VolumeIO.h"
@@ -38,7 +39,12 @@ struct Surface {
 
 /// Reads a volume file or DICOM folder and computes its display defaults (worker thread safe).
 /// The error text is the reader's diagnostic (what isolab-cli prints), always naming the path.
-Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job = nullptr);
+/// seriesUid picks a DICOM series of a folder (empty: the reader's default, the largest).
+Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job = nullptr, const std::string& seriesUid = {});
+
+/// The key under which per-dataset settings (window/level) are remembered: the DICOM
+/// SeriesInstanceUID when there is one, else the absolute data path.
+std::string datasetKey(const LoadedData& data);
 
 /// Extracts the isosurface at a level (worker thread safe).
 Result<Surface> extractSurface(const volume::Volume& volume, double level, JobContext* job = nullptr);
@@ -55,19 +61,46 @@ public:
     const volume::Volume& volume() const { return m_data->loaded.volume; }
     QString displayName() const;
 
-    const Surface* surface() const { return m_surface ? &*m_surface : nullptr; }
-
-    /// Replaces the volume; the old surface is dropped.
+    /// Replaces the volume; surfaces and measurements are dropped, the crosshair goes to the
+    /// volume's centre and the window/level to the data's defaults.
     void setVolume(LoadedData data);
-    void setSurface(Surface surface);
+
+    // Isosurfaces, in display order.
+    const std::vector<SurfaceLayer>& surfaces() const { return m_surfaces; }
+    const SurfaceLayer* findSurface(int id) const;
+    /// Inserts a layer (a new id when layer.id is 0) at index (clamped; -1: the end); returns its id.
+    int addSurface(SurfaceLayer layer, int index = -1);
+    /// Removes and returns the layer (nullopt when there is no such id), with its former index.
+    std::optional<std::pair<SurfaceLayer, int>> removeSurface(int id);
+    /// Replaces the layer with the same id; false when there is none.
+    bool replaceSurface(const SurfaceLayer& layer);
+    int nextSurfaceId() const { return m_nextSurfaceId; }
+
+    const WindowLevel& windowLevel() const { return m_windowLevel; }
+    void setWindowLevel(const WindowLevel& wl);
+
+    const std::vector<Measurement>& measurements() const { return m_measurements; }
+    int addMeasurement(Measurement m, int index = -1);
+    std::optional<std::pair<Measurement, int>> removeMeasurement(int id);
+
+    const Vec3d& crosshairMm() const { return m_crosshairMm; }
+    void setCrosshairMm(const Vec3d& p);
 
 signals:
     void volumeChanged();
-    void surfaceChanged();
+    void surfacesChanged();
+    void windowLevelChanged();
+    void measurementsChanged();
+    void crosshairChanged();
 
 private:
     std::optional<LoadedData> m_data;
-    std::optional<Surface> m_surface;
+    std::vector<SurfaceLayer> m_surfaces;
+    std::vector<Measurement> m_measurements;
+    WindowLevel m_windowLevel;
+    Vec3d m_crosshairMm;
+    int m_nextSurfaceId = 1;
+    int m_nextMeasurementId = 1;
 };
 
 }  // namespace isolab::app

@@ -1,0 +1,158 @@
+#include "isolab/volume/SliceReslicer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <thread>
+#include <vector>
+
+namespace isolab::volume {
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+/// One row of trilinear samples at voxel positions start + x·step (the rules of sampleTrilinear:
+/// NaN beyond 1e-6 voxel outside, the last cell used for the far faces).
+template <class T>
+void sampleRowAffine(const T* data, const Dims& d, Vec3d start, const Vec3d& step, int width, float* out) {
+    const double eps = 1e-6;
+    const double nx = double(d[0] - 1), ny = double(d[1] - 1), nz = double(d[2] - 1);
+    const int64_t sx = 1, sy = d[0], sz = d[0] * d[1];
+    const int64_t mx = std::max<int64_t>(d[0] - 2, 0), my = std::max<int64_t>(d[1] - 2, 0), mz = std::max<int64_t>(d[2] - 2, 0);
+    const int64_t ox = d[0] > 1 ? sx : 0, oy = d[1] > 1 ? sy : 0, oz = d[2] > 1 ? sz : 0;
+    // Planes of constant k (axial through voxel centres): bilinear in one slice.
+    const bool flatZ = step.z == 0.0;
+    for (int x = 0; x < width; ++x) {
+        const double cx = start.x + step.x * x, cy = start.y + step.y * x, cz = start.z + (flatZ ? 0.0 : step.z * x);
+        if (!(cx >= -eps && cy >= -eps && cz >= -eps && cx <= nx + eps && cy <= ny + eps && cz <= nz + eps)) {
+            out[x] = kNaN;
+            continue;
+        }
+        const double px = std::clamp(cx, 0.0, nx), py = std::clamp(cy, 0.0, ny), pz = std::clamp(cz, 0.0, nz);
+        const int64_t i = std::min<int64_t>(static_cast<int64_t>(px), mx);
+        const int64_t j = std::min<int64_t>(static_cast<int64_t>(py), my);
+        const int64_t k = std::min<int64_t>(static_cast<int64_t>(pz), mz);
+        const double fx = d[0] > 1 ? px - double(i) : 0.0, fy = d[1] > 1 ? py - double(j) : 0.0, fz = d[2] > 1 ? pz - double(k) : 0.0;
+        const T* p = data + i + sy * j + sz * k;
+        const double c00 = double(p[0]) + fx * (double(p[ox]) - double(p[0]));
+        const double c10 = double(p[oy]) + fx * (double(p[oy + ox]) - double(p[oy]));
+        const double c0 = c00 + fy * (c10 - c00);
+        if (fz == 0.0) {
+            out[x] = static_cast<float>(c0);
+            continue;
+        }
+        const T* q = p + oz;
+        const double c01 = double(q[0]) + fx * (double(q[ox]) - double(q[0]));
+        const double c11 = double(q[oy]) + fx * (double(q[oy + ox]) - double(q[oy]));
+        const double c1 = c01 + fy * (c11 - c01);
+        out[x] = static_cast<float>(c0 + fz * (c1 - c0));
+    }
+}
+
+int threadCount(int requested, int rows) {
+    int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
+    n = std::clamp(n, 1, 8);
+    return std::max(1, std::min(n, rows / 16));
+}
+
+template <class RowFn>
+void forRows(int height, int threads, RowFn&& row) {
+    const int n = threadCount(threads, height);
+    if (n == 1) {
+        for (int y = 0; y < height; ++y) row(y);
+        return;
+    }
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(n - 1));
+    auto band = [&](int t) {
+        const int y0 = height * t / n, y1 = height * (t + 1) / n;
+        for (int y = y0; y < y1; ++y) row(y);
+    };
+    for (int t = 1; t < n; ++t) pool.emplace_back(band, t);
+    band(0);
+    for (auto& th : pool) th.join();
+}
+
+}  // namespace
+
+void sampleSlice(const Volume& volume, SliceImage& image, int threads) {
+    const auto w = static_cast<std::size_t>(std::max(0, image.width));
+    image.values.assign(w * static_cast<std::size_t>(std::max(0, image.height)), kNaN);
+    if (volume.empty() || w == 0) return;
+    const auto& g = volume.geometry;
+    if (g.isAffine()) {
+        const Vec3d v0 = g.voxelFromPatient(image.patientAt(0, 0));
+        const Vec3d vx = g.voxelFromPatient(image.patientAt(1, 0)) - v0;
+        const Vec3d vy = g.voxelFromPatient(image.patientAt(0, 1)) - v0;
+        Vec3d step = vx;
+        // Rounding noise must not turn a constant-k row into a trilinear one.
+        if (std::abs(step.z) < 1e-12) step.z = 0;
+        volume.visit([&](const auto* data) {
+            forRows(image.height, threads, [&](int y) {
+                Vec3d start = v0 + vy * double(y);
+                if (step.z == 0.0) {
+                    const double r = std::round(start.z);
+                    if (std::abs(start.z - r) < 1e-9) start.z = r;
+                }
+                sampleRowAffine(data, volume.dims(), start, step, image.width, image.values.data() + w * static_cast<std::size_t>(y));
+            });
+        });
+        return;
+    }
+    forRows(image.height, threads, [&](int y) {
+        float* out = image.values.data() + w * static_cast<std::size_t>(y);
+        for (int x = 0; x < image.width; ++x) {
+            Vec3d voxel;
+            if (voxelFromPatient(volume, image.patientAt(x, y), voxel)) out[x] = static_cast<float>(sampleTrilinear(volume, voxel));
+        }
+    });
+}
+
+Result<SliceImage> resliceFast(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm, int threads) {
+    using R = Result<SliceImage>;
+    if (volume.empty()) return R::failure("no volume");
+    if (pixelSizeMm <= 0) pixelSizeMm = std::min(volume.geometry.spacingMm[0], volume.geometry.spacingMm[1]);
+    if (!std::isfinite(pixelSizeMm) || pixelSizeMm <= 0) return R::failure("invalid pixel size");
+    // The same frame as reslice(): the volume's bounding box in the plane.
+    const auto screen = sliceAxisScreen(axis);
+    const auto xr = patientExtentAlong(volume, screen[0]);
+    const auto yr = patientExtentAlong(volume, screen[1]);
+    const double w = (xr[1] - xr[0]) / pixelSizeMm, h = (yr[1] - yr[0]) / pixelSizeMm;
+    if (w > 16384 || h > 16384) return R::failure("the slice would be larger than 16384 pixels");
+    SliceImage image;
+    image.width = static_cast<int>(std::floor(w + 1e-6)) + 1;
+    image.height = static_cast<int>(std::floor(h + 1e-6)) + 1;
+    image.pixelSizeMm = pixelSizeMm;
+    image.rightMm = screen[0];
+    image.downMm = screen[1];
+    image.originMm = screen[0] * xr[0] + screen[1] * yr[0] + sliceAxisNormal(axis) * positionMm;
+    sampleSlice(volume, image, threads);
+    return image;
+}
+
+Result<SliceImage> resliceOblique(const Volume& volume, const Vec3d& centreMm, const Vec3d& rightDir, const Vec3d& downDir,
+                                  double pixelSizeMm, int width, int height, int threads) {
+    using R = Result<SliceImage>;
+    if (volume.empty()) return R::failure("no volume");
+    if (!(pixelSizeMm > 0) || !std::isfinite(pixelSizeMm)) return R::failure("invalid pixel size");
+    if (width <= 0 || height <= 0 || width > 16384 || height > 16384) return R::failure("invalid slice size");
+    const double rn = geom::norm(rightDir), dn = geom::norm(downDir);
+    if (!(rn > 0) || !(dn > 0)) return R::failure("zero plane direction");
+    const Vec3d right = rightDir / rn;
+    // Square pixels: down is made orthogonal to right (Gram-Schmidt).
+    const Vec3d downOrtho = downDir / dn - right * geom::dot(right, downDir / dn);
+    if (geom::norm(downOrtho) < 1e-6) return R::failure("the plane directions are parallel");
+    const Vec3d down = downOrtho / geom::norm(downOrtho);
+    SliceImage image;
+    image.width = width;
+    image.height = height;
+    image.pixelSizeMm = pixelSizeMm;
+    image.rightMm = right;
+    image.downMm = down;
+    image.originMm = centreMm - right * (0.5 * (width - 1) * pixelSizeMm) - down * (0.5 * (height - 1) * pixelSizeMm);
+    sampleSlice(volume, image, threads);
+    return image;
+}
+
+}  // namespace isolab::volume
