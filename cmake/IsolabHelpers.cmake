@@ -61,3 +61,46 @@ function(isolab_forbid_gui_links)
     endforeach()
   endforeach()
 endfunction()
+
+# isolab_add_plugin(NAME SOURCES ... [LINKS ...] [UI_SOURCES ...] [UI_LINKS ...]
+#                   [OUTPUT_DIRECTORY dir] [NO_INSTALL])
+# A plugin: a MODULE library <NAME>.so in <build>/lib/isolab/plugins (installed to
+# lib/isolab/plugins) from Qt-free SOURCES, linked to isolab::plugin_api; the configure step fails if
+# it links Qt or VTK. With UI_SOURCES and the application built, its Qt panels are a second module
+# <NAME>.ui.so beside it (linked to isolab::plugin_ui), loaded only by the application.
+# OUTPUT_DIRECTORY and NO_INSTALL are for test plugins.
+function(isolab_add_plugin name)
+  cmake_parse_arguments(ARG "NO_INSTALL" "OUTPUT_DIRECTORY" "SOURCES;LINKS;UI_SOURCES;UI_LINKS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    message(FATAL_ERROR "isolab_add_plugin(${name}): SOURCES are required")
+  endif()
+  if(NOT ARG_OUTPUT_DIRECTORY)
+    set(ARG_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/isolab/plugins)
+  endif()
+  set(target isolab_plugin_${name})
+  add_library(${target} MODULE ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE isolab::plugin_api isolab_warnings ${ARG_LINKS})
+  # Hidden by default: only the entry point (ISOLAB_PLUGIN) is exported, so plugins cannot clash.
+  set_target_properties(${target} PROPERTIES
+    PREFIX "" OUTPUT_NAME ${name}
+    LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY}
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+    INSTALL_RPATH "$ORIGIN/../..")
+  isolab_forbid_gui_links(${target})
+  if(NOT ARG_NO_INSTALL)
+    install(TARGETS ${target} LIBRARY DESTINATION lib/isolab/plugins)
+  endif()
+  if(ARG_UI_SOURCES AND TARGET isolab_plugin_ui)
+    add_library(${target}_ui MODULE ${ARG_UI_SOURCES})
+    target_link_libraries(${target}_ui PRIVATE isolab::plugin_ui isolab_warnings ${ARG_UI_LINKS})
+    set_target_properties(${target}_ui PROPERTIES
+      PREFIX "" OUTPUT_NAME ${name}.ui
+      LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY}
+      AUTOMOC ON
+      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+      INSTALL_RPATH "$ORIGIN/../..")
+    if(NOT ARG_NO_INSTALL)
+      install(TARGETS ${target}_ui LIBRARY DESTINATION lib/isolab/plugins)
+    endif()
+  endif()
+endfunction()

@@ -3,5 +3,7 @@ file(GLOB_RECURSE isolab_geom_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 isolab_library(isolab_geom isolab::geom
   SOURCES ${isolab_geom_sources}
   PUBLIC_LINKS OpenMeshCore
+  PRIVATE_LINKS OpenMeshTools  # Decimater (MeshPostProcess.cpp)
 )
 target_include_directories(isolab_geom PRIVATE src)
+target_link_libraries(isolab_geom PRIVATE OpenVDB::openvdb)  # mesh CSG (src/csg/MeshCsg.cpp); headers only in .cpp

@@ -4,7 +4,7 @@ file(GLOB_RECURSE isolab_volume_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE
 isolab_library(isolab_volume isolab::volume
   SOURCES ${isolab_volume_sources}
   PUBLIC_LINKS isolab::geom Threads::Threads
-  PRIVATE_LINKS ${ITK_LIBRARIES} gdcmMSFF gdcmDSED gdcmCommon ZLIB::ZLIB
+  PRIVATE_LINKS ${ITK_LIBRARIES} gdcmMSFF gdcmDSED gdcmCommon ZLIB::ZLIB OpenVDB::openvdb
 )
 target_include_directories(isolab_volume SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
 target_include_directories(isolab_volume PRIVATE src)

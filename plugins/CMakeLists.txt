@@ -1,1 +1,7 @@
-# Plugins arrive with the plugin host (plugins/api); see DESIGN.md "Plugins".
+# The plugin host (api/) and the plugins, one folder each, declared with isolab_add_plugin
+# (cmake/IsolabHelpers.cmake). See docs/plugin-guide.md.
+add_subdirectory(api)
+add_subdirectory(example)
+
+# DESIGN.md "Boundaries": the plugin API is Qt- and VTK-free.
+isolab_forbid_gui_links(isolab_plugin_api)

@@ -13,7 +13,9 @@
 #include "Json.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
+#include "isolab/geom/MeshPostProcess.h"
 #include "isolab/volume/MarchingCubes.h"
+#include "isolab/volume/StreamedIso.h"
 #include "isolab/volume/SliceImage.h"
 #include "isolab/volume/VolumeIO.h"
 
@@ -88,37 +90,124 @@ int runInfo(const ParsedArgs& args) {
     return ExitOk;
 }
 
+/// --smooth N, --decimate F, --largest: applied in that order after extraction.
+struct PostProcessing {
+    int smoothIterations = 0;
+    double decimateFraction = 0;  // 0: off
+    bool largest = false;
+};
+
+PostProcessing parsePostProcessing(const ParsedArgs& args) {
+    PostProcessing p;
+    const double smooth = parseNumber(args, "smooth", 0);
+    if (smooth < 0 || smooth > 10000 || smooth != std::floor(smooth)) throw UsageError{"--smooth needs a whole number of iterations from 0 to 10000"};
+    p.smoothIterations = static_cast<int>(smooth);
+    if (args.has("decimate")) {
+        p.decimateFraction = parseNumber(args, "decimate", 1);
+        if (!(p.decimateFraction > 0 && p.decimateFraction <= 1)) throw UsageError{"--decimate needs a fraction in (0, 1]"};
+    }
+    p.largest = args.has("largest");
+    return p;
+}
+
+Result<geom::TriangleMesh> postProcess(geom::TriangleMesh mesh, const PostProcessing& p, json& report) {
+    json steps = json::array();
+    if (p.largest) {
+        const std::size_t before = mesh.triangleCount();
+        mesh = geom::largestComponent(mesh);
+        steps.push_back({{"step", "largest"}, {"triangles_before", before}, {"triangles_after", mesh.triangleCount()}});
+    }
+    if (p.smoothIterations > 0) {
+        geom::TaubinOptions options;
+        options.iterations = p.smoothIterations;
+        const double before = geom::enclosedVolumeMm3(mesh);
+        auto smoothed = geom::smoothTaubin(mesh, options);
+        if (!smoothed) return Result<geom::TriangleMesh>::failureFrom(smoothed);
+        mesh = std::move(*smoothed);
+        steps.push_back({{"step", "smooth"}, {"iterations", p.smoothIterations}, {"volume_before_mm3", before},
+                         {"volume_after_mm3", geom::enclosedVolumeMm3(mesh)}});
+    }
+    if (p.decimateFraction > 0 && p.decimateFraction < 1) {
+        geom::DecimateOptions options;
+        options.targetFraction = p.decimateFraction;
+        const std::size_t before = mesh.triangleCount();
+        auto decimated = geom::decimateQuadric(mesh, options);
+        if (!decimated) return Result<geom::TriangleMesh>::failureFrom(decimated);
+        mesh = std::move(*decimated);
+        steps.push_back({{"step", "decimate"}, {"fraction", p.decimateFraction}, {"triangles_before", before},
+                         {"triangles_after", mesh.triangleCount()}});
+    }
+    report = steps;
+    return mesh;
+}
+
 int runIso(const ParsedArgs& args) {
     const fs::path path = args.positionals[0];
     const double level = parseNumber(args, "level", 0);
+    volume::IsoMethod method = volume::IsoMethod::MC33;
+    if (auto m = args.get("method")) {
+        if (*m == "mc") method = volume::IsoMethod::MarchingCubes;
+        else if (*m != "mc33") throw UsageError{"--method: '" + *m + "' is not one of mc, mc33"};
+    }
     std::optional<geom::MeshFormat> format;
     if (auto out = args.get("output")) {
         auto f = geom::meshFormatFromPath(*out);
         if (!f) throw UsageError{"-o: " + f.errorText()};
         format = *f;
     }
+    const PostProcessing post = parsePostProcessing(args);
     const auto start = Clock::now();
     volume::ReadOptions options = readOptions(args);
-    auto loaded = volume::readVolume(path, options);
-    if (!loaded) {
-        fail(loaded.errorText());
-        return ExitInvalidInput;
-    }
-    const double loadSeconds = secondsSince(start);
 
-    const auto extractStart = Clock::now();
     volume::IsoOptions iso;
     iso.level = level;
+    iso.method = method;
     iso.threads = options.threads;
     iso.budget = options.budget;
     iso.normals = !args.has("no-normals");
     if (auto progress = terminalProgress()) iso.progress = [progress](double f) { return progress(f, "extracting"); };
-    auto mesh = volume::marchingCubes(loaded->volume, iso);
-    if (!mesh) {
-        fail(path.string() + ": " + mesh.errorText());
-        return ExitInvalidInput;
+
+    // A volume over the memory budget is streamed from disk in slabs (uncompressed NIfTI, NRRD raw,
+    // MetaImage raw); everything else is read whole.
+    std::vector<std::string> warnings;
+    bool streamed = false;
+    double loadSeconds = 0;
+    Result<geom::TriangleMesh> mesh = geom::TriangleMesh{};
+    auto big = volume::needsStreaming(path, options.budget, options.threads);
+    if (big && *big) {
+        streamed = true;
+        if (method == volume::IsoMethod::MC33)
+            warnings.push_back("streamed out of core with the reference marching cubes (--method mc); MC33 streaming is not available yet");
+        iso.method = volume::IsoMethod::MarchingCubes;
+        mesh = volume::streamedIsosurface(path, iso);
+        if (!mesh) {
+            fail(mesh.errorText());
+            return ExitInvalidInput;
+        }
+    } else {
+        auto loaded = volume::readVolume(path, options);
+        if (!loaded) {
+            fail(loaded.errorText());
+            return ExitInvalidInput;
+        }
+        warnings = loaded->volume.report.warnings;
+        loadSeconds = secondsSince(start);
+        mesh = volume::extractIsosurface(loaded->volume, iso);
+        if (!mesh) {
+            fail(path.string() + ": " + mesh.errorText());
+            return ExitInvalidInput;
+        }
     }
-    const double extractSeconds = secondsSince(extractStart);
+    json postReport = json::array();
+    if (post.largest || post.smoothIterations > 0 || post.decimateFraction > 0) {
+        auto processed = postProcess(std::move(*mesh), post, postReport);
+        if (!processed) {
+            fail(path.string() + ": " + processed.errorText());
+            return ExitInvalidInput;
+        }
+        mesh = std::move(processed);
+    }
+    const double extractSeconds = secondsSince(start) - loadSeconds;
 
     double writeSeconds = 0;
     if (auto out = args.get("output")) {
@@ -133,6 +222,8 @@ int runIso(const ParsedArgs& args) {
     const geom::Vec3d centroid = geom::enclosedCentroidMm(*mesh);
     json j;
     j["level"] = level;
+    j["method"] = iso.method == volume::IsoMethod::MC33 ? "mc33" : "mc";
+    j["streamed"] = streamed;
     j["triangles"] = mesh->triangleCount();
     j["vertices"] = mesh->vertexCount();
     j["area_mm2"] = geom::surfaceAreaMm2(*mesh);
@@ -143,9 +234,10 @@ int runIso(const ParsedArgs& args) {
     j["boundary_edges"] = topology.boundaryEdges;
     j["euler_characteristic"] = topology.eulerCharacteristic;
     j["centroid_mm"] = topology.watertight() ? json::array({centroid.x, centroid.y, centroid.z}) : json(nullptr);
+    j["postprocess"] = postReport;
     j["seconds"] = {{"load", loadSeconds}, {"extract", extractSeconds}, {"write", writeSeconds}};
     if (auto out = args.get("output")) j["output"] = *out;
-    j["warnings"] = loaded->volume.report.warnings;
+    j["warnings"] = warnings;
     std::cout << j.dump(2) << std::endl;
     return ExitOk;
 }
@@ -221,9 +313,17 @@ std::vector<Verb> verbs() {
           {{"level", 0, true, "L", "iso value in the data's units (HU for CT)", true},
            {"output", 'o', true, "OUT", "write the mesh: .ply (binary), .stl (binary) or .obj"},
            seriesOption(), threadsOption(), maxMemoryOption(),
-           {"no-normals", 0, false, "", "skip gradient normals"}},
-          "JSON keys: triangles, vertices, area_mm2, volume_mm3, watertight, manifold, components, boundary_edges,\n"
-          "euler_characteristic, centroid_mm, seconds {load, extract, write}, output, warnings."},
+           {"method", 0, true, "M", "mc33 (default: Marching Cubes 33, topology of the trilinear interpolant) or mc (Lorensen & Cline)"},
+           {"no-normals", 0, false, "", "skip gradient normals"},
+           {"smooth", 0, true, "N", "volume-preserving Taubin smoothing, N iterations"},
+           {"decimate", 0, true, "F", "quadric-error decimation to the fraction F of the triangles, in (0, 1]"},
+           {"largest", 0, false, "", "keep only the largest connected component (by area)"}},
+          "A volume larger than --max-memory is streamed from disk in slabs (uncompressed .nii, raw .nrrd/.nhdr,\n"
+          "raw .mha/.mhd) with the same result as in memory. Post-processing runs after extraction: --largest,\n"
+          "then --smooth, then --decimate; each keeps a watertight mesh watertight.\n"
+          "JSON keys: level, method, streamed, triangles, vertices, area_mm2, volume_mm3, watertight, manifold,\n"
+          "components, boundary_edges, euler_characteristic, centroid_mm, postprocess, seconds {load, extract, write},\n"
+          "output, warnings."},
          [](const ParsedArgs& a) { return runIso(a); }},
         {{"slice", "Writes one slice as an 8-bit PNG in true physical proportions (radiological convention).",
           {"PATH"},

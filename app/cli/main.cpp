@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "Commands.h"
+#include "PluginsCommand.h"
 
 namespace {
 void printHelp() {
@@ -16,6 +17,11 @@ void printHelp() {
         name.resize(12, ' ');
         std::cout << name << v.spec.summary << "\n";
     }
+    for (const auto& spec : isolab::cli::pluginVerbSpecs()) {
+        std::string name = "  " + spec.name;
+        name += name.size() < 12 ? std::string(12 - name.size(), ' ') : std::string("  ");
+        std::cout << name << spec.summary << "\n";
+    }
     std::cout << "\nRun 'isolab-cli VERB --help' for a verb's options.\n"
                  "Exit status: 0 success, 2 usage error, 3 unreadable or invalid input.\n";
 }
@@ -24,6 +30,7 @@ void printHelp() {
 int main(int argc, char** argv) {
     try {
         std::vector<std::string> args(argv + 1, argv + argc);
+        isolab::cli::loadPlugins();  // before dispatch: plugins add verbs; a failing plugin is only listed
         if (args.empty()) {
             printHelp();
             return isolab::cli::ExitUsage;
@@ -39,6 +46,7 @@ int main(int argc, char** argv) {
             std::cout << "isolab-cli " << ISOLAB_VERSION << "\n";
             return isolab::cli::ExitOk;
         }
+        if (auto status = isolab::cli::runPluginVerb(args)) return *status;
         for (const auto& verb : isolab::cli::verbs()) {
             if (verb.spec.name != args[0]) continue;
             std::string error;

@@ -46,6 +46,10 @@ Result<CommandLine> parseCommandLine(const std::vector<std::string>& args) {
             const auto value = takeValue();
             if (!value || value->empty()) return Result<CommandLine>::failure("--screenshot needs an output file (OUT.png)");
             cl.screenshot = *value;
+        } else if (arg == "--session") {
+            const auto value = takeValue();
+            if (!value || value->empty()) return Result<CommandLine>::failure("--session needs a session file (FILE.isolab.json)");
+            cl.session = *value;
         } else if (arg == "--level") {
             const auto value = takeValue();
             if (!value) return Result<CommandLine>::failure("--level needs a value");
@@ -60,15 +64,19 @@ Result<CommandLine> parseCommandLine(const std::vector<std::string>& args) {
             cl.path = arg;
         }
     }
+    if (cl.session && cl.path)
+        return Result<CommandLine>::failure("give PATH or --session FILE, not both");
     return cl;
 }
 
 std::string usageText() {
-    return "Usage: isolab [PATH] [--screenshot OUT.png] [--level L] [--version] [--help]\n"
+    return "Usage: isolab [PATH | --session FILE] [--screenshot OUT.png] [--level L] [--version] [--help]\n"
            "\n"
            "Shows a medical volume in axial, coronal and sagittal slices and as an isosurface.\n"
            "\n"
            "  PATH                  a volume file (.nii, .nii.gz, .nrrd, .nhdr, .mha, .mhd) or a DICOM folder\n"
+           "  --session FILE        restore a session saved with File > Save Session (data, surfaces,\n"
+           "                        window/level, crosshair, camera, layout, measurements)\n"
            "  --screenshot OUT.png  load PATH, render every view once, save the window as PNG and exit\n"
            "  --level L             isosurface level in the volume's units (default: 300 HU for CT,\n"
            "                        else the midpoint of the 1st-99th percentile range)\n"

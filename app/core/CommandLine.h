@@ -23,6 +23,7 @@ struct CommandLine {
     std::optional<std::string> path;        ///< volume file or DICOM folder
     std::optional<std::string> screenshot;  ///< --screenshot OUT.png
     std::optional<double> level;            ///< --level L (volume units, HU for CT)
+    std::optional<std::string> session;     ///< --session FILE (instead of PATH)
     bool version = false;
     bool help = false;
 };

@@ -74,7 +74,8 @@ public:
     std::optional<std::pair<SurfaceLayer, int>> removeSurface(int id);
     /// Replaces the layer with the same id; false when there is none.
     bool replaceSurface(const SurfaceLayer& layer);
-    int nextSurfaceId() const { return m_nextSurfaceId; }
+    /// A fresh id for a layer that is still being extracted (added later with addSurface).
+    int reserveSurfaceId() { return m_nextSurfaceId++; }
 
     const WindowLevel& windowLevel() const { return m_windowLevel; }
     void setWindowLevel(const WindowLevel& wl);

@@ -15,6 +15,9 @@ add_library(isolab_app_core STATIC
   ${app_dir}/core/DisplayDefaults.cpp
   ${app_dir}/core/Document.cpp
   ${app_dir}/core/SliceNavigation.cpp
+  ${app_dir}/core/Session.cpp
+  ${app_dir}/core/Settings.cpp
+  ${app_dir}/core/ViewerState.cpp
   ${app_dir}/core/BackgroundJob.h
   ${app_dir}/core/Document.h)
 set_target_properties(isolab_app_core PROPERTIES AUTOMOC ON)
@@ -30,17 +33,24 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/views/SliceView.cpp
   ${app_dir}/views/SurfaceView.cpp
   ${app_dir}/panels/GeometryReportPanel.cpp
+  ${app_dir}/panels/MeasurementPanel.cpp
+  ${app_dir}/panels/SurfacePanel.cpp
   ${app_dir}/gui/MainWindow.cpp
+  ${app_dir}/gui/UndoCommands.cpp
   ${app_dir}/views/SliceView.h
   ${app_dir}/views/SurfaceView.h
   ${app_dir}/panels/GeometryReportPanel.h
+  ${app_dir}/panels/MeasurementPanel.h
+  ${app_dir}/panels/SurfacePanel.h
   ${app_dir}/gui/MainWindow.h)
 set_target_properties(isolab_app_ui PROPERTIES AUTOMOC ON)
-target_link_libraries(isolab_app_ui PUBLIC isolab_app_core isolab_app_vtk Qt5::Widgets ${isolab_app_vtk_modules}
+target_link_libraries(isolab_app_ui PUBLIC isolab_app_core isolab_app_vtk isolab::plugin_ui Qt5::Widgets ${isolab_app_vtk_modules}
   PRIVATE isolab_warnings)
 vtk_module_autoinit(TARGETS isolab_app_ui MODULES ${isolab_app_vtk_modules})
 
 add_executable(isolab ${app_dir}/gui/main.cpp)
 target_link_libraries(isolab PRIVATE isolab_app_ui Qt5::Gui Qt5::Widgets isolab_warnings)
 vtk_module_autoinit(TARGETS isolab MODULES ${isolab_app_vtk_modules})
+# The plugin API libraries install beside the programs' lib folder (relocatable .tar.gz too).
+set_target_properties(isolab PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
 install(TARGETS isolab RUNTIME DESTINATION bin)

@@ -1,29 +1,44 @@
 #include "MainWindow.h"
 
+#include "isolab/plugin/ui/PluginsDialog.h"
+
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
-#include <QDoubleSpinBox>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDragEnterEvent>
+#include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGridLayout>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QPainter>
+#include <QPlainTextEdit>
 #include <QProgressBar>
+#include <QPushButton>
 #include <QSaveFile>
 #include <QStatusBar>
 #include <QTimer>
-#include <QToolBar>
+#include <QUndoStack>
+#include <QUrl>
 #include <QVBoxLayout>
 #include <QWindow>
 
 #include <cstdio>
 
 #include "../core/CommandLine.h"
+#include "../core/Settings.h"
 #include "../panels/GeometryReportPanel.h"
+#include "../panels/MeasurementPanel.h"
+#include "../panels/SurfacePanel.h"
 #include "../views/SliceView.h"
 #include "../views/SurfaceView.h"
+#include "UndoCommands.h"
+#include "isolab/geom/MeshIO.h"
 
 namespace isolab::app {
 
@@ -44,37 +59,28 @@ double litFraction(const QImage& image) {
 
 void printErr(const QString& text) { std::fprintf(stderr, "isolab: %s\n", text.toLocal8Bit().constData()); }
 
+Status savePng(const QImage& image, const QString& path) {
+    QSaveFile file(path);
+    if (!file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG") || !file.commit())
+        return Status::failure("cannot write the image: " + file.errorString().toStdString(), path.toStdString());
+    return Ok{};
+}
+
+/// Contour colours: the surface's colour, saturated so that it shows on grey.
+std::array<double, 3> contourColour(const std::array<double, 3>& c) {
+    const double lo = std::min({c[0], c[1], c[2]}), hi = std::max({c[0], c[1], c[2]});
+    if (hi - lo < 0.25) return {1.0, 0.8, 0.1};
+    return {std::min(1.0, c[0] * 1.2), std::min(1.0, c[1] * 1.2), std::min(1.0, c[2] * 1.2)};
+}
+
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     setWindowTitle(QStringLiteral("Isolab"));
+    setAcceptDrops(true);
+    m_undoStack = new QUndoStack(this);
 
-    // Menu.
-    auto* fileMenu = menuBar()->addMenu(tr("&File"));
-    auto* openAction = fileMenu->addAction(tr("&Open…"), this, &MainWindow::openFileDialog);
-    openAction->setShortcut(QKeySequence::Open);
-    fileMenu->addAction(tr("Open &DICOM folder…"), this, &MainWindow::openDicomDialog)->setShortcut(tr("Ctrl+D"));
-    fileMenu->addSeparator();
-    auto* quitAction = fileMenu->addAction(tr("&Quit"), qApp, &QApplication::quit);
-    quitAction->setShortcut(QKeySequence::Quit);
-
-    // Toolbar: isosurface level.
-    auto* toolbar = addToolBar(tr("Isosurface"));
-    toolbar->setObjectName(QStringLiteral("IsosurfaceToolbar"));
-    toolbar->addWidget(new QLabel(tr(" Iso level "), toolbar));
-    m_levelBox = new QDoubleSpinBox(toolbar);
-    m_levelBox->setDecimals(3);
-    m_levelBox->setRange(-1e9, 1e9);
-    m_levelBox->setKeyboardTracking(false);
-    m_levelBox->setEnabled(false);
-    m_levelBox->setToolTip(tr("Isosurface level in the volume's units (HU for CT)"));
-    toolbar->addWidget(m_levelBox);
-    auto* extractAction = toolbar->addAction(tr("Extract"), this, [this] {
-        if (m_document.hasVolume()) startSurface(m_levelBox->value());
-    });
-    extractAction->setToolTip(tr("Extract the isosurface at this level"));
-
-    // Central area: warning banner above the 2×2 views.
+    // Central area: warning banner above the views.
     auto* central = new QWidget(this);
     auto* column = new QVBoxLayout(central);
     column->setContentsMargins(0, 0, 0, 0);
@@ -87,60 +93,301 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     m_banner->hide();
     column->addWidget(m_banner);
 
-    auto* grid = new QGridLayout();
-    grid->setContentsMargins(2, 2, 2, 2);
-    grid->setSpacing(2);
+    m_grid = new QGridLayout();
+    m_grid->setContentsMargins(2, 2, 2, 2);
+    m_grid->setSpacing(2);
     m_sliceViews[0] = new SliceView(volume::SliceAxis::Axial, central);
     m_sliceViews[1] = new SliceView(volume::SliceAxis::Coronal, central);
     m_sliceViews[2] = new SliceView(volume::SliceAxis::Sagittal, central);
     m_surfaceView = new SurfaceView(central);
-    grid->addWidget(m_sliceViews[0], 0, 0);
-    grid->addWidget(m_sliceViews[1], 0, 1);
-    grid->addWidget(m_sliceViews[2], 1, 0);
-    grid->addWidget(m_surfaceView, 1, 1);
-    for (int i = 0; i < 2; ++i) {
-        grid->setRowStretch(i, 1);
-        grid->setColumnStretch(i, 1);
-    }
-    column->addLayout(grid, 1);
+    column->addLayout(m_grid, 1);
     setCentralWidget(central);
 
+    m_surfacePanel = new SurfacePanel(this);
+    addDockWidget(Qt::RightDockWidgetArea, m_surfacePanel);
+    m_measurementPanel = new MeasurementPanel(this);
+    addDockWidget(Qt::RightDockWidgetArea, m_measurementPanel);
     m_reportPanel = new GeometryReportPanel(this);
     addDockWidget(Qt::RightDockWidgetArea, m_reportPanel);
-    resizeDocks({m_reportPanel}, {330}, Qt::Horizontal);
+    tabifyDockWidget(m_measurementPanel, m_reportPanel);
+    m_reportPanel->raise();
+    resizeDocks({m_surfacePanel}, {330}, Qt::Horizontal);
 
-    // Status bar: text and progress of the background jobs.
+    // Status bar: text, probe, progress and cancel of the background jobs.
     m_statusText = new QLabel(tr("Ready"), this);
+    m_probeText = new QLabel(this);
     m_progress = new QProgressBar(this);
     m_progress->setRange(0, 1000);
     m_progress->setMaximumWidth(260);
     m_progress->setTextVisible(true);
     m_progress->hide();
+    m_cancelButton = new QPushButton(tr("Cancel"), this);
+    m_cancelButton->hide();
+    connect(m_cancelButton, &QPushButton::clicked, this, [this] {
+        m_loadJob.cancel();
+        cancelSurfaceJobs();
+        m_statusText->setText(tr("Cancelled"));
+    });
     statusBar()->addWidget(m_statusText, 1);
+    statusBar()->addWidget(m_probeText);
     statusBar()->addPermanentWidget(m_progress);
+    statusBar()->addPermanentWidget(m_cancelButton);
 
-    for (auto* job : {&m_loadJob, &m_surfaceJob}) {
-        connect(job, &BackgroundJob::started, this, [this](const QString& name) {
-            m_statusText->setText(name + QStringLiteral("…"));
-            m_progress->setValue(0);
-            updateProgress();
+    buildMenus();
+    setLayoutMode(ViewLayout::Grid2x2, 0);
+
+    for (int i = 0; i < 3; ++i) {
+        SliceView* view = m_sliceViews[static_cast<std::size_t>(i)];
+        connect(view, &SliceView::crosshairRequested, this, [this](const geom::Vec3d& p) { m_document.setCrosshairMm(p); });
+        connect(view, &SliceView::probed, m_probeText, &QLabel::setText);
+        connect(view, &SliceView::sliceChanged, this, [this, i](int index) { onSliceChanged(i, index); });
+        connect(view, &SliceView::windowLevelDragged, this, [this, view](const WindowLevel& wl) {
+            for (auto* other : m_sliceViews)
+                if (other != view) other->setWindowLevel(wl.window, wl.level);
         });
-        connect(job, &BackgroundJob::progressChanged, this, [this](int permille, const QString& stage) {
-            m_progress->setValue(permille);
-            m_progress->setFormat(stage + QStringLiteral(" %p%"));
+        connect(view, &SliceView::windowLevelDragFinished, this, [this](const WindowLevel& start, const WindowLevel& end) {
+            m_undoStack->push(new WindowLevelCommand(m_document, start, end, tr("Window/level drag")));
         });
-        connect(job, &BackgroundJob::finished, this, &MainWindow::updateProgress);
+        connect(view, &SliceView::maximiseRequested, this, [this, i] {
+            if (m_maximised) {
+                m_maximised = false;
+                setLayoutMode(m_layoutBeforeMaximise, i);
+            } else {
+                m_layoutBeforeMaximise = m_layout;
+                setLayoutMode(ViewLayout::Single, i);
+                m_maximised = true;
+            }
+        });
+        connect(view, &SliceView::measurementCompleted, this, [this](const Measurement& m) {
+            m_undoStack->push(new AddMeasurementCommand(m_document, m));
+        });
+        connect(view, &SliceView::activated, this, [this, i] { m_currentView = i; });
     }
+
+    connect(&m_document, &Document::surfacesChanged, this, &MainWindow::onSurfacesChanged);
+    connect(&m_document, &Document::windowLevelChanged, this, &MainWindow::onWindowLevelChanged);
+    connect(&m_document, &Document::crosshairChanged, this, &MainWindow::onCrosshairChanged);
+    connect(&m_document, &Document::measurementsChanged, this, [this] {
+        if (m_showingVolume) return;
+        for (auto* view : m_sliceViews) view->setMeasurements(m_document.measurements());
+        m_measurementPanel->setMeasurements(m_document.measurements());
+    });
+
+    connect(m_surfacePanel, &SurfacePanel::levelRequested, this, &MainWindow::requestSurfaceLevel);
+    connect(m_surfacePanel, &SurfacePanel::addRequested, this, &MainWindow::addSurface);
+    connect(m_surfacePanel, &SurfacePanel::removeRequested, this, [this](int id) {
+        if (auto it = m_surfaceJobs.find(id); it != m_surfaceJobs.end()) it->second->cancel();
+        if (m_document.findSurface(id)) m_undoStack->push(new RemoveSurfaceCommand(m_document, id));
+    });
+    connect(m_surfacePanel, &SurfacePanel::appearanceRequested, this,
+            [this](int id, std::array<double, 3> colour, double opacity, bool visible) {
+                const auto* layer = m_document.findSurface(id);
+                if (!layer) return;
+                SurfaceLayer after = *layer;
+                after.colour = colour;
+                after.opacity = opacity;
+                after.visible = visible;
+                if (after.colour == layer->colour && after.opacity == layer->opacity && after.visible == layer->visible) return;
+                m_undoStack->push(new ChangeSurfaceCommand(m_document, *layer, after, ChangeSurfaceCommand::What::Appearance));
+            });
+    connect(m_surfacePanel, &SurfacePanel::exportRequested, this, &MainWindow::exportDialog);
+    connect(m_measurementPanel, &MeasurementPanel::deleteRequested, this, [this](int id) {
+        m_undoStack->push(new RemoveMeasurementCommand(m_document, id));
+    });
+    connect(m_measurementPanel, &MeasurementPanel::toolRequested, this, [this](int tool) {
+        setTool(tool == 1 ? SliceTool::Distance : (tool == 2 ? SliceTool::Angle : SliceTool::Navigate));
+    });
+
+    connect(&m_loadJob, &BackgroundJob::started, this, [this](const QString& name) {
+        m_statusText->setText(name + QStringLiteral("…"));
+        m_progress->setValue(0);
+        updateProgress();
+    });
+    connect(&m_loadJob, &BackgroundJob::progressChanged, this, [this](int permille, const QString& stage) {
+        m_progress->setValue(permille);
+        m_progress->setFormat(stage + QStringLiteral(" %p%"));
+    });
+    connect(&m_loadJob, &BackgroundJob::finished, this, &MainWindow::updateProgress);
     connect(&m_loadJob, &BackgroundJob::failed, this, [this](const QString& message) {
         reportError(tr("Cannot open"), message);
         if (m_screenshotPending) QCoreApplication::exit(ExitInvalidInput);
     });
-    connect(&m_surfaceJob, &BackgroundJob::failed, this, [this](const QString& message) {
-        onSurface(Result<Surface>::failure(message.toStdString()));
-    });
 }
 
 MainWindow::~MainWindow() = default;
+
+void MainWindow::buildMenus() {
+    auto* fileMenu = menuBar()->addMenu(tr("&File"));
+    fileMenu->addAction(tr("&Open…"), this, &MainWindow::openFileDialog)->setShortcut(QKeySequence::Open);
+    fileMenu->addAction(tr("Open &DICOM folder…"), this, &MainWindow::openDicomDialog)->setShortcut(tr("Ctrl+D"));
+    m_recentMenu = fileMenu->addMenu(tr("Open &Recent"));
+    updateRecentMenu();
+    fileMenu->addSeparator();
+    fileMenu->addAction(tr("Open Se&ssion…"), this, &MainWindow::openSessionDialog)->setShortcut(tr("Ctrl+Shift+O"));
+    fileMenu->addAction(tr("&Save Session…"), this, &MainWindow::saveSessionDialog)->setShortcut(QKeySequence::Save);
+    fileMenu->addSeparator();
+    fileMenu->addAction(tr("&Export Surface Mesh…"), this, [this] {
+        if (m_surfacePanel->selectedId()) exportDialog(m_surfacePanel->selectedId());
+    })->setShortcut(tr("Ctrl+E"));
+    fileMenu->addAction(tr("Save View Screens&hot…"), this, &MainWindow::viewScreenshotDialog)->setShortcut(tr("Ctrl+Shift+S"));
+    fileMenu->addSeparator();
+    fileMenu->addAction(tr("&Quit"), qApp, &QApplication::quit)->setShortcut(QKeySequence::Quit);
+
+    auto* editMenu = menuBar()->addMenu(tr("&Edit"));
+    auto* undo = m_undoStack->createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    auto* redo = m_undoStack->createRedoAction(this, tr("&Redo"));
+    redo->setShortcuts({QKeySequence::Redo, QKeySequence(tr("Ctrl+Y"))});
+    editMenu->addAction(undo);
+    editMenu->addAction(redo);
+
+    auto* viewMenu = menuBar()->addMenu(tr("&View"));
+    m_layoutGroup = new QActionGroup(this);
+    const std::array<std::pair<ViewLayout, QString>, 3> layouts{{{ViewLayout::Grid2x2, tr("Layout &2×2")},
+                                                                  {ViewLayout::Single, tr("Layout &1×1 (current view)")},
+                                                                  {ViewLayout::OneByThree, tr("Layout 1×&3 (current view large)")}}};
+    int key = 1;
+    for (const auto& [layout, text] : layouts) {
+        auto* action = viewMenu->addAction(text, this, [this, layout = layout] {
+            m_maximised = false;
+            setLayoutMode(layout, layout == ViewLayout::Grid2x2 ? m_focusView : m_currentView);
+        });
+        action->setCheckable(true);
+        action->setData(static_cast<int>(layout));
+        action->setShortcut(QKeySequence(QStringLiteral("Ctrl+%1").arg(key++)));
+        m_layoutGroup->addAction(action);
+    }
+    viewMenu->addSeparator();
+    auto* wlMenu = viewMenu->addMenu(tr("&Window/Level"));
+    key = 2;  // F1 is help
+    for (const auto& preset : ctWindowLevelPresets()) {
+        const QString name = QString::fromUtf8(preset.name);
+        wlMenu->addAction(tr("%1 (%2/%3)").arg(name).arg(preset.value.window).arg(preset.value.level), this,
+                          [this, preset, name] { applyWindowLevelPreset(preset.value, name); })
+            ->setShortcut(QKeySequence(QStringLiteral("F%1").arg(key++)));
+    }
+    wlMenu->addAction(tr("MR / percentile 1–99"), this, [this] {
+        if (m_document.hasVolume()) applyWindowLevelPreset(percentileWindowLevel(m_document.data().defaults.stats), tr("percentile"));
+    })->setShortcut(QKeySequence(QStringLiteral("F6")));
+    wlMenu->addAction(tr("Data default"), this, [this] {
+        if (m_document.hasVolume())
+            applyWindowLevelPreset({m_document.data().defaults.window, m_document.data().defaults.level}, tr("default"));
+    })->setShortcut(QKeySequence(QStringLiteral("F7")));
+    viewMenu->addSeparator();
+    m_toolGroup = new QActionGroup(this);
+    const std::array<std::tuple<SliceTool, QString, QString>, 3> tools{{{SliceTool::Navigate, tr("&Navigate"), QStringLiteral("N")},
+                                                                         {SliceTool::Distance, tr("Measure &distance"), QStringLiteral("M")},
+                                                                         {SliceTool::Angle, tr("Measure an&gle"), QStringLiteral("G")}}};
+    for (const auto& [tool, text, shortcut] : tools) {
+        auto* action = viewMenu->addAction(text, this, [this, tool = tool] { setTool(tool); });
+        action->setCheckable(true);
+        action->setData(static_cast<int>(tool));
+        action->setShortcut(QKeySequence(shortcut));
+        m_toolGroup->addAction(action);
+        if (tool == SliceTool::Navigate) action->setChecked(true);
+    }
+    viewMenu->addSeparator();
+    viewMenu->addAction(tr("Reset &3-D camera"), this, [this] { m_surfaceView->resetCamera(); m_surfaceView->render(); })
+        ->setShortcut(QKeySequence(QStringLiteral("R")));
+    viewMenu->addAction(tr("Reset slice &zoom and pan"), this, [this] {
+        for (auto* view : m_sliceViews) view->resetView();
+    })->setShortcut(QKeySequence(QStringLiteral("Z")));
+    viewMenu->addSeparator();
+    viewMenu->addAction(m_surfacePanel->toggleViewAction());
+    viewMenu->addAction(m_measurementPanel->toggleViewAction());
+    viewMenu->addAction(m_reportPanel->toggleViewAction());
+
+    auto* helpMenu = menuBar()->addMenu(tr("&Help"));
+    helpMenu->addAction(tr("&Keyboard and mouse shortcuts"), this, &MainWindow::showShortcuts)->setShortcut(QKeySequence::HelpContents);
+    helpMenu->addAction(tr("&Plugins..."), this, [this] { isolab::plugin::showPluginsDialog(this); });
+}
+
+QString MainWindow::shortcutsText() const {
+    QStringList lines;
+    lines << tr("Menu shortcuts:");
+    for (auto* menu : menuBar()->findChildren<QMenu*>()) {
+        for (auto* action : menu->actions()) {
+            if (action->shortcut().isEmpty() || action->menu()) continue;
+            lines << QStringLiteral("  %1\t%2").arg(action->shortcut().toString(QKeySequence::NativeText), -16).arg(action->text().remove('&'));
+        }
+    }
+    lines << QString() << tr("Slice views:")
+          << tr("  Wheel, PageUp/PageDown, arrows\tnext / previous slice")
+          << tr("  Left click, Shift+move\tset the crosshair in every view")
+          << tr("  Left drag\twindow (right/left) and level (down/up)")
+          << tr("  Ctrl+wheel, right drag\tzoom")
+          << tr("  Middle drag\tpan")
+          << tr("  Double click\tmaximise the view / back")
+          << tr("  Esc\tdrop the points of an unfinished measurement")
+          << tr("3-D view:") << tr("  Left drag rotate, middle drag pan, wheel or right drag zoom");
+    lines.removeDuplicates();
+    return lines.join('\n');
+}
+
+void MainWindow::showShortcuts() {
+    QDialog dialog(this);
+    dialog.setWindowTitle(tr("Keyboard and mouse shortcuts"));
+    auto* layout = new QVBoxLayout(&dialog);
+    auto* text = new QPlainTextEdit(shortcutsText(), &dialog);
+    text->setReadOnly(true);
+    text->setMinimumSize(560, 420);
+    layout->addWidget(text);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, &dialog);
+    connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    layout->addWidget(buttons);
+    dialog.exec();
+}
+
+void MainWindow::updateRecentMenu() {
+    m_recentMenu->clear();
+    const QStringList files = recentFiles();
+    for (const QString& file : files) m_recentMenu->addAction(file, this, [this, file] { openPath(file); });
+    m_recentMenu->setEnabled(!files.isEmpty());
+}
+
+QWidget* MainWindow::viewWidget(int i) const {
+    return i < 3 ? static_cast<QWidget*>(m_sliceViews[static_cast<std::size_t>(i)]) : static_cast<QWidget*>(m_surfaceView);
+}
+
+void MainWindow::setLayoutMode(ViewLayout layout, int focus) {
+    m_layout = layout;
+    m_focusView = std::clamp(focus, 0, 3);
+    for (int i = 0; i < 4; ++i) m_grid->removeWidget(viewWidget(i));
+    for (int r = 0; r < 3; ++r) m_grid->setRowStretch(r, 0);
+    for (int c = 0; c < 2; ++c) m_grid->setColumnStretch(c, 0);
+    switch (layout) {
+    case ViewLayout::Grid2x2:
+        for (int i = 0; i < 4; ++i) m_grid->addWidget(viewWidget(i), i / 2, i % 2);
+        m_grid->setRowStretch(0, 1);
+        m_grid->setRowStretch(1, 1);
+        m_grid->setColumnStretch(0, 1);
+        m_grid->setColumnStretch(1, 1);
+        break;
+    case ViewLayout::Single: m_grid->addWidget(viewWidget(m_focusView), 0, 0); m_grid->setRowStretch(0, 1); m_grid->setColumnStretch(0, 1); break;
+    case ViewLayout::OneByThree: {
+        m_grid->addWidget(viewWidget(m_focusView), 0, 0, 3, 1);
+        int row = 0;
+        for (int i = 0; i < 4; ++i)
+            if (i != m_focusView) m_grid->addWidget(viewWidget(i), row++, 1);
+        for (int r = 0; r < 3; ++r) m_grid->setRowStretch(r, 1);
+        m_grid->setColumnStretch(0, 3);
+        m_grid->setColumnStretch(1, 1);
+        break;
+    }
+    }
+    for (int i = 0; i < 4; ++i) viewWidget(i)->setVisible(layout != ViewLayout::Single || i == m_focusView);
+    for (auto* action : m_layoutGroup->actions()) action->setChecked(action->data().toInt() == static_cast<int>(layout));
+}
+
+void MainWindow::setTool(SliceTool tool) {
+    for (auto* view : m_sliceViews) view->setTool(tool);
+    for (auto* action : m_toolGroup->actions()) action->setChecked(action->data().toInt() == static_cast<int>(tool));
+}
+
+void MainWindow::applyWindowLevelPreset(const WindowLevel& wl, const QString& name) {
+    if (!m_document.hasVolume() || wl == m_document.windowLevel()) return;
+    m_undoStack->push(new WindowLevelCommand(m_document, m_document.windowLevel(), wl, tr("Window/level %1").arg(name)));
+}
 
 void MainWindow::setScreenshotPath(const QString& path) {
     m_screenshotPath = path;
@@ -151,9 +398,23 @@ void MainWindow::scheduleScreenshot() {
     QTimer::singleShot(0, this, [this] { finishScreenshot(0); });
 }
 
+bool MainWindow::surfaceJobsRunning() const {
+    for (const auto& [id, job] : m_surfaceJobs)
+        if (job->isRunning()) return true;
+    return false;
+}
+
+bool MainWindow::loading() const { return m_loadJob.isRunning(); }
+
+void MainWindow::cancelSurfaceJobs() {
+    for (auto& [id, job] : m_surfaceJobs) job->cancel();
+    updateProgress();
+}
+
 void MainWindow::updateProgress() {
-    const bool busy = m_loadJob.isRunning() || m_surfaceJob.isRunning();
+    const bool busy = m_loadJob.isRunning() || surfaceJobsRunning();
     m_progress->setVisible(busy);
+    m_cancelButton->setVisible(busy);
     if (!busy && m_statusText->text().endsWith(QStringLiteral("…"))) m_statusText->setText(tr("Ready"));
 }
 
@@ -178,41 +439,171 @@ void MainWindow::openDicomDialog() {
     if (!folder.isEmpty()) openPath(folder);
 }
 
-void MainWindow::openPath(const QString& pathText) {
+void MainWindow::openSessionDialog() {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open session"), QString(), tr("Isolab sessions (*.isolab.json *.json)"));
+    if (!path.isEmpty()) openSession(path);
+}
+
+void MainWindow::saveSessionDialog() {
+    if (!m_document.hasVolume()) return;
+    QString path = QFileDialog::getSaveFileName(this, tr("Save session"), QString(), tr("Isolab sessions (*.isolab.json)"));
+    if (path.isEmpty()) return;
+    if (!path.endsWith(QStringLiteral(".json"))) path += QStringLiteral(".isolab.json");
+    saveSession(path);
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+    if (event->mimeData()->hasUrls() && !event->mimeData()->urls().isEmpty() && event->mimeData()->urls().front().isLocalFile())
+        event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+    const auto urls = event->mimeData()->urls();
+    if (urls.isEmpty() || !urls.front().isLocalFile()) return;
+    const QString path = urls.front().toLocalFile();
+    event->acceptProposedAction();
+    if (path.endsWith(QStringLiteral(".isolab.json"))) openSession(path);
+    else openPath(path);
+}
+
+void MainWindow::openPath(const QString& pathText, const QString& seriesUid) {
     const std::filesystem::path path = pathText.toStdString();
+    const std::string uid = seriesUid.toStdString();
     const QString name = QFileInfo(pathText).fileName();
-    m_loadJob.start(tr("Loading %1").arg(name), [this, path](JobContext& job) -> BackgroundJob::Finish {
-        auto result = std::make_shared<Result<LoadedData>>(loadVolumeData(path, &job));
+    m_openTimer.start();
+    m_loadJob.start(tr("Loading %1").arg(name), [this, path, uid](JobContext& job) -> BackgroundJob::Finish {
+        auto result = std::make_shared<Result<LoadedData>>(loadVolumeData(path, &job, uid));
         return [this, path, result] { onLoaded(path, *result); };
     });
+}
+
+bool MainWindow::openSession(const QString& path) {
+    auto session = readSessionFile(path);
+    if (!session) {
+        reportError(tr("Cannot open session"), QString::fromStdString(session.errorText()));
+        if (m_screenshotPending) QCoreApplication::exit(ExitInvalidInput);
+        return false;
+    }
+    m_pendingSession = *session;
+    openPath(QString::fromStdString(session->dataPath), QString::fromStdString(session->seriesUid));
+    return true;
 }
 
 void MainWindow::onLoaded(const std::filesystem::path& path, const Result<LoadedData>& result) {
     if (!result) {
         // The same line isolab-cli prints; the previously open data stays.
+        m_pendingSession.reset();
         reportError(tr("Cannot open"), QString::fromStdString(result.errorText()));
         if (m_screenshotPending) QCoreApplication::exit(ExitInvalidInput);
         return;
     }
-    m_surfaceJob.cancel();  // a surface of the previous volume must not land on this one
+    cancelSurfaceJobs();  // a surface of the previous volume must not land on this one
+    m_surfaceJobs.clear();
+    m_undoStack->clear();
+    // Read before setVolume(), which stores the data's defaults as the current window/level.
+    const auto remembered = rememberedWindowLevel(datasetKey(*result));
+    m_showingVolume = true;
     m_document.setVolume(*result);
-    setWindowTitle(QStringLiteral("Isolab — %1").arg(m_document.displayName()));
+    addRecentFile(QString::fromStdString(path.string()));
+    updateRecentMenu();
+    updateTitle();
     m_statusText->setText(tr("Loaded %1").arg(QString::fromStdString(path.string())));
     showVolume();
+    m_showingVolume = false;
+    onCrosshairChanged();
+    if (m_screenshotPending)
+        std::printf("isolab: open to first slice %.0f ms\n", static_cast<double>(m_openTimer.nsecsElapsed()) * 1e-6);
 
-    const auto& defaults = m_document.data().defaults;
-    const double level = m_levelOverride.value_or(defaults.isoLevel);
-    m_levelBox->setEnabled(true);
-    m_levelBox->setValue(level);
-    startSurface(level);
+    if (m_pendingSession) {
+        const SessionState session = *m_pendingSession;
+        m_pendingSession.reset();
+        applySession(session);
+    } else {
+        if (remembered) m_document.setWindowLevel(*remembered);
+        const auto& defaults = m_document.data().defaults;
+        SurfaceLayer layer;
+        layer.level = m_levelOverride.value_or(defaults.isoLevel);
+        layer.name = defaults.ct && layer.level == kCtIsoLevelHu ? "Bone" : "Surface";
+        layer.id = m_document.reserveSurfaceId();
+        startSurfaceJob(layer, true, false);
+    }
+    m_loadFinished = true;
+    emit volumeShown();
+    maybeFinishScreenshot();
+}
+
+void MainWindow::updateTitle() {
+    setWindowTitle(m_document.hasVolume() ? QStringLiteral("Isolab — %1").arg(m_document.displayName()) : QStringLiteral("Isolab"));
 }
 
 void MainWindow::showVolume() {
     const auto& loaded = m_document.data();
-    for (auto* view : m_sliceViews) view->setVolume(&loaded.loaded.volume, loaded.defaults.window, loaded.defaults.level);
-    m_surfaceView->setSurface(nullptr);
+    const auto& stats = loaded.defaults.stats;
+    const double span = stats.valid ? stats.max - stats.min : 0;
+    const auto wl = m_document.windowLevel();
+    for (auto* view : m_sliceViews) {
+        view->setUnitsHu(loaded.defaults.ct);
+        view->setVolume(&loaded.loaded.volume, wl.window, wl.level, span);
+        view->setMeasurements({});
+        view->setContours({});
+    }
+    m_surfaceView->setSurfaces({});
+    m_surfaceView->resetCamera();
     m_reportPanel->setData(&loaded);
+    m_surfacePanel->setSurfaces({}, stats.min, stats.max, loaded.defaults.ct);
+    m_measurementPanel->setMeasurements({});
     updateBanner();
+}
+
+void MainWindow::applySession(const SessionState& session) {
+    m_document.setWindowLevel(session.windowLevel);
+    m_document.setCrosshairMm(session.crosshairMm);
+    for (auto m : session.measurements) {
+        m.id = 0;
+        m_document.addMeasurement(m);
+    }
+    m_maximised = false;
+    setLayoutMode(session.layout, session.focusView);
+    if (session.camera.valid) m_surfaceView->setCamera(session.camera);
+    m_sessionOrder.clear();
+    for (std::size_t i = 0; i < session.surfaces.size(); ++i) {
+        SurfaceLayer layer = session.surfaces[i];
+        layer.id = m_document.reserveSurfaceId();
+        layer.mesh.reset();
+        m_sessionOrder[layer.id] = static_cast<int>(i);
+        startSurfaceJob(layer, true, false, static_cast<int>(i));
+    }
+}
+
+SessionState MainWindow::sessionState() const {
+    SessionState s;
+    if (!m_document.hasVolume()) return s;
+    s.dataPath = m_document.data().path.string();
+    s.seriesUid = m_document.data().loaded.selectedSeries;
+    s.windowLevel = m_document.windowLevel();
+    s.crosshairMm = m_document.crosshairMm();
+    s.camera = m_surfaceView->camera();
+    s.layout = m_maximised ? m_layoutBeforeMaximise : m_layout;
+    s.focusView = m_focusView;
+    s.surfaces = m_document.surfaces();
+    for (auto& layer : s.surfaces) layer.mesh.reset();
+    s.measurements = m_document.measurements();
+    return s;
+}
+
+bool MainWindow::saveSession(const QString& path) {
+    if (!m_document.hasVolume()) return false;
+    SessionState state = sessionState();
+    std::error_code ec;
+    const auto absolute = std::filesystem::absolute(state.dataPath, ec);
+    if (!ec) state.dataPath = absolute.string();
+    const auto status = writeSessionFile(state, path);
+    if (!status) {
+        reportError(tr("Cannot save session"), QString::fromStdString(status.errorText()));
+        return false;
+    }
+    m_statusText->setText(tr("Session saved to %1").arg(path));
+    return true;
 }
 
 void MainWindow::updateBanner() {
@@ -226,28 +617,183 @@ void MainWindow::updateBanner() {
     m_banner->show();
 }
 
-void MainWindow::startSurface(double level) {
+void MainWindow::addSurface(const QString& name, double level, std::array<double, 3> colour, double opacity) {
+    if (!m_document.hasVolume()) return;
+    SurfaceLayer layer;
+    layer.id = m_document.reserveSurfaceId();
+    layer.name = name.toStdString();
+    layer.level = level;
+    layer.colour = colour;
+    layer.opacity = opacity;
+    startSurfaceJob(layer, true, true);
+}
+
+void MainWindow::requestSurfaceLevel(int id, double level) {
+    const auto* layer = m_document.findSurface(id);
+    if (!layer || !m_document.hasVolume()) return;
+    SurfaceLayer request = *layer;
+    request.level = level;
+    startSurfaceJob(request, false, true);
+}
+
+void MainWindow::startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, int order) {
+    auto& job = m_surfaceJobs[layer.id];
+    if (!job) {
+        job = std::make_unique<BackgroundJob>();
+        connect(job.get(), &BackgroundJob::started, this, [this](const QString& name) {
+            m_statusText->setText(name + QStringLiteral("…"));
+            m_progress->setValue(0);
+            updateProgress();
+        });
+        connect(job.get(), &BackgroundJob::progressChanged, this, [this](int permille, const QString& stage) {
+            m_progress->setValue(permille);
+            m_progress->setFormat(stage + QStringLiteral(" %p%"));
+        });
+        connect(job.get(), &BackgroundJob::finished, this, [this] {
+            updateProgress();
+            if (!surfaceJobsRunning()) QTimer::singleShot(0, this, [this] {
+                if (!surfaceJobsRunning()) {
+                    emit surfaceJobsIdle();
+                    maybeFinishScreenshot();
+                }
+            });
+        });
+        connect(job.get(), &BackgroundJob::failed, this, [this](const QString& message) {
+            const QString text = tr("Isosurface: %1").arg(message);
+            if (m_screenshotPending) printErr(text);
+            else m_statusText->setText(text);
+        });
+    }
     const volume::Volume volume = m_document.volume();  // shares the voxels
-    m_surfaceJob.start(tr("Isosurface at %1").arg(level), [this, volume, level](JobContext& job) -> BackgroundJob::Finish {
-        auto result = std::make_shared<Result<Surface>>(extractSurface(volume, level, &job));
-        return [this, result] { onSurface(*result); };
+    const double level = layer.level;
+    job->start(tr("Isosurface at %1").arg(level), [this, volume, layer, isNew, undoable, order](JobContext& context) -> BackgroundJob::Finish {
+        auto result = std::make_shared<Result<Surface>>(extractSurface(volume, layer.level, &context));
+        return [this, result, layer, isNew, undoable, order] {
+            if (!*result) {
+                // Nothing changes: the document keeps the previous surface.
+                const QString text = tr("Isosurface at %1: %2").arg(layer.level).arg(QString::fromStdString(result->errorText()));
+                if (m_screenshotPending) printErr(text);
+                else reportError(tr("Isosurface"), text);
+                return;
+            }
+            auto mesh = std::make_shared<const geom::TriangleMesh>(std::move((*result)->mesh));
+            m_statusText->setText(tr("Isosurface at %1: %2 triangles").arg(layer.level).arg(static_cast<qulonglong>(mesh->triangleCount())));
+            if (isNew) {
+                SurfaceLayer added = layer;
+                added.mesh = mesh;
+                if (undoable) {
+                    m_undoStack->push(new AddSurfaceCommand(m_document, added));
+                } else {
+                    int index = -1;
+                    if (order >= 0) {
+                        index = 0;
+                        for (const auto& existing : m_document.surfaces())
+                            if (auto it = m_sessionOrder.find(existing.id); it != m_sessionOrder.end() && it->second < order) ++index;
+                    }
+                    m_document.addSurface(added, index);
+                }
+                m_surfacePanel->select(added.id);
+                return;
+            }
+            const auto* current = m_document.findSurface(layer.id);
+            if (!current) return;  // removed meanwhile
+            SurfaceLayer after = *current;  // keeps colour/opacity changed during the extraction
+            after.level = layer.level;
+            after.mesh = mesh;
+            if (undoable) m_undoStack->push(new ChangeSurfaceCommand(m_document, *current, after, ChangeSurfaceCommand::What::Level));
+            else m_document.replaceSurface(after);
+        };
     });
 }
 
-void MainWindow::onSurface(const Result<Surface>& result) {
-    if (result) {
-        m_document.setSurface(*result);
-        m_surfaceView->setSurface(&m_document.surface()->mesh);
-        m_statusText->setText(tr("Isosurface at %1: %2 triangles")
-                                  .arg(result->level)
-                                  .arg(static_cast<qulonglong>(result->mesh.triangleCount())));
+void MainWindow::onSurfacesChanged() {
+    if (m_showingVolume) return;
+    const auto& layers = m_document.surfaces();
+    m_surfaceView->setSurfaces(layers);
+    std::vector<ContourSpec> contours;
+    for (const auto& layer : layers)
+        if (layer.visible && layer.mesh) contours.push_back({layer.level, contourColour(layer.colour)});
+    for (auto* view : m_sliceViews) view->setContours(contours);
+    if (m_document.hasVolume()) {
+        const auto& stats = m_document.data().defaults.stats;
+        m_surfacePanel->setSurfaces(layers, stats.min, stats.max, m_document.data().defaults.ct);
     } else {
-        m_surfaceView->setSurface(nullptr);
-        const QString text = tr("Isosurface: %1").arg(QString::fromStdString(result.errorText()));
-        if (m_screenshotPending) printErr(text);
-        else m_statusText->setText(text);
+        m_surfacePanel->setSurfaces(layers, 0, 1, false);
     }
-    if (m_screenshotPending) QTimer::singleShot(0, this, [this] { finishScreenshot(0); });
+}
+
+void MainWindow::onWindowLevelChanged() {
+    const auto wl = m_document.windowLevel();
+    for (auto* view : m_sliceViews) view->setWindowLevel(wl.window, wl.level);
+    if (m_document.hasVolume()) rememberWindowLevel(datasetKey(m_document.data()), wl);
+}
+
+void MainWindow::onCrosshairChanged() {
+    if (m_showingVolume) return;
+    const auto p = m_document.crosshairMm();
+    for (auto* view : m_sliceViews) view->setCrosshair(p);
+}
+
+void MainWindow::onSliceChanged(int view, int /*index*/) {
+    // Stepping through slices moves the crosshair along that view's axis, so the other views'
+    // lines show where the slice is.
+    if (!m_document.hasVolume() || m_showingVolume) return;
+    const auto* slice = m_sliceViews[static_cast<std::size_t>(view)]->slice();
+    if (!slice) return;
+    const Vec3d normal = volume::sliceAxisNormal(m_sliceViews[static_cast<std::size_t>(view)]->axis());
+    Vec3d p = m_document.crosshairMm();
+    const double along = geom::dot(slice->originMm, normal) - geom::dot(p, normal);
+    if (std::abs(along) < 1e-9) return;
+    p += normal * along;
+    m_document.setCrosshairMm(p);
+}
+
+void MainWindow::exportDialog(int id) {
+    const auto* layer = m_document.findSurface(id);
+    if (!layer || !layer->mesh) return;
+    const MeshReport report = meshReport(*layer->mesh);
+    const QString text =
+        tr("<b>%1</b> at %2<br>Triangles: %3<br>Vertices: %4<br>Watertight: %5<br>Components: %6<br>Area: %7 mm²<br>Volume: %8 mm³ (%9 ml)")
+            .arg(QString::fromStdString(layer->name).toHtmlEscaped())
+            .arg(layer->level)
+            .arg(static_cast<qulonglong>(report.triangles))
+            .arg(static_cast<qulonglong>(report.vertices))
+            .arg(report.topology.watertight() ? tr("yes") : tr("no (%1 boundary, %2 non-manifold edges)")
+                                                                .arg(static_cast<qulonglong>(report.topology.boundaryEdges))
+                                                                .arg(static_cast<qulonglong>(report.topology.nonManifoldEdges)))
+            .arg(static_cast<qulonglong>(report.topology.components))
+            .arg(report.areaMm2, 0, 'f', 1)
+            .arg(report.volumeMm3, 0, 'f', 1)
+            .arg(report.volumeMm3 / 1000.0, 0, 'f', 2);
+    QMessageBox box(QMessageBox::Information, tr("Mesh report"), text, QMessageBox::Cancel, this);
+    auto* exportButton = box.addButton(tr("Export…"), QMessageBox::AcceptRole);
+    box.exec();
+    if (box.clickedButton() != exportButton) return;
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export mesh"), QString::fromStdString(layer->name) + QStringLiteral(".stl"),
+                                                      tr("STL (*.stl);;PLY (*.ply);;OBJ (*.obj)"));
+    if (path.isEmpty()) return;
+    const auto status = exportSurface(id, path);
+    if (!status) reportError(tr("Export failed"), QString::fromStdString(status.errorText()));
+    else m_statusText->setText(tr("Exported %1").arg(path));
+}
+
+Status MainWindow::exportSurface(int id, const QString& path) {
+    const auto* layer = m_document.findSurface(id);
+    if (!layer || !layer->mesh) return Status::failure("no such surface", path.toStdString());
+    return geom::writeMesh(*layer->mesh, path.toStdString());
+}
+
+Status MainWindow::saveViewScreenshot(int view, const QString& path) {
+    QImage image = view < 3 ? m_sliceViews[static_cast<std::size_t>(std::max(0, view))]->grabImage() : m_surfaceView->grabImage();
+    if (image.isNull()) return Status::failure("the view has no image", path.toStdString());
+    return savePng(image.convertToFormat(QImage::Format_RGB32), path);
+}
+
+void MainWindow::viewScreenshotDialog() {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save view screenshot"), QStringLiteral("view.png"), tr("PNG (*.png)"));
+    if (path.isEmpty()) return;
+    const auto status = saveViewScreenshot(m_currentView, path);
+    if (!status) reportError(tr("Screenshot failed"), QString::fromStdString(status.errorText()));
 }
 
 QImage MainWindow::captureWindow(QString* problem) {
@@ -260,10 +806,15 @@ QImage MainWindow::captureWindow(QString* problem) {
             *problem += QStringLiteral("%1 view is black; ").arg(QString::fromUtf8(name));
     };
     for (auto* view : m_sliceViews)
-        place(view->renderWidget(), view->grabImage(), volume::sliceAxisName(view->axis()));
-    place(m_surfaceView->renderWidget(), m_surfaceView->grabImage(), "3D");
+        if (view->isVisible()) place(view->renderWidget(), view->grabImage(), volume::sliceAxisName(view->axis()));
+    if (m_surfaceView->isVisible()) place(m_surfaceView->renderWidget(), m_surfaceView->grabImage(), "3D");
     painter.end();
     return image;
+}
+
+void MainWindow::maybeFinishScreenshot() {
+    if (m_screenshotPending && m_loadFinished && !m_loadJob.isRunning() && !surfaceJobsRunning())
+        QTimer::singleShot(0, this, [this] { finishScreenshot(0); });
 }
 
 void MainWindow::finishScreenshot(int attempt) {
@@ -281,19 +832,21 @@ void MainWindow::finishScreenshot(int attempt) {
     }
     m_screenshotPending = false;
 
-    QSaveFile file(m_screenshotPath);
-    if (!file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG") || !file.commit()) {
-        printErr(QStringLiteral("%1: cannot write the screenshot: %2").arg(m_screenshotPath, file.errorString()));
+    if (const auto status = savePng(image, m_screenshotPath); !status) {
+        printErr(QString::fromStdString(status.errorText()));
         QCoreApplication::exit(ExitNoDisplay);
         return;
     }
     std::printf("isolab: wrote %s (%dx%d)\n", m_screenshotPath.toLocal8Bit().constData(), image.width(), image.height());
     auto printRect = [this](const char* name, QWidget* widget) {
+        if (!widget->isVisible()) return;
         const QRect r(widget->mapTo(this, QPoint(0, 0)), widget->size());
         std::printf("isolab: view %s %d %d %d %d\n", name, r.x(), r.y(), r.width(), r.height());
     };
     for (auto* view : m_sliceViews) printRect(volume::sliceAxisName(view->axis()), view->renderWidget());
     printRect("3d", m_surfaceView->renderWidget());
+    for (const auto& layer : m_document.surfaces())
+        std::printf("isolab: surface %g %zu\n", layer.level, layer.mesh ? layer.mesh->triangleCount() : std::size_t(0));
     std::fflush(stdout);
     if (!problem.isEmpty()) {
         printErr(QStringLiteral("screenshot %1 is incomplete: %2").arg(m_screenshotPath, problem));

@@ -1,28 +1,40 @@
 #pragma once
 /// @file MainWindow.h
 /// @brief The Isolab main window: axial, coronal and sagittal slice views and the 3-D view in a
-/// 2×2 grid, the geometry report dock, a warning banner, and loading / isosurface extraction on
-/// worker threads with progress in the status bar.
+/// 2×2, 1×1 or 1×3 layout, the surface, measurement and geometry report docks, a warning banner,
+/// undo/redo, sessions, and loading / isosurface extraction on worker threads with progress and
+/// cancel in the status bar.
 
+#include <QElapsedTimer>
 #include <QImage>
 #include <QMainWindow>
 
 #include <array>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <optional>
 
 #include "../core/BackgroundJob.h"
 #include "../core/Document.h"
+#include "../core/Session.h"
 
-class QDoubleSpinBox;
+class QActionGroup;
+class QGridLayout;
 class QLabel;
+class QMenu;
 class QProgressBar;
+class QPushButton;
+class QUndoStack;
 
 namespace isolab::app {
 
 class GeometryReportPanel;
+class MeasurementPanel;
 class SliceView;
+class SurfacePanel;
 class SurfaceView;
+enum class SliceTool;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -32,7 +44,7 @@ public:
 
     /// Isosurface level for the next loads instead of the volume's default.
     void setLevelOverride(std::optional<double> level) { m_levelOverride = level; }
-    /// Screenshot mode: once the data is loaded and the isosurface is done, saves the window to
+    /// Screenshot mode: once the data is loaded and the isosurfaces are done, saves the window to
     /// path and exits the event loop with 0 (3 when the data cannot be read, 1 when a view stays
     /// black). Errors go to stderr instead of message boxes.
     void setScreenshotPath(const QString& path);
@@ -40,40 +52,120 @@ public:
     void scheduleScreenshot();
 
     /// Loads a volume file or DICOM folder in the background; on failure the previous data stays.
-    void openPath(const QString& path);
+    void openPath(const QString& path, const QString& seriesUid = {});
+    /// Reads a session and opens its data; the rest is applied once the data is loaded.
+    bool openSession(const QString& path);
+    /// The current state as a session.
+    SessionState sessionState() const;
+    /// Writes the session atomically; false (and a dialog) on failure.
+    bool saveSession(const QString& path);
+
+    /// Writes a surface's mesh (STL, PLY or OBJ by extension) atomically.
+    Status exportSurface(int id, const QString& path);
+    /// Saves one view (0 axial, 1 coronal, 2 sagittal, 3 3-D) as PNG, atomically.
+    Status saveViewScreenshot(int view, const QString& path);
 
     /// The whole window with every OpenGL view's framebuffer composed in. problem is set when a
     /// view came out black.
     QImage captureWindow(QString* problem = nullptr);
 
+    void setLayoutMode(ViewLayout layout, int focusView);
+    ViewLayout layoutMode() const { return m_layout; }
+    int focusView() const { return m_focusView; }
+    void applyWindowLevelPreset(const WindowLevel& wl, const QString& name);
+    void setTool(SliceTool tool);
+
+    // For tests and scripts.
+    Document& document() { return m_document; }
+    QUndoStack* undoStack() const { return m_undoStack; }
+    SliceView* sliceView(int i) const { return m_sliceViews[static_cast<std::size_t>(i)]; }
+    SurfaceView* surfaceView() const { return m_surfaceView; }
+    SurfacePanel* surfacePanel() const { return m_surfacePanel; }
+    MeasurementPanel* measurementPanel() const { return m_measurementPanel; }
+    bool surfaceJobsRunning() const;
+    bool loading() const;
+    /// Adds a surface at a level (extracted in the background; committed as one undo step on success).
+    void addSurface(const QString& name, double level, std::array<double, 3> colour, double opacity);
+    /// Asks for a new level of a surface (the newest request supersedes older ones).
+    void requestSurfaceLevel(int id, double level);
+    void cancelSurfaceJobs();
+    /// Shows the shortcut list (Help > Keyboard shortcuts) as text.
+    QString shortcutsText() const;
+
+signals:
+    /// The loaded volume is shown (after a session's state was applied).
+    void volumeShown();
+    /// No isosurface extraction is running any more.
+    void surfaceJobsIdle();
+
+protected:
+    void dragEnterEvent(QDragEnterEvent* event) override;
+    void dropEvent(QDropEvent* event) override;
+
 private:
+    void buildMenus();
     void openFileDialog();
     void openDicomDialog();
+    void openSessionDialog();
+    void saveSessionDialog();
+    void exportDialog(int id);
+    void viewScreenshotDialog();
+    void showShortcuts();
+    void updateRecentMenu();
     void onLoaded(const std::filesystem::path& path, const Result<LoadedData>& result);
     void showVolume();
-    void startSurface(double level);
-    void onSurface(const Result<Surface>& result);
+    void applySession(const SessionState& session);
+    /// Extracts layer.level off the GUI thread; on success the layer is added (isNew) or updated.
+    /// order >= 0: a session's layer, inserted so that the session's order is kept whatever order
+    /// the extractions finish in.
+    void startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, int order = -1);
+    void onSurfacesChanged();
+    void onWindowLevelChanged();
+    void onCrosshairChanged();
+    void onSliceChanged(int view, int index);
     void updateBanner();
     void updateProgress();
+    void updateTitle();
     void reportError(const QString& title, const QString& text);
     void finishScreenshot(int attempt);
+    void maybeFinishScreenshot();
+    QWidget* viewWidget(int i) const;
 
     Document m_document;
+    QUndoStack* m_undoStack = nullptr;
     std::array<SliceView*, 3> m_sliceViews{};
     SurfaceView* m_surfaceView = nullptr;
+    QGridLayout* m_grid = nullptr;
     GeometryReportPanel* m_reportPanel = nullptr;
+    SurfacePanel* m_surfacePanel = nullptr;
+    MeasurementPanel* m_measurementPanel = nullptr;
     QLabel* m_banner = nullptr;
     QLabel* m_statusText = nullptr;
+    QLabel* m_probeText = nullptr;
     QProgressBar* m_progress = nullptr;
-    QDoubleSpinBox* m_levelBox = nullptr;
+    QPushButton* m_cancelButton = nullptr;
+    QMenu* m_recentMenu = nullptr;
+    QActionGroup* m_layoutGroup = nullptr;
+    QActionGroup* m_toolGroup = nullptr;
+
+    ViewLayout m_layout = ViewLayout::Grid2x2;
+    int m_focusView = 0;
+    ViewLayout m_layoutBeforeMaximise = ViewLayout::Grid2x2;
+    bool m_maximised = false;
+    int m_currentView = 0;
 
     std::optional<double> m_levelOverride;
+    std::optional<SessionState> m_pendingSession;
     QString m_screenshotPath;
     bool m_screenshotPending = false;
+    bool m_loadFinished = false;
+    bool m_showingVolume = false;  ///< views are being given a new volume: no cross-updates yet
+    QElapsedTimer m_openTimer;
+    std::map<int, int> m_sessionOrder;  ///< layer id -> index in the restored session
 
     // Declared last: destroyed (threads joined) before the document and views they report to.
     BackgroundJob m_loadJob;
-    BackgroundJob m_surfaceJob;
+    std::map<int, std::unique_ptr<BackgroundJob>> m_surfaceJobs;
 };
 
 }  // namespace isolab::app

@@ -1,5 +1,5 @@
 // isolab: the Qt/VTK desktop application.
-//   isolab [PATH] [--screenshot OUT.png] [--level L] [--version] [--help]
+//   isolab [PATH | --session FILE] [--screenshot OUT.png] [--level L] [--version] [--help]
 
 #include <QApplication>
 #include <QMessageBox>
@@ -108,7 +108,8 @@ int main(int argc, char** argv) {
     window.setLevelOverride(commandLine->level);
     if (screenshot) window.setScreenshotPath(QString::fromStdString(*commandLine->screenshot));
     window.show();
-    if (commandLine->path) window.openPath(QString::fromStdString(*commandLine->path));
+    if (commandLine->session) window.openSession(QString::fromStdString(*commandLine->session));
+    else if (commandLine->path) window.openPath(QString::fromStdString(*commandLine->path));
     else if (screenshot) window.scheduleScreenshot();
     return QApplication::exec();
 }

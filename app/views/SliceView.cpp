@@ -1,19 +1,24 @@
 #include "SliceView.h"
 
 #include <QKeyEvent>
+#include <QMouseEvent>
 #include <QVBoxLayout>
 #include <QWheelEvent>
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkActor.h>
 #include <vtkCamera.h>
+#include <vtkCoordinate.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkImageActor.h>
 #include <vtkImageMapper3D.h>
 #include <vtkImageProperty.h>
-#include <vtkInteractorStyleImage.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
@@ -24,8 +29,31 @@
 
 #include "../core/SliceNavigation.h"
 #include "../vtk/VtkAdaptors.h"
+#include "isolab/volume/MarchingSquares.h"
+#include "isolab/volume/SliceReslicer.h"
 
 namespace isolab::app {
+
+namespace {
+
+/// Depths of the overlays above the image (the camera looks down −z from z = 1000).
+constexpr double kContourZ = 1, kCrosshairZ = 2, kMeasurementZ = 3;
+
+struct LineLayer {
+    vtkNew<vtkPolyDataMapper> mapper;
+    vtkNew<vtkActor> actor;
+    void init(vtkRenderer* renderer, double r, double g, double b, double width) {
+        actor->SetMapper(mapper);
+        actor->GetProperty()->SetColor(r, g, b);
+        actor->GetProperty()->SetLineWidth(static_cast<float>(width));
+        actor->GetProperty()->LightingOff();
+        actor->VisibilityOff();
+        actor->PickableOff();
+        renderer->AddActor(actor);
+    }
+};
+
+}  // namespace
 
 struct SliceView::Pipeline {
     QVTKOpenGLNativeWidget* widget = nullptr;
@@ -35,13 +63,40 @@ struct SliceView::Pipeline {
     vtkNew<vtkLookupTable> greyscale;
     std::array<vtkNew<vtkTextActor>, 4> edgeLabels;  // left, right, top, bottom
     vtkNew<vtkTextActor> captionActor;
+    vtkNew<vtkTextActor> probeActor;
+    LineLayer crosshairLines;
+    std::vector<std::unique_ptr<LineLayer>> contourLayers;
+    LineLayer measurementLines;
+    std::vector<vtkSmartPointer<vtkTextActor>> measurementLabels;
 
     std::optional<volume::Volume> volume;
+    std::optional<volume::SliceImage> slice;
     SliceRange range;
     int index = 0;
     double window = 1, level = 0;
+    double intensitySpan = 0;
     double imageWidthMm = 0, imageHeightMm = 0;
     bool imageValid = false;
+    bool unitsHu = false;
+
+    Vec3d crosshair;
+    bool crosshairSet = false;
+    std::vector<ContourSpec> contours;
+    int contourPolylines = 0;
+    std::vector<Measurement> measurements;
+    int visibleMeasurements = 0;
+    SliceTool tool = SliceTool::Navigate;
+    std::vector<Vec3d> pendingPoints;
+
+    double zoom = 1;
+    double panX = 0, panY = 0;  // mm on the screen, y up
+
+    // Mouse state.
+    Qt::MouseButton dragButton = Qt::NoButton;
+    QPointF pressPosition, lastPosition;
+    bool dragged = false;
+    WindowLevel dragStart;
+    QString probeText;
 };
 
 namespace {
@@ -65,11 +120,12 @@ SliceView::SliceView(volume::SliceAxis axis, QWidget* parent)
     p.widget = new QVTKOpenGLNativeWidget(this);
     p.widget->setRenderWindow(p.renderWindow);
     p.widget->setFocusPolicy(Qt::StrongFocus);
+    p.widget->setMouseTracking(true);
     p.widget->installEventFilter(this);
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->addWidget(p.widget);
-    setMinimumSize(160, 160);
+    setMinimumSize(120, 120);
 
     p.renderWindow->AddRenderer(p.renderer);
     p.renderer->SetBackground(0, 0, 0);
@@ -91,6 +147,9 @@ SliceView::SliceView(volume::SliceAxis axis, QWidget* parent)
     p.imageActor->VisibilityOff();
     p.renderer->AddViewProp(p.imageActor);
 
+    p.crosshairLines.init(p.renderer, 0.25, 0.85, 1.0, 1.0);
+    p.measurementLines.init(p.renderer, 1.0, 0.85, 0.2, 2.0);
+
     // Edge labels: left, right, top, bottom.
     const std::array<std::array<double, 2>, 4> positions{{{0.015, 0.5}, {0.985, 0.5}, {0.5, 0.985}, {0.5, 0.015}}};
     const auto labels = volume::sliceAxisLabels(axis);
@@ -111,24 +170,35 @@ SliceView::SliceView(volume::SliceAxis axis, QWidget* parent)
     p.captionActor->SetPosition(0.015, 0.95);
     p.captionActor->VisibilityOff();
     p.renderer->AddViewProp(p.captionActor);
-
-    vtkNew<vtkInteractorStyleImage> style;
-    style->SetInteractionModeToImage2D();
-    if (auto* interactor = p.renderWindow->GetInteractor()) interactor->SetInteractorStyle(style);
+    styleText(p.probeActor, 13, 0.8, 1.0, 0.8);
+    p.probeActor->GetTextProperty()->BoldOff();
+    p.probeActor->GetTextProperty()->SetVerticalJustificationToBottom();
+    p.probeActor->SetPosition(0.015, 0.06);
+    p.probeActor->VisibilityOff();
+    p.renderer->AddViewProp(p.probeActor);
+    // No VTK interactor style: every mouse event is handled in eventFilter.
+    if (auto* interactor = p.renderWindow->GetInteractor()) interactor->SetInteractorStyle(nullptr);
 }
 
 SliceView::~SliceView() = default;
 
-void SliceView::setVolume(const volume::Volume* vol, double window, double level) {
+void SliceView::setVolume(const volume::Volume* vol, double window, double level, double intensitySpan) {
     auto& p = *m_pipeline;
     p.window = window;
     p.level = level;
+    p.intensitySpan = intensitySpan;
+    p.pendingPoints.clear();
+    p.probeText.clear();
+    p.probeActor->VisibilityOff();
     if (!vol || vol->empty()) {
         p.volume.reset();
+        p.slice.reset();
         p.imageValid = false;
         p.imageActor->VisibilityOff();
         for (auto& label : p.edgeLabels) label->VisibilityOff();
         p.captionActor->VisibilityOff();
+        p.crosshairSet = false;
+        updateOverlays();
         render();
         return;
     }
@@ -136,6 +206,8 @@ void SliceView::setVolume(const volume::Volume* vol, double window, double level
     p.range = sliceRange(*p.volume, m_axis);
     p.index = p.range.centreIndex();
     p.imageValid = false;
+    p.zoom = 1;
+    p.panX = p.panY = 0;
     updateSlice();
     fitCamera();
     render();
@@ -151,8 +223,11 @@ void SliceView::setWindowLevel(double window, double level) {
     render();
 }
 
+WindowLevel SliceView::windowLevel() const { return {m_pipeline->window, m_pipeline->level}; }
+
 int SliceView::sliceIndex() const { return m_pipeline->index; }
 int SliceView::sliceCount() const { return m_pipeline->volume ? m_pipeline->range.count : 0; }
+const volume::SliceImage* SliceView::slice() const { return m_pipeline->slice ? &*m_pipeline->slice : nullptr; }
 
 void SliceView::setSliceIndex(int index) {
     auto& p = *m_pipeline;
@@ -176,12 +251,14 @@ QString SliceView::caption() const {
 void SliceView::updateSlice() {
     auto& p = *m_pipeline;
     if (!p.volume) return;
-    auto slice = volume::reslice(*p.volume, m_axis, p.range.positionMm(p.index));
+    auto slice = volume::resliceFast(*p.volume, m_axis, p.range.positionMm(p.index));
     if (!slice || slice->width <= 0 || slice->height <= 0) {
         p.imageValid = false;
+        p.slice.reset();
         p.imageActor->VisibilityOff();
         p.captionActor->SetInput(slice ? "empty slice" : slice.errorText().c_str());
         p.captionActor->VisibilityOn();
+        updateOverlays();
         return;
     }
     const bool sizeChanged = !p.imageValid || std::abs(p.imageWidthMm - slice->width * slice->pixelSizeMm) > 1e-9 ||
@@ -189,6 +266,7 @@ void SliceView::updateSlice() {
     p.imageWidthMm = slice->width * slice->pixelSizeMm;
     p.imageHeightMm = slice->height * slice->pixelSizeMm;
     p.imageActor->GetMapper()->SetInputData(imageDataFromSlice(*slice));
+    p.slice = std::move(*slice);
     auto* property = p.imageActor->GetProperty();
     property->SetColorWindow(p.window);
     property->SetColorLevel(p.level);
@@ -197,19 +275,194 @@ void SliceView::updateSlice() {
     for (auto& label : p.edgeLabels) label->VisibilityOn();
     p.captionActor->SetInput(sliceCaption(m_axis, p.range, p.index).c_str());
     p.captionActor->VisibilityOn();
+    updateOverlays();
     if (sizeChanged) fitCamera();
 }
+
+std::array<double, 2> SliceView::worldOfPixel(double x, double y) const {
+    const auto& s = *m_pipeline->slice;
+    return {x * s.pixelSizeMm, (s.height - 1 - y) * s.pixelSizeMm};
+}
+
+void SliceView::updateOverlays() {
+    updateCrosshairLines();
+    updateContours();
+    updateMeasurementGeometry();
+}
+
+void SliceView::updateCrosshairLines() {
+    auto& p = *m_pipeline;
+    if (!p.slice || !p.crosshairSet) {
+        p.crosshairLines.actor->VisibilityOff();
+        return;
+    }
+    const auto& s = *p.slice;
+    const Vec3d d = p.crosshair - s.originMm;
+    const double u = geom::dot(d, s.rightMm) / s.pixelSizeMm, v = geom::dot(d, s.downMm) / s.pixelSizeMm;
+    const auto c = worldOfPixel(u, v);
+    const double x0 = -0.5 * s.pixelSizeMm, x1 = (s.width - 0.5) * s.pixelSizeMm;
+    const double y0 = -0.5 * s.pixelSizeMm, y1 = (s.height - 0.5) * s.pixelSizeMm;
+    p.crosshairLines.mapper->SetInputData(polyDataFromPolylines({{{x0, c[1], kCrosshairZ}, {x1, c[1], kCrosshairZ}},
+                                                                 {{c[0], y0, kCrosshairZ}, {c[0], y1, kCrosshairZ}}}));
+    p.crosshairLines.actor->VisibilityOn();
+}
+
+void SliceView::updateContours() {
+    auto& p = *m_pipeline;
+    p.contourPolylines = 0;
+    while (p.contourLayers.size() < p.contours.size()) {
+        p.contourLayers.push_back(std::make_unique<LineLayer>());
+        p.contourLayers.back()->init(p.renderer, 1, 1, 0, 1.5);
+    }
+    for (std::size_t i = 0; i < p.contourLayers.size(); ++i) {
+        auto& layer = *p.contourLayers[i];
+        if (i >= p.contours.size() || !p.slice) {
+            layer.actor->VisibilityOff();
+            continue;
+        }
+        const auto& spec = p.contours[i];
+        const auto contours = volume::marchingSquares(*p.slice, spec.level);
+        std::vector<std::vector<std::array<double, 3>>> lines;
+        lines.reserve(contours.polylines.size());
+        for (const auto& polyline : contours.polylines) {
+            auto& line = lines.emplace_back();
+            line.reserve(polyline.size());
+            for (const auto& q : polyline) {
+                const auto w = worldOfPixel(q[0], q[1]);
+                line.push_back({w[0], w[1], kContourZ});
+            }
+        }
+        p.contourPolylines += static_cast<int>(lines.size());
+        layer.mapper->SetInputData(polyDataFromPolylines(lines));
+        layer.actor->GetProperty()->SetColor(spec.colour[0], spec.colour[1], spec.colour[2]);
+        layer.actor->SetVisibility(!lines.empty());
+    }
+}
+
+void SliceView::updateMeasurementGeometry() {
+    auto& p = *m_pipeline;
+    for (auto& label : p.measurementLabels) p.renderer->RemoveViewProp(label);
+    p.measurementLabels.clear();
+    p.visibleMeasurements = 0;
+    if (!p.slice) {
+        p.measurementLines.actor->VisibilityOff();
+        return;
+    }
+    const auto& s = *p.slice;
+    const Vec3d normal = geom::cross(s.rightMm, s.downMm);
+    const double tolerance = 0.5 * p.range.stepMm + 1e-6;
+    auto onPlane = [&](const Vec3d& q) { return std::abs(geom::dot(q - s.originMm, normal)) <= tolerance; };
+    auto world = [&](const Vec3d& q) {
+        const Vec3d d = q - s.originMm;
+        const auto w = worldOfPixel(geom::dot(d, s.rightMm) / s.pixelSizeMm, geom::dot(d, s.downMm) / s.pixelSizeMm);
+        return std::array<double, 3>{w[0], w[1], kMeasurementZ};
+    };
+    std::vector<std::vector<std::array<double, 3>>> lines;
+    auto addLabel = [&](const std::array<double, 3>& at, const std::string& text) {
+        auto label = vtkSmartPointer<vtkTextActor>::New();
+        styleText(label, 14, 1.0, 0.9, 0.3);
+        label->GetPositionCoordinate()->SetCoordinateSystemToWorld();
+        label->GetPositionCoordinate()->SetValue(at[0], at[1], at[2]);
+        label->SetInput(text.c_str());
+        p.renderer->AddViewProp(label);
+        p.measurementLabels.push_back(label);
+    };
+    for (const auto& m : p.measurements) {
+        if (!std::all_of(m.pointsMm.begin(), m.pointsMm.end(), onPlane)) continue;
+        ++p.visibleMeasurements;
+        auto& line = lines.emplace_back();
+        for (const auto& q : m.pointsMm) line.push_back(world(q));
+        addLabel(line.back(), m.text());
+    }
+    if (!p.pendingPoints.empty()) {
+        auto& line = lines.emplace_back();
+        for (const auto& q : p.pendingPoints) line.push_back(world(q));
+        if (line.size() == 1) {  // a single point: a small cross
+            const double r = 3 * s.pixelSizeMm;
+            const auto c = line[0];
+            line = {{c[0] - r, c[1], c[2]}, {c[0] + r, c[1], c[2]}};
+            lines.push_back({{c[0], c[1] - r, c[2]}, {c[0], c[1] + r, c[2]}});
+        }
+    }
+    p.measurementLines.mapper->SetInputData(polyDataFromPolylines(lines));
+    p.measurementLines.actor->SetVisibility(!lines.empty());
+}
+
+void SliceView::setCrosshair(const Vec3d& point) {
+    auto& p = *m_pipeline;
+    p.crosshair = point;
+    p.crosshairSet = true;
+    if (!p.volume) return;
+    const int index = p.range.indexOf(geom::dot(point, volume::sliceAxisNormal(m_axis)));
+    if (index != p.index || !p.imageValid) {
+        p.index = index;
+        updateSlice();
+        emit sliceChanged(p.index);
+    } else {
+        updateCrosshairLines();
+    }
+    render();
+}
+
+Vec3d SliceView::crosshair() const { return m_pipeline->crosshair; }
+
+void SliceView::setContours(std::vector<ContourSpec> contours) {
+    m_pipeline->contours = std::move(contours);
+    updateContours();
+    render();
+}
+
+int SliceView::contourPolylineCount() const { return m_pipeline->contourPolylines; }
+
+void SliceView::setMeasurements(const std::vector<Measurement>& measurements) {
+    m_pipeline->measurements = measurements;
+    updateMeasurementGeometry();
+    render();
+}
+
+int SliceView::visibleMeasurementCount() const { return m_pipeline->visibleMeasurements; }
+
+void SliceView::setTool(SliceTool tool) {
+    m_pipeline->tool = tool;
+    m_pipeline->pendingPoints.clear();
+    updateMeasurementGeometry();
+    m_pipeline->widget->setCursor(tool == SliceTool::Navigate ? Qt::ArrowCursor : Qt::CrossCursor);
+    render();
+}
+
+SliceTool SliceView::tool() const { return m_pipeline->tool; }
+
+double SliceView::zoom() const { return m_pipeline->zoom; }
+void SliceView::setZoom(double zoom) {
+    m_pipeline->zoom = std::clamp(zoom, 0.1, 50.0);
+    fitCamera();
+    render();
+}
+QPointF SliceView::panMm() const { return {m_pipeline->panX, m_pipeline->panY}; }
+void SliceView::setPanMm(const QPointF& pan) {
+    m_pipeline->panX = pan.x();
+    m_pipeline->panY = pan.y();
+    fitCamera();
+    render();
+}
+void SliceView::resetView() {
+    m_pipeline->zoom = 1;
+    m_pipeline->panX = m_pipeline->panY = 0;
+    fitCamera();
+    render();
+}
+
+void SliceView::setUnitsHu(bool hu) { m_pipeline->unitsHu = hu; }
 
 void SliceView::fitCamera() {
     auto& p = *m_pipeline;
     if (!p.imageValid) return;
-    auto* image = vtkImageData::SafeDownCast(p.imageActor->GetMapper()->GetInput());
     double bounds[6] = {0, 1, 0, 1, 0, 0};
-    if (image) p.imageActor->GetBounds(bounds);
-    const double cx = 0.5 * (bounds[0] + bounds[1]);
-    const double cy = 0.5 * (bounds[2] + bounds[3]);
+    p.imageActor->GetBounds(bounds);
+    const double cx = 0.5 * (bounds[0] + bounds[1]) + p.panX;
+    const double cy = 0.5 * (bounds[2] + bounds[3]) + p.panY;
     // Bounds are pixel centres; whole pixels are shown, so add half a pixel on each side.
-    const double spacing = image ? image->GetSpacing()[0] : 1.0;
+    const double spacing = p.slice ? p.slice->pixelSizeMm : 1.0;
     const double widthMm = bounds[1] - bounds[0] + spacing;
     const double heightMm = bounds[3] - bounds[2] + spacing;
 
@@ -221,8 +474,56 @@ void SliceView::fitCamera() {
     camera->SetFocalPoint(cx, cy, 0);
     camera->SetPosition(cx, cy, 1000);
     camera->SetViewUp(0, 1, 0);
-    camera->SetParallelScale(1.02 * std::max(halfHeight, halfWidthAsHeight));
+    camera->SetParallelScale(1.02 * std::max(halfHeight, halfWidthAsHeight) / p.zoom);
     p.renderer->ResetCameraClippingRange();
+}
+
+std::optional<Vec3d> SliceView::patientAtWidget(const QPointF& position) const {
+    const auto& p = *m_pipeline;
+    if (!p.slice || p.widget->height() <= 0) return std::nullopt;
+    auto* camera = p.renderer->GetActiveCamera();
+    double focal[3];
+    camera->GetFocalPoint(focal);
+    const double mmPerPixel = 2 * camera->GetParallelScale() / p.widget->height();
+    const double wx = focal[0] + (position.x() - 0.5 * p.widget->width()) * mmPerPixel;
+    const double wy = focal[1] - (position.y() - 0.5 * p.widget->height()) * mmPerPixel;
+    const auto& s = *p.slice;
+    const double px = wx / s.pixelSizeMm, py = (s.height - 1) - wy / s.pixelSizeMm;
+    return s.patientAt(px, py);
+}
+
+QPointF SliceView::widgetAtPatient(const Vec3d& q) const {
+    const auto& p = *m_pipeline;
+    if (!p.slice || p.widget->height() <= 0) return {};
+    const auto& s = *p.slice;
+    const Vec3d d = q - s.originMm;
+    const auto w = worldOfPixel(geom::dot(d, s.rightMm) / s.pixelSizeMm, geom::dot(d, s.downMm) / s.pixelSizeMm);
+    auto* camera = p.renderer->GetActiveCamera();
+    double focal[3];
+    camera->GetFocalPoint(focal);
+    const double pixelsPerMm = p.widget->height() / (2 * camera->GetParallelScale());
+    return {0.5 * p.widget->width() + (w[0] - focal[0]) * pixelsPerMm, 0.5 * p.widget->height() - (w[1] - focal[1]) * pixelsPerMm};
+}
+
+QString SliceView::probeText() const { return m_pipeline->probeText; }
+
+void SliceView::probeAt(const QPointF& position) {
+    auto& p = *m_pipeline;
+    const auto q = patientAtWidget(position);
+    if (!q || !p.volume) return;
+    Vec3d voxel;
+    double value = std::numeric_limits<double>::quiet_NaN();
+    if (volume::voxelFromPatient(*p.volume, *q, voxel)) value = volume::sampleTrilinear(*p.volume, voxel);
+    QString valueText = std::isnan(value) ? QStringLiteral("outside") : QString::number(value, 'f', std::abs(value) < 100 ? 1 : 0);
+    if (!std::isnan(value) && p.unitsHu) valueText += QStringLiteral(" HU");
+    p.probeText = QStringLiteral("LPS (%1, %2, %3) mm   %4")
+                      .arg(q->x, 0, 'f', 1)
+                      .arg(q->y, 0, 'f', 1)
+                      .arg(q->z, 0, 'f', 1)
+                      .arg(valueText);
+    p.probeActor->SetInput(p.probeText.toUtf8().constData());
+    p.probeActor->VisibilityOn();
+    emit probed(p.probeText);
 }
 
 void SliceView::render() {
@@ -239,19 +540,108 @@ QImage SliceView::grabImage() {
 
 QWidget* SliceView::renderWidget() const { return m_pipeline->widget; }
 
+bool SliceView::handleMouse(QEvent* event) {
+    auto& p = *m_pipeline;
+    auto* mouse = static_cast<QMouseEvent*>(event);
+    const QPointF pos = mouse->localPos();
+    switch (event->type()) {
+    case QEvent::MouseButtonDblClick:
+        if (mouse->button() == Qt::LeftButton && p.tool == SliceTool::Navigate) emit maximiseRequested();
+        return true;
+    case QEvent::MouseButtonPress: {
+        emit activated();
+        p.widget->setFocus();
+        if (p.dragButton != Qt::NoButton) return true;
+        if (mouse->button() == Qt::LeftButton && p.tool != SliceTool::Navigate) {
+            if (const auto q = patientAtWidget(pos)) {
+                p.pendingPoints.push_back(*q);
+                const auto kind = p.tool == SliceTool::Distance ? Measurement::Kind::Distance : Measurement::Kind::Angle;
+                if (static_cast<int>(p.pendingPoints.size()) == Measurement::pointsNeeded(kind)) {
+                    Measurement m;
+                    m.kind = kind;
+                    m.pointsMm = std::move(p.pendingPoints);
+                    p.pendingPoints.clear();
+                    updateMeasurementGeometry();
+                    emit measurementCompleted(m);
+                } else {
+                    updateMeasurementGeometry();
+                }
+                render();
+            }
+            return true;
+        }
+        p.dragButton = mouse->button();
+        p.pressPosition = p.lastPosition = pos;
+        p.dragged = false;
+        p.dragStart = {p.window, p.level};
+        return true;
+    }
+    case QEvent::MouseMove: {
+        const QPointF delta = pos - p.lastPosition;
+        p.lastPosition = pos;
+        if (p.dragButton == Qt::NoButton) {
+            probeAt(pos);
+            if (mouse->modifiers() & Qt::ShiftModifier) {
+                if (const auto q = patientAtWidget(pos)) emit crosshairRequested(*q);
+            }
+            render();
+            return true;
+        }
+        if ((pos - p.pressPosition).manhattanLength() > 3) p.dragged = true;
+        if (!p.dragged) return true;
+        if (p.dragButton == Qt::LeftButton) {
+            const double span = p.intensitySpan > 0 ? p.intensitySpan : 4 * p.dragStart.window;
+            const QPointF total = pos - p.pressPosition;
+            const auto wl = dragWindowLevel(p.dragStart, total.x(), total.y(), std::max(1, p.widget->height()), span);
+            setWindowLevel(wl.window, wl.level);
+            emit windowLevelDragged(wl);
+        } else if (p.dragButton == Qt::RightButton) {
+            setZoom(p.zoom * std::exp(-delta.y() * 0.01));
+        } else if (p.dragButton == Qt::MiddleButton) {
+            auto* camera = p.renderer->GetActiveCamera();
+            const double mmPerPixel = 2 * camera->GetParallelScale() / std::max(1, p.widget->height());
+            p.panX -= delta.x() * mmPerPixel;
+            p.panY += delta.y() * mmPerPixel;
+            fitCamera();
+            render();
+        }
+        return true;
+    }
+    case QEvent::MouseButtonRelease: {
+        if (mouse->button() != p.dragButton) return true;
+        const auto button = p.dragButton;
+        p.dragButton = Qt::NoButton;
+        if (button == Qt::LeftButton) {
+            if (p.dragged) {
+                emit windowLevelDragFinished(p.dragStart, {p.window, p.level});
+            } else if (const auto q = patientAtWidget(pos)) {
+                emit crosshairRequested(*q);
+            }
+        }
+        return true;
+    }
+    default: return false;
+    }
+}
+
 bool SliceView::eventFilter(QObject* watched, QEvent* event) {
     if (watched != m_pipeline->widget) return QWidget::eventFilter(watched, event);
-    if (event->type() == QEvent::Wheel) {
+    switch (event->type()) {
+    case QEvent::Wheel: {
         auto* wheel = static_cast<QWheelEvent*>(event);
         const int delta = wheel->angleDelta().y();
-        if (delta != 0) stepSlice(delta > 0 ? 1 : -1);
-        return true;  // no zoom: the wheel browses slices
+        if (delta != 0) {
+            if (wheel->modifiers() & Qt::ControlModifier) setZoom(zoom() * std::pow(1.15, delta / 120.0));
+            else stepSlice(delta > 0 ? 1 : -1);
+        }
+        return true;
     }
-    if (event->type() == QEvent::Resize) {
-        fitCamera();
-        return false;
-    }
-    if (event->type() == QEvent::KeyPress) {
+    case QEvent::MouseButtonPress:
+    case QEvent::MouseButtonRelease:
+    case QEvent::MouseButtonDblClick:
+    case QEvent::MouseMove: return handleMouse(event);
+    case QEvent::Resize: fitCamera(); return false;
+    case QEvent::KeyPress: {
         auto* key = static_cast<QKeyEvent*>(event);
         switch (key->key()) {
         case Qt::Key_PageUp:
@@ -260,8 +650,16 @@ bool SliceView::eventFilter(QObject* watched, QEvent* event) {
         case Qt::Key_PageDown:
         case Qt::Key_Down:
         case Qt::Key_Left: stepSlice(-1); return true;
+        case Qt::Key_Escape:
+            m_pipeline->pendingPoints.clear();
+            updateMeasurementGeometry();
+            render();
+            return true;
         default: break;
         }
+        break;
+    }
+    default: break;
     }
     return QWidget::eventFilter(watched, event);
 }

@@ -2,17 +2,35 @@
 /// @file SliceView.h
 /// @brief One patient-plane slice of the document's volume (axial, coronal or sagittal), in true
 /// physical proportions and the radiological convention of SliceImage.h, with orientation labels at
-/// the edges and "axial 57/120  z = 12.5 mm" in the corner. Mouse wheel, PageUp/PageDown and the
-/// arrow keys step one voxel along the axis. VTK stays in the .cpp.
+/// the edges, "axial 57/120  z = 12.5 mm" in the corner, the linked crosshair, a probe (value and
+/// LPS mm under the cursor), isosurface contours and measurements. VTK stays in the .cpp.
+///
+/// Mouse and keys (Navigate tool): wheel, PageUp/PageDown and arrows step one voxel along the axis;
+/// left click or shift-move sets the crosshair; left drag changes window/level; ctrl-wheel or
+/// right drag zooms; middle drag pans; double click asks for the view to be maximised. The
+/// Distance and Angle tools place 2 or 3 points with left clicks.
 
 #include <QImage>
+#include <QPointF>
 #include <QWidget>
 
+#include <array>
 #include <memory>
+#include <optional>
+#include <vector>
 
+#include "../core/ViewerState.h"
 #include "isolab/volume/SliceImage.h"
 
 namespace isolab::app {
+
+enum class SliceTool { Navigate, Distance, Angle };
+
+/// An isosurface contour to draw: the level and the line colour (RGB in [0, 1]).
+struct ContourSpec {
+    double level = 0;
+    std::array<double, 3> colour{1, 1, 0};
+};
 
 class SliceView : public QWidget {
     Q_OBJECT
@@ -23,8 +41,10 @@ public:
     volume::SliceAxis axis() const { return m_axis; }
 
     /// Shows a volume (copied: voxels are shared) at its centre slice; nullptr clears the view.
-    void setVolume(const volume::Volume* volume, double window, double level);
+    /// intensitySpan (max − min of the data) scales window/level drags; 0: four windows.
+    void setVolume(const volume::Volume* volume, double window, double level, double intensitySpan = 0);
     void setWindowLevel(double window, double level);
+    WindowLevel windowLevel() const;
 
     int sliceIndex() const;
     int sliceCount() const;
@@ -32,6 +52,37 @@ public:
     void stepSlice(int delta);
     /// The corner caption as shown ("axial 57/120  z = 12.5 mm"), empty without a volume.
     QString caption() const;
+    /// The slice as resampled (null without a volume).
+    const volume::SliceImage* slice() const;
+
+    /// Moves to the slice through p (LPS mm) and draws the crosshair lines through it.
+    void setCrosshair(const Vec3d& p);
+    Vec3d crosshair() const;
+    void setContours(std::vector<ContourSpec> contours);
+    /// Number of contour polylines drawn on the current slice.
+    int contourPolylineCount() const;
+    void setMeasurements(const std::vector<Measurement>& measurements);
+    /// Measurements drawn on the current slice (those with every point within half a slice step).
+    int visibleMeasurementCount() const;
+    void setTool(SliceTool tool);
+    SliceTool tool() const;
+
+    /// Zoom factor relative to "fit" (1) and pan of the view centre, mm on the screen.
+    double zoom() const;
+    void setZoom(double zoom);
+    QPointF panMm() const;
+    void setPanMm(const QPointF& pan);
+    /// Fit the slice to the view again (zoom 1, no pan).
+    void resetView();
+
+    /// LPS mm of a point of renderWidget() (widget pixels) on the slice plane; nullopt without a slice.
+    std::optional<Vec3d> patientAtWidget(const QPointF& position) const;
+    /// Widget pixel position of an LPS point projected on the slice plane.
+    QPointF widgetAtPatient(const Vec3d& p) const;
+    /// The probe line as shown ("L 12.3  P −4.0  S 20.5 mm   value 40 HU"), empty before any probe.
+    QString probeText() const;
+    /// Whether values are HU (CT): the probe says "HU".
+    void setUnitsHu(bool hu);
 
     /// Renders now and returns the view's pixels (the OpenGL framebuffer, not QWidget::grab).
     QImage grabImage();
@@ -41,6 +92,16 @@ public:
 
 signals:
     void sliceChanged(int index);
+    void crosshairRequested(const isolab::geom::Vec3d& p);
+    void probed(const QString& text);
+    /// During a left drag: the window/level to show now.
+    void windowLevelDragged(const isolab::app::WindowLevel& wl);
+    /// At the end of a left drag: from start to end (one undo step).
+    void windowLevelDragFinished(const isolab::app::WindowLevel& start, const isolab::app::WindowLevel& end);
+    void maximiseRequested();
+    void measurementCompleted(const isolab::app::Measurement& m);
+    /// Any mouse press: this view becomes the current one.
+    void activated();
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
@@ -48,6 +109,14 @@ protected:
 private:
     void updateSlice();
     void fitCamera();
+    void updateOverlays();
+    void updateCrosshairLines();
+    void updateContours();
+    void updateMeasurementGeometry();
+    void probeAt(const QPointF& position);
+    bool handleMouse(QEvent* event);
+    /// World (screen mm, y up) of a slice pixel (x right, y down) and back.
+    std::array<double, 2> worldOfPixel(double x, double y) const;
 
     struct Pipeline;
     volume::SliceAxis m_axis;

@@ -2,8 +2,11 @@
 
 #include <QVBoxLayout>
 
+#include <algorithm>
+
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkActor.h>
+#include <vtkPolyData.h>
 #include <vtkAnnotatedCubeActor.h>
 #include <vtkAxesActor.h>
 #include <vtkCaptionActor2D.h>
@@ -17,6 +20,9 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkTextProperty.h>
+#include <vtkSmartPointer.h>
+
+#include <map>
 
 #include "../vtk/VtkAdaptors.h"
 
@@ -32,7 +38,27 @@ struct SurfaceView::Pipeline {
     vtkNew<vtkAxesActor> axes;
     vtkNew<vtkPropAssembly> orientation;
     vtkNew<vtkOrientationMarkerWidget> marker;
+    struct Layer {
+        vtkSmartPointer<vtkActor> actor;
+        const geom::TriangleMesh* mesh = nullptr;
+        std::shared_ptr<const geom::TriangleMesh> keep;
+    };
+    std::map<int, Layer> layers;
+    bool cameraLocked = false;
 };
+
+namespace {
+
+void styleSurface(vtkActor* actor) {
+    auto* property = actor->GetProperty();
+    property->SetInterpolationToPhong();
+    property->SetAmbient(0.1);
+    property->SetDiffuse(0.8);
+    property->SetSpecular(0.35);
+    property->SetSpecularPower(30);
+}
+
+}  // namespace
 
 SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), m_pipeline(std::make_unique<Pipeline>()) {
     auto& p = *m_pipeline;
@@ -121,15 +147,99 @@ void SurfaceView::setSurface(const geom::TriangleMesh* mesh) {
     }
     p.mapper->SetInputData(polyDataFromMesh(*mesh));
     p.actor->VisibilityOn();
-    if (!hadSurface) resetCamera();
+    if (!hadSurface && !p.cameraLocked) resetCamera();
+    render();
+}
+
+void SurfaceView::setSurfaces(const std::vector<SurfaceLayer>& layers) {
+    auto& p = *m_pipeline;
+    const bool hadSurface = visibleSurfaceCount() > 0;
+    p.actor->VisibilityOff();
+    std::map<int, Pipeline::Layer> next;
+    for (const auto& layer : layers) {
+        auto it = p.layers.find(layer.id);
+        Pipeline::Layer entry;
+        if (it != p.layers.end()) {
+            entry = it->second;
+            p.layers.erase(it);
+        } else {
+            entry.actor = vtkSmartPointer<vtkActor>::New();
+            auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+            mapper->ScalarVisibilityOff();
+            entry.actor->SetMapper(mapper);
+            styleSurface(entry.actor);
+            p.renderer->AddActor(entry.actor);
+        }
+        if (entry.mesh != layer.mesh.get()) {
+            entry.mesh = layer.mesh.get();
+            entry.keep = layer.mesh;
+            if (layer.mesh) entry.actor->GetMapper()->SetInputDataObject(polyDataFromMesh(*layer.mesh));
+        }
+        auto* property = entry.actor->GetProperty();
+        property->SetColor(layer.colour[0], layer.colour[1], layer.colour[2]);
+        property->SetOpacity(layer.opacity);
+        entry.actor->SetVisibility(layer.visible && layer.mesh && !layer.mesh->triangles.empty());
+        next[layer.id] = entry;
+    }
+    for (auto& [id, old] : p.layers) p.renderer->RemoveActor(old.actor);
+    p.layers = std::move(next);
+    if (!hadSurface && visibleSurfaceCount() > 0 && !p.cameraLocked) resetCamera();
+    render();
+}
+
+int SurfaceView::visibleSurfaceCount() const {
+    int n = m_pipeline->actor->GetVisibility() ? 1 : 0;
+    for (const auto& [id, layer] : m_pipeline->layers) n += layer.actor->GetVisibility() ? 1 : 0;
+    return n;
+}
+
+CameraState SurfaceView::camera() const {
+    auto* camera = m_pipeline->renderer->GetActiveCamera();
+    CameraState c;
+    double v[3];
+    camera->GetPosition(v);
+    c.position = {v[0], v[1], v[2]};
+    camera->GetFocalPoint(v);
+    c.focalPoint = {v[0], v[1], v[2]};
+    camera->GetViewUp(v);
+    c.viewUp = {v[0], v[1], v[2]};
+    c.viewAngleDegrees = camera->GetViewAngle();
+    c.parallelScale = camera->GetParallelScale();
+    c.valid = true;
+    return c;
+}
+
+void SurfaceView::setCamera(const CameraState& c) {
+    if (!c.valid) return;
+    auto& p = *m_pipeline;
+    auto* camera = p.renderer->GetActiveCamera();
+    camera->SetPosition(c.position.x, c.position.y, c.position.z);
+    camera->SetFocalPoint(c.focalPoint.x, c.focalPoint.y, c.focalPoint.z);
+    camera->SetViewUp(c.viewUp.x, c.viewUp.y, c.viewUp.z);
+    camera->SetViewAngle(c.viewAngleDegrees);
+    camera->SetParallelScale(c.parallelScale);
+    p.renderer->ResetCameraClippingRange();
+    p.cameraLocked = true;
     render();
 }
 
 void SurfaceView::resetCamera() {
     auto& p = *m_pipeline;
+    p.cameraLocked = false;
     auto* camera = p.renderer->GetActiveCamera();
     double bounds[6] = {-1, 1, -1, 1, -1, 1};
     if (p.actor->GetVisibility()) p.actor->GetBounds(bounds);
+    bool first = !p.actor->GetVisibility();
+    for (const auto& [id, layer] : p.layers) {
+        if (!layer.actor->GetVisibility()) continue;
+        double b[6];
+        layer.actor->GetBounds(b);
+        for (int i = 0; i < 3; ++i) {
+            bounds[2 * i] = first ? b[2 * i] : std::min(bounds[2 * i], b[2 * i]);
+            bounds[2 * i + 1] = first ? b[2 * i + 1] : std::max(bounds[2 * i + 1], b[2 * i + 1]);
+        }
+        first = false;
+    }
     const double centre[3] = {0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5])};
     // From the front: the camera is anterior (-P, i.e. -y in LPS) of the centre, superior (+z) up.
     camera->SetFocalPoint(centre);

@@ -8,6 +8,9 @@
 
 #include <memory>
 
+#include <vector>
+
+#include "../core/ViewerState.h"
 #include "isolab/geom/TriangleMesh.h"
 
 namespace isolab::app {
@@ -20,8 +23,16 @@ public:
 
     /// Shows a mesh (copied into VTK); nullptr or an empty mesh clears the view.
     void setSurface(const geom::TriangleMesh* mesh);
+    /// Shows the layers (each its colour and opacity; hidden ones and those without a mesh are not
+    /// drawn). A layer whose mesh pointer is unchanged is not copied again. The camera is reset when
+    /// the first surface appears, unless setCamera() was called since the last reset.
+    void setSurfaces(const std::vector<SurfaceLayer>& layers);
     /// Anterior view (camera on the -P side looking towards +P), S up, the surface filling the view.
     void resetCamera();
+    CameraState camera() const;
+    void setCamera(const CameraState& camera);
+    /// Number of surfaces drawn.
+    int visibleSurfaceCount() const;
 
     QImage grabImage();
     QWidget* renderWidget() const;

@@ -1,6 +1,7 @@
 #include "VtkAdaptors.h"
 
 #include <vtkCellArray.h>
+#include <vtkDataArray.h>
 #include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkPointData.h>
@@ -71,6 +72,48 @@ vtkSmartPointer<vtkImageData> imageDataFromSlice(const volume::SliceImage& slice
                     slice.values.data() + static_cast<std::size_t>(y) * width, rowBytes);
     image->GetPointData()->SetScalars(scalars);
     return image;
+}
+
+vtkSmartPointer<vtkPolyData> polyDataFromPolylines(const std::vector<std::vector<std::array<double, 3>>>& polylines) {
+    auto polyData = vtkSmartPointer<vtkPolyData>::New();
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    for (const auto& line : polylines) {
+        if (line.size() < 2) continue;
+        lines->InsertNextCell(static_cast<vtkIdType>(line.size()));
+        for (const auto& p : line) lines->InsertCellPoint(points->InsertNextPoint(p[0], p[1], p[2]));
+    }
+    polyData->SetPoints(points);
+    polyData->SetLines(lines);
+    return polyData;
+}
+
+geom::TriangleMesh meshFromPolyData(vtkPolyData* polyData) {
+    geom::TriangleMesh mesh;
+    if (!polyData || !polyData->GetPoints()) return mesh;
+    const vtkIdType n = polyData->GetNumberOfPoints();
+    mesh.positions.resize(static_cast<std::size_t>(n));
+    for (vtkIdType i = 0; i < n; ++i) {
+        double p[3];
+        polyData->GetPoint(i, p);
+        mesh.positions[static_cast<std::size_t>(i)] = {float(p[0]), float(p[1]), float(p[2])};
+    }
+    if (auto* normals = polyData->GetPointData()->GetNormals(); normals && normals->GetNumberOfTuples() == n) {
+        mesh.normals.resize(static_cast<std::size_t>(n));
+        for (vtkIdType i = 0; i < n; ++i) {
+            double v[3];
+            normals->GetTuple(i, v);
+            mesh.normals[static_cast<std::size_t>(i)] = {float(v[0]), float(v[1]), float(v[2])};
+        }
+    }
+    auto* polys = polyData->GetPolys();
+    if (!polys) return mesh;
+    vtkIdType count = 0;
+    const vtkIdType* ids = nullptr;
+    for (polys->InitTraversal(); polys->GetNextCell(count, ids);)
+        for (vtkIdType c = 2; c < count; ++c)
+            mesh.triangles.push_back({static_cast<uint32_t>(ids[0]), static_cast<uint32_t>(ids[c - 1]), static_cast<uint32_t>(ids[c])});
+    return mesh;
 }
 
 }  // namespace isolab::app

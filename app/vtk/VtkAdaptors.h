@@ -7,6 +7,9 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
+#include <array>
+#include <vector>
+
 #include "isolab/geom/TriangleMesh.h"
 #include "isolab/volume/SliceImage.h"
 
@@ -19,5 +22,13 @@ vtkSmartPointer<vtkPolyData> polyDataFromMesh(const geom::TriangleMesh& mesh);
 /// origin (0, 0, 0) at the centre of the bottom-left pixel. Row 0 of the SliceImage (the top of the
 /// screen) becomes the highest y. One float component, NaN kept (outside the volume).
 vtkSmartPointer<vtkImageData> imageDataFromSlice(const volume::SliceImage& slice);
+
+/// Polylines (each a list of 3-D points) as vtkPolyData lines; polylines with fewer than 2 points
+/// are skipped.
+vtkSmartPointer<vtkPolyData> polyDataFromPolylines(const std::vector<std::vector<std::array<double, 3>>>& polylines);
+
+/// A vtkPolyData's triangles back as a TriangleMesh (points as float LPS mm; polygons with more than
+/// three corners are fanned; normals copied when present). For VTK filter output (smoothing, decimation).
+geom::TriangleMesh meshFromPolyData(vtkPolyData* polyData);
 
 }  // namespace isolab::app

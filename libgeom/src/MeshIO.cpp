@@ -170,6 +170,31 @@ void writeObj(const TriangleMesh& mesh, ChunkWriter& out) {
     }
 }
 
+void writeOff(const TriangleMesh& mesh, ChunkWriter& out) {
+    // ASCII OFF (Geomview): header, counts "V F E", positions, faces "3 a b c" (0-based).
+    out.text("OFF\n# written by Isolab (LPS mm)\n");
+    out.text(std::to_string(mesh.positions.size()) + " " + std::to_string(mesh.triangles.size()) + " 0\n");
+    for (const auto& v : mesh.positions) {
+        char* p = out.reserve(128);
+        for (int k = 0; k < 3; ++k) {
+            if (k) *p++ = ' ';
+            p = appendFloat(p, v[static_cast<std::size_t>(k)]);
+        }
+        *p++ = '\n';
+        out.advance(p);
+    }
+    for (const auto& t : mesh.triangles) {
+        char* p = out.reserve(96);
+        *p++ = '3';
+        for (std::uint32_t v : t) {
+            *p++ = ' ';
+            p = appendIndex(p, v);
+        }
+        *p++ = '\n';
+        out.advance(p);
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Reading
 
@@ -776,6 +801,66 @@ Result<TriangleMesh> readObj(const std::vector<char>& data, const std::string& w
     return result;
 }
 
+// --- OFF ---
+
+Result<TriangleMesh> readOff(const std::vector<char>& data, const std::string& where) {
+    using R = Result<TriangleMesh>;
+    const char* p = data.data();
+    const char* end = p + data.size();
+    std::size_t lineNumber = 0;
+    // The next non-empty, non-comment line's tokens.
+    const auto nextLine = [&](Tokens& out) {
+        while (p < end) {
+            const char* lineEnd = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+            if (!lineEnd) lineEnd = end;
+            ++lineNumber;
+            const char* hash = static_cast<const char*>(std::memchr(p, '#', static_cast<std::size_t>(lineEnd - p)));
+            out = Tokens(p, hash ? hash : lineEnd);
+            p = lineEnd + 1;
+            Tokens probe = out;
+            if (!probe.next().empty()) return true;
+        }
+        return false;
+    };
+    const auto fail = [&](const std::string& what) { return R::failure("OFF line " + std::to_string(lineNumber) + ": " + what, where); };
+    Tokens tokens(p, p);
+    if (!nextLine(tokens)) return R::failure("empty OFF file", where);
+    std::string_view first = tokens.next();
+    if (first != "OFF") return fail("not an OFF file (expected the keyword OFF, got '" + std::string(first) + "')");
+    std::string_view countToken = tokens.next();  // counts may follow on the same line
+    if (countToken.empty()) {
+        if (!nextLine(tokens)) return fail("missing vertex and face counts");
+        countToken = tokens.next();
+    }
+    std::uint64_t vertexCount = 0, faceCount = 0;
+    if (!parseNumber(countToken, vertexCount) || !parseNumber(tokens.next(), faceCount)) return fail("bad vertex or face count");
+    // Each vertex and face needs at least a few bytes: reject counts the file cannot hold.
+    if (vertexCount > data.size() / 2 || faceCount > data.size() / 2 || vertexCount > 0xffffffffull)
+        return fail("counts " + std::to_string(vertexCount) + " vertices, " + std::to_string(faceCount) + " faces exceed the file size");
+    TriangleMesh mesh;
+    mesh.positions.resize(vertexCount);
+    for (auto& v : mesh.positions) {
+        if (!nextLine(tokens)) return fail("file ends before vertex " + std::to_string(&v - mesh.positions.data()));
+        for (float& c : v)
+            if (!parseNumber(tokens.next(), c) || !std::isfinite(c)) return fail("bad coordinate");
+    }
+    std::vector<std::uint32_t> polygon;
+    for (std::uint64_t f = 0; f < faceCount; ++f) {
+        if (!nextLine(tokens)) return fail("file ends before face " + std::to_string(f));
+        std::uint64_t n = 0;
+        if (!parseNumber(tokens.next(), n) || n < 3 || n > vertexCount) return fail("bad polygon size");
+        polygon.clear();
+        for (std::uint64_t k = 0; k < n; ++k) {
+            std::uint64_t index = 0;
+            if (!parseNumber(tokens.next(), index)) return fail("bad vertex index");
+            if (index >= vertexCount) return fail("vertex index " + std::to_string(index) + " out of range");
+            polygon.push_back(static_cast<std::uint32_t>(index));
+        }
+        for (std::size_t k = 1; k + 1 < polygon.size(); ++k) mesh.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
+    }
+    return mesh;
+}
+
 }  // namespace
 
 Result<MeshFormat> meshFormatFromPath(const std::filesystem::path& path) {
@@ -783,8 +868,9 @@ Result<MeshFormat> meshFormatFromPath(const std::filesystem::path& path) {
     if (ext == ".ply") return MeshFormat::Ply;
     if (ext == ".stl") return MeshFormat::Stl;
     if (ext == ".obj") return MeshFormat::Obj;
+    if (ext == ".off") return MeshFormat::Off;
     return Result<MeshFormat>::failure(
-        "unknown mesh format '" + ext + "' (expected .ply, .stl or .obj)", path.string());
+        "unknown mesh format '" + ext + "' (expected .ply, .stl, .obj or .off)", path.string());
 }
 
 Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path) {
@@ -808,6 +894,7 @@ Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path, Me
         case MeshFormat::Ply: writePly(mesh, out); break;
         case MeshFormat::Stl: writeStl(mesh, out); break;
         case MeshFormat::Obj: writeObj(mesh, out); break;
+        case MeshFormat::Off: writeOff(mesh, out); break;
     }
     out.flush();
     return file.commit();
@@ -825,13 +912,14 @@ Result<TriangleMesh> readMesh(const std::filesystem::path& path) {
     if (ext == ".ply") return Result<TriangleMesh>::failure("not a PLY file (no 'ply' magic line)", where);
     if (ext == ".stl") return readStl(*data, where);
     if (ext == ".obj") return readObj(*data, where);
+    if (ext == ".off" || head == "OFF\n" || head == "OFF ") return readOff(*data, where);
     if (data->size() >= 84) {
         std::uint32_t count = 0;
         std::memcpy(&count, data->data() + 80, 4);
         if constexpr (!kLittleEndianHost) count = byteSwapped(count);
         if (84 + 50 * std::uint64_t{count} == data->size()) return readBinaryStl(*data, where);
     }
-    return Result<TriangleMesh>::failure("unknown mesh format '" + ext + "' (expected .ply, .stl or .obj)", where);
+    return Result<TriangleMesh>::failure("unknown mesh format '" + ext + "' (expected .ply, .stl, .obj or .off)", where);
 }
 
 }  // namespace isolab::geom

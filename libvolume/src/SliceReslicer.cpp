@@ -50,6 +50,57 @@ void sampleRowAffine(const T* data, const Dims& d, Vec3d start, const Vec3d& ste
     }
 }
 
+/// Rows that run along one voxel axis (a) with the other two coordinates constant (patient planes of
+/// axis-aligned grids): the four voxel lines around the row are blended once into `line` (bilinear
+/// in b, c), then each pixel is a linear interpolation along a.
+template <class T>
+void sampleRowAlongAxis(const T* data, const Dims& d, const Vec3d& start, double stepA, int a, int width, float* out,
+                        std::vector<float>& line) {
+    const double eps = 1e-6;
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    const int64_t stride[3] = {1, d[0], d[0] * d[1]};
+    const double cb = start[b], cc = start[c];
+    const double nb = double(d[static_cast<std::size_t>(b)] - 1), nc = double(d[static_cast<std::size_t>(c)] - 1);
+    if (!(cb >= -eps && cc >= -eps && cb <= nb + eps && cc <= nc + eps)) {
+        std::fill(out, out + width, kNaN);
+        return;
+    }
+    auto cell = [](double coord, int64_t n, int64_t& i0, float& f) {
+        coord = std::clamp(coord, 0.0, double(n - 1));
+        i0 = std::min<int64_t>(static_cast<int64_t>(coord), std::max<int64_t>(n - 2, 0));
+        f = n > 1 ? static_cast<float>(coord - double(i0)) : 0.0f;
+    };
+    int64_t b0, c0;
+    float fb, fc;
+    cell(cb, d[static_cast<std::size_t>(b)], b0, fb);
+    cell(cc, d[static_cast<std::size_t>(c)], c0, fc);
+    const int64_t ob = d[static_cast<std::size_t>(b)] > 1 ? stride[b] : 0, oc = d[static_cast<std::size_t>(c)] > 1 ? stride[c] : 0;
+    const int64_t n = d[static_cast<std::size_t>(a)], sa = stride[a];
+    line.resize(static_cast<std::size_t>(n) + 1);
+    const T* p = data + b0 * stride[b] + c0 * stride[c];
+    const float wb0 = 1 - fb, wc0 = 1 - fc;
+    for (int64_t i = 0; i < n; ++i) {
+        const T* q = p + i * sa;
+        const float v0 = wb0 * float(q[0]) + fb * float(q[ob]);
+        const float v1 = wb0 * float(q[oc]) + fb * float(q[oc + ob]);
+        line[static_cast<std::size_t>(i)] = wc0 * v0 + fc * v1;
+    }
+    line[static_cast<std::size_t>(n)] = line[static_cast<std::size_t>(n - 1)];
+    const double na = double(n - 1);
+    const double s0 = start[a];
+    for (int x = 0; x < width; ++x) {
+        const double ca = s0 + stepA * x;
+        if (!(ca >= -eps && ca <= na + eps)) {
+            out[x] = kNaN;
+            continue;
+        }
+        const double pa = std::clamp(ca, 0.0, na);
+        const auto i = static_cast<std::size_t>(pa);
+        const float f = static_cast<float>(pa - double(i));
+        out[x] = line[i] + f * (line[i + 1] - line[i]);
+    }
+}
+
 int threadCount(int requested, int rows) {
     int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
     n = std::clamp(n, 1, 8);
@@ -88,6 +139,29 @@ void sampleSlice(const Volume& volume, SliceImage& image, int threads) {
         Vec3d step = vx;
         // Rounding noise must not turn a constant-k row into a trilinear one.
         if (std::abs(step.z) < 1e-12) step.z = 0;
+        // Rows along one voxel axis (the patient planes of axis-aligned grids).
+        int alongAxis = -1;
+        for (int a = 0; a < 3; ++a) {
+            const int b = (a + 1) % 3, c = (a + 2) % 3;
+            if (std::abs(step[b]) < 1e-12 && std::abs(step[c]) < 1e-12 && std::abs(vy[a]) < 1e-12) alongAxis = a;
+        }
+        if (alongAxis >= 0) {
+            volume.visit([&](const auto* data) {
+                const int n = threadCount(threads, image.height);
+                std::vector<std::vector<float>> lines(static_cast<std::size_t>(n));
+                std::vector<std::thread> pool;
+                auto band = [&](int t) {
+                    const int y0 = image.height * t / n, y1 = image.height * (t + 1) / n;
+                    for (int y = y0; y < y1; ++y)
+                        sampleRowAlongAxis(data, volume.dims(), v0 + vy * double(y), step[alongAxis], alongAxis, image.width,
+                                           image.values.data() + w * static_cast<std::size_t>(y), lines[static_cast<std::size_t>(t)]);
+                };
+                for (int t = 1; t < n; ++t) pool.emplace_back(band, t);
+                band(0);
+                for (auto& th : pool) th.join();
+            });
+            return;
+        }
         volume.visit([&](const auto* data) {
             forRows(image.height, threads, [&](int y) {
                 Vec3d start = v0 + vy * double(y);

@@ -6,7 +6,7 @@ target_link_libraries(test_app PRIVATE isolab_test_main isolab_app_core isolab_a
   isolab_warnings)
 # The widget tests ([.gui], hidden from discovery) run in a second test_app process under Xvfb.
 vtk_module_autoinit(TARGETS test_app MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType)
-add_dependencies(test_app isolab isolab-synth)
+add_dependencies(test_app isolab isolab-synth isolab-cli)
 
 find_program(ISOLAB_XVFB_RUN xvfb-run)
 if(NOT ISOLAB_XVFB_RUN)
@@ -16,6 +16,7 @@ endif()
 target_compile_definitions(test_app PRIVATE
   ISOLAB_APP="$<TARGET_FILE:isolab>"
   ISOLAB_SYNTH="$<TARGET_FILE:isolab-synth>"
+  ISOLAB_CLI="$<TARGET_FILE:isolab-cli>"
   ISOLAB_XVFB_RUN="${ISOLAB_XVFB_RUN}"
   ISOLAB_TEST_APP="$<TARGET_FILE:test_app>")
 

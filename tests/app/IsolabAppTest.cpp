@@ -60,7 +60,8 @@ bool haveXvfb() { return std::string(ISOLAB_XVFB_RUN).size() > 0; }
 /// The X authority file lives in the test's folder: xvfb-run's own temporary folder clean-up can
 /// fail and would replace isolab's exit status by 5.
 RunResult runIsolabOnXvfb(const std::string& args, const test::TempDir& dir) {
-    return runCommand(std::string(ISOLAB_XVFB_RUN) + " -a -f " + quoted((dir / "Xauthority").string()) + " -s " +
+    // Settings (window/level per dataset, recent files) in the test's folder, not the user's.
+    return runCommand("env XDG_CONFIG_HOME=" + quoted((dir / "config").string()) + " " + std::string(ISOLAB_XVFB_RUN) + " -a -f " + quoted((dir / "Xauthority").string()) + " -s " +
                           quoted("-screen 0 1600x1200x24") + " " + quoted(ISOLAB_APP) + " " + args,
                       dir);
 }
@@ -90,9 +91,21 @@ struct Component {
 std::vector<Component> brightComponents(const QImage& image, const QRect& rect, int threshold) {
     const int w = rect.width(), h = rect.height();
     std::vector<char> bright(static_cast<std::size_t>(w) * h, 0);
+    // The slice image is grey; coloured pixels are overlays (crosshair, contours, labels) drawn over
+    // it: a thin line counts as what lies on both sides of it, so it neither splits nor joins regions.
+    auto isGrey = [&](int x, int y) {
+        const QRgb c = image.pixel(rect.x() + x, rect.y() + y);
+        return std::max({qRed(c), qGreen(c), qBlue(c)}) - std::min({qRed(c), qGreen(c), qBlue(c)}) < 24;
+    };
+    auto greyBright = [&](int x, int y) {
+        if (x < 0 || y < 0 || x >= w || y >= h || !isGrey(x, y)) return false;
+        return qGray(image.pixel(rect.x() + x, rect.y() + y)) > threshold;
+    };
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
-            bright[static_cast<std::size_t>(y) * w + x] = qGray(image.pixel(rect.x() + x, rect.y() + y)) > threshold;
+            bright[static_cast<std::size_t>(y) * w + x] =
+                isGrey(x, y) ? greyBright(x, y)
+                             : ((greyBright(x - 3, y) && greyBright(x + 3, y)) || (greyBright(x, y - 3) && greyBright(x, y + 3)));
     std::vector<Component> components;
     std::vector<int> stack;
     for (int start = 0; start < w * h; ++start) {

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "GuiTestSupport.h"
 #include "TestSupport.h"
 #include "views/SliceView.h"
 
@@ -22,17 +23,7 @@ using namespace isolab;
 
 namespace {
 
-QApplication& guiApplication() {
-    static int argc = 1;
-    static char name[] = "test_app";
-    static char* argv[] = {name, nullptr};
-    // Never destroyed: tearing Qt down among the static destructors after VTK's crashes.
-    static QApplication* app = [] {
-        QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-        return new QApplication(argc, argv);
-    }();
-    return *app;
-}
+using test::guiApplication;
 
 void wheel(QWidget* widget, int delta) {
     const QPointF pos(widget->width() / 2.0, widget->height() / 2.0);

@@ -2,9 +2,12 @@
 /// @file Matrix4.h
 /// @brief 4×4 homogeneous matrix (row-major, m(r, c)), the storage behind Transform.
 
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 namespace isolab::geom {
 

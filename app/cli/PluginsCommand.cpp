@@ -1,0 +1,223 @@
+// `isolab-cli plugins` and the plugin verbs: each algorithm's parameter table becomes a verb's
+// options (its positionals first), so `isolab-cli VERB --param value` runs exactly what the panel
+// runs. Exit status as everywhere: 2 for a bad parameter, 3 when the run fails on its input.
+#include "PluginsCommand.h"
+
+#include <algorithm>
+#include <cctype>
+#include <iostream>
+#include <sstream>
+
+#include "Commands.h"
+#include "isolab/plugin/Json.h"
+#include "isolab/plugin/PluginHost.h"
+#include "isolab/plugin/SceneFile.h"
+
+namespace isolab::cli {
+
+using nlohmann::json;
+using namespace isolab::plugin;
+
+namespace {
+
+PluginHost& host() { return sharedPluginHost(); }
+
+std::string valueName(const ParameterSpec& spec) {
+    switch (spec.type) {
+        case ParameterType::Bool: return "";
+        case ParameterType::Int: return "N";
+        case ParameterType::Double: return "X";
+        case ParameterType::String: return "TEXT";
+        case ParameterType::Enum: {
+            std::string s;
+            for (const auto& c : spec.choices) s += (s.empty() ? "" : "|") + c;
+            return s;
+        }
+        case ParameterType::Path: return spec.pathRole == PathRole::Folder ? "DIR" : "PATH";
+        case ParameterType::Vector3: return "X,Y,Z";
+        case ParameterType::DoubleList: return "X,...";
+        case ParameterType::NodeRef: return "NODE";
+    }
+    return "VALUE";
+}
+
+std::string optionHelp(const ParameterSpec& spec) {
+    std::string help = spec.help;
+    auto add = [&](const std::string& s) {
+        if (!s.empty()) help += (help.empty() ? "" : "; ") + s;
+    };
+    if (spec.type != ParameterType::Enum) add(describeConstraints(spec));
+    if (!spec.units.empty()) add("in " + spec.units);
+    if (spec.defaultValue && spec.type != ParameterType::Bool) add("default " + formatValue(*spec.defaultValue));
+    return help;
+}
+
+bool isFlagWithDefaultTrue(const ParameterSpec& spec) {
+    return spec.type == ParameterType::Bool && spec.defaultValue && std::get<bool>(*spec.defaultValue);
+}
+
+/// A bool defaulting to false is a flag (--name); one defaulting to true is turned off with --no-name.
+VerbSpec verbSpecFor(const Algorithm& algorithm) {
+    const AlgorithmInfo info = algorithm.info();
+    const auto parameters = algorithm.parameters();
+    VerbSpec spec;
+    spec.name = info.verb;
+    spec.summary = info.summary + " [plugin " + host().registry().ownerOf("algorithm", info.id) + ": " + info.id + "]";
+    for (const auto& p : info.positionals) {
+        const ParameterSpec* param = findParameter(parameters, p);
+        std::string name = param ? param->name : p;
+        for (auto& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+        spec.positionals.push_back(name);
+    }
+    for (const auto& p : parameters) {
+        if (std::find(info.positionals.begin(), info.positionals.end(), p.name) != info.positionals.end()) continue;
+        if (p.type == ParameterType::Bool) {
+            if (isFlagWithDefaultTrue(p)) spec.options.push_back({"no-" + p.name, 0, false, "", p.help + " (turns it off)"});
+            else spec.options.push_back({p.name, p.shortName, false, "", p.help});
+            continue;
+        }
+        spec.options.push_back({p.name, p.shortName, true, valueName(p), optionHelp(p), p.required()});
+    }
+    spec.options.push_back({"scene", 0, true, "SCENE.json",
+                            "the document: node references resolve in it, and a change the algorithm makes is saved to it"});
+    std::ostringstream details;
+    if (!info.positionals.empty()) {
+        details << "Arguments:\n";
+        for (const auto& p : info.positionals)
+            if (const ParameterSpec* param = findParameter(parameters, p)) details << "  " << p << ": " << optionHelp(*param) << "\n";
+        details << "\n";
+    }
+    details << info.details << (info.details.empty() ? "" : "\n") << "Prints the run's report as JSON; warnings go to stderr.";
+    spec.details = details.str();
+    return spec;
+}
+
+int runAlgorithmVerb(const Algorithm& algorithm, const ParsedArgs& args) {
+    const AlgorithmInfo info = algorithm.info();
+    const auto parameters = algorithm.parameters();
+    ParameterValues given;
+    auto parse = [&](const ParameterSpec& spec, const std::string& text) {
+        auto value = parseParameterValue(spec, text);
+        if (!value) throw UsageError{value.errorText()};
+        given.set(spec.name, std::move(*value));
+    };
+    for (std::size_t i = 0; i < info.positionals.size(); ++i)
+        if (const ParameterSpec* spec = findParameter(parameters, info.positionals[i])) parse(*spec, args.positionals.at(i));
+    for (const auto& p : parameters) {
+        if (p.type == ParameterType::Bool) {
+            if (isFlagWithDefaultTrue(p)) {
+                if (args.has("no-" + p.name)) given.set(p.name, false);
+            } else if (args.has(p.name)) {
+                given.set(p.name, true);
+            }
+        } else if (auto text = args.get(p.name)) {
+            parse(p, *text);
+        }
+    }
+    auto validated = validateParameters(parameters, given, info.id);
+    if (!validated) {
+        for (const auto& d : validated.diagnostics()) fail(d.text());
+        std::cerr << "run 'isolab-cli " << info.verb << " --help' for usage\n";
+        return ExitUsage;
+    }
+
+    std::optional<Scene> scene;
+    if (auto scenePath = args.get("scene")) {
+        auto loaded = loadScene(*scenePath, &host().registry().nodeTypes());
+        if (!loaded) {
+            fail(loaded.errorText());
+            return ExitInvalidInput;
+        }
+        for (const auto& d : loaded.diagnostics()) fail("warning: " + d.text());
+        scene = std::move(*loaded);
+        scene->setNodeTypes(&host().registry().nodeTypes());
+    }
+    Context::ProgressFn progress;
+    if (auto terminal = terminalProgress())
+        progress = [terminal](double f, std::string_view stage) { return terminal(f, stage.empty() ? "running" : std::string(stage).c_str()); };
+    Context context(progress, scene ? &*scene : nullptr, &host().registry());
+    auto result = runAlgorithm(algorithm, *validated, context);
+    for (const auto& d : result.diagnostics())
+        if (d.severity == Severity::Warning) fail("warning: " + d.text());
+    if (!result) {
+        for (const auto& d : result.diagnostics())
+            if (d.severity == Severity::Error) fail(d.text());
+        return ExitInvalidInput;
+    }
+    json out = reportToJson(result->report);
+    out["scene_changed"] = false;
+    if (result->command && scene) {
+        UndoStack undo(*scene);
+        if (auto ok = undo.push(std::move(result->command)); !ok) {
+            fail(*args.get("scene") + ": " + ok.errorText());
+            return ExitInvalidInput;
+        }
+        if (auto ok = saveScene(*scene, *args.get("scene")); !ok) {
+            fail(ok.errorText());
+            return ExitInvalidInput;
+        }
+        out["scene_changed"] = true;
+    }
+    std::cout << out.dump(2) << std::endl;
+    return ExitOk;
+}
+
+int runPlugins(const ParsedArgs&) {
+    std::cout << pluginReportJson(host()).dump(2) << std::endl;
+    return ExitOk;
+}
+
+const VerbRegistration pluginsVerb{
+    {{"plugins", "Lists the loaded plugins (name, version, API version, verbs, algorithms) and those skipped, as JSON.",
+      {}, {},
+      "JSON keys: api_version, search_path, builtin {node_types, importers, exporters},\n"
+      "plugins [{name, version, api_version, path, description, verbs, algorithms [{id, verb, parameters}], node_types,\n"
+      "importers, exporters}], failed [{path, name, reason}].\n"
+      "Plugins are searched in $ISOLAB_PLUGIN_PATH (colon-separated), ~/.local/share/isolab/plugins and\n"
+      "<install prefix>/lib/isolab/plugins."},
+     &runPlugins}};
+
+}  // namespace
+
+void loadPlugins() {
+    static bool loaded = false;
+    if (loaded) return;
+    loaded = true;
+    std::vector<std::string> builtIn{"help", "plugins"};
+    for (const auto& v : verbs()) builtIn.push_back(v.spec.name);
+    host().registry().reserveVerbs(builtIn);
+    host().loadDefaultPlugins();
+}
+
+std::vector<VerbSpec> pluginVerbSpecs() {
+    std::vector<VerbSpec> out;
+    for (const Algorithm* a : host().registry().algorithms()) out.push_back(verbSpecFor(*a));
+    return out;
+}
+
+std::optional<int> runPluginVerb(const std::vector<std::string>& args) {
+    if (args.empty()) return std::nullopt;
+    const Algorithm* algorithm = host().registry().algorithmForVerb(args[0]);
+    if (!algorithm) return std::nullopt;
+    const VerbSpec spec = verbSpecFor(*algorithm);
+    std::string error;
+    auto parsed = parseArgs(spec, {args.begin() + 1, args.end()}, error);
+    if (!parsed) {
+        fail(error);
+        std::cerr << "run 'isolab-cli " << spec.name << " --help' for usage\n";
+        return ExitUsage;
+    }
+    if (parsed->help) {
+        std::cout << verbHelp(spec);
+        return ExitOk;
+    }
+    try {
+        return runAlgorithmVerb(*algorithm, *parsed);
+    } catch (const UsageError& e) {
+        fail(e.message);
+        std::cerr << "run 'isolab-cli " << spec.name << " --help' for usage\n";
+        return ExitUsage;
+    }
+}
+
+}  // namespace isolab::cli

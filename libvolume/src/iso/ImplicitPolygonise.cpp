@@ -1,0 +1,397 @@
+// Implicit fields to meshes: dense sampling + marching cubes, or a sparse narrow band in OpenVDB;
+// a volume's isosurface as a signed distance field (MC mesh -> OpenVDB level set).
+#include "isolab/volume/ImplicitPolygonise.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/MeshToVolume.h>
+#include <openvdb/tools/VolumeToMesh.h>
+
+#include "isolab/geom/MeshMetrics.h"
+#include "isolab/volume/MarchingCubes.h"
+
+namespace isolab::volume {
+namespace {
+
+using geom::Bounds;
+using geom::ImplicitField;
+using geom::TriangleMesh;
+
+constexpr int kPadVoxels = 2;
+constexpr int kBlock = 8;  // OpenVDB leaf size (FloatTree::LeafNodeType::DIM)
+
+void initialiseOpenVdb() {
+    static std::once_flag once;
+    std::call_once(once, [] { openvdb::initialize(); });
+}
+
+int threadCount(int requested, int64_t work) {
+    const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int t = requested > 0 ? requested : hw;
+    return static_cast<int>(std::clamp<int64_t>(work, 1, t));
+}
+
+/// Calls f(begin, end) on contiguous ranges of [0, n) from `threads` threads.
+template <class F>
+void parallelRanges(int64_t n, int threads, F&& f) {
+    const int t = threadCount(threads, n);
+    if (t <= 1) {
+        f(int64_t{0}, n);
+        return;
+    }
+    std::vector<std::thread> pool;
+    for (int i = 1; i < t; ++i) pool.emplace_back([&, i] { f(n * i / t, n * (i + 1) / t); });
+    f(int64_t{0}, n / t);
+    for (auto& th : pool) th.join();
+}
+
+/// Integer voxel index range [lo, hi] per axis of a grid with voxel centres at index * h.
+struct IndexBox {
+    std::array<int64_t, 3> lo{}, hi{};
+    int64_t dim(int a) const { return hi[static_cast<std::size_t>(a)] - lo[static_cast<std::size_t>(a)] + 1; }
+};
+
+Result<IndexBox> indexBox(const Bounds& b, double h, int pad) {
+    IndexBox box;
+    for (int a = 0; a < 3; ++a) {
+        const double lo = std::floor(b.min[a] / h) - pad, hi = std::ceil(b.max[a] / h) + pad;
+        if (!std::isfinite(lo) || !std::isfinite(hi) || hi - lo > 1e7)
+            return Result<IndexBox>::failure("the field's bounds are too large for the resolution");
+        box.lo[static_cast<std::size_t>(a)] = static_cast<int64_t>(lo);
+        box.hi[static_cast<std::size_t>(a)] = static_cast<int64_t>(hi);
+    }
+    return box;
+}
+
+/// Outward unit normal from the field gradient (central differences, step h/2): the field
+/// decreases outwards.
+std::array<float, 3> fieldNormal(const ImplicitField& field, const geom::Vec3d& p, double h) {
+    const double e = 0.5 * h;
+    const geom::Vec3d g{field.value(p + geom::Vec3d{e, 0, 0}) - field.value(p - geom::Vec3d{e, 0, 0}),
+                        field.value(p + geom::Vec3d{0, e, 0}) - field.value(p - geom::Vec3d{0, e, 0}),
+                        field.value(p + geom::Vec3d{0, 0, e}) - field.value(p - geom::Vec3d{0, 0, e})};
+    const geom::Vec3d n = geom::normalized(-g);
+    return {float(n.x), float(n.y), float(n.z)};
+}
+
+Result<TriangleMesh> polygoniseDense(const ImplicitField& field, const Bounds& bounds, const PolygoniseOptions& options,
+                                     PolygoniseStats* stats) {
+    auto sampled = sampleImplicitField(field, bounds, options.resolutionMm, kPadVoxels, options.threads, options.budget);
+    if (!sampled) return Result<TriangleMesh>::failureFrom(sampled);
+    if (stats) {
+        stats->gridDims = sampled->dims();
+        stats->samples = sampled->voxelCount();
+    }
+    const auto range = sampled->range();
+    if (!(range[1] >= field.level()))
+        return Result<TriangleMesh>::failure("the field never reaches the level on the grid: the surface is empty (finer --resolution?)");
+    IsoOptions iso;
+    iso.level = field.level();
+    iso.threads = options.threads;
+    iso.normals = options.normals;
+    iso.budget = options.budget;
+    return marchingCubes(*sampled, iso);
+}
+
+Result<TriangleMesh> polygoniseNarrowBand(const ImplicitField& field, const Bounds& bounds, const PolygoniseOptions& options,
+                                          PolygoniseStats* stats) {
+    using R = Result<TriangleMesh>;
+    using openvdb::Coord;
+    using openvdb::FloatGrid;
+    using Leaf = FloatGrid::TreeType::LeafNodeType;
+    static_assert(Leaf::DIM == kBlock);
+    initialiseOpenVdb();
+
+    const double h = options.resolutionMm;
+    const double level = field.level();
+    auto box = indexBox(bounds, h, kPadVoxels);
+    if (!box) return R::failureFrom(box);
+    // Blocks b cover voxels [8b, 8b + 8); coarse nodes sit at their corners, voxel index 8b.
+    std::array<int64_t, 3> b0{}, nb{};
+    for (std::size_t a = 0; a < 3; ++a) {
+        b0[a] = static_cast<int64_t>(std::floor(double(box->lo[a]) / kBlock));
+        nb[a] = static_cast<int64_t>(std::floor(double(box->hi[a]) / kBlock)) - b0[a] + 1;
+    }
+    const int64_t nodesX = nb[0] + 1, nodesY = nb[1] + 1, nodesZ = nb[2] + 1;
+    const int64_t nodeCount = nodesX * nodesY * nodesZ, blockCount = nb[0] * nb[1] * nb[2];
+    if (auto ok = options.budget.check(static_cast<uint64_t>(nodeCount), 8 + 1, "the narrow band's coarse grid"); !ok) return R::failureFrom(ok);
+
+    std::vector<double> coarse(static_cast<std::size_t>(nodeCount));
+    auto nodeIndex = [&](int64_t x, int64_t y, int64_t z) { return static_cast<std::size_t>(x + nodesX * (y + nodesY * z)); };
+    parallelRanges(nodesZ, options.threads, [&](int64_t z0, int64_t z1) {
+        for (int64_t z = z0; z < z1; ++z)
+            for (int64_t y = 0; y < nodesY; ++y)
+                for (int64_t x = 0; x < nodesX; ++x)
+                    coarse[nodeIndex(x, y, z)] = field.value(geom::Vec3d{double((b0[0] + x) * kBlock), double((b0[1] + y) * kBlock),
+                                                                         double((b0[2] + z) * kBlock)} * h);
+    });
+
+    // A block is near the surface when its corners bracket the level, or when the level is closer
+    // to a corner than the field varies across the block (a local slope estimate); then the band is
+    // dilated by one block so that the surface never reaches the band's edge.
+    enum : char { Outside = 0, Inside = 1, Near = 2 };
+    std::vector<char> state(static_cast<std::size_t>(blockCount), Outside);
+    auto blockIndex = [&](int64_t x, int64_t y, int64_t z) { return static_cast<std::size_t>(x + nb[0] * (y + nb[1] * z)); };
+    for (int64_t z = 0; z < nb[2]; ++z)
+        for (int64_t y = 0; y < nb[1]; ++y)
+            for (int64_t x = 0; x < nb[0]; ++x) {
+                double lo = std::numeric_limits<double>::infinity(), hi = -lo, closest = lo;
+                for (int c = 0; c < 8; ++c) {
+                    const double v = coarse[nodeIndex(x + (c & 1), y + ((c >> 1) & 1), z + ((c >> 2) & 1))];
+                    lo = std::min(lo, v);
+                    hi = std::max(hi, v);
+                    closest = std::min(closest, std::abs(v - level));
+                }
+                char s = lo >= level ? Inside : Outside;
+                if ((lo < level && hi >= level) || closest <= 0.5 * (hi - lo)) s = Near;
+                state[blockIndex(x, y, z)] = s;
+            }
+    std::vector<char> band(state.size(), 0);
+    for (int64_t z = 0; z < nb[2]; ++z)
+        for (int64_t y = 0; y < nb[1]; ++y)
+            for (int64_t x = 0; x < nb[0]; ++x) {
+                if (state[blockIndex(x, y, z)] != Near) continue;
+                for (int64_t dz = -1; dz <= 1; ++dz)
+                    for (int64_t dy = -1; dy <= 1; ++dy)
+                        for (int64_t dx = -1; dx <= 1; ++dx) {
+                            const int64_t X = x + dx, Y = y + dy, Z = z + dz;
+                            if (X >= 0 && Y >= 0 && Z >= 0 && X < nb[0] && Y < nb[1] && Z < nb[2]) band[blockIndex(X, Y, Z)] = 1;
+                        }
+            }
+    std::vector<std::array<int64_t, 3>> bandBlocks;
+    for (int64_t z = 0; z < nb[2]; ++z)
+        for (int64_t y = 0; y < nb[1]; ++y)
+            for (int64_t x = 0; x < nb[0]; ++x)
+                if (band[blockIndex(x, y, z)]) bandBlocks.push_back({x, y, z});
+    if (bandBlocks.empty()) return R::failure("the field never reaches the level on the coarse grid: the surface is empty (finer --resolution?)");
+    if (auto ok = options.budget.check(static_cast<uint64_t>(bandBlocks.size()), sizeof(Leaf), "the narrow band"); !ok) return R::failureFrom(ok);
+
+    // Stored value: level - field, so that inside is negative as in an OpenVDB level set.
+    const float background = 1.0f;
+    FloatGrid::Ptr grid = FloatGrid::create(background);
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(h));
+    std::vector<Leaf*> leaves(bandBlocks.size(), nullptr);
+    parallelRanges(static_cast<int64_t>(bandBlocks.size()), options.threads, [&](int64_t begin, int64_t end) {
+        for (int64_t n = begin; n < end; ++n) {
+            const auto& blk = bandBlocks[static_cast<std::size_t>(n)];
+            const Coord origin(static_cast<int>((b0[0] + blk[0]) * kBlock), static_cast<int>((b0[1] + blk[1]) * kBlock),
+                               static_cast<int>((b0[2] + blk[2]) * kBlock));
+            auto* leaf = new Leaf(origin, background, false);
+            for (int k = 0; k < kBlock; ++k)
+                for (int j = 0; j < kBlock; ++j)
+                    for (int i = 0; i < kBlock; ++i) {
+                        const Coord c = origin.offsetBy(i, j, k);
+                        const double f = field.value(geom::Vec3d{double(c.x()), double(c.y()), double(c.z())} * h);
+                        leaf->setValueOn(c, static_cast<float>(level - f));
+                    }
+            leaves[static_cast<std::size_t>(n)] = leaf;
+        }
+    });
+    auto& tree = grid->tree();
+    for (Leaf* leaf : leaves) tree.addLeaf(leaf);  // the tree owns them now
+    // Blocks deep inside become inactive leaf-sized tiles of value -background (level 1: the tiles
+    // of the lowest internal nodes cover one 8³ block each).
+    for (int64_t z = 0; z < nb[2]; ++z)
+        for (int64_t y = 0; y < nb[1]; ++y)
+            for (int64_t x = 0; x < nb[0]; ++x)
+                if (!band[blockIndex(x, y, z)] && state[blockIndex(x, y, z)] == Inside)
+                    tree.addTile(1, Coord(static_cast<int>((b0[0] + x) * kBlock), static_cast<int>((b0[1] + y) * kBlock),
+                                          static_cast<int>((b0[2] + z) * kBlock)),
+                                 -background, false);
+    if (stats) {
+        stats->gridDims = {box->dim(0), box->dim(1), box->dim(2)};
+        stats->activeBlocks = static_cast<int64_t>(bandBlocks.size());
+        stats->samples = nodeCount + static_cast<int64_t>(bandBlocks.size()) * kBlock * kBlock * kBlock;
+    }
+
+    std::vector<openvdb::Vec3s> points;
+    std::vector<openvdb::Vec3I> triangles;
+    std::vector<openvdb::Vec4I> quads;
+    openvdb::tools::volumeToMesh(*grid, points, triangles, quads, 0.0, 0.0);
+    if (points.size() >= std::numeric_limits<uint32_t>::max()) return R::failure("the surface has more than 4 billion vertices");
+
+    TriangleMesh mesh;
+    mesh.positions.reserve(points.size());
+    for (const auto& p : points) mesh.positions.push_back({p.x(), p.y(), p.z()});
+    // volumeToMesh winds polygons counter-clockwise seen from the positive (outside) side, as we do.
+    mesh.triangles.reserve(triangles.size() + 2 * quads.size());
+    for (const auto& t : triangles) mesh.triangles.push_back({t[0], t[1], t[2]});
+    for (const auto& q : quads) {
+        mesh.triangles.push_back({q[0], q[1], q[2]});
+        mesh.triangles.push_back({q[0], q[2], q[3]});
+    }
+    if (mesh.triangles.empty()) return R::failure("the field never reaches the level in the narrow band: the surface is empty");
+    const geom::MeshTopology topology = geom::analyseTopology(mesh);
+    if (!topology.watertight())
+        return R::failure("the narrow-band mesh is not watertight (" + std::to_string(topology.boundaryEdges) + " boundary, " +
+                          std::to_string(topology.nonManifoldEdges) + " non-manifold edges, " +
+                          std::to_string(topology.degenerateTriangles) + " degenerate triangles); try the dense grid");
+    if (options.normals) {
+        mesh.normals.resize(mesh.positions.size());
+        parallelRanges(static_cast<int64_t>(mesh.positions.size()), options.threads, [&](int64_t begin, int64_t end) {
+            for (int64_t v = begin; v < end; ++v) {
+                const auto& p = mesh.positions[static_cast<std::size_t>(v)];
+                mesh.normals[static_cast<std::size_t>(v)] = fieldNormal(field, geom::Vec3d{p[0], p[1], p[2]}, h);
+            }
+        });
+    }
+    return mesh;
+}
+
+/// A float32 copy of the volume with one NaN voxel all around (NaN counts as outside in
+/// marchingCubes), so that its isosurface is closed where it reaches the volume's border.
+Result<Volume> padWithNaN(const Volume& volume, const MemoryBudget& budget) {
+    const Dims& d = volume.dims();
+    auto padded = Volume::allocate({d[0] + 2, d[1] + 2, d[2] + 2}, ScalarType::Float32, budget);
+    if (!padded) return padded;
+    float* out = padded->dataAs<float>();
+    std::fill(out, out + padded->voxelCount(), std::numeric_limits<float>::quiet_NaN());
+    volume.visit([&](const auto* in) {
+        for (int64_t k = 0; k < d[2]; ++k)
+            for (int64_t j = 0; j < d[1]; ++j)
+                for (int64_t i = 0; i < d[0]; ++i)
+                    out[padded->index(i + 1, j + 1, k + 1)] = static_cast<float>(in[volume.index(i, j, k)]);
+    });
+    const VolumeGeometry& g = volume.geometry;
+    VolumeGeometry& pg = padded->geometry;
+    pg = g;
+    if (g.isAffine()) {
+        pg.originMm = g.patientFromVoxel(-1, -1, -1);
+    } else {
+        // Per-slice positions: shift each in-plane by one voxel, and extrapolate one slice each end.
+        const geom::Vec3d inPlane = g.direction.column(0) * g.spacingMm[0] + g.direction.column(1) * g.spacingMm[1];
+        const auto& s = g.slicePositionsMm;
+        const std::size_t n = s.size();
+        pg.slicePositionsMm.assign(n + 2, geom::Vec3d{});
+        for (std::size_t k = 0; k < n; ++k) pg.slicePositionsMm[k + 1] = s[k] - inPlane;
+        const geom::Vec3d firstStep = n >= 2 ? s[1] - s[0] : g.direction.column(2) * g.spacingMm[2];
+        const geom::Vec3d lastStep = n >= 2 ? s[n - 1] - s[n - 2] : firstStep;
+        pg.slicePositionsMm[0] = pg.slicePositionsMm[1] - firstStep;
+        pg.slicePositionsMm[n + 1] = pg.slicePositionsMm[n] + lastStep;
+        pg.originMm = pg.slicePositionsMm[0];
+    }
+    return padded;
+}
+
+/// A volume's isosurface as an OpenVDB narrow-band level set (negative inside).
+class VdbDistanceField final : public geom::DistanceFunction {
+public:
+    VdbDistanceField(openvdb::FloatGrid::Ptr grid, const Bounds& surfaceBounds, double bandMm)
+        : m_grid(std::move(grid)), m_bounds(surfaceBounds), m_bandMm(bandMm) {}
+
+    double insideDistanceMm(const geom::Vec3d& p) const override {
+        const openvdb::Vec3d index = m_grid->transform().worldToIndex(openvdb::Vec3d(p.x, p.y, p.z));
+        const double d = -static_cast<double>(openvdb::tools::BoxSampler::sample(m_grid->tree(), index));
+        return std::clamp(d, -m_bandMm, m_bandMm);
+    }
+
+    Bounds boundsWithin(double marginMm) const override {
+        Bounds b = m_bounds;
+        const double grow = std::clamp(marginMm, 0.0, m_bandMm) + m_grid->voxelSize()[0];
+        b.min -= geom::Vec3d{grow, grow, grow};
+        b.max += geom::Vec3d{grow, grow, grow};
+        return b;
+    }
+
+private:
+    openvdb::FloatGrid::Ptr m_grid;
+    Bounds m_bounds;
+    double m_bandMm;
+};
+
+}  // namespace
+
+Result<Volume> sampleImplicitField(const ImplicitField& field, const Bounds& boundsMm, double resolutionMm, int padVoxels, int threads,
+                                   const MemoryBudget& budget) {
+    using R = Result<Volume>;
+    if (!(resolutionMm > 0) || !std::isfinite(resolutionMm)) return R::failure("the resolution must be a positive number of mm");
+    if (boundsMm.empty) return R::failure("no bounds to sample");
+    auto box = indexBox(boundsMm, resolutionMm, std::max(padVoxels, 0));
+    if (!box) return R::failureFrom(box);
+    auto volume = Volume::allocate({box->dim(0), box->dim(1), box->dim(2)}, ScalarType::Float32, budget);
+    if (!volume) return volume;
+    volume->geometry.spacingMm = {resolutionMm, resolutionMm, resolutionMm};
+    volume->geometry.originMm = geom::Vec3d{double(box->lo[0]), double(box->lo[1]), double(box->lo[2])} * resolutionMm;
+    float* data = volume->dataAs<float>();
+    const Dims dims = volume->dims();
+    parallelRanges(dims[2], threads, [&](int64_t k0, int64_t k1) {
+        for (int64_t k = k0; k < k1; ++k)
+            for (int64_t j = 0; j < dims[1]; ++j)
+                for (int64_t i = 0; i < dims[0]; ++i) {
+                    const geom::Vec3d p = geom::Vec3d{double(box->lo[0] + i), double(box->lo[1] + j), double(box->lo[2] + k)} * resolutionMm;
+                    data[volume->index(i, j, k)] = static_cast<float>(field.value(p));
+                }
+    });
+    return volume;
+}
+
+Result<TriangleMesh> polygoniseImplicit(const ImplicitField& field, const PolygoniseOptions& options, PolygoniseStats* stats) {
+    using R = Result<TriangleMesh>;
+    if (!(options.resolutionMm > 0) || !std::isfinite(options.resolutionMm)) return R::failure("the resolution must be a positive number of mm");
+    auto bounds = field.bounds();
+    if (!bounds) return R::failureFrom(bounds);
+    if (stats) stats->boundsMm = *bounds;
+    return options.narrowBand ? polygoniseNarrowBand(field, *bounds, options, stats) : polygoniseDense(field, *bounds, options, stats);
+}
+
+Result<std::shared_ptr<const geom::DistanceFunction>> volumeDistanceField(const Volume& volume, const VolumeDistanceOptions& options) {
+    using R = Result<std::shared_ptr<const geom::DistanceFunction>>;
+    if (volume.empty()) return R::failure("no volume");
+    double voxel = options.voxelSizeMm;
+    if (voxel == 0) voxel = std::min({volume.geometry.spacingMm[0], volume.geometry.spacingMm[1], volume.geometry.spacingMm[2]});
+    if (!(voxel > 0) || !std::isfinite(voxel)) return R::failure("the distance field's voxel size must be a positive number of mm");
+    if (!(options.bandMm >= 0) || !std::isfinite(options.bandMm)) return R::failure("the distance band must be >= 0 mm");
+
+    auto padded = padWithNaN(volume, options.budget);
+    if (!padded) return R::failureFrom(padded);
+    IsoOptions iso;
+    iso.level = options.level;
+    iso.threads = options.threads;
+    iso.normals = false;
+    iso.budget = options.budget;
+    auto mesh = marchingCubes(*padded, iso);
+    if (!mesh) return R::failureFrom(mesh);
+    if (mesh->triangles.empty()) return R::failure("the volume's isosurface is empty at this level");
+
+    initialiseOpenVdb();
+    const double halfWidthVoxels = std::max(3.0, std::ceil(options.bandMm / voxel) + 3.0);
+    auto transform = openvdb::math::Transform::createLinearTransform(voxel);
+    std::vector<openvdb::Vec3s> points;
+    points.reserve(mesh->positions.size());
+    for (const auto& p : mesh->positions) points.emplace_back(p[0], p[1], p[2]);
+    std::vector<openvdb::Vec3I> triangles;
+    triangles.reserve(mesh->triangles.size());
+    for (const auto& t : mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    openvdb::FloatGrid::Ptr grid =
+        openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*transform, points, triangles, static_cast<float>(halfWidthVoxels));
+    const double bandMm = (halfWidthVoxels - 1.0) * voxel;  // exact (not clamped by OpenVDB) within this
+    return std::shared_ptr<const geom::DistanceFunction>(std::make_shared<VdbDistanceField>(std::move(grid), geom::bounds(*mesh), bandMm));
+}
+
+Result<TriangleMesh> uniteWithVolumeSurface(const Volume& volume, double volumeLevel, const ImplicitField& field, double blendRadius,
+                                            const PolygoniseOptions& options) {
+    using R = Result<TriangleMesh>;
+    if (!(blendRadius >= 0) || !std::isfinite(blendRadius)) return R::failure("the blend radius must be >= 0");
+    VolumeDistanceOptions distanceOptions;
+    distanceOptions.level = volumeLevel;
+    distanceOptions.voxelSizeMm = options.resolutionMm;
+    distanceOptions.bandMm = blendRadius;  // gain 1 per mm: the blend reaches this far into the volume's field
+    distanceOptions.threads = options.threads;
+    distanceOptions.budget = options.budget;
+    auto distance = volumeDistanceField(volume, distanceOptions);
+    if (!distance) return R::failureFrom(distance);
+    std::vector<geom::ImplicitNode> operands{field.root(), geom::ImplicitNode::external(*distance, 1.0)};
+    const geom::ImplicitNode root = blendRadius > 0 ? geom::ImplicitNode::combine(geom::ImplicitOp::SmoothUnion, std::move(operands), blendRadius)
+                                                    : geom::ImplicitNode::combine(geom::ImplicitOp::Union, std::move(operands));
+    return polygoniseImplicit(ImplicitField(root, field.level()), options);
+}
+
+}  // namespace isolab::volume

@@ -1,0 +1,430 @@
+// Marching Cubes 33 cell topology (Chernyaev 1995; Custodio et al. 2013; Lewiner et al. 2003),
+// derived from the trilinear interpolant. See Mc33Topology.h for the approach.
+#include "iso/Mc33Topology.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "isolab/geom/Math.h"
+#include "isolab/geom/Result.h"
+
+namespace isolab::volume::detail {
+namespace {
+
+using geom::Vec3d;
+
+std::size_t u(int i) { return static_cast<std::size_t>(i); }
+
+Vec3d cornerPosition(int c) { return {double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1)}; }
+
+Vec3d edgeMidpoint(int e) {
+    const auto& ec = kEdgeCorners[u(e)];
+    return (cornerPosition(ec[0]) + cornerPosition(ec[1])) * 0.5;
+}
+
+int edgeBetween(int a, int b) {
+    for (int e = 0; e < 12; ++e) {
+        const auto& ec = kEdgeCorners[u(e)];
+        if ((ec[0] == a && ec[1] == b) || (ec[0] == b && ec[1] == a)) return e;
+    }
+    ISOLAB_CHECK(false);
+    return -1;
+}
+
+/// True when edges a and b lie on a common cube face (a chord between them would lie in the face,
+/// where the neighbouring cube could use it too).
+bool shareFace(int a, int b) {
+    const auto& ea = kEdgeCorners[u(a)];
+    const auto& eb = kEdgeCorners[u(b)];
+    for (int axis = 0; axis < 3; ++axis) {
+        const int bit = 1 << axis;
+        const bool aFixed = (ea[0] & bit) == (ea[1] & bit), bFixed = (eb[0] & bit) == (eb[1] & bit);
+        if (aFixed && bFixed && (ea[0] & bit) == (eb[0] & bit)) return true;
+    }
+    return false;
+}
+
+struct Face {
+    std::array<int, 4> q{};  // corners in cyclic order
+    Vec3d outwardNormal;
+};
+
+const std::array<Face, 6>& faces() {
+    static const std::array<Face, 6> all = [] {
+        std::array<Face, 6> f{};
+        for (int axis = 0; axis < 3; ++axis) {
+            const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+            for (int side = 0; side < 2; ++side) {
+                auto corner = [&](int vb, int vc) { return (side << axis) | (vb << b) | (vc << c); };
+                Face& face = f[u(2 * axis + side)];
+                face.q = {corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1)};
+                face.outwardNormal[axis] = side == 0 ? -1.0 : 1.0;
+            }
+        }
+        return f;
+    }();
+    return all;
+}
+
+bool isAmbiguous(int mask, const std::array<int, 4>& q) {
+    auto in = [mask](int c) { return ((mask >> c) & 1) != 0; };
+    return in(q[0]) == in(q[2]) && in(q[1]) == in(q[3]) && in(q[0]) != in(q[1]);
+}
+
+/// Small union-find over at most 32 elements.
+struct UnionFind {
+    std::array<int8_t, 32> parent{};
+    explicit UnionFind(int n) { for (int i = 0; i < n; ++i) parent[u(i)] = static_cast<int8_t>(i); }
+    int find(int x) {
+        while (parent[u(x)] != x) x = parent[u(x)] = parent[u(parent[u(x)])];
+        return x;
+    }
+    bool unite(int a, int b) {
+        a = find(a), b = find(b);
+        if (a == b) return false;
+        parent[u(std::max(a, b))] = static_cast<int8_t>(std::min(a, b));
+        return true;
+    }
+};
+
+void addTriangle(Mc33Polygons& p, int a, int b, int c) {
+    ISOLAB_CHECK(p.triangleCount < kMc33MaxTriangles);
+    p.triangles[p.triangleCount++] = {static_cast<int8_t>(a), static_cast<int8_t>(b), static_cast<int8_t>(c)};
+}
+
+int addExtra(Mc33Polygons& p, uint16_t meanEdges, int anchor) {
+    ISOLAB_CHECK(p.extraCount < kMc33MaxExtras);
+    p.extras[p.extraCount] = {meanEdges, static_cast<int8_t>(anchor)};
+    return kMc33ExtraBase + p.extraCount++;
+}
+
+uint16_t edgeMask(const int8_t* loop, int n) {
+    uint16_t m = 0;
+    for (int i = 0; i < n; ++i) m = static_cast<uint16_t>(m | (1u << loop[i]));
+    return m;
+}
+
+/// Caps a loop with a fan from a vertex none of whose chords lies in a cube face, or, when there
+/// is none, with a fan from an interior vertex at the loop's mean (as MC33 does for its
+/// hexagons and larger polygons).
+void appendDisc(const int8_t* loop, int n, Mc33Polygons& p) {
+    for (int r = 0; r < n; ++r) {
+        bool ok = true;
+        for (int d = 2; d + 1 < n && ok; ++d) ok = !shareFace(loop[r], loop[(r + d) % n]);
+        if (!ok) continue;
+        for (int i = 1; i + 1 < n; ++i) addTriangle(p, loop[r], loop[(r + i) % n], loop[(r + i + 1) % n]);
+        return;
+    }
+    const int centre = addExtra(p, edgeMask(loop, n), -1);
+    for (int i = 0; i < n; ++i) addTriangle(p, centre, loop[i], loop[(i + 1) % n]);
+}
+
+/// Joins loops a and b by a tube. Both keep the orientation of their face segments, so the tube
+/// winds like the discs it replaces. A ring of interior vertices (each halfway between a vertex of
+/// a and the tube's centre) keeps every new edge off the cube's faces; the ring and b are zipped by
+/// shortest diagonals in the unit cube.
+void appendTube(const int8_t* a, int n, const int8_t* b, int m, Mc33Polygons& p) {
+    const uint16_t both = static_cast<uint16_t>(edgeMask(a, n) | edgeMask(b, m));
+    Vec3d centre;
+    for (int i = 0; i < n; ++i) centre = centre + edgeMidpoint(a[i]);
+    for (int j = 0; j < m; ++j) centre = centre + edgeMidpoint(b[j]);
+    centre = centre / double(n + m);
+    std::array<int, 12> ring{};
+    std::array<Vec3d, 12> ringPos{};
+    for (int i = 0; i < n; ++i) {
+        ring[u(i)] = addExtra(p, both, a[i]);
+        ringPos[u(i)] = (edgeMidpoint(a[i]) + centre) * 0.5;
+    }
+    for (int i = 0; i < n; ++i) {
+        const int i1 = (i + 1) % n;
+        addTriangle(p, a[i], a[i1], ring[u(i1)]);
+        addTriangle(p, a[i], ring[u(i1)], ring[u(i)]);
+    }
+    // The strip leaves the ring traversed backwards; zip it forwards against b backwards.
+    int start = 0;
+    for (int j = 1; j < m; ++j)
+        if (geom::norm(edgeMidpoint(b[j]) - ringPos[0]) < geom::norm(edgeMidpoint(b[start]) - ringPos[0])) start = j;
+    int ringSteps = 0, bSteps = 0;
+    while (ringSteps < n || bSteps < m) {
+        const int r = ringSteps % n, r1 = (ringSteps + 1) % n;
+        const int bj = ((start - bSteps) % m + m) % m, bPrev = (bj - 1 + m) % m;
+        // A monotone path from (0, 0) to (n, m) over (ring steps, b steps); the bridge edge of state
+        // (i, j) is ring[i mod n]–b[start − j mod m], so (n, 0) and (0, m) would reuse the first bridge:
+        // start with a ring step, end with a b step, and never finish the ring before b has moved.
+        const bool ringAllowed = ringSteps < n && !(ringSteps == n - 1 && bSteps == 0);
+        const bool bAllowed = ringSteps > 0 && (bSteps < m - 1 || ringSteps == n);
+        const bool advanceRing =
+            !bAllowed || (ringAllowed && geom::norm(ringPos[u(r1)] - edgeMidpoint(b[bj])) <= geom::norm(ringPos[u(r)] - edgeMidpoint(b[bPrev])));
+        if (advanceRing) {
+            addTriangle(p, ring[u(r)], ring[u(r1)], b[bj]);
+            ++ringSteps;
+        } else {
+            addTriangle(p, b[bPrev], b[bj], ring[u(r)]);
+            ++bSteps;
+        }
+    }
+}
+
+/// Directs segment ea→eb on a face so the surface normal points away from the inside: with a
+/// reference corner r of the face, N·((b−a) × (r − mid)) is negative for an inside r.
+void orient(int& ea, int& eb, int referenceCorner, bool referenceInside, const Vec3d& faceNormal) {
+    const Vec3d pa = edgeMidpoint(ea), pb = edgeMidpoint(eb);
+    const double s = geom::dot(faceNormal, geom::cross(pb - pa, cornerPosition(referenceCorner) - (pa + pb) * 0.5));
+    ISOLAB_CHECK(s != 0);
+    if ((s < 0) != referenceInside) std::swap(ea, eb);
+}
+
+Mc33Config buildConfig(int mask, unsigned faceBits) {
+    auto in = [mask](int c) { return ((mask >> c) & 1) != 0; };
+    std::array<int, 12> next;
+    next.fill(-1);
+    UnionFind patches(8);
+    for (int e = 0; e < 12; ++e) {
+        const auto& ec = kEdgeCorners[u(e)];
+        if (in(ec[0]) == in(ec[1])) patches.unite(ec[0], ec[1]);
+    }
+    int ambiguousIndex = 0;
+    for (const Face& face : faces()) {
+        const auto& q = face.q;
+        std::array<int, 4> edges{};
+        int cuts = 0;
+        for (int s = 0; s < 4; ++s) {
+            edges[u(s)] = edgeBetween(q[u(s)], q[u((s + 1) % 4)]);
+            cuts += in(q[u(s)]) != in(q[u((s + 1) % 4)]) ? 1 : 0;
+        }
+        auto addSegment = [&](int ea, int eb, int referenceCorner) {
+            orient(ea, eb, referenceCorner, in(referenceCorner), face.outwardNormal);
+            ISOLAB_CHECK(next[u(ea)] == -1);
+            next[u(ea)] = eb;
+        };
+        // The segment cutting off corner q[s] joins the edges before and after it.
+        auto cutOff = [&](int s) { addSegment(edges[u((s + 3) % 4)], edges[u(s)], q[u(s)]); };
+        if (cuts == 2) {
+            // One segment, oriented by the corner after the first cut edge.
+            int first = -1, second = -1;
+            for (int s = 0; s < 4; ++s)
+                if (in(q[u(s)]) != in(q[u((s + 1) % 4)])) (first < 0 ? first : second) = s;
+            addSegment(edges[u(first)], edges[u(second)], q[u((first + 1) % 4)]);
+        } else if (cuts == 4) {
+            const bool joined = ((faceBits >> ambiguousIndex++) & 1u) != 0;
+            // Joined inside corners: the outside corners are cut off, and the other way round.
+            const bool cutInside = !joined;
+            for (int s = 0; s < 4; ++s)
+                if (in(q[u(s)]) == cutInside) cutOff(s);
+            const int insideA = in(q[0]) ? q[0] : q[1], insideB = in(q[0]) ? q[2] : q[3];
+            const int outsideA = in(q[0]) ? q[1] : q[0], outsideB = in(q[0]) ? q[3] : q[2];
+            if (joined) patches.unite(insideA, insideB);
+            else patches.unite(outsideA, outsideB);
+        } else {
+            ISOLAB_CHECK(cuts == 0);
+        }
+    }
+
+    Mc33Config config;
+    std::array<int, 8> patchId{};
+    patchId.fill(-1);
+    int patchCount = 0;
+    for (int c = 0; c < 8; ++c) {
+        const int root = patches.find(c);
+        if (patchId[u(root)] < 0) patchId[u(root)] = patchCount++;
+        config.cornerPatch[u(c)] = static_cast<uint8_t>(patchId[u(root)]);
+    }
+    std::array<bool, 12> visited{};
+    int used = 0;
+    for (int startEdge = 0; startEdge < 12; ++startEdge) {
+        if (next[u(startEdge)] == -1 || visited[u(startEdge)]) continue;
+        ISOLAB_CHECK(config.loopCount < kMc33MaxLoops);
+        Mc33Loop& loop = config.loops[config.loopCount++];
+        loop.start = static_cast<uint8_t>(used);
+        for (int e = startEdge; !visited[u(e)]; e = next[u(e)]) {
+            ISOLAB_CHECK(next[u(e)] != -1);
+            visited[u(e)] = true;
+            config.loopEdges[u(used++)] = static_cast<int8_t>(e);
+        }
+        loop.size = static_cast<uint8_t>(used - loop.start);
+        ISOLAB_CHECK(loop.size >= 3);
+        const auto& ec = kEdgeCorners[u(startEdge)];
+        const int insideCorner = in(ec[0]) ? ec[0] : ec[1], outsideCorner = in(ec[0]) ? ec[1] : ec[0];
+        loop.insidePatch = config.cornerPatch[u(insideCorner)];
+        loop.outsidePatch = config.cornerPatch[u(outsideCorner)];
+    }
+    for (int a = 0; a < config.loopCount; ++a)
+        for (int b = a + 1; b < config.loopCount; ++b) {
+            const auto& la = config.loops[u(a)];
+            const auto& lb = config.loops[u(b)];
+            if ((la.outsidePatch == lb.outsidePatch) != (la.insidePatch == lb.insidePatch)) config.mayTube = true;
+        }
+    for (int l = 0; l < config.loopCount; ++l)
+        appendDisc(&config.loopEdges[config.loops[u(l)].start], config.loops[u(l)].size, config.discs);
+    return config;
+}
+
+}  // namespace
+
+Mc33Table::Mc33Table() {
+    for (int mask = 0; mask < 256; ++mask) {
+        auto& ambiguous = m_ambiguous[u(mask)];
+        for (const Face& face : faces()) {
+            if (!isAmbiguous(mask, face.q)) continue;
+            Mc33AmbiguousFace a;
+            const int shift = ((mask >> face.q[0]) & 1) ? 0 : 1;  // rotate so that q[0], q[2] are inside
+            for (int s = 0; s < 4; ++s) a.q[u(s)] = static_cast<uint8_t>(face.q[u((s + shift) % 4)]);
+            ambiguous.push_back(a);
+        }
+        m_first[u(mask)] = m_configs.size();
+        const unsigned combinations = 1u << ambiguous.size();
+        for (unsigned bits = 0; bits < combinations; ++bits) m_configs.push_back(buildConfig(mask, bits));
+        m_simple[u(mask)] = ambiguous.empty() && !m_configs.back().mayTube;
+    }
+}
+
+const Mc33Table& mc33Table() {
+    static const Mc33Table table;
+    return table;
+}
+
+void mc33Relative(const std::array<double, 8>& values, double level, std::array<double, 8>& f) {
+    // Far below any data resolution, yet a positive normal double whose products do not underflow.
+    const double nudge = 1e-9 * std::max(1.0, std::abs(level));
+    for (std::size_t c = 0; c < 8; ++c) {
+        const double d = values[c] - level;
+        f[c] = d == 0 ? nudge * 1e-3 : d;
+    }
+}
+
+unsigned mc33FaceBits(int mask, const std::array<double, 8>& f) {
+    unsigned bits = 0, b = 0;
+    for (const auto& face : mc33Table().ambiguousFaces(mask)) {
+        const double insideProduct = f[face.q[0]] * f[face.q[2]];
+        const double outsideProduct = f[face.q[1]] * f[face.q[3]];
+        if (insideProduct >= outsideProduct) bits |= 1u << b;
+        ++b;
+    }
+    return bits;
+}
+
+std::array<int8_t, 8> mc33InteriorComponents(const std::array<double, 8>& f, double sign) {
+    // Slices z = t are squares with corners s = 0..3 at cube corners (0, 1, 3, 2) + 4t; each corner
+    // value is linear in t and the slice's saddle test ad − bc is quadratic in t.
+    static constexpr std::array<int, 4> kSquare{0, 1, 3, 2};
+    std::array<double, 4> a{}, slope{};
+    for (int s = 0; s < 4; ++s) {
+        a[u(s)] = sign * f[u(kSquare[u(s)])];
+        slope[u(s)] = sign * f[u(kSquare[u(s)] + 4)] - a[u(s)];
+    }
+    std::array<double, 8> events{};
+    int eventCount = 0;
+    events[u(eventCount++)] = 0.0;
+    events[u(eventCount++)] = 1.0;
+    auto addEvent = [&](double t) {
+        if (t > 0.0 && t < 1.0 && std::isfinite(t)) events[u(eventCount++)] = t;
+    };
+    for (int s = 0; s < 4; ++s)
+        if (slope[u(s)] != 0) addEvent(-a[u(s)] / slope[u(s)]);
+    const double qa = slope[0] * slope[2] - slope[1] * slope[3];
+    const double qb = a[0] * slope[2] + a[2] * slope[0] - a[1] * slope[3] - a[3] * slope[1];
+    const double qc = a[0] * a[2] - a[1] * a[3];
+    if (qa != 0) {
+        const double disc = qb * qb - 4 * qa * qc;
+        if (disc >= 0) {
+            const double r = std::sqrt(disc);
+            // Numerically stable pair of roots.
+            const double w = -0.5 * (qb + (qb >= 0 ? r : -r));
+            if (w != 0) {
+                addEvent(w / qa);
+                addEvent(qc / w);
+            } else {
+                addEvent(0.0);
+            }
+        }
+    } else if (qb != 0) {
+        addEvent(-qc / qb);
+    }
+    for (int n = 1; n < eventCount; ++n)  // insertion sort: at most 8 events
+        for (int m = n; m > 0 && events[u(m)] < events[u(m - 1)]; --m) std::swap(events[u(m)], events[u(m - 1)]);
+    const int intervals = eventCount - 1;
+    UnionFind uf(4 * intervals);
+    std::array<bool, 4> previous{}, first{}, last{};
+    for (int iv = 0; iv < intervals; ++iv) {
+        const double t = 0.5 * (events[u(iv)] + events[u(iv + 1)]);
+        std::array<double, 4> p{};
+        std::array<bool, 4> in{};
+        for (int s = 0; s < 4; ++s) {
+            p[u(s)] = a[u(s)] + slope[u(s)] * t;
+            in[u(s)] = p[u(s)] > 0;
+        }
+        for (int s = 0; s < 4; ++s)
+            if (in[u(s)] && in[u((s + 1) % 4)]) uf.unite(4 * iv + s, 4 * iv + (s + 1) % 4);
+        // Asymptotic decider within the slice.
+        if (in[0] && in[2] && !in[1] && !in[3] && p[0] * p[2] > p[1] * p[3]) uf.unite(4 * iv, 4 * iv + 2);
+        if (in[1] && in[3] && !in[0] && !in[2] && p[1] * p[3] > p[0] * p[2]) uf.unite(4 * iv + 1, 4 * iv + 3);
+        if (iv > 0)
+            for (int s = 0; s < 4; ++s)
+                if (in[u(s)] && previous[u(s)]) uf.unite(4 * (iv - 1) + s, 4 * iv + s);
+        if (iv == 0) first = in;
+        last = in;
+        previous = in;
+    }
+    std::array<int8_t, 8> label{};
+    label.fill(-1);
+    for (int s = 0; s < 4; ++s) {
+        const int bottom = kSquare[u(s)], top = bottom + 4;
+        // A corner whose value rounds onto an event keeps its own label (its face patch still joins it).
+        if (sign * f[u(bottom)] > 0) label[u(bottom)] = static_cast<int8_t>(first[u(s)] ? uf.find(s) : 32 + bottom);
+        if (sign * f[u(top)] > 0) label[u(top)] = static_cast<int8_t>(last[u(s)] ? uf.find(4 * (intervals - 1) + s) : 32 + top);
+    }
+    return label;
+}
+
+const Mc33Polygons& mc33Polygonise(const Mc33Config& config, const std::array<double, 8>& f, Mc33Polygons& scratch,
+                                   Mc33Counters& counters) {
+    if (!config.mayTube) return config.discs;
+    ++counters.interiorTests;
+    // Boundary patches that the interpolant joins through the interior, inside and outside.
+    UnionFind wanted(8);
+    for (double sign : {1.0, -1.0}) {
+        const auto label = mc33InteriorComponents(f, sign);
+        for (int c = 0; c < 8; ++c)
+            for (int d = c + 1; d < 8; ++d)
+                if (label[u(c)] >= 0 && label[u(c)] == label[u(d)]) wanted.unite(config.cornerPatch[u(c)], config.cornerPatch[u(d)]);
+    }
+    // Each tube joins two loops that bound a common patch, merging the patches on their far sides.
+    UnionFind joined(8);
+    std::array<int, kMc33MaxLoops> partner{};
+    partner.fill(-1);
+    int tubes = 0;
+    for (int a = 0; a < config.loopCount; ++a)
+        for (int b = a + 1; b < config.loopCount; ++b) {
+            if (partner[u(a)] >= 0 || partner[u(b)] >= 0) continue;
+            const auto& la = config.loops[u(a)];
+            const auto& lb = config.loops[u(b)];
+            int farA = -1, farB = -1;
+            if (la.outsidePatch == lb.outsidePatch && la.insidePatch != lb.insidePatch) farA = la.insidePatch, farB = lb.insidePatch;
+            else if (la.insidePatch == lb.insidePatch && la.outsidePatch != lb.outsidePatch) farA = la.outsidePatch, farB = lb.outsidePatch;
+            else continue;
+            if (wanted.find(farA) != wanted.find(farB) || joined.find(farA) == joined.find(farB)) continue;
+            joined.unite(farA, farB);
+            partner[u(a)] = b;
+            partner[u(b)] = a;
+            ++tubes;
+        }
+    if (tubes == 0) return config.discs;
+    counters.tunnels += static_cast<uint64_t>(tubes);
+    scratch.triangleCount = 0;
+    scratch.extraCount = 0;
+    for (int l = 0; l < config.loopCount; ++l) {
+        const auto& loop = config.loops[u(l)];
+        if (partner[u(l)] < 0) {
+            appendDisc(&config.loopEdges[loop.start], loop.size, scratch);
+        } else if (partner[u(l)] > l) {
+            const auto& other = config.loops[u(partner[u(l)])];
+            // The ring goes on the shorter loop: fewer interior vertices.
+            if (loop.size <= other.size) appendTube(&config.loopEdges[loop.start], loop.size, &config.loopEdges[other.start], other.size, scratch);
+            else appendTube(&config.loopEdges[other.start], other.size, &config.loopEdges[loop.start], loop.size, scratch);
+        }
+    }
+    return scratch;
+}
+
+}  // namespace isolab::volume::detail

@@ -1,0 +1,110 @@
+// Node types: the core set every scene understands, and the per-scene table of types.
+#include "isolab/plugin/NodeType.h"
+
+namespace isolab::plugin {
+
+const std::vector<ParameterSpec>& commonNodeProperties() {
+    static const std::vector<ParameterSpec> kCommon = {
+        param::boolean("visible", true).withHelp("shown in the views"),
+        param::doubleList("transform", std::vector<double>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})
+            .withListShape(1, 16)
+            .withUnits("mm")
+            .withHelp("parent-from-local 4x4 matrix, row-major (translation in mm in the last column)"),
+    };
+    return kCommon;
+}
+
+std::vector<ParameterSpec> allProperties(const NodeTypeSpec& spec) {
+    std::vector<ParameterSpec> all = commonNodeProperties();
+    all.insert(all.end(), spec.properties.begin(), spec.properties.end());
+    return all;
+}
+
+std::vector<NodeTypeSpec> coreNodeTypes() {
+    using namespace param;
+    const auto colour = [](std::string name, Vec3 value) {
+        return vec3(std::move(name), value).withRange(0, 1).withHelp("linear RGB in [0, 1]");
+    };
+    std::vector<NodeTypeSpec> types;
+    types.push_back({"group", "Group", "Groups nodes under one transform", {}, NodePayload::None, true});
+    types.push_back({"volume", "Volume", "A voxel volume with its patient geometry, read from a file or DICOM folder",
+                     {path("path", PathRole::Input).withHelp("the volume file or DICOM folder"),
+                      text("series", "").withHelp("DICOM SeriesInstanceUID (empty: the largest series)")},
+                     NodePayload::Volume, true});
+    types.push_back({"mesh", "Mesh", "A triangle mesh in LPS mm (from a file, an isosurface or an algorithm)",
+                     {text("source", "").withHelp("where it came from: a file path or the algorithm id"),
+                      nodeRef("material", "material").makeOptional().withHelp("the material of faces with material 0")},
+                     NodePayload::Mesh, true});
+    types.push_back({"primitive", "Primitive", "A ray-tracing primitive, tessellated on demand (course notes 3.5)",
+                     {choice("shape", {"box", "sphere", "cylinder", "cone", "disc", "torus", "superquadric"}, "sphere"),
+                      real("radius", 1.0).withMinimum(0, true).withUnits("mm"),
+                      real("height", 1.0).withMinimum(0, true).withUnits("mm").withHelp("cylinder and cone"),
+                      real("minor_radius", 0.25).withMinimum(0, true).withUnits("mm").withHelp("torus tube radius"),
+                      vec3("size", Vec3{1, 1, 1}).withMinimum(0, true).withUnits("mm").withHelp("box edge lengths"),
+                      vec3("exponents", Vec3{1, 1, 1}).withMinimum(0, true).withHelp("superquadric exponents"),
+                      choice("caps", {"open", "closed", "pointed"}, "closed"),
+                      integer("resolution", 32).withRange(3, 4096).withHelp("segments around")},
+                     NodePayload::None, true});
+    types.push_back({"csg", "CSG", "A constructive solid geometry operation on its children, in order (course notes 8.2)",
+                     {choice("operation", {"union", "intersection", "difference"}, "union"),
+                      real("voxel_size", 0.5).withMinimum(0, true).withUnits("mm").withHelp("level-set resolution for polygon CSG")},
+                     NodePayload::None, true});
+    types.push_back({"sweep", "Sweep", "A swept surface: the first child is the cross-section curve, the second the path (course notes 8.1)",
+                     {choice("kind", {"extrusion", "revolution", "general"}, "extrusion"),
+                      real("twist", 0.0).withUnits("deg").withHelp("rotation of the section from start to end of the path"),
+                      real("end_scale", 1.0).withMinimum(0, true).withHelp("section scale at the end of the path"),
+                      real("angle", 360.0).withRange(0, 360, true).withUnits("deg").withHelp("revolution angle"),
+                      integer("steps", 32).withRange(1, 100000).withHelp("samples along the path"),
+                      boolean("caps", true).withHelp("close the ends")},
+                     NodePayload::None, true});
+    types.push_back({"curve", "Curve", "A polyline or spline curve (course notes 4)",
+                     {choice("kind", {"polyline", "bezier", "bspline", "nurbs"}, "polyline"),
+                      doubleList("points", std::vector<double>{}).withListShape(3).withUnits("mm").withHelp("control points x,y,z,..."),
+                      doubleList("weights", std::vector<double>{}).withMinimum(0, true).withHelp("NURBS weights, one per point"),
+                      doubleList("knots", std::vector<double>{}).withHelp("knot vector (empty: uniform clamped)"),
+                      integer("degree", 3).withRange(1, 32),
+                      boolean("closed", false)},
+                     NodePayload::None, false});
+    types.push_back({"light", "Light", "A light source",
+                     {choice("kind", {"point", "directional", "spot", "area"}, "point"),
+                      vec3("position", Vec3{0, 0, 0}).withUnits("mm"),
+                      vec3("direction", Vec3{0, 0, -1}).withHelp("for directional and spot lights"),
+                      colour("color", Vec3{1, 1, 1}),
+                      real("intensity", 1.0).withMinimum(0),
+                      real("cone_angle", 30.0).withRange(0, 180).withUnits("deg").withHelp("spot lights")},
+                     NodePayload::None, false});
+    types.push_back({"camera", "Camera", "A pinhole camera",
+                     {vec3("position", Vec3{0, 0, 500}).withUnits("mm"), vec3("target", Vec3{0, 0, 0}).withUnits("mm"),
+                      vec3("up", Vec3{0, 1, 0}), real("fov", 30.0).withRange(0, 180, true, true).withUnits("deg"),
+                      real("near", 1.0).withMinimum(0, true).withUnits("mm"), real("far", 10000.0).withMinimum(0, true).withUnits("mm")},
+                     NodePayload::None, false});
+    types.push_back({"material", "Material", "Surface reflectance (Phong terms and radiosity emission)",
+                     {colour("diffuse", Vec3{0.8, 0.8, 0.8}), colour("specular", Vec3{0, 0, 0}),
+                      real("shininess", 32.0).withRange(0, 10000), colour("emission", Vec3{0, 0, 0}),
+                      real("reflectivity", 0.0).withRange(0, 1), real("transparency", 0.0).withRange(0, 1),
+                      real("refractive_index", 1.0).withRange(1, 4)},
+                     NodePayload::None, false});
+    return types;
+}
+
+Status NodeTypes::add(NodeTypeSpec spec) {
+    if (spec.type.empty()) return Status::failure("a node type needs a name");
+    if (m_types.count(spec.type)) return Status::failure("node type '" + spec.type + "' is already registered");
+    if (auto ok = checkParameterTable(allProperties(spec), "node type '" + spec.type + "'"); !ok) return ok;
+    const std::string name = spec.type;
+    m_types.emplace(name, std::move(spec));
+    return Ok{};
+}
+
+const NodeTypeSpec* NodeTypes::find(const std::string& type) const {
+    auto it = m_types.find(type);
+    return it == m_types.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> NodeTypes::names() const {
+    std::vector<std::string> out;
+    for (const auto& [name, spec] : m_types) out.push_back(name);
+    return out;
+}
+
+}  // namespace isolab::plugin

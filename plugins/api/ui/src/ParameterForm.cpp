@@ -1,0 +1,187 @@
+#include "isolab/plugin/ui/ParameterForm.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSpinBox>
+
+#include <array>
+#include <cmath>
+#include <optional>
+#include <limits>
+
+namespace isolab::plugin {
+
+namespace {
+
+QString specToolTip(const ParameterSpec& spec) {
+    QString tip = QString::fromStdString(spec.help);
+    const std::string constraints = describeConstraints(spec);
+    if (!constraints.empty()) tip += (tip.isEmpty() ? "" : "\n") + QString::fromStdString(constraints);
+    if (!spec.units.empty()) tip += (tip.isEmpty() ? "" : "\n") + QString::fromStdString("units: " + spec.units);
+    return tip;
+}
+
+QDoubleSpinBox* doubleSpin(const ParameterSpec& spec, QWidget* parent) {
+    auto* box = new QDoubleSpinBox(parent);
+    box->setDecimals(6);
+    const double big = 1e12;
+    // An exclusive bound is nudged inwards so the box cannot hold the excluded value.
+    double lo = spec.minimum.value_or(-big), hi = spec.maximum.value_or(big);
+    if (spec.minimum && spec.exclusiveMinimum) lo = std::nextafter(lo, hi) + 1e-6;
+    if (spec.maximum && spec.exclusiveMaximum) hi = std::nextafter(hi, lo) - 1e-6;
+    box->setRange(lo, hi);
+    if (!spec.units.empty()) box->setSuffix(QString::fromStdString(" " + spec.units));
+    return box;
+}
+
+}  // namespace
+
+ParameterForm::ParameterForm(std::vector<ParameterSpec> specs, QWidget* parent) : QWidget(parent), m_specs(std::move(specs)) {
+    auto* layout = new QFormLayout(this);
+    for (const auto& spec : m_specs) {
+        QWidget* editor = nullptr;
+        const std::string name = spec.name;
+        switch (spec.type) {
+            case ParameterType::Bool: {
+                auto* box = new QCheckBox(this);
+                connect(box, &QCheckBox::toggled, this, &ParameterForm::changed);
+                m_readers[name] = [box] { return std::optional<Value>(box->isChecked()); };
+                m_writers[name] = [box](const Value& v) { if (auto b = std::get_if<bool>(&v)) box->setChecked(*b); };
+                editor = box;
+                break;
+            }
+            case ParameterType::Int: {
+                auto* box = new QSpinBox(this);
+                const double lo = spec.minimum.value_or(std::numeric_limits<int>::min());
+                const double hi = spec.maximum.value_or(std::numeric_limits<int>::max());
+                box->setRange(static_cast<int>(std::max<double>(lo + (spec.exclusiveMinimum ? 1 : 0), std::numeric_limits<int>::min())),
+                              static_cast<int>(std::min<double>(hi - (spec.exclusiveMaximum ? 1 : 0), std::numeric_limits<int>::max())));
+                if (!spec.units.empty()) box->setSuffix(QString::fromStdString(" " + spec.units));
+                connect(box, qOverload<int>(&QSpinBox::valueChanged), this, &ParameterForm::changed);
+                m_readers[name] = [box] { return std::optional<Value>(std::int64_t{box->value()}); };
+                m_writers[name] = [box](const Value& v) { if (auto i = std::get_if<std::int64_t>(&v)) box->setValue(static_cast<int>(*i)); };
+                editor = box;
+                break;
+            }
+            case ParameterType::Double: {
+                auto* box = doubleSpin(spec, this);
+                connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &ParameterForm::changed);
+                m_readers[name] = [box] { return std::optional<Value>(box->value()); };
+                m_writers[name] = [box](const Value& v) {
+                    if (auto d = std::get_if<double>(&v)) box->setValue(*d);
+                    else if (auto i = std::get_if<std::int64_t>(&v)) box->setValue(static_cast<double>(*i));
+                };
+                editor = box;
+                break;
+            }
+            case ParameterType::Enum: {
+                auto* box = new QComboBox(this);
+                for (const auto& c : spec.choices) box->addItem(QString::fromStdString(c));
+                connect(box, qOverload<int>(&QComboBox::currentIndexChanged), this, &ParameterForm::changed);
+                m_readers[name] = [box] { return std::optional<Value>(box->currentText().toStdString()); };
+                m_writers[name] = [box](const Value& v) {
+                    if (auto s = std::get_if<std::string>(&v)) box->setCurrentText(QString::fromStdString(*s));
+                };
+                editor = box;
+                break;
+            }
+            case ParameterType::Path: {
+                auto* row = new QWidget(this);
+                auto* h = new QHBoxLayout(row);
+                h->setContentsMargins(0, 0, 0, 0);
+                auto* line = new QLineEdit(row);
+                line->setObjectName(QString::fromStdString(name));
+                auto* browse = new QPushButton(tr("Browse..."), row);
+                h->addWidget(line, 1);
+                h->addWidget(browse);
+                QString filter;
+                for (const auto& e : spec.extensions) filter += (filter.isEmpty() ? "" : " ") + QString::fromStdString("*" + e);
+                const PathRole role = spec.pathRole;
+                connect(browse, &QPushButton::clicked, this, [this, line, filter, role] {
+                    const QString f = filter.isEmpty() ? QString() : tr("Files (%1)").arg(filter);
+                    const QString chosen = role == PathRole::Output ? QFileDialog::getSaveFileName(this, QString(), line->text(), f)
+                                           : role == PathRole::Folder ? QFileDialog::getExistingDirectory(this, QString(), line->text())
+                                                                      : QFileDialog::getOpenFileName(this, QString(), line->text(), f);
+                    if (!chosen.isEmpty()) line->setText(chosen);
+                });
+                connect(line, &QLineEdit::textChanged, this, &ParameterForm::changed);
+                m_readers[name] = [line] {
+                    return line->text().isEmpty() ? std::nullopt : std::optional<Value>(line->text().toStdString());
+                };
+                m_writers[name] = [line](const Value& v) { if (auto s = std::get_if<std::string>(&v)) line->setText(QString::fromStdString(*s)); };
+                m_editors[name] = line;
+                editor = row;
+                break;
+            }
+            case ParameterType::Vector3: {
+                auto* row = new QWidget(this);
+                auto* h = new QHBoxLayout(row);
+                h->setContentsMargins(0, 0, 0, 0);
+                std::array<QDoubleSpinBox*, 3> boxes{};
+                for (auto& b : boxes) {
+                    b = doubleSpin(spec, row);
+                    h->addWidget(b);
+                    connect(b, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &ParameterForm::changed);
+                }
+                m_readers[name] = [boxes] { return std::optional<Value>(Vec3{boxes[0]->value(), boxes[1]->value(), boxes[2]->value()}); };
+                m_writers[name] = [boxes](const Value& v) {
+                    if (auto p = std::get_if<Vec3>(&v))
+                        for (int i = 0; i < 3; ++i) boxes[static_cast<std::size_t>(i)]->setValue((*p)[static_cast<std::size_t>(i)]);
+                };
+                editor = row;
+                break;
+            }
+            case ParameterType::String:
+            case ParameterType::DoubleList:
+            case ParameterType::NodeRef: {
+                // Text forms as on the command line ("1,2,3" for lists, the node id for nodes).
+                auto* line = new QLineEdit(this);
+                connect(line, &QLineEdit::textChanged, this, &ParameterForm::changed);
+                const ParameterSpec copy = spec;
+                m_readers[name] = [line, copy]() -> std::optional<Value> {
+                    if (line->text().isEmpty() && copy.type != ParameterType::String) return std::nullopt;
+                    auto parsed = parseParameterValue(copy, line->text().toStdString());
+                    // An unparsable entry is passed on as text, so validation names the parameter.
+                    return parsed ? *parsed : Value(line->text().toStdString());
+                };
+                m_writers[name] = [line](const Value& v) {
+                    line->setText(QString::fromStdString(std::holds_alternative<NodeRef>(v) ? std::to_string(std::get<NodeRef>(v).id) : formatValue(v)));
+                };
+                editor = line;
+                break;
+            }
+        }
+        editor->setToolTip(specToolTip(spec));
+        if (!m_editors.count(name)) {
+            editor->setObjectName(QString::fromStdString(name));
+            m_editors[name] = editor;
+        }
+        if (spec.defaultValue) m_writers[name](*spec.defaultValue);
+        layout->addRow(QString::fromStdString(spec.displayLabel()), editor);
+    }
+}
+
+ParameterValues ParameterForm::values() const {
+    ParameterValues out;
+    for (const auto& [name, read] : m_readers)
+        if (auto v = read()) out.set(name, std::move(*v));
+    return out;
+}
+
+void ParameterForm::setValues(const ParameterValues& values) {
+    for (const auto& [name, value] : values.all())
+        if (auto it = m_writers.find(name); it != m_writers.end()) it->second(value);
+}
+
+QWidget* ParameterForm::editor(const std::string& name) const {
+    auto it = m_editors.find(name);
+    return it == m_editors.end() ? nullptr : it->second;
+}
+
+}  // namespace isolab::plugin

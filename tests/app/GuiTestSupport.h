@@ -1,0 +1,45 @@
+#pragma once
+// One QApplication for every in-process widget test ([.gui]), with settings in a private folder.
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QSettings>
+#include <QSurfaceFormat>
+#include <QTest>
+
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <functional>
+
+namespace isolab::test {
+
+inline QApplication& guiApplication() {
+    static int argc = 1;
+    static char name[] = "test_app";
+    static char* argv[] = {name, nullptr};
+    // Never destroyed: tearing Qt down among the static destructors after VTK's crashes.
+    static QApplication* app = [] {
+        QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+        QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
+        auto* a = new QApplication(argc, argv);
+        QApplication::setOrganizationName(QStringLiteral("IsolabTest"));
+        QApplication::setApplicationName(QStringLiteral("IsolabTest"));
+        const auto settingsDir = std::filesystem::temp_directory_path() / ("isolab-test-settings-" + std::to_string(::getpid()));
+        QSettings::setDefaultFormat(QSettings::IniFormat);
+        QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, QString::fromStdString(settingsDir.string()));
+        return a;
+    }();
+    return *app;
+}
+
+/// Processes events until ready() or the timeout (ms); returns ready().
+inline bool waitUntil(const std::function<bool()>& ready, int timeoutMs = 30000) {
+    QElapsedTimer timer;
+    timer.start();
+    while (!ready() && timer.elapsed() < timeoutMs) QTest::qWait(10);
+    return ready();
+}
+
+}  // namespace isolab::test

@@ -1,0 +1,20 @@
+# test_plugins: the plugin host through the same registry and loader users get, the example plugin,
+# the scene tree, and the plugin verbs of isolab-cli (the real binary).
+isolab_test_suite(plugins LINKS isolab::plugin_api)
+
+# Test-only plugins, in a folder of their own (never in the real plugin folder): one good, and one
+# each of the failures the host must survive.
+set(fixture_dir ${CMAKE_CURRENT_BINARY_DIR}/fixture-plugins)
+foreach(fixture good wrong_api no_entry throws invalid)
+  isolab_add_plugin(fixture_${fixture} SOURCES fixtures/${fixture}.cpp OUTPUT_DIRECTORY ${fixture_dir} NO_INSTALL)
+  add_dependencies(test_plugins isolab_plugin_fixture_${fixture})
+endforeach()
+add_dependencies(test_plugins isolab_plugin_example isolab-cli)
+target_compile_definitions(test_plugins PRIVATE
+  ISOLAB_EXAMPLE_PLUGIN="$<TARGET_FILE:isolab_plugin_example>"
+  ISOLAB_FIXTURE_PLUGIN_DIR="${fixture_dir}"
+  ISOLAB_CLI="$<TARGET_FILE:isolab-cli>")
+
+if(TARGET isolab_plugin_ui AND TARGET isolab_plugin_example_ui)
+  add_subdirectory(ui)
+endif()
