@@ -77,26 +77,6 @@ volume::ReadOptions readOptions(const ParsedArgs& args) {
     return options;
 }
 
-namespace {
-
-int runInfo(const ParsedArgs& args) {
-    const fs::path path = args.positionals[0];
-    auto loaded = volume::readVolume(path, readOptions(args));
-    if (!loaded) {
-        fail(loaded.errorText());
-        return ExitInvalidInput;
-    }
-    std::cout << volumeInfoJson(*loaded).dump(2) << std::endl;
-    return ExitOk;
-}
-
-/// --smooth N, --decimate F, --largest: applied in that order after extraction.
-struct PostProcessing {
-    int smoothIterations = 0;
-    double decimateFraction = 0;  // 0: off
-    bool largest = false;
-};
-
 PostProcessing parsePostProcessing(const ParsedArgs& args) {
     PostProcessing p;
     const double smooth = parseNumber(args, "smooth", 0);
@@ -110,12 +90,12 @@ PostProcessing parsePostProcessing(const ParsedArgs& args) {
     return p;
 }
 
-Result<geom::TriangleMesh> postProcess(geom::TriangleMesh mesh, const PostProcessing& p, json& report) {
-    json steps = json::array();
+Result<geom::TriangleMesh> postProcess(geom::TriangleMesh mesh, const PostProcessing& p, nlohmann::json& report) {
+    json steps = json::object();
     if (p.largest) {
         const std::size_t before = mesh.triangleCount();
         mesh = geom::largestComponent(mesh);
-        steps.push_back({{"step", "largest"}, {"triangles_before", before}, {"triangles_after", mesh.triangleCount()}});
+        steps["largest"] = {{"triangles_before", before}, {"triangles_after", mesh.triangleCount()}};
     }
     if (p.smoothIterations > 0) {
         geom::TaubinOptions options;
@@ -124,8 +104,8 @@ Result<geom::TriangleMesh> postProcess(geom::TriangleMesh mesh, const PostProces
         auto smoothed = geom::smoothTaubin(mesh, options);
         if (!smoothed) return Result<geom::TriangleMesh>::failureFrom(smoothed);
         mesh = std::move(*smoothed);
-        steps.push_back({{"step", "smooth"}, {"iterations", p.smoothIterations}, {"volume_before_mm3", before},
-                         {"volume_after_mm3", geom::enclosedVolumeMm3(mesh)}});
+        steps["smooth"] = {{"method", "taubin"}, {"iterations", p.smoothIterations}, {"volume_before_mm3", before},
+                           {"volume_after_mm3", geom::enclosedVolumeMm3(mesh)}};
     }
     if (p.decimateFraction > 0 && p.decimateFraction < 1) {
         geom::DecimateOptions options;
@@ -134,11 +114,23 @@ Result<geom::TriangleMesh> postProcess(geom::TriangleMesh mesh, const PostProces
         auto decimated = geom::decimateQuadric(mesh, options);
         if (!decimated) return Result<geom::TriangleMesh>::failureFrom(decimated);
         mesh = std::move(*decimated);
-        steps.push_back({{"step", "decimate"}, {"fraction", p.decimateFraction}, {"triangles_before", before},
-                         {"triangles_after", mesh.triangleCount()}});
+        steps["decimate"] = {{"fraction", p.decimateFraction}, {"triangles_before", before}, {"triangles_after", mesh.triangleCount()}};
     }
     report = steps;
     return mesh;
+}
+
+namespace {
+
+int runInfo(const ParsedArgs& args) {
+    const fs::path path = args.positionals[0];
+    auto loaded = volume::readVolume(path, readOptions(args));
+    if (!loaded) {
+        fail(loaded.errorText());
+        return ExitInvalidInput;
+    }
+    std::cout << volumeInfoJson(*loaded).dump(2) << std::endl;
+    return ExitOk;
 }
 
 int runIso(const ParsedArgs& args) {
@@ -198,8 +190,8 @@ int runIso(const ParsedArgs& args) {
             return ExitInvalidInput;
         }
     }
-    json postReport = json::array();
-    if (post.largest || post.smoothIterations > 0 || post.decimateFraction > 0) {
+    json postReport = json::object();
+    if (post.any()) {
         auto processed = postProcess(std::move(*mesh), post, postReport);
         if (!processed) {
             fail(path.string() + ": " + processed.errorText());
@@ -315,9 +307,7 @@ std::vector<Verb> verbs() {
            seriesOption(), threadsOption(), maxMemoryOption(),
            {"method", 0, true, "M", "mc33 (default: Marching Cubes 33, topology of the trilinear interpolant) or mc (Lorensen & Cline)"},
            {"no-normals", 0, false, "", "skip gradient normals"},
-           {"smooth", 0, true, "N", "volume-preserving Taubin smoothing, N iterations"},
-           {"decimate", 0, true, "F", "quadric-error decimation to the fraction F of the triangles, in (0, 1]"},
-           {"largest", 0, false, "", "keep only the largest connected component (by area)"}},
+           smoothOption(), decimateOption(), largestOption()},
           "A volume larger than --max-memory is streamed from disk in slabs (uncompressed .nii, raw .nrrd/.nhdr,\n"
           "raw .mha/.mhd) with the same result as in memory. Post-processing runs after extraction: --largest,\n"
           "then --smooth, then --decimate; each keeps a watertight mesh watertight.\n"

@@ -4,6 +4,9 @@
 #include <vector>
 
 #include "Args.h"
+#include <nlohmann/json.hpp>
+
+#include "isolab/geom/TriangleMesh.h"
 #include "isolab/volume/VolumeIO.h"
 
 namespace isolab::cli {
@@ -33,6 +36,22 @@ inline OptionSpec threadsOption() { return {"threads", 0, true, "N", "worker thr
 inline OptionSpec maxMemoryOption() {
     return {"max-memory", 0, true, "SIZE", "memory budget, e.g. 2G or 512M (default: available physical memory)"};
 }
+
+/// --largest, --smooth N, --decimate F: applied in that order after a mesh is made (iso, implicit).
+struct PostProcessing {
+    int smoothIterations = 0;
+    double decimateFraction = 0;  ///< 0: off
+    bool largest = false;
+    bool any() const { return largest || smoothIterations > 0 || decimateFraction > 0; }
+};
+PostProcessing parsePostProcessing(const ParsedArgs& args);  ///< throws UsageError
+/// Runs the steps; `report` gets one entry per step run ({"largest": ..., "smooth": ..., "decimate": ...}).
+Result<geom::TriangleMesh> postProcess(geom::TriangleMesh mesh, const PostProcessing& steps, nlohmann::json& report);
+inline OptionSpec smoothOption() { return {"smooth", 0, true, "N", "volume-preserving Taubin smoothing, N iterations"}; }
+inline OptionSpec decimateOption() {
+    return {"decimate", 0, true, "F", "quadric-error decimation to the fraction F of the triangles, in (0, 1]"};
+}
+inline OptionSpec largestOption() { return {"largest", 0, false, "", "keep only the largest connected component (by area)"}; }
 
 struct Verb {
     VerbSpec spec;

@@ -42,17 +42,7 @@ int runImplicit(const ParsedArgs& args) {
         resolution = parseNumber(args, "resolution", kDefaultResolutionMm);
         if (!(*resolution > 0)) throw UsageError{"--resolution needs a positive number of mm"};
     }
-    int smoothIterations = 0;
-    if (args.has("smooth")) {
-        const double n = parseNumber(args, "smooth", 0);
-        if (n < 0 || n > 10000 || n != std::floor(n)) throw UsageError{"--smooth needs a whole number of iterations from 0 to 10000"};
-        smoothIterations = static_cast<int>(n);
-    }
-    std::optional<double> decimate;
-    if (args.has("decimate")) {
-        decimate = parseNumber(args, "decimate", 1);
-        if (!(*decimate > 0 && *decimate <= 1)) throw UsageError{"--decimate needs the fraction of triangles to keep, in (0, 1]"};
-    }
+    const PostProcessing postSteps = parsePostProcessing(args);
     const int threads = parseThreads(args);
     const volume::MemoryBudget budget = parseBudget(args);
     const auto start = Clock::now();
@@ -109,23 +99,10 @@ int runImplicit(const ParsedArgs& args) {
 
     const auto postStart = Clock::now();
     json post = json::object();
-    if (args.has("largest")) {
-        const std::size_t before = mesh->triangleCount();
-        *mesh = geom::largestComponent(*mesh);
-        post["largest"] = {{"triangles_removed", before - mesh->triangleCount()}};
-    }
-    if (smoothIterations > 0) {
-        auto smoothed = geom::smoothTaubin(*mesh, {.iterations = smoothIterations});
-        if (!smoothed) return invalid(specName + ": smoothing: " + smoothed.errorText());
-        *mesh = std::move(*smoothed);
-        post["smooth"] = {{"iterations", smoothIterations}, {"method", "taubin"}};
-    }
-    if (decimate) {
-        const std::size_t before = mesh->triangleCount();
-        auto decimated = geom::decimateQuadric(*mesh, {.targetFraction = *decimate});
-        if (!decimated) return invalid(specName + ": decimation: " + decimated.errorText());
-        *mesh = std::move(*decimated);
-        post["decimate"] = {{"fraction", *decimate}, {"triangles_before", before}};
+    if (postSteps.any()) {
+        auto processed = postProcess(std::move(*mesh), postSteps, post);
+        if (!processed) return invalid(specName + ": " + processed.errorText());
+        mesh = std::move(processed);
     }
     const double postSeconds = secondsSince(postStart);
 
@@ -168,9 +145,7 @@ const VerbRegistration registration{Verb{
      {{"output", 'o', true, "OUT", "write the mesh: .ply (binary), .stl (binary) or .obj"},
       {"resolution", 0, true, "MM", "sample grid voxel size (default: the spec's \"resolution\", else 0.5)"},
       {"narrow-band", 0, false, "", "sample only 8^3-voxel blocks near the surface (OpenVDB) instead of a dense grid"},
-      {"smooth", 0, true, "N", "Taubin lambda|mu smoothing iterations (volume-preserving)"},
-      {"decimate", 0, true, "F", "quadric-error decimation to the fraction F of the triangles, in (0, 1]"},
-      {"largest", 0, false, "", "keep only the largest connected component (by area)"},
+      smoothOption(), decimateOption(), largestOption(),
       threadsOption(), maxMemoryOption()},
      "Spec (full reference: docs/implicit-spec.md). A point p is inside where field(p) >= level.\n"
      "  {\"level\": 0.5, \"resolution\": 0.5,\n"

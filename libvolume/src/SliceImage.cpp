@@ -128,7 +128,7 @@ double sampleTrilinear(const Volume& volume, const Vec3d& voxel) {
     });
 }
 
-Result<SliceImage> reslice(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm) {
+Result<SliceImage> sliceFrame(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm) {
     using R = Result<SliceImage>;
     if (volume.empty()) return R::failure("no volume");
     if (pixelSizeMm <= 0) pixelSizeMm = std::min(volume.geometry.spacingMm[0], volume.geometry.spacingMm[1]);
@@ -146,6 +146,13 @@ Result<SliceImage> reslice(const Volume& volume, SliceAxis axis, double position
     image.downMm = screen[1];
     image.originMm = screen[0] * xr[0] + screen[1] * yr[0] + sliceAxisNormal(axis) * positionMm;
     image.values.assign(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height), std::numeric_limits<float>::quiet_NaN());
+    return image;
+}
+
+Result<SliceImage> reslice(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm) {
+    auto frame = sliceFrame(volume, axis, positionMm, pixelSizeMm);
+    if (!frame) return frame;
+    SliceImage& image = *frame;
     // Affine grids: the voxel position is linear in the pixel position.
     const bool affine = volume.geometry.isAffine();
     Vec3d v0, vx, vy;
@@ -163,7 +170,7 @@ Result<SliceImage> reslice(const Volume& volume, SliceAxis axis, double position
                 static_cast<float>(sampleTrilinear(volume, voxel));
         }
     }
-    return image;
+    return frame;
 }
 
 namespace {

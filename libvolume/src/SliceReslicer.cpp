@@ -184,25 +184,12 @@ void sampleSlice(const Volume& volume, SliceImage& image, int threads) {
 }
 
 Result<SliceImage> resliceFast(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm, int threads) {
-    using R = Result<SliceImage>;
-    if (volume.empty()) return R::failure("no volume");
-    if (pixelSizeMm <= 0) pixelSizeMm = std::min(volume.geometry.spacingMm[0], volume.geometry.spacingMm[1]);
-    if (!std::isfinite(pixelSizeMm) || pixelSizeMm <= 0) return R::failure("invalid pixel size");
-    // The same frame as reslice(): the volume's bounding box in the plane.
-    const auto screen = sliceAxisScreen(axis);
-    const auto xr = patientExtentAlong(volume, screen[0]);
-    const auto yr = patientExtentAlong(volume, screen[1]);
-    const double w = (xr[1] - xr[0]) / pixelSizeMm, h = (yr[1] - yr[0]) / pixelSizeMm;
-    if (w > 16384 || h > 16384) return R::failure("the slice would be larger than 16384 pixels");
-    SliceImage image;
-    image.width = static_cast<int>(std::floor(w + 1e-6)) + 1;
-    image.height = static_cast<int>(std::floor(h + 1e-6)) + 1;
-    image.pixelSizeMm = pixelSizeMm;
-    image.rightMm = screen[0];
-    image.downMm = screen[1];
-    image.originMm = screen[0] * xr[0] + screen[1] * yr[0] + sliceAxisNormal(axis) * positionMm;
+    // The same frame as reslice(), sampled row by row on several threads.
+    auto frame = sliceFrame(volume, axis, positionMm, pixelSizeMm);
+    if (!frame) return frame;
+    SliceImage& image = *frame;
     sampleSlice(volume, image, threads);
-    return image;
+    return frame;
 }
 
 Result<SliceImage> resliceOblique(const Volume& volume, const Vec3d& centreMm, const Vec3d& rightDir, const Vec3d& downDir,

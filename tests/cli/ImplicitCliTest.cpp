@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "RunProcess.h"
 #include "TestSupport.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
@@ -22,40 +23,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
+using Run = test::ProcessRun;
 
-std::string quote(const std::string& s) {
-    std::string q(1, '\'');
-    for (char c : s) {
-        if (c == '\'') q.append("'\\''");
-        else q.push_back(c);
-    }
-    q.push_back('\'');
-    return q;
-}
-
-Run cli(const std::vector<std::string>& args) {
-    static test::TempDir scratch;
-    static int counter = 0;
-    const auto errFile = scratch / ("stderr-" + std::to_string(counter++));
-    std::string cmd = quote(ISOLAB_CLI);
-    for (const auto& a : args) cmd.append(" ").append(quote(a));
-    cmd.append(" 2>").append(quote(errFile.string())).append(" </dev/null");
-    Run r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    REQUIRE(pipe);
-    std::array<char, 4096> buffer{};
-    std::size_t n;
-    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    std::ifstream e(errFile);
-    r.err.assign(std::istreambuf_iterator<char>(e), {});
-    return r;
-}
+Run cli(const std::vector<std::string>& args) { return test::runProcess(ISOLAB_CLI, args); }
 
 std::filesystem::path writeSpec(const test::TempDir& dir, const std::string& name, const std::string& text) {
     const auto path = dir / name;

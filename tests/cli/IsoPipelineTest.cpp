@@ -6,6 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sstream>
+
+#include "RunProcess.h"
 #include "TestSupport.h"
 #include "isolab/volume/VolumeIO.h"
 
@@ -13,16 +16,14 @@ using namespace isolab;
 using nlohmann::json;
 
 namespace {
+/// Runs isolab-cli with the words of `args`; parses stdout as JSON into `out` when given.
 int runCli(const std::string& args, json* out) {
-    FILE* pipe = popen((std::string(ISOLAB_CLI) + " " + args + " 2>/dev/null </dev/null").c_str(), "r");
-    REQUIRE(pipe);
-    char buffer[4096];
-    std::size_t n;
-    std::string text;
-    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) text.append(buffer, n);
-    const int status = pclose(pipe);
-    if (out && !text.empty()) *out = json::parse(text);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::vector<std::string> words;
+    std::istringstream in(args);
+    for (std::string w; in >> w;) words.push_back(w);
+    const auto r = test::runProcess(ISOLAB_CLI, words);
+    if (out && r.status == 0) *out = json::parse(r.out);
+    return r.status;
 }
 }  // namespace
 

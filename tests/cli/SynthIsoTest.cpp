@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "RunProcess.h"
 #include "TestSupport.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
@@ -16,16 +17,11 @@ using namespace isolab;
 using nlohmann::json;
 
 namespace {
-int runCommand(const std::string& cmd, std::string* out = nullptr) {
-    FILE* pipe = popen((cmd + " 2>/dev/null </dev/null").c_str(), "r");
-    REQUIRE(pipe);
-    char buffer[4096];
-    std::size_t n;
-    std::string text;
-    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) text.append(buffer, n);
-    const int status = pclose(pipe);
-    if (out) *out = text;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+/// Runs a program, parses its stdout as JSON into `out`; returns the exit status.
+int runJson(const std::string& program, const std::vector<std::string>& args, json& out) {
+    const auto r = test::runProcess(program, args);
+    if (r.status == 0) out = json::parse(r.out);
+    return r.status;
 }
 }  // namespace
 
@@ -35,27 +31,23 @@ TEST_CASE("isolab-synth + isolab-cli: tilted anisotropic DICOM sphere is exact",
     CAPTURE(tilt, missing);
     test::TempDir dir;
     const auto series = dir / "sphere-dicom";
-    std::string synthOut;
-    std::string cmd = std::string(ISOLAB_SYNTH) + " sphere -o " + series.string() +
-                      " --format dicom --dims 110,100,36 --spacing 0.6,0.7,2.5 --radius 20 --tilt " + std::to_string(tilt);
-    if (!missing.empty()) cmd += " --missing " + missing;
-    REQUIRE(runCommand(cmd, &synthOut) == 0);
-    const json synth = json::parse(synthOut);
+    std::vector<std::string> synthArgs{"sphere", "-o", series.string(), "--format", "dicom", "--dims", "110,100,36",
+                                       "--spacing", "0.6,0.7,2.5", "--radius", "20", "--tilt", std::to_string(tilt)};
+    if (!missing.empty()) synthArgs.insert(synthArgs.end(), {"--missing", missing});
+    json synth;
+    REQUIRE(runJson(ISOLAB_SYNTH, synthArgs, synth) == 0);
     REQUIRE(synth.contains("truth"));
 
-    std::string infoOut;
-    REQUIRE(runCommand(std::string(ISOLAB_CLI) + " info " + series.string(), &infoOut) == 0);
-    const json info = json::parse(infoOut);
+    json info;
+    REQUIRE(runJson(ISOLAB_CLI, {"info", series.string()}, info) == 0);
     CHECK(info["format"] == "dicom");
     CHECK(info["geometry"]["tilt_degrees"].get<double>() == Approx(tilt).margin(0.01));
     CHECK(info["geometry"]["gaps"].size() == (missing.empty() ? 0u : 2u));
 
     const auto meshPath = dir / "sphere.ply";
-    std::string isoOut;
-    REQUIRE(runCommand(std::string(ISOLAB_CLI) + " iso " + series.string() + " --level " +
-                           std::to_string(synth["suggested_level"].get<double>()) + " -o " + meshPath.string(),
-                       &isoOut) == 0);
-    const json iso = json::parse(isoOut);
+    json iso;
+    REQUIRE(runJson(ISOLAB_CLI, {"iso", series.string(), "--level", std::to_string(synth["suggested_level"].get<double>()), "-o", meshPath.string()},
+                    iso) == 0);
     CHECK(iso["watertight"] == true);
 
     // Truth from the phantom, checked against the analytic formula first.

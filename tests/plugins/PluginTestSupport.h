@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "RunProcess.h"
 #include "TempDir.h"
 #include "isolab/geom/TriangleMesh.h"
 
@@ -24,42 +25,13 @@ inline geom::TriangleMesh tetrahedron() {
     return m;
 }
 
-struct CliRun {
-    int status = -1;
-    std::string out, err;
-};
-
-inline std::string shellQuote(const std::string& s) {
-    std::string q(1, '\'');
-    for (char c : s) {
-        if (c == '\'') q.append("'\\''");
-        else q.push_back(c);
-    }
-    q.push_back('\'');
-    return q;
-}
+using CliRun = ProcessRun;
 
 /// Runs isolab-cli with HOME and XDG_DATA_HOME in a scratch folder and ISOLAB_PLUGIN_PATH as given.
 inline CliRun runCli(const std::vector<std::string>& args, const std::string& pluginPath = "") {
-    static TempDir scratch;
-    static int counter = 0;
-    const auto errFile = scratch / ("stderr-" + std::to_string(counter++));
-    std::string cmd = "env HOME=" + shellQuote(scratch.path().string()) + " XDG_DATA_HOME=" +
-                      shellQuote((scratch / "xdg").string()) + " ISOLAB_PLUGIN_PATH=" + shellQuote(pluginPath) + " " +
-                      shellQuote(ISOLAB_CLI);
-    for (const auto& a : args) cmd.append(" ").append(shellQuote(a));
-    cmd.append(" 2>").append(shellQuote(errFile.string())).append(" </dev/null");
-    CliRun r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buffer{};
-    std::size_t n;
-    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    std::ifstream e(errFile);
-    r.err.assign(std::istreambuf_iterator<char>(e), {});
-    return r;
+    static TempDir home;
+    return runProcess(ISOLAB_CLI, args,
+                      {{"HOME", home.path().string()}, {"XDG_DATA_HOME", (home / "xdg").string()}, {"ISOLAB_PLUGIN_PATH", pluginPath}});
 }
 
 }  // namespace isolab::test

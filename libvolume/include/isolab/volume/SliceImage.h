@@ -50,6 +50,11 @@ bool voxelFromPatient(const Volume& volume, const Vec3d& patientMm, Vec3d& voxel
 /// Trilinear sample at continuous voxel coordinates; NaN outside the volume.
 double sampleTrilinear(const Volume& volume, const Vec3d& voxel);
 
+/// The frame of the plane through `positionMm` (LPS coordinate along the axis normal): the volume's
+/// bounding box in that plane with square pixels of pixelSizeMm (0: the smallest in-plane spacing).
+/// Values are allocated and set to NaN; reslice() and the fast resliceFast() fill them.
+Result<SliceImage> sliceFrame(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm = 0);
+
 /// Resamples the plane through `positionMm` (LPS coordinate along the axis normal) covering the
 /// volume's bounding box, with square pixels of pixelSizeMm (0: the smallest in-plane spacing).
 Result<SliceImage> reslice(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm = 0);
