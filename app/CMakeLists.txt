@@ -10,4 +10,5 @@ install(TARGETS isolab-cli RUNTIME DESTINATION bin)
 
 if(ISOLAB_BUILD_APP)
   add_subdirectory(gui)
+  add_subdirectory(view)
 endif()

@@ -62,6 +62,10 @@ function(isolab_forbid_gui_links)
   endforeach()
 endfunction()
 
+# Where plugins install, relative to the prefix (packaging/CMakeLists.txt, docs/packaging.md). Set here,
+# before any plugin is declared.
+set(ISOLAB_INSTALL_PLUGINDIR lib/isolab/plugins CACHE STRING "Plugin folder, relative to the install prefix")
+
 # isolab_add_plugin(NAME SOURCES ... [LINKS ...] [UI_SOURCES ...] [UI_LINKS ...]
 #                   [OUTPUT_DIRECTORY dir] [NO_INSTALL])
 # A plugin: a MODULE library <NAME>.so in <build>/lib/isolab/plugins (installed to
@@ -85,10 +89,10 @@ function(isolab_add_plugin name)
     PREFIX "" OUTPUT_NAME ${name}
     LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY}
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-    INSTALL_RPATH "$ORIGIN/../..")
+    INSTALL_RPATH "$ORIGIN/..")  # lib/isolab/plugins -> lib/isolab (libisolab_plugin_api.so.1)
   isolab_forbid_gui_links(${target})
   if(NOT ARG_NO_INSTALL)
-    install(TARGETS ${target} LIBRARY DESTINATION lib/isolab/plugins)
+    install(TARGETS ${target} LIBRARY DESTINATION ${ISOLAB_INSTALL_PLUGINDIR})
   endif()
   if(ARG_UI_SOURCES AND TARGET isolab_plugin_ui)
     add_library(${target}_ui MODULE ${ARG_UI_SOURCES})
@@ -98,9 +102,9 @@ function(isolab_add_plugin name)
       LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY}
       AUTOMOC ON
       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-      INSTALL_RPATH "$ORIGIN/../..")
+      INSTALL_RPATH "$ORIGIN/..")  # lib/isolab/plugins -> lib/isolab (libisolab_plugin_api.so.1)
     if(NOT ARG_NO_INSTALL)
-      install(TARGETS ${target}_ui LIBRARY DESTINATION lib/isolab/plugins)
+      install(TARGETS ${target}_ui LIBRARY DESTINATION ${ISOLAB_INSTALL_PLUGINDIR})
     endif()
   endif()
 endfunction()

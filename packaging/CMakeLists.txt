@@ -4,11 +4,14 @@
 # Nothing here lists the programs or plugins: every install(TARGETS ...) rule anywhere in the project
 # lands in the packages, so isolab-view and the plugins join by installing themselves:
 #   programs  install(TARGETS isolab-view RUNTIME DESTINATION bin)          + packaging/man/<name>.1.in
+#             (without a page, one is made from the program's --help with help2man at install time)
 #   plugins   install(TARGETS <plugin> LIBRARY DESTINATION ${ISOLAB_INSTALL_PLUGINDIR})
+# Everything without a COMPONENT is in the package isolab; headers, .so links, the static libgeom and
+# the CMake package are COMPONENT dev, the package isolab-dev (plugins/api, "--- CPack" below).
 # This folder is added last (top-level CMakeLists.txt), so its install(CODE) step runs after every
 # other install rule and sees everything installed.
 
-set(ISOLAB_INSTALL_PLUGINDIR lib/isolab/plugins CACHE STRING "Plugin folder, relative to the install prefix")
+# ISOLAB_INSTALL_PLUGINDIR (lib/isolab/plugins) is set in cmake/IsolabHelpers.cmake, before the plugins.
 set(gen ${CMAKE_CURRENT_BINARY_DIR})
 
 # --- The release: version and date from the top entry of packaging/changelog (Debian format) -------
@@ -62,10 +65,15 @@ endfunction()
 
 # One page per program: packaging/man/<program>.1.in (troff, @PROJECT_VERSION@ and @ISOLAB_RELEASE_DATE@
 # filled in). A new program adds its page there; the packaging test fails for a program without one.
+# A page is installed only when its program is a target of this build (isolab-view may not be yet).
 file(GLOB man_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/man/*.1.in)
 set(man_pages "")
 foreach(src IN LISTS man_sources)
   get_filename_component(page ${src} NAME_WLE)   # isolab-cli.1
+  get_filename_component(program ${page} NAME_WLE)
+  if(NOT TARGET ${program})
+    continue()
+  endif()
   configure_file(${src} ${gen}/man/${page} @ONLY)
   isolab_gzip_copy(${gen}/man/${page} ${gen}/man/${page}.gz)
   list(APPEND man_pages ${gen}/man/${page}.gz)
@@ -107,11 +115,15 @@ foreach(size IN LISTS ISOLAB_ICON_SIZES)
 endforeach()
 install(FILES ${man_pages} DESTINATION share/man/man1)
 install(FILES copyright ${gen}/changelog.gz DESTINATION share/doc/isolab)
+install(FILES copyright ${gen}/changelog.gz DESTINATION share/doc/isolab-dev COMPONENT dev)
 # Tags lintian reports that are right for this package, each explained in packaging/lintian-notes.md.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lintian-overrides)
   install(FILES lintian-overrides DESTINATION share/lintian/overrides RENAME isolab)
 endif()
-foreach(doc user-guide.md plugin-guide.md)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lintian-overrides-dev)
+  install(FILES lintian-overrides-dev DESTINATION share/lintian/overrides RENAME isolab-dev COMPONENT dev)
+endif()
+foreach(doc user-guide.md plugin-guide.md implicit-spec.md csg-spec.md sweep-spec.md raytracer-scene.md)
   if(EXISTS ${PROJECT_SOURCE_DIR}/docs/${doc})
     install(FILES ${PROJECT_SOURCE_DIR}/docs/${doc} DESTINATION share/doc/isolab)
   endif()
@@ -186,13 +198,14 @@ if(isolab_exported)
     PATH_VARS ISOLAB_INSTALL_PLUGINDIR)
   write_basic_package_version_file(${gen}/IsolabConfigVersion.cmake
     VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
-  install(EXPORT IsolabTargets NAMESPACE Isolab:: DESTINATION ${config_dir} FILE IsolabTargets.cmake)
-  install(FILES ${gen}/IsolabConfig.cmake ${gen}/IsolabConfigVersion.cmake DESTINATION ${config_dir})
+  install(EXPORT IsolabTargets NAMESPACE Isolab:: DESTINATION ${config_dir} FILE IsolabTargets.cmake COMPONENT dev)
+  install(FILES ${gen}/IsolabConfig.cmake ${gen}/IsolabConfigVersion.cmake DESTINATION ${config_dir} COMPONENT dev)
 endif()
 
 # --- RPATH: installed programs and plugins find the project's shared libraries ----------------------
-# Shared libraries of the project install to lib/ (plugins/api). In the .deb that is /usr/lib, on the
-# loader's path; the relocatable .tar.gz needs $ORIGIN-relative RUNPATHs. A target that sets its own
+# Shared libraries of the project are private: lib/isolab (plugins/api), not on the loader's path, so
+# programs and plugins that link them need $ORIGIN-relative RUNPATHs, in the .deb and the relocatable
+# .tar.gz alike (lintian accepts $ORIGIN RUNPATHs into the package's own folder). A target that sets its own
 # INSTALL_RPATH keeps it. The build-tree RPATH never reaches an installed file (CMake rewrites it).
 function(isolab_collect_targets dir out)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
@@ -215,7 +228,15 @@ if(project_shared)
   foreach(t IN LISTS all_targets)
     get_target_property(type ${t} TYPE)
     get_target_property(rpath ${t} INSTALL_RPATH)
-    if(rpath OR NOT type MATCHES "^(EXECUTABLE|MODULE_LIBRARY)$")
+    if(NOT type MATCHES "^(EXECUTABLE|MODULE_LIBRARY)$")
+      continue()
+    endif()
+    if(rpath)
+      # Programs written when the libraries were in lib/ say $ORIGIN/../lib: point that at lib/isolab.
+      if(type STREQUAL "EXECUTABLE" AND "$ORIGIN/../lib" IN_LIST rpath)
+        list(TRANSFORM rpath REPLACE "^\\$ORIGIN/\\.\\./lib$" "$ORIGIN/../lib/isolab")
+        set_target_properties(${t} PROPERTIES INSTALL_RPATH "${rpath}")
+      endif()
       continue()
     endif()
     _isolab_link_closure(${t} closure)   # cmake/IsolabHelpers.cmake
@@ -229,10 +250,10 @@ if(project_shared)
       continue()
     endif()
     if(type STREQUAL "EXECUTABLE")
-      set_target_properties(${t} PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
+      set_target_properties(${t} PROPERTIES INSTALL_RPATH "$ORIGIN/../lib/isolab")
     else()
       # plugins in lib/isolab/plugins
-      set_target_properties(${t} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
+      set_target_properties(${t} PROPERTIES INSTALL_RPATH "$ORIGIN/..")
     endif()
   endforeach()
 endif()
@@ -240,7 +261,11 @@ endif()
 # --- Last install step: on everything installed ---------------------------------------------------
 # Stripped installs (CPack: CPACK_STRIP_FILES) also lose the .comment and .note sections, as Debian's
 # dh_strip does. Every program in bin/ needs a man page (Debian policy 12.1); say which one is missing.
-install(CODE "set(_isolab_strip \"${CMAKE_STRIP}\")")
+find_program(ISOLAB_HELP2MAN help2man)
+install(CODE "set(_isolab_strip \"${CMAKE_STRIP}\")
+  set(_isolab_help2man \"${ISOLAB_HELP2MAN}\")
+  set(_isolab_gzip \"${ISOLAB_GZIP}\")
+  set(_isolab_version \"${PROJECT_VERSION}\")")
 install(CODE [[
   set(_root "$ENV{DESTDIR}${CMAKE_INSTALL_PREFIX}")
   if(CMAKE_INSTALL_DO_STRIP AND _isolab_strip)
@@ -261,11 +286,45 @@ install(CODE [[
   file(GLOB _programs LIST_DIRECTORIES false "${_root}/bin/*")
   foreach(_p IN LISTS _programs)
     get_filename_component(_name "${_p}" NAME)
-    if(NOT EXISTS "${_root}/share/man/man1/${_name}.1.gz")
+    set(_page "${_root}/share/man/man1/${_name}.1.gz")
+    if(NOT EXISTS "${_page}" AND _isolab_help2man)
+      # No packaging/man/<name>.1.in yet: a stop-gap page from the program's --help (and --version),
+      # made without a display. help2man dates it with the build's month (or SOURCE_DATE_EPOCH's).
+      file(MAKE_DIRECTORY "${_root}/share/man/man1")
+      execute_process(COMMAND ${CMAKE_COMMAND} -E env QT_QPA_PLATFORM=offscreen
+                        "${_isolab_help2man}" --no-info --no-discard-stderr --section=1
+                        "--version-string=${_isolab_version}" "--name=part of Isolab" "--output=${_root}/share/man/man1/${_name}.1" "${_p}"
+                      RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET TIMEOUT 30)
+      if(_rc EQUAL 0)
+        execute_process(COMMAND "${_isolab_gzip}" -9n -f "${_root}/share/man/man1/${_name}.1" RESULT_VARIABLE _rc)
+      endif()
+      if(_rc EQUAL 0)
+        message(STATUS "packaging: ${_name}.1.gz made from '${_name} --help' (help2man); add packaging/man/${_name}.1.in")
+      else()
+        file(REMOVE "${_root}/share/man/man1/${_name}.1")
+      endif()
+    endif()
+    if(NOT EXISTS "${_page}")
       message(WARNING "packaging: ${_name} is installed without a man page; add packaging/man/${_name}.1.in")
     endif()
   endforeach()
 ]])
+
+# The same for the component dev (isolab-dev): its static libraries as dh_strip treats them, debug
+# symbols, .comment and .note out, deterministic archive headers.
+install(CODE "set(_isolab_strip \"${CMAKE_STRIP}\")" COMPONENT dev)
+install(CODE [[
+  file(GLOB _archives LIST_DIRECTORIES false "$ENV{DESTDIR}${CMAKE_INSTALL_PREFIX}/lib/isolab/*.a")
+  if(CMAKE_INSTALL_DO_STRIP AND _isolab_strip)
+    foreach(_a IN LISTS _archives)
+      execute_process(COMMAND "${_isolab_strip}" --strip-debug --remove-section=.comment --remove-section=.note
+                              --enable-deterministic-archives "${_a}" RESULT_VARIABLE _rc)
+      if(NOT _rc EQUAL 0)
+        message(FATAL_ERROR "packaging: ${_isolab_strip} failed on ${_a}")
+      endif()
+    endforeach()
+  endif()
+]] COMPONENT dev)
 
 # --- CPack ---------------------------------------------------------------------------------------
 set(CPACK_GENERATOR "DEB;TGZ")
@@ -303,5 +362,56 @@ set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Only for `isolab PATH --screenshot OUT.png` on machines without a display (xvfb-run).
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "xvfb, xauth")
+
+# Two Debian packages from the install components (docs/packaging.md):
+#   isolab      every install() rule without a COMPONENT (programs, plugins, private runtime libraries
+#               in /usr/lib/isolab, desktop files, docs), so new programs and plugins land there
+#   isolab-dev  COMPONENT dev: headers, .so links, libisolab_geom.a, lib/cmake/Isolab (plugins/api)
+# The .tar.gz stays one archive with both (CPACK_ARCHIVE_COMPONENT_INSTALL is off).
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL Unspecified)
+if(isolab_exported)
+  list(APPEND CPACK_COMPONENTS_ALL dev)
+endif()
+set(CPACK_DEBIAN_UNSPECIFIED_PACKAGE_NAME isolab)
+set(CPACK_DEBIAN_UNSPECIFIED_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_DEV_PACKAGE_NAME isolab-dev)
+set(CPACK_DEBIAN_DEV_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
+set(CPACK_DEBIAN_DEV_PACKAGE_SHLIBDEPS OFF)   # headers, a static library and CMake files: no ELF to scan
+set(CPACK_DEBIAN_DEV_PACKAGE_SUGGESTS "")
+# What the exported targets need at build time (IsolabConfig.cmake's find_dependency calls): the -dev
+# packages of the libraries in their link interface, and the runtime package of this very version.
+set(dev_depends "isolab (= ${PROJECT_VERSION})")
+foreach(dep IN LISTS deps)
+  if(dep MATCHES "find_dependency\\(nlohmann_json")
+    list(APPEND dev_depends nlohmann-json3-dev)
+  elseif(dep MATCHES "find_dependency\\(OpenMesh")
+    list(APPEND dev_depends libopenmesh-dev)
+  elseif(dep MATCHES "find_dependency\\(Qt5")
+    list(APPEND dev_depends qtbase5-dev)
+  elseif(dep MATCHES "find_dependency\\(TBB")
+    list(APPEND dev_depends libtbb-dev)
+  elseif(dep MATCHES "find_dependency\\(OpenVDB")
+    list(APPEND dev_depends libopenvdb-dev)
+  elseif(dep MATCHES "find_dependency\\(([A-Za-z0-9_]+)")
+    message(WARNING "packaging: no Debian -dev package known for find_dependency(${CMAKE_MATCH_1}); "
+                    "add it to isolab-dev's Depends in packaging/CMakeLists.txt")
+  endif()
+endforeach()
+list(REMOVE_DUPLICATES dev_depends)
+list(JOIN dev_depends ", " CPACK_DEBIAN_DEV_PACKAGE_DEPENDS)
+# Each package's Description: its own synopsis line, then the text. CPackDeb would put
+# CPACK_PACKAGE_DESCRIPTION_SUMMARY in front of both, so that is emptied here (after its last use).
+set(CPACK_DEBIAN_UNSPECIFIED_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION_SUMMARY}\n${CPACK_PACKAGE_DESCRIPTION}")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "")
+set(CPACK_DEBIAN_DEV_DESCRIPTION "plugin SDK for Isolab, the medical volume viewer
+Isolab opens CT and MR volumes (DICOM series, NIfTI, NRRD, MetaImage),
+keeps their patient geometry exact and extracts isosurfaces in patient
+millimetres.
+
+This package holds what is needed to build Isolab plugins out of tree:
+the headers of the plugin API and of libgeom, the link libraries and the
+CMake package (find_package(Isolab)).")
 
 include(CPack)

@@ -168,9 +168,6 @@ int runIso(const ParsedArgs& args) {
     auto big = volume::needsStreaming(path, options.budget, options.threads);
     if (big && *big) {
         streamed = true;
-        if (method == volume::IsoMethod::MC33)
-            warnings.push_back("streamed out of core with the reference marching cubes (--method mc); MC33 streaming is not available yet");
-        iso.method = volume::IsoMethod::MarchingCubes;
         mesh = volume::streamedIsosurface(path, iso);
         if (!mesh) {
             fail(mesh.errorText());

@@ -1,6 +1,7 @@
 #include "Document.h"
 
 #include "BackgroundJob.h"
+#include "isolab/geom/MeshPostProcess.h"
 #include "isolab/volume/MarchingCubes.h"
 
 #include <algorithm>
@@ -39,13 +40,32 @@ Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext*
     return Result<LoadedData>(std::move(data), std::move(warnings));
 }
 
-Result<Surface> extractSurface(const volume::Volume& volume, double level, JobContext* job) {
+Result<Surface> extractSurface(const volume::Volume& volume, double level, const SurfacePostProcessing& post, JobContext* job) {
     volume::IsoOptions options;
     options.level = level;
+    options.method = kSurfaceMethod;
     options.normals = true;
-    if (job) options.progress = [job](double fraction) { return job->progress(fraction, "isosurface"); };
-    auto mesh = volume::marchingCubes(volume, options);
+    // Extraction is most of the work; smoothing and decimation report as its last part.
+    const double extractShare = post.any() ? 0.7 : 1.0;
+    if (job) options.progress = [job, extractShare](double fraction) { return job->progress(fraction * extractShare, "isosurface"); };
+    auto mesh = volume::extractIsosurface(volume, options);
     if (!mesh) return Result<Surface>::failureFrom(mesh);
+    if (post.smoothIterations > 0) {
+        if (job && !job->progress(extractShare, "smoothing")) return Result<Surface>::failure("cancelled");
+        geom::TaubinOptions taubin;
+        taubin.iterations = post.smoothIterations;
+        auto smoothed = geom::smoothTaubin(*mesh, taubin);
+        if (!smoothed) return Result<Surface>::failureFrom(smoothed);
+        mesh = std::move(smoothed);
+    }
+    if (post.decimateFraction > 0 && post.decimateFraction < 1) {
+        if (job && !job->progress(0.5 * (1 + extractShare), "decimating")) return Result<Surface>::failure("cancelled");
+        geom::DecimateOptions decimate;
+        decimate.targetFraction = post.decimateFraction;
+        auto decimated = geom::decimateQuadric(*mesh, decimate);
+        if (!decimated) return Result<Surface>::failureFrom(decimated);
+        mesh = std::move(decimated);
+    }
     return Surface{std::move(*mesh), level};
 }
 

@@ -17,6 +17,7 @@
 #include "ViewerState.h"
 #include "isolab/geom/Result.h"
 #include "isolab/geom/TriangleMesh.h"
+#include "isolab/volume/MarchingCubes.h"
 #include "isolab/volume/VolumeIO.h"
 
 namespace isolab::app {
@@ -46,8 +47,14 @@ Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext*
 /// SeriesInstanceUID when there is one, else the absolute data path.
 std::string datasetKey(const LoadedData& data);
 
-/// Extracts the isosurface at a level (worker thread safe).
-Result<Surface> extractSurface(const volume::Volume& volume, double level, JobContext* job = nullptr);
+/// The GUI's isosurface method: isolab-cli iso's default, so both give the same triangles.
+inline constexpr volume::IsoMethod kSurfaceMethod = volume::IsoMethod::MC33;
+
+/// Extracts the isosurface at a level with isolab-cli's default method (MC33, as `isolab-cli iso`),
+/// then smooths and decimates it as post asks, with the same library calls and order as the CLI
+/// (worker thread safe).
+Result<Surface> extractSurface(const volume::Volume& volume, double level, const SurfacePostProcessing& post = {},
+                               JobContext* job = nullptr);
 
 class Document : public QObject {
     Q_OBJECT

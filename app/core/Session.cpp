@@ -7,6 +7,7 @@
 #include <QSaveFile>
 
 #include <algorithm>
+#include <cmath>
 
 namespace isolab::app {
 
@@ -47,7 +48,9 @@ std::string sessionToJson(const SessionState& s) {
                                     {"level", layer.level},
                                     {"colour", QJsonArray{layer.colour[0], layer.colour[1], layer.colour[2]}},
                                     {"opacity", layer.opacity},
-                                    {"visible", layer.visible}});
+                                    {"visible", layer.visible},
+                                    {"smoothIterations", layer.post.smoothIterations},
+                                    {"decimateFraction", layer.post.decimateFraction}});
     root["surfaces"] = surfaces;
     QJsonArray measurements;
     for (const auto& m : s.measurements) {
@@ -101,6 +104,13 @@ Result<SessionState> sessionFromJson(const std::string& json) {
             for (int i = 0; i < 3; ++i) layer.colour[static_cast<std::size_t>(i)] = std::clamp(c[i].toDouble(), 0.0, 1.0);
         layer.opacity = std::clamp(o["opacity"].toDouble(1), 0.0, 1.0);
         layer.visible = o["visible"].toBool(true);
+        const double smooth = o["smoothIterations"].toDouble(0);
+        if (!(smooth >= 0 && smooth <= 10000 && smooth == std::floor(smooth)))
+            return R::failure("a surface's smoothIterations is not a whole number from 0 to 10000");
+        layer.post.smoothIterations = static_cast<int>(smooth);
+        layer.post.decimateFraction = o["decimateFraction"].toDouble(1);
+        if (!(layer.post.decimateFraction > 0 && layer.post.decimateFraction <= 1))
+            return R::failure("a surface's decimateFraction is not in (0, 1]");
         s.surfaces.push_back(layer);
     }
     for (const auto& value : root["measurements"].toArray()) {

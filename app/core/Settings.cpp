@@ -32,6 +32,10 @@ void rememberWindowLevel(const std::string& datasetKey, const WindowLevel& wl) {
     settings.setValue(key + "/level", wl.level);
 }
 
+bool hidePatientDetails() { return QSettings().value(QStringLiteral("privacy/hidePatientDetails"), false).toBool(); }
+
+void setHidePatientDetails(bool hide) { QSettings().setValue(QStringLiteral("privacy/hidePatientDetails"), hide); }
+
 QStringList recentFiles() { return QSettings().value(QStringLiteral("recentFiles")).toStringList(); }
 
 void addRecentFile(const QString& path) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace isolab::app {
 
@@ -52,6 +53,26 @@ std::string sliceCaption(volume::SliceAxis axis, const SliceRange& range, int in
     char text[128];
     std::snprintf(text, sizeof text, "%s %d/%d  %s = %.1f mm", volume::sliceAxisName(axis), index + 1, range.count,
                   sliceAxisCoordinate(axis), range.positionMm(index));
+    return text;
+}
+
+ObliquePlane obliquePlane(volume::SliceAxis base, double aboutVerticalDegrees, double aboutHorizontalDegrees) {
+    const auto screen = volume::sliceAxisScreen(base);
+    const Vec3d right0 = screen[0], down0 = screen[1], normal0 = volume::sliceAxisNormal(base);
+    const double a = aboutVerticalDegrees * std::numbers::pi / 180, b = aboutHorizontalDegrees * std::numbers::pi / 180;
+    // About the vertical (down0): right and normal turn, down stays.
+    const Vec3d right1 = right0 * std::cos(a) + normal0 * std::sin(a);
+    const Vec3d normal1 = normal0 * std::cos(a) - right0 * std::sin(a);
+    // About the new horizontal (right1): down and normal turn, right stays.
+    const Vec3d down2 = down0 * std::cos(b) + normal1 * std::sin(b);
+    const Vec3d normal2 = normal1 * std::cos(b) - down0 * std::sin(b);
+    return {right1, down2, normal2};
+}
+
+std::string obliqueCaption(double aboutVerticalDegrees, double aboutHorizontalDegrees, const Vec3d& c) {
+    char text[160];
+    std::snprintf(text, sizeof text, "oblique %.1f° / %.1f°  centre (%.1f, %.1f, %.1f) mm", aboutVerticalDegrees, aboutHorizontalDegrees, c.x,
+                  c.y, c.z);
     return text;
 }
 

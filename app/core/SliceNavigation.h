@@ -5,10 +5,13 @@
 
 #include <string>
 
+#include "isolab/geom/Math.h"
 #include "isolab/volume/SliceImage.h"
 #include "isolab/volume/Volume.h"
 
 namespace isolab::app {
+
+using geom::Vec3d;
 
 struct SliceRange {
     double minMm = 0, maxMm = 0;  ///< voxel-centre extent along the axis normal, LPS mm
@@ -29,5 +32,19 @@ const char* sliceAxisCoordinate(volume::SliceAxis axis);
 
 /// The corner text of a slice view: "axial 57/120  z = 12.5 mm" (1-based index).
 std::string sliceCaption(volume::SliceAxis axis, const SliceRange& range, int index);
+
+/// An oblique plane: a patient plane rotated about its screen axes.
+struct ObliquePlane {
+    Vec3d rightMm, downMm, normalMm;  ///< unit LPS directions of +x, +y pixels and the plane normal
+};
+
+/// The base axis's plane (sliceAxisScreen, sliceAxisNormal) turned by aboutVerticalDegrees about
+/// the screen's vertical axis (the right direction tips towards the normal), then by
+/// aboutHorizontalDegrees about the new horizontal axis (the down direction tips towards the
+/// normal). Both 0: the patient plane itself. The result is orthonormal.
+ObliquePlane obliquePlane(volume::SliceAxis base, double aboutVerticalDegrees, double aboutHorizontalDegrees);
+
+/// The corner text of the oblique view: "oblique 30.0° / −15.0°  centre L 1.0 P 2.0 S 3.0 mm".
+std::string obliqueCaption(double aboutVerticalDegrees, double aboutHorizontalDegrees, const Vec3d& centreMm);
 
 }  // namespace isolab::app

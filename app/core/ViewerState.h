@@ -19,6 +19,15 @@ namespace isolab::app {
 
 using geom::Vec3d;
 
+/// Clean-up of an extracted surface, in the order isolab-cli applies it (`iso --smooth N
+/// --decimate F`): Taubin smoothing, then quadric decimation (geom/MeshPostProcess.h).
+struct SurfacePostProcessing {
+    int smoothIterations = 0;     ///< Taubin λ|μ pairs; 0: no smoothing
+    double decimateFraction = 1;  ///< triangles kept, (0, 1]; 1: no decimation
+    bool any() const { return smoothIterations > 0 || decimateFraction < 1; }
+    bool operator==(const SurfacePostProcessing&) const = default;
+};
+
 /// One isosurface of the volume. The mesh is derived from the level (shared, never modified).
 struct SurfaceLayer {
     int id = 0;
@@ -27,6 +36,7 @@ struct SurfaceLayer {
     std::array<double, 3> colour{0.93, 0.87, 0.76};  ///< RGB in [0, 1]
     double opacity = 1;                    ///< [0, 1]
     bool visible = true;
+    SurfacePostProcessing post;            ///< smoothing and decimation after extraction
     std::shared_ptr<const geom::TriangleMesh> mesh;  ///< null until extracted
 };
 

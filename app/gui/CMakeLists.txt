@@ -14,6 +14,7 @@ add_library(isolab_app_core STATIC
   ${app_dir}/core/CommandLine.cpp
   ${app_dir}/core/DisplayDefaults.cpp
   ${app_dir}/core/Document.cpp
+  ${app_dir}/core/PatientInfo.cpp
   ${app_dir}/core/SliceNavigation.cpp
   ${app_dir}/core/Session.cpp
   ${app_dir}/core/Settings.cpp
@@ -32,6 +33,7 @@ target_link_libraries(isolab_app_vtk PUBLIC isolab::volume VTK::CommonCore VTK::
 add_library(isolab_app_ui STATIC
   ${app_dir}/views/SliceView.cpp
   ${app_dir}/views/SurfaceView.cpp
+  ${app_dir}/panels/DicomInfoPanel.cpp
   ${app_dir}/panels/GeometryReportPanel.cpp
   ${app_dir}/panels/MeasurementPanel.cpp
   ${app_dir}/panels/SurfacePanel.cpp
@@ -39,6 +41,7 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/gui/UndoCommands.cpp
   ${app_dir}/views/SliceView.h
   ${app_dir}/views/SurfaceView.h
+  ${app_dir}/panels/DicomInfoPanel.h
   ${app_dir}/panels/GeometryReportPanel.h
   ${app_dir}/panels/MeasurementPanel.h
   ${app_dir}/panels/SurfacePanel.h

@@ -12,6 +12,8 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGridLayout>
+#include <QHeaderView>
+#include <QTreeWidget>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -31,7 +33,9 @@
 #include <cstdio>
 
 #include "../core/CommandLine.h"
+#include "../core/PatientInfo.h"
 #include "../core/Settings.h"
+#include "../panels/DicomInfoPanel.h"
 #include "../panels/GeometryReportPanel.h"
 #include "../panels/MeasurementPanel.h"
 #include "../panels/SurfacePanel.h"
@@ -73,6 +77,41 @@ std::array<double, 3> contourColour(const std::array<double, 3>& c) {
     return {std::min(1.0, c[0] * 1.2), std::min(1.0, c[1] * 1.2), std::min(1.0, c[2] * 1.2)};
 }
 
+/// The contours follow the surfaces' face rule: MC33 (kSurfaceMethod) uses the asymptotic decider,
+/// the reference marching cubes joins the inside corners.
+constexpr volume::SaddleRule kContourSaddleRule =
+    kSurfaceMethod == volume::IsoMethod::MC33 ? volume::SaddleRule::AsymptoticDecider : volume::SaddleRule::JoinInside;
+
+/// The series picker: description, modality, slices and dims of each series; the UID chosen, or
+/// nullopt when cancelled.
+std::optional<std::string> seriesDialog(QWidget* parent, const QString& folder, const std::vector<volume::DicomSeriesInfo>& series) {
+    QDialog dialog(parent);
+    dialog.setWindowTitle(QObject::tr("Choose a series"));
+    auto* layout = new QVBoxLayout(&dialog);
+    layout->addWidget(new QLabel(QObject::tr("%1 holds %2 series. Which one should be opened?").arg(folder).arg(series.size()), &dialog));
+    auto* list = new QTreeWidget(&dialog);
+    list->setRootIsDecorated(false);
+    list->setHeaderLabels({QObject::tr("Description"), QObject::tr("Modality"), QObject::tr("Slices"), QObject::tr("Dims"), QObject::tr("UID")});
+    for (const auto& s : series) {
+        auto* item = new QTreeWidgetItem(list, {QString::fromStdString(s.description), QString::fromStdString(s.modality),
+                                                QString::number(s.slices),
+                                                QStringLiteral("%1 × %2 × %3").arg(s.columns).arg(s.rows).arg(s.slices),
+                                                QString::fromStdString(s.uid)});
+        item->setData(0, Qt::UserRole, QString::fromStdString(s.uid));
+    }
+    for (int c = 0; c < 4; ++c) list->resizeColumnToContents(c);
+    list->setCurrentItem(list->topLevelItem(0));
+    list->setMinimumWidth(640);
+    layout->addWidget(list);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Open | QDialogButtonBox::Cancel, &dialog);
+    QObject::connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+    QObject::connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    QObject::connect(list, &QTreeWidget::itemDoubleClicked, &dialog, &QDialog::accept);
+    layout->addWidget(buttons);
+    if (dialog.exec() != QDialog::Accepted || !list->currentItem()) return std::nullopt;
+    return list->currentItem()->data(0, Qt::UserRole).toString().toStdString();
+}
+
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -110,6 +149,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     m_reportPanel = new GeometryReportPanel(this);
     addDockWidget(Qt::RightDockWidgetArea, m_reportPanel);
     tabifyDockWidget(m_measurementPanel, m_reportPanel);
+    m_infoPanel = new DicomInfoPanel(this);
+    addDockWidget(Qt::RightDockWidgetArea, m_infoPanel);
+    tabifyDockWidget(m_reportPanel, m_infoPanel);
+    m_hidePatient = hidePatientDetails();
+    m_infoPanel->setData(nullptr, m_hidePatient);
+    connect(m_infoPanel, &DicomInfoPanel::hidePatientToggled, this, &MainWindow::setPatientDetailsHidden);
     m_reportPanel->raise();
     resizeDocks({m_surfacePanel}, {330}, Qt::Horizontal);
 
@@ -175,6 +220,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
     connect(m_surfacePanel, &SurfacePanel::levelRequested, this, &MainWindow::requestSurfaceLevel);
     connect(m_surfacePanel, &SurfacePanel::addRequested, this, &MainWindow::addSurface);
+    connect(m_surfacePanel, &SurfacePanel::postProcessRequested, this, &MainWindow::requestSurfacePostProcessing);
     connect(m_surfacePanel, &SurfacePanel::removeRequested, this, [this](int id) {
         if (auto it = m_surfaceJobs.find(id); it != m_surfaceJobs.end()) it->second->cancel();
         if (m_document.findSurface(id)) m_undoStack->push(new RemoveSurfaceCommand(m_document, id));
@@ -287,6 +333,12 @@ void MainWindow::buildMenus() {
         if (tool == SliceTool::Navigate) action->setChecked(true);
     }
     viewMenu->addSeparator();
+    m_obliqueAction = viewMenu->addAction(tr("&Oblique view (replaces sagittal)"), this, [this](bool on) { setObliqueView(on); });
+    m_obliqueAction->setCheckable(true);
+    m_obliqueAction->setShortcut(QKeySequence(QStringLiteral("O")));
+    viewMenu->addAction(tr("Reset oblique &angles"), this, [this] { sliceView(2)->setObliqueAngles(0, 0); })
+        ->setShortcut(QKeySequence(QStringLiteral("Shift+O")));
+    viewMenu->addSeparator();
     viewMenu->addAction(tr("Reset &3-D camera"), this, [this] { m_surfaceView->resetCamera(); m_surfaceView->render(); })
         ->setShortcut(QKeySequence(QStringLiteral("R")));
     viewMenu->addAction(tr("Reset slice &zoom and pan"), this, [this] {
@@ -296,6 +348,11 @@ void MainWindow::buildMenus() {
     viewMenu->addAction(m_surfacePanel->toggleViewAction());
     viewMenu->addAction(m_measurementPanel->toggleViewAction());
     viewMenu->addAction(m_reportPanel->toggleViewAction());
+    viewMenu->addAction(m_infoPanel->toggleViewAction());
+    m_hidePatientAction = viewMenu->addAction(tr("&Hide patient details"), this, [this](bool on) { setPatientDetailsHidden(on); });
+    m_hidePatientAction->setCheckable(true);
+    m_hidePatientAction->setChecked(m_hidePatient);
+    m_hidePatientAction->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+H")));
 
     auto* helpMenu = menuBar()->addMenu(tr("&Help"));
     helpMenu->addAction(tr("&Keyboard and mouse shortcuts"), this, &MainWindow::showShortcuts)->setShortcut(QKeySequence::HelpContents);
@@ -318,6 +375,8 @@ QString MainWindow::shortcutsText() const {
           << tr("  Ctrl+wheel, right drag\tzoom")
           << tr("  Middle drag\tpan")
           << tr("  Double click\tmaximise the view / back")
+          << tr("  Alt+left drag (oblique view)\tturn the plane about the vertical / horizontal axis")
+          << tr("  Alt+arrows (oblique view)\tturn the plane by 5°")
           << tr("  Esc\tdrop the points of an unfinished measurement")
           << tr("3-D view:") << tr("  Left drag rotate, middle drag pan, wheel or right drag zoom");
     lines.removeDuplicates();
@@ -471,10 +530,28 @@ void MainWindow::openPath(const QString& pathText, const QString& seriesUid) {
     const std::string uid = seriesUid.toStdString();
     const QString name = QFileInfo(pathText).fileName();
     m_openTimer.start();
-    m_loadJob.start(tr("Loading %1").arg(name), [this, path, uid](JobContext& job) -> BackgroundJob::Finish {
+    // A folder's series are listed first; with several, the user picks one (no dialog in screenshot mode).
+    const bool pick = uid.empty() && !m_screenshotPending;
+    m_loadJob.start(tr("Loading %1").arg(name), [this, path, pathText, uid, pick](JobContext& job) -> BackgroundJob::Finish {
+        std::error_code ec;
+        if (pick && std::filesystem::is_directory(path, ec)) {
+            job.progress(0, "listing series");
+            auto series = volume::listDicomSeries(path);
+            if (series && series->size() > 1) return [this, pathText, list = *series] { chooseSeries(pathText, list); };
+        }
         auto result = std::make_shared<Result<LoadedData>>(loadVolumeData(path, &job, uid));
         return [this, path, result] { onLoaded(path, *result); };
     });
+}
+
+void MainWindow::chooseSeries(const QString& path, const std::vector<volume::DicomSeriesInfo>& series) {
+    const auto uid = m_seriesChooser ? m_seriesChooser(series) : seriesDialog(this, path, series);
+    if (!uid || uid->empty()) {
+        m_pendingSession.reset();
+        m_statusText->setText(tr("Open cancelled"));
+        return;
+    }
+    openPath(path, QString::fromStdString(*uid));
 }
 
 bool MainWindow::openSession(const QString& path) {
@@ -506,8 +583,8 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     m_document.setVolume(*result);
     addRecentFile(QString::fromStdString(path.string()));
     updateRecentMenu();
-    updateTitle();
-    m_statusText->setText(tr("Loaded %1").arg(QString::fromStdString(path.string())));
+    m_statusText->setText(tr("Loaded %1").arg(QString::fromStdString(
+        m_hidePatient ? redactPatient(path.string(), m_document.data()) : path.string())));
     showVolume();
     m_showingVolume = false;
     onCrosshairChanged();
@@ -533,7 +610,40 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
 }
 
 void MainWindow::updateTitle() {
-    setWindowTitle(m_document.hasVolume() ? QStringLiteral("Isolab — %1").arg(m_document.displayName()) : QStringLiteral("Isolab"));
+    if (!m_document.hasVolume()) {
+        setWindowTitle(QStringLiteral("Isolab"));
+        return;
+    }
+    const auto& loaded = m_document.data();
+    QString name = m_document.displayName();
+    // A folder or file may be named after the patient.
+    if (m_hidePatient) name = QString::fromStdString(redactPatient(name.toStdString(), loaded));
+    QString title = QStringLiteral("Isolab — %1").arg(name);
+    if (const auto patient = patientLine(loaded, m_hidePatient); !patient.empty()) title += QStringLiteral(" — ") + QString::fromStdString(patient);
+    setWindowTitle(title);
+}
+
+void MainWindow::updatePatientDisplay() {
+    updateTitle();
+    const LoadedData* loaded = m_document.hasVolume() ? &m_document.data() : nullptr;
+    m_infoPanel->setData(loaded, m_hidePatient);
+    m_reportPanel->setData(loaded, m_hidePatient);
+    QString overlay;
+    if (loaded) {
+        QStringList lines;
+        if (const auto patient = patientLine(*loaded, m_hidePatient); !patient.empty()) lines << QString::fromStdString(patient);
+        if (const auto series = seriesLine(*loaded, m_hidePatient); !series.empty()) lines << QString::fromStdString(series);
+        overlay = lines.join('\n');
+    }
+    for (auto* view : m_sliceViews) view->setInfoText(overlay);
+}
+
+void MainWindow::setPatientDetailsHidden(bool hide) {
+    if (m_hidePatientAction && m_hidePatientAction->isChecked() != hide) m_hidePatientAction->setChecked(hide);
+    setHidePatientDetails(hide);
+    if (hide == m_hidePatient) return;
+    m_hidePatient = hide;
+    updatePatientDisplay();
 }
 
 void MainWindow::showVolume() {
@@ -549,7 +659,7 @@ void MainWindow::showVolume() {
     }
     m_surfaceView->setSurfaces({});
     m_surfaceView->resetCamera();
-    m_reportPanel->setData(&loaded);
+    updatePatientDisplay();
     m_surfacePanel->setSurfaces({}, stats.min, stats.max, loaded.defaults.ct);
     m_measurementPanel->setMeasurements({});
     updateBanner();
@@ -597,6 +707,9 @@ bool MainWindow::saveSession(const QString& path) {
     std::error_code ec;
     const auto absolute = std::filesystem::absolute(state.dataPath, ec);
     if (!ec) state.dataPath = absolute.string();
+    // The data path stays as it is: the session must find its data again.
+    if (m_hidePatient)
+        for (auto& layer : state.surfaces) layer.name = redactPatient(layer.name, m_document.data());
     const auto status = writeSessionFile(state, path);
     if (!status) {
         reportError(tr("Cannot save session"), QString::fromStdString(status.errorText()));
@@ -636,7 +749,15 @@ void MainWindow::requestSurfaceLevel(int id, double level) {
     startSurfaceJob(request, false, true);
 }
 
-void MainWindow::startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, int order) {
+void MainWindow::requestSurfacePostProcessing(int id, const SurfacePostProcessing& post) {
+    const auto* layer = m_document.findSurface(id);
+    if (!layer || !m_document.hasVolume()) return;
+    SurfaceLayer request = *layer;
+    request.post = post;
+    startSurfaceJob(request, false, true, -1, true);
+}
+
+void MainWindow::startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, int order, bool postOnly) {
     auto& job = m_surfaceJobs[layer.id];
     if (!job) {
         job = std::make_unique<BackgroundJob>();
@@ -666,14 +787,15 @@ void MainWindow::startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, 
     }
     const volume::Volume volume = m_document.volume();  // shares the voxels
     const double level = layer.level;
-    job->start(tr("Isosurface at %1").arg(level), [this, volume, layer, isNew, undoable, order](JobContext& context) -> BackgroundJob::Finish {
-        auto result = std::make_shared<Result<Surface>>(extractSurface(volume, layer.level, &context));
-        return [this, result, layer, isNew, undoable, order] {
+    job->start(tr("Isosurface at %1").arg(level), [this, volume, layer, isNew, undoable, order, postOnly](JobContext& context) -> BackgroundJob::Finish {
+        auto result = std::make_shared<Result<Surface>>(extractSurface(volume, layer.level, layer.post, &context));
+        return [this, result, layer, isNew, undoable, order, postOnly] {
             if (!*result) {
                 // Nothing changes: the document keeps the previous surface.
                 const QString text = tr("Isosurface at %1: %2").arg(layer.level).arg(QString::fromStdString(result->errorText()));
                 if (m_screenshotPending) printErr(text);
                 else reportError(tr("Isosurface"), text);
+                if (!isNew) m_surfacePanel->select(layer.id);  // the controls show the document again
                 return;
             }
             auto mesh = std::make_shared<const geom::TriangleMesh>(std::move((*result)->mesh));
@@ -699,8 +821,10 @@ void MainWindow::startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, 
             if (!current) return;  // removed meanwhile
             SurfaceLayer after = *current;  // keeps colour/opacity changed during the extraction
             after.level = layer.level;
+            after.post = layer.post;
             after.mesh = mesh;
-            if (undoable) m_undoStack->push(new ChangeSurfaceCommand(m_document, *current, after, ChangeSurfaceCommand::What::Level));
+            const auto what = postOnly ? ChangeSurfaceCommand::What::PostProcessing : ChangeSurfaceCommand::What::Level;
+            if (undoable) m_undoStack->push(new ChangeSurfaceCommand(m_document, *current, after, what));
             else m_document.replaceSurface(after);
         };
     });
@@ -712,7 +836,7 @@ void MainWindow::onSurfacesChanged() {
     m_surfaceView->setSurfaces(layers);
     std::vector<ContourSpec> contours;
     for (const auto& layer : layers)
-        if (layer.visible && layer.mesh) contours.push_back({layer.level, contourColour(layer.colour)});
+        if (layer.visible && layer.mesh) contours.push_back({layer.level, contourColour(layer.colour), kContourSaddleRule});
     for (auto* view : m_sliceViews) view->setContours(contours);
     if (m_document.hasVolume()) {
         const auto& stats = m_document.data().defaults.stats;
@@ -731,13 +855,23 @@ void MainWindow::onWindowLevelChanged() {
 void MainWindow::onCrosshairChanged() {
     if (m_showingVolume) return;
     const auto p = m_document.crosshairMm();
+    // Slices that follow the crosshair must not snap it back to their own slice positions.
+    m_followingCrosshair = true;
     for (auto* view : m_sliceViews) view->setCrosshair(p);
+    m_followingCrosshair = false;
 }
+
+void MainWindow::setObliqueView(bool on) {
+    if (m_obliqueAction->isChecked() != on) m_obliqueAction->setChecked(on);
+    sliceView(2)->setOblique(on);
+}
+
+bool MainWindow::obliqueView() const { return sliceView(2)->isOblique(); }
 
 void MainWindow::onSliceChanged(int view, int /*index*/) {
     // Stepping through slices moves the crosshair along that view's axis, so the other views'
     // lines show where the slice is.
-    if (!m_document.hasVolume() || m_showingVolume) return;
+    if (!m_document.hasVolume() || m_showingVolume || m_followingCrosshair || sliceView(view)->isOblique()) return;
     const auto* slice = m_sliceViews[static_cast<std::size_t>(view)]->slice();
     if (!slice) return;
     const Vec3d normal = volume::sliceAxisNormal(m_sliceViews[static_cast<std::size_t>(view)]->axis());
@@ -752,9 +886,10 @@ void MainWindow::exportDialog(int id) {
     const auto* layer = m_document.findSurface(id);
     if (!layer || !layer->mesh) return;
     const MeshReport report = meshReport(*layer->mesh);
+    const std::string name = m_hidePatient ? redactPatient(layer->name, m_document.data()) : layer->name;
     const QString text =
         tr("<b>%1</b> at %2<br>Triangles: %3<br>Vertices: %4<br>Watertight: %5<br>Components: %6<br>Area: %7 mm²<br>Volume: %8 mm³ (%9 ml)")
-            .arg(QString::fromStdString(layer->name).toHtmlEscaped())
+            .arg(QString::fromStdString(name).toHtmlEscaped())
             .arg(layer->level)
             .arg(static_cast<qulonglong>(report.triangles))
             .arg(static_cast<qulonglong>(report.vertices))
@@ -769,7 +904,7 @@ void MainWindow::exportDialog(int id) {
     auto* exportButton = box.addButton(tr("Export…"), QMessageBox::AcceptRole);
     box.exec();
     if (box.clickedButton() != exportButton) return;
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export mesh"), QString::fromStdString(layer->name) + QStringLiteral(".stl"),
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export mesh"), QString::fromStdString(name) + QStringLiteral(".stl"),
                                                       tr("STL (*.stl);;PLY (*.ply);;OBJ (*.obj)"));
     if (path.isEmpty()) return;
     const auto status = exportSurface(id, path);
@@ -838,6 +973,9 @@ void MainWindow::finishScreenshot(int attempt) {
         return;
     }
     std::printf("isolab: wrote %s (%dx%d)\n", m_screenshotPath.toLocal8Bit().constData(), image.width(), image.height());
+    std::printf("isolab: title %s\n", windowTitle().toUtf8().constData());
+    for (auto* view : m_sliceViews)
+        std::printf("isolab: overlay %s %s\n", volume::sliceAxisName(view->axis()), view->infoText().replace('\n', QStringLiteral(" | ")).toUtf8().constData());
     auto printRect = [this](const char* name, QWidget* widget) {
         if (!widget->isVisible()) return;
         const QRect r(widget->mapTo(this, QPoint(0, 0)), widget->size());

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -29,6 +30,7 @@ class QUndoStack;
 
 namespace isolab::app {
 
+class DicomInfoPanel;
 class GeometryReportPanel;
 class MeasurementPanel;
 class SliceView;
@@ -52,7 +54,19 @@ public:
     void scheduleScreenshot();
 
     /// Loads a volume file or DICOM folder in the background; on failure the previous data stays.
+    /// A folder with several series and no seriesUid asks which to read (the series chooser;
+    /// cancelling it changes nothing); screenshot mode reads the reader's default (the largest).
     void openPath(const QString& path, const QString& seriesUid = {});
+    /// Picks one of a folder's series: its UID, or nullopt to cancel. The default is a dialog
+    /// listing description, modality, slices and dims; tests replace it.
+    using SeriesChooser = std::function<std::optional<std::string>(const std::vector<volume::DicomSeriesInfo>&)>;
+    void setSeriesChooser(SeriesChooser chooser) { m_seriesChooser = std::move(chooser); }
+
+    /// The "hide patient details" switch (remembered in QSettings): when on, the title, the view
+    /// overlays, the DICOM info panel, saved sessions and screenshots show no patient name, ID or
+    /// birth date.
+    void setPatientDetailsHidden(bool hide);
+    bool patientDetailsHidden() const { return m_hidePatient; }
     /// Reads a session and opens its data; the rest is applied once the data is loaded.
     bool openSession(const QString& path);
     /// The current state as a session.
@@ -74,6 +88,9 @@ public:
     int focusView() const { return m_focusView; }
     void applyWindowLevelPreset(const WindowLevel& wl, const QString& name);
     void setTool(SliceTool tool);
+    /// View > Oblique: the sagittal view shows the oblique plane through the crosshair (Alt-drag turns it).
+    void setObliqueView(bool on);
+    bool obliqueView() const;
 
     // For tests and scripts.
     Document& document() { return m_document; }
@@ -82,12 +99,15 @@ public:
     SurfaceView* surfaceView() const { return m_surfaceView; }
     SurfacePanel* surfacePanel() const { return m_surfacePanel; }
     MeasurementPanel* measurementPanel() const { return m_measurementPanel; }
+    DicomInfoPanel* dicomInfoPanel() const { return m_infoPanel; }
     bool surfaceJobsRunning() const;
     bool loading() const;
     /// Adds a surface at a level (extracted in the background; committed as one undo step on success).
     void addSurface(const QString& name, double level, std::array<double, 3> colour, double opacity);
     /// Asks for a new level of a surface (the newest request supersedes older ones).
     void requestSurfaceLevel(int id, double level);
+    /// Asks for a surface's smoothing/decimation (re-extracted off the GUI thread; one undo step).
+    void requestSurfacePostProcessing(int id, const SurfacePostProcessing& post);
     void cancelSurfaceJobs();
     /// Shows the shortcut list (Help > Keyboard shortcuts) as text.
     QString shortcutsText() const;
@@ -118,7 +138,7 @@ private:
     /// Extracts layer.level off the GUI thread; on success the layer is added (isNew) or updated.
     /// order >= 0: a session's layer, inserted so that the session's order is kept whatever order
     /// the extractions finish in.
-    void startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, int order = -1);
+    void startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, int order = -1, bool postOnly = false);
     void onSurfacesChanged();
     void onWindowLevelChanged();
     void onCrosshairChanged();
@@ -126,6 +146,9 @@ private:
     void updateBanner();
     void updateProgress();
     void updateTitle();
+    /// Title, overlays and info panel after a load or a change of the patient details switch.
+    void updatePatientDisplay();
+    void chooseSeries(const QString& path, const std::vector<volume::DicomSeriesInfo>& series);
     void reportError(const QString& title, const QString& text);
     void finishScreenshot(int attempt);
     void maybeFinishScreenshot();
@@ -137,6 +160,11 @@ private:
     SurfaceView* m_surfaceView = nullptr;
     QGridLayout* m_grid = nullptr;
     GeometryReportPanel* m_reportPanel = nullptr;
+    DicomInfoPanel* m_infoPanel = nullptr;
+    QAction* m_hidePatientAction = nullptr;
+    QAction* m_obliqueAction = nullptr;
+    bool m_hidePatient = false;
+    SeriesChooser m_seriesChooser;
     SurfacePanel* m_surfacePanel = nullptr;
     MeasurementPanel* m_measurementPanel = nullptr;
     QLabel* m_banner = nullptr;
@@ -160,6 +188,7 @@ private:
     bool m_screenshotPending = false;
     bool m_loadFinished = false;
     bool m_showingVolume = false;  ///< views are being given a new volume: no cross-updates yet
+    bool m_followingCrosshair = false;  ///< views are moving to the document's crosshair
     QElapsedTimer m_openTimer;
     std::map<int, int> m_sessionOrder;  ///< layer id -> index in the restored session
 

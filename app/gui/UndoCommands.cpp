@@ -31,7 +31,9 @@ void RemoveSurfaceCommand::undo() { m_document.addSurface(m_layer, m_index); }
 
 ChangeSurfaceCommand::ChangeSurfaceCommand(Document& document, SurfaceLayer before, SurfaceLayer after, What what)
     : m_document(document), m_before(std::move(before)), m_after(std::move(after)), m_what(what) {
-    setText(what == What::Level ? tr("Surface level %1").arg(m_after.level) : tr("Surface appearance"));
+    setText(what == What::Level            ? tr("Surface level %1").arg(m_after.level)
+            : what == What::PostProcessing ? tr("Surface smoothing/decimation")
+                                           : tr("Surface appearance"));
 }
 void ChangeSurfaceCommand::redo() { m_document.replaceSurface(m_after); }
 void ChangeSurfaceCommand::undo() { m_document.replaceSurface(m_before); }

@@ -38,7 +38,7 @@ private:
 /// Replaces a layer's settings. Consecutive level changes of one layer (a slider drag) merge into one step.
 class ChangeSurfaceCommand : public QUndoCommand {
 public:
-    enum class What { Level, Appearance };
+    enum class What { Level, Appearance, PostProcessing };
     ChangeSurfaceCommand(Document& document, SurfaceLayer before, SurfaceLayer after, What what);
     void redo() override;
     void undo() override;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "../core/Document.h"
+#include "../core/PatientInfo.h"
 
 namespace isolab::app {
 
@@ -97,14 +98,15 @@ GeometryReportPanel::GeometryReportPanel(QWidget* parent) : QDockWidget(tr("Geom
     setData(nullptr);
 }
 
-void GeometryReportPanel::setData(const LoadedData* loaded) {
+void GeometryReportPanel::setData(const LoadedData* loaded, bool hidePatient) {
     m_tree->clear();
     if (!loaded) {
         auto* item = new QTreeWidgetItem(m_tree, {tr("no volume"), tr("File > Open…")});
         item->setForeground(0, Qt::gray);
         return;
     }
-    for (const auto& row : geometryReportRows(*loaded)) {
+    for (auto row : geometryReportRows(*loaded)) {
+        if (hidePatient) row.value = QString::fromStdString(redactPatient(row.value.toStdString(), *loaded));
         auto* item = new QTreeWidgetItem(m_tree, {row.field, row.value});
         item->setToolTip(1, row.value);
         if (row.warning) {

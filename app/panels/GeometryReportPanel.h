@@ -28,8 +28,9 @@ class GeometryReportPanel : public QDockWidget {
 public:
     explicit GeometryReportPanel(QWidget* parent = nullptr);
 
-    /// Shows a report; nullptr clears the panel.
-    void setData(const LoadedData* loaded);
+    /// Shows a report; nullptr clears the panel. hidePatient: paths named after the patient are
+    /// redacted (redactPatient, PatientInfo.h).
+    void setData(const LoadedData* loaded, bool hidePatient = false);
 
 private:
     QTreeWidget* m_tree = nullptr;

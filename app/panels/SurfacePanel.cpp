@@ -10,6 +10,7 @@
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QSlider>
+#include <QSpinBox>
 #include <QToolButton>
 #include <QVBoxLayout>
 
@@ -79,6 +80,28 @@ SurfacePanel::SurfacePanel(QWidget* parent) : QDockWidget(tr("Isosurfaces"), par
     form->addRow(tr("Opacity"), m_opacity);
     m_visible = new QCheckBox(tr("Visible"), body);
     form->addRow(QString(), m_visible);
+    m_smooth = new QCheckBox(tr("Smooth (Taubin)"), body);
+    m_smoothIterations = new QSpinBox(body);
+    m_smoothIterations->setRange(1, 10000);
+    m_smoothIterations->setValue(10);
+    m_smoothIterations->setSuffix(tr(" iterations"));
+    m_smoothIterations->setKeyboardTracking(false);
+    auto* smoothRow = new QHBoxLayout();
+    smoothRow->addWidget(m_smooth);
+    smoothRow->addWidget(m_smoothIterations, 1);
+    form->addRow(tr("Smoothing"), smoothRow);
+    m_decimate = new QCheckBox(tr("Decimate, keep"), body);
+    m_decimateFraction = new QDoubleSpinBox(body);
+    m_decimateFraction->setDecimals(2);
+    m_decimateFraction->setRange(0.01, 1.0);
+    m_decimateFraction->setSingleStep(0.05);
+    m_decimateFraction->setValue(0.5);
+    m_decimateFraction->setSuffix(tr(" of triangles"));
+    m_decimateFraction->setKeyboardTracking(false);
+    auto* decimateRow = new QHBoxLayout();
+    decimateRow->addWidget(m_decimate);
+    decimateRow->addWidget(m_decimateFraction, 1);
+    form->addRow(tr("Decimation"), decimateRow);
     column->addLayout(form);
     column->addStretch(1);
     setWidget(body);
@@ -122,7 +145,28 @@ SurfacePanel::SurfacePanel(QWidget* parent) : QDockWidget(tr("Isosurfaces"), par
     connect(m_visible, &QCheckBox::toggled, this, [this, appearance](bool on) {
         if (const auto* layer = selected()) appearance(layer->colour, layer->opacity, on);
     });
+    auto postChanged = [this] {
+        const auto* layer = selected();
+        if (!layer) return;
+        const SurfacePostProcessing post = postProcessing();
+        if (post != layer->post) emit postProcessRequested(m_selectedId, post);
+    };
+    connect(m_smooth, &QCheckBox::toggled, this, postChanged);
+    connect(m_decimate, &QCheckBox::toggled, this, postChanged);
+    connect(m_smoothIterations, qOverload<int>(&QSpinBox::valueChanged), this, [this, postChanged] {
+        if (m_smooth->isChecked()) postChanged();
+    });
+    connect(m_decimateFraction, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this, postChanged] {
+        if (m_decimate->isChecked()) postChanged();
+    });
     setSurfaces({}, 0, 1, false);
+}
+
+SurfacePostProcessing SurfacePanel::postProcessing() const {
+    SurfacePostProcessing post;
+    if (m_smooth->isChecked()) post.smoothIterations = m_smoothIterations->value();
+    if (m_decimate->isChecked()) post.decimateFraction = m_decimateFraction->value();
+    return post;
 }
 
 double SurfacePanel::levelOfSlider(int value) const { return m_min + (m_max - m_min) * value / kSliderSteps; }
@@ -170,7 +214,8 @@ void SurfacePanel::select(int id) {
 
 void SurfacePanel::showSelected() {
     const auto* layer = selected();
-    for (QWidget* w : std::initializer_list<QWidget*>{m_removeButton, m_exportButton, m_colourButton, m_opacity, m_visible})
+    for (QWidget* w : std::initializer_list<QWidget*>{m_removeButton, m_exportButton, m_colourButton, m_opacity, m_visible, m_smooth,
+                                                      m_smoothIterations, m_decimate, m_decimateFraction})
         w->setEnabled(layer != nullptr);
     m_slider->setEnabled(layer != nullptr);
     m_levelBox->setEnabled(layer != nullptr);
@@ -183,6 +228,11 @@ void SurfacePanel::showSelected() {
     const QSignalBlocker b3(m_opacity), b4(m_visible);
     m_opacity->setValue(static_cast<int>(std::lround(layer->opacity * 100)));
     m_visible->setChecked(layer->visible);
+    const QSignalBlocker b5(m_smooth), b6(m_smoothIterations), b7(m_decimate), b8(m_decimateFraction);
+    m_smooth->setChecked(layer->post.smoothIterations > 0);
+    if (layer->post.smoothIterations > 0) m_smoothIterations->setValue(layer->post.smoothIterations);
+    m_decimate->setChecked(layer->post.decimateFraction < 1);
+    if (layer->post.decimateFraction < 1) m_decimateFraction->setValue(layer->post.decimateFraction);
     m_colourButton->setStyleSheet(QStringLiteral("background: %1").arg(toQColor(layer->colour).name()));
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 /// @file SurfacePanel.h
 /// @brief Dock listing the isosurfaces: level by slider and spinbox (live), colour, opacity,
-/// visibility, add (at a level or a CT preset), remove, export. It only asks; MainWindow computes
+/// visibility, smoothing (Taubin iterations) and decimation (fraction kept) as isolab-cli's
+/// `iso --smooth N --decimate F`, add (at a level or a CT preset), remove, export. It only asks; MainWindow computes
 /// off the GUI thread and commits through the undo stack.
 
 #include <QDockWidget>
@@ -12,6 +13,7 @@
 #include "../core/ViewerState.h"
 
 class QDoubleSpinBox;
+class QSpinBox;
 class QListWidget;
 class QPushButton;
 class QSlider;
@@ -33,9 +35,17 @@ public:
 
     QSlider* levelSlider() const { return m_slider; }
     QDoubleSpinBox* levelBox() const { return m_levelBox; }
+    QCheckBox* smoothBox() const { return m_smooth; }
+    QSpinBox* smoothIterationsBox() const { return m_smoothIterations; }
+    QCheckBox* decimateBox() const { return m_decimate; }
+    QDoubleSpinBox* decimateFractionBox() const { return m_decimateFraction; }
+    /// The smoothing and decimation the controls show.
+    SurfacePostProcessing postProcessing() const;
 
 signals:
     void levelRequested(int id, double level);
+    /// Smoothing or decimation of a layer changed (re-extracted off the GUI thread, one undo step).
+    void postProcessRequested(int id, isolab::app::SurfacePostProcessing post);
     void appearanceRequested(int id, std::array<double, 3> colour, double opacity, bool visible);
     void addRequested(QString name, double level, std::array<double, 3> colour, double opacity);
     void removeRequested(int id);
@@ -57,6 +67,10 @@ private:
     QPushButton* m_colourButton = nullptr;
     QSlider* m_opacity = nullptr;
     QCheckBox* m_visible = nullptr;
+    QCheckBox* m_smooth = nullptr;
+    QSpinBox* m_smoothIterations = nullptr;
+    QCheckBox* m_decimate = nullptr;
+    QDoubleSpinBox* m_decimateFraction = nullptr;
     QToolButton* m_addButton = nullptr;
     QPushButton* m_removeButton = nullptr;
     QPushButton* m_exportButton = nullptr;

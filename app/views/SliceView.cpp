@@ -64,6 +64,8 @@ struct SliceView::Pipeline {
     std::array<vtkNew<vtkTextActor>, 4> edgeLabels;  // left, right, top, bottom
     vtkNew<vtkTextActor> captionActor;
     vtkNew<vtkTextActor> probeActor;
+    vtkNew<vtkTextActor> infoActor;
+    QString infoText;
     LineLayer crosshairLines;
     std::vector<std::unique_ptr<LineLayer>> contourLayers;
     LineLayer measurementLines;
@@ -91,8 +93,13 @@ struct SliceView::Pipeline {
     double zoom = 1;
     double panX = 0, panY = 0;  // mm on the screen, y up
 
+    bool oblique = false;
+    double obliqueVertical = 0, obliqueHorizontal = 0;  // degrees
+
     // Mouse state.
     Qt::MouseButton dragButton = Qt::NoButton;
+    bool rotating = false;
+    std::array<double, 2> rotateStart{};
     QPointF pressPosition, lastPosition;
     bool dragged = false;
     WindowLevel dragStart;
@@ -110,6 +117,21 @@ void styleText(vtkTextActor* actor, int fontSize, double r, double g, double b) 
     text->ShadowOn();
     actor->SetTextScaleModeToNone();
     actor->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+}
+
+/// The orientation letter of an LPS direction: its largest component's ("L"/"R", "P"/"A", "S"/"I").
+const char* directionLabel(const Vec3d& d) {
+    const double ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
+    if (ax >= ay && ax >= az) return d.x > 0 ? "L" : "R";
+    if (ay >= az) return d.y > 0 ? "P" : "A";
+    return d.z > 0 ? "S" : "I";
+}
+
+double wrapDegrees(double a) {
+    a = std::fmod(a, 360.0);
+    if (a <= -180) a += 360;
+    if (a > 180) a -= 360;
+    return a;
 }
 
 }  // namespace
@@ -176,6 +198,13 @@ SliceView::SliceView(volume::SliceAxis axis, QWidget* parent)
     p.probeActor->SetPosition(0.015, 0.06);
     p.probeActor->VisibilityOff();
     p.renderer->AddViewProp(p.probeActor);
+    styleText(p.infoActor, 13, 0.85, 0.9, 1.0);
+    p.infoActor->GetTextProperty()->BoldOff();
+    p.infoActor->GetTextProperty()->SetJustificationToRight();
+    p.infoActor->GetTextProperty()->SetVerticalJustificationToTop();
+    p.infoActor->SetPosition(0.985, 0.95);
+    p.infoActor->VisibilityOff();
+    p.renderer->AddViewProp(p.infoActor);
     // No VTK interactor style: every mouse event is handled in eventFilter.
     if (auto* interactor = p.renderWindow->GetInteractor()) interactor->SetInteractorStyle(nullptr);
 }
@@ -240,17 +269,51 @@ void SliceView::setSliceIndex(int index) {
     emit sliceChanged(p.index);
 }
 
-void SliceView::stepSlice(int delta) { setSliceIndex(m_pipeline->index + delta); }
+void SliceView::stepSlice(int delta) {
+    auto& p = *m_pipeline;
+    if (!p.oblique || !p.slice) {
+        setSliceIndex(p.index + delta);
+        return;
+    }
+    // The oblique plane moves along its normal by one finest-spacing step, taking the crosshair along.
+    const auto& s = *p.slice;
+    const Vec3d normal = geom::cross(s.rightMm, s.downMm);
+    const Vec3d centre = s.patientAt(0.5 * (s.width - 1), 0.5 * (s.height - 1));
+    const Vec3d moved = centre + normal * (delta * p.range.stepMm);
+    setCrosshair(moved);
+    emit crosshairRequested(moved);
+}
+
+void SliceView::setInfoText(const QString& text) {
+    auto& p = *m_pipeline;
+    p.infoText = text;
+    p.infoActor->SetInput(text.toUtf8().constData());
+    p.infoActor->SetVisibility(!text.isEmpty());
+    render();
+}
+
+QString SliceView::infoText() const { return m_pipeline->infoText; }
 
 QString SliceView::caption() const {
     const auto& p = *m_pipeline;
     if (!p.volume) return {};
+    if (p.oblique && p.slice) {
+        const auto& s = *p.slice;
+        return QString::fromStdString(
+            obliqueCaption(p.obliqueVertical, p.obliqueHorizontal, s.patientAt(0.5 * (s.width - 1), 0.5 * (s.height - 1))));
+    }
     return QString::fromStdString(sliceCaption(m_axis, p.range, p.index));
 }
 
 void SliceView::updateSlice() {
     auto& p = *m_pipeline;
     if (!p.volume) return;
+    if (p.oblique) {
+        updateObliqueSlice();
+        return;
+    }
+    const auto labels = volume::sliceAxisLabels(m_axis);
+    for (std::size_t e = 0; e < 4; ++e) p.edgeLabels[e]->SetInput(labels[e]);
     auto slice = volume::resliceFast(*p.volume, m_axis, p.range.positionMm(p.index));
     if (!slice || slice->width <= 0 || slice->height <= 0) {
         p.imageValid = false;
@@ -277,6 +340,82 @@ void SliceView::updateSlice() {
     p.captionActor->VisibilityOn();
     updateOverlays();
     if (sizeChanged) fitCamera();
+}
+
+void SliceView::updateObliqueSlice() {
+    auto& p = *m_pipeline;
+    const auto& g = p.volume->geometry;
+    const auto d = p.volume->dims();
+    const Vec3d centre = p.crosshairSet ? p.crosshair
+                                        : g.patientFromVoxel(0.5 * double(d[0] - 1), 0.5 * double(d[1] - 1), 0.5 * double(d[2] - 1));
+    const ObliquePlane plane = obliquePlane(m_axis, p.obliqueVertical, p.obliqueHorizontal);
+    // Square pixels of the finest spacing, over the volume's diagonal, so that any turn fits.
+    const auto& sp = g.spacingMm;
+    const double pixelMm = std::min({sp[0], sp[1], sp[2]});
+    const double diagonalMm = geom::norm(Vec3d{double(d[0]) * sp[0], double(d[1]) * sp[1], double(d[2]) * sp[2]});
+    // Odd, so that the centre pixel lies on the crosshair.
+    const int size = std::clamp(static_cast<int>(std::ceil(diagonalMm / pixelMm)) + 1, 16, 1024) | 1;
+    const double sizedPixelMm = std::max(pixelMm, diagonalMm / (size - 1));
+    auto slice = volume::resliceOblique(*p.volume, centre, plane.rightMm, plane.downMm, sizedPixelMm, size, size);
+    if (!slice) {
+        p.imageValid = false;
+        p.slice.reset();
+        p.imageActor->VisibilityOff();
+        p.captionActor->SetInput(slice.errorText().c_str());
+        p.captionActor->VisibilityOn();
+        updateOverlays();
+        return;
+    }
+    const bool sizeChanged = !p.imageValid || std::abs(p.imageWidthMm - slice->width * slice->pixelSizeMm) > 1e-9;
+    p.imageWidthMm = slice->width * slice->pixelSizeMm;
+    p.imageHeightMm = slice->height * slice->pixelSizeMm;
+    p.imageActor->GetMapper()->SetInputData(imageDataFromSlice(*slice));
+    p.slice = std::move(*slice);
+    p.imageActor->GetProperty()->SetColorWindow(p.window);
+    p.imageActor->GetProperty()->SetColorLevel(p.level);
+    p.imageActor->VisibilityOn();
+    p.imageValid = true;
+    const std::array<Vec3d, 4> edges{-plane.rightMm, plane.rightMm, -plane.downMm, plane.downMm};
+    for (std::size_t e = 0; e < 4; ++e) {
+        p.edgeLabels[e]->SetInput(directionLabel(edges[e]));
+        p.edgeLabels[e]->VisibilityOn();
+    }
+    p.captionActor->SetInput(obliqueCaption(p.obliqueVertical, p.obliqueHorizontal, centre).c_str());
+    p.captionActor->VisibilityOn();
+    updateOverlays();
+    if (sizeChanged) fitCamera();
+}
+
+void SliceView::setOblique(bool on) {
+    auto& p = *m_pipeline;
+    if (p.oblique == on) return;
+    p.oblique = on;
+    p.pendingPoints.clear();
+    if (!p.volume) return;
+    if (!on && p.crosshairSet) p.index = p.range.indexOf(geom::dot(p.crosshair, volume::sliceAxisNormal(m_axis)));
+    p.imageValid = false;
+    updateSlice();
+    fitCamera();
+    render();
+}
+
+bool SliceView::isOblique() const { return m_pipeline->oblique; }
+
+void SliceView::setObliqueAngles(double aboutVerticalDegrees, double aboutHorizontalDegrees) {
+    auto& p = *m_pipeline;
+    p.obliqueVertical = wrapDegrees(aboutVerticalDegrees);
+    p.obliqueHorizontal = wrapDegrees(aboutHorizontalDegrees);
+    if (!p.oblique || !p.volume) return;
+    updateSlice();
+    render();
+}
+
+std::array<double, 2> SliceView::obliqueAngles() const { return {m_pipeline->obliqueVertical, m_pipeline->obliqueHorizontal}; }
+
+void SliceView::rotateOblique(double dVerticalDegrees, double dHorizontalDegrees) {
+    auto& p = *m_pipeline;
+    setObliqueAngles(p.obliqueVertical + dVerticalDegrees, p.obliqueHorizontal + dHorizontalDegrees);
+    emit obliqueAnglesChanged(p.obliqueVertical, p.obliqueHorizontal);
 }
 
 std::array<double, 2> SliceView::worldOfPixel(double x, double y) const {
@@ -321,7 +460,7 @@ void SliceView::updateContours() {
             continue;
         }
         const auto& spec = p.contours[i];
-        const auto contours = volume::marchingSquares(*p.slice, spec.level);
+        const auto contours = volume::marchingSquares(*p.slice, spec.level, spec.saddle);
         std::vector<std::vector<std::array<double, 3>>> lines;
         lines.reserve(contours.polylines.size());
         for (const auto& polyline : contours.polylines) {
@@ -390,9 +529,15 @@ void SliceView::updateMeasurementGeometry() {
 
 void SliceView::setCrosshair(const Vec3d& point) {
     auto& p = *m_pipeline;
+    const bool moved = !p.crosshairSet || !(point == p.crosshair);
     p.crosshair = point;
     p.crosshairSet = true;
     if (!p.volume) return;
+    if (p.oblique) {
+        if (moved || !p.imageValid) updateSlice();
+        render();
+        return;
+    }
     const int index = p.range.indexOf(geom::dot(point, volume::sliceAxisNormal(m_axis)));
     if (index != p.index || !p.imageValid) {
         p.index = index;
@@ -574,6 +719,8 @@ bool SliceView::handleMouse(QEvent* event) {
         p.pressPosition = p.lastPosition = pos;
         p.dragged = false;
         p.dragStart = {p.window, p.level};
+        p.rotating = p.oblique && mouse->button() == Qt::LeftButton && (mouse->modifiers() & Qt::AltModifier);
+        p.rotateStart = {p.obliqueVertical, p.obliqueHorizontal};
         return true;
     }
     case QEvent::MouseMove: {
@@ -589,7 +736,12 @@ bool SliceView::handleMouse(QEvent* event) {
         }
         if ((pos - p.pressPosition).manhattanLength() > 3) p.dragged = true;
         if (!p.dragged) return true;
-        if (p.dragButton == Qt::LeftButton) {
+        if (p.rotating) {
+            const QPointF total = pos - p.pressPosition;
+            constexpr double kDegreesPerPixel = 0.25;
+            setObliqueAngles(p.rotateStart[0] + total.x() * kDegreesPerPixel, p.rotateStart[1] + total.y() * kDegreesPerPixel);
+            emit obliqueAnglesChanged(p.obliqueVertical, p.obliqueHorizontal);
+        } else if (p.dragButton == Qt::LeftButton) {
             const double span = p.intensitySpan > 0 ? p.intensitySpan : 4 * p.dragStart.window;
             const QPointF total = pos - p.pressPosition;
             const auto wl = dragWindowLevel(p.dragStart, total.x(), total.y(), std::max(1, p.widget->height()), span);
@@ -611,6 +763,10 @@ bool SliceView::handleMouse(QEvent* event) {
         if (mouse->button() != p.dragButton) return true;
         const auto button = p.dragButton;
         p.dragButton = Qt::NoButton;
+        if (p.rotating) {
+            p.rotating = false;
+            return true;
+        }
         if (button == Qt::LeftButton) {
             if (p.dragged) {
                 emit windowLevelDragFinished(p.dragStart, {p.window, p.level});
@@ -643,6 +799,16 @@ bool SliceView::eventFilter(QObject* watched, QEvent* event) {
     case QEvent::Resize: fitCamera(); return false;
     case QEvent::KeyPress: {
         auto* key = static_cast<QKeyEvent*>(event);
+        if (m_pipeline->oblique && (key->modifiers() & Qt::AltModifier)) {
+            constexpr double kStepDegrees = 5;
+            switch (key->key()) {
+            case Qt::Key_Left: rotateOblique(-kStepDegrees, 0); return true;
+            case Qt::Key_Right: rotateOblique(kStepDegrees, 0); return true;
+            case Qt::Key_Up: rotateOblique(0, -kStepDegrees); return true;
+            case Qt::Key_Down: rotateOblique(0, kStepDegrees); return true;
+            default: break;
+            }
+        }
         switch (key->key()) {
         case Qt::Key_PageUp:
         case Qt::Key_Up:

@@ -9,6 +9,12 @@
 /// left click or shift-move sets the crosshair; left drag changes window/level; ctrl-wheel or
 /// right drag zooms; middle drag pans; double click asks for the view to be maximised. The
 /// Distance and Angle tools place 2 or 3 points with left clicks.
+///
+/// Oblique mode (setOblique): the plane of the view's axis turned about the screen's vertical and
+/// horizontal axes (obliquePlane, SliceNavigation.h) through the crosshair, resliced with
+/// volume::resliceOblique. Alt + left drag turns it (right/left about the vertical, down/up about
+/// the horizontal, 0.25° a pixel), Alt + arrows by 5°; the wheel and PageUp/PageDown move the
+/// plane (and the crosshair) along its normal.
 
 #include <QImage>
 #include <QPointF>
@@ -20,16 +26,19 @@
 #include <vector>
 
 #include "../core/ViewerState.h"
+#include "isolab/volume/MarchingSquares.h"
 #include "isolab/volume/SliceImage.h"
 
 namespace isolab::app {
 
 enum class SliceTool { Navigate, Distance, Angle };
 
-/// An isosurface contour to draw: the level and the line colour (RGB in [0, 1]).
+/// An isosurface contour to draw: the level, the line colour (RGB in [0, 1]) and the face saddle
+/// rule of the surface's method (MC33: the asymptotic decider, so contour and surface agree).
 struct ContourSpec {
     double level = 0;
     std::array<double, 3> colour{1, 1, 0};
+    volume::SaddleRule saddle = volume::SaddleRule::AsymptoticDecider;
 };
 
 class SliceView : public QWidget {
@@ -39,6 +48,13 @@ public:
     ~SliceView() override;
 
     volume::SliceAxis axis() const { return m_axis; }
+
+    /// Oblique mode on or off (off: the patient plane of axis()).
+    void setOblique(bool on);
+    bool isOblique() const;
+    /// Rotation of the oblique plane, degrees (wrapped to (−180, 180]); the view updates when oblique.
+    void setObliqueAngles(double aboutVerticalDegrees, double aboutHorizontalDegrees);
+    std::array<double, 2> obliqueAngles() const;
 
     /// Shows a volume (copied: voxels are shared) at its centre slice; nullptr clears the view.
     /// intensitySpan (max − min of the data) scales window/level drags; 0: four windows.
@@ -52,6 +68,10 @@ public:
     void stepSlice(int delta);
     /// The corner caption as shown ("axial 57/120  z = 12.5 mm"), empty without a volume.
     QString caption() const;
+    /// Text in the top right corner (patient and series lines; MainWindow leaves out what the
+    /// "hide patient details" switch hides); empty hides it.
+    void setInfoText(const QString& text);
+    QString infoText() const;
     /// The slice as resampled (null without a volume).
     const volume::SliceImage* slice() const;
 
@@ -100,6 +120,8 @@ signals:
     void windowLevelDragFinished(const isolab::app::WindowLevel& start, const isolab::app::WindowLevel& end);
     void maximiseRequested();
     void measurementCompleted(const isolab::app::Measurement& m);
+    /// The oblique plane was turned by the mouse or the keys.
+    void obliqueAnglesChanged(double aboutVerticalDegrees, double aboutHorizontalDegrees);
     /// Any mouse press: this view becomes the current one.
     void activated();
 
@@ -108,6 +130,8 @@ protected:
 
 private:
     void updateSlice();
+    void updateObliqueSlice();
+    void rotateOblique(double dVerticalDegrees, double dHorizontalDegrees);
     void fitCamera();
     void updateOverlays();
     void updateCrosshairLines();

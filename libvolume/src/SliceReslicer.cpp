@@ -50,18 +50,61 @@ void sampleRowAffine(const T* data, const Dims& d, Vec3d start, const Vec3d& ste
     }
 }
 
+/// Where each output column falls along the row's voxel axis: the same for every row of a slice, so
+/// computed once. Columns in [first, last) are inside; index/weight give the linear interpolation
+/// between line[index] and line[index + 1]. identity: the columns are the voxels first.. (a copy).
+struct ColumnMap {
+    int first = 0, last = 0;
+    std::vector<int32_t> index;
+    std::vector<float> weight;
+    bool identity = false;
+    int64_t identityOffset = 0;  ///< voxel of column `first` when identity
+};
+
+ColumnMap columnMap(double s0, double stepA, int64_t n, int width) {
+    const double eps = 1e-6;
+    const double na = double(n - 1);
+    ColumnMap m;
+    m.index.assign(static_cast<std::size_t>(width), 0);
+    m.weight.assign(static_cast<std::size_t>(width), 0.0f);
+    m.first = width;
+    m.last = 0;
+    bool identity = std::abs(stepA - 1.0) < 1e-12 && std::abs(s0 - std::round(s0)) < 1e-9;
+    for (int x = 0; x < width; ++x) {
+        const double ca = s0 + stepA * x;
+        if (!(ca >= -eps && ca <= na + eps)) continue;
+        m.first = std::min(m.first, x);
+        m.last = std::max(m.last, x + 1);
+        const double pa = std::clamp(ca, 0.0, na);
+        const auto i = static_cast<int32_t>(pa);
+        m.index[static_cast<std::size_t>(x)] = i;
+        m.weight[static_cast<std::size_t>(x)] = static_cast<float>(pa - double(i));
+    }
+    if (m.first >= m.last) {
+        m.first = m.last = 0;
+        return m;
+    }
+    // Inside columns are contiguous (the coordinate is linear in x).
+    if (identity) {
+        m.identity = true;
+        m.identityOffset = static_cast<int64_t>(std::llround(s0)) + m.first;
+    }
+    return m;
+}
+
 /// Rows that run along one voxel axis (a) with the other two coordinates constant (patient planes of
-/// axis-aligned grids): the four voxel lines around the row are blended once into `line` (bilinear
-/// in b, c), then each pixel is a linear interpolation along a.
+/// axis-aligned grids): the voxel lines around the row are blended once into `line` (bilinear in
+/// b, c; fewer taps when the row lies on voxel centres), then each pixel is a linear interpolation
+/// along a at the precomputed columns, or a straight copy when the columns are the voxels.
 template <class T>
-void sampleRowAlongAxis(const T* data, const Dims& d, const Vec3d& start, double stepA, int a, int width, float* out,
+void sampleRowAlongAxis(const T* data, const Dims& d, const Vec3d& start, int a, const ColumnMap& columns, int width, float* out,
                         std::vector<float>& line) {
     const double eps = 1e-6;
     const int b = (a + 1) % 3, c = (a + 2) % 3;
     const int64_t stride[3] = {1, d[0], d[0] * d[1]};
     const double cb = start[b], cc = start[c];
     const double nb = double(d[static_cast<std::size_t>(b)] - 1), nc = double(d[static_cast<std::size_t>(c)] - 1);
-    if (!(cb >= -eps && cc >= -eps && cb <= nb + eps && cc <= nc + eps)) {
+    if (!(cb >= -eps && cc >= -eps && cb <= nb + eps && cc <= nc + eps) || columns.first >= columns.last) {
         std::fill(out, out + width, kNaN);
         return;
     }
@@ -69,6 +112,8 @@ void sampleRowAlongAxis(const T* data, const Dims& d, const Vec3d& start, double
         coord = std::clamp(coord, 0.0, double(n - 1));
         i0 = std::min<int64_t>(static_cast<int64_t>(coord), std::max<int64_t>(n - 2, 0));
         f = n > 1 ? static_cast<float>(coord - double(i0)) : 0.0f;
+        // On a voxel centre (up to rounding): one tap, not two.
+        if (f < 1e-7f) f = 0.0f;
     };
     int64_t b0, c0;
     float fb, fc;
@@ -76,28 +121,54 @@ void sampleRowAlongAxis(const T* data, const Dims& d, const Vec3d& start, double
     cell(cc, d[static_cast<std::size_t>(c)], c0, fc);
     const int64_t ob = d[static_cast<std::size_t>(b)] > 1 ? stride[b] : 0, oc = d[static_cast<std::size_t>(c)] > 1 ? stride[c] : 0;
     const int64_t n = d[static_cast<std::size_t>(a)], sa = stride[a];
-    line.resize(static_cast<std::size_t>(n) + 1);
     const T* p = data + b0 * stride[b] + c0 * stride[c];
     const float wb0 = 1 - fb, wc0 = 1 - fc;
-    for (int64_t i = 0; i < n; ++i) {
-        const T* q = p + i * sa;
-        const float v0 = wb0 * float(q[0]) + fb * float(q[ob]);
-        const float v1 = wb0 * float(q[oc]) + fb * float(q[oc + ob]);
-        line[static_cast<std::size_t>(i)] = wc0 * v0 + fc * v1;
+    std::fill(out, out + columns.first, kNaN);
+    std::fill(out + columns.last, out + width, kNaN);
+
+    // Only the voxels the columns touch are blended.
+    const int64_t lo = columns.identity ? columns.identityOffset : columns.index[static_cast<std::size_t>(columns.first)];
+    const int64_t hiIndex = columns.identity ? columns.identityOffset + (columns.last - columns.first - 1)
+                                             : columns.index[static_cast<std::size_t>(columns.last - 1)];
+    const int64_t i0 = std::max<int64_t>(0, std::min(lo, hiIndex)), i1 = std::min<int64_t>(n - 1, std::max(lo, hiIndex) + 1);
+    if (columns.identity && fb == 0.0f && fc == 0.0f && sa == 1) {
+        // The output row is a voxel row: convert it.
+        const T* q = p + columns.identityOffset;
+        for (int x = columns.first; x < columns.last; ++x) out[x] = static_cast<float>(*q++);
+        return;
     }
-    line[static_cast<std::size_t>(n)] = line[static_cast<std::size_t>(n - 1)];
-    const double na = double(n - 1);
-    const double s0 = start[a];
-    for (int x = 0; x < width; ++x) {
-        const double ca = s0 + stepA * x;
-        if (!(ca >= -eps && ca <= na + eps)) {
-            out[x] = kNaN;
-            continue;
+    line.resize(static_cast<std::size_t>(n) + 1);
+    float* l = line.data();
+    if (fb == 0.0f && fc == 0.0f) {
+        for (int64_t i = i0; i <= i1; ++i) l[i] = static_cast<float>(p[i * sa]);
+    } else if (fc == 0.0f) {
+        for (int64_t i = i0; i <= i1; ++i) {
+            const T* q = p + i * sa;
+            l[i] = wb0 * float(q[0]) + fb * float(q[ob]);
         }
-        const double pa = std::clamp(ca, 0.0, na);
-        const auto i = static_cast<std::size_t>(pa);
-        const float f = static_cast<float>(pa - double(i));
-        out[x] = line[i] + f * (line[i + 1] - line[i]);
+    } else if (fb == 0.0f) {
+        for (int64_t i = i0; i <= i1; ++i) {
+            const T* q = p + i * sa;
+            l[i] = wc0 * float(q[0]) + fc * float(q[oc]);
+        }
+    } else {
+        for (int64_t i = i0; i <= i1; ++i) {
+            const T* q = p + i * sa;
+            const float v0 = wb0 * float(q[0]) + fb * float(q[ob]);
+            const float v1 = wb0 * float(q[oc]) + fb * float(q[oc + ob]);
+            l[i] = wc0 * v0 + fc * v1;
+        }
+    }
+    l[i1 + 1] = l[i1];
+    if (columns.identity) {
+        std::copy(l + columns.identityOffset, l + columns.identityOffset + (columns.last - columns.first), out + columns.first);
+        return;
+    }
+    const int32_t* index = columns.index.data();
+    const float* weight = columns.weight.data();
+    for (int x = columns.first; x < columns.last; ++x) {
+        const float* v = l + index[x];
+        out[x] = v[0] + weight[x] * (v[1] - v[0]);
     }
 }
 
@@ -129,9 +200,15 @@ void forRows(int height, int threads, RowFn&& row) {
 
 void sampleSlice(const Volume& volume, SliceImage& image, int threads) {
     const auto w = static_cast<std::size_t>(std::max(0, image.width));
-    image.values.assign(w * static_cast<std::size_t>(std::max(0, image.height)), kNaN);
-    if (volume.empty() || w == 0) return;
+    const std::size_t count = w * static_cast<std::size_t>(std::max(0, image.height));
     const auto& g = volume.geometry;
+    if (volume.empty() || w == 0 || !g.isAffine()) {
+        image.values.assign(count, kNaN);
+        if (volume.empty() || w == 0) return;
+    } else {
+        // The affine paths write every pixel (NaN outside): no fill first.
+        image.values.resize(count);
+    }
     if (g.isAffine()) {
         const Vec3d v0 = g.voxelFromPatient(image.patientAt(0, 0));
         const Vec3d vx = g.voxelFromPatient(image.patientAt(1, 0)) - v0;
@@ -146,14 +223,18 @@ void sampleSlice(const Volume& volume, SliceImage& image, int threads) {
             if (std::abs(step[b]) < 1e-12 && std::abs(step[c]) < 1e-12 && std::abs(vy[a]) < 1e-12) alongAxis = a;
         }
         if (alongAxis >= 0) {
+            const ColumnMap columns = columnMap(v0[alongAxis], step[alongAxis], volume.dims()[static_cast<std::size_t>(alongAxis)], image.width);
             volume.visit([&](const auto* data) {
-                const int n = threadCount(threads, image.height);
+                // About 1 ns a pixel on one core: below a few megapixels, starting a thread costs
+                // more than it saves (bench/reslice: 512² axial 0.25 ms on one thread, 1.7 ms on two).
+                constexpr std::size_t kPixelsPerThread = std::size_t(2) << 20;
+                const int n = std::min(threadCount(threads, image.height), static_cast<int>(std::max<std::size_t>(1, count / kPixelsPerThread)));
                 std::vector<std::vector<float>> lines(static_cast<std::size_t>(n));
                 std::vector<std::thread> pool;
                 auto band = [&](int t) {
                     const int y0 = image.height * t / n, y1 = image.height * (t + 1) / n;
                     for (int y = y0; y < y1; ++y)
-                        sampleRowAlongAxis(data, volume.dims(), v0 + vy * double(y), step[alongAxis], alongAxis, image.width,
+                        sampleRowAlongAxis(data, volume.dims(), v0 + vy * double(y), alongAxis, columns, image.width,
                                            image.values.data() + w * static_cast<std::size_t>(y), lines[static_cast<std::size_t>(t)]);
                 };
                 for (int t = 1; t < n; ++t) pool.emplace_back(band, t);

@@ -2,19 +2,17 @@
 # algorithms, registry, loader, scene tree with undo, scene files. A shared library, so the host and
 # every plugin share one copy of the registry's code and type information.
 #
-# Installed layout (for find_package(Isolab); the packaging engineer writes IsolabConfig.cmake):
-#   <prefix>/include/isolab/plugin/*.h          this folder's include/isolab/plugin
-#   <prefix>/include/isolab/plugin/ui/*.h       Qt panel API (plugins/api/ui), when the app is built
-#   <prefix>/lib/libisolab_plugin_api.so        EXPORT IsolabTargets, EXPORT_NAME plugin_api
-#   <prefix>/lib/libisolab_plugin_ui.so         EXPORT IsolabTargets, EXPORT_NAME plugin_ui (Qt)
-#   <prefix>/lib/isolab/plugins/<name>.so       plugins (isolab_add_plugin), <name>.ui.so their panels
-# For the packaging engineer: docs/plugin-guide.md is written against Isolab::plugin_api and
-# Isolab::plugin_ui (EXPORT_NAME below); packaging/CMakeLists.txt currently exports with NAMESPACE
-# isolab::, so either switch it to Isolab:: or add the Isolab:: names in IsolabConfig.cmake.in.
-# The export set needs isolab_geom
-# (a PUBLIC dependency: TriangleMesh, Result in the API; added to it below), and the config must
-# find_dependency(nlohmann_json) and find_dependency(OpenMesh) (isolab_geom's PUBLIC OpenMeshCore,
-# which has no "::" in its name), and Qt5 Widgets for plugin_ui.
+# Installed layout (find_package(Isolab): packaging/CMakeLists.txt writes the config, namespace Isolab::).
+# The libraries are private to Isolab (/usr/lib/isolab, not on the loader's path; programs and plugins
+# find them through RUNPATH), so the .deb has no public shared library and no SONAME to package:
+#   <prefix>/lib/isolab/libisolab_plugin_api.so.1*   component Unspecified (package isolab)
+#   <prefix>/lib/isolab/libisolab_plugin_ui.so.1*    the same, Qt (plugins/api/ui)
+#   <prefix>/lib/isolab/libisolab_plugin_*.so        .so links: component dev (package isolab-dev)
+#   <prefix>/lib/isolab/libisolab_geom.a             component dev
+#   <prefix>/include/isolab/{plugin,plugin/ui,geom}  component dev
+#   <prefix>/lib/isolab/plugins/<name>.so            plugins (isolab_add_plugin), <name>.ui.so their panels
+# The export set needs isolab_geom (a PUBLIC dependency: TriangleMesh, Result in the API; added to it
+# below); the config find_dependency()s what the exported link interfaces name.
 file(GLOB_RECURSE isolab_plugin_api_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(isolab_plugin_api SHARED ${isolab_plugin_api_sources})
 add_library(isolab::plugin_api ALIAS isolab_plugin_api)
@@ -32,17 +30,20 @@ set_target_properties(isolab_plugin_api PROPERTIES
   INSTALL_RPATH "$ORIGIN")
 
 install(TARGETS isolab_plugin_api EXPORT IsolabTargets
-  LIBRARY DESTINATION lib
+  LIBRARY DESTINATION lib/isolab NAMELINK_COMPONENT dev
   INCLUDES DESTINATION include)
-install(DIRECTORY include/isolab/plugin DESTINATION include/isolab FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY include/isolab/plugin DESTINATION include/isolab COMPONENT dev FILES_MATCHING PATTERN "*.h")
 
 # isolab_geom is a PUBLIC dependency of the API (TriangleMesh, Result, AtomicFile, MeshIO appear in
 # its headers), so it joins the export set with its headers; isolab_warnings only because
 # isolab_geom, a static library, lists it as link-only. Its INSTALL_INTERFACE include directory is
 # set here, beside the install rule that needs it.
 target_include_directories(isolab_geom INTERFACE $<INSTALL_INTERFACE:include>)
-install(TARGETS isolab_geom isolab_warnings EXPORT IsolabTargets ARCHIVE DESTINATION lib)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/libgeom/include/isolab/geom DESTINATION include/isolab FILES_MATCHING PATTERN "*.h")
+set_target_properties(isolab_geom PROPERTIES EXPORT_NAME geom)          # Isolab::geom
+set_target_properties(isolab_warnings PROPERTIES EXPORT_NAME warnings)  # Isolab::warnings (link-only)
+install(TARGETS isolab_geom isolab_warnings EXPORT IsolabTargets ARCHIVE DESTINATION lib/isolab COMPONENT dev)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/libgeom/include/isolab/geom DESTINATION include/isolab COMPONENT dev
+  FILES_MATCHING PATTERN "*.h")
 
 if(ISOLAB_BUILD_APP)
   add_subdirectory(ui)

@@ -12,8 +12,10 @@
 #include "TestSupport.h"
 #include "core/CommandLine.h"
 #include "core/DisplayDefaults.h"
+#include "core/PatientInfo.h"
 #include "core/SliceNavigation.h"
 #include "vtk/VtkAdaptors.h"
+#include "isolab/volume/SliceReslicer.h"
 
 using namespace isolab;
 using namespace isolab::app;
@@ -160,4 +162,69 @@ TEST_CASE("imageDataFromSlice: the top screen row becomes the highest y", "[app]
     CHECK(image->GetScalarComponentAsDouble(2, 1, 0, 0) == 3);
     CHECK(image->GetScalarComponentAsDouble(0, 0, 0, 0) == 4);  // bottom-left
     CHECK(std::isnan(image->GetScalarComponentAsDouble(2, 0, 0, 0)));
+}
+
+TEST_CASE("dicomInfoRows: patient, study and series; hidden details leave no name, ID or birth date", "[app][privacy]") {
+    LoadedData data;
+    data.loaded.volume.metadata = {{"PatientName", "Doe^Jane"},      {"PatientID", "PID-4711"},
+                                   {"PatientBirthDate", "19610203"}, {"PatientSex", "F"},
+                                   {"StudyDescription", "Thorax for Jane Doe"}, {"StudyDate", "20240131"},
+                                   {"SeriesDescription", "lung 1mm"}, {"Modality", "CT"},
+                                   {"SeriesInstanceUID", "1.2.3.4"}};
+    auto text = [](const std::vector<InfoRow>& rows) {
+        std::string all;
+        for (const auto& r : rows) all += r.group + "/" + r.field + "=" + r.value + "\n";
+        return all;
+    };
+    const std::string shown = text(dicomInfoRows(data, false));
+    CHECK_THAT(shown, Catch::Contains("Patient/Name=Doe^Jane"));
+    CHECK_THAT(shown, Catch::Contains("Patient/ID=PID-4711"));
+    CHECK_THAT(shown, Catch::Contains("Patient/Birth date=1961-02-03"));
+    CHECK_THAT(shown, Catch::Contains("Study/Date=2024-01-31"));
+    CHECK_THAT(shown, Catch::Contains("Series/Modality=CT"));
+    CHECK(patientLine(data, false) == "Doe^Jane  ID PID-4711  born 1961-02-03");
+    CHECK(seriesLine(data, false) == "CT  lung 1mm  2024-01-31");
+
+    const std::string hidden = text(dicomInfoRows(data, true));
+    CHECK_THAT(hidden, Catch::Contains("Patient/Name=hidden"));
+    CHECK_THAT(hidden, Catch::Contains("Series/Description=lung 1mm"));
+    for (const char* secret : {"Doe", "Jane", "PID-4711", "1961", "19610203"}) {
+        CAPTURE(secret);
+        CHECK_THAT(hidden, !Catch::Contains(secret, Catch::CaseSensitive::No));
+    }
+    CHECK(patientLine(data, true).empty());
+    CHECK(redactPatient("/data/DOE_JANE/PID-4711 scan", data) == "/data/***_***/*** scan");
+}
+
+TEST_CASE("obliquePlane: orthonormal; the angles tip right and down towards the normal", "[app][oblique]") {
+    for (auto axis : {volume::SliceAxis::Axial, volume::SliceAxis::Coronal, volume::SliceAxis::Sagittal}) {
+        const auto base = obliquePlane(axis, 0, 0);
+        const auto screen = volume::sliceAxisScreen(axis);
+        CHECK(geom::norm(base.rightMm - screen[0]) < 1e-12);
+        CHECK(geom::norm(base.downMm - screen[1]) < 1e-12);
+        CHECK(geom::norm(base.normalMm - volume::sliceAxisNormal(axis)) < 1e-12);
+        const auto p = obliquePlane(axis, 30, -20);
+        CHECK(geom::dot(p.rightMm, p.downMm) == Approx(0).margin(1e-12));
+        CHECK(geom::norm(p.rightMm) == Approx(1));
+        CHECK(geom::norm(p.downMm) == Approx(1));
+        CHECK(geom::dot(p.rightMm, volume::sliceAxisNormal(axis)) == Approx(std::sin(30 * M_PI / 180)));
+        CHECK(geom::dot(p.downMm, volume::sliceAxisNormal(axis)) == Approx(std::sin(-20 * M_PI / 180) * std::cos(30 * M_PI / 180)));
+    }
+}
+
+TEST_CASE("resliceOblique on obliquePlane: a volume of value = L mm has the analytic gradient", "[app][oblique]") {
+    auto v = makeVolume({40, 40, 30}, {1.0, 1.0, 2.0}, volume::ScalarType::Float32);
+    test::fillFromPatient<float>(v, [](const geom::Vec3d& p) { return static_cast<float>(p.x); });
+    const geom::Vec3d centre = v.geometry.patientFromVoxel(19.5, 19.5, 14.5);
+    const double a = 25, b = -35;
+    const auto plane = obliquePlane(volume::SliceAxis::Sagittal, a, b);
+    auto slice = volume::resliceOblique(v, centre, plane.rightMm, plane.downMm, 0.5, 21, 21);
+    REQUIRE(slice);
+    const double rad = M_PI / 180;
+    // Sagittal: normal +L, so d value / d right = sin a, d value / d down = sin b cos a (per mm).
+    const double perPixelX = 0.5 * std::sin(a * rad), perPixelY = 0.5 * std::sin(b * rad) * std::cos(a * rad);
+    auto at = [&](int x, int y) { return double(slice->values[static_cast<std::size_t>(y * slice->width + x)]); };
+    CHECK(at(10, 10) == Approx(centre.x).margin(1e-3));
+    CHECK(at(15, 10) - at(5, 10) == Approx(10 * perPixelX).margin(1e-3));
+    CHECK(at(10, 15) - at(10, 5) == Approx(10 * perPixelY).margin(1e-3));
 }

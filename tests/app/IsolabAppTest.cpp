@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -312,4 +313,52 @@ TEST_CASE("isolab: slice views follow the radiological convention", "[app][xvfb]
         CAPTURE(a.cx, a.cy, b.cx, b.cy);
         CHECK(((matches(a, e.dx1, e.dy1) && matches(b, e.dx2, e.dy2)) || (matches(b, e.dx1, e.dy1) && matches(a, e.dx2, e.dy2))));
     }
+}
+
+TEST_CASE("isolab: with patient details hidden, a screenshot's title and overlays carry no name or ID", "[app][xvfb]") {
+    if (!haveXvfb()) {
+        WARN("xvfb-run not installed: skipped");
+        return;
+    }
+    test::TempDir dir;
+    // isolab-synth writes patient Isolab^Phantom, ID ISOLAB0001, into a folder named after the patient.
+    const auto folder = dir / "Isolab_Phantom";
+    const auto synth = runCommand(quoted(ISOLAB_SYNTH) + " sphere -o " + quoted(folder.string()) +
+                                      " --format dicom --dims 48,48,20 --spacing 1,1,2 --radius 12",
+                                  dir);
+    CAPTURE(synth.out, synth.err);
+    REQUIRE(synth.exitCode == 0);
+    const auto shot = dir / "shot.png";
+
+    // Shown: the title and the slice overlays name the patient.
+    auto r = runIsolabOnXvfb(quoted(folder.string()) + " --screenshot " + quoted(shot.string()), dir);
+    CAPTURE(r.out, r.err);
+    REQUIRE(r.exitCode == 0);
+    std::smatch title;
+    REQUIRE(std::regex_search(r.out, title, std::regex("isolab: title ([^\n]*)")));
+    CHECK_THAT(title[1].str(), Catch::Contains("Isolab^Phantom"));
+    CHECK_THAT(r.out, Catch::Contains("isolab: overlay axial Isolab^Phantom  ID ISOLAB0001"));
+
+    // Hidden (the remembered QSettings switch): neither the title nor any overlay names the patient.
+    std::filesystem::create_directories(dir / "config" / "Isolab");
+    {
+        std::ofstream conf(dir / "config" / "Isolab" / "Isolab.conf", std::ios::app);
+        conf << "\n[privacy]\nhidePatientDetails=true\n";
+    }
+    r = runIsolabOnXvfb(quoted(folder.string()) + " --screenshot " + quoted(shot.string()), dir);
+    CAPTURE(r.out, r.err);
+    REQUIRE(r.exitCode == 0);
+    REQUIRE(std::regex_search(r.out, title, std::regex("isolab: title ([^\n]*)")));
+    CHECK_THAT(title[1].str(), Catch::Contains("Isolab"));
+    std::string shown;
+    const std::regex shownLine("isolab: (title|overlay) ([^\n]*)");
+    for (std::sregex_iterator it(r.out.begin(), r.out.end(), shownLine), end; it != end; ++it)
+        shown += (*it)[2].str() + "\n";
+    CHECK_THAT(shown, Catch::Contains("synth sphere"));  // the series line stays
+    for (const char* secret : {"Phantom", "ISOLAB0001"}) {
+        CAPTURE(secret);
+        CHECK_THAT(shown, !Catch::Contains(secret, Catch::CaseSensitive::No));
+    }
+    const QImage image(QString::fromStdString(shot.string()));
+    CHECK_FALSE(image.isNull());
 }

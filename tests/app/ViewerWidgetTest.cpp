@@ -2,7 +2,9 @@
 // real windows and rendering, driven by synthetic mouse and key events.
 #include <catch2/catch.hpp>
 
+#include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QSpinBox>
 #include <QMouseEvent>
 #include <QSlider>
 #include <QUndoStack>
@@ -18,10 +20,13 @@
 
 #include "GuiTestSupport.h"
 #include "TestSupport.h"
+#include "core/PatientInfo.h"
 #include "core/Session.h"
+#include "core/Settings.h"
 #include "gui/MainWindow.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/volume/VolumeIO.h"
+#include "panels/DicomInfoPanel.h"
 #include "panels/MeasurementPanel.h"
 #include "panels/SurfacePanel.h"
 #include "views/SliceView.h"
@@ -100,6 +105,23 @@ int differingPixels(const QImage& a, const QImage& b) {
     for (int y = 0; y < a.height(); ++y)
         for (int x = 0; x < a.width(); ++x) n += a.pixel(x, y) != b.pixel(x, y);
     return n;
+}
+
+/// The sphere of writeSphere as a DICOM series (int16) with the given patient and series.
+void writeSphereDicom(const std::filesystem::path& folder, const volume::DicomWriteOptions& options, volume::Dims dims = {64, 60, 24}) {
+    auto allocated = volume::Volume::allocate(dims, volume::ScalarType::Int16);
+    REQUIRE(allocated);
+    auto v = std::move(*allocated);
+    v.geometry.spacingMm = {0.8, 0.9, 2.5};
+    v.geometry.originMm = {-25.2, -26.55, -28.75};
+    test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) { return test::smoothSphere(p, {5, -4, 6}, 15, 1.5); });
+    REQUIRE(volume::writeDicomSeries(v, folder, options));
+}
+
+bool containsAny(const QString& text, std::initializer_list<const char*> secrets) {
+    for (const char* s : secrets)
+        if (text.contains(QString::fromUtf8(s), Qt::CaseInsensitive)) return true;
+    return false;
 }
 
 std::string runCli(const std::string& args) {
@@ -419,4 +441,254 @@ TEST_CASE("MainWindow: Help lists the keyboard and mouse shortcuts", "[.gui]") {
     CHECK(shortcuts.contains("F4"));  // CT lung preset
     CHECK(shortcuts.contains("Double click"));
     CHECK(shortcuts.contains("Measure distance"));
+}
+
+TEST_CASE("MainWindow: DICOM info panel, and hidden patient details leave the title, overlays, panel and session", "[.gui]") {
+    test::guiApplication();
+    app::setHidePatientDetails(false);
+    test::TempDir dir;
+    const auto folder = dir / "Doe_Jane";
+    volume::DicomWriteOptions options;
+    options.patientName = "Doe^Jane";
+    options.patientId = "PID-4711";
+    options.studyDescription = "Thorax";
+    options.seriesDescription = "lung 1mm";
+    writeSphereDicom(folder, options);
+    Window w(folder);
+    auto& window = w.window;
+    auto* panel = window.dicomInfoPanel();
+    CAPTURE(panel->shownText().toStdString());
+    CHECK(panel->shownText().contains("Patient / Name: Doe^Jane"));
+    CHECK(panel->shownText().contains("Patient / ID: PID-4711"));
+    CHECK(panel->shownText().contains("Study / Description: Thorax"));
+    CHECK(panel->shownText().contains("Series / Description: lung 1mm"));
+    CHECK(panel->shownText().contains("Series / Modality: CT"));
+    CHECK(window.windowTitle().contains("Doe^Jane"));
+    CHECK(window.sliceView(0)->infoText().contains("Doe^Jane  ID PID-4711"));
+
+    panel->hideBox()->click();
+    CHECK(window.patientDetailsHidden());
+    CHECK(app::hidePatientDetails());  // remembered
+    const QString title = window.windowTitle();
+    CAPTURE(title.toStdString(), panel->shownText().toStdString());
+    CHECK(title.startsWith("Isolab"));
+    CHECK_FALSE(containsAny(title, {"Doe", "Jane", "PID-4711"}));
+    CHECK_FALSE(containsAny(panel->shownText(), {"Doe", "Jane", "PID-4711"}));
+    CHECK(panel->shownText().contains("Patient / Name: hidden"));
+    CHECK(panel->shownText().contains("Series / Description: lung 1mm"));
+    for (int i = 0; i < 3; ++i) {
+        CAPTURE(i, window.sliceView(i)->infoText().toStdString());
+        CHECK_FALSE(containsAny(window.sliceView(i)->infoText(), {"Doe", "Jane", "PID-4711"}));
+        CHECK(window.sliceView(i)->infoText().contains("lung 1mm"));
+    }
+    // A surface named after the patient is stored without the name.
+    window.addSurface("Jane's liver", 250, {0.8, 0.3, 0.3}, 1);
+    REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning() && window.document().surfaces().size() == 2; }));
+    const auto sessionPath = dir / "s.isolab.json";
+    REQUIRE(window.saveSession(QString::fromStdString(sessionPath.string())));
+    std::ifstream in(sessionPath);
+    std::stringstream session;
+    session << in.rdbuf();
+    const std::string sessionText = session.str();
+    CHECK_THAT(sessionText, Catch::Contains("liver"));
+    CHECK_THAT(sessionText, !Catch::Contains("Jane's"));
+    // The window capture (what screenshots save) shows the hidden panel: raise it and look at its text.
+    panel->raise();
+    QString problem;
+    CHECK_FALSE(window.captureWindow(&problem).isNull());
+
+    // A new window starts hidden (QSettings); turning it off shows the name again.
+    MainWindow other;
+    CHECK(other.patientDetailsHidden());
+    window.setPatientDetailsHidden(false);
+    CHECK(window.windowTitle().contains("Doe^Jane"));
+    CHECK_FALSE(app::hidePatientDetails());
+}
+
+TEST_CASE("MainWindow: a folder with two series asks which to open; one series opens at once", "[.gui]") {
+    test::guiApplication();
+    test::TempDir dir;
+    volume::DicomWriteOptions first, second;
+    first.seriesDescription = "first big";
+    first.seriesUid = "1.2.826.0.1.3680043.9.7777.1";
+    second.seriesDescription = "second small";
+    second.modality = "MR";
+    second.seriesUid = "1.2.826.0.1.3680043.9.7777.2";
+    second.seriesNumber = 2;
+    writeSphereDicom(dir / "a", first);
+    writeSphereDicom(dir / "b", second, {40, 36, 12});
+    const auto both = dir / "both";
+    std::filesystem::create_directories(both);
+    int copied = 0;
+    for (const char* sub : {"a", "b"})
+        for (const auto& entry : std::filesystem::directory_iterator(dir / sub))
+            std::filesystem::copy_file(entry.path(), both / (std::string(sub) + "-" + entry.path().filename().string())), ++copied;
+    REQUIRE(copied == 36);
+
+    MainWindow window;
+    window.resize(1200, 850);
+    window.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    std::vector<volume::DicomSeriesInfo> offered;
+    int asked = 0;
+    std::optional<std::string> answer = second.seriesUid;
+    window.setSeriesChooser([&](const std::vector<volume::DicomSeriesInfo>& series) {
+        ++asked;
+        offered = series;
+        return answer;
+    });
+    window.openPath(QString::fromStdString(both.string()));
+    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    REQUIRE(asked == 1);
+    REQUIRE(offered.size() == 2);
+    std::map<std::string, volume::DicomSeriesInfo> byUid;
+    for (const auto& s : offered) byUid[s.uid] = s;
+    CHECK(byUid[first.seriesUid].description == "first big");
+    CHECK(byUid[first.seriesUid].modality == "CT");
+    CHECK(byUid[first.seriesUid].slices == 24);
+    CHECK(byUid[second.seriesUid].description == "second small");
+    CHECK(byUid[second.seriesUid].modality == "MR");
+    CHECK(byUid[second.seriesUid].slices == 12);
+    CHECK(byUid[second.seriesUid].columns == 40);
+    CHECK(byUid[second.seriesUid].rows == 36);
+    CHECK(window.document().data().loaded.selectedSeries == second.seriesUid);
+    CHECK(window.document().volume().dims() == volume::Dims{40, 36, 12});
+    REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning(); }));
+
+    // Cancelling the picker changes nothing.
+    answer.reset();
+    window.openPath(QString::fromStdString(both.string()));
+    REQUIRE(test::waitUntil([&] { return asked == 2 && !window.loading(); }));
+    QTest::qWait(50);
+    CHECK(window.document().data().loaded.selectedSeries == second.seriesUid);
+    CHECK(window.document().volume().dims() == volume::Dims{40, 36, 12});
+
+    // One series: no question.
+    window.openPath(QString::fromStdString((dir / "a").string()));
+    REQUIRE(test::waitUntil([&] { return window.document().volume().dims() == volume::Dims{64, 60, 24} && !window.loading(); }));
+    CHECK(asked == 2);
+    CHECK(window.document().data().loaded.selectedSeries == first.seriesUid);
+    REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning(); }));
+}
+
+TEST_CASE("MainWindow: smoothing and decimation give isolab-cli iso --smooth --decimate's triangles, undoable, in the session", "[.gui]") {
+    test::TempDir dir;
+    const auto path = writeSphere(dir);
+    Window w(path);
+    auto& window = w.window;
+    auto* panel = window.surfacePanel();
+    REQUIRE(window.document().surfaces().size() == 1);
+    const auto original = *window.document().surfaces().front().mesh;
+    const double level = window.document().surfaces().front().level;
+
+    panel->smoothIterationsBox()->setValue(5);
+    panel->smoothBox()->setChecked(true);
+    REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning() && window.document().surfaces().front().post.smoothIterations == 5; }));
+    panel->decimateFractionBox()->setValue(0.5);
+    panel->decimateBox()->setChecked(true);
+    REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning() && window.document().surfaces().front().post.decimateFraction == 0.5; }));
+    const auto& layer = window.document().surfaces().front();
+    REQUIRE(layer.mesh);
+
+    std::ostringstream args;
+    args.precision(17);
+    args << "iso '" << path.string() << "' --level " << level << " --smooth 5 --decimate 0.5";
+    const std::string json = runCli(args.str());
+    std::smatch match;
+    REQUIRE(std::regex_search(json, match, std::regex("\"triangles\"\\s*:\\s*([0-9]+)")));
+    CAPTURE(json);
+    CHECK(layer.mesh->triangleCount() == std::stoull(match[1].str()));
+    CHECK(layer.mesh->triangleCount() < original.triangleCount() * 6 / 10);
+
+    // In the session, and back.
+    const auto session = window.sessionState();
+    REQUIRE(session.surfaces.size() == 1);
+    CHECK(session.surfaces.front().post == app::SurfacePostProcessing{5, 0.5});
+    const auto sessionPath = dir / "post.isolab.json";
+    REQUIRE(app::writeSessionFile(session, QString::fromStdString(sessionPath.string())));
+    const auto read = app::readSessionFile(QString::fromStdString(sessionPath.string()));
+    REQUIRE(read);
+    CHECK(read->surfaces.front().post == app::SurfacePostProcessing{5, 0.5});
+
+    // Each change is one undo step; undoing both gives the raw surface back.
+    window.undoStack()->undo();
+    CHECK(window.document().surfaces().front().post == app::SurfacePostProcessing{5, 1});
+    window.undoStack()->undo();
+    CHECK_FALSE(window.document().surfaces().front().post.any());
+    CHECK(window.document().surfaces().front().mesh->triangleCount() == original.triangleCount());
+    CHECK_FALSE(panel->smoothBox()->isChecked());
+}
+
+TEST_CASE("SliceView: the oblique plane turns with Alt-drag and Alt-arrows and samples the turned plane", "[.gui]") {
+    test::guiApplication();
+    auto allocated = volume::Volume::allocate({40, 40, 30}, volume::ScalarType::Float32);
+    REQUIRE(allocated);
+    auto v = std::move(*allocated);
+    v.geometry.spacingMm = {1, 1, 2};
+    test::fillFromPatient<float>(v, [](const geom::Vec3d& p) { return p.x; });  // value = L mm
+
+    SliceView view(volume::SliceAxis::Sagittal);
+    view.resize(400, 400);
+    view.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&view));
+    view.setVolume(&v, 40, 20);
+    const geom::Vec3d centre = v.geometry.patientFromVoxel(20.25, 19.5, 14.5);
+    view.setCrosshair(centre);
+    view.setOblique(true);
+    REQUIRE(view.slice());
+    // The patient plane: value = L everywhere, the crosshair's L at the centre.
+    auto gradient = [&](bool alongX) {
+        const auto& s = *view.slice();
+        const int cx = (s.width - 1) / 2, cy = (s.height - 1) / 2, d = 10;
+        const double a = alongX ? s.at(cx + d, cy) : s.at(cx, cy + d), b = alongX ? s.at(cx - d, cy) : s.at(cx, cy - d);
+        return (a - b) / (2 * d * s.pixelSizeMm);  // value per mm = L per mm
+    };
+    CHECK(gradient(true) == Approx(0).margin(1e-4));
+    CHECK(gradient(false) == Approx(0).margin(1e-4));
+    CHECK(view.caption().startsWith("oblique 0.0° / 0.0°"));
+
+    // Alt + drag 120 px right: 30° about the vertical; right now tips towards +L by sin 30°.
+    auto* target = view.renderWidget();
+    const QPointF from(200, 200), to(320, 200);
+    mouse(target, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton, Qt::AltModifier);
+    for (int i = 1; i <= 10; ++i) mouse(target, QEvent::MouseMove, from + (to - from) * (i / 10.0), Qt::NoButton, Qt::LeftButton, Qt::AltModifier);
+    mouse(target, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton, Qt::AltModifier);
+    CHECK(view.obliqueAngles()[0] == Approx(30));
+    CHECK(view.obliqueAngles()[1] == Approx(0));
+    CHECK(gradient(true) == Approx(std::sin(30 * M_PI / 180)).margin(1e-3));
+    CHECK(gradient(false) == Approx(0).margin(1e-3));
+    CHECK(view.windowLevel() == app::WindowLevel{40, 20});  // an Alt-drag turns the plane, it is not a window/level drag
+    // Alt + Down twice: 10° about the horizontal; down tips towards +L by sin 10° cos 30°.
+    QTest::keyClick(target, Qt::Key_Down, Qt::AltModifier);
+    QTest::keyClick(target, Qt::Key_Down, Qt::AltModifier);
+    CHECK(view.obliqueAngles()[1] == Approx(10));
+    CHECK(gradient(true) == Approx(std::sin(30 * M_PI / 180)).margin(1e-3));
+    CHECK(gradient(false) == Approx(std::sin(10 * M_PI / 180) * std::cos(30 * M_PI / 180)).margin(1e-3));
+    // Still through the crosshair.
+    const auto& s = *view.slice();
+    CHECK(s.at((s.width - 1) / 2, (s.height - 1) / 2) == Approx(centre.x).margin(1e-3));
+    // Back to the patient plane.
+    view.setOblique(false);
+    CHECK(view.caption().startsWith("sagittal"));
+}
+
+TEST_CASE("MainWindow: View > Oblique replaces the sagittal view; its wheel moves the crosshair along the plane normal", "[.gui]") {
+    test::TempDir dir;
+    Window w(writeSphere(dir));
+    auto& window = w.window;
+    window.setObliqueView(true);
+    auto* oblique = window.sliceView(2);
+    REQUIRE(oblique->isOblique());
+    oblique->setObliqueAngles(0, 45);
+    const geom::Vec3d before = window.document().crosshairMm();
+    const auto& s = *oblique->slice();
+    const geom::Vec3d normal = geom::cross(s.rightMm, s.downMm);
+    wheel(oblique->renderWidget(), 120);
+    const geom::Vec3d moved = window.document().crosshairMm() - before;
+    CHECK(geom::norm(moved) > 0.1);
+    CHECK(std::abs(geom::dot(moved, normal)) == Approx(geom::norm(moved)).epsilon(1e-6));
+    // The other views follow the crosshair.
+    CHECK(geom::norm(window.sliceView(0)->crosshair() - window.document().crosshairMm()) < 1e-9);
+    window.setObliqueView(false);
+    CHECK_FALSE(oblique->isOblique());
 }

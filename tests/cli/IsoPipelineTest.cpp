@@ -37,15 +37,23 @@ TEST_CASE("isolab-cli iso: a volume over --max-memory is streamed with the in-me
     const auto path = dir / "sphere.nii";
     REQUIRE(volume::writeVolume(*v, path));
 
-    json inCore, streamed;
-    REQUIRE(runCli("iso " + path.string() + " --level 500 --method mc", &inCore) == 0);
-    REQUIRE(runCli("iso " + path.string() + " --level 500 --method mc --max-memory 1500K", &streamed) == 0);
-    CHECK(inCore["streamed"] == false);
-    CHECK(streamed["streamed"] == true);
-    CHECK(streamed["triangles"] == inCore["triangles"]);
-    CHECK(streamed["vertices"] == inCore["vertices"]);
-    CHECK(streamed["watertight"] == true);
-    CHECK(streamed["volume_mm3"].get<double>() == Approx(inCore["volume_mm3"].get<double>()).epsilon(1e-6));
+    // Both methods, the default (MC33) first: the streamed surface is the in-memory one of that method.
+    for (const std::string method : {"", "mc33", "mc"}) {
+        CAPTURE(method);
+        const std::string flag = method.empty() ? "" : " --method " + method;
+        json inCore, streamed;
+        REQUIRE(runCli("iso " + path.string() + " --level 500" + flag, &inCore) == 0);
+        REQUIRE(runCli("iso " + path.string() + " --level 500" + flag + " --max-memory 1500K", &streamed) == 0);
+        CHECK(inCore["streamed"] == false);
+        CHECK(streamed["streamed"] == true);
+        CHECK(streamed["method"] == (method.empty() ? "mc33" : method));
+        CHECK(streamed["method"] == inCore["method"]);
+        CHECK(streamed["triangles"] == inCore["triangles"]);
+        CHECK(streamed["vertices"] == inCore["vertices"]);
+        CHECK(streamed["watertight"] == true);
+        CHECK(streamed["area_mm2"].get<double>() == Approx(inCore["area_mm2"].get<double>()).epsilon(1e-6));
+        CHECK(streamed["volume_mm3"].get<double>() == Approx(inCore["volume_mm3"].get<double>()).epsilon(1e-6));
+    }
     // Too small even for one slab: a message, exit 3.
     CHECK(runCli("iso " + path.string() + " --level 500 --max-memory 10K", nullptr) == 3);
 }

@@ -1,5 +1,6 @@
 // Marching squares against analytic contours, the documented saddle pairings, image borders, NaN,
-// and the 3-D reference marching cubes on a plane through voxel centres.
+// and the 3-D engines on a plane through voxel centres (JoinInside = the reference marching cubes,
+// AsymptoticDecider = MC33).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -139,8 +140,12 @@ TEST_CASE("marchingSquares: NaN counts as outside", "[libvolume][marching-square
     CHECK(none.polylines.empty());
 }
 
-TEST_CASE("marchingSquares: JoinInside contours equal the reference marching cubes on a voxel plane", "[libvolume][marching-squares][iso]") {
-    // A saddle-rich field on an anisotropic grid; slice k through voxel centres.
+namespace {
+
+using Segments = std::set<std::pair<uint32_t, uint32_t>>;
+
+/// A saddle-rich field on an anisotropic grid (origin 0, identity direction), float32.
+volume::Volume saddleField() {
     auto v = volume::Volume::allocate({24, 22, 7}, volume::ScalarType::Float32);
     REQUIRE(v);
     v->geometry.spacingMm = {0.8, 1.1, 2.0};
@@ -150,50 +155,99 @@ TEST_CASE("marchingSquares: JoinInside contours equal the reference marching cub
         for (int64_t j = 0; j < d[1]; ++j)
             for (int64_t i = 0; i < d[0]; ++i)
                 data[v->index(i, j, k)] = static_cast<float>(std::sin(0.9 * double(i)) * std::sin(0.8 * double(j)) + 0.2 * std::cos(0.7 * double(k)));
-    const double level = 0.1;
-    volume::IsoOptions iso;
-    iso.level = level;
-    iso.threads = 1;
-    auto mesh = volume::marchingCubes(*v, iso);
-    REQUIRE(mesh);
+    return std::move(*v);
+}
 
-    const int64_t k = 3;
-    const float zPlane = static_cast<float>(double(k) * v->geometry.spacingMm[2]);
-    const Contours c = volume::marchingSquares(data + k * d[0] * d[1], int(d[0]), int(d[1]), level, SaddleRule::JoinInside);
-    REQUIRE(c.polylines.size() > 4);
-
-    // Mesh vertices on the plane, and the in-plane edges shared by triangles above and below it.
-    std::vector<uint32_t> planeVertices;
-    for (uint32_t i = 0; i < mesh->positions.size(); ++i)
-        if (mesh->positions[i][2] == zPlane) planeVertices.push_back(i);
+/// The surface's trace on the plane z = zPlane: mesh edges in the plane with triangles on both
+/// sides (edges inside one cell's face triangulation have triangles on one side only).
+Segments meshTrace(const geom::TriangleMesh& mesh, float zPlane) {
     std::map<std::pair<uint32_t, uint32_t>, std::array<int, 2>> sides;  // edge -> (triangles below, above)
-    for (const auto& t : mesh->triangles)
+    for (const auto& t : mesh.triangles)
         for (int e = 0; e < 3; ++e) {
             const uint32_t a = t[static_cast<std::size_t>(e)], b = t[static_cast<std::size_t>((e + 1) % 3)], o = t[static_cast<std::size_t>((e + 2) % 3)];
-            if (mesh->positions[a][2] != zPlane || mesh->positions[b][2] != zPlane) continue;
+            if (mesh.positions[a][2] != zPlane || mesh.positions[b][2] != zPlane) continue;
             auto& s = sides[{std::min(a, b), std::max(a, b)}];
-            if (mesh->positions[o][2] < zPlane) ++s[0];
-            if (mesh->positions[o][2] > zPlane) ++s[1];
+            if (mesh.positions[o][2] < zPlane) ++s[0];
+            if (mesh.positions[o][2] > zPlane) ++s[1];
         }
-    std::set<std::pair<uint32_t, uint32_t>> meshSegments;
+    Segments segments;
     for (const auto& [edge, s] : sides)
-        if (s[0] > 0 && s[1] > 0) meshSegments.insert(edge);
+        if (s[0] > 0 && s[1] > 0) segments.insert(edge);
+    return segments;
+}
 
+/// Contour segments as pairs of mesh vertices on the plane, matched by position (mm).
+Segments contourAsMeshEdges(const Contours& c, const geom::TriangleMesh& mesh, float zPlane, const std::array<double, 3>& spacing) {
+    std::vector<uint32_t> planeVertices;
+    for (uint32_t i = 0; i < mesh.positions.size(); ++i)
+        if (mesh.positions[i][2] == zPlane) planeVertices.push_back(i);
     auto vertexAt = [&](const std::array<double, 2>& px) {
-        const double x = px[0] * v->geometry.spacingMm[0], y = px[1] * v->geometry.spacingMm[1];
+        const double x = px[0] * spacing[0], y = px[1] * spacing[1];
         for (uint32_t i : planeVertices)
-            if (std::abs(mesh->positions[i][0] - x) < 1e-4 && std::abs(mesh->positions[i][1] - y) < 1e-4) return int64_t(i);
+            if (std::abs(mesh.positions[i][0] - x) < 1e-4 && std::abs(mesh.positions[i][1] - y) < 1e-4) return int64_t(i);
         return int64_t(-1);
     };
-    std::set<std::pair<uint32_t, uint32_t>> contourSegments;
+    Segments segments;
     for (const auto& line : c.polylines)
         for (std::size_t i = 0; i + 1 < line.size(); ++i) {
             const int64_t a = vertexAt(line[i]), b = vertexAt(line[i + 1]);
             REQUIRE(a >= 0);
             REQUIRE(b >= 0);
-            contourSegments.insert({uint32_t(std::min(a, b)), uint32_t(std::max(a, b))});
+            segments.insert({uint32_t(std::min(a, b)), uint32_t(std::max(a, b))});
         }
-    CHECK(contourSegments == meshSegments);
+    return segments;
+}
+
+}  // namespace
+
+TEST_CASE("marchingSquares: JoinInside contours equal the reference marching cubes on a voxel plane", "[libvolume][marching-squares][iso]") {
+    auto v = saddleField();
+    const double level = 0.1;
+    volume::IsoOptions iso;
+    iso.level = level;
+    iso.threads = 1;
+    auto mesh = volume::marchingCubes(v, iso);
+    REQUIRE(mesh);
+    const int64_t k = 3;
+    const auto& d = v.dims();
+    const float zPlane = static_cast<float>(double(k) * v.geometry.spacingMm[2]);
+    const Contours c = volume::marchingSquares(v.dataAs<float>() + k * d[0] * d[1], int(d[0]), int(d[1]), level, SaddleRule::JoinInside);
+    REQUIRE(c.polylines.size() > 4);
+    CHECK(contourAsMeshEdges(c, *mesh, zPlane, v.geometry.spacingMm) == meshTrace(*mesh, zPlane));
+}
+
+TEST_CASE("marchingSquares: AsymptoticDecider contours equal the MC33 surface on a voxel plane", "[libvolume][marching-squares][iso]") {
+    auto v = saddleField();
+    const auto& d = v.dims();
+    const int64_t k = GENERATE(2, 3, 4);
+    const double level = GENERATE(0.1, 0.25, -0.15);
+    float* slice = v.dataAs<float>() + k * d[0] * d[1];
+    SECTION("finite values") {}
+    SECTION("with NaN voxels (outside) on the plane, some next to saddles") {
+        for (int64_t i : {5, 6, 13, 40, 41, 100, 230, 231, 300})
+            slice[i] = std::numeric_limits<float>::quiet_NaN();
+    }
+    SECTION("with samples equal to the level on the plane") {
+        for (int64_t i = 3; i < d[0] * d[1]; i += 17) slice[i] = static_cast<float>(level);
+    }
+    CAPTURE(k, level);
+    volume::IsoOptions iso;
+    iso.level = static_cast<double>(static_cast<float>(level));
+    iso.method = volume::IsoMethod::MC33;
+    iso.threads = 1;
+    iso.normals = false;
+    auto mesh = volume::extractIsosurface(v, iso);
+    REQUIRE(mesh);
+    const float zPlane = static_cast<float>(double(k) * v.geometry.spacingMm[2]);
+    const Segments trace = meshTrace(*mesh, zPlane);
+    const Contours decided = volume::marchingSquares(slice, int(d[0]), int(d[1]), iso.level, SaddleRule::AsymptoticDecider);
+    REQUIRE(decided.polylines.size() > 4);
+    CHECK(contourAsMeshEdges(decided, *mesh, zPlane, v.geometry.spacingMm) == trace);
+    if (k == 2 && level == 0.1) {
+        // This plane has saddles the decider separates: JoinInside contours differ from the MC33 trace.
+        const Contours joined = volume::marchingSquares(slice, int(d[0]), int(d[1]), iso.level, SaddleRule::JoinInside);
+        CHECK(contourAsMeshEdges(joined, *mesh, zPlane, v.geometry.spacingMm) != trace);
+    }
 }
 
 TEST_CASE("marchingSquares: a SliceImage is contoured in its pixel coordinates", "[libvolume][marching-squares]") {

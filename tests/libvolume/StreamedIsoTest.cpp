@@ -100,26 +100,36 @@ std::filesystem::path writeMha(const volume::Volume& v, const std::filesystem::p
     return path;
 }
 
-geom::TriangleMesh inCore(const std::filesystem::path& path, double level) {
+geom::TriangleMesh inCore(const std::filesystem::path& path, double level, volume::IsoMethod method, volume::IsoStatistics* statistics) {
     auto loaded = volume::readVolume(path);
     REQUIRE(loaded);
     volume::IsoOptions options;
     options.level = level;
+    options.method = method;
     options.threads = 1;
-    auto mesh = volume::marchingCubes(loaded->volume, options);
+    options.statistics = statistics;
+    auto mesh = volume::extractIsosurface(loaded->volume, options);
     REQUIRE(mesh);
     return std::move(*mesh);
 }
 
-void checkStreamedEqualsInCore(const std::filesystem::path& path, double level) {
-    const auto reference = inCore(path, level);
+/// For each method (MC33, the default, and the reference), slabs of every size from one cube layer
+/// to the whole volume give the in-core extractIsosurface surface: same vertices (by position),
+/// triangles and normals.
+void checkStreamedEqualsInCore(const std::filesystem::path& path, double level, bool saddleRich = false) {
+    const auto method = GENERATE(volume::IsoMethod::MC33, volume::IsoMethod::MarchingCubes);
+    volume::IsoStatistics inCoreStatistics;
+    const auto reference = inCore(path, level, method, &inCoreStatistics);
     REQUIRE(reference.triangleCount() > 100);
     const int64_t layers = GENERATE(1, 2, 3, 7, 1000);
     const int threads = GENERATE(1, 2);
-    CAPTURE(path.filename().string(), layers, threads);
+    CAPTURE(path.filename().string(), method == volume::IsoMethod::MC33 ? "MC33" : "MC", layers, threads);
     volume::IsoOptions options;
     options.level = level;
+    options.method = method;
     options.threads = threads;
+    volume::IsoStatistics streamedStatistics;
+    options.statistics = &streamedStatistics;
     options.budget.bytes = 64ull << 20;
     volume::StreamingReport report;
     auto streamed = volume::streamedIsosurface(path, options, {.slabLayers = layers}, &report);
@@ -133,6 +143,13 @@ void checkStreamedEqualsInCore(const std::filesystem::path& path, double level) 
     CHECK(geom::surfaceAreaMm2(*streamed) == Approx(geom::surfaceAreaMm2(reference)).epsilon(1e-6));
     CHECK(geom::enclosedVolumeMm3(*streamed) == Approx(geom::enclosedVolumeMm3(reference)).epsilon(1e-6));
     if (layers < 1000) CHECK(report.plan.slabCount > 1);
+    if (method == volume::IsoMethod::MC33) {
+        // Every cell is extracted once: the engine meets the same ambiguous cells and tubes.
+        if (saddleRich) CHECK(inCoreStatistics.ambiguousCells > 100);
+        CHECK(streamedStatistics.ambiguousCells == inCoreStatistics.ambiguousCells);
+        CHECK(streamedStatistics.tunnels == inCoreStatistics.tunnels);
+        CHECK(streamedStatistics.interiorVertices == inCoreStatistics.interiorVertices);
+    }
 }
 
 }  // namespace
@@ -173,6 +190,25 @@ TEST_CASE("streamedIsosurface: MetaImage raw (.mha LOCAL, .mhd + raw) equals the
         REQUIRE(volume::writeVolume(v, path));
         checkStreamedEqualsInCore(path, 410);
     }
+}
+
+TEST_CASE("streamedIsosurface: a saddle-rich volume, where MC33 and the reference differ, equals the in-core surface", "[libvolume][iso][stream]") {
+    // Many ambiguous faces and interior tests, some of them on slab seams for every slab size.
+    test::TempDir dir;
+    auto v = volume::Volume::allocate({26, 23, 21}, ScalarType::Int16);
+    REQUIRE(v);
+    v->geometry.spacingMm = {0.7, 0.9, 2.1};
+    v->geometry.direction = rotated30();
+    v->geometry.originMm = {-30, 40, 120};
+    int16_t* data = v->dataAs<int16_t>();
+    for (int64_t k = 0; k < 21; ++k)
+        for (int64_t j = 0; j < 23; ++j)
+            for (int64_t i = 0; i < 26; ++i)
+                data[v->index(i, j, k)] = static_cast<int16_t>(std::lround(
+                    1000 * std::sin(0.9 * double(i)) * std::sin(0.8 * double(j)) * std::sin(0.75 * double(k) + 0.3) + 37 * std::cos(0.31 * double(i + j + k))));
+    const auto path = dir / "saddles.nii";
+    REQUIRE(volume::writeVolume(*v, path));
+    checkStreamedEqualsInCore(path, 60, true);
 }
 
 TEST_CASE("readRawVolumeLayout: geometry and type agree with readVolume", "[libvolume][io][stream]") {

@@ -17,3 +17,13 @@ add_test(NAME "packaging: deb metadata, file list, RPATH and man pages"
 # cpack installs into the build folder's _CPack_Packages: one at a time.
 set_tests_properties("packaging: deb metadata, file list, RPATH and man pages" PROPERTIES
   LABELS packaging TIMEOUT 120 RESOURCE_LOCK isolab_cpack)
+
+# The plugin developer guide is true: plugins/example builds out of tree against a temporary install
+# of this build (find_package(Isolab), the CMakeLists.txt from docs/plugin-guide.md section 5), and
+# the installed isolab-cli loads it and runs its verb. About a minute with -j1.
+if(TARGET isolab_plugin_api)
+  add_test(NAME "packaging: plugin SDK, plugins/example out of tree against the installed Isolab"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-plugin-sdk ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties("packaging: plugin SDK, plugins/example out of tree against the installed Isolab" PROPERTIES
+    LABELS packaging TIMEOUT 300)
+endif()

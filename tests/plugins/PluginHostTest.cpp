@@ -57,7 +57,11 @@ TEST_CASE("PluginHost: broken plugins are skipped with the reason and the others
     std::vector<std::string> loaded;
     for (const auto& p : host.loaded()) loaded.push_back(p.name);
     std::sort(loaded.begin(), loaded.end());
-    CHECK(loaded == std::vector<std::string>{"example", "fixture-good"});
+    // The fixtures' good plugin and the example load; the project's other real plugins in the same
+    // folder may load too, but no broken fixture does.
+    CHECK(std::find(loaded.begin(), loaded.end(), "example") != loaded.end());
+    CHECK(std::find(loaded.begin(), loaded.end(), "fixture-good") != loaded.end());
+    for (const auto& name : loaded) CHECK((name.rfind("fixture-", 0) != 0 || name == "fixture-good"));
     CHECK(host.registry().algorithm("fixture-good.add") != nullptr);
     CHECK(host.registry().nodeTypes().find("fixture-good.marker") != nullptr);
     CHECK(host.registry().algorithm("example.scale-mesh") != nullptr);

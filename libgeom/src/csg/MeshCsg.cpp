@@ -68,7 +68,11 @@ CsgMesh meshFromGrid(const openvdb::FloatGrid& grid, const CsgOptions& o) {
     std::vector<openvdb::Vec3s> points;
     std::vector<openvdb::Vec3I> triangles;
     std::vector<openvdb::Vec4I> quads;
-    openvdb::tools::volumeToMesh(grid, points, triangles, quads, 0.0, o.adaptivity);
+    // Flat faces on voxel planes (integer-mm caps at 1 mm voxels) give signed distances of exactly 0
+    // at grid points, where volumeToMesh puts several vertices on one point (zero-area triangles).
+    // An iso value a ten-thousandth of a voxel off zero breaks those ties.
+    const double isoValue = 1e-4 * o.voxelSizeMm;
+    openvdb::tools::volumeToMesh(grid, points, triangles, quads, isoValue, o.adaptivity);
     CsgMesh out;
     TriangleMesh& m = out.mesh;
     m.positions.reserve(points.size());

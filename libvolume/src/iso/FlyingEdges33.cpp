@@ -33,6 +33,8 @@
 #endif
 
 #include "iso/CaseTable.h"
+#include "iso/FlyingEdges33.h"
+#include "iso/GridVertex.h"
 #include "iso/Mc33Topology.h"
 #include "isolab/volume/MarchingCubes.h"
 
@@ -40,10 +42,6 @@ namespace isolab::volume {
 namespace {
 
 using geom::TriangleMesh;
-
-/// Edge parameters this close to a corner are moved off it (as in the reference), so samples equal
-/// to the level never collapse vertices onto one point.
-constexpr double kCornerGuard = 1e-3;
 
 std::size_t u(int64_t i) { return static_cast<std::size_t>(i); }
 
@@ -95,9 +93,18 @@ void forEachSlice(int threads, int64_t count, Work&& work, const IsoOptions& opt
 template <class T>
 class FlyingEdges33 {
 public:
-    FlyingEdges33(const Volume& volume, const T* data, const IsoOptions& options)
+    /// seams: a slab's halo slices and seam lists (iso/FlyingEdges33.h), or null in memory.
+    FlyingEdges33(const Volume& volume, const T* data, const IsoOptions& options, detail::Mc33Slab* seams)
         : m_volume(volume), m_data(data), m_level(options.level), m_normals(options.normals), m_nx(volume.dims()[0]),
-          m_ny(volume.dims()[1]), m_nz(volume.dims()[2]), m_words((m_nx + 63) / 64), m_table(detail::mc33Table()) {
+          m_ny(volume.dims()[1]), m_nz(volume.dims()[2]), m_words((m_nx + 63) / 64), m_table(detail::mc33Table()), m_seams(seams) {
+        // Gradients read slices through m_slices[k + 1], so a slab's halos are slices -1 and nz.
+        const T* below = seams ? static_cast<const T*>(seams->below) : nullptr;
+        const T* above = seams ? static_cast<const T*>(seams->above) : nullptr;
+        m_slices.resize(u(m_nz + 2));
+        m_slices[0] = below;
+        for (int64_t k = 0; k < m_nz; ++k) m_slices[u(k + 1)] = data + m_nx * m_ny * k;
+        m_slices[u(m_nz + 1)] = above;
+        m_bounds = {{0, 0, below ? -1 : 0}, {m_nx - 1, m_ny - 1, above ? m_nz : m_nz - 1}};
         if constexpr (std::is_integral_v<T>) {
             // v >= level  <=>  v >= ceil(level) for integers.
             const double c = std::ceil(m_level);
@@ -349,17 +356,11 @@ private:
         return m_slicePositions[u(k)] + m_rowStep * double(i) + m_columnStep * double(j);
     }
 
-    /// Gradient at a grid point in patient space (central differences, one-sided at the border),
-    /// as the reference computes it.
+    /// Gradient at a grid point in patient space (central differences, one-sided at the border;
+    /// a slab's halo slices count as inside the border), the formula the reference uses.
     Vec3d gradient(int64_t i, int64_t j, int64_t k) const {
-        auto v = [&](int64_t a, int64_t b, int64_t c) { return static_cast<double>(m_data[a + m_nx * (b + m_ny * c)]); };
-        auto diff = [](int64_t lo, int64_t hi, double vlo, double vhi) { return hi > lo ? (vhi - vlo) / static_cast<double>(hi - lo) : 0.0; };
-        const int64_t i0 = std::max<int64_t>(i - 1, 0), i1 = std::min(i + 1, m_nx - 1);
-        const int64_t j0 = std::max<int64_t>(j - 1, 0), j1 = std::min(j + 1, m_ny - 1);
-        const int64_t k0 = std::max<int64_t>(k - 1, 0), k1 = std::min(k + 1, m_nz - 1);
-        const Vec3d gIndex{diff(i0, i1, v(i0, j, k), v(i1, j, k)), diff(j0, j1, v(i, j0, k), v(i, j1, k)),
-                           diff(k0, k1, v(i, j, k0), v(i, j, k1))};
-        return m_jacobianInverseT[u(k)] * gIndex;
+        auto at = [&](int64_t a, int64_t b, int64_t c) { return static_cast<double>(m_slices[u(c + 1)][a + m_nx * b]); };
+        return detail::gridGradient(at, m_bounds, m_jacobianInverseT[u(k)], i, j, k);
     }
 
     /// Vertex on the edge from grid point (i, j, k) along axis, with its outward normal.
@@ -367,12 +368,10 @@ private:
         const int64_t i2 = i + (axis == 0), j2 = j + (axis == 1), k2 = k + (axis == 2);
         const double va = static_cast<double>(m_data[i + m_nx * (j + m_ny * k)]);
         const double vb = static_cast<double>(m_data[i2 + m_nx * (j2 + m_ny * k2)]);
-        double t = (m_level - va) / (vb - va);
-        if (!std::isfinite(t)) t = 0.5;  // a NaN neighbour: no better estimate
-        t = std::clamp(t, kCornerGuard, 1.0 - kCornerGuard);
+        const double t = detail::edgeParameter(m_level, va, vb);
         const Vec3d pa = point(i, j, k), pb = point(i2, j2, k2);
         position = pa + (pb - pa) * t;
-        if (m_normals) normal = geom::normalized(-(gradient(i, j, k) * (1.0 - t) + gradient(i2, j2, k2) * t));
+        if (m_normals) normal = detail::edgeNormal(gradient(i, j, k), gradient(i2, j2, k2), t);
     }
 
     void store(uint64_t id, const Vec3d& p, const Vec3d& n) {
@@ -385,11 +384,15 @@ private:
         const RowCounts& c = m_counts[u(r)];
         uint64_t id = m_vertexBase[u(r)];
         Vec3d p, n;
+        // A slab's seam slices list their x and y edge vertices; each slice is walked by one thread.
+        std::vector<std::pair<uint64_t, uint32_t>>* seam = nullptr;
+        if (m_seams) seam = k == 0 ? &m_seams->firstPlane : k == m_nz - 1 ? &m_seams->lastPlane : nullptr;
         auto emitBits = [&](uint64_t bits, int64_t w, int axis) {
             while (bits) {
                 const int64_t i = 64 * w + std::countr_zero(bits);
                 bits &= bits - 1;
                 edgeVertex(i, j, k, axis, p, n);
+                if (seam && axis != 2) seam->push_back({uint64_t(i + m_nx * (j + m_ny * k)) * 3u + uint64_t(axis), uint32_t(id)});
                 store(id++, p, n);
             }
         };
@@ -433,6 +436,9 @@ private:
     int64_t m_nx, m_ny, m_nz, m_words;
     int64_t m_threshold = 0;
     const detail::Mc33Table& m_table;
+    detail::Mc33Slab* m_seams;
+    std::vector<const T*> m_slices;
+    detail::SampleBounds m_bounds;
     std::vector<Vec3d> m_slicePositions;
     std::vector<Mat3d> m_jacobianInverseT;
     Vec3d m_rowStep, m_columnStep;
@@ -442,7 +448,7 @@ private:
     TriangleMesh* m_mesh = nullptr;
 };
 
-Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options) {
+Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options, detail::Mc33Slab* seams) {
     using R = Result<TriangleMesh>;
     if (volume.empty()) return R::failure("no volume to extract from");
     if (!std::isfinite(options.level)) return R::failure("level is not a finite number");
@@ -462,7 +468,7 @@ Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options) {
     std::atomic<uint64_t> ambiguous{0}, tests{0}, tunnels{0}, interior{0};
     volume.visit([&](const auto* data) {
         using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
-        FlyingEdges33<T> engine(volume, data, options);
+        FlyingEdges33<T> engine(volume, data, options, seams);
         forEachSlice(threads, dims[2], [&](int64_t k) { engine.classifySlice(k); }, options, 0.0, 0.15, cancel);
         if (cancel) return;
         forEachSlice(threads, dims[2], [&](int64_t k) {
@@ -515,7 +521,13 @@ Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options) {
 
 Result<TriangleMesh> extractIsosurface(const Volume& volume, const IsoOptions& options) {
     if (options.method == IsoMethod::MarchingCubes) return marchingCubes(volume, options);
-    return mc33(volume, options);
+    return mc33(volume, options, nullptr);
+}
+
+Result<TriangleMesh> detail::mc33Slab(const Volume& slab, const IsoOptions& options, Mc33Slab& seams) {
+    seams.firstPlane.clear();
+    seams.lastPlane.clear();
+    return mc33(slab, options, &seams);
 }
 
 }  // namespace isolab::volume

@@ -16,15 +16,12 @@
 #include <unordered_map>
 
 #include "iso/CaseTable.h"
+#include "iso/GridVertex.h"
 
 namespace isolab::volume {
 namespace {
 
 using geom::TriangleMesh;
-
-/// Edge parameters this close to a corner are moved off it, so that samples equal to the level
-/// (common in integer CT data) never collapse several vertices onto one point.
-constexpr double kCornerGuard = 1e-3;
 
 struct Chunk {
     int64_t k0 = 0, k1 = 0;  // slabs [k0, k1): cubes between slices k and k+1
@@ -41,7 +38,7 @@ public:
     Extractor(const Volume& volume, const T* data, const IsoOptions& options)
         : m_volume(volume), m_data(data), m_level(options.level), m_normals(options.normals),
           m_nx(volume.dims()[0]), m_ny(volume.dims()[1]), m_nz(volume.dims()[2]),
-          m_table(detail::caseTable(detail::FaceRule::JoinInside)) {
+          m_table(detail::caseTable(detail::FaceRule::JoinInside)), m_bounds{{0, 0, 0}, {m_nx - 1, m_ny - 1, m_nz - 1}} {
         m_jacobianInverseT.resize(static_cast<std::size_t>(m_nz));
         for (int64_t k = 0; k < m_nz; ++k)
             m_jacobianInverseT[static_cast<std::size_t>(k)] = volume.geometry.jacobian(k, m_nz).inverse().transposed();
@@ -95,15 +92,8 @@ private:
 
     /// Gradient at a grid point in patient space (central differences, one-sided at the border).
     Vec3d gradient(int64_t i, int64_t j, int64_t k) const {
-        auto v = [&](int64_t a, int64_t b, int64_t c) { return static_cast<double>(m_data[m_volume.index(a, b, c)]); };
-        auto diff = [&](int64_t lo, int64_t hi, double vlo, double vhi) { return hi > lo ? (vhi - vlo) / static_cast<double>(hi - lo) : 0.0; };
-        const int64_t i0 = std::max<int64_t>(i - 1, 0), i1 = std::min(i + 1, m_nx - 1);
-        const int64_t j0 = std::max<int64_t>(j - 1, 0), j1 = std::min(j + 1, m_ny - 1);
-        const int64_t k0 = std::max<int64_t>(k - 1, 0), k1 = std::min(k + 1, m_nz - 1);
-        const Vec3d gIndex{diff(i0, i1, v(i0, j, k), v(i1, j, k)), diff(j0, j1, v(i, j0, k), v(i, j1, k)),
-                           diff(k0, k1, v(i, j, k0), v(i, j, k1))};
-        // d(value)/d(patient) = J^-T d(value)/d(index)
-        return m_jacobianInverseT[static_cast<std::size_t>(k)] * gIndex;
+        auto at = [&](int64_t a, int64_t b, int64_t c) { return static_cast<double>(m_data[m_volume.index(a, b, c)]); };
+        return detail::gridGradient(at, m_bounds, m_jacobianInverseT[static_cast<std::size_t>(k)], i, j, k);
     }
 
     uint32_t addVertex(Chunk& chunk, int64_t i, int64_t j, int64_t k, int axis) {
@@ -111,17 +101,13 @@ private:
         (axis == 0 ? i2 : axis == 1 ? j2 : k2) += 1;
         const double va = static_cast<double>(m_data[m_volume.index(i, j, k)]);
         const double vb = static_cast<double>(m_data[m_volume.index(i2, j2, k2)]);
-        double t = (m_level - va) / (vb - va);
-        if (!std::isfinite(t)) t = 0.5;  // a NaN neighbour: no better estimate
-        t = std::clamp(t, kCornerGuard, 1.0 - kCornerGuard);
+        const double t = detail::edgeParameter(m_level, va, vb);
         const Vec3d pa = m_volume.geometry.patientFromVoxel(double(i), double(j), double(k));
         const Vec3d pb = m_volume.geometry.patientFromVoxel(double(i2), double(j2), double(k2));
         const Vec3d p = pa + (pb - pa) * t;
         chunk.positions.push_back({float(p.x), float(p.y), float(p.z)});
         if (m_normals) {
-            const Vec3d g = gradient(i, j, k) * (1.0 - t) + gradient(i2, j2, k2) * t;
-            // Inside is >= level, so the outward normal points down the gradient.
-            const Vec3d n = geom::normalized(-g);
+            const Vec3d n = detail::edgeNormal(gradient(i, j, k), gradient(i2, j2, k2), t);
             chunk.normals.push_back({float(n.x), float(n.y), float(n.z)});
         }
         return static_cast<uint32_t>(chunk.positions.size() - 1);
@@ -163,6 +149,7 @@ private:
     bool m_normals;
     int64_t m_nx, m_ny, m_nz;
     const std::array<detail::CaseEntry, 256>& m_table;
+    detail::SampleBounds m_bounds;
     std::vector<Mat3d> m_jacobianInverseT;
 };
 

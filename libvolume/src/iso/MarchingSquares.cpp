@@ -9,18 +9,20 @@
 // the four crossings either around the outside corners (inside joined) or around the inside ones.
 //
 // Crossings are interpolated along each grid edge from its lower-index corner and kept 1e-3 pixel
-// off the corners, exactly as the 3-D reference engine does (MarchingCubes.cpp), so contours of a
-// slice through voxel centres land on the same points as the mesh's vertices.
+// off the corners with the 3-D engines' own formula (iso/GridVertex.h), and AsymptoticDecider
+// saddles use MC33's face rule itself (iso/Mc33Topology.h), so contours of a slice through voxel
+// centres land on the same points and pair them as the mesh does.
 #include "isolab/volume/MarchingSquares.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "iso/GridVertex.h"
+#include "iso/Mc33Topology.h"
+
 namespace isolab::volume {
 namespace {
-
-constexpr double kCornerGuard = 1e-3;  // as in MarchingCubes.cpp
 
 class Contourer {
 public:
@@ -66,10 +68,7 @@ private:
             x0 = x1 = static_cast<int>(v % m_w);
             y1 = y0 + 1;
         }
-        const double va = at(x0, y0), vb = at(x1, y1);
-        double t = (m_level - va) / (vb - va);
-        if (!std::isfinite(t)) t = 0.5;  // a NaN neighbour: no better estimate
-        t = std::clamp(t, kCornerGuard, 1.0 - kCornerGuard);
+        const double t = detail::edgeParameter(m_level, at(x0, y0), at(x1, y1));
         return {x0 + (x1 - x0) * t, y0 + (y1 - y0) * t};
     }
 
@@ -98,10 +97,11 @@ private:
         }
         bool joinInside = true;
         if (m_rule == SaddleRule::AsymptoticDecider) {
-            // Saddle value of the bilinear interpolant (Nielson & Hamann 1991): the inside corners are
-            // connected through the square when it is >= the level. NaN (an outside NaN corner) joins.
-            const double saddleValue = (v[0] * v[2] - v[1] * v[3]) / (v[0] + v[2] - v[1] - v[3]);
-            joinInside = !(saddleValue < m_level);
+            // MC33's face rule on level-relative values: the inside corners are connected when the
+            // bilinear interpolant's saddle is inside (ties join; an outside NaN corner separates).
+            std::array<double, 4> f{};
+            for (std::size_t i = 0; i < 4; ++i) f[i] = detail::mc33RelativeValue(v[i], m_level);
+            joinInside = in[0] ? detail::mc33FaceJoined(f[0], f[2], f[1], f[3]) : detail::mc33FaceJoined(f[1], f[3], f[0], f[2]);
         }
         for (int i = 0; i < 4; ++i) {
             const auto si = static_cast<std::size_t>(i), sp = static_cast<std::size_t>(prev(i));

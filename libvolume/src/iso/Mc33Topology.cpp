@@ -285,20 +285,13 @@ const Mc33Table& mc33Table() {
 }
 
 void mc33Relative(const std::array<double, 8>& values, double level, std::array<double, 8>& f) {
-    // Far below any data resolution, yet a positive normal double whose products do not underflow.
-    const double nudge = 1e-9 * std::max(1.0, std::abs(level));
-    for (std::size_t c = 0; c < 8; ++c) {
-        const double d = values[c] - level;
-        f[c] = d == 0 ? nudge * 1e-3 : d;
-    }
+    for (std::size_t c = 0; c < 8; ++c) f[c] = mc33RelativeValue(values[c], level);
 }
 
 unsigned mc33FaceBits(int mask, const std::array<double, 8>& f) {
     unsigned bits = 0, b = 0;
     for (const auto& face : mc33Table().ambiguousFaces(mask)) {
-        const double insideProduct = f[face.q[0]] * f[face.q[2]];
-        const double outsideProduct = f[face.q[1]] * f[face.q[3]];
-        if (insideProduct >= outsideProduct) bits |= 1u << b;
+        if (mc33FaceJoined(f[face.q[0]], f[face.q[2]], f[face.q[1]], f[face.q[3]])) bits |= 1u << b;
         ++b;
     }
     return bits;

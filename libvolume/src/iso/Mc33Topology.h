@@ -18,7 +18,9 @@
 //
 // Corner c of a cube sits at (c & 1, (c >> 1) & 1, (c >> 2) & 1); edges as in CaseTable.h.
 // Vertex references in triangles: 0..11 the vertex on that cube edge, 12 + s extra vertex s.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -66,6 +68,20 @@ struct Mc33Config {
 struct Mc33AmbiguousFace {
     std::array<uint8_t, 4> q{};
 };
+
+/// A corner value relative to the level, as every MC33 face and interior test sees it: a value
+/// equal to the level (inside) is nudged just above it, so products keep its side.
+inline double mc33RelativeValue(double value, double level) {
+    // Far below any data resolution, yet a positive normal double whose products do not underflow.
+    const double d = value - level;
+    return d == 0 ? 1e-9 * std::max(1.0, std::abs(level)) * 1e-3 : d;
+}
+
+/// MC33's face rule, the asymptotic decider (Nielson & Hamann 1991) on relative values: on a face
+/// whose diagonal corners agree, the inside corners (fa, fc) are joined through the face when the
+/// bilinear saddle is inside, i.e. fa·fc >= fb·fd for the outside corners (fb, fd). Ties join; a
+/// NaN corner (outside) separates. Marching squares uses it so slice contours match the surface.
+inline bool mc33FaceJoined(double fa, double fc, double fb, double fd) { return fa * fc >= fb * fd; }
 
 class Mc33Table {
 public:

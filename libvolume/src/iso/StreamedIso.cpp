@@ -1,14 +1,20 @@
-// Out-of-core isosurfaces: slabs of slices streamed from disk through marchingCubes, welded at the
-// shared slices by global edge id (the scheme MarchingCubes.cpp uses between its thread chunks).
+// Out-of-core isosurfaces: slabs of slices streamed from disk through the engine that
+// IsoOptions::method names, welded at the shared slices by global edge id (the scheme
+// MarchingCubes.cpp uses between its thread chunks).
 //
 // Slab s covers cube layers [c0, c1) and holds slices c0..c1; the next slab starts at slice c1, so
-// every cube is extracted exactly once and with the same eight samples as in memory. Each slab is
-// extracted in a local frame (origin at its first slice, the volume's spacing and direction), so a
-// vertex's grid edge is recovered from its position without large-coordinate rounding; positions
-// are moved to the patient frame afterwards. marchingCubes sees only the slab, so its gradient at a
-// slab's first and last slice is one-sided; those vertices get the in-memory normal from the halo
-// slices c0 - 1 and c1 + 1 (central differences through the voxel-to-patient Jacobian, as
-// MarchingCubes.cpp computes them — StreamedIsoTest compares normals with the in-core result).
+// every cube is extracted exactly once and with the same eight samples as in memory. Both engines
+// decide a cell from its own samples only (MC33's face decisions use the face's four values, its
+// interior vertices stay inside the cell), so the only vertices two slabs share are those of the
+// grid edges on their common slice.
+//
+// MC33 (the default) runs on the slab in the patient frame with the halo slices c0 - 1 and c1 + 1
+// as gradient samples (iso/FlyingEdges33.h), and lists its seam vertices by edge: its normals are
+// the in-memory ones as they come. The reference marchingCubes sees only the slab: each slab is
+// extracted in a local frame (origin at its first slice), so a vertex's grid edge is recovered
+// from its position without large-coordinate rounding, and the vertices whose gradient reads a
+// slab's first or last slice get the in-memory normal recomputed from the halos with the shared
+// formula of iso/GridVertex.h. StreamedIsoTest compares both with the in-core result.
 #include "isolab/volume/StreamedIso.h"
 
 #include <algorithm>
@@ -18,6 +24,9 @@
 #include <thread>
 #include <unordered_map>
 
+#include "iso/FlyingEdges33.h"
+#include "iso/GridVertex.h"
+
 namespace isolab::volume {
 namespace fs = std::filesystem;
 using geom::TriangleMesh;
@@ -25,10 +34,9 @@ using geom::TriangleMesh;
 namespace detail {
 namespace {
 
-/// Working memory of marchingCubes per slice voxel and thread (five int32 edge-id planes).
+/// Working memory of marchingCubes per slice voxel and thread (five int32 edge-id planes); the
+/// MC33 engine needs less (bitsets and about 50 bytes per row).
 constexpr uint64_t kEngineBytesPerSliceVoxel = 5 * sizeof(int32_t);
-/// Edge parameters are kept this far from the corners (MarchingCubes.cpp's kCornerGuard).
-constexpr double kCornerGuard = 1e-3;
 /// A vertex is on a grid edge when two of its voxel coordinates are this close to integers
 /// (float positions in the slab frame are good to ~1e-4 voxel for 4096-voxel axes; edge
 /// parameters are at least kCornerGuard from the corners).
@@ -95,28 +103,16 @@ struct SlabSamples {
     }
 };
 
-/// The gradient normal of the vertex on edge (axis, i, j, k) (global k), computed as
-/// MarchingCubes.cpp does: edge parameter t from the two samples, guarded off the corners, and the
-/// blend of the central-difference gradients at both ends through J^-T.
+/// The in-memory normal of the vertex on edge (axis, i, j, k) (global k), with the formula both
+/// engines use (iso/GridVertex.h).
 template <class T>
-std::array<float, 3> edgeNormal(const SlabSamples<T>& s, const Mat3d& jacobianInverseT, double level, int axis, int64_t i, int64_t j, int64_t k) {
-    auto gradient = [&](int64_t a, int64_t b, int64_t c) {
-        auto diff = [](int64_t lo, int64_t hi, double vlo, double vhi) { return hi > lo ? (vhi - vlo) / static_cast<double>(hi - lo) : 0.0; };
-        const int64_t a0 = std::max<int64_t>(a - 1, 0), a1 = std::min(a + 1, s.nx - 1);
-        const int64_t b0 = std::max<int64_t>(b - 1, 0), b1 = std::min(b + 1, s.ny - 1);
-        const int64_t k0 = std::max<int64_t>(c - 1, 0), k1 = std::min(c + 1, s.nz - 1);
-        const Vec3d g{diff(a0, a1, s.at(a0, b, c), s.at(a1, b, c)), diff(b0, b1, s.at(a, b0, c), s.at(a, b1, c)),
-                      diff(k0, k1, s.at(a, b, k0), s.at(a, b, k1))};
-        return jacobianInverseT * g;
-    };
+std::array<float, 3> seamNormal(const SlabSamples<T>& s, const Mat3d& jacobianInverseT, double level, int axis, int64_t i, int64_t j, int64_t k) {
+    auto at = [&s](int64_t a, int64_t b, int64_t c) { return s.at(a, b, c); };
+    const SampleBounds bounds{{0, 0, 0}, {s.nx - 1, s.ny - 1, s.nz - 1}};
     int64_t i2 = i, j2 = j, k2 = k;
     (axis == 0 ? i2 : axis == 1 ? j2 : k2) += 1;
-    const double va = s.at(i, j, k), vb = s.at(i2, j2, k2);
-    double t = (level - va) / (vb - va);
-    if (!std::isfinite(t)) t = 0.5;
-    t = std::clamp(t, kCornerGuard, 1.0 - kCornerGuard);
-    const Vec3d g = gradient(i, j, k) * (1.0 - t) + gradient(i2, j2, k2) * t;
-    const Vec3d n = geom::normalized(-g);
+    const double t = edgeParameter(level, s.at(i, j, k), s.at(i2, j2, k2));
+    const Vec3d n = edgeNormal(gridGradient(at, bounds, jacobianInverseT, i, j, k), gridGradient(at, bounds, jacobianInverseT, i2, j2, k2), t);
     return {float(n.x), float(n.y), float(n.z)};
 }
 
@@ -198,6 +194,7 @@ Result<TriangleMesh> streamedIsosurface(const RawVolumeLayout& layout, const Iso
     StreamingReport& rep = report ? *report : local;
     rep = StreamingReport{};
     rep.plan = plan;
+    if (options.statistics) *options.statistics = IsoStatistics{};
 
     const int64_t nx = layout.dims[0], ny = layout.dims[1], nz = layout.dims[2];
     const uint64_t budget = options.budget.limit();
@@ -264,52 +261,81 @@ Result<TriangleMesh> streamedIsosurface(const RawVolumeLayout& layout, const Iso
             const double first = double(c0) / double(layers), span = double(c1 - c0) / double(layers);
             slabOptions.progress = [&options, first, span](double f) { return options.progress(first + span * f); };
         }
-        auto part = marchingCubes(*slab, slabOptions);
+        const bool mc33 = options.method == IsoMethod::MC33;
+        const Vec3d origin = layout.geometry.slicePosition(c0, nz);
+        detail::Mc33Slab seams;
+        IsoStatistics slabStatistics;
+        if (mc33) {
+            slab->geometry.originMm = origin;
+            if (options.normals && haloBelow) seams.below = below.data();
+            if (options.normals && haloAbove) seams.above = above.data();
+            if (options.statistics) slabOptions.statistics = &slabStatistics;
+        }
+        auto part = mc33 ? detail::mc33Slab(*slab, slabOptions, seams) : marchingCubes(*slab, slabOptions);
         if (!part) {
             const std::string text = part.errorText();
             if (text == "cancelled") return R::failure("cancelled");
             return R::failure(text + " (in slices " + std::to_string(c0) + ".." + std::to_string(c1) + ")", where);
         }
-        rep.peakAccountedBytes = std::max(rep.peakAccountedBytes, held + detail::meshBytes(part->positions.size(), part->triangles.size(), options.normals));
-
-        // Weld onto the previous slab's last slice and place the vertices in the patient frame.
-        const Vec3d origin = layout.geometry.slicePosition(c0, nz);
-        const Mat3d voxelFromSlab = Mat3d::fromColumns(layout.geometry.direction.column(0) * layout.geometry.spacingMm[0],
-                                                       layout.geometry.direction.column(1) * layout.geometry.spacingMm[1],
-                                                       layout.geometry.direction.column(2) * layout.geometry.spacingMm[2])
-                                        .inverse();
-        const int64_t lastLocal = c1 - c0;
-        detail::Block block;
-        std::vector<uint32_t> remap(part->positions.size());
-        std::unordered_map<uint64_t, uint32_t> lastPlane;
+        if (options.statistics) {
+            options.statistics->ambiguousCells += slabStatistics.ambiguousCells;
+            options.statistics->interiorTests += slabStatistics.interiorTests;
+            options.statistics->tunnels += slabStatistics.tunnels;
+            options.statistics->interiorVertices += slabStatistics.interiorVertices;
+        }
         const bool withNormals = options.normals && part->hasNormals();
-        slab->visit([&](const auto* data) {
-            using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
-            detail::SlabSamples<T> samples{data, reinterpret_cast<const T*>(below.data()), reinterpret_cast<const T*>(above.data()), nx, ny, nz, c0, c1};
-            for (std::size_t v = 0; v < part->positions.size(); ++v) {
-                const auto& p = part->positions[v];
-                const Vec3d inSlab{p[0], p[1], p[2]};
-                const detail::EdgeOf e = detail::edgeOf(voxelFromSlab * inSlab);
-                const bool onFirst = e.onEdge && e.axis != 2 && e.k == 0;
-                const bool onLast = e.onEdge && e.axis != 2 && e.k == lastLocal;
-                if (onFirst) {
-                    const auto it = previousLastPlane.find(edgeId(e.axis, e.i, e.j, c0));
-                    if (it != previousLastPlane.end()) {
-                        remap[v] = it->second;
-                        continue;
+        const uint64_t sliceOffset = static_cast<uint64_t>(nx * ny * c0) * 3u;  // local edge id + this = global edge id
+        for (auto& entry : seams.firstPlane) entry.first += sliceOffset;
+        for (auto& entry : seams.lastPlane) entry.first += sliceOffset;
+        if (!mc33) {
+            // The reference mesh does not list its seam vertices: recover each vertex's grid edge from
+            // its slab-frame position, give the vertices whose gradient reads the slab's first or last
+            // slice the in-memory normal, and move positions to the patient frame.
+            const Mat3d voxelFromSlab = Mat3d::fromColumns(layout.geometry.direction.column(0) * layout.geometry.spacingMm[0],
+                                                           layout.geometry.direction.column(1) * layout.geometry.spacingMm[1],
+                                                           layout.geometry.direction.column(2) * layout.geometry.spacingMm[2])
+                                            .inverse();
+            const int64_t lastLocal = c1 - c0;
+            slab->visit([&](const auto* data) {
+                using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
+                detail::SlabSamples<T> samples{data, reinterpret_cast<const T*>(below.data()), reinterpret_cast<const T*>(above.data()), nx, ny, nz, c0, c1};
+                for (std::size_t v = 0; v < part->positions.size(); ++v) {
+                    auto& p = part->positions[v];
+                    const Vec3d inSlab{p[0], p[1], p[2]};
+                    const detail::EdgeOf e = detail::edgeOf(voxelFromSlab * inSlab);
+                    const bool onFirst = e.onEdge && e.axis != 2 && e.k == 0;
+                    const bool onLast = e.onEdge && e.axis != 2 && e.k == lastLocal;
+                    if (onFirst) seams.firstPlane.push_back({edgeId(e.axis, e.i, e.j, c0), static_cast<uint32_t>(v)});
+                    if (onLast) seams.lastPlane.push_back({edgeId(e.axis, e.i, e.j, c1), static_cast<uint32_t>(v)});
+                    if (withNormals) {
+                        const bool bottomLayer = e.onEdge && e.axis == 2 && e.k == 0, topLayer = e.onEdge && e.axis == 2 && e.k == lastLocal - 1;
+                        if ((haloBelow && (onFirst || bottomLayer)) || (haloAbove && (onLast || topLayer)))
+                            part->normals[v] = detail::seamNormal(samples, jacobianInverseT, options.level, e.axis, e.i, e.j, e.k + c0);
                     }
+                    const Vec3d patient = origin + inSlab;
+                    p = {float(patient.x), float(patient.y), float(patient.z)};
                 }
-                remap[v] = static_cast<uint32_t>(vertexTotal + block.positions.size());
-                const Vec3d patient = origin + inSlab;
-                block.positions.push_back({float(patient.x), float(patient.y), float(patient.z)});
-                if (withNormals) {
-                    const bool bottomLayer = e.onEdge && e.axis == 2 && e.k == 0, topLayer = e.onEdge && e.axis == 2 && e.k == lastLocal - 1;
-                    const bool fix = (haloBelow && (onFirst || bottomLayer)) || (haloAbove && (onLast || topLayer));
-                    block.normals.push_back(fix ? detail::edgeNormal(samples, jacobianInverseT, options.level, e.axis, e.i, e.j, e.k + c0) : part->normals[v]);
-                }
-                if (onLast) lastPlane.emplace(edgeId(e.axis, e.i, e.j, c1), remap[v]);
-            }
-        });
+            });
+        }
+        const uint64_t seamBytes = (seams.firstPlane.size() + seams.lastPlane.size()) * sizeof(seams.firstPlane[0]);
+        rep.peakAccountedBytes =
+            std::max(rep.peakAccountedBytes, held + seamBytes + detail::meshBytes(part->positions.size(), part->triangles.size(), options.normals));
+
+        // Weld onto the previous slab's last slice.
+        constexpr uint32_t kUnset = std::numeric_limits<uint32_t>::max();
+        std::vector<uint32_t> remap(part->positions.size(), kUnset);
+        for (const auto& [edge, v] : seams.firstPlane)
+            if (const auto it = previousLastPlane.find(edge); it != previousLastPlane.end()) remap[v] = it->second;
+        detail::Block block;
+        for (std::size_t v = 0; v < part->positions.size(); ++v) {
+            if (remap[v] != kUnset) continue;
+            remap[v] = static_cast<uint32_t>(vertexTotal + block.positions.size());
+            block.positions.push_back(part->positions[v]);
+            if (withNormals) block.normals.push_back(part->normals[v]);
+        }
+        std::unordered_map<uint64_t, uint32_t> lastPlane;
+        lastPlane.reserve(seams.lastPlane.size());
+        for (const auto& [edge, v] : seams.lastPlane) lastPlane.emplace(edge, remap[v]);
         block.triangles.reserve(part->triangles.size());
         for (const auto& t : part->triangles) block.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
         part = TriangleMesh{};

@@ -13,5 +13,6 @@ target_include_directories(isolab_plugin_ui PUBLIC
 target_link_libraries(isolab_plugin_ui PUBLIC isolab::plugin_api Qt5::Widgets PRIVATE isolab_warnings ${CMAKE_DL_LIBS})
 set_target_properties(isolab_plugin_ui PROPERTIES
   AUTOMOC ON EXPORT_NAME plugin_ui VERSION ${PROJECT_VERSION} SOVERSION 1 INSTALL_RPATH "$ORIGIN")
-install(TARGETS isolab_plugin_ui EXPORT IsolabTargets LIBRARY DESTINATION lib INCLUDES DESTINATION include)
-install(DIRECTORY include/isolab/plugin/ui DESTINATION include/isolab/plugin FILES_MATCHING PATTERN "*.h")
+install(TARGETS isolab_plugin_ui EXPORT IsolabTargets
+  LIBRARY DESTINATION lib/isolab NAMELINK_COMPONENT dev INCLUDES DESTINATION include)
+install(DIRECTORY include/isolab/plugin/ui DESTINATION include/isolab/plugin COMPONENT dev FILES_MATCHING PATTERN "*.h")

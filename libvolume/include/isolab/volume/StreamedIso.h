@@ -2,11 +2,13 @@
 /// @file StreamedIso.h
 /// @brief Out-of-core isosurfaces: a volume larger than the memory budget is read from disk in
 /// slabs of slices (uncompressed NIfTI, NRRD raw, MetaImage raw; see RawVolumeFile.h) and each slab
-/// goes through marchingCubes. Slabs overlap by one slice; the vertices on a shared slice are
-/// identified by their global grid edge and welded, exactly as marchingCubes welds its per-thread
-/// chunks, so the output is the in-core surface: the same triangles and vertices (positions equal
-/// up to float rounding), no duplicates at seams, no missing triangles. Gradient normals on seam
-/// slices use the neighbouring slices (one halo slice each side), as in memory.
+/// goes through the engine IsoOptions::method names (MC33 by default, or the reference marching
+/// cubes). Slabs overlap by one slice; the vertices on a shared slice are identified by their
+/// global grid edge and welded, exactly as marchingCubes welds its per-thread chunks, so the
+/// output is extractIsosurface's in-core surface for that method: the same triangles and vertices
+/// (positions equal up to float rounding), no duplicates at seams, no missing triangles. Gradient
+/// normals on seam slices use the neighbouring slices (one halo slice each side), as in memory.
+/// IsoOptions::statistics, when set, sums the MC33 counters over the slabs.
 ///
 /// Resident memory stays within IsoOptions::budget: one slab, two halo slices, the engine's
 /// working memory and the output mesh. The output mesh must fit too; when it does not, extraction

@@ -1,0 +1,48 @@
+#pragma once
+/// @file MeshSet.h
+/// @brief The meshes isolab-view shows, read from PLY/STL/OBJ/OFF files, with vertex normals and
+/// a triangle order for the post-transform vertex cache (course notes 2.2.3), and the figures the
+/// overlay reports.
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "isolab/geom/Result.h"
+#include "isolab/geom/TriangleMesh.h"
+
+namespace isolab::view {
+
+struct NamedMesh {
+    std::string name;  ///< the file it came from
+    geom::TriangleMesh mesh;
+};
+
+/// What the geometry engine is sent per frame for one solid draw of every mesh (indexed triangles).
+struct DrawStats {
+    std::size_t triangles = 0;
+    std::size_t indices = 0;          ///< 3 per triangle
+    std::size_t vertices = 0;         ///< unique vertices in the buffers
+    double verticesSent = 0;          ///< vertices transformed through a FIFO vertex cache of 20
+    double verticesPerTriangle() const { return triangles ? verticesSent / static_cast<double>(triangles) : 0; }
+};
+
+struct MeshSet {
+    std::vector<NamedMesh> meshes;
+    std::array<float, 3> centre{0, 0, 0};  ///< centre of the bounding box of all meshes
+    float radius = 1;                      ///< the farthest vertex from the centre (> 0)
+    DrawStats stats;
+};
+
+struct LoadOptions {
+    bool optimiseVertexCache = true;  ///< reorder triangles by Tipsify before upload
+};
+
+/// Reads every file. Fails on the first that cannot be read, with a message naming it, or when the
+/// meshes hold no triangle at all.
+Result<MeshSet> loadMeshSet(const std::vector<std::filesystem::path>& paths, const LoadOptions& options = {});
+
+/// Completes a mesh set built in memory: normals where missing, cache order, bounds and stats.
+void finishMeshSet(MeshSet& set, const LoadOptions& options = {});
+
+}  // namespace isolab::view

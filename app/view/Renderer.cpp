@@ -1,0 +1,317 @@
+#include "Renderer.h"
+
+#include <algorithm>
+
+#include "GlFunctions.h"
+
+namespace isolab::view {
+namespace {
+
+// One source, three programs: SHADING selects where the lighting is evaluated.
+//   flat (0): per face, from the plane of the triangle (screen-space derivatives of the view-space
+//             position), so each face is one colour;
+//   Gouraud (1): per vertex, colours interpolated across the face;
+//   Phong (2): normals interpolated, lighting per fragment.
+// Back faces (gl_FrontFacing false; counter-clockwise is front) are lit with the flipped normal in
+// their own colour. Lighting is the ambient + diffuse + Phong specular model of the course with a
+// light above-left of the eye.
+constexpr const char* kVertexShader = R"(
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+uniform mat4 uViewFromWorld;
+uniform mat4 uClipFromView;
+uniform vec3 uFrontColour;
+uniform vec3 uBackColour;
+uniform int uOrthographic;
+out vec3 vViewPosition;
+out vec3 vViewNormal;
+out vec3 vFrontLit;
+out vec3 vBackLit;
+vec3 shade(vec3 n, vec3 p, vec3 albedo);
+void main() {
+    vec4 p = uViewFromWorld * vec4(aPosition, 1.0);
+    vViewPosition = p.xyz;
+    vViewNormal = mat3(uViewFromWorld) * aNormal;  // the view matrix is rigid
+#if SHADING == 1
+    vec3 n = normalize(vViewNormal);
+    vFrontLit = shade(n, p.xyz, uFrontColour);
+    vBackLit = shade(-n, p.xyz, uBackColour);
+#else
+    vFrontLit = vec3(0.0);
+    vBackLit = vec3(0.0);
+#endif
+    gl_Position = uClipFromView * p;
+}
+)";
+
+constexpr const char* kShadeFunction = R"(
+vec3 shade(vec3 n, vec3 p, vec3 albedo) {
+    vec3 l = normalize(vec3(-0.4, 0.5, 1.0));
+    vec3 v = uOrthographic != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-p);
+    float diffuse = max(dot(n, l), 0.0);
+    vec3 r = reflect(-l, n);
+    float specular = diffuse > 0.0 ? pow(max(dot(r, v), 0.0), 40.0) : 0.0;
+    return albedo * (0.15 + 0.75 * diffuse) + vec3(0.45 * specular);
+}
+)";
+
+constexpr const char* kFragmentShader = R"(
+in vec3 vViewPosition;
+in vec3 vViewNormal;
+in vec3 vFrontLit;
+in vec3 vBackLit;
+uniform vec3 uFrontColour;
+uniform vec3 uBackColour;
+uniform int uOrthographic;
+out vec4 fragColour;
+vec3 shade(vec3 n, vec3 p, vec3 albedo);
+void main() {
+#if SHADING == 0
+    // Tangents of the face's plane; their cross product points towards the eye on either side.
+    vec3 n = normalize(cross(dFdx(vViewPosition), dFdy(vViewPosition)));
+    vec3 c = shade(n, vViewPosition, gl_FrontFacing ? uFrontColour : uBackColour);
+#elif SHADING == 1
+    vec3 c = gl_FrontFacing ? vFrontLit : vBackLit;
+#else
+    vec3 n = normalize(vViewNormal);
+    vec3 c = gl_FrontFacing ? shade(n, vViewPosition, uFrontColour) : shade(-n, vViewPosition, uBackColour);
+#endif
+    fragColour = vec4(min(c, vec3(1.0)), 1.0);
+}
+)";
+
+constexpr const char* kLineVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 aPosition;
+uniform mat4 uViewFromWorld;
+uniform mat4 uClipFromView;
+void main() { gl_Position = uClipFromView * uViewFromWorld * vec4(aPosition, 1.0); }
+)";
+
+constexpr const char* kLineFragmentShader = R"(#version 330 core
+uniform vec3 uColour;
+out vec4 fragColour;
+void main() { fragColour = vec4(uColour, 1.0); }
+)";
+
+Result<unsigned> compile(GLenum type, const std::string& source) {
+    const unsigned shader = gl::CreateShader(type);
+    const char* text = source.c_str();
+    gl::ShaderSource(shader, 1, &text, nullptr);
+    gl::CompileShader(shader);
+    GLint ok = 0;
+    gl::GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = {};
+        gl::GetShaderInfoLog(shader, sizeof log, nullptr, log);
+        gl::DeleteShader(shader);
+        return Result<unsigned>::failure(std::string("shader compilation failed: ") + log);
+    }
+    return shader;
+}
+
+Result<unsigned> link(const std::string& vertexSource, const std::string& fragmentSource) {
+    auto vs = compile(GL_VERTEX_SHADER, vertexSource);
+    if (!vs) return Result<unsigned>::failureFrom(vs);
+    auto fs = compile(GL_FRAGMENT_SHADER, fragmentSource);
+    if (!fs) {
+        gl::DeleteShader(*vs);
+        return Result<unsigned>::failureFrom(fs);
+    }
+    const unsigned program = gl::CreateProgram();
+    gl::AttachShader(program, *vs);
+    gl::AttachShader(program, *fs);
+    gl::LinkProgram(program);
+    gl::DeleteShader(*vs);
+    gl::DeleteShader(*fs);
+    GLint ok = 0;
+    gl::GetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = {};
+        gl::GetProgramInfoLog(program, sizeof log, nullptr, log);
+        gl::DeleteProgram(program);
+        return Result<unsigned>::failure(std::string("shader link failed: ") + log);
+    }
+    return program;
+}
+
+void setMatrices(unsigned program, const OrbitCamera& camera, float aspect) {
+    gl::UniformMatrix4fv(gl::GetUniformLocation(program, "uViewFromWorld"), 1, GL_FALSE, camera.viewFromWorld().m.data());
+    gl::UniformMatrix4fv(gl::GetUniformLocation(program, "uClipFromView"), 1, GL_FALSE,
+                         camera.clipFromView(aspect).m.data());
+}
+
+}  // namespace
+
+const char* shadingName(Shading s) {
+    switch (s) {
+        case Shading::Flat: return "flat";
+        case Shading::Gouraud: return "gouraud";
+        case Shading::Phong: return "phong";
+    }
+    return "?";
+}
+
+const char* drawModeName(DrawMode m) {
+    switch (m) {
+        case DrawMode::Solid: return "solid";
+        case DrawMode::Wireframe: return "wireframe";
+        case DrawMode::HiddenLine: return "hidden-line";
+    }
+    return "?";
+}
+
+Renderer::~Renderer() {
+    for (auto& m : m_meshes) {
+        gl::DeleteVertexArrays(1, &m.vao);
+        gl::DeleteBuffers(1, &m.vbo);
+        gl::DeleteBuffers(1, &m.ebo);
+    }
+    for (unsigned p : m_programs)
+        if (p) gl::DeleteProgram(p);
+    if (m_lineProgram) gl::DeleteProgram(m_lineProgram);
+}
+
+Status Renderer::initialise() {
+    for (int s = 0; s < 3; ++s) {
+        const std::string header = "#version 330 core\n#define SHADING " + std::to_string(s) + "\n";
+        auto program = link(header + kVertexShader + kShadeFunction, header + kFragmentShader + kShadeFunction);
+        if (!program) return Status::failureFrom(program);
+        m_programs[s] = *program;
+    }
+    auto lines = link(kLineVertexShader, kLineFragmentShader);
+    if (!lines) return Status::failureFrom(lines);
+    m_lineProgram = *lines;
+    return Ok{};
+}
+
+void Renderer::upload(const MeshSet& set) {
+    for (const auto& [name, mesh] : set.meshes) {
+        GpuMesh g;
+        std::vector<float> interleaved;
+        interleaved.reserve(mesh.vertexCount() * 6);
+        for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
+            interleaved.insert(interleaved.end(), mesh.positions[i].begin(), mesh.positions[i].end());
+            interleaved.insert(interleaved.end(), mesh.normals[i].begin(), mesh.normals[i].end());
+        }
+        gl::GenVertexArrays(1, &g.vao);
+        gl::BindVertexArray(g.vao);
+        gl::GenBuffers(1, &g.vbo);
+        gl::BindBuffer(GL_ARRAY_BUFFER, g.vbo);
+        gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(),
+                       GL_STATIC_DRAW);
+        gl::GenBuffers(1, &g.ebo);
+        gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+        gl::BufferData(GL_ELEMENT_ARRAY_BUFFER,
+                       static_cast<GLsizeiptr>(mesh.triangles.size() * sizeof(mesh.triangles[0])), mesh.triangles.data(),
+                       GL_STATIC_DRAW);
+        gl::EnableVertexAttribArray(0);
+        gl::VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+        gl::EnableVertexAttribArray(1);
+        gl::VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                                reinterpret_cast<const void*>(3 * sizeof(float)));
+        gl::BindVertexArray(0);
+        g.indexCount = static_cast<int>(mesh.triangles.size() * 3);
+        m_meshes.push_back(g);
+    }
+}
+
+void Renderer::drawTriangles() const {
+    for (const auto& m : m_meshes) {
+        gl::BindVertexArray(m.vao);
+        gl::DrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
+    }
+    gl::BindVertexArray(0);
+}
+
+void Renderer::draw(const OrbitCamera& camera, int width, int height, const RenderSettings& settings) const {
+    const float aspect = height > 0 ? static_cast<float>(width) / static_cast<float>(height) : 1.0f;
+    gl::Viewport(0, 0, width, height);
+    gl::ClearColor(kBackgroundColour[0], kBackgroundColour[1], kBackgroundColour[2], 1.0f);
+    gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl::Disable(GL_CULL_FACE);
+    gl::Enable(GL_DEPTH_TEST);
+    gl::DepthFunc(GL_LESS);
+    gl::DepthMask(GL_TRUE);
+
+    if (settings.mode == DrawMode::Solid) {
+        const unsigned program = m_programs[static_cast<int>(settings.shading)];
+        gl::UseProgram(program);
+        setMatrices(program, camera, aspect);
+        gl::Uniform3fv(gl::GetUniformLocation(program, "uFrontColour"), 1, kFrontColour.data());
+        gl::Uniform3fv(gl::GetUniformLocation(program, "uBackColour"), 1,
+                       settings.distinctBackFaces ? kBackColour.data() : kFrontColour.data());
+        gl::Uniform1i(gl::GetUniformLocation(program, "uOrthographic"),
+                      camera.projection() == Projection::Orthographic ? 1 : 0);
+        gl::PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+        drawTriangles();
+        gl::UseProgram(0);
+        return;
+    }
+
+    gl::UseProgram(m_lineProgram);
+    setMatrices(m_lineProgram, camera, aspect);
+    const GLint colour = gl::GetUniformLocation(m_lineProgram, "uColour");
+    if (settings.mode == DrawMode::HiddenLine) {
+        // Hidden-line removal by the z-buffer (course notes 1.1.5): fill the faces in the background
+        // colour, pushed slightly back, then draw the edges with the depth test.
+        gl::Uniform3fv(colour, 1, kBackgroundColour.data());
+        gl::PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+        gl::Enable(GL_POLYGON_OFFSET_FILL);
+        gl::PolygonOffset(1.0f, 1.0f);
+        drawTriangles();
+        gl::Disable(GL_POLYGON_OFFSET_FILL);
+        gl::DepthFunc(GL_LEQUAL);
+    } else {
+        gl::Disable(GL_DEPTH_TEST);  // see-through: every edge
+    }
+    gl::Uniform3fv(colour, 1, kLineColour.data());
+    gl::PolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    drawTriangles();
+    gl::PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    gl::UseProgram(0);
+}
+
+OffscreenTarget::~OffscreenTarget() {
+    if (m_fbo) gl::DeleteFramebuffers(1, &m_fbo);
+    if (m_colour) gl::DeleteRenderbuffers(1, &m_colour);
+    if (m_depth) gl::DeleteRenderbuffers(1, &m_depth);
+}
+
+Status OffscreenTarget::create(int width, int height) {
+    m_width = width;
+    m_height = height;
+    gl::GenFramebuffers(1, &m_fbo);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, m_fbo);
+    gl::GenRenderbuffers(1, &m_colour);
+    gl::BindRenderbuffer(GL_RENDERBUFFER, m_colour);
+    gl::RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m_colour);
+    gl::GenRenderbuffers(1, &m_depth);
+    gl::BindRenderbuffer(GL_RENDERBUFFER, m_depth);
+    gl::RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m_depth);
+    if (gl::CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        return Status::failure("the " + std::to_string(width) + "x" + std::to_string(height) +
+                               " offscreen framebuffer is incomplete (size over the driver's limit?)");
+    return Ok{};
+}
+
+void OffscreenTarget::bind() const { gl::BindFramebuffer(GL_FRAMEBUFFER, m_fbo); }
+
+RgbImage OffscreenTarget::read() const {
+    RgbImage image;
+    image.width = m_width;
+    image.height = m_height;
+    std::vector<std::uint8_t> bottomUp(static_cast<std::size_t>(m_width) * m_height * 3);
+    gl::BindFramebuffer(GL_READ_FRAMEBUFFER, m_fbo);
+    gl::ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl::ReadPixels(0, 0, m_width, m_height, GL_RGB, GL_UNSIGNED_BYTE, bottomUp.data());
+    image.pixels.resize(bottomUp.size());
+    const std::size_t stride = static_cast<std::size_t>(m_width) * 3;
+    for (int y = 0; y < m_height; ++y)
+        std::copy_n(bottomUp.data() + stride * (m_height - 1 - y), stride, image.pixels.data() + stride * y);
+    return image;
+}
+
+}  // namespace isolab::view

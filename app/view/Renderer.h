@@ -1,0 +1,78 @@
+#pragma once
+/// @file Renderer.h
+/// @brief Z-buffer scan conversion of a MeshSet with OpenGL 3.3 core (course notes 1.1.3, 1.1.5):
+/// flat, Gouraud and Phong shading, see-through wireframe and hidden-line drawing, back faces in
+/// their own colour. Needs a current context with gl::loadFunctions() done.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "Camera.h"
+#include "MeshSet.h"
+#include "PngWriter.h"
+#include "isolab/geom/Result.h"
+
+namespace isolab::view {
+
+enum class Shading { Flat, Gouraud, Phong };
+enum class DrawMode { Solid, Wireframe, HiddenLine };
+
+struct RenderSettings {
+    Shading shading = Shading::Phong;
+    DrawMode mode = DrawMode::Solid;
+    bool distinctBackFaces = true;
+};
+
+/// Colours (linear 0..1) the tests and users can rely on.
+inline constexpr std::array<float, 3> kBackgroundColour{0.10f, 0.11f, 0.14f};
+inline constexpr std::array<float, 3> kFrontColour{0.70f, 0.76f, 0.86f};  ///< pale blue-grey
+inline constexpr std::array<float, 3> kBackColour{0.85f, 0.35f, 0.15f};   ///< orange
+inline constexpr std::array<float, 3> kLineColour{0.95f, 0.95f, 0.80f};
+
+const char* shadingName(Shading s);
+const char* drawModeName(DrawMode m);
+
+class Renderer {
+public:
+    Renderer() = default;
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    /// Compiles the shaders; fails with the driver's log.
+    Status initialise();
+    /// Uploads each mesh into a vertex array (interleaved position and normal, 32-bit indices).
+    void upload(const MeshSet& set);
+    /// Draws into the bound framebuffer's viewport (0, 0, width, height).
+    void draw(const OrbitCamera& camera, int width, int height, const RenderSettings& settings) const;
+
+private:
+    struct GpuMesh {
+        unsigned vao = 0, vbo = 0, ebo = 0;
+        int indexCount = 0;
+    };
+    void drawTriangles() const;
+    unsigned m_programs[3] = {0, 0, 0};  ///< by Shading
+    unsigned m_lineProgram = 0;
+    std::vector<GpuMesh> m_meshes;
+};
+
+/// A framebuffer object with colour and depth renderbuffers, for snapshots of a fixed size
+/// independent of the window.
+class OffscreenTarget {
+public:
+    ~OffscreenTarget();
+    OffscreenTarget() = default;
+    OffscreenTarget(const OffscreenTarget&) = delete;
+    OffscreenTarget& operator=(const OffscreenTarget&) = delete;
+    Status create(int width, int height);
+    void bind() const;
+    /// Reads the colour buffer, rows top to bottom.
+    RgbImage read() const;
+
+private:
+    unsigned m_fbo = 0, m_colour = 0, m_depth = 0;
+    int m_width = 0, m_height = 0;
+};
+
+}  // namespace isolab::view

@@ -1,0 +1,57 @@
+#pragma once
+/// @file AlgorithmPanel.h
+/// @brief A dock panel for one algorithm of the primitives or sweeps plugin: the parameter form
+/// generated from the algorithm's table (ParameterForm), "Preview" (runs with add-to-scene and no
+/// output file, so the result appears in the 3D view through the scene), "Run" (as entered), and
+/// the report of the last run. Shared by both plugins' ui modules.
+
+#include <QWidget>
+
+#include <string>
+
+#include "isolab/plugin/ui/PanelFactory.h"
+
+class QLabel;
+
+namespace isolab::plugin {
+class ParameterForm;
+}
+
+namespace isolab::spec {
+
+class AlgorithmPanel : public QWidget {
+    Q_OBJECT
+public:
+    AlgorithmPanel(plugin::PanelHost& host, const plugin::Algorithm& algorithm, QWidget* parent = nullptr);
+    plugin::ParameterForm* form() const { return m_form; }
+    QLabel* status() const { return m_status; }
+
+public slots:
+    /// Runs with the form's values; shows the report or the diagnostics.
+    void run();
+    /// Runs with add-to-scene on and no output file: the result becomes a node of the document.
+    void preview();
+
+private:
+    void runWith(plugin::ParameterValues values);
+
+    plugin::PanelHost& m_host;
+    std::string m_algorithmId;
+    plugin::ParameterForm* m_form = nullptr;
+    QLabel* m_status = nullptr;
+};
+
+/// A factory making AlgorithmPanels for one algorithm id.
+class AlgorithmPanelFactory : public plugin::PanelFactory {
+public:
+    AlgorithmPanelFactory(std::string algorithmId, QString title) : m_id(std::move(algorithmId)), m_title(std::move(title)) {}
+    std::string algorithmId() const override { return m_id; }
+    QString title() const override { return m_title; }
+    QWidget* createPanel(plugin::PanelHost& host, QWidget* parent) const override;
+
+private:
+    std::string m_id;
+    QString m_title;
+};
+
+}  // namespace isolab::spec

@@ -1,0 +1,16 @@
+# plugins/raytracer: the Whitted ray tracer (course notes 1.1, 3, 8.2). The compute core is a static,
+# Qt-free library (tested headless by tests/raytracer); the plugin module adds the `render` verb.
+add_library(isolab_raytracer_core STATIC
+  src/PolynomialRoots.cpp src/Shape.cpp src/Plane.cpp src/Polygon.cpp src/Disc.cpp src/Sphere.cpp
+  src/Cylinder.cpp src/Cone.cpp src/Torus.cpp src/Box.cpp src/Quadric.cpp src/Superquadric.cpp
+  src/MeshShape.cpp src/Bvh.cpp src/Csg.cpp src/Renderer.cpp src/SceneJson.cpp src/PngWriter.cpp
+  src/RenderAlgorithm.cpp)
+target_include_directories(isolab_raytracer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(isolab_raytracer_core PUBLIC isolab::plugin_api PRIVATE isolab_warnings ZLIB::ZLIB)
+find_package(Threads REQUIRED)
+target_link_libraries(isolab_raytracer_core PUBLIC Threads::Threads)
+set_target_properties(isolab_raytracer_core PROPERTIES POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+isolab_forbid_gui_links(isolab_raytracer_core)
+
+isolab_add_plugin(raytracer SOURCES src/RaytracerPlugin.cpp LINKS isolab_raytracer_core)

@@ -1,0 +1,168 @@
+#pragma once
+/// @file Primitives.h
+/// @brief The analytic primitives of course notes 3.3 and 3.6, each in its object coordinates (mm),
+/// each in its own .cpp. Every one returns all its crossings along a ray (Shape.h), so any of the
+/// solids can be a CSG operand; place them with Transformed.
+
+#include <vector>
+
+#include "Shape.h"
+
+namespace isolab::raytracer {
+
+/// Appends a crossing when tMin < t < tMax.
+inline void addCrossing(std::vector<Crossing>& out, double t, double tMin, double tMax, const Normal3& n, bool entering) {
+    if (t > tMin && t < tMax) out.push_back({t, n, entering, nullptr});
+}
+
+/// The half-space N·P <= d (3.3.5; POV-Ray's plane): its boundary plane has the unit normal N, which
+/// points out of the solid.
+class Plane final : public Shape {
+public:
+    Plane(const Vector3& normal, double distance);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    Aabb bounds() const override { return Aabb::infinite(); }
+    bool contains(const Point3& p) const override { return dot(m_normal, p.fromOrigin()) <= m_distance; }
+
+private:
+    Normal3 m_normal;
+    double m_distance;
+};
+
+/// A planar polygon (3.3.6): the plane of its vertices, then the odd/even (crossing-number) test in
+/// the 2D projection that drops the coordinate of the normal's largest component. A surface, not a
+/// solid. Needs at least 3 vertices spanning a plane.
+class Polygon final : public Shape {
+public:
+    explicit Polygon(std::vector<Point3> vertices);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    Aabb bounds() const override { return m_bounds; }
+    bool isSolid() const override { return false; }
+    bool contains(const Point3&) const override { return false; }
+    const Normal3& normal() const { return m_normal; }
+
+private:
+    std::vector<Point3> m_vertices;
+    Normal3 m_normal;
+    double m_distance = 0;
+    int m_u = 0, m_v = 1;  ///< the two kept coordinates
+    Aabb m_bounds;
+};
+
+/// A disc (annulus when holeRadius > 0) in the plane z = 0 about the origin, normal +z. A surface.
+class Disc final : public Shape {
+public:
+    explicit Disc(double radius, double holeRadius = 0);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    Aabb bounds() const override;
+    bool isSolid() const override { return false; }
+    bool contains(const Point3&) const override { return false; }
+
+private:
+    double m_radius, m_holeRadius;
+};
+
+/// The sphere |P|² = r² about the origin (3.3.1).
+class Sphere final : public Shape {
+public:
+    explicit Sphere(double radius);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    Aabb bounds() const override;
+    bool contains(const Point3& p) const override { return lengthSquared(p.fromOrigin()) <= m_radius * m_radius; }
+
+private:
+    double m_radius;
+};
+
+/// The cylinder x² + y² = r² about +z (3.3.2): Infinite (no ends), Open (the tube for 0 <= z <= h)
+/// or Closed (a solid: the tube's interval intersected with the slab 0 <= z <= h, the cap trick).
+class Cylinder final : public Shape {
+public:
+    enum class Kind { Infinite, Open, Closed };
+    Cylinder(double radius, double height, Kind kind);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    Aabb bounds() const override;
+    bool isSolid() const override { return m_kind != Kind::Open; }
+    bool contains(const Point3& p) const override;
+
+private:
+    double m_radius, m_height;
+    Kind m_kind;
+};
+
+/// The (truncated) cone about +z (3.3.3): radius r0 at z = 0, r1 at z = h, the lateral surface
+/// x² + y² = (r0 + (r1 − r0) z / h)². Closed adds the explicit cap discs (a solid); open is a surface.
+class Cone final : public Shape {
+public:
+    Cone(double bottomRadius, double topRadius, double height, bool closed);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    Aabb bounds() const override;
+    bool isSolid() const override { return m_closed; }
+    bool contains(const Point3& p) const override;
+
+private:
+    double m_r0, m_r1, m_height, m_slope;
+    bool m_closed;
+};
+
+/// The torus (√(x² + y²) − R)² + z² = r² about +z (3.3.4), by the quartic in t with roots isolated
+/// between the roots of its derivatives and polished (PolynomialRoots.h).
+class Torus final : public Shape {
+public:
+    Torus(double majorRadius, double minorRadius);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    Aabb bounds() const override;
+    bool contains(const Point3& p) const override;
+    Normal3 normalAt(const Point3& p) const;
+
+private:
+    double m_major, m_minor;
+};
+
+/// The axis-aligned box [min, max] (3.3.8), by slabs.
+class Box final : public Shape {
+public:
+    Box(const Point3& min, const Point3& max);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    Aabb bounds() const override { return {m_min, m_max}; }
+    bool contains(const Point3& p) const override;
+
+private:
+    Point3 m_min, m_max;
+};
+
+/// The quadric (3.6) A x² + B y² + C z² + D xy + E xz + F yz + G x + H y + I z + J = 0; the solid is
+/// where the left-hand side is <= 0. Unbounded in general.
+class Quadric final : public Shape {
+public:
+    explicit Quadric(const std::array<double, 10>& coefficients);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    Aabb bounds() const override { return Aabb::infinite(); }
+    bool contains(const Point3& p) const override { return value(p) <= 0; }
+    double value(const Point3& p) const;
+    Normal3 gradient(const Point3& p) const;
+
+private:
+    std::array<double, 10> m_c;
+};
+
+/// Barr's superquadric (superellipsoid, 3.6): ((|x/a|^(2/e) + |y/b|^(2/e))^(e/n) + |z/c|^(2/n))^(n/2) = 1
+/// with e the east-west and n the north-south exponent. For e, n <= 2 the left side is a norm, so
+/// along a ray it is convex: its minimum is bracketed by golden-section search and each root by
+/// bisection on a monotone branch. Larger exponents (pinched shapes) are sampled densely.
+class Superquadric final : public Shape {
+public:
+    Superquadric(const Vector3& radii, double northSouthExponent, double eastWestExponent);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    Aabb bounds() const override;
+    bool contains(const Point3& p) const override { return radial(p) <= 1; }
+    /// The degree-1 homogeneous inside-outside function (1 on the surface).
+    double radial(const Point3& p) const;
+    Normal3 normalAt(const Point3& p) const;
+
+private:
+    Vector3 m_radii;
+    double m_n, m_e;
+};
+
+}  // namespace isolab::raytracer

@@ -1,0 +1,119 @@
+#pragma once
+/// @file Renderer.h
+/// @brief Whitted ray tracing (course notes 1.1, Figures 12–13): a scene of placed shapes with
+/// Phong materials and point lights; per hit, ambient + diffuse (Lambert) + Phong specular from each
+/// unshadowed light, plus recursively traced reflection and refraction (Snell, total internal
+/// reflection) to a depth limit. Pixels are averaged over an N×N stratified (jittered) pattern;
+/// tiles are rendered on all cores. Colours are linear RGB; writeImagePng converts to sRGB.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "Bvh.h"
+#include "Shape.h"
+
+namespace isolab::raytracer {
+
+/// Linear RGB, components nominally in [0, 1].
+struct Rgb {
+    double r = 0, g = 0, b = 0;
+    constexpr Rgb operator+(const Rgb& o) const { return {r + o.r, g + o.g, b + o.b}; }
+    constexpr Rgb operator*(const Rgb& o) const { return {r * o.r, g * o.g, b * o.b}; }
+    constexpr Rgb operator*(double s) const { return {r * s, g * s, b * s}; }
+    constexpr Rgb& operator+=(const Rgb& o) { r += o.r; g += o.g; b += o.b; return *this; }
+};
+
+/// POV-Ray-style finish and pigment: colour × (ambient × ambient light + diffuse × Σ N·L) +
+/// phong × Σ (R·V)^phongSize + reflection × traced + transmit × refracted (the rest of the local
+/// term is scaled by 1 − transmit).
+struct Material {
+    Rgb colour{1, 1, 1};
+    double ambient = 0.1, diffuse = 0.6, phong = 0, phongSize = 40, reflection = 0, transmit = 0, ior = 1;
+};
+
+struct PointLight {
+    Point3 position;
+    Rgb colour{1, 1, 1};
+};
+
+/// A pinhole camera: @c angleDegrees is the horizontal field of view, the image plane is centred on
+/// the view direction, @c up fixes the roll.
+struct Camera {
+    Point3 location{0, 0, -5};
+    Point3 lookAt{0, 0, 0};
+    Vector3 up{0, 1, 0};
+    double angleDegrees = 60;
+};
+
+/// The render scene: world-space shapes (usually Transformed), a BVH over the bounded ones.
+class RenderScene {
+public:
+    Camera camera;
+    std::vector<PointLight> lights;
+    Rgb background{0, 0, 0};
+    Rgb ambientLight{1, 1, 1};
+    int maxTraceLevel = 5;
+    Material defaultMaterial;
+
+    /// Adds a world-space object; @p material is used where the shape's crossings carry none.
+    void add(ShapePtr shape, std::shared_ptr<const Material> material);
+    /// Keeps a material alive for shapes that point at it (CSG children).
+    const Material* keep(std::shared_ptr<const Material> material);
+    /// Builds the BVH; call after the last add().
+    void prepare();
+    std::size_t objectCount() const { return m_objects.size(); }
+
+    /// The nearest crossing with tMin < t < ray.tMax, its material resolved.
+    std::optional<Crossing> intersect(const Ray& ray, double tMin) const;
+    /// Whether anything lies between the origin (after tMin) and ray.tMax.
+    bool occluded(const Ray& ray, double tMin) const;
+
+private:
+    struct Object {
+        ShapePtr shape;
+        const Material* material;
+    };
+    std::vector<Object> m_objects;
+    std::vector<std::shared_ptr<const Material>> m_materials;
+    std::vector<std::uint32_t> m_unbounded;
+    Bvh m_bvh;
+    std::vector<std::uint32_t> m_bounded;  ///< BVH primitive index -> object
+};
+
+struct RenderOptions {
+    int width = 320, height = 240;
+    int samplesPerAxis = 1;  ///< N: N×N stratified samples per pixel
+    int threads = 0;         ///< 0: std::thread::hardware_concurrency()
+    /// Called from the calling thread with the finished fraction; false cancels.
+    std::function<bool(double)> progress;
+};
+
+struct RenderStats {
+    double seconds = 0;
+    std::uint64_t rays = 0;  ///< primary, shadow, reflected and refracted
+    bool cancelled = false;
+};
+
+/// A linear-RGB image, row 0 at the top.
+struct Image {
+    int width = 0, height = 0;
+    std::vector<Rgb> pixels;
+    const Rgb& at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)]; }
+};
+
+/// The camera ray through image position (px, py) in pixels (0, 0 the top-left corner).
+Ray primaryRay(const Camera& camera, int width, int height, double px, double py);
+
+/// Whitted's recursive trace; @p rays counts every ray cast.
+Rgb trace(const RenderScene& scene, const Ray& ray, int depth, std::uint64_t& rays);
+
+/// Renders the scene; on cancel the image is incomplete and stats.cancelled is set.
+Image render(const RenderScene& scene, const RenderOptions& options, RenderStats& stats);
+
+/// Linear → sRGB transfer (IEC 61966-2-1), clamped, as an 8-bit value.
+std::uint8_t linearToSrgb8(double linear);
+
+}  // namespace isolab::raytracer

@@ -1,0 +1,60 @@
+// Ray/torus (course notes 3.3.4): substituting P = O + sD into (x² + y² + z² + R² − r²)² = 4R²(x² + y²)
+// gives a quartic in s. It is solved on the chord of the bounding sphere, measured from the point of
+// closest approach to the centre with a unit direction, so the coefficients stay well scaled; the
+// roots are isolated between those of the derivatives and polished (PolynomialRoots.h).
+#include <cmath>
+
+#include "PolynomialRoots.h"
+#include "Primitives.h"
+
+namespace isolab::raytracer {
+
+Torus::Torus(double majorRadius, double minorRadius) : m_major(majorRadius), m_minor(minorRadius) {
+    ISOLAB_CHECK(majorRadius > 0 && minorRadius > 0);
+}
+
+Aabb Torus::bounds() const {
+    const double e = m_major + m_minor;
+    return {{-e, -e, -m_minor}, {e, e, m_minor}};
+}
+
+bool Torus::contains(const Point3& p) const {
+    const double rho = std::hypot(p.x, p.y) - m_major;
+    return rho * rho + p.z * p.z <= m_minor * m_minor;
+}
+
+Normal3 Torus::normalAt(const Point3& p) const {
+    // The direction from the nearest point of the core circle (radius R in z = 0) to p.
+    const double rho = std::hypot(p.x, p.y);
+    const double sx = rho > 0 ? p.x / rho : 1, sy = rho > 0 ? p.y / rho : 0;
+    return geom::normalized(Normal3{p.x - m_major * sx, p.y - m_major * sy, p.z});
+}
+
+void Torus::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+    const double len = length(ray.direction);
+    if (len == 0) return;
+    const Vector3 d = ray.direction / len;
+    const double tc = -dot(ray.origin.fromOrigin(), d);  // in units of length
+    const Vector3 o = ray.origin.fromOrigin() + d * tc;
+    const double bound = m_major + m_minor;
+    const double h2 = bound * bound - dot(o, o);
+    if (h2 <= 0) return;
+    const double h = std::sqrt(h2) * (1 + 1e-9) + 1e-12 * bound;
+    const double R2 = m_major * m_major;
+    const double k = dot(o, d);
+    const double g = dot(o, o) + R2 - m_minor * m_minor;
+    const double dxy = d.x * d.x + d.y * d.y;
+    const std::vector<double> c{g * g - 4 * R2 * (o.x * o.x + o.y * o.y),
+                                4 * k * g - 8 * R2 * (o.x * d.x + o.y * d.y),
+                                4 * k * k + 2 * g - 4 * R2 * dxy,
+                                4 * k,
+                                1};
+    const std::vector<double> roots = polynomialRoots(c, -h, h);
+    for (std::size_t i = 0; i < roots.size(); ++i) {
+        const double t = (tc + roots[i]) / len;
+        if (!(t > tMin && t < ray.tMax)) continue;
+        out.push_back({t, normalAt(ray.at(t)), i % 2 == 0, nullptr});
+    }
+}
+
+}  // namespace isolab::raytracer

@@ -1,0 +1,26 @@
+# plugins/sweeps: extrusion, revolution and the general sweep (verbs sweep, extrude, revolve;
+# docs/sweep-spec.md). The spec reader and panel class are shared with plugins/primitives.
+set(primitives_dir ${CMAKE_CURRENT_SOURCE_DIR}/../primitives)
+isolab_add_plugin(sweeps
+  SOURCES src/SweepsPlugin.cpp src/SweepAlgorithms.cpp src/SweepSpec.cpp
+  UI_SOURCES ui/SweepsUi.cpp ${primitives_dir}/ui/AlgorithmPanel.cpp ${primitives_dir}/ui/AlgorithmPanel.h)
+target_include_directories(isolab_plugin_sweeps PRIVATE src ${primitives_dir}/src)
+if(TARGET isolab_plugin_sweeps_ui)
+  target_include_directories(isolab_plugin_sweeps_ui PRIVATE ${primitives_dir}/ui)
+endif()
+
+# The course's example scenes (data-synth/scenes: lamp, flume, Lego brick) ship with the plugins
+# that read them.
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/data-synth/scenes/ DESTINATION share/isolab/scenes
+  FILES_MATCHING PATTERN "*.json" PATTERN "*.md")
+
+# test_plugins (tests/plugins) exercises these plugins through isolab-cli: build them first and
+# tell it where the scenes are. Deferred because tests/ is configured after plugins/.
+function(isolab_hook_spec_plugin_tests)
+  if(TARGET test_plugins)
+    add_dependencies(test_plugins isolab_plugin_primitives isolab_plugin_sweeps)
+    target_compile_definitions(test_plugins PRIVATE ISOLAB_SCENES_DIR="${CMAKE_SOURCE_DIR}/data-synth/scenes"
+      ISOLAB_PRIMITIVES_PLUGIN="$<TARGET_FILE:isolab_plugin_primitives>" ISOLAB_SWEEPS_PLUGIN="$<TARGET_FILE:isolab_plugin_sweeps>")
+  endif()
+endfunction()
+cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL isolab_hook_spec_plugin_tests)

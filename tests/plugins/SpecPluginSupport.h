@@ -1,0 +1,44 @@
+#pragma once
+// Shared by the primitives and sweeps plugin tests: run a verb of the real isolab-cli (the plugins
+// load from the build tree's plugin folder), parse its JSON report, read back its mesh.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "PluginTestSupport.h"
+#include "isolab/geom/MeshIO.h"
+#include "isolab/geom/MeshMetrics.h"
+
+namespace isolab::test {
+
+struct VerbRun {
+    CliRun run;
+    nlohmann::json report;  ///< the printed report (null unless the exit status is 0)
+};
+
+inline VerbRun runVerb(const std::vector<std::string>& args) {
+    VerbRun v{runCli(args), nullptr};
+    INFO("isolab-cli stderr: " << v.run.err);
+    if (v.run.status == 0) v.report = nlohmann::json::parse(v.run.out);
+    return v;
+}
+
+inline void writeText(const std::filesystem::path& file, const std::string& text) {
+    std::ofstream out(file);
+    out << text;
+}
+
+/// The number of lines in @p text (a trailing newline does not start one).
+inline std::size_t lineCount(const std::string& text) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < text.size(); ++i)
+        if (text[i] == '\n' || i + 1 == text.size()) ++n;
+    return n;
+}
+
+}  // namespace isolab::test

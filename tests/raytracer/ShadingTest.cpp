@@ -1,0 +1,107 @@
+// Whitted shading (course notes 1.1): Lambert's law on a diffuse sphere, Snell's law through a slab,
+// total internal reflection, and sRGB output.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "Primitives.h"
+#include "Renderer.h"
+
+using namespace isolab::raytracer;
+using isolab::geom::Transform;
+
+namespace {
+
+std::shared_ptr<Material> matte(Rgb c, double ambient, double diffuse) {
+    auto m = std::make_shared<Material>();
+    m->colour = c;
+    m->ambient = ambient;
+    m->diffuse = diffuse;
+    return m;
+}
+
+std::shared_ptr<Material> glass(double ior) {
+    auto m = matte({1, 1, 1}, 0, 0);
+    m->transmit = 1;
+    m->ior = ior;
+    return m;
+}
+
+}  // namespace
+
+TEST_CASE("shading: a diffuse sphere's pixels follow Lambert's law", "[raytracer][shading]") {
+    RenderScene scene;
+    scene.camera = {{0, 0, -6}, {0, 0, 0}, {0, 1, 0}, 40};
+    scene.lights.push_back({{10, 10, -10}, {1, 1, 1}});
+    scene.add(std::make_shared<Sphere>(1), matte({0.8, 0.8, 0.8}, 0.1, 0.7));
+    scene.prepare();
+    const Sphere truth(1);
+    int checked = 0;
+    for (int y = 2; y < 32; y += 3)
+        for (int x = 2; x < 32; x += 3) {
+            const Ray r = primaryRay(scene.camera, 32, 32, x + 0.5, y + 0.5);
+            std::uint64_t rays = 0;
+            const Rgb c = trace(scene, r, 1, rays);
+            std::vector<Crossing> h;
+            truth.intersectAll(r, 0, h);
+            if (h.empty()) {
+                CHECK(c.r == 0);
+                continue;
+            }
+            const Point3 p = r.at(h[0].t);
+            const Vector3 n = p.fromOrigin();
+            const double cosine = std::max(0.0, dot(n, normalized(scene.lights[0].position - p)));
+            CHECK(c.r == Approx(0.8 * (0.1 + 0.7 * cosine)).margin(1e-9));
+            ++checked;
+        }
+    CHECK(checked > 10);
+}
+
+TEST_CASE("shading: a ray through a glass slab is displaced as Snell's law predicts", "[raytracer][shading][refraction]") {
+    const double theta = 30 * 3.14159265358979 / 180, ior = 1.5;
+    const double thetaT = std::asin(std::sin(theta) / ior);
+    // Slab 0 <= z <= 1; the ray leaves parallel to itself, shifted in x by tan θ − tan θt per unit thickness.
+    const double xAtZ3 = 2 * std::tan(theta) + std::tan(thetaT) + 2 * std::tan(theta);
+    for (const bool onShiftedPath : {true, false}) {
+        RenderScene scene;
+        scene.add(std::make_shared<Box>(Point3{-50, -50, 0}, Point3{50, 50, 1}), glass(ior));
+        const double markerX = onShiftedPath ? xAtZ3 : 5 * std::tan(theta);
+        scene.add(std::make_shared<Transformed>(std::make_shared<Sphere>(0.05), Transform::translate({markerX, 0, 3})),
+                  matte({1, 0, 0}, 1, 0));
+        scene.prepare();
+        std::uint64_t rays = 0;
+        const Rgb c = trace(scene, Ray{{0, 0, -2}, {std::sin(theta), 0, std::cos(theta)}}, 1, rays);
+        CAPTURE(onShiftedPath);
+        CHECK(c.r == Approx(onShiftedPath ? 1.0 : 0.0).margin(1e-12));
+    }
+}
+
+TEST_CASE("shading: total internal reflection inside glass sends the ray back in", "[raytracer][shading][refraction]") {
+    // From inside the slab at 60° incidence: sin 60° > 1/1.5, so the top face reflects the ray down.
+    for (const double ior : {1.5, 1.0}) {
+        RenderScene scene;
+        scene.add(std::make_shared<Box>(Point3{-50, -50, 0}, Point3{50, 50, 1}), glass(ior));
+        scene.add(std::make_shared<Transformed>(std::make_shared<Sphere>(0.05), Transform::translate({2 * 0.5 * std::tan(1.0471975511965976), 0, 0.5})),
+                  matte({0, 1, 0}, 1, 0));
+        scene.prepare();
+        std::uint64_t rays = 0;
+        const Rgb c = trace(scene, Ray{{0, 0, 0.5}, {std::sin(1.0471975511965976), 0, std::cos(1.0471975511965976)}}, 1, rays);
+        CAPTURE(ior);
+        CHECK(c.g == Approx(ior > 1.2 ? 1.0 : 0.0).margin(1e-12));  // ior 1: no TIR, the ray escapes
+    }
+}
+
+TEST_CASE("shading: shadow rays, the depth limit and linear to sRGB", "[raytracer][shading]") {
+    RenderScene scene;
+    scene.lights.push_back({{0, 10, 0}, {1, 1, 1}});
+    scene.add(std::make_shared<Plane>(Vector3{0, 1, 0}, 0), matte({1, 1, 1}, 0, 1));
+    scene.add(std::make_shared<Transformed>(std::make_shared<Sphere>(1), Transform::translate({0, 5, 0})), matte({1, 1, 1}, 0, 1));
+    scene.prepare();
+    std::uint64_t rays = 0;
+    CHECK(trace(scene, Ray{{0, 1, -3}, normalized(Vector3{0, -1, 3})}, 1, rays).r == 0);  // under the sphere: shadowed
+    CHECK(trace(scene, Ray{{4, 1, -3}, normalized(Vector3{0, -1, 3})}, 1, rays).r > 0.5);
+    CHECK(linearToSrgb8(0) == 0);
+    CHECK(linearToSrgb8(1) == 255);
+    CHECK(linearToSrgb8(0.5) == 188);
+    CHECK(linearToSrgb8(2) == 255);
+}
