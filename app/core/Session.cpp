@@ -36,6 +36,8 @@ std::string sessionToJson(const SessionState& s) {
     root["crosshairMm"] = toArray(s.crosshairMm);
     root["layout"] = viewLayoutName(s.layout);
     root["focusView"] = s.focusView;
+    root["oblique"] = QJsonObject{{"on", s.oblique},
+                                  {"anglesDegrees", QJsonArray{s.obliqueAnglesDegrees[0], s.obliqueAnglesDegrees[1]}}};
     if (s.camera.valid)
         root["camera"] = QJsonObject{{"position", toArray(s.camera.position)},
                                      {"focalPoint", toArray(s.camera.focalPoint)},
@@ -85,6 +87,14 @@ Result<SessionState> sessionFromJson(const std::string& json) {
     if (!layout) return R::failure("unknown layout '" + root["layout"].toString().toStdString() + "'");
     s.layout = *layout;
     s.focusView = std::clamp(root["focusView"].toInt(0), 0, 3);
+    if (root.contains("oblique")) {
+        const QJsonObject o = root["oblique"].toObject();
+        const QJsonArray a = o["anglesDegrees"].toArray();
+        if (!o["on"].isBool() || a.size() != 2 || !a[0].isDouble() || !a[1].isDouble())
+            return R::failure("oblique needs on (true/false) and anglesDegrees (two numbers)");
+        s.oblique = o["on"].toBool();
+        s.obliqueAnglesDegrees = {a[0].toDouble(), a[1].toDouble()};
+    }
     if (root.contains("camera")) {
         const QJsonObject c = root["camera"].toObject();
         s.camera.valid = fromArray(c["position"], s.camera.position) && fromArray(c["focalPoint"], s.camera.focalPoint) &&

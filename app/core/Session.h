@@ -5,6 +5,7 @@
 
 #include <QString>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,8 @@ struct SessionState {
     CameraState camera;
     ViewLayout layout = ViewLayout::Grid2x2;
     int focusView = 0;  ///< the view a 1×1 / 1×3 layout shows large: 0 axial, 1 coronal, 2 sagittal, 3 3-D
+    bool oblique = false;                        ///< the sagittal view shows the oblique plane
+    std::array<double, 2> obliqueAnglesDegrees{0, 0};  ///< about the view's vertical, horizontal axis
     std::vector<SurfaceLayer> surfaces;  ///< meshes not stored
     std::vector<Measurement> measurements;
 };

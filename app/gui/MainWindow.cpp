@@ -674,6 +674,8 @@ void MainWindow::applySession(const SessionState& session) {
     }
     m_maximised = false;
     setLayoutMode(session.layout, session.focusView);
+    sliceView(2)->setObliqueAngles(session.obliqueAnglesDegrees[0], session.obliqueAnglesDegrees[1]);
+    setObliqueView(session.oblique);
     if (session.camera.valid) m_surfaceView->setCamera(session.camera);
     m_sessionOrder.clear();
     for (std::size_t i = 0; i < session.surfaces.size(); ++i) {
@@ -695,6 +697,8 @@ SessionState MainWindow::sessionState() const {
     s.camera = m_surfaceView->camera();
     s.layout = m_maximised ? m_layoutBeforeMaximise : m_layout;
     s.focusView = m_focusView;
+    s.oblique = obliqueView();
+    s.obliqueAnglesDegrees = sliceView(2)->obliqueAngles();
     s.surfaces = m_document.surfaces();
     for (auto& layer : s.surfaces) layer.mesh.reset();
     s.measurements = m_document.measurements();

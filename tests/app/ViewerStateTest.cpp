@@ -42,6 +42,8 @@ TEST_CASE("session: JSON round trip is exact; bad sessions are rejected with a m
     s.crosshairMm = {1.0 / 3.0, -2.5, 1e-7};
     s.layout = ViewLayout::OneByThree;
     s.focusView = 2;
+    s.oblique = true;
+    s.obliqueAnglesDegrees = {1.0 / 3.0, -45.5};
     s.camera = {{1, 2, 3}, {4, 5, 6}, {0, 0, 1}, 30, 12.5, true};
     SurfaceLayer layer;
     layer.name = "Bone";
@@ -57,6 +59,8 @@ TEST_CASE("session: JSON round trip is exact; bad sessions are rejected with a m
     CHECK(back->crosshairMm == s.crosshairMm);
     CHECK(back->layout == ViewLayout::OneByThree);
     CHECK(back->focusView == 2);
+    CHECK(back->oblique);
+    CHECK(back->obliqueAnglesDegrees == s.obliqueAnglesDegrees);
     CHECK(back->camera.position == s.camera.position);
     CHECK(back->camera.parallelScale == 12.5);
     REQUIRE(back->surfaces.size() == 1);

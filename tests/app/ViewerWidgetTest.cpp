@@ -399,6 +399,8 @@ TEST_CASE("MainWindow: a session round trip restores the state exactly", "[.gui]
         click(axial->renderWidget(), {160, 120});
         REQUIRE(w.window.document().measurements().size() == 1);
         w.window.setLayoutMode(app::ViewLayout::OneByThree, 3);
+        w.window.setObliqueView(true);
+        w.window.sliceView(2)->setObliqueAngles(12.5, -7.25);
         app::CameraState camera = w.window.surfaceView()->camera();
         camera.position = camera.position + geom::Vec3d{30, 0, 40};
         w.window.surfaceView()->setCamera(camera);
@@ -418,6 +420,9 @@ TEST_CASE("MainWindow: a session round trip restores the state exactly", "[.gui]
     CHECK(again.crosshairMm == saved.crosshairMm);
     CHECK(again.layout == app::ViewLayout::OneByThree);
     CHECK(again.focusView == 3);
+    CHECK(again.oblique);
+    CHECK(again.obliqueAnglesDegrees[0] == Approx(12.5));
+    CHECK(again.obliqueAnglesDegrees[1] == Approx(-7.25));
     CHECK(geom::norm(again.camera.position - saved.camera.position) < 1e-9);
     CHECK(geom::norm(again.camera.focalPoint - saved.camera.focalPoint) < 1e-9);
     REQUIRE(again.surfaces.size() == saved.surfaces.size());
