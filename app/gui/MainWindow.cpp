@@ -41,6 +41,7 @@
 #include "../panels/SurfacePanel.h"
 #include "../views/SliceView.h"
 #include "../views/SurfaceView.h"
+#include "PluginPanels.h"
 #include "UndoCommands.h"
 #include "isolab/geom/MeshIO.h"
 
@@ -177,6 +178,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->addWidget(m_probeText);
     statusBar()->addPermanentWidget(m_progress);
     statusBar()->addPermanentWidget(m_cancelButton);
+    // The plugins' panels (docked hidden, tabbed with the info panel) and their models in the 3-D view.
+    m_pluginPanels = new PluginPanels(this, m_surfaceView, m_undoStack, m_statusText, m_infoPanel);
 
     buildMenus();
     setLayoutMode(ViewLayout::Grid2x2, 0);
@@ -349,6 +352,7 @@ void MainWindow::buildMenus() {
     viewMenu->addAction(m_measurementPanel->toggleViewAction());
     viewMenu->addAction(m_reportPanel->toggleViewAction());
     viewMenu->addAction(m_infoPanel->toggleViewAction());
+    viewMenu->addMenu(m_pluginPanels->menu());
     m_hidePatientAction = viewMenu->addAction(tr("&Hide patient details"), this, [this](bool on) { setPatientDetailsHidden(on); });
     m_hidePatientAction->setCheckable(true);
     m_hidePatientAction->setChecked(m_hidePatient);

@@ -33,6 +33,7 @@ namespace isolab::app {
 class DicomInfoPanel;
 class GeometryReportPanel;
 class MeasurementPanel;
+class PluginPanels;
 class SliceView;
 class SurfacePanel;
 class SurfaceView;
@@ -100,6 +101,7 @@ public:
     SurfacePanel* surfacePanel() const { return m_surfacePanel; }
     MeasurementPanel* measurementPanel() const { return m_measurementPanel; }
     DicomInfoPanel* dicomInfoPanel() const { return m_infoPanel; }
+    PluginPanels* pluginPanels() const { return m_pluginPanels; }
     bool surfaceJobsRunning() const;
     bool loading() const;
     /// Adds a surface at a level (extracted in the background; committed as one undo step on success).
@@ -161,6 +163,7 @@ private:
     QGridLayout* m_grid = nullptr;
     GeometryReportPanel* m_reportPanel = nullptr;
     DicomInfoPanel* m_infoPanel = nullptr;
+    PluginPanels* m_pluginPanels = nullptr;
     QAction* m_hidePatientAction = nullptr;
     QAction* m_obliqueAction = nullptr;
     bool m_hidePatient = false;

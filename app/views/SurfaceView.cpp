@@ -44,6 +44,7 @@ struct SurfaceView::Pipeline {
         std::shared_ptr<const geom::TriangleMesh> keep;
     };
     std::map<int, Layer> layers;
+    std::map<int, vtkSmartPointer<vtkActor>> models;
     bool cameraLocked = false;
 };
 
@@ -187,6 +188,47 @@ void SurfaceView::setSurfaces(const std::vector<SurfaceLayer>& layers) {
     render();
 }
 
+void SurfaceView::setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour) {
+    auto& p = *m_pipeline;
+    const bool wasEmpty = visibleSurfaceCount() == 0 && p.models.empty();
+    auto& actor = p.models[id];
+    if (!actor) {
+        actor = vtkSmartPointer<vtkActor>::New();
+        auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+        mapper->ScalarVisibilityOff();
+        actor->SetMapper(mapper);
+        styleSurface(actor);
+        p.renderer->AddActor(actor);
+    }
+    actor->GetMapper()->SetInputDataObject(polyDataFromMesh(mesh));
+    actor->GetProperty()->SetColor(colour[0], colour[1], colour[2]);
+    actor->SetVisibility(!mesh.triangles.empty());
+    if (wasEmpty && !p.cameraLocked) resetCamera();
+    render();
+}
+
+void SurfaceView::removeModelMesh(int id) {
+    auto& p = *m_pipeline;
+    auto it = p.models.find(id);
+    if (it == p.models.end()) return;
+    p.renderer->RemoveActor(it->second);
+    p.models.erase(it);
+    render();
+}
+
+std::vector<int> SurfaceView::modelIds() const {
+    std::vector<int> ids;
+    for (const auto& [id, actor] : m_pipeline->models) ids.push_back(id);
+    return ids;
+}
+
+long long SurfaceView::modelTriangleCount(int id) const {
+    auto it = m_pipeline->models.find(id);
+    if (it == m_pipeline->models.end()) return -1;
+    auto* polyData = vtkPolyData::SafeDownCast(it->second->GetMapper()->GetInputDataObject(0, 0));
+    return polyData ? static_cast<long long>(polyData->GetNumberOfPolys()) : 0;
+}
+
 int SurfaceView::visibleSurfaceCount() const {
     int n = m_pipeline->actor->GetVisibility() ? 1 : 0;
     for (const auto& [id, layer] : m_pipeline->layers) n += layer.actor->GetVisibility() ? 1 : 0;
@@ -230,10 +272,13 @@ void SurfaceView::resetCamera() {
     double bounds[6] = {-1, 1, -1, 1, -1, 1};
     if (p.actor->GetVisibility()) p.actor->GetBounds(bounds);
     bool first = !p.actor->GetVisibility();
-    for (const auto& [id, layer] : p.layers) {
-        if (!layer.actor->GetVisibility()) continue;
+    std::vector<vtkActor*> shown;
+    for (const auto& [id, layer] : p.layers) shown.push_back(layer.actor);
+    for (const auto& [id, model] : p.models) shown.push_back(model);
+    for (vtkActor* actor : shown) {
+        if (!actor->GetVisibility()) continue;
         double b[6];
-        layer.actor->GetBounds(b);
+        actor->GetBounds(b);
         for (int i = 0; i < 3; ++i) {
             bounds[2 * i] = first ? b[2 * i] : std::min(bounds[2 * i], b[2 * i]);
             bounds[2 * i + 1] = first ? b[2 * i + 1] : std::max(bounds[2 * i + 1], b[2 * i + 1]);

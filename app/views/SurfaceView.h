@@ -6,8 +6,8 @@
 #include <QImage>
 #include <QWidget>
 
+#include <array>
 #include <memory>
-
 #include <vector>
 
 #include "../core/ViewerState.h"
@@ -33,6 +33,17 @@ public:
     void setCamera(const CameraState& camera);
     /// Number of surfaces drawn.
     int visibleSurfaceCount() const;
+
+    /// Shows a model mesh (a plugin's result, copied into VTK) under @p id, replacing the model
+    /// already shown under that id. Models are drawn beside the isosurfaces; the camera is reset
+    /// when the first thing appears in an empty view.
+    void setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour);
+    /// Removes the model @p id (nothing when there is none).
+    void removeModelMesh(int id);
+    /// The models shown, by id.
+    std::vector<int> modelIds() const;
+    /// Triangles of the model @p id as drawn (VTK polygons), or -1 when it is not shown.
+    long long modelTriangleCount(int id) const;
 
     QImage grabImage();
     QWidget* renderWidget() const;

@@ -7,6 +7,12 @@ target_link_libraries(test_app PRIVATE isolab_test_main isolab_app_core isolab_a
 # The widget tests ([.gui], hidden from discovery) run in a second test_app process under Xvfb.
 vtk_module_autoinit(TARGETS test_app MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType)
 add_dependencies(test_app isolab isolab-synth isolab-cli)
+# The plugin panels' test loads the primitives plugin and its ui module from the build's plugin folder.
+foreach(plugin primitives primitives_ui sweeps sweeps_ui)
+  if(TARGET isolab_plugin_${plugin})
+    add_dependencies(test_app isolab_plugin_${plugin})
+  endif()
+endforeach()
 
 find_program(ISOLAB_XVFB_RUN xvfb-run)
 if(NOT ISOLAB_XVFB_RUN)
@@ -18,7 +24,8 @@ target_compile_definitions(test_app PRIVATE
   ISOLAB_SYNTH="$<TARGET_FILE:isolab-synth>"
   ISOLAB_CLI="$<TARGET_FILE:isolab-cli>"
   ISOLAB_XVFB_RUN="${ISOLAB_XVFB_RUN}"
-  ISOLAB_TEST_APP="$<TARGET_FILE:test_app>")
+  ISOLAB_TEST_APP="$<TARGET_FILE:test_app>"
+  ISOLAB_PLUGIN_DIR="${CMAKE_BINARY_DIR}/lib/isolab/plugins")
 
 # One Xvfb-backed test at a time: xvfb-run -a picks a free display number, but two starting at
 # once can pick the same one.

@@ -93,13 +93,13 @@ const Node& Scene::node(NodeId id) const {
 
 std::vector<NodeId> Scene::nodeIds() const {
     std::vector<NodeId> out;
-    std::vector<NodeId> todo{m_root};
-    while (!todo.empty()) {
-        const NodeId id = todo.back();
-        todo.pop_back();
+    std::vector<NodeId> pending{m_root};
+    while (!pending.empty()) {
+        const NodeId id = pending.back();
+        pending.pop_back();
         out.push_back(id);
         const auto& children = node(id).children;
-        for (auto it = children.rbegin(); it != children.rend(); ++it) todo.push_back(*it);
+        for (auto it = children.rbegin(); it != children.rend(); ++it) pending.push_back(*it);
     }
     return out;
 }
@@ -270,12 +270,12 @@ Status Scene::reset(std::vector<Node> nodes, NodeId root, NodeId nextId) {
         }
     // Every node reachable from the root (no cycles, no strays).
     std::size_t reached = 0;
-    std::vector<NodeId> todo{root};
-    while (!todo.empty()) {
-        const NodeId id = todo.back();
-        todo.pop_back();
+    std::vector<NodeId> pending{root};
+    while (!pending.empty()) {
+        const NodeId id = pending.back();
+        pending.pop_back();
         ++reached;
-        for (NodeId c : table.at(id).children) todo.push_back(c);
+        for (NodeId c : table.at(id).children) pending.push_back(c);
     }
     if (reached != table.size()) return Status::failure("some nodes are not under the root (or form a cycle)");
     NodeId maxId = 0;

@@ -1,9 +1,9 @@
-// raytracer.render: read a JSON scene, ray trace it on all cores, write an sRGB PNG atomically.
+// raytracer.render: read a JSON or POV-Ray-subset scene, ray trace it on all cores, write an sRGB PNG atomically.
 #include "RenderAlgorithm.h"
 
 #include "PngWriter.h"
 #include "Renderer.h"
-#include "SceneJson.h"
+#include "PovParser.h"
 
 namespace isolab::raytracer {
 
@@ -13,7 +13,7 @@ namespace {
 
 std::vector<ParameterSpec> renderParameters() {
     return {
-        param::path("input", PathRole::Input).withExtensions({".json"}).withHelp("the scene file (docs/raytracer-scene.md)"),
+        param::path("input", PathRole::Input).withExtensions({".json", ".pov"}).withHelp("the scene file: JSON (docs/raytracer-scene.md) or the POV-Ray subset (docs/raytracer-pov-subset.md)"),
         param::path("output", PathRole::Output).withExtensions({".png"}).withShortName('o').withHelp("the PNG to write (atomically)"),
         param::integer("width", 640).withRange(1, 16384).withHelp("image width in pixels"),
         param::integer("height", 480).withRange(1, 16384).withHelp("image height in pixels"),
@@ -26,7 +26,7 @@ AlgorithmInfo renderInfo() {
     AlgorithmInfo info;
     info.id = "raytracer.render";
     info.label = "Ray trace";
-    info.summary = "Renders a JSON scene by Whitted ray tracing (exact primitives, CSG, reflection, refraction) to a PNG.";
+    info.summary = "Renders a JSON or POV-Ray-subset scene by Whitted ray tracing (exact primitives, CSG, reflection, refraction) to a PNG.";
     info.category = "Render";
     info.verb = "render";
     info.positionals = {"input"};
@@ -43,7 +43,7 @@ public:
         const std::string id = renderInfo().id;
         const std::filesystem::path scenePath = values.getString("input");
         const std::filesystem::path output = values.getString("output");
-        auto scene = readSceneJson(scenePath);
+        auto scene = readScene(scenePath);
         if (!scene) return Result<RunOutput>::failureFrom(scene);
         RenderOptions options;
         options.width = static_cast<int>(values.getInt("width"));
