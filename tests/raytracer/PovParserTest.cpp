@@ -109,7 +109,7 @@ TEST_CASE("pov: pigment, finish and interior make the material; a CSG parent's i
           pigment { color rgb 1 } finish { ambient 0.5 } }
     )");
     const json& o = s["objects"];
-    CHECK(o[0]["material"] == json({{"colour", {1, 0.5, 0.25}}, {"transmit", 0.4}, {"ambient", 0.2}, {"diffuse", 0.7}, {"phong", 0.9},
+    CHECK(o[0]["material"] == json({{"colour", {1, 0.5, 0.25}}, {"transmit", 0.4}, {"filter", 0.4}, {"ambient", 0.2}, {"diffuse", 0.7}, {"phong", 0.9},
                                     {"phong_size", 60}, {"reflection", 0.3}, {"ior", 1.5}}));
     CHECK(o[1]["material"] == json({{"colour", {1, 0.5, 0}}, {"transmit", 0}, {"phong", 0.6}, {"phong_size", 5}}));
     const json& c = o[2]["children"];

@@ -105,3 +105,45 @@ TEST_CASE("shading: shadow rays, the depth limit and linear to sRGB", "[raytrace
     CHECK(linearToSrgb8(0.5) == 188);
     CHECK(linearToSrgb8(2) == 255);
 }
+
+TEST_CASE("shading: shadow rays pass through transmitting objects, attenuated at each crossing", "[raytracer][shading][shadow]") {
+    // A floor point lit from straight above through a slab: the shadow ray crosses the slab's two
+    // faces, each passing colour × filter + (transmit − filter) of the light (POV-Ray's model).
+    auto slabMaterial = [](Rgb colour, double filter, double transmit) {
+        auto m = matte(colour, 0, 0.5);
+        m->transmit = filter + transmit;
+        m->filter = filter;
+        return m;
+    };
+    const Ray eye{{0, 1, -1}, normalized(Vector3{0, -1, 1})};  // meets the floor at the origin, N·L = 1
+    auto litFloor = [&](std::shared_ptr<Material> slab) {
+        RenderScene scene;
+        scene.lights.push_back({{0, 10, 0}, {1, 1, 1}});
+        scene.add(std::make_shared<Plane>(Vector3{0, 1, 0}, 0), matte({1, 1, 1}, 0, 0.8));
+        scene.add(std::make_shared<Box>(Point3{-5, 4, -5}, Point3{5, 5, 5}), std::move(slab));
+        scene.prepare();
+        std::uint64_t rays = 0;
+        return trace(scene, eye, 1, rays);
+    };
+    SECTION("transmit 0.5: a quarter of the light arrives") {
+        const Rgb c = litFloor(slabMaterial({0.2, 0.4, 0.6}, 0, 0.5));
+        CHECK(c.r == Approx(0.8 * 0.5 * 0.5).margin(1e-12));
+        CHECK(c.g == Approx(0.8 * 0.5 * 0.5).margin(1e-12));
+        CHECK(c.b == Approx(0.8 * 0.5 * 0.5).margin(1e-12));
+    }
+    SECTION("filter 0.5: the light is tinted by the slab's colour") {
+        const Rgb c = litFloor(slabMaterial({1, 0.5, 0}, 0.5, 0));
+        CHECK(c.r == Approx(0.8 * 0.5 * 0.5).margin(1e-12));
+        CHECK(c.g == Approx(0.8 * 0.25 * 0.25).margin(1e-12));
+        CHECK(c.b == Approx(0.0).margin(1e-12));
+    }
+    SECTION("filter 0.25 + transmit 0.25") {
+        const Rgb c = litFloor(slabMaterial({1, 0.5, 0}, 0.25, 0.25));
+        CHECK(c.r == Approx(0.8 * 0.5 * 0.5).margin(1e-12));
+        CHECK(c.g == Approx(0.8 * 0.375 * 0.375).margin(1e-12));
+        CHECK(c.b == Approx(0.8 * 0.25 * 0.25).margin(1e-12));
+    }
+    SECTION("an opaque slab blocks the light") {
+        CHECK(litFloor(slabMaterial({1, 1, 1}, 0, 0)).r == 0);
+    }
+}

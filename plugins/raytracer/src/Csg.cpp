@@ -22,7 +22,9 @@ CsgShape::CsgShape(CsgOp op, ShapePtr a, ShapePtr b) : m_op(op), m_a(std::move(a
 }
 
 void CsgShape::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
-    std::vector<Crossing> la, lb;
+    ScratchCrossings scratchA, scratchB;
+    std::vector<Crossing>& la = *scratchA;
+    std::vector<Crossing>& lb = *scratchB;
     // The operands are classified over the whole ray beyond tMin: a crossing past ray.tMax can still
     // decide the state, and the result is clipped at the end.
     Ray unbounded = ray;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "isolab/geom/Result.h"
+
 namespace isolab::raytracer {
 
 double evaluatePolynomial(const std::vector<double>& c, double x) {
@@ -14,21 +16,23 @@ double evaluatePolynomial(const std::vector<double>& c, double x) {
 
 namespace {
 
-std::vector<double> derivative(const std::vector<double>& c) {
-    std::vector<double> d;
-    for (std::size_t i = 1; i < c.size(); ++i) d.push_back(c[i] * static_cast<double>(i));
-    return d;
+constexpr int kMaxCoefficients = 9;
+
+double evaluate(const double* c, int n, double x) {
+    double v = 0;
+    for (int i = n; i-- > 0;) v = v * x + c[i];
+    return v;
 }
 
 /// The root of p in [a, b] where p(a), p(b) have opposite signs: Newton steps kept inside the
 /// shrinking bracket, bisection when a step leaves it.
-double bracketedRoot(const std::vector<double>& p, const std::vector<double>& dp, double a, double b, double fa) {
+double bracketedRoot(const double* p, int n, const double* dp, double a, double b, double fa) {
     double x = 0.5 * (a + b);
     for (int i = 0; i < 100; ++i) {
-        const double fx = evaluatePolynomial(p, x);
+        const double fx = evaluate(p, n, x);
         if (fx == 0) return x;
         if ((fx < 0) == (fa < 0)) { a = x; fa = fx; } else b = x;
-        const double dfx = evaluatePolynomial(dp, x);
+        const double dfx = evaluate(dp, n - 1, x);
         double next = dfx != 0 ? x - fx / dfx : 0.5 * (a + b);
         if (!(next > a && next < b)) next = 0.5 * (a + b);
         if (std::abs(next - x) <= 1e-15 * std::max(1.0, std::abs(x)) || b - a <= 1e-15 * std::max(1.0, std::abs(x))) return next;
@@ -39,26 +43,36 @@ double bracketedRoot(const std::vector<double>& p, const std::vector<double>& dp
 
 }  // namespace
 
-std::vector<double> polynomialRoots(const std::vector<double>& coefficients, double lo, double hi) {
-    std::vector<double> c = coefficients;
-    while (!c.empty() && c.back() == 0) c.pop_back();
-    std::vector<double> roots;
-    if (c.size() < 2 || !(lo < hi)) return roots;
-    if (c.size() == 2) {
+int polynomialRoots(const double* coefficients, int count, double lo, double hi, double* roots) {
+    ISOLAB_CHECK(count <= kMaxCoefficients);
+    int n = count;
+    while (n > 0 && coefficients[n - 1] == 0) --n;
+    if (n < 2 || !(lo < hi)) return 0;
+    const double* c = coefficients;
+    int found = 0;
+    if (n == 2) {
         const double x = -c[0] / c[1];
-        if (x > lo && x < hi) roots.push_back(x);
-        return roots;
+        if (x > lo && x < hi) roots[found++] = x;
+        return found;
     }
-    const std::vector<double> dp = derivative(c);
-    std::vector<double> knots{lo};
-    for (double x : polynomialRoots(dp, lo, hi)) knots.push_back(x);
-    knots.push_back(hi);
-    for (std::size_t i = 0; i + 1 < knots.size(); ++i) {
+    double dp[kMaxCoefficients];
+    for (int i = 1; i < n; ++i) dp[i - 1] = c[i] * static_cast<double>(i);
+    double knots[kMaxCoefficients + 1];
+    knots[0] = lo;
+    const int inner = polynomialRoots(dp, n - 1, lo, hi, knots + 1);
+    knots[inner + 1] = hi;
+    for (int i = 0; i <= inner; ++i) {
         const double a = knots[i], b = knots[i + 1];
-        const double fa = evaluatePolynomial(c, a), fb = evaluatePolynomial(c, b);
-        if ((fa < 0) != (fb < 0) && fb != 0) roots.push_back(bracketedRoot(c, dp, a, b, fa));
+        const double fa = evaluate(c, n, a), fb = evaluate(c, n, b);
+        if ((fa < 0) != (fb < 0) && fb != 0) roots[found++] = bracketedRoot(c, n, dp, a, b, fa);
     }
-    return roots;
+    return found;
+}
+
+std::vector<double> polynomialRoots(const std::vector<double>& coefficients, double lo, double hi) {
+    double roots[kMaxCoefficients];
+    const int n = polynomialRoots(coefficients.data(), static_cast<int>(coefficients.size()), lo, hi, roots);
+    return {roots, roots + n};
 }
 
 }  // namespace isolab::raytracer

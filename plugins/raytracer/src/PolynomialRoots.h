@@ -15,6 +15,10 @@ namespace isolab::raytracer {
 /// not reported, so a solid's crossings keep alternating entering/leaving.
 std::vector<double> polynomialRoots(const std::vector<double>& coefficients, double lo, double hi);
 
+/// The same without heap allocation: @p count coefficients (<= 9), the roots written to @p roots
+/// (room for count − 1); returns how many.
+int polynomialRoots(const double* coefficients, int count, double lo, double hi, double* roots);
+
 /// Evaluates Σ c[i] xⁱ by Horner's rule.
 double evaluatePolynomial(const std::vector<double>& c, double x);
 

@@ -586,6 +586,7 @@ private:
             const Value c = colourAfterKeyword();
             n.material["colour"] = json::array({c.v[0], c.v[1], c.v[2]});
             n.material["transmit"] = std::min(1.0, c.v[3] + c.v[4]);
+            if (c.v[3] > 0) n.material["filter"] = std::min({c.v[3], 1.0, c.v[3] + c.v[4]});
             expect("}", "to close 'pigment' (only a colour is supported inside it)");
         } else if (t.text == "finish") {
             next();

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <numbers>
 #include <thread>
 
@@ -73,6 +75,38 @@ bool RenderScene::occluded(const Ray& ray, double tMin) const {
     return hit;
 }
 
+Rgb RenderScene::shadowTransmittance(const Ray& ray, double tMin) const {
+    Rgb light{1, 1, 1};
+    // Any hit for opaque surfaces; a transmitting first crossing lets the light through, filtered by
+    // every crossing of that object along the segment (their order does not matter).
+    auto pass = [&](const Object& o) {
+        const auto first = o.shape->intersectFirst(ray, tMin);
+        if (!first) return true;
+        const Material* m = first->material ? first->material : o.material;
+        if (!m) m = &defaultMaterial;
+        if (m->transmit <= 0) return false;
+        ScratchCrossings scratch;
+        std::vector<Crossing>& crossings = *scratch;
+        o.shape->intersectAll(ray, tMin, crossings);
+        for (const Crossing& c : crossings) {
+            const Material* cm = c.material ? c.material : o.material;
+            if (!cm) cm = &defaultMaterial;
+            if (cm->transmit <= 0) return false;
+            light = light * cm->transmittance();
+        }
+        return light.r > 0 || light.g > 0 || light.b > 0;
+    };
+    for (std::uint32_t i : m_unbounded)
+        if (!pass(m_objects[i])) return {};
+    bool blocked = false;
+    double tMax = ray.tMax;
+    m_bvh.traverse(ray, tMin, tMax, [&](std::uint32_t p, double&) {
+        blocked = !pass(m_objects[m_bounded[p]]);
+        return !blocked;
+    });
+    return blocked ? Rgb{} : light;
+}
+
 Ray primaryRay(const Camera& camera, int width, int height, double px, double py) {
     const Vector3 forward = normalized(camera.lookAt - camera.location);
     // POV-Ray's convention: +x to the right, +y up, looking along +z (a left-handed screen frame).
@@ -113,27 +147,29 @@ Rgb trace(const RenderScene& scene, const Ray& ray, int depth, std::uint64_t& ra
         if (nl <= 0) continue;
         ++rays;
         Ray shadow{p, l, distance};
-        if (scene.occluded(shadow, eps)) continue;
-        local += m.colour * light.colour * (m.diffuse * nl);
+        const Rgb arriving = light.colour * scene.shadowTransmittance(shadow, eps);
+        if (arriving.r <= 0 && arriving.g <= 0 && arriving.b <= 0) continue;
+        local += m.colour * arriving * (m.diffuse * nl);
         if (m.phong > 0) {
             const double rv = dot(reflect(-l, n), -d);  // Phong: the light's mirror direction vs the eye
-            if (rv > 0) local += light.colour * (m.phong * std::pow(rv, m.phongSize));
+            if (rv > 0) local += arriving * (m.phong * std::pow(rv, m.phongSize));
         }
     }
     Rgb result = local * (1 - m.transmit);
     if (depth >= scene.maxTraceLevel) return result;
     if (m.reflection > 0) result += trace(scene, {p + n * eps, reflect(d, n)}, depth + 1, rays) * m.reflection;
     if (m.transmit > 0) {
+        const Rgb transmittance = m.transmittance();
         // Snell (course notes 1.1): η = η₁/η₂, entering when the ray opposes the outward normal.
         const bool entering = dot(outward, d) < 0;
         const double eta = entering ? 1 / m.ior : m.ior;
         const double cosI = -dot(n, d);
         const double k = 1 - eta * eta * (1 - cosI * cosI);
         if (k < 0) {  // total internal reflection: the transmitted energy is reflected
-            result += trace(scene, {p + n * eps, reflect(d, n)}, depth + 1, rays) * m.transmit;
+            result += trace(scene, {p + n * eps, reflect(d, n)}, depth + 1, rays) * transmittance;
         } else {
             const Vector3 t = d * eta + n * (eta * cosI - std::sqrt(k));
-            result += trace(scene, {p - n * eps, normalized(t)}, depth + 1, rays) * m.transmit;
+            result += trace(scene, {p - n * eps, normalized(t)}, depth + 1, rays) * transmittance;
         }
     }
     return result;
@@ -175,6 +211,8 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
     std::atomic<int> nextTile{0}, doneTiles{0};
     std::atomic<bool> cancel{false};
     std::atomic<std::uint64_t> totalRays{0};
+    std::mutex doneMutex;
+    std::condition_variable doneSignal;  // wakes the progress loop at once when the last tile ends
 
     auto worker = [&] {
         std::uint64_t rays = 0;
@@ -197,7 +235,10 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
                     }
                     image.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(options.width) + static_cast<std::size_t>(x)] = sum;
                 }
-            doneTiles.fetch_add(1);
+            if (doneTiles.fetch_add(1) + 1 == tiles) {
+                const std::lock_guard lock(doneMutex);
+                doneSignal.notify_all();
+            }
         }
         totalRays.fetch_add(rays);
     };
@@ -208,7 +249,8 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
     for (int i = 0; i < threadCount; ++i) threads.emplace_back(worker);
     while (doneTiles.load() < tiles && !cancel.load()) {
         if (options.progress && !options.progress(static_cast<double>(doneTiles.load()) / tiles)) cancel.store(true);
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        std::unique_lock lock(doneMutex);
+        doneSignal.wait_for(lock, std::chrono::milliseconds(20), [&] { return doneTiles.load() >= tiles; });
         if (nextTile.load() >= tiles && doneTiles.load() >= tiles) break;
     }
     for (auto& t : threads) t.join();

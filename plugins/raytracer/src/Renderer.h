@@ -27,11 +27,17 @@ struct Rgb {
 };
 
 /// POV-Ray-style finish and pigment: colour × (ambient × ambient light + diffuse × Σ N·L) +
-/// phong × Σ (R·V)^phongSize + reflection × traced + transmit × refracted (the rest of the local
-/// term is scaled by 1 − transmit).
+/// phong × Σ (R·V)^phongSize + reflection × traced + transmittance × refracted (the rest of the local
+/// term is scaled by 1 − transmit). @c transmit is POV-Ray's filter + transmit; @c filter (≤ transmit)
+/// is the share of it tinted by the colour, so the transmittance is colour × filter + (transmit −
+/// filter). Shadow rays pass through transmitting surfaces, attenuated by the transmittance at each
+/// crossing (as POV-Ray does without photons).
 struct Material {
     Rgb colour{1, 1, 1};
     double ambient = 0.1, diffuse = 0.6, phong = 0, phongSize = 40, reflection = 0, transmit = 0, ior = 1;
+    double filter = 0;
+    /// The fraction of light passing one crossing of the surface, per channel.
+    Rgb transmittance() const { return colour * filter + Rgb{1, 1, 1} * (transmit - filter); }
 };
 
 struct PointLight {
@@ -70,6 +76,9 @@ public:
     std::optional<Crossing> intersect(const Ray& ray, double tMin) const;
     /// Whether anything lies between the origin (after tMin) and ray.tMax.
     bool occluded(const Ray& ray, double tMin) const;
+    /// The fraction of light that reaches ray.tMax from the origin (after tMin): the product of the
+    /// transmittance of every crossing in between; 0 as soon as an opaque one is met.
+    Rgb shadowTransmittance(const Ray& ray, double tMin) const;
 
 private:
     struct Object {

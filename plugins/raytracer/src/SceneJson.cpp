@@ -89,7 +89,7 @@ public:
     }
 
     std::shared_ptr<Material> material(const json& j, const std::string& path) {
-        keys(j, path, {"colour", "ambient", "diffuse", "phong", "phong_size", "reflection", "transmit", "ior"});
+        keys(j, path, {"colour", "ambient", "diffuse", "phong", "phong_size", "reflection", "transmit", "filter", "ior"});
         auto m = std::make_shared<Material>();
         m->colour = colour(j, path, "colour", m->colour);
         m->ambient = number(j, path, "ambient", m->ambient, 0);
@@ -99,6 +99,8 @@ public:
         m->reflection = number(j, path, "reflection", m->reflection, 0);
         m->transmit = number(j, path, "transmit", m->transmit, 0);
         if (m->transmit > 1) fail(path + "/transmit", "must be <= 1");
+        m->filter = number(j, path, "filter", m->filter, 0);
+        if (m->filter > m->transmit) fail(path + "/filter", "must be <= transmit");
         m->ior = number(j, path, "ior", m->ior, 0, true);
         return m;
     }

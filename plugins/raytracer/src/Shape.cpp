@@ -57,8 +57,29 @@ bool Aabb::clip(const Point3& origin, const Vector3& inv, double tMin, double tM
     return true;
 }
 
+namespace {
+
+struct ScratchPool {
+    std::vector<std::unique_ptr<std::vector<Crossing>>> lists;
+    std::size_t used = 0;
+};
+
+thread_local ScratchPool t_scratch;
+
+}  // namespace
+
+ScratchCrossings::ScratchCrossings() {
+    ScratchPool& pool = t_scratch;
+    if (pool.used == pool.lists.size()) pool.lists.push_back(std::make_unique<std::vector<Crossing>>());
+    m_list = pool.lists[pool.used++].get();
+    m_list->clear();
+}
+
+ScratchCrossings::~ScratchCrossings() { --t_scratch.used; }
+
 std::optional<Crossing> Shape::intersectFirst(const Ray& ray, double tMin) const {
-    std::vector<Crossing> all;
+    ScratchCrossings scratch;
+    std::vector<Crossing>& all = *scratch;
     intersectAll(ray, tMin, all);
     if (all.empty()) return std::nullopt;
     return all.front();

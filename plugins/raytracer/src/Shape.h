@@ -58,6 +58,21 @@ struct Aabb {
     bool clip(const Point3& origin, const Vector3& inverseDirection, double tMin, double tMax, double& t0, double& t1) const;
 };
 
+/// A per-thread crossing list reused across rays (no heap allocation once warm); nested users
+/// (CSG operands inside CSG) each get their own list.
+class ScratchCrossings {
+public:
+    ScratchCrossings();
+    ~ScratchCrossings();
+    ScratchCrossings(const ScratchCrossings&) = delete;
+    ScratchCrossings& operator=(const ScratchCrossings&) = delete;
+    std::vector<Crossing>& operator*() { return *m_list; }
+    std::vector<Crossing>* operator->() { return m_list; }
+
+private:
+    std::vector<Crossing>* m_list;
+};
+
 /// A surface in its own coordinates.
 class Shape {
 public:

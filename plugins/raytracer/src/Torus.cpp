@@ -44,13 +44,14 @@ void Torus::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out
     const double k = dot(o, d);
     const double g = dot(o, o) + R2 - m_minor * m_minor;
     const double dxy = d.x * d.x + d.y * d.y;
-    const std::vector<double> c{g * g - 4 * R2 * (o.x * o.x + o.y * o.y),
+    const double c[5]{g * g - 4 * R2 * (o.x * o.x + o.y * o.y),
                                 4 * k * g - 8 * R2 * (o.x * d.x + o.y * d.y),
                                 4 * k * k + 2 * g - 4 * R2 * dxy,
                                 4 * k,
                                 1};
-    const std::vector<double> roots = polynomialRoots(c, -h, h);
-    for (std::size_t i = 0; i < roots.size(); ++i) {
+    double roots[4];
+    const int count = polynomialRoots(c, 5, -h, h, roots);
+    for (int i = 0; i < count; ++i) {
         const double t = (tc + roots[i]) / len;
         if (!(t > tMin && t < ray.tMax)) continue;
         out.push_back({t, normalAt(ray.at(t)), i % 2 == 0, nullptr});
