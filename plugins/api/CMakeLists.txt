@@ -6,7 +6,7 @@
 # The libraries are private to Isolab (/usr/lib/isolab, not on the loader's path; programs and plugins
 # find them through RUNPATH), so the .deb has no public shared library and no SONAME to package:
 #   <prefix>/lib/isolab/libisolab_plugin_api.so.1*   component Unspecified (package isolab)
-#   <prefix>/lib/isolab/libisolab_plugin_ui.so.1*    the same, Qt (plugins/api/ui)
+#   <prefix>/lib/isolab/libisolab_plugin_ui.so.1*    the same, Qt (plugins/panels/ui)
 #   <prefix>/lib/isolab/libisolab_plugin_*.so        .so links: component dev (package isolab-dev)
 #   <prefix>/lib/isolab/libisolab_geom.a             component dev
 #   <prefix>/include/isolab/{plugin,plugin/ui,geom}  component dev
@@ -45,6 +45,5 @@ install(TARGETS isolab_geom isolab_warnings EXPORT IsolabTargets ARCHIVE DESTINA
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/libgeom/include/isolab/geom DESTINATION include/isolab COMPONENT dev
   FILES_MATCHING PATTERN "*.h")
 
-if(ISOLAB_BUILD_APP)
-  add_subdirectory(ui)
-endif()
+# The Qt side (panel factory, parameter forms, plugins dialog) is plugins/panels/ui: plugins/api stays
+# Qt-free (DESIGN.md, Boundaries).

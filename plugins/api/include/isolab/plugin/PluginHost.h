@@ -5,7 +5,7 @@
 /// registration committed. A plugin that fails (dlopen error, missing entry point, API version
 /// mismatch, exception or invalid registration, duplicate name) is recorded with the reason and
 /// skipped; the others load. Files named *.ui.so are the Qt companions of plugins (loaded only by the
-/// application, see plugins/api/ui) and are not loaded here.
+/// application, see plugins/panels/ui) and are not loaded here.
 ///
 /// Search path, in order (the first plugin of a name wins; later ones are reported as duplicates):
 ///   1. $ISOLAB_PLUGIN_PATH (colon-separated folders)
