@@ -120,6 +120,21 @@ Result<geom::TriangleMesh> postProcess(geom::TriangleMesh mesh, const PostProces
     return mesh;
 }
 
+json meshReportJson(const geom::TriangleMesh& mesh) {
+    const geom::MeshTopology topology = geom::analyseTopology(mesh);
+    const geom::Vec3d centroid = geom::enclosedCentroidMm(mesh);
+    return {{"triangles", mesh.triangleCount()},
+            {"vertices", mesh.vertexCount()},
+            {"area_mm2", geom::surfaceAreaMm2(mesh)},
+            {"volume_mm3", geom::enclosedVolumeMm3(mesh)},
+            {"watertight", topology.watertight()},
+            {"manifold", topology.manifold()},
+            {"components", topology.components},
+            {"boundary_edges", topology.boundaryEdges},
+            {"euler_characteristic", topology.eulerCharacteristic},
+            {"centroid_mm", topology.watertight() ? json::array({centroid.x, centroid.y, centroid.z}) : json(nullptr)}};
+}
+
 namespace {
 
 int runInfo(const ParsedArgs& args) {
@@ -207,22 +222,10 @@ int runIso(const ParsedArgs& args) {
         }
         writeSeconds = secondsSince(writeStart);
     }
-    const geom::MeshTopology topology = geom::analyseTopology(*mesh);
-    const geom::Vec3d centroid = geom::enclosedCentroidMm(*mesh);
-    json j;
+    json j = meshReportJson(*mesh);
     j["level"] = level;
     j["method"] = iso.method == volume::IsoMethod::MC33 ? "mc33" : "mc";
     j["streamed"] = streamed;
-    j["triangles"] = mesh->triangleCount();
-    j["vertices"] = mesh->vertexCount();
-    j["area_mm2"] = geom::surfaceAreaMm2(*mesh);
-    j["volume_mm3"] = geom::enclosedVolumeMm3(*mesh);
-    j["watertight"] = topology.watertight();
-    j["manifold"] = topology.manifold();
-    j["components"] = topology.components;
-    j["boundary_edges"] = topology.boundaryEdges;
-    j["euler_characteristic"] = topology.eulerCharacteristic;
-    j["centroid_mm"] = topology.watertight() ? json::array({centroid.x, centroid.y, centroid.z}) : json(nullptr);
     j["postprocess"] = postReport;
     j["seconds"] = {{"load", loadSeconds}, {"extract", extractSeconds}, {"write", writeSeconds}};
     if (auto out = args.get("output")) j["output"] = *out;

@@ -53,6 +53,10 @@ inline OptionSpec decimateOption() {
 }
 inline OptionSpec largestOption() { return {"largest", 0, false, "", "keep only the largest connected component (by area)"}; }
 
+/// triangles, vertices, area_mm2, volume_mm3, watertight, manifold, components, boundary_edges,
+/// euler_characteristic, centroid_mm (null unless watertight): the mesh part of iso's and implicit's JSON.
+nlohmann::json meshReportJson(const geom::TriangleMesh& mesh);
+
 struct Verb {
     VerbSpec spec;
     int (*run)(const ParsedArgs& args);

@@ -112,16 +112,7 @@ int runImplicit(const ParsedArgs& args) {
         if (auto ok = geom::writeMesh(*mesh, *out, *format); !ok) return invalid(ok.errorText());
         writeSeconds = secondsSince(writeStart);
     }
-    const geom::MeshTopology topology = geom::analyseTopology(*mesh);
-    json j;
-    j["triangles"] = mesh->triangleCount();
-    j["vertices"] = mesh->vertexCount();
-    j["area_mm2"] = geom::surfaceAreaMm2(*mesh);
-    j["volume_mm3"] = geom::enclosedVolumeMm3(*mesh);
-    j["watertight"] = topology.watertight();
-    j["manifold"] = topology.manifold();
-    j["components"] = topology.components;
-    j["euler_characteristic"] = topology.eulerCharacteristic;
+    json j = meshReportJson(*mesh);
     j["level"] = spec->level;
     j["resolution_mm"] = resolutionMm;
     j["narrow_band"] = options.narrowBand;

@@ -32,6 +32,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "iso/LevelCheck.h"
 #include "iso/CaseTable.h"
 #include "iso/FlyingEdges33.h"
 #include "iso/GridVertex.h"
@@ -504,14 +505,7 @@ Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options, detai
     if (mesh.triangles.empty()) {
         // No cut edge at all: say why when the level misses the data (checked only now, so the
         // common case pays no extra pass over the voxels).
-        const auto range = volume.range();
-        if (std::isnan(range[0])) return R::failure("every voxel is NaN: there is no surface to extract");
-        if (options.level < range[0] || options.level > range[1]) {
-            char buffer[160];
-            std::snprintf(buffer, sizeof buffer, "level %g is outside the data range [%g, %g]: the surface would be empty",
-                          options.level, range[0], range[1]);
-            return R::failure(buffer);
-        }
+        if (auto reason = detail::emptySurfaceReason(volume, options.level)) return R::failure(*reason);
     }
     if (options.statistics) *options.statistics = {ambiguous.load(), tests.load(), tunnels.load(), interior.load()};
     return mesh;

@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "iso/CaseTable.h"
+#include "iso/LevelCheck.h"
 #include "iso/GridVertex.h"
 
 namespace isolab::volume {
@@ -162,14 +163,7 @@ Result<TriangleMesh> marchingCubes(const Volume& volume, const IsoOptions& optio
     const auto& dims = volume.dims();
     if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
         return R::failure("the volume needs at least 2 samples along each axis for an isosurface");
-    const auto range = volume.range();
-    if (std::isnan(range[0])) return R::failure("every voxel is NaN: there is no surface to extract");
-    if (options.level < range[0] || options.level > range[1]) {
-        char buffer[160];
-        std::snprintf(buffer, sizeof buffer, "level %g is outside the data range [%g, %g]: the surface would be empty",
-                      options.level, range[0], range[1]);
-        return R::failure(buffer);
-    }
+    if (auto reason = detail::emptySurfaceReason(volume, options.level)) return R::failure(*reason);
     for (int64_t k = 0; k < dims[2]; ++k)
         if (std::abs(volume.geometry.jacobian(k, dims[2]).determinant()) < 1e-12)
             return R::failure("the voxel geometry is degenerate at slice " + std::to_string(k));
