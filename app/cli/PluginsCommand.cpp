@@ -172,7 +172,7 @@ const VerbRegistration pluginsVerb{
       {}, {},
       "JSON keys: api_version, search_path, builtin {node_types, importers, exporters},\n"
       "plugins [{name, version, api_version, path, description, verbs, algorithms [{id, verb, parameters}], node_types,\n"
-      "importers, exporters}], failed [{path, name, reason}].\n"
+      "importers, exporters, renderers}], failed [{path, name, reason}].\n"
       "Plugins are searched in $ISOLAB_PLUGIN_PATH (colon-separated), ~/.local/share/isolab/plugins and\n"
       "<install prefix>/lib/isolab/plugins."},
      &runPlugins}};

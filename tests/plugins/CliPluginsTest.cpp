@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "isolab/plugin/Version.h"
 #include "PluginTestSupport.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
@@ -16,14 +17,14 @@ TEST_CASE("isolab-cli plugins: lists the example plugin and the skipped ones wit
     const auto r = test::runCli({"plugins"}, ISOLAB_FIXTURE_PLUGIN_DIR);
     REQUIRE(r.status == 0);
     const json j = json::parse(r.out);
-    CHECK(j["api_version"] == "1.0");
+    CHECK(j["api_version"] == isolab::plugin::apiVersionText(isolab::plugin::kApiVersionMajor, isolab::plugin::kApiVersionMinor));
     std::map<std::string, json> plugins;
     for (const auto& p : j["plugins"]) plugins[p["name"].get<std::string>()] = p;
     REQUIRE(plugins.count("example"));
     REQUIRE(plugins.count("fixture-good"));
     const json& example = plugins["example"];
     CHECK(example["version"] == "1.0.0");
-    CHECK(example["api_version"] == "1.0");
+    CHECK(example["api_version"] == isolab::plugin::apiVersionText(isolab::plugin::kApiVersionMajor, isolab::plugin::kApiVersionMinor));
     CHECK(example["verbs"] == json::array({"scale-mesh"}));
     REQUIRE(example["algorithms"].size() == 1);
     CHECK(example["algorithms"][0]["id"] == "example.scale-mesh");

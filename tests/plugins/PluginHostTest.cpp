@@ -8,6 +8,7 @@
 #include <fstream>
 #include <random>
 
+#include "isolab/plugin/Version.h"
 #include "PluginTestSupport.h"
 #include "isolab/plugin/Json.h"
 #include "isolab/plugin/Plugin.h"
@@ -88,7 +89,7 @@ TEST_CASE("PluginHost: broken plugins are skipped with the reason and the others
 
     CHECK(host.failed().size() == 4);
     const std::string report = pluginReport(host);
-    CHECK_THAT(report, Catch::Contains("example 1.0.0 (API 1.0)") && Catch::Contains("fixture_wrong_api.so: built for plugin API 2.0"));
+    CHECK_THAT(report, Catch::Contains("example 1.0.0 (API " + isolab::plugin::apiVersionText(isolab::plugin::kApiVersionMajor, isolab::plugin::kApiVersionMinor) + ")") && Catch::Contains("fixture_wrong_api.so: built for plugin API 2.0"));
 }
 
 TEST_CASE("PluginHost: a file that is not a shared library is reported by dlopen's reason", "[plugins][host]") {

@@ -99,7 +99,7 @@ Result<ParameterValues> parameterValuesFromJson(const json& j, const std::vector
 namespace {
 json contributionJson(const Contribution& c) {
     return {{"algorithms", c.algorithms}, {"verbs", c.verbs}, {"node_types", c.nodeTypes},
-            {"importers", c.importers},   {"exporters", c.exporters}};
+            {"importers", c.importers},   {"exporters", c.exporters}, {"renderers", c.renderers}};
 }
 }  // namespace
 

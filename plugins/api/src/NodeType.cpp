@@ -75,7 +75,7 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                      NodePayload::None, false});
     types.push_back({"camera", "Camera", "A pinhole camera",
                      {vec3("position", Vec3{0, 0, 500}).withUnits("mm"), vec3("target", Vec3{0, 0, 0}).withUnits("mm"),
-                      vec3("up", Vec3{0, 1, 0}), real("fov", 30.0).withRange(0, 180, true, true).withUnits("deg"),
+                      vec3("up", Vec3{0, 1, 0}), real("fov", 30.0).withRange(0, 180, true, true).withUnits("deg").withHelp("vertical field of view"),
                       real("near", 1.0).withMinimum(0, true).withUnits("mm"), real("far", 10000.0).withMinimum(0, true).withUnits("mm")},
                      NodePayload::None, false});
     types.push_back({"material", "Material", "Surface reflectance (Phong terms and radiosity emission)",

@@ -207,6 +207,7 @@ std::string pluginReport(const PluginHost& host) {
         list("node types", p.contribution.nodeTypes);
         list("importers", p.contribution.importers);
         list("exporters", p.contribution.exporters);
+        list("renderers", p.contribution.renderers);
     }
     if (!host.failed().empty()) {
         s << "\nSkipped (" << host.failed().size() << "):\n";

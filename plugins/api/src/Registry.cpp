@@ -88,6 +88,10 @@ Status Registry::add(Registrar&& r) {
     for (const auto& e : r.m_meshExporters) checkIo("mesh exporter", e.id, e.extensions, static_cast<bool>(e.write));
     for (const auto& i : r.m_sceneImporters) checkIo("scene importer", i.id, i.extensions, static_cast<bool>(i.read));
     for (const auto& e : r.m_sceneExporters) checkIo("scene exporter", e.id, e.extensions, static_cast<bool>(e.write));
+    for (const auto& s : r.m_sceneRenderers) {
+        claimId("scene renderer", s.id);
+        if (!s.render) problem("scene renderer '" + s.id + "' has no function");
+    }
     if (!problems.empty()) return Status::failure(std::move(problems));
 
     for (auto& a : r.m_algorithms) {
@@ -113,6 +117,10 @@ Status Registry::add(Registrar&& r) {
     for (auto& e : r.m_sceneExporters) {
         m_owners.push_back({"scene exporter", e.id, plugin});
         m_sceneExporters.push_back(std::move(e));
+    }
+    for (auto& s : r.m_sceneRenderers) {
+        m_owners.push_back({"scene renderer", s.id, plugin});
+        m_sceneRenderers.push_back(std::move(s));
     }
     return Ok{};
 }
@@ -165,6 +173,8 @@ Contribution Registry::contributionOf(const std::string& plugin) const {
         if (mine("mesh exporter", e.id)) c.exporters.push_back(e.id);
     for (const auto& e : m_sceneExporters)
         if (mine("scene exporter", e.id)) c.exporters.push_back(e.id);
+    for (const auto& s : m_sceneRenderers)
+        if (mine("scene renderer", s.id)) c.renderers.push_back(s.id);
     return c;
 }
 
@@ -172,6 +182,12 @@ const MeshImporter* Registry::meshImporterFor(const std::filesystem::path& path)
 const MeshExporter* Registry::meshExporterFor(const std::filesystem::path& path) const { return firstMatching(m_meshExporters, path); }
 const SceneImporter* Registry::sceneImporterFor(const std::filesystem::path& path) const { return firstMatching(m_sceneImporters, path); }
 const SceneExporter* Registry::sceneExporterFor(const std::filesystem::path& path) const { return firstMatching(m_sceneExporters, path); }
+
+const SceneRenderer* Registry::sceneRenderer(const std::string& id) const {
+    for (const auto& s : m_sceneRenderers)
+        if (s.id == id) return &s;
+    return nullptr;
+}
 
 Result<geom::TriangleMesh> Registry::readMesh(const std::filesystem::path& path, Context& context) const {
     const MeshImporter* importer = meshImporterFor(path);
@@ -192,6 +208,7 @@ void Registry::clear() {
     m_meshExporters.clear();
     m_sceneImporters.clear();
     m_sceneExporters.clear();
+    m_sceneRenderers.clear();
     m_owners.clear();
 }
 

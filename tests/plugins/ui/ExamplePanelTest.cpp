@@ -12,6 +12,7 @@
 
 #include <memory>
 
+#include "isolab/plugin/Version.h"
 #include "PluginTestSupport.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
@@ -107,7 +108,7 @@ TEST_CASE("PluginsDialog: lists the loaded and the skipped plugins", "[plugins][
     auto* text = dialog.findChild<QPlainTextEdit*>("pluginReport");
     REQUIRE(text);
     const std::string report = text->toPlainText().toStdString();
-    CHECK_THAT(report, Catch::Contains("example 1.0.0 (API 1.0)") && Catch::Contains("verbs: scale-mesh"));
+    CHECK_THAT(report, Catch::Contains("example 1.0.0 (API " + isolab::plugin::apiVersionText(isolab::plugin::kApiVersionMajor, isolab::plugin::kApiVersionMinor) + ")") && Catch::Contains("verbs: scale-mesh"));
     CHECK_THAT(report, Catch::Contains("fixture_wrong_api.so: built for plugin API 2.0"));
     CHECK_THAT(report, Catch::Contains("Scale mesh (example) (example.scale-mesh)"));
 }

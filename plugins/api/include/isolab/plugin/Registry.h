@@ -13,6 +13,7 @@
 #include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/IO.h"
 #include "isolab/plugin/NodeType.h"
+#include "isolab/plugin/SceneRenderer.h"
 
 namespace isolab::plugin {
 
@@ -28,6 +29,7 @@ public:
     void addMeshExporter(MeshExporter exporter) { m_meshExporters.push_back(std::move(exporter)); }
     void addSceneImporter(SceneImporter importer) { m_sceneImporters.push_back(std::move(importer)); }
     void addSceneExporter(SceneExporter exporter) { m_sceneExporters.push_back(std::move(exporter)); }
+    void addSceneRenderer(SceneRenderer renderer) { m_sceneRenderers.push_back(std::move(renderer)); }
 
 private:
     friend class Registry;
@@ -38,11 +40,12 @@ private:
     std::vector<MeshExporter> m_meshExporters;
     std::vector<SceneImporter> m_sceneImporters;
     std::vector<SceneExporter> m_sceneExporters;
+    std::vector<SceneRenderer> m_sceneRenderers;
 };
 
 /// What a plugin contributed, by id (for the plugin report).
 struct Contribution {
-    std::vector<std::string> algorithms, verbs, nodeTypes, importers, exporters;
+    std::vector<std::string> algorithms, verbs, nodeTypes, importers, exporters, renderers;
 };
 
 class Registry {
@@ -65,7 +68,7 @@ public:
     /// The plugin that registered an algorithm, node type, importer or exporter id ("" if none).
     std::string ownerOf(const std::string& id) const;
     /// The same for one kind: "algorithm", "node type", "mesh importer", "mesh exporter",
-    /// "scene importer", "scene exporter".
+    /// "scene importer", "scene exporter", "scene renderer".
     std::string ownerOf(const std::string& kind, const std::string& id) const;
     Contribution contributionOf(const std::string& plugin) const;
 
@@ -80,6 +83,9 @@ public:
     const std::vector<MeshExporter>& meshExporters() const { return m_meshExporters; }
     const std::vector<SceneImporter>& sceneImporters() const { return m_sceneImporters; }
     const std::vector<SceneExporter>& sceneExporters() const { return m_sceneExporters; }
+    /// Renderers in registration order (the first is the default), or by id (nullptr if none).
+    const std::vector<SceneRenderer>& sceneRenderers() const { return m_sceneRenderers; }
+    const SceneRenderer* sceneRenderer(const std::string& id) const;
 
     /// Reads a mesh with the importer for its extension (fails naming the file when there is none).
     Result<geom::TriangleMesh> readMesh(const std::filesystem::path& path, Context& context) const;
@@ -99,6 +105,7 @@ private:
     std::vector<MeshExporter> m_meshExporters;
     std::vector<SceneImporter> m_sceneImporters;
     std::vector<SceneExporter> m_sceneExporters;
+    std::vector<SceneRenderer> m_sceneRenderers;
     std::vector<Owned> m_owners;
     std::vector<std::string> m_reservedVerbs;
 };
