@@ -213,6 +213,7 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
     std::atomic<std::uint64_t> totalRays{0};
     std::mutex doneMutex;
     std::condition_variable doneSignal;  // wakes the progress loop at once when the last tile ends
+    std::mutex tileMutex;                // serialises options.onTile
 
     auto worker = [&] {
         std::uint64_t rays = 0;
@@ -235,6 +236,10 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
                     }
                     image.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(options.width) + static_cast<std::size_t>(x)] = sum;
                 }
+            if (options.onTile) {
+                const std::lock_guard lock(tileMutex);
+                options.onTile(image, x0, y0, std::min(x0 + kTile, options.width), std::min(y0 + kTile, options.height));
+            }
             if (doneTiles.fetch_add(1) + 1 == tiles) {
                 const std::lock_guard lock(doneMutex);
                 doneSignal.notify_all();

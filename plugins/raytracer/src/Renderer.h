@@ -92,25 +92,28 @@ private:
     std::vector<std::uint32_t> m_bounded;  ///< BVH primitive index -> object
 };
 
+/// A linear-RGB image, row 0 at the top.
+struct Image {
+    int width = 0, height = 0;
+    std::vector<Rgb> pixels;
+    const Rgb& at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)]; }
+};
+
 struct RenderOptions {
     int width = 320, height = 240;
     int samplesPerAxis = 1;  ///< N: N×N stratified samples per pixel
     int threads = 0;         ///< 0: std::thread::hardware_concurrency()
     /// Called from the calling thread with the finished fraction; false cancels.
     std::function<bool(double)> progress;
+    /// Called once per finished tile: pixels [x0, x1) × [y0, y1) of @p image are final. From a
+    /// worker thread, never two calls at once; must return quickly (copy the pixels out).
+    std::function<void(const Image& image, int x0, int y0, int x1, int y1)> onTile;
 };
 
 struct RenderStats {
     double seconds = 0;
     std::uint64_t rays = 0;  ///< primary, shadow, reflected and refracted
     bool cancelled = false;
-};
-
-/// A linear-RGB image, row 0 at the top.
-struct Image {
-    int width = 0, height = 0;
-    std::vector<Rgb> pixels;
-    const Rgb& at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)]; }
 };
 
 /// The camera ray through image position (px, py) in pixels (0, 0 the top-left corner).
