@@ -471,6 +471,7 @@ bool MainWindow::loading() const { return m_loadJob.isRunning(); }
 
 void MainWindow::cancelSurfaceJobs() {
     for (auto& [id, job] : m_surfaceJobs) job->cancel();
+    m_requestedSurfaces.clear();  // cancelled requests change nothing
     updateProgress();
 }
 
@@ -753,6 +754,7 @@ void MainWindow::requestSurfaceLevel(int id, double level) {
     const auto* layer = m_document.findSurface(id);
     if (!layer || !m_document.hasVolume()) return;
     SurfaceLayer request = *layer;
+    if (auto it = m_requestedSurfaces.find(id); it != m_requestedSurfaces.end()) request.post = it->second.second;
     request.level = level;
     startSurfaceJob(request, false, true);
 }
@@ -761,6 +763,7 @@ void MainWindow::requestSurfacePostProcessing(int id, const SurfacePostProcessin
     const auto* layer = m_document.findSurface(id);
     if (!layer || !m_document.hasVolume()) return;
     SurfaceLayer request = *layer;
+    if (auto it = m_requestedSurfaces.find(id); it != m_requestedSurfaces.end()) request.level = it->second.first;
     request.post = post;
     startSurfaceJob(request, false, true, -1, true);
 }
@@ -795,9 +798,14 @@ void MainWindow::startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, 
     }
     const volume::Volume volume = m_document.volume();  // shares the voxels
     const double level = layer.level;
+    if (!isNew) m_requestedSurfaces[layer.id] = {layer.level, layer.post};
     job->start(tr("Isosurface at %1").arg(level), [this, volume, layer, isNew, undoable, order, postOnly](JobContext& context) -> BackgroundJob::Finish {
         auto result = std::make_shared<Result<Surface>>(extractSurface(volume, layer.level, layer.post, &context));
         return [this, result, layer, isNew, undoable, order, postOnly] {
+            // This was the newest request for the layer: from now on requests start from the document.
+            if (auto it = m_requestedSurfaces.find(layer.id);
+                it != m_requestedSurfaces.end() && it->second.first == layer.level && it->second.second == layer.post)
+                m_requestedSurfaces.erase(it);
             if (!*result) {
                 // Nothing changes: the document keeps the previous surface.
                 const QString text = tr("Isosurface at %1: %2").arg(layer.level).arg(QString::fromStdString(result->errorText()));

@@ -198,6 +198,9 @@ private:
     // Declared last: destroyed (threads joined) before the document and views they report to.
     BackgroundJob m_loadJob;
     std::map<int, std::unique_ptr<BackgroundJob>> m_surfaceJobs;
+    /// Per layer, the level and post-processing of its newest extraction request while it runs: a
+    /// level request made during a smoothing job keeps that smoothing, and the other way round.
+    std::map<int, std::pair<double, SurfacePostProcessing>> m_requestedSurfaces;
 };
 
 }  // namespace isolab::app

@@ -323,6 +323,38 @@ TEST_CASE("MainWindow: the level slider updates live, the newest request wins, o
     CHECK(w.window.document().findSurface(id)->level == level0);
 }
 
+TEST_CASE("MainWindow: a level change during a smoothing job keeps the smoothing and vice versa", "[.gui]") {
+    test::TempDir dir;
+    Window w(writeSphere(dir));
+    const int id = w.window.document().surfaces().front().id;
+    const double level0 = w.window.document().surfaces().front().level;
+    app::SurfacePostProcessing smooth;
+    smooth.smoothIterations = 5;
+    // Both requests before either job can finish (the finishes run on this thread's event loop).
+    w.window.requestSurfacePostProcessing(id, smooth);
+    w.window.requestSurfaceLevel(id, level0 + 100);
+    REQUIRE(test::waitUntil([&] { return !w.window.surfaceJobsRunning(); }));
+    QTest::qWait(50);
+    const auto* layer = w.window.document().findSurface(id);
+    REQUIRE(layer);
+    CHECK(layer->level == Approx(level0 + 100));
+    CHECK(layer->post == smooth);
+    // The same triangles as one extraction with both settings (the CLI's code path).
+    const auto both = app::extractSurface(w.window.document().volume(), level0 + 100, smooth);
+    REQUIRE(both);
+    CHECK(layer->mesh->triangleCount() == both->mesh.triangleCount());
+    CHECK(layer->mesh->positions == both->mesh.positions);
+
+    app::SurfacePostProcessing none;
+    w.window.requestSurfaceLevel(id, level0);
+    w.window.requestSurfacePostProcessing(id, none);
+    REQUIRE(test::waitUntil([&] { return !w.window.surfaceJobsRunning(); }));
+    QTest::qWait(50);
+    layer = w.window.document().findSurface(id);
+    CHECK(layer->level == Approx(level0));
+    CHECK(layer->post == none);
+}
+
 TEST_CASE("MainWindow: distance and angle measurements are exact in mm under anisotropic spacing", "[.gui]") {
     test::TempDir dir;
     Window w(writeSphere(dir));
