@@ -8,7 +8,9 @@
 #include <vtkPoints.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
+#include <utility>
 
 namespace isolab::app {
 
@@ -26,6 +28,30 @@ vtkSmartPointer<vtkFloatArray> floatTriples(const std::vector<std::array<float, 
 }  // namespace
 
 vtkSmartPointer<vtkPolyData> polyDataFromMesh(const geom::TriangleMesh& mesh) {
+    if (mesh.hasNormals() && mesh.hasCornerNormals()) {
+        // Creases (cap rims, box edges): VTK shades with point normals, so each corner whose normal
+        // differs from its vertex's gets a copy of the vertex with that normal (appended; the first
+        // #V points stay the mesh's vertices).
+        geom::TriangleMesh split = mesh;
+        split.cornerNormals.clear();
+        std::vector<std::vector<std::pair<std::array<float, 3>, std::uint32_t>>> copies(mesh.positions.size());
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+            for (std::size_t c = 0; c < 3; ++c) {
+                const std::uint32_t v = mesh.triangles[t][c];
+                const auto& n = mesh.cornerNormals[t][c];
+                if (n == mesh.normals[v]) continue;
+                auto& list = copies[v];
+                auto it = std::find_if(list.begin(), list.end(), [&](const auto& e) { return e.first == n; });
+                if (it == list.end()) {
+                    list.emplace_back(n, static_cast<std::uint32_t>(split.positions.size()));
+                    split.positions.push_back(mesh.positions[v]);
+                    split.normals.push_back(n);
+                    it = list.end() - 1;
+                }
+                split.triangles[t][c] = it->second;
+            }
+        return polyDataFromMesh(split);
+    }
     auto polyData = vtkSmartPointer<vtkPolyData>::New();
 
     auto points = vtkSmartPointer<vtkPoints>::New();

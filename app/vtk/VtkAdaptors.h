@@ -16,6 +16,8 @@
 namespace isolab::app {
 
 /// Triangles with float points (LPS mm, as in the mesh) and, when the mesh has them, point normals.
+/// Corner normals (creases) become extra points after the mesh's own: a copy of a crease vertex per
+/// distinct corner normal, so VTK shades the crease sharp.
 vtkSmartPointer<vtkPolyData> polyDataFromMesh(const geom::TriangleMesh& mesh);
 
 /// A slice as a 2-D image in screen millimetres: x to the right, y up, z = 0; spacing pixelSizeMm,

@@ -5,8 +5,10 @@
 #include <cctype>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -153,16 +155,40 @@ void writeObj(const TriangleMesh& mesh, ChunkWriter& out) {
     for (const auto& v : mesh.positions) line("v", v);
     if (normals)
         for (const auto& n : mesh.normals) line("vn", n);
-    for (const auto& t : mesh.triangles) {
+    // Corner normals that differ from their vertex's (creases) follow as extra vn lines.
+    const bool corners = normals && mesh.hasCornerNormals();
+    std::uint64_t extra = mesh.normals.size();
+    std::vector<std::array<std::uint64_t, 3>> cornerIndex;
+    if (corners) {
+        cornerIndex.resize(mesh.triangles.size());
+        std::map<std::array<float, 3>, std::uint64_t> written;  // each distinct extra normal once
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+            for (std::size_t c = 0; c < 3; ++c) {
+                const auto& n = mesh.cornerNormals[t][c];
+                const std::uint32_t v = mesh.triangles[t][c];
+                if (n == mesh.normals[v]) {
+                    cornerIndex[t][c] = std::uint64_t{v} + 1;
+                    continue;
+                }
+                const auto [it, added] = written.try_emplace(n, extra + 1);
+                if (added) {
+                    line("vn", n);
+                    ++extra;
+                }
+                cornerIndex[t][c] = it->second;
+            }
+    }
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         char* p = out.reserve(128);
         *p++ = 'f';
-        for (std::uint32_t v : t) {
+        for (std::size_t c = 0; c < 3; ++c) {
+            const std::uint32_t v = mesh.triangles[t][c];
             *p++ = ' ';
             p = appendIndex(p, std::uint64_t{v} + 1);
             if (normals) {
                 *p++ = '/';
                 *p++ = '/';
-                p = appendIndex(p, std::uint64_t{v} + 1);
+                p = appendIndex(p, corners ? cornerIndex[t][c] : std::uint64_t{v} + 1);
             }
         }
         *p++ = '\n';
@@ -793,7 +819,27 @@ Result<TriangleMesh> readObj(const std::vector<char>& data, const std::string& w
                 for (std::size_t v = 0; v < vertexCount; ++v)
                     if (normalOf[v] >= 0) mesh.normals[v] = normalList[static_cast<std::size_t>(normalOf[v])];
             } else {
-                result.addWarning("OBJ normals differ per face corner; vertex normals dropped", where);
+                // Creases: the corners keep their own normals; a vertex gets the normalised sum
+                // of its distinct corner normals (as libgeom's primitives do).
+                mesh.cornerNormals.resize(mesh.triangles.size());
+                std::vector<std::array<double, 3>> sum(vertexCount, {0, 0, 0});
+                std::vector<std::vector<std::array<float, 3>>> seen(vertexCount);
+                for (std::size_t c = 0; c < cornerNormals.size(); ++c) {
+                    const auto& n = normalList[static_cast<std::size_t>(cornerNormals[c])];
+                    mesh.cornerNormals[c / 3][c % 3] = n;
+                    const std::uint32_t v = mesh.triangles[c / 3][c % 3];
+                    auto& list = seen[v];
+                    if (std::find(list.begin(), list.end(), n) != list.end()) continue;
+                    list.push_back(n);
+                    for (std::size_t k = 0; k < 3; ++k) sum[v][k] += n[k];
+                }
+                mesh.normals.assign(vertexCount, {0, 0, 0});
+                for (std::size_t v = 0; v < vertexCount; ++v) {
+                    const double len = std::sqrt(sum[v][0] * sum[v][0] + sum[v][1] * sum[v][1] + sum[v][2] * sum[v][2]);
+                    if (len > 0)
+                        mesh.normals[v] = {static_cast<float>(sum[v][0] / len), static_cast<float>(sum[v][1] / len),
+                                           static_cast<float>(sum[v][2] / len)};
+                }
             }
         }
     }

@@ -5,6 +5,7 @@
 namespace isolab::geom {
 
 void computeVertexNormals(TriangleMesh& mesh) {
+    mesh.cornerNormals.clear();  // normals from the geometry alone: smooth everywhere
     std::vector<Vector3> sum(mesh.positions.size());
     const auto point = [&](std::uint32_t i) {
         const auto& p = mesh.positions[i];

@@ -99,6 +99,7 @@ Result<TriangleMesh> smoothTaubin(const TriangleMesh& mesh, const TaubinOptions&
         laplacianStep(x, scratch, adj, mu);
     }
     TriangleMesh out = mesh;
+    out.cornerNormals.clear();  // the surface moved: the vertex normals are recomputed below
     for (std::size_t v = 0; v < x.size(); ++v) out.positions[v] = {float(x[v].x), float(x[v].y), float(x[v].z)};
     if (mesh.hasNormals()) computeVertexNormals(out);
     return out;
@@ -188,8 +189,13 @@ TriangleMesh largestComponent(const TriangleMesh& mesh) {
         out.positions.push_back(mesh.positions[v]);
         if (mesh.hasNormals()) out.normals.push_back(mesh.normals[v]);
     }
-    for (const auto& t : mesh.triangles)
-        if (valid(t) && find(t[0]) == best) out.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
+    const bool corners = mesh.hasCornerNormals();
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+        const auto& t = mesh.triangles[i];
+        if (!valid(t) || find(t[0]) != best) continue;
+        out.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
+        if (corners) out.cornerNormals.push_back(mesh.cornerNormals[i]);
+    }
     return out;
 }
 

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <string>
 
 #include "isolab/geom/Mesh.h"
@@ -47,8 +48,21 @@ Mesh toOpenMesh(const TriangleMesh& input, MeshConversionReport* report) {
         if (!f.is_valid()) {
             ++r.rejectedTriangles;
             note(i);
+            continue;
+        }
+        for (const auto h : f.halfedges()) {
+            if (!input.hasCornerNormals()) {
+                mesh.set_normal(h, Mesh::Normal(0, 0, 0));  // OpenMesh leaves them uninitialised
+                continue;
+            }
+            const auto to = static_cast<std::uint32_t>(h.to().idx());
+            const int c = to == t[0] ? 0 : to == t[1] ? 1 : 2;
+            const auto& n = input.cornerNormals[i][static_cast<std::size_t>(c)];
+            mesh.set_normal(h, Mesh::Normal(n[0], n[1], n[2]));
         }
     }
+    for (const auto h : mesh.halfedges())
+        if (h.is_boundary()) mesh.set_normal(h, Mesh::Normal(0, 0, 0));
 
     mesh.update_face_normals();
     if (input.hasNormals()) {
@@ -107,16 +121,33 @@ TriangleMesh fromOpenMesh(const Mesh& mesh, bool withNormals) {
 
     out.triangles.reserve(mesh.n_faces());
     std::vector<std::uint32_t> corners;
+    // Half-edge normals (zero: "the vertex normal") become corner normals where one differs.
+    std::vector<std::array<float, 3>> cornerNormal;
+    std::vector<std::array<std::array<float, 3>, 3>> cornerNormals;
+    bool creased = false;
     for (const auto f : mesh.faces()) {
         if (faceDeleted(f)) continue;
         corners.clear();
-        for (const auto v : f.vertices()) {
+        cornerNormal.clear();
+        for (const auto h : f.halfedges()) {
+            const auto v = h.to();
             const auto i = static_cast<std::uint32_t>(v.idx());
             corners.push_back(skipDeleted ? newIndex[i] : i);
+            if (!withNormals) continue;
+            // Only unit half-edge normals count (zero means "the vertex normal"; half-edges that
+            // editing operations add without one are not trusted).
+            auto n = mesh.normal(h);
+            const auto& vn = mesh.normal(v);
+            if (!(std::abs(n.sqrnorm() - 1) < 1e-6)) n = vn;
+            else if ((n - vn).sqrnorm() > 1e-12) creased = true;
+            cornerNormal.push_back({static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])});
         }
-        for (std::size_t k = 2; k < corners.size(); ++k)
+        for (std::size_t k = 2; k < corners.size(); ++k) {
             out.triangles.push_back({corners[0], corners[k - 1], corners[k]});
+            if (withNormals) cornerNormals.push_back({cornerNormal[0], cornerNormal[k - 1], cornerNormal[k]});
+        }
     }
+    if (creased) out.cornerNormals = std::move(cornerNormals);
     return out;
 }
 

@@ -15,6 +15,7 @@
 #include "core/PatientInfo.h"
 #include "core/SliceNavigation.h"
 #include "vtk/VtkAdaptors.h"
+#include "isolab/geom/Primitives.h"
 #include "isolab/volume/SliceReslicer.h"
 
 using namespace isolab;
@@ -142,6 +143,40 @@ TEST_CASE("polyDataFromMesh: positions, normals and triangles are copied", "[app
 
     mesh.normals.clear();
     CHECK(polyDataFromMesh(mesh)->GetPointData()->GetNormals() == nullptr);
+}
+
+TEST_CASE("polyDataFromMesh: a box's crease vertices are split so every corner has its face's normal", "[app][vtk]") {
+    const geom::TriangleMesh box = geom::box({.halfX = 1, .halfY = 2, .halfZ = 3, .subdivisions = 1});
+    REQUIRE(box.hasCornerNormals());
+    const auto polyData = polyDataFromMesh(box);
+    // The mesh's 8 vertices (first, as they are) and a copy of each per face it is on: 8 + 24.
+    CHECK(polyData->GetNumberOfPoints() == 8 + 24);
+    REQUIRE(polyData->GetNumberOfPolys() == static_cast<vtkIdType>(box.triangleCount()));
+    auto* normals = polyData->GetPointData()->GetNormals();
+    REQUIRE(normals);
+    auto* polys = polyData->GetPolys();
+    polys->InitTraversal();
+    vtkIdType n = 0;
+    const vtkIdType* ids = nullptr;
+    for (std::size_t t = 0; polys->GetNextCell(n, ids); ++t) {
+        REQUIRE(n == 3);
+        double a[3], b[3], c[3];
+        polyData->GetPoint(ids[0], a);
+        polyData->GetPoint(ids[1], b);
+        polyData->GetPoint(ids[2], c);
+        const Vec3d face = normalized(cross(Vec3d{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, Vec3d{c[0] - a[0], c[1] - a[1], c[2] - a[2]}));
+        for (int k = 0; k < 3; ++k) {
+            const double* nk = normals->GetTuple3(ids[k]);
+            CHECK(dot(Vec3d{nk[0], nk[1], nk[2]}, face) == Approx(1).epsilon(1e-6));
+            // Same positions as the mesh's corner.
+            double p[3];
+            polyData->GetPoint(ids[k], p);
+            const auto& q = box.positions[box.triangles[t][static_cast<std::size_t>(k)]];
+            CHECK(p[0] == q[0]);
+            CHECK(p[1] == q[1]);
+            CHECK(p[2] == q[2]);
+        }
+    }
 }
 
 TEST_CASE("imageDataFromSlice: the top screen row becomes the highest y", "[app][vtk]") {

@@ -8,6 +8,7 @@
 #include "TestMeshes.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
+#include "isolab/geom/Primitives.h"
 
 using namespace isolab::geom;
 using namespace isolab::geom::test;
@@ -325,4 +326,29 @@ TEST_CASE("readMesh: randomly corrupted files never crash and fail or read in ra
             CHECK(inRange);
         }
     }
+}
+
+TEST_CASE("writeMesh/readMesh: OBJ keeps the corner normals of a creased mesh exactly", "[libgeom][io]") {
+    TempFolder folder;
+    const TriangleMesh mesh = isolab::geom::cylinder({.radius = 2.5, .height = 4, .segments = 20});
+    REQUIRE(mesh.hasCornerNormals());
+    const fs::path path = folder / "cylinder.obj";
+    REQUIRE(writeMesh(mesh, path));
+    const auto read = readMesh(path);
+    REQUIRE(read);
+    CHECK(read.diagnostics().empty());
+    CHECK(read->positions == mesh.positions);
+    CHECK(read->triangles == mesh.triangles);
+    CHECK(read->cornerNormals == mesh.cornerNormals);
+    // The vertex normals are the normalised sums of the distinct corner normals: what the
+    // tessellation stored.
+    REQUIRE(read->normals.size() == mesh.normals.size());
+    for (std::size_t v = 0; v < mesh.normals.size(); ++v)
+        for (int k = 0; k < 3; ++k) CHECK(read->normals[v][static_cast<std::size_t>(k)] == Approx(mesh.normals[v][static_cast<std::size_t>(k)]).margin(1e-6));
+    // PLY has no corner normals: vertex normals only, still the same surface.
+    REQUIRE(writeMesh(mesh, folder / "cylinder.ply"));
+    const auto ply = readMesh(folder / "cylinder.ply");
+    REQUIRE(ply);
+    CHECK_FALSE(ply->hasCornerNormals());
+    CHECK(ply->normals == mesh.normals);
 }

@@ -3,6 +3,8 @@
 #include "TestMeshes.h"
 #include "isolab/geom/Mesh.h"
 #include "isolab/geom/MeshMetrics.h"
+#include "isolab/geom/MeshTransform.h"
+#include "isolab/geom/Primitives.h"
 
 using namespace isolab::geom;
 using namespace isolab::geom::test;
@@ -110,4 +112,37 @@ TEST_CASE("materialProperty: added on demand, zero for every face", "[libgeom][o
     for (const auto f : mesh.faces()) CHECK(mesh.property(handle, f) == 0);
     mesh.property(handle, Mesh::FaceHandle(2)) = 5;
     CHECK(mesh.property(ensureMaterialProperty(mesh), Mesh::FaceHandle(2)) == 5);
+}
+
+TEST_CASE("OpenMesh core: corner normals travel as half-edge normals and back", "[libgeom][openmesh]") {
+    const TriangleMesh box = isolab::geom::box({.halfX = 1, .halfY = 2, .halfZ = 3, .subdivisions = 1});
+    REQUIRE(box.hasCornerNormals());
+    const auto mesh = convertToOpenMesh(box);
+    REQUIRE(mesh);
+    REQUIRE(mesh->has_halfedge_normals());
+    // Each face's half-edges carry that face's normal at the vertex they point to.
+    for (const auto f : mesh->faces())
+        for (const auto h : f.halfedges()) CHECK((mesh->normal(h) - mesh->normal(f)).norm() < 1e-6);
+    const TriangleMesh back = fromOpenMesh(*mesh);
+    CHECK(back.triangles == box.triangles);
+    CHECK(back.cornerNormals == box.cornerNormals);
+    CHECK(back.normals == box.normals);
+    // Without corner normals nothing is invented.
+    const TriangleMesh smooth = fromOpenMesh(*convertToOpenMesh(isolab::geom::uvSphere({.radius = 1})));
+    CHECK_FALSE(smooth.hasCornerNormals());
+}
+
+TEST_CASE("transformMesh: corner normals by the inverse transpose, reflections keep them with their corners", "[libgeom][openmesh]") {
+    TriangleMesh box = isolab::geom::box({.halfX = 1, .halfY = 1, .halfZ = 1, .subdivisions = 1});
+    transformMesh(box, Transform::scale(-2, 1, 3));  // a reflection: windings flip
+    REQUIRE(box.hasCornerNormals());
+    for (std::size_t t = 0; t < box.triangleCount(); ++t) {
+        const auto& f = box.triangles[t];
+        const auto p = [&](int k) { const auto& q = box.positions[f[static_cast<std::size_t>(k)]]; return Vec3d{q[0], q[1], q[2]}; };
+        const Vec3d fn = normalized(cross(p(1) - p(0), p(2) - p(0)));
+        for (int k = 0; k < 3; ++k) {
+            const auto& n = box.cornerNormals[t][static_cast<std::size_t>(k)];
+            CHECK(dot(Vec3d{n[0], n[1], n[2]}, fn) == Approx(1).epsilon(1e-6));
+        }
+    }
 }

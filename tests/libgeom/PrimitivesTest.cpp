@@ -227,3 +227,71 @@ TEST_CASE("superquadric: exponents towards 0 approach the box, 2 the octahedron 
             CHECK(dot(normalAt(diamond, i), normalized(Vec3d{1, 1, 1})) == Approx(1).epsilon(1e-5));
     }
 }
+
+namespace {
+Vec3d cornerAt(const TriangleMesh& m, std::size_t t, int c) {
+    const auto& n = m.normalAt(t, c);
+    return {n[0], n[1], n[2]};
+}
+Vec3d faceNormal(const TriangleMesh& m, std::size_t t) {
+    const auto& f = m.triangles[t];
+    return normalized(cross(position(m, f[1]) - position(m, f[0]), position(m, f[2]) - position(m, f[0])));
+}
+}  // namespace
+
+TEST_CASE("creased primitives: each triangle's corners carry the exact normal of its own piece", "[libgeom][primitives]") {
+    const double r = 2, h = 3;
+    SECTION("closed cylinder: caps +-z at the rim, the side radial at the same shared vertices") {
+        const TriangleMesh c = cylinder({.radius = r, .height = h, .segments = 24, .stacks = 2});
+        checkClosedPrimitive(c);  // still watertight: the rim vertices stay shared
+        REQUIRE(c.hasCornerNormals());
+        std::size_t capCorners = 0, sideCorners = 0;
+        for (std::size_t t = 0; t < c.triangleCount(); ++t) {
+            const Vec3d fn = faceNormal(c, t);
+            for (int k = 0; k < 3; ++k) {
+                const Vec3d p = position(c, c.triangles[t][static_cast<std::size_t>(k)]);
+                const Vec3d n = cornerAt(c, t, k);
+                CHECK(norm(n) == Approx(1).epsilon(1e-6));
+                if (std::abs(fn.z) > 0.99) {  // a cap triangle
+                    CHECK(n.z == Approx(fn.z > 0 ? 1.0 : -1.0).margin(1e-6));
+                    ++capCorners;
+                } else {  // the side: (x, y, 0) / r, also at the rim
+                    CHECK(dot(n, Vec3d{p.x, p.y, 0} / r) == Approx(1).epsilon(1e-6));
+                    ++sideCorners;
+                }
+            }
+        }
+        CHECK(capCorners == 2 * 24 * 3);
+        CHECK(sideCorners == 2 * 2 * 24 * 3);
+    }
+    SECTION("box: every corner has its face's normal, also at edges and corners") {
+        const TriangleMesh b = box({.halfX = 1, .halfY = 2, .halfZ = 3, .subdivisions = 2});
+        checkClosedPrimitive(b);
+        REQUIRE(b.hasCornerNormals());
+        for (std::size_t t = 0; t < b.triangleCount(); ++t)
+            for (int k = 0; k < 3; ++k) CHECK(dot(cornerAt(b, t, k), faceNormal(b, t)) == Approx(1).epsilon(1e-6));
+    }
+    SECTION("pointed cone: the apex corner of each side triangle has the side normal of its azimuth") {
+        const int n = 32;
+        const TriangleMesh c = cone({.bottomRadius = r, .topRadius = 0, .height = h, .segments = n});
+        checkClosedPrimitive(c);
+        REQUIRE(c.hasCornerNormals());
+        for (std::size_t t = 0; t < c.triangleCount(); ++t)
+            for (int k = 0; k < 3; ++k) {
+                const Vec3d p = position(c, c.triangles[t][static_cast<std::size_t>(k)]);
+                if (std::abs(p.z - h) > 1e-6) continue;  // the apex
+                const Vec3d a = position(c, c.triangles[t][static_cast<std::size_t>((k + 1) % 3)]);
+                const Vec3d b = position(c, c.triangles[t][static_cast<std::size_t>((k + 2) % 3)]);
+                const double azimuth = std::atan2(a.y + b.y, a.x + b.x);
+                const Vec3d exact = normalized(Vec3d{h * std::cos(azimuth), h * std::sin(azimuth), r});
+                CHECK(dot(cornerAt(c, t, k), exact) == Approx(1).epsilon(1e-6));
+                // Within a facet's half-angle of the facet normal.
+                CHECK(dot(cornerAt(c, t, k), faceNormal(c, t)) > std::cos(kPi / n) - 1e-6);
+            }
+    }
+    SECTION("smooth primitives need none") {
+        CHECK_FALSE(uvSphere({.radius = 1}).hasCornerNormals());
+        CHECK_FALSE(torus({.majorRadius = 2, .minorRadius = 0.5}).hasCornerNormals());
+        CHECK_FALSE(disc({.radius = 1}).hasCornerNormals());
+    }
+}

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "SpecPluginSupport.h"
+#include "isolab/geom/MeshMetrics.h"
 #include "isolab/plugin/SceneFile.h"
 
 using namespace isolab;
@@ -113,6 +114,22 @@ TEST_CASE("primitive --add-to-scene: a primitive node with its tessellation, sav
     const json saved = json::parse(std::ifstream(doc));
     CHECK(saved.dump().find("\"torus\"") != std::string::npos);
     CHECK(saved.dump().find("\"primitive\"") != std::string::npos);
+    // The payload is in the node's coordinates (about its origin); the transform alone puts it at
+    // the centre, so the mesh is not moved twice.
+    const auto scene = plugin::loadScene(doc);
+    REQUIRE(scene);
+    const auto nodes = scene->findByType("primitive");
+    REQUIRE(nodes.size() == 1);
+    const plugin::Node& node = scene->node(nodes.front());
+    REQUIRE(node.mesh);
+    const auto box = geom::bounds(*node.mesh);
+    CHECK(box.min.x == Approx(-25).margin(1e-3));
+    CHECK(box.max.x == Approx(25).margin(1e-3));
+    CHECK(box.min.z == Approx(-5).margin(1e-3));
+    const auto& t = std::get<std::vector<double>>(*node.property("transform"));
+    CHECK(t[3] == 1);
+    CHECK(t[7] == 2);
+    CHECK(t[11] == 3);
 }
 
 TEST_CASE("csg: sphere minus cylinder within the stated voxel error", "[plugins][primitives][csg]") {

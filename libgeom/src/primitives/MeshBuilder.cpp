@@ -34,7 +34,9 @@ void appendPolygonTriangles(std::span<const std::uint32_t> loop, PolygonSplit sp
 }
 
 void MeshBuilder::polygon(const std::vector<std::uint32_t>& loop, PolygonSplit split, std::uint32_t centre) {
-    appendPolygonTriangles(loop, split, centre, m_mesh.triangles);
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    appendPolygonTriangles(loop, split, centre, triangles);
+    for (const auto& t : triangles) triangle(t[0], t[1], t[2]);
 }
 
 void stitchRows(MeshBuilder& b, const std::vector<Row>& rows, int segments, bool periodic) {

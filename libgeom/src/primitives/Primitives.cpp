@@ -79,6 +79,23 @@ TriangleMesh cone(const ConeSpec& spec) {
         rows.push_back(row);
     }
     detail::stitchRows(b, rows, n);
+    // At an apex the side's exact normal depends on the direction it is approached from: each
+    // side triangle gets the normal at the azimuth halfway between its two other corners.
+    for (const Row& row : rows) {
+        if (!row.pole) continue;
+        const auto& triangles = b.mesh().triangles;
+        for (std::size_t t = 0; t < triangles.size(); ++t)
+            for (int c = 0; c < 3; ++c) {
+                if (triangles[t][static_cast<std::size_t>(c)] != row.first) continue;
+                const auto& p = b.mesh().positions[triangles[t][static_cast<std::size_t>((c + 1) % 3)]];
+                const auto& q = b.mesh().positions[triangles[t][static_cast<std::size_t>((c + 2) % 3)]];
+                const double mx = static_cast<double>(p[0]) + q[0], my = static_cast<double>(p[1]) + q[1];
+                const double len = std::hypot(mx, my);
+                if (len == 0) continue;
+                const Normal3 side = normalized(Normal3{spec.height * mx / len, spec.height * my / len, slope});
+                b.cornerNormal(t, c) = {static_cast<float>(side.x), static_cast<float>(side.y), static_cast<float>(side.z)};
+            }
+    }
     if (spec.capped) {
         for (const bool top : {false, true}) {
             const Row& rim = top ? rows.back() : rows.front();
@@ -251,6 +268,9 @@ TriangleMesh box(const BoxSpec& spec) {
                         ijk[v] = q + dv[c];
                         corner[c] = vertexAt(ijk);
                     }
+                    // The face's own normal at its corners (edge and corner vertices are shared).
+                    const Normal3 faceNormal{a == 0 ? sign : 0.0, a == 1 ? sign : 0.0, a == 2 ? sign : 0.0};
+                    for (const std::uint32_t c : corner) b.setPieceNormal(c, faceNormal);
                     b.triangle(corner[0], corner[1], corner[2]);
                     b.triangle(corner[0], corner[2], corner[3]);
                 }

@@ -116,6 +116,8 @@ Result<RunOutput> runPrimitive(const ParameterValues& values, Context& context) 
             if (kind == "cone" && values.getDouble("top-radius") > 0)
                 context.warn("the primitive node records a pointed cone; the frustum's top radius is kept only in its mesh", id);
         }
+        // The payload is in the node's own coordinates: its transform already places it at the centre.
+        if (c != Vec3{0, 0, 0}) geom::transformMesh(mesh, geom::Transform::translate({-c[0], -c[1], -c[2]}));
         auto shared = std::make_shared<const geom::TriangleMesh>(std::move(mesh));
         out.command = std::make_unique<AddNodeCommand>(singleNode("primitive", kind, std::move(properties), std::move(shared)));
     }

@@ -16,8 +16,10 @@
 namespace isolab::geom {
 
 /// Traits of the Isolab mesh: double positions and normals (mm), float RGB colours in [0, 1],
-/// float 2D texture coordinates, face normals, and status bits so editing operations can delete
-/// elements and collect garbage. The per-face material is a named property (materialProperty()).
+/// float 2D texture coordinates, face normals, half-edge normals (the normal at the vertex a
+/// half-edge points to, in the half-edge's face: TriangleMesh::cornerNormals at creases; zero where
+/// the vertex normal holds), and status bits so editing operations can delete elements and collect
+/// garbage. The per-face material is a named property (materialProperty()).
 struct MeshTraits : OpenMesh::DefaultTraits {
     using Point = OpenMesh::Vec3d;
     using Normal = OpenMesh::Vec3d;
@@ -26,7 +28,7 @@ struct MeshTraits : OpenMesh::DefaultTraits {
 
     VertexAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::Color |
                      OpenMesh::Attributes::TexCoord2D | OpenMesh::Attributes::Status);
-    HalfedgeAttributes(OpenMesh::Attributes::PrevHalfedge);
+    HalfedgeAttributes(OpenMesh::Attributes::PrevHalfedge | OpenMesh::Attributes::Normal);
     EdgeAttributes(OpenMesh::Attributes::Status);
     FaceAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::Status);
 };

@@ -8,8 +8,10 @@
 /// duplicate vertices), so every edge is in exactly two consistently oriented triangles. Where the
 /// surface is smooth the vertex normal is the analytic normal of the exact surface at that vertex;
 /// where it has a crease (cap rims, box edges and corners, the cone apex) a shared vertex cannot
-/// carry every adjacent normal, and it gets the normalised sum of the exact normals of the surface
-/// pieces meeting there (unit, outward). Resolution parameters are clamped to their minimum;
+/// carry every adjacent normal: it gets the normalised sum of the exact normals of the surface
+/// pieces meeting there (unit, outward), and the mesh's corner normals (TriangleMesh::cornerNormals)
+/// give each triangle the exact normal of its own piece at each corner, so views and the ray tracer
+/// shade the creases sharp while the mesh stays watertight. Resolution parameters are clamped to their minimum;
 /// dimensions must be positive (a contract: plugins validate parameters against their specs first).
 
 #include "isolab/geom/PolygonSplit.h"

@@ -16,10 +16,21 @@ struct TriangleMesh {
     std::vector<std::array<float, 3>> positions;   ///< #V by 3, LPS mm
     std::vector<std::array<float, 3>> normals;     ///< #V by 3 unit outward normals, or empty
     std::vector<std::array<uint32_t, 3>> triangles;  ///< #F by 3 vertex indices, counter-clockwise seen from outside
+    /// Optional, #F entries: the normal at each corner of each triangle, for creased surfaces whose
+    /// vertices are shared by pieces with different exact normals (cap rims, box edges, the cone
+    /// apex; the half-edge normals of the OpenMesh core). Empty when the vertex normals say it all.
+    /// Code that reorders or drops triangles keeps these in step, or clears them.
+    std::vector<std::array<std::array<float, 3>, 3>> cornerNormals;
 
     std::size_t vertexCount() const { return positions.size(); }
     std::size_t triangleCount() const { return triangles.size(); }
     bool hasNormals() const { return !normals.empty() && normals.size() == positions.size(); }
+    bool hasCornerNormals() const { return !cornerNormals.empty() && cornerNormals.size() == triangles.size(); }
+    /// The normal at corner @p c (0..2) of triangle @p t: its corner normal when there are any,
+    /// else the vertex normal (the caller checks hasNormals() or hasCornerNormals()).
+    const std::array<float, 3>& normalAt(std::size_t t, int c) const {
+        return hasCornerNormals() ? cornerNormals[t][static_cast<std::size_t>(c)] : normals[triangles[t][static_cast<std::size_t>(c)]];
+    }
 };
 
 }  // namespace isolab::geom
