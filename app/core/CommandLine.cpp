@@ -46,6 +46,10 @@ Result<CommandLine> parseCommandLine(const std::vector<std::string>& args) {
             const auto value = takeValue();
             if (!value || value->empty()) return Result<CommandLine>::failure("--screenshot needs an output file (OUT.png)");
             cl.screenshot = *value;
+        } else if (arg == "--render") {
+            const auto value = takeValue();
+            if (!value || value->empty()) return Result<CommandLine>::failure("--render needs an output file (OUT.png)");
+            cl.render = *value;
         } else if (arg == "--session") {
             const auto value = takeValue();
             if (!value || value->empty()) return Result<CommandLine>::failure("--session needs a session file (FILE.isolab.json)");
@@ -66,11 +70,13 @@ Result<CommandLine> parseCommandLine(const std::vector<std::string>& args) {
     }
     if (cl.session && cl.path)
         return Result<CommandLine>::failure("give PATH or --session FILE, not both");
+    if (cl.render && cl.screenshot) return Result<CommandLine>::failure("give --screenshot or --render, not both");
+    if (cl.render && !cl.path && !cl.session) return Result<CommandLine>::failure("--render needs PATH or --session FILE");
     return cl;
 }
 
 std::string usageText() {
-    return "Usage: isolab [PATH | --session FILE] [--screenshot OUT.png] [--level L] [--version] [--help]\n"
+    return "Usage: isolab [PATH | --session FILE] [--screenshot OUT.png | --render OUT.png] [--level L] [--version] [--help]\n"
            "\n"
            "Shows a medical volume in axial, coronal and sagittal slices and as an isosurface.\n"
            "\n"
@@ -78,12 +84,16 @@ std::string usageText() {
            "  --session FILE        restore a session saved with File > Save Session (data, surfaces,\n"
            "                        window/level, crosshair, camera, layout, measurements)\n"
            "  --screenshot OUT.png  load PATH, render every view once, save the window as PNG and exit\n"
+           "  --render OUT.png      load PATH (or the session), ray trace its isosurface from the 3-D\n"
+           "                        view's camera (800 x 600, 2 x 2 samples per pixel) without showing\n"
+           "                        the window, save the image as PNG and exit; needs no display\n"
            "  --level L             isosurface level in the volume's units (default: 300 HU for CT,\n"
            "                        else the midpoint of the 1st-99th percentile range)\n"
            "  --version             print the version and exit\n"
            "  --help                print this help and exit\n"
            "\n"
-           "Exit status: 0 success, 1 no display or OpenGL < 3.2, 2 usage error, 3 unreadable input.\n";
+           "Exit status: 0 success, 1 no display or OpenGL < 3.2 (--render: no renderer, the render\n"
+           "failed or the image cannot be written), 2 usage error, 3 unreadable input.\n";
 }
 
 std::string versionText() { return std::string("isolab ") + ISOLAB_VERSION; }

@@ -22,6 +22,7 @@ enum ExitCode : int {
 struct CommandLine {
     std::optional<std::string> path;        ///< volume file or DICOM folder
     std::optional<std::string> screenshot;  ///< --screenshot OUT.png
+    std::optional<std::string> render;      ///< --render OUT.png (ray traced, no window shown)
     std::optional<double> level;            ///< --level L (volume units, HU for CT)
     std::optional<std::string> session;     ///< --session FILE (instead of PATH)
     bool version = false;
@@ -36,6 +37,11 @@ Result<CommandLine> parseCommandLine(const std::vector<std::string>& args);
 std::string usageText();
 /// "isolab 0.1.0".
 std::string versionText();
+
+/// Size and antialiasing (samples per axis) of --render images.
+constexpr int kRenderImageWidth = 800;
+constexpr int kRenderImageHeight = 600;
+constexpr int kRenderSamplesPerAxis = 2;
 
 /// Window size used at start-up (and so the size of --screenshot images), pixels.
 constexpr int kInitialWindowWidth = 1280;

@@ -39,6 +39,8 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/panels/SurfacePanel.cpp
   ${app_dir}/gui/MainWindow.cpp
   ${app_dir}/gui/PluginPanels.cpp
+  ${app_dir}/gui/RenderDock.cpp
+  ${app_dir}/gui/SceneDock.cpp
   ${app_dir}/gui/UndoCommands.cpp
   ${app_dir}/views/SliceView.h
   ${app_dir}/views/SurfaceView.h
@@ -47,7 +49,9 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/panels/MeasurementPanel.h
   ${app_dir}/panels/SurfacePanel.h
   ${app_dir}/gui/MainWindow.h
-  ${app_dir}/gui/PluginPanels.h)
+  ${app_dir}/gui/PluginPanels.h
+  ${app_dir}/gui/SceneDock.h
+  ${app_dir}/gui/RenderDock.h)
 set_target_properties(isolab_app_ui PROPERTIES AUTOMOC ON)
 target_link_libraries(isolab_app_ui PUBLIC isolab_app_core isolab_app_vtk isolab::plugin_ui Qt5::Widgets ${isolab_app_vtk_modules}
   PRIVATE isolab_warnings)

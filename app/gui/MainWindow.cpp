@@ -42,8 +42,11 @@
 #include "../views/SliceView.h"
 #include "../views/SurfaceView.h"
 #include "PluginPanels.h"
+#include "RenderDock.h"
+#include "SceneDock.h"
 #include "UndoCommands.h"
 #include "isolab/geom/MeshIO.h"
+#include "isolab/plugin/PluginHost.h"
 
 namespace isolab::app {
 
@@ -180,6 +183,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->addPermanentWidget(m_cancelButton);
     // The plugins' panels (docked hidden, tabbed with the info panel) and their models in the 3-D view.
     m_pluginPanels = new PluginPanels(this, m_surfaceView, m_undoStack, m_statusText, m_infoPanel);
+    // The render dock (hidden until Render > Ray trace view): the 3-D view's scene through a
+    // plugin's scene renderer, docked left so that it sits beside the 3-D view.
+    m_renderDock = new RenderDock(m_document, m_surfaceView, m_pluginPanels->scene(), plugin::sharedPluginHost().registry(), this);
+    addDockWidget(Qt::LeftDockWidgetArea, m_renderDock);
+    m_renderDock->hide();
 
     buildMenus();
     setLayoutMode(ViewLayout::Grid2x2, 0);
@@ -274,6 +282,8 @@ void MainWindow::buildMenus() {
     fileMenu->addSeparator();
     fileMenu->addAction(tr("Open Se&ssion…"), this, &MainWindow::openSessionDialog)->setShortcut(tr("Ctrl+Shift+O"));
     fileMenu->addAction(tr("&Save Session…"), this, &MainWindow::saveSessionDialog)->setShortcut(QKeySequence::Save);
+    fileMenu->addAction(m_pluginPanels->openSceneAction());  // the plugins' scene (SceneFile JSON)
+    fileMenu->addAction(m_pluginPanels->saveSceneAction());
     fileMenu->addSeparator();
     fileMenu->addAction(tr("&Export Surface Mesh…"), this, [this] {
         if (m_surfacePanel->selectedId()) exportDialog(m_surfacePanel->selectedId());
@@ -353,10 +363,18 @@ void MainWindow::buildMenus() {
     viewMenu->addAction(m_reportPanel->toggleViewAction());
     viewMenu->addAction(m_infoPanel->toggleViewAction());
     viewMenu->addMenu(m_pluginPanels->menu());
+    viewMenu->addAction(m_pluginPanels->sceneDock()->toggleViewAction());
+    viewMenu->addAction(m_renderDock->toggleViewAction());
     m_hidePatientAction = viewMenu->addAction(tr("&Hide patient details"), this, [this](bool on) { setPatientDetailsHidden(on); });
     m_hidePatientAction->setCheckable(true);
     m_hidePatientAction->setChecked(m_hidePatient);
     m_hidePatientAction->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+H")));
+
+    auto* renderMenu = menuBar()->addMenu(tr("&Render"));
+    renderMenu->addAction(m_renderDock->renderAction());
+    renderMenu->addAction(tr("&Compare with the 3-D view"), this, &MainWindow::compareRender)
+        ->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+R")));
+    renderMenu->addAction(m_renderDock->cancelAction());
 
     auto* helpMenu = menuBar()->addMenu(tr("&Help"));
     helpMenu->addAction(tr("&Keyboard and mouse shortcuts"), this, &MainWindow::showShortcuts)->setShortcut(QKeySequence::HelpContents);
@@ -442,6 +460,21 @@ void MainWindow::setLayoutMode(ViewLayout layout, int focus) {
     for (auto* action : m_layoutGroup->actions()) action->setChecked(action->data().toInt() == static_cast<int>(layout));
 }
 
+void MainWindow::compareRender() {
+    m_maximised = false;
+    setLayoutMode(ViewLayout::Single, 3);
+    m_renderDock->setFloating(false);
+    if (dockWidgetArea(m_renderDock) != Qt::LeftDockWidgetArea) addDockWidget(Qt::LeftDockWidgetArea, m_renderDock);
+    m_renderDock->show();
+    m_renderDock->raise();
+    m_renderDock->setMatchViewSize(true);
+    // Once the layout has settled: the dock as wide as the 3-D view, then the render at the view's size.
+    QTimer::singleShot(0, this, [this] {
+        resizeDocks({m_renderDock}, {(m_surfaceView->width() + m_renderDock->width()) / 2}, Qt::Horizontal);
+        QTimer::singleShot(0, this, [this] { m_renderDock->startRender(); });
+    });
+}
+
 void MainWindow::setTool(SliceTool tool) {
     for (auto* view : m_sliceViews) view->setTool(tool);
     for (auto* action : m_toolGroup->actions()) action->setChecked(action->data().toInt() == static_cast<int>(tool));
@@ -455,6 +488,52 @@ void MainWindow::applyWindowLevelPreset(const WindowLevel& wl, const QString& na
 void MainWindow::setScreenshotPath(const QString& path) {
     m_screenshotPath = path;
     m_screenshotPending = !path.isEmpty();
+}
+
+void MainWindow::setRenderPath(const QString& path) {
+    m_renderPath = path;
+    m_screenshotPending = !path.isEmpty();
+}
+
+void MainWindow::finishRenderOutput() {
+    m_screenshotPending = false;
+    if (!m_renderDock->hasRenderer()) {
+        printErr(tr("--render: no scene renderer is loaded (the ray tracer plugin provides one; isolab-cli plugins lists the plugins found)"));
+        QCoreApplication::exit(ExitNoDisplay);
+        return;
+    }
+    connect(m_renderDock, &RenderDock::renderFinished, this, [this](bool ok) {
+        if (m_renderPath.isEmpty()) return;
+        const QString path = m_renderPath;
+        m_renderPath.clear();
+        if (!ok) {
+            printErr(QStringLiteral("--render: %1").arg(m_renderDock->statusText()));
+            QCoreApplication::exit(ExitNoDisplay);
+            return;
+        }
+        if (const auto status = m_renderDock->saveImage(path); !status) {
+            printErr(QString::fromStdString(status.errorText()));
+            QCoreApplication::exit(ExitNoDisplay);
+            return;
+        }
+        const QImage& image = m_renderDock->image();
+        std::printf("isolab: wrote %s (%dx%d) in %.2f s, %llu rays\n", path.toLocal8Bit().constData(), image.width(), image.height(),
+                    m_renderDock->lastSeconds(), static_cast<unsigned long long>(m_renderDock->lastRays()));
+        std::fflush(stdout);
+        // As a screenshot whose view stays black: an image with nothing in it is a failure.
+        bool hit = false;
+        for (int y = 0; y < image.height() && !hit; ++y)
+            for (int x = 0; x < image.width() && !hit; ++x) hit = qAlpha(image.pixel(x, y)) != 0;
+        if (!hit) {
+            printErr(tr("--render: %1 shows nothing (no surface was extracted, or it is outside the view)").arg(path));
+            QCoreApplication::exit(ExitNoDisplay);
+            return;
+        }
+        QCoreApplication::exit(ExitSuccess);
+    });
+    m_renderDock->setRenderSize(kRenderImageWidth, kRenderImageHeight);
+    m_renderDock->setSamplesPerAxis(kRenderSamplesPerAxis);
+    m_renderDock->startRender();  // a refusal comes back as renderFinished(false)
 }
 
 void MainWindow::scheduleScreenshot() {
@@ -970,6 +1049,10 @@ void MainWindow::maybeFinishScreenshot() {
 
 void MainWindow::finishScreenshot(int attempt) {
     if (!m_screenshotPending) return;
+    if (!m_renderPath.isEmpty()) {
+        finishRenderOutput();
+        return;
+    }
     // The views must be on screen (exposed) before their framebuffers mean anything.
     if ((!windowHandle() || !windowHandle()->isExposed()) && attempt < 50) {
         QTimer::singleShot(100, this, [this, attempt] { finishScreenshot(attempt + 1); });

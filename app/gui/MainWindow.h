@@ -34,6 +34,7 @@ class DicomInfoPanel;
 class GeometryReportPanel;
 class MeasurementPanel;
 class PluginPanels;
+class RenderDock;
 class SliceView;
 class SurfacePanel;
 class SurfaceView;
@@ -53,6 +54,12 @@ public:
     void setScreenshotPath(const QString& path);
     /// Screenshot mode without data: takes the screenshot once the window is on screen.
     void scheduleScreenshot();
+    /// Render mode (--render): once the data is loaded and the isosurfaces are done, ray traces the
+    /// 3-D view's scene from its camera (kRenderImageWidth × kRenderImageHeight) with the first scene
+    /// renderer, saves it to path as PNG (atomically) and exits the event loop with 0 (3 when the
+    /// data cannot be read, 1 when no renderer is loaded, the render fails, the file cannot be
+    /// written or the image shows nothing). The window need not be shown. Errors go to stderr.
+    void setRenderPath(const QString& path);
 
     /// Loads a volume file or DICOM folder in the background; on failure the previous data stays.
     /// A folder with several series and no seriesUid asks which to read (the series chooser;
@@ -102,6 +109,10 @@ public:
     MeasurementPanel* measurementPanel() const { return m_measurementPanel; }
     DicomInfoPanel* dicomInfoPanel() const { return m_infoPanel; }
     PluginPanels* pluginPanels() const { return m_pluginPanels; }
+    RenderDock* renderDock() const { return m_renderDock; }
+    /// Render > Compare: the 3-D view alone (1×1) with the render dock beside it, as wide, and a
+    /// ray-traced render of the same scene from the same camera at the view's pixel size.
+    void compareRender();
     bool surfaceJobsRunning() const;
     bool loading() const;
     /// Adds a surface at a level (extracted in the background; committed as one undo step on success).
@@ -153,6 +164,7 @@ private:
     void chooseSeries(const QString& path, const std::vector<volume::DicomSeriesInfo>& series);
     void reportError(const QString& title, const QString& text);
     void finishScreenshot(int attempt);
+    void finishRenderOutput();
     void maybeFinishScreenshot();
     QWidget* viewWidget(int i) const;
 
@@ -164,6 +176,7 @@ private:
     GeometryReportPanel* m_reportPanel = nullptr;
     DicomInfoPanel* m_infoPanel = nullptr;
     PluginPanels* m_pluginPanels = nullptr;
+    RenderDock* m_renderDock = nullptr;
     QAction* m_hidePatientAction = nullptr;
     QAction* m_obliqueAction = nullptr;
     bool m_hidePatient = false;
@@ -188,6 +201,7 @@ private:
     std::optional<double> m_levelOverride;
     std::optional<SessionState> m_pendingSession;
     QString m_screenshotPath;
+    QString m_renderPath;  ///< --render's output (screenshot mode's error handling applies)
     bool m_screenshotPending = false;
     bool m_loadFinished = false;
     bool m_showingVolume = false;  ///< views are being given a new volume: no cross-updates yet

@@ -7,19 +7,30 @@
 /// one undo step on the window's QUndoStack. A panel's Preview replaces its previous preview; Run
 /// writes the file and its mesh stays shown. Errors go to a dialog; a failed or cancelled run
 /// changes nothing.
+///
+/// The scene is a document: every node a run adds records how it was made (properties "algorithm"
+/// and "parameters", docs/plugin-guide.md), so it can be re-edited: editNode() loads its values into
+/// its panel ("Editing <name>"), Preview then shows the re-run's mesh on that node's model (the
+/// scene unchanged), Apply (or Run) replaces the node's mesh and properties in one undo step, New
+/// goes back to adding nodes. The Scene dock (SceneDock.h) lists the nodes; File > Open Scene /
+/// Save Scene As read and write SceneFile JSON (opening is one undo step).
 
 #include <QObject>
 #include <QString>
 
+#include <array>
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "isolab/plugin/NodeType.h"
 #include "isolab/plugin/Scene.h"
 #include "isolab/plugin/ui/PanelFactory.h"
 
+class QAction;
 class QDockWidget;
 class QLabel;
 class QMainWindow;
@@ -28,8 +39,14 @@ class QProgressBar;
 class QPushButton;
 class QUndoStack;
 
+namespace isolab::plugin {
+class Command;
+class ParameterForm;
+}  // namespace isolab::plugin
+
 namespace isolab::app {
 
+class SceneDock;
 class SurfaceView;
 
 class PluginPanels : public QObject, public plugin::PanelHost {
@@ -61,13 +78,82 @@ public:
     const plugin::Scene* scene() const override { return &m_scene; }
     Result<std::map<std::string, plugin::Value>> run(const std::string& algorithmId, const plugin::ParameterValues& values) override;
 
+    // The document
+
+    /// The node types of the plugins' scene: the registry's, each with the optional text
+    /// properties "algorithm" and "parameters" that record how a panel run made a node.
+    const plugin::NodeTypes& nodeTypes() const { return m_types; }
+    /// Applies a scene command and records it on the window's undo stack (one step); on failure
+    /// nothing changes and the diagnostics are returned.
+    Status push(std::unique_ptr<plugin::Command> command);
+    /// The Scene dock (a tree of the scene's nodes), created hidden; View lists its toggle.
+    SceneDock* sceneDock() const { return m_sceneDock; }
+    /// File menu actions "Open Scene..." and "Save Scene As...".
+    QAction* openSceneAction() const { return m_openSceneAction; }
+    QAction* saveSceneAction() const { return m_saveSceneAction; }
+    /// Writes the scene as SceneFile JSON (atomically). Errors are returned, not shown.
+    Status saveScene(const std::string& path);
+    /// Replaces the scene by a SceneFile as one undo step; a file that cannot be read (or is of a
+    /// newer format version) is refused with the loader's message and the scene stays unchanged.
+    /// Warnings (nodes of unknown types, kept) are returned with the success.
+    Status openScene(const std::string& path);
+    /// The actions' work: with no @p path, asks for one in a file dialog; errors (a refused file
+    /// among them) go to the error reporter's dialog.
+    void saveSceneDialog(const QString& path = {});
+    void openSceneDialog(const QString& path = {});
+
+    // Re-editing
+
+    /// The panel run that made @p id: its algorithm id (empty when the node records none, or its
+    /// algorithm has no panel here).
+    std::string editorOf(plugin::NodeId id) const;
+    /// Loads the parameters recorded on @p id into its panel, shows the panel ("Editing <name>");
+    /// fails with a message for nodes no panel made.
+    Status editNode(plugin::NodeId id);
+    /// The node @p algorithmId's panel edits, or kNoNode (it adds new nodes).
+    plugin::NodeId editedNode(const std::string& algorithmId) const;
+    /// "New": the panel adds new nodes again (a pending preview of the edited node is dropped).
+    void stopEditing(const std::string& algorithmId);
+    /// Re-runs the edited node's algorithm with the panel's values and replaces its mesh and
+    /// recorded parameters as one undo step.
+    Status apply(const std::string& algorithmId);
+    /// The mesh the 3-D view shows for @p id while its edit is previewed, or nullptr.
+    const geom::TriangleMesh* livePreviewOf(plugin::NodeId id) const;
+    /// Draws @p id's model (the Scene dock's selection) in a lighter shade; kNoNode: none.
+    void setHighlightedNode(plugin::NodeId id);
+    plugin::NodeId highlightedNode() const { return m_highlighted; }
+    /// The mesh the 3-D view shows for @p id (placed by the node's world transform: the product of
+    /// its and its ancestors' "transform"), or nullptr when none is shown.
+    const geom::TriangleMesh* shownMesh(plugin::NodeId id) const;
+    /// The parameter form of @p algorithmId's panel, or nullptr.
+    plugin::ParameterForm* formFor(const std::string& algorithmId) const;
+
 signals:
     /// A run ended (ok: it succeeded).
     void runFinished(bool ok);
+    /// The scene changed (any node); views refresh on it.
+    void sceneChanged();
 
 private:
     class ModelCommand;
     friend class ModelCommand;
+    class SceneCommand;
+    friend class SceneCommand;
+    struct Editor {
+        QWidget* header = nullptr;
+        QLabel* label = nullptr;
+        plugin::NodeId node = plugin::kNoNode;
+    };
+
+    /// Runs @p algorithm on a copy of the scene in the worker; the copy (with the run's command
+    /// not applied) is left in @p scratch.
+    std::optional<Result<plugin::RunOutput>> execute(const plugin::Algorithm& algorithm, const plugin::ParameterValues& values,
+                                                     plugin::Scene& scratch, bool& cancelled);
+    /// Applies a finished edit run: a live preview, or (apply) the one-step replacement.
+    Status finishEdit(plugin::NodeId id, const std::string& algorithmId, const plugin::ParameterValues& values,
+                      plugin::RunOutput& output, plugin::Scene& scratch, bool apply);
+    void updateEditors();
+    void onSceneChanged();
 
     /// Shows every scene node with a mesh as a model and removes the models of nodes that are gone.
     void syncModels();
@@ -83,8 +169,30 @@ private:
     QPushButton* m_cancelButton = nullptr;
     std::vector<QDockWidget*> m_docks;
     std::map<std::string, QDockWidget*> m_dockOf;
+    std::map<std::string, Editor> m_editors;  ///< algorithm id -> its panel's edit state
+    /// An edit's preview: the re-run's mesh (in the node's own coordinates) and its transform.
+    struct LivePreview {
+        std::shared_ptr<const geom::TriangleMesh> mesh;
+        plugin::Node node;  ///< the re-run's node (its transform places the preview)
+    };
+    std::map<plugin::NodeId, LivePreview> m_livePreview;
+    /// Meshes placed by their nodes' world transforms for the 3-D view (id -> source, matrix, copy).
+    struct Placed {
+        const geom::TriangleMesh* source = nullptr;
+        std::array<double, 16> world{};
+        std::shared_ptr<geom::TriangleMesh> mesh;
+    };
+    std::map<plugin::NodeId, Placed> m_placed;
+    plugin::NodeTypes m_types;
     /// The plugins' document: the nodes the panels' runs added (models in the 3-D view).
     plugin::Scene m_scene;
+    int m_observer = 0;
+    bool m_notifyPending = false;
+    bool m_applyNext = false;
+    plugin::NodeId m_highlighted = plugin::kNoNode;
+    SceneDock* m_sceneDock = nullptr;
+    QAction* m_openSceneAction = nullptr;
+    QAction* m_saveSceneAction = nullptr;
     std::map<std::string, plugin::NodeId> m_previews;  ///< algorithm id -> its preview's node
     std::map<plugin::NodeId, const geom::TriangleMesh*> m_shown;
     ErrorReporter m_reportError;

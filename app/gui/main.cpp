@@ -1,5 +1,5 @@
 // isolab: the Qt/VTK desktop application.
-//   isolab [PATH | --session FILE] [--screenshot OUT.png] [--level L] [--version] [--help]
+//   isolab [PATH | --session FILE] [--screenshot OUT.png | --render OUT.png] [--level L] [--version] [--help]
 
 #include <QApplication>
 #include <QMessageBox>
@@ -82,9 +82,14 @@ int main(int argc, char** argv) {
         std::printf("%s\n", versionText().c_str());
         return ExitSuccess;
     }
+    // --render shows no window and needs no OpenGL: without a display it runs on Qt's offscreen platform.
+    const bool render = commandLine->render.has_value();
     if (const auto problem = displayProblem(); !problem.empty()) {
-        std::fprintf(stderr, "isolab: %s\n", problem.c_str());
-        return ExitNoDisplay;
+        if (!render) {
+            std::fprintf(stderr, "isolab: %s\n", problem.c_str());
+            return ExitNoDisplay;
+        }
+        qputenv("QT_QPA_PLATFORM", "offscreen");
     }
 
     QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
@@ -95,7 +100,7 @@ int main(int argc, char** argv) {
     QApplication::setApplicationVersion(QString::fromStdString(versionText()));
     const bool screenshot = commandLine->screenshot.has_value();
 
-    if (const QString problem = openGlProblem(); !problem.isEmpty()) {
+    if (const QString problem = render ? QString() : openGlProblem(); !problem.isEmpty()) {
         std::fprintf(stderr, "isolab: %s %s\n", problem.toLocal8Bit().constData(), kOpenGlRemedy);
         if (!screenshot)
             QMessageBox::critical(nullptr, QStringLiteral("Isolab: OpenGL unavailable"),
@@ -107,7 +112,8 @@ int main(int argc, char** argv) {
     window.resize(kInitialWindowWidth, kInitialWindowHeight);
     window.setLevelOverride(commandLine->level);
     if (screenshot) window.setScreenshotPath(QString::fromStdString(*commandLine->screenshot));
-    window.show();
+    if (render) window.setRenderPath(QString::fromStdString(*commandLine->render));
+    else window.show();
     if (commandLine->session) window.openSession(QString::fromStdString(*commandLine->session));
     else if (commandLine->path) window.openPath(QString::fromStdString(*commandLine->path));
     else if (screenshot) window.scheduleScreenshot();

@@ -5,6 +5,7 @@
 /// overlay reports.
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,12 @@
 namespace isolab::view {
 
 struct NamedMesh {
-    std::string name;  ///< the file it came from
+    std::string name;  ///< the file or scene node it came from
     geom::TriangleMesh mesh;
+    /// Linear RGB of its front faces (a scene material's diffuse colour); none: the viewer's own.
+    std::optional<std::array<float, 3>> colour;
+    /// Part of the framed bounds (false for the quads that stand for infinite planes).
+    bool framed = true;
 };
 
 /// What the geometry engine is sent per frame for one solid draw of every mesh (indexed triangles).
@@ -29,14 +34,20 @@ struct DrawStats {
 
 struct MeshSet {
     std::vector<NamedMesh> meshes;
-    std::array<float, 3> centre{0, 0, 0};  ///< centre of the bounding box of all meshes
-    float radius = 1;                      ///< the farthest vertex from the centre (> 0)
+    std::array<float, 3> centre{0, 0, 0};  ///< centre of the bounding box of the framed meshes
+    float radius = 1;                      ///< the farthest framed vertex from the centre (> 0)
+    /// The same for every mesh (the depth range must hold them all).
+    std::array<float, 3> extentCentre{0, 0, 0};
+    float extentRadius = 1;
     DrawStats stats;
 };
 
 struct LoadOptions {
     bool optimiseVertexCache = true;  ///< reorder triangles by Tipsify before upload
 };
+
+/// Reads one mesh file; the message names the file.
+Result<NamedMesh> readNamedMesh(const std::filesystem::path& path);
 
 /// Reads every file. Fails on the first that cannot be read, with a message naming it, or when the
 /// meshes hold no triangle at all.

@@ -13,7 +13,8 @@ namespace {
 //   Gouraud (1): per vertex, colours interpolated across the face;
 //   Phong (2): normals interpolated, lighting per fragment.
 // Back faces (gl_FrontFacing false; counter-clockwise is front) are lit with the flipped normal in
-// their own colour. Lighting is the ambient + diffuse + Phong specular model of the course with a
+// their own colour. Lighting is the ambient + diffuse + Phong specular model of the course with the
+// scene's lights (point or directional, up to kMaxLights, given in view space) or, without any, a
 // light above-left of the eye.
 constexpr const char* kVertexShader = R"(
 layout(location = 0) in vec3 aPosition;
@@ -45,13 +46,28 @@ void main() {
 )";
 
 constexpr const char* kShadeFunction = R"(
+uniform int uLightCount;
+uniform vec4 uLights[MAX_LIGHTS];
+uniform vec3 uLightColours[MAX_LIGHTS];
 vec3 shade(vec3 n, vec3 p, vec3 albedo) {
-    vec3 l = normalize(vec3(-0.4, 0.5, 1.0));
     vec3 v = uOrthographic != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-p);
-    float diffuse = max(dot(n, l), 0.0);
-    vec3 r = reflect(-l, n);
-    float specular = diffuse > 0.0 ? pow(max(dot(r, v), 0.0), 40.0) : 0.0;
-    return albedo * (0.15 + 0.75 * diffuse) + vec3(0.45 * specular);
+    if (uLightCount == 0) {
+        vec3 l = normalize(vec3(-0.4, 0.5, 1.0));
+        float diffuse = max(dot(n, l), 0.0);
+        vec3 r = reflect(-l, n);
+        float specular = diffuse > 0.0 ? pow(max(dot(r, v), 0.0), 40.0) : 0.0;
+        return albedo * (0.15 + 0.75 * diffuse) + vec3(0.45 * specular);
+    }
+    vec3 c = albedo * 0.15;
+    for (int i = 0; i < MAX_LIGHTS; ++i) {
+        if (i >= uLightCount) break;
+        vec3 l = uLights[i].w > 0.5 ? normalize(uLights[i].xyz - p) : normalize(uLights[i].xyz);
+        float diffuse = max(dot(n, l), 0.0);
+        vec3 r = reflect(-l, n);
+        float specular = diffuse > 0.0 ? pow(max(dot(r, v), 0.0), 40.0) : 0.0;
+        c += uLightColours[i] * (albedo * 0.75 * diffuse + vec3(0.45 * specular));
+    }
+    return c;
 }
 )";
 
@@ -173,7 +189,8 @@ Renderer::~Renderer() {
 
 Status Renderer::initialise() {
     for (int s = 0; s < 3; ++s) {
-        const std::string header = "#version 330 core\n#define SHADING " + std::to_string(s) + "\n";
+        const std::string header = "#version 330 core\n#define SHADING " + std::to_string(s) +
+                                   "\n#define MAX_LIGHTS " + std::to_string(kMaxLights) + "\n";
         auto program = link(header + kVertexShader + kShadeFunction, header + kFragmentShader + kShadeFunction);
         if (!program) return Status::failureFrom(program);
         m_programs[s] = *program;
@@ -185,8 +202,11 @@ Status Renderer::initialise() {
 }
 
 void Renderer::upload(const MeshSet& set) {
-    for (const auto& [name, mesh] : set.meshes) {
+    for (const auto& named : set.meshes) {
+        const geom::TriangleMesh& mesh = named.mesh;
         GpuMesh g;
+        g.hasColour = named.colour.has_value();
+        if (named.colour) g.colour = *named.colour;
         std::vector<float> interleaved;
         interleaved.reserve(mesh.vertexCount() * 6);
         for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
@@ -215,8 +235,11 @@ void Renderer::upload(const MeshSet& set) {
     }
 }
 
-void Renderer::drawTriangles() const {
+void Renderer::drawTriangles(int colourUniform, int backUniform) const {
     for (const auto& m : m_meshes) {
+        const float* colour = m.hasColour ? m.colour.data() : kFrontColour.data();
+        if (colourUniform >= 0) gl::Uniform3fv(colourUniform, 1, colour);
+        if (backUniform >= 0) gl::Uniform3fv(backUniform, 1, colour);
         gl::BindVertexArray(m.vao);
         gl::DrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
     }
@@ -237,13 +260,30 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
         const unsigned program = m_programs[static_cast<int>(settings.shading)];
         gl::UseProgram(program);
         setMatrices(program, camera, aspect);
-        gl::Uniform3fv(gl::GetUniformLocation(program, "uFrontColour"), 1, kFrontColour.data());
-        gl::Uniform3fv(gl::GetUniformLocation(program, "uBackColour"), 1,
-                       settings.distinctBackFaces ? kBackColour.data() : kFrontColour.data());
+        const GLint front = gl::GetUniformLocation(program, "uFrontColour");
+        const GLint back = gl::GetUniformLocation(program, "uBackColour");
+        gl::Uniform3fv(back, 1, kBackColour.data());
         gl::Uniform1i(gl::GetUniformLocation(program, "uOrthographic"),
                       camera.projection() == Projection::Orthographic ? 1 : 0);
+        // The lights in view space (the view matrix is rigid: directions turn, positions move too).
+        const Mat4 v = camera.viewFromWorld();
+        const int count = std::min<int>(kMaxLights, static_cast<int>(m_lights.size()));
+        std::vector<float> positions(4 * kMaxLights, 0.0f), colours(3 * kMaxLights, 0.0f);
+        for (int i = 0; i < count; ++i) {
+            const auto& l = m_lights[static_cast<std::size_t>(i)];
+            for (int row = 0; row < 4; ++row) {
+                float sum = 0;
+                for (int k = 0; k < 4; ++k) sum += v.m[k * 4 + row] * l.position[static_cast<std::size_t>(k)];
+                positions[static_cast<std::size_t>(4 * i + row)] = sum;
+            }
+            for (int k = 0; k < 3; ++k) colours[static_cast<std::size_t>(3 * i + k)] = l.colour[static_cast<std::size_t>(k)];
+        }
+        gl::Uniform1i(gl::GetUniformLocation(program, "uLightCount"), count);
+        gl::Uniform4fv(gl::GetUniformLocation(program, "uLights"), kMaxLights, positions.data());
+        gl::Uniform3fv(gl::GetUniformLocation(program, "uLightColours"), kMaxLights, colours.data());
         gl::PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-        drawTriangles();
+        // Without a distinct back colour the back faces take each mesh's front colour too.
+        drawTriangles(front, settings.distinctBackFaces ? -1 : back);
         gl::UseProgram(0);
         return;
     }

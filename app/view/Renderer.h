@@ -29,6 +29,15 @@ inline constexpr std::array<float, 3> kFrontColour{0.70f, 0.76f, 0.86f};  ///< p
 inline constexpr std::array<float, 3> kBackColour{0.85f, 0.35f, 0.15f};   ///< orange
 inline constexpr std::array<float, 3> kLineColour{0.95f, 0.95f, 0.80f};
 
+/// A scene light for the shader: position (w = 1) or the direction towards it (w = 0), in world
+/// coordinates, and its colour times intensity.
+struct SceneLight {
+    std::array<float, 4> position{0, 0, 0, 1};
+    std::array<float, 3> colour{1, 1, 1};
+};
+/// The shader's light slots; without lights a headlight above-left of the eye shades the meshes.
+inline constexpr int kMaxLights = 4;
+
 const char* shadingName(Shading s);
 const char* drawModeName(DrawMode m);
 
@@ -43,6 +52,8 @@ public:
     Status initialise();
     /// Uploads each mesh into a vertex array (interleaved position and normal, 32-bit indices).
     void upload(const MeshSet& set);
+    /// The lights to shade with (the first kMaxLights are used); none: the headlight.
+    void setLights(std::vector<SceneLight> lights) { m_lights = std::move(lights); }
     /// Draws into the bound framebuffer's viewport (0, 0, width, height).
     void draw(const OrbitCamera& camera, int width, int height, const RenderSettings& settings) const;
 
@@ -50,8 +61,12 @@ private:
     struct GpuMesh {
         unsigned vao = 0, vbo = 0, ebo = 0;
         int indexCount = 0;
+        bool hasColour = false;
+        std::array<float, 3> colour{};
     };
-    void drawTriangles() const;
+    /// Draws every mesh; each mesh's own colour (or the default) is first set in the uniforms that are ≥ 0.
+    void drawTriangles(int colourUniform = -1, int backUniform = -1) const;
+    std::vector<SceneLight> m_lights;
     unsigned m_programs[3] = {0, 0, 0};  ///< by Shading
     unsigned m_lineProgram = 0;
     std::vector<GpuMesh> m_meshes;

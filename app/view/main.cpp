@@ -1,6 +1,9 @@
-// isolab-view: a standalone GLFW + OpenGL 3.3 core viewer for meshes (course notes 1.1.3, 1.1.5,
-// 2.2): z-buffer scan conversion with flat, Gouraud and Phong shading, wireframe and hidden-line
-// drawing, and `--snapshot` for headless use under Xvfb.
+// isolab-view: a standalone GLFW + OpenGL 3.3 core viewer for meshes and document scenes (course
+// notes 1.1.3, 1.1.5, 2.2): z-buffer scan conversion with flat, Gouraud and Phong shading, wireframe
+// and hidden-line drawing, and `--snapshot` for headless use under Xvfb. Scenes are the ones the
+// ray tracer renders (SceneLoader.h), drawn as polygons.
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,15 +22,28 @@
 #include "Overlay.h"
 #include "PngWriter.h"
 #include "Renderer.h"
+#include "SceneLoader.h"
+#include "isolab/plugin/PluginHost.h"
 
 namespace isolab::view {
 namespace {
 
 enum ExitCode { ExitOk = 0, ExitNoDisplay = 1, ExitUsage = 2, ExitBadInput = 3, ExitWriteFailed = 4 };
 
-constexpr const char* kUsage = R"(usage: isolab-view MESH... [options]
+constexpr const char* kUsage = R"(usage: isolab-view FILE... [options]
 
-Shows PLY, STL, OBJ and OFF triangle meshes (several files allowed) with OpenGL 3.3 core.
+Shows PLY, STL, OBJ and OFF triangle meshes and document scenes (several files allowed) with
+OpenGL 3.3 core, by z-buffer polygon scan conversion.
+
+scenes: SCENE.json ("format": "isolab-scene", as the application and isolab-cli save them) or a
+  file a plugin's scene importer reads (SCENE.pov through the ray tracer plugin; plugins load from
+  $ISOLAB_PLUGIN_PATH, the user folder and the install folder, as for isolab-cli). Every visible
+  node is drawn with its transforms composed from the root: mesh payloads as they are, primitive
+  nodes tessellated by libgeom at their resolution, csg nodes by libgeom's level-set polygon CSG at
+  their voxel_size (a plane operand as a box round the others), ray tracer planes as a quad clipped to a cube of 3 times the scene's radius,
+  polygons triangulated; quadrics and other nodes it cannot draw are skipped with a warning naming
+  the node. Objects take their material's diffuse colour; the first 4 point or directional lights
+  shade the view (none: a headlight); the scene's camera (vertical fov) is the initial view.
 
 options:
   --snapshot OUT.png        render one frame offscreen, write it (atomically), print
@@ -37,7 +53,10 @@ options:
   --mode solid|wireframe|hidden-line    (default solid)
   --projection perspective|orthographic (default perspective, 30 degree vertical field of view)
   --azimuth DEG --elevation DEG         view direction (default 30, 20; azimuth 0 looks from -y,
-                            elevation 90 from +z); the bounding sphere fills 1/1.1 of the view
+                            elevation 90 from +z); the bounding sphere fills 1/1.1 of the view.
+                            Either one replaces a scene's camera by this framing.
+  --no-scene-camera         frame the scene as a mesh (the angles above) instead of using its camera
+  --voxel-size MM           level-set voxel size for every csg node (default: each node's voxel_size)
   --no-back-colour          draw back faces in the front colour (default: orange back faces)
   --overlay                 draw the statistics overlay into the snapshot too
   --no-reorder              keep the files' triangle order (default: reorder for the vertex cache)
@@ -48,7 +67,8 @@ keys:  1 flat  2 Gouraud  3 Phong   S solid  W wireframe  H hidden-line
        B back-face colour on/off  P perspective/orthographic  O overlay on/off
        R reset view  Q or Esc quit
 
-exit status: 0 ok, 1 no display or no OpenGL 3.3, 2 usage, 3 unreadable mesh, 4 snapshot not written
+exit status: 0 ok, 1 no display or no OpenGL 3.3, 2 usage, 3 unreadable mesh or scene (or no
+             importer for a scene's extension), 4 snapshot not written
 )";
 
 struct Options {
@@ -60,6 +80,9 @@ struct Options {
     float azimuthDeg = 30, elevationDeg = 20;
     bool overlayInSnapshot = false;
     bool reorder = true;
+    bool anglesGiven = false;  ///< --azimuth or --elevation: frame, ignore a scene camera
+    bool sceneCamera = true;
+    std::optional<double> voxelSize;  ///< --voxel-size
 };
 
 int usageError(const std::string& message) {
@@ -122,9 +145,17 @@ int parseArguments(int argc, char** argv, Options& o) {
             else return usageError("--projection takes perspective or orthographic, not '" + s + "'");
         } else if (a == "--azimuth") {
             if (!number(o.azimuthDeg)) return usageError("--azimuth needs a number of degrees");
+            o.anglesGiven = true;
         } else if (a == "--elevation") {
             if (!number(o.elevationDeg) || std::fabs(o.elevationDeg) > 90)
                 return usageError("--elevation needs degrees from -90 to 90");
+            o.anglesGiven = true;
+        } else if (a == "--voxel-size") {
+            float f = 0;
+            if (!number(f) || !(f > 0)) return usageError("--voxel-size needs a positive number of mm");
+            o.voxelSize = f;
+        } else if (a == "--no-scene-camera") {
+            o.sceneCamera = false;
         } else if (a == "--no-back-colour") {
             o.render.distinctBackFaces = false;
         } else if (a == "--overlay") {
@@ -137,7 +168,7 @@ int parseArguments(int argc, char** argv, Options& o) {
             o.inputs.emplace_back(a);
         }
     }
-    if (o.inputs.empty()) return usageError("no mesh given");
+    if (o.inputs.empty()) return usageError("no mesh or scene given");
     return -1;
 }
 
@@ -167,15 +198,28 @@ struct Viewer {
     OrbitCamera camera;
     const MeshSet* set = nullptr;
     Options* options = nullptr;
+    std::optional<SceneCamera> sceneCamera;  ///< used unless the options say otherwise
     bool showOverlay = true;
     double lastX = 0, lastY = 0;
     int dragButton = -1;  // GLFW_MOUSE_BUTTON_LEFT orbit, else pan
     bool shiftDrag = false;
 
+    bool usesSceneCamera() const { return sceneCamera && options->sceneCamera && !options->anglesGiven; }
+
     void resetView() {
+        camera = OrbitCamera{};
         camera.setProjection(options->projection);
         camera.setAngles(options->azimuthDeg, options->elevationDeg);
+        if (usesSceneCamera()) camera.setFovYDeg(sceneCamera->fovYDeg);
         camera.frame(set->centre, set->radius);
+        if (usesSceneCamera() && !camera.lookAt(sceneCamera->position, sceneCamera->target, sceneCamera->up)) {
+            std::fprintf(stderr, "isolab-view: warning: %s: the camera's eye is on its target or its up is along the view: "
+                                 "framing the scene instead\n", sceneCamera->node.c_str());
+            sceneCamera.reset();
+            resetView();
+            return;
+        }
+        camera.setDepthBounds(set->extentCentre, set->extentRadius);
     }
 };
 
@@ -246,13 +290,80 @@ int noDisplay(const std::string& what) {
     return ExitNoDisplay;
 }
 
-int run(Options& o) {
-    auto loaded = loadMeshSet(o.inputs, {.optimiseVertexCache = o.reorder});
-    if (!loaded) {
-        std::fprintf(stderr, "isolab-view: %s\n", loaded.errorText().c_str());
+bool isMeshFile(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".ply" || ext == ".stl" || ext == ".obj" || ext == ".off";
+}
+
+/// The meshes and scenes of the command line as one set; scenes also give a camera and lights.
+struct Input {
+    MeshSet set;
+    std::optional<SceneCamera> camera;
+    std::vector<SceneLight> lights;
+    std::size_t objects = 0;
+    bool anyScene = false;
+};
+
+int loadInputs(const Options& o, Input& in) {
+    const LoadOptions loadOptions{.optimiseVertexCache = o.reorder};
+    const bool allMeshes = std::all_of(o.inputs.begin(), o.inputs.end(), isMeshFile);
+    if (allMeshes) {
+        auto loaded = loadMeshSet(o.inputs, loadOptions);
+        if (!loaded) {
+            std::fprintf(stderr, "isolab-view: %s\n", loaded.errorText().c_str());
+            return ExitBadInput;
+        }
+        in.set = std::move(*loaded);
+        in.objects = in.set.meshes.size();
+        return -1;
+    }
+    plugin::PluginHost& host = plugin::sharedPluginHost();
+    host.loadDefaultPlugins();
+    for (const auto& path : o.inputs) {
+        if (!isMeshFile(path) && (isSceneFile(path, host) || plugin::lowerExtension(path) == ".pov")) {
+            auto scene = loadSceneFile(path, host, {.voxelSize = o.voxelSize});
+            if (!scene) {
+                std::fprintf(stderr, "isolab-view: %s\n", scene.errorText().c_str());
+                return ExitBadInput;
+            }
+            for (const auto& w : scene->warnings) std::fprintf(stderr, "isolab-view: warning: %s\n", w.c_str());
+            in.anyScene = true;
+            in.objects += scene->objects;
+            if (!in.camera) in.camera = scene->camera;
+            in.lights.insert(in.lights.end(), scene->lights.begin(), scene->lights.end());
+            for (auto& m : scene->meshes) in.set.meshes.push_back(std::move(m));
+        } else {
+            auto mesh = readNamedMesh(path);
+            if (!mesh) {
+                std::fprintf(stderr, "isolab-view: %s\n", mesh.errorText().c_str());
+                return ExitBadInput;
+            }
+            in.set.meshes.push_back(std::move(*mesh));
+            ++in.objects;
+        }
+    }
+    std::size_t triangles = 0;
+    for (const auto& m : in.set.meshes) triangles += m.mesh.triangleCount();
+    if (triangles == 0) {
+        const std::string where = o.inputs.size() == 1 ? o.inputs.front().string() : std::string("the inputs");
+        std::fprintf(stderr, "isolab-view: %s: nothing to draw (no triangles)\n", where.c_str());
         return ExitBadInput;
     }
-    const MeshSet& set = *loaded;
+    finishMeshSet(in.set, loadOptions);
+    return -1;
+}
+
+std::string jsonVec(const std::array<float, 3>& v) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "[%g, %g, %g]", v[0], v[1], v[2]);
+    return buf;
+}
+
+int run(Options& o) {
+    Input input;
+    if (const int stop = loadInputs(o, input); stop >= 0) return stop;
+    const MeshSet& set = input.set;
 
     glfwSetErrorCallback(onGlfwError);
     if (!glfwInit()) return noDisplay("cannot open a display");
@@ -281,6 +392,7 @@ int run(Options& o) {
         return ExitNoDisplay;
     }
     renderer.upload(set);
+    renderer.setLights(input.lights);
     Overlay overlay;
     std::string overlayError;
     const bool haveOverlay = overlay.initialise(overlayError);
@@ -289,6 +401,7 @@ int run(Options& o) {
     Viewer viewer;
     viewer.set = &set;
     viewer.options = &o;
+    viewer.sceneCamera = input.camera;
     viewer.resetView();
 
     if (o.snapshot) {
@@ -325,12 +438,16 @@ int run(Options& o) {
         std::printf("{\"triangles\": %zu, \"indices\": %zu, \"vertices\": %zu, \"vertices_sent\": %.0f, "
                     "\"vertices_per_triangle\": %.4f, \"fps_estimate\": %.1f, \"width\": %d, \"height\": %d, "
                     "\"shading\": \"%s\", \"mode\": \"%s\", \"centre\": [%g, %g, %g], \"radius\": %g, "
-                    "\"distance\": %g, \"fov_y_deg\": %g, \"ortho_half_height\": %g, \"renderer\": \"%s\"}\n",
+                    "\"distance\": %g, \"fov_y_deg\": %g, \"ortho_half_height\": %g, \"renderer\": \"%s\", "
+                    "\"objects\": %zu, \"lights\": %zu, \"scene_camera\": %s, \"eye\": %s, \"target\": %s, \"up\": %s}\n",
                     set.stats.triangles, set.stats.indices, set.stats.vertices, set.stats.verticesSent,
                     set.stats.verticesPerTriangle(), fps, o.width, o.height, shadingName(o.render.shading),
                     drawModeName(o.render.mode), set.centre[0], set.centre[1], set.centre[2], set.radius,
                     viewer.camera.distance(), viewer.camera.fovYDeg(), halfHeight,
-                    reinterpret_cast<const char*>(gl::GetString(GL_RENDERER)));
+                    reinterpret_cast<const char*>(gl::GetString(GL_RENDERER)), input.objects,
+                    std::min<std::size_t>(input.lights.size(), kMaxLights), viewer.usesSceneCamera() ? "true" : "false",
+                    jsonVec(viewer.camera.eye()).c_str(), jsonVec(viewer.camera.target()).c_str(),
+                    jsonVec(viewer.camera.viewUp()).c_str());
         return ExitOk;
     }
 

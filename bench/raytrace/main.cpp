@@ -1,11 +1,16 @@
 // bench_raytrace: the same POV-subset scenes rendered by Isolab's ray tracer (in process) and by
-// POV-Ray 3.7 (`povray`, a child process), one sample per pixel, the same thread count. Prints
+// POV-Ray 3.7 (`povray`, a child process), the same antialiasing and thread count. Prints
 // JSON: per scene the median seconds of 3 runs for each, Isolab's Mrays/s, the time ratio
 // povray/isolab and the image difference (mean absolute difference per channel in 0..255, the
 // fraction of pixels with a channel differing by more than 16). POV-Ray writes binary PPM (+FP)
 // with sRGB file gamma, matching Isolab's sRGB-encoded output.
 //
-//   bench_raytrace [--width W] [--height H] [--threads N] [--runs N] [--keep DIR]
+// Antialiasing (--aa N, default 3) is adaptive on both, POV-Ray's method 1 (+AM1 +R<N> +A<T>: a
+// pixel that differs from its neighbours by more than T is supersampled with N×N rays) against
+// Isolab's --adaptive (corners first, N×N where they differ by more than T); --aa 1 is one sample
+// per pixel on both (-A). Defaults: 800x600, 2 threads, threshold 0.3 (POV-Ray's default).
+//
+//   bench_raytrace [--width W] [--height H] [--threads N] [--runs N] [--aa N] [--threshold T] [--keep DIR]
 //
 // Exit codes: 0 done, 1 a render or read failed, 2 povray not on PATH or bad arguments.
 
@@ -16,6 +21,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -25,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -46,6 +53,36 @@ struct Scene {
 // Scenes inside docs/raytracer-pov-subset.md and valid POV-Ray 3.7. The camera's `right` gives
 // POV-Ray the 4:3 aspect Isolab takes from the image size.
 const Scene kScenes[] = {
+    // The issue's scene: every primitive of the subset (plane, polygon, disc, sphere, cylinder, cone,
+    // torus, box), one CSG difference, reflection and refraction, two lights.
+    {"all_primitives", R"(#version 3.7;
+global_settings { assumed_gamma 1.0 max_trace_level 6 }
+background { color rgb <0.2, 0.25, 0.35> }
+camera { location <0, 3, -8> look_at <0, 1, 0> right x*4/3 angle 55 }
+light_source { <-6, 10, -8> color rgb <1, 1, 1> }
+light_source { <7, 6, -4> color rgb <0.45, 0.45, 0.5> }
+plane { y, 0 pigment { color rgb <0.75, 0.72, 0.65> } finish { reflection 0.15 } }
+polygon { 4, <-5, 0, 4>, <5, 0, 4>, <5, 4, 4>, <-5, 4, 4> pigment { color rgb <0.55, 0.6, 0.75> } }
+disc { <3.2, 0.01, -1.2>, y, 0.9, 0.35 pigment { color rgb <0.9, 0.3, 0.3> } }
+sphere { <-2.6, 1, 0.5>, 1 pigment { color rgb <0.95, 0.95, 1> } finish { reflection 0.7 phong 0.9 phong_size 120 } }
+sphere { <0.2, 0.9, -1.6>, 0.9
+  pigment { color rgbt <1, 1, 1, 0.9> }
+  finish { ambient 0 diffuse 0.1 phong 0.9 phong_size 200 reflection 0.1 }
+  interior { ior 1.5 }
+}
+cylinder { <2.6, 0, 1.6>, <2.6, 2.2, 1.6>, 0.45 pigment { color rgb <0.85, 0.75, 0.2> } finish { phong 0.5 } }
+cone { <-0.9, 0, 2.2>, 0.8, <-0.9, 2.4, 2.2>, 0.1 pigment { color rgb <0.3, 0.8, 0.4> } finish { phong 0.4 } }
+torus { 0.9, 0.25 rotate <-60, 0, 20> translate <1.9, 1.3, -0.9> pigment { color rgb <0.3, 0.45, 0.95> } finish { phong 0.7 } }
+box { <-4.3, 0, -2.2>, <-3.3, 0.8, -1.2> rotate <0, 25, 0> pigment { color rgb <0.7, 0.4, 0.9> } }
+difference {
+  box { <-0.7, 0, -0.7>, <0.7, 1.4, 0.7> }
+  sphere { <0, 1.4, 0>, 0.85 }
+  cylinder { <-1, 0.45, 0>, <1, 0.45, 0>, 0.3 }
+  translate <0.6, 0, 1.2>
+  pigment { color rgb <0.9, 0.55, 0.2> }
+  finish { phong 0.6 phong_size 50 }
+}
+)"},
     {"spheres_shadows_reflection", R"(#version 3.7;
 global_settings { assumed_gamma 1.0 max_trace_level 5 }
 background { color rgb <0.1, 0.1, 0.15> }
@@ -215,6 +252,19 @@ nlohmann::json compareImages(const Rgb8Image& a, const Rgb8Image& b) {
             {"fraction_over_16", round6(static_cast<double>(differing) / static_cast<double>(pixels))}};
 }
 
+/// CPU seconds (user + system, all threads) of this process, and of its waited-for children.
+double processCpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+double childrenCpuSeconds() {
+    rusage u{};
+    getrusage(RUSAGE_CHILDREN, &u);
+    auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+    return s(u.ru_utime) + s(u.ru_stime);
+}
+
 /// POV-Ray's own "Trace Time: ... (S seconds)" from its log, or a negative value.
 double povrayTraceSeconds(const fs::path& log) {
     std::ifstream in(log);
@@ -232,6 +282,32 @@ double povrayTraceSeconds(const fs::path& log) {
     return -1;
 }
 
+/// POV-Ray's render statistics: "Pixels: P Samples: S ..." and "Rays: R ..." (its camera rays are
+/// P + S; R counts every ray).
+nlohmann::json povrayCounts(const fs::path& log) {
+    std::ifstream in(log);
+    std::string line;
+    nlohmann::json out = nlohmann::json::object();
+    auto number = [](const std::string& text, const std::string& key) -> std::optional<long long> {
+        const auto at = text.find(key);
+        if (at == std::string::npos) return std::nullopt;
+        try {
+            return std::stoll(text.substr(at + key.size()));
+        } catch (const std::exception&) {
+            return std::nullopt;
+        }
+    };
+    while (std::getline(in, line)) {
+        if (line.rfind("Pixels:", 0) == 0) {
+            if (auto p = number(line, "Pixels:")) out["pixels"] = *p;
+            if (auto s = number(line, "Samples:")) out["samples"] = *s;
+        } else if (line.rfind("Rays:", 0) == 0) {
+            if (auto r = number(line, "Rays:")) out["rays"] = *r;
+        }
+    }
+    return out;
+}
+
 int usage(const std::string& message) {
     std::cout << nlohmann::json{{"error", message}}.dump() << '\n';
     return 2;
@@ -240,7 +316,8 @@ int usage(const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    int width = 320, height = 240, threads = 2, runs = 3;
+    int width = 800, height = 600, threads = 2, runs = 3, aa = 3;
+    double threshold = 0.3;
     std::optional<fs::path> keep;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
@@ -248,6 +325,15 @@ int main(int argc, char** argv) {
         const std::string value = argv[++i];
         if (arg == "--keep") {
             keep = value;
+            continue;
+        }
+        if (arg == "--threshold") {
+            try {
+                threshold = std::stod(value);
+            } catch (const std::exception&) {
+                return usage("not a number: " + value);
+            }
+            if (!(threshold >= 0 && threshold <= 3)) return usage("--threshold must be in [0, 3]");
             continue;
         }
         int number = 0;
@@ -261,12 +347,14 @@ int main(int argc, char** argv) {
         else if (arg == "--height") height = number;
         else if (arg == "--threads") threads = number;
         else if (arg == "--runs") runs = number;
-        else return usage("unknown option " + arg + " (--width, --height, --threads, --runs, --keep)");
+        else if (arg == "--aa" && number <= 9) aa = number;
+        else if (arg == "--aa") return usage("--aa must be in [1, 9] (POV-Ray's Antialias_Depth)");
+        else return usage("unknown option " + arg + " (--width, --height, --threads, --runs, --aa, --threshold, --keep)");
     }
 
     const auto povray = findOnPath("povray");
     if (!povray)
-        return usage("povray not found on PATH (POV-Ray 3.7: scripts/setup --peers, Debian package povray)");
+        return usage("povray not found on PATH (POV-Ray 3.7: scripts/setup installs it, Debian package povray)");
 
     std::error_code ec;
     const fs::path dir = keep ? *keep : fs::temp_directory_path() / ("isolab-bench-raytrace-" + std::to_string(::getpid()));
@@ -274,6 +362,9 @@ int main(int argc, char** argv) {
     if (ec) return usage("cannot create " + dir.string() + ": " + ec.message());
 
     using Clock = std::chrono::steady_clock;
+    std::ostringstream aaFlags;
+    aaFlags << "+A" << threshold << " +AM1 +R" << aa;
+    const std::string povAntialias = aa > 1 ? aaFlags.str() : std::string("-A");
     nlohmann::json scenes = nlohmann::json::array();
     int status = 0;
     for (const Scene& scene : kScenes) {
@@ -282,13 +373,22 @@ int main(int argc, char** argv) {
         std::ofstream(pov) << scene.text;
         nlohmann::json entry{{"scene", base}};
 
-        // Isolab, in process: parse + BVH + render, as `isolab-cli render` does.
-        std::vector<double> ours;
-        std::uint64_t rays = 0;
-        double renderSeconds = 0;
+        // POV-Ray: a child process run in the scene folder (its default I/O restrictions allow
+        // writes only below the working directory), the same antialiasing, sRGB file gamma.
+        const fs::path ppm = dir / (base + ".povray.ppm");
+        const std::string command = "cd " + shellQuote(dir.string()) + " && " + shellQuote(povray->string()) +
+                                    " +I" + shellQuote(base + ".pov") + " +O" + shellQuote(base + ".povray.ppm") +
+                                    " +FP8 +W" + std::to_string(width) + " +H" + std::to_string(height) +
+                                    " -D " + povAntialias + " +WT" + std::to_string(threads) +
+                                    " File_Gamma=sRGB >" + shellQuote(base + ".povray.log") + " 2>&1";
+
+        // The two alternate run by run, so a shared machine's changing load falls on both alike.
+        std::vector<double> ours, renderOnly, ourCpu, theirs, theirTrace, theirCpu;
+        std::uint64_t rays = 0, primaryRays = 0, supersampled = 0;
         std::optional<Rgb8Image> ourImage;
-        std::vector<double> renderOnly;
-        for (int r = 0; r < runs; ++r) {
+        for (int r = 0; r < runs && !entry.contains("error"); ++r) {
+            // Isolab, in process: parse + BVH + render, as `isolab-cli render` does.
+            const double cpu0 = processCpuSeconds();
             const auto t0 = Clock::now();
             auto parsed = rt::readScenePov(pov);
             if (!parsed) {
@@ -299,38 +399,29 @@ int main(int argc, char** argv) {
             options.width = width;
             options.height = height;
             options.threads = threads;
+            options.samplesPerAxis = aa;
+            options.adaptive = aa > 1;
+            options.adaptiveThreshold = threshold;
             rt::RenderStats stats;
             const rt::Image image = rt::render(**parsed, options, stats);
             ours.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+            ourCpu.push_back(processCpuSeconds() - cpu0);
             renderOnly.push_back(stats.seconds);
             rays = stats.rays;
+            primaryRays = stats.primaryRays;
+            supersampled = stats.supersampledPixels;
             if (r == 0) {
                 ourImage = toSrgb8(image);
                 if (auto written = rt::writeImagePng(image, dir / (base + ".isolab.png")); !written)
                     entry["isolab_png_error"] = written.errorText();
             }
-        }
-        if (entry.contains("error")) {
-            status = 1;
-            scenes.push_back(entry);
-            continue;
-        }
-        renderSeconds = median(renderOnly);
 
-        // POV-Ray: a child process run in the scene folder (its default I/O restrictions allow
-        // writes only below the working directory), 1 sample per pixel, sRGB file gamma.
-        const fs::path ppm = dir / (base + ".povray.ppm");
-        const std::string command = "cd " + shellQuote(dir.string()) + " && " + shellQuote(povray->string()) +
-                                    " +I" + shellQuote(base + ".pov") + " +O" + shellQuote(base + ".povray.ppm") +
-                                    " +FP8 +W" + std::to_string(width) + " +H" + std::to_string(height) +
-                                    " -D -A +WT" + std::to_string(threads) +
-                                    " File_Gamma=sRGB >" + shellQuote(base + ".povray.log") + " 2>&1";
-        std::vector<double> theirs, theirTrace;
-        for (int r = 0; r < runs; ++r) {
             fs::remove(ppm, ec);
-            const auto t0 = Clock::now();
+            const double childCpu0 = childrenCpuSeconds();
+            const auto t1 = Clock::now();
             const int rc = std::system(command.c_str());
-            theirs.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+            theirs.push_back(std::chrono::duration<double>(Clock::now() - t1).count());
+            theirCpu.push_back(childrenCpuSeconds() - childCpu0);
             if (rc != 0) {
                 entry["error"] = "povray failed (exit " + std::to_string(rc) + "), see " + (dir / (base + ".povray.log")).string();
                 break;
@@ -342,6 +433,7 @@ int main(int argc, char** argv) {
             scenes.push_back(entry);
             continue;
         }
+        const double renderSeconds = median(renderOnly);
         std::string readError;
         const auto theirImage = readPpm(ppm, readError);
 
@@ -350,8 +442,14 @@ int main(int argc, char** argv) {
         entry["isolab_seconds"] = round6(oursMedian);
         entry["isolab_render_seconds"] = round6(renderSeconds);
         entry["isolab_rays"] = rays;
+        entry["isolab_primary_rays"] = primaryRays;
+        entry["isolab_supersampled_pixels"] = supersampled;
+        entry["povray_counts"] = povrayCounts(dir / (base + ".povray.log"));
         entry["isolab_mrays_per_s"] = round3(static_cast<double>(rays) / renderSeconds / 1e6);
         entry["povray_seconds"] = round6(theirsMedian);
+        entry["isolab_cpu_seconds"] = round6(median(ourCpu));
+        entry["povray_cpu_seconds"] = round6(median(theirCpu));
+        entry["cpu_ratio_povray_over_isolab"] = round3(median(theirCpu) / median(ourCpu));
         entry["ratio_povray_over_isolab"] = round3(theirsMedian / oursMedian);
         const double traceMedian = median(theirTrace);
         if (traceMedian > 0) {
@@ -372,11 +470,13 @@ int main(int argc, char** argv) {
     std::ofstream(empty) << "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n";
     const std::string emptyCommand = "cd " + shellQuote(dir.string()) + " && " + shellQuote(povray->string()) +
                                      " +Iempty.pov +Oempty.ppm +FP8 +W1 +H1 -D -A +WT1 >empty.log 2>&1";
-    std::vector<double> startup;
+    std::vector<double> startup, startupCpu;
     for (int r = 0; r < runs; ++r) {
+        const double cpu0 = childrenCpuSeconds();
         const auto t0 = Clock::now();
         const int rc = std::system(emptyCommand.c_str());
         startup.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+        startupCpu.push_back(childrenCpuSeconds() - cpu0);
         if (rc != 0) break;
     }
 
@@ -385,12 +485,18 @@ int main(int argc, char** argv) {
                           {"width", width},
                           {"height", height},
                           {"threads", threads},
-                          {"samples_per_pixel", 1},
+                          {"antialiasing", aa > 1 ? "adaptive, " + std::to_string(aa) + "x" + std::to_string(aa) + " where neighbours differ by > threshold; povray " + povAntialias
+                                                  : std::string("none: 1 sample per pixel")},
+                          {"aa", aa},
+                          {"threshold", threshold},
                           {"runs", runs},
-                          {"timing", "wall seconds, median of runs; isolab: parse + BVH + render in process; "
-                                     "povray: the whole child process; povray_trace_seconds: its own Trace Time "
-                                     "(3 decimals), compared with isolab_render_seconds"},
+                          {"timing", "wall seconds, median of runs, the two alternating run by run; isolab: parse + BVH + "
+                                     "render in process; povray: the whole child process; povray_trace_seconds: its own "
+                                     "Trace Time (3 decimals), compared with isolab_render_seconds; *_cpu_seconds: user + "
+                                     "system CPU of the same spans (povray's child process, start-up included), less "
+                                     "sensitive to other load on a shared machine"},
                           {"povray_startup_seconds", round6(median(startup))},
+                          {"povray_startup_cpu_seconds", round6(median(startupCpu))},
                           {"scenes", scenes}};
     std::cout << report.dump(2) << '\n';
     if (!keep) fs::remove_all(dir, ec);

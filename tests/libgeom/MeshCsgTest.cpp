@@ -179,3 +179,48 @@ TEST_CASE("meshFromCsgTree: a tree of transformed primitives, evaluated through 
     REQUIRE_FALSE(bad);
     CHECK_THAT(bad.errorText(), Catch::Contains("leaf 1 (mesh) face"));
 }
+
+TEST_CASE("findSelfIntersection: coplanar overlaps, crossings at a shared vertex and folded neighbours", "[libgeom][csg]") {
+    const auto mesh = [](std::vector<std::array<float, 3>> positions, std::vector<std::array<std::uint32_t, 3>> triangles) {
+        TriangleMesh m;
+        m.positions = std::move(positions);
+        m.triangles = std::move(triangles);
+        return m;
+    };
+    SECTION("two coplanar squares overlapping by half, no shared vertex") {
+        const TriangleMesh m = mesh({{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {1, 1, 0}, {3, 1, 0}, {3, 3, 0}, {1, 3, 0}},
+                                    {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}});
+        const auto hit = findSelfIntersection(m);
+        REQUIRE(hit);
+        CHECK(hit->first < 2);
+        CHECK(hit->second >= 2);
+        // Side by side (touching nowhere) they are fine.
+        TriangleMesh apart = m;
+        for (std::size_t v = 4; v < 8; ++v) apart.positions[v][0] += 5;
+        CHECK_FALSE(findSelfIntersection(apart));
+    }
+    SECTION("a triangle through another at their common vertex") {
+        const TriangleMesh through = mesh({{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {1, 1, -1}, {1, 1, 1}}, {{0, 1, 2}, {0, 3, 4}});
+        CHECK(findSelfIntersection(through) == std::pair<std::uint32_t, std::uint32_t>{0, 1});
+        // The same fin pointing away from the first triangle only touches it at the vertex.
+        const TriangleMesh away = mesh({{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {-1, -1, -1}, {-1, -1, 1}}, {{0, 1, 2}, {0, 3, 4}});
+        CHECK_FALSE(findSelfIntersection(away));
+        // Coplanar wedges at a common vertex: overlapping, then disjoint.
+        const TriangleMesh wedges = mesh({{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {2, 1, 0}, {1, 2, 0}}, {{0, 1, 2}, {0, 3, 4}});
+        CHECK(findSelfIntersection(wedges));
+        const TriangleMesh fan = mesh({{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {-2, 0.5f, 0}, {-2, -0.5f, 0}}, {{0, 1, 2}, {0, 3, 4}});
+        CHECK_FALSE(findSelfIntersection(fan));
+    }
+    SECTION("neighbours across an edge folded onto each other") {
+        const TriangleMesh folded = mesh({{0, 0, 0}, {2, 0, 0}, {1, 2, 0}, {1, 1, 0}}, {{0, 1, 2}, {1, 0, 3}});
+        CHECK(findSelfIntersection(folded));
+        const TriangleMesh flat = mesh({{0, 0, 0}, {2, 0, 0}, {1, 2, 0}, {1, -1, 0}}, {{0, 1, 2}, {1, 0, 3}});
+        CHECK_FALSE(findSelfIntersection(flat));
+    }
+    SECTION("closed primitives and sweeps report nothing") {
+        CHECK_FALSE(findSelfIntersection(box({.subdivisions = 3})));
+        CHECK_FALSE(findSelfIntersection(cylinder({.segments = 40})));
+        CHECK_FALSE(findSelfIntersection(disc({.radius = 1, .segments = 12})));
+        CHECK_FALSE(findSelfIntersection(icosphere({.level = 3})));
+    }
+}

@@ -102,7 +102,7 @@ TEST_CASE("pov: pigment, finish and interior make the material; a CSG parent's i
           pigment { color rgbf <1, 0.5, 0.25, 0.4> }
           finish { ambient 0.2 diffuse 0.7 phong 0.9 phong_size 60 reflection 0.3 }
           interior { ior 1.5 } }
-        sphere { 0, 1 pigment { color red 1 green 0.5 } finish { specular 0.6 } }
+        sphere { 0, 1 pigment { color red 1 green 0.5 } finish { specular 0.6 roughness 0.02 } }
         union {
           sphere { 0, 1 pigment { rgb <0, 1, 0> } }
           sphere { x, 1 }
@@ -111,7 +111,7 @@ TEST_CASE("pov: pigment, finish and interior make the material; a CSG parent's i
     const json& o = s["objects"];
     CHECK(o[0]["material"] == json({{"colour", {1, 0.5, 0.25}}, {"transmit", 0.4}, {"filter", 0.4}, {"ambient", 0.2}, {"diffuse", 0.7}, {"phong", 0.9},
                                     {"phong_size", 60}, {"reflection", 0.3}, {"ior", 1.5}}));
-    CHECK(o[1]["material"] == json({{"colour", {1, 0.5, 0}}, {"transmit", 0}, {"phong", 0.6}, {"phong_size", 5}}));
+    CHECK(o[1]["material"] == json({{"colour", {1, 0.5, 0}}, {"transmit", 0}, {"specular", 0.6}, {"roughness", 0.02}}));
     const json& c = o[2]["children"];
     CHECK(c[0]["material"] == json({{"colour", {0, 1, 0}}, {"transmit", 0}, {"ambient", 0.5}}));  // its own pigment wins
     CHECK(c[1]["material"] == json({{"colour", {1, 1, 1}}, {"transmit", 0}, {"ambient", 0.5}}));
@@ -153,11 +153,18 @@ TEST_CASE("pov: camera, lights and global settings", "[raytracer][pov]") {
     REQUIRE(s["lights"].size() == 2);
     CHECK(s["lights"][0] == json({{"location", {5, 10, -5}}, {"colour", {1, 0.9, 0.8}}}));
     CHECK(s["lights"][1]["colour"] == json({0.5, 0.5, 0.5}));
-    // POV-Ray's default camera: at the origin looking along +z, 2·atan((4/3)/2) = 67.38° wide
+    // POV-Ray's default camera: at the origin looking along +z, right <1.33, 0, 0>: 2·atan(1.33/2) = 67.25° wide
     s = translated("sphere { <0, 0, 5>, 1 }");
     CHECK(s["camera"]["location"] == json({0, 0, 0}));
     CHECK(s["camera"]["look_at"] == json({0, 0, 1}));
-    CHECK(s["camera"]["angle"].get<double>() == Approx(67.38).margin(0.01));
+    CHECK(s["camera"]["angle"].get<double>() == Approx(67.25).margin(0.01));
+    // Without look_at it looks along +z from its location; with look_at up's direction is ignored
+    // (POV-Ray rolls by sky, y), without look_at it is kept.
+    s = translated("camera { location <1, 2, -6> up <0.6, 0.8, 0> }");
+    CHECK(s["camera"]["look_at"] == json({1, 2, -5}));
+    CHECK(s["camera"]["up"] == json({0.6, 0.8, 0}));
+    s = translated("camera { location <1, 2, -6> look_at 0 up <0.6, 0.8, 0> }");
+    CHECK(s["camera"]["up"] == json({0, 1, 0}));
 }
 
 TEST_CASE("pov: a .pov scene and its JSON twin render identical pixels", "[raytracer][pov]") {
@@ -215,7 +222,8 @@ TEST_CASE("pov: faults are reported at their line and column", "[raytracer][pov]
           "2:5: 'texture' is not supported (supported: translate, rotate, scale, pigment, finish, interior)");
     CHECK(fault("camera { location <0,0,-5> }\nblob { }").rfind("2:1: 'blob' is not supported (supported: camera,", 0) == 0);
     CHECK(fault("camera { location <0,0,-5> fisheye }") == "1:28: 'fisheye' is not supported (supported: location, look_at, angle, right, up)");
-    CHECK(fault("sphere { 0, 1 finish { roughness 0.1 } }").rfind("1:24: 'roughness' is not supported", 0) == 0);
+    CHECK(fault("sphere { 0, 1 finish { brilliance 2 } }").rfind("1:24: 'brilliance' is not supported", 0) == 0);
+    CHECK(fault("sphere { 0, 1 finish { roughness 0 } }") == "1:24: roughness must be > 0");
     CHECK(fault("sphere { 0, 1 pigment { checker } }").rfind("1:25: 'checker' is not supported (supported: color rgb", 0) == 0);
     CHECK(fault("box { <0,0,0>, <1,1,1> open }").rfind("1:24: 'open' is not supported", 0) == 0);
     CHECK(fault("#include \"colors.inc\"").rfind("1:1: '#include' is not supported", 0) == 0);

@@ -16,13 +16,14 @@ Vector3 at(const TriangleMesh& m, std::uint32_t i) {
     return {p[0], p[1], p[2]};
 }
 
-/// Möller–Trumbore: does the closed segment p0p1 meet triangle abc (boundary included)?
+/// Möller–Trumbore: does the closed segment p0p1 meet triangle abc (boundary included)? Parallel
+/// and coplanar segments are left to the coplanar test.
 bool segmentHitsTriangle(const Vector3& p0, const Vector3& p1, const Vector3& a, const Vector3& b, const Vector3& c) {
     const Vector3 d = p1 - p0, e1 = b - a, e2 = c - a;
     const Vector3 h = cross(d, e2);
     const double det = dot(e1, h);
     const double scale = length(e1) * length(e2) * length(d);
-    if (std::abs(det) <= 1e-12 * scale) return false;  // parallel or coplanar: not reported
+    if (std::abs(det) <= 1e-12 * scale) return false;
     const double f = 1 / det;
     const Vector3 s = p0 - a;
     const double u = f * dot(s, h);
@@ -34,21 +35,133 @@ bool segmentHitsTriangle(const Vector3& p0, const Vector3& p1, const Vector3& a,
     return t >= 0 && t <= 1;
 }
 
-bool trianglesIntersect(const TriangleMesh& m, const std::array<std::uint32_t, 3>& s, const std::array<std::uint32_t, 3>& t) {
-    const Vector3 sa = at(m, s[0]), sb = at(m, s[1]), sc = at(m, s[2]);
-    const Vector3 ta = at(m, t[0]), tb = at(m, t[1]), tc = at(m, t[2]);
-    const Vector3 sv[3] = {sa, sb, sc}, tv[3] = {ta, tb, tc};
-    for (int k = 0; k < 3; ++k) {
-        if (segmentHitsTriangle(sv[k], sv[(k + 1) % 3], ta, tb, tc)) return true;
-        if (segmentHitsTriangle(tv[k], tv[(k + 1) % 3], sa, sb, sc)) return true;
-    }
-    return false;
+/// Signed area of the projected triangle (u, v coordinates).
+double orient2(const double* a, const double* b, const double* c) {
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
 }
 
-bool shareVertex(const std::array<std::uint32_t, 3>& s, const std::array<std::uint32_t, 3>& t) {
-    for (auto a : s)
-        for (auto b : t)
-            if (a == b) return true;
+/// Whether two coplanar triangles overlap in an area (2-D, projected along the plane's dominant
+/// axis): a proper edge crossing, or a vertex of one strictly inside the other. Touching along a
+/// shared boundary is not an overlap.
+bool coplanarOverlap(const Vector3 (&s)[3], const Vector3 (&t)[3], const Vector3& normal) {
+    int drop = 0;
+    const double n[3] = {std::abs(normal.x), std::abs(normal.y), std::abs(normal.z)};
+    if (n[1] > n[drop]) drop = 1;
+    if (n[2] > n[drop]) drop = 2;
+    const int u = (drop + 1) % 3, w = (drop + 2) % 3;
+    double sp[3][2], tp[3][2];
+    for (int k = 0; k < 3; ++k) {
+        sp[k][0] = s[k][u];
+        sp[k][1] = s[k][w];
+        tp[k][0] = t[k][u];
+        tp[k][1] = t[k][w];
+    }
+    double extent = 0;
+    for (int k = 0; k < 3; ++k)
+        extent = std::max({extent, std::abs(sp[k][0] - sp[(k + 1) % 3][0]) + std::abs(sp[k][1] - sp[(k + 1) % 3][1]),
+                           std::abs(tp[k][0] - tp[(k + 1) % 3][0]) + std::abs(tp[k][1] - tp[(k + 1) % 3][1])});
+    const double eps = 1e-9 * extent * extent;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const double* a = sp[i];
+            const double* b = sp[(i + 1) % 3];
+            const double* c = tp[j];
+            const double* d = tp[(j + 1) % 3];
+            const double d1 = orient2(a, b, c), d2 = orient2(a, b, d), d3 = orient2(c, d, a), d4 = orient2(c, d, b);
+            if (((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps)) && ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps)))
+                return true;
+        }
+    const auto inside = [eps](const double (&tri)[3][2], const double* p) {
+        const double a = orient2(tri[0], tri[1], p), b = orient2(tri[1], tri[2], p), c = orient2(tri[2], tri[0], p);
+        return (a > eps && b > eps && c > eps) || (a < -eps && b < -eps && c < -eps);
+    };
+    for (int k = 0; k < 3; ++k)
+        if (inside(tp, sp[k]) || inside(sp, tp[k])) return true;
+    // The same triangle twice (every vertex on the other's boundary): compare the centroids.
+    const double cs[2] = {(sp[0][0] + sp[1][0] + sp[2][0]) / 3, (sp[0][1] + sp[1][1] + sp[2][1]) / 3};
+    const double ct[2] = {(tp[0][0] + tp[1][0] + tp[2][0]) / 3, (tp[0][1] + tp[1][1] + tp[2][1]) / 3};
+    return inside(tp, cs) || inside(sp, ct);
+}
+
+bool coplanar(const Vector3 (&s)[3], const Vector3 (&t)[3], Vector3& normal) {
+    normal = cross(s[1] - s[0], s[2] - s[0]);
+    const double len = length(normal);
+    if (len == 0) return false;
+    normal = normal / len;
+    const double size = std::max({length(s[1] - s[0]), length(s[2] - s[0]), length(t[1] - t[0]), length(t[2] - t[0])});
+    for (const auto& p : t)
+        if (std::abs(dot(p - s[0], normal)) > 1e-7 * size) return false;
+    return true;
+}
+
+/// Triangles @p s and @p t (indices into @p m) meet other than in the vertices they share: for no
+/// shared vertex, any contact; for one, a crossing away from it; for a shared edge (neighbours),
+/// a fold of one onto the other (coplanar, on the same side of the edge).
+bool trianglesIntersect(const TriangleMesh& m, const std::array<std::uint32_t, 3>& si, const std::array<std::uint32_t, 3>& ti) {
+    Vector3 s[3], t[3];
+    for (int k = 0; k < 3; ++k) {
+        s[k] = at(m, si[static_cast<std::size_t>(k)]);
+        t[k] = at(m, ti[static_cast<std::size_t>(k)]);
+    }
+    int shared = 0;
+    int sShared[3] = {-1, -1, -1};  // for each corner of s, the corner of t at the same vertex
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+            if (si[static_cast<std::size_t>(a)] == ti[static_cast<std::size_t>(b)]) {
+                sShared[a] = b;
+                ++shared;
+            }
+    Vector3 normal;
+    const bool flat = coplanar(s, t, normal);
+    if (shared >= 2) {
+        if (!flat) return false;
+        // The corners not on the shared edge: on the same side of it means the faces overlap.
+        int a = 0, b = 0;
+        while (sShared[a] >= 0) ++a;
+        bool onEdge[3] = {false, false, false};
+        for (int k = 0; k < 3; ++k)
+            if (sShared[k] >= 0) onEdge[sShared[k]] = true;
+        while (onEdge[b]) ++b;
+        int e0 = -1, e1 = -1;
+        for (int k = 0; k < 3; ++k)
+            if (sShared[k] >= 0) (e0 < 0 ? e0 : e1) = k;
+        const Vector3 edge = s[e1] - s[e0];
+        return dot(cross(edge, s[a] - s[e0]), cross(edge, t[b] - s[e0])) > 0;
+    }
+    if (flat) {
+        if (shared == 0) return coplanarOverlap(s, t, normal);
+        // One shared vertex in a plane: the wedges at it overlap, or an edge crosses.
+        return coplanarOverlap(s, t, normal);
+    }
+    if (shared == 1) {
+        // Non-coplanar triangles with one common vertex v meet only on the line L through v where
+        // their planes cross; each covers a piece of L starting at v. They overlap beyond v when both
+        // pieces leave v in the same direction: that direction lies strictly inside both wedges at v.
+        int sv = 0;
+        while (sShared[sv] < 0) ++sv;
+        const int tv = sShared[sv];
+        const Vector3 v = s[sv];
+        const Vector3 s1 = normalized(s[(sv + 1) % 3] - v), s2 = normalized(s[(sv + 2) % 3] - v);
+        const Vector3 t1 = normalized(t[(tv + 1) % 3] - v), t2 = normalized(t[(tv + 2) % 3] - v);
+        const Vector3 ns = cross(s1, s2), nt = cross(t1, t2);
+        Vector3 d = cross(ns, nt);
+        const double len = length(d);
+        if (len < 1e-12) return false;  // parallel planes through v: they meet only there
+        d = d / len;
+        const auto inWedge = [](const Vector3& e1, const Vector3& e2, const Vector3& n, const Vector3& dir) {
+            const double den = dot(cross(e1, e2), n);
+            if (den == 0) return false;
+            const double a = dot(cross(dir, e2), n) / den, b = dot(cross(e1, dir), n) / den;
+            return a > 1e-9 && b > 1e-9;
+        };
+        for (const double sign : {1.0, -1.0})
+            if (inWedge(s1, s2, ns, d * sign) && inWedge(t1, t2, nt, d * sign)) return true;
+        return false;
+    }
+    for (int k = 0; k < 3; ++k) {
+        if (segmentHitsTriangle(s[k], s[(k + 1) % 3], t[0], t[1], t[2])) return true;
+        if (segmentHitsTriangle(t[k], t[(k + 1) % 3], s[0], s[1], s[2])) return true;
+    }
     return false;
 }
 
@@ -116,7 +229,6 @@ std::optional<std::pair<std::uint32_t, std::uint32_t>> findSelfIntersection(cons
                     firstKey |= static_cast<std::uint64_t>(cellOf(std::max(bi[a], bj[a]), a)) << (21 * a);
                 }
                 if (!overlap || firstKey != key) continue;
-                if (shareVertex(mesh.triangles[i], mesh.triangles[j])) continue;
                 if (trianglesIntersect(mesh, mesh.triangles[i], mesh.triangles[j]))
                     if (!best || std::pair{i, j} < *best) best = std::pair{i, j};
             }

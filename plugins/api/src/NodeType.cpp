@@ -10,6 +10,9 @@ const std::vector<ParameterSpec>& commonNodeProperties() {
             .withListShape(1, 16)
             .withUnits("mm")
             .withHelp("parent-from-local 4x4 matrix, row-major (translation in mm in the last column)"),
+        // How a node was made, so a panel can re-edit it (docs/plugin-guide.md, "Re-editing scene nodes").
+        param::text("algorithm").makeOptional().withHelp("the algorithm id of the run that made the node"),
+        param::text("parameters").makeOptional().withHelp("that run's parameter values, a JSON object"),
     };
     return kCommon;
 }
@@ -26,7 +29,9 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
         return vec3(std::move(name), value).withRange(0, 1).withHelp("linear RGB in [0, 1]");
     };
     std::vector<NodeTypeSpec> types;
-    types.push_back({"group", "Group", "Groups nodes under one transform", {}, NodePayload::None, true});
+    // Renderers take a node's material from its own "material" reference, else its nearest ancestor's.
+    const auto material = [] { return nodeRef("material", "material").makeOptional().withHelp("its material (else the nearest ancestor's)"); };
+    types.push_back({"group", "Group", "Groups nodes under one transform", {material()}, NodePayload::None, true});
     types.push_back({"volume", "Volume", "A voxel volume with its patient geometry, read from a file or DICOM folder",
                      {path("path", PathRole::Input).withHelp("the volume file or DICOM folder"),
                       text("series", "").withHelp("DICOM SeriesInstanceUID (empty: the largest series)")},
@@ -43,11 +48,11 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                       vec3("size", Vec3{1, 1, 1}).withMinimum(0, true).withUnits("mm").withHelp("box edge lengths"),
                       vec3("exponents", Vec3{1, 1, 1}).withMinimum(0, true).withHelp("superquadric exponents"),
                       choice("caps", {"open", "closed", "pointed"}, "closed"),
-                      integer("resolution", 32).withRange(3, 4096).withHelp("segments around")},
+                      integer("resolution", 32).withRange(3, 4096).withHelp("segments around"), material()},
                      NodePayload::None, true});
     types.push_back({"csg", "CSG", "A constructive solid geometry operation on its children, in order (course notes 8.2)",
                      {choice("operation", {"union", "intersection", "difference"}, "union"),
-                      real("voxel_size", 0.5).withMinimum(0, true).withUnits("mm").withHelp("level-set resolution for polygon CSG")},
+                      real("voxel_size", 0.5).withMinimum(0, true).withUnits("mm").withHelp("level-set resolution for polygon CSG"), material()},
                      NodePayload::None, true});
     types.push_back({"sweep", "Sweep", "A swept surface: the first child is the cross-section curve, the second the path (course notes 8.1)",
                      {choice("kind", {"extrusion", "revolution", "general"}, "extrusion"),
@@ -55,7 +60,7 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                       real("end_scale", 1.0).withMinimum(0, true).withHelp("section scale at the end of the path"),
                       real("angle", 360.0).withRange(0, 360, true).withUnits("deg").withHelp("revolution angle"),
                       integer("steps", 32).withRange(1, 100000).withHelp("samples along the path"),
-                      boolean("caps", true).withHelp("close the ends")},
+                      boolean("caps", true).withHelp("close the ends"), material()},
                      NodePayload::None, true});
     types.push_back({"curve", "Curve", "A polyline or spline curve (course notes 4)",
                      {choice("kind", {"polyline", "bezier", "bspline", "nurbs"}, "polyline"),

@@ -70,7 +70,8 @@ Scene::Scene() {
     root.id = m_nextId++;
     root.type = "group";
     root.name = "Scene";
-    for (const auto& property : commonNodeProperties()) root.properties[property.name] = *property.defaultValue;
+    for (const auto& property : commonNodeProperties())
+        if (property.defaultValue) root.properties[property.name] = *property.defaultValue;
     m_root = root.id;
     m_nodes.emplace(root.id, std::move(root));
 }

@@ -14,7 +14,8 @@ bool Box::contains(const Point3& p) const {
     return p.x >= m_min.x && p.x <= m_max.x && p.y >= m_min.y && p.y <= m_max.y && p.z >= m_min.z && p.z <= m_max.z;
 }
 
-void Box::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+template <class Out>
+void Box::crossings(const Ray& ray, double tMin, Out& out) const {
     double t0 = -kInfinity, t1 = kInfinity;
     int axis0 = -1, axis1 = -1;
     for (int i = 0; i < 3; ++i) {
@@ -39,5 +40,8 @@ void Box::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) 
     if (axis0 >= 0) addCrossing(out, t0, tMin, ray.tMax, faceNormal(axis0, t0), true);
     if (axis1 >= 0 && t1 > t0) addCrossing(out, t1, tMin, ray.tMax, faceNormal(axis1, t1), false);
 }
+
+template void Box::crossings(const Ray&, double, std::vector<Crossing>&) const;
+template void Box::crossings(const Ray&, double, FirstCrossing&) const;
 
 }  // namespace isolab::raytracer

@@ -3,12 +3,26 @@
 #include "Bvh.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace isolab::raytracer {
 
 namespace {
 
 constexpr int kBins = 16;
+
+/// The nearest float <= / >= v.
+float roundDown(double v) {
+    float f = static_cast<float>(v);
+    if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+    return f;
+}
+float roundUp(double v) {
+    float f = static_cast<float>(v);
+    if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    return f;
+}
 
 struct Builder {
     const std::vector<Aabb>& boxes;
@@ -97,6 +111,10 @@ struct Builder {
 void Bvh::build(const std::vector<Aabb>& boxes, std::uint32_t maxLeafSize) {
     m_nodes.clear();
     m_axes.clear();
+    m_flat.clear();
+#if ISOLAB_RT_BVH_SSE2
+    m_children.clear();
+#endif
     m_primitives.resize(boxes.size());
     if (boxes.empty()) return;
     for (std::uint32_t i = 0; i < boxes.size(); ++i) m_primitives[i] = i;
@@ -107,6 +125,28 @@ void Bvh::build(const std::vector<Aabb>& boxes, std::uint32_t maxLeafSize) {
     builder.centres.reserve(boxes.size());
     for (const auto& b : boxes) builder.centres.push_back(b.centre());
     builder.build(0, 0, static_cast<std::uint32_t>(boxes.size()), 0);
+    m_flat.resize(m_nodes.size());
+    for (std::size_t i = 0; i < m_nodes.size(); ++i) {
+        const BvhNode& n = m_nodes[i];
+        FlatNode& f = m_flat[i];
+        for (int a = 0; a < 3; ++a) {
+            f.bounds[0][a] = roundDown(n.box.min[a]);
+            f.bounds[1][a] = roundUp(n.box.max[a]);
+        }
+        f.offset = n.offset;
+        f.count = n.count;
+        f.axis = m_axes[i];
+    }
+#if ISOLAB_RT_BVH_SSE2
+    m_children.assign(m_nodes.size(), ChildBoxes{});
+    for (std::size_t i = 0; i < m_nodes.size(); ++i) {
+        if (m_flat[i].count > 0) continue;
+        const std::size_t child[2] = {i + 1, m_flat[i].offset};
+        for (int side = 0; side < 2; ++side)
+            for (int a = 0; a < 3; ++a)
+                for (int k = 0; k < 2; ++k) m_children[i].bounds[side][a][k] = m_flat[child[k]].bounds[side][a];
+    }
+#endif
 }
 
 }  // namespace isolab::raytracer

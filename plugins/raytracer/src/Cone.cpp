@@ -24,7 +24,8 @@ bool Cone::contains(const Point3& p) const {
     return p.x * p.x + p.y * p.y <= r * r;
 }
 
-void Cone::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+template <class Out>
+void Cone::crossings(const Ray& ray, double tMin, Out& out) const {
     const Vector3 o = ray.origin.fromOrigin(), d = ray.direction;
     const double k = m_slope;
     const double ro = m_r0 + k * o.z;  // radius at the origin's height
@@ -66,5 +67,8 @@ void Cone::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out)
     }
     for (int i = 0; i < count; ++i) addCrossing(out, found[i].t, tMin, ray.tMax, found[i].normal, found[i].entering);
 }
+
+template void Cone::crossings(const Ray&, double, std::vector<Crossing>&) const;
+template void Cone::crossings(const Ray&, double, FirstCrossing&) const;
 
 }  // namespace isolab::raytracer

@@ -43,7 +43,8 @@ bool Cylinder::contains(const Point3& p) const {
     return m_kind == Kind::Infinite ? inTube : inTube && p.z >= 0 && p.z <= m_height;
 }
 
-void Cylinder::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+template <class Out>
+void Cylinder::crossings(const Ray& ray, double tMin, Out& out) const {
     double t0 = 0, t1 = 0;
     if (!tubeInterval(ray, m_radius, t0, t1)) return;
     if (m_kind == Kind::Infinite) {
@@ -84,5 +85,8 @@ void Cylinder::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& 
     addCrossing(out, t0, tMin, ray.tMax, n0, true);
     if (t1 > t0) addCrossing(out, t1, tMin, ray.tMax, n1, false);
 }
+
+template void Cylinder::crossings(const Ray&, double, std::vector<Crossing>&) const;
+template void Cylinder::crossings(const Ray&, double, FirstCrossing&) const;
 
 }  // namespace isolab::raytracer

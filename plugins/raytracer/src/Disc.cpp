@@ -9,7 +9,8 @@ Disc::Disc(double radius, double holeRadius) : m_radius(radius), m_holeRadius(ho
 
 Aabb Disc::bounds() const { return {{-m_radius, -m_radius, 0}, {m_radius, m_radius, 0}}; }
 
-void Disc::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+template <class Out>
+void Disc::crossings(const Ray& ray, double tMin, Out& out) const {
     if (ray.direction.z == 0) return;
     const double t = -ray.origin.z / ray.direction.z;
     if (!(t > tMin && t < ray.tMax)) return;
@@ -18,5 +19,8 @@ void Disc::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out)
     if (r2 > m_radius * m_radius || r2 < m_holeRadius * m_holeRadius) return;
     out.push_back({t, Normal3{0, 0, 1}, ray.direction.z < 0, nullptr});
 }
+
+template void Disc::crossings(const Ray&, double, std::vector<Crossing>&) const;
+template void Disc::crossings(const Ray&, double, FirstCrossing&) const;
 
 }  // namespace isolab::raytracer

@@ -10,11 +10,15 @@ Plane::Plane(const Vector3& normal, double distance) {
     m_distance = distance / len;
 }
 
-void Plane::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+template <class Out>
+void Plane::crossings(const Ray& ray, double tMin, Out& out) const {
     const double nd = dot(m_normal, ray.direction);
     if (nd == 0) return;  // parallel: inside or outside for the whole ray (contains())
     const double t = (m_distance - dot(m_normal, ray.origin.fromOrigin())) / nd;
     addCrossing(out, t, tMin, ray.tMax, m_normal, nd < 0);
 }
+
+template void Plane::crossings(const Ray&, double, std::vector<Crossing>&) const;
+template void Plane::crossings(const Ray&, double, FirstCrossing&) const;
 
 }  // namespace isolab::raytracer

@@ -27,7 +27,8 @@ Polygon::Polygon(std::vector<Point3> vertices) : m_vertices(std::move(vertices))
     for (const auto& p : m_vertices) m_bounds.extend(p);
 }
 
-void Polygon::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+template <class Out>
+void Polygon::crossings(const Ray& ray, double tMin, Out& out) const {
     const double nd = dot(m_normal, ray.direction);
     if (nd == 0) return;
     const double t = (m_distance - dot(m_normal, ray.origin.fromOrigin())) / nd;
@@ -43,5 +44,8 @@ void Polygon::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& o
     }
     if (inside) out.push_back({t, m_normal, nd < 0, nullptr});
 }
+
+template void Polygon::crossings(const Ray&, double, std::vector<Crossing>&) const;
+template void Polygon::crossings(const Ray&, double, FirstCrossing&) const;
 
 }  // namespace isolab::raytracer

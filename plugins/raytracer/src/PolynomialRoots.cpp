@@ -43,7 +43,13 @@ double bracketedRoot(const double* p, int n, const double* dp, double a, double 
 
 }  // namespace
 
-int polynomialRoots(const double* coefficients, int count, double lo, double hi, double* roots) {
+double evaluatePolynomial(const double* c, int count, double x) {
+    double v = 0;
+    for (int i = count; i-- > 0;) v = v * x + c[i];
+    return v;
+}
+
+int polynomialRoots(const double* coefficients, int count, double lo, double hi, double* roots, int maxRoots) {
     ISOLAB_CHECK(count <= kMaxCoefficients);
     int n = count;
     while (n > 0 && coefficients[n - 1] == 0) --n;
@@ -55,16 +61,28 @@ int polynomialRoots(const double* coefficients, int count, double lo, double hi,
         if (x > lo && x < hi) roots[found++] = x;
         return found;
     }
+    if (n == 3) {  // closed form: two simple roots (sign changes) when the discriminant is positive
+        const double disc = c[1] * c[1] - 4 * c[2] * c[0];
+        if (!(disc > 0)) return 0;
+        const double q = -0.5 * (c[1] + std::copysign(std::sqrt(disc), c[1]));
+        double x0 = q / c[2], x1 = q != 0 ? c[0] / q : x0;
+        if (x0 > x1) std::swap(x0, x1);
+        if (x0 > lo && x0 < hi && found < maxRoots) roots[found++] = x0;
+        if (x1 > lo && x1 < hi && x1 > x0 && found < maxRoots) roots[found++] = x1;
+        return found;
+    }
     double dp[kMaxCoefficients];
     for (int i = 1; i < n; ++i) dp[i - 1] = c[i] * static_cast<double>(i);
     double knots[kMaxCoefficients + 1];
     knots[0] = lo;
     const int inner = polynomialRoots(dp, n - 1, lo, hi, knots + 1);
     knots[inner + 1] = hi;
-    for (int i = 0; i <= inner; ++i) {
+    double fa = evaluate(c, n, lo);
+    for (int i = 0; i <= inner && found < maxRoots; ++i) {
         const double a = knots[i], b = knots[i + 1];
-        const double fa = evaluate(c, n, a), fb = evaluate(c, n, b);
+        const double fb = evaluate(c, n, b);
         if ((fa < 0) != (fb < 0) && fb != 0) roots[found++] = bracketedRoot(c, n, dp, a, b, fa);
+        fa = fb;
     }
     return found;
 }

@@ -16,8 +16,11 @@ namespace isolab::raytracer {
 std::vector<double> polynomialRoots(const std::vector<double>& coefficients, double lo, double hi);
 
 /// The same without heap allocation: @p count coefficients (<= 9), the roots written to @p roots
-/// (room for count − 1); returns how many.
-int polynomialRoots(const double* coefficients, int count, double lo, double hi, double* roots);
+/// (room for count − 1); returns how many. At most @p maxRoots (the smallest ones) are solved.
+int polynomialRoots(const double* coefficients, int count, double lo, double hi, double* roots, int maxRoots = 8);
+
+/// Evaluates Σ c[i] xⁱ (@p count coefficients) by Horner's rule.
+double evaluatePolynomial(const double* c, int count, double x);
 
 /// Evaluates Σ c[i] xⁱ by Horner's rule.
 double evaluatePolynomial(const std::vector<double>& c, double x);

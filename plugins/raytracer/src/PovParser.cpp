@@ -608,29 +608,14 @@ private:
 
     void finish(Node& n) {
         expect("{", "after 'finish'");
-        std::optional<double> specular;
-        bool phong = false, phongSize = false;
-        const Token& start = peek();
         while (!accept("}")) {
             const Token& k = peek();
-            static const std::map<std::string, std::string> keys{{"ambient", "ambient"}, {"diffuse", "diffuse"}, {"phong", "phong"},
-                                                                 {"phong_size", "phong_size"}, {"reflection", "reflection"}};
-            if (k.kind == Token::Kind::Word && k.text == "specular") {
-                next();
-                specular = scalar("specular");
-            } else if (k.kind == Token::Kind::Word && keys.count(k.text)) {
-                next();
-                n.material[keys.at(k.text)] = scalar(k.text);
-                phong = phong || k.text == "phong";
-                phongSize = phongSize || k.text == "phong_size";
-            } else {
-                unsupported(k, "ambient, diffuse, phong, phong_size, specular, reflection");
-            }
-        }
-        if (specular) {
-            if (phong) fail(start, "phong and specular in one finish are not supported");
-            n.material["phong"] = *specular;
-            if (!phongSize) n.material["phong_size"] = 5.0;  // POV's default roughness 0.05: (N·H)^20 ≈ (R·V)^5
+            static const std::set<std::string> keys{"ambient", "diffuse", "phong", "phong_size", "specular", "roughness", "reflection"};
+            if (!(k.kind == Token::Kind::Word && keys.count(k.text))) unsupported(k, "ambient, diffuse, phong, phong_size, specular, roughness, reflection");
+            next();
+            const double v = scalar(k.text);
+            if (k.text == "roughness" && v <= 0) fail(k, "roughness must be > 0");
+            n.material[k.text] = v;
         }
     }
 
@@ -667,10 +652,14 @@ private:
         json& s = out.scene;
         json cam = json::object();
         cam["location"] = m_camera.value("location", json::array({0, 0, 0}));
-        cam["look_at"] = m_camera.value("look_at", json::array({0, 0, 1}));
-        if (m_camera.contains("up")) cam["up"] = m_camera["up"];
-        // POV-Ray's angle is the horizontal field of view; without it, from right (4/3 by default) over direction (1): 67.38°.
-        const double right = m_camera.value("right", 4.0 / 3.0);
+        // Without look_at POV-Ray looks along its direction <0, 0, 1> from the location.
+        const json& at = cam["location"];
+        cam["look_at"] = m_camera.value("look_at", json::array({at[0].get<double>(), at[1].get<double>(), at[2].get<double>() + 1}));
+        // With look_at POV-Ray rolls the camera by its sky vector (y) and keeps only up's length.
+        if (m_camera.contains("up")) cam["up"] = m_camera.contains("look_at") ? json::array({0, 1, 0}) : m_camera["up"];
+        // POV-Ray's angle is the horizontal field of view; without it, from right (<1.33, 0, 0> by default, not 4/3)
+        // over direction (1): 67.25°.
+        const double right = m_camera.value("right", 1.33);
         cam["angle"] = m_camera.contains("angle") ? m_camera["angle"].get<double>() : 2 * std::atan(right / 2) * 180 / std::numbers::pi;
         s["camera"] = cam;
         out.locations.emplace_back("/camera", where(m_cameraLine ? m_cameraLine : 1, m_cameraLine ? m_cameraColumn : 1));

@@ -4,6 +4,7 @@
 /// each in its own .cpp. Every one returns all its crossings along a ray (Shape.h), so any of the
 /// solids can be a CSG operand; place them with Transformed.
 
+#include <optional>
 #include <vector>
 
 #include "Shape.h"
@@ -11,20 +12,43 @@
 namespace isolab::raytracer {
 
 /// Appends a crossing when tMin < t < tMax.
-inline void addCrossing(std::vector<Crossing>& out, double t, double tMin, double tMax, const Normal3& n, bool entering) {
+template <class Out>
+inline void addCrossing(Out& out, double t, double tMin, double tMax, const Normal3& n, bool entering) {
     if (t > tMin && t < tMax) out.push_back({t, n, entering, nullptr});
 }
+
+/// A crossing sink that keeps only the first crossing pushed: the nearest-hit fast path of the
+/// primitives, which push their crossings in t order (no list, no heap).
+struct FirstCrossing {
+    std::optional<Crossing> first;
+    void push_back(const Crossing& c) {
+        if (!first) first = c;
+    }
+};
+
+/// Declares a primitive's intersectAll and intersectFirst over one templated crossings() body.
+#define ISOLAB_RT_PRIMITIVE_INTERSECTS                                                            \
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override { \
+        crossings(ray, tMin, out);                                                              \
+    }                                                                                           \
+    std::optional<Crossing> intersectFirst(const Ray& ray, double tMin) const override {        \
+        FirstCrossing first;                                                                    \
+        crossings(ray, tMin, first);                                                            \
+        return first.first;                                                                     \
+    }
 
 /// The half-space N·P <= d (3.3.5; POV-Ray's plane): its boundary plane has the unit normal N, which
 /// points out of the solid.
 class Plane final : public Shape {
 public:
     Plane(const Vector3& normal, double distance);
-    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    ISOLAB_RT_PRIMITIVE_INTERSECTS
     Aabb bounds() const override { return Aabb::infinite(); }
     bool contains(const Point3& p) const override { return dot(m_normal, p.fromOrigin()) <= m_distance; }
 
 private:
+    template <class Out>
+    void crossings(const Ray& ray, double tMin, Out& out) const;
     Normal3 m_normal;
     double m_distance;
 };
@@ -35,13 +59,15 @@ private:
 class Polygon final : public Shape {
 public:
     explicit Polygon(std::vector<Point3> vertices);
-    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    ISOLAB_RT_PRIMITIVE_INTERSECTS
     Aabb bounds() const override { return m_bounds; }
     bool isSolid() const override { return false; }
     bool contains(const Point3&) const override { return false; }
     const Normal3& normal() const { return m_normal; }
 
 private:
+    template <class Out>
+    void crossings(const Ray& ray, double tMin, Out& out) const;
     std::vector<Point3> m_vertices;
     Normal3 m_normal;
     double m_distance = 0;
@@ -53,12 +79,14 @@ private:
 class Disc final : public Shape {
 public:
     explicit Disc(double radius, double holeRadius = 0);
-    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    ISOLAB_RT_PRIMITIVE_INTERSECTS
     Aabb bounds() const override;
     bool isSolid() const override { return false; }
     bool contains(const Point3&) const override { return false; }
 
 private:
+    template <class Out>
+    void crossings(const Ray& ray, double tMin, Out& out) const;
     double m_radius, m_holeRadius;
 };
 
@@ -66,11 +94,13 @@ private:
 class Sphere final : public Shape {
 public:
     explicit Sphere(double radius);
-    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    ISOLAB_RT_PRIMITIVE_INTERSECTS
     Aabb bounds() const override;
     bool contains(const Point3& p) const override { return lengthSquared(p.fromOrigin()) <= m_radius * m_radius; }
 
 private:
+    template <class Out>
+    void crossings(const Ray& ray, double tMin, Out& out) const;
     double m_radius;
 };
 
@@ -80,12 +110,14 @@ class Cylinder final : public Shape {
 public:
     enum class Kind { Infinite, Open, Closed };
     Cylinder(double radius, double height, Kind kind);
-    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    ISOLAB_RT_PRIMITIVE_INTERSECTS
     Aabb bounds() const override;
     bool isSolid() const override { return m_kind != Kind::Open; }
     bool contains(const Point3& p) const override;
 
 private:
+    template <class Out>
+    void crossings(const Ray& ray, double tMin, Out& out) const;
     double m_radius, m_height;
     Kind m_kind;
 };
@@ -95,12 +127,14 @@ private:
 class Cone final : public Shape {
 public:
     Cone(double bottomRadius, double topRadius, double height, bool closed);
-    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    ISOLAB_RT_PRIMITIVE_INTERSECTS
     Aabb bounds() const override;
     bool isSolid() const override { return m_closed; }
     bool contains(const Point3& p) const override;
 
 private:
+    template <class Out>
+    void crossings(const Ray& ray, double tMin, Out& out) const;
     double m_r0, m_r1, m_height, m_slope;
     bool m_closed;
 };
@@ -110,12 +144,14 @@ private:
 class Torus final : public Shape {
 public:
     Torus(double majorRadius, double minorRadius);
-    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    ISOLAB_RT_PRIMITIVE_INTERSECTS
     Aabb bounds() const override;
     bool contains(const Point3& p) const override;
     Normal3 normalAt(const Point3& p) const;
 
 private:
+    template <class Out>
+    void crossings(const Ray& ray, double tMin, Out& out) const;
     double m_major, m_minor;
 };
 
@@ -123,11 +159,13 @@ private:
 class Box final : public Shape {
 public:
     Box(const Point3& min, const Point3& max);
-    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    ISOLAB_RT_PRIMITIVE_INTERSECTS
     Aabb bounds() const override { return {m_min, m_max}; }
     bool contains(const Point3& p) const override;
 
 private:
+    template <class Out>
+    void crossings(const Ray& ray, double tMin, Out& out) const;
     Point3 m_min, m_max;
 };
 
@@ -136,13 +174,15 @@ private:
 class Quadric final : public Shape {
 public:
     explicit Quadric(const std::array<double, 10>& coefficients);
-    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    ISOLAB_RT_PRIMITIVE_INTERSECTS
     Aabb bounds() const override { return Aabb::infinite(); }
     bool contains(const Point3& p) const override { return value(p) <= 0; }
     double value(const Point3& p) const;
     Normal3 gradient(const Point3& p) const;
 
 private:
+    template <class Out>
+    void crossings(const Ray& ray, double tMin, Out& out) const;
     std::array<double, 10> m_c;
 };
 
@@ -153,7 +193,7 @@ private:
 class Superquadric final : public Shape {
 public:
     Superquadric(const Vector3& radii, double northSouthExponent, double eastWestExponent);
-    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    ISOLAB_RT_PRIMITIVE_INTERSECTS
     Aabb bounds() const override;
     bool contains(const Point3& p) const override { return radial(p) <= 1; }
     /// The degree-1 homogeneous inside-outside function (1 on the surface).
@@ -161,6 +201,8 @@ public:
     Normal3 normalAt(const Point3& p) const;
 
 private:
+    template <class Out>
+    void crossings(const Ray& ray, double tMin, Out& out) const;
     Vector3 m_radii;
     double m_n, m_e;
 };

@@ -18,7 +18,8 @@ Normal3 Quadric::gradient(const Point3& p) const {
             2 * c[2] * p.z + c[4] * p.x + c[5] * p.y + c[8]};
 }
 
-void Quadric::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+template <class Out>
+void Quadric::crossings(const Ray& ray, double tMin, Out& out) const {
     const auto& c = m_c;
     const Point3& o = ray.origin;
     const Vector3& d = ray.direction;
@@ -34,5 +35,8 @@ void Quadric::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& o
         addCrossing(out, t, tMin, ray.tMax, nrm, dot(nrm, d) < 0);
     }
 }
+
+template void Quadric::crossings(const Ray&, double, std::vector<Crossing>&) const;
+template void Quadric::crossings(const Ray&, double, FirstCrossing&) const;
 
 }  // namespace isolab::raytracer

@@ -1,9 +1,17 @@
 // raytracer.render: read a JSON or POV-Ray-subset scene, ray trace it on all cores, write an sRGB PNG atomically.
 #include "RenderAlgorithm.h"
 
+#include <fstream>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "DocumentScene.h"
 #include "PngWriter.h"
 #include "Renderer.h"
 #include "PovParser.h"
+#include "isolab/plugin/Registry.h"
+#include "isolab/plugin/SceneFile.h"
 
 namespace isolab::raytracer {
 
@@ -13,12 +21,15 @@ namespace {
 
 std::vector<ParameterSpec> renderParameters() {
     return {
-        param::path("input", PathRole::Input).withExtensions({".json", ".pov"}).withHelp("the scene file: JSON (docs/raytracer-scene.md) or the POV-Ray subset (docs/raytracer-pov-subset.md)"),
+        param::path("input", PathRole::Input).withExtensions({".json", ".pov"}).withHelp("the scene file: the ray tracer's JSON (docs/raytracer-scene.md), the POV-Ray subset (docs/raytracer-pov-subset.md) or a document scene (\"format\": \"isolab-scene\")"),
         param::path("output", PathRole::Output).withExtensions({".png"}).withShortName('o').withHelp("the PNG to write (atomically)"),
         param::integer("width", 640).withRange(1, 16384).withHelp("image width in pixels"),
         param::integer("height", 480).withRange(1, 16384).withHelp("image height in pixels"),
         param::integer("aa", 1).withRange(1, 16).withHelp("N: N×N stratified samples per pixel"),
+        param::boolean("adaptive", false).withHelp("with --aa N > 1: trace the pixel corners first and supersample N×N only where they differ (POV-Ray's method 1)"),
+        param::real("aa-threshold", 0.3).withRange(0, 3).withHelp("--adaptive: the corner colour difference (sum of |Δr|, |Δg|, |Δb|) above which a pixel is supersampled"),
         param::integer("threads", 0).withRange(0, 1024).withHelp("worker threads (0: all cores)"),
+        param::integer("camera", 0).withMinimum(0).withHelp("document scenes: the camera node's id (0: the first visible camera node)"),
     };
 }
 
@@ -26,11 +37,15 @@ AlgorithmInfo renderInfo() {
     AlgorithmInfo info;
     info.id = "raytracer.render";
     info.label = "Ray trace";
-    info.summary = "Renders a JSON or POV-Ray-subset scene by Whitted ray tracing (exact primitives, CSG, reflection, refraction) to a PNG.";
+    info.summary = "Renders a JSON, POV-Ray-subset or document scene by Whitted ray tracing (exact primitives, CSG, reflection, refraction) to a PNG.";
     info.category = "Render";
     info.verb = "render";
     info.positionals = {"input"};
-    info.details = "JSON keys: output, width, height, aa, threads, objects, lights, seconds, rays, mrays_per_s.";
+    info.details =
+        "A .json file whose \"format\" is \"isolab-scene\" is a document scene (the app's; isolab-cli's --scene files):\n"
+        "its visible nodes are drawn by the raytracer.whitted scene renderer, seen from --camera or its first visible camera\n"
+        "(its report has no primary_rays or supersampled_pixels).\n"
+        "JSON keys: output, width, height, aa, threads, adaptive, primary_rays, supersampled_pixels, objects, lights, seconds, rays, mrays_per_s.";
     return info;
 }
 
@@ -43,6 +58,9 @@ public:
         const std::string id = renderInfo().id;
         const std::filesystem::path scenePath = values.getString("input");
         const std::filesystem::path output = values.getString("output");
+        if (isDocumentScene(scenePath)) return runDocument(values, context);
+        if (values.getInt("camera") != 0)
+            return Result<RunOutput>::failure("--camera applies to document scenes (\"format\": \"isolab-scene\") only", id + ": camera");
         auto scene = readScene(scenePath);
         if (!scene) return Result<RunOutput>::failureFrom(scene);
         RenderOptions options;
@@ -50,6 +68,8 @@ public:
         options.height = static_cast<int>(values.getInt("height"));
         options.samplesPerAxis = static_cast<int>(values.getInt("aa"));
         options.threads = static_cast<int>(values.getInt("threads"));
+        options.adaptive = values.getBool("adaptive");
+        options.adaptiveThreshold = values.getDouble("aa-threshold");
         options.progress = [&context](double f) { return context.progress(0.95 * f, "rendering"); };
         RenderStats stats;
         const Image image = render(**scene, options, stats);
@@ -62,11 +82,70 @@ public:
         out.report["height"] = static_cast<std::int64_t>(options.height);
         out.report["aa"] = static_cast<std::int64_t>(options.samplesPerAxis);
         out.report["threads"] = static_cast<std::int64_t>(options.threads);
+        out.report["adaptive"] = options.adaptive;
+        out.report["primary_rays"] = static_cast<std::int64_t>(stats.primaryRays);
+        out.report["supersampled_pixels"] = static_cast<std::int64_t>(stats.supersampledPixels);
         out.report["objects"] = static_cast<std::int64_t>((*scene)->objectCount());
         out.report["lights"] = static_cast<std::int64_t>((*scene)->lights.size());
         out.report["seconds"] = stats.seconds;
         out.report["rays"] = static_cast<std::int64_t>(stats.rays);
         out.report["mrays_per_s"] = stats.seconds > 0 ? static_cast<double>(stats.rays) / stats.seconds * 1e-6 : 0.0;
+        out.files.push_back(output);
+        return out;
+    }
+
+private:
+    /// A .json file whose top-level "format" is "isolab-scene" (anything unreadable is left to the
+    /// JSON scene reader's messages).
+    static bool isDocumentScene(const std::filesystem::path& path) {
+        if (path.extension() != ".json") return false;
+        std::ifstream in(path, std::ios::binary);
+        if (!in) return false;
+        try {
+            const nlohmann::json j = nlohmann::json::parse(in);
+            return j.is_object() && j.contains("format") && j.at("format") == kSceneFormatName;
+        } catch (const nlohmann::json::exception&) {
+            return false;
+        }
+    }
+
+    /// A document scene through the same code as the app's renderer (renderDocument).
+    static Result<RunOutput> runDocument(const ParameterValues& values, Context& context) {
+        const std::filesystem::path scenePath = values.getString("input");
+        const std::filesystem::path output = values.getString("output");
+        auto document = loadScene(scenePath, context.registry() ? &context.registry()->nodeTypes() : nullptr);
+        if (!document) return Result<RunOutput>::failureFrom(document);
+        RenderRequest request;
+        request.width = static_cast<int>(values.getInt("width"));
+        request.height = static_cast<int>(values.getInt("height"));
+        request.samplesPerAxis = static_cast<int>(values.getInt("aa"));
+        request.threads = static_cast<int>(values.getInt("threads"));
+        request.adaptive = values.getBool("adaptive");
+        auto done = renderDocument(*document, request, context, {}, static_cast<NodeId>(values.getInt("camera")));
+        if (!done) {
+            std::vector<Diagnostic> d = done.diagnostics();
+            for (auto& x : d)
+                if (x.message != "cancelled") x.location = scenePath.string() + (x.location.empty() ? "" : ": " + x.location);
+            return Result<RunOutput>::failure(d);
+        }
+        const RenderedImage& image = done->image;
+        std::vector<std::uint8_t> rgb;
+        rgb.reserve(image.rgba.size() / 4 * 3);
+        for (std::size_t i = 0; i < image.rgba.size(); i += 4) rgb.insert(rgb.end(), {image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]});
+        if (auto ok = writeRgbPng(rgb, image.width, image.height, output); !ok) return Result<RunOutput>::failureFrom(ok);
+        context.progress(1.0, "done");
+        RunOutput out;
+        out.report["output"] = output.string();
+        out.report["width"] = static_cast<std::int64_t>(image.width);
+        out.report["height"] = static_cast<std::int64_t>(image.height);
+        out.report["aa"] = static_cast<std::int64_t>(request.samplesPerAxis);
+        out.report["threads"] = static_cast<std::int64_t>(request.threads);
+        out.report["adaptive"] = request.adaptive;
+        out.report["objects"] = static_cast<std::int64_t>(done->objects);
+        out.report["lights"] = static_cast<std::int64_t>(done->lights);
+        out.report["seconds"] = image.seconds;
+        out.report["rays"] = static_cast<std::int64_t>(image.rays);
+        out.report["mrays_per_s"] = image.seconds > 0 ? static_cast<double>(image.rays) / image.seconds * 1e-6 : 0.0;
         out.files.push_back(output);
         return out;
     }

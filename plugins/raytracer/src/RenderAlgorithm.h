@@ -1,7 +1,9 @@
 #pragma once
 /// @file RenderAlgorithm.h
-/// @brief raytracer.render: renders a JSON scene (SceneJson.h) to a PNG; its parameter table is the
-/// CLI verb `isolab-cli render SCENE.json -o OUT.png --width W --height H [--aa N] [--threads N]`.
+/// @brief raytracer.render: renders a JSON scene (SceneJson.h), a POV-subset scene (PovParser.h) or a
+/// document scene file ("format": "isolab-scene", through DocumentScene.h) to a PNG; its parameter
+/// table is the CLI verb `isolab-cli render SCENE -o OUT.png --width W --height H [--aa N]
+/// [--threads N] [--camera NODE_ID]`.
 
 #include <memory>
 

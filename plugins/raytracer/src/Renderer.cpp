@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <thread>
@@ -75,11 +76,11 @@ bool RenderScene::occluded(const Ray& ray, double tMin) const {
     return hit;
 }
 
-Rgb RenderScene::shadowTransmittance(const Ray& ray, double tMin) const {
+Rgb RenderScene::shadowTransmittance(const Ray& ray, double tMin, std::uint32_t* blocker) const {
     Rgb light{1, 1, 1};
     // Any hit for opaque surfaces; a transmitting first crossing lets the light through, filtered by
     // every crossing of that object along the segment (their order does not matter).
-    auto pass = [&](const Object& o) {
+    auto pass = [&](const Object& o, Rgb& filtered) {
         const auto first = o.shape->intersectFirst(ray, tMin);
         if (!first) return true;
         const Material* m = first->material ? first->material : o.material;
@@ -92,31 +93,60 @@ Rgb RenderScene::shadowTransmittance(const Ray& ray, double tMin) const {
             const Material* cm = c.material ? c.material : o.material;
             if (!cm) cm = &defaultMaterial;
             if (cm->transmit <= 0) return false;
-            light = light * cm->transmittance();
+            filtered = filtered * cm->transmittance();
         }
-        return light.r > 0 || light.g > 0 || light.b > 0;
+        return filtered.r > 0 || filtered.g > 0 || filtered.b > 0;
+    };
+    // A blocking object makes the answer 0 whatever else lies on the segment, so trying the cached
+    // one first changes nothing but the time.
+    if (blocker && *blocker < m_objects.size()) {
+        Rgb unused{1, 1, 1};
+        if (!pass(m_objects[*blocker], unused)) return {};
+    }
+    auto blockedBy = [&](std::uint32_t objectIndex) {
+        if (pass(m_objects[objectIndex], light)) return false;
+        if (blocker) *blocker = objectIndex;
+        return true;
     };
     for (std::uint32_t i : m_unbounded)
-        if (!pass(m_objects[i])) return {};
+        if (blockedBy(i)) return {};
     bool blocked = false;
     double tMax = ray.tMax;
     m_bvh.traverse(ray, tMin, tMax, [&](std::uint32_t p, double&) {
-        blocked = !pass(m_objects[m_bounded[p]]);
+        blocked = blockedBy(m_bounded[p]);
         return !blocked;
     });
     return blocked ? Rgb{} : light;
 }
 
+namespace {
+
+/// The camera's screen frame, computed once per render instead of once per ray.
+struct CameraFrame {
+    Point3 origin;
+    Vector3 forward, right, up;
+    double halfWidth = 0, halfHeight = 0, width = 1, height = 1;
+
+    CameraFrame(const Camera& camera, int w, int h) : origin(camera.location), width(w), height(h) {
+        forward = normalized(camera.lookAt - camera.location);
+        // POV-Ray's convention: +x to the right, +y up, looking along +z (a left-handed screen frame);
+        // the document scene's is right-handed (Camera::rightHanded: right = forward × up).
+        right = camera.rightHanded ? normalized(cross(forward, camera.up)) : normalized(cross(camera.up, forward));
+        up = camera.rightHanded ? cross(right, forward) : cross(forward, right);
+        halfWidth = std::tan(0.5 * camera.angleDegrees * std::numbers::pi / 180);
+        halfHeight = halfWidth * h / w;
+    }
+    Ray ray(double px, double py) const {
+        const double sx = (2 * px / width - 1) * halfWidth;
+        const double sy = (1 - 2 * py / height) * halfHeight;
+        return {origin, normalized(forward + right * sx + up * sy)};
+    }
+};
+
+}  // namespace
+
 Ray primaryRay(const Camera& camera, int width, int height, double px, double py) {
-    const Vector3 forward = normalized(camera.lookAt - camera.location);
-    // POV-Ray's convention: +x to the right, +y up, looking along +z (a left-handed screen frame).
-    const Vector3 right = normalized(cross(camera.up, forward));
-    const Vector3 up = cross(forward, right);
-    const double halfWidth = std::tan(0.5 * camera.angleDegrees * std::numbers::pi / 180);
-    const double halfHeight = halfWidth * height / width;
-    const double sx = (2 * px / width - 1) * halfWidth;
-    const double sy = (1 - 2 * py / height) * halfHeight;
-    return {camera.location, normalized(forward + right * sx + up * sy)};
+    return CameraFrame(camera, width, height).ray(px, py);
 }
 
 namespace {
@@ -139,7 +169,16 @@ Rgb trace(const RenderScene& scene, const Ray& ray, int depth, std::uint64_t& ra
     const Vector3 n = dot(outward, d) > 0 ? -outward : outward;  // face the viewer (hit from inside)
 
     Rgb local = m.colour * scene.ambientLight * m.ambient;
-    for (const PointLight& light : scene.lights) {
+    Rgb highlights;  // POV-Ray 3.7 does not scale phong and specular by the surface's opacity
+    // Per thread and light: the object that last blocked the light (POV-Ray's shadow cache).
+    thread_local const RenderScene* cacheScene = nullptr;
+    thread_local std::vector<std::uint32_t> blockers;
+    if (cacheScene != &scene || blockers.size() != scene.lights.size()) {
+        cacheScene = &scene;
+        blockers.assign(scene.lights.size(), std::numeric_limits<std::uint32_t>::max());
+    }
+    for (std::size_t li = 0; li < scene.lights.size(); ++li) {
+        const PointLight& light = scene.lights[li];
         const Vector3 toLight = light.position - p;
         const double distance = length(toLight);
         const Vector3 l = toLight / distance;
@@ -147,31 +186,38 @@ Rgb trace(const RenderScene& scene, const Ray& ray, int depth, std::uint64_t& ra
         if (nl <= 0) continue;
         ++rays;
         Ray shadow{p, l, distance};
-        const Rgb arriving = light.colour * scene.shadowTransmittance(shadow, eps);
+        const Rgb arriving = light.colour * scene.shadowTransmittance(shadow, eps, &blockers[li]);
         if (arriving.r <= 0 && arriving.g <= 0 && arriving.b <= 0) continue;
         local += m.colour * arriving * (m.diffuse * nl);
         if (m.phong > 0) {
             const double rv = dot(reflect(-l, n), -d);  // Phong: the light's mirror direction vs the eye
-            if (rv > 0) local += arriving * (m.phong * std::pow(rv, m.phongSize));
+            if (rv > 0) highlights += arriving * (m.phong * std::pow(rv, m.phongSize));
+        }
+        if (m.specular > 0) {  // Blinn: the half-way vector of light and eye vs the normal
+            const Vector3 h = l - d;
+            const double hLength = length(h);
+            const double nh = hLength > 0 ? dot(n, h) / hLength : 0;
+            if (nh > 0) highlights += arriving * (m.specular * std::pow(nh, 1 / m.roughness));
         }
     }
-    Rgb result = local * (1 - m.transmit);
+    Rgb result = local * (1 - m.transmit) + highlights;
     if (depth >= scene.maxTraceLevel) return result;
-    if (m.reflection > 0) result += trace(scene, {p + n * eps, reflect(d, n)}, depth + 1, rays) * m.reflection;
+    bool totalInternalReflection = false;
     if (m.transmit > 0) {
-        const Rgb transmittance = m.transmittance();
         // Snell (course notes 1.1): η = η₁/η₂, entering when the ray opposes the outward normal.
         const bool entering = dot(outward, d) < 0;
         const double eta = entering ? 1 / m.ior : m.ior;
         const double cosI = -dot(n, d);
         const double k = 1 - eta * eta * (1 - cosI * cosI);
-        if (k < 0) {  // total internal reflection: the transmitted energy is reflected
-            result += trace(scene, {p + n * eps, reflect(d, n)}, depth + 1, rays) * transmittance;
+        if (k < 0) {  // total internal reflection: POV-Ray adds the reflected ray unfiltered and no finish reflection
+            totalInternalReflection = true;
+            result += trace(scene, {p + n * eps, reflect(d, n)}, depth + 1, rays);
         } else {
             const Vector3 t = d * eta + n * (eta * cosI - std::sqrt(k));
-            result += trace(scene, {p - n * eps, normalized(t)}, depth + 1, rays) * transmittance;
+            result += trace(scene, {p - n * eps, normalized(t)}, depth + 1, rays) * m.transmittance();
         }
     }
+    if (m.reflection > 0 && !totalInternalReflection) result += trace(scene, {p + n * eps, reflect(d, n)}, depth + 1, rays) * m.reflection;
     return result;
 }
 
@@ -197,6 +243,12 @@ struct SplitMix {
 
 constexpr int kTile = 16;
 
+/// POV-Ray's colour distance for antialiasing: Σ |Δ| over the channels of the clamped colours.
+double colourDistance(const Rgb& a, const Rgb& b) {
+    auto c = [](double v) { return std::clamp(v, 0.0, 1.0); };
+    return std::abs(c(a.r) - c(b.r)) + std::abs(c(a.g) - c(b.g)) + std::abs(c(a.b) - c(b.b));
+}
+
 }  // namespace
 
 Image render(const RenderScene& scene, const RenderOptions& options, RenderStats& stats) {
@@ -215,27 +267,61 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
     std::condition_variable doneSignal;  // wakes the progress loop at once when the last tile ends
     std::mutex tileMutex;                // serialises options.onTile
 
+    const CameraFrame frame(scene.camera, options.width, options.height);
+    const bool adaptive = options.adaptive && n > 1;
+    std::atomic<std::uint64_t> totalPrimary{0}, totalSupersampled{0};
+
     auto worker = [&] {
-        std::uint64_t rays = 0;
+        std::uint64_t rays = 0, primary = 0, supersampled = 0;
+        std::vector<Rgb> corners;  // adaptive: the (tile + 1)² corner samples of one tile
+        // Stratified: one jittered sample in each of the N×N sub-squares.
+        auto supersample = [&](int x, int y) {
+            SplitMix rng{(static_cast<std::uint64_t>(y) << 32) ^ static_cast<std::uint64_t>(x)};
+            Rgb sum;
+            for (int sy = 0; sy < n; ++sy)
+                for (int sx = 0; sx < n; ++sx) {
+                    const double px = x + (sx + rng.next()) / n, py = y + (sy + rng.next()) / n;
+                    sum += trace(scene, frame.ray(px, py), 1, rays);
+                }
+            primary += static_cast<std::uint64_t>(n * n);
+            ++supersampled;
+            return sum * (1.0 / (n * n));
+        };
         for (int tile; !cancel.load(std::memory_order_relaxed) && (tile = nextTile.fetch_add(1)) < tiles;) {
             const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
-            for (int y = y0; y < std::min(y0 + kTile, options.height); ++y)
-                for (int x = x0; x < std::min(x0 + kTile, options.width); ++x) {
-                    Rgb sum;
-                    if (n == 1) {
-                        sum = trace(scene, primaryRay(scene.camera, options.width, options.height, x + 0.5, y + 0.5), 1, rays);
-                    } else {
-                        // Stratified: one jittered sample in each of the N×N sub-squares.
-                        SplitMix rng{(static_cast<std::uint64_t>(y) << 32) ^ static_cast<std::uint64_t>(x)};
-                        for (int sy = 0; sy < n; ++sy)
-                            for (int sx = 0; sx < n; ++sx) {
-                                const double px = x + (sx + rng.next()) / n, py = y + (sy + rng.next()) / n;
-                                sum += trace(scene, primaryRay(scene.camera, options.width, options.height, px, py), 1, rays);
-                            }
-                        sum = sum * (1.0 / (n * n));
+            const int x1 = std::min(x0 + kTile, options.width), y1 = std::min(y0 + kTile, options.height);
+            auto pixel = [&](int x, int y) -> Rgb& {
+                return image.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(options.width) + static_cast<std::size_t>(x)];
+            };
+            if (adaptive) {
+                const int cw = x1 - x0 + 1;
+                corners.resize(static_cast<std::size_t>(cw) * static_cast<std::size_t>(y1 - y0 + 1));
+                for (int y = y0; y <= y1; ++y)
+                    for (int x = x0; x <= x1; ++x)
+                        corners[static_cast<std::size_t>((y - y0) * cw + (x - x0))] = trace(scene, frame.ray(x, y), 1, rays);
+                primary += corners.size();
+                for (int y = y0; y < y1; ++y)
+                    for (int x = x0; x < x1; ++x) {
+                        const Rgb* c0 = &corners[static_cast<std::size_t>((y - y0) * cw + (x - x0))];
+                        const Rgb* c1 = c0 + cw;
+                        const Rgb quad[4] = {c0[0], c0[1], c1[0], c1[1]};
+                        double spread = 0;
+                        for (int i = 0; i < 4; ++i)
+                            for (int j = i + 1; j < 4; ++j) spread = std::max(spread, colourDistance(quad[i], quad[j]));
+                        pixel(x, y) = spread > options.adaptiveThreshold ? supersample(x, y)
+                                                                          : (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25;
                     }
-                    image.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(options.width) + static_cast<std::size_t>(x)] = sum;
-                }
+            } else {
+                for (int y = y0; y < y1; ++y)
+                    for (int x = x0; x < x1; ++x) {
+                        if (n == 1) {
+                            pixel(x, y) = trace(scene, frame.ray(x + 0.5, y + 0.5), 1, rays);
+                            ++primary;
+                        } else {
+                            pixel(x, y) = supersample(x, y);
+                        }
+                    }
+            }
             if (options.onTile) {
                 const std::lock_guard lock(tileMutex);
                 options.onTile(image, x0, y0, std::min(x0 + kTile, options.width), std::min(y0 + kTile, options.height));
@@ -246,6 +332,8 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
             }
         }
         totalRays.fetch_add(rays);
+        totalPrimary.fetch_add(primary);
+        totalSupersampled.fetch_add(supersampled);
     };
 
     const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
@@ -261,6 +349,8 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
     for (auto& t : threads) t.join();
     if (options.progress && !cancel.load()) options.progress(1.0);
     stats.rays = totalRays.load();
+    stats.primaryRays = totalPrimary.load();
+    stats.supersampledPixels = totalSupersampled.load();
     stats.cancelled = cancel.load();
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return image;

@@ -3,7 +3,9 @@
 /// @brief Whitted ray tracing (course notes 1.1, Figures 12–13): a scene of placed shapes with
 /// Phong materials and point lights; per hit, ambient + diffuse (Lambert) + Phong specular from each
 /// unshadowed light, plus recursively traced reflection and refraction (Snell, total internal
-/// reflection) to a depth limit. Pixels are averaged over an N×N stratified (jittered) pattern;
+/// reflection) to a depth limit. Pixels are averaged over an N×N stratified (jittered) pattern,
+/// everywhere or adaptively (only where the pixel's corner samples differ); shadow rays stop at the
+/// first opaque blocker and try the light's last blocker first (a per-thread shadow cache);
 /// tiles are rendered on all cores. Colours are linear RGB; writeImagePng converts to sRGB.
 
 #include <atomic>
@@ -26,16 +28,19 @@ struct Rgb {
     constexpr Rgb& operator+=(const Rgb& o) { r += o.r; g += o.g; b += o.b; return *this; }
 };
 
-/// POV-Ray-style finish and pigment: colour × (ambient × ambient light + diffuse × Σ N·L) +
-/// phong × Σ (R·V)^phongSize + reflection × traced + transmittance × refracted (the rest of the local
-/// term is scaled by 1 − transmit). @c transmit is POV-Ray's filter + transmit; @c filter (≤ transmit)
-/// is the share of it tinted by the colour, so the transmittance is colour × filter + (transmit −
-/// filter). Shadow rays pass through transmitting surfaces, attenuated by the transmittance at each
-/// crossing (as POV-Ray does without photons).
+/// POV-Ray 3.7-style finish and pigment: colour × (ambient × ambient light + diffuse × Σ N·L) × (1 −
+/// transmit) + phong × Σ (R·V)^phongSize + specular × Σ (N·H)^(1/roughness) (highlights in the light's
+/// colour, not dimmed by transparency, as in POV-Ray) + reflection × traced + transmittance ×
+/// refracted (after total internal reflection: the reflected ray, unfiltered, instead of both).
+/// @c transmit is POV-Ray's filter + transmit; @c filter (≤ transmit) is the share of it tinted by
+/// the colour, so the transmittance is colour × filter + (transmit − filter). Shadow rays pass through
+/// transmitting surfaces, attenuated by the transmittance at each crossing (as POV-Ray does without
+/// photons).
 struct Material {
     Rgb colour{1, 1, 1};
     double ambient = 0.1, diffuse = 0.6, phong = 0, phongSize = 40, reflection = 0, transmit = 0, ior = 1;
     double filter = 0;
+    double specular = 0, roughness = 0.05;  ///< Blinn highlight, POV-Ray's defaults
     /// The fraction of light passing one crossing of the surface, per channel.
     Rgb transmittance() const { return colour * filter + Rgb{1, 1, 1} * (transmit - filter); }
 };
@@ -46,12 +51,15 @@ struct PointLight {
 };
 
 /// A pinhole camera: @c angleDegrees is the horizontal field of view, the image plane is centred on
-/// the view direction, @c up fixes the roll.
+/// the view direction, @c up fixes the roll (+up at the top of the image).
 struct Camera {
     Point3 location{0, 0, -5};
     Point3 lookAt{0, 0, 0};
     Vector3 up{0, 1, 0};
     double angleDegrees = 60;
+    /// false: POV-Ray's left-handed screen frame (right = up × forward); true: the right-handed one of
+    /// the document scene and VTK (right = forward × up), which mirrors the image left to right.
+    bool rightHanded = false;
 };
 
 /// The render scene: world-space shapes (usually Transformed), a BVH over the bounded ones.
@@ -78,7 +86,10 @@ public:
     bool occluded(const Ray& ray, double tMin) const;
     /// The fraction of light that reaches ray.tMax from the origin (after tMin): the product of the
     /// transmittance of every crossing in between; 0 as soon as an opaque one is met.
-    Rgb shadowTransmittance(const Ray& ray, double tMin) const;
+    /// @p blocker (optional, POV-Ray's shadow cache): an object index tested first, as it likely
+    /// blocks this light again; set to the object that blocked, when one did. Only a hint: the
+    /// result is the same with or without it.
+    Rgb shadowTransmittance(const Ray& ray, double tMin, std::uint32_t* blocker = nullptr) const;
 
 private:
     struct Object {
@@ -102,6 +113,14 @@ struct Image {
 struct RenderOptions {
     int width = 320, height = 240;
     int samplesPerAxis = 1;  ///< N: N×N stratified samples per pixel
+    /// With samplesPerAxis N > 1: adaptive supersampling (like POV-Ray's method 1). Rays are first
+    /// traced through the pixel corners (shared with the neighbours); a pixel whose four corners
+    /// differ by at most @c adaptiveThreshold is their average, any other pixel gets the full N×N
+    /// stratified pattern (the same samples as without adaptive).
+    bool adaptive = false;
+    /// The corner difference that triggers supersampling: the largest |Δr| + |Δg| + |Δb| between two
+    /// corners, colours clamped to [0, 1] (POV-Ray's +A threshold, default 0.3).
+    double adaptiveThreshold = 0.3;
     int threads = 0;         ///< 0: std::thread::hardware_concurrency()
     /// Called from the calling thread with the finished fraction; false cancels.
     std::function<bool(double)> progress;
@@ -112,7 +131,9 @@ struct RenderOptions {
 
 struct RenderStats {
     double seconds = 0;
-    std::uint64_t rays = 0;  ///< primary, shadow, reflected and refracted
+    std::uint64_t rays = 0;         ///< primary, shadow, reflected and refracted
+    std::uint64_t primaryRays = 0;  ///< camera rays only
+    std::uint64_t supersampledPixels = 0;  ///< pixels given the N×N pattern (N > 1; all unless adaptive)
     bool cancelled = false;
 };
 

@@ -89,13 +89,15 @@ public:
     }
 
     std::shared_ptr<Material> material(const json& j, const std::string& path) {
-        keys(j, path, {"colour", "ambient", "diffuse", "phong", "phong_size", "reflection", "transmit", "filter", "ior"});
+        keys(j, path, {"colour", "ambient", "diffuse", "phong", "phong_size", "specular", "roughness", "reflection", "transmit", "filter", "ior"});
         auto m = std::make_shared<Material>();
         m->colour = colour(j, path, "colour", m->colour);
         m->ambient = number(j, path, "ambient", m->ambient, 0);
         m->diffuse = number(j, path, "diffuse", m->diffuse, 0);
         m->phong = number(j, path, "phong", m->phong, 0);
         m->phongSize = number(j, path, "phong_size", m->phongSize, 0, true);
+        m->specular = number(j, path, "specular", m->specular, 0);
+        m->roughness = number(j, path, "roughness", m->roughness, 0, true);
         m->reflection = number(j, path, "reflection", m->reflection, 0);
         m->transmit = number(j, path, "transmit", m->transmit, 0);
         if (m->transmit > 1) fail(path + "/transmit", "must be <= 1");
@@ -311,6 +313,16 @@ Result<std::shared_ptr<RenderScene>> parseSceneJson(const std::string& text, con
         return Result<std::shared_ptr<RenderScene>>::failure(e.message, e.path.empty() ? "/" : e.path);
     }
 }
+
+Result<Transform> sceneJsonTransform(const json& list, const std::string& path) {
+    try {
+        return Reader({}).transform(list, path);
+    } catch (const SceneError& e) {
+        return Result<Transform>::failure(e.message, e.path);
+    }
+}
+
+Transform sceneJsonAxisFrame(const Point3& base, const Vector3& axisUnit) { return Reader::axisFrame(base, axisUnit); }
 
 Result<std::shared_ptr<RenderScene>> readSceneJson(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);

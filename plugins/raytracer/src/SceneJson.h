@@ -9,6 +9,8 @@
 #include <memory>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "Renderer.h"
 #include "isolab/geom/Result.h"
 
@@ -19,5 +21,13 @@ Result<std::shared_ptr<RenderScene>> parseSceneJson(const std::string& text, con
 
 /// Reads and parses the scene file @p path.
 Result<std::shared_ptr<RenderScene>> readSceneJson(const std::filesystem::path& path);
+
+/// An object's "transform" list as one transform (the first entry acts first), as the reader places
+/// objects; fails with the JSON path under @p path. For the document importer (PovImport.h).
+Result<Transform> sceneJsonTransform(const nlohmann::json& list, const std::string& path);
+
+/// The frame the reader places axis primitives (cylinder, cone, disc) with: their +z onto
+/// @p axisUnit, their origin at @p base.
+Transform sceneJsonAxisFrame(const Point3& base, const Vector3& axisUnit);
 
 }  // namespace isolab::raytracer

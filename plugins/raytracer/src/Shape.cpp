@@ -87,22 +87,45 @@ std::optional<Crossing> Shape::intersectFirst(const Ray& ray, double tMin) const
 
 Transformed::Transformed(ShapePtr shape, const Transform& parentFromObject, const Material* material)
     : m_shape(std::move(shape)), m_parentFromObject(parentFromObject), m_objectFromParent(parentFromObject.inverse()),
-      m_material(material), m_bounds(m_shape->bounds().transformed(parentFromObject)) {}
+      m_material(material), m_bounds(m_shape->bounds().transformed(parentFromObject)) {
+    const geom::Matrix4& m = m_objectFromParent.matrix();
+    m_affine = m_objectFromParent.isAffine();
+    m_translation = m_affine;
+    for (int r = 0; r < 3; ++r)
+        for (int col = 0; col < 3; ++col)
+            if (m(r, col) != (r == col ? 1.0 : 0.0)) m_translation = false;
+    m_offset = {m(0, 3), m(1, 3), m(2, 3)};
+}
+
+Ray Transformed::toObject(const Ray& ray) const {
+    // The same arithmetic as Transform's operators, less the terms that are exactly 0 or 1.
+    if (m_translation) return {ray.origin + m_offset, ray.direction, ray.tMax};
+    if (!m_affine) return m_objectFromParent(ray);
+    const geom::Matrix4& m = m_objectFromParent.matrix();
+    const Point3& p = ray.origin;
+    const Vector3& v = ray.direction;
+    return {Point3{m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2) * p.z + m(0, 3), m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2) * p.z + m(1, 3),
+                   m(2, 0) * p.x + m(2, 1) * p.y + m(2, 2) * p.z + m(2, 3)},
+            Vector3{m(0, 0) * v.x + m(0, 1) * v.y + m(0, 2) * v.z, m(1, 0) * v.x + m(1, 1) * v.y + m(1, 2) * v.z,
+                    m(2, 0) * v.x + m(2, 1) * v.y + m(2, 2) * v.z},
+            ray.tMax};
+}
 
 Crossing Transformed::toParent(Crossing c) const {
-    c.normal = geom::normalized(m_parentFromObject(c.normal));
+    // A translation keeps the shape's unit normal as it is.
+    c.normal = m_translation ? c.normal : geom::normalized(m_parentFromObject(c.normal));
     if (!c.material) c.material = m_material;
     return c;
 }
 
 void Transformed::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
     const std::size_t first = out.size();
-    m_shape->intersectAll(m_objectFromParent(ray), tMin, out);
+    m_shape->intersectAll(toObject(ray), tMin, out);
     for (std::size_t i = first; i < out.size(); ++i) out[i] = toParent(out[i]);
 }
 
 std::optional<Crossing> Transformed::intersectFirst(const Ray& ray, double tMin) const {
-    auto c = m_shape->intersectFirst(m_objectFromParent(ray), tMin);
+    auto c = m_shape->intersectFirst(toObject(ray), tMin);
     if (!c) return std::nullopt;
     return toParent(*c);
 }

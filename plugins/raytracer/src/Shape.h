@@ -106,7 +106,11 @@ public:
 
 private:
     Crossing toParent(Crossing c) const;
+    Ray toObject(const Ray& ray) const;
     ShapePtr m_shape;
+    bool m_translation = false;  ///< objectFromParent only translates (by m_offset)
+    bool m_affine = false;       ///< objectFromParent's bottom row is (0, 0, 0, 1): no divide
+    Vector3 m_offset;
     Transform m_parentFromObject, m_objectFromParent;
     const Material* m_material;
     Aabb m_bounds;

@@ -1,4 +1,6 @@
 // Ray/sphere (course notes 3.3.1): |O + tD|² = r², a quadratic in t.
+#include <type_traits>
+
 #include "Primitives.h"
 
 namespace isolab::raytracer {
@@ -7,7 +9,8 @@ Sphere::Sphere(double radius) : m_radius(radius) { ISOLAB_CHECK(radius > 0); }
 
 Aabb Sphere::bounds() const { return {{-m_radius, -m_radius, -m_radius}, {m_radius, m_radius, m_radius}}; }
 
-void Sphere::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+template <class Out>
+void Sphere::crossings(const Ray& ray, double tMin, Out& out) const {
     const Vector3 o = ray.origin.fromOrigin();
     const Vector3& d = ray.direction;
     // Solve about the point of closest approach: the discriminant r² − |O⊥|² is then free of the
@@ -19,8 +22,14 @@ void Sphere::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& ou
     if (h2 < 0) return;
     const double h = std::sqrt(h2 / a);
     const double t0 = tc - h, t1 = tc + h;
-    addCrossing(out, t0, tMin, ray.tMax, Normal3(ray.at(t0).fromOrigin() / m_radius), true);
+    if (t0 > tMin && t0 < ray.tMax) {
+        out.push_back({t0, Normal3(ray.at(t0).fromOrigin() / m_radius), true, nullptr});
+        if constexpr (std::is_same_v<Out, FirstCrossing>) return;  // the nearest: no second normal
+    }
     if (h > 0) addCrossing(out, t1, tMin, ray.tMax, Normal3(ray.at(t1).fromOrigin() / m_radius), false);
 }
+
+template void Sphere::crossings(const Ray&, double, std::vector<Crossing>&) const;
+template void Sphere::crossings(const Ray&, double, FirstCrossing&) const;
 
 }  // namespace isolab::raytracer

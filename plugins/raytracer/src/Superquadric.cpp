@@ -37,7 +37,8 @@ Normal3 Superquadric::normalAt(const Point3& p) const {
     return geom::normalized(fd);
 }
 
-void Superquadric::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+template <class Out>
+void Superquadric::crossings(const Ray& ray, double tMin, Out& out) const {
     const Vector3 inv{1 / ray.direction.x, 1 / ray.direction.y, 1 / ray.direction.z};
     double ta = 0, tb = 0;
     Aabb box = bounds();
@@ -84,5 +85,8 @@ void Superquadric::intersectAll(const Ray& ray, double tMin, std::vector<Crossin
         addCrossing(out, t, tMin, ray.tMax, normalAt(ray.at(t)), i % 2 == 0);
     }
 }
+
+template void Superquadric::crossings(const Ray&, double, std::vector<Crossing>&) const;
+template void Superquadric::crossings(const Ray&, double, FirstCrossing&) const;
 
 }  // namespace isolab::raytracer

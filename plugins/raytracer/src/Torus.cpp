@@ -2,7 +2,9 @@
 // gives a quartic in s. It is solved on the chord of the bounding sphere, measured from the point of
 // closest approach to the centre with a unit direction, so the coefficients stay well scaled; the
 // roots are isolated between those of the derivatives and polished (PolynomialRoots.h).
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "PolynomialRoots.h"
 #include "Primitives.h"
@@ -30,7 +32,8 @@ Normal3 Torus::normalAt(const Point3& p) const {
     return geom::normalized(Normal3{p.x - m_major * sx, p.y - m_major * sy, p.z});
 }
 
-void Torus::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+template <class Out>
+void Torus::crossings(const Ray& ray, double tMin, Out& out) const {
     const double len = length(ray.direction);
     if (len == 0) return;
     const Vector3 d = ray.direction / len;
@@ -40,6 +43,21 @@ void Torus::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out
     const double h2 = bound * bound - dot(o, o);
     if (h2 <= 0) return;
     const double h = std::sqrt(h2) * (1 + 1e-9) + 1e-12 * bound;
+    // Cheap rejections before the quartic: the search interval [lo, hi] (s from the closest point)
+    // is the bounding sphere's chord clipped to the slab |z| <= r and to (tMin, tMax).
+    double lo = -h, hi = h;
+    const double slab = m_minor * (1 + 1e-9) + 1e-12 * bound;
+    if (d.z != 0) {
+        double z0 = (-slab - o.z) / d.z, z1 = (slab - o.z) / d.z;
+        if (z0 > z1) std::swap(z0, z1);
+        lo = std::max(lo, z0);
+        hi = std::min(hi, z1);
+    } else if (std::abs(o.z) > slab) {
+        return;
+    }
+    lo = std::max(lo, tMin * len - tc);
+    if (ray.tMax < kInfinity) hi = std::min(hi, ray.tMax * len - tc);
+    if (!(lo < hi)) return;
     const double R2 = m_major * m_major;
     const double k = dot(o, d);
     const double g = dot(o, o) + R2 - m_minor * m_minor;
@@ -49,13 +67,18 @@ void Torus::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out
                                 4 * k * k + 2 * g - 4 * R2 * dxy,
                                 4 * k,
                                 1};
+    // The quartic is negative inside the solid: its sign at lo says whether the first root enters.
+    const bool startsInside = evaluatePolynomial(c, 5, lo) < 0;
     double roots[4];
-    const int count = polynomialRoots(c, 5, -h, h, roots);
+    const int count = polynomialRoots(c, 5, lo, hi, roots, std::is_same_v<Out, FirstCrossing> ? 1 : 4);
     for (int i = 0; i < count; ++i) {
         const double t = (tc + roots[i]) / len;
         if (!(t > tMin && t < ray.tMax)) continue;
-        out.push_back({t, normalAt(ray.at(t)), i % 2 == 0, nullptr});
+        out.push_back({t, normalAt(ray.at(t)), (i % 2 == 0) != startsInside, nullptr});
     }
 }
+
+template void Torus::crossings(const Ray&, double, std::vector<Crossing>&) const;
+template void Torus::crossings(const Ray&, double, FirstCrossing&) const;
 
 }  // namespace isolab::raytracer

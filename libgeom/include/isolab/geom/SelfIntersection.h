@@ -12,11 +12,12 @@
 
 namespace isolab::geom {
 
-/// The first pair (by the smaller face index) of triangles that share no vertex and intersect,
-/// found through a uniform grid over the triangles' bounding boxes (expected O(F) for meshes with
-/// even triangle sizes). Each pair is tested edge against triangle both ways (Möller–Trumbore), so
-/// crossings are found; coplanar overlaps without an edge crossing, and intersections between
-/// triangles that share a vertex, are not reported.
+/// The first pair (by the smaller face index) of triangles that meet other than in the vertices
+/// they share, found through a uniform grid over the triangles' bounding boxes (expected O(F) for
+/// meshes with even triangle sizes). Triangles sharing no vertex: any contact (edge against
+/// triangle both ways, Möller–Trumbore; coplanar ones by a 2-D overlap test). Sharing one vertex:
+/// they cross beyond it (the line where their planes meet leaves the vertex inside both; coplanar:
+/// their wedges overlap). Sharing an edge: folded onto each other (coplanar, on the same side).
 std::optional<std::pair<std::uint32_t, std::uint32_t>> findSelfIntersection(const TriangleMesh& mesh);
 
 /// What a solid operand must be: every triangle index valid and distinct, no zero-area triangle,

@@ -30,7 +30,8 @@ struct NodeTypeSpec {
 };
 
 /// Properties every node has: "visible" (bool, true) and "transform" (16 doubles, row-major
-/// parent-from-local matrix, identity).
+/// parent-from-local matrix, identity); optional "algorithm" and "parameters" (text: the algorithm
+/// id and the JSON parameter values of the run that made the node, for re-editing).
 const std::vector<ParameterSpec>& commonNodeProperties();
 
 /// The property table of a type: commonNodeProperties() followed by spec.properties.

@@ -1,0 +1,195 @@
+#include "SceneDock.h"
+
+#include <QAction>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QTreeWidget>
+#include <QTreeWidgetItemIterator>
+#include <QVBoxLayout>
+
+#include "PluginPanels.h"
+#include "isolab/plugin/Command.h"
+
+namespace isolab::app {
+
+using namespace plugin;
+
+namespace {
+
+constexpr int kIdRole = Qt::UserRole;
+
+bool nodeVisible(const Node& node) {
+    const Value* v = node.property("visible");
+    return !v || !std::holds_alternative<bool>(*v) || std::get<bool>(*v);
+}
+
+NodeId idOf(const QTreeWidgetItem* item) { return item ? item->data(0, kIdRole).toULongLong() : kNoNode; }
+
+}  // namespace
+
+SceneDock::SceneDock(PluginPanels& panels, QWidget* parent) : QDockWidget(tr("Scene"), parent), m_panels(panels) {
+    setObjectName("sceneDock");
+    auto* content = new QWidget(this);
+    auto* layout = new QVBoxLayout(content);
+    layout->setContentsMargins(4, 4, 4, 4);
+    m_tree = new QTreeWidget(content);
+    m_tree->setObjectName("sceneTree");
+    m_tree->setColumnCount(2);
+    m_tree->setHeaderLabels({tr("Name"), tr("Type")});
+    m_tree->header()->setSectionResizeMode(0, QHeaderView::Stretch);
+    m_tree->header()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+    m_tree->header()->setStretchLastSection(false);
+    m_tree->setSelectionMode(QAbstractItemView::SingleSelection);
+    m_tree->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
+    m_tree->setToolTip(tr("The plugins' scene: double-click a name to rename it, the check box shows or hides a node"));
+    auto* buttons = new QHBoxLayout;
+    m_editButton = new QPushButton(tr("Edit"), content);
+    m_editButton->setObjectName("editNode");
+    m_editButton->setToolTip(tr("Load the node's parameters into the panel that made it"));
+    m_deleteButton = new QPushButton(tr("Delete"), content);
+    m_deleteButton->setObjectName("deleteNode");
+    m_deleteButton->setToolTip(tr("Remove the node and its children (undoable)"));
+    buttons->addWidget(m_editButton);
+    buttons->addWidget(m_deleteButton);
+    buttons->addStretch(1);
+    layout->addWidget(m_tree, 1);
+    layout->addLayout(buttons);
+    setWidget(content);
+
+    auto* deleteAction = new QAction(tr("Delete node"), m_tree);
+    deleteAction->setShortcut(QKeySequence::Delete);
+    deleteAction->setShortcutContext(Qt::WidgetShortcut);
+    m_tree->addAction(deleteAction);
+    connect(deleteAction, &QAction::triggered, this, &SceneDock::deleteSelected);
+    connect(m_editButton, &QPushButton::clicked, this, &SceneDock::editSelected);
+    connect(m_deleteButton, &QPushButton::clicked, this, &SceneDock::deleteSelected);
+    connect(m_tree, &QTreeWidget::itemChanged, this, &SceneDock::onItemChanged);
+    connect(m_tree, &QTreeWidget::itemSelectionChanged, this, &SceneDock::onSelectionChanged);
+    // A click on the node already selected (after the panel's New) opens it again; a click on the
+    // check box only toggles visibility.
+    connect(m_tree, &QTreeWidget::itemClicked, this, [this](QTreeWidgetItem* item, int) {
+        const bool toggled = m_checkToggled;
+        m_checkToggled = false;
+        const NodeId id = idOf(item);
+        const std::string editor = m_panels.editorOf(id);
+        if (toggled || editor.empty() || m_panels.running() || m_panels.editedNode(editor) == id) return;
+        (void)m_panels.editNode(id);
+    });
+    connect(&m_panels, &PluginPanels::sceneChanged, this, &SceneDock::refresh);
+    refresh();
+}
+
+QTreeWidgetItem* SceneDock::itemOf(NodeId id) const {
+    for (QTreeWidgetItemIterator it(m_tree); *it; ++it)
+        if (idOf(*it) == id) return *it;
+    return nullptr;
+}
+
+NodeId SceneDock::selectedNode() const {
+    const auto items = m_tree->selectedItems();
+    return items.isEmpty() ? kNoNode : idOf(items.front());
+}
+
+void SceneDock::selectNode(NodeId id) {
+    if (QTreeWidgetItem* item = itemOf(id)) m_tree->setCurrentItem(item);
+    else m_tree->clearSelection();
+}
+
+void SceneDock::refresh() {
+    const Scene* scene = m_panels.scene();
+    const NodeId selected = selectedNode();
+    m_refreshing = true;
+    m_tree->clear();
+    std::map<NodeId, QTreeWidgetItem*> items;
+    for (NodeId id : scene->nodeIds()) {
+        const Node& node = scene->node(id);
+        auto parent = items.find(node.parent);
+        auto* item = parent == items.end() ? new QTreeWidgetItem(m_tree) : new QTreeWidgetItem(parent->second);
+        item->setData(0, kIdRole, QVariant::fromValue<qulonglong>(id));
+        item->setText(0, QString::fromStdString(node.name));
+        item->setText(1, QString::fromStdString(node.type));
+        Qt::ItemFlags flags = Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsEditable;
+        if (id != scene->rootId()) {
+            flags |= Qt::ItemIsUserCheckable;
+            item->setCheckState(0, nodeVisible(node) ? Qt::Checked : Qt::Unchecked);
+        }
+        item->setFlags(flags);
+        const std::string editor = m_panels.editorOf(id);
+        item->setToolTip(0, editor.empty() ? tr("node %1").arg(id) : tr("node %1, made by %2 (Edit re-runs it)").arg(id).arg(QString::fromStdString(editor)));
+        items[id] = item;
+    }
+    m_tree->expandAll();
+    if (QTreeWidgetItem* item = itemOf(selected)) item->setSelected(true);
+    m_refreshing = false;
+    const NodeId now = selectedNode();
+    m_panels.setHighlightedNode(now);
+    m_editButton->setEnabled(now != kNoNode && !m_panels.editorOf(now).empty());
+    m_deleteButton->setEnabled(now != kNoNode && now != scene->rootId());
+}
+
+void SceneDock::report(const QString& title, const std::string& text) {
+    QMessageBox::warning(this, title, QString::fromStdString(text));
+}
+
+void SceneDock::renameSelected(const QString& name) {
+    const NodeId id = selectedNode();
+    const Node* node = m_panels.scene()->find(id);
+    if (!node || node->name == name.toStdString()) return;
+    if (auto ok = m_panels.push(std::make_unique<RenameNodeCommand>(id, name.toStdString())); !ok)
+        report(tr("Cannot rename"), ok.errorText());
+}
+
+void SceneDock::setSelectedVisible(bool visible) {
+    const NodeId id = selectedNode();
+    const Node* node = m_panels.scene()->find(id);
+    if (!node || id == m_panels.scene()->rootId() || nodeVisible(*node) == visible) return;
+    if (auto ok = m_panels.push(std::make_unique<SetPropertyCommand>(id, "visible", Value(visible))); !ok)
+        report(tr("Cannot change visibility"), ok.errorText());
+}
+
+void SceneDock::deleteSelected() {
+    const NodeId id = selectedNode();
+    if (id == kNoNode || id == m_panels.scene()->rootId()) return;
+    if (auto ok = m_panels.push(std::make_unique<RemoveNodeCommand>(id)); !ok) report(tr("Cannot delete"), ok.errorText());
+}
+
+void SceneDock::editSelected() {
+    const NodeId id = selectedNode();
+    if (id == kNoNode) return;
+    if (auto ok = m_panels.editNode(id); !ok) report(tr("Cannot edit"), ok.errorText());
+}
+
+void SceneDock::onItemChanged(QTreeWidgetItem* item, int column) {
+    if (m_refreshing || column != 0) return;
+    const NodeId id = idOf(item);
+    const Node* node = m_panels.scene()->find(id);
+    if (!node) return;
+    m_tree->setCurrentItem(item);
+    // One signal for the name and the check box: compare both with the node.
+    if (item->text(0).toStdString() != node->name) {
+        renameSelected(item->text(0));
+        return;
+    }
+    if (id != m_panels.scene()->rootId()) {
+        const bool checked = item->checkState(0) == Qt::Checked;
+        if (checked != nodeVisible(*node)) {
+            m_checkToggled = true;
+            setSelectedVisible(checked);
+        }
+    }
+}
+
+void SceneDock::onSelectionChanged() {
+    if (m_refreshing) return;
+    const NodeId id = selectedNode();
+    m_panels.setHighlightedNode(id);
+    const bool editable = id != kNoNode && !m_panels.editorOf(id).empty();
+    m_editButton->setEnabled(editable);
+    m_deleteButton->setEnabled(id != kNoNode && id != m_panels.scene()->rootId());
+    // Selecting a node a panel made opens it in that panel.
+    if (editable && !m_panels.running()) (void)m_panels.editNode(id);
+}
+
+}  // namespace isolab::app

@@ -1,0 +1,740 @@
+#include "SceneLoader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "isolab/geom/CsgTree.h"
+#include "isolab/geom/MeshTransform.h"
+#include "isolab/geom/Primitives.h"
+#include "isolab/geom/Sweep.h"
+#include "isolab/geom/Transform.h"
+#include "isolab/plugin/Algorithm.h"
+#include "isolab/plugin/IO.h"
+#include "isolab/plugin/PluginHost.h"
+#include "isolab/plugin/Scene.h"
+#include "isolab/plugin/SceneFile.h"
+
+namespace isolab::view {
+namespace {
+
+using plugin::Node;
+using plugin::NodeId;
+using plugin::Value;
+using Colour = std::array<float, 3>;
+
+// --- property access, typed or untyped (a scene loaded without the node types keeps JSON's kinds) ---
+
+std::optional<double> realOf(const Node& n, const std::string& key) {
+    const Value* v = n.property(key);
+    if (!v) return std::nullopt;
+    if (const auto* d = std::get_if<double>(v)) return *d;
+    if (const auto* i = std::get_if<std::int64_t>(v)) return static_cast<double>(*i);
+    return std::nullopt;
+}
+double real(const Node& n, const std::string& key, double fallback) { return realOf(n, key).value_or(fallback); }
+
+std::vector<double> listOf(const Node& n, const std::string& key) {
+    const Value* v = n.property(key);
+    if (!v) return {};
+    if (const auto* l = std::get_if<std::vector<double>>(v)) return *l;
+    if (const auto* p = std::get_if<plugin::Vec3>(v)) return {(*p)[0], (*p)[1], (*p)[2]};
+    return {};
+}
+plugin::Vec3 vec3(const Node& n, const std::string& key, plugin::Vec3 fallback) {
+    const auto l = listOf(n, key);
+    return l.size() == 3 ? plugin::Vec3{l[0], l[1], l[2]} : fallback;
+}
+std::string text(const Node& n, const std::string& key, const std::string& fallback) {
+    const Value* v = n.property(key);
+    const auto* s = v ? std::get_if<std::string>(v) : nullptr;
+    return s ? *s : fallback;
+}
+bool boolean(const Node& n, const std::string& key, bool fallback) {
+    const Value* v = n.property(key);
+    const auto* b = v ? std::get_if<bool>(v) : nullptr;
+    return b ? *b : fallback;
+}
+
+std::array<float, 3> toFloat(const geom::Point3& p) {
+    return {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+}
+geom::Point3 point(const plugin::Vec3& v) { return {v[0], v[1], v[2]}; }
+geom::Vector3 vector(const plugin::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+/// Nodes whose children are operands of the node itself, not drawn on their own.
+bool ownsChildren(const std::string& type) { return type == "csg" || type == "sweep"; }
+/// Types that are not geometry (nothing to draw, nothing to warn about).
+bool isNonGeometry(const std::string& type) {
+    return type == "group" || type == "light" || type == "camera" || type == "material";
+}
+
+/// For tessellations without corner normals (TriangleMesh::cornerNormals; finishMeshSet unwelds those).
+/// Splits vertices at creases (box edges, cap rims, the cone apex): where a face's normal is more
+/// than 30 degrees from the shared vertex normal, that corner gets a vertex of its own whose normal
+/// is the mean of the faces round the vertex within 30 degrees of the face. libgeom's primitives
+/// share such vertices (watertight, with averaged normals), which Phong shading shows as rounded.
+void splitCreases(geom::TriangleMesh& mesh) {
+    if (!mesh.hasNormals()) return;
+    using V = std::array<double, 3>;
+    const auto faceNormal = [&](const std::array<std::uint32_t, 3>& t) {
+        const auto& a = mesh.positions[t[0]];
+        const auto& b = mesh.positions[t[1]];
+        const auto& c = mesh.positions[t[2]];
+        const V u{double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+        const V w{double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+        return V{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};  // area-weighted
+    };
+    const auto unit = [](V v) {
+        const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        return l > 0 ? V{v[0] / l, v[1] / l, v[2] / l} : V{0, 0, 0};
+    };
+    const auto dotv = [](const V& a, const V& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+    const double cosLimit = std::cos(30.0 * 3.14159265358979 / 180.0);
+    std::vector<V> faceN(mesh.triangles.size()), faceUnit(mesh.triangles.size());
+    std::vector<std::vector<std::uint32_t>> around(mesh.vertexCount());
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+        faceN[f] = faceNormal(mesh.triangles[f]);
+        faceUnit[f] = unit(faceN[f]);
+        for (std::uint32_t v : mesh.triangles[f]) around[v].push_back(static_cast<std::uint32_t>(f));
+    }
+    std::map<std::pair<std::uint32_t, std::array<long long, 3>>, std::uint32_t> made;
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+        for (auto& corner : mesh.triangles[f]) {
+            const std::uint32_t v = corner;
+            const auto& vn = mesh.normals[v];
+            if (dotv(faceUnit[f], {vn[0], vn[1], vn[2]}) >= cosLimit) continue;
+            V sum{0, 0, 0};
+            for (std::uint32_t g : around[v])
+                if (dotv(faceUnit[f], faceUnit[g]) >= cosLimit)
+                    for (int i = 0; i < 3; ++i) sum[static_cast<std::size_t>(i)] += faceN[g][static_cast<std::size_t>(i)];
+            const V n = unit(sum);
+            const std::array<long long, 3> key{std::llround(n[0] * 1e5), std::llround(n[1] * 1e5), std::llround(n[2] * 1e5)};
+            auto [it, fresh] = made.try_emplace({v, key}, static_cast<std::uint32_t>(mesh.positions.size()));
+            if (fresh) {
+                const auto p = mesh.positions[v];
+                mesh.positions.push_back(p);
+                mesh.normals.push_back({static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])});
+            }
+            corner = it->second;
+        }
+}
+
+struct PlaneToDraw {
+    geom::Vector3 normal;  ///< unit, world
+    double distance = 0;   ///< normal · p = distance, world
+    std::optional<Colour> colour;
+    std::string name;
+};
+
+class Walker {
+public:
+    Walker(const plugin::Scene& scene, std::string location, const std::vector<std::pair<std::uint64_t, std::string>>& pointers,
+           SceneOptions options)
+        : m_scene(scene), m_location(std::move(location)), m_options(options) {
+        for (const auto& [id, pointer] : pointers) m_pointers[id] = pointer;
+    }
+
+    Result<LoadedScene> run() {
+        if (auto ok = visit(m_scene.rootId(), geom::Transform{}, std::nullopt); !ok) return Result<LoadedScene>::failureFrom(ok);
+        addPlanes();
+        return std::move(m_out);
+    }
+
+private:
+    /// "doc.json: /nodes/3" or "scene.pov: node 7".
+    std::string where(const Node& n) const {
+        auto it = m_pointers.find(n.id);
+        return m_location + ": " + (it != m_pointers.end() ? it->second : "node " + std::to_string(n.id));
+    }
+    std::string describe(const Node& n) const {
+        return where(n) + " ('" + n.name + "', " + n.type + ")";
+    }
+    void warn(const Node& n, const std::string& message) { m_out.warnings.push_back(describe(n) + ": " + message); }
+
+    Result<geom::Transform> localTransform(const Node& n) const {
+        const Value* v = n.property("transform");
+        if (!v) return geom::Transform{};
+        const auto* list = std::get_if<std::vector<double>>(v);
+        const std::string at = where(n) + "/properties/transform";
+        if (!list || list->size() != 16)
+            return Result<geom::Transform>::failure("the transform needs 16 numbers (a row-major 4x4 matrix)", at);
+        geom::Matrix4 m;
+        for (std::size_t i = 0; i < 16; ++i) {
+            if (!std::isfinite((*list)[i])) return Result<geom::Transform>::failure("the transform has a non-finite entry", at);
+            m.a[i] = (*list)[i];
+        }
+        if (m(3, 0) != 0 || m(3, 1) != 0 || m(3, 2) != 0 || m(3, 3) != 1)
+            return Result<geom::Transform>::failure("the transform's last row must be 0 0 0 1 (an affine transform)", at);
+        auto t = geom::Transform::fromMatrix(m);
+        if (!t) return Result<geom::Transform>::failure("the transform is singular", at);
+        return *t;
+    }
+
+    std::optional<Colour> diffuseOf(NodeId id) const {
+        const Node* m = m_scene.find(id);
+        if (!m || m->type != "material") return std::nullopt;
+        const auto d = vec3(*m, "diffuse", {0.8, 0.8, 0.8});
+        return Colour{static_cast<float>(std::clamp(d[0], 0.0, 1.0)), static_cast<float>(std::clamp(d[1], 0.0, 1.0)),
+                      static_cast<float>(std::clamp(d[2], 0.0, 1.0))};
+    }
+    /// The material its "material" property refers to (else none: the caller inherits the parent's).
+    std::optional<Colour> materialColour(const Node& n) const {
+        if (const Value* v = n.property("material"))
+            if (const auto* ref = std::get_if<plugin::NodeRef>(v)) return diffuseOf(ref->id);
+        return std::nullopt;
+    }
+
+    /// The material of the first operand that has one, depth first (nullopt: none has).
+    std::optional<Colour> firstOperandColour(const Node& n) const {
+        for (NodeId child : n.children) {
+            const Node& c = m_scene.node(child);
+            if (isNonGeometry(c.type) && c.type != "group") continue;
+            if (auto own = materialColour(c)) return own;
+            if (auto below = firstOperandColour(c)) return below;
+            return std::nullopt;  // the first operand decides
+        }
+        return std::nullopt;
+    }
+
+    void addMesh(const Node& n, geom::TriangleMesh mesh, const geom::Transform& world, const std::optional<Colour>& colour,
+                 bool framed = true) {
+        if (mesh.triangles.empty()) {
+            warn(n, "no triangles to draw");
+            return;
+        }
+        if (!(world == geom::Transform{})) geom::transformMesh(mesh, world);
+        m_out.meshes.push_back({"'" + n.name + "' (" + n.type + ", node " + std::to_string(n.id) + ")", std::move(mesh), colour, framed});
+        ++m_out.objects;
+    }
+
+    Status visit(NodeId id, const geom::Transform& parent, std::optional<Colour> inherited) {
+        const Node& n = m_scene.node(id);
+        if (!boolean(n, "visible", true)) return Ok{};
+        auto local = localTransform(n);
+        if (!local) return Status::failureFrom(local);
+        const geom::Transform world = parent * *local;
+        const std::optional<Colour> own = materialColour(n);
+        const std::optional<Colour> colour = own ? own : inherited;
+
+        const bool payload = n.mesh && !n.mesh->triangles.empty();
+        const bool payloadFits = payload && (n.type != "primitive" || payloadMatchesShape(n));
+        if (payload && !payloadFits)
+            warn(n, "its mesh payload does not lie where its shape does (a preview in the wrong frame?): "
+                    "tessellated from the shape's properties instead");
+        if (payloadFits) {
+            addMesh(n, *n.mesh, world, colour);
+        } else if (n.type == "primitive") {
+            auto mesh = primitiveMesh(n);
+            if (mesh && !mesh->hasCornerNormals()) splitCreases(*mesh);
+            if (mesh) addMesh(n, std::move(*mesh), world, colour);
+            else warn(n, mesh.errorText());
+        } else if (n.type == "csg") {
+            // One mesh, one colour: the ray tracer colours each surface by its leaf's material (a
+            // child's wins over its parent's), so the first operand's material wins here.
+            const std::optional<Colour> operand = firstOperandColour(n);
+            drawCsg(n, world, operand ? operand : colour);
+        } else if (n.type == "raytracer.plane") {
+            addPlane(n, world, colour);
+        } else if (n.type == "raytracer.polygon") {
+            auto mesh = polygonMesh(n);
+            if (mesh) addMesh(n, std::move(*mesh), world, colour);
+            else warn(n, mesh.errorText());
+        } else if (n.type == "raytracer.quadric") {
+            warn(n, "quadric surfaces are unbounded and not tessellated: skipped");
+        } else if (n.type == "light") {
+            addLight(n, world);
+        } else if (n.type == "camera") {
+            if (!m_out.camera) setCamera(n, world);
+        } else if (n.type == "sweep") {
+            warn(n, "a sweep without a mesh payload is not drawn (run the sweep algorithm to make its mesh)");
+        } else if (n.type == "curve") {
+            warn(n, "curves are not drawn (no surface)");
+        } else if (n.type == "volume") {
+            warn(n, "volumes are not drawn by isolab-view (extract an isosurface first)");
+        } else if (n.type == "mesh") {
+            warn(n, "a mesh node without triangles");
+        } else if (!isNonGeometry(n.type)) {
+            warn(n, "isolab-view cannot draw nodes of type '" + n.type + "': skipped");
+        }
+        if (ownsChildren(n.type)) return Ok{};
+        for (NodeId child : n.children)
+            if (auto ok = visit(child, world, colour); !ok) return ok;
+        return Ok{};
+    }
+
+    // --- primitives, as the primitives plugin tessellates them (PrimitiveAlgorithm.cpp) ---
+
+    /// True when a primitive's mesh payload has the bounding box of its exact shape in the node's
+    /// own frame (within a tenth of the shape's size: tessellations are inscribed). The ray tracer
+    /// draws the exact shape, so a payload elsewhere would not be the same scene.
+    static bool payloadMatchesShape(const Node& n) {
+        const std::string shape = text(n, "shape", "sphere");
+        const double r = real(n, "radius", 1), h = real(n, "height", 1), minor = real(n, "minor_radius", 0.25);
+        const auto size = vec3(n, "size", {1, 1, 1});
+        std::array<double, 3> lo{}, hi{};
+        if (shape == "sphere") lo = {-r, -r, -r}, hi = {r, r, r};
+        else if (shape == "box") lo = {-size[0] / 2, -size[1] / 2, -size[2] / 2}, hi = {size[0] / 2, size[1] / 2, size[2] / 2};
+        else if (shape == "cylinder" || shape == "cone") lo = {-r, -r, 0}, hi = {r, r, h};
+        else if (shape == "disc") lo = {-r, -r, 0}, hi = {r, r, 0};
+        else if (shape == "torus") lo = {-(r + minor), -(r + minor), -minor}, hi = {r + minor, r + minor, minor};
+        else if (shape == "superquadric") lo = {-size[0], -size[1], -size[2]}, hi = {size[0], size[1], size[2]};
+        else return true;  // an unknown shape: the payload is all there is
+        double extent = 0;
+        for (int i = 0; i < 3; ++i) extent = std::max(extent, hi[static_cast<std::size_t>(i)] - lo[static_cast<std::size_t>(i)]);
+        const double tolerance = 0.1 * extent + 1e-6;
+        std::array<double, 3> mlo{1e300, 1e300, 1e300}, mhi{-1e300, -1e300, -1e300};
+        for (const auto& p : n.mesh->positions)
+            for (std::size_t i = 0; i < 3; ++i) {
+                mlo[i] = std::min(mlo[i], double(p[i]));
+                mhi[i] = std::max(mhi[i], double(p[i]));
+            }
+        for (std::size_t i = 0; i < 3; ++i)
+            if (std::abs(mlo[i] - lo[i]) > tolerance || std::abs(mhi[i] - hi[i]) > tolerance) return false;
+        return true;
+    }
+
+    static Result<geom::TriangleMesh> primitiveMesh(const Node& n) {
+        const std::string shape = text(n, "shape", "sphere");
+        const int res = static_cast<int>(std::clamp(real(n, "resolution", 32), 3.0, 4096.0));
+        const int rings = std::max(2, res / 2);
+        const double r = real(n, "radius", 1), h = real(n, "height", 1), minor = real(n, "minor_radius", 0.25);
+        const auto size = vec3(n, "size", {1, 1, 1}), exps = vec3(n, "exponents", {1, 1, 1});
+        const bool capped = text(n, "caps", "closed") != "open";
+        const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+        if (shape == "sphere") {
+            if (!positive(r)) return Result<geom::TriangleMesh>::failure("the radius must be positive");
+            return geom::uvSphere({.radius = r, .rings = rings, .segments = res});
+        }
+        if (shape == "box") {
+            if (!positive(size[0]) || !positive(size[1]) || !positive(size[2]))
+                return Result<geom::TriangleMesh>::failure("the box size must be positive");
+            return geom::box({.halfX = size[0] / 2, .halfY = size[1] / 2, .halfZ = size[2] / 2});
+        }
+        if (shape == "cylinder" || shape == "cone") {
+            if (!positive(r) || !positive(h)) return Result<geom::TriangleMesh>::failure("the radius and height must be positive");
+            if (shape == "cylinder") return geom::cylinder({.radius = r, .height = h, .segments = res, .capped = capped});
+            return geom::cone({.bottomRadius = r, .topRadius = 0, .height = h, .segments = res, .capped = capped});
+        }
+        if (shape == "disc") {
+            if (!positive(r)) return Result<geom::TriangleMesh>::failure("the radius must be positive");
+            return geom::disc({.radius = r, .segments = res});
+        }
+        if (shape == "torus") {
+            if (!positive(minor) || !(minor < r)) return Result<geom::TriangleMesh>::failure("a torus needs 0 < minor_radius < radius");
+            return geom::torus({.majorRadius = r, .minorRadius = minor, .majorSegments = res, .minorSegments = std::max(3, rings)});
+        }
+        if (shape == "superquadric") {
+            if (!positive(size[0]) || !positive(size[1]) || !positive(size[2]) || !(exps[0] > 0 && exps[0] <= 2) ||
+                !(exps[1] > 0 && exps[1] <= 2))
+                return Result<geom::TriangleMesh>::failure("a superquadric needs positive semi-axes (size) and exponents in (0, 2]");
+            return geom::superquadric({.radiusX = size[0], .radiusY = size[1], .radiusZ = size[2], .northSouthExponent = exps[0],
+                                       .eastWestExponent = exps[1], .rings = rings, .segments = res});
+        }
+        return Result<geom::TriangleMesh>::failure("unknown primitive shape '" + shape + "'");
+    }
+
+    // --- CSG: the children as a libgeom CsgTree, meshed through level sets ---
+
+    Result<geom::CsgNodePtr> csgOperand(const Node& n, const geom::Transform& csgFromParent) const {
+        auto local = localTransform(n);
+        if (!local) return Result<geom::CsgNodePtr>::failureFrom(local);
+        const geom::Transform t = csgFromParent * *local;
+        const auto fail = [&](const std::string& why) { return Result<geom::CsgNodePtr>::failure(describe(n) + ": " + why); };
+        if (n.type == "primitive") {
+            const std::string shape = text(n, "shape", "sphere");
+            const double r = real(n, "radius", 1), h = real(n, "height", 1), minor = real(n, "minor_radius", 0.25);
+            const auto size = vec3(n, "size", {1, 1, 1}), exps = vec3(n, "exponents", {1, 1, 1});
+            const bool capped = text(n, "caps", "closed") != "open";
+            if (shape == "sphere") return geom::CsgNode::leaf(geom::CsgSphere{r}, t);
+            if (shape == "box") return geom::CsgNode::leaf(geom::CsgBox{size[0] / 2, size[1] / 2, size[2] / 2}, t);
+            if (shape == "cylinder" && capped) return geom::CsgNode::leaf(geom::CsgCylinder{r, h}, t);
+            if (shape == "cone" && capped) return geom::CsgNode::leaf(geom::CsgCone{r, 0, h}, t);
+            if (shape == "torus") return geom::CsgNode::leaf(geom::CsgTorus{r, minor}, t);
+            if (shape == "superquadric")
+                return geom::CsgNode::leaf(geom::CsgSuperquadric{size[0], size[1], size[2], exps[0], exps[1]}, t);
+            return fail("a " + shape + (capped ? "" : " with open caps") + " is not a solid CSG operand");
+        }
+        if (n.type == "csg") return csgTree(n, t);
+        if (n.mesh && !n.mesh->triangles.empty()) return geom::CsgNode::leaf(geom::CsgMeshShape{n.mesh}, t);
+        if (n.type == "group") {
+            // A group operand is the union of its children.
+            geom::CsgNodePtr acc;
+            for (NodeId child : n.children) {
+                const Node& c = m_scene.node(child);
+                if (isNonGeometry(c.type) && c.type != "group") continue;
+                auto operand = csgOperand(c, t);
+                if (!operand) return operand;
+                acc = acc ? geom::CsgNode::combine(geom::CsgOperation::Union, acc, *operand) : *operand;
+            }
+            if (!acc) return fail("an empty group is not a CSG operand");
+            return acc;
+        }
+        return fail("not a solid CSG operand");
+    }
+
+    /// Points of the leaves of @p node in its frame (coarse tessellations, for bounds).
+    static void leafPoints(const geom::CsgNode& node, std::vector<geom::Point3>& out) {
+        if (const auto* op = node.asOperation()) {
+            leafPoints(*op->left, out);
+            leafPoints(*op->right, out);
+            return;
+        }
+        const geom::TriangleMesh mesh = geom::tessellateLeaf(*node.asLeaf(), 0.5);
+        for (const auto& p : mesh.positions) out.push_back({p[0], p[1], p[2]});
+    }
+
+    /// The operation folded left over the geometric children: difference is c0 − c1 − c2 ...
+    /// A raytracer.plane operand (the half-space normal·P <= distance) becomes a box on the inner
+    /// side of its plane that holds the other operands with room to spare, so intersections and
+    /// differences with it are exact within the bounds; the box stands for the rest of the
+    /// half-space (a union with a plane is bounded by it).
+    Result<geom::CsgNodePtr> csgTree(const Node& n, const geom::Transform& t) const {
+        const std::string op = text(n, "operation", "union");
+        const geom::CsgOperation operation = op == "intersection" ? geom::CsgOperation::Intersection
+                                             : op == "difference" ? geom::CsgOperation::Difference
+                                                                  : geom::CsgOperation::Union;
+        std::vector<geom::CsgNodePtr> operands;
+        std::vector<const Node*> planes;  // by operand slot; nullptr for bounded operands
+        for (NodeId child : n.children) {
+            const Node& c = m_scene.node(child);
+            if (isNonGeometry(c.type) && c.type != "group") continue;
+            if (c.type == "raytracer.plane") {
+                operands.push_back(nullptr);
+                planes.push_back(&c);
+                continue;
+            }
+            auto operand = csgOperand(c, t);
+            if (!operand) return operand;
+            operands.push_back(*operand);
+            planes.push_back(nullptr);
+        }
+        if (operands.empty()) return Result<geom::CsgNodePtr>::failure(describe(n) + ": a CSG node needs operands (children)");
+        if (std::any_of(planes.begin(), planes.end(), [](const Node* p) { return p != nullptr; })) {
+            std::vector<geom::Point3> points;
+            for (const auto& o : operands)
+                if (o) leafPoints(*o, points);
+            if (points.empty()) return Result<geom::CsgNodePtr>::failure(describe(n) + ": a CSG of planes alone is unbounded");
+            geom::Vector3 centre{0, 0, 0};
+            for (const auto& p : points) centre += geom::Vector3{p.x, p.y, p.z};
+            centre /= static_cast<double>(points.size());
+            double radius = 0;
+            for (const auto& p : points) radius = std::max(radius, geom::length(geom::Vector3{p.x, p.y, p.z} - centre));
+            radius = 1.2 * radius + 4 * voxelSizeOf(n);
+            for (std::size_t i = 0; i < operands.size(); ++i) {
+                if (!planes[i]) continue;
+                const Node& pn = *planes[i];
+                auto local = localTransform(pn);
+                if (!local) return Result<geom::CsgNodePtr>::failureFrom(local);
+                const geom::Transform pt = t * *local;
+                const geom::Vector3 ln = vector(vec3(pn, "normal", {0, 1, 0}));
+                const double len = geom::length(ln), d = real(pn, "distance", 0);
+                if (!(len > 0)) return Result<geom::CsgNodePtr>::failure(describe(pn) + ": a plane needs a non-zero normal");
+                const geom::Point3 on = pt(geom::Point3{0, 0, 0} + ln * (d / (len * len)));
+                const geom::Normal3 wn = pt(geom::Normal3{ln.x, ln.y, ln.z});
+                const geom::Vector3 w = geom::normalized(geom::Vector3{wn.x, wn.y, wn.z});
+                const double offset = geom::dot(w, centre - geom::Vector3{on.x, on.y, on.z});  // < 0: the centre is inside
+                const double half = radius + std::abs(offset);
+                const geom::Vector3 helper = std::abs(w.x) < 0.9 ? geom::Vector3{1, 0, 0} : geom::Vector3{0, 1, 0};
+                const geom::Vector3 u = geom::normalized(geom::cross(helper, w)), v = geom::cross(w, u);
+                // The box's +w face on the plane, over the foot of the centre.
+                const geom::Vector3 foot = centre - w * offset;
+                const geom::Vector3 boxCentre = foot - w * half;
+                const auto frame = geom::Transform::fromFrame({boxCentre.x, boxCentre.y, boxCentre.z}, u, v, w);
+                if (!frame) return Result<geom::CsgNodePtr>::failure(describe(pn) + ": a degenerate plane");
+                operands[i] = geom::CsgNode::leaf(geom::CsgBox{half, half, half}, *frame);
+            }
+        }
+        geom::CsgNodePtr acc;
+        for (const auto& o : operands) acc = acc ? geom::CsgNode::combine(operation, acc, o) : o;
+        return acc;
+    }
+
+    double voxelSizeOf(const Node& n) const { return m_options.voxelSize ? *m_options.voxelSize : real(n, "voxel_size", 0.5); }
+
+    void drawCsg(const Node& n, const geom::Transform& world, const std::optional<Colour>& colour) {
+        auto tree = csgTree(n, geom::Transform{});
+        if (!tree) {
+            m_out.warnings.push_back(tree.errorText() + (tree.errorText().find(describe(n)) == 0 ? "" : " (in " + describe(n) + ")"));
+            return;
+        }
+        geom::CsgTreeOptions options;
+        options.csg.voxelSizeMm = voxelSizeOf(n);
+        auto mesh = geom::meshFromCsgTree(**tree, options);
+        if (!mesh) {
+            warn(n, "polygon CSG failed: " + mesh.errorText());
+            return;
+        }
+        if (mesh->mesh.triangles.empty()) {
+            warn(n, "the CSG result is empty");
+            return;
+        }
+        if (!m_options.voxelSize) {
+            // A hint where the level sets are coarse for the object (POV scenes in small units).
+            std::array<float, 3> lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+            for (const auto& p : mesh->mesh.positions)
+                for (std::size_t i = 0; i < 3; ++i) {
+                    lo[i] = std::min(lo[i], p[i]);
+                    hi[i] = std::max(hi[i], p[i]);
+                }
+            const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+            if (options.csg.voxelSizeMm > extent / 25) {
+                char hint[160];
+                std::snprintf(hint, sizeof hint, "voxel_size %g mm is coarse for its %.3g mm extent (--voxel-size MM overrides it)",
+                              options.csg.voxelSizeMm, extent);
+                warn(n, hint);
+            }
+        }
+        addMesh(n, std::move(mesh->mesh), world, colour);
+    }
+
+    // --- ray tracer types ---
+
+    static Result<geom::TriangleMesh> polygonMesh(const Node& n) {
+        const auto coords = listOf(n, "points");
+        std::vector<geom::Point3> pts;
+        if (coords.size() % 3 == 0) {
+            for (std::size_t i = 0; i + 2 < coords.size(); i += 3) pts.push_back({coords[i], coords[i + 1], coords[i + 2]});
+        } else if (coords.size() % 2 == 0) {  // 2-D points in the plane z = 0
+            for (std::size_t i = 0; i + 1 < coords.size(); i += 2) pts.push_back({coords[i], coords[i + 1], 0});
+        }
+        // A closing point equal to the first (POV-Ray lists it) is dropped.
+        if (pts.size() > 3 && pts.front() == pts.back()) pts.pop_back();
+        if (pts.size() < 3) return Result<geom::TriangleMesh>::failure("a polygon needs at least 3 points (x, y, z each)");
+        // Newell's normal, then the points in a plane basis with u × v = normal (counter-clockwise).
+        geom::Vector3 normal{0, 0, 0};
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            const geom::Point3& a = pts[i];
+            const geom::Point3& b = pts[(i + 1) % pts.size()];
+            normal.x += (a.y - b.y) * (a.z + b.z);
+            normal.y += (a.z - b.z) * (a.x + b.x);
+            normal.z += (a.x - b.x) * (a.y + b.y);
+        }
+        if (!(geom::length(normal) > 0)) return Result<geom::TriangleMesh>::failure("the polygon's points do not span a plane");
+        normal = geom::normalized(normal);
+        const geom::Vector3 helper = std::abs(normal.x) < 0.9 ? geom::Vector3{1, 0, 0} : geom::Vector3{0, 1, 0};
+        const geom::Vector3 u = geom::normalized(geom::cross(helper, normal));
+        const geom::Vector3 v = geom::cross(normal, u);
+        std::vector<geom::Point2> flat;
+        for (const auto& p : pts) {
+            const geom::Vector3 d{p.x, p.y, p.z};
+            flat.push_back({geom::dot(d, u), geom::dot(d, v)});
+        }
+        const auto triangles = geom::triangulatePolygon(flat);
+        if (triangles.empty()) return Result<geom::TriangleMesh>::failure("the polygon is not simple (ear clipping found no ear)");
+        geom::TriangleMesh mesh;
+        for (const auto& p : pts) {
+            mesh.positions.push_back(toFloat(p));
+            mesh.normals.push_back({static_cast<float>(normal.x), static_cast<float>(normal.y), static_cast<float>(normal.z)});
+        }
+        mesh.triangles = triangles;
+        return mesh;
+    }
+
+    void addPlane(const Node& n, const geom::Transform& world, const std::optional<Colour>& colour) {
+        const auto nl = vec3(n, "normal", {0, 1, 0});
+        const double d = real(n, "distance", 0);
+        const geom::Vector3 localNormal = vector(nl);
+        const double len = geom::length(localNormal);
+        if (!(len > 0) || !std::isfinite(d)) {
+            warn(n, "a plane needs a non-zero normal and a finite distance");
+            return;
+        }
+        // The plane N·P = d (N as given, as the ray tracer reads it), moved to world coordinates.
+        const geom::Vector3 unit = localNormal / len;
+        const geom::Point3 onPlane = world(geom::Point3{unit.x * d / len, unit.y * d / len, unit.z * d / len});
+        const geom::Normal3 wn = world(geom::Normal3{unit.x, unit.y, unit.z});
+        const geom::Vector3 normal = geom::normalized(geom::Vector3{wn.x, wn.y, wn.z});
+        m_planes.push_back({normal, geom::dot(normal, geom::Vector3{onPlane.x, onPlane.y, onPlane.z}), colour,
+                            "'" + n.name + "' (" + n.type + ", node " + std::to_string(n.id) + ")"});
+        ++m_out.objects;
+    }
+
+    void addPlanes() {
+        if (m_planes.empty()) return;
+        // The cube the planes are clipped to: three times the bounding radius of the finite objects
+        // and the camera, about their centre.
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        geom::Point3 lo{inf, inf, inf}, hi{-inf, -inf, -inf};
+        const auto include = [&](double x, double y, double z) {
+            lo = {std::min(lo.x, x), std::min(lo.y, y), std::min(lo.z, z)};
+            hi = {std::max(hi.x, x), std::max(hi.y, y), std::max(hi.z, z)};
+        };
+        for (const auto& m : m_out.meshes)
+            for (const auto& p : m.mesh.positions) include(p[0], p[1], p[2]);
+        if (m_out.camera) include(m_out.camera->position[0], m_out.camera->position[1], m_out.camera->position[2]);
+        if (lo.x > hi.x) lo = hi = {0, 0, 0};
+        const geom::Point3 c{(lo.x + hi.x) / 2, (lo.y + hi.y) / 2, (lo.z + hi.z) / 2};
+        const double radius = std::max(0.5 * std::sqrt((hi.x - lo.x) * (hi.x - lo.x) + (hi.y - lo.y) * (hi.y - lo.y) +
+                                                       (hi.z - lo.z) * (hi.z - lo.z)),
+                                       1.0);
+        const double half = 3 * radius;
+        for (const auto& plane : m_planes) {
+            const geom::Vector3& nrm = plane.normal;
+            const geom::Vector3 cv{c.x, c.y, c.z};
+            const geom::Vector3 foot = cv + nrm * (plane.distance - geom::dot(nrm, cv));
+            const geom::Vector3 helper = std::abs(nrm.x) < 0.9 ? geom::Vector3{1, 0, 0} : geom::Vector3{0, 1, 0};
+            const geom::Vector3 u = geom::normalized(geom::cross(helper, nrm));
+            const geom::Vector3 v = geom::cross(nrm, u);
+            const double big = 4 * half;
+            std::vector<geom::Vector3> poly{foot + (u * -big) + (v * -big), foot + (u * big) + (v * -big), foot + (u * big) + (v * big),
+                                            foot + (u * -big) + (v * big)};
+            // Sutherland–Hodgman against the six faces of the cube.
+            for (int axis = 0; axis < 3; ++axis)
+                for (double side : {-1.0, 1.0}) {
+                    const double limit = (axis == 0 ? c.x : axis == 1 ? c.y : c.z) + side * half;
+                    const auto inside = [&](const geom::Vector3& p) { return side * (p[axis] - limit) <= 0; };
+                    std::vector<geom::Vector3> out;
+                    for (std::size_t i = 0; i < poly.size(); ++i) {
+                        const geom::Vector3& a = poly[i];
+                        const geom::Vector3& b = poly[(i + 1) % poly.size()];
+                        const bool ia = inside(a), ib = inside(b);
+                        if (ia) out.push_back(a);
+                        if (ia != ib) {
+                            const double s = (a[axis] - limit) / (a[axis] - b[axis]);
+                            out.push_back(a + (b - a) * s);
+                        }
+                    }
+                    poly = std::move(out);
+                    if (poly.size() < 3) break;
+                }
+            if (poly.size() < 3) {
+                m_out.warnings.push_back(m_location + ": plane " + plane.name + ": outside the scene's bounds, not drawn");
+                continue;
+            }
+            geom::TriangleMesh mesh;
+            for (const auto& p : poly) {
+                mesh.positions.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
+                mesh.normals.push_back({static_cast<float>(nrm.x), static_cast<float>(nrm.y), static_cast<float>(nrm.z)});
+            }
+            for (std::uint32_t i = 1; i + 1 < poly.size(); ++i) mesh.triangles.push_back({0, i, i + 1});
+            m_out.meshes.push_back({plane.name, std::move(mesh), plane.colour, false});
+        }
+    }
+
+    void addLight(const Node& n, const geom::Transform& world) {
+        const std::string kind = text(n, "kind", "point");
+        const auto colour = vec3(n, "color", {1, 1, 1});
+        const double intensity = real(n, "intensity", 1);
+        SceneLight light;
+        for (int i = 0; i < 3; ++i) light.colour[static_cast<std::size_t>(i)] = static_cast<float>(colour[static_cast<std::size_t>(i)] * intensity);
+        if (kind == "directional") {
+            const geom::Vector3 d = world(vector(vec3(n, "direction", {0, 0, -1})));
+            if (!(geom::length(d) > 0)) {
+                warn(n, "a directional light needs a non-zero direction");
+                return;
+            }
+            const geom::Vector3 towards = geom::normalized(d) * -1.0;
+            light.position = {static_cast<float>(towards.x), static_cast<float>(towards.y), static_cast<float>(towards.z), 0};
+        } else {
+            if (kind != "point") warn(n, "a " + kind + " light is shaded as a point light at its position");
+            const geom::Point3 p = world(point(vec3(n, "position", {0, 0, 0})));
+            light.position = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), 1};
+        }
+        if (static_cast<int>(m_out.lights.size()) == kMaxLights)
+            warn(n, "more than " + std::to_string(kMaxLights) + " lights: only the first " + std::to_string(kMaxLights) + " shade the view");
+        m_out.lights.push_back(light);
+    }
+
+    void setCamera(const Node& n, const geom::Transform& world) {
+        SceneCamera cam;
+        cam.position = toFloat(world(point(vec3(n, "position", {0, 0, 500}))));
+        cam.target = toFloat(world(point(vec3(n, "target", {0, 0, 0}))));
+        const geom::Vector3 up = world(vector(vec3(n, "up", {0, 1, 0})));
+        cam.up = {static_cast<float>(up.x), static_cast<float>(up.y), static_cast<float>(up.z)};
+        cam.fovYDeg = static_cast<float>(real(n, "fov", 30));
+        cam.node = describe(n);
+        if (!(cam.fovYDeg > 0 && cam.fovYDeg < 180)) {
+            warn(n, "the camera's fov must lie in (0, 180) degrees: camera ignored");
+            return;
+        }
+        m_out.camera = cam;
+    }
+
+    const plugin::Scene& m_scene;
+    std::string m_location;
+    SceneOptions m_options;
+    std::map<std::uint64_t, std::string> m_pointers;
+    std::vector<PlaneToDraw> m_planes;
+    LoadedScene m_out;
+};
+
+bool isMeshExtension(const std::string& ext) { return ext == ".ply" || ext == ".stl" || ext == ".obj" || ext == ".off"; }
+
+}  // namespace
+
+bool isSceneFile(const std::filesystem::path& path, const plugin::PluginHost& host) {
+    const std::string ext = plugin::lowerExtension(path);
+    if (isMeshExtension(ext)) return false;
+    if (ext == ".json") return true;
+    return host.registry().sceneImporterFor(path) != nullptr;
+}
+
+Result<LoadedScene> drawableScene(const plugin::Scene& scene, const std::string& location,
+                                  const std::vector<std::pair<std::uint64_t, std::string>>& nodePointer, const SceneOptions& options) {
+    return Walker(scene, location, nodePointer, options).run();
+}
+
+Result<LoadedScene> loadSceneFile(const std::filesystem::path& path, plugin::PluginHost& host, const SceneOptions& options) {
+    const std::string location = path.string();
+    const std::string ext = plugin::lowerExtension(path);
+    std::vector<std::string> importWarnings;
+    plugin::Scene scene;
+    std::vector<std::pair<std::uint64_t, std::string>> pointers;
+    if (ext == ".json") {
+        auto loaded = plugin::loadScene(path, &host.registry().nodeTypes());
+        if (!loaded) return Result<LoadedScene>::failureFrom(loaded);
+        for (const auto& d : loaded.diagnostics())
+            if (d.severity == Severity::Warning) importWarnings.push_back(d.text());
+        scene = std::move(*loaded);
+        // The file's own node order gives each node's JSON pointer for messages.
+        std::ifstream in(path, std::ios::binary);
+        std::ostringstream textStream;
+        textStream << in.rdbuf();
+        const auto j = nlohmann::json::parse(textStream.str(), nullptr, false);
+        if (j.is_object() && j.contains("nodes") && j["nodes"].is_array())
+            for (std::size_t i = 0; i < j["nodes"].size(); ++i) {
+                const auto& node = j["nodes"][i];
+                if (node.is_object() && node.contains("id") && node["id"].is_number_unsigned())
+                    pointers.emplace_back(node["id"].get<std::uint64_t>(), "/nodes/" + std::to_string(i));
+            }
+    } else {
+        const plugin::SceneImporter* importer = host.registry().sceneImporterFor(path);
+        if (!importer) {
+            std::string folders;
+            for (const auto& f : host.searchedFolders()) {
+                if (!folders.empty()) folders += ':';
+                folders += f.string();
+            }
+            return Result<LoadedScene>::failure("no loaded plugin imports " + (ext.empty() ? std::string("files without an extension") : ext + " scenes") +
+                                                    " (plugin folders searched: " + (folders.empty() ? "none" : folders) + ")",
+                                                location);
+        }
+        plugin::Context context({}, nullptr, &host.registry());
+        auto tree = importer->read(path, context);
+        if (!tree) {
+            std::string text = tree.errorText();
+            if (text.find(path.filename().string()) == std::string::npos) text = location + ": " + text;
+            return Result<LoadedScene>::failure(text);
+        }
+        for (const auto& w : context.warnings()) importWarnings.push_back(w.text());
+        for (const auto& d : tree.diagnostics())
+            if (d.severity == Severity::Warning) importWarnings.push_back(d.text());
+        scene.setNodeTypes(&host.registry().nodeTypes());
+        plugin::NodeTree nodes = std::move(*tree);
+        scene.assignIds(nodes);
+        if (auto ok = scene.insertTree(std::move(nodes), scene.rootId()); !ok)
+            return Result<LoadedScene>::failure("the importer '" + importer->id + "' made an invalid scene: " + ok.errorText(), location);
+    }
+    auto out = drawableScene(scene, location, pointers, options);
+    if (out) out->warnings.insert(out->warnings.begin(), importWarnings.begin(), importWarnings.end());
+    return out;
+}
+
+}  // namespace isolab::view

@@ -1,0 +1,562 @@
+// The render dock: the current scene ray traced from the 3-D view's camera beside the VTK view.
+// The scene assembly runs headless; the [.gui] cases (run by "SliceView: widget tests pass under
+// Xvfb") drive the main window with the ray tracer's scene renderer from the build's plugin folder.
+#include <catch2/catch.hpp>
+
+#include <QAction>
+#include <QImage>
+#include <QPushButton>
+#include <QSignalSpy>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "GuiTestSupport.h"
+#include "RunProcess.h"
+#include "TempDir.h"
+#include "TestSupport.h"
+#include "gui/MainWindow.h"
+#include "gui/PluginPanels.h"
+#include "gui/RenderDock.h"
+#include "isolab/plugin/Parameter.h"
+#include "isolab/plugin/PluginHost.h"
+#include "isolab/plugin/Registry.h"
+#include "isolab/volume/VolumeIO.h"
+#include "views/SurfaceView.h"
+
+using namespace isolab;
+using app::RenderDock;
+
+namespace {
+
+/// Two spheres (1000 inside, 0 outside) in 0.8 × 0.9 × 2.5 mm voxels: a large one (r 13 mm at
+/// (−4, −2, −6) LPS mm) and a small one (r 6 mm at (14, 0, 18), patient left and superior), so
+/// that a mirrored or flipped render cannot match the 3-D view.
+std::filesystem::path writeTwoSpheres(const test::TempDir& dir) {
+    auto allocated = volume::Volume::allocate({64, 60, 24}, volume::ScalarType::Int16);
+    REQUIRE(allocated);
+    auto v = std::move(*allocated);
+    v.geometry.spacingMm = {0.8, 0.9, 2.5};
+    v.geometry.originMm = {-25.2, -26.55, -28.75};
+    test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) {
+        return std::max(test::smoothSphere(p, {-4, -2, -6}, 13, 1.5), test::smoothSphere(p, {14, 0, 18}, 6, 1.5));
+    });
+    const auto path = dir / "spheres.nii.gz";
+    REQUIRE(volume::writeVolume(v, path));
+    return path;
+}
+
+struct Window {
+    app::MainWindow window;
+    explicit Window(const std::filesystem::path& path) {
+        test::guiApplication();
+        window.resize(1200, 850);
+        window.show();
+        REQUIRE(QTest::qWaitForWindowExposed(&window));
+        window.openPath(QString::fromStdString(path.string()));
+        REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+        REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning() && !window.document().surfaces().empty(); }));
+        QTest::qWait(50);
+    }
+};
+
+std::shared_ptr<const geom::TriangleMesh> triangle(double x) {
+    auto mesh = std::make_shared<geom::TriangleMesh>();
+    const float f = static_cast<float>(x);
+    mesh->positions = {{f, 0, 0}, {f + 1, 0, 0}, {f, 1, 0}};
+    mesh->triangles = {{0, 1, 2}};
+    return mesh;
+}
+
+const plugin::Node* nodeNamed(const plugin::Scene& scene, const std::string& type, const std::string& name) {
+    for (plugin::NodeId id : scene.nodeIds())
+        if (scene.node(id).type == type && scene.node(id).name == name) return &scene.node(id);
+    return nullptr;
+}
+
+plugin::Vec3 vec3Of(const plugin::Node& node, const std::string& key) {
+    const plugin::Value* v = node.property(key);
+    REQUIRE(v);
+    REQUIRE(std::holds_alternative<plugin::Vec3>(*v));
+    return std::get<plugin::Vec3>(*v);
+}
+
+double realOf(const plugin::Node& node, const std::string& key) {
+    const plugin::Value* v = node.property(key);
+    REQUIRE(v);
+    REQUIRE(std::holds_alternative<double>(*v));
+    return std::get<double>(*v);
+}
+
+double srgbToLinear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+
+/// The 3-D view's coverage: pixels that differ from the background, a vertical gradient (VTK's
+/// gradient background) between the colours of the top-right and bottom-right corners, which the
+/// surfaces here never cover.
+std::vector<bool> vtkMask(const QImage& view) {
+    const QImage image = view.convertToFormat(QImage::Format_RGB32);
+    const int w = image.width(), h = image.height();
+    const QRgb top = image.pixel(w - 1, 0), bottom = image.pixel(w - 1, h - 1);
+    std::vector<bool> mask(static_cast<std::size_t>(w * h));
+    for (int y = 0; y < h; ++y) {
+        const double t = h > 1 ? double(y) / (h - 1) : 0;
+        const double bg[3] = {qRed(top) + t * (qRed(bottom) - qRed(top)), qGreen(top) + t * (qGreen(bottom) - qGreen(top)),
+                              qBlue(top) + t * (qBlue(bottom) - qBlue(top))};
+        for (int x = 0; x < w; ++x) {
+            const QRgb p = image.pixel(x, y);
+            const double d = std::abs(qRed(p) - bg[0]) + std::abs(qGreen(p) - bg[1]) + std::abs(qBlue(p) - bg[2]);
+            mask[static_cast<std::size_t>(y * w + x)] = d > 30;
+        }
+    }
+    return mask;
+}
+
+/// The render's coverage: alpha 255 where a ray hit something.
+std::vector<bool> renderMask(const QImage& render) {
+    const QImage image = render.convertToFormat(QImage::Format_RGBA8888);
+    std::vector<bool> mask(static_cast<std::size_t>(image.width() * image.height()));
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) mask[static_cast<std::size_t>(y * image.width() + x)] = qAlpha(image.pixel(x, y)) > 127;
+    return mask;
+}
+
+struct MaskComparison {
+    long covered = 0;      ///< pixels the render covers
+    long mismatched = 0;   ///< pixels away from the render's silhouette where the masks differ
+};
+
+/// Compares the masks except within @p band pixels of the render's silhouette and in the
+/// orientation marker's corner of the 3-D view (the bottom-left 30 % × 30 %).
+MaskComparison compareMasks(const std::vector<bool>& render, const std::vector<bool>& vtk, int width, int height, int band) {
+    MaskComparison out;
+    auto at = [&](const std::vector<bool>& m, int x, int y) { return m[static_cast<std::size_t>(y * width + x)]; };
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            out.covered += at(render, x, y);
+            if (x < width * 3 / 10 + 2 && y > height * 7 / 10 - 2) continue;
+            bool edge = false;
+            for (int dy = -band; dy <= band && !edge; ++dy)
+                for (int dx = -band; dx <= band && !edge; ++dx) {
+                    const int xx = std::clamp(x + dx, 0, width - 1), yy = std::clamp(y + dy, 0, height - 1);
+                    edge = at(render, xx, yy) != at(render, x, y);
+                }
+            if (!edge && at(render, x, y) != at(vtk, x, y)) ++out.mismatched;
+        }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("assembleRenderScene: the visible layers' meshes with their colours, beside the models", "[app][render]") {
+    std::vector<app::SurfaceLayer> layers(3);
+    layers[0].id = 1;
+    layers[0].name = "Bone";
+    layers[0].colour = {0.9, 0.8, 0.5};
+    layers[0].mesh = triangle(0);
+    layers[1].id = 2;
+    layers[1].name = "Skin";
+    layers[1].colour = {0.2, 0.6, 1.0};
+    layers[1].opacity = 0.25;
+    layers[1].mesh = triangle(5);
+    layers[2].id = 3;
+    layers[2].name = "Hidden";
+    layers[2].visible = false;
+    layers[2].mesh = triangle(9);
+
+    // The panels' models: a primitive sphere with its material, a light.
+    plugin::Scene models;
+    plugin::NodeTree material = plugin::singleNode("material", "Red", {{"diffuse", plugin::Vec3{1, 0, 0}}});
+    models.assignIds(material);
+    const plugin::NodeId redId = material.nodes[0].id;
+    REQUIRE(models.insertTree(material, models.rootId()));
+    plugin::NodeTree ball = plugin::singleNode("primitive", "Ball", {{"shape", std::string("sphere")}, {"radius", 3.0}, {"material", plugin::NodeRef{redId}}});
+    models.assignIds(ball);
+    REQUIRE(models.insertTree(ball, models.rootId()));
+    plugin::NodeTree light = plugin::singleNode("light", "Lamp", {{"position", plugin::Vec3{0, -100, 0}}});
+    models.assignIds(light);
+    REQUIRE(models.insertTree(light, models.rootId()));
+
+    auto assembled = app::assembleRenderScene(layers, &models);
+    REQUIRE(assembled);
+    const plugin::Scene& scene = *assembled;
+
+    // The models' nodes are kept as they are (ids, properties), so the ray tracer draws the exact sphere.
+    for (plugin::NodeId id : models.nodeIds()) {
+        REQUIRE(scene.contains(id));
+        CHECK(scene.node(id).type == models.node(id).type);
+        CHECK(scene.node(id).properties == models.node(id).properties);
+    }
+    // One mesh node per visible layer with a mesh, sharing the layer's mesh, and its material.
+    CHECK(scene.findByType("mesh").size() == 2);
+    CHECK(scene.findByType("material").size() == 3);
+    CHECK_FALSE(nodeNamed(scene, "mesh", "Hidden"));
+    for (const auto& layer : {layers[0], layers[1]}) {
+        CAPTURE(layer.name);
+        const plugin::Node* mesh = nodeNamed(scene, "mesh", layer.name);
+        REQUIRE(mesh);
+        CHECK(mesh->mesh.get() == layer.mesh.get());
+        CHECK(mesh->parent == scene.rootId());
+        const plugin::Value* ref = mesh->property("material");
+        REQUIRE(ref);
+        REQUIRE(std::holds_alternative<plugin::NodeRef>(*ref));
+        const plugin::Node& m = scene.node(std::get<plugin::NodeRef>(*ref).id);
+        CHECK(m.type == "material");
+        const plugin::Vec3 diffuse = vec3Of(m, "diffuse");
+        for (int c = 0; c < 3; ++c) CHECK(diffuse[c] == Approx(srgbToLinear(layer.colour[c])));
+        CHECK(realOf(m, "transparency") == Approx(1 - layer.opacity));
+    }
+    // The source scene is untouched.
+    CHECK(models.size() == 4);
+
+    // No models: just the layers.
+    auto alone = app::assembleRenderScene(layers, nullptr);
+    REQUIRE(alone);
+    CHECK(alone->size() == 1 + 2 + 2);
+}
+
+TEST_CASE("renderViewFromCamera: the VTK camera's position, focal point, view-up and vertical angle", "[app][render]") {
+    app::CameraState camera;
+    camera.position = {1, -200, 3};
+    camera.focalPoint = {1, 2, 3};
+    camera.viewUp = {0, 0, 1};
+    camera.viewAngleDegrees = 42;
+    camera.valid = true;
+    const plugin::RenderView view = app::renderViewFromCamera(camera);
+    CHECK(view.position == plugin::Vec3{1, -200, 3});
+    CHECK(view.target == plugin::Vec3{1, 2, 3});
+    CHECK(view.up == plugin::Vec3{0, 0, 1});
+    CHECK(view.verticalFovDegrees == 42);
+}
+
+TEST_CASE("RenderDock: Compare ray traces the 3-D view beside it; the render's coverage is the VTK view's", "[.gui]") {
+    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);  // before the shared plugin host loads
+    test::guiApplication();
+    test::TempDir dir;
+    Window w(writeTwoSpheres(dir));
+    RenderDock* dock = w.window.renderDock();
+    REQUIRE(dock);
+    REQUIRE(dock->hasRenderer());
+    CHECK(dock->rendererId() == "raytracer.whitted");
+    CHECK_FALSE(dock->isVisible());
+
+    std::vector<QRect> tiles;
+    QObject::connect(dock, &RenderDock::tileShown, [&](const QRect& r) { tiles.push_back(r); });
+    QSignalSpy finished(dock, &RenderDock::renderFinished);
+    w.window.compareRender();
+    REQUIRE(test::waitUntil([&] { return finished.count() > 0; }, 120000));
+    REQUIRE(finished.front().front().toBool());
+    INFO(dock->statusText().toStdString());
+
+    // Side by side: the 1×1 3-D layout, the dock docked left of the view.
+    app::SurfaceView* view = w.window.surfaceView();
+    CHECK(w.window.layoutMode() == app::ViewLayout::Single);
+    CHECK(w.window.focusView() == 3);
+    REQUIRE(dock->isVisible());
+    CHECK_FALSE(dock->isFloating());
+    const QRect dockRect(dock->mapTo(&w.window, QPoint(0, 0)), dock->size());
+    const QRect viewRect(view->mapTo(&w.window, QPoint(0, 0)), view->size());
+    CHECK(dockRect.right() < viewRect.left());
+    CHECK(std::abs(dockRect.width() - viewRect.width()) < viewRect.width() / 5);
+
+    // The render has the view's pixel size and camera.
+    const QImage render = dock->image();
+    const QImage vtk = view->grabImage();
+    REQUIRE_FALSE(render.isNull());
+    REQUIRE(render.size() == vtk.size());
+    CHECK(dock->preview() == render);
+    CHECK(dock->lastRays() >= static_cast<std::uint64_t>(render.width()) * static_cast<std::uint64_t>(render.height()));
+    CHECK(dock->statusText().contains(QStringLiteral("rays")));
+
+    // The tiles covered the image exactly once.
+    long tileArea = 0;
+    QImage covered(render.size(), QImage::Format_Grayscale8);
+    covered.fill(0);
+    for (const QRect& r : tiles) {
+        tileArea += static_cast<long>(r.width()) * r.height();
+        for (int y = r.top(); y <= r.bottom(); ++y)
+            for (int x = r.left(); x <= r.right(); ++x) covered.setPixel(x, y, 255);
+    }
+    CHECK(tiles.size() > 1);
+    CHECK(tileArea == static_cast<long>(render.width()) * render.height());
+    long uncovered = 0;
+    for (int y = 0; y < covered.height(); ++y)
+        for (int x = 0; x < covered.width(); ++x) uncovered += qGray(covered.pixel(x, y)) == 0;
+    CHECK(uncovered == 0);
+
+    // Scan conversion and ray tracing of the same mesh from the same camera cover the same pixels
+    // but at the silhouettes; both spheres are there (a mirrored view would miss the small one).
+    if (const char* dump = std::getenv("ISOLAB_RENDER_TEST_DUMP")) {  // for a look at the images
+        render.save(QString::fromUtf8(dump) + QStringLiteral("-render.png"));
+        vtk.save(QString::fromUtf8(dump) + QStringLiteral("-vtk.png"));
+        w.window.captureWindow().save(QString::fromUtf8(dump) + QStringLiteral("-window.png"));
+    }
+    const auto rt = renderMask(render);
+    const auto gl = vtkMask(vtk);
+    const MaskComparison cmp = compareMasks(rt, gl, render.width(), render.height(), 2);
+    CAPTURE(cmp.covered, cmp.mismatched, render.width(), render.height());
+    CHECK(cmp.covered > static_cast<long>(render.width()) * render.height() / 20);
+    CHECK(cmp.mismatched <= cmp.covered / 1000);  // measured: 11 of 93001 (Mesa llvmpipe under Xvfb)
+    // A mirrored render would not match: the small sphere is off-centre.
+    std::vector<bool> mirrored(rt.size());
+    for (int y = 0; y < render.height(); ++y)
+        for (int x = 0; x < render.width(); ++x)
+            mirrored[static_cast<std::size_t>(y * render.width() + x)] = rt[static_cast<std::size_t>(y * render.width() + render.width() - 1 - x)];
+    CHECK(compareMasks(mirrored, gl, render.width(), render.height(), 2).mismatched > cmp.covered / 50);
+
+    // Save PNG writes the image (atomically: nothing else is left in the folder).
+    const QString png = QString::fromStdString((dir / "render.png").string());
+    REQUIRE(dock->saveImage(png));
+    CHECK(QImage(png).convertToFormat(QImage::Format_RGBA8888) == render.convertToFormat(QImage::Format_RGBA8888));
+    CHECK_FALSE(dock->saveImage(QString::fromStdString((dir / "missing" / "render.png").string())));
+}
+
+TEST_CASE("RenderDock: a panel's torus is traced exactly where the 3-D view draws its triangles", "[.gui]") {
+    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
+    test::guiApplication();
+    app::MainWindow window;
+    window.resize(1200, 850);
+    window.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    app::PluginPanels* panels = window.pluginPanels();
+    panels->setErrorReporter([](const QString& title, const QString& text) { FAIL((title + ": " + text).toStdString()); });
+    plugin::ParameterValues values;
+    values.set("kind", std::string("torus"));
+    values.set("major", 20.0);
+    values.set("minor", 5.0);
+    REQUIRE(panels->run("primitives.primitive", values));
+    const plugin::Scene& models = *panels->scene();
+    REQUIRE(models.findByType("primitive").size() == 1);
+
+    // The render's scene keeps the primitive node: the ray tracer draws the exact torus.
+    RenderDock* dock = window.renderDock();
+    auto scene = dock->currentScene();
+    REQUIRE(scene);
+    REQUIRE(scene->findByType("primitive").size() == 1);
+    const plugin::Node& torus = scene->node(scene->findByType("primitive").front());
+    REQUIRE(torus.property("shape"));
+    CHECK(std::get<std::string>(*torus.property("shape")) == "torus");
+
+    window.setLayoutMode(app::ViewLayout::Single, 3);
+    QTest::qWait(50);
+    dock->show();
+    QSignalSpy finished(dock, &RenderDock::renderFinished);
+    REQUIRE(dock->startRender());
+    REQUIRE(test::waitUntil([&] { return finished.count() > 0; }, 120000));
+    REQUIRE(finished.front().front().toBool());
+    const QImage render = dock->image();
+    const QImage vtk = window.surfaceView()->grabImage();
+    REQUIRE(render.size() == vtk.size());
+    const MaskComparison cmp = compareMasks(renderMask(render), vtkMask(vtk), render.width(), render.height(), 2);
+    CAPTURE(cmp.covered, cmp.mismatched);
+    CHECK(cmp.covered > static_cast<long>(render.width()) * render.height() / 50);
+    CHECK(cmp.mismatched <= cmp.covered / 1000);
+}
+
+TEST_CASE("RenderDock: Cancel leaves the previous image and the document unchanged", "[.gui]") {
+    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
+    test::guiApplication();
+    test::TempDir dir;
+    Window w(writeTwoSpheres(dir));
+    RenderDock* dock = w.window.renderDock();
+    REQUIRE(dock->hasRenderer());
+    dock->show();
+    dock->setRenderSize(120, 90);
+    dock->setSamplesPerAxis(1);
+    QSignalSpy finished(dock, &RenderDock::renderFinished);
+    REQUIRE(dock->startRender());
+    REQUIRE(test::waitUntil([&] { return finished.count() == 1; }, 60000));
+    REQUIRE(finished.takeFirst().front().toBool());
+    const QImage previous = dock->image();
+    REQUIRE(previous.size() == QSize(120, 90));
+    const std::vector<app::SurfaceLayer> layersBefore = w.window.document().surfaces();
+
+    // Cancelled in its first tile: the tiles shown meanwhile go, the previous image comes back.
+    dock->setRenderSize(400, 300);
+    dock->setSamplesPerAxis(4);
+    int tilesAfterCancel = 0;
+    bool cancelled = false;
+    QObject::connect(dock, &RenderDock::tileShown, [&](const QRect&) {
+        if (cancelled) {
+            ++tilesAfterCancel;
+            return;
+        }
+        cancelled = true;
+        CHECK(dock->preview().size() == QSize(400, 300));
+        dock->cancelRender();
+    });
+    REQUIRE(dock->startRender());
+    CHECK(dock->rendering());
+    REQUIRE(test::waitUntil([&] { return finished.count() == 1; }, 60000));
+    CHECK(cancelled);
+    CHECK_FALSE(finished.takeFirst().front().toBool());
+    CHECK_FALSE(dock->rendering());
+    QTest::qWait(300);  // whatever the stopped render still posts is dropped
+    CHECK(tilesAfterCancel == 0);
+    CHECK(finished.isEmpty());
+    CHECK(dock->image() == previous);
+    CHECK(dock->preview() == previous);
+    CHECK(dock->statusText().contains(QStringLiteral("cancelled")));
+
+    // Cancelled before any event is handled: the same.
+    REQUIRE(dock->startRender());
+    dock->cancelRender();
+    CHECK(finished.count() == 1);
+    QTest::qWait(300);
+    CHECK(finished.count() == 1);
+    CHECK(dock->image() == previous);
+    CHECK(dock->preview() == previous);
+
+    const auto& layersAfter = w.window.document().surfaces();
+    REQUIRE(layersAfter.size() == layersBefore.size());
+    for (std::size_t i = 0; i < layersAfter.size(); ++i) {
+        CHECK(layersAfter[i].id == layersBefore[i].id);
+        CHECK(layersAfter[i].mesh == layersBefore[i].mesh);
+        CHECK(layersAfter[i].colour == layersBefore[i].colour);
+        CHECK(layersAfter[i].opacity == layersBefore[i].opacity);
+        CHECK(layersAfter[i].level == layersBefore[i].level);
+    }
+
+    // The render button works again afterwards.
+    auto* button = dock->findChild<QPushButton*>(QStringLiteral("render"));
+    REQUIRE(button);
+    CHECK(button->isEnabled());
+
+    // Closing the window while a render runs stops it (the worker is joined, nothing is left behind).
+    REQUIRE(dock->startRender());
+    QTest::qWait(20);
+}
+
+TEST_CASE("RenderDock: no renderer and a failing render show in the dock", "[.gui]") {
+    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
+    test::guiApplication();
+    app::Document document;
+    app::SurfaceView view;
+    view.resize(200, 150);
+
+    // Nothing loaded: the controls say why and Render does nothing.
+    plugin::Registry empty;
+    {
+        RenderDock dock(document, &view, nullptr, empty);
+        CHECK_FALSE(dock.hasRenderer());
+        CHECK_FALSE(dock.renderAction()->isEnabled());
+        auto* button = dock.findChild<QPushButton*>(QStringLiteral("render"));
+        REQUIRE(button);
+        CHECK_FALSE(button->isEnabled());
+        CHECK(dock.statusText().contains(QStringLiteral("No loaded plugin offers a scene renderer")));
+        CHECK_FALSE(dock.startRender());
+        CHECK(dock.image().isNull());
+    }
+
+    // The ray tracer refuses a mesh whose material is not in the scene: the message is shown,
+    // nothing crashes, no image.
+    plugin::PluginHost& host = plugin::sharedPluginHost();
+    host.loadDefaultPlugins();
+    REQUIRE(host.registry().sceneRenderer("raytracer.whitted"));
+    plugin::Scene models;
+    plugin::NodeTree bad = plugin::singleNode("mesh", "Orphan", {{"material", plugin::NodeRef{999}}}, triangle(0));
+    models.assignIds(bad);
+    REQUIRE(models.insertTree(bad, models.rootId()));
+    RenderDock dock(document, &view, &models, host.registry());
+    REQUIRE(dock.setRenderer("raytracer.whitted"));
+    dock.setRenderSize(64, 48);
+    QSignalSpy finished(&dock, &RenderDock::renderFinished);
+    REQUIRE(dock.startRender());
+    REQUIRE(test::waitUntil([&] { return finished.count() == 1; }, 60000));
+    CHECK_FALSE(finished.front().front().toBool());
+    CAPTURE(dock.statusText().toStdString());
+    CHECK(dock.statusText().contains(QStringLiteral("The render failed")));
+    CHECK(dock.statusText().contains(QStringLiteral("999")));
+    CHECK(dock.image().isNull());
+}
+
+TEST_CASE("isolab --render: ray traces the isosurface from the default camera without a display", "[app][render]") {
+    test::TempDir dir;
+    // A sphere of radius 15 mm centred at (5, −4, 6) LPS mm in 0.8 × 0.9 × 2.5 mm voxels.
+    auto allocated = volume::Volume::allocate({64, 60, 24}, volume::ScalarType::Int16);
+    REQUIRE(allocated);
+    auto v = std::move(*allocated);
+    v.geometry.spacingMm = {0.8, 0.9, 2.5};
+    v.geometry.originMm = {-25.2, -26.55, -28.75};
+    test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) { return test::smoothSphere(p, {5, -4, 6}, 15, 1.5); });
+    const auto volumePath = dir / "sphere.nii.gz";
+    REQUIRE(volume::writeVolume(v, volumePath));
+    const std::string out = (dir / "render.png").string();
+    const std::vector<std::string> noDisplay{"-u", "DISPLAY", "-u", "WAYLAND_DISPLAY", "-u", "QT_QPA_PLATFORM", ISOLAB_APP};
+
+    auto args = noDisplay;
+    args.insert(args.end(), {volumePath.string(), "--render", out});
+    const auto run = test::runProcess("env", args, {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+    CAPTURE(run.out, run.err);
+    REQUIRE(run.status == 0);
+    CHECK_THAT(run.out, Catch::Contains("isolab: wrote " + out + " (800x600)"));
+    const QImage image = QImage(QString::fromStdString(out)).convertToFormat(QImage::Format_RGBA8888);
+    REQUIRE(image.size() == QSize(800, 600));
+
+    // An opaque disc, transparent around it, centred: the camera looks at the surface's centre.
+    double sumX = 0, sumY = 0, area = 0;
+    int left = image.width(), right = -1, topRow = image.height(), bottomRow = -1;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            const double a = qAlpha(image.pixel(x, y)) / 255.0;
+            if (a <= 0) continue;
+            sumX += a * (x + 0.5);
+            sumY += a * (y + 0.5);
+            area += a;
+            left = std::min(left, x), right = std::max(right, x), topRow = std::min(topRow, y), bottomRow = std::max(bottomRow, y);
+        }
+    REQUIRE(area > 0);
+    CHECK(qAlpha(image.pixel(0, 0)) == 0);
+    CHECK(qAlpha(image.pixel(400, 300)) == 255);
+    CHECK(sumX / area == Approx(400).margin(1.5));
+    CHECK(sumY / area == Approx(300).margin(1.5));
+    CHECK(std::abs((right - left) - (bottomRow - topRow)) <= 2);  // round
+    // Filled: the disc's area is that of the circle through its extent.
+    const double radius = 0.25 * ((right - left + 1) + (bottomRow - topRow + 1));
+    CHECK(area == Approx(3.14159265358979 * radius * radius).epsilon(0.03));
+
+    // Nothing to draw (a level outside the data): exit 1 saying so.
+    args = noDisplay;
+    args.insert(args.end(), {volumePath.string(), "--render", (dir / "empty.png").string(), "--level", "5000"});
+    const auto empty = test::runProcess("env", args, {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+    CHECK(empty.status == 1);
+    CHECK_THAT(empty.err, Catch::Contains("shows nothing"));
+
+    // Unreadable data: exit 3 naming the file, nothing written; usage errors exit 2.
+    args = noDisplay;
+    const std::string missing = (dir / "missing.nii").string();
+    args.insert(args.end(), {missing, "--render", (dir / "none.png").string()});
+    const auto bad = test::runProcess("env", args);
+    CHECK(bad.status == 3);
+    CHECK_THAT(bad.err, Catch::Contains("missing.nii"));
+    CHECK_FALSE(std::filesystem::exists(dir / "none.png"));
+    args = noDisplay;
+    args.insert(args.end(), {"--render", out});
+    CHECK(test::runProcess("env", args).status == 2);
+    args = noDisplay;
+    args.insert(args.end(), {volumePath.string(), "--render", out, "--screenshot", out});
+    CHECK(test::runProcess("env", args).status == 2);
+}
+
+// Not a test: makes the user guide's picture (docs/screenshots/render-dock.png) when
+// ISOLAB_DOCS_DATA names a volume and ISOLAB_DOCS_OUT the PNG:
+//   xvfb-run -a -s '-screen 0 1280x1024x24' test_app '[.docs]'
+TEST_CASE("RenderDock: the user guide's side-by-side picture", "[.docs]") {
+    const char* data = std::getenv("ISOLAB_DOCS_DATA");
+    const char* out = std::getenv("ISOLAB_DOCS_OUT");
+    if (!data || !out) {
+        WARN("ISOLAB_DOCS_DATA and ISOLAB_DOCS_OUT are not set: nothing to do");
+        return;
+    }
+    test::guiApplication();
+    Window w(data);
+    RenderDock* dock = w.window.renderDock();
+    REQUIRE(dock->hasRenderer());
+    dock->setSamplesPerAxis(2);
+    QSignalSpy finished(dock, &RenderDock::renderFinished);
+    w.window.compareRender();
+    REQUIRE(test::waitUntil([&] { return finished.count() > 0; }, 300000));
+    REQUIRE(finished.front().front().toBool());
+    QTest::qWait(100);
+    REQUIRE(w.window.captureWindow().save(QString::fromUtf8(out)));
+}

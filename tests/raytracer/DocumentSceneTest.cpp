@@ -1,0 +1,606 @@
+// The document scene (plugin::Scene) rendered by the ray tracer: primitive nodes trace where the
+// primitives plugin's tessellation lies, the analytic silhouette of a sphere, a CSG difference,
+// material mapping, the raytracer.whitted SceneRenderer from the real plugin's registry (tiles,
+// cancel), clear failures for bad documents, and a .pov imported into a document rendering the
+// same image as the .pov itself.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include <nlohmann/json.hpp>
+
+#include "DocumentScene.h"
+#include "MeshShape.h"
+#include "PovImport.h"
+#include "PovParser.h"
+#include "RunProcess.h"
+#include "TempDir.h"
+#include "isolab/plugin/PluginHost.h"
+#include "isolab/plugin/SceneFile.h"
+
+using namespace isolab;
+using namespace isolab::raytracer;
+using plugin::Node;
+using plugin::NodeId;
+using plugin::NodeRef;
+using plugin::Scene;
+using plugin::Value;
+using plugin::Vec3;
+
+namespace {
+
+std::vector<double> rowMajor(const Transform& t) {
+    std::vector<double> v(16);
+    for (int i = 0; i < 16; ++i) v[static_cast<std::size_t>(i)] = t.matrix()(i / 4, i % 4);
+    return v;
+}
+
+NodeId add(Scene& scene, std::string type, std::map<std::string, Value> properties, NodeId parent = plugin::kNoNode,
+           std::shared_ptr<const geom::TriangleMesh> mesh = nullptr) {
+    plugin::NodeTree tree = plugin::singleNode(std::move(type), "", std::move(properties), std::move(mesh));
+    scene.assignIds(tree);
+    const NodeId id = tree.nodes[0].id;
+    REQUIRE(scene.insertTree(std::move(tree), parent == plugin::kNoNode ? scene.rootId() : parent));
+    return id;
+}
+
+NodeId addCamera(Scene& scene, Vec3 position, double fov = 30) {
+    return add(scene, "camera", {{"position", position}, {"target", Vec3{0, 0, 0}}, {"up", Vec3{0, 1, 0}}, {"fov", fov}});
+}
+
+/// The squared distance from p to the triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
+double distanceSquaredToTriangle(const Point3& p, const Point3& a, const Point3& b, const Point3& c) {
+    const Vector3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+    Point3 q;
+    if (d1 <= 0 && d2 <= 0) {
+        q = a;
+    } else {
+        const Vector3 bp = p - b;
+        const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+        const Vector3 cp = p - c;
+        const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+        const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+        if (d3 >= 0 && d4 <= d3) q = b;
+        else if (d6 >= 0 && d5 <= d6) q = c;
+        else if (vc <= 0 && d1 >= 0 && d3 <= 0) q = a + ab * (d1 / (d1 - d3));
+        else if (vb <= 0 && d2 >= 0 && d6 <= 0) q = a + ac * (d2 / (d2 - d6));
+        else if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) q = b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+        else {
+            const double denom = 1 / (va + vb + vc);
+            q = a + ab * (vb * denom) + ac * (vc * denom);
+        }
+    }
+    return lengthSquared(p - q);
+}
+
+double distanceToMesh(const Point3& p, const geom::TriangleMesh& mesh, const Transform& world) {
+    double best = kInfinity;
+    const auto at = [&](std::uint32_t i) { return world(Point3{mesh.positions[i][0], mesh.positions[i][1], mesh.positions[i][2]}); };
+    for (const auto& t : mesh.triangles) best = std::min(best, distanceSquaredToTriangle(p, at(t[0]), at(t[1]), at(t[2])));
+    return std::sqrt(best);
+}
+
+plugin::RenderRequest request(int w, int h) {
+    plugin::RenderRequest r;
+    r.width = w;
+    r.height = h;
+    r.threads = 2;
+    return r;
+}
+
+/// The ray a right-handed pinhole camera on +z looking at the origin casts through pixel (x, y).
+Vector3 pixelDirection(double distance, double fovDegrees, int w, int h, double x, double y) {
+    const double half = std::tan(fovDegrees * std::numbers::pi / 360);
+    const double sx = (2 * x / w - 1) * half * w / h, sy = (1 - 2 * y / h) * half;
+    (void)distance;
+    return normalized(Vector3{sx, sy, -1});
+}
+
+std::uint8_t alphaAt(const plugin::RenderedImage& image, int x, int y) { return image.rgba[(static_cast<std::size_t>(y) * image.width + x) * 4 + 3]; }
+const std::uint8_t* pixel(const plugin::RenderedImage& image, int x, int y) { return &image.rgba[(static_cast<std::size_t>(y) * image.width + x) * 4]; }
+
+std::string firstError(const std::vector<Diagnostic>& d) { return d.empty() ? "" : d.front().message + " @ " + d.front().location; }
+
+}  // namespace
+
+TEST_CASE("document scene: primitive nodes trace where the primitives plugin's tessellation lies", "[raytracer][document]") {
+    struct Kind {
+        std::vector<std::string> args;
+        double tolerance;  ///< the tessellation's chord error, with room
+    };
+    const std::vector<Kind> kinds = {
+        {{"--kind", "sphere", "--radius", "10"}, 0.05},
+        {{"--kind", "cylinder", "--radius", "5", "--height", "20"}, 0.03},
+        {{"--kind", "cylinder", "--radius", "5", "--height", "20", "--no-caps"}, 0.03},
+        {{"--kind", "cone", "--radius", "6", "--height", "15"}, 0.03},
+        {{"--kind", "box", "--size", "10,20,30"}, 1e-4},
+        {{"--kind", "torus", "--major", "20", "--minor", "5"}, 0.12},
+        {{"--kind", "disc", "--radius", "8"}, 0.02},
+        {{"--kind", "superquadric", "--radii", "10,8,6", "--ns-exponent", "0.5", "--ew-exponent", "1.5"}, 0.35},
+    };
+    for (const Kind& kind : kinds) {
+        CAPTURE(kind.args);
+        test::TempDir dir;
+        const auto doc = dir / "doc.json";
+        REQUIRE(plugin::saveScene(Scene{}, doc));
+        std::vector<std::string> args = {"primitive", "--add-to-scene", "--scene", doc.string()};
+        args.insert(args.end(), kind.args.begin(), kind.args.end());
+        const auto run = test::runProcess(ISOLAB_CLI, args, {{"ISOLAB_PLUGIN_PATH", ISOLAB_RAYTRACER_PLUGIN_DIR}});
+        INFO(run.out << run.err);
+        REQUIRE(run.status == 0);
+        auto loaded = plugin::loadScene(doc);
+        REQUIRE(loaded);
+        Scene& scene = *loaded;
+        const auto primitives = scene.findByType("primitive");
+        REQUIRE(primitives.size() == 1);
+        const NodeId id = primitives[0];
+        const auto mesh = scene.node(id).mesh;
+        REQUIRE(mesh);
+        REQUIRE(mesh->triangleCount() > 0);
+        // Place it under a group, both with transforms, so the composition is exercised too.
+        const Transform parent = Transform::translate({5, -3, 2}) * Transform::rotateY(0.4);
+        const Transform local = Transform::translate({1, 2, 3}) * Transform::rotateX(0.7) * Transform::scale(1.2, 0.9, 1.1);
+        const NodeId group = add(scene, "group", {{"transform", rowMajor(parent)}});
+        REQUIRE(scene.move(id, group));
+        REQUIRE(scene.setProperty(id, "transform", Value(rowMajor(local))));
+        plugin::Context context;
+        auto built = buildDocumentScene(scene, context);
+        INFO(firstError(built.diagnostics()));
+        REQUIRE(built);
+        const Transform world = parent * local;
+        Aabb box;
+        for (const auto& p : mesh->positions) box.extend(world(Point3{p[0], p[1], p[2]}));
+        const Point3 centre = box.centre();
+        const double radius = 0.5 * length(box.max - box.min);
+        int hits = 0, checked = 0;
+        std::uint64_t seed = 12345;
+        const auto uniform = [&seed] {
+            seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+            return static_cast<double>(seed >> 11) * 0x1.0p-53;
+        };
+        for (int i = 0; i < 150; ++i) {
+            const double z = 2 * uniform() - 1, phi = 2 * std::numbers::pi * uniform(), s = std::sqrt(1 - z * z);
+            const Point3 from = centre + Vector3{s * std::cos(phi), s * std::sin(phi), z} * (3 * radius);
+            const Point3 to = centre + Vector3{uniform() - 0.5, uniform() - 0.5, uniform() - 0.5} * (0.6 * radius);
+            const auto hit = built->scene->intersect(Ray{from, to - from}, 0);
+            ++checked;
+            if (!hit) continue;
+            ++hits;
+            const Point3 p = Ray{from, to - from}.at(hit->t);
+            CHECK(distanceToMesh(p, *mesh, world) <= kind.tolerance * 1.2);
+        }
+        CHECK(hits > checked / 4);
+    }
+}
+
+TEST_CASE("document scene: a lit sphere primitive covers exactly its projected disc", "[raytracer][document]") {
+    Scene scene;
+    const double r = 10, distance = 100, fov = 30;
+    add(scene, "primitive", {{"shape", std::string("sphere")}, {"radius", r}});
+    add(scene, "light", {{"kind", std::string("point")}, {"position", Vec3{50, 50, 100}}});
+    // A small marker sphere up and to the right: right-handed, +y up at the top, +x on the right.
+    add(scene, "primitive", {{"shape", std::string("sphere")}, {"radius", 1.0}, {"transform", rowMajor(Transform::translate({20, 14, 0}))}});
+    addCamera(scene, {0, 0, distance}, fov);
+    const int w = 96, h = 72;
+    plugin::Context context;
+    auto done = renderDocument(scene, request(w, h), context, {});
+    INFO(firstError(done.diagnostics()));
+    REQUIRE(done);
+    const auto& image = done->image;
+    REQUIRE(image.width == w);
+    REQUIRE(image.rgba.size() == static_cast<std::size_t>(w * h * 4));
+    const double silhouette = std::asin(r / distance);  // the angular radius of the disc
+    int inside = 0, outside = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double angle = std::acos(std::clamp(-pixelDirection(distance, fov, w, h, x + 0.5, y + 0.5).z, -1.0, 1.0));
+            if (std::abs(angle - silhouette) < 1e-3) continue;  // on the edge
+            if (x > w * 3 / 4 && y < h / 3) continue;          // the marker's corner
+            if (angle < silhouette) {
+                CHECK(alphaAt(image, x, y) == 255);
+                CHECK(int(pixel(image, x, y)[0]) > 0);
+                ++inside;
+            } else {
+                CHECK(alphaAt(image, x, y) == 0);
+                CHECK(int(pixel(image, x, y)[0]) == 0);
+                ++outside;
+            }
+        }
+    CHECK(inside > 300);
+    CHECK(outside > 3000);
+    // The marker at (20, 14, 0) projects to the upper right.
+    int marker = 0;
+    for (int y = 0; y < h / 3; ++y)
+        for (int x = w * 3 / 4; x < w; ++x) marker += alphaAt(image, x, y) == 255;
+    CHECK(marker > 0);
+    int mirrored = 0;
+    for (int y = 0; y < h / 3; ++y)
+        for (int x = 0; x < w / 4; ++x) mirrored += alphaAt(image, x, y) == 255;
+    CHECK(mirrored == 0);
+}
+
+TEST_CASE("document scene: a CSG difference node removes its second operand", "[raytracer][document][csg]") {
+    Scene scene;
+    // Sphere minus the slab y > 0: seen from +z, the lower half disc.
+    const NodeId csg = add(scene, "csg", {{"operation", std::string("difference")}});
+    add(scene, "primitive", {{"shape", std::string("sphere")}, {"radius", 10.0}}, csg);
+    add(scene, "primitive", {{"shape", std::string("box")}, {"size", Vec3{40, 20, 40}}, {"transform", rowMajor(Transform::translate({0, 10, 0}))}}, csg);
+    addCamera(scene, {0, 0, 100});
+    const int w = 64, h = 64;
+    plugin::Context context;
+    auto done = renderDocument(scene, request(w, h), context, {});
+    INFO(firstError(done.diagnostics()));
+    REQUIRE(done);
+    const double silhouette = std::asin(10.0 / 100);
+    int kept = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const Vector3 d = pixelDirection(100, 30, w, h, x + 0.5, y + 0.5);
+            const double angle = std::acos(-d.z);
+            if (std::abs(angle - silhouette) < 1e-3 || std::abs(d.y) < 2e-3) continue;
+            const bool expected = angle < silhouette && d.y < 0;
+            CHECK(alphaAt(done->image, x, y) == (expected ? 255 : 0));
+            kept += expected;
+        }
+    CHECK(kept > 100);
+    // The operands are drawn only through the CSG, hidden or not.
+    REQUIRE(scene.setProperty(scene.node(csg).children[1], "visible", Value(false)));
+    auto again = renderDocument(scene, request(w, h), context, {});
+    REQUIRE(again);
+    CHECK(again->image.rgba == done->image.rgba);
+}
+
+TEST_CASE("document scene: materials map onto the Phong terms, the nearest ancestor's when a node has none", "[raytracer][document][material]") {
+    Scene scene;
+    const NodeId red = add(scene, "material", {{"diffuse", Vec3{0.8, 0.2, 0.4}}, {"specular", Vec3{0.3, 0.3, 0.3}}});
+    const NodeId blue = add(scene, "material", {{"diffuse", Vec3{0.1, 0.2, 0.9}}});
+    const NodeId group = add(scene, "group", {{"material", NodeRef{red}}});
+    // Left: inherits red from the group; right: its own blue.
+    add(scene, "primitive", {{"shape", std::string("sphere")}, {"radius", 4.0}, {"transform", rowMajor(Transform::translate({-6, 0, 0}))}}, group);
+    add(scene, "primitive", {{"shape", std::string("sphere")}, {"radius", 4.0}, {"material", NodeRef{blue}}, {"transform", rowMajor(Transform::translate({6, 0, 0}))}}, group);
+    addCamera(scene, {0, 0, 100}, 20);
+    plugin::RenderRequest req = request(64, 32);
+    // The light sits at the camera (the headlight: the scene has none): at the centre of each
+    // sphere's image N·L = 1 and R·V = 1 nearly, so the pixel is colour × (0.1 + 0.6) + specular.
+    plugin::Context context;
+    auto done = renderDocument(scene, req, context, {});
+    INFO(firstError(done.diagnostics()));
+    REQUIRE(done);
+    const auto expected = [](double c) { return static_cast<int>(linearToSrgb8(c)); };
+    // The analytic Whitted colour of pixel (x, 16): the ray from the camera meets the sphere about
+    // @p cx at p; colour × (0.1 + 0.6 N·L) + phong (R·V)^shininess, L = V towards the camera.
+    const auto shade = [&](int x, double cx, Vec3 colour, double phong) {
+        const Point3 eye{0, 0, 100}, centre{cx, 0, 0};
+        const Vector3 d = pixelDirection(100, 20, 64, 32, x + 0.5, 16.5);
+        const Vector3 oc = eye - centre;
+        const double b = dot(oc, d), c = lengthSquared(oc) - 16, disc = b * b - c;
+        REQUIRE(disc > 0);
+        const Point3 p = eye + d * (-b - std::sqrt(disc));
+        const Vector3 n = (p - centre) / 4, l = normalized(eye - p);
+        const double nl = dot(n, l), rv = std::max(0.0, dot(n * (2 * nl) - l, -d));
+        std::array<int, 3> out{};
+        for (int k = 0; k < 3; ++k) out[static_cast<std::size_t>(k)] = expected(colour[static_cast<std::size_t>(k)] * (0.1 + 0.6 * nl) + phong * std::pow(rv, 32));
+        return out;
+    };
+    for (const auto& [x, cx, colour, phong] : {std::tuple{26, -6.0, Vec3{0.8, 0.2, 0.4}, 0.3}, std::tuple{37, 6.0, Vec3{0.1, 0.2, 0.9}, 0.0}}) {
+        CAPTURE(x);
+        const auto want = shade(x, cx, colour, phong);
+        const std::uint8_t* got = pixel(done->image, x, 16);
+        for (int k = 0; k < 3; ++k) CHECK(std::abs(int(got[k]) - want[static_cast<std::size_t>(k)]) <= 1);
+    }
+    const auto centreOf = [](double x) { return x < 0 ? 26 : 37; };
+    // Without light (headlight off) only the ambient 0.1 × colour is left, everywhere on the sphere.
+    req.headlightWhenUnlit = false;
+    auto dark = renderDocument(scene, req, context, {});
+    REQUIRE(dark);
+    const std::uint8_t* l = pixel(dark->image, centreOf(-6), 16);
+    CHECK(int(l[0]) == expected(0.08));
+    CHECK(int(l[1]) == expected(0.02));
+    CHECK(int(l[2]) == expected(0.04));
+    // A mirror: reflectivity 1, black diffuse, reflects the red sphere beside it.
+    const NodeId mirror = add(scene, "material", {{"diffuse", Vec3{0, 0, 0}}, {"reflectivity", 1.0}});
+    REQUIRE(scene.setProperty(scene.node(group).children[1], "material", Value(NodeRef{mirror})));
+    auto mirrored = renderDocument(scene, req, context, {});
+    REQUIRE(mirrored);
+    int reddish = 0;
+    for (int x = 33; x < 42; ++x) reddish += pixel(mirrored->image, x, 16)[0] > pixel(mirrored->image, x, 16)[2];
+    CHECK(reddish > 0);
+}
+
+TEST_CASE("document scene: the raytracer.whitted renderer from the plugin's registry tiles the image exactly once", "[raytracer][document][renderer]") {
+    plugin::PluginHost host;
+    REQUIRE(host.loadPlugin(std::filesystem::path(ISOLAB_RAYTRACER_PLUGIN_DIR) / "raytracer.so"));
+    const plugin::SceneRenderer* renderer = host.registry().sceneRenderer("raytracer.whitted");
+    REQUIRE(renderer);
+    CHECK(renderer->label == "Ray tracer (Whitted)");
+    for (const char* type : {"raytracer.plane", "raytracer.polygon", "raytracer.quadric"}) CHECK(host.registry().nodeTypes().find(type));
+    REQUIRE(host.registry().sceneImporterFor("a/b.POV"));
+    CHECK(host.registry().sceneImporterFor("a/b.pov")->id == "raytracer.pov");
+
+    Scene scene;
+    scene.setNodeTypes(&host.registry().nodeTypes());
+    add(scene, "primitive", {{"shape", std::string("torus")}, {"radius", 10.0}, {"minor_radius", 3.0}, {"transform", rowMajor(Transform::rotateX(1.0))}});
+    add(scene, "raytracer.plane", {{"normal", Vec3{0, 1, 0}}, {"distance", -12.0}});
+    addCamera(scene, {0, 10, 80});
+    plugin::RenderRequest req = request(37, 23);  // not a multiple of the tile size
+    req.samplesPerAxis = 2;
+    req.background = {0.2, 0.3, 0.4};
+    std::vector<int> covered(37 * 23, 0);
+    std::vector<std::uint8_t> composed(37 * 23 * 4, 7);
+    int tiles = 0;
+    plugin::Context context;
+    auto done = renderer->render(scene, req, context, [&](const plugin::RenderTile& t) {
+        ++tiles;
+        REQUIRE(t.x >= 0);
+        REQUIRE(t.y >= 0);
+        REQUIRE(t.x + t.width <= 37);
+        REQUIRE(t.y + t.height <= 23);
+        for (int y = 0; y < t.height; ++y)
+            for (int x = 0; x < t.width; ++x) {
+                const std::size_t i = static_cast<std::size_t>(t.y + y) * 37 + static_cast<std::size_t>(t.x + x);
+                ++covered[i];
+                for (int c = 0; c < 4; ++c) composed[i * 4 + c] = t.rgba[(static_cast<std::size_t>(y) * t.width + x) * 4 + c];
+            }
+    });
+    INFO(firstError(done.diagnostics()));
+    REQUIRE(done);
+    CHECK(tiles >= 6);
+    CHECK(std::all_of(covered.begin(), covered.end(), [](int c) { return c == 1; }));
+    CHECK(composed == done->rgba);
+    // Background pixels: the background colour, transparent; the torus and plane opaque.
+    int transparent = 0, opaque = 0;
+    for (std::size_t i = 0; i < covered.size(); ++i) {
+        const std::uint8_t* p = &done->rgba[i * 4];
+        if (p[3] == 0) {
+            ++transparent;
+            CHECK(int(p[0]) == linearToSrgb8(0.2));
+            CHECK(int(p[2]) == linearToSrgb8(0.4));
+        }
+        opaque += p[3] == 255;
+    }
+    CHECK(transparent > 0);
+    CHECK(opaque > 0);
+}
+
+TEST_CASE("document scene: a cancelled render fails with the cancelled diagnostic", "[raytracer][document][renderer]") {
+    Scene scene;
+    add(scene, "primitive", {{"shape", std::string("sphere")}, {"radius", 10.0}});
+    addCamera(scene, {0, 0, 100});
+    const plugin::SceneRenderer renderer = makeWhittedRenderer();
+    SECTION("cancelled before it starts") {
+        plugin::Context context;
+        context.cancel();
+        auto done = renderer.render(scene, request(64, 64), context, {});
+        REQUIRE_FALSE(done);
+        CHECK(done.diagnostics().front().message == plugin::cancelledDiagnostic("raytracer.whitted").message);
+        CHECK(done.diagnostics().front().location == "raytracer.whitted");
+    }
+    SECTION("cancelled through the progress callback once a tile is done") {
+        std::atomic<int> tiles{0};
+        plugin::Context context([&](double, std::string_view) { return tiles.load() == 0; });
+        auto done = renderer.render(scene, request(256, 256), context, [&](const plugin::RenderTile&) { ++tiles; });
+        REQUIRE_FALSE(done);
+        CHECK(done.diagnostics().front().message == "cancelled");
+        CHECK(tiles.load() >= 1);
+    }
+    SECTION("cancelled by the host from a tile callback") {
+        plugin::Context context;
+        auto done = renderer.render(scene, request(64, 64), context, [&](const plugin::RenderTile&) { context.cancel(); });
+        REQUIRE_FALSE(done);
+        CHECK(done.diagnostics().front().location == "raytracer.whitted");
+    }
+}
+
+TEST_CASE("document scene: bad documents fail with clear messages", "[raytracer][document]") {
+    plugin::Context context;
+    SECTION("no camera") {
+        Scene scene;
+        add(scene, "primitive", {{"shape", std::string("sphere")}});
+        auto done = renderDocument(scene, request(8, 8), context, {});
+        REQUIRE_FALSE(done);
+        CHECK_THAT(done.diagnostics().front().message, Catch::Contains("no visible camera"));
+        // A hidden camera is no camera.
+        const NodeId cam = addCamera(scene, {0, 0, 10});
+        REQUIRE(scene.setProperty(cam, "visible", Value(false)));
+        CHECK_FALSE(renderDocument(scene, request(8, 8), context, {}));
+        // Named explicitly it is used.
+        CHECK(renderDocument(scene, request(8, 8), context, {}, cam));
+    }
+    SECTION("a camera id that is not a camera") {
+        Scene scene;
+        const NodeId sphere = add(scene, "primitive", {{"shape", std::string("sphere")}});
+        auto done = renderDocument(scene, request(8, 8), context, {}, sphere);
+        REQUIRE_FALSE(done);
+        CHECK_THAT(done.diagnostics().front().message, Catch::Contains("is not a camera node"));
+        auto missing = renderDocument(scene, request(8, 8), context, {}, 999);
+        REQUIRE_FALSE(missing);
+        CHECK_THAT(missing.diagnostics().front().message, Catch::Contains("no node 999"));
+    }
+    SECTION("a material reference to a non-material node, or to no node") {
+        Scene scene;
+        const NodeId cam = addCamera(scene, {0, 0, 10});
+        add(scene, "primitive", {{"shape", std::string("sphere")}, {"material", NodeRef{cam}}});
+        auto done = renderDocument(scene, request(8, 8), context, {});
+        REQUIRE_FALSE(done);
+        CHECK_THAT(done.diagnostics().front().message, Catch::Contains("not a material node"));
+        CHECK_THAT(done.diagnostics().front().location, Catch::Contains("primitive"));
+        Scene other;
+        addCamera(other, {0, 0, 10});
+        add(other, "primitive", {{"shape", std::string("sphere")}, {"material", NodeRef{4242}}});
+        auto dangling = renderDocument(other, request(8, 8), context, {});
+        REQUIRE_FALSE(dangling);
+        CHECK_THAT(dangling.diagnostics().front().message, Catch::Contains("node 4242, which is not in the scene"));
+    }
+    SECTION("a non-solid CSG operand and a singular transform") {
+        Scene scene;
+        addCamera(scene, {0, 0, 10});
+        const NodeId csg = add(scene, "csg", {{"operation", std::string("union")}});
+        add(scene, "primitive", {{"shape", std::string("disc")}}, csg);
+        auto done = renderDocument(scene, request(8, 8), context, {});
+        REQUIRE_FALSE(done);
+        CHECK_THAT(done.diagnostics().front().message, Catch::Contains("must be a solid"));
+        Scene flat;
+        addCamera(flat, {0, 0, 10});
+        add(flat, "primitive", {{"shape", std::string("sphere")}, {"transform", std::vector<double>{1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}}});
+        auto singular = renderDocument(flat, request(8, 8), context, {});
+        REQUIRE_FALSE(singular);
+        CHECK_THAT(singular.diagnostics().front().message, Catch::Contains("singular"));
+    }
+    SECTION("skipped nodes are named in warnings") {
+        Scene scene;
+        addCamera(scene, {0, 0, 10});
+        add(scene, "curve", {});
+        add(scene, "light", {{"kind", std::string("spot")}});
+        plugin::Context warned;
+        REQUIRE(renderDocument(scene, request(8, 8), warned, {}));
+        REQUIRE(warned.warnings().size() == 2);
+        CHECK_THAT(warned.warnings()[0].message, Catch::Contains("curve"));
+        CHECK_THAT(warned.warnings()[1].message, Catch::Contains("spot light"));
+    }
+}
+
+TEST_CASE("render verb: a document scene file renders through the same code, with --camera", "[raytracer][document][cli]") {
+    test::TempDir dir;
+    Scene scene;
+    add(scene, "primitive", {{"shape", std::string("sphere")}, {"radius", 10.0}});
+    const NodeId far = addCamera(scene, {0, 0, 1000});
+    addCamera(scene, {0, 0, 50});
+    const auto doc = dir / "doc.json";
+    REQUIRE(plugin::saveScene(scene, doc));
+    const auto run = [&](std::vector<std::string> extra) {
+        std::vector<std::string> args = {"render", doc.string(), "-o", (dir / "out.png").string(), "--width", "32", "--height", "24", "--threads", "2"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        return test::runProcess(ISOLAB_CLI, args, {{"ISOLAB_PLUGIN_PATH", ISOLAB_RAYTRACER_PLUGIN_DIR}});
+    };
+    const auto first = run({});
+    INFO(first.out << first.err);
+    REQUIRE(first.status == 0);
+    const auto report = nlohmann::json::parse(first.out);
+    CHECK(report["objects"] == 1);
+    CHECK(report["lights"] == 1);  // the headlight
+    CHECK(std::filesystem::file_size(dir / "out.png") > 0);
+    CHECK(run({"--camera", std::to_string(far)}).status == 0);
+    const auto bad = run({"--camera", "1"});  // the root group
+    CHECK(bad.status != 0);
+    CHECK_THAT(bad.err, Catch::Contains("is not a camera node"));
+    // --camera is for document scenes only.
+    std::ofstream(dir / "rt.json") << R"({"camera": {"location": [0, 0, -5]}, "objects": []})";
+    const auto other = test::runProcess(ISOLAB_CLI, {"render", (dir / "rt.json").string(), "-o", (dir / "o.png").string(), "--camera", "3"},
+                                        {{"ISOLAB_PLUGIN_PATH", ISOLAB_RAYTRACER_PLUGIN_DIR}});
+    CHECK(other.status != 0);
+    CHECK_THAT(other.err, Catch::Contains("document scenes"));
+}
+
+TEST_CASE("pov import: the imported document renders the same image as the .pov itself", "[raytracer][document][pov]") {
+    const std::string pov = R"(
+        camera { location <1, 2, -7> look_at <0, 0.3, 0> angle 55 }
+        light_source { <5, 10, -5> color rgb <1, 1, 1> }
+        light_source { <-6, 4, -3> color rgb <0.4, 0.5, 0.6> }
+        plane { <0, 1, 0>, -1 pigment { color rgb <0.8, 0.8, 0.8> } finish { reflection 0.2 } }
+        difference {
+          sphere { <0, 0.2, 0>, 1 pigment { color rgb <1, 0.2, 0.2> } finish { phong 0.8 } }
+          cylinder { <0, 0, -2>, <0, 0, 2>, 0.4 pigment { color rgb 1 } }
+          rotate <0, 30, 0>
+        }
+        torus { 1.5, 0.2 rotate <20, 0, 0> translate <0, 0.2, 0> pigment { color rgb <0.2, 0.2, 1> } }
+        cone { <-2, -1, 0>, 0.6, <-2, 0.8, 0.5>, 0 pigment { color rgb <0, 1, 0> } }
+        box { <1.5, -1, -1>, <2.5, 0.2, 0> rotate <0, 15, 0> pigment { color rgb <1, 1, 0> } }
+        cylinder { <2.8, -1, 1>, <2.8, 1, 1>, 0.3 open pigment { color rgb <0, 1, 1> } }
+        polygon { 4, <-3, -1, 2>, <-1, -1, 2>, <-1, 1, 2>, <-3, 1, 2> pigment { color rgb <1, 0.5, 0> } }
+        sphere { <-0.9, -0.5, -1.8>, 0.4 pigment { color rgb <1, 1, 1> } finish { reflection 0.6 } }
+    )";
+    auto direct = parseScenePov(pov, ".");
+    INFO(firstError(direct.diagnostics()));
+    REQUIRE(direct);
+    plugin::Context context;
+    auto tree = importPovText(pov, ".", "scene", context);
+    INFO(firstError(tree.diagnostics()));
+    REQUIRE(tree);
+    CHECK(context.warnings().empty());
+    REQUIRE(plugin::checkTreeShape(*tree));
+    Scene scene;
+    plugin::NodeTypes types;
+    for (auto& t : plugin::coreNodeTypes()) REQUIRE(types.add(t));
+    for (auto& t : raytracerNodeTypes()) REQUIRE(types.add(t));
+    scene.setNodeTypes(&types);
+    scene.assignIds(*tree);
+    REQUIRE(scene.insertTree(std::move(*tree), scene.rootId()));
+    // The document saves and loads with its types (valid properties), and still renders the same.
+    auto reloaded = plugin::sceneFromJson(plugin::sceneToJson(scene), "doc", &types);
+    INFO(firstError(reloaded.diagnostics()));
+    REQUIRE(reloaded);
+    CHECK(reloaded->findByType("primitive").size() == 7);  // two spheres, two cylinders, cone, box, torus
+    CHECK(reloaded->findByType("raytracer.plane").size() == 1);
+    CHECK(reloaded->findByType("raytracer.polygon").size() == 1);
+    CHECK(reloaded->findByType("csg").size() == 1);
+    for (NodeId id : reloaded->findByType("primitive")) CHECK(reloaded->node(id).mesh);
+
+    const int w = 80, h = 60;  // 4:3, POV-Ray's default aspect the import assumes
+    RenderOptions options;
+    options.width = w;
+    options.height = h;
+    options.threads = 2;
+    RenderStats stats;
+    const Image image = render(**direct, options, stats);
+    auto document = renderDocument(*reloaded, request(w, h), context, {});
+    INFO(firstError(document.diagnostics()));
+    REQUIRE(document);
+    int worst = 0, differing = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const Rgb& p = image.at(x, y);
+            const std::uint8_t* q = pixel(document->image, x, y);
+            const int d = std::max({std::abs(linearToSrgb8(p.r) - q[0]), std::abs(linearToSrgb8(p.g) - q[1]), std::abs(linearToSrgb8(p.b) - q[2])});
+            worst = std::max(worst, d);
+            differing += d > 0;
+        }
+    CAPTURE(differing);
+    CHECK(worst <= 1);
+}
+
+TEST_CASE("pov import: the registered importer reads files, and reports POV errors at their line", "[raytracer][document][pov]") {
+    test::TempDir dir;
+    std::ofstream(dir / "ok.pov") << "camera { location <0, 0, -5> look_at 0 }\n"
+                                     "light_source { <2, 4, -3> color rgb <2, 1, 0.5> }\n"
+                                     "difference { box { <-1, -1, -1>, <1, 1, 1> } sphere { 0, 1.3 } pigment { color rgb <1, 0, 0> } }\n";
+    std::ofstream(dir / "bad.pov") << "camera { location <0, 0, -5> }\nsphere { 0, -1 }\n";
+    const plugin::SceneImporter importer = makePovImporter();
+    plugin::Context context;
+    auto tree = importer.read(dir / "ok.pov", context);
+    INFO(firstError(tree.diagnostics()));
+    REQUIRE(tree);
+    CHECK(tree->nodes[0].type == "group");
+    CHECK(tree->nodes[0].name == "ok");
+    int lights = 0, csg = 0, materials = 0;
+    for (const Node& n : tree->nodes) {
+        if (n.type == "light") {
+            ++lights;
+            // A colour brighter than 1 keeps its product: colour × intensity.
+            CHECK(std::get<Vec3>(n.properties.at("color"))[0] == Approx(1));
+            CHECK(std::get<double>(n.properties.at("intensity")) == Approx(2));
+        }
+        csg += n.type == "csg";
+        materials += n.type == "material";
+    }
+    CHECK(lights == 1);
+    CHECK(csg == 1);
+    CHECK(materials == 1);
+    auto bad = importer.read(dir / "bad.pov", context);
+    REQUIRE_FALSE(bad);
+    CHECK_THAT(bad.diagnostics().front().location, Catch::Contains("bad.pov:2:"));
+    CHECK_THAT(bad.diagnostics().front().message, Catch::Contains("radius"));
+    // What a document cannot hold is a warning at the POV statement.
+    std::ofstream(dir / "lossy.pov") << "camera { location <0, 0, -5> look_at 0 }\n"
+                                        "disc { 0, <0, 0, -1>, 1, 0.5 pigment { color rgb 1 } }\n";
+    plugin::Context warned;
+    REQUIRE(importer.read(dir / "lossy.pov", warned));
+    REQUIRE(warned.warnings().size() == 1);
+    CHECK_THAT(warned.warnings()[0].message, Catch::Contains("hole"));
+    CHECK_THAT(warned.warnings()[0].location, Catch::Contains("lossy.pov:2:"));
+    auto missing = importer.read(dir / "none.pov", context);
+    REQUIRE_FALSE(missing);
+    CHECK_THAT(missing.diagnostics().front().message, Catch::Contains("cannot open"));
+}
