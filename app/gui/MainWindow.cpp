@@ -375,6 +375,8 @@ void MainWindow::buildMenus() {
     renderMenu->addAction(tr("&Compare with the 3-D view"), this, &MainWindow::compareRender)
         ->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+R")));
     renderMenu->addAction(m_renderDock->cancelAction());
+    renderMenu->addSeparator();
+    renderMenu->addAction(m_renderDock->exportAction());
 
     auto* helpMenu = menuBar()->addMenu(tr("&Help"));
     helpMenu->addAction(tr("&Keyboard and mouse shortcuts"), this, &MainWindow::showShortcuts)->setShortcut(QKeySequence::HelpContents);

@@ -22,6 +22,7 @@
 #include "../views/SurfaceView.h"
 #include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/Registry.h"
+#include "isolab/plugin/SceneFile.h"
 
 namespace isolab::app {
 
@@ -211,7 +212,14 @@ RenderDock::RenderDock(Document& document, SurfaceView* view, const Scene* model
     });
     m_cancelAction = new QAction(tr("&Cancel render"), this);
     m_cancelAction->setEnabled(false);
+    m_cancelAction->setShortcut(QKeySequence(Qt::Key_Escape));
+    m_cancelAction->setShortcutContext(Qt::WidgetWithChildrenShortcut);  // Esc only while the dock has the focus
+    addAction(m_cancelAction);
     connect(m_cancelAction, &QAction::triggered, this, &RenderDock::cancelRender);
+
+    m_exportAction = new QAction(tr("&Export scene…"), this);
+    m_exportAction->setToolTip(tr("Save the scene a render draws, with the 3-D view's camera, for isolab-cli render and isolab-view"));
+    connect(m_exportAction, &QAction::triggered, this, &RenderDock::exportDialog);
 
     connect(m_renderButton, &QPushButton::clicked, this, &RenderDock::startRender);
     connect(m_cancelButton, &QPushButton::clicked, this, &RenderDock::cancelRender);
@@ -470,6 +478,38 @@ Status RenderDock::saveImage(const QString& path) const {
     if (!file.open(QIODevice::WriteOnly) || !m_image.save(&file, "PNG") || !file.commit())
         return Status::failure("cannot write the image: " + file.errorString().toStdString(), path.toStdString());
     return Ok{};
+}
+
+Status RenderDock::exportScene(const QString& path) const {
+    auto scene = currentScene();
+    if (!scene) return Status::failureFrom(scene);
+    const RenderRequest request = currentRequest();
+    if (!request.view) return Status::failure("there is no 3-D view to take the camera from", path.toStdString());
+    const RenderView& view = *request.view;
+    const NodeId root = scene->rootId();
+    std::map<std::string, Value> camera{{"position", view.position}, {"target", view.target}, {"up", view.up},
+                                        {"fov", view.verticalFovDegrees}};
+    if (auto added = scene->insertTree([&] {
+            NodeTree tree = singleNode("camera", "3-D view camera", std::move(camera));
+            scene->assignIds(tree);
+            return tree;
+        }(), root);
+        !added)
+        return Status::failureFrom(added);
+    // The renderers' headlight: a white point light at the camera when the scene has none.
+    if (scene->findByType("light").empty()) {
+        NodeTree tree = singleNode("light", "headlight", {{"kind", std::string("point")}, {"position", view.position}});
+        scene->assignIds(tree);
+        if (auto added = scene->insertTree(std::move(tree), root); !added) return Status::failureFrom(added);
+    }
+    return saveScene(*scene, path.toStdString());
+}
+
+void RenderDock::exportDialog() {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export scene"), QStringLiteral("scene.json"), tr("Isolab scene (*.json)"));
+    if (path.isEmpty()) return;
+    if (const auto status = exportScene(path); !status) setStatus(QString::fromStdString(status.errorText()), true);
+    else setStatus(tr("Exported %1: isolab-cli render %1 -o render.png --width %2 --height %3").arg(path).arg(renderSize().width()).arg(renderSize().height()));
 }
 
 void RenderDock::saveDialog() {

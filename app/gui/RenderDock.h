@@ -105,6 +105,12 @@ public:
     QString statusText() const;
     /// Writes the last image as PNG atomically (temporary file, then rename).
     Status saveImage(const QString& path) const;
+    /// The scene the next render draws with the 3-D view's camera as a camera node (and, when it
+    /// has no light, a point light at the camera: the headlight), as a document scene file
+    /// (atomic): `isolab-cli render FILE --width W --height H` and isolab-view draw the same picture.
+    Status exportScene(const QString& path) const;
+    /// "Export scene…" (Render menu): asks for a file and exports.
+    QAction* exportAction() const { return m_exportAction; }
 
 signals:
     /// A finished tile was copied into the preview (rect in image pixels).
@@ -120,6 +126,7 @@ private:
     void showTile(quint64 generation, const QRect& rect, const QImage& pixels);
     void finishRender(quint64 generation, const Result<plugin::RenderedImage>& result, const QStringList& warnings);
     void saveDialog();
+    void exportDialog();
 
     Document& m_document;
     SurfaceView* m_view;
@@ -140,6 +147,7 @@ private:
     QLabel* m_status = nullptr;
     QAction* m_renderAction = nullptr;
     QAction* m_cancelAction = nullptr;
+    QAction* m_exportAction = nullptr;
 
     QImage m_image;    ///< last finished render
     QImage m_preview;  ///< shown: the render in progress or m_image

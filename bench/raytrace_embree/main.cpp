@@ -1,7 +1,7 @@
 // bench_raytrace_embree: Isolab's triangle BVH (MeshShape: binned SAH, front-to-back traversal,
 // Möller–Trumbore in double) against Embree 3 (RTC_BUILD_QUALITY_HIGH, rtcIntersect1/rtcOccluded1)
 // on the same isosurface and the same rays, in one process. The surface is the synthetic CT torso
-// (isolab-synth) through MC33 at a size giving about 2M triangles. Per run: primary rays from a
+// (isolab-synth) through MC33; the default grid, 500×500×470, gives 2.1M triangles. Per run: primary rays from a
 // pinhole camera, one per pixel, then one shadow ray to a point light from each hit; both tracers
 // run on the same number of threads with the same dynamic 16×16 tiling. Prints JSON: the medians of
 // the runs in Mrays/s for each, the ratio embree/isolab, build seconds, and how many pixels differ
@@ -108,7 +108,7 @@ struct Timing {
 }  // namespace
 
 int main(int argc, char** argv) {
-    int dims[3] = {320, 320, 300}, width = 1024, height = 768, threads = 2, runs = 3;
+    int dims[3] = {500, 500, 470}, width = 1024, height = 768, threads = 2, runs = 3;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         const int values = arg == "--dims" ? 3 : 1;

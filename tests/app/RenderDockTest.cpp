@@ -16,6 +16,7 @@
 #include "RunProcess.h"
 #include "TempDir.h"
 #include "TestSupport.h"
+#include "core/CommandLine.h"
 #include "gui/MainWindow.h"
 #include "gui/PluginPanels.h"
 #include "gui/RenderDock.h"
@@ -309,6 +310,30 @@ TEST_CASE("RenderDock: Compare ray traces the 3-D view beside it; the render's c
     REQUIRE(dock->saveImage(png));
     CHECK(QImage(png).convertToFormat(QImage::Format_RGBA8888) == render.convertToFormat(QImage::Format_RGBA8888));
     CHECK_FALSE(dock->saveImage(QString::fromStdString((dir / "missing" / "render.png").string())));
+
+    // Export scene: isolab-cli render draws the same objects with the same shading (GUI/CLI
+    // parity); only the background differs (the CLI's is black).
+    const auto exported = dir / "scene.json";
+    REQUIRE(dock->exportScene(QString::fromStdString(exported.string())));
+    const auto cliPng = dir / "cli.png";
+    const auto cli = test::runProcess(ISOLAB_CLI, {"render", exported.string(), "-o", cliPng.string(), "--width",
+                                                   std::to_string(render.width()), "--height", std::to_string(render.height())},
+                                      {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+    CAPTURE(cli.out, cli.err);
+    REQUIRE(cli.status == 0);
+    const QImage cliImage = QImage(QString::fromStdString(cliPng.string())).convertToFormat(QImage::Format_RGBA8888);
+    REQUIRE(cliImage.size() == render.size());
+    const QImage rgba = render.convertToFormat(QImage::Format_RGBA8888);
+    long objectPixels = 0, differing = 0;
+    for (int y = 0; y < rgba.height(); ++y)
+        for (int x = 0; x < rgba.width(); ++x) {
+            const QRgb a = rgba.pixel(x, y), b = cliImage.pixel(x, y);
+            if (qAlpha(a) != 255) continue;
+            ++objectPixels;
+            differing += qRed(a) != qRed(b) || qGreen(a) != qGreen(b) || qBlue(a) != qBlue(b);
+        }
+    CHECK(objectPixels == cmp.covered);
+    CHECK(differing == 0);
 }
 
 TEST_CASE("RenderDock: a panel's torus is traced exactly where the 3-D view draws its triangles", "[.gui]") {
@@ -468,6 +493,24 @@ TEST_CASE("RenderDock: no renderer and a failing render show in the dock", "[.gu
     CHECK(dock.statusText().contains(QStringLiteral("The render failed")));
     CHECK(dock.statusText().contains(QStringLiteral("999")));
     CHECK(dock.image().isNull());
+}
+
+TEST_CASE("parseCommandLine: --render OUT.png needs data and excludes --screenshot", "[app][render]") {
+    auto ok = app::parseCommandLine({"scan.nii", "--render", "out.png"});
+    REQUIRE(ok);
+    CHECK(ok->render == std::optional<std::string>("out.png"));
+    CHECK_FALSE(ok->screenshot);
+    auto session = app::parseCommandLine({"--session", "s.isolab.json", "--render=out.png"});
+    REQUIRE(session);
+    CHECK(session->render == std::optional<std::string>("out.png"));
+    auto noValue = app::parseCommandLine({"scan.nii", "--render"});
+    REQUIRE_FALSE(noValue);
+    CHECK_THAT(noValue.errorText(), Catch::Contains("--render needs an output file"));
+    auto noData = app::parseCommandLine({"--render", "out.png"});
+    REQUIRE_FALSE(noData);
+    CHECK_THAT(noData.errorText(), Catch::Contains("PATH"));
+    CHECK_FALSE(app::parseCommandLine({"scan.nii", "--render", "a.png", "--screenshot", "b.png"}));
+    CHECK_THAT(app::usageText(), Catch::Contains("--render OUT.png"));
 }
 
 TEST_CASE("isolab --render: ray traces the isosurface from the default camera without a display", "[app][render]") {

@@ -4,11 +4,16 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <mutex>
 #include <numbers>
 
+#include <nlohmann/json.hpp>
+
 #include "Primitives.h"
 #include "Renderer.h"
+#include "RunProcess.h"
+#include "TempDir.h"
 
 using namespace isolab::raytracer;
 
@@ -108,4 +113,32 @@ TEST_CASE("adaptive supersampling hands every tile over once and is plain sampli
     const Image b = render(scene, plain, s2);
     CHECK(s1.primaryRays == 40u * 20u);
     for (std::size_t i = 0; i < a.pixels.size(); ++i) CHECK(channelDifference(a.pixels[i], b.pixels[i]) <= 1e-12);
+}
+
+TEST_CASE("render verb: --adaptive reports fewer primary rays than --aa N alone, and a bad threshold is refused", "[raytracer][adaptive][cli]") {
+    isolab::test::TempDir dir;
+    const auto scene = dir / "scene.pov";
+    std::ofstream(scene) << "camera { location <0, 0, -6> look_at <0, 0, 0> angle 40 }\n"
+                            "background { color rgb <0.1, 0.1, 0.1> }\n"
+                            "sphere { 0, 1 pigment { color rgb <0.8, 0.3, 0.2> } finish { ambient 1 diffuse 0 } }\n";
+    auto run = [&](std::vector<std::string> extra) {
+        std::vector<std::string> args{"render", scene.string(), "-o", (dir / "out.png").string(), "--width", "64", "--height", "48", "--aa", "3", "--threads", "2"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        return isolab::test::runProcess(ISOLAB_CLI, args, {{"ISOLAB_PLUGIN_PATH", ISOLAB_RAYTRACER_PLUGIN_DIR}});
+    };
+    const auto full = run({});
+    INFO(full.out << full.err);
+    REQUIRE(full.status == 0);
+    const auto adaptive = run({"--adaptive"});
+    INFO(adaptive.out << adaptive.err);
+    REQUIRE(adaptive.status == 0);
+    const auto a = nlohmann::json::parse(full.out), b = nlohmann::json::parse(adaptive.out);
+    CHECK(a["primary_rays"].get<std::int64_t>() == 64 * 48 * 9);
+    CHECK(a["adaptive"] == false);
+    CHECK(b["adaptive"] == true);
+    CHECK(b["supersampled_pixels"].get<std::int64_t>() > 0);
+    CHECK(b["primary_rays"].get<std::int64_t>() * 4 < a["primary_rays"].get<std::int64_t>());
+    const auto bad = run({"--adaptive", "--aa-threshold", "-1"});
+    CHECK(bad.status == 2);
+    CHECK(bad.err.find("aa-threshold") != std::string::npos);
 }

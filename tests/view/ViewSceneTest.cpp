@@ -205,16 +205,7 @@ Snapshot viewScene(const std::filesystem::path& scene, const std::vector<std::st
                    const std::string& name, ProcessRun* run = nullptr) {
     std::vector<std::string> args = {"--width", std::to_string(kWidth), "--height", std::to_string(kHeight)};
     args.insert(args.end(), extra.begin(), extra.end());
-    const auto png = dir / name;
-    args.insert(args.begin(), {scene.string(), "--snapshot", png.string()});
-    const ProcessRun r = runView(args, dir);
-    if (run) *run = r;
-    INFO("stderr: " << r.err << "\nstdout: " << r.out);
-    REQUIRE(r.status == 0);
-    Snapshot s;
-    s.stats = nlohmann::json::parse(r.out);
-    s.image = readPng(png);
-    return s;
+    return snapshot(scene, std::move(args), dir, name, run);
 }
 
 const Cam kCamera{{0, -70, 12}, {0, 0, 0}, {0, 0, 1}, 35};

@@ -119,11 +119,14 @@ struct Snapshot {
     nlohmann::json stats;
 };
 
+/// isolab-view FILE --snapshot DIR/NAME ARGS...: the image and the printed statistics (the run's
+/// output in @p run when given).
 inline Snapshot snapshot(const std::filesystem::path& mesh, std::vector<std::string> args, const TempDir& dir,
-                  const std::string& name = "out.png") {
+                  const std::string& name = "out.png", ProcessRun* run = nullptr) {
     const auto png = dir / name;
     args.insert(args.begin(), {mesh.string(), "--snapshot", png.string()});
     const ProcessRun r = runView(args, dir);
+    if (run) *run = r;
     INFO("stderr: " << r.err << "\nstdout: " << r.out);
     REQUIRE(r.status == 0);
     Snapshot s;
