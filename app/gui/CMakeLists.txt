@@ -37,6 +37,7 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/panels/GeometryReportPanel.cpp
   ${app_dir}/panels/MeasurementPanel.cpp
   ${app_dir}/panels/SurfacePanel.cpp
+  ${app_dir}/gui/CsgEditor.cpp
   ${app_dir}/gui/MainWindow.cpp
   ${app_dir}/gui/PluginPanels.cpp
   ${app_dir}/gui/RenderDock.cpp
@@ -48,6 +49,7 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/panels/GeometryReportPanel.h
   ${app_dir}/panels/MeasurementPanel.h
   ${app_dir}/panels/SurfacePanel.h
+  ${app_dir}/gui/CsgEditor.h
   ${app_dir}/gui/MainWindow.h
   ${app_dir}/gui/PluginPanels.h
   ${app_dir}/gui/SceneDock.h

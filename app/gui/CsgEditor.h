@@ -14,10 +14,10 @@
 
 #include <QDockWidget>
 
-#include <condition_variable>
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
@@ -116,6 +116,8 @@ public:
     /// they are in @p after (the scene with the edit applied; it gets the new meshes). Used when
     /// an operand is re-edited, so the edit and its csg updates are one undo step.
     Status appendAncestorUpdates(plugin::Scene& after, plugin::NodeId changed, plugin::MacroCommand& macro);
+    /// True when @p id is an operand (at any depth) of a csg node.
+    static bool hasCsgAncestor(const plugin::Scene& scene, plugin::NodeId id);
 
 signals:
     void previewFinished();
@@ -127,6 +129,10 @@ private:
     void onPreviewDone(std::uint64_t generation, Result<geom::CsgMesh> result);
     /// Runs @p job on a worker thread, waiting in a local event loop.
     void runBlocking(const std::function<void()>& job);
+    /// Recomputes, in @p scratch, the mesh of every csg ancestor of @p from, nearest first
+    /// (each change listed in @p changes when given).
+    Status recomputeAncestors(plugin::Scene& scratch, plugin::NodeId from,
+                              std::vector<std::pair<plugin::NodeId, std::shared_ptr<const geom::TriangleMesh>>>* changes);
     void onSceneChanged();
     void updateButtons();
     void report(const QString& title, const Status& status);

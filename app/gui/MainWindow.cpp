@@ -43,6 +43,7 @@
 #include "../views/SurfaceView.h"
 #include "PluginPanels.h"
 #include "RenderDock.h"
+#include "CsgEditor.h"
 #include "SceneDock.h"
 #include "UndoCommands.h"
 #include "isolab/geom/MeshIO.h"
@@ -364,6 +365,7 @@ void MainWindow::buildMenus() {
     viewMenu->addAction(m_infoPanel->toggleViewAction());
     viewMenu->addMenu(m_pluginPanels->menu());
     viewMenu->addAction(m_pluginPanels->sceneDock()->toggleViewAction());
+    viewMenu->addAction(m_pluginPanels->csgEditor()->toggleViewAction());
     viewMenu->addAction(m_renderDock->toggleViewAction());
     m_hidePatientAction = viewMenu->addAction(tr("&Hide patient details"), this, [this](bool on) { setPatientDetailsHidden(on); });
     m_hidePatientAction->setCheckable(true);

@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "../views/SurfaceView.h"
+#include "CsgEditor.h"
 #include "SceneDock.h"
 #include "isolab/geom/MeshTransform.h"
 #include "isolab/plugin/Algorithm.h"
@@ -296,6 +297,9 @@ PluginPanels::PluginPanels(QMainWindow* window, SurfaceView* view, QUndoStack* u
     window->statusBar()->addPermanentWidget(m_progress);
     window->statusBar()->addPermanentWidget(m_cancelButton);
 
+    m_csgEditor = new CsgEditor(*this, window);
+    window->addDockWidget(Qt::LeftDockWidgetArea, m_csgEditor);
+    m_csgEditor->hide();
     m_sceneDock = new SceneDock(*this, window);
     window->addDockWidget(Qt::LeftDockWidgetArea, m_sceneDock);
     m_sceneDock->hide();
@@ -496,6 +500,21 @@ Status PluginPanels::finishEdit(NodeId id, const std::string& algorithmId, const
     for (const auto& [key, value] : next)
         if (const Value* old = node.property(key); !old || !(*old == value)) macro->add(std::make_unique<SetPropertyCommand>(id, key, value));
     m_livePreview.erase(id);
+    // An operand of csg nodes: their meshes are recomputed with the edit (the same undo step).
+    if (m_csgEditor && CsgEditor::hasCsgAncestor(m_scene, id)) {
+        Scene after = csg::detachedCopy(m_scene);
+        if (auto ok = macro->redo(after); !ok) {
+            syncModels();
+            return ok;
+        }
+        const std::uint64_t revision = m_scene.revision();
+        if (auto ok = m_csgEditor->appendAncestorUpdates(after, id, *macro); !ok) {
+            syncModels();
+            return ok;
+        }
+        if (m_scene.revision() != revision) return Status::failure("the scene changed while the CSG nodes were recomputed; nothing was applied");
+    }
+    m_livePreview.erase(id);
     if (auto ok = push(std::move(macro)); !ok) {
         syncModels();
         return ok;
@@ -582,6 +601,16 @@ Status PluginPanels::apply(const std::string& algorithmId) {
     auto result = run(algorithmId, values);
     m_applyNext = false;
     return result ? Status(Ok{}) : Status::failureFrom(result);
+}
+
+void PluginPanels::setLivePreview(NodeId id, std::shared_ptr<const geom::TriangleMesh> mesh) {
+    const Node* node = m_scene.find(id);
+    if (!mesh || !node) {
+        if (m_livePreview.erase(id)) syncModels();
+        return;
+    }
+    m_livePreview[id] = LivePreview{std::move(mesh), *node};
+    syncModels();
 }
 
 const geom::TriangleMesh* PluginPanels::livePreviewOf(NodeId id) const {

@@ -46,6 +46,7 @@ class ParameterForm;
 
 namespace isolab::app {
 
+class CsgEditor;
 class SceneDock;
 class SurfaceView;
 
@@ -88,6 +89,14 @@ public:
     Status push(std::unique_ptr<plugin::Command> command);
     /// The Scene dock (a tree of the scene's nodes), created hidden; View lists its toggle.
     SceneDock* sceneDock() const { return m_sceneDock; }
+    /// The "CSG node" dock (CsgEditor.h): Combine, and the edit of the csg node selected in the
+    /// Scene dock; created hidden.
+    CsgEditor* csgEditor() const { return m_csgEditor; }
+    /// Shows @p mesh (in the node's own coordinates) on @p id's model instead of its mesh, the
+    /// scene unchanged (a CSG edit's preview); nullptr ends it.
+    void setLivePreview(plugin::NodeId id, std::shared_ptr<const geom::TriangleMesh> mesh);
+    /// Shows an error through the error reporter (a dialog unless replaced).
+    void showError(const QString& title, const QString& text) { fail(title, text); }
     /// File menu actions "Open Scene..." and "Save Scene As...".
     QAction* openSceneAction() const { return m_openSceneAction; }
     QAction* saveSceneAction() const { return m_saveSceneAction; }
@@ -191,6 +200,7 @@ private:
     bool m_applyNext = false;
     plugin::NodeId m_highlighted = plugin::kNoNode;
     SceneDock* m_sceneDock = nullptr;
+    CsgEditor* m_csgEditor = nullptr;
     QAction* m_openSceneAction = nullptr;
     QAction* m_saveSceneAction = nullptr;
     std::map<std::string, plugin::NodeId> m_previews;  ///< algorithm id -> its preview's node

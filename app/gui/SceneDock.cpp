@@ -3,12 +3,16 @@
 #include <QAction>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QLabel>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QTreeWidget>
 #include <QTreeWidgetItemIterator>
 #include <QVBoxLayout>
 
+#include <algorithm>
+
+#include "CsgEditor.h"
 #include "PluginPanels.h"
 #include "isolab/plugin/Command.h"
 
@@ -41,7 +45,7 @@ SceneDock::SceneDock(PluginPanels& panels, QWidget* parent) : QDockWidget(tr("Sc
     m_tree->header()->setSectionResizeMode(0, QHeaderView::Stretch);
     m_tree->header()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
     m_tree->header()->setStretchLastSection(false);
-    m_tree->setSelectionMode(QAbstractItemView::SingleSelection);
+    m_tree->setSelectionMode(QAbstractItemView::ExtendedSelection);
     m_tree->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
     m_tree->setToolTip(tr("The plugins' scene: double-click a name to rename it, the check box shows or hides a node"));
     auto* buttons = new QHBoxLayout;
@@ -54,8 +58,25 @@ SceneDock::SceneDock(PluginPanels& panels, QWidget* parent) : QDockWidget(tr("Sc
     buttons->addWidget(m_editButton);
     buttons->addWidget(m_deleteButton);
     buttons->addStretch(1);
+    // Combine the selection (in selection order) into a csg node; Ungroup dissolves one.
+    auto* combine = new QHBoxLayout;
+    combine->addWidget(new QLabel(tr("Combine:"), content));
+    const auto makeButton = [&](const QString& text, const char* name, const QString& tip) {
+        auto* b = new QPushButton(text, content);
+        b->setObjectName(name);
+        b->setToolTip(tip);
+        combine->addWidget(b);
+        return b;
+    };
+    m_unionButton = makeButton(tr("Union"), "combineUnion", tr("A csg node: the union of the selected nodes (Ctrl-click to select several)"));
+    m_intersectionButton = makeButton(tr("Intersection"), "combineIntersection", tr("A csg node: the intersection of the selected nodes"));
+    m_differenceButton = makeButton(tr("Difference"), "combineDifference",
+                                    tr("A csg node: the first selected node minus the others, in the order they were selected"));
+    m_ungroupButton = makeButton(tr("Ungroup"), "ungroupNode", tr("Dissolve the selected csg node into its operands (undoable)"));
+    combine->addStretch(1);
     layout->addWidget(m_tree, 1);
     layout->addLayout(buttons);
+    layout->addLayout(combine);
     setWidget(content);
 
     auto* deleteAction = new QAction(tr("Delete node"), m_tree);
@@ -65,6 +86,10 @@ SceneDock::SceneDock(PluginPanels& panels, QWidget* parent) : QDockWidget(tr("Sc
     connect(deleteAction, &QAction::triggered, this, &SceneDock::deleteSelected);
     connect(m_editButton, &QPushButton::clicked, this, &SceneDock::editSelected);
     connect(m_deleteButton, &QPushButton::clicked, this, &SceneDock::deleteSelected);
+    connect(m_unionButton, &QPushButton::clicked, this, [this] { combineSelected(geom::CsgOperation::Union); });
+    connect(m_intersectionButton, &QPushButton::clicked, this, [this] { combineSelected(geom::CsgOperation::Intersection); });
+    connect(m_differenceButton, &QPushButton::clicked, this, [this] { combineSelected(geom::CsgOperation::Difference); });
+    connect(m_ungroupButton, &QPushButton::clicked, this, &SceneDock::ungroupSelected);
     connect(m_tree, &QTreeWidget::itemChanged, this, &SceneDock::onItemChanged);
     connect(m_tree, &QTreeWidget::itemSelectionChanged, this, &SceneDock::onSelectionChanged);
     // A click on the node already selected (after the panel's New) opens it again; a click on the
@@ -74,7 +99,7 @@ SceneDock::SceneDock(PluginPanels& panels, QWidget* parent) : QDockWidget(tr("Sc
         m_checkToggled = false;
         const NodeId id = idOf(item);
         const std::string editor = m_panels.editorOf(id);
-        if (toggled || editor.empty() || m_panels.running() || m_panels.editedNode(editor) == id) return;
+        if (toggled || m_selectionOrder.size() != 1 || editor.empty() || m_panels.running() || m_panels.editedNode(editor) == id) return;
         (void)m_panels.editNode(id);
     });
     connect(&m_panels, &PluginPanels::sceneChanged, this, &SceneDock::refresh);
@@ -88,6 +113,7 @@ QTreeWidgetItem* SceneDock::itemOf(NodeId id) const {
 }
 
 NodeId SceneDock::selectedNode() const {
+    if (!m_selectionOrder.empty()) return m_selectionOrder.front();
     const auto items = m_tree->selectedItems();
     return items.isEmpty() ? kNoNode : idOf(items.front());
 }
@@ -97,9 +123,60 @@ void SceneDock::selectNode(NodeId id) {
     else m_tree->clearSelection();
 }
 
+void SceneDock::selectNodes(const std::vector<NodeId>& ids) {
+    m_tree->clearSelection();
+    for (NodeId id : ids)
+        if (QTreeWidgetItem* item = itemOf(id)) {
+            m_tree->setCurrentItem(item, 0, QItemSelectionModel::Select);
+        }
+}
+
+void SceneDock::updateSelectionOrder() {
+    std::vector<NodeId> now;
+    for (QTreeWidgetItem* item : m_tree->selectedItems()) now.push_back(idOf(item));
+    std::vector<NodeId> order;
+    for (NodeId id : m_selectionOrder)  // kept in the order they were selected
+        if (std::find(now.begin(), now.end(), id) != now.end()) order.push_back(id);
+    for (NodeId id : now)  // newly selected ones at the end
+        if (std::find(order.begin(), order.end(), id) == order.end()) order.push_back(id);
+    m_selectionOrder = std::move(order);
+}
+
+void SceneDock::updateButtons() {
+    const Scene* scene = m_panels.scene();
+    const NodeId now = selectedNode();
+    const bool single = m_selectionOrder.size() == 1;
+    m_editButton->setEnabled(single && !m_panels.editorOf(now).empty());
+    m_deleteButton->setEnabled(single && now != scene->rootId());
+    const bool several = m_selectionOrder.size() >= 2;
+    m_unionButton->setEnabled(several);
+    m_intersectionButton->setEnabled(several);
+    m_differenceButton->setEnabled(several);
+    const Node* node = scene->find(now);
+    m_ungroupButton->setEnabled(single && node && node->type == "csg");
+}
+
+void SceneDock::combineSelected(geom::CsgOperation operation) {
+    CsgEditor* editor = m_panels.csgEditor();
+    if (!editor) return;
+    auto made = editor->combine(m_selectionOrder, operation);
+    if (!made) {
+        m_panels.showError(tr("Cannot combine"), QString::fromStdString(made.errorText()));
+        return;
+    }
+    refresh();
+    selectNode(*made);
+}
+
+void SceneDock::ungroupSelected() {
+    CsgEditor* editor = m_panels.csgEditor();
+    if (!editor || m_selectionOrder.size() != 1) return;
+    if (auto ok = editor->ungroup(selectedNode()); !ok) m_panels.showError(tr("Cannot ungroup"), QString::fromStdString(ok.errorText()));
+}
+
 void SceneDock::refresh() {
     const Scene* scene = m_panels.scene();
-    const NodeId selected = selectedNode();
+    const std::vector<NodeId> selected = m_selectionOrder;
     m_refreshing = true;
     m_tree->clear();
     std::map<NodeId, QTreeWidgetItem*> items;
@@ -121,12 +198,16 @@ void SceneDock::refresh() {
         items[id] = item;
     }
     m_tree->expandAll();
-    if (QTreeWidgetItem* item = itemOf(selected)) item->setSelected(true);
+    m_selectionOrder.clear();
+    for (NodeId id : selected)
+        if (QTreeWidgetItem* item = itemOf(id)) {
+            item->setSelected(true);
+            m_selectionOrder.push_back(id);
+        }
     m_refreshing = false;
     const NodeId now = selectedNode();
     m_panels.setHighlightedNode(now);
-    m_editButton->setEnabled(now != kNoNode && !m_panels.editorOf(now).empty());
-    m_deleteButton->setEnabled(now != kNoNode && now != scene->rootId());
+    updateButtons();
 }
 
 void SceneDock::report(const QString& title, const std::string& text) {
@@ -183,12 +264,23 @@ void SceneDock::onItemChanged(QTreeWidgetItem* item, int column) {
 
 void SceneDock::onSelectionChanged() {
     if (m_refreshing) return;
+    updateSelectionOrder();
     const NodeId id = selectedNode();
     m_panels.setHighlightedNode(id);
-    const bool editable = id != kNoNode && !m_panels.editorOf(id).empty();
-    m_editButton->setEnabled(editable);
-    m_deleteButton->setEnabled(id != kNoNode && id != m_panels.scene()->rootId());
+    updateButtons();
+    const bool single = m_selectionOrder.size() == 1;
+    // A csg node selected alone opens in the "CSG node" dock.
+    if (CsgEditor* csg = m_panels.csgEditor()) {
+        const Node* node = single ? m_panels.scene()->find(id) : nullptr;
+        const bool isCsg = node && node->type == "csg";
+        csg->setNode(isCsg ? id : kNoNode);
+        if (isCsg) {
+            csg->show();
+            csg->raise();
+        }
+    }
     // Selecting a node a panel made opens it in that panel.
+    const bool editable = single && !m_panels.editorOf(id).empty();
     if (editable && !m_panels.running()) (void)m_panels.editNode(id);
 }
 

@@ -5,9 +5,16 @@
 /// and Delete are commands on the window's undo stack, like every other change; "Edit" (or
 /// selecting a node a panel made) loads the node's parameters into its panel for re-editing. The
 /// tree follows the scene through its observers.
+///
+/// Several nodes can be selected (Ctrl/Shift-click); "Union", "Intersection" and "Difference"
+/// combine the selected nodes, in the order they were selected, into a csg node (CsgEditor.h);
+/// selecting a csg node alone opens it in the "CSG node" dock, "Ungroup" dissolves it.
 
 #include <QDockWidget>
 
+#include <vector>
+
+#include "isolab/geom/MeshCsg.h"
 #include "isolab/plugin/Value.h"
 
 class QPushButton;
@@ -26,9 +33,13 @@ public:
     QTreeWidget* tree() const { return m_tree; }
     /// The tree's item of node @p id, or nullptr.
     QTreeWidgetItem* itemOf(plugin::NodeId id) const;
-    /// The selected node, or kNoNode.
+    /// The selected node (the first selected when several are), or kNoNode.
     plugin::NodeId selectedNode() const;
     void selectNode(plugin::NodeId id);
+    /// The selected nodes in the order they were selected.
+    std::vector<plugin::NodeId> selectedNodes() const { return m_selectionOrder; }
+    /// Selects @p ids, in this order (as Ctrl-clicks would).
+    void selectNodes(const std::vector<plugin::NodeId>& ids);
     /// Rebuilds the tree from the scene (done on every scene change; selection kept).
     void refresh();
 
@@ -37,6 +48,10 @@ public:
     void setSelectedVisible(bool visible);
     void deleteSelected();
     void editSelected();
+    /// Combines the selected nodes (selection order) into a csg node; errors go to a dialog.
+    void combineSelected(geom::CsgOperation operation);
+    /// Dissolves the selected csg node into its operands.
+    void ungroupSelected();
 
 private:
     void onItemChanged(QTreeWidgetItem* item, int column);
@@ -47,6 +62,13 @@ private:
     QTreeWidget* m_tree = nullptr;
     QPushButton* m_editButton = nullptr;
     QPushButton* m_deleteButton = nullptr;
+    QPushButton* m_unionButton = nullptr;
+    QPushButton* m_intersectionButton = nullptr;
+    QPushButton* m_differenceButton = nullptr;
+    QPushButton* m_ungroupButton = nullptr;
+    std::vector<plugin::NodeId> m_selectionOrder;
+    void updateSelectionOrder();
+    void updateButtons();
     bool m_refreshing = false;
     bool m_checkToggled = false;  ///< the last itemChanged was the check box
 };

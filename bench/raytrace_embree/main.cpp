@@ -1,8 +1,9 @@
 // bench_raytrace_embree: Isolab's triangle BVH (MeshShape: binned SAH, front-to-back traversal,
-// Möller–Trumbore in double) against Embree 3 (RTC_BUILD_QUALITY_HIGH, rtcIntersect1/rtcOccluded1)
+// SSE2 two-child slab tests on float boxes, Möller–Trumbore in double) against Embree 3 (RTC_BUILD_QUALITY_HIGH, rtcIntersect1/rtcOccluded1)
 // on the same isosurface and the same rays, in one process. The surface is the synthetic CT torso
-// (isolab-synth) through MC33; the default grid, 500×500×470, gives 2.1M triangles. Per run: primary rays from a
-// pinhole camera, one per pixel, then one shadow ray to a point light from each hit; both tracers
+// (isolab-synth) through MC33; the default grid, 500×500×470, gives 2.1M triangles. Per run:
+// primary rays from a pinhole camera, one per pixel, then one shadow ray to a point light from each
+// hit (any hit: Isolab's MeshShape::occluded, Embree's rtcOccluded1); both tracers
 // run on the same number of threads with the same dynamic 16×16 tiling. Prints JSON: the medians of
 // the runs in Mrays/s for each, the ratio embree/isolab, build seconds, and how many pixels differ
 // (hit against miss, or hit distances differing by more than 1e-4 relative; shadow verdicts).

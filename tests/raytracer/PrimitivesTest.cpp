@@ -6,6 +6,7 @@
 #include <random>
 
 #include "MeshShape.h"
+#include "isolab/geom/Primitives.h"
 #include "Primitives.h"
 
 using namespace isolab::raytracer;
@@ -239,4 +240,29 @@ TEST_CASE("triangle mesh: a cube mesh under the BVH matches the analytic box", "
     }
     CHECK(mesh.contains({0.2, 0.3, 0.1}));
     CHECK_FALSE(mesh.contains({1.2, 0.3, 0.1}));
+}
+
+TEST_CASE("mesh: a tessellated box shades with its faces' exact normals up to the edges (corner normals)", "[raytracer][primitive]") {
+    isolab::geom::TriangleMesh cube = isolab::geom::box({.halfX = 1, .halfY = 1, .halfZ = 1, .subdivisions = 2});
+    REQUIRE(cube.hasCornerNormals());
+    const Box box({-1, -1, -1}, {1, 1, 1});
+    const auto worstAlignment = [&](const isolab::geom::TriangleMesh& m) {
+        const MeshShape mesh(m);
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> u(-1, 1);
+        double worst = 1;
+        for (int i = 0; i < 300; ++i) {
+            const Point3 o{4 * u(rng), 4 * u(rng), 4 * u(rng)};
+            const Vector3 d = Point3{0.95 * u(rng), 0.95 * u(rng), 0.95 * u(rng)} - o;
+            const auto a = mesh.intersectFirst(Ray{o, d}, 0);
+            const auto b = box.intersectFirst(Ray{o, d}, 0);
+            REQUIRE(a.has_value() == b.has_value());
+            if (a) worst = std::min(worst, dot(a->normal, b->normal));
+        }
+        return worst;
+    };
+    CHECK(worstAlignment(cube) == Approx(1).epsilon(1e-6));
+    // With the averaged vertex normals alone the shading bends towards the edges.
+    cube.cornerNormals.clear();
+    CHECK(worstAlignment(cube) < 0.99);
 }

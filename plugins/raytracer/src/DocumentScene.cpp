@@ -452,6 +452,7 @@ Result<DocumentRender> renderDocument(const Scene& scene, const RenderRequest& r
     options.height = request.height;
     options.samplesPerAxis = request.samplesPerAxis;
     options.adaptive = request.adaptive;
+    options.adaptiveThreshold = request.adaptiveThreshold;
     options.threads = threads;
     options.progress = [&context](double f) { return context.progress(0.05 + 0.95 * f, "rendering"); };
     std::vector<std::uint8_t> tile;

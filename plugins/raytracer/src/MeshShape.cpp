@@ -29,9 +29,13 @@ MeshShape::MeshShape(const geom::TriangleMesh& mesh) {
     }
     if (mesh.hasNormals()) {
         m_vertexNormals.reserve(mesh.triangles.size());
-        for (const auto& t : mesh.triangles) {
+        // Corner normals where the mesh has them (creases: cap rims, box edges), else vertex normals.
+        for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
             std::array<Normal3, 3> n;
-            for (int k = 0; k < 3; ++k) n[k] = Normal3{mesh.normals[t[k]][0], mesh.normals[t[k]][1], mesh.normals[t[k]][2]};
+            for (int k = 0; k < 3; ++k) {
+                const auto& c = mesh.normalAt(f, k);
+                n[static_cast<std::size_t>(k)] = Normal3{c[0], c[1], c[2]};
+            }
             m_vertexNormals.push_back(n);
         }
     }

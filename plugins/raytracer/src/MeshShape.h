@@ -3,7 +3,8 @@
 /// @brief A triangle mesh as a ray-traced shape: Möller–Trumbore ray/triangle tests (1997) under a
 /// binned SAH BVH. Closest-hit queries shrink the ray; all-hit queries (CSG) collect every triangle
 /// crossing, entering where the geometric normal (counter-clockwise winding, outward) opposes the
-/// ray. Shading uses the interpolated vertex normals when the mesh has them.
+/// ray. Shading uses the interpolated corner normals (TriangleMesh::cornerNormals, at creases) or
+/// vertex normals when the mesh has them.
 
 #include <array>
 

@@ -121,6 +121,7 @@ private:
         request.samplesPerAxis = static_cast<int>(values.getInt("aa"));
         request.threads = static_cast<int>(values.getInt("threads"));
         request.adaptive = values.getBool("adaptive");
+        request.adaptiveThreshold = values.getDouble("aa-threshold");
         auto done = renderDocument(*document, request, context, {}, static_cast<NodeId>(values.getInt("camera")));
         if (!done) {
             std::vector<Diagnostic> d = done.diagnostics();

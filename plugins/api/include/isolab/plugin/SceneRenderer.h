@@ -39,8 +39,10 @@ struct RenderRequest {
     int width = 640, height = 480;
     /// Antialiasing: N×N stratified samples per pixel (1: one ray through each pixel centre).
     int samplesPerAxis = 1;
-    /// With samplesPerAxis > 1: supersample only pixels whose first samples disagree.
+    /// With samplesPerAxis > 1: supersample only pixels whose first samples disagree by more than
+    /// adaptiveThreshold (sum of the absolute RGB differences, as POV-Ray's +A).
     bool adaptive = false;
+    double adaptiveThreshold = 0.3;
     int threads = 0;  ///< 0: all cores
     /// The camera; nullopt: the scene's first visible camera node (the render fails if none).
     std::optional<RenderView> view;
