@@ -1,5 +1,7 @@
 #pragma once
 // One QApplication for every in-process widget test ([.gui]), with settings in a private folder.
+#include <catch2/catch.hpp>
+
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QSettings>
@@ -12,6 +14,8 @@
 
 #include <filesystem>
 #include <functional>
+
+#include "gui/MainWindow.h"
 
 namespace isolab::test {
 
@@ -41,5 +45,20 @@ inline bool waitUntil(const std::function<bool()>& ready, int timeoutMs = 30000)
     while (!ready() && timer.elapsed() < timeoutMs) QTest::qWait(10);
     return ready();
 }
+
+/// A shown 1200 × 850 main window that has opened @p path and extracted its default surface.
+struct OpenWindow {
+    app::MainWindow window;
+    explicit OpenWindow(const std::filesystem::path& path) {
+        guiApplication();
+        window.resize(1200, 850);
+        window.show();
+        REQUIRE(QTest::qWaitForWindowExposed(&window));
+        window.openPath(QString::fromStdString(path.string()));
+        REQUIRE(waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+        REQUIRE(waitUntil([&] { return !window.surfaceJobsRunning() && !window.document().surfaces().empty(); }));
+        QTest::qWait(50);
+    }
+};
 
 }  // namespace isolab::test

@@ -48,19 +48,7 @@ std::filesystem::path writeTwoSpheres(const test::TempDir& dir) {
     return path;
 }
 
-struct Window {
-    app::MainWindow window;
-    explicit Window(const std::filesystem::path& path) {
-        test::guiApplication();
-        window.resize(1200, 850);
-        window.show();
-        REQUIRE(QTest::qWaitForWindowExposed(&window));
-        window.openPath(QString::fromStdString(path.string()));
-        REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
-        REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning() && !window.document().surfaces().empty(); }));
-        QTest::qWait(50);
-    }
-};
+using Window = test::OpenWindow;
 
 std::shared_ptr<const geom::TriangleMesh> triangle(double x) {
     auto mesh = std::make_shared<geom::TriangleMesh>();

@@ -52,19 +52,7 @@ std::filesystem::path writeSphere(const test::TempDir& dir, const char* name = "
     return path;
 }
 
-struct Window {
-    MainWindow window;
-    explicit Window(const std::filesystem::path& path) {
-        test::guiApplication();
-        window.resize(1200, 850);
-        window.show();
-        REQUIRE(QTest::qWaitForWindowExposed(&window));
-        window.openPath(QString::fromStdString(path.string()));
-        REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
-        REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning() && !window.document().surfaces().empty(); }));
-        QTest::qWait(50);
-    }
-};
+using Window = test::OpenWindow;
 
 void mouse(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons,
            Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
