@@ -594,6 +594,35 @@ Status CsgEditor::appendAncestorUpdates(Scene& after, NodeId changed, MacroComma
     return Ok{};
 }
 
+Status CsgEditor::removeOperand(NodeId id) {
+    const Scene& scene = *m_panels.scene();
+    const Node* n = scene.find(id);
+    if (!n || id == scene.rootId()) return Status::failure("no node " + std::to_string(id) + " to delete");
+    if (m_blocking || m_panels.running()) return Status::failure("a computation is in progress");
+    const auto ancestors = csgAncestors(scene, id);
+    if (ancestors.empty()) return Status::failure(describe(*n) + " is not a CSG operand");
+    const NodeId parent = n->parent;
+    if (operandIds(scene, parent).size() == 1 && scene.node(parent).type == "csg")
+        return Status::failure(describe(*n) + " is the last operand of " + describe(scene.node(parent)) + "; delete or ungroup that instead");
+    const std::uint64_t revision = scene.revision();
+    Scene scratch = detachedCopy(scene);
+    scratch.setNodeTypes(&m_panels.nodeTypes());
+    if (auto ok = applyTo(scratch, std::make_unique<RemoveNodeCommand>(id)); !ok) return ok;
+    // The nearest csg ancestor's operands changed: recompute it and those above it.
+    const NodeId nearest = ancestors.front();
+    auto operands = operandsOf(scratch, nearest);
+    if (!operands) return Status::failureFrom(operands);
+    const Node& c = scratch.node(nearest);
+    const auto op = parseOperation(textOf(c, "operation", "union")).value_or(geom::CsgOperation::Union);
+    std::optional<Result<geom::CsgMesh>> result;
+    runBlocking([&] { result = compute(*operands, op, realOf(c, "voxel_size", 0.5)); });
+    if (!*result) return Status::failure(describe(c) + " cannot be recomputed: " + result->errorText());
+    ISOLAB_CHECK(scratch.setMesh(nearest, std::make_shared<const geom::TriangleMesh>(std::move((*result)->mesh))).ok());
+    if (auto ok = recomputeAncestors(scratch, nearest, nullptr); !ok) return ok;
+    if (scene.revision() != revision) return Status::failure("the scene changed while the CSG was computed; nothing was deleted");
+    return m_panels.push(std::make_unique<SnapshotCommand>(snapshotOf(scene), snapshotOf(scratch), "Remove '" + n->name + "'"));
+}
+
 bool CsgEditor::hasCsgAncestor(const Scene& scene, NodeId id) { return !csgAncestors(scene, id).empty(); }
 
 void CsgEditor::onSceneChanged() {

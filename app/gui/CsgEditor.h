@@ -116,6 +116,9 @@ public:
     /// they are in @p after (the scene with the edit applied; it gets the new meshes). Used when
     /// an operand is re-edited, so the edit and its csg updates are one undo step.
     Status appendAncestorUpdates(plugin::Scene& after, plugin::NodeId changed, plugin::MacroCommand& macro);
+    /// Deletes @p id, an operand (at any depth) of csg nodes, and recomputes those csg nodes, as
+    /// one undo step; refused when a csg node would be left without operands.
+    Status removeOperand(plugin::NodeId id);
     /// True when @p id is an operand (at any depth) of a csg node.
     static bool hasCsgAncestor(const plugin::Scene& scene, plugin::NodeId id);
 

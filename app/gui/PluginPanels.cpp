@@ -52,11 +52,6 @@ PanelRegistry& panelRegistry() {
     return *registry;
 }
 
-std::array<double, 3> modelColour(NodeId id) {
-    static constexpr std::array<std::array<double, 3>, 6> palette{{
-        {0.55, 0.75, 0.95}, {0.95, 0.65, 0.35}, {0.60, 0.90, 0.55}, {0.90, 0.55, 0.80}, {0.95, 0.90, 0.45}, {0.55, 0.90, 0.90}}};
-    return palette[static_cast<std::size_t>(id % palette.size())];
-}
 
 QString diagnosticsText(const std::vector<Diagnostic>& diagnostics) {
     QString text;
@@ -732,6 +727,12 @@ void PluginPanels::syncModels() {
         if (!next.count(id)) m_view->removeModelMesh(static_cast<int>(id));
     m_shown = std::move(next);
     m_placed = std::move(placed);
+}
+
+std::array<double, 3> modelColour(NodeId id) {
+    static constexpr std::array<std::array<double, 3>, 6> palette{{
+        {0.55, 0.75, 0.95}, {0.95, 0.65, 0.35}, {0.60, 0.90, 0.55}, {0.90, 0.55, 0.80}, {0.95, 0.90, 0.45}, {0.55, 0.90, 0.90}}};
+    return palette[static_cast<std::size_t>(id % palette.size())];
 }
 
 }  // namespace isolab::app

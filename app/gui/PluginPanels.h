@@ -50,6 +50,10 @@ class CsgEditor;
 class SceneDock;
 class SurfaceView;
 
+/// The colour the 3-D view draws the model of scene node @p id in (a fixed palette by id; display
+/// RGB in [0, 1]). Renders of the scene use it for models without a material.
+std::array<double, 3> modelColour(plugin::NodeId id);
+
 class PluginPanels : public QObject, public plugin::PanelHost {
     Q_OBJECT
 public:

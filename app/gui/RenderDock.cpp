@@ -19,6 +19,7 @@
 #include <cmath>
 
 #include "../core/Document.h"
+#include "PluginPanels.h"
 #include "../views/SurfaceView.h"
 #include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/Registry.h"
@@ -60,6 +61,22 @@ Result<Scene> assembleRenderScene(const std::vector<SurfaceLayer>& layers, const
         for (NodeId id : models->nodeIds()) nodes.push_back(models->node(id));
         if (auto ok = scene.reset(std::move(nodes), models->rootId(), models->nextId()); !ok) return Result<Scene>::failureFrom(ok);
         scene.setNodeTypes(models->nodeTypes());
+        // Models without a material (their own or an ancestor's) get the colour the 3-D view draws
+        // them in, so both pictures agree; parents first, so a CSG node's operands follow it.
+        const auto hasMaterial = [&scene](NodeId id) {
+            for (; id != kNoNode; id = scene.node(id).parent)
+                if (scene.node(id).property("material")) return true;
+            return false;
+        };
+        for (NodeId id : scene.nodeIds()) {
+            const Node& node = scene.node(id);
+            if (!node.mesh || hasMaterial(id)) continue;
+            NodeTree material = singleNode("material", node.name + " colour", {{"diffuse", linearFromSrgb(modelColour(id))}});
+            scene.assignIds(material);
+            const NodeId materialId = material.nodes[0].id;
+            if (auto ok = scene.insertTree(std::move(material), scene.rootId()); !ok) return Result<Scene>::failureFrom(ok);
+            if (auto ok = scene.setProperty(id, "material", Value(NodeRef{materialId})); !ok) return Result<Scene>::failureFrom(ok);
+        }
     }
     for (const auto& layer : layers) {
         if (!layer.visible || !layer.mesh || layer.mesh->triangles.empty()) continue;

@@ -90,6 +90,18 @@ SceneDock::SceneDock(PluginPanels& panels, QWidget* parent) : QDockWidget(tr("Sc
     connect(m_intersectionButton, &QPushButton::clicked, this, [this] { combineSelected(geom::CsgOperation::Intersection); });
     connect(m_differenceButton, &QPushButton::clicked, this, [this] { combineSelected(geom::CsgOperation::Difference); });
     connect(m_ungroupButton, &QPushButton::clicked, this, &SceneDock::ungroupSelected);
+    // The same in the tree's context menu (beside Delete).
+    m_tree->setContextMenuPolicy(Qt::ActionsContextMenu);
+    const auto menuAction = [this](const QString& text, QPushButton* button) {
+        auto* action = new QAction(text, m_tree);
+        m_tree->addAction(action);
+        connect(action, &QAction::triggered, button, &QPushButton::click);
+        m_menuActions.emplace_back(action, button);
+    };
+    menuAction(tr("Combine: Union"), m_unionButton);
+    menuAction(tr("Combine: Intersection"), m_intersectionButton);
+    menuAction(tr("Combine: Difference"), m_differenceButton);
+    menuAction(tr("Ungroup"), m_ungroupButton);
     connect(m_tree, &QTreeWidget::itemChanged, this, &SceneDock::onItemChanged);
     connect(m_tree, &QTreeWidget::itemSelectionChanged, this, &SceneDock::onSelectionChanged);
     // A click on the node already selected (after the panel's New) opens it again; a click on the
@@ -154,6 +166,7 @@ void SceneDock::updateButtons() {
     m_differenceButton->setEnabled(several);
     const Node* node = scene->find(now);
     m_ungroupButton->setEnabled(single && node && node->type == "csg");
+    for (auto& [action, button] : m_menuActions) action->setEnabled(button->isEnabled());
 }
 
 void SceneDock::combineSelected(geom::CsgOperation operation) {
@@ -232,7 +245,12 @@ void SceneDock::setSelectedVisible(bool visible) {
 
 void SceneDock::deleteSelected() {
     const NodeId id = selectedNode();
-    if (id == kNoNode || id == m_panels.scene()->rootId()) return;
+    if (id == kNoNode || id == m_panels.scene()->rootId() || m_selectionOrder.size() > 1) return;
+    // An operand of csg nodes: they are recomputed without it (the same undo step).
+    if (CsgEditor* csg = m_panels.csgEditor(); csg && CsgEditor::hasCsgAncestor(*m_panels.scene(), id)) {
+        if (auto ok = csg->removeOperand(id); !ok) report(tr("Cannot delete"), ok.errorText());
+        return;
+    }
     if (auto ok = m_panels.push(std::make_unique<RemoveNodeCommand>(id)); !ok) report(tr("Cannot delete"), ok.errorText());
 }
 

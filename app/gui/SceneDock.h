@@ -12,11 +12,13 @@
 
 #include <QDockWidget>
 
+#include <utility>
 #include <vector>
 
 #include "isolab/geom/MeshCsg.h"
 #include "isolab/plugin/Value.h"
 
+class QAction;
 class QPushButton;
 class QTreeWidget;
 class QTreeWidgetItem;
@@ -67,6 +69,7 @@ private:
     QPushButton* m_differenceButton = nullptr;
     QPushButton* m_ungroupButton = nullptr;
     std::vector<plugin::NodeId> m_selectionOrder;
+    std::vector<std::pair<QAction*, QPushButton*>> m_menuActions;  ///< context menu entries and their buttons
     void updateSelectionOrder();
     void updateButtons();
     bool m_refreshing = false;

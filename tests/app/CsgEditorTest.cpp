@@ -8,6 +8,7 @@
 // renders with `isolab-cli render`. With ISOLAB_TEST_SCREENSHOT_DIR set it saves csg-editor.png.
 #include <catch2/catch.hpp>
 
+#include <QAction>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -31,6 +32,7 @@
 #include "gui/RenderDock.h"
 #include "gui/SceneDock.h"
 #include "isolab/geom/MeshMetrics.h"
+#include "isolab/plugin/Command.h"
 #include "isolab/plugin/Parameter.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/ui/ParameterForm.h"
@@ -169,6 +171,11 @@ TEST_CASE("CsgEditor: two spheres combined by Difference, edited, reordered, ung
     REQUIRE(test::waitUntil([&] { return w.sceneDock->itemOf(b) != nullptr; }));
     w.sceneDock->selectNodes({a, b});
     REQUIRE(w.sceneDock->selectedNodes() == std::vector<NodeId>{a, b});
+    // The tree's context menu offers the same (enabled with two nodes selected).
+    bool menuOffers = false;
+    for (QAction* action : w.sceneDock->tree()->actions())
+        if (action->text() == "Combine: Difference") menuOffers = action->isEnabled();
+    CHECK(menuOffers);
     w.click("combineDifference");
     REQUIRE(w.errors.isEmpty());
     CHECK(undo.count() == steps + 1);
@@ -302,6 +309,7 @@ TEST_CASE("CsgEditor: two spheres combined by Difference, edited, reordered, ung
         w.csg->setOperation(geom::CsgOperation::Difference);
         w.waitPreview();
         w.window.captureWindow().save(QString(shots) + "/csg-editor.png");
+        (void)panels.saveScene(std::string(shots) + "/csg-scene.json");  // for isolab-view --snapshot
     }
 }
 
@@ -384,4 +392,61 @@ TEST_CASE("CsgEditor: an open operand is refused with its face index and nothing
     CHECK_FALSE(w.csg->combine({s}, geom::CsgOperation::Union));
     CHECK_FALSE(w.csg->combine({s, scene.rootId()}, geom::CsgOperation::Union));
     CHECK(scene == before);
+}
+
+TEST_CASE("CsgEditor: operands under transformed groups keep their world placement; deleting an operand recomputes", "[.gui]") {
+    test::guiApplication();
+    Window w;
+    app::PluginPanels& panels = *w.panels;
+    QUndoStack& undo = *w.window.undoStack();
+    const plugin::Scene& scene = *panels.scene();
+    const NodeId a = w.sphere(10, {0, 0, 0});
+    const NodeId b = w.sphere(10, {12, 0, 0});
+    const NodeId e = w.sphere(10, {-12, 0, 0});
+    // b inside a group moved 5 mm along y: its world centre is (12, 5, 0).
+    auto group = std::make_unique<plugin::AddNodeCommand>(
+        plugin::singleNode("group", "moved", {{"transform", plugin::Value(std::vector<double>{1, 0, 0, 0, 0, 1, 0, 5, 0, 0, 1, 0, 0, 0, 0, 1})}}));
+    auto* adder = group.get();
+    REQUIRE(panels.push(std::move(group)));
+    const NodeId g = adder->nodeId();
+    REQUIRE(panels.push(std::make_unique<plugin::MoveNodeCommand>(b, g)));
+    settle();
+    const auto worldA = app::csg::worldMatrix(scene, a), worldB = app::csg::worldMatrix(scene, b), worldE = app::csg::worldMatrix(scene, e);
+    CHECK(worldB[7] == 5);
+
+    // The csg node goes where b (the first operand) was: inside the group.
+    auto made = w.csg->combine({b, a, e}, geom::CsgOperation::Union);
+    REQUIRE(made);
+    settle();
+    const NodeId c = *made;
+    CHECK(scene.node(c).name == "union 1");
+    CHECK(scene.node(c).parent == g);
+    CHECK(scene.node(c).children == std::vector<NodeId>{b, a, e});
+    CHECK(app::csg::worldMatrix(scene, a) == worldA);
+    CHECK(app::csg::worldMatrix(scene, b) == worldB);
+    CHECK(app::csg::worldMatrix(scene, e) == worldE);
+    // In the csg node's (the group's) coordinates: a ∪ b ∪ e, b–e apart (24.5 mm), a–b 13 mm, a–e 12 mm.
+    double tess = 0;
+    for (NodeId id : {a, b, e}) tess += tessellationError(scene.node(id), 10);
+    const double expected = 3 * sphereVolume(10) - lensVolume(10, 10, 13) - lensVolume(10, 10, 12);
+    const double v = geom::enclosedVolumeMm3(*scene.node(c).mesh);
+    CAPTURE(v, expected);
+    // Two folds: each re-meshes, so the bound is twice the one-step bound.
+    CHECK(std::abs(v - expected) <= 2 * tolerance(scene.node(c), tess));
+    const geom::Bounds box = geom::bounds(*scene.node(c).mesh);
+    CHECK(box.min.y == Approx(-15).margin(0.5));  // a and e reach y = −10 in the world, −15 in the group
+    const plugin::Scene combined = app::csg::detachedCopy(scene);
+
+    // Deleting e (an operand) from the Scene dock recomputes the union without it, one undo step.
+    const int steps = undo.count();
+    w.sceneDock->selectNode(e);
+    w.sceneDock->deleteSelected();
+    settle();
+    CHECK(undo.count() == steps + 1);
+    CHECK_FALSE(scene.contains(e));
+    const double two = 2 * sphereVolume(10) - lensVolume(10, 10, 13);
+    CHECK(std::abs(geom::enclosedVolumeMm3(*scene.node(c).mesh) - two) <= tolerance(scene.node(c), tess));
+    undo.undo();
+    settle();
+    CHECK(scene == combined);
 }

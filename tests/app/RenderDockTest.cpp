@@ -202,6 +202,32 @@ TEST_CASE("assembleRenderScene: the visible layers' meshes with their colours, b
     auto alone = app::assembleRenderScene(layers, nullptr);
     REQUIRE(alone);
     CHECK(alone->size() == 1 + 2 + 2);
+
+    // A model without a material renders in the colour the 3-D view draws it in; its CSG operands
+    // (children without a material of their own) follow it.
+    plugin::NodeTree csg = plugin::singleNode("csg", "cut", {{"operation", std::string("difference")}}, layers.front().mesh);
+    csg.nodes.push_back(plugin::singleNode("mesh", "operand", {}, layers.front().mesh).nodes[0]);
+    csg.nodes[0].children = {7};
+    csg.nodes[1].id = 7;
+    csg.nodes[1].parent = 0;
+    models.assignIds(csg);
+    const plugin::NodeId csgId = csg.nodes[0].id, operandId = csg.nodes[1].id;
+    REQUIRE(models.insertTree(csg, models.rootId()));
+    auto coloured = app::assembleRenderScene({}, &models);
+    REQUIRE(coloured);
+    const auto* ref = coloured->node(csgId).property("material");
+    REQUIRE(ref);
+    const plugin::Node& colour = coloured->node(std::get<plugin::NodeRef>(*ref).id);
+    CHECK(colour.type == "material");
+    const auto shown = app::modelColour(csgId);
+    const auto diffuse = std::get<plugin::Vec3>(*colour.property("diffuse"));
+    for (int k = 0; k < 3; ++k) {
+        const double c = shown[static_cast<std::size_t>(k)];
+        const double linear = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+        CHECK(diffuse[static_cast<std::size_t>(k)] == Approx(linear));
+    }
+    CHECK_FALSE(coloured->node(operandId).property("material"));  // inherits the CSG node's
+    CHECK(coloured->node(csgId).properties.size() == models.node(csgId).properties.size() + 1);
 }
 
 TEST_CASE("renderViewFromCamera: the VTK camera's position, focal point, view-up and vertical angle", "[app][render]") {

@@ -396,18 +396,40 @@ TEST_CASE("document scene: a cancelled render fails with the cancelled diagnosti
 
 TEST_CASE("document scene: bad documents fail with clear messages", "[raytracer][document]") {
     plugin::Context context;
-    SECTION("no camera") {
+    SECTION("no camera: a default camera frames the scene from the front, with a warning") {
         Scene scene;
-        add(scene, "primitive", {{"shape", std::string("sphere")}});
-        auto done = renderDocument(scene, request(8, 8), context, {});
-        REQUIRE_FALSE(done);
-        CHECK_THAT(done.diagnostics().front().message, Catch::Contains("no visible camera"));
-        // A hidden camera is no camera.
+        add(scene, "primitive", {{"shape", std::string("sphere")}, {"transform", std::vector<double>{1, 0, 0, 5, 0, 1, 0, -3, 0, 0, 1, 2, 0, 0, 0, 1}}});
+        plugin::Context framed;
+        auto done = renderDocument(scene, request(40, 30), framed, {});
+        REQUIRE(done);
+        REQUIRE_FALSE(framed.warnings().empty());
+        CHECK_THAT(framed.warnings().front().message, Catch::Contains("no visible camera node"));
+        // The sphere is in the middle and wholly inside the picture.
+        const auto alpha = [&](int x, int y) { return done->image.rgba[static_cast<std::size_t>(4 * (y * 40 + x) + 3)]; };
+        CHECK(alpha(20, 15) == 255);
+        int border = 0, covered = 0;
+        for (int y = 0; y < 30; ++y)
+            for (int x = 0; x < 40; ++x) {
+                covered += alpha(x, y) == 255;
+                if (x == 0 || y == 0 || x == 39 || y == 29) border += alpha(x, y) != 0;
+            }
+        CHECK(border == 0);
+        CHECK(covered > 40 * 30 / 10);
+        // A hidden camera is no camera (the default camera again); named explicitly it is used.
         const NodeId cam = addCamera(scene, {0, 0, 10});
         REQUIRE(scene.setProperty(cam, "visible", Value(false)));
-        CHECK_FALSE(renderDocument(scene, request(8, 8), context, {}));
-        // Named explicitly it is used.
-        CHECK(renderDocument(scene, request(8, 8), context, {}, cam));
+        plugin::Context hidden;
+        CHECK(renderDocument(scene, request(8, 8), hidden, {}));
+        CHECK_FALSE(hidden.warnings().empty());
+        plugin::Context named;
+        CHECK(renderDocument(scene, request(8, 8), named, {}, cam));
+        CHECK(named.warnings().empty());
+        // Nothing bounded to frame (only a plane): an error.
+        Scene planeOnly;
+        add(planeOnly, "raytracer.plane", {{"normal", Vec3{0, 0, 1}}, {"distance", 0.0}});
+        auto none = renderDocument(planeOnly, request(8, 8), context, {});
+        REQUIRE_FALSE(none);
+        CHECK_THAT(none.diagnostics().front().message, Catch::Contains("no visible camera node and nothing bounded"));
     }
     SECTION("a camera id that is not a camera") {
         Scene scene;

@@ -427,9 +427,26 @@ Result<DocumentRender> renderDocument(const Scene& scene, const RenderRequest& r
     auto built = buildDocumentScene(scene, context, cameraNode);
     if (!built) return Result<DocumentRender>::failureFrom(built);
     RenderScene& rs = *built->scene;
-    const std::optional<RenderView> view = request.view ? request.view : built->camera;
-    if (!view)
-        return Result<DocumentRender>::failure("the scene has no visible camera node: add a camera (or give the renderer a view)", kRendererId);
+    std::optional<RenderView> view = request.view ? request.view : built->camera;
+    if (!view) {
+        // No camera: frame the bounded objects from the front (−y in LPS, the anterior view) with
+        // +z up, as the app's 3-D view starts.
+        const Aabb box = rs.boundedExtent();
+        if (box.empty())
+            return Result<DocumentRender>::failure("the scene has no visible camera node and nothing bounded to frame: add a camera", kRendererId);
+        const Point3 centre{(box.min.x + box.max.x) / 2, (box.min.y + box.max.y) / 2, (box.min.z + box.max.z) / 2};
+        const double radius = std::max(geom::length(box.max - box.min) / 2, 1e-6);
+        RenderView framed;
+        framed.verticalFovDegrees = 30;
+        const double aspect = static_cast<double>(request.width) / request.height;
+        const double halfAngle = std::atan(std::tan(framed.verticalFovDegrees * geom::kPi / 360) * std::min(1.0, aspect));
+        const double distance = 1.05 * radius / std::sin(halfAngle);
+        framed.position = {centre.x, centre.y - distance, centre.z};
+        framed.target = {centre.x, centre.y, centre.z};
+        framed.up = {0, 0, 1};
+        context.warn("the scene has no visible camera node: a default camera frames it from the front (-y, +z up)", kRendererId);
+        view = framed;
+    }
     auto camera = cameraForView(*view, request.width, request.height);
     if (!camera) return Result<DocumentRender>::failureFrom(camera);
     rs.camera = *camera;

@@ -23,6 +23,13 @@ const Material* RenderScene::keep(std::shared_ptr<const Material> material) {
     return m_materials.back().get();
 }
 
+Aabb RenderScene::boundedExtent() const {
+    Aabb all;
+    for (const auto& o : m_objects)
+        if (const Aabb b = o.shape->bounds(); !b.empty() && b.finite()) all.extend(b);
+    return all;
+}
+
 void RenderScene::prepare() {
     std::vector<Aabb> boxes;
     m_bounded.clear();

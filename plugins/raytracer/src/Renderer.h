@@ -79,6 +79,9 @@ public:
     /// Builds the BVH; call after the last add().
     void prepare();
     std::size_t objectCount() const { return m_objects.size(); }
+    /// The box around every bounded object (planes and other infinite shapes left out; empty when
+    /// there is none).
+    Aabb boundedExtent() const;
 
     /// The nearest crossing with tMin < t < ray.tMax, its material resolved.
     std::optional<Crossing> intersect(const Ray& ray, double tMin) const;
