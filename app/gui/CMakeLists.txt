@@ -42,6 +42,7 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/gui/PluginPanels.cpp
   ${app_dir}/gui/RenderDock.cpp
   ${app_dir}/gui/SceneDock.cpp
+  ${app_dir}/gui/SceneDocument.cpp
   ${app_dir}/gui/UndoCommands.cpp
   ${app_dir}/views/SliceView.h
   ${app_dir}/views/SurfaceView.h

@@ -184,6 +184,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->addPermanentWidget(m_cancelButton);
     // The plugins' panels (docked hidden, tabbed with the info panel) and their models in the 3-D view.
     m_pluginPanels = new PluginPanels(this, m_surfaceView, m_undoStack, m_statusText, m_infoPanel);
+    // Scene files carry the open volume and its isosurfaces too (SceneDocument.h).
+    PluginPanels::DocumentHooks hooks;
+    hooks.save = [this](plugin::Scene& file) { return addDocumentNodes(file); };
+    hooks.open = [this](const plugin::Scene& file, const std::vector<plugin::NodeId>& volumes, const std::string& path) {
+        openSceneVolume(file, volumes, path);
+    };
+    m_pluginPanels->setDocumentHooks(std::move(hooks));
     // The render dock (hidden until Render > Ray trace view): the 3-D view's scene through a
     // plugin's scene renderer, docked left so that it sits beside the 3-D view.
     m_renderDock = new RenderDock(m_document, m_surfaceView, m_pluginPanels->scene(), plugin::sharedPluginHost().registry(), this);
@@ -570,7 +577,8 @@ void MainWindow::reportError(const QString& title, const QString& text) {
         printErr(text);
     } else {
         m_statusText->setText(text);
-        QMessageBox::warning(this, title, text);
+        if (m_errorReporter) m_errorReporter(title, text);
+        else QMessageBox::warning(this, title, text);
     }
 }
 
@@ -636,6 +644,7 @@ void MainWindow::chooseSeries(const QString& path, const std::vector<volume::Dic
     const auto uid = m_seriesChooser ? m_seriesChooser(series) : seriesDialog(this, path, series);
     if (!uid || uid->empty()) {
         m_pendingSession.reset();
+        m_pendingScene.reset();
         m_statusText->setText(tr("Open cancelled"));
         return;
     }
@@ -650,6 +659,7 @@ bool MainWindow::openSession(const QString& path) {
         return false;
     }
     m_pendingSession = *session;
+    m_pendingScene.reset();
     openPath(QString::fromStdString(session->dataPath), QString::fromStdString(session->seriesUid));
     return true;
 }
@@ -658,6 +668,7 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     if (!result) {
         // The same line isolab-cli prints; the previously open data stays.
         m_pendingSession.reset();
+        m_pendingScene.reset();
         reportError(tr("Cannot open"), QString::fromStdString(result.errorText()));
         if (m_screenshotPending) QCoreApplication::exit(ExitInvalidInput);
         return;
@@ -679,10 +690,17 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     if (m_screenshotPending)
         std::printf("isolab: open to first slice %.0f ms\n", static_cast<double>(m_openTimer.nsecsElapsed()) * 1e-6);
 
+    // A scene file's layers (for this path: a later File > Open supersedes the scene's volume).
+    std::optional<SceneVolume> scene;
+    if (m_pendingScene && m_pendingScene->path == path.string()) scene = std::move(m_pendingScene);
+    m_pendingScene.reset();
     if (m_pendingSession) {
         const SessionState session = *m_pendingSession;
         m_pendingSession.reset();
         applySession(session);
+    } else if (scene) {
+        if (remembered) m_document.setWindowLevel(*remembered);
+        replaceLayers(std::move(scene->layers), false);
     } else {
         if (remembered) m_document.setWindowLevel(*remembered);
         const auto& defaults = m_document.data().defaults;
@@ -809,6 +827,82 @@ bool MainWindow::saveSession(const QString& path) {
     }
     m_statusText->setText(tr("Session saved to %1").arg(path));
     return true;
+}
+
+Status MainWindow::addDocumentNodes(plugin::Scene& file) const {
+    if (!m_document.hasVolume()) return Ok{};
+    const LoadedData& opened = m_document.data();
+    SceneVolume volume;
+    std::error_code ec;
+    const auto absolute = std::filesystem::absolute(opened.path, ec);
+    volume.path = (ec ? opened.path : absolute).lexically_normal().string();  // the data path as it is: the scene must find it
+    volume.series = opened.loaded.selectedSeries;
+    volume.name = m_document.displayName().toStdString();
+    volume.layers = m_document.surfaces();
+    if (m_hidePatient) {
+        volume.name = redactPatient(volume.name, opened);
+        for (auto& layer : volume.layers) layer.name = redactPatient(layer.name, opened);
+    }
+    return addVolumeNodes(file, volume);
+}
+
+void MainWindow::openSceneVolume(const plugin::Scene& file, const std::vector<plugin::NodeId>& volumes, const std::string& scenePath) {
+    if (volumes.empty()) return;
+    const QString sceneName = QString::fromStdString(std::filesystem::path(scenePath).filename().string());
+    auto read = volumeFromNode(file, volumes.front());
+    if (!read) {
+        reportError(tr("Cannot open the scene's volume"), tr("%1: %2").arg(sceneName, QString::fromStdString(read.errorText())));
+        return;
+    }
+    SceneVolume volume = std::move(*read);
+    QStringList notes;
+    for (const auto& d : read.diagnostics()) notes << QString::fromStdString(d.text());
+    if (volumes.size() > 1) notes << tr("%1 holds %2 volumes; only the first is opened").arg(sceneName).arg(volumes.size());
+    // A relative path is the scene file's folder's.
+    std::filesystem::path path = volume.path;
+    if (path.is_relative()) path = std::filesystem::path(scenePath).parent_path() / path;
+    path = path.lexically_normal();
+    volume.path = path.string();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+        reportError(tr("Cannot open the scene's volume"),
+                    tr("The volume of %1 is missing: %2 does not exist. The scene's other nodes were opened.")
+                        .arg(sceneName, QString::fromStdString(volume.path)));
+        return;
+    }
+    if (!notes.isEmpty()) m_statusText->setText(notes.join(QStringLiteral("; ")));
+    // The open volume (same file or folder, same series) is kept: only its layers are replaced.
+    if (m_document.hasVolume() && !loading()) {
+        const LoadedData& opened = m_document.data();
+        const auto open = std::filesystem::absolute(opened.path, ec).lexically_normal();
+        const auto wanted = std::filesystem::absolute(path, ec).lexically_normal();
+        if (open == wanted && (volume.series.empty() || volume.series == opened.loaded.selectedSeries)) {
+            replaceLayers(std::move(volume.layers), true);
+            return;
+        }
+    }
+    m_pendingSession.reset();
+    const QString uid = QString::fromStdString(volume.series);
+    m_pendingScene = std::move(volume);
+    openPath(QString::fromStdString(m_pendingScene->path), uid);
+}
+
+void MainWindow::replaceLayers(std::vector<SurfaceLayer> layers, bool undoable) {
+    cancelSurfaceJobs();  // a pending extraction must not add a layer to the scene's
+    std::vector<int> old;
+    for (const auto& layer : m_document.surfaces()) old.push_back(layer.id);
+    for (int id : old) {
+        if (undoable) m_undoStack->push(new RemoveSurfaceCommand(m_document, id));
+        else m_document.removeSurface(id);
+    }
+    int selected = 0;
+    for (auto& layer : layers) {
+        layer.id = m_document.reserveSurfaceId();
+        selected = layer.id;
+        if (undoable) m_undoStack->push(new AddSurfaceCommand(m_document, layer));
+        else m_document.addSurface(layer);
+    }
+    if (selected) m_surfacePanel->select(selected);
 }
 
 void MainWindow::updateBanner() {

@@ -19,6 +19,7 @@
 #include "../core/BackgroundJob.h"
 #include "../core/Document.h"
 #include "../core/Session.h"
+#include "SceneDocument.h"
 
 class QActionGroup;
 class QGridLayout;
@@ -65,6 +66,10 @@ public:
     /// A folder with several series and no seriesUid asks which to read (the series chooser;
     /// cancelling it changes nothing); screenshot mode reads the reader's default (the largest).
     void openPath(const QString& path, const QString& seriesUid = {});
+    /// Replaces the error dialogs (tests, scripts): title and text of each error reported.
+    using ErrorReporter = std::function<void(const QString& title, const QString& text)>;
+    void setErrorReporter(ErrorReporter reporter) { m_errorReporter = std::move(reporter); }
+
     /// Picks one of a folder's series: its UID, or nullopt to cancel. The default is a dialog
     /// listing description, modality, slices and dims; tests replace it.
     using SeriesChooser = std::function<std::optional<std::string>(const std::vector<volume::DicomSeriesInfo>&)>;
@@ -148,6 +153,13 @@ private:
     void onLoaded(const std::filesystem::path& path, const Result<LoadedData>& result);
     void showVolume();
     void applySession(const SessionState& session);
+    /// Scene files (PluginPanels' document hooks): the open volume and its layers as nodes of the
+    /// file saved; a file's volume node opened (through openPath, unless it is the open volume)
+    /// with its layers' saved meshes.
+    Status addDocumentNodes(plugin::Scene& file) const;
+    void openSceneVolume(const plugin::Scene& file, const std::vector<plugin::NodeId>& volumes, const std::string& scenePath);
+    /// Replaces the document's layers by @p layers (meshes as they are), as undo steps or not.
+    void replaceLayers(std::vector<SurfaceLayer> layers, bool undoable);
     /// Extracts layer.level off the GUI thread; on success the layer is added (isNew) or updated.
     /// order >= 0: a session's layer, inserted so that the session's order is kept whatever order
     /// the extractions finish in.
@@ -200,6 +212,8 @@ private:
 
     std::optional<double> m_levelOverride;
     std::optional<SessionState> m_pendingSession;
+    std::optional<SceneVolume> m_pendingScene;  ///< a scene file's layers, for the volume being loaded
+    ErrorReporter m_errorReporter;
     QString m_screenshotPath;
     QString m_renderPath;  ///< --render's output (screenshot mode's error handling applies)
     bool m_screenshotPending = false;

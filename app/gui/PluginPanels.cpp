@@ -25,6 +25,7 @@
 #include "../views/SurfaceView.h"
 #include "CsgEditor.h"
 #include "SceneDock.h"
+#include "SceneDocument.h"
 #include "isolab/geom/MeshTransform.h"
 #include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/Command.h"
@@ -304,7 +305,7 @@ PluginPanels::PluginPanels(QMainWindow* window, SurfaceView* view, QUndoStack* u
     connect(m_openSceneAction, &QAction::triggered, this, [this] { openSceneDialog(); });
     m_saveSceneAction = new QAction(tr("Save Scene &As…"), this);
     m_saveSceneAction->setObjectName("saveScene");
-    m_saveSceneAction->setToolTip(tr("Write the plugins' scene as a scene file (isolab-scene JSON)"));
+    m_saveSceneAction->setToolTip(tr("Write the plugins' scene, with the open volume and its isosurfaces, as a scene file (isolab-scene JSON)"));
     connect(m_saveSceneAction, &QAction::triggered, this, [this] { saveSceneDialog(); });
 }
 
@@ -646,19 +647,46 @@ void PluginPanels::setHighlightedNode(NodeId id) {
     syncModels();
 }
 
-Status PluginPanels::saveScene(const std::string& path) { return plugin::saveScene(m_scene, path); }
+Status PluginPanels::saveScene(const std::string& path) {
+    if (!m_documentHooks.save) return plugin::saveScene(m_scene, path);
+    // The file gets the document's nodes too; they are added to a copy (node by node: a Scene
+    // copy would carry the panels' observer along), the plugins' scene stays as it is.
+    Scene file;
+    std::vector<Node> nodes;
+    for (NodeId id : m_scene.nodeIds()) nodes.push_back(m_scene.node(id));
+    if (auto ok = file.reset(std::move(nodes), m_scene.rootId(), m_scene.nextId()); !ok) return ok;
+    file.setNodeTypes(&m_types);
+    if (auto ok = m_documentHooks.save(file); !ok) return ok;
+    return plugin::saveScene(file, path);
+}
 
 Status PluginPanels::openScene(const std::string& path) {
     if (m_running) return Status::failure("a plugin run is in progress; open the scene when it is over");
     auto loaded = loadScene(path, &m_types);
     if (!loaded) return Status::failureFrom(loaded);
     std::vector<Diagnostic> warnings = loaded.diagnostics();
+    // The volume nodes are the document's (the app opens them), not the plugins' models.
+    const std::vector<NodeId> volumes = m_documentHooks.open ? documentVolumeNodes(*loaded) : std::vector<NodeId>{};
+    SceneSnapshot next = snapshot(*loaded);
+    if (!volumes.empty()) next.nodes = nodesWithout(*loaded, volumes);
+    const std::string file = std::filesystem::path(path).filename().string();
+    auto command = std::make_unique<ReplaceSceneCommand>(std::move(next), "Open scene '" + file + "'");
+    if (auto ok = command->redo(m_scene); !ok) return ok;
     // The previews and edits of the old scene's ids do not carry over to the new one's.
     for (auto& [algorithmId, editor] : m_editors) editor.node = kNoNode;
     m_livePreview.clear();
     m_previews.clear();
-    const std::string file = std::filesystem::path(path).filename().string();
-    if (auto ok = push(std::make_unique<ReplaceSceneCommand>(snapshot(*loaded), "Open scene '" + file + "'")); !ok) return ok;
+    // One undo step: the plugins' scene and what the document hook changes.
+    const bool macro = m_undo && !volumes.empty();
+    if (macro) m_undo->beginMacro(QString::fromStdString("Open scene '" + file + "'"));
+    auto* step = new SceneCommand(*this, std::move(command));
+    if (m_undo) m_undo->push(step);
+    else {
+        step->redo();
+        delete step;
+    }
+    if (!volumes.empty()) m_documentHooks.open(*loaded, volumes, path);
+    if (macro) m_undo->endMacro();
     updateEditors();
     return Status(Ok{}, std::move(warnings));
 }

@@ -13,7 +13,8 @@
 /// its panel ("Editing <name>"), Preview then shows the re-run's mesh on that node's model (the
 /// scene unchanged), Apply (or Run) replaces the node's mesh and properties in one undo step, New
 /// goes back to adding nodes. The Scene dock (SceneDock.h) lists the nodes; File > Open Scene /
-/// Save Scene As read and write SceneFile JSON (opening is one undo step).
+/// Save Scene As read and write SceneFile JSON (opening is one undo step), with the clinical
+/// document's volume and isosurfaces through the DocumentHooks (SceneDocument.h).
 
 #include <QObject>
 #include <QString>
@@ -104,10 +105,23 @@ public:
     /// File menu actions "Open Scene..." and "Save Scene As...".
     QAction* openSceneAction() const { return m_openSceneAction; }
     QAction* saveSceneAction() const { return m_saveSceneAction; }
-    /// Writes the scene as SceneFile JSON (atomically). Errors are returned, not shown.
+    /// The clinical document's part of scene files (MainWindow provides it; SceneDocument.h).
+    struct DocumentHooks {
+        /// Adds the document's nodes (the volume and its isosurfaces) to the copy of the scene
+        /// that is saved; the plugins' scene itself is not changed.
+        std::function<Status(plugin::Scene& file)> save;
+        /// Opens the file's volume nodes (the root's "volume" children, left out of the plugins'
+        /// scene with the materials only they use) in the document; called inside the open's undo
+        /// step, after the plugins' scene was replaced; its errors are its own to show.
+        std::function<void(const plugin::Scene& file, const std::vector<plugin::NodeId>& volumes, const std::string& path)> open;
+    };
+    void setDocumentHooks(DocumentHooks hooks) { m_documentHooks = std::move(hooks); }
+    /// Writes the scene as SceneFile JSON (atomically), with the document's nodes when there are
+    /// hooks. Errors are returned, not shown.
     Status saveScene(const std::string& path);
     /// Replaces the scene by a SceneFile as one undo step; a file that cannot be read (or is of a
     /// newer format version) is refused with the loader's message and the scene stays unchanged.
+    /// The file's volume nodes go to the document hooks instead of the plugins' scene.
     /// Warnings (nodes of unknown types, kept) are returned with the success.
     Status openScene(const std::string& path);
     /// The actions' work: with no @p path, asks for one in a file dialog; errors (a refused file
@@ -210,6 +224,7 @@ private:
     std::map<std::string, plugin::NodeId> m_previews;  ///< algorithm id -> its preview's node
     std::map<plugin::NodeId, const geom::TriangleMesh*> m_shown;
     ErrorReporter m_reportError;
+    DocumentHooks m_documentHooks;
     bool m_running = false;
     std::shared_ptr<plugin::Context> m_context;  ///< of the run in progress
 };

@@ -257,7 +257,8 @@ private:
         } else if (n.type == "curve") {
             warn(n, "curves are not drawn (no surface)");
         } else if (n.type == "volume") {
-            warn(n, "volumes are not drawn by isolab-view (extract an isosurface first)");
+            // Its children (the app saves a volume's isosurfaces as its mesh children) are drawn.
+            if (n.children.empty()) warn(n, "volumes are not drawn by isolab-view (extract an isosurface first)");
         } else if (n.type == "mesh") {
             warn(n, "a mesh node without triangles");
         } else if (!isNonGeometry(n.type)) {

@@ -7,6 +7,10 @@ target_link_libraries(test_app PRIVATE isolab_test_main isolab_app_core isolab_a
 # The widget tests ([.gui], hidden from discovery) run in a second test_app process under Xvfb.
 vtk_module_autoinit(TARGETS test_app MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType)
 add_dependencies(test_app isolab isolab-synth isolab-cli)
+# The scene file test also runs isolab-view (next to isolab-cli) when it is built.
+if(TARGET isolab-view)
+  add_dependencies(test_app isolab-view)
+endif()
 # The plugin panels' test loads the primitives plugin and its ui module from the build's plugin folder;
 # the render dock's test the ray tracer's scene renderer.
 foreach(plugin primitives primitives_ui sweeps sweeps_ui raytracer)

@@ -36,13 +36,6 @@ std::string quoted(const std::string& s) {
     return q + "'";
 }
 
-std::string readText(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 RunResult runCommand(const std::string& command, const test::TempDir& dir) {
     const auto out = dir / "stdout.txt";
     const auto err = dir / "stderr.txt";
@@ -50,8 +43,8 @@ RunResult runCommand(const std::string& command, const test::TempDir& dir) {
     const int status = std::system(full.c_str());
     RunResult r;
     r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readText(out);
-    r.err = readText(err);
+    r.out = test::readText(out);
+    r.err = test::readText(err);
     return r;
 }
 

@@ -52,13 +52,6 @@ bool hasModel(const app::SurfaceView& view, NodeId id) {
     return false;
 }
 
-std::string readText(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 double numberProperty(const plugin::Node& node, const std::string& key) {
     const plugin::Value* v = node.property(key);
     REQUIRE(v);
@@ -366,7 +359,7 @@ TEST_CASE("SceneDock: rename, visibility and delete are undo steps; scenes save 
     CHECK(scene == saved);
 
     // A file of a newer format version is refused with the loader's message; nothing changes.
-    std::string text = readText(file);
+    std::string text = test::readText(file);
     const std::regex version("\"version\"\\s*:\\s*1");
     REQUIRE(std::regex_search(text, version));
     text = std::regex_replace(text, version, "\"version\": 99", std::regex_constants::format_first_only);
@@ -398,7 +391,7 @@ TEST_CASE("SceneDock: rename, visibility and delete are undo steps; scenes save 
     CHECK(sceneDock.itemOf(2)->text(1) == "future.hologram");
     const auto again = dir / "again.json";
     REQUIRE(panels.saveScene(again.string()));
-    CHECK_THAT(readText(again), Catch::Contains("future.hologram") && Catch::Contains("flicker"));
+    CHECK_THAT(test::readText(again), Catch::Contains("future.hologram") && Catch::Contains("flicker"));
     undo.undo();  // back to the saved scene
     settle();
     CHECK(scene == saved);

@@ -154,6 +154,8 @@ public:
             }
         } else if (type == "mesh") {
             m_context.warn(describe(n) + " has no mesh payload; skipped", kRendererId);
+        } else if (type == "volume" && !n.children.empty()) {
+            // Drawn through its children (the app saves a volume's isosurfaces as its mesh children).
         } else {
             m_context.warn(describe(n) + " is not drawn by the ray tracer (" + (type == "volume" ? "a volume" : type == "curve" ? "a curve" : "unknown type") + "); skipped", kRendererId);
         }

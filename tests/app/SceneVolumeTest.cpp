@@ -1,0 +1,399 @@
+// Scene files carry the open volume and its isosurfaces (issue 5; [.gui], run by "SliceView:
+// widget tests pass under Xvfb"): Save Scene As writes one core "volume" node whose children are
+// the layers' meshes (with level, post-processing, colour, opacity, visibility) beside the plugins'
+// nodes; Open Scene in a fresh window opens the volume and restores the layers with the very
+// meshes saved; isolab-cli render draws them; a missing volume is reported and the plugins' nodes
+// still open.
+#include <catch2/catch.hpp>
+
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QImage>
+#include <QPushButton>
+#include <QUndoStack>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "GuiTestSupport.h"
+#include "RunProcess.h"
+#include "TempDir.h"
+#include "TestSupport.h"
+#include "gui/MainWindow.h"
+#include "gui/PluginPanels.h"
+#include "gui/SceneDocument.h"
+#include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/ui/ParameterForm.h"
+#include "isolab/volume/VolumeIO.h"
+#include "views/SurfaceView.h"
+
+using namespace isolab;
+using plugin::NodeId;
+
+namespace {
+
+/// A sphere of radius 12 mm at the origin (1000 inside, 0 outside) in 1 × 1 × 2 mm voxels.
+std::filesystem::path writeSphere(const test::TempDir& dir) {
+    auto allocated = volume::Volume::allocate({40, 40, 20}, volume::ScalarType::Int16);
+    REQUIRE(allocated);
+    auto v = std::move(*allocated);
+    v.geometry.spacingMm = {1, 1, 2};
+    v.geometry.originMm = {-19.5, -19.5, -19};
+    test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) { return test::smoothSphere(p, {0, 0, 0}, 12, 1.5); });
+    const auto path = dir / "sphere.nii.gz";
+    REQUIRE(volume::writeVolume(v, path));
+    return path;
+}
+
+std::string text(const plugin::Node& node, const std::string& key) {
+    const plugin::Value* v = node.property(key);
+    REQUIRE(v);
+    REQUIRE(std::holds_alternative<std::string>(*v));
+    return std::get<std::string>(*v);
+}
+
+double real(const plugin::Node& node, const std::string& key) {
+    const plugin::Value* v = node.property(key);
+    REQUIRE(v);
+    REQUIRE(std::holds_alternative<double>(*v));
+    return std::get<double>(*v);
+}
+
+/// A colour property (a Vec3 when read with node types, a list of 3 reals without).
+plugin::Vec3 colour(const plugin::Node& node, const std::string& key) {
+    const plugin::Value* v = node.property(key);
+    REQUIRE(v);
+    if (const auto* vec = std::get_if<plugin::Vec3>(v)) return *vec;
+    const auto* list = std::get_if<std::vector<double>>(v);
+    REQUIRE(list);
+    REQUIRE(list->size() == 3);
+    return {(*list)[0], (*list)[1], (*list)[2]};
+}
+
+bool visible(const plugin::Node& node) {
+    const plugin::Value* v = node.property("visible");
+    return !v || !std::holds_alternative<bool>(*v) || std::get<bool>(*v);
+}
+
+struct Window {
+    app::MainWindow window;
+    app::PluginPanels* panels = nullptr;
+    QStringList errors;
+    Window() {
+        ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);  // before the shared plugin host loads
+        test::guiApplication();
+        window.resize(1200, 850);
+        window.show();
+        REQUIRE(QTest::qWaitForWindowExposed(&window));
+        panels = window.pluginPanels();
+        REQUIRE(panels);
+        const auto report = [this](const QString& title, const QString& message) { errors << title + ": " + message; };
+        panels->setErrorReporter(report);
+        window.setErrorReporter(report);
+    }
+    bool idle() { return !window.loading() && !window.surfaceJobsRunning() && !panels->running(); }
+};
+
+}  // namespace
+
+TEST_CASE("Scene files: the volume and its isosurfaces are saved, reopened as layers and rendered", "[.gui]") {
+    test::guiApplication();
+    test::TempDir dir;
+    const auto volumePath = writeSphere(dir);
+    const auto scenePath = dir / "session-scene.json";
+
+    // The saved window's layers (meshes copied: they must come back identical).
+    struct Saved {
+        std::string name;
+        double level;
+        std::array<double, 3> colour;
+        double opacity;
+        geom::TriangleMesh mesh;
+    };
+    std::vector<Saved> saved;
+    std::size_t pluginNodes = 0;
+    {
+        Window w;
+        w.window.openPath(QString::fromStdString(volumePath.string()));
+        REQUIRE(test::waitUntil([&] { return w.window.document().hasVolume() && w.idle() && w.window.document().surfaces().size() == 1; }));
+        app::Document& document = w.window.document();
+        // The default layer in red (for the render below), a second, inner one in translucent blue.
+        app::SurfaceLayer first = document.surfaces().front();
+        first.colour = {0.9, 0.1, 0.1};
+        REQUIRE(document.replaceSurface(first));
+        w.window.addSurface("Inner", 800, {0.2, 0.4, 0.9}, 0.4);
+        REQUIRE(test::waitUntil([&] { return w.idle() && document.surfaces().size() == 2; }));
+
+        // A primitive through the primitives panel (a small sphere inside the isosurfaces).
+        QDockWidget* dock = w.panels->dockFor("primitives.primitive");
+        REQUIRE(dock);
+        dock->show();
+        auto* form = w.panels->formFor("primitives.primitive");
+        REQUIRE(form);
+        auto* kind = qobject_cast<QComboBox*>(form->editor("kind"));
+        auto* radius = qobject_cast<QDoubleSpinBox*>(form->editor("radius"));
+        REQUIRE(kind);
+        REQUIRE(radius);
+        kind->setCurrentText("sphere");
+        radius->setValue(3);
+        auto* preview = dock->findChild<QPushButton*>("preview");
+        REQUIRE(preview);
+        preview->click();
+        REQUIRE(test::waitUntil([&] { return !w.panels->running(); }));
+        REQUIRE(w.errors.isEmpty());
+        REQUIRE(w.panels->scene()->findByType("primitive").size() == 1);
+
+        const plugin::Scene before = plugin::Scene(*w.panels->scene());
+        pluginNodes = w.panels->scene()->size();
+        w.panels->saveSceneDialog(QString::fromStdString(scenePath.string()));
+        REQUIRE(w.errors.isEmpty());
+        // The plugins' scene in memory is unchanged: the document's nodes went to the file only.
+        CHECK(w.panels->scene()->size() == pluginNodes);
+        CHECK(w.panels->scene()->findByType("volume").empty());
+        CHECK(*w.panels->scene() == before);
+        for (const auto& layer : document.surfaces()) saved.push_back({layer.name, layer.level, layer.colour, layer.opacity, *layer.mesh});
+    }
+    REQUIRE(saved.size() == 2);
+    CHECK(saved[1].level == 800);
+    if (const char* shots = std::getenv("ISOLAB_TEST_SCREENSHOT_DIR")) {  // for isolab-view --snapshot
+        std::error_code ec;
+        std::filesystem::copy_file(scenePath, std::filesystem::path(shots) / "volume-scene.json",
+                                   std::filesystem::copy_options::overwrite_existing, ec);
+    }
+
+    // The file: the plugins' primitive, and one volume node with a mesh child per layer.
+    {
+        auto file = plugin::loadScene(scenePath);
+        REQUIRE(file);
+        CHECK(file->findByType("primitive").size() == 1);
+        const auto volumes = file->findByType("volume");
+        REQUIRE(volumes.size() == 1);
+        const plugin::Node& volume = file->node(volumes[0]);
+        CHECK(volume.parent == file->rootId());
+        CHECK(text(volume, "path") == std::filesystem::absolute(volumePath).lexically_normal().string());
+        CHECK(text(volume, "series").empty());
+        REQUIRE(volume.children.size() == 2);
+        for (std::size_t i = 0; i < 2; ++i) {
+            const plugin::Node& mesh = file->node(volume.children[i]);
+            CAPTURE(i);
+            CHECK(mesh.type == "mesh");
+            CHECK(mesh.name == saved[i].name);
+            CHECK(text(mesh, "source") == "isosurface");
+            CHECK(text(mesh, "algorithm") == "isolab.isosurface");
+            const auto parameters = nlohmann::json::parse(text(mesh, "parameters"));
+            CHECK(parameters.at("level").get<double>() == saved[i].level);
+            CHECK(parameters.at("smooth").get<int>() == 0);
+            CHECK(parameters.at("decimate").get<double>() == 1);
+            CHECK(visible(mesh));
+            REQUIRE(mesh.mesh);
+            CHECK(mesh.mesh->positions == saved[i].mesh.positions);
+            CHECK(mesh.mesh->triangles == saved[i].mesh.triangles);
+            const plugin::Value* ref = mesh.property("material");
+            REQUIRE(ref);
+            REQUIRE(std::holds_alternative<plugin::NodeRef>(*ref));
+            const plugin::Node* material = file->find(std::get<plugin::NodeRef>(*ref).id);
+            REQUIRE(material);
+            CHECK(material->type == "material");
+            const auto diffuse = colour(*material, "diffuse");
+            for (std::size_t c = 0; c < 3; ++c) CHECK(diffuse[c] == Approx(app::linearFromDisplay(saved[i].colour[c])).margin(1e-12));
+            CHECK(real(*material, "transparency") == Approx(1 - saved[i].opacity).margin(1e-12));
+        }
+        // Linear RGB: display red 0.9 is about 0.787 linear.
+        const plugin::Node& red = file->node(std::get<plugin::NodeRef>(*file->node(volume.children[0]).property("material")).id);
+        CHECK(colour(red, "diffuse")[0] == Approx(0.7874).margin(1e-3));
+    }
+
+    // Open Scene in a fresh window: the volume opens, the layers come back with the saved meshes.
+    {
+        Window w;
+        REQUIRE(w.panels->openScene(scenePath.string()));
+        REQUIRE(test::waitUntil([&] { return w.window.document().hasVolume() && w.idle() && w.window.document().surfaces().size() == 2; }));
+        QTest::qWait(50);
+        CHECK(w.errors.isEmpty());
+        const app::Document& document = w.window.document();
+        CHECK(document.data().path == std::filesystem::absolute(volumePath).lexically_normal());
+        REQUIRE(document.surfaces().size() == 2);
+        for (std::size_t i = 0; i < 2; ++i) {
+            const app::SurfaceLayer& layer = document.surfaces()[i];
+            CAPTURE(i);
+            CHECK(layer.name == saved[i].name);
+            CHECK(layer.level == saved[i].level);
+            for (std::size_t c = 0; c < 3; ++c) CHECK(layer.colour[c] == Approx(saved[i].colour[c]).margin(1e-9));
+            CHECK(layer.opacity == Approx(saved[i].opacity).margin(1e-12));
+            CHECK(layer.visible);
+            CHECK(layer.post == app::SurfacePostProcessing{});
+            REQUIRE(layer.mesh);
+            CHECK(layer.mesh->positions == saved[i].mesh.positions);
+            CHECK(layer.mesh->triangles == saved[i].mesh.triangles);
+        }
+        // The plugins' scene has the primitive and none of the document's nodes; the 3-D view one model.
+        const plugin::Scene& scene = *w.panels->scene();
+        CHECK(scene.findByType("primitive").size() == 1);
+        CHECK(scene.findByType("volume").empty());
+        CHECK(scene.findByType("mesh").empty());
+        CHECK(scene.findByType("material").empty());
+        CHECK(scene.size() == pluginNodes);
+        CHECK(w.window.surfaceView()->modelIds().size() == 1);
+
+        // Opening it again keeps the open volume (no load) and replaces its layers, one undo step.
+        const auto* volumeBefore = &document.volume();
+        std::vector<int> idsBefore;
+        for (const auto& layer : document.surfaces()) idsBefore.push_back(layer.id);
+        QUndoStack& undo = *w.window.undoStack();
+        const int steps = undo.count();
+        REQUIRE(w.panels->openScene(scenePath.string()));
+        CHECK_FALSE(w.window.loading());
+        CHECK(&document.volume() == volumeBefore);
+        REQUIRE(document.surfaces().size() == 2);
+        CHECK(document.surfaces()[1].mesh->positions == saved[1].mesh.positions);
+        CHECK(document.surfaces()[0].id != idsBefore[0]);
+        CHECK(undo.count() == steps + 1);
+        undo.undo();
+        QTest::qWait(20);
+        REQUIRE(document.surfaces().size() == 2);
+        CHECK(document.surfaces()[0].id == idsBefore[0]);
+        CHECK(document.surfaces()[1].id == idsBefore[1]);
+        CHECK(w.errors.isEmpty());
+    }
+
+    // isolab-cli renders the file: the red isosurface at the centre (the primitive is inside it).
+    {
+        const auto png = dir / "scene.png";
+        const auto cli = test::runProcess(ISOLAB_CLI, {"render", scenePath.string(), "-o", png.string(), "--width", "64", "--height", "48"},
+                                          {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+        CAPTURE(cli.out, cli.err);
+        REQUIRE(cli.status == 0);
+        const QImage image(QString::fromStdString(png.string()));
+        REQUIRE(image.size() == QSize(64, 48));
+        const QRgb centre = image.pixel(32, 24);
+        CAPTURE(qRed(centre), qGreen(centre), qBlue(centre));
+        // Red under a white highlight (the layers' material has the 3-D view's specular term).
+        CHECK(qRed(centre) > 100);
+        CHECK(qRed(centre) > qGreen(centre) + 50);
+        CHECK(qRed(centre) > qBlue(centre) + 50);
+        CHECK(cli.err.find("is not drawn") == std::string::npos);  // the volume is drawn through its children
+    }
+
+    // isolab-view draws them too (next to isolab-cli; the test's Xvfb display gives it OpenGL).
+    const auto viewer = std::filesystem::path(ISOLAB_CLI).parent_path() / "isolab-view";
+    if (std::filesystem::exists(viewer)) {
+        const auto png = dir / "view.png";
+        const auto view = test::runProcess(viewer.string(), {scenePath.string(), "--snapshot", png.string(), "--width", "64", "--height", "48"},
+                                           {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+        CAPTURE(view.out, view.err);
+        REQUIRE(view.status == 0);
+        const auto stats = nlohmann::json::parse(view.out);
+        CHECK(stats.at("objects").get<int>() == 3);  // two isosurfaces and the primitive
+        CHECK(view.err.find("volumes are not drawn") == std::string::npos);
+        const QImage image(QString::fromStdString(png.string()));
+        REQUIRE(image.size() == QSize(64, 48));
+        const QRgb centre = image.pixel(32, 24);
+        CAPTURE(qRed(centre), qGreen(centre), qBlue(centre));
+        CHECK(qRed(centre) > qGreen(centre) + 50);
+        CHECK(qRed(centre) > qBlue(centre) + 50);
+    } else {
+        WARN("isolab-view is not built: its check is skipped");
+    }
+
+    // A missing volume: an error naming the path; the plugins' nodes still open.
+    {
+        std::string json = test::readText(scenePath);
+        const std::string absolute = std::filesystem::absolute(volumePath).lexically_normal().string();
+        const std::string missing = (dir / "moved" / "sphere.nii.gz").string();
+        const auto at = json.find(absolute);
+        REQUIRE(at != std::string::npos);
+        json.replace(at, absolute.size(), missing);
+        const auto brokenPath = dir / "broken-scene.json";
+        {
+            std::ofstream out(brokenPath);
+            out << json;
+        }
+        Window w;
+        REQUIRE(w.panels->openScene(brokenPath.string()));
+        QTest::qWait(50);
+        REQUIRE(w.errors.size() == 1);
+        CHECK_THAT(w.errors[0].toStdString(), Catch::Contains(missing) && Catch::Contains("does not exist"));
+        CHECK_FALSE(w.window.loading());
+        CHECK_FALSE(w.window.document().hasVolume());
+        CHECK(w.panels->scene()->findByType("primitive").size() == 1);
+        CHECK(w.panels->scene()->findByType("volume").empty());
+        CHECK(w.window.surfaceView()->modelIds().size() == 1);
+    }
+}
+
+TEST_CASE("SceneDocument: a volume and its layers as nodes and back, the plugins nodes kept apart", "[app]") {
+    plugin::Scene scene;
+    // A plugin node with its own material, and one whose material a layer shares.
+    plugin::NodeTree own = plugin::singleNode("material", "own", {{"diffuse", plugin::Vec3{0.1, 0.2, 0.3}}});
+    scene.assignIds(own);
+    const NodeId ownId = own.nodes[0].id;
+    REQUIRE(scene.insertTree(std::move(own), scene.rootId()));
+    plugin::NodeTree ball = plugin::singleNode("primitive", "ball", {{"shape", std::string("sphere")}, {"material", plugin::NodeRef{ownId}}});
+    scene.assignIds(ball);
+    const NodeId ballId = ball.nodes[0].id;
+    REQUIRE(scene.insertTree(std::move(ball), scene.rootId()));
+
+    auto mesh = std::make_shared<geom::TriangleMesh>();
+    mesh->positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    mesh->triangles = {{0, 1, 2}};
+    app::SceneVolume volume;
+    volume.path = "/data/ct.nrrd";
+    volume.series = "1.2.3";
+    volume.name = "ct.nrrd";
+    app::SurfaceLayer bone;
+    bone.name = "Bone";
+    bone.level = 300;
+    bone.colour = {0.9, 0.85, 0.7};
+    bone.opacity = 0.25;
+    bone.visible = false;
+    bone.post = {3, 0.5};
+    bone.mesh = mesh;
+    app::SurfaceLayer pending;  // no mesh yet: left out
+    pending.name = "pending";
+    volume.layers = {bone, pending};
+    REQUIRE(app::addVolumeNodes(scene, volume));
+
+    const auto volumes = app::documentVolumeNodes(scene);
+    REQUIRE(volumes.size() == 1);
+    CHECK(scene.node(volumes[0]).children.size() == 1);
+    auto back = app::volumeFromNode(scene, volumes[0]);
+    REQUIRE(back);
+    CHECK(back->path == "/data/ct.nrrd");
+    CHECK(back->series == "1.2.3");
+    REQUIRE(back->layers.size() == 1);
+    const app::SurfaceLayer& layer = back->layers[0];
+    CHECK(layer.name == "Bone");
+    CHECK(layer.level == 300);
+    CHECK(layer.post == app::SurfacePostProcessing{3, 0.5});
+    CHECK_FALSE(layer.visible);
+    CHECK(layer.opacity == Approx(0.25).margin(1e-12));
+    for (std::size_t c = 0; c < 3; ++c) CHECK(layer.colour[c] == Approx(bone.colour[c]).margin(1e-12));
+    CHECK(layer.mesh == mesh);  // the saved mesh itself, not a re-extraction
+
+    // Without the document's nodes: the plugins' nodes and their material stay, the layer's goes.
+    const NodeId meshId = scene.node(volumes[0]).children[0];
+    const NodeId layerMaterial = std::get<plugin::NodeRef>(*scene.node(meshId).property("material")).id;
+    auto kept = app::nodesWithout(scene, volumes);
+    std::vector<NodeId> ids;
+    for (const auto& n : kept) ids.push_back(n.id);
+    CHECK(ids == std::vector<NodeId>{scene.rootId(), ownId, ballId});
+    CHECK(kept[0].children == std::vector<NodeId>{ownId, ballId});
+    // A material the plugins' nodes use too is theirs.
+    REQUIRE(scene.setProperty(ballId, "material", plugin::Value(plugin::NodeRef{layerMaterial})));
+    kept = app::nodesWithout(scene, volumes);
+    CHECK(kept.size() == 4);
+    plugin::Scene rest;
+    CHECK(rest.reset(kept, scene.rootId(), scene.nextId()));
+
+    // A bad parameters text is refused naming the node.
+    REQUIRE(scene.setProperty(meshId, "parameters", plugin::Value(std::string("{\"level\": \"high\"}"))));
+    auto bad = app::volumeFromNode(scene, volumes[0]);
+    REQUIRE_FALSE(bad);
+    CHECK_THAT(bad.errorText(), Catch::Contains("'Bone'") && Catch::Contains("level"));
+}
