@@ -12,10 +12,12 @@
 
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 
 #include "gui/MainWindow.h"
+#include "views/SurfaceView.h"
 
 namespace isolab::test {
 
@@ -44,6 +46,18 @@ inline bool waitUntil(const std::function<bool()>& ready, int timeoutMs = 30000)
     timer.start();
     while (!ready() && timer.elapsed() < timeoutMs) QTest::qWait(10);
     return ready();
+}
+
+/// Lets queued signals and timers of a few event-loop turns run.
+inline void settle() {
+    for (int i = 0; i < 5; ++i) QTest::qWait(5);
+}
+
+/// Whether the 3-D view shows the model of scene node @p id.
+inline bool hasModel(const app::SurfaceView& view, std::uint64_t id) {
+    for (int m : view.modelIds())
+        if (static_cast<std::uint64_t>(m) == id) return true;
+    return false;
 }
 
 /// A shown 1200 × 850 main window that has opened @p path and extracted its default surface.

@@ -40,17 +40,9 @@ using plugin::NodeId;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-void settle() {
-    for (int i = 0; i < 5; ++i) QTest::qWait(5);
-}
-
-bool hasModel(const app::SurfaceView& view, NodeId id) {
-    for (int m : view.modelIds())
-        if (static_cast<NodeId>(m) == id) return true;
-    return false;
-}
+using geom::kPi;
+using test::hasModel;
+using test::settle;
 
 double numberProperty(const plugin::Node& node, const std::string& key) {
     const plugin::Value* v = node.property(key);
