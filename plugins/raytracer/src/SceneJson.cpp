@@ -115,7 +115,9 @@ public:
             const std::string p = path + "/" + std::to_string(i);
             const json& e = j[i];
             if (!e.is_object() || e.size() != 1) fail(p, "must be an object with one of scale, rotate, translate, matrix");
-            const auto& [key, value] = *e.items().begin();
+            // (items() is a temporary: binding to *items().begin() would leave key and value dangling.)
+            const std::string key = e.begin().key();
+            const json& value = e.begin().value();
             if (key == "scale") {
                 std::array<double, 3> s{};
                 if (value.is_number()) s.fill(value.get<double>()); else s = triple(value, p + "/scale");
