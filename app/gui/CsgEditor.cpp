@@ -76,36 +76,6 @@ std::vector<NodeId> operandIds(const Scene& scene, NodeId id) {
     return ids;
 }
 
-/// The whole scene, for snapshot commands.
-struct Snapshot {
-    std::vector<Node> nodes;
-    NodeId root = kNoNode;
-    NodeId nextId = 1;
-};
-
-Snapshot snapshotOf(const Scene& scene) {
-    Snapshot s;
-    for (NodeId id : scene.nodeIds()) s.nodes.push_back(scene.node(id));
-    s.root = scene.rootId();
-    s.nextId = scene.nextId();
-    return s;
-}
-
-/// A change made on a scratch copy, applied as the copy's state (undo puts the old state back
-/// exactly: nodes, ids and the next id). Meshes are shared, so the snapshots are cheap.
-class SnapshotCommand : public Command {
-public:
-    SnapshotCommand(Snapshot before, Snapshot after, std::string text)
-        : m_before(std::move(before)), m_after(std::move(after)), m_text(std::move(text)) {}
-    std::string text() const override { return m_text; }
-    Status redo(Scene& scene) override { return scene.reset(m_after.nodes, m_after.root, m_after.nextId); }
-    void undo(Scene& scene) override { ISOLAB_CHECK(scene.reset(m_before.nodes, m_before.root, m_before.nextId).ok()); }
-
-private:
-    Snapshot m_before, m_after;
-    std::string m_text;
-};
-
 /// Applies @p command to the scratch scene (it is dropped afterwards: the snapshot is the change).
 Status applyTo(Scene& scratch, std::unique_ptr<Command> command) { return command->redo(scratch); }
 
@@ -205,9 +175,8 @@ std::array<double, 16> worldMatrix(const Scene& scene, NodeId id) {
 }
 
 Scene detachedCopy(const Scene& scene) {
-    Snapshot s = snapshotOf(scene);
-    Scene copy;
-    ISOLAB_CHECK(copy.reset(std::move(s.nodes), s.root, s.nextId).ok());
+    Scene copy = scene.detachedCopy();
+    copy.setNodeTypes(nullptr);  // untyped: callers that want edits checked set the types
     return copy;
 }
 
@@ -364,7 +333,7 @@ Result<NodeId> CsgEditor::combine(const std::vector<NodeId>& ids, geom::CsgOpera
         if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(ids[i], "transform", Value(toValue(local)))); !ok) return R::failureFrom(ok);
         if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(ids[i], "visible", Value(false))); !ok) return R::failureFrom(ok);
     }
-    auto command = std::make_unique<SnapshotCommand>(snapshotOf(scene), snapshotOf(scratch), "Combine: " + name);
+    auto command = std::make_unique<ReplaceSceneCommand>(scratch.state(), "Combine: " + name);
     if (auto ok = m_panels.push(std::move(command)); !ok) return R::failureFrom(ok);
     return csgId;
 }
@@ -557,7 +526,7 @@ Status CsgEditor::apply() {
     if (auto ok = recomputeAncestors(scratch, id, nullptr); !ok) return ok;
     if (scene.revision() != revision) return Status::failure("the scene changed while the CSG was computed; nothing was applied");
     const std::string text = "Edit csg '" + node.name + "'";
-    return m_panels.push(std::make_unique<SnapshotCommand>(snapshotOf(scene), snapshotOf(scratch), text));
+    return m_panels.push(std::make_unique<ReplaceSceneCommand>(scratch.state(), text));
 }
 
 Status CsgEditor::ungroup(NodeId id) {
@@ -584,7 +553,7 @@ Status CsgEditor::ungroup(NodeId id) {
     if (!n->children.empty())
         if (auto ok = recomputeAncestors(scratch, n->children.front(), nullptr); !ok) return ok;  // an enclosing csg node
     if (scene.revision() != revision) return Status::failure("the scene changed while the CSG was computed; nothing was ungrouped");
-    return m_panels.push(std::make_unique<SnapshotCommand>(snapshotOf(scene), snapshotOf(scratch), "Ungroup '" + n->name + "'"));
+    return m_panels.push(std::make_unique<ReplaceSceneCommand>(scratch.state(), "Ungroup '" + n->name + "'"));
 }
 
 Status CsgEditor::appendAncestorUpdates(Scene& after, NodeId changed, MacroCommand& macro) {
@@ -620,7 +589,7 @@ Status CsgEditor::removeOperand(NodeId id) {
     ISOLAB_CHECK(scratch.setMesh(nearest, std::make_shared<const geom::TriangleMesh>(std::move((*result)->mesh))).ok());
     if (auto ok = recomputeAncestors(scratch, nearest, nullptr); !ok) return ok;
     if (scene.revision() != revision) return Status::failure("the scene changed while the CSG was computed; nothing was deleted");
-    return m_panels.push(std::make_unique<SnapshotCommand>(snapshotOf(scene), snapshotOf(scratch), "Remove '" + n->name + "'"));
+    return m_panels.push(std::make_unique<ReplaceSceneCommand>(scratch.state(), "Remove '" + n->name + "'"));
 }
 
 bool CsgEditor::hasCsgAncestor(const Scene& scene, NodeId id) { return !csgAncestors(scene, id).empty(); }

@@ -95,39 +95,6 @@ Result<ParameterValues> parseRecordedParameters(const Algorithm& algorithm, cons
     return values;
 }
 
-/// The whole scene, for replacing it (open) and putting it back (undo).
-struct SceneSnapshot {
-    std::vector<Node> nodes;
-    NodeId root = kNoNode;
-    NodeId nextId = 1;
-};
-
-SceneSnapshot snapshot(const Scene& scene) {
-    SceneSnapshot s;
-    for (NodeId id : scene.nodeIds()) s.nodes.push_back(scene.node(id));
-    s.root = scene.rootId();
-    s.nextId = scene.nextId();
-    return s;
-}
-
-/// Replaces every node of the scene (File > Open Scene) as one undoable command.
-class ReplaceSceneCommand : public Command {
-public:
-    ReplaceSceneCommand(SceneSnapshot next, std::string text) : m_next(std::move(next)), m_text(std::move(text)) {}
-    std::string text() const override { return m_text; }
-    Status redo(Scene& scene) override {
-        SceneSnapshot old = snapshot(scene);
-        if (auto ok = scene.reset(m_next.nodes, m_next.root, m_next.nextId); !ok) return ok;
-        m_old = std::move(old);
-        return Ok{};
-    }
-    void undo(Scene& scene) override { ISOLAB_CHECK(scene.reset(m_old.nodes, m_old.root, m_old.nextId).ok()); }
-
-private:
-    SceneSnapshot m_next, m_old;
-    std::string m_text;
-};
-
 /// Whether @p id and all its ancestors are visible.
 bool shownInViews(const Scene& scene, NodeId id) {
     for (const Node* n = scene.find(id); n; n = n->parent == kNoNode ? nullptr : scene.find(n->parent)) {
@@ -649,13 +616,9 @@ void PluginPanels::setHighlightedNode(NodeId id) {
 
 Status PluginPanels::saveScene(const std::string& path) {
     if (!m_documentHooks.save) return plugin::saveScene(m_scene, path);
-    // The file gets the document's nodes too; they are added to a copy (node by node: a Scene
-    // copy would carry the panels' observer along), the plugins' scene stays as it is.
-    Scene file;
-    std::vector<Node> nodes;
-    for (NodeId id : m_scene.nodeIds()) nodes.push_back(m_scene.node(id));
-    if (auto ok = file.reset(std::move(nodes), m_scene.rootId(), m_scene.nextId()); !ok) return ok;
-    file.setNodeTypes(&m_types);
+    // The file gets the document's nodes too; they are added to a copy without the panels'
+    // observers, the plugins' scene stays as it is.
+    Scene file = m_scene.detachedCopy();
     if (auto ok = m_documentHooks.save(file); !ok) return ok;
     return plugin::saveScene(file, path);
 }
@@ -667,7 +630,7 @@ Status PluginPanels::openScene(const std::string& path) {
     std::vector<Diagnostic> warnings = loaded.diagnostics();
     // The volume nodes are the document's (the app opens them), not the plugins' models.
     const std::vector<NodeId> volumes = m_documentHooks.open ? documentVolumeNodes(*loaded) : std::vector<NodeId>{};
-    SceneSnapshot next = snapshot(*loaded);
+    Scene::State next = loaded->state();
     if (!volumes.empty()) next.nodes = nodesWithout(*loaded, volumes);
     const std::string file = std::filesystem::path(path).filename().string();
     auto command = std::make_unique<ReplaceSceneCommand>(std::move(next), "Open scene '" + file + "'");

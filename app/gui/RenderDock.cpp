@@ -55,12 +55,7 @@ QString diagnosticsText(const std::vector<Diagnostic>& diagnostics) {
 Result<Scene> assembleRenderScene(const std::vector<SurfaceLayer>& layers, const Scene* models) {
     Scene scene;
     if (models) {
-        // Node by node (not a Scene copy, which would carry the panels' observers along).
-        std::vector<Node> nodes;
-        nodes.reserve(models->size());
-        for (NodeId id : models->nodeIds()) nodes.push_back(models->node(id));
-        if (auto ok = scene.reset(std::move(nodes), models->rootId(), models->nextId()); !ok) return Result<Scene>::failureFrom(ok);
-        scene.setNodeTypes(models->nodeTypes());
+        scene = models->detachedCopy();  // without the panels' observers
         // Models without a material (their own or an ancestor's) get the colour the 3-D view draws
         // them in, so both pictures agree; parents first, so a CSG node's operands follow it.
         const auto hasMaterial = [&scene](NodeId id) {

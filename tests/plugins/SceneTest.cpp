@@ -296,3 +296,32 @@ TEST_CASE("Scene: observers see every change, ids are never reused", "[plugins][
     REQUIRE(undo.undo());
     CHECK(seen.size() == 4);
 }
+
+TEST_CASE("Scene: a detached copy has no observers; ReplaceSceneCommand swaps whole scenes and undoes exactly", "[plugins][scene]") {
+    Scene scene;
+    const NodeTree a = singleNode("group", "a");
+    NodeTree tree = a;
+    scene.assignIds(tree);
+    REQUIRE(scene.insertTree(std::move(tree), scene.rootId()));
+    int calls = 0;
+    const int token = scene.addObserver([&](NodeId) { ++calls; });
+    Scene copy = scene.detachedCopy();
+    CHECK(copy == scene);
+    CHECK(copy.revision() == 0);
+    NodeTree b = singleNode("group", "b");
+    copy.assignIds(b);
+    REQUIRE(copy.insertTree(std::move(b), copy.rootId()));
+    CHECK(calls == 0);  // the original's observer does not hear the copy
+    CHECK(scene.size() == 2);
+    CHECK(copy.size() == 3);
+
+    const Scene before = scene.detachedCopy();
+    ReplaceSceneCommand replace(copy.state(), "replace");
+    REQUIRE(replace.redo(scene));
+    CHECK(scene == copy);
+    CHECK(calls > 0);
+    replace.undo(scene);
+    CHECK(scene == before);  // nodes, root and next id
+    CHECK(scene.nextId() == before.nextId());
+    scene.removeObserver(token);
+}

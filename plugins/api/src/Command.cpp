@@ -244,4 +244,13 @@ void UndoStack::endMacro() {
     m_mergeable = false;
 }
 
+Status ReplaceSceneCommand::redo(Scene& scene) {
+    Scene::State old = scene.state();
+    if (auto ok = scene.restore(m_next); !ok) return ok;
+    m_old = std::move(old);
+    return Ok{};
+}
+
+void ReplaceSceneCommand::undo(Scene& scene) { ISOLAB_CHECK(scene.restore(m_old).ok()); }
+
 }  // namespace isolab::plugin

@@ -253,6 +253,23 @@ Result<std::shared_ptr<const volume::Volume>> Scene::setVolume(NodeId id, std::s
     return volume;
 }
 
+Scene::State Scene::state() const {
+    State s;
+    s.nodes.reserve(m_nodes.size());
+    for (NodeId id : nodeIds()) s.nodes.push_back(node(id));
+    s.root = m_root;
+    s.nextId = m_nextId;
+    return s;
+}
+
+Scene Scene::detachedCopy() const {
+    Scene copy;
+    ISOLAB_CHECK(copy.restore(state()).ok());
+    copy.setNodeTypes(m_types);
+    copy.m_revision = 0;
+    return copy;
+}
+
 Status Scene::reset(std::vector<Node> nodes, NodeId root, NodeId nextId) {
     std::unordered_map<NodeId, Node> table;
     for (auto& n : nodes) {

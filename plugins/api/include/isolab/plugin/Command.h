@@ -136,6 +136,20 @@ private:
     std::shared_ptr<const volume::Volume> m_volume, m_old;
 };
 
+/// Replaces the whole scene by @p next (open a scene file; a change made on a detached copy);
+/// undo puts back exactly what was there: nodes, ids and the next id.
+class ReplaceSceneCommand : public Command {
+public:
+    ReplaceSceneCommand(Scene::State next, std::string text) : m_next(std::move(next)), m_text(std::move(text)) {}
+    std::string text() const override { return m_text; }
+    Status redo(Scene& scene) override;
+    void undo(Scene& scene) override;
+
+private:
+    Scene::State m_next, m_old;
+    std::string m_text;
+};
+
 /// Several commands as one undo step; if one fails, those before it are undone.
 class MacroCommand : public Command {
 public:

@@ -114,6 +114,19 @@ public:
     /// Replaces all nodes (loaders): @p nodes must form one tree under @p root; parents derived.
     Status reset(std::vector<Node> nodes, NodeId root, NodeId nextId);
 
+    /// Every node (parents first), the root and the next id: what reset() takes back. Meshes and
+    /// volumes are shared, so a state is cheap to keep (undo of whole-scene changes).
+    struct State {
+        std::vector<Node> nodes;
+        NodeId root = kNoNode;
+        NodeId nextId = 1;
+    };
+    State state() const;
+    Status restore(const State& state) { return reset(state.nodes, state.root, state.nextId); }
+    /// The same nodes, root, next id and node types in a scene of its own: no observers (a plain
+    /// copy would call this scene's observers when the copy changes), revision 0.
+    Scene detachedCopy() const;
+
     static constexpr std::size_t npos = static_cast<std::size_t>(-1);
 
     /// Same nodes (Node::operator==), root and next id.
