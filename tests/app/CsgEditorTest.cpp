@@ -61,25 +61,12 @@ bool visible(const plugin::Node& node) {
 
 std::string text(const plugin::Node& node, const char* key) { return std::get<std::string>(*node.property(key)); }
 
-struct Window {
-    app::MainWindow window;
-    app::PluginPanels* panels = nullptr;
-    app::SceneDock* sceneDock = nullptr;
+struct Window : test::PanelsWindow {
     app::CsgEditor* csg = nullptr;
-    QStringList errors;
     test::TempDir dir;
     int runs = 0;
     Window() {
-        ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
-        window.resize(1400, 900);
-        window.show();
-        REQUIRE(QTest::qWaitForWindowExposed(&window));
-        panels = window.pluginPanels();
-        REQUIRE(panels);
-        panels->setErrorReporter([this](const QString& title, const QString& message) { errors << title + ": " + message; });
-        sceneDock = panels->sceneDock();
         csg = panels->csgEditor();
-        REQUIRE(sceneDock);
         REQUIRE(csg);
         sceneDock->show();
     }

@@ -13,10 +13,13 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 
 #include "gui/MainWindow.h"
+#include "gui/PluginPanels.h"
+#include "gui/SceneDock.h"
 #include "views/SurfaceView.h"
 
 namespace isolab::test {
@@ -59,6 +62,27 @@ inline bool hasModel(const app::SurfaceView& view, std::uint64_t id) {
         if (static_cast<std::uint64_t>(m) == id) return true;
     return false;
 }
+
+/// A shown main window with the plugins loaded from the build (ISOLAB_PLUGIN_PATH, set before the
+/// shared plugin host loads) and the plugin panels' error dialogs collected in @c errors.
+struct PanelsWindow {
+    app::MainWindow window;
+    app::PluginPanels* panels = nullptr;
+    app::SceneDock* sceneDock = nullptr;
+    QStringList errors;
+    explicit PanelsWindow(int width = 1400, int height = 900) {
+        ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
+        guiApplication();
+        window.resize(width, height);
+        window.show();
+        REQUIRE(QTest::qWaitForWindowExposed(&window));
+        panels = window.pluginPanels();
+        REQUIRE(panels);
+        panels->setErrorReporter([this](const QString& title, const QString& text) { errors << title + ": " + text; });
+        sceneDock = panels->sceneDock();
+        REQUIRE(sceneDock);
+    }
+};
 
 /// A shown 1200 × 850 main window that has opened @p path and extracted its default surface.
 struct OpenWindow {

@@ -59,22 +59,7 @@ NodeId newestMeshNode(const plugin::Scene& scene) {
     return found;
 }
 
-struct Window {
-    app::MainWindow window;
-    app::PluginPanels* panels = nullptr;
-    app::SceneDock* sceneDock = nullptr;
-    QStringList errors;
-    Window() {
-        ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);  // before the shared plugin host loads
-        window.resize(1400, 900);
-        window.show();
-        REQUIRE(QTest::qWaitForWindowExposed(&window));
-        panels = window.pluginPanels();
-        REQUIRE(panels);
-        panels->setErrorReporter([this](const QString& title, const QString& text) { errors << title + ": " + text; });
-        sceneDock = panels->sceneDock();
-        REQUIRE(sceneDock);
-    }
+struct Window : test::PanelsWindow {
     QDockWidget* showPanel(const std::string& algorithmId) {
         QDockWidget* dock = panels->dockFor(algorithmId);
         REQUIRE(dock);

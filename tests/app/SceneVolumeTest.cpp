@@ -81,21 +81,9 @@ bool visible(const plugin::Node& node) {
     return !v || !std::holds_alternative<bool>(*v) || std::get<bool>(*v);
 }
 
-struct Window {
-    app::MainWindow window;
-    app::PluginPanels* panels = nullptr;
-    QStringList errors;
-    Window() {
-        ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);  // before the shared plugin host loads
-        test::guiApplication();
-        window.resize(1200, 850);
-        window.show();
-        REQUIRE(QTest::qWaitForWindowExposed(&window));
-        panels = window.pluginPanels();
-        REQUIRE(panels);
-        const auto report = [this](const QString& title, const QString& message) { errors << title + ": " + message; };
-        panels->setErrorReporter(report);
-        window.setErrorReporter(report);
+struct Window : test::PanelsWindow {
+    Window() : PanelsWindow(1200, 850) {
+        window.setErrorReporter([this](const QString& title, const QString& message) { errors << title + ": " + message; });
     }
     bool idle() { return !window.loading() && !window.surfaceJobsRunning() && !panels->running(); }
 };
