@@ -1,4 +1,5 @@
-# libgeom: geometry core. No Qt, no VTK (checked at configure time). Every src/**/*.cpp is built.
+# libgeom: geometry core. No Qt, no VTK (checked at configure time). Every src/**/*.cpp is built;
+# the mesh file formats are src/io/{Ply,Stl,Obj,Off}IO.cpp with MeshIOCommon, behind src/MeshIO.cpp.
 file(GLOB_RECURSE isolab_geom_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 isolab_library(isolab_geom isolab::geom
   SOURCES ${isolab_geom_sources}

@@ -133,7 +133,7 @@ const VerbRegistration registration{Verb{
     {"implicit",
      "Polygonises an implicit-surface spec (blobby sources, CSG-like combinations, optional CT blend) into one mesh in LPS mm.",
      {"SPEC.json"},
-     {{"output", 'o', true, "OUT", "write the mesh: .ply (binary), .stl (binary) or .obj"},
+     {{"output", 'o', true, "OUT", "write the mesh: .ply (binary), .stl (binary), .obj or .off"},
       {"resolution", 0, true, "MM", "sample grid voxel size (default: the spec's \"resolution\", else 0.5)"},
       {"narrow-band", 0, false, "", "sample only 8^3-voxel blocks near the surface (OpenVDB) instead of a dense grid"},
       smoothOption(), decimateOption(), largestOption(),

@@ -9,15 +9,20 @@
 
 #include "FuzzTargets.h"
 
+// fuzz_readers runs runOne, fuzz_meshes runMeshOne (tests/fuzz/CMakeLists.txt).
+#ifndef ISOLAB_FUZZ_TARGET
+#define ISOLAB_FUZZ_TARGET isolab::fuzz::runOne
+#endif
+
 int main(int argc, char** argv) {
     if (argc != 2) {
-        std::fprintf(stderr, "usage: fuzz_readers INPUT_FILE\n");
+        std::fprintf(stderr, "usage: fuzz_readers|fuzz_meshes INPUT_FILE\n");
         return 2;
     }
     std::ifstream in(argv[1], std::ios::binary);
     const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
     const auto scratch = std::filesystem::temp_directory_path() / ("isolab-fuzz-" + std::to_string(::getpid()));
-    const int status = isolab::fuzz::runOne(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), scratch);
+    const int status = ISOLAB_FUZZ_TARGET(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), scratch);
     std::error_code ec;
     std::filesystem::remove_all(scratch, ec);
     return status;

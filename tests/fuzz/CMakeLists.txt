@@ -7,8 +7,18 @@
 #   AFL_USE_ASAN=1 ninja -C build/fuzz fuzz_readers
 #   afl-fuzz -i tests/fuzz/corpus -o build/fuzz/findings -V 600 -- build/fuzz/bin/fuzz_readers @@
 #   afl-cmin -i build/fuzz/findings/default/queue -o NEW -- build/fuzz/bin/fuzz_readers @@  (then keep NEW as the corpus)
+# The same for the mesh readers alone: ninja fuzz_meshes; afl-fuzz -i tests/fuzz/corpus-mesh ... fuzz_meshes @@
 add_library(isolab_fuzz_targets STATIC FuzzTargets.cpp)
 target_link_libraries(isolab_fuzz_targets PUBLIC isolab::volume isolab::geom PRIVATE isolab_warnings)
+
+# The mesh readers alone (libgeom only): fuzz_meshes, corpus in corpus-mesh/.
+add_library(isolab_fuzz_mesh_targets STATIC FuzzMeshTargets.cpp)
+target_link_libraries(isolab_fuzz_mesh_targets PUBLIC isolab::geom PRIVATE isolab_warnings)
+
+add_executable(test_fuzz_mesh_corpus FuzzMeshCorpusTest.cpp)
+target_link_libraries(test_fuzz_mesh_corpus PRIVATE isolab_test_main isolab_fuzz_mesh_targets isolab_warnings)
+target_compile_definitions(test_fuzz_mesh_corpus PRIVATE ISOLAB_FUZZ_MESH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-mesh")
+catch_discover_tests(test_fuzz_mesh_corpus TEST_PREFIX "fuzz: " PROPERTIES LABELS "fuzz")
 
 add_executable(test_fuzz_corpus FuzzCorpusTest.cpp)
 target_link_libraries(test_fuzz_corpus PRIVATE isolab_test_main isolab_fuzz_targets isolab_warnings)
@@ -24,4 +34,13 @@ if(ISOLAB_FUZZ)
     add_executable(fuzz_readers AflMain.cpp)
   endif()
   target_link_libraries(fuzz_readers PRIVATE isolab_fuzz_targets)
+  # The mesh readers alone: `ninja fuzz_meshes` needs only libgeom (configure with -DISOLAB_FUZZ=ON).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_executable(fuzz_meshes LibFuzzerMain.cpp)
+    target_link_options(fuzz_meshes PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_meshes AflMain.cpp)
+  endif()
+  target_compile_definitions(fuzz_meshes PRIVATE ISOLAB_FUZZ_TARGET=isolab::fuzz::runMeshOne)
+  target_link_libraries(fuzz_meshes PRIVATE isolab_fuzz_mesh_targets)
 endif()

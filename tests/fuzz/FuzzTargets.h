@@ -18,4 +18,10 @@ std::string fileNameFor(uint8_t selector);
 /// (a failure without a message, a result naming no file).
 int runOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
 
+/// The mesh-only target (FuzzMeshTargets.cpp, libgeom alone): the first byte picks .ply, .obj,
+/// .stl, .off or no extension. A success must hold faces with every index in range; a failure must
+/// name the file.
+std::string meshFileNameFor(uint8_t selector);
+int runMeshOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
+
 }  // namespace isolab::fuzz

@@ -192,7 +192,12 @@ const SceneRenderer* Registry::sceneRenderer(const std::string& id) const {
 Result<geom::TriangleMesh> Registry::readMesh(const std::filesystem::path& path, Context& context) const {
     const MeshImporter* importer = meshImporterFor(path);
     if (!importer) return Result<geom::TriangleMesh>::failure("no mesh importer for this file type", path.string());
-    return importer->read(path, context);
+    auto mesh = importer->read(path, context);
+    // What the reader skipped or changed goes with the run's report (the CLI prints it, the GUI shows it).
+    if (mesh)
+        for (const auto& d : mesh.diagnostics())
+            if (d.severity == Severity::Warning) context.warn(d.message, d.location);
+    return mesh;
 }
 
 Status Registry::writeMesh(const geom::TriangleMesh& mesh, const std::filesystem::path& path, Context& context) const {
@@ -221,7 +226,8 @@ void registerCore(Registrar& registrar) {
         geom::MeshFormat format;
     } formats[] = {{"core.ply", "PLY (binary)", ".ply", geom::MeshFormat::Ply},
                    {"core.stl", "STL (binary)", ".stl", geom::MeshFormat::Stl},
-                   {"core.obj", "Wavefront OBJ", ".obj", geom::MeshFormat::Obj}};
+                   {"core.obj", "Wavefront OBJ", ".obj", geom::MeshFormat::Obj},
+                   {"core.off", "OFF (ASCII)", ".off", geom::MeshFormat::Off}};
     for (const auto& f : formats) {
         registrar.addMeshImporter({f.id, f.label, {f.extension}, [](const std::filesystem::path& path, Context&) {
                                        return geom::readMesh(path);

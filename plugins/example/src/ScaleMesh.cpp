@@ -17,10 +17,10 @@ namespace {
 std::vector<ParameterSpec> scaleMeshParameters() {
     return {
         param::path("input", PathRole::Input)
-            .withExtensions({".ply", ".stl", ".obj"})
-            .withHelp("the mesh to scale (PLY, STL or OBJ; any format a plugin imports)"),
+            .withExtensions({".ply", ".stl", ".obj", ".off"})
+            .withHelp("the mesh to scale (PLY, STL, OBJ or OFF; any format a plugin imports)"),
         param::path("output", PathRole::Output)
-            .withExtensions({".ply", ".stl", ".obj"})
+            .withExtensions({".ply", ".stl", ".obj", ".off"})
             .withShortName('o')
             .withHelp("where to write the scaled mesh (written atomically)"),
         param::real("factor", 2.0)

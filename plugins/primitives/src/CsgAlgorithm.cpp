@@ -16,10 +16,10 @@ std::vector<ParameterSpec> csgParameters() {
     return {
         param::path("spec", PathRole::Input).withExtensions({".json"}).withHelp("the CSG spec (docs/csg-spec.md)"),
         param::path("output", PathRole::Output)
-            .withExtensions({".ply", ".stl", ".obj"})
+            .withExtensions({".ply", ".stl", ".obj", ".off"})
             .withShortName('o')
             .makeOptional()
-            .withHelp("where to write the mesh (PLY, STL or OBJ; written atomically)"),
+            .withHelp("where to write the mesh (PLY, STL, OBJ or OFF; written atomically)"),
         param::real("voxel", 0.0)
             .withRange(0, 1000)
             .withUnits("mm")

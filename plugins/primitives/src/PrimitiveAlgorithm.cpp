@@ -26,10 +26,10 @@ std::vector<ParameterSpec> primitiveParameters() {
         param::choice("kind", {"disc", "cylinder", "cone", "sphere", "icosphere", "torus", "box", "superquadric"}, "sphere")
             .withHelp("which primitive"),
         param::path("output", PathRole::Output)
-            .withExtensions({".ply", ".stl", ".obj"})
+            .withExtensions({".ply", ".stl", ".obj", ".off"})
             .withShortName('o')
             .makeOptional()
-            .withHelp("where to write the mesh (PLY, STL or OBJ; written atomically)"),
+            .withHelp("where to write the mesh (PLY, STL, OBJ or OFF; written atomically)"),
         length("radius", 10.0, "disc, cylinder, sphere and icosphere radius; cone bottom radius"),
         param::real("top-radius", 0.0).withMinimum(0).withUnits("mm").withHelp("cone top radius (0: pointed)"),
         length("height", 20.0, "cylinder and cone height along +z from z = 0"),

@@ -15,14 +15,14 @@ using namespace plugin;
 namespace {
 
 constexpr double kDegrees = std::numbers::pi / 180;
-const std::vector<std::string> kMeshExtensions{".ply", ".stl", ".obj"};
+const std::vector<std::string> kMeshExtensions{".ply", ".stl", ".obj", ".off"};
 
 ParameterSpec outputParameter() {
     return param::path("output", PathRole::Output)
         .withExtensions(kMeshExtensions)
         .withShortName('o')
         .makeOptional()
-        .withHelp("where to write the mesh (PLY, STL or OBJ; written atomically)");
+        .withHelp("where to write the mesh (PLY, STL, OBJ or OFF; written atomically)");
 }
 ParameterSpec addToSceneParameter() {
     return param::boolean("add-to-scene", false).withHelp("also add the mesh to the document as a mesh node (the panel's preview)");

@@ -1,6 +1,7 @@
 #pragma once
 /// @file MeshIO.h
-/// @brief Writing and reading indexed triangle meshes: binary PLY, binary STL, OBJ, OFF (ASCII).
+/// @brief Writing and reading indexed triangle meshes: PLY, STL, OBJ, OFF (one file per format in
+/// libgeom/src/io/).
 /// Writes go to a temporary file that is renamed on success, so a failed write leaves any
 /// existing file untouched.
 
@@ -20,9 +21,19 @@ Result<MeshFormat> meshFormatFromPath(const std::filesystem::path& path);
 Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path);
 Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path, MeshFormat format);
 
-/// Reads a mesh written by writeMesh (binary little-endian PLY with float xyz, binary STL, OBJ
-/// with triangular or polygonal faces, fan-triangulated; ASCII OFF, polygons fan-triangulated).
-/// STL vertices are welded by exact position.
+/// Reads a mesh file of any of the four formats (the format from the first bytes, else the
+/// extension): PLY (ASCII, binary little- or big-endian), STL (binary or ASCII, every `solid` block;
+/// vertices welded by exact position), OBJ, OFF (ASCII, [ST][C][N][4][n]OFF). Text with a UTF-8 or
+/// UTF-16 byte-order mark is decoded. Polygons are triangulated: convex ones as a fan from the
+/// first corner, others by ear clipping in their plane.
+///
+/// Nothing is dropped silently: the result's warnings (Severity::Warning diagnostics, also on
+/// success) say what was skipped or changed: polygons triangulated, faces with fewer than three
+/// corners, OBJ points, lines, free-form geometry, texture coordinates, materials and colours, PLY
+/// elements and properties other than vertex x/y/z/nx/ny/nz and the face index list, unknown PLY
+/// header lines, data after the end, more than one STL solid.
+/// Fails, with a message naming the file, on malformed or truncated input, binary OFF, UTF-32, and
+/// on a file that yields no faces (a point cloud or a wire frame is not a surface).
 Result<TriangleMesh> readMesh(const std::filesystem::path& path);
 
 }  // namespace isolab::geom

@@ -1,0 +1,54 @@
+// The mesh fuzz target (fuzz_meshes): only libgeom's readers, so it builds and runs without the
+// volume stack. The first byte picks the file name the rest is written under: PLY, OBJ, STL, OFF,
+// or a name without extension (readMesh then goes by the first bytes alone).
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+#include "FuzzTargets.h"
+#include "isolab/geom/MeshIO.h"
+
+namespace isolab::fuzz {
+namespace fs = std::filesystem;
+
+namespace {
+const char* const kMeshNames[] = {"in.ply", "in.obj", "in.stl", "in.off", "in"};
+constexpr std::size_t kMeshKinds = sizeof kMeshNames / sizeof kMeshNames[0];
+
+[[noreturn]] void violation(const std::string& detail) {
+    std::fprintf(stderr, "fuzz contract violation: readMesh: %s\n", detail.c_str());
+    std::abort();
+}
+}  // namespace
+
+std::string meshFileNameFor(uint8_t selector) { return kMeshNames[selector % kMeshKinds]; }
+
+int runMeshOne(const uint8_t* data, std::size_t size, const fs::path& scratchDir) {
+    if (size == 0) return 0;
+    std::error_code ec;
+    fs::remove_all(scratchDir, ec);
+    fs::create_directories(scratchDir, ec);
+    const fs::path path = scratchDir / meshFileNameFor(data[0]);
+    {
+        std::ofstream out(path, std::ios::binary);
+        out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
+    }
+    const auto result = geom::readMesh(path);
+    if (!result) {
+        if (result.errorText().find(path.filename().string()) == std::string::npos)
+            violation("message does not name the file: " + result.errorText());
+        return 0;
+    }
+    // A success holds faces, every index in range, and normals (when any) one per vertex.
+    if (result->triangles.empty()) violation("success without faces");
+    for (const auto& t : result->triangles)
+        for (auto v : t)
+            if (v >= result->positions.size()) violation("vertex index out of range");
+    if (!result->normals.empty() && result->normals.size() != result->positions.size()) violation("normals not one per vertex");
+    if (!result->cornerNormals.empty() && result->cornerNormals.size() != result->triangles.size()) violation("corner normals not one per triangle");
+    for (const auto& d : result.diagnostics())
+        if (d.severity == Severity::Error) violation("success with an error: " + d.text());
+    return 0;
+}
+
+}  // namespace isolab::fuzz
