@@ -73,6 +73,11 @@ volume::ReadOptions readOptions(const ParsedArgs& args) {
     options.budget = parseBudget(args);
     options.threads = parseThreads(args);
     if (auto uid = args.get("series")) options.seriesUid = *uid;
+    if (args.has("volume")) {
+        const double n = parseNumber(args, "volume", -1);
+        if (n < 0 || n > 1e9 || n != std::floor(n)) throw UsageError{"--volume needs a whole number from 0 (the first volume of a 4-D file)"};
+        options.volumeIndex = static_cast<int>(n);
+    }
     options.progress = terminalProgress();
     return options;
 }
@@ -137,6 +142,10 @@ json meshReportJson(const geom::TriangleMesh& mesh) {
 
 namespace {
 
+OptionSpec volumeOption() {
+    return {"volume", 0, true, "N", "4-D NIfTI, NRRD or MetaImage: the 3-D volume to read, from 0 (info reports how many there are)"};
+}
+
 int runInfo(const ParsedArgs& args) {
     const fs::path path = args.positionals[0];
     auto loaded = volume::readVolume(path, readOptions(args));
@@ -144,7 +153,14 @@ int runInfo(const ParsedArgs& args) {
         fail(loaded.errorText());
         return ExitInvalidInput;
     }
-    std::cout << volumeInfoJson(*loaded).dump(2) << std::endl;
+    json j = volumeInfoJson(*loaded);
+    const auto& report = loaded->volume.report;
+    j["volumes"] = report.volumeCount;
+    j["volume_index"] = report.volumeIndex;
+    std::string source = report.orientationSource;
+    if (source.empty() && loaded->format == volume::VolumeFormat::DicomSeries) source = "ImageOrientationPatient";
+    j["orientation_source"] = source.empty() ? json(nullptr) : json(source);
+    std::cout << j.dump(2) << std::endl;
     return ExitOk;
 }
 
@@ -180,10 +196,16 @@ int runIso(const ParsedArgs& args) {
     bool streamed = false;
     double loadSeconds = 0;
     Result<geom::TriangleMesh> mesh = geom::TriangleMesh{};
-    auto big = volume::needsStreaming(path, options.budget, options.threads);
+    // One volume of a 4-D file streams from its layout when the volume alone is over the budget.
+    std::optional<volume::RawVolumeLayout> fourD;
+    if (options.volumeIndex >= 0)
+        if (auto layout = volume::readRawVolumeLayout(path, options.volumeIndex); layout && layout->volumeCount > 1) fourD = std::move(*layout);
+    auto big = fourD ? Result<bool>(fourD->volumeMemoryBytes() > options.budget.limit()) : volume::needsStreaming(path, options.budget, options.threads);
     if (big && *big) {
         streamed = true;
-        mesh = volume::streamedIsosurface(path, iso);
+        auto layout = fourD ? Result<volume::RawVolumeLayout>(*fourD) : volume::readRawVolumeLayout(path);
+        if (layout) warnings = layout->warnings;
+        mesh = fourD ? volume::streamedIsosurface(*fourD, iso) : volume::streamedIsosurface(path, iso);
         if (!mesh) {
             fail(mesh.errorText());
             return ExitInvalidInput;
@@ -196,6 +218,10 @@ int runIso(const ParsedArgs& args) {
         }
         warnings = loaded->volume.report.warnings;
         loadSeconds = secondsSince(start);
+        if (!loaded->volume.report.placedInPatientSpace) {
+            fail(path.string() + ": a 2-D image not placed in patient space (no ImagePositionPatient/ImageOrientationPatient) has no isosurface");
+            return ExitInvalidInput;
+        }
         mesh = volume::extractIsosurface(loaded->volume, iso);
         if (!mesh) {
             fail(path.string() + ": " + mesh.errorText());
@@ -295,16 +321,17 @@ VerbRegistration::VerbRegistration(Verb verb) { registeredVerbs().push_back(std:
 std::vector<Verb> verbs() {
     std::vector<Verb> all{
         {{"info", "Reads a volume (NIfTI, NRRD, MetaImage or a DICOM folder) and prints its geometry report as JSON.",
-          {"PATH"}, {seriesOption(), threadsOption(), maxMemoryOption()},
-          "JSON keys: format, dims, spacing, origin, direction (columns: LPS directions of i, j, k), scalar_type, range,\n"
-          "geometry {uniform, tilt_degrees, nominal_slice_spacing_mm, per_slice_positions, gaps, spacing_histogram},\n"
-          "warnings, and for DICOM folders series [{uid, description, modality, slices, rows, columns}] and selected_series."},
+          {"PATH"}, {seriesOption(), volumeOption(), threadsOption(), maxMemoryOption()},
+          "JSON keys (docs/info-json.md): format, dims, spacing, origin, direction (rows: LPS directions of i, j, k),\n"
+          "scalar_type, range, geometry {uniform, tilt_degrees, nominal_slice_spacing_mm, per_slice_positions, gaps,\n"
+          "spacing_histogram}, warnings, volumes, volume_index, orientation_source, and for DICOM folders\n"
+          "series [{uid, description, modality, slices, rows, columns}] and selected_series."},
          [](const ParsedArgs& a) { return runInfo(a); }},
         {{"iso", "Extracts the isosurface at a level (marching cubes) in patient LPS mm and optionally writes it.",
           {"PATH"},
           {{"level", 0, true, "L", "iso value in the data's units (HU for CT)", true},
-           {"output", 'o', true, "OUT", "write the mesh: .ply (binary), .stl (binary) or .obj"},
-           seriesOption(), threadsOption(), maxMemoryOption(),
+           {"output", 'o', true, "OUT", "write the mesh: .ply (binary), .stl (binary), .obj or .off"},
+           seriesOption(), volumeOption(), threadsOption(), maxMemoryOption(),
            {"method", 0, true, "M", "mc33 (default: Marching Cubes 33, topology of the trilinear interpolant) or mc (Lorensen & Cline)"},
            {"no-normals", 0, false, "", "skip gradient normals"},
            smoothOption(), decimateOption(), largestOption()},
@@ -323,7 +350,7 @@ std::vector<Verb> verbs() {
            {"window", 0, true, "W", "display window (default: 400 for CT, else the data range)"},
            {"wl", 0, true, "L", "display level (default: 40 for CT, else mid-range)"},
            {"pixel-size", 0, true, "MM", "output pixel size (default: the finest in-plane spacing)"},
-           seriesOption(), threadsOption(), maxMemoryOption()},
+           seriesOption(), volumeOption(), threadsOption(), maxMemoryOption()},
           "Axial: screen right = patient left, down = posterior. Coronal: right = left, down = inferior.\n"
           "Sagittal: right = posterior, down = inferior."},
          [](const ParsedArgs& a) { return runSlice(a); }},

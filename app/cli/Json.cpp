@@ -16,6 +16,7 @@ json geometryReportJson(const volume::GeometryReport& report, const volume::Volu
     g["tilt_degrees"] = report.tiltDegrees;
     g["nominal_slice_spacing_mm"] = report.nominalSliceSpacingMm;
     g["per_slice_positions"] = !geometry.isAffine();
+    g["placed_in_patient_space"] = report.placedInPatientSpace;
     json gaps = json::array();
     for (const auto& gap : report.gaps)
         gaps.push_back({{"after_slice", gap.afterSlice}, {"spacing_mm", gap.spacingMm}, {"missing_slices", gap.missingSlices}});
@@ -43,9 +44,13 @@ json volumeInfoJson(const volume::LoadedVolume& loaded) {
     if (auto it = v.metadata.find("Modality"); it != v.metadata.end()) j["modality"] = it->second;
     if (loaded.format == volume::VolumeFormat::DicomSeries) {
         json series = json::array();
-        for (const auto& s : loaded.series)
-            series.push_back({{"uid", s.uid}, {"description", s.description}, {"modality", s.modality}, {"slices", s.slices},
-                              {"rows", s.rows}, {"columns", s.columns}});
+        for (const auto& s : loaded.series) {
+            json entry = {{"uid", s.uid}, {"description", s.description}, {"modality", s.modality}, {"slices", s.slices},
+                          {"rows", s.rows}, {"columns", s.columns}, {"kind", s.kind}, {"files", s.files}, {"openable", s.openable},
+                          {"placed", s.placed}};
+            if (!s.openable) entry["reason"] = s.reason;
+            series.push_back(std::move(entry));
+        }
         j["series"] = series;
         j["selected_series"] = loaded.selectedSeries;
     }

@@ -4,6 +4,7 @@
 #include "io/ItkImageIO.h"
 
 #include "io/NiftiFile.h"
+#include "isolab/volume/RawVolumeFile.h"
 
 #include <itkImageIOBase.h>
 #include <itkMetaImageIO.h>
@@ -157,18 +158,38 @@ Status checkDetachedData(const fs::path& path, itk::ImageIOBase* io, uint64_t pi
 
 }  // namespace
 
+/// A raw NRRD or MetaImage read whole through the streamed reader's layout (the same bytes and
+/// geometry as the streamed path). With onlyFourD, nullopt-like failure unless the file has several volumes.
+Result<Volume> readViaRawLayout(const fs::path& path, const ReadOptions& options, bool onlyFourD) {
+    auto layout = readRawVolumeLayout(path, options.volumeIndex);
+    if (!layout) return Result<Volume>::failureFrom(layout);
+    if (onlyFourD && layout->volumeCount <= 1) return Result<Volume>::failure("not a 4-D raw file", path.string());
+    if (auto ok = options.budget.check(static_cast<uint64_t>(layout->sliceVoxels()) * static_cast<uint64_t>(layout->dims[2]),
+                                       bytesPerVoxel(layout->volumeType),
+                                       "dims " + std::to_string(layout->dims[0]) + "x" + std::to_string(layout->dims[1]) + "x" +
+                                           std::to_string(layout->dims[2]) + " " + scalarTypeName(layout->volumeType));
+        !ok)
+        return Result<Volume>::failure(ok.errorText(), path.string());
+    auto volume = readRawSlab(*layout, 0, layout->dims[2], options.budget);
+    if (!volume) return volume;
+    volume->geometry = layout->geometry;
+    volume->report.volumeCount = layout->volumeCount;
+    volume->report.volumeIndex = layout->volumeIndex;
+    volume->report.orientationSource = layout->orientationSource;
+    volume->report.warnings = layout->warnings;
+    return volume;
+}
+
 Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const ReadOptions& options) {
     const std::string where = path.string();
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return Result<Volume>::failure(fs::exists(path, ec) ? "not a regular file" : "no such file", where);
     if (fs::file_size(path, ec) == 0) return Result<Volume>::failure("empty file", where);
 
-    std::optional<NiftiHeader> nifti;
-    if (format == VolumeFormat::Nifti) {
-        auto header = readNiftiHeader(path);
-        if (!header) return Result<Volume>::failureFrom(header);
-        nifti = *header;
-    }
+    // NIfTI and Analyze: our own reader, as the standard says (io/NiftiFile.h); ITK 5.2 prefers the
+    // qform and drops an sform's shear.
+    if (format == VolumeFormat::Nifti) return readNiftiVolume(path, options);
+
     itk::ImageIOBase::Pointer io = makeIo(format);
     const char* formatName = volumeFormatName(format);
     try {
@@ -177,18 +198,57 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
         io->SetFileName(path.c_str());
         io->ReadImageInformation();
     } catch (const itk::ExceptionObject& e) {
+        // ITK 5.2 refuses 4-D NRRD whose 4th axis is a domain axis (kinds: ... time); raw ones we read ourselves.
+        if (format == VolumeFormat::Nrrd)
+            if (auto header = readNrrdGeometry(path, 0); header && header->volumeCount > 1) {
+                if (auto chosen = readNrrdGeometry(path, options.volumeIndex); !chosen) return Result<Volume>::failureFrom(chosen);
+                auto raw = readViaRawLayout(path, options, false);
+                if (raw) return raw;
+                return Result<Volume>::failure("4-D NRRD that ITK cannot decode (" + describe(e) + ") and that cannot be read directly: " +
+                                                   raw.diagnostics().front().message,
+                                               where);
+            }
         return Result<Volume>::failure(std::string("invalid ") + formatName + " header: " + describe(e), where);
     } catch (const std::exception& e) {
         return Result<Volume>::failure(std::string("invalid ") + formatName + " header: " + e.what(), where);
     }
 
-    const unsigned nd = io->GetNumberOfDimensions();
+    // NRRD geometry comes from our own reading of the header (teem's formulas; ITK 5.2's NrrdImageIO
+    // mirrors left-anterior-superior files left-right: it negates x instead of y).
+    std::optional<RawVolumeLayout> nrrd;
+    if (format == VolumeFormat::Nrrd && io->GetNumberOfDimensions() + (io->GetNumberOfComponents() > 1 ? 1 : 0) >= 3) {
+        auto parsed = readNrrdGeometry(path, options.volumeIndex);
+        if (!parsed) return Result<Volume>::failureFrom(parsed);
+        nrrd = *parsed;
+        // A 4-D raw NRRD is read as the streamed path reads it (ITK makes its 4th axis components).
+        if (nrrd->volumeCount > 1)
+            if (auto raw = readViaRawLayout(path, options, true)) return raw;
+    }
+
+    unsigned nd = io->GetNumberOfDimensions();
+    // 4-D: ITK gives a 4th dimension (MetaImage) or, for NRRD with a "list" 4th axis, components.
+    int64_t volumes = 1;
+    bool componentVolumes = false;
+    if (nd >= 4) {
+        for (unsigned d = 3; d < nd; ++d) volumes *= static_cast<int64_t>(io->GetDimensions(d));
+    } else if (nrrd && nrrd->volumeCount > 1 && io->GetNumberOfComponents() == static_cast<unsigned>(nrrd->volumeCount)) {
+        volumes = nrrd->volumeCount;
+        componentVolumes = true;
+    }
     if (nd < 2) return Result<Volume>::failure("has " + std::to_string(nd) + " dimension(s); a volume needs 2 or 3", where);
-    for (unsigned d = 3; d < nd; ++d)
-        if (io->GetDimensions(d) > 1) return Result<Volume>::failure(std::to_string(nd) + "-D images (time series) are not supported; extract one 3-D volume first", where);
-    if (io->GetNumberOfComponents() != 1)
+    if (!componentVolumes && io->GetNumberOfComponents() != 1)
         return Result<Volume>::failure("has " + std::to_string(io->GetNumberOfComponents()) + " components per voxel; only scalar volumes are supported", where);
-    auto type = nifti ? niftiVolumeType(*nifti) : scalarTypeFromItk(io->GetComponentType());
+    int64_t volumeIndex = 0;
+    if (options.volumeIndex < 0 && volumes > 1)
+        return Result<Volume>::failure(std::to_string(componentVolumes ? 4 : nd) + "-D image with " + std::to_string(volumes) +
+                                           " volumes (only 3-D volumes are read): choose one (isolab-cli --volume N, N from 0 to " + std::to_string(volumes - 1) + ")",
+                                       where);
+    if (options.volumeIndex >= volumes)
+        return Result<Volume>::failure("volume " + std::to_string(options.volumeIndex) + " does not exist: the file has " + std::to_string(volumes) +
+                                           (volumes == 1 ? " volume (index 0)" : " volumes (0 to " + std::to_string(volumes - 1) + ")"),
+                                       where);
+    volumeIndex = std::max(options.volumeIndex, 0);
+    auto type = scalarTypeFromItk(io->GetComponentType());
     if (!type) return Result<Volume>::failure(type.errorText(), where);
 
     Dims dims{1, 1, 1};
@@ -203,6 +263,12 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
         for (unsigned r = 0; r < std::min<std::size_t>(dir.size(), 3); ++r) direction(static_cast<int>(r), static_cast<int>(d)) = dir[r];
     }
     if (nd == 2) direction.setColumn(2, geom::cross(direction.column(0), direction.column(1)));
+    if (nrrd) {
+        if (nrrd->dims != dims) return Result<Volume>::failure("ITK and the NRRD header disagree on the dims", where);
+        spacing = nrrd->geometry.spacingMm;
+        origin = nrrd->geometry.originMm;
+        direction = nrrd->geometry.direction;
+    }
     for (int d = 0; d < 3; ++d) {
         if (dims[d] <= 0) return Result<Volume>::failure("dims must be positive", where);
         if (!std::isfinite(spacing[d]) || spacing[d] <= 0) {
@@ -223,12 +289,17 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
             return Result<Volume>::failure("dims are too large to address", where);
         count *= static_cast<uint64_t>(d);
     }
-    const uint64_t pixelBytes = count * bytesPerVoxel(*type);
+    const uint64_t pixelBytes = count * bytesPerVoxel(*type) * static_cast<uint64_t>(volumes);
     if (auto ok = options.budget.check(count, bytesPerVoxel(*type), "dims " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" +
                                                                          std::to_string(dims[2]) + " " + scalarTypeName(*type));
         !ok)
         return Result<Volume>::failure(ok.errorText(), where);
-    if (nifti && nifti->dims3() != dims) return Result<Volume>::failure("ITK and the NIfTI header disagree on the dims", where);
+    // ITK reads a 4-D file whole; the other volumes are dropped after the read.
+    if (volumes > 1)
+        if (auto ok = options.budget.check(count * static_cast<uint64_t>(volumes + 1), bytesPerVoxel(*type),
+                                           "reading volume " + std::to_string(volumeIndex) + " of " + std::to_string(volumes) + " (ITK reads all of them)");
+            !ok)
+            return Result<Volume>::failure(ok.errorText(), where);
     if (format == VolumeFormat::MetaImage)
         if (auto ok = checkMetaImageLocalData(path, pixelBytes); !ok) return Result<Volume>::failureFrom(ok);
     if (auto ok = checkDetachedData(path, io, pixelBytes); !ok) return Result<Volume>::failureFrom(ok);
@@ -236,18 +307,27 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
     auto volume = Volume::allocate(dims, *type, options.budget);
     if (!volume) return Result<Volume>::failure(volume.errorText(), where);
     if (options.progress && !options.progress(0.1, "reading")) return Result<Volume>::failure("cancelled", where);
-    if (nifti) {
-        std::function<bool(double)> progress;
-        if (options.progress) progress = [&](double f) { return options.progress(0.1 + 0.9 * f, "reading"); };
-        if (auto ok = readNiftiVoxels(path, *nifti, *volume, progress); !ok) return Result<Volume>::failureFrom(ok);
-    } else try {
+    try {
         itk::ImageIORegion region(nd);
         for (unsigned d = 0; d < nd; ++d) {
             region.SetIndex(d, 0);
             region.SetSize(d, io->GetDimensions(d));
         }
         io->SetIORegion(region);
-        io->Read(volume->data());
+        if (volumes == 1) {
+            io->Read(volume->data());
+        } else {
+            const std::size_t bytes = bytesPerVoxel(*type);
+            std::vector<std::byte> all(static_cast<std::size_t>(count * static_cast<uint64_t>(volumes)) * bytes);
+            io->Read(all.data());
+            auto* out = static_cast<std::byte*>(volume->data());
+            if (componentVolumes) {  // voxel-interleaved: component t of voxel v at (v·volumes + t)
+                for (uint64_t v = 0; v < count; ++v)
+                    std::memcpy(out + v * bytes, all.data() + (v * static_cast<uint64_t>(volumes) + static_cast<uint64_t>(volumeIndex)) * bytes, bytes);
+            } else {
+                std::memcpy(out, all.data() + count * static_cast<uint64_t>(volumeIndex) * bytes, count * bytes);
+            }
+        }
     } catch (const itk::ExceptionObject& e) {
         return Result<Volume>::failure("could not read the voxels: " + describe(e), where);
     } catch (const std::exception& e) {
@@ -256,6 +336,14 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
     volume->geometry.spacingMm = spacing;
     volume->geometry.originMm = origin;
     volume->geometry.direction = direction;
+    volume->report.volumeCount = volumes;
+    volume->report.volumeIndex = volumeIndex;
+    if (nrrd) {
+        volume->report.orientationSource = nrrd->orientationSource;
+        volume->report.warnings = nrrd->warnings;
+    } else if (format == VolumeFormat::MetaImage) {
+        volume->report.orientationSource = "TransformMatrix";
+    }
     return volume;
 }
 

@@ -1,14 +1,12 @@
 // Uncompressed volume files, read a run of slices at a time. NRRD (teem's format description,
 // https://teem.sourceforge.net/nrrd/format.html) and MetaImage (ITK's metaio) headers are parsed
-// here; NIfTI-1 uses our own header reader (io/NiftiFile) for the layout and ITK's NiftiImageIO for
-// the qform/sform → LPS geometry, exactly as readVolume does, so that streamed and in-core loads
-// agree. Slices are read with pread (no shared file position, no mapping of the whole file).
+// here; NIfTI-1/-2 and Analyze use our own header reader (io/NiftiFile) for the layout and the
+// sform/qform/method-1 → LPS geometry, exactly as readVolume does, so that streamed and in-core loads
+// agree. The NRRD header geometry (nrrdHeaderLayout) is also what readVolume uses for NRRD. Slices are read with pread (no shared file position, no mapping of the whole file).
 #include "isolab/volume/RawVolumeFile.h"
 
 #include <fcntl.h>
 #include <unistd.h>
-
-#include <itkNiftiImageIO.h>
 
 #include <algorithm>
 #include <bit>
@@ -21,6 +19,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "io/ItkImageIO.h"
 #include "io/NiftiFile.h"
 
 namespace isolab::volume {
@@ -45,6 +44,19 @@ bool RawVolumeLayout::needsConversion() const {
 
 namespace detail {
 namespace {
+
+/// Picks volume `volumeIndex` of a 4-D layout (-1: the file must hold one volume).
+Status chooseVolume(RawVolumeLayout& layout, int64_t volumeIndex) {
+    if (volumeIndex < 0 && layout.volumeCount > 1)
+        return Status::failure("4-D image with " + std::to_string(layout.volumeCount) +
+                               " volumes (only 3-D volumes are read): choose one (isolab-cli --volume N, N from 0 to " +
+                               std::to_string(layout.volumeCount - 1) + ")");
+    if (volumeIndex >= layout.volumeCount)
+        return Status::failure("volume " + std::to_string(volumeIndex) + " does not exist: the file has " + std::to_string(layout.volumeCount) +
+                               (layout.volumeCount == 1 ? " volume (index 0)" : " volumes (0 to " + std::to_string(layout.volumeCount - 1) + ")"));
+    layout.volumeIndex = std::max<int64_t>(volumeIndex, 0);
+    return Ok{};
+}
 
 using R = Result<RawVolumeLayout>;
 
@@ -222,49 +234,92 @@ std::optional<uint64_t> skipLines(const fs::path& file, uint64_t start, int64_t 
     return offset;
 }
 
-R parseNrrd(const fs::path& path) {
+/// NRRD "space" (teem's format description, "space:"): the signs that take its axes to LPS, or a
+/// failure for spaces with no such map. Non-anatomical 3-D spaces are read as LPS, with a warning.
+struct NrrdSpace {
+    std::array<double, 3> toLps{1, 1, 1};
+    std::string name;
+    std::string warning;
+};
+Result<NrrdSpace> nrrdSpace(const std::string& field) {
+    const std::string s = lower(trimmed(field));
+    NrrdSpace space;
+    space.name = s;
+    if (s == "left-posterior-superior" || s == "lps") space.toLps = {1, 1, 1};
+    else if (s == "right-anterior-superior" || s == "ras") space.toLps = {-1, -1, 1};
+    else if (s == "left-anterior-superior" || s == "las") space.toLps = {1, -1, 1};  // A → P only
+    else if (s == "scanner-xyz" || s == "3d-right-handed" || s == "3drh")
+        space.warning = "NRRD space '" + trimmed(field) + "' is not anatomical: its x, y, z are read as LPS (as ITK does), so the patient orientation is unknown";
+    else if (s == "3d-left-handed" || s == "3dlh")
+        return Result<NrrdSpace>::failure("NRRD space '" + trimmed(field) + "' is left-handed: it cannot be placed in patient (LPS) coordinates without mirroring");
+    else
+        return Result<NrrdSpace>::failure("NRRD space '" + trimmed(field) +
+                                          "' is not supported (left-posterior-superior, right-anterior-superior, left-anterior-superior, "
+                                          "scanner-xyz, 3D-right-handed are)");
+    return space;
+}
+
+/// The fields of a NRRD header and where it ends.
+struct NrrdFields {
+    std::map<std::string, std::string> fields;
+    bool blankLine = false;
+    uint64_t headerEnd = 0;  ///< byte offset just past the blank line (attached data)
+    std::optional<std::string> get(const char* name) const {
+        const auto it = fields.find(name);
+        if (it == fields.end()) return std::nullopt;
+        return it->second;
+    }
+};
+
+Result<NrrdFields> readNrrdFields(const fs::path& path) {
+    using F = Result<NrrdFields>;
     const std::string where = path.string();
     const HeaderText text = readHeaderLines(path, 1u << 20, true);
     if (text.lines.empty() || text.lines[0].rfind("NRRD000", 0) != 0 || text.lines[0].size() != 8 || text.lines[0][7] < '1' ||
         text.lines[0][7] > '5')
-        return R::failure("not a NRRD file (the first line is not NRRD0001..NRRD0005)", where);
-    std::map<std::string, std::string> fields;
-    std::size_t headerLines = text.lines.size();
-    bool blankLine = false;
+        return F::failure("not a NRRD file (the first line is not NRRD0001..NRRD0005)", where);
+    NrrdFields f;
     for (std::size_t l = 1; l < text.lines.size(); ++l) {
         const std::string& line = text.lines[l];
         if (line.empty()) {
-            blankLine = true;
-            headerLines = l + 1;
+            f.blankLine = true;
+            f.headerEnd = text.lineEnds[l];
             break;
         }
         if (line[0] == '#') continue;
         if (line.find(":=") != std::string::npos) continue;  // key/value pairs carry no layout
         const auto colon = line.find(": ");
-        if (colon == std::string::npos) return R::failure("malformed NRRD header line " + std::to_string(l + 1) + ": '" + line.substr(0, 60) + "'", where);
-        fields[lower(trimmed(line.substr(0, colon)))] = trimmed(line.substr(colon + 2));
+        if (colon == std::string::npos) return F::failure("malformed NRRD header line " + std::to_string(l + 1) + ": '" + line.substr(0, 60) + "'", where);
+        f.fields[lower(trimmed(line.substr(0, colon)))] = trimmed(line.substr(colon + 2));
     }
-    if (text.sawBinary && !blankLine) return R::failure("malformed NRRD header (binary bytes before the blank line that ends it)", where);
-    auto field = [&](const char* name) -> std::optional<std::string> {
-        const auto it = fields.find(name);
-        if (it == fields.end()) return std::nullopt;
-        return it->second;
-    };
+    if (text.sawBinary && !f.blankLine) return F::failure("malformed NRRD header (binary bytes before the blank line that ends it)", where);
+    return f;
+}
 
+/// Dims, sample type, byte order, volume count and geometry of a NRRD header, any encoding. The
+/// LPS position of sample (i, j, k) is toLps ⊙ (space origin + i·dir_i + j·dir_j + k·dir_k).
+/// A 4-D file holds volumes along its last axis (space direction "none"); volumeIndex picks one.
+R nrrdHeaderLayout(const fs::path& path, const NrrdFields& f, int volumeIndex) {
+    const std::string where = path.string();
+    auto field = [&](const char* name) { return f.get(name); };
     RawVolumeLayout layout;
     layout.headerFile = path;
+    layout.dataFile = path;
     layout.format = VolumeFormat::Nrrd;
     const auto dimension = field("dimension");
     if (!dimension) return R::failure("the NRRD header has no 'dimension' field", where);
     const auto nd = parseIntegers(*dimension);
     if (!nd || nd->size() != 1) return R::failure("invalid NRRD dimension '" + *dimension + "'", where);
-    if ((*nd)[0] != 3) return R::failure("NRRD dimension " + std::to_string((*nd)[0]) + ": only 3-D volumes can be streamed", where);
+    const int64_t n = (*nd)[0];
+    if (n != 3 && n != 4) return R::failure("NRRD dimension " + std::to_string(n) + ": only 3-D volumes (and 4-D series of them) are supported", where);
     const auto sizesText = field("sizes");
     if (!sizesText) return R::failure("the NRRD header has no 'sizes' field", where);
     const auto sizes = parseIntegers(*sizesText);
-    if (!sizes || sizes->size() != 3) return R::failure("NRRD sizes '" + *sizesText + "' do not give 3 integers", where);
+    if (!sizes || static_cast<int64_t>(sizes->size()) != n)
+        return R::failure("NRRD sizes '" + *sizesText + "' do not give " + std::to_string(n) + " integers", where);
     if (auto ok = checkDims(*sizes); !ok) return R::failure(ok.errorText(), where);
     layout.dims = {(*sizes)[0], (*sizes)[1], (*sizes)[2]};
+    layout.volumeCount = n == 4 ? (*sizes)[3] : 1;
 
     const auto typeText = field("type");
     if (!typeText) return R::failure("the NRRD header has no 'type' field", where);
@@ -273,30 +328,25 @@ R parseNrrd(const fs::path& path) {
         return R::failure("NRRD type '" + *typeText + "' is not supported (uchar, short, ushort, int, float, double are)", where);
     layout.sampleType = *type;
     layout.volumeType = scalarTypeOf(*type);
-
-    const std::string encoding = lower(field("encoding").value_or(""));
-    if (encoding.empty()) return R::failure("the NRRD header has no 'encoding' field", where);
-    if (encoding != "raw")
-        return R::failure("NRRD encoding '" + encoding + "' cannot be streamed from disk (only raw can; re-save it uncompressed, e.g. unu save -e raw)", where);
     if (bytesPerSample(layout.sampleType) > 1) {
         const std::string endian = lower(field("endian").value_or(""));
         if (endian == "big") layout.bigEndian = true;
         else if (endian == "little") layout.bigEndian = false;
-        else return R::failure(endian.empty() ? "the NRRD header has no 'endian' field (needed for multi-byte samples)" : "NRRD endian '" + endian + "' is neither little nor big", where);
+        else if (!endian.empty()) return R::failure("NRRD endian '" + endian + "' is neither little nor big", where);
     }
 
     // Geometry: space directions (+ space origin) in a named space, or per-axis spacings.
     std::array<Vec3d, 3> axes{Vec3d{1, 0, 0}, Vec3d{0, 1, 0}, Vec3d{0, 0, 1}};
     Vec3d origin{0, 0, 0};
-    std::array<double, 3> flip{1, 1, 1};
-    if (const auto space = field("space")) {
-        const std::string s = lower(*space);
-        if (s == "left-posterior-superior" || s == "lps") flip = {1, 1, 1};
-        else if (s == "right-anterior-superior" || s == "ras") flip = {-1, -1, 1};
-        else if (s == "left-anterior-superior" || s == "las") flip = {1, -1, 1};
-        else return R::failure("NRRD space '" + *space + "' is not supported (left-posterior-superior, right-anterior-superior, left-anterior-superior are)", where);
-    } else if (const auto spaceDimension = field("space dimension"); spaceDimension && trimmed(*spaceDimension) != "3") {
-        return R::failure("NRRD space dimension " + *spaceDimension + ": only 3 can be streamed", where);
+    NrrdSpace space;
+    const auto spaceField = field("space");
+    if (spaceField) {
+        auto s = nrrdSpace(*spaceField);
+        if (!s) return R::failure(s.errorText(), where);
+        space = *s;
+    } else if (const auto spaceDimension = field("space dimension"); spaceDimension) {
+        if (trimmed(*spaceDimension) != "3") return R::failure("NRRD space dimension " + *spaceDimension + ": only 3 is supported", where);
+        space.warning = "NRRD 'space dimension: 3' names no space: its x, y, z are read as LPS (as ITK does), so the patient orientation is unknown";
     }
     auto parseVector = [](std::string t) -> std::optional<Vec3d> {
         t = trimmed(t);
@@ -304,30 +354,69 @@ R parseNrrd(const fs::path& path) {
         std::replace(t.begin(), t.end(), ',', ' ');
         const auto v = parseNumbers(t.substr(1, t.size() - 2));
         if (!v || v->size() != 3) return std::nullopt;
-        return Vec3d{(*v)[0], (*v)[1], (*v)[2]};
+        return Vec3d{v->at(0), v->at(1), v->at(2)};
     };
+    const auto& flip = space.toLps;
     if (const auto directions = field("space directions")) {
         std::istringstream in(*directions);
         std::string token;
-        int a = 0;
+        int64_t a = 0;
         while (in >> token) {
-            if (a >= 3) return R::failure("NRRD space directions hold more than 3 vectors", where);
+            if (a >= n) return R::failure("NRRD space directions hold more than " + std::to_string(n) + " entries", where);
+            if (lower(token) == "none") {
+                if (a != 3) return R::failure("NRRD space direction " + std::to_string(a) + " is 'none': only the last axis of a 4-D file may be non-spatial", where);
+                ++a;
+                continue;
+            }
+            if (a == 3) return R::failure("the 4th NRRD axis has a space direction: a 4-D file must hold 3-D volumes along its last axis ('none')", where);
             const auto v = parseVector(token);
             if (!v) return R::failure("NRRD space direction '" + token + "' is not a vector (x,y,z) of finite numbers", where);
             axes[static_cast<std::size_t>(a++)] = Vec3d{v->x * flip[0], v->y * flip[1], v->z * flip[2]};
         }
-        if (a != 3) return R::failure("NRRD space directions need 3 vectors for a 3-D volume", where);
+        if (a != n) return R::failure("NRRD space directions need " + std::to_string(n) + " vectors ('none' for a non-spatial 4th axis)", where);
         if (const auto originText = field("space origin")) {
             const auto v = parseVector(*originText);
             if (!v) return R::failure("NRRD space origin '" + *originText + "' is not a vector (x,y,z) of finite numbers", where);
             origin = Vec3d{v->x * flip[0], v->y * flip[1], v->z * flip[2]};
         }
-    } else if (const auto spacings = field("spacings")) {
-        const auto v = parseNumbers(*spacings);
-        if (!v || v->size() != 3) return R::failure("NRRD spacings '" + *spacings + "' do not give 3 finite numbers", where);
-        for (std::size_t a = 0; a < 3; ++a) axes[a] = axes[a] * (*v)[a];
+        layout.orientationSource = "space directions (" + (space.name.empty() ? std::string("space dimension 3") : space.name) + ")";
+        if (!space.warning.empty()) layout.warnings.push_back(space.warning);
+    } else {
+        if (const auto spacings = field("spacings")) {
+            auto text = *spacings;
+            if (n == 4) {  // the 4th (non-spatial) axis may say nan
+                std::istringstream in(text);
+                std::string a, b, c;
+                in >> a >> b >> c;
+                text = a + " " + b + " " + c;
+            }
+            const auto v = parseNumbers(text);
+            if (!v || v->size() != 3) return R::failure("NRRD spacings '" + *spacings + "' do not give 3 finite numbers", where);
+            for (std::size_t a = 0; a < 3; ++a) axes[a] = axes[a] * (*v)[a];
+        }
+        layout.orientationSource = "none (NRRD spacings)";
+        layout.warnings.push_back("the NRRD header has no space directions: the orientation is unknown (axes read as LPS x, y, z, origin 0)");
     }
     if (auto ok = finishGeometry(layout, axes, origin); !ok) return R::failure(ok.errorText(), where);
+
+    if (auto chosen = chooseVolume(layout, volumeIndex); !chosen) return R::failure(chosen.errorText(), where);
+    return layout;
+}
+
+R parseNrrd(const fs::path& path, int volumeIndex) {
+    const std::string where = path.string();
+    auto fields = readNrrdFields(path);
+    if (!fields) return R::failureFrom(fields);
+    auto field = [&](const char* name) { return fields->get(name); };
+    const std::string encoding = lower(field("encoding").value_or(""));
+    if (encoding.empty()) return R::failure("the NRRD header has no 'encoding' field", where);
+    if (encoding != "raw")
+        return R::failure("NRRD encoding '" + encoding + "' cannot be streamed from disk (only raw can; re-save it uncompressed, e.g. unu save -e raw)", where);
+    auto parsed = nrrdHeaderLayout(path, *fields, volumeIndex);
+    if (!parsed) return parsed;
+    RawVolumeLayout layout = std::move(*parsed);
+    if (bytesPerSample(layout.sampleType) > 1 && !field("endian"))
+        return R::failure("the NRRD header has no 'endian' field (needed for multi-byte samples)", where);
 
     // Where the voxels are.
     int64_t lineSkip = 0, byteSkip = 0;
@@ -351,16 +440,17 @@ R parseNrrd(const fs::path& path) {
         const fs::path p(d);
         layout.dataFile = p.is_absolute() ? p : path.parent_path() / p;
     } else {
-        if (!blankLine) return R::failure("truncated: the NRRD header has no blank line before the voxels", where);
+        if (!fields->blankLine) return R::failure("truncated: the NRRD header has no blank line before the voxels", where);
         layout.dataFile = path;
-        start = text.lineEnds[headerLines - 1];
+        start = fields->headerEnd;
     }
     if (lineSkip > 0) {
         const auto after = skipLines(layout.dataFile, start, lineSkip);
         if (!after) return R::failure("truncated: the data file ends within its 'line skip' lines", where);
         start = *after;
     }
-    const uint64_t need = layout.sliceFileBytes() * static_cast<uint64_t>(layout.dims[2]);
+    const uint64_t volumeBytes = layout.sliceFileBytes() * static_cast<uint64_t>(layout.dims[2]);
+    const uint64_t need = volumeBytes * static_cast<uint64_t>(layout.volumeCount);
     if (byteSkip == -1) {
         const uint64_t size = fileSize(layout.dataFile);
         if (size < start + need) return R::failure("truncated: the data file is smaller than the " + formatBytes(need) + " of voxels the header promises", where);
@@ -368,12 +458,16 @@ R parseNrrd(const fs::path& path) {
     } else {
         start += static_cast<uint64_t>(byteSkip);
     }
-    layout.dataOffset = start;
+    layout.dataOffset = start + volumeBytes * static_cast<uint64_t>(layout.volumeIndex);
     if (auto ok = checkDataSize(layout); !ok) return R::failure(ok.errorText(), where);
+    if (fileSize(layout.dataFile) < start + need)
+        return R::failure("truncated: the header promises " + std::to_string(layout.volumeCount) + " volumes (" + formatBytes(need) +
+                              ") but the file holds " + formatBytes(fileSize(layout.dataFile) - std::min(fileSize(layout.dataFile), start)),
+                          where);
     return layout;
 }
 
-R parseMetaImage(const fs::path& path) {
+R parseMetaImage(const fs::path& path, int volumeIndex) {
     const std::string where = path.string();
     const HeaderText text = readHeaderLines(path, 1u << 20, false);
     std::map<std::string, std::string> fields;
@@ -407,13 +501,16 @@ R parseMetaImage(const fs::path& path) {
     if (!ndText) return R::failure("the MetaImage header has no NDims", where);
     const auto nd = parseIntegers(*ndText);
     if (!nd || nd->size() != 1) return R::failure("invalid MetaImage NDims '" + *ndText + "'", where);
-    if ((*nd)[0] != 3) return R::failure("MetaImage NDims " + std::to_string((*nd)[0]) + ": only 3-D volumes can be streamed", where);
+    const int64_t n = (*nd)[0];
+    if (n != 3 && n != 4) return R::failure("MetaImage NDims " + std::to_string(n) + ": only 3-D volumes (and 4-D series of them) can be streamed", where);
+    const auto un = static_cast<std::size_t>(n);
     const auto dimText = field("DimSize");
     if (!dimText) return R::failure("the MetaImage header has no DimSize", where);
     const auto dims = parseIntegers(*dimText);
-    if (!dims || dims->size() != 3) return R::failure("MetaImage DimSize '" + *dimText + "' does not give 3 integers", where);
+    if (!dims || dims->size() != un) return R::failure("MetaImage DimSize '" + *dimText + "' does not give " + std::to_string(n) + " integers", where);
     if (auto ok = checkDims(*dims); !ok) return R::failure(ok.errorText(), where);
     layout.dims = {(*dims)[0], (*dims)[1], (*dims)[2]};
+    layout.volumeCount = n == 4 ? (*dims)[3] : 1;
     const auto typeText = field("ElementType");
     if (!typeText) return R::failure("the MetaImage header has no ElementType", where);
     const auto type = metaType(*typeText);
@@ -431,14 +528,17 @@ R parseMetaImage(const fs::path& path) {
     std::array<Vec3d, 3> axes{Vec3d{1, 0, 0}, Vec3d{0, 1, 0}, Vec3d{0, 0, 1}};
     if (auto m = field("TransformMatrix") ? field("TransformMatrix") : field("Rotation") ? field("Rotation") : field("Orientation")) {
         const auto v = parseNumbers(*m);
-        if (!v || v->size() != 9) return R::failure("MetaImage TransformMatrix '" + *m + "' does not give 9 finite numbers", where);
-        // metaio stores the direction of axis a as elements 3a..3a+2 (ITK's MetaImageIO reads it so).
-        for (std::size_t a = 0; a < 3; ++a) axes[a] = Vec3d{(*v)[3 * a], (*v)[3 * a + 1], (*v)[3 * a + 2]};
+        if (!v || v->size() != un * un)
+            return R::failure("MetaImage TransformMatrix '" + *m + "' does not give " + std::to_string(n * n) + " finite numbers", where);
+        // metaio stores the direction of axis a as elements n·a..n·a+n-1 (ITK's MetaImageIO reads it so);
+        // a 4-D file's spatial part is the upper-left 3×3.
+        for (std::size_t a = 0; a < 3; ++a) axes[a] = Vec3d{(*v)[un * a], (*v)[un * a + 1], (*v)[un * a + 2]};
+        layout.orientationSource = "TransformMatrix";
     }
     std::array<double, 3> spacing{1, 1, 1};
     if (auto s = field("ElementSpacing") ? field("ElementSpacing") : field("ElementSize")) {
         const auto v = parseNumbers(*s);
-        if (!v || v->size() != 3) return R::failure("MetaImage ElementSpacing '" + *s + "' does not give 3 finite numbers", where);
+        if (!v || v->size() != un) return R::failure("MetaImage ElementSpacing '" + *s + "' does not give " + std::to_string(n) + " finite numbers", where);
         for (std::size_t a = 0; a < 3; ++a) {
             if (!((*v)[a] > 0)) {
                 char buffer[128];
@@ -449,14 +549,14 @@ R parseMetaImage(const fs::path& path) {
         }
     }
     for (std::size_t a = 0; a < 3; ++a) {
-        const double n = geom::norm(axes[a]);
-        if (!(n > 0)) return R::failure("direction matrix is singular", where);
-        axes[a] = axes[a] * (spacing[a] / n);
+        const double length = geom::norm(axes[a]);
+        if (!(length > 0)) return R::failure("direction matrix is singular", where);
+        axes[a] = axes[a] * (spacing[a] / length);
     }
     Vec3d origin{0, 0, 0};
     if (auto o = field("Offset") ? field("Offset") : field("Origin") ? field("Origin") : field("Position")) {
         const auto v = parseNumbers(*o);
-        if (!v || v->size() != 3) return R::failure("MetaImage Offset '" + *o + "' does not give 3 finite numbers", where);
+        if (!v || v->size() != un) return R::failure("MetaImage Offset '" + *o + "' does not give " + std::to_string(n) + " finite numbers", where);
         origin = Vec3d{(*v)[0], (*v)[1], (*v)[2]};
     }
     if (auto ok = finishGeometry(layout, axes, origin); !ok) return R::failure(ok.errorText(), where);
@@ -468,7 +568,9 @@ R parseMetaImage(const fs::path& path) {
         if (!v || v->size() != 1 || (*v)[0] < -1) return R::failure("invalid MetaImage HeaderSize '" + *h + "'", where);
         headerSize = (*v)[0];
     }
-    const uint64_t need = layout.sliceFileBytes() * static_cast<uint64_t>(layout.dims[2]);
+    if (auto chosen = chooseVolume(layout, volumeIndex); !chosen) return R::failure(chosen.errorText(), where);
+    const uint64_t volumeBytes = layout.sliceFileBytes() * static_cast<uint64_t>(layout.dims[2]);
+    const uint64_t need = volumeBytes * static_cast<uint64_t>(layout.volumeCount);
     if (lower(dataFile) == "local") {
         layout.dataFile = path;
         layout.dataOffset = *localStart;
@@ -485,6 +587,11 @@ R parseMetaImage(const fs::path& path) {
             layout.dataOffset = static_cast<uint64_t>(headerSize);
         }
     }
+    if (fileSize(layout.dataFile) < layout.dataOffset + need)
+        return R::failure("truncated: the header promises " + formatBytes(need) + " of voxels but the file holds " +
+                              formatBytes(fileSize(layout.dataFile) - std::min(fileSize(layout.dataFile), layout.dataOffset)),
+                          where);
+    layout.dataOffset += volumeBytes * static_cast<uint64_t>(layout.volumeIndex);
     if (auto ok = checkDataSize(layout); !ok) return R::failure(ok.errorText(), where);
     return layout;
 }
@@ -503,24 +610,29 @@ std::optional<RawSampleType> niftiSampleType(int16_t datatype) {
     }
 }
 
-R parseNifti(const fs::path& path) {
+R parseNifti(const fs::path& path, int volumeIndex) {
     const std::string where = path.string();
+    auto header = readNiftiHeader(path);
+    if (!header) return R::failureFrom(header);
     {
-        std::ifstream in(path, std::ios::binary);
+        std::ifstream in(header->dataFile, std::ios::binary);
         unsigned char magic[2] = {0, 0};
         in.read(reinterpret_cast<char*>(magic), 2);
         if (magic[0] == 0x1f && magic[1] == 0x8b)
-            return R::failure("compressed NIfTI (.nii.gz) cannot be streamed from disk; decompress it to .nii first", where);
+            return R::failure("compressed NIfTI (.nii.gz, .img.gz) cannot be streamed from disk; decompress it first", header->dataFile.string());
     }
-    auto header = readNiftiHeader(path);
-    if (!header) return R::failureFrom(header);
+    auto index = niftiVolumeIndex(*header, volumeIndex);
+    if (!index) return R::failureFrom(index);
     auto volumeType = niftiVolumeType(*header);
     if (!volumeType) return R::failure(volumeType.errorText(), where);
     const auto sample = niftiSampleType(header->datatype);
     if (!sample) return R::failure("unsupported NIfTI datatype " + std::to_string(header->datatype), where);
+    // The orientation exactly as readVolume gives it (io/NiftiFile: sform, qform or method 1 → LPS).
+    auto orientation = niftiOrientation(*header);
+    if (!orientation) return R::failureFrom(orientation);
     RawVolumeLayout layout;
     layout.headerFile = path;
-    layout.dataFile = path;
+    layout.dataFile = header->dataFile;
     layout.format = VolumeFormat::Nifti;
     layout.dims = header->dims3();
     layout.sampleType = *sample;
@@ -529,27 +641,12 @@ R parseNifti(const fs::path& path) {
     layout.scaled = header->scaled();
     layout.slope = header->sclSlope;
     layout.intercept = header->sclInter;
-    layout.dataOffset = static_cast<uint64_t>(header->voxOffset);
-    // The orientation as ITK gives it (qform/sform → LPS), like readVolume.
-    std::array<Vec3d, 3> axes;
-    Vec3d origin;
-    try {
-        auto io = itk::NiftiImageIO::New();
-        io->SetFileName(path.c_str());
-        io->ReadImageInformation();
-        if (io->GetNumberOfDimensions() < 3 && layout.dims[2] != 1) return R::failure("ITK and the NIfTI header disagree on the dims", where);
-        for (unsigned d = 0; d < 3; ++d) {
-            const bool present = d < io->GetNumberOfDimensions();
-            const double s = present ? io->GetSpacing(d) : 1.0;
-            const auto dir = present ? io->GetDirection(d) : std::vector<double>{0, 0, 1};
-            Vec3d c{dir.size() > 0 ? dir[0] : 0, dir.size() > 1 ? dir[1] : 0, dir.size() > 2 ? dir[2] : 0};
-            axes[d] = geom::normalized(c) * s;
-            origin[static_cast<int>(d)] = present ? io->GetOrigin(d) : 0.0;
-        }
-    } catch (const itk::ExceptionObject& e) {
-        return R::failure(std::string("invalid NIfTI header: ") + e.GetDescription(), where);
-    }
-    if (auto ok = finishGeometry(layout, axes, origin); !ok) return R::failure(ok.errorText(), where);
+    layout.dataOffset = niftiVolumeOffset(*header, *index);
+    layout.geometry = orientation->geometry;
+    layout.warnings = orientation->warnings;
+    layout.orientationSource = orientation->source;
+    layout.volumeCount = header->volumeCount();
+    layout.volumeIndex = *index;
     if (auto ok = checkDataSize(layout); !ok) return R::failure(ok.errorText(), where);
     return layout;
 }
@@ -586,9 +683,16 @@ int64_t preadFully(int fd, void* into, uint64_t n, uint64_t offset) {
 }
 
 }  // namespace
+
+Result<RawVolumeLayout> readNrrdGeometry(const fs::path& path, int volumeIndex) {
+    auto fields = readNrrdFields(path);
+    if (!fields) return R::failureFrom(fields);
+    return nrrdHeaderLayout(path, *fields, volumeIndex);
+}
+
 }  // namespace detail
 
-Result<RawVolumeLayout> readRawVolumeLayout(const fs::path& path) {
+Result<RawVolumeLayout> readRawVolumeLayout(const fs::path& path, int volumeIndex) {
     using R = Result<RawVolumeLayout>;
     const std::string where = path.string();
     std::error_code ec;
@@ -596,13 +700,14 @@ Result<RawVolumeLayout> readRawVolumeLayout(const fs::path& path) {
     if (!fs::is_regular_file(path, ec)) return R::failure("not a regular file (a DICOM folder cannot be streamed)", where);
     if (fs::file_size(path, ec) == 0) return R::failure("empty file", where);
     const std::string name = detail::lower(path.filename().string());
-    if (detail::endsWith(name, ".nii.gz")) return R::failure("compressed NIfTI (.nii.gz) cannot be streamed from disk; decompress it to .nii first", where);
+    if (detail::endsWith(name, ".nii.gz") || detail::endsWith(name, ".hdr.gz") || detail::endsWith(name, ".img.gz"))
+        return R::failure("compressed NIfTI (.nii.gz) cannot be streamed from disk; decompress it to .nii first", where);
     auto format = volumeFormatFromPath(path);
     if (!format) return R::failureFrom(format);
     switch (*format) {
-    case VolumeFormat::Nifti: return detail::parseNifti(path);
-    case VolumeFormat::Nrrd: return detail::parseNrrd(path);
-    case VolumeFormat::MetaImage: return detail::parseMetaImage(path);
+    case VolumeFormat::Nifti: return detail::parseNifti(path, volumeIndex);
+    case VolumeFormat::Nrrd: return detail::parseNrrd(path, volumeIndex);
+    case VolumeFormat::MetaImage: return detail::parseMetaImage(path, volumeIndex);
     case VolumeFormat::DicomSeries: break;
     }
     return R::failure("DICOM series cannot be streamed from disk (read them in memory)", where);

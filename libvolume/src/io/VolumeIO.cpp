@@ -25,11 +25,11 @@ Result<VolumeFormat> volumeFormatFromPath(const fs::path& path) {
         const std::string suffix(s);
         return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
     };
-    if (ends(".nii") || ends(".nii.gz")) return VolumeFormat::Nifti;
+    if (ends(".nii") || ends(".nii.gz") || ends(".hdr") || ends(".img") || ends(".hdr.gz") || ends(".img.gz")) return VolumeFormat::Nifti;
     if (ends(".nrrd") || ends(".nhdr")) return VolumeFormat::Nrrd;
     if (ends(".mha") || ends(".mhd")) return VolumeFormat::MetaImage;
     if (ends(".dcm")) return VolumeFormat::DicomSeries;
-    return Result<VolumeFormat>::failure("unknown volume format (expected .nii, .nii.gz, .nrrd, .nhdr, .mha, .mhd or a DICOM folder)", path.string());
+    return Result<VolumeFormat>::failure("unknown volume format (expected .nii, .nii.gz, .hdr/.img, .nrrd, .nhdr, .mha, .mhd or a DICOM folder)", path.string());
 }
 
 namespace {
@@ -61,7 +61,14 @@ Result<LoadedVolume> readVolume(const fs::path& path, const ReadOptions& options
     LoadedVolume loaded;
     loaded.volume = std::move(*volume);
     loaded.format = *format;
+    // The reader's findings (orientation source, volume count, warnings) come first in the report.
+    GeometryReport fromReader = std::move(loaded.volume.report);
     loaded.volume.report = affineReport(loaded.volume);
+    loaded.volume.report.orientationSource = fromReader.orientationSource;
+    loaded.volume.report.volumeCount = fromReader.volumeCount;
+    loaded.volume.report.volumeIndex = fromReader.volumeIndex;
+    auto& warnings = loaded.volume.report.warnings;
+    warnings.insert(warnings.begin(), fromReader.warnings.begin(), fromReader.warnings.end());
     if (const auto bad = loaded.volume.nonFiniteCount(); bad > 0)
         loaded.volume.report.warnings.push_back(std::to_string(bad) + " voxels are NaN or infinite");
     if (options.progress) options.progress(1.0, "done");

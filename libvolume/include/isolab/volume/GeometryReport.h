@@ -30,6 +30,16 @@ struct GeometryReport {
     std::vector<SpacingBin> spacingHistogram;
     std::vector<SliceGap> gaps;
     std::vector<std::string> warnings;
+    /// Which of the file's transforms placed the voxels: NIfTI "sform", "qform", "none (NIfTI method 1)"
+    /// or "none (Analyze 7.5)"; NRRD "space directions (<space>)" or "none (NRRD spacings)"; MetaImage
+    /// "TransformMatrix"; empty when the reader does not say (DICOM: ImageOrientationPatient).
+    std::string orientationSource;
+    int64_t volumeCount = 1;  ///< 3-D volumes in the file (more than 1 for 4-D images: fMRI, diffusion, phases)
+    int64_t volumeIndex = 0;  ///< the one read (0-based)
+    /// False for 2-D images without a position in the patient (secondary captures, X-ray,
+    /// ultrasound, photos): the grid is the image's pixel grid, spacing from PixelSpacing or
+    /// ImagerPixelSpacing (else 1 mm), and nothing 3-D (isosurfaces, measurements in LPS) applies.
+    bool placedInPatientSpace = true;
 };
 
 /// Analyses slice origins (voxel (0,0,k) in LPS mm, in stack order) against the slice normal.

@@ -1,14 +1,17 @@
 #pragma once
 /// @file RawVolumeFile.h
 /// @brief Uncompressed volume files read a run of slices at a time (out-of-core access):
-/// NIfTI-1 (.nii), NRRD with raw encoding (.nrrd, .nhdr) and MetaImage raw (.mha with
-/// ElementDataFile = LOCAL, .mhd + data file). The NRRD and MetaImage headers are parsed here (data
-/// offset, dims, type, byte order, spacing, origin, direction); NIfTI uses Isolab's NIfTI-1 header
-/// reader with ITK's qform/sform interpretation, the same as readVolume. Anything that cannot be
-/// read by seeking (compression, ASCII encodings, file lists, 4-D data) is refused with a message.
+/// NIfTI-1 and NIfTI-2 (.nii, .hdr/.img pairs, Analyze 7.5), NRRD with raw encoding (.nrrd, .nhdr) and
+/// MetaImage raw (.mha with ElementDataFile = LOCAL, .mhd + data file). The NRRD and MetaImage headers
+/// are parsed here (data offset, dims, type, byte order, spacing, origin, direction); NIfTI uses
+/// Isolab's NIfTI header reader (sform, else qform, else method 1), the same as readVolume. One 3-D
+/// volume of a 4-D file is read when its index is given. Anything that cannot be read by seeking
+/// (compression, ASCII encodings, file lists) is refused with a message.
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "isolab/geom/Result.h"
 #include "isolab/volume/Volume.h"
@@ -34,6 +37,10 @@ struct RawVolumeLayout {
     double slope = 1, intercept = 0;
     ScalarType volumeType = ScalarType::UInt8;  ///< the type readVolume would give (and slabs have)
     VolumeGeometry geometry;            ///< LPS mm, affine
+    int64_t volumeCount = 1;            ///< 3-D volumes in the file (4-D files: more than 1)
+    int64_t volumeIndex = 0;            ///< the one dataOffset points at
+    std::string orientationSource;      ///< as GeometryReport::orientationSource
+    std::vector<std::string> warnings;  ///< as readVolume's report gives them (orientation unknown, shear...)
 
     uint64_t sliceVoxels() const { return static_cast<uint64_t>(dims[0]) * static_cast<uint64_t>(dims[1]); }
     /// Bytes of one slice in the file.
@@ -49,8 +56,9 @@ struct RawVolumeLayout {
 /// Reads and checks the header only (no voxels): format by extension, then dims, type, byte order,
 /// geometry and the data offset; checks that the data file holds every voxel. Fails, naming the file,
 /// on bad headers (random bytes, dims ≤ 0 or too large, unknown types) and on anything that cannot be
-/// streamed (compressed NIfTI/NRRD/MetaImage, ASCII or hex NRRD, MetaImage file lists, 4-D data).
-Result<RawVolumeLayout> readRawVolumeLayout(const std::filesystem::path& path);
+/// streamed (compressed NIfTI/NRRD/MetaImage, ASCII or hex NRRD, MetaImage file lists). A 4-D file
+/// needs volumeIndex (0-based; ReadOptions::volumeIndex): without one it fails naming the count.
+Result<RawVolumeLayout> readRawVolumeLayout(const std::filesystem::path& path, int volumeIndex = -1);
 
 /// Reads slices [firstSlice, firstSlice + sliceCount) into `into`, which must be dims[0]×dims[1]×
 /// sliceCount voxels of layout.volumeType. `fileBuffer` is scratch space for conversion (resized as

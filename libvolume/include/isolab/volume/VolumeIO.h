@@ -24,16 +24,27 @@ struct ReadOptions {
     MemoryBudget budget;          ///< checked before any voxel buffer is allocated
     std::string seriesUid;        ///< DICOM folder: which series (default: the one with most slices)
     int threads = 0;              ///< DICOM: parallel file parsing (0: all cores)
+    /// 4-D NIfTI, NRRD and MetaImage: which 3-D volume to read (0-based). -1 (default): the only
+    /// one; a file with several volumes is then refused with a message naming the count.
+    int volumeIndex = -1;
     ProgressFn progress;
 };
 
-/// One DICOM series found in a folder.
+/// One DICOM series (or one group of other objects) found in a folder: what it is and whether it
+/// opens. Series that cannot open are listed too, with the reason, so a folder never hides what
+/// it holds.
 struct DicomSeriesInfo {
-    std::string uid;
+    std::string uid;              ///< SeriesInstanceUID (empty for files without one)
     std::string description;
     std::string modality;
-    int64_t slices = 0;
+    int64_t slices = 0;           ///< frames that become slices (all frames of all its files)
     int64_t rows = 0, columns = 0;
+    std::string kind = "image";   ///< "image", "multi-frame image", "RT dose", "RT structure set", "structured report",
+                                  ///< "waveform", "presentation state", "DICOM object without image", "unreadable DICOM"
+    int64_t files = 0;            ///< files of this group
+    bool openable = true;         ///< whether readVolume can read it
+    std::string reason;           ///< why not, naming the first offending file
+    bool placed = true;           ///< has positions in the patient (else it opens as 2-D images)
 };
 
 struct LoadedVolume {
