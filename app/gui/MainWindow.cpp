@@ -87,25 +87,38 @@ std::array<double, 3> contourColour(const std::array<double, 3>& c) {
 constexpr volume::SaddleRule kContourSaddleRule =
     kSurfaceMethod == volume::IsoMethod::MC33 ? volume::SaddleRule::AsymptoticDecider : volume::SaddleRule::JoinInside;
 
-/// The series picker: description, modality, slices and dims of each series; the UID chosen, or
-/// nullopt when cancelled.
+/// The series picker: what each series or object in the folder is (description, modality, kind,
+/// slices, dims) and, for those that cannot open, why; the UID chosen, or nullopt when cancelled.
 std::optional<std::string> seriesDialog(QWidget* parent, const QString& folder, const std::vector<volume::DicomSeriesInfo>& series) {
     QDialog dialog(parent);
     dialog.setWindowTitle(QObject::tr("Choose a series"));
     auto* layout = new QVBoxLayout(&dialog);
-    layout->addWidget(new QLabel(QObject::tr("%1 holds %2 series. Which one should be opened?").arg(folder).arg(series.size()), &dialog));
+    const auto openable = std::count_if(series.begin(), series.end(), [](const auto& s) { return s.openable; });
+    layout->addWidget(new QLabel(QObject::tr("%1 holds %2 series or objects, %3 of which can be opened. Which one should be opened?")
+                                     .arg(folder)
+                                     .arg(series.size())
+                                     .arg(openable),
+                                 &dialog));
     auto* list = new QTreeWidget(&dialog);
     list->setRootIsDecorated(false);
-    list->setHeaderLabels({QObject::tr("Description"), QObject::tr("Modality"), QObject::tr("Slices"), QObject::tr("Dims"), QObject::tr("UID")});
+    list->setHeaderLabels({QObject::tr("Description"), QObject::tr("Modality"), QObject::tr("What"), QObject::tr("Slices"), QObject::tr("Dims"),
+                           QObject::tr("Status"), QObject::tr("UID")});
+    QTreeWidgetItem* first = nullptr;
     for (const auto& s : series) {
+        const QString status = s.openable ? (s.placed ? QObject::tr("opens") : QObject::tr("opens as 2-D image"))
+                                          : QObject::tr("cannot open: %1").arg(QString::fromStdString(s.reason));
+        const QString dims = s.rows > 0 ? QStringLiteral("%1 × %2 × %3").arg(s.columns).arg(s.rows).arg(s.slices) : QString();
         auto* item = new QTreeWidgetItem(list, {QString::fromStdString(s.description), QString::fromStdString(s.modality),
-                                                QString::number(s.slices),
-                                                QStringLiteral("%1 × %2 × %3").arg(s.columns).arg(s.rows).arg(s.slices),
+                                                QStringLiteral("%1 (%2 %3)").arg(QString::fromStdString(s.kind)).arg(s.files).arg(s.files == 1 ? QObject::tr("file") : QObject::tr("files")),
+                                                s.slices > 0 ? QString::number(s.slices) : QString(), dims, status,
                                                 QString::fromStdString(s.uid)});
         item->setData(0, Qt::UserRole, QString::fromStdString(s.uid));
+        item->setToolTip(5, status);
+        if (!s.openable) item->setFlags(item->flags() & ~(Qt::ItemIsSelectable | Qt::ItemIsEnabled));
+        else if (!first) first = item;
     }
-    for (int c = 0; c < 4; ++c) list->resizeColumnToContents(c);
-    list->setCurrentItem(list->topLevelItem(0));
+    for (int c = 0; c < 6; ++c) list->resizeColumnToContents(c);
+    list->setCurrentItem(first);
     list->setMinimumWidth(640);
     layout->addWidget(list);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Open | QDialogButtonBox::Cancel, &dialog);
@@ -359,6 +372,13 @@ void MainWindow::buildMenus() {
     m_obliqueAction->setShortcut(QKeySequence(QStringLiteral("O")));
     viewMenu->addAction(tr("Reset oblique &angles"), this, [this] { sliceView(2)->setObliqueAngles(0, 0); })
         ->setShortcut(QKeySequence(QStringLiteral("Shift+O")));
+    m_doseOverlayAction = viewMenu->addAction(tr("&Dose overlay (RT dose colour wash)"), this, [this](bool on) {
+        for (auto* view : m_sliceViews) view->setOverlayVisible(on);
+    });
+    m_doseOverlayAction->setCheckable(true);
+    m_doseOverlayAction->setChecked(true);
+    m_doseOverlayAction->setEnabled(false);
+    m_doseOverlayAction->setShortcut(QKeySequence(QStringLiteral("D")));
     viewMenu->addSeparator();
     viewMenu->addAction(tr("Reset &3-D camera"), this, [this] { m_surfaceView->resetCamera(); m_surfaceView->render(); })
         ->setShortcut(QKeySequence(QStringLiteral("R")));
@@ -633,7 +653,11 @@ void MainWindow::openPath(const QString& pathText, const QString& seriesUid) {
         if (pick && std::filesystem::is_directory(path, ec)) {
             job.progress(0, "listing series");
             auto series = volume::listDicomSeries(path);
-            if (series && series->size() > 1) return [this, pathText, list = *series] { chooseSeries(pathText, list); };
+            // The picker also appears when the folder holds objects that cannot open, so none is hidden.
+            const bool someUnopenable = series && std::any_of(series->begin(), series->end(), [](const auto& s) { return !s.openable; });
+            const bool someOpenable = series && std::any_of(series->begin(), series->end(), [](const auto& s) { return s.openable; });
+            if (series && someOpenable && (series->size() > 1 || someUnopenable))
+                return [this, pathText, list = *series] { chooseSeries(pathText, list); };
         }
         auto result = std::make_shared<Result<LoadedData>>(loadVolumeData(path, &job, uid));
         return [this, path, result] { onLoaded(path, *result); };
@@ -687,6 +711,12 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     showVolume();
     m_showingVolume = false;
     onCrosshairChanged();
+    m_overlayJob.cancel();
+    setDoseOverlay(std::nullopt);
+    if (m_document.data().loaded.format == volume::VolumeFormat::DicomSeries) {
+        std::error_code ec;
+        loadDoseOverlay(std::filesystem::is_directory(path, ec) ? path : path.parent_path());
+    }
     if (m_screenshotPending)
         std::printf("isolab: open to first slice %.0f ms\n", static_cast<double>(m_openTimer.nsecsElapsed()) * 1e-6);
 
@@ -701,7 +731,7 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     } else if (scene) {
         if (remembered) m_document.setWindowLevel(*remembered);
         replaceLayers(std::move(scene->layers), false);
-    } else {
+    } else if (m_document.volume().report.placedInPatientSpace) {
         if (remembered) m_document.setWindowLevel(*remembered);
         const auto& defaults = m_document.data().defaults;
         SurfaceLayer layer;
@@ -713,6 +743,42 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     m_loadFinished = true;
     emit volumeShown();
     maybeFinishScreenshot();
+}
+
+void MainWindow::loadDoseOverlay(const std::filesystem::path& folder) {
+    const auto& loaded = m_document.data().loaded;
+    const auto dose = std::find_if(loaded.series.begin(), loaded.series.end(), [&](const volume::DicomSeriesInfo& s) {
+        return s.kind == "RT dose" && s.openable && s.uid != loaded.selectedSeries;
+    });
+    if (dose == loaded.series.end() || !loaded.volume.report.placedInPatientSpace) return;
+    const std::string uid = dose->uid;
+    m_overlayJob.start(tr("Loading the RT dose"), [this, folder, uid](JobContext& job) -> BackgroundJob::Finish {
+        volume::ReadOptions options;
+        options.seriesUid = uid;
+        options.progress = [&job](double f, const char* stage) { return job.progress(f, stage); };
+        auto read = std::make_shared<Result<volume::LoadedVolume>>(volume::readVolume(folder, options));
+        return [this, read] {
+            if (!*read) {
+                m_statusText->setText(tr("RT dose not shown: %1").arg(QString::fromStdString(read->errorText())));
+                return;
+            }
+            setDoseOverlay(std::move((*read)->volume));
+        };
+    });
+}
+
+void MainWindow::setDoseOverlay(std::optional<volume::Volume> dose) {
+    m_doseOverlay = std::move(dose);
+    double maximum = 0;
+    QString units = QStringLiteral("Gy");
+    if (m_doseOverlay) {
+        maximum = m_doseOverlay->range()[1];
+        if (auto it = m_doseOverlay->metadata.find("DoseUnits"); it != m_doseOverlay->metadata.end() && it->second != "GY")
+            units = QString::fromStdString(it->second).toLower();
+    }
+    for (auto* view : m_sliceViews) view->setOverlay(m_doseOverlay ? &*m_doseOverlay : nullptr, maximum, units);
+    if (m_doseOverlayAction) m_doseOverlayAction->setEnabled(m_doseOverlay.has_value());
+    if (m_doseOverlay) m_statusText->setText(tr("RT dose shown as a colour wash (maximum %1 %2); View ▸ Dose overlay hides it").arg(maximum, 0, 'g', 4).arg(units));
 }
 
 void MainWindow::updateTitle() {
@@ -918,6 +984,11 @@ void MainWindow::updateBanner() {
 
 void MainWindow::addSurface(const QString& name, double level, std::array<double, 3> colour, double opacity) {
     if (!m_document.hasVolume()) return;
+    if (!m_document.volume().report.placedInPatientSpace) {
+        reportError(tr("No isosurface"), tr("This is a 2-D image without a position in the patient (no ImagePositionPatient/"
+                                            "ImageOrientationPatient): isosurfaces need a volume placed in patient space."));
+        return;
+    }
     SurfaceLayer layer;
     layer.id = m_document.reserveSurfaceId();
     layer.name = name.toStdString();

@@ -152,6 +152,9 @@ private:
     void updateRecentMenu();
     void onLoaded(const std::filesystem::path& path, const Result<LoadedData>& result);
     void showVolume();
+    /// Loads the folder's RT dose (if it holds one beside the opened series) as the slices' overlay.
+    void loadDoseOverlay(const std::filesystem::path& folder);
+    void setDoseOverlay(std::optional<volume::Volume> dose);
     void applySession(const SessionState& session);
     /// Scene files (PluginPanels' document hooks): the open volume and its layers as nodes of the
     /// file saved; a file's volume node opened (through openPath, unless it is the open volume)
@@ -225,6 +228,10 @@ private:
 
     // Declared last: destroyed (threads joined) before the document and views they report to.
     BackgroundJob m_loadJob;
+    /// An RT dose of the opened CT's folder, loaded after it and washed over the slices.
+    BackgroundJob m_overlayJob;
+    std::optional<volume::Volume> m_doseOverlay;
+    QAction* m_doseOverlayAction = nullptr;
     std::map<int, std::unique_ptr<BackgroundJob>> m_surfaceJobs;
     /// Per layer, the level and post-processing of its newest extraction request while it runs: a
     /// level request made during a smoothing job keeps that smoothing, and the other way round.

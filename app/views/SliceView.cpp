@@ -28,6 +28,7 @@
 #include <optional>
 
 #include "../core/SliceNavigation.h"
+#include "SliceOverlay.h"
 #include "../vtk/VtkAdaptors.h"
 #include "isolab/volume/MarchingSquares.h"
 #include "isolab/volume/SliceReslicer.h"
@@ -73,6 +74,7 @@ struct SliceView::Pipeline {
 
     std::optional<volume::Volume> volume;
     std::optional<volume::SliceImage> slice;
+    SliceOverlay overlay;
     SliceRange range;
     int index = 0;
     double window = 1, level = 0;
@@ -168,6 +170,7 @@ SliceView::SliceView(volume::SliceAxis axis, QWidget* parent)
     property->SetInterpolationTypeToLinear();
     p.imageActor->VisibilityOff();
     p.renderer->AddViewProp(p.imageActor);
+    p.overlay.init(p.renderer);
 
     p.crosshairLines.init(p.renderer, 0.25, 0.85, 1.0, 1.0);
     p.measurementLines.init(p.renderer, 1.0, 0.85, 0.2, 2.0);
@@ -423,7 +426,28 @@ std::array<double, 2> SliceView::worldOfPixel(double x, double y) const {
     return {x * s.pixelSizeMm, (s.height - 1 - y) * s.pixelSizeMm};
 }
 
+void SliceView::setOverlay(const volume::Volume* overlay, double maxValue, const QString& units) {
+    m_pipeline->overlay.setVolume(overlay, maxValue, units);
+    updateOverlays();
+    render();
+}
+
+void SliceView::setOverlayVisible(bool visible) {
+    m_pipeline->overlay.setVisible(visible);
+    updateOverlays();
+    render();
+}
+
+bool SliceView::overlayShown() const {
+    const auto& p = *m_pipeline;
+    return p.overlay.hasVolume() && p.overlay.isVisible() && p.overlay.sampled() != nullptr && p.imageValid;
+}
+
+double SliceView::overlayValueAt(int x, int y) const { return m_pipeline->overlay.valueAt(x, y); }
+
 void SliceView::updateOverlays() {
+    auto& p = *m_pipeline;
+    p.overlay.update(p.slice && p.imageValid ? &*p.slice : nullptr);
     updateCrosshairLines();
     updateContours();
     updateMeasurementGeometry();

@@ -104,6 +104,14 @@ public:
     /// Whether values are HU (CT): the probe says "HU".
     void setUnitsHu(bool hu);
 
+    /// A volume washed over the slices in colour (an RT dose on its CT); nullptr removes it. The
+    /// overlay keeps its own exact geometry: it is resampled on each slice's pixels.
+    void setOverlay(const volume::Volume* overlay, double maxValue, const QString& units);
+    void setOverlayVisible(bool visible);
+    bool overlayShown() const;  ///< an overlay is set, visible and drawn on the current slice
+    /// The overlay's value at a pixel of slice() (NaN outside it or without an overlay).
+    double overlayValueAt(int x, int y) const;
+
     /// Renders now and returns the view's pixels (the OpenGL framebuffer, not QWidget::grab).
     QImage grabImage();
     /// The OpenGL child that shows the slice (for placing grabImage() in a window capture).

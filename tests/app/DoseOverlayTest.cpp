@@ -1,0 +1,129 @@
+// The RT dose of a CT's folder is washed over the slice views in colour, resampled through both
+// volumes' exact geometry: the overlay's value at a slice pixel is the dose at that pixel's patient
+// position (a dose linear in L makes the trilinear resampling exact).
+#include <catch2/catch.hpp>
+
+#include <QTest>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "GuiTestSupport.h"
+#include "RunProcess.h"
+#include "TestSupport.h"
+#include "gui/MainWindow.h"
+#include "isolab/volume/VolumeIO.h"
+#include "views/SliceView.h"
+
+using namespace isolab;
+
+namespace {
+
+constexpr const char* kCtUid = "1.2.826.0.1.3680043.9.7.20";
+constexpr const char* kDoseUid = "1.2.826.0.1.3680043.9.7.21";
+constexpr double kDoseOriginL = -20, kDoseStepMm = 4, kDoseGyPerStep = 0.5, kDoseBaseGy = 1;
+
+/// Dose in Gy at an LPS point inside the dose grid: linear in L.
+double doseAt(const geom::Vec3d& p) { return kDoseBaseGy + kDoseGyPerStep * (p.x - kDoseOriginL) / kDoseStepMm; }
+
+/// An RT dose on a 10 x 10 x 4 grid, 4 mm apart, written by DCMTK's dump2dcm.
+void writeDose(const std::filesystem::path& folder) {
+    const auto raw = folder / "dose.raw";
+    {
+        std::ofstream out(raw, std::ios::binary);
+        for (int k = 0; k < 4; ++k)
+            for (int j = 0; j < 10; ++j)
+                for (int i = 0; i < 10; ++i) {
+                    // Stored value s, Dose Grid Scaling 0.01: dose = base + step * i.
+                    const auto s = static_cast<uint16_t>(std::lround((kDoseBaseGy + kDoseGyPerStep * i) / 0.01));
+                    const char bytes[2] = {static_cast<char>(s & 0xff), static_cast<char>(s >> 8)};
+                    out.write(bytes, 2);
+                }
+    }
+    const auto dump = folder / "dose.dump";
+    std::ofstream(dump) << "(0008,0016) UI =RTDoseStorage\n(0008,0018) UI [1.2.826.0.1.3680043.9.7.21.1]\n(0008,0060) CS [RTDOSE]\n"
+                           "(0020,000e) UI [" << kDoseUid << "]\n(0020,0032) DS [-20\\-18\\-6]\n(0020,0037) DS [1\\0\\0\\0\\1\\0]\n"
+                           "(0028,0002) US 1\n(0028,0004) CS [MONOCHROME2]\n(0028,0008) IS [4]\n(0028,0009) AT (3004,000c)\n"
+                           "(0028,0010) US 10\n(0028,0011) US 10\n(0028,0030) DS [4\\4]\n(0028,0100) US 16\n(0028,0101) US 16\n"
+                           "(0028,0102) US 15\n(0028,0103) US 0\n(3004,0002) CS [GY]\n(3004,000c) DS [0\\4\\8\\12]\n"
+                           "(3004,000e) DS [0.01]\n(7fe0,0010) OW =" << raw.string() << "\n";
+    const auto r = test::runProcess("dump2dcm", {"-q", dump.string(), (folder / "rtdose.dcm").string()});
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    std::filesystem::remove(raw);
+    std::filesystem::remove(dump);
+}
+
+}  // namespace
+
+TEST_CASE("MainWindow: the folder's RT dose is washed over the CT slices at the dose of each pixel's position", "[.gui]") {
+    test::guiApplication();
+    test::TempDir dir;
+    const auto folder = dir / "plan";
+    auto allocated = volume::Volume::allocate({40, 36, 12}, volume::ScalarType::Int16);
+    REQUIRE(allocated);
+    auto ct = std::move(*allocated);
+    ct.geometry.spacingMm = {1.5, 1.5, 2.5};
+    ct.geometry.originMm = {-30, -27, -14};
+    test::fillFromPatient<int16_t>(ct, [](const geom::Vec3d& p) { return test::smoothSphere(p, {0, 0, 0}, 12, 1.5); });
+    volume::DicomWriteOptions options;
+    options.seriesUid = kCtUid;
+    REQUIRE(volume::writeDicomSeries(ct, folder, options));
+    writeDose(folder);
+
+    app::MainWindow window;
+    window.resize(1200, 850);
+    window.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    std::vector<volume::DicomSeriesInfo> offered;
+    window.setSeriesChooser([&](const std::vector<volume::DicomSeriesInfo>& series) {
+        offered = series;
+        return std::optional<std::string>(kCtUid);
+    });
+    window.openPath(QString::fromStdString(folder.string()));
+    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    REQUIRE(offered.size() == 2);
+    auto* axial = window.sliceView(0);
+    REQUIRE(test::waitUntil([&] { return axial->overlayShown(); }));
+    REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning(); }));
+
+    // The axial slice through z = 0 lies inside the dose grid (z from -6 to 6 mm).
+    axial->setCrosshair({0, 0, 0});
+    QTest::qWait(20);
+    const auto* slice = axial->slice();
+    REQUIRE(slice);
+    int inside = 0;
+    double worst = 0;
+    for (int y = 0; y < slice->height; y += 3)
+        for (int x = 0; x < slice->width; x += 3) {
+            const auto p = slice->patientAt(x, y);
+            const bool inDose = p.x > -19.9 && p.x < 15.9 && p.y > -17.9 && p.y < 17.9;
+            const double v = axial->overlayValueAt(x, y);
+            if (!inDose) continue;
+            ++inside;
+            REQUIRE_FALSE(std::isnan(v));
+            worst = std::max(worst, std::abs(v - doseAt(p)));
+        }
+    CHECK(inside > 20);
+    CHECK(worst < 1e-3);
+
+    // It is drawn in colour (the CT is grey), and View > Dose overlay hides it.
+    const auto colouredPixels = [&] {
+        const QImage image = axial->grabImage();
+        int coloured = 0;
+        for (int y = 0; y < image.height(); y += 4)
+            for (int x = 0; x < image.width(); x += 4) {
+                const QColor c = image.pixelColor(x, y);
+                if (std::abs(c.red() - c.green()) > 40 || std::abs(c.green() - c.blue()) > 40) ++coloured;
+            }
+        return coloured;
+    };
+    // (The crosshair and the contours are coloured too: count the difference.)
+    const int withWash = colouredPixels();
+    axial->setOverlayVisible(false);
+    CHECK_FALSE(axial->overlayShown());
+    const int withoutWash = colouredPixels();
+    CAPTURE(withWash, withoutWash);
+    CHECK(withWash > withoutWash + 500);
+}
