@@ -80,7 +80,7 @@ std::string usageText() {
            "\n"
            "Shows a medical volume in axial, coronal and sagittal slices and as an isosurface.\n"
            "\n"
-           "  PATH                  a volume file (.nii, .nii.gz, .nrrd, .nhdr, .mha, .mhd) or a DICOM folder\n"
+           "  PATH                  a volume file (.nii, .nii.gz, .hdr/.img, .nrrd, .nhdr, .mha, .mhd) or a DICOM folder\n"
            "  --session FILE        restore a session saved with File > Save Session (data, surfaces,\n"
            "                        window/level, crosshair, camera, layout, measurements)\n"
            "  --screenshot OUT.png  load PATH, render every view once, save the window as PNG and exit\n"

@@ -388,7 +388,7 @@ DicomObject readDicomObject(const fs::path& path) {
                 auto offsets = numericValues(ds, gdcm::Tag(0x3004, 0x000c), gdcm::VR::DS, enc);
                 if (!offsets || static_cast<int64_t>(offsets->size()) != o.frames) {
                     o.unusable = "GridFrameOffsetVector has " + std::to_string(offsets ? offsets->size() : 0) + " values for " +
-                                 std::to_string(o.frames) + " frames";
+                                 std::to_string(o.frames) + (o.frames == 1 ? " frame" : " frames");
                     return o;
                 }
                 if (!top.hasPosition || !top.hasOrientation) {

@@ -3,7 +3,10 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <algorithm>
 #include <iterator>
+#include <optional>
+#include <system_error>
 #include <vector>
 
 namespace isolab::volume::dicom {
@@ -145,19 +148,11 @@ struct Walker {
 
 }  // namespace
 
-Status checkDicomStructure(const std::filesystem::path& path) {
-    const std::string where = path.string();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Status::failure("cannot open the file", where);
-    // The header only: large files are read up to a bound and the walk stops at Pixel Data; a
-    // header longer than that is walked as far as it was read (its end is then not checked).
-    constexpr std::size_t kMaxHeader = 64u << 20;
-    std::vector<unsigned char> bytes;
-    bytes.resize(kMaxHeader);
-    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    bytes.resize(static_cast<std::size_t>(in.gcount()));
-    const bool complete = bytes.size() < kMaxHeader;
+namespace {
 
+/// Walks the header in `bytes` (the file's first bytes; `complete` when they are the whole file).
+/// @return Ok, a failure, or nullopt when the walk ran past the bytes read (read more and retry).
+std::optional<Status> walkHeader(const std::vector<unsigned char>& bytes, bool complete, const std::string& where) {
     Walker w;
     w.data = bytes.data();
     w.size = bytes.size();
@@ -172,7 +167,7 @@ Status checkDicomStructure(const std::filesystem::path& path) {
         uint64_t valueAt;
         uint32_t length;
         if (explicitVr && Walker::longForm(reinterpret_cast<const char*>(w.data + at + 4))) {
-            if (at + 12 > w.size) return Status::failure("the file meta header is truncated", where);
+            if (at + 12 > w.size) return complete ? std::optional<Status>(Status::failure("the file meta header is truncated", where)) : std::nullopt;
             length = w.u32(at + 8, false);
             valueAt = at + 12;
         } else if (explicitVr) {
@@ -182,13 +177,17 @@ Status checkDicomStructure(const std::filesystem::path& path) {
             length = w.u32(at + 4, false);
             valueAt = at + 8;
         }
-        if (length == 0xffffffffu || valueAt + length > w.size) return Status::failure("the file meta header is truncated", where);
+        if (length == 0xffffffffu) return Status::failure("the file meta header is malformed (an element of undefined length)", where);
+        if (valueAt + length > w.size) return complete ? std::optional<Status>(Status::failure("the file meta header is truncated", where)) : std::nullopt;
         if (element == 0x0010) syntax.assign(reinterpret_cast<const char*>(w.data + valueAt), length);
         at = valueAt + length;
     }
     while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
-    if (syntax == "1.2.840.10008.1.2.1.99") return Ok{};  // deflated: zlib checks the stream
-    if (at + 8 > w.size) return at == w.size ? Ok{} : Status::failure("the header is truncated", where);
+    if (syntax == "1.2.840.10008.1.2.1.99") return Status(Ok{});  // deflated: zlib checks the stream
+    if (at + 8 > w.size) {
+        if (!complete) return std::nullopt;
+        return at == w.size ? Status(Ok{}) : Status::failure("the header is truncated", where);
+    }
     if (!syntax.empty()) {
         w.explicitVr = syntax != "1.2.840.10008.1.2";
         w.bigEndian = syntax == "1.2.840.10008.1.2.2";
@@ -200,13 +199,38 @@ Status checkDicomStructure(const std::filesystem::path& path) {
     }
     bool sawPixelData = false;
     const bool ok = w.walkDataSet(at, w.size, false, 0, true, sawPixelData);
+    if (ok) return Status(Ok{});
     // Only what would send GDCM into its asserting paths is refused here: a header cut short (the
     // stream at its end) or a byte-swapped item. Other oddities (a VR that is not a VR: mixed
     // explicit/implicit writers) are left to GDCM, which reads some of them.
-    const bool fatal = w.error.find("truncated") != std::string::npos || w.error.find("byte-swapped") != std::string::npos ||
-                       w.error.find("nested more") != std::string::npos;
-    if (!ok && fatal && complete) return Status::failure(w.error, where);
-    return Ok{};
+    const bool truncated = w.error.find("truncated") != std::string::npos;
+    if (truncated && !complete) return std::nullopt;
+    const bool fatal = truncated || w.error.find("byte-swapped") != std::string::npos || w.error.find("nested more") != std::string::npos;
+    return fatal ? Status::failure(w.error, where) : Status(Ok{});
+}
+
+}  // namespace
+
+Status checkDicomStructure(const std::filesystem::path& path) {
+    const std::string where = path.string();
+    std::error_code ec;
+    const uint64_t fileSize = std::filesystem::file_size(path, ec);
+    if (ec) return Status::failure("cannot read the file size", where);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return Status::failure("cannot open the file", where);
+    // The header only: read the first 64 KiB, and more (x4) while the walk runs past them, up to
+    // 64 MiB; a header longer than that is let through unchecked.
+    constexpr uint64_t kFirst = 64u << 10, kMax = 64u << 20;
+    std::vector<unsigned char> bytes;
+    for (uint64_t want = std::min(fileSize, kFirst);; want = std::min({want * 4, fileSize, kMax})) {
+        const std::size_t had = bytes.size();
+        bytes.resize(static_cast<std::size_t>(want));
+        in.read(reinterpret_cast<char*>(bytes.data() + had), static_cast<std::streamsize>(want - had));
+        if (static_cast<uint64_t>(in.gcount()) != want - had) return Status::failure("cannot read the file", where);
+        const bool complete = want == fileSize;
+        if (auto result = walkHeader(bytes, complete, where)) return *result;
+        if (want >= std::min(fileSize, kMax)) return Ok{};
+    }
 }
 
 }  // namespace isolab::volume::dicom
