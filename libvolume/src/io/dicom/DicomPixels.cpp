@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <fstream>
@@ -18,6 +19,11 @@
 #include <gdcmSequenceOfFragments.h>
 #include <gdcmTransferSyntax.h>
 #include <zlib.h>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <mutex>
 
 namespace isolab::volume::dicom {
 namespace {
@@ -60,6 +66,46 @@ void fixAllBits(const DicomObject& o, char* data, std::size_t bytes, int bitsSto
     case 32: fixBits(reinterpret_cast<uint32_t*>(data), bytes / 4, bitsStored, highBit, isSigned); break;
     default: break;
     }
+}
+
+/// GDCM's JPEG codec first tries libjpeg's 8-bit decoder on 12-bit streams, and libjpeg prints
+/// "Unsupported JPEG data precision 12" on stderr before GDCM switches to the 12-bit one. The CLI's
+/// contract is one line on stderr, so while a JPEG stream is decoded file descriptor 2 points at
+/// /dev/null (shared by the decoding threads, restored by the last one out).
+class SilencedStderr {
+public:
+    SilencedStderr() {
+        std::lock_guard lock(mutex());
+        if (count()++ == 0) {
+            std::fflush(stderr);
+            saved() = ::dup(2);
+            const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+            if (null >= 0) {
+                ::dup2(null, 2);
+                ::close(null);
+            }
+        }
+    }
+    ~SilencedStderr() {
+        std::lock_guard lock(mutex());
+        if (--count() == 0 && saved() >= 0) {
+            ::dup2(saved(), 2);
+            ::close(saved());
+            saved() = -1;
+        }
+    }
+    SilencedStderr(const SilencedStderr&) = delete;
+    SilencedStderr& operator=(const SilencedStderr&) = delete;
+
+private:
+    static std::mutex& mutex() { static std::mutex m; return m; }
+    static int& count() { static int n = 0; return n; }
+    static int& saved() { static int fd = -1; return fd; }
+};
+
+bool isJpeg(const std::string& ts) {
+    return ts == "1.2.840.10008.1.2.4.50" || ts == "1.2.840.10008.1.2.4.51" || ts == "1.2.840.10008.1.2.4.57" ||
+           ts == "1.2.840.10008.1.2.4.70";
 }
 
 bool isJpeg2000(const std::string& ts) {
@@ -240,7 +286,14 @@ Status readThroughGdcm(const DicomObject& o, char* destination, std::size_t byte
     image.SetDataElement(pixelData);
     if (image.GetBufferLength() != bytes)
         return Status::failure("the decoder expects " + bytesText(image.GetBufferLength()) + " for " + bytesText(bytes) + " of frames", where);
-    if (!image.GetBuffer(destination))
+    bool decoded = false;
+    if (isJpeg(o.transferSyntax)) {
+        SilencedStderr quiet;
+        decoded = image.GetBuffer(destination);
+    } else {
+        decoded = image.GetBuffer(destination);
+    }
+    if (!decoded)
         return Status::failure(std::string("cannot decode the ") + (gdcm::TransferSyntax::GetTSString(ts) ? gdcm::TransferSyntax::GetTSString(ts) : "compressed") +
                                    " pixel data (damaged or truncated)",
                                where);
