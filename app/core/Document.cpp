@@ -8,9 +8,10 @@
 
 namespace isolab::app {
 
-Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job, const std::string& seriesUid) {
+Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job, const std::string& seriesUid, int volumeIndex) {
     volume::ReadOptions options;
     options.seriesUid = seriesUid;
+    options.volumeIndex = std::max(volumeIndex, 0);  // a 4-D file opens at its first volume
     if (job) options.progress = [job](double fraction, const char* stage) { return job->progress(fraction, stage); };
     auto loaded = volume::readVolume(path, options);
     if (!loaded) {

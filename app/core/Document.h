@@ -41,7 +41,9 @@ struct Surface {
 /// Reads a volume file or DICOM folder and computes its display defaults (worker thread safe).
 /// The error text is the reader's diagnostic (what isolab-cli prints), always naming the path.
 /// seriesUid picks a DICOM series of a folder (empty: the reader's default, the largest).
-Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job = nullptr, const std::string& seriesUid = {});
+/// volumeIndex: which 3-D volume of a 4-D file (fMRI, diffusion, 4-D CT phases); 0 for 3-D files.
+Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job = nullptr, const std::string& seriesUid = {},
+                                  int volumeIndex = 0);
 
 /// The key under which per-dataset settings (window/level) are remembered: the DICOM
 /// SeriesInstanceUID when there is one, else the absolute data path.

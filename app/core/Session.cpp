@@ -32,6 +32,7 @@ std::string sessionToJson(const SessionState& s) {
     root["version"] = kSessionVersion;
     root["dataPath"] = QString::fromStdString(s.dataPath);
     root["seriesUid"] = QString::fromStdString(s.seriesUid);
+    if (s.volumeIndex > 0) root["volumeIndex"] = s.volumeIndex;
     root["windowLevel"] = QJsonObject{{"window", s.windowLevel.window}, {"level", s.windowLevel.level}};
     root["crosshairMm"] = toArray(s.crosshairMm);
     root["layout"] = viewLayoutName(s.layout);
@@ -79,6 +80,7 @@ Result<SessionState> sessionFromJson(const std::string& json) {
     s.dataPath = root["dataPath"].toString().toStdString();
     if (s.dataPath.empty()) return R::failure("the session names no data (dataPath)");
     s.seriesUid = root["seriesUid"].toString().toStdString();
+    s.volumeIndex = std::max(0, root["volumeIndex"].toInt(0));  // absent in sessions before 4-D support
     const QJsonObject wl = root["windowLevel"].toObject();
     s.windowLevel = {wl["window"].toDouble(1), wl["level"].toDouble(0)};
     if (!(s.windowLevel.window > 0)) return R::failure("windowLevel.window must be positive");

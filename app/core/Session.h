@@ -18,6 +18,7 @@ namespace isolab::app {
 struct SessionState {
     std::string dataPath;
     std::string seriesUid;
+    int volumeIndex = 0;  ///< 4-D files: the 3-D volume (phase) shown
     WindowLevel windowLevel;
     Vec3d crosshairMm;
     CameraState camera;

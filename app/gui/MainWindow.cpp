@@ -380,6 +380,19 @@ void MainWindow::buildMenus() {
     m_doseOverlayAction->setEnabled(false);
     m_doseOverlayAction->setShortcut(QKeySequence(QStringLiteral("D")));
     viewMenu->addSeparator();
+    m_nextVolumeAction = viewMenu->addAction(tr("&Next volume / phase (4-D)"), this, [this] { showVolumeIndex(volumeIndex() + 1); });
+    m_nextVolumeAction->setShortcut(QKeySequence(QStringLiteral("]")));
+    m_previousVolumeAction = viewMenu->addAction(tr("&Previous volume / phase (4-D)"), this, [this] { showVolumeIndex(volumeIndex() - 1); });
+    m_previousVolumeAction->setShortcut(QKeySequence(QStringLiteral("[")));
+    m_playVolumesAction = viewMenu->addAction(tr("P&lay volumes / phases as a movie"), this, [this](bool on) { setPlayingVolumes(on); });
+    m_playVolumesAction->setCheckable(true);
+    m_playVolumesAction->setShortcut(QKeySequence(QStringLiteral("M")));
+    for (auto* action : {m_nextVolumeAction, m_previousVolumeAction, m_playVolumesAction}) action->setEnabled(false);
+    m_volumeTimer = new QTimer(this);
+    connect(m_volumeTimer, &QTimer::timeout, this, [this] {
+        if (!loading() && !surfaceJobsRunning() && volumeCount() > 1) showVolumeIndex((volumeIndex() + 1) % volumeCount());
+    });
+    viewMenu->addSeparator();
     viewMenu->addAction(tr("Reset &3-D camera"), this, [this] { m_surfaceView->resetCamera(); m_surfaceView->render(); })
         ->setShortcut(QKeySequence(QStringLiteral("R")));
     viewMenu->addAction(tr("Reset slice &zoom and pan"), this, [this] {
@@ -641,14 +654,14 @@ void MainWindow::dropEvent(QDropEvent* event) {
     else openPath(path);
 }
 
-void MainWindow::openPath(const QString& pathText, const QString& seriesUid) {
+void MainWindow::openPath(const QString& pathText, const QString& seriesUid, int volumeIndex) {
     const std::filesystem::path path = pathText.toStdString();
     const std::string uid = seriesUid.toStdString();
     const QString name = QFileInfo(pathText).fileName();
     m_openTimer.start();
     // A folder's series are listed first; with several, the user picks one (no dialog in screenshot mode).
     const bool pick = uid.empty() && !m_screenshotPending;
-    m_loadJob.start(tr("Loading %1").arg(name), [this, path, pathText, uid, pick](JobContext& job) -> BackgroundJob::Finish {
+    m_loadJob.start(tr("Loading %1").arg(name), [this, path, pathText, uid, pick, volumeIndex](JobContext& job) -> BackgroundJob::Finish {
         std::error_code ec;
         if (pick && std::filesystem::is_directory(path, ec)) {
             job.progress(0, "listing series");
@@ -659,7 +672,7 @@ void MainWindow::openPath(const QString& pathText, const QString& seriesUid) {
             if (series && someOpenable && (series->size() > 1 || someUnopenable))
                 return [this, pathText, list = *series] { chooseSeries(pathText, list); };
         }
-        auto result = std::make_shared<Result<LoadedData>>(loadVolumeData(path, &job, uid));
+        auto result = std::make_shared<Result<LoadedData>>(loadVolumeData(path, &job, uid, volumeIndex));
         return [this, path, result] { onLoaded(path, *result); };
     });
 }
@@ -684,7 +697,7 @@ bool MainWindow::openSession(const QString& path) {
     }
     m_pendingSession = *session;
     m_pendingScene.reset();
-    openPath(QString::fromStdString(session->dataPath), QString::fromStdString(session->seriesUid));
+    openPath(QString::fromStdString(session->dataPath), QString::fromStdString(session->seriesUid), session->volumeIndex);
     return true;
 }
 
@@ -713,6 +726,15 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     onCrosshairChanged();
     m_overlayJob.cancel();
     setDoseOverlay(std::nullopt);
+    {
+        const bool fourD = volumeCount() > 1;
+        for (auto* action : {m_nextVolumeAction, m_previousVolumeAction, m_playVolumesAction}) action->setEnabled(fourD);
+        if (!fourD) setPlayingVolumes(false);
+        if (fourD)
+            m_statusText->setText(tr("Volume %1 of %2 (4-D image); View ▸ Next/Previous volume ([ ]) or Play (M)")
+                                      .arg(volumeIndex() + 1)
+                                      .arg(volumeCount()));
+    }
     if (m_document.data().loaded.format == volume::VolumeFormat::DicomSeries) {
         std::error_code ec;
         loadDoseOverlay(std::filesystem::is_directory(path, ec) ? path : path.parent_path());
@@ -744,6 +766,34 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     emit volumeShown();
     maybeFinishScreenshot();
 }
+
+int MainWindow::volumeCount() const {
+    return m_document.hasVolume() ? static_cast<int>(m_document.volume().report.volumeCount) : 0;
+}
+
+int MainWindow::volumeIndex() const {
+    return m_document.hasVolume() ? static_cast<int>(m_document.volume().report.volumeIndex) : 0;
+}
+
+void MainWindow::showVolumeIndex(int index) {
+    const int count = volumeCount();
+    if (count < 2 || index < 0 || index >= count || index == volumeIndex() || loading()) return;
+    // The same data, another volume: the session state (surfaces, W/L, crosshair, camera,
+    // measurements) is applied again once it is loaded.
+    SessionState state = sessionState();
+    state.volumeIndex = index;
+    m_pendingSession = state;
+    m_pendingScene.reset();
+    openPath(QString::fromStdString(state.dataPath), QString::fromStdString(state.seriesUid), index);
+}
+
+void MainWindow::setPlayingVolumes(bool play, int intervalMs) {
+    if (m_playVolumesAction && m_playVolumesAction->isChecked() != play) m_playVolumesAction->setChecked(play);
+    if (play && volumeCount() > 1) m_volumeTimer->start(intervalMs);
+    else m_volumeTimer->stop();
+}
+
+bool MainWindow::playingVolumes() const { return m_volumeTimer && m_volumeTimer->isActive(); }
 
 void MainWindow::loadDoseOverlay(const std::filesystem::path& folder) {
     const auto& loaded = m_document.data().loaded;
@@ -864,6 +914,7 @@ SessionState MainWindow::sessionState() const {
     if (!m_document.hasVolume()) return s;
     s.dataPath = m_document.data().path.string();
     s.seriesUid = m_document.data().loaded.selectedSeries;
+    s.volumeIndex = static_cast<int>(m_document.volume().report.volumeIndex);
     s.windowLevel = m_document.windowLevel();
     s.crosshairMm = m_document.crosshairMm();
     s.camera = m_surfaceView->camera();

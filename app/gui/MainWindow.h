@@ -27,6 +27,7 @@ class QLabel;
 class QMenu;
 class QProgressBar;
 class QPushButton;
+class QTimer;
 class QUndoStack;
 
 namespace isolab::app {
@@ -65,7 +66,16 @@ public:
     /// Loads a volume file or DICOM folder in the background; on failure the previous data stays.
     /// A folder with several series and no seriesUid asks which to read (the series chooser;
     /// cancelling it changes nothing); screenshot mode reads the reader's default (the largest).
-    void openPath(const QString& path, const QString& seriesUid = {});
+    /// volumeIndex: the 3-D volume of a 4-D file to show (0: the first).
+    void openPath(const QString& path, const QString& seriesUid = {}, int volumeIndex = 0);
+    /// 4-D files: shows volume (phase) `index`, keeping the surfaces, window/level, crosshair and
+    /// measurements; the number of volumes, and the one shown.
+    void showVolumeIndex(int index);
+    int volumeCount() const;
+    int volumeIndex() const;
+    /// Plays the volumes of a 4-D file as a movie (one step every `intervalMs`), or stops.
+    void setPlayingVolumes(bool play, int intervalMs = 400);
+    bool playingVolumes() const;
     /// Replaces the error dialogs (tests, scripts): title and text of each error reported.
     using ErrorReporter = std::function<void(const QString& title, const QString& text)>;
     void setErrorReporter(ErrorReporter reporter) { m_errorReporter = std::move(reporter); }
@@ -232,6 +242,10 @@ private:
     BackgroundJob m_overlayJob;
     std::optional<volume::Volume> m_doseOverlay;
     QAction* m_doseOverlayAction = nullptr;
+    QAction* m_nextVolumeAction = nullptr;
+    QAction* m_previousVolumeAction = nullptr;
+    QAction* m_playVolumesAction = nullptr;
+    QTimer* m_volumeTimer = nullptr;
     std::map<int, std::unique_ptr<BackgroundJob>> m_surfaceJobs;
     /// Per layer, the level and post-processing of its newest extraction request while it runs: a
     /// level request made during a smoothing job keeps that smoothing, and the other way round.

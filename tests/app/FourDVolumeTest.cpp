@@ -1,0 +1,82 @@
+// A 4-D image (fMRI, diffusion, 4-D CT phases) opens at its first volume; the other volumes are
+// shown one by one or played as a movie, keeping the surfaces and the crosshair; the session
+// remembers the volume shown.
+#include <catch2/catch.hpp>
+
+#include <QTest>
+
+#include "../libvolume/StandardFiles.h"
+#include "GuiTestSupport.h"
+#include "TestSupport.h"
+#include "core/Session.h"
+#include "gui/MainWindow.h"
+
+using namespace isolab;
+
+namespace {
+
+/// Voxel (i, j, k) of the volume shown, as the file's test pattern says it must be for volume t.
+bool showsVolume(app::MainWindow& window, int t) {
+    const auto& v = window.document().volume();
+    for (const auto& [i, j, k] : {std::array<int64_t, 3>{0, 0, 0}, {5, 7, 3}, {23, 19, 15}}) {
+        const double value = v.visit([&](const auto* data) { return static_cast<double>(data[v.index(i, j, k)]); });
+        if (value != test::niftiTestValue(i, j, k, t, 4)) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+TEST_CASE("MainWindow: a 4-D NIfTI opens at volume 1 of 3; next, previous and play step through its volumes", "[.gui]") {
+    test::guiApplication();
+    test::TempDir dir;
+    test::NiftiSpec spec;
+    spec.dims = {24, 20, 16, 3};
+    spec.sformCode = 1;
+    spec.srow = {{{1.5, 0, 0, -10}, {0, 1.5, 0, -12}, {0, 0, 2, 4}}};
+    spec.pixdim = {1, 1.5, 1.5, 2, 1, 1, 1, 1};
+    const auto path = dir / "phases.nii";
+    test::writeNifti(path, spec);
+
+    app::MainWindow window;
+    window.resize(1200, 850);
+    window.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    window.openPath(QString::fromStdString(path.string()));
+    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning(); }));
+    CHECK(window.volumeCount() == 3);
+    CHECK(window.volumeIndex() == 0);
+    CHECK(showsVolume(window, 0));
+    const auto surfaces = window.document().surfaces().size();
+    REQUIRE(surfaces == 1);
+    const double level = window.document().surfaces().front().level;
+
+    window.showVolumeIndex(2);
+    REQUIRE(test::waitUntil([&] { return window.volumeIndex() == 2 && !window.loading() && !window.surfaceJobsRunning(); }));
+    CHECK(showsVolume(window, 2));
+    // The surface comes along at the same level, extracted from the new volume.
+    REQUIRE(window.document().surfaces().size() == surfaces);
+    CHECK(window.document().surfaces().front().level == level);
+    CHECK(window.sessionState().volumeIndex == 2);
+
+    // Out of range: nothing happens.
+    window.showVolumeIndex(3);
+    QTest::qWait(100);
+    CHECK(window.volumeIndex() == 2);
+
+    // Played as a movie it wraps around to the first volume.
+    window.setPlayingVolumes(true, 50);
+    REQUIRE(test::waitUntil([&] { return window.volumeIndex() == 0 && !window.loading(); }));
+    window.setPlayingVolumes(false);
+    REQUIRE(test::waitUntil([&] { return !window.loading() && !window.surfaceJobsRunning(); }));
+    CHECK_FALSE(window.playingVolumes());
+    CHECK(showsVolume(window, window.volumeIndex()));
+
+    // Sessions keep the volume shown (and old sessions without it open the first).
+    auto state = window.sessionState();
+    state.volumeIndex = 1;
+    auto parsed = app::sessionFromJson(app::sessionToJson(state));
+    REQUIRE(parsed);
+    CHECK(parsed->volumeIndex == 1);
+}
