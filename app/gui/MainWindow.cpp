@@ -390,7 +390,14 @@ void MainWindow::buildMenus() {
     for (auto* action : {m_nextVolumeAction, m_previousVolumeAction, m_playVolumesAction}) action->setEnabled(false);
     m_volumeTimer = new QTimer(this);
     connect(m_volumeTimer, &QTimer::timeout, this, [this] {
-        if (!loading() && !surfaceJobsRunning() && volumeCount() > 1) showVolumeIndex((volumeIndex() + 1) % volumeCount());
+        if (loading() || surfaceJobsRunning()) return;
+        if (volumeCount() > 1) {
+            showVolumeIndex((volumeIndex() + 1) % volumeCount());
+        } else if (isCine()) {
+            // A 2-D cine (frames without a position): the axial view steps through its frames.
+            auto* frames = sliceView(0);
+            frames->setSliceIndex((frames->sliceIndex() + 1) % std::max(frames->sliceCount(), 1));
+        }
     });
     viewMenu->addSeparator();
     viewMenu->addAction(tr("Reset &3-D camera"), this, [this] { m_surfaceView->resetCamera(); m_surfaceView->render(); })
@@ -728,8 +735,11 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     setDoseOverlay(std::nullopt);
     {
         const bool fourD = volumeCount() > 1;
-        for (auto* action : {m_nextVolumeAction, m_previousVolumeAction, m_playVolumesAction}) action->setEnabled(fourD);
-        if (!fourD) setPlayingVolumes(false);
+        for (auto* action : {m_nextVolumeAction, m_previousVolumeAction}) action->setEnabled(fourD);
+        m_playVolumesAction->setEnabled(fourD || isCine());
+        if (!fourD && !isCine()) setPlayingVolumes(false);
+        if (isCine())
+            m_statusText->setText(tr("2-D cine of %1 frames (not placed in patient space); View ▸ Play (M) plays it").arg(m_document.volume().dims()[2]));
         if (fourD)
             m_statusText->setText(tr("Volume %1 of %2 (4-D image); View ▸ Next/Previous volume ([ ]) or Play (M)")
                                       .arg(volumeIndex() + 1)
@@ -787,9 +797,13 @@ void MainWindow::showVolumeIndex(int index) {
     openPath(QString::fromStdString(state.dataPath), QString::fromStdString(state.seriesUid), index);
 }
 
+bool MainWindow::isCine() const {
+    return m_document.hasVolume() && !m_document.volume().report.placedInPatientSpace && m_document.volume().dims()[2] > 1;
+}
+
 void MainWindow::setPlayingVolumes(bool play, int intervalMs) {
     if (m_playVolumesAction && m_playVolumesAction->isChecked() != play) m_playVolumesAction->setChecked(play);
-    if (play && volumeCount() > 1) m_volumeTimer->start(intervalMs);
+    if (play && (volumeCount() > 1 || isCine())) m_volumeTimer->start(intervalMs);
     else m_volumeTimer->stop();
 }
 

@@ -76,6 +76,8 @@ public:
     /// Plays the volumes of a 4-D file as a movie (one step every `intervalMs`), or stops.
     void setPlayingVolumes(bool play, int intervalMs = 400);
     bool playingVolumes() const;
+    /// A 2-D multi-frame image without position (ultrasound, XA cine): Play steps through its frames.
+    bool isCine() const;
     /// Replaces the error dialogs (tests, scripts): title and text of each error reported.
     using ErrorReporter = std::function<void(const QString& title, const QString& text)>;
     void setErrorReporter(ErrorReporter reporter) { m_errorReporter = std::move(reporter); }

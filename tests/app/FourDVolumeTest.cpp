@@ -5,11 +5,15 @@
 
 #include <QTest>
 
+#include <fstream>
+
 #include "../libvolume/StandardFiles.h"
 #include "GuiTestSupport.h"
+#include "RunProcess.h"
 #include "TestSupport.h"
 #include "core/Session.h"
 #include "gui/MainWindow.h"
+#include "views/SliceView.h"
 
 using namespace isolab;
 
@@ -79,4 +83,46 @@ TEST_CASE("MainWindow: a 4-D NIfTI opens at volume 1 of 3; next, previous and pl
     auto parsed = app::sessionFromJson(app::sessionToJson(state));
     REQUIRE(parsed);
     CHECK(parsed->volumeIndex == 1);
+}
+
+TEST_CASE("MainWindow: a 2-D cine (multi-frame ultrasound without position) opens unplaced and plays its frames", "[.gui]") {
+    test::guiApplication();
+    test::TempDir dir;
+    const auto folder = dir / "cine";
+    std::filesystem::create_directories(folder);
+    const int frames = 5;
+    {
+        std::ofstream raw(dir / "px.raw", std::ios::binary);
+        for (int k = 0; k < frames; ++k)
+            for (int j = 0; j < 30; ++j)
+                for (int i = 0; i < 40; ++i) raw.put(static_cast<char>((i + 2 * j + 40 * k) % 256));
+    }
+    std::ofstream(dir / "cine.dump") << "(0008,0016) UI =UltrasoundMultiframeImageStorage\n(0008,0018) UI [1.2.826.0.1.3680043.9.7.30.1]\n"
+                                        "(0008,0060) CS [US]\n(0020,000e) UI [1.2.826.0.1.3680043.9.7.30]\n(0028,0002) US 1\n"
+                                        "(0028,0004) CS [MONOCHROME2]\n(0028,0008) IS [5]\n(0028,0010) US 30\n(0028,0011) US 40\n"
+                                        "(0018,6011) SQ (Sequence)\n(fffe,e0dd) na (SequenceDelimitationItem)\n"
+                                        "(0028,0100) US 8\n(0028,0101) US 8\n(0028,0102) US 7\n(0028,0103) US 0\n"
+                                        "(7fe0,0010) OB =" << (dir / "px.raw").string() << "\n";
+    const auto r = test::runProcess("dump2dcm", {"-q", (dir / "cine.dump").string(), (folder / "cine.dcm").string()});
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+
+    app::MainWindow window;
+    window.resize(1200, 850);
+    window.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    window.openPath(QString::fromStdString(folder.string()));
+    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    CHECK_FALSE(window.document().volume().report.placedInPatientSpace);
+    CHECK(window.document().volume().dims() == volume::Dims{40, 30, frames});
+    CHECK(window.document().surfaces().empty());  // nothing 3-D for a 2-D image
+    CHECK(window.isCine());
+    auto* view = window.sliceView(0);
+    REQUIRE(view->sliceCount() == frames);
+    view->setSliceIndex(0);
+    window.setPlayingVolumes(true, 30);
+    REQUIRE(test::waitUntil([&] { return view->sliceIndex() == frames - 1; }));
+    REQUIRE(test::waitUntil([&] { return view->sliceIndex() == 0; }));  // wraps around
+    window.setPlayingVolumes(false);
+    CHECK_FALSE(window.playingVolumes());
 }

@@ -25,5 +25,9 @@ int main(int argc, char** argv) {
     const int status = ISOLAB_FUZZ_TARGET(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), scratch);
     std::error_code ec;
     std::filesystem::remove_all(scratch, ec);
-    return status;
+    // Leave without static destructors: OpenVDB's log4cplus starts a thread pool at load time, so
+    // AFL's fork server forks a threaded process, and in the forked child log4cplus's destructor
+    // waits for pool threads that do not exist there (every input "hangs").
+    std::fflush(nullptr);
+    ::_exit(status);
 }
