@@ -660,7 +660,14 @@ Result<LoadedVolume> readDicomSeries(const std::filesystem::path& folder, const 
         const std::string what = "dims " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + " " +
                                  scalarTypeName(type);
         const auto voxels = static_cast<uint64_t>(dims[0]) * static_cast<uint64_t>(dims[1]) * static_cast<uint64_t>(dims[2]);
-        if (auto fits = options.budget.check(voxels, bytesPerVoxel(type), what); !fits) return R::failure(fits.errorText(), folder.string());
+        // Multi-frame files decode whole into a buffer of stored values before they are converted:
+        // the budget holds the volume and the largest such buffer.
+        uint64_t scratch = 0;
+        for (const DicomObject* o : plan->objects)
+            if (o->frames > 1) scratch = std::max(scratch, static_cast<uint64_t>(o->frames) * static_cast<uint64_t>(o->frameBytes()));
+        const uint64_t volumeBytes = voxels * bytesPerVoxel(type);
+        if (auto fits = options.budget.check(volumeBytes + scratch, 1, what + (scratch ? " (+ a decoding buffer)" : "")); !fits)
+            return R::failure(fits.errorText(), folder.string());
         auto allocated = Volume::allocate(dims, type, options.budget);
         if (!allocated) return R::failure(allocated.errorText(), folder.string());
         Volume volume = std::move(*allocated);
