@@ -14,9 +14,10 @@ if(ISOLAB_BUILD_APP)
 endif()
 add_test(NAME "packaging: deb metadata, file list, RPATH and man pages"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-package ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION} ${programs})
-# cpack installs into the build folder's _CPack_Packages: one at a time.
+# cpack installs into the build folder's _CPack_Packages: one at a time. About a minute on an idle 2-core machine,
+# several under a parallel test run (lintian, dpkg-shlibdeps): a generous limit.
 set_tests_properties("packaging: deb metadata, file list, RPATH and man pages" PROPERTIES
-  LABELS packaging TIMEOUT 120 RESOURCE_LOCK isolab_cpack)
+  LABELS packaging TIMEOUT 400 RESOURCE_LOCK isolab_cpack)
 
 # The plugin developer guide is true: plugins/example builds out of tree against a temporary install
 # of this build (find_package(Isolab), the CMakeLists.txt from docs/plugin-guide.md section 5), and
