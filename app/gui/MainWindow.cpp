@@ -826,6 +826,16 @@ void MainWindow::loadDoseOverlay(const std::filesystem::path& folder) {
                 m_statusText->setText(tr("RT dose not shown: %1").arg(QString::fromStdString(read->errorText())));
                 return;
             }
+            // A dose planned on another frame of reference does not lie on this CT.
+            const auto frameOf = [](const volume::Volume& v) {
+                const auto it = v.metadata.find("FrameOfReferenceUID");
+                return it == v.metadata.end() ? std::string() : it->second;
+            };
+            const std::string doseFrame = frameOf((*read)->volume), ctFrame = m_document.hasVolume() ? frameOf(m_document.volume()) : "";
+            if (!doseFrame.empty() && !ctFrame.empty() && doseFrame != ctFrame) {
+                m_statusText->setText(tr("RT dose not shown: its Frame of Reference UID differs from the CT's"));
+                return;
+            }
             setDoseOverlay(std::move((*read)->volume));
         };
     });

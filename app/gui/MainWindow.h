@@ -78,6 +78,8 @@ public:
     bool playingVolumes() const;
     /// A 2-D multi-frame image without position (ultrasound, XA cine): Play steps through its frames.
     bool isCine() const;
+    /// The folder's RT dose is being loaded for the overlay.
+    bool doseOverlayLoading() const { return m_overlayJob.isRunning(); }
     /// Replaces the error dialogs (tests, scripts): title and text of each error reported.
     using ErrorReporter = std::function<void(const QString& title, const QString& text)>;
     void setErrorReporter(ErrorReporter reporter) { m_errorReporter = std::move(reporter); }

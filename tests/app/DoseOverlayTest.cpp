@@ -28,7 +28,7 @@ constexpr double kDoseOriginL = -20, kDoseStepMm = 4, kDoseGyPerStep = 0.5, kDos
 double doseAt(const geom::Vec3d& p) { return kDoseBaseGy + kDoseGyPerStep * (p.x - kDoseOriginL) / kDoseStepMm; }
 
 /// An RT dose on a 10 x 10 x 4 grid, 4 mm apart, written by DCMTK's dump2dcm.
-void writeDose(const std::filesystem::path& folder) {
+void writeDose(const std::filesystem::path& folder, const std::string& frameOfReference = {}) {
     const auto raw = folder / "dose.raw";
     {
         std::ofstream out(raw, std::ios::binary);
@@ -43,7 +43,8 @@ void writeDose(const std::filesystem::path& folder) {
     }
     const auto dump = folder / "dose.dump";
     std::ofstream(dump) << "(0008,0016) UI =RTDoseStorage\n(0008,0018) UI [1.2.826.0.1.3680043.9.7.21.1]\n(0008,0060) CS [RTDOSE]\n"
-                           "(0020,000e) UI [" << kDoseUid << "]\n(0020,0032) DS [-20\\-18\\-6]\n(0020,0037) DS [1\\0\\0\\0\\1\\0]\n"
+                           "(0020,000e) UI [" << kDoseUid << "]\n"
+                        << (frameOfReference.empty() ? std::string() : "(0020,0052) UI [" + frameOfReference + "]\n") << "(0020,0032) DS [-20\\-18\\-6]\n(0020,0037) DS [1\\0\\0\\0\\1\\0]\n"
                            "(0028,0002) US 1\n(0028,0004) CS [MONOCHROME2]\n(0028,0008) IS [4]\n(0028,0009) AT (3004,000c)\n"
                            "(0028,0010) US 10\n(0028,0011) US 10\n(0028,0030) DS [4\\4]\n(0028,0100) US 16\n(0028,0101) US 16\n"
                            "(0028,0102) US 15\n(0028,0103) US 0\n(3004,0002) CS [GY]\n(3004,000c) DS [0\\4\\8\\12]\n"
@@ -126,4 +127,11 @@ TEST_CASE("MainWindow: the folder's RT dose is washed over the CT slices at the 
     const int withoutWash = colouredPixels();
     CAPTURE(withWash, withoutWash);
     CHECK(withWash > withoutWash + 500);
+
+    // A dose on another frame of reference is not laid over this CT.
+    writeDose(folder, "1.2.826.0.1.3680043.9.7.22");
+    window.openPath(QString::fromStdString(folder.string()), QString::fromStdString(kCtUid));
+    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    REQUIRE(test::waitUntil([&] { return !window.doseOverlayLoading() && !window.surfaceJobsRunning(); }));
+    CHECK_FALSE(window.sliceView(0)->overlayShown());
 }

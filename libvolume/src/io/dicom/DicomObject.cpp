@@ -39,7 +39,7 @@ struct MetadataTag {
     const char* name;
     uint16_t group, element;
 };
-constexpr std::array<MetadataTag, 13> kMetadataTags{{
+constexpr std::array<MetadataTag, 14> kMetadataTags{{
     {"PatientName", 0x0010, 0x0010},
     {"PatientID", 0x0010, 0x0020},
     {"PatientBirthDate", 0x0010, 0x0030},
@@ -53,6 +53,7 @@ constexpr std::array<MetadataTag, 13> kMetadataTags{{
     {"Manufacturer", 0x0008, 0x0070},
     {"SliceThickness", 0x0018, 0x0050},
     {"GantryDetectorTilt", 0x0018, 0x1120},
+    {"FrameOfReferenceUID", 0x0020, 0x0052},
 }};
 
 struct Head {
