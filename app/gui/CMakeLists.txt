@@ -40,6 +40,7 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/panels/SurfacePanel.cpp
   ${app_dir}/gui/CsgEditor.cpp
   ${app_dir}/gui/MainWindow.cpp
+  ${app_dir}/gui/MainWindowVolumes.cpp
   ${app_dir}/gui/PluginPanels.cpp
   ${app_dir}/gui/RenderDock.cpp
   ${app_dir}/gui/SceneDock.cpp

@@ -4,6 +4,7 @@
 #include "io/ItkImageIO.h"
 
 #include "io/NiftiFile.h"
+#include "io/FileNames.h"
 #include "isolab/volume/RawVolumeFile.h"
 
 #include <itkImageIOBase.h>
@@ -36,14 +37,6 @@ itk::ImageIOBase::Pointer makeIo(VolumeFormat format) {
     return nullptr;
 }
 
-std::string lowerName(const fs::path& p) {
-    std::string s = p.filename().string();
-    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-bool endsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 /// ITK's messages carry file and line of ITK's source; keep only the description.
 std::string describe(const itk::ExceptionObject& e) {

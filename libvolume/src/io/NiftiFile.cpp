@@ -1,4 +1,5 @@
 #include "io/NiftiFile.h"
+#include "io/FileNames.h"
 
 #include <zlib.h>
 
@@ -100,14 +101,6 @@ void convert(const unsigned char* src, To* dst, std::size_t n, bool swapped, boo
     }
 }
 
-std::string lowerName(const fs::path& p) {
-    std::string s = p.filename().string();
-    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-bool endsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 /// The header and data files of a path: x.nii → (x.nii, x.nii); x.hdr or x.img → (x.hdr, x.img),
 /// each possibly with .gz. The data file of a pair is the first that exists; empty when none does.
@@ -129,7 +122,7 @@ PairFiles pairFiles(const fs::path& path) {
     const std::string hdr = upper ? ".HDR" : ".hdr", img = upper ? ".IMG" : ".img";
     auto firstExisting = [&](const std::string& e) {
         std::error_code ec;
-        for (const std::string candidate : {stem + e + (gz ? ".gz" : ""), stem + e, stem + e + ".gz"})
+        for (const std::string& candidate : {stem + e + (gz ? ".gz" : ""), stem + e, stem + e + ".gz"})
             if (fs::is_regular_file(path.parent_path() / candidate, ec)) return path.parent_path() / candidate;
         return fs::path{};
     };

@@ -4,6 +4,7 @@
 // sform/qform/method-1 → LPS geometry, exactly as readVolume does, so that streamed and in-core loads
 // agree. The NRRD header geometry (nrrdHeaderLayout) is also what readVolume uses for NRRD. Slices are read with pread (no shared file position, no mapping of the whole file).
 #include "isolab/volume/RawVolumeFile.h"
+#include "io/FileNames.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -72,9 +73,6 @@ std::string trimmed(std::string s) {
     std::size_t b = 0;
     while (b < s.size() && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
     return s.substr(b);
-}
-bool endsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 /// Whitespace-separated numbers, all of them finite; nullopt on anything else.

@@ -1,0 +1,95 @@
+// MainWindow: what it shows besides the volume itself — the volumes (phases) of a 4-D file and
+// the frames of a 2-D cine, stepped or played; the folder's RT dose washed over the slices.
+#include "MainWindow.h"
+
+#include <QAction>
+#include <QLabel>
+#include <QTimer>
+
+#include <algorithm>
+#include <memory>
+
+#include "../views/SliceView.h"
+#include "isolab/volume/VolumeIO.h"
+
+namespace isolab::app {
+
+int MainWindow::volumeCount() const {
+    return m_document.hasVolume() ? static_cast<int>(m_document.volume().report.volumeCount) : 0;
+}
+
+int MainWindow::volumeIndex() const {
+    return m_document.hasVolume() ? static_cast<int>(m_document.volume().report.volumeIndex) : 0;
+}
+
+void MainWindow::showVolumeIndex(int index) {
+    const int count = volumeCount();
+    if (count < 2 || index < 0 || index >= count || index == volumeIndex() || loading()) return;
+    // The same data, another volume: the session state (surfaces, W/L, crosshair, camera,
+    // measurements) is applied again once it is loaded.
+    SessionState state = sessionState();
+    state.volumeIndex = index;
+    m_pendingSession = state;
+    m_pendingScene.reset();
+    openPath(QString::fromStdString(state.dataPath), QString::fromStdString(state.seriesUid), index);
+}
+
+bool MainWindow::isCine() const {
+    return m_document.hasVolume() && !m_document.volume().report.placedInPatientSpace && m_document.volume().dims()[2] > 1;
+}
+
+void MainWindow::setPlayingVolumes(bool play, int intervalMs) {
+    if (m_playVolumesAction && m_playVolumesAction->isChecked() != play) m_playVolumesAction->setChecked(play);
+    if (play && (volumeCount() > 1 || isCine())) m_volumeTimer->start(intervalMs);
+    else m_volumeTimer->stop();
+}
+
+bool MainWindow::playingVolumes() const { return m_volumeTimer && m_volumeTimer->isActive(); }
+
+void MainWindow::loadDoseOverlay(const std::filesystem::path& folder) {
+    const auto& loaded = m_document.data().loaded;
+    const auto dose = std::find_if(loaded.series.begin(), loaded.series.end(), [&](const volume::DicomSeriesInfo& s) {
+        return s.kind == "RT dose" && s.openable && s.uid != loaded.selectedSeries;
+    });
+    if (dose == loaded.series.end() || !loaded.volume.report.placedInPatientSpace) return;
+    const std::string uid = dose->uid;
+    m_overlayJob.start(tr("Loading the RT dose"), [this, folder, uid](JobContext& job) -> BackgroundJob::Finish {
+        volume::ReadOptions options;
+        options.seriesUid = uid;
+        options.progress = [&job](double f, const char* stage) { return job.progress(f, stage); };
+        auto read = std::make_shared<Result<volume::LoadedVolume>>(volume::readVolume(folder, options));
+        return [this, read] {
+            if (!*read) {
+                m_statusText->setText(tr("RT dose not shown: %1").arg(QString::fromStdString(read->errorText())));
+                return;
+            }
+            // A dose planned on another frame of reference does not lie on this CT.
+            const auto frameOf = [](const volume::Volume& v) {
+                const auto it = v.metadata.find("FrameOfReferenceUID");
+                return it == v.metadata.end() ? std::string() : it->second;
+            };
+            const std::string doseFrame = frameOf((*read)->volume), ctFrame = m_document.hasVolume() ? frameOf(m_document.volume()) : "";
+            if (!doseFrame.empty() && !ctFrame.empty() && doseFrame != ctFrame) {
+                m_statusText->setText(tr("RT dose not shown: its Frame of Reference UID differs from the CT's"));
+                return;
+            }
+            setDoseOverlay(std::move((*read)->volume));
+        };
+    });
+}
+
+void MainWindow::setDoseOverlay(std::optional<volume::Volume> dose) {
+    m_doseOverlay = std::move(dose);
+    double maximum = 0;
+    QString units = QStringLiteral("Gy");
+    if (m_doseOverlay) {
+        maximum = m_doseOverlay->range()[1];
+        if (auto it = m_doseOverlay->metadata.find("DoseUnits"); it != m_doseOverlay->metadata.end() && it->second != "GY")
+            units = QString::fromStdString(it->second).toLower();
+    }
+    for (auto* view : m_sliceViews) view->setOverlay(m_doseOverlay ? &*m_doseOverlay : nullptr, maximum, units);
+    if (m_doseOverlayAction) m_doseOverlayAction->setEnabled(m_doseOverlay.has_value());
+    if (m_doseOverlay) m_statusText->setText(tr("RT dose shown as a colour wash (maximum %1 %2); View ▸ Dose overlay hides it").arg(maximum, 0, 'g', 4).arg(units));
+}
+
+}  // namespace isolab::app
