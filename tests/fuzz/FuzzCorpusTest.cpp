@@ -1,5 +1,6 @@
-// Replays the stored fuzz corpus (tests/fuzz/corpus) through the same target libFuzzer runs: every
-// input must be read or rejected with a message naming the file; a crash or abort fails the test.
+// Replays the stored fuzz corpora through the targets the fuzzers run: tests/fuzz/corpus through
+// fuzz_readers' runOne, tests/fuzz/corpus-mesh through fuzz_meshes' runMeshOne. Every input must be
+// read or rejected with a message naming the file; a crash, an abort or a contract violation fails.
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -9,8 +10,11 @@
 #include "FuzzTargets.h"
 #include "TestSupport.h"
 
-TEST_CASE("fuzz corpus: every stored input is read or rejected with a message", "[fuzz]") {
-    const std::filesystem::path corpus = std::filesystem::path(ISOLAB_FUZZ_CORPUS);
+namespace {
+
+using Target = int (*)(const uint8_t*, std::size_t, const std::filesystem::path&);
+
+void replayCorpus(const std::filesystem::path& corpus, Target target) {
     REQUIRE(std::filesystem::is_directory(corpus));
     isolab::test::TempDir scratch;
     std::size_t inputs = 0;
@@ -19,8 +23,18 @@ TEST_CASE("fuzz corpus: every stored input is read or rejected with a message", 
         std::ifstream in(entry.path(), std::ios::binary);
         const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
         CAPTURE(entry.path().filename().string());
-        CHECK(isolab::fuzz::runOne(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), scratch / "work") == 0);
+        CHECK(target(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), scratch / "work") == 0);
         ++inputs;
     }
     CHECK(inputs >= 10);
+}
+
+}  // namespace
+
+TEST_CASE("fuzz corpus: every stored input is read or rejected with a message", "[fuzz]") {
+    replayCorpus(ISOLAB_FUZZ_CORPUS, isolab::fuzz::runOne);
+}
+
+TEST_CASE("fuzz mesh corpus: every stored input is read or rejected with a message", "[fuzz]") {
+    replayCorpus(ISOLAB_FUZZ_MESH_CORPUS, isolab::fuzz::runMeshOne);
 }
