@@ -560,8 +560,8 @@ void setMetadataAndWarnings(Volume& volume, const SeriesPlan& plan, const Folder
     if (!first.sopClassName.empty()) volume.metadata["SOPClass"] = first.sopClassName;
     auto& warnings = volume.report.warnings;
     if (!plan.placed)
-        warnings.push_back("not placed in patient space: " + std::string(first.frames > 1 ? "frames" : "the image") +
-                           " have no ImagePositionPatient/ImageOrientationPatient (" +
+        warnings.push_back("not placed in patient space: " + std::string(first.frames > 1 ? "the frames have" : "the image has") +
+                           " no ImagePositionPatient/ImageOrientationPatient (" +
                            (first.modality.empty() ? std::string("2-D image") : first.modality + " image") +
                            "); shown as a 2-D image, 3-D operations are unavailable");
     for (const auto& w : plan.warnings) warnings.push_back(w);
