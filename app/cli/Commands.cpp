@@ -143,7 +143,7 @@ json meshReportJson(const geom::TriangleMesh& mesh) {
 namespace {
 
 OptionSpec volumeOption() {
-    return {"volume", 0, true, "N", "4-D NIfTI, NRRD or MetaImage: the 3-D volume to read, from 0 (info reports how many there are)"};
+    return {"volume", 0, true, "N", "4-D NIfTI, NRRD or MetaImage, or a 4-D DICOM series' phase: the 3-D volume to read, from 0 (info reports how many there are)"};
 }
 
 int runInfo(const ParsedArgs& args) {
@@ -280,9 +280,10 @@ int runSlice(const ParsedArgs& args) {
     const double position = parseNumber(args, "position", 0.5 * (extent[0] + extent[1]));
     // Default window: CT soft tissue for HU data, else the full range.
     const auto range = v.range();
-    const bool ct = range[0] <= -900 || (v.metadata.count("Modality") && v.metadata.at("Modality") == "CT");
-    const double window = parseNumber(args, "window", ct ? 400.0 : std::max(range[1] - range[0], 1e-6));
-    const double levelValue = parseNumber(args, "wl", ct ? 40.0 : 0.5 * (range[0] + range[1]));
+    const bool ct = !v.isColour() && (range[0] <= -900 || (v.metadata.count("Modality") && v.metadata.at("Modality") == "CT"));
+    // Colour images: every channel's full 8-bit range (the colours as stored).
+    const double window = parseNumber(args, "window", v.isColour() ? 255.0 : ct ? 400.0 : std::max(range[1] - range[0], 1e-6));
+    const double levelValue = parseNumber(args, "wl", v.isColour() ? 127.5 : ct ? 40.0 : 0.5 * (range[0] + range[1]));
     auto image = volume::reslice(v, axis, position, parseNumber(args, "pixel-size", 0));
     if (!image) {
         fail(path.string() + ": " + image.errorText());
@@ -342,13 +343,13 @@ std::vector<Verb> verbs() {
           "components, boundary_edges, euler_characteristic, centroid_mm, postprocess, seconds {load, extract, write},\n"
           "output, warnings."},
          [](const ParsedArgs& a) { return runIso(a); }},
-        {{"slice", "Writes one slice as an 8-bit PNG in true physical proportions (radiological convention).",
+        {{"slice", "Writes one slice as an 8-bit PNG (RGB for colour images) in true physical proportions (radiological convention).",
           {"PATH"},
           {{"output", 'o', true, "OUT.png", "the PNG to write", true},
            {"axis", 0, true, "AXIS", "axial (default), coronal or sagittal"},
            {"position", 0, true, "MM", "LPS coordinate along the axis normal (default: the middle)"},
-           {"window", 0, true, "W", "display window (default: 400 for CT, else the data range)"},
-           {"wl", 0, true, "L", "display level (default: 40 for CT, else mid-range)"},
+           {"window", 0, true, "W", "display window (default: 400 for CT, 255 for colour images, else the data range)"},
+           {"wl", 0, true, "L", "display level (default: 40 for CT, 127.5 for colour images, else mid-range)"},
            {"pixel-size", 0, true, "MM", "output pixel size (default: the finest in-plane spacing)"},
            seriesOption(), volumeOption(), threadsOption(), maxMemoryOption()},
           "Axial: screen right = patient left, down = posterior. Coronal: right = left, down = inferior.\n"

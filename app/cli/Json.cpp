@@ -42,12 +42,13 @@ json volumeInfoJson(const volume::LoadedVolume& loaded) {
     j["geometry"] = geometryReportJson(v.report, v.geometry);
     j["warnings"] = v.report.warnings;
     if (auto it = v.metadata.find("Modality"); it != v.metadata.end()) j["modality"] = it->second;
+    if (v.colour) j["colour"] = {{"photometric", v.colour->photometric}, {"stored_bits", v.colour->storedBits}};
     if (loaded.format == volume::VolumeFormat::DicomSeries) {
         json series = json::array();
         for (const auto& s : loaded.series) {
             json entry = {{"uid", s.uid}, {"description", s.description}, {"modality", s.modality}, {"slices", s.slices},
                           {"rows", s.rows}, {"columns", s.columns}, {"kind", s.kind}, {"files", s.files}, {"openable", s.openable},
-                          {"placed", s.placed}};
+                          {"placed", s.placed}, {"volumes", s.volumes}};
             if (!s.openable) entry["reason"] = s.reason;
             series.push_back(std::move(entry));
         }

@@ -58,7 +58,12 @@ DisplayDefaults displayDefaults(const volume::Volume& volume) {
     if (!(pWindow > 0)) pWindow = s.max - s.min;
     if (!(pWindow > 0)) pWindow = 1;
 
-    if (d.ct) {
+    if (volume.isColour()) {
+        // Colour images show as stored: the full 8-bit range on each channel.
+        d.ct = false;
+        d.window = 255;
+        d.level = 127.5;
+    } else if (d.ct) {
         d.window = kCtWindow;
         d.level = kCtLevel;
     } else {

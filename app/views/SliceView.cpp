@@ -332,13 +332,15 @@ void SliceView::updateSlice() {
     p.imageWidthMm = slice->width * slice->pixelSizeMm;
     p.imageHeightMm = slice->height * slice->pixelSizeMm;
     p.imageActor->GetMapper()->SetInputData(imageDataFromSlice(*slice));
-    p.slice = std::move(*slice);
     auto* property = p.imageActor->GetProperty();
+    property->SetLookupTable(slice->rgb.empty() ? p.greyscale.GetPointer() : nullptr);
+    p.slice = std::move(*slice);
     property->SetColorWindow(p.window);
     property->SetColorLevel(p.level);
     p.imageActor->VisibilityOn();
     p.imageValid = true;
-    for (auto& label : p.edgeLabels) label->VisibilityOn();
+    // An image without a place in the patient has no orientation to label.
+    for (auto& label : p.edgeLabels) label->SetVisibility(p.volume->report.placedInPatientSpace);
     p.captionActor->SetInput(sliceCaption(m_axis, p.range, p.index).c_str());
     p.captionActor->VisibilityOn();
     updateOverlays();
@@ -373,6 +375,7 @@ void SliceView::updateObliqueSlice() {
     p.imageWidthMm = slice->width * slice->pixelSizeMm;
     p.imageHeightMm = slice->height * slice->pixelSizeMm;
     p.imageActor->GetMapper()->SetInputData(imageDataFromSlice(*slice));
+    p.imageActor->GetProperty()->SetLookupTable(slice->rgb.empty() ? p.greyscale.GetPointer() : nullptr);
     p.slice = std::move(*slice);
     p.imageActor->GetProperty()->SetColorWindow(p.window);
     p.imageActor->GetProperty()->SetColorLevel(p.level);
@@ -381,7 +384,7 @@ void SliceView::updateObliqueSlice() {
     const std::array<Vec3d, 4> edges{-plane.rightMm, plane.rightMm, -plane.downMm, plane.downMm};
     for (std::size_t e = 0; e < 4; ++e) {
         p.edgeLabels[e]->SetInput(directionLabel(edges[e]));
-        p.edgeLabels[e]->VisibilityOn();
+        p.edgeLabels[e]->SetVisibility(p.volume->report.placedInPatientSpace);
     }
     p.captionActor->SetInput(obliqueCaption(p.obliqueVertical, p.obliqueHorizontal, centre).c_str());
     p.captionActor->VisibilityOn();
@@ -685,6 +688,18 @@ void SliceView::probeAt(const QPointF& position) {
     if (volume::voxelFromPatient(*p.volume, *q, voxel)) value = volume::sampleTrilinear(*p.volume, voxel);
     QString valueText = std::isnan(value) ? QStringLiteral("outside") : QString::number(value, 'f', std::abs(value) < 100 ? 1 : 0);
     if (!std::isnan(value) && p.unitsHu) valueText += QStringLiteral(" HU");
+    if (!std::isnan(value) && p.volume->colour) {
+        // Colour images: the colour of the nearest voxel, then the luminance the scalars hold.
+        const auto& d = p.volume->dims();
+        const auto at = [&](double c, int64_t n) { return std::clamp<int64_t>(std::llround(c), 0, n - 1); };
+        const int64_t n = p.volume->index(at(voxel.x, d[0]), at(voxel.y, d[1]), at(voxel.z, d[2]));
+        const auto& rgb = p.volume->colour->rgb;
+        valueText = QStringLiteral("RGB %1 %2 %3  Y %4")
+                        .arg(rgb[0].dataAs<uint8_t>()[n])
+                        .arg(rgb[1].dataAs<uint8_t>()[n])
+                        .arg(rgb[2].dataAs<uint8_t>()[n])
+                        .arg(value, 0, 'f', 0);
+    }
     p.probeText = QStringLiteral("LPS (%1, %2, %3) mm   %4")
                       .arg(q->x, 0, 'f', 1)
                       .arg(q->y, 0, 'f', 1)

@@ -3,6 +3,7 @@
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkFloatArray.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -86,6 +87,20 @@ vtkSmartPointer<vtkImageData> imageDataFromSlice(const volume::SliceImage& slice
     image->SetSpacing(slice.pixelSizeMm, slice.pixelSizeMm, 1.0);
     image->SetOrigin(0, 0, 0);
 
+    if (!slice.rgb.empty()) {
+        // Colour slices: R, G, B bytes, shown without a lookup table (window/level per channel).
+        ISOLAB_CHECK(slice.rgb.size() >= 3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+        auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
+        colours->SetName("rgb");
+        colours->SetNumberOfComponents(3);
+        colours->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+        unsigned char* rgb = colours->GetPointer(0);
+        const auto row = 3 * static_cast<std::size_t>(width);
+        for (int y = 0; y < height; ++y)
+            std::memcpy(rgb + static_cast<std::size_t>(height - 1 - y) * row, slice.rgb.data() + static_cast<std::size_t>(y) * row, row);
+        image->GetPointData()->SetScalars(colours);
+        return image;
+    }
     auto scalars = vtkSmartPointer<vtkFloatArray>::New();
     scalars->SetName("values");
     scalars->SetNumberOfComponents(1);

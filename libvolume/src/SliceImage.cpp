@@ -149,10 +149,8 @@ Result<SliceImage> sliceFrame(const Volume& volume, SliceAxis axis, double posit
     return image;
 }
 
-Result<SliceImage> reslice(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm) {
-    auto frame = sliceFrame(volume, axis, positionMm, pixelSizeMm);
-    if (!frame) return frame;
-    SliceImage& image = *frame;
+namespace {
+void resliceInto(const Volume& volume, SliceImage& image) {
     // Affine grids: the voxel position is linear in the pixel position.
     const bool affine = volume.geometry.isAffine();
     Vec3d v0, vx, vy;
@@ -170,6 +168,17 @@ Result<SliceImage> reslice(const Volume& volume, SliceAxis axis, double position
                 static_cast<float>(sampleTrilinear(volume, voxel));
         }
     }
+}
+}  // namespace
+
+Result<SliceImage> reslice(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm) {
+    auto frame = sliceFrame(volume, axis, positionMm, pixelSizeMm);
+    if (!frame) return frame;
+    resliceInto(volume, *frame);
+    sampleColour(volume, *frame, [](const Volume& channel, SliceImage& image) {
+        std::fill(image.values.begin(), image.values.end(), std::numeric_limits<float>::quiet_NaN());
+        resliceInto(channel, image);
+    });
     return frame;
 }
 
@@ -190,15 +199,24 @@ void appendChunk(std::vector<unsigned char>& png, const char* type, const std::v
 Status writeSlicePng(const SliceImage& image, double window, double level, const std::filesystem::path& path) {
     if (image.width <= 0 || image.height <= 0) return Status::failure("empty image", path.string());
     if (!(window > 0)) return Status::failure("window must be positive", path.string());
+    const bool colour = !image.rgb.empty();
+    const std::size_t pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+    if (colour && image.rgb.size() != 3 * pixels) return Status::failure("colour slice of the wrong size", path.string());
+    const std::size_t channels = colour ? 3 : 1;
     std::vector<unsigned char> raw;
-    raw.reserve(static_cast<std::size_t>(image.height) * (static_cast<std::size_t>(image.width) + 1));
+    raw.reserve(static_cast<std::size_t>(image.height) * (channels * static_cast<std::size_t>(image.width) + 1));
     const double lo = level - window / 2;
+    const auto shade = [&](double v) { return static_cast<unsigned char>(std::lround(std::clamp((v - lo) / window, 0.0, 1.0) * 255.0)); };
     for (int y = 0; y < image.height; ++y) {
         raw.push_back(0);  // filter: none
         for (int x = 0; x < image.width; ++x) {
             const float v = image.at(x, y);
-            const double g = std::isnan(v) ? 0.0 : std::clamp((double(v) - lo) / window, 0.0, 1.0);
-            raw.push_back(static_cast<unsigned char>(std::lround(g * 255.0)));
+            const std::size_t n = static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x);
+            if (!colour) {
+                raw.push_back(std::isnan(v) ? 0 : shade(double(v)));
+                continue;
+            }
+            for (std::size_t c = 0; c < 3; ++c) raw.push_back(std::isnan(v) ? 0 : shade(double(image.rgb[3 * n + c])));
         }
     }
     uLongf packedSize = compressBound(static_cast<uLong>(raw.size()));
@@ -211,7 +229,8 @@ Status writeSlicePng(const SliceImage& image, double window, double level, const
     std::vector<unsigned char> header;
     putBigEndian(header, static_cast<uint32_t>(image.width));
     putBigEndian(header, static_cast<uint32_t>(image.height));
-    header.insert(header.end(), {8, 0, 0, 0, 0});  // 8-bit greyscale, deflate, adaptive filter, no interlace
+    // 8-bit greyscale (0) or RGB (2), deflate, adaptive filter, no interlace.
+    header.insert(header.end(), {8, static_cast<unsigned char>(colour ? 2 : 0), 0, 0, 0});
     appendChunk(png, "IHDR", header);
     appendChunk(png, "IDAT", packed);
     appendChunk(png, "IEND", {});

@@ -198,7 +198,17 @@ void forRows(int height, int threads, RowFn&& row) {
 
 }  // namespace
 
+namespace {
+void sampleScalar(const Volume& volume, SliceImage& image, int threads);
+}  // namespace
+
 void sampleSlice(const Volume& volume, SliceImage& image, int threads) {
+    sampleScalar(volume, image, threads);
+    sampleColour(volume, image, [threads](const Volume& channel, SliceImage& c) { sampleScalar(channel, c, threads); });
+}
+
+namespace {
+void sampleScalar(const Volume& volume, SliceImage& image, int threads) {
     const auto w = static_cast<std::size_t>(std::max(0, image.width));
     const std::size_t count = w * static_cast<std::size_t>(std::max(0, image.height));
     const auto& g = volume.geometry;
@@ -263,6 +273,7 @@ void sampleSlice(const Volume& volume, SliceImage& image, int threads) {
         }
     });
 }
+}  // namespace
 
 Result<SliceImage> resliceFast(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm, int threads) {
     // The same frame as reslice(), sampled row by row on several threads.

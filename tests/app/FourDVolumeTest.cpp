@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "../libvolume/StandardFiles.h"
+#include "DicomTestFiles.h"
 #include "GuiTestSupport.h"
 #include "RunProcess.h"
 #include "TestSupport.h"
@@ -125,4 +126,31 @@ TEST_CASE("MainWindow: a 2-D cine (multi-frame ultrasound without position) open
     REQUIRE(test::waitUntil([&] { return view->sliceIndex() == 0; }));  // wraps around
     window.setPlayingVolumes(false);
     CHECK_FALSE(window.playingVolumes());
+}
+
+TEST_CASE("MainWindow: a 4-D DICOM series (phases sharing the slice positions) opens at phase 1 of 3 and steps through them", "[.gui]") {
+    test::guiApplication();
+    test::TempDir dir;
+    constexpr int columns = 16, rows = 12, slices = 6, phases = 3;
+    test::writeFourDSeries(dir / "4dct", "TemporalPositionIdentifier", "1.2.826.0.1.3680043.9.7.90", columns, rows, slices, phases);
+    const auto shows = [](app::MainWindow& window, int p) {
+        const auto& v = window.document().volume();
+        for (const auto& [i, j, k] : {std::array<int, 3>{0, 0, 0}, {5, 7, 3}, {15, 11, 5}})
+            if (v.value(i, j, k) != test::fourDTestValue(i, j, k, p)) return false;
+        return true;
+    };
+    app::MainWindow window;
+    window.resize(1200, 850);
+    window.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    window.openPath(QString::fromStdString((dir / "4dct").string()));
+    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning(); }));
+    CHECK(window.volumeCount() == phases);
+    CHECK(window.volumeIndex() == 0);
+    CHECK(shows(window, 0));
+    window.showVolumeIndex(2);
+    REQUIRE(test::waitUntil([&] { return window.volumeIndex() == 2 && !window.loading() && !window.surfaceJobsRunning(); }));
+    CHECK(shows(window, 2));
+    CHECK(window.sessionState().volumeIndex == 2);
 }

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "DicomTestFiles.h"
 #include "RunProcess.h"
 #include "TestSupport.h"
 #include "isolab/volume/VolumeIO.h"
@@ -127,4 +128,35 @@ TEST_CASE("isolab-cli info: the DICOM fields docs/info-json.md documents are in 
     const json j = json::parse(r.out);
     checkDocumented(j, true);
     CHECK(j["orientation_source"] == "ImageOrientationPatient");
+}
+
+TEST_CASE("isolab-cli info and slice: a colour DICOM image reports its colour and slices to an RGB PNG", "[cli][info]") {
+    test::TempDir dir;
+    std::filesystem::create_directories(dir / "rgb");
+    // 4 x 2 pixels: red, green, blue, white / black, grey, yellow, cyan.
+    const std::string pixels{"\xff\x00\x00\x00\xff\x00\x00\x00\xff\xff\xff\xff\x00\x00\x00\x80\x80\x80\xff\xff\x00\x00\xff\xff", 24};
+    test::writeBytes(dir / "pixels.raw", pixels);
+    test::dump2dcm(dir / "rgb", "photo.dcm",
+                   "(0008,0016) UI =SecondaryCaptureImageStorage\n(0008,0018) UI [1.2.826.0.1.3680043.9.7.60.1]\n"
+                   "(0020,000e) UI [1.2.826.0.1.3680043.9.7.61]\n(0028,0002) US 3\n(0028,0004) CS [RGB]\n(0028,0006) US 0\n"
+                   "(0028,0010) US 2\n(0028,0011) US 4\n(0028,0100) US 8\n(0028,0101) US 8\n(0028,0102) US 7\n(0028,0103) US 0\n",
+                   dir / "pixels.raw", "OB");
+    const auto r = cli({"info", (dir / "rgb").string()});
+    REQUIRE(r.status == 0);
+    const json j = json::parse(r.out);
+    checkDocumented(j, true);
+    for (const auto& f : documentedFields())
+        if (f.when == "colour images") CHECK(hasKey(j, f.key));
+    CHECK(j["colour"]["photometric"] == "RGB");
+    CHECK(j["scalar_type"] == "uint8");
+    // The luminance of red is round(0.299 * 255) = 76; of white 255; of black 0.
+    CHECK(j["range"] == json::array({0.0, 255.0}));
+    CHECK(j["geometry"]["placed_in_patient_space"] == false);
+    const auto png = dir / "photo.png";
+    const auto s = cli({"slice", (dir / "rgb").string(), "-o", png.string()});
+    INFO(s.err);
+    REQUIRE(s.status == 0);
+    const std::string bytes = test::readText(png);
+    REQUIRE(bytes.size() > 26);
+    CHECK(static_cast<unsigned char>(bytes[25]) == 2);  // IHDR colour type: RGB
 }

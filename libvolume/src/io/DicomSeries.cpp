@@ -26,6 +26,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/dicom/DicomColour.h"
 #include "io/dicom/DicomObject.h"
 #include "io/dicom/DicomPixels.h"
 #include "io/dicom/DicomText.h"
@@ -148,13 +149,49 @@ struct Frame {
 };
 
 /// A series ready to read: its objects, its frames in slice order and what they make.
+/// A frame of a file that belongs to no slice of the volume (another phase of a 4-D series).
+constexpr std::size_t kNoSlice = static_cast<std::size_t>(-1);
+
 struct SeriesPlan {
     std::vector<const DicomObject*> objects;
-    std::vector<Frame> frames;  ///< sorted along the normal (placed), else in file/frame order
+    std::vector<Frame> frames;  ///< sorted along the normal (placed), else in file/frame order; one phase of a 4-D series
     bool placed = true;
     Vec3d normal;
     std::vector<std::string> warnings;
+    int64_t phases = 1;     ///< 4-D series: how many phases share the slice positions
+    int64_t phase = 0;      ///< the one in `frames`
 };
+
+/// A 4-D series: several frames at each slice position. The phases are told apart by the first of
+/// FrameGeometry::phaseKeys that every frame has and that splits the frames into groups of equal
+/// size, each with distinct positions. Returns the groups in key order, or a reason.
+Result<std::vector<std::vector<Frame>>> splitPhases(const std::vector<Frame>& frames, const Vec3d& normal, std::size_t& usedKey) {
+    using R = Result<std::vector<std::vector<Frame>>>;
+    std::string tried;
+    for (std::size_t key = 0; key < 3; ++key) {
+        const bool everyFrame = std::all_of(frames.begin(), frames.end(), [&](const Frame& f) { return f.geometry.phaseKeys[key].has_value(); });
+        if (!everyFrame) continue;
+        std::map<double, std::vector<Frame>> groups;
+        for (const auto& f : frames) groups[*f.geometry.phaseKeys[key]].push_back(f);
+        if (groups.size() < 2) continue;
+        bool equal = true;
+        for (auto& [value, group] : groups) {
+            equal &= group.size() == groups.begin()->second.size();
+            for (std::size_t k = 1; k < group.size() && equal; ++k)
+                equal &= std::abs(dot(group[k].geometry.position - group[k - 1].geometry.position, normal)) >= 1e-4;
+        }
+        if (!equal) {
+            tried += std::string(tried.empty() ? "" : ", ") + dicom::phaseKeyName(key);
+            continue;
+        }
+        std::vector<std::vector<Frame>> phases;
+        for (auto& [value, group] : groups) phases.push_back(std::move(group));
+        usedKey = key;
+        return phases;
+    }
+    return R::failure(tried.empty() ? "no temporal position, trigger time or AcquisitionNumber tells the phases apart"
+                                    : "the " + tried + " do not split the frames into phases of equal size with distinct positions");
+}
 
 /// The value most frames share (Boyer-Moore vote; exact when there is a strict majority).
 template <class T, class Get, class Same>
@@ -185,7 +222,7 @@ std::string fileName(const DicomObject& o) { return o.path.filename().string(); 
 
 /// Checks that the objects of one series make one volume (or one stack of 2-D images) and orders
 /// its frames. The failure names the offending file.
-Result<SeriesPlan> planSeries(std::vector<const DicomObject*> objects) {
+Result<SeriesPlan> planSeries(std::vector<const DicomObject*> objects, int volumeIndex = 0) {
     using R = Result<SeriesPlan>;
     SeriesPlan plan;
     std::sort(objects.begin(), objects.end(), [](const DicomObject* a, const DicomObject* b) { return a->path < b->path; });
@@ -207,8 +244,11 @@ Result<SeriesPlan> planSeries(std::vector<const DicomObject*> objects) {
     const auto bits = majority([](const DicomObject& o) { return o.bitsAllocated; });
     const auto representation = majority([](const DicomObject& o) { return o.pixelRepresentation; });
     const auto placed = majority([](const DicomObject& o) { return o.placed(); });
+    const auto colour = majority([](const DicomObject& o) { return dicom::isColourObject(o); });
     for (const DicomObject* o : objects) {
         const std::string file = o->path.string();
+        if (dicom::isColourObject(*o) != colour)
+            return R::failure(std::string(colour ? "greyscale (" : "colour (") + o->photometric + ") in a " + (colour ? "colour" : "greyscale") + " series", file);
         if (o->columns != size.first || o->rows != size.second)
             return R::failure(formatDims(o->columns, o->rows) + " differs from the series' " + formatDims(size.first, size.second), file);
         if (o->bitsAllocated != bits)
@@ -256,17 +296,42 @@ Result<SeriesPlan> planSeries(std::vector<const DicomObject*> objects) {
     plan.normal = normalized(cross(rowDirection, columnDirection));
     std::stable_sort(frames.begin(), frames.end(),
                      [&](const Frame& a, const Frame& b) { return dot(a.geometry.position, plan.normal) < dot(b.geometry.position, plan.normal); });
-    std::set<int64_t> stacks;
-    for (const auto& f : frames) stacks.insert(f.geometry.stack);
-    for (std::size_t k = 1; k < frames.size(); ++k) {
-        const Vec3d step = frames[k].geometry.position - frames[k - 1].geometry.position;
-        if (std::abs(dot(step, plan.normal)) < 1e-4) {
-            if (stacks.size() > 1)
-                return R::failure(std::to_string(stacks.size()) + " temporal positions share the slice positions (a 4-D series); "
-                                  "choosing one phase is not supported yet",
-                                  objects[frames[k].object]->path.string());
-            return R::failure("same slice position as " + frameName(frames[k - 1]) + " (duplicate slice)", objects[frames[k].object]->path.string());
+    const auto duplicate = [&](const std::vector<Frame>& sorted) -> std::size_t {
+        for (std::size_t k = 1; k < sorted.size(); ++k)
+            if (std::abs(dot(sorted[k].geometry.position - sorted[k - 1].geometry.position, plan.normal)) < 1e-4) return k;
+        return 0;
+    };
+    if (const std::size_t k = duplicate(frames); k > 0) {
+        std::size_t key = 0;
+        auto phases = splitPhases(frames, plan.normal, key);
+        if (!phases)
+            return R::failure("same slice position as " + frameName(frames[k - 1]) + " (duplicate slice; " + phases.errorText() + ")",
+                              objects[frames[k].object]->path.string());
+        plan.phases = static_cast<int64_t>(phases->size());
+        if (volumeIndex < 0)
+            return R::failure(std::to_string(plan.phases) + " phases share the slice positions (a 4-D series): read one with --volume N (0 to " +
+                                  std::to_string(plan.phases - 1) + ")",
+                              first.path.parent_path().string());
+        if (volumeIndex >= plan.phases)
+            return R::failure("phase " + std::to_string(volumeIndex) + " does not exist: the 4-D series has " + std::to_string(plan.phases) +
+                                  " phases (0 to " + std::to_string(plan.phases - 1) + ")",
+                              first.path.parent_path().string());
+        plan.phase = volumeIndex;
+        frames = std::move((*phases)[static_cast<std::size_t>(volumeIndex)]);
+        // Only the files that hold frames of this phase are read.
+        std::vector<std::size_t> remap(plan.objects.size(), kNoSlice);
+        std::vector<const DicomObject*> used;
+        for (auto& f : frames) {
+            if (remap[f.object] == kNoSlice) {
+                remap[f.object] = used.size();
+                used.push_back(plan.objects[f.object]);
+            }
+            f.object = remap[f.object];
         }
+        plan.objects = std::move(used);
+        plan.warnings.push_back("4-D series: " + std::to_string(plan.phases) + " phases told apart by their " + dicom::phaseKeyName(key) +
+                                "; phase " + std::to_string(volumeIndex) + " (" + dicom::phaseKeyName(key) + " " +
+                                formatDecimal(*frames.front().geometry.phaseKeys[key]) + ") is shown");
     }
     return plan;
 }
@@ -317,6 +382,7 @@ FolderContents describeFolder(const FolderScan& scan) {
             info.reason = (d.location.empty() ? std::string() : fs::path(d.location).filename().string() + ": ") + d.message;
         } else {
             info.placed = plan->placed;
+            info.volumes = plan->phases;
         }
         contents.series.push_back(std::move(info));
     }
@@ -426,7 +492,7 @@ Status readPixels(const fs::path& folder, const SeriesPlan& plan, StoredType sto
     const auto pixels = static_cast<std::size_t>(volume.dims()[0] * volume.dims()[1]);
     // Which slice each (object, frame) goes to.
     std::vector<std::vector<std::size_t>> sliceOf(plan.objects.size());
-    for (std::size_t n = 0; n < plan.objects.size(); ++n) sliceOf[n].resize(static_cast<std::size_t>(plan.objects[n]->frames));
+    for (std::size_t n = 0; n < plan.objects.size(); ++n) sliceOf[n].assign(static_cast<std::size_t>(plan.objects[n]->frames), kNoSlice);
     for (std::size_t k = 0; k < plan.frames.size(); ++k)
         sliceOf[plan.frames[k].object][static_cast<std::size_t>(plan.frames[k].index)] = k;
 
@@ -464,6 +530,7 @@ Status readPixels(const fs::path& folder, const SeriesPlan& plan, StoredType sto
                 }
                 for (int64_t k = 0; k < o.frames; ++k) {
                     const std::size_t slice = sliceOf[n][static_cast<std::size_t>(k)];
+                    if (slice == kNoSlice) continue;  // another phase's frame
                     const FrameGeometry& g = plan.frames[slice].geometry;
                     O* destination = data + slice * pixels;
                     const char* source = target + static_cast<std::size_t>(k) * frameBytes;
@@ -492,6 +559,70 @@ Status readPixels(const fs::path& folder, const SeriesPlan& plan, StoredType sto
         for (const auto& note : list)
             if (seen.insert(note).second) warnings.push_back(note);
     return Ok{};
+}
+
+/// A colour series: red, green and blue planes and the luminance as the scalar volume (all
+/// uint8), checked against the budget first.
+Result<Volume> readColourSeries(const fs::path& folder, const SeriesPlan& plan, const ReadOptions& options) {
+    using R = Result<Volume>;
+    const DicomObject& first = *plan.objects.front();
+    const Dims dims{first.columns, first.rows, static_cast<int64_t>(plan.frames.size())};
+    const auto voxels = static_cast<uint64_t>(dims[0]) * static_cast<uint64_t>(dims[1]) * static_cast<uint64_t>(dims[2]);
+    uint64_t scratch = 0;
+    for (const DicomObject* o : plan.objects) scratch = std::max(scratch, static_cast<uint64_t>(o->frames) * static_cast<uint64_t>(o->frameBytes()));
+    const std::string what = "colour image " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
+                             " (R, G, B and luminance, + a decoding buffer)";
+    const int threads = threadCount(options.threads, static_cast<int64_t>(plan.objects.size()));
+    if (auto fits = options.budget.check(4 * voxels + scratch * static_cast<uint64_t>(threads), 1, what); !fits)
+        return R::failure(fits.errorText(), folder.string());
+    auto luminance = Volume::allocate(dims, ScalarType::UInt8, options.budget);
+    if (!luminance) return R::failure(luminance.errorText(), folder.string());
+    auto channels = std::make_shared<ColourChannels>();
+    for (auto& channel : channels->rgb) {
+        auto allocated = Volume::allocate(dims, ScalarType::UInt8, options.budget);
+        if (!allocated) return R::failure(allocated.errorText(), folder.string());
+        channel = std::move(*allocated);
+    }
+    channels->photometric = first.photometric;
+    channels->storedBits = static_cast<int>(first.photometric == "PALETTE COLOR" && first.palette ? first.palette->bits : first.bitsStored);
+    const dicom::ColourPlanes planes{channels->rgb[0].dataAs<uint8_t>(), channels->rgb[1].dataAs<uint8_t>(), channels->rgb[2].dataAs<uint8_t>(),
+                                     luminance->dataAs<uint8_t>()};
+
+    std::vector<std::vector<std::size_t>> sliceOf(plan.objects.size());
+    for (std::size_t n = 0; n < plan.objects.size(); ++n) sliceOf[n].assign(static_cast<std::size_t>(plan.objects[n]->frames), kNoSlice);
+    for (std::size_t k = 0; k < plan.frames.size(); ++k) sliceOf[plan.frames[k].object][static_cast<std::size_t>(plan.frames[k].index)] = k;
+    std::vector<std::string> errors(plan.objects.size());
+    std::vector<std::vector<std::string>> notes(plan.objects.size());
+    const auto pixels = static_cast<std::size_t>(dims[0] * dims[1]);
+    const bool finished = parallelFor(
+        static_cast<int64_t>(plan.objects.size()), threads,
+        [&](int64_t i) {
+            const auto n = static_cast<std::size_t>(i);
+            try {
+                if (auto ok = dicom::readColourObject(*plan.objects[n], sliceOf[n], planes, pixels, notes[n]); !ok) {
+                    errors[n] = ok.errorText();
+                    return false;
+                }
+            } catch (const std::exception& e) {
+                errors[n] = plan.objects[n]->path.string() + ": cannot read the pixel data: " + e.what();
+                return false;
+            }
+            return true;
+        },
+        options.progress, "reading", 0.3, 1.0);
+    for (const auto& e : errors)
+        if (!e.empty()) return R::failure(e);
+    if (!finished) return R::failure("cancelled", folder.string());
+    Volume volume = std::move(*luminance);
+    std::set<std::string> seen;
+    for (const auto& list : notes)
+        for (const auto& note : list)
+            if (seen.insert(note).second) volume.report.warnings.push_back(note);
+    volume.report.warnings.push_back("colour image (" + first.photometric +
+                                     (channels->storedBits > 8 ? ", " + std::to_string(channels->storedBits) + "-bit samples shown by their top 8 bits" : "") +
+                                     "): shown in colour; the scalar values are its luminance 0.299 R + 0.587 G + 0.114 B (0-255)");
+    volume.colour = std::move(channels);
+    return volume;
 }
 
 /// Patient geometry from the sorted frames (VolumeGeometry.h): affine when the steps are equal
@@ -648,10 +779,26 @@ Result<LoadedVolume> readDicomSeries(const std::filesystem::path& folder, const 
         }
     }
 
-    auto plan = planSeries(contents.imagesByUid.at(loaded.selectedSeries));
+    auto plan = planSeries(contents.imagesByUid.at(loaded.selectedSeries), options.volumeIndex);
     if (!plan) return R::failureFrom(plan);
+    if (plan->phases == 1 && options.volumeIndex > 0)
+        return R::failure("volume " + std::to_string(options.volumeIndex) + " does not exist: the series is one 3-D volume", folder.string());
+    const auto setPhase = [&](Volume& v) {
+        v.report.volumeCount = plan->phases;
+        v.report.volumeIndex = plan->phase;
+    };
 
     const DicomObject& first = *plan->objects.front();
+    if (dicom::isColourObject(first)) {
+        auto volume = readColourSeries(folder, *plan, options);
+        if (!volume) return R::failureFrom(volume);
+        const std::vector<std::string> notes = std::move(volume->report.warnings);
+        setGeometry(*volume, *plan);
+        setPhase(*volume);
+        setMetadataAndWarnings(*volume, *plan, *scan, loaded.selectedSeries, notes);
+        loaded.volume = std::move(*volume);
+        return loaded;
+    }
     const StoredType stored = *storedTypeOf(first.bitsAllocated, first.pixelRepresentation);
     const Dims dims{first.columns, first.rows, static_cast<int64_t>(plan->frames.size())};
     ScalarType type = outputTypeFor(stored, plan->frames);
@@ -681,6 +828,7 @@ Result<LoadedVolume> readDicomSeries(const std::filesystem::path& folder, const 
             continue;
         }
         setGeometry(volume, *plan);
+        setPhase(volume);
         setMetadataAndWarnings(volume, *plan, *scan, loaded.selectedSeries, notes);
         loaded.volume = std::move(volume);
         return loaded;

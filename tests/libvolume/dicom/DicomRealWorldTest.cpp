@@ -7,11 +7,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <dcmtk/config/osconfig.h>
-#include <dcmtk/dcmdata/dcrledrg.h>
-#include <dcmtk/dcmimgle/dcmimage.h>
-#include <dcmtk/dcmjpeg/djdecode.h>
-#include <dcmtk/dcmjpls/djdecode.h>
 
 #include <algorithm>
 #include <cmath>
@@ -23,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "DcmtkPeer.h"
+#include "DicomTestFiles.h"
 #include "RunProcess.h"
 #include "TempDir.h"
 #include "isolab/volume/Volume.h"
@@ -31,7 +28,9 @@
 namespace fs = std::filesystem;
 using namespace isolab;
 using namespace isolab::volume;
+using isolab::test::dump2dcm;
 using isolab::test::runProcess;
+using isolab::test::runTool;
 using isolab::test::TempDir;
 
 namespace {
@@ -53,11 +52,7 @@ void writeWords(const fs::path& path, int64_t frames, const std::function<uint16
             }
 }
 
-void run(const std::string& program, const std::vector<std::string>& args) {
-    const auto r = runProcess(program, args);
-    INFO(program << " stderr: " << r.err);
-    REQUIRE(r.status == 0);
-}
+void run(const std::string& program, const std::vector<std::string>& args) { runTool(program, args); }
 
 /// A dump2dcm text: one "(gggg,eeee) VR value" line per element.
 std::string ctHeader(const std::string& seriesUid, const std::string& instance, double z, int bitsStored, int pixelRepresentation) {
@@ -80,15 +75,6 @@ std::string ctHeader(const std::string& seriesUid, const std::string& instance, 
            "(0028,0103) US " + std::to_string(pixelRepresentation) + "\n"
            "(0028,1052) DS [0]\n"
            "(0028,1053) DS [1]\n";
-}
-
-/// Writes one file from a dump text and a raw pixel file with dump2dcm.
-fs::path dump2dcm(const fs::path& folder, const std::string& name, const std::string& header, const fs::path& pixels) {
-    const fs::path dump = folder / (name + ".dump"), file = folder / name;
-    std::ofstream(dump) << header << "(7fe0,0010) OW =" << pixels.string() << "\n";
-    run("dump2dcm", {"-q", dump.string(), file.string()});
-    fs::remove(dump);
-    return file;
 }
 
 /// A three-slice CT series (12 bits stored, signed, 2.5 mm apart) in `folder`, native explicit LE.
@@ -125,17 +111,8 @@ double maxErrorAgainstTruth(const Volume& v, const std::function<double(int64_t,
 
 /// DCMTK's reading of one file (after its modality transform), frame by frame.
 std::vector<double> dcmtkValues(const fs::path& file) {
-    static const bool registered = [] {
-        DJDecoderRegistration::registerCodecs();
-        DJLSDecoderRegistration::registerCodecs();
-        DcmRLEDecoderRegistration::registerCodecs();
-        return true;
-    }();
-    (void)registered;
-    DicomImage image(file.c_str());
-    INFO("DCMTK: " << file << " status " << DicomImage::getString(image.getStatus()));
-    REQUIRE(image.getStatus() == EIS_Normal);
-    const DiPixel* pixels = image.getInterData();
+    const auto image = isolab::test::dcmtkImage(file);
+    const DiPixel* pixels = image->getInterData();
     REQUIRE(pixels);
     std::vector<double> values(pixels->getCount());
     const void* data = pixels->getData();

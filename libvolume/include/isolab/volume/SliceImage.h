@@ -35,6 +35,9 @@ struct SliceImage {
     Vec3d originMm;           ///< patient position of the centre of pixel (0, 0)
     Vec3d rightMm, downMm;    ///< unit LPS directions of +x and +y pixels
     std::vector<float> values;  ///< row-major, NaN outside the volume
+    /// Colour volumes: R, G, B bytes a pixel, row-major, sampled like `values` (black outside the
+    /// volume); empty for scalar volumes. `values` then holds the luminance.
+    std::vector<uint8_t> rgb;
 
     float at(int x, int y) const { return values[static_cast<std::size_t>(y) * width + x]; }
     Vec3d patientAt(double x, double y) const { return originMm + rightMm * (x * pixelSizeMm) + downMm * (y * pixelSizeMm); }
@@ -59,7 +62,33 @@ Result<SliceImage> sliceFrame(const Volume& volume, SliceAxis axis, double posit
 /// volume's bounding box, with square pixels of pixelSizeMm (0: the smallest in-plane spacing).
 Result<SliceImage> reslice(const Volume& volume, SliceAxis axis, double positionMm, double pixelSizeMm = 0);
 
-/// Writes an 8-bit greyscale PNG with the given window/level (NaN pixels black), atomically.
+/// Fills image.rgb from the colour channels of a colour volume, each sampled by `sample` (which
+/// fills a SliceImage of image's frame from a scalar volume); clears it for scalar volumes.
+template <class Sample>
+void sampleColour(const Volume& volume, SliceImage& image, Sample&& sample);
+
+/// Writes an 8-bit PNG with the given window/level (NaN pixels black), atomically: greyscale, or
+/// RGB for colour slices (the window/level applied to each channel).
 Status writeSlicePng(const SliceImage& image, double window, double level, const std::filesystem::path& path);
+
+template <class Sample>
+void sampleColour(const Volume& volume, SliceImage& image, Sample&& sample) {
+    image.rgb.clear();
+    if (!volume.colour) return;
+    const std::size_t count = image.values.size();
+    image.rgb.assign(3 * count, 0);
+    SliceImage channel = image;
+    channel.rgb.clear();
+    for (std::size_t c = 0; c < 3; ++c) {
+        // The channel shares its voxels; the geometry is always the scalar volume's.
+        Volume shared = volume.colour->rgb[c];
+        shared.geometry = volume.geometry;
+        sample(shared, channel);
+        for (std::size_t n = 0; n < count && n < channel.values.size(); ++n) {
+            const float v = channel.values[n];
+            image.rgb[3 * n + c] = v == v ? static_cast<uint8_t>(v <= 0 ? 0 : (v >= 255 ? 255 : static_cast<int>(v + 0.5f))) : uint8_t{0};
+        }
+    }
+}
 
 }  // namespace isolab::volume

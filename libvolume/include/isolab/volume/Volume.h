@@ -33,6 +33,8 @@ template <> struct ScalarTypeOf<double> { static constexpr ScalarType value = Sc
 
 using Dims = std::array<int64_t, 3>;
 
+struct ColourChannels;
+
 class Volume {
 public:
     Volume() = default;
@@ -70,12 +72,26 @@ public:
     /// Metadata from the file (DICOM: PatientName, StudyDescription, Modality, SeriesInstanceUID...).
     std::map<std::string, std::string> metadata;
 
+    /// Colour images (DICOM RGB, YBR and palette colour): the displayed colour of every voxel. The
+    /// scalar voxels then hold its luminance (ITU-R BT.601, Y = 0.299 R + 0.587 G + 0.114 B), which
+    /// window/level, probes, statistics and isosurfaces use. Null for scalar images.
+    std::shared_ptr<const ColourChannels> colour;
+    bool isColour() const { return colour != nullptr; }
+
 private:
     template <class Self, class F> static decltype(auto) dispatch(Self& self, F&& f);
 
     Dims m_dims{0, 0, 0};
     ScalarType m_type = ScalarType::UInt8;
     std::shared_ptr<std::byte[]> m_data;  // shared: copies of a Volume share voxels (treat as immutable once loaded)
+};
+
+/// The colour of a colour volume: three uint8 volumes (red, green, blue) of the scalar volume's
+/// dims, sharing its geometry.
+struct ColourChannels {
+    std::array<Volume, 3> rgb;
+    std::string photometric;  ///< as stored: "RGB", "YBR_FULL", "YBR_FULL_422", "PALETTE COLOR", ...
+    int storedBits = 8;       ///< bits a sample in the file (16-bit samples are shown by their top 8 bits)
 };
 
 template <class Self, class F>

@@ -24,8 +24,9 @@ struct ReadOptions {
     MemoryBudget budget;          ///< checked before any voxel buffer is allocated
     std::string seriesUid;        ///< DICOM folder: which series (default: the one with most slices)
     int threads = 0;              ///< DICOM: parallel file parsing (0: all cores)
-    /// 4-D NIfTI, NRRD and MetaImage: which 3-D volume to read (0-based). -1 (default): the only
-    /// one; a file with several volumes is then refused with a message naming the count.
+    /// 4-D NIfTI, NRRD and MetaImage, and 4-D DICOM series (phases sharing the slice positions):
+    /// which 3-D volume to read (0-based). -1 (default): the only one; a file with several volumes
+    /// is then refused with a message naming the count.
     int volumeIndex = -1;
     ProgressFn progress;
 };
@@ -38,6 +39,7 @@ struct DicomSeriesInfo {
     std::string description;
     std::string modality;
     int64_t slices = 0;           ///< frames that become slices (all frames of all its files)
+    int64_t volumes = 1;          ///< phases of a 4-D series (frames sharing slice positions), else 1
     int64_t rows = 0, columns = 0;
     std::string kind = "image";   ///< "image", "multi-frame image", "RT dose", "RT structure set", "structured report",
                                   ///< "waveform", "presentation state", "DICOM object without image", "unreadable DICOM"

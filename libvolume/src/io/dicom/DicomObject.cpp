@@ -21,6 +21,7 @@
 #include <gdcmTransferSyntax.h>
 #include <gdcmUIDs.h>
 
+#include "io/dicom/DicomColour.h"
 #include "io/dicom/DicomElements.h"
 #include "io/dicom/DicomStructure.h"
 #include "io/dicom/DicomText.h"
@@ -150,11 +151,70 @@ void frameFromGroups(const gdcm::DataSet* shared, const gdcm::DataSet* perFrame,
         if (auto item = firstItem(group, gdcm::Tag(0x0028, 0x9110))) readPixelMeasures(*item, enc, f, false);  // Pixel Measures
         if (auto item = firstItem(group, gdcm::Tag(0x0028, 0x9145))) readRescale(*item, enc, f);  // Pixel Value Transformation
         if (auto item = firstItem(group, gdcm::Tag(0x0020, 0x9111))) {                              // Frame Content
-            if (const auto t = numericValue(*item, gdcm::Tag(0x0020, 0x9128), gdcm::VR::UL, enc)) f.stack = static_cast<int64_t>(*t);
+            if (const auto t = numericValue(*item, gdcm::Tag(0x0020, 0x9128), gdcm::VR::UL, enc)) f.phaseKeys[0] = *t;
+        }
+        if (auto item = firstItem(group, gdcm::Tag(0x0018, 0x9118))) {                              // Cardiac Synchronization
+            if (const auto t = numericValue(*item, gdcm::Tag(0x0020, 0x9153), gdcm::VR::FD, enc)) f.phaseKeys[1] = *t;
         }
     };
     if (shared) apply(*shared);
     if (perFrame) apply(*perFrame);  // per-frame values override shared ones
+}
+
+/// The red, green and blue Palette Color Lookup Tables (PS3.3 C.7.6.3.1.5): descriptor
+/// (entries, 0 meaning 65536; first mapped value; 8 or 16 bits an entry) and data. Segmented
+/// tables (the Enhanced Palette's) are not read.
+void readPalette(const gdcm::DataSet& ds, const Encoding& enc, DicomObject& o) {
+    auto lut = std::make_shared<PaletteLut>();
+    static const char* const names[3] = {"red", "green", "blue"};
+    for (uint16_t c = 0; c < 3; ++c) {
+        const std::string name = names[c];
+        std::string problem;
+        const auto descriptor = numericValues(ds, gdcm::Tag(0x0028, static_cast<uint16_t>(0x1101 + c)), gdcm::VR::US, enc, &problem);
+        if (!descriptor || descriptor->size() != 3) {
+            if (ds.FindDataElement(gdcm::Tag(0x0028, static_cast<uint16_t>(0x1221 + c))))
+                o.paletteProblem = "segmented palette tables are not read";
+            else
+                o.paletteProblem = "the " + name + " palette descriptor " + (problem.empty() ? "is missing or has not 3 values" : problem);
+            return;
+        }
+        const double count = (*descriptor)[0] == 0 ? 65536 : (*descriptor)[0];
+        double first = (*descriptor)[1];
+        if (o.pixelRepresentation == 1 && first >= 32768) first -= 65536;  // US read of an SS value
+        const int bits = static_cast<int>((*descriptor)[2]);
+        if (!(count >= 1 && count <= 65536) || (bits != 8 && bits != 16)) {
+            o.paletteProblem = "the " + name + " palette descriptor is invalid";
+            return;
+        }
+        if (c > 0 && (static_cast<int64_t>(count) != lut->entries || static_cast<int64_t>(first) != lut->firstMapped)) {
+            o.paletteProblem = "the palette tables differ in size or first mapped value";
+            return;
+        }
+        lut->entries = static_cast<int64_t>(count);
+        lut->firstMapped = static_cast<int64_t>(first);
+        lut->bits = bits;
+        const gdcm::Tag dataTag(0x0028, static_cast<uint16_t>(0x1201 + c));
+        const gdcm::ByteValue* bv = ds.FindDataElement(dataTag) ? ds.GetDataElement(dataTag).GetByteValue() : nullptr;
+        const auto entries = static_cast<std::size_t>(lut->entries);
+        const std::size_t need = bits == 16 ? 2 * entries : entries;
+        if (!bv || !bv->GetPointer() || bv->GetLength() < need) {
+            o.paletteProblem = "the " + name + " palette data " + (bv ? "is shorter than its descriptor says" : "is missing");
+            return;
+        }
+        // GDCM hands values over in little-endian order; 8-bit entries are packed two a word.
+        const auto* p = reinterpret_cast<const unsigned char*>(bv->GetPointer());
+        auto& out = lut->rgb[c];
+        out.resize(entries);
+        for (std::size_t n = 0; n < entries; ++n) out[n] = bits == 16 ? p[2 * n + 1] : p[n];
+    }
+    o.palette = std::move(lut);
+}
+
+/// The phase keys of a single-frame image (FrameGeometry::phaseKeys).
+void readPhaseKeys(const gdcm::DataSet& ds, const Encoding& enc, FrameGeometry& f) {
+    f.phaseKeys[0] = numericValue(ds, gdcm::Tag(0x0020, 0x0100), gdcm::VR::IS, enc);  // TemporalPositionIdentifier
+    f.phaseKeys[1] = numericValue(ds, gdcm::Tag(0x0018, 0x1060), gdcm::VR::DS, enc);  // TriggerTime
+    f.phaseKeys[2] = numericValue(ds, gdcm::Tag(0x0020, 0x0012), gdcm::VR::IS, enc);  // AcquisitionNumber
 }
 
 int64_t integerOr(const std::optional<double>& v, int64_t fallback) {
@@ -183,6 +243,11 @@ std::optional<uint64_t> nativeValueLength(const fs::path& path, uint64_t valueOf
 std::string sizeText(uint64_t bytes) { return std::to_string(bytes) + (bytes == 1 ? " byte" : " bytes"); }
 
 }  // namespace
+
+const char* phaseKeyName(std::size_t key) {
+    static const char* const names[3] = {"temporal position", "trigger time", "AcquisitionNumber"};
+    return key < 3 ? names[key] : "?";
+}
 
 const char* objectKindName(ObjectKind kind) {
     switch (kind) {
@@ -375,6 +440,7 @@ DicomObject readDicomObject(const fs::path& path) {
         readPlacement(ds, enc, top);
         readPixelMeasures(ds, enc, top, true);
         readRescale(ds, enc, top);
+        readPhaseKeys(ds, enc, top);
         o.frameGeometry.assign(static_cast<std::size_t>(o.frames), top);
 
         if (isDose) {
@@ -432,12 +498,10 @@ DicomObject readDicomObject(const fs::path& path) {
             }
         }
 
-        // What this reader cannot (yet) turn into a volume.
-        if (o.samplesPerPixel != 1)
-            o.unusable = "colour image (" + std::to_string(o.samplesPerPixel) + " samples per pixel, " + o.photometric +
-                         "): colour volumes are not supported yet";
-        else if (o.photometric == "PALETTE COLOR")
-            o.unusable = "palette colour image: colour volumes are not supported yet";
+        // What this reader cannot turn into a volume.
+        if (o.photometric == "PALETTE COLOR") readPalette(ds, enc, o);
+        if (isColourObject(o))
+            o.unusable = colourProblem(o);
         else if (o.bitsAllocated != 8 && o.bitsAllocated != 16 && o.bitsAllocated != 32)
             o.unusable = "BitsAllocated " + std::to_string(o.bitsAllocated) + " is not supported (8, 16 or 32)";
         else if (o.bitsStored < 1 || o.bitsStored > o.bitsAllocated || o.highBit < o.bitsStored - 1 || o.highBit >= o.bitsAllocated)

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,7 +28,11 @@ struct FrameGeometry {
     std::array<double, 2> pixelSpacing{1, 1};  ///< as stored: between rows, between columns (mm)
     double slope = 1, intercept = 0;
     std::optional<double> sliceThickness;
-    int64_t stack = 0;     ///< StackID index / temporal position for multi-frame objects (0 when none)
+    /// What tells the phases of a 4-D series apart where several frames share a slice position,
+    /// in the order they are tried: the temporal position (TemporalPositionIdentifier, or the
+    /// Frame Content's TemporalPositionIndex), the trigger time (TriggerTime, or the Cardiac
+    /// Synchronization's NominalCardiacTriggerDelayTime), the AcquisitionNumber.
+    std::array<std::optional<double>, 3> phaseKeys;
 };
 
 /// What kind of object a file holds (for the series picker).
@@ -35,6 +40,17 @@ enum class ObjectKind { Image, MultiFrameImage, RtDose, RtStructureSet, RtPlan, 
                         PresentationState, OtherObject, NotDicom, Unreadable };
 
 const char* objectKindName(ObjectKind kind);  ///< "image", "RT dose", "structured report"...
+
+/// The names of FrameGeometry::phaseKeys, for messages ("TemporalPositionIdentifier"...).
+const char* phaseKeyName(std::size_t key);
+
+/// A palette colour image's lookup tables (PS3.3 C.7.6.3.1.5), reduced to 8 bits an entry.
+struct PaletteLut {
+    int64_t entries = 0;      ///< 1..65536
+    int64_t firstMapped = 0;  ///< the stored value of entry 0
+    int bits = 16;            ///< bits an entry in the file
+    std::array<std::vector<uint8_t>, 3> rgb;  ///< red, green, blue, `entries` values each
+};
 
 struct DicomObject {
     std::filesystem::path path;
@@ -62,11 +78,15 @@ struct DicomObject {
     std::vector<FrameGeometry> frameGeometry;  ///< one per frame
     std::optional<double> gantryTilt;
     std::string doseUnits;       ///< RT dose: GY or RELATIVE
+    std::shared_ptr<const PaletteLut> palette;  ///< PALETTE COLOR images whose tables read
+    std::string paletteProblem;                 ///< why the tables did not read
     std::map<std::string, std::string> metadata;
 
     bool isImage() const { return kind == ObjectKind::Image || kind == ObjectKind::MultiFrameImage || kind == ObjectKind::RtDose; }
     bool placed() const;  ///< every frame has a position and an orientation
-    int64_t frameBytes() const { return rows * columns * samplesPerPixel * (bitsAllocated / 8); }
+    /// Native YBR_FULL_422 stores two samples a pixel (Y1 Y2 Cb Cr for each pair, PS3.5 8.2.1 note).
+    bool subsampled422() const { return !encapsulated && !deflated && samplesPerPixel == 3 && photometric == "YBR_FULL_422"; }
+    int64_t frameBytes() const { return rows * columns * (subsampled422() ? 2 : samplesPerPixel) * (bitsAllocated / 8); }
 };
 
 /// Reads the header of one file (never its pixel data). Never throws and never aborts: a file GDCM

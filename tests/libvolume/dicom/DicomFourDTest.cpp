@@ -1,0 +1,106 @@
+// 4-D DICOM series: several single-frame images at each slice position (4-D CT of breathing
+// phases, cardiac MR), told apart by TemporalPositionIdentifier, TriggerTime or AcquisitionNumber.
+// Each phase reads as its own volume with --volume N (ReadOptions::volumeIndex); without it the
+// read is refused naming the phase count, like a 4-D NIfTI file.
+
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "DicomTestFiles.h"
+#include "TempDir.h"
+#include "isolab/volume/Volume.h"
+#include "isolab/volume/VolumeIO.h"
+
+namespace fs = std::filesystem;
+using namespace isolab;
+using namespace isolab::volume;
+using isolab::test::dump2dcm;
+using isolab::test::TempDir;
+
+namespace {
+
+constexpr int kColumns = 6, kRows = 5, kSlices = 4, kPhases = 3;
+const std::string kSeries = "1.2.826.0.1.3680043.9.7.80";
+
+/// The value of voxel (i, j) of slice k in phase p.
+int16_t truth(int i, int j, int k, int p) { return test::fourDTestValue(i, j, k, p); }
+
+void writeFourD(const fs::path& folder, const std::string& key) {
+    test::writeFourDSeries(folder, key, kSeries, kColumns, kRows, kSlices, kPhases);
+}
+
+}  // namespace
+
+TEST_CASE("dicom 4-D: phases told apart by TemporalPositionIdentifier or TriggerTime read one at a time", "[libvolume][dicom]") {
+    for (const std::string key : {"TemporalPositionIdentifier", "TriggerTime"}) {
+        DYNAMIC_SECTION(key) {
+            TempDir dir;
+            writeFourD(dir / "4d", key);
+            // Without a phase: refused with the count (as a 4-D NIfTI is).
+            auto refused = readVolume(dir / "4d");
+            REQUIRE_FALSE(refused);
+            CHECK(refused.errorText().find("3 phases") != std::string::npos);
+            CHECK(refused.errorText().find("--volume") != std::string::npos);
+            // The folder lists one series of 3 volumes.
+            auto listed = listDicomSeries(dir / "4d");
+            REQUIRE(listed);
+            REQUIRE(listed->size() == 1);
+            CHECK(listed->front().volumes == kPhases);
+            CHECK(listed->front().openable);
+            for (int p = 0; p < kPhases; ++p) {
+                ReadOptions options;
+                options.volumeIndex = p;
+                auto loaded = readVolume(dir / "4d", options);
+                INFO((loaded ? "" : loaded.errorText()));
+                REQUIRE(loaded);
+                const Volume& v = loaded->volume;
+                REQUIRE(v.dims() == Dims{kColumns, kRows, kSlices});
+                CHECK(v.report.volumeCount == kPhases);
+                CHECK(v.report.volumeIndex == p);
+                CHECK(v.geometry.spacingMm[2] == Approx(3.0));
+                int wrong = 0;
+                for (int k = 0; k < kSlices; ++k)
+                    for (int j = 0; j < kRows; ++j)
+                        for (int i = 0; i < kColumns; ++i) wrong += v.value(i, j, k) != truth(i, j, k, p);
+                CHECK(wrong == 0);
+            }
+            ReadOptions beyond;
+            beyond.volumeIndex = kPhases;
+            auto missing = readVolume(dir / "4d", beyond);
+            REQUIRE_FALSE(missing);
+            CHECK(missing.errorText().find("phase 3 does not exist") != std::string::npos);
+        }
+    }
+}
+
+TEST_CASE("dicom 4-D: frames sharing positions with nothing to tell them apart are refused as duplicates", "[libvolume][dicom]") {
+    TempDir dir;
+    writeFourD(dir / "dup", "");
+    ReadOptions options;
+    options.volumeIndex = 0;
+    auto loaded = readVolume(dir / "dup", options);
+    REQUIRE_FALSE(loaded);
+    CHECK(loaded.errorText().find("duplicate slice") != std::string::npos);
+    CHECK(loaded.errorText().find("tells the phases apart") != std::string::npos);
+    // A 3-D series has no volume 1.
+    TempDir other;
+    writeFourD(other / "one", "TriggerTime");
+    for (const auto& entry : fs::directory_iterator(other / "one"))
+        if (entry.path().filename().string().find("-") != std::string::npos) {
+            // keep one phase only: drop files whose instance is not 1 mod 3
+            const std::string name = entry.path().filename().string();
+            const int instance = std::stoi(name.substr(name.find('-') + 1));
+            if (instance % kPhases != 1) fs::remove(entry.path());
+        }
+    ReadOptions second;
+    second.volumeIndex = 1;
+    auto single = readVolume(other / "one", second);
+    REQUIRE_FALSE(single);
+    CHECK(single.errorText().find("one 3-D volume") != std::string::npos);
+    second.volumeIndex = 0;
+    CHECK(readVolume(other / "one", second));
+}
