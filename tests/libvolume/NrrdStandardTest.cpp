@@ -4,6 +4,7 @@
 // ITK reading the same physical grid written as an LPS file. 4-D NRRD and MetaImage one volume at a time.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <sstream>
 
 #include "ItkPeer.h"
@@ -203,4 +204,38 @@ TEST_CASE("readVolume: 4-D MetaImage reads one volume, in memory (ITK) and strea
     REQUIRE(slab);
     CHECK(slab->value(2, 3, 4) == v.value(2, 3, 4));
     for (const auto& p : kProbeVoxels) checkNear(layout->geometry.patientFromVoxel(p.x, p.y, p.z), v.geometry.patientFromVoxel(p.x, p.y, p.z));
+}
+
+TEST_CASE("readVolume: 2-D NRRD images read their geometry from the header (placed in 3-D space or by spacings)", "[libvolume][io][nrrd]") {
+    test::TempDir dir;
+    std::string pixels;
+    for (int n = 0; n < 12; ++n) pixels.push_back(static_cast<char>(n));
+    SECTION("space directions in a 3-D space (which ITK 5.2 refuses): the teem formula, the normal completing the frame") {
+        const auto path = dir / "slice.nrrd";
+        test::writeBytes(path, "NRRD0004\ntype: uchar\ndimension: 2\nspace: left-anterior-superior\nsizes: 4 3\n"
+                               "space directions: (1,0,0) (0,2,0)\nspace origin: (10,20,30)\nencoding: raw\n\n" + pixels);
+        auto loaded = volume::readVolume(path);
+        INFO((loaded ? "" : loaded.errorText()));
+        REQUIRE(loaded);
+        const auto& v = loaded->volume;
+        CHECK(v.dims() == volume::Dims{4, 3, 1});
+        // LAS → LPS negates y: origin (10, -20, 30), j along -y (2 mm), the normal i × j = -z.
+        checkNear(v.geometry.originMm, {10, -20, 30});
+        checkNear(v.geometry.patientFromVoxel(3, 2, 0), {13, -24, 30});
+        checkNear(v.geometry.direction.column(2), {0, 0, -1});
+        CHECK(v.value(3, 2, 0) == 11);
+        CHECK(v.report.orientationSource == "space directions (left-anterior-superior)");
+    }
+    SECTION("spacings only: orientation unknown, said so") {
+        const auto path = dir / "plain.nrrd";
+        test::writeBytes(path, "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 4 3\nspacings: 0.5 0.7\nencoding: raw\n\n" + pixels);
+        auto loaded = volume::readVolume(path);
+        REQUIRE(loaded);
+        CHECK(loaded->volume.geometry.spacingMm[0] == Approx(0.5));
+        CHECK(loaded->volume.geometry.spacingMm[1] == Approx(0.7));
+        CHECK(loaded->volume.report.orientationSource == "none (NRRD spacings)");
+        CHECK(std::any_of(loaded->volume.report.warnings.begin(), loaded->volume.report.warnings.end(),
+                          [](const std::string& w) { return w.find("orientation is unknown") != std::string::npos; }));
+        CHECK(loaded->volume.value(1, 2, 0) == 9);
+    }
 }

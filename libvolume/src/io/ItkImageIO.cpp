@@ -193,7 +193,14 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
     } catch (const itk::ExceptionObject& e) {
         // ITK 5.2 refuses 4-D NRRD whose 4th axis is a domain axis (kinds: ... time); raw ones we read ourselves.
         if (format == VolumeFormat::Nrrd)
-            if (auto header = readNrrdGeometry(path, 0); header && header->volumeCount > 1) {
+            if (auto header = readNrrdGeometry(path, 0); header && header->volumeCount == 1 && header->dims[2] == 1) {
+                // ITK 5.2 refuses 2-D NRRD images placed in 3-D space (2 axes, 3-component directions).
+                auto raw = readViaRawLayout(path, options, false);
+                if (raw) return raw;
+                return Result<Volume>::failure("2-D NRRD placed in 3-D space that ITK cannot decode (" + describe(e) +
+                                                   ") and that cannot be read directly: " + raw.diagnostics().front().message,
+                                               where);
+            } else if (header && header->volumeCount > 1) {
                 if (auto chosen = readNrrdGeometry(path, options.volumeIndex); !chosen) return Result<Volume>::failureFrom(chosen);
                 auto raw = readViaRawLayout(path, options, false);
                 if (raw) return raw;
@@ -209,7 +216,7 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
     // NRRD geometry comes from our own reading of the header (teem's formulas; ITK 5.2's NrrdImageIO
     // mirrors left-anterior-superior files left-right: it negates x instead of y).
     std::optional<RawVolumeLayout> nrrd;
-    if (format == VolumeFormat::Nrrd && io->GetNumberOfDimensions() + (io->GetNumberOfComponents() > 1 ? 1 : 0) >= 3) {
+    if (format == VolumeFormat::Nrrd && io->GetNumberOfDimensions() + (io->GetNumberOfComponents() > 1 ? 1 : 0) >= 2) {
         auto parsed = readNrrdGeometry(path, options.volumeIndex);
         if (!parsed) return Result<Volume>::failureFrom(parsed);
         nrrd = *parsed;

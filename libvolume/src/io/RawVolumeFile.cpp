@@ -309,14 +309,17 @@ R nrrdHeaderLayout(const fs::path& path, const NrrdFields& f, int volumeIndex) {
     const auto nd = parseIntegers(*dimension);
     if (!nd || nd->size() != 1) return R::failure("invalid NRRD dimension '" + *dimension + "'", where);
     const int64_t n = (*nd)[0];
-    if (n != 3 && n != 4) return R::failure("NRRD dimension " + std::to_string(n) + ": only 3-D volumes (and 4-D series of them) are supported", where);
+    if (n < 2 || n > 4) return R::failure("NRRD dimension " + std::to_string(n) + ": only 2-D images, 3-D volumes and 4-D series of them are supported", where);
     const auto sizesText = field("sizes");
     if (!sizesText) return R::failure("the NRRD header has no 'sizes' field", where);
     const auto sizes = parseIntegers(*sizesText);
     if (!sizes || static_cast<int64_t>(sizes->size()) != n)
         return R::failure("NRRD sizes '" + *sizesText + "' do not give " + std::to_string(n) + " integers", where);
-    if (auto ok = checkDims(*sizes); !ok) return R::failure(ok.errorText(), where);
-    layout.dims = {(*sizes)[0], (*sizes)[1], (*sizes)[2]};
+    // A 2-D image is one slice: k has one sample, its direction the normal of the image plane.
+    std::vector<int64_t> dims3 = *sizes;
+    if (n == 2) dims3.push_back(1);
+    if (auto ok = checkDims(dims3); !ok) return R::failure(ok.errorText(), where);
+    layout.dims = {dims3[0], dims3[1], dims3[2]};
     layout.volumeCount = n == 4 ? (*sizes)[3] : 1;
 
     const auto typeText = field("type");
@@ -372,6 +375,13 @@ R nrrdHeaderLayout(const fs::path& path, const NrrdFields& f, int volumeIndex) {
             axes[static_cast<std::size_t>(a++)] = Vec3d{v->x * flip[0], v->y * flip[1], v->z * flip[2]};
         }
         if (a != n) return R::failure("NRRD space directions need " + std::to_string(n) + " vectors ('none' for a non-spatial 4th axis)", where);
+        if (n == 2) {
+            // The slice's normal (right-handed with the two image axes), 1 mm.
+            const Vec3d normal = geom::cross(axes[0], axes[1]);
+            if (!(geom::norm(normal) > 0)) return R::failure("the NRRD space directions of the 2-D image are parallel", where);
+            axes[2] = normal / geom::norm(normal);
+            layout.warnings.push_back("2-D NRRD image: one slice, placed in patient space by its space directions");
+        }
         if (const auto originText = field("space origin")) {
             const auto v = parseVector(*originText);
             if (!v) return R::failure("NRRD space origin '" + *originText + "' is not a vector (x,y,z) of finite numbers", where);
@@ -389,8 +399,10 @@ R nrrdHeaderLayout(const fs::path& path, const NrrdFields& f, int volumeIndex) {
                 text = a + " " + b + " " + c;
             }
             const auto v = parseNumbers(text);
-            if (!v || v->size() != 3) return R::failure("NRRD spacings '" + *spacings + "' do not give 3 finite numbers", where);
-            for (std::size_t a = 0; a < 3; ++a) axes[a] = axes[a] * (*v)[a];
+            const std::size_t spatial = n == 2 ? 2 : 3;
+            if (!v || v->size() != spatial)
+                return R::failure("NRRD spacings '" + *spacings + "' do not give " + std::to_string(spatial) + " finite numbers", where);
+            for (std::size_t a = 0; a < spatial; ++a) axes[a] = axes[a] * (*v)[a];
         }
         layout.orientationSource = "none (NRRD spacings)";
         layout.warnings.push_back("the NRRD header has no space directions: the orientation is unknown (axes read as LPS x, y, z, origin 0)");

@@ -18,6 +18,8 @@ struct Walker {
     bool explicitVr = true;
     bool bigEndian = false;
     std::string error;  ///< the first problem found
+    bool fatal = false;  ///< the problem is one GDCM asserts on
+    int64_t elements = 0;  ///< explicit VR elements read with a valid VR
 
     uint16_t u16(uint64_t at, bool big) const { return big ? uint16_t(data[at] << 8 | data[at + 1]) : uint16_t(data[at] | data[at + 1] << 8); }
     uint32_t u32(uint64_t at, bool big) const {
@@ -40,6 +42,11 @@ struct Walker {
         error = message;
         return false;
     }
+    /// A malformation GDCM's parser asserts on (found by fuzzing): always refused.
+    bool failFatal(const std::string& message) {
+        fatal = true;
+        return fail(message);
+    }
 
     static bool longForm(const char* vr) {
         static const char* const kLong[] = {"OB", "OW", "OF", "OD", "OL", "OV", "SQ", "UC", "UR", "UT", "UN", "SV", "UV"};
@@ -48,6 +55,14 @@ struct Walker {
         return false;
     }
     static bool upper(unsigned char c) { return c >= 'A' && c <= 'Z'; }
+    /// One of the VRs of PS3.5 6.2 (GDCM asserts on any other in an explicit VR file meta header).
+    static bool knownVr(const unsigned char* vr) {
+        static const char* const kVrs[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FL", "FD", "IS", "LO", "LT", "OB", "OD", "OF", "OL", "OV",
+                                           "OW", "PN", "SH", "SL", "SQ", "SS", "ST", "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV"};
+        for (const char* v : kVrs)
+            if (vr[0] == static_cast<unsigned char>(v[0]) && vr[1] == static_cast<unsigned char>(v[1])) return true;
+        return false;
+    }
 
     /// Walks the elements in [at, end) (end = size for the top level or an undefined length: then
     /// a delimiter ends it). Stops at top-level Pixel Data. Sets `at` to where it stopped.
@@ -64,13 +79,19 @@ struct Walker {
                 }
                 return fail("an item or delimiter " + tagText(group, element) + " where an element was expected");
             }
-            if (group == 0x0002 && topLevel) return fail("a file meta element " + tagText(group, element) + " inside the data set");
+            if (group == 0x0002 && topLevel) return failFatal("a file meta element " + tagText(group, element) + " inside the data set");
             uint64_t valueAt;
             uint32_t length;
             bool sequence = false;
             if (explicitVr) {
                 const char vr[2] = {static_cast<char>(data[at + 4]), static_cast<char>(data[at + 5])};
-                if (!upper(data[at + 4]) || !upper(data[at + 5])) return fail("element " + tagText(group, element) + " has no valid VR");
+                if (!upper(data[at + 4]) || !upper(data[at + 5]) || !knownVr(data + at + 4)) {
+                    // GDCM reads a data set whose first element has no VR as implicit (mixed
+                    // writers); a VR that is not one after valid ones makes its parser assert.
+                    const std::string message = "element " + tagText(group, element) + " has no valid VR (the data set is damaged)";
+                    return elements > 0 ? failFatal(message) : fail(message);
+                }
+                ++elements;
                 if (longForm(vr)) {
                     if (at + 12 > end) return fail("the header is truncated (the file ends inside an element's header)");
                     length = u32(at + 8, bigEndian);
@@ -164,6 +185,10 @@ std::optional<Status> walkHeader(const std::vector<unsigned char>& bytes, bool c
     while (at + 8 <= w.size && w.u16(at, false) == 0x0002) {
         const uint16_t element = w.u16(at + 2, false);
         const bool explicitVr = Walker::upper(w.data[at + 4]) && Walker::upper(w.data[at + 5]);
+        if (explicitVr && !Walker::knownVr(w.data + at + 4))
+            return Status::failure("the file meta header is malformed: element " + Walker::tagText(0x0002, element) + " has VR '" +
+                                       std::string(reinterpret_cast<const char*>(w.data + at + 4), 2) + "', which is not a DICOM VR",
+                                   where);
         uint64_t valueAt;
         uint32_t length;
         if (explicitVr && Walker::longForm(reinterpret_cast<const char*>(w.data + at + 4))) {
@@ -198,14 +223,25 @@ std::optional<Status> walkHeader(const std::vector<unsigned char>& bytes, bool c
         w.bigEndian = w.data[at] < w.data[at + 1];
     }
     bool sawPixelData = false;
-    const bool ok = w.walkDataSet(at, w.size, false, 0, true, sawPixelData);
+    const uint64_t dataSetAt = at;
+    bool ok = w.walkDataSet(at, w.size, false, 0, true, sawPixelData);
+    if (!ok && w.explicitVr && w.elements == 0 && !w.fatal && w.error.find("no valid VR") != std::string::npos) {
+        // The first element has no VR: GDCM then reads the data set as implicit VR, so its lengths
+        // are checked that way (a length beyond the file would make it allocate gigabytes).
+        Walker implicit = w;
+        implicit.explicitVr = false;
+        implicit.error.clear();
+        at = dataSetAt;
+        ok = implicit.walkDataSet(at, implicit.size, false, 0, true, sawPixelData);
+        w = implicit;
+    }
     if (ok) return Status(Ok{});
     // Only what would send GDCM into its asserting paths is refused here: a header cut short (the
     // stream at its end) or a byte-swapped item. Other oddities (a VR that is not a VR: mixed
     // explicit/implicit writers) are left to GDCM, which reads some of them.
     const bool truncated = w.error.find("truncated") != std::string::npos;
     if (truncated && !complete) return std::nullopt;
-    const bool fatal = truncated || w.error.find("byte-swapped") != std::string::npos || w.error.find("nested more") != std::string::npos;
+    const bool fatal = w.fatal || truncated || w.error.find("byte-swapped") != std::string::npos || w.error.find("nested more") != std::string::npos;
     return fatal ? Status::failure(w.error, where) : Status(Ok{});
 }
 
