@@ -298,6 +298,10 @@ void MainWindow::buildMenus() {
     auto* fileMenu = menuBar()->addMenu(tr("&File"));
     fileMenu->addAction(tr("&Open…"), this, &MainWindow::openFileDialog)->setShortcut(QKeySequence::Open);
     fileMenu->addAction(tr("Open &DICOM folder…"), this, &MainWindow::openDicomDialog)->setShortcut(tr("Ctrl+D"));
+    fileMenu->addAction(tr("Open &RT Dose over the CT…"), this, [this] {
+        const QString folder = QFileDialog::getExistingDirectory(this, tr("Open the DICOM folder holding the RT dose"));
+        if (!folder.isEmpty()) openDoseOverlay(folder.toStdString());
+    });
     m_recentMenu = fileMenu->addMenu(tr("Open &Recent"));
     updateRecentMenu();
     fileMenu->addSeparator();

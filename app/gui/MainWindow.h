@@ -80,6 +80,9 @@ public:
     bool isCine() const;
     /// The folder's RT dose is being loaded for the overlay.
     bool doseOverlayLoading() const { return m_overlayJob.isRunning(); }
+    /// File ▸ Open RT Dose: the first RT dose of a DICOM folder (or of a file's folder) elsewhere
+    /// washed over the open volume's slices, after the same Frame of Reference check.
+    void openDoseOverlay(const std::filesystem::path& folderOrFile);
     /// Replaces the error dialogs (tests, scripts): title and text of each error reported.
     using ErrorReporter = std::function<void(const QString& title, const QString& text)>;
     void setErrorReporter(ErrorReporter reporter) { m_errorReporter = std::move(reporter); }
@@ -169,6 +172,9 @@ private:
     /// Loads the folder's RT dose (if it holds one beside the opened series) as the slices' overlay.
     void loadDoseOverlay(const std::filesystem::path& folder);
     void setDoseOverlay(std::optional<volume::Volume> dose);
+    /// Reads RT dose series `uid` of `folder` (the first RT dose it holds when empty) in the
+    /// background and shows it, or says in the status bar why not.
+    void readDoseOverlay(const std::filesystem::path& folder, const std::string& uid);
     void applySession(const SessionState& session);
     /// Scene files (PluginPanels' document hooks): the open volume and its layers as nodes of the
     /// file saved; a file's volume node opened (through openPath, unless it is the open volume)

@@ -52,12 +52,40 @@ void MainWindow::loadDoseOverlay(const std::filesystem::path& folder) {
         return s.kind == "RT dose" && s.openable && s.uid != loaded.selectedSeries;
     });
     if (dose == loaded.series.end() || !loaded.volume.report.placedInPatientSpace) return;
-    const std::string uid = dose->uid;
-    m_overlayJob.start(tr("Loading the RT dose"), [this, folder, uid](JobContext& job) -> BackgroundJob::Finish {
+    readDoseOverlay(folder, dose->uid);
+}
+
+void MainWindow::openDoseOverlay(const std::filesystem::path& folderOrFile) {
+    if (!m_document.hasVolume() || !m_document.volume().report.placedInPatientSpace) {
+        m_statusText->setText(tr("RT dose not shown: open the CT (placed in patient space) first"));
+        return;
+    }
+    std::error_code ec;
+    readDoseOverlay(std::filesystem::is_directory(folderOrFile, ec) ? folderOrFile : folderOrFile.parent_path(), {});
+}
+
+void MainWindow::readDoseOverlay(const std::filesystem::path& folder, const std::string& doseUid) {
+    m_overlayJob.start(tr("Loading the RT dose"), [this, folder, doseUid](JobContext& job) -> BackgroundJob::Finish {
+        using Read = Result<volume::LoadedVolume>;
+        std::string uid = doseUid;
+        if (uid.empty()) {
+            job.progress(0, "listing series");
+            auto series = volume::listDicomSeries(folder);
+            if (!series) {
+                auto failed = std::make_shared<Read>(Read::failureFrom(series));
+                return [this, failed] { m_statusText->setText(tr("RT dose not shown: %1").arg(QString::fromStdString(failed->errorText()))); };
+            }
+            const auto dose = std::find_if(series->begin(), series->end(), [](const volume::DicomSeriesInfo& s) { return s.kind == "RT dose"; });
+            if (dose == series->end())
+                return [this, folder] { m_statusText->setText(tr("RT dose not shown: %1 holds no RT dose").arg(QString::fromStdString(folder.string()))); };
+            if (!dose->openable)
+                return [this, reason = dose->reason] { m_statusText->setText(tr("RT dose not shown: %1").arg(QString::fromStdString(reason))); };
+            uid = dose->uid;
+        }
         volume::ReadOptions options;
         options.seriesUid = uid;
         options.progress = [&job](double f, const char* stage) { return job.progress(f, stage); };
-        auto read = std::make_shared<Result<volume::LoadedVolume>>(volume::readVolume(folder, options));
+        auto read = std::make_shared<Read>(volume::readVolume(folder, options));
         return [this, read] {
             if (!*read) {
                 m_statusText->setText(tr("RT dose not shown: %1").arg(QString::fromStdString(read->errorText())));

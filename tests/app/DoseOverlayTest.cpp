@@ -135,3 +135,43 @@ TEST_CASE("MainWindow: the folder's RT dose is washed over the CT slices at the 
     REQUIRE(test::waitUntil([&] { return !window.doseOverlayLoading() && !window.surfaceJobsRunning(); }));
     CHECK_FALSE(window.sliceView(0)->overlayShown());
 }
+
+TEST_CASE("MainWindow: File > Open RT Dose washes a dose from another folder over the open CT", "[.gui]") {
+    test::guiApplication();
+    test::TempDir dir;
+    auto allocated = volume::Volume::allocate({40, 36, 12}, volume::ScalarType::Int16);
+    REQUIRE(allocated);
+    auto ct = std::move(*allocated);
+    ct.geometry.spacingMm = {1.5, 1.5, 2.5};
+    ct.geometry.originMm = {-30, -27, -14};
+    test::fillFromPatient<int16_t>(ct, [](const geom::Vec3d& p) { return test::smoothSphere(p, {0, 0, 0}, 12, 1.5); });
+    volume::DicomWriteOptions options;
+    options.seriesUid = kCtUid;
+    REQUIRE(volume::writeDicomSeries(ct, dir / "ct", options));
+    std::filesystem::create_directories(dir / "plan");
+    writeDose(dir / "plan");
+
+    app::MainWindow window;
+    window.resize(1200, 850);
+    window.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    window.openPath(QString::fromStdString((dir / "ct").string()));
+    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading() && !window.surfaceJobsRunning(); }));
+    auto* axial = window.sliceView(0);
+    CHECK_FALSE(axial->overlayShown());
+    // A folder without a dose says so and changes nothing.
+    window.openDoseOverlay(dir / "ct");
+    REQUIRE(test::waitUntil([&] { return !window.doseOverlayLoading(); }));
+    QTest::qWait(20);
+    CHECK_FALSE(axial->overlayShown());
+    // A file of the dose's folder stands for its folder.
+    window.openDoseOverlay(dir / "plan" / "rtdose.dcm");
+    REQUIRE(test::waitUntil([&] { return !window.doseOverlayLoading(); }));
+    axial->setCrosshair({0, 0, 0});
+    QTest::qWait(20);
+    REQUIRE(test::waitUntil([&] { return axial->overlayShown(); }));
+    const auto* slice = axial->slice();
+    REQUIRE(slice);
+    const int x = slice->width / 2, y = slice->height / 2;
+    CHECK(axial->overlayValueAt(x, y) == Approx(doseAt(slice->patientAt(x, y))).margin(1e-3));
+}
