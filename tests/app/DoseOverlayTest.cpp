@@ -56,12 +56,8 @@ void writeDose(const std::filesystem::path& folder, const std::string& frameOfRe
     std::filesystem::remove(dump);
 }
 
-}  // namespace
-
-TEST_CASE("MainWindow: the folder's RT dose is washed over the CT slices at the dose of each pixel's position", "[.gui]") {
-    test::guiApplication();
-    test::TempDir dir;
-    const auto folder = dir / "plan";
+/// A CT of a sphere on a 40 x 36 x 12 grid (1.5 x 1.5 x 2.5 mm) around the dose grid.
+void writeCt(const std::filesystem::path& folder) {
     auto allocated = volume::Volume::allocate({40, 36, 12}, volume::ScalarType::Int16);
     REQUIRE(allocated);
     auto ct = std::move(*allocated);
@@ -71,6 +67,15 @@ TEST_CASE("MainWindow: the folder's RT dose is washed over the CT slices at the 
     volume::DicomWriteOptions options;
     options.seriesUid = kCtUid;
     REQUIRE(volume::writeDicomSeries(ct, folder, options));
+}
+
+}  // namespace
+
+TEST_CASE("MainWindow: the folder's RT dose is washed over the CT slices at the dose of each pixel's position", "[.gui]") {
+    test::guiApplication();
+    test::TempDir dir;
+    const auto folder = dir / "plan";
+    writeCt(folder);
     writeDose(folder);
 
     app::MainWindow window;
@@ -139,15 +144,7 @@ TEST_CASE("MainWindow: the folder's RT dose is washed over the CT slices at the 
 TEST_CASE("MainWindow: File > Open RT Dose washes a dose from another folder over the open CT", "[.gui]") {
     test::guiApplication();
     test::TempDir dir;
-    auto allocated = volume::Volume::allocate({40, 36, 12}, volume::ScalarType::Int16);
-    REQUIRE(allocated);
-    auto ct = std::move(*allocated);
-    ct.geometry.spacingMm = {1.5, 1.5, 2.5};
-    ct.geometry.originMm = {-30, -27, -14};
-    test::fillFromPatient<int16_t>(ct, [](const geom::Vec3d& p) { return test::smoothSphere(p, {0, 0, 0}, 12, 1.5); });
-    volume::DicomWriteOptions options;
-    options.seriesUid = kCtUid;
-    REQUIRE(volume::writeDicomSeries(ct, dir / "ct", options));
+    writeCt(dir / "ct");
     std::filesystem::create_directories(dir / "plan");
     writeDose(dir / "plan");
 
