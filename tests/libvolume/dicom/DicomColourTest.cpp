@@ -281,3 +281,31 @@ TEST_CASE("dicom colour: unsupported colour encodings are refused with the reaso
     REQUIRE_FALSE(loaded);
     CHECK(loaded.errorText().find("CMYK") != std::string::npos);
 }
+
+TEST_CASE("dicom colour: a photograph wrapped by img2dcm (JPEG baseline as stored) reads like DCMTK's reading", "[libvolume][dicom][colour]") {
+    // A JPEG that Debian ships (assimp-testmodels, installed by scripts/setup).
+    const fs::path jpeg = "/usr/share/assimp/models/LWO/LWO2/MappingModes/earthSpherical.jpg";
+    if (!fs::exists(jpeg)) FAIL("missing " << jpeg << " (scripts/setup installs assimp-testmodels)");
+    TempDir dir;
+    fs::create_directories(dir / "photo");
+    const fs::path file = dir / "photo" / "earth.dcm";
+    runTool("img2dcm", {jpeg.string(), file.string()});
+    auto loaded = readVolume(dir / "photo");
+    INFO((loaded ? "" : loaded.errorText()));
+    REQUIRE(loaded);
+    const Volume& v = loaded->volume;
+    REQUIRE(v.colour);
+    CHECK(v.colour->photometric == "YBR_FULL_422");
+    CHECK_FALSE(v.report.placedInPatientSpace);
+    const auto image = isolab::test::dcmtkImage(file);
+    REQUIRE(static_cast<int64_t>(image->getWidth()) == v.dims()[0]);
+    REQUIRE(static_cast<int64_t>(image->getHeight()) == v.dims()[1]);
+    const auto* peer = static_cast<const uint8_t*>(image->getOutputData(8));
+    REQUIRE(peer);
+    int worst = 0;
+    for (int64_t n = 0; n < v.voxelCount(); ++n)
+        for (std::size_t c = 0; c < 3; ++c) worst = std::max(worst, std::abs(v.colour->rgb[c].dataAs<uint8_t>()[n] - peer[3 * n + c]));
+    // Both decode with IJG's libjpeg (its own YCbCr to RGB); rounding may differ by one.
+    CHECK(worst <= 1);
+    CHECK(maxLuminanceError(v) == 0);
+}

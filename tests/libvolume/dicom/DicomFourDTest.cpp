@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "DicomTestFiles.h"
 #include "TempDir.h"
@@ -103,4 +105,55 @@ TEST_CASE("dicom 4-D: frames sharing positions with nothing to tell them apart a
     CHECK(single.errorText().find("one 3-D volume") != std::string::npos);
     second.volumeIndex = 0;
     CHECK(readVolume(other / "one", second));
+}
+
+TEST_CASE("dicom 4-D: an enhanced multi-frame file with two temporal positions reads one phase at a time", "[libvolume][dicom]") {
+    TempDir dir;
+    // Frames in the file: (position, phase) = (1,0), (0,1), (0,0), (1,1); TemporalPositionIndex from 1.
+    const std::vector<std::pair<int, int>> frames = {{1, 0}, {0, 1}, {0, 0}, {1, 1}};
+    const auto word = [](int i, int j, int position, int phase) { return static_cast<uint16_t>(100 * position + 10 * phase + (i + j) % 5); };
+    {
+        std::ofstream out(dir / "px.raw", std::ios::binary);
+        for (const auto& [position, phase] : frames)
+            for (int j = 0; j < kRows; ++j)
+                for (int i = 0; i < kColumns; ++i) {
+                    const uint16_t w = word(i, j, position, phase);
+                    const char bytes[2] = {static_cast<char>(w & 0xff), static_cast<char>(w >> 8)};
+                    out.write(bytes, 2);
+                }
+    }
+    std::string perFrame;
+    for (const auto& [position, phase] : frames)
+        perFrame += "(fffe,e000) na (Item)\n(0020,9111) SQ (Sequence)\n(fffe,e000) na (Item)\n(0020,9128) UL " + std::to_string(phase + 1) +
+                    "\n(fffe,e00d) na (ItemDelimitationItem)\n(fffe,e0dd) na (SequenceDelimitationItem)\n"
+                    "(0020,9113) SQ (Sequence)\n(fffe,e000) na (Item)\n(0020,0032) DS [0\\0\\" + std::to_string(4 * position) +
+                    "]\n(fffe,e00d) na (ItemDelimitationItem)\n(fffe,e0dd) na (SequenceDelimitationItem)\n(fffe,e00d) na (ItemDelimitationItem)\n";
+    const std::string header =
+        "(0008,0016) UI =EnhancedMRImageStorage\n(0008,0018) UI [1.2.826.0.1.3680043.9.7.85.1]\n(0008,0060) CS [MR]\n"
+        "(0020,000e) UI [1.2.826.0.1.3680043.9.7.85]\n(0028,0002) US 1\n(0028,0004) CS [MONOCHROME2]\n(0028,0008) IS [4]\n"
+        "(0028,0010) US " + std::to_string(kRows) + "\n(0028,0011) US " + std::to_string(kColumns) + "\n"
+        "(0028,0100) US 16\n(0028,0101) US 16\n(0028,0102) US 15\n(0028,0103) US 0\n"
+        "(5200,9229) SQ (Sequence)\n(fffe,e000) na (Item)\n"
+        "(0028,9110) SQ (Sequence)\n(fffe,e000) na (Item)\n(0028,0030) DS [1\\1]\n(fffe,e00d) na (ItemDelimitationItem)\n(fffe,e0dd) na (SequenceDelimitationItem)\n"
+        "(0020,9116) SQ (Sequence)\n(fffe,e000) na (Item)\n(0020,0037) DS [1\\0\\0\\0\\1\\0]\n(fffe,e00d) na (ItemDelimitationItem)\n(fffe,e0dd) na (SequenceDelimitationItem)\n"
+        "(fffe,e00d) na (ItemDelimitationItem)\n(fffe,e0dd) na (SequenceDelimitationItem)\n"
+        "(5200,9230) SQ (Sequence)\n" + perFrame + "(fffe,e0dd) na (SequenceDelimitationItem)\n";
+    fs::create_directories(dir / "mr");
+    dump2dcm(dir / "mr", "enhanced.dcm", header, dir / "px.raw");
+    for (int phase = 0; phase < 2; ++phase) {
+        ReadOptions options;
+        options.volumeIndex = phase;
+        auto loaded = readVolume(dir / "mr", options);
+        INFO((loaded ? "" : loaded.errorText()));
+        REQUIRE(loaded);
+        const Volume& v = loaded->volume;
+        REQUIRE(v.dims() == Dims{kColumns, kRows, 2});
+        CHECK(v.report.volumeCount == 2);
+        CHECK(v.geometry.spacingMm[2] == Approx(4));
+        int wrong = 0;
+        for (int k = 0; k < 2; ++k)
+            for (int j = 0; j < kRows; ++j)
+                for (int i = 0; i < kColumns; ++i) wrong += v.value(i, j, k) != word(i, j, k, phase);
+        CHECK(wrong == 0);
+    }
 }
