@@ -767,7 +767,15 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     } else if (scene) {
         if (remembered) m_document.setWindowLevel(*remembered);
         replaceLayers(std::move(scene->layers), false);
-    } else if (m_document.volume().report.placedInPatientSpace) {
+    } else if (!m_document.volume().report.placedInPatientSpace) {
+        // A 2-D image (photo, X-ray, ultrasound): its one plane fills the window (double click: all views).
+        if (remembered) m_document.setWindowLevel(*remembered);
+        if (!m_maximised) {
+            m_layoutBeforeMaximise = m_layout;
+            setLayoutMode(ViewLayout::Single, 0);
+            m_maximised = true;
+        }
+    } else {
         if (remembered) m_document.setWindowLevel(*remembered);
         const auto& defaults = m_document.data().defaults;
         SurfaceLayer layer;
@@ -1059,6 +1067,7 @@ void MainWindow::startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, 
                 // Nothing changes: the document keeps the previous surface.
                 const QString text = tr("Isosurface at %1: %2").arg(layer.level).arg(QString::fromStdString(result->errorText()));
                 if (m_screenshotPending) printErr(text);
+                else if (playingVolumes()) m_statusText->setText(text);  // a movie of 4-D phases goes on; no dialog each step
                 else reportError(tr("Isosurface"), text);
                 if (!isNew) m_surfacePanel->select(layer.id);  // the controls show the document again
                 return;
