@@ -13,11 +13,13 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "DcmtkPeer.h"
 #include "DicomTestFiles.h"
 #include "TempDir.h"
+#include "TestSupport.h"
 #include "isolab/volume/SliceImage.h"
 #include "isolab/volume/SliceReslicer.h"
 #include "isolab/volume/Volume.h"
@@ -308,4 +310,34 @@ TEST_CASE("dicom colour: a photograph wrapped by img2dcm (JPEG baseline as store
     // Both decode with IJG's libjpeg (its own YCbCr to RGB); rounding may differ by one.
     CHECK(worst <= 1);
     CHECK(maxLuminanceError(v) == 0);
+}
+
+TEST_CASE("dicom colour: 16-bit RGB samples (12 stored) show by their top 8 bits, as DCMTK scales them", "[libvolume][dicom][colour]") {
+    TempDir dir;
+    // Each channel's 12-bit value is the 8-bit truth times 16 plus a low nibble that must not show.
+    std::string bytes;
+    for (int j = 0; j < kRows; ++j)
+        for (int i = 0; i < kColumns; ++i)
+            for (const int c : truth(i, j)) {
+                const auto v = static_cast<uint16_t>(c * 16 + (i + j) % 16);
+                bytes += {static_cast<char>(v & 0xff), static_cast<char>(v >> 8)};
+            }
+    test::writeBytes(dir / "px.raw", bytes);
+    std::string header = colourHeader("RGB", 0);
+    for (const auto& [from, to] : {std::pair<std::string, std::string>{"(0028,0100) US 8", "(0028,0100) US 16"},
+                                   {"(0028,0101) US 8", "(0028,0101) US 12"}, {"(0028,0102) US 7", "(0028,0102) US 11"}})
+        header.replace(header.find(from), from.size(), to);
+    fs::create_directories(dir / "one");
+    const fs::path file = dump2dcm(dir / "one", "rgb16.dcm", header, dir / "px.raw", "OW");
+    auto loaded = readVolume(dir / "one");
+    INFO((loaded ? "" : loaded.errorText()));
+    REQUIRE(loaded);
+    const Volume& v = loaded->volume;
+    REQUIRE(v.colour);
+    CHECK(v.colour->storedBits == 12);
+    CHECK(maxColourError(v, truth) == 0);
+    // DCMTK rescales 0..4095 to 0..255 (rounding), which may differ by one from the top 8 bits.
+    CHECK(maxErrorAgainstDcmtk(v, file) <= 1);
+    CHECK(std::any_of(v.report.warnings.begin(), v.report.warnings.end(),
+                      [](const std::string& w) { return w.find("12-bit samples shown by their top 8 bits") != std::string::npos; }));
 }
