@@ -275,13 +275,29 @@ TEST_CASE("dicom colour: slices and PNG files of a colour image are in colour", 
     }
 }
 
-TEST_CASE("dicom colour: unsupported colour encodings are refused with the reason", "[libvolume][dicom][colour]") {
+TEST_CASE("dicom colour: unsupported or inconsistent colour headers are refused with the reason", "[libvolume][dicom][colour]") {
+    // The last three made GDCM assert (found by fuzzing): checked before GDCM sees them.
     TempDir dir;
     const fs::path file = writeColour(dir.path(), "RGB", 0);
-    runTool("dcmodify", {"-nb", "-m", "(0028,0004)=CMYK", file.string()});
-    auto loaded = readAlone(file, dir / "one");
-    REQUIRE_FALSE(loaded);
-    CHECK(loaded.errorText().find("CMYK") != std::string::npos);
+    struct Case {
+        const char* what;
+        std::string edit, expected;
+        bool jpegLs;
+    };
+    for (const Case c : {Case{"CMYK", "(0028,0004)=CMYK", "CMYK", false}, Case{"planar configuration 2", "(0028,0006)=2", "PlanarConfiguration 2", false},
+                         Case{"BitsStored above BitsAllocated", "(0028,0101)=9", "BitsStored 9", false},
+                         Case{"a JPEG-LS stream wider than the header says", "(0028,0011)=20", "JPEG-LS stream holds 24 x 20 x 3", true}}) {
+        DYNAMIC_SECTION(c.what) {
+            fs::path edited = dir / "edited.dcm";
+            if (c.jpegLs) runTool("dcmcjpls", {"+el", file.string(), edited.string()});
+            else fs::copy_file(file, edited, fs::copy_options::overwrite_existing);
+            runTool("dcmodify", {"-nb", "-m", c.edit, edited.string()});
+            auto loaded = readAlone(edited, dir / "one");
+            REQUIRE_FALSE(loaded);
+            CAPTURE(loaded.errorText());
+            CHECK(loaded.errorText().find(c.expected) != std::string::npos);
+        }
+    }
 }
 
 TEST_CASE("dicom colour: a photograph wrapped by img2dcm (JPEG baseline as stored) reads like DCMTK's reading", "[libvolume][dicom][colour]") {

@@ -60,6 +60,11 @@ std::string colourProblem(const DicomObject& o) {
     if (o.photometric == "PALETTE COLOR") {
         if (o.samplesPerPixel != 1) return "palette colour image with " + std::to_string(o.samplesPerPixel) + " samples per pixel (must be 1)";
         if (o.bitsAllocated != 8 && o.bitsAllocated != 16) return "palette colour image with BitsAllocated " + std::to_string(o.bitsAllocated);
+        if (o.bitsStored < 1 || o.bitsStored > o.bitsAllocated || o.highBit < o.bitsStored - 1 || o.highBit >= o.bitsAllocated)
+            return "BitsStored " + std::to_string(o.bitsStored) + " and HighBit " + std::to_string(o.highBit) + " do not fit BitsAllocated " +
+                   std::to_string(o.bitsAllocated);
+        if (o.pixelRepresentation != 0 && o.pixelRepresentation != 1)
+            return "PixelRepresentation " + std::to_string(o.pixelRepresentation) + " is neither 0 nor 1";
         if (!o.palette) return "palette colour image without a usable palette (" + o.paletteProblem + ")";
         return {};
     }
@@ -67,6 +72,13 @@ std::string colourProblem(const DicomObject& o) {
         return "colour image with " + std::to_string(o.samplesPerPixel) + " samples per pixel (" + o.photometric + "): only 1 or 3 are read";
     if (o.bitsAllocated != 8 && o.bitsAllocated != 16)
         return "colour image with BitsAllocated " + std::to_string(o.bitsAllocated) + " (8 or 16 are read)";
+    if (o.planarConfiguration != 0 && o.planarConfiguration != 1)
+        return "PlanarConfiguration " + std::to_string(o.planarConfiguration) + " is neither 0 nor 1";
+    if (o.bitsStored < 1 || o.bitsStored > o.bitsAllocated || o.highBit < o.bitsStored - 1 || o.highBit >= o.bitsAllocated)
+        return "BitsStored " + std::to_string(o.bitsStored) + " and HighBit " + std::to_string(o.highBit) + " do not fit BitsAllocated " +
+               std::to_string(o.bitsAllocated);
+    if (o.pixelRepresentation != 0 && o.pixelRepresentation != 1)
+        return "PixelRepresentation " + std::to_string(o.pixelRepresentation) + " is neither 0 nor 1";
     if (o.photometric == "RGB" || isYbrFull(o.photometric)) {
         if (o.photometric == "YBR_FULL_422" && !o.encapsulated && (o.bitsAllocated != 8 || o.columns % 2 != 0))
             return "native YBR_FULL_422 needs 8-bit samples and an even number of columns";

@@ -365,6 +365,7 @@ DicomObject readDicomObject(const fs::path& path) {
         o.pixelRepresentation = integerOr(us(0x0103, "PixelRepresentation"), 0);
         o.samplesPerPixel = integerOr(us(0x0002, "SamplesPerPixel"), 1);
         o.planarConfiguration = integerOr(us(0x0006, "PlanarConfiguration"), 0);
+        if (o.samplesPerPixel == 1) o.planarConfiguration = 0;  // meaningless for one sample (GDCM asserts on values but 0 and 1)
         o.gantryTilt = numericValue(ds, gdcm::Tag(0x0018, 0x1120), gdcm::VR::DS, enc);
 
         // Number of Frames (IS): checked against the pixel data below, never trusted blindly.

@@ -139,6 +139,65 @@ std::optional<CodestreamInfo> jpeg2000Info(const gdcm::DataElement& pixelData) {
     return std::nullopt;
 }
 
+bool isJpegLs(const std::string& ts) { return ts == "1.2.840.10008.1.2.4.80" || ts == "1.2.840.10008.1.2.4.81"; }
+
+/// GDCM's JPEG and JPEG-LS paths assert (end the process) on some damaged streams: one whose
+/// header stops before its scan, or whose frame decodes to more bytes than the header's frame
+/// holds. So each frame's markers are walked first (ISO 10918-1 B.1, ISO 14495-1 C.2): SOI, marker
+/// segments up to the start of scan, whose frame header (SOFn, or SOF55 for JPEG-LS: Lf, P, Y, X,
+/// Nf) must agree with Columns, Rows and SamplesPerPixel, its precision fitting BitsAllocated.
+Status checkJpegFrames(const DicomObject& o, const gdcm::SequenceOfFragments& fragments, bool jpegLs) {
+    const std::string where = o.path.string();
+    const auto damaged = [&](const std::string& what) { return Status::failure(std::string(jpegLs ? "JPEG-LS" : "JPEG") + " stream damaged: " + what, where); };
+    for (unsigned n = 0; n < fragments.GetNumberOfFragments(); ++n) {
+        const gdcm::ByteValue* bv = fragments.GetFragment(n).GetByteValue();
+        if (!bv || !bv->GetPointer() || bv->GetLength() < 2) continue;
+        const auto* p = reinterpret_cast<const unsigned char*>(bv->GetPointer());
+        const std::size_t size = bv->GetLength();
+        if (p[0] != 0xff || p[1] != 0xd8) continue;  // a continuation fragment
+        bool frameHeader = false;
+        // A header split over fragments (legal, rare) is left to the decoder.
+        const bool continued = n + 1 < fragments.GetNumberOfFragments();
+        std::size_t i = 2;
+        while (true) {
+            while (i < size && p[i] == 0xff && i + 1 < size && p[i + 1] == 0xff) ++i;  // fill bytes
+            if (i + 4 > size) {
+                if (continued) break;
+                return damaged("the header ends before the start of scan");
+            }
+            if (p[i] != 0xff) return damaged("a marker was expected at byte " + std::to_string(i));
+            const int marker = p[i + 1];
+            const std::size_t length = static_cast<std::size_t>(p[i + 2] << 8 | p[i + 3]);
+            if (length < 2) return damaged("marker segment " + std::to_string(marker) + " has length " + std::to_string(length));
+            if (i + 2 + length > size) {
+                if (continued) break;
+                return damaged("marker segment " + std::to_string(marker) + " runs past the fragment");
+            }
+            const bool sof = jpegLs ? marker == 0xf7 : (marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc);
+            if (sof) {
+                if (length < 8) return damaged("a frame header too short");
+                const int precision = p[i + 4];
+                const int64_t rows = p[i + 5] << 8 | p[i + 6], columns = p[i + 7] << 8 | p[i + 8], components = p[i + 9];
+                if (rows != o.rows || columns != o.columns || components != o.samplesPerPixel || precision < 2 || precision > 16 ||
+                    (precision > 8 && o.bitsAllocated < 16))
+                    return Status::failure(std::string(jpegLs ? "the JPEG-LS" : "the JPEG") + " stream holds " + std::to_string(columns) + " x " +
+                                               std::to_string(rows) + " x " + std::to_string(components) + " samples of " +
+                                               std::to_string(precision) + " bits; the header says " + std::to_string(o.columns) + " x " +
+                                               std::to_string(o.rows) + " x " + std::to_string(o.samplesPerPixel) + " of " +
+                                               std::to_string(o.bitsAllocated) + " bits allocated",
+                                           where);
+                frameHeader = true;
+            }
+            if (marker == 0xda) {  // start of scan: the entropy-coded data follows
+                if (!frameHeader) return damaged("a scan without a frame header");
+                break;
+            }
+            i += 2 + length;
+        }
+    }
+    return Ok{};
+}
+
 Status readNative(const DicomObject& o, char* destination, std::size_t bytes) {
     const std::string where = o.path.string();
     if (o.pixelDataLength < bytes)
@@ -268,6 +327,11 @@ Status readThroughGdcm(const DicomObject& o, char* destination, std::size_t byte
     if (!element) return Status::failureFrom(element);
     const gdcm::DataElement& pixelData = *element;
     const gdcm::TransferSyntax ts = gdcm::TransferSyntax::GetTSType(o.transferSyntax.c_str());
+    if (o.planarConfiguration != 0 && o.planarConfiguration != 1)
+        return Status::failure("PlanarConfiguration " + std::to_string(o.planarConfiguration) + " is neither 0 nor 1", where);
+    if (isJpegLs(o.transferSyntax) || isJpeg(o.transferSyntax))
+        if (const gdcm::SequenceOfFragments* fragments = pixelData.GetSequenceOfFragments())
+            if (auto ok = checkJpegFrames(o, *fragments, isJpegLs(o.transferSyntax)); !ok) return ok;
 
     gdcm::Image image;
     image.SetNumberOfDimensions(o.frames > 1 ? 3 : 2);
