@@ -297,16 +297,28 @@ ScalarType fallbackTypeFor(StoredType stored) {
     return (stored == StoredType::UInt32 || stored == StoredType::Int32) ? ScalarType::Float64 : ScalarType::Float32;
 }
 
+/// Which slice each (object, frame) of the plan goes to (kNoSlice: another phase's frame).
+std::vector<std::vector<std::size_t>> slicesOfFrames(const SeriesPlan& plan) {
+    std::vector<std::vector<std::size_t>> sliceOf(plan.objects.size());
+    for (std::size_t n = 0; n < plan.objects.size(); ++n) sliceOf[n].assign(static_cast<std::size_t>(plan.objects[n]->frames), kNoSlice);
+    for (std::size_t k = 0; k < plan.frames.size(); ++k) sliceOf[plan.frames[k].object][static_cast<std::size_t>(plan.frames[k].index)] = k;
+    return sliceOf;
+}
+
+/// The decoders' notes of every object, each once, in order.
+void appendDistinct(const std::vector<std::vector<std::string>>& notes, std::vector<std::string>& out) {
+    std::set<std::string> seen;
+    for (const auto& list : notes)
+        for (const auto& note : list)
+            if (seen.insert(note).second) out.push_back(note);
+}
+
 /// Reads every object's frames into their slices of the volume. Sets doesNotFit when an integer
 /// output type cannot hold some rescaled value (the caller then reads again as float).
 Status readPixels(const fs::path& folder, const SeriesPlan& plan, StoredType stored, Volume& volume, const ReadOptions& options,
                   bool& doesNotFit, std::vector<std::string>& warnings) {
     const auto pixels = static_cast<std::size_t>(volume.dims()[0] * volume.dims()[1]);
-    // Which slice each (object, frame) goes to.
-    std::vector<std::vector<std::size_t>> sliceOf(plan.objects.size());
-    for (std::size_t n = 0; n < plan.objects.size(); ++n) sliceOf[n].assign(static_cast<std::size_t>(plan.objects[n]->frames), kNoSlice);
-    for (std::size_t k = 0; k < plan.frames.size(); ++k)
-        sliceOf[plan.frames[k].object][static_cast<std::size_t>(plan.frames[k].index)] = k;
+    const auto sliceOf = slicesOfFrames(plan);
 
     const auto count = static_cast<int64_t>(plan.objects.size());
     std::vector<std::string> errors(plan.objects.size());
@@ -366,10 +378,7 @@ Status readPixels(const fs::path& folder, const SeriesPlan& plan, StoredType sto
     }
     doesNotFit = overflow;
     if (!finished && !overflow) return Status::failure("cancelled", folder.string());
-    std::set<std::string> seen;
-    for (const auto& list : notes)
-        for (const auto& note : list)
-            if (seen.insert(note).second) warnings.push_back(note);
+    appendDistinct(notes, warnings);
     return Ok{};
 }
 
@@ -400,9 +409,7 @@ Result<Volume> readColourSeries(const fs::path& folder, const SeriesPlan& plan, 
     const dicom::ColourPlanes planes{channels->rgb[0].dataAs<uint8_t>(), channels->rgb[1].dataAs<uint8_t>(), channels->rgb[2].dataAs<uint8_t>(),
                                      luminance->dataAs<uint8_t>()};
 
-    std::vector<std::vector<std::size_t>> sliceOf(plan.objects.size());
-    for (std::size_t n = 0; n < plan.objects.size(); ++n) sliceOf[n].assign(static_cast<std::size_t>(plan.objects[n]->frames), kNoSlice);
-    for (std::size_t k = 0; k < plan.frames.size(); ++k) sliceOf[plan.frames[k].object][static_cast<std::size_t>(plan.frames[k].index)] = k;
+    const auto sliceOf = slicesOfFrames(plan);
     std::vector<std::string> errors(plan.objects.size());
     std::vector<std::vector<std::string>> notes(plan.objects.size());
     const auto pixels = static_cast<std::size_t>(dims[0] * dims[1]);
@@ -426,10 +433,7 @@ Result<Volume> readColourSeries(const fs::path& folder, const SeriesPlan& plan, 
         if (!e.empty()) return R::failure(e);
     if (!finished) return R::failure("cancelled", folder.string());
     Volume volume = std::move(*luminance);
-    std::set<std::string> seen;
-    for (const auto& list : notes)
-        for (const auto& note : list)
-            if (seen.insert(note).second) volume.report.warnings.push_back(note);
+    appendDistinct(notes, volume.report.warnings);
     volume.report.warnings.push_back("colour image (" + first.photometric +
                                      (channels->storedBits > 8 ? ", " + std::to_string(channels->storedBits) + "-bit samples shown by their top 8 bits" : "") +
                                      "): shown in colour; the scalar values are its luminance 0.299 R + 0.587 G + 0.114 B (0-255)");

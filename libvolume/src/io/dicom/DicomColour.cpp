@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "io/dicom/DicomPixels.h"
+#include "io/dicom/DicomSeriesPlan.h"
 
 namespace isolab::volume::dicom {
 namespace {
@@ -138,7 +139,7 @@ Status readColourObject(const DicomObject& o, const std::vector<std::size_t>& sl
     std::vector<char> stored(frameBytes * static_cast<std::size_t>(o.frames));
     if (auto ok = decodeStoredFrames(o, stored.data(), stored.size(), notes); !ok) return ok;
     for (std::size_t f = 0; f < sliceOfFrame.size(); ++f) {
-        if (sliceOfFrame[f] == static_cast<std::size_t>(-1)) continue;  // another phase's frame
+        if (sliceOfFrame[f] == kNoSlice) continue;  // another phase's frame
         const std::size_t at = sliceOfFrame[f] * pixels;
         const ColourPlanes slice{planes.red + at, planes.green + at, planes.blue + at, planes.luminance + at};
         if (auto ok = colourFrame(o, stored.data() + f * frameBytes, slice, pixels); !ok) return ok;
