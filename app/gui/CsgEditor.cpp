@@ -22,6 +22,7 @@
 #include "isolab/geom/Transform.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/NodeType.h"
+#include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::app {
 
@@ -31,20 +32,9 @@ namespace csg {
 
 namespace {
 
-geom::Matrix4 matrixOf(const Value* transform) {
-    geom::Matrix4 m;
-    if (const auto* list = transform ? std::get_if<std::vector<double>>(transform) : nullptr; list && list->size() == 16)
-        std::copy(list->begin(), list->end(), m.a.begin());
-    return m;
-}
-
-geom::Matrix4 localOf(const Node& node) { return matrixOf(node.property("transform")); }
-
 std::vector<double> toValue(const geom::Matrix4& m) { return std::vector<double>(m.a.begin(), m.a.end()); }
 
-std::string describe(const Node& node) { return "'" + (node.name.empty() ? node.type : node.name) + "' (node " + std::to_string(node.id) + ")"; }
-
-bool isOperandType(const Node& node) { return node.type != "material" && node.type != "light" && node.type != "camera"; }
+std::string describe(const Node& node) { return describeNode(node); }
 
 std::string textOf(const Node& node, const char* key, const std::string& fallback) {
     const Value* v = node.property(key);
@@ -64,15 +54,18 @@ Result<std::vector<Operand>> operandsFrom(const Scene& scene, const std::vector<
         if (!n) return Result<std::vector<Operand>>::failure("no node " + std::to_string(id));
         if (!n->mesh || n->mesh->triangleCount() == 0)
             return Result<std::vector<Operand>>::failure(describe(*n) + " has no mesh, so it cannot be a CSG operand (a primitive, mesh or csg node is needed)");
-        out.push_back({describe(*n), n->mesh, localOf(*n).a});
+        auto local = localTransform(*n);
+        if (!local) return Result<std::vector<Operand>>::failureFrom(local);
+        out.push_back({describe(*n), n->mesh, local->matrix().a});
     }
     return out;
 }
 
+/// The children of @p id that are operands (SceneQuery's rule), in order.
 std::vector<NodeId> operandIds(const Scene& scene, NodeId id) {
     std::vector<NodeId> ids;
     for (NodeId c : scene.node(id).children)
-        if (isOperandType(scene.node(c))) ids.push_back(c);
+        if (isCsgOperand(scene.node(c))) ids.push_back(c);
     return ids;
 }
 
@@ -89,23 +82,11 @@ std::vector<NodeId> csgAncestors(const Scene& scene, NodeId id) {
 
 }  // namespace
 
-std::string operationName(geom::CsgOperation operation) {
-    switch (operation) {
-    case geom::CsgOperation::Union: return "union";
-    case geom::CsgOperation::Intersection: return "intersection";
-    case geom::CsgOperation::Difference: return "difference";
-    }
-    return "union";
+Result<std::vector<Operand>> operandsOf(const Scene& scene, NodeId id) {
+    auto csg = csgOperands(scene, id);
+    if (!csg) return Result<std::vector<Operand>>::failureFrom(csg);
+    return operandsFrom(scene, csg->operands);
 }
-
-std::optional<geom::CsgOperation> parseOperation(const std::string& name) {
-    if (name == "union") return geom::CsgOperation::Union;
-    if (name == "intersection") return geom::CsgOperation::Intersection;
-    if (name == "difference") return geom::CsgOperation::Difference;
-    return std::nullopt;
-}
-
-Result<std::vector<Operand>> operandsOf(const Scene& scene, NodeId id) { return operandsFrom(scene, operandIds(scene, id)); }
 
 Result<geom::CsgMesh> compute(const std::vector<Operand>& operands, geom::CsgOperation operation, double voxelSizeMm) {
     using R = Result<geom::CsgMesh>;
@@ -166,12 +147,6 @@ double defaultVoxelSize(const std::vector<Operand>& operands) {
     voxel = std::max(voxel, needed);
     const double scale = std::pow(10.0, std::floor(std::log10(voxel)) - 2);
     return std::round(voxel / scale) * scale;
-}
-
-std::array<double, 16> worldMatrix(const Scene& scene, NodeId id) {
-    geom::Matrix4 world;
-    for (const Node* n = scene.find(id); n; n = n->parent == kNoNode ? nullptr : scene.find(n->parent)) world = localOf(*n) * world;
-    return world.a;
 }
 
 Scene detachedCopy(const Scene& scene) {
@@ -284,15 +259,13 @@ Result<NodeId> CsgEditor::combine(const std::vector<NodeId>& ids, geom::CsgOpera
     const NodeId parent = scene.node(ids.front()).parent;
     const auto& siblings = scene.node(parent).children;
     const std::size_t index = static_cast<std::size_t>(std::find(siblings.begin(), siblings.end(), ids.front()) - siblings.begin());
-    geom::Matrix4 parentWorld;
-    parentWorld.a = worldMatrix(scene, parent);
-    const auto parentInverse = parentWorld.inverse();
-    if (!parentInverse) return R::failure("the transform of " + describe(scene.node(parent)) + " is not invertible");
+    auto parentWorld = worldTransform(scene, parent);
+    if (!parentWorld) return R::failureFrom(parentWorld);
     std::vector<Operand> operands;
     for (NodeId id : ids) {
-        geom::Matrix4 world;
-        world.a = worldMatrix(scene, id);
-        operands.push_back({describe(scene.node(id)), scene.node(id).mesh, (*parentInverse * world).a});
+        auto world = worldTransform(scene, id);
+        if (!world) return R::failureFrom(world);
+        operands.push_back({describe(scene.node(id)), scene.node(id).mesh, (parentWorld->inverse() * *world).matrix().a});
     }
     const double voxel = defaultVoxelSize(operands);
 
@@ -303,7 +276,7 @@ Result<NodeId> CsgEditor::combine(const std::vector<NodeId>& ids, geom::CsgOpera
     if (scene.revision() != revision) return R::failure("the scene changed while the CSG was computed; nothing was combined");
 
     // The name: "<operation> N", N one more than the highest such name.
-    const std::string op = operationName(operation);
+    const std::string op = csgOperationName(operation);
     int number = 0;
     for (NodeId id : scene.nodeIds()) {
         const std::string& name = scene.node(id).name;
@@ -386,11 +359,11 @@ void CsgEditor::loadFromNode() {
     updateButtons();
 }
 
-geom::CsgOperation CsgEditor::operation() const { return parseOperation(m_operation->currentText().toStdString()).value_or(geom::CsgOperation::Union); }
+geom::CsgOperation CsgEditor::operation() const { return parseCsgOperation(m_operation->currentText().toStdString()).value_or(geom::CsgOperation::Union); }
 
 double CsgEditor::voxelSize() const { return m_voxel->value(); }
 
-void CsgEditor::setOperation(geom::CsgOperation operation) { m_operation->setCurrentText(QString::fromStdString(operationName(operation))); }
+void CsgEditor::setOperation(geom::CsgOperation operation) { m_operation->setCurrentText(QString::fromStdString(csgOperationName(operation))); }
 
 void CsgEditor::setVoxelSize(double mm) { m_voxel->setValue(mm); }
 
@@ -420,7 +393,7 @@ void CsgEditor::requestPreview() {
     if (m_loading || m_node == kNoNode || !m_loaded) return;
     const std::uint64_t generation = ++m_generation;
     m_pendingJob = nullptr;
-    const bool unchanged = operationName(operation()) == textOf(*m_loaded, "operation", "union") &&
+    const bool unchanged = csgOperationName(operation()) == textOf(*m_loaded, "operation", "union") &&
                            voxelSize() == realOf(*m_loaded, "voxel_size", 0.5) && m_order == operandIds(*m_panels.scene(), m_node);
     if (unchanged) {  // back to the node's own values: its mesh is the preview
         m_panels.setLivePreview(m_node, nullptr);
@@ -485,13 +458,14 @@ void CsgEditor::onPreviewDone(std::uint64_t generation, Result<geom::CsgMesh> re
 Status CsgEditor::recomputeAncestors(Scene& scratch, NodeId from, std::vector<std::pair<NodeId, std::shared_ptr<const geom::TriangleMesh>>>* changes) {
     for (NodeId up : csgAncestors(scratch, from)) {
         const Node& n = scratch.node(up);
-        auto operands = operandsOf(scratch, up);
+        auto csg = csgOperands(scratch, up);
+        if (!csg) return Status::failureFrom(csg);
+        auto operands = operandsFrom(scratch, csg->operands);
         if (!operands) return Status::failure(describe(n) + " cannot be recomputed: " + operands.errorText());
-        const auto op = parseOperation(textOf(n, "operation", "union"));
-        if (!op) return Status::failure(describe(n) + ": unknown operation '" + textOf(n, "operation", "union") + "'");
+        const auto op = csg->operation;
         const double voxel = realOf(n, "voxel_size", 0.5);
         std::optional<Result<geom::CsgMesh>> result;
-        runBlocking([&] { result = compute(*operands, *op, voxel); });
+        runBlocking([&] { result = compute(*operands, op, voxel); });
         if (!*result) return Status::failure(describe(n) + " cannot be recomputed: " + result->errorText());
         auto mesh = std::make_shared<const geom::TriangleMesh>(std::move((*result)->mesh));
         ISOLAB_CHECK(scratch.setMesh(up, mesh).ok());
@@ -518,7 +492,7 @@ Status CsgEditor::apply() {
     Scene scratch = detachedCopy(scene);
     scratch.setNodeTypes(&m_panels.nodeTypes());
     const Node& node = scene.node(id);
-    if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(id, "operation", Value(operationName(op)))); !ok) return ok;
+    if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(id, "operation", Value(csgOperationName(op)))); !ok) return ok;
     if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(id, "voxel_size", Value(voxel))); !ok) return ok;
     for (NodeId c : m_order)  // the operands at the end in the form's order (materials etc. stay first)
         if (auto ok = applyTo(scratch, std::make_unique<MoveNodeCommand>(c, id)); !ok) return ok;
@@ -538,15 +512,18 @@ Status CsgEditor::ungroup(NodeId id) {
     const NodeId parent = n->parent;
     const auto& siblings = scene.node(parent).children;
     std::size_t index = static_cast<std::size_t>(std::find(siblings.begin(), siblings.end(), id) - siblings.begin());
-    const geom::Matrix4 csgLocal = localOf(*n);
+    auto csgLocal = localTransform(*n);
+    if (!csgLocal) return Status::failureFrom(csgLocal);
     Scene scratch = detachedCopy(scene);
     scratch.setNodeTypes(&m_panels.nodeTypes());
     // The children go after the csg node, in order, placed where they were in the world.
     for (NodeId c : n->children) {
         const Node& child = scene.node(c);
+        auto childLocal = localTransform(child);
+        if (!childLocal) return Status::failureFrom(childLocal);
         if (auto ok = applyTo(scratch, std::make_unique<MoveNodeCommand>(c, parent, ++index)); !ok) return ok;
-        if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(c, "transform", Value(toValue(csgLocal * localOf(child))))); !ok) return ok;
-        if (isOperandType(child))
+        if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(c, "transform", Value(toValue((*csgLocal * *childLocal).matrix())))); !ok) return ok;
+        if (isCsgOperand(child))
             if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(c, "visible", Value(true))); !ok) return ok;
     }
     if (auto ok = applyTo(scratch, std::make_unique<RemoveNodeCommand>(id)); !ok) return ok;
@@ -579,10 +556,12 @@ Status CsgEditor::removeOperand(NodeId id) {
     if (auto ok = applyTo(scratch, std::make_unique<RemoveNodeCommand>(id)); !ok) return ok;
     // The nearest csg ancestor's operands changed: recompute it and those above it.
     const NodeId nearest = ancestors.front();
-    auto operands = operandsOf(scratch, nearest);
+    auto csg = csgOperands(scratch, nearest);
+    if (!csg) return Status::failureFrom(csg);
+    auto operands = operandsFrom(scratch, csg->operands);
     if (!operands) return Status::failureFrom(operands);
     const Node& c = scratch.node(nearest);
-    const auto op = parseOperation(textOf(c, "operation", "union")).value_or(geom::CsgOperation::Union);
+    const auto op = csg->operation;
     std::optional<Result<geom::CsgMesh>> result;
     runBlocking([&] { result = compute(*operands, op, realOf(c, "voxel_size", 0.5)); });
     if (!*result) return Status::failure(describe(c) + " cannot be recomputed: " + result->errorText());

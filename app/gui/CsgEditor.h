@@ -43,20 +43,16 @@ class PluginPanels;
 
 namespace csg {
 
-/// "union", "intersection", "difference" (the csg node type's choices) and back.
-std::string operationName(geom::CsgOperation operation);
-std::optional<geom::CsgOperation> parseOperation(const std::string& name);
-
 /// One operand of a csg computation: its mesh (in its node's coordinates) and the matrix that
 /// places it in the csg node's coordinates (row-major).
 struct Operand {
-    std::string name;  ///< for messages: "'sphere' (node 3)"
+    std::string name;  ///< for messages: "primitive 'sphere' (node 3)" (describeNode)
     std::shared_ptr<const geom::TriangleMesh> mesh;
     std::array<double, 16> csgFromOperand{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 };
 
-/// The operands of csg node @p id in child order (materials, lights and cameras skipped); fails
-/// naming the first child without a mesh.
+/// The operands of csg node @p id (SceneQuery's csgOperands); fails as csgOperands does, or naming
+/// the first operand without a mesh or with a bad transform.
 Result<std::vector<Operand>> operandsOf(const plugin::Scene& scene, plugin::NodeId id);
 
 /// The polygon CSG of @p operands folded left: each operand checked with checkSolid (the message
@@ -67,9 +63,6 @@ Result<geom::CsgMesh> compute(const std::vector<Operand>& operands, geom::CsgOpe
 /// (in the csg node's coordinates), made coarser when the narrow bands would exceed the memory
 /// guard (CsgOptions::maxActiveVoxels), rounded to 3 significant digits.
 double defaultVoxelSize(const std::vector<Operand>& operands);
-
-/// The world matrix of @p id (the product of its and its ancestors' "transform").
-std::array<double, 16> worldMatrix(const plugin::Scene& scene, plugin::NodeId id);
 
 /// A detached copy of @p scene (no observers, no type table): scratch space for computations.
 plugin::Scene detachedCopy(const plugin::Scene& scene);

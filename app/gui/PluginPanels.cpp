@@ -32,6 +32,7 @@
 #include "isolab/plugin/Json.h"
 #include "isolab/plugin/PluginHost.h"
 #include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
 #include "isolab/plugin/ui/ParameterForm.h"
 
 namespace isolab::app {
@@ -93,23 +94,6 @@ Result<ParameterValues> parseRecordedParameters(const Algorithm& algorithm, cons
         values.set(name, std::move(*value));
     }
     return values;
-}
-
-/// Whether @p id and all its ancestors are visible.
-bool shownInViews(const Scene& scene, NodeId id) {
-    for (const Node* n = scene.find(id); n; n = n->parent == kNoNode ? nullptr : scene.find(n->parent)) {
-        const Value* visible = n->property("visible");
-        if (visible && std::holds_alternative<bool>(*visible) && !std::get<bool>(*visible)) return false;
-    }
-    return true;
-}
-
-/// A node's "transform" (16 doubles, row-major parent-from-local), identity when absent or malformed.
-geom::Matrix4 localMatrix(const Value* transform) {
-    geom::Matrix4 m;
-    if (const auto* list = transform ? std::get_if<std::vector<double>>(transform) : nullptr; list && list->size() == 16)
-        std::copy(list->begin(), list->end(), m.a.begin());
-    return m;
 }
 
 std::string textProperty(const Node& node, const char* key) {
@@ -488,6 +472,11 @@ Status PluginPanels::finishEdit(NodeId id, const std::string& algorithmId, const
 Status PluginPanels::push(std::unique_ptr<Command> command) {
     if (!command) return Status::failure("no command");
     if (auto ok = command->redo(m_scene); !ok) return ok;
+    // Every edit leaves a scene every consumer reads the same way (SceneQuery.h), or none happens.
+    if (auto ok = checkScene(m_scene); !ok) {
+        command->undo(m_scene);
+        return ok;
+    }
     auto* step = new SceneCommand(*this, std::move(command));
     if (m_undo) m_undo->push(step);
     else {
@@ -627,6 +616,11 @@ Status PluginPanels::openScene(const std::string& path) {
     if (m_running) return Status::failure("a plugin run is in progress; open the scene when it is over");
     auto loaded = loadScene(path, &m_types);
     if (!loaded) return Status::failureFrom(loaded);
+    if (auto ok = checkScene(*loaded); !ok) {  // refused as every consumer refuses it (SceneQuery.h)
+        std::vector<Diagnostic> errors = ok.diagnostics();
+        for (auto& d : errors) d.location = d.location.empty() ? path : path + ": " + d.location;
+        return Status::failure(std::move(errors));
+    }
     std::vector<Diagnostic> warnings = loaded.diagnostics();
     // The volume nodes are the document's (the app opens them), not the plugins' models.
     const std::vector<NodeId> volumes = m_documentHooks.open ? documentVolumeNodes(*loaded) : std::vector<NodeId>{};
@@ -685,24 +679,29 @@ void PluginPanels::syncModels() {
     std::map<NodeId, Placed> placed;
     for (NodeId id : m_scene.nodeIds()) {
         const Node& node = m_scene.node(id);
-        if (!node.mesh || !shownInViews(m_scene, id)) continue;
+        if (!node.mesh || !shownInScene(m_scene, id)) continue;
         auto live = m_livePreview.find(id);
         const bool previewed = live != m_livePreview.end();
         const geom::TriangleMesh* mesh = previewed ? live->second.mesh.get() : node.mesh.get();
         // Meshes are in their nodes' own coordinates: the view shows them where the transforms of
         // the node (the previewed one's while an edit is previewed) and its ancestors put them.
-        geom::Matrix4 world = localMatrix((previewed ? live->second.node : node).property("transform"));
-        for (const Node* up = m_scene.find(node.parent); up; up = m_scene.find(up->parent)) world = localMatrix(up->property("transform")) * world;
+        // (SceneQuery's rule; the scene was checked when it came in, so a bad transform is not
+        // drawn rather than drawn somewhere else.)
+        auto parentWorld = worldTransform(m_scene, node.parent);
+        auto local = localTransform(previewed ? live->second.node : node);
+        if (!parentWorld || !local) continue;
+        const geom::Transform transform = *parentWorld * *local;
+        const geom::Matrix4& world = transform.matrix();
         if (!(world == geom::Matrix4::identity())) {
             auto known = m_placed.find(id);
             if (known != m_placed.end() && known->second.source == mesh && known->second.world == world.a) {
                 placed[id] = known->second;
-            } else if (auto transform = geom::Transform::fromMatrix(world)) {
+            } else {
                 Placed p{mesh, world.a, std::make_shared<geom::TriangleMesh>(*mesh)};
-                geom::transformMesh(*p.mesh, *transform);
+                geom::transformMesh(*p.mesh, transform);
                 placed[id] = p;
             }
-            if (placed.count(id)) mesh = placed[id].mesh.get();
+            mesh = placed[id].mesh.get();
         }
         next[id] = mesh;
         auto it = m_shown.find(id);

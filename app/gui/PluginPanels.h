@@ -89,8 +89,9 @@ public:
     /// The node types of the plugins' scene: the registry's, each with the optional text
     /// properties "algorithm" and "parameters" that record how a panel run made a node.
     const plugin::NodeTypes& nodeTypes() const { return m_types; }
-    /// Applies a scene command and records it on the window's undo stack (one step); on failure
-    /// nothing changes and the diagnostics are returned.
+    /// Applies a scene command and records it on the window's undo stack (one step); on failure,
+    /// also when the scene it would leave fails plugin::checkScene, nothing changes and the
+    /// diagnostics are returned.
     Status push(std::unique_ptr<plugin::Command> command);
     /// The Scene dock (a tree of the scene's nodes), created hidden; View lists its toggle.
     SceneDock* sceneDock() const { return m_sceneDock; }

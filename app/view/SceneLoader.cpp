@@ -20,6 +20,7 @@
 #include "isolab/plugin/PluginHost.h"
 #include "isolab/plugin/Scene.h"
 #include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::view {
 namespace {
@@ -29,51 +30,32 @@ using plugin::NodeId;
 using plugin::Value;
 using Colour = std::array<float, 3>;
 
-// --- property access, typed or untyped (a scene loaded without the node types keeps JSON's kinds) ---
+// --- property access: SceneQuery's readers (typed or as JSON kept them; another kind is an error,
+// thrown as a QueryError and returned by drawableScene as the query's diagnostic) ---
 
-std::optional<double> realOf(const Node& n, const std::string& key) {
-    const Value* v = n.property(key);
-    if (!v) return std::nullopt;
-    if (const auto* d = std::get_if<double>(v)) return *d;
-    if (const auto* i = std::get_if<std::int64_t>(v)) return static_cast<double>(*i);
-    return std::nullopt;
-}
-double real(const Node& n, const std::string& key, double fallback) { return realOf(n, key).value_or(fallback); }
+struct QueryError {
+    Diagnostic diagnostic;
+};
 
-std::vector<double> listOf(const Node& n, const std::string& key) {
-    const Value* v = n.property(key);
-    if (!v) return {};
-    if (const auto* l = std::get_if<std::vector<double>>(v)) return *l;
-    if (const auto* p = std::get_if<plugin::Vec3>(v)) return {(*p)[0], (*p)[1], (*p)[2]};
-    return {};
+template <class T>
+T take(Result<T> r) {
+    if (!r) {
+        for (const auto& d : r.diagnostics())
+            if (d.severity == Severity::Error) throw QueryError{d};
+        throw QueryError{{Severity::Error, r.errorText(), {}}};
+    }
+    return std::move(*r);
 }
-plugin::Vec3 vec3(const Node& n, const std::string& key, plugin::Vec3 fallback) {
-    const auto l = listOf(n, key);
-    return l.size() == 3 ? plugin::Vec3{l[0], l[1], l[2]} : fallback;
-}
-std::string text(const Node& n, const std::string& key, const std::string& fallback) {
-    const Value* v = n.property(key);
-    const auto* s = v ? std::get_if<std::string>(v) : nullptr;
-    return s ? *s : fallback;
-}
-bool boolean(const Node& n, const std::string& key, bool fallback) {
-    const Value* v = n.property(key);
-    const auto* b = v ? std::get_if<bool>(v) : nullptr;
-    return b ? *b : fallback;
-}
+
+double real(const Node& n, const std::string& key, double fallback) { return take(plugin::realProperty(n, key, fallback)); }
+std::vector<double> listOf(const Node& n, const std::string& key) { return take(plugin::listProperty(n, key)); }
+plugin::Vec3 vec3(const Node& n, const std::string& key, plugin::Vec3 fallback) { return take(plugin::vec3Property(n, key, fallback)); }
+std::string text(const Node& n, const std::string& key, const std::string& fallback) { return take(plugin::textProperty(n, key, fallback)); }
 
 std::array<float, 3> toFloat(const geom::Point3& p) {
     return {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
 }
-geom::Point3 point(const plugin::Vec3& v) { return {v[0], v[1], v[2]}; }
 geom::Vector3 vector(const plugin::Vec3& v) { return {v[0], v[1], v[2]}; }
-
-/// Nodes whose children are operands of the node itself, not drawn on their own.
-bool ownsChildren(const std::string& type) { return type == "csg" || type == "sweep"; }
-/// Types that are not geometry (nothing to draw, nothing to warn about).
-bool isNonGeometry(const std::string& type) {
-    return type == "group" || type == "light" || type == "camera" || type == "material";
-}
 
 /// For tessellations without corner normals (TriangleMesh::cornerNormals; finishMeshSet unwelds those).
 /// Splits vertices at creases (box edges, cap rims, the cone apex): where a face's normal is more
@@ -142,12 +124,26 @@ public:
     }
 
     Result<LoadedScene> run() {
-        if (auto ok = visit(m_scene.rootId(), geom::Transform{}, std::nullopt); !ok) return Result<LoadedScene>::failureFrom(ok);
+        try {
+            if (auto ok = plugin::checkScene(m_scene); !ok) return located(ok.diagnostics());
+            if (const NodeId cam = plugin::firstVisibleCamera(m_scene); cam != plugin::kNoNode)
+                setCamera(m_scene.node(cam), take(plugin::worldTransform(m_scene, cam)));
+            if (auto ok = plugin::walkScene(m_scene, [this](const plugin::SceneItem& item) { return visit(item); }); !ok)
+                return located(ok.diagnostics());
+        } catch (const QueryError& e) {
+            return located({e.diagnostic});
+        }
         addPlanes();
         return std::move(m_out);
     }
 
 private:
+    /// A scene query's failure, its location prefixed with the file's: "doc.json: csg 'Cut' (node 7)".
+    Result<LoadedScene> located(std::vector<Diagnostic> diagnostics) const {
+        for (auto& d : diagnostics) d.location = d.location.empty() ? m_location : m_location + ": " + d.location;
+        return Result<LoadedScene>::failure(std::move(diagnostics));
+    }
+
     /// "doc.json: /nodes/3" or "scene.pov: node 7".
     std::string where(const Node& n) const {
         auto it = m_pointers.find(n.id);
@@ -158,36 +154,16 @@ private:
     }
     void warn(const Node& n, const std::string& message) { m_out.warnings.push_back(describe(n) + ": " + message); }
 
-    Result<geom::Transform> localTransform(const Node& n) const {
-        const Value* v = n.property("transform");
-        if (!v) return geom::Transform{};
-        const auto* list = std::get_if<std::vector<double>>(v);
-        const std::string at = where(n) + "/properties/transform";
-        if (!list || list->size() != 16)
-            return Result<geom::Transform>::failure("the transform needs 16 numbers (a row-major 4x4 matrix)", at);
-        geom::Matrix4 m;
-        for (std::size_t i = 0; i < 16; ++i) {
-            if (!std::isfinite((*list)[i])) return Result<geom::Transform>::failure("the transform has a non-finite entry", at);
-            m.a[i] = (*list)[i];
-        }
-        if (m(3, 0) != 0 || m(3, 1) != 0 || m(3, 2) != 0 || m(3, 3) != 1)
-            return Result<geom::Transform>::failure("the transform's last row must be 0 0 0 1 (an affine transform)", at);
-        auto t = geom::Transform::fromMatrix(m);
-        if (!t) return Result<geom::Transform>::failure("the transform is singular", at);
-        return *t;
-    }
+    static geom::Transform localTransform(const Node& n) { return take(plugin::localTransform(n)); }
 
-    std::optional<Colour> diffuseOf(NodeId id) const {
-        const Node* m = m_scene.find(id);
-        if (!m || m->type != "material") return std::nullopt;
-        const auto d = vec3(*m, "diffuse", {0.8, 0.8, 0.8});
+    static Colour diffuseOf(const Node& material) {
+        const auto d = take(plugin::materialFromNode(material)).diffuse;
         return Colour{static_cast<float>(std::clamp(d[0], 0.0, 1.0)), static_cast<float>(std::clamp(d[1], 0.0, 1.0)),
                       static_cast<float>(std::clamp(d[2], 0.0, 1.0))};
     }
     /// The material its "material" property refers to (else none: the caller inherits the parent's).
     std::optional<Colour> materialColour(const Node& n) const {
-        if (const Value* v = n.property("material"))
-            if (const auto* ref = std::get_if<plugin::NodeRef>(v)) return diffuseOf(ref->id);
+        if (const Node* m = take(plugin::ownMaterial(m_scene, n))) return diffuseOf(*m);
         return std::nullopt;
     }
 
@@ -195,7 +171,7 @@ private:
     std::optional<Colour> firstOperandColour(const Node& n) const {
         for (NodeId child : n.children) {
             const Node& c = m_scene.node(child);
-            if (isNonGeometry(c.type) && c.type != "group") continue;
+            if (!plugin::isCsgOperand(c)) continue;
             if (auto own = materialColour(c)) return own;
             if (auto below = firstOperandColour(c)) return below;
             return std::nullopt;  // the first operand decides
@@ -214,14 +190,12 @@ private:
         ++m_out.objects;
     }
 
-    Status visit(NodeId id, const geom::Transform& parent, std::optional<Colour> inherited) {
-        const Node& n = m_scene.node(id);
-        if (!boolean(n, "visible", true)) return Ok{};
-        auto local = localTransform(n);
-        if (!local) return Status::failureFrom(local);
-        const geom::Transform world = parent * *local;
-        const std::optional<Colour> own = materialColour(n);
-        const std::optional<Colour> colour = own ? own : inherited;
+    /// Draws one visible node (walkScene places it, gives its material and skips the operands of
+    /// csg and sweep nodes).
+    Status visit(const plugin::SceneItem& item) {
+        const Node& n = item.node;
+        const geom::Transform& world = item.world;
+        const std::optional<Colour> colour = item.material ? std::optional<Colour>(diffuseOf(*item.material)) : std::nullopt;
 
         const bool payload = n.mesh && !n.mesh->triangles.empty();
         const bool payloadFits = payload && (n.type != "primitive" || payloadMatchesShape(n));
@@ -250,8 +224,6 @@ private:
             warn(n, "quadric surfaces are unbounded and not tessellated: skipped");
         } else if (n.type == "light") {
             addLight(n, world);
-        } else if (n.type == "camera") {
-            if (!m_out.camera) setCamera(n, world);
         } else if (n.type == "sweep") {
             warn(n, "a sweep without a mesh payload is not drawn (run the sweep algorithm to make its mesh)");
         } else if (n.type == "curve") {
@@ -261,12 +233,9 @@ private:
             if (n.children.empty()) warn(n, "volumes are not drawn by isolab-view (extract an isosurface first)");
         } else if (n.type == "mesh") {
             warn(n, "a mesh node without triangles");
-        } else if (!isNonGeometry(n.type)) {
+        } else if (n.type != "group" && n.type != "light" && n.type != "camera" && n.type != "material") {
             warn(n, "isolab-view cannot draw nodes of type '" + n.type + "': skipped");
         }
-        if (ownsChildren(n.type)) return Ok{};
-        for (NodeId child : n.children)
-            if (auto ok = visit(child, world, colour); !ok) return ok;
         return Ok{};
     }
 
@@ -344,9 +313,7 @@ private:
     // --- CSG: the children as a libgeom CsgTree, meshed through level sets ---
 
     Result<geom::CsgNodePtr> csgOperand(const Node& n, const geom::Transform& csgFromParent) const {
-        auto local = localTransform(n);
-        if (!local) return Result<geom::CsgNodePtr>::failureFrom(local);
-        const geom::Transform t = csgFromParent * *local;
+        const geom::Transform t = csgFromParent * localTransform(n);
         const auto fail = [&](const std::string& why) { return Result<geom::CsgNodePtr>::failure(describe(n) + ": " + why); };
         if (n.type == "primitive") {
             const std::string shape = text(n, "shape", "sphere");
@@ -369,7 +336,7 @@ private:
             geom::CsgNodePtr acc;
             for (NodeId child : n.children) {
                 const Node& c = m_scene.node(child);
-                if (isNonGeometry(c.type) && c.type != "group") continue;
+                if (!plugin::isCsgOperand(c)) continue;
                 auto operand = csgOperand(c, t);
                 if (!operand) return operand;
                 acc = acc ? geom::CsgNode::combine(geom::CsgOperation::Union, acc, *operand) : *operand;
@@ -397,15 +364,12 @@ private:
     /// differences with it are exact within the bounds; the box stands for the rest of the
     /// half-space (a union with a plane is bounded by it).
     Result<geom::CsgNodePtr> csgTree(const Node& n, const geom::Transform& t) const {
-        const std::string op = text(n, "operation", "union");
-        const geom::CsgOperation operation = op == "intersection" ? geom::CsgOperation::Intersection
-                                             : op == "difference" ? geom::CsgOperation::Difference
-                                                                  : geom::CsgOperation::Union;
+        const plugin::CsgOperands csg = take(plugin::csgOperands(m_scene, n.id));
+        const geom::CsgOperation operation = csg.operation;
         std::vector<geom::CsgNodePtr> operands;
         std::vector<const Node*> planes;  // by operand slot; nullptr for bounded operands
-        for (NodeId child : n.children) {
+        for (NodeId child : csg.operands) {
             const Node& c = m_scene.node(child);
-            if (isNonGeometry(c.type) && c.type != "group") continue;
             if (c.type == "raytracer.plane") {
                 operands.push_back(nullptr);
                 planes.push_back(&c);
@@ -416,7 +380,6 @@ private:
             operands.push_back(*operand);
             planes.push_back(nullptr);
         }
-        if (operands.empty()) return Result<geom::CsgNodePtr>::failure(describe(n) + ": a CSG node needs operands (children)");
         if (std::any_of(planes.begin(), planes.end(), [](const Node* p) { return p != nullptr; })) {
             std::vector<geom::Point3> points;
             for (const auto& o : operands)
@@ -431,9 +394,7 @@ private:
             for (std::size_t i = 0; i < operands.size(); ++i) {
                 if (!planes[i]) continue;
                 const Node& pn = *planes[i];
-                auto local = localTransform(pn);
-                if (!local) return Result<geom::CsgNodePtr>::failureFrom(local);
-                const geom::Transform pt = t * *local;
+                const geom::Transform pt = t * localTransform(pn);
                 const geom::Vector3 ln = vector(vec3(pn, "normal", {0, 1, 0}));
                 const double len = geom::length(ln), d = real(pn, "distance", 0);
                 if (!(len > 0)) return Result<geom::CsgNodePtr>::failure(describe(pn) + ": a plane needs a non-zero normal");
@@ -620,23 +581,14 @@ private:
     }
 
     void addLight(const Node& n, const geom::Transform& world) {
-        const std::string kind = text(n, "kind", "point");
-        const auto colour = vec3(n, "color", {1, 1, 1});
-        const double intensity = real(n, "intensity", 1);
+        const plugin::LightDesc l = take(plugin::lightFromNode(n, world));
         SceneLight light;
-        for (int i = 0; i < 3; ++i) light.colour[static_cast<std::size_t>(i)] = static_cast<float>(colour[static_cast<std::size_t>(i)] * intensity);
-        if (kind == "directional") {
-            const geom::Vector3 d = world(vector(vec3(n, "direction", {0, 0, -1})));
-            if (!(geom::length(d) > 0)) {
-                warn(n, "a directional light needs a non-zero direction");
-                return;
-            }
-            const geom::Vector3 towards = geom::normalized(d) * -1.0;
-            light.position = {static_cast<float>(towards.x), static_cast<float>(towards.y), static_cast<float>(towards.z), 0};
+        for (std::size_t i = 0; i < 3; ++i) light.colour[i] = static_cast<float>(l.colour[i]);
+        if (l.kind == "directional") {
+            light.position = {static_cast<float>(-l.direction[0]), static_cast<float>(-l.direction[1]), static_cast<float>(-l.direction[2]), 0};
         } else {
-            if (kind != "point") warn(n, "a " + kind + " light is shaded as a point light at its position");
-            const geom::Point3 p = world(point(vec3(n, "position", {0, 0, 0})));
-            light.position = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), 1};
+            if (l.kind != "point") warn(n, "a " + l.kind + " light is shaded as a point light at its position");
+            light.position = {static_cast<float>(l.position[0]), static_cast<float>(l.position[1]), static_cast<float>(l.position[2]), 1};
         }
         if (static_cast<int>(m_out.lights.size()) == kMaxLights)
             warn(n, "more than " + std::to_string(kMaxLights) + " lights: only the first " + std::to_string(kMaxLights) + " shade the view");
@@ -644,17 +596,14 @@ private:
     }
 
     void setCamera(const Node& n, const geom::Transform& world) {
+        const plugin::RenderView v = take(plugin::cameraFromNode(n, world));
         SceneCamera cam;
-        cam.position = toFloat(world(point(vec3(n, "position", {0, 0, 500}))));
-        cam.target = toFloat(world(point(vec3(n, "target", {0, 0, 0}))));
-        const geom::Vector3 up = world(vector(vec3(n, "up", {0, 1, 0})));
-        cam.up = {static_cast<float>(up.x), static_cast<float>(up.y), static_cast<float>(up.z)};
-        cam.fovYDeg = static_cast<float>(real(n, "fov", 30));
+        const auto f = [](const plugin::Vec3& p) { return std::array<float, 3>{static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])}; };
+        cam.position = f(v.position);
+        cam.target = f(v.target);
+        cam.up = f(v.up);
+        cam.fovYDeg = static_cast<float>(v.verticalFovDegrees);
         cam.node = describe(n);
-        if (!(cam.fovYDeg > 0 && cam.fovYDeg < 180)) {
-            warn(n, "the camera's fov must lie in (0, 180) degrees: camera ignored");
-            return;
-        }
         m_out.camera = cam;
     }
 

@@ -2,8 +2,10 @@
 # under its own Xvfb display (xvfb-run -a), so the tests need no display of their own.
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(test_app ${sources})
-target_link_libraries(test_app PRIVATE isolab_test_main isolab_app_core isolab_app_vtk isolab_app_ui Qt5::Gui Qt5::Test
-  isolab_warnings)
+# BadSceneTest reads one table of bad scenes with every consumer of the scene: the ray tracer's and
+# isolab-view's scene readers are linked for it.
+target_link_libraries(test_app PRIVATE isolab_test_main isolab_app_core isolab_app_vtk isolab_app_ui isolab_raytracer_core
+  isolab_view_core Qt5::Gui Qt5::Test isolab_warnings)
 # The widget tests ([.gui], hidden from discovery) run in a second test_app process under Xvfb.
 vtk_module_autoinit(TARGETS test_app MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType)
 add_dependencies(test_app isolab isolab-synth isolab-cli)
@@ -28,6 +30,7 @@ target_compile_definitions(test_app PRIVATE
   ISOLAB_APP="$<TARGET_FILE:isolab>"
   ISOLAB_SYNTH="$<TARGET_FILE:isolab-synth>"
   ISOLAB_CLI="$<TARGET_FILE:isolab-cli>"
+  ISOLAB_VIEW="$<TARGET_FILE:isolab-view>"
   ISOLAB_XVFB_RUN="${ISOLAB_XVFB_RUN}"
   ISOLAB_TEST_APP="$<TARGET_FILE:test_app>"
   ISOLAB_PLUGIN_DIR="${CMAKE_BINARY_DIR}/lib/isolab/plugins")

@@ -35,11 +35,21 @@
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/Parameter.h"
 #include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
 #include "isolab/plugin/ui/ParameterForm.h"
 #include "views/SurfaceView.h"
 
 using namespace isolab;
 using plugin::NodeId;
+
+namespace {
+/// The node's world matrix, row-major (SceneQuery's worldTransform; a bad transform fails the test).
+std::array<double, 16> worldMatrix(const plugin::Scene& scene, NodeId id) {
+    auto world = plugin::worldTransform(scene, id);
+    REQUIRE(world);
+    return world->matrix().a;
+}
+}  // namespace
 
 namespace {
 
@@ -141,7 +151,7 @@ TEST_CASE("CsgEditor: two spheres combined by Difference, edited, reordered, ung
     const NodeId b = w.sphere(r, {d, 0, 0});
     const double tessellation = tessellationError(scene.node(a), r) + tessellationError(scene.node(b), r);
     CHECK(tessellation < 0.01 * sphereVolume(r));
-    const auto worldA = app::csg::worldMatrix(scene, a), worldB = app::csg::worldMatrix(scene, b);
+    const auto worldA = worldMatrix(scene, a), worldB = worldMatrix(scene, b);
     const auto meshA = scene.node(a).mesh, meshB = scene.node(b).mesh;
     const plugin::Scene before = app::csg::detachedCopy(scene);
     const int steps = undo.count();
@@ -170,8 +180,8 @@ TEST_CASE("CsgEditor: two spheres combined by Difference, edited, reordered, ung
     CHECK(node.children == std::vector<NodeId>{a, b});
     CHECK_FALSE(visible(scene.node(a)));
     CHECK_FALSE(visible(scene.node(b)));
-    CHECK(app::csg::worldMatrix(scene, a) == worldA);
-    CHECK(app::csg::worldMatrix(scene, b) == worldB);
+    CHECK(worldMatrix(scene, a) == worldA);
+    CHECK(worldMatrix(scene, b) == worldB);
     CHECK(scene.node(a).mesh == meshA);
     CHECK(scene.node(b).mesh == meshB);
     // Default voxel: 1/100 of the largest bounding-box edge (32 mm along x).
@@ -248,8 +258,8 @@ TEST_CASE("CsgEditor: two spheres combined by Difference, edited, reordered, ung
     CHECK(scene.node(a).parent == scene.rootId());
     CHECK(visible(scene.node(a)));
     CHECK(visible(scene.node(b)));
-    CHECK(app::csg::worldMatrix(scene, a) == worldA);
-    CHECK(app::csg::worldMatrix(scene, b) == worldB);
+    CHECK(worldMatrix(scene, a) == worldA);
+    CHECK(worldMatrix(scene, b) == worldB);
     CHECK(hasModel(view, a));
     CHECK(w.csg->node() == plugin::kNoNode);
     undo.undo();
@@ -390,7 +400,7 @@ TEST_CASE("CsgEditor: operands under transformed groups keep their world placeme
     const NodeId g = adder->nodeId();
     REQUIRE(panels.push(std::make_unique<plugin::MoveNodeCommand>(b, g)));
     settle();
-    const auto worldA = app::csg::worldMatrix(scene, a), worldB = app::csg::worldMatrix(scene, b), worldE = app::csg::worldMatrix(scene, e);
+    const auto worldA = worldMatrix(scene, a), worldB = worldMatrix(scene, b), worldE = worldMatrix(scene, e);
     CHECK(worldB[7] == 5);
 
     // The csg node goes where b (the first operand) was: inside the group.
@@ -401,9 +411,9 @@ TEST_CASE("CsgEditor: operands under transformed groups keep their world placeme
     CHECK(scene.node(c).name == "union 1");
     CHECK(scene.node(c).parent == g);
     CHECK(scene.node(c).children == std::vector<NodeId>{b, a, e});
-    CHECK(app::csg::worldMatrix(scene, a) == worldA);
-    CHECK(app::csg::worldMatrix(scene, b) == worldB);
-    CHECK(app::csg::worldMatrix(scene, e) == worldE);
+    CHECK(worldMatrix(scene, a) == worldA);
+    CHECK(worldMatrix(scene, b) == worldB);
+    CHECK(worldMatrix(scene, e) == worldE);
     // In the csg node's (the group's) coordinates: a ∪ b ∪ e, b–e apart (24.5 mm), a–b 13 mm, a–e 12 mm.
     double tess = 0;
     for (NodeId id : {a, b, e}) tess += tessellationError(scene.node(id), 10);

@@ -294,7 +294,7 @@ TEST_CASE("isolab-view scene: nodes it cannot draw are warnings naming the node"
     CHECK(compareMasks(imageMask(s.image), exactMask(kCamera, kWidth, kHeight), kWidth, kHeight, 2).awayFromEdges == 0);
 }
 
-TEST_CASE("isolab-view scene: bad scene files are exit 3 naming the file and the JSON path", "[view][scene][cli]") {
+TEST_CASE("isolab-view scene: bad scene files are exit 3 naming the file and the JSON path or node", "[view][scene][cli]") {
     TempDir dir;
     const auto write = [&](const std::string& name, const std::string& text) {
         const auto p = dir / name;
@@ -314,7 +314,7 @@ TEST_CASE("isolab-view scene: bad scene files are exit 3 naming the file and the
         {write("singular.json", R"({"format": "isolab-scene", "version": 1, "root": 1, "next_id": 3,
             "nodes": [{"id": 1, "type": "group", "name": "Scene", "children": [2]},
                       {"id": 2, "type": "primitive", "name": "b", "properties": {"transform": [1,0,0,0, 0,0,0,0, 0,0,1,0, 0,0,0,1]}}]})"),
-         "/nodes/1/properties/transform"},
+         "primitive 'b' (node 2): property 'transform' is singular"},  // as every consumer names it (SceneQuery.h)
         {write("other.json", R"({"objects": []})"), "isolab-scene"},
         {write("broken.json", "{\"format\": \"isolab-scene\", "), "JSON"},
     };

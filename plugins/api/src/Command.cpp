@@ -2,6 +2,7 @@
 #include "isolab/plugin/Command.h"
 
 #include "isolab/plugin/NodeType.h"
+#include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::plugin {
 
@@ -10,6 +11,8 @@ namespace {
 /// Validates the properties of a node of a known type (defaults filled); unknown types are refused
 /// when the scene has a type table.
 Status validateNode(const Scene& scene, Node& node) {
+    // The transform rule holds for every scene, typed or not (SceneQuery.h).
+    if (auto t = localTransform(node); !t) return Status::failureFrom(t);
     const NodeTypes* types = scene.nodeTypes();
     if (!types) return Ok{};
     const NodeTypeSpec* spec = types->find(node.type);
@@ -28,6 +31,8 @@ Status validateProperty(const Scene& scene, NodeId id, const std::string& key, s
     const NodeTypes* types = scene.nodeTypes();
     const Node* node = scene.find(id);
     if (!node) return Status::failure("no node " + std::to_string(id));
+    if (key == "transform" && value)
+        if (std::string problem = transformProblem(*value); !problem.empty()) return Status::failure(problem, describeNode(*node));
     if (!types) return Ok{};
     const NodeTypeSpec* spec = types->find(node->type);
     if (!spec) return Ok{};  // a type no loaded plugin knows: kept as it is

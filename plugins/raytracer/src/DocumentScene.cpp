@@ -12,6 +12,7 @@
 #include "Csg.h"
 #include "MeshShape.h"
 #include "Primitives.h"
+#include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::raytracer {
 
@@ -27,102 +28,46 @@ struct BuildError {
 
 [[noreturn]] void fail(std::string message, std::string location) { throw BuildError{std::move(message), std::move(location)}; }
 
-/// "primitive 'Ball' (node 7)": how messages name a node.
-std::string describe(const Node& n) {
-    return n.type + (n.name.empty() ? "" : " '" + n.name + "'") + " (node " + std::to_string(n.id) + ")";
+/// The value of a scene query, or the query's failure thrown as a BuildError (caught by
+/// buildDocumentScene): the node is named as every consumer names it (SceneQuery.h).
+template <class T>
+T take(Result<T> r) {
+    if (!r) {
+        for (const auto& d : r.diagnostics())
+            if (d.severity == Severity::Error) throw BuildError{d.message, d.location};
+        throw BuildError{r.errorText(), {}};
+    }
+    return std::move(*r);
 }
 
-// Property readers: scene files loaded without a type table keep JSON's own kinds (a Vec3 may be a
-// list of 3, a real may be a whole number), so each accepts the equivalent kinds.
-
-std::optional<double> realProperty(const Node& n, const std::string& key) {
-    const Value* v = n.property(key);
-    if (!v) return std::nullopt;
-    if (const auto* d = std::get_if<double>(v)) return *d;
-    if (const auto* i = std::get_if<std::int64_t>(v)) return static_cast<double>(*i);
-    fail("property '" + key + "' must be a number, not " + valueKindName(*v), describe(n));
-}
-
-double real(const Node& n, const std::string& key, double fallback) { return realProperty(n, key).value_or(fallback); }
+double real(const Node& n, const std::string& key, double fallback) { return take(realProperty(n, key, fallback)); }
 
 double positiveReal(const Node& n, const std::string& key, double fallback) {
     const double x = real(n, key, fallback);
-    if (!(x > 0) || !std::isfinite(x)) fail("property '" + key + "' must be a positive number", describe(n));
+    if (!(x > 0) || !std::isfinite(x)) fail("property '" + key + "' must be a positive number", describeNode(n));
     return x;
 }
 
-std::optional<std::vector<double>> listProperty(const Node& n, const std::string& key) {
-    const Value* v = n.property(key);
-    if (!v) return std::nullopt;
-    if (const auto* l = std::get_if<std::vector<double>>(v)) return *l;
-    if (const auto* a = std::get_if<Vec3>(v)) return std::vector<double>(a->begin(), a->end());
-    fail("property '" + key + "' must be a list of numbers, not " + valueKindName(*v), describe(n));
-}
-
-Vec3 vec3(const Node& n, const std::string& key, Vec3 fallback) {
-    const auto l = listProperty(n, key);
-    if (!l) return fallback;
-    if (l->size() != 3) fail("property '" + key + "' must have 3 components", describe(n));
-    return {(*l)[0], (*l)[1], (*l)[2]};
-}
-
-std::string text(const Node& n, const std::string& key, const std::string& fallback) {
-    const Value* v = n.property(key);
-    if (!v) return fallback;
-    if (const auto* s = std::get_if<std::string>(v)) return *s;
-    fail("property '" + key + "' must be text, not " + valueKindName(*v), describe(n));
-}
-
-bool visible(const Node& n) {
-    const Value* v = n.property("visible");
-    const auto* b = v ? std::get_if<bool>(v) : nullptr;
-    return !b || *b;
-}
+std::vector<double> list(const Node& n, const std::string& key) { return take(listProperty(n, key)); }
+Vec3 vec3(const Node& n, const std::string& key, Vec3 fallback) { return take(vec3Property(n, key, fallback)); }
+std::string text(const Node& n, const std::string& key, const std::string& fallback) { return take(textProperty(n, key, fallback)); }
 
 Point3 toPoint(const Vec3& v) { return {v[0], v[1], v[2]}; }
 Vector3 toVector(const Vec3& v) { return {v[0], v[1], v[2]}; }
-Vec3 toVec3(const Point3& p) { return {p.x, p.y, p.z}; }
-Vec3 toVec3(const Vector3& v) { return {v.x, v.y, v.z}; }
 
-/// The node's parent-from-local transform (identity when absent).
-Transform localTransform(const Node& n) {
-    const auto l = listProperty(n, "transform");
-    if (!l) return {};
-    if (l->size() != 16) fail("property 'transform' must have 16 numbers (a row-major 4x4 matrix)", describe(n));
-    geom::Matrix4 m;
-    for (int i = 0; i < 16; ++i) {
-        const double x = (*l)[static_cast<std::size_t>(i)];
-        if (!std::isfinite(x)) fail("property 'transform' must be finite", describe(n));
-        m(i / 4, i % 4) = x;
-    }
-    if (m(3, 0) != 0 || m(3, 1) != 0 || m(3, 2) != 0 || m(3, 3) != 1)
-        fail("property 'transform' must be affine (last row 0 0 0 1)", describe(n));
-    const auto t = Transform::fromMatrix(m);
-    if (!t) fail("property 'transform' is singular", describe(n));
-    return *t;
-}
-
-/// The scene-from-local transform of a node: the product of the transforms from the root down.
-Transform worldTransform(const Scene& scene, NodeId id) {
-    Transform t;
-    for (NodeId at = id; at != kNoNode; at = scene.node(at).parent) t = localTransform(scene.node(at)) * t;
-    return t;
-}
-
-std::shared_ptr<Material> materialFromNode(const Node& n, Context& context) {
+std::shared_ptr<Material> materialFromDesc(const Node& n, Context& context) {
+    const MaterialDesc d = take(materialFromNode(n));
     auto m = std::make_shared<Material>();  // ambient 0.1, diffuse 0.6 (the ray tracer's and POV-Ray's defaults)
-    const Vec3 d = vec3(n, "diffuse", {0.8, 0.8, 0.8});
-    m->colour = {d[0], d[1], d[2]};
-    const Vec3 s = vec3(n, "specular", {0, 0, 0});
-    m->phong = (s[0] + s[1] + s[2]) / 3;  // the Phong highlight is white: its mean strength
-    m->phongSize = std::max(real(n, "shininess", 32.0), 1e-9);
-    m->reflection = std::clamp(real(n, "reflectivity", 0.0), 0.0, 1.0);
-    m->transmit = std::clamp(real(n, "transparency", 0.0), 0.0, 1.0);
-    m->ior = std::max(real(n, "refractive_index", 1.0), 1e-9);
-    const Vec3 e = vec3(n, "emission", {0, 0, 0});
-    if (e[0] > 0 || e[1] > 0 || e[2] > 0) context.warn("the emission of " + describe(n) + " is for radiosity; the ray tracer ignores it", kRendererId);
-    if (s[0] != s[1] || s[1] != s[2])
-        context.warn("the specular colour of " + describe(n) + " is rendered as a white highlight of its mean strength", kRendererId);
+    m->colour = {d.diffuse[0], d.diffuse[1], d.diffuse[2]};
+    m->phong = (d.specular[0] + d.specular[1] + d.specular[2]) / 3;  // the Phong highlight is white: its mean strength
+    m->phongSize = std::max(d.shininess, 1e-9);
+    m->reflection = d.reflectivity;
+    m->transmit = d.transparency;
+    m->ior = d.refractiveIndex;
+    if (d.emission[0] > 0 || d.emission[1] > 0 || d.emission[2] > 0)
+        context.warn("the emission of " + describeNode(n) + " is for radiosity; the ray tracer ignores it", kRendererId);
+    if (d.specular[0] != d.specular[1] || d.specular[1] != d.specular[2])
+        context.warn("the specular colour of " + describeNode(n) + " is rendered as a white highlight of its mean strength", kRendererId);
     return m;
 }
 
@@ -130,36 +75,34 @@ class Builder {
 public:
     Builder(const Scene& scene, Context& context, RenderScene& out) : m_scene(scene), m_context(context), m_out(out) {}
 
-    void walk(NodeId id, const Transform& parentWorld, const Material* inherited) {
-        const Node& n = m_scene.node(id);
-        if (!visible(n)) return;
-        const Transform world = parentWorld * localTransform(n);
-        const Material* own = materialOf(n);
-        const Material* material = own ? own : inherited;
+    /// Adds what one visible node draws (walkScene gives its placement and material, and skips the
+    /// operands of csg and sweep nodes).
+    Status visit(const SceneItem& item) {
+        const Node& n = item.node;
+        const Transform& world = item.world;
+        const Material* material = item.material ? materialOf(*item.material) : nullptr;
         const std::string& type = n.type;
-        if (type == "group") {
+        if (type == "group" || type == "camera" || type == "material") {
         } else if (type == "primitive" || type == "raytracer.plane" || type == "raytracer.polygon" || type == "raytracer.quadric") {
             addObject(std::make_shared<Transformed>(exactShape(n), world, material));
         } else if (type == "csg") {
-            if (auto shape = csgShape(n)) addObject(std::make_shared<Transformed>(shape, world, material));
-            return;  // the children are its operands
+            addObject(std::make_shared<Transformed>(csgShape(n), world, material));
         } else if (type == "light") {
-            light(n, world);
-        } else if (type == "camera" || type == "material") {
+            light(take(lightFromNode(n, world)));
         } else if (n.mesh) {  // mesh, sweep, isosurfaces and plugin types with a mesh payload
             if (n.mesh->triangleCount() == 0) {
-                m_context.warn(describe(n) + " has an empty mesh; skipped", kRendererId);
+                m_context.warn(describeNode(n) + " has an empty mesh; skipped", kRendererId);
             } else {
                 addObject(std::make_shared<Transformed>(std::make_shared<MeshShape>(*n.mesh), world, material));
             }
         } else if (type == "mesh") {
-            m_context.warn(describe(n) + " has no mesh payload; skipped", kRendererId);
+            m_context.warn(describeNode(n) + " has no mesh payload; skipped", kRendererId);
         } else if (type == "volume" && !n.children.empty()) {
             // Drawn through its children (the app saves a volume's isosurfaces as its mesh children).
         } else {
-            m_context.warn(describe(n) + " is not drawn by the ray tracer (" + (type == "volume" ? "a volume" : type == "curve" ? "a curve" : "unknown type") + "); skipped", kRendererId);
+            m_context.warn(describeNode(n) + " is not drawn by the ray tracer (" + (type == "volume" ? "a volume" : type == "curve" ? "a curve" : type == "sweep" ? "a sweep without a mesh" : "unknown type") + "); skipped", kRendererId);
         }
-        for (NodeId child : n.children) walk(child, world, material);
+        return Ok{};
     }
 
     /// Directional lights need the scene's extent: placed once every object is in.
@@ -170,35 +113,24 @@ public:
         for (const auto& [direction, colour] : m_directional) m_out.lights.push_back({centre - direction * (1e5 * radius), colour});
     }
 
-    RenderView viewOf(const Node& n, const Transform& world) const {
-        RenderView v;
-        v.position = toVec3(world(toPoint(vec3(n, "position", {0, 0, 500}))));
-        v.target = toVec3(world(toPoint(vec3(n, "target", {0, 0, 0}))));
-        v.up = toVec3(world(toVector(vec3(n, "up", {0, 1, 0}))));
-        v.verticalFovDegrees = real(n, "fov", 30.0);
-        return v;
-    }
-
 private:
     void addObject(ShapePtr shape) {
         if (const Aabb b = shape->bounds(); !b.empty() && b.finite()) m_bounds.extend(b);
         m_out.add(std::move(shape), nullptr);
     }
 
-    const Material* materialOf(const Node& n) {
-        const Value* v = n.property("material");
-        if (!v) return nullptr;
-        const auto* ref = std::get_if<NodeRef>(v);
-        if (!ref) fail("property 'material' must refer to a material node, not be " + std::string(valueKindName(*v)), describe(n));
-        if (ref->id == kNoNode) return nullptr;
-        if (auto it = m_materials.find(ref->id); it != m_materials.end()) return it->second;
-        const Node* target = m_scene.find(ref->id);
-        if (!target) fail("its material refers to node " + std::to_string(ref->id) + ", which is not in the scene", describe(n));
-        if (target->type != "material")
-            fail("its material refers to " + describe(*target) + ", which is not a material node", describe(n));
-        const Material* m = m_out.keep(materialFromNode(*target, m_context));
-        m_materials[ref->id] = m;
+    /// The render material of a material node (made once per node).
+    const Material* materialOf(const Node& materialNode) {
+        if (auto it = m_materials.find(materialNode.id); it != m_materials.end()) return it->second;
+        const Material* m = m_out.keep(materialFromDesc(materialNode, m_context));
+        m_materials[materialNode.id] = m;
         return m;
+    }
+
+    /// A node's own material (the inherited one is applied by the enclosing object).
+    const Material* ownMaterialOf(const Node& n) {
+        const Node* m = take(ownMaterial(m_scene, n));
+        return m ? materialOf(*m) : nullptr;
     }
 
     /// The exact shape of a primitive or raytracer.* node in its local frame: the canonical frame of
@@ -207,20 +139,20 @@ private:
         ShapePtr s;
         if (n.type == "raytracer.plane") {
             const Vector3 normal = toVector(vec3(n, "normal", {0, 1, 0}));
-            if (lengthSquared(normal) == 0) fail("property 'normal' must not be the zero vector", describe(n));
+            if (lengthSquared(normal) == 0) fail("property 'normal' must not be the zero vector", describeNode(n));
             s = std::make_shared<Plane>(normal, real(n, "distance", 0.0));
         } else if (n.type == "raytracer.polygon") {
-            const auto l = listProperty(n, "points").value_or(std::vector<double>{});
-            if (l.size() % 3 != 0 || l.size() < 9) fail("property 'points' must hold at least 3 points (x,y,z,...)", describe(n));
+            const auto l = list(n, "points");
+            if (l.size() % 3 != 0 || l.size() < 9) fail("property 'points' must hold at least 3 points (x,y,z,...)", describeNode(n));
             std::vector<Point3> pts;
             for (std::size_t i = 0; i < l.size(); i += 3) pts.push_back({l[i], l[i + 1], l[i + 2]});
             Vector3 normal;
             for (std::size_t i = 0; i < pts.size(); ++i) normal += cross(pts[i] - pts[0], pts[(i + 1) % pts.size()] - pts[0]);
-            if (length(normal) == 0) fail("its points do not span a plane", describe(n));
+            if (length(normal) == 0) fail("its points do not span a plane", describeNode(n));
             s = std::make_shared<Polygon>(std::move(pts));
         } else if (n.type == "raytracer.quadric") {
-            const auto l = listProperty(n, "coefficients").value_or(std::vector<double>{});
-            if (l.size() != 10) fail("property 'coefficients' must hold the 10 numbers A..J", describe(n));
+            const auto l = list(n, "coefficients");
+            if (l.size() != 10) fail("property 'coefficients' must hold the 10 numbers A..J", describeNode(n));
             std::array<double, 10> k{};
             std::copy(l.begin(), l.end(), k.begin());
             s = std::make_shared<Quadric>(k);
@@ -236,21 +168,21 @@ private:
                 s = std::make_shared<Cone>(positiveReal(n, "radius", 1.0), 0.0, positiveReal(n, "height", 1.0), caps != "open");
             } else if (shape == "box") {
                 const Vec3 size = vec3(n, "size", {1, 1, 1});
-                if (!(size[0] > 0 && size[1] > 0 && size[2] > 0)) fail("property 'size' must be positive", describe(n));
+                if (!(size[0] > 0 && size[1] > 0 && size[2] > 0)) fail("property 'size' must be positive", describeNode(n));
                 s = std::make_shared<Box>(Point3{-size[0] / 2, -size[1] / 2, -size[2] / 2}, Point3{size[0] / 2, size[1] / 2, size[2] / 2});
             } else if (shape == "disc") {
                 s = std::make_shared<Disc>(positiveReal(n, "radius", 1.0));
             } else if (shape == "torus") {
                 const double major = positiveReal(n, "radius", 1.0), minor = positiveReal(n, "minor_radius", 0.25);
-                if (!(minor < major)) fail("property 'minor_radius' must be smaller than 'radius' (a ring torus)", describe(n));
+                if (!(minor < major)) fail("property 'minor_radius' must be smaller than 'radius' (a ring torus)", describeNode(n));
                 s = std::make_shared<Torus>(major, minor);
             } else if (shape == "superquadric") {
                 const Vec3 size = vec3(n, "size", {1, 1, 1}), e = vec3(n, "exponents", {1, 1, 1});
-                if (!(size[0] > 0 && size[1] > 0 && size[2] > 0)) fail("property 'size' must be positive", describe(n));
-                if (!(e[0] > 0 && e[1] > 0)) fail("property 'exponents' must be positive", describe(n));
+                if (!(size[0] > 0 && size[1] > 0 && size[2] > 0)) fail("property 'size' must be positive", describeNode(n));
+                if (!(e[0] > 0 && e[1] > 0)) fail("property 'exponents' must be positive", describeNode(n));
                 s = std::make_shared<Superquadric>(toVector(size), e[0], e[1]);  // (north-south n, east-west e, unused)
             } else {
-                fail("unknown primitive shape '" + shape + "'", describe(n));
+                fail("unknown primitive shape '" + shape + "'", describeNode(n));
             }
         }
         return s;
@@ -266,53 +198,54 @@ private:
         } else if (n.type == "csg") {
             s = csgShape(n);
         } else if (n.type == "group") {
-            s = foldOperands(n, CsgOp::Union);
+            s = groupShape(n);
         } else if (n.mesh && n.mesh->triangleCount() > 0) {
             s = std::make_shared<MeshShape>(*n.mesh);
         } else {
-            fail("cannot be a CSG operand (a primitive, csg, group or mesh node is needed)", describe(n));
+            fail("cannot be a CSG operand (a primitive, csg, group or mesh node is needed)", describeNode(n));
         }
-        if (!s) fail("an empty CSG operand", describe(n));
-        if (!s->isSolid()) fail("a CSG operand must be a solid (not a disc, polygon or open surface)", describe(n));
-        return std::make_shared<Transformed>(s, localTransform(n), materialOf(n));
+        if (!s) fail("an empty CSG operand", describeNode(n));
+        if (!s->isSolid()) fail("a CSG operand must be a solid (not a disc, polygon or open surface)", describeNode(n));
+        return std::make_shared<Transformed>(s, take(localTransform(n)), ownMaterialOf(n));
     }
 
-    ShapePtr foldOperands(const Node& n, CsgOp op) {
+    static CsgOp toCsgOp(geom::CsgOperation op) {
+        return op == geom::CsgOperation::Intersection ? CsgOp::Intersection : op == geom::CsgOperation::Difference ? CsgOp::Difference : CsgOp::Union;
+    }
+
+    ShapePtr fold(const std::vector<NodeId>& operands, CsgOp op) {
         ShapePtr result;
-        for (NodeId child : n.children) {
-            const Node& c = m_scene.node(child);
-            if (c.type == "material" || c.type == "light" || c.type == "camera") continue;
+        for (NodeId child : operands) {
             ShapePtr s = operand(child);
             result = result ? std::make_shared<CsgShape>(op, result, s) : s;
         }
         return result;
     }
 
-    ShapePtr csgShape(const Node& n) {
-        const std::string op = text(n, "operation", "union");
-        const CsgOp csgOp = op == "union" ? CsgOp::Union : op == "intersection" ? CsgOp::Intersection
-                          : op == "difference" ? CsgOp::Difference : throw BuildError{"unknown CSG operation '" + op + "'", describe(n)};
-        ShapePtr s = foldOperands(n, csgOp);
-        if (!s) m_context.warn(describe(n) + " has no operands; skipped", kRendererId);
-        return s;
+    /// A group operand is the union of its children that are operands.
+    ShapePtr groupShape(const Node& n) {
+        std::vector<NodeId> operands;
+        for (NodeId c : n.children)
+            if (isCsgOperand(m_scene.node(c))) operands.push_back(c);
+        return fold(operands, CsgOp::Union);
     }
 
-    void light(const Node& n, const Transform& world) {
-        const Vec3 c = vec3(n, "color", {1, 1, 1});
-        const double intensity = real(n, "intensity", 1.0);
-        const Rgb colour{c[0] * intensity, c[1] * intensity, c[2] * intensity};
-        const std::string kind = text(n, "kind", "point");
-        const Point3 position = world(toPoint(vec3(n, "position", {0, 0, 0})));
-        if (kind == "directional") {
-            const Vector3 d = world(toVector(vec3(n, "direction", {0, 0, -1})));
-            if (lengthSquared(d) == 0) fail("property 'direction' must not be the zero vector", describe(n));
-            m_context.warn(describe(n) + ": a directional light is rendered as a point light far away against its direction", kRendererId);
-            m_directional.push_back({normalized(d), colour});
+    ShapePtr csgShape(const Node& n) {
+        const CsgOperands csg = take(csgOperands(m_scene, n.id));
+        return fold(csg.operands, toCsgOp(csg.operation));
+    }
+
+    void light(const LightDesc& l) {
+        const Rgb colour{l.colour[0], l.colour[1], l.colour[2]};
+        const std::string where = describeNode(m_scene.node(l.node));
+        if (l.kind == "directional") {
+            m_context.warn(where + ": a directional light is rendered as a point light far away against its direction", kRendererId);
+            m_directional.push_back({toVector(l.direction), colour});
             return;
         }
-        if (kind == "spot") m_context.warn(describe(n) + ": a spot light is rendered as a point light (its cone is ignored)", kRendererId);
-        if (kind == "area") m_context.warn(describe(n) + ": an area light is rendered as a point light at its position (hard shadows)", kRendererId);
-        m_out.lights.push_back({position, colour});
+        if (l.kind == "spot") m_context.warn(where + ": a spot light is rendered as a point light (its cone is ignored)", kRendererId);
+        if (l.kind == "area") m_context.warn(where + ": an area light is rendered as a point light at its position (hard shadows)", kRendererId);
+        m_out.lights.push_back({toPoint(l.position), colour});
     }
 
     const Scene& m_scene;
@@ -323,36 +256,27 @@ private:
     Aabb m_bounds;  ///< of the bounded objects, for directional lights
 };
 
-/// The first visible camera node in depth-first order, with its scene-from-local transform.
-std::optional<NodeId> firstVisibleCamera(const Scene& scene, NodeId id) {
-    const Node& n = scene.node(id);
-    if (!visible(n)) return std::nullopt;
-    if (n.type == "camera") return id;
-    if (n.type == "csg") return std::nullopt;
-    for (NodeId c : n.children)
-        if (auto found = firstVisibleCamera(scene, c)) return found;
-    return std::nullopt;
-}
-
 }  // namespace
 
 Result<DocumentScene> buildDocumentScene(const Scene& scene, Context& context, NodeId cameraNode) {
+    if (auto ok = checkScene(scene); !ok) return Result<DocumentScene>::failureFrom(ok);
     DocumentScene out;
     out.scene = std::make_shared<RenderScene>();
     try {
         Builder builder(scene, context, *out.scene);
-        builder.walk(scene.rootId(), Transform{}, nullptr);
+        if (auto ok = walkScene(scene, [&](const SceneItem& item) { return builder.visit(item); }); !ok)
+            return Result<DocumentScene>::failureFrom(ok);
         builder.finishLights();
         out.scene->prepare();
         NodeId cam = cameraNode;
         if (cam != kNoNode) {
             const Node* n = scene.find(cam);
             if (!n) fail("there is no node " + std::to_string(cam) + " to use as the camera", "camera");
-            if (n->type != "camera") fail(describe(*n) + " is not a camera node", "camera");
-        } else if (auto first = firstVisibleCamera(scene, scene.rootId())) {
-            cam = *first;
+            if (n->type != "camera") fail(describeNode(*n) + " is not a camera node", "camera");
+        } else {
+            cam = firstVisibleCamera(scene);
         }
-        if (cam != kNoNode) out.camera = builder.viewOf(scene.node(cam), worldTransform(scene, cam));
+        if (cam != kNoNode) out.camera = take(cameraFromNode(scene.node(cam), take(worldTransform(scene, cam))));
     } catch (const BuildError& e) {
         return Result<DocumentScene>::failure(e.message, e.location);
     }

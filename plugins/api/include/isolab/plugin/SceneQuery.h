@@ -1,0 +1,139 @@
+#pragma once
+/// @file SceneQuery.h
+/// @brief The one reading of the scene tree. Every consumer of a Scene (the ray tracer, isolab-view,
+/// the app's 3-D view and CSG editor, every panel) asks these functions what a node means, so a bad
+/// transform, a dangling material or a malformed CSG node is decided once and reported the same way
+/// everywhere: as a failure whose location names the node ("csg 'Cut' (node 7)") and whose message
+/// names the property. Qt- and VTK-free.
+///
+/// The rules:
+/// - "transform" (parent-from-local, 16 numbers row-major): absent is the identity; otherwise it must
+///   hold exactly 16 finite numbers, its last row must be 0 0 0 1 (affine) and it must be invertible.
+///   The world (scene-from-local) transform is the product from the root down.
+/// - "visible" false hides the node and its subtree from what is drawn (walkScene); operands of a
+///   csg or sweep node are used through it whatever their own flag says.
+/// - "material" is absent, a reference to no node (none), or a reference to a "material" node; a
+///   node without one takes its nearest ancestor's.
+/// - A csg node's operation is union, intersection or difference, folded left over its operands: its
+///   children in order, less material, light and camera nodes; it needs at least one operand.
+/// - csg and sweep nodes own their children (operands, section and path): walkScene does not list
+///   them as drawables of their own.
+/// - Properties are read typed or as a scene file without a type table keeps them (a 3-vector may
+///   be a list of three numbers, a real a whole number); a property of another kind is an error.
+///
+/// Time: the scene is static today; the animation plugin will evaluate it at a time through these
+/// same functions.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "isolab/geom/MeshCsg.h"
+#include "isolab/geom/Result.h"
+#include "isolab/geom/Transform.h"
+#include "isolab/geom/TriangleMesh.h"
+#include "isolab/plugin/Scene.h"
+#include "isolab/plugin/SceneRenderer.h"
+
+namespace isolab::plugin {
+
+/// How messages name a node: "primitive 'Ball' (node 7)", "csg (node 3)" when it has no name.
+std::string describeNode(const Node& node);
+
+// --- properties (absent: the fallback; another kind: a failure naming the node and key) ---
+
+Result<double> realProperty(const Node& node, const std::string& key, double fallback);
+Result<std::vector<double>> listProperty(const Node& node, const std::string& key, std::vector<double> fallback = {});
+Result<Vec3> vec3Property(const Node& node, const std::string& key, Vec3 fallback);
+Result<std::string> textProperty(const Node& node, const std::string& key, std::string fallback);
+Result<bool> boolProperty(const Node& node, const std::string& key, bool fallback);
+
+// --- transforms ---
+
+/// Why @p value is not a valid "transform" (empty: it is one). Used by commands to refuse bad edits.
+std::string transformProblem(const Value& value);
+/// The node's parent-from-local transform.
+Result<geom::Transform> localTransform(const Node& node);
+/// The node's scene-from-local transform (the first bad transform from the root down fails).
+Result<geom::Transform> worldTransform(const Scene& scene, NodeId id);
+/// Row-major 16 numbers of a transform (what the "transform" property holds).
+std::vector<double> transformValue(const geom::Transform& transform);
+
+/// The node and all its ancestors are visible.
+bool shownInScene(const Scene& scene, NodeId id);
+
+// --- materials ---
+
+/// A material node's properties, with the core type's defaults.
+struct MaterialDesc {
+    NodeId node = kNoNode;
+    Vec3 diffuse{0.8, 0.8, 0.8};  ///< linear RGB
+    Vec3 specular{0, 0, 0};
+    double shininess = 32;
+    double reflectivity = 0;     ///< in [0, 1]
+    double transparency = 0;     ///< in [0, 1]
+    double refractiveIndex = 1;  ///< > 0
+    Vec3 emission{0, 0, 0};
+};
+/// The material node @p node's own "material" property refers to (nullptr: none).
+Result<const Node*> ownMaterial(const Scene& scene, const Node& node);
+/// Its own material, else its nearest ancestor's (nullptr: none up to the root).
+Result<const Node*> effectiveMaterial(const Scene& scene, NodeId id);
+/// Reads a material node (fails for another type or out-of-range values).
+Result<MaterialDesc> materialFromNode(const Node& material);
+
+// --- lights and cameras ---
+
+struct LightDesc {
+    NodeId node = kNoNode;
+    std::string kind = "point";  ///< point, directional, spot, area
+    Vec3 colour{1, 1, 1};        ///< linear RGB times intensity
+    Vec3 position{0, 0, 0};      ///< world (point, spot, area)
+    Vec3 direction{0, 0, -1};    ///< world, unit (directional, spot)
+    double spotAngleDegrees = 30;
+};
+/// A light node placed by @p world (fails for a zero direction or an unknown kind).
+Result<LightDesc> lightFromNode(const Node& light, const geom::Transform& world);
+/// A camera node placed by @p world (fails for a degenerate view or a field of view outside (0, 180)).
+Result<RenderView> cameraFromNode(const Node& camera, const geom::Transform& world);
+/// The first visible camera node, depth first, outside csg and sweep operands (kNoNode: none).
+NodeId firstVisibleCamera(const Scene& scene);
+
+// --- CSG ---
+
+/// Whether a node of this type owns its children as operands (csg, sweep).
+bool ownsOperands(const std::string& type);
+/// Whether a child of a csg node is an operand (not a material, light or camera).
+bool isCsgOperand(const Node& child);
+struct CsgOperands {
+    geom::CsgOperation operation = geom::CsgOperation::Union;
+    std::vector<NodeId> operands;  ///< in order: the result is ((o0 op o1) op o2) ...
+};
+/// A csg node's operation and operands.
+Result<CsgOperands> csgOperands(const Scene& scene, NodeId csg);
+std::string csgOperationName(geom::CsgOperation operation);
+std::optional<geom::CsgOperation> parseCsgOperation(const std::string& name);
+
+// --- walking and checking ---
+
+/// A visible node to draw, with its placement and the material it is drawn with.
+struct SceneItem {
+    const Node& node;
+    geom::Transform world;
+    const Node* material = nullptr;  ///< its effective material node (nullptr: none)
+};
+/// Visits every visible node, parents first, below (and with) @p from (kNoNode: the root), skipping
+/// the children of csg and sweep nodes. Fails with the first bad transform or material on the way,
+/// or the first failure of @p visit.
+Status walkScene(const Scene& scene, const std::function<Status(const SceneItem&)>& visit, NodeId from = kNoNode);
+
+/// Checks every node, visible or not, by the rules above: transforms, material references,
+/// material, light and camera properties, csg operations and operands. The first problem fails,
+/// naming the node. Every consumer calls this before it uses a scene.
+Status checkScene(const Scene& scene);
+
+/// A node's mesh payload in world coordinates (fails when it has none or its transform is bad).
+Result<geom::TriangleMesh> worldMesh(const Scene& scene, NodeId id);
+
+}  // namespace isolab::plugin
