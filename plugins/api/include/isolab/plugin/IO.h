@@ -1,7 +1,7 @@
 #pragma once
 /// @file IO.h
 /// @brief File importers and exporters a plugin registers, chosen by file extension: to and from a
-/// TriangleMesh, or to and from scene nodes. The host registers OBJ, PLY and STL (libgeom) as
+/// TriangleMesh, or to and from scene nodes. The host registers OBJ, PLY, STL and OFF (libgeom) as
 /// "core".
 
 #include <filesystem>

@@ -44,7 +44,8 @@ struct RenderRequest {
     bool adaptive = false;
     double adaptiveThreshold = 0.3;
     int threads = 0;  ///< 0: all cores
-    /// The camera; nullopt: the scene's first visible camera node (the render fails if none).
+    /// The camera; nullopt: the scene's first visible camera node (none: the renderer frames the
+    /// scene with a default camera and a warning, or fails when nothing is bounded).
     std::optional<RenderView> view;
     /// Linear RGB behind everything.
     Vec3 background{0, 0, 0};
