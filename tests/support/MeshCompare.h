@@ -1,6 +1,7 @@
 #pragma once
 // Comparing two triangle meshes as sets: vertices matched by position (within a tolerance, mm),
-// then triangles compared as oriented index triples. Used by the streamed and sparse suites.
+// then triangles compared as oriented index triples. Used by the streamed and sparse suites and the
+// golden files (tests/golden).
 #include <algorithm>
 #include <array>
 #include <cmath>
