@@ -87,42 +87,29 @@ PostProcessing parsePostProcessing(const ParsedArgs& args) {
     const double smooth = parseNumber(args, "smooth", 0);
     if (smooth < 0 || smooth > 10000 || smooth != std::floor(smooth)) throw UsageError{"--smooth needs a whole number of iterations from 0 to 10000"};
     p.smoothIterations = static_cast<int>(smooth);
-    if (args.has("decimate")) {
-        p.decimateFraction = parseNumber(args, "decimate", 1);
-        if (!(p.decimateFraction > 0 && p.decimateFraction <= 1)) throw UsageError{"--decimate needs a fraction in (0, 1]"};
-    }
+    if (args.has("decimate")) p.decimateFraction = parseNumber(args, "decimate", 1);
     p.largest = args.has("largest");
+    if (auto ok = volume::checkMeshPostOptions(p); !ok) throw UsageError{ok.errorText()};
     return p;
 }
 
-Result<geom::TriangleMesh> postProcess(geom::TriangleMesh mesh, const PostProcessing& p, nlohmann::json& report) {
+json postReportJson(const volume::MeshPostReport& r) {
     json steps = json::object();
-    if (p.largest) {
-        const std::size_t before = mesh.triangleCount();
-        mesh = geom::largestComponent(mesh);
-        steps["largest"] = {{"triangles_before", before}, {"triangles_after", mesh.triangleCount()}};
-    }
-    if (p.smoothIterations > 0) {
-        geom::TaubinOptions options;
-        options.iterations = p.smoothIterations;
-        const double before = geom::enclosedVolumeMm3(mesh);
-        auto smoothed = geom::smoothTaubin(mesh, options);
-        if (!smoothed) return Result<geom::TriangleMesh>::failureFrom(smoothed);
-        mesh = std::move(*smoothed);
-        steps["smooth"] = {{"method", "taubin"}, {"iterations", p.smoothIterations}, {"volume_before_mm3", before},
-                           {"volume_after_mm3", geom::enclosedVolumeMm3(mesh)}};
-    }
-    if (p.decimateFraction > 0 && p.decimateFraction < 1) {
-        geom::DecimateOptions options;
-        options.targetFraction = p.decimateFraction;
-        const std::size_t before = mesh.triangleCount();
-        auto decimated = geom::decimateQuadric(mesh, options);
-        if (!decimated) return Result<geom::TriangleMesh>::failureFrom(decimated);
-        mesh = std::move(*decimated);
-        steps["decimate"] = {{"fraction", p.decimateFraction}, {"triangles_before", before}, {"triangles_after", mesh.triangleCount()}};
-    }
-    report = steps;
-    return mesh;
+    if (r.largest) steps["largest"] = {{"triangles_before", r.largest->trianglesBefore}, {"triangles_after", r.largest->trianglesAfter}};
+    if (r.smooth)
+        steps["smooth"] = {{"method", "taubin"}, {"iterations", r.smooth->iterations}, {"volume_before_mm3", r.smooth->volumeBeforeMm3},
+                           {"volume_after_mm3", r.smooth->volumeAfterMm3}};
+    if (r.decimate)
+        steps["decimate"] = {{"fraction", r.decimate->fraction}, {"triangles_before", r.decimate->trianglesBefore},
+                             {"triangles_after", r.decimate->trianglesAfter}};
+    return steps;
+}
+
+Result<geom::TriangleMesh> postProcess(geom::TriangleMesh mesh, const PostProcessing& p, nlohmann::json& report) {
+    volume::MeshPostReport steps;
+    auto out = volume::postProcessMesh(std::move(mesh), p, &steps);
+    if (out) report = postReportJson(steps);
+    return out;
 }
 
 json meshReportJson(const geom::TriangleMesh& mesh) {
@@ -178,77 +165,37 @@ int runIso(const ParsedArgs& args) {
         if (!f) throw UsageError{"-o: " + f.errorText()};
         format = *f;
     }
-    const PostProcessing post = parsePostProcessing(args);
-    const auto start = Clock::now();
-    volume::ReadOptions options = readOptions(args);
-
-    volume::IsoOptions iso;
+    volume::IsoPipelineOptions pipeline;
+    pipeline.post = parsePostProcessing(args);
+    const volume::ReadOptions options = readOptions(args);
+    volume::IsoOptions& iso = pipeline.iso;
     iso.level = level;
     iso.method = method;
-    iso.threads = options.threads;
-    iso.budget = options.budget;
     iso.normals = !args.has("no-normals");
-    if (auto progress = terminalProgress()) iso.progress = [progress](double f) { return progress(f, "extracting"); };
-
+    if (auto progress = terminalProgress()) pipeline.progress = [progress](double f, const char* stage) { return progress(f, stage); };
     // A volume over the memory budget is streamed from disk in slabs (uncompressed NIfTI, NRRD raw,
     // MetaImage raw); everything else is read whole.
-    std::vector<std::string> warnings;
-    bool streamed = false;
-    double loadSeconds = 0;
-    Result<geom::TriangleMesh> mesh = geom::TriangleMesh{};
-    // One volume of a 4-D file streams from its layout when the volume alone is over the budget.
-    std::optional<volume::RawVolumeLayout> fourD;
-    if (options.volumeIndex >= 0)
-        if (auto layout = volume::readRawVolumeLayout(path, options.volumeIndex); layout && layout->volumeCount > 1) fourD = std::move(*layout);
-    auto big = fourD ? Result<bool>(fourD->volumeMemoryBytes() > options.budget.limit()) : volume::needsStreaming(path, options.budget, options.threads);
-    if (big && *big) {
-        streamed = true;
-        auto layout = fourD ? Result<volume::RawVolumeLayout>(*fourD) : volume::readRawVolumeLayout(path);
-        if (layout) warnings = layout->warnings;
-        mesh = fourD ? volume::streamedIsosurface(*fourD, iso) : volume::streamedIsosurface(path, iso);
-        if (!mesh) {
-            fail(mesh.errorText());
-            return ExitInvalidInput;
-        }
-    } else {
-        auto loaded = volume::readVolume(path, options);
-        if (!loaded) {
-            fail(loaded.errorText());
-            return ExitInvalidInput;
-        }
-        warnings = loaded->volume.report.warnings;
-        loadSeconds = secondsSince(start);
-        if (!loaded->volume.report.placedInPatientSpace) {
-            fail(path.string() + ": a 2-D image not placed in patient space (no ImagePositionPatient/ImageOrientationPatient) has no isosurface");
-            return ExitInvalidInput;
-        }
-        mesh = volume::extractIsosurface(loaded->volume, iso);
-        if (!mesh) {
-            fail(path.string() + ": " + mesh.errorText());
-            return ExitInvalidInput;
-        }
+    auto result = volume::isosurfacePipeline(path, options, pipeline);
+    if (!result) {
+        fail(result.errorText());
+        return ExitInvalidInput;
     }
-    json postReport = json::object();
-    if (post.any()) {
-        auto processed = postProcess(std::move(*mesh), post, postReport);
-        if (!processed) {
-            fail(path.string() + ": " + processed.errorText());
-            return ExitInvalidInput;
-        }
-        mesh = std::move(processed);
-    }
-    const double extractSeconds = secondsSince(start) - loadSeconds;
+    const std::vector<std::string>& warnings = result->warnings;
+    const bool streamed = result->streamed;
+    const double loadSeconds = result->loadSeconds, extractSeconds = result->extractSeconds;
+    const json postReport = postReportJson(result->post);
+    auto mesh = std::move(result->mesh);
 
     double writeSeconds = 0;
     if (auto out = args.get("output")) {
         const auto writeStart = Clock::now();
-        if (auto ok = geom::writeMesh(*mesh, *out, *format); !ok) {
+        if (auto ok = geom::writeMesh(mesh, *out, *format); !ok) {
             fail(ok.errorText());
             return ExitInvalidInput;
         }
         writeSeconds = secondsSince(writeStart);
     }
-    json j = meshReportJson(*mesh);
+    json j = meshReportJson(mesh);
     j["level"] = level;
     j["method"] = iso.method == volume::IsoMethod::MC33 ? "mc33" : "mc";
     j["streamed"] = streamed;

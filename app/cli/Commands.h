@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "Args.h"
+#include "isolab/volume/IsoPipeline.h"
 #include <nlohmann/json.hpp>
 
 #include "isolab/geom/TriangleMesh.h"
@@ -37,15 +38,13 @@ inline OptionSpec maxMemoryOption() {
     return {"max-memory", 0, true, "SIZE", "memory budget, e.g. 2G or 512M (default: available physical memory)"};
 }
 
-/// --largest, --smooth N, --decimate F: applied in that order after a mesh is made (iso, implicit).
-struct PostProcessing {
-    int smoothIterations = 0;
-    double decimateFraction = 0;  ///< 0: off
-    bool largest = false;
-    bool any() const { return largest || smoothIterations > 0 || decimateFraction > 0; }
-};
+/// --largest, --smooth N, --decimate F: applied in that order after a mesh is made (iso, implicit),
+/// by the one pipeline (volume/IsoPipeline.h) the application uses too.
+using PostProcessing = volume::MeshPostOptions;
 PostProcessing parsePostProcessing(const ParsedArgs& args);  ///< throws UsageError
-/// Runs the steps; `report` gets one entry per step run ({"largest": ..., "smooth": ..., "decimate": ...}).
+/// The post-processing report as JSON: one entry per step run ({"largest": ..., "smooth": ..., "decimate": ...}).
+nlohmann::json postReportJson(const volume::MeshPostReport& report);
+/// Runs the steps (volume::postProcessMesh); `report` gets postReportJson of what ran.
 Result<geom::TriangleMesh> postProcess(geom::TriangleMesh mesh, const PostProcessing& steps, nlohmann::json& report);
 inline OptionSpec smoothOption() { return {"smooth", 0, true, "N", "volume-preserving Taubin smoothing, N iterations"}; }
 inline OptionSpec decimateOption() {

@@ -42,32 +42,15 @@ Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext*
 }
 
 Result<Surface> extractSurface(const volume::Volume& volume, double level, const SurfacePostProcessing& post, JobContext* job) {
-    volume::IsoOptions options;
-    options.level = level;
-    options.method = kSurfaceMethod;
-    options.normals = true;
-    // Extraction is most of the work; smoothing and decimation report as its last part.
-    const double extractShare = post.any() ? 0.7 : 1.0;
-    if (job) options.progress = [job, extractShare](double fraction) { return job->progress(fraction * extractShare, "isosurface"); };
-    auto mesh = volume::extractIsosurface(volume, options);
-    if (!mesh) return Result<Surface>::failureFrom(mesh);
-    if (post.smoothIterations > 0) {
-        if (job && !job->progress(extractShare, "smoothing")) return Result<Surface>::failure("cancelled");
-        geom::TaubinOptions taubin;
-        taubin.iterations = post.smoothIterations;
-        auto smoothed = geom::smoothTaubin(*mesh, taubin);
-        if (!smoothed) return Result<Surface>::failureFrom(smoothed);
-        mesh = std::move(smoothed);
-    }
-    if (post.decimateFraction > 0 && post.decimateFraction < 1) {
-        if (job && !job->progress(0.5 * (1 + extractShare), "decimating")) return Result<Surface>::failure("cancelled");
-        geom::DecimateOptions decimate;
-        decimate.targetFraction = post.decimateFraction;
-        auto decimated = geom::decimateQuadric(*mesh, decimate);
-        if (!decimated) return Result<Surface>::failureFrom(decimated);
-        mesh = std::move(decimated);
-    }
-    return Surface{std::move(*mesh), level};
+    volume::IsoPipelineOptions options;
+    options.iso.level = level;
+    options.iso.method = kSurfaceMethod;
+    options.iso.normals = true;
+    options.post = post;
+    if (job) options.progress = [job](double fraction, const char* stage) { return job->progress(fraction, stage); };
+    auto done = volume::isosurfacePipeline(volume, options);
+    if (!done) return Result<Surface>::failureFrom(done);
+    return Surface{std::move(done->mesh), level};
 }
 
 std::string datasetKey(const LoadedData& data) {

@@ -53,7 +53,8 @@ std::string sessionToJson(const SessionState& s) {
                                     {"opacity", layer.opacity},
                                     {"visible", layer.visible},
                                     {"smoothIterations", layer.post.smoothIterations},
-                                    {"decimateFraction", layer.post.decimateFraction}});
+                                    {"decimateFraction", layer.post.decimateFraction},
+                                    {"largestComponent", layer.post.largest}});
     root["surfaces"] = surfaces;
     QJsonArray measurements;
     for (const auto& m : s.measurements) {
@@ -121,6 +122,8 @@ Result<SessionState> sessionFromJson(const std::string& json) {
             return R::failure("a surface's smoothIterations is not a whole number from 0 to 10000");
         layer.post.smoothIterations = static_cast<int>(smooth);
         layer.post.decimateFraction = o["decimateFraction"].toDouble(1);
+        if (o.contains("largestComponent") && !o["largestComponent"].isBool()) return R::failure("a surface's largestComponent is not true or false");
+        layer.post.largest = o["largestComponent"].toBool(false);
         if (!(layer.post.decimateFraction > 0 && layer.post.decimateFraction <= 1))
             return R::failure("a surface's decimateFraction is not in (0, 1]");
         s.surfaces.push_back(layer);

@@ -14,6 +14,7 @@
 #include "isolab/geom/Math.h"
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/geom/TriangleMesh.h"
+#include "isolab/volume/IsoPipeline.h"
 
 namespace isolab::app {
 
@@ -21,12 +22,9 @@ using geom::Vec3d;
 
 /// Clean-up of an extracted surface, in the order isolab-cli applies it (`iso --smooth N
 /// --decimate F`): Taubin smoothing, then quadric decimation (geom/MeshPostProcess.h).
-struct SurfacePostProcessing {
-    int smoothIterations = 0;     ///< Taubin λ|μ pairs; 0: no smoothing
-    double decimateFraction = 1;  ///< triangles kept, (0, 1]; 1: no decimation
-    bool any() const { return smoothIterations > 0 || decimateFraction < 1; }
-    bool operator==(const SurfacePostProcessing&) const = default;
-};
+/// A surface's largest-component, smoothing and decimation steps: the one pipeline's options
+/// (volume/IsoPipeline.h), so the app and isolab-cli iso give the same triangles.
+using SurfacePostProcessing = volume::MeshPostOptions;
 
 /// One isosurface of the volume. The mesh is derived from the level (shared, never modified).
 struct SurfaceLayer {

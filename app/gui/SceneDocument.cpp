@@ -52,7 +52,8 @@ Status addVolumeNodes(Scene& scene, const SceneVolume& volume) {
         if (!layer.mesh) continue;
         nlohmann::json parameters = {{"level", layer.level},
                                      {"smooth", layer.post.smoothIterations},
-                                     {"decimate", layer.post.decimateFraction}};
+                                     {"decimate", layer.post.decimateFraction},
+                                     {"largest", layer.post.largest}};
         NodeTree mesh = singleNode("mesh", layer.name,
                                    {{"source", std::string("isosurface")},
                                     {"algorithm", std::string(kIsosurfaceAlgorithm)},
@@ -127,6 +128,11 @@ Result<SceneVolume> volumeFromNode(const Scene& scene, NodeId id) {
             layer.level = *level;
             layer.post.smoothIterations = static_cast<int>(std::lround(*smooth));
             layer.post.decimateFraction = *decimate;
+            if (json.contains("largest")) {
+                if (!json.at("largest").is_boolean())
+                    return Result<SceneVolume>::failure("parameter 'largest' is not true or false", describe(child));
+                layer.post.largest = json.at("largest").get<bool>();
+            }
         } else {
             warnings.push_back({Severity::Warning, "records no isosurface level (property 'parameters'): level 0", describe(child)});
         }

@@ -102,6 +102,11 @@ SurfacePanel::SurfacePanel(QWidget* parent) : QDockWidget(tr("Isosurfaces"), par
     decimateRow->addWidget(m_decimate);
     decimateRow->addWidget(m_decimateFraction, 1);
     form->addRow(tr("Decimation"), decimateRow);
+    m_largest = new QCheckBox(tr("Largest component only"), body);
+    m_largest->setObjectName(QStringLiteral("largestComponent"));
+    m_largest->setToolTip(tr("Keep only the connected piece with the most triangles (before smoothing and decimation), "
+                             "as isolab-cli iso --largest"));
+    form->addRow(tr("Components"), m_largest);
     column->addLayout(form);
     column->addStretch(1);
     setWidget(body);
@@ -153,6 +158,7 @@ SurfacePanel::SurfacePanel(QWidget* parent) : QDockWidget(tr("Isosurfaces"), par
     };
     connect(m_smooth, &QCheckBox::toggled, this, postChanged);
     connect(m_decimate, &QCheckBox::toggled, this, postChanged);
+    connect(m_largest, &QCheckBox::toggled, this, postChanged);
     connect(m_smoothIterations, qOverload<int>(&QSpinBox::valueChanged), this, [this, postChanged] {
         if (m_smooth->isChecked()) postChanged();
     });
@@ -166,6 +172,7 @@ SurfacePostProcessing SurfacePanel::postProcessing() const {
     SurfacePostProcessing post;
     if (m_smooth->isChecked()) post.smoothIterations = m_smoothIterations->value();
     if (m_decimate->isChecked()) post.decimateFraction = m_decimateFraction->value();
+    post.largest = m_largest->isChecked();
     return post;
 }
 
@@ -215,7 +222,7 @@ void SurfacePanel::select(int id) {
 void SurfacePanel::showSelected() {
     const auto* layer = selected();
     for (QWidget* w : std::initializer_list<QWidget*>{m_removeButton, m_exportButton, m_colourButton, m_opacity, m_visible, m_smooth,
-                                                      m_smoothIterations, m_decimate, m_decimateFraction})
+                                                      m_smoothIterations, m_decimate, m_decimateFraction, m_largest})
         w->setEnabled(layer != nullptr);
     m_slider->setEnabled(layer != nullptr);
     m_levelBox->setEnabled(layer != nullptr);
@@ -228,7 +235,8 @@ void SurfacePanel::showSelected() {
     const QSignalBlocker b3(m_opacity), b4(m_visible);
     m_opacity->setValue(static_cast<int>(std::lround(layer->opacity * 100)));
     m_visible->setChecked(layer->visible);
-    const QSignalBlocker b5(m_smooth), b6(m_smoothIterations), b7(m_decimate), b8(m_decimateFraction);
+    const QSignalBlocker b5(m_smooth), b6(m_smoothIterations), b7(m_decimate), b8(m_decimateFraction), b9(m_largest);
+    m_largest->setChecked(layer->post.largest);
     m_smooth->setChecked(layer->post.smoothIterations > 0);
     if (layer->post.smoothIterations > 0) m_smoothIterations->setValue(layer->post.smoothIterations);
     m_decimate->setChecked(layer->post.decimateFraction < 1);

@@ -38,6 +38,7 @@ public:
     QCheckBox* smoothBox() const { return m_smooth; }
     QSpinBox* smoothIterationsBox() const { return m_smoothIterations; }
     QCheckBox* decimateBox() const { return m_decimate; }
+    QCheckBox* largestBox() const { return m_largest; }
     QDoubleSpinBox* decimateFractionBox() const { return m_decimateFraction; }
     /// The smoothing and decimation the controls show.
     SurfacePostProcessing postProcessing() const;
@@ -70,6 +71,7 @@ private:
     QCheckBox* m_smooth = nullptr;
     QSpinBox* m_smoothIterations = nullptr;
     QCheckBox* m_decimate = nullptr;
+    QCheckBox* m_largest = nullptr;
     QDoubleSpinBox* m_decimateFraction = nullptr;
     QToolButton* m_addButton = nullptr;
     QPushButton* m_removeButton = nullptr;

@@ -25,6 +25,7 @@
 #include "core/Settings.h"
 #include "gui/MainWindow.h"
 #include "isolab/geom/MeshIO.h"
+#include "isolab/geom/MeshMetrics.h"
 #include "isolab/volume/VolumeIO.h"
 #include "panels/DicomInfoPanel.h"
 #include "panels/MeasurementPanel.h"
@@ -642,6 +643,58 @@ TEST_CASE("MainWindow: smoothing and decimation give isolab-cli iso --smooth --d
     CHECK_FALSE(window.document().surfaces().front().post.any());
     CHECK(window.document().surfaces().front().mesh->triangleCount() == original.triangleCount());
     CHECK_FALSE(panel->smoothBox()->isChecked());
+}
+
+TEST_CASE("MainWindow: Largest component only gives isolab-cli iso --largest's triangles, undoable, in the session", "[.gui]") {
+    test::guiApplication();
+    test::TempDir dir;
+    // A big sphere and a small one, apart: the surface has two components, --largest keeps the big one.
+    auto allocated = volume::Volume::allocate({64, 40, 24}, volume::ScalarType::Int16);
+    REQUIRE(allocated);
+    auto v = std::move(*allocated);
+    v.geometry.spacingMm = {1, 1, 2};
+    test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) {
+        return std::max(test::smoothSphere(p, {20, 20, 24}, 14, 1.5), test::smoothSphere(p, {52, 20, 24}, 6, 1.5));
+    });
+    const auto path = dir / "two.nrrd";
+    REQUIRE(volume::writeVolume(v, path));
+    Window w(path);
+    auto& window = w.window;
+    auto* panel = window.surfacePanel();
+    REQUIRE(window.document().surfaces().size() == 1);
+    const auto original = *window.document().surfaces().front().mesh;
+    CHECK(geom::analyseTopology(original).components == 2);
+    const double level = window.document().surfaces().front().level;
+
+    panel->largestBox()->setChecked(true);
+    REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning() && window.document().surfaces().front().post.largest; }));
+    const auto& layer = window.document().surfaces().front();
+    REQUIRE(layer.mesh);
+    CHECK(geom::analyseTopology(*layer.mesh).components == 1);
+    const auto cliMesh = dir / "largest.ply";
+    std::ostringstream args;
+    args.precision(17);
+    args << "iso '" << path.string() << "' --level " << level << " --largest -o '" << cliMesh.string() << "'";
+    CAPTURE(runCli(args.str()));
+    auto cli = geom::readMesh(cliMesh);
+    REQUIRE(cli);
+    CHECK(layer.mesh->triangleCount() == cli->triangleCount());
+    CHECK(layer.mesh->positions == cli->positions);  // the same pipeline: the same vertices, in order
+    CHECK(layer.mesh->triangles == cli->triangles);
+
+    const auto session = window.sessionState();
+    REQUIRE(session.surfaces.size() == 1);
+    CHECK(session.surfaces.front().post.largest);
+    const auto sessionPath = dir / "largest.isolab.json";
+    REQUIRE(app::writeSessionFile(session, QString::fromStdString(sessionPath.string())));
+    const auto read = app::readSessionFile(QString::fromStdString(sessionPath.string()));
+    REQUIRE(read);
+    CHECK(read->surfaces.front().post == session.surfaces.front().post);
+
+    window.undoStack()->undo();
+    CHECK_FALSE(window.document().surfaces().front().post.largest);
+    CHECK(window.document().surfaces().front().mesh->triangleCount() == original.triangleCount());
+    CHECK_FALSE(panel->largestBox()->isChecked());
 }
 
 TEST_CASE("SliceView: the oblique plane turns with Alt-drag and Alt-arrows and samples the turned plane", "[.gui]") {
