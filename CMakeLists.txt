@@ -31,6 +31,7 @@ include(IsolabHelpers)
 # The real libraries, all from Debian 12 packages (DESIGN.md). Each target links only what it uses.
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(PNG 1.6 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta ITKIOGDCM)
 find_package(GDCM 3 REQUIRED)

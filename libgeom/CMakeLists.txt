@@ -8,3 +8,6 @@ isolab_library(isolab_geom isolab::geom
 )
 target_include_directories(isolab_geom PRIVATE src)
 target_link_libraries(isolab_geom PRIVATE OpenVDB::openvdb)  # mesh CSG (src/csg/MeshCsg.cpp); headers only in .cpp
+# The one parallel loop (src/Parallel.cpp, oneTBB) and the one PNG encoder (src/PngFile.cpp, libpng)
+# of the whole project; their headers stay in those .cpp files.
+target_link_libraries(isolab_geom PRIVATE TBB::tbb PNG::PNG)

@@ -174,6 +174,8 @@ if(isolab_exported)
       list(APPEND deps "find_dependency(Qt5 COMPONENTS ${CMAKE_MATCH_1})")
     elseif(t MATCHES "^OpenMesh")
       list(APPEND deps "find_dependency(OpenMesh)")
+    elseif(t MATCHES "^TBB::")
+      list(APPEND deps "find_dependency(TBB CONFIG)")  # the config, as the top level finds it
     elseif(t MATCHES "^OpenVDB::")
       # Debian's OpenVDB has a find module, not a config; TBB's config must come first (top level).
       find_file(openvdb_module FindOpenVDB.cmake PATHS ${CMAKE_MODULE_PATH} NO_DEFAULT_PATH)
@@ -394,6 +396,8 @@ foreach(dep IN LISTS deps)
     list(APPEND dev_depends libtbb-dev)
   elseif(dep MATCHES "find_dependency\\(OpenVDB")
     list(APPEND dev_depends libopenvdb-dev)
+  elseif(dep MATCHES "find_dependency\\(PNG")
+    list(APPEND dev_depends libpng-dev)
   elseif(dep MATCHES "find_dependency\\(([A-Za-z0-9_]+)")
     message(WARNING "packaging: no Debian -dev package known for find_dependency(${CMAKE_MATCH_1}); "
                     "add it to isolab-dev's Depends in packaging/CMakeLists.txt")
