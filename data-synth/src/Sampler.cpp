@@ -2,13 +2,13 @@
 #include "Sampler.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <set>
-#include <thread>
 #include <type_traits>
+
+#include "isolab/geom/Parallel.h"
 
 namespace isolab::synth::detail {
 
@@ -241,11 +241,11 @@ void rasterise(volume::Volume& volume, const Grid& g, double background, const s
 
     volume.visitMutable([&](auto* data) {
         using T = std::remove_pointer_t<decltype(data)>;
-        std::atomic<int64_t> nextSlice{0};
-        auto worker = [&]() {
+        // A slice a task (geom::parallelFor, oneTBB); each slice's noise is seeded by its index.
+        auto slices = [&](int64_t k0, int64_t k1) {
             std::vector<ActiveLayer> active;
             active.reserve(prepared.size());
-            for (int64_t k = nextSlice++; k < nz; k = nextSlice++) {
+            for (int64_t k = k0; k < k1; ++k) {
                 const uint64_t sliceSeed = splitMix64((static_cast<uint64_t>(seed) << 32) ^ static_cast<uint64_t>(g.kept[k]));
                 GaussianSource noise(static_cast<uint32_t>(sliceSeed ^ (sliceSeed >> 32)));
                 T* slice = data + k * nx * ny;
@@ -277,17 +277,11 @@ void rasterise(volume::Volume& volume, const Grid& g, double background, const s
                     }
                 }
             }
+            return true;
         };
-        int count = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-        count = static_cast<int>(std::min<int64_t>(count, nz));
-        std::vector<std::thread> pool;
-        try {
-            for (int t = 1; t < count; ++t) pool.emplace_back(worker);
-        } catch (const std::system_error&) {
-            // fewer threads than asked: the remaining ones (and this one) share the slices
-        }
-        worker();
-        for (auto& t : pool) t.join();
+        geom::ParallelOptions parallel;
+        parallel.threads = threads;
+        geom::parallelFor(nz, slices, parallel);
     });
 }
 

@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
 #include <vector>
+
+#include "isolab/geom/Parallel.h"
 
 namespace isolab::volume {
 
@@ -172,28 +173,31 @@ void sampleRowAlongAxis(const T* data, const Dims& d, const Vec3d& start, int a,
     }
 }
 
+/// Workers for an image of `rows` rows: the `threads` option (0: every core), at most 8 and one
+/// per 16 rows.
 int threadCount(int requested, int rows) {
-    int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
-    n = std::clamp(n, 1, 8);
+    const int n = std::min(geom::workerCount(requested), 8);
     return std::max(1, std::min(n, rows / 16));
+}
+
+/// Calls band(y0, y1) on bands of 16 rows covering [0, height) from up to `workers` workers
+/// (geom::parallelFor, oneTBB); each band writes its own rows.
+template <class BandFn>
+void forRowBands(int height, int workers, BandFn&& band) {
+    geom::ParallelOptions parallel;
+    parallel.threads = workers;
+    parallel.grain = 16;
+    geom::parallelFor(height, [&](int64_t y0, int64_t y1) {
+        band(static_cast<int>(y0), static_cast<int>(y1));
+        return true;
+    }, parallel);
 }
 
 template <class RowFn>
 void forRows(int height, int threads, RowFn&& row) {
-    const int n = threadCount(threads, height);
-    if (n == 1) {
-        for (int y = 0; y < height; ++y) row(y);
-        return;
-    }
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(n - 1));
-    auto band = [&](int t) {
-        const int y0 = height * t / n, y1 = height * (t + 1) / n;
+    forRowBands(height, threadCount(threads, height), [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) row(y);
-    };
-    for (int t = 1; t < n; ++t) pool.emplace_back(band, t);
-    band(0);
-    for (auto& th : pool) th.join();
+    });
 }
 
 }  // namespace
@@ -235,21 +239,17 @@ void sampleScalar(const Volume& volume, SliceImage& image, int threads) {
         if (alongAxis >= 0) {
             const ColumnMap columns = columnMap(v0[alongAxis], step[alongAxis], volume.dims()[static_cast<std::size_t>(alongAxis)], image.width);
             volume.visit([&](const auto* data) {
-                // About 1 ns a pixel on one core: below a few megapixels, starting a thread costs
-                // more than it saves (bench/reslice: 512² axial 0.25 ms on one thread, 1.7 ms on two).
+                // About 1 ns a pixel on one core: below a few megapixels, a second worker costs
+                // more than it saves (bench/reslice: 512² axial 0.25 ms on one thread, 1.7 ms on two
+                // std::threads).
                 constexpr std::size_t kPixelsPerThread = std::size_t(2) << 20;
                 const int n = std::min(threadCount(threads, image.height), static_cast<int>(std::max<std::size_t>(1, count / kPixelsPerThread)));
-                std::vector<std::vector<float>> lines(static_cast<std::size_t>(n));
-                std::vector<std::thread> pool;
-                auto band = [&](int t) {
-                    const int y0 = image.height * t / n, y1 = image.height * (t + 1) / n;
+                forRowBands(image.height, n, [&](int y0, int y1) {
+                    std::vector<float> line;  // the band's scratch row
                     for (int y = y0; y < y1; ++y)
                         sampleRowAlongAxis(data, volume.dims(), v0 + vy * double(y), alongAxis, columns, image.width,
-                                           image.values.data() + w * static_cast<std::size_t>(y), lines[static_cast<std::size_t>(t)]);
-                };
-                for (int t = 1; t < n; ++t) pool.emplace_back(band, t);
-                band(0);
-                for (auto& th : pool) th.join();
+                                           image.values.data() + w * static_cast<std::size_t>(y), line);
+                });
             });
             return;
         }

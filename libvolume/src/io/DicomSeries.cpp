@@ -22,7 +22,6 @@
 #include <set>
 #include <string>
 #include <system_error>
-#include <thread>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -32,6 +31,7 @@
 #include "io/dicom/DicomPixels.h"
 #include "io/dicom/DicomSeriesPlan.h"
 #include "io/dicom/DicomText.h"
+#include "isolab/geom/Parallel.h"
 #include "isolab/volume/GeometryReport.h"
 
 namespace isolab::volume {
@@ -56,49 +56,26 @@ using geom::norm;
 using geom::normalized;
 
 // ---------------------------------------------------------------------------------------------
-// Parallel loop: the calling thread works too and is the only one that reports progress, so a
-// ProgressFn never needs to be thread-safe.
+// Parallel loop (geom::parallelFor, oneTBB): the calling thread works too and is the only one
+// that reports progress, so a ProgressFn never needs to be thread-safe.
 
 int threadCount(int requested, int64_t items) {
-    int64_t n = requested > 0 ? requested : static_cast<int64_t>(std::thread::hardware_concurrency());
-    n = std::clamp<int64_t>(n, 1, std::max<int64_t>(items, 1));
+    const int64_t n = std::clamp<int64_t>(geom::workerCount(requested), 1, std::max<int64_t>(items, 1));
     return static_cast<int>(std::min<int64_t>(n, 256));
 }
 
-/// Runs work(i) for every i in [0, count); work returns false to stop all threads.
-/// @return false when progress asked to cancel.
+/// Runs work(i) for every i in [0, count), an object a task; work returns false to stop the loop.
+/// @return false when work or progress stopped it.
 template <class Work>
 bool parallelFor(int64_t count, int threads, Work&& work, const ProgressFn& progress, const char* stage, double from, double to) {
-    std::atomic<int64_t> next{0};
-    std::atomic<int64_t> done{0};
-    std::atomic<bool> stop{false};
-    bool cancelled = false;
-    const auto loop = [&](bool reporter) {
-        while (!stop.load(std::memory_order_relaxed)) {
-            const int64_t i = next.fetch_add(1);
-            if (i >= count) break;
-            if (!work(i)) stop = true;
-            const int64_t finished = done.fetch_add(1) + 1;
-            if (reporter && progress && !stop) {
-                const double fraction = from + (to - from) * static_cast<double>(finished) / static_cast<double>(count);
-                if (!progress(fraction, stage)) {
-                    cancelled = true;
-                    stop = true;
-                }
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) {
-        try {
-            pool.emplace_back(loop, false);
-        } catch (const std::system_error&) {
-            break;  // fewer threads, same result
-        }
-    }
-    loop(true);
-    for (auto& thread : pool) thread.join();
-    return !cancelled;
+    geom::ParallelOptions parallel;
+    parallel.threads = threads;
+    if (progress) parallel.progress = [&](double f) { return progress(from + (to - from) * f, stage); };
+    return geom::parallelFor(count, [&](int64_t begin, int64_t end) {
+        for (int64_t i = begin; i < end; ++i)
+            if (!work(i)) return false;
+        return true;
+    }, parallel);
 }
 
 // ---------------------------------------------------------------------------------------------

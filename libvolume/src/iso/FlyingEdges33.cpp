@@ -13,8 +13,8 @@
 //  4. generate: each row writes its vertices (x, then y, then z edges, then interior vertices of
 //     its cells) and its cells' triangles, finding edge vertices with running counters along the
 //     four rows around the cells.
-// Rows are spread over threads by slices; every id is a prefix sum, so the mesh is the same for
-// every thread count. Memory besides the mesh: about 50 bytes per row.
+// Rows are spread over threads by slices (a TBB task a slice); every id is a prefix sum, so the
+// mesh is the same for every thread count. Memory besides the mesh: about 50 bytes per row.
 //
 // Bitsets of 64 samples replace Flying Edges' per-edge case bytes: a word of cells is skipped at
 // once when none of its edges is cut, and no per-voxel array is kept between passes.
@@ -24,7 +24,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -37,6 +36,7 @@
 #include "iso/FlyingEdges33.h"
 #include "iso/GridVertex.h"
 #include "iso/Mc33Topology.h"
+#include "isolab/geom/Parallel.h"
 #include "isolab/volume/MarchingCubes.h"
 
 namespace isolab::volume {
@@ -70,25 +70,17 @@ const std::array<uint16_t, 256>& cutEdges() {
     return table;
 }
 
-/// Runs work(k) for k in [0, count) on `threads` threads (the caller's among them), reporting
-/// progress in [from, to] from the calling thread; stops early on cancel.
+/// Runs work(k) for every slice k in [0, count), a slice a task (geom::parallelFor, oneTBB), with
+/// progress in [from, to] reported from the calling thread; false when cancelled.
 template <class Work>
-void forEachSlice(int threads, int64_t count, Work&& work, const IsoOptions& options, double from, double to, std::atomic<bool>& cancel) {
-    std::atomic<int64_t> next{0}, done{0};
-    auto loop = [&](bool reporter) {
-        for (;;) {
-            if (cancel.load(std::memory_order_relaxed)) return;
-            const int64_t k = next.fetch_add(1, std::memory_order_relaxed);
-            if (k >= count) return;
-            work(k);
-            const int64_t finished = done.fetch_add(1, std::memory_order_relaxed) + 1;
-            if (reporter && options.progress && !options.progress(from + (to - from) * double(finished) / double(count))) cancel = true;
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(loop, false);
-    loop(true);
-    for (auto& th : pool) th.join();
+bool forEachSlice(int threads, int64_t count, Work&& work, const IsoOptions& options, double from, double to) {
+    geom::ParallelOptions parallel;
+    parallel.threads = threads;
+    if (options.progress) parallel.progress = [&](double f) { return options.progress(from + (to - from) * f); };
+    return geom::parallelFor(count, [&](int64_t k0, int64_t k1) {
+        for (int64_t k = k0; k < k1; ++k) work(k);
+        return true;
+    }, parallel);
 }
 
 template <class T>
@@ -461,21 +453,20 @@ Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options, detai
         if (std::abs(volume.geometry.jacobian(k, dims[2]).determinant()) < 1e-12)
             return R::failure("the voxel geometry is degenerate at slice " + std::to_string(k));
 
-    int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    threads = static_cast<int>(std::min<int64_t>(threads, dims[2]));
-    std::atomic<bool> cancel{false};
+    const int threads = options.threads;
+    bool cancel = false;
     TriangleMesh mesh;
     std::string error;
     std::atomic<uint64_t> ambiguous{0}, tests{0}, tunnels{0}, interior{0};
     volume.visit([&](const auto* data) {
         using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
         FlyingEdges33<T> engine(volume, data, options, seams);
-        forEachSlice(threads, dims[2], [&](int64_t k) { engine.classifySlice(k); }, options, 0.0, 0.15, cancel);
+        cancel = !forEachSlice(threads, dims[2], [&](int64_t k) { engine.classifySlice(k); }, options, 0.0, 0.15);
         if (cancel) return;
-        forEachSlice(threads, dims[2], [&](int64_t k) {
+        cancel = !forEachSlice(threads, dims[2], [&](int64_t k) {
             IsoStatistics unused;
             engine.template walkSlice<false>(k, unused);
-        }, options, 0.15, 0.5, cancel);
+        }, options, 0.15, 0.5);
         if (cancel) return;
         uint64_t vertices = 0, triangles = 0;
         if (!engine.prefixSums(vertices, triangles)) {
@@ -491,14 +482,14 @@ Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options, detai
         if (options.normals) mesh.normals.resize(vertices);
         mesh.triangles.resize(triangles);
         engine.setOutput(&mesh);
-        forEachSlice(threads, dims[2], [&](int64_t k) {
+        cancel = !forEachSlice(threads, dims[2], [&](int64_t k) {
             IsoStatistics local;
             engine.template walkSlice<true>(k, local);
             ambiguous += local.ambiguousCells;
             tests += local.interiorTests;
             tunnels += local.tunnels;
             interior += local.interiorVertices;
-        }, options, 0.5, 1.0, cancel);
+        }, options, 0.5, 1.0);
     });
     if (!error.empty()) return R::failure(error);
     if (cancel || (options.progress && !options.progress(1.0))) return R::failure("cancelled");

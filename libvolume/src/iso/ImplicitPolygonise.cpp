@@ -3,11 +3,9 @@
 #include "isolab/volume/ImplicitPolygonise.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <thread>
 #include <vector>
 
 #include <openvdb/openvdb.h>
@@ -16,6 +14,7 @@
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include "isolab/geom/MeshMetrics.h"
+#include "isolab/geom/Parallel.h"
 #include "isolab/volume/MarchingCubes.h"
 
 namespace isolab::volume {
@@ -33,24 +32,18 @@ void initialiseOpenVdb() {
     std::call_once(once, [] { openvdb::initialize(); });
 }
 
-int threadCount(int requested, int64_t work) {
-    const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const int t = requested > 0 ? requested : hw;
-    return static_cast<int>(std::clamp<int64_t>(work, 1, t));
-}
-
-/// Calls f(begin, end) on contiguous ranges of [0, n) from `threads` threads.
+/// Calls f(begin, end) on chunks of [0, n) (slices, blocks, vertices) from up to `threads` workers
+/// (geom::parallelFor, oneTBB; 0: every core). Every index writes its own output.
 template <class F>
 void parallelRanges(int64_t n, int threads, F&& f) {
-    const int t = threadCount(threads, n);
-    if (t <= 1) {
-        f(int64_t{0}, n);
-        return;
-    }
-    std::vector<std::thread> pool;
-    for (int i = 1; i < t; ++i) pool.emplace_back([&, i] { f(n * i / t, n * (i + 1) / t); });
-    f(int64_t{0}, n / t);
-    for (auto& th : pool) th.join();
+    geom::ParallelOptions parallel;
+    parallel.threads = threads;
+    // About eight chunks a worker: balanced, and few enough that a chunk is worth a task.
+    parallel.grain = std::max<int64_t>(1, n / (8 * geom::workerCount(threads)));
+    geom::parallelFor(n, [&](int64_t begin, int64_t end) {
+        f(begin, end);
+        return true;
+    }, parallel);
 }
 
 /// Integer voxel index range [lo, hi] per axis of a grid with voxel centres at index * h.

@@ -1,15 +1,14 @@
 // Reference marching cubes (Lorensen & Cline 1987; course notes 8.3.2).
 //
 // The volume is cut into slabs of cubes between slices k and k+1; threads take contiguous runs of
-// slabs. Within a run, vertices are made once per cut grid edge (x and y edges of each slice plane,
-// z edges of each slab) and shared by every cube around that edge. Runs meet at shared slice
+// slabs (a oneTBB task each). Within a run, vertices are made once per cut grid edge (x and y
+// edges of each slice plane, z edges of each slab) and shared by every cube around that edge. Runs meet at shared slice
 // planes; those vertices are identified by their global edge number and welded when the runs are
 // concatenated, so every thread count gives the same surface (same triangles, vertex order aside).
 #include "isolab/volume/MarchingCubes.h"
 
 #include <algorithm>
-#include <condition_variable>
-#include <mutex>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -18,6 +17,7 @@
 #include "iso/CaseTable.h"
 #include "iso/LevelCheck.h"
 #include "iso/GridVertex.h"
+#include "isolab/geom/Parallel.h"
 
 namespace isolab::volume {
 namespace {
@@ -45,7 +45,9 @@ public:
             m_jacobianInverseT[static_cast<std::size_t>(k)] = volume.geometry.jacobian(k, m_nz).inverse().transposed();
     }
 
-    void run(Chunk& chunk, std::atomic<int64_t>& slabsDone, const std::atomic<bool>& cancel) {
+    /// Extracts the chunk's slabs in order; afterSlab() runs after each.
+    template <class AfterSlab>
+    void run(Chunk& chunk, const std::atomic<bool>& cancel, AfterSlab&& afterSlab) {
         const int64_t nx = m_nx, ny = m_ny;
         const auto planeSize = static_cast<std::size_t>(nx * ny);
         // Vertex ids: x edges and y edges of the lower and upper plane, z edges of the slab.
@@ -80,7 +82,7 @@ public:
             }
             std::swap(xLow, xHigh);
             std::swap(yLow, yHigh);
-            slabsDone.fetch_add(1, std::memory_order_relaxed);
+            afterSlab();
         }
     }
 
@@ -168,9 +170,10 @@ Result<TriangleMesh> marchingCubes(const Volume& volume, const IsoOptions& optio
         if (std::abs(volume.geometry.jacobian(k, dims[2]).determinant()) < 1e-12)
             return R::failure("the voxel geometry is degenerate at slice " + std::to_string(k));
 
+    // One chunk of contiguous slabs per worker the `threads` option gives: the chunks, and so the
+    // vertex order, depend on that number only, never on which thread runs what (oneTBB tasks).
     const int64_t slabs = dims[2] - 1;
-    int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    threads = static_cast<int>(std::min<int64_t>(threads, slabs));
+    const int threads = static_cast<int>(std::min<int64_t>(geom::workerCount(options.threads), slabs));
     std::vector<Chunk> chunks(static_cast<std::size_t>(threads));
     for (int t = 0; t < threads; ++t) {
         chunks[static_cast<std::size_t>(t)].k0 = slabs * t / threads;
@@ -178,32 +181,22 @@ Result<TriangleMesh> marchingCubes(const Volume& volume, const IsoOptions& optio
     }
     std::atomic<int64_t> slabsDone{0};
     std::atomic<bool> cancel{false};
-    std::atomic<int> running{threads};
-    std::mutex doneMutex;
-    std::condition_variable doneSignal;
+    // Progress after every slab, but only from the calling thread (a chunk is a long task).
+    const std::thread::id caller = std::this_thread::get_id();
+    auto afterSlab = [&] {
+        const int64_t done = slabsDone.fetch_add(1, std::memory_order_relaxed) + 1;
+        if (options.progress && std::this_thread::get_id() == caller && !options.progress(double(done) / double(slabs))) cancel = true;
+    };
 
     volume.visit([&](const auto* data) {
         using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
         Extractor<T> extractor(volume, data, options);
-        std::vector<std::thread> pool;
-        for (int t = 1; t < threads; ++t)
-            pool.emplace_back([&, t] {
-                extractor.run(chunks[static_cast<std::size_t>(t)], slabsDone, cancel);
-                std::lock_guard lock(doneMutex);
-                running.fetch_sub(1);
-                doneSignal.notify_all();
-            });
-        // The calling thread works on chunk 0, then reports progress while the others finish.
-        extractor.run(chunks[0], slabsDone, cancel);
-        running.fetch_sub(1);
-        if (options.progress) {
-            std::unique_lock lock(doneMutex);
-            while (running.load() > 0) {
-                if (!options.progress(double(slabsDone.load()) / double(slabs))) cancel = true;
-                doneSignal.wait_for(lock, std::chrono::milliseconds(20), [&] { return running.load() == 0; });
-            }
-        }
-        for (auto& th : pool) th.join();
+        geom::ParallelOptions parallel;
+        parallel.threads = threads;
+        geom::parallelFor(threads, [&](int64_t t0, int64_t t1) {
+            for (int64_t t = t0; t < t1; ++t) extractor.run(chunks[static_cast<std::size_t>(t)], cancel, afterSlab);
+            return !cancel.load();
+        }, parallel);
     });
     if (options.progress && !cancel && !options.progress(1.0)) cancel = true;
     if (cancel) return R::failure("cancelled");

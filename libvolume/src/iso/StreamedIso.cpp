@@ -21,11 +21,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <thread>
 #include <unordered_map>
 
 #include "iso/FlyingEdges33.h"
 #include "iso/GridVertex.h"
+#include "isolab/geom/Parallel.h"
 
 namespace isolab::volume {
 namespace fs = std::filesystem;
@@ -44,10 +44,6 @@ constexpr double kOnGridTolerance = 4e-4;
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-int threadCount(int requested) {
-    return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
 
 uint64_t meshBytes(uint64_t vertices, uint64_t triangles, bool normals) {
     return vertices * (normals ? 24u : 12u) + triangles * 12u;
@@ -130,7 +126,7 @@ Result<StreamingPlan> planStreaming(const RawVolumeLayout& layout, const IsoOpti
     const std::string where = layout.headerFile.string();
     if (layout.dims[0] < 2 || layout.dims[1] < 2 || layout.dims[2] < 2)
         return R::failure("the volume needs at least 2 samples along each axis for an isosurface", where);
-    const int threads = detail::threadCount(options.threads);
+    const int threads = geom::workerCount(options.threads);
     StreamingPlan plan;
     const uint64_t slice = layout.sliceMemoryBytes();
     plan.volumeBytes = layout.volumeMemoryBytes();
@@ -168,7 +164,7 @@ Result<StreamingPlan> planStreaming(const RawVolumeLayout& layout, const IsoOpti
 Result<bool> needsStreaming(const fs::path& path, const MemoryBudget& budget, int threads) {
     auto layout = readRawVolumeLayout(path);
     if (!layout) return Result<bool>::failureFrom(layout);
-    const uint64_t engine = detail::kEngineBytesPerSliceVoxel * layout->sliceVoxels() * static_cast<uint64_t>(detail::threadCount(threads));
+    const uint64_t engine = detail::kEngineBytesPerSliceVoxel * layout->sliceVoxels() * static_cast<uint64_t>(geom::workerCount(threads));
     return layout->volumeMemoryBytes() + engine > budget.limit();
 }
 

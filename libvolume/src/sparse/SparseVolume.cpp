@@ -22,12 +22,12 @@
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <mutex>
 #include <set>
-#include <thread>
 #include <unordered_map>
+
+#include "isolab/geom/Parallel.h"
 
 namespace isolab::volume {
 using geom::TriangleMesh;
@@ -237,18 +237,14 @@ Result<TriangleMesh> sparseIsosurface(const SparseVolume& sparse, const IsoOptio
         it = end;
     }
 
-    // Extract runs in parallel; each thread has its own accessor.
+    // Extract runs in parallel (geom::parallelFor, oneTBB); each chunk of runs has its own accessor.
     VolumeGeometry runGeometry = geometry;
     runGeometry.originMm = Vec3d{0, 0, 0};
     const Mat3d voxelFromRun = Mat3d::fromColumns(geometry.direction.column(0) * geometry.spacingMm[0], geometry.direction.column(1) * geometry.spacingMm[1],
                                                   geometry.direction.column(2) * geometry.spacingMm[2])
                                    .inverse();
     std::vector<detail::RunOutput> outputs(runs.size());
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> cancel{false};
-    const int threads = std::max(1, std::min<int>(options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency())),
-                                                  int(std::max<std::size_t>(1, runs.size()))));
-    auto work = [&] {
+    auto work = [&](int64_t begin, int64_t end) {
         auto accessor = impl.grid->getConstAccessor();
         auto value = [&](int64_t i, int64_t j, int64_t k) { return double(accessor.getValue(openvdb::Coord(int(i), int(j), int(k)))); };
         auto gradient = [&](int64_t a, int64_t b, int64_t c) {
@@ -259,13 +255,12 @@ Result<TriangleMesh> sparseIsosurface(const SparseVolume& sparse, const IsoOptio
             return jacobianInverseT * Vec3d{diff(a0, a1, value(a0, b, c), value(a1, b, c)), diff(b0, b1, value(a, b0, c), value(a, b1, c)),
                                             diff(c0, c1, value(a, b, c0), value(a, b, c1))};
         };
-        for (std::size_t r = next++; r < runs.size() && !cancel; r = next++) {
+        for (auto r = static_cast<std::size_t>(begin); r < static_cast<std::size_t>(end); ++r) {
             const detail::Run& run = runs[r];
             auto mini = Volume::allocate({run.sx, run.sy, run.sz}, ScalarType::Float32);
             if (!mini) {
                 outputs[r].error = mini.errorText();
-                cancel = true;
-                return;
+                return false;
             }
             float* samples = mini->dataAs<float>();
             float runLo = std::numeric_limits<float>::infinity(), runHi = -runLo;
@@ -286,8 +281,7 @@ Result<TriangleMesh> sparseIsosurface(const SparseVolume& sparse, const IsoOptio
             auto part = marchingCubes(*mini, runOptions);
             if (!part) {
                 outputs[r].error = part.errorText();
-                cancel = true;
-                return;
+                return false;
             }
             detail::RunOutput& out = outputs[r];
             const Vec3d origin = geometry.patientFromVoxel(double(run.i0), double(run.j0), double(run.k0));
@@ -338,11 +332,13 @@ Result<TriangleMesh> sparseIsosurface(const SparseVolume& sparse, const IsoOptio
             }
             out.triangles = std::move(part->triangles);
         }
+        return true;
     };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& th : pool) th.join();
+    geom::ParallelOptions parallel;
+    parallel.threads = options.threads;
+    // About eight chunks a worker: balanced, and an accessor's cache shared by neighbouring runs.
+    parallel.grain = std::max<int64_t>(1, static_cast<int64_t>(runs.size()) / (8 * geom::workerCount(options.threads)));
+    geom::parallelFor(static_cast<int64_t>(runs.size()), work, parallel);
     for (const auto& o : outputs)
         if (!o.error.empty()) return R::failure(o.error);
 

@@ -1,14 +1,16 @@
-// Whitted ray tracing, the scene's object BVH and tiled multi-threaded rendering (see Renderer.h).
+// Whitted ray tracing, the scene's object BVH and tiled multi-threaded rendering (oneTBB through
+// geom::parallelFor; see Renderer.h).
 #include "Renderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <limits>
 #include <mutex>
 #include <numbers>
-#include <thread>
+
+#include "isolab/geom/Parallel.h"
 
 namespace isolab::raytracer {
 
@@ -267,18 +269,15 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
     const int tilesX = (options.width + kTile - 1) / kTile, tilesY = (options.height + kTile - 1) / kTile;
     const int tiles = tilesX * tilesY;
     const int n = std::max(1, options.samplesPerAxis);
-    std::atomic<int> nextTile{0}, doneTiles{0};
-    std::atomic<bool> cancel{false};
     std::atomic<std::uint64_t> totalRays{0};
-    std::mutex doneMutex;
-    std::condition_variable doneSignal;  // wakes the progress loop at once when the last tile ends
-    std::mutex tileMutex;                // serialises options.onTile
+    std::mutex tileMutex;  // serialises options.onTile
 
     const CameraFrame frame(scene.camera, options.width, options.height);
     const bool adaptive = options.adaptive && n > 1;
     std::atomic<std::uint64_t> totalPrimary{0}, totalSupersampled{0};
 
-    auto worker = [&] {
+    // Tiles [first, last), one chunk of geom::parallelFor (oneTBB) on one thread.
+    auto renderTiles = [&](std::int64_t first, std::int64_t last) {
         std::uint64_t rays = 0, primary = 0, supersampled = 0;
         std::vector<Rgb> corners;  // adaptive: the (tile + 1)² corner samples of one tile
         // Stratified: one jittered sample in each of the N×N sub-squares.
@@ -294,7 +293,7 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
             ++supersampled;
             return sum * (1.0 / (n * n));
         };
-        for (int tile; !cancel.load(std::memory_order_relaxed) && (tile = nextTile.fetch_add(1)) < tiles;) {
+        for (auto tile = static_cast<int>(first); tile < static_cast<int>(last); ++tile) {
             const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
             const int x1 = std::min(x0 + kTile, options.width), y1 = std::min(y0 + kTile, options.height);
             auto pixel = [&](int x, int y) -> Rgb& {
@@ -333,32 +332,23 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
                 const std::lock_guard lock(tileMutex);
                 options.onTile(image, x0, y0, std::min(x0 + kTile, options.width), std::min(y0 + kTile, options.height));
             }
-            if (doneTiles.fetch_add(1) + 1 == tiles) {
-                const std::lock_guard lock(doneMutex);
-                doneSignal.notify_all();
-            }
         }
         totalRays.fetch_add(rays);
         totalPrimary.fetch_add(primary);
         totalSupersampled.fetch_add(supersampled);
+        return true;
     };
 
-    const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-    const int threadCount = std::clamp(options.threads > 0 ? options.threads : static_cast<int>(hardware), 1, std::max(1, tiles));
-    std::vector<std::thread> threads;
-    for (int i = 0; i < threadCount; ++i) threads.emplace_back(worker);
-    while (doneTiles.load() < tiles && !cancel.load()) {
-        if (options.progress && !options.progress(static_cast<double>(doneTiles.load()) / tiles)) cancel.store(true);
-        std::unique_lock lock(doneMutex);
-        doneSignal.wait_for(lock, std::chrono::milliseconds(20), [&] { return doneTiles.load() >= tiles; });
-        if (nextTile.load() >= tiles && doneTiles.load() >= tiles) break;
-    }
-    for (auto& t : threads) t.join();
-    if (options.progress && !cancel.load()) options.progress(1.0);
+    // A tile a task; progress after each tile the calling thread finishes, cancel between tiles.
+    geom::ParallelOptions parallel;
+    parallel.threads = options.threads;
+    parallel.progress = options.progress;
+    const bool finished = geom::parallelFor(tiles, renderTiles, parallel);
+    if (options.progress && finished) options.progress(1.0);
     stats.rays = totalRays.load();
     stats.primaryRays = totalPrimary.load();
     stats.supersampledPixels = totalSupersampled.load();
-    stats.cancelled = cancel.load();
+    stats.cancelled = !finished;
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return image;
 }

@@ -124,8 +124,9 @@ struct RenderOptions {
     /// The corner difference that triggers supersampling: the largest |Δr| + |Δg| + |Δb| between two
     /// corners, colours clamped to [0, 1] (POV-Ray's +A threshold, default 0.3).
     double adaptiveThreshold = 0.3;
-    int threads = 0;         ///< 0: std::thread::hardware_concurrency()
-    /// Called from the calling thread with the finished fraction; false cancels.
+    int threads = 0;         ///< workers (geom::parallelFor, oneTBB); 0: every core
+    /// Called from the calling thread, after each tile it renders, with the finished fraction;
+    /// false cancels (the tiles not yet started are skipped).
     std::function<bool(double)> progress;
     /// Called once per finished tile: pixels [x0, x1) × [y0, y1) of @p image are final. From a
     /// worker thread, never two calls at once; must return quickly (copy the pixels out).
