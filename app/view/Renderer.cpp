@@ -338,10 +338,11 @@ Status OffscreenTarget::create(int width, int height) {
 
 void OffscreenTarget::bind() const { gl::BindFramebuffer(GL_FRAMEBUFFER, m_fbo); }
 
-RgbImage OffscreenTarget::read() const {
-    RgbImage image;
+geom::PngImage OffscreenTarget::read() const {
+    geom::PngImage image;
     image.width = m_width;
     image.height = m_height;
+    image.channels = 3;
     std::vector<std::uint8_t> bottomUp(static_cast<std::size_t>(m_width) * m_height * 3);
     gl::BindFramebuffer(GL_READ_FRAMEBUFFER, m_fbo);
     gl::ReadBuffer(GL_COLOR_ATTACHMENT0);

@@ -9,7 +9,7 @@
 
 #include "Camera.h"
 #include "MeshSet.h"
-#include "PngWriter.h"
+#include "isolab/geom/PngFile.h"
 #include "isolab/geom/Result.h"
 
 namespace isolab::view {
@@ -83,7 +83,7 @@ public:
     Status create(int width, int height);
     void bind() const;
     /// Reads the colour buffer, rows top to bottom.
-    RgbImage read() const;
+    geom::PngImage read() const;
 
 private:
     unsigned m_fbo = 0, m_colour = 0, m_depth = 0;

@@ -20,7 +20,6 @@
 #include "GlFunctions.h"
 #include "MeshSet.h"
 #include "Overlay.h"
-#include "PngWriter.h"
 #include "Renderer.h"
 #include "SceneLoader.h"
 #include "isolab/plugin/PluginHost.h"
@@ -427,8 +426,8 @@ int run(Options& o) {
         if (o.overlayInSnapshot && haveOverlay)
             overlay.draw(overlayLines(set.stats, fps, o.render, o.projection), o.width, o.height);
         gl::Finish();
-        const RgbImage image = target.read();
-        if (auto written = writePng(image, *o.snapshot); !written) {
+        const geom::PngImage image = target.read();
+        if (auto written = geom::writePng(image, *o.snapshot); !written) {
             std::fprintf(stderr, "isolab-view: %s\n", written.errorText().c_str());
             return ExitWriteFailed;
         }

@@ -36,11 +36,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "PngWriter.h"
 #include "PovParser.h"
 #include "Renderer.h"
+#include "isolab/geom/PngFile.h"
 
 namespace fs = std::filesystem;
+namespace geom = isolab::geom;
 namespace rt = isolab::raytracer;
 
 namespace {
@@ -161,11 +162,6 @@ std::string shellQuote(const std::string& s) {
     return out + "'";
 }
 
-struct Rgb8Image {
-    int width = 0, height = 0;
-    std::vector<std::uint8_t> rgb;  // width × height × 3, rows top to bottom
-};
-
 /// Skips whitespace and '#' comments in a PNM header.
 void skipPnmSpace(std::istream& in) {
     for (;;) {
@@ -182,7 +178,7 @@ void skipPnmSpace(std::istream& in) {
 }
 
 /// Reads a binary PPM (P6), 8- or 16-bit; 16-bit samples are rounded to 8 bits.
-std::optional<Rgb8Image> readPpm(const fs::path& path, std::string& error) {
+std::optional<geom::PngImage> readPpm(const fs::path& path, std::string& error) {
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         error = "cannot open " + path.string();
@@ -206,9 +202,9 @@ std::optional<Rgb8Image> readPpm(const fs::path& path, std::string& error) {
         error = path.string() + ": bad PPM header";
         return std::nullopt;
     }
-    Rgb8Image image{w, h, {}};
+    geom::PngImage image{w, h, 3, {}};
     const std::size_t samples = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3;
-    image.rgb.resize(samples);
+    image.pixels.resize(samples);
     const bool wide = maxval > 255;
     std::vector<unsigned char> raw(samples * (wide ? 2 : 1));
     in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()));
@@ -218,37 +214,26 @@ std::optional<Rgb8Image> readPpm(const fs::path& path, std::string& error) {
     }
     for (std::size_t i = 0; i < samples; ++i) {
         const unsigned v = wide ? (static_cast<unsigned>(raw[2 * i]) << 8) | raw[2 * i + 1] : raw[i];
-        image.rgb[i] = static_cast<std::uint8_t>(std::lround(255.0 * v / maxval));
+        image.pixels[i] = static_cast<std::uint8_t>(std::lround(255.0 * v / maxval));
     }
     return image;
 }
 
-Rgb8Image toSrgb8(const rt::Image& image) {
-    Rgb8Image out{image.width, image.height, {}};
-    out.rgb.reserve(image.pixels.size() * 3);
-    for (const rt::Rgb& p : image.pixels) {
-        out.rgb.push_back(rt::linearToSrgb8(p.r));
-        out.rgb.push_back(rt::linearToSrgb8(p.g));
-        out.rgb.push_back(rt::linearToSrgb8(p.b));
-    }
-    return out;
-}
-
-nlohmann::json compareImages(const Rgb8Image& a, const Rgb8Image& b) {
+nlohmann::json compareImages(const geom::PngImage& a, const geom::PngImage& b) {
     if (a.width != b.width || a.height != b.height) return {{"error", "image sizes differ"}};
     double sum = 0;
     std::size_t differing = 0;
-    const std::size_t pixels = a.rgb.size() / 3;
+    const std::size_t pixels = a.pixels.size() / 3;
     for (std::size_t i = 0; i < pixels; ++i) {
         int worst = 0;
         for (std::size_t c = 0; c < 3; ++c) {
-            const int d = std::abs(int(a.rgb[3 * i + c]) - int(b.rgb[3 * i + c]));
+            const int d = std::abs(int(a.pixels[3 * i + c]) - int(b.pixels[3 * i + c]));
             sum += d;
             worst = std::max(worst, d);
         }
         if (worst > 16) ++differing;
     }
-    return {{"mean_abs_diff", round3(sum / static_cast<double>(a.rgb.size()))},
+    return {{"mean_abs_diff", round3(sum / static_cast<double>(a.pixels.size()))},
             {"fraction_over_16", round6(static_cast<double>(differing) / static_cast<double>(pixels))}};
 }
 
@@ -385,7 +370,7 @@ int main(int argc, char** argv) {
         // The two alternate run by run, so a shared machine's changing load falls on both alike.
         std::vector<double> ours, renderOnly, ourCpu, theirs, theirTrace, theirCpu;
         std::uint64_t rays = 0, primaryRays = 0, supersampled = 0;
-        std::optional<Rgb8Image> ourImage;
+        std::optional<geom::PngImage> ourImage;
         for (int r = 0; r < runs && !entry.contains("error"); ++r) {
             // Isolab, in process: parse + BVH + render, as `isolab-cli render` does.
             const double cpu0 = processCpuSeconds();
@@ -411,8 +396,8 @@ int main(int argc, char** argv) {
             primaryRays = stats.primaryRays;
             supersampled = stats.supersampledPixels;
             if (r == 0) {
-                ourImage = toSrgb8(image);
-                if (auto written = rt::writeImagePng(image, dir / (base + ".isolab.png")); !written)
+                ourImage = rt::toSrgb8(image);
+                if (auto written = geom::writePng(*ourImage, dir / (base + ".isolab.png")); !written)
                     entry["isolab_png_error"] = written.errorText();
             }
 

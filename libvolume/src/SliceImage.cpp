@@ -1,12 +1,11 @@
 #include "isolab/volume/SliceImage.h"
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
-#include "isolab/geom/AtomicFile.h"
+#include "isolab/geom/PngFile.h"
 
 namespace isolab::volume {
 
@@ -182,62 +181,26 @@ Result<SliceImage> reslice(const Volume& volume, SliceAxis axis, double position
     return frame;
 }
 
-namespace {
-void putBigEndian(std::vector<unsigned char>& out, uint32_t v) {
-    for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<unsigned char>((v >> s) & 0xff));
-}
-void appendChunk(std::vector<unsigned char>& png, const char* type, const std::vector<unsigned char>& data) {
-    putBigEndian(png, static_cast<uint32_t>(data.size()));
-    const std::size_t start = png.size();
-    png.insert(png.end(), type, type + 4);
-    png.insert(png.end(), data.begin(), data.end());
-    const uLong crc = crc32(0L, png.data() + start, static_cast<uInt>(png.size() - start));
-    putBigEndian(png, static_cast<uint32_t>(crc));
-}
-}  // namespace
-
 Status writeSlicePng(const SliceImage& image, double window, double level, const std::filesystem::path& path) {
     if (image.width <= 0 || image.height <= 0) return Status::failure("empty image", path.string());
     if (!(window > 0)) return Status::failure("window must be positive", path.string());
     const bool colour = !image.rgb.empty();
     const std::size_t pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
-    if (colour && image.rgb.size() != 3 * pixels) return Status::failure("colour slice of the wrong size", path.string());
-    const std::size_t channels = colour ? 3 : 1;
-    std::vector<unsigned char> raw;
-    raw.reserve(static_cast<std::size_t>(image.height) * (channels * static_cast<std::size_t>(image.width) + 1));
+    if (image.values.size() != pixels || (colour && image.rgb.size() != 3 * pixels))
+        return Status::failure("slice of the wrong size", path.string());
+    geom::PngImage png{image.width, image.height, colour ? 3 : 1, {}};
+    png.pixels.reserve(static_cast<std::size_t>(png.channels) * pixels);
     const double lo = level - window / 2;
-    const auto shade = [&](double v) { return static_cast<unsigned char>(std::lround(std::clamp((v - lo) / window, 0.0, 1.0) * 255.0)); };
-    for (int y = 0; y < image.height; ++y) {
-        raw.push_back(0);  // filter: none
-        for (int x = 0; x < image.width; ++x) {
-            const float v = image.at(x, y);
-            const std::size_t n = static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x);
-            if (!colour) {
-                raw.push_back(std::isnan(v) ? 0 : shade(double(v)));
-                continue;
-            }
-            for (std::size_t c = 0; c < 3; ++c) raw.push_back(std::isnan(v) ? 0 : shade(double(image.rgb[3 * n + c])));
+    const auto shade = [&](double v) { return static_cast<std::uint8_t>(std::lround(std::clamp((v - lo) / window, 0.0, 1.0) * 255.0)); };
+    for (std::size_t n = 0; n < pixels; ++n) {
+        const float v = image.values[n];
+        if (!colour) {
+            png.pixels.push_back(std::isnan(v) ? 0 : shade(double(v)));
+            continue;
         }
+        for (std::size_t c = 0; c < 3; ++c) png.pixels.push_back(std::isnan(v) ? 0 : shade(double(image.rgb[3 * n + c])));
     }
-    uLongf packedSize = compressBound(static_cast<uLong>(raw.size()));
-    std::vector<unsigned char> packed(packedSize);
-    if (compress2(packed.data(), &packedSize, raw.data(), static_cast<uLong>(raw.size()), 6) != Z_OK)
-        return Status::failure("PNG compression failed", path.string());
-    packed.resize(packedSize);
-
-    std::vector<unsigned char> png{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    std::vector<unsigned char> header;
-    putBigEndian(header, static_cast<uint32_t>(image.width));
-    putBigEndian(header, static_cast<uint32_t>(image.height));
-    // 8-bit greyscale (0) or RGB (2), deflate, adaptive filter, no interlace.
-    header.insert(header.end(), {8, static_cast<unsigned char>(colour ? 2 : 0), 0, 0, 0});
-    appendChunk(png, "IHDR", header);
-    appendChunk(png, "IDAT", packed);
-    appendChunk(png, "IEND", {});
-    AtomicFile file(path);
-    if (auto ok = file.open(); !ok) return ok;
-    if (!file.write(png.data(), png.size())) return Status::failure("write failed", path.string());
-    return file.commit();
+    return geom::writePng(png, path);
 }
 
 }  // namespace isolab::volume

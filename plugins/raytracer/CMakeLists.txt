@@ -3,10 +3,10 @@
 add_library(isolab_raytracer_core STATIC
   src/PolynomialRoots.cpp src/Shape.cpp src/Plane.cpp src/Polygon.cpp src/Disc.cpp src/Sphere.cpp
   src/Cylinder.cpp src/Cone.cpp src/Torus.cpp src/Box.cpp src/Quadric.cpp src/Superquadric.cpp
-  src/MeshShape.cpp src/Bvh.cpp src/Csg.cpp src/Renderer.cpp src/SceneJson.cpp src/PovParser.cpp src/PngWriter.cpp
+  src/MeshShape.cpp src/Bvh.cpp src/Csg.cpp src/Renderer.cpp src/SceneJson.cpp src/PovParser.cpp
   src/RenderAlgorithm.cpp src/DocumentScene.cpp src/PovImport.cpp)
 target_include_directories(isolab_raytracer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(isolab_raytracer_core PUBLIC isolab::plugin_api PRIVATE isolab_warnings ZLIB::ZLIB)
+target_link_libraries(isolab_raytracer_core PUBLIC isolab::plugin_api PRIVATE isolab_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(isolab_raytracer_core PUBLIC Threads::Threads)
 set_target_properties(isolab_raytracer_core PROPERTIES POSITION_INDEPENDENT_CODE ON

@@ -9,7 +9,7 @@ if(NOT ISOLAB_POVRAY_EXECUTABLE)
 endif()
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(test_povray ${sources})
-target_link_libraries(test_povray PRIVATE isolab_test_main ZLIB::ZLIB isolab_warnings)
+target_link_libraries(test_povray PRIVATE isolab_test_main isolab::geom isolab_warnings)
 add_dependencies(test_povray isolab_plugin_raytracer isolab-cli)
 target_compile_definitions(test_povray PRIVATE ISOLAB_CLI="$<TARGET_FILE:isolab-cli>" ISOLAB_POVRAY="${ISOLAB_POVRAY_EXECUTABLE}"
   ISOLAB_RAYTRACER_PLUGIN_DIR="$<TARGET_FILE_DIR:isolab_plugin_raytracer>")

@@ -12,8 +12,6 @@
 // Set ISOLAB_POVRAY_COMPARE_KEEP=DIR to keep the scenes, images and logs in DIR.
 #include <catch2/catch.hpp>
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -30,6 +28,7 @@
 
 #include "RunProcess.h"
 #include "TempDir.h"
+#include "isolab/geom/PngFile.h"
 
 namespace fs = std::filesystem;
 using namespace isolab;
@@ -60,44 +59,12 @@ struct Rgb8 {
     const std::uint8_t* at(int x, int y) const { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
 };
 
-std::uint32_t be32(const std::vector<unsigned char>& b, std::size_t at) {
-    return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) | (std::uint32_t{b[at + 2]} << 8) | b[at + 3];
-}
-
-/// Decodes the PNGs isolab-cli writes: 8-bit RGB, not interlaced, every scanline filter 0.
+/// Reads the PNGs isolab-cli writes (libpng, through libgeom's readPng) as 8-bit RGB.
 Rgb8 readPng(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    INFO(path.string());
-    REQUIRE(in);
-    const std::vector<unsigned char> b((std::istreambuf_iterator<char>(in)), {});
-    REQUIRE(b.size() > 33);
-    REQUIRE(std::equal(b.begin() + 1, b.begin() + 4, "PNG"));
-    Rgb8 image;
-    std::vector<unsigned char> idat;
-    for (std::size_t at = 8; at + 12 <= b.size();) {
-        const std::uint32_t length = be32(b, at);
-        REQUIRE(at + 12 + length <= b.size());
-        const std::string type(b.begin() + static_cast<std::ptrdiff_t>(at + 4), b.begin() + static_cast<std::ptrdiff_t>(at + 8));
-        const auto data = b.begin() + static_cast<std::ptrdiff_t>(at + 8);
-        if (type == "IHDR") {
-            image.width = static_cast<int>(be32(b, at + 8));
-            image.height = static_cast<int>(be32(b, at + 12));
-            REQUIRE(std::vector<unsigned char>(data + 8, data + 13) == std::vector<unsigned char>{8, 2, 0, 0, 0});
-        } else if (type == "IDAT") {
-            idat.insert(idat.end(), data, data + length);
-        }
-        at += 12 + length;
-    }
-    const std::size_t row = static_cast<std::size_t>(image.width) * 3 + 1;
-    std::vector<unsigned char> raw(row * static_cast<std::size_t>(image.height));
-    uLongf size = raw.size();
-    REQUIRE(uncompress(raw.data(), &size, idat.data(), static_cast<uLong>(idat.size())) == Z_OK);
-    REQUIRE(size == raw.size());
-    for (int y = 0; y < image.height; ++y) {
-        REQUIRE(raw[y * row] == 0);
-        image.rgb.insert(image.rgb.end(), raw.begin() + static_cast<std::ptrdiff_t>(y * row + 1), raw.begin() + static_cast<std::ptrdiff_t>((y + 1) * row));
-    }
-    return image;
+    auto png = geom::readPng(path, 3);
+    INFO(png.errorText());
+    REQUIRE(png);
+    return {png->width, png->height, std::move(png->pixels)};
 }
 
 /// Decodes POV-Ray's +FP8 output: binary PPM (P6), maxval 255, '#' comment lines in the header.

@@ -4,53 +4,18 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
-#include <zlib.h>
 
 #include <nlohmann/json.hpp>
 
 #include "RunProcess.h"
 #include "SceneJson.h"
 #include "TempDir.h"
+#include "isolab/geom/PngFile.h"
 
 using nlohmann::json;
 using namespace isolab;
 
 namespace {
-
-struct Png {
-    std::uint32_t width = 0, height = 0;
-    std::vector<std::uint8_t> rgb;
-};
-
-std::uint32_t be32(const std::vector<std::uint8_t>& b, std::size_t at) {
-    return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) | (std::uint32_t{b[at + 2]} << 8) | b[at + 3];
-}
-
-/// Decodes the 8-bit RGB, filter-0 PNGs the plugin writes.
-Png readPng(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(in)), {});
-    Png png;
-    std::vector<std::uint8_t> idat;
-    for (std::size_t at = 8; at + 8 <= b.size();) {
-        const std::uint32_t len = be32(b, at);
-        const std::string type(b.begin() + static_cast<std::ptrdiff_t>(at + 4), b.begin() + static_cast<std::ptrdiff_t>(at + 8));
-        if (type == "IHDR") {
-            png.width = be32(b, at + 8);
-            png.height = be32(b, at + 12);
-        }
-        if (type == "IDAT") idat.insert(idat.end(), b.begin() + static_cast<std::ptrdiff_t>(at + 8), b.begin() + static_cast<std::ptrdiff_t>(at + 8 + len));
-        at += 12 + len;
-    }
-    std::vector<std::uint8_t> raw((png.width * 3 + 1) * png.height);
-    uLongf size = raw.size();
-    REQUIRE(uncompress(raw.data(), &size, idat.data(), static_cast<uLong>(idat.size())) == Z_OK);
-    for (std::uint32_t y = 0; y < png.height; ++y) {
-        REQUIRE(raw[y * (png.width * 3 + 1)] == 0);
-        png.rgb.insert(png.rgb.end(), raw.begin() + y * (png.width * 3 + 1) + 1, raw.begin() + (y + 1) * (png.width * 3 + 1));
-    }
-    return png;
-}
 
 const char* kScene = R"({
   "camera": {"location": [0, 0, -6], "look_at": [0, 0, 0], "angle": 40},
@@ -80,12 +45,14 @@ TEST_CASE("render verb: writes the PNG at the requested size with the object at 
     CHECK(report["seconds"].get<double>() > 0);
     CHECK(report["mrays_per_s"].get<double>() > 0);
     REQUIRE(std::filesystem::exists(out));
-    const Png png = readPng(out);
-    REQUIRE(png.width == 48);
-    REQUIRE(png.height == 32);
-    auto pixel = [&](std::uint32_t x, std::uint32_t y) {
-        const std::size_t i = (y * png.width + x) * 3;
-        return std::array<int, 3>{png.rgb[i], png.rgb[i + 1], png.rgb[i + 2]};
+    const auto png = geom::readPng(out);
+    REQUIRE(png);
+    REQUIRE(png->channels == 3);
+    REQUIRE(png->width == 48);
+    REQUIRE(png->height == 32);
+    auto pixel = [&](int x, int y) {
+        const std::uint8_t* p = png->at(x, y);
+        return std::array<int, 3>{p[0], p[1], p[2]};
     };
     CHECK(pixel(24, 16) == std::array<int, 3>{255, 0, 0});  // ambient 1, red: exact after sRGB
     CHECK(pixel(0, 0) == std::array<int, 3>{0, 0, 255});

@@ -2,8 +2,7 @@
 # on meshes written by libgeom's tessellators and document scenes written with the plugin API; the
 # snapshots are decoded and measured, and compared with the ray tracer's images of the same scenes
 # (its plugin and isolab-cli are built for that).
-find_package(ZLIB REQUIRED)
-isolab_test_suite(view LINKS isolab::geom isolab::plugin_api ZLIB::ZLIB)
+isolab_test_suite(view LINKS isolab::geom isolab::plugin_api)
 add_dependencies(test_view isolab-view isolab-cli isolab_plugin_raytracer isolab_plugin_primitives)
 find_program(ISOLAB_VIEW_XVFB_RUN xvfb-run)
 if(NOT ISOLAB_VIEW_XVFB_RUN)

@@ -14,7 +14,6 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
-#include <zlib.h>
 
 #include "RunProcess.h"
 #include "TempDir.h"

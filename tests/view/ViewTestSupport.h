@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the isolab-view tests: running it under its own Xvfb display, decoding its PNG
+// Helpers of the isolab-view tests: running it under its own Xvfb display, reading its PNG
 // snapshots (and the ray tracer's) and measuring what they cover.
 #include <unistd.h>
 
@@ -15,11 +15,11 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
-#include <zlib.h>
 
 #include "RunProcess.h"
 #include "TempDir.h"
 #include "isolab/geom/MeshIO.h"
+#include "isolab/geom/PngFile.h"
 
 namespace isolab::test::view {
 
@@ -36,71 +36,13 @@ struct Image {
     }
 };
 
-inline std::uint32_t be32(const std::uint8_t* p) {
-    return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) | p[3];
-}
-
-// Decodes the 8-bit RGB, non-interlaced PNGs isolab-view writes (every filter type).
+// Decodes the PNGs isolab-view and the ray tracer write (libpng, through libgeom's readPng) as
+// 8-bit RGB; an alpha channel would be composited onto black.
 inline Image readPng(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
-    REQUIRE(bytes.size() > 8);
-    const std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    REQUIRE(std::equal(bytes.begin(), bytes.begin() + 8, signature));
-    Image image;
-    int channels = 3;
-    std::vector<std::uint8_t> idat;
-    for (std::size_t at = 8; at + 12 <= bytes.size();) {
-        const std::uint32_t length = be32(&bytes[at]);
-        const std::string type(bytes.begin() + at + 4, bytes.begin() + at + 8);
-        const std::uint8_t* data = &bytes[at + 8];
-        REQUIRE(crc32(0, &bytes[at + 4], length + 4) == be32(data + length));
-        if (type == "IHDR") {
-            image.width = int(be32(data));
-            image.height = int(be32(data + 4));
-            REQUIRE(data[8] == 8);
-            REQUIRE((data[9] == 2 || data[9] == 6));  // RGB, or RGBA (the ray tracer's); alpha is dropped
-            channels = data[9] == 6 ? 4 : 3;
-            REQUIRE(data[12] == 0);
-        } else if (type == "IDAT") {
-            idat.insert(idat.end(), data, data + length);
-        }
-        at += 12 + length;
-    }
-    const std::size_t stride = std::size_t(image.width) * channels;
-    std::vector<std::uint8_t> raw((stride + 1) * image.height);
-    uLongf rawSize = raw.size();
-    REQUIRE(uncompress(raw.data(), &rawSize, idat.data(), idat.size()) == Z_OK);
-    REQUIRE(rawSize == raw.size());
-    std::vector<std::uint8_t> unfiltered(stride * image.height);
-    for (int y = 0; y < image.height; ++y) {
-        const std::uint8_t filter = raw[y * (stride + 1)];
-        const std::uint8_t* src = &raw[y * (stride + 1) + 1];
-        std::uint8_t* row = &unfiltered[y * stride];
-        const std::uint8_t* up = y > 0 ? row - stride : nullptr;
-        for (std::size_t i = 0; i < stride; ++i) {
-            const std::size_t bpp = std::size_t(channels);
-            const int a = i >= bpp ? row[i - bpp] : 0, b = up ? up[i] : 0, c = (up && i >= bpp) ? up[i - bpp] : 0;
-            int predictor = 0;
-            switch (filter) {
-                case 0: break;
-                case 1: predictor = a; break;
-                case 2: predictor = b; break;
-                case 3: predictor = (a + b) / 2; break;
-                case 4: {
-                    const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
-                    predictor = (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
-                    break;
-                }
-                default: FAIL("bad PNG filter type " << int(filter));
-            }
-            row[i] = std::uint8_t(src[i] + predictor);
-        }
-    }
-    image.rgb.resize(std::size_t(image.width) * image.height * 3);
-    for (std::size_t p = 0; p < std::size_t(image.width) * image.height; ++p)
-        for (std::size_t k = 0; k < 3; ++k) image.rgb[3 * p + k] = unfiltered[std::size_t(channels) * p + k];
-    return image;
+    auto png = geom::readPng(path, 3);
+    INFO(png.errorText());
+    REQUIRE(png);
+    return {png->width, png->height, std::move(png->pixels)};
 }
 
 inline bool haveXvfb() { return std::string(ISOLAB_VIEW_XVFB_RUN).size() > 0; }

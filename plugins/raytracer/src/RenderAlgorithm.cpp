@@ -7,7 +7,6 @@
 #include <nlohmann/json.hpp>
 
 #include "DocumentScene.h"
-#include "PngWriter.h"
 #include "Renderer.h"
 #include "PovParser.h"
 #include "isolab/plugin/Registry.h"
@@ -74,7 +73,7 @@ public:
         RenderStats stats;
         const Image image = render(**scene, options, stats);
         if (stats.cancelled) return Result<RunOutput>::failure({cancelledDiagnostic(id)});
-        if (auto ok = writeImagePng(image, output); !ok) return Result<RunOutput>::failureFrom(ok);
+        if (auto ok = geom::writePng(toSrgb8(image), output); !ok) return Result<RunOutput>::failureFrom(ok);
         context.progress(1.0, "done");
         RunOutput out;
         out.report["output"] = output.string();
@@ -130,10 +129,10 @@ private:
             return Result<RunOutput>::failure(d);
         }
         const RenderedImage& image = done->image;
-        std::vector<std::uint8_t> rgb;
-        rgb.reserve(image.rgba.size() / 4 * 3);
-        for (std::size_t i = 0; i < image.rgba.size(); i += 4) rgb.insert(rgb.end(), {image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]});
-        if (auto ok = writeRgbPng(rgb, image.width, image.height, output); !ok) return Result<RunOutput>::failureFrom(ok);
+        geom::PngImage rgb{image.width, image.height, 3, {}};
+        rgb.pixels.reserve(image.rgba.size() / 4 * 3);
+        for (std::size_t i = 0; i < image.rgba.size(); i += 4) rgb.pixels.insert(rgb.pixels.end(), {image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]});
+        if (auto ok = geom::writePng(rgb, output); !ok) return Result<RunOutput>::failureFrom(ok);
         context.progress(1.0, "done");
         RunOutput out;
         out.report["output"] = output.string();

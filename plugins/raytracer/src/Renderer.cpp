@@ -236,6 +236,16 @@ std::uint8_t linearToSrgb8(double v) {
     return static_cast<std::uint8_t>(std::lround(s * 255));
 }
 
+geom::PngImage toSrgb8(const Image& image) {
+    geom::PngImage out;
+    out.width = image.width;
+    out.height = image.height;
+    out.channels = 3;
+    out.pixels.reserve(image.pixels.size() * 3);
+    for (const Rgb& p : image.pixels) out.pixels.insert(out.pixels.end(), {linearToSrgb8(p.r), linearToSrgb8(p.g), linearToSrgb8(p.b)});
+    return out;
+}
+
 namespace {
 
 /// SplitMix64 (Steele et al. 2014): a deterministic per-pixel jitter stream.

@@ -6,7 +6,8 @@
 /// reflection) to a depth limit. Pixels are averaged over an N×N stratified (jittered) pattern,
 /// everywhere or adaptively (only where the pixel's corner samples differ); shadow rays stop at the
 /// first opaque blocker and try the light's last blocker first (a per-thread shadow cache);
-/// tiles are rendered on all cores. Colours are linear RGB; writeImagePng converts to sRGB.
+/// tiles are rendered on all cores. Colours are linear RGB; toSrgb8 makes the 8-bit image that
+/// geom::writePng writes.
 
 #include <atomic>
 #include <cstdint>
@@ -16,6 +17,7 @@
 
 #include "Bvh.h"
 #include "Shape.h"
+#include "isolab/geom/PngFile.h"
 
 namespace isolab::raytracer {
 
@@ -152,5 +154,8 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
 
 /// Linear → sRGB transfer (IEC 61966-2-1), clamped, as an 8-bit value.
 std::uint8_t linearToSrgb8(double linear);
+
+/// The image as 8-bit sRGB RGB (linearToSrgb8 on each channel), for geom::writePng.
+geom::PngImage toSrgb8(const Image& image);
 
 }  // namespace isolab::raytracer
