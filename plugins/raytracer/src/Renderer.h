@@ -6,7 +6,8 @@
 /// reflection) to a depth limit. Pixels are averaged over an N×N stratified (jittered) pattern,
 /// everywhere or adaptively (only where the pixel's corner samples differ); shadow rays stop at the
 /// first opaque blocker and try the light's last blocker first (a per-thread shadow cache);
-/// tiles are rendered on all cores. Colours are linear RGB; writeImagePng converts to sRGB.
+/// tiles are rendered on all cores. Colours are linear RGB; toSrgb8 makes the 8-bit image that
+/// geom::writePng writes.
 
 #include <atomic>
 #include <cstdint>
@@ -16,6 +17,7 @@
 
 #include "Bvh.h"
 #include "Shape.h"
+#include "isolab/geom/PngFile.h"
 
 namespace isolab::raytracer {
 
@@ -124,8 +126,9 @@ struct RenderOptions {
     /// The corner difference that triggers supersampling: the largest |Δr| + |Δg| + |Δb| between two
     /// corners, colours clamped to [0, 1] (POV-Ray's +A threshold, default 0.3).
     double adaptiveThreshold = 0.3;
-    int threads = 0;         ///< 0: std::thread::hardware_concurrency()
-    /// Called from the calling thread with the finished fraction; false cancels.
+    int threads = 0;         ///< workers (geom::parallelFor, oneTBB); 0: every core
+    /// Called from the calling thread, after each tile it renders, with the finished fraction;
+    /// false cancels (the tiles not yet started are skipped).
     std::function<bool(double)> progress;
     /// Called once per finished tile: pixels [x0, x1) × [y0, y1) of @p image are final. From a
     /// worker thread, never two calls at once; must return quickly (copy the pixels out).
@@ -151,5 +154,8 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
 
 /// Linear → sRGB transfer (IEC 61966-2-1), clamped, as an 8-bit value.
 std::uint8_t linearToSrgb8(double linear);
+
+/// The image as 8-bit sRGB RGB (linearToSrgb8 on each channel), for geom::writePng.
+geom::PngImage toSrgb8(const Image& image);
 
 }  // namespace isolab::raytracer
