@@ -4,7 +4,7 @@
 # scripts/golden [--update]. Neither is installed.
 add_library(isolab_golden STATIC Golden.cpp GoldenSession.cpp)
 target_include_directories(isolab_golden PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/support)
-target_link_libraries(isolab_golden PUBLIC isolab::geom isolab::volume PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB isolab_warnings)
+target_link_libraries(isolab_golden PUBLIC isolab::geom isolab::volume PRIVATE nlohmann_json::nlohmann_json isolab_warnings)
 if(TARGET isolab_app_core)
   # The session entry is written by the app's own session writer.
   target_link_libraries(isolab_golden PRIVATE isolab_app_core)

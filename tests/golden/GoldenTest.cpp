@@ -4,7 +4,6 @@
 // and the app and the scene code read the golden session and scene back unchanged.
 #include <catch2/catch.hpp>
 
-#include <zlib.h>
 
 #include <algorithm>
 #include <cstring>
@@ -56,40 +55,11 @@ std::string readText(const fs::path& path) {
 
 void writeText(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
-/// An RGBA PNG (filter 0 on every row): enough to write a perturbed copy of a golden render.
+/// Writes a perturbed copy of a golden render.
 void writePng(const fs::path& path, const test::PngImage& image) {
-    std::vector<unsigned char> raw;
-    for (int y = 0; y < image.height; ++y) {
-        raw.push_back(0);
-        raw.insert(raw.end(), image.at(0, y), image.at(0, y) + static_cast<std::size_t>(image.width) * 4);
-    }
-    std::vector<unsigned char> packed(compressBound(static_cast<uLong>(raw.size())));
-    uLongf size = packed.size();
-    REQUIRE(compress(packed.data(), &size, raw.data(), static_cast<uLong>(raw.size())) == Z_OK);
-    packed.resize(size);
-    std::ofstream out(path, std::ios::binary);
-    auto chunk = [&](const char* type, const std::vector<unsigned char>& data) {
-        std::vector<unsigned char> body(type, type + 4);
-        body.insert(body.end(), data.begin(), data.end());
-        const auto be = [](std::uint32_t v) { return std::vector<unsigned char>{static_cast<unsigned char>(v >> 24), static_cast<unsigned char>(v >> 16),
-                                                                                static_cast<unsigned char>(v >> 8), static_cast<unsigned char>(v)}; };
-        const auto length = be(static_cast<std::uint32_t>(data.size()));
-        const auto crc = be(static_cast<std::uint32_t>(crc32(0, body.data(), static_cast<uInt>(body.size()))));
-        out.write(reinterpret_cast<const char*>(length.data()), 4);
-        out.write(reinterpret_cast<const char*>(body.data()), static_cast<std::streamsize>(body.size()));
-        out.write(reinterpret_cast<const char*>(crc.data()), 4);
-    };
-    out.write("\x89PNG\r\n\x1a\n", 8);
-    std::vector<unsigned char> header(13, 0);
-    for (int i = 0; i < 4; ++i) {
-        header[static_cast<std::size_t>(i)] = static_cast<unsigned char>(image.width >> (24 - 8 * i));
-        header[static_cast<std::size_t>(4 + i)] = static_cast<unsigned char>(image.height >> (24 - 8 * i));
-    }
-    header[8] = 8;
-    header[9] = 6;
-    chunk("IHDR", header);
-    chunk("IDAT", packed);
-    chunk("IEND", {});
+    std::string error;
+    INFO(error);
+    REQUIRE(test::writePngImage(path, image, error));
 }
 
 }  // namespace

@@ -2,16 +2,15 @@
 #include "DocumentScene.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <numbers>
-#include <thread>
 
 #include "Csg.h"
 #include "MeshShape.h"
 #include "Primitives.h"
+#include "isolab/geom/Parallel.h"
 #include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::raytracer {
@@ -305,40 +304,27 @@ Result<Camera> cameraForView(const RenderView& view, int width, int height) {
 namespace {
 
 /// Per-pixel coverage (alpha): the fraction of the N×N sub-pixel centres whose primary ray hits
-/// something, on @p threads threads; false when cancelled.
+/// something, one row per chunk on @p threads workers (geom::parallelFor); false when cancelled.
 bool coverage(const RenderScene& scene, int width, int height, int n, int threads, Context& context, std::vector<std::uint8_t>& alpha) {
     alpha.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
-    std::atomic<int> nextRow{0}, doneRows{0};
-    std::atomic<bool> stop{false};
-    auto row = [&](int y) {
-        for (int x = 0; x < width; ++x) {
-            int hits = 0;
-            for (int sy = 0; sy < n; ++sy)
-                for (int sx = 0; sx < n; ++sx) {
-                    const double px = x + (sx + 0.5) / n, py = y + (sy + 0.5) / n;  // n = 1: the pixel centre, as render()
-                    if (scene.intersect(primaryRay(scene.camera, width, height, px, py), 0)) ++hits;
-                }
-            alpha[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] =
-                static_cast<std::uint8_t>(std::lround(255.0 * hits / (n * n)));
-        }
-        doneRows.fetch_add(1);
+    const auto rows = [&](std::int64_t begin, std::int64_t end) {
+        for (auto y = static_cast<int>(begin); y < end; ++y)
+            for (int x = 0; x < width; ++x) {
+                int hits = 0;
+                for (int sy = 0; sy < n; ++sy)
+                    for (int sx = 0; sx < n; ++sx) {
+                        const double px = x + (sx + 0.5) / n, py = y + (sy + 0.5) / n;  // n = 1: the pixel centre, as render()
+                        if (scene.intersect(primaryRay(scene.camera, width, height, px, py), 0)) ++hits;
+                    }
+                alpha[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] =
+                    static_cast<std::uint8_t>(std::lround(255.0 * hits / (n * n)));
+            }
+        return true;
     };
-    auto worker = [&] {
-        for (int y; !stop.load(std::memory_order_relaxed) && (y = nextRow.fetch_add(1)) < height;) row(y);
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < std::min(threads, height); ++i) pool.emplace_back(worker);
-    // The calling thread works too, checking for cancel between its rows.
-    for (int y; !stop.load();) {
-        if (!context.progress(0.05 * doneRows.load() / height, "coverage")) {
-            stop.store(true);
-            break;
-        }
-        if ((y = nextRow.fetch_add(1)) >= height) break;
-        row(y);
-    }
-    for (auto& t : pool) t.join();
-    return !stop.load() && !context.cancelled();
+    geom::ParallelOptions options;
+    options.threads = threads;
+    options.progress = [&context](double f) { return context.progress(0.05 * f, "coverage"); };
+    return geom::parallelFor(height, rows, options) && !context.cancelled();
 }
 
 }  // namespace
@@ -379,8 +365,7 @@ Result<DocumentRender> renderDocument(const Scene& scene, const RenderRequest& r
     rs.background = {request.background[0], request.background[1], request.background[2]};
     if (rs.lights.empty() && request.headlightWhenUnlit) rs.lights.push_back({rs.camera.location, {1, 1, 1}});
 
-    const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-    const int threads = request.threads > 0 ? request.threads : static_cast<int>(hardware);
+    const int threads = geom::workerCount(request.threads);
     std::vector<std::uint8_t> alpha;
     if (!coverage(rs, request.width, request.height, request.samplesPerAxis, threads, context, alpha))
         return Result<DocumentRender>::failure({cancelledDiagnostic(kRendererId)});
