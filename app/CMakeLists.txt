@@ -2,7 +2,8 @@
 # Every cli/*.cpp is built; a verb in its own file registers itself (see cli/Commands.h).
 file(GLOB isolab_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(isolab-cli ${isolab_cli_sources})
-target_link_libraries(isolab-cli PRIVATE isolab::volume isolab::plugin_api nlohmann_json::nlohmann_json isolab_warnings)
+# isolab::plugin_shared: the one spec reader (the implicit spec, cli/ImplicitSpec.cpp); Qt-free.
+target_link_libraries(isolab-cli PRIVATE isolab::volume isolab::plugin_api isolab::plugin_shared nlohmann_json::nlohmann_json isolab_warnings)
 # Installed in bin/, beside lib/libisolab_plugin_api.so.
 set_target_properties(isolab-cli PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
 target_compile_definitions(isolab-cli PRIVATE ISOLAB_VERSION="${PROJECT_VERSION}")

@@ -1,9 +1,10 @@
-# The plugin host (api/, Qt-free; its Qt side in panels/ui) and the plugins, one folder each, declared with isolab_add_plugin
+# The plugin host (api/, Qt-free; its Qt side in panels/ui), the code plugins share (shared/) and the plugins, one folder each, declared with isolab_add_plugin
 # (cmake/IsolabHelpers.cmake). See docs/plugin-guide.md.
 add_subdirectory(api)
 if(ISOLAB_BUILD_APP)
   add_subdirectory(panels/ui)  # the Qt side of the plugin API (isolab::plugin_ui)
 endif()
+add_subdirectory(shared)  # code the plugins share: isolab::plugin_shared (Qt-free), isolab::plugin_shared_ui
 add_subdirectory(example)
 add_subdirectory(primitives)
 add_subdirectory(sweeps)

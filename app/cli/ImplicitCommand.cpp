@@ -1,9 +1,7 @@
 // isolab-cli implicit SPEC.json: polygonises an implicit-surface spec (docs/implicit-spec.md),
 // optionally blended with a volume's isosurface, and writes one mesh in LPS mm.
 #include <cmath>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -12,6 +10,7 @@
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/geom/MeshPostProcess.h"
+#include "isolab/spec/SpecReader.h"
 #include "isolab/volume/ImplicitPolygonise.h"
 #include "isolab/volume/VolumeIO.h"
 
@@ -47,19 +46,9 @@ int runImplicit(const ParsedArgs& args) {
     const volume::MemoryBudget budget = parseBudget(args);
     const auto start = Clock::now();
 
-    std::ifstream in(specPath, std::ios::binary);
-    if (!in) return invalid(specName + ": cannot be read");
-    std::stringstream text;
-    text << in.rdbuf();
-    json specJson;
-    try {
-        specJson = json::parse(text.str());
-    } catch (const json::parse_error& e) {
-        std::string what = e.what();
-        if (auto p = what.find("] "); what.rfind("[json.exception", 0) == 0 && p != std::string::npos) what = what.substr(p + 2);
-        return invalid(specName + ": invalid JSON: " + what);
-    }
-    auto spec = parseImplicitSpec(specJson, specPath.parent_path());
+    auto specJson = spec::readSpecFile(specPath);  // "spec.json: not valid JSON: ...", like every spec
+    if (!specJson) return invalid(specJson.errorText());
+    auto spec = parseImplicitSpec(*specJson, specPath.parent_path());
     if (!spec) return invalid(specName + ": " + spec.errorText());
     const double resolutionMm = resolution.value_or(spec->resolutionMm.value_or(kDefaultResolutionMm));
 
@@ -80,7 +69,7 @@ int runImplicit(const ParsedArgs& args) {
         distanceOptions.threads = threads;
         distanceOptions.budget = budget;
         auto distance = volume::volumeDistanceField(loaded->volume, distanceOptions);
-        if (!distance) return invalid(specName + ": $.volume: " + spec->volume->path.string() + ": " + distance.errorText());
+        if (!distance) return invalid(specName + ": /volume: " + spec->volume->path.string() + ": " + distance.errorText());
         attachVolumeDistance(spec->root, *distance);
         loadSeconds = secondsSince(loadStart);
     }

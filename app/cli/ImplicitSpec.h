@@ -1,6 +1,7 @@
 #pragma once
 // The JSON spec of `isolab-cli implicit` (docs/implicit-spec.md): parsed and validated strictly
-// (unknown keys, wrong types and bad values are errors naming the JSON path).
+// (unknown keys, wrong types and bad values are errors naming the JSON pointer), by the one spec
+// reader of plugins/shared (isolab/spec/SpecReader.h).
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -29,7 +30,7 @@ struct ImplicitSpec {
     double volumeBlendMm = 0;
 };
 
-/// Parses a spec. Errors read "$.sources[2].radius: must be positive" (the caller prefixes the file).
+/// Parses a spec. Errors read "/sources/2/radius: must be positive (got -2)" (the caller prefixes the file).
 Result<ImplicitSpec> parseImplicitSpec(const nlohmann::json& spec, const std::filesystem::path& specFolder);
 
 /// Attaches a distance field to every volume leaf of the tree.

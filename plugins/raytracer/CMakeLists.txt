@@ -6,7 +6,8 @@ add_library(isolab_raytracer_core STATIC
   src/MeshShape.cpp src/Bvh.cpp src/Csg.cpp src/Renderer.cpp src/SceneJson.cpp src/PovParser.cpp src/PngWriter.cpp
   src/RenderAlgorithm.cpp src/DocumentScene.cpp src/PovImport.cpp)
 target_include_directories(isolab_raytracer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(isolab_raytracer_core PUBLIC isolab::plugin_api PRIVATE isolab_warnings ZLIB::ZLIB)
+# isolab::plugin_shared: the one transform dialect of the JSON scene (SpecTransform.h).
+target_link_libraries(isolab_raytracer_core PUBLIC isolab::plugin_api PRIVATE isolab::plugin_shared isolab_warnings ZLIB::ZLIB)
 find_package(Threads REQUIRED)
 target_link_libraries(isolab_raytracer_core PUBLIC Threads::Threads)
 set_target_properties(isolab_raytracer_core PROPERTIES POSITION_INDEPENDENT_CODE ON

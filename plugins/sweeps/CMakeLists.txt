@@ -1,13 +1,10 @@
 # plugins/sweeps: extrusion, revolution and the general sweep (verbs sweep, extrude, revolve;
-# docs/sweep-spec.md). The spec reader and panel class are shared with plugins/primitives.
-set(primitives_dir ${CMAKE_CURRENT_SOURCE_DIR}/../primitives)
+# docs/sweep-spec.md). The sweep spec reader and the panel come from plugins/shared.
 isolab_add_plugin(sweeps
-  SOURCES src/SweepsPlugin.cpp src/SweepAlgorithms.cpp src/SweepSpec.cpp
-  UI_SOURCES ui/SweepsUi.cpp ${primitives_dir}/ui/AlgorithmPanel.cpp ${primitives_dir}/ui/AlgorithmPanel.h)
-target_include_directories(isolab_plugin_sweeps PRIVATE src ${primitives_dir}/src)
-if(TARGET isolab_plugin_sweeps_ui)
-  target_include_directories(isolab_plugin_sweeps_ui PRIVATE ${primitives_dir}/ui)
-endif()
+  SOURCES src/SweepsPlugin.cpp src/SweepAlgorithms.cpp
+  LINKS isolab::plugin_shared
+  UI_SOURCES ui/SweepsUi.cpp
+  UI_LINKS isolab::plugin_shared_ui)
 
 # The course's example scenes (data-synth/scenes: lamp, flume, Lego brick) ship with the plugins
 # that read them.

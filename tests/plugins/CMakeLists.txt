@@ -1,6 +1,6 @@
 # test_plugins: the plugin host through the same registry and loader users get, the example plugin,
 # the scene tree, and the plugin verbs of isolab-cli (the real binary).
-isolab_test_suite(plugins LINKS isolab::plugin_api)
+isolab_test_suite(plugins LINKS isolab::plugin_api isolab::plugin_shared)
 
 # Test-only plugins, in a folder of their own (never in the real plugin folder): one good, and one
 # each of the failures the host must survive.

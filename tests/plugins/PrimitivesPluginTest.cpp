@@ -183,19 +183,19 @@ TEST_CASE("csg: bad specs are one line naming the JSON path, exit 3, no output",
         std::string spec, path;
     };
     const Case c = GENERATE(
-        Case{R"({"root": {"primitive": "sphere", "radius": -2}})", "$.root.radius"},
-        Case{R"({"root": {"primitive": "sphere", "radius": 2, "colour": 3}})", "$.root.colour"},
-        Case{R"({"root": {"op": "union", "children": [{"primitive": "sphere", "radius": 1}, {"primitive": "box", "size": [1, 2]}]}})", "$.root.children[1].size"},
-        Case{R"({"root": {"op": "xor", "children": []}})", "$.root.op"},
-        Case{R"({"root": {"op": "union", "children": [{"primitive": "sphere", "radius": 1}]}})", "$.root.children"},
-        Case{R"({"root": {"primitive": "torus", "major_radius": 2, "minor_radius": 3}})", "$.root.minor_radius"},
-        Case{R"({"root": {"primitive": "sphere", "radius": 1, "transform": {"scale": 0}}})", "$.root.transform.scale"},
-        Case{R"({"root": {"primitive": "sphere", "radius": 1, "transform": {"rotate": {"axis": [0, 0, 1]}}}})", "$.root.transform.rotate"},
-        Case{R"({"voxel_mm": "fine", "root": {"primitive": "sphere", "radius": 1}})", "$.voxel_mm"},
-        Case{R"({"root": {"mesh": "missing.ply"}})", "$.root.mesh"},
-        Case{R"({"root": {"primitive": "sphere", "mesh": "a.ply"}})", "$.root"},
-        Case{R"({"root": {"sweep": {"kind": "extrusion", "section": {"circle": {"radius": 1}}, "height": 0}}})", "$.root.sweep.height"},
-        Case{R"({"rot": {}})", "$"},
+        Case{R"({"root": {"primitive": "sphere", "radius": -2}})", "/root/radius"},
+        Case{R"({"root": {"primitive": "sphere", "radius": 2, "colour": 3}})", "/root/colour"},
+        Case{R"({"root": {"op": "union", "children": [{"primitive": "sphere", "radius": 1}, {"primitive": "box", "size": [1, 2]}]}})", "/root/children/1/size"},
+        Case{R"({"root": {"op": "xor", "children": []}})", "/root/op"},
+        Case{R"({"root": {"op": "union", "children": [{"primitive": "sphere", "radius": 1}]}})", "/root/children"},
+        Case{R"({"root": {"primitive": "torus", "major_radius": 2, "minor_radius": 3}})", "/root/minor_radius"},
+        Case{R"({"root": {"primitive": "sphere", "radius": 1, "transform": {"scale": 0}}})", "/root/transform/scale"},
+        Case{R"({"root": {"primitive": "sphere", "radius": 1, "transform": {"rotate": {"axis": [0, 0, 1]}}}})", "/root/transform/rotate"},
+        Case{R"({"voxel_mm": "fine", "root": {"primitive": "sphere", "radius": 1}})", "/voxel_mm"},
+        Case{R"({"root": {"mesh": "missing.ply"}})", "/root/mesh"},
+        Case{R"({"root": {"primitive": "sphere", "mesh": "a.ply"}})", "/root"},
+        Case{R"({"root": {"sweep": {"kind": "extrusion", "section": {"circle": {"radius": 1}}, "height": 0}}})", "/root/sweep/height"},
+        Case{R"({"rot": {}})", "/: missing required key \"root\""},
         Case{R"({"root": )", "not valid JSON"});
     CAPTURE(c.spec);
     const auto spec = dir / "bad.json";
@@ -203,7 +203,7 @@ TEST_CASE("csg: bad specs are one line naming the JSON path, exit 3, no output",
     test::writeText(spec, c.spec);
     const auto r = test::runCli({"csg", spec.string(), "-o", out.string()});
     CHECK(r.status == 3);
-    CHECK_THAT(r.err, Catch::Contains(c.path));
+    CHECK_THAT(r.err, Catch::Contains(": " + c.path));
     CHECK(test::lineCount(r.err) == 1);
     CHECK_FALSE(fs::exists(out));
 }

@@ -90,23 +90,23 @@ TEST_CASE("sweep: bad specs name the JSON path, exit 3 and write nothing", "[plu
         std::string spec, path;
     };
     const Case c = GENERATE(
-        Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0]]}})", "$.path.points"},
-        Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0], [0, 0]]}})", "$.path.points[1]"},
-        Case{R"({"section": {"circle": {"radius": 0}}, "path": {"points": [[0, 0, 0], [0, 0, 1]]}})", "$.section.circle.radius"},
-        Case{R"({"section": {"points": [[0, 0], [1, 0], [0, 1]]}, "path": {"points": [[0, 0, 0], [0, 0, 1]]}, "twist": 3})", "$.twist"},
-        Case{R"({"kind": "spiral"})", "$.kind"},
-        Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0], [0, 0, 0], [0, 0, 1]]}})", "$.path"},
-        Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0], [0, 0, 5], [0, 0, 0]]}})", "$.path"},
-        Case{R"({"kind": "revolution", "profile": {"points": [[-1, 0], [1, 1]]}})", "$.profile.points[0][0]"},
-        Case{R"({"kind": "extrusion", "section": {"circle": {"radius": 1}}, "height": 2, "scale": [1, 2]})", "$.scale"},
-        Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0], [0, 0, 1]]}, "scale": [1, -1]})", "$.scale[1]"});
+        Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0]]}})", "/path/points"},
+        Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0], [0, 0]]}})", "/path/points/1"},
+        Case{R"({"section": {"circle": {"radius": 0}}, "path": {"points": [[0, 0, 0], [0, 0, 1]]}})", "/section/circle/radius"},
+        Case{R"({"section": {"points": [[0, 0], [1, 0], [0, 1]]}, "path": {"points": [[0, 0, 0], [0, 0, 1]]}, "twist": 3})", "/twist"},
+        Case{R"({"kind": "spiral"})", "/kind"},
+        Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0], [0, 0, 0], [0, 0, 1]]}})", "/path"},
+        Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0], [0, 0, 5], [0, 0, 0]]}})", "/path"},
+        Case{R"({"kind": "revolution", "profile": {"points": [[-1, 0], [1, 1]]}})", "/profile/points/0/0"},
+        Case{R"({"kind": "extrusion", "section": {"circle": {"radius": 1}}, "height": 2, "scale": [1, 2]})", "/scale"},
+        Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0], [0, 0, 1]]}, "scale": [1, -1]})", "/scale/1"});
     CAPTURE(c.spec);
     const auto spec = dir / "bad.json";
     const auto out = dir / "never.ply";
     test::writeText(spec, c.spec);
     const auto r = test::runCli({"sweep", spec.string(), "-o", out.string()});
     CHECK(r.status == 3);
-    CHECK_THAT(r.err, Catch::Contains(c.path));
+    CHECK_THAT(r.err, Catch::Contains(": " + c.path));
     CHECK(test::lineCount(r.err) == 1);
     CHECK_FALSE(fs::exists(out));
 }

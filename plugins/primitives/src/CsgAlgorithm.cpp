@@ -3,8 +3,8 @@
 #include "CsgAlgorithm.h"
 
 #include "CsgSpec.h"
-#include "MeshOutput.h"
-#include "SpecReader.h"
+#include "isolab/spec/MeshOutput.h"
+#include "isolab/spec/SpecReader.h"
 
 namespace isolab::primitives {
 
@@ -60,7 +60,7 @@ Result<RunOutput> runCsg(const ParameterValues& values, Context& context) {
     auto result = geom::meshFromCsgTree(*spec->root, options);
     if (!result) {
         std::vector<Diagnostic> diagnostics = result.diagnostics();
-        for (auto& d : diagnostics) d.location = specFile.string() + ": $.root" + (d.location.empty() ? "" : " (" + d.location + ")");
+        for (auto& d : diagnostics) d.location = specFile.string() + ": /root" + (d.location.empty() ? "" : " (" + d.location + ")");
         return Result<RunOutput>::failure(std::move(diagnostics));
     }
     if (!context.progress(0.9, "writing")) return Result<RunOutput>::failure({cancelledDiagnostic(id)});

@@ -3,9 +3,10 @@
 // have no placement of their own in geom, so a transform on an operation applies to its leaves).
 #include "CsgSpec.h"
 
-#include "SpecReader.h"
-#include "SweepSpec.h"
 #include "isolab/plugin/Registry.h"
+#include "isolab/spec/SpecReader.h"
+#include "isolab/spec/SpecTransform.h"
+#include "isolab/spec/SweepSpec.h"
 
 namespace isolab::primitives {
 
@@ -46,9 +47,9 @@ private:
                                              : op == "intersection" ? geom::CsgOperation::Intersection
                                                                     : geom::CsgOperation::Difference;
         // n-ary as a left fold: difference is the first child minus all the others.
-        geom::CsgNodePtr result = node(children[0], path + "[0]", placement);
+        geom::CsgNodePtr result = node(children[0], spec::childPath(path, std::size_t{0}), placement);
         for (std::size_t i = 1; i < children.size(); ++i)
-            result = geom::CsgNode::combine(operation, result, node(children[i], path + "[" + std::to_string(i) + "]", placement));
+            result = geom::CsgNode::combine(operation, result, node(children[i], spec::childPath(path, i), placement));
         return result;
     }
 
@@ -95,7 +96,7 @@ private:
     }
 
     geom::CsgNodePtr sweepLeaf(ObjectReader& r, const geom::Transform& placement) {
-        auto mesh = sweeps::sweepFromSpec(r.required("sweep"), r.pathOf("sweep"), m_file);
+        auto mesh = spec::sweepFromSpec(r.required("sweep"), r.pathOf("sweep"), m_file);
         r.finish();
         if (!mesh) throw Failed{mesh.diagnostics()};
         ++m_leaves;
@@ -118,7 +119,7 @@ private:
 
 Result<CsgSpec> readCsgSpec(const nlohmann::json& json, const std::filesystem::path& file, plugin::Context& context) {
     try {
-        ObjectReader r(json, "$");
+        ObjectReader r(json, "");
         if (r.has("version") && r.integer("version", 1, 1, 1000) != 1)
             throw SpecError{r.pathOf("version"), "this isolab reads CSG spec version 1"};
         CsgSpec spec;

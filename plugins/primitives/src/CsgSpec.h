@@ -25,7 +25,7 @@ struct CsgSpec {
 
 /// Reads @p json (the content of @p file) into a tree. Mesh leaves are read through the context's
 /// registry, relative to the spec's folder; sweep leaves are built with the sweep spec
-/// (docs/sweep-spec.md). Every problem is one diagnostic "file: $.json.path: message".
+/// (docs/sweep-spec.md). Every problem is one diagnostic "file: /json/pointer: message".
 Result<CsgSpec> readCsgSpec(const nlohmann::json& json, const std::filesystem::path& file, plugin::Context& context);
 
 }  // namespace isolab::primitives

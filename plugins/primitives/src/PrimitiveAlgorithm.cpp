@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "MeshOutput.h"
 #include "isolab/geom/MeshTransform.h"
 #include "isolab/geom/Primitives.h"
+#include "isolab/spec/MeshOutput.h"
 
 namespace isolab::primitives {
 

@@ -1,5 +1,5 @@
 // The primitives plugin's ui module (primitives.ui.so): panels for the primitive and CSG verbs.
-#include "AlgorithmPanel.h"
+#include "isolab/spec/AlgorithmPanel.h"
 
 namespace {
 void registerPrimitivesUi(isolab::plugin::UiRegistrar& registrar) {

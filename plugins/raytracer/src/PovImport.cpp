@@ -14,6 +14,7 @@
 #include "SceneJson.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/Primitives.h"
+#include "isolab/spec/SpecTransform.h"
 
 namespace isolab::raytracer {
 
@@ -169,7 +170,7 @@ private:
         const std::string type = j.at("type").get<std::string>();
         Transform user;
         if (j.contains("transform")) {
-            auto t = sceneJsonTransform(j.at("transform"), path + "/transform");
+            auto t = isolab::spec::parseTransform(j.at("transform"), path + "/transform");
             user = t ? *t : Transform{};  // checked by the JSON reader already
         }
         Transform place;  // the canonical frame of the node's shape → the object's declared coordinates

@@ -13,6 +13,8 @@
 #include "MeshShape.h"
 #include "Primitives.h"
 #include "isolab/geom/MeshIO.h"
+#include "isolab/spec/SpecReader.h"
+#include "isolab/spec/SpecTransform.h"
 
 namespace isolab::raytracer {
 
@@ -107,47 +109,13 @@ public:
         return m;
     }
 
-    /// The transform list, applied in order (the first entry acts first, as in POV-Ray).
-    Transform transform(const json& j, const std::string& path) {
-        if (!j.is_array()) fail(path, "must be an array of {scale|rotate|translate|matrix} objects");
-        Transform t;
-        for (std::size_t i = 0; i < j.size(); ++i) {
-            const std::string p = path + "/" + std::to_string(i);
-            const json& e = j[i];
-            if (!e.is_object() || e.size() != 1) fail(p, "must be an object with one of scale, rotate, translate, matrix");
-            // (items() is a temporary: binding to *items().begin() would leave key and value dangling.)
-            const std::string key = e.begin().key();
-            const json& value = e.begin().value();
-            if (key == "scale") {
-                std::array<double, 3> s{};
-                if (value.is_number()) s.fill(value.get<double>()); else s = triple(value, p + "/scale");
-                for (double x : s)
-                    if (x == 0 || !std::isfinite(x)) fail(p + "/scale", "factors must be finite and non-zero");
-                t = Transform::scale(s[0], s[1], s[2]) * t;
-            } else if (key == "rotate") {
-                const auto r = triple(value, p + "/rotate");  // degrees about x, then y, then z
-                const double k = std::numbers::pi / 180;
-                t = Transform::rotateZ(r[2] * k) * Transform::rotateY(r[1] * k) * Transform::rotateX(r[0] * k) * t;
-            } else if (key == "translate") {
-                const auto d = triple(value, p + "/translate");
-                t = Transform::translate({d[0], d[1], d[2]}) * t;
-            } else if (key == "matrix") {
-                if (!value.is_array() || value.size() != 12) fail(p + "/matrix", "must be 12 numbers: 3 rows of a 3x4 affine matrix");
-                geom::Matrix4 m;
-                for (int r = 0; r < 3; ++r)
-                    for (int c = 0; c < 4; ++c) {
-                        const json& x = value[static_cast<std::size_t>(r * 4 + c)];
-                        if (!x.is_number()) fail(p + "/matrix/" + std::to_string(r * 4 + c), "must be a number");
-                        m(r, c) = x.get<double>();
-                    }
-                const auto mt = Transform::fromMatrix(m);
-                if (!mt) fail(p + "/matrix", "is singular");
-                t = *mt * t;
-            } else {
-                fail(p + "/" + key, "unknown transform (scale, rotate, translate or matrix)");
-            }
+    /// An object's placement in the one transform dialect of the spec files (SpecTransform.h).
+    static Transform transform(const json& j, const std::string& path) {
+        try {
+            return isolab::spec::readTransform(j, path);
+        } catch (const isolab::spec::SpecError& e) {
+            fail(e.path, e.message);
         }
-        return t;
     }
 
     /// The frame taking +z of an axis primitive onto base → cap.
@@ -313,14 +281,6 @@ Result<std::shared_ptr<RenderScene>> parseSceneJson(const std::string& text, con
         return Reader(baseDirectory).scene(j);
     } catch (const SceneError& e) {
         return Result<std::shared_ptr<RenderScene>>::failure(e.message, e.path.empty() ? "/" : e.path);
-    }
-}
-
-Result<Transform> sceneJsonTransform(const json& list, const std::string& path) {
-    try {
-        return Reader({}).transform(list, path);
-    } catch (const SceneError& e) {
-        return Result<Transform>::failure(e.message, e.path);
     }
 }
 

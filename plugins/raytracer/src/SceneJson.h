@@ -3,7 +3,8 @@
 /// @brief The JSON scene format of docs/raytracer-scene.md read into a RenderScene: camera, lights,
 /// objects (every primitive of Primitives.h, meshes, CSG nodes) with transforms and materials.
 /// Validation is strict: unknown keys, wrong types and out-of-range values are errors whose
-/// location is the JSON path ("/objects/2/radius").
+/// location is the JSON pointer ("/objects/2/radius"). Objects' "transform"s are the one transform
+/// dialect of the spec files (isolab/spec/SpecTransform.h, plugins/shared).
 
 #include <filesystem>
 #include <memory>
@@ -21,10 +22,6 @@ Result<std::shared_ptr<RenderScene>> parseSceneJson(const std::string& text, con
 
 /// Reads and parses the scene file @p path.
 Result<std::shared_ptr<RenderScene>> readSceneJson(const std::filesystem::path& path);
-
-/// An object's "transform" list as one transform (the first entry acts first), as the reader places
-/// objects; fails with the JSON path under @p path. For the document importer (PovImport.h).
-Result<Transform> sceneJsonTransform(const nlohmann::json& list, const std::string& path);
 
 /// The frame the reader places axis primitives (cylinder, cone, disc) with: their +z onto
 /// @p axisUnit, their origin at @p base.

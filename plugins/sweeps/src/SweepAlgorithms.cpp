@@ -3,10 +3,10 @@
 
 #include <numbers>
 
-#include "MeshOutput.h"
-#include "SpecReader.h"
-#include "SweepSpec.h"
 #include "isolab/geom/Sweep.h"
+#include "isolab/spec/MeshOutput.h"
+#include "isolab/spec/SpecReader.h"
+#include "isolab/spec/SweepSpec.h"
 
 namespace isolab::sweeps {
 
@@ -111,7 +111,7 @@ Result<RunOutput> runSweep(const ParameterValues& values, Context& context) {
     auto json = spec::readSpecFile(specFile);
     if (!json) return Result<RunOutput>::failureFrom(json);
     if (!context.progress(0.1, "sweeping")) return Result<RunOutput>::failure({cancelledDiagnostic(id)});
-    return finish(id, sweepFromSpec(*json, "$", specFile), values, context, specFile.stem().string());
+    return finish(id, spec::sweepFromSpec(*json, "", specFile), values, context, specFile.stem().string());
 }
 
 Result<RunOutput> runExtrude(const ParameterValues& values, Context& context) {

@@ -1,5 +1,5 @@
 // The sweeps plugin's ui module (sweeps.ui.so): panels for extrusion, revolution and spec sweeps.
-#include "AlgorithmPanel.h"
+#include "isolab/spec/AlgorithmPanel.h"
 
 namespace {
 void registerSweepsUi(isolab::plugin::UiRegistrar& registrar) {

@@ -1,18 +1,14 @@
 // The sweep spec (docs/sweep-spec.md) to a mesh: strict JSON reading, then libgeom's sweep,
 // extrude and revolve (course notes 8.1).
-#include "SweepSpec.h"
+#include "isolab/spec/SweepSpec.h"
 
 #include <cmath>
 #include <numbers>
 
-#include "SpecReader.h"
+#include "isolab/spec/SpecReader.h"
 #include "isolab/geom/Sweep.h"
 
-namespace isolab::sweeps {
-
-using spec::ObjectReader;
-using spec::Range;
-using spec::SpecError;
+namespace isolab::spec {
 
 namespace {
 
@@ -55,11 +51,11 @@ Result<geom::TriangleMesh> located(Result<geom::TriangleMesh> mesh, const std::f
     for (auto& d : diagnostics) {
         // Point at the part of the spec libgeom names ("path vertex 3", "section edges 2 and 7").
         const std::string where = d.location + " " + d.message;
-        const std::string part = where.find("path") != std::string::npos      ? ".path"
-                                 : where.find("section") != std::string::npos ? ".section"
-                                 : where.find("profile") != std::string::npos ? ".profile"
+        const std::string part = where.find("path") != std::string::npos      ? "path"
+                                 : where.find("section") != std::string::npos ? "section"
+                                 : where.find("profile") != std::string::npos ? "profile"
                                                                               : "";
-        d.location = file.string() + ": " + (path == "$" ? "$" : path) + part + (d.location.empty() ? "" : " (" + d.location + ")");
+        d.location = file.string() + ": " + displayPath(part.empty() ? path : childPath(path, part)) + (d.location.empty() ? "" : " (" + d.location + ")");
     }
     return Result<geom::TriangleMesh>::failure(std::move(diagnostics));
 }
@@ -109,7 +105,7 @@ Result<geom::TriangleMesh> revolution(ObjectReader& r, const std::filesystem::pa
     p.finish();
     for (std::size_t i = 0; i < spec.profile.size(); ++i)
         if (spec.profile[i].x < 0)
-            throw SpecError{p.pathOf("points") + "[" + std::to_string(i) + "][0]", "the radius must be >= 0 (got " + spec::formatNumber(spec.profile[i].x) + ")"};
+            throw SpecError{childPath(childPath(p.pathOf("points"), i), std::size_t{0}), "the radius must be >= 0 (got " + formatNumber(spec.profile[i].x) + ")"};
     spec.angleRadians = r.number("angle_deg", 360.0, Range{0, 360, true}) * kDegrees;
     spec.segments = r.integer("segments", 64, 3, 1000000);
     spec.capped = r.boolean("caps", true);
@@ -128,8 +124,8 @@ Result<geom::TriangleMesh> sweepFromSpec(const nlohmann::json& json, const std::
         if (kind == "revolution") return revolution(r, file);
         return general(r, file);
     } catch (const SpecError& e) {
-        return Result<geom::TriangleMesh>::failure({spec::specDiagnostic(file, e)});
+        return Result<geom::TriangleMesh>::failure({specDiagnostic(file, e)});
     }
 }
 
-}  // namespace isolab::sweeps
+}  // namespace isolab::spec

@@ -1,9 +1,10 @@
 #pragma once
 /// @file AlgorithmPanel.h
-/// @brief A dock panel for one algorithm of the primitives or sweeps plugin: the parameter form
-/// generated from the algorithm's table (ParameterForm), "Preview" (runs with add-to-scene and no
-/// output file, so the result appears in the 3D view through the scene), "Run" (as entered), and
-/// the report of the last run. Shared by both plugins' ui modules.
+/// @brief A dock panel for one plugin algorithm: the parameter form generated from the algorithm's
+/// table (ParameterForm), "Preview" (runs with add-to-scene and no output file, so the result
+/// appears in the 3D view through the scene), "Run" (as entered), and the report of the last run.
+/// In the static library isolab_plugin_shared_ui (plugins/shared), linked by the ui modules of the
+/// primitives and sweeps plugins.
 
 #include <QWidget>
 

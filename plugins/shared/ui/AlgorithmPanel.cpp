@@ -1,4 +1,5 @@
-#include "AlgorithmPanel.h"
+// The shared algorithm panel (AlgorithmPanel.h).
+#include "isolab/spec/AlgorithmPanel.h"
 
 #include <QHBoxLayout>
 #include <QLabel>

@@ -1,24 +1,13 @@
-#pragma once
-/// @file MeshOutput.h
-/// @brief What the primitives and sweeps algorithms do with the mesh they made: write it (when an
-/// output is given), measure it for the report (vertices, triangles, volume, area, watertight), and
-/// optionally return the scene change that adds it. Shared by both plugins; Qt-free.
-
-#include <filesystem>
-#include <memory>
-#include <string>
+// Writing and reporting the mesh an algorithm made (MeshOutput.h).
+#include "isolab/spec/MeshOutput.h"
 
 #include "isolab/geom/MeshMetrics.h"
-#include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/Registry.h"
 
 namespace isolab::spec {
 
-/// Writes @p mesh to @p output (skipped when empty) and fills the common report keys: output,
-/// vertices, triangles, volume_mm3, area_mm2, watertight, boundary_edges. Fails (nothing written)
-/// when there is no registry or the exporter fails.
-inline Status writeAndReport(const geom::TriangleMesh& mesh, const std::filesystem::path& output, plugin::Context& context,
-                             plugin::RunOutput& out) {
+Status writeAndReport(const geom::TriangleMesh& mesh, const std::filesystem::path& output, plugin::Context& context,
+                      plugin::RunOutput& out) {
     if (!output.empty()) {
         if (!context.registry()) return Status::failure("no registry to write meshes with", output.string());
         if (auto ok = context.registry()->writeMesh(mesh, output, context); !ok) return ok;
@@ -35,8 +24,7 @@ inline Status writeAndReport(const geom::TriangleMesh& mesh, const std::filesyst
     return Ok{};
 }
 
-/// The command adding @p mesh to the document as a mesh node named @p name, source @p source.
-inline std::unique_ptr<plugin::Command> addMeshNode(geom::TriangleMesh mesh, std::string name, const std::string& source) {
+std::unique_ptr<plugin::Command> addMeshNode(geom::TriangleMesh mesh, std::string name, const std::string& source) {
     auto shared = std::make_shared<const geom::TriangleMesh>(std::move(mesh));
     return std::make_unique<plugin::AddNodeCommand>(plugin::singleNode("mesh", std::move(name), {{"source", plugin::Value(source)}}, std::move(shared)));
 }
