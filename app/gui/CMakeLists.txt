@@ -40,6 +40,10 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/panels/SurfacePanel.cpp
   ${app_dir}/gui/CsgEditor.cpp
   ${app_dir}/gui/MainWindow.cpp
+  ${app_dir}/gui/MainWindowFiles.cpp
+  ${app_dir}/gui/MainWindowLayout.cpp
+  ${app_dir}/gui/MainWindowScreenshots.cpp
+  ${app_dir}/gui/MainWindowSurfaces.cpp
   ${app_dir}/gui/MainWindowVolumes.cpp
   ${app_dir}/gui/PluginPanels.cpp
   ${app_dir}/gui/RenderDock.cpp
@@ -55,6 +59,7 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/panels/SurfacePanel.h
   ${app_dir}/gui/CsgEditor.h
   ${app_dir}/gui/MainWindow.h
+  ${app_dir}/gui/MainWindowDetail.h
   ${app_dir}/gui/PluginPanels.h
   ${app_dir}/gui/SceneDock.h
   ${app_dir}/gui/RenderDock.h)

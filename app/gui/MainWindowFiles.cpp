@@ -1,0 +1,397 @@
+// MainWindow: opening files and DICOM folders (series picker, drag and drop), showing what was loaded, sessions, scene files' volumes.
+#include "MainWindow.h"
+
+#include <QAction>
+#include <QCoreApplication>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMimeData>
+#include <QTreeWidget>
+#include <QUndoStack>
+#include <QUrl>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "../core/CommandLine.h"
+#include "../core/PatientInfo.h"
+#include "../core/Settings.h"
+#include "../panels/MeasurementPanel.h"
+#include "../panels/SurfacePanel.h"
+#include "../views/SliceView.h"
+#include "../views/SurfaceView.h"
+#include "UndoCommands.h"
+
+namespace isolab::app {
+
+namespace {
+
+/// The series picker: what each series or object in the folder is (description, modality, kind,
+/// slices, dims) and, for those that cannot open, why; the UID chosen, or nullopt when cancelled.
+std::optional<std::string> seriesDialog(QWidget* parent, const QString& folder, const std::vector<volume::DicomSeriesInfo>& series) {
+    QDialog dialog(parent);
+    dialog.setWindowTitle(QObject::tr("Choose a series"));
+    auto* layout = new QVBoxLayout(&dialog);
+    const auto openable = std::count_if(series.begin(), series.end(), [](const auto& s) { return s.openable; });
+    layout->addWidget(new QLabel(QObject::tr("%1 holds %2 series or objects, %3 of which can be opened. Which one should be opened?")
+                                     .arg(folder)
+                                     .arg(series.size())
+                                     .arg(openable),
+                                 &dialog));
+    auto* list = new QTreeWidget(&dialog);
+    list->setRootIsDecorated(false);
+    list->setHeaderLabels({QObject::tr("Description"), QObject::tr("Modality"), QObject::tr("What"), QObject::tr("Slices"), QObject::tr("Dims"),
+                           QObject::tr("Status"), QObject::tr("UID")});
+    QTreeWidgetItem* first = nullptr;
+    for (const auto& s : series) {
+        const QString status = s.openable ? (s.placed ? QObject::tr("opens") : QObject::tr("opens as 2-D image"))
+                                          : QObject::tr("cannot open: %1").arg(QString::fromStdString(s.reason));
+        const QString dims = s.rows > 0 ? QStringLiteral("%1 × %2 × %3").arg(s.columns).arg(s.rows).arg(s.slices) : QString();
+        auto* item = new QTreeWidgetItem(list, {QString::fromStdString(s.description), QString::fromStdString(s.modality),
+                                                QStringLiteral("%1 (%2 %3)").arg(QString::fromStdString(s.kind)).arg(s.files).arg(s.files == 1 ? QObject::tr("file") : QObject::tr("files")),
+                                                s.slices > 0 ? QString::number(s.slices) : QString(), dims, status,
+                                                QString::fromStdString(s.uid)});
+        item->setData(0, Qt::UserRole, QString::fromStdString(s.uid));
+        item->setToolTip(5, status);
+        if (!s.openable) item->setFlags(item->flags() & ~(Qt::ItemIsSelectable | Qt::ItemIsEnabled));
+        else if (!first) first = item;
+    }
+    for (int c = 0; c < 6; ++c) list->resizeColumnToContents(c);
+    list->setCurrentItem(first);
+    list->setMinimumWidth(640);
+    layout->addWidget(list);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Open | QDialogButtonBox::Cancel, &dialog);
+    QObject::connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+    QObject::connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    QObject::connect(list, &QTreeWidget::itemDoubleClicked, &dialog, &QDialog::accept);
+    layout->addWidget(buttons);
+    if (dialog.exec() != QDialog::Accepted || !list->currentItem()) return std::nullopt;
+    return list->currentItem()->data(0, Qt::UserRole).toString().toStdString();
+}
+
+}  // namespace
+
+void MainWindow::openFileDialog() {
+    const QString path = QFileDialog::getOpenFileName(
+        this, tr("Open volume"), QString(),
+        tr("Volumes (*.nii *.nii.gz *.hdr *.img *.nrrd *.nhdr *.mha *.mhd);;All files (*)"));
+    if (!path.isEmpty()) openPath(path);
+}
+
+void MainWindow::openDicomDialog() {
+    const QString folder = QFileDialog::getExistingDirectory(this, tr("Open DICOM folder"));
+    if (!folder.isEmpty()) openPath(folder);
+}
+
+void MainWindow::openSessionDialog() {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open session"), QString(), tr("Isolab sessions (*.isolab.json *.json)"));
+    if (!path.isEmpty()) openSession(path);
+}
+
+void MainWindow::saveSessionDialog() {
+    if (!m_document.hasVolume()) return;
+    QString path = QFileDialog::getSaveFileName(this, tr("Save session"), QString(), tr("Isolab sessions (*.isolab.json)"));
+    if (path.isEmpty()) return;
+    if (!path.endsWith(QStringLiteral(".json"))) path += QStringLiteral(".isolab.json");
+    saveSession(path);
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+    if (event->mimeData()->hasUrls() && !event->mimeData()->urls().isEmpty() && event->mimeData()->urls().front().isLocalFile())
+        event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+    const auto urls = event->mimeData()->urls();
+    if (urls.isEmpty() || !urls.front().isLocalFile()) return;
+    const QString path = urls.front().toLocalFile();
+    event->acceptProposedAction();
+    if (path.endsWith(QStringLiteral(".isolab.json"))) openSession(path);
+    else openPath(path);
+}
+
+void MainWindow::openPath(const QString& pathText, const QString& seriesUid, int volumeIndex) {
+    const std::filesystem::path path = pathText.toStdString();
+    const std::string uid = seriesUid.toStdString();
+    const QString name = QFileInfo(pathText).fileName();
+    m_openTimer.start();
+    // A folder's series are listed first; with several, the user picks one (no dialog in screenshot mode).
+    const bool pick = uid.empty() && !m_screenshotPending;
+    m_loadJob.start(tr("Loading %1").arg(name), [this, path, pathText, uid, pick, volumeIndex](JobContext& job) -> BackgroundJob::Finish {
+        std::error_code ec;
+        if (pick && std::filesystem::is_directory(path, ec)) {
+            job.progress(0, "listing series");
+            auto series = volume::listDicomSeries(path);
+            // The picker also appears when the folder holds objects that cannot open, so none is hidden.
+            const bool someUnopenable = series && std::any_of(series->begin(), series->end(), [](const auto& s) { return !s.openable; });
+            const bool someOpenable = series && std::any_of(series->begin(), series->end(), [](const auto& s) { return s.openable; });
+            if (series && someOpenable && (series->size() > 1 || someUnopenable))
+                return [this, pathText, list = *series] { chooseSeries(pathText, list); };
+        }
+        auto result = std::make_shared<Result<LoadedData>>(loadVolumeData(path, &job, uid, volumeIndex));
+        return [this, path, result] { onLoaded(path, *result); };
+    });
+}
+
+void MainWindow::chooseSeries(const QString& path, const std::vector<volume::DicomSeriesInfo>& series) {
+    const auto uid = m_seriesChooser ? m_seriesChooser(series) : seriesDialog(this, path, series);
+    if (!uid || uid->empty()) {
+        m_pendingSession.reset();
+        m_pendingScene.reset();
+        m_statusText->setText(tr("Open cancelled"));
+        return;
+    }
+    openPath(path, QString::fromStdString(*uid));
+}
+
+bool MainWindow::openSession(const QString& path) {
+    auto session = readSessionFile(path);
+    if (!session) {
+        reportError(tr("Cannot open session"), QString::fromStdString(session.errorText()));
+        if (m_screenshotPending) QCoreApplication::exit(ExitInvalidInput);
+        return false;
+    }
+    m_pendingSession = *session;
+    m_pendingScene.reset();
+    openPath(QString::fromStdString(session->dataPath), QString::fromStdString(session->seriesUid), session->volumeIndex);
+    return true;
+}
+
+void MainWindow::onLoaded(const std::filesystem::path& path, const Result<LoadedData>& result) {
+    if (!result) {
+        // The same line isolab-cli prints; the previously open data stays.
+        m_pendingSession.reset();
+        m_pendingScene.reset();
+        reportError(tr("Cannot open"), QString::fromStdString(result.errorText()));
+        if (m_screenshotPending) QCoreApplication::exit(ExitInvalidInput);
+        return;
+    }
+    cancelSurfaceJobs();  // a surface of the previous volume must not land on this one
+    m_surfaceJobs.clear();
+    m_undoStack->clear();
+    // Read before setVolume(), which stores the data's defaults as the current window/level.
+    const auto remembered = rememberedWindowLevel(datasetKey(*result));
+    m_showingVolume = true;
+    m_document.setVolume(*result);
+    addRecentFile(QString::fromStdString(path.string()));
+    updateRecentMenu();
+    m_statusText->setText(tr("Loaded %1").arg(QString::fromStdString(
+        m_hidePatient ? redactPatient(path.string(), m_document.data()) : path.string())));
+    showVolume();
+    m_showingVolume = false;
+    onCrosshairChanged();
+    m_overlayJob.cancel();
+    setDoseOverlay(std::nullopt);
+    {
+        const bool fourD = volumeCount() > 1;
+        for (auto* action : {m_nextVolumeAction, m_previousVolumeAction}) action->setEnabled(fourD);
+        m_playVolumesAction->setEnabled(fourD || isCine());
+        if (!fourD && !isCine()) setPlayingVolumes(false);
+        if (isCine())
+            m_statusText->setText(tr("2-D cine of %1 frames (not placed in patient space); View ▸ Play (M) plays it").arg(m_document.volume().dims()[2]));
+        if (fourD)
+            m_statusText->setText(tr("Volume %1 of %2 (4-D image); View ▸ Next/Previous volume ([ ]) or Play (M)")
+                                      .arg(volumeIndex() + 1)
+                                      .arg(volumeCount()));
+    }
+    if (m_document.data().loaded.format == volume::VolumeFormat::DicomSeries) {
+        std::error_code ec;
+        loadDoseOverlay(std::filesystem::is_directory(path, ec) ? path : path.parent_path());
+    }
+    if (m_screenshotPending)
+        std::printf("isolab: open to first slice %.0f ms\n", static_cast<double>(m_openTimer.nsecsElapsed()) * 1e-6);
+
+    // A scene file's layers (for this path: a later File > Open supersedes the scene's volume).
+    std::optional<SceneVolume> scene;
+    if (m_pendingScene && m_pendingScene->path == path.string()) scene = std::move(m_pendingScene);
+    m_pendingScene.reset();
+    if (m_pendingSession) {
+        const SessionState session = *m_pendingSession;
+        m_pendingSession.reset();
+        applySession(session);
+    } else if (scene) {
+        if (remembered) m_document.setWindowLevel(*remembered);
+        replaceLayers(std::move(scene->layers), false);
+    } else if (!m_document.volume().report.placedInPatientSpace) {
+        // A 2-D image (photo, X-ray, ultrasound): its one plane fills the window (double click: all views).
+        if (remembered) m_document.setWindowLevel(*remembered);
+        if (!m_maximised) {
+            m_layoutBeforeMaximise = m_layout;
+            setLayoutMode(ViewLayout::Single, 0);
+            m_maximised = true;
+        }
+    } else {
+        if (remembered) m_document.setWindowLevel(*remembered);
+        const auto& defaults = m_document.data().defaults;
+        SurfaceLayer layer;
+        layer.level = m_levelOverride.value_or(defaults.isoLevel);
+        layer.name = defaults.ct && layer.level == kCtIsoLevelHu ? "Bone" : "Surface";
+        layer.id = m_document.reserveSurfaceId();
+        startSurfaceJob(layer, true, false);
+    }
+    m_loadFinished = true;
+    emit volumeShown();
+    maybeFinishScreenshot();
+}
+
+void MainWindow::showVolume() {
+    const auto& loaded = m_document.data();
+    const auto& stats = loaded.defaults.stats;
+    const double span = stats.valid ? stats.max - stats.min : 0;
+    const auto wl = m_document.windowLevel();
+    for (auto* view : m_sliceViews) {
+        view->setUnitsHu(loaded.defaults.ct);
+        view->setVolume(&loaded.loaded.volume, wl.window, wl.level, span);
+        view->setMeasurements({});
+        view->setContours({});
+    }
+    m_surfaceView->setSurfaces({});
+    m_surfaceView->resetCamera();
+    updatePatientDisplay();
+    m_surfacePanel->setSurfaces({}, stats.min, stats.max, loaded.defaults.ct);
+    m_measurementPanel->setMeasurements({});
+    updateBanner();
+}
+
+void MainWindow::applySession(const SessionState& session) {
+    m_document.setWindowLevel(session.windowLevel);
+    m_document.setCrosshairMm(session.crosshairMm);
+    for (auto m : session.measurements) {
+        m.id = 0;
+        m_document.addMeasurement(m);
+    }
+    m_maximised = false;
+    setLayoutMode(session.layout, session.focusView);
+    sliceView(2)->setObliqueAngles(session.obliqueAnglesDegrees[0], session.obliqueAnglesDegrees[1]);
+    setObliqueView(session.oblique);
+    if (session.camera.valid) m_surfaceView->setCamera(session.camera);
+    m_sessionOrder.clear();
+    for (std::size_t i = 0; i < session.surfaces.size(); ++i) {
+        SurfaceLayer layer = session.surfaces[i];
+        layer.id = m_document.reserveSurfaceId();
+        layer.mesh.reset();
+        m_sessionOrder[layer.id] = static_cast<int>(i);
+        startSurfaceJob(layer, true, false, static_cast<int>(i));
+    }
+}
+
+SessionState MainWindow::sessionState() const {
+    SessionState s;
+    if (!m_document.hasVolume()) return s;
+    s.dataPath = m_document.data().path.string();
+    s.seriesUid = m_document.data().loaded.selectedSeries;
+    s.volumeIndex = static_cast<int>(m_document.volume().report.volumeIndex);
+    s.windowLevel = m_document.windowLevel();
+    s.crosshairMm = m_document.crosshairMm();
+    s.camera = m_surfaceView->camera();
+    s.layout = m_maximised ? m_layoutBeforeMaximise : m_layout;
+    s.focusView = m_focusView;
+    s.oblique = obliqueView();
+    s.obliqueAnglesDegrees = sliceView(2)->obliqueAngles();
+    s.surfaces = m_document.surfaces();
+    for (auto& layer : s.surfaces) layer.mesh.reset();
+    s.measurements = m_document.measurements();
+    return s;
+}
+
+bool MainWindow::saveSession(const QString& path) {
+    if (!m_document.hasVolume()) return false;
+    SessionState state = sessionState();
+    std::error_code ec;
+    const auto absolute = std::filesystem::absolute(state.dataPath, ec);
+    if (!ec) state.dataPath = absolute.string();
+    // The data path stays as it is: the session must find its data again.
+    if (m_hidePatient)
+        for (auto& layer : state.surfaces) layer.name = redactPatient(layer.name, m_document.data());
+    const auto status = writeSessionFile(state, path);
+    if (!status) {
+        reportError(tr("Cannot save session"), QString::fromStdString(status.errorText()));
+        return false;
+    }
+    m_statusText->setText(tr("Session saved to %1").arg(path));
+    return true;
+}
+
+Status MainWindow::addDocumentNodes(plugin::Scene& file) const {
+    if (!m_document.hasVolume()) return Ok{};
+    const LoadedData& opened = m_document.data();
+    SceneVolume volume;
+    std::error_code ec;
+    const auto absolute = std::filesystem::absolute(opened.path, ec);
+    volume.path = (ec ? opened.path : absolute).lexically_normal().string();  // the data path as it is: the scene must find it
+    volume.series = opened.loaded.selectedSeries;
+    volume.name = m_document.displayName().toStdString();
+    volume.layers = m_document.surfaces();
+    if (m_hidePatient) {
+        volume.name = redactPatient(volume.name, opened);
+        for (auto& layer : volume.layers) layer.name = redactPatient(layer.name, opened);
+    }
+    return addVolumeNodes(file, volume);
+}
+
+void MainWindow::openSceneVolume(const plugin::Scene& file, const std::vector<plugin::NodeId>& volumes, const std::string& scenePath) {
+    if (volumes.empty()) return;
+    const QString sceneName = QString::fromStdString(std::filesystem::path(scenePath).filename().string());
+    auto read = volumeFromNode(file, volumes.front());
+    if (!read) {
+        reportError(tr("Cannot open the scene's volume"), tr("%1: %2").arg(sceneName, QString::fromStdString(read.errorText())));
+        return;
+    }
+    SceneVolume volume = std::move(*read);
+    QStringList notes;
+    for (const auto& d : read.diagnostics()) notes << QString::fromStdString(d.text());
+    if (volumes.size() > 1) notes << tr("%1 holds %2 volumes; only the first is opened").arg(sceneName).arg(volumes.size());
+    // A relative path is the scene file's folder's.
+    std::filesystem::path path = volume.path;
+    if (path.is_relative()) path = std::filesystem::path(scenePath).parent_path() / path;
+    path = path.lexically_normal();
+    volume.path = path.string();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+        reportError(tr("Cannot open the scene's volume"),
+                    tr("The volume of %1 is missing: %2 does not exist. The scene's other nodes were opened.")
+                        .arg(sceneName, QString::fromStdString(volume.path)));
+        return;
+    }
+    if (!notes.isEmpty()) m_statusText->setText(notes.join(QStringLiteral("; ")));
+    // The open volume (same file or folder, same series) is kept: only its layers are replaced.
+    if (m_document.hasVolume() && !loading()) {
+        const LoadedData& opened = m_document.data();
+        const auto open = std::filesystem::absolute(opened.path, ec).lexically_normal();
+        const auto wanted = std::filesystem::absolute(path, ec).lexically_normal();
+        if (open == wanted && (volume.series.empty() || volume.series == opened.loaded.selectedSeries)) {
+            replaceLayers(std::move(volume.layers), true);
+            return;
+        }
+    }
+    m_pendingSession.reset();
+    const QString uid = QString::fromStdString(volume.series);
+    m_pendingScene = std::move(volume);
+    openPath(QString::fromStdString(m_pendingScene->path), uid);
+}
+
+void MainWindow::replaceLayers(std::vector<SurfaceLayer> layers, bool undoable) {
+    cancelSurfaceJobs();  // a pending extraction must not add a layer to the scene's
+    std::vector<int> old;
+    for (const auto& layer : m_document.surfaces()) old.push_back(layer.id);
+    for (int id : old) {
+        if (undoable) m_undoStack->push(new RemoveSurfaceCommand(m_document, id));
+        else m_document.removeSurface(id);
+    }
+    int selected = 0;
+    for (auto& layer : layers) {
+        layer.id = m_document.reserveSurfaceId();
+        selected = layer.id;
+        if (undoable) m_undoStack->push(new AddSurfaceCommand(m_document, layer));
+        else m_document.addSurface(layer);
+    }
+    if (selected) m_surfacePanel->select(selected);
+}
+
+}  // namespace isolab::app
