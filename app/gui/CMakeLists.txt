@@ -32,6 +32,8 @@ target_link_libraries(isolab_app_vtk PUBLIC isolab::volume VTK::CommonCore VTK::
 
 add_library(isolab_app_ui STATIC
   ${app_dir}/views/SliceView.cpp
+  ${app_dir}/views/SliceViewInteraction.cpp
+  ${app_dir}/views/SliceViewOverlays.cpp
   ${app_dir}/views/SliceOverlay.cpp
   ${app_dir}/views/SurfaceView.cpp
   ${app_dir}/panels/DicomInfoPanel.cpp
@@ -51,6 +53,7 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/gui/SceneDocument.cpp
   ${app_dir}/gui/UndoCommands.cpp
   ${app_dir}/views/SliceView.h
+  ${app_dir}/views/SliceViewPipeline.h
   ${app_dir}/views/SliceOverlay.h
   ${app_dir}/views/SurfaceView.h
   ${app_dir}/panels/DicomInfoPanel.h

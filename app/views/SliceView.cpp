@@ -1,125 +1,25 @@
+// SliceView: the widget and its pipeline — the volume, slice index and reslicing (axis-aligned and oblique), labels, camera, rendering.
 #include "SliceView.h"
 
-#include <QKeyEvent>
-#include <QMouseEvent>
 #include <QVBoxLayout>
-#include <QWheelEvent>
 
-#include <QVTKOpenGLNativeWidget.h>
-#include <vtkActor.h>
 #include <vtkCamera.h>
-#include <vtkCoordinate.h>
-#include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkImageActor.h>
 #include <vtkImageMapper3D.h>
 #include <vtkImageProperty.h>
-#include <vtkLookupTable.h>
-#include <vtkNew.h>
-#include <vtkPolyDataMapper.h>
-#include <vtkProperty.h>
-#include <vtkRenderer.h>
-#include <vtkSmartPointer.h>
-#include <vtkTextActor.h>
-#include <vtkTextProperty.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <optional>
 
-#include "../core/SliceNavigation.h"
-#include "SliceOverlay.h"
 #include "../vtk/VtkAdaptors.h"
-#include "isolab/volume/MarchingSquares.h"
+#include "SliceViewPipeline.h"
 #include "isolab/volume/SliceReslicer.h"
 
 namespace isolab::app {
 
-namespace {
-
-/// Depths of the overlays above the image (the camera looks down −z from z = 1000).
-constexpr double kContourZ = 1, kCrosshairZ = 2, kMeasurementZ = 3;
-
-struct LineLayer {
-    vtkNew<vtkPolyDataMapper> mapper;
-    vtkNew<vtkActor> actor;
-    void init(vtkRenderer* renderer, double r, double g, double b, double width) {
-        actor->SetMapper(mapper);
-        actor->GetProperty()->SetColor(r, g, b);
-        actor->GetProperty()->SetLineWidth(static_cast<float>(width));
-        actor->GetProperty()->LightingOff();
-        actor->VisibilityOff();
-        actor->PickableOff();
-        renderer->AddActor(actor);
-    }
-};
-
-}  // namespace
-
-struct SliceView::Pipeline {
-    QVTKOpenGLNativeWidget* widget = nullptr;
-    vtkNew<vtkGenericOpenGLRenderWindow> renderWindow;
-    vtkNew<vtkRenderer> renderer;
-    vtkNew<vtkImageActor> imageActor;
-    vtkNew<vtkLookupTable> greyscale;
-    std::array<vtkNew<vtkTextActor>, 4> edgeLabels;  // left, right, top, bottom
-    vtkNew<vtkTextActor> captionActor;
-    vtkNew<vtkTextActor> probeActor;
-    vtkNew<vtkTextActor> infoActor;
-    QString infoText;
-    LineLayer crosshairLines;
-    std::vector<std::unique_ptr<LineLayer>> contourLayers;
-    LineLayer measurementLines;
-    std::vector<vtkSmartPointer<vtkTextActor>> measurementLabels;
-
-    std::optional<volume::Volume> volume;
-    std::optional<volume::SliceImage> slice;
-    SliceOverlay overlay;
-    SliceRange range;
-    int index = 0;
-    double window = 1, level = 0;
-    double intensitySpan = 0;
-    double imageWidthMm = 0, imageHeightMm = 0;
-    bool imageValid = false;
-    bool unitsHu = false;
-
-    Vec3d crosshair;
-    bool crosshairSet = false;
-    std::vector<ContourSpec> contours;
-    int contourPolylines = 0;
-    std::vector<Measurement> measurements;
-    int visibleMeasurements = 0;
-    SliceTool tool = SliceTool::Navigate;
-    std::vector<Vec3d> pendingPoints;
-
-    double zoom = 1;
-    double panX = 0, panY = 0;  // mm on the screen, y up
-
-    bool oblique = false;
-    double obliqueVertical = 0, obliqueHorizontal = 0;  // degrees
-
-    // Mouse state.
-    Qt::MouseButton dragButton = Qt::NoButton;
-    bool rotating = false;
-    std::array<double, 2> rotateStart{};
-    QPointF pressPosition, lastPosition;
-    bool dragged = false;
-    WindowLevel dragStart;
-    QString probeText;
-};
+using detail::styleText;
 
 namespace {
-
-void styleText(vtkTextActor* actor, int fontSize, double r, double g, double b) {
-    auto* text = actor->GetTextProperty();
-    text->SetFontSize(fontSize);
-    text->SetColor(r, g, b);
-    text->SetFontFamilyToArial();
-    text->BoldOn();
-    text->ShadowOn();
-    actor->SetTextScaleModeToNone();
-    actor->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-}
 
 /// The orientation letter of an LPS direction: its largest component's ("L"/"R", "P"/"A", "S"/"I").
 const char* directionLabel(const Vec3d& d) {
@@ -429,131 +329,6 @@ std::array<double, 2> SliceView::worldOfPixel(double x, double y) const {
     return {x * s.pixelSizeMm, (s.height - 1 - y) * s.pixelSizeMm};
 }
 
-void SliceView::setOverlay(const volume::Volume* overlay, double maxValue, const QString& units) {
-    m_pipeline->overlay.setVolume(overlay, maxValue, units);
-    updateOverlays();
-    render();
-}
-
-void SliceView::setOverlayVisible(bool visible) {
-    m_pipeline->overlay.setVisible(visible);
-    updateOverlays();
-    render();
-}
-
-bool SliceView::overlayShown() const {
-    const auto& p = *m_pipeline;
-    return p.overlay.hasVolume() && p.overlay.isVisible() && p.overlay.sampled() != nullptr && p.imageValid;
-}
-
-double SliceView::overlayValueAt(int x, int y) const { return m_pipeline->overlay.valueAt(x, y); }
-
-void SliceView::updateOverlays() {
-    auto& p = *m_pipeline;
-    p.overlay.update(p.slice && p.imageValid ? &*p.slice : nullptr);
-    updateCrosshairLines();
-    updateContours();
-    updateMeasurementGeometry();
-}
-
-void SliceView::updateCrosshairLines() {
-    auto& p = *m_pipeline;
-    if (!p.slice || !p.crosshairSet) {
-        p.crosshairLines.actor->VisibilityOff();
-        return;
-    }
-    const auto& s = *p.slice;
-    const Vec3d d = p.crosshair - s.originMm;
-    const double u = geom::dot(d, s.rightMm) / s.pixelSizeMm, v = geom::dot(d, s.downMm) / s.pixelSizeMm;
-    const auto c = worldOfPixel(u, v);
-    const double x0 = -0.5 * s.pixelSizeMm, x1 = (s.width - 0.5) * s.pixelSizeMm;
-    const double y0 = -0.5 * s.pixelSizeMm, y1 = (s.height - 0.5) * s.pixelSizeMm;
-    p.crosshairLines.mapper->SetInputData(polyDataFromPolylines({{{x0, c[1], kCrosshairZ}, {x1, c[1], kCrosshairZ}},
-                                                                 {{c[0], y0, kCrosshairZ}, {c[0], y1, kCrosshairZ}}}));
-    p.crosshairLines.actor->VisibilityOn();
-}
-
-void SliceView::updateContours() {
-    auto& p = *m_pipeline;
-    p.contourPolylines = 0;
-    while (p.contourLayers.size() < p.contours.size()) {
-        p.contourLayers.push_back(std::make_unique<LineLayer>());
-        p.contourLayers.back()->init(p.renderer, 1, 1, 0, 1.5);
-    }
-    for (std::size_t i = 0; i < p.contourLayers.size(); ++i) {
-        auto& layer = *p.contourLayers[i];
-        if (i >= p.contours.size() || !p.slice) {
-            layer.actor->VisibilityOff();
-            continue;
-        }
-        const auto& spec = p.contours[i];
-        const auto contours = volume::marchingSquares(*p.slice, spec.level, spec.saddle);
-        std::vector<std::vector<std::array<double, 3>>> lines;
-        lines.reserve(contours.polylines.size());
-        for (const auto& polyline : contours.polylines) {
-            auto& line = lines.emplace_back();
-            line.reserve(polyline.size());
-            for (const auto& q : polyline) {
-                const auto w = worldOfPixel(q[0], q[1]);
-                line.push_back({w[0], w[1], kContourZ});
-            }
-        }
-        p.contourPolylines += static_cast<int>(lines.size());
-        layer.mapper->SetInputData(polyDataFromPolylines(lines));
-        layer.actor->GetProperty()->SetColor(spec.colour[0], spec.colour[1], spec.colour[2]);
-        layer.actor->SetVisibility(!lines.empty());
-    }
-}
-
-void SliceView::updateMeasurementGeometry() {
-    auto& p = *m_pipeline;
-    for (auto& label : p.measurementLabels) p.renderer->RemoveViewProp(label);
-    p.measurementLabels.clear();
-    p.visibleMeasurements = 0;
-    if (!p.slice) {
-        p.measurementLines.actor->VisibilityOff();
-        return;
-    }
-    const auto& s = *p.slice;
-    const Vec3d normal = geom::cross(s.rightMm, s.downMm);
-    const double tolerance = 0.5 * p.range.stepMm + 1e-6;
-    auto onPlane = [&](const Vec3d& q) { return std::abs(geom::dot(q - s.originMm, normal)) <= tolerance; };
-    auto world = [&](const Vec3d& q) {
-        const Vec3d d = q - s.originMm;
-        const auto w = worldOfPixel(geom::dot(d, s.rightMm) / s.pixelSizeMm, geom::dot(d, s.downMm) / s.pixelSizeMm);
-        return std::array<double, 3>{w[0], w[1], kMeasurementZ};
-    };
-    std::vector<std::vector<std::array<double, 3>>> lines;
-    auto addLabel = [&](const std::array<double, 3>& at, const std::string& text) {
-        auto label = vtkSmartPointer<vtkTextActor>::New();
-        styleText(label, 14, 1.0, 0.9, 0.3);
-        label->GetPositionCoordinate()->SetCoordinateSystemToWorld();
-        label->GetPositionCoordinate()->SetValue(at[0], at[1], at[2]);
-        label->SetInput(text.c_str());
-        p.renderer->AddViewProp(label);
-        p.measurementLabels.push_back(label);
-    };
-    for (const auto& m : p.measurements) {
-        if (!std::all_of(m.pointsMm.begin(), m.pointsMm.end(), onPlane)) continue;
-        ++p.visibleMeasurements;
-        auto& line = lines.emplace_back();
-        for (const auto& q : m.pointsMm) line.push_back(world(q));
-        addLabel(line.back(), m.text());
-    }
-    if (!p.pendingPoints.empty()) {
-        auto& line = lines.emplace_back();
-        for (const auto& q : p.pendingPoints) line.push_back(world(q));
-        if (line.size() == 1) {  // a single point: a small cross
-            const double r = 3 * s.pixelSizeMm;
-            const auto c = line[0];
-            line = {{c[0] - r, c[1], c[2]}, {c[0] + r, c[1], c[2]}};
-            lines.push_back({{c[0], c[1] - r, c[2]}, {c[0], c[1] + r, c[2]}});
-        }
-    }
-    p.measurementLines.mapper->SetInputData(polyDataFromPolylines(lines));
-    p.measurementLines.actor->SetVisibility(!lines.empty());
-}
-
 void SliceView::setCrosshair(const Vec3d& point) {
     auto& p = *m_pipeline;
     const bool moved = !p.crosshairSet || !(point == p.crosshair);
@@ -577,32 +352,6 @@ void SliceView::setCrosshair(const Vec3d& point) {
 }
 
 Vec3d SliceView::crosshair() const { return m_pipeline->crosshair; }
-
-void SliceView::setContours(std::vector<ContourSpec> contours) {
-    m_pipeline->contours = std::move(contours);
-    updateContours();
-    render();
-}
-
-int SliceView::contourPolylineCount() const { return m_pipeline->contourPolylines; }
-
-void SliceView::setMeasurements(const std::vector<Measurement>& measurements) {
-    m_pipeline->measurements = measurements;
-    updateMeasurementGeometry();
-    render();
-}
-
-int SliceView::visibleMeasurementCount() const { return m_pipeline->visibleMeasurements; }
-
-void SliceView::setTool(SliceTool tool) {
-    m_pipeline->tool = tool;
-    m_pipeline->pendingPoints.clear();
-    updateMeasurementGeometry();
-    m_pipeline->widget->setCursor(tool == SliceTool::Navigate ? Qt::ArrowCursor : Qt::CrossCursor);
-    render();
-}
-
-SliceTool SliceView::tool() const { return m_pipeline->tool; }
 
 double SliceView::zoom() const { return m_pipeline->zoom; }
 void SliceView::setZoom(double zoom) {
@@ -650,66 +399,6 @@ void SliceView::fitCamera() {
     p.renderer->ResetCameraClippingRange();
 }
 
-std::optional<Vec3d> SliceView::patientAtWidget(const QPointF& position) const {
-    const auto& p = *m_pipeline;
-    if (!p.slice || p.widget->height() <= 0) return std::nullopt;
-    auto* camera = p.renderer->GetActiveCamera();
-    double focal[3];
-    camera->GetFocalPoint(focal);
-    const double mmPerPixel = 2 * camera->GetParallelScale() / p.widget->height();
-    const double wx = focal[0] + (position.x() - 0.5 * p.widget->width()) * mmPerPixel;
-    const double wy = focal[1] - (position.y() - 0.5 * p.widget->height()) * mmPerPixel;
-    const auto& s = *p.slice;
-    const double px = wx / s.pixelSizeMm, py = (s.height - 1) - wy / s.pixelSizeMm;
-    return s.patientAt(px, py);
-}
-
-QPointF SliceView::widgetAtPatient(const Vec3d& q) const {
-    const auto& p = *m_pipeline;
-    if (!p.slice || p.widget->height() <= 0) return {};
-    const auto& s = *p.slice;
-    const Vec3d d = q - s.originMm;
-    const auto w = worldOfPixel(geom::dot(d, s.rightMm) / s.pixelSizeMm, geom::dot(d, s.downMm) / s.pixelSizeMm);
-    auto* camera = p.renderer->GetActiveCamera();
-    double focal[3];
-    camera->GetFocalPoint(focal);
-    const double pixelsPerMm = p.widget->height() / (2 * camera->GetParallelScale());
-    return {0.5 * p.widget->width() + (w[0] - focal[0]) * pixelsPerMm, 0.5 * p.widget->height() - (w[1] - focal[1]) * pixelsPerMm};
-}
-
-QString SliceView::probeText() const { return m_pipeline->probeText; }
-
-void SliceView::probeAt(const QPointF& position) {
-    auto& p = *m_pipeline;
-    const auto q = patientAtWidget(position);
-    if (!q || !p.volume) return;
-    Vec3d voxel;
-    double value = std::numeric_limits<double>::quiet_NaN();
-    if (volume::voxelFromPatient(*p.volume, *q, voxel)) value = volume::sampleTrilinear(*p.volume, voxel);
-    QString valueText = std::isnan(value) ? QStringLiteral("outside") : QString::number(value, 'f', std::abs(value) < 100 ? 1 : 0);
-    if (!std::isnan(value) && p.unitsHu) valueText += QStringLiteral(" HU");
-    if (!std::isnan(value) && p.volume->colour) {
-        // Colour images: the colour of the nearest voxel, then the luminance the scalars hold.
-        const auto& d = p.volume->dims();
-        const auto at = [&](double c, int64_t n) { return std::clamp<int64_t>(std::llround(c), 0, n - 1); };
-        const int64_t n = p.volume->index(at(voxel.x, d[0]), at(voxel.y, d[1]), at(voxel.z, d[2]));
-        const auto& rgb = p.volume->colour->rgb;
-        valueText = QStringLiteral("RGB %1 %2 %3  Y %4")
-                        .arg(rgb[0].dataAs<uint8_t>()[n])
-                        .arg(rgb[1].dataAs<uint8_t>()[n])
-                        .arg(rgb[2].dataAs<uint8_t>()[n])
-                        .arg(value, 0, 'f', 0);
-    }
-    p.probeText = QStringLiteral("LPS (%1, %2, %3) mm   %4")
-                      .arg(q->x, 0, 'f', 1)
-                      .arg(q->y, 0, 'f', 1)
-                      .arg(q->z, 0, 'f', 1)
-                      .arg(valueText);
-    p.probeActor->SetInput(p.probeText.toUtf8().constData());
-    p.probeActor->VisibilityOn();
-    emit probed(p.probeText);
-}
-
 void SliceView::render() {
     auto& p = *m_pipeline;
     if (p.widget->isVisible()) p.renderWindow->Render();
@@ -723,150 +412,5 @@ QImage SliceView::grabImage() {
 }
 
 QWidget* SliceView::renderWidget() const { return m_pipeline->widget; }
-
-bool SliceView::handleMouse(QEvent* event) {
-    auto& p = *m_pipeline;
-    auto* mouse = static_cast<QMouseEvent*>(event);
-    const QPointF pos = mouse->localPos();
-    switch (event->type()) {
-    case QEvent::MouseButtonDblClick:
-        if (mouse->button() == Qt::LeftButton && p.tool == SliceTool::Navigate) emit maximiseRequested();
-        return true;
-    case QEvent::MouseButtonPress: {
-        emit activated();
-        p.widget->setFocus();
-        if (p.dragButton != Qt::NoButton) return true;
-        if (mouse->button() == Qt::LeftButton && p.tool != SliceTool::Navigate) {
-            if (const auto q = patientAtWidget(pos)) {
-                p.pendingPoints.push_back(*q);
-                const auto kind = p.tool == SliceTool::Distance ? Measurement::Kind::Distance : Measurement::Kind::Angle;
-                if (static_cast<int>(p.pendingPoints.size()) == Measurement::pointsNeeded(kind)) {
-                    Measurement m;
-                    m.kind = kind;
-                    m.pointsMm = std::move(p.pendingPoints);
-                    p.pendingPoints.clear();
-                    updateMeasurementGeometry();
-                    emit measurementCompleted(m);
-                } else {
-                    updateMeasurementGeometry();
-                }
-                render();
-            }
-            return true;
-        }
-        p.dragButton = mouse->button();
-        p.pressPosition = p.lastPosition = pos;
-        p.dragged = false;
-        p.dragStart = {p.window, p.level};
-        p.rotating = p.oblique && mouse->button() == Qt::LeftButton && (mouse->modifiers() & Qt::AltModifier);
-        p.rotateStart = {p.obliqueVertical, p.obliqueHorizontal};
-        return true;
-    }
-    case QEvent::MouseMove: {
-        const QPointF delta = pos - p.lastPosition;
-        p.lastPosition = pos;
-        if (p.dragButton == Qt::NoButton) {
-            probeAt(pos);
-            if (mouse->modifiers() & Qt::ShiftModifier) {
-                if (const auto q = patientAtWidget(pos)) emit crosshairRequested(*q);
-            }
-            render();
-            return true;
-        }
-        if ((pos - p.pressPosition).manhattanLength() > 3) p.dragged = true;
-        if (!p.dragged) return true;
-        if (p.rotating) {
-            const QPointF total = pos - p.pressPosition;
-            constexpr double kDegreesPerPixel = 0.25;
-            setObliqueAngles(p.rotateStart[0] + total.x() * kDegreesPerPixel, p.rotateStart[1] + total.y() * kDegreesPerPixel);
-            emit obliqueAnglesChanged(p.obliqueVertical, p.obliqueHorizontal);
-        } else if (p.dragButton == Qt::LeftButton) {
-            const double span = p.intensitySpan > 0 ? p.intensitySpan : 4 * p.dragStart.window;
-            const QPointF total = pos - p.pressPosition;
-            const auto wl = dragWindowLevel(p.dragStart, total.x(), total.y(), std::max(1, p.widget->height()), span);
-            setWindowLevel(wl.window, wl.level);
-            emit windowLevelDragged(wl);
-        } else if (p.dragButton == Qt::RightButton) {
-            setZoom(p.zoom * std::exp(-delta.y() * 0.01));
-        } else if (p.dragButton == Qt::MiddleButton) {
-            auto* camera = p.renderer->GetActiveCamera();
-            const double mmPerPixel = 2 * camera->GetParallelScale() / std::max(1, p.widget->height());
-            p.panX -= delta.x() * mmPerPixel;
-            p.panY += delta.y() * mmPerPixel;
-            fitCamera();
-            render();
-        }
-        return true;
-    }
-    case QEvent::MouseButtonRelease: {
-        if (mouse->button() != p.dragButton) return true;
-        const auto button = p.dragButton;
-        p.dragButton = Qt::NoButton;
-        if (p.rotating) {
-            p.rotating = false;
-            return true;
-        }
-        if (button == Qt::LeftButton) {
-            if (p.dragged) {
-                emit windowLevelDragFinished(p.dragStart, {p.window, p.level});
-            } else if (const auto q = patientAtWidget(pos)) {
-                emit crosshairRequested(*q);
-            }
-        }
-        return true;
-    }
-    default: return false;
-    }
-}
-
-bool SliceView::eventFilter(QObject* watched, QEvent* event) {
-    if (watched != m_pipeline->widget) return QWidget::eventFilter(watched, event);
-    switch (event->type()) {
-    case QEvent::Wheel: {
-        auto* wheel = static_cast<QWheelEvent*>(event);
-        const int delta = wheel->angleDelta().y();
-        if (delta != 0) {
-            if (wheel->modifiers() & Qt::ControlModifier) setZoom(zoom() * std::pow(1.15, delta / 120.0));
-            else stepSlice(delta > 0 ? 1 : -1);
-        }
-        return true;
-    }
-    case QEvent::MouseButtonPress:
-    case QEvent::MouseButtonRelease:
-    case QEvent::MouseButtonDblClick:
-    case QEvent::MouseMove: return handleMouse(event);
-    case QEvent::Resize: fitCamera(); return false;
-    case QEvent::KeyPress: {
-        auto* key = static_cast<QKeyEvent*>(event);
-        if (m_pipeline->oblique && (key->modifiers() & Qt::AltModifier)) {
-            constexpr double kStepDegrees = 5;
-            switch (key->key()) {
-            case Qt::Key_Left: rotateOblique(-kStepDegrees, 0); return true;
-            case Qt::Key_Right: rotateOblique(kStepDegrees, 0); return true;
-            case Qt::Key_Up: rotateOblique(0, -kStepDegrees); return true;
-            case Qt::Key_Down: rotateOblique(0, kStepDegrees); return true;
-            default: break;
-            }
-        }
-        switch (key->key()) {
-        case Qt::Key_PageUp:
-        case Qt::Key_Up:
-        case Qt::Key_Right: stepSlice(1); return true;
-        case Qt::Key_PageDown:
-        case Qt::Key_Down:
-        case Qt::Key_Left: stepSlice(-1); return true;
-        case Qt::Key_Escape:
-            m_pipeline->pendingPoints.clear();
-            updateMeasurementGeometry();
-            render();
-            return true;
-        default: break;
-        }
-        break;
-    }
-    default: break;
-    }
-    return QWidget::eventFilter(watched, event);
-}
 
 }  // namespace isolab::app
