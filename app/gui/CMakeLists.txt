@@ -48,6 +48,8 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/gui/MainWindowSurfaces.cpp
   ${app_dir}/gui/MainWindowVolumes.cpp
   ${app_dir}/gui/PluginPanels.cpp
+  ${app_dir}/gui/PluginPanelsRun.cpp
+  ${app_dir}/gui/PluginPanelsScene.cpp
   ${app_dir}/gui/RenderDock.cpp
   ${app_dir}/gui/SceneDock.cpp
   ${app_dir}/gui/SceneDocument.cpp
@@ -64,6 +66,7 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/gui/MainWindow.h
   ${app_dir}/gui/MainWindowDetail.h
   ${app_dir}/gui/PluginPanels.h
+  ${app_dir}/gui/PluginPanelsDetail.h
   ${app_dir}/gui/SceneDock.h
   ${app_dir}/gui/RenderDock.h)
 set_target_properties(isolab_app_ui PROPERTIES AUTOMOC ON)

@@ -1,0 +1,185 @@
+// PluginPanels: the plugins' scene and the 3-D view — scene files, live previews, highlighting, the models drawn where the scene puts them.
+#include "PluginPanels.h"
+
+#include <QFileDialog>
+#include <QLabel>
+#include <QMainWindow>
+#include <QUndoStack>
+
+#include <array>
+
+#include "../views/SurfaceView.h"
+#include "PluginPanelsDetail.h"
+#include "SceneDocument.h"
+#include "isolab/geom/MeshTransform.h"
+#include "isolab/plugin/Command.h"
+#include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
+
+namespace isolab::app {
+
+using namespace plugin;
+
+void PluginPanels::setLivePreview(NodeId id, std::shared_ptr<const geom::TriangleMesh> mesh) {
+    const Node* node = m_scene.find(id);
+    if (!mesh || !node) {
+        if (m_livePreview.erase(id)) syncModels();
+        return;
+    }
+    m_livePreview[id] = LivePreview{std::move(mesh), *node};
+    syncModels();
+}
+
+const geom::TriangleMesh* PluginPanels::livePreviewOf(NodeId id) const {
+    auto it = m_livePreview.find(id);
+    return it == m_livePreview.end() ? nullptr : it->second.mesh.get();
+}
+
+void PluginPanels::onSceneChanged() {
+    m_notifyPending = false;
+    // An edited node that is gone (undo of its creation, delete, open) or that another run no
+    // longer records ends its edit.
+    for (auto& [algorithmId, editor] : m_editors) {
+        if (editor.node == kNoNode) continue;
+        const Node* node = m_scene.find(editor.node);
+        if (!node || textProperty(*node, kAlgorithmProperty) != algorithmId) {
+            m_livePreview.erase(editor.node);
+            editor.node = kNoNode;
+        }
+    }
+    updateEditors();
+    syncModels();
+    emit sceneChanged();
+}
+
+void PluginPanels::setHighlightedNode(NodeId id) {
+    if (id == m_highlighted) return;
+    m_shown.erase(m_highlighted);  // redrawn in their colours by syncModels
+    m_shown.erase(id);
+    m_highlighted = id;
+    syncModels();
+}
+
+Status PluginPanels::saveScene(const std::string& path) {
+    if (!m_documentHooks.save) return plugin::saveScene(m_scene, path);
+    // The file gets the document's nodes too; they are added to a copy without the panels'
+    // observers, the plugins' scene stays as it is.
+    Scene file = m_scene.detachedCopy();
+    if (auto ok = m_documentHooks.save(file); !ok) return ok;
+    return plugin::saveScene(file, path);
+}
+
+Status PluginPanels::openScene(const std::string& path) {
+    if (m_running) return Status::failure("a plugin run is in progress; open the scene when it is over");
+    auto loaded = loadScene(path, &m_types);
+    if (!loaded) return Status::failureFrom(loaded);
+    if (auto ok = checkScene(*loaded); !ok) {  // refused as every consumer refuses it (SceneQuery.h)
+        std::vector<Diagnostic> errors = ok.diagnostics();
+        for (auto& d : errors) d.location = d.location.empty() ? path : path + ": " + d.location;
+        return Status::failure(std::move(errors));
+    }
+    std::vector<Diagnostic> warnings = loaded.diagnostics();
+    // The volume nodes are the document's (the app opens them), not the plugins' models.
+    const std::vector<NodeId> volumes = m_documentHooks.open ? documentVolumeNodes(*loaded) : std::vector<NodeId>{};
+    Scene::State next = loaded->state();
+    if (!volumes.empty()) next.nodes = nodesWithout(*loaded, volumes);
+    const std::string file = std::filesystem::path(path).filename().string();
+    auto command = std::make_unique<ReplaceSceneCommand>(std::move(next), "Open scene '" + file + "'");
+    if (auto ok = command->redo(m_scene); !ok) return ok;
+    // The previews and edits of the old scene's ids do not carry over to the new one's.
+    for (auto& [algorithmId, editor] : m_editors) editor.node = kNoNode;
+    m_livePreview.clear();
+    m_previews.clear();
+    // One undo step: the plugins' scene and what the document hook changes.
+    const bool macro = m_undo && !volumes.empty();
+    if (macro) m_undo->beginMacro(QString::fromStdString("Open scene '" + file + "'"));
+    auto* step = new SceneCommand(*this, std::move(command));
+    if (m_undo) m_undo->push(step);
+    else {
+        step->redo();
+        delete step;
+    }
+    if (!volumes.empty()) m_documentHooks.open(*loaded, volumes, path);
+    if (macro) m_undo->endMacro();
+    updateEditors();
+    return Status(Ok{}, std::move(warnings));
+}
+
+void PluginPanels::saveSceneDialog(const QString& chosen) {
+    const QString path = !chosen.isEmpty() ? chosen : QFileDialog::getSaveFileName(m_window, tr("Save Scene As"), QString(), tr("Isolab scenes (*.json)"));
+    if (path.isEmpty()) return;
+    if (auto ok = saveScene(path.toStdString()); !ok) fail(tr("Cannot save the scene"), diagnosticsText(ok.diagnostics()));
+    else if (m_statusText) m_statusText->setText(tr("Scene saved to %1").arg(path));
+}
+
+void PluginPanels::openSceneDialog(const QString& chosen) {
+    const QString path = !chosen.isEmpty() ? chosen : QFileDialog::getOpenFileName(m_window, tr("Open Scene"), QString(), tr("Isolab scenes (*.json)"));
+    if (path.isEmpty()) return;
+    auto ok = openScene(path.toStdString());
+    if (!ok) {
+        fail(tr("Cannot open the scene"), diagnosticsText(ok.diagnostics()));
+        return;
+    }
+    if (m_statusText) {
+        const QString warnings = diagnosticsText(ok.diagnostics());
+        m_statusText->setText(warnings.isEmpty() ? tr("Scene opened from %1").arg(path) : warnings);
+    }
+}
+
+const geom::TriangleMesh* PluginPanels::shownMesh(NodeId id) const {
+    auto it = m_shown.find(id);
+    return it == m_shown.end() ? nullptr : it->second;
+}
+
+void PluginPanels::syncModels() {
+    std::map<NodeId, const geom::TriangleMesh*> next;
+    std::map<NodeId, Placed> placed;
+    for (NodeId id : m_scene.nodeIds()) {
+        const Node& node = m_scene.node(id);
+        if (!node.mesh || !shownInScene(m_scene, id)) continue;
+        auto live = m_livePreview.find(id);
+        const bool previewed = live != m_livePreview.end();
+        const geom::TriangleMesh* mesh = previewed ? live->second.mesh.get() : node.mesh.get();
+        // Meshes are in their nodes' own coordinates: the view shows them where the transforms of
+        // the node (the previewed one's while an edit is previewed) and its ancestors put them.
+        // (SceneQuery's rule; the scene was checked when it came in, so a bad transform is not
+        // drawn rather than drawn somewhere else.)
+        auto parentWorld = worldTransform(m_scene, node.parent);
+        auto local = localTransform(previewed ? live->second.node : node);
+        if (!parentWorld || !local) continue;
+        const geom::Transform transform = *parentWorld * *local;
+        const geom::Matrix4& world = transform.matrix();
+        if (!(world == geom::Matrix4::identity())) {
+            auto known = m_placed.find(id);
+            if (known != m_placed.end() && known->second.source == mesh && known->second.world == world.a) {
+                placed[id] = known->second;
+            } else {
+                Placed p{mesh, world.a, std::make_shared<geom::TriangleMesh>(*mesh)};
+                geom::transformMesh(*p.mesh, transform);
+                placed[id] = p;
+            }
+            mesh = placed[id].mesh.get();
+        }
+        next[id] = mesh;
+        auto it = m_shown.find(id);
+        if (it == m_shown.end() || it->second != mesh) {
+            // The node selected in the Scene dock is drawn in a lighter shade of its colour.
+            std::array<double, 3> colour = modelColour(id);
+            if (id == m_highlighted)
+                for (double& c : colour) c += (1.0 - c) * 0.6;
+            m_view->setModelMesh(static_cast<int>(id), *mesh, colour);
+        }
+    }
+    for (const auto& [id, mesh] : m_shown)
+        if (!next.count(id)) m_view->removeModelMesh(static_cast<int>(id));
+    m_shown = std::move(next);
+    m_placed = std::move(placed);
+}
+
+std::array<double, 3> modelColour(NodeId id) {
+    static constexpr std::array<std::array<double, 3>, 6> palette{{
+        {0.55, 0.75, 0.95}, {0.95, 0.65, 0.35}, {0.60, 0.90, 0.55}, {0.90, 0.55, 0.80}, {0.95, 0.90, 0.45}, {0.55, 0.90, 0.90}}};
+    return palette[static_cast<std::size_t>(id % palette.size())];
+}
+
+}  // namespace isolab::app
