@@ -1,6 +1,6 @@
 #pragma once
 // Internal: NIfTI, NRRD and MetaImage through ITK's ImageIO classes (ITK stays in the .cpp).
-// NIfTI goes to io/NiftiFile; NRRD geometry comes from readNrrdGeometry (RawVolumeFile.cpp).
+// NIfTI goes to io/NiftiFile; NRRD geometry comes from readNrrdGeometry (RawVolumeNrrd.cpp).
 #include <filesystem>
 
 #include "isolab/volume/RawVolumeFile.h"
