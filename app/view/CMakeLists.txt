@@ -4,7 +4,7 @@
 # libgeom tessellates their primitives and meshes their CSG.
 find_package(ZLIB REQUIRED)
 add_library(isolab_view_core STATIC
-  Camera.cpp GlFunctions.cpp MeshSet.cpp Overlay.cpp PngWriter.cpp Renderer.cpp SceneLoader.cpp)
+  Camera.cpp GlFunctions.cpp MeshSet.cpp Overlay.cpp PngWriter.cpp Renderer.cpp SceneLoader.cpp SceneShapes.cpp)
 target_include_directories(isolab_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolab_view_core PUBLIC isolab::geom isolab::plugin_api glfw ZLIB::ZLIB PRIVATE isolab_warnings)
 target_compile_definitions(isolab_view_core PUBLIC GLFW_INCLUDE_NONE)

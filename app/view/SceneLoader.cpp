@@ -1,4 +1,6 @@
+// isolab-view's scene loading: a document scene walked through SceneQuery into meshes, CSG, planes, lights and the camera.
 #include "SceneLoader.h"
+#include "SceneShapes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,84 +31,18 @@ using plugin::Node;
 using plugin::NodeId;
 using plugin::Value;
 using Colour = std::array<float, 3>;
+using detail::listOf;
+using detail::payloadMatchesShape;
+using detail::polygonMesh;
+using detail::primitiveMesh;
+using detail::QueryError;
+using detail::real;
+using detail::splitCreases;
+using detail::take;
+using detail::text;
+using detail::vec3;
 
-// --- property access: SceneQuery's readers (typed or as JSON kept them; another kind is an error,
-// thrown as a QueryError and returned by drawableScene as the query's diagnostic) ---
-
-struct QueryError {
-    Diagnostic diagnostic;
-};
-
-template <class T>
-T take(Result<T> r) {
-    if (!r) {
-        for (const auto& d : r.diagnostics())
-            if (d.severity == Severity::Error) throw QueryError{d};
-        throw QueryError{{Severity::Error, r.errorText(), {}}};
-    }
-    return std::move(*r);
-}
-
-double real(const Node& n, const std::string& key, double fallback) { return take(plugin::realProperty(n, key, fallback)); }
-std::vector<double> listOf(const Node& n, const std::string& key) { return take(plugin::listProperty(n, key)); }
-plugin::Vec3 vec3(const Node& n, const std::string& key, plugin::Vec3 fallback) { return take(plugin::vec3Property(n, key, fallback)); }
-std::string text(const Node& n, const std::string& key, const std::string& fallback) { return take(plugin::textProperty(n, key, fallback)); }
-
-std::array<float, 3> toFloat(const geom::Point3& p) {
-    return {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
-}
 geom::Vector3 vector(const plugin::Vec3& v) { return {v[0], v[1], v[2]}; }
-
-/// For tessellations without corner normals (TriangleMesh::cornerNormals; finishMeshSet unwelds those).
-/// Splits vertices at creases (box edges, cap rims, the cone apex): where a face's normal is more
-/// than 30 degrees from the shared vertex normal, that corner gets a vertex of its own whose normal
-/// is the mean of the faces round the vertex within 30 degrees of the face. libgeom's primitives
-/// share such vertices (watertight, with averaged normals), which Phong shading shows as rounded.
-void splitCreases(geom::TriangleMesh& mesh) {
-    if (!mesh.hasNormals()) return;
-    using V = std::array<double, 3>;
-    const auto faceNormal = [&](const std::array<std::uint32_t, 3>& t) {
-        const auto& a = mesh.positions[t[0]];
-        const auto& b = mesh.positions[t[1]];
-        const auto& c = mesh.positions[t[2]];
-        const V u{double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-        const V w{double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
-        return V{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};  // area-weighted
-    };
-    const auto unit = [](V v) {
-        const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-        return l > 0 ? V{v[0] / l, v[1] / l, v[2] / l} : V{0, 0, 0};
-    };
-    const auto dotv = [](const V& a, const V& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
-    const double cosLimit = std::cos(30.0 * 3.14159265358979 / 180.0);
-    std::vector<V> faceN(mesh.triangles.size()), faceUnit(mesh.triangles.size());
-    std::vector<std::vector<std::uint32_t>> around(mesh.vertexCount());
-    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-        faceN[f] = faceNormal(mesh.triangles[f]);
-        faceUnit[f] = unit(faceN[f]);
-        for (std::uint32_t v : mesh.triangles[f]) around[v].push_back(static_cast<std::uint32_t>(f));
-    }
-    std::map<std::pair<std::uint32_t, std::array<long long, 3>>, std::uint32_t> made;
-    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-        for (auto& corner : mesh.triangles[f]) {
-            const std::uint32_t v = corner;
-            const auto& vn = mesh.normals[v];
-            if (dotv(faceUnit[f], {vn[0], vn[1], vn[2]}) >= cosLimit) continue;
-            V sum{0, 0, 0};
-            for (std::uint32_t g : around[v])
-                if (dotv(faceUnit[f], faceUnit[g]) >= cosLimit)
-                    for (int i = 0; i < 3; ++i) sum[static_cast<std::size_t>(i)] += faceN[g][static_cast<std::size_t>(i)];
-            const V n = unit(sum);
-            const std::array<long long, 3> key{std::llround(n[0] * 1e5), std::llround(n[1] * 1e5), std::llround(n[2] * 1e5)};
-            auto [it, fresh] = made.try_emplace({v, key}, static_cast<std::uint32_t>(mesh.positions.size()));
-            if (fresh) {
-                const auto p = mesh.positions[v];
-                mesh.positions.push_back(p);
-                mesh.normals.push_back({static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])});
-            }
-            corner = it->second;
-        }
-}
 
 struct PlaneToDraw {
     geom::Vector3 normal;  ///< unit, world
@@ -237,77 +173,6 @@ private:
             warn(n, "isolab-view cannot draw nodes of type '" + n.type + "': skipped");
         }
         return Ok{};
-    }
-
-    // --- primitives, as the primitives plugin tessellates them (PrimitiveAlgorithm.cpp) ---
-
-    /// True when a primitive's mesh payload has the bounding box of its exact shape in the node's
-    /// own frame (within a tenth of the shape's size: tessellations are inscribed). The ray tracer
-    /// draws the exact shape, so a payload elsewhere would not be the same scene.
-    static bool payloadMatchesShape(const Node& n) {
-        const std::string shape = text(n, "shape", "sphere");
-        const double r = real(n, "radius", 1), h = real(n, "height", 1), minor = real(n, "minor_radius", 0.25);
-        const auto size = vec3(n, "size", {1, 1, 1});
-        std::array<double, 3> lo{}, hi{};
-        if (shape == "sphere") lo = {-r, -r, -r}, hi = {r, r, r};
-        else if (shape == "box") lo = {-size[0] / 2, -size[1] / 2, -size[2] / 2}, hi = {size[0] / 2, size[1] / 2, size[2] / 2};
-        else if (shape == "cylinder" || shape == "cone") lo = {-r, -r, 0}, hi = {r, r, h};
-        else if (shape == "disc") lo = {-r, -r, 0}, hi = {r, r, 0};
-        else if (shape == "torus") lo = {-(r + minor), -(r + minor), -minor}, hi = {r + minor, r + minor, minor};
-        else if (shape == "superquadric") lo = {-size[0], -size[1], -size[2]}, hi = {size[0], size[1], size[2]};
-        else return true;  // an unknown shape: the payload is all there is
-        double extent = 0;
-        for (int i = 0; i < 3; ++i) extent = std::max(extent, hi[static_cast<std::size_t>(i)] - lo[static_cast<std::size_t>(i)]);
-        const double tolerance = 0.1 * extent + 1e-6;
-        std::array<double, 3> mlo{1e300, 1e300, 1e300}, mhi{-1e300, -1e300, -1e300};
-        for (const auto& p : n.mesh->positions)
-            for (std::size_t i = 0; i < 3; ++i) {
-                mlo[i] = std::min(mlo[i], double(p[i]));
-                mhi[i] = std::max(mhi[i], double(p[i]));
-            }
-        for (std::size_t i = 0; i < 3; ++i)
-            if (std::abs(mlo[i] - lo[i]) > tolerance || std::abs(mhi[i] - hi[i]) > tolerance) return false;
-        return true;
-    }
-
-    static Result<geom::TriangleMesh> primitiveMesh(const Node& n) {
-        const std::string shape = text(n, "shape", "sphere");
-        const int res = static_cast<int>(std::clamp(real(n, "resolution", 32), 3.0, 4096.0));
-        const int rings = std::max(2, res / 2);
-        const double r = real(n, "radius", 1), h = real(n, "height", 1), minor = real(n, "minor_radius", 0.25);
-        const auto size = vec3(n, "size", {1, 1, 1}), exps = vec3(n, "exponents", {1, 1, 1});
-        const bool capped = text(n, "caps", "closed") != "open";
-        const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-        if (shape == "sphere") {
-            if (!positive(r)) return Result<geom::TriangleMesh>::failure("the radius must be positive");
-            return geom::uvSphere({.radius = r, .rings = rings, .segments = res});
-        }
-        if (shape == "box") {
-            if (!positive(size[0]) || !positive(size[1]) || !positive(size[2]))
-                return Result<geom::TriangleMesh>::failure("the box size must be positive");
-            return geom::box({.halfX = size[0] / 2, .halfY = size[1] / 2, .halfZ = size[2] / 2});
-        }
-        if (shape == "cylinder" || shape == "cone") {
-            if (!positive(r) || !positive(h)) return Result<geom::TriangleMesh>::failure("the radius and height must be positive");
-            if (shape == "cylinder") return geom::cylinder({.radius = r, .height = h, .segments = res, .capped = capped});
-            return geom::cone({.bottomRadius = r, .topRadius = 0, .height = h, .segments = res, .capped = capped});
-        }
-        if (shape == "disc") {
-            if (!positive(r)) return Result<geom::TriangleMesh>::failure("the radius must be positive");
-            return geom::disc({.radius = r, .segments = res});
-        }
-        if (shape == "torus") {
-            if (!positive(minor) || !(minor < r)) return Result<geom::TriangleMesh>::failure("a torus needs 0 < minor_radius < radius");
-            return geom::torus({.majorRadius = r, .minorRadius = minor, .majorSegments = res, .minorSegments = std::max(3, rings)});
-        }
-        if (shape == "superquadric") {
-            if (!positive(size[0]) || !positive(size[1]) || !positive(size[2]) || !(exps[0] > 0 && exps[0] <= 2) ||
-                !(exps[1] > 0 && exps[1] <= 2))
-                return Result<geom::TriangleMesh>::failure("a superquadric needs positive semi-axes (size) and exponents in (0, 2]");
-            return geom::superquadric({.radiusX = size[0], .radiusY = size[1], .radiusZ = size[2], .northSouthExponent = exps[0],
-                                       .eastWestExponent = exps[1], .rings = rings, .segments = res});
-        }
-        return Result<geom::TriangleMesh>::failure("unknown primitive shape '" + shape + "'");
     }
 
     // --- CSG: the children as a libgeom CsgTree, meshed through level sets ---
@@ -457,47 +322,6 @@ private:
     }
 
     // --- ray tracer types ---
-
-    static Result<geom::TriangleMesh> polygonMesh(const Node& n) {
-        const auto coords = listOf(n, "points");
-        std::vector<geom::Point3> pts;
-        if (coords.size() % 3 == 0) {
-            for (std::size_t i = 0; i + 2 < coords.size(); i += 3) pts.push_back({coords[i], coords[i + 1], coords[i + 2]});
-        } else if (coords.size() % 2 == 0) {  // 2-D points in the plane z = 0
-            for (std::size_t i = 0; i + 1 < coords.size(); i += 2) pts.push_back({coords[i], coords[i + 1], 0});
-        }
-        // A closing point equal to the first (POV-Ray lists it) is dropped.
-        if (pts.size() > 3 && pts.front() == pts.back()) pts.pop_back();
-        if (pts.size() < 3) return Result<geom::TriangleMesh>::failure("a polygon needs at least 3 points (x, y, z each)");
-        // Newell's normal, then the points in a plane basis with u × v = normal (counter-clockwise).
-        geom::Vector3 normal{0, 0, 0};
-        for (std::size_t i = 0; i < pts.size(); ++i) {
-            const geom::Point3& a = pts[i];
-            const geom::Point3& b = pts[(i + 1) % pts.size()];
-            normal.x += (a.y - b.y) * (a.z + b.z);
-            normal.y += (a.z - b.z) * (a.x + b.x);
-            normal.z += (a.x - b.x) * (a.y + b.y);
-        }
-        if (!(geom::length(normal) > 0)) return Result<geom::TriangleMesh>::failure("the polygon's points do not span a plane");
-        normal = geom::normalized(normal);
-        const geom::Vector3 helper = std::abs(normal.x) < 0.9 ? geom::Vector3{1, 0, 0} : geom::Vector3{0, 1, 0};
-        const geom::Vector3 u = geom::normalized(geom::cross(helper, normal));
-        const geom::Vector3 v = geom::cross(normal, u);
-        std::vector<geom::Point2> flat;
-        for (const auto& p : pts) {
-            const geom::Vector3 d{p.x, p.y, p.z};
-            flat.push_back({geom::dot(d, u), geom::dot(d, v)});
-        }
-        const auto triangles = geom::triangulatePolygon(flat);
-        if (triangles.empty()) return Result<geom::TriangleMesh>::failure("the polygon is not simple (ear clipping found no ear)");
-        geom::TriangleMesh mesh;
-        for (const auto& p : pts) {
-            mesh.positions.push_back(toFloat(p));
-            mesh.normals.push_back({static_cast<float>(normal.x), static_cast<float>(normal.y), static_cast<float>(normal.z)});
-        }
-        mesh.triangles = triangles;
-        return mesh;
-    }
 
     void addPlane(const Node& n, const geom::Transform& world, const std::optional<Colour>& colour) {
         const auto nl = vec3(n, "normal", {0, 1, 0});
