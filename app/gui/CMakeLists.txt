@@ -32,6 +32,8 @@ target_link_libraries(isolab_app_vtk PUBLIC isolab::volume VTK::CommonCore VTK::
 
 add_library(isolab_app_ui STATIC
   ${app_dir}/views/SliceView.cpp
+  ${app_dir}/views/SliceViewInteraction.cpp
+  ${app_dir}/views/SliceViewOverlays.cpp
   ${app_dir}/views/SliceOverlay.cpp
   ${app_dir}/views/SurfaceView.cpp
   ${app_dir}/panels/DicomInfoPanel.cpp
@@ -40,13 +42,20 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/panels/SurfacePanel.cpp
   ${app_dir}/gui/CsgEditor.cpp
   ${app_dir}/gui/MainWindow.cpp
+  ${app_dir}/gui/MainWindowFiles.cpp
+  ${app_dir}/gui/MainWindowLayout.cpp
+  ${app_dir}/gui/MainWindowScreenshots.cpp
+  ${app_dir}/gui/MainWindowSurfaces.cpp
   ${app_dir}/gui/MainWindowVolumes.cpp
   ${app_dir}/gui/PluginPanels.cpp
+  ${app_dir}/gui/PluginPanelsRun.cpp
+  ${app_dir}/gui/PluginPanelsScene.cpp
   ${app_dir}/gui/RenderDock.cpp
   ${app_dir}/gui/SceneDock.cpp
   ${app_dir}/gui/SceneDocument.cpp
   ${app_dir}/gui/UndoCommands.cpp
   ${app_dir}/views/SliceView.h
+  ${app_dir}/views/SliceViewPipeline.h
   ${app_dir}/views/SliceOverlay.h
   ${app_dir}/views/SurfaceView.h
   ${app_dir}/panels/DicomInfoPanel.h
@@ -55,7 +64,9 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/panels/SurfacePanel.h
   ${app_dir}/gui/CsgEditor.h
   ${app_dir}/gui/MainWindow.h
+  ${app_dir}/gui/MainWindowDetail.h
   ${app_dir}/gui/PluginPanels.h
+  ${app_dir}/gui/PluginPanelsDetail.h
   ${app_dir}/gui/SceneDock.h
   ${app_dir}/gui/RenderDock.h)
 set_target_properties(isolab_app_ui PROPERTIES AUTOMOC ON)

@@ -3,7 +3,7 @@
 # writes the PNG snapshots. Document scenes come through the plugin API (scene files, the plugin host
 # for importers); libgeom tessellates their primitives and meshes their CSG.
 add_library(isolab_view_core STATIC
-  Camera.cpp GlFunctions.cpp MeshSet.cpp Overlay.cpp Renderer.cpp SceneLoader.cpp)
+  Camera.cpp GlFunctions.cpp MeshSet.cpp Overlay.cpp Renderer.cpp SceneLoader.cpp SceneShapes.cpp)
 target_include_directories(isolab_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolab_view_core PUBLIC isolab::geom isolab::plugin_api glfw PRIVATE isolab_warnings)
 target_compile_definitions(isolab_view_core PUBLIC GLFW_INCLUDE_NONE)
