@@ -56,12 +56,17 @@ bool isFlagWithDefaultTrue(const ParameterSpec& spec) {
     return spec.type == ParameterType::Bool && spec.defaultValue && std::get<bool>(*spec.defaultValue);
 }
 
+/// The parameters a verb takes as positionals: the algorithm's own for its verb, none for
+/// `isolab-cli run ID`, where every parameter is an option (--name=value).
+std::vector<std::string> positionalsOf(const AlgorithmInfo& info, bool asRun) { return asRun ? std::vector<std::string>{} : info.positionals; }
+
 /// A bool defaulting to false is a flag (--name); one defaulting to true is turned off with --no-name.
-VerbSpec verbSpecFor(const Algorithm& algorithm) {
-    const AlgorithmInfo info = algorithm.info();
+VerbSpec verbSpecFor(const Algorithm& algorithm, bool asRun = false) {
+    AlgorithmInfo info = algorithm.info();
+    info.positionals = positionalsOf(info, asRun);
     const auto parameters = algorithm.parameters();
     VerbSpec spec;
-    spec.name = info.verb;
+    spec.name = asRun ? "run " + info.id : info.verb;
     spec.summary = info.summary + " [plugin " + host().registry().ownerOf("algorithm", info.id) + ": " + info.id + "]";
     for (const auto& p : info.positionals) {
         const ParameterSpec* param = findParameter(parameters, p);
@@ -92,8 +97,10 @@ VerbSpec verbSpecFor(const Algorithm& algorithm) {
     return spec;
 }
 
-int runAlgorithmVerb(const Algorithm& algorithm, const ParsedArgs& args) {
-    const AlgorithmInfo info = algorithm.info();
+int runAlgorithmVerb(const Algorithm& algorithm, const ParsedArgs& args, bool asRun) {
+    AlgorithmInfo info = algorithm.info();
+    info.positionals = positionalsOf(info, asRun);
+    const std::string usage = asRun ? "run " + info.id : info.verb;
     const auto parameters = algorithm.parameters();
     ParameterValues given;
     auto parse = [&](const ParameterSpec& spec, const std::string& text) {
@@ -117,7 +124,7 @@ int runAlgorithmVerb(const Algorithm& algorithm, const ParsedArgs& args) {
     auto validated = validateParameters(parameters, given, info.id);
     if (!validated) {
         for (const auto& d : validated.diagnostics()) fail(d.text());
-        std::cerr << "run 'isolab-cli " << info.verb << " --help' for usage\n";
+        std::cerr << "run 'isolab-cli " << usage << " --help' for usage\n";
         return ExitUsage;
     }
 
@@ -183,7 +190,7 @@ void loadPlugins() {
     static bool loaded = false;
     if (loaded) return;
     loaded = true;
-    std::vector<std::string> builtIn{"help", "plugins"};
+    std::vector<std::string> builtIn{"help", "plugins", "run"};
     for (const auto& v : verbs()) builtIn.push_back(v.spec.name);
     host().registry().reserveVerbs(builtIn);
     host().loadDefaultPlugins();
@@ -195,11 +202,50 @@ std::vector<VerbSpec> pluginVerbSpecs() {
     return out;
 }
 
-std::optional<int> runPluginVerb(const std::vector<std::string>& args) {
-    if (args.empty()) return std::nullopt;
-    const Algorithm* algorithm = host().registry().algorithmForVerb(args[0]);
-    if (!algorithm) return std::nullopt;
-    const VerbSpec spec = verbSpecFor(*algorithm);
+namespace {
+
+/// `isolab-cli run` without an algorithm, or with --help: the algorithms and how to run them.
+std::string runListing() {
+    std::ostringstream out;
+    out << "usage: isolab-cli run ALGORITHM [--NAME=VALUE ...]\n\n"
+           "Runs any registered algorithm by its id, every parameter an option (--NAME=VALUE or --NAME VALUE;\n"
+           "a flag for a boolean that is off by default, --no-NAME for one that is on). The options and\n"
+           "their help come from the algorithm's parameter table, the same table the application's panel\n"
+           "is made from, so both run the same thing. Run 'isolab-cli run ALGORITHM --help' for its options.\n\n"
+           "algorithms:\n";
+    for (const Algorithm* a : host().registry().algorithms()) {
+        const AlgorithmInfo info = a->info();
+        std::string name = "  " + info.id;
+        name += name.size() < 24 ? std::string(24 - name.size(), ' ') : std::string("  ");
+        out << name << info.summary << " (verb '" << info.verb << "')\n";
+    }
+    return out.str();
+}
+
+}  // namespace
+
+std::optional<int> runPluginVerb(const std::vector<std::string>& allArgs) {
+    if (allArgs.empty()) return std::nullopt;
+    const bool asRun = allArgs[0] == "run";
+    std::vector<std::string> args = allArgs;
+    const Algorithm* algorithm = nullptr;
+    if (asRun) {
+        if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
+            std::cout << runListing();
+            return args.size() < 2 ? ExitUsage : ExitOk;
+        }
+        algorithm = host().registry().algorithm(args[1]);
+        if (!algorithm) {
+            fail("run: no registered algorithm '" + args[1] + "'");
+            std::cerr << "run 'isolab-cli run --help' for the list\n";
+            return ExitUsage;
+        }
+        args.erase(args.begin());  // args[0] is the algorithm now, as it is the verb for a verb
+    } else {
+        algorithm = host().registry().algorithmForVerb(args[0]);
+        if (!algorithm) return std::nullopt;
+    }
+    const VerbSpec spec = verbSpecFor(*algorithm, asRun);
     std::string error;
     auto parsed = parseArgs(spec, {args.begin() + 1, args.end()}, error);
     if (!parsed) {
@@ -212,7 +258,7 @@ std::optional<int> runPluginVerb(const std::vector<std::string>& args) {
         return ExitOk;
     }
     try {
-        return runAlgorithmVerb(*algorithm, *parsed);
+        return runAlgorithmVerb(*algorithm, *parsed, asRun);
     } catch (const UsageError& e) {
         fail(e.message);
         std::cerr << "run 'isolab-cli " << spec.name << " --help' for usage\n";

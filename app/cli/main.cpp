@@ -17,6 +17,7 @@ void printHelp() {
         name.resize(12, ' ');
         std::cout << name << v.spec.summary << "\n";
     }
+    std::cout << "  run         Runs any registered algorithm by its id: run ALGORITHM --NAME=VALUE ... ('run --help' lists them)\n";
     for (const auto& spec : isolab::cli::pluginVerbSpecs()) {
         std::string name = "  " + spec.name;
         name += name.size() < 12 ? std::string(12 - name.size(), ' ') : std::string("  ");

@@ -7,6 +7,7 @@
 #include <QSaveFile>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 
 namespace isolab::app {
@@ -164,6 +165,10 @@ Result<SessionState> readSessionFile(const QString& path) {
         for (auto& d : diagnostics) d.location = path.toStdString();
         return Result<SessionState>::failure(std::move(diagnostics));
     }
+    // A relative dataPath is relative to the session file's folder (sessions written by the app hold
+    // absolute paths; relative ones let a session travel with its data, as tests/data's does).
+    if (const std::filesystem::path data(session->dataPath); data.is_relative())
+        session->dataPath = (std::filesystem::path(path.toStdString()).parent_path() / data).lexically_normal().string();
     return session;
 }
 

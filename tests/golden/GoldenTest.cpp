@@ -223,10 +223,13 @@ TEST_CASE("golden files: the scene code loads the golden scene and saves it back
 
 #ifdef ISOLAB_GOLDEN_SESSION
 TEST_CASE("golden files: the app reads the golden session and writes it back unchanged", "[golden]") {
-    const auto session = app::readSessionFile(QString::fromStdString((kData / "session-sphere.isolab.json").string()));
+    auto session = app::readSessionFile(QString::fromStdString((kData / "session-sphere.isolab.json").string()));
     INFO(session.errorText());
     REQUIRE(session);
-    CHECK(fs::exists(kData / session->dataPath));  // relative to tests/data
+    // The file's relative dataPath is read relative to the session file's folder, tests/data.
+    CHECK(session->dataPath == (kData / "sphere-48.nii.gz").lexically_normal().string());
+    CHECK(fs::exists(session->dataPath));
+    session->dataPath = "sphere-48.nii.gz";  // as the file has it, for the round trip
     CHECK(session->surfaces.size() == 1);
     CHECK(session->measurements.size() == 2);
     CHECK(session->measurements[0].value() == Approx(28));  // the diameter

@@ -1,0 +1,92 @@
+// GUI/CLI parity (issue 11, "one parameter system"): every registered algorithm, run from the
+// application's plugin panels and from `isolab-cli run ALGORITHM --name=value`, writes the same
+// file byte for byte. The parameter values are given once, as text, and parsed by the parameter
+// table both front ends are made from. A newly registered algorithm without an entry in the table
+// below fails the test.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <iterator>
+#include <map>
+
+#include "GuiTestSupport.h"
+#include "RunProcess.h"
+#include "TempDir.h"
+#include "isolab/geom/MeshIO.h"
+#include "isolab/geom/Primitives.h"
+#include "isolab/plugin/Algorithm.h"
+#include "isolab/plugin/Parameter.h"
+#include "isolab/plugin/Registry.h"
+
+using namespace isolab;
+
+namespace {
+
+std::string bytesOf(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void writeText(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+}  // namespace
+
+TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from its panel and from isolab-cli run", "[.gui]") {
+    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);  // before the shared plugin host loads
+    test::guiApplication();
+    test::PanelsWindow w;
+    test::TempDir dir;
+    const auto mesh = dir / "ball.ply";
+    REQUIRE(geom::writeMesh(geom::uvSphere({.radius = 5, .rings = 8, .segments = 12}), mesh, geom::MeshFormat::Ply));
+    writeText(dir / "napkin.csg.json", R"({"voxel_mm": 1.0, "root": {"op": "difference", "children": [
+        {"primitive": "sphere", "radius": 10},
+        {"primitive": "cylinder", "radius": 4, "height": 30, "transform": {"translate": [0, 0, -15]}}]}})");
+    const std::filesystem::path data = ISOLAB_TEST_DATA_DIR;
+    const std::filesystem::path scenes = std::filesystem::path(ISOLAB_TEST_DATA_DIR).parent_path().parent_path() / "data-synth" / "scenes";
+    // Values as a user types them (besides "output"), by algorithm id.
+    const std::map<std::string, std::map<std::string, std::string>> samples = {
+        {"example.scale-mesh", {{"input", mesh.string()}, {"factor", "3"}, {"about", "origin"}}},
+        {"primitives.primitive", {{"kind", "torus"}, {"major", "20"}, {"minor", "5"}}},
+        {"primitives.csg", {{"spec", (dir / "napkin.csg.json").string()}}},
+        {"sweeps.sweep", {{"spec", (scenes / "flume.sweep.json").string()}}},
+        {"sweeps.extrude", {{"height", "12"}, {"twist", "45"}, {"end-scale", "0.5"}}},
+        {"sweeps.revolve", {{"angle", "270"}, {"segments", "24"}}},
+        {"raytracer.render", {{"input", (data / "scenes" / "csg-reflection.pov").string()}, {"width", "48"}, {"height", "32"}}},
+    };
+    const plugin::Registry& registry = w.panels->registry();
+    int compared = 0;
+    for (const plugin::Algorithm* algorithm : registry.algorithms()) {
+        const std::string id = algorithm->info().id;
+        CAPTURE(id);
+        REQUIRE(samples.count(id));
+        const auto parameters = algorithm->parameters();
+        const std::string ext = id == "raytracer.render" ? ".png" : ".ply";
+        const auto gui = dir / (id + ".gui" + ext), cli = dir / (id + ".cli" + ext);
+
+        plugin::ParameterValues values;
+        std::vector<std::string> args{"run", id, "--output=" + cli.string()};
+        for (const auto& [name, text] : samples.at(id)) {
+            const plugin::ParameterSpec* spec = plugin::findParameter(parameters, name);
+            REQUIRE(spec);
+            auto value = plugin::parseParameterValue(*spec, text);
+            INFO(value.errorText());
+            REQUIRE(value);
+            values.set(name, *value);
+            args.push_back("--" + name + "=" + text);
+        }
+        values.set("output", plugin::Value(gui.string()));
+        auto ran = w.panels->run(id, values);
+        INFO(ran.errorText());
+        REQUIRE(ran);
+        const auto run = test::runProcess(ISOLAB_CLI, args, {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+        INFO(run.err);
+        REQUIRE(run.status == 0);
+        REQUIRE(std::filesystem::exists(gui));
+        REQUIRE(std::filesystem::exists(cli));
+        CHECK(std::filesystem::file_size(gui) > 0);
+        CHECK(bytesOf(gui) == bytesOf(cli));
+        ++compared;
+    }
+    CHECK(compared == static_cast<int>(samples.size()));
+    CHECK(w.errors.isEmpty());
+}
