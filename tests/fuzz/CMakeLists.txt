@@ -8,6 +8,7 @@
 #   afl-fuzz -i tests/fuzz/corpus -o build/fuzz/findings -V 600 -- build/fuzz/bin/fuzz_readers @@
 #   afl-cmin -i build/fuzz/findings/default/queue -o NEW -- build/fuzz/bin/fuzz_readers @@  (then keep NEW as the corpus)
 # The same for the mesh readers alone: ninja fuzz_meshes; afl-fuzz -i tests/fuzz/corpus-mesh ... fuzz_meshes @@
+# and for the scene readers: ninja fuzz_scenes; afl-fuzz -i tests/fuzz/corpus-scene ... fuzz_scenes @@
 add_library(isolab_fuzz_targets STATIC FuzzTargets.cpp)
 target_link_libraries(isolab_fuzz_targets PUBLIC isolab::volume isolab::geom PRIVATE isolab_warnings)
 
@@ -15,10 +16,16 @@ target_link_libraries(isolab_fuzz_targets PUBLIC isolab::volume isolab::geom PRI
 add_library(isolab_fuzz_mesh_targets STATIC FuzzMeshTargets.cpp)
 target_link_libraries(isolab_fuzz_mesh_targets PUBLIC isolab::geom PRIVATE isolab_warnings)
 
+# The scene readers and what reads a scene after them (plugin API, ray tracer core): fuzz_scenes,
+# corpus in corpus-scene/.
+add_library(isolab_fuzz_scene_targets STATIC FuzzSceneTargets.cpp)
+target_link_libraries(isolab_fuzz_scene_targets PUBLIC isolab::plugin_api isolab_raytracer_core PRIVATE isolab_warnings)
+
 add_executable(test_fuzz_corpus FuzzCorpusTest.cpp)
-target_link_libraries(test_fuzz_corpus PRIVATE isolab_test_main isolab_fuzz_targets isolab_fuzz_mesh_targets isolab_warnings)
+target_link_libraries(test_fuzz_corpus PRIVATE isolab_test_main isolab_fuzz_targets isolab_fuzz_mesh_targets isolab_fuzz_scene_targets
+  isolab_warnings)
 target_compile_definitions(test_fuzz_corpus PRIVATE ISOLAB_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
-  ISOLAB_FUZZ_MESH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-mesh")
+  ISOLAB_FUZZ_MESH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-mesh" ISOLAB_FUZZ_SCENE_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-scene")
 catch_discover_tests(test_fuzz_corpus TEST_PREFIX "fuzz: " PROPERTIES LABELS "fuzz")
 
 option(ISOLAB_FUZZ "Build the fuzz_readers harness (AFL++ afl-g++, or clang libFuzzer)" OFF)
@@ -39,4 +46,6 @@ if(ISOLAB_FUZZ)
   isolab_fuzzer(fuzz_readers isolab_fuzz_targets)
   # The mesh readers alone: `ninja fuzz_meshes` needs only libgeom (configure with -DISOLAB_FUZZ=ON).
   isolab_fuzzer(fuzz_meshes isolab_fuzz_mesh_targets isolab::fuzz::runMeshOne)
+  # The scene readers: `ninja fuzz_scenes` (the plugin API and the ray tracer's core).
+  isolab_fuzzer(fuzz_scenes isolab_fuzz_scene_targets isolab::fuzz::runSceneOne)
 endif()

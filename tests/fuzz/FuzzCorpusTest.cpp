@@ -38,3 +38,7 @@ TEST_CASE("fuzz corpus: every stored input is read or rejected with a message", 
 TEST_CASE("fuzz mesh corpus: every stored input is read or rejected with a message", "[fuzz]") {
     replayCorpus(ISOLAB_FUZZ_MESH_CORPUS, isolab::fuzz::runMeshOne);
 }
+
+TEST_CASE("fuzz scene corpus: every stored input is read or rejected with a message naming the file or node", "[fuzz]") {
+    replayCorpus(ISOLAB_FUZZ_SCENE_CORPUS, isolab::fuzz::runSceneOne);
+}

@@ -1,0 +1,105 @@
+// The scene fuzz target (fuzz_scenes): the readers of scene files and what reads the scene after
+// them. The first byte picks the kind: an "isolab-scene" document read with the core and ray-tracer
+// node types, the same read without types (as JSON keeps them), a POV-Ray-subset file through the
+// ray tracer's importer, or a ray tracer JSON scene. A document that loads is then checked
+// (plugin::checkScene), walked (plugin::walkScene) and built for rendering (the ray tracer's
+// buildDocumentScene): each must succeed or fail with a message that names the node.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+#include "DocumentScene.h"
+#include "FuzzTargets.h"
+#include "PovImport.h"
+#include "SceneJson.h"
+#include "isolab/plugin/Algorithm.h"
+#include "isolab/plugin/NodeType.h"
+#include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
+
+namespace isolab::fuzz {
+namespace fs = std::filesystem;
+
+namespace {
+const char* const kSceneNames[] = {"in.json", "untyped.json", "in.pov", "raytrace.json"};
+constexpr std::size_t kSceneKinds = sizeof kSceneNames / sizeof kSceneNames[0];
+
+[[noreturn]] void violation(const std::string& detail) {
+    std::fprintf(stderr, "fuzz contract violation: scene: %s\n", detail.c_str());
+    std::abort();
+}
+
+const plugin::NodeTypes& nodeTypes() {
+    static const plugin::NodeTypes types = [] {
+        plugin::NodeTypes t;
+        for (auto& spec : plugin::coreNodeTypes()) (void)t.add(std::move(spec));
+        for (auto& spec : raytracer::raytracerNodeTypes()) (void)t.add(std::move(spec));
+        return t;
+    }();
+    return types;
+}
+
+template <class T>
+void expectNamed(const Result<T>& r, const std::string& name, const char* what) {
+    if (r) return;
+    const std::string text = r.errorText();
+    if (text.empty() || text == "unknown error") violation(std::string(what) + ": a failure without a message");
+    if (!name.empty() && text.find(name) == std::string::npos) violation(std::string(what) + ": message does not name " + name + ": " + text);
+}
+
+/// What every consumer does with a scene that loaded: check, walk, build for the ray tracer.
+void readScene(const plugin::Scene& scene) {
+    const Status checked = plugin::checkScene(scene);
+    if (!checked) {
+        for (const auto& d : checked.diagnostics())
+            if (d.severity == Severity::Error && d.location.empty()) violation("checkScene failed without naming the node: " + d.message);
+        return;
+    }
+    std::size_t visited = 0;
+    const Status walked = plugin::walkScene(scene, [&](const plugin::SceneItem&) {
+        ++visited;
+        return Status(Ok{});
+    });
+    if (!walked) violation("walkScene failed on a checked scene: " + walked.errorText());
+    if (visited == 0) violation("walkScene visited nothing (the root is always visible or hidden as a whole)");
+    plugin::Context context;
+    expectNamed(raytracer::buildDocumentScene(scene, context), "", "buildDocumentScene");
+}
+}  // namespace
+
+std::string sceneFileNameFor(uint8_t selector) { return kSceneNames[selector % kSceneKinds]; }
+
+int runSceneOne(const uint8_t* data, std::size_t size, const fs::path& scratchDir) {
+    if (size == 0) return 0;
+    std::error_code ec;
+    fs::remove_all(scratchDir, ec);
+    fs::create_directories(scratchDir, ec);
+    const std::size_t kind = data[0] % kSceneKinds;
+    const fs::path path = scratchDir / sceneFileNameFor(data[0]);
+    {
+        std::ofstream out(path, std::ios::binary);
+        out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
+    }
+    const std::string name = path.filename().string();
+    if (kind == 0 || kind == 1) {
+        auto loaded = plugin::loadScene(path, kind == 0 ? &nodeTypes() : nullptr);
+        expectNamed(loaded, name, "loadScene");
+        if (loaded) readScene(*loaded);
+    } else if (kind == 2) {
+        plugin::Context context;
+        auto tree = raytracer::importPovFile(path, context);
+        expectNamed(tree, "", "importPovFile");
+        if (tree) {
+            plugin::Scene scene;
+            scene.setNodeTypes(&nodeTypes());
+            plugin::NodeTree nodes = std::move(*tree);
+            scene.assignIds(nodes);
+            if (scene.insertTree(std::move(nodes), scene.rootId())) readScene(scene);
+        }
+    } else {
+        expectNamed(raytracer::readSceneJson(path), "", "readSceneJson");
+    }
+    return 0;
+}
+
+}  // namespace isolab::fuzz
