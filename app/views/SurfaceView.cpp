@@ -149,6 +149,7 @@ void SurfaceView::setSurface(const geom::TriangleMesh* mesh) {
     p.mapper->SetInputData(polyDataFromMesh(*mesh));
     p.actor->VisibilityOn();
     if (!hadSurface && !p.cameraLocked) resetCamera();
+    p.renderer->ResetCameraClippingRange();  // a camera set before the geometry (a session) must not clip it away
     render();
 }
 
@@ -185,6 +186,7 @@ void SurfaceView::setSurfaces(const std::vector<SurfaceLayer>& layers) {
     for (auto& [id, old] : p.layers) p.renderer->RemoveActor(old.actor);
     p.layers = std::move(next);
     if (!hadSurface && visibleSurfaceCount() > 0 && !p.cameraLocked) resetCamera();
+    p.renderer->ResetCameraClippingRange();  // a camera set before the geometry (a session) must not clip it away
     render();
 }
 
@@ -204,6 +206,7 @@ void SurfaceView::setModelMesh(int id, const geom::TriangleMesh& mesh, std::arra
     actor->GetProperty()->SetColor(colour[0], colour[1], colour[2]);
     actor->SetVisibility(!mesh.triangles.empty());
     if (wasEmpty && !p.cameraLocked) resetCamera();
+    p.renderer->ResetCameraClippingRange();
     render();
 }
 
