@@ -13,14 +13,18 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <string>
 
+#include "TestSupport.h"
 #include "gui/MainWindow.h"
 #include "gui/PluginPanels.h"
 #include "gui/SceneDock.h"
 #include "views/SurfaceView.h"
+#include "isolab/volume/VolumeIO.h"
 
 namespace isolab::test {
 
@@ -61,6 +65,31 @@ inline bool hasModel(const app::SurfaceView& view, std::uint64_t id) {
     for (int m : view.modelIds())
         if (static_cast<std::uint64_t>(m) == id) return true;
     return false;
+}
+
+/// isolab-cli's standard output for @p args (a shell command line; stderr dropped).
+inline std::string cliStdout(const std::string& args) {
+    std::string out;
+    FILE* pipe = ::popen((std::string("'") + ISOLAB_CLI + "' " + args + " 2>/dev/null").c_str(), "r");
+    REQUIRE(pipe);
+    char buffer[4096];
+    while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+    ::pclose(pipe);
+    return out;
+}
+
+/// A sphere of radius 15 mm centred at (5, −4, 6) LPS mm in 64 × 60 × 24 voxels of 0.8 × 0.9 ×
+/// 2.5 mm, written as @p dir / @p name.
+inline std::filesystem::path writeSphereVolume(const std::filesystem::path& dir, const char* name = "sphere.nii.gz") {
+    auto allocated = volume::Volume::allocate({64, 60, 24}, volume::ScalarType::Int16);
+    REQUIRE(allocated);
+    auto v = std::move(*allocated);
+    v.geometry.spacingMm = {0.8, 0.9, 2.5};
+    v.geometry.originMm = {-25.2, -26.55, -28.75};
+    fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) { return smoothSphere(p, {5, -4, 6}, 15, 1.5); });
+    const auto path = dir / name;
+    REQUIRE(volume::writeVolume(v, path));
+    return path;
 }
 
 /// A shown main window with the plugins loaded from the build (ISOLAB_PLUGIN_PATH, set before the

@@ -29,15 +29,6 @@ using namespace isolab;
 
 namespace {
 
-std::string cliOutput(const std::string& args) {
-    std::string out;
-    FILE* pipe = ::popen((std::string("'") + ISOLAB_CLI + "' " + args + " 2>/dev/null").c_str(), "r");
-    REQUIRE(pipe);
-    char buffer[4096];
-    while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-    ::pclose(pipe);
-    return out;
-}
 
 long long jsonInteger(const std::string& json, const std::string& key) {
     std::smatch match;
@@ -104,7 +95,7 @@ TEST_CASE("PluginPanels: the primitives panel previews a torus in the 3-D view, 
     CHECK(errors.isEmpty());
     test::TempDir dir;
     const long long cliTriangles =
-        jsonInteger(cliOutput("primitive --kind torus --major 20 --minor 5 -o '" + (dir / "cli.ply").string() + "'"), "triangles");
+        jsonInteger(test::cliStdout("primitive --kind torus --major 20 --minor 5 -o '" + (dir / "cli.ply").string() + "'"), "triangles");
     REQUIRE(view.modelIds().size() == 1);
     CHECK(view.modelTriangleCount(view.modelIds().front()) == cliTriangles);
     CHECK(panels->previewOf("primitives.primitive") == static_cast<plugin::NodeId>(view.modelIds().front()));

@@ -530,14 +530,7 @@ TEST_CASE("parseCommandLine: --render OUT.png needs data and excludes --screensh
 TEST_CASE("isolab --render: ray traces the isosurface from the default camera without a display", "[app][render]") {
     test::TempDir dir;
     // A sphere of radius 15 mm centred at (5, −4, 6) LPS mm in 0.8 × 0.9 × 2.5 mm voxels.
-    auto allocated = volume::Volume::allocate({64, 60, 24}, volume::ScalarType::Int16);
-    REQUIRE(allocated);
-    auto v = std::move(*allocated);
-    v.geometry.spacingMm = {0.8, 0.9, 2.5};
-    v.geometry.originMm = {-25.2, -26.55, -28.75};
-    test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) { return test::smoothSphere(p, {5, -4, 6}, 15, 1.5); });
-    const auto volumePath = dir / "sphere.nii.gz";
-    REQUIRE(volume::writeVolume(v, volumePath));
+    const auto volumePath = test::writeSphereVolume(dir.path());
     const std::string out = (dir / "render.png").string();
     const std::vector<std::string> noDisplay{"-u", "DISPLAY", "-u", "WAYLAND_DISPLAY", "-u", "QT_QPA_PLATFORM", ISOLAB_APP};
 

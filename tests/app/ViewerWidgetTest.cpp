@@ -41,17 +41,7 @@ namespace {
 
 /// A sphere of radius 15 mm (1000 inside, 0 outside) centred at (5, −4, 6) LPS mm in
 /// 0.8 × 0.9 × 2.5 mm voxels.
-std::filesystem::path writeSphere(const test::TempDir& dir, const char* name = "sphere.nii.gz") {
-    auto allocated = volume::Volume::allocate({64, 60, 24}, volume::ScalarType::Int16);
-    REQUIRE(allocated);
-    auto v = std::move(*allocated);
-    v.geometry.spacingMm = {0.8, 0.9, 2.5};
-    v.geometry.originMm = {-25.2, -26.55, -28.75};
-    test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) { return test::smoothSphere(p, {5, -4, 6}, 15, 1.5); });
-    const auto path = dir / name;
-    REQUIRE(volume::writeVolume(v, path));
-    return path;
-}
+std::filesystem::path writeSphere(const test::TempDir& dir, const char* name = "sphere.nii.gz") { return test::writeSphereVolume(dir.path(), name); }
 
 using Window = test::OpenWindow;
 
@@ -113,15 +103,6 @@ bool containsAny(const QString& text, std::initializer_list<const char*> secrets
     return false;
 }
 
-std::string runCli(const std::string& args) {
-    std::string out;
-    FILE* pipe = ::popen((std::string("'") + ISOLAB_CLI + "' " + args + " 2>/dev/null").c_str(), "r");
-    REQUIRE(pipe);
-    char buffer[4096];
-    while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-    ::pclose(pipe);
-    return out;
-}
 
 }  // namespace
 
@@ -266,7 +247,7 @@ TEST_CASE("MainWindow: an isosurface made in the GUI has isolab-cli's triangle c
     const auto& layer = w.window.document().surfaces().back();
     REQUIRE(layer.mesh);
     CHECK(layer.level == level);
-    const std::string json = runCli("iso '" + path.string() + "' --level 250");
+    const std::string json = test::cliStdout("iso '" + path.string() + "' --level 250");
     std::smatch match;
     REQUIRE(std::regex_search(json, match, std::regex("\"triangles\"\\s*:\\s*([0-9]+)")));
     CHECK(layer.mesh->triangleCount() == std::stoull(match[1].str()));
@@ -619,7 +600,7 @@ TEST_CASE("MainWindow: smoothing and decimation give isolab-cli iso --smooth --d
     std::ostringstream args;
     args.precision(17);
     args << "iso '" << path.string() << "' --level " << level << " --smooth 5 --decimate 0.5";
-    const std::string json = runCli(args.str());
+    const std::string json = test::cliStdout(args.str());
     std::smatch match;
     REQUIRE(std::regex_search(json, match, std::regex("\"triangles\"\\s*:\\s*([0-9]+)")));
     CAPTURE(json);
@@ -675,7 +656,7 @@ TEST_CASE("MainWindow: Largest component only gives isolab-cli iso --largest's t
     std::ostringstream args;
     args.precision(17);
     args << "iso '" << path.string() << "' --level " << level << " --largest -o '" << cliMesh.string() << "'";
-    CAPTURE(runCli(args.str()));
+    CAPTURE(test::cliStdout(args.str()));
     auto cli = geom::readMesh(cliMesh);
     REQUIRE(cli);
     CHECK(layer.mesh->triangleCount() == cli->triangleCount());
