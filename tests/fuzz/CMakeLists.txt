@@ -19,7 +19,8 @@ target_link_libraries(isolab_fuzz_mesh_targets PUBLIC isolab::geom PRIVATE isola
 # The scene readers and what reads a scene after them (plugin API, ray tracer core): fuzz_scenes,
 # corpus in corpus-scene/.
 add_library(isolab_fuzz_scene_targets STATIC FuzzSceneTargets.cpp)
-target_link_libraries(isolab_fuzz_scene_targets PUBLIC isolab::plugin_api isolab_raytracer_core PRIVATE isolab_warnings)
+# writeFuzzInput lives with the mesh target (libgeom only).
+target_link_libraries(isolab_fuzz_scene_targets PUBLIC isolab::plugin_api isolab_raytracer_core isolab_fuzz_mesh_targets PRIVATE isolab_warnings)
 
 add_executable(test_fuzz_corpus FuzzCorpusTest.cpp)
 target_link_libraries(test_fuzz_corpus PRIVATE isolab_test_main isolab_fuzz_targets isolab_fuzz_mesh_targets isolab_fuzz_scene_targets

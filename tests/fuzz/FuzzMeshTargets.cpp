@@ -23,16 +23,19 @@ constexpr std::size_t kMeshKinds = sizeof kMeshNames / sizeof kMeshNames[0];
 
 std::string meshFileNameFor(uint8_t selector) { return kMeshNames[selector % kMeshKinds]; }
 
-int runMeshOne(const uint8_t* data, std::size_t size, const fs::path& scratchDir) {
-    if (size == 0) return 0;
+fs::path writeFuzzInput(const uint8_t* data, std::size_t size, const fs::path& scratchDir, const std::string& name) {
     std::error_code ec;
     fs::remove_all(scratchDir, ec);
     fs::create_directories(scratchDir, ec);
-    const fs::path path = scratchDir / meshFileNameFor(data[0]);
-    {
-        std::ofstream out(path, std::ios::binary);
-        out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
-    }
+    const fs::path path = scratchDir / name;
+    std::ofstream out(path, std::ios::binary);
+    if (size > 1) out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
+    return path;
+}
+
+int runMeshOne(const uint8_t* data, std::size_t size, const fs::path& scratchDir) {
+    if (size == 0) return 0;
+    const fs::path path = writeFuzzInput(data, size, scratchDir, meshFileNameFor(data[0]));
     const auto result = geom::readMesh(path);
     if (!result) {
         if (result.errorText().find(path.filename().string()) == std::string::npos)

@@ -71,15 +71,8 @@ std::string sceneFileNameFor(uint8_t selector) { return kSceneNames[selector % k
 
 int runSceneOne(const uint8_t* data, std::size_t size, const fs::path& scratchDir) {
     if (size == 0) return 0;
-    std::error_code ec;
-    fs::remove_all(scratchDir, ec);
-    fs::create_directories(scratchDir, ec);
     const std::size_t kind = data[0] % kSceneKinds;
-    const fs::path path = scratchDir / sceneFileNameFor(data[0]);
-    {
-        std::ofstream out(path, std::ios::binary);
-        out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
-    }
+    const fs::path path = writeFuzzInput(data, size, scratchDir, sceneFileNameFor(data[0]));
     const std::string name = path.filename().string();
     if (kind == 0 || kind == 1) {
         auto loaded = plugin::loadScene(path, kind == 0 ? &nodeTypes() : nullptr);

@@ -10,6 +10,10 @@
 
 namespace isolab::fuzz {
 
+/// Empties @p scratchDir and writes the input less its first (selector) byte to scratchDir / name;
+/// returns that path. Shared by the targets.
+std::filesystem::path writeFuzzInput(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir, const std::string& name);
+
 /// The file name (extension) an input is written under, from its first byte.
 std::string fileNameFor(uint8_t selector);
 
