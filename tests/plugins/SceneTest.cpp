@@ -93,11 +93,11 @@ TEST_CASE("Scene JSON: a newer format version is refused with a message, not mis
     Scene scene;
     auto j = nlohmann::json::parse(sceneToJson(scene));
     REQUIRE(j["version"] == 1);
-    j["version"] = 2;
+    j["version"] = kSceneFormatVersion + 1;
     j["nodes"][0]["properties"]["hologram"] = "a key the new version added";
     auto r = sceneFromJson(j.dump(), "future.json");
     REQUIRE_FALSE(r);
-    CHECK(r.errorText() == "future.json: /version: scene format version 2 is newer than this Isolab reads (up to 1); open it with a newer Isolab");
+    CHECK(r.errorText() == "future.json: /version: scene format version 3 is newer than this Isolab reads (up to 2); open it with a newer Isolab");
 }
 
 TEST_CASE("Scene JSON: bad files are reported with the JSON path", "[plugins][scene]") {

@@ -1,9 +1,9 @@
 #pragma once
 /// @file SceneFile.h
-/// @brief Scenes saved and loaded as versioned JSON. Writes are atomic (a failure keeps the old
-/// file). A file of a newer format version than this build reads is refused with a message, never
-/// guessed at; nodes of types no loaded plugin knows are kept as they are (with a warning) so that
-/// saving again does not lose them.
+/// @brief Scenes saved and loaded as versioned JSON: the application's one session format. Writes
+/// are atomic (a failure keeps the old file and its mesh files). A file of a newer format version
+/// than this build reads is refused with a message, never guessed at; nodes of types no loaded
+/// plugin knows are kept as they are (with a warning) so that saving again does not lose them.
 ///
 /// Format (version 1):
 /// { "format": "isolab-scene", "version": 1, "generator": "...", "root": 1, "next_id": 9,
@@ -12,6 +12,35 @@
 ///                "mesh": { "positions": [x,y,z,...], "normals": [...], "triangles": [a,b,c,...] } } ] }
 /// Property values: booleans, integers, reals, strings, arrays of reals (Vec3, lists) and
 /// {"node": id} for node references. Reals are written with enough digits to read back exactly.
+///
+/// Version 2 adds two things; the "version" written is the lowest that reads the file: 1 when it
+/// has neither (byte for byte what version 1 wrote), else 2.
+/// - Mesh sidecar files: a node's "mesh" may be
+///   {"file": "<file name>.payload/mesh-<16 hex>.ply", "triangles": M, "vertices": N}: the mesh in
+///   a binary little-endian PLY file (geom::writeMesh; float32 positions and normals, so they read
+///   back bit for bit) in the folder "<scene file name>.payload" beside the scene file. The hex is
+///   FNV-1a 64 of the mesh: vertex count, triangle count (uint64 each), then the positions,
+///   normals (when it has them) and triangles as little-endian float32 / uint32. Identical meshes
+///   share one file, and a file already there with the expected size is not written again.
+///   A mesh without triangles, or with a triangle that repeats a corner (PLY readers drop those),
+///   stays inline. Corner normals are not saved (nor in version 1).
+/// - "workspace": any JSON object, the application's own block (views, window/level, ...), kept as
+///   its text. isolab-view, isolab-cli and the plugins ignore it.
+///
+/// A mesh file reference is read only when it is relative, two names joined by '/': a folder whose
+/// name ends in ".payload" directly beside the scene file (any such folder, so a scene file renamed
+/// without its folder still opens) and a file name "mesh-*.ply"; no "." or "..", no control
+/// characters. Its size must fit its counts (refused before reading when not, and above 4 GiB), and
+/// the PLY's vertex and triangle counts must be the scene's. Errors are located at
+/// "<scene file>: /nodes/<i>/mesh/file" and name the mesh file ("the mesh file
+/// 'a.json.payload/mesh-….ply' is missing").
+///
+/// A save writes the mesh files it needs first, then the scene file (atomically), then deletes the
+/// files "mesh-*.ply" of its own payload folder that the new scene file does not name (older
+/// versions). When any step before the rename fails it deletes the mesh files it created: the old
+/// scene file and its mesh files stay as they were. Copy a session with its payload folder: a copy
+/// of the scene file alone names the original's folder, whose old files the original's next save
+/// deletes.
 
 #include <filesystem>
 #include <string>
@@ -24,19 +53,48 @@ namespace isolab::plugin {
 
 class NodeTypes;
 
-inline constexpr int kSceneFormatVersion = 1;
+inline constexpr int kSceneFormatVersion = 2;  ///< the newest version read
 inline constexpr const char* kSceneFormatName = "isolab-scene";
 
-/// The scene as JSON text (stable: same scene, same bytes).
+/// A scene file's contents: the scene, and the application's workspace block (the text of a JSON
+/// object: views, window/level, ...; empty when the file has none). isolab-view and the CLI ignore it.
+struct SceneFileContents {
+    Scene scene;
+    std::string workspace = {};  // "= {}": no -Wmissing-field-initializers for {.meshSidecars = true}
+};
+
+struct SceneWriteOptions {
+    /// Meshes go to sidecar files (binary little-endian PLY) in the folder "<file name>.payload"
+    /// beside the file, referenced by relative path; false: inline as in version 1.
+    bool meshSidecars = false;
+    /// The text of a JSON object written as the file's "workspace" (empty: none). Must parse as a
+    /// JSON object, else saveScene fails.
+    std::string workspace = {};  // "= {}": no -Wmissing-field-initializers for {.meshSidecars = true}
+};
+
+/// The scene as JSON text with inline meshes and no workspace: version 1, stable (same scene, same
+/// bytes).
 std::string sceneToJson(const Scene& scene);
 
 /// Parses a scene. @p location names the source in diagnostics (a file name); errors carry the
 /// JSON path ("scene.json: /nodes/2/children/0: no node with id 7"). With @p types, properties of
-/// known types are validated and typed by their specs; unknown types give a warning.
+/// known types are validated and typed by their specs; unknown types give a warning. Mesh file
+/// references are an error (there is no folder to read them from); a workspace is dropped.
 Result<Scene> sceneFromJson(std::string_view text, const std::string& location = "scene", const NodeTypes* types = nullptr);
 
-/// Writes atomically; fails with a message naming the file.
-Status saveScene(const Scene& scene, const std::filesystem::path& path);
+/// Parses a scene file's text: as sceneFromJson, with the workspace, and with mesh file references
+/// read relative to @p baseDir (the scene file's folder; empty: references are an error).
+Result<SceneFileContents> sceneFileFromJson(std::string_view text, const std::string& location, const NodeTypes* types,
+                                            const std::filesystem::path& baseDir);
+
+/// Writes the scene (and its mesh files, with @p options.meshSidecars) as described above; fails
+/// with a message naming the file, leaving the old file and its mesh files as they were.
+/// Warnings (on success): old mesh files that could not be deleted.
+Status saveScene(const Scene& scene, const std::filesystem::path& path, const SceneWriteOptions& options = {});
+
+/// Reads a scene file of version 1 or 2 (its workspace dropped).
 Result<Scene> loadScene(const std::filesystem::path& path, const NodeTypes* types = nullptr);
+/// Reads a scene file of version 1 or 2 with its workspace; mesh files relative to its folder.
+Result<SceneFileContents> loadSceneFile(const std::filesystem::path& path, const NodeTypes* types = nullptr);
 
 }  // namespace isolab::plugin
