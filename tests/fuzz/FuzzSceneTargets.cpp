@@ -1,9 +1,11 @@
 // The scene fuzz target (fuzz_scenes): the readers of scene files and what reads the scene after
 // them. The first byte picks the kind: an "isolab-scene" document read with the core and ray-tracer
 // node types, the same read without types (as JSON keeps them), a POV-Ray-subset file through the
-// ray tracer's importer, or a ray tracer JSON scene. A document that loads is then checked
-// (plugin::checkScene), walked (plugin::walkScene) and built for rendering (the ray tracer's
-// buildDocumentScene): each must succeed or fail with a message that names the node.
+// ray tracer's importer, or a ray tracer JSON scene. Documents are read as the application reads a
+// session (loadSceneFile: with the workspace; mesh file references resolve in the input's folder,
+// where there are none, so each must fail with a message naming the mesh file). A document that
+// loads is then checked (plugin::checkScene), walked (plugin::walkScene) and built for rendering
+// (the ray tracer's buildDocumentScene): each must succeed or fail with a message that names the node.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -75,9 +77,13 @@ int runSceneOne(const uint8_t* data, std::size_t size, const fs::path& scratchDi
     const fs::path path = writeFuzzInput(data, size, scratchDir, sceneFileNameFor(data[0]));
     const std::string name = path.filename().string();
     if (kind == 0 || kind == 1) {
-        auto loaded = plugin::loadScene(path, kind == 0 ? &nodeTypes() : nullptr);
-        expectNamed(loaded, name, "loadScene");
-        if (loaded) readScene(*loaded);
+        auto loaded = plugin::loadSceneFile(path, kind == 0 ? &nodeTypes() : nullptr);
+        expectNamed(loaded, name, "loadSceneFile");
+        for (const auto& d : loaded.diagnostics())
+            if (d.severity == Severity::Error && d.location.size() >= 10 && d.location.compare(d.location.size() - 10, 10, "/mesh/file") == 0 &&
+                d.message.find("mesh file") == std::string::npos)
+                violation("a mesh file reference refused without naming the mesh file: " + d.text());
+        if (loaded) readScene(loaded->scene);
     } else if (kind == 2) {
         plugin::Context context;
         auto tree = raytracer::importPovFile(path, context);

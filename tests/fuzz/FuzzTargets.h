@@ -29,9 +29,10 @@ std::string meshFileNameFor(uint8_t selector);
 int runMeshOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
 
 /// The scene target (FuzzSceneTargets.cpp, the plugin API and the ray tracer's core): the first byte
-/// picks a typed or untyped "isolab-scene" document, a POV-Ray-subset file or a ray tracer JSON
-/// scene; a document that loads is checked, walked and built for rendering. Failures must name
-/// the file or the node.
+/// picks a typed or untyped "isolab-scene" document (read by loadSceneFile, mesh file references
+/// in the input's folder), a POV-Ray-subset file or a ray tracer JSON scene; a document that loads
+/// is checked, walked and built for rendering. Failures must name the file or the node (and a
+/// refused mesh file reference the mesh file).
 std::string sceneFileNameFor(uint8_t selector);
 int runSceneOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
 
