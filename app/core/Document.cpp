@@ -1,10 +1,13 @@
 #include "Document.h"
 
 #include "BackgroundJob.h"
+#include "SceneDocument.h"
 #include "isolab/geom/MeshPostProcess.h"
 #include "isolab/volume/MarchingCubes.h"
 
 #include <algorithm>
+
+#include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::app {
 
@@ -62,17 +65,73 @@ std::string datasetKey(const LoadedData& data) {
     return "path:" + (ec ? data.path : absolute).lexically_normal().string();
 }
 
-Document::Document(QObject* parent) : QObject(parent) {}
-Document::~Document() = default;
+namespace {
+
+using plugin::kNoNode;
+using plugin::NodeId;
+
+bool sameLayer(const SurfaceLayer& a, const SurfaceLayer& b) {
+    return a.id == b.id && a.name == b.name && a.level == b.level && a.colour == b.colour && a.opacity == b.opacity &&
+           a.visible == b.visible && a.post == b.post && a.mesh == b.mesh;
+}
+
+std::string absolutePath(const std::filesystem::path& path) {
+    std::error_code ec;
+    const auto absolute = std::filesystem::absolute(path, ec);
+    return (ec ? path : absolute).lexically_normal().string();
+}
+
+}  // namespace
+
+Document::Document(QObject* parent) : QObject(parent) {
+    // Every change of the scene, from any editor or an undo, is reflected in surfaces().
+    m_observer = m_scene.addObserver([this](NodeId) {
+        if (m_batch == 0) syncLayers();
+    });
+}
+
+Document::~Document() { m_scene.removeObserver(m_observer); }
 
 QString Document::displayName() const {
     if (!m_data) return {};
     return QString::fromStdString(m_data->path.filename().string());
 }
 
+NodeId Document::freshNodeId() {
+    plugin::NodeTree reserve = plugin::singleNode("group", "");
+    m_scene.assignIds(reserve);
+    return reserve.nodes[0].id;
+}
+
+NodeId Document::volumeNode() const {
+    const auto volumes = documentVolumeNodes(m_scene);
+    return volumes.empty() ? kNoNode : volumes.front();
+}
+
+bool Document::volumeNodeMatches(const plugin::Node& node) const {
+    if (!m_data || node.type != "volume") return false;
+    const auto text = [&](const char* key) {
+        const plugin::Value* v = node.property(key);
+        const auto* s = v ? std::get_if<std::string>(v) : nullptr;
+        return s ? *s : std::string();
+    };
+    const plugin::Value* index = node.property("volume_index");
+    const std::int64_t volumeIndex = index && std::holds_alternative<std::int64_t>(*index) ? std::get<std::int64_t>(*index) : 0;
+    const std::string series = text("series");
+    return absolutePath(text("path")) == absolutePath(m_data->path) && (series.empty() || series == m_data->loaded.selectedSeries) &&
+           volumeIndex == static_cast<std::int64_t>(m_data->loaded.volume.report.volumeIndex);
+}
+
 void Document::setVolume(LoadedData data) {
-    m_data = std::move(data);
-    m_surfaces.clear();
+    {
+        Batch batch(*this);
+        m_data = std::move(data);
+        for (NodeId old : documentVolumeNodes(m_scene)) (void)m_scene.extractTree(old);
+        plugin::NodeTree node = volumeNodeTree(displayName().toStdString(), absolutePath(m_data->path), m_data->loaded.selectedSeries,
+                                               static_cast<int>(m_data->loaded.volume.report.volumeIndex));
+        m_scene.assignIds(node);
+        ISOLAB_CHECK(m_scene.insertTree(std::move(node), m_scene.rootId(), 0).ok());
+    }
     m_measurements.clear();
     const auto& v = m_data->loaded.volume;
     const auto& d = v.dims();
@@ -85,6 +144,21 @@ void Document::setVolume(LoadedData data) {
     emit crosshairChanged();
 }
 
+void Document::syncLayers() {
+    std::vector<SurfaceLayer> layers;
+    if (const NodeId volume = volumeNode(); volume != kNoNode)
+        for (NodeId child : m_scene.node(volume).children) {
+            if (m_scene.node(child).type != "mesh") continue;
+            auto layer = layerFromNode(m_scene, child);
+            if (layer) layers.push_back(std::move(*layer));  // scenes are checked as they come in (SceneDocument.h)
+        }
+    const bool same = layers.size() == m_surfaces.size() &&
+                      std::equal(layers.begin(), layers.end(), m_surfaces.begin(), [](const auto& a, const auto& b) { return sameLayer(a, b); });
+    if (same) return;
+    m_surfaces = std::move(layers);
+    emit surfacesChanged();
+}
+
 const SurfaceLayer* Document::findSurface(int id) const {
     for (const auto& s : m_surfaces)
         if (s.id == id) return &s;
@@ -92,35 +166,56 @@ const SurfaceLayer* Document::findSurface(int id) const {
 }
 
 int Document::addSurface(SurfaceLayer layer, int index) {
-    if (layer.id <= 0) layer.id = m_nextSurfaceId;
-    m_nextSurfaceId = std::max(m_nextSurfaceId, layer.id + 1);
+    const NodeId volume = volumeNode();
+    if (volume == kNoNode) return 0;
+    Batch batch(*this);
+    if (layer.id <= 0 || m_scene.contains(static_cast<NodeId>(layer.id))) layer.id = static_cast<int>(freshNodeId());
     const int id = layer.id;
-    const auto size = static_cast<int>(m_surfaces.size());
-    const int at = index < 0 || index > size ? size : index;
-    m_surfaces.insert(m_surfaces.begin() + at, std::move(layer));
-    emit surfacesChanged();
+    // The index among the layers is the index among the volume node's children (only layers there).
+    const auto& children = m_scene.node(volume).children;
+    const std::size_t at = index < 0 || static_cast<std::size_t>(index) > children.size() ? plugin::Scene::npos : static_cast<std::size_t>(index);
+    ISOLAB_CHECK(m_scene.insertTree(layerTree(layer, freshNodeId()), volume, at).ok());
     return id;
 }
 
 std::optional<std::pair<SurfaceLayer, int>> Document::removeSurface(int id) {
     for (std::size_t i = 0; i < m_surfaces.size(); ++i) {
         if (m_surfaces[i].id != id) continue;
-        auto layer = std::move(m_surfaces[i]);
-        m_surfaces.erase(m_surfaces.begin() + static_cast<std::ptrdiff_t>(i));
-        emit surfacesChanged();
-        return std::make_pair(std::move(layer), static_cast<int>(i));
+        auto layer = m_surfaces[i];
+        const NodeId node = static_cast<NodeId>(id);
+        const auto& siblings = m_scene.node(m_scene.node(node).parent).children;
+        const auto index = static_cast<int>(std::find(siblings.begin(), siblings.end(), node) - siblings.begin());
+        {
+            Batch batch(*this);
+            if (!m_scene.extractTree(node)) return std::nullopt;
+        }
+        return std::make_pair(std::move(layer), index);
     }
     return std::nullopt;
 }
 
 bool Document::replaceSurface(const SurfaceLayer& layer) {
-    for (auto& s : m_surfaces) {
-        if (s.id != layer.id) continue;
-        s = layer;
-        emit surfacesChanged();
-        return true;
+    if (!findSurface(layer.id)) return false;
+    const NodeId id = static_cast<NodeId>(layer.id);
+    Batch batch(*this);
+    const LayerProperties p = layerProperties(layer);
+    const plugin::Node& node = m_scene.node(id);
+    if (node.name != layer.name) (void)m_scene.rename(id, layer.name);
+    (void)m_scene.setProperty(id, "parameters", plugin::Value(p.parameters));
+    (void)m_scene.setProperty(id, "visible", plugin::Value(layer.visible));
+    if (node.mesh != layer.mesh) (void)m_scene.setMesh(id, layer.mesh);
+    auto material = plugin::ownMaterial(m_scene, m_scene.node(id));
+    NodeId materialId = material && *material ? (*material)->id : kNoNode;
+    if (materialId == kNoNode) {  // a layer of an older scene file without one: it gets its own
+        plugin::NodeTree tree = plugin::singleNode("material", layer.name + " material");
+        materialId = freshNodeId();
+        tree.nodes[0].id = materialId;
+        ISOLAB_CHECK(m_scene.insertTree(std::move(tree), id).ok());
+        (void)m_scene.setProperty(id, "material", plugin::Value(plugin::NodeRef{materialId}));
     }
-    return false;
+    (void)m_scene.setProperty(materialId, "diffuse", plugin::Value(p.diffuse));
+    (void)m_scene.setProperty(materialId, "transparency", plugin::Value(p.transparency));
+    return true;
 }
 
 void Document::setWindowLevel(const WindowLevel& wl) {

@@ -1,7 +1,13 @@
 #pragma once
 /// @file Document.h
-/// @brief What the application has open: the loaded volume (with its geometry report and display
-/// defaults) and the isosurfaces extracted from it. Qt signals, no VTK; views observe it.
+/// @brief What the application has open: the one scene (plugin::Scene) that every panel, view and
+/// renderer reads, the loaded volume (with its geometry report and display defaults) and the view
+/// state (window/level, crosshair, measurements). Qt signals, no VTK; views observe it.
+///
+/// The open volume and its isosurfaces are nodes of the scene (SceneDocument.h): the volume node
+/// under the root, each isosurface layer a mesh child of it. surfaces() is the layers as read from
+/// those nodes, so an edit made anywhere (a layer panel, the Scene dock, an undo, an opened scene
+/// file or session) shows everywhere. The window's one undo stack records every change.
 ///
 /// The document changes only on success: a failed load or extraction leaves it as it was.
 
@@ -18,6 +24,7 @@
 #include "isolab/geom/Result.h"
 #include "isolab/geom/TriangleMesh.h"
 #include "isolab/volume/MarchingCubes.h"
+#include "isolab/plugin/Scene.h"
 #include "isolab/volume/VolumeIO.h"
 
 namespace isolab::app {
@@ -70,21 +77,32 @@ public:
     const volume::Volume& volume() const { return m_data->loaded.volume; }
     QString displayName() const;
 
-    /// Replaces the volume; surfaces and measurements are dropped, the crosshair goes to the
-    /// volume's centre and the window/level to the data's defaults.
+    /// Replaces the volume: its node replaces the old volume node (and its layers) in the scene, the
+    /// other nodes stay; measurements are dropped, the crosshair goes to the volume's centre and the
+    /// window/level to the data's defaults.
     void setVolume(LoadedData data);
 
-    // Isosurfaces, in display order.
+    /// The one scene. Edit it through commands on the window's undo stack (PluginPanels::push) or
+    /// through the layer functions below (UndoCommands.h records those).
+    plugin::Scene& scene() { return m_scene; }
+    const plugin::Scene& scene() const { return m_scene; }
+    /// The open volume's node: the root's first "volume" child (kNoNode: none).
+    plugin::NodeId volumeNode() const;
+    /// Whether the volume node names the loaded data (same file or folder, series and 4-D index).
+    bool volumeNodeMatches(const plugin::Node& node) const;
+
+    // Isosurfaces (the volume node's mesh children), in display order; a layer's id is its node's.
     const std::vector<SurfaceLayer>& surfaces() const { return m_surfaces; }
     const SurfaceLayer* findSurface(int id) const;
-    /// Inserts a layer (a new id when layer.id is 0) at index (clamped; -1: the end); returns its id.
+    /// Inserts a layer (a new id when layer.id is 0) at index (clamped; -1: the end) under the
+    /// volume node; returns its id (0 when there is no volume node).
     int addSurface(SurfaceLayer layer, int index = -1);
     /// Removes and returns the layer (nullopt when there is no such id), with its former index.
     std::optional<std::pair<SurfaceLayer, int>> removeSurface(int id);
     /// Replaces the layer with the same id; false when there is none.
     bool replaceSurface(const SurfaceLayer& layer);
     /// A fresh id for a layer that is still being extracted (added later with addSurface).
-    int reserveSurfaceId() { return m_nextSurfaceId++; }
+    int reserveSurfaceId() { return static_cast<int>(freshNodeId()); }
 
     const WindowLevel& windowLevel() const { return m_windowLevel; }
     void setWindowLevel(const WindowLevel& wl);
@@ -104,12 +122,26 @@ signals:
     void crosshairChanged();
 
 private:
+    plugin::NodeId freshNodeId();
+    /// Re-reads the layers from the scene; emits surfacesChanged when they differ.
+    void syncLayers();
+    /// Scene edits made inside one Document call: the layers are read once, at the end.
+    struct Batch {
+        explicit Batch(Document& d) : document(d) { ++document.m_batch; }
+        ~Batch() {
+            if (--document.m_batch == 0) document.syncLayers();
+        }
+        Document& document;
+    };
+
+    plugin::Scene m_scene;
+    int m_observer = 0;
+    int m_batch = 0;
     std::optional<LoadedData> m_data;
     std::vector<SurfaceLayer> m_surfaces;
     std::vector<Measurement> m_measurements;
     WindowLevel m_windowLevel;
     Vec3d m_crosshairMm;
-    int m_nextSurfaceId = 1;
     int m_nextMeasurementId = 1;
 };
 

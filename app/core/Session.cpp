@@ -6,6 +6,10 @@
 #include <QJsonObject>
 #include <QSaveFile>
 
+#include "SceneDocument.h"
+#include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
+
 #include <algorithm>
 #include <filesystem>
 #include <cmath>
@@ -25,15 +29,9 @@ bool fromArray(const QJsonValue& value, Vec3d& v) {
     return true;
 }
 
-}  // namespace
-
-std::string sessionToJson(const SessionState& s) {
+/// The view state: what v1 sessions hold at their top level and v2 sessions in "workspace".
+QJsonObject viewToJson(const SessionState& s) {
     QJsonObject root;
-    root["format"] = "isolab-session";
-    root["version"] = kSessionVersion;
-    root["dataPath"] = QString::fromStdString(s.dataPath);
-    root["seriesUid"] = QString::fromStdString(s.seriesUid);
-    if (s.volumeIndex > 0) root["volumeIndex"] = s.volumeIndex;
     root["windowLevel"] = QJsonObject{{"window", s.windowLevel.window}, {"level", s.windowLevel.level}};
     root["crosshairMm"] = toArray(s.crosshairMm);
     root["layout"] = viewLayoutName(s.layout);
@@ -46,17 +44,6 @@ std::string sessionToJson(const SessionState& s) {
                                      {"viewUp", toArray(s.camera.viewUp)},
                                      {"viewAngleDegrees", s.camera.viewAngleDegrees},
                                      {"parallelScale", s.camera.parallelScale}};
-    QJsonArray surfaces;
-    for (const auto& layer : s.surfaces)
-        surfaces.append(QJsonObject{{"name", QString::fromStdString(layer.name)},
-                                    {"level", layer.level},
-                                    {"colour", QJsonArray{layer.colour[0], layer.colour[1], layer.colour[2]}},
-                                    {"opacity", layer.opacity},
-                                    {"visible", layer.visible},
-                                    {"smoothIterations", layer.post.smoothIterations},
-                                    {"decimateFraction", layer.post.decimateFraction},
-                                    {"largestComponent", layer.post.largest}});
-    root["surfaces"] = surfaces;
     QJsonArray measurements;
     for (const auto& m : s.measurements) {
         QJsonArray points;
@@ -64,25 +51,11 @@ std::string sessionToJson(const SessionState& s) {
         measurements.append(QJsonObject{{"kind", m.kind == Measurement::Kind::Distance ? "distance" : "angle"}, {"pointsMm", points}});
     }
     root["measurements"] = measurements;
-    return QJsonDocument(root).toJson(QJsonDocument::Indented).toStdString();
+    return root;
 }
 
-Result<SessionState> sessionFromJson(const std::string& json) {
-    using R = Result<SessionState>;
-    QJsonParseError error{};
-    const auto doc = QJsonDocument::fromJson(QByteArray::fromStdString(json), &error);
-    if (doc.isNull()) return R::failure("not a session file: " + error.errorString().toStdString());
-    const QJsonObject root = doc.object();
-    if (root["format"].toString() != "isolab-session") return R::failure("not an Isolab session (format field)");
-    const int version = root["version"].toInt(-1);
-    if (version < 1 || version > kSessionVersion)
-        return R::failure("session version " + std::to_string(version) + " is not supported (this Isolab reads 1.." +
-                          std::to_string(kSessionVersion) + ")");
-    SessionState s;
-    s.dataPath = root["dataPath"].toString().toStdString();
-    if (s.dataPath.empty()) return R::failure("the session names no data (dataPath)");
-    s.seriesUid = root["seriesUid"].toString().toStdString();
-    s.volumeIndex = std::max(0, root["volumeIndex"].toInt(0));  // absent in sessions before 4-D support
+Status viewFromJson(const QJsonObject& root, SessionState& s) {
+    using R = Status;
     const QJsonObject wl = root["windowLevel"].toObject();
     s.windowLevel = {wl["window"].toDouble(1), wl["level"].toDouble(0)};
     if (!(s.windowLevel.window > 0)) return R::failure("windowLevel.window must be positive");
@@ -107,6 +80,64 @@ Result<SessionState> sessionFromJson(const std::string& json) {
         s.camera.viewAngleDegrees = c["viewAngleDegrees"].toDouble(30);
         s.camera.parallelScale = c["parallelScale"].toDouble(1);
     }
+    for (const auto& value : root["measurements"].toArray()) {
+        const QJsonObject o = value.toObject();
+        Measurement m;
+        const QString kind = o["kind"].toString();
+        if (kind == "distance") m.kind = Measurement::Kind::Distance;
+        else if (kind == "angle") m.kind = Measurement::Kind::Angle;
+        else return R::failure("unknown measurement kind '" + kind.toStdString() + "'");
+        for (const auto& p : o["pointsMm"].toArray()) {
+            Vec3d v;
+            if (!fromArray(p, v)) return R::failure("a measurement point must be three numbers");
+            m.pointsMm.push_back(v);
+        }
+        if (!m.complete()) return R::failure("a measurement has the wrong number of points");
+        s.measurements.push_back(m);
+    }
+    return Ok{};
+}
+
+}  // namespace
+
+std::string sessionV1ToJson(const SessionState& s) {
+    QJsonObject root = viewToJson(s);
+    root["format"] = "isolab-session";
+    root["version"] = 1;
+    root["dataPath"] = QString::fromStdString(s.dataPath);
+    root["seriesUid"] = QString::fromStdString(s.seriesUid);
+    if (s.volumeIndex > 0) root["volumeIndex"] = s.volumeIndex;
+    QJsonArray surfaces;
+    for (const auto& layer : s.surfaces)
+        surfaces.append(QJsonObject{{"name", QString::fromStdString(layer.name)},
+                                    {"level", layer.level},
+                                    {"colour", QJsonArray{layer.colour[0], layer.colour[1], layer.colour[2]}},
+                                    {"opacity", layer.opacity},
+                                    {"visible", layer.visible},
+                                    {"smoothIterations", layer.post.smoothIterations},
+                                    {"decimateFraction", layer.post.decimateFraction},
+                                    {"largestComponent", layer.post.largest}});
+    root["surfaces"] = surfaces;
+    return QJsonDocument(root).toJson(QJsonDocument::Indented).toStdString();
+}
+
+Result<SessionState> sessionV1FromJson(const std::string& json) {
+    using R = Result<SessionState>;
+    QJsonParseError error{};
+    const auto doc = QJsonDocument::fromJson(QByteArray::fromStdString(json), &error);
+    if (doc.isNull()) return R::failure("not a session file: " + error.errorString().toStdString());
+    const QJsonObject root = doc.object();
+    if (root["format"].toString() != "isolab-session") return R::failure("not an Isolab session (format field)");
+    const int version = root["version"].toInt(-1);
+    if (version != 1)
+        return R::failure("session version " + std::to_string(version) + " is not supported (this Isolab reads versions 1 and " +
+                          std::to_string(kSessionVersion) + "; version 2 sessions are \"isolab-scene\" files)");
+    SessionState s;
+    s.dataPath = root["dataPath"].toString().toStdString();
+    if (s.dataPath.empty()) return R::failure("the session names no data (dataPath)");
+    s.seriesUid = root["seriesUid"].toString().toStdString();
+    s.volumeIndex = std::max(0, root["volumeIndex"].toInt(0));  // absent in sessions before 4-D support
+    if (auto ok = viewFromJson(root, s); !ok) return R::failureFrom(ok);
     for (const auto& value : root["surfaces"].toArray()) {
         const QJsonObject o = value.toObject();
         SurfaceLayer layer;
@@ -129,37 +160,112 @@ Result<SessionState> sessionFromJson(const std::string& json) {
             return R::failure("a surface's decimateFraction is not in (0, 1]");
         s.surfaces.push_back(layer);
     }
-    for (const auto& value : root["measurements"].toArray()) {
-        const QJsonObject o = value.toObject();
-        Measurement m;
-        const QString kind = o["kind"].toString();
-        if (kind == "distance") m.kind = Measurement::Kind::Distance;
-        else if (kind == "angle") m.kind = Measurement::Kind::Angle;
-        else return R::failure("unknown measurement kind '" + kind.toStdString() + "'");
-        for (const auto& p : o["pointsMm"].toArray()) {
-            Vec3d v;
-            if (!fromArray(p, v)) return R::failure("a measurement point must be three numbers");
-            m.pointsMm.push_back(v);
-        }
-        if (!m.complete()) return R::failure("a measurement has the wrong number of points");
-        s.measurements.push_back(m);
-    }
     return s;
 }
 
+plugin::Scene sessionScene(const SessionState& s) {
+    plugin::Scene scene;
+    if (s.dataPath.empty()) return scene;
+    plugin::NodeTree volume =
+        volumeNodeTree(std::filesystem::path(s.dataPath).filename().string(), s.dataPath, s.seriesUid, s.volumeIndex);
+    scene.assignIds(volume);
+    const plugin::NodeId volumeId = volume.nodes[0].id;
+    ISOLAB_CHECK(scene.insertTree(std::move(volume), scene.rootId()).ok());
+    const auto fresh = [&scene] {
+        plugin::NodeTree reserve = plugin::singleNode("group", "");
+        scene.assignIds(reserve);
+        return reserve.nodes[0].id;
+    };
+    for (SurfaceLayer layer : s.surfaces) {
+        layer.id = static_cast<int>(fresh());
+        ISOLAB_CHECK(scene.insertTree(layerTree(layer, fresh()), volumeId).ok());
+    }
+    return scene;
+}
+
 Status writeSessionFile(const SessionState& session, const QString& path) {
+    const plugin::Scene scene = session.scene ? session.scene->detachedCopy() : sessionScene(session);
+    QJsonObject workspace = viewToJson(session);
+    workspace["session_version"] = kSessionVersion;
+    plugin::SceneWriteOptions options;
+    options.meshSidecars = true;
+    options.workspace = QJsonDocument(workspace).toJson(QJsonDocument::Compact).toStdString();
+    return plugin::saveScene(scene, path.toStdString(), options);
+}
+
+Status writeSessionV1File(const SessionState& session, const QString& path) {
     QSaveFile file(path);
-    const std::string text = sessionToJson(session);
+    const std::string text = sessionV1ToJson(session);
     if (!file.open(QIODevice::WriteOnly) || file.write(text.data(), static_cast<qint64>(text.size())) != static_cast<qint64>(text.size()) ||
         !file.commit())
         return Status::failure(file.errorString().toStdString(), path.toStdString());
     return Ok{};
 }
 
-Result<SessionState> readSessionFile(const QString& path) {
+namespace {
+
+/// A version 2 session: the scene file's workspace is the view state; the data and the layers are
+/// the scene's volume node's.
+Result<SessionState> sessionFromScene(plugin::SceneFileContents contents, const std::filesystem::path& file) {
+    using R = Result<SessionState>;
+    const std::string where = file.string();
+    if (contents.workspace.empty())
+        return R::failure("a scene file without a workspace, not a session: open it with File > Open Scene", where);
+    const auto doc = QJsonDocument::fromJson(QByteArray::fromStdString(contents.workspace));
+    const QJsonObject workspace = doc.object();
+    const int version = workspace["session_version"].toInt(-1);
+    if (version != kSessionVersion)
+        return R::failure("session version " + std::to_string(version) + " is not supported (this Isolab reads versions 1 and " +
+                              std::to_string(kSessionVersion) + ")",
+                          where + ": /workspace/session_version");
+    SessionState s;
+    if (auto ok = viewFromJson(workspace, s); !ok) return R::failure(ok.errorText(), where + ": /workspace");
+    plugin::Scene& scene = contents.scene;
+    const auto volumes = documentVolumeNodes(scene);
+    if (!volumes.empty()) {
+        const plugin::Node& volume = scene.node(volumes.front());
+        auto path = plugin::textProperty(volume, "path", "");
+        auto series = plugin::textProperty(volume, "series", "");
+        auto index = plugin::realProperty(volume, "volume_index", 0);
+        if (!path) return R::failure(path.errorText(), where);
+        if (!series) return R::failure(series.errorText(), where);
+        if (!index) return R::failure(index.errorText(), where);
+        // A relative path is the session file's folder's (a session travelling with its data).
+        std::filesystem::path data(*path);
+        if (data.is_relative()) data = (file.parent_path() / data).lexically_normal();
+        s.dataPath = data.string();
+        s.seriesUid = *series;
+        s.volumeIndex = std::max(0, static_cast<int>(*index));
+        (void)scene.setProperty(volumes.front(), "path", plugin::Value(s.dataPath));
+        for (plugin::NodeId child : scene.node(volumes.front()).children) {
+            if (!isLayerNode(scene, child)) continue;
+            auto layer = layerFromNode(scene, child);
+            if (!layer) return R::failure(layer.errorText(), where);
+            s.surfaces.push_back(std::move(*layer));
+        }
+    }
+    s.scene = std::make_shared<const plugin::Scene>(scene.detachedCopy());
+    return s;
+}
+
+}  // namespace
+
+Result<SessionState> readSessionFile(const QString& path, const plugin::NodeTypes* types) {
     QFile file(path);
     if (!file.open(QIODevice::ReadOnly)) return Result<SessionState>::failure(file.errorString().toStdString(), path.toStdString());
-    auto session = sessionFromJson(file.readAll().toStdString());
+    const QByteArray bytes = file.readAll();
+    const std::filesystem::path location(path.toStdString());
+    // The format decides the reader (version 2 keeps its meshes in sidecars, so the JSON is small).
+    const QString format = QJsonDocument::fromJson(bytes).object()["format"].toString();
+    if (format == QLatin1String(plugin::kSceneFormatName)) {
+        auto contents = plugin::sceneFileFromJson(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())),
+                                                  location.string(), types, location.parent_path());
+        if (!contents) return Result<SessionState>::failureFrom(contents);
+        if (auto ok = plugin::checkScene(contents->scene); !ok)
+            return Result<SessionState>::failure(location.string() + ": " + ok.errorText());
+        return sessionFromScene(std::move(*contents), location);
+    }
+    auto session = sessionV1FromJson(bytes.toStdString());
     if (!session) {
         auto diagnostics = session.diagnostics();
         for (auto& d : diagnostics) d.location = path.toStdString();
@@ -168,8 +274,7 @@ Result<SessionState> readSessionFile(const QString& path) {
     // A relative dataPath is relative to the session file's folder (sessions written by the app hold
     // absolute paths; relative ones let a session travel with its data, as tests/data's does).
     if (const std::filesystem::path data(session->dataPath); data.is_relative())
-        session->dataPath = (std::filesystem::path(path.toStdString()).parent_path() / data).lexically_normal().string();
+        session->dataPath = (location.parent_path() / data).lexically_normal().string();
     return session;
 }
-
 }  // namespace isolab::app

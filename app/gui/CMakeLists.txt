@@ -1,6 +1,6 @@
 # isolab: the Qt 5 + VTK 9 desktop application.
 # The layers are libraries so that tests link them without the window:
-#   isolab_app_core  app/core    document, background jobs, display defaults; Qt Core, no VTK
+#   isolab_app_core  app/core    the document and its scene, sessions, background jobs, display defaults; Qt Core, no VTK
 #   isolab_app_vtk   app/vtk     TriangleMesh -> vtkPolyData, SliceImage -> vtkImageData
 #   isolab_app_ui    app/views, app/panels, app/gui/MainWindow   widgets
 set(app_dir ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -15,6 +15,7 @@ add_library(isolab_app_core STATIC
   ${app_dir}/core/DisplayDefaults.cpp
   ${app_dir}/core/Document.cpp
   ${app_dir}/core/PatientInfo.cpp
+  ${app_dir}/core/SceneDocument.cpp
   ${app_dir}/core/SliceNavigation.cpp
   ${app_dir}/core/Session.cpp
   ${app_dir}/core/Settings.cpp
@@ -23,7 +24,8 @@ add_library(isolab_app_core STATIC
   ${app_dir}/core/Document.h)
 set_target_properties(isolab_app_core PROPERTIES AUTOMOC ON)
 target_include_directories(isolab_app_core PUBLIC ${app_dir})
-target_link_libraries(isolab_app_core PUBLIC isolab::volume Qt5::Core Threads::Threads PRIVATE isolab_warnings)
+target_link_libraries(isolab_app_core PUBLIC isolab::volume isolab::plugin_api Qt5::Core Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json isolab_warnings)
 target_compile_definitions(isolab_app_core PRIVATE ISOLAB_VERSION="${PROJECT_VERSION}")
 
 add_library(isolab_app_vtk STATIC ${app_dir}/vtk/VtkAdaptors.cpp)
@@ -52,7 +54,6 @@ add_library(isolab_app_ui STATIC
   ${app_dir}/gui/PluginPanelsScene.cpp
   ${app_dir}/gui/RenderDock.cpp
   ${app_dir}/gui/SceneDock.cpp
-  ${app_dir}/gui/SceneDocument.cpp
   ${app_dir}/gui/UndoCommands.cpp
   ${app_dir}/views/SliceView.h
   ${app_dir}/views/SliceViewPipeline.h

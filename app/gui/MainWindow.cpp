@@ -106,17 +106,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->addPermanentWidget(m_progress);
     statusBar()->addPermanentWidget(m_cancelButton);
     // The plugins' panels (docked hidden, tabbed with the info panel) and their models in the 3-D view.
-    m_pluginPanels = new PluginPanels(this, m_surfaceView, m_undoStack, m_statusText, m_infoPanel);
-    // Scene files carry the open volume and its isosurfaces too (SceneDocument.h).
+    m_pluginPanels = new PluginPanels(this, m_document, m_surfaceView, m_undoStack, m_statusText, m_infoPanel);
+    // Scene files are the document's scene (SceneDocument.h): saved with patient details redacted
+    // when they are hidden; opened at once, or once the volume they name is loaded.
     PluginPanels::DocumentHooks hooks;
-    hooks.save = [this](plugin::Scene& file) { return addDocumentNodes(file); };
-    hooks.open = [this](const plugin::Scene& file, const std::vector<plugin::NodeId>& volumes, const std::string& path) {
-        openSceneVolume(file, volumes, path);
-    };
+    hooks.save = [this](plugin::Scene& file) { return redactScene(file); };
+    hooks.open = [this](plugin::Scene file, const std::string& path) { return openSceneFile(std::move(file), path, std::nullopt); };
     m_pluginPanels->setDocumentHooks(std::move(hooks));
     // The render dock (hidden until Render > Ray trace view): the 3-D view's scene through a
     // plugin's scene renderer, docked left so that it sits beside the 3-D view.
-    m_renderDock = new RenderDock(m_document, m_surfaceView, m_pluginPanels->scene(), plugin::sharedPluginHost().registry(), this);
+    m_renderDock = new RenderDock(m_document, m_surfaceView, plugin::sharedPluginHost().registry(), this);
     addDockWidget(Qt::LeftDockWidgetArea, m_renderDock);
     m_renderDock->hide();
 
@@ -202,7 +201,18 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     });
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+    // What observes the document's scene goes before the document (a member, destroyed before the
+    // window's child widgets would be): the docks that work through the plugin panels, then the panels.
+    m_loadJob.cancel();
+    cancelSurfaceJobs();
+    delete m_renderDock;
+    if (m_pluginPanels) {
+        delete m_pluginPanels->csgEditor();
+        delete m_pluginPanels->sceneDock();
+        delete m_pluginPanels;
+    }
+}
 
 void MainWindow::buildMenus() {
     auto* fileMenu = menuBar()->addMenu(tr("&File"));
@@ -217,7 +227,7 @@ void MainWindow::buildMenus() {
     fileMenu->addSeparator();
     fileMenu->addAction(tr("Open Se&ssion…"), this, &MainWindow::openSessionDialog)->setShortcut(tr("Ctrl+Shift+O"));
     fileMenu->addAction(tr("&Save Session…"), this, &MainWindow::saveSessionDialog)->setShortcut(QKeySequence::Save);
-    fileMenu->addAction(m_pluginPanels->openSceneAction());  // the plugins' scene (SceneFile JSON)
+    fileMenu->addAction(m_pluginPanels->openSceneAction());  // the document's scene (SceneFile JSON)
     fileMenu->addAction(m_pluginPanels->saveSceneAction());
     fileMenu->addSeparator();
     fileMenu->addAction(tr("&Export Surface Mesh…"), this, [this] {

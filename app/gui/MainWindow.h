@@ -19,7 +19,7 @@
 #include "../core/BackgroundJob.h"
 #include "../core/Document.h"
 #include "../core/Session.h"
-#include "SceneDocument.h"
+#include "../core/SceneDocument.h"
 
 class QActionGroup;
 class QGridLayout;
@@ -175,14 +175,23 @@ private:
     /// Reads RT dose series `uid` of `folder` (the first RT dose it holds when empty) in the
     /// background and shows it, or says in the status bar why not.
     void readDoseOverlay(const std::filesystem::path& folder, const std::string& uid);
+    /// A version 1 session: the view state, and the layers extracted at their levels.
     void applySession(const SessionState& session);
     /// Scene files (PluginPanels' document hooks): the open volume and its layers as nodes of the
     /// file saved; a file's volume node opened (through openPath, unless it is the open volume)
     /// with its layers' saved meshes.
-    Status addDocumentNodes(plugin::Scene& file) const;
-    void openSceneVolume(const plugin::Scene& file, const std::vector<plugin::NodeId>& volumes, const std::string& scenePath);
-    /// Replaces the document's layers by @p layers (meshes as they are), as undo steps or not.
-    void replaceLayers(std::vector<SurfaceLayer> layers, bool undoable);
+    /// Patient details out of the names of a scene's nodes when they are hidden (saved copies).
+    Status redactScene(plugin::Scene& file) const;
+    /// A scene file's or version 2 session's scene becomes the document's (SceneDocument.h). Without
+    /// a volume node, the open volume and its layers are kept in it; when it names the open volume it
+    /// replaces the scene at once (one undo step); another volume is loaded first, and the scene
+    /// replaces the document's once it is (the undo stack starts again). A missing volume file
+    /// fails, naming it, and nothing changes. @p view: a session's view state, applied with it.
+    Status openSceneFile(plugin::Scene file, const std::string& path, std::optional<SessionState> view);
+    /// The view state of a session: window/level, crosshair, measurements, layout, oblique, camera.
+    void applyView(const SessionState& session);
+    /// Extracts the layers that have no mesh (sessions written without meshes) at their levels.
+    void extractMissingLayers();
     /// Extracts layer.level off the GUI thread; on success the layer is added (isNew) or updated.
     /// order >= 0: a session's layer, inserted so that the session's order is kept whatever order
     /// the extractions finish in.
@@ -235,7 +244,13 @@ private:
 
     std::optional<double> m_levelOverride;
     std::optional<SessionState> m_pendingSession;
-    std::optional<SceneVolume> m_pendingScene;  ///< a scene file's layers, for the volume being loaded
+    /// A scene file's or session's scene, waiting for the volume it names to be loaded.
+    struct PendingScene {
+        std::string dataPath;
+        plugin::Scene::State state;
+        std::optional<SessionState> view;
+    };
+    std::optional<PendingScene> m_pendingScene;
     ErrorReporter m_errorReporter;
     QString m_screenshotPath;
     QString m_renderPath;  ///< --render's output (screenshot mode's error handling applies)

@@ -27,6 +27,8 @@
 #include "../views/SliceView.h"
 #include "../views/SurfaceView.h"
 #include "UndoCommands.h"
+#include "PluginPanels.h"
+#include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::app {
 
@@ -151,12 +153,20 @@ void MainWindow::chooseSeries(const QString& path, const std::vector<volume::Dic
 }
 
 bool MainWindow::openSession(const QString& path) {
-    auto session = readSessionFile(path);
-    if (!session) {
-        reportError(tr("Cannot open session"), QString::fromStdString(session.errorText()));
+    auto session = readSessionFile(path, &m_pluginPanels->nodeTypes());
+    const auto refuse = [&](const std::string& text) {
+        reportError(tr("Cannot open session"), QString::fromStdString(text));
         if (m_screenshotPending) QCoreApplication::exit(ExitInvalidInput);
         return false;
+    };
+    if (!session) return refuse(session.errorText());
+    if (session->scene) {  // version 2: the saved scene, with its meshes, and the view state
+        SessionState view = *session;
+        view.scene.reset();
+        if (auto ok = openSceneFile(session->scene->detachedCopy(), path.toStdString(), std::move(view)); !ok) return refuse(ok.errorText());
+        return true;
     }
+    // Version 1 (migrated): the data opens, then the layers are extracted again at their levels.
     m_pendingSession = *session;
     m_pendingScene.reset();
     openPath(QString::fromStdString(session->dataPath), QString::fromStdString(session->seriesUid), session->volumeIndex);
@@ -207,17 +217,19 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     if (m_screenshotPending)
         std::printf("isolab: open to first slice %.0f ms\n", static_cast<double>(m_openTimer.nsecsElapsed()) * 1e-6);
 
-    // A scene file's layers (for this path: a later File > Open supersedes the scene's volume).
-    std::optional<SceneVolume> scene;
-    if (m_pendingScene && m_pendingScene->path == path.string()) scene = std::move(m_pendingScene);
+    // A scene file's or session's scene (for this path: a later File > Open supersedes it).
+    std::optional<PendingScene> scene;
+    if (m_pendingScene && m_pendingScene->dataPath == path.string()) scene = std::move(m_pendingScene);
     m_pendingScene.reset();
-    if (m_pendingSession) {
+    if (scene) {
+        ISOLAB_CHECK(m_document.scene().restore(scene->state).ok());  // checked when it was read; the undo stack starts here
+        if (scene->view) applyView(*scene->view);
+        else if (remembered) m_document.setWindowLevel(*remembered);
+        extractMissingLayers();
+    } else if (m_pendingSession) {
         const SessionState session = *m_pendingSession;
         m_pendingSession.reset();
         applySession(session);
-    } else if (scene) {
-        if (remembered) m_document.setWindowLevel(*remembered);
-        replaceLayers(std::move(scene->layers), false);
     } else if (!m_document.volume().report.placedInPatientSpace) {
         // A 2-D image (photo, X-ray, ultrasound): its one plane fills the window (double click: all views).
         if (remembered) m_document.setWindowLevel(*remembered);
@@ -260,6 +272,23 @@ void MainWindow::showVolume() {
 }
 
 void MainWindow::applySession(const SessionState& session) {
+    applyView(session);
+    m_sessionOrder.clear();
+    for (std::size_t i = 0; i < session.surfaces.size(); ++i) {
+        SurfaceLayer layer = session.surfaces[i];
+        layer.id = m_document.reserveSurfaceId();
+        layer.mesh.reset();
+        m_sessionOrder[layer.id] = static_cast<int>(i);
+        startSurfaceJob(layer, true, false, static_cast<int>(i));
+    }
+}
+
+void MainWindow::extractMissingLayers() {
+    for (const auto& layer : m_document.surfaces())
+        if (!layer.mesh) startSurfaceJob(layer, false, false);
+}
+
+void MainWindow::applyView(const SessionState& session) {
     m_document.setWindowLevel(session.windowLevel);
     m_document.setCrosshairMm(session.crosshairMm);
     for (auto m : session.measurements) {
@@ -271,14 +300,6 @@ void MainWindow::applySession(const SessionState& session) {
     sliceView(2)->setObliqueAngles(session.obliqueAnglesDegrees[0], session.obliqueAnglesDegrees[1]);
     setObliqueView(session.oblique);
     if (session.camera.valid) m_surfaceView->setCamera(session.camera);
-    m_sessionOrder.clear();
-    for (std::size_t i = 0; i < session.surfaces.size(); ++i) {
-        SurfaceLayer layer = session.surfaces[i];
-        layer.id = m_document.reserveSurfaceId();
-        layer.mesh.reset();
-        m_sessionOrder[layer.id] = static_cast<int>(i);
-        startSurfaceJob(layer, true, false, static_cast<int>(i));
-    }
 }
 
 SessionState MainWindow::sessionState() const {
@@ -295,8 +316,10 @@ SessionState MainWindow::sessionState() const {
     s.oblique = obliqueView();
     s.obliqueAnglesDegrees = sliceView(2)->obliqueAngles();
     s.surfaces = m_document.surfaces();
-    for (auto& layer : s.surfaces) layer.mesh.reset();
     s.measurements = m_document.measurements();
+    auto scene = std::make_shared<plugin::Scene>(m_document.scene().detachedCopy());
+    (void)redactScene(*scene);
+    s.scene = std::move(scene);
     return s;
 }
 
@@ -306,9 +329,8 @@ bool MainWindow::saveSession(const QString& path) {
     std::error_code ec;
     const auto absolute = std::filesystem::absolute(state.dataPath, ec);
     if (!ec) state.dataPath = absolute.string();
-    // The data path stays as it is: the session must find its data again.
-    if (m_hidePatient)
-        for (auto& layer : state.surfaces) layer.name = redactPatient(layer.name, m_document.data());
+    // The data path stays as it is: the session must find its data again (sessionState() redacted
+    // the names of the scene's nodes when patient details are hidden).
     const auto status = writeSessionFile(state, path);
     if (!status) {
         reportError(tr("Cannot save session"), QString::fromStdString(status.errorText()));
@@ -318,80 +340,68 @@ bool MainWindow::saveSession(const QString& path) {
     return true;
 }
 
-Status MainWindow::addDocumentNodes(plugin::Scene& file) const {
-    if (!m_document.hasVolume()) return Ok{};
-    const LoadedData& opened = m_document.data();
-    SceneVolume volume;
-    std::error_code ec;
-    const auto absolute = std::filesystem::absolute(opened.path, ec);
-    volume.path = (ec ? opened.path : absolute).lexically_normal().string();  // the data path as it is: the scene must find it
-    volume.series = opened.loaded.selectedSeries;
-    volume.name = m_document.displayName().toStdString();
-    volume.layers = m_document.surfaces();
-    if (m_hidePatient) {
-        volume.name = redactPatient(volume.name, opened);
-        for (auto& layer : volume.layers) layer.name = redactPatient(layer.name, opened);
+Status MainWindow::redactScene(plugin::Scene& file) const {
+    if (!m_hidePatient || !m_document.hasVolume()) return Ok{};
+    for (plugin::NodeId id : file.nodeIds()) {
+        const std::string name = redactPatient(file.node(id).name, m_document.data());
+        if (name != file.node(id).name) (void)file.rename(id, name);
     }
-    return addVolumeNodes(file, volume);
+    return Ok{};
 }
 
-void MainWindow::openSceneVolume(const plugin::Scene& file, const std::vector<plugin::NodeId>& volumes, const std::string& scenePath) {
-    if (volumes.empty()) return;
-    const QString sceneName = QString::fromStdString(std::filesystem::path(scenePath).filename().string());
-    auto read = volumeFromNode(file, volumes.front());
-    if (!read) {
-        reportError(tr("Cannot open the scene's volume"), tr("%1: %2").arg(sceneName, QString::fromStdString(read.errorText())));
-        return;
+Status MainWindow::openSceneFile(plugin::Scene file, const std::string& scenePath, std::optional<SessionState> view) {
+    const std::string name = std::filesystem::path(scenePath).filename().string();
+    const std::string text = (view ? "Open session '" : "Open scene '") + name + "'";
+    const auto volumes = documentVolumeNodes(file);
+    if (volumes.empty()) {
+        // Plugin nodes only: the open volume and its layers stay, put into the file's scene.
+        if (const plugin::NodeId open = m_document.volumeNode(); open != plugin::kNoNode) {
+            plugin::Scene copy = m_document.scene().detachedCopy();
+            auto extracted = copy.extractTree(open);
+            if (!extracted) return Status::failureFrom(extracted);
+            file.assignIds(extracted->tree);
+            if (auto ok = file.insertTree(std::move(extracted->tree), file.rootId(), 0); !ok) return ok;
+        }
+        cancelSurfaceJobs();
+        if (auto ok = m_pluginPanels->replaceScene(file.state(), text); !ok) return ok;
+        if (view && m_document.hasVolume()) applyView(*view);
+        return Ok{};
     }
-    SceneVolume volume = std::move(*read);
-    QStringList notes;
-    for (const auto& d : read.diagnostics()) notes << QString::fromStdString(d.text());
-    if (volumes.size() > 1) notes << tr("%1 holds %2 volumes; only the first is opened").arg(sceneName).arg(volumes.size());
+    std::vector<Diagnostic> notes;
+    if (volumes.size() > 1)
+        notes.push_back({Severity::Warning, "holds " + std::to_string(volumes.size()) + " volumes; the first is opened, the others stay nodes", scenePath});
+    const plugin::NodeId volumeId = volumes.front();
+    const plugin::Node& volume = file.node(volumeId);
+    auto series = plugin::textProperty(volume, "series", "");
+    auto index = plugin::realProperty(volume, "volume_index", 0);
+    auto dataPath = plugin::textProperty(volume, "path", "");
+    if (!series || !index || !dataPath) return Status::failure("the volume node's path, series or volume_index cannot be read", scenePath);
+    if (dataPath->empty()) return Status::failure("the volume " + plugin::describeNode(volume) + " names no file (property 'path')", scenePath);
     // A relative path is the scene file's folder's.
-    std::filesystem::path path = volume.path;
+    std::filesystem::path path = *dataPath;
     if (path.is_relative()) path = std::filesystem::path(scenePath).parent_path() / path;
     path = path.lexically_normal();
-    volume.path = path.string();
     std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) {
-        reportError(tr("Cannot open the scene's volume"),
-                    tr("The volume of %1 is missing: %2 does not exist. The scene's other nodes were opened.")
-                        .arg(sceneName, QString::fromStdString(volume.path)));
-        return;
-    }
-    if (!notes.isEmpty()) m_statusText->setText(notes.join(QStringLiteral("; ")));
-    // The open volume (same file or folder, same series) is kept: only its layers are replaced.
-    if (m_document.hasVolume() && !loading()) {
-        const LoadedData& opened = m_document.data();
-        const auto open = std::filesystem::absolute(opened.path, ec).lexically_normal();
-        const auto wanted = std::filesystem::absolute(path, ec).lexically_normal();
-        if (open == wanted && (volume.series.empty() || volume.series == opened.loaded.selectedSeries)) {
-            replaceLayers(std::move(volume.layers), true);
-            return;
+    if (!std::filesystem::exists(path, ec))
+        return Status::failure("the volume of " + name + " is missing: " + path.string() + " does not exist; nothing was opened", scenePath);
+    (void)file.setProperty(volumeId, "path", plugin::Value(path.string()));
+    if (m_document.hasVolume() && !loading() && m_document.volumeNodeMatches(file.node(volumeId))) {
+        // The open volume: the scene is replaced at once (one undo step; a session starts the undo stack again).
+        cancelSurfaceJobs();
+        if (view) m_undoStack->clear();
+        if (auto ok = m_pluginPanels->replaceScene(file.state(), text); !ok) return ok;
+        if (view) {
+            m_undoStack->clear();
+            applyView(*view);
         }
+        extractMissingLayers();
+        return Status(Ok{}, std::move(notes));
     }
+    // Another volume: the scene becomes the document's once it is loaded.
     m_pendingSession.reset();
-    const QString uid = QString::fromStdString(volume.series);
-    m_pendingScene = std::move(volume);
-    openPath(QString::fromStdString(m_pendingScene->path), uid);
-}
-
-void MainWindow::replaceLayers(std::vector<SurfaceLayer> layers, bool undoable) {
-    cancelSurfaceJobs();  // a pending extraction must not add a layer to the scene's
-    std::vector<int> old;
-    for (const auto& layer : m_document.surfaces()) old.push_back(layer.id);
-    for (int id : old) {
-        if (undoable) m_undoStack->push(new RemoveSurfaceCommand(m_document, id));
-        else m_document.removeSurface(id);
-    }
-    int selected = 0;
-    for (auto& layer : layers) {
-        layer.id = m_document.reserveSurfaceId();
-        selected = layer.id;
-        if (undoable) m_undoStack->push(new AddSurfaceCommand(m_document, layer));
-        else m_document.addSurface(layer);
-    }
-    if (selected) m_surfacePanel->select(selected);
+    m_pendingScene = PendingScene{path.string(), file.state(), std::move(view)};
+    openPath(QString::fromStdString(path.string()), QString::fromStdString(*series), static_cast<int>(*index));
+    return Status(Ok{}, std::move(notes));
 }
 
 }  // namespace isolab::app

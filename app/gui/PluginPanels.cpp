@@ -14,6 +14,7 @@
 #include <QStatusBar>
 #include <QVBoxLayout>
 
+#include "../core/Document.h"
 #include "CsgEditor.h"
 #include "PluginPanelsDetail.h"
 #include "SceneDock.h"
@@ -40,8 +41,9 @@ PanelRegistry& panelRegistry() {
 
 }  // namespace
 
-PluginPanels::PluginPanels(QMainWindow* window, SurfaceView* view, QUndoStack* undo, QLabel* statusText, QDockWidget* tabWith)
-    : QObject(window), m_window(window), m_view(view), m_undo(undo), m_statusText(statusText) {
+PluginPanels::PluginPanels(QMainWindow* window, Document& document, SurfaceView* view, QUndoStack* undo, QLabel* statusText,
+                           QDockWidget* tabWith)
+    : QObject(window), m_window(window), m_view(view), m_undo(undo), m_statusText(statusText), m_scene(document.scene()) {
     PanelRegistry& panels = panelRegistry();
     // The registry's node types, each able to record the panel run that made a node.
     for (const std::string& name : registry().nodeTypes().names()) {
@@ -134,11 +136,11 @@ PluginPanels::PluginPanels(QMainWindow* window, SurfaceView* view, QUndoStack* u
     m_sceneDock->hide();
     m_openSceneAction = new QAction(tr("Open Sc&ene…"), this);
     m_openSceneAction->setObjectName("openScene");
-    m_openSceneAction->setToolTip(tr("Replace the plugins' scene by a scene file (undoable)"));
+    m_openSceneAction->setToolTip(tr("Open a scene file as the document's scene: its volume, isosurfaces and models (undoable)"));
     connect(m_openSceneAction, &QAction::triggered, this, [this] { openSceneDialog(); });
     m_saveSceneAction = new QAction(tr("Save Scene &As…"), this);
     m_saveSceneAction->setObjectName("saveScene");
-    m_saveSceneAction->setToolTip(tr("Write the plugins' scene, with the open volume and its isosurfaces, as a scene file (isolab-scene JSON)"));
+    m_saveSceneAction->setToolTip(tr("Write the document's scene (the volume, its isosurfaces and every model) as a scene file (isolab-scene JSON)"));
     connect(m_saveSceneAction, &QAction::triggered, this, [this] { saveSceneDialog(); });
 }
 

@@ -13,8 +13,11 @@
 /// its panel ("Editing <name>"), Preview then shows the re-run's mesh on that node's model (the
 /// scene unchanged), Apply (or Run) replaces the node's mesh and properties in one undo step, New
 /// goes back to adding nodes. The Scene dock (SceneDock.h) lists the nodes; File > Open Scene /
-/// Save Scene As read and write SceneFile JSON (opening is one undo step), with the clinical
-/// document's volume and isosurfaces through the DocumentHooks (SceneDocument.h).
+/// Save Scene As read and write SceneFile JSON (opening is one undo step).
+///
+/// The scene is the document's (Document::scene(): the one scene of the program, with the open
+/// volume and its isosurface layers as nodes, SceneDocument.h); the panels draw its other meshes
+/// as models in the 3-D view (the layers are drawn by the window as surfaces).
 
 #include <QObject>
 #include <QString>
@@ -48,6 +51,7 @@ class ParameterForm;
 namespace isolab::app {
 
 class CsgEditor;
+class Document;
 class SceneDock;
 class SurfaceView;
 
@@ -61,7 +65,8 @@ public:
     /// Loads the default plugins and their ui modules (once per process) and docks one panel per
     /// factory in @p window, tabbed with @p tabWith when given. @p statusText (may be null) shows
     /// the last run's outcome.
-    PluginPanels(QMainWindow* window, SurfaceView* view, QUndoStack* undo, QLabel* statusText, QDockWidget* tabWith = nullptr);
+    PluginPanels(QMainWindow* window, Document& document, SurfaceView* view, QUndoStack* undo, QLabel* statusText,
+                 QDockWidget* tabWith = nullptr);
     ~PluginPanels() override;
 
     /// "Plugin panels": one checkable entry per dock (disabled when no plugin has a panel).
@@ -86,9 +91,12 @@ public:
 
     // The document
 
-    /// The node types of the plugins' scene: the registry's, each with the optional text
+    /// The node types of the document's scene: the registry's, each with the optional text
     /// properties "algorithm" and "parameters" that record how a panel run made a node.
     const plugin::NodeTypes& nodeTypes() const { return m_types; }
+    /// Replaces the whole scene by @p next as one undo step ("Open scene 'name'"); the previews and
+    /// edits of the old scene end.
+    Status replaceScene(plugin::Scene::State next, const std::string& text);
     /// Applies a scene command and records it on the window's undo stack (one step); on failure,
     /// also when the scene it would leave fails plugin::checkScene, nothing changes and the
     /// diagnostics are returned.
@@ -106,24 +114,23 @@ public:
     /// File menu actions "Open Scene..." and "Save Scene As...".
     QAction* openSceneAction() const { return m_openSceneAction; }
     QAction* saveSceneAction() const { return m_saveSceneAction; }
-    /// The clinical document's part of scene files (MainWindow provides it; SceneDocument.h).
+    /// What the window does with scene files beyond the scene itself.
     struct DocumentHooks {
-        /// Adds the document's nodes (the volume and its isosurfaces) to the copy of the scene
-        /// that is saved; the plugins' scene itself is not changed.
+        /// Changes the copy of the scene that is saved (the window redacts patient details there
+        /// when they are hidden); the scene itself is not changed.
         std::function<Status(plugin::Scene& file)> save;
-        /// Opens the file's volume nodes (the root's "volume" children, left out of the plugins'
-        /// scene with the materials only they use) in the document; called inside the open's undo
-        /// step, after the plugins' scene was replaced; its errors are its own to show.
-        std::function<void(const plugin::Scene& file, const std::vector<plugin::NodeId>& volumes, const std::string& path)> open;
+        /// Opens a checked scene file as the document's scene (the window: at once, or after its
+        /// volume is loaded); errors are returned and nothing changed.
+        std::function<Status(plugin::Scene file, const std::string& path)> open;
     };
     void setDocumentHooks(DocumentHooks hooks) { m_documentHooks = std::move(hooks); }
     /// Writes the scene as SceneFile JSON (atomically), with the document's nodes when there are
     /// hooks. Errors are returned, not shown.
     Status saveScene(const std::string& path);
-    /// Replaces the scene by a SceneFile as one undo step; a file that cannot be read (or is of a
-    /// newer format version) is refused with the loader's message and the scene stays unchanged.
-    /// The file's volume nodes go to the document hooks instead of the plugins' scene.
-    /// Warnings (nodes of unknown types, kept) are returned with the success.
+    /// Replaces the scene by a SceneFile (through the open hook when there is one, else as one
+    /// undo step); a file that cannot be read, fails plugin::checkScene, holds an isosurface layer
+    /// that cannot be read, or is of a newer format version is refused with the loader's message
+    /// and the scene stays unchanged. Warnings (nodes of unknown types, kept) are returned.
     Status openScene(const std::string& path);
     /// The actions' work: with no @p path, asks for one in a file dialog; errors (a refused file
     /// among them) go to the error reporter's dialog.
@@ -212,8 +219,8 @@ private:
     };
     std::map<plugin::NodeId, Placed> m_placed;
     plugin::NodeTypes m_types;
-    /// The plugins' document: the nodes the panels' runs added (models in the 3-D view).
-    plugin::Scene m_scene;
+    /// The document's scene (Document::scene()).
+    plugin::Scene& m_scene;
     int m_observer = 0;
     bool m_notifyPending = false;
     bool m_applyNext = false;

@@ -14,7 +14,7 @@
 
 #include "CsgEditor.h"
 #include "PluginPanelsDetail.h"
-#include "SceneDocument.h"
+#include "../core/SceneDocument.h"
 #include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/Json.h"
@@ -61,7 +61,7 @@ Result<ParameterValues> parseRecordedParameters(const Algorithm& algorithm, cons
 }  // namespace
 
 /// One run's document change on the window's undo stack: the plugin command (and the removal of
-/// the panel's previous preview) applied to the plugins' scene, the 3-D view following it.
+/// the panel's previous preview) applied to the document's scene, the 3-D view following it.
 class PluginPanels::ModelCommand : public QUndoCommand {
 public:
     ModelCommand(PluginPanels& owner, std::unique_ptr<MacroCommand> command, std::string algorithmId, NodeId before, NodeId after)

@@ -1,4 +1,4 @@
-// PluginPanels: the plugins' scene and the 3-D view — scene files, live previews, highlighting, the models drawn where the scene puts them.
+// PluginPanels: the document's scene and the 3-D view — scene files, live previews, highlighting, the models drawn where the scene puts them.
 #include "PluginPanels.h"
 
 #include <QFileDialog>
@@ -10,7 +10,7 @@
 
 #include "../views/SurfaceView.h"
 #include "PluginPanelsDetail.h"
-#include "SceneDocument.h"
+#include "../core/SceneDocument.h"
 #include "isolab/geom/MeshTransform.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/SceneFile.h"
@@ -62,46 +62,52 @@ void PluginPanels::setHighlightedNode(NodeId id) {
 
 Status PluginPanels::saveScene(const std::string& path) {
     if (!m_documentHooks.save) return plugin::saveScene(m_scene, path);
-    // The file gets the document's nodes too; they are added to a copy without the panels'
-    // observers, the plugins' scene stays as it is.
+    // The hook changes a copy without the panels' observers; the scene stays as it is.
     Scene file = m_scene.detachedCopy();
     if (auto ok = m_documentHooks.save(file); !ok) return ok;
     return plugin::saveScene(file, path);
 }
 
-Status PluginPanels::openScene(const std::string& path) {
+Status PluginPanels::replaceScene(Scene::State next, const std::string& text) {
     if (m_running) return Status::failure("a plugin run is in progress; open the scene when it is over");
-    auto loaded = loadScene(path, &m_types);
-    if (!loaded) return Status::failureFrom(loaded);
-    if (auto ok = checkScene(*loaded); !ok) {  // refused as every consumer refuses it (SceneQuery.h)
-        std::vector<Diagnostic> errors = ok.diagnostics();
-        for (auto& d : errors) d.location = d.location.empty() ? path : path + ": " + d.location;
-        return Status::failure(std::move(errors));
-    }
-    std::vector<Diagnostic> warnings = loaded.diagnostics();
-    // The volume nodes are the document's (the app opens them), not the plugins' models.
-    const std::vector<NodeId> volumes = m_documentHooks.open ? documentVolumeNodes(*loaded) : std::vector<NodeId>{};
-    Scene::State next = loaded->state();
-    if (!volumes.empty()) next.nodes = nodesWithout(*loaded, volumes);
-    const std::string file = std::filesystem::path(path).filename().string();
-    auto command = std::make_unique<ReplaceSceneCommand>(std::move(next), "Open scene '" + file + "'");
+    auto command = std::make_unique<ReplaceSceneCommand>(std::move(next), text);
     if (auto ok = command->redo(m_scene); !ok) return ok;
     // The previews and edits of the old scene's ids do not carry over to the new one's.
     for (auto& [algorithmId, editor] : m_editors) editor.node = kNoNode;
     m_livePreview.clear();
     m_previews.clear();
-    // One undo step: the plugins' scene and what the document hook changes.
-    const bool macro = m_undo && !volumes.empty();
-    if (macro) m_undo->beginMacro(QString::fromStdString("Open scene '" + file + "'"));
     auto* step = new SceneCommand(*this, std::move(command));
     if (m_undo) m_undo->push(step);
     else {
         step->redo();
         delete step;
     }
-    if (!volumes.empty()) m_documentHooks.open(*loaded, volumes, path);
-    if (macro) m_undo->endMacro();
     updateEditors();
+    return Ok{};
+}
+
+Status PluginPanels::openScene(const std::string& path) {
+    if (m_running) return Status::failure("a plugin run is in progress; open the scene when it is over");
+    auto loaded = loadScene(path, &m_types);
+    if (!loaded) return Status::failureFrom(loaded);
+    const auto located = [&path](std::vector<Diagnostic> errors) {
+        for (auto& d : errors) d.location = d.location.empty() ? path : path + ": " + d.location;
+        return Status::failure(std::move(errors));
+    };
+    if (auto ok = checkScene(*loaded); !ok) return located(ok.diagnostics());  // refused as every consumer refuses it (SceneQuery.h)
+    std::vector<Diagnostic> warnings = loaded.diagnostics();
+    // Its isosurface layers must read back, or the document would silently drop them.
+    for (NodeId id : loaded->nodeIds()) {
+        if (!isLayerNode(*loaded, id)) continue;
+        auto layer = layerFromNode(*loaded, id);
+        if (!layer) return located(layer.diagnostics());
+        for (auto d : layer.diagnostics()) warnings.push_back(std::move(d));
+    }
+    Status opened = m_documentHooks.open
+                        ? m_documentHooks.open(std::move(*loaded), path)
+                        : replaceScene(loaded->state(), "Open scene '" + std::filesystem::path(path).filename().string() + "'");
+    if (!opened) return opened;
+    for (auto d : opened.diagnostics()) warnings.push_back(std::move(d));
     return Status(Ok{}, std::move(warnings));
 }
 
@@ -136,7 +142,8 @@ void PluginPanels::syncModels() {
     std::map<NodeId, Placed> placed;
     for (NodeId id : m_scene.nodeIds()) {
         const Node& node = m_scene.node(id);
-        if (!node.mesh || !shownInScene(m_scene, id)) continue;
+        // The isosurface layers are the window's surfaces, drawn with their own colours.
+        if (!node.mesh || isLayerNode(m_scene, id) || !shownInScene(m_scene, id)) continue;
         auto live = m_livePreview.find(id);
         const bool previewed = live != m_livePreview.end();
         const geom::TriangleMesh* mesh = previewed ? live->second.mesh.get() : node.mesh.get();

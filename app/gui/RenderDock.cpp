@@ -19,6 +19,7 @@
 #include <cmath>
 
 #include "../core/Document.h"
+#include "../core/SceneDocument.h"
 #include "PluginPanels.h"
 #include "../views/SurfaceView.h"
 #include "isolab/plugin/Algorithm.h"
@@ -32,16 +33,9 @@ using namespace plugin;
 namespace {
 
 /// The 3-D view's colours are display (sRGB) values; the renderer's materials are linear RGB.
-double linearFromSrgb(double c) {
-    c = std::clamp(c, 0.0, 1.0);
-    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
+Vec3 linearFromSrgb(const std::array<double, 3>& c) { return {linearFromDisplay(c[0]), linearFromDisplay(c[1]), linearFromDisplay(c[2])}; }
 
-Vec3 linearFromSrgb(const std::array<double, 3>& c) { return {linearFromSrgb(c[0]), linearFromSrgb(c[1]), linearFromSrgb(c[2])}; }
-
-// The 3-D view's look (SurfaceView: specular 0.35, power 30; background 0.08, 0.09, 0.12 at the bottom).
-constexpr double kViewSpecular = 0.35;
-constexpr double kViewSpecularPower = 30;
+// The 3-D view's background (SurfaceView: 0.08, 0.09, 0.12 at the bottom).
 constexpr std::array<double, 3> kViewBackground{0.08, 0.09, 0.12};
 
 QString diagnosticsText(const std::vector<Diagnostic>& diagnostics) {
@@ -52,40 +46,29 @@ QString diagnosticsText(const std::vector<Diagnostic>& diagnostics) {
 
 }  // namespace
 
-Result<Scene> assembleRenderScene(const std::vector<SurfaceLayer>& layers, const Scene* models) {
-    Scene scene;
-    if (models) {
-        scene = models->detachedCopy();  // without the panels' observers
-        // Models without a material (their own or an ancestor's) get the colour the 3-D view draws
-        // them in, so both pictures agree; parents first, so a CSG node's operands follow it.
-        const auto hasMaterial = [&scene](NodeId id) {
-            for (; id != kNoNode; id = scene.node(id).parent)
-                if (scene.node(id).property("material")) return true;
-            return false;
-        };
-        for (NodeId id : scene.nodeIds()) {
-            const Node& node = scene.node(id);
-            if (!node.mesh || hasMaterial(id)) continue;
-            NodeTree material = singleNode("material", node.name + " colour", {{"diffuse", linearFromSrgb(modelColour(id))}});
-            scene.assignIds(material);
-            const NodeId materialId = material.nodes[0].id;
-            if (auto ok = scene.insertTree(std::move(material), scene.rootId()); !ok) return Result<Scene>::failureFrom(ok);
-            if (auto ok = scene.setProperty(id, "material", Value(NodeRef{materialId})); !ok) return Result<Scene>::failureFrom(ok);
+Result<Scene> assembleRenderScene(const Scene& document) {
+    Scene scene = document.detachedCopy();  // without the document's observers
+    // Models without a material (their own or an ancestor's) get the colour the 3-D view draws
+    // them in, so both pictures agree; parents first, so a CSG node's operands follow it. The
+    // isosurface layers have their own materials (SceneDocument.h).
+    const auto hasMaterial = [&scene](NodeId id) {
+        for (; id != kNoNode; id = scene.node(id).parent)
+            if (scene.node(id).property("material")) return true;
+        return false;
+    };
+    for (NodeId id : scene.nodeIds()) {
+        const Node& node = scene.node(id);
+        if (!node.mesh) continue;
+        if (node.mesh->triangles.empty()) {  // an isosurface level outside the data: nothing to draw
+            if (auto ok = scene.setProperty(id, "visible", Value(false)); !ok) return Result<Scene>::failureFrom(ok);
+            continue;
         }
-    }
-    for (const auto& layer : layers) {
-        if (!layer.visible || !layer.mesh || layer.mesh->triangles.empty()) continue;
-        NodeTree material = singleNode("material", layer.name + " material",
-                                       {{"diffuse", linearFromSrgb(layer.colour)},
-                                        {"specular", Vec3{kViewSpecular, kViewSpecular, kViewSpecular}},
-                                        {"shininess", kViewSpecularPower},
-                                        {"transparency", std::clamp(1.0 - layer.opacity, 0.0, 1.0)}});
+        if (hasMaterial(id)) continue;
+        NodeTree material = singleNode("material", node.name + " colour", {{"diffuse", linearFromSrgb(modelColour(id))}});
         scene.assignIds(material);
         const NodeId materialId = material.nodes[0].id;
         if (auto ok = scene.insertTree(std::move(material), scene.rootId()); !ok) return Result<Scene>::failureFrom(ok);
-        NodeTree mesh = singleNode("mesh", layer.name, {{"source", std::string("isosurface")}, {"material", NodeRef{materialId}}}, layer.mesh);
-        scene.assignIds(mesh);
-        if (auto ok = scene.insertTree(std::move(mesh), scene.rootId()); !ok) return Result<Scene>::failureFrom(ok);
+        if (auto ok = scene.setProperty(id, "material", Value(NodeRef{materialId})); !ok) return Result<Scene>::failureFrom(ok);
     }
     return scene;
 }
@@ -143,8 +126,8 @@ private:
     const QImage* m_image = nullptr;
 };
 
-RenderDock::RenderDock(Document& document, SurfaceView* view, const Scene* models, const Registry& registry, QWidget* parent)
-    : QDockWidget(tr("Render"), parent), m_document(document), m_view(view), m_models(models), m_registry(registry) {
+RenderDock::RenderDock(Document& document, SurfaceView* view, const Registry& registry, QWidget* parent)
+    : QDockWidget(tr("Render"), parent), m_document(document), m_view(view), m_registry(registry) {
     setObjectName(QStringLiteral("renderDock"));
     auto* body = new QWidget(this);
     auto* column = new QVBoxLayout(body);
@@ -335,7 +318,7 @@ RenderRequest RenderDock::currentRequest() const {
     return request;
 }
 
-Result<Scene> RenderDock::currentScene() const { return assembleRenderScene(m_document.surfaces(), m_models); }
+Result<Scene> RenderDock::currentScene() const { return assembleRenderScene(m_document.scene()); }
 
 QString RenderDock::statusText() const { return m_status->text(); }
 

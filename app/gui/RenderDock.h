@@ -40,12 +40,12 @@ namespace isolab::app {
 class Document;
 class SurfaceView;
 
-/// The scene a render draws: a copy of @p models' nodes (primitive, csg, mesh... with their
-/// materials, lights and transforms; null: none), then per visible isosurface layer with a mesh a
-/// "material" node (diffuse: the layer's colour in linear RGB; transparency 1 − opacity; the 3-D
-/// view's specular terms) and a "mesh" node named after the layer that references it and shares
-/// the layer's mesh. Fails only when @p models is not a well-formed tree.
-Result<plugin::Scene> assembleRenderScene(const std::vector<SurfaceLayer>& layers, const plugin::Scene* models);
+/// The scene a render draws: a copy of the document's scene (the volume node with its isosurface
+/// layers and their materials; the plugins' primitive, csg, mesh... nodes with their materials,
+/// lights and transforms), where each mesh without a material of its own or an ancestor's gets one
+/// in the colour the 3-D view draws it in, and empty meshes are hidden. Fails only when the scene
+/// is not a well-formed tree.
+Result<plugin::Scene> assembleRenderScene(const plugin::Scene& scene);
 
 /// The 3-D view's VTK camera as a renderer camera: position, focal point (target), view-up and
 /// the vertical view angle, unchanged (both are right-handed with +up at the top).
@@ -57,10 +57,9 @@ QImage imageFromRender(const plugin::RenderedImage& image);
 class RenderDock : public QDockWidget {
     Q_OBJECT
 public:
-    /// @p models: the plugin panels' scene (may be null); @p registry: where the scene renderers
-    /// come from (the process's plugin host's). All are kept by reference and must outlive the dock.
-    RenderDock(Document& document, SurfaceView* view, const plugin::Scene* models, const plugin::Registry& registry,
-               QWidget* parent = nullptr);
+    /// Renders @p document's scene; @p registry: where the scene renderers come from (the
+    /// process's plugin host's). Both are kept by reference and must outlive the dock.
+    RenderDock(Document& document, SurfaceView* view, const plugin::Registry& registry, QWidget* parent = nullptr);
     ~RenderDock() override;
 
     /// "Ray trace view" (Ctrl+R): shows the dock and renders.
@@ -130,7 +129,6 @@ private:
 
     Document& m_document;
     SurfaceView* m_view;
-    const plugin::Scene* m_models;
     const plugin::Registry& m_registry;
 
     class Preview;

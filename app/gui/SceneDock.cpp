@@ -47,7 +47,7 @@ SceneDock::SceneDock(PluginPanels& panels, QWidget* parent) : QDockWidget(tr("Sc
     m_tree->header()->setStretchLastSection(false);
     m_tree->setSelectionMode(QAbstractItemView::ExtendedSelection);
     m_tree->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
-    m_tree->setToolTip(tr("The plugins' scene: double-click a name to rename it, the check box shows or hides a node"));
+    m_tree->setToolTip(tr("The document's scene: double-click a name to rename it, the check box shows or hides a node"));
     auto* buttons = new QHBoxLayout;
     m_editButton = new QPushButton(tr("Edit"), content);
     m_editButton->setObjectName("editNode");

@@ -1,6 +1,6 @@
 #pragma once
 /// @file SceneDock.h
-/// @brief The "Scene" dock: the plugins' scene (PluginPanels::scene()) as a tree of its nodes
+/// @brief The "Scene" dock: the document's one scene (PluginPanels::scene()) as a tree of its nodes
 /// (name, type, a visibility check box). Renaming (double-click or F2 on the name), the check box
 /// and Delete are commands on the window's undo stack, like every other change; "Edit" (or
 /// selecting a node a panel made) loads the node's parameters into its panel for re-editing. The

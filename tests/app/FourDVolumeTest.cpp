@@ -81,7 +81,7 @@ TEST_CASE("MainWindow: a 4-D NIfTI opens at volume 1 of 3; next, previous and pl
     // Sessions keep the volume shown (and old sessions without it open the first).
     auto state = window.sessionState();
     state.volumeIndex = 1;
-    auto parsed = app::sessionFromJson(app::sessionToJson(state));
+    auto parsed = app::sessionV1FromJson(app::sessionV1ToJson(state));
     REQUIRE(parsed);
     CHECK(parsed->volumeIndex == 1);
 }

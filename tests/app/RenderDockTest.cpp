@@ -17,6 +17,8 @@
 #include "TempDir.h"
 #include "TestSupport.h"
 #include "core/CommandLine.h"
+#include "core/SceneDocument.h"
+#include "isolab/plugin/SceneQuery.h"
 #include "gui/MainWindow.h"
 #include "gui/PluginPanels.h"
 #include "gui/RenderDock.h"
@@ -56,12 +58,6 @@ std::shared_ptr<const geom::TriangleMesh> triangle(double x) {
     mesh->positions = {{f, 0, 0}, {f + 1, 0, 0}, {f, 1, 0}};
     mesh->triangles = {{0, 1, 2}};
     return mesh;
-}
-
-const plugin::Node* nodeNamed(const plugin::Scene& scene, const std::string& type, const std::string& name) {
-    for (plugin::NodeId id : scene.nodeIds())
-        if (scene.node(id).type == type && scene.node(id).name == name) return &scene.node(id);
-    return nullptr;
 }
 
 plugin::Vec3 vec3Of(const plugin::Node& node, const std::string& key) {
@@ -137,24 +133,34 @@ MaskComparison compareMasks(const std::vector<bool>& render, const std::vector<b
 
 }  // namespace
 
-TEST_CASE("assembleRenderScene: the visible layers' meshes with their colours, beside the models", "[app][render]") {
+TEST_CASE("assembleRenderScene: the document's scene as it is, meshes without a material in the 3-D view's colours", "[app][render]") {
+    // The document's scene: a volume node with three isosurface layers (SceneDocument.h), the
+    // panels' models: a primitive sphere with its material, a light, an empty mesh.
+    plugin::Scene models;
+    plugin::NodeTree volume = app::volumeNodeTree("ct", "/data/ct.nrrd", "", 0);
+    models.assignIds(volume);
+    const plugin::NodeId volumeId = volume.nodes[0].id;
+    REQUIRE(models.insertTree(volume, models.rootId()));
+    const auto fresh = [&models] {
+        plugin::NodeTree reserve = plugin::singleNode("group", "");
+        models.assignIds(reserve);
+        return reserve.nodes[0].id;
+    };
     std::vector<app::SurfaceLayer> layers(3);
-    layers[0].id = 1;
     layers[0].name = "Bone";
     layers[0].colour = {0.9, 0.8, 0.5};
     layers[0].mesh = triangle(0);
-    layers[1].id = 2;
     layers[1].name = "Skin";
     layers[1].colour = {0.2, 0.6, 1.0};
     layers[1].opacity = 0.25;
     layers[1].mesh = triangle(5);
-    layers[2].id = 3;
     layers[2].name = "Hidden";
     layers[2].visible = false;
     layers[2].mesh = triangle(9);
-
-    // The panels' models: a primitive sphere with its material, a light.
-    plugin::Scene models;
+    for (auto& layer : layers) {
+        layer.id = static_cast<int>(fresh());
+        REQUIRE(models.insertTree(app::layerTree(layer, fresh()), volumeId));
+    }
     plugin::NodeTree material = plugin::singleNode("material", "Red", {{"diffuse", plugin::Vec3{1, 0, 0}}});
     models.assignIds(material);
     const plugin::NodeId redId = material.nodes[0].id;
@@ -165,43 +171,42 @@ TEST_CASE("assembleRenderScene: the visible layers' meshes with their colours, b
     plugin::NodeTree light = plugin::singleNode("light", "Lamp", {{"position", plugin::Vec3{0, -100, 0}}});
     models.assignIds(light);
     REQUIRE(models.insertTree(light, models.rootId()));
+    plugin::NodeTree empty = plugin::singleNode("mesh", "Empty", {}, std::make_shared<geom::TriangleMesh>());
+    models.assignIds(empty);
+    const plugin::NodeId emptyId = empty.nodes[0].id;
+    REQUIRE(models.insertTree(empty, models.rootId()));
 
-    auto assembled = app::assembleRenderScene(layers, &models);
+    auto assembled = app::assembleRenderScene(models);
     REQUIRE(assembled);
     const plugin::Scene& scene = *assembled;
 
-    // The models' nodes are kept as they are (ids, properties), so the ray tracer draws the exact sphere.
+    // Every node is kept as it is (ids, properties), so the ray tracer draws the exact sphere and
+    // the layers with their own materials; the empty mesh is hidden.
     for (plugin::NodeId id : models.nodeIds()) {
         REQUIRE(scene.contains(id));
         CHECK(scene.node(id).type == models.node(id).type);
-        CHECK(scene.node(id).properties == models.node(id).properties);
+        if (id != emptyId) CHECK(scene.node(id).properties == models.node(id).properties);
     }
-    // One mesh node per visible layer with a mesh, sharing the layer's mesh, and its material.
-    CHECK(scene.findByType("mesh").size() == 2);
-    CHECK(scene.findByType("material").size() == 3);
-    CHECK_FALSE(nodeNamed(scene, "mesh", "Hidden"));
-    for (const auto& layer : {layers[0], layers[1]}) {
-        CAPTURE(layer.name);
-        const plugin::Node* mesh = nodeNamed(scene, "mesh", layer.name);
-        REQUIRE(mesh);
-        CHECK(mesh->mesh.get() == layer.mesh.get());
-        CHECK(mesh->parent == scene.rootId());
-        const plugin::Value* ref = mesh->property("material");
-        REQUIRE(ref);
-        REQUIRE(std::holds_alternative<plugin::NodeRef>(*ref));
-        const plugin::Node& m = scene.node(std::get<plugin::NodeRef>(*ref).id);
-        CHECK(m.type == "material");
-        const plugin::Vec3 diffuse = vec3Of(m, "diffuse");
-        for (int c = 0; c < 3; ++c) CHECK(diffuse[c] == Approx(srgbToLinear(layer.colour[c])));
-        CHECK(realOf(m, "transparency") == Approx(1 - layer.opacity));
-    }
+    CHECK(scene.size() == models.size());
+    CHECK(std::get<bool>(*scene.node(emptyId).property("visible")) == false);
+    // What the ray tracer draws: the two visible layers in their colours and opacities, the ball.
+    std::vector<std::string> drawn;
+    REQUIRE(plugin::walkScene(scene, [&](const plugin::SceneItem& item) {
+        if (!item.node.mesh && item.node.type != "primitive") return Status(Ok{});
+        drawn.push_back(item.node.name);
+        REQUIRE(item.material);
+        if (item.node.type == "mesh") {
+            const app::SurfaceLayer& layer = item.node.name == "Bone" ? layers[0] : layers[1];
+            CHECK(item.node.mesh.get() == layer.mesh.get());
+            const plugin::Vec3 diffuse = vec3Of(*item.material, "diffuse");
+            for (int c = 0; c < 3; ++c) CHECK(diffuse[c] == Approx(srgbToLinear(layer.colour[c])));
+            CHECK(realOf(*item.material, "transparency") == Approx(1 - layer.opacity));
+        }
+        return Status(Ok{});
+    }));
+    CHECK(drawn == std::vector<std::string>{"Bone", "Skin", "Ball"});
     // The source scene is untouched.
-    CHECK(models.size() == 4);
-
-    // No models: just the layers.
-    auto alone = app::assembleRenderScene(layers, nullptr);
-    REQUIRE(alone);
-    CHECK(alone->size() == 1 + 2 + 2);
+    CHECK_FALSE(models.node(emptyId).property("visible"));
 
     // A model without a material renders in the colour the 3-D view draws it in; its CSG operands
     // (children without a material of their own) follow it.
@@ -213,7 +218,7 @@ TEST_CASE("assembleRenderScene: the visible layers' meshes with their colours, b
     models.assignIds(csg);
     const plugin::NodeId csgId = csg.nodes[0].id, operandId = csg.nodes[1].id;
     REQUIRE(models.insertTree(csg, models.rootId()));
-    auto coloured = app::assembleRenderScene({}, &models);
+    auto coloured = app::assembleRenderScene(models);
     REQUIRE(coloured);
     const auto* ref = coloured->node(csgId).property("material");
     REQUIRE(ref);
@@ -476,7 +481,7 @@ TEST_CASE("RenderDock: no renderer and a failing render show in the dock", "[.gu
     // Nothing loaded: the controls say why and Render does nothing.
     plugin::Registry empty;
     {
-        RenderDock dock(document, &view, nullptr, empty);
+        RenderDock dock(document, &view, empty);
         CHECK_FALSE(dock.hasRenderer());
         CHECK_FALSE(dock.renderAction()->isEnabled());
         auto* button = dock.findChild<QPushButton*>(QStringLiteral("render"));
@@ -492,11 +497,11 @@ TEST_CASE("RenderDock: no renderer and a failing render show in the dock", "[.gu
     plugin::PluginHost& host = plugin::sharedPluginHost();
     host.loadDefaultPlugins();
     REQUIRE(host.registry().sceneRenderer("raytracer.whitted"));
-    plugin::Scene models;
+    plugin::Scene& models = document.scene();  // the one scene the dock renders
     plugin::NodeTree bad = plugin::singleNode("mesh", "Orphan", {{"material", plugin::NodeRef{999}}}, triangle(0));
     models.assignIds(bad);
     REQUIRE(models.insertTree(bad, models.rootId()));
-    RenderDock dock(document, &view, &models, host.registry());
+    RenderDock dock(document, &view, host.registry());
     REQUIRE(dock.setRenderer("raytracer.whitted"));
     dock.setRenderSize(64, 48);
     QSignalSpy finished(&dock, &RenderDock::renderFinished);

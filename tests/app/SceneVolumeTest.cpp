@@ -1,9 +1,9 @@
-// Scene files carry the open volume and its isosurfaces (issue 5; [.gui], run by "SliceView:
-// widget tests pass under Xvfb"): Save Scene As writes one core "volume" node whose children are
-// the layers' meshes (with level, post-processing, colour, opacity, visibility) beside the plugins'
-// nodes; Open Scene in a fresh window opens the volume and restores the layers with the very
-// meshes saved; isolab-cli render draws them; a missing volume is reported and the plugins' nodes
-// still open.
+// The one document (issue 11): the open volume and its isosurfaces are nodes of the document's scene
+// beside the plugins' nodes, so Save Scene As writes that scene as it is (one core "volume" node
+// whose children are the layers' meshes with level, post-processing, colour, opacity, visibility);
+// Open Scene in a fresh window opens the volume and restores the layers with the very meshes saved;
+// isolab-cli render and isolab-view draw them; a missing volume is refused, naming it, and nothing
+// changes ([.gui], run by "SliceView: widget tests pass under Xvfb").
 #include <catch2/catch.hpp>
 
 #include <QComboBox>
@@ -27,7 +27,10 @@
 #include "TestSupport.h"
 #include "gui/MainWindow.h"
 #include "gui/PluginPanels.h"
-#include "gui/SceneDocument.h"
+#include "core/Document.h"
+#include "core/SceneDocument.h"
+#include "isolab/plugin/Command.h"
+#include "isolab/plugin/SceneQuery.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/ui/ParameterForm.h"
 #include "isolab/volume/VolumeIO.h"
@@ -137,14 +140,15 @@ TEST_CASE("Scene files: the volume and its isosurfaces are saved, reopened as la
         REQUIRE(w.errors.isEmpty());
         REQUIRE(w.panels->scene()->findByType("primitive").size() == 1);
 
-        const plugin::Scene before = plugin::Scene(*w.panels->scene());
+        // One scene: the panels' scene is the document's, with the volume node and its two layers.
+        CHECK(w.panels->scene() == &document.scene());
+        CHECK(document.scene().findByType("volume").size() == 1);
+        CHECK(document.scene().node(document.volumeNode()).children.size() == 2);
+        const plugin::Scene before = document.scene().detachedCopy();
         pluginNodes = w.panels->scene()->size();
         w.panels->saveSceneDialog(QString::fromStdString(scenePath.string()));
         REQUIRE(w.errors.isEmpty());
-        // The plugins' scene in memory is unchanged: the document's nodes went to the file only.
-        CHECK(w.panels->scene()->size() == pluginNodes);
-        CHECK(w.panels->scene()->findByType("volume").empty());
-        CHECK(*w.panels->scene() == before);
+        CHECK(*w.panels->scene() == before);  // saving changes nothing
         for (const auto& layer : document.surfaces()) saved.push_back({layer.name, layer.level, layer.colour, layer.opacity, *layer.mesh});
     }
     REQUIRE(saved.size() == 2);
@@ -204,7 +208,7 @@ TEST_CASE("Scene files: the volume and its isosurfaces are saved, reopened as la
         REQUIRE(test::waitUntil([&] { return w.window.document().hasVolume() && w.idle() && w.window.document().surfaces().size() == 2; }));
         QTest::qWait(50);
         CHECK(w.errors.isEmpty());
-        const app::Document& document = w.window.document();
+        app::Document& document = w.window.document();
         CHECK(document.data().path == std::filesystem::absolute(volumePath).lexically_normal());
         REQUIRE(document.surfaces().size() == 2);
         for (std::size_t i = 0; i < 2; ++i) {
@@ -220,19 +224,20 @@ TEST_CASE("Scene files: the volume and its isosurfaces are saved, reopened as la
             CHECK(layer.mesh->positions == saved[i].mesh.positions);
             CHECK(layer.mesh->triangles == saved[i].mesh.triangles);
         }
-        // The plugins' scene has the primitive and none of the document's nodes; the 3-D view one model.
+        // The scene is the file's: the primitive, the volume node and its layers (drawn as the
+        // window's surfaces, not as models); the 3-D view has one model, the primitive.
         const plugin::Scene& scene = *w.panels->scene();
         CHECK(scene.findByType("primitive").size() == 1);
-        CHECK(scene.findByType("volume").empty());
-        CHECK(scene.findByType("mesh").empty());
-        CHECK(scene.findByType("material").empty());
+        CHECK(scene.findByType("volume").size() == 1);
+        CHECK(scene.findByType("mesh").size() == 2);
         CHECK(scene.size() == pluginNodes);
         CHECK(w.window.surfaceView()->modelIds().size() == 1);
 
-        // Opening it again keeps the open volume (no load) and replaces its layers, one undo step.
+        // Opening it again keeps the open volume (no load) and replaces the scene, one undo step.
         const auto* volumeBefore = &document.volume();
-        std::vector<int> idsBefore;
-        for (const auto& layer : document.surfaces()) idsBefore.push_back(layer.id);
+        app::SurfaceLayer changed = document.surfaces()[0];
+        changed.colour = {0.1, 0.9, 0.1};
+        REQUIRE(document.replaceSurface(changed));
         QUndoStack& undo = *w.window.undoStack();
         const int steps = undo.count();
         REQUIRE(w.panels->openScene(scenePath.string()));
@@ -240,13 +245,12 @@ TEST_CASE("Scene files: the volume and its isosurfaces are saved, reopened as la
         CHECK(&document.volume() == volumeBefore);
         REQUIRE(document.surfaces().size() == 2);
         CHECK(document.surfaces()[1].mesh->positions == saved[1].mesh.positions);
-        CHECK(document.surfaces()[0].id != idsBefore[0]);
+        CHECK(document.surfaces()[0].colour[1] == Approx(saved[0].colour[1]).margin(1e-9));
         CHECK(undo.count() == steps + 1);
         undo.undo();
         QTest::qWait(20);
         REQUIRE(document.surfaces().size() == 2);
-        CHECK(document.surfaces()[0].id == idsBefore[0]);
-        CHECK(document.surfaces()[1].id == idsBefore[1]);
+        CHECK(document.surfaces()[0].colour[1] == Approx(0.9).margin(1e-9));
         CHECK(w.errors.isEmpty());
     }
 
@@ -289,7 +293,7 @@ TEST_CASE("Scene files: the volume and its isosurfaces are saved, reopened as la
         WARN("isolab-view is not built: its check is skipped");
     }
 
-    // A missing volume: an error naming the path; the plugins' nodes still open.
+    // A missing volume: refused with an error naming the path; nothing changes.
     {
         std::string json = test::readText(scenePath);
         const std::string absolute = std::filesystem::absolute(volumePath).lexically_normal().string();
@@ -303,85 +307,119 @@ TEST_CASE("Scene files: the volume and its isosurfaces are saved, reopened as la
             out << json;
         }
         Window w;
-        REQUIRE(w.panels->openScene(brokenPath.string()));
+        const auto refused = w.panels->openScene(brokenPath.string());
+        REQUIRE_FALSE(refused);
+        CHECK_THAT(refused.errorText(), Catch::Contains(missing) && Catch::Contains("does not exist"));
         QTest::qWait(50);
-        REQUIRE(w.errors.size() == 1);
-        CHECK_THAT(w.errors[0].toStdString(), Catch::Contains(missing) && Catch::Contains("does not exist"));
         CHECK_FALSE(w.window.loading());
         CHECK_FALSE(w.window.document().hasVolume());
-        CHECK(w.panels->scene()->findByType("primitive").size() == 1);
-        CHECK(w.panels->scene()->findByType("volume").empty());
-        CHECK(w.window.surfaceView()->modelIds().size() == 1);
+        CHECK(w.panels->scene()->size() == 1);  // the empty scene: just its root
+        CHECK(w.window.surfaceView()->modelIds().empty());
     }
 }
 
-TEST_CASE("SceneDocument: a volume and its layers as nodes and back, the plugins nodes kept apart", "[app]") {
-    plugin::Scene scene;
-    // A plugin node with its own material, and one whose material a layer shares.
-    plugin::NodeTree own = plugin::singleNode("material", "own", {{"diffuse", plugin::Vec3{0.1, 0.2, 0.3}}});
-    scene.assignIds(own);
-    const NodeId ownId = own.nodes[0].id;
-    REQUIRE(scene.insertTree(std::move(own), scene.rootId()));
-    plugin::NodeTree ball = plugin::singleNode("primitive", "ball", {{"shape", std::string("sphere")}, {"material", plugin::NodeRef{ownId}}});
+TEST_CASE("Document: the volume and its layers are nodes of the one scene; every edit of either shows in the other", "[app]") {
+    app::Document document;
+    plugin::Scene& scene = document.scene();
+    // A plugin node before any volume: it stays when volumes come and go.
+    plugin::NodeTree ball = plugin::singleNode("primitive", "ball", {{"shape", std::string("sphere")}});
     scene.assignIds(ball);
     const NodeId ballId = ball.nodes[0].id;
     REQUIRE(scene.insertTree(std::move(ball), scene.rootId()));
+    CHECK(document.volumeNode() == plugin::kNoNode);
+    CHECK(document.addSurface(app::SurfaceLayer{}) == 0);  // no volume: no layer
+
+    auto allocated = volume::Volume::allocate({4, 4, 4}, volume::ScalarType::Int16);
+    REQUIRE(allocated);
+    app::LoadedData data;
+    data.loaded.volume = std::move(*allocated);
+    data.path = "/data/ct.nrrd";
+    int surfacesSignals = 0;
+    QObject::connect(&document, &app::Document::surfacesChanged, [&] { ++surfacesSignals; });
+    document.setVolume(data);
+    const NodeId volumeId = document.volumeNode();
+    REQUIRE(volumeId != plugin::kNoNode);
+    CHECK(scene.node(volumeId).parent == scene.rootId());
+    CHECK(text(scene.node(volumeId), "path") == "/data/ct.nrrd");
+    CHECK(document.volumeNodeMatches(scene.node(volumeId)));
+    CHECK(scene.contains(ballId));
 
     auto mesh = std::make_shared<geom::TriangleMesh>();
     mesh->positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
     mesh->triangles = {{0, 1, 2}};
-    app::SceneVolume volume;
-    volume.path = "/data/ct.nrrd";
-    volume.series = "1.2.3";
-    volume.name = "ct.nrrd";
     app::SurfaceLayer bone;
     bone.name = "Bone";
     bone.level = 300;
     bone.colour = {0.9, 0.85, 0.7};
     bone.opacity = 0.25;
     bone.visible = false;
-    bone.post = {3, 0.5};
+    bone.post = {3, 0.5, true};
     bone.mesh = mesh;
-    app::SurfaceLayer pending;  // no mesh yet: left out
-    pending.name = "pending";
-    volume.layers = {bone, pending};
-    REQUIRE(app::addVolumeNodes(scene, volume));
+    surfacesSignals = 0;
+    const int boneId = document.addSurface(bone);
+    CHECK(surfacesSignals == 1);  // one signal for the layer and its material
+    REQUIRE(boneId > 0);
+    // The layer is a mesh child of the volume node with its own material child.
+    const plugin::Node& node = scene.node(static_cast<NodeId>(boneId));
+    CHECK(node.parent == volumeId);
+    CHECK(app::isLayerNode(scene, node.id));
+    CHECK_FALSE(app::isLayerNode(scene, ballId));
+    CHECK(text(node, "source") == "isosurface");
+    CHECK(text(node, "algorithm") == app::kIsosurfaceAlgorithm);
+    CHECK(node.mesh == mesh);
+    const NodeId materialId = std::get<plugin::NodeRef>(*node.property("material")).id;
+    CHECK(scene.node(materialId).parent == node.id);
+    CHECK(colour(scene.node(materialId), "diffuse")[0] == Approx(app::linearFromDisplay(0.9)).margin(1e-15));
+    REQUIRE(plugin::checkScene(scene));
 
-    const auto volumes = app::documentVolumeNodes(scene);
-    REQUIRE(volumes.size() == 1);
-    CHECK(scene.node(volumes[0]).children.size() == 1);
-    auto back = app::volumeFromNode(scene, volumes[0]);
-    REQUIRE(back);
-    CHECK(back->path == "/data/ct.nrrd");
-    CHECK(back->series == "1.2.3");
-    REQUIRE(back->layers.size() == 1);
-    const app::SurfaceLayer& layer = back->layers[0];
+    // Read back from the node: the same layer.
+    REQUIRE(document.surfaces().size() == 1);
+    const app::SurfaceLayer& layer = document.surfaces()[0];
+    CHECK(layer.id == boneId);
     CHECK(layer.name == "Bone");
     CHECK(layer.level == 300);
-    CHECK(layer.post == app::SurfacePostProcessing{3, 0.5});
+    CHECK(layer.post == app::SurfacePostProcessing{3, 0.5, true});
     CHECK_FALSE(layer.visible);
     CHECK(layer.opacity == Approx(0.25).margin(1e-12));
     for (std::size_t c = 0; c < 3; ++c) CHECK(layer.colour[c] == Approx(bone.colour[c]).margin(1e-12));
-    CHECK(layer.mesh == mesh);  // the saved mesh itself, not a re-extraction
+    CHECK(layer.mesh == mesh);
 
-    // Without the document's nodes: the plugins' nodes and their material stay, the layer's goes.
-    const NodeId meshId = scene.node(volumes[0]).children[0];
-    const NodeId layerMaterial = std::get<plugin::NodeRef>(*scene.node(meshId).property("material")).id;
-    auto kept = app::nodesWithout(scene, volumes);
-    std::vector<NodeId> ids;
-    for (const auto& n : kept) ids.push_back(n.id);
-    CHECK(ids == std::vector<NodeId>{scene.rootId(), ownId, ballId});
-    CHECK(kept[0].children == std::vector<NodeId>{ownId, ballId});
-    // A material the plugins' nodes use too is theirs.
-    REQUIRE(scene.setProperty(ballId, "material", plugin::Value(plugin::NodeRef{layerMaterial})));
-    kept = app::nodesWithout(scene, volumes);
-    CHECK(kept.size() == 4);
-    plugin::Scene rest;
-    CHECK(rest.reset(kept, scene.rootId(), scene.nextId()));
+    // A layer edit changes the nodes; a scene edit (the Scene dock's rename) changes the layer.
+    app::SurfaceLayer edited = layer;
+    edited.colour = {0.1, 0.2, 0.3};
+    edited.level = 250;
+    REQUIRE(document.replaceSurface(edited));
+    CHECK(colour(scene.node(materialId), "diffuse")[2] == Approx(app::linearFromDisplay(0.3)).margin(1e-15));
+    CHECK(nlohmann::json::parse(text(scene.node(node.id), "parameters")).at("level").get<double>() == 250);
+    plugin::UndoStack undo(scene);
+    REQUIRE(undo.push(std::make_unique<plugin::RenameNodeCommand>(node.id, "Cortex")));
+    CHECK(document.surfaces()[0].name == "Cortex");
+    // Removing the node through the scene removes the layer; undo brings it back with its id.
+    REQUIRE(undo.push(std::make_unique<plugin::RemoveNodeCommand>(node.id)));
+    CHECK(document.surfaces().empty());
+    REQUIRE(undo.undo());
+    REQUIRE(document.surfaces().size() == 1);
+    CHECK(document.surfaces()[0].id == boneId);
+    // Removing through the document: its index among the volume's children, for undo.
+    const auto removed = document.removeSurface(boneId);
+    REQUIRE(removed);
+    CHECK(removed->second == 0);
+    CHECK_FALSE(scene.contains(static_cast<NodeId>(boneId)));
+    CHECK_FALSE(scene.contains(materialId));
+    CHECK(document.addSurface(removed->first, removed->second) == boneId);
 
     // A bad parameters text is refused naming the node.
-    REQUIRE(scene.setProperty(meshId, "parameters", plugin::Value(std::string("{\"level\": \"high\"}"))));
-    auto bad = app::volumeFromNode(scene, volumes[0]);
+    REQUIRE(scene.setProperty(node.id, "parameters", plugin::Value(std::string("{\"level\": \"high\"}"))));
+    auto bad = app::layerFromNode(scene, node.id);
     REQUIRE_FALSE(bad);
-    CHECK_THAT(bad.errorText(), Catch::Contains("'Bone'") && Catch::Contains("level"));
+    CHECK_THAT(bad.errorText(), Catch::Contains("(node " + std::to_string(node.id) + ")") && Catch::Contains("level"));
+
+    // Another volume replaces the volume node and its layers; the plugin node stays.
+    data.path = "/data/mr.nrrd";
+    document.setVolume(data);
+    CHECK(document.surfaces().empty());
+    CHECK_FALSE(scene.contains(static_cast<NodeId>(boneId)));
+    CHECK(scene.contains(ballId));
+    REQUIRE(app::documentVolumeNodes(scene).size() == 1);
+    CHECK(text(scene.node(document.volumeNode()), "path") == "/data/mr.nrrd");
 }

@@ -63,7 +63,7 @@ Status writeSessionStep(const std::vector<std::string>& args) {
     angle.kind = app::Measurement::Kind::Angle;
     angle.pointsMm = {centre + geom::Vec3d{radius, 0, 0}, centre, centre + geom::Vec3d{0, radius, 0}};
     s.measurements = {diameter, angle};
-    return app::writeSessionFile(s, QString::fromStdString(args[2]));
+    return app::writeSessionV1File(s, QString::fromStdString(args[2]));
 }
 #else
 bool canWriteSessions() { return false; }

@@ -222,7 +222,7 @@ TEST_CASE("golden files: the scene code loads the golden scene and saves it back
 }
 
 #ifdef ISOLAB_GOLDEN_SESSION
-TEST_CASE("golden files: the app reads the golden session and writes it back unchanged", "[golden]") {
+TEST_CASE("golden files: the app reads the golden version 1 session, writes it back unchanged, and migrates it to version 2", "[golden]") {
     auto session = app::readSessionFile(QString::fromStdString((kData / "session-sphere.isolab.json").string()));
     INFO(session.errorText());
     REQUIRE(session);
@@ -234,9 +234,31 @@ TEST_CASE("golden files: the app reads the golden session and writes it back unc
     CHECK(session->measurements.size() == 2);
     CHECK(session->measurements[0].value() == Approx(28));  // the diameter
     test::TempDir dir;
-    REQUIRE(app::writeSessionFile(*session, QString::fromStdString((dir / "again.isolab.json").string())));
+    CHECK_FALSE(session->scene);  // version 1 holds no scene
+    REQUIRE(app::writeSessionV1File(*session, QString::fromStdString((dir / "again.isolab.json").string())));
     const auto result = golden::compareJson(kData / "session-sphere.isolab.json", dir / "again.isolab.json", {});
     INFO(result.summary);
     CHECK(result.match);
+
+    // Saved again, it is version 2 (a scene file with the workspace); it reads back the same.
+    session->dataPath = (kData / "sphere-48.nii.gz").lexically_normal().string();
+    const QString migrated = QString::fromStdString((dir / "migrated.isolab.json").string());
+    REQUIRE(app::writeSessionFile(*session, migrated));
+    const auto v2 = app::readSessionFile(migrated);
+    INFO(v2.errorText());
+    REQUIRE(v2);
+    REQUIRE(v2->scene);
+    CHECK(v2->scene->findByType("volume").size() == 1);
+    CHECK(v2->dataPath == session->dataPath);
+    CHECK(v2->windowLevel == session->windowLevel);
+    CHECK(v2->crosshairMm == session->crosshairMm);
+    CHECK(v2->layout == session->layout);
+    CHECK(v2->camera.position == session->camera.position);
+    REQUIRE(v2->surfaces.size() == 1);
+    CHECK(v2->surfaces[0].level == session->surfaces[0].level);
+    CHECK(v2->surfaces[0].post == session->surfaces[0].post);
+    CHECK_FALSE(v2->surfaces[0].mesh);  // extracted when the session is opened
+    REQUIRE(v2->measurements.size() == 2);
+    CHECK(v2->measurements[1].pointsMm == session->measurements[1].pointsMm);
 }
 #endif

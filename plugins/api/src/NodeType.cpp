@@ -34,7 +34,8 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
     types.push_back({"group", "Group", "Groups nodes under one transform", {material()}, NodePayload::None, true});
     types.push_back({"volume", "Volume", "A voxel volume with its patient geometry, read from a file or DICOM folder",
                      {path("path", PathRole::Input).withHelp("the volume file or DICOM folder"),
-                      text("series", "").withHelp("DICOM SeriesInstanceUID (empty: the largest series)")},
+                      text("series", "").withHelp("DICOM SeriesInstanceUID (empty: the largest series)"),
+                      integer("volume_index", 0).withRange(0, 1000000).withHelp("which 3-D volume of a 4-D file (0: the first)")},
                      NodePayload::Volume, true});
     types.push_back({"mesh", "Mesh", "A triangle mesh in LPS mm (from a file, an isosurface or an algorithm)",
                      {text("source", "").withHelp("where it came from: a file path or the algorithm id"),
