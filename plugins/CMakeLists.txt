@@ -8,6 +8,7 @@ add_subdirectory(shared)  # code the plugins share: isolab::plugin_shared (Qt-fr
 add_subdirectory(example)
 add_subdirectory(primitives)
 add_subdirectory(sweeps)
+add_subdirectory(implicit)
 add_subdirectory(raytracer)
 
 # DESIGN.md "Boundaries": the plugin API is Qt- and VTK-free.

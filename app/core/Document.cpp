@@ -126,9 +126,11 @@ void Document::setVolume(LoadedData data) {
     {
         Batch batch(*this);
         m_data = std::move(data);
+        m_volumePayload = std::make_shared<const volume::Volume>(m_data->loaded.volume);  // shares the voxels
         for (NodeId old : documentVolumeNodes(m_scene)) (void)m_scene.extractTree(old);
         plugin::NodeTree node = volumeNodeTree(displayName().toStdString(), absolutePath(m_data->path), m_data->loaded.selectedSeries,
                                                static_cast<int>(m_data->loaded.volume.report.volumeIndex));
+        node.nodes[0].volume = m_volumePayload;
         m_scene.assignIds(node);
         ISOLAB_CHECK(m_scene.insertTree(std::move(node), m_scene.rootId(), 0).ok());
     }
@@ -142,6 +144,12 @@ void Document::setVolume(LoadedData data) {
     emit measurementsChanged();
     emit windowLevelChanged();
     emit crosshairChanged();
+}
+
+void Document::attachVolumePayload() {
+    const NodeId volume = volumeNode();
+    if (volume == kNoNode || m_scene.node(volume).volume || !volumeNodeMatches(m_scene.node(volume))) return;
+    (void)m_scene.setVolume(volume, m_volumePayload);
 }
 
 void Document::syncLayers() {

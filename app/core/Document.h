@@ -15,6 +15,7 @@
 #include <QString>
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -90,6 +91,12 @@ public:
     plugin::NodeId volumeNode() const;
     /// Whether the volume node names the loaded data (same file or folder, series and 4-D index).
     bool volumeNodeMatches(const plugin::Node& node) const;
+    /// The loaded volume as the volume node's payload (sharing the voxels), for the plugins that
+    /// read it from the scene (an implicit surface blended with the CT); null without a volume.
+    std::shared_ptr<const volume::Volume> volumePayload() const { return m_volumePayload; }
+    /// Gives the volume node the payload when it names the loaded data and has none (a scene or
+    /// session opened after the volume was loaded).
+    void attachVolumePayload();
 
     // Isosurfaces (the volume node's mesh children), in display order; a layer's id is its node's.
     const std::vector<SurfaceLayer>& surfaces() const { return m_surfaces; }
@@ -138,6 +145,7 @@ private:
     int m_observer = 0;
     int m_batch = 0;
     std::optional<LoadedData> m_data;
+    std::shared_ptr<const volume::Volume> m_volumePayload;
     std::vector<SurfaceLayer> m_surfaces;
     std::vector<Measurement> m_measurements;
     WindowLevel m_windowLevel;

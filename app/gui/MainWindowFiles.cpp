@@ -223,6 +223,7 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     m_pendingScene.reset();
     if (scene) {
         ISOLAB_CHECK(m_document.scene().restore(scene->state).ok());  // checked when it was read; the undo stack starts here
+        m_document.attachVolumePayload();
         if (scene->view) applyView(*scene->view);
         else if (remembered) m_document.setWindowLevel(*remembered);
         extractMissingLayers();
@@ -387,6 +388,7 @@ Status MainWindow::openSceneFile(plugin::Scene file, const std::string& scenePat
     (void)file.setProperty(volumeId, "path", plugin::Value(path.string()));
     if (m_document.hasVolume() && !loading() && m_document.volumeNodeMatches(file.node(volumeId))) {
         // The open volume: the scene is replaced at once (one undo step; a session starts the undo stack again).
+        (void)file.setVolume(volumeId, m_document.volumePayload());
         cancelSurfaceJobs();
         if (view) m_undoStack->clear();
         if (auto ok = m_pluginPanels->replaceScene(file.state(), text); !ok) return ok;

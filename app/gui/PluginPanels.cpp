@@ -175,8 +175,20 @@ void PluginPanels::setBusy(bool busy) {
 }
 
 void PluginPanels::fail(const QString& title, const QString& text) {
+    if (m_quiet) {
+        if (m_statusText) m_statusText->setText(title + QStringLiteral(": ") + text);
+        return;
+    }
     if (m_statusText) m_statusText->setText(title);
     if (m_reportError) m_reportError(title, text);
+}
+
+Result<std::map<std::string, Value>> PluginPanels::runQuietly(const std::string& algorithmId, const ParameterValues& values) {
+    const bool before = m_quiet;
+    m_quiet = true;
+    auto result = run(algorithmId, values);
+    m_quiet = before;
+    return result;
 }
 
 }  // namespace isolab::app

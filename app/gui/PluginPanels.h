@@ -88,6 +88,9 @@ public:
     const plugin::Registry& registry() const override;
     const plugin::Scene* scene() const override { return &m_scene; }
     Result<std::map<std::string, plugin::Value>> run(const std::string& algorithmId, const plugin::ParameterValues& values) override;
+    /// run() whose failure goes to the status bar only (live previews).
+    Result<std::map<std::string, plugin::Value>> runQuietly(const std::string& algorithmId, const plugin::ParameterValues& values) override;
+    bool busy() const override { return m_running; }
 
     // The document
 
@@ -234,6 +237,7 @@ private:
     ErrorReporter m_reportError;
     DocumentHooks m_documentHooks;
     bool m_running = false;
+    bool m_quiet = false;  ///< the run in progress reports failures in the status bar only
     std::shared_ptr<plugin::Context> m_context;  ///< of the run in progress
 };
 

@@ -51,6 +51,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"sweeps.sweep", {{"spec", (scenes / "flume.sweep.json").string()}}},
         {"sweeps.extrude", {{"height", "12"}, {"twist", "45"}, {"end-scale", "0.5"}}},
         {"sweeps.revolve", {{"angle", "270"}, {"segments", "24"}}},
+        {"implicit.blobs", {{"sources", "-6,0,0,10,6,0,0,8"}, {"kernel", "metaball"}, {"level", "0.4"}, {"resolution", "1"}}},
         {"raytracer.render", {{"input", (data / "scenes" / "csg-reflection.pov").string()}, {"width", "48"}, {"height", "32"}}},
     };
     const plugin::Registry& registry = w.panels->registry();

@@ -1,6 +1,6 @@
 # test_plugins: the plugin host through the same registry and loader users get, the example plugin,
 # the scene tree, and the plugin verbs of isolab-cli (the real binary).
-isolab_test_suite(plugins LINKS isolab::plugin_api isolab::plugin_shared)
+isolab_test_suite(plugins LINKS isolab::plugin_api isolab::plugin_shared isolab::volume)
 
 # Test-only plugins, in a folder of their own (never in the real plugin folder): one good, and one
 # each of the failures the host must survive.
@@ -9,7 +9,7 @@ foreach(fixture good wrong_api no_entry throws invalid)
   isolab_add_plugin(fixture_${fixture} SOURCES fixtures/${fixture}.cpp OUTPUT_DIRECTORY ${fixture_dir} NO_INSTALL)
   add_dependencies(test_plugins isolab_plugin_fixture_${fixture})
 endforeach()
-add_dependencies(test_plugins isolab_plugin_example isolab-cli)
+add_dependencies(test_plugins isolab_plugin_example isolab_plugin_implicit isolab-cli)
 target_compile_definitions(test_plugins PRIVATE
   ISOLAB_EXAMPLE_PLUGIN="$<TARGET_FILE:isolab_plugin_example>"
   ISOLAB_FIXTURE_PLUGIN_DIR="${fixture_dir}"

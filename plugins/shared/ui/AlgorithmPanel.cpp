@@ -1,9 +1,11 @@
 // The shared algorithm panel (AlgorithmPanel.h).
 #include "isolab/spec/AlgorithmPanel.h"
 
+#include <QCheckBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
+#include <QTimer>
 #include <QVBoxLayout>
 
 #include "isolab/plugin/ui/ParameterForm.h"
@@ -12,7 +14,11 @@ namespace isolab::spec {
 
 using namespace plugin;
 
-AlgorithmPanel::AlgorithmPanel(PanelHost& host, const Algorithm& algorithm, QWidget* parent)
+namespace {
+constexpr int kLiveDelayMs = 300;  ///< after the last change, so typing or dragging does not run each step
+}  // namespace
+
+AlgorithmPanel::AlgorithmPanel(PanelHost& host, const Algorithm& algorithm, QWidget* parent, bool livePreview)
     : QWidget(parent), m_host(host), m_algorithmId(algorithm.info().id) {
     auto* layout = new QVBoxLayout(this);
     auto* summary = new QLabel(QString::fromStdString(algorithm.info().summary), this);
@@ -24,6 +30,14 @@ AlgorithmPanel::AlgorithmPanel(PanelHost& host, const Algorithm& algorithm, QWid
     previewButton->setToolTip(tr("Add the result to the scene (shown in the 3D view) without writing a file"));
     auto* runButton = new QPushButton(tr("Run"), this);
     runButton->setObjectName("run");
+    m_live = new QCheckBox(tr("Live preview"), this);
+    m_live->setObjectName("livePreview");
+    m_live->setToolTip(tr("Preview again shortly after every change of the parameters"));
+    m_live->setChecked(livePreview);
+    m_liveTimer = new QTimer(this);
+    m_liveTimer->setSingleShot(true);
+    m_liveTimer->setInterval(kLiveDelayMs);
+    buttons->addWidget(m_live);
     buttons->addWidget(previewButton);
     buttons->addWidget(runButton);
     m_status = new QLabel(this);
@@ -37,6 +51,25 @@ AlgorithmPanel::AlgorithmPanel(PanelHost& host, const Algorithm& algorithm, QWid
     layout->addStretch(1);
     connect(runButton, &QPushButton::clicked, this, &AlgorithmPanel::run);
     connect(previewButton, &QPushButton::clicked, this, &AlgorithmPanel::preview);
+    connect(m_form, &ParameterForm::changed, this, [this] {
+        if (m_live->isChecked()) m_liveTimer->start();
+    });
+    connect(m_live, &QCheckBox::toggled, this, [this](bool on) {
+        if (on) m_liveTimer->start();
+    });
+    connect(m_liveTimer, &QTimer::timeout, this, &AlgorithmPanel::livePreview);
+}
+
+void AlgorithmPanel::livePreview() {
+    if (!m_live->isChecked()) return;
+    if (m_host.busy()) {  // a run is going on: try again when it may be over
+        m_liveTimer->start();
+        return;
+    }
+    ParameterValues values = m_form->values();
+    values.erase("output");
+    values.set("add-to-scene", true);
+    runWith(std::move(values), true);
 }
 
 void AlgorithmPanel::run() { runWith(m_form->values()); }
@@ -48,8 +81,8 @@ void AlgorithmPanel::preview() {
     runWith(std::move(values));
 }
 
-void AlgorithmPanel::runWith(ParameterValues values) {
-    auto result = m_host.run(m_algorithmId, values);
+void AlgorithmPanel::runWith(ParameterValues values, bool quiet) {
+    auto result = quiet ? m_host.runQuietly(m_algorithmId, values) : m_host.run(m_algorithmId, values);
     if (!result) {
         QString text;
         for (const auto& d : result.diagnostics()) text += QString::fromStdString(d.text()) + "\n";
@@ -64,7 +97,7 @@ void AlgorithmPanel::runWith(ParameterValues values) {
 QWidget* AlgorithmPanelFactory::createPanel(PanelHost& host, QWidget* parent) const {
     const Algorithm* algorithm = host.registry().algorithm(m_id);
     if (!algorithm) return nullptr;  // the compute module is not loaded
-    return new AlgorithmPanel(host, *algorithm, parent);
+    return new AlgorithmPanel(host, *algorithm, parent, m_livePreview);
 }
 
 }  // namespace isolab::spec

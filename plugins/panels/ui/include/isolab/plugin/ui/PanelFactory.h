@@ -36,6 +36,13 @@ public:
     /// Runs an algorithm (validation included) and, on success, pushes its command to the undo
     /// stack. Returns the run's report, or its diagnostics.
     virtual Result<std::map<std::string, Value>> run(const std::string& algorithmId, const ParameterValues& values) = 0;
+    /// As run(), but a failure is only returned, not shown in a dialog: live previews, which fail
+    /// often while the user is still typing.
+    virtual Result<std::map<std::string, Value>> runQuietly(const std::string& algorithmId, const ParameterValues& values) {
+        return run(algorithmId, values);
+    }
+    /// A run is in progress (a panel then waits before it starts another).
+    virtual bool busy() const { return false; }
 };
 
 class PanelFactory {
