@@ -15,7 +15,7 @@ function(isolab_test_suite name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_executable(test_${name} ${sources})
   target_link_libraries(test_${name} PRIVATE isolab_test_main ${ARG_LINKS} nlohmann_json::nlohmann_json isolab_warnings)
-  catch_discover_tests(test_${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${name}")
+  catch_discover_tests(test_${name} EXTRA_ARGS --warn NoTests TEST_PREFIX "${name}: " PROPERTIES LABELS "${name}")
 endfunction()
 
 add_subdirectory(libgeom)

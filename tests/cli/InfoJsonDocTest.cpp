@@ -91,7 +91,7 @@ TEST_CASE("isolab-cli info: every field docs/info-json.md documents is in the ou
     CHECK(j["orientation_source"] == "sform");  // ITK's NIfTI writer sets both; sform wins
 }
 
-TEST_CASE("isolab-cli info --volume: a 4-D file reports its volume count; without --volume it is refused naming the count", "[cli][info]") {
+TEST_CASE("isolab-cli info --volume: a 4-D file reports its volume count, without --volume it is refused naming the count", "[cli][info]") {
     test::TempDir dir;
     const auto path = dir / "series.nrrd";
     std::string data;

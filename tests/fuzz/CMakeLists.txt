@@ -27,7 +27,7 @@ target_link_libraries(test_fuzz_corpus PRIVATE isolab_test_main isolab_fuzz_targ
   isolab_warnings)
 target_compile_definitions(test_fuzz_corpus PRIVATE ISOLAB_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
   ISOLAB_FUZZ_MESH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-mesh" ISOLAB_FUZZ_SCENE_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-scene")
-catch_discover_tests(test_fuzz_corpus TEST_PREFIX "fuzz: " PROPERTIES LABELS "fuzz")
+catch_discover_tests(test_fuzz_corpus EXTRA_ARGS --warn NoTests TEST_PREFIX "fuzz: " PROPERTIES LABELS "fuzz")
 
 option(ISOLAB_FUZZ "Build the fuzz_readers harness (AFL++ afl-g++, or clang libFuzzer)" OFF)
 if(ISOLAB_FUZZ)

@@ -105,7 +105,7 @@ TEST_CASE("readMesh: an ASCII STL with two solids reads both and says so", "[lib
     CHECK_THAT(unclosed.errorText(), Catch::Contains("unclosed.stl") && Catch::Contains("missing endsolid"));
 }
 
-TEST_CASE("readMesh: OBJ text with a byte-order mark is decoded; UTF-16 without one is refused", "[libgeom][io][files]") {
+TEST_CASE("readMesh: OBJ text with a byte-order mark is decoded, UTF-16 without one is refused", "[libgeom][io][files]") {
     TempFolder folder;
     const auto plain = readText(folder, "box.obj", kBoxObj);
     REQUIRE(plain);

@@ -119,7 +119,7 @@ TEST_CASE("parallelFor: progress returning false cancels, the chunks not started
     if (threads == 1) CHECK(ran.load() == 1);
 }
 
-TEST_CASE("parallelFor: a body returning false stops the loop; an exception reaches the caller", "[libgeom][parallel]") {
+TEST_CASE("parallelFor: a body returning false stops the loop, an exception reaches the caller", "[libgeom][parallel]") {
     const int threads = GENERATE(1, 2, 0);
     CAPTURE(threads);
     ParallelOptions options;

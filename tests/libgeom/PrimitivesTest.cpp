@@ -101,7 +101,7 @@ TEST_CASE("sphere tessellations converge to 4/3 pi r^3 from below", "[libgeom][p
     CHECK(previous / truth < 2e-3);
 }
 
-TEST_CASE("cone and cylinder: open, closed and pointed; exact side normals", "[libgeom][primitives]") {
+TEST_CASE("cone and cylinder: open, closed and pointed, exact side normals", "[libgeom][primitives]") {
     const double rb = 2, rt = 1, h = 3;
     SECTION("closed cylinder is watertight, volume of the prism") {
         const TriangleMesh c = cylinder({.radius = rb, .height = h, .segments = 24, .stacks = 3});

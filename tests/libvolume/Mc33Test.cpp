@@ -477,7 +477,7 @@ TEST_CASE("mc33: samples equal to the level give no degenerate triangles", "[lib
     }
 }
 
-TEST_CASE("mc33: open surfaces end at the volume's faces; bad requests fail with a message", "[libvolume][iso][mc33]") {
+TEST_CASE("mc33: open surfaces end at the volume's faces, bad requests fail with a message", "[libvolume][iso][mc33]") {
     auto v = makeFloatVolume({9, 8, 7});
     test::fillFromPatient<float>(v, [](const Vec3d& p) { return p.x + 0.5 * p.y - 0.3 * p.z; });
     auto plane = extract33(v, 3.3, 2);

@@ -154,7 +154,7 @@ TEST_CASE("readVolume: NIfTI sform wins over a disagreeing qform, with a warning
     }
 }
 
-TEST_CASE("readVolume: a sheared NIfTI sform is kept exactly, with a warning; NIfTI cannot write it back", "[libvolume][io][nifti]") {
+TEST_CASE("readVolume: a sheared NIfTI sform is kept exactly, with a warning, NIfTI cannot write it back", "[libvolume][io][nifti]") {
     test::TempDir dir;
     NiftiSpec s;
     s.sformCode = 1;

@@ -102,7 +102,7 @@ TEST_CASE("sparseIsosurface: the surface reaching the grid border and uniform in
     CHECK(test::compareMeshes(reference, *mesh).identical());
 }
 
-TEST_CASE("toSparse: tolerance drops near-background voxels; the surface keeps its topology and moves little", "[libvolume][sparse]") {
+TEST_CASE("toSparse: tolerance drops near-background voxels, the surface keeps its topology and moves little", "[libvolume][sparse]") {
     const auto v = phantom({48, 48, 40}, {1, 1, 1}, {}, 6.0);  // background noise 0..6
     auto exact = volume::toSparse(v, {.background = 0.0, .tolerance = 0});
     auto tolerant = volume::toSparse(v, {.background = 0.0, .tolerance = 6.0});

@@ -64,7 +64,7 @@ TEST_CASE("blobs: one source alone is a sphere of the kernel's analytic radius",
     }
 }
 
-TEST_CASE("blobs: close sources blend into one surface, far ones stay two; union and smooth union", "[plugins][implicit]") {
+TEST_CASE("blobs: close sources blend into one surface, far ones stay two, union and smooth union", "[plugins][implicit]") {
     test::TempDir dir;
     const auto components = [&](std::vector<std::string> args) {
         const auto out = dir / "m.ply";

@@ -47,7 +47,7 @@ TEST_CASE("isolab-cli run: every registered algorithm, its options from its para
     CHECK(test::runCli({"run"}).status == 2);
 }
 
-TEST_CASE("isolab-cli run: the same mesh and report as the algorithm's verb; bad ids and options are usage errors", "[plugins][cli][run]") {
+TEST_CASE("isolab-cli run: the same mesh and report as the algorithm's verb, bad ids and options are usage errors", "[plugins][cli][run]") {
     test::TempDir dir;
     const auto a = dir / "run.ply", b = dir / "verb.ply";
     const auto byRun = test::runCli({"run", "primitives.primitive", "--kind=torus", "--major=20", "--minor=5", "--output=" + a.string()});

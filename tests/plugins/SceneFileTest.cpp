@@ -195,7 +195,7 @@ TEST_CASE("SceneFile v2: the version written is the lowest that reads the file",
     CHECK(*oddRead == odd);
 }
 
-TEST_CASE("SceneFile v2: version 1 files still read; version 2 features in a version 1 file are refused", "[plugins][scene]") {
+TEST_CASE("SceneFile v2: version 1 files still read, version 2 features in a version 1 file are refused", "[plugins][scene]") {
     test::TempDir dir;
     const std::string v1 = R"({"format": "isolab-scene", "version": 1, "generator": "Isolab", "root": 1, "next_id": 3,
  "nodes": [

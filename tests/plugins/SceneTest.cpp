@@ -297,7 +297,7 @@ TEST_CASE("Scene: observers see every change, ids are never reused", "[plugins][
     CHECK(seen.size() == 4);
 }
 
-TEST_CASE("Scene: a detached copy has no observers; ReplaceSceneCommand swaps whole scenes and undoes exactly", "[plugins][scene]") {
+TEST_CASE("Scene: a detached copy has no observers, ReplaceSceneCommand swaps whole scenes and undoes exactly", "[plugins][scene]") {
     Scene scene;
     const NodeTree a = singleNode("group", "a");
     NodeTree tree = a;

@@ -80,7 +80,7 @@ TEST_CASE("spec reader: errors name the JSON pointer of the value, escaped", "[p
     }
 }
 
-TEST_CASE("spec transform: scale, then rotate, then translate; arrays apply the first first", "[plugins][spec]") {
+TEST_CASE("spec transform: scale, then rotate, then translate, arrays apply the first first", "[plugins][spec]") {
     // (1, 2, 3) scaled by 2 is (2, 4, 6); 90 degrees about +z gives (-4, 2, 6); then + (10, 0, 0).
     const geom::Point3 expected{6, 2, 6};
     checkNear(place(R"({"scale": 2, "rotate": {"axis": [0, 0, 1], "angle_deg": 90}, "translate": [10, 0, 0]})"), expected);

@@ -13,4 +13,4 @@ target_link_libraries(test_povray PRIVATE isolab_test_main isolab::geom isolab_w
 add_dependencies(test_povray isolab_plugin_raytracer isolab-cli)
 target_compile_definitions(test_povray PRIVATE ISOLAB_CLI="$<TARGET_FILE:isolab-cli>" ISOLAB_POVRAY="${ISOLAB_POVRAY_EXECUTABLE}"
   ISOLAB_RAYTRACER_PLUGIN_DIR="$<TARGET_FILE_DIR:isolab_plugin_raytracer>")
-catch_discover_tests(test_povray TEST_PREFIX "povray: " PROPERTIES LABELS raytracer TIMEOUT 300)
+catch_discover_tests(test_povray EXTRA_ARGS --warn NoTests TEST_PREFIX "povray: " PROPERTIES LABELS raytracer TIMEOUT 300)

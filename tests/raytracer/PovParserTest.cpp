@@ -96,7 +96,7 @@ TEST_CASE("pov: transforms keep their order, CSG nests and merge is a union", "[
     CHECK(u["transform"] == json::parse(R"([{"scale": [2, 2, 2]}])"));
 }
 
-TEST_CASE("pov: pigment, finish and interior make the material; a CSG parent's items reach children", "[raytracer][pov]") {
+TEST_CASE("pov: pigment, finish and interior make the material, a CSG parent's items reach children", "[raytracer][pov]") {
     const json s = translated(R"(
         sphere { 0, 1
           pigment { color rgbf <1, 0.5, 0.25, 0.4> }
@@ -250,7 +250,7 @@ TEST_CASE("pov: faults are reported at their line and column", "[raytracer][pov]
     CHECK(fault("union { sphere { 0, 1 } disc { 0, y, 1 } }") == "1:25: type: a CSG operand must be a solid (not a disc, polygon or open surface)");
 }
 
-TEST_CASE("render verb: a .pov scene renders; a faulty one exits 3 with its line:column and no PNG", "[raytracer][pov][cli]") {
+TEST_CASE("render verb: a .pov scene renders, a faulty one exits 3 with its line:column and no PNG", "[raytracer][pov][cli]") {
     test::TempDir dir;
     const auto good = dir / "scene.pov";
     std::ofstream(good) << "camera { location <0, 0, -6> look_at 0 angle 40 }\nbackground { color rgb <0, 0, 1> }\n"

@@ -417,7 +417,7 @@ TEST_CASE("dicom: a secondary capture without position opens as a 2-D image, mar
     CHECK(maxErrorAgainstTruth(loaded->volume, [](int64_t i, int64_t j, int64_t) { return static_cast<double>(truth(i, j, 0) + 2000); }) == 0.0);
 }
 
-TEST_CASE("dicom: one folder, many objects: each listed with what it is and why it cannot open; the CT opens", "[libvolume][dicom]") {
+TEST_CASE("dicom: one folder, many objects: each listed with what it is and why it cannot open, the CT opens", "[libvolume][dicom]") {
     TempDir dir;
     const fs::path folder = dir / "mixed";
     writeCtSeries(folder, false);

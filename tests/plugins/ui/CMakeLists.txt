@@ -9,4 +9,4 @@ target_compile_definitions(test_plugins_ui PRIVATE
   ISOLAB_EXAMPLE_PLUGIN="$<TARGET_FILE:isolab_plugin_example>"
   ISOLAB_FIXTURE_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/../fixture-plugins"
   ISOLAB_CLI="$<TARGET_FILE:isolab-cli>")
-catch_discover_tests(test_plugins_ui TEST_PREFIX "plugins-ui: " PROPERTIES LABELS "plugins" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+catch_discover_tests(test_plugins_ui EXTRA_ARGS --warn NoTests TEST_PREFIX "plugins-ui: " PROPERTIES LABELS "plugins" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
