@@ -1,15 +1,10 @@
-# isolab-cli: headless, no Qt or VTK.
-# Every cli/*.cpp is built; a verb in its own file registers itself (see cli/Commands.h).
-file(GLOB isolab_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(isolab-cli ${isolab_cli_sources})
-# isolab::plugin_shared: the one spec reader (the implicit spec, cli/ImplicitSpec.cpp); Qt-free.
-target_link_libraries(isolab-cli PRIVATE isolab::volume isolab::plugin_api isolab::plugin_shared nlohmann_json::nlohmann_json isolab_warnings)
-# Installed in bin/, beside lib/libisolab_plugin_api.so.
-set_target_properties(isolab-cli PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
-target_compile_definitions(isolab-cli PRIVATE ISOLAB_VERSION="${PROJECT_VERSION}")
-install(TARGETS isolab-cli RUNTIME DESTINATION bin)
+# One folder per program:
+#   isolab-cli/   headless, no Qt or VTK (always built)
+#   isolab/       the Qt 5 + VTK 9 desktop application and its layer libraries
+#   isolab-view/  the standalone GLFW + OpenGL viewer
+add_subdirectory(isolab-cli)
 
 if(ISOLAB_BUILD_APP)
-  add_subdirectory(gui)
-  add_subdirectory(view)
+  add_subdirectory(isolab)
+  add_subdirectory(isolab-view)
 endif()

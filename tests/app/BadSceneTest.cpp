@@ -16,7 +16,7 @@
 #include "RunProcess.h"
 #include "SceneLoader.h"
 #include "TempDir.h"
-#include "gui/CsgEditor.h"
+#include "docks/CsgEditor.h"
 #include "isolab/geom/Primitives.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/SceneFile.h"

@@ -10,7 +10,7 @@
 #include "DicomTestFiles.h"
 #include "GuiTestSupport.h"
 #include "TestSupport.h"
-#include "gui/MainWindow.h"
+#include "window/MainWindow.h"
 #include "views/SliceView.h"
 
 using namespace isolab;

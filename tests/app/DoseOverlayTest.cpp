@@ -12,7 +12,7 @@
 #include "GuiTestSupport.h"
 #include "RunProcess.h"
 #include "TestSupport.h"
-#include "gui/MainWindow.h"
+#include "window/MainWindow.h"
 #include "isolab/volume/VolumeIO.h"
 #include "views/SliceView.h"
 

@@ -13,7 +13,7 @@
 #include "RunProcess.h"
 #include "TestSupport.h"
 #include "core/Session.h"
-#include "gui/MainWindow.h"
+#include "window/MainWindow.h"
 #include "views/SliceView.h"
 
 using namespace isolab;

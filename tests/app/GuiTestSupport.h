@@ -20,9 +20,9 @@
 #include <string>
 
 #include "TestSupport.h"
-#include "gui/MainWindow.h"
-#include "gui/PluginPanels.h"
-#include "gui/SceneDock.h"
+#include "window/MainWindow.h"
+#include "docks/PluginPanels.h"
+#include "docks/SceneDock.h"
 #include "views/SurfaceView.h"
 #include "isolab/volume/VolumeIO.h"
 

@@ -20,8 +20,8 @@
 
 #include "GuiTestSupport.h"
 #include "TestSupport.h"
-#include "gui/MainWindow.h"
-#include "gui/PluginPanels.h"
+#include "window/MainWindow.h"
+#include "docks/PluginPanels.h"
 #include "isolab/plugin/ui/ParameterForm.h"
 #include "views/SurfaceView.h"
 

@@ -7,7 +7,7 @@
 #include <QImage>
 
 #include "GuiTestSupport.h"
-#include "gui/MainWindow.h"
+#include "window/MainWindow.h"
 #include "views/SurfaceView.h"
 
 using namespace isolab;

@@ -1,6 +1,6 @@
 // The built-in step "session VOLUME DATAPATH OUT RADIUS_MM": the session the app would save after
 // opening VOLUME (a sphere phantom of RADIUS_MM about the grid centre), written by the app's own
-// session writer (app/core/Session.cpp). What the app derives from the data comes from the app's
+// session writer (app/isolab/core/Session.cpp). What the app derives from the data comes from the app's
 // code: window/level and the iso level from displayDefaults; the rest is what a user sets: the
 // crosshair on the centre, a 1×3 layout, an oblique view, the 3-D camera, one surface and two
 // measurements (the diameter along x and a right angle). DATAPATH is stored as given (relative to

@@ -8,7 +8,7 @@
 
 #include <map>
 
-#include "../core/PatientInfo.h"
+#include "core/PatientInfo.h"
 
 namespace isolab::app {
 

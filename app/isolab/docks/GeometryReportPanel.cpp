@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "../core/Document.h"
-#include "../core/PatientInfo.h"
+#include "core/Document.h"
+#include "core/PatientInfo.h"
 
 namespace isolab::app {
 

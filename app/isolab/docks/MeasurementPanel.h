@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "../core/ViewerState.h"
+#include "core/ViewerState.h"
 
 class QListWidget;
 class QPushButton;

@@ -14,7 +14,7 @@
 #include <QStatusBar>
 #include <QVBoxLayout>
 
-#include "../core/Document.h"
+#include "core/Document.h"
 #include "CsgEditor.h"
 #include "PluginPanelsDetail.h"
 #include "SceneDock.h"

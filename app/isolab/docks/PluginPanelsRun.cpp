@@ -14,7 +14,7 @@
 
 #include "CsgEditor.h"
 #include "PluginPanelsDetail.h"
-#include "../core/SceneDocument.h"
+#include "core/SceneDocument.h"
 #include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/Json.h"

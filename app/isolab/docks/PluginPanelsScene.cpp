@@ -8,9 +8,9 @@
 
 #include <array>
 
-#include "../views/SurfaceView.h"
+#include "views/SurfaceView.h"
 #include "PluginPanelsDetail.h"
-#include "../core/SceneDocument.h"
+#include "core/SceneDocument.h"
 #include "isolab/geom/MeshTransform.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/SceneFile.h"

@@ -18,10 +18,10 @@
 #include <atomic>
 #include <cmath>
 
-#include "../core/Document.h"
-#include "../core/SceneDocument.h"
+#include "core/Document.h"
+#include "core/SceneDocument.h"
 #include "PluginPanels.h"
-#include "../views/SurfaceView.h"
+#include "views/SurfaceView.h"
 #include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/Registry.h"
 #include "isolab/plugin/SceneFile.h"

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "../core/BackgroundJob.h"
-#include "../core/ViewerState.h"
+#include "core/BackgroundJob.h"
+#include "core/ViewerState.h"
 #include "isolab/geom/Result.h"
 #include "isolab/plugin/Scene.h"
 #include "isolab/plugin/SceneRenderer.h"

@@ -10,7 +10,7 @@
 #include <array>
 #include <vector>
 
-#include "../core/ViewerState.h"
+#include "core/ViewerState.h"
 
 class QDoubleSpinBox;
 class QSpinBox;

@@ -11,7 +11,7 @@
 #include <array>
 #include <cmath>
 
-#include "../vtk/VtkAdaptors.h"
+#include "vtk/VtkAdaptors.h"
 #include "SliceViewPipeline.h"
 #include "isolab/volume/SliceReslicer.h"
 

@@ -25,7 +25,7 @@
 #include <optional>
 #include <vector>
 
-#include "../core/ViewerState.h"
+#include "core/ViewerState.h"
 #include "isolab/volume/MarchingSquares.h"
 #include "isolab/volume/SliceImage.h"
 

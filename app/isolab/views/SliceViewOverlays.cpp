@@ -5,7 +5,7 @@
 #include <array>
 #include <cmath>
 
-#include "../vtk/VtkAdaptors.h"
+#include "vtk/VtkAdaptors.h"
 #include "SliceViewPipeline.h"
 #include "isolab/volume/MarchingSquares.h"
 

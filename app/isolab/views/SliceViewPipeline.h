@@ -25,7 +25,7 @@
 #include <optional>
 #include <vector>
 
-#include "../core/SliceNavigation.h"
+#include "core/SliceNavigation.h"
 #include "SliceOverlay.h"
 #include "SliceView.h"
 

@@ -24,7 +24,7 @@
 
 #include <map>
 
-#include "../vtk/VtkAdaptors.h"
+#include "vtk/VtkAdaptors.h"
 
 namespace isolab::app {
 

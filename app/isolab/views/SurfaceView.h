@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "../core/ViewerState.h"
+#include "core/ViewerState.h"
 #include "isolab/geom/TriangleMesh.h"
 
 namespace isolab::app {

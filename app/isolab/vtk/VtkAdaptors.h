@@ -1,7 +1,7 @@
 #pragma once
 /// @file VtkAdaptors.h
 /// @brief Conversions from Isolab's data types to VTK data objects (copies; VTK never sees the
-/// originals). Only app/vtk and app/views include VTK.
+/// originals). Only app/isolab/vtk and app/isolab/views include VTK.
 
 #include <vtkImageData.h>
 #include <vtkPolyData.h>

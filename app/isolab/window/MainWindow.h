@@ -16,10 +16,10 @@
 #include <memory>
 #include <optional>
 
-#include "../core/BackgroundJob.h"
-#include "../core/Document.h"
-#include "../core/Session.h"
-#include "../core/SceneDocument.h"
+#include "core/BackgroundJob.h"
+#include "core/Document.h"
+#include "core/Session.h"
+#include "core/SceneDocument.h"
 
 class QActionGroup;
 class QGridLayout;

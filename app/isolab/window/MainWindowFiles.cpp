@@ -19,15 +19,15 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "../core/CommandLine.h"
-#include "../core/PatientInfo.h"
-#include "../core/Settings.h"
-#include "../panels/MeasurementPanel.h"
-#include "../panels/SurfacePanel.h"
-#include "../views/SliceView.h"
-#include "../views/SurfaceView.h"
+#include "core/CommandLine.h"
+#include "core/PatientInfo.h"
+#include "core/Settings.h"
+#include "docks/MeasurementPanel.h"
+#include "docks/SurfacePanel.h"
+#include "views/SliceView.h"
+#include "views/SurfaceView.h"
 #include "UndoCommands.h"
-#include "PluginPanels.h"
+#include "docks/PluginPanels.h"
 #include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::app {

@@ -10,10 +10,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "../core/Settings.h"
-#include "../views/SliceView.h"
-#include "../views/SurfaceView.h"
-#include "RenderDock.h"
+#include "core/Settings.h"
+#include "views/SliceView.h"
+#include "views/SurfaceView.h"
+#include "docks/RenderDock.h"
 #include "UndoCommands.h"
 
 namespace isolab::app {

@@ -10,11 +10,11 @@
 
 #include <cstdio>
 
-#include "../core/CommandLine.h"
-#include "../views/SliceView.h"
-#include "../views/SurfaceView.h"
+#include "core/CommandLine.h"
+#include "views/SliceView.h"
+#include "views/SurfaceView.h"
 #include "MainWindowDetail.h"
-#include "RenderDock.h"
+#include "docks/RenderDock.h"
 
 namespace isolab::app {
 

@@ -11,10 +11,10 @@
 
 #include <algorithm>
 
-#include "../core/PatientInfo.h"
-#include "../panels/SurfacePanel.h"
-#include "../views/SliceView.h"
-#include "../views/SurfaceView.h"
+#include "core/PatientInfo.h"
+#include "docks/SurfacePanel.h"
+#include "views/SliceView.h"
+#include "views/SurfaceView.h"
 #include "MainWindowDetail.h"
 #include "UndoCommands.h"
 #include "isolab/geom/MeshIO.h"

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <memory>
 
-#include "../views/SliceView.h"
+#include "views/SliceView.h"
 #include "isolab/volume/VolumeIO.h"
 
 namespace isolab::app {

@@ -6,7 +6,7 @@
 
 #include <QUndoCommand>
 
-#include "../core/Document.h"
+#include "core/Document.h"
 
 namespace isolab::app {
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "../core/CommandLine.h"
+#include "core/CommandLine.h"
 #include "MainWindow.h"
 
 namespace {
