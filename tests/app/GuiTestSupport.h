@@ -4,9 +4,12 @@
 
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QImage>
+#include <QMouseEvent>
 #include <QSettings>
 #include <QSurfaceFormat>
 #include <QTest>
+#include <QWheelEvent>
 
 #include <QVTKOpenGLNativeWidget.h>
 
@@ -127,5 +130,50 @@ struct OpenWindow {
         QTest::qWait(50);
     }
 };
+
+/// Helpers of the main-window tests (MainWindow*Test.cpp, ObliqueViewTest.cpp): synthetic mouse
+/// and wheel events, the sphere volume and the opened window; `using namespace test::gui;`.
+namespace gui {
+
+/// A sphere of radius 15 mm (1000 inside, 0 outside) centred at (5, −4, 6) LPS mm in
+/// 0.8 × 0.9 × 2.5 mm voxels.
+inline std::filesystem::path writeSphere(const TempDir& dir, const char* name = "sphere.nii.gz") { return writeSphereVolume(dir.path(), name); }
+
+using Window = OpenWindow;
+
+inline void mouse(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons,
+                  Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+    QMouseEvent event(type, pos, w->mapToGlobal(pos.toPoint()), button, buttons, modifiers);
+    QApplication::sendEvent(w, &event);
+}
+
+inline void drag(QWidget* w, QPointF from, QPointF to, Qt::MouseButton button) {
+    mouse(w, QEvent::MouseButtonPress, from, button, button);
+    for (int i = 1; i <= 10; ++i) mouse(w, QEvent::MouseMove, from + (to - from) * (i / 10.0), Qt::NoButton, button);
+    mouse(w, QEvent::MouseButtonRelease, to, button, Qt::NoButton);
+}
+
+inline void click(QWidget* w, QPointF pos) {
+    mouse(w, QEvent::MouseButtonPress, pos, Qt::LeftButton, Qt::LeftButton);
+    mouse(w, QEvent::MouseButtonRelease, pos, Qt::LeftButton, Qt::NoButton);
+}
+
+inline void wheel(QWidget* widget, int delta, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+    const QPointF pos(widget->width() / 2.0, widget->height() / 2.0);
+    QWheelEvent event(pos, QPointF(widget->mapToGlobal(pos.toPoint())), QPoint(), QPoint(0, delta), Qt::NoButton, modifiers,
+                      Qt::NoScrollPhase, false);
+    QApplication::sendEvent(widget, &event);
+}
+
+/// Mean grey of the view's central quarter.
+inline double centreGrey(const QImage& image) {
+    double sum = 0;
+    int n = 0;
+    for (int y = image.height() * 3 / 8; y < image.height() * 5 / 8; ++y)
+        for (int x = image.width() * 3 / 8; x < image.width() * 5 / 8; ++x, ++n) sum += qGray(image.pixel(x, y));
+    return sum / n;
+}
+
+}  // namespace gui
 
 }  // namespace isolab::test
