@@ -1,0 +1,57 @@
+#pragma once
+/// @file SurfaceView.h
+/// @brief The 3-D view: isosurfaces in patient LPS mm, Phong-lit, with an L/P/S orientation cube,
+/// seen from the patient's front (anterior) with superior up. VTK stays in the .cpp.
+
+#include <QImage>
+#include <QWidget>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "core/ViewerState.h"
+#include "isolab/geom/TriangleMesh.h"
+
+namespace isolab::app {
+
+class SurfaceView : public QWidget {
+    Q_OBJECT
+public:
+    explicit SurfaceView(QWidget* parent = nullptr);
+    ~SurfaceView() override;
+
+    /// Shows a mesh (copied into VTK); nullptr or an empty mesh clears the view.
+    void setSurface(const geom::TriangleMesh* mesh);
+    /// Shows the layers (each its colour and opacity; hidden ones and those without a mesh are not
+    /// drawn). A layer whose mesh pointer is unchanged is not copied again. The camera is reset when
+    /// the first surface appears, unless setCamera() was called since the last reset.
+    void setSurfaces(const std::vector<SurfaceLayer>& layers);
+    /// Anterior view (camera on the -P side looking towards +P), S up, the surface filling the view.
+    void resetCamera();
+    CameraState camera() const;
+    void setCamera(const CameraState& camera);
+    /// Number of surfaces drawn.
+    int visibleSurfaceCount() const;
+
+    /// Shows a model mesh (a plugin's result, copied into VTK) under @p id, replacing the model
+    /// already shown under that id. Models are drawn beside the isosurfaces; the camera is reset
+    /// when the first thing appears in an empty view.
+    void setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour);
+    /// Removes the model @p id (nothing when there is none).
+    void removeModelMesh(int id);
+    /// The models shown, by id.
+    std::vector<int> modelIds() const;
+    /// Triangles of the model @p id as drawn (VTK polygons), or -1 when it is not shown.
+    long long modelTriangleCount(int id) const;
+
+    QImage grabImage();
+    QWidget* renderWidget() const;
+    void render();
+
+private:
+    struct Pipeline;
+    std::unique_ptr<Pipeline> m_pipeline;
+};
+
+}  // namespace isolab::app
