@@ -199,7 +199,7 @@ TEST_CASE("imageDataFromSlice: the top screen row becomes the highest y", "[app]
     CHECK(std::isnan(image->GetScalarComponentAsDouble(2, 0, 0, 0)));
 }
 
-TEST_CASE("dicomInfoRows: patient, study and series; hidden details leave no name, ID or birth date", "[app][privacy]") {
+TEST_CASE("dicomInfoRows: patient, study and series, hidden details leave no name, ID or birth date", "[app][privacy]") {
     LoadedData data;
     data.loaded.volume.metadata = {{"PatientName", "Doe^Jane"},      {"PatientID", "PID-4711"},
                                    {"PatientBirthDate", "19610203"}, {"PatientSex", "F"},
@@ -231,7 +231,7 @@ TEST_CASE("dicomInfoRows: patient, study and series; hidden details leave no nam
     CHECK(redactPatient("/data/DOE_JANE/PID-4711 scan", data) == "/data/***_***/*** scan");
 }
 
-TEST_CASE("obliquePlane: orthonormal; the angles tip right and down towards the normal", "[app][oblique]") {
+TEST_CASE("obliquePlane: orthonormal, the angles tip right and down towards the normal", "[app][oblique]") {
     for (auto axis : {volume::SliceAxis::Axial, volume::SliceAxis::Coronal, volume::SliceAxis::Sagittal}) {
         const auto base = obliquePlane(axis, 0, 0);
         const auto screen = volume::sliceAxisScreen(axis);

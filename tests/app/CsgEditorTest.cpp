@@ -383,7 +383,7 @@ TEST_CASE("CsgEditor: an open operand is refused with its face index and nothing
     CHECK(scene == before);
 }
 
-TEST_CASE("CsgEditor: operands under transformed groups keep their world placement; deleting an operand recomputes", "[.gui]") {
+TEST_CASE("CsgEditor: operands under transformed groups keep their world placement, deleting an operand recomputes", "[.gui]") {
     test::guiApplication();
     Window w;
     app::PluginPanels& panels = *w.panels;

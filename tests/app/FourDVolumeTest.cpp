@@ -32,7 +32,7 @@ bool showsVolume(app::MainWindow& window, int t) {
 
 }  // namespace
 
-TEST_CASE("MainWindow: a 4-D NIfTI opens at volume 1 of 3; next, previous and play step through its volumes", "[.gui]") {
+TEST_CASE("MainWindow: a 4-D NIfTI opens at volume 1 of 3, next, previous and play step through its volumes", "[.gui]") {
     test::guiApplication();
     test::TempDir dir;
     test::NiftiSpec spec;

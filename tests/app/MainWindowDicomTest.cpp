@@ -105,7 +105,7 @@ TEST_CASE("MainWindow: DICOM info panel, and hidden patient details leave the ti
     CHECK_FALSE(app::hidePatientDetails());
 }
 
-TEST_CASE("MainWindow: a folder with two series asks which to open; one series opens at once", "[.gui]") {
+TEST_CASE("MainWindow: a folder with two series asks which to open, one series opens at once", "[.gui]") {
     test::guiApplication();
     test::TempDir dir;
     volume::DicomWriteOptions first, second;

@@ -69,7 +69,7 @@ TEST_CASE("SliceView: the oblique plane turns with Alt-drag and Alt-arrows and s
     CHECK(view.caption().startsWith("sagittal"));
 }
 
-TEST_CASE("MainWindow: View > Oblique replaces the sagittal view; its wheel moves the crosshair along the plane normal", "[.gui]") {
+TEST_CASE("MainWindow: View > Oblique replaces the sagittal view, its wheel moves the crosshair along the plane normal", "[.gui]") {
     test::TempDir dir;
     Window w(writeSphere(dir));
     auto& window = w.window;

@@ -248,7 +248,7 @@ TEST_CASE("renderViewFromCamera: the VTK camera's position, focal point, view-up
     CHECK(view.verticalFovDegrees == 42);
 }
 
-TEST_CASE("RenderDock: Compare ray traces the 3-D view beside it; the render's coverage is the VTK view's", "[.gui]") {
+TEST_CASE("RenderDock: Compare ray traces the 3-D view beside it, the render's coverage is the VTK view's", "[.gui]") {
     ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);  // before the shared plugin host loads
     test::guiApplication();
     test::TempDir dir;

@@ -235,7 +235,7 @@ TEST_CASE("SceneDock: a CSG node from a spec file is re-run with another voxel s
     CHECK_THAT(std::get<std::string>(*scene.node(id).property("parameters")), Catch::Contains("\"voxel\":1.0"));
 }
 
-TEST_CASE("SceneDock: rename, visibility and delete are undo steps; scenes save and open", "[.gui]") {
+TEST_CASE("SceneDock: rename, visibility and delete are undo steps, scenes save and open", "[.gui]") {
     test::guiApplication();
     Window w;
     app::PluginPanels& panels = *w.panels;

@@ -318,7 +318,7 @@ TEST_CASE("Scene files: the volume and its isosurfaces are saved, reopened as la
     }
 }
 
-TEST_CASE("Document: the volume and its layers are nodes of the one scene; every edit of either shows in the other", "[app]") {
+TEST_CASE("Document: the volume and its layers are nodes of the one scene, every edit of either shows in the other", "[app]") {
     app::Document document;
     plugin::Scene& scene = document.scene();
     // A plugin node before any volume: it stays when volumes come and go.

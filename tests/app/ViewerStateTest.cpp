@@ -40,7 +40,7 @@ TEST_CASE("window/level: CT presets and drags", "[app][state]") {
     CHECK(dragWindowLevel({10, 0}, -1000, 0, 100, 100).window > 0);
 }
 
-TEST_CASE("session version 1: JSON round trip is exact; bad sessions are rejected with a message", "[app][state]") {
+TEST_CASE("session version 1: JSON round trip is exact, bad sessions are rejected with a message", "[app][state]") {
     SessionState s;
     s.dataPath = "/data/ct scan.nii.gz";
     s.windowLevel = {1800.5, 400.25};
@@ -79,7 +79,7 @@ TEST_CASE("session version 1: JSON round trip is exact; bad sessions are rejecte
     CHECK_FALSE(sessionV1FromJson(R"({"format":"isolab-session","version":1})"));
 }
 
-TEST_CASE("session version 2: the scene with its meshes and the view state round trip; version 1 migrates; others are refused", "[app][state]") {
+TEST_CASE("session version 2: the scene with its meshes and the view state round trip, version 1 migrates, others are refused", "[app][state]") {
     test::TempDir dir;
     // A scene as the document holds it: the volume node, a layer with its mesh, a plugin primitive.
     plugin::Scene scene;

@@ -192,7 +192,7 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
         io->ReadImageInformation();
     } catch (const itk::ExceptionObject& e) {
         // ITK 5.2 refuses 4-D NRRD whose 4th axis is a domain axis (kinds: ... time); raw ones we read ourselves.
-        if (format == VolumeFormat::Nrrd)
+        if (format == VolumeFormat::Nrrd) {
             if (auto header = readNrrdGeometry(path, 0); header && header->volumeCount == 1 && header->dims[2] == 1) {
                 // ITK 5.2 refuses 2-D NRRD images placed in 3-D space (2 axes, 3-component directions).
                 auto raw = readViaRawLayout(path, options, false);
@@ -208,6 +208,7 @@ Result<Volume> readItkImage(const fs::path& path, VolumeFormat format, const Rea
                                                    raw.diagnostics().front().message,
                                                where);
             }
+        }
         return Result<Volume>::failure(std::string("invalid ") + formatName + " header: " + describe(e), where);
     } catch (const std::exception& e) {
         return Result<Volume>::failure(std::string("invalid ") + formatName + " header: " + e.what(), where);

@@ -284,7 +284,7 @@ TEST_CASE("dicom colour: unsupported or inconsistent colour headers are refused 
         std::string edit, expected;
         bool jpegLs;
     };
-    for (const Case c : {Case{"CMYK", "(0028,0004)=CMYK", "CMYK", false}, Case{"planar configuration 2", "(0028,0006)=2", "PlanarConfiguration 2", false},
+    for (const Case& c : {Case{"CMYK", "(0028,0004)=CMYK", "CMYK", false}, Case{"planar configuration 2", "(0028,0006)=2", "PlanarConfiguration 2", false},
                          Case{"BitsStored above BitsAllocated", "(0028,0101)=9", "BitsStored 9", false},
                          Case{"a JPEG-LS stream wider than the header says", "(0028,0011)=20", "JPEG-LS stream holds 24 x 20 x 3", true}}) {
         DYNAMIC_SECTION(c.what) {
