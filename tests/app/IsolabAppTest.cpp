@@ -184,6 +184,33 @@ TEST_CASE("isolab: an unreadable file exits 3 naming the file", "[app][xvfb]") {
     CHECK_FALSE(std::filesystem::exists(shot));
 }
 
+TEST_CASE("isolab: a session that cannot be opened exits 3 naming the reason, in screenshot and render mode", "[app][xvfb]") {
+    if (!haveXvfb()) {
+        WARN("xvfb-run not installed: skipped");
+        return;
+    }
+    test::TempDir dir;
+    const auto writeText = [](const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; };
+    // A newer session version, and a version 2 session whose mesh file is missing.
+    writeText(dir / "v7.isolab.json", R"({"format": "isolab-session", "version": 7, "dataPath": "x.nii"})");
+    writeText(dir / "lost.isolab.json",
+                    R"({"format": "isolab-scene", "version": 2, "root": 1, "next_id": 3, "nodes": [{"id": 1, "type": "group", "children": [2]},
+                       {"id": 2, "type": "mesh", "name": "m", "mesh": {"file": "lost.isolab.json.payload/mesh-0123456789abcdef.ply",
+                        "vertices": 3, "triangles": 1}}], "workspace": {"session_version": 2}})");
+    const auto shot = dir / "never.png";
+    for (const auto& [file, expected] : {std::pair<std::string, std::string>{"v7.isolab.json", "session version 7"},
+                                         std::pair<std::string, std::string>{"lost.isolab.json", "mesh-0123456789abcdef.ply' is missing"}}) {
+        for (const char* mode : {" --screenshot ", " --render "}) {
+            CAPTURE(file, mode);
+            const auto r = runIsolabOnXvfb("--session " + quoted((dir / file).string()) + mode + quoted(shot.string()), dir);
+            CAPTURE(r.out, r.err);
+            CHECK(r.exitCode == 3);
+            CHECK_THAT(r.err, Catch::Contains(expected));
+            CHECK_FALSE(std::filesystem::exists(shot));
+        }
+    }
+}
+
 TEST_CASE("isolab: screenshot of an anisotropic sphere is round in every slice view", "[app][xvfb]") {
     if (!haveXvfb()) {
         WARN("xvfb-run not installed: skipped");

@@ -124,6 +124,17 @@ TEST_CASE("session version 2: the scene with its meshes and the view state round
     auto back = readSessionFile(file);
     INFO(back.errorText());
     REQUIRE(back);
+    {
+        // Named relative to the working folder, as on a command line: the mesh files are found beside it.
+        const auto before = std::filesystem::current_path();
+        std::filesystem::current_path(dir.path());
+        auto relative = readSessionFile(QStringLiteral("s.isolab.json"));
+        std::filesystem::current_path(before);
+        INFO(relative.errorText());
+        REQUIRE(relative);
+        REQUIRE(relative->surfaces.size() == 1);
+        CHECK(relative->surfaces[0].mesh);
+    }
     REQUIRE(back->scene);
     CHECK(back->scene->size() == scene.size());
     CHECK(back->dataPath == (dir / "ct.nrrd").string());

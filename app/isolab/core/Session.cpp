@@ -255,15 +255,16 @@ Result<SessionState> readSessionFile(const QString& path, const plugin::NodeType
     if (!file.open(QIODevice::ReadOnly)) return Result<SessionState>::failure(file.errorString().toStdString(), path.toStdString());
     const QByteArray bytes = file.readAll();
     const std::filesystem::path location(path.toStdString());
+    const std::filesystem::path folder = location.has_parent_path() ? location.parent_path() : std::filesystem::path(".");
     // The format decides the reader (version 2 keeps its meshes in sidecars, so the JSON is small).
     const QString format = QJsonDocument::fromJson(bytes).object()["format"].toString();
     if (format == QLatin1String(plugin::kSceneFormatName)) {
         auto contents = plugin::sceneFileFromJson(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())),
-                                                  location.string(), types, location.parent_path());
+                                                  location.string(), types, folder);
         if (!contents) return Result<SessionState>::failureFrom(contents);
         if (auto ok = plugin::checkScene(contents->scene); !ok)
             return Result<SessionState>::failure(location.string() + ": " + ok.errorText());
-        return sessionFromScene(std::move(*contents), location);
+        return sessionFromScene(std::move(*contents), folder / location.filename());
     }
     auto session = sessionV1FromJson(bytes.toStdString());
     if (!session) {
@@ -274,7 +275,7 @@ Result<SessionState> readSessionFile(const QString& path, const plugin::NodeType
     // A relative dataPath is relative to the session file's folder (sessions written by the app hold
     // absolute paths; relative ones let a session travel with its data, as tests/data's does).
     if (const std::filesystem::path data(session->dataPath); data.is_relative())
-        session->dataPath = (location.parent_path() / data).lexically_normal().string();
+        session->dataPath = (folder / data).lexically_normal().string();
     return session;
 }
 }  // namespace isolab::app

@@ -114,8 +114,11 @@ int main(int argc, char** argv) {
     if (screenshot) window.setScreenshotPath(QString::fromStdString(*commandLine->screenshot));
     if (render) window.setRenderPath(QString::fromStdString(*commandLine->render));
     else window.show();
-    if (commandLine->session) window.openSession(QString::fromStdString(*commandLine->session));
-    else if (commandLine->path) window.openPath(QString::fromStdString(*commandLine->path));
+    if (commandLine->session) {
+        // A session is read at once: when it is refused in screenshot or render mode there is no
+        // event loop yet for openSession's exit request, so leave here (the reason is on stderr).
+        if (!window.openSession(QString::fromStdString(*commandLine->session)) && (screenshot || render)) return ExitInvalidInput;
+    } else if (commandLine->path) window.openPath(QString::fromStdString(*commandLine->path));
     else if (screenshot) window.scheduleScreenshot();
     return QApplication::exec();
 }
