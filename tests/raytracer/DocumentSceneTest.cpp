@@ -1,8 +1,7 @@
 // The document scene (plugin::Scene) rendered by the ray tracer: primitive nodes trace where the
 // primitives plugin's tessellation lies, the analytic silhouette of a sphere, a CSG difference,
 // material mapping, the raytracer.whitted SceneRenderer from the real plugin's registry (tiles,
-// cancel), clear failures for bad documents, and a .pov imported into a document rendering the
-// same image as the .pov itself.
+// cancel), clear failures for bad documents (a .pov imported into a document: PovDocumentTest.cpp).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -12,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "DocumentScene.h"
+#include "DocumentSceneSupport.h"
 #include "MeshShape.h"
 #include "PovImport.h"
 #include "PovParser.h"
@@ -28,83 +28,7 @@ using plugin::NodeRef;
 using plugin::Scene;
 using plugin::Value;
 using plugin::Vec3;
-
-namespace {
-
-std::vector<double> rowMajor(const Transform& t) {
-    std::vector<double> v(16);
-    for (int i = 0; i < 16; ++i) v[static_cast<std::size_t>(i)] = t.matrix()(i / 4, i % 4);
-    return v;
-}
-
-NodeId add(Scene& scene, std::string type, std::map<std::string, Value> properties, NodeId parent = plugin::kNoNode,
-           std::shared_ptr<const geom::TriangleMesh> mesh = nullptr) {
-    plugin::NodeTree tree = plugin::singleNode(std::move(type), "", std::move(properties), std::move(mesh));
-    scene.assignIds(tree);
-    const NodeId id = tree.nodes[0].id;
-    REQUIRE(scene.insertTree(std::move(tree), parent == plugin::kNoNode ? scene.rootId() : parent));
-    return id;
-}
-
-NodeId addCamera(Scene& scene, Vec3 position, double fov = 30) {
-    return add(scene, "camera", {{"position", position}, {"target", Vec3{0, 0, 0}}, {"up", Vec3{0, 1, 0}}, {"fov", fov}});
-}
-
-/// The squared distance from p to the triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
-double distanceSquaredToTriangle(const Point3& p, const Point3& a, const Point3& b, const Point3& c) {
-    const Vector3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-    Point3 q;
-    if (d1 <= 0 && d2 <= 0) {
-        q = a;
-    } else {
-        const Vector3 bp = p - b;
-        const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-        const Vector3 cp = p - c;
-        const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-        const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
-        if (d3 >= 0 && d4 <= d3) q = b;
-        else if (d6 >= 0 && d5 <= d6) q = c;
-        else if (vc <= 0 && d1 >= 0 && d3 <= 0) q = a + ab * (d1 / (d1 - d3));
-        else if (vb <= 0 && d2 >= 0 && d6 <= 0) q = a + ac * (d2 / (d2 - d6));
-        else if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) q = b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-        else {
-            const double denom = 1 / (va + vb + vc);
-            q = a + ab * (vb * denom) + ac * (vc * denom);
-        }
-    }
-    return lengthSquared(p - q);
-}
-
-double distanceToMesh(const Point3& p, const geom::TriangleMesh& mesh, const Transform& world) {
-    double best = kInfinity;
-    const auto at = [&](std::uint32_t i) { return world(Point3{mesh.positions[i][0], mesh.positions[i][1], mesh.positions[i][2]}); };
-    for (const auto& t : mesh.triangles) best = std::min(best, distanceSquaredToTriangle(p, at(t[0]), at(t[1]), at(t[2])));
-    return std::sqrt(best);
-}
-
-plugin::RenderRequest request(int w, int h) {
-    plugin::RenderRequest r;
-    r.width = w;
-    r.height = h;
-    r.threads = 2;
-    return r;
-}
-
-/// The ray a right-handed pinhole camera on +z looking at the origin casts through pixel (x, y).
-Vector3 pixelDirection(double distance, double fovDegrees, int w, int h, double x, double y) {
-    const double half = std::tan(fovDegrees * std::numbers::pi / 360);
-    const double sx = (2 * x / w - 1) * half * w / h, sy = (1 - 2 * y / h) * half;
-    (void)distance;
-    return normalized(Vector3{sx, sy, -1});
-}
-
-std::uint8_t alphaAt(const plugin::RenderedImage& image, int x, int y) { return image.rgba[(static_cast<std::size_t>(y) * image.width + x) * 4 + 3]; }
-const std::uint8_t* pixel(const plugin::RenderedImage& image, int x, int y) { return &image.rgba[(static_cast<std::size_t>(y) * image.width + x) * 4]; }
-
-std::string firstError(const std::vector<Diagnostic>& d) { return d.empty() ? "" : d.front().message + " @ " + d.front().location; }
-
-}  // namespace
+using namespace isolab::test::docscene;
 
 TEST_CASE("document scene: primitive nodes trace where the primitives plugin's tessellation lies", "[raytracer][document]") {
     struct Kind {
@@ -514,115 +438,4 @@ TEST_CASE("render verb: a document scene file renders through the same code, wit
                                         {{"ISOLAB_PLUGIN_PATH", ISOLAB_RAYTRACER_PLUGIN_DIR}});
     CHECK(other.status != 0);
     CHECK_THAT(other.err, Catch::Contains("document scenes"));
-}
-
-TEST_CASE("pov import: the imported document renders the same image as the .pov itself", "[raytracer][document][pov]") {
-    const std::string pov = R"(
-        camera { location <1, 2, -7> look_at <0, 0.3, 0> angle 55 }
-        light_source { <5, 10, -5> color rgb <1, 1, 1> }
-        light_source { <-6, 4, -3> color rgb <0.4, 0.5, 0.6> }
-        plane { <0, 1, 0>, -1 pigment { color rgb <0.8, 0.8, 0.8> } finish { reflection 0.2 } }
-        difference {
-          sphere { <0, 0.2, 0>, 1 pigment { color rgb <1, 0.2, 0.2> } finish { phong 0.8 } }
-          cylinder { <0, 0, -2>, <0, 0, 2>, 0.4 pigment { color rgb 1 } }
-          rotate <0, 30, 0>
-        }
-        torus { 1.5, 0.2 rotate <20, 0, 0> translate <0, 0.2, 0> pigment { color rgb <0.2, 0.2, 1> } }
-        cone { <-2, -1, 0>, 0.6, <-2, 0.8, 0.5>, 0 pigment { color rgb <0, 1, 0> } }
-        box { <1.5, -1, -1>, <2.5, 0.2, 0> rotate <0, 15, 0> pigment { color rgb <1, 1, 0> } }
-        cylinder { <2.8, -1, 1>, <2.8, 1, 1>, 0.3 open pigment { color rgb <0, 1, 1> } }
-        polygon { 4, <-3, -1, 2>, <-1, -1, 2>, <-1, 1, 2>, <-3, 1, 2> pigment { color rgb <1, 0.5, 0> } }
-        sphere { <-0.9, -0.5, -1.8>, 0.4 pigment { color rgb <1, 1, 1> } finish { reflection 0.6 } }
-    )";
-    auto direct = parseScenePov(pov, ".");
-    INFO(firstError(direct.diagnostics()));
-    REQUIRE(direct);
-    plugin::Context context;
-    auto tree = importPovText(pov, ".", "scene", context);
-    INFO(firstError(tree.diagnostics()));
-    REQUIRE(tree);
-    CHECK(context.warnings().empty());
-    REQUIRE(plugin::checkTreeShape(*tree));
-    Scene scene;
-    plugin::NodeTypes types;
-    for (auto& t : plugin::coreNodeTypes()) REQUIRE(types.add(t));
-    for (auto& t : raytracerNodeTypes()) REQUIRE(types.add(t));
-    scene.setNodeTypes(&types);
-    scene.assignIds(*tree);
-    REQUIRE(scene.insertTree(std::move(*tree), scene.rootId()));
-    // The document saves and loads with its types (valid properties), and still renders the same.
-    auto reloaded = plugin::sceneFromJson(plugin::sceneToJson(scene), "doc", &types);
-    INFO(firstError(reloaded.diagnostics()));
-    REQUIRE(reloaded);
-    CHECK(reloaded->findByType("primitive").size() == 7);  // two spheres, two cylinders, cone, box, torus
-    CHECK(reloaded->findByType("raytracer.plane").size() == 1);
-    CHECK(reloaded->findByType("raytracer.polygon").size() == 1);
-    CHECK(reloaded->findByType("csg").size() == 1);
-    for (NodeId id : reloaded->findByType("primitive")) CHECK(reloaded->node(id).mesh);
-
-    const int w = 80, h = 60;  // 4:3, POV-Ray's default aspect the import assumes
-    RenderOptions options;
-    options.width = w;
-    options.height = h;
-    options.threads = 2;
-    RenderStats stats;
-    const Image image = render(**direct, options, stats);
-    auto document = renderDocument(*reloaded, request(w, h), context, {});
-    INFO(firstError(document.diagnostics()));
-    REQUIRE(document);
-    int worst = 0, differing = 0;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const Rgb& p = image.at(x, y);
-            const std::uint8_t* q = pixel(document->image, x, y);
-            const int d = std::max({std::abs(linearToSrgb8(p.r) - q[0]), std::abs(linearToSrgb8(p.g) - q[1]), std::abs(linearToSrgb8(p.b) - q[2])});
-            worst = std::max(worst, d);
-            differing += d > 0;
-        }
-    CAPTURE(differing);
-    CHECK(worst <= 1);
-}
-
-TEST_CASE("pov import: the registered importer reads files, and reports POV errors at their line", "[raytracer][document][pov]") {
-    test::TempDir dir;
-    std::ofstream(dir / "ok.pov") << "camera { location <0, 0, -5> look_at 0 }\n"
-                                     "light_source { <2, 4, -3> color rgb <2, 1, 0.5> }\n"
-                                     "difference { box { <-1, -1, -1>, <1, 1, 1> } sphere { 0, 1.3 } pigment { color rgb <1, 0, 0> } }\n";
-    std::ofstream(dir / "bad.pov") << "camera { location <0, 0, -5> }\nsphere { 0, -1 }\n";
-    const plugin::SceneImporter importer = makePovImporter();
-    plugin::Context context;
-    auto tree = importer.read(dir / "ok.pov", context);
-    INFO(firstError(tree.diagnostics()));
-    REQUIRE(tree);
-    CHECK(tree->nodes[0].type == "group");
-    CHECK(tree->nodes[0].name == "ok");
-    int lights = 0, csg = 0, materials = 0;
-    for (const Node& n : tree->nodes) {
-        if (n.type == "light") {
-            ++lights;
-            // A colour brighter than 1 keeps its product: colour × intensity.
-            CHECK(std::get<Vec3>(n.properties.at("color"))[0] == Approx(1));
-            CHECK(std::get<double>(n.properties.at("intensity")) == Approx(2));
-        }
-        csg += n.type == "csg";
-        materials += n.type == "material";
-    }
-    CHECK(lights == 1);
-    CHECK(csg == 1);
-    CHECK(materials == 1);
-    auto bad = importer.read(dir / "bad.pov", context);
-    REQUIRE_FALSE(bad);
-    CHECK_THAT(bad.diagnostics().front().location, Catch::Contains("bad.pov:2:"));
-    CHECK_THAT(bad.diagnostics().front().message, Catch::Contains("radius"));
-    // What a document cannot hold is a warning at the POV statement.
-    std::ofstream(dir / "lossy.pov") << "camera { location <0, 0, -5> look_at 0 }\n"
-                                        "disc { 0, <0, 0, -1>, 1, 0.5 pigment { color rgb 1 } }\n";
-    plugin::Context warned;
-    REQUIRE(importer.read(dir / "lossy.pov", warned));
-    REQUIRE(warned.warnings().size() == 1);
-    CHECK_THAT(warned.warnings()[0].message, Catch::Contains("hole"));
-    CHECK_THAT(warned.warnings()[0].location, Catch::Contains("lossy.pov:2:"));
-    auto missing = importer.read(dir / "none.pov", context);
-    REQUIRE_FALSE(missing);
-    CHECK_THAT(missing.diagnostics().front().message, Catch::Contains("cannot open"));
 }
