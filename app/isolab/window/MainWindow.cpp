@@ -349,6 +349,13 @@ void MainWindow::buildMenus() {
         ->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+R")));
     renderMenu->addAction(m_renderDock->cancelAction());
     renderMenu->addSeparator();
+    renderMenu->addAction(tr("Add Ca&mera from View"), this, [this] {
+        if (auto ok = addCameraFromView(); !ok) reportError(tr("No camera added"), QString::fromStdString(ok.errorText()));
+    });
+    renderMenu->addAction(tr("&Look Through Scene Camera"), this, [this] {
+        if (auto ok = lookThroughSceneCamera(); !ok) reportError(tr("No scene camera"), QString::fromStdString(ok.errorText()));
+    });
+    renderMenu->addSeparator();
     renderMenu->addAction(m_renderDock->exportAction());
 
     auto* helpMenu = menuBar()->addMenu(tr("&Help"));

@@ -135,6 +135,12 @@ public:
     /// Render > Compare: the 3-D view alone (1×1) with the render dock beside it, as wide, and a
     /// ray-traced render of the same scene from the same camera at the view's pixel size.
     void compareRender();
+    /// Render > Add Camera from View: the 3-D view's camera as a scene camera node (one undo step),
+    /// so a saved scene or session renders from it (isolab-cli render, the ray tracer).
+    Status addCameraFromView();
+    /// Render > Look Through Scene Camera: the 3-D view takes the first visible camera node's view;
+    /// fails with a message when the scene has none.
+    Status lookThroughSceneCamera();
     bool surfaceJobsRunning() const;
     bool loading() const;
     /// Adds a surface at a level (extracted in the background; committed as one undo step on success).

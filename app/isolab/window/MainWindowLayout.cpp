@@ -4,6 +4,7 @@
 #include <QAction>
 #include <QActionGroup>
 #include <QGridLayout>
+#include <QLabel>
 #include <QTimer>
 #include <QUndoStack>
 
@@ -13,8 +14,11 @@
 #include "core/Settings.h"
 #include "views/SliceView.h"
 #include "views/SurfaceView.h"
+#include "docks/PluginPanels.h"
 #include "docks/RenderDock.h"
 #include "UndoCommands.h"
+#include "isolab/plugin/Command.h"
+#include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::app {
 
@@ -111,6 +115,40 @@ void MainWindow::onSliceChanged(int view, int /*index*/) {
     if (std::abs(along) < 1e-9) return;
     p += normal * along;
     m_document.setCrosshairMm(p);
+}
+
+Status MainWindow::addCameraFromView() {
+    const CameraState c = m_surfaceView->camera();
+    if (!c.valid) return Status::failure("the 3-D view has no camera yet");
+    const plugin::Scene& scene = m_document.scene();
+    const std::string name = "View camera " + std::to_string(scene.findByType("camera").size() + 1);
+    plugin::NodeTree camera = plugin::singleNode("camera", name,
+                                                 {{"position", plugin::Vec3{c.position.x, c.position.y, c.position.z}},
+                                                  {"target", plugin::Vec3{c.focalPoint.x, c.focalPoint.y, c.focalPoint.z}},
+                                                  {"up", plugin::Vec3{c.viewUp.x, c.viewUp.y, c.viewUp.z}},
+                                                  {"fov", c.viewAngleDegrees}});
+    if (auto ok = m_pluginPanels->push(std::make_unique<plugin::AddNodeCommand>(std::move(camera))); !ok) return ok;
+    m_statusText->setText(tr("%1 added to the scene (Render ▸ Look Through Scene Camera goes back to it)").arg(QString::fromStdString(name)));
+    return Ok{};
+}
+
+Status MainWindow::lookThroughSceneCamera() {
+    const plugin::Scene& scene = m_document.scene();
+    const plugin::NodeId id = plugin::firstVisibleCamera(scene);
+    if (id == plugin::kNoNode) return Status::failure("the scene has no visible camera node (Render ▸ Add Camera from View makes one)");
+    auto world = plugin::worldTransform(scene, id);
+    if (!world) return Status::failureFrom(world);
+    auto view = plugin::cameraFromNode(scene.node(id), *world);
+    if (!view) return Status::failureFrom(view);
+    CameraState c = m_surfaceView->camera();
+    c.position = {view->position[0], view->position[1], view->position[2]};
+    c.focalPoint = {view->target[0], view->target[1], view->target[2]};
+    c.viewUp = {view->up[0], view->up[1], view->up[2]};
+    c.viewAngleDegrees = view->verticalFovDegrees;
+    c.valid = true;
+    m_surfaceView->setCamera(c);
+    m_statusText->setText(tr("The 3-D view looks through %1").arg(QString::fromStdString(plugin::describeNode(scene.node(id)))));
+    return Ok{};
 }
 
 }  // namespace isolab::app
