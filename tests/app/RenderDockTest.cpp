@@ -140,11 +140,7 @@ TEST_CASE("assembleRenderScene: the document's scene as it is, meshes without a 
     models.assignIds(volume);
     const plugin::NodeId volumeId = volume.nodes[0].id;
     REQUIRE(models.insertTree(volume, models.rootId()));
-    const auto fresh = [&models] {
-        plugin::NodeTree reserve = plugin::singleNode("group", "");
-        models.assignIds(reserve);
-        return reserve.nodes[0].id;
-    };
+    const auto fresh = [&models] { return app::reserveNodeId(models); };
     std::vector<app::SurfaceLayer> layers(3);
     layers[0].name = "Bone";
     layers[0].colour = {0.9, 0.8, 0.5};

@@ -11,6 +11,24 @@
 
 namespace isolab::app {
 
+namespace {
+
+using plugin::kNoNode;
+using plugin::NodeId;
+
+bool sameLayer(const SurfaceLayer& a, const SurfaceLayer& b) {
+    return a.id == b.id && a.name == b.name && a.level == b.level && a.colour == b.colour && a.opacity == b.opacity &&
+           a.visible == b.visible && a.post == b.post && a.mesh == b.mesh;
+}
+
+std::string absolutePath(const std::filesystem::path& path) {
+    std::error_code ec;
+    const auto absolute = std::filesystem::absolute(path, ec);
+    return (ec ? path : absolute).lexically_normal().string();
+}
+
+}  // namespace
+
 Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job, const std::string& seriesUid, int volumeIndex) {
     volume::ReadOptions options;
     options.seriesUid = seriesUid;
@@ -60,28 +78,9 @@ std::string datasetKey(const LoadedData& data) {
     const auto& metadata = data.loaded.volume.metadata;
     if (const auto it = metadata.find("SeriesInstanceUID"); it != metadata.end() && !it->second.empty()) return "uid:" + it->second;
     if (!data.loaded.selectedSeries.empty()) return "uid:" + data.loaded.selectedSeries;
-    std::error_code ec;
-    const auto absolute = std::filesystem::absolute(data.path, ec);
-    return "path:" + (ec ? data.path : absolute).lexically_normal().string();
+    return "path:" + absolutePath(data.path);
 }
 
-namespace {
-
-using plugin::kNoNode;
-using plugin::NodeId;
-
-bool sameLayer(const SurfaceLayer& a, const SurfaceLayer& b) {
-    return a.id == b.id && a.name == b.name && a.level == b.level && a.colour == b.colour && a.opacity == b.opacity &&
-           a.visible == b.visible && a.post == b.post && a.mesh == b.mesh;
-}
-
-std::string absolutePath(const std::filesystem::path& path) {
-    std::error_code ec;
-    const auto absolute = std::filesystem::absolute(path, ec);
-    return (ec ? path : absolute).lexically_normal().string();
-}
-
-}  // namespace
 
 Document::Document(QObject* parent) : QObject(parent) {
     // Every change of the scene, from any editor or an undo, is reflected in surfaces().
@@ -97,11 +96,7 @@ QString Document::displayName() const {
     return QString::fromStdString(m_data->path.filename().string());
 }
 
-NodeId Document::freshNodeId() {
-    plugin::NodeTree reserve = plugin::singleNode("group", "");
-    m_scene.assignIds(reserve);
-    return reserve.nodes[0].id;
-}
+NodeId Document::freshNodeId() { return reserveNodeId(m_scene); }
 
 NodeId Document::volumeNode() const {
     const auto volumes = documentVolumeNodes(m_scene);
@@ -109,17 +104,11 @@ NodeId Document::volumeNode() const {
 }
 
 bool Document::volumeNodeMatches(const plugin::Node& node) const {
-    if (!m_data || node.type != "volume") return false;
-    const auto text = [&](const char* key) {
-        const plugin::Value* v = node.property(key);
-        const auto* s = v ? std::get_if<std::string>(v) : nullptr;
-        return s ? *s : std::string();
-    };
-    const plugin::Value* index = node.property("volume_index");
-    const std::int64_t volumeIndex = index && std::holds_alternative<std::int64_t>(*index) ? std::get<std::int64_t>(*index) : 0;
-    const std::string series = text("series");
-    return absolutePath(text("path")) == absolutePath(m_data->path) && (series.empty() || series == m_data->loaded.selectedSeries) &&
-           volumeIndex == static_cast<std::int64_t>(m_data->loaded.volume.report.volumeIndex);
+    if (!m_data || node.type != "volume" || !m_scene.contains(node.id)) return false;
+    auto named = volumeNodeData(m_scene, node.id, {});
+    return named && absolutePath(named->path) == absolutePath(m_data->path) &&
+           (named->series.empty() || named->series == m_data->loaded.selectedSeries) &&
+           named->volumeIndex == static_cast<int>(m_data->loaded.volume.report.volumeIndex);
 }
 
 void Document::setVolume(LoadedData data) {

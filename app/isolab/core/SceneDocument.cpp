@@ -37,6 +37,31 @@ std::vector<NodeId> documentVolumeNodes(const Scene& scene) {
     return out;
 }
 
+NodeId reserveNodeId(Scene& scene) {
+    NodeTree reserve = singleNode("group", "");
+    scene.assignIds(reserve);
+    return reserve.nodes[0].id;
+}
+
+Result<VolumeNodeData> volumeNodeData(const Scene& scene, NodeId id, const std::filesystem::path& folder) {
+    using R = Result<VolumeNodeData>;
+    const Node& node = scene.node(id);
+    auto path = textProperty(node, "path", "");
+    auto series = textProperty(node, "series", "");
+    auto index = realProperty(node, "volume_index", 0);
+    if (!path) return R::failureFrom(path);
+    if (!series) return R::failureFrom(series);
+    if (!index) return R::failureFrom(index);
+    if (path->empty()) return R::failure("names no file (property 'path')", describeNode(node));
+    VolumeNodeData out;
+    out.path = *path;
+    if (out.path.is_relative()) out.path = folder / out.path;
+    out.path = out.path.lexically_normal();
+    out.series = *series;
+    out.volumeIndex = std::max(0, static_cast<int>(*index));
+    return out;
+}
+
 NodeTree volumeNodeTree(const std::string& name, const std::string& path, const std::string& series, int volumeIndex) {
     return singleNode("volume", name,
                       {{"path", path}, {"series", series}, {"volume_index", static_cast<std::int64_t>(std::max(volumeIndex, 0))}});

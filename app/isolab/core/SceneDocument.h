@@ -9,6 +9,7 @@
 /// term). Renderers draw the meshes as the volume node's children; scene files and sessions save
 /// them as they are (meshes as saved, no re-extraction). Qt-free.
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,20 @@ inline constexpr const char* kIsosurfaceAlgorithm = "isolab.isosurface";
 
 /// The root's "volume" children, in order (the document shows the first).
 std::vector<plugin::NodeId> documentVolumeNodes(const plugin::Scene& scene);
+
+/// A fresh node id of @p scene for a node still to be inserted (layers being extracted, a layer's
+/// material); ids handed out this way are never reused.
+plugin::NodeId reserveNodeId(plugin::Scene& scene);
+
+/// What a volume node names: its file or DICOM folder, series and 4-D index.
+struct VolumeNodeData {
+    std::filesystem::path path;  ///< relative paths resolved against the folder given, normalised
+    std::string series;
+    int volumeIndex = 0;
+};
+/// Reads volume node @p id; a relative "path" is @p folder's (the scene or session file's). Fails,
+/// naming the node, for properties of the wrong kind or no path.
+Result<VolumeNodeData> volumeNodeData(const plugin::Scene& scene, plugin::NodeId id, const std::filesystem::path& folder);
 
 /// The one-node tree of a volume node (id 0) for a file or DICOM folder, series and 4-D index.
 plugin::NodeTree volumeNodeTree(const std::string& name, const std::string& path, const std::string& series, int volumeIndex);

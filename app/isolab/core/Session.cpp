@@ -171,14 +171,9 @@ plugin::Scene sessionScene(const SessionState& s) {
     scene.assignIds(volume);
     const plugin::NodeId volumeId = volume.nodes[0].id;
     ISOLAB_CHECK(scene.insertTree(std::move(volume), scene.rootId()).ok());
-    const auto fresh = [&scene] {
-        plugin::NodeTree reserve = plugin::singleNode("group", "");
-        scene.assignIds(reserve);
-        return reserve.nodes[0].id;
-    };
     for (SurfaceLayer layer : s.surfaces) {
-        layer.id = static_cast<int>(fresh());
-        ISOLAB_CHECK(scene.insertTree(layerTree(layer, fresh()), volumeId).ok());
+        layer.id = static_cast<int>(reserveNodeId(scene));
+        ISOLAB_CHECK(scene.insertTree(layerTree(layer, reserveNodeId(scene)), volumeId).ok());
     }
     return scene;
 }
@@ -223,19 +218,12 @@ Result<SessionState> sessionFromScene(plugin::SceneFileContents contents, const 
     plugin::Scene& scene = contents.scene;
     const auto volumes = documentVolumeNodes(scene);
     if (!volumes.empty()) {
-        const plugin::Node& volume = scene.node(volumes.front());
-        auto path = plugin::textProperty(volume, "path", "");
-        auto series = plugin::textProperty(volume, "series", "");
-        auto index = plugin::realProperty(volume, "volume_index", 0);
-        if (!path) return R::failure(path.errorText(), where);
-        if (!series) return R::failure(series.errorText(), where);
-        if (!index) return R::failure(index.errorText(), where);
         // A relative path is the session file's folder's (a session travelling with its data).
-        std::filesystem::path data(*path);
-        if (data.is_relative()) data = (file.parent_path() / data).lexically_normal();
-        s.dataPath = data.string();
-        s.seriesUid = *series;
-        s.volumeIndex = std::max(0, static_cast<int>(*index));
+        auto volume = volumeNodeData(scene, volumes.front(), file.parent_path());
+        if (!volume) return R::failure(volume.errorText(), where);
+        s.dataPath = volume->path.string();
+        s.seriesUid = volume->series;
+        s.volumeIndex = volume->volumeIndex;
         (void)scene.setProperty(volumes.front(), "path", plugin::Value(s.dataPath));
         for (plugin::NodeId child : scene.node(volumes.front()).children) {
             if (!isLayerNode(scene, child)) continue;

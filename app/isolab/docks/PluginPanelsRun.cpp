@@ -104,8 +104,7 @@ std::optional<Result<RunOutput>> PluginPanels::execute(const Algorithm& algorith
         std::optional<Result<RunOutput>> result;
     };
     auto shared = std::make_shared<Shared>();
-    shared->scene = m_scene;
-    shared->scene.removeObserver(m_observer);  // the copy's changes are not the document's
+    shared->scene = m_scene.detachedCopy();  // without the document's and the panels' observers
     auto context = std::make_shared<Context>(
         [this](double fraction, std::string_view) {
             QMetaObject::invokeMethod(this, [this, fraction] { m_progress->setValue(static_cast<int>(fraction * 1000)); }, Qt::QueuedConnection);

@@ -372,16 +372,10 @@ Status MainWindow::openSceneFile(plugin::Scene file, const std::string& scenePat
     if (volumes.size() > 1)
         notes.push_back({Severity::Warning, "holds " + std::to_string(volumes.size()) + " volumes; the first is opened, the others stay nodes", scenePath});
     const plugin::NodeId volumeId = volumes.front();
-    const plugin::Node& volume = file.node(volumeId);
-    auto series = plugin::textProperty(volume, "series", "");
-    auto index = plugin::realProperty(volume, "volume_index", 0);
-    auto dataPath = plugin::textProperty(volume, "path", "");
-    if (!series || !index || !dataPath) return Status::failure("the volume node's path, series or volume_index cannot be read", scenePath);
-    if (dataPath->empty()) return Status::failure("the volume " + plugin::describeNode(volume) + " names no file (property 'path')", scenePath);
     // A relative path is the scene file's folder's.
-    std::filesystem::path path = *dataPath;
-    if (path.is_relative()) path = std::filesystem::path(scenePath).parent_path() / path;
-    path = path.lexically_normal();
+    auto volume = volumeNodeData(file, volumeId, std::filesystem::path(scenePath).parent_path());
+    if (!volume) return Status::failure(volume.errorText(), scenePath);
+    const std::filesystem::path path = volume->path;
     std::error_code ec;
     if (!std::filesystem::exists(path, ec))
         return Status::failure("the volume of " + name + " is missing: " + path.string() + " does not exist; nothing was opened", scenePath);
@@ -390,7 +384,6 @@ Status MainWindow::openSceneFile(plugin::Scene file, const std::string& scenePat
         // The open volume: the scene is replaced at once (one undo step; a session starts the undo stack again).
         (void)file.setVolume(volumeId, m_document.volumePayload());
         cancelSurfaceJobs();
-        if (view) m_undoStack->clear();
         if (auto ok = m_pluginPanels->replaceScene(file.state(), text); !ok) return ok;
         if (view) {
             m_undoStack->clear();
@@ -402,7 +395,7 @@ Status MainWindow::openSceneFile(plugin::Scene file, const std::string& scenePat
     // Another volume: the scene becomes the document's once it is loaded.
     m_pendingSession.reset();
     m_pendingScene = PendingScene{path.string(), file.state(), std::move(view)};
-    openPath(QString::fromStdString(path.string()), QString::fromStdString(*series), static_cast<int>(*index));
+    openPath(QString::fromStdString(path.string()), QString::fromStdString(volume->series), volume->volumeIndex);
     return Status(Ok{}, std::move(notes));
 }
 

@@ -66,19 +66,18 @@ void AlgorithmPanel::livePreview() {
         m_liveTimer->start();
         return;
     }
-    ParameterValues values = m_form->values();
-    values.erase("output");
-    values.set("add-to-scene", true);
-    runWith(std::move(values), true);
+    runWith(previewValues(), true);
 }
 
 void AlgorithmPanel::run() { runWith(m_form->values()); }
 
-void AlgorithmPanel::preview() {
+void AlgorithmPanel::preview() { runWith(previewValues()); }
+
+ParameterValues AlgorithmPanel::previewValues() const {
     ParameterValues values = m_form->values();
     values.erase("output");
     values.set("add-to-scene", true);
-    runWith(std::move(values));
+    return values;
 }
 
 void AlgorithmPanel::runWith(ParameterValues values, bool quiet) {

@@ -41,6 +41,8 @@ public slots:
 
 private:
     void runWith(plugin::ParameterValues values, bool quiet = false);
+    /// The form's values with add-to-scene on and no output file.
+    plugin::ParameterValues previewValues() const;
     /// The live preview's run, once the host is free.
     void livePreview();
 
