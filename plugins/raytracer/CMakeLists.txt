@@ -1,5 +1,5 @@
 # plugins/raytracer: the Whitted ray tracer (course notes 1.1, 3, 8.2). The compute core is a static,
-# Qt-free library (tested headless by tests/raytracer); the plugin module adds the `render` verb.
+# Qt-free library (tested headless by tests/plugins/raytracer); the plugin module adds the `render` verb.
 add_library(isolab_raytracer_core STATIC
   src/PolynomialRoots.cpp src/Shape.cpp src/Plane.cpp src/Polygon.cpp src/Disc.cpp src/Sphere.cpp
   src/Cylinder.cpp src/Cone.cpp src/Torus.cpp src/Box.cpp src/Quadric.cpp src/Superquadric.cpp

@@ -43,7 +43,7 @@ TEST_CASE("docs/accuracy.md: the phantom isosurfaces meet the analytic truth", "
         CHECK(std::abs(r.volumeError()) <= r.volumeBound());
         CHECK(std::abs(r.areaError()) <= r.areaBound());
         CHECK(r.maxDistanceMm <= r.distanceBoundMm());
-        // The acceptance bound of the foundation (tests/cli/SynthIsoTest.cpp) on 1 mm voxels, whatever the chordal bound.
+        // The acceptance bound of the foundation (tests/app/isolab-cli/SynthIsoTest.cpp) on 1 mm voxels, whatever the chordal bound.
         if (r.c.grid == "1 mm") CHECK(std::abs(r.volumeError()) <= 0.01);
         CHECK(r.watertight);
         CHECK(r.manifold);

@@ -4,3 +4,6 @@ isolab_test_suite(raytracer LINKS isolab_raytracer_core)
 add_dependencies(test_raytracer isolab_plugin_raytracer isolab_plugin_primitives isolab-cli)
 target_compile_definitions(test_raytracer PRIVATE ISOLAB_CLI="$<TARGET_FILE:isolab-cli>")
 target_compile_definitions(test_raytracer PRIVATE ISOLAB_RAYTRACER_PLUGIN_DIR="$<TARGET_FILE_DIR:isolab_plugin_raytracer>")
+
+# The POV-Ray 3.7 comparison (its own suite, registered only when povray is installed).
+add_subdirectory(povray)

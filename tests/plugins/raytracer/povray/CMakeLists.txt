@@ -4,7 +4,7 @@
 # "raytracer" and are named "povray: raytracer matches POV-Ray 3.7: ..." (ctest -R povray).
 find_program(ISOLAB_POVRAY_EXECUTABLE povray)
 if(NOT ISOLAB_POVRAY_EXECUTABLE)
-  message(STATUS "povray not found on PATH: the POV-Ray 3.7 comparison tests (tests/povray) are not registered; scripts/setup installs it")
+  message(STATUS "povray not found on PATH: the POV-Ray 3.7 comparison tests (tests/plugins/raytracer/povray) are not registered; scripts/setup installs it")
   return()
 endif()
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

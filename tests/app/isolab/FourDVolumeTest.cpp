@@ -7,7 +7,7 @@
 
 #include <fstream>
 
-#include "../libvolume/StandardFiles.h"
+#include "../../libvolume/StandardFiles.h"
 #include "DicomTestFiles.h"
 #include "GuiTestSupport.h"
 #include "RunProcess.h"

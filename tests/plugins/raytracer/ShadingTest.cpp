@@ -148,7 +148,7 @@ TEST_CASE("shading: shadow rays pass through transmitting objects, attenuated at
     }
 }
 
-// POV-Ray 3.7's shading rules that tests/povray found Isolab missing, checked here against the
+// POV-Ray 3.7's shading rules that tests/plugins/raytracer/povray found Isolab missing, checked here against the
 // analytic value of single rays: highlights on transparent surfaces are not dimmed by transmit,
 // specular is Blinn's (N·H)^(1/roughness), and total internal reflection adds the reflected ray
 // unfiltered in place of the finish reflection.
