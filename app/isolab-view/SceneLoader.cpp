@@ -23,6 +23,7 @@
 #include "isolab/plugin/Scene.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
+#include "isolab/plugin/SceneTime.h"
 
 namespace isolab::view {
 namespace {
@@ -169,7 +170,7 @@ private:
             if (n.children.empty()) warn(n, "volumes are not drawn by isolab-view (extract an isosurface first)");
         } else if (n.type == "mesh") {
             warn(n, "a mesh node without triangles");
-        } else if (n.type != "group" && n.type != "light" && n.type != "camera" && n.type != "material") {
+        } else if (n.type != "group" && n.type != "light" && n.type != "camera" && n.type != "material" && n.type != "animation") {
             warn(n, "isolab-view cannot draw nodes of type '" + n.type + "': skipped");
         }
         return Ok{};
@@ -452,7 +453,14 @@ bool isSceneFile(const std::filesystem::path& path, const plugin::PluginHost& ho
 
 Result<LoadedScene> drawableScene(const plugin::Scene& scene, const std::string& location,
                                   const std::vector<std::pair<std::uint64_t, std::string>>& nodePointer, const SceneOptions& options) {
-    return Walker(scene, location, nodePointer, options).run();
+    // The scene at the requested time, evaluated as every consumer evaluates it (SceneTime.h).
+    auto atTime = plugin::sceneAtTime(scene, options.time);
+    if (!atTime) {
+        std::vector<Diagnostic> d = atTime.diagnostics();
+        for (auto& x : d) x.location = x.location.empty() ? location : location + ": " + x.location;
+        return Result<LoadedScene>::failure(std::move(d));
+    }
+    return Walker(*atTime, location, nodePointer, options).run();
 }
 
 Result<LoadedScene> loadSceneFile(const std::filesystem::path& path, plugin::PluginHost& host, const SceneOptions& options) {

@@ -53,6 +53,8 @@ struct LoadedScene {
 struct SceneOptions {
     /// Replaces every csg node's voxel_size (mm) when set.
     std::optional<double> voxelSize;
+    /// The time (s) the scene is shown at: its animation nodes evaluated there (SceneTime.h).
+    double time = 0;
 };
 
 /// True for a file isolab-view reads as a scene rather than a mesh: a .json file (a document scene;

@@ -56,6 +56,8 @@ options:
                             Either one replaces a scene's camera by this framing.
   --no-scene-camera         frame the scene as a mesh (the angles above) instead of using its camera
   --voxel-size MM           level-set voxel size for every csg node (default: each node's voxel_size)
+  --time S                  show a document scene at time S seconds: its animation nodes evaluated
+                            there (default 0)
   --no-back-colour          draw back faces in the front colour (default: orange back faces)
   --overlay                 draw the statistics overlay into the snapshot too
   --no-reorder              keep the files' triangle order (default: reorder for the vertex cache)
@@ -82,6 +84,7 @@ struct Options {
     bool anglesGiven = false;  ///< --azimuth or --elevation: frame, ignore a scene camera
     bool sceneCamera = true;
     std::optional<double> voxelSize;  ///< --voxel-size
+    double time = 0;                  ///< --time
 };
 
 int usageError(const std::string& message) {
@@ -153,6 +156,10 @@ int parseArguments(int argc, char** argv, Options& o) {
             float f = 0;
             if (!number(f) || !(f > 0)) return usageError("--voxel-size needs a positive number of mm");
             o.voxelSize = f;
+        } else if (a == "--time") {
+            float f = 0;
+            if (!number(f) || !std::isfinite(f)) return usageError("--time needs a number of seconds");
+            o.time = f;
         } else if (a == "--no-scene-camera") {
             o.sceneCamera = false;
         } else if (a == "--no-back-colour") {
@@ -321,7 +328,7 @@ int loadInputs(const Options& o, Input& in) {
     host.loadDefaultPlugins();
     for (const auto& path : o.inputs) {
         if (!isMeshFile(path) && (isSceneFile(path, host) || plugin::lowerExtension(path) == ".pov")) {
-            auto scene = loadSceneFile(path, host, {.voxelSize = o.voxelSize});
+            auto scene = loadSceneFile(path, host, {.voxelSize = o.voxelSize, .time = o.time});
             if (!scene) {
                 std::fprintf(stderr, "isolab-view: %s\n", scene.errorText().c_str());
                 return ExitBadInput;

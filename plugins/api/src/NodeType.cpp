@@ -84,6 +84,14 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                       vec3("up", Vec3{0, 1, 0}), real("fov", 30.0).withRange(0, 180, true, true).withUnits("deg").withHelp("vertical field of view"),
                       real("near", 1.0).withMinimum(0, true).withUnits("mm"), real("far", 10000.0).withMinimum(0, true).withUnits("mm")},
                      NodePayload::None, false});
+    // Animation tracks are nodes too: one animates one numeric property of its parent (SceneTime.h).
+    types.push_back({"animation", "Animation", "Keys of one numeric property of its parent, evaluated at a time t",
+                     {text("property", "transform").withHelp("the parent's property it animates: a number, a 3-vector or transform"),
+                      doubleList("times", std::vector<double>{0.0}).withUnits("s").withHelp("key times, strictly increasing"),
+                      doubleList("values", std::vector<double>{}).withHelp("the keys' values one after another (1, 3 or 16 numbers per key)"),
+                      choice("interpolation", {"step", "linear"}, "linear")
+                          .withHelp("between keys; transforms blend by translation, rotation (slerp) and stretch")},
+                     NodePayload::None, false});
     types.push_back({"material", "Material", "Surface reflectance (Phong terms and radiosity emission)",
                      {colour("diffuse", Vec3{0.8, 0.8, 0.8}), colour("specular", Vec3{0, 0, 0}),
                       real("shininess", 32.0).withRange(0, 10000), colour("emission", Vec3{0, 0, 0}),

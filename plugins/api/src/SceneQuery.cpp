@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "isolab/geom/MeshTransform.h"
+#include "isolab/plugin/SceneTime.h"
 
 namespace isolab::plugin {
 
@@ -253,7 +254,9 @@ NodeId firstVisibleCamera(const Scene& scene) { return firstCameraBelow(scene, s
 
 bool ownsOperands(const std::string& type) { return type == "csg" || type == "sweep"; }
 
-bool isCsgOperand(const Node& child) { return child.type != "material" && child.type != "light" && child.type != "camera"; }
+bool isCsgOperand(const Node& child) {
+    return child.type != "material" && child.type != "light" && child.type != "camera" && child.type != "animation";
+}
 
 std::string csgOperationName(geom::CsgOperation operation) {
     switch (operation) {
@@ -342,6 +345,17 @@ Status checkScene(const Scene& scene) {
             auto world = worldTransform(scene, id);
             if (!world) return Status::failureFrom(world);
             if (auto c = cameraFromNode(n, *world); !c) return Status::failureFrom(c);
+        } else if (n.type == "animation") {
+            auto track = trackFromNode(scene, n);
+            if (!track) return Status::failureFrom(track);
+            // One track per property: a second would silently override the first.
+            for (NodeId sibling : scene.node(n.parent).children) {
+                if (sibling == id) break;
+                const Node& other = scene.node(sibling);
+                if (auto p = textProperty(other, "property", ""); other.type == "animation" && p && *p == track->property)
+                    return Status::failure("property '" + track->property + "' of its parent is animated by " + describeNode(other) + " already",
+                                           describeNode(n));
+            }
         }
     }
     return Ok{};

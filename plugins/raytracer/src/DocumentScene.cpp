@@ -12,6 +12,7 @@
 #include "Primitives.h"
 #include "isolab/geom/Parallel.h"
 #include "isolab/plugin/SceneQuery.h"
+#include "isolab/plugin/SceneTime.h"
 
 namespace isolab::raytracer {
 
@@ -81,7 +82,7 @@ public:
         const Transform& world = item.world;
         const Material* material = item.material ? materialOf(*item.material) : nullptr;
         const std::string& type = n.type;
-        if (type == "group" || type == "camera" || type == "material") {
+        if (type == "group" || type == "camera" || type == "material" || type == "animation") {
         } else if (type == "primitive" || type == "raytracer.plane" || type == "raytracer.polygon" || type == "raytracer.quadric") {
             addObject(std::make_shared<Transformed>(exactShape(n), world, material));
         } else if (type == "csg") {
@@ -336,7 +337,10 @@ Result<DocumentRender> renderDocument(const Scene& scene, const RenderRequest& r
         return Result<DocumentRender>::failure("the image size must be 1 to 65536 pixels each way", kRendererId);
     if (request.samplesPerAxis < 1 || request.samplesPerAxis > 64)
         return Result<DocumentRender>::failure("samples per axis must be 1 to 64", kRendererId);
-    auto built = buildDocumentScene(scene, context, cameraNode);
+    // The scene at the request's time: every consumer evaluates animation the one way (SceneTime.h).
+    auto atTime = sceneAtTime(scene, request.time);
+    if (!atTime) return Result<DocumentRender>::failureFrom(atTime);
+    auto built = buildDocumentScene(*atTime, context, cameraNode);
     if (!built) return Result<DocumentRender>::failureFrom(built);
     RenderScene& rs = *built->scene;
     std::optional<RenderView> view = request.view ? request.view : built->camera;

@@ -29,6 +29,7 @@ std::vector<ParameterSpec> renderParameters() {
         param::real("aa-threshold", 0.3).withRange(0, 3).withHelp("--adaptive: the corner colour difference (sum of |Δr|, |Δg|, |Δb|) above which a pixel is supersampled"),
         param::integer("threads", 0).withRange(0, 1024).withHelp("worker threads (0: all cores)"),
         param::integer("camera", 0).withMinimum(0).withHelp("document scenes: the camera node's id (0: the first visible camera node)"),
+        param::real("time", 0.0).withUnits("s").withHelp("document scenes: the time the scene is rendered at (its animation nodes evaluated there)"),
     };
 }
 
@@ -60,6 +61,8 @@ public:
         if (isDocumentScene(scenePath)) return runDocument(values, context);
         if (values.getInt("camera") != 0)
             return Result<RunOutput>::failure("--camera applies to document scenes (\"format\": \"isolab-scene\") only", id + ": camera");
+        if (values.getDouble("time") != 0)
+            return Result<RunOutput>::failure("--time applies to document scenes (\"format\": \"isolab-scene\") only: these files are static", id + ": time");
         auto scene = readScene(scenePath);
         if (!scene) return Result<RunOutput>::failureFrom(scene);
         RenderOptions options;
@@ -121,6 +124,7 @@ private:
         request.threads = static_cast<int>(values.getInt("threads"));
         request.adaptive = values.getBool("adaptive");
         request.adaptiveThreshold = values.getDouble("aa-threshold");
+        request.time = values.getDouble("time");
         auto done = renderDocument(*document, request, context, {}, static_cast<NodeId>(values.getInt("camera")));
         if (!done) {
             std::vector<Diagnostic> d = done.diagnostics();
@@ -138,6 +142,7 @@ private:
         out.report["output"] = output.string();
         out.report["width"] = static_cast<std::int64_t>(image.width);
         out.report["height"] = static_cast<std::int64_t>(image.height);
+        out.report["time"] = request.time;
         out.report["aa"] = static_cast<std::int64_t>(request.samplesPerAxis);
         out.report["threads"] = static_cast<std::int64_t>(request.threads);
         out.report["adaptive"] = request.adaptive;

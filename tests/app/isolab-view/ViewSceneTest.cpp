@@ -277,6 +277,49 @@ TEST_CASE("isolab-view scene: moving the scene camera changes the image as predi
     CHECK_FALSE(noCamera.stats["scene_camera"].get<bool>());
 }
 
+TEST_CASE("isolab-view scene: --time shows the scene its animation nodes make at that time, as isolab-cli render --time does", "[view][scene][time]") {
+    REQUIRE_XVFB();
+    TempDir dir;
+    // The camera keyed from kCamera (t = 0) to kMovedCamera (t = 1): position and target linear, fov step.
+    plugin::Scene scene = testScene(kCamera);
+    const plugin::NodeId camera = scene.findByType("camera").front();
+    const auto keys = [](const V& a, const V& b) { return std::vector<double>{a[0], a[1], a[2], b[0], b[1], b[2]}; };
+    add(scene, camera, "animation", "dolly", {{"property", std::string("position")}, {"times", std::vector<double>{0, 1}},
+                                              {"values", keys(kCamera.position, kMovedCamera.position)}});
+    add(scene, camera, "animation", "pan", {{"property", std::string("target")}, {"times", std::vector<double>{0, 1}},
+                                            {"values", keys(kCamera.target, kMovedCamera.target)}});
+    add(scene, camera, "animation", "zoom", {{"property", std::string("fov")}, {"times", std::vector<double>{0, 1}},
+                                             {"values", std::vector<double>{kCamera.fovDeg, kMovedCamera.fovDeg}}, {"interpolation", std::string("step")}});
+    const auto doc = dir / "animated.json";
+    REQUIRE(plugin::saveScene(scene, doc));
+
+    const Mask start = imageMask(viewScene(doc, {}, dir, "t0.png").image);
+    CHECK(compareMasks(start, exactMask(kCamera, kWidth, kHeight), kWidth, kHeight, 2).awayFromEdges == 0);
+    const Snapshot later = viewScene(doc, {"--time", "1"}, dir, "t1.png");
+    const Mask end = imageMask(later.image);
+    const MaskComparison moved = compareMasks(end, exactMask(kMovedCamera, kWidth, kHeight), kWidth, kHeight, 2);
+    CAPTURE(moved.differing, moved.awayFromEdges);
+    CHECK(moved.awayFromEdges == 0);
+    CHECK(later.stats["fov_y_deg"].get<double>() == Approx(kMovedCamera.fovDeg));
+    for (int i = 0; i < 3; ++i) CHECK(later.stats["eye"][i].get<double>() == Approx(kMovedCamera.position[i]).margin(1e-3));
+
+    // The ray tracer at the same time covers the same pixels.
+    const auto traced = dir / "t1-ray.png";
+    const ProcessRun r = isolab::test::runProcess(ISOLAB_CLI, {"render", doc.string(), "-o", traced.string(), "--width", std::to_string(kWidth),
+                                                               "--height", std::to_string(kHeight), "--time", "1"},
+                                                  {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const MaskComparison cli = compareMasks(end, imageMask(readPng(traced)), kWidth, kHeight, 2);
+    CHECK(cli.awayFromEdges == 0);
+    CHECK(cli.differing < cli.referenceCovered / 20);
+
+    // A time that is not a number is a usage error.
+    const ProcessRun bad = isolab::test::runProcess(ISOLAB_VIEW, {doc.string(), "--time", "soon", "--snapshot", (dir / "x.png").string()});
+    CHECK(bad.status == 2);
+    CHECK(bad.err.find("--time needs a number of seconds") != std::string::npos);
+}
+
 TEST_CASE("isolab-view scene: nodes it cannot draw are warnings naming the node", "[view][scene]") {
     REQUIRE_XVFB();
     TempDir dir;

@@ -104,6 +104,33 @@ std::vector<BadScene> badScenes() {
          "the camera's target must differ from its position", 2},
         {"a camera with a field of view of 180 degrees", [] { return sceneOf({2}, {node(2, "camera", "eye", {{"fov", 180.0}})}); },
          "the camera's fov must lie in (0, 180) degrees", 2},
+        // Animation tracks (SceneTime.h) are checked against their parent by checkScene too.
+        {"an animation whose key times go back",
+         [] {
+             return sceneOf({2}, {node(2, "primitive", "ball", {}, {3}),
+                                  node(3, "animation", "bounce", {{"property", std::string("radius")}, {"times", std::vector<double>{0, 2, 1}}, {"values", std::vector<double>{1, 2, 3}}})});
+         },
+         "property 'times' must be strictly increasing", 3},
+        {"an animation with a value too many",
+         [] {
+             return sceneOf({2}, {node(2, "primitive", "ball", {}, {3}),
+                                  node(3, "animation", "bounce", {{"property", std::string("radius")}, {"times", std::vector<double>{0, 1}}, {"values", std::vector<double>{1, 2, 3}}})});
+         },
+         "property 'values' must hold 1 number(s) per key (2 keys), not 3", 3},
+        {"an animated text property",
+         [] {
+             return sceneOf({2}, {node(2, "primitive", "ball", {{"shape", std::string("sphere")}}, {3}),
+                                  node(3, "animation", "morph", {{"property", std::string("shape")}, {"times", std::vector<double>{0}}, {"values", std::vector<double>{1}}})});
+         },
+         "property 'shape' of primitive 'ball' (node 2) is text, which cannot be animated", 3},
+        {"an animation key that is a singular transform",
+         [] {
+             std::vector<double> values = kIdentity;
+             values.insert(values.end(), kSingular.begin(), kSingular.end());
+             return sceneOf({2}, {node(2, "primitive", "ball", {}, {3}),
+                                  node(3, "animation", "squash", {{"property", std::string("transform")}, {"times", std::vector<double>{0, 1}}, {"values", values}})});
+         },
+         "key 1: property 'transform' is singular", 3},
         {"a directional light without a direction",
          [] { return sceneOf({2}, {node(2, "light", "sun", {{"kind", std::string("directional")}, {"direction", plugin::Vec3{0, 0, 0}}})}); },
          "property 'direction' must not be the zero vector", 2},

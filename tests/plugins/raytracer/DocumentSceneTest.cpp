@@ -439,3 +439,46 @@ TEST_CASE("render verb: a document scene file renders through the same code, wit
     CHECK(other.status != 0);
     CHECK_THAT(other.err, Catch::Contains("document scenes"));
 }
+
+TEST_CASE("document scene: an animated node renders where its track puts it at the request's time", "[raytracer][document][time]") {
+    // A sphere of radius 5 keyed from x = -20 at t = 0 to x = +20 at t = 2 (linear), seen from +z:
+    // its disc's centroid lies where x(t) projects, and outside the keys it holds the end value.
+    Scene scene;
+    const double distance = 100, fov = 30;
+    const NodeId ball = add(scene, "primitive", {{"shape", std::string("sphere")}, {"radius", 5.0}});
+    std::vector<double> keys = rowMajor(Transform::translate({-20, 0, 0}));
+    const std::vector<double> end = rowMajor(Transform::translate({20, 0, 0}));
+    keys.insert(keys.end(), end.begin(), end.end());
+    add(scene, "animation", {{"property", std::string("transform")}, {"times", std::vector<double>{0, 2}}, {"values", keys}}, ball);
+    add(scene, "light", {{"kind", std::string("point")}, {"position", Vec3{0, 0, 100}}});
+    addCamera(scene, {0, 0, distance}, fov);
+    const int w = 160, h = 120;
+    const auto centroidX = [&](double time) {
+        plugin::RenderRequest r = request(w, h);
+        r.time = time;
+        plugin::Context context;
+        auto done = renderDocument(scene, r, context, {});
+        INFO(firstError(done.diagnostics()));
+        REQUIRE(done);
+        double sum = 0;
+        int count = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                if (alphaAt(done->image, x, y) == 255) {
+                    sum += x + 0.5;
+                    ++count;
+                }
+        REQUIRE(count > 0);
+        return sum / count;
+    };
+    // Pixel column of a point at x on the z = 0 plane: the camera's half width is tan(fov/2)·w/h at distance 1.
+    const double halfWidth = std::tan(fov * std::numbers::pi / 360) * w / h;
+    const auto column = [&](double x) { return (x / distance / halfWidth + 1) * w / 2; };
+    CHECK(std::abs(centroidX(0) - column(-20)) < 1.0);
+    CHECK(std::abs(centroidX(1) - column(0)) < 1.0);
+    CHECK(std::abs(centroidX(1.5) - column(10)) < 1.0);
+    CHECK(std::abs(centroidX(5) - column(20)) < 1.0);
+    CHECK(std::abs(centroidX(-1) - column(-20)) < 1.0);
+    // The document itself is not changed by rendering it at a time.
+    CHECK(scene.node(ball).property("transform") == nullptr);
+}

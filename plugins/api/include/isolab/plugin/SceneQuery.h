@@ -15,14 +15,17 @@
 /// - "material" is absent, a reference to no node (none), or a reference to a "material" node; a
 ///   node without one takes its nearest ancestor's.
 /// - A csg node's operation is union, intersection or difference, folded left over its operands: its
-///   children in order, less material, light and camera nodes; it needs at least one operand.
+///   children in order, less material, light, camera and animation nodes; it needs at least one operand.
 /// - csg and sweep nodes own their children (operands, section and path): walkScene does not list
 ///   them as drawables of their own.
 /// - Properties are read typed or as a scene file without a type table keeps them (a 3-vector may
 ///   be a list of three numbers, a real a whole number); a property of another kind is an error.
 ///
-/// Time: the scene is static today; the animation plugin will evaluate it at a time through these
-/// same functions.
+/// - "animation" nodes animate one numeric property of their parent (SceneTime.h): checkScene checks
+///   every track against its parent; a consumer that shows the scene at a time t reads
+///   sceneAtTime(scene, t) through these same functions. An animation node is never a CSG operand.
+///
+/// Time: sceneAtTime (SceneTime.h) is the scene at t; the functions here read a static scene.
 
 #include <functional>
 #include <optional>
@@ -104,7 +107,7 @@ NodeId firstVisibleCamera(const Scene& scene);
 
 /// Whether a node of this type owns its children as operands (csg, sweep).
 bool ownsOperands(const std::string& type);
-/// Whether a child of a csg node is an operand (not a material, light or camera).
+/// Whether a child of a csg node is an operand (not a material, light, camera or animation).
 bool isCsgOperand(const Node& child);
 struct CsgOperands {
     geom::CsgOperation operation = geom::CsgOperation::Union;

@@ -44,6 +44,9 @@ struct RenderRequest {
     bool adaptive = false;
     double adaptiveThreshold = 0.3;
     int threads = 0;  ///< 0: all cores
+    /// The time in seconds the scene is rendered at: its animation nodes evaluated there
+    /// (sceneAtTime, SceneTime.h). A scene without animation nodes is the same at every time.
+    double time = 0;
     /// The camera; nullopt: the scene's first visible camera node (none: the renderer frames the
     /// scene with a default camera and a warning, or fails when nothing is bounded).
     std::optional<RenderView> view;
