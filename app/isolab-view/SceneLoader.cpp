@@ -170,7 +170,8 @@ private:
             if (n.children.empty()) warn(n, "volumes are not drawn by isolab-view (extract an isosurface first)");
         } else if (n.type == "mesh") {
             warn(n, "a mesh node without triangles");
-        } else if (n.type != "group" && n.type != "light" && n.type != "camera" && n.type != "material" && n.type != "animation") {
+        } else if (n.type != "group" && n.type != "light" && n.type != "camera" && n.type != "material" && n.type != "animation" &&
+                   n.type != "overlay") {  // (a volume overlay is a colour wash on slices: nothing in 3-D)
             warn(n, "isolab-view cannot draw nodes of type '" + n.type + "': skipped");
         }
         return Ok{};

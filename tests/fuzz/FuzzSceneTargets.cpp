@@ -18,6 +18,7 @@
 #include "isolab/plugin/NodeType.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
+#include "isolab/plugin/SceneTime.h"
 
 namespace isolab::fuzz {
 namespace fs = std::filesystem;
@@ -66,6 +67,12 @@ void readScene(const plugin::Scene& scene) {
     if (visited == 0) violation("walkScene visited nothing (the root is always visible or hidden as a whole)");
     plugin::Context context;
     expectNamed(raytracer::buildDocumentScene(scene, context), "", "buildDocumentScene");
+    // The scene at a time (its animation nodes evaluated): a failure names the node or the time.
+    for (double t : {0.0, 0.5, 1e9}) {
+        auto evaluated = plugin::sceneAtTime(scene, t);
+        expectNamed(evaluated, "", "sceneAtTime");
+        if (evaluated && !plugin::checkScene(*evaluated)) violation("sceneAtTime gave a scene checkScene refuses");
+    }
 }
 }  // namespace
 

@@ -151,9 +151,26 @@ void Document::syncLayers() {
         }
     const bool same = layers.size() == m_surfaces.size() &&
                       std::equal(layers.begin(), layers.end(), m_surfaces.begin(), [](const auto& a, const auto& b) { return sameLayer(a, b); });
-    if (same) return;
-    m_surfaces = std::move(layers);
-    emit surfacesChanged();
+    if (!same) {
+        m_surfaces = std::move(layers);
+        emit surfacesChanged();
+    }
+    syncOverlay();
+}
+
+NodeId Document::overlayNode() const {
+    const NodeId volume = volumeNode();
+    return volume == kNoNode ? kNoNode : app::overlayNode(m_scene, volume);
+}
+
+void Document::syncOverlay() {
+    const NodeId node = overlayNode();
+    std::shared_ptr<const volume::Volume> voxels = node == kNoNode ? nullptr : m_scene.node(node).volume;
+    const bool visible = node == kNoNode || plugin::shownInScene(m_scene, node);
+    if (voxels == m_overlay && visible == m_overlayVisible) return;
+    m_overlay = std::move(voxels);
+    m_overlayVisible = visible;
+    emit overlayChanged();
 }
 
 const SurfaceLayer* Document::findSurface(int id) const {

@@ -111,6 +111,14 @@ public:
     /// A fresh id for a layer that is still being extracted (added later with addSurface).
     int reserveSurfaceId() { return static_cast<int>(freshNodeId()); }
 
+    // The overlay (an RT dose): an "overlay" child of the volume node (SceneDocument.h), washed
+    // over the slices in colour while it is visible. Added, hidden or removed like any node (undoable).
+    plugin::NodeId overlayNode() const;
+    /// The overlay's voxels (null: no overlay node, or its voxels are not read yet).
+    std::shared_ptr<const volume::Volume> overlayVolume() const { return m_overlay; }
+    /// Whether the overlay is shown: it has voxels and its node is visible.
+    bool overlayShown() const { return m_overlay && m_overlayVisible; }
+
     const WindowLevel& windowLevel() const { return m_windowLevel; }
     void setWindowLevel(const WindowLevel& wl);
 
@@ -127,11 +135,15 @@ signals:
     void windowLevelChanged();
     void measurementsChanged();
     void crosshairChanged();
+    /// The overlay node, its voxels or its visibility changed.
+    void overlayChanged();
 
 private:
     plugin::NodeId freshNodeId();
-    /// Re-reads the layers from the scene; emits surfacesChanged when they differ.
+    /// Re-reads the layers from the scene; emits surfacesChanged when they differ. Then the overlay
+    /// (overlayChanged when its voxels or visibility differ).
     void syncLayers();
+    void syncOverlay();
     /// Scene edits made inside one Document call: the layers are read once, at the end.
     struct Batch {
         explicit Batch(Document& d) : document(d) { ++document.m_batch; }
@@ -147,6 +159,8 @@ private:
     std::optional<LoadedData> m_data;
     std::shared_ptr<const volume::Volume> m_volumePayload;
     std::vector<SurfaceLayer> m_surfaces;
+    std::shared_ptr<const volume::Volume> m_overlay;
+    bool m_overlayVisible = true;
     std::vector<Measurement> m_measurements;
     WindowLevel m_windowLevel;
     Vec3d m_crosshairMm;

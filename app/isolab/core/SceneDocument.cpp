@@ -67,6 +67,19 @@ NodeTree volumeNodeTree(const std::string& name, const std::string& path, const 
                       {{"path", path}, {"series", series}, {"volume_index", static_cast<std::int64_t>(std::max(volumeIndex, 0))}});
 }
 
+NodeId overlayNode(const Scene& scene, NodeId volume) {
+    if (!scene.contains(volume)) return kNoNode;
+    for (NodeId child : scene.node(volume).children)
+        if (scene.node(child).type == "overlay") return child;
+    return kNoNode;
+}
+
+NodeTree overlayNodeTree(const std::string& name, const std::string& path, const std::string& series, std::shared_ptr<const volume::Volume> voxels) {
+    NodeTree tree = singleNode("overlay", name, {{"path", path}, {"series", series}, {"volume_index", std::int64_t{0}}});
+    tree.nodes[0].volume = std::move(voxels);
+    return tree;
+}
+
 LayerProperties layerProperties(const SurfaceLayer& layer) {
     const nlohmann::json parameters = {{"level", layer.level},
                                        {"smooth", layer.post.smoothIterations},

@@ -10,6 +10,7 @@
 /// them as they are (meshes as saved, no re-extraction). Qt-free.
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,16 @@ Result<VolumeNodeData> volumeNodeData(const plugin::Scene& scene, plugin::NodeId
 
 /// The one-node tree of a volume node (id 0) for a file or DICOM folder, series and 4-D index.
 plugin::NodeTree volumeNodeTree(const std::string& name, const std::string& path, const std::string& series, int volumeIndex);
+
+/// The overlay of volume node @p volume (an RT dose on its CT): its first "overlay" child
+/// (properties "path", "series", "volume_index" as a volume node's; its voxels as payload once
+/// read). kNoNode: none.
+plugin::NodeId overlayNode(const plugin::Scene& scene, plugin::NodeId volume);
+
+/// The one-node tree of an overlay node (id 0) for series @p series of a DICOM folder (or a file),
+/// with @p voxels as its payload.
+plugin::NodeTree overlayNodeTree(const std::string& name, const std::string& path, const std::string& series,
+                                 std::shared_ptr<const volume::Volume> voxels);
 
 /// A layer's subtree: the mesh node (id layer.id, which must be unused) and its material child
 /// (id @p materialId). Layers without a mesh get a mesh node without payload.

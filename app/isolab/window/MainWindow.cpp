@@ -1,6 +1,8 @@
 // MainWindow: the window itself — views, docks, menus, shortcuts, status bar and errors, title, warning banner, patient details.
 #include "MainWindow.h"
 
+#include "isolab/plugin/Command.h"
+
 #include "isolab/plugin/ui/PluginsDialog.h"
 
 #include <QAction>
@@ -153,6 +155,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(&m_document, &Document::surfacesChanged, this, &MainWindow::onSurfacesChanged);
     connect(&m_document, &Document::windowLevelChanged, this, &MainWindow::onWindowLevelChanged);
     connect(&m_document, &Document::crosshairChanged, this, &MainWindow::onCrosshairChanged);
+    connect(&m_document, &Document::overlayChanged, this, &MainWindow::onOverlayChanged);
     connect(&m_document, &Document::measurementsChanged, this, [this] {
         if (m_showingVolume) return;
         for (auto* view : m_sliceViews) view->setMeasurements(m_document.measurements());
@@ -296,8 +299,12 @@ void MainWindow::buildMenus() {
     m_obliqueAction->setShortcut(QKeySequence(QStringLiteral("O")));
     viewMenu->addAction(tr("Reset oblique &angles"), this, [this] { sliceView(2)->setObliqueAngles(0, 0); })
         ->setShortcut(QKeySequence(QStringLiteral("Shift+O")));
+    // Shown or hidden is the overlay node's "visible" property: one undo step, saved with the session.
     m_doseOverlayAction = viewMenu->addAction(tr("&Dose overlay (RT dose colour wash)"), this, [this](bool on) {
-        for (auto* view : m_sliceViews) view->setOverlayVisible(on);
+        const plugin::NodeId node = m_document.overlayNode();
+        if (node == plugin::kNoNode) return;
+        if (auto ok = m_pluginPanels->push(std::make_unique<plugin::SetPropertyCommand>(node, "visible", plugin::Value(on))); !ok)
+            m_statusText->setText(QString::fromStdString(ok.errorText()));
     });
     m_doseOverlayAction->setCheckable(true);
     m_doseOverlayAction->setChecked(true);

@@ -177,10 +177,17 @@ private:
     void showVolume();
     /// Loads the folder's RT dose (if it holds one beside the opened series) as the slices' overlay.
     void loadDoseOverlay(const std::filesystem::path& folder);
-    void setDoseOverlay(std::optional<volume::Volume> dose);
     /// Reads RT dose series `uid` of `folder` (the first RT dose it holds when empty) in the
-    /// background and shows it, or says in the status bar why not.
-    void readDoseOverlay(const std::filesystem::path& folder, const std::string& uid);
+    /// background and makes it the volume node's overlay node (one undo step when `undoable`: File
+    /// > Open RT Dose), or says in the status bar why not.
+    void readDoseOverlay(const std::filesystem::path& folder, const std::string& uid, bool undoable);
+    /// The read dose as the overlay: its voxels given to an overlay node that names it (a scene or
+    /// session opened with the CT), else a new overlay node replacing any other.
+    void addDoseOverlay(volume::Volume dose, const std::filesystem::path& folder, const std::string& uid, bool undoable);
+    /// An opened scene's or session's overlay node without voxels: read them.
+    void loadSceneOverlay();
+    /// The slices follow the document's overlay node (Document::overlayChanged).
+    void onOverlayChanged();
     /// A version 1 session: the view state, and the layers extracted at their levels.
     void applySession(const SessionState& session);
     /// Scene files (PluginPanels' document hooks): the open volume and its layers as nodes of the
@@ -271,7 +278,6 @@ private:
     BackgroundJob m_loadJob;
     /// An RT dose of the opened CT's folder, loaded after it and washed over the slices.
     BackgroundJob m_overlayJob;
-    std::optional<volume::Volume> m_doseOverlay;
     QAction* m_doseOverlayAction = nullptr;
     QAction* m_nextVolumeAction = nullptr;
     QAction* m_previousVolumeAction = nullptr;

@@ -196,8 +196,7 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     showVolume();
     m_showingVolume = false;
     onCrosshairChanged();
-    m_overlayJob.cancel();
-    setDoseOverlay(std::nullopt);
+    m_overlayJob.cancel();  // (the old overlay node went with the old volume node)
     {
         const bool fourD = volumeCount() > 1;
         for (auto* action : {m_nextVolumeAction, m_previousVolumeAction}) action->setEnabled(fourD);
@@ -210,7 +209,9 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
                                       .arg(volumeIndex() + 1)
                                       .arg(volumeCount()));
     }
-    if (m_document.data().loaded.format == volume::VolumeFormat::DicomSeries) {
+    // The folder's RT dose, unless a scene or session comes with the CT: then its overlay node says.
+    const bool sceneFollows = (m_pendingScene && m_pendingScene->dataPath == path.string()) || m_pendingSession;
+    if (m_document.data().loaded.format == volume::VolumeFormat::DicomSeries && !sceneFollows) {
         std::error_code ec;
         loadDoseOverlay(std::filesystem::is_directory(path, ec) ? path : path.parent_path());
     }
@@ -227,10 +228,12 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
         if (scene->view) applyView(*scene->view);
         else if (remembered) m_document.setWindowLevel(*remembered);
         extractMissingLayers();
+        loadSceneOverlay();
     } else if (m_pendingSession) {
         const SessionState session = *m_pendingSession;
         m_pendingSession.reset();
         applySession(session);
+        loadSceneOverlay();
     } else if (!m_document.volume().report.placedInPatientSpace) {
         // A 2-D image (photo, X-ray, ultrasound): its one plane fills the window (double click: all views).
         if (remembered) m_document.setWindowLevel(*remembered);

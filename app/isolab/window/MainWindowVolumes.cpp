@@ -4,11 +4,15 @@
 
 #include <QAction>
 #include <QLabel>
+#include <QSignalBlocker>
 #include <QTimer>
 
 #include <algorithm>
 #include <memory>
 
+#include "core/SceneDocument.h"
+#include "docks/PluginPanels.h"
+#include "isolab/plugin/Command.h"
 #include "views/SliceView.h"
 #include "isolab/volume/VolumeIO.h"
 
@@ -52,7 +56,7 @@ void MainWindow::loadDoseOverlay(const std::filesystem::path& folder) {
         return s.kind == "RT dose" && s.openable && s.uid != loaded.selectedSeries;
     });
     if (dose == loaded.series.end() || !loaded.volume.report.placedInPatientSpace) return;
-    readDoseOverlay(folder, dose->uid);
+    readDoseOverlay(folder, dose->uid, false);
 }
 
 void MainWindow::openDoseOverlay(const std::filesystem::path& folderOrFile) {
@@ -61,11 +65,11 @@ void MainWindow::openDoseOverlay(const std::filesystem::path& folderOrFile) {
         return;
     }
     std::error_code ec;
-    readDoseOverlay(std::filesystem::is_directory(folderOrFile, ec) ? folderOrFile : folderOrFile.parent_path(), {});
+    readDoseOverlay(std::filesystem::is_directory(folderOrFile, ec) ? folderOrFile : folderOrFile.parent_path(), {}, true);
 }
 
-void MainWindow::readDoseOverlay(const std::filesystem::path& folder, const std::string& doseUid) {
-    m_overlayJob.start(tr("Loading the RT dose"), [this, folder, doseUid](JobContext& job) -> BackgroundJob::Finish {
+void MainWindow::readDoseOverlay(const std::filesystem::path& folder, const std::string& doseUid, bool undoable) {
+    m_overlayJob.start(tr("Loading the RT dose"), [this, folder, doseUid, undoable](JobContext& job) -> BackgroundJob::Finish {
         using Read = Result<volume::LoadedVolume>;
         std::string uid = doseUid;
         if (uid.empty()) {
@@ -86,7 +90,7 @@ void MainWindow::readDoseOverlay(const std::filesystem::path& folder, const std:
         options.seriesUid = uid;
         options.progress = [&job](double f, const char* stage) { return job.progress(f, stage); };
         auto read = std::make_shared<Read>(volume::readVolume(folder, options));
-        return [this, read] {
+        return [this, read, folder, uid, undoable] {
             if (!*read) {
                 m_statusText->setText(tr("RT dose not shown: %1").arg(QString::fromStdString(read->errorText())));
                 return;
@@ -101,23 +105,71 @@ void MainWindow::readDoseOverlay(const std::filesystem::path& folder, const std:
                 m_statusText->setText(tr("RT dose not shown: its Frame of Reference UID differs from the CT's"));
                 return;
             }
-            setDoseOverlay(std::move((*read)->volume));
+            addDoseOverlay(std::move((*read)->volume), folder, uid, undoable);
         };
     });
 }
 
-void MainWindow::setDoseOverlay(std::optional<volume::Volume> dose) {
-    m_doseOverlay = std::move(dose);
+void MainWindow::addDoseOverlay(volume::Volume dose, const std::filesystem::path& folder, const std::string& uid, bool undoable) {
+    const plugin::NodeId volumeNode = m_document.volumeNode();
+    if (volumeNode == plugin::kNoNode) return;
+    auto voxels = std::make_shared<const volume::Volume>(std::move(dose));
+    plugin::Scene& scene = m_document.scene();
+    const std::string path = std::filesystem::absolute(folder).lexically_normal().string();
+    // A scene's or session's node naming this dose gets the voxels it names (no edit of the document).
+    if (const plugin::NodeId existing = m_document.overlayNode(); existing != plugin::kNoNode && !scene.node(existing).volume) {
+        auto named = volumeNodeData(scene, existing, {});
+        if (named && std::filesystem::absolute(named->path).lexically_normal().string() == path && (named->series.empty() || named->series == uid)) {
+            (void)scene.setVolume(existing, voxels);
+            return;
+        }
+    }
+    plugin::NodeTree node = overlayNodeTree("RT dose", path, uid, voxels);
+    if (!undoable) {  // the CT's own folder's dose comes with the CT, as part of opening it
+        if (const plugin::NodeId old = m_document.overlayNode(); old != plugin::kNoNode) (void)scene.extractTree(old);
+        scene.assignIds(node);
+        ISOLAB_CHECK(scene.insertTree(std::move(node), volumeNode).ok());
+        return;
+    }
+    auto command = std::make_unique<plugin::MacroCommand>("Open RT dose");
+    if (const plugin::NodeId old = m_document.overlayNode(); old != plugin::kNoNode) command->add(std::make_unique<plugin::RemoveNodeCommand>(old));
+    command->add(std::make_unique<plugin::AddNodeCommand>(std::move(node), volumeNode));
+    if (auto ok = m_pluginPanels->push(std::move(command)); !ok)
+        m_statusText->setText(tr("RT dose not shown: %1").arg(QString::fromStdString(ok.errorText())));
+}
+
+void MainWindow::loadSceneOverlay() {
+    const plugin::NodeId node = m_document.overlayNode();
+    if (node == plugin::kNoNode || m_document.scene().node(node).volume) return;
+    auto named = volumeNodeData(m_document.scene(), node, {});
+    if (!named) {
+        m_statusText->setText(tr("RT dose not shown: %1").arg(QString::fromStdString(named.errorText())));
+        return;
+    }
+    std::error_code ec;
+    readDoseOverlay(std::filesystem::is_directory(named->path, ec) ? named->path : named->path.parent_path(), named->series, false);
+}
+
+void MainWindow::onOverlayChanged() {
+    const std::shared_ptr<const volume::Volume> dose = m_document.overlayVolume();
     double maximum = 0;
     QString units = QStringLiteral("Gy");
-    if (m_doseOverlay) {
-        maximum = m_doseOverlay->range()[1];
-        if (auto it = m_doseOverlay->metadata.find("DoseUnits"); it != m_doseOverlay->metadata.end() && it->second != "GY")
+    if (dose) {
+        maximum = dose->range()[1];
+        if (auto it = dose->metadata.find("DoseUnits"); it != dose->metadata.end() && it->second != "GY")
             units = QString::fromStdString(it->second).toLower();
     }
-    for (auto* view : m_sliceViews) view->setOverlay(m_doseOverlay ? &*m_doseOverlay : nullptr, maximum, units);
-    if (m_doseOverlayAction) m_doseOverlayAction->setEnabled(m_doseOverlay.has_value());
-    if (m_doseOverlay) m_statusText->setText(tr("RT dose shown as a colour wash (maximum %1 %2); View ▸ Dose overlay hides it").arg(maximum, 0, 'g', 4).arg(units));
+    const bool shown = m_document.overlayShown();
+    for (auto* view : m_sliceViews) {
+        view->setOverlay(dose.get(), maximum, units);
+        view->setOverlayVisible(shown);
+    }
+    if (m_doseOverlayAction) {
+        m_doseOverlayAction->setEnabled(dose != nullptr);
+        const QSignalBlocker block(m_doseOverlayAction);
+        m_doseOverlayAction->setChecked(shown || !dose);
+    }
+    if (shown) m_statusText->setText(tr("RT dose shown as a colour wash (maximum %1 %2); View ▸ Dose overlay hides it").arg(maximum, 0, 'g', 4).arg(units));
 }
 
 }  // namespace isolab::app

@@ -37,6 +37,12 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                       text("series", "").withHelp("DICOM SeriesInstanceUID (empty: the largest series)"),
                       integer("volume_index", 0).withRange(0, 1000000).withHelp("which 3-D volume of a 4-D file (0: the first)")},
                      NodePayload::Volume, true});
+    // A second volume shown over its parent volume's slices in colour (the app's RT dose wash).
+    types.push_back({"overlay", "Volume overlay", "A volume washed over its parent volume's slices in colour (an RT dose on its CT); not drawn in 3-D",
+                     {path("path", PathRole::Input).withHelp("the DICOM folder or file it was read from"),
+                      text("series", "").withHelp("DICOM SeriesInstanceUID of the dose"),
+                      integer("volume_index", 0).withRange(0, 1000000).withHelp("which 3-D volume of a 4-D file (0: the first)")},
+                     NodePayload::Volume, false});
     types.push_back({"mesh", "Mesh", "A triangle mesh in LPS mm (from a file, an isosurface or an algorithm)",
                      {text("source", "").withHelp("where it came from: a file path or the algorithm id"),
                       nodeRef("material", "material").makeOptional().withHelp("the material of faces with material 0")},

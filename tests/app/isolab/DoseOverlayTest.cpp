@@ -1,6 +1,8 @@
 // The RT dose of a CT's folder is washed over the slice views in colour, resampled through both
 // volumes' exact geometry: the overlay's value at a slice pixel is the dose at that pixel's patient
-// position (a dose linear in L makes the trilinear resampling exact).
+// position (a dose linear in L makes the trilinear resampling exact). The dose is a scene node (an
+// "overlay" child of the CT's volume node): shown, hidden, opened and removed as one undo step each,
+// saved with the session and read again when it is reopened.
 #include <catch2/catch.hpp>
 
 #include <QTest>
@@ -13,6 +15,12 @@
 #include "RunProcess.h"
 #include "TestSupport.h"
 #include "window/MainWindow.h"
+#include <QUndoStack>
+
+#include "core/SceneDocument.h"
+#include "docks/PluginPanels.h"
+#include "isolab/plugin/Command.h"
+#include "isolab/plugin/SceneQuery.h"
 #include "isolab/volume/VolumeIO.h"
 #include "views/SliceView.h"
 
@@ -171,4 +179,87 @@ TEST_CASE("MainWindow: File > Open RT Dose washes a dose from another folder ove
     REQUIRE(slice);
     const int x = slice->width / 2, y = slice->height / 2;
     CHECK(axial->overlayValueAt(x, y) == Approx(doseAt(slice->patientAt(x, y))).margin(1e-3));
+}
+
+TEST_CASE("MainWindow: the RT dose is an overlay node of the CT's volume node: undoable, hidden through its node, kept by sessions", "[.gui]") {
+    test::guiApplication();
+    test::TempDir dir;
+    writeCt(dir / "ct");
+    std::filesystem::create_directories(dir / "plan");
+    writeDose(dir / "plan");
+
+    app::MainWindow window;
+    window.resize(1200, 850);
+    window.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    window.openPath(QString::fromStdString((dir / "ct").string()));
+    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading() && !window.surfaceJobsRunning(); }));
+    auto* axial = window.sliceView(0);
+    app::Document& document = window.document();
+    REQUIRE(document.overlayNode() == plugin::kNoNode);
+    QUndoStack& undo = *window.undoStack();
+    const int steps = undo.count();
+
+    // File > Open RT Dose: one undo step that adds the overlay node under the volume node.
+    window.openDoseOverlay(dir / "plan");
+    REQUIRE(test::waitUntil([&] { return !window.doseOverlayLoading(); }));
+    axial->setCrosshair({0, 0, 0});
+    REQUIRE(test::waitUntil([&] { return axial->overlayShown(); }));
+    const plugin::NodeId node = document.overlayNode();
+    REQUIRE(node != plugin::kNoNode);
+    const plugin::Node& overlay = document.scene().node(node);
+    CHECK(overlay.type == "overlay");
+    CHECK(overlay.parent == document.volumeNode());
+    CHECK(std::get<std::string>(*overlay.property("series")) == kDoseUid);
+    REQUIRE(overlay.volume);
+    const auto doseDims = overlay.volume->dims();  // (the node reference does not outlive the undo below)
+    CHECK(doseDims[0] > 1);
+    CHECK(undo.count() == steps + 1);
+    CHECK(plugin::checkScene(document.scene()));
+
+    // Hidden and shown again through its node's "visible" (what View > Dose overlay pushes).
+    REQUIRE(window.pluginPanels()->push(std::make_unique<plugin::SetPropertyCommand>(node, "visible", plugin::Value(false))));
+    CHECK_FALSE(document.overlayShown());
+    CHECK_FALSE(axial->overlayShown());
+    undo.undo();
+    CHECK(document.overlayShown());
+    CHECK(axial->overlayShown());
+    // Undoing the open removes the node and the wash; redo brings both back.
+    undo.undo();
+    CHECK(document.overlayNode() == plugin::kNoNode);
+    CHECK_FALSE(axial->overlayShown());
+    undo.redo();
+    REQUIRE(document.overlayNode() == node);
+    CHECK(axial->overlayShown());
+
+    // Deleting the node (the Scene dock's Delete) removes the wash too.
+    REQUIRE(window.pluginPanels()->push(std::make_unique<plugin::RemoveNodeCommand>(node)));
+    CHECK_FALSE(axial->overlayShown());
+    undo.undo();
+    CHECK(axial->overlayShown());
+
+    // A session keeps the node, hidden; reopened, its voxels are read again from the dose's folder.
+    REQUIRE(window.pluginPanels()->push(std::make_unique<plugin::SetPropertyCommand>(node, "visible", plugin::Value(false))));
+    const QString session = QString::fromStdString((dir / "dose.isolab.json").string());
+    REQUIRE(window.saveSession(session));
+    app::MainWindow restored;
+    restored.resize(1200, 850);
+    restored.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&restored));
+    REQUIRE(restored.openSession(session));
+    REQUIRE(test::waitUntil([&] { return restored.document().hasVolume() && !restored.loading() && !restored.surfaceJobsRunning(); }));
+    REQUIRE(test::waitUntil([&] { return !restored.doseOverlayLoading(); }));
+    const plugin::NodeId again = restored.document().overlayNode();
+    REQUIRE(again != plugin::kNoNode);
+    REQUIRE(test::waitUntil([&] { return restored.document().overlayVolume() != nullptr; }));
+    CHECK_FALSE(restored.document().overlayShown());
+    CHECK(restored.document().overlayVolume()->dims() == doseDims);
+    REQUIRE(restored.pluginPanels()->push(std::make_unique<plugin::SetPropertyCommand>(again, "visible", plugin::Value(true))));
+    auto* restoredAxial = restored.sliceView(0);
+    restoredAxial->setCrosshair({0, 0, 0});
+    REQUIRE(test::waitUntil([&] { return restoredAxial->overlayShown(); }));
+    const auto* slice = restoredAxial->slice();
+    REQUIRE(slice);
+    const int x = slice->width / 2, y = slice->height / 2;
+    CHECK(restoredAxial->overlayValueAt(x, y) == Approx(doseAt(slice->patientAt(x, y))).margin(1e-3));
 }

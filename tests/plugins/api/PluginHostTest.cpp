@@ -134,13 +134,13 @@ TEST_CASE("PluginHost: the search path puts ISOLAB_PLUGIN_PATH first, then the u
 
 TEST_CASE("PluginHost: the core registers the scene node types and OBJ/PLY/STL IO", "[plugins][host]") {
     PluginHost host;
-    for (const char* type : {"group", "volume", "mesh", "primitive", "csg", "sweep", "curve", "light", "camera", "material"})
-        CHECK(host.registry().nodeTypes().find(type) != nullptr);
+    const std::vector<std::string> core{"group", "volume", "overlay", "mesh", "primitive", "csg", "sweep", "curve", "light", "camera", "animation", "material"};
+    for (const std::string& type : core) CHECK(host.registry().nodeTypes().find(type) != nullptr);
     CHECK(host.registry().meshImporterFor("a/b.PLY") != nullptr);
     CHECK(host.registry().meshExporterFor("x.stl") != nullptr);
     CHECK(host.registry().meshImporterFor("x.vtk") == nullptr);
     const auto j = pluginReportJson(host);
-    CHECK(j["builtin"]["node_types"].size() == 10);
+    CHECK(j["builtin"]["node_types"].size() == core.size());
     CHECK(j["plugins"].empty());
 }
 
