@@ -4,6 +4,7 @@
 
 #include "io/DicomSeries.h"
 #include "io/ItkImageIO.h"
+#include "io/ReadReport.h"
 
 namespace isolab::volume {
 namespace fs = std::filesystem;
@@ -45,6 +46,20 @@ GeometryReport affineReport(const Volume& v) {
 }
 }  // namespace
 
+namespace detail {
+GeometryReport affineReadReport(const Volume& v, GeometryReport fromReader) {
+    // The reader's findings (orientation source, volume count, warnings) come first in the report.
+    GeometryReport report = affineReport(v);
+    report.orientationSource = fromReader.orientationSource;
+    report.volumeCount = fromReader.volumeCount;
+    report.volumeIndex = fromReader.volumeIndex;
+    report.preview = fromReader.preview;
+    report.warnings.insert(report.warnings.begin(), fromReader.warnings.begin(), fromReader.warnings.end());
+    if (const auto bad = v.nonFiniteCount(); bad > 0) report.warnings.push_back(std::to_string(bad) + " voxels are NaN or infinite");
+    return report;
+}
+}  // namespace detail
+
 Result<LoadedVolume> readVolume(const fs::path& path, const ReadOptions& options) {
     std::error_code ec;
     if (!fs::exists(path, ec)) return Result<LoadedVolume>::failure("no such file or folder", path.string());
@@ -61,16 +76,8 @@ Result<LoadedVolume> readVolume(const fs::path& path, const ReadOptions& options
     LoadedVolume loaded;
     loaded.volume = std::move(*volume);
     loaded.format = *format;
-    // The reader's findings (orientation source, volume count, warnings) come first in the report.
     GeometryReport fromReader = std::move(loaded.volume.report);
-    loaded.volume.report = affineReport(loaded.volume);
-    loaded.volume.report.orientationSource = fromReader.orientationSource;
-    loaded.volume.report.volumeCount = fromReader.volumeCount;
-    loaded.volume.report.volumeIndex = fromReader.volumeIndex;
-    auto& warnings = loaded.volume.report.warnings;
-    warnings.insert(warnings.begin(), fromReader.warnings.begin(), fromReader.warnings.end());
-    if (const auto bad = loaded.volume.nonFiniteCount(); bad > 0)
-        loaded.volume.report.warnings.push_back(std::to_string(bad) + " voxels are NaN or infinite");
+    loaded.volume.report = detail::affineReadReport(loaded.volume, std::move(fromReader));
     if (options.progress) options.progress(1.0, "done");
     return loaded;
 }

@@ -101,25 +101,31 @@ Result<IsoPipelineResult> isosurfacePipeline(const Volume& volume, const IsoPipe
     return out;
 }
 
+std::optional<RawVolumeLayout> streamingLayout(const std::filesystem::path& path, const ReadOptions& read) {
+    // One volume of a 4-D file streams from its layout when the volume alone is over the budget.
+    if (read.volumeIndex >= 0)
+        if (auto layout = readRawVolumeLayout(path, read.volumeIndex); layout && layout->volumeCount > 1) {
+            if (layout->volumeMemoryBytes() > read.budget.limit()) return std::move(*layout);
+            return std::nullopt;
+        }
+    auto layout = readRawVolumeLayout(path);
+    if (!layout || !needsStreaming(*layout, read.budget, read.threads)) return std::nullopt;
+    return std::move(*layout);
+}
+
 Result<IsoPipelineResult> isosurfacePipeline(const std::filesystem::path& path, const ReadOptions& read, const IsoPipelineOptions& options) {
     using R = Result<IsoPipelineResult>;
     if (auto ok = checkMeshPostOptions(options.post); !ok) return R::failureFrom(ok);
     const auto start = Clock::now();
     IsoPipelineResult out;
-    // One volume of a 4-D file streams from its layout when the volume alone is over the budget.
-    std::optional<RawVolumeLayout> fourD;
-    if (read.volumeIndex >= 0)
-        if (auto layout = readRawVolumeLayout(path, read.volumeIndex); layout && layout->volumeCount > 1) fourD = std::move(*layout);
-    auto big = fourD ? Result<bool>(fourD->volumeMemoryBytes() > read.budget.limit()) : needsStreaming(path, read.budget, read.threads);
     const double share = extractShare(options.post);
-    if (big && *big) {
+    if (auto layout = streamingLayout(path, read)) {
         out.streamed = true;
-        auto layout = fourD ? Result<RawVolumeLayout>(*fourD) : readRawVolumeLayout(path);
-        if (layout) out.warnings = layout->warnings;
+        out.warnings = layout->warnings;
         IsoOptions iso = isoWithProgress(options, 0, share);
         iso.budget = read.budget;
         iso.threads = read.threads;
-        auto mesh = fourD ? streamedIsosurface(*fourD, iso) : streamedIsosurface(path, iso);
+        auto mesh = streamedIsosurface(*layout, iso);
         if (!mesh) return R::failureFrom(mesh);  // the streamer names the file
         out.mesh = std::move(*mesh);
     } else {

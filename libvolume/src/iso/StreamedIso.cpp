@@ -164,8 +164,12 @@ Result<StreamingPlan> planStreaming(const RawVolumeLayout& layout, const IsoOpti
 Result<bool> needsStreaming(const fs::path& path, const MemoryBudget& budget, int threads) {
     auto layout = readRawVolumeLayout(path);
     if (!layout) return Result<bool>::failureFrom(layout);
-    const uint64_t engine = detail::kEngineBytesPerSliceVoxel * layout->sliceVoxels() * static_cast<uint64_t>(geom::workerCount(threads));
-    return layout->volumeMemoryBytes() + engine > budget.limit();
+    return needsStreaming(*layout, budget, threads);
+}
+
+bool needsStreaming(const RawVolumeLayout& layout, const MemoryBudget& budget, int threads) {
+    const uint64_t engine = detail::kEngineBytesPerSliceVoxel * layout.sliceVoxels() * static_cast<uint64_t>(geom::workerCount(threads));
+    return layout.volumeMemoryBytes() + engine > budget.limit();
 }
 
 Result<TriangleMesh> streamedIsosurface(const fs::path& path, const IsoOptions& options, const StreamingOptions& streamingOptions, StreamingReport* report) {

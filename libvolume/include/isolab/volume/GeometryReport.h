@@ -4,7 +4,9 @@
 /// Computed from slice positions (ImagePositionPatient) projected on the slice normal, never from
 /// SliceThickness or GantryDetectorTilt.
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,17 @@ struct SliceGap {
     int64_t afterSlice = 0;        ///< the gap lies between this slice and the next
     double spacingMm = 0;          ///< the distance there
     double missingSlices = 0;      ///< (spacing / nominal) - 1, rounded
+};
+
+/// A preview read at reduced resolution because the volume is over the memory budget
+/// (readVolumePreview, VolumePreview.h): the volume in memory is not the file's full grid.
+struct PreviewReport {
+    int64_t factor = 1;                     ///< k: one preview voxel per k voxels along each axis
+    std::array<int64_t, 3> factors{1, 1, 1};  ///< per axis: k, or the axis's length when it is shorter
+    std::array<int64_t, 3> fullDims{0, 0, 0}; ///< the file's grid
+    uint64_t fullBytes = 0;                 ///< the whole volume in memory (what a full read would hold)
+    uint64_t budgetBytes = 0;               ///< the memory budget it is over
+    bool averaged = true;                   ///< each voxel is the mean of its k-block; else every k-th voxel
 };
 
 struct GeometryReport {
@@ -40,6 +53,9 @@ struct GeometryReport {
     /// ultrasound, photos): the grid is the image's pixel grid, spacing from PixelSpacing or
     /// ImagerPixelSpacing (else 1 mm), and nothing 3-D (isosurfaces, measurements in LPS) applies.
     bool placedInPatientSpace = true;
+    /// Set when the volume is a downsampled preview of a file over the memory budget (its
+    /// warnings then start with "Preview at 1/k resolution: ...").
+    std::optional<PreviewReport> preview;
 };
 
 /// Analyses slice origins (voxel (0,0,k) in LPS mm, in stack order) against the slice normal.

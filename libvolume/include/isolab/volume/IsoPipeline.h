@@ -16,6 +16,7 @@
 #include "isolab/geom/Result.h"
 #include "isolab/geom/TriangleMesh.h"
 #include "isolab/volume/MarchingCubes.h"
+#include "isolab/volume/RawVolumeFile.h"
 #include "isolab/volume/VolumeIO.h"
 
 namespace isolab::volume {
@@ -73,6 +74,12 @@ Result<geom::TriangleMesh> postProcessMesh(geom::TriangleMesh mesh, const MeshPo
 
 /// The pipeline on a volume in memory (the application's path).
 Result<IsoPipelineResult> isosurfacePipeline(const Volume& volume, const IsoPipelineOptions& options);
+
+/// Whether isosurfacePipeline(path, read, ...) streams the file: its layout (one volume of a 4-D
+/// file: read.volumeIndex) when the file can be streamed and its volume is over read.budget (a 4-D
+/// file's one volume; a 3-D file's volume with the engine's working memory, needsStreaming);
+/// nullopt when the pipeline reads it whole (it fits, or it cannot be streamed).
+std::optional<RawVolumeLayout> streamingLayout(const std::filesystem::path& path, const ReadOptions& read);
 
 /// The pipeline on a file or DICOM folder: streamed when the file can be streamed (uncompressed
 /// NIfTI, NRRD raw, MetaImage raw; one volume of a 4-D file) and its volume is over the budget,

@@ -60,6 +60,9 @@ Result<StreamingPlan> planStreaming(const RawVolumeLayout& layout, const IsoOpti
 /// problem or copes with the format.
 Result<bool> needsStreaming(const std::filesystem::path& path, const MemoryBudget& budget, int threads = 0);
 
+/// The same for a layout already read: its volume and the engine's working memory over the budget.
+bool needsStreaming(const RawVolumeLayout& layout, const MemoryBudget& budget, int threads = 0);
+
 /// The isosurface of a volume file, read slab by slab within options.budget. Same checks and
 /// messages as marchingCubes (level outside the data range, NaN-only data, cancel), plus: the
 /// budget too small for two slices (names the need), the mesh over the budget, a file truncated or
