@@ -19,6 +19,7 @@ add_library(isolab_app_core STATIC
   core/SliceNavigation.cpp
   core/Session.cpp
   core/Settings.cpp
+  core/SurfaceSource.cpp
   core/ViewerState.cpp
   core/BackgroundJob.h
   core/Document.h)

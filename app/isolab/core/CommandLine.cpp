@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "isolab/volume/MemoryBudget.h"
+
 #ifndef ISOLAB_VERSION
 #define ISOLAB_VERSION "unknown"
 #endif
@@ -60,6 +62,12 @@ Result<CommandLine> parseCommandLine(const std::vector<std::string>& args) {
             const auto number = parseNumber(*value);
             if (!number) return Result<CommandLine>::failure("--level: '" + *value + "' is not a number");
             cl.level = *number;
+        } else if (arg == "--max-memory") {
+            const auto value = takeValue();
+            if (!value) return Result<CommandLine>::failure("--max-memory needs a size (examples: 2G, 512M)");
+            auto bytes = volume::parseMemorySize(*value);
+            if (!bytes) return Result<CommandLine>::failure("--max-memory: " + bytes.errorText());
+            cl.maxMemoryBytes = *bytes;
         } else if (arg.size() > 1 && arg[0] == '-' && !parseNumber(arg)) {
             return Result<CommandLine>::failure("unknown option '" + args[i] + "'");
         } else if (cl.path) {
@@ -76,7 +84,8 @@ Result<CommandLine> parseCommandLine(const std::vector<std::string>& args) {
 }
 
 std::string usageText() {
-    return "Usage: isolab [PATH | --session FILE] [--screenshot OUT.png | --render OUT.png] [--level L] [--version] [--help]\n"
+    return "Usage: isolab [PATH | --session FILE] [--screenshot OUT.png | --render OUT.png] [--level L]\n"
+           "              [--max-memory SIZE] [--version] [--help]\n"
            "\n"
            "Shows a medical volume in axial, coronal and sagittal slices and as an isosurface.\n"
            "\n"
@@ -90,6 +99,11 @@ std::string usageText() {
            "                        the window, save the image as PNG and exit; needs no display\n"
            "  --level L             isosurface level in the volume's units (default: 300 HU for CT,\n"
            "                        else the midpoint of the 1st-99th percentile range)\n"
+           "  --max-memory SIZE     memory budget for volumes (2G, 512M, 1.5GiB; default: the available\n"
+           "                        physical memory, or Edit > Memory Budget). A volume over it opens as\n"
+           "                        a downsampled preview when it is an uncompressed .nii, a raw .nrrd/.nhdr\n"
+           "                        or a raw .mha/.mhd, its isosurfaces extracted at full resolution by\n"
+           "                        streaming the file (as isolab-cli iso --max-memory); others are refused\n"
            "  --version             print the version and exit\n"
            "  --help                print this help and exit\n"
            "\n"

@@ -3,6 +3,7 @@
 /// @brief The `isolab` command line: parsed before any display or QApplication exists, so
 /// --help and --version work on a headless machine.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ struct CommandLine {
     std::optional<std::string> render;      ///< --render OUT.png (ray traced, no window shown)
     std::optional<double> level;            ///< --level L (volume units, HU for CT)
     std::optional<std::string> session;     ///< --session FILE (instead of PATH)
+    std::optional<uint64_t> maxMemoryBytes; ///< --max-memory SIZE (volume::parseMemorySize, as isolab-cli's)
     bool version = false;
     bool help = false;
 };

@@ -2,8 +2,10 @@
 
 #include "BackgroundJob.h"
 #include "SceneDocument.h"
+#include "SurfaceSource.h"
 #include "isolab/geom/MeshPostProcess.h"
 #include "isolab/volume/MarchingCubes.h"
+#include "isolab/volume/VolumePreview.h"
 
 #include <algorithm>
 
@@ -29,12 +31,14 @@ std::string absolutePath(const std::filesystem::path& path) {
 
 }  // namespace
 
-Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job, const std::string& seriesUid, int volumeIndex) {
+Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job, const std::string& seriesUid, int volumeIndex,
+                                  const volume::MemoryBudget& budget) {
     volume::ReadOptions options;
+    options.budget = budget;
     options.seriesUid = seriesUid;
     options.volumeIndex = std::max(volumeIndex, 0);  // a 4-D file opens at its first volume
     if (job) options.progress = [job](double fraction, const char* stage) { return job->progress(fraction, stage); };
-    auto loaded = volume::readVolume(path, options);
+    auto loaded = volume::readVolumeWithinBudget(path, options);  // a preview when over the budget
     if (!loaded) {
         // The reader names the file; make sure of it, since the user sees only this line.
         auto diagnostics = loaded.diagnostics();
@@ -63,13 +67,7 @@ Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext*
 }
 
 Result<Surface> extractSurface(const volume::Volume& volume, double level, const SurfacePostProcessing& post, JobContext* job) {
-    volume::IsoPipelineOptions options;
-    options.iso.level = level;
-    options.iso.method = kSurfaceMethod;
-    options.iso.normals = true;
-    options.post = post;
-    if (job) options.progress = [job](double fraction, const char* stage) { return job->progress(fraction, stage); };
-    auto done = volume::isosurfacePipeline(volume, options);
+    auto done = volume::isosurfacePipeline(volume, surfacePipelineOptions(level, post, job));
     if (!done) return Result<Surface>::failureFrom(done);
     return Surface{std::move(done->mesh), level};
 }

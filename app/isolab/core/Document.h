@@ -50,8 +50,10 @@ struct Surface {
 /// The error text is the reader's diagnostic (what isolab-cli prints), always naming the path.
 /// seriesUid picks a DICOM series of a folder (empty: the reader's default, the largest).
 /// volumeIndex: which 3-D volume of a 4-D file (fMRI, diffusion, 4-D CT phases); 0 for 3-D files.
+/// budget: a file over it opens as a downsampled preview when it can be streamed, else fails naming
+/// the sizes (volume::readVolumeWithinBudget; surfaces then come from the file, SurfaceSource.h).
 Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job = nullptr, const std::string& seriesUid = {},
-                                  int volumeIndex = 0);
+                                  int volumeIndex = 0, const volume::MemoryBudget& budget = {});
 
 /// The key under which per-dataset settings (window/level) are remembered: the DICOM
 /// SeriesInstanceUID when there is one, else the absolute data path.

@@ -36,6 +36,14 @@ bool hidePatientDetails() { return QSettings().value(QStringLiteral("privacy/hid
 
 void setHidePatientDetails(bool hide) { QSettings().setValue(QStringLiteral("privacy/hidePatientDetails"), hide); }
 
+uint64_t rememberedMemoryBudget() {
+    bool ok = false;
+    const qulonglong bytes = QSettings().value(QStringLiteral("memory/budgetBytes"), 0).toULongLong(&ok);
+    return ok ? bytes : 0;
+}
+
+void rememberMemoryBudget(uint64_t bytes) { QSettings().setValue(QStringLiteral("memory/budgetBytes"), static_cast<qulonglong>(bytes)); }
+
 QStringList recentFiles() { return QSettings().value(QStringLiteral("recentFiles")).toStringList(); }
 
 void addRecentFile(const QString& path) {

@@ -43,6 +43,17 @@ QList<ReportRow> geometryReportRows(const LoadedData& data) {
     rows.append({"file", QString::fromStdString(data.path.string())});
     rows.append({"format", QString::fromUtf8(volume::volumeFormatName(data.loaded.format))});
     rows.append({"dims", QStringLiteral("%1 × %2 × %3").arg(v.dims()[0]).arg(v.dims()[1]).arg(v.dims()[2])});
+    if (const auto& p = r.preview)
+        rows.append({"resolution",
+                     QStringLiteral("preview at 1/%1 (%2) of the file's %3 × %4 × %5 voxels (%6, over the %7 memory budget); "
+                                    "isosurfaces are extracted at full resolution from the file")
+                         .arg(p->factor)
+                         .arg(p->averaged ? QStringLiteral("block means") : QStringLiteral("every %1th voxel").arg(p->factor))
+                         .arg(p->fullDims[0])
+                         .arg(p->fullDims[1])
+                         .arg(p->fullDims[2])
+                         .arg(QString::fromStdString(volume::formatBytes(p->fullBytes)), QString::fromStdString(volume::formatBytes(p->budgetBytes))),
+                     true});
     rows.append({"spacing (mm)", triple(g.spacingMm[0], g.spacingMm[1], g.spacingMm[2])});
     rows.append({"origin (LPS mm)", triple(g.originMm.x, g.originMm.y, g.originMm.z)});
     rows.append({"direction i", vec(g.direction.column(0))});

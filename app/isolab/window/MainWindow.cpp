@@ -24,6 +24,7 @@
 #include "core/CommandLine.h"
 #include "core/PatientInfo.h"
 #include "core/Settings.h"
+#include "core/SurfaceSource.h"
 #include "docks/DicomInfoPanel.h"
 #include "docks/GeometryReportPanel.h"
 #include "docks/MeasurementPanel.h"
@@ -45,6 +46,7 @@ using detail::printErr;
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     setWindowTitle(QStringLiteral("Isolab"));
     setAcceptDrops(true);
+    m_memoryBudget.bytes = rememberedMemoryBudget();
     m_undoStack = new QUndoStack(this);
 
     // Central area: warning banner above the views.
@@ -244,6 +246,8 @@ void MainWindow::buildMenus() {
     redo->setShortcuts({QKeySequence::Redo, QKeySequence(tr("Ctrl+Y"))});
     editMenu->addAction(undo);
     editMenu->addAction(redo);
+    editMenu->addSeparator();
+    editMenu->addAction(tr("Memory &Budget…"), this, &MainWindow::memoryBudgetDialog);
 
     auto* viewMenu = menuBar()->addMenu(tr("&View"));
     m_layoutGroup = new QActionGroup(this);
@@ -465,13 +469,19 @@ void MainWindow::setPatientDetailsHidden(bool hide) {
 }
 
 void MainWindow::updateBanner() {
-    const QStringList warnings = m_document.hasVolume() ? geometryWarnings(m_document.data()) : QStringList();
-    if (warnings.isEmpty()) {
+    QStringList warnings = m_document.hasVolume() ? geometryWarnings(m_document.data()) : QStringList();
+    // A preview of a volume over the memory budget is said first, on its own.
+    const QString preview = m_document.hasVolume() ? QString::fromStdString(previewNote(m_document.data())) : QString();
+    if (!preview.isEmpty()) warnings.removeAll(preview);
+    QStringList lines;
+    if (!preview.isEmpty()) lines << preview;
+    if (!warnings.isEmpty())
+        lines << QStringLiteral("⚠ Geometry warning%1: %2").arg(warnings.size() == 1 ? QString() : QStringLiteral("s"), warnings.join(QStringLiteral("; ")));
+    if (lines.isEmpty()) {
         m_banner->hide();
         return;
     }
-    m_banner->setText(QStringLiteral("⚠ Geometry warning%1: %2")
-                          .arg(warnings.size() == 1 ? QString() : QStringLiteral("s"), warnings.join(QStringLiteral("; "))));
+    m_banner->setText(lines.join(QStringLiteral("\n")));
     m_banner->show();
 }
 

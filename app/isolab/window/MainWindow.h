@@ -48,6 +48,14 @@ public:
     explicit MainWindow(QWidget* parent = nullptr);
     ~MainWindow() override;
 
+    /// The memory budget for the volumes opened from now on (--max-memory, Edit > Memory Budget; by
+    /// default the remembered setting, else the available physical memory, as isolab-cli's). A file
+    /// over it opens as a downsampled preview when it can be streamed (its surfaces are extracted
+    /// from the file at full resolution), else it is refused naming the sizes.
+    void setMemoryBudget(const volume::MemoryBudget& budget) { m_memoryBudget = budget; }
+    const volume::MemoryBudget& memoryBudget() const { return m_memoryBudget; }
+    /// Whether the open volume is a downsampled preview of a file over the budget.
+    bool showingPreview() const { return m_document.hasVolume() && m_document.volume().report.preview.has_value(); }
     /// Isosurface level for the next loads instead of the volume's default.
     void setLevelOverride(std::optional<double> level) { m_levelOverride = level; }
     /// Screenshot mode: once the data is loaded and the isosurfaces are done, saves the window to
@@ -171,6 +179,7 @@ private:
     void saveSessionDialog();
     void exportDialog(int id);
     void viewScreenshotDialog();
+    void memoryBudgetDialog();
     void showShortcuts();
     void updateRecentMenu();
     void onLoaded(const std::filesystem::path& path, const Result<LoadedData>& result);
@@ -249,6 +258,7 @@ private:
     int m_currentView = 0;
 
     std::optional<double> m_levelOverride;
+    volume::MemoryBudget m_memoryBudget;
     std::optional<SessionState> m_pendingSession;
     /// A scene file's or session's scene, waiting for the volume it names to be loaded.
     struct PendingScene {

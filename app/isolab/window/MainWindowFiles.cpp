@@ -9,7 +9,9 @@
 #include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QInputDialog>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMimeData>
 #include <QTreeWidget>
 #include <QUndoStack>
@@ -22,6 +24,7 @@
 #include "core/CommandLine.h"
 #include "core/PatientInfo.h"
 #include "core/Settings.h"
+#include "core/SurfaceSource.h"
 #include "docks/MeasurementPanel.h"
 #include "docks/SurfacePanel.h"
 #include "views/SliceView.h"
@@ -104,6 +107,32 @@ void MainWindow::saveSessionDialog() {
     saveSession(path);
 }
 
+void MainWindow::memoryBudgetDialog() {
+    const QString current = m_memoryBudget.bytes ? QString::fromStdString(volume::formatBytes(m_memoryBudget.bytes)).remove(QLatin1Char(' '))
+                                                 : QStringLiteral("auto");
+    bool ok = false;
+    const QString text = QInputDialog::getText(this, tr("Memory budget"),
+                                               tr("Memory budget for volumes opened from now on (2G, 512M, 1.5GiB; auto: the available "
+                                                  "physical memory, now %1).\nA volume over it opens as a preview; its isosurfaces are "
+                                                  "extracted at full resolution from the file.")
+                                                   .arg(QString::fromStdString(volume::formatBytes(volume::availablePhysicalMemory()))),
+                                               QLineEdit::Normal, current, &ok);
+    if (!ok) return;
+    uint64_t bytes = 0;
+    if (text.trimmed().compare(QStringLiteral("auto"), Qt::CaseInsensitive) != 0) {
+        auto parsed = volume::parseMemorySize(text.toStdString());
+        if (!parsed) {
+            reportError(tr("Memory budget"), QString::fromStdString(parsed.errorText()));
+            return;
+        }
+        bytes = *parsed;
+    }
+    m_memoryBudget.bytes = bytes;
+    rememberMemoryBudget(bytes);
+    m_statusText->setText(tr("Memory budget: %1 (for the volumes opened from now on)")
+                              .arg(bytes ? QString::fromStdString(volume::formatBytes(bytes)) : tr("the available physical memory")));
+}
+
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
     if (event->mimeData()->hasUrls() && !event->mimeData()->urls().isEmpty() && event->mimeData()->urls().front().isLocalFile())
         event->acceptProposedAction();
@@ -125,7 +154,7 @@ void MainWindow::openPath(const QString& pathText, const QString& seriesUid, int
     m_openTimer.start();
     // A folder's series are listed first; with several, the user picks one (no dialog in screenshot mode).
     const bool pick = uid.empty() && !m_screenshotPending;
-    m_loadJob.start(tr("Loading %1").arg(name), [this, path, pathText, uid, pick, volumeIndex](JobContext& job) -> BackgroundJob::Finish {
+    m_loadJob.start(tr("Loading %1").arg(name), [this, path, pathText, uid, pick, volumeIndex, budget = m_memoryBudget](JobContext& job) -> BackgroundJob::Finish {
         std::error_code ec;
         if (pick && std::filesystem::is_directory(path, ec)) {
             job.progress(0, "listing series");
@@ -136,7 +165,7 @@ void MainWindow::openPath(const QString& pathText, const QString& seriesUid, int
             if (series && someOpenable && (series->size() > 1 || someUnopenable))
                 return [this, pathText, list = *series] { chooseSeries(pathText, list); };
         }
-        auto result = std::make_shared<Result<LoadedData>>(loadVolumeData(path, &job, uid, volumeIndex));
+        auto result = std::make_shared<Result<LoadedData>>(loadVolumeData(path, &job, uid, volumeIndex, budget));
         return [this, path, result] { onLoaded(path, *result); };
     });
 }
@@ -193,6 +222,11 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     updateRecentMenu();
     m_statusText->setText(tr("Loaded %1").arg(QString::fromStdString(
         m_hidePatient ? redactPatient(path.string(), m_document.data()) : path.string())));
+    if (const std::string note = previewNote(m_document.data()); !note.empty()) {
+        // A file over the memory budget: the window shows a preview, its surfaces come from the file.
+        m_statusText->setText(m_statusText->text() + QStringLiteral(" — ") + QString::fromStdString(note));
+        if (m_screenshotPending) std::printf("isolab: %s\n", note.c_str());
+    }
     showVolume();
     m_showingVolume = false;
     onCrosshairChanged();

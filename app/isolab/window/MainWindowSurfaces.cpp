@@ -12,6 +12,7 @@
 #include <algorithm>
 
 #include "core/PatientInfo.h"
+#include "core/SurfaceSource.h"
 #include "docks/SurfacePanel.h"
 #include "views/SliceView.h"
 #include "views/SurfaceView.h"
@@ -113,12 +114,14 @@ void MainWindow::startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, 
             else m_statusText->setText(text);
         });
     }
-    const volume::Volume volume = m_document.volume();  // shares the voxels
+    // The volume in memory (sharing the voxels), or a preview's file, streamed at full resolution.
+    const SurfaceSource source = surfaceSource(m_document.data(), m_memoryBudget);
     const double level = layer.level;
     if (!isNew) m_requestedSurfaces[layer.id] = {layer.level, layer.post};
-    job->start(tr("Isosurface at %1").arg(level), [this, volume, layer, isNew, undoable, order, postOnly](JobContext& context) -> BackgroundJob::Finish {
-        auto result = std::make_shared<Result<Surface>>(extractSurface(volume, layer.level, layer.post, &context));
-        return [this, result, layer, isNew, undoable, order, postOnly] {
+    const QString jobName = source.fromFile ? tr("Isosurface at %1 (full resolution, streamed from the file)") : tr("Isosurface at %1");
+    job->start(jobName.arg(level), [this, source, layer, isNew, undoable, order, postOnly](JobContext& context) -> BackgroundJob::Finish {
+        auto result = std::make_shared<Result<Surface>>(extractSurface(source, layer.level, layer.post, &context));
+        return [this, result, layer, isNew, undoable, order, postOnly, fromFile = source.fromFile] {
             // This was the newest request for the layer: from now on requests start from the document.
             if (auto it = m_requestedSurfaces.find(layer.id);
                 it != m_requestedSurfaces.end() && it->second.first == layer.level && it->second.second == layer.post)
@@ -133,7 +136,10 @@ void MainWindow::startSurfaceJob(SurfaceLayer layer, bool isNew, bool undoable, 
                 return;
             }
             auto mesh = std::make_shared<const geom::TriangleMesh>(std::move((*result)->mesh));
-            m_statusText->setText(tr("Isosurface at %1: %2 triangles").arg(layer.level).arg(static_cast<qulonglong>(mesh->triangleCount())));
+            m_statusText->setText((fromFile ? tr("Isosurface at %1: %2 triangles (full resolution, streamed from the file)")
+                                                   : tr("Isosurface at %1: %2 triangles"))
+                                      .arg(layer.level)
+                                      .arg(static_cast<qulonglong>(mesh->triangleCount())));
             if (isNew) {
                 SurfaceLayer added = layer;
                 added.mesh = mesh;

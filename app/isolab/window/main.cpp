@@ -1,5 +1,5 @@
 // isolab: the Qt/VTK desktop application.
-//   isolab [PATH | --session FILE] [--screenshot OUT.png | --render OUT.png] [--level L] [--version] [--help]
+//   isolab [PATH | --session FILE] [--screenshot OUT.png | --render OUT.png] [--level L] [--max-memory SIZE] [--version] [--help]
 
 #include <QApplication>
 #include <QMessageBox>
@@ -111,6 +111,7 @@ int main(int argc, char** argv) {
     MainWindow window;
     window.resize(kInitialWindowWidth, kInitialWindowHeight);
     window.setLevelOverride(commandLine->level);
+    if (commandLine->maxMemoryBytes) window.setMemoryBudget(isolab::volume::MemoryBudget{*commandLine->maxMemoryBytes});
     if (screenshot) window.setScreenshotPath(QString::fromStdString(*commandLine->screenshot));
     if (render) window.setRenderPath(QString::fromStdString(*commandLine->render));
     else window.show();
