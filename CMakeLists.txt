@@ -33,6 +33,9 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG 1.6 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# CLI11 (libcli11-dev): isolab-cli's command-line parsing, header-only; its options are generated from the
+# algorithms' parameter tables (app/isolab-cli/CommandLine.h).
+find_package(CLI11 2.1 CONFIG REQUIRED)
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta ITKIOGDCM)
 find_package(GDCM 3 REQUIRED)
 find_package(OpenMesh REQUIRED)

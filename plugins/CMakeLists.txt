@@ -5,6 +5,7 @@ if(ISOLAB_BUILD_APP)
   add_subdirectory(panels/ui)  # the Qt side of the plugin API (isolab::plugin_ui)
 endif()
 add_subdirectory(shared)  # code the plugins share: isolab::plugin_shared (Qt-free), isolab::plugin_shared_ui
+add_subdirectory(builtin)  # the built-in volume algorithms (isolab::builtin), registered by the programs
 add_subdirectory(example)
 add_subdirectory(primitives)
 add_subdirectory(sweeps)

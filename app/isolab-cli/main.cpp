@@ -1,74 +1,178 @@
 // isolab-cli: the headless front end (DESIGN.md, "Headless contract").
 // Exit status: 0 success, 2 usage error, 3 unreadable or invalid input. JSON on stdout.
-#include <cstdio>
+//
+// CLI11 parses the fixed top level (--help, --version, help VERB, plugins, run ALGORITHM) and one
+// subcommand per registered algorithm: its verb, and its id under `run`, both made from the
+// algorithm's parameter table by AlgorithmCommand (CommandLine.h).
 #include <exception>
 #include <iostream>
+#include <list>
 
-#include "Commands.h"
-#include "PluginsCommand.h"
+#include <CLI/CLI.hpp>
+
+#include "AlgorithmVerb.h"
+#include "CommandLine.h"
 
 namespace {
-void printHelp() {
-    std::cout << "usage: isolab-cli VERB [ARGS...]\n\n"
-                 "Isolab's command line: the same algorithms as the application, with JSON on stdout.\n\n"
-                 "verbs:\n";
-    for (const auto& v : isolab::cli::verbs()) {
-        std::string name = "  " + v.spec.name;
-        name.resize(12, ' ');
-        std::cout << name << v.spec.summary << "\n";
+
+using namespace isolab;
+using namespace isolab::cli;
+
+/// The whole command line: the fixed verbs and every algorithm's subcommands.
+struct CommandLine {
+    CLI::App app{"Isolab's command line: the same algorithms as the application, with JSON on stdout.", "isolab-cli"};
+    CLI::Option* help = nullptr;
+    CLI::Option* version = nullptr;
+    CLI::App* helpVerb = nullptr;
+    CLI::App* plugins = nullptr;
+    CLI::App* run = nullptr;
+    CLI::Option* runHelp = nullptr;
+    std::list<AlgorithmCommand> verbs, runs;  // AlgorithmCommand stays put: CLI11 holds its options
+
+    CommandLine() {
+        const auto& registry = loadedHost().registry();
+        app.set_help_flag();
+        help = app.add_flag("-h,--help");
+        version = app.add_flag("--version");
+        app.allow_extras();
+        app.require_subcommand(0, 1);  // one verb; after it, a verb's name is an ordinary word
+        helpVerb = app.add_subcommand("help", "Prints a verb's help: help VERB")->allow_extras();
+        helpVerb->set_help_flag();
+        plugins = app.add_subcommand("plugins", "")->allow_extras();
+        plugins->set_help_flag("-h,--help");
+        run = app.add_subcommand("run", "")->allow_extras();
+        run->set_help_flag();
+        runHelp = run->add_flag("-h,--help");
+        run->require_subcommand(0, 1);
+        for (const plugin::Algorithm* a : registry.algorithms()) {
+            const std::string owner = registry.ownerOf("algorithm", a->info().id);
+            verbs.emplace_back(app, *a, owner, false);
+            runs.emplace_back(*run, *a, owner, true);
+        }
     }
-    std::cout << "  run         Runs any registered algorithm by its id: run ALGORITHM --NAME=VALUE ... ('run --help' lists them)\n";
-    for (const auto& spec : isolab::cli::pluginVerbSpecs()) {
-        std::string name = "  " + spec.name;
-        name += name.size() < 12 ? std::string(12 - name.size(), ' ') : std::string("  ");
-        std::cout << name << spec.summary << "\n";
+
+    const AlgorithmCommand* find(const std::list<AlgorithmCommand>& list, const std::string& name) const {
+        for (const auto& c : list)
+            if (c.app()->get_name() == name) return &c;
+        return nullptr;
     }
-    std::cout << "\nRun 'isolab-cli VERB --help' for a verb's options.\n"
-                 "Exit status: 0 success, 2 usage error, 3 unreadable or invalid input.\n";
+
+    void printHelp() const {
+        std::cout << "usage: isolab-cli VERB [ARGS...]\n\n" << app.get_description() << "\n\nverbs:\n";
+        auto line = [](const std::string& verb, const std::string& summary) {
+            std::string name = "  " + verb;
+            name += name.size() < 12 ? std::string(12 - name.size(), ' ') : std::string("  ");
+            std::cout << name << summary << "\n";
+        };
+        bool fixedShown = false;
+        for (const auto& v : verbs) {
+            // The built-in algorithm verbs first, then the fixed ones, then the plugins' verbs.
+            if (!fixedShown && v.summary().find("[built-in: ") == std::string::npos) {
+                line("plugins", "Lists the loaded plugins (name, version, API version, verbs, algorithms) and those skipped, as JSON.");
+                line("run", "Runs any registered algorithm by its id: run ALGORITHM --NAME=VALUE ... ('run --help' lists them)");
+                fixedShown = true;
+            }
+            line(v.app()->get_name(), v.summary());
+        }
+        std::cout << "\nRun 'isolab-cli VERB --help' for a verb's options.\n"
+                     "Exit status: 0 success, 2 usage error, 3 unreadable or invalid input.\n";
+    }
+
+    /// The help of `help TOPIC...` (a verb, "run", "run ID", "plugins"); nullopt when there is none.
+    std::optional<std::string> helpOf(const std::vector<std::string>& topic) const {
+        if (topic.empty()) return std::nullopt;
+        if (topic[0] == "plugins") return pluginsHelp();
+        if (topic[0] == "run") {
+            if (topic.size() < 2) return runListing();
+            if (const auto* c = find(runs, topic[1])) return c->help();
+            return std::nullopt;
+        }
+        if (const auto* c = find(verbs, topic[0])) return c->help();
+        return std::nullopt;
+    }
+};
+
+int dispatch(CommandLine& cl, const std::vector<std::string>& args) {
+    if (args.empty()) {
+        cl.printHelp();
+        return ExitUsage;
+    }
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes the words last first
+    try {
+        cl.app.parse(reversed);
+    } catch (const CLI::ParseError& e) {
+        // The words CLI11 refuses itself (an option without its value); the rest are ours to report.
+        const AlgorithmCommand* at = nullptr;
+        for (const auto& c : cl.verbs)
+            if (c.parsed()) at = &c;
+        for (const auto& c : cl.runs)
+            if (c.parsed()) at = &c;
+        return usageError(e.what(), at ? at->usage() : std::string());
+    }
+    if (cl.version->count()) {
+        std::cout << "isolab-cli " << ISOLAB_VERSION << "\n";
+        return ExitOk;
+    }
+    if (cl.helpVerb->parsed()) {
+        const auto topic = cl.helpVerb->remaining();
+        if (topic.empty()) {
+            cl.printHelp();
+            return ExitOk;
+        }
+        if (auto text = cl.helpOf(topic)) {
+            std::cout << *text;
+            return ExitOk;
+        }
+        fail("unknown verb '" + topic[0] + "'; run 'isolab-cli --help' for the list");
+        return ExitUsage;
+    }
+    if (cl.plugins->parsed()) {
+        if (!cl.plugins->remaining().empty()) return usageError("unexpected argument '" + cl.plugins->remaining().front() + "'", "plugins");
+        return runPluginsVerb();
+    }
+    if (cl.run->parsed()) {
+        for (const auto& c : cl.runs)
+            if (c.parsed()) {
+                if (c.helpWanted()) return std::cout << c.help(), ExitOk;
+                if (auto problem = c.unrecognised()) return usageError(*problem, c.usage());
+                return runAlgorithmCommand(c);
+            }
+        const auto extras = cl.run->remaining();
+        if (cl.runHelp->count() || extras.empty()) {
+            std::cout << runListing();
+            return extras.empty() && !cl.runHelp->count() ? ExitUsage : ExitOk;
+        }
+        fail("run: no registered algorithm '" + extras.front() + "'");
+        std::cerr << "run 'isolab-cli run --help' for the list\n";
+        return ExitUsage;
+    }
+    for (const auto& c : cl.verbs)
+        if (c.parsed()) {
+            if (c.helpWanted()) return std::cout << c.help(), ExitOk;
+            if (auto problem = c.unrecognised()) return usageError(*problem, c.usage());
+            return runAlgorithmCommand(c);
+        }
+    if (cl.help->count()) {
+        cl.printHelp();
+        return ExitOk;
+    }
+    const auto extras = cl.app.remaining();
+    const std::string word = extras.empty() ? std::string() : extras.front();
+    fail((looksLikeOption(word) ? "unknown option '" : "unknown verb '") + word + "'; run 'isolab-cli --help' for the list");
+    return ExitUsage;
 }
+
 }  // namespace
 
 int main(int argc, char** argv) {
     try {
-        std::vector<std::string> args(argv + 1, argv + argc);
-        isolab::cli::loadPlugins();  // before dispatch: plugins add verbs; a failing plugin is only listed
-        if (args.empty()) {
-            printHelp();
-            return isolab::cli::ExitUsage;
-        }
-        if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-            if (args.size() > 1) args = {args[1], "--help"};
-            else {
-                printHelp();
-                return isolab::cli::ExitOk;
-            }
-        }
-        if (args[0] == "--version") {
-            std::cout << "isolab-cli " << ISOLAB_VERSION << "\n";
-            return isolab::cli::ExitOk;
-        }
-        if (auto status = isolab::cli::runPluginVerb(args)) return *status;
-        for (const auto& verb : isolab::cli::verbs()) {
-            if (verb.spec.name != args[0]) continue;
-            std::string error;
-            auto parsed = isolab::cli::parseArgs(verb.spec, {args.begin() + 1, args.end()}, error);
-            if (!parsed) {
-                std::cerr << "isolab-cli: " << error << "\nrun 'isolab-cli " << verb.spec.name << " --help' for usage\n";
-                return isolab::cli::ExitUsage;
-            }
-            if (parsed->help) {
-                std::cout << isolab::cli::verbHelp(verb.spec);
-                return isolab::cli::ExitOk;
-            }
-            return isolab::cli::runVerb(verb, *parsed);
-        }
-        std::cerr << "isolab-cli: unknown verb '" << args[0] << "'; run 'isolab-cli --help' for the list\n";
-        return isolab::cli::ExitUsage;
+        CommandLine commandLine;  // loads the plugins first: they add verbs; a failing plugin is only listed
+        return dispatch(commandLine, std::vector<std::string>(argv + 1, argv + argc));
     } catch (const std::bad_alloc&) {
         std::cerr << "isolab-cli: out of memory\n";
-        return isolab::cli::ExitInvalidInput;
+        return ExitInvalidInput;
     } catch (const std::exception& e) {
         std::cerr << "isolab-cli: " << e.what() << "\n";
-        return isolab::cli::ExitInvalidInput;
+        return ExitInvalidInput;
     }
 }

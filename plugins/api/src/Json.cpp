@@ -109,7 +109,16 @@ json pluginReportJson(const PluginHost& host) {
     json folders = json::array();
     for (const auto& f : host.searchedFolders()) folders.push_back(f.string());
     j["search_path"] = folders;
-    j["builtin"] = contributionJson(host.registry().contributionOf("core"));
+    // Every algorithm with its parameter table, for the host's own ("core") and each plugin's.
+    auto algorithmsJson = [&](const Contribution& c) {
+        json algorithms = json::array();
+        for (const auto& id : c.algorithms)
+            if (const Algorithm* a = host.registry().algorithm(id)) algorithms.push_back(algorithmToJson(*a));
+        return algorithms;
+    };
+    const Contribution core = host.registry().contributionOf("core");
+    j["builtin"] = contributionJson(core);
+    j["builtin"]["algorithms"] = algorithmsJson(core);
     json plugins = json::array();
     for (const auto& p : host.loaded()) {
         json entry{{"name", p.name},
@@ -118,10 +127,7 @@ json pluginReportJson(const PluginHost& host) {
                    {"path", p.path.string()},
                    {"description", p.description}};
         entry.update(contributionJson(p.contribution));
-        json algorithms = json::array();
-        for (const auto& id : p.contribution.algorithms)
-            if (const Algorithm* a = host.registry().algorithm(id)) algorithms.push_back(algorithmToJson(*a));
-        entry["algorithms"] = algorithms;
+        entry["algorithms"] = algorithmsJson(p.contribution);
         plugins.push_back(std::move(entry));
     }
     j["plugins"] = plugins;

@@ -405,6 +405,14 @@ Result<Value> parseParameterValue(const ParameterSpec& spec, std::string_view in
     return fail("a value");
 }
 
+Diagnostic parameterError(const std::string& name, const std::string& what, const std::string& owner) {
+    return {Severity::Error, "parameter " + quoted(name) + " " + what, owner};
+}
+
+bool isParameterError(const Diagnostic& diagnostic) {
+    return diagnostic.severity == Severity::Error && diagnostic.message.rfind("parameter '", 0) == 0;
+}
+
 Status checkParameterTable(const std::vector<ParameterSpec>& specs, const std::string& owner) {
     std::vector<Diagnostic> problems;
     std::set<std::string> names;

@@ -49,12 +49,20 @@ public:
     void warn(std::string message, std::string location = {});
     const std::vector<Diagnostic>& warnings() const { return m_warnings; }
 
+    /// A report with nested objects and lists, as the text of one JSON object, for an algorithm
+    /// whose figures do not fit the flat RunOutput::report (the built-in volume verbs: info's
+    /// geometry, iso's seconds {load, extract, write}). isolab-cli prints it in place of the flat
+    /// report; empty (the default): none. API 1.2.
+    void setReportJson(std::string jsonObject) { m_reportJson = std::move(jsonObject); }
+    const std::string& reportJson() const { return m_reportJson; }
+
 private:
     ProgressFn m_progress;
     const Scene* m_scene = nullptr;
     const Registry* m_registry = nullptr;
     std::atomic<bool> m_cancelled{false};
     std::vector<Diagnostic> m_warnings;
+    std::string m_reportJson;  // last, so the members before it keep their place (API 1.2)
 };
 
 /// The diagnostic an algorithm returns when Context::progress() said stop.

@@ -126,6 +126,13 @@ Result<ParameterValues> validateParameters(const std::vector<ParameterSpec>& spe
 /// Parses command-line text for a parameter ("2.5", "true", "1,2,3", a node id) and checks it.
 Result<Value> parseParameterValue(const ParameterSpec& spec, std::string_view text);
 
+/// For a check of a value that a table cannot express (a memory size such as "2G"), made by the
+/// algorithm's run: the diagnostic in validation's own form, "parameter 'NAME' WHAT" at @p owner.
+/// A run that fails with it is a usage error to hosts, as a failed validation is (isolab-cli: exit 2).
+Diagnostic parameterError(const std::string& name, const std::string& what, const std::string& owner);
+/// Whether @p diagnostic is an error about a parameter's value (validation's or parameterError's).
+bool isParameterError(const Diagnostic& diagnostic);
+
 /// Checks a table itself (for plugin registration): names well formed and unique, defaults valid,
 /// enum choices present, ranges ordered. Fails with every problem found.
 Status checkParameterTable(const std::vector<ParameterSpec>& specs, const std::string& owner);

@@ -10,7 +10,7 @@
 namespace isolab::plugin {
 
 inline constexpr std::uint32_t kApiVersionMajor = 1;
-inline constexpr std::uint32_t kApiVersionMinor = 1;  // 1.1: scene renderers (SceneRenderer.h)
+inline constexpr std::uint32_t kApiVersionMinor = 2;  // 1.1: scene renderers (SceneRenderer.h); 1.2: Context::setReportJson, parameterError
 /// The major version, the number that must match ("API version 1").
 inline constexpr std::uint32_t kApiVersion = kApiVersionMajor;
 

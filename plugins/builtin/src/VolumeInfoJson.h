@@ -5,10 +5,10 @@
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/volume/VolumeIO.h"
 
-namespace isolab::cli {
+namespace isolab::builtin {
 
 nlohmann::json geometryReportJson(const volume::GeometryReport& report, const volume::VolumeGeometry& geometry);
 /// format, dims, spacing, origin, direction, scalar_type, range, geometry, warnings (+ series).
 nlohmann::json volumeInfoJson(const volume::LoadedVolume& loaded);
 
-}  // namespace isolab::cli
+}  // namespace isolab::builtin

@@ -7,7 +7,7 @@
 
 #include "isolab/spec/SpecReader.h"
 
-namespace isolab::cli {
+namespace isolab::builtin {
 namespace {
 
 using nlohmann::json;
@@ -176,4 +176,4 @@ Result<ImplicitSpec> parseImplicitSpec(const json& spec, const std::filesystem::
     }
 }
 
-}  // namespace isolab::cli
+}  // namespace isolab::builtin

@@ -1,8 +1,8 @@
-#include "Json.h"
+#include "VolumeInfoJson.h"
 
 #include <cmath>
 
-namespace isolab::cli {
+namespace isolab::builtin {
 using nlohmann::json;
 
 namespace {
@@ -58,4 +58,4 @@ json volumeInfoJson(const volume::LoadedVolume& loaded) {
     return j;
 }
 
-}  // namespace isolab::cli
+}  // namespace isolab::builtin

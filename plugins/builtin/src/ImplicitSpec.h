@@ -11,7 +11,7 @@
 #include "isolab/geom/ImplicitField.h"
 #include "isolab/geom/Result.h"
 
-namespace isolab::cli {
+namespace isolab::builtin {
 
 struct ImplicitVolumeSpec {
     std::filesystem::path path;  ///< resolved against the spec's folder
@@ -36,4 +36,4 @@ Result<ImplicitSpec> parseImplicitSpec(const nlohmann::json& spec, const std::fi
 /// Attaches a distance field to every volume leaf of the tree.
 void attachVolumeDistance(geom::ImplicitNode& node, const std::shared_ptr<const geom::DistanceFunction>& distance);
 
-}  // namespace isolab::cli
+}  // namespace isolab::builtin
