@@ -116,11 +116,16 @@ Result<ParameterValues> AlgorithmCommand::values() const {
     std::vector<Diagnostic> problems;
     for (const auto& b : m_bound) {
         if (b.option->count() == 0) continue;
+        std::string text = b.option->results().back();
         if (b.spec.type == ParameterType::Bool) {
-            given.set(b.spec.name, !b.negated);
+            // A flag is "1"; CLI11 keeps the value of --flag=VALUE, "-1" for a false one.
+            if (text == "-1") text = "false";
+            auto on = parseParameterValue(b.spec, text);
+            if (!on) problems.insert(problems.end(), on.diagnostics().begin(), on.diagnostics().end());
+            else given.set(b.spec.name, std::get<bool>(*on) != b.negated);
             continue;
         }
-        auto value = parseParameterValue(b.spec, b.option->results().back());
+        auto value = parseParameterValue(b.spec, text);
         if (!value) problems.insert(problems.end(), value.diagnostics().begin(), value.diagnostics().end());
         else given.set(b.spec.name, std::move(*value));
     }

@@ -25,6 +25,7 @@ struct CommandLine {
     CLI::Option* version = nullptr;
     CLI::App* helpVerb = nullptr;
     CLI::App* plugins = nullptr;
+    CLI::Option* pluginsHelpFlag = nullptr;
     CLI::App* run = nullptr;
     CLI::Option* runHelp = nullptr;
     std::list<AlgorithmCommand> verbs, runs;  // AlgorithmCommand stays put: CLI11 holds its options
@@ -39,7 +40,8 @@ struct CommandLine {
         helpVerb = app.add_subcommand("help", "Prints a verb's help: help VERB")->allow_extras();
         helpVerb->set_help_flag();
         plugins = app.add_subcommand("plugins", "")->allow_extras();
-        plugins->set_help_flag("-h,--help");
+        plugins->set_help_flag();
+        pluginsHelpFlag = plugins->add_flag("-h,--help");
         run = app.add_subcommand("run", "")->allow_extras();
         run->set_help_flag();
         runHelp = run->add_flag("-h,--help");
@@ -92,6 +94,14 @@ struct CommandLine {
     }
 };
 
+/// CLI11's message in our words where it has its own ("--level: 1 required X missing").
+std::string parseErrorText(const CLI::ParseError& e) {
+    const std::string what = e.what();
+    if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) && what.find(" required ") != std::string::npos)
+        return "option '" + what.substr(0, what.find(':')) + "' needs a value";
+    return what;
+}
+
 int dispatch(CommandLine& cl, const std::vector<std::string>& args) {
     if (args.empty()) {
         cl.printHelp();
@@ -107,7 +117,7 @@ int dispatch(CommandLine& cl, const std::vector<std::string>& args) {
             if (c.parsed()) at = &c;
         for (const auto& c : cl.runs)
             if (c.parsed()) at = &c;
-        return usageError(e.what(), at ? at->usage() : std::string());
+        return usageError(parseErrorText(e), at ? at->usage() : std::string());
     }
     if (cl.version->count()) {
         std::cout << "isolab-cli " << ISOLAB_VERSION << "\n";
@@ -126,21 +136,24 @@ int dispatch(CommandLine& cl, const std::vector<std::string>& args) {
         fail("unknown verb '" + topic[0] + "'; run 'isolab-cli --help' for the list");
         return ExitUsage;
     }
+    const bool help = cl.help->count() > 0;  // `isolab-cli --help VERB` is `isolab-cli VERB --help`
     if (cl.plugins->parsed()) {
+        if (help || cl.pluginsHelpFlag->count()) return std::cout << pluginsHelp(), ExitOk;
         if (!cl.plugins->remaining().empty()) return usageError("unexpected argument '" + cl.plugins->remaining().front() + "'", "plugins");
         return runPluginsVerb();
     }
     if (cl.run->parsed()) {
         for (const auto& c : cl.runs)
             if (c.parsed()) {
-                if (c.helpWanted()) return std::cout << c.help(), ExitOk;
+                if (help || c.helpWanted()) return std::cout << c.help(), ExitOk;
                 if (auto problem = c.unrecognised()) return usageError(*problem, c.usage());
                 return runAlgorithmCommand(c);
             }
         const auto extras = cl.run->remaining();
-        if (cl.runHelp->count() || extras.empty()) {
+        const bool listing = help || cl.runHelp->count();
+        if (listing || extras.empty()) {
             std::cout << runListing();
-            return extras.empty() && !cl.runHelp->count() ? ExitUsage : ExitOk;
+            return listing ? ExitOk : ExitUsage;
         }
         fail("run: no registered algorithm '" + extras.front() + "'");
         std::cerr << "run 'isolab-cli run --help' for the list\n";
@@ -148,11 +161,11 @@ int dispatch(CommandLine& cl, const std::vector<std::string>& args) {
     }
     for (const auto& c : cl.verbs)
         if (c.parsed()) {
-            if (c.helpWanted()) return std::cout << c.help(), ExitOk;
+            if (help || c.helpWanted()) return std::cout << c.help(), ExitOk;
             if (auto problem = c.unrecognised()) return usageError(*problem, c.usage());
             return runAlgorithmCommand(c);
         }
-    if (cl.help->count()) {
+    if (help) {
         cl.printHelp();
         return ExitOk;
     }
