@@ -3,7 +3,6 @@
 // LPS mm.
 #include "ImplicitSpec.h"
 #include "VolumeParameters.h"
-#include "isolab/geom/MeshIO.h"
 #include "isolab/spec/SpecReader.h"
 #include "isolab/volume/ImplicitPolygonise.h"
 
@@ -82,15 +81,8 @@ Result<RunOutput> runImplicit(const ParameterValues& values, Context& context) {
     }
     const double postSeconds = secondsSince(postStart);
 
-    double writeSeconds = 0;
-    const std::string output = values.has("output") ? values.getString("output") : std::string();
-    if (!output.empty()) {
-        const auto writeStart = Clock::now();
-        auto format = geom::meshFormatFromPath(output);
-        if (!format) return Result<RunOutput>::failure({parameterError("output", format.errorText(), kImplicitId)});
-        if (auto ok = geom::writeMesh(*mesh, output, *format); !ok) return invalid(ok.errorText());
-        writeSeconds = secondsSince(writeStart);
-    }
+    auto writeSeconds = writeMeshOutput(*mesh, values, kImplicitId);
+    if (!writeSeconds) return Result<RunOutput>::failureFrom(writeSeconds);
     json j = meshReportJson(*mesh);
     j["level"] = spec->level;
     j["resolution_mm"] = resolutionMm;
@@ -102,8 +94,8 @@ Result<RunOutput> runImplicit(const ParameterValues& values, Context& context) {
     if (options.narrowBand) j["active_blocks"] = stats.activeBlocks;
     j["postprocess"] = postReport;
     j["seconds"] = {{"load", loadSeconds}, {"polygonise", polygoniseSeconds}, {"postprocess", postSeconds},
-                    {"write", writeSeconds}, {"total", secondsSince(start)}};
-    if (!output.empty()) j["output"] = output;
+                    {"write", *writeSeconds}, {"total", secondsSince(start)}};
+    if (values.has("output")) j["output"] = values.getString("output");
     return reportOutput(context, j);
 }
 

@@ -7,7 +7,6 @@
 #include "VolumeInfoJson.h"
 #include "VolumeParameters.h"
 #include "isolab/builtin/BuiltinAlgorithms.h"
-#include "isolab/geom/MeshIO.h"
 #include "isolab/volume/SliceImage.h"
 
 namespace isolab::builtin {
@@ -70,22 +69,15 @@ Result<RunOutput> runIso(const ParameterValues& values, Context& context) {
     auto result = volume::isosurfacePipeline(path, *options, pipeline);
     if (!result) return failed(result);
 
-    double writeSeconds = 0;
-    const std::string output = values.has("output") ? values.getString("output") : std::string();
-    if (!output.empty()) {
-        const auto writeStart = Clock::now();
-        auto format = geom::meshFormatFromPath(output);
-        if (!format) return Result<RunOutput>::failure({parameterError("output", format.errorText(), kIsoId)});
-        if (auto ok = geom::writeMesh(result->mesh, output, *format); !ok) return failed(ok);
-        writeSeconds = secondsSince(writeStart);
-    }
+    auto writeSeconds = writeMeshOutput(result->mesh, values, kIsoId);
+    if (!writeSeconds) return Result<RunOutput>::failureFrom(writeSeconds);
     json j = meshReportJson(result->mesh);
     j["level"] = level;
     j["method"] = iso.method == volume::IsoMethod::MC33 ? "mc33" : "mc";
     j["streamed"] = result->streamed;
     j["postprocess"] = postReportJson(result->post);
-    j["seconds"] = {{"load", result->loadSeconds}, {"extract", result->extractSeconds}, {"write", writeSeconds}};
-    if (!output.empty()) j["output"] = output;
+    j["seconds"] = {{"load", result->loadSeconds}, {"extract", result->extractSeconds}, {"write", *writeSeconds}};
+    if (values.has("output")) j["output"] = values.getString("output");
     j["warnings"] = result->warnings;
     return reportOutput(context, j);
 }

@@ -2,6 +2,7 @@
 // mesh part of their reports.
 #include "VolumeParameters.h"
 
+#include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
 
 namespace isolab::builtin {
@@ -118,6 +119,16 @@ json meshReportJson(const geom::TriangleMesh& mesh) {
             {"boundary_edges", topology.boundaryEdges},
             {"euler_characteristic", topology.eulerCharacteristic},
             {"centroid_mm", topology.watertight() ? json::array({centroid.x, centroid.y, centroid.z}) : json(nullptr)}};
+}
+
+Result<double> writeMeshOutput(const geom::TriangleMesh& mesh, const ParameterValues& values, const std::string& owner) {
+    if (!values.has("output")) return 0.0;
+    const auto start = Clock::now();
+    const std::string& output = values.getString("output");
+    auto format = geom::meshFormatFromPath(output);
+    if (!format) return Result<double>::failure({parameterError("output", format.errorText(), owner)});
+    if (auto ok = geom::writeMesh(mesh, output, *format); !ok) return Result<double>::failure(ok.errorText());
+    return secondsSince(start);
 }
 
 Result<RunOutput> reportOutput(Context& context, const json& report) {

@@ -46,6 +46,9 @@ nlohmann::json postReportJson(const volume::MeshPostReport& report);
 /// triangles, vertices, area_mm2, volume_mm3, watertight, manifold, components, boundary_edges,
 /// euler_characteristic, centroid_mm (null unless watertight): the mesh part of iso's and implicit's JSON.
 nlohmann::json meshReportJson(const geom::TriangleMesh& mesh);
+/// Writes @p mesh to the "output" parameter's file when it is given (format from its extension);
+/// the seconds it took (0 without one), or the failure naming the file.
+Result<double> writeMeshOutput(const geom::TriangleMesh& mesh, const ParameterValues& values, const std::string& owner);
 /// The run's output with @p report as the context's JSON report.
 Result<plugin::RunOutput> reportOutput(plugin::Context& context, const nlohmann::json& report);
 /// A failure carrying @p result's first error as one line (as the CLI prints it).
