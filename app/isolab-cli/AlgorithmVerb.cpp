@@ -33,11 +33,13 @@ Context::ProgressFn terminalProgress() {
     };
 }
 
-bool allParameterErrors(const std::vector<Diagnostic>& diagnostics) {
+/// Whether every error is about one of the algorithm's parameter values: parameterError's form at
+/// the algorithm's id (a scene file's node property errors read the same, located at the file).
+bool allParameterErrors(const std::vector<Diagnostic>& diagnostics, const std::string& algorithmId) {
     bool any = false;
     for (const auto& d : diagnostics) {
         if (d.severity != Severity::Error) continue;
-        if (!isParameterError(d)) return false;
+        if (!isParameterError(d) || d.location != algorithmId) return false;
         any = true;
     }
     return any;
@@ -92,7 +94,7 @@ int runAlgorithmCommand(const AlgorithmCommand& command) {
         for (const auto& d : result.diagnostics())
             if (d.severity == Severity::Error) fail(d.text());
         // A value the table could not check (a memory size) is a usage error, as validation's are.
-        if (allParameterErrors(result.diagnostics())) {
+        if (allParameterErrors(result.diagnostics(), algorithm.info().id)) {
             std::cerr << "run 'isolab-cli " << command.usage() << " --help' for usage\n";
             return ExitUsage;
         }

@@ -2,6 +2,9 @@
 // mesh part of their reports.
 #include "VolumeParameters.h"
 
+#include <algorithm>
+#include <climits>
+
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
 
@@ -31,7 +34,7 @@ std::vector<ParameterSpec> volumeChoiceParameters() {
                 .makeOptional(),
             param::integer("volume")
                 .withLabel("Volume of a 4-D file")
-                .withRange(0, 1e9)
+                .withMinimum(0)
                 .withHelp("4-D NIfTI, NRRD or MetaImage, or a 4-D DICOM series' phase: the 3-D volume to read, from 0 "
                           "(info reports how many there are)")
                 .makeOptional()};
@@ -80,7 +83,8 @@ Result<volume::ReadOptions> readOptionsOf(const ParameterValues& values, Context
     options.budget = *budget;
     options.threads = static_cast<int>(values.getInt("threads"));
     if (values.has("series")) options.seriesUid = values.getString("series");
-    if (values.has("volume")) options.volumeIndex = static_cast<int>(values.getInt("volume"));
+    // Past the last volume either way: the reader names how many there are.
+    if (values.has("volume")) options.volumeIndex = static_cast<int>(std::min<std::int64_t>(values.getInt("volume"), INT_MAX));
     options.progress = progressOf(context);
     return options;
 }

@@ -91,7 +91,7 @@ TEST_CASE("isolab-cli: negative numbers are values, --level -500 and --level=-50
     // A negative value where the table forbids it is a usage error naming the range.
     const auto negative = cli({"info", volume.string(), "--volume", "-1"});
     CHECK(negative.status == 2);
-    CHECK_THAT(negative.err, Catch::Contains("parameter 'volume' -1 is outside the range [0, 1e+09]"));
+    CHECK_THAT(negative.err, Catch::Contains("parameter 'volume' -1 is outside the range [0, inf)"));
 }
 
 TEST_CASE("isolab-cli: bad values of the built-in verbs exit 2 naming the parameter and what it takes", "[cli][builtin]") {
