@@ -92,13 +92,7 @@ TEST_CASE("analyseTopology: box without its top has four boundary edges and is a
 }
 
 TEST_CASE("analyseTopology: three triangles on one edge make a non-manifold edge", "[libgeom][metrics]") {
-    TriangleMesh mesh;
-    addVertex(mesh, {0, 0, 0});
-    addVertex(mesh, {1, 0, 0});
-    addVertex(mesh, {0.5, 1, 0});
-    addVertex(mesh, {0.5, -1, 0.5});
-    addVertex(mesh, {0.5, 0, 1});
-    mesh.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+    const TriangleMesh mesh = threeTrianglesOnOneEdge();
     const MeshTopology t = analyseTopology(mesh);
     CHECK(t.edges == 7);
     CHECK(t.nonManifoldEdges == 1);

@@ -66,13 +66,9 @@ TEST_CASE("toOpenMesh/fromOpenMesh: a closed mesh round trips with its vertices 
 }
 
 TEST_CASE("toOpenMesh: non-manifold and invalid triangles are counted, not silently dropped", "[libgeom][openmesh]") {
-    TriangleMesh mesh;
-    addVertex(mesh, {0, 0, 0});
-    addVertex(mesh, {1, 0, 0});
-    addVertex(mesh, {0.5, 1, 0});
-    addVertex(mesh, {0.5, -1, 0.5});
-    addVertex(mesh, {0.5, 0, 1});
-    mesh.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {2, 2, 3}, {0, 1, 9}};
+    TriangleMesh mesh = threeTrianglesOnOneEdge();
+    mesh.triangles.push_back({2, 2, 3});  // degenerate
+    mesh.triangles.push_back({0, 1, 9});  // a vertex that does not exist
     MeshConversionReport report;
     const Mesh om = toOpenMesh(mesh, &report);
     CHECK(report.rejectedTriangles == 1);  // the third face on edge (0, 1)

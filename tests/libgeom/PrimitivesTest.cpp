@@ -6,6 +6,7 @@
 #include <tuple>
 #include <vector>
 
+#include "ConvergenceChecks.h"
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/geom/Primitives.h"
 
@@ -171,12 +172,7 @@ TEST_CASE("torus: tessellation converges quadratically to 2 pi^2 R r^2 and 4 pi^
             CHECK(dot(normalAt(t, i), normalized(p - ring)) == Approx(1).epsilon(1e-5));
         }
     }
-    for (std::size_t k = 1; k < volumeErrors.size(); ++k) {
-        CAPTURE(k, volumeErrors[k - 1], volumeErrors[k], areaErrors[k - 1], areaErrors[k]);
-        CHECK(volumeErrors[k - 1] / volumeErrors[k] == Approx(4).epsilon(0.1));
-        CHECK(areaErrors[k - 1] / areaErrors[k] == Approx(4).epsilon(0.1));
-    }
-    CHECK(volumeErrors.back() < 1e-3);
+    test::checkQuadraticConvergence(volumeErrors, areaErrors, 0.1);
 }
 
 TEST_CASE("box: shared edges between subdivided faces, exact volume and area", "[libgeom][primitives]") {

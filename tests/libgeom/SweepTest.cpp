@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "ConvergenceChecks.h"
 #include "isolab/geom/Curve.h"
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/geom/Sweep.h"
@@ -169,12 +170,7 @@ TEST_CASE("revolve: the torus by revolution converges quadratically to 2 pi^2 R 
         ev.push_back(std::abs(enclosedVolumeMm3(*t) - volume) / volume);
         ea.push_back(std::abs(surfaceAreaMm2(*t) - area) / area);
     }
-    for (std::size_t k = 1; k < ev.size(); ++k) {
-        CAPTURE(k, ev[k - 1], ev[k], ea[k - 1], ea[k]);
-        CHECK(ev[k - 1] / ev[k] == Approx(4).epsilon(0.12));
-        CHECK(ea[k - 1] / ea[k] == Approx(4).epsilon(0.12));
-    }
-    CHECK(ev.back() < 1e-3);
+    test::checkQuadraticConvergence(ev, ea, 0.12);
 }
 
 TEST_CASE("revolve: poles on the axis and capped ends give watertight solids", "[libgeom][sweep]") {

@@ -22,6 +22,19 @@ inline std::uint32_t addVertex(TriangleMesh& mesh, const Vec3d& p) {
     return static_cast<std::uint32_t>(mesh.positions.size() - 1);
 }
 
+/// Three triangles on edge (0, 1), a non-manifold edge: {0, 1, 2}, {1, 0, 3} and {0, 1, 4} over five
+/// vertices.
+inline TriangleMesh threeTrianglesOnOneEdge() {
+    TriangleMesh mesh;
+    addVertex(mesh, {0, 0, 0});
+    addVertex(mesh, {1, 0, 0});
+    addVertex(mesh, {0.5, 1, 0});
+    addVertex(mesh, {0.5, -1, 0.5});
+    addVertex(mesh, {0.5, 0, 1});
+    mesh.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+    return mesh;
+}
+
 /// Octahedron with vertices at offset ± radius along the axes, outward winding.
 /// Area 4√3 r², volume 4/3 r³, centroid = offset.
 inline TriangleMesh octahedron(double radius = 1, Vec3d offset = {}) {

@@ -33,6 +33,27 @@ double signedPower(double v, double p) {
     return std::copysign(std::pow(std::abs(v), p), v);
 }
 
+/// A closed surface of latitude rows, from the pole at (0, 0, −poleZ) up to the one at (0, 0, +poleZ)
+/// (so rows run in the +z direction as stitchRows expects): ring(b, η) appends the @p n vertices
+/// of the ring at latitude η = π k / rings − π / 2, 0 < k < rings.
+template <class Ring>
+TriangleMesh latitudeRows(int rings, int n, double poleZ, const Ring& ring) {
+    MeshBuilder b;
+    std::vector<Row> rows;
+    for (int k = 0; k <= rings; ++k) {
+        if (k == 0 || k == rings) {
+            const double z = k == 0 ? -1.0 : 1.0;
+            rows.push_back({b.vertex({0, 0, poleZ * z}, {0, 0, z}), true});
+            continue;
+        }
+        Row row{static_cast<std::uint32_t>(b.mesh().positions.size()), false};
+        ring(b, kPi * k / rings - kPi / 2);
+        rows.push_back(row);
+    }
+    detail::stitchRows(b, rows, n);
+    return b.take();
+}
+
 }  // namespace
 
 TriangleMesh disc(const DiscSpec& spec) {
@@ -125,28 +146,15 @@ TriangleMesh uvSphere(const UvSphereSpec& spec) {
     ISOLAB_CHECK(spec.radius > 0);
     const int rings = std::max(2, spec.rings);
     const int n = std::max(3, spec.segments);
-    MeshBuilder b;
-    std::vector<Row> rows;
-    // From the south pole (−z) up, so rows run in the +z direction as stitchRows expects.
-    for (int k = 0; k <= rings; ++k) {
-        if (k == 0 || k == rings) {
-            const double z = k == 0 ? -1.0 : 1.0;
-            rows.push_back({b.vertex({0, 0, spec.radius * z}, {0, 0, z}), true});
-            continue;
-        }
-        const double theta = kPi * k / rings - kPi / 2;  // latitude
+    return latitudeRows(rings, n, spec.radius, [&](MeshBuilder& b, double theta) {
         const double cz = std::cos(theta), sz = std::sin(theta);
-        Row row{static_cast<std::uint32_t>(b.mesh().positions.size()), false};
         for (int i = 0; i < n; ++i) {
             double c, s;
             unitCircle(i, n, c, s);
             const Vector3 u{cz * c, cz * s, sz};
             b.vertex(Point3::origin() + u * spec.radius, Normal3(u));
         }
-        rows.push_back(row);
-    }
-    detail::stitchRows(b, rows, n);
-    return b.take();
+    });
 }
 
 TriangleMesh icosphere(const IcosphereSpec& spec) {
@@ -284,19 +292,10 @@ TriangleMesh superquadric(const SuperquadricSpec& spec) {
     ISOLAB_CHECK(ns > 0 && ns <= 2 && ew > 0 && ew <= 2);
     const int rings = std::max(2, spec.rings);
     const int n = std::max(3, spec.segments);
-    MeshBuilder b;
-    std::vector<Row> rows;
-    for (int k = 0; k <= rings; ++k) {
-        if (k == 0 || k == rings) {
-            const double z = k == 0 ? -1.0 : 1.0;
-            rows.push_back({b.vertex({0, 0, spec.radiusZ * z}, {0, 0, z}), true});
-            continue;
-        }
-        // Latitude η; with half the rings on each side the equator η = 0 is exact when even.
-        const double eta = kPi * k / rings - kPi / 2;
+    return latitudeRows(rings, n, spec.radiusZ, [&](MeshBuilder& b, double eta) {
+        // With half the rings on each side the equator η = 0 is exact when even.
         double ce = std::cos(eta), se = std::sin(eta);
         if (std::abs(se) < 1e-15) se = 0;
-        Row row{static_cast<std::uint32_t>(b.mesh().positions.size()), false};
         for (int i = 0; i < n; ++i) {
             double cw, sw;
             unitCircle(i, n, cw, sw);
@@ -308,10 +307,7 @@ TriangleMesh superquadric(const SuperquadricSpec& spec) {
                                  signedPower(se, 2 - ns) / spec.radiusZ};
             b.vertex(p, normal);
         }
-        rows.push_back(row);
-    }
-    detail::stitchRows(b, rows, n);
-    return b.take();
+    });
 }
 
 }  // namespace isolab::geom
