@@ -3,6 +3,7 @@
 #include <numeric>
 #include <random>
 
+#include "SphereCases.h"
 #include "TestSupport.h"
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/volume/MarchingCubes.h"
@@ -91,55 +92,10 @@ TEST_CASE("marchingCubes: random grids are watertight, manifold and outward", "[
 }
 
 TEST_CASE("marchingCubes: anisotropic, tilted and gapped spheres keep volume, centroid and surface", "[libvolume][iso]") {
-    struct Setup {
-        std::array<double, 3> spacing;
-        double tiltDegrees;
-        bool gaps;
-    };
-    const auto setup = GENERATE(Setup{{1, 1, 1}, 0, false}, Setup{{0.6, 0.7, 2.5}, 0, false}, Setup{{0.6, 0.7, 2.5}, 15, false},
-                                Setup{{0.6, 0.7, 2.5}, 15, true}, Setup{{0.9, 0.9, 1.25}, 0, true});
-    CAPTURE(setup.spacing[0], setup.spacing[1], setup.spacing[2], setup.tiltDegrees, setup.gaps);
-    const double radius = 20, step = setup.spacing[2];
-    const Vec3d centre{3.2, -7.5, 11.0};
-    const volume::Dims dims{static_cast<int64_t>(60 / setup.spacing[0]), static_cast<int64_t>(60 / setup.spacing[1]),
-                            static_cast<int64_t>(60 / step)};
-    auto v = makeVolume(dims, setup.spacing, volume::ScalarType::Int16);
-    const double t = geom::radiansFromDegrees(setup.tiltDegrees);
-    // Tilted gantry: slice planes tilted about x, slices stepping along z (the table).
-    v.geometry.direction = geom::Mat3d::fromColumns({1, 0, 0}, {0, std::cos(t), -std::sin(t)}, {0, 0, 1});
-    v.geometry.spacingMm[2] = step / std::cos(t);
-    v.geometry.originMm = centre - Vec3d{30, 30 * std::cos(t), 30};
-    if (setup.gaps) {
-        // Drop slices 5, 6 and 17 from the stack: per-slice positions with two gaps.
-        std::vector<Vec3d> positions;
-        for (int64_t k = 0; positions.size() < static_cast<std::size_t>(dims[2]); ++k)
-            if (k != 5 && k != 6 && k != 17) positions.push_back(v.geometry.originMm + Vec3d{0, 0, 1} * (double(k) * v.geometry.spacingMm[2] - 4.0));
-        v.geometry.slicePositionsMm = positions;
-    }
-    const double ramp = 1.5 * std::max({setup.spacing[0], setup.spacing[1], v.geometry.spacingMm[2]});
-    test::fillFromPatient<int16_t>(v, [&](const Vec3d& p) { return test::smoothSphere(p, centre, radius, ramp); });
-
-    const auto mesh = extract(v, 500, 2);
-    const auto topo = geom::analyseTopology(mesh);
-    CHECK(topo.watertight());
-    CHECK(topo.manifold());
-    CHECK(topo.components == 1);
-    CHECK(topo.eulerCharacteristic == 2);
-    const double trueVolume = 4.0 / 3.0 * geom::kPi * radius * radius * radius;
-    CHECK(geom::enclosedVolumeMm3(mesh) == Approx(trueVolume).epsilon(0.01));
-    CHECK(geom::surfaceAreaMm2(mesh) == Approx(4 * geom::kPi * radius * radius).epsilon(0.01));
-    const Vec3d c = geom::enclosedCentroidMm(mesh);
-    CHECK(geom::norm(c - centre) < 0.5);
-    double worst = 0, worstNormal = 1;
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-        const auto& p = mesh.positions[i];
-        const Vec3d r = Vec3d{p[0], p[1], p[2]} - centre;
-        worst = std::max(worst, std::abs(geom::norm(r) - radius));
-        const auto& n = mesh.normals[i];
-        worstNormal = std::min(worstNormal, geom::dot(geom::normalized(r), Vec3d{n[0], n[1], n[2]}));
-    }
-    CHECK(worst < 0.6);
-    CHECK(worstNormal > 0.95);  // gradient normals point outwards, through the true geometry
+    const test::SphereGrid grid = GENERATE(from_range(test::kSphereGrids));
+    CAPTURE(grid.spacing[0], grid.spacing[1], grid.spacing[2], grid.tiltDegrees, grid.gaps);
+    const volume::Volume v = test::sphereOnGrid(grid);
+    test::checkSphereSurface(extract(v, 500, 2));
 }
 
 TEST_CASE("marchingCubes: samples equal to the level give no degenerate triangles", "[libvolume][iso]") {

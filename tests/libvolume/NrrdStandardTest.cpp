@@ -75,6 +75,17 @@ bool hasWarning(const volume::Volume& v, const std::string& text) {
     return false;
 }
 
+/// Volume @p index of @p path read streamed (its raw layout, slices 0 to 5) is @p v, read in memory:
+/// the same voxel (2, 3, 4) and the same patient positions at the probe voxels.
+void checkStreamedAlike(const std::filesystem::path& path, int index, const volume::Volume& v) {
+    auto layout = volume::readRawVolumeLayout(path, index);
+    REQUIRE(layout);
+    auto slab = volume::readRawSlab(*layout, 0, 5);
+    REQUIRE(slab);
+    CHECK(slab->value(2, 3, 4) == v.value(2, 3, 4));
+    for (const auto& p : kProbeVoxels) checkNear(layout->geometry.patientFromVoxel(p.x, p.y, p.z), v.geometry.patientFromVoxel(p.x, p.y, p.z));
+}
+
 }  // namespace
 
 TEST_CASE("readVolume: NRRD spaces (LPS, RAS, LAS, scanner-xyz, 3D-right-handed) follow the spec in both paths and agree with ITK", "[libvolume][io][nrrd]") {
@@ -161,12 +172,7 @@ TEST_CASE("readVolume: 4-D NRRD (time or list axis last) reads one volume, in me
             for (int i = 0; i < 3; ++i) REQUIRE(v.value(i, j, k) == i + 3 * j + 7 * k + 44);
     for (const auto& p : kProbeVoxels) checkNear(v.geometry.patientFromVoxel(p.x, p.y, p.z), specLps({1, -1, 1}, p));
     if (encoding == "raw") {
-        auto layout = volume::readRawVolumeLayout(path, 4);
-        REQUIRE(layout);
-        auto slab = volume::readRawSlab(*layout, 0, 5);
-        REQUIRE(slab);
-        CHECK(slab->value(2, 3, 4) == v.value(2, 3, 4));
-        for (const auto& p : kProbeVoxels) checkNear(layout->geometry.patientFromVoxel(p.x, p.y, p.z), v.geometry.patientFromVoxel(p.x, p.y, p.z));
+        checkStreamedAlike(path, 4, v);
     }
 }
 
@@ -198,12 +204,7 @@ TEST_CASE("readVolume: 4-D MetaImage reads one volume, in memory (ITK) and strea
     CHECK(v.value(2, 3, 4) == 2 + 9 + 28 + 22);
     // metaio: row a of TransformMatrix is the direction of axis a.
     checkNear(v.geometry.patientFromVoxel(1, 1, 1), Vec3d{5, -6, 7} + Vec3d{0, 1, 0} * 0.5 + Vec3d{-1, 0, 0} * 0.75 + Vec3d{0, 0, 1} * 2.0);
-    auto layout = volume::readRawVolumeLayout(path, 2);
-    REQUIRE(layout);
-    auto slab = volume::readRawSlab(*layout, 0, 5);
-    REQUIRE(slab);
-    CHECK(slab->value(2, 3, 4) == v.value(2, 3, 4));
-    for (const auto& p : kProbeVoxels) checkNear(layout->geometry.patientFromVoxel(p.x, p.y, p.z), v.geometry.patientFromVoxel(p.x, p.y, p.z));
+    checkStreamedAlike(path, 2, v);
 }
 
 TEST_CASE("readVolume: 2-D NRRD images read their geometry from the header (placed in 3-D space or by spacings)", "[libvolume][io][nrrd]") {

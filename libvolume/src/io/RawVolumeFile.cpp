@@ -72,34 +72,40 @@ std::string trimmed(std::string s) {
     return s.substr(b);
 }
 
-/// Whitespace-separated numbers, all of them finite; nullopt on anything else.
-std::optional<std::vector<double>> parseNumbers(const std::string& text) {
+/// Whitespace-separated tokens, each read by @p parse (nullopt for a bad one); nullopt if any is bad.
+template <typename T, typename Parse>
+std::optional<std::vector<T>> parseTokens(const std::string& text, Parse parse) {
     std::istringstream in(text);
-    std::vector<double> values;
+    std::vector<T> values;
     std::string token;
     while (in >> token) {
-        char* end = nullptr;
-        errno = 0;
-        const double v = std::strtod(token.c_str(), &end);
-        if (end == token.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
-        values.push_back(v);
+        const std::optional<T> v = parse(token);
+        if (!v) return std::nullopt;
+        values.push_back(*v);
     }
     return values;
 }
 
+/// Whitespace-separated numbers, all of them finite; nullopt on anything else.
+std::optional<std::vector<double>> parseNumbers(const std::string& text) {
+    return parseTokens<double>(text, [](const std::string& token) -> std::optional<double> {
+        char* end = nullptr;
+        errno = 0;
+        const double v = std::strtod(token.c_str(), &end);
+        if (end == token.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
+        return v;
+    });
+}
+
 /// Whitespace-separated integers (dims); nullopt on anything that is not an integer.
 std::optional<std::vector<int64_t>> parseIntegers(const std::string& text) {
-    std::istringstream in(text);
-    std::vector<int64_t> values;
-    std::string token;
-    while (in >> token) {
+    return parseTokens<int64_t>(text, [](const std::string& token) -> std::optional<int64_t> {
         char* end = nullptr;
         errno = 0;
         const long long v = std::strtoll(token.c_str(), &end, 10);
         if (end == token.c_str() || *end != '\0' || errno == ERANGE) return std::nullopt;
-        values.push_back(v);
-    }
-    return values;
+        return v;
+    });
 }
 
 /// Dims must be positive and addressable; the message names the offending axis.

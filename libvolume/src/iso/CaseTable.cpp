@@ -14,7 +14,6 @@
 #include "isolab/geom/Result.h"
 
 namespace isolab::volume::detail {
-namespace {
 
 using geom::Vec3d;
 
@@ -34,7 +33,6 @@ Vec3d edgeMidpoint(int e) {
     return (cornerPosition(ec[0]) + cornerPosition(ec[1])) * 0.5;
 }
 
-/// True when edges a and b lie on a common cube face.
 bool shareFace(int a, int b) {
     const auto& ea = kEdgeCorners[static_cast<std::size_t>(a)];
     const auto& eb = kEdgeCorners[static_cast<std::size_t>(b)];
@@ -47,6 +45,8 @@ bool shareFace(int a, int b) {
     }
     return false;
 }
+
+namespace {
 
 struct Face {
     std::array<int, 4> corners;  // cyclic order

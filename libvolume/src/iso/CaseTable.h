@@ -6,6 +6,8 @@
 #include <array>
 #include <cstdint>
 
+#include "isolab/geom/Math.h"
+
 namespace isolab::volume::detail {
 
 inline constexpr std::array<std::array<int, 2>, 12> kEdgeCorners{{
@@ -13,6 +15,15 @@ inline constexpr std::array<std::array<int, 2>, 12> kEdgeCorners{{
     {0, 2}, {1, 3}, {4, 6}, {5, 7},   // y edges
     {0, 4}, {1, 5}, {2, 6}, {3, 7},   // z edges
 }};
+
+/// Corner @p c's position in the unit cube.
+geom::Vec3d cornerPosition(int c);
+/// The edge joining corners @p a and @p b (a contract violation when they are not adjacent).
+int edgeBetween(int a, int b);
+geom::Vec3d edgeMidpoint(int e);
+/// True when edges a and b lie on a common cube face (a chord between them would lie in the face,
+/// where the neighbouring cube could use it too).
+bool shareFace(int a, int b);
 
 /// How a face whose diagonal corners agree (the ambiguous case) is cut.
 enum class FaceRule {

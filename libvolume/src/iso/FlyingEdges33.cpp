@@ -443,15 +443,10 @@ private:
 
 Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options, detail::Mc33Slab* seams) {
     using R = Result<TriangleMesh>;
-    if (volume.empty()) return R::failure("no volume to extract from");
-    if (!std::isfinite(options.level)) return R::failure("level is not a finite number");
+    if (auto reason = detail::invalidIsoInputReason(volume, options.level)) return R::failure(*reason);
     const auto& dims = volume.dims();
-    if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
-        return R::failure("the volume needs at least 2 samples along each axis for an isosurface");
     if (dims[0] >= std::numeric_limits<int32_t>::max()) return R::failure("rows longer than 2^31 samples are not supported");
-    for (int64_t k = 0; k < dims[2]; ++k)
-        if (std::abs(volume.geometry.jacobian(k, dims[2]).determinant()) < 1e-12)
-            return R::failure("the voxel geometry is degenerate at slice " + std::to_string(k));
+    if (auto reason = detail::degenerateSliceReason(volume)) return R::failure(*reason);
 
     const int threads = options.threads;
     bool cancel = false;

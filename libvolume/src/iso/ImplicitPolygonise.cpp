@@ -16,6 +16,7 @@
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/geom/Parallel.h"
 #include "isolab/volume/MarchingCubes.h"
+#include "iso/PolygonSoup.h"
 
 namespace isolab::volume {
 namespace {
@@ -211,16 +212,8 @@ Result<TriangleMesh> polygoniseNarrowBand(const ImplicitField& field, const Boun
     openvdb::tools::volumeToMesh(*grid, points, triangles, quads, 0.0, 0.0);
     if (points.size() >= std::numeric_limits<uint32_t>::max()) return R::failure("the surface has more than 4 billion vertices");
 
-    TriangleMesh mesh;
-    mesh.positions.reserve(points.size());
-    for (const auto& p : points) mesh.positions.push_back({p.x(), p.y(), p.z()});
     // volumeToMesh winds polygons counter-clockwise seen from the positive (outside) side, as we do.
-    mesh.triangles.reserve(triangles.size() + 2 * quads.size());
-    for (const auto& t : triangles) mesh.triangles.push_back({t[0], t[1], t[2]});
-    for (const auto& q : quads) {
-        mesh.triangles.push_back({q[0], q[1], q[2]});
-        mesh.triangles.push_back({q[0], q[2], q[3]});
-    }
+    TriangleMesh mesh = detail::meshFromPolygons(points, triangles, quads, false);
     if (mesh.triangles.empty()) return R::failure("the field never reaches the level in the narrow band: the surface is empty");
     const geom::MeshTopology topology = geom::analyseTopology(mesh);
     if (!topology.watertight())

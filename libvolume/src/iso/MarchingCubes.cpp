@@ -160,15 +160,10 @@ private:
 
 Result<TriangleMesh> marchingCubes(const Volume& volume, const IsoOptions& options) {
     using R = Result<TriangleMesh>;
-    if (volume.empty()) return R::failure("no volume to extract from");
-    if (!std::isfinite(options.level)) return R::failure("level is not a finite number");
-    const auto& dims = volume.dims();
-    if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
-        return R::failure("the volume needs at least 2 samples along each axis for an isosurface");
+    if (auto reason = detail::invalidIsoInputReason(volume, options.level)) return R::failure(*reason);
     if (auto reason = detail::emptySurfaceReason(volume, options.level)) return R::failure(*reason);
-    for (int64_t k = 0; k < dims[2]; ++k)
-        if (std::abs(volume.geometry.jacobian(k, dims[2]).determinant()) < 1e-12)
-            return R::failure("the voxel geometry is degenerate at slice " + std::to_string(k));
+    if (auto reason = detail::degenerateSliceReason(volume)) return R::failure(*reason);
+    const auto& dims = volume.dims();
 
     // One chunk of contiguous slabs per worker the `threads` option gives: the chunks, and so the
     // vertex order, depend on that number only, never on which thread runs what (oneTBB tasks).

@@ -16,35 +16,6 @@ using geom::Vec3d;
 
 std::size_t u(int i) { return static_cast<std::size_t>(i); }
 
-Vec3d cornerPosition(int c) { return {double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1)}; }
-
-Vec3d edgeMidpoint(int e) {
-    const auto& ec = kEdgeCorners[u(e)];
-    return (cornerPosition(ec[0]) + cornerPosition(ec[1])) * 0.5;
-}
-
-int edgeBetween(int a, int b) {
-    for (int e = 0; e < 12; ++e) {
-        const auto& ec = kEdgeCorners[u(e)];
-        if ((ec[0] == a && ec[1] == b) || (ec[0] == b && ec[1] == a)) return e;
-    }
-    ISOLAB_CHECK(false);
-    return -1;
-}
-
-/// True when edges a and b lie on a common cube face (a chord between them would lie in the face,
-/// where the neighbouring cube could use it too).
-bool shareFace(int a, int b) {
-    const auto& ea = kEdgeCorners[u(a)];
-    const auto& eb = kEdgeCorners[u(b)];
-    for (int axis = 0; axis < 3; ++axis) {
-        const int bit = 1 << axis;
-        const bool aFixed = (ea[0] & bit) == (ea[1] & bit), bFixed = (eb[0] & bit) == (eb[1] & bit);
-        if (aFixed && bFixed && (ea[0] & bit) == (eb[0] & bit)) return true;
-    }
-    return false;
-}
-
 struct Face {
     std::array<int, 4> q{};  // corners in cyclic order
     Vec3d outwardNormal;

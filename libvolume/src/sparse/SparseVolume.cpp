@@ -28,6 +28,7 @@
 #include <unordered_map>
 
 #include "isolab/geom/Parallel.h"
+#include "iso/PolygonSoup.h"
 
 namespace isolab::volume {
 using geom::TriangleMesh;
@@ -388,18 +389,9 @@ Result<TriangleMesh> openvdbVolumeToMesh(const SparseVolume& sparse, double leve
     } catch (const std::exception& e) {
         return R::failure(std::string("OpenVDB volumeToMesh failed: ") + e.what());
     }
-    TriangleMesh mesh;
-    mesh.positions.reserve(points.size());
-    for (const auto& p : points) mesh.positions.push_back({p.x(), p.y(), p.z()});
-    mesh.triangles.reserve(triangles.size() + 2 * quads.size());
     // volumeToMesh treats values below the level as inside (level sets); ours is the other side,
     // so the windings are reversed to face outward.
-    for (const auto& t : triangles) mesh.triangles.push_back({t[0], t[2], t[1]});
-    for (const auto& q : quads) {
-        mesh.triangles.push_back({q[0], q[2], q[1]});
-        mesh.triangles.push_back({q[0], q[3], q[2]});
-    }
-    return mesh;
+    return detail::meshFromPolygons(points, triangles, quads, true);
 }
 
 Result<SparseVolume> levelSetFromMesh(const TriangleMesh& mesh, double voxelSizeMm, double halfWidthVoxels, bool signedDistance) {

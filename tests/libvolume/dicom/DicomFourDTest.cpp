@@ -35,6 +35,16 @@ void writeFourD(const fs::path& folder, const std::string& key) {
     test::writeFourDSeries(folder, key, kSeries, kColumns, kRows, kSlices, kPhases);
 }
 
+/// Volume @p phase of the 4-D series in @p folder; the test fails (naming the reason) if it cannot be read.
+Volume readPhase(const fs::path& folder, int phase) {
+    ReadOptions options;
+    options.volumeIndex = phase;
+    auto loaded = readVolume(folder, options);
+    INFO((loaded ? "" : loaded.errorText()));
+    REQUIRE(loaded);
+    return std::move(loaded->volume);
+}
+
 }  // namespace
 
 TEST_CASE("dicom 4-D: phases told apart by TemporalPositionIdentifier or TriggerTime read one at a time", "[libvolume][dicom]") {
@@ -54,12 +64,7 @@ TEST_CASE("dicom 4-D: phases told apart by TemporalPositionIdentifier or Trigger
             CHECK(listed->front().volumes == kPhases);
             CHECK(listed->front().openable);
             for (int p = 0; p < kPhases; ++p) {
-                ReadOptions options;
-                options.volumeIndex = p;
-                auto loaded = readVolume(dir / "4d", options);
-                INFO((loaded ? "" : loaded.errorText()));
-                REQUIRE(loaded);
-                const Volume& v = loaded->volume;
+                const Volume v = readPhase(dir / "4d", p);
                 REQUIRE(v.dims() == Dims{kColumns, kRows, kSlices});
                 CHECK(v.report.volumeCount == kPhases);
                 CHECK(v.report.volumeIndex == p);
@@ -141,12 +146,7 @@ TEST_CASE("dicom 4-D: an enhanced multi-frame file with two temporal positions r
     fs::create_directories(dir / "mr");
     dump2dcm(dir / "mr", "enhanced.dcm", header, dir / "px.raw");
     for (int phase = 0; phase < 2; ++phase) {
-        ReadOptions options;
-        options.volumeIndex = phase;
-        auto loaded = readVolume(dir / "mr", options);
-        INFO((loaded ? "" : loaded.errorText()));
-        REQUIRE(loaded);
-        const Volume& v = loaded->volume;
+        const Volume v = readPhase(dir / "mr", phase);
         REQUIRE(v.dims() == Dims{kColumns, kRows, 2});
         CHECK(v.report.volumeCount == 2);
         CHECK(v.geometry.spacingMm[2] == Approx(4));

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <system_error>
+#include <type_traits>
 
 namespace isolab::volume::dicom {
 
@@ -14,16 +15,27 @@ std::string trimmed(std::string_view s) {
     return std::string(s);
 }
 
-std::optional<double> parseNumber(std::string_view s) {
+namespace {
+
+/// One decimal number (DS) or integer (IS): padding trimmed, a leading '+' allowed, nothing else
+/// around it; floating-point values must be finite.
+template <typename T>
+std::optional<T> parseDecimal(std::string_view s) {
     const std::string t = trimmed(s);
     std::string_view v = t;
     if (!v.empty() && v.front() == '+') v.remove_prefix(1);
     if (v.empty()) return std::nullopt;
-    double value = 0;
+    T value = 0;
     const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), value);
-    if (ec != std::errc() || end != v.data() + v.size() || !std::isfinite(value)) return std::nullopt;
+    if (ec != std::errc() || end != v.data() + v.size()) return std::nullopt;
+    if constexpr (std::is_floating_point_v<T>)
+        if (!std::isfinite(value)) return std::nullopt;
     return value;
 }
+
+}  // namespace
+
+std::optional<double> parseNumber(std::string_view s) { return parseDecimal<double>(s); }
 
 std::vector<double> parseNumbers(std::string_view s) {
     std::vector<double> values;
@@ -38,16 +50,7 @@ std::vector<double> parseNumbers(std::string_view s) {
     return values;
 }
 
-std::optional<int64_t> parseInteger(std::string_view s) {
-    const std::string t = trimmed(s);
-    std::string_view v = t;
-    if (!v.empty() && v.front() == '+') v.remove_prefix(1);
-    if (v.empty()) return std::nullopt;
-    int64_t value = 0;
-    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), value);
-    if (ec != std::errc() || end != v.data() + v.size()) return std::nullopt;
-    return value;
-}
+std::optional<int64_t> parseInteger(std::string_view s) { return parseDecimal<int64_t>(s); }
 
 std::string formatDecimal(double value) {
     if (value == 0) return "0";  // also turns -0 into 0
