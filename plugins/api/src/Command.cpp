@@ -8,6 +8,14 @@ namespace isolab::plugin {
 
 namespace {
 
+/// The status of a scene edit that returns what it replaced (@p old), kept in @p kept for undo.
+template <typename T, typename Kept>
+Status keepOld(Result<T> old, Kept& kept) {
+    if (!old) return Status::failureFrom(old);
+    kept = std::move(*old);
+    return Ok{};
+}
+
 /// Validates the properties of a node of a known type (defaults filled); unknown types are refused
 /// when the scene has a type table.
 Status validateNode(const Scene& scene, Node& node) {
@@ -115,10 +123,7 @@ std::string SetPropertyCommand::text() const {
 
 Status SetPropertyCommand::redo(Scene& scene) {
     if (auto ok = validateProperty(scene, m_id, m_key, m_value); !ok) return ok;
-    auto old = scene.setProperty(m_id, m_key, m_value);
-    if (!old) return Status::failureFrom(old);
-    m_old = std::move(*old);
-    return Ok{};
+    return keepOld(scene.setProperty(m_id, m_key, m_value), m_old);
 }
 
 void SetPropertyCommand::undo(Scene& scene) { ISOLAB_CHECK(scene.setProperty(m_id, m_key, m_old).ok()); }
@@ -130,12 +135,7 @@ bool SetPropertyCommand::mergeWith(const Command& next) {
     return true;
 }
 
-Status RenameNodeCommand::redo(Scene& scene) {
-    auto old = scene.rename(m_id, m_name);
-    if (!old) return Status::failureFrom(old);
-    m_old = std::move(*old);
-    return Ok{};
-}
+Status RenameNodeCommand::redo(Scene& scene) { return keepOld(scene.rename(m_id, m_name), m_old); }
 
 void RenameNodeCommand::undo(Scene& scene) { ISOLAB_CHECK(scene.rename(m_id, m_old).ok()); }
 
@@ -144,29 +144,16 @@ Status MoveNodeCommand::redo(Scene& scene) {
         const NodeTypeSpec* spec = scene.nodeTypes()->find(target->type);
         if (spec && !spec->allowsChildren) return Status::failure("a '" + target->type + "' node has no children");
     }
-    auto old = scene.move(m_id, m_parent, m_index);
-    if (!old) return Status::failureFrom(old);
-    m_old = *old;
-    return Ok{};
+    return keepOld(scene.move(m_id, m_parent, m_index), m_old);
 }
 
 void MoveNodeCommand::undo(Scene& scene) { ISOLAB_CHECK(scene.move(m_id, m_old.first, m_old.second).ok()); }
 
-Status SetMeshCommand::redo(Scene& scene) {
-    auto old = scene.setMesh(m_id, m_mesh);
-    if (!old) return Status::failureFrom(old);
-    m_old = std::move(*old);
-    return Ok{};
-}
+Status SetMeshCommand::redo(Scene& scene) { return keepOld(scene.setMesh(m_id, m_mesh), m_old); }
 
 void SetMeshCommand::undo(Scene& scene) { ISOLAB_CHECK(scene.setMesh(m_id, m_old).ok()); }
 
-Status SetVolumeCommand::redo(Scene& scene) {
-    auto old = scene.setVolume(m_id, m_volume);
-    if (!old) return Status::failureFrom(old);
-    m_old = std::move(*old);
-    return Ok{};
-}
+Status SetVolumeCommand::redo(Scene& scene) { return keepOld(scene.setVolume(m_id, m_volume), m_old); }
 
 void SetVolumeCommand::undo(Scene& scene) { ISOLAB_CHECK(scene.setVolume(m_id, m_old).ok()); }
 

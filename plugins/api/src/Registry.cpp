@@ -102,26 +102,17 @@ Status Registry::add(Registrar&& r) {
         m_owners.push_back({"node type", t.type, plugin});
         ISOLAB_CHECK(m_nodeTypes.add(std::move(t)).ok());
     }
-    for (auto& i : r.m_meshImporters) {
-        m_owners.push_back({"mesh importer", i.id, plugin});
-        m_meshImporters.push_back(std::move(i));
-    }
-    for (auto& e : r.m_meshExporters) {
-        m_owners.push_back({"mesh exporter", e.id, plugin});
-        m_meshExporters.push_back(std::move(e));
-    }
-    for (auto& i : r.m_sceneImporters) {
-        m_owners.push_back({"scene importer", i.id, plugin});
-        m_sceneImporters.push_back(std::move(i));
-    }
-    for (auto& e : r.m_sceneExporters) {
-        m_owners.push_back({"scene exporter", e.id, plugin});
-        m_sceneExporters.push_back(std::move(e));
-    }
-    for (auto& s : r.m_sceneRenderers) {
-        m_owners.push_back({"scene renderer", s.id, plugin});
-        m_sceneRenderers.push_back(std::move(s));
-    }
+    const auto adopt = [&](const char* kind, auto& from, auto& to) {
+        for (auto& item : from) {
+            m_owners.push_back({kind, item.id, plugin});
+            to.push_back(std::move(item));
+        }
+    };
+    adopt("mesh importer", r.m_meshImporters, m_meshImporters);
+    adopt("mesh exporter", r.m_meshExporters, m_meshExporters);
+    adopt("scene importer", r.m_sceneImporters, m_sceneImporters);
+    adopt("scene exporter", r.m_sceneExporters, m_sceneExporters);
+    adopt("scene renderer", r.m_sceneRenderers, m_sceneRenderers);
     return Ok{};
 }
 

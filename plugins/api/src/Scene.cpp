@@ -209,13 +209,16 @@ Result<std::optional<Value>> Scene::setProperty(NodeId id, const std::string& ke
     return old;
 }
 
-Result<std::string> Scene::rename(NodeId id, std::string name) {
+template <typename T>
+Result<T> Scene::exchange(NodeId id, T Node::*field, T value) {
     Node* n = findMutable(id);
-    if (!n) return Result<std::string>::failure("no " + nodeText(id));
-    std::swap(n->name, name);
+    if (!n) return Result<T>::failure("no " + nodeText(id));
+    std::swap(n->*field, value);
     changed(id);
-    return name;
+    return value;
 }
+
+Result<std::string> Scene::rename(NodeId id, std::string name) { return exchange(id, &Node::name, std::move(name)); }
 
 Result<std::pair<NodeId, std::size_t>> Scene::move(NodeId id, NodeId newParent, std::size_t index) {
     using R = Result<std::pair<NodeId, std::size_t>>;
@@ -238,19 +241,11 @@ Result<std::pair<NodeId, std::size_t>> Scene::move(NodeId id, NodeId newParent, 
 }
 
 Result<std::shared_ptr<const geom::TriangleMesh>> Scene::setMesh(NodeId id, std::shared_ptr<const geom::TriangleMesh> mesh) {
-    Node* n = findMutable(id);
-    if (!n) return Result<std::shared_ptr<const geom::TriangleMesh>>::failure("no " + nodeText(id));
-    std::swap(n->mesh, mesh);
-    changed(id);
-    return mesh;
+    return exchange(id, &Node::mesh, std::move(mesh));
 }
 
 Result<std::shared_ptr<const volume::Volume>> Scene::setVolume(NodeId id, std::shared_ptr<const volume::Volume> volume) {
-    Node* n = findMutable(id);
-    if (!n) return Result<std::shared_ptr<const volume::Volume>>::failure("no " + nodeText(id));
-    std::swap(n->volume, volume);
-    changed(id);
-    return volume;
+    return exchange(id, &Node::volume, std::move(volume));
 }
 
 Scene::State Scene::state() const {

@@ -203,13 +203,25 @@ TEST_CASE("UndoStack: every change undoes and redoes to the exact same scene", "
     CHECK(undo->count() == stepsBefore + 6);
 }
 
-TEST_CASE("UndoStack: a failing command changes nothing and is not recorded", "[plugins][undo]") {
+/// A scene with the core node types and its undo stack (the UndoStack tests' fixture).
+struct TypedScene {
     const NodeTypes types = coreTypes();
     Scene scene;
-    scene.setNodeTypes(&types);
-    UndoStack undo(scene);
-    REQUIRE(undo.push(std::make_unique<AddNodeCommand>(singleNode("light", "key"))));
-    const NodeId light = scene.findByType("light").front();
+    UndoStack undo{typed(scene, types)};
+
+    static Scene& typed(Scene& s, const NodeTypes& t) {
+        s.setNodeTypes(&t);
+        return s;
+    }
+    /// A @p type node named @p name added through the undo stack; the first node of that type.
+    NodeId add(const std::string& type, const std::string& name) {
+        REQUIRE(undo.push(std::make_unique<AddNodeCommand>(singleNode(type, name))));
+        return scene.findByType(type).front();
+    }
+};
+
+TEST_CASE_METHOD(TypedScene, "UndoStack: a failing command changes nothing and is not recorded", "[plugins][undo]") {
+    const NodeId light = add("light", "key");
     const Scene before = scene;
 
     auto expectRefused = [&](std::unique_ptr<Command> c, const std::string& message) {
@@ -232,13 +244,8 @@ TEST_CASE("UndoStack: a failing command changes nothing and is not recorded", "[
     expectRefused(std::make_unique<AddNodeCommand>(singleNode("volume", "ct")), "parameter 'path' is required");
 }
 
-TEST_CASE("UndoStack: slider drags merge, macros are one step, clean state and limits", "[plugins][undo]") {
-    const NodeTypes types = coreTypes();
-    Scene scene;
-    scene.setNodeTypes(&types);
-    UndoStack undo(scene);
-    REQUIRE(undo.push(std::make_unique<AddNodeCommand>(singleNode("camera", "c"))));
-    const NodeId camera = scene.findByType("camera").front();
+TEST_CASE_METHOD(TypedScene, "UndoStack: slider drags merge, macros are one step, clean state and limits", "[plugins][undo]") {
+    const NodeId camera = add("camera", "c");
     undo.setClean();
     CHECK(undo.isClean());
     for (double fov : {40.0, 50.0, 60.0}) REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(camera, "fov", Value(fov))));

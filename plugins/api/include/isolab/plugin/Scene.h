@@ -135,6 +135,9 @@ public:
 private:
     void changed(NodeId id);
     Node* findMutable(NodeId id);
+    /// Puts @p value in node @p id's @p field and returns what was there (rename, setMesh, setVolume).
+    template <typename T>
+    Result<T> exchange(NodeId id, T Node::*field, T value);
 
     std::unordered_map<NodeId, Node> m_nodes;
     NodeId m_root = kNoNode;
