@@ -41,4 +41,19 @@ inline std::size_t lineCount(const std::string& text) {
     return n;
 }
 
+/// `isolab-cli VERB SPEC -o OUT` on the bad spec text @p specText (written to @p dir) exits 3 with
+/// one line on stderr naming the JSON path @p path, and writes nothing.
+inline void checkBadSpecRefused(const std::string& verb, const std::string& specText, const std::string& path,
+                                const std::filesystem::path& dir) {
+    CAPTURE(specText);
+    const auto spec = dir / "bad.json";
+    const auto out = dir / "never.ply";
+    writeText(spec, specText);
+    const auto r = runCli({verb, spec.string(), "-o", out.string()});
+    CHECK(r.status == 3);
+    CHECK_THAT(r.err, Catch::Contains(": " + path));
+    CHECK(lineCount(r.err) == 1);
+    CHECK_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace isolab::test

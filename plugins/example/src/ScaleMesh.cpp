@@ -33,66 +33,54 @@ std::vector<ParameterSpec> scaleMeshParameters() {
 }
 
 AlgorithmInfo scaleMeshInfo() {
-    AlgorithmInfo info;
-    info.id = "example.scale-mesh";
-    info.label = "Scale mesh";
-    info.summary = "Scales a mesh file uniformly about its centroid and writes it (the example plugin).";
-    info.category = "Mesh";
-    info.verb = "scale-mesh";
-    info.positionals = {"input"};
-    info.details =
-        "JSON keys: input, output, factor, about, centre_mm, vertices, triangles, volume_before_mm3,\n"
-        "volume_after_mm3 (factor^3 times before), area_before_mm2, area_after_mm2 (factor^2 times before), scene_changed.";
-    return info;
+    return {.id = "example.scale-mesh", .label = "Scale mesh",
+            .summary = "Scales a mesh file uniformly about its centroid and writes it (the example plugin).",
+            .category = "Mesh", .verb = "scale-mesh", .positionals = {"input"},
+            .details = "JSON keys: input, output, factor, about, centre_mm, vertices, triangles, volume_before_mm3,\n"
+                       "volume_after_mm3 (factor^3 times before), area_before_mm2, area_after_mm2 (factor^2 times before), scene_changed."};
 }
 
-class ScaleMeshAlgorithm : public Algorithm {
-public:
-    AlgorithmInfo info() const override { return scaleMeshInfo(); }
-    std::vector<ParameterSpec> parameters() const override { return scaleMeshParameters(); }
+Result<RunOutput> runScaleMesh(const ParameterValues& values, Context& context) {
+    const std::string id = scaleMeshInfo().id;
+    const std::filesystem::path input = values.getString("input");
+    const std::filesystem::path output = values.getString("output");
+    const double factor = values.getDouble("factor");
+    const std::string about = values.getString("about");
 
-    Result<RunOutput> run(const ParameterValues& values, Context& context) const override {
-        const std::string id = scaleMeshInfo().id;
-        const std::filesystem::path input = values.getString("input");
-        const std::filesystem::path output = values.getString("output");
-        const double factor = values.getDouble("factor");
-        const std::string about = values.getString("about");
+    Result<geom::TriangleMesh> mesh = context.registry() ? context.registry()->readMesh(input, context)
+                                                         : Result<geom::TriangleMesh>::failure("no registry to read meshes with", id);
+    if (!mesh) return Result<RunOutput>::failureFrom(mesh);
+    if (mesh->triangleCount() == 0) context.warn("the mesh has no triangles", input.string());
 
-        Result<geom::TriangleMesh> mesh = context.registry() ? context.registry()->readMesh(input, context)
-                                                             : Result<geom::TriangleMesh>::failure("no registry to read meshes with", id);
-        if (!mesh) return Result<RunOutput>::failureFrom(mesh);
-        if (mesh->triangleCount() == 0) context.warn("the mesh has no triangles", input.string());
+    const ScaleCentre which = about == "origin" ? ScaleCentre::Origin : about == "bounds" ? ScaleCentre::BoundsCentre : ScaleCentre::Centroid;
+    const geom::Vec3d centre = scaleCentre(*mesh, which);
+    const double volumeBefore = geom::enclosedVolumeMm3(*mesh);
+    const double areaBefore = geom::surfaceAreaMm2(*mesh);
+    if (!scaleMesh(*mesh, factor, centre, &context)) return Result<RunOutput>::failure({cancelledDiagnostic(id)});
+    if (!context.progress(0.9, "writing")) return Result<RunOutput>::failure({cancelledDiagnostic(id)});
+    if (auto ok = context.registry()->writeMesh(*mesh, output, context); !ok) return Result<RunOutput>::failureFrom(ok);
+    context.progress(1.0, "done");
 
-        const ScaleCentre which = about == "origin" ? ScaleCentre::Origin : about == "bounds" ? ScaleCentre::BoundsCentre : ScaleCentre::Centroid;
-        const geom::Vec3d centre = scaleCentre(*mesh, which);
-        const double volumeBefore = geom::enclosedVolumeMm3(*mesh);
-        const double areaBefore = geom::surfaceAreaMm2(*mesh);
-        if (!scaleMesh(*mesh, factor, centre, &context)) return Result<RunOutput>::failure({cancelledDiagnostic(id)});
-        if (!context.progress(0.9, "writing")) return Result<RunOutput>::failure({cancelledDiagnostic(id)});
-        if (auto ok = context.registry()->writeMesh(*mesh, output, context); !ok) return Result<RunOutput>::failureFrom(ok);
-        context.progress(1.0, "done");
-
-        RunOutput out;
-        out.report["input"] = input.string();
-        out.report["output"] = output.string();
-        out.report["factor"] = factor;
-        out.report["about"] = about;
-        out.report["centre_mm"] = Vec3{centre.x, centre.y, centre.z};
-        out.report["vertices"] = static_cast<std::int64_t>(mesh->vertexCount());
-        out.report["triangles"] = static_cast<std::int64_t>(mesh->triangleCount());
-        out.report["volume_before_mm3"] = volumeBefore;
-        out.report["volume_after_mm3"] = geom::enclosedVolumeMm3(*mesh);
-        out.report["area_before_mm2"] = areaBefore;
-        out.report["area_after_mm2"] = geom::surfaceAreaMm2(*mesh);
-        out.files.push_back(output);
-        if (values.getBool("add-to-scene")) {
-            auto shared = std::make_shared<const geom::TriangleMesh>(std::move(*mesh));
-            out.command = std::make_unique<AddNodeCommand>(
-                singleNode("mesh", output.stem().string(), {{"source", Value(id)}}, std::move(shared)));
-        }
-        return out;
+    RunOutput out;
+    out.report["input"] = input.string();
+    out.report["output"] = output.string();
+    out.report["factor"] = factor;
+    out.report["about"] = about;
+    out.report["centre_mm"] = Vec3{centre.x, centre.y, centre.z};
+    out.report["vertices"] = static_cast<std::int64_t>(mesh->vertexCount());
+    out.report["triangles"] = static_cast<std::int64_t>(mesh->triangleCount());
+    out.report["volume_before_mm3"] = volumeBefore;
+    out.report["volume_after_mm3"] = geom::enclosedVolumeMm3(*mesh);
+    out.report["area_before_mm2"] = areaBefore;
+    out.report["area_after_mm2"] = geom::surfaceAreaMm2(*mesh);
+    out.files.push_back(output);
+    if (values.getBool("add-to-scene")) {
+        auto shared = std::make_shared<const geom::TriangleMesh>(std::move(*mesh));
+        out.command = std::make_unique<AddNodeCommand>(
+            singleNode("mesh", output.stem().string(), {{"source", Value(id)}}, std::move(shared)));
     }
-};
+    return out;
+}
 
 }  // namespace
 
@@ -123,6 +111,6 @@ bool scaleMesh(geom::TriangleMesh& mesh, double factor, const geom::Vec3d& centr
     return true;
 }
 
-std::unique_ptr<Algorithm> makeScaleMeshAlgorithm() { return std::make_unique<ScaleMeshAlgorithm>(); }
+std::unique_ptr<Algorithm> makeScaleMeshAlgorithm() { return makeAlgorithm(scaleMeshInfo(), scaleMeshParameters(), runScaleMesh); }
 
 }  // namespace isolab::example

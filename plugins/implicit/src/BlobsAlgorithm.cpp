@@ -51,21 +51,15 @@ std::vector<ParameterSpec> blobsParameters() {
 }
 
 AlgorithmInfo blobsInfo() {
-    AlgorithmInfo info;
-    info.id = kId;
-    info.label = "Implicit surface";
-    info.summary =
-        "Blobs, metaballs or soft objects from point sources, blended with each other and optionally with a volume's isosurface "
-        "(course notes 8.3).";
-    info.category = "Implicit surfaces";
-    info.verb = "blobs";
-    info.details =
-        "Example: isolab-cli blobs --sources=-6,0,0,10,6,0,0,10 --kernel wyvill --level 0.5 -o blobs.ply\n"
-        "A point p is inside where the field is at least the level; one Wyvill source of radius R alone gives a sphere of\n"
-        "radius R/2 at level 0.5. The JSON spec of isolab-cli implicit describes the same fields (and ellipsoids, segments).\n"
-        "JSON keys: output, vertices, triangles, volume_mm3, area_mm2, watertight, boundary_edges, sources, grid_dims, samples,\n"
-        "volume (the volume blended with, when any), scene_changed.";
-    return info;
+    return {.id = kId, .label = "Implicit surface",
+            .summary = "Blobs, metaballs or soft objects from point sources, blended with each other and optionally with a volume's isosurface "
+                       "(course notes 8.3).",
+            .category = "Implicit surfaces", .verb = "blobs", .positionals = {},
+            .details = "Example: isolab-cli blobs --sources=-6,0,0,10,6,0,0,10 --kernel wyvill --level 0.5 -o blobs.ply\n"
+                       "A point p is inside where the field is at least the level; one Wyvill source of radius R alone gives a sphere of\n"
+                       "radius R/2 at level 0.5. The JSON spec of isolab-cli implicit describes the same fields (and ellipsoids, segments).\n"
+                       "JSON keys: output, vertices, triangles, volume_mm3, area_mm2, watertight, boundary_edges, sources, grid_dims, samples,\n"
+                       "volume (the volume blended with, when any), scene_changed."};
 }
 
 /// The volume to blend with: --volume-file, else the scene's first volume node (its loaded volume

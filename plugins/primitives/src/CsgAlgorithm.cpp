@@ -29,18 +29,12 @@ std::vector<ParameterSpec> csgParameters() {
 }
 
 AlgorithmInfo csgInfo() {
-    AlgorithmInfo info;
-    info.id = "primitives.csg";
-    info.label = "CSG from spec";
-    info.summary = "Meshes a CSG tree of primitives, mesh files and sweeps (docs/csg-spec.md) through level sets.";
-    info.category = "Primitives";
-    info.verb = "csg";
-    info.positionals = {"spec"};
-    info.details =
-        "JSON keys: spec, output, leaves, voxel_mm, error_bound_mm (the surface lies within it of the exact\n"
-        "combination), vertices, triangles, volume_mm3, area_mm2, watertight, boundary_edges, scene_changed.\n"
-        "A bad spec is one line naming the JSON path (exit 3, nothing written).";
-    return info;
+    return {.id = "primitives.csg", .label = "CSG from spec",
+            .summary = "Meshes a CSG tree of primitives, mesh files and sweeps (docs/csg-spec.md) through level sets.",
+            .category = "Primitives", .verb = "csg", .positionals = {"spec"},
+            .details = "JSON keys: spec, output, leaves, voxel_mm, error_bound_mm (the surface lies within it of the exact\n"
+                       "combination), vertices, triangles, volume_mm3, area_mm2, watertight, boundary_edges, scene_changed.\n"
+                       "A bad spec is one line naming the JSON path (exit 3, nothing written)."};
 }
 
 Result<RunOutput> runCsg(const ParameterValues& values, Context& context) {

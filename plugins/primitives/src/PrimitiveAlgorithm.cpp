@@ -51,17 +51,12 @@ std::vector<ParameterSpec> primitiveParameters() {
 }
 
 AlgorithmInfo primitiveInfo() {
-    AlgorithmInfo info;
-    info.id = "primitives.primitive";
-    info.label = "Primitive";
-    info.summary = "Makes a disc, cylinder, cone, sphere, icosphere, torus, box or superquadric mesh (course notes 3.5).";
-    info.category = "Primitives";
-    info.verb = "primitive";
-    info.details =
-        "Example: isolab-cli primitive --kind torus --major 20 --minor 5 -o t.ply\n"
-        "JSON keys: kind, output, vertices, triangles, volume_mm3, exact_volume_mm3 (the analytic solid's;\n"
-        "0 for open surfaces), area_mm2, watertight, boundary_edges, scene_changed.";
-    return info;
+    return {.id = "primitives.primitive", .label = "Primitive",
+            .summary = "Makes a disc, cylinder, cone, sphere, icosphere, torus, box or superquadric mesh (course notes 3.5).",
+            .category = "Primitives", .verb = "primitive", .positionals = {},
+            .details = "Example: isolab-cli primitive --kind torus --major 20 --minor 5 -o t.ply\n"
+                       "JSON keys: kind, output, vertices, triangles, volume_mm3, exact_volume_mm3 (the analytic solid's;\n"
+                       "0 for open surfaces), area_mm2, watertight, boundary_edges, scene_changed."};
 }
 
 /// The exact volume of a superellipsoid (Jaklič, Leonardis, Solina, "Segmentation and Recovery of

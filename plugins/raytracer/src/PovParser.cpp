@@ -2,9 +2,7 @@
 #include "PovParser.h"
 
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include "PovGrammar.h"
 #include "SceneJson.h"
@@ -113,19 +111,7 @@ Result<std::shared_ptr<RenderScene>> parseScenePov(const std::string& text, cons
     return Result<std::shared_ptr<RenderScene>>::failure(d);
 }
 
-Result<std::shared_ptr<RenderScene>> readScenePov(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Result<std::shared_ptr<RenderScene>>::failure("cannot open the scene file", path.string());
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    auto scene = parseScenePov(buffer.str(), path.parent_path());
-    if (!scene) {
-        std::vector<Diagnostic> d = scene.diagnostics();
-        for (auto& x : d) x.location = path.string() + ":" + x.location;
-        return Result<std::shared_ptr<RenderScene>>::failure(d);
-    }
-    return scene;
-}
+Result<std::shared_ptr<RenderScene>> readScenePov(const std::filesystem::path& path) { return readSceneFile(path, parseScenePov); }
 
 Result<std::shared_ptr<RenderScene>> readScene(const std::filesystem::path& path) {
     if (path.extension() == ".pov") return readScenePov(path);

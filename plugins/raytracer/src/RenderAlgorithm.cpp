@@ -33,126 +33,113 @@ std::vector<ParameterSpec> renderParameters() {
 }
 
 AlgorithmInfo renderInfo() {
-    AlgorithmInfo info;
-    info.id = "raytracer.render";
-    info.label = "Ray trace";
-    info.summary = "Renders a JSON, POV-Ray-subset or document scene by Whitted ray tracing (exact primitives, CSG, reflection, refraction) to a PNG.";
-    info.category = "Render";
-    info.verb = "render";
-    info.positionals = {"input"};
-    info.details =
-        "A .json file whose \"format\" is \"isolab-scene\" is a document scene (the app's; isolab-cli's --scene files):\n"
-        "its visible nodes are drawn by the raytracer.whitted scene renderer, seen from --camera or its first visible camera\n"
-        "(its report has no primary_rays or supersampled_pixels).\n"
-        "JSON keys: output, width, height, aa, threads, adaptive, primary_rays, supersampled_pixels, objects, lights, seconds, rays, mrays_per_s.";
-    return info;
+    return {.id = "raytracer.render", .label = "Ray trace",
+            .summary = "Renders a JSON, POV-Ray-subset or document scene by Whitted ray tracing (exact primitives, CSG, reflection, refraction) to a PNG.",
+            .category = "Render", .verb = "render", .positionals = {"input"},
+            .details = "A .json file whose \"format\" is \"isolab-scene\" is a document scene (the app's; isolab-cli's --scene files):\n"
+                       "its visible nodes are drawn by the raytracer.whitted scene renderer, seen from --camera or its first visible camera\n"
+                       "(its report has no primary_rays or supersampled_pixels).\n"
+                       "JSON keys: output, width, height, aa, threads, adaptive, primary_rays, supersampled_pixels, objects, lights, seconds, rays, mrays_per_s."};
 }
 
-class RenderAlgorithm : public Algorithm {
-public:
-    AlgorithmInfo info() const override { return renderInfo(); }
-    std::vector<ParameterSpec> parameters() const override { return renderParameters(); }
+/// The image settings both scene kinds share (--width, --height, --aa, --threads, --adaptive,
+/// --aa-threshold), into RenderOptions (the ray tracer's own scenes) or RenderRequest (document scenes).
+template <typename Settings>
+Settings imageSettings(const ParameterValues& values) {
+    Settings settings;
+    settings.width = static_cast<int>(values.getInt("width"));
+    settings.height = static_cast<int>(values.getInt("height"));
+    settings.samplesPerAxis = static_cast<int>(values.getInt("aa"));
+    settings.threads = static_cast<int>(values.getInt("threads"));
+    settings.adaptive = values.getBool("adaptive");
+    settings.adaptiveThreshold = values.getDouble("aa-threshold");
+    return settings;
+}
 
-    Result<RunOutput> run(const ParameterValues& values, Context& context) const override {
-        const std::string id = renderInfo().id;
-        const std::filesystem::path scenePath = values.getString("input");
-        const std::filesystem::path output = values.getString("output");
-        if (isDocumentScene(scenePath)) return runDocument(values, context);
-        if (values.getInt("camera") != 0)
-            return Result<RunOutput>::failure("--camera applies to document scenes (\"format\": \"isolab-scene\") only", id + ": camera");
-        auto scene = readScene(scenePath);
-        if (!scene) return Result<RunOutput>::failureFrom(scene);
-        RenderOptions options;
-        options.width = static_cast<int>(values.getInt("width"));
-        options.height = static_cast<int>(values.getInt("height"));
-        options.samplesPerAxis = static_cast<int>(values.getInt("aa"));
-        options.threads = static_cast<int>(values.getInt("threads"));
-        options.adaptive = values.getBool("adaptive");
-        options.adaptiveThreshold = values.getDouble("aa-threshold");
-        options.progress = [&context](double f) { return context.progress(0.95 * f, "rendering"); };
-        RenderStats stats;
-        const Image image = render(**scene, options, stats);
-        if (stats.cancelled) return Result<RunOutput>::failure({cancelledDiagnostic(id)});
-        if (auto ok = geom::writePng(toSrgb8(image), output); !ok) return Result<RunOutput>::failureFrom(ok);
-        context.progress(1.0, "done");
-        RunOutput out;
-        out.report["output"] = output.string();
-        out.report["width"] = static_cast<std::int64_t>(options.width);
-        out.report["height"] = static_cast<std::int64_t>(options.height);
-        out.report["aa"] = static_cast<std::int64_t>(options.samplesPerAxis);
-        out.report["threads"] = static_cast<std::int64_t>(options.threads);
-        out.report["adaptive"] = options.adaptive;
-        out.report["primary_rays"] = static_cast<std::int64_t>(stats.primaryRays);
-        out.report["supersampled_pixels"] = static_cast<std::int64_t>(stats.supersampledPixels);
-        out.report["objects"] = static_cast<std::int64_t>((*scene)->objectCount());
-        out.report["lights"] = static_cast<std::int64_t>((*scene)->lights.size());
-        out.report["seconds"] = stats.seconds;
-        out.report["rays"] = static_cast<std::int64_t>(stats.rays);
-        out.report["mrays_per_s"] = stats.seconds > 0 ? static_cast<double>(stats.rays) / stats.seconds * 1e-6 : 0.0;
-        out.files.push_back(output);
-        return out;
-    }
+/// The report keys both scene kinds share: the PNG written (also the run's file), its size, the
+/// sampling settings, the scene's counts and the ray throughput.
+template <typename Settings>
+RunOutput imageReport(const std::filesystem::path& output, int width, int height, const Settings& settings, std::int64_t objects,
+                      std::int64_t lights, double seconds, std::int64_t rays) {
+    RunOutput out;
+    out.report["output"] = output.string();
+    out.report["width"] = static_cast<std::int64_t>(width);
+    out.report["height"] = static_cast<std::int64_t>(height);
+    out.report["aa"] = static_cast<std::int64_t>(settings.samplesPerAxis);
+    out.report["threads"] = static_cast<std::int64_t>(settings.threads);
+    out.report["adaptive"] = settings.adaptive;
+    out.report["objects"] = objects;
+    out.report["lights"] = lights;
+    out.report["seconds"] = seconds;
+    out.report["rays"] = rays;
+    out.report["mrays_per_s"] = seconds > 0 ? static_cast<double>(rays) / seconds * 1e-6 : 0.0;
+    out.files.push_back(output);
+    return out;
+}
 
-private:
-    /// A .json file whose top-level "format" is "isolab-scene" (anything unreadable is left to the
-    /// JSON scene reader's messages).
-    static bool isDocumentScene(const std::filesystem::path& path) {
-        if (path.extension() != ".json") return false;
-        std::ifstream in(path, std::ios::binary);
-        if (!in) return false;
-        try {
-            const nlohmann::json j = nlohmann::json::parse(in);
-            return j.is_object() && j.contains("format") && j.at("format") == kSceneFormatName;
-        } catch (const nlohmann::json::exception&) {
-            return false;
-        }
+/// A .json file whose top-level "format" is "isolab-scene" (anything unreadable is left to the
+/// JSON scene reader's messages).
+bool isDocumentScene(const std::filesystem::path& path) {
+    if (path.extension() != ".json") return false;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        return j.is_object() && j.contains("format") && j.at("format") == kSceneFormatName;
+    } catch (const nlohmann::json::exception&) {
+        return false;
     }
+}
 
-    /// A document scene through the same code as the app's renderer (renderDocument).
-    static Result<RunOutput> runDocument(const ParameterValues& values, Context& context) {
-        const std::filesystem::path scenePath = values.getString("input");
-        const std::filesystem::path output = values.getString("output");
-        auto document = loadScene(scenePath, context.registry() ? &context.registry()->nodeTypes() : nullptr);
-        if (!document) return Result<RunOutput>::failureFrom(document);
-        RenderRequest request;
-        request.width = static_cast<int>(values.getInt("width"));
-        request.height = static_cast<int>(values.getInt("height"));
-        request.samplesPerAxis = static_cast<int>(values.getInt("aa"));
-        request.threads = static_cast<int>(values.getInt("threads"));
-        request.adaptive = values.getBool("adaptive");
-        request.adaptiveThreshold = values.getDouble("aa-threshold");
-        auto done = renderDocument(*document, request, context, {}, static_cast<NodeId>(values.getInt("camera")));
-        if (!done) {
-            std::vector<Diagnostic> d = done.diagnostics();
-            for (auto& x : d)
-                if (x.message != "cancelled") x.location = scenePath.string() + (x.location.empty() ? "" : ": " + x.location);
-            return Result<RunOutput>::failure(d);
-        }
-        const RenderedImage& image = done->image;
-        geom::PngImage rgb{image.width, image.height, 3, {}};
-        rgb.pixels.reserve(image.rgba.size() / 4 * 3);
-        for (std::size_t i = 0; i < image.rgba.size(); i += 4) rgb.pixels.insert(rgb.pixels.end(), {image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]});
-        if (auto ok = geom::writePng(rgb, output); !ok) return Result<RunOutput>::failureFrom(ok);
-        context.progress(1.0, "done");
-        RunOutput out;
-        out.report["output"] = output.string();
-        out.report["width"] = static_cast<std::int64_t>(image.width);
-        out.report["height"] = static_cast<std::int64_t>(image.height);
-        out.report["aa"] = static_cast<std::int64_t>(request.samplesPerAxis);
-        out.report["threads"] = static_cast<std::int64_t>(request.threads);
-        out.report["adaptive"] = request.adaptive;
-        out.report["objects"] = static_cast<std::int64_t>(done->objects);
-        out.report["lights"] = static_cast<std::int64_t>(done->lights);
-        out.report["seconds"] = image.seconds;
-        out.report["rays"] = static_cast<std::int64_t>(image.rays);
-        out.report["mrays_per_s"] = image.seconds > 0 ? static_cast<double>(image.rays) / image.seconds * 1e-6 : 0.0;
-        out.files.push_back(output);
-        return out;
+/// A document scene through the same code as the app's renderer (renderDocument).
+Result<RunOutput> runDocument(const ParameterValues& values, Context& context) {
+    const std::filesystem::path scenePath = values.getString("input");
+    const std::filesystem::path output = values.getString("output");
+    auto document = loadScene(scenePath, context.registry() ? &context.registry()->nodeTypes() : nullptr);
+    if (!document) return Result<RunOutput>::failureFrom(document);
+    const auto request = imageSettings<RenderRequest>(values);
+    auto done = renderDocument(*document, request, context, {}, static_cast<NodeId>(values.getInt("camera")));
+    if (!done) {
+        std::vector<Diagnostic> d = done.diagnostics();
+        for (auto& x : d)
+            if (x.message != "cancelled") x.location = scenePath.string() + (x.location.empty() ? "" : ": " + x.location);
+        return Result<RunOutput>::failure(d);
     }
-};
+    const RenderedImage& image = done->image;
+    geom::PngImage rgb{image.width, image.height, 3, {}};
+    rgb.pixels.reserve(image.rgba.size() / 4 * 3);
+    for (std::size_t i = 0; i < image.rgba.size(); i += 4) rgb.pixels.insert(rgb.pixels.end(), {image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]});
+    if (auto ok = geom::writePng(rgb, output); !ok) return Result<RunOutput>::failureFrom(ok);
+    context.progress(1.0, "done");
+    return imageReport(output, image.width, image.height, request, static_cast<std::int64_t>(done->objects),
+                       static_cast<std::int64_t>(done->lights), image.seconds, static_cast<std::int64_t>(image.rays));
+}
+
+Result<RunOutput> runRender(const ParameterValues& values, Context& context) {
+    const std::string id = renderInfo().id;
+    const std::filesystem::path scenePath = values.getString("input");
+    const std::filesystem::path output = values.getString("output");
+    if (isDocumentScene(scenePath)) return runDocument(values, context);
+    if (values.getInt("camera") != 0)
+        return Result<RunOutput>::failure("--camera applies to document scenes (\"format\": \"isolab-scene\") only", id + ": camera");
+    auto scene = readScene(scenePath);
+    if (!scene) return Result<RunOutput>::failureFrom(scene);
+    auto options = imageSettings<RenderOptions>(values);
+    options.progress = [&context](double f) { return context.progress(0.95 * f, "rendering"); };
+    RenderStats stats;
+    const Image image = render(**scene, options, stats);
+    if (stats.cancelled) return Result<RunOutput>::failure({cancelledDiagnostic(id)});
+    if (auto ok = geom::writePng(toSrgb8(image), output); !ok) return Result<RunOutput>::failureFrom(ok);
+    context.progress(1.0, "done");
+    RunOutput out = imageReport(output, options.width, options.height, options, static_cast<std::int64_t>((*scene)->objectCount()),
+                                static_cast<std::int64_t>((*scene)->lights.size()), stats.seconds, static_cast<std::int64_t>(stats.rays));
+    out.report["primary_rays"] = static_cast<std::int64_t>(stats.primaryRays);
+    out.report["supersampled_pixels"] = static_cast<std::int64_t>(stats.supersampledPixels);
+    return out;
+}
 
 }  // namespace
 
-std::unique_ptr<Algorithm> makeRenderAlgorithm() { return std::make_unique<RenderAlgorithm>(); }
+std::unique_ptr<Algorithm> makeRenderAlgorithm() { return makeAlgorithm(renderInfo(), renderParameters(), runRender); }
 
 }  // namespace isolab::raytracer

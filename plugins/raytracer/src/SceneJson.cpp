@@ -286,12 +286,14 @@ Result<std::shared_ptr<RenderScene>> parseSceneJson(const std::string& text, con
 
 Transform sceneJsonAxisFrame(const Point3& base, const Vector3& axisUnit) { return Reader::axisFrame(base, axisUnit); }
 
-Result<std::shared_ptr<RenderScene>> readSceneJson(const std::filesystem::path& path) {
+Result<std::shared_ptr<RenderScene>> readSceneJson(const std::filesystem::path& path) { return readSceneFile(path, parseSceneJson); }
+
+Result<std::shared_ptr<RenderScene>> readSceneFile(const std::filesystem::path& path, SceneParser parse) {
     std::ifstream in(path, std::ios::binary);
     if (!in) return Result<std::shared_ptr<RenderScene>>::failure("cannot open the scene file", path.string());
     std::stringstream buffer;
     buffer << in.rdbuf();
-    auto scene = parseSceneJson(buffer.str(), path.parent_path());
+    auto scene = parse(buffer.str(), path.parent_path());
     if (!scene) {
         std::vector<Diagnostic> d = scene.diagnostics();
         for (auto& x : d) x.location = path.string() + ":" + x.location;

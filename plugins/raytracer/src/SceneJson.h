@@ -23,6 +23,13 @@ Result<std::shared_ptr<RenderScene>> parseSceneJson(const std::string& text, con
 /// Reads and parses the scene file @p path.
 Result<std::shared_ptr<RenderScene>> readSceneJson(const std::filesystem::path& path);
 
+/// A scene format's parser: the text and the folder its relative paths are read from.
+using SceneParser = Result<std::shared_ptr<RenderScene>> (*)(const std::string& text, const std::filesystem::path& baseDirectory);
+
+/// Reads the scene file @p path whole and parses it with @p parse: "cannot open the scene file" when
+/// it cannot be read, the parser's diagnostics located in the file ("scene.pov:3:7") when it fails.
+Result<std::shared_ptr<RenderScene>> readSceneFile(const std::filesystem::path& path, SceneParser parse);
+
 /// The frame the reader places axis primitives (cylinder, cone, disc) with: their +z onto
 /// @p axisUnit, their origin at @p base.
 Transform sceneJsonAxisFrame(const Point3& base, const Vector3& axisUnit);

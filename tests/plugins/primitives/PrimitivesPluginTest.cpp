@@ -197,13 +197,5 @@ TEST_CASE("csg: bad specs are one line naming the JSON path, exit 3, no output",
         Case{R"({"root": {"sweep": {"kind": "extrusion", "section": {"circle": {"radius": 1}}, "height": 0}}})", "/root/sweep/height"},
         Case{R"({"rot": {}})", "/: missing required key \"root\""},
         Case{R"({"root": )", "not valid JSON"});
-    CAPTURE(c.spec);
-    const auto spec = dir / "bad.json";
-    const auto out = dir / "never.ply";
-    test::writeText(spec, c.spec);
-    const auto r = test::runCli({"csg", spec.string(), "-o", out.string()});
-    CHECK(r.status == 3);
-    CHECK_THAT(r.err, Catch::Contains(": " + c.path));
-    CHECK(test::lineCount(r.err) == 1);
-    CHECK_FALSE(fs::exists(out));
+    test::checkBadSpecRefused("csg", c.spec, c.path, dir.path());
 }

@@ -27,6 +27,15 @@ void checkNormal(const Normal3& got, const Vector3& expected) {
     CHECK(got.z == Approx(e.z).margin(1e-9));
 }
 
+/// Exactly two hits: in at @p tIn with normal @p nIn, out at @p tOut with normal @p nOut.
+void checkEntryExit(const std::vector<Crossing>& h, double tIn, double tOut, const Vector3& nIn, const Vector3& nOut) {
+    REQUIRE(h.size() == 2);
+    CHECK(h[0].t == Approx(tIn));
+    CHECK(h[1].t == Approx(tOut));
+    checkNormal(h[0].normal, nIn);
+    checkNormal(h[1].normal, nOut);
+}
+
 }  // namespace
 
 TEST_CASE("sphere: hit, miss, tangent and inside rays", "[raytracer][primitive]") {
@@ -76,11 +85,7 @@ TEST_CASE("transformed sphere: anisotropic scale keeps the analytic ellipsoid no
 TEST_CASE("box: slabs, axis-parallel rays, rays in a face plane and from inside", "[raytracer][primitive]") {
     const Box b({-1, -2, -3}, {1, 2, 3});
     auto h = hits(b, {0, 0, -10}, {0, 0, 1});
-    REQUIRE(h.size() == 2);
-    CHECK(h[0].t == Approx(7));
-    CHECK(h[1].t == Approx(13));
-    checkNormal(h[0].normal, {0, 0, -1});
-    checkNormal(h[1].normal, {0, 0, 1});
+    checkEntryExit(h, 7, 13, {0, 0, -1}, {0, 0, 1});
     CHECK(hits(b, {1.5, 0, -10}, {0, 0, 1}).empty());
     h = hits(b, {0, 0, 0}, {1, 1, 0});
     REQUIRE(h.size() == 1);
@@ -92,11 +97,7 @@ TEST_CASE("box: slabs, axis-parallel rays, rays in a face plane and from inside"
 TEST_CASE("cylinder: closed caps by the slab trick, the axis-parallel ray, open and infinite", "[raytracer][primitive]") {
     const Cylinder closed(1, 2, Cylinder::Kind::Closed), open(1, 2, Cylinder::Kind::Open), infinite(1, 0, Cylinder::Kind::Infinite);
     auto h = hits(closed, {0.5, 0, -1}, {0, 0, 1});  // parallel to the axis: both caps
-    REQUIRE(h.size() == 2);
-    CHECK(h[0].t == Approx(1));
-    CHECK(h[1].t == Approx(3));
-    checkNormal(h[0].normal, {0, 0, -1});
-    checkNormal(h[1].normal, {0, 0, 1});
+    checkEntryExit(h, 1, 3, {0, 0, -1}, {0, 0, 1});
     CHECK(hits(open, {0.5, 0, -1}, {0, 0, 1}).empty());
     CHECK(hits(closed, {1.5, 0, -1}, {0, 0, 1}).empty());
     h = hits(closed, {-5, 0, 1}, {1, 0, 0});

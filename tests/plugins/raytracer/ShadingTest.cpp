@@ -125,23 +125,24 @@ TEST_CASE("shading: shadow rays pass through transmitting objects, attenuated at
         std::uint64_t rays = 0;
         return trace(scene, eye, 1, rays);
     };
-    SECTION("transmit 0.5: a quarter of the light arrives") {
-        const Rgb c = litFloor(slabMaterial({0.2, 0.4, 0.6}, 0, 0.5));
-        CHECK(c.r == Approx(0.8 * 0.5 * 0.5).margin(1e-12));
-        CHECK(c.g == Approx(0.8 * 0.5 * 0.5).margin(1e-12));
-        CHECK(c.b == Approx(0.8 * 0.5 * 0.5).margin(1e-12));
-    }
-    SECTION("filter 0.5: the light is tinted by the slab's colour") {
-        const Rgb c = litFloor(slabMaterial({1, 0.5, 0}, 0.5, 0));
-        CHECK(c.r == Approx(0.8 * 0.5 * 0.5).margin(1e-12));
-        CHECK(c.g == Approx(0.8 * 0.25 * 0.25).margin(1e-12));
-        CHECK(c.b == Approx(0.0).margin(1e-12));
-    }
-    SECTION("filter 0.25 + transmit 0.25") {
-        const Rgb c = litFloor(slabMaterial({1, 0.5, 0}, 0.25, 0.25));
-        CHECK(c.r == Approx(0.8 * 0.5 * 0.5).margin(1e-12));
-        CHECK(c.g == Approx(0.8 * 0.375 * 0.375).margin(1e-12));
-        CHECK(c.b == Approx(0.8 * 0.25 * 0.25).margin(1e-12));
+    struct Case {
+        const char* name;
+        Rgb colour;
+        double filter, transmit;
+        Rgb expected;  // the floor's diffuse 0.8 times the light passed at both faces
+    };
+    const Case cases[] = {
+        {"transmit 0.5: a quarter of the light arrives", {0.2, 0.4, 0.6}, 0, 0.5, {0.8 * 0.5 * 0.5, 0.8 * 0.5 * 0.5, 0.8 * 0.5 * 0.5}},
+        {"filter 0.5: the light is tinted by the slab's colour", {1, 0.5, 0}, 0.5, 0, {0.8 * 0.5 * 0.5, 0.8 * 0.25 * 0.25, 0.0}},
+        {"filter 0.25 + transmit 0.25", {1, 0.5, 0}, 0.25, 0.25, {0.8 * 0.5 * 0.5, 0.8 * 0.375 * 0.375, 0.8 * 0.25 * 0.25}},
+    };
+    for (const Case& k : cases) {
+        DYNAMIC_SECTION(k.name) {
+            const Rgb c = litFloor(slabMaterial(k.colour, k.filter, k.transmit));
+            CHECK(c.r == Approx(k.expected.r).margin(1e-12));
+            CHECK(c.g == Approx(k.expected.g).margin(1e-12));
+            CHECK(c.b == Approx(k.expected.b).margin(1e-12));
+        }
     }
     SECTION("an opaque slab blocks the light") {
         CHECK(litFloor(slabMaterial({1, 1, 1}, 0, 0)).r == 0);

@@ -100,13 +100,5 @@ TEST_CASE("sweep: bad specs name the JSON path, exit 3 and write nothing", "[plu
         Case{R"({"kind": "revolution", "profile": {"points": [[-1, 0], [1, 1]]}})", "/profile/points/0/0"},
         Case{R"({"kind": "extrusion", "section": {"circle": {"radius": 1}}, "height": 2, "scale": [1, 2]})", "/scale"},
         Case{R"({"section": {"circle": {"radius": 1}}, "path": {"points": [[0, 0, 0], [0, 0, 1]]}, "scale": [1, -1]})", "/scale/1"});
-    CAPTURE(c.spec);
-    const auto spec = dir / "bad.json";
-    const auto out = dir / "never.ply";
-    test::writeText(spec, c.spec);
-    const auto r = test::runCli({"sweep", spec.string(), "-o", out.string()});
-    CHECK(r.status == 3);
-    CHECK_THAT(r.err, Catch::Contains(": " + c.path));
-    CHECK(test::lineCount(r.err) == 1);
-    CHECK_FALSE(fs::exists(out));
+    test::checkBadSpecRefused("sweep", c.spec, c.path, dir.path());
 }
