@@ -210,16 +210,14 @@ int main(int argc, char** argv) {
         direction = toLight / distance;
     };
 
-    // One run of a tracer: the primary pass, then the shadow pass (timed apart).
-    auto runIsolab = [&](Frame& frame, Timing& timing) {
+    // One run of a tracer: the primary pass (firstHit(x, y): the camera ray's t, or kInf), then the
+    // shadow pass (occluded(origin, direction, distance)), timed apart.
+    auto runTracer = [&](Frame& frame, Timing& timing, const auto& firstHit, const auto& occluded) {
         frame.t.assign(pixels, kInf);
         frame.shadowed.assign(pixels, 0);
         auto start = Clock::now();
         double cpu = cpuSeconds();
-        forEachPixel(width, height, threads, [&](int x, int y) {
-            const Ray ray{camera.eye, camera.direction(x, y)};
-            if (const auto hit = shape.intersectFirst(ray, 0)) frame.t[index(x, y)] = hit->t;
-        });
+        forEachPixel(width, height, threads, [&](int x, int y) { frame.t[index(x, y)] = firstHit(x, y); });
         timing.primarySeconds = std::chrono::duration<double>(Clock::now() - start).count();
         timing.primaryCpu = cpuSeconds() - cpu;
         timing.primaryRays = pixels;
@@ -233,68 +231,61 @@ int main(int argc, char** argv) {
             Vector3 direction;
             double distance = 0;
             shadowRay(x, y, t, origin, direction, distance);
-            frame.shadowed[index(x, y)] = shape.occluded(Ray{origin, direction, distance}, kShadowNear);
+            frame.shadowed[index(x, y)] = occluded(origin, direction, distance);
             shadowRays.fetch_add(1, std::memory_order_relaxed);
         });
         timing.shadowSeconds = std::chrono::duration<double>(Clock::now() - start).count();
         timing.shadowCpu = cpuSeconds() - cpu;
         timing.shadowRays = shadowRays.load();
     };
+    auto runIsolab = [&](Frame& frame, Timing& timing) {
+        runTracer(
+            frame, timing,
+            [&](int x, int y) {
+                const auto hit = shape.intersectFirst(Ray{camera.eye, camera.direction(x, y)}, 0);
+                return hit ? hit->t : kInf;
+            },
+            [&](const Point3& origin, const Vector3& direction, double distance) {
+                return shape.occluded(Ray{origin, direction, distance}, kShadowNear);
+            });
+    };
     auto runEmbree = [&](Frame& frame, Timing& timing) {
-        frame.t.assign(pixels, kInf);
-        frame.shadowed.assign(pixels, 0);
-        auto start = Clock::now();
-        double cpu = cpuSeconds();
-        forEachPixel(width, height, threads, [&](int x, int y) {
-            const Vector3 d = camera.direction(x, y);
-            RTCIntersectContext context;
-            rtcInitIntersectContext(&context);
-            RTCRayHit rh{};
-            rh.ray.org_x = static_cast<float>(camera.eye.x);
-            rh.ray.org_y = static_cast<float>(camera.eye.y);
-            rh.ray.org_z = static_cast<float>(camera.eye.z);
-            rh.ray.dir_x = static_cast<float>(d.x);
-            rh.ray.dir_y = static_cast<float>(d.y);
-            rh.ray.dir_z = static_cast<float>(d.z);
-            rh.ray.tnear = 0;
-            rh.ray.tfar = std::numeric_limits<float>::infinity();
-            rh.ray.mask = 0xFFFFFFFFu;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(scene, &context, &rh);
-            if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) frame.t[index(x, y)] = rh.ray.tfar;
-        });
-        timing.primarySeconds = std::chrono::duration<double>(Clock::now() - start).count();
-        timing.primaryCpu = cpuSeconds() - cpu;
-        timing.primaryRays = pixels;
-        std::atomic<std::uint64_t> shadowRays{0};
-        start = Clock::now();
-        cpu = cpuSeconds();
-        forEachPixel(width, height, threads, [&](int x, int y) {
-            const double t = frame.t[index(x, y)];
-            if (!(t < kInf)) return;
-            Point3 origin;
-            Vector3 direction;
-            double distance = 0;
-            shadowRay(x, y, t, origin, direction, distance);
-            RTCIntersectContext context;
-            rtcInitIntersectContext(&context);
-            RTCRay ray{};
-            ray.org_x = static_cast<float>(origin.x);
-            ray.org_y = static_cast<float>(origin.y);
-            ray.org_z = static_cast<float>(origin.z);
-            ray.dir_x = static_cast<float>(direction.x);
-            ray.dir_y = static_cast<float>(direction.y);
-            ray.dir_z = static_cast<float>(direction.z);
-            ray.tnear = static_cast<float>(kShadowNear);
-            ray.tfar = static_cast<float>(distance);
-            ray.mask = 0xFFFFFFFFu;
-            rtcOccluded1(scene, &context, &ray);
-            frame.shadowed[index(x, y)] = ray.tfar < 0;  // set to −inf when occluded
-            shadowRays.fetch_add(1, std::memory_order_relaxed);
-        });
-        timing.shadowSeconds = std::chrono::duration<double>(Clock::now() - start).count();
-        timing.shadowCpu = cpuSeconds() - cpu;
-        timing.shadowRays = shadowRays.load();
+        runTracer(
+            frame, timing,
+            [&](int x, int y) {
+                const Vector3 d = camera.direction(x, y);
+                RTCIntersectContext context;
+                rtcInitIntersectContext(&context);
+                RTCRayHit rh{};
+                rh.ray.org_x = static_cast<float>(camera.eye.x);
+                rh.ray.org_y = static_cast<float>(camera.eye.y);
+                rh.ray.org_z = static_cast<float>(camera.eye.z);
+                rh.ray.dir_x = static_cast<float>(d.x);
+                rh.ray.dir_y = static_cast<float>(d.y);
+                rh.ray.dir_z = static_cast<float>(d.z);
+                rh.ray.tnear = 0;
+                rh.ray.tfar = std::numeric_limits<float>::infinity();
+                rh.ray.mask = 0xFFFFFFFFu;
+                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rtcIntersect1(scene, &context, &rh);
+                return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? static_cast<double>(rh.ray.tfar) : kInf;
+            },
+            [&](const Point3& origin, const Vector3& direction, double distance) {
+                RTCIntersectContext context;
+                rtcInitIntersectContext(&context);
+                RTCRay ray{};
+                ray.org_x = static_cast<float>(origin.x);
+                ray.org_y = static_cast<float>(origin.y);
+                ray.org_z = static_cast<float>(origin.z);
+                ray.dir_x = static_cast<float>(direction.x);
+                ray.dir_y = static_cast<float>(direction.y);
+                ray.dir_z = static_cast<float>(direction.z);
+                ray.tnear = static_cast<float>(kShadowNear);
+                ray.tfar = static_cast<float>(distance);
+                ray.mask = 0xFFFFFFFFu;
+                rtcOccluded1(scene, &context, &ray);
+                return ray.tfar < 0;  // set to −inf when occluded
+            });
     };
 
     // Alternate the tracers run by run, so load on a shared machine falls on both alike.

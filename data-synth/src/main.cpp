@@ -7,8 +7,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -112,20 +114,30 @@ std::array<double, 3> parseTriple(const std::string& text, const std::string& op
     return {parseDouble(parts[0], option), parseDouble(parts[1], option), parseDouble(parts[2], option)};
 }
 
+/// @p text as one of @p choices (name, value), or a usage error for @p option that lists them.
+template <class T>
+T parseChoice(const std::string& text, const std::string& option, std::initializer_list<std::pair<const char*, T>> choices) {
+    std::string names;
+    for (const auto& [name, value] : choices) {
+        if (text == name) return value;
+        names += (names.empty() ? "" : ", ") + std::string(name);
+    }
+    throw UsageError{option + ": '" + text + "' is not one of " + names};
+}
+
 volume::ScalarType parseType(const std::string& text) {
-    if (text == "int16") return volume::ScalarType::Int16;
-    if (text == "uint16") return volume::ScalarType::UInt16;
-    if (text == "uint8") return volume::ScalarType::UInt8;
-    if (text == "float32") return volume::ScalarType::Float32;
-    throw UsageError{"--type: '" + text + "' is not one of int16, uint16, uint8, float32"};
+    using volume::ScalarType;
+    return parseChoice<ScalarType>(
+        text, "--type", {{"int16", ScalarType::Int16}, {"uint16", ScalarType::UInt16}, {"uint8", ScalarType::UInt8}, {"float32", ScalarType::Float32}});
 }
 
 volume::VolumeFormat parseFormat(const std::string& text) {
-    if (text == "nifti") return volume::VolumeFormat::Nifti;
-    if (text == "nrrd") return volume::VolumeFormat::Nrrd;
-    if (text == "metaimage") return volume::VolumeFormat::MetaImage;
-    if (text == "dicom") return volume::VolumeFormat::DicomSeries;
-    throw UsageError{"--format: '" + text + "' is not one of nifti, nrrd, metaimage, dicom"};
+    using volume::VolumeFormat;
+    return parseChoice<VolumeFormat>(text, "--format",
+                                     {{"nifti", VolumeFormat::Nifti},
+                                      {"nrrd", VolumeFormat::Nrrd},
+                                      {"metaimage", VolumeFormat::MetaImage},
+                                      {"dicom", VolumeFormat::DicomSeries}});
 }
 
 /// The format an extension names (no dependency on the file existing).
