@@ -109,20 +109,27 @@ out vec4 fragColour;
 void main() { fragColour = vec4(uColour, 1.0); }
 )";
 
+/// @p object (a shader or a program) if its @p status is set; else a failure with @p failed and its
+/// info log, the object deleted.
+template <class GetStatus, class GetLog, class Delete>
+Result<unsigned> built(unsigned object, GLenum status, GetStatus getStatus, GetLog getLog, Delete destroy, const char* failed) {
+    GLint ok = 0;
+    getStatus(object, status, &ok);
+    if (!ok) {
+        char log[2048] = {};
+        getLog(object, sizeof log, nullptr, log);
+        destroy(object);
+        return Result<unsigned>::failure(std::string(failed) + log);
+    }
+    return object;
+}
+
 Result<unsigned> compile(GLenum type, const std::string& source) {
     const unsigned shader = gl::CreateShader(type);
     const char* text = source.c_str();
     gl::ShaderSource(shader, 1, &text, nullptr);
     gl::CompileShader(shader);
-    GLint ok = 0;
-    gl::GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[2048] = {};
-        gl::GetShaderInfoLog(shader, sizeof log, nullptr, log);
-        gl::DeleteShader(shader);
-        return Result<unsigned>::failure(std::string("shader compilation failed: ") + log);
-    }
-    return shader;
+    return built(shader, GL_COMPILE_STATUS, gl::GetShaderiv, gl::GetShaderInfoLog, gl::DeleteShader, "shader compilation failed: ");
 }
 
 Result<unsigned> link(const std::string& vertexSource, const std::string& fragmentSource) {
@@ -139,15 +146,7 @@ Result<unsigned> link(const std::string& vertexSource, const std::string& fragme
     gl::LinkProgram(program);
     gl::DeleteShader(*vs);
     gl::DeleteShader(*fs);
-    GLint ok = 0;
-    gl::GetProgramiv(program, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        char log[2048] = {};
-        gl::GetProgramInfoLog(program, sizeof log, nullptr, log);
-        gl::DeleteProgram(program);
-        return Result<unsigned>::failure(std::string("shader link failed: ") + log);
-    }
-    return program;
+    return built(program, GL_LINK_STATUS, gl::GetProgramiv, gl::GetProgramInfoLog, gl::DeleteProgram, "shader link failed: ");
 }
 
 void setMatrices(unsigned program, const OrbitCamera& camera, float aspect) {

@@ -1,7 +1,10 @@
 #pragma once
 // Helpers shared by the test executables: temporary folders and analytic volumes built in the
 // test itself (independent of data-synth, so a data-synth bug cannot hide a libvolume bug).
+#include <catch2/catch.hpp>
+
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -34,6 +37,18 @@ inline std::string randomBytes(std::size_t n, unsigned seed) {
     std::string s(n, '\0');
     for (auto& c : s) c = static_cast<char>(rng() & 0xff);
     return s;
+}
+
+/// A zeroed volume of @p dims samples of @p type, @p spacingMm apart, its first voxel at
+/// @p originMm (LPS mm, identity directions); the test fails if it cannot be allocated.
+inline volume::Volume allocatedVolume(const volume::Dims& dims, volume::ScalarType type, const std::array<double, 3>& spacingMm,
+                                      const geom::Vec3d& originMm) {
+    auto allocated = volume::Volume::allocate(dims, type);
+    REQUIRE(allocated);
+    auto v = std::move(*allocated);
+    v.geometry.spacingMm = spacingMm;
+    v.geometry.originMm = originMm;
+    return v;
 }
 
 /// Fills every voxel with f(patient position of the voxel centre).

@@ -19,6 +19,25 @@ std::optional<double> parseNumber(const std::string& text) {
     return value;
 }
 
+/// The options whose value names a file: where it goes, and what the message says is missing.
+struct FileOption {
+    const char* flag;
+    std::optional<std::string> CommandLine::*field;
+    const char* needs;
+};
+
+constexpr FileOption kFileOptions[] = {
+    {"--screenshot", &CommandLine::screenshot, "an output file (OUT.png)"},
+    {"--render", &CommandLine::render, "an output file (OUT.png)"},
+    {"--session", &CommandLine::session, "a session file (FILE.isolab.json)"},
+};
+
+const FileOption* fileOption(const std::string& arg) {
+    for (const FileOption& option : kFileOptions)
+        if (arg == option.flag) return &option;
+    return nullptr;
+}
+
 }  // namespace
 
 Result<CommandLine> parseCommandLine(const std::vector<std::string>& args) {
@@ -42,18 +61,10 @@ Result<CommandLine> parseCommandLine(const std::vector<std::string>& args) {
             cl.help = true;
         } else if (arg == "--version") {
             cl.version = true;
-        } else if (arg == "--screenshot") {
+        } else if (const FileOption* option = fileOption(arg)) {
             const auto value = takeValue();
-            if (!value || value->empty()) return Result<CommandLine>::failure("--screenshot needs an output file (OUT.png)");
-            cl.screenshot = *value;
-        } else if (arg == "--render") {
-            const auto value = takeValue();
-            if (!value || value->empty()) return Result<CommandLine>::failure("--render needs an output file (OUT.png)");
-            cl.render = *value;
-        } else if (arg == "--session") {
-            const auto value = takeValue();
-            if (!value || value->empty()) return Result<CommandLine>::failure("--session needs a session file (FILE.isolab.json)");
-            cl.session = *value;
+            if (!value || value->empty()) return Result<CommandLine>::failure(std::string(option->flag) + " needs " + option->needs);
+            cl.*(option->field) = *value;
         } else if (arg == "--level") {
             const auto value = takeValue();
             if (!value) return Result<CommandLine>::failure("--level needs a value");

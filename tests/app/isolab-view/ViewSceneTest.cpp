@@ -208,6 +208,13 @@ Snapshot viewScene(const std::filesystem::path& scene, const std::vector<std::st
     return snapshot(scene, std::move(args), dir, name, run);
 }
 
+/// `isolab-cli render SCENE -o PNG` at the views' size, with the build tree's plugins.
+ProcessRun renderWithCli(const std::filesystem::path& scene, const std::filesystem::path& png) {
+    return isolab::test::runProcess(
+        ISOLAB_CLI, {"render", scene.string(), "-o", png.string(), "--width", std::to_string(kWidth), "--height", std::to_string(kHeight)},
+        {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+}
+
 const Cam kCamera{{0, -70, 12}, {0, 0, 0}, {0, 0, 1}, 35};
 const Cam kMovedCamera{{25, -60, 30}, {2, 0, 1}, {0, 0, 1}, 30};
 
@@ -353,9 +360,7 @@ TEST_CASE("isolab-view scene: a .pov scene comes through the ray tracer's import
     CHECK(run.err.find("warning") == std::string::npos);
     // The ray tracer renders the same file (its own POV reader, 4:3 as the importer assumes).
     const auto traced = dir / "pov-ray.png";
-    const ProcessRun r = isolab::test::runProcess(
-        ISOLAB_CLI, {"render", pov.string(), "-o", traced.string(), "--width", std::to_string(kWidth), "--height", std::to_string(kHeight)},
-        {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+    const ProcessRun r = renderWithCli(pov, traced);
     INFO(r.err);
     REQUIRE(r.status == 0);
     const Image ray = readPng(traced);
@@ -377,9 +382,7 @@ TEST_CASE("isolab-view scene: a .pov scene comes through the ray tracer's import
     CHECK(run.err.find("warning") == std::string::npos);
     CHECK(fine.stats["objects"].get<int>() == 2);
     const auto cutRay = dir / "cut-ray.png";
-    const ProcessRun cr = isolab::test::runProcess(
-        ISOLAB_CLI, {"render", cut.string(), "-o", cutRay.string(), "--width", std::to_string(kWidth), "--height", std::to_string(kHeight)},
-        {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+    const ProcessRun cr = renderWithCli(cut, cutRay);
     INFO(cr.err);
     REQUIRE(cr.status == 0);
     const MaskComparison cc = compareMasks(imageMask(fine.image), imageMask(readPng(cutRay)), kWidth, kHeight, 2);
@@ -461,9 +464,7 @@ TEST_CASE("isolab-view scene: scan conversion and ray tracing of one scene cover
 
     // And as users run it: isolab-cli render DOC.json.
     const auto traced = dir / "compare-ray.png";
-    const ProcessRun r = isolab::test::runProcess(
-        ISOLAB_CLI, {"render", doc.string(), "-o", traced.string(), "--width", std::to_string(kWidth), "--height", std::to_string(kHeight)},
-        {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+    const ProcessRun r = renderWithCli(doc, traced);
     if (r.status != 0) {
         WARN("isolab-cli render does not take document scenes yet: " << r.err);
         return;

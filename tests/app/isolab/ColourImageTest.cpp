@@ -38,11 +38,8 @@ TEST_CASE("MainWindow: a colour DICOM image is shown in colour and probed as RGB
                    dir / "pixels.raw", "OB");
 
     app::MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
-    window.openPath(QString::fromStdString((dir / "photo").string()));
-    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    test::showWindow(window);
+    test::openVolume(window, dir / "photo");
     REQUIRE(window.document().volume().isColour());
     auto* axial = window.sliceView(0);
     QTest::qWait(50);

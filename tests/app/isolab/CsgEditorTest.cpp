@@ -124,6 +124,9 @@ struct Window : test::PanelsWindow {
     }
 };
 
+/// The tests' window and what they reach through it (test::PanelsFixture).
+using Fixture = test::PanelsFixture<Window>;
+
 /// |V(mesh) − V(exact)| of an inscribed sphere tessellation: the polygon error of one operand.
 double tessellationError(const plugin::Node& sphere, double radius) {
     return std::abs(sphereVolume(radius) - geom::enclosedVolumeMm3(*sphere.mesh));
@@ -138,13 +141,7 @@ double tolerance(const plugin::Node& csgNode, double tessellation) {
 
 }  // namespace
 
-TEST_CASE("CsgEditor: two spheres combined by Difference, edited, reordered, ungrouped, undone", "[.gui]") {
-    test::guiApplication();
-    Window w;
-    app::PluginPanels& panels = *w.panels;
-    app::SurfaceView& view = *w.window.surfaceView();
-    QUndoStack& undo = *w.window.undoStack();
-    const plugin::Scene& scene = *panels.scene();
+TEST_CASE_METHOD(Fixture, "CsgEditor: two spheres combined by Difference, edited, reordered, ungrouped, undone", "[.gui]") {
 
     const double r = 10, d = 12;
     const NodeId a = w.sphere(r, {0, 0, 0});
@@ -302,12 +299,7 @@ TEST_CASE("CsgEditor: two spheres combined by Difference, edited, reordered, ung
     }
 }
 
-TEST_CASE("CsgEditor: re-editing an operand recomputes its csg node in the same undo step", "[.gui]") {
-    test::guiApplication();
-    Window w;
-    app::PluginPanels& panels = *w.panels;
-    QUndoStack& undo = *w.window.undoStack();
-    const plugin::Scene& scene = *panels.scene();
+TEST_CASE_METHOD(Fixture, "CsgEditor: re-editing an operand recomputes its csg node in the same undo step", "[.gui]") {
     const double d = 12;
     const NodeId a = w.sphere(10, {0, 0, 0});
     const NodeId b = w.sphere(10, {d, 0, 0});
@@ -348,12 +340,7 @@ TEST_CASE("CsgEditor: re-editing an operand recomputes its csg node in the same 
     (void)tessellation;
 }
 
-TEST_CASE("CsgEditor: an open operand is refused with its face index and nothing changes", "[.gui]") {
-    test::guiApplication();
-    Window w;
-    app::PluginPanels& panels = *w.panels;
-    QUndoStack& undo = *w.window.undoStack();
-    const plugin::Scene& scene = *panels.scene();
+TEST_CASE_METHOD(Fixture, "CsgEditor: an open operand is refused with its face index and nothing changes", "[.gui]") {
     const NodeId s = w.sphere(10, {0, 0, 0});
     plugin::ParameterValues open;
     open.set("kind", std::string("cylinder"));
@@ -383,12 +370,7 @@ TEST_CASE("CsgEditor: an open operand is refused with its face index and nothing
     CHECK(scene == before);
 }
 
-TEST_CASE("CsgEditor: operands under transformed groups keep their world placement, deleting an operand recomputes", "[.gui]") {
-    test::guiApplication();
-    Window w;
-    app::PluginPanels& panels = *w.panels;
-    QUndoStack& undo = *w.window.undoStack();
-    const plugin::Scene& scene = *panels.scene();
+TEST_CASE_METHOD(Fixture, "CsgEditor: operands under transformed groups keep their world placement, deleting an operand recomputes", "[.gui]") {
     const NodeId a = w.sphere(10, {0, 0, 0});
     const NodeId b = w.sphere(10, {12, 0, 0});
     const NodeId e = w.sphere(10, {-12, 0, 0});

@@ -58,11 +58,7 @@ void writeDose(const std::filesystem::path& folder, const std::string& frameOfRe
 
 /// A CT of a sphere on a 40 x 36 x 12 grid (1.5 x 1.5 x 2.5 mm) around the dose grid.
 void writeCt(const std::filesystem::path& folder) {
-    auto allocated = volume::Volume::allocate({40, 36, 12}, volume::ScalarType::Int16);
-    REQUIRE(allocated);
-    auto ct = std::move(*allocated);
-    ct.geometry.spacingMm = {1.5, 1.5, 2.5};
-    ct.geometry.originMm = {-30, -27, -14};
+    auto ct = test::allocatedVolume({40, 36, 12}, volume::ScalarType::Int16, {1.5, 1.5, 2.5}, {-30, -27, -14});
     test::fillFromPatient<int16_t>(ct, [](const geom::Vec3d& p) { return test::smoothSphere(p, {0, 0, 0}, 12, 1.5); });
     volume::DicomWriteOptions options;
     options.seriesUid = kCtUid;
@@ -79,16 +75,13 @@ TEST_CASE("MainWindow: the folder's RT dose is washed over the CT slices at the 
     writeDose(folder);
 
     app::MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    test::showWindow(window);
     std::vector<volume::DicomSeriesInfo> offered;
     window.setSeriesChooser([&](const std::vector<volume::DicomSeriesInfo>& series) {
         offered = series;
         return std::optional<std::string>(kCtUid);
     });
-    window.openPath(QString::fromStdString(folder.string()));
-    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    test::openVolume(window, folder);
     REQUIRE(offered.size() == 2);
     auto* axial = window.sliceView(0);
     REQUIRE(test::waitUntil([&] { return axial->overlayShown(); }));
@@ -149,9 +142,7 @@ TEST_CASE("MainWindow: File > Open RT Dose washes a dose from another folder ove
     writeDose(dir / "plan");
 
     app::MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    test::showWindow(window);
     window.openPath(QString::fromStdString((dir / "ct").string()));
     REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading() && !window.surfaceJobsRunning(); }));
     auto* axial = window.sliceView(0);

@@ -44,11 +44,8 @@ TEST_CASE("MainWindow: a 4-D NIfTI opens at volume 1 of 3, next, previous and pl
     test::writeNifti(path, spec);
 
     app::MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
-    window.openPath(QString::fromStdString(path.string()));
-    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    test::showWindow(window);
+    test::openVolume(window, path);
     REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning(); }));
     CHECK(window.volumeCount() == 3);
     CHECK(window.volumeIndex() == 0);
@@ -109,11 +106,8 @@ TEST_CASE("MainWindow: a 2-D cine (multi-frame ultrasound without position) open
     REQUIRE(r.status == 0);
 
     app::MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
-    window.openPath(QString::fromStdString(folder.string()));
-    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    test::showWindow(window);
+    test::openVolume(window, folder);
     CHECK_FALSE(window.document().volume().report.placedInPatientSpace);
     CHECK(window.document().volume().dims() == volume::Dims{40, 30, frames});
     CHECK(window.document().surfaces().empty());  // nothing 3-D for a 2-D image
@@ -140,11 +134,8 @@ TEST_CASE("MainWindow: a 4-D DICOM series (phases sharing the slice positions) o
         return true;
     };
     app::MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
-    window.openPath(QString::fromStdString((dir / "4dct").string()));
-    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    test::showWindow(window);
+    test::openVolume(window, dir / "4dct");
     REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning(); }));
     CHECK(window.volumeCount() == phases);
     CHECK(window.volumeIndex() == 0);

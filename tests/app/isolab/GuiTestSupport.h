@@ -3,12 +3,15 @@
 #include <catch2/catch.hpp>
 
 #include <QApplication>
+#include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QImage>
 #include <QMouseEvent>
 #include <QSettings>
 #include <QSurfaceFormat>
 #include <QTest>
+#include <QUndoStack>
 #include <QWheelEvent>
 
 #include <QVTKOpenGLNativeWidget.h>
@@ -21,12 +24,15 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <variant>
 
 #include "TestSupport.h"
 #include "window/MainWindow.h"
 #include "docks/PluginPanels.h"
 #include "docks/SceneDock.h"
 #include "views/SurfaceView.h"
+#include "isolab/plugin/Scene.h"
+#include "isolab/plugin/ui/ParameterForm.h"
 #include "isolab/volume/VolumeIO.h"
 
 namespace isolab::test {
@@ -58,6 +64,19 @@ inline bool waitUntil(const std::function<bool()>& ready, int timeoutMs = 30000)
     return ready();
 }
 
+/// Shows @p window at @p width × @p height pixels and waits until it is exposed.
+inline void showWindow(QWidget& window, int width = 1200, int height = 850) {
+    window.resize(width, height);
+    window.show();
+    REQUIRE(QTest::qWaitForWindowExposed(&window));
+}
+
+/// Opens @p path (a file or a DICOM folder) in @p window and waits until its volume is loaded.
+inline void openVolume(app::MainWindow& window, const std::filesystem::path& path) {
+    window.openPath(QString::fromStdString(path.string()));
+    REQUIRE(waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+}
+
 /// Lets queued signals and timers of a few event-loop turns run.
 inline void settle() {
     for (int i = 0; i < 5; ++i) QTest::qWait(5);
@@ -68,6 +87,29 @@ inline bool hasModel(const app::SurfaceView& view, std::uint64_t id) {
     for (int m : view.modelIds())
         if (static_cast<std::uint64_t>(m) == id) return true;
     return false;
+}
+
+/// Node @p node's property @p key, which the test requires to be there and to hold a T.
+template <class T>
+T propertyOf(const plugin::Node& node, const std::string& key) {
+    const plugin::Value* v = node.property(key);
+    REQUIRE(v);
+    REQUIRE(std::holds_alternative<T>(*v));
+    return std::get<T>(*v);
+}
+
+/// The primitives panel's "kind" and "radius" editors in its @p form (both required).
+struct PrimitiveEditors {
+    QComboBox* kind = nullptr;
+    QDoubleSpinBox* radius = nullptr;
+};
+
+inline PrimitiveEditors primitiveEditors(const plugin::ParameterForm* form) {
+    REQUIRE(form);
+    PrimitiveEditors e{qobject_cast<QComboBox*>(form->editor("kind")), qobject_cast<QDoubleSpinBox*>(form->editor("radius"))};
+    REQUIRE(e.kind);
+    REQUIRE(e.radius);
+    return e;
 }
 
 /// isolab-cli's standard output for @p args (a shell command line; stderr dropped).
@@ -84,11 +126,7 @@ inline std::string cliStdout(const std::string& args) {
 /// A sphere of radius 15 mm centred at (5, −4, 6) LPS mm in 64 × 60 × 24 voxels of 0.8 × 0.9 ×
 /// 2.5 mm, written as @p dir / @p name.
 inline std::filesystem::path writeSphereVolume(const std::filesystem::path& dir, const char* name = "sphere.nii.gz") {
-    auto allocated = volume::Volume::allocate({64, 60, 24}, volume::ScalarType::Int16);
-    REQUIRE(allocated);
-    auto v = std::move(*allocated);
-    v.geometry.spacingMm = {0.8, 0.9, 2.5};
-    v.geometry.originMm = {-25.2, -26.55, -28.75};
+    auto v = allocatedVolume({64, 60, 24}, volume::ScalarType::Int16, {0.8, 0.9, 2.5}, {-25.2, -26.55, -28.75});
     fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) { return smoothSphere(p, {5, -4, 6}, 15, 1.5); });
     const auto path = dir / name;
     REQUIRE(volume::writeVolume(v, path));
@@ -105,9 +143,7 @@ struct PanelsWindow {
     explicit PanelsWindow(int width = 1400, int height = 900) {
         ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
         guiApplication();
-        window.resize(width, height);
-        window.show();
-        REQUIRE(QTest::qWaitForWindowExposed(&window));
+        showWindow(window, width, height);
         panels = window.pluginPanels();
         REQUIRE(panels);
         panels->setErrorReporter([this](const QString& title, const QString& text) { errors << title + ": " + text; });
@@ -116,16 +152,25 @@ struct PanelsWindow {
     }
 };
 
+/// The fixture of the scene-editing tests (TEST_CASE_METHOD): the window @c w (a PanelsWindow or
+/// a test's own kind of one) and what the tests reach through it: its plugin panels, 3-D view,
+/// undo stack and scene.
+template <class W>
+struct PanelsFixture {
+    W w;
+    app::PluginPanels& panels = *w.panels;
+    app::SurfaceView& view = *w.window.surfaceView();
+    QUndoStack& undo = *w.window.undoStack();
+    const plugin::Scene& scene = *panels.scene();
+};
+
 /// A shown 1200 × 850 main window that has opened @p path and extracted its default surface.
 struct OpenWindow {
     app::MainWindow window;
     explicit OpenWindow(const std::filesystem::path& path) {
         guiApplication();
-        window.resize(1200, 850);
-        window.show();
-        REQUIRE(QTest::qWaitForWindowExposed(&window));
-        window.openPath(QString::fromStdString(path.string()));
-        REQUIRE(waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+        showWindow(window);
+        openVolume(window, path);
         REQUIRE(waitUntil([&] { return !window.surfaceJobsRunning() && !window.document().surfaces().empty(); }));
         QTest::qWait(50);
     }

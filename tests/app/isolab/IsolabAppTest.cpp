@@ -50,6 +50,21 @@ RunResult runCommand(const std::string& command, const test::TempDir& dir) {
 
 bool haveXvfb() { return std::string(ISOLAB_XVFB_RUN).size() > 0; }
 
+/// Skips the test, with a warning, where xvfb-run is not installed.
+#define REQUIRE_XVFB()                               \
+    if (!haveXvfb()) {                               \
+        WARN("xvfb-run not installed: skipped");     \
+        return;                                      \
+    }
+
+/// Writes a sphere phantom to @p output with isolab-synth (`sphere -o OUTPUT` then @p options); the
+/// test fails if isolab-synth does not exit 0.
+void synthSphere(const std::filesystem::path& output, const std::string& options, const test::TempDir& dir) {
+    const auto synth = runCommand(quoted(ISOLAB_SYNTH) + " sphere -o " + quoted(output.string()) + " " + options, dir);
+    CAPTURE(synth.out, synth.err);
+    REQUIRE(synth.exitCode == 0);
+}
+
 /// isolab with arguments under its own X server, with a 1600×1200 screen (the window is 1280×900).
 /// The X authority file lives in the test's folder: xvfb-run's own temporary folder clean-up can
 /// fail and would replace isolab's exit status by 5.
@@ -169,10 +184,7 @@ TEST_CASE("isolab: usage errors exit 2, no display exits 1 with a message", "[ap
 }
 
 TEST_CASE("isolab: an unreadable file exits 3 naming the file", "[app][xvfb]") {
-    if (!haveXvfb()) {
-        WARN("xvfb-run not installed: skipped");
-        return;
-    }
+    REQUIRE_XVFB();
     test::TempDir dir;
     const auto bad = dir / "bad.nii.gz";
     test::writeBytes(bad, test::randomBytes(4096, 7));
@@ -185,10 +197,7 @@ TEST_CASE("isolab: an unreadable file exits 3 naming the file", "[app][xvfb]") {
 }
 
 TEST_CASE("isolab: a session that cannot be opened exits 3 naming the reason, in screenshot and render mode", "[app][xvfb]") {
-    if (!haveXvfb()) {
-        WARN("xvfb-run not installed: skipped");
-        return;
-    }
+    REQUIRE_XVFB();
     test::TempDir dir;
     const auto writeText = [](const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; };
     // A newer session version, and a version 2 session whose mesh file is missing.
@@ -212,19 +221,12 @@ TEST_CASE("isolab: a session that cannot be opened exits 3 naming the reason, in
 }
 
 TEST_CASE("isolab: screenshot of an anisotropic sphere is round in every slice view", "[app][xvfb]") {
-    if (!haveXvfb()) {
-        WARN("xvfb-run not installed: skipped");
-        return;
-    }
+    REQUIRE_XVFB();
     test::TempDir dir;
     const auto phantom = dir / "sphere.nii.gz";
     // 0.6 × 0.7 × 2.5 mm voxels: shown in voxel proportions, coronal and sagittal would squash the
     // sphere by about 2.5 / 0.65.
-    const auto synth = runCommand(quoted(ISOLAB_SYNTH) + " sphere -o " + quoted(phantom.string()) +
-                                      " --dims 96,96,40 --spacing 0.6,0.7,2.5 --radius 20",
-                                  dir);
-    CAPTURE(synth.out, synth.err);
-    REQUIRE(synth.exitCode == 0);
+    synthSphere(phantom, "--dims 96,96,40 --spacing 0.6,0.7,2.5 --radius 20", dir);
 
     const auto shot = dir / "sphere.png";
     const auto r = runIsolabOnXvfb(quoted(phantom.string()) + " --screenshot " + quoted(shot.string()), dir);
@@ -276,17 +278,10 @@ TEST_CASE("isolab: screenshot of an anisotropic sphere is round in every slice v
 }
 
 TEST_CASE("isolab: slice views follow the radiological convention", "[app][xvfb]") {
-    if (!haveXvfb()) {
-        WARN("xvfb-run not installed: skipped");
-        return;
-    }
+    REQUIRE_XVFB();
     // Three bright balls off the centre: towards patient left (+x), posterior (+y) and superior (+z).
     test::TempDir dir;
-    auto allocated = volume::Volume::allocate({64, 64, 32}, volume::ScalarType::Int16);
-    REQUIRE(allocated);
-    auto v = std::move(*allocated);
-    v.geometry.spacingMm = {1, 1, 2};
-    v.geometry.originMm = {-31.5, -31.5, -31};
+    auto v = test::allocatedVolume({64, 64, 32}, volume::ScalarType::Int16, {1, 1, 2}, {-31.5, -31.5, -31});
     const std::vector<geom::Vec3d> balls{{15, 0, 0}, {0, 15, 0}, {0, 0, 15}};
     test::fillFromPatient<int16_t>(v, [&](const geom::Vec3d& p) {
         double value = 0;
@@ -336,18 +331,11 @@ TEST_CASE("isolab: slice views follow the radiological convention", "[app][xvfb]
 }
 
 TEST_CASE("isolab: with patient details hidden, a screenshot's title and overlays carry no name or ID", "[app][xvfb]") {
-    if (!haveXvfb()) {
-        WARN("xvfb-run not installed: skipped");
-        return;
-    }
+    REQUIRE_XVFB();
     test::TempDir dir;
     // isolab-synth writes patient Isolab^Phantom, ID ISOLAB0001, into a folder named after the patient.
     const auto folder = dir / "Isolab_Phantom";
-    const auto synth = runCommand(quoted(ISOLAB_SYNTH) + " sphere -o " + quoted(folder.string()) +
-                                      " --format dicom --dims 48,48,20 --spacing 1,1,2 --radius 12",
-                                  dir);
-    CAPTURE(synth.out, synth.err);
-    REQUIRE(synth.exitCode == 0);
+    synthSphere(folder, "--format dicom --dims 48,48,20 --spacing 1,1,2 --radius 12", dir);
     const auto shot = dir / "shot.png";
 
     // Shown: the title and the slice overlays name the patient.

@@ -126,9 +126,7 @@ TEST_CASE("MainWindow: a folder with two series asks which to open, one series o
     REQUIRE(copied == 36);
 
     MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    test::showWindow(window);
     std::vector<volume::DicomSeriesInfo> offered;
     int asked = 0;
     std::optional<std::string> answer = second.seriesUid;
@@ -137,8 +135,7 @@ TEST_CASE("MainWindow: a folder with two series asks which to open, one series o
         offered = series;
         return answer;
     });
-    window.openPath(QString::fromStdString(both.string()));
-    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));
+    test::openVolume(window, both);
     REQUIRE(asked == 1);
     REQUIRE(offered.size() == 2);
     std::map<std::string, volume::DicomSeriesInfo> byUid;

@@ -71,9 +71,7 @@ TEST_CASE("MainWindow: a session round trip restores the state exactly", "[.gui]
         for (const auto& l : w.window.document().surfaces()) triangles.push_back(l.mesh->triangleCount());
     }
     MainWindow restored;
-    restored.resize(1200, 850);
-    restored.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&restored));
+    test::showWindow(restored);
     REQUIRE(restored.openSession(sessionPath));
     REQUIRE(test::waitUntil([&] { return restored.document().hasVolume() && !restored.loading(); }));
     REQUIRE(test::waitUntil([&] { return !restored.surfaceJobsRunning() && restored.document().surfaces().size() == 2; }));

@@ -25,9 +25,7 @@ TEST_CASE("SliceView: the oblique plane turns with Alt-drag and Alt-arrows and s
     test::fillFromPatient<float>(v, [](const geom::Vec3d& p) { return p.x; });  // value = L mm
 
     SliceView view(volume::SliceAxis::Sagittal);
-    view.resize(400, 400);
-    view.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&view));
+    test::showWindow(view, 400, 400);
     view.setVolume(&v, 40, 20);
     const geom::Vec3d centre = v.geometry.patientFromVoxel(20.25, 19.5, 14.5);
     view.setCrosshair(centre);

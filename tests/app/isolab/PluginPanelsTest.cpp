@@ -48,9 +48,7 @@ TEST_CASE("PluginPanels: the primitives panel previews a torus in the 3-D view, 
     ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);  // before the shared plugin host loads
     test::guiApplication();
     app::MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    test::showWindow(window);
     app::PluginPanels* panels = window.pluginPanels();
     REQUIRE(panels);
     QStringList errors;

@@ -36,11 +36,7 @@ namespace {
 /// (−4, −2, −6) LPS mm) and a small one (r 6 mm at (14, 0, 18), patient left and superior), so
 /// that a mirrored or flipped render cannot match the 3-D view.
 std::filesystem::path writeTwoSpheres(const test::TempDir& dir) {
-    auto allocated = volume::Volume::allocate({64, 60, 24}, volume::ScalarType::Int16);
-    REQUIRE(allocated);
-    auto v = std::move(*allocated);
-    v.geometry.spacingMm = {0.8, 0.9, 2.5};
-    v.geometry.originMm = {-25.2, -26.55, -28.75};
+    auto v = test::allocatedVolume({64, 60, 24}, volume::ScalarType::Int16, {0.8, 0.9, 2.5}, {-25.2, -26.55, -28.75});
     test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) {
         return std::max(test::smoothSphere(p, {-4, -2, -6}, 13, 1.5), test::smoothSphere(p, {14, 0, 18}, 6, 1.5));
     });
@@ -59,19 +55,9 @@ std::shared_ptr<const geom::TriangleMesh> triangle(double x) {
     return mesh;
 }
 
-plugin::Vec3 vec3Of(const plugin::Node& node, const std::string& key) {
-    const plugin::Value* v = node.property(key);
-    REQUIRE(v);
-    REQUIRE(std::holds_alternative<plugin::Vec3>(*v));
-    return std::get<plugin::Vec3>(*v);
-}
+plugin::Vec3 vec3Of(const plugin::Node& node, const std::string& key) { return test::propertyOf<plugin::Vec3>(node, key); }
 
-double realOf(const plugin::Node& node, const std::string& key) {
-    const plugin::Value* v = node.property(key);
-    REQUIRE(v);
-    REQUIRE(std::holds_alternative<double>(*v));
-    return std::get<double>(*v);
-}
+double realOf(const plugin::Node& node, const std::string& key) { return test::propertyOf<double>(node, key); }
 
 double srgbToLinear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
 
@@ -354,9 +340,7 @@ TEST_CASE("RenderDock: a panel's torus is traced exactly where the 3-D view draw
     ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
     test::guiApplication();
     app::MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    test::showWindow(window);
     app::PluginPanels* panels = window.pluginPanels();
     panels->setErrorReporter([](const QString& title, const QString& text) { FAIL((title + ": " + text).toStdString()); });
     plugin::ParameterValues values;

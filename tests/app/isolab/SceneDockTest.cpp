@@ -44,12 +44,7 @@ using geom::kPi;
 using test::hasModel;
 using test::settle;
 
-double numberProperty(const plugin::Node& node, const std::string& key) {
-    const plugin::Value* v = node.property(key);
-    REQUIRE(v);
-    REQUIRE(std::holds_alternative<double>(*v));
-    return std::get<double>(*v);
-}
+double numberProperty(const plugin::Node& node, const std::string& key) { return test::propertyOf<double>(node, key); }
 
 /// The newest node of @p scene with a mesh (the highest id), or kNoNode.
 NodeId newestMeshNode(const plugin::Scene& scene) {
@@ -74,32 +69,30 @@ struct Window : test::PanelsWindow {
         REQUIRE(test::waitUntil([&] { return !panels->running(); }));
         settle();
     }
+    /// The panel's Preview, which must succeed and add a mesh node: the newest one.
+    NodeId preview(QDockWidget* dock) {
+        click(dock, "preview");
+        REQUIRE(errors.isEmpty());
+        const NodeId id = newestMeshNode(*panels->scene());
+        REQUIRE(id != plugin::kNoNode);
+        return id;
+    }
 };
+
+/// The tests' window and what they reach through it (test::PanelsFixture).
+using Fixture = test::PanelsFixture<Window>;
 
 }  // namespace
 
-TEST_CASE("SceneDock: a primitive is re-edited from its panel as one undo step", "[.gui]") {
-    test::guiApplication();
-    Window w;
-    app::PluginPanels& panels = *w.panels;
-    app::SurfaceView& view = *w.window.surfaceView();
-    QUndoStack& undo = *w.window.undoStack();
-    const plugin::Scene& scene = *panels.scene();
+TEST_CASE_METHOD(Fixture, "SceneDock: a primitive is re-edited from its panel as one undo step", "[.gui]") {
     w.sceneDock->show();
 
     QDockWidget* dock = w.showPanel("primitives.primitive");
     auto* form = panels.formFor("primitives.primitive");
-    REQUIRE(form);
-    auto* kind = qobject_cast<QComboBox*>(form->editor("kind"));
-    auto* radius = qobject_cast<QDoubleSpinBox*>(form->editor("radius"));
-    REQUIRE(kind);
-    REQUIRE(radius);
+    auto [kind, radius] = test::primitiveEditors(form);
     kind->setCurrentText("sphere");
     radius->setValue(10);
-    w.click(dock, "preview");
-    REQUIRE(w.errors.isEmpty());
-    const NodeId id = newestMeshNode(scene);
-    REQUIRE(id != plugin::kNoNode);
+    const NodeId id = w.preview(dock);
     CHECK(scene.node(id).type == "primitive");
     CHECK(panels.editorOf(id) == "primitives.primitive");
     const auto oldMesh = scene.node(id).mesh;
@@ -190,12 +183,7 @@ TEST_CASE("SceneDock: a primitive is re-edited from its panel as one undo step",
     CHECK_FALSE(shot.isNull());
 }
 
-TEST_CASE("SceneDock: a CSG node from a spec file is re-run with another voxel size", "[.gui]") {
-    test::guiApplication();
-    Window w;
-    app::PluginPanels& panels = *w.panels;
-    QUndoStack& undo = *w.window.undoStack();
-    const plugin::Scene& scene = *panels.scene();
+TEST_CASE_METHOD(Fixture, "SceneDock: a CSG node from a spec file is re-run with another voxel size", "[.gui]") {
     test::TempDir dir;
     const auto spec = dir / "cube-minus-ball.csg.json";
     std::ofstream(spec) << R"({"version": 1, "root": {"op": "difference", "children": [
@@ -210,10 +198,7 @@ TEST_CASE("SceneDock: a CSG node from a spec file is re-run with another voxel s
     REQUIRE(voxel);
     specEdit->setText(QString::fromStdString(spec.string()));
     voxel->setValue(1.0);
-    w.click(dock, "preview");
-    REQUIRE(w.errors.isEmpty());
-    const NodeId id = newestMeshNode(scene);
-    REQUIRE(id != plugin::kNoNode);
+    const NodeId id = w.preview(dock);
     CHECK(scene.node(id).type == "mesh");
     const auto coarse = scene.node(id).mesh;
 
@@ -235,23 +220,14 @@ TEST_CASE("SceneDock: a CSG node from a spec file is re-run with another voxel s
     CHECK_THAT(std::get<std::string>(*scene.node(id).property("parameters")), Catch::Contains("\"voxel\":1.0"));
 }
 
-TEST_CASE("SceneDock: rename, visibility and delete are undo steps, scenes save and open", "[.gui]") {
-    test::guiApplication();
-    Window w;
-    app::PluginPanels& panels = *w.panels;
-    app::SurfaceView& view = *w.window.surfaceView();
-    QUndoStack& undo = *w.window.undoStack();
-    const plugin::Scene& scene = *panels.scene();
+TEST_CASE_METHOD(Fixture, "SceneDock: rename, visibility and delete are undo steps, scenes save and open", "[.gui]") {
     app::SceneDock& sceneDock = *w.sceneDock;
     sceneDock.show();
 
     QDockWidget* dock = w.showPanel("primitives.primitive");
     qobject_cast<QComboBox*>(panels.formFor("primitives.primitive")->editor("kind"))->setCurrentText("box");
     panels.formFor("primitives.primitive")->setValues({{"centre", plugin::Vec3{0, 0, 30}}});
-    w.click(dock, "preview");
-    REQUIRE(w.errors.isEmpty());
-    const NodeId id = newestMeshNode(scene);
-    REQUIRE(id != plugin::kNoNode);
+    const NodeId id = w.preview(dock);
     // The 3-D view shows the 20 mm box where its node's transform puts it: z in [20, 40].
     const geom::TriangleMesh* shown = panels.shownMesh(id);
     REQUIRE(shown);
@@ -374,12 +350,7 @@ TEST_CASE("SceneDock: rename, visibility and delete are undo steps, scenes save 
     CHECK(scene == saved);
 }
 
-TEST_CASE("SceneDock: an extrusion is re-edited to another height, the prism's volume follows", "[.gui]") {
-    test::guiApplication();
-    Window w;
-    app::PluginPanels& panels = *w.panels;
-    QUndoStack& undo = *w.window.undoStack();
-    const plugin::Scene& scene = *panels.scene();
+TEST_CASE_METHOD(Fixture, "SceneDock: an extrusion is re-edited to another height, the prism's volume follows", "[.gui]") {
 
     QDockWidget* dock = w.showPanel("sweeps.extrude");
     auto* form = panels.formFor("sweeps.extrude");
@@ -387,10 +358,7 @@ TEST_CASE("SceneDock: an extrusion is re-edited to another height, the prism's v
     auto* height = qobject_cast<QDoubleSpinBox*>(form->editor("height"));
     REQUIRE(height);
     height->setValue(20);  // the default section: a 10 mm square
-    w.click(dock, "preview");
-    REQUIRE(w.errors.isEmpty());
-    const NodeId id = newestMeshNode(scene);
-    REQUIRE(id != plugin::kNoNode);
+    const NodeId id = w.preview(dock);
     CHECK(geom::enclosedVolumeMm3(*scene.node(id).mesh) == Approx(2000.0).epsilon(1e-6));
 
     REQUIRE(panels.editNode(id));

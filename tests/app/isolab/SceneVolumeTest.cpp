@@ -43,30 +43,16 @@ namespace {
 
 /// A sphere of radius 12 mm at the origin (1000 inside, 0 outside) in 1 × 1 × 2 mm voxels.
 std::filesystem::path writeSphere(const test::TempDir& dir) {
-    auto allocated = volume::Volume::allocate({40, 40, 20}, volume::ScalarType::Int16);
-    REQUIRE(allocated);
-    auto v = std::move(*allocated);
-    v.geometry.spacingMm = {1, 1, 2};
-    v.geometry.originMm = {-19.5, -19.5, -19};
+    auto v = test::allocatedVolume({40, 40, 20}, volume::ScalarType::Int16, {1, 1, 2}, {-19.5, -19.5, -19});
     test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) { return test::smoothSphere(p, {0, 0, 0}, 12, 1.5); });
     const auto path = dir / "sphere.nii.gz";
     REQUIRE(volume::writeVolume(v, path));
     return path;
 }
 
-std::string text(const plugin::Node& node, const std::string& key) {
-    const plugin::Value* v = node.property(key);
-    REQUIRE(v);
-    REQUIRE(std::holds_alternative<std::string>(*v));
-    return std::get<std::string>(*v);
-}
+std::string text(const plugin::Node& node, const std::string& key) { return test::propertyOf<std::string>(node, key); }
 
-double real(const plugin::Node& node, const std::string& key) {
-    const plugin::Value* v = node.property(key);
-    REQUIRE(v);
-    REQUIRE(std::holds_alternative<double>(*v));
-    return std::get<double>(*v);
-}
+double real(const plugin::Node& node, const std::string& key) { return test::propertyOf<double>(node, key); }
 
 /// A colour property (a Vec3 when read with node types, a list of 3 reals without).
 plugin::Vec3 colour(const plugin::Node& node, const std::string& key) {
@@ -126,11 +112,7 @@ TEST_CASE("Scene files: the volume and its isosurfaces are saved, reopened as la
         REQUIRE(dock);
         dock->show();
         auto* form = w.panels->formFor("primitives.primitive");
-        REQUIRE(form);
-        auto* kind = qobject_cast<QComboBox*>(form->editor("kind"));
-        auto* radius = qobject_cast<QDoubleSpinBox*>(form->editor("radius"));
-        REQUIRE(kind);
-        REQUIRE(radius);
+        auto [kind, radius] = test::primitiveEditors(form);
         kind->setCurrentText("sphere");
         radius->setValue(3);
         auto* preview = dock->findChild<QPushButton*>("preview");

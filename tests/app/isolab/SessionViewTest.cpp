@@ -15,9 +15,7 @@ using namespace isolab;
 TEST_CASE("MainWindow: the golden session opens from anywhere and its saved camera shows the surface", "[.gui]") {
     test::guiApplication();
     app::MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
+    test::showWindow(window);
     const auto session = std::filesystem::path(ISOLAB_TEST_DATA_DIR) / "session-sphere.isolab.json";
     REQUIRE(window.openSession(QString::fromStdString(session.string())));
     REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading(); }));

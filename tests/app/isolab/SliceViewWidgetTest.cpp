@@ -43,9 +43,7 @@ TEST_CASE("SliceView: wheel and keys step one voxel along the axis", "[.gui]") {
     test::fillFromPatient<int16_t>(v, [](const geom::Vec3d& p) { return p.x + 10 * p.z; });
 
     app::SliceView view(volume::SliceAxis::Axial);
-    view.resize(300, 300);
-    view.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&view));
+    test::showWindow(view, 300, 300);
     view.setVolume(&v, 100, 50);
     CHECK(view.sliceCount() == 10);
     CHECK(view.sliceIndex() == 5);

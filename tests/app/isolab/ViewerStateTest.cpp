@@ -213,11 +213,7 @@ TEST_CASE("session version 2: the scene with its meshes and the view state round
 }
 
 TEST_CASE("resliceFast: the same image as volume::reslice, axis-aligned, sheared and gapped", "[app][reslice]") {
-    auto allocated = volume::Volume::allocate({40, 36, 20}, volume::ScalarType::Int16);
-    REQUIRE(allocated);
-    auto v = std::move(*allocated);
-    v.geometry.spacingMm = {0.7, 0.8, 2.5};
-    v.geometry.originMm = {-14, -14, -24};
+    auto v = test::allocatedVolume({40, 36, 20}, volume::ScalarType::Int16, {0.7, 0.8, 2.5}, {-14, -14, -24});
     const int variant = GENERATE(0, 1, 2);
     CAPTURE(variant);
     if (variant == 1) {  // gantry tilt: the slice step leans in y
@@ -247,11 +243,7 @@ TEST_CASE("resliceFast: the same image as volume::reslice, axis-aligned, sheared
 }
 
 TEST_CASE("resliceOblique: samples the plane through the centre with square pixels", "[app][reslice]") {
-    auto allocated = volume::Volume::allocate({50, 50, 30}, volume::ScalarType::Float32);
-    REQUIRE(allocated);
-    auto v = std::move(*allocated);
-    v.geometry.spacingMm = {1, 1, 2};
-    v.geometry.originMm = {-24.5, -24.5, -29};
+    auto v = test::allocatedVolume({50, 50, 30}, volume::ScalarType::Float32, {1, 1, 2}, {-24.5, -24.5, -29});
     test::fillFromPatient<float>(v, [](const geom::Vec3d& p) { return p.x + 2 * p.y + 3 * p.z; });
     const geom::Vec3d right = geom::normalized({1, 1, 0}), down = geom::normalized({0, 0.3, -1});
     const auto s = volume::resliceOblique(v, {1, 2, 3}, right, down, 0.5, 41, 31, 2);
