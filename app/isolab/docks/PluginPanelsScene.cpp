@@ -7,6 +7,7 @@
 #include <QUndoStack>
 
 #include <array>
+#include <optional>
 
 #include "views/SurfaceView.h"
 #include "PluginPanelsDetail.h"
@@ -15,6 +16,7 @@
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
+#include "isolab/plugin/SceneTime.h"
 
 namespace isolab::app {
 
@@ -138,12 +140,19 @@ const geom::TriangleMesh* PluginPanels::shownMesh(NodeId id) const {
 }
 
 void PluginPanels::syncModels() {
+    // The view shows the scene at time 0, as the renderers render it (SceneTime.h): a scene with
+    // animation nodes is evaluated first (payloads are shared, not copied). One whose tracks fail
+    // is drawn as stored: the app refuses such scenes as they come in (checkScene).
+    std::optional<Scene> evaluated;
+    if (!m_scene.findByType("animation").empty())
+        if (auto atTime = sceneAtTime(m_scene, 0)) evaluated = std::move(*atTime);
+    const Scene& scene = evaluated ? *evaluated : m_scene;
     std::map<NodeId, const geom::TriangleMesh*> next;
     std::map<NodeId, Placed> placed;
-    for (NodeId id : m_scene.nodeIds()) {
-        const Node& node = m_scene.node(id);
+    for (NodeId id : scene.nodeIds()) {
+        const Node& node = scene.node(id);
         // The isosurface layers are the window's surfaces, drawn with their own colours.
-        if (!node.mesh || isLayerNode(m_scene, id) || !shownInScene(m_scene, id)) continue;
+        if (!node.mesh || isLayerNode(scene, id) || !shownInScene(scene, id)) continue;
         auto live = m_livePreview.find(id);
         const bool previewed = live != m_livePreview.end();
         const geom::TriangleMesh* mesh = previewed ? live->second.mesh.get() : node.mesh.get();
@@ -151,7 +160,7 @@ void PluginPanels::syncModels() {
         // the node (the previewed one's while an edit is previewed) and its ancestors put them.
         // (SceneQuery's rule; the scene was checked when it came in, so a bad transform is not
         // drawn rather than drawn somewhere else.)
-        auto parentWorld = worldTransform(m_scene, node.parent);
+        auto parentWorld = worldTransform(scene, node.parent);
         auto local = localTransform(previewed ? live->second.node : node);
         if (!parentWorld || !local) continue;
         const geom::Transform transform = *parentWorld * *local;

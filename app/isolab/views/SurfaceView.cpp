@@ -232,6 +232,16 @@ long long SurfaceView::modelTriangleCount(int id) const {
     return polyData ? static_cast<long long>(polyData->GetNumberOfPolys()) : 0;
 }
 
+std::optional<std::array<double, 6>> SurfaceView::modelBounds(int id) const {
+    auto it = m_pipeline->models.find(id);
+    if (it == m_pipeline->models.end()) return std::nullopt;
+    auto* polyData = vtkPolyData::SafeDownCast(it->second->GetMapper()->GetInputDataObject(0, 0));
+    if (!polyData) return std::nullopt;
+    std::array<double, 6> b{};
+    polyData->GetBounds(b.data());
+    return b;
+}
+
 int SurfaceView::visibleSurfaceCount() const {
     int n = m_pipeline->actor->GetVisibility() ? 1 : 0;
     for (const auto& [id, layer] : m_pipeline->layers) n += layer.actor->GetVisibility() ? 1 : 0;

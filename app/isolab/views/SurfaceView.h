@@ -7,6 +7,7 @@
 #include <QWidget>
 
 #include <array>
+#include <optional>
 #include <memory>
 #include <vector>
 
@@ -44,6 +45,9 @@ public:
     std::vector<int> modelIds() const;
     /// Triangles of the model @p id as drawn (VTK polygons), or -1 when it is not shown.
     long long modelTriangleCount(int id) const;
+    /// Bounds (xmin, xmax, ymin, ymax, zmin, zmax, LPS mm) of the model @p id as drawn; nullopt when
+    /// it is not shown.
+    std::optional<std::array<double, 6>> modelBounds(int id) const;
 
     QImage grabImage();
     QWidget* renderWidget() const;

@@ -1,6 +1,8 @@
 // Scene commands and the undo stack.
 #include "isolab/plugin/Command.h"
 
+#include <algorithm>
+
 #include "isolab/plugin/NodeType.h"
 #include "isolab/plugin/SceneQuery.h"
 
@@ -30,8 +32,22 @@ Status validateNode(const Scene& scene, Node& node) {
     auto checked = validateParameters(allProperties(*spec), given, "node type '" + node.type + "'");
     if (!checked) return Status::failure(checked.diagnostics());
     node.properties = checked->all();
-    if (!spec->allowsChildren && node.children.size() > 0)
-        return Status::failure("a '" + node.type + "' node has no children");
+    return Ok{};
+}
+
+/// The children of every node of @p tree are ones its type takes (acceptsChild).
+Status checkChildTypes(const Scene& scene, const NodeTree& tree) {
+    const NodeTypes* types = scene.nodeTypes();
+    if (!types) return Ok{};
+    for (const Node& n : tree.nodes) {
+        const NodeTypeSpec* spec = types->find(n.type);
+        if (!spec) continue;
+        for (NodeId c : n.children) {
+            const auto child = std::find_if(tree.nodes.begin(), tree.nodes.end(), [c](const Node& x) { return x.id == c; });
+            if (!acceptsChild(*spec, child == tree.nodes.end() ? std::string() : child->type))
+                return Status::failure("a '" + n.type + "' node has no children");
+        }
+    }
     return Ok{};
 }
 
@@ -75,13 +91,14 @@ Status AddNodeCommand::redo(Scene& scene) {
     if (!parentNode) return Status::failure("no node " + std::to_string(parent) + " to add to");
     if (scene.nodeTypes()) {
         const NodeTypeSpec* spec = scene.nodeTypes()->find(parentNode->type);
-        if (spec && !spec->allowsChildren) return Status::failure("a '" + parentNode->type + "' node has no children");
+        if (spec && !acceptsChild(*spec, m_tree.nodes.front().type)) return Status::failure("a '" + parentNode->type + "' node has no children");
     }
     NodeTree tree = m_tree;
     const bool first = m_id == kNoNode;
     if (first) {
         for (auto& n : tree.nodes)
             if (auto ok = validateNode(scene, n); !ok) return ok;
+        if (auto ok = checkChildTypes(scene, tree); !ok) return ok;
         // Ids are taken only once the tree is known to be valid, so a failure leaves the scene as it was.
         if (auto ok = checkTreeShape(tree); !ok) return ok;
         scene.assignIds(tree);
@@ -142,7 +159,9 @@ void RenameNodeCommand::undo(Scene& scene) { ISOLAB_CHECK(scene.rename(m_id, m_o
 Status MoveNodeCommand::redo(Scene& scene) {
     if (const Node* target = scene.find(m_parent); target && scene.nodeTypes()) {
         const NodeTypeSpec* spec = scene.nodeTypes()->find(target->type);
-        if (spec && !spec->allowsChildren) return Status::failure("a '" + target->type + "' node has no children");
+        const Node* moved = scene.find(m_id);
+        if (spec && !acceptsChild(*spec, moved ? moved->type : std::string()))
+            return Status::failure("a '" + target->type + "' node has no children");
     }
     return keepOld(scene.move(m_id, m_parent, m_index), m_old);
 }

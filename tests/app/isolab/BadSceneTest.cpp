@@ -14,6 +14,7 @@
 #include "DocumentScene.h"
 #include "GuiTestSupport.h"
 #include "RunProcess.h"
+#include "SceneNodes.h"
 #include "SceneLoader.h"
 #include "TempDir.h"
 #include "docks/CsgEditor.h"
@@ -30,18 +31,14 @@ using plugin::Value;
 
 namespace {
 
-using Properties = std::map<std::string, Value>;
+using Properties = test::NodeProperties;
 
 const std::vector<double> kIdentity{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 const std::vector<double> kSingular{1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 
+/// A node; primitives get a small sphere as their mesh payload (what the app's panels store).
 Node node(NodeId id, std::string type, std::string name, Properties properties = {}, std::vector<NodeId> children = {}) {
-    Node n;
-    n.id = id;
-    n.type = std::move(type);
-    n.name = std::move(name);
-    n.properties = std::move(properties);
-    n.children = std::move(children);
+    Node n = test::sceneNode(id, std::move(type), std::move(name), std::move(properties), std::move(children));
     if (n.type == "primitive") n.mesh = std::make_shared<const geom::TriangleMesh>(geom::uvSphere({.radius = 1, .rings = 6, .segments = 8}));
     return n;
 }

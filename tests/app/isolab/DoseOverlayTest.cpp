@@ -73,6 +73,17 @@ void writeCt(const std::filesystem::path& folder) {
     REQUIRE(volume::writeDicomSeries(ct, folder, options));
 }
 
+/// A CT in DIR/ct and its RT dose in DIR/plan (another folder); @p window shows the CT, its first
+/// surface extracted.
+void openCtBesideItsPlan(app::MainWindow& window, const std::filesystem::path& dir) {
+    writeCt(dir / "ct");
+    std::filesystem::create_directories(dir / "plan");
+    writeDose(dir / "plan");
+    test::showWindow(window);
+    test::openVolume(window, dir / "ct");
+    REQUIRE(test::waitUntil([&] { return !window.surfaceJobsRunning(); }));
+}
+
 }  // namespace
 
 TEST_CASE("MainWindow: the folder's RT dose is washed over the CT slices at the dose of each pixel's position", "[.gui]") {
@@ -145,14 +156,8 @@ TEST_CASE("MainWindow: the folder's RT dose is washed over the CT slices at the 
 TEST_CASE("MainWindow: File > Open RT Dose washes a dose from another folder over the open CT", "[.gui]") {
     test::guiApplication();
     test::TempDir dir;
-    writeCt(dir / "ct");
-    std::filesystem::create_directories(dir / "plan");
-    writeDose(dir / "plan");
-
     app::MainWindow window;
-    test::showWindow(window);
-    window.openPath(QString::fromStdString((dir / "ct").string()));
-    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading() && !window.surfaceJobsRunning(); }));
+    openCtBesideItsPlan(window, dir.path());
     auto* axial = window.sliceView(0);
     CHECK_FALSE(axial->overlayShown());
     // A folder without a dose says so and changes nothing.
@@ -175,16 +180,8 @@ TEST_CASE("MainWindow: File > Open RT Dose washes a dose from another folder ove
 TEST_CASE("MainWindow: the RT dose is an overlay node of the CT's volume node: undoable, hidden through its node, kept by sessions", "[.gui]") {
     test::guiApplication();
     test::TempDir dir;
-    writeCt(dir / "ct");
-    std::filesystem::create_directories(dir / "plan");
-    writeDose(dir / "plan");
-
     app::MainWindow window;
-    window.resize(1200, 850);
-    window.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&window));
-    window.openPath(QString::fromStdString((dir / "ct").string()));
-    REQUIRE(test::waitUntil([&] { return window.document().hasVolume() && !window.loading() && !window.surfaceJobsRunning(); }));
+    openCtBesideItsPlan(window, dir.path());
     auto* axial = window.sliceView(0);
     app::Document& document = window.document();
     REQUIRE(document.overlayNode() == plugin::kNoNode);
@@ -234,9 +231,7 @@ TEST_CASE("MainWindow: the RT dose is an overlay node of the CT's volume node: u
     const QString session = QString::fromStdString((dir / "dose.isolab.json").string());
     REQUIRE(window.saveSession(session));
     app::MainWindow restored;
-    restored.resize(1200, 850);
-    restored.show();
-    REQUIRE(QTest::qWaitForWindowExposed(&restored));
+    test::showWindow(restored);
     REQUIRE(restored.openSession(session));
     REQUIRE(test::waitUntil([&] { return restored.document().hasVolume() && !restored.loading() && !restored.surfaceJobsRunning(); }));
     REQUIRE(test::waitUntil([&] { return !restored.doseOverlayLoading(); }));

@@ -10,6 +10,8 @@
 #include "GuiTestSupport.h"
 #include "RunProcess.h"
 #include "TempDir.h"
+#include "isolab/geom/Primitives.h"
+#include "isolab/plugin/Command.h"
 #include "isolab/plugin/SceneQuery.h"
 #include "views/SurfaceView.h"
 
@@ -86,4 +88,33 @@ TEST_CASE("Scene cameras: the 3-D view's camera as a node, undoable, looked thro
     CHECK(covered > 60);
     CHECK(covered < 140);
     CHECK(w.errors.isEmpty());
+}
+
+TEST_CASE("Scene time in the 3-D view: an animated node is drawn where its track puts it at time 0, as the renderers draw it", "[.gui]") {
+    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
+    test::guiApplication();
+    test::PanelsWindow w;
+    // A unit-radius sphere mesh stored at the origin, keyed to x = 10 at t = 0 and x = 20 at t = 1.
+    plugin::NodeTree ball = plugin::singleNode("mesh", "ball", {}, std::make_shared<const geom::TriangleMesh>(geom::uvSphere({.radius = 1, .rings = 8, .segments = 12})));
+    const auto translate = [](double x) { return std::vector<double>{1, 0, 0, x, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; };
+    std::vector<double> keys = translate(10);
+    const std::vector<double> later = translate(20);
+    keys.insert(keys.end(), later.begin(), later.end());
+    plugin::Node track;
+    track.id = 1;
+    track.type = "animation";
+    track.name = "slide";
+    track.properties = {{"property", std::string("transform")}, {"times", std::vector<double>{0, 1}}, {"values", keys}};
+    ball.nodes.push_back(std::move(track));
+    ball.nodes[0].children = {1};  // the track is the ball's child (tree-local index)
+    REQUIRE(w.panels->push(std::make_unique<plugin::AddNodeCommand>(std::move(ball))));
+    const auto balls = w.panels->scene()->findByType("mesh");
+    REQUIRE(balls.size() == 1);
+    const auto bounds = w.window.surfaceView()->modelBounds(static_cast<int>(balls.front()));
+    REQUIRE(bounds);
+    CHECK(((*bounds)[0] + (*bounds)[1]) / 2 == Approx(10).margin(1e-6));
+    CHECK(((*bounds)[2] + (*bounds)[3]) / 2 == Approx(0).margin(1e-6));
+    // The stored node keeps its identity transform: the view evaluated the track, the scene is unchanged.
+    const plugin::Value* stored = w.panels->scene()->node(balls.front()).property("transform");
+    CHECK((stored == nullptr || std::get<std::vector<double>>(*stored) == translate(0)));
 }

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <limits>
 
+#include "SceneNodes.h"
 #include "TempDir.h"
 #include "isolab/geom/Transform.h"
+#include "isolab/plugin/Command.h"
 #include "isolab/plugin/NodeType.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
@@ -19,23 +21,14 @@ using Catch::Matchers::WithinAbs;
 
 namespace {
 
-using Properties = std::map<std::string, Value>;
-
-Node node(NodeId id, std::string type, std::string name, Properties properties = {}, std::vector<NodeId> children = {}) {
-    Node n;
-    n.id = id;
-    n.type = std::move(type);
-    n.name = std::move(name);
-    n.properties = std::move(properties);
-    n.children = std::move(children);
-    return n;
-}
+using Properties = test::NodeProperties;
+using test::sceneNode;
 
 /// Root group 1 over node 2 (of @p type, with @p properties), whose one child 3 is an animation.
 Scene animated(const std::string& type, Properties properties, Properties track) {
     Scene scene;
-    REQUIRE(scene.reset({node(1, "group", "Scene", {}, {2}), node(2, type, "target", std::move(properties), {3}),
-                         node(3, "animation", "track", std::move(track))},
+    REQUIRE(scene.reset({sceneNode(1, "group", "Scene", {}, {2}), sceneNode(2, type, "target", std::move(properties), {3}),
+                         sceneNode(3, "animation", "track", std::move(track))},
                         1, 10));
     return scene;
 }
@@ -180,8 +173,8 @@ TEST_CASE("Scene time: keys that land outside a property's range fail at the nod
     // Two tracks of one property: the second is refused.
     Scene twice;
     const Properties radius{{"property", std::string("radius")}, {"times", std::vector<double>{0}}, {"values", std::vector<double>{1}}};
-    REQUIRE(twice.reset({node(1, "group", "Scene", {}, {2}), node(2, "primitive", "ball", {}, {3, 4}), node(3, "animation", "a", radius),
-                         node(4, "animation", "b", radius)},
+    REQUIRE(twice.reset({sceneNode(1, "group", "Scene", {}, {2}), sceneNode(2, "primitive", "ball", {}, {3, 4}), sceneNode(3, "animation", "a", radius),
+                         sceneNode(4, "animation", "b", radius)},
                         1, 10));
     auto checked = checkScene(twice);
     REQUIRE_FALSE(checked);
@@ -190,8 +183,8 @@ TEST_CASE("Scene time: keys that land outside a property's range fail at the nod
 
     // An animation node is never a CSG operand.
     Scene csg;
-    REQUIRE(csg.reset({node(1, "group", "Scene", {}, {2}), node(2, "csg", "cut", {{"operation", std::string("union")}}, {3, 4}),
-                       node(3, "primitive", "ball"), node(4, "animation", "spin", {{"property", std::string("voxel_size")}, {"times", std::vector<double>{0}}, {"values", std::vector<double>{0.5}}})},
+    REQUIRE(csg.reset({sceneNode(1, "group", "Scene", {}, {2}), sceneNode(2, "csg", "cut", {{"operation", std::string("union")}}, {3, 4}),
+                       sceneNode(3, "primitive", "ball"), sceneNode(4, "animation", "spin", {{"property", std::string("voxel_size")}, {"times", std::vector<double>{0}}, {"values", std::vector<double>{0.5}}})},
                       1, 10));
     auto operands = csgOperands(csg, 2);
     REQUIRE(operands);
@@ -229,4 +222,25 @@ TEST_CASE("Scene time: animation nodes round-trip through a scene file, with the
     CHECK(range->second == 4);
     CHECK_FALSE(animationRange(Scene{}));
     CHECK_THAT(std::get<double>(at(*loaded, 1.75, "radius")), WithinAbs(5, 1e-12));
+}
+
+TEST_CASE("Scene time: every node takes animation children, even a type without children of its own", "[scene][time]") {
+    NodeTypes types;
+    for (auto& t : coreNodeTypes()) REQUIRE(types.add(std::move(t)));
+    Scene scene;
+    scene.setNodeTypes(&types);
+    UndoStack undo(scene);
+    auto camera = std::make_unique<AddNodeCommand>(singleNode("camera", "eye"));
+    AddNodeCommand* added = camera.get();
+    REQUIRE(undo.push(std::move(camera)));
+    const NodeId eye = added->nodeId();
+    const NodeTree dolly = singleNode("animation", "dolly", {{"property", std::string("position")}, {"times", std::vector<double>{0, 1}},
+                                                            {"values", std::vector<double>{0, 0, 500, 0, 0, 100}}});
+    CHECK(undo.push(std::make_unique<AddNodeCommand>(dolly, eye)));
+    auto ball = undo.push(std::make_unique<AddNodeCommand>(singleNode("primitive", "ball"), eye));
+    REQUIRE_FALSE(ball);
+    CHECK(ball.errorText().find("a 'camera' node has no children") != std::string::npos);
+    auto at = sceneAtTime(scene, 0.5);
+    REQUIRE(at);
+    CHECK(std::get<Vec3>(*at->node(eye).property("position")) == Vec3{0, 0, 300});
 }

@@ -26,8 +26,13 @@ struct NodeTypeSpec {
     std::string help;
     std::vector<ParameterSpec> properties;  ///< besides the common ones (commonNodeProperties())
     NodePayload payload = NodePayload::None;
-    bool allowsChildren = true;
+    bool allowsChildren = true;  ///< animation nodes are taken whatever it says (acceptsChild)
 };
+
+/// Whether a node of type @p parent takes a child of type @p child: any child where the type
+/// allows children, and an "animation" child everywhere (any node's numeric properties can be
+/// animated, SceneTime.h).
+inline bool acceptsChild(const NodeTypeSpec& parent, const std::string& child) { return parent.allowsChildren || child == "animation"; }
 
 /// Properties every node has: "visible" (bool, true) and "transform" (16 doubles, row-major
 /// parent-from-local matrix, identity); optional "algorithm" and "parameters" (text: the algorithm
