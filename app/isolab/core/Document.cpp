@@ -23,13 +23,13 @@ bool sameLayer(const SurfaceLayer& a, const SurfaceLayer& b) {
            a.visible == b.visible && a.post == b.post && a.mesh == b.mesh;
 }
 
+}  // namespace
+
 std::string absolutePath(const std::filesystem::path& path) {
     std::error_code ec;
     const auto absolute = std::filesystem::absolute(path, ec);
     return (ec ? path : absolute).lexically_normal().string();
 }
-
-}  // namespace
 
 Result<LoadedData> loadVolumeData(const std::filesystem::path& path, JobContext* job, const std::string& seriesUid, int volumeIndex,
                                   const volume::MemoryBudget& budget) {
@@ -159,6 +159,13 @@ void Document::syncLayers() {
 NodeId Document::overlayNode() const {
     const NodeId volume = volumeNode();
     return volume == kNoNode ? kNoNode : app::overlayNode(m_scene, volume);
+}
+
+bool Document::overlayNodeNames(const std::filesystem::path& folder, const std::string& series) const {
+    const NodeId node = overlayNode();
+    if (node == kNoNode) return false;
+    auto named = volumeNodeData(m_scene, node, {});
+    return named && absolutePath(named->path) == absolutePath(folder) && (named->series.empty() || named->series == series);
 }
 
 void Document::syncOverlay() {

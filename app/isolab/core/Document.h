@@ -46,6 +46,10 @@ struct Surface {
     double level = 0;  ///< volume units
 };
 
+/// An absolute, normalised form of @p path (as it is when it cannot be made absolute): how volume
+/// and overlay nodes name their files, so two spellings of one file compare equal.
+std::string absolutePath(const std::filesystem::path& path);
+
 /// Reads a volume file or DICOM folder and computes its display defaults (worker thread safe).
 /// The error text is the reader's diagnostic (what isolab-cli prints), always naming the path.
 /// seriesUid picks a DICOM series of a folder (empty: the reader's default, the largest).
@@ -120,6 +124,8 @@ public:
     std::shared_ptr<const volume::Volume> overlayVolume() const { return m_overlay; }
     /// Whether the overlay is shown: it has voxels and its node is visible.
     bool overlayShown() const { return m_overlay && m_overlayVisible; }
+    /// Whether the overlay node names series @p series of @p folder (a node without a series names any).
+    bool overlayNodeNames(const std::filesystem::path& folder, const std::string& series) const;
 
     const WindowLevel& windowLevel() const { return m_windowLevel; }
     void setWindowLevel(const WindowLevel& wl);

@@ -115,16 +115,13 @@ void MainWindow::addDoseOverlay(volume::Volume dose, const std::filesystem::path
     if (volumeNode == plugin::kNoNode) return;
     auto voxels = std::make_shared<const volume::Volume>(std::move(dose));
     plugin::Scene& scene = m_document.scene();
-    const std::string path = std::filesystem::absolute(folder).lexically_normal().string();
     // A scene's or session's node naming this dose gets the voxels it names (no edit of the document).
-    if (const plugin::NodeId existing = m_document.overlayNode(); existing != plugin::kNoNode && !scene.node(existing).volume) {
-        auto named = volumeNodeData(scene, existing, {});
-        if (named && std::filesystem::absolute(named->path).lexically_normal().string() == path && (named->series.empty() || named->series == uid)) {
-            (void)scene.setVolume(existing, voxels);
-            return;
-        }
+    if (const plugin::NodeId existing = m_document.overlayNode();
+        existing != plugin::kNoNode && !scene.node(existing).volume && m_document.overlayNodeNames(folder, uid)) {
+        (void)scene.setVolume(existing, voxels);
+        return;
     }
-    plugin::NodeTree node = overlayNodeTree("RT dose", path, uid, voxels);
+    plugin::NodeTree node = overlayNodeTree("RT dose", absolutePath(folder), uid, voxels);
     if (!undoable) {  // the CT's own folder's dose comes with the CT, as part of opening it
         if (const plugin::NodeId old = m_document.overlayNode(); old != plugin::kNoNode) (void)scene.extractTree(old);
         scene.assignIds(node);
