@@ -50,13 +50,7 @@ bool allParameterErrors(const std::vector<Diagnostic>& diagnostics, const std::s
 PluginHost& loadedHost() {
     PluginHost& host = sharedPluginHost();
     static const bool loaded = [&] {
-        Registrar builtins(builtin::kBuiltinOwner);
-        builtin::registerBuiltinAlgorithms(builtins);
-        ISOLAB_CHECK(host.registry().add(std::move(builtins)).ok());
-        // After the built-ins, so a plugin claiming one of these verbs is told it is a built-in one.
-        std::vector<std::string> reserved{"help", "plugins", "run"};
-        for (const auto& verb : builtin::builtinVerbs()) reserved.push_back(verb);
-        host.registry().reserveVerbs(reserved);
+        builtin::addBuiltinAlgorithms(host);
         host.loadDefaultPlugins();
         return true;
     }();

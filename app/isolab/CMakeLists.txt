@@ -73,7 +73,7 @@ add_library(isolab_app_ui STATIC
   docks/RenderDock.h)
 set_target_properties(isolab_app_ui PROPERTIES AUTOMOC ON)
 target_link_libraries(isolab_app_ui PUBLIC isolab_app_core isolab_app_vtk isolab::plugin_ui Qt5::Widgets ${isolab_app_vtk_modules}
-  PRIVATE isolab_warnings)
+  PRIVATE isolab::builtin isolab::plugin_shared_ui isolab_warnings)  # the built-in algorithms and their generated panels
 vtk_module_autoinit(TARGETS isolab_app_ui MODULES ${isolab_app_vtk_modules})
 
 add_executable(isolab window/main.cpp)

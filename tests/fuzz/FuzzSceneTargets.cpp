@@ -4,7 +4,7 @@
 // ray tracer's importer, or a ray tracer JSON scene. Documents are read as the application reads a
 // session (loadSceneFile: with the workspace; mesh file references resolve in the input's folder,
 // where there are none, so each must fail with a message naming the mesh file). A document that
-// loads is then checked (plugin::checkScene), walked (plugin::walkScene) and built for rendering
+// loads is then checked (plugin::checkScene; its curves and surfaces read as NURBS), walked (plugin::walkScene) and built for rendering
 // (the ray tracer's buildDocumentScene): each must succeed or fail with a message that names the node.
 #include <cstdio>
 #include <cstdlib>
@@ -65,6 +65,12 @@ void readScene(const plugin::Scene& scene) {
     });
     if (!walked) violation("walkScene failed on a checked scene: " + walked.errorText());
     if (visited == 0) violation("walkScene visited nothing (the root is always visible or hidden as a whole)");
+    // A checked scene's curves and surfaces read as NURBS in the world (their checks passed).
+    for (plugin::NodeId id : scene.nodeIds()) {
+        const std::string& type = scene.node(id).type;
+        if (type == "curve" && !plugin::worldCurve(scene, id)) violation("worldCurve failed on a checked scene");
+        if (type == "surface" && !plugin::worldSurface(scene, id)) violation("worldSurface failed on a checked scene");
+    }
     plugin::Context context;
     expectNamed(raytracer::buildDocumentScene(scene, context), "", "buildDocumentScene");
     // The scene at a time (its animation nodes evaluated): a failure names the node or the time.

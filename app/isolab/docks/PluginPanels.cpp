@@ -18,7 +18,9 @@
 #include "CsgEditor.h"
 #include "PluginPanelsDetail.h"
 #include "SceneDock.h"
+#include "isolab/builtin/BuiltinAlgorithms.h"
 #include "isolab/plugin/PluginHost.h"
+#include "isolab/spec/AlgorithmPanel.h"
 
 namespace isolab::app {
 
@@ -27,16 +29,30 @@ using namespace plugin;
 namespace {
 
 /// The panel factories of sharedPluginHost()'s plugins, loaded once per process (after the host,
-/// so destroyed before it unloads the plugins).
+/// so destroyed before it unloads the plugins). The host gets the built-in algorithms first, as
+/// isolab-cli's does, so both offer the same algorithms and refuse the same plugins.
 PanelRegistry& panelRegistry() {
     static PanelRegistry* registry = [] {
         PluginHost& host = sharedPluginHost();
+        builtin::addBuiltinAlgorithms(host);
         host.loadDefaultPlugins();
         static PanelRegistry panels;
         panels.load(host);
         return &panels;
     }();
     return *registry;
+}
+
+/// Generated panels of the built-in algorithms: the parameter tables of isolab-cli's info, iso,
+/// slice and implicit verbs as forms (GUI/CLI parity). The Volume menu's own panels stay the live
+/// way to work on the open volume; these run on any file, the open volume's path filled in.
+std::vector<std::unique_ptr<PanelFactory>> makeBuiltinPanels() {
+    std::vector<std::unique_ptr<PanelFactory>> panels;
+    panels.push_back(std::make_unique<spec::AlgorithmPanelFactory>("volume.info", QObject::tr("Volume information (file)")));
+    panels.push_back(std::make_unique<spec::AlgorithmPanelFactory>("volume.iso", QObject::tr("Isosurface (file)")));
+    panels.push_back(std::make_unique<spec::AlgorithmPanelFactory>("volume.slice", QObject::tr("Slice image (file)")));
+    panels.push_back(std::make_unique<spec::AlgorithmPanelFactory>("volume.implicit", QObject::tr("Implicit surface spec")));
+    return panels;
 }
 
 }  // namespace
@@ -67,7 +83,12 @@ PluginPanels::PluginPanels(QMainWindow* window, Document& document, SurfaceView*
 
     m_menu = new QMenu(tr("Plugin &panels"), window);
     QDockWidget* first = nullptr;
-    for (const auto& factory : panels.factories()) {
+    m_builtinPanels = makeBuiltinPanels();
+    std::vector<const PanelFactory*> factories;
+    for (const auto& factory : panels.factories()) factories.push_back(factory.get());
+    for (const auto& factory : m_builtinPanels)
+        if (registry().algorithm(factory->algorithmId())) factories.push_back(factory.get());
+    for (const PanelFactory* factory : factories) {
         auto* dock = new QDockWidget(factory->title(), window);
         dock->setObjectName(QString::fromStdString("plugin:" + factory->algorithmId()));
         QWidget* panel = factory->createPanel(*this, dock);

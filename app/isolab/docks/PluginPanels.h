@@ -192,6 +192,8 @@ private:
                       plugin::RunOutput& output, plugin::Scene& scratch, bool apply);
     void updateEditors();
     void onSceneChanged();
+    /// Fills the built-in panels' "input" with the open volume's file, unless the user typed another.
+    void prefillVolumeInputs();
 
     /// Shows every scene node with a mesh as a model and removes the models of nodes that are gone.
     void syncModels();
@@ -207,6 +209,8 @@ private:
     QPushButton* m_cancelButton = nullptr;
     std::vector<QDockWidget*> m_docks;
     std::map<std::string, QDockWidget*> m_dockOf;
+    std::vector<std::unique_ptr<plugin::PanelFactory>> m_builtinPanels;  ///< the built-in algorithms' forms
+    std::map<std::string, std::string> m_prefilled;                        ///< algorithm id -> the input it was given
     std::map<std::string, Editor> m_editors;  ///< algorithm id -> its panel's edit state
     /// An edit's preview: the re-run's mesh (in the node's own coordinates) and its transform.
     struct LivePreview {

@@ -7,6 +7,7 @@
 #include <QUndoStack>
 
 #include <array>
+#include <filesystem>
 #include <optional>
 
 #include "views/SurfaceView.h"
@@ -17,6 +18,7 @@
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
 #include "isolab/plugin/SceneTime.h"
+#include "isolab/plugin/ui/ParameterForm.h"
 
 namespace isolab::app {
 
@@ -50,8 +52,33 @@ void PluginPanels::onSceneChanged() {
         }
     }
     updateEditors();
+    prefillVolumeInputs();
     syncModels();
     emit sceneChanged();
+}
+
+void PluginPanels::prefillVolumeInputs() {
+    std::string path;
+    for (NodeId id : m_scene.node(m_scene.rootId()).children) {
+        const Node& n = m_scene.node(id);
+        if (n.type != "volume") continue;
+        auto p = plugin::textProperty(n, "path", "");
+        if (p && std::filesystem::path(*p).is_absolute()) path = *p;
+        break;
+    }
+    if (path.empty()) return;
+    for (const auto& factory : m_builtinPanels) {
+        const std::string& id = factory->algorithmId();
+        ParameterForm* form = formFor(id);
+        const Algorithm* algorithm = registry().algorithm(id);
+        if (!form || !algorithm || !findParameter(algorithm->parameters(), "input")) continue;
+        ParameterValues values = form->values();
+        const std::string current = values.has("input") ? values.getString("input") : std::string();
+        if (!current.empty() && current != m_prefilled[id]) continue;  // the user's own choice
+        values.set("input", Value(path));
+        form->setValues(values);
+        m_prefilled[id] = path;
+    }
 }
 
 void PluginPanels::setHighlightedNode(NodeId id) {

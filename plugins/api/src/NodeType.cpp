@@ -74,9 +74,22 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                       doubleList("points", std::vector<double>{}).withListShape(3).withUnits("mm").withHelp("control points x,y,z,..."),
                       doubleList("weights", std::vector<double>{}).withMinimum(0, true).withHelp("NURBS weights, one per point"),
                       doubleList("knots", std::vector<double>{}).withHelp("knot vector (empty: uniform clamped)"),
-                      integer("degree", 3).withRange(1, 32),
-                      boolean("closed", false)},
+                      integer("degree", 3).withRange(1, 32).withHelp("bezier, bspline and nurbs (a polyline is degree 1)"),
+                      boolean("closed", false).withHelp("a loop: a closed B-spline or NURBS is periodic (its first degree points wrap)")},
                      NodePayload::None, false});
+    // A tensor-product spline surface; its mesh payload, when present, is a tessellation for views
+    // that do not evaluate the surface itself.
+    types.push_back({"surface", "Surface", "A Bezier, B-spline or NURBS surface (course notes 5.3, 6.2, 6.5)",
+                     {choice("kind", {"bezier", "bspline", "nurbs"}, "bspline"),
+                      integer("count_u", 4).withRange(2, 100000).withHelp("control points along u"),
+                      integer("count_v", 4).withRange(2, 100000).withHelp("control points along v"),
+                      doubleList("points", std::vector<double>{}).withListShape(3).withUnits("mm")
+                          .withHelp("control points x,y,z,..., point (i, j) at index i * count_v + j"),
+                      doubleList("weights", std::vector<double>{}).withMinimum(0, true).withHelp("NURBS weights, one per point"),
+                      doubleList("knots_u", std::vector<double>{}).withHelp("knot vector along u (empty: uniform clamped)"),
+                      doubleList("knots_v", std::vector<double>{}).withHelp("knot vector along v (empty: uniform clamped)"),
+                      integer("degree_u", 3).withRange(1, 32), integer("degree_v", 3).withRange(1, 32), material()},
+                     NodePayload::Mesh, false});
     types.push_back({"light", "Light", "A light source",
                      {choice("kind", {"point", "directional", "spot", "area"}, "point"),
                       vec3("position", Vec3{0, 0, 0}).withUnits("mm"),

@@ -73,6 +73,15 @@ Result<bool> boolProperty(const Node& node, const std::string& key, bool fallbac
     return bad<bool>(node, "property '" + key + "' must be true or false, not " + valueKindName(*v));
 }
 
+Result<std::int64_t> integerProperty(const Node& node, const std::string& key, std::int64_t fallback) {
+    const Value* v = node.property(key);
+    if (!v) return fallback;
+    if (const auto* i = std::get_if<std::int64_t>(v)) return *i;
+    if (const auto* d = std::get_if<double>(v); d && std::isfinite(*d) && std::floor(*d) == *d && std::fabs(*d) < 9e15)
+        return static_cast<std::int64_t>(*d);
+    return bad<std::int64_t>(node, "property '" + key + "' must be a whole number, not " + valueKindName(*v));
+}
+
 std::string transformProblem(const Value& value) {
     const auto* list = std::get_if<std::vector<double>>(&value);
     if (!list) return std::string("property 'transform' must be a list of 16 numbers, not ") + valueKindName(value);
@@ -339,6 +348,10 @@ Status checkScene(const Scene& scene) {
             if (auto ok = checkMaterial(n); !ok) return ok;
         } else if (n.type == "csg") {
             if (auto c = csgOperands(scene, id); !c) return Status::failureFrom(c);
+        } else if (n.type == "curve") {
+            if (auto c = curveFromNode(n); !c) return Status::failureFrom(c);
+        } else if (n.type == "surface") {
+            if (auto c = surfaceFromNode(n); !c) return Status::failureFrom(c);
         } else if (n.type == "light") {
             if (auto l = lightFromNode(n, geom::Transform{}); !l) return Status::failureFrom(l);
         } else if (n.type == "camera") {

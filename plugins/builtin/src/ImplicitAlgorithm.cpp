@@ -96,7 +96,7 @@ Result<RunOutput> runImplicit(const ParameterValues& values, Context& context) {
     j["seconds"] = {{"load", loadSeconds}, {"polygonise", polygoniseSeconds}, {"postprocess", postSeconds},
                     {"write", *writeSeconds}, {"total", secondsSince(start)}};
     if (values.has("output")) j["output"] = values.getString("output");
-    return reportOutput(context, j);
+    return meshOutput(context, j, values, std::move(*mesh), fs::path(specName).stem().string(), kImplicitId);
 }
 
 }  // namespace
@@ -131,7 +131,8 @@ std::unique_ptr<Algorithm> implicitAlgorithm() {
             .withUnits("mm")
             .withHelp("sample grid voxel size (default: the spec's \"resolution\", else 0.5)")
             .makeOptional(),
-        param::boolean("narrow-band", false).withHelp("sample only 8^3-voxel blocks near the surface (OpenVDB) instead of a dense grid")};
+        param::boolean("narrow-band", false).withHelp("sample only 8^3-voxel blocks near the surface (OpenVDB) instead of a dense grid"),
+        addToSceneParameter()};
     return makeAlgorithm(std::move(info), concat({own, postProcessingParameters(), resourceParameters()}), &runImplicit);
 }
 

@@ -3,10 +3,12 @@
 // is one diagnostic naming the file and the reason (isolab-cli: exit 3), a bad value a parameter
 // error (exit 2).
 #include <algorithm>
+#include <sstream>
 
 #include "VolumeInfoJson.h"
 #include "VolumeParameters.h"
 #include "isolab/builtin/BuiltinAlgorithms.h"
+#include "isolab/geom/AtomicFile.h"
 #include "isolab/volume/SliceImage.h"
 
 namespace isolab::builtin {
@@ -21,6 +23,15 @@ namespace {
 
 const char* kInfoId = "volume.info";
 
+/// Writes @p j indented, atomically (a failure leaves an existing file as it was).
+Status writeJsonFile(const json& j, const fs::path& path) {
+    AtomicFile file(path);
+    if (auto ok = file.open(); !ok) return ok;
+    const std::string text = j.dump(2) + "\n";
+    file.write(text.data(), text.size());
+    return file.commit();
+}
+
 Result<RunOutput> runInfo(const ParameterValues& values, Context& context) {
     auto options = readOptionsOf(values, context, kInfoId);
     if (!options) return Result<RunOutput>::failureFrom(options);
@@ -33,6 +44,10 @@ Result<RunOutput> runInfo(const ParameterValues& values, Context& context) {
     std::string source = report.orientationSource;
     if (source.empty() && loaded->format == volume::VolumeFormat::DicomSeries) source = "ImageOrientationPatient";
     j["orientation_source"] = source.empty() ? json(nullptr) : json(source);
+    if (values.has("output")) {
+        const fs::path out = values.getString("output");
+        if (auto ok = writeJsonFile(j, out); !ok) return Result<RunOutput>::failureFrom(ok);
+    }
     return reportOutput(context, j);
 }
 
@@ -43,12 +58,25 @@ std::unique_ptr<Algorithm> infoAlgorithm() {
                        "scalar_type, range, geometry {uniform, tilt_degrees, nominal_slice_spacing_mm, per_slice_positions, gaps,\n"
                        "spacing_histogram}, warnings, volumes, volume_index, orientation_source, and for DICOM folders\n"
                        "series [{uid, description, modality, slices, rows, columns}] and selected_series."};
-    return makeAlgorithm(std::move(info), concat({{volumeInputParameter()}, volumeChoiceParameters(), resourceParameters()}), &runInfo);
+    ParameterSpec output = param::path("output", PathRole::Output)
+                               .withShortName('o')
+                               .withExtensions({".json"})
+                               .withHelp("also write the report to this file (as printed, indented)")
+                               .makeOptional();
+    return makeAlgorithm(std::move(info), concat({{volumeInputParameter(), output}, volumeChoiceParameters(), resourceParameters()}),
+                         &runInfo);
 }
 
 // --- iso -------------------------------------------------------------------------------------------
 
 const char* kIsoId = "volume.iso";
+
+/// "12.5" rather than "12.500000": the level in a node name.
+std::string levelText(double level) {
+    std::ostringstream s;
+    s << level;
+    return s.str();
+}
 
 Result<RunOutput> runIso(const ParameterValues& values, Context& context) {
     const fs::path path = values.getString("input");
@@ -79,7 +107,7 @@ Result<RunOutput> runIso(const ParameterValues& values, Context& context) {
     j["seconds"] = {{"load", result->loadSeconds}, {"extract", result->extractSeconds}, {"write", *writeSeconds}};
     if (values.has("output")) j["output"] = values.getString("output");
     j["warnings"] = result->warnings;
-    return reportOutput(context, j);
+    return meshOutput(context, j, values, std::move(result->mesh), path.filename().string() + " at " + levelText(level), kIsoId);
 }
 
 std::unique_ptr<Algorithm> isoAlgorithm() {
@@ -96,7 +124,7 @@ std::unique_ptr<Algorithm> isoAlgorithm() {
         meshOutputParameter(),
         param::choice("method", {"mc33", "mc"}, "mc33")
             .withHelp("mc33: Marching Cubes 33 (the topology of the trilinear interpolant); mc: Lorensen & Cline"),
-        param::boolean("normals", true).withHelp("gradient normals on the vertices")};
+        param::boolean("normals", true).withHelp("gradient normals on the vertices"), addToSceneParameter()};
     return makeAlgorithm(std::move(info),
                          concat({{volumeInputParameter()}, own, volumeChoiceParameters(), resourceParameters(), postProcessingParameters()}),
                          &runIso);
@@ -175,5 +203,16 @@ void registerBuiltinAlgorithms(Registrar& registrar) {
 }
 
 std::vector<std::string> builtinVerbs() { return {"info", "iso", "slice", "implicit"}; }
+
+std::vector<std::string> fixedCliVerbs() { return {"help", "plugins", "run"}; }
+
+void addBuiltinAlgorithms(PluginHost& host) {
+    Registrar builtins(kBuiltinOwner);
+    registerBuiltinAlgorithms(builtins);
+    ISOLAB_CHECK(host.registry().add(std::move(builtins)).ok());
+    std::vector<std::string> reserved = fixedCliVerbs();
+    for (const auto& verb : builtinVerbs()) reserved.push_back(verb);
+    host.registry().reserveVerbs(reserved);
+}
 
 }  // namespace isolab::builtin

@@ -7,6 +7,7 @@
 
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
+#include "isolab/spec/MeshOutput.h"
 
 namespace isolab::builtin {
 
@@ -138,6 +139,18 @@ Result<double> writeMeshOutput(const geom::TriangleMesh& mesh, const ParameterVa
 Result<RunOutput> reportOutput(Context& context, const json& report) {
     context.setReportJson(report.dump());
     return RunOutput{};
+}
+
+ParameterSpec addToSceneParameter() {
+    return param::boolean("add-to-scene", false).withHelp("also add the mesh to the document as a mesh node (with --scene FILE)");
+}
+
+Result<RunOutput> meshOutput(Context& context, const json& report, const ParameterValues& values, geom::TriangleMesh mesh,
+                             std::string name, const std::string& owner) {
+    context.setReportJson(report.dump());
+    RunOutput out;
+    if (values.getBool("add-to-scene")) out.command = spec::addMeshNode(std::move(mesh), std::move(name), owner);
+    return out;
 }
 
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }

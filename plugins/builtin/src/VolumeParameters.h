@@ -51,6 +51,11 @@ nlohmann::json meshReportJson(const geom::TriangleMesh& mesh);
 Result<double> writeMeshOutput(const geom::TriangleMesh& mesh, const ParameterValues& values, const std::string& owner);
 /// The run's output with @p report as the context's JSON report.
 Result<plugin::RunOutput> reportOutput(plugin::Context& context, const nlohmann::json& report);
+/// "add-to-scene": also add the mesh to the document (the app's Preview; isolab-cli --scene FILE).
+ParameterSpec addToSceneParameter();
+/// The report, with the command adding @p mesh as a mesh node named @p name when "add-to-scene" is on.
+Result<plugin::RunOutput> meshOutput(plugin::Context& context, const nlohmann::json& report, const ParameterValues& values,
+                                     geom::TriangleMesh mesh, std::string name, const std::string& owner);
 /// A failure carrying @p result's first error as one line (as the CLI prints it).
 template <class T>
 Result<plugin::RunOutput> failed(const Result<T>& result) {

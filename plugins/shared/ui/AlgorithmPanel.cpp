@@ -58,6 +58,12 @@ AlgorithmPanel::AlgorithmPanel(PanelHost& host, const Algorithm& algorithm, QWid
         if (on) m_liveTimer->start();
     });
     connect(m_liveTimer, &QTimer::timeout, this, &AlgorithmPanel::livePreview);
+    // Preview adds the result to the scene: only for algorithms that can (an "add-to-scene" switch).
+    if (!findParameter(algorithm.parameters(), "add-to-scene")) {
+        previewButton->hide();
+        m_live->setChecked(false);
+        m_live->hide();
+    }
 }
 
 void AlgorithmPanel::livePreview() {

@@ -128,6 +128,22 @@ std::vector<BadScene> badScenes() {
                                   node(3, "animation", "squash", {{"property", std::string("transform")}, {"times", std::vector<double>{0, 1}}, {"values", values}})});
          },
          "key 1: property 'transform' is singular", 3},
+        // Spline curves and surfaces (SceneQuery.h curveFromNode, surfaceFromNode; geom::checkNurbs*).
+        {"a B-spline curve whose knots go back",
+         [] {
+             return sceneOf({2}, {node(2, "curve", "path", {{"kind", std::string("bspline")}, {"degree", std::int64_t{2}},
+                                                            {"points", std::vector<double>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}},
+                                                            {"knots", std::vector<double>{0, 0, 0, 2, 1, 1, 1}}})});
+         },
+         "knots[4]: decreases (1.000000 after 2.000000)", 2},
+        {"a NURBS surface with a zero weight",
+         [] {
+             return sceneOf({2}, {node(2, "surface", "sheet", {{"kind", std::string("nurbs")}, {"count_u", std::int64_t{2}}, {"count_v", std::int64_t{2}},
+                                                               {"degree_u", std::int64_t{1}}, {"degree_v", std::int64_t{1}},
+                                                               {"points", std::vector<double>{0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}},
+                                                               {"weights", std::vector<double>{1, 1, 0, 1}}})});
+         },
+         "weights[2]: must be a finite number above 0 (it is 0.000000)", 2},
         {"a directional light without a direction",
          [] { return sceneOf({2}, {node(2, "light", "sun", {{"kind", std::string("directional")}, {"direction", plugin::Vec3{0, 0, 0}}})}); },
          "property 'direction' must not be the zero vector", 2},

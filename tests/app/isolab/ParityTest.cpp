@@ -53,7 +53,15 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"sweeps.revolve", {{"angle", "270"}, {"segments", "24"}}},
         {"implicit.blobs", {{"sources", "-6,0,0,10,6,0,0,8"}, {"kernel", "metaball"}, {"level", "0.4"}, {"resolution", "1"}}},
         {"raytracer.render", {{"input", (data / "scenes" / "csg-reflection.pov").string()}, {"width", "48"}, {"height", "32"}}},
+        // The built-in algorithms (plugins/builtin), the app's generated panels of isolab-cli's verbs.
+        {"volume.info", {{"input", (data / "sphere-48.nii.gz").string()}}},
+        {"volume.iso", {{"input", (data / "sphere-48.nii.gz").string()}, {"level", "0.5"}, {"smooth", "2"}, {"largest", "true"}}},
+        {"volume.slice", {{"input", (data / "sphere-48.nii.gz").string()}, {"axis", "coronal"}, {"window", "1"}, {"wl", "0.5"}}},
+        {"volume.implicit", {{"spec", (dir / "two.implicit.json").string()}, {"resolution", "1"}}},
     };
+    writeText(dir / "two.implicit.json", R"({"level": 0.5, "sources": [
+        {"type": "point", "centre": [-4, 0, 0], "radius": 8, "kernel": "metaball"},
+        {"type": "point", "centre": [4, 0, 0], "radius": 6, "kernel": "wyvill"}]})");
     const plugin::Registry& registry = w.panels->registry();
     int compared = 0;
     for (const plugin::Algorithm* algorithm : registry.algorithms()) {
@@ -61,7 +69,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         CAPTURE(id);
         REQUIRE(samples.count(id));
         const auto parameters = algorithm->parameters();
-        const std::string ext = id == "raytracer.render" ? ".png" : ".ply";
+        const std::string ext = id == "raytracer.render" || id == "volume.slice" ? ".png" : id == "volume.info" ? ".json" : ".ply";
         const auto gui = dir / (id + ".gui" + ext), cli = dir / (id + ".cli" + ext);
 
         plugin::ParameterValues values;

@@ -25,6 +25,10 @@
 ///   every track against its parent; a consumer that shows the scene at a time t reads
 ///   sceneAtTime(scene, t) through these same functions. An animation node is never a CSG operand.
 ///
+/// - "curve" and "surface" nodes are splines (curveFromNode, surfaceFromNode): their kind, degree,
+///   knots, points and weights are read into geom::NurbsCurve / NurbsSurface and checked once by
+///   geom::checkNurbsCurve / checkNurbsSurface, the failure naming the node and the field.
+///
 /// Time: sceneAtTime (SceneTime.h) is the scene at t; the functions here read a static scene.
 
 #include <functional>
@@ -33,6 +37,7 @@
 #include <vector>
 
 #include "isolab/geom/MeshCsg.h"
+#include "isolab/geom/Nurbs.h"
 #include "isolab/geom/Result.h"
 #include "isolab/geom/Transform.h"
 #include "isolab/geom/TriangleMesh.h"
@@ -51,6 +56,8 @@ Result<std::vector<double>> listProperty(const Node& node, const std::string& ke
 Result<Vec3> vec3Property(const Node& node, const std::string& key, Vec3 fallback);
 Result<std::string> textProperty(const Node& node, const std::string& key, std::string fallback);
 Result<bool> boolProperty(const Node& node, const std::string& key, bool fallback);
+/// A whole number (a real without a fraction is taken, as untyped scene files keep it).
+Result<std::int64_t> integerProperty(const Node& node, const std::string& key, std::int64_t fallback);
 
 // --- transforms ---
 
@@ -135,6 +142,41 @@ Status walkScene(const Scene& scene, const std::function<Status(const SceneItem&
 /// material, light and camera properties, csg operations and operands. The first problem fails,
 /// naming the node. Every consumer calls this before it uses a scene.
 Status checkScene(const Scene& scene);
+
+// --- curves and surfaces (splines) ---
+
+/// A curve node as one NURBS curve, in the node's own coordinates, and whether it is a loop.
+/// Every kind becomes the one form:
+/// - polyline: degree 1 through the points, parameter i at point i (knots 0, 0, 1, ..., n-1, n-1);
+///   closed appends the first point. No weights or degree of its own.
+/// - bezier: "degree" p; k·p + 1 points are k Bezier segments joined end to end (piecewise
+///   Bezier knots); closed: k·p points, the first closes the loop. No knots or weights.
+/// - bspline: "degree", "knots" (empty: uniform clamped on [0, 1]); no weights. Closed: periodic,
+///   the first p points (and weights) are appended and the knots are uniform 0, 1, 2, ...
+///   (explicit knots then number points + 2p + 1).
+/// - nurbs: as bspline, with "weights" (empty: all 1).
+struct CurveDesc {
+    NodeId node = kNoNode;
+    std::string kind;
+    geom::NurbsCurve curve;
+    bool closed = false;  ///< C(uMax) is C(uMin)
+};
+Result<CurveDesc> curveFromNode(const Node& curve);
+/// The same with the control points in scene coordinates (NURBS are affinely invariant: the
+/// curve of the moved points is the moved curve).
+Result<CurveDesc> worldCurve(const Scene& scene, NodeId id);
+
+/// A surface node as one NURBS surface in its own coordinates: "count_u" x "count_v" points;
+/// bezier: degree_u/degree_v, counts k·p + 1 along each direction (a grid of patches), no knots or
+/// weights; bspline: knots_u/knots_v (empty: uniform clamped), no weights; nurbs: with weights
+/// (empty: all 1).
+struct SurfaceDesc {
+    NodeId node = kNoNode;
+    std::string kind;
+    geom::NurbsSurface surface;
+};
+Result<SurfaceDesc> surfaceFromNode(const Node& surface);
+Result<SurfaceDesc> worldSurface(const Scene& scene, NodeId id);
 
 /// A node's mesh payload in world coordinates (fails when it has none or its transform is bad).
 Result<geom::TriangleMesh> worldMesh(const Scene& scene, NodeId id);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "isolab/plugin/PluginHost.h"
 #include "isolab/plugin/Registry.h"
 
 namespace isolab::builtin {
@@ -26,5 +27,14 @@ void registerBuiltinAlgorithms(plugin::Registrar& registrar);
 
 /// The verbs of those algorithms, in registration order: info, iso, slice, implicit.
 std::vector<std::string> builtinVerbs();
+
+/// isolab-cli's fixed verbs besides the built-ins' own: help, plugins, run.
+std::vector<std::string> fixedCliVerbs();
+
+/// What every program does before it loads plugins: adds the built-ins to @p host's registry as
+/// kBuiltinOwner and reserves their verbs and fixedCliVerbs() (so a plugin claiming one is told it
+/// is a built-in one). isolab-cli and the application both call it, so they load the same
+/// plugins and offer the same algorithms.
+void addBuiltinAlgorithms(plugin::PluginHost& host);
 
 }  // namespace isolab::builtin
