@@ -82,6 +82,15 @@ Status checkNurbsSurface(const NurbsSurface& surface, const std::string& locatio
     return checkPointsAndWeights(surface.points, surface.weights, location);
 }
 
+Status checkKnotVector(const std::vector<double>& knots, int degree, const std::string& location) {
+    if (degree >= 1 && knots.size() < 2 * static_cast<std::size_t>(degree) + 2)
+        return Status::failure("knots: a degree-" + std::to_string(degree) + " knot vector needs at least " +
+                                   std::to_string(2 * degree + 2) + " knots (it has " + std::to_string(knots.size()) + ")",
+                               location);
+    const std::size_t count = degree >= 1 ? knots.size() - static_cast<std::size_t>(degree) - 1 : 0;
+    return checkDirection(degree, count, knots, "", location);
+}
+
 std::vector<double> clampedUniformKnots(int count, int degree) {
     ISOLAB_CHECK(degree >= 1 && count > degree);
     std::vector<double> knots(static_cast<std::size_t>(count + degree + 1));

@@ -51,6 +51,10 @@ Status checkNurbsCurve(const NurbsCurve& curve, const std::string& location = {}
 /// The same rules in each direction ("degree_u", "knots_v[3]", ...), and countU * countV points.
 Status checkNurbsSurface(const NurbsSurface& surface, const std::string& location = {});
 
+/// Why @p knots is not a valid knot vector of degree @p degree on its own (the rules of
+/// checkNurbsCurve for the degree and the knots, with knots.size() - degree - 1 basis functions).
+Status checkKnotVector(const std::vector<double>& knots, int degree, const std::string& location = {});
+
 /// Knots of the open uniform (clamped) B-spline with @p count control points of degree @p degree
 /// on [0, 1]: degree + 1 zeros, count - degree - 1 equally spaced interior knots, degree + 1 ones
 /// (section 6.1.4). Requires count > degree >= 1.
