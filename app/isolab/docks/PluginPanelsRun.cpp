@@ -117,6 +117,8 @@ std::optional<Result<RunOutput>> PluginPanels::execute(const Algorithm& algorith
     QEventLoop loop;
     std::thread worker([shared, context, &algorithm, values, &loop] {
         shared->result = runAlgorithm(algorithm, values, *context);
+        // A report with nested objects (the built-ins') is shown flat, as the CLI prints its keys.
+        if (auto& r = *shared->result; r && r->report.empty() && !context->reportJson().empty()) r->report = reportFromJson(context->reportJson());
         QMetaObject::invokeMethod(&loop, "quit", Qt::QueuedConnection);
     });
     loop.exec();

@@ -83,6 +83,17 @@ json reportToJson(const std::map<std::string, Value>& report) {
     return j;
 }
 
+std::map<std::string, Value> reportFromJson(std::string_view jsonObject) {
+    std::map<std::string, Value> report;
+    const json j = json::parse(jsonObject, nullptr, false);
+    if (!j.is_object()) return report;
+    for (const auto& [key, item] : j.items()) {
+        auto value = valueFromJson(item, nullptr, key);
+        report[key] = value ? std::move(*value) : Value(item.dump());
+    }
+    return report;
+}
+
 Result<ParameterValues> parameterValuesFromJson(const json& j, const std::vector<ParameterSpec>& specs, const std::string& owner) {
     if (!j.is_object()) return Result<ParameterValues>::failure("parameters must be a JSON object", owner);
     ParameterValues given;

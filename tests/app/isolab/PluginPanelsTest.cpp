@@ -147,3 +147,59 @@ TEST_CASE("PluginPanels: the primitives panel previews a torus in the 3-D view, 
     CHECK(view.modelIds().size() == 2);
     CHECK(totalModelTriangles(view) == 2 * cliTriangles);
 }
+
+TEST_CASE("PluginPanels: the built-in algorithms have generated panels, on the open volume's file", "[.gui]") {
+    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);  // before the shared plugin host loads
+    test::guiApplication();
+    test::PanelsWindow w;
+    test::TempDir dir;
+    const auto path = test::writeSphereVolume(dir.path());
+    test::openVolume(w.window, path);
+    REQUIRE(test::waitUntil([&] { return !w.window.surfaceJobsRunning() && !w.window.document().surfaces().empty(); }));
+    app::PluginPanels& panels = *w.panels;
+    for (const char* id : {"volume.info", "volume.iso", "volume.slice", "volume.implicit"}) {
+        CAPTURE(id);
+        CHECK(panels.dockFor(id));
+    }
+    QDockWidget* dock = panels.dockFor("volume.iso");
+    REQUIRE(dock);
+    dock->toggleViewAction()->trigger();
+    REQUIRE(test::waitUntil([&] { return dock->isVisible(); }));
+    dock->raise();
+    plugin::ParameterForm* form = panels.formFor("volume.iso");
+    REQUIRE(form);
+    // The open volume's file is filled in; the user's own choice would be kept.
+    REQUIRE(test::waitUntil([&] { return form->values().has("input"); }));
+    CHECK(std::filesystem::path(form->values().getString("input")) == path);
+    // Info has no Preview (it adds nothing to the scene); iso has one.
+    CHECK_FALSE(panels.dockFor("volume.info")->findChild<QPushButton*>("preview")->isVisibleTo(panels.dockFor("volume.info")));
+    auto* preview = dock->findChild<QPushButton*>("preview");
+    auto* status = dock->findChild<QLabel*>("status");
+    REQUIRE(preview);
+    REQUIRE(status);
+    CHECK(preview->isVisibleTo(dock));
+
+    plugin::ParameterValues values = form->values();
+    values.set("level", plugin::Value(500.0));
+    form->setValues(values);
+    QUndoStack& undo = *w.window.undoStack();
+    const int undoBefore = undo.count();
+    const std::size_t nodesBefore = panels.scene()->nodeIds().size();
+    preview->click();
+    REQUIRE(test::waitUntil([&] { return !panels.running(); }));
+    CHECK(w.errors.join("\n").toStdString() == "");
+    const long long cliTriangles = jsonInteger(test::cliStdout("iso '" + path.string() + "' --level 500"), "triangles");
+    CHECK(undo.count() == undoBefore + 1);
+    REQUIRE(panels.scene()->nodeIds().size() == nodesBefore + 1);
+    plugin::NodeId added = plugin::kNoNode;
+    for (plugin::NodeId id : panels.scene()->nodeIds())
+        if (panels.scene()->node(id).name == "sphere.nii.gz at 500") added = id;
+    REQUIRE(added != plugin::kNoNode);
+    REQUIRE(panels.scene()->node(added).mesh);
+    CHECK(static_cast<long long>(panels.scene()->node(added).mesh->triangles.size()) == cliTriangles);
+    CHECK_THAT(status->text().toStdString(), Catch::Contains("triangles: " + std::to_string(cliTriangles)));
+    CHECK_THAT(status->text().toStdString(), Catch::Contains("watertight: true"));
+    if (const char* shots = std::getenv("ISOLAB_TEST_SCREENSHOT_DIR")) w.window.captureWindow().save(QString(shots) + "/builtin-iso-panel.png");
+    undo.undo();
+    REQUIRE(test::waitUntil([&] { return panels.scene()->nodeIds().size() == nodesBefore; }));
+}

@@ -145,7 +145,8 @@ ParameterForm::ParameterForm(std::vector<ParameterSpec> specs, QWidget* parent) 
                 connect(line, &QLineEdit::textChanged, this, &ParameterForm::changed);
                 const ParameterSpec copy = spec;
                 m_readers[name] = [line, copy]() -> std::optional<Value> {
-                    if (line->text().isEmpty() && copy.type != ParameterType::String) return std::nullopt;
+                    // Empty is "not given", except for text whose table gives a default (then "" is a value).
+                    if (line->text().isEmpty() && (copy.type != ParameterType::String || !copy.defaultValue)) return std::nullopt;
                     auto parsed = parseParameterValue(copy, line->text().toStdString());
                     // An unparsable entry is passed on as text, so validation names the parameter.
                     return parsed ? *parsed : Value(line->text().toStdString());

@@ -5,6 +5,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -25,6 +26,10 @@ Result<Value> valueFromJson(const nlohmann::json& json, const ParameterSpec* spe
 nlohmann::json parameterSpecToJson(const ParameterSpec& spec);
 nlohmann::json algorithmToJson(const Algorithm& algorithm);
 nlohmann::json reportToJson(const std::map<std::string, Value>& report);
+/// A run's JSON report (Context::reportJson, an object) as a flat report for a GUI panel: each
+/// top-level key whose value is a Value (valueFromJson) as that value, anything else (nested
+/// objects, null, mixed arrays) as its compact JSON text. Empty for text that is not an object.
+std::map<std::string, Value> reportFromJson(std::string_view jsonObject);
 
 /// Reads an object of parameter values (e.g. from a spec file) and validates it against @p specs.
 Result<ParameterValues> parameterValuesFromJson(const nlohmann::json& json, const std::vector<ParameterSpec>& specs,
