@@ -11,6 +11,7 @@ add_subdirectory(primitives)
 add_subdirectory(sweeps)
 add_subdirectory(implicit)
 add_subdirectory(raytracer)
+add_subdirectory(splines)  # so far its STEP/IGES exchange library, isolab::splines_exchange (issue 12)
 
 # DESIGN.md "Boundaries": the plugin API is Qt- and VTK-free.
 isolab_forbid_gui_links(isolab_plugin_api)

@@ -23,3 +23,5 @@ if(TARGET isolab_plugin_ui AND TARGET isolab_plugin_example_ui)
   add_subdirectory(example/ui)
 endif()
 add_subdirectory(raytracer)
+# test_splines: the splines plugin's exchange library (STEP, IGES through OCCT).
+add_subdirectory(splines)

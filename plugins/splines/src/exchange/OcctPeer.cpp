@@ -1,0 +1,89 @@
+#include "isolab/splines/OcctPeer.h"
+
+#include "OcctConvert.h"
+
+namespace isolab::splines {
+
+namespace {
+
+geom::Point3 point(const gp_Pnt& p) { return {p.X(), p.Y(), p.Z()}; }
+geom::Vector3 vector(const gp_Vec& v) { return {v.X(), v.Y(), v.Z()}; }
+
+Handle(Geom_BSplineCurve) build(const geom::NurbsCurve& curve) {
+    ISOLAB_CHECK(geom::checkNurbsCurve(curve).ok());
+    try {
+        return detail::toOcct(curve);
+    } catch (const Standard_Failure&) {
+        ISOLAB_CHECK(!"OCCT refuses the curve (an interior knot of multiplicity degree + 1)");
+        throw;
+    }
+}
+
+Handle(Geom_BSplineSurface) build(const geom::NurbsSurface& surface) {
+    ISOLAB_CHECK(geom::checkNurbsSurface(surface).ok());
+    try {
+        return detail::toOcct(surface);
+    } catch (const Standard_Failure&) {
+        ISOLAB_CHECK(!"OCCT refuses the surface (an interior knot of multiplicity degree + 1)");
+        throw;
+    }
+}
+
+}  // namespace
+
+std::vector<geom::Point3> occtCurvePoints(const geom::NurbsCurve& curve, const std::vector<double>& u) {
+    const Handle(Geom_BSplineCurve) c = build(curve);
+    std::vector<geom::Point3> out(u.size());
+    gp_Pnt p;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+        c->D0(u[k], p);
+        out[k] = point(p);
+    }
+    return out;
+}
+
+void occtCurveD1(const geom::NurbsCurve& curve, const std::vector<double>& u, std::vector<geom::Point3>& p,
+                 std::vector<geom::Vector3>& du) {
+    const Handle(Geom_BSplineCurve) c = build(curve);
+    p.resize(u.size());
+    du.resize(u.size());
+    gp_Pnt pk;
+    gp_Vec dk;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+        c->D1(u[k], pk, dk);
+        p[k] = point(pk);
+        du[k] = vector(dk);
+    }
+}
+
+std::vector<geom::Point3> occtSurfacePoints(const geom::NurbsSurface& surface, const std::vector<double>& u,
+                                            const std::vector<double>& v) {
+    ISOLAB_CHECK(u.size() == v.size());
+    const Handle(Geom_BSplineSurface) s = build(surface);
+    std::vector<geom::Point3> out(u.size());
+    gp_Pnt p;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+        s->D0(u[k], v[k], p);
+        out[k] = point(p);
+    }
+    return out;
+}
+
+void occtSurfaceD1(const geom::NurbsSurface& surface, const std::vector<double>& u, const std::vector<double>& v,
+                   std::vector<geom::Point3>& p, std::vector<geom::Vector3>& du, std::vector<geom::Vector3>& dv) {
+    ISOLAB_CHECK(u.size() == v.size());
+    const Handle(Geom_BSplineSurface) s = build(surface);
+    p.resize(u.size());
+    du.resize(u.size());
+    dv.resize(u.size());
+    gp_Pnt pk;
+    gp_Vec dUk, dVk;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+        s->D1(u[k], v[k], pk, dUk, dVk);
+        p[k] = point(pk);
+        du[k] = vector(dUk);
+        dv[k] = vector(dVk);
+    }
+}
+
+}  // namespace isolab::splines
