@@ -10,23 +10,13 @@ using namespace isolab::test;
 
 namespace {
 
-struct Format {
-    const char* name;
-    const char* extension;
-    Status (*write)(const std::vector<SplineShape>&, const std::filesystem::path&);
-    Result<std::vector<SplineShape>> (*read)(const std::filesystem::path&);
-};
-
-const Format kStep{"STEP", ".step", splines::writeStep, splines::readStep};
-const Format kIges{"IGES", ".igs", splines::writeIges, splines::readIges};
-
-void checkRoundTrip(const Format& format) {
+void checkRoundTrip(const Format& format, const splines::ReadOptions& options) {
     TempDir dir;
     const auto path = dir / (std::string("splines") + format.extension);
     const auto shapes = referenceShapes();
     const Status written = format.write(shapes, path);
     REQUIRE(written);
-    const auto read = format.read(path);
+    const auto read = format.read(path, options);
     INFO(read.errorText());
     REQUIRE(read);
     CHECK(read->size() == shapes.size());
@@ -69,11 +59,15 @@ void checkRoundTrip(const Format& format) {
 }  // namespace
 
 TEST_CASE("writeStep/readStep: curves and surfaces come back with their knots, points, weights and names", "[splines][step]") {
-    checkRoundTrip(kStep);
+    const bool isolate = GENERATE(true, false);
+    CAPTURE(isolate);
+    checkRoundTrip(kStep, {.isolate = isolate});
 }
 
 TEST_CASE("writeIges/readIges: curves and surfaces come back with their knots, points, weights and names", "[splines][iges]") {
-    checkRoundTrip(kIges);
+    const bool isolate = GENERATE(true, false);
+    CAPTURE(isolate);
+    checkRoundTrip(kIges, {.isolate = isolate});
 }
 
 TEST_CASE("readStep: a file written twice reads the same (the writer is deterministic in geometry)", "[splines][step]") {

@@ -77,6 +77,16 @@ inline NurbsSurface quarterCylinder() {
     return s;
 }
 
+/// One of the two formats, for tests run over both.
+struct Format {
+    const char* name;
+    const char* extension;
+    Status (*write)(const std::vector<SplineShape>&, const std::filesystem::path&);
+    Result<std::vector<SplineShape>> (*read)(const std::filesystem::path&, const splines::ReadOptions&);
+};
+inline const Format kStep{"STEP", ".step", splines::writeStep, splines::readStep};
+inline const Format kIges{"IGES", ".igs", splines::writeIges, splines::readIges};
+
 inline std::vector<SplineShape> referenceShapes() {
     return {{"circle", nurbsCircle()}, {"cubic double knot", cubicDoubleKnot()}, {"bicubic", bicubicSurface()},
             {"quarter cylinder", quarterCylinder()}};

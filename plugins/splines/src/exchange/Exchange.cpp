@@ -5,6 +5,7 @@
 
 #include <array>
 #include <fstream>
+#include <functional>
 #include <string_view>
 
 #include <IGESCAFControl_Reader.hxx>
@@ -133,7 +134,7 @@ bool printIges(IGESControl_Writer& writer, const std::string& path) {
 }
 
 /// The reader run inside the isolation (ReadIsolation.h): parses, transfers and converts.
-Result<std::vector<SplineShape>> readWithOcct(const fs::path& path, Format format) {
+Result<std::vector<SplineShape>> readWithOcct(const fs::path& path, Format format, const std::function<void(detail::ReadPhase)>& mark) {
     using R = Result<std::vector<SplineShape>>;
     const std::string where = path.string();
     try {
@@ -144,21 +145,25 @@ Result<std::vector<SplineShape>> readWithOcct(const fs::path& path, Format forma
         Interface_Static::SetIVal("read.iges.bspline.continuity", 0);
         detail::XcafDocument document;
         IFSelect_ReturnStatus status = IFSelect_RetVoid;
+        mark(detail::ReadPhase::Parse);
         bool transferred = false;
         if (format == Format::Step) {
             STEPCAFControl_Reader reader;
             reader.SetNameMode(Standard_True);
             status = reader.ReadFile(path.c_str());
+            mark(detail::ReadPhase::Transfer);
             if (status == IFSelect_RetDone) transferred = reader.Transfer(document.get());
         } else {
             IGESCAFControl_Reader reader;
             reader.SetNameMode(Standard_True);
             status = reader.ReadFile(path.c_str());
+            mark(detail::ReadPhase::Transfer);
             if (status == IFSelect_RetDone) transferred = reader.Transfer(document.get());
         }
         if (status != IFSelect_RetDone)
             return R::failure(std::string("not a valid ") + formatName(format) + " file: " + readStatusText(status), where);
         if (!transferred) return R::failure("no curve or surface in the file (OCCT transferred no shape)", where);
+        mark(detail::ReadPhase::Convert);
         auto shapes = detail::shapesFromDocument(document, where);
         if (shapes->empty()) {
             std::string message = "no curve or surface in the file";
@@ -173,7 +178,7 @@ Result<std::vector<SplineShape>> readWithOcct(const fs::path& path, Format forma
     }
 }
 
-Result<std::vector<SplineShape>> readFile(const fs::path& path, Format format) {
+Result<std::vector<SplineShape>> readFile(const fs::path& path, Format format, const ReadOptions& options) {
     using R = Result<std::vector<SplineShape>>;
     const std::string where = path.string();
     const auto ends = readEnds(path);
@@ -181,7 +186,9 @@ Result<std::vector<SplineShape>> readFile(const fs::path& path, Format format) {
     if (Status signature = checkSignature(*ends, format, where); !signature) return R::failureFrom(signature);
     std::lock_guard lock(detail::exchangeMutex());
     detail::silenceOcctMessages();
-    return detail::runIsolated(where, [&] { return readWithOcct(path, format); });
+    const auto read = [&](const std::function<void(detail::ReadPhase)>& mark) { return readWithOcct(path, format, mark); };
+    if (!options.isolate) return read([](detail::ReadPhase) {});
+    return detail::readIsolated(where, std::string("OCCT's ") + formatName(format) + " reader", options.timeoutSeconds, read);
 }
 
 Status writeFile(const std::vector<SplineShape>& shapes, const fs::path& path, Format format) {
@@ -233,7 +240,11 @@ Status writeFile(const std::vector<SplineShape>& shapes, const fs::path& path, F
 
 Status writeStep(const std::vector<SplineShape>& shapes, const fs::path& path) { return writeFile(shapes, path, Format::Step); }
 Status writeIges(const std::vector<SplineShape>& shapes, const fs::path& path) { return writeFile(shapes, path, Format::Iges); }
-Result<std::vector<SplineShape>> readStep(const fs::path& path) { return readFile(path, Format::Step); }
-Result<std::vector<SplineShape>> readIges(const fs::path& path) { return readFile(path, Format::Iges); }
+Result<std::vector<SplineShape>> readStep(const fs::path& path, const ReadOptions& options) {
+    return readFile(path, Format::Step, options);
+}
+Result<std::vector<SplineShape>> readIges(const fs::path& path, const ReadOptions& options) {
+    return readFile(path, Format::Iges, options);
+}
 
 }  // namespace isolab::splines

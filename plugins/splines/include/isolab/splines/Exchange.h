@@ -27,6 +27,17 @@ struct SplineShape {
     const geom::NurbsSurface& surface() const { return std::get<geom::NurbsSurface>(geometry); }
 };
 
+/// How a file is read.
+struct ReadOptions {
+    /// Run OCCT's reader in a child process (fork), so that a damaged file that crashes it (OCCT
+    /// 7.6 dereferences null handles on broken entity references: SIGSEGV) or hangs it becomes a
+    /// failure instead of taking the application down. Off: read in this process (faster by the
+    /// cost of a fork; for files this program wrote itself).
+    bool isolate = true;
+    /// An isolated read still running after this many seconds is stopped and fails.
+    double timeoutSeconds = 600;
+};
+
 /// Writes @p shapes to a STEP file (AP214, millimetres): each curve as an edge on a
 /// B_SPLINE_CURVE_WITH_KNOTS (rational ones as the complex rational entity), each surface as a face
 /// on a B_SPLINE_SURFACE_WITH_KNOTS bounded by its natural (knot) domain, each in a product of its
@@ -52,11 +63,13 @@ Status writeIges(const std::vector<SplineShape>& shapes, const std::filesystem::
 /// Periodic splines come back unperiodised (a plain NURBS with clamped or unclamped knots); every
 /// result passes checkNurbsCurve/checkNurbsSurface. Geometry OCCT cannot convert exactly (offset
 /// curves and surfaces) is skipped with a warning naming it.
-/// @return the shapes, or a failure naming the file and the reason: it does not exist, is empty, is
-/// not a STEP file, is truncated or damaged, or holds no curve or surface.
-Result<std::vector<SplineShape>> readStep(const std::filesystem::path& path);
+/// Readers are serialised (OCCT's exchange settings are process-wide): one file at a time.
+/// @return the shapes, with warnings for what was skipped, or a failure naming the file and the
+/// reason: it does not exist, is empty, is not a STEP file, is truncated or damaged (OCCT's parser
+/// or transfer failed or crashed, isolated), or holds no curve or surface.
+Result<std::vector<SplineShape>> readStep(const std::filesystem::path& path, const ReadOptions& options = {});
 
 /// The same for an IGES file.
-Result<std::vector<SplineShape>> readIges(const std::filesystem::path& path);
+Result<std::vector<SplineShape>> readIges(const std::filesystem::path& path, const ReadOptions& options = {});
 
 }  // namespace isolab::splines
