@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -75,6 +77,12 @@ inline NurbsSurface quarterCylinder() {
             s.weights.push_back(i == 1 ? w : 1.0);
         }
     return s;
+}
+
+/// The whole file as text ("" when it cannot be read).
+inline std::string fileText(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
 }
 
 /// One of the two formats, for tests run over both.

@@ -73,6 +73,15 @@ void clampPhantomKnots(std::vector<double>& knots, int degree) {
     if (knots[m - 1] == knots[m - p]) knots[m] = knots[m - 1];
 }
 
+/// A range [a, b] of a periodic parameter that spans a whole period (within rounding) as exactly
+/// one period, starting at a multiple of it when @p a is that close to one.
+void wholePeriod(double& a, double& b, double period) {
+    if (b - a < period - Precision::PConfusion()) return;
+    const double k = std::round(a / period) * period;
+    if (std::abs(a - k) <= Precision::PConfusion()) a = k;
+    b = a + period;
+}
+
 bool sameRange(double a, double b, double first, double last) {
     return std::abs(a - first) <= Precision::PConfusion() && std::abs(b - last) <= Precision::PConfusion();
 }
@@ -201,6 +210,12 @@ Handle(Geom_BSplineSurface) surfaceToBSpline(const Handle(Geom_Surface)& surface
         why = std::string("unbounded ") + surface->DynamicType()->Name();
         return {};
     }
+    // A face's parameter bounds come from its trimming curves and may exceed a period by a
+    // rounding error, which OCCT's converters refuse (Convert_TorusToBSplineSurface: domain error;
+    // a cone on [-4e-13, 2 pi]: NCollection_Array2::Allocate): a whole period, from a multiple of it
+    // where the bound is that close to one.
+    if (surface->IsUPeriodic()) wholePeriod(u1, u2, surface->UPeriod());
+    if (surface->IsVPeriodic()) wholePeriod(v1, v2, surface->VPeriod());
     // Planes, quadrics, tori, swept surfaces: exact rational forms over the face's bounds.
     return GeomConvert::SurfaceToBSplineSurface(new Geom_RectangularTrimmedSurface(surface, u1, u2, v1, v2));
 }
