@@ -42,3 +42,7 @@ TEST_CASE("fuzz mesh corpus: every stored input is read or rejected with a messa
 TEST_CASE("fuzz scene corpus: every stored input is read or rejected with a message naming the file or node", "[fuzz]") {
     replayCorpus(ISOLAB_FUZZ_SCENE_CORPUS, isolab::fuzz::runSceneOne);
 }
+
+TEST_CASE("fuzz STEP/IGES corpus: every stored input is read or rejected with a message naming the file", "[fuzz]") {
+    replayCorpus(ISOLAB_FUZZ_STEP_CORPUS, isolab::fuzz::runStepOne);
+}

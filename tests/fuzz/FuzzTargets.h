@@ -36,4 +36,10 @@ int runMeshOne(const uint8_t* data, std::size_t size, const std::filesystem::pat
 std::string sceneFileNameFor(uint8_t selector);
 int runSceneOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
 
+/// The STEP/IGES target (FuzzStepTargets.cpp, the splines plugin's exchange library over OCCT): the
+/// first byte picks STEP (even) or IGES (odd). A failure must name the file (and not be a reader
+/// process dying in our NURBS conversion); a success must hold valid splines the writer accepts.
+std::string stepFileNameFor(uint8_t selector);
+int runStepOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
+
 }  // namespace isolab::fuzz

@@ -127,6 +127,9 @@ bool writeAll(int fd, std::string_view bytes) {
 }
 
 [[noreturn]] void runChild(int fd, const ReadFunction& read) {
+    // The parent's crash handlers (a test framework's, the application's crash reporter) must not
+    // run in the child: a crash there is the parent's to report, from the child's exit status.
+    for (int signal : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP}) std::signal(signal, SIG_DFL);
     const auto mark = [fd](ReadPhase phase) {
         const char record[2] = {'P', static_cast<char>(phase)};
         writeAll(fd, {record, 2});

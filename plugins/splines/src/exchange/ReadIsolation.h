@@ -6,7 +6,9 @@
 // the wrong type or to none (e.g. StepToGeom::MakeCartesianPoint on a B-spline whose control point
 // reference was damaged: SIGSEGV in StepGeom_CartesianPoint::NbCoordinates). Measured on Debian's
 // 7.6.3 with 300 randomly mutated copies each of a STEP and an IGES file our writer made: 161 STEP
-// and 85 IGES inputs killed the process with SIGSEGV, none hung. A signal is no Standard_Failure,
+// and 85 IGES inputs killed the process with SIGSEGV. And one in a few runs of the 40 mutated
+// files of test_splines ("mutated files never crash or hang the caller") sends OCCT's STEP parser
+// into a loop in StepData_StepReaderData::SetEntityNumbers that outlasted a 30 s limit. A signal is no Standard_Failure,
 // so no try block helps (OCC_CATCH_SIGNALS turns SIGSEGV into an exception by longjmp through
 // OCCT's frames, which is no safer). In a child, a crash costs the child alone: the caller gets a
 // failure naming the file, the phase the reader was in and the signal, and a reader that runs past
