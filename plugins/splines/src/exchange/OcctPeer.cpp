@@ -9,22 +9,17 @@ namespace {
 geom::Point3 point(const gp_Pnt& p) { return {p.X(), p.Y(), p.Z()}; }
 geom::Vector3 vector(const gp_Vec& v) { return {v.X(), v.Y(), v.Z()}; }
 
-Handle(Geom_BSplineCurve) build(const geom::NurbsCurve& curve) {
-    ISOLAB_CHECK(geom::checkNurbsCurve(curve).ok());
-    try {
-        return detail::toOcct(curve);
-    } catch (const Standard_Failure&) {
-        ISOLAB_CHECK(!"OCCT refuses the curve (an interior knot of multiplicity degree + 1)");
-        throw;
-    }
-}
+bool valid(const geom::NurbsCurve& c) { return geom::checkNurbsCurve(c).ok(); }
+bool valid(const geom::NurbsSurface& s) { return geom::checkNurbsSurface(s).ok(); }
 
-Handle(Geom_BSplineSurface) build(const geom::NurbsSurface& surface) {
-    ISOLAB_CHECK(geom::checkNurbsSurface(surface).ok());
+/// The OCCT spline of a valid one (the header's contract: a failed check aborts).
+template <class Spline>
+auto build(const Spline& spline) {
+    ISOLAB_CHECK(valid(spline));
     try {
-        return detail::toOcct(surface);
+        return detail::toOcct(spline);
     } catch (const Standard_Failure&) {
-        ISOLAB_CHECK(!"OCCT refuses the surface (an interior knot of multiplicity degree + 1)");
+        ISOLAB_CHECK(!"OCCT refuses the spline (an interior knot of multiplicity degree + 1)");
         throw;
     }
 }

@@ -86,38 +86,40 @@ public:
 
 private:
     void face(const TopoDS_Face& f, const std::string& name) {
-        std::string why;
-        try {
+        add("face", name, [&](std::string& why) {
             double u1 = 0, u2 = 0, v1 = 0, v2 = 0;
             BRepTools::UVBounds(f, u1, u2, v1, v2);
-            const Handle(Geom_BSplineSurface) spline = surfaceToBSpline(BRep_Tool::Surface(f), u1, u2, v1, v2, why);
-            if (spline) {
-                geom::NurbsSurface surface = fromOcct(spline);
-                if (Status ok = geom::checkNurbsSurface(surface); !ok) why = "converted surface is not valid: " + ok.errorText();
-                else m_shapes.push_back({name, std::move(surface)});
-            }
-        } catch (const Standard_Failure& failure) {
-            why = failureText(failure);
-        }
-        if (!why.empty()) skip("face", name, why);
+            return surfaceToBSpline(BRep_Tool::Surface(f), u1, u2, v1, v2, why);
+        });
     }
 
     void edge(const TopoDS_Edge& e, const std::string& name) {
-        std::string why;
-        try {
+        add("curve", name, [&](std::string& why) {
             double first = 0, last = 0;
             const Handle(Geom_Curve) c = BRep_Tool::Curve(e, first, last);
-            const Handle(Geom_BSplineCurve) spline = curveToBSpline(c, first, last, why);
-            if (spline) {
-                geom::NurbsCurve curve = fromOcct(spline);
-                if (Status ok = geom::checkNurbsCurve(curve); !ok) why = "converted curve is not valid: " + ok.errorText();
-                else m_shapes.push_back({name, std::move(curve)});
+            return curveToBSpline(c, first, last, why);
+        });
+    }
+
+    /// Converts what @p toBSpline returns (a null handle with the reason set when it cannot) and
+    /// keeps it when it passes the Nurbs.h check; a warning naming it otherwise.
+    template <class ToBSpline>
+    void add(const char* kind, const std::string& name, ToBSpline toBSpline) {
+        std::string why;
+        try {
+            if (const auto spline = toBSpline(why)) {
+                auto nurbs = fromOcct(spline);
+                if (Status ok = check(nurbs); !ok) why = "the converted spline is not valid: " + ok.errorText();
+                else m_shapes.push_back({name, std::move(nurbs)});
             }
         } catch (const Standard_Failure& failure) {
             why = failureText(failure);
         }
-        if (!why.empty()) skip("curve", name, why);
+        if (!why.empty()) skip(kind, name, why);
     }
+
+    static Status check(const geom::NurbsCurve& c) { return geom::checkNurbsCurve(c); }
+    static Status check(const geom::NurbsSurface& s) { return geom::checkNurbsSurface(s); }
 
     void skip(const char* kind, const std::string& name, const std::string& why) {
         m_warnings.push_back({Severity::Warning, std::string(kind) + " '" + name + "' skipped: " + why, m_location});

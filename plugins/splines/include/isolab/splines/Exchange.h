@@ -38,7 +38,7 @@ struct ReadOptions {
     double timeoutSeconds = 600;
 };
 
-/// Writes @p shapes to a STEP file (AP214, millimetres): each curve as an edge on a
+/// Writes @p shapes to a STEP file (AP214, millimetres, reals with 13 significant digits): each curve as an edge on a
 /// B_SPLINE_CURVE_WITH_KNOTS (rational ones as the complex rational entity), each surface as a face
 /// on a B_SPLINE_SURFACE_WITH_KNOTS bounded by its natural (knot) domain, each in a product of its
 /// name. Every shape is checked first (checkNurbsCurve/checkNurbsSurface, located by its index and
@@ -48,8 +48,8 @@ struct ReadOptions {
 Status writeStep(const std::vector<SplineShape>& shapes, const std::filesystem::path& path);
 
 /// The same as an IGES 5.3 file in millimetres: curves as rational B-spline curve entities (126),
-/// surfaces as bounded faces on rational B-spline surface entities (128, in a 510 face / 186 shell
-/// as OCCT's BRep mode writes them).
+/// surfaces as trimmed surfaces (144) on rational B-spline surface entities (128). Reals keep 13
+/// significant digits, as in STEP (OCCT's IGES default is 10).
 Status writeIges(const std::vector<SplineShape>& shapes, const std::filesystem::path& path);
 
 /// Reads every curve and surface of a STEP file as NURBS, in millimetres:
