@@ -8,7 +8,7 @@
 using namespace isolab;
 using namespace isolab::test;
 
-TEST_CASE("occtCurvePoints: the NURBS circle's points lie on the circle; D1 is tangent and matches differences", "[splines][occt]") {
+TEST_CASE("occtCurvePoints: the NURBS circle's points lie on the circle, D1 is tangent and matches differences", "[splines][occt]") {
     const NurbsCurve circle = nurbsCircle();
     const auto u = samples(0, 1, 400);
     const auto points = splines::occtCurvePoints(circle, u);
@@ -29,7 +29,7 @@ TEST_CASE("occtCurvePoints: the NURBS circle's points lie on the circle; D1 is t
     }
 }
 
-TEST_CASE("occtSurfaceD1: the quarter cylinder's points are at radius 20; derivatives match differences", "[splines][occt]") {
+TEST_CASE("occtSurfaceD1: the quarter cylinder's points are at radius 20, derivatives match differences", "[splines][occt]") {
     const NurbsSurface cylinder = quarterCylinder();
     std::vector<double> u, v;
     for (double a : samples(0.02, 0.98, 24))
