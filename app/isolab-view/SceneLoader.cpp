@@ -21,6 +21,7 @@
 #include "isolab/plugin/IO.h"
 #include "isolab/plugin/PluginHost.h"
 #include "isolab/plugin/Scene.h"
+#include "isolab/plugin/SceneDisplay.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
 #include "isolab/plugin/SceneTime.h"
@@ -163,8 +164,10 @@ private:
             addLight(n, world);
         } else if (n.type == "sweep") {
             warn(n, "a sweep without a mesh payload is not drawn (run the sweep algorithm to make its mesh)");
-        } else if (n.type == "curve") {
-            warn(n, "curves are not drawn (no surface)");
+        } else if (plugin::hasDisplayMesh(n.type)) {  // curves as thin tubes, surfaces tessellated (SceneDisplay.h)
+            auto mesh = plugin::displayMesh(n);
+            if (mesh) addMesh(n, std::move(*mesh), world, colour);
+            else warn(n, mesh.errorText());
         } else if (n.type == "volume") {
             // Its children (the app saves a volume's isosurfaces as its mesh children) are drawn.
             if (n.children.empty()) warn(n, "volumes are not drawn by isolab-view (extract an isosurface first)");

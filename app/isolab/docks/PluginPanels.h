@@ -225,6 +225,12 @@ private:
         std::shared_ptr<geom::TriangleMesh> mesh;
     };
     std::map<plugin::NodeId, Placed> m_placed;
+    /// Display meshes of curve and surface nodes without a payload, with the properties they show.
+    struct DisplayMesh {
+        std::map<std::string, plugin::Value> properties;
+        std::shared_ptr<const geom::TriangleMesh> mesh;
+    };
+    std::map<plugin::NodeId, DisplayMesh> m_display;
     plugin::NodeTypes m_types;
     /// The document's scene (Document::scene()).
     plugin::Scene& m_scene;

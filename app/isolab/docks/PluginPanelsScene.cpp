@@ -15,6 +15,7 @@
 #include "core/SceneDocument.h"
 #include "isolab/geom/MeshTransform.h"
 #include "isolab/plugin/Command.h"
+#include "isolab/plugin/SceneDisplay.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
 #include "isolab/plugin/SceneTime.h"
@@ -176,13 +177,26 @@ void PluginPanels::syncModels() {
     const Scene& scene = evaluated ? *evaluated : m_scene;
     std::map<NodeId, const geom::TriangleMesh*> next;
     std::map<NodeId, Placed> placed;
+    std::map<NodeId, DisplayMesh> display;
     for (NodeId id : scene.nodeIds()) {
         const Node& node = scene.node(id);
+        // Curves and surfaces without a payload are drawn as SceneDisplay.h makes them (kept while
+        // their properties stay as they are).
+        const geom::TriangleMesh* payload = node.mesh.get();
+        if (!payload && hasDisplayMesh(node.type) && shownInScene(scene, id)) {
+            auto known = m_display.find(id);
+            if (known != m_display.end() && known->second.properties == node.properties) {
+                display[id] = known->second;
+            } else if (auto made = displayMesh(node)) {
+                display[id] = {node.properties, std::make_shared<const geom::TriangleMesh>(std::move(*made))};
+            }
+            if (display.count(id)) payload = display[id].mesh.get();
+        }
         // The isosurface layers are the window's surfaces, drawn with their own colours.
-        if (!node.mesh || isLayerNode(scene, id) || !shownInScene(scene, id)) continue;
+        if (!payload || isLayerNode(scene, id) || !shownInScene(scene, id)) continue;
         auto live = m_livePreview.find(id);
         const bool previewed = live != m_livePreview.end();
-        const geom::TriangleMesh* mesh = previewed ? live->second.mesh.get() : node.mesh.get();
+        const geom::TriangleMesh* mesh = previewed ? live->second.mesh.get() : payload;
         // Meshes are in their nodes' own coordinates: the view shows them where the transforms of
         // the node (the previewed one's while an edit is previewed) and its ancestors put them.
         // (SceneQuery's rule; the scene was checked when it came in, so a bad transform is not
@@ -217,6 +231,7 @@ void PluginPanels::syncModels() {
         if (!next.count(id)) m_view->removeModelMesh(static_cast<int>(id));
     m_shown = std::move(next);
     m_placed = std::move(placed);
+    m_display = std::move(display);
 }
 
 std::array<double, 3> modelColour(NodeId id) {

@@ -199,4 +199,24 @@ Result<SurfaceDesc> worldSurface(const Scene& scene, NodeId id) {
     return placed<SurfaceDesc>(scene, id, "surface", &surfaceFromNode, [](SurfaceDesc& d) -> auto& { return d.surface.points; });
 }
 
+namespace {
+std::vector<double> flat(const std::vector<geom::Point3>& points) {
+    std::vector<double> out;
+    out.reserve(points.size() * 3);
+    for (const auto& p : points) out.insert(out.end(), {p.x, p.y, p.z});
+    return out;
+}
+}  // namespace
+
+std::map<std::string, Value> curveProperties(const geom::NurbsCurve& curve) {
+    return {{"kind", std::string("nurbs")}, {"degree", std::int64_t{curve.degree}}, {"points", flat(curve.points)},
+            {"weights", curve.weights},      {"knots", curve.knots},                 {"closed", false}};
+}
+
+std::map<std::string, Value> surfaceProperties(const geom::NurbsSurface& surface) {
+    return {{"kind", std::string("nurbs")},           {"count_u", std::int64_t{surface.countU}},   {"count_v", std::int64_t{surface.countV}},
+            {"degree_u", std::int64_t{surface.degreeU}}, {"degree_v", std::int64_t{surface.degreeV}}, {"points", flat(surface.points)},
+            {"weights", surface.weights},             {"knots_u", surface.knotsU},                 {"knots_v", surface.knotsV}};
+}
+
 }  // namespace isolab::plugin

@@ -19,12 +19,14 @@
 #include "RunProcess.h"
 #include "TempDir.h"
 #include "ViewTestSupport.h"
+#include "isolab/geom/NurbsShapes.h"
 #include "isolab/geom/Primitives.h"
 #include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/IO.h"
 #include "isolab/plugin/PluginHost.h"
 #include "isolab/plugin/Scene.h"
 #include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
 #include "isolab/plugin/SceneRenderer.h"
 
 using namespace isolab::test::view;
@@ -63,14 +65,24 @@ plugin::NodeId add(plugin::Scene& scene, plugin::NodeId parent, const std::strin
 // 10 mm cube minus a cylinder (r 2.5) bored through it along y, so the camera sees through the hole.
 constexpr double kSphereR = 6, kSphereX = -14, kBoxHalf = 4, kBoxX = 14, kCubeHalf = 5, kHoleR = 2.5;
 
-plugin::Scene testScene(const Cam& cam, bool withLight = true, V light = {-30, -60, 50}) {
+/// @p nurbsBall: the ball is an exact NURBS sphere ("surface" node, drawn by its tessellation).
+plugin::Scene testScene(const Cam& cam, bool withLight = true, V light = {-30, -60, 50}, bool nurbsBall = false) {
     plugin::Scene s;
     const plugin::NodeId root = s.rootId();
     const plugin::NodeId red = add(s, root, "material", "red", {{"diffuse", plugin::Vec3{0.9, 0.3, 0.2}}});
     const plugin::NodeId green = add(s, root, "material", "green", {{"diffuse", plugin::Vec3{0.3, 0.85, 0.3}}});
-    add(s, root, "primitive", "ball",
-        {{"shape", std::string("sphere")}, {"radius", kSphereR}, {"resolution", std::int64_t{96}},
-         {"transform", translation(kSphereX, 0, 0)}, {"material", plugin::NodeRef{red}}});
+    if (nurbsBall) {
+        auto sphere = isolab::geom::nurbsSphere({0, 0, 0}, kSphereR);
+        REQUIRE(sphere);
+        auto properties = plugin::surfaceProperties(*sphere);
+        properties["transform"] = translation(kSphereX, 0, 0);
+        properties["material"] = plugin::NodeRef{red};
+        add(s, root, "surface", "ball", std::move(properties));
+    } else {
+        add(s, root, "primitive", "ball",
+            {{"shape", std::string("sphere")}, {"radius", kSphereR}, {"resolution", std::int64_t{96}},
+             {"transform", translation(kSphereX, 0, 0)}, {"material", plugin::NodeRef{red}}});
+    }
     add(s, root, "primitive", "crate",
         {{"shape", std::string("box")}, {"size", plugin::Vec3{2 * kBoxHalf, 2 * kBoxHalf, 2 * kBoxHalf}},
          {"transform", translation(kBoxX, 0, 0)}, {"material", plugin::NodeRef{green}}});
@@ -260,6 +272,23 @@ TEST_CASE("isolab-view scene: silhouettes are the exact shapes seen from the sce
     CAPTURE(ball, crate);
     CHECK(ball[0] > ball[1] + 30);
     CHECK(crate[1] > crate[0] + 30);
+}
+
+TEST_CASE("isolab-view scene: a NURBS surface node is drawn where the exact sphere is", "[view][scene][splines]") {
+    REQUIRE_XVFB();
+    TempDir dir;
+    const auto doc = dir / "nurbs.json";
+    REQUIRE(plugin::saveScene(testScene(kCamera, true, {-30, -60, 50}, true), doc));
+    ProcessRun run;
+    const Snapshot s = viewScene(doc, {}, dir, "nurbs.png", &run);
+    CHECK(s.stats["objects"].get<int>() == 3);
+    CHECK(run.err.find("warning") == std::string::npos);
+    const MaskComparison c = compareMasks(imageMask(s.image), exactMask(kCamera, kWidth, kHeight), kWidth, kHeight, 2);
+    CAPTURE(c.differing, c.awayFromEdges, c.referenceCovered);
+    CHECK(c.awayFromEdges == 0);
+    CHECK(c.differing < c.referenceCovered / 20);
+    const auto ball = s.image.at(projectedColumn(kCamera, {kSphereX, 0, 0}), kHeight / 2);
+    CHECK(ball[0] > ball[1] + 30);  // its material
 }
 
 TEST_CASE("isolab-view scene: moving the scene camera changes the image as predicted, --azimuth overrides it", "[view][scene]") {

@@ -10,6 +10,7 @@
 #include "GuiTestSupport.h"
 #include "RunProcess.h"
 #include "TempDir.h"
+#include "isolab/geom/NurbsShapes.h"
 #include "isolab/geom/Primitives.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/SceneQuery.h"
@@ -117,4 +118,33 @@ TEST_CASE("Scene time in the 3-D view: an animated node is drawn where its track
     // The stored node keeps its identity transform: the view evaluated the track, the scene is unchanged.
     const plugin::Value* stored = w.panels->scene()->node(balls.front()).property("transform");
     CHECK((stored == nullptr || std::get<std::vector<double>>(*stored) == translate(0)));
+}
+
+TEST_CASE("Spline nodes in the 3-D view: a NURBS surface and a curve are drawn (SceneDisplay.h) and follow their edits", "[.gui]") {
+    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
+    test::guiApplication();
+    test::PanelsWindow w;
+    auto sphere = geom::nurbsSphere({5, 0, 0}, 10);
+    REQUIRE(sphere);
+    REQUIRE(w.panels->push(std::make_unique<plugin::AddNodeCommand>(plugin::singleNode("surface", "ball", plugin::surfaceProperties(*sphere)))));
+    auto circle = geom::nurbsCircle({0, 0, 40}, 20);
+    REQUIRE(circle);
+    REQUIRE(w.panels->push(std::make_unique<plugin::AddNodeCommand>(plugin::singleNode("curve", "ring", plugin::curveProperties(*circle)))));
+    const plugin::NodeId ball = w.panels->scene()->findByType("surface").front();
+    const plugin::NodeId ring = w.panels->scene()->findByType("curve").front();
+    app::SurfaceView& view = *w.window.surfaceView();
+    REQUIRE(test::waitUntil([&] { return view.modelBounds(static_cast<int>(ball)) && view.modelBounds(static_cast<int>(ring)); }));
+    const auto b = *view.modelBounds(static_cast<int>(ball));
+    CHECK(b[0] == Approx(-5).margin(1e-4));
+    CHECK(b[1] == Approx(15).margin(1e-4));
+    CHECK(b[4] == Approx(-10).margin(1e-4));
+    const auto r = *view.modelBounds(static_cast<int>(ring));
+    CHECK((r[4] + r[5]) / 2 == Approx(40).margin(1e-3));
+    CHECK(r[1] == Approx(20).margin(0.5));  // the tube's radius beyond the circle
+    // An edit of the control points is redrawn; undo draws the old surface again.
+    auto moved = plugin::surfaceProperties(*geom::nurbsSphere({5, 0, 0}, 20));
+    REQUIRE(w.panels->push(std::make_unique<plugin::SetPropertyCommand>(ball, "points", moved.at("points"))));
+    REQUIRE(test::waitUntil([&] { return (*view.modelBounds(static_cast<int>(ball)))[1] > 24; }));
+    w.window.undoStack()->undo();
+    REQUIRE(test::waitUntil([&] { return (*view.modelBounds(static_cast<int>(ball)))[1] < 16; }));
 }

@@ -3,9 +3,13 @@
 // node's placement, and malformed nodes are refused naming the node and the field.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "SceneNodes.h"
+#include "isolab/geom/MeshMetrics.h"
+#include "isolab/geom/NurbsShapes.h"
+#include "isolab/plugin/SceneDisplay.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
 
@@ -154,4 +158,45 @@ TEST_CASE("A scene file with a bad curve is refused by the check naming the node
     auto checked = checkScene(*loaded);
     REQUIRE_FALSE(checked);
     CHECK(checked.errorText() == "curve 'path' (node 2): weights[1]: must be a finite number above 0 (it is -2.000000)");
+}
+
+TEST_CASE("Spline node properties round-trip exactly, and views draw them (SceneDisplay.h)", "[scene][splines]") {
+    auto sphere = geom::nurbsSphere({1, 2, 3}, 10);
+    REQUIRE(sphere);
+    const Node surface = sceneNode(2, "surface", "ball", surfaceProperties(*sphere));
+    auto read = surfaceFromNode(surface);
+    REQUIRE(read);
+    CHECK(read->surface.points == sphere->points);
+    CHECK(read->surface.weights == sphere->weights);
+    CHECK(read->surface.knotsU == sphere->knotsU);
+    CHECK(read->surface.knotsV == sphere->knotsV);
+
+    // The display mesh: closed, every vertex on the sphere within 1/1000 of the net's size.
+    REQUIRE(hasDisplayMesh("surface"));
+    auto mesh = displayMesh(surface);
+    INFO(mesh.errorText());
+    REQUIRE(mesh);
+    CHECK(geom::analyseTopology(*mesh).watertight());
+    double worst = 0;
+    for (const auto& v : mesh->positions) worst = std::max(worst, std::fabs(std::hypot(v[0] - 1.0, v[1] - 2.0, v[2] - 3.0) - 10));
+    CHECK(worst < 1e-5);  // vertices are points of the surface itself (stored as floats)
+
+    // A curve is a tube of radius 1/200 of its control polygon's size about it.
+    auto circle = geom::nurbsCircle({0, 0, 0}, 50);
+    REQUIRE(circle);
+    const Node curve = sceneNode(3, "curve", "ring", curveProperties(*circle));
+    auto tube = displayMesh(curve);
+    INFO(tube.errorText());
+    REQUIRE(tube);
+    const double size = std::hypot(100.0, 100.0);
+    double lo = 1e9, hi = 0;
+    for (const auto& v : tube->positions) {
+        const double d = std::hypot(std::hypot(double(v[0]), double(v[1])) - 50, double(v[2]));
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+    }
+    CHECK(hi < 5e-3 * size * 1.05);
+    CHECK(lo > 5e-3 * size * 0.9);
+    CHECK_FALSE(hasDisplayMesh("mesh"));
+    CHECK_FALSE(displayMesh(sceneNode(4, "group", "g")));
 }

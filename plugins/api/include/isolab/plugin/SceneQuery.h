@@ -178,6 +178,12 @@ struct SurfaceDesc {
 Result<SurfaceDesc> surfaceFromNode(const Node& surface);
 Result<SurfaceDesc> worldSurface(const Scene& scene, NodeId id);
 
+/// The properties of a "curve" / "surface" node of kind nurbs holding @p curve / @p surface
+/// exactly (the inverse of curveFromNode / surfaceFromNode; a curve's "closed" stays false: its
+/// points and knots are given in full).
+std::map<std::string, Value> curveProperties(const geom::NurbsCurve& curve);
+std::map<std::string, Value> surfaceProperties(const geom::NurbsSurface& surface);
+
 /// A node's mesh payload in world coordinates (fails when it has none or its transform is bad).
 Result<geom::TriangleMesh> worldMesh(const Scene& scene, NodeId id);
 
