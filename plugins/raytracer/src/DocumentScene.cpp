@@ -9,6 +9,7 @@
 
 #include "Csg.h"
 #include "MeshShape.h"
+#include "NurbsShape.h"
 #include "Primitives.h"
 #include "isolab/geom/Parallel.h"
 #include "isolab/plugin/SceneQuery.h"
@@ -87,6 +88,11 @@ public:
             addObject(std::make_shared<Transformed>(exactShape(n), world, material));
         } else if (type == "csg") {
             addObject(std::make_shared<Transformed>(csgShape(n), world, material));
+        } else if (type == "surface") {
+            // Exact: the control points in scene coordinates (worldSurface, the same placement as
+            // item.world), intersected by Newton's method (NurbsShape.h); a mesh payload is ignored.
+            const SurfaceDesc desc = take(worldSurface(m_scene, n.id));
+            addObject(std::make_shared<Transformed>(take(NurbsShape::create(desc.surface, describeNode(n))), Transform{}, material));
         } else if (type == "light") {
             light(take(lightFromNode(n, world)));
         } else if (n.mesh) {  // mesh, sweep, isosurfaces and plugin types with a mesh payload
@@ -199,6 +205,9 @@ private:
             s = csgShape(n);
         } else if (n.type == "group") {
             s = groupShape(n);
+        } else if (n.type == "surface") {
+            fail("a surface cannot be a CSG operand: the ray tracer intersects it as a surface, without an inside "
+                 "(make its tessellation a mesh node to use it in CSG)", describeNode(n));
         } else if (n.mesh && n.mesh->triangleCount() > 0) {
             s = std::make_shared<MeshShape>(*n.mesh);
         } else {
