@@ -9,8 +9,10 @@
 /// origin, cylinder and cone along +z from z = 0, disc in z = 0; a mesh payload lies in the node's
 /// local frame, like the exact shape); "csg" nodes the exact CSG of their children, folded left in
 /// order (the children are operands, drawn only through the CSG, hidden or not); nodes with a mesh
-/// payload (mesh, sweep, isosurfaces) triangle meshes; the raytracer.plane / .polygon / .quadric
-/// types (raytracerNodeTypes()) the POV-Ray shapes the core types lack. Point lights are exact;
+/// payload (mesh, sweep, isosurfaces) triangle meshes; "surface" nodes the exact spline surface
+/// (NurbsShape.h, control points in scene coordinates by worldSurface; not a CSG operand); the
+/// raytracer.plane / .polygon / .quadric types (raytracerNodeTypes()) the POV-Ray shapes the core
+/// types lack. Point lights are exact;
 /// directional, spot and area lights get the nearest point light with a warning naming the node.
 /// Materials come from the "material" node a node refers to, else its nearest ancestor's.
 

@@ -17,7 +17,7 @@ constexpr int kMaxNewtonIterations = 16;
 /// Newton's iterates may leave their leaf by this many leaf sizes (then the start failed), and
 /// the patch square by kPatchSlack (the polynomials extrapolate; the weight stays positive there
 /// for any sensible net, and is checked).
-constexpr double kLeafReach = 0.5;
+constexpr double kLeafReach = 1.5;
 constexpr double kPatchSlack = 0.05;
 /// A root belongs to its patch when it lies in [0, 1]² within this (the neighbour finds it else).
 constexpr double kDomainSlack = 1e-9;
@@ -27,7 +27,7 @@ constexpr double kSameRoot = 1e4;
 
 /// A point of a net projected onto the ray's two planes (a polynomial Bezier patch in 2-D).
 struct PlanePoint {
-    double a = 0, b = 0;
+    double a, b;  // no initialisers: the refinement's stack buffers are not zeroed per ray
     PlanePoint operator+(const PlanePoint& o) const { return {a + o.a, b + o.b}; }
     PlanePoint operator*(double s) const { return {a * s, b * s}; }
 };
@@ -181,38 +181,66 @@ void NurbsShape::addPatch(const geom::NurbsSurface& bezier, double u0, double u1
     }
 }
 
+namespace {
+
+/// One Newton step on the ray's planes from @p s; false where the Jacobian is singular. Sets the
+/// larger plane residual at @p s.
+template <class Planes>
+bool newtonStep(const Planes& planes, const PatchSample& s, double& u, double& v, double& residual) {
+    const Vector3 offset = s.point - planes.origin;
+    const double f1 = dot(planes.n1, offset), f2 = dot(planes.n2, offset);
+    residual = std::max(std::abs(f1), std::abs(f2));
+    const double j11 = dot(planes.n1, s.du), j12 = dot(planes.n1, s.dv);
+    const double j21 = dot(planes.n2, s.du), j22 = dot(planes.n2, s.dv);
+    const double det = j11 * j22 - j12 * j21;
+    if (!(std::abs(det) > 0)) return false;
+    u += (j12 * f2 - j22 * f1) / det;
+    v += (j21 * f1 - j11 * f2) / det;
+    return true;
+}
+
+}  // namespace
+
 bool NurbsShape::newton(std::uint32_t patchIndex, const Rect& rect, const RayPlanes& planes, Root& root) const {
     const Patch& patch = m_patches[patchIndex];
     const double reachU = kLeafReach * (rect.u1 - rect.u0), reachV = kLeafReach * (rect.v1 - rect.v0);
     const double uLo = std::max(-kPatchSlack, rect.u0 - reachU), uHi = std::min(1 + kPatchSlack, rect.u1 + reachU);
     const double vLo = std::max(-kPatchSlack, rect.v0 - reachV), vHi = std::min(1 + kPatchSlack, rect.v1 + reachV);
     double u = 0.5 * (rect.u0 + rect.u1), v = 0.5 * (rect.v0 + rect.v1);
-    bool converged = false;
     for (int iteration = 0; iteration < kMaxNewtonIterations; ++iteration) {
         const PatchSample s = evaluate(patch, u, v);
         if (!(s.w > 0)) return false;
-        const Vector3 offset = s.point - planes.origin;
-        const double f1 = dot(planes.n1, offset), f2 = dot(planes.n2, offset);
-        const bool small = std::abs(f1) <= m_tolerance && std::abs(f2) <= m_tolerance;
-        if (small) {
-            root.u = u;
-            root.v = v;
+        const double uAt = u, vAt = v;
+        double residual = 0;
+        const bool stepped = newtonStep(planes, s, u, v, residual);
+        if (residual <= m_tolerance) {
+            root.u = uAt;
+            root.v = vAt;
             root.sample = s;
-            if (converged) break;  // the polishing step is done
-            converged = true;      // one more step: the residual falls far below the tolerance
+            root.patch = patchIndex;
+            root.t = planes.parameterOf(s.point);
+            return true;
         }
-        const double j11 = dot(planes.n1, s.du), j12 = dot(planes.n1, s.dv);
-        const double j21 = dot(planes.n2, s.du), j22 = dot(planes.n2, s.dv);
-        const double det = j11 * j22 - j12 * j21;
-        if (!(std::abs(det) > 0)) break;
-        u += (j12 * f2 - j22 * f1) / det;
-        v += (j21 * f1 - j11 * f2) / det;
-        if (!(u >= uLo && u <= uHi && v >= vLo && v <= vHi)) break;  // also NaN
+        if (!stepped || !(u >= uLo && u <= uHi && v >= vLo && v <= vHi)) return false;  // also NaN
     }
-    if (!converged) return false;
-    root.patch = patchIndex;
-    root.t = planes.parameterOf(root.sample.point);
-    return true;
+    return false;
+}
+
+void NurbsShape::polish(Root& root, const RayPlanes& planes) const {
+    // Newton converges quadratically: a step from a residual below the tolerance lands at the
+    // rounding level; keep the better of the two.
+    const Patch& patch = m_patches[root.patch];
+    double u = root.u, v = root.v, before = 0, after = 0;
+    if (!newtonStep(planes, root.sample, u, v, before)) return;
+    const PatchSample s = evaluate(patch, u, v);
+    double uu = u, vv = v;
+    if (!(s.w > 0)) return;
+    newtonStep(planes, s, uu, vv, after);
+    if (!(after < before)) return;
+    root.u = u;
+    root.v = v;
+    root.sample = s;
+    root.t = planes.parameterOf(s.point);
 }
 
 namespace {
@@ -236,19 +264,19 @@ bool mayVanish(const PlanePoint* net, std::size_t n) {
 std::uint64_t NurbsShape::refinements() { return t_refinements; }
 
 template <class Accept>
-void NurbsShape::solveLeaf(const Leaf& leaf, const RayPlanes& planes, Accept&& accept) const {
-    Root root;
+void NurbsShape::solveLeaf(const Leaf& leaf, const RayPlanes& planes, Root& root, Accept&& accept) const {
+    // Newton converges to the root nearest its start: a nearly flat leaf holds at most that one
+    // (or it lies beside the leaf, whose neighbour holds it), wanted or not (behind tMin, beyond
+    // the nearest hit so far), and there is nothing more to find here.
     if (newton(leaf.patch, leaf.rect, planes, root)) {
-        if (accept(root)) return;
-        // A nearly flat leaf holds one root: when it is this one (behind tMin, beyond the nearest
-        // hit so far) there is nothing more to find here.
-        if (leaf.rect.contains(root.u, root.v)) return;
+        accept(root);
+        return;
     }
-    refineLeaf(leaf, planes, accept);
+    refineLeaf(leaf, planes, root, accept);
 }
 
 template <class Accept>
-void NurbsShape::refineLeaf(const Leaf& leaf, const RayPlanes& planes, Accept& accept) const {
+void NurbsShape::refineLeaf(const Leaf& leaf, const RayPlanes& planes, Root& root, Accept& accept) const {
     const Patch& patch = m_patches[leaf.patch];
     const int p = patch.degreeU, q = patch.degreeV;
     const auto n = static_cast<std::size_t>((p + 1) * (q + 1));
@@ -262,9 +290,10 @@ void NurbsShape::refineLeaf(const Leaf& leaf, const RayPlanes& planes, Accept& a
         if (large.size() < n * kNets) large.resize(n * kNets);
         buffer = large.data();
     }
-    struct Entry {
-        Rect rect;
+    struct Entry {  // trivially constructible, as PlanePoint
+        double u0, u1, v0, v1;
         int depth;
+        Rect rect() const { return {u0, u1, v0, v1}; }
     };
     Entry entries[kEntries];
     const auto net = [&](std::size_t slot) { return buffer + slot * n; };
@@ -277,18 +306,17 @@ void NurbsShape::refineLeaf(const Leaf& leaf, const RayPlanes& planes, Accept& a
     }
     if (!mayVanish(net(0), n)) return;
     ++t_refinements;
-    entries[0] = {leaf.rect, 0};
+    entries[0] = {leaf.rect.u0, leaf.rect.u1, leaf.rect.v0, leaf.rect.v1, 0};
     std::size_t top = 1;
-    Root root;
     while (top > 0) {
         const Entry e = entries[--top];
+        const Rect r = e.rect();
         // The leaf itself was tried from its centre already.
-        if (e.depth > 0 && newton(leaf.patch, e.rect, planes, root)) {
+        if (e.depth > 0 && newton(leaf.patch, r, planes, root)) {
             accept(root);
-            if (e.rect.contains(root.u, root.v)) continue;
+            continue;
         }
         if (e.depth >= kMaxRefineDepth) continue;
-        const Rect& r = e.rect;
         const double um = 0.5 * (r.u0 + r.u1), vm = 0.5 * (r.v0 + r.v1);
         const Rect rects[4] = {{r.u0, um, r.v0, vm}, {r.u0, um, vm, r.v1}, {um, r.u1, r.v0, vm}, {um, r.u1, vm, r.v1}};
         // The quarters go to the slots top .. top + 3 (quarterNet reads this entry's net, in slot
@@ -298,7 +326,7 @@ void NurbsShape::refineLeaf(const Leaf& leaf, const RayPlanes& planes, Accept& a
         for (int k = 0; k < 4; ++k) {
             if (!mayVanish(quarters[k], n)) continue;
             if (quarters[k] != net(top)) std::copy(quarters[k], quarters[k] + n, net(top));
-            entries[top++] = {rects[k], e.depth + 1};
+            entries[top++] = {rects[k].u0, rects[k].u1, rects[k].v0, rects[k].v1, e.depth + 1};
         }
     }
 }
@@ -333,10 +361,10 @@ std::optional<SurfaceHit> NurbsShape::hit(const Ray& ray, double tMin) const {
     const RayPlanes planes(ray);
     if (planes.inverseLengthSquared == 0) return std::nullopt;
     double tMax = ray.tMax;
-    Root best;
+    Root best, scratch;
     bool found = false;
     m_bvh.traverseLeafOrder(ray, tMin, tMax, [&](std::uint32_t i, double& tFar) {
-        solveLeaf(m_leaves[i], planes, [&](const Root& r) {
+        solveLeaf(m_leaves[i], planes, scratch, [&](const Root& r) {
             if (!inPatch(r.u, r.v) || !(r.t > tMin && r.t < tFar)) return false;
             tFar = r.t;
             best = r;
@@ -346,6 +374,7 @@ std::optional<SurfaceHit> NurbsShape::hit(const Ray& ray, double tMin) const {
         return true;
     });
     if (!found) return std::nullopt;
+    polish(best, planes);
     const Patch& patch = m_patches[best.patch];
     const double u = std::clamp(best.u, 0.0, 1.0), v = std::clamp(best.v, 0.0, 1.0);
     return SurfaceHit{best.t, patch.u0 + (patch.u1 - patch.u0) * u, patch.v0 + (patch.v1 - patch.v0) * v, best.sample.point, normalAt(best)};
@@ -362,10 +391,13 @@ void NurbsShape::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>
     if (planes.inverseLengthSquared == 0) return;
     const std::size_t first = out.size();
     double tMax = ray.tMax;
+    Root scratch;
     m_bvh.traverseLeafOrder(ray, tMin, tMax, [&](std::uint32_t i, double&) {
-        solveLeaf(m_leaves[i], planes, [&](const Root& r) {
+        solveLeaf(m_leaves[i], planes, scratch, [&](const Root& r) {
             if (!inPatch(r.u, r.v) || !(r.t > tMin && r.t < ray.tMax)) return false;
-            out.push_back(crossing(r, ray));
+            Root polished = r;
+            polish(polished, planes);
+            out.push_back(crossing(polished, ray));
             return true;
         });
         return true;

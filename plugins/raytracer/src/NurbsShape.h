@@ -125,13 +125,15 @@ private:
     /// Newton from the centre of @p rect of @p patch; false when it does not converge near the
     /// rectangle. A converged root may still lie outside the patch or the ray's interval.
     bool newton(std::uint32_t patch, const Rect& rect, const RayPlanes& planes, Root& root) const;
+    /// One more Newton step from a converged root, kept when it lowers the residual.
+    void polish(Root& root, const RayPlanes& planes) const;
     /// The roots found in @p leaf (Newton from its centre, refinement where that fails), each
     /// passed to @p accept (returns whether it is a wanted root).
     template <class Accept>
-    void solveLeaf(const Leaf& leaf, const RayPlanes& planes, Accept&& accept) const;
+    void solveLeaf(const Leaf& leaf, const RayPlanes& planes, Root& scratch, Accept&& accept) const;
     /// Refinement by subdivision of the leaf's net projected onto the ray's planes.
     template <class Accept>
-    void refineLeaf(const Leaf& leaf, const RayPlanes& planes, Accept& accept) const;
+    void refineLeaf(const Leaf& leaf, const RayPlanes& planes, Root& scratch, Accept& accept) const;
     Crossing crossing(const Root& root, const Ray& ray) const;
     Normal3 normalAt(const Root& root) const;
 

@@ -398,7 +398,8 @@ TEST_CASE("document scene: bad documents fail with clear messages", "[raytracer]
     SECTION("skipped nodes are named in warnings") {
         Scene scene;
         addCamera(scene, {0, 0, 10});
-        add(scene, "curve", {});
+        // A valid curve (checkScene refuses one without points since curves are NURBS).
+        add(scene, "curve", {{"points", std::vector<double>{0, 0, 0, 1, 0, 0}}});
         add(scene, "light", {{"kind", std::string("spot")}});
         plugin::Context warned;
         REQUIRE(renderDocument(scene, request(8, 8), warned, {}));

@@ -46,6 +46,16 @@ struct Tally {
                   << normalError << "; silhouette-band mismatches " << bandMismatches << " (within "
                   << widestBand << " of tangency), others " << otherMismatches);
     }
+    /// The analytic agreement: errors at the rounding level (1e-9 of the scale, with room), no
+    /// mismatch but at most @p band ones in the silhouette band.
+    void check(int band) const {
+        CHECK(hits > 8000);
+        CHECK(tError < 1e-9);
+        CHECK(pointError < 1e-9);
+        CHECK(normalError < 1e-9);
+        CHECK(otherMismatches == 0);
+        CHECK(bandMismatches <= band);
+    }
 };
 
 }  // namespace
@@ -100,12 +110,7 @@ TEST_CASE("nurbs shape: a NURBS sphere hits where the analytic sphere does", "[r
         tally.pointError = std::max(tally.pointError, length(*at - hit->point) / r);
     }
     tally.report("NURBS sphere");
-    CHECK(tally.hits > 8000);
-    CHECK(tally.tError < 1e-9);
-    CHECK(tally.pointError < 1e-9);
-    CHECK(tally.normalError < 1e-9);
-    CHECK(tally.otherMismatches == 0);
-    CHECK(tally.bandMismatches <= 2);
+    tally.check(2);
 }
 
 TEST_CASE("nurbs shape: rays at the poles and along the seam of a sphere", "[raytracer][nurbs]") {
@@ -205,12 +210,7 @@ TEST_CASE("nurbs shape: a NURBS torus hits where the torus quartic does, through
     tally.report("NURBS torus");
     WARN(throughHole << " rays through the hole missed both");
     CHECK(throughHole > 1000);
-    CHECK(tally.hits > 8000);
-    CHECK(tally.tError < 1e-9);
-    CHECK(tally.pointError < 1e-9);
-    CHECK(tally.normalError < 1e-9);
-    CHECK(tally.otherMismatches == 0);
-    CHECK(tally.bandMismatches <= 4);
+    tally.check(4);
 }
 
 TEST_CASE("nurbs shape: a bicubic Bezier patch hits within its tessellation's bound, on the surface", "[raytracer][nurbs]") {
