@@ -1,5 +1,7 @@
 #include "SurfaceSource.h"
 
+#include <cstdint>
+
 #include "BackgroundJob.h"
 
 namespace isolab::app {
@@ -20,7 +22,11 @@ SurfaceSource surfaceSource(const LoadedData& data, const volume::MemoryBudget& 
     source.fromFile = data.loaded.volume.report.preview.has_value();
     if (!source.fromFile) return source;
     source.file = data.path;
+    // The preview stays in memory while a surface streams from the file: the extraction gets what
+    // the budget leaves, so the two together stay within it (0: the available memory, as given).
     source.read.budget = budget;
+    const std::uint64_t preview = source.volume.sizeBytes();
+    if (budget.bytes > 0) source.read.budget.bytes = budget.bytes > preview ? budget.bytes - preview : 1;
     source.read.volumeIndex = static_cast<int>(data.loaded.volume.report.volumeIndex);
     source.read.seriesUid = data.loaded.selectedSeries;
     return source;

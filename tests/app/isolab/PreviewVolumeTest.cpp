@@ -89,6 +89,8 @@ TEST_CASE("loadVolumeData: a file over the budget is a preview whose surfaces ar
                                             Contains("over the memory budget (" + volume::formatBytes(budget.bytes) + ")"));
     const auto source = app::surfaceSource(*data, budget);
     REQUIRE(source.fromFile);
+    // The preview stays in memory while a surface streams: the extraction gets the rest of the budget.
+    CHECK(source.read.budget.bytes + data->loaded.volume.sizeBytes() == budget.bytes);
 
     SECTION("plain") {
         auto surface = app::extractSurface(source, 500);
