@@ -2,8 +2,11 @@
 //   - points and first partials of a degree-3 rational surface of 32 x 32 control points at 10^6
 //     (u, v) pairs, batch API, 1 and 2 threads,
 //   - adaptive tessellation of the exact NURBS torus (R = 3, r = 1) at 1e-4 relative chordal error.
-// Medians of several runs; JSON on stdout (DESIGN.md, "Performance"). The peer column (Open
-// CASCADE: BSplSurface D1 and BRepMesh) goes in occtPeer(), null until OCCT is a dependency.
+// Medians of several runs, alternating ours and the peer's; JSON on stdout (DESIGN.md,
+// "Performance"). The peer is Open CASCADE 7.6 on one thread (plugins/splines OcctPeer.h):
+// Geom_BSplineSurface::D1 at the same pairs, and BRepMesh_IncrementalMesh of the torus face at the
+// same linear deflection (its angular deflection 0.5 rad, OCCT's default). "occt_over_ours" > 1:
+// we are faster.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,10 +19,16 @@
 #include "isolab/geom/NurbsEval.h"
 #include "isolab/geom/NurbsShapes.h"
 #include "isolab/geom/SplineTessellate.h"
+#include "isolab/splines/OcctPeer.h"
 
 using namespace isolab::geom;
 
 namespace {
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
 
 double medianMs(int runs, const std::function<void()>& work) {
     std::vector<double> ms;
@@ -45,14 +54,9 @@ NurbsSurface benchSurface() {
     return s;
 }
 
-/// The peer's time for the same work, ms: Open CASCADE (Geom_BSplineSurface::D1, BRepMesh) when
-/// it is built in; nullopt until then.
-std::optional<double> occtPeer(const char* /*work*/) { return std::nullopt; }
-
-void printRow(const char* name, double ours, const char* extra, bool last) {
-    const auto peer = occtPeer(name);
+void printRow(const char* name, double ours, std::optional<double> peer, const char* extra, bool last) {
     std::printf("    {\"work\": \"%s\", \"ours_ms\": %.3f, \"occt_ms\": ", name, ours);
-    if (peer) std::printf("%.3f, \"ratio\": %.3f", *peer, ours / *peer);
+    if (peer) std::printf("%.3f, \"occt_over_ours\": %.3f", *peer, *peer / ours);
     else std::printf("null");
     std::printf("%s}%s\n", extra, last ? "" : ",");
 }
@@ -67,7 +71,23 @@ int main() {
     std::uniform_real_distribution<double> unit(0, 1);
     for (auto& p : uv) p = {unit(rng), unit(rng)};
     std::vector<SurfacePoint> out(uv.size());
-    const double one = medianMs(runs, [&] { surface->evaluate(uv, out, 1); });
+    std::vector<double> us(uv.size()), vs(uv.size());
+    for (std::size_t k = 0; k < uv.size(); ++k) {
+        us[k] = uv[k][0];
+        vs[k] = uv[k][1];
+    }
+    std::vector<Point3> peerPoints;
+    std::vector<Vector3> peerDu, peerDv;
+    const NurbsSurface benched = benchSurface();
+    std::vector<double> oneRuns, peerRuns;
+    for (int r = 0; r < runs; ++r) {  // alternating, so both see the same machine load
+        oneRuns.push_back(medianMs(1, [&] { surface->evaluate(uv, out, 1); }));
+        peerRuns.push_back(medianMs(1, [&] { isolab::splines::occtSurfaceD1(benched, us, vs, peerPoints, peerDu, peerDv); }));
+    }
+    const double one = median(oneRuns), peerD1 = median(peerRuns);
+    double worst = 0;  // agreement with the peer
+    for (std::size_t k = 0; k < out.size(); k += 97)
+        worst = std::max({worst, length(out[k].point - peerPoints[k]), length(out[k].du - peerDu[k]), length(out[k].dv - peerDv[k])});
     const double two = medianMs(runs, [&] { surface->evaluate(uv, out, 2); });
     double checksum = 0;
     for (std::size_t k = 0; k < out.size(); k += 1000) checksum += out[k].point.z + out[k].du.x;
@@ -77,17 +97,21 @@ int main() {
     SurfaceTessellation mesh;
     const double tess = medianMs(runs, [&] { mesh = *tessellateSurface(*torus, {.chordalToleranceMm = tol, .maxTriangles = 50'000'000, .threads = 1}); });
     const double tess2 = medianMs(runs, [&] { mesh = *tessellateSurface(*torus, {.chordalToleranceMm = tol, .maxTriangles = 50'000'000, .threads = 2}); });
+    std::size_t peerTriangles = 0;
+    const double peerTess = medianMs(runs, [&] { peerTriangles = isolab::splines::occtMeshTriangles(*torus, tol); });
 
     std::printf("{\n  \"bench\": \"splines\",\n  \"runs\": %d,\n  \"rows\": [\n", runs);
     char extra[256];
-    std::snprintf(extra, sizeof extra, ", \"points\": %zu, \"threads\": 1, \"ns_per_point\": %.1f, \"checksum\": %.6f", uv.size(), one * 1e6 / double(uv.size()), checksum);
-    printRow("surface_d1_32x32_deg3_1e6", one, extra, false);
+    std::snprintf(extra, sizeof extra, ", \"points\": %zu, \"threads\": 1, \"ns_per_point\": %.1f, \"max_difference_from_occt\": %.3g, \"checksum\": %.6f",
+                  uv.size(), one * 1e6 / double(uv.size()), worst, checksum);
+    printRow("surface_d1_32x32_deg3_1e6", one, peerD1, extra, false);
     std::snprintf(extra, sizeof extra, ", \"points\": %zu, \"threads\": 2, \"ns_per_point\": %.1f", uv.size(), two * 1e6 / double(uv.size()));
-    printRow("surface_d1_32x32_deg3_1e6_2threads", two, extra, false);
-    std::snprintf(extra, sizeof extra, ", \"tolerance_mm\": %g, \"triangles\": %zu, \"bound_mm\": %g, \"threads\": 1", tol, mesh.mesh.triangleCount(), mesh.errorBoundMm);
-    printRow("torus_tessellation_1e-4", tess, extra, false);
+    printRow("surface_d1_32x32_deg3_1e6_2threads", two, peerD1, extra, false);
+    std::snprintf(extra, sizeof extra, ", \"tolerance_mm\": %g, \"triangles\": %zu, \"bound_mm\": %g, \"occt_triangles\": %zu, \"threads\": 1", tol,
+                  mesh.mesh.triangleCount(), mesh.errorBoundMm, peerTriangles);
+    printRow("torus_tessellation_1e-4", tess, peerTess, extra, false);
     std::snprintf(extra, sizeof extra, ", \"threads\": 2");
-    printRow("torus_tessellation_1e-4_2threads", tess2, extra, true);
+    printRow("torus_tessellation_1e-4_2threads", tess2, peerTess, extra, true);
     std::printf("  ]\n}\n");
     return 0;
 }

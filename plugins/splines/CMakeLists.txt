@@ -35,7 +35,7 @@ target_include_directories(isolab_splines_occt SYSTEM INTERFACE ${OpenCASCADE_IN
 # XCAF (TKXDESTEP, TKXDEIGES, TKXCAF, TKLCAF) carries the shapes' names in both formats.
 target_link_libraries(isolab_splines_occt INTERFACE
   TKXDESTEP TKXDEIGES TKSTEP TKIGES TKXSBase TKXCAF TKLCAF TKCAF TKCDF
-  TKTopAlgo TKBRep TKGeomAlgo TKGeomBase TKG3d TKG2d TKMath TKernel)
+  TKMesh TKTopAlgo TKBRep TKGeomAlgo TKGeomBase TKG3d TKG2d TKMath TKernel)  # TKMesh: OcctPeer's BRepMesh
 
 file(GLOB isolab_splines_exchange_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/exchange/*.cpp)
 isolab_library(isolab_splines_exchange isolab::splines_exchange

@@ -2,6 +2,7 @@
 // the course's statements about knots and weights (6.1.3, 6.1.4, 6.5) and bad input.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -157,4 +158,38 @@ TEST_CASE("evaluation: malformed curves and surfaces and non-finite parameters a
     CHECK_THAT(surfacePartials(s, 0.5, 0.5).errorText(), Catch::Contains("knots_v[4]"));
     CHECK_FALSE(surfaceNormal(wavyRationalSurface(), 0.5, INFINITY));
     CHECK(curvePoint(wavyRationalCubic(), 99.0));  // clamped to the domain
+}
+
+TEST_CASE("surface fast path: degrees 1 to 3 give the general algorithm's point and partials", "[nurbs]") {
+    // Rational, non-uniform, with a double interior knot and uniform (unclamped) ends: the fixed-
+    // degree path (pointAndPartials for p = q <= 3) against A3.6 + A4.4 (derivatives).
+    for (int p = 1; p <= 4; ++p) {
+        CAPTURE(p);
+        NurbsSurface s;
+        s.degreeU = s.degreeV = p;
+        s.countU = p + 5;
+        s.countV = p + 4;
+        for (int k = 0; k < s.countU + p + 1; ++k) s.knotsU.push_back(k < p + 1 ? 0.0 : k == p + 2 ? 0.3 * (k - p) : 0.37 * (k - p));
+        s.knotsU[static_cast<std::size_t>(p + 3)] = s.knotsU[static_cast<std::size_t>(p + 2)];  // a double knot
+        std::sort(s.knotsU.begin(), s.knotsU.end());
+        for (int k = 0; k < s.countV + p + 1; ++k) s.knotsV.push_back(double(k) * 0.5 + 0.1 * std::sin(double(k)));
+        for (int i = 0; i < s.countU; ++i)
+            for (int j = 0; j < s.countV; ++j) {
+                s.points.push_back({double(i) + 0.2 * std::cos(j), double(j), 0.5 * std::sin(1.3 * i + 0.7 * j)});
+                s.weights.push_back(1.0 + 0.4 * std::sin(2.0 * i + 3.0 * j));
+            }
+        auto e = SurfaceEvaluator::create(s);
+        INFO(e.errorText());
+        REQUIRE(e);
+        double worst = 0;
+        for (int a = 0; a <= 40; ++a)
+            for (int b = 0; b <= 40; ++b) {
+                const double u = e->uMin() + (e->uMax() - e->uMin()) * a / 40, v = e->vMin() + (e->vMax() - e->vMin()) * b / 40;
+                const SurfacePoint fast = e->pointAndPartials(u, v);
+                std::array<Vector3, 4> d{};
+                e->derivatives(u, v, 1, d);
+                worst = std::max({worst, length(fast.point.fromOrigin() - d[0]), length(fast.du - d[2]), length(fast.dv - d[1])});
+            }
+        CHECK(worst < 1e-12);
+    }
 }

@@ -116,10 +116,81 @@ Point3 SurfaceEvaluator::point(double u, double v) const {
     return s.projected();
 }
 
+namespace {
+
+/// The P + 1 nonzero degree-P basis functions at u in span i and their first derivatives, for a
+/// fixed degree (A2.2, then N'_{k,P} = P (N_{k,P-1} / (u_{k+P} - u_k) - N_{k+1,P-1} / (u_{k+P+1} -
+/// u_{k+1})), The NURBS Book eq. 2.9), in registers: the evaluation hot path of degrees 1 to 3.
+template <int P>
+inline void basisAndDerivative(int span, double u, const double* U, double* N, double* dN) {
+    double left[P + 1], right[P + 1], low[P + 1];
+    N[0] = 1;
+    for (int j = 1; j <= P; ++j) {
+        left[j] = u - U[span + 1 - j];
+        right[j] = U[span + j] - u;
+        if (j == P)
+            for (int r = 0; r < P; ++r) low[r] = N[r];
+        double saved = 0;
+        for (int r = 0; r < j; ++r) {
+            const double temp = N[r] / (right[r + 1] + left[j - r]);
+            N[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        N[j] = saved;
+    }
+    for (int r = 0; r <= P; ++r) {
+        const int k = span - P + r;  // N_{k,P}
+        double d = 0;
+        if (r > 0) {
+            const double den = U[k + P] - U[k];
+            if (den != 0) d += low[r - 1] / den;
+        }
+        if (r < P) {
+            const double den = U[k + P + 1] - U[k + 1];
+            if (den != 0) d -= low[r] / den;
+        }
+        dN[r] = P * d;
+    }
+}
+
+/// S, S_u, S_v of a rational surface of degrees (P, Q) at the spans (su, sv).
+template <int P, int Q>
+SurfacePoint fixedPointAndPartials(const HomogeneousPoint* points, int countV, const double* U, const double* V, int su, int sv,
+                                   double u, double v) {
+    double Nu[P + 1], dNu[P + 1], Nv[Q + 1], dNv[Q + 1];
+    basisAndDerivative<P>(su, u, U, Nu, dNu);
+    basisAndDerivative<Q>(sv, v, V, Nv, dNv);
+    HomogeneousPoint a{}, au{}, av{};
+    for (int r = 0; r <= P; ++r) {
+        const HomogeneousPoint* row = points + static_cast<std::ptrdiff_t>(su - P + r) * countV + (sv - Q);
+        HomogeneousPoint t{}, tv{};
+        for (int c = 0; c <= Q; ++c) {
+            t += row[c] * Nv[c];
+            tv += row[c] * dNv[c];
+        }
+        a += t * Nu[r];
+        au += t * dNu[r];
+        av += tv * Nu[r];
+    }
+    const Point3 s = a.projected();
+    const Vector3 so = s.fromOrigin();
+    return {s, (au.spatial() - so * au.w) / a.w, (av.spatial() - so * av.w) / a.w};
+}
+
+}  // namespace
+
 SurfacePoint SurfaceEvaluator::pointAndPartials(double u, double v) const {
     u = std::clamp(u, uMin(), uMax());
     v = std::clamp(v, vMin(), vMax());
     const int p = m_degreeU, q = m_degreeV;
+    if (p == q && p <= 3) {  // the common bicubic, biquadratic and bilinear surfaces
+        const int su = findSpan(m_knotsU, p, u), sv = findSpan(m_knotsV, q, v);
+        const HomogeneousPoint* pts = m_points.data();
+        const double *U = m_knotsU.data(), *V = m_knotsV.data();
+        if (p == 3) return fixedPointAndPartials<3, 3>(pts, m_countV, U, V, su, sv, u, v);
+        if (p == 2) return fixedPointAndPartials<2, 2>(pts, m_countV, U, V, su, sv, u, v);
+        return fixedPointAndPartials<1, 1>(pts, m_countV, U, V, su, sv, u, v);
+    }
     const auto P1 = static_cast<std::size_t>(p) + 1, Q1 = static_cast<std::size_t>(q) + 1;
     const int su = findSpan(m_knotsU, p, u), sv = findSpan(m_knotsV, q, v);
     SmallBuffer<double, 2 * kStackOrder> Nu(2 * P1), Nv(2 * Q1);  // values, then first derivatives

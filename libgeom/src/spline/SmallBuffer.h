@@ -1,6 +1,7 @@
 #pragma once
 // A scratch array on the stack for the common small sizes (degree <= 15 splines), on the heap
 // beyond: the evaluation hot paths allocate nothing per call for ordinary degrees.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -15,7 +16,7 @@ public:
             m_heap.assign(n, fill);
             m_data = m_heap.data();
         } else {
-            m_inline.fill(fill);
+            std::fill_n(m_inline.begin(), n, fill);  // only the n used: the hot paths need a few of N
             m_data = m_inline.data();
         }
     }

@@ -39,7 +39,7 @@ template <class T>
 void splitNet(const T* net, int p, int q, bool alongU, T* low, T* high) {
     const int n = alongU ? p : q, lines = alongU ? q + 1 : p + 1;
     auto at = [&](int line, int k) { return static_cast<std::size_t>(alongU ? k * (q + 1) + line : line * (q + 1) + k); };
-    T work[kMaxPatchDegree + 1];
+    T work[kMaxPatchDegree + 1]{};  // (zeroed: 33 points, and GCC cannot see that work[0..n] is set first)
     for (int line = 0; line < lines; ++line) {
         for (int k = 0; k <= n; ++k) work[k] = net[at(line, k)];
         low[at(line, 0)] = work[0];

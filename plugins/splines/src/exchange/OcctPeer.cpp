@@ -1,5 +1,13 @@
 #include "isolab/splines/OcctPeer.h"
 
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRep_Tool.hxx>
+#include <Poly_Triangulation.hxx>
+#include <Precision.hxx>
+#include <TopLoc_Location.hxx>
+#include <TopoDS_Face.hxx>
+
 #include "OcctConvert.h"
 
 namespace isolab::splines {
@@ -78,6 +86,20 @@ void occtSurfaceD1(const geom::NurbsSurface& surface, const std::vector<double>&
         p[k] = point(pk);
         du[k] = vector(dUk);
         dv[k] = vector(dVk);
+    }
+}
+
+std::size_t occtMeshTriangles(const geom::NurbsSurface& surface, double deflectionMm, double angularRadians) {
+    const Handle(Geom_BSplineSurface) s = build(surface);
+    try {
+        BRepBuilderAPI_MakeFace face(s, Precision::Confusion());
+        if (!face.IsDone()) return 0;
+        BRepMesh_IncrementalMesh mesh(face.Face(), deflectionMm, false, angularRadians, false);
+        TopLoc_Location location;
+        const Handle(Poly_Triangulation) t = BRep_Tool::Triangulation(face.Face(), location);
+        return t.IsNull() ? 0 : static_cast<std::size_t>(t->NbTriangles());
+    } catch (const Standard_Failure&) {
+        return 0;
     }
 }
 

@@ -8,6 +8,7 @@
 /// otherwise), and OCCT's own rule that an interior knot occurs at most degree times; parameters
 /// outside the domain are evaluated as OCCT extends the end spans.
 
+#include <cstddef>
 #include <vector>
 
 #include "isolab/geom/Nurbs.h"
@@ -31,5 +32,10 @@ std::vector<geom::Point3> occtSurfacePoints(const geom::NurbsSurface& surface, c
 /// to u.size().
 void occtSurfaceD1(const geom::NurbsSurface& surface, const std::vector<double>& u, const std::vector<double>& v,
                    std::vector<geom::Point3>& p, std::vector<geom::Vector3>& du, std::vector<geom::Vector3>& dv);
+
+/// OCCT's tessellation of the surface as a face on its natural bounds (BRepMesh_IncrementalMesh
+/// with linear deflection @p deflectionMm and angular deflection @p angularRadians): its triangle
+/// count (0 when OCCT makes none). For bench/splines' tessellation row.
+std::size_t occtMeshTriangles(const geom::NurbsSurface& surface, double deflectionMm, double angularRadians = 0.5);
 
 }  // namespace isolab::splines
