@@ -44,3 +44,15 @@ isolab_library(isolab_splines_exchange isolab::splines_exchange
   PRIVATE_LINKS isolab::splines_occt)
 # DESIGN.md "Boundaries": plugin compute code never links Qt or VTK.
 isolab_forbid_gui_links(isolab_splines_exchange)
+
+# --- The plugin module (issue 12): splines.so and its panels splines.ui.so -----------------------
+# Algorithms (curve, surface, tessellate, convert-splines, evaluate, insert-knot, elevate-degree,
+# refine-knots), the STEP/IGES scene importer and exporter; README.md has the table. The module
+# links the exchange library, so the installed plugin links OCCT's runtime libraries (the .deb's
+# Depends come from dpkg-shlibdeps: libocct-data-exchange-7.6 and the others it needs).
+file(GLOB isolab_splines_plugin_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/plugin/*.cpp)
+isolab_add_plugin(splines
+  SOURCES ${isolab_splines_plugin_sources}
+  LINKS isolab::splines_exchange isolab::plugin_shared
+  UI_SOURCES ui/SplinesUi.cpp
+  UI_LINKS isolab::plugin_shared_ui)
