@@ -154,7 +154,7 @@ Result<geom::NurbsCurve> fromPoints(const ParameterValues& values) {
 Result<RunOutput> runCurve(const ParameterValues& values, Context& context) {
     const std::filesystem::path output = values.has("output") ? values.getString("output") : std::string();
     if (output.empty() && !values.getBool("add-to-scene"))
-        return Result<RunOutput>::failure("nothing to do: give an output file (-o OUT.step) or --add-to-scene", kId);
+        return Result<RunOutput>::failure({parameterError("output", "is missing and so is --add-to-scene: nothing to do (give -o OUT.step or --add-to-scene)", kId)});
     if (outputKind(output) == OutputKind::Mesh)
         return Result<RunOutput>::failure({parameterError("output", "is a mesh file: a curve has no triangles, and PLY, STL, OBJ and OFF are "
                                                                     "written as triangle meshes only; write .step, .stp, .igs or .iges", kId)});

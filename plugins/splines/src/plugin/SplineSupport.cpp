@@ -139,12 +139,41 @@ Status reportCurve(const geom::NurbsCurve& curve, plugin::RunOutput& out) {
     return Ok{};
 }
 
-Result<geom::SurfaceTessellation> tessellateAndReport(const geom::NurbsSurface& surface, double toleranceMm,
+namespace {
+
+/// A closed surface whose Su x Sv points inwards (a revolved profile running the other way) turned
+/// outward: u reversed exactly (knots mirrored, rows of the net reversed), the mesh's winding and
+/// normals with it.
+void orientOutward(geom::NurbsSurface& surface, geom::TriangleMesh& mesh) {
+    if (!geom::analyseTopology(mesh).watertight() || geom::enclosedVolumeMm3(mesh) >= 0) return;
+    const double a = surface.knotsU.front(), b = surface.knotsU.back();
+    std::reverse(surface.knotsU.begin(), surface.knotsU.end());
+    for (double& k : surface.knotsU) k = a + b - k;
+    const auto row = static_cast<std::size_t>(surface.countV);
+    for (int i = 0, j = surface.countU - 1; i < j; ++i, --j)
+        for (std::size_t k = 0; k < row; ++k) {
+            std::swap(surface.points[static_cast<std::size_t>(i) * row + k], surface.points[static_cast<std::size_t>(j) * row + k]);
+            std::swap(surface.weights[static_cast<std::size_t>(i) * row + k], surface.weights[static_cast<std::size_t>(j) * row + k]);
+        }
+    for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+    for (auto& n : mesh.normals)
+        for (float& c : n) c = -c;
+    for (auto& corners : mesh.cornerNormals) {
+        std::swap(corners[1], corners[2]);
+        for (auto& n : corners)
+            for (float& c : n) c = -c;
+    }
+}
+
+}  // namespace
+
+Result<geom::SurfaceTessellation> tessellateAndReport(geom::NurbsSurface& surface, double toleranceMm,
                                                       const std::filesystem::path& meshOutput, plugin::Context& context,
                                                       plugin::RunOutput& out) {
     using R = Result<geom::SurfaceTessellation>;
     auto tessellation = geom::tessellateSurface(surface, {.chordalToleranceMm = toleranceMm, .threads = 0});
     if (!tessellation) return tessellation;
+    orientOutward(surface, tessellation->mesh);
     if (!context.progress(0.6, "writing")) return R::failure({plugin::cancelledDiagnostic("splines")});
     if (auto ok = spec::writeAndReport(tessellation->mesh, meshOutput, context, out); !ok) return R::failureFrom(ok);
     const geom::MeshTopology topology = geom::analyseTopology(tessellation->mesh);

@@ -57,8 +57,9 @@ Status reportCurve(const geom::NurbsCurve& curve, plugin::RunOutput& out);
 /// Tessellates @p surface within @p toleranceMm (every core) and fills the surface report: the
 /// mesh figures (vertices, triangles, area_mm2, watertight, boundary_edges, manifold; volume_mm3
 /// only when watertight), error_bound_mm, grid (u, v steps), degree_u, degree_v, control_points_u,
-/// control_points_v, rational. The mesh is written to @p meshOutput when that is not empty.
-Result<geom::SurfaceTessellation> tessellateAndReport(const geom::NurbsSurface& surface, double toleranceMm,
+/// control_points_v, rational. A closed surface facing inwards is first turned outward (its u
+/// reversed: the same surface, Su x Sv outward, as tessellateSurface's mesh). The mesh is written to @p meshOutput when that is not empty.
+Result<geom::SurfaceTessellation> tessellateAndReport(geom::NurbsSurface& surface, double toleranceMm,
                                                       const std::filesystem::path& meshOutput, plugin::Context& context,
                                                       plugin::RunOutput& out);
 

@@ -181,7 +181,7 @@ Result<geom::NurbsSurface> makeSurface(const ParameterValues& values) {
 Result<RunOutput> runSurface(const ParameterValues& values, Context& context) {
     const std::filesystem::path output = values.has("output") ? values.getString("output") : std::string();
     if (output.empty() && !values.getBool("add-to-scene"))
-        return Result<RunOutput>::failure("nothing to do: give an output file (-o OUT.ply or OUT.step) or --add-to-scene", kId);
+        return Result<RunOutput>::failure({parameterError("output", "is missing and so is --add-to-scene: nothing to do (give -o OUT.ply, -o OUT.step or --add-to-scene)", kId)});
     auto surface = makeSurface(values);
     if (!surface) return Result<RunOutput>::failureFrom(surface);
     if (!context.progress(0.2, "tessellating")) return Result<RunOutput>::failure({cancelledDiagnostic(kId)});
