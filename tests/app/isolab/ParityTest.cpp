@@ -29,6 +29,13 @@ std::string bytesOf(const std::filesystem::path& path) {
 
 void writeText(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
 
+/// A STEP file without its HEADER section: FILE_NAME carries the file's (temporary) name and the
+/// time of writing, the DATA section is what the algorithm made.
+std::string stepData(const std::string& bytes) {
+    const auto header = bytes.find("HEADER;"), end = bytes.find("ENDSEC;", header);
+    return header == std::string::npos || end == std::string::npos ? bytes : bytes.substr(0, header) + bytes.substr(end);
+}
+
 }  // namespace
 
 TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from its panel and from isolab-cli run", "[.gui]") {
@@ -58,7 +65,26 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"volume.iso", {{"input", (data / "sphere-48.nii.gz").string()}, {"level", "0.5"}, {"smooth", "2"}, {"largest", "true"}}},
         {"volume.slice", {{"input", (data / "sphere-48.nii.gz").string()}, {"axis", "coronal"}, {"window", "1"}, {"wl", "0.5"}}},
         {"volume.implicit", {{"spec", (dir / "two.implicit.json").string()}, {"resolution", "1"}}},
+        // The splines plugin: STEP outputs compared without their header (stepData); the file verbs
+        // and the edits read the sphere written below (the edits also act on --node, a scene node,
+        // which this file mode leaves aside).
+        {"splines.curve", {{"shape", "ellipse"}, {"radius", "12"}, {"minor-radius", "4"}}},
+        {"splines.surface", {{"shape", "torus"}, {"radius", "20"}, {"minor-radius", "5"}, {"tolerance", "0.05"}}},
+        {"splines.tessellate", {{"input", (dir / "sphere.step").string()}, {"tolerance", "0.05"}}},
+        {"splines.convert", {{"input", (dir / "sphere.igs").string()}}},
+        {"splines.evaluate", {{"input", (dir / "sphere.step").string()}, {"u", "0.1,0.5"}, {"v", "1,2"}}},
+        {"splines.insert-knot", {{"input", (dir / "sphere.step").string()}, {"u", "0.3"}, {"direction", "v"}}},
+        {"splines.elevate-degree", {{"input", (dir / "sphere.step").string()}, {"by", "1"}}},
+        {"splines.refine", {{"input", (dir / "sphere.step").string()}, {"per-span", "2"}}},
     };
+    for (const char* file : {"sphere.step", "sphere.igs"}) {
+        const auto made = test::runProcess(ISOLAB_CLI, {"surface", "--shape", "sphere", "--radius", "8", "-o", (dir / file).string()},
+                                           {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+        INFO(made.err);
+        REQUIRE(made.status == 0);
+    }
+    const std::map<std::string, std::string> splineExtensions{{"splines.curve", ".step"}, {"splines.convert", ".step"}, {"splines.evaluate", ".json"},
+                                                              {"splines.insert-knot", ".step"}, {"splines.elevate-degree", ".step"}, {"splines.refine", ".step"}};
     writeText(dir / "two.implicit.json", R"({"level": 0.5, "sources": [
         {"type": "point", "centre": [-4, 0, 0], "radius": 8, "kernel": "metaball"},
         {"type": "point", "centre": [4, 0, 0], "radius": 6, "kernel": "wyvill"}]})");
@@ -69,7 +95,10 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         CAPTURE(id);
         REQUIRE(samples.count(id));
         const auto parameters = algorithm->parameters();
-        const std::string ext = id == "raytracer.render" || id == "volume.slice" ? ".png" : id == "volume.info" ? ".json" : ".ply";
+        const std::string ext = splineExtensions.count(id)                           ? splineExtensions.at(id)
+                                : id == "raytracer.render" || id == "volume.slice" ? ".png"
+                                : id == "volume.info"                               ? ".json"
+                                                                                    : ".ply";
         const auto gui = dir / (id + ".gui" + ext), cli = dir / (id + ".cli" + ext);
 
         plugin::ParameterValues values;
@@ -93,7 +122,8 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         REQUIRE(std::filesystem::exists(gui));
         REQUIRE(std::filesystem::exists(cli));
         CHECK(std::filesystem::file_size(gui) > 0);
-        CHECK(bytesOf(gui) == bytesOf(cli));
+        if (ext == ".step") CHECK(stepData(bytesOf(gui)) == stepData(bytesOf(cli)));
+        else CHECK(bytesOf(gui) == bytesOf(cli));
         ++compared;
     }
     CHECK(compared == static_cast<int>(samples.size()));
