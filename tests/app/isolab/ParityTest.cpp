@@ -72,7 +72,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"splines.surface", {{"shape", "torus"}, {"radius", "20"}, {"minor-radius", "5"}, {"tolerance", "0.05"}}},
         {"splines.tessellate", {{"input", (dir / "sphere.step").string()}, {"tolerance", "0.05"}}},
         {"splines.convert", {{"input", (dir / "sphere.igs").string()}}},
-        {"splines.evaluate", {{"input", (dir / "sphere.step").string()}, {"u", "0.1,0.5"}, {"v", "1,2"}}},
+        {"splines.evaluate", {{"input", (dir / "sphere.step").string()}, {"u", "0.1,0.5"}, {"v", "0.25,0.75"}}},
         {"splines.insert-knot", {{"input", (dir / "sphere.step").string()}, {"u", "0.3"}, {"direction", "v"}}},
         {"splines.elevate-degree", {{"input", (dir / "sphere.step").string()}, {"by", "1"}}},
         {"splines.refine", {{"input", (dir / "sphere.step").string()}, {"per-span", "2"}}},

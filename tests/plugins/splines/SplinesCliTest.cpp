@@ -208,7 +208,7 @@ TEST_CASE("tessellate, convert-splines and evaluate on a STEP file", "[splines][
     CHECK(std::abs(t.report["volume_mm3"].get<double>() - 4.0 / 3 * kPi * 1000) <= 4 * kPi * 100 * t.report["error_bound_mm"].get<double>());
     REQUIRE(t.report["per_surface"].size() == 1);
     CHECK(t.report["per_surface"][0]["bounds"][3].get<double>() == Approx(10).margin(1e-4));
-    const auto e = test::runVerb({"evaluate", step.string(), "--u", "0.1,0.5", "--v", "0.3,1.7"});
+    const auto e = test::runVerb({"evaluate", step.string(), "--u", "0.1,0.5", "--v", "0.3,0.7"});
     REQUIRE(e.run.status == 0);
     REQUIRE(e.report["points"].size() == 4);
     for (const auto& p : e.report["points"]) {

@@ -89,7 +89,7 @@ TEST_CASE("splines edits: insert-knot, elevate-degree, refine-knots keep the sha
         bool surface;
     };
     const std::vector<Case> cases{
-        {"splines.insert-knot", {{"u", Value(0.37)}, {"times", Value(std::int64_t(2))}}, false},
+        {"splines.insert-knot", {{"u", Value(5.37)}, {"times", Value(std::int64_t(2))}}, false},
         {"splines.elevate-degree", {{"by", Value(std::int64_t(2))}}, false},
         {"splines.refine", {{"per-span", Value(std::int64_t(3))}}, false},
         {"splines.insert-knot", {{"u", Value(0.3)}, {"direction", Value(std::string("v"))}}, true},
@@ -144,7 +144,7 @@ TEST_CASE("splines edits: a knot outside the domain or a missing node is refused
     const auto* insert = host().registry().algorithm("splines.insert-knot");
     REQUIRE(insert);
     Context context({}, &scene, &host().registry());
-    for (const auto& [node, u] : std::vector<std::pair<NodeId, double>>{{curve, 7.5}, {surface + 40, 0.5}, {scene.rootId(), 0.5}}) {
+    for (const auto& [node, u] : std::vector<std::pair<NodeId, double>>{{curve, 12.5}, {surface + 40, 0.5}, {scene.rootId(), 0.5}}) {
         ParameterValues values;
         values.set("node", Value(NodeRef{node}));
         values.set("u", Value(u));
