@@ -14,6 +14,7 @@
 #include "isolab/geom/NurbsShapes.h"
 #include "isolab/geom/PngFile.h"
 #include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
 
 using namespace isolab;
 using namespace isolab::raytracer;
@@ -21,14 +22,7 @@ using namespace isolab::test::docscene;
 
 namespace {
 
-/// The properties of a "surface" node of kind nurbs holding @p s.
-std::map<std::string, Value> surfaceProperties(const geom::NurbsSurface& s) {
-    std::vector<double> points;
-    for (const Point3& p : s.points) points.insert(points.end(), {p.x, p.y, p.z});
-    return {{"kind", std::string("nurbs")}, {"count_u", std::int64_t{s.countU}}, {"count_v", std::int64_t{s.countV}},
-            {"degree_u", std::int64_t{s.degreeU}}, {"degree_v", std::int64_t{s.degreeV}}, {"points", points},
-            {"weights", s.weights}, {"knots_u", s.knotsU}, {"knots_v", s.knotsV}};
-}
+using plugin::surfaceProperties;
 
 /// The scene: one sphere of radius 10 at the origin (as @p ball's node), a camera on +z, a light.
 Scene sphereScene(const std::string& type, std::map<std::string, Value> ball) {

@@ -23,12 +23,6 @@ PluginHost& host() {
     return h;
 }
 
-std::vector<double> flat(const std::vector<geom::Point3>& points) {
-    std::vector<double> out;
-    for (const auto& p : points) out.insert(out.end(), {p.x, p.y, p.z});
-    return out;
-}
-
 /// A scene with a closed cubic B-spline curve node (periodic: the scene wraps its points) and the
 /// exact NURBS torus as a surface node.
 Scene editScene(NodeId& curve, NodeId& surface) {
@@ -43,12 +37,7 @@ Scene editScene(NodeId& curve, NodeId& surface) {
     curve = firstNew;
     auto torus = geom::nurbsTorus({1, 2, 3}, {0, 0, 1}, 20, 5);
     REQUIRE(torus);
-    REQUIRE(undo.push(std::make_unique<AddNodeCommand>(singleNode(
-        "surface", "torus",
-        {{"kind", Value(std::string("nurbs"))}, {"count_u", Value(std::int64_t(torus->countU))}, {"count_v", Value(std::int64_t(torus->countV))},
-         {"degree_u", Value(std::int64_t(torus->degreeU))}, {"degree_v", Value(std::int64_t(torus->degreeV))},
-         {"points", Value(flat(torus->points))}, {"weights", Value(torus->weights)}, {"knots_u", Value(torus->knotsU)},
-         {"knots_v", Value(torus->knotsV)}}))));
+    REQUIRE(undo.push(std::make_unique<AddNodeCommand>(singleNode("surface", "torus", surfaceProperties(*torus)))));
     surface = curve + 1;
     return scene;
 }

@@ -10,6 +10,7 @@
 #include "isolab/geom/SplineQuery.h"
 #include "isolab/plugin/IO.h"
 #include "isolab/plugin/Json.h"
+#include "isolab/plugin/SceneQuery.h"
 #include "isolab/spec/MeshOutput.h"
 
 namespace isolab::splines {
@@ -59,26 +60,9 @@ std::vector<Diagnostic> asParameterErrors(const std::vector<Diagnostic>& diagnos
     return out;
 }
 
-std::map<std::string, Value> curveNodeProperties(const geom::NurbsCurve& curve) {
-    return {{"kind", Value(std::string("nurbs"))},
-            {"points", Value(listFromPoints(curve.points))},
-            {"weights", Value(curve.weights)},
-            {"knots", Value(curve.knots)},
-            {"degree", Value(static_cast<std::int64_t>(curve.degree))},
-            {"closed", Value(false)}};
-}
+std::map<std::string, Value> curveNodeProperties(const geom::NurbsCurve& curve) { return plugin::curveProperties(curve); }
 
-std::map<std::string, Value> surfaceNodeProperties(const geom::NurbsSurface& surface) {
-    return {{"kind", Value(std::string("nurbs"))},
-            {"count_u", Value(static_cast<std::int64_t>(surface.countU))},
-            {"count_v", Value(static_cast<std::int64_t>(surface.countV))},
-            {"points", Value(listFromPoints(surface.points))},
-            {"weights", Value(surface.weights)},
-            {"knots_u", Value(surface.knotsU)},
-            {"knots_v", Value(surface.knotsV)},
-            {"degree_u", Value(static_cast<std::int64_t>(surface.degreeU))},
-            {"degree_v", Value(static_cast<std::int64_t>(surface.degreeV))}};
-}
+std::map<std::string, Value> surfaceNodeProperties(const geom::NurbsSurface& surface) { return plugin::surfaceProperties(surface); }
 
 void recordRun(std::map<std::string, Value>& properties, const std::string& algorithmId, const plugin::ParameterValues& values) {
     nlohmann::json parameters = nlohmann::json::object();
