@@ -72,7 +72,7 @@ TEST_CASE("bezier joins: C0, C1 (82), C2 (86) and G1 for two quartics (exercise 
     CHECK_FALSE(bezierPoint(kQuartic, 1.5));
 }
 
-TEST_CASE("bezier patch: bicubic partials match differences; a bilinear patch is bilinear", "[bezier]") {
+TEST_CASE("bezier patch: bicubic partials match differences and a bilinear patch is bilinear", "[bezier]") {
     BezierPatch patch{3, 2, {}};
     for (int i = 0; i <= 3; ++i)
         for (int j = 0; j <= 2; ++j) patch.points.push_back({double(i), double(j), std::sin(i + 2.0 * j)});

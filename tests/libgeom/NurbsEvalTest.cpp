@@ -106,7 +106,7 @@ TEST_CASE("knot vectors: open uniform interpolates its end points, uniform does 
     for (int k = 0; k <= 50; ++k) CHECK(distance(b->point(k / 50.0), *bezierPoint(Q, k / 50.0)) < 1e-15);
 }
 
-TEST_CASE("weights: raising w_i pulls the curve toward P_i, w_i -> 0 removes it, only [u_i, u_{i+p+1}) changes (6.5)", "[nurbs]") {
+TEST_CASE("weights: raising w_i pulls the curve toward P_i, w_i to 0 removes it, only the spans u_i to u_(i+p+1) change (6.5)", "[nurbs]") {
     NurbsCurve c = bsplineCurve(3, {{0, 0, 0}, {1, 2, 0}, {2, 3, 0}, {4, 3, 0}, {5, 1, 0}, {6, 0, 0}, {7, 2, 0}}, clampedUniformKnots(7, 3));
     const int i = 3;
     const double greville = (c.knots[4] + c.knots[5] + c.knots[6]) / 3;
