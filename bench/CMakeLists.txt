@@ -1,5 +1,7 @@
 # Benchmarks: programs that print figures side by side with peers, as ratios (DESIGN.md,
 # "Performance"). They are built with ISOLAB_BUILD_BENCH but never registered as tests: no CI gate.
+# BenchTiming.h, the medians every benchmark can share.
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(load)
 add_subdirectory(reslice)
 add_subdirectory(iso_large)

@@ -26,22 +26,14 @@
 #include "isolab/geom/PolygonTriangulation.h"
 #include "isolab/geom/Primitives.h"
 #include "isolab/geom/TriangleStrips.h"
+#include "BenchTiming.h"
 #include "isolab/geom/VertexCache.h"
 
 using namespace isolab::geom;
 
 namespace {
 
-double medianMs(int runs, const std::function<void()>& work) {
-    std::vector<double> ms;
-    for (int r = 0; r < runs; ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
-        work();
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    }
-    std::sort(ms.begin(), ms.end());
-    return ms[ms.size() / 2];
-}
+using isolab::bench::medianMs;
 
 /// A torus of n × m quads as a polygon mesh (n·m faces).
 PolyMesh quadTorus(int n, int m) {

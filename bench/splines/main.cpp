@@ -19,27 +19,15 @@
 #include "isolab/geom/NurbsEval.h"
 #include "isolab/geom/NurbsShapes.h"
 #include "isolab/geom/SplineTessellate.h"
+#include "BenchTiming.h"
 #include "isolab/splines/OcctPeer.h"
 
 using namespace isolab::geom;
 
 namespace {
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
-
-double medianMs(int runs, const std::function<void()>& work) {
-    std::vector<double> ms;
-    for (int r = 0; r < runs; ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
-        work();
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    }
-    std::sort(ms.begin(), ms.end());
-    return ms[ms.size() / 2];
-}
+using isolab::bench::medianMs;
+using isolab::bench::median;
 
 NurbsSurface benchSurface() {
     NurbsSurface s;
