@@ -1,0 +1,95 @@
+#pragma once
+/// @file Subdivision.h
+/// @brief Subdivision surfaces (course notes section 7.2): Catmull-Clark on any polygon mesh, Loop
+/// on triangle meshes, Doo-Sabin, the interpolating (modified) butterfly and sqrt(3), with
+/// boundaries, sharp and semi-sharp creases and corners (Catmull-Clark and Loop, the rules
+/// OpenSubdiv documents), limit positions and normals, and a size estimate checked against the
+/// memory budget before anything is allocated. Qt-free, double precision.
+///
+/// Implementations: src/subdivision/ (CatmullClark.cpp, Loop.cpp and the shared refinement
+/// topology; DooSabin.cpp, Butterfly.cpp, Sqrt3.cpp; Subdivide.cpp dispatches).
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "isolab/geom/PolygonMesh.h"
+#include "isolab/geom/Result.h"
+#include "isolab/geom/Vector3.h"
+
+namespace isolab::geom {
+
+enum class SubdivisionScheme { CatmullClark, Loop, DooSabin, Butterfly, Sqrt3 };
+
+/// "catmull-clark", "loop", "doo-sabin", "butterfly", "sqrt3" (the CLI's and the scene's names).
+const char* schemeName(SubdivisionScheme scheme);
+/// The scheme named @p name (as schemeName() writes it); fails listing the names.
+Result<SubdivisionScheme> schemeFromName(const std::string& name);
+
+/// A sharp (sharpness >= 10, OpenSubdiv's SHARPNESS_INFINITE) or semi-sharp (0 < s < 10: sharp
+/// for floor(s) levels, then blended, then smooth) crease on the edge between vertices a and b.
+struct SubdivisionCrease {
+    std::uint32_t a = 0, b = 0;
+    double sharpness = 10;
+};
+/// A sharp or semi-sharp corner at a vertex.
+struct SubdivisionCorner {
+    std::uint32_t vertex = 0;
+    double sharpness = 10;
+};
+
+/// OpenSubdiv's boundary interpolation: EdgeOnly (Sdc VTX_BOUNDARY_EDGE_ONLY: boundary edges
+/// are creases, boundary vertices of valence two stay smooth) or EdgeAndCorner (also those
+/// vertices become corners). OpenSubdiv's default and ours: EdgeOnly.
+enum class BoundaryInterpolation { EdgeOnly, EdgeAndCorner };
+
+/// Vertices and faces a refinement will make, and the bytes they take (PolygonMesh storage of
+/// the result and the peak working set).
+struct SubdivisionEstimate {
+    std::size_t vertices = 0;
+    std::size_t faces = 0;
+    std::size_t bytes = 0;
+};
+
+struct SubdivisionOptions {
+    int levels = 1;  ///< uniform refinement steps, 0 (the cage itself) to 12
+    std::vector<SubdivisionCrease> creases;  ///< Catmull-Clark and Loop only
+    std::vector<SubdivisionCorner> corners;  ///< Catmull-Clark and Loop only
+    BoundaryInterpolation boundary = BoundaryInterpolation::EdgeOnly;
+    /// Refuse (before allocating) when the estimate exceeds this many bytes; 0: no limit.
+    std::size_t memoryBudgetBytes = 0;
+    /// Called after each level with (level done, levels); returning false cancels (the call then
+    /// fails with "cancelled" and nothing is returned).
+    std::function<bool(int, int)> progress;
+};
+
+/// What subdivide() of @p mesh with @p scheme to @p levels would make. Fails as subdivide()
+/// does for a mesh the scheme cannot refine.
+Result<SubdivisionEstimate> estimateSubdivision(const PolygonMesh& mesh, SubdivisionScheme scheme, int levels);
+
+/// Uniform refinement of @p mesh (checked with checkPolygonMesh(); Loop, butterfly and sqrt(3)
+/// need triangles) by @p options.levels steps. Vertex order: Catmull-Clark and Loop keep the
+/// cage's vertices first (their refined positions), then the new ones; faces in parent order.
+/// Bad input (non-manifold, inconsistently oriented, non-triangles for Loop, creases on edges
+/// that do not exist, negative sharpness, an estimate above the budget, which the message gives
+/// in MiB) fails with a message; nothing is allocated first.
+Result<PolygonMesh> subdivide(const PolygonMesh& mesh, SubdivisionScheme scheme, const SubdivisionOptions& options);
+
+/// Where each vertex of @p mesh goes in the limit surface and the limit normal there (unit,
+/// outward for counter-clockwise faces), from the closed-form limit masks (Catmull-Clark: Halstead
+/// et al.; Loop: Loop's thesis; boundaries and creases by the curve masks). Catmull-Clark and
+/// Loop only. The creases and corners of @p options apply; its levels are ignored.
+struct LimitSurface {
+    std::vector<Point3> positions;
+    std::vector<Vector3> normals;
+};
+Result<LimitSurface> limitSurface(const PolygonMesh& mesh, SubdivisionScheme scheme, const SubdivisionOptions& options);
+
+/// Refinement where it matters: faces touching an extraordinary vertex, a crease or a corner are
+/// refined to @p options.levels, regular regions to @p regularLevels (< levels), with the
+/// transition faces split so the result stays watertight (no T-junctions). Catmull-Clark only.
+Result<PolygonMesh> subdivideAdaptive(const PolygonMesh& mesh, const SubdivisionOptions& options, int regularLevels);
+
+}  // namespace isolab::geom

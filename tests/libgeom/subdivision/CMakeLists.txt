@@ -1,0 +1,6 @@
+find_library(ISOLAB_OSD_CPU osdCPU REQUIRED)
+find_path(ISOLAB_OSD_INCLUDE opensubdiv/far/topologyRefiner.h REQUIRED)
+find_package(CGAL 5.5 REQUIRED)
+isolab_test_suite(subdivision LINKS isolab::geom ${ISOLAB_OSD_CPU} CGAL::CGAL)
+target_include_directories(test_subdivision SYSTEM PRIVATE ${ISOLAB_OSD_INCLUDE})
+target_include_directories(test_subdivision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
