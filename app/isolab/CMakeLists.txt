@@ -19,6 +19,7 @@ add_library(isolab_app_core STATIC
   core/SliceNavigation.cpp
   core/Session.cpp
   core/Settings.cpp
+  core/SplineEditing.cpp
   core/SurfaceSource.cpp
   core/ViewerState.cpp
   core/BackgroundJob.h
@@ -44,6 +45,7 @@ add_library(isolab_app_ui STATIC
   docks/MeasurementPanel.cpp
   docks/SurfacePanel.cpp
   docks/CsgEditor.cpp
+  docks/SplineEditor.cpp
   window/MainWindow.cpp
   window/MainWindowFiles.cpp
   window/MainWindowLayout.cpp

@@ -16,6 +16,7 @@
 
 #include "core/Document.h"
 #include "CsgEditor.h"
+#include "SplineEditor.h"
 #include "PluginPanelsDetail.h"
 #include "SceneDock.h"
 #include "isolab/builtin/BuiltinAlgorithms.h"
@@ -152,6 +153,9 @@ PluginPanels::PluginPanels(QMainWindow* window, Document& document, SurfaceView*
     m_csgEditor = new CsgEditor(*this, window);
     window->addDockWidget(Qt::LeftDockWidgetArea, m_csgEditor);
     m_csgEditor->hide();
+    m_splineEditor = new SplineEditor(*this, view, window);
+    window->addDockWidget(Qt::LeftDockWidgetArea, m_splineEditor);
+    m_splineEditor->hide();
     m_sceneDock = new SceneDock(*this, window);
     window->addDockWidget(Qt::LeftDockWidgetArea, m_sceneDock);
     m_sceneDock->hide();

@@ -51,6 +51,7 @@ class ParameterForm;
 namespace isolab::app {
 
 class CsgEditor;
+class SplineEditor;
 class Document;
 class SceneDock;
 class SurfaceView;
@@ -109,6 +110,8 @@ public:
     /// The "CSG node" dock (CsgEditor.h): Combine, and the edit of the csg node selected in the
     /// Scene dock; created hidden.
     CsgEditor* csgEditor() const { return m_csgEditor; }
+    /// The "Spline" dock (SplineEditor.h): the curve or surface selected in the Scene dock.
+    SplineEditor* splineEditor() const { return m_splineEditor; }
     /// Shows @p mesh (in the node's own coordinates) on @p id's model instead of its mesh, the
     /// scene unchanged (a CSG edit's preview); nullptr ends it.
     void setLivePreview(plugin::NodeId id, std::shared_ptr<const geom::TriangleMesh> mesh);
@@ -240,6 +243,7 @@ private:
     plugin::NodeId m_highlighted = plugin::kNoNode;
     SceneDock* m_sceneDock = nullptr;
     CsgEditor* m_csgEditor = nullptr;
+    SplineEditor* m_splineEditor = nullptr;
     QAction* m_openSceneAction = nullptr;
     QAction* m_saveSceneAction = nullptr;
     std::map<std::string, plugin::NodeId> m_previews;  ///< algorithm id -> its preview's node

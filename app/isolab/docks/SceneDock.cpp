@@ -13,6 +13,7 @@
 #include <algorithm>
 
 #include "CsgEditor.h"
+#include "SplineEditor.h"
 #include "PluginPanels.h"
 #include "isolab/plugin/Command.h"
 
@@ -295,6 +296,16 @@ void SceneDock::onSelectionChanged() {
         if (isCsg) {
             csg->show();
             csg->raise();
+        }
+    }
+    // A curve or surface selected alone opens in the "Spline" dock (its net drawn over the view).
+    if (SplineEditor* spline = m_panels.splineEditor()) {
+        const Node* node = single ? m_panels.scene()->find(id) : nullptr;
+        const bool isSpline = node && (node->type == "curve" || node->type == "surface");
+        spline->setNode(isSpline ? id : kNoNode);
+        if (isSpline) {
+            spline->show();
+            spline->raise();
         }
     }
     // Selecting a node a panel made opens it in that panel.

@@ -1,14 +1,22 @@
 #include "SurfaceView.h"
 
+#include <QMouseEvent>
 #include <QVBoxLayout>
 
 #include <algorithm>
+#include <cmath>
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkActor.h>
+#include <vtkCellData.h>
 #include <vtkPolyData.h>
 #include <vtkAnnotatedCubeActor.h>
 #include <vtkAxesActor.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
+#include <vtkPoints.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkPointData.h>
 #include <vtkCaptionActor2D.h>
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -46,9 +54,55 @@ struct SurfaceView::Pipeline {
     std::map<int, Layer> layers;
     std::map<int, vtkSmartPointer<vtkActor>> models;
     bool cameraLocked = false;
+
+    // The edit overlay: its own renderer in a layer above the scene, with a copy of the scene's
+    // camera made before each render (so its clipping range is its own).
+    vtkNew<vtkRenderer> overlayRenderer;
+    vtkNew<vtkActor> overlayLines, overlayPoints, overlayKnots;
+    vtkNew<vtkCallbackCommand> cameraCopy;
+    splines::EditOverlay overlay;
+    int dragging = -1;
+    geom::Point3 dragStart;
 };
 
 namespace {
+
+/// Poly data of line strips (each at least two points) with one RGB colour per strip.
+vtkSmartPointer<vtkPolyData> linesData(const std::vector<std::pair<std::vector<geom::Point3>, std::array<unsigned char, 3>>>& strips) {
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    colours->SetNumberOfComponents(3);
+    for (const auto& [strip, colour] : strips) {
+        if (strip.size() < 2) continue;
+        lines->InsertNextCell(static_cast<vtkIdType>(strip.size()));
+        for (const auto& q : strip) lines->InsertCellPoint(points->InsertNextPoint(q.x, q.y, q.z));
+        colours->InsertNextTypedTuple(colour.data());
+    }
+    auto data = vtkSmartPointer<vtkPolyData>::New();
+    data->SetPoints(points);
+    data->SetLines(lines);
+    data->GetCellData()->SetScalars(colours);
+    return data;
+}
+
+/// Poly data of vertices with one RGB colour each.
+vtkSmartPointer<vtkPolyData> pointsData(const std::vector<std::pair<geom::Point3, std::array<unsigned char, 3>>>& dots) {
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    auto verts = vtkSmartPointer<vtkCellArray>::New();
+    auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    colours->SetNumberOfComponents(3);
+    for (const auto& [q, colour] : dots) {
+        const vtkIdType id = points->InsertNextPoint(q.x, q.y, q.z);
+        verts->InsertNextCell(1, &id);
+        colours->InsertNextTypedTuple(colour.data());
+    }
+    auto data = vtkSmartPointer<vtkPolyData>::New();
+    data->SetPoints(points);
+    data->SetVerts(verts);
+    data->GetPointData()->SetScalars(colours);
+    return data;
+}
 
 void styleSurface(vtkActor* actor) {
     auto* property = actor->GetProperty();
@@ -131,7 +185,148 @@ SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), m_pipeline(std::mak
         p.marker->SetEnabled(1);
         p.marker->InteractiveOff();
     }
+
+    // The overlay layer (the orientation marker has layer 1).
+    p.renderWindow->SetNumberOfLayers(3);
+    p.overlayRenderer->SetLayer(2);
+    p.overlayRenderer->InteractiveOff();
+    p.renderWindow->AddRenderer(p.overlayRenderer);
+    for (vtkActor* actor : {p.overlayLines.Get(), p.overlayPoints.Get(), p.overlayKnots.Get()}) {
+        vtkNew<vtkPolyDataMapper> mapper;
+        mapper->SetScalarModeToDefault();
+        actor->SetMapper(mapper);
+        actor->GetProperty()->SetLighting(false);
+        actor->VisibilityOff();
+        p.overlayRenderer->AddActor(actor);
+    }
+    p.overlayLines->GetProperty()->SetLineWidth(1.5);
+    p.overlayPoints->GetProperty()->SetPointSize(11);
+    p.overlayPoints->GetProperty()->SetRenderPointsAsSpheres(true);
+    p.overlayKnots->GetProperty()->SetPointSize(7);
+    p.overlayKnots->GetProperty()->SetRenderPointsAsSpheres(true);
+    p.cameraCopy->SetClientData(this);
+    p.cameraCopy->SetCallback([](vtkObject*, unsigned long, void* self, void*) { static_cast<SurfaceView*>(self)->syncOverlayCamera(); });
+    p.renderer->AddObserver(vtkCommand::StartEvent, p.cameraCopy);
+    p.widget->installEventFilter(this);
     resetCamera();
+}
+
+void SurfaceView::syncOverlayCamera() const {
+    auto& p = *m_pipeline;
+    if (p.overlay.empty()) return;
+    vtkCamera* own = p.overlayRenderer->GetActiveCamera();
+    own->DeepCopy(p.renderer->GetActiveCamera());
+    p.overlayRenderer->ResetCameraClippingRange();
+}
+
+void SurfaceView::setEditOverlay(const splines::EditOverlay& overlay) {
+    auto& p = *m_pipeline;
+    p.overlay = overlay;
+    const bool shown = !overlay.empty();
+    p.overlayLines->SetVisibility(shown);
+    p.overlayPoints->SetVisibility(shown);
+    p.overlayKnots->SetVisibility(shown && !overlay.knotPoints.empty());
+    if (!shown) {
+        p.dragging = -1;
+        render();
+        return;
+    }
+    using Rgb = std::array<unsigned char, 3>;
+    constexpr Rgb kNet{235, 200, 60}, kComb{220, 90, 220}, kPoint{250, 225, 90}, kSelected{255, 70, 50}, kJoin{80, 220, 255}, kKnot{90, 230, 120};
+    std::vector<std::pair<std::vector<geom::Point3>, Rgb>> strips;
+    for (const auto& line : overlay.polygon) strips.push_back({line, kNet});
+    for (const auto& tooth : overlay.comb) strips.push_back({{tooth[0], tooth[1]}, kComb});
+    strips.push_back({overlay.combOutline, kComb});
+    p.overlayLines->GetMapper()->SetInputDataObject(linesData(strips));
+    std::vector<std::pair<geom::Point3, Rgb>> dots;
+    for (std::size_t i = 0; i < overlay.controlPoints.size(); ++i) {
+        const auto& q = overlay.controlPoints[i];
+        const bool join = std::find(overlay.joinPoints.begin(), overlay.joinPoints.end(), q) != overlay.joinPoints.end();
+        dots.push_back({q, static_cast<int>(i) == overlay.selected ? kSelected : (join ? kJoin : kPoint)});
+    }
+    p.overlayPoints->GetMapper()->SetInputDataObject(pointsData(dots));
+    std::vector<std::pair<geom::Point3, Rgb>> knots;
+    for (const auto& q : overlay.knotPoints) knots.push_back({q, kKnot});
+    p.overlayKnots->GetMapper()->SetInputDataObject(pointsData(knots));
+    render();
+}
+
+const splines::EditOverlay& SurfaceView::editOverlay() const { return m_pipeline->overlay; }
+
+QPointF SurfaceView::widgetPosition(const geom::Point3& world) const {
+    auto& p = *m_pipeline;
+    syncOverlayCamera();
+    vtkRenderer* r = p.overlay.empty() ? p.renderer.Get() : p.overlayRenderer.Get();
+    r->SetWorldPoint(world.x, world.y, world.z, 1);
+    r->WorldToDisplay();
+    double d[3];
+    r->GetDisplayPoint(d);
+    const double ratio = p.widget->devicePixelRatioF();
+    const int* size = p.renderWindow->GetSize();
+    return {d[0] / ratio, (size[1] - d[1]) / ratio};
+}
+
+geom::Point3 SurfaceView::worldAtDepthOf(QPointF widgetPos, const geom::Point3& world) const {
+    auto& p = *m_pipeline;
+    syncOverlayCamera();
+    vtkRenderer* r = p.overlay.empty() ? p.renderer.Get() : p.overlayRenderer.Get();
+    r->SetWorldPoint(world.x, world.y, world.z, 1);
+    r->WorldToDisplay();
+    double d[3];
+    r->GetDisplayPoint(d);
+    const double ratio = p.widget->devicePixelRatioF();
+    const int* size = p.renderWindow->GetSize();
+    r->SetDisplayPoint(widgetPos.x() * ratio, size[1] - widgetPos.y() * ratio, d[2]);
+    r->DisplayToWorld();
+    double w[4];
+    r->GetWorldPoint(w);
+    if (w[3] != 0 && w[3] != 1)
+        for (int i = 0; i < 3; ++i) w[i] /= w[3];
+    return {w[0], w[1], w[2]};
+}
+
+int SurfaceView::controlPointAt(QPointF widgetPos, double tolerance) const {
+    const auto& points = m_pipeline->overlay.controlPoints;
+    int best = -1;
+    double bestDistance = tolerance;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const QPointF at = widgetPosition(points[i]);
+        const double d = std::hypot(at.x() - widgetPos.x(), at.y() - widgetPos.y());
+        if (d <= bestDistance) {
+            bestDistance = d;
+            best = static_cast<int>(i);
+        }
+    }
+    return best;
+}
+
+bool SurfaceView::eventFilter(QObject* watched, QEvent* event) {
+    auto& p = *m_pipeline;
+    if (watched != p.widget || p.overlay.empty()) return QWidget::eventFilter(watched, event);
+    const auto type = event->type();
+    if (type != QEvent::MouseButtonPress && type != QEvent::MouseMove && type != QEvent::MouseButtonRelease)
+        return QWidget::eventFilter(watched, event);
+    auto* mouse = static_cast<QMouseEvent*>(event);
+    if (type == QEvent::MouseButtonPress) {
+        if (mouse->button() != Qt::LeftButton || mouse->modifiers() != Qt::NoModifier) return false;
+        const int index = controlPointAt(mouse->localPos());
+        if (index < 0) return false;  // the camera's
+        p.dragging = index;
+        p.dragStart = p.overlay.controlPoints[static_cast<std::size_t>(index)];
+        emit controlPointPressed(index);
+        return true;
+    }
+    if (p.dragging < 0) return false;
+    const geom::Point3 at = worldAtDepthOf(mouse->localPos(), p.dragStart);
+    const int index = p.dragging;
+    if (type == QEvent::MouseMove) {
+        emit controlPointDragged(index, at.x, at.y, at.z);
+        return true;
+    }
+    if (mouse->button() != Qt::LeftButton) return true;
+    p.dragging = -1;
+    emit controlPointReleased(index, at.x, at.y, at.z);
+    return true;
 }
 
 SurfaceView::~SurfaceView() {

@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/SplineEditing.h"
 #include "core/ViewerState.h"
 #include "isolab/geom/TriangleMesh.h"
 
@@ -49,11 +50,39 @@ public:
     /// it is not shown.
     std::optional<std::array<double, 6>> modelBounds(int id) const;
 
+    /// Draws @p overlay (a curve's or surface's control net, knot points and curvature comb; the
+    /// Spline dock's) on top of the scene, in its own layer, and makes its control points
+    /// draggable: a left press within kPickTolerance pixels of one starts a drag in the plane
+    /// through it parallel to the screen (the camera does not move), reported by the
+    /// controlPoint* signals. An empty overlay removes it.
+    void setEditOverlay(const splines::EditOverlay& overlay);
+    const splines::EditOverlay& editOverlay() const;
+    /// The control point of the overlay drawn nearest to @p widgetPos (logical pixels of
+    /// renderWidget()), within @p tolerance pixels; -1 when none.
+    int controlPointAt(QPointF widgetPos, double tolerance = kPickTolerance) const;
+    /// Where @p world is drawn, in logical pixels of renderWidget().
+    QPointF widgetPosition(const geom::Point3& world) const;
+    /// The point under @p widgetPos at the screen depth of @p world (what a drag of a point at
+    /// @p world to @p widgetPos means).
+    geom::Point3 worldAtDepthOf(QPointF widgetPos, const geom::Point3& world) const;
+    static constexpr double kPickTolerance = 8;
+
     QImage grabImage();
     QWidget* renderWidget() const;
     void render();
 
+signals:
+    void controlPointPressed(int index);
+    /// During a drag: the point's new position, scene coordinates (mm).
+    void controlPointDragged(int index, double x, double y, double z);
+    /// The drag ended at this position.
+    void controlPointReleased(int index, double x, double y, double z);
+
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
 private:
+    void syncOverlayCamera() const;
     struct Pipeline;
     std::unique_ptr<Pipeline> m_pipeline;
 };

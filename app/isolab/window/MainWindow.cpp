@@ -37,6 +37,7 @@
 #include "docks/PluginPanels.h"
 #include "docks/RenderDock.h"
 #include "docks/CsgEditor.h"
+#include "docks/SplineEditor.h"
 #include "docks/SceneDock.h"
 #include "UndoCommands.h"
 #include "isolab/plugin/PluginHost.h"
@@ -214,6 +215,7 @@ MainWindow::~MainWindow() {
     delete m_renderDock;
     if (m_pluginPanels) {
         delete m_pluginPanels->csgEditor();
+        delete m_pluginPanels->splineEditor();
         delete m_pluginPanels->sceneDock();
         delete m_pluginPanels;
     }
@@ -348,6 +350,7 @@ void MainWindow::buildMenus() {
     viewMenu->addMenu(m_pluginPanels->menu());
     viewMenu->addAction(m_pluginPanels->sceneDock()->toggleViewAction());
     viewMenu->addAction(m_pluginPanels->csgEditor()->toggleViewAction());
+    viewMenu->addAction(m_pluginPanels->splineEditor()->toggleViewAction());
     viewMenu->addAction(m_renderDock->toggleViewAction());
     m_hidePatientAction = viewMenu->addAction(tr("&Hide patient details"), this, [this](bool on) { setPatientDetailsHidden(on); });
     m_hidePatientAction->setCheckable(true);
