@@ -1,0 +1,176 @@
+// subdivide(): validation (mesh, levels, sharpness, the memory budget from exact counts) and the
+// dispatch to the five schemes (Schemes.h); schemeName() and schemeFromName().
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "Schemes.h"
+#include "isolab/geom/Subdivision.h"
+
+namespace isolab::geom {
+
+namespace {
+
+constexpr int kMaxLevels = 12;
+constexpr SubdivisionScheme kSchemes[] = {SubdivisionScheme::CatmullClark, SubdivisionScheme::Loop, SubdivisionScheme::DooSabin,
+                                          SubdivisionScheme::Butterfly, SubdivisionScheme::Sqrt3};
+
+bool needsTriangles(SubdivisionScheme scheme) {
+    return scheme == SubdivisionScheme::Loop || scheme == SubdivisionScheme::Butterfly || scheme == SubdivisionScheme::Sqrt3;
+}
+
+bool takesCreases(SubdivisionScheme scheme) {
+    return scheme == SubdivisionScheme::CatmullClark || scheme == SubdivisionScheme::Loop;
+}
+
+/// Element counts of one level, double so that level 12 of a big cage cannot overflow.
+struct Counts {
+    double vertices = 0, edges = 0, faces = 0, corners = 0, boundaryEdges = 0;
+};
+
+/// The next level's counts. Catmull-Clark and Loop (and butterfly, which splits as Loop) are
+/// exact; Doo-Sabin makes one vertex per corner and faces for faces, interior edges and interior
+/// vertices; sqrt(3) one vertex per face and three triangles per face (boundary rules may make
+/// fewer: these are upper bounds).
+Counts refineCounts(const Counts& c, SubdivisionScheme scheme) {
+    Counts n;
+    switch (scheme) {
+    case SubdivisionScheme::CatmullClark:
+        n = {c.vertices + c.edges + c.faces, 2 * c.edges + c.corners, c.corners, 4 * c.corners, 2 * c.boundaryEdges};
+        break;
+    case SubdivisionScheme::Loop:
+    case SubdivisionScheme::Butterfly:
+        n = {c.vertices + c.edges, 2 * c.edges + 3 * c.faces, 4 * c.faces, 12 * c.faces, 2 * c.boundaryEdges};
+        break;
+    case SubdivisionScheme::DooSabin: {
+        const double interiorEdges = c.edges - c.boundaryEdges;
+        const double interiorVertices = std::max(0.0, c.vertices - c.boundaryEdges);
+        // Corners: the face's own, four per edge face, and each interior vertex's valence.
+        const double corners = c.corners + 4 * interiorEdges + (2 * c.edges - 2 * c.boundaryEdges);
+        n = {c.corners, (corners + c.corners) / 2, c.faces + interiorEdges + interiorVertices, corners, c.corners - 2 * interiorEdges};
+        n.boundaryEdges = std::max(0.0, n.boundaryEdges);
+        break;
+    }
+    case SubdivisionScheme::Sqrt3:
+        n = {c.vertices + c.faces, c.edges + 3 * c.faces, 3 * c.faces, 9 * c.faces, 2 * c.boundaryEdges};
+        break;
+    }
+    return n;
+}
+
+/// The refined mesh as a PolygonMesh, plus the parent level being refined into it (positions,
+/// face-vertices and face-edges, edge-vertices, a valence per vertex).
+double estimateBytes(const Counts& parent, const Counts& child) {
+    const double output = child.vertices * sizeof(Point3) + child.corners * 4 + (child.faces + 1) * 4;
+    const double working = parent.vertices * (sizeof(Point3) + 4) + parent.corners * 8 + parent.edges * 12;
+    return output + working;
+}
+
+std::string mib(double bytes) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.1f MiB", bytes / (1024.0 * 1024.0));
+    return text;
+}
+
+struct Estimate {
+    SubdivisionEstimate value;
+    double vertices = 0, bytes = 0;
+};
+
+Estimate estimateFrom(const PolygonMesh& mesh, const PolygonMeshTopology& topology, SubdivisionScheme scheme, int levels) {
+    Counts c{double(mesh.vertexCount()), double(topology.edges), double(mesh.faceCount()), double(mesh.faceVertices.size()),
+             double(topology.boundaryEdges)};
+    Counts parent = c;
+    for (int k = 0; k < levels; ++k) {
+        parent = c;
+        c = refineCounts(c, scheme);
+    }
+    Estimate e;
+    e.vertices = c.vertices;
+    e.bytes = levels ? estimateBytes(parent, c) : estimateBytes(Counts{}, c);
+    const double cap = double(std::numeric_limits<std::size_t>::max() / 2);
+    e.value = {std::size_t(std::min(c.vertices, cap)), std::size_t(std::min(c.faces, cap)), std::size_t(std::min(e.bytes, cap))};
+    return e;
+}
+
+Result<PolygonMeshTopology> checkForScheme(const PolygonMesh& mesh, SubdivisionScheme scheme, int levels) {
+    if (levels < 0 || levels > kMaxLevels)
+        return Result<PolygonMeshTopology>::failure("levels " + std::to_string(levels) + " outside 0.." + std::to_string(kMaxLevels));
+    auto topology = checkPolygonMesh(mesh);
+    if (!topology) return topology;
+    if (needsTriangles(scheme) && !mesh.allTriangles()) {
+        for (std::size_t f = 0; f < mesh.faceCount(); ++f)
+            if (mesh.faceSize(f) != 3)
+                return Result<PolygonMeshTopology>::failure(std::string(schemeName(scheme)) + " subdivision needs a triangle mesh: face " + std::to_string(f) +
+                                                            " has " + std::to_string(mesh.faceSize(f)) + " vertices");
+    }
+    return topology;
+}
+
+}  // namespace
+
+const char* schemeName(SubdivisionScheme scheme) {
+    switch (scheme) {
+    case SubdivisionScheme::CatmullClark: return "catmull-clark";
+    case SubdivisionScheme::Loop: return "loop";
+    case SubdivisionScheme::DooSabin: return "doo-sabin";
+    case SubdivisionScheme::Butterfly: return "butterfly";
+    case SubdivisionScheme::Sqrt3: return "sqrt3";
+    }
+    return "unknown";
+}
+
+Result<SubdivisionScheme> schemeFromName(const std::string& name) {
+    std::string known;
+    for (const auto scheme : kSchemes) {
+        if (name == schemeName(scheme)) return scheme;
+        known += (known.empty() ? "" : ", ") + std::string(schemeName(scheme));
+    }
+    return Result<SubdivisionScheme>::failure("unknown subdivision scheme '" + name + "' (known: " + known + ")");
+}
+
+Result<SubdivisionEstimate> estimateSubdivision(const PolygonMesh& mesh, SubdivisionScheme scheme, int levels) {
+    const auto topology = checkForScheme(mesh, scheme, levels);
+    if (!topology) return Result<SubdivisionEstimate>::failureFrom(topology);
+    return estimateFrom(mesh, *topology, scheme, levels).value;
+}
+
+Result<PolygonMesh> subdivide(const PolygonMesh& mesh, SubdivisionScheme scheme, const SubdivisionOptions& options) {
+    const auto topology = checkForScheme(mesh, scheme, options.levels);
+    if (!topology) return Result<PolygonMesh>::failureFrom(topology);
+    const auto badSharpness = [](double s) { return std::isnan(s) || s < 0; };
+    for (std::size_t i = 0; i < options.creases.size(); ++i)
+        if (badSharpness(options.creases[i].sharpness))
+            return Result<PolygonMesh>::failure("sharpness " + std::to_string(options.creases[i].sharpness) + " is negative or NaN", "crease " + std::to_string(i));
+    for (std::size_t i = 0; i < options.corners.size(); ++i)
+        if (badSharpness(options.corners[i].sharpness))
+            return Result<PolygonMesh>::failure("sharpness " + std::to_string(options.corners[i].sharpness) + " is negative or NaN", "corner " + std::to_string(i));
+
+    const Estimate estimate = estimateFrom(mesh, *topology, scheme, options.levels);
+    const std::string size = std::to_string(estimate.value.vertices) + " vertices, " + std::to_string(estimate.value.faces) + " faces";
+    if (options.memoryBudgetBytes && estimate.bytes > double(options.memoryBudgetBytes))
+        return Result<PolygonMesh>::failure(std::string(schemeName(scheme)) + " subdivision to level " + std::to_string(options.levels) + " needs an estimated " +
+                                            mib(estimate.bytes) + " (" + size + "), over the memory budget of " + mib(double(options.memoryBudgetBytes)));
+    if (estimate.vertices >= double(std::numeric_limits<std::uint32_t>::max()) || estimate.value.faces >= std::numeric_limits<std::uint32_t>::max() / 4)
+        return Result<PolygonMesh>::failure("subdivision to level " + std::to_string(options.levels) + " would make " + size + ", more than 32-bit indices hold");
+    if (options.levels == 0) return mesh;
+
+    using Refine = Result<PolygonMesh> (*)(const PolygonMesh&, const SubdivisionOptions&);
+    Refine refine = nullptr;
+    switch (scheme) {
+    case SubdivisionScheme::CatmullClark: refine = &detail::catmullClarkRefine; break;
+    case SubdivisionScheme::Loop: refine = &detail::loopRefine; break;
+    case SubdivisionScheme::DooSabin: refine = &detail::dooSabinRefine; break;
+    case SubdivisionScheme::Butterfly: refine = &detail::butterflyRefine; break;
+    case SubdivisionScheme::Sqrt3: refine = &detail::sqrt3Refine; break;
+    }
+    if (!refine) return Result<PolygonMesh>::failure(std::string(schemeName(scheme)) + " subdivision is not built into this libgeom");
+    Result<PolygonMesh> result = refine(mesh, options);
+    if (result && !takesCreases(scheme) && (!options.creases.empty() || !options.corners.empty()))
+        result.addWarning(std::string(schemeName(scheme)) + " subdivision ignores creases and corners");
+    return result;
+}
+
+}  // namespace isolab::geom
