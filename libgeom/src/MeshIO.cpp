@@ -1,6 +1,7 @@
 // The public mesh file API: the format by extension, atomic writes, and reading with the format
 // found from the file's first bytes and its extension. One file per format in io/.
 #include "isolab/geom/MeshIO.h"
+#include "isolab/geom/PolygonMesh.h"
 
 #include <limits>
 
@@ -89,6 +90,22 @@ Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path, Me
     }
     out.flush();
     return file.commit();
+}
+
+Result<PolygonMesh> readPolygonMesh(const std::filesystem::path& path) {
+    detail::PolygonCapture capture;
+    auto triangles = readMesh(path);
+    if (!triangles) return Result<PolygonMesh>::failureFrom(triangles);
+    PolygonMesh mesh;
+    const bool stl = capture.vertices.empty() && !triangles->triangles.empty();  // STL: triangles only, no polygons to keep
+    if (stl) mesh = polygonMeshFromTriangles(*triangles);
+    else {
+        mesh.points.reserve(triangles->positions.size());
+        for (const auto& p : triangles->positions) mesh.points.emplace_back(p[0], p[1], p[2]);
+        mesh.faceStarts = std::move(capture.starts);
+        mesh.faceVertices = std::move(capture.vertices);
+    }
+    return Result<PolygonMesh>(std::move(mesh), triangles.diagnostics());
 }
 
 Result<TriangleMesh> readMesh(const std::filesystem::path& path) {

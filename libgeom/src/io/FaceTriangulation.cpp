@@ -17,11 +17,31 @@ double area2(const std::array<double, 2>& a, const std::array<double, 2>& b, con
 /// Above this many corners a non-convex face is fanned: ear clipping costs O(n^2) or more.
 constexpr std::size_t kEarClipLimit = 512;
 
+thread_local PolygonCapture* activeCapture = nullptr;
+
 }  // namespace
+
+PolygonCapture::PolygonCapture() : m_previous(activeCapture) { activeCapture = this; }
+PolygonCapture::~PolygonCapture() { activeCapture = m_previous; }
+PolygonCapture* PolygonCapture::active() { return activeCapture; }
 
 const std::vector<std::array<std::uint32_t, 3>>& FaceTriangulator::split(const std::vector<std::uint32_t>& ids,
                                                                        const std::vector<std::array<float, 3>>& positions,
                                                                        FaceTally& tally) {
+    const auto& triangles = splitFace(ids, positions, tally);
+    if (PolygonCapture* capture = activeCapture; capture && !triangles.empty()) {
+        const bool plain = ids.size() == 3 && triangles.size() == 1 && triangles[0] == std::array<std::uint32_t, 3>{0, 1, 2};
+        if (plain) capture->vertices.insert(capture->vertices.end(), ids.begin(), ids.end());
+        else
+            for (std::uint32_t slot : m_slots) capture->vertices.push_back(ids[slot]);
+        capture->starts.push_back(static_cast<std::uint32_t>(capture->vertices.size()));
+    }
+    return triangles;
+}
+
+const std::vector<std::array<std::uint32_t, 3>>& FaceTriangulator::splitFace(const std::vector<std::uint32_t>& ids,
+                                                                           const std::vector<std::array<float, 3>>& positions,
+                                                                           FaceTally& tally) {
     m_triangles.clear();
     const std::size_t n = ids.size();
     if (n == 3 && ids[0] != ids[1] && ids[1] != ids[2] && ids[2] != ids[0]) {

@@ -195,6 +195,23 @@ struct FaceTally {
 /// as a fan from its first corner, a non-convex one by ear clipping in the plane of its Newell
 /// normal (so an L-shaped or keyhole face keeps its area). Consecutive repeated corners are merged;
 /// a face that visits a vertex more than twice is reduced to its distinct corners.
+/// While one is alive on this thread, FaceTriangulator::split records every face it keeps (its
+/// corners after merging consecutive repeats, in order): how readPolygonMesh() gets a file's
+/// polygons from the same parsers that readMesh() uses.
+class PolygonCapture {
+public:
+    PolygonCapture();
+    ~PolygonCapture();
+    PolygonCapture(const PolygonCapture&) = delete;
+    PolygonCapture& operator=(const PolygonCapture&) = delete;
+    /// The capture of this thread, or nullptr.
+    static PolygonCapture* active();
+    std::vector<std::uint32_t> starts{0}, vertices;
+
+private:
+    PolygonCapture* m_previous;
+};
+
 class FaceTriangulator {
 public:
     /// The triangles of the face with corner vertex indices @p ids (checked < positions.size()),
@@ -203,6 +220,8 @@ public:
                                                           const std::vector<std::array<float, 3>>& positions, FaceTally& tally);
 
 private:
+    const std::vector<std::array<std::uint32_t, 3>>& splitFace(const std::vector<std::uint32_t>& ids,
+                                                              const std::vector<std::array<float, 3>>& positions, FaceTally& tally);
     bool earClip(FaceTally& tally);
     std::vector<std::uint32_t> m_slots;  ///< the corners kept, as slots into the face
     std::vector<std::array<double, 2>> m_points;

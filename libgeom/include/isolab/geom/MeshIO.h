@@ -36,4 +36,11 @@ Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path, Me
 /// on a file that yields no faces (a point cloud or a wire frame is not a surface).
 Result<TriangleMesh> readMesh(const std::filesystem::path& path);
 
+struct PolygonMesh;
+/// The same file with its faces as they are (quads stay quads: the control cage of subdivision):
+/// the readers of readMesh() with each kept face recorded instead of its triangles (consecutive
+/// repeated corners merged; faces readMesh skips, skipped). STL gives its triangles. Positions are
+/// the float ones readMesh reads.
+Result<PolygonMesh> readPolygonMesh(const std::filesystem::path& path);
+
 }  // namespace isolab::geom
