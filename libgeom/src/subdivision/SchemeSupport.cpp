@@ -50,6 +50,12 @@ std::vector<std::uint32_t> CornerTopology::fan(std::uint32_t v) const {
     return out;
 }
 
+std::uint32_t CornerTopology::boundaryPrevious(std::uint32_t v) const {
+    std::uint32_t c = m_fanStart[v];
+    for (std::uint32_t r = rotate(c); r != kNoCorner; r = rotate(r)) c = r;
+    return vertex(prev(c));  // the fan's last face enters v by a boundary edge
+}
+
 Status checkSchemeInput(const PolygonMesh& mesh, const SubdivisionOptions& options, const std::string& scheme, bool needTriangles) {
     if (options.levels < 0 || options.levels > 12)
         return Status::failure("levels " + std::to_string(options.levels) + " is outside 0 to 12");

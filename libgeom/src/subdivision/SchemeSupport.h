@@ -38,6 +38,9 @@ public:
     bool boundaryVertex(std::uint32_t v) const { return m_fanStart[v] != kNoCorner && m_opposite[m_fanStart[v]] == kNoCorner; }
     /// The corners of vertex @p v in fan order.
     std::vector<std::uint32_t> fan(std::uint32_t v) const;
+    /// For boundary vertex @p v on the faces' boundary chain w -> v -> y (the faces on its left): w and y.
+    std::uint32_t boundaryPrevious(std::uint32_t v) const;
+    std::uint32_t boundaryNext(std::uint32_t v) const { return vertex(next(m_fanStart[v])); }
 
     std::size_t boundaryEdges() const { return m_boundaryEdges; }
     std::size_t boundaryCorners() const { return m_boundaryCorners; }  ///< corners at boundary vertices

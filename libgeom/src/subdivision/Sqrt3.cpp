@@ -45,17 +45,14 @@ PolygonMesh refineOnce(const PolygonMesh& mesh, const CornerTopology& topo, bool
     PolygonMesh out;
     out.points.resize(count);
     const auto& p = mesh.points;
-    // The boundary neighbours of a boundary vertex: along the faces' boundary chain w -> v -> y.
-    const auto chainBefore = [&](std::uint32_t v) { return topo.vertex(topo.prev(topo.fan(v).back())); };
-    const auto chainAfter = [&](std::uint32_t v) { return topo.vertex(topo.next(topo.fanStart(v))); };
     for (std::uint32_t v = 0; v < nv; ++v) {
         out.points[v] = p[v];
         if (topo.fanStart(v) == kNoCorner) continue;
         if (topo.boundaryVertex(v)) {
             if (trisectBoundary) {
                 Stencil s{p[v], {}};
-                s.add(p[chainBefore(v)], 4.0 / 27);
-                s.add(p[chainAfter(v)], 4.0 / 27);
+                s.add(p[topo.boundaryPrevious(v)], 4.0 / 27);
+                s.add(p[topo.boundaryNext(v)], 4.0 / 27);
                 out.points[v] = s.point();
             }
             continue;
@@ -80,9 +77,9 @@ PolygonMesh refineOnce(const PolygonMesh& mesh, const CornerTopology& topo, bool
         const std::uint32_t a = topo.vertex(c), b = topo.vertex(topo.next(c));
         Stencil nearA{p[a], {}}, nearB{p[b], {}};
         nearA.add(p[b], 10.0 / 27);
-        nearA.add(p[chainBefore(a)], 1.0 / 27);
+        nearA.add(p[topo.boundaryPrevious(a)], 1.0 / 27);
         nearB.add(p[a], 10.0 / 27);
-        nearB.add(p[chainAfter(b)], 1.0 / 27);
+        nearB.add(p[topo.boundaryNext(b)], 1.0 / 27);
         out.points[firstPoint[f]] = nearA.point();
         out.points[firstPoint[f] + 1] = nearB.point();
     }
