@@ -123,28 +123,19 @@ PolygonMesh refineOnce(const PolygonMesh& mesh, const CornerTopology& topo) {
 }  // namespace
 
 Result<PolygonMesh> butterflyRefine(const PolygonMesh& mesh, const SubdivisionOptions& options) {
-    const Status input = checkSchemeInput(mesh, options, "butterfly", true);
-    if (!input) return Result<PolygonMesh>::failureFrom(input);
-    {
+    const auto sizes = [&](const CornerTopology& topo) -> Result<std::vector<LevelSize>> {
         // V' = V + E, F' = 4F, E' = 2E + 3F.
-        const CornerTopology topo(mesh);
         std::size_t edges = (topo.corners() + topo.boundaryEdges()) / 2;
-        std::vector<LevelSize> sizes{{mesh.vertexCount(), mesh.faceCount(), mesh.faceVertices.size()}};
+        std::vector<LevelSize> out{{mesh.vertexCount(), mesh.faceCount(), mesh.faceVertices.size()}};
         for (int l = 0; l < options.levels; ++l) {
-            const LevelSize& s = sizes.back();
-            sizes.push_back({s.vertices + edges, 4 * s.faces, 12 * s.faces});
+            const LevelSize s = out.back();
+            out.push_back({s.vertices + edges, 4 * s.faces, 12 * s.faces});
             edges = 2 * edges + 3 * s.faces;
         }
-        const Status budget = checkMemoryBudget(sizes, options, "butterfly");
-        if (!budget) return Result<PolygonMesh>::failureFrom(budget);
-    }
-    PolygonMesh current = mesh;
-    for (int level = 0; level < options.levels; ++level) {
-        const CornerTopology topo(current);
-        current = refineOnce(current, topo);
-        if (!reportProgress(options, level + 1)) return Result<PolygonMesh>::failure("cancelled");
-    }
-    return Result<PolygonMesh>(std::move(current), input.diagnostics());
+        return out;
+    };
+    return refineScheme(mesh, options, "butterfly", true, sizes,
+                        [](const PolygonMesh& m, const CornerTopology& topo, int) { return refineOnce(m, topo); });
 }
 
 }  // namespace isolab::geom::detail

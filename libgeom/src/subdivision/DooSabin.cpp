@@ -79,33 +79,23 @@ PolygonMesh refineOnce(const PolygonMesh& mesh, const CornerTopology& topo) {
 }  // namespace
 
 Result<PolygonMesh> dooSabinRefine(const PolygonMesh& mesh, const SubdivisionOptions& options) {
-    const Status input = checkSchemeInput(mesh, options, "doo-sabin", false);
-    if (!input) return Result<PolygonMesh>::failureFrom(input);
-    {
+    const auto sizes = [&](const CornerTopology& topo) -> Result<std::vector<LevelSize>> {
         // Two faces sharing both edges at an interior vertex would make a two-sided V-face.
-        const CornerTopology topo(mesh);
         for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
             if (!topo.boundaryVertex(v) && topo.fanStart(v) != kNoCorner && topo.fan(v).size() < 3)
-                return Result<PolygonMesh>::failure("interior vertex of valence 2: its Doo-Sabin vertex face would have 2 sides",
-                                                    "vertex " + std::to_string(v));
-        // Exact sizes of every level before refining any.
+                return Result<std::vector<LevelSize>>::failure("interior vertex of valence 2: its Doo-Sabin vertex face would have 2 sides",
+                                                               "vertex " + std::to_string(v));
         DooSabinCounts counts{mesh.faceCount(), mesh.faceVertices.size(), topo.boundaryEdges(), topo.boundaryCorners(), topo.interiorVertices()};
-        std::vector<LevelSize> sizes{{mesh.vertexCount(), mesh.faceCount(), mesh.faceVertices.size()}};
+        std::vector<LevelSize> out{{mesh.vertexCount(), mesh.faceCount(), mesh.faceVertices.size()}};
         for (int l = 0; l < options.levels; ++l) {
             const std::size_t vertices = counts.corners;
             counts = step(counts);
-            sizes.push_back({vertices, counts.faces, counts.corners});
+            out.push_back({vertices, counts.faces, counts.corners});
         }
-        const Status budget = checkMemoryBudget(sizes, options, "doo-sabin");
-        if (!budget) return Result<PolygonMesh>::failureFrom(budget);
-    }
-    PolygonMesh current = mesh;
-    for (int level = 0; level < options.levels; ++level) {
-        const CornerTopology topo(current);
-        current = refineOnce(current, topo);
-        if (!reportProgress(options, level + 1)) return Result<PolygonMesh>::failure("cancelled");
-    }
-    return Result<PolygonMesh>(std::move(current), input.diagnostics());
+        return out;
+    };
+    return refineScheme(mesh, options, "doo-sabin", false, sizes,
+                        [](const PolygonMesh& m, const CornerTopology& topo, int) { return refineOnce(m, topo); });
 }
 
 }  // namespace isolab::geom::detail

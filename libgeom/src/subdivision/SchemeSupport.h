@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "isolab/geom/PolygonMesh.h"
@@ -71,6 +72,32 @@ Status checkMemoryBudget(const std::vector<LevelSize>& sizes, const SubdivisionO
 
 /// Calls options.progress after level @p done; false when it asks to cancel.
 bool reportProgress(const SubdivisionOptions& options, int done);
+
+/// A scheme's driver: checks the input (checkSchemeInput), asks @p sizes(cage topology) for the
+/// exact LevelSize of the cage and of every level (a failure refuses the mesh), checks them against
+/// the memory budget before refining, then runs options.levels steps of @p step(level mesh, its
+/// topology, level index) with progress (cancelling fails with "cancelled"). The result carries the
+/// input check's warnings.
+template <class Sizes, class Step>
+Result<PolygonMesh> refineScheme(const PolygonMesh& mesh, const SubdivisionOptions& options, const std::string& scheme,
+                                 bool needTriangles, Sizes sizes, Step step) {
+    using R = Result<PolygonMesh>;
+    const Status input = checkSchemeInput(mesh, options, scheme, needTriangles);
+    if (!input) return R::failureFrom(input);
+    {
+        const Result<std::vector<LevelSize>> levels = sizes(CornerTopology(mesh));
+        if (!levels) return R::failureFrom(levels);
+        const Status budget = checkMemoryBudget(*levels, options, scheme);
+        if (!budget) return R::failureFrom(budget);
+    }
+    PolygonMesh current = mesh;
+    for (int level = 0; level < options.levels; ++level) {
+        const CornerTopology topo(current);
+        current = step(current, topo, level);
+        if (!reportProgress(options, level + 1)) return R::failure("cancelled");
+    }
+    return R(std::move(current), input.diagnostics());
+}
 
 /// The affine combination base + sum w_i (p_i - base) of a stencil (origin-independent).
 struct Stencil {

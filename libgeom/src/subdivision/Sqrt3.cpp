@@ -112,29 +112,21 @@ PolygonMesh refineOnce(const PolygonMesh& mesh, const CornerTopology& topo, bool
 }  // namespace
 
 Result<PolygonMesh> sqrt3Refine(const PolygonMesh& mesh, const SubdivisionOptions& options) {
-    const Status input = checkSchemeInput(mesh, options, "sqrt3", true);
-    if (!input) return Result<PolygonMesh>::failureFrom(input);
-    {
+    const auto sizes = [&](const CornerTopology& topo) -> Result<std::vector<LevelSize>> {
         // V' = V + F (+ Eb when the boundary is trisected), F' = 3F, Eb' = Eb or 3 Eb.
-        const CornerTopology topo(mesh);
         std::size_t boundaryEdges = topo.boundaryEdges();
-        std::vector<LevelSize> sizes{{mesh.vertexCount(), mesh.faceCount(), mesh.faceVertices.size()}};
+        std::vector<LevelSize> out{{mesh.vertexCount(), mesh.faceCount(), mesh.faceVertices.size()}};
         for (int l = 0; l < options.levels; ++l) {
-            const LevelSize& s = sizes.back();
+            const LevelSize s = out.back();
             const bool trisect = l % 2 == 1;
-            sizes.push_back({s.vertices + s.faces + (trisect ? boundaryEdges : 0), 3 * s.faces, 9 * s.faces});
+            out.push_back({s.vertices + s.faces + (trisect ? boundaryEdges : 0), 3 * s.faces, 9 * s.faces});
             if (trisect) boundaryEdges *= 3;
         }
-        const Status budget = checkMemoryBudget(sizes, options, "sqrt3");
-        if (!budget) return Result<PolygonMesh>::failureFrom(budget);
-    }
-    PolygonMesh current = mesh;
-    for (int level = 0; level < options.levels; ++level) {
-        const CornerTopology topo(current);
-        current = refineOnce(current, topo, level % 2 == 1 && topo.boundaryEdges() > 0);
-        if (!reportProgress(options, level + 1)) return Result<PolygonMesh>::failure("cancelled");
-    }
-    return Result<PolygonMesh>(std::move(current), input.diagnostics());
+        return out;
+    };
+    return refineScheme(mesh, options, "sqrt3", true, sizes, [](const PolygonMesh& m, const CornerTopology& topo, int level) {
+        return refineOnce(m, topo, level % 2 == 1 && topo.boundaryEdges() > 0);  // trisect every second step
+    });
 }
 
 }  // namespace isolab::geom::detail

@@ -13,14 +13,9 @@
 #include "SubdivisionMeshes.h"
 
 using namespace isolab::geom;
+using test::levels;
 
 namespace {
-
-SubdivisionOptions levels(int n) {
-    SubdivisionOptions o;
-    o.levels = n;
-    return o;
-}
 
 double cubic(double x, double y) { return 0.05 * x * x * x - 0.1 * x * x * y + 0.07 * y * y * y + 0.3 * x * y - y + 2; }
 

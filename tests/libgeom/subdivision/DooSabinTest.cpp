@@ -12,14 +12,9 @@
 #include "SubdivisionMeshes.h"
 
 using namespace isolab::geom;
+using test::levels;
 
 namespace {
-
-SubdivisionOptions levels(int n) {
-    SubdivisionOptions o;
-    o.levels = n;
-    return o;
-}
 
 double wave(double x, double y) { return 0.3 * std::sin(0.9 * x) * std::cos(0.7 * y) + 0.05 * x * y; }
 
@@ -102,12 +97,7 @@ TEST_CASE("dooSabinRefine: matches CGAL's DooSabin_subdivision (same weights, sa
     auto peer = test::toCgal(cage);
     CGAL::Subdivision_method_3::DooSabin_subdivision(peer, CGAL::parameters::number_of_iterations(steps));
     const auto theirs = test::fromCgal(peer);
-    const auto cmp = test::compareMeshes(*ours, theirs);
-    INFO(cmp.text());
-    CHECK(cmp.sameCounts);
-    CHECK(cmp.bijective);
-    CHECK(cmp.sameFaces);
-    CHECK(cmp.maxDistance < 1e-12);
+    test::checkSameMesh(*ours, theirs);
 }
 
 TEST_CASE("dooSabinRefine: face counts F + E + V and V' = sum of face sizes; the cube stays a closed manifold", "[subdivision][doosabin]") {
@@ -181,6 +171,16 @@ TEST_CASE("dooSabinRefine: bad input, the budget, progress and cancelling", "[su
         const auto r = detail::dooSabinRefine(m, levels(1));
         REQUIRE_FALSE(r);
         CHECK_THAT(r.errorText(), Catch::Contains("oriented inconsistently"));
+    }
+    SECTION("an interior vertex of valence 2 (a two-triangle pillow)") {
+        PolygonMesh pillow;
+        pillow.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+        pillow.addFace({0, 1, 2});
+        pillow.addFace({0, 2, 1});
+        REQUIRE(checkPolygonMesh(pillow));
+        const auto r = detail::dooSabinRefine(pillow, levels(1));
+        REQUIRE_FALSE(r);
+        CHECK_THAT(r.errorText(), Catch::Contains("vertex 0") && Catch::Contains("valence 2"));
     }
     SECTION("levels outside 0..12") {
         CHECK_THAT(detail::dooSabinRefine(test::cubeCage(), levels(13)).errorText(), Catch::Contains("outside 0 to 12"));

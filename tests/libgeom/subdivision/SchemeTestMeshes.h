@@ -10,10 +10,13 @@
 #include <string>
 #include <vector>
 
+#include <catch2/catch.hpp>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 
 #include "isolab/geom/PolygonMesh.h"
+#include "isolab/geom/Subdivision.h"
 
 namespace isolab::geom::test {
 
@@ -46,51 +49,49 @@ inline PolygonMesh pentagonalPrismCage() {
     return m;
 }
 
+/// The (n + 1)^2 lattice points position(i, j), vertex j (n + 1) + i, and the cells' corners.
+template <class Position, class Cell>
+PolygonMesh latticeCage(int n, Position position, Cell cell) {
+    PolygonMesh m;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) m.points.push_back(position(i, j));
+    const auto id = [n](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) cell(m, i, j, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+    return m;
+}
+
 /// An open n x n quad grid over [0, n]^2 with heights z = @p height(x, y).
 template <class Height>
 PolygonMesh heightGridCage(int n, Height height) {
-    PolygonMesh m;
-    for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) m.points.emplace_back(i, j, height(i, j));
-    const auto id = [n](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) m.addFace({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-    return m;
+    return latticeCage(n, [&](int i, int j) { return Point3(i, j, height(i, j)); },
+                       [](PolygonMesh& m, int, int, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) { m.addFace({a, b, c, d}); });
 }
 
-/// The same grid split into triangles along alternating diagonals (valences 4, 6 and 8 inside).
+/// The same grid split into triangles along alternating diagonals (valences 4 and 8 inside).
 template <class Height>
 PolygonMesh heightTriangleGridCage(int n, Height height) {
-    PolygonMesh m;
-    for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) m.points.emplace_back(i, j, height(i, j));
-    const auto id = [n](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            if ((i + j) % 2 == 0) {
-                m.addFace({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-                m.addFace({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-            } else {
-                m.addFace({id(i, j), id(i + 1, j), id(i, j + 1)});
-                m.addFace({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-            }
-        }
-    return m;
+    return latticeCage(n, [&](int i, int j) { return Point3(i, j, height(i, j)); },
+                       [](PolygonMesh& m, int i, int j, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
+                           if ((i + j) % 2 == 0) {
+                               m.addFace({a, b, c});
+                               m.addFace({a, c, d});
+                           } else {
+                               m.addFace({a, b, d});
+                               m.addFace({b, c, d});
+                           }
+                       });
 }
 
-/// A regular triangulated grid (every interior vertex of valence 6) over a sheared lattice.
+/// A regular triangulated grid (every interior vertex of valence 6) over the lattice
+/// x = i + j / 2, y = j sqrt(3) / 2, heights @p height(i, j).
 template <class Height>
 PolygonMesh regularTriangleGridCage(int n, Height height) {
-    PolygonMesh m;
-    for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) m.points.emplace_back(i + 0.5 * j, j * 0.8660254037844386, height(i, j));
-    const auto id = [n](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            m.addFace({id(i, j), id(i + 1, j), id(i, j + 1)});
-            m.addFace({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-        }
-    return m;
+    return latticeCage(n, [&](int i, int j) { return Point3(i + 0.5 * j, j * 0.8660254037844386, height(i, j)); },
+                       [](PolygonMesh& m, int, int, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
+                           m.addFace({a, b, d});
+                           m.addFace({b, c, d});
+                       });
 }
 
 /// An icosahedron (valence 5 everywhere), radius about 1.
@@ -189,6 +190,22 @@ inline MeshComparison compareMeshes(const PolygonMesh& a, const PolygonMesh& b) 
     std::sort(fb.begin(), fb.end());
     r.sameFaces = fa == fb;
     return r;
+}
+
+inline SubdivisionOptions levels(int n) {
+    SubdivisionOptions o;
+    o.levels = n;
+    return o;
+}
+
+/// Catch checks that @p ours and @p theirs (a peer's result) are the same mesh up to vertex order.
+inline void checkSameMesh(const PolygonMesh& ours, const PolygonMesh& theirs) {
+    const auto cmp = compareMeshes(ours, theirs);
+    INFO(cmp.text());
+    CHECK(cmp.sameCounts);
+    CHECK(cmp.bijective);
+    CHECK(cmp.sameFaces);
+    CHECK(cmp.maxDistance < 1e-12);
 }
 
 }  // namespace isolab::geom::test

@@ -13,14 +13,9 @@
 #include "SubdivisionMeshes.h"
 
 using namespace isolab::geom;
+using test::levels;
 
 namespace {
-
-SubdivisionOptions levels(int n) {
-    SubdivisionOptions o;
-    o.levels = n;
-    return o;
-}
 
 double bump(double x, double y) { return 0.4 * std::sin(0.8 * x + 0.3) * std::cos(0.6 * y) + 0.03 * x * x; }
 
@@ -45,12 +40,7 @@ TEST_CASE("sqrt3Refine: matches CGAL's Sqrt3_subdivision, boundaries included", 
     auto peer = test::toCgal(cage);
     CGAL::Subdivision_method_3::Sqrt3_subdivision(peer, CGAL::parameters::number_of_iterations(steps));
     const auto theirs = test::fromCgal(peer);
-    const auto cmp = test::compareMeshes(*ours, theirs);
-    INFO(cmp.text());
-    CHECK(cmp.sameCounts);
-    CHECK(cmp.bijective);
-    CHECK(cmp.sameFaces);
-    CHECK(cmp.maxDistance < 1e-12);
+    test::checkSameMesh(*ours, theirs);
     const auto topo = checkPolygonMesh(*ours);
     REQUIRE(topo);
     CHECK(ours->allTriangles());
