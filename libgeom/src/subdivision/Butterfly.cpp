@@ -27,6 +27,8 @@
 
 namespace isolab::geom::detail {
 
+using namespace schemes;
+
 namespace {
 
 /// ZSS's extraordinary stencil of interior vertex a for its edge to ring vertex b, added with weight @p share.

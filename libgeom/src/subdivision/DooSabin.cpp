@@ -22,6 +22,8 @@
 
 namespace isolab::geom::detail {
 
+using namespace schemes;
+
 namespace {
 
 /// The size after one step, from the corner statistics (see sizes()).

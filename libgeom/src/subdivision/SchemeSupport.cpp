@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <numeric>
 
-namespace isolab::geom::detail {
+namespace isolab::geom::detail::schemes {
 
 CornerTopology::CornerTopology(const PolygonMesh& mesh) : m_mesh(&mesh) {
     const std::size_t nc = mesh.faceVertices.size();
@@ -106,4 +106,4 @@ bool reportProgress(const SubdivisionOptions& options, int done) {
     return !options.progress || options.progress(done, options.levels);
 }
 
-}  // namespace isolab::geom::detail
+}  // namespace isolab::geom::detail::schemes

@@ -1,7 +1,7 @@
 #pragma once
 // What Doo-Sabin, butterfly and sqrt(3) share: corner (half-edge) connectivity over the flat
 // PolygonMesh arrays, the input check, the exact size check against the memory budget and the
-// progress callback.
+// progress callback. In their own namespace so that they meet no other scheme's helpers.
 
 #include <cstddef>
 #include <cstdint>
@@ -13,7 +13,7 @@
 #include "isolab/geom/Result.h"
 #include "isolab/geom/Subdivision.h"
 
-namespace isolab::geom::detail {
+namespace isolab::geom::detail::schemes {
 
 inline constexpr std::uint32_t kNoCorner = UINT32_MAX;
 
@@ -107,4 +107,4 @@ struct Stencil {
     Point3 point() const { return base + offset; }
 };
 
-}  // namespace isolab::geom::detail
+}  // namespace isolab::geom::detail::schemes

@@ -24,6 +24,8 @@
 
 namespace isolab::geom::detail {
 
+using namespace schemes;
+
 namespace {
 
 PolygonMesh refineOnce(const PolygonMesh& mesh, const CornerTopology& topo, bool trisectBoundary) {

@@ -206,6 +206,9 @@ inline void checkSameMesh(const PolygonMesh& ours, const PolygonMesh& theirs) {
     CHECK(cmp.bijective);
     CHECK(cmp.sameFaces);
     CHECK(cmp.maxDistance < 1e-12);
+    const auto topology = checkPolygonMesh(ours);
+    const std::string problem = topology.ok() ? std::string() : topology.errorText();
+    CHECK(problem.empty());
 }
 
 }  // namespace isolab::geom::test
