@@ -166,7 +166,7 @@ Result<PolygonMesh> subdivide(const PolygonMesh& mesh, SubdivisionScheme scheme,
     case SubdivisionScheme::Butterfly: refine = &detail::butterflyRefine; break;
     case SubdivisionScheme::Sqrt3: refine = &detail::sqrt3Refine; break;
     }
-    if (!refine) return Result<PolygonMesh>::failure(std::string(schemeName(scheme)) + " subdivision is not built into this libgeom");
+    if (!refine) return Result<PolygonMesh>::failure("unknown subdivision scheme");
     Result<PolygonMesh> result = refine(mesh, options);
     if (result && !takesCreases(scheme) && (!options.creases.empty() || !options.corners.empty()))
         result.addWarning(std::string(schemeName(scheme)) + " subdivision ignores creases and corners");
