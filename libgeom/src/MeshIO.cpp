@@ -92,6 +92,94 @@ Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path, Me
     return file.commit();
 }
 
+Status writePolygonMesh(const PolygonMesh& mesh, const std::filesystem::path& path) {
+    const auto format = meshFormatFromPath(path);
+    if (!format) return Status::failureFrom(format);
+    if (*format == MeshFormat::Stl) return writeMesh(triangulatePolygonMesh(mesh), path, MeshFormat::Stl);
+    const std::string where = path.string();
+    if (mesh.points.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+        return Status::failure("too many vertices for a mesh file", where);
+    AtomicFile file(path);
+    if (auto opened = file.open(); !opened) return opened;
+    detail::ChunkWriter out(file);
+    // Each number followed by @p after (none when 0); %.17g: the double exactly.
+    const auto number = [&out](double v, char after) {
+        char* p = out.reserve(40);
+        p += std::snprintf(p, 40, "%.17g", v);
+        if (after) *p++ = after;
+        out.advance(p);
+    };
+    const auto integer = [&out](std::uint64_t v, char after) {
+        char* p = out.reserve(24);
+        p += std::snprintf(p, 24, "%llu", static_cast<unsigned long long>(v));
+        if (after) *p++ = after;
+        out.advance(p);
+    };
+    const std::size_t nv = mesh.vertexCount(), nf = mesh.faceCount();
+    switch (*format) {
+        case MeshFormat::Obj:
+            out.text("# OBJ written by Isolab (LPS mm), polygons as they are\n");
+            for (const Point3& q : mesh.points) {
+                out.text("v ");
+                number(q.x, ' ');
+                number(q.y, ' ');
+                number(q.z, '\n');
+            }
+            for (std::size_t f = 0; f < nf; ++f) {
+                out.text("f");
+                for (std::uint32_t v : mesh.face(f)) {
+                    out.text(" ");
+                    integer(std::uint64_t{v} + 1, 0);
+                }
+                out.text("\n");
+            }
+            break;
+        case MeshFormat::Off:
+            out.text("OFF\n");
+            integer(nv, ' ');
+            integer(nf, ' ');
+            out.text("0\n");
+            for (const Point3& q : mesh.points) {
+                number(q.x, ' ');
+                number(q.y, ' ');
+                number(q.z, '\n');
+            }
+            for (std::size_t f = 0; f < nf; ++f) {
+                integer(mesh.faceSize(f), 0);
+                for (std::uint32_t v : mesh.face(f)) {
+                    out.text(" ");
+                    integer(v, 0);
+                }
+                out.text("\n");
+            }
+            break;
+        case MeshFormat::Ply:
+            out.text("ply\nformat ascii 1.0\ncomment written by Isolab (LPS mm), polygons as they are\nelement vertex ");
+            integer(nv, '\n');
+            out.text("property double x\nproperty double y\nproperty double z\nelement face ");
+            integer(nf, '\n');
+            out.text("property list uchar int vertex_indices\nend_header\n");
+            for (const Point3& q : mesh.points) {
+                number(q.x, ' ');
+                number(q.y, ' ');
+                number(q.z, '\n');
+            }
+            for (std::size_t f = 0; f < nf; ++f) {
+                if (mesh.faceSize(f) > 255) return Status::failure("face " + std::to_string(f) + " has more than 255 corners (PLY uchar list)", where);
+                integer(mesh.faceSize(f), 0);
+                for (std::uint32_t v : mesh.face(f)) {
+                    out.text(" ");
+                    integer(v, 0);
+                }
+                out.text("\n");
+            }
+            break;
+        case MeshFormat::Stl: break;
+    }
+    out.flush();
+    return file.commit();
+}
+
 Result<PolygonMesh> readPolygonMesh(const std::filesystem::path& path) {
     detail::PolygonCapture capture;
     auto triangles = readMesh(path);

@@ -1,6 +1,7 @@
 #include "isolab/geom/PolygonMesh.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -166,6 +167,83 @@ Result<PolygonMeshTopology> checkPolygonMesh(const PolygonMesh& mesh) {
         }
     }
     return topology;
+}
+
+PolygonMesh joinCoplanarTriangles(const PolygonMesh& mesh, double angleTolerance) {
+    const std::size_t nf = mesh.faceCount();
+    // Directed edges of the triangles, sorted, to find each interior edge's two triangles.
+    struct Edge {
+        std::uint32_t from, to, face;
+    };
+    std::vector<Edge> edges;
+    for (std::size_t f = 0; f < nf; ++f) {
+        if (mesh.faceSize(f) != 3) continue;
+        const auto t = mesh.face(f);
+        for (int i = 0; i < 3; ++i) edges.push_back({t[i], t[(i + 1) % 3], static_cast<std::uint32_t>(f)});
+    }
+    std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return std::pair(a.from, a.to) < std::pair(b.from, b.to); });
+    const auto find = [&](std::uint32_t from, std::uint32_t to) -> const Edge* {
+        auto it = std::lower_bound(edges.begin(), edges.end(), std::pair(from, to),
+                                   [](const Edge& e, const std::pair<std::uint32_t, std::uint32_t>& k) { return std::pair(e.from, e.to) < k; });
+        if (it == edges.end() || it->from != from || it->to != to) return nullptr;
+        if (it + 1 != edges.end() && (it + 1)->from == from && (it + 1)->to == to) return nullptr;  // not manifold here
+        return &*it;
+    };
+    const auto third = [&](std::uint32_t f, std::uint32_t a, std::uint32_t b) {
+        for (std::uint32_t v : mesh.face(f))
+            if (v != a && v != b) return v;
+        return a;
+    };
+    const auto normal = [&](std::uint32_t f) {
+        const auto t = mesh.face(f);
+        const Vector3 n = cross(mesh.points[t[1]] - mesh.points[t[0]], mesh.points[t[2]] - mesh.points[t[0]]);
+        const double len = length(n);
+        return len > 0 ? n / len : Vector3{0, 0, 0};
+    };
+    struct Candidate {
+        double length;
+        std::uint32_t first, second;
+        std::array<std::uint32_t, 4> quad;
+    };
+    std::vector<Candidate> candidates;
+    const double cosTolerance = std::cos(angleTolerance);
+    for (const Edge& e : edges) {
+        if (e.from > e.to) continue;  // each undirected edge once
+        const Edge* twin = find(e.to, e.from);
+        if (!twin || !find(e.from, e.to)) continue;
+        const Vector3 n1 = normal(e.face), n2 = normal(twin->face);
+        if (!(dot(n1, n2) >= cosTolerance)) continue;
+        // Triangle (a, b, c) with a -> b, its neighbour (b, a, d): the quad (a, d, b, c).
+        const std::uint32_t a = e.from, b = e.to, c = third(e.face, a, b), d = third(twin->face, a, b);
+        const std::array<std::uint32_t, 4> quad{a, d, b, c};
+        bool convex = true;
+        for (int i = 0; i < 4 && convex; ++i) {
+            const Point3& p = mesh.points[quad[i]];
+            const Point3& q = mesh.points[quad[(i + 1) % 4]];
+            const Point3& r = mesh.points[quad[(i + 2) % 4]];
+            convex = dot(cross(q - p, r - q), n1) > 0;
+        }
+        if (convex) candidates.push_back({length(mesh.points[b] - mesh.points[a]), e.face, twin->face, quad});
+    }
+    std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) { return x.length > y.length; });
+    std::vector<char> used(nf, 0);
+    std::vector<std::array<std::uint32_t, 4>> quadOf(nf);
+    std::vector<char> quadStart(nf, 0);
+    for (const Candidate& c : candidates) {
+        if (used[c.first] || used[c.second]) continue;
+        used[c.first] = used[c.second] = 1;
+        const std::uint32_t at = std::min(c.first, c.second);  // the quad takes the earlier face's place
+        quadStart[at] = 1;
+        quadOf[at] = c.quad;
+    }
+    PolygonMesh out;
+    out.points = mesh.points;
+    out.faceVertices.reserve(mesh.faceVertices.size());
+    for (std::size_t f = 0; f < nf; ++f) {
+        if (quadStart[f]) out.addFace({quadOf[f][0], quadOf[f][1], quadOf[f][2], quadOf[f][3]});
+        else if (!used[f]) out.addFace(mesh.face(f));
+    }
+    return out;
 }
 
 PolygonMesh polygonMeshFromTriangles(const TriangleMesh& mesh) {

@@ -1,8 +1,16 @@
 #include <catch2/catch.hpp>
 
+#include <OpenMesh/Core/IO/MeshIO.hh>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+
 #include <limits>
 
 #include "SubdivisionMeshes.h"
+#include "isolab/geom/MeshIO.h"
 #include "isolab/geom/PolygonMesh.h"
 
 using namespace isolab::geom;
@@ -88,4 +96,59 @@ TEST_CASE("PolygonMesh: round trip through OpenMesh's PolyMesh and triangulation
     const PolygonMesh again = polygonMeshFromTriangles(tris);
     CHECK(checkPolygonMesh(again));
     CHECK(again.allTriangles());
+}
+
+TEST_CASE("joinCoplanarTriangles: a triangulated cube gets its six quads back, an octahedron stays", "[subdivision][polygonmesh]") {
+    const PolygonMesh cube = test::cubeCage();
+    const PolygonMesh triangles = polygonMeshFromTriangles(triangulatePolygonMesh(cube));
+    REQUIRE(triangles.faceCount() == 12);
+    const PolygonMesh joined = joinCoplanarTriangles(triangles);
+    REQUIRE(joined.faceCount() == 6);
+    CHECK(joined.allQuads());
+    REQUIRE(checkPolygonMesh(joined));
+    // Each quad has the corners of one of the cube's faces, wound the same way (outward).
+    for (std::size_t f = 0; f < joined.faceCount(); ++f) {
+        std::vector<std::uint32_t> corners(joined.face(f).begin(), joined.face(f).end());
+        bool found = false;
+        for (std::size_t g = 0; g < cube.faceCount() && !found; ++g) {
+            const auto original = cube.face(g);
+            for (std::size_t r = 0; r < 4 && !found; ++r) {
+                bool same = true;
+                for (std::size_t i = 0; i < 4; ++i) same = same && corners[i] == original[(i + r) % 4];
+                found = same;
+            }
+        }
+        CHECK(found);
+    }
+    const PolygonMesh octa = test::octahedronCage();
+    CHECK(joinCoplanarTriangles(octa).faceCount() == 8);
+}
+
+TEST_CASE("writePolygonMesh and readPolygonMesh keep quads (OpenMesh's reader agrees)", "[subdivision][polygonmesh][io]") {
+    const auto dir = std::filesystem::temp_directory_path() / ("isolab-polymesh-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    PolygonMesh mixed = test::gridCage(2);
+    mixed.points.emplace_back(1, 3, 0.5);
+    mixed.addFace({6, 7, 9});  // a triangle on the top edge from (0, 2) to (1, 2), wound as its neighbour
+    REQUIRE(checkPolygonMesh(mixed));
+    for (const char* ext : {".obj", ".off", ".ply"}) {
+        CAPTURE(ext);
+        const auto path = dir / (std::string("mixed") + ext);
+        REQUIRE(writePolygonMesh(mixed, path));
+        const auto back = readPolygonMesh(path);
+        REQUIRE(back);
+        CHECK(back->faceStarts == mixed.faceStarts);
+        CHECK(back->faceVertices == mixed.faceVertices);
+        REQUIRE(back->points.size() == mixed.points.size());
+        for (std::size_t i = 0; i < mixed.points.size(); ++i) CHECK(distance(back->points[i], mixed.points[i]) < 1e-6);
+        // The second reader: OpenMesh's own, into its polygon mesh.
+        PolyMesh peer;
+        REQUIRE(OpenMesh::IO::read_mesh(peer, path.string()));
+        CHECK(peer.n_faces() == mixed.faceCount());
+        CHECK(peer.n_vertices() == mixed.vertexCount());
+        std::size_t quads = 0;
+        for (const auto f : peer.faces()) quads += peer.valence(f) == 4 ? 1 : 0;
+        CHECK(quads == 4);
+    }
+    std::filesystem::remove_all(dir);
 }

@@ -42,5 +42,8 @@ struct PolygonMesh;
 /// repeated corners merged; faces readMesh skips, skipped). STL gives its triangles. Positions are
 /// the float ones readMesh reads.
 Result<PolygonMesh> readPolygonMesh(const std::filesystem::path& path);
+/// Writes @p mesh with its faces as they are (OBJ, OFF, ASCII PLY with double coordinates, to 17
+/// digits), atomically; STL gets the triangulation (triangulatePolygonMesh).
+Status writePolygonMesh(const PolygonMesh& mesh, const std::filesystem::path& path);
 
 }  // namespace isolab::geom

@@ -65,6 +65,13 @@ PolygonMesh polygonMeshFromTriangles(const TriangleMesh& mesh);
 /// the views, the ray tracer and the exporters.
 TriangleMesh triangulatePolygonMesh(const PolygonMesh& mesh);
 
+/// Joins pairs of triangles that share an edge, lie in one plane (unit normals within
+/// @p angleTolerance radians) and together make a strictly convex quad: the quads a triangulated
+/// quad mesh was made of (a box primitive's faces, a fan-triangulated OBJ), so that Catmull-Clark
+/// and Doo-Sabin refine the cage the modeller meant. Longest shared edges go first (the
+/// diagonals of rectangles); other faces stay as they are, and vertices are not touched.
+PolygonMesh joinCoplanarTriangles(const PolygonMesh& mesh, double angleTolerance = 1e-6);
+
 /// The OpenMesh polygon half-edge mesh with Isolab's traits (double positions), for schemes and
 /// editing that walk connectivity.
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
