@@ -11,7 +11,8 @@ add_subdirectory(primitives)
 add_subdirectory(sweeps)
 add_subdirectory(implicit)
 add_subdirectory(raytracer)
-add_subdirectory(splines)  # so far its STEP/IGES exchange library, isolab::splines_exchange (issue 12)
+add_subdirectory(splines)  # spline curves and surfaces: the plugin and its STEP/IGES exchange library (issue 12)
+add_subdirectory(subdivision)  # subdivision surfaces and curves (issue 13)
 
 # DESIGN.md "Boundaries": the plugin API is Qt- and VTK-free.
 isolab_forbid_gui_links(isolab_plugin_api)

@@ -1,8 +1,8 @@
 # test_plugins: one folder per plugin folder of plugins/: api (the plugin host through the same
 # registry and loader users get, the scene tree, the plugin verbs of isolab-cli, the real binary),
-# shared (the spec reader), example, implicit, primitives, sweeps. The ray tracer has its own suite
+# shared (the spec reader), example, implicit, primitives, sweeps, subdivision. The ray tracer has its own suite
 # (raytracer/, with the POV-Ray comparison in raytracer/povray).
-isolab_test_suite(plugins DIRS api shared example implicit primitives sweeps
+isolab_test_suite(plugins DIRS api shared example implicit primitives sweeps subdivision
   LINKS isolab::plugin_api isolab::plugin_shared isolab::volume)
 target_include_directories(test_plugins PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

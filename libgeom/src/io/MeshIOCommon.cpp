@@ -117,13 +117,15 @@ Result<TriangleMesh> ReadNotes::finish(TriangleMesh mesh, std::string_view forma
 }
 
 void FaceTally::report(ReadNotes& notes) const {
-    if (polygons > 0) {
+    // Read as polygons (readPolygonMesh), faces are kept whole: nothing was triangulated.
+    const bool polygonsKept = PolygonCapture::active() != nullptr;
+    if (polygons > 0 && !polygonsKept) {
         std::string how = std::to_string(polygons) + " faces with more than three corners into " + std::to_string(fromPolygons) + " triangles";
         if (earClipped > 0) how += " (" + std::to_string(earClipped) + " non-convex faces by ear clipping)";
         notes.warn("triangulated " + how);
     }
     if (repeats > 0) notes.warn("removed repeated corners from " + std::to_string(repeats) + " faces");
-    if (notSimple > 0)
+    if (notSimple > 0 && !polygonsKept)
         notes.warn(std::to_string(notSimple) + " faces are not simple polygons (they cross themselves or are degenerate): "
                    "fan-triangulated, the triangles may overlap");
     if (tooSmall > 0) notes.warn("skipped " + std::to_string(tooSmall) + " faces with fewer than three distinct corners");

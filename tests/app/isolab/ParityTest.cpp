@@ -76,7 +76,12 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"splines.insert-knot", {{"input", (dir / "sphere.step").string()}, {"u", "0.3"}, {"direction", "v"}}},
         {"splines.elevate-degree", {{"input", (dir / "sphere.step").string()}, {"by", "1"}}},
         {"splines.refine", {{"input", (dir / "sphere.step").string()}, {"per-span", "2"}}},
+        // The subdivision plugin: the cage file written below, quads kept in the OBJ.
+        {"subdivision.surface", {{"input", (dir / "cube.obj").string()}, {"levels", "2"}, {"creases", "0,1,2.5"}, {"corners", "7,10"}}},
+        {"subdivision.curve", {{"points", "0,0,0,10,0,10,20,0,0,30,0,10"}, {"scheme", "four-point"}, {"levels", "2"}}},
     };
+    writeText(dir / "cube.obj", "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n"
+                                "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
     for (const char* file : {"sphere.step", "sphere.igs"}) {
         const auto made = test::runProcess(ISOLAB_CLI, {"surface", "--shape", "sphere", "--radius", "8", "-o", (dir / file).string()},
                                            {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
@@ -97,7 +102,8 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         const auto parameters = algorithm->parameters();
         const std::string ext = splineExtensions.count(id)                           ? splineExtensions.at(id)
                                 : id == "raytracer.render" || id == "volume.slice" ? ".png"
-                                : id == "volume.info"                               ? ".json"
+                                : id == "volume.info" || id == "subdivision.curve"  ? ".json"
+                                : id == "subdivision.surface"                       ? ".obj"
                                                                                     : ".ply";
         const auto gui = dir / (id + ".gui" + ext), cli = dir / (id + ".cli" + ext);
 
