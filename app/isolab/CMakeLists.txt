@@ -46,6 +46,7 @@ add_library(isolab_app_ui STATIC
   docks/SurfacePanel.cpp
   docks/CsgEditor.cpp
   docks/SplineEditor.cpp
+  docks/SubdivisionEditor.cpp
   window/MainWindow.cpp
   window/MainWindowFiles.cpp
   window/MainWindowLayout.cpp

@@ -81,6 +81,12 @@ struct EditOverlay {
     std::vector<geom::Point3> joinPoints;            ///< the join points (subset of controlPoints)
     std::vector<std::array<geom::Point3, 2>> comb;   ///< curvature comb teeth: C(t) to C(t) − s κ(t) N(t)
     std::vector<geom::Point3> combOutline;           ///< the teeth's tips joined
+    /// Lines drawn in the highlight colour (a subdivision cage's creases).
+    std::vector<std::vector<geom::Point3>> highlighted;
+    /// Whether a press on a control point drags it (a spline's) or only picks it (a cage's corners).
+    bool dragPoints = true;
+    /// Whether a press near a line of @c polygon picks it (a cage's edges, for creases).
+    bool pickLines = false;
     bool empty() const { return controlPoints.empty(); }
 };
 struct OverlayOptions {

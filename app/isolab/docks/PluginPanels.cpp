@@ -17,6 +17,7 @@
 #include "core/Document.h"
 #include "CsgEditor.h"
 #include "SplineEditor.h"
+#include "SubdivisionEditor.h"
 #include "PluginPanelsDetail.h"
 #include "SceneDock.h"
 #include "isolab/builtin/BuiltinAlgorithms.h"
@@ -156,6 +157,9 @@ PluginPanels::PluginPanels(QMainWindow* window, Document& document, SurfaceView*
     m_splineEditor = new SplineEditor(*this, view, window);
     window->addDockWidget(Qt::LeftDockWidgetArea, m_splineEditor);
     m_splineEditor->hide();
+    m_subdivisionEditor = new SubdivisionEditor(*this, view, window);
+    window->addDockWidget(Qt::LeftDockWidgetArea, m_subdivisionEditor);
+    m_subdivisionEditor->hide();
     m_sceneDock = new SceneDock(*this, window);
     window->addDockWidget(Qt::LeftDockWidgetArea, m_sceneDock);
     m_sceneDock->hide();

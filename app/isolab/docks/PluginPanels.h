@@ -52,6 +52,7 @@ namespace isolab::app {
 
 class CsgEditor;
 class SplineEditor;
+class SubdivisionEditor;
 class Document;
 class SceneDock;
 class SurfaceView;
@@ -112,6 +113,8 @@ public:
     CsgEditor* csgEditor() const { return m_csgEditor; }
     /// The "Spline" dock (SplineEditor.h): the curve or surface selected in the Scene dock.
     SplineEditor* splineEditor() const { return m_splineEditor; }
+    /// The "Subdivision" dock (SubdivisionEditor.h): the cage, creases and corners of a subdivision node.
+    SubdivisionEditor* subdivisionEditor() const { return m_subdivisionEditor; }
     /// Shows @p mesh (in the node's own coordinates) on @p id's model instead of its mesh, the
     /// scene unchanged (a CSG edit's preview); nullptr ends it.
     void setLivePreview(plugin::NodeId id, std::shared_ptr<const geom::TriangleMesh> mesh);
@@ -151,6 +154,9 @@ public:
     /// Loads the parameters recorded on @p id into its panel, shows the panel ("Editing <name>");
     /// fails with a message for nodes no panel made.
     Status editNode(plugin::NodeId id);
+    /// The parameter values recorded on @p id by the panel run that made it (typed by its
+    /// algorithm's table); fails for nodes no panel made.
+    Result<plugin::ParameterValues> recordedValues(plugin::NodeId id) const;
     /// The node @p algorithmId's panel edits, or kNoNode (it adds new nodes).
     plugin::NodeId editedNode(const std::string& algorithmId) const;
     /// "New": the panel adds new nodes again (a pending preview of the edited node is dropped).
@@ -244,6 +250,7 @@ private:
     SceneDock* m_sceneDock = nullptr;
     CsgEditor* m_csgEditor = nullptr;
     SplineEditor* m_splineEditor = nullptr;
+    SubdivisionEditor* m_subdivisionEditor = nullptr;
     QAction* m_openSceneAction = nullptr;
     QAction* m_saveSceneAction = nullptr;
     std::map<std::string, plugin::NodeId> m_previews;  ///< algorithm id -> its preview's node

@@ -297,6 +297,16 @@ ParameterForm* PluginPanels::formFor(const std::string& algorithmId) const {
     return dock ? dock->findChild<ParameterForm*>() : nullptr;
 }
 
+Result<ParameterValues> PluginPanels::recordedValues(NodeId id) const {
+    const Node* node = m_scene.find(id);
+    if (!node) return Result<ParameterValues>::failure("no node " + std::to_string(id));
+    const std::string algorithmId = textProperty(*node, kAlgorithmProperty);
+    const Algorithm* algorithm = registry().algorithm(algorithmId);
+    if (!algorithm || !node->property(kParametersProperty))
+        return Result<ParameterValues>::failure("'" + node->name + "' records no parameters of a loaded algorithm");
+    return parseRecordedParameters(*algorithm, textProperty(*node, kParametersProperty), node->name);
+}
+
 Status PluginPanels::editNode(NodeId id) {
     const Node* node = m_scene.find(id);
     if (!node) return Status::failure("no node " + std::to_string(id));

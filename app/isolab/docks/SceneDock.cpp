@@ -14,6 +14,7 @@
 
 #include "CsgEditor.h"
 #include "SplineEditor.h"
+#include "SubdivisionEditor.h"
 #include "PluginPanels.h"
 #include "isolab/plugin/Command.h"
 
@@ -306,6 +307,15 @@ void SceneDock::onSelectionChanged() {
         if (isSpline) {
             spline->show();
             spline->raise();
+        }
+    }
+    // A subdivision node selected alone opens in the "Subdivision" dock (its cage drawn over it).
+    if (SubdivisionEditor* subdivision = m_panels.subdivisionEditor()) {
+        const bool isSubdivision = single && m_panels.editorOf(id) == SubdivisionEditor::kAlgorithm;
+        subdivision->setNode(isSubdivision ? id : kNoNode);
+        if (isSubdivision) {
+            subdivision->show();
+            subdivision->raise();
         }
     }
     // Selecting a node a panel made opens it in that panel.

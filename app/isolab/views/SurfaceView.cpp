@@ -232,11 +232,12 @@ void SurfaceView::setEditOverlay(const splines::EditOverlay& overlay) {
         return;
     }
     using Rgb = std::array<unsigned char, 3>;
-    constexpr Rgb kNet{235, 200, 60}, kComb{220, 90, 220}, kPoint{250, 225, 90}, kSelected{255, 70, 50}, kJoin{80, 220, 255}, kKnot{90, 230, 120};
+    constexpr Rgb kNet{235, 200, 60}, kComb{220, 90, 220}, kHighlight{255, 60, 60}, kPoint{250, 225, 90}, kSelected{255, 70, 50}, kJoin{80, 220, 255}, kKnot{90, 230, 120};
     std::vector<std::pair<std::vector<geom::Point3>, Rgb>> strips;
     for (const auto& line : overlay.polygon) strips.push_back({line, kNet});
     for (const auto& tooth : overlay.comb) strips.push_back({{tooth[0], tooth[1]}, kComb});
     strips.push_back({overlay.combOutline, kComb});
+    for (const auto& line : overlay.highlighted) strips.push_back({line, kHighlight});
     p.overlayLines->GetMapper()->SetInputDataObject(linesData(strips));
     std::vector<std::pair<geom::Point3, Rgb>> dots;
     for (std::size_t i = 0; i < overlay.controlPoints.size(); ++i) {
@@ -285,6 +286,27 @@ geom::Point3 SurfaceView::worldAtDepthOf(QPointF widgetPos, const geom::Point3& 
     return {w[0], w[1], w[2]};
 }
 
+int SurfaceView::overlayLineAt(QPointF widgetPos, double tolerance) const {
+    const auto& lines = m_pipeline->overlay.polygon;
+    int best = -1;
+    double bestDistance = tolerance;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        for (std::size_t k = 0; k + 1 < lines[i].size(); ++k) {
+            const QPointF a = widgetPosition(lines[i][k]), b = widgetPosition(lines[i][k + 1]);
+            const QPointF ab = b - a, ap = widgetPos - a;
+            const double len2 = QPointF::dotProduct(ab, ab);
+            const double t = len2 > 0 ? std::clamp(QPointF::dotProduct(ap, ab) / len2, 0.0, 1.0) : 0.0;
+            const QPointF nearest = a + ab * t;
+            const double d = std::hypot(widgetPos.x() - nearest.x(), widgetPos.y() - nearest.y());
+            if (d <= bestDistance) {
+                bestDistance = d;
+                best = static_cast<int>(i);
+            }
+        }
+    }
+    return best;
+}
+
 int SurfaceView::controlPointAt(QPointF widgetPos, double tolerance) const {
     const auto& points = m_pipeline->overlay.controlPoints;
     int best = -1;
@@ -310,7 +332,16 @@ bool SurfaceView::eventFilter(QObject* watched, QEvent* event) {
     if (type == QEvent::MouseButtonPress) {
         if (mouse->button() != Qt::LeftButton || mouse->modifiers() != Qt::NoModifier) return false;
         const int index = controlPointAt(mouse->localPos());
-        if (index < 0) return false;  // the camera's
+        if (index < 0) {
+            const int line = p.overlay.pickLines ? overlayLineAt(mouse->localPos()) : -1;
+            if (line < 0) return false;  // the camera's
+            emit overlayLinePressed(line);
+            return true;
+        }
+        if (!p.overlay.dragPoints) {
+            emit controlPointPressed(index);
+            return true;
+        }
         p.dragging = index;
         p.dragStart = p.overlay.controlPoints[static_cast<std::size_t>(index)];
         emit controlPointPressed(index);

@@ -60,6 +60,9 @@ public:
     /// The control point of the overlay drawn nearest to @p widgetPos (logical pixels of
     /// renderWidget()), within @p tolerance pixels; -1 when none.
     int controlPointAt(QPointF widgetPos, double tolerance = kPickTolerance) const;
+    /// The line of the overlay's polygon drawn nearest to @p widgetPos, within @p tolerance pixels
+    /// of one of its segments; -1 when none.
+    int overlayLineAt(QPointF widgetPos, double tolerance = kPickTolerance) const;
     /// Where @p world is drawn, in logical pixels of renderWidget().
     QPointF widgetPosition(const geom::Point3& world) const;
     /// The point under @p widgetPos at the screen depth of @p world (what a drag of a point at
@@ -77,6 +80,8 @@ signals:
     void controlPointDragged(int index, double x, double y, double z);
     /// The drag ended at this position.
     void controlPointReleased(int index, double x, double y, double z);
+    /// A press near line @p index of the overlay's polygon (overlays that pick lines).
+    void overlayLinePressed(int index);
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;

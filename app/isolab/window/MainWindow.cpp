@@ -38,6 +38,7 @@
 #include "docks/RenderDock.h"
 #include "docks/CsgEditor.h"
 #include "docks/SplineEditor.h"
+#include "docks/SubdivisionEditor.h"
 #include "docks/SceneDock.h"
 #include "UndoCommands.h"
 #include "isolab/plugin/PluginHost.h"
@@ -216,6 +217,7 @@ MainWindow::~MainWindow() {
     if (m_pluginPanels) {
         delete m_pluginPanels->csgEditor();
         delete m_pluginPanels->splineEditor();
+        delete m_pluginPanels->subdivisionEditor();
         delete m_pluginPanels->sceneDock();
         delete m_pluginPanels;
     }
@@ -351,6 +353,7 @@ void MainWindow::buildMenus() {
     viewMenu->addAction(m_pluginPanels->sceneDock()->toggleViewAction());
     viewMenu->addAction(m_pluginPanels->csgEditor()->toggleViewAction());
     viewMenu->addAction(m_pluginPanels->splineEditor()->toggleViewAction());
+    viewMenu->addAction(m_pluginPanels->subdivisionEditor()->toggleViewAction());
     viewMenu->addAction(m_renderDock->toggleViewAction());
     m_hidePatientAction = viewMenu->addAction(tr("&Hide patient details"), this, [this](bool on) { setPatientDetailsHidden(on); });
     m_hidePatientAction->setCheckable(true);

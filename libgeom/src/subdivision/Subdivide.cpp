@@ -131,6 +131,12 @@ Result<SubdivisionScheme> schemeFromName(const std::string& name) {
     return Result<SubdivisionScheme>::failure("unknown subdivision scheme '" + name + "' (known: " + known + ")");
 }
 
+PolygonMesh subdivisionCage(PolygonMesh mesh, SubdivisionScheme scheme, bool joinTriangles) {
+    const bool quads = scheme == SubdivisionScheme::CatmullClark || scheme == SubdivisionScheme::DooSabin;
+    if (quads && joinTriangles && mesh.faceCount() > 0 && mesh.allTriangles()) return joinCoplanarTriangles(mesh);
+    return mesh;
+}
+
 Result<SubdivisionEstimate> estimateSubdivision(const PolygonMesh& mesh, SubdivisionScheme scheme, int levels) {
     const auto topology = checkForScheme(mesh, scheme, levels);
     if (!topology) return Result<SubdivisionEstimate>::failureFrom(topology);

@@ -102,6 +102,7 @@ Result<std::uint32_t> indexOf(double value, std::size_t count, const std::string
 struct Cage {
     geom::PolygonMesh mesh;
     std::string name;
+    NodeId node = kNoNode;  ///< the scene node it came from
 };
 Result<Cage> cageOf(const ParameterValues& values, Context& context, const std::string& owner) {
     using R = Result<Cage>;
@@ -114,7 +115,7 @@ Result<Cage> cageOf(const ParameterValues& values, Context& context, const std::
         auto read = geom::readPolygonMesh(path);
         if (!read) return R::failureFrom(read);
         for (const auto& d : read.diagnostics()) context.warn(d.message, d.location);
-        return Cage{std::move(*read), path.stem().string()};
+        return Cage{std::move(*read), path.stem().string(), kNoNode};
     }
     const Scene* scene = context.scene();
     if (!scene) return R::failure({parameterError("node", "needs a document (--scene DOC.json on the command line)", owner)});
@@ -125,7 +126,7 @@ Result<Cage> cageOf(const ParameterValues& values, Context& context, const std::
         return R::failure({parameterError("node", describeNode(*node) + " has no mesh to subdivide", owner)});
     auto world = worldMesh(*scene, id);
     if (!world) return R::failureFrom(world);
-    return Cage{geom::polygonMeshFromTriangles(*world), node->name};
+    return Cage{geom::polygonMeshFromTriangles(*world), node->name, id};
 }
 
 Result<RunOutput> runSurface(const ParameterValues& values, Context& context) {
@@ -139,9 +140,7 @@ Result<RunOutput> runSurface(const ParameterValues& values, Context& context) {
     if (!budget) return R::failureFrom(budget);
     auto cage = cageOf(values, context, id);
     if (!cage) return R::failureFrom(cage);
-    geom::PolygonMesh& mesh = cage->mesh;
-    const bool quadScheme = *scheme == geom::SubdivisionScheme::CatmullClark || *scheme == geom::SubdivisionScheme::DooSabin;
-    if (quadScheme && values.getBool("join-triangles") && mesh.allTriangles()) mesh = geom::joinCoplanarTriangles(mesh);
+    const geom::PolygonMesh mesh = geom::subdivisionCage(std::move(cage->mesh), *scheme, values.getBool("join-triangles"));
 
     geom::SubdivisionOptions options;
     options.levels = static_cast<int>(values.getInt("levels"));
@@ -214,8 +213,18 @@ Result<RunOutput> runSurface(const ParameterValues& values, Context& context) {
     out.report["quads"] = quads;
     out.report["estimate_mib"] = static_cast<double>(estimate->bytes) / (1024.0 * 1024.0);
     out.report["limit"] = limit;
-    if (toScene)
-        out.command = spec::addMeshNode(std::move(triangles), cage->name + " (" + geom::schemeName(*scheme) + " " + std::to_string(options.levels) + ")", id);
+    if (toScene) {
+        auto add = spec::addMeshNode(std::move(triangles), cage->name + " (" + geom::schemeName(*scheme) + " " + std::to_string(options.levels) + ")", id);
+        if (cage->node == kNoNode) out.command = std::move(add);
+        else {
+            // The smooth result takes the cage node's place in the view: the cage is hidden (the
+            // app draws it as an overlay over the result), as CSG hides its operands.
+            auto macro = std::make_unique<MacroCommand>("Subdivide '" + cage->name + "'");
+            macro->add(std::move(add));
+            macro->add(std::make_unique<SetPropertyCommand>(cage->node, "visible", Value(false)));
+            out.command = std::move(macro);
+        }
+    }
     context.progress(1.0, "done");
     return out;
 }

@@ -65,6 +65,12 @@ struct SubdivisionOptions {
     std::function<bool(int, int)> progress;
 };
 
+/// The cage @p scheme refines for @p mesh: for Catmull-Clark and Doo-Sabin an all-triangle mesh
+/// (a scene node's mesh, an STL) has its coplanar triangle pairs joined back into quads
+/// (joinCoplanarTriangles) when @p joinTriangles; otherwise @p mesh as it is. What the
+/// subdivision plugin refines and the app draws as the cage.
+PolygonMesh subdivisionCage(PolygonMesh mesh, SubdivisionScheme scheme, bool joinTriangles);
+
 /// What subdivide() of @p mesh with @p scheme to @p levels would make. Fails as subdivide()
 /// does for a mesh the scheme cannot refine.
 Result<SubdivisionEstimate> estimateSubdivision(const PolygonMesh& mesh, SubdivisionScheme scheme, int levels);
