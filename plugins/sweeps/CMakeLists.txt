@@ -1,7 +1,8 @@
-# plugins/sweeps: extrusion, revolution and the general sweep (verbs sweep, extrude, revolve;
-# docs/sweep-spec.md). The sweep spec reader and the panel come from plugins/shared.
+# plugins/sweeps: extrusion, revolution, the general sweep and the sweep along curve nodes (verbs sweep,
+# extrude, revolve, sweep-curves; docs/sweep-spec.md). The sweep spec reader and the panel come from
+# plugins/shared.
 isolab_add_plugin(sweeps
-  SOURCES src/SweepsPlugin.cpp src/SweepAlgorithms.cpp
+  SOURCES src/SweepsPlugin.cpp src/SweepAlgorithms.cpp src/SweepSupport.cpp src/CurveSweep.cpp
   LINKS isolab::plugin_shared
   UI_SOURCES ui/SweepsUi.cpp
   UI_LINKS isolab::plugin_shared_ui)

@@ -3,8 +3,10 @@
 // load from the build tree's plugin folder), parse its JSON report, read back its mesh.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,9 @@ inline VerbRun runVerb(const std::vector<std::string>& args) {
     if (v.run.status == 0) v.report = nlohmann::json::parse(v.run.out);
     return v;
 }
+
+/// The area of the regular n-gon inscribed in a circle of radius r.
+inline double ngonArea(double r, int n) { return n * r * r * std::sin(2 * std::numbers::pi / n) / 2; }
 
 inline void writeText(const std::filesystem::path& file, const std::string& text) {
     std::ofstream out(file);

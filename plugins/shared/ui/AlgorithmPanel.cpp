@@ -24,6 +24,7 @@ AlgorithmPanel::AlgorithmPanel(PanelHost& host, const Algorithm& algorithm, QWid
     auto* summary = new QLabel(QString::fromStdString(algorithm.info().summary), this);
     summary->setWordWrap(true);
     m_form = new ParameterForm(algorithm.parameters(), this);
+    m_form->setScene([&host] { return host.scene(); });
     auto* buttons = new QHBoxLayout;
     auto* previewButton = new QPushButton(tr("Preview"), this);
     previewButton->setObjectName("preview");

@@ -1,10 +1,8 @@
 // sweeps.sweep, sweeps.extrude and sweeps.revolve: parameter tables at the top, then the runs.
 #include "SweepAlgorithms.h"
 
-#include <numbers>
-
+#include "SweepSupport.h"
 #include "isolab/geom/Sweep.h"
-#include "isolab/spec/MeshOutput.h"
 #include "isolab/spec/SpecReader.h"
 #include "isolab/spec/SweepSpec.h"
 
@@ -13,20 +11,6 @@ namespace isolab::sweeps {
 using namespace plugin;
 
 namespace {
-
-constexpr double kDegrees = std::numbers::pi / 180;
-const std::vector<std::string> kMeshExtensions{".ply", ".stl", ".obj", ".off"};
-
-ParameterSpec outputParameter() {
-    return param::path("output", PathRole::Output)
-        .withExtensions(kMeshExtensions)
-        .withShortName('o')
-        .makeOptional()
-        .withHelp("where to write the mesh (PLY, STL, OBJ or OFF; written atomically)");
-}
-ParameterSpec addToSceneParameter() {
-    return param::boolean("add-to-scene", false).withHelp("also add the mesh to the document as a mesh node (the panel's preview)");
-}
 
 std::vector<ParameterSpec> sweepParameters() {
     return {
@@ -67,41 +51,10 @@ std::vector<ParameterSpec> revolveParameters() {
     };
 }
 
-AlgorithmInfo info(std::string id, std::string label, std::string verb, std::string summary, std::vector<std::string> positionals = {}) {
-    AlgorithmInfo i;
-    i.id = std::move(id);
-    i.label = std::move(label);
-    i.verb = std::move(verb);
-    i.summary = std::move(summary);
-    i.category = "Sweeps";
-    i.positionals = std::move(positionals);
-    i.details = "JSON keys: output, vertices, triangles, volume_mm3, area_mm2, watertight, boundary_edges, scene_changed.";
-    return i;
-}
-
 std::vector<geom::Point2> pairs(const std::vector<double>& list) {
     std::vector<geom::Point2> out;
     for (std::size_t i = 0; i + 1 < list.size(); i += 2) out.push_back({list[i], list[i + 1]});
     return out;
-}
-
-/// Writes, reports and (with add-to-scene) adds the mesh: the common end of every run.
-Result<RunOutput> finish(const std::string& id, Result<geom::TriangleMesh> mesh, const ParameterValues& values, Context& context,
-                         const std::string& nodeName) {
-    if (!mesh) return Result<RunOutput>::failureFrom(mesh);
-    if (!context.progress(0.8, "writing")) return Result<RunOutput>::failure({cancelledDiagnostic(id)});
-    RunOutput out;
-    const std::filesystem::path output = values.has("output") ? values.getString("output") : std::string();
-    if (auto ok = spec::writeAndReport(*mesh, output, context, out); !ok) return Result<RunOutput>::failureFrom(ok);
-    if (values.getBool("add-to-scene")) out.command = spec::addMeshNode(std::move(*mesh), nodeName, id);
-    context.progress(1.0, "done");
-    return out;
-}
-
-Status checkSomethingToDo(const ParameterValues& values, const std::string& id) {
-    if (!values.has("output") && !values.getBool("add-to-scene"))
-        return Status::failure("nothing to do: give an output file (-o OUT.ply) or --add-to-scene", id);
-    return Ok{};
 }
 
 Result<RunOutput> runSweep(const ParameterValues& values, Context& context) {
@@ -111,7 +64,7 @@ Result<RunOutput> runSweep(const ParameterValues& values, Context& context) {
     auto json = spec::readSpecFile(specFile);
     if (!json) return Result<RunOutput>::failureFrom(json);
     if (!context.progress(0.1, "sweeping")) return Result<RunOutput>::failure({cancelledDiagnostic(id)});
-    return finish(id, spec::sweepFromSpec(*json, "", specFile), values, context, specFile.stem().string());
+    return finishMesh(id, spec::sweepFromSpec(*json, "", specFile), values, context, specFile.stem().string());
 }
 
 Result<RunOutput> runExtrude(const ParameterValues& values, Context& context) {
@@ -126,7 +79,7 @@ Result<RunOutput> runExtrude(const ParameterValues& values, Context& context) {
     spec.twistRadians = values.getDouble("twist") * kDegrees;
     spec.endScale = values.getDouble("end-scale");
     spec.capped = values.getBool("caps");
-    return finish(id, geom::extrude(section, spec), values, context, "extrusion");
+    return finishMesh(id, geom::extrude(section, spec), values, context, "extrusion");
 }
 
 Result<RunOutput> runRevolve(const ParameterValues& values, Context& context) {
@@ -139,24 +92,24 @@ Result<RunOutput> runRevolve(const ParameterValues& values, Context& context) {
     spec.angleRadians = values.getDouble("angle") * kDegrees;
     spec.segments = static_cast<int>(values.getInt("segments"));
     spec.capped = values.getBool("caps");
-    return finish(id, geom::revolve(spec), values, context, "revolution");
+    return finishMesh(id, geom::revolve(spec), values, context, "revolution");
 }
 
 }  // namespace
 
 std::unique_ptr<Algorithm> makeSweepAlgorithm() {
-    auto i = info("sweeps.sweep", "Sweep from spec", "sweep",
+    auto i = sweepInfo("sweeps.sweep", "Sweep from spec", "sweep",
                   "Builds an extrusion, surface of revolution or general sweep from a JSON spec (docs/sweep-spec.md).", {"spec"});
     return makeAlgorithm(std::move(i), sweepParameters(), runSweep);
 }
 
 std::unique_ptr<Algorithm> makeExtrudeAlgorithm() {
-    return makeAlgorithm(info("sweeps.extrude", "Extrusion", "extrude", "Extrudes a section polygon along +z with twist and end scale."),
+    return makeAlgorithm(sweepInfo("sweeps.extrude", "Extrusion", "extrude", "Extrudes a section polygon along +z with twist and end scale."),
                          extrudeParameters(), runExtrude);
 }
 
 std::unique_ptr<Algorithm> makeRevolveAlgorithm() {
-    return makeAlgorithm(info("sweeps.revolve", "Surface of revolution", "revolve", "Revolves an (r, z) profile about the z axis."),
+    return makeAlgorithm(sweepInfo("sweeps.revolve", "Surface of revolution", "revolve", "Revolves an (r, z) profile about the z axis."),
                          revolveParameters(), runRevolve);
 }
 

@@ -13,10 +13,13 @@
 #include "RunProcess.h"
 #include "TempDir.h"
 #include "isolab/geom/MeshIO.h"
+#include "isolab/geom/NurbsShapes.h"
 #include "isolab/geom/Primitives.h"
 #include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/Parameter.h"
 #include "isolab/plugin/Registry.h"
+#include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
 
 using namespace isolab;
 
@@ -50,6 +53,31 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"primitive": "cylinder", "radius": 4, "height": 30, "transform": {"translate": [0, 0, -15]}}]}})");
     const std::filesystem::path data = ISOLAB_TEST_DATA_DIR;
     const std::filesystem::path scenes = std::filesystem::path(ISOLAB_TEST_DATA_DIR).parent_path().parent_path() / "data-synth" / "scenes";
+    // sweeps.curves sweeps curve nodes of the document: the same scene is the window's document and
+    // the CLI's --scene (node ids as saved): a NURBS circle path and a closed square section.
+    const auto curvesDoc = dir / "curves.json";
+    std::string pathNode, sectionNode;
+    {
+        plugin::Scene curves;
+        const auto add = [&](const std::string& name, std::map<std::string, plugin::Value> properties) {
+            plugin::NodeTree tree = plugin::singleNode("curve", name, std::move(properties));
+            curves.assignIds(tree);
+            const plugin::NodeId id = tree.nodes[0].id;
+            REQUIRE(curves.insertTree(std::move(tree), curves.rootId()));
+            return std::to_string(id);
+        };
+        auto ring = geom::nurbsCircle({0, 0, 0}, 15);
+        REQUIRE(ring);
+        pathNode = add("ring", plugin::curveProperties(*ring));
+        sectionNode = add("square", {{"kind", std::string("polyline")}, {"points", std::vector<double>{-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}},
+                                     {"closed", true}});
+        REQUIRE(plugin::saveScene(curves, curvesDoc));
+        auto loaded = plugin::loadScene(curvesDoc);
+        REQUIRE(loaded);
+        REQUIRE(w.panels->replaceScene(loaded->state(), "Open scene 'curves.json'"));
+    }
+    // Extra command-line arguments of an algorithm (beside its parameter values).
+    const std::map<std::string, std::vector<std::string>> cliExtras = {{"sweeps.curves", {"--scene=" + curvesDoc.string()}}};
     // Values as a user types them (besides "output"), by algorithm id.
     const std::map<std::string, std::map<std::string, std::string>> samples = {
         {"example.scale-mesh", {{"input", mesh.string()}, {"factor", "3"}, {"about", "origin"}}},
@@ -58,6 +86,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"sweeps.sweep", {{"spec", (scenes / "flume.sweep.json").string()}}},
         {"sweeps.extrude", {{"height", "12"}, {"twist", "45"}, {"end-scale", "0.5"}}},
         {"sweeps.revolve", {{"angle", "270"}, {"segments", "24"}}},
+        {"sweeps.curves", {{"path", pathNode}, {"section", sectionNode}, {"twist", "90"}, {"path-samples", "40"}}},
         {"implicit.blobs", {{"sources", "-6,0,0,10,6,0,0,8"}, {"kernel", "metaball"}, {"level", "0.4"}, {"resolution", "1"}}},
         {"raytracer.render", {{"input", (data / "scenes" / "csg-reflection.pov").string()}, {"width", "48"}, {"height", "32"}}},
         // The built-in algorithms (plugins/builtin), the app's generated panels of isolab-cli's verbs.
@@ -112,6 +141,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
             values.set(name, *value);
             args.push_back("--" + name + "=" + text);
         }
+        if (cliExtras.count(id)) args.insert(args.end(), cliExtras.at(id).begin(), cliExtras.at(id).end());
         values.set("output", plugin::Value(gui.string()));
         auto ran = w.panels->run(id, values);
         INFO(ran.errorText());

@@ -25,7 +25,7 @@ TEST_CASE("isolab-cli plugins: primitives and sweeps load with their verbs, noth
     REQUIRE(plugins.count("primitives"));
     REQUIRE(plugins.count("sweeps"));
     CHECK(plugins["primitives"]["verbs"] == json::array({"primitive", "csg"}));
-    CHECK(plugins["sweeps"]["verbs"] == json::array({"sweep", "extrude", "revolve"}));
+    CHECK(plugins["sweeps"]["verbs"] == json::array({"sweep", "extrude", "revolve", "sweep-curves"}));
     for (const auto& f : j["failed"]) {
         const std::string stem = fs::path(f["path"].get<std::string>()).stem().string();
         CHECK(stem != "primitives");

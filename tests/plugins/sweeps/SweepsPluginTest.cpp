@@ -13,8 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-/// The area of the regular n-gon inscribed in a circle of radius r.
-double ngonArea(double r, int n) { return n * r * r * std::sin(2 * kPi / n) / 2; }
+using test::ngonArea;
 }  // namespace
 
 TEST_CASE("sweep: a circle along a straight path encloses pi r^2 L", "[plugins][sweeps]") {

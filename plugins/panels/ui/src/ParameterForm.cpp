@@ -8,12 +8,15 @@
 #include <QHBoxLayout>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QSpinBox>
 
 #include <array>
 #include <cmath>
 #include <optional>
 #include <limits>
+
+#include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::plugin {
 
@@ -38,6 +41,40 @@ QDoubleSpinBox* doubleSpin(const ParameterSpec& spec, QWidget* parent) {
     box->setRange(lo, hi);
     if (!spec.units.empty()) box->setSuffix(QString::fromStdString(" " + spec.units));
     return box;
+}
+
+/// A combo box that asks to be refilled just before it opens (the document may have changed).
+class NodePicker : public QComboBox {
+public:
+    using QComboBox::QComboBox;
+    std::function<void()> beforePopup;
+    void showPopup() override {
+        if (beforePopup) beforePopup();
+        QComboBox::showPopup();
+    }
+};
+
+constexpr qulonglong kNoNodeData = 0;  // kNoNode: the "(none)" entry
+
+/// Refills @p picker with the nodes of @p scene that @p spec accepts, keeping its selection (a
+/// node no longer there stays listed as such, so a value is never changed behind the user's back).
+void fillNodePicker(QComboBox* picker, const ParameterSpec& spec, const Scene* scene) {
+    const qulonglong current = picker->currentIndex() < 0 ? kNoNodeData : picker->currentData().toULongLong();
+    const QSignalBlocker block(picker);
+    picker->clear();
+    if (!spec.required()) picker->addItem(QObject::tr("(none)"), kNoNodeData);
+    if (scene)
+        for (const NodeId id : scene->nodeIds()) {
+            const Node& node = scene->node(id);
+            if (spec.nodeType.empty() || node.type == spec.nodeType)
+                picker->addItem(QString::fromStdString(describeNode(node)), qulonglong{id});
+        }
+    int index = picker->findData(current);
+    if (index < 0 && current != kNoNodeData) {
+        picker->addItem(QObject::tr("node %1 (not in the document)").arg(current), current);
+        index = picker->count() - 1;
+    }
+    picker->setCurrentIndex(index < 0 && picker->count() > 0 ? 0 : index);
 }
 
 }  // namespace
@@ -137,10 +174,36 @@ ParameterForm::ParameterForm(std::vector<ParameterSpec> specs, QWidget* parent) 
                 editor = row;
                 break;
             }
-            case ParameterType::String:
-            case ParameterType::DoubleList:
             case ParameterType::NodeRef: {
-                // Text forms as on the command line ("1,2,3" for lists, the node id for nodes).
+                auto* picker = new NodePicker(this);
+                const ParameterSpec copy = spec;
+                const auto refresh = [this, picker, copy] { fillNodePicker(picker, copy, m_scene ? m_scene() : nullptr); };
+                picker->beforePopup = refresh;
+                m_refreshNodePickers.push_back(refresh);
+                refresh();
+                connect(picker, qOverload<int>(&QComboBox::currentIndexChanged), this, &ParameterForm::changed);
+                m_readers[name] = [picker]() -> std::optional<Value> {
+                    const qulonglong id = picker->currentIndex() < 0 ? kNoNodeData : picker->currentData().toULongLong();
+                    if (id == kNoNodeData) return std::nullopt;
+                    return Value(NodeRef{NodeId{id}});
+                };
+                m_writers[name] = [picker, refresh](const Value& v) {
+                    const auto* ref = std::get_if<NodeRef>(&v);
+                    const auto* whole = std::get_if<std::int64_t>(&v);
+                    const qulonglong id = ref ? qulonglong{ref->id} : whole && *whole > 0 ? static_cast<qulonglong>(*whole) : kNoNodeData;
+                    if (picker->findData(id) < 0 && id != kNoNodeData) {
+                        picker->addItem(tr("node %1").arg(id), id);
+                        picker->setCurrentIndex(picker->count() - 1);
+                        refresh();  // names it when the document has it
+                    }
+                    picker->setCurrentIndex(picker->findData(id));
+                };
+                editor = picker;
+                break;
+            }
+            case ParameterType::String:
+            case ParameterType::DoubleList: {
+                // Text forms as on the command line ("1,2,3" for lists).
                 auto* line = new QLineEdit(this);
                 connect(line, &QLineEdit::textChanged, this, &ParameterForm::changed);
                 const ParameterSpec copy = spec;
@@ -152,7 +215,7 @@ ParameterForm::ParameterForm(std::vector<ParameterSpec> specs, QWidget* parent) 
                     return parsed ? *parsed : Value(line->text().toStdString());
                 };
                 m_writers[name] = [line](const Value& v) {
-                    line->setText(QString::fromStdString(std::holds_alternative<NodeRef>(v) ? std::to_string(std::get<NodeRef>(v).id) : formatValue(v)));
+                    line->setText(QString::fromStdString(formatValue(v)));
                 };
                 editor = line;
                 break;
@@ -178,6 +241,11 @@ ParameterValues ParameterForm::values() const {
 void ParameterForm::setValues(const ParameterValues& values) {
     for (const auto& [name, value] : values.all())
         if (auto it = m_writers.find(name); it != m_writers.end()) it->second(value);
+}
+
+void ParameterForm::setScene(std::function<const Scene*()> scene) {
+    m_scene = std::move(scene);
+    for (const auto& refresh : m_refreshNodePickers) refresh();
 }
 
 QWidget* ParameterForm::editor(const std::string& name) const {

@@ -2,7 +2,9 @@
 /// @file ParameterForm.h
 /// @brief A form generated from a ParameterSpec table (GUI/CLI parity: the same table makes the
 /// CLI options): a check box, spin box, combo box, line edit or file chooser per parameter, with
-/// ranges, units as suffixes, defaults and help as tooltips.
+/// ranges, units as suffixes, defaults and help as tooltips. A node reference is a node picker:
+/// the document's nodes of the parameter's node type (ParameterSpec::nodeType; any type when
+/// empty), by describeNode, with "(none)" first when the parameter is optional.
 
 #include <QWidget>
 
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "isolab/plugin/Parameter.h"
+#include "isolab/plugin/Scene.h"
 
 namespace isolab::plugin {
 
@@ -28,6 +31,10 @@ public:
     const std::vector<ParameterSpec>& specs() const { return m_specs; }
     /// The editor widget of a parameter (for tests and custom layouts), or nullptr.
     QWidget* editor(const std::string& name) const;
+    /// Where the node pickers find the document (nullptr from it: no document). Read now and each
+    /// time a picker opens, so nodes added later are offered; without it a picker offers only the
+    /// node its value names.
+    void setScene(std::function<const Scene*()> scene);
 
 signals:
     void changed();
@@ -37,6 +44,8 @@ private:
     std::map<std::string, QWidget*> m_editors;
     std::map<std::string, std::function<std::optional<Value>()>> m_readers;
     std::map<std::string, std::function<void(const Value&)>> m_writers;
+    std::function<const Scene*()> m_scene;
+    std::vector<std::function<void()>> m_refreshNodePickers;
 };
 
 }  // namespace isolab::plugin
