@@ -77,10 +77,27 @@ void fillNodePicker(QComboBox* picker, const ParameterSpec& spec, const Scene* s
     picker->setCurrentIndex(index < 0 && picker->count() > 0 ? 0 : index);
 }
 
+/// Where the form's node pickers find the document, and how to refresh them: a child object, not
+/// members, because ParameterForm's layout is part of the plugin SDK's ABI (plugins built against
+/// an older header allocate it).
+class SceneSource : public QObject {
+public:
+    using QObject::QObject;
+    std::function<const Scene*()> scene;
+    std::vector<std::function<void()>> refreshers;
+};
+
+SceneSource* sceneSourceOf(const QObject* form) {
+    for (QObject* child : form->children())
+        if (auto* source = dynamic_cast<SceneSource*>(child)) return source;
+    return nullptr;
+}
+
 }  // namespace
 
 ParameterForm::ParameterForm(std::vector<ParameterSpec> specs, QWidget* parent) : QWidget(parent), m_specs(std::move(specs)) {
     auto* layout = new QFormLayout(this);
+    auto* source = new SceneSource(this);
     for (const auto& spec : m_specs) {
         QWidget* editor = nullptr;
         const std::string name = spec.name;
@@ -177,9 +194,9 @@ ParameterForm::ParameterForm(std::vector<ParameterSpec> specs, QWidget* parent) 
             case ParameterType::NodeRef: {
                 auto* picker = new NodePicker(this);
                 const ParameterSpec copy = spec;
-                const auto refresh = [this, picker, copy] { fillNodePicker(picker, copy, m_scene ? m_scene() : nullptr); };
+                const auto refresh = [source, picker, copy] { fillNodePicker(picker, copy, source->scene ? source->scene() : nullptr); };
                 picker->beforePopup = refresh;
-                m_refreshNodePickers.push_back(refresh);
+                source->refreshers.push_back(refresh);
                 refresh();
                 connect(picker, qOverload<int>(&QComboBox::currentIndexChanged), this, &ParameterForm::changed);
                 m_readers[name] = [picker]() -> std::optional<Value> {
@@ -244,8 +261,9 @@ void ParameterForm::setValues(const ParameterValues& values) {
 }
 
 void ParameterForm::setScene(std::function<const Scene*()> scene) {
-    m_scene = std::move(scene);
-    for (const auto& refresh : m_refreshNodePickers) refresh();
+    SceneSource* source = sceneSourceOf(this);
+    source->scene = std::move(scene);
+    for (const auto& refresh : source->refreshers) refresh();
 }
 
 QWidget* ParameterForm::editor(const std::string& name) const {

@@ -44,8 +44,6 @@ private:
     std::map<std::string, QWidget*> m_editors;
     std::map<std::string, std::function<std::optional<Value>()>> m_readers;
     std::map<std::string, std::function<void(const Value&)>> m_writers;
-    std::function<const Scene*()> m_scene;
-    std::vector<std::function<void()>> m_refreshNodePickers;
 };
 
 }  // namespace isolab::plugin
