@@ -1,7 +1,10 @@
 // bench_subdivision: what uniform subdivision costs, ours against OpenSubdiv 3.5 Far and OpenMesh.
 //   - Catmull-Clark of the cube to level 7 (98 304 quads),
 //   - Catmull-Clark of a marching-cubes sphere of about 10^5 triangles to level 3,
-//   - Loop of the same sphere to level 3.
+//   - Loop of the same sphere to level 3,
+//   - adaptive Catmull-Clark (subdivideAdaptive) of the cube refined twice (96 quads, 8
+//     extraordinary vertices) to level 6 with regular regions at level 2, against our uniform
+//     refinement to level 6: faces and time of each.
 // Each run is topology and positions from the cage: subdivide() for us; for Far
 // TopologyRefinerFactory<TopologyDescriptor>::Create, RefineUniform (no full topology in the last
 // level, Far's default) and PrimvarRefinerReal<double>::Interpolate level by level (double
@@ -180,6 +183,26 @@ void runCase(const char* name, const PolygonMesh& cage, const TriangleMesh* tria
                 last ? "" : ",");
 }
 
+void runAdaptiveCase(const char* name, const PolygonMesh& cage, int levels, int regularLevels, int runs) {
+    SubdivisionOptions options;
+    options.levels = levels;
+    const auto adaptive = subdivideAdaptive(cage, options, regularLevels);
+    const auto uniform = subdivide(cage, SubdivisionScheme::CatmullClark, options);
+    if (!adaptive || !uniform) {
+        std::fprintf(stderr, "bench_subdivision: %s: %s\n", name, (adaptive ? uniform : adaptive).errorText().c_str());
+        std::exit(1);
+    }
+    std::vector<double> adaptiveMs, uniformMs;
+    for (int r = 0; r < runs; ++r) {
+        adaptiveMs.push_back(bench::medianMs(1, [&] { auto m = subdivideAdaptive(cage, options, regularLevels); }));
+        uniformMs.push_back(bench::medianMs(1, [&] { auto m = subdivide(cage, SubdivisionScheme::CatmullClark, options); }));
+    }
+    const double adaptiveMedian = bench::median(adaptiveMs), uniformMedian = bench::median(uniformMs);
+    std::printf("    {\"case\": \"%s\", \"cage_faces\": %zu, \"levels\": %d, \"regular_levels\": %d,\n", name, cage.faceCount(), levels, regularLevels);
+    std::printf("     \"adaptive_faces\": %zu, \"uniform_faces\": %zu, \"adaptive_ms\": %.2f, \"uniform_ms\": %.2f, \"uniform_over_adaptive\": %.2f}\n",
+                adaptive->faceCount(), uniform->faceCount(), adaptiveMedian, uniformMedian, uniformMedian / adaptiveMedian);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -189,7 +212,10 @@ int main(int argc, char** argv) {
     std::printf("{\n  \"bench\": \"subdivision\", \"threads\": 1, \"runs\": %d,\n  \"cases\": [\n", runs);
     runCase("cube catmull-clark", cube(), nullptr, SubdivisionScheme::CatmullClark, 7, runs, false);
     runCase("iso sphere catmull-clark", sphereCage, &sphere, SubdivisionScheme::CatmullClark, 3, runs, false);
-    runCase("iso sphere loop", sphereCage, &sphere, SubdivisionScheme::Loop, 3, runs, true);
+    runCase("iso sphere loop", sphereCage, &sphere, SubdivisionScheme::Loop, 3, runs, false);
+    SubdivisionOptions twice;
+    twice.levels = 2;
+    runAdaptiveCase("rounded cube adaptive catmull-clark", *subdivide(cube(), SubdivisionScheme::CatmullClark, twice), 6, 2, runs);
     std::printf("  ]\n}\n");
     return 0;
 }

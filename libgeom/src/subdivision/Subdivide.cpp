@@ -1,5 +1,6 @@
 // subdivide(): validation (mesh, levels, sharpness, the memory budget from exact counts) and the
-// dispatch to the five schemes (Schemes.h); schemeName() and schemeFromName().
+// dispatch to the five schemes (Schemes.h); subdivideAdaptive()'s validation; schemeName() and
+// schemeFromName().
 
 #include <cmath>
 #include <cstdio>
@@ -109,6 +110,29 @@ Result<PolygonMeshTopology> checkForScheme(const PolygonMesh& mesh, SubdivisionS
     return topology;
 }
 
+/// Refuses a negative or NaN crease or corner sharpness, naming it.
+Status checkSharpness(const SubdivisionOptions& options) {
+    const auto badSharpness = [](double s) { return std::isnan(s) || s < 0; };
+    for (std::size_t i = 0; i < options.creases.size(); ++i)
+        if (badSharpness(options.creases[i].sharpness))
+            return Status::failure("sharpness " + std::to_string(options.creases[i].sharpness) + " is negative or NaN", "crease " + std::to_string(i));
+    for (std::size_t i = 0; i < options.corners.size(); ++i)
+        if (badSharpness(options.corners[i].sharpness))
+            return Status::failure("sharpness " + std::to_string(options.corners[i].sharpness) + " is negative or NaN", "corner " + std::to_string(i));
+    return Ok{};
+}
+
+/// Refuses an @p estimate over @p budgetBytes (0: no limit) or beyond 32-bit indices.
+Status checkSize(const Estimate& estimate, SubdivisionScheme scheme, int levels, std::size_t budgetBytes) {
+    const std::string size = std::to_string(estimate.value.vertices) + " vertices, " + std::to_string(estimate.value.faces) + " faces";
+    if (budgetBytes && estimate.bytes > double(budgetBytes))
+        return Status::failure(std::string(schemeName(scheme)) + " subdivision to level " + std::to_string(levels) + " needs an estimated " +
+                               mib(estimate.bytes) + " (" + size + "), over the memory budget of " + mib(double(budgetBytes)));
+    if (estimate.vertices >= double(std::numeric_limits<std::uint32_t>::max()) || estimate.value.faces >= std::numeric_limits<std::uint32_t>::max() / 4)
+        return Status::failure("subdivision to level " + std::to_string(levels) + " would make " + size + ", more than 32-bit indices hold");
+    return Ok{};
+}
+
 }  // namespace
 
 const char* schemeName(SubdivisionScheme scheme) {
@@ -140,21 +164,9 @@ Result<SubdivisionEstimate> estimateSubdivision(const PolygonMesh& mesh, Subdivi
 Result<PolygonMesh> subdivide(const PolygonMesh& mesh, SubdivisionScheme scheme, const SubdivisionOptions& options) {
     const auto topology = checkForScheme(mesh, scheme, options.levels);
     if (!topology) return Result<PolygonMesh>::failureFrom(topology);
-    const auto badSharpness = [](double s) { return std::isnan(s) || s < 0; };
-    for (std::size_t i = 0; i < options.creases.size(); ++i)
-        if (badSharpness(options.creases[i].sharpness))
-            return Result<PolygonMesh>::failure("sharpness " + std::to_string(options.creases[i].sharpness) + " is negative or NaN", "crease " + std::to_string(i));
-    for (std::size_t i = 0; i < options.corners.size(); ++i)
-        if (badSharpness(options.corners[i].sharpness))
-            return Result<PolygonMesh>::failure("sharpness " + std::to_string(options.corners[i].sharpness) + " is negative or NaN", "corner " + std::to_string(i));
-
-    const Estimate estimate = estimateFrom(mesh, *topology, scheme, options.levels);
-    const std::string size = std::to_string(estimate.value.vertices) + " vertices, " + std::to_string(estimate.value.faces) + " faces";
-    if (options.memoryBudgetBytes && estimate.bytes > double(options.memoryBudgetBytes))
-        return Result<PolygonMesh>::failure(std::string(schemeName(scheme)) + " subdivision to level " + std::to_string(options.levels) + " needs an estimated " +
-                                            mib(estimate.bytes) + " (" + size + "), over the memory budget of " + mib(double(options.memoryBudgetBytes)));
-    if (estimate.vertices >= double(std::numeric_limits<std::uint32_t>::max()) || estimate.value.faces >= std::numeric_limits<std::uint32_t>::max() / 4)
-        return Result<PolygonMesh>::failure("subdivision to level " + std::to_string(options.levels) + " would make " + size + ", more than 32-bit indices hold");
+    if (const Status sharpness = checkSharpness(options); !sharpness) return Result<PolygonMesh>::failureFrom(sharpness);
+    const Status size = checkSize(estimateFrom(mesh, *topology, scheme, options.levels), scheme, options.levels, options.memoryBudgetBytes);
+    if (!size) return Result<PolygonMesh>::failureFrom(size);
     if (options.levels == 0) return mesh;
 
     using Refine = Result<PolygonMesh> (*)(const PolygonMesh&, const SubdivisionOptions&);
@@ -171,6 +183,23 @@ Result<PolygonMesh> subdivide(const PolygonMesh& mesh, SubdivisionScheme scheme,
     if (result && !takesCreases(scheme) && (!options.creases.empty() || !options.corners.empty()))
         result.addWarning(std::string(schemeName(scheme)) + " subdivision ignores creases and corners");
     return result;
+}
+
+Result<PolygonMesh> subdivideAdaptive(const PolygonMesh& mesh, const SubdivisionOptions& options, int regularLevels) {
+    using R = Result<PolygonMesh>;
+    constexpr auto scheme = SubdivisionScheme::CatmullClark;
+    const auto topology = checkForScheme(mesh, scheme, options.levels);
+    if (!topology) return R::failureFrom(topology);
+    if (regularLevels < 0 || regularLevels > options.levels)
+        return R::failure("regular levels " + std::to_string(regularLevels) + " outside 0.." + std::to_string(options.levels) + " (the levels)");
+    if (const Status sharpness = checkSharpness(options); !sharpness) return R::failureFrom(sharpness);
+    if (regularLevels == options.levels) return subdivide(mesh, scheme, options);
+    // The uniform part must fit before anything is allocated; the adaptive levels, never more
+    // than uniform refinement to options.levels, are checked one by one only when that does not.
+    const Status regular = checkSize(estimateFrom(mesh, *topology, scheme, regularLevels), scheme, regularLevels, options.memoryBudgetBytes);
+    if (!regular) return R::failureFrom(regular);
+    const bool uniformFits = checkSize(estimateFrom(mesh, *topology, scheme, options.levels), scheme, options.levels, options.memoryBudgetBytes).ok();
+    return detail::catmullClarkAdaptiveRefine(mesh, options, regularLevels, uniformFits ? 0 : options.memoryBudgetBytes);
 }
 
 }  // namespace isolab::geom

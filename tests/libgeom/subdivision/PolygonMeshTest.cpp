@@ -45,11 +45,7 @@ TEST_CASE("checkPolygonMesh: each defect is named", "[subdivision][polygonmesh]"
         CHECK_THAT(r.diagnostics()[0].text(), Catch::Contains("oriented inconsistently"));
     }
     SECTION("three faces on one edge") {
-        auto m = test::gridCage(1);
-        m.points.emplace_back(0.5, 0.5, 1);
-        m.points.emplace_back(0.5, -0.5, 1);
-        m.addFace({1, 0, 4});
-        m.addFace({0, 1, 5});
+        const auto m = test::threeFacesOnEdge();
         const auto r = checkPolygonMesh(m);
         REQUIRE_FALSE(r);
         CHECK_THAT(r.diagnostics()[0].text(), Catch::Contains("edge 0-1"));

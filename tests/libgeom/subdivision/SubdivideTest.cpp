@@ -132,11 +132,7 @@ TEST_CASE("subdivide: infinitely sharp corners stay where they are", "[subdivisi
 TEST_CASE("subdivide: bad input is refused with a message", "[subdivision][errors]") {
     const auto cube = test::cubeCage();
     SECTION("non-manifold edge") {
-        auto m = test::gridCage(1);
-        m.points.emplace_back(0.5, 0.5, 1);
-        m.points.emplace_back(0.5, -0.5, 1);
-        m.addFace({1, 0, 4});
-        m.addFace({0, 1, 5});
+        const auto m = test::threeFacesOnEdge();
         const auto r = subdivide(m, SubdivisionScheme::CatmullClark, levels(1));
         REQUIRE_FALSE(r);
         CHECK_THAT(r.errorText(), Catch::Contains("edge 0-1"));

@@ -47,4 +47,15 @@ inline PolygonMesh gridCage(int n = 3) {
     return m;
 }
 
+/// A unit quad with two triangles on its edge 0-1, one each side: that edge has three faces
+/// (non-manifold).
+inline PolygonMesh threeFacesOnEdge() {
+    auto m = gridCage(1);
+    m.points.emplace_back(0.5, 0.5, 1);
+    m.points.emplace_back(0.5, -0.5, 1);
+    m.addFace({1, 0, 4});
+    m.addFace({0, 1, 5});
+    return m;
+}
+
 }  // namespace isolab::geom::test

@@ -3,11 +3,13 @@
 /// @brief Subdivision surfaces (course notes section 7.2): Catmull-Clark on any polygon mesh, Loop
 /// on triangle meshes, Doo-Sabin, the interpolating (modified) butterfly and sqrt(3), with
 /// boundaries, sharp and semi-sharp creases and corners (Catmull-Clark and Loop, the rules
-/// OpenSubdiv documents), limit positions and normals, and a size estimate checked against the
-/// memory budget before anything is allocated. Qt-free, double precision.
+/// OpenSubdiv documents), feature-adaptive Catmull-Clark, limit positions and normals, and a size
+/// estimate checked against the memory budget before anything is allocated. Qt-free, double
+/// precision.
 ///
 /// Implementations: src/subdivision/ (CatmullClark.cpp, Loop.cpp and the shared refinement
-/// topology; DooSabin.cpp, Butterfly.cpp, Sqrt3.cpp; Subdivide.cpp dispatches).
+/// topology; AdaptiveCatmullClark.cpp; DooSabin.cpp, Butterfly.cpp, Sqrt3.cpp; Subdivide.cpp
+/// dispatches).
 
 #include <cstddef>
 #include <cstdint>
@@ -87,9 +89,31 @@ struct LimitSurface {
 };
 Result<LimitSurface> limitSurface(const PolygonMesh& mesh, SubdivisionScheme scheme, const SubdivisionOptions& options);
 
-/// Refinement where it matters: faces touching an extraordinary vertex, a crease or a corner are
-/// refined to @p options.levels, regular regions to @p regularLevels (< levels), with the
-/// transition faces split so the result stays watertight (no T-junctions). Catmull-Clark only.
+/// Refinement where it matters (feature-adaptive Catmull-Clark, after Niessner et al. 2012 and
+/// OpenSubdiv's sparse refinement): @p mesh is refined uniformly to @p regularLevels, then, level
+/// by level up to @p options.levels, only the irregular faces and the faces sharing a vertex with
+/// them. A face is irregular when it is not a quad or one of its vertices is: valence other than
+/// 4, on an edge of sharpness > 0 (a crease; boundary edges are infinitely sharp creases), or a
+/// corner (vertex sharpness > 0). Semi-sharp features stop being irregular once they decay.
+///
+/// Positions: each vertex is where uniform refinement puts it at the deepest level that has it
+/// (within rounding; every refined vertex is computed from its complete 1-ring), so faces around
+/// extraordinary vertices and creases are those of subdivide() to options.levels and far regular
+/// regions those of subdivide() to regularLevels; the corners of a coarser face that it shares
+/// with finer faces take the finer position.
+///
+/// Transitions: a face next to finer faces gets their vertices on its shared sides (the edge
+/// points), so it is an n-gon (a quad with one to four, rarely more, extra vertices on its sides)
+/// and the mesh has no T-junctions: valid for checkPolygonMesh(), closed where the cage is. Such a
+/// face starts at an extra vertex, so triangulatePolygonMesh() fans it into the usual transition
+/// triangles. Vertex order: the regularLevels mesh's (the cage's first), then new ones level by
+/// level; faces coarsest level first.
+///
+/// Catmull-Clark only; creases, corners and the boundary rule as subdivide(). @p regularLevels in
+/// 0..options.levels (equal: subdivide()). Fails as subdivide() does; the memory budget is checked
+/// before anything is allocated for the uniform part, and before each adaptive level where
+/// uniform refinement to options.levels would not fit it. Progress reports every level of
+/// options.levels.
 Result<PolygonMesh> subdivideAdaptive(const PolygonMesh& mesh, const SubdivisionOptions& options, int regularLevels);
 
 }  // namespace isolab::geom
