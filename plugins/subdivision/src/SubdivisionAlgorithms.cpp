@@ -51,6 +51,9 @@ std::vector<ParameterSpec> surfaceParameters() {
         param::boolean("join-triangles", true)
             .withHelp("Catmull-Clark and Doo-Sabin on an all-triangle cage: first join coplanar triangle pairs into the quads they were (a box primitive's faces)"),
         param::boolean("limit", false).withHelp("move the result's vertices onto the limit surface, with limit normals (Catmull-Clark and Loop)"),
+        param::integer("regular-levels").makeOptional().withRange(0, 12)
+            .withHelp("adaptive Catmull-Clark: refine regular regions (away from extraordinary vertices, creases, corners and "
+                      "boundaries) only this many levels, the rest to --levels; transition faces get the finer edge points (no T-junctions)"),
         memoryParameter(),
         param::path("output", PathRole::Output).withExtensions(kMeshExtensions).withShortName('o').makeOptional()
             .withHelp("where to write the result (OBJ, OFF and PLY keep its quads, STL is triangulated; written atomically)"),
@@ -168,10 +171,17 @@ Result<RunOutput> runSurface(const ParameterValues& values, Context& context) {
     if (limit && (!options.creases.empty() || !options.corners.empty()))
         return R::failure({parameterError("limit", "cannot be combined with creases or corners (the refined mesh's limit would lose them); "
                                                    "refine more levels instead", id)});
+    const bool adaptive = values.has("regular-levels");
+    if (adaptive && *scheme != geom::SubdivisionScheme::CatmullClark)
+        return R::failure({parameterError("regular-levels", "adaptive refinement is for catmull-clark only", id)});
+    if (adaptive && values.getInt("regular-levels") > options.levels)
+        return R::failure({parameterError("regular-levels", "must not exceed --levels (" + std::to_string(options.levels) + ")", id)});
+    if (adaptive && limit) return R::failure({parameterError("limit", "cannot be combined with --regular-levels", id)});
     auto estimate = geom::estimateSubdivision(mesh, *scheme, options.levels);
     if (!estimate) return R::failureFrom(estimate);
     if (!context.progress(0.1, "refining")) return R::failure({cancelledDiagnostic(id)});
-    auto refined = geom::subdivide(mesh, *scheme, options);
+    auto refined = adaptive ? geom::subdivideAdaptive(mesh, options, static_cast<int>(values.getInt("regular-levels")))
+                            : geom::subdivide(mesh, *scheme, options);
     if (!refined) {
         if (context.cancelled()) return R::failure({cancelledDiagnostic(id)});
         return R::failureFrom(refined);
@@ -213,6 +223,7 @@ Result<RunOutput> runSurface(const ParameterValues& values, Context& context) {
     out.report["quads"] = quads;
     out.report["estimate_mib"] = static_cast<double>(estimate->bytes) / (1024.0 * 1024.0);
     out.report["limit"] = limit;
+    out.report["adaptive"] = adaptive;
     if (toScene) {
         auto add = spec::addMeshNode(std::move(triangles), cage->name + " (" + geom::schemeName(*scheme) + " " + std::to_string(options.levels) + ")", id);
         if (cage->node == kNoNode) out.command = std::move(add);
@@ -332,7 +343,8 @@ std::unique_ptr<Algorithm> makeSurfaceAlgorithm() {
                               "Examples: isolab-cli subdivide cage.obj --levels 3 -o smooth.obj\n"
                               "          isolab-cli subdivide cube.off --creases 0,1,10,1,3,2.5 -o creased.ply\n"
                               "          isolab-cli subdivide --scene s.json --node 3 --scheme loop --add-to-scene\n"
-                              "JSON keys: scheme, levels, cage_vertices, cage_faces, vertices, faces, quads, triangles, estimate_mib, limit,\n"
+                              "          isolab-cli subdivide cage.obj --levels 5 --regular-levels 2 -o adaptive.obj\n"
+                              "JSON keys: scheme, levels, cage_vertices, cage_faces, vertices, faces, quads, triangles, estimate_mib, limit, adaptive,\n"
                               "volume_mm3, area_mm2, watertight, boundary_edges, output, scene_changed."),
                          surfaceParameters(), runSurface);
 }

@@ -69,10 +69,12 @@ TEST_CASE("SplineEditor: drag a control point in the 3-D view, joins kept C1, un
     auto* adding = add.get();
     REQUIRE(panels.push(std::move(add)));
     const NodeId id = adding->nodeId();
-    test::settle();  // the Scene dock lists the new node
-    w.sceneDock->selectNode(id);
+    // The Scene dock lists the new node once the scene's change notification has run.
+    REQUIRE(test::waitUntil([&] {
+        w.sceneDock->selectNode(id);
+        return editor->node() == id;
+    }));
     test::settle();
-    REQUIRE(editor->node() == id);
     CHECK(editor->isVisible());
     REQUIRE(editor->net());
     CHECK(editor->net()->joins.size() == 1);

@@ -89,9 +89,12 @@ TEST_CASE("SubdivisionEditor: the cage over the result, creases and corners clic
     sub.set("node", plugin::NodeRef{cube});
     sub.set("levels", std::int64_t{3});
     const NodeId smooth = runPanel(w, "subdivision.surface", sub);
-    w.sceneDock->selectNode(smooth);
+    // The Scene dock lists the new node once the scene's change notification has run.
+    REQUIRE(test::waitUntil([&] {
+        w.sceneDock->selectNode(smooth);
+        return editor->node() == smooth;
+    }));
     test::settle();
-    REQUIRE(editor->node() == smooth);
     CHECK(editor->isVisible());
     CHECK(editor->cage().faceCount() == 6);  // the box's triangles joined into quads
     CHECK(editor->edges().size() == 12);

@@ -99,6 +99,27 @@ TEST_CASE("subdivide: a box primitive node is refined as six quads and added to 
     CHECK(t.report["faces"] == 36);
 }
 
+TEST_CASE("subdivide: adaptive refinement lies between the uniform levels and stays closed", "[plugins][subdivision]") {
+    test::TempDir dir;
+    const auto cube = writeCube(dir);
+    // Three uniform levels first make regular regions away from the 8 valence-3 corners.
+    const auto three = dir / "three.obj";
+    REQUIRE(test::runVerb({"subdivide", cube.string(), "--levels", "2", "-o", three.string()}).run.status == 0);
+    const auto a = test::runVerb({"subdivide", three.string(), "--levels", "4", "--regular-levels", "1", "-o", (dir / "a.obj").string()});
+    REQUIRE(a.run.status == 0);
+    CHECK(a.report["adaptive"] == true);
+    CHECK(a.report["watertight"] == true);
+    const std::int64_t faces = a.report["faces"];
+    CHECK(faces > 96 * 4);        // more than uniform to 1 level
+    CHECK(faces < 96 * 256);      // fewer than uniform to 4
+    const auto back = geom::readPolygonMesh(dir / "a.obj");
+    REQUIRE(back);
+    CHECK(geom::checkPolygonMesh(*back));
+    const auto bad = test::runVerb({"subdivide", three.string(), "--scheme", "loop", "--regular-levels", "1", "-o", (dir / "b.obj").string()});
+    CHECK(bad.run.status != 0);
+    CHECK_THAT(bad.run.err, Catch::Contains("regular-levels"));
+}
+
 TEST_CASE("subdivide-curve: Chaikin and the cubic rule against their closed forms", "[plugins][subdivision]") {
     // Chaikin on a closed square: n points become 2n per level, each new point 1/4 or 3/4 along an edge.
     const auto c = test::runVerb({"subdivide-curve", "--points", "0,0,0,4,0,0,4,4,0,0,4,0", "--closed", "--scheme", "chaikin", "--levels", "1"});
