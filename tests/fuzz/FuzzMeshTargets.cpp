@@ -7,6 +7,8 @@
 
 #include "FuzzTargets.h"
 #include "isolab/geom/MeshIO.h"
+#include "isolab/geom/PolygonMesh.h"
+#include "isolab/geom/Subdivision.h"
 
 namespace isolab::fuzz {
 namespace fs = std::filesystem;
@@ -33,10 +35,40 @@ fs::path writeFuzzInput(const uint8_t* data, std::size_t size, const fs::path& s
     return path;
 }
 
+namespace {
+
+/// readPolygonMesh of the same file (the subdivision cage reader): it succeeds exactly when readMesh
+/// does, with well-formed faces; checkPolygonMesh judges it without crashing, and a cage it accepts
+/// refines (Catmull-Clark one level, Loop when all triangles) or is refused with a message.
+void checkPolygons(const fs::path& path, bool triangles) {
+    const auto polygons = geom::readPolygonMesh(path);
+    if (static_cast<bool>(polygons) != triangles) violation("readPolygonMesh and readMesh disagree on " + path.filename().string());
+    if (!polygons) return;
+    const auto& m = *polygons;
+    if (m.faceStarts.empty() || m.faceStarts.front() != 0 || m.faceStarts.back() != m.faceVertices.size()) violation("polygon offsets malformed");
+    for (std::size_t f = 0; f < m.faceCount(); ++f) {
+        if (m.faceStarts[f + 1] < m.faceStarts[f] + 3) violation("a polygon with fewer than 3 corners");
+        for (auto v : m.face(f))
+            if (v >= m.points.size()) violation("polygon vertex index out of range");
+    }
+    if (!geom::checkPolygonMesh(m) || m.faceCount() > 4000) return;
+    geom::SubdivisionOptions options;
+    options.levels = 1;
+    options.memoryBudgetBytes = 64u << 20;
+    for (const auto scheme : {geom::SubdivisionScheme::CatmullClark, geom::SubdivisionScheme::Loop, geom::SubdivisionScheme::DooSabin}) {
+        const auto refined = geom::subdivide(m, scheme, options);
+        if (refined && !geom::checkPolygonMesh(*refined)) violation(std::string(geom::schemeName(scheme)) + " made an invalid mesh from a valid cage");
+        if (!refined && refined.errorText().empty()) violation("subdivision refused without a message");
+    }
+}
+
+}  // namespace
+
 int runMeshOne(const uint8_t* data, std::size_t size, const fs::path& scratchDir) {
     if (size == 0) return 0;
     const fs::path path = writeFuzzInput(data, size, scratchDir, meshFileNameFor(data[0]));
     const auto result = geom::readMesh(path);
+    checkPolygons(path, static_cast<bool>(result));
     if (!result) {
         if (result.errorText().find(path.filename().string()) == std::string::npos)
             violation("message does not name the file: " + result.errorText());

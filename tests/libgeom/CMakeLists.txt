@@ -9,5 +9,5 @@ endif()
 # test_subdivision: libgeom's subdivision (src/subdivision) against its peers, OpenSubdiv 3.5's Far
 # refinement (libosdCPU; Debian's OpenSubdiv CMake config wants a static library it does not ship,
 # so the library and headers are found directly) and CGAL's Subdivision_method_3 (header-only), and
-# the golden refinements in tests/data/subdivision written by opensubdiv-tools' hbr_baseline.
+# the golden refinements in tests/libgeom/subdivision/hbr written by opensubdiv-tools' hbr_baseline.
 add_subdirectory(subdivision)

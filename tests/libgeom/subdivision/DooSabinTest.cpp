@@ -100,7 +100,7 @@ TEST_CASE("dooSabinRefine: matches CGAL's DooSabin_subdivision (same weights, sa
     test::checkSameMesh(*ours, theirs);
 }
 
-TEST_CASE("dooSabinRefine: face counts F + E + V and V' = sum of face sizes; the cube stays a closed manifold", "[subdivision][doosabin]") {
+TEST_CASE("dooSabinRefine: face counts F + E + V and V' = sum of face sizes, the cube stays a closed manifold", "[subdivision][doosabin]") {
     const auto cube = test::cubeCage();
     auto current = cube;
     for (int level = 1; level <= 4; ++level) {

@@ -1,4 +1,4 @@
-// Catmull-Clark and Loop against OpenSubdiv Hbr's golden files (tests/data/subdivision/README.md):
+// Catmull-Clark and Loop against OpenSubdiv Hbr's golden files (tests/libgeom/subdivision/hbr/README.md):
 // Hbr's level 0 is the cage; our levels 1 and 2 must have Hbr's counts, each vertex within 1e-5
 // of exactly one of Hbr's, and the same faces under that matching.
 
@@ -18,7 +18,7 @@ using namespace isolab::geom;
 namespace {
 
 PolygonMesh readObj(const std::string& name) {
-    std::ifstream in(std::string(ISOLAB_TEST_DATA_DIR) + "/subdivision/" + name);
+    std::ifstream in(std::string(ISOLAB_HBR_DIR) + "/" + name);
     REQUIRE(in);
     PolygonMesh m;
     std::string line;

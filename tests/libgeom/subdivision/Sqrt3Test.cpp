@@ -46,7 +46,7 @@ TEST_CASE("sqrt3Refine: matches CGAL's Sqrt3_subdivision, boundaries included", 
     CHECK(ours->allTriangles());
 }
 
-TEST_CASE("sqrt3Refine: one step triples the faces; centroids and the vertex rule alpha_n = (4 - 2 cos(2 pi / n)) / 9", "[subdivision][sqrt3]") {
+TEST_CASE("sqrt3Refine: one step triples the faces, centroids and the vertex rule alpha_n = (4 - 2 cos(2 pi / n)) / 9", "[subdivision][sqrt3]") {
     const auto cage = test::icosahedronCage();
     const auto r = detail::sqrt3Refine(cage, levels(1));
     REQUIRE(r);

@@ -147,7 +147,7 @@ TEST_CASE("subdivideCurve: level 10 lies on the limit B-spline (Chaikin quadrati
     CHECK(worst > 0);  // control points converge to the curve, they are not on it
 }
 
-TEST_CASE("subdivideCurve: open Chaikin keeps the endpoints; limit is the quadratic B-spline of the doubled-end polygon", "[subdivision][curve]") {
+TEST_CASE("subdivideCurve: open Chaikin keeps the endpoints, limit is the quadratic B-spline of the doubled-end polygon", "[subdivision][curve]") {
     const auto p = openPolygon();
     CurveSubdivisionOptions o;
     o.scheme = CurveScheme::Chaikin;
@@ -169,7 +169,7 @@ TEST_CASE("subdivideCurve: open Chaikin keeps the endpoints; limit is the quadra
     CHECK(worst < 1e-6);
 }
 
-TEST_CASE("subdivideCurve: open cubic interpolates its endpoints; limit is the cubic B-spline with phantom ends", "[subdivision][curve]") {
+TEST_CASE("subdivideCurve: open cubic interpolates its endpoints, limit is the cubic B-spline with phantom ends", "[subdivision][curve]") {
     const auto p = openPolygon();
     const std::size_t n = p.size();
     CurveSubdivisionOptions o;
