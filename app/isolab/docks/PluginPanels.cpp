@@ -17,6 +17,7 @@
 #include "core/Document.h"
 #include "CsgEditor.h"
 #include "SplineEditor.h"
+#include "views/SurfaceView.h"
 #include "SubdivisionEditor.h"
 #include "PluginPanelsDetail.h"
 #include "SceneDock.h"
@@ -163,6 +164,13 @@ PluginPanels::PluginPanels(QMainWindow* window, Document& document, SurfaceView*
     m_sceneDock = new SceneDock(*this, window);
     window->addDockWidget(Qt::LeftDockWidgetArea, m_sceneDock);
     m_sceneDock->hide();
+    // A click on a model in the 3-D view selects its node (and so opens its editor dock).
+    if (view)
+        connect(view, &SurfaceView::modelClicked, this, [this](int id) {
+            if (!m_scene.find(static_cast<NodeId>(id))) return;
+            m_sceneDock->show();
+            m_sceneDock->selectNode(static_cast<NodeId>(id));
+        });
     m_openSceneAction = new QAction(tr("Open Sc&ene…"), this);
     m_openSceneAction->setObjectName("openScene");
     m_openSceneAction->setToolTip(tr("Open a scene file as the document's scene: its volume, isosurfaces and models (undoable)"));

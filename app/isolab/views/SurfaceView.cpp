@@ -25,12 +25,14 @@
 #include <vtkOrientationMarkerWidget.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkPropAssembly.h>
+#include <vtkPropPicker.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkTextProperty.h>
 #include <vtkSmartPointer.h>
 
 #include <map>
+#include <optional>
 
 #include "vtk/VtkAdaptors.h"
 
@@ -62,6 +64,7 @@ struct SurfaceView::Pipeline {
     vtkNew<vtkCallbackCommand> cameraCopy;
     splines::EditOverlay overlay;
     int dragging = -1;
+    std::optional<QPointF> pressedAt;  ///< a left press the camera got, to tell a click from a turn
     geom::Point3 dragStart;
 };
 
@@ -322,22 +325,45 @@ int SurfaceView::controlPointAt(QPointF widgetPos, double tolerance) const {
     return best;
 }
 
+int SurfaceView::modelAt(QPointF widgetPos) const {
+    auto& p = *m_pipeline;
+    vtkNew<vtkPropPicker> picker;
+    const double ratio = p.widget->devicePixelRatioF();
+    const int* size = p.renderWindow->GetSize();
+    if (!picker->Pick(widgetPos.x() * ratio, size[1] - widgetPos.y() * ratio, 0, p.renderer)) return -1;
+    vtkActor* actor = picker->GetActor();
+    for (const auto& [id, model] : p.models)
+        if (model.Get() == actor) return id;
+    return -1;
+}
+
 bool SurfaceView::eventFilter(QObject* watched, QEvent* event) {
     auto& p = *m_pipeline;
-    if (watched != p.widget || p.overlay.empty()) return QWidget::eventFilter(watched, event);
+    if (watched != p.widget) return QWidget::eventFilter(watched, event);
     const auto type = event->type();
     if (type != QEvent::MouseButtonPress && type != QEvent::MouseMove && type != QEvent::MouseButtonRelease)
         return QWidget::eventFilter(watched, event);
     auto* mouse = static_cast<QMouseEvent*>(event);
+    // A click on a model (not a turn of the camera) selects it; the camera still gets the events.
+    if (type == QEvent::MouseButtonPress && mouse->button() == Qt::LeftButton) p.pressedAt = mouse->localPos();
+    if (type == QEvent::MouseButtonRelease && mouse->button() == Qt::LeftButton && p.pressedAt && p.dragging < 0) {
+        const QPointF moved = mouse->localPos() - *p.pressedAt;
+        p.pressedAt.reset();
+        if (std::hypot(moved.x(), moved.y()) < 3)
+            if (const int id = modelAt(mouse->localPos()); id >= 0) emit modelClicked(id);
+    }
+    if (p.overlay.empty()) return false;
     if (type == QEvent::MouseButtonPress) {
         if (mouse->button() != Qt::LeftButton || mouse->modifiers() != Qt::NoModifier) return false;
         const int index = controlPointAt(mouse->localPos());
         if (index < 0) {
             const int line = p.overlay.pickLines ? overlayLineAt(mouse->localPos()) : -1;
             if (line < 0) return false;  // the camera's
+            p.pressedAt.reset();  // the overlay's click, not a model's
             emit overlayLinePressed(line);
             return true;
         }
+        p.pressedAt.reset();
         if (!p.overlay.dragPoints) {
             emit controlPointPressed(index);
             return true;

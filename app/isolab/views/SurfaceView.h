@@ -69,6 +69,8 @@ public:
     /// @p world to @p widgetPos means).
     geom::Point3 worldAtDepthOf(QPointF widgetPos, const geom::Point3& world) const;
     static constexpr double kPickTolerance = 8;
+    /// The model drawn at @p widgetPos (the front-most), or -1 (background, an isosurface layer).
+    int modelAt(QPointF widgetPos) const;
 
     QImage grabImage();
     QWidget* renderWidget() const;
@@ -82,6 +84,8 @@ signals:
     void controlPointReleased(int index, double x, double y, double z);
     /// A press near line @p index of the overlay's polygon (overlays that pick lines).
     void overlayLinePressed(int index);
+    /// A left click (press and release without moving) on the model @p id (setModelMesh's id).
+    void modelClicked(int id);
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;

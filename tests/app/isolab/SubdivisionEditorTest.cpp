@@ -184,4 +184,14 @@ TEST_CASE("SubdivisionEditor: the cage over the result, creases and corners clic
     w.sceneDock->selectNode(plugin::kNoNode);
     test::settle();
     CHECK(view.editOverlay().empty());
+    CHECK(editor->node() == plugin::kNoNode);
+
+    // A click on the smooth cube in the 3-D view selects it again (its cage node is hidden).
+    const QPointF centre = view.widgetPosition({0, 0, 0});
+    CHECK(view.modelAt(centre) == static_cast<int>(smooth));
+    CHECK(view.modelAt({2, 2}) == -1);  // the background
+    press(view.renderWidget(), centre);
+    test::settle();
+    CHECK(w.sceneDock->selectedNode() == smooth);
+    CHECK(editor->node() == smooth);
 }
