@@ -115,6 +115,14 @@ Status writePolygonMesh(const PolygonMesh& mesh, const std::filesystem::path& pa
         if (after) *p++ = after;
         out.advance(p);
     };
+    // " i j k ...\n": face @p f's corners counted from @p base (OBJ's 1).
+    const auto corners = [&](std::size_t f, std::uint64_t base) {
+        for (std::uint32_t v : mesh.face(f)) {
+            out.text(" ");
+            integer(std::uint64_t{v} + base, 0);
+        }
+        out.text("\n");
+    };
     const std::size_t nv = mesh.vertexCount(), nf = mesh.faceCount();
     switch (*format) {
         case MeshFormat::Obj:
@@ -127,11 +135,7 @@ Status writePolygonMesh(const PolygonMesh& mesh, const std::filesystem::path& pa
             }
             for (std::size_t f = 0; f < nf; ++f) {
                 out.text("f");
-                for (std::uint32_t v : mesh.face(f)) {
-                    out.text(" ");
-                    integer(std::uint64_t{v} + 1, 0);
-                }
-                out.text("\n");
+                corners(f, 1);
             }
             break;
         case MeshFormat::Off:
@@ -146,11 +150,7 @@ Status writePolygonMesh(const PolygonMesh& mesh, const std::filesystem::path& pa
             }
             for (std::size_t f = 0; f < nf; ++f) {
                 integer(mesh.faceSize(f), 0);
-                for (std::uint32_t v : mesh.face(f)) {
-                    out.text(" ");
-                    integer(v, 0);
-                }
-                out.text("\n");
+                corners(f, 0);
             }
             break;
         case MeshFormat::Ply:
@@ -167,11 +167,7 @@ Status writePolygonMesh(const PolygonMesh& mesh, const std::filesystem::path& pa
             for (std::size_t f = 0; f < nf; ++f) {
                 if (mesh.faceSize(f) > 255) return Status::failure("face " + std::to_string(f) + " has more than 255 corners (PLY uchar list)", where);
                 integer(mesh.faceSize(f), 0);
-                for (std::uint32_t v : mesh.face(f)) {
-                    out.text(" ");
-                    integer(v, 0);
-                }
-                out.text("\n");
+                corners(f, 0);
             }
             break;
         case MeshFormat::Stl: break;

@@ -257,14 +257,21 @@ void SurfaceView::setEditOverlay(const splines::EditOverlay& overlay) {
 
 const splines::EditOverlay& SurfaceView::editOverlay() const { return m_pipeline->overlay; }
 
+namespace {
+/// @p world in display coordinates of @p r (physical pixels from the bottom left, and depth).
+std::array<double, 3> displayOf(vtkRenderer* r, const geom::Point3& world) {
+    r->SetWorldPoint(world.x, world.y, world.z, 1);
+    r->WorldToDisplay();
+    std::array<double, 3> d{};
+    r->GetDisplayPoint(d.data());
+    return d;
+}
+}  // namespace
+
 QPointF SurfaceView::widgetPosition(const geom::Point3& world) const {
     auto& p = *m_pipeline;
     syncOverlayCamera();
-    vtkRenderer* r = p.overlay.empty() ? p.renderer.Get() : p.overlayRenderer.Get();
-    r->SetWorldPoint(world.x, world.y, world.z, 1);
-    r->WorldToDisplay();
-    double d[3];
-    r->GetDisplayPoint(d);
+    const auto d = displayOf(p.overlay.empty() ? p.renderer.Get() : p.overlayRenderer.Get(), world);
     const double ratio = p.widget->devicePixelRatioF();
     const int* size = p.renderWindow->GetSize();
     return {d[0] / ratio, (size[1] - d[1]) / ratio};
@@ -274,10 +281,7 @@ geom::Point3 SurfaceView::worldAtDepthOf(QPointF widgetPos, const geom::Point3& 
     auto& p = *m_pipeline;
     syncOverlayCamera();
     vtkRenderer* r = p.overlay.empty() ? p.renderer.Get() : p.overlayRenderer.Get();
-    r->SetWorldPoint(world.x, world.y, world.z, 1);
-    r->WorldToDisplay();
-    double d[3];
-    r->GetDisplayPoint(d);
+    const auto d = displayOf(r, world);
     const double ratio = p.widget->devicePixelRatioF();
     const int* size = p.renderWindow->GetSize();
     r->SetDisplayPoint(widgetPos.x() * ratio, size[1] - widgetPos.y() * ratio, d[2]);

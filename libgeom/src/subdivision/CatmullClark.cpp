@@ -137,18 +137,7 @@ void catmullClarkChild(const RefinementLevel& parent, RefinementLevel& child, Ch
             cev[2 * std::size_t(c) + 1] = edgePoint0 + eNext;
         }
     }
-    if (!full) {
-        child.edgeSharpness.clear();
-        child.vertexSharpness.clear();
-        return;
-    }
-    for (std::uint32_t e = 0; e < edgeCount; ++e) {
-        std::uint32_t* ce = cev + 2 * (std::size_t(corners) + 2 * e);
-        ce[0] = ce[2] = edgePoint0 + e;  // Vtr's order: the new vertex first
-        ce[1] = ev[2 * e];
-        ce[3] = ev[2 * e + 1];
-    }
-    subdivideSharpness(parent, child, corners);
+    finishChildEdges(parent, child, corners, edgePoint0, full);
 }
 
 Result<PolygonMesh> catmullClarkRefine(const PolygonMesh& mesh, const SubdivisionOptions& options) {

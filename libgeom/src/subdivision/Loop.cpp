@@ -133,18 +133,7 @@ void loopChild(const RefinementLevel& parent, RefinementLevel& child, ChildTopol
         te[1] = c0;
         te[2] = c0 + 1;
     }
-    if (!full) {
-        child.edgeSharpness.clear();
-        child.vertexSharpness.clear();
-        return;
-    }
-    for (std::uint32_t e = 0; e < edgeCount; ++e) {
-        std::uint32_t* ce = cev + 2 * (std::size_t(corners) + 2 * e);
-        ce[0] = ce[2] = vertexCount + e;  // Vtr's order: the new vertex first
-        ce[1] = ev[2 * e];
-        ce[3] = ev[2 * e + 1];
-    }
-    subdivideSharpness(parent, child, corners);
+    finishChildEdges(parent, child, corners, vertexCount, full);
 }
 
 Result<PolygonMesh> loopRefine(const PolygonMesh& mesh, const SubdivisionOptions& options) {

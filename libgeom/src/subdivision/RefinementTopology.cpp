@@ -254,4 +254,22 @@ Result<PolygonMesh> refineUniformly(RefinementLevel level, std::vector<Point3> p
     return out;
 }
 
+void finishChildEdges(const RefinementLevel& parent, RefinementLevel& child, std::uint32_t interiorEdges, std::uint32_t firstEdgePoint, bool full) {
+    if (!full) {
+        child.edgeSharpness.clear();
+        child.vertexSharpness.clear();
+        return;
+    }
+    const std::uint32_t* ev = parent.edgeVerts.data();
+    std::uint32_t* cev = child.edgeVerts.data();
+    const auto edgeCount = static_cast<std::uint32_t>(parent.edgeCount());
+    for (std::uint32_t e = 0; e < edgeCount; ++e) {
+        std::uint32_t* ce = cev + 2 * (std::size_t(interiorEdges) + 2 * e);
+        ce[0] = ce[2] = firstEdgePoint + e;  // Vtr's order: the new vertex first
+        ce[1] = ev[2 * e];
+        ce[3] = ev[2 * e + 1];
+    }
+    subdivideSharpness(parent, child, interiorEdges);
+}
+
 }  // namespace isolab::geom::detail

@@ -70,6 +70,10 @@ void loopChild(const RefinementLevel& parent, RefinementLevel& child, ChildTopol
 /// child whose vertex children come first and whose first @p interiorEdges edges are interior to
 /// parent faces (smooth) followed by two children per parent edge.
 void subdivideSharpness(const RefinementLevel& parent, RefinementLevel& child, std::size_t interiorEdges);
+/// The child edges that halve each parent edge (after the @p interiorEdges edges inside faces; edge e's
+/// point is vertex @p firstEdgePoint + e, first in both halves as in Vtr), then the child's
+/// sharpness; a last level (@p full false) keeps no edges or sharpness.
+void finishChildEdges(const RefinementLevel& parent, RefinementLevel& child, std::uint32_t interiorEdges, std::uint32_t firstEdgePoint, bool full);
 
 /// What the vertex rules (Sdc Smooth/Dart, Crease, Corner, with the transition blend) need
 /// about the sharp edges at each vertex, gathered by one pass over the edges.

@@ -79,7 +79,11 @@ Result<SubdivisionEstimate> estimateSubdivision(const PolygonMesh& mesh, Subdivi
 
 /// Uniform refinement of @p mesh (checked with checkPolygonMesh(); Loop, butterfly and sqrt(3)
 /// need triangles) by @p options.levels steps. Vertex order: Catmull-Clark and Loop keep the
-/// cage's vertices first (their refined positions), then the new ones; faces in parent order.
+/// cage's vertices first (their refined positions), then face points and edge points as
+/// OpenSubdiv Far orders them; butterfly and sqrt(3) the cage's vertices first too (butterfly
+/// keeps their positions: it interpolates); Doo-Sabin makes one new vertex per face corner, face
+/// by face. Faces in parent order. Doo-Sabin, butterfly and sqrt(3) ignore creases and corners
+/// (with a warning) and the boundary option (their boundary rules: src/subdivision/*.cpp).
 /// Bad input (non-manifold, inconsistently oriented, non-triangles for Loop, creases on edges
 /// that do not exist, negative sharpness, an estimate above the budget, which the message gives
 /// in MiB) fails with a message; nothing is allocated first.
