@@ -90,7 +90,7 @@ SubdivisionEditor::SubdivisionEditor(PluginPanels& panels, SurfaceView* view, QW
             const std::size_t k = static_cast<std::size_t>(row) - nCreases;
             corners.erase(corners.begin() + static_cast<std::ptrdiff_t>(2 * k), corners.begin() + static_cast<std::ptrdiff_t>(2 * k + 2));
         }
-        const Status ok = commit(creases, corners, "remove");
+        const Status ok = commit(creases, corners);
         m_status->setText(ok ? QString() : QString::fromStdString(ok.errorText()));
     });
     connect(&m_panels, &PluginPanels::sceneChanged, this, [this] {
@@ -226,7 +226,7 @@ Status SubdivisionEditor::toggleCrease(std::uint32_t a, std::uint32_t b) {
         }
     }
     if (!removed) creases.insert(creases.end(), {double(a), double(b), sharpness()});
-    return commit(creases, corners(), removed ? "uncrease" : "crease");
+    return commit(creases, corners());
 }
 
 Status SubdivisionEditor::toggleCorner(std::uint32_t v) {
@@ -239,11 +239,10 @@ Status SubdivisionEditor::toggleCorner(std::uint32_t v) {
             break;
         }
     if (!removed) corners.insert(corners.end(), {double(v), sharpness()});
-    return commit(creases(), corners, removed ? "remove corner" : "corner");
+    return commit(creases(), corners);
 }
 
-Status SubdivisionEditor::commit(const std::vector<double>& creases, const std::vector<double>& corners, const char* what) {
-    (void)what;
+Status SubdivisionEditor::commit(const std::vector<double>& creases, const std::vector<double>& corners) {
     if (m_node == plugin::kNoNode) return Status::failure("no subdivision node is being edited");
     // Through the panel, loaded with the node's recorded values (editNode): the one re-run path.
     if (auto ok = m_panels.editNode(m_node); !ok) return ok;

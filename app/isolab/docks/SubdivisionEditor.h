@@ -60,7 +60,8 @@ public:
 
 private:
     void reload();
-    Status commit(const std::vector<double>& creases, const std::vector<double>& corners, const char* what);
+    /// Re-runs the node through its panel with these creases and corners (one undo step).
+    Status commit(const std::vector<double>& creases, const std::vector<double>& corners);
 
     PluginPanels& m_panels;
     SurfaceView* m_view;
