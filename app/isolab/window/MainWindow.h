@@ -107,7 +107,7 @@ public:
     bool patientDetailsHidden() const { return m_hidePatient; }
     /// Reads a session and opens its data; the rest is applied once the data is loaded.
     bool openSession(const QString& path);
-    /// The current state as a session.
+    /// The current state as a session (without a volume: the scene, the 3-D camera and the layout).
     SessionState sessionState() const;
     /// Writes the session atomically; false (and a dialog) on failure.
     bool saveSession(const QString& path);

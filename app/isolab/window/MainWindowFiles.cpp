@@ -100,7 +100,6 @@ void MainWindow::openSessionDialog() {
 }
 
 void MainWindow::saveSessionDialog() {
-    if (!m_document.hasVolume()) return;
     QString path = QFileDialog::getSaveFileName(this, tr("Save session"), QString(), tr("Isolab sessions (*.isolab.json)"));
     if (path.isEmpty()) return;
     if (!path.endsWith(QStringLiteral(".json"))) path += QStringLiteral(".isolab.json");
@@ -342,7 +341,15 @@ void MainWindow::applyView(const SessionState& session) {
 
 SessionState MainWindow::sessionState() const {
     SessionState s;
-    if (!m_document.hasVolume()) return s;
+    if (!m_document.hasVolume()) {
+        // A modelling workspace without a volume: its scene, the 3-D camera and the layout.
+        s.camera = m_surfaceView->camera();
+        s.layout = m_maximised ? m_layoutBeforeMaximise : m_layout;
+        s.focusView = m_focusView;
+        auto scene = std::make_shared<plugin::Scene>(m_document.scene().detachedCopy());
+        s.scene = std::move(scene);
+        return s;
+    }
     s.dataPath = m_document.data().path.string();
     s.seriesUid = m_document.data().loaded.selectedSeries;
     s.volumeIndex = static_cast<int>(m_document.volume().report.volumeIndex);
@@ -362,11 +369,10 @@ SessionState MainWindow::sessionState() const {
 }
 
 bool MainWindow::saveSession(const QString& path) {
-    if (!m_document.hasVolume()) return false;
     SessionState state = sessionState();
     std::error_code ec;
-    const auto absolute = std::filesystem::absolute(state.dataPath, ec);
-    if (!ec) state.dataPath = absolute.string();
+    if (!state.dataPath.empty())
+        if (const auto absolute = std::filesystem::absolute(state.dataPath, ec); !ec) state.dataPath = absolute.string();
     // The data path stays as it is: the session must find its data again (sessionState() redacted
     // the names of the scene's nodes when patient details are hidden).
     const auto status = writeSessionFile(state, path);
@@ -403,6 +409,13 @@ Status MainWindow::openSceneFile(plugin::Scene file, const std::string& scenePat
         cancelSurfaceJobs();
         if (auto ok = m_pluginPanels->replaceScene(file.state(), text); !ok) return ok;
         if (view && m_document.hasVolume()) applyView(*view);
+        else if (view) {
+            // A session of models only: the layout and the 3-D camera it was saved with.
+            m_undoStack->clear();
+            m_maximised = false;
+            setLayoutMode(view->layout, view->focusView);
+            if (view->camera.valid) m_surfaceView->setCamera(view->camera);
+        }
         return Ok{};
     }
     std::vector<Diagnostic> notes;

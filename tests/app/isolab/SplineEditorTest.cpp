@@ -186,7 +186,29 @@ TEST_CASE("SplineEditor: drag a control point in the 3-D view, joins kept C1, un
         w.window.captureWindow().save(QString(shots) + "/spline-editor.png");
     }
 
-    // The session (of the volume open with it) keeps the edited node.
+    // A session of this modelling workspace (no volume open) keeps the edited node and the camera.
+    test::TempDir models;
+    const QString modelling = QString::fromStdString((models.path() / "models.isolab.json").string());
+    REQUIRE(w.window.saveSession(modelling));
+    {
+        const std::vector<Point3> now = pointsOf(scene, id);
+        const app::CameraState camera = view.camera();
+        app::MainWindow reopened;
+        test::showWindow(reopened);
+        REQUIRE(reopened.openSession(modelling));
+        test::settle();
+        const plugin::Scene& restored = *reopened.pluginPanels()->scene();
+        const auto curves = restored.findByType("curve");
+        REQUIRE(curves.size() == 1);
+        CHECK(pointsOf(restored, curves[0]) == now);
+        const app::CameraState back = reopened.surfaceView()->camera();
+        CHECK(back.position.x == Approx(camera.position.x));
+        CHECK(back.position.z == Approx(camera.position.z));
+        CHECK(back.focalPoint.y == Approx(camera.focalPoint.y));
+        CHECK_FALSE(reopened.undoStack()->canUndo());
+    }
+
+    // The session of the volume opened with it keeps the edited node too.
     test::openVolume(w.window, std::filesystem::path(ISOLAB_TEST_DATA_DIR) / "sphere-48.nii.gz");
     REQUIRE(test::waitUntil([&] { return !w.window.loading() && !w.window.surfaceJobsRunning(); }));
     test::TempDir dir;
