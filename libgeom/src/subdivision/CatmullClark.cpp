@@ -12,12 +12,6 @@ namespace isolab::geom::detail {
 
 namespace {
 
-inline void accumulate(Point3& sum, const Point3& p) {
-    sum.x += p.x;
-    sum.y += p.y;
-    sum.z += p.z;
-}
-
 // Face points, and their scatter into the vertex and edge accumulators; FACE_SIZE 0: mixed.
 template <int FACE_SIZE>
 void facePoints(const RefinementLevel& level, const Point3* points, Point3* out) {
@@ -51,31 +45,8 @@ void catmullClarkPoints(const RefinementLevel& level, const Point3* points, Poin
 
     // Edge points; the vertices gather their edge neighbours on the way.
     Point3* edgeOut = out + vertexCount + level.faceCount();
-    valence.assign(vertexCount, 0);
-    const std::uint32_t* ev = level.edgeVerts.data();
-    const float* sharpness = level.edgeSharpness.empty() ? nullptr : level.edgeSharpness.data();
-    const std::size_t edgeCount = level.edgeCount();
-    for (std::size_t e = 0; e < edgeCount; ++e) {
-        const std::uint32_t a = ev[2 * e], b = ev[2 * e + 1];
-        const Point3 pa = points[a], pb = points[b];
-        accumulate(out[a], pb);
-        accumulate(out[b], pa);
-        ++valence[a];
-        ++valence[b];
-        Point3& q = edgeOut[e];
-        const float s = sharpness ? sharpness[e] : 0.0f;
-        double vw = 0.25, fw = 0.25;
-        if (s >= 1.0f) {
-            vw = 0.5;
-            fw = 0.0;
-        } else if (s > 0.0f) {  // Sdc: Crease-to-Smooth transition, weighted by the sharpness
-            vw = s * 0.5 + (1.0 - s) * 0.25;
-            fw = (1.0 - s) * 0.25;
-        }
-        q = {vw * (pa.x + pb.x) + fw * q.x, vw * (pa.y + pb.y) + fw * q.y, vw * (pa.z + pb.z) + fw * q.z};
-    }
-
-    const bool sharpVertices = sharpness || !level.vertexSharpness.empty();
+    edgePointsAndNeighbours(level, points, out, edgeOut, valence, 0.25, 0.25);
+    const bool sharpVertices = !level.edgeSharpness.empty() || !level.vertexSharpness.empty();
     SharpVertexData sharp;
     if (sharpVertices) gatherSharpVertexData(level, points, sharp);
     for (std::uint32_t v = 0; v < vertexCount; ++v) {

@@ -13,12 +13,6 @@ namespace isolab::geom::detail {
 
 namespace {
 
-inline void accumulate(Point3& sum, const Point3& p) {
-    sum.x += p.x;
-    sum.y += p.y;
-    sum.z += p.z;
-}
-
 /// The neighbour weight of a smooth vertex of valence n, as Sdc computes it.
 double loopNeighbourWeight(std::uint32_t n) {
     if (n == 6) return 0.0625;
@@ -41,30 +35,8 @@ void loopPoints(const RefinementLevel& level, const Point3* points, Point3* out,
         accumulate(edgeOut[fe[c0 + 1]], points[fv[c0]]);
         accumulate(edgeOut[fe[c0 + 2]], points[fv[c0 + 1]]);
     }
-    valence.assign(vertexCount, 0);
-    const std::uint32_t* ev = level.edgeVerts.data();
-    const float* sharpness = level.edgeSharpness.empty() ? nullptr : level.edgeSharpness.data();
-    const std::size_t edgeCount = level.edgeCount();
-    for (std::size_t e = 0; e < edgeCount; ++e) {
-        const std::uint32_t a = ev[2 * e], b = ev[2 * e + 1];
-        const Point3 pa = points[a], pb = points[b];
-        accumulate(out[a], pb);
-        accumulate(out[b], pa);
-        ++valence[a];
-        ++valence[b];
-        Point3& q = edgeOut[e];
-        const float s = sharpness ? sharpness[e] : 0.0f;
-        double vw = 0.375, fw = 0.125;
-        if (s >= 1.0f) {
-            vw = 0.5;
-            fw = 0.0;
-        } else if (s > 0.0f) {
-            vw = s * 0.5 + (1.0 - s) * 0.375;
-            fw = (1.0 - s) * 0.125;
-        }
-        q = {vw * (pa.x + pb.x) + fw * q.x, vw * (pa.y + pb.y) + fw * q.y, vw * (pa.z + pb.z) + fw * q.z};
-    }
-    const bool sharpVertices = sharpness || !level.vertexSharpness.empty();
+    edgePointsAndNeighbours(level, points, out, edgeOut, valence, 0.375, 0.125);
+    const bool sharpVertices = !level.edgeSharpness.empty() || !level.vertexSharpness.empty();
     SharpVertexData sharp;
     if (sharpVertices) gatherSharpVertexData(level, points, sharp);
     std::uint32_t lastValence = 6;

@@ -89,6 +89,44 @@ void gatherSharpVertexData(const RefinementLevel& level, const Point3* points, S
 Point3 sharpVertexPoint(const RefinementLevel& level, const SharpVertexData& data, const Point3* points, std::uint32_t v,
                         const Point3& smooth);
 
+inline void accumulate(Point3& sum, const Point3& p) {
+    sum.x += p.x;
+    sum.y += p.y;
+    sum.z += p.z;
+}
+
+/// The edge points of @p level into @p edgeOut, each holding the sum of its opposite (Loop) or
+/// face (Catmull-Clark) points on entry: smooth edges take vertexWeight (v0 + v1) + faceWeight
+/// (that sum), sharp ones the midpoint, semi-sharp ones (0 < s < 1) the blend of the two (Sdc's
+/// crease-to-smooth transition). On the way each vertex gathers the sum of its edge neighbours
+/// in @p vertexOut and its valence in @p valence (which it sizes). Inline: the hot loop of both.
+inline void edgePointsAndNeighbours(const RefinementLevel& level, const Point3* points, Point3* vertexOut, Point3* edgeOut,
+                                    std::vector<std::uint32_t>& valence, double vertexWeight, double faceWeight) {
+    valence.assign(level.vertexCount, 0);
+    const std::uint32_t* ev = level.edgeVerts.data();
+    const float* sharpness = level.edgeSharpness.empty() ? nullptr : level.edgeSharpness.data();
+    const std::size_t edgeCount = level.edgeCount();
+    for (std::size_t e = 0; e < edgeCount; ++e) {
+        const std::uint32_t a = ev[2 * e], b = ev[2 * e + 1];
+        const Point3 pa = points[a], pb = points[b];
+        accumulate(vertexOut[a], pb);
+        accumulate(vertexOut[b], pa);
+        ++valence[a];
+        ++valence[b];
+        Point3& q = edgeOut[e];
+        const float s = sharpness ? sharpness[e] : 0.0f;
+        double vw = vertexWeight, fw = faceWeight;
+        if (s >= 1.0f) {
+            vw = 0.5;
+            fw = 0.0;
+        } else if (s > 0.0f) {
+            vw = s * 0.5 + (1.0 - s) * vertexWeight;
+            fw = (1.0 - s) * faceWeight;
+        }
+        q = {vw * (pa.x + pb.x) + fw * q.x, vw * (pa.y + pb.y) + fw * q.y, vw * (pa.z + pb.z) + fw * q.z};
+    }
+}
+
 enum class RefineScheme { CatmullClark, Loop };
 
 /// Position kernels: @p out holds the child level's vertices (zeroed by the caller), written as
