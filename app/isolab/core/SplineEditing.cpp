@@ -139,20 +139,19 @@ Result<ControlNet> controlNet(const Node& node, const geom::Transform& worldFrom
         net.weights = s.weights;
         net.countU = s.countU;
         net.countV = s.countV;
-        for (int j = 0; j < s.countV; ++j) {  // along u: each column j
-            Line line;
-            line.knots = &s.knotsU;
-            line.degree = s.degreeU;
-            for (int i = 0; i < s.countU; ++i) line.index.push_back(static_cast<std::size_t>(i) * s.countV + j);
-            addJoins(line, false, net.joins);
-        }
-        for (int i = 0; i < s.countU; ++i) {  // along v: each row i
-            Line line;
-            line.knots = &s.knotsV;
-            line.degree = s.degreeV;
-            for (int j = 0; j < s.countV; ++j) line.index.push_back(static_cast<std::size_t>(i) * s.countV + j);
-            addJoins(line, false, net.joins);
-        }
+        // Along u each column j (point i * countV + j), along v each row i (stride 1).
+        const auto lines = [&](int lineCount, int length, std::size_t lineStride, std::size_t pointStride, const std::vector<double>& knots, int degree) {
+            for (int k = 0; k < lineCount; ++k) {
+                Line line;
+                line.knots = &knots;
+                line.degree = degree;
+                for (int i = 0; i < length; ++i) line.index.push_back(static_cast<std::size_t>(k) * lineStride + static_cast<std::size_t>(i) * pointStride);
+                addJoins(line, false, net.joins);
+            }
+        };
+        const auto countV = static_cast<std::size_t>(s.countV);
+        lines(s.countV, s.countU, 1, countV, s.knotsU, s.degreeU);
+        lines(s.countU, s.countV, countV, 1, s.knotsV, s.degreeV);
     }
     return net;
 }

@@ -321,41 +321,28 @@ Result<RunOutput> runCurve(const ParameterValues& values, Context& context) {
     return out;
 }
 
-AlgorithmInfo info(std::string id, std::string label, std::string verb, std::string summary, std::vector<std::string> positionals,
-                   std::string details) {
-    AlgorithmInfo i;
-    i.id = std::move(id);
-    i.label = std::move(label);
-    i.verb = std::move(verb);
-    i.summary = std::move(summary);
-    i.category = "Subdivision";
-    i.positionals = std::move(positionals);
-    i.details = std::move(details);
-    return i;
-}
-
 }  // namespace
 
 std::unique_ptr<Algorithm> makeSurfaceAlgorithm() {
-    return makeAlgorithm(info(kSurfaceId, "Subdivision surface", "subdivide",
-                              "Refines a polygon mesh by Catmull-Clark, Loop, Doo-Sabin, butterfly or sqrt(3), with creases, corners and limit positions.",
-                              {"input"},
-                              "Examples: isolab-cli subdivide cage.obj --levels 3 -o smooth.obj\n"
+    return makeAlgorithm(AlgorithmInfo{.id = kSurfaceId, .label = "Subdivision surface",
+                                       .summary = "Refines a polygon mesh by Catmull-Clark, Loop, Doo-Sabin, butterfly or sqrt(3), with creases, corners and limit positions.",
+                                       .category = "Subdivision", .verb = "subdivide", .positionals = {"input"},
+                                       .details = "Examples: isolab-cli subdivide cage.obj --levels 3 -o smooth.obj\n"
                               "          isolab-cli subdivide cube.off --creases 0,1,10,1,3,2.5 -o creased.ply\n"
                               "          isolab-cli subdivide --scene s.json --node 3 --scheme loop --add-to-scene\n"
                               "          isolab-cli subdivide cage.obj --levels 5 --regular-levels 2 -o adaptive.obj\n"
                               "JSON keys: scheme, levels, cage_vertices, cage_faces, vertices, faces, quads, triangles, estimate_mib, limit, adaptive,\n"
-                              "volume_mm3, area_mm2, watertight, boundary_edges, output, scene_changed."),
+                                                  "volume_mm3, area_mm2, watertight, boundary_edges, output, scene_changed."},
                          surfaceParameters(), runSurface);
 }
 
 std::unique_ptr<Algorithm> makeCurveAlgorithm() {
-    return makeAlgorithm(info(kCurveId, "Subdivision curve", "subdivide-curve",
-                              "Refines a control polygon by Chaikin, the cubic B-spline rule, the four-point scheme or a mask (course notes 7.1).",
-                              {},
-                              "Examples: isolab-cli subdivide-curve --points 0,0,0,1,1,0,2,0,0 --scheme chaikin --levels 4\n"
+    return makeAlgorithm(AlgorithmInfo{.id = kCurveId, .label = "Subdivision curve",
+                                       .summary = "Refines a control polygon by Chaikin, the cubic B-spline rule, the four-point scheme or a mask (course notes 7.1).",
+                                       .category = "Subdivision", .verb = "subdivide-curve", .positionals = {},
+                                       .details = "Examples: isolab-cli subdivide-curve --points 0,0,0,1,1,0,2,0,0 --scheme chaikin --levels 4\n"
                               "          isolab-cli subdivide-curve --scheme mask --mask 0.125,0.5,0.75,0.5,0.125 --mask-first -2 --points ...\n"
-                              "JSON keys: scheme, levels, closed, input_points, point_count, points, output, scene_changed."),
+                                                  "JSON keys: scheme, levels, closed, input_points, point_count, points, output, scene_changed."},
                          curveParameters(), runCurve);
 }
 
