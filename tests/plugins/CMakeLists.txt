@@ -25,3 +25,5 @@ endif()
 add_subdirectory(raytracer)
 # test_splines: the splines plugin's exchange library (STEP, IGES through OCCT).
 add_subdirectory(splines)
+# test_radiosity: the radiosity plugin (issue 14).
+add_subdirectory(radiosity)
