@@ -5,7 +5,7 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(isolab_radiosity_core STATIC
   src/RadiosityModel.cpp src/SceneModel.cpp src/Visibility.cpp src/FormFactors.cpp src/Hemicube.cpp
-  src/Solver.cpp src/Hierarchical.cpp)
+  src/Solver.cpp src/Hierarchical.cpp src/CornellBox.cpp)
 target_include_directories(isolab_radiosity_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isolab_radiosity_core PUBLIC isolab_raytracer_core isolab::plugin_api isolab::geom
   PRIVATE Eigen3::Eigen isolab_warnings)
