@@ -21,6 +21,7 @@ struct TriangleMesh {
     /// apex; the half-edge normals of the OpenMesh core). Empty when the vertex normals say it all.
     /// Code that reorders or drops triangles keeps these in step, or clears them.
     std::vector<std::array<std::array<float, 3>, 3>> cornerNormals;
+    std::vector<std::array<float, 3>> colours;  ///< #V linear RGB in [0, 1], or empty
 
     std::size_t vertexCount() const { return positions.size(); }
     std::size_t triangleCount() const { return triangles.size(); }
