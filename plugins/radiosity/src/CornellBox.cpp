@@ -1,8 +1,13 @@
 // The Cornell box: published geometry and reflectances (CornellBox.h).
 #include "CornellBox.h"
 
+#include "isolab/plugin/Value.h"
+
 #include <array>
 #include <initializer_list>
+#include <map>
+#include <memory>
+#include <string>
 
 namespace isolab::radiosity {
 
@@ -68,6 +73,43 @@ std::vector<Surface> cornellBox(const CornellBoxOptions& options) {
     if (options.closedFront)
         out.push_back(quads("front (black)", {0, 0, 0}, {{{{556.0, 0, 0}, {0, 0, 0}, {0, 548.8, 0}, {556.0, 548.8, 0}}}}, inside, true));
     return out;
+}
+
+plugin::Scene cornellBoxScene(const CornellBoxOptions& options) {
+    using namespace plugin;
+    Scene scene;
+    const auto insert = [&](NodeTree tree, NodeId parent) {
+        scene.assignIds(tree);
+        const NodeId id = tree.nodes.front().id;
+        const bool inserted = static_cast<bool>(scene.insertTree(std::move(tree), parent));
+        ISOLAB_CHECK(inserted);  // fresh ids under an existing parent
+        return id;
+    };
+    const NodeId group = insert(singleNode("group", "Cornell box"), scene.rootId());
+    const auto vec = [](const Rgb& c) { return Vec3{c.r, c.g, c.b}; };
+    std::map<std::string, NodeId> byKey;
+    for (const Surface& s : cornellBox(options)) {
+        const std::string key = std::to_string(s.reflectance.r) + "," + std::to_string(s.reflectance.g) + "," + std::to_string(s.reflectance.b) + "," +
+                                std::to_string(s.emission.r);
+        auto it = byKey.find(key);
+        if (it == byKey.end()) {
+            const std::string name = s.emission.maxComponent() > 0 ? "light"
+                                     : s.name.find("red") != std::string::npos ? "red"
+                                     : s.name.find("green") != std::string::npos ? "green"
+                                     : s.name.find("black") != std::string::npos ? "black" : "white";
+            const NodeId m = insert(singleNode("material", name, {{"diffuse", vec(s.reflectance)}, {"emission", vec(s.emission)}}), group);
+            it = byKey.emplace(key, m).first;
+        }
+        insert(singleNode("mesh", s.name, {{"source", std::string("Cornell box data")}, {"material", NodeRef{it->second}}},
+                          std::make_shared<const geom::TriangleMesh>(s.mesh)),
+               group);
+    }
+    const CornellCamera c;
+    insert(singleNode("camera", "Cornell camera",
+                      {{"position", Vec3{c.position.x, c.position.y, c.position.z}}, {"target", Vec3{c.target.x, c.target.y, c.target.z}},
+                       {"up", Vec3{c.up.x, c.up.y, c.up.z}}, {"fov", c.verticalFovDegrees}}),
+           group);
+    return scene;
 }
 
 }  // namespace isolab::radiosity

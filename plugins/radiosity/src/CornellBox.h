@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "RadiosityModel.h"
+#include "isolab/plugin/Scene.h"
 
 namespace isolab::radiosity {
 
@@ -34,5 +35,10 @@ struct CornellCamera {
     Vector3 up{0, 1, 0};
     double verticalFovDegrees = 39.3076;
 };
+
+/// The box as a document scene: a group "Cornell box" holding a material node per reflectance
+/// (white, red, green, light with its emission, black), one mesh node per surface referring to
+/// its material, and the published camera. What data-synth/scenes/cornell-box.scene.json holds.
+plugin::Scene cornellBoxScene(const CornellBoxOptions& options = {});
 
 }  // namespace isolab::radiosity

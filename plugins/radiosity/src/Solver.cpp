@@ -396,20 +396,16 @@ Result<Solution> solve(const Model& model, const Visibility& visibility, const S
     if (model.size() == 0) return Result<Solution>::failure("the model has no elements");
     if (!(options.tolerance > 0) || !std::isfinite(options.tolerance))
         return Result<Solution>::failure("the tolerance must be a positive residual (e.g. 0.01 for 1 %)");
+    auto s = start(model, visibility, options.threads);  // fails without light, for every method alike
+    if (!s) return Result<Solution>::failureFrom(s);
     Result<Solution> out = Result<Solution>::failure("unknown solver");
-    if (options.method == SolverMethod::Hierarchical) {
-        out = solveHierarchical(model, visibility, options);
-    } else {
-        auto s = start(model, visibility, options.threads);
-        if (!s) return Result<Solution>::failureFrom(s);
-        switch (options.method) {
-            case SolverMethod::Jacobi:
-            case SolverMethod::GaussSeidel: out = solveIterative(model, visibility, options, *s); break;
-            case SolverMethod::Southwell: out = solveSouthwell(model, visibility, options, *s); break;
-            case SolverMethod::Progressive: out = solveProgressive(model, visibility, options, *s); break;
-            case SolverMethod::Direct: out = solveDirect(model, visibility, options, *s); break;
-            case SolverMethod::Hierarchical: break;
-        }
+    switch (options.method) {
+        case SolverMethod::Jacobi:
+        case SolverMethod::GaussSeidel: out = solveIterative(model, visibility, options, *s); break;
+        case SolverMethod::Southwell: out = solveSouthwell(model, visibility, options, *s); break;
+        case SolverMethod::Progressive: out = solveProgressive(model, visibility, options, *s); break;
+        case SolverMethod::Direct: out = solveDirect(model, visibility, options, *s); break;
+        case SolverMethod::Hierarchical: out = solveHierarchical(model, visibility, options); break;
     }
     if (out) out->seconds = secondsSince(t0);
     return out;
