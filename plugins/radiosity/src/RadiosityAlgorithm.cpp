@@ -38,7 +38,7 @@ std::vector<ParameterSpec> solveParameters() {
             .withHelp("hierarchical (Hanrahan-Salzman-Aupperle, links refined by the BF criterion), progressive refinement (shooting, "
                       "with the ambient term), Southwell, Gauss-Seidel or Jacobi on the form factor matrix, or a direct LU solve"),
         param::choice("form-factors", {"ray-cast", "hemicube", "analytic"}, "ray-cast")
-            .withHelp("element form factors (all but hierarchical): ray-cast point-to-area with visibility rays, the hemicube, or "
+            .withHelp("element form factors (all but hierarchical): ray-cast point-to-area with visibility rays (analytic times the visible fraction for close neighbours), the hemicube, or "
                       "analytic point-to-polygon times the visible fraction"),
         param::real("tolerance", 0.01).withRange(0, 1, true).withHelp("stop at this residual: the unbalanced power over the emitted power"),
         param::real("element-size", 0.0).withMinimum(0).withUnits("mm")

@@ -55,7 +55,10 @@ double elementFormFactor(const Model& model, const Visibility& visibility, const
     if (i == j) return 0;
     const Element& ei = model.elements[i];
     const Triangle tj = model.triangle(j);
-    if (options.formFactors == FormFactorMethod::Analytic) {
+    // Wallace's disc estimate fails for a source close to the receiver (neighbours across a
+    // crease: up to 8 % low): there the analytic value times the visible fraction stands in.
+    const bool near = lengthSquared(model.elements[j].centre - ei.centre) < 4 * model.elements[j].area;
+    if (options.formFactors == FormFactorMethod::Analytic || near) {
         const Point3 corners[3] = {tj.a, tj.b, tj.c};
         const double f = pointToPolygon(ei.centre, ei.normal, corners);
         if (f <= 0) return 0;
@@ -92,6 +95,9 @@ std::vector<Triangle> triangles(const Model& model) {
     for (std::size_t e = 0; e < model.size(); ++e) out.push_back(model.triangle(e));
     return out;
 }
+
+/// The hemicube needs an even resolution (its side faces are half as high): odd ones round up.
+int evenResolution(int resolution) { return std::clamp(resolution + (resolution & 1), 2, 16384); }
 
 Result<Solution> cancelled() { return Result<Solution>::failure({plugin::cancelledDiagnostic(kAlgorithm)}); }
 
@@ -202,7 +208,7 @@ Result<Solution> solveProgressive(const Model& model, const Visibility& visibili
     std::optional<Hemicube> hemicube;
     std::vector<Triangle> tris;
     if (hemicubeMethod) {
-        hemicube.emplace(options.hemicubeResolution);
+        hemicube.emplace(evenResolution(options.hemicubeResolution));
         tris = triangles(model);
     }
     std::vector<double> row(n, 0.0);
@@ -361,7 +367,7 @@ Result<FormFactorMatrix> formFactorMatrix(const Model& model, const Visibility& 
     std::optional<Hemicube> hemicube;
     std::vector<Triangle> tris;
     if (hemicubeMethod) {
-        hemicube.emplace(options.hemicubeResolution);
+        hemicube.emplace(evenResolution(options.hemicubeResolution));
         tris = triangles(model);
     }
     std::mutex progressMutex;

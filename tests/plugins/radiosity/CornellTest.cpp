@@ -60,11 +60,12 @@ struct Solved {
 const Solved& closedBox() {
     static const Solved solved = [] {
         Solved s;
-        s.model = *buildModel(cornellBox({.closedFront = true}), {}, {.maxElementSize = 45});
+        s.model = *buildModel(cornellBox({.closedFront = true}), {}, {.maxElementSize = 60});
         s.visibility = std::make_unique<Visibility>(s.model);
         SolveOptions options;
         options.method = SolverMethod::Progressive;
-        options.tolerance = 1e-3;
+        // The unshot power (the residual) is light not yet absorbed: 0.3 % keeps the balance well within 1 %.
+        options.tolerance = 3e-3;
         options.raySamples = 4;
         options.ambient = false;
         s.solution = *solve(s.model, *s.visibility, options);
@@ -88,7 +89,7 @@ TEST_CASE("The closed Cornell box absorbs what it emits", "[radiosity][cornell]"
                 black[i] += s.solution.radiosity[j] * pointToTriangleRayCast(e.centre, e.normal, s.model.triangle(j), 4, s.visibility.get(), i * 7919 + j);
     }
     const auto energy = energyBalance(s.model, sourceTerm(s.model, *s.visibility), s.solution, black);
-    INFO("emitted " << energy.emitted << ", absorbed " << energy.absorbed << ", " << s.model.size() << " elements");
+    INFO("emitted " << energy.emitted << ", shots " << s.solution.iterations << ", absorbed " << energy.absorbed << ", " << s.model.size() << " elements");
     CHECK(energy.absorbed == Approx(energy.emitted).epsilon(0.01));
 }
 

@@ -35,10 +35,14 @@ double maxRelativeError(const std::vector<Rgb>& b, const Rgb& truth) {
     return worst;
 }
 
-double meanRelativeDifference(const std::vector<Rgb>& a, const std::vector<Rgb>& b) {
-    double sum = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) sum += std::abs(luminance(a[i]) - luminance(b[i])) / std::max(1e-12, luminance(b[i]));
-    return sum / static_cast<double>(a.size());
+/// sum_i A_i |a_i - b_i| / sum_i A_i |b_i| (luminance): the power-weighted relative difference.
+double relativeDifference(const Model& model, const std::vector<Rgb>& a, const std::vector<Rgb>& b) {
+    double diff = 0, norm = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        diff += std::abs(luminance(a[i]) - luminance(b[i])) * model.elements[i].area;
+        norm += std::abs(luminance(b[i])) * model.elements[i].area;
+    }
+    return diff / norm;
 }
 
 }  // namespace
@@ -87,7 +91,7 @@ TEST_CASE("Every iterative solver converges to the direct solution of the same s
     INFO(solverMethodName(method) << ", " << model->size() << " elements");
     REQUIRE(iterative);
     CHECK(iterative->converged);
-    CHECK(meanRelativeDifference(iterative->radiosity, direct->radiosity) < 1e-4);
+    CHECK(relativeDifference(*model, iterative->radiosity, direct->radiosity) < 1e-4);
     // Residuals fall (Gauss-Seidel and Jacobi: every sweep).
     if (method == SolverMethod::Jacobi || method == SolverMethod::GaussSeidel)
         for (std::size_t k = 1; k < iterative->residuals.size(); ++k) CHECK(iterative->residuals[k] <= iterative->residuals[k - 1] * (1 + 1e-9));
@@ -127,7 +131,7 @@ TEST_CASE("Progressive refinement's ambient term brings the early display close 
         final.push_back(converged->displayed(e, *model));
     }
     CHECK(luminance(early->ambient) > 0);
-    CHECK(meanRelativeDifference(withAmbient, final) < meanRelativeDifference(without, final));
+    CHECK(relativeDifference(*model, withAmbient, final) < relativeDifference(*model, without, final));
 }
 
 TEST_CASE("A point source lights a floor by the inverse square law and casts shadows", "[radiosity][solver]") {
