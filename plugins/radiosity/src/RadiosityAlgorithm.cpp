@@ -154,7 +154,7 @@ Result<RenderView> viewOf(const Scene& scene, NodeId cameraNode) {
     } else {
         cam = firstVisibleCamera(scene);
     }
-    if (cam == kNoNode) return R::failure({parameterError("image", "the scene has no camera node to render from: add one, or leave out --image", kId)});
+    if (cam == kNoNode) return R::failure("the scene has no camera node to render from: add one, or leave out --image", kId);
     auto world = worldTransform(scene, cam);
     if (!world) return R::failureFrom(world);
     return cameraFromNode(scene.node(cam), *world);
@@ -287,7 +287,12 @@ Result<RunOutput> runSolve(const ParameterValues& values, Context& context) {
         else if (const auto* s = std::get_if<std::string>(&value)) j[key] = *s;
     }
     j["seconds"] = {{"mesh", lit->meshSeconds}, {"solve", solution.seconds}, {"bake", bakeSeconds}, {"write", writeSeconds}, {"image", imageSeconds}};
-    j["residuals"] = solution.residuals;
+    // The residual history, thinned to at most 64 values (first and last kept).
+    nlohmann::json history = nlohmann::json::array();
+    const std::size_t count = solution.residuals.size(), step = std::max<std::size_t>(1, (count + 63) / 64);
+    for (std::size_t k = 0; k < count; k += step) history.push_back(solution.residuals[k]);
+    if (count > 0 && (count - 1) % step != 0) history.push_back(solution.residuals.back());
+    j["residuals"] = history;
     nlohmann::json perSurface = nlohmann::json::array();
     for (const BakedSurface& b : baked) {
         const Surface& s = model.surfaces[b.surface];

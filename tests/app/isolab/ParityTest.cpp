@@ -108,6 +108,8 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         // The subdivision plugin: the cage file written below, quads kept in the OBJ.
         {"subdivision.surface", {{"input", (dir / "cube.obj").string()}, {"levels", "2"}, {"creases", "0,1,2.5"}, {"corners", "7,10"}}},
         {"subdivision.curve", {{"points", "0,0,0,10,0,10,20,0,0,30,0,10"}, {"scheme", "four-point"}, {"levels", "2"}}},
+        // The radiosity plugin: the Cornell box document scene, baked into a coloured PLY.
+        {"radiosity.solve", {{"input", (scenes / "cornell-box.scene.json").string()}, {"solver", "gauss-seidel"}, {"element-size", "200"}}},
     };
     writeText(dir / "cube.obj", "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n"
                                 "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
