@@ -243,7 +243,8 @@ void RenderDock::refreshRenderers() {
     for (const auto& renderer : m_registry.sceneRenderers())
         m_rendererBox->addItem(QString::fromStdString(renderer.label.empty() ? renderer.id : renderer.label), QString::fromStdString(renderer.id));
     const bool any = m_rendererBox->count() > 0;
-    if (!current.empty()) setRenderer(current);
+    // The ray tracer first (plugins load in name order, so another renderer may come before it).
+    setRenderer(current.empty() ? std::string("raytracer.whitted") : current);
     m_rendererBox->setEnabled(any);
     m_renderButton->setEnabled(any);
     m_renderAction->setEnabled(any);
