@@ -420,6 +420,10 @@ Result<Solution> solve(const Model& model, const Visibility& visibility, const S
 Result<Solution> solveAdaptive(Model& model, const SolveOptions& options, int passes, double threshold) {
     auto visibility = std::make_unique<Visibility>(model);
     auto solution = solve(model, *visibility, options);
+    // Without a minimum area: each pass may split once more than the last (4^passes finer).
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const Element& e : model.elements) smallest = std::min(smallest, e.area);
+    const double minimum = options.minArea > 0 ? options.minArea : smallest / std::pow(4.0, passes) * 0.999;
     for (int pass = 0; pass < passes && solution; ++pass) {
         double mean = 0, area = 0;
         for (std::size_t e = 0; e < model.size(); ++e) {
@@ -446,7 +450,6 @@ Result<Solution> solveAdaptive(Model& model, const SolveOptions& options, int pa
         std::vector<std::uint32_t> marked;
         for (std::uint32_t e = 0; e < model.size(); ++e) {
             if (!split[e]) continue;
-            const double minimum = options.minArea > 0 ? options.minArea : model.patchTriangle(e).area() / 64;
             if (model.elements[e].area > minimum) marked.push_back(e);
         }
         if (marked.empty()) break;

@@ -97,7 +97,7 @@ Result<Solution> solve(const Model& model, const Visibility& visibility, const S
 /// Adaptive subdivision where radiosity changes fast (shadow boundaries, Cohen et al. 1986):
 /// after each solve, the elements whose displayed luminance differs from an edge neighbour's (on
 /// the same surface) by more than @p threshold times the model's mean luminance, and whose area is
-/// above the minimum (options.minArea, else 1/64 of the element's patch), are split into four
+/// above the minimum (options.minArea, else the smallest starting element's over 4^passes), are split into four
 /// (neighbours as needed to stay conforming), and the model is solved again; up to @p passes
 /// times. @p model is refined in place (on failure it may hold a refinement without its solve).
 Result<Solution> solveAdaptive(Model& model, const SolveOptions& options, int passes, double threshold);

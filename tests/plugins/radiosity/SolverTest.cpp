@@ -200,3 +200,35 @@ TEST_CASE("A scene without light, a cancelled solve and a matrix beyond the budg
     REQUIRE_FALSE(big);
     CHECK_THAT(big.errorText(), Catch::Contains("matrix") && Catch::Contains("budget"));
 }
+
+TEST_CASE("Adaptive subdivision refines where the radiosity changes fast: at the shadow's edge", "[radiosity][solver][adaptive]") {
+    Surface floor;
+    floor.name = "floor";
+    floor.reflectance = {0.5, 0.5, 0.5};
+    floor.mesh.positions = {{-1000, -1000, 0}, {1000, -1000, 0}, {1000, 1000, 0}, {-1000, 1000, 0}};
+    floor.mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+    Surface blocker;
+    blocker.name = "blocker";
+    blocker.mesh.positions = {{-300, -300, 500}, {300, -300, 500}, {300, 300, 500}, {-300, 300, 500}};
+    blocker.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
+    PointSource light;
+    light.position = {0, 0, 1000};
+    auto model = buildModel({floor, blocker}, {light}, {.maxElementSize = 250});
+    REQUIRE(model);
+    const std::size_t before = model->size();
+    SolveOptions options;
+    options.method = SolverMethod::GaussSeidel;
+    auto solution = solveAdaptive(*model, options, 3, 0.25);
+    REQUIRE(solution);
+    CHECK(model->size() > before);
+    // The shadow of the blocker's edge x = 300 at height 500 from a light at 1000 falls at x = 600:
+    // the floor's smallest elements lie along it, the largest far from it.
+    double nearEdge = 1e300, far = 0;
+    for (const Element& e : model->elements) {
+        if (model->surfaces[e.surface].name != "floor") continue;
+        const double d = std::min(std::abs(std::max(std::abs(e.centre.x), std::abs(e.centre.y)) - 600), 1e9);
+        if (d < 80) nearEdge = std::min(nearEdge, e.area);
+        if (d > 300 && std::max(std::abs(e.centre.x), std::abs(e.centre.y)) < 250) far = std::max(far, e.area);
+    }
+    CHECK(nearEdge * 4 <= far);
+}
