@@ -54,10 +54,15 @@ double fractionOf(double residual, double tolerance) {
 double elementFormFactor(const Model& model, const Visibility& visibility, const SolveOptions& options, std::size_t i, std::size_t j) {
     if (i == j) return 0;
     const Element& ei = model.elements[i];
+    const Element& ej = model.elements[j];
     const Triangle tj = model.triangle(j);
+    // Facing away, without a ray: i behind j's plane (j emits from its front only), or all of j
+    // behind i's tangent plane.
+    if (dot(ej.normal, ei.centre - ej.centre) <= 0) return 0;
+    if (dot(ei.normal, tj.a - ei.centre) <= 0 && dot(ei.normal, tj.b - ei.centre) <= 0 && dot(ei.normal, tj.c - ei.centre) <= 0) return 0;
     // Wallace's disc estimate fails for a source close to the receiver (neighbours across a
     // crease: up to 8 % low): there the analytic value times the visible fraction stands in.
-    const bool near = lengthSquared(model.elements[j].centre - ei.centre) < 4 * model.elements[j].area;
+    const bool near = lengthSquared(ej.centre - ei.centre) < 4 * ej.area;
     if (options.formFactors == FormFactorMethod::Analytic || near) {
         const Point3 corners[3] = {tj.a, tj.b, tj.c};
         const double f = pointToPolygon(ei.centre, ei.normal, corners);

@@ -60,7 +60,7 @@ struct Solved {
 const Solved& closedBox() {
     static const Solved solved = [] {
         Solved s;
-        s.model = *buildModel(cornellBox({.closedFront = true}), {}, {.maxElementSize = 60});
+        s.model = *buildModel(cornellBox({.closedFront = true}), {}, {.maxElementSize = 80});
         s.visibility = std::make_unique<Visibility>(s.model);
         SolveOptions options;
         options.method = SolverMethod::Progressive;
