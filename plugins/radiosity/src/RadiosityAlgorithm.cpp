@@ -108,17 +108,12 @@ Result<Lit> light(const Scene& scene, const SolveOptions& options, double elemen
                   double exposure, Context& context) {
     using R = Result<Lit>;
     const auto t0 = Clock::now();
-    MeshingOptions meshing;
-    meshing.memoryBudgetBytes = options.memoryBudgetBytes;
-    // The scene's size sets the automatic element size: read the surfaces once unrefined.
-    if (!(elementSize > 0)) {
-        auto coarse = modelFromScene(scene, {.maxElementSize = 0, .memoryBudgetBytes = 0}, context);
-        if (!coarse) return R::failureFrom(coarse);
-        elementSize = sceneDiagonal(coarse->surfaces) / 32;
-    }
-    meshing.maxElementSize = elementSize;
-    Context quiet;  // the warnings were given by the first read
-    auto model = modelFromScene(scene, meshing, elementSize > 0 && !context.warnings().empty() ? quiet : context);
+    // The surfaces once, unrefined (their size sets the automatic element size), then refined.
+    auto coarse = modelFromScene(scene, {.maxElementSize = 0, .memoryBudgetBytes = 0}, context);
+    if (!coarse) return R::failureFrom(coarse);
+    if (!(elementSize > 0)) elementSize = sceneDiagonal(coarse->surfaces) / 32;
+    auto model = buildModel(std::move(coarse->surfaces), std::move(coarse->sources),
+                            {.maxElementSize = elementSize, .memoryBudgetBytes = options.memoryBudgetBytes});
     if (!model) return R::failureFrom(model);
     if (!context.progress(0.05, "meshed")) return R::failure({cancelledDiagnostic(kId)});
     Lit lit;
