@@ -34,9 +34,7 @@ using plugin::NodeId;
 using plugin::Value;
 using Colour = std::array<float, 3>;
 using detail::listOf;
-using detail::payloadMatchesShape;
 using detail::polygonMesh;
-using detail::primitiveMesh;
 using detail::QueryError;
 using detail::real;
 using detail::splitCreases;
@@ -136,17 +134,17 @@ private:
         const std::optional<Colour> colour = item.material ? std::optional<Colour>(diffuseOf(*item.material)) : std::nullopt;
 
         const bool payload = n.mesh && !n.mesh->triangles.empty();
-        const bool payloadFits = payload && (n.type != "primitive" || payloadMatchesShape(n));
+        const bool payloadFits = payload && (n.type != "primitive" || plugin::payloadMatchesShape(n));
         if (payload && !payloadFits)
             warn(n, "its mesh payload does not lie where its shape does (a preview in the wrong frame?): "
                     "tessellated from the shape's properties instead");
         if (payloadFits) {
             addMesh(n, *n.mesh, world, colour);
         } else if (n.type == "primitive") {
-            auto mesh = primitiveMesh(n);
+            auto mesh = plugin::displayMesh(n);  // libgeom's tessellation (SceneDisplay.h)
             if (mesh && !mesh->hasCornerNormals()) splitCreases(*mesh);
             if (mesh) addMesh(n, std::move(*mesh), world, colour);
-            else warn(n, mesh.errorText());
+            else warn(n, mesh.diagnostics().empty() ? mesh.errorText() : mesh.diagnostics().front().message);
         } else if (n.type == "csg") {
             // One mesh, one colour: the ray tracer colours each surface by its leaf's material (a
             // child's wins over its parent's), so the first operand's material wins here.

@@ -44,12 +44,6 @@ inline std::string text(const plugin::Node& n, const std::string& key, const std
 /// share such vertices (watertight, with averaged normals), which Phong shading shows as rounded.
 void splitCreases(geom::TriangleMesh& mesh);
 
-/// True when a primitive's mesh payload has the bounding box of its exact shape in the node's
-/// own frame (within a tenth of the shape's size: tessellations are inscribed). The ray tracer
-/// draws the exact shape, so a payload elsewhere would not be the same scene.
-bool payloadMatchesShape(const plugin::Node& n);
-/// A primitive node tessellated as the primitives plugin tessellates it (PrimitiveAlgorithm.cpp).
-Result<geom::TriangleMesh> primitiveMesh(const plugin::Node& n);
 /// A raytracer.polygon node triangulated by ear clipping, in its plane (Newell's normal).
 Result<geom::TriangleMesh> polygonMesh(const plugin::Node& n);
 
