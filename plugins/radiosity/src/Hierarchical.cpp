@@ -207,21 +207,24 @@ public:
 
     /// The initial links between roots, estimated and refined.
     Result<Ok> linkRoots() {
+        // HSA links every pair of patches: counted first, so that a scene of many patches fails
+        // on the budget before it holds them.
         const std::size_t r = roots.size();
-        std::vector<std::vector<std::uint32_t>> partners(r);
+        std::vector<std::size_t> counts(r, 0), offsets(r + 1, 0);
+        const auto partnersOf = [&](std::size_t i, const auto& take) {
+            for (std::size_t j = 0; j < r; ++j)
+                if (j != i && facing(nodes[roots[i]], nodes[roots[j]])) take(roots[j]);
+        };
+        if (!parallel(r, 4, [&](std::size_t i) { partnersOf(i, [&](std::uint32_t) { ++counts[i]; }); })) return cancelledStatus();
+        for (std::size_t i = 0; i < r; ++i) offsets[i + 1] = offsets[i] + counts[i];
+        if (auto budget = checkBudget(nodes.size(), offsets[r], "initial linking of the " + std::to_string(r) + " patches"); !budget)
+            return budget;
+        std::vector<Candidate> wave(offsets[r]);
         if (!parallel(r, 4, [&](std::size_t i) {
-                for (std::size_t j = 0; j < r; ++j)
-                    if (j != i && facing(nodes[roots[i]], nodes[roots[j]])) partners[i].push_back(roots[j]);
+                std::size_t k = offsets[i];
+                partnersOf(i, [&](std::uint32_t q) { wave[k++] = {roots[i], q}; });
             }))
             return cancelledStatus();
-        std::size_t count = 0;
-        for (const auto& p : partners) count += p.size();
-        if (auto budget = checkBudget(nodes.size(), count, "initial linking of the " + std::to_string(r) + " patches"); !budget) return budget;
-        std::vector<Candidate> wave;
-        wave.reserve(count);
-        for (std::size_t i = 0; i < r; ++i)
-            for (std::uint32_t q : partners[i]) wave.push_back({roots[i], q});
-        partners = {};
         if (!describeNewNodes() || !estimateAll(wave)) return cancelledStatus();
         return refine(std::move(wave));
     }
@@ -392,8 +395,8 @@ private:
         const std::uint64_t seed = mix(np.key * 0x9e3779b97f4a7c15ull ^ nq.key);
         const double rotation[4] = {unit(seed), unit(mix(seed + 1)), unit(mix(seed + 2)), unit(mix(seed + 3))};
         const auto at = [&](const Triangle& t, int s, double ru, double rv) {
-            const double u = std::fmod((s + 0.5) / m_samples + ru, 1.0);
-            const double v = std::fmod(s * 0.6180339887498949 + rv, 1.0);
+            const double u0 = (s + 0.5) / m_samples + ru, v0 = s * 0.6180339887498949 + rv;
+            const double u = u0 - std::floor(u0), v = v0 - std::floor(v0);  // not fmod: a tenth of the time
             const double su = std::sqrt(u);
             return t.at(su * (1 - v), su * v);
         };
