@@ -54,10 +54,15 @@ double fractionOf(double residual, double tolerance) {
 double elementFormFactor(const Model& model, const Visibility& visibility, const SolveOptions& options, std::size_t i, std::size_t j) {
     if (i == j) return 0;
     const Element& ei = model.elements[i];
+    const Element& ej = model.elements[j];
     const Triangle tj = model.triangle(j);
+    // Facing away, without a ray: i behind j's plane (j emits from its front only), or all of j
+    // behind i's tangent plane.
+    if (dot(ej.normal, ei.centre - ej.centre) <= 0) return 0;
+    if (dot(ei.normal, tj.a - ei.centre) <= 0 && dot(ei.normal, tj.b - ei.centre) <= 0 && dot(ei.normal, tj.c - ei.centre) <= 0) return 0;
     // Wallace's disc estimate fails for a source close to the receiver (neighbours across a
     // crease: up to 8 % low): there the analytic value times the visible fraction stands in.
-    const bool near = lengthSquared(model.elements[j].centre - ei.centre) < 4 * model.elements[j].area;
+    const bool near = lengthSquared(ej.centre - ei.centre) < 4 * ej.area;
     if (options.formFactors == FormFactorMethod::Analytic || near) {
         const Point3 corners[3] = {tj.a, tj.b, tj.c};
         const double f = pointToPolygon(ei.centre, ei.normal, corners);
@@ -420,6 +425,10 @@ Result<Solution> solve(const Model& model, const Visibility& visibility, const S
 Result<Solution> solveAdaptive(Model& model, const SolveOptions& options, int passes, double threshold) {
     auto visibility = std::make_unique<Visibility>(model);
     auto solution = solve(model, *visibility, options);
+    // Without a minimum area: each pass may split once more than the last (4^passes finer).
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const Element& e : model.elements) smallest = std::min(smallest, e.area);
+    const double minimum = options.minArea > 0 ? options.minArea : smallest / std::pow(4.0, passes) * 0.999;
     for (int pass = 0; pass < passes && solution; ++pass) {
         double mean = 0, area = 0;
         for (std::size_t e = 0; e < model.size(); ++e) {
@@ -446,7 +455,6 @@ Result<Solution> solveAdaptive(Model& model, const SolveOptions& options, int pa
         std::vector<std::uint32_t> marked;
         for (std::uint32_t e = 0; e < model.size(); ++e) {
             if (!split[e]) continue;
-            const double minimum = options.minArea > 0 ? options.minArea : model.patchTriangle(e).area() / 64;
             if (model.elements[e].area > minimum) marked.push_back(e);
         }
         if (marked.empty()) break;
