@@ -504,7 +504,10 @@ TEST_CASE("isolab-view scene: a .pov file without its importer is exit 3 naming 
 TEST_CASE("isolab-view scene: scan conversion and ray tracing of one scene cover the same pixels", "[view][scene][raytracer]") {
     REQUIRE_XVFB();
     const plugin::Registry& registry = buildTreePlugins().registry();
-    const plugin::SceneRenderer* renderer = registry.sceneRenderers().empty() ? nullptr : &registry.sceneRenderers().front();
+    // The ray tracer's (other plugins' renderers, such as radiosity's final gather, load before it).
+    const plugin::SceneRenderer* renderer = nullptr;
+    for (const auto& r : registry.sceneRenderers())
+        if (r.id == "raytracer.whitted") renderer = &r;
     if (!renderer) {
         WARN("no document-scene renderer is registered: the ray tracer comparison is skipped");
         return;
