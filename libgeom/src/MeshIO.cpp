@@ -71,7 +71,7 @@ Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path) {
     return writeMesh(mesh, path, *format);
 }
 
-Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path, MeshFormat format) {
+Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path, MeshFormat format, const MeshWriteOptions& options) {
     const std::string where = path.string();
     if (auto ok = checkWritable(mesh, where); !ok) return ok;
     if (mesh.positions.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
@@ -83,7 +83,7 @@ Status writeMesh(const TriangleMesh& mesh, const std::filesystem::path& path, Me
     if (auto opened = file.open(); !opened) return opened;
     detail::ChunkWriter out(file);
     switch (format) {
-        case MeshFormat::Ply: detail::writePly(mesh, out); break;
+        case MeshFormat::Ply: detail::writePly(mesh, out, options.plyColours); break;
         case MeshFormat::Stl: detail::writeStl(mesh, out); break;
         case MeshFormat::Obj: detail::writeObj(mesh, out); break;
         case MeshFormat::Off: detail::writeOff(mesh, out); break;
@@ -189,7 +189,10 @@ Result<PolygonMesh> readPolygonMesh(const std::filesystem::path& path) {
         mesh.faceStarts = std::move(capture.starts);
         mesh.faceVertices = std::move(capture.vertices);
     }
-    return Result<PolygonMesh>(std::move(mesh), triangles.diagnostics());
+    std::vector<Diagnostic> diagnostics = triangles.diagnostics();
+    if (triangles->hasColours())
+        diagnostics.push_back({Severity::Warning, "vertex colours not kept (a polygon mesh has none)", path.string()});
+    return Result<PolygonMesh>(std::move(mesh), std::move(diagnostics));
 }
 
 Result<TriangleMesh> readMesh(const std::filesystem::path& path) {

@@ -188,6 +188,7 @@ TriangleMesh largestComponent(const TriangleMesh& mesh) {
         remap[v] = static_cast<uint32_t>(out.positions.size());
         out.positions.push_back(mesh.positions[v]);
         if (mesh.hasNormals()) out.normals.push_back(mesh.normals[v]);
+        if (mesh.hasColours()) out.colours.push_back(mesh.colours[v]);
     }
     const bool corners = mesh.hasCornerNormals();
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {

@@ -20,6 +20,20 @@ std::optional<OpenMesh::FPropHandleT<int>> materialProperty(const Mesh& mesh) {
     return std::nullopt;
 }
 
+bool hasVertexColours(const Mesh& mesh) {
+    OpenMesh::MPropHandleT<bool> handle;
+    return mesh.get_property_handle(handle, kVertexColoursPropertyName) && mesh.property(handle);
+}
+
+void setHasVertexColours(Mesh& mesh, bool coloured) {
+    OpenMesh::MPropHandleT<bool> handle;
+    if (!mesh.get_property_handle(handle, kVertexColoursPropertyName)) {
+        if (!coloured) return;
+        mesh.add_property(handle, kVertexColoursPropertyName);
+    }
+    mesh.property(handle) = coloured;
+}
+
 Mesh toOpenMesh(const TriangleMesh& input, MeshConversionReport* report) {
     MeshConversionReport local;
     MeshConversionReport& r = report ? *report : local;
@@ -29,6 +43,13 @@ Mesh toOpenMesh(const TriangleMesh& input, MeshConversionReport* report) {
     const std::size_t vertexCount = input.positions.size();
     mesh.reserve(vertexCount, input.triangles.size() * 3 / 2 + 3, input.triangles.size());
     for (const auto& p : input.positions) mesh.add_vertex(Mesh::Point(p[0], p[1], p[2]));
+    if (input.hasColours()) {
+        for (std::size_t i = 0; i < vertexCount; ++i) {
+            const auto& c = input.colours[i];
+            mesh.set_color(Mesh::VertexHandle(static_cast<int>(i)), Mesh::Color(c[0], c[1], c[2]));
+        }
+        setHasVertexColours(mesh, true);
+    }
 
     const auto note = [&r](std::size_t index) {
         if (r.droppedTriangleIndices.size() < MeshConversionReport::kMaxListed)
@@ -108,6 +129,8 @@ TriangleMesh fromOpenMesh(const Mesh& mesh, bool withNormals) {
     out.positions.reserve(mesh.n_vertices());
     withNormals = withNormals && mesh.has_vertex_normals();
     if (withNormals) out.normals.reserve(mesh.n_vertices());
+    const bool withColours = mesh.has_vertex_colors() && hasVertexColours(mesh);
+    if (withColours) out.colours.reserve(mesh.n_vertices());
     for (const auto v : mesh.vertices()) {
         if (vertexDeleted(v)) continue;
         if (skipDeleted) newIndex[static_cast<std::size_t>(v.idx())] = static_cast<std::uint32_t>(out.positions.size());
@@ -116,6 +139,10 @@ TriangleMesh fromOpenMesh(const Mesh& mesh, bool withNormals) {
         if (withNormals) {
             const auto& n = mesh.normal(v);
             out.normals.push_back({static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])});
+        }
+        if (withColours) {
+            const auto& c = mesh.color(v);
+            out.colours.push_back({c[0], c[1], c[2]});
         }
     }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "isolab/geom/AtomicFile.h"
+#include "isolab/geom/MeshIO.h"
 #include "isolab/geom/Result.h"
 #include "isolab/geom/TriangleMesh.h"
 
@@ -87,7 +88,7 @@ private:
 inline char* appendFloat(char* p, float v) { return std::to_chars(p, p + 32, v).ptr; }
 inline char* appendIndex(char* p, std::uint64_t v) { return std::to_chars(p, p + 24, v).ptr; }
 
-void writePly(const TriangleMesh& mesh, ChunkWriter& out);
+void writePly(const TriangleMesh& mesh, ChunkWriter& out, PlyColours colours);
 void writeStl(const TriangleMesh& mesh, ChunkWriter& out);
 void writeObj(const TriangleMesh& mesh, ChunkWriter& out);
 void writeOff(const TriangleMesh& mesh, ChunkWriter& out);

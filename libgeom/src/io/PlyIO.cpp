@@ -1,19 +1,25 @@
 // PLY (Turk 1994; the Stanford format): binary little-endian with float xyz written; ASCII and both
-// binary byte orders read. Elements and properties other than vertex x/y/z(/nx/ny/nz) and the face
-// index list are skipped with a warning naming them.
+// binary byte orders read. Elements and properties other than vertex x/y/z(/nx/ny/nz), the vertex
+// colours and the face index list are skipped with a warning naming them.
 #include <cmath>
 #include <optional>
 
 #include "io/MeshIOCommon.h"
+#include "isolab/geom/Srgb.h"
 
 namespace isolab::geom::detail {
 
-void writePly(const TriangleMesh& mesh, ChunkWriter& out) {
+void writePly(const TriangleMesh& mesh, ChunkWriter& out, PlyColours colourEncoding) {
     const bool normals = mesh.hasNormals();
+    const bool colours = mesh.hasColours();
+    const bool srgb8 = colourEncoding == PlyColours::Srgb8;
     std::string header = "ply\nformat binary_little_endian 1.0\ncomment Isolab: LPS mm\n";
+    if (colours) header += srgb8 ? "comment Isolab: vertex colours 8-bit sRGB\n" : "comment Isolab: vertex colours linear RGB\n";
     header += "element vertex " + std::to_string(mesh.positions.size()) + "\n";
     header += "property float x\nproperty float y\nproperty float z\n";
     if (normals) header += "property float nx\nproperty float ny\nproperty float nz\n";
+    if (colours) header += srgb8 ? "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                                 : "property float red\nproperty float green\nproperty float blue\n";
     header += "element face " + std::to_string(mesh.triangles.size()) + "\n";
     header += "property list uchar int vertex_indices\nend_header\n";
     out.text(header);
@@ -21,6 +27,10 @@ void writePly(const TriangleMesh& mesh, ChunkWriter& out) {
         for (float v : mesh.positions[i]) out.little(v);
         if (normals)
             for (float v : mesh.normals[i]) out.little(v);
+        if (colours && srgb8)
+            for (std::uint8_t v : srgbBytesFromLinear(mesh.colours[i])) out.little(v);
+        else if (colours)
+            for (float v : mesh.colours[i]) out.little(v);
     }
     for (const auto& t : mesh.triangles) {
         out.little(std::uint8_t{3});
@@ -209,6 +219,29 @@ std::uint64_t minimumItemSize(const PlyElement& element, bool ascii) {
     return std::max<std::uint64_t>(size, 1);
 }
 
+/// Types a colour component is read from: 8- and 16-bit code values, floats.
+bool isColourType(PlyType t) {
+    return t == PlyType::UInt8 || t == PlyType::UInt16 || t == PlyType::Float32 || t == PlyType::Float64;
+}
+
+/// A colour component as linear RGB in [0, 1]: integer code values are sRGB-encoded (decoded through
+/// a table for 8 bits), floats are linear; out-of-range values are clamped and counted.
+float linearColour(PlyType type, double value, std::uint64_t& clamped) {
+    static const std::array<float, 256> kFromByte = [] {
+        std::array<float, 256> table{};
+        for (int b = 0; b < 256; ++b) table[static_cast<std::size_t>(b)] = linearFromSrgbByte(static_cast<std::uint8_t>(b));
+        return table;
+    }();
+    const double top = type == PlyType::UInt8 ? 255 : type == PlyType::UInt16 ? 65535 : 1;
+    if (!(value >= 0 && value <= top)) {
+        ++clamped;
+        value = value > top ? top : 0;  // NaN: 0
+    }
+    if (type == PlyType::UInt8 && value == std::floor(value)) return kFromByte[static_cast<std::size_t>(value)];
+    if (type == PlyType::UInt8 || type == PlyType::UInt16) return static_cast<float>(linearFromSrgb(value / top));
+    return static_cast<float>(value);
+}
+
 std::string joinNames(const std::vector<std::string>& names) {
     std::string s;
     for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
@@ -270,8 +303,7 @@ Result<TriangleMesh> readPlyBody(const PlyHeader& header, Source& source, ReadNo
 
         if (element.name == "vertex" && !sawVertices) {
             sawVertices = true;
-            int x = -1, y = -1, z = -1, nx = -1, ny = -1, nz = -1;
-            std::vector<std::string> unused;
+            int x = -1, y = -1, z = -1, nx = -1, ny = -1, nz = -1, red = -1, green = -1, blue = -1;
             for (std::size_t i = 0; i < element.properties.size(); ++i) {
                 const auto& p = element.properties[i];
                 const int index = static_cast<int>(i);
@@ -283,24 +315,47 @@ Result<TriangleMesh> readPlyBody(const PlyHeader& header, Source& source, ReadNo
                     else if (p.name == "nx") slot = &nx;
                     else if (p.name == "ny") slot = &ny;
                     else if (p.name == "nz") slot = &nz;
+                    else if ((p.name == "red" || p.name == "diffuse_red") && red < 0) slot = &red;
+                    else if ((p.name == "green" || p.name == "diffuse_green") && green < 0) slot = &green;
+                    else if ((p.name == "blue" || p.name == "diffuse_blue") && blue < 0) slot = &blue;
                 }
                 if (slot) *slot = index;
-                else unused.push_back(p.name);
             }
             if (x < 0 || y < 0 || z < 0) return notes.fail("PLY vertex element has no x, y, z properties");
             const bool normals = nx >= 0 && ny >= 0 && nz >= 0;
-            if (!normals)
-                for (int n : {nx, ny, nz})
-                    if (n >= 0) unused.push_back(element.properties[static_cast<std::size_t>(n)].name);
+            bool colours = red >= 0 && green >= 0 && blue >= 0;
+            for (int c : {red, green, blue})
+                if (c >= 0 && !isColourType(element.properties[static_cast<std::size_t>(c)].type)) colours = false;
+            // What is not kept, in the header's order.
+            std::vector<std::string> unused;
+            for (std::size_t i = 0; i < element.properties.size(); ++i) {
+                const auto& p = element.properties[i];
+                const int index = static_cast<int>(i);
+                if (index == x || index == y || index == z) continue;
+                if (normals && (index == nx || index == ny || index == nz)) continue;
+                const bool colour = index == red || index == green || index == blue;
+                if (colours && colour) continue;
+                unused.push_back(colour && !isColourType(p.type) ? p.name + " (a signed or 32-bit integer colour)" : p.name);
+            }
             if (!unused.empty() && element.count > 0) notes.warn("PLY vertex properties not kept: " + joinNames(unused));
             mesh.positions.resize(element.count);
             if (normals) mesh.normals.resize(element.count);
+            if (colours) mesh.colours.resize(element.count);
+            std::uint64_t clamped = 0;
             for (std::uint64_t item = 0; item < element.count; ++item) {
                 if (auto failed = readItem(item, -1, nullptr, 0)) return std::move(*failed);
                 const auto at = [&](int i) { return static_cast<float>(values[static_cast<std::size_t>(i)]); };
                 mesh.positions[item] = {at(x), at(y), at(z)};
                 if (normals) mesh.normals[item] = {at(nx), at(ny), at(nz)};
+                if (colours) {
+                    const auto colour = [&](int i) {
+                        return linearColour(element.properties[static_cast<std::size_t>(i)].type, values[static_cast<std::size_t>(i)], clamped);
+                    };
+                    mesh.colours[item] = {colour(red), colour(green), colour(blue)};
+                }
             }
+            if (clamped)
+                notes.warn("PLY vertex colours: " + std::to_string(clamped) + " components outside [0, 1] (or not numbers) clamped");
         } else if (element.name == "face" && !sawFaces) {
             sawFaces = true;
             int indexProperty = -1;

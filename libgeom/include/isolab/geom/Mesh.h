@@ -43,6 +43,15 @@ OpenMesh::FPropHandleT<int> ensureMaterialProperty(Mesh& mesh);
 /// The per-face material property, or nullopt when the mesh has none.
 std::optional<OpenMesh::FPropHandleT<int>> materialProperty(const Mesh& mesh);
 
+/// Name of the mesh property (bool) that says the vertex colour attribute holds colours. Every Mesh
+/// has the attribute (MeshTraits), so it alone cannot tell a coloured mesh from one whose colours
+/// were never set: toOpenMesh sets this for a TriangleMesh with colours, fromOpenMesh writes
+/// TriangleMesh::colours only when it is set. Code that colours a mesh's vertices itself calls
+/// setHasVertexColours(mesh, true).
+inline constexpr const char* kVertexColoursPropertyName = "isolab:vertex_colours";
+bool hasVertexColours(const Mesh& mesh);
+void setHasVertexColours(Mesh& mesh, bool coloured);
+
 /// What toOpenMesh could not convert.
 struct MeshConversionReport {
     /// Triangles with an out-of-range or repeated vertex index (never passed to OpenMesh).
@@ -62,6 +71,9 @@ struct MeshConversionReport {
 /// vertices included), faces in input order. Vertex normals are copied when the input has them and
 /// computed (area-weighted face normals) otherwise; face normals are computed.
 ///
+/// Vertex colours, when the input has them, go to the colour attribute (linear RGB, as they are)
+/// and the mesh is marked as coloured (hasVertexColours).
+///
 /// OpenMesh's half-edge structure cannot hold non-manifold configurations: add_face fails for a
 /// triangle that would be a third face on an edge, or make a vertex's fan non-manifold, or use an
 /// edge in the same direction as an existing face. Such triangles, and triangles with invalid
@@ -76,7 +88,8 @@ Result<Mesh> convertToOpenMesh(const TriangleMesh& mesh);
 /// Flattens the half-edge mesh into an indexed triangle buffer (positions rounded to float).
 /// Deleted vertices and faces are skipped and the remaining vertices renumbered in order; non-
 /// triangular faces (if any were added through the PolyMesh API) are fan-triangulated. Vertex
-/// normals are written when @p withNormals (OpenMesh's stored vertex normals, as they are).
+/// normals are written when @p withNormals (OpenMesh's stored vertex normals, as they are); vertex
+/// colours when the mesh is marked as coloured (hasVertexColours), those of the surviving vertices.
 TriangleMesh fromOpenMesh(const Mesh& mesh, bool withNormals = true);
 
 }  // namespace isolab::geom

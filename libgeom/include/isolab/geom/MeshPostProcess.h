@@ -4,6 +4,10 @@
 /// largest connected component. Each keeps a watertight 2-manifold mesh watertight and manifold
 /// (smoothing moves vertices only; decimation collapses only edges that pass OpenMesh's link
 /// condition and then checks the result; component selection keeps whole components).
+///
+/// Vertex colours stay with their vertices: smoothing moves vertices without changing which is
+/// which, decimation's half-edge collapses keep a subset of the input vertices (each with its own
+/// colour; no colour is averaged), and the largest component keeps its vertices' colours.
 
 #include <cstddef>
 

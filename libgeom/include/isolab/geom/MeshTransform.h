@@ -9,6 +9,7 @@ namespace isolab::geom {
 
 /// Maps positions as points and normals by the inverse transpose (renormalised, 3.4.2); when the
 /// transform reverses handedness (a mirror) the triangle windings are reversed so they stay outward.
+/// Vertex colours are properties of the surface, not of its placement: unchanged.
 void transformMesh(TriangleMesh& mesh, const Transform& destinationFromSource);
 
 }  // namespace isolab::geom

@@ -5,6 +5,11 @@
 ///
 /// Hot paths (isosurface extraction, tessellation) fill this flat buffer; the OpenMesh half-edge
 /// core (Mesh.h) is built from it when connectivity queries or editing are needed.
+///
+/// Per-vertex arrays (normals, colours) are either empty or one entry per position. Code that
+/// copies, reorders, merges or splits vertices keeps every such array in step (a copied vertex
+/// copies its colour); code that makes new vertices it cannot give a colour (CSG, subdivision,
+/// remeshing) returns a mesh without colours.
 
 #include <array>
 #include <cstdint>
@@ -21,11 +26,15 @@ struct TriangleMesh {
     /// apex; the half-edge normals of the OpenMesh core). Empty when the vertex normals say it all.
     /// Code that reorders or drops triangles keeps these in step, or clears them.
     std::vector<std::array<std::array<float, 3>, 3>> cornerNormals;
+    /// Per-vertex colours (a radiosity solution's radiance, a scanned surface's albedo), linear,
+    /// not sRGB-encoded: file formats and views encode them (Srgb.h); interpolation across a
+    /// triangle is the views' business.
     std::vector<std::array<float, 3>> colours;  ///< #V linear RGB in [0, 1], or empty
 
     std::size_t vertexCount() const { return positions.size(); }
     std::size_t triangleCount() const { return triangles.size(); }
     bool hasNormals() const { return !normals.empty() && normals.size() == positions.size(); }
+    bool hasColours() const { return !colours.empty() && colours.size() == positions.size(); }
     bool hasCornerNormals() const { return !cornerNormals.empty() && cornerNormals.size() == triangles.size(); }
     /// The normal at corner @p c (0..2) of triangle @p t: its corner normal when there are any,
     /// else the vertex normal (the caller checks hasNormals() or hasCornerNormals()).
