@@ -45,7 +45,8 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                      NodePayload::Volume, false});
     types.push_back({"mesh", "Mesh", "A triangle mesh in LPS mm (from a file, an isosurface or an algorithm)",
                      {text("source", "").withHelp("where it came from: a file path or the algorithm id"),
-                      nodeRef("material", "material").makeOptional().withHelp("the material of faces with material 0")},
+                      nodeRef("material", "material").makeOptional().withHelp("the material of faces with material 0"),
+                      boolean("baked_lighting", false).withHelp("its vertex colours are final radiance (radiosity): drawn unlit")},
                      NodePayload::Mesh, true});
     types.push_back({"primitive", "Primitive", "A ray-tracing primitive, tessellated on demand (course notes 3.5)",
                      {choice("shape", {"box", "sphere", "cylinder", "cone", "disc", "torus", "superquadric"}, "sphere"),

@@ -15,7 +15,7 @@ std::string nodeText(NodeId id) { return "node " + std::to_string(id); }
 bool sameMesh(const std::shared_ptr<const geom::TriangleMesh>& a, const std::shared_ptr<const geom::TriangleMesh>& b) {
     if (a == b) return true;
     if (!a || !b) return false;
-    return a->positions == b->positions && a->normals == b->normals && a->triangles == b->triangles;
+    return a->positions == b->positions && a->normals == b->normals && a->colours == b->colours && a->triangles == b->triangles;
 }
 }  // namespace
 

@@ -1,5 +1,6 @@
-// Scene files: versioned JSON (version 1; version 2 adds mesh files and the workspace), written
-// atomically, read with JSON-path diagnostics. The mesh files themselves: SceneFilePayload.cpp.
+// Scene files: versioned JSON (version 1; version 2 adds mesh files and the workspace; version 3
+// vertex colours), written atomically, read with JSON-path diagnostics. The mesh files themselves:
+// SceneFilePayload.cpp.
 #include "isolab/plugin/SceneFile.h"
 
 #include <fstream>
@@ -22,18 +23,32 @@ namespace {
 
 /// The first version with mesh files and a workspace.
 constexpr int kVersionWithPayload = 2;
+/// The first version with vertex colours (inline "colours", colour properties in mesh files).
+constexpr int kVersionWithColours = 3;
 /// A workspace nested deeper is refused: keeping it as text (dump) recurses once per level.
 constexpr std::size_t kMaxWorkspaceDepth = 256;
 
+json floatTriples(const std::vector<std::array<float, 3>>& values) {
+    json out = json::array();
+    for (const auto& v : values)
+        for (float c : v) out.push_back(c);
+    return out;
+}
+
+/// Inline arrays; "colours" only when the mesh has them (a mesh without is what version 1 wrote).
 json meshToJson(const geom::TriangleMesh& mesh) {
-    json positions = json::array(), normals = json::array(), triangles = json::array();
-    for (const auto& p : mesh.positions)
-        for (float c : p) positions.push_back(c);
-    for (const auto& n : mesh.normals)
-        for (float c : n) normals.push_back(c);
+    json triangles = json::array();
     for (const auto& t : mesh.triangles)
         for (auto i : t) triangles.push_back(i);
-    return {{"positions", positions}, {"normals", normals}, {"triangles", triangles}};
+    json j{{"positions", floatTriples(mesh.positions)}, {"normals", floatTriples(mesh.normals)}, {"triangles", triangles}};
+    if (mesh.hasColours()) j["colours"] = floatTriples(mesh.colours);
+    return j;
+}
+
+bool anyColours(const Scene& scene) {
+    for (NodeId id : scene.nodeIds())
+        if (const Node& n = scene.node(id); n.mesh && n.mesh->hasColours()) return true;
+    return false;
 }
 
 /// Reads a flat array of numbers in groups of three.
@@ -153,8 +168,8 @@ struct Reader {
             if (version < kVersionWithPayload)
                 return Result<MeshPtr>::failure({at(pointer + "/file", "mesh files need scene format version 2 (this file is version " +
                                                                           std::to_string(version) + ")")});
-            if (m.contains("positions") || m.contains("normals"))
-                return Result<MeshPtr>::failure({at(pointer, "has both a mesh file and inline positions or normals")});
+            if (m.contains("positions") || m.contains("normals") || m.contains("colours"))
+                return Result<MeshPtr>::failure({at(pointer, "has both a mesh file and inline positions, normals or colours")});
             return sidecars.read(m, location, pointer, warnings);
         }
         auto mesh = std::make_shared<geom::TriangleMesh>();
@@ -167,6 +182,14 @@ struct Reader {
             return Result<MeshPtr>::failure({at(pointer + "/triangles", problem)});
         if (!mesh->normals.empty() && mesh->normals.size() != mesh->positions.size())
             return Result<MeshPtr>::failure({at(pointer + "/normals", "needs one normal per position")});
+        if (m.contains("colours")) {
+            if (version < kVersionWithColours)
+                return Result<MeshPtr>::failure({at(pointer + "/colours", "vertex colours need scene format version 3 (this file is version " +
+                                                                             std::to_string(version) + ")")});
+            if (!readTriples(m["colours"], mesh->colours, problem)) return Result<MeshPtr>::failure({at(pointer + "/colours", problem)});
+            if (mesh->colours.size() != mesh->positions.size())
+                return Result<MeshPtr>::failure({at(pointer + "/colours", "needs one colour (r, g, b) per position")});
+        }
         for (std::size_t t = 0; t < mesh->triangles.size(); ++t)
             for (auto index : mesh->triangles[t])
                 if (index >= mesh->positions.size())
@@ -211,7 +234,7 @@ Result<Scene> sceneOnly(Result<SceneFileContents> contents) {
 }  // namespace
 
 std::string sceneToJson(const Scene& scene) {
-    return sceneText(scene, 1, [](const Node& n) { return meshToJson(*n.mesh); }, std::string());
+    return sceneText(scene, anyColours(scene) ? kVersionWithColours : 1, [](const Node& n) { return meshToJson(*n.mesh); }, std::string());
 }
 
 Result<SceneFileContents> sceneFileFromJson(std::string_view text, const std::string& location, const NodeTypes* types,
@@ -282,7 +305,7 @@ Status saveScene(const Scene& scene, const std::filesystem::path& path, const Sc
         for (NodeId id : scene.nodeIds())
             if (const Node& n = scene.node(id); n.mesh)
                 if (std::string file = sidecars.add(n.mesh); !file.empty()) files.emplace(id, std::move(file));
-    const int version = files.empty() && workspace.empty() ? 1 : kVersionWithPayload;
+    const int version = anyColours(scene) ? kVersionWithColours : files.empty() && workspace.empty() ? 1 : kVersionWithPayload;
     std::string text;
     try {
         text = sceneText(scene, version, [&files](const Node& n) {

@@ -1,6 +1,7 @@
-// Mesh sidecar files of scene format version 2 (the rules: SceneFile.h): content-addressed binary
-// PLY files in "<scene file name>.payload" beside the scene file, written before the scene file and
-// pruned after it, read back with every reference and size checked before anything is allocated.
+// Mesh sidecar files of scene format versions 2 and 3 (the rules: SceneFile.h): content-addressed
+// binary PLY files in "<scene file name>.payload" beside the scene file, written before the scene
+// file and pruned after it, read back with every reference and size checked before anything is
+// allocated.
 #include "SceneFilePayload.h"
 
 #include <cstring>
@@ -25,8 +26,9 @@ constexpr std::string_view kSidecarExtension = ".ply";
 constexpr std::uint64_t kMaxSidecarBytes = std::uint64_t{4} << 30;
 /// The most a PLY header may take (geom::readMesh reads headers up to 1 MiB).
 constexpr std::uint64_t kMaxPlyHeaderBytes = std::uint64_t{1} << 20;
-/// Bytes per vertex (float32 x y z, and nx ny nz) and per triangle (uchar 3, int32 a b c).
-constexpr std::uint64_t kPositionBytes = 12, kNormalBytes = 12, kTriangleBytes = 13;
+/// Bytes per vertex (float32 x y z, and nx ny nz, and red green blue) and per triangle (uchar 3,
+/// int32 a b c).
+constexpr std::uint64_t kPositionBytes = 12, kNormalBytes = 12, kColourBytes = 12, kTriangleBytes = 13;
 
 /// FNV-1a, 64 bits (Fowler, Noll, Vo), fed little-endian words.
 class Fnv1a64 {
@@ -102,7 +104,7 @@ std::string referenceProblem(const std::string& file) {
 }
 
 bool sameContent(const geom::TriangleMesh& a, const geom::TriangleMesh& b) {
-    return a.positions == b.positions && a.normals == b.normals && a.triangles == b.triangles;
+    return a.positions == b.positions && a.normals == b.normals && a.colours == b.colours && a.triangles == b.triangles;
 }
 
 /// The size geom::writeMesh gives a mesh as PLY: libgeom's header (PlyIO.cpp, writePly) and the
@@ -112,16 +114,24 @@ std::uint64_t plySize(const geom::TriangleMesh& mesh) {
         "ply\nformat binary_little_endian 1.0\ncomment Isolab: LPS mm\nelement vertex \nproperty float x\nproperty float y\n"
         "property float z\nelement face \nproperty list uchar int vertex_indices\nend_header\n";
     constexpr std::string_view kNormalsText = "property float nx\nproperty float ny\nproperty float nz\n";
-    const bool normals = mesh.hasNormals();
+    constexpr std::string_view kColoursText =
+        "comment Isolab: vertex colours linear RGB\nproperty float red\nproperty float green\nproperty float blue\n";
+    const bool normals = mesh.hasNormals(), colours = mesh.hasColours();
     const std::uint64_t v = mesh.vertexCount(), t = mesh.triangleCount();
-    const std::uint64_t header = kHeaderText.size() + (normals ? kNormalsText.size() : 0) + std::to_string(v).size() + std::to_string(t).size();
-    return header + v * (kPositionBytes + (normals ? kNormalBytes : 0)) + t * kTriangleBytes;
+    const std::uint64_t header = kHeaderText.size() + (normals ? kNormalsText.size() : 0) + (colours ? kColoursText.size() : 0) +
+                                 std::to_string(v).size() + std::to_string(t).size();
+    return header + v * (kPositionBytes + (normals ? kNormalBytes : 0) + (colours ? kColourBytes : 0)) + t * kTriangleBytes;
 }
 
 /// Whether geom::readMesh gives the mesh back exactly from its PLY file.
 bool fitsSidecar(const geom::TriangleMesh& mesh) {
     const std::size_t v = mesh.vertexCount();
     if (mesh.triangles.empty() || (!mesh.normals.empty() && mesh.normals.size() != v)) return false;
+    // Colours go as float32 (PlyColours::LinearFloat); the reader clamps to [0, 1], so others stay inline.
+    if (!mesh.colours.empty() && mesh.colours.size() != v) return false;
+    for (const auto& c : mesh.colours)
+        for (float x : c)
+            if (!(x >= 0 && x <= 1)) return false;
     if (v > kMaxSidecarBytes / kPositionBytes || mesh.triangleCount() > kMaxSidecarBytes / kTriangleBytes) return false;
     if (plySize(mesh) > kMaxSidecarBytes) return false;
     for (const auto& t : mesh.triangles)
@@ -146,6 +156,9 @@ std::uint64_t meshHash(const geom::TriangleMesh& mesh) {
     if (mesh.hasNormals())
         for (const auto& n : mesh.normals)
             for (float c : n) h.real(c);
+    if (mesh.hasColours())
+        for (const auto& rgb : mesh.colours)
+            for (float c : rgb) h.real(c);
     for (const auto& t : mesh.triangles)
         for (std::uint32_t i : t) h.word(i, 4);
     return h.value();
@@ -179,7 +192,7 @@ Status SidecarPlan::write() {
         const auto status = fs::symlink_status(file, ec);
         if (fs::is_regular_file(status) && fs::file_size(file, ec) == plySize(*mesh) && !ec) continue;  // content-addressed: already there
         const bool existed = fs::exists(status);
-        if (auto written = geom::writeMesh(*mesh, file, geom::MeshFormat::Ply); !written) {
+        if (auto written = geom::writeMesh(*mesh, file, geom::MeshFormat::Ply, {.plyColours = geom::PlyColours::LinearFloat}); !written) {
             rollBack();
             return Status::failure("cannot write the mesh file '" + m_folderName + "/" + name + "': " + firstErrorMessage(written.diagnostics()),
                                    where);
@@ -262,7 +275,7 @@ Result<MeshPtr> SidecarReader::read(const json& ref, const std::string& location
     const std::uint64_t size = fs::file_size(path, ec);
     if (ec) return R::failure(named + " cannot be read: " + ec.message(), at);
     const std::uint64_t least = vertices * kPositionBytes + triangles * kTriangleBytes;
-    const std::uint64_t most = vertices * (kPositionBytes + kNormalBytes) + triangles * kTriangleBytes + kMaxPlyHeaderBytes;
+    const std::uint64_t most = vertices * (kPositionBytes + kNormalBytes + kColourBytes) + triangles * kTriangleBytes + kMaxPlyHeaderBytes;
     if (size > kMaxSidecarBytes) return R::failure(named + " is " + std::to_string(size) + " bytes, more than the 4 GiB a mesh file may hold", at);
     if (size < least) return R::failure(named + " is " + std::to_string(size) + " bytes, too small for " + counted + " (truncated?)", at);
     if (size > most) return R::failure(named + " is " + std::to_string(size) + " bytes, more than " + counted + " take", at);

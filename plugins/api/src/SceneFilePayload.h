@@ -1,5 +1,5 @@
 #pragma once
-// Mesh sidecar files of scene format version 2 (SceneFile.h): which meshes go to a file and its
+// Mesh sidecar files of scene format versions 2 and 3 (SceneFile.h): which meshes go to a file and its
 // name, writing them beside a scene file (and undoing that), deleting old ones, and reading a
 // node's reference back. Internal to plugins/api.
 #include <cstdint>
@@ -17,7 +17,7 @@
 namespace isolab::plugin::detail {
 
 /// FNV-1a 64 of the mesh: vertex and triangle counts (uint64 LE), positions, normals (when it has
-/// them) and triangles (float32 / uint32 LE).
+/// them), colours (when it has them) and triangles (float32 / uint32 LE).
 std::uint64_t meshHash(const geom::TriangleMesh& mesh);
 
 /// The meshes of one save that go to sidecar files, and what the save did in the payload folder.
@@ -26,7 +26,8 @@ public:
     explicit SidecarPlan(const std::filesystem::path& sceneFile);
 
     /// The reference for @p mesh ("<file name>.payload/mesh-<16 hex>.ply"), or empty when the
-    /// mesh stays inline (no triangles, a repeated corner, normals that do not match the vertices).
+    /// mesh stays inline (no triangles, a repeated corner, normals or colours that do not match
+    /// the vertices, a colour component outside [0, 1]).
     std::string add(const std::shared_ptr<const geom::TriangleMesh>& mesh);
     bool empty() const { return m_meshes.empty(); }
 

@@ -1,6 +1,7 @@
-// Scene file format version 2 (SceneFile.h): meshes in sidecar PLY files beside the scene file,
-// the workspace block, the version written, pruning old mesh files, failed saves that lose
-// nothing, and every bad mesh file reference refused with the node's JSON path and the file.
+// Scene file format versions 2 and 3 (SceneFile.h): meshes in sidecar PLY files beside the scene
+// file, the workspace block, vertex colours inline and in mesh files, the version written, pruning
+// old mesh files, failed saves that lose nothing, and every bad mesh file reference refused with the
+// node's JSON path and the file.
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -56,7 +57,8 @@ bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
 }
 
 bool sameMeshBits(const geom::TriangleMesh& a, const geom::TriangleMesh& b) {
-    return sameBits(a.positions, b.positions) && sameBits(a.normals, b.normals) && sameBits(a.triangles, b.triangles);
+    return sameBits(a.positions, b.positions) && sameBits(a.normals, b.normals) && sameBits(a.colours, b.colours) &&
+           sameBits(a.triangles, b.triangles);
 }
 
 /// FNV-1a 64 as its authors define it, over a byte string.
@@ -77,6 +79,7 @@ std::string expectedSidecarName(const geom::TriangleMesh& m) {
     put(counts, sizeof counts);
     put(m.positions.data(), m.positions.size() * 12);
     put(m.normals.data(), m.normals.size() * 12);
+    put(m.colours.data(), m.colours.size() * 12);
     put(m.triangles.data(), m.triangles.size() * 12);
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(bytes)));
@@ -104,6 +107,13 @@ geom::TriangleMesh meshWithNormals(float shift = 0.0f) {
     geom::TriangleMesh m = test::tetrahedron();
     for (auto& p : m.positions) p[0] += shift + 0.7f;
     m.normals = {{0.6f, 0.8f, 0}, {0.57735026f, -0.57735026f, 0.57735026f}, {std::nextafter(1.0f, 2.0f), 0, 0}, {0, -1e-30f, -1}};
+    return m;
+}
+
+/// meshWithNormals with vertex colours whose floats a decimal, double or 8-bit trip would change.
+geom::TriangleMesh colouredMesh() {
+    geom::TriangleMesh m = meshWithNormals(0.25f);
+    m.colours = {{1.0f / 3.0f, 0.0031308f, 1e-45f}, {1, 0, 0}, {std::nextafter(1.0f, 0.0f), 0.5f, 0.2158605f}, {0, 0.1f, 0.9f}};
     return m;
 }
 
@@ -401,4 +411,95 @@ TEST_CASE("SceneFile v2: a workspace must be a JSON object, on reading and on wr
         CHECK_THAT(failed.errorText(), Catch::Contains("workspace"));
         CHECK(readBytes(path) == before);
     }
+}
+
+TEST_CASE("SceneFile v3: vertex colours round-trip bit for bit, inline and in mesh files", "[plugins][scene][colour]") {
+    Scene scene;
+    const NodeId coloured = addMesh(scene, "lit by radiosity", std::make_shared<const geom::TriangleMesh>(colouredMesh()));
+    const NodeId plain = addMesh(scene, "plain", std::make_shared<const geom::TriangleMesh>(meshWithNormals()));
+    test::TempDir dir;
+
+    SECTION("inline: \"colours\" beside the positions, version 3") {
+        REQUIRE(saveScene(scene, dir / "inline.json"));
+        CHECK(versionOf(dir / "inline.json") == 3);
+        CHECK(readBytes(dir / "inline.json") == sceneToJson(scene));
+        const auto j = nlohmann::json::parse(readBytes(dir / "inline.json"));
+        std::size_t withColours = 0;
+        for (const auto& node : j["nodes"]) {
+            if (!node.contains("mesh")) continue;
+            if (node["mesh"].contains("colours")) {
+                ++withColours;
+                CHECK(node["mesh"]["colours"].size() == 12);
+            }
+        }
+        CHECK(withColours == 1);  // the plain mesh is written as before
+        auto read = loadScene(dir / "inline.json");
+        REQUIRE(read);
+        CHECK(*read == scene);
+        CHECK(sameMeshBits(*read->node(coloured).mesh, colouredMesh()));
+        CHECK(read->node(plain).mesh->colours.empty());
+    }
+    SECTION("mesh files: float red, green, blue in the PLY, the hash over the colours too") {
+        REQUIRE(saveScene(scene, dir / "files.json", {.meshSidecars = true}));
+        CHECK(versionOf(dir / "files.json") == 3);
+        const std::vector<std::string> expected = {expectedSidecarName(colouredMesh()), expectedSidecarName(meshWithNormals())};
+        CHECK(filesIn(dir / "files.json.payload") == std::vector<std::string>{std::min(expected[0], expected[1]), std::max(expected[0], expected[1])});
+        const std::string ply = readBytes(dir / "files.json.payload" / expectedSidecarName(colouredMesh()));
+        CHECK_THAT(ply, Catch::Contains("property float nz\nproperty float red\nproperty float green\nproperty float blue\n"));
+        CHECK_THAT(readBytes(dir / "files.json"), !Catch::Contains("\"colours\""));
+        auto read = loadSceneFile(dir / "files.json");
+        REQUIRE(read);
+        CHECK(read.diagnostics().empty());
+        CHECK(read->scene == scene);
+        CHECK(sameMeshBits(*read->scene.node(coloured).mesh, colouredMesh()));
+        // Saving what was read changes nothing, and writes no mesh file again.
+        const auto before = snapshot(dir.path());
+        REQUIRE(saveScene(read->scene, dir / "files.json", {.meshSidecars = true}));
+        CHECK(snapshot(dir.path()) == before);
+    }
+    SECTION("a colour outside [0, 1] (which the PLY reader would clamp) keeps its mesh inline") {
+        geom::TriangleMesh bright = colouredMesh();
+        bright.colours[1] = {1.5f, -0.0f, 2};
+        Scene hdr;
+        const NodeId id = addMesh(hdr, "bright", std::make_shared<const geom::TriangleMesh>(bright));
+        REQUIRE(saveScene(hdr, dir / "hdr.json", {.meshSidecars = true}));
+        CHECK(versionOf(dir / "hdr.json") == 3);
+        CHECK_FALSE(fs::exists(dir / "hdr.json.payload"));
+        auto read = loadScene(dir / "hdr.json");
+        REQUIRE(read);
+        CHECK(sameMeshBits(*read->node(id).mesh, bright));
+    }
+}
+
+TEST_CASE("SceneFile v3: colours need version 3 and one per position, and nodes differing only in colours differ", "[plugins][scene][colour]") {
+    Scene scene;
+    const NodeId id = addMesh(scene, "m", std::make_shared<const geom::TriangleMesh>(colouredMesh()));
+    auto j = nlohmann::json::parse(sceneToJson(scene));
+    REQUIRE(j["version"] == 3);
+    std::size_t index = 0;
+    while (j["nodes"][index]["id"] != id) ++index;
+    const std::string pointer = "s.json: /nodes/" + std::to_string(index) + "/mesh/colours: ";
+    for (const int version : {1, 2}) {
+        j["version"] = version;
+        CHECK(sceneFromJson(j.dump(), "s.json").errorText() ==
+              pointer + "vertex colours need scene format version 3 (this file is version " + std::to_string(version) + ")");
+    }
+    j["version"] = 3;
+    auto shortList = j;
+    shortList["nodes"][index]["mesh"]["colours"] = {0.5, 0.5, 0.5};
+    CHECK(sceneFromJson(shortList.dump(), "s.json").errorText() == pointer + "needs one colour (r, g, b) per position");
+    auto notNumbers = j;
+    notNumbers["nodes"][index]["mesh"]["colours"][4] = "red";
+    CHECK(sceneFromJson(notNumbers.dump(), "s.json").errorText() == pointer + "element 4 is not a number");
+
+    Scene other;
+    geom::TriangleMesh recoloured = colouredMesh();
+    recoloured.colours[2][1] = std::nextafter(0.5f, 1.0f);
+    addMesh(other, "m", std::make_shared<const geom::TriangleMesh>(recoloured));
+    CHECK_FALSE(other == scene);
+    geom::TriangleMesh uncoloured = colouredMesh();
+    uncoloured.colours.clear();
+    Scene none;
+    addMesh(none, "m", std::make_shared<const geom::TriangleMesh>(uncoloured));
+    CHECK_FALSE(none == scene);
 }

@@ -97,7 +97,7 @@ TEST_CASE("Scene JSON: a newer format version is refused with a message, not mis
     j["nodes"][0]["properties"]["hologram"] = "a key the new version added";
     auto r = sceneFromJson(j.dump(), "future.json");
     REQUIRE_FALSE(r);
-    CHECK(r.errorText() == "future.json: /version: scene format version 3 is newer than this Isolab reads (up to 2); open it with a newer Isolab");
+    CHECK(r.errorText() == "future.json: /version: scene format version 4 is newer than this Isolab reads (up to 3); open it with a newer Isolab");
 }
 
 TEST_CASE("Scene JSON: bad files are reported with the JSON path", "[plugins][scene]") {

@@ -41,7 +41,8 @@ struct Node {
     std::shared_ptr<const volume::Volume> volume;
 
     const Value* property(const std::string& key) const;
-    /// Equal ids, type, name, properties, children, parent and mesh contents (volumes by pointer).
+    /// Equal ids, type, name, properties, children, parent and mesh contents (positions, normals,
+    /// colours and triangles; not corner normals, which scene files do not keep; volumes by pointer).
     bool operator==(const Node& other) const;
 };
 

@@ -10,22 +10,35 @@
 ///   "nodes": [ { "id": 1, "type": "group", "name": "Scene", "children": [2, 3],
 ///                "properties": { "visible": true, ... },
 ///                "mesh": { "positions": [x,y,z,...], "normals": [...], "triangles": [a,b,c,...] } } ] }
+/// ("colours": [r,g,b,...] in the mesh: version 3, below).
 /// Property values: booleans, integers, reals, strings, arrays of reals (Vec3, lists) and
 /// {"node": id} for node references. Reals are written with enough digits to read back exactly.
 ///
-/// Version 2 adds two things; the "version" written is the lowest that reads the file: 1 when it
-/// has neither (byte for byte what version 1 wrote), else 2.
+/// Versions 2 and 3 add features; the "version" written is the lowest that reads the file: 1 when
+/// it has none of them (byte for byte what version 1 wrote), 2 when it has mesh files or a
+/// workspace, 3 when a mesh has vertex colours. Each version reads every earlier one.
+///
+/// Version 2:
 /// - Mesh sidecar files: a node's "mesh" may be
 ///   {"file": "<file name>.payload/mesh-<16 hex>.ply", "triangles": M, "vertices": N}: the mesh in
 ///   a binary little-endian PLY file (geom::writeMesh; float32 positions and normals, so they read
 ///   back bit for bit) in the folder "<scene file name>.payload" beside the scene file. The hex is
 ///   FNV-1a 64 of the mesh: vertex count, triangle count (uint64 each), then the positions,
-///   normals (when it has them) and triangles as little-endian float32 / uint32. Identical meshes
-///   share one file, and a file already there with the expected size is not written again.
+///   normals (when it has them), colours (when it has them, version 3) and triangles as
+///   little-endian float32 / uint32. Identical meshes share one file, and a file already there
+///   with the expected size is not written again.
 ///   A mesh without triangles, or with a triangle that repeats a corner (PLY readers drop those),
 ///   stays inline. Corner normals are not saved (nor in version 1).
 /// - "workspace": any JSON object, the application's own block (views, window/level, ...), kept as
 ///   its text. isolab-view, isolab-cli and the plugins ignore it.
+///
+/// Version 3: vertex colours (geom::TriangleMesh::colours, linear RGB), read back bit for bit.
+/// - Inline: "colours": [r,g,b,...] beside "positions", one triple per position (written only for a
+///   mesh that has colours). A file of version 1 or 2 with "colours" is refused.
+/// - Mesh files: `property float red/green/blue` after the normals, the linear float32 values
+///   (geom::PlyColours::LinearFloat, not the usual 8-bit sRGB, which would quantise them). A mesh
+///   with a colour component outside [0, 1] (or NaN) stays inline, as the PLY reader clamps.
+/// An older Isolab refuses a version 3 file rather than drop its colours on the next save.
 ///
 /// A mesh file reference is read only when it is relative, two names joined by '/': a folder whose
 /// name ends in ".payload" directly beside the scene file (any such folder, so a scene file renamed
@@ -53,7 +66,7 @@ namespace isolab::plugin {
 
 class NodeTypes;
 
-inline constexpr int kSceneFormatVersion = 2;  ///< the newest version read
+inline constexpr int kSceneFormatVersion = 3;  ///< the newest version read
 inline constexpr const char* kSceneFormatName = "isolab-scene";
 
 /// A scene file's contents: the scene, and the application's workspace block (the text of a JSON
@@ -72,8 +85,8 @@ struct SceneWriteOptions {
     std::string workspace = {};  // "= {}": no -Wmissing-field-initializers for {.meshSidecars = true}
 };
 
-/// The scene as JSON text with inline meshes and no workspace: version 1, stable (same scene, same
-/// bytes).
+/// The scene as JSON text with inline meshes and no workspace: version 1 (3 when a mesh has vertex
+/// colours), stable (same scene, same bytes).
 std::string sceneToJson(const Scene& scene);
 
 /// Parses a scene. @p location names the source in diagnostics (a file name); errors carry the
@@ -92,9 +105,9 @@ Result<SceneFileContents> sceneFileFromJson(std::string_view text, const std::st
 /// Warnings (on success): old mesh files that could not be deleted.
 Status saveScene(const Scene& scene, const std::filesystem::path& path, const SceneWriteOptions& options = {});
 
-/// Reads a scene file of version 1 or 2 (its workspace dropped).
+/// Reads a scene file of version 1 to 3 (its workspace dropped).
 Result<Scene> loadScene(const std::filesystem::path& path, const NodeTypes* types = nullptr);
-/// Reads a scene file of version 1 or 2 with its workspace; mesh files relative to its folder.
+/// Reads a scene file of version 1 to 3 with its workspace; mesh files relative to its folder.
 Result<SceneFileContents> loadSceneFile(const std::filesystem::path& path, const NodeTypes* types = nullptr);
 
 }  // namespace isolab::plugin
