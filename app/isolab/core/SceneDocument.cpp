@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "isolab/geom/Srgb.h"
 #include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::app {
@@ -20,15 +21,9 @@ constexpr double kShininess = 30;
 
 }  // namespace
 
-double linearFromDisplay(double c) {
-    c = std::clamp(c, 0.0, 1.0);
-    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
+double linearFromDisplay(double c) { return geom::linearFromSrgb(c); }
 
-double displayFromLinear(double c) {
-    c = std::clamp(c, 0.0, 1.0);
-    return c <= 0.0031308 ? c * 12.92 : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
-}
+double displayFromLinear(double c) { return geom::srgbFromLinear(c); }
 
 std::vector<NodeId> documentVolumeNodes(const Scene& scene) {
     std::vector<NodeId> out;

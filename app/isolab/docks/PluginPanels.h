@@ -255,6 +255,7 @@ private:
     QAction* m_saveSceneAction = nullptr;
     std::map<std::string, plugin::NodeId> m_previews;  ///< algorithm id -> its preview's node
     std::map<plugin::NodeId, const geom::TriangleMesh*> m_shown;
+    std::map<plugin::NodeId, bool> m_shownUnlit;  ///< whether each shown model was drawn unlit (baked_lighting)
     ErrorReporter m_reportError;
     DocumentHooks m_documentHooks;
     bool m_running = false;

@@ -176,6 +176,7 @@ void PluginPanels::syncModels() {
         if (auto atTime = sceneAtTime(m_scene, 0)) evaluated = std::move(*atTime);
     const Scene& scene = evaluated ? *evaluated : m_scene;
     std::map<NodeId, const geom::TriangleMesh*> next;
+    std::map<NodeId, bool> nextUnlit;
     std::map<NodeId, Placed> placed;
     std::map<NodeId, DisplayMesh> display;
     for (NodeId id : scene.nodeIds()) {
@@ -217,19 +218,25 @@ void PluginPanels::syncModels() {
             }
             mesh = placed[id].mesh.get();
         }
+        // A mesh whose vertex colours are baked radiosity is drawn unlit (a bad flag: lit, as before).
+        const auto baked = plugin::boolProperty(previewed ? live->second.node : node, "baked_lighting", false);
+        const bool unlit = baked && *baked;
         next[id] = mesh;
+        nextUnlit[id] = unlit;
         auto it = m_shown.find(id);
-        if (it == m_shown.end() || it->second != mesh) {
+        auto wasUnlit = m_shownUnlit.find(id);
+        if (it == m_shown.end() || it->second != mesh || wasUnlit == m_shownUnlit.end() || wasUnlit->second != unlit) {
             // The node selected in the Scene dock is drawn in a lighter shade of its colour.
             std::array<double, 3> colour = modelColour(id);
             if (id == m_highlighted)
                 for (double& c : colour) c += (1.0 - c) * 0.6;
-            m_view->setModelMesh(static_cast<int>(id), *mesh, colour);
+            m_view->setModelMesh(static_cast<int>(id), *mesh, colour, unlit);
         }
     }
     for (const auto& [id, mesh] : m_shown)
         if (!next.count(id)) m_view->removeModelMesh(static_cast<int>(id));
     m_shown = std::move(next);
+    m_shownUnlit = std::move(nextUnlit);
     m_placed = std::move(placed);
     m_display = std::move(display);
 }

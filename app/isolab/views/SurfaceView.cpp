@@ -446,7 +446,7 @@ void SurfaceView::setSurfaces(const std::vector<SurfaceLayer>& layers) {
     render();
 }
 
-void SurfaceView::setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour) {
+void SurfaceView::setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour, bool unlit) {
     auto& p = *m_pipeline;
     const bool wasEmpty = visibleSurfaceCount() == 0 && p.models.empty();
     auto& actor = p.models[id];
@@ -458,8 +458,30 @@ void SurfaceView::setModelMesh(int id, const geom::TriangleMesh& mesh, std::arra
         styleSurface(actor);
         p.renderer->AddActor(actor);
     }
-    actor->GetMapper()->SetInputDataObject(polyDataFromMesh(mesh));
-    actor->GetProperty()->SetColor(colour[0], colour[1], colour[2]);
+    auto* mapper = actor->GetMapper();
+    mapper->SetInputDataObject(polyDataFromMesh(mesh));
+    // Vertex colours: the point scalars' sRGB bytes as they are, interpolated across each triangle
+    // (VTK takes them for the ambient and diffuse colours).
+    const bool coloured = mesh.hasColours();
+    mapper->SetScalarVisibility(coloured);
+    if (coloured) {
+        mapper->SetColorModeToDirectScalars();
+        mapper->SetScalarModeToUsePointData();
+    }
+    // Baked lighting: the colours are the final radiance, shown unlit (no shading, no highlight).
+    auto* property = actor->GetProperty();
+    const bool baked = coloured && unlit;
+    styleSurface(actor);
+    property->SetLighting(!baked);
+    if (baked) {
+        property->SetInterpolationToGouraud();
+        property->SetAmbient(1);
+        property->SetDiffuse(0);
+        property->SetSpecular(0);
+    }
+    // SetColor sets the specular colour too: a coloured mesh's highlight is white, not the node's colour.
+    if (coloured) property->SetColor(1, 1, 1);
+    else property->SetColor(colour[0], colour[1], colour[2]);
     actor->SetVisibility(!mesh.triangles.empty());
     if (wasEmpty && !p.cameraLocked) resetCamera();
     p.renderer->ResetCameraClippingRange();

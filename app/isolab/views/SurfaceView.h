@@ -38,8 +38,11 @@ public:
 
     /// Shows a model mesh (a plugin's result, copied into VTK) under @p id, replacing the model
     /// already shown under that id. Models are drawn beside the isosurfaces; the camera is reset
-    /// when the first thing appears in an empty view.
-    void setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour);
+    /// when the first thing appears in an empty view. A mesh with vertex colours is drawn in them
+    /// (their sRGB encoding, interpolated across each triangle) instead of @p colour; with
+    /// @p unlit as well (a mesh node's baked_lighting) it is drawn without lighting, so each
+    /// vertex shows its colour as it is. @p unlit does nothing for a mesh without colours.
+    void setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour, bool unlit = false);
     /// Removes the model @p id (nothing when there is none).
     void removeModelMesh(int id);
     /// The models shown, by id.

@@ -13,6 +13,8 @@
 #include <cstring>
 #include <utility>
 
+#include "isolab/geom/Srgb.h"
+
 namespace isolab::app {
 
 namespace {
@@ -35,6 +37,7 @@ vtkSmartPointer<vtkPolyData> polyDataFromMesh(const geom::TriangleMesh& mesh) {
         // #V points stay the mesh's vertices).
         geom::TriangleMesh split = mesh;
         split.cornerNormals.clear();
+        const bool colours = mesh.hasColours();
         std::vector<std::vector<std::pair<std::array<float, 3>, std::uint32_t>>> copies(mesh.positions.size());
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
             for (std::size_t c = 0; c < 3; ++c) {
@@ -47,6 +50,7 @@ vtkSmartPointer<vtkPolyData> polyDataFromMesh(const geom::TriangleMesh& mesh) {
                     list.emplace_back(n, static_cast<std::uint32_t>(split.positions.size()));
                     split.positions.push_back(mesh.positions[v]);
                     split.normals.push_back(n);
+                    if (colours) split.colours.push_back(mesh.colours[v]);
                     it = list.end() - 1;
                 }
                 split.triangles[t][c] = it->second;
@@ -75,6 +79,20 @@ vtkSmartPointer<vtkPolyData> polyDataFromMesh(const geom::TriangleMesh& mesh) {
     polyData->SetPolys(cells);
 
     if (mesh.hasNormals()) polyData->GetPointData()->SetNormals(floatTriples(mesh.normals, "Normals"));
+    if (mesh.hasColours()) {
+        // VTK draws colour bytes as they are (no transfer function): the sRGB encoding of the
+        // linear colours is what the screen should show.
+        auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
+        colours->SetName(kVertexColoursName);
+        colours->SetNumberOfComponents(3);
+        colours->SetNumberOfTuples(static_cast<vtkIdType>(mesh.colours.size()));
+        unsigned char* rgb = colours->GetPointer(0);
+        for (std::size_t i = 0; i < mesh.colours.size(); ++i) {
+            const auto bytes = geom::srgbBytesFromLinear(mesh.colours[i]);
+            std::copy(bytes.begin(), bytes.end(), rgb + 3 * i);
+        }
+        polyData->GetPointData()->SetScalars(colours);
+    }
     return polyData;
 }
 

@@ -15,9 +15,14 @@
 
 namespace isolab::app {
 
-/// Triangles with float points (LPS mm, as in the mesh) and, when the mesh has them, point normals.
+/// Name of the point scalars polyDataFromMesh makes of a mesh's vertex colours.
+inline constexpr const char* kVertexColoursName = "VertexColoursSrgb";
+
+/// Triangles with float points (LPS mm, as in the mesh) and, when the mesh has them, point normals
+/// and point scalars of its vertex colours (kVertexColoursName: 3 unsigned chars per point, the
+/// 8-bit sRGB encoding of the linear colours, for a mapper in direct-scalars colour mode).
 /// Corner normals (creases) become extra points after the mesh's own: a copy of a crease vertex per
-/// distinct corner normal, so VTK shades the crease sharp.
+/// distinct corner normal (with the vertex's colour), so VTK shades the crease sharp.
 vtkSmartPointer<vtkPolyData> polyDataFromMesh(const geom::TriangleMesh& mesh);
 
 /// A slice as a 2-D image in screen millimetres: x to the right, y up, z = 0; spacing pixelSizeMm,
@@ -30,7 +35,8 @@ vtkSmartPointer<vtkImageData> imageDataFromSlice(const volume::SliceImage& slice
 vtkSmartPointer<vtkPolyData> polyDataFromPolylines(const std::vector<std::vector<std::array<double, 3>>>& polylines);
 
 /// A vtkPolyData's triangles back as a TriangleMesh (points as float LPS mm; polygons with more than
-/// three corners are fanned; normals copied when present). For VTK filter output (smoothing, decimation).
+/// three corners are fanned; normals copied when present; point scalars, such as 8-bit vertex
+/// colours, are not read back). For VTK filter output (smoothing, decimation).
 geom::TriangleMesh meshFromPolyData(vtkPolyData* polyData);
 
 }  // namespace isolab::app
