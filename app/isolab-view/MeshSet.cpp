@@ -71,13 +71,14 @@ std::pair<std::array<float, 3>, float> boundingSphere(const std::vector<NamedMes
 }  // namespace
 
 /// The vertex buffers carry one normal per vertex: where a triangle's corner normal differs from its
-/// vertex's (a crease), the corner gets a vertex of its own with that normal. The corner normals are
-/// then cleared (the triangle order is free to change).
+/// vertex's (a crease), the corner gets a vertex of its own with that normal (and the vertex's
+/// colour). The corner normals are then cleared (the triangle order is free to change).
 void unweldCornerNormals(geom::TriangleMesh& mesh) {
     if (!mesh.hasCornerNormals()) {
         mesh.cornerNormals.clear();
         return;
     }
+    const bool colours = mesh.hasColours();
     std::vector<bool> assigned(mesh.vertexCount(), mesh.hasNormals());
     if (!mesh.hasNormals()) mesh.normals.assign(mesh.vertexCount(), {0, 0, 0});
     std::map<std::pair<std::uint32_t, std::array<float, 3>>, std::uint32_t> copies;
@@ -96,6 +97,10 @@ void unweldCornerNormals(geom::TriangleMesh& mesh) {
                 const auto p = mesh.positions[v];
                 mesh.positions.push_back(p);
                 mesh.normals.push_back(n);
+                if (colours) {
+                    const auto rgb = mesh.colours[v];
+                    mesh.colours.push_back(rgb);
+                }
             }
             v = it->second;
         }

@@ -2,7 +2,7 @@
 /// @file MeshSet.h
 /// @brief The meshes isolab-view shows, read from PLY/STL/OBJ/OFF files, with vertex normals and
 /// a triangle order for the post-transform vertex cache (course notes 2.2.3), and the figures the
-/// overlay reports.
+/// overlay reports. A mesh's vertex colours (a PLY file's, a scene payload's) are kept and drawn.
 #include <array>
 #include <filesystem>
 #include <optional>
@@ -21,6 +21,9 @@ struct NamedMesh {
     std::optional<std::array<float, 3>> colour;
     /// Part of the framed bounds (false for the quads that stand for infinite planes).
     bool framed = true;
+    /// Drawn without lighting: its vertex colours are final radiance (a scene mesh node's
+    /// baked_lighting). Only meaningful for a mesh with vertex colours.
+    bool unlit = false;
 };
 
 /// What the geometry engine is sent per frame for one solid draw of every mesh (indexed triangles).
@@ -53,7 +56,8 @@ Result<NamedMesh> readNamedMesh(const std::filesystem::path& path);
 /// meshes hold no triangle at all.
 Result<MeshSet> loadMeshSet(const std::vector<std::filesystem::path>& paths, const LoadOptions& options = {});
 
-/// Completes a mesh set built in memory: normals where missing, cache order, bounds and stats.
+/// Completes a mesh set built in memory: normals where missing (creases unwelded into vertices of
+/// their own, which copy their vertex's colour), cache order, bounds and stats.
 void finishMeshSet(MeshSet& set, const LoadOptions& options = {});
 
 }  // namespace isolab::view

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "GlFunctions.h"
+#include "isolab/geom/Srgb.h"
 
 namespace isolab::view {
 namespace {
@@ -13,30 +14,41 @@ namespace {
 //   Gouraud (1): per vertex, colours interpolated across the face;
 //   Phong (2): normals interpolated, lighting per fragment.
 // Back faces (gl_FrontFacing false; counter-clockwise is front) are lit with the flipped normal in
-// their own colour. Lighting is the ambient + diffuse + Phong specular model of the course with the
-// scene's lights (point or directional, up to kMaxLights, given in view space) or, without any, a
-// light above-left of the eye.
+// their own colour (uBackFromFront: in the front's). Lighting is the ambient + diffuse + Phong
+// specular model of the course with the scene's lights (point or directional, up to kMaxLights,
+// given in view space) or, without any, a light above-left of the eye.
+// A mesh with vertex colours (uVertexColours) takes its albedo from them, interpolated across each
+// triangle: their 8-bit sRGB encoding, what the file holds and the app's 3-D view shows. An unlit
+// mesh (uUnlit: baked radiosity) shows its albedo as it is on front faces (and on back faces when
+// they take the front's colour).
 constexpr const char* kVertexShader = R"(
 layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;
+layout(location = 2) in vec3 aColour;
 uniform mat4 uViewFromWorld;
 uniform mat4 uClipFromView;
 uniform vec3 uFrontColour;
 uniform vec3 uBackColour;
 uniform int uOrthographic;
+uniform int uVertexColours;
+uniform int uUnlit;
+uniform int uBackFromFront;
 out vec3 vViewPosition;
 out vec3 vViewNormal;
+out vec3 vAlbedo;
 out vec3 vFrontLit;
 out vec3 vBackLit;
-vec3 shade(vec3 n, vec3 p, vec3 albedo);
+vec3 frontLit(vec3 n, vec3 p, vec3 albedo);
+vec3 backLit(vec3 n, vec3 p, vec3 albedo);
 void main() {
     vec4 p = uViewFromWorld * vec4(aPosition, 1.0);
     vViewPosition = p.xyz;
     vViewNormal = mat3(uViewFromWorld) * aNormal;  // the view matrix is rigid
+    vAlbedo = uVertexColours != 0 ? aColour : uFrontColour;
 #if SHADING == 1
     vec3 n = normalize(vViewNormal);
-    vFrontLit = shade(n, p.xyz, uFrontColour);
-    vBackLit = shade(-n, p.xyz, uBackColour);
+    vFrontLit = frontLit(n, p.xyz, vAlbedo);
+    vBackLit = backLit(-n, p.xyz, vAlbedo);
 #else
     vFrontLit = vec3(0.0);
     vBackLit = vec3(0.0);
@@ -69,28 +81,35 @@ vec3 shade(vec3 n, vec3 p, vec3 albedo) {
     }
     return c;
 }
+// The colour of a front face with normal n, and of a back face lit with normal n.
+vec3 frontLit(vec3 n, vec3 p, vec3 albedo) { return uUnlit != 0 ? albedo : shade(n, p, albedo); }
+vec3 backLit(vec3 n, vec3 p, vec3 albedo) { return uBackFromFront != 0 ? frontLit(n, p, albedo) : shade(n, p, uBackColour); }
 )";
 
 constexpr const char* kFragmentShader = R"(
 in vec3 vViewPosition;
 in vec3 vViewNormal;
+in vec3 vAlbedo;
 in vec3 vFrontLit;
 in vec3 vBackLit;
 uniform vec3 uFrontColour;
 uniform vec3 uBackColour;
 uniform int uOrthographic;
+uniform int uUnlit;
+uniform int uBackFromFront;
 out vec4 fragColour;
-vec3 shade(vec3 n, vec3 p, vec3 albedo);
+vec3 frontLit(vec3 n, vec3 p, vec3 albedo);
+vec3 backLit(vec3 n, vec3 p, vec3 albedo);
 void main() {
 #if SHADING == 0
     // Tangents of the face's plane; their cross product points towards the eye on either side.
     vec3 n = normalize(cross(dFdx(vViewPosition), dFdy(vViewPosition)));
-    vec3 c = shade(n, vViewPosition, gl_FrontFacing ? uFrontColour : uBackColour);
+    vec3 c = gl_FrontFacing ? frontLit(n, vViewPosition, vAlbedo) : backLit(n, vViewPosition, vAlbedo);
 #elif SHADING == 1
     vec3 c = gl_FrontFacing ? vFrontLit : vBackLit;
 #else
     vec3 n = normalize(vViewNormal);
-    vec3 c = gl_FrontFacing ? shade(n, vViewPosition, uFrontColour) : shade(-n, vViewPosition, uBackColour);
+    vec3 c = gl_FrontFacing ? frontLit(n, vViewPosition, vAlbedo) : backLit(-n, vViewPosition, vAlbedo);
 #endif
     fragColour = vec4(min(c, vec3(1.0)), 1.0);
 }
@@ -180,6 +199,7 @@ Renderer::~Renderer() {
         gl::DeleteVertexArrays(1, &m.vao);
         gl::DeleteBuffers(1, &m.vbo);
         gl::DeleteBuffers(1, &m.ebo);
+        if (m.cbo) gl::DeleteBuffers(1, &m.cbo);
     }
     for (unsigned p : m_programs)
         if (p) gl::DeleteProgram(p);
@@ -228,17 +248,35 @@ void Renderer::upload(const MeshSet& set) {
         gl::EnableVertexAttribArray(1);
         gl::VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
                                 reinterpret_cast<const void*>(3 * sizeof(float)));
+        if (mesh.hasColours()) {
+            // 8-bit sRGB, four bytes a vertex (aligned), normalised to [0, 1] by the GPU: an unlit
+            // vertex is drawn in exactly its bytes.
+            std::vector<std::uint8_t> bytes(mesh.vertexCount() * 4, 255);
+            for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
+                const auto rgb = geom::srgbBytesFromLinear(mesh.colours[i]);
+                std::copy(rgb.begin(), rgb.end(), bytes.begin() + static_cast<std::ptrdiff_t>(4 * i));
+            }
+            gl::GenBuffers(1, &g.cbo);
+            gl::BindBuffer(GL_ARRAY_BUFFER, g.cbo);
+            gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bytes.size()), bytes.data(), GL_STATIC_DRAW);
+            gl::EnableVertexAttribArray(2);
+            gl::VertexAttribPointer(2, 3, GL_UNSIGNED_BYTE, GL_TRUE, 4, nullptr);
+            g.vertexColours = true;
+            g.unlit = named.unlit;
+        }
         gl::BindVertexArray(0);
         g.indexCount = static_cast<int>(mesh.triangles.size() * 3);
         m_meshes.push_back(g);
     }
 }
 
-void Renderer::drawTriangles(int colourUniform, int backUniform) const {
+void Renderer::drawTriangles(const SurfaceUniforms* surface) const {
     for (const auto& m : m_meshes) {
-        const float* colour = m.hasColour ? m.colour.data() : kFrontColour.data();
-        if (colourUniform >= 0) gl::Uniform3fv(colourUniform, 1, colour);
-        if (backUniform >= 0) gl::Uniform3fv(backUniform, 1, colour);
+        if (surface) {
+            gl::Uniform3fv(surface->frontColour, 1, m.hasColour ? m.colour.data() : kFrontColour.data());
+            gl::Uniform1i(surface->vertexColours, m.vertexColours ? 1 : 0);
+            gl::Uniform1i(surface->unlit, m.unlit ? 1 : 0);
+        }
         gl::BindVertexArray(m.vao);
         gl::DrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
     }
@@ -259,9 +297,11 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
         const unsigned program = m_programs[static_cast<int>(settings.shading)];
         gl::UseProgram(program);
         setMatrices(program, camera, aspect);
-        const GLint front = gl::GetUniformLocation(program, "uFrontColour");
-        const GLint back = gl::GetUniformLocation(program, "uBackColour");
-        gl::Uniform3fv(back, 1, kBackColour.data());
+        const SurfaceUniforms surface{gl::GetUniformLocation(program, "uFrontColour"), gl::GetUniformLocation(program, "uVertexColours"),
+                                      gl::GetUniformLocation(program, "uUnlit")};
+        gl::Uniform3fv(gl::GetUniformLocation(program, "uBackColour"), 1, kBackColour.data());
+        // Without a distinct back colour the back faces take each mesh's front colour too.
+        gl::Uniform1i(gl::GetUniformLocation(program, "uBackFromFront"), settings.distinctBackFaces ? 0 : 1);
         gl::Uniform1i(gl::GetUniformLocation(program, "uOrthographic"),
                       camera.projection() == Projection::Orthographic ? 1 : 0);
         // The lights in view space (the view matrix is rigid: directions turn, positions move too).
@@ -281,8 +321,7 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
         gl::Uniform4fv(gl::GetUniformLocation(program, "uLights"), kMaxLights, positions.data());
         gl::Uniform3fv(gl::GetUniformLocation(program, "uLightColours"), kMaxLights, colours.data());
         gl::PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-        // Without a distinct back colour the back faces take each mesh's front colour too.
-        drawTriangles(front, settings.distinctBackFaces ? -1 : back);
+        drawTriangles(&surface);
         gl::UseProgram(0);
         return;
     }

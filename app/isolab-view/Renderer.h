@@ -50,7 +50,10 @@ public:
 
     /// Compiles the shaders; fails with the driver's log.
     Status initialise();
-    /// Uploads each mesh into a vertex array (interleaved position and normal, 32-bit indices).
+    /// Uploads each mesh into a vertex array (interleaved position and normal, 32-bit indices; vertex
+    /// colours, when the mesh has them, as 8-bit sRGB in a buffer of their own). A mesh with vertex
+    /// colours is drawn in them (interpolated across each triangle; lit, or with NamedMesh::unlit
+    /// exactly as they are), not in its NamedMesh::colour.
     void upload(const MeshSet& set);
     /// The lights to shade with (the first kMaxLights are used); none: the headlight.
     void setLights(std::vector<SceneLight> lights) { m_lights = std::move(lights); }
@@ -59,13 +62,20 @@ public:
 
 private:
     struct GpuMesh {
-        unsigned vao = 0, vbo = 0, ebo = 0;
+        unsigned vao = 0, vbo = 0, ebo = 0, cbo = 0;  ///< cbo: the vertex colours (0: none)
         int indexCount = 0;
         bool hasColour = false;
         std::array<float, 3> colour{};
+        bool vertexColours = false;
+        bool unlit = false;
     };
-    /// Draws every mesh; each mesh's own colour (or the default) is first set in the uniforms that are ≥ 0.
-    void drawTriangles(int colourUniform = -1, int backUniform = -1) const;
+    /// The per-mesh uniforms of the solid programs.
+    struct SurfaceUniforms {
+        int frontColour = -1, vertexColours = -1, unlit = -1;
+    };
+    /// Draws every mesh; with @p surface, each mesh's own colour (or the default), whether it has
+    /// vertex colours and whether it is unlit are set first.
+    void drawTriangles(const SurfaceUniforms* surface = nullptr) const;
     std::vector<SceneLight> m_lights;
     unsigned m_programs[3] = {0, 0, 0};  ///< by Shading
     unsigned m_lineProgram = 0;

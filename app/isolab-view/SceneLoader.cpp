@@ -124,7 +124,9 @@ private:
             return;
         }
         if (!(world == geom::Transform{})) geom::transformMesh(mesh, world);
-        m_out.meshes.push_back({"'" + n.name + "' (" + n.type + ", node " + std::to_string(n.id) + ")", std::move(mesh), colour, framed});
+        // Vertex colours that are baked radiosity (a mesh node's baked_lighting) are drawn unlit.
+        const bool unlit = mesh.hasColours() && take(plugin::boolProperty(n, "baked_lighting", false));
+        m_out.meshes.push_back({"'" + n.name + "' (" + n.type + ", node " + std::to_string(n.id) + ")", std::move(mesh), colour, framed, unlit});
         ++m_out.objects;
     }
 

@@ -17,7 +17,9 @@
 /// centre; raytracer.polygon triangulated by ear clipping. Nodes it cannot draw (raytracer.quadric,
 /// sweeps without a mesh, curves, volumes, unknown types, CSG that fails) are warnings naming the
 /// node. A node's colour is the diffuse colour of the material its "material" property refers to,
-/// else its nearest ancestor's (as the ray tracer's DocumentScene reads materials).
+/// else its nearest ancestor's (as the ray tracer's DocumentScene reads materials). A mesh payload
+/// with vertex colours is drawn in them instead; when its node's "baked_lighting" is true, unlit
+/// (NamedMesh::unlit).
 #include <array>
 #include <filesystem>
 #include <optional>

@@ -26,6 +26,7 @@ std::array<float, 3> toFloat(const geom::Point3& p) {
 /// share such vertices (watertight, with averaged normals), which Phong shading shows as rounded.
 void splitCreases(geom::TriangleMesh& mesh) {
     if (!mesh.hasNormals()) return;
+    const bool colours = mesh.hasColours();
     using V = std::array<double, 3>;
     const auto faceNormal = [&](const std::array<std::uint32_t, 3>& t) {
         const auto& a = mesh.positions[t[0]];
@@ -65,6 +66,10 @@ void splitCreases(geom::TriangleMesh& mesh) {
                 const auto p = mesh.positions[v];
                 mesh.positions.push_back(p);
                 mesh.normals.push_back({static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])});
+                if (colours) {
+                    const auto rgb = mesh.colours[v];
+                    mesh.colours.push_back(rgb);
+                }
             }
             corner = it->second;
         }

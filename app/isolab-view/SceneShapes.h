@@ -40,7 +40,8 @@ inline std::string text(const plugin::Node& n, const std::string& key, const std
 /// For tessellations without corner normals (TriangleMesh::cornerNormals; finishMeshSet unwelds those).
 /// Splits vertices at creases (box edges, cap rims, the cone apex): where a face's normal is more
 /// than 30 degrees from the shared vertex normal, that corner gets a vertex of its own whose normal
-/// is the mean of the faces round the vertex within 30 degrees of the face. libgeom's primitives
+/// is the mean of the faces round the vertex within 30 degrees of the face (and the vertex's colour,
+/// when the mesh has colours). libgeom's primitives
 /// share such vertices (watertight, with averaged normals), which Phong shading shows as rounded.
 void splitCreases(geom::TriangleMesh& mesh);
 

@@ -44,6 +44,10 @@ scenes: SCENE.json ("format": "isolab-scene", as the application and isolab-cli 
   the node. Objects take their material's diffuse colour; the first 4 point or directional lights
   shade the view (none: a headlight); the scene's camera (vertical fov) is the initial view.
 
+colours: meshes with vertex colours (a PLY file's red, green, blue; a scene mesh's) are drawn in
+  them, interpolated across each triangle; a mesh node with baked_lighting (its colours are a
+  radiosity solution) is drawn unlit, as its colours are.
+
 options:
   --snapshot OUT.png        render one frame offscreen, write it (atomically), print
                             {"triangles", "vertices_sent", "fps_estimate", ...} as JSON, exit

@@ -16,6 +16,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "ColourSwatches.h"
 #include "RunProcess.h"
 #include "TempDir.h"
 #include "ViewTestSupport.h"
@@ -609,4 +610,56 @@ TEST_CASE("isolab-view scene: the scene's lights shade the view, a headlight wit
     CHECK(fromLeftL > fromLeftR + 60);
     CHECK(fromRightR > fromRightL + 60);
     halves(testScene(kCamera, false), "unlit", 0);  // the headlight: lit, no lights reported
+}
+
+TEST_CASE("isolab-view scene: vertex colours are drawn, a baked_lighting mesh's unlit as their sRGB bytes", "[view][scene][colour]") {
+    REQUIRE_XVFB();
+    TempDir dir;
+    // Straight at the swatches (ColourSwatches.h) from the front; no lights (the headlight).
+    const Cam cam{{0, -200, 0}, {0, 0, 0}, {0, 0, 1}, 30};
+    const auto swatches = std::make_shared<const geom::TriangleMesh>(isolab::test::swatchMesh());
+    const auto scene = [&](bool baked) {
+        plugin::Scene s;
+        plugin::NodeTree mesh = plugin::singleNode("mesh", "radiosity", {{"baked_lighting", plugin::Value(baked)}}, swatches);
+        s.assignIds(mesh);
+        REQUIRE(s.insertTree(std::move(mesh), s.rootId()));
+        add(s, s.rootId(), "camera", "front",
+            {{"position", plugin::Vec3{cam.position[0], cam.position[1], cam.position[2]}}, {"target", plugin::Vec3{0, 0, 0}},
+             {"up", plugin::Vec3{0, 0, 1}}, {"fov", cam.fovDeg}});
+        const auto doc = dir / (baked ? "baked.json" : "lit.json");
+        REQUIRE(plugin::saveScene(s, doc));
+        return doc;
+    };
+    // The pixel where the point at x, y = z = 0 is drawn (the middle row).
+    const auto at = [&](const Image& image, float x) { return image.at(projectedColumn(cam, {x, 0, 0}), kHeight / 2); };
+    const auto near = [](const std::array<int, 3>& a, const std::array<int, 3>& b, int tolerance) {
+        return std::abs(a[0] - b[0]) <= tolerance && std::abs(a[1] - b[1]) <= tolerance && std::abs(a[2] - b[2]) <= tolerance;
+    };
+    using isolab::test::swatchX;
+    const auto baked = scene(true);
+    for (const char* shading : {"flat", "gouraud", "phong"}) {
+        CAPTURE(shading);
+        const Image image = viewScene(baked, {"--shading", shading}, dir, std::string("baked-") + shading + ".png").image;
+        for (const auto s : {isolab::test::kRedSwatch, isolab::test::kGreenSwatch, isolab::test::kGreySwatch}) {
+            CAPTURE(s, at(image, swatchX(s)));
+            CHECK(near(at(image, swatchX(s)), isolab::test::kSwatchBytes[s], 1));  // grey: code 128, not its linear 55
+        }
+        int previous = -1;  // the ramp, interpolated in the bytes
+        for (const float t : {0.1f, 0.3f, 0.5f, 0.7f, 0.9f}) {
+            const auto c = at(image, swatchX(isolab::test::kRampSwatch, t));
+            CAPTURE(t, c);
+            CHECK(std::abs(c[0] - 255 * t) <= 12);
+            CHECK(c[0] > previous);
+            CHECK((c[0] == c[1] && c[1] == c[2]));
+            previous = c[0];
+        }
+    }
+    // Not baked: the colours are the albedo, lit (the middle of the red swatch shaded, still red).
+    const Image lit = viewScene(scene(false), {}, dir, "lit.png").image;
+    const auto red = at(lit, swatchX(isolab::test::kRedSwatch)), grey = at(lit, swatchX(isolab::test::kGreySwatch));
+    CAPTURE(red, grey);
+    CHECK(red[0] > red[1] + 100);
+    CHECK(red[0] > 100);
+    CHECK_FALSE(near(red, isolab::test::kSwatchBytes[isolab::test::kRedSwatch], 8));
+    CHECK_FALSE(near(grey, isolab::test::kSwatchBytes[isolab::test::kGreySwatch], 8));
 }

@@ -15,6 +15,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "ColourSwatches.h"
 #include "RunProcess.h"
 #include "TempDir.h"
 #include "ViewTestSupport.h"
@@ -228,4 +229,48 @@ TEST_CASE("isolab-view: a snapshot that cannot be written is exit 4 and leaves n
     CAPTURE(r.err);
     CHECK(r.status == 4);
     CHECK(r.err.find("dir.png") != std::string::npos);
+}
+
+TEST_CASE("isolab-view: a PLY file's vertex colours are drawn, lit, their sRGB bytes as the albedo", "[view][snapshot][colour]") {
+    REQUIRE_XVFB();
+    TempDir dir;
+    // The swatches (ColourSwatches.h) from the front, orthographic: each pixel column is one x.
+    const geom::TriangleMesh swatches = isolab::test::swatchMesh();
+    const auto path = writeTestMesh(swatches, dir, "swatches.ply");  // 8-bit sRGB red, green, blue
+    const std::vector<std::string> front = {"--width", "400", "--height", "400", "--projection", "orthographic",
+                                            "--azimuth", "0", "--elevation", "0"};
+    const Snapshot s = snapshot(path, front, dir, "swatches.png");
+    const double centreX = s.stats["centre"][0].get<double>(), halfWidth = s.stats["ortho_half_height"].get<double>();
+    const auto at = [&](const Image& image, float x) { return image.at(int(200 + (x - centreX) / halfWidth * 200), 200); };
+    using isolab::test::swatchX;
+    // Lit by the headlight: the face straight on, so every swatch's colour is its albedo times one
+    // factor (ambient and diffuse; the highlight is elsewhere). The grey's albedo is its code 128,
+    // as the file holds it and the app's 3-D view draws it, not the linear 0.216.
+    const auto red = at(s.image, swatchX(isolab::test::kRedSwatch)), green = at(s.image, swatchX(isolab::test::kGreenSwatch));
+    const auto grey = at(s.image, swatchX(isolab::test::kGreySwatch));
+    CAPTURE(red, green, grey);
+    CHECK(red[0] > 150);
+    CHECK(red[1] == red[2]);
+    CHECK(red[1] < 10);
+    CHECK(green[1] == Approx(red[0]).margin(1));
+    CHECK(green[0] < 10);
+    CHECK(grey[0] == Approx(128.0 * red[0] / 255).margin(2));
+    CHECK((grey[0] == grey[1] && grey[1] == grey[2]));
+    int previous = -1;  // the ramp, interpolated
+    for (const float t : {0.1f, 0.3f, 0.5f, 0.7f, 0.9f}) {
+        const auto c = at(s.image, swatchX(isolab::test::kRampSwatch, t));
+        CAPTURE(t, c);
+        CHECK(c[0] == Approx(255 * t * red[0] / 255).margin(12));
+        CHECK(c[0] > previous);
+        previous = c[0];
+    }
+
+    // The same file without colours: the viewer's own front colour (pale blue-grey) everywhere.
+    geom::TriangleMesh plain = swatches;
+    plain.colours.clear();
+    const Snapshot p = snapshot(writeTestMesh(plain, dir, "plain.ply"), front, dir, "plain.png");
+    const auto a = at(p.image, swatchX(isolab::test::kRedSwatch)), b = at(p.image, swatchX(isolab::test::kGreenSwatch));
+    CAPTURE(a, b);
+    CHECK(a == b);
+    CHECK(a[2] > a[0]);
 }
