@@ -13,6 +13,8 @@ const std::vector<ParameterSpec>& commonNodeProperties() {
         // How a node was made, so a panel can re-edit it (docs/plugin-guide.md, "Re-editing scene nodes").
         param::text("algorithm").makeOptional().withHelp("the algorithm id of the run that made the node"),
         param::text("parameters").makeOptional().withHelp("that run's parameter values, a JSON object"),
+        // Any node with a mesh payload: the radiosity plugin bakes into primitives, CSG results, surfaces...
+        param::boolean("baked_lighting", false).withHelp("its mesh's vertex colours are final radiance (radiosity): drawn unlit"),
     };
     return kCommon;
 }
@@ -45,8 +47,7 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                      NodePayload::Volume, false});
     types.push_back({"mesh", "Mesh", "A triangle mesh in LPS mm (from a file, an isosurface or an algorithm)",
                      {text("source", "").withHelp("where it came from: a file path or the algorithm id"),
-                      nodeRef("material", "material").makeOptional().withHelp("the material of faces with material 0"),
-                      boolean("baked_lighting", false).withHelp("its vertex colours are final radiance (radiosity): drawn unlit")},
+                      nodeRef("material", "material").makeOptional().withHelp("the material of faces with material 0")},
                      NodePayload::Mesh, true});
     types.push_back({"primitive", "Primitive", "A ray-tracing primitive, tessellated on demand (course notes 3.5)",
                      {choice("shape", {"box", "sphere", "cylinder", "cone", "disc", "torus", "superquadric"}, "sphere"),
