@@ -71,7 +71,7 @@ Scene::Scene() {
     root.type = "group";
     root.name = "Scene";
     for (const auto& property : commonNodeProperties())
-        if (property.defaultValue) root.properties[property.name] = *property.defaultValue;
+        if (property.defaultValue && !property.optional) root.properties[property.name] = *property.defaultValue;
     m_root = root.id;
     m_nodes.emplace(root.id, std::move(root));
 }
