@@ -18,16 +18,10 @@ namespace {
 
 constexpr int kTile = 32;
 
-/// splitmix64: a small, good generator for per-pixel streams.
+/// A per-pixel stream of uniform numbers (FormFactors.h's SplitMix64).
 struct Random {
     std::uint64_t state;
-    double next() {
-        std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        z ^= z >> 31;
-        return static_cast<double>(z >> 11) * 0x1.0p-53;
-    }
+    double next() { return detail::uniform01(state); }
 };
 
 struct Shader {

@@ -27,13 +27,7 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 /// A deterministic seed per element pair (so a solve is reproducible whatever the threads do).
-std::uint64_t pairSeed(std::size_t i, std::size_t j) {
-    std::uint64_t x = (static_cast<std::uint64_t>(i) << 32) ^ static_cast<std::uint64_t>(j) ^ 0x9e3779b97f4a7c15ull;
-    x ^= x >> 30;
-    x *= 0xbf58476d1ce4e5b9ull;
-    x ^= x >> 27;
-    return x;
-}
+std::uint64_t pairSeed(std::size_t i, std::size_t j) { return detail::deriveSeed(i, j); }
 
 /// The power-weighted norm of per-element values: the largest channel of sum_i A_i |v_i|.
 double powerNorm(const Model& model, const std::vector<Rgb>& v) {
@@ -122,14 +116,27 @@ Result<Start> start(const Model& model, const Visibility& visibility, int thread
     return s;
 }
 
+/// What the matrix methods start from: the form factor matrix and a solution named for the method.
+struct MatrixStart {
+    FormFactorMatrix matrix;
+    Solution solution;
+};
+Result<MatrixStart> matrixStart(const Model& model, const Visibility& visibility, const SolveOptions& options) {
+    auto matrix = formFactorMatrix(model, visibility, options);
+    if (!matrix) return Result<MatrixStart>::failureFrom(matrix);
+    MatrixStart start{std::move(*matrix), {}};
+    start.solution.method = solverMethodName(options.method);
+    start.solution.formFactors = model.size() * model.size();
+    return start;
+}
+
 /// Jacobi and Gauss-Seidel sweeps over the matrix.
 Result<Solution> solveIterative(const Model& model, const Visibility& visibility, const SolveOptions& options, const Start& s) {
     const std::size_t n = model.size();
-    auto matrix = formFactorMatrix(model, visibility, options);
-    if (!matrix) return Result<Solution>::failureFrom(matrix);
-    Solution out;
-    out.method = solverMethodName(options.method);
-    out.formFactors = n * n;
+    auto begun = matrixStart(model, visibility, options);
+    if (!begun) return Result<Solution>::failureFrom(begun);
+    const FormFactorMatrix& matrix = begun->matrix;
+    Solution& out = begun->solution;
     out.radiosity = s.source;
     std::vector<Rgb> next(n);
     const bool jacobi = options.method == SolverMethod::Jacobi;
@@ -138,13 +145,13 @@ Result<Solution> solveIterative(const Model& model, const Visibility& visibility
         std::vector<Rgb>& target = jacobi ? next : out.radiosity;
         for (std::size_t i = 0; i < n; ++i) {
             Rgb gathered;
-            const float* row = &matrix->f[i * n];
+            const float* row = &matrix.f[i * n];
             for (std::size_t j = 0; j < n; ++j) gathered += out.radiosity[j] * static_cast<double>(row[j]);
             target[i] = s.source[i] + model.reflectance(i) * gathered;
         }
         if (jacobi) out.radiosity.swap(next);
         ++out.iterations;
-        out.residual = residualOf(model, *matrix, s.source, out.radiosity);
+        out.residual = residualOf(model, matrix, s.source, out.radiosity);
         out.residuals.push_back(out.residual);
         if (options.progress && !options.progress(fractionOf(out.residual, options.tolerance), out.residual)) return cancelled();
         if (out.residual <= options.tolerance) {
@@ -152,17 +159,16 @@ Result<Solution> solveIterative(const Model& model, const Visibility& visibility
             break;
         }
     }
-    return out;
+    return std::move(begun->solution);
 }
 
 /// Southwell: relax the element with the largest residual power, one at a time.
 Result<Solution> solveSouthwell(const Model& model, const Visibility& visibility, const SolveOptions& options, const Start& s) {
     const std::size_t n = model.size();
-    auto matrix = formFactorMatrix(model, visibility, options);
-    if (!matrix) return Result<Solution>::failureFrom(matrix);
-    Solution out;
-    out.method = solverMethodName(options.method);
-    out.formFactors = n * n;
+    auto begun = matrixStart(model, visibility, options);
+    if (!begun) return Result<Solution>::failureFrom(begun);
+    const FormFactorMatrix& matrix = begun->matrix;
+    Solution& out = begun->solution;
     out.radiosity.assign(n, Rgb{});
     std::vector<Rgb> residual = s.source;  // r = E' - (I - rho F) B with B = 0
     const long long limit = options.maxIterations > 0 ? options.maxIterations : static_cast<long long>(100 * n + 1000);
@@ -177,7 +183,7 @@ Result<Solution> solveSouthwell(const Model& model, const Visibility& visibility
         out.radiosity[best] += delta;
         residual[best] = {};
         for (std::size_t j = 0; j < n; ++j)
-            if (j != best) residual[j] += model.reflectance(j) * delta * static_cast<double>(matrix->at(j, best));
+            if (j != best) residual[j] += model.reflectance(j) * delta * static_cast<double>(matrix.at(j, best));
         ++out.iterations;
         if (out.iterations % std::max<std::size_t>(1, n / 4) == 0 || bestPower <= 0) {
             out.residual = powerNorm(model, residual) / s.power;
@@ -191,7 +197,7 @@ Result<Solution> solveSouthwell(const Model& model, const Visibility& visibility
     }
     out.residual = powerNorm(model, residual) / s.power;
     out.converged = out.residual <= options.tolerance;
-    return out;
+    return std::move(begun->solution);
 }
 
 /// Progressive refinement: shoot the unshot radiosity of the brightest element to every other.
@@ -275,28 +281,27 @@ Result<Solution> solveDirect(const Model& model, const Visibility& visibility, c
     if (options.memoryBudgetBytes > 0 && n * n * 8 + formFactorMatrixBytes(n) > options.memoryBudgetBytes)
         return Result<Solution>::failure("the direct solve of " + std::to_string(n) + " elements needs about " +
                                          std::to_string((n * n * 12) >> 20) + " MiB, beyond the memory budget");
-    auto matrix = formFactorMatrix(model, visibility, options);
-    if (!matrix) return Result<Solution>::failureFrom(matrix);
-    Solution out;
-    out.method = solverMethodName(options.method);
-    out.formFactors = n * n;
+    auto begun = matrixStart(model, visibility, options);
+    if (!begun) return Result<Solution>::failureFrom(begun);
+    const FormFactorMatrix& matrix = begun->matrix;
+    Solution& out = begun->solution;
     out.radiosity.assign(n, Rgb{});
     for (int c = 0; c < 3; ++c) {
         Eigen::MatrixXd k = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
         Eigen::VectorXd e(static_cast<Eigen::Index>(n));
         for (std::size_t i = 0; i < n; ++i) {
             const double rho = model.reflectance(i)[c];
-            for (std::size_t j = 0; j < n; ++j) k(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) -= rho * matrix->at(i, j);
+            for (std::size_t j = 0; j < n; ++j) k(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) -= rho * matrix.at(i, j);
             e(static_cast<Eigen::Index>(i)) = s.source[i][c];
         }
         const Eigen::VectorXd b = k.partialPivLu().solve(e);
         for (std::size_t i = 0; i < n; ++i) out.radiosity[i][c] = b(static_cast<Eigen::Index>(i));
     }
     out.iterations = 1;
-    out.residual = residualOf(model, *matrix, s.source, out.radiosity);
+    out.residual = residualOf(model, matrix, s.source, out.radiosity);
     out.residuals.push_back(out.residual);
     out.converged = true;
-    return out;
+    return std::move(begun->solution);
 }
 
 }  // namespace
