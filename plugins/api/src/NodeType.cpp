@@ -14,8 +14,13 @@ const std::vector<ParameterSpec>& commonNodeProperties() {
         param::text("algorithm").makeOptional().withHelp("the algorithm id of the run that made the node"),
         param::text("parameters").makeOptional().withHelp("that run's parameter values, a JSON object"),
         // Any node with a mesh payload: the radiosity plugin bakes into primitives, CSG results, surfaces...
-        // Optional: absent on nodes that never had it, so scene files without radiosity stay as they were.
-        param::boolean("baked_lighting", false).makeOptional().withHelp("its mesh's vertex colours are final radiance (radiosity): drawn unlit"),
+        // Optional and without a default (absent reads as false): nodes that never had it keep no
+        // such property, so scene files without radiosity stay as they were.
+        [] {
+            auto spec = param::boolean("baked_lighting", false).makeOptional().withHelp("its mesh's vertex colours are final radiance (radiosity): drawn unlit");
+            spec.defaultValue.reset();
+            return spec;
+        }(),
     };
     return kCommon;
 }
