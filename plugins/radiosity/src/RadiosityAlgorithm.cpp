@@ -165,8 +165,6 @@ Result<RunOutput> runSolve(const ParameterValues& values, Context& context) {
         auto read = loadScene(values.getString("input"), context.registry() ? &context.registry()->nodeTypes() : nullptr);
         if (!read) return R::failureFrom(read);
         loaded = std::move(*read);
-        if (toScene && scene) return R::failure({parameterError("add-to-scene", "bakes into the document (--scene); leave out the input file", kId)});
-        if (toScene) return R::failure({parameterError("add-to-scene", "needs the document (--scene DOC.json) instead of an input file", kId)});
         scene = &loaded;
     }
     if (!scene) return R::failure({parameterError("input", "is required: a document scene file, or the document (--scene DOC.json)", kId)});
@@ -240,7 +238,10 @@ Result<RunOutput> runSolve(const ParameterValues& values, Context& context) {
         out.files.push_back(path);
         imageSeconds = std::chrono::duration<double>(Clock::now() - t).count();
     }
-    if (toScene) {
+    if (toScene && values.has("input")) {
+        // The panels always ask for the document; an input file's nodes are not the document's.
+        context.warn("the result is not baked into the document: it lit the input file's scene (leave out the input to bake the document)", kId);
+    } else if (toScene) {
         // Each lit node's payload becomes its baked surface, in the node's own coordinates.
         auto macro = std::make_unique<MacroCommand>("Radiosity");
         for (const BakedSurface& b : baked) {
