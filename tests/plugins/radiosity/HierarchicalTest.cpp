@@ -17,6 +17,7 @@
 #include "Hierarchical.h"
 #include "RadiosityModel.h"
 #include "Solver.h"
+#include "RadiosityTestSupport.h"
 #include "Visibility.h"
 #include "isolab/geom/Parallel.h"
 #include "isolab/geom/Primitives.h"
@@ -26,16 +27,6 @@ using namespace isolab::radiosity;
 
 namespace {
 
-/// A closed box facing inwards: libgeom's box faces outwards, so every triangle's winding flips.
-Surface insideOfBox(double size, Rgb rho, Rgb emission) {
-    Surface s;
-    s.name = "furnace";
-    s.reflectance = rho;
-    s.emission = emission;
-    s.mesh = geom::box({.halfX = size / 2, .halfY = size / 2, .halfZ = size / 2});
-    for (auto& t : s.mesh.triangles) std::swap(t[1], t[2]);
-    return s;
-}
 
 /// A square of side @p size about @p centre in the plane z = centre.z, facing +z (@p up) or -z.
 Surface square(const char* name, const Point3& centre, double size, bool up, Rgb rho, Rgb emission = {}) {
@@ -172,7 +163,7 @@ TEST_CASE("solveHierarchical: the furnace converges to B = E / (1 - rho) everywh
     // The area mean is the energy balance: the estimates' bias alone, within 1 %.
     const double rho = GENERATE(0.3, 0.5);
     CAPTURE(rho);
-    const Model model = modelOf({insideOfBox(1000, {rho, rho, rho}, {1, 1, 1})}, 250);
+    const Model model = modelOf({test::insideBox(1000, {rho, rho, rho}, {1, 1, 1})}, 250);
     const Visibility visibility(model);
     auto solution = solveHierarchical(model, visibility, hierarchical(1e-5, 1e-4));
     REQUIRE(solution);
@@ -309,7 +300,7 @@ TEST_CASE("solveHierarchical: agrees with a brute-force element-level solve", "[
     PointSource lamp;
     lamp.position = {-200, 150, 250};
     lamp.irradiance = {0.3, 0.3, 0.3};
-    const Model model = modelOf({insideOfBox(800, {0.6, 0.55, 0.5}, {0, 0, 0}), square("lamp", {100, 0, 399}, 200, false, {0.5, 0.5, 0.5}, {1, 1, 1}),
+    const Model model = modelOf({test::insideBox(800, {0.6, 0.55, 0.5}, {0, 0, 0}), square("lamp", {100, 0, 399}, 200, false, {0.5, 0.5, 0.5}, {1, 1, 1}),
                                  square("plate top", {0, 0, 0}, 300, true, {0.7, 0.7, 0.7}), square("plate bottom", {0, 0, -0.5}, 300, false, {0.7, 0.7, 0.7})},
                                 150, {lamp});
     const Visibility visibility(model);
@@ -346,7 +337,7 @@ TEST_CASE("solveHierarchical: a cancelled solve and a hierarchy beyond the budge
     CHECK_THAT(big.errorText(), Catch::Contains("estimated") && Catch::Contains("KiB") && Catch::Contains("links") &&
                                     Catch::Contains("beyond the memory budget"));
 
-    auto dark = modelOf({insideOfBox(100, {0.5, 0.5, 0.5}, {0, 0, 0})}, 0);
+    auto dark = modelOf({test::insideBox(100, {0.5, 0.5, 0.5}, {0, 0, 0})}, 0);
     const Visibility darkVisibility(dark);
     auto nothing = solveHierarchical(dark, darkVisibility, hierarchical(1e-4, 1e-3));
     REQUIRE_FALSE(nothing);

@@ -9,6 +9,7 @@
 #include "CornellBox.h"
 #include "RadiosityModel.h"
 #include "Solver.h"
+#include "RadiosityTestSupport.h"
 #include "Visibility.h"
 #include "isolab/geom/Primitives.h"
 
@@ -17,16 +18,6 @@ using namespace isolab::radiosity;
 
 namespace {
 
-/// A closed box facing inwards (libgeom's box faces outwards: every triangle flipped).
-Surface insideBox(double size, Rgb rho, Rgb emission) {
-    Surface s;
-    s.name = "room";
-    s.reflectance = rho;
-    s.emission = emission;
-    s.mesh = geom::box({.halfX = size / 2, .halfY = size / 2, .halfZ = size / 2});
-    for (auto& t : s.mesh.triangles) std::swap(t[1], t[2]);
-    return s;
-}
 
 double maxRelativeError(const std::vector<Rgb>& b, const Rgb& truth) {
     double worst = 0;
@@ -50,7 +41,7 @@ double relativeDifference(const Model& model, const std::vector<Rgb>& a, const s
 TEST_CASE("The furnace: a closed box of uniform reflectance and emission converges to E over 1 - rho", "[radiosity][solver]") {
     const Rgb rho{0.5, 0.3, 0.7}, e{1, 2, 0.5};
     const Rgb truth{e.r / (1 - rho.r), e.g / (1 - rho.g), e.b / (1 - rho.b)};
-    auto model = buildModel({insideBox(1, rho, e)}, {}, {.maxElementSize = 0.26});
+    auto model = buildModel({test::insideBox(1, rho, e)}, {}, {.maxElementSize = 0.26});
     REQUIRE(model);
     Visibility visibility(*model);
     const auto method = GENERATE(SolverMethod::Jacobi, SolverMethod::GaussSeidel, SolverMethod::Southwell, SolverMethod::Progressive,
@@ -173,7 +164,7 @@ TEST_CASE("A point source lights a floor by the inverse square law and casts sha
 }
 
 TEST_CASE("A scene without light, a cancelled solve and a matrix beyond the budget fail clearly", "[radiosity][solver][bad-input]") {
-    auto dark = buildModel({insideBox(1, {0.5, 0.5, 0.5}, {0, 0, 0})}, {}, {.maxElementSize = 0.5});
+    auto dark = buildModel({test::insideBox(1, {0.5, 0.5, 0.5}, {0, 0, 0})}, {}, {.maxElementSize = 0.5});
     REQUIRE(dark);
     Visibility visibility(*dark);
     for (auto method : {SolverMethod::Progressive, SolverMethod::GaussSeidel, SolverMethod::Hierarchical}) {
@@ -183,7 +174,7 @@ TEST_CASE("A scene without light, a cancelled solve and a matrix beyond the budg
         REQUIRE_FALSE(r);
         CHECK_THAT(r.errorText(), Catch::Contains("emits"));
     }
-    auto lit = buildModel({insideBox(1, {0.5, 0.5, 0.5}, {1, 1, 1})}, {}, {.maxElementSize = 0.2});
+    auto lit = buildModel({test::insideBox(1, {0.5, 0.5, 0.5}, {1, 1, 1})}, {}, {.maxElementSize = 0.2});
     REQUIRE(lit);
     Visibility v2(*lit);
     SolveOptions options;
