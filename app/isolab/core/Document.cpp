@@ -20,7 +20,7 @@ using plugin::NodeId;
 
 bool sameLayer(const SurfaceLayer& a, const SurfaceLayer& b) {
     return a.id == b.id && a.name == b.name && a.level == b.level && a.colour == b.colour && a.opacity == b.opacity &&
-           a.visible == b.visible && a.post == b.post && a.mesh == b.mesh;
+           a.visible == b.visible && a.post == b.post && a.mesh == b.mesh && a.bakedLighting == b.bakedLighting;
 }
 
 }  // namespace

@@ -127,6 +127,9 @@ Result<SurfaceLayer> layerFromNode(const Scene& scene, NodeId id) {
     auto visible = boolProperty(node, "visible", true);
     if (!visible) return R::failureFrom(visible);
     layer.visible = *visible;
+    auto baked = boolProperty(node, "baked_lighting", false);
+    if (!baked) return R::failureFrom(baked);
+    layer.bakedLighting = *baked;
     std::vector<Diagnostic> warnings;
     auto text = textProperty(node, "parameters", "");
     if (!text) return R::failureFrom(text);

@@ -60,9 +60,9 @@ plugin::NodeTree layerTree(const SurfaceLayer& layer, plugin::NodeId materialId)
 /// Whether @p id is an isosurface layer: a "mesh" child of one of the root's volume nodes.
 bool isLayerNode(const plugin::Scene& scene, plugin::NodeId id);
 
-/// Reads a layer back from its mesh node: name, mesh, visibility, level, smoothing, decimation and
-/// largest-component from "parameters", colour and opacity from its material (its own reference,
-/// wherever the material node is). The id is the node's. A bad "parameters" text fails, naming the
+/// Reads a layer back from its mesh node: name, mesh, visibility, baked lighting, level, smoothing,
+/// decimation and largest-component from "parameters", colour and opacity from its material (its
+/// own reference, wherever the material node is). The id is the node's. A bad "parameters" text fails, naming the
 /// node; a node that records no level gets level 0 with a warning.
 Result<SurfaceLayer> layerFromNode(const plugin::Scene& scene, plugin::NodeId id);
 

@@ -36,6 +36,8 @@ struct SurfaceLayer {
     bool visible = true;
     SurfacePostProcessing post;            ///< smoothing and decimation after extraction
     std::shared_ptr<const geom::TriangleMesh> mesh;  ///< null until extracted
+    /// Its mesh node's baked_lighting: the mesh's vertex colours (a radiosity solution) drawn unlit.
+    bool bakedLighting = false;
 };
 
 /// CT isosurface presets (issue 3): skin −500 HU (translucent), bone 300 HU.

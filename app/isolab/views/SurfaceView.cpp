@@ -116,6 +116,33 @@ void styleSurface(vtkActor* actor) {
     property->SetSpecularPower(30);
 }
 
+/// How a surface actor shows @p mesh (the input of its mapper, polyDataFromMesh): in @p colour,
+/// lit; or, when the mesh has vertex colours, in those, the point scalars' sRGB bytes as they are,
+/// interpolated across each triangle (VTK takes them for the ambient and diffuse colours), and
+/// with @p unlit (baked lighting: the colours are the final radiance) without lighting at all.
+void styleColours(vtkActor* actor, const geom::TriangleMesh& mesh, const std::array<double, 3>& colour, bool unlit) {
+    auto* mapper = actor->GetMapper();
+    const bool coloured = mesh.hasColours();
+    mapper->SetScalarVisibility(coloured);
+    if (coloured) {
+        mapper->SetColorModeToDirectScalars();
+        mapper->SetScalarModeToUsePointData();
+    }
+    auto* property = actor->GetProperty();
+    const bool baked = coloured && unlit;
+    styleSurface(actor);
+    property->SetLighting(!baked);
+    if (baked) {
+        property->SetInterpolationToGouraud();
+        property->SetAmbient(1);
+        property->SetDiffuse(0);
+        property->SetSpecular(0);
+    }
+    // SetColor sets the specular colour too: a coloured mesh's highlight is white, not @p colour.
+    if (coloured) property->SetColor(1, 1, 1);
+    else property->SetColor(colour[0], colour[1], colour[2]);
+}
+
 }  // namespace
 
 SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), m_pipeline(std::make_unique<Pipeline>()) {
@@ -433,9 +460,8 @@ void SurfaceView::setSurfaces(const std::vector<SurfaceLayer>& layers) {
             entry.keep = layer.mesh;
             if (layer.mesh) entry.actor->GetMapper()->SetInputDataObject(polyDataFromMesh(*layer.mesh));
         }
-        auto* property = entry.actor->GetProperty();
-        property->SetColor(layer.colour[0], layer.colour[1], layer.colour[2]);
-        property->SetOpacity(layer.opacity);
+        if (layer.mesh) styleColours(entry.actor, *layer.mesh, layer.colour, layer.bakedLighting);
+        entry.actor->GetProperty()->SetOpacity(layer.opacity);
         entry.actor->SetVisibility(layer.visible && layer.mesh && !layer.mesh->triangles.empty());
         next[layer.id] = entry;
     }
@@ -458,30 +484,8 @@ void SurfaceView::setModelMesh(int id, const geom::TriangleMesh& mesh, std::arra
         styleSurface(actor);
         p.renderer->AddActor(actor);
     }
-    auto* mapper = actor->GetMapper();
-    mapper->SetInputDataObject(polyDataFromMesh(mesh));
-    // Vertex colours: the point scalars' sRGB bytes as they are, interpolated across each triangle
-    // (VTK takes them for the ambient and diffuse colours).
-    const bool coloured = mesh.hasColours();
-    mapper->SetScalarVisibility(coloured);
-    if (coloured) {
-        mapper->SetColorModeToDirectScalars();
-        mapper->SetScalarModeToUsePointData();
-    }
-    // Baked lighting: the colours are the final radiance, shown unlit (no shading, no highlight).
-    auto* property = actor->GetProperty();
-    const bool baked = coloured && unlit;
-    styleSurface(actor);
-    property->SetLighting(!baked);
-    if (baked) {
-        property->SetInterpolationToGouraud();
-        property->SetAmbient(1);
-        property->SetDiffuse(0);
-        property->SetSpecular(0);
-    }
-    // SetColor sets the specular colour too: a coloured mesh's highlight is white, not the node's colour.
-    if (coloured) property->SetColor(1, 1, 1);
-    else property->SetColor(colour[0], colour[1], colour[2]);
+    actor->GetMapper()->SetInputDataObject(polyDataFromMesh(mesh));
+    styleColours(actor, mesh, colour, unlit);
     actor->SetVisibility(!mesh.triangles.empty());
     if (wasEmpty && !p.cameraLocked) resetCamera();
     p.renderer->ResetCameraClippingRange();

@@ -25,7 +25,8 @@ public:
 
     /// Shows a mesh (copied into VTK); nullptr or an empty mesh clears the view.
     void setSurface(const geom::TriangleMesh* mesh);
-    /// Shows the layers (each its colour and opacity; hidden ones and those without a mesh are not
+    /// Shows the layers (each its colour and opacity, or its mesh's vertex colours, unlit with
+    /// bakedLighting, as setModelMesh draws them; hidden ones and those without a mesh are not
     /// drawn). A layer whose mesh pointer is unchanged is not copied again. The camera is reset when
     /// the first surface appears, unless setCamera() was called since the last reset.
     void setSurfaces(const std::vector<SurfaceLayer>& layers);

@@ -1,6 +1,7 @@
 // Vertex colours in the 3-D view ([.gui], run by "SliceView: widget tests pass under Xvfb"): a mesh
 // node with colours is drawn in them, their sRGB bytes interpolated across each triangle; with
-// baked_lighting (a radiosity solution's radiance) unlit, so each pixel is the colour as it is.
+// baked_lighting (a radiosity solution's radiance) unlit, so each pixel is the colour as it is; an
+// isosurface layer's mesh node (drawn as a layer, not a model) the same.
 #include <catch2/catch.hpp>
 
 #include <QImage>
@@ -12,7 +13,9 @@
 
 #include "ColourSwatches.h"
 #include "GuiTestSupport.h"
+#include "TempDir.h"
 #include "isolab/plugin/Command.h"
+#include "isolab/plugin/SceneQuery.h"
 #include "views/SurfaceView.h"
 
 using namespace isolab;
@@ -26,6 +29,16 @@ std::array<int, 3> rgbAt(const QImage& image, const app::SurfaceView& view, floa
     const QPointF at = view.widgetPosition(geom::Point3{x, 0, 0}) * ratio;
     const QRgb c = image.pixel(static_cast<int>(at.x()), static_cast<int>(at.y()));
     return {qRed(c), qGreen(c), qBlue(c)};
+}
+
+/// Straight at the swatches from the front (-y), nothing else in the view.
+void lookAtSwatches(app::SurfaceView& view) {
+    app::CameraState camera = view.camera();
+    camera.position = {0, -200, 0};
+    camera.focalPoint = {0, 0, 0};
+    camera.viewUp = {0, 0, 1};
+    camera.viewAngleDegrees = 30;
+    view.setCamera(camera);
 }
 
 bool near(const std::array<int, 3>& a, const std::array<int, 3>& b, int tolerance = 1) {
@@ -49,13 +62,7 @@ TEST_CASE("Vertex colours in the 3-D view: baked_lighting draws them unlit, as t
     app::SurfaceView& view = *w.window.surfaceView();
     REQUIRE(test::hasModel(view, id));
 
-    // Straight at the swatches from the front, nothing else in the view.
-    app::CameraState camera = view.camera();
-    camera.position = {0, -200, 0};
-    camera.focalPoint = {0, 0, 0};
-    camera.viewUp = {0, 0, 1};
-    camera.viewAngleDegrees = 30;
-    view.setCamera(camera);
+    lookAtSwatches(view);
 
     QImage image = view.grabImage();
     const auto plain = [&](test::Swatch s) { return rgbAt(image, view, swatchX(s)); };
@@ -105,5 +112,38 @@ TEST_CASE("Vertex colours in the 3-D view: baked_lighting draws them unlit, as t
     CAPTURE(a, b);
     CHECK(a[0] < a[1] + 100);  // the red swatch is no longer red, the green one no longer green:
     CHECK(b[1] < b[0] + 100);  // one palette colour, lit, for the whole mesh
+    CHECK(w.errors.isEmpty());
+}
+
+TEST_CASE("Vertex colours in the 3-D view: an isosurface layer's mesh node baked by radiosity is drawn unlit too", "[.gui]") {
+    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
+    test::guiApplication();
+    test::TempDir dir;
+    const auto path = test::writeSphereVolume(dir.path());
+    test::PanelsWindow w;
+    w.window.openPath(QString::fromStdString(path.string()));
+    REQUIRE(test::waitUntil([&] { return w.window.document().hasVolume() && !w.window.loading() && !w.window.surfaceJobsRunning(); }));
+    REQUIRE(test::waitUntil([&] { return !w.window.document().surfaces().empty(); }));
+    const auto layers = w.window.document().surfaces();
+    const auto layer = static_cast<plugin::NodeId>(layers.front().id);
+    // The layer's mesh replaced by the swatches with baked colours, as the radiosity plugin bakes a
+    // node; opaque; the other layers (the sphere, in front of them) hidden.
+    REQUIRE(w.panels->push(std::make_unique<plugin::SetMeshCommand>(layer, std::make_shared<const geom::TriangleMesh>(test::swatchMesh()))));
+    REQUIRE(w.panels->push(std::make_unique<plugin::SetPropertyCommand>(layer, "baked_lighting", plugin::Value(true))));
+    const auto material = plugin::ownMaterial(*w.panels->scene(), w.panels->scene()->node(layer));
+    REQUIRE(material);
+    if (*material) REQUIRE(w.panels->push(std::make_unique<plugin::SetPropertyCommand>((*material)->id, "transparency", plugin::Value(0.0))));
+    for (std::size_t i = 1; i < layers.size(); ++i)
+        REQUIRE(w.panels->push(std::make_unique<plugin::SetPropertyCommand>(static_cast<plugin::NodeId>(layers[i].id), "visible", plugin::Value(false))));
+    test::settle();
+    REQUIRE(w.window.document().surfaces().front().bakedLighting);
+    REQUIRE(w.window.document().surfaces().front().opacity == 1);
+    app::SurfaceView& view = *w.window.surfaceView();
+    lookAtSwatches(view);
+    const QImage image = view.grabImage();
+    for (const auto s : {test::kRedSwatch, test::kGreenSwatch, test::kGreySwatch}) {
+        CAPTURE(s, rgbAt(image, view, swatchX(s)));
+        CHECK(near(rgbAt(image, view, swatchX(s)), test::kSwatchBytes[s]));
+    }
     CHECK(w.errors.isEmpty());
 }
