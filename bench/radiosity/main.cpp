@@ -6,18 +6,20 @@
 //   - progressive: solve() with SolverMethod::Progressive to a residual (unshot power) of 1 %,
 //     ray-cast form factors; a run that would pass the time cap is given as many shots as fit in
 //     it (measured from a short probe), runs once and reports the residual and shots it reached;
-//   - hierarchical: solve() with SolverMethod::Hierarchical to a residual of 1 %, its BF threshold
-//     and minArea chosen so that its leaves number about the same n (both counts are printed);
+//   - hierarchical: solve() with SolverMethod::Hierarchical to a residual of 1 %, with the solver's
+//     defaults (BF threshold 0.1 of the mean source radiosity, minArea a quarter of the mean
+//     element), so its leaves follow the elements where light arrives strongly (both printed), and
+//     every element gathers through the links with its own centre;
 //   - medians of --runs runs (3) on --threads threads (2), the model and its BVH built once per
 //     size and not timed; then the least-squares exponent of time against n (log-log) for each
 //     method, over the sizes it converged at.
 // Prints a table. The machine is shared: the medians, not single runs, are the figures.
 //
 //   bench_radiosity [--runs N] [--threads N] [--cap SECONDS] [--sizes 1e3,3e3,1e4,1e5]
-//                   [--method both|progressive|hierarchical] [--calibrate]
+//                   [--method both|progressive|hierarchical] [--bf-epsilon E] [--calibrate]
 //
-// --calibrate prints, for each size, the element count and the leaves of a few BF thresholds and
-// minimum areas (how the table's settings were chosen). Exit codes: 0 done, 1 a solve failed,
+// --bf-epsilon sets hierarchical's BF threshold (default the solver's, 0.1); --calibrate prints,
+// for each size, the element count and hierarchical's leaves, links and time at a few thresholds. Exit codes: 0 done, 1 a solve failed,
 // 2 bad arguments.
 #include <algorithm>
 #include <chrono>
@@ -38,24 +40,16 @@ using namespace isolab::radiosity;
 
 namespace {
 
-/// One model size: its element size and the hierarchical settings whose leaves match it.
+/// One model size: its element size.
 struct Size {
     const char* name;
     double maxElementSize;  ///< mm
-    double bfEpsilon;
-    double minArea;  ///< mm^2
 };
 
-// Chosen with --calibrate: the element sizes give 840, 3360, 12608 and 102912 elements (the
-// conforming refinement halves edges, so the counts step by about 4); the hierarchical settings
-// about as many leaves (815, 3000, 12700, 90300). 3e3 is there for the progressive fit: at 1e4 it
-// passes a minute.
-const Size kSizes[] = {
-    {"1e3", 100, 2e-3, 1200},
-    {"3e3", 52, 1e-4, 1200},
-    {"1e4", 34, 4e-5, 110},
-    {"1e5", 11, 1e-6, 12},
-};
+// The element sizes give 840, 3360, 12608 and 102912 elements (the conforming refinement halves
+// edges, so the counts step by about 4). 3e3 is there for the progressive fit: at 1e4 it passes a
+// minute.
+const Size kSizes[] = {{"1e3", 100}, {"3e3", 52}, {"1e4", 34}, {"1e5", 11}};
 
 struct Options {
     int runs = 3;
@@ -63,6 +57,7 @@ struct Options {
     double capSeconds = 60;
     std::vector<std::string> sizes{"1e3", "3e3", "1e4", "1e5"};
     bool progressive = true, hierarchical = true, calibrate = false;
+    double bfEpsilon = SolveOptions{}.bfEpsilon;
 };
 
 struct Measure {
@@ -73,13 +68,12 @@ struct Measure {
     std::size_t leaves = 0, links = 0;
 };
 
-SolveOptions optionsFor(SolverMethod method, const Size& size, int threads) {
+SolveOptions optionsFor(SolverMethod method, double bfEpsilon, int threads) {
     SolveOptions o;
     o.method = method;
     o.tolerance = 0.01;
     o.threads = threads;
-    o.bfEpsilon = size.bfEpsilon;
-    o.minArea = size.minArea;
+    o.bfEpsilon = bfEpsilon;
     return o;
 }
 
@@ -106,8 +100,8 @@ std::optional<Measure> measure(const Model& model, const Visibility& visibility,
 
 /// Progressive within the cap: a probe of a few shots gives the time per shot; a run expected to
 /// pass the cap gets the shots that fit.
-std::optional<Measure> measureProgressive(const Model& model, const Visibility& visibility, const Size& size, const Options& o) {
-    SolveOptions options = optionsFor(SolverMethod::Progressive, size, o.threads);
+std::optional<Measure> measureProgressive(const Model& model, const Visibility& visibility, const Options& o) {
+    SolveOptions options = optionsFor(SolverMethod::Progressive, o.bfEpsilon, o.threads);
     options.maxIterations = 64;
     auto probe = solve(model, visibility, options);
     if (!probe) {
@@ -136,12 +130,16 @@ std::optional<Options> parse(int argc, char** argv) {
         const auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
         if (a == "--calibrate") {
             o.calibrate = true;
-        } else if (a == "--runs" || a == "--threads" || a == "--cap" || a == "--sizes" || a == "--method") {
+        } else if (a == "--runs" || a == "--threads" || a == "--cap" || a == "--sizes" || a == "--method" || a == "--bf-epsilon") {
             const char* v = value();
             if (!v) return std::nullopt;
             if (a == "--runs") o.runs = std::max(1, std::atoi(v));
             if (a == "--threads") o.threads = std::atoi(v);
             if (a == "--cap") o.capSeconds = std::atof(v);
+            if (a == "--bf-epsilon") {
+                o.bfEpsilon = std::atof(v);
+                if (!(o.bfEpsilon >= 0)) return std::nullopt;
+            }
             if (a == "--method") {
                 const std::string m = v;
                 if (m != "both" && m != "progressive" && m != "hierarchical") return std::nullopt;
@@ -167,17 +165,11 @@ void calibrate(const Size& size, const Model& model, const Visibility& visibilit
                     for (const Element& e : model.elements) a += e.area;
                     return a / static_cast<double>(model.size());
                 }());
-    for (double scale : {0.5, 1.0, 2.0})
-        for (double epsScale : {0.5, 1.0, 2.0}) {
-            Size s = size;
-            s.bfEpsilon = size.bfEpsilon * epsScale;
-            s.minArea = size.minArea * scale;
-            const double eps = s.bfEpsilon;
-            auto solution = solve(model, visibility, optionsFor(SolverMethod::Hierarchical, s, threads));
-            if (!solution) continue;
-            std::printf("  bfEpsilon %-8g minArea %-8g leaves %8zu links %9zu  %.2f s\n", eps, s.minArea, solution->leaves, solution->links,
-                        solution->seconds);
-        }
+    for (double eps : {0.4, 0.2, 0.1, 0.05, 0.025}) {
+        auto solution = solve(model, visibility, optionsFor(SolverMethod::Hierarchical, eps, threads));
+        if (!solution) continue;
+        std::printf("  bfEpsilon %-6g leaves %8zu links %9zu  %.2f s\n", eps, solution->leaves, solution->links, solution->seconds);
+    }
 }
 
 }  // namespace
@@ -186,11 +178,11 @@ int main(int argc, char** argv) {
     const auto options = parse(argc, argv);
     if (!options) {
         std::fprintf(stderr, "usage: bench_radiosity [--runs N] [--threads N] [--cap SECONDS] [--sizes 1e3,3e3,1e4,1e5] "
-                             "[--method both|progressive|hierarchical] [--calibrate]\n");
+                             "[--method both|progressive|hierarchical] [--bf-epsilon E] [--calibrate]\n");
         return 2;
     }
     struct Row {
-        const Size* size;
+        Size size;
         std::size_t elements;
         std::optional<Measure> progressive, hierarchical;
     };
@@ -213,13 +205,13 @@ int main(int argc, char** argv) {
             calibrate(*size, *model, visibility, options->threads);
             continue;
         }
-        Row row{size, model->size(), std::nullopt, std::nullopt};
+        Row row{*size, model->size(), std::nullopt, std::nullopt};
         if (options->hierarchical) {
-            row.hierarchical = measure(*model, visibility, optionsFor(SolverMethod::Hierarchical, *size, options->threads), options->runs);
+            row.hierarchical = measure(*model, visibility, optionsFor(SolverMethod::Hierarchical, options->bfEpsilon, options->threads), options->runs);
             if (!row.hierarchical) return 1;
         }
         if (options->progressive) {
-            row.progressive = measureProgressive(*model, visibility, *size, *options);
+            row.progressive = measureProgressive(*model, visibility, *options);
             if (!row.progressive) return 1;
         }
         rows.push_back(row);
@@ -233,7 +225,7 @@ int main(int argc, char** argv) {
                 "leaves", "links", "sweeps");
     std::vector<double> pn, pt, hn, ht;
     for (const Row& r : rows) {
-        std::printf("%-5s %9zu |", r.size->name, r.elements);
+        std::printf("%-5s %9zu |", r.size.name, r.elements);
         if (r.progressive) {
             const Measure& m = *r.progressive;
             std::printf(" %10.3f s %10.4f %8d %8s |", m.seconds, m.residual, m.iterations, m.converged ? "" : "(capped)");

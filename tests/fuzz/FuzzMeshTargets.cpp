@@ -81,6 +81,13 @@ int runMeshOne(const uint8_t* data, std::size_t size, const fs::path& scratchDir
             if (v >= result->positions.size()) violation("vertex index out of range");
     if (!result->normals.empty() && result->normals.size() != result->positions.size()) violation("normals not one per vertex");
     if (!result->cornerNormals.empty() && result->cornerNormals.size() != result->triangles.size()) violation("corner normals not one per triangle");
+    // Colours (PLY red/green/blue, uchar sRGB or float linear): one per vertex, linear, in [0, 1].
+    if (!result->colours.empty()) {
+        if (result->colours.size() != result->positions.size()) violation("colours not one per vertex");
+        for (const auto& c : result->colours)
+            for (float x : c)
+                if (!(x >= 0.0f && x <= 1.0f)) violation("a colour outside [0, 1] (or not finite)");
+    }
     for (const auto& d : result.diagnostics())
         if (d.severity == Severity::Error) violation("success with an error: " + d.text());
     return 0;

@@ -4,8 +4,9 @@
 // A solve:
 //   - roots: one node per patch (input triangle) with elements in the model;
 //   - initial linking: every ordered pair of roots each in front of the other's plane;
-//   - refinement (HSA's Refine): a link p <- q whose power B_q F_pq A_p exceeds the BF threshold
-//     splits its larger end into four (edge midpoints) and gives way to the children's links,
+//   - refinement (HSA's Refine with BF refinement): a link p <- q whose radiosity B_q F_pq exceeds
+//     the BF threshold (bfEpsilon times the mean source radiosity, power over area) splits its
+//     larger end into four (edge midpoints) and gives way to the children's links,
 //     recursively, until the criterion holds or both ends are at minArea;
 //   - Jacobi sweeps: a gather along every link (H_p = sum F_pq B_q) and a push-pull (irradiance
 //     pushed to the leaves, B_leaf = E'_leaf + rho H, a parent the area average of its children);
@@ -142,7 +143,7 @@ public:
     std::vector<std::vector<std::uint32_t>> rootOfPatch;  ///< [surface][mesh triangle] -> root node
     std::size_t linkCount = 0;
     std::size_t formFactors = 0;
-    double threshold = 0;  ///< the BF criterion's power (luminance)
+    double threshold = 0;  ///< the BF criterion's radiosity (luminance)
     double minArea = 0;
     double residual = 1;   ///< the latest, for progress reports
     double fraction = 0;   ///< the latest fraction done, for progress reports
@@ -280,21 +281,45 @@ public:
     /// The leaf of root @p root's hierarchy that holds @p x (a point of the patch).
     std::uint32_t leafAt(std::uint32_t root, const Point3& x) const {
         std::uint32_t n = root;
-        while (!nodes[n].leaf()) {
-            // Barycentric coordinates in the node's triangle: the child is the corner whose
-            // coordinate is at least 1/2, else the middle one.
-            const Triangle& t = nodes[n].tri;
-            const Vector3 e1 = t.b - t.a, e2 = t.c - t.a, w = x - t.a;
-            const double d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2), w1 = dot(w, e1), w2 = dot(w, e2);
-            const double det = d11 * d22 - d12 * d12;
-            const double u = (d22 * w1 - d12 * w2) / det, v = (d11 * w2 - d12 * w1) / det;
-            const std::uint32_t c = nodes[n].firstChild;
-            if (1 - u - v >= 0.5) n = c;
-            else if (u >= 0.5) n = c + 1;
-            else if (v >= 0.5) n = c + 2;
-            else n = c + 3;
-        }
+        while (!nodes[n].leaf()) n = childAt(n, x);
         return n;
+    }
+
+    /// The child of inner node @p n that holds @p x (a point of its triangle).
+    std::uint32_t childAt(std::uint32_t n, const Point3& x) const {
+        // Barycentric coordinates in the node's triangle: the child is the corner whose
+        // coordinate is at least 1/2, else the middle one.
+        const Triangle& t = nodes[n].tri;
+        const Vector3 e1 = t.b - t.a, e2 = t.c - t.a, w = x - t.a;
+        const double d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2), w1 = dot(w, e1), w2 = dot(w, e2);
+        const double det = d11 * d22 - d12 * d12;
+        const double u = (d22 * w1 - d12 * w2) / det, v = (d11 * w2 - d12 * w1) / det;
+        const std::uint32_t c = nodes[n].firstChild;
+        if (1 - u - v >= 0.5) return c;
+        if (u >= 0.5) return c + 1;
+        if (v >= 0.5) return c + 2;
+        return c + 3;
+    }
+
+    /// The irradiance at point @p x (normal @p n) of root @p root's patch through the links of the
+    /// nodes that hold it, from the leaf up: each link's source as seen from x itself (the
+    /// point-to-disc estimate, analytic point-to-triangle near the source) times the link's
+    /// visible fraction. Read at element centres it is smooth across the leaves' edges, where the
+    /// leaves' own radiosities step (the blotches of a piecewise constant hierarchy).
+    Rgb irradianceAt(std::uint32_t root, const Point3& x, const Vector3& n) const {
+        Rgb h;
+        std::uint32_t node = root;
+        while (true) {
+            for (const Link& l : links[node]) {
+                if (!(l.f > 0) || !(l.oracle > 0)) continue;
+                const Node& q = nodes[l.from];
+                const double visible = l.partial ? std::min(1.0, static_cast<double>(l.f) / static_cast<double>(l.oracle)) : 1.0;
+                h += q.shown * (pointToNode(x, n, q) * visible);
+            }
+            if (nodes[node].leaf()) break;
+            node = childAt(node, x);
+        }
+        return h;
     }
 
     Result<Ok> cancelledStatus() const { return Result<Ok>::failure({plugin::cancelledDiagnostic(kAlgorithm)}); }
@@ -378,6 +403,20 @@ private:
         double sum = 0;
         for (int i = 0; i < count; ++i) sum += pointToPolygon(xs[i], np.normal, corners);
         return sum / count;
+    }
+
+    /// The unoccluded form factor from point @p x (normal @p n) to node @p q: the point-to-disc
+    /// estimate apart (as unoccluded()), the analytic point-to-triangle value near.
+    static double pointToNode(const Point3& x, const Vector3& n, const Node& q) {
+        const Vector3 d = q.tri.centroid() - x;
+        const double r2 = dot(d, d);
+        if (r2 >= 9 * q.radius * q.radius) {
+            const double cosP = dot(n, d), cosQ = -dot(q.normal, d);
+            if (cosP <= 0 || cosQ <= 0) return 0;
+            return q.area * cosP * cosQ / (r2 * (std::numbers::pi * r2 + q.area));
+        }
+        const Point3 corners[3] = {q.tri.a, q.tri.b, q.tri.c};
+        return pointToPolygon(x, n, corners);
     }
 
     /// The link p <- q: F_pq is the unoccluded form factor times the visible fraction of
@@ -482,13 +521,13 @@ private:
         const Node& p = nodes[c.to];
         const Node& q = nodes[c.from];
         const double sourceB = luminance(q.shown);
-        if (c.partial && !q.leaf() && q.area > minArea && (q.brightest - sourceB) * c.oracle * p.area > threshold) {
+        if (c.partial && !q.leaf() && q.area > minArea && (q.brightest - sourceB) * c.oracle > threshold) {
             ++m_splits;
             splitInto(c.from, false, c.to, next);  // the source's bright and dark parts apart
             return;
         }
         const bool splittable = std::max(p.area, q.area) > minArea;
-        if (splittable && sourceB * c.oracle * p.area > threshold) {
+        if (splittable && sourceB * c.oracle > threshold) {
             ++m_splits;
             if (p.area >= q.area) splitInto(c.to, true, c.from, next);  // the larger end; the receiver on a tie
             else splitInto(c.from, false, c.to, next);
@@ -496,7 +535,7 @@ private:
         }
         // Kept. An occluded one only while later rounds, with brighter sources, might still
         // refine it into partly visible pieces (radiosity 0: not lit yet).
-        const bool dormant = splittable && (sourceB == 0 || sourceB * c.oracle * p.area >= threshold * kDormantFraction);
+        const bool dormant = splittable && (sourceB == 0 || sourceB * c.oracle >= threshold * kDormantFraction);
         if (c.f > 0 || dormant) {
             links[c.to].push_back({c.from, c.f, c.oracle, c.partial});
             ++linkCount;
@@ -512,7 +551,7 @@ private:
             double power = 0;
             for (const Link& l : links[n])
                 if (l.partial) power += luminance(nodes[l.from].shown) * l.oracle;
-            if (power * nodes[n].area <= threshold) continue;
+            if (power <= threshold) continue;
             ++m_splits;
             split(n);  // before taking the links: splitting grows `links`
             std::vector<Link> own = std::move(links[n]);
@@ -575,17 +614,17 @@ Result<Solution> solveHierarchical(const Model& model, const Visibility& visibil
     if (!(options.tolerance > 0) || !std::isfinite(options.tolerance))
         return R::failure("the tolerance must be a positive residual (e.g. 0.01 for 1 %)");
     if (!(options.bfEpsilon >= 0) || !std::isfinite(options.bfEpsilon))
-        return R::failure("bfEpsilon must be a finite fraction >= 0 of the source power");
+        return R::failure("bfEpsilon must be a finite fraction >= 0 of the mean source radiosity");
     if (!(options.minArea >= 0) || !std::isfinite(options.minArea)) return R::failure("minArea must be a finite area >= 0 mm^2");
     const auto cancelled = [] { return R::failure({plugin::cancelledDiagnostic(kAlgorithm)}); };
 
     // The source power over the model's elements, as every solver takes it (Solver.h).
     const std::vector<Rgb> source = sourceTerm(model, visibility, options.threads);
     Rgb power;
-    double smallest = std::numeric_limits<double>::infinity();
+    double area = 0;
     for (std::size_t e = 0; e < model.size(); ++e) {
         power += source[e] * model.elements[e].area;
-        smallest = std::min(smallest, model.elements[e].area);
+        area += model.elements[e].area;
     }
     if (!(power.maxComponent() > 0))
         return R::failure("nothing emits light: no surface's material has an emission and no light reaches a surface "
@@ -593,8 +632,8 @@ Result<Solution> solveHierarchical(const Model& model, const Visibility& visibil
     if (!finite(power)) return R::failure("the light sources give non-finite radiosity");
 
     Hierarchy h(model, visibility, options);
-    h.threshold = options.bfEpsilon * luminance(power);
-    h.minArea = options.minArea > 0 ? options.minArea : smallest / 4;
+    h.threshold = options.bfEpsilon * luminance(power) / area;
+    h.minArea = options.minArea > 0 ? options.minArea : area / static_cast<double>(model.size()) / 4;
     h.makeRoots();
     if (!h.describeNewNodes()) return cancelled();
     for (std::uint32_t r : h.roots) {
@@ -634,11 +673,18 @@ Result<Solution> solveHierarchical(const Model& model, const Visibility& visibil
     }
     if (refining) h.purgeOccluded();
 
+    // Each element gathers through the links of the nodes that hold its centre, with its own
+    // geometry (Hierarchy::irradianceAt), from the converged radiosities.
     out.radiosity.resize(model.size());
-    for (std::size_t e = 0; e < model.size(); ++e) {
-        const Element& el = model.elements[e];
-        out.radiosity[e] = h.nodes[h.leafAt(h.rootOfPatch[el.surface][el.patch], el.centre)].b;
-    }
+    if (!geom::parallelFor(static_cast<std::int64_t>(model.size()), [&](std::int64_t b, std::int64_t e) {
+            for (auto i = static_cast<std::size_t>(b); i < static_cast<std::size_t>(e); ++i) {
+                const Element& el = model.elements[i];
+                const std::uint32_t root = h.rootOfPatch[el.surface][el.patch];
+                out.radiosity[i] = source[i] + model.reflectance(i) * h.irradianceAt(root, el.centre, el.normal);
+            }
+            return true;
+        }, {.threads = options.threads, .grain = 256, .progress = {}}))
+        return cancelled();
     for (std::uint32_t r : h.roots) {
         std::vector<std::uint32_t> stack{r};
         while (!stack.empty()) {

@@ -3,9 +3,9 @@
 /// @brief Hierarchical radiosity (Hanrahan, Salzman and Aupperle 1991): each patch of the model
 /// (an input triangle) is the root of a hierarchy of triangles (4-way splits at the edge
 /// midpoints); interactions are links between nodes at whatever level the BF criterion allows
-/// (refine a link while B_q F_pq A_p exceeds bfEpsilon times the source power and the larger end
-/// can still be split), so the number of links grows far below quadratically with the number of
-/// leaves. Form factors of links: the unoccluded point-to-disc estimate between the nodes' centres
+/// (HSA's BF rule: refine a link while the radiosity it brings, B_q F_pq, exceeds bfEpsilon times
+/// the model's mean source radiosity and the larger end can still be split), so the leaves follow
+/// minArea where light arrives strongly and the number of links grows about linearly with them. Form factors of links: the unoccluded point-to-disc estimate between the nodes' centres
 /// (analytic point-to-triangle for near nodes) times the visible fraction of visibilitySamples
 /// rays through the ray tracer's BVH. Solved by Jacobi sweeps, each a gather along the links and a
 /// push-pull through the hierarchy, the links refined again with the new radiosities after each
@@ -24,7 +24,7 @@
 
 namespace isolab::radiosity {
 
-/// Solves the model by hierarchical radiosity with options.bfEpsilon, minArea (0: the smallest
+/// Solves the model by hierarchical radiosity with options.bfEpsilon, minArea (0: the mean
 /// element's area / 4), visibilitySamples, tolerance, maxIterations (sweeps; 0: 200), threads,
 /// memoryBudgetBytes and progress. The result's radiosity is per model element: the leaf of the
 /// element's patch hierarchy that holds its centre. leafTriangles, leafSurfaces and leafRadiosity

@@ -46,8 +46,8 @@ std::vector<ParameterSpec> solveParameters() {
         param::integer("max-iterations", 0).withMinimum(0).withHelp("sweeps or shots at most (0: the solver's default)"),
         param::integer("ray-samples", 4).withRange(1, 4096).withHelp("ray-cast and analytic: sample points on the source element per form factor"),
         param::integer("hemicube-resolution", 128).withRange(8, 4096).withHelp("hemicube: cells along the top face's side"),
-        param::real("bf-epsilon", 1e-4).withRange(0, 1, true).withHelp("hierarchical: refine a link while B F A exceeds this fraction of the emitted power"),
-        param::real("min-area", 0.0).withMinimum(0).withUnits("mm^2").withHelp("hierarchical and adaptive: the smallest element (0: automatic)"),
+        param::real("bf-epsilon", 0.1).withRange(0, 10, true).withHelp("hierarchical: refine a link while the radiosity it brings (B F) exceeds this fraction of the mean source radiosity; smaller is finer"),
+        param::real("min-area", 0.0).withMinimum(0).withUnits("mm^2").withHelp("hierarchical and adaptive: the smallest element (0: automatic; hierarchical: the mean element's area / 4)"),
         param::integer("adaptive", 0).withRange(0, 8).withHelp("passes of adaptive subdivision where radiosity changes fast (shadow boundaries)"),
         param::real("adaptive-threshold", 0.25).withMinimum(0, true)
             .withHelp("adaptive: split elements whose luminance differs from a neighbour's by more than this times the mean"),

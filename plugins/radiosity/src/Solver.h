@@ -38,10 +38,11 @@ struct SolveOptions {
     int raySamples = 4;       ///< ray cast: points on the source element per pair
     int hemicubeResolution = 128;
     bool ambient = true;      ///< progressive: add the ambient term to what is displayed
-    /// Hierarchical: refine a link while B_j F_ij A_i (its brightness-weighted form factor, the BF
-    /// criterion) exceeds this fraction of the total source power, and the patch is larger than
-    /// minArea (mm^2; 0: the model's smallest element's area / 4).
-    double bfEpsilon = 1e-4;
+    /// Hierarchical: refine a link i <- j while B_j F_ij (the radiosity it brings, HSA's BF
+    /// criterion) exceeds this fraction of the model's mean source radiosity (source power over
+    /// area), and its larger end is larger than minArea (mm^2; 0: the model's mean element area / 4,
+    /// so that leaves go one level below the elements where the light changes and no further).
+    double bfEpsilon = 0.1;
     double minArea = 0;
     int visibilitySamples = 4;  ///< hierarchical: rays per link for its visibility fraction
     int threads = 0;            ///< 0: every core

@@ -158,14 +158,15 @@ TEST_CASE("solveHierarchical: the furnace converges to B = E / (1 - rho) everywh
     // A closed box of one material: the true form factors of every point sum to 1, so
     // B = E + rho B. A leaf gathers the irradiance of the nodes its links hang on, averaged over
     // each of them, so its own form factors sum to 1 only up to their variation across those
-    // nodes, which the BF threshold bounds: at bfEpsilon 1e-5 by about 4 % (3 % measured). B
-    // moves by rho / (1 - rho) times that: 5 % rho / (1 - rho) per element (2.1 % at rho 0.3).
+    // nodes, which the BF threshold bounds: at bfEpsilon 0.003 (no link brings more than 0.3 % of
+    // the mean radiosity, down to 8000 mm^2) by about 3 % (2.6 % measured). B moves by
+    // rho / (1 - rho) times that: 5 % rho / (1 - rho) per element (2.1 % at rho 0.3).
     // The area mean is the energy balance: the estimates' bias alone, within 1 %.
     const double rho = GENERATE(0.3, 0.5);
     CAPTURE(rho);
     const Model model = modelOf({test::insideBox(1000, {rho, rho, rho}, {1, 1, 1})}, 250);
     const Visibility visibility(model);
-    auto solution = solveHierarchical(model, visibility, hierarchical(1e-5, 1e-4));
+    auto solution = solveHierarchical(model, visibility, hierarchical(0.003, 1e-4, 8000));
     REQUIRE(solution);
     CHECK(solution->converged);
     CHECK(solution->method == "hierarchical");
@@ -195,7 +196,7 @@ TEST_CASE("solveHierarchical: the furnace converges to B = E / (1 - rho) everywh
 TEST_CASE("solveHierarchical: the closed Cornell box balances its energy, bleeds its colours and keeps its shadows", "[radiosity][hierarchical]") {
     const Model model = modelOf(cornellBox({.closedFront = true}), 60);
     const Visibility visibility(model);
-    auto solution = solveHierarchical(model, visibility, hierarchical(5e-5, 1e-3));
+    auto solution = solveHierarchical(model, visibility, hierarchical(0.05, 1e-3));
     REQUIRE(solution);
     CHECK(solution->converged);
     const Solution& s = *solution;
@@ -272,19 +273,20 @@ TEST_CASE("solveHierarchical: the closed Cornell box balances its energy, bleeds
 }
 
 TEST_CASE("solveHierarchical: links grow well below quadratically with the leaves", "[radiosity][hierarchical]") {
-    // HSA's point: with the BF threshold and minArea refined together, the links follow the leaves
-    // about linearly (times a log), where an element-level solve needs n^2 form factors.
+    // HSA's point: with BF refinement at a fixed threshold, the leaves follow minArea where light
+    // arrives strongly and the links follow the leaves about linearly, where an element-level
+    // solve needs n^2 form factors.
     const Model model = modelOf(cornellBox(), 100);
     const Visibility visibility(model);
     std::vector<double> leaves, links;
-    for (const auto& [bfEpsilon, minArea] : {std::pair{1e-3, 2000.0}, {3e-4, 500.0}, {1e-4, 125.0}}) {
-        auto solution = solveHierarchical(model, visibility, hierarchical(bfEpsilon, 1e-2, minArea));
+    for (const double minArea : {2000.0, 500.0, 125.0}) {
+        auto solution = solveHierarchical(model, visibility, hierarchical(0.1, 1e-2, minArea));
         REQUIRE(solution);
         leaves.push_back(static_cast<double>(solution->leaves));
         links.push_back(static_cast<double>(solution->links));
     }
-    // The growth exponent from the coarsest to the finest setting (measured 1.21; over the two
-    // halves 1.33 and 1.10).
+    // The growth exponent from the coarsest to the finest setting (measured 0.87: 2846, 11006 and
+    // 43121 leaves with 13, 12 and 9 links each).
     const double exponent = std::log(links.back() / links.front()) / std::log(leaves.back() / leaves.front());
     CAPTURE(leaves, links, exponent);
     CHECK(leaves.back() > 4 * leaves.front());
@@ -295,8 +297,8 @@ TEST_CASE("solveHierarchical: links grow well below quadratically with the leave
 TEST_CASE("solveHierarchical: agrees with a brute-force element-level solve", "[radiosity][hierarchical]") {
     // A closed room lit by an emitting square under its ceiling and a point source, a floating
     // plate casting shadows; the reference solves the dense element system (same form factor
-    // estimate, 32 rays per pair) by Gauss-Seidel. The hierarchy, refined past the elements, is
-    // read at their centres.
+    // estimate, 32 rays per pair) by Gauss-Seidel. The hierarchy at the default threshold; each
+    // element gathers through the links of the nodes that hold its centre.
     PointSource lamp;
     lamp.position = {-200, 150, 250};
     lamp.irradiance = {0.3, 0.3, 0.3};
@@ -306,7 +308,7 @@ TEST_CASE("solveHierarchical: agrees with a brute-force element-level solve", "[
     const Visibility visibility(model);
     CAPTURE(model.size());
     const std::vector<Rgb> reference = gaussSeidel(model, denseFormFactors(model, visibility, 32), sourceTerm(model, visibility, 2));
-    auto solution = solveHierarchical(model, visibility, hierarchical(1e-4, 1e-4));
+    auto solution = solveHierarchical(model, visibility, hierarchical(0.1, 1e-4));
     REQUIRE(solution);
     double difference = 0, total = 0;
     for (std::size_t e = 0; e < model.size(); ++e) {
