@@ -318,7 +318,7 @@ TEST_CASE("solveHierarchical: agrees with a brute-force element-level solve", "[
     CAPTURE(solution->leaves, solution->links, difference / total);
     // The mean relative difference, weighted by power (so that shadowed elements near 0 count as
     // much as they matter).
-    CHECK(difference / total < 0.05);
+    CHECK(difference / total < 0.03);  // 1.5 % measured
 }
 
 TEST_CASE("solveHierarchical: a cancelled solve and a hierarchy beyond the budget fail clearly", "[radiosity][hierarchical][bad-input]") {
