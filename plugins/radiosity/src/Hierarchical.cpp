@@ -548,10 +548,10 @@ private:
         const std::size_t count = nodes.size();
         for (std::uint32_t n = 0; n < count; ++n) {
             if (nodes[n].area <= minArea || links[n].empty()) continue;
-            double power = 0;
+            double brought = 0;  // the radiosity the partly visible links bring, unoccluded
             for (const Link& l : links[n])
-                if (l.partial) power += luminance(nodes[l.from].shown) * l.oracle;
-            if (power <= threshold) continue;
+                if (l.partial) brought += luminance(nodes[l.from].shown) * l.oracle;
+            if (brought <= threshold) continue;
             ++m_splits;
             split(n);  // before taking the links: splitting grows `links`
             std::vector<Link> own = std::move(links[n]);

@@ -26,8 +26,9 @@ namespace isolab::radiosity {
 
 /// Solves the model by hierarchical radiosity with options.bfEpsilon, minArea (0: the mean
 /// element's area / 4), visibilitySamples, tolerance, maxIterations (sweeps; 0: 200), threads,
-/// memoryBudgetBytes and progress. The result's radiosity is per model element: the leaf of the
-/// element's patch hierarchy that holds its centre. leafTriangles, leafSurfaces and leafRadiosity
+/// memoryBudgetBytes and progress. The result's radiosity is per model element: E' + rho H at its
+/// centre, H gathered through the links of the nodes of its patch hierarchy that hold the centre,
+/// each source seen from the centre itself (smooth across the leaves' edges). leafTriangles, leafSurfaces and leafRadiosity
 /// are the leaves themselves; links counts the links at the end, formFactors every link estimated
 /// on the way. Point sources enter as E' = E + rho H_direct per node (directIrradiance).
 /// @return fails for a model without light, a bad bfEpsilon or minArea, a hierarchy whose
