@@ -6,6 +6,8 @@
 //   - progressive: solve() with SolverMethod::Progressive to a residual (unshot power) of 1 %,
 //     ray-cast form factors; a run that would pass the time cap is given as many shots as fit in
 //     it (measured from a short probe), runs once and reports the residual and shots it reached;
+//   - substructured progressive: the same with SolveOptions::substructure, the patches (input
+//     triangles) shooting to the elements (Cohen et al. 1986), under the same cap;
 //   - hierarchical: solve() with SolverMethod::Hierarchical to a residual of 1 %, with the solver's
 //     defaults (BF threshold 0.1 of the mean source radiosity, minArea a quarter of the mean
 //     element), so its leaves follow the elements where light arrives strongly (both printed), and
@@ -16,7 +18,7 @@
 // Prints a table. The machine is shared: the medians, not single runs, are the figures.
 //
 //   bench_radiosity [--runs N] [--threads N] [--cap SECONDS] [--sizes 1e3,3e3,1e4,1e5]
-//                   [--method both|progressive|hierarchical] [--bf-epsilon E] [--calibrate]
+//                   [--method all|progressive|substructured|hierarchical] [--bf-epsilon E] [--calibrate]
 //
 // --bf-epsilon sets hierarchical's BF threshold (default the solver's, 0.1); --calibrate prints,
 // for each size, the element count and hierarchical's leaves, links and time at a few thresholds. Exit codes: 0 done, 1 a solve failed,
@@ -56,7 +58,7 @@ struct Options {
     int threads = 2;
     double capSeconds = 60;
     std::vector<std::string> sizes{"1e3", "3e3", "1e4", "1e5"};
-    bool progressive = true, hierarchical = true, calibrate = false;
+    bool progressive = true, substructured = true, hierarchical = true, calibrate = false;
     double bfEpsilon = SolveOptions{}.bfEpsilon;
 };
 
@@ -100,8 +102,9 @@ std::optional<Measure> measure(const Model& model, const Visibility& visibility,
 
 /// Progressive within the cap: a probe of a few shots gives the time per shot; a run expected to
 /// pass the cap gets the shots that fit.
-std::optional<Measure> measureProgressive(const Model& model, const Visibility& visibility, const Options& o) {
+std::optional<Measure> measureProgressive(const Model& model, const Visibility& visibility, const Options& o, bool substructure) {
     SolveOptions options = optionsFor(SolverMethod::Progressive, o.bfEpsilon, o.threads);
+    options.substructure = substructure;
     options.maxIterations = 64;
     auto probe = solve(model, visibility, options);
     if (!probe) {
@@ -142,9 +145,10 @@ std::optional<Options> parse(int argc, char** argv) {
             }
             if (a == "--method") {
                 const std::string m = v;
-                if (m != "both" && m != "progressive" && m != "hierarchical") return std::nullopt;
-                o.progressive = m != "hierarchical";
-                o.hierarchical = m != "progressive";
+                if (m != "all" && m != "progressive" && m != "substructured" && m != "hierarchical") return std::nullopt;
+                o.progressive = m == "all" || m == "progressive";
+                o.substructured = m == "all" || m == "substructured";
+                o.hierarchical = m == "all" || m == "hierarchical";
             }
             if (a == "--sizes") {
                 o.sizes.clear();
@@ -178,13 +182,13 @@ int main(int argc, char** argv) {
     const auto options = parse(argc, argv);
     if (!options) {
         std::fprintf(stderr, "usage: bench_radiosity [--runs N] [--threads N] [--cap SECONDS] [--sizes 1e3,3e3,1e4,1e5] "
-                             "[--method both|progressive|hierarchical] [--bf-epsilon E] [--calibrate]\n");
+                             "[--method all|progressive|substructured|hierarchical] [--bf-epsilon E] [--calibrate]\n");
         return 2;
     }
     struct Row {
         Size size;
         std::size_t elements;
-        std::optional<Measure> progressive, hierarchical;
+        std::optional<Measure> progressive, substructured, hierarchical;
     };
     std::vector<Row> rows;
     for (const std::string& name : options->sizes) {
@@ -205,13 +209,17 @@ int main(int argc, char** argv) {
             calibrate(*size, *model, visibility, options->threads);
             continue;
         }
-        Row row{*size, model->size(), std::nullopt, std::nullopt};
+        Row row{*size, model->size(), std::nullopt, std::nullopt, std::nullopt};
         if (options->hierarchical) {
             row.hierarchical = measure(*model, visibility, optionsFor(SolverMethod::Hierarchical, options->bfEpsilon, options->threads), options->runs);
             if (!row.hierarchical) return 1;
         }
+        if (options->substructured) {
+            row.substructured = measureProgressive(*model, visibility, *options, true);
+            if (!row.substructured) return 1;
+        }
         if (options->progressive) {
-            row.progressive = measureProgressive(*model, visibility, *options);
+            row.progressive = measureProgressive(*model, visibility, *options, false);
             if (!row.progressive) return 1;
         }
         rows.push_back(row);
@@ -221,9 +229,9 @@ int main(int argc, char** argv) {
 
     std::printf("Cornell box (open front), residual 1 %%, %d threads, median of %d runs, progressive capped at %.0f s\n", options->threads,
                 options->runs, options->capSeconds);
-    std::printf("%-5s %9s | %12s %10s %8s %8s | %12s %9s %10s %6s\n", "size", "elements", "progressive", "residual", "shots", "", "hierarchical",
-                "leaves", "links", "sweeps");
-    std::vector<double> pn, pt, hn, ht;
+    std::printf("%-5s %9s | %12s %10s %8s %8s | %12s %10s %6s | %12s %9s %10s %6s\n", "size", "elements", "progressive", "residual", "shots", "",
+                "substructured", "residual", "shots", "hierarchical", "leaves", "links", "sweeps");
+    std::vector<double> pn, pt, sn, st, hn, ht;
     for (const Row& r : rows) {
         std::printf("%-5s %9zu |", r.size.name, r.elements);
         if (r.progressive) {
@@ -232,6 +240,13 @@ int main(int argc, char** argv) {
             if (m.converged) pn.push_back(static_cast<double>(r.elements)), pt.push_back(m.seconds);
         } else {
             std::printf(" %12s %10s %8s %8s |", "-", "", "", "");
+        }
+        if (r.substructured) {
+            const Measure& m = *r.substructured;
+            std::printf(" %10.3f s %10.4f %6d%s |", m.seconds, m.residual, m.iterations, m.converged ? "" : " (capped)");
+            if (m.converged) sn.push_back(static_cast<double>(r.elements)), st.push_back(m.seconds);
+        } else {
+            std::printf(" %12s %10s %6s |", "-", "", "");
         }
         if (r.hierarchical) {
             const Measure& m = *r.hierarchical;
@@ -246,6 +261,7 @@ int main(int argc, char** argv) {
         else std::printf("time ~ n^? for %s: converged at %zu size(s), no fit\n", name, n.size());
     };
     exponent("progressive", pn, pt);
+    exponent("substructured progressive", sn, st);
     exponent("hierarchical", hn, ht);
     return 0;
 }

@@ -52,6 +52,9 @@ std::vector<ParameterSpec> solveParameters() {
         param::real("adaptive-threshold", 0.25).withMinimum(0, true)
             .withHelp("adaptive: split elements whose luminance differs from a neighbour's by more than this times the mean"),
         param::boolean("ambient", true).withHelp("progressive: show the ambient term (the unshot light spread evenly)"),
+        param::boolean("substructure", false)
+            .withHelp("progressive: shoot from the patches (input triangles) to the elements: shots a few times the patches instead of the elements "
+                      "(ray-cast form factors, 4 x ray-samples rays; analytic stays analytic)"),
         param::real("exposure", 0.0).withRange(-20, 20).withUnits("EV")
             .withHelp("tone mapping: 0 maps the 99th percentile of the lit surfaces' radiosity to white; +1 is twice as bright"),
         param::path("output", PathRole::Output).withExtensions({".ply"}).withShortName('o').makeOptional()
@@ -179,6 +182,7 @@ Result<RunOutput> runSolve(const ParameterValues& values, Context& context) {
     options.bfEpsilon = values.getDouble("bf-epsilon");
     options.minArea = values.getDouble("min-area");
     options.ambient = values.getBool("ambient");
+    options.substructure = values.getBool("substructure");
     options.threads = static_cast<int>(values.getInt("threads"));
     volume::MemoryBudget budget;
     if (values.has("max-memory")) {

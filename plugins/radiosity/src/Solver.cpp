@@ -43,37 +43,45 @@ double fractionOf(double residual, double tolerance) {
     return std::clamp(std::log(residual) / std::log(tolerance), 0.0, 1.0);
 }
 
+/// Form factor from point @p x (normal @p n) to the source triangle @p t with @p samples rays
+/// (seeded by @p seed): ray cast (Wallace), or, with @p analytic or near the source, the analytic
+/// value times the visible fraction of the source's sample points.
+double pointToSource(const Visibility& visibility, const Point3& x, const Vector3& n, const Triangle& t, int samples, bool analytic,
+                     std::uint64_t seed) {
+    const Point3 centre = t.centroid();
+    const Vector3 normal = t.normal();
+    // Facing away, without a ray: x behind the source's plane (it emits from its front only), or
+    // all of the source behind x's tangent plane.
+    if (dot(normal, x - centre) <= 0) return 0;
+    if (dot(n, t.a - x) <= 0 && dot(n, t.b - x) <= 0 && dot(n, t.c - x) <= 0) return 0;
+    // Wallace's disc estimate fails for a source close to the receiver (neighbours across a
+    // crease: up to 8 % low): there the analytic value times the visible fraction stands in.
+    const bool near = lengthSquared(centre - x) < 4 * t.area();
+    const int k = std::max(1, samples);
+    if (analytic || near) {
+        const Point3 corners[3] = {t.a, t.b, t.c};
+        const double f = pointToPolygon(x, n, corners);
+        if (f <= 0) return 0;
+        int seen = 0;
+        const double u0 = static_cast<double>(seed >> 11) * 0x1.0p-53;
+        for (int s = 0; s < k; ++s) {
+            // Points along a low-discrepancy sequence folded into the triangle.
+            double u = std::fmod(u0 + 0.7548776662466927 * (s + 0.5), 1.0), v = std::fmod(u0 + 0.5698402909980532 * (s + 0.5), 1.0);
+            if (u + v > 1) u = 1 - u, v = 1 - v;
+            if (visibility.visible(x, t.at(u, v))) ++seen;
+        }
+        return f * seen / k;
+    }
+    return pointToTriangleRayCast(x, n, t, k, &visibility, seed);
+}
+
 /// Form factor from element @p i's centre to element @p j (see SolveOptions::formFactors; the
 /// hemicube is computed a row at a time, not here).
 double elementFormFactor(const Model& model, const Visibility& visibility, const SolveOptions& options, std::size_t i, std::size_t j) {
     if (i == j) return 0;
     const Element& ei = model.elements[i];
-    const Element& ej = model.elements[j];
-    const Triangle tj = model.triangle(j);
-    // Facing away, without a ray: i behind j's plane (j emits from its front only), or all of j
-    // behind i's tangent plane.
-    if (dot(ej.normal, ei.centre - ej.centre) <= 0) return 0;
-    if (dot(ei.normal, tj.a - ei.centre) <= 0 && dot(ei.normal, tj.b - ei.centre) <= 0 && dot(ei.normal, tj.c - ei.centre) <= 0) return 0;
-    // Wallace's disc estimate fails for a source close to the receiver (neighbours across a
-    // crease: up to 8 % low): there the analytic value times the visible fraction stands in.
-    const bool near = lengthSquared(ej.centre - ei.centre) < 4 * ej.area;
-    if (options.formFactors == FormFactorMethod::Analytic || near) {
-        const Point3 corners[3] = {tj.a, tj.b, tj.c};
-        const double f = pointToPolygon(ei.centre, ei.normal, corners);
-        if (f <= 0) return 0;
-        // The analytic value times the fraction of the source's sample points visible from i.
-        const int k = std::max(1, options.raySamples);
-        int seen = 0;
-        const double u0 = static_cast<double>(pairSeed(i, j) >> 11) * 0x1.0p-53;
-        for (int s = 0; s < k; ++s) {
-            // Points along a low-discrepancy sequence folded into the triangle.
-            double u = std::fmod(u0 + 0.7548776662466927 * (s + 0.5), 1.0), v = std::fmod(u0 + 0.5698402909980532 * (s + 0.5), 1.0);
-            if (u + v > 1) u = 1 - u, v = 1 - v;
-            if (visibility.visible(ei.centre, tj.at(u, v))) ++seen;
-        }
-        return f * seen / k;
-    }
-    return pointToTriangleRayCast(ei.centre, ei.normal, tj, std::max(1, options.raySamples), &visibility, pairSeed(i, j));
+    return pointToSource(visibility, ei.centre, ei.normal, model.triangle(j), options.raySamples, options.formFactors == FormFactorMethod::Analytic,
+                         pairSeed(i, j));
 }
 
 /// Row i of the form factors (from element i to every element), into @p row.
@@ -276,6 +284,101 @@ Result<Solution> solveProgressive(const Model& model, const Visibility& visibili
     return out;
 }
 
+/// Progressive refinement with substructuring (Cohen, Greenberg, Immel and Brock 1986; Cohen et al.
+/// 1988): the patches (the surfaces' input triangles) shoot, the elements receive. A patch's unshot
+/// radiosity is the area average of what its elements received; its shot reaches every element j
+/// through F(j <- patch), from j's centre to the patch triangle with 4 raySamples rays (analytic
+/// times the visible fraction near it). So the shots number a few times the patches, not the
+/// elements; the cost is the patches' uniform shooting (the detail inside a patch is received,
+/// not re-emitted, within its own shot).
+Result<Solution> solveProgressivePatches(const Model& model, const Visibility& visibility, const SolveOptions& options, const Start& s) {
+    const std::size_t n = model.size();
+    // The patches that hold elements, and each element's patch.
+    std::vector<std::uint32_t> patchOf(n);
+    std::unordered_map<std::uint64_t, std::uint32_t> index;
+    struct Patch {
+        Triangle tri;
+        double area = 0;  ///< of its elements
+        Rgb unshot;       ///< radiosity (the area average over its elements)
+    };
+    std::vector<Patch> patches;
+    for (std::size_t e = 0; e < n; ++e) {
+        const Element& el = model.elements[e];
+        const std::uint64_t key = (static_cast<std::uint64_t>(el.surface) << 32) | el.patch;
+        auto [it, added] = index.try_emplace(key, static_cast<std::uint32_t>(patches.size()));
+        if (added) patches.push_back({model.patchTriangle(e), 0, {}});
+        patchOf[e] = it->second;
+        patches[it->second].area += el.area;
+        patches[it->second].unshot += s.source[e] * el.area;
+    }
+    for (Patch& p : patches) p.unshot = p.unshot / p.area;
+    const auto unshotPower = [&] {
+        Rgb sum;
+        for (const Patch& p : patches) sum += absolute(p.unshot) * p.area;
+        return sum.maxComponent();
+    };
+
+    Solution out;
+    out.method = solverMethodName(options.method);
+    out.radiosity = s.source;
+    const int samples = 4 * std::max(1, options.raySamples);
+    std::vector<double> row(n, 0.0);
+    std::vector<Rgb> gathered(patches.size());
+    const long long limit = options.maxIterations > 0 ? options.maxIterations : static_cast<long long>(50 * patches.size() + 1000);
+    geom::ParallelOptions parallel{.threads = options.threads, .grain = 512, .progress = {}};
+    for (long long shot = 0; shot < limit; ++shot) {
+        std::size_t best = 0;
+        double bestPower = -1;
+        for (std::size_t p = 0; p < patches.size(); ++p) {
+            const double power = patches[p].unshot.maxComponent() * patches[p].area;
+            if (power > bestPower) bestPower = power, best = p;
+        }
+        if (!(bestPower > 0)) break;
+        const Rgb delta = patches[best].unshot;
+        patches[best].unshot = {};
+        const Triangle& source = patches[best].tri;
+        const std::uint64_t seed = pairSeed(best, static_cast<std::size_t>(shot));
+        if (!geom::parallelFor(static_cast<std::int64_t>(n), [&](std::int64_t b, std::int64_t e) {
+                for (auto j = static_cast<std::size_t>(b); j < static_cast<std::size_t>(e); ++j) {
+                    const Element& el = model.elements[j];
+                    row[j] = patchOf[j] == best ? 0.0
+                                                : pointToSource(visibility, el.centre, el.normal, source, samples,
+                                                                options.formFactors == FormFactorMethod::Analytic, detail::deriveSeed(seed, j));
+                }
+                return true;
+            }, parallel))
+            return cancelled();
+        std::fill(gathered.begin(), gathered.end(), Rgb{});
+        for (std::size_t j = 0; j < n; ++j) {
+            if (row[j] <= 0) continue;
+            const Rgb received = model.reflectance(j) * delta * row[j];
+            out.radiosity[j] += received;
+            gathered[patchOf[j]] += received * model.elements[j].area;
+        }
+        for (std::size_t p = 0; p < patches.size(); ++p) patches[p].unshot += gathered[p] / patches[p].area;
+        out.formFactors += n;
+        ++out.iterations;
+        out.residual = unshotPower() / s.power;
+        out.residuals.push_back(out.residual);
+        if (options.progress && !options.progress(fractionOf(out.residual, options.tolerance), out.residual)) return cancelled();
+        if (out.residual <= options.tolerance) break;
+    }
+    out.residual = unshotPower() / s.power;
+    out.converged = out.residual <= options.tolerance;
+    if (options.ambient) {
+        double totalArea = 0;
+        Rgb rhoArea, unshotArea;
+        for (std::size_t i = 0; i < n; ++i) {
+            totalArea += model.elements[i].area;
+            rhoArea += model.reflectance(i) * model.elements[i].area;
+        }
+        for (const Patch& p : patches) unshotArea += p.unshot * p.area;
+        const Rgb rhoMean = rhoArea / totalArea;
+        out.ambient = Rgb{1 / (1 - rhoMean.r), 1 / (1 - rhoMean.g), 1 / (1 - rhoMean.b)} * (unshotArea / totalArea);
+    }
+    return out;
+}
+
 Result<Solution> solveDirect(const Model& model, const Visibility& visibility, const SolveOptions& options, const Start& s) {
     const std::size_t n = model.size();
     if (options.memoryBudgetBytes > 0 && n * n * 8 + formFactorMatrixBytes(n) > options.memoryBudgetBytes)
@@ -419,7 +522,9 @@ Result<Solution> solve(const Model& model, const Visibility& visibility, const S
         case SolverMethod::Jacobi:
         case SolverMethod::GaussSeidel: out = solveIterative(model, visibility, options, *s); break;
         case SolverMethod::Southwell: out = solveSouthwell(model, visibility, options, *s); break;
-        case SolverMethod::Progressive: out = solveProgressive(model, visibility, options, *s); break;
+        case SolverMethod::Progressive:
+            out = options.substructure ? solveProgressivePatches(model, visibility, options, *s) : solveProgressive(model, visibility, options, *s);
+            break;
         case SolverMethod::Direct: out = solveDirect(model, visibility, options, *s); break;
         case SolverMethod::Hierarchical: out = solveHierarchical(model, visibility, options); break;
     }

@@ -38,6 +38,10 @@ struct SolveOptions {
     int raySamples = 4;       ///< ray cast: points on the source element per pair
     int hemicubeResolution = 128;
     bool ambient = true;      ///< progressive: add the ambient term to what is displayed
+    /// Progressive: shoot from the patches (the surfaces' input triangles) to the elements
+    /// (substructuring, Cohen et al. 1986): shots a few times the patches, not the elements, each
+    /// with 4 raySamples rays per element; the patches' own detail is not re-emitted.
+    bool substructure = false;
     /// Hierarchical: refine a link i <- j while B_j F_ij (the radiosity it brings, HSA's BF
     /// criterion) exceeds this fraction of the model's mean source radiosity (source power over
     /// area), and its larger end is larger than minArea (mm^2; 0: the model's mean element area / 4,

@@ -88,6 +88,45 @@ TEST_CASE("Every iterative solver converges to the direct solution of the same s
         for (std::size_t k = 1; k < iterative->residuals.size(); ++k) CHECK(iterative->residuals[k] <= iterative->residuals[k - 1] * (1 + 1e-9));
 }
 
+TEST_CASE("Substructured progressive refinement: patches shoot, elements receive, close to the element solution in a few shots per patch", "[radiosity][solver]") {
+    // The closed Cornell box in 3672 elements of 34 patches; the reference is the element system's
+    // Gauss-Seidel solution. A patch shoots its elements' average (Cohen et al. 1986), so the
+    // detail of its radiosity (the floor bright under the light, dark in the corners) is lost
+    // from the second bounce on, while the light's own shot is exact: 5.7 % measured.
+    auto model = buildModel(cornellBox({.closedFront = true}), {}, {.maxElementSize = 60});
+    REQUIRE(model);
+    Visibility visibility(*model);
+    SolveOptions options;
+    options.method = SolverMethod::GaussSeidel;
+    options.tolerance = 1e-4;
+    options.ambient = false;
+    auto reference = solve(*model, visibility, options);
+    REQUIRE(reference);
+    options.method = SolverMethod::Progressive;
+    options.substructure = true;
+    options.tolerance = 1e-3;
+    auto patches = solve(*model, visibility, options);
+    REQUIRE(patches);
+    std::size_t patchCount = 0;
+    for (const Surface& s : model->surfaces) patchCount += s.mesh.triangles.size();
+    const double difference = relativeDifference(*model, patches->radiosity, reference->radiosity);
+    CAPTURE(model->size(), patchCount, patches->iterations, patches->residual, difference);
+    CHECK(patches->converged);
+    CHECK(patches->iterations < 20 * static_cast<int>(patchCount));
+    CHECK(difference < 0.08);
+    // The furnace: uniform patches shoot exactly what their elements hold.
+    const Rgb rho{0.5, 0.3, 0.7}, e{1, 2, 0.5};
+    auto box = buildModel({test::insideBox(1, rho, e)}, {}, {.maxElementSize = 0.13});
+    REQUIRE(box);
+    Visibility boxVisibility(*box);
+    options.tolerance = 1e-4;
+    options.raySamples = 16;
+    auto furnace = solve(*box, boxVisibility, options);
+    REQUIRE(furnace);
+    CHECK(furnace->converged);
+    CHECK(maxRelativeError(furnace->radiosity, {e.r / (1 - rho.r), e.g / (1 - rho.g), e.b / (1 - rho.b)}) < 0.03);
+}
+
 TEST_CASE("Gauss-Seidel needs fewer sweeps than Jacobi", "[radiosity][solver]") {
     auto model = buildModel(cornellBox({.closedFront = true}), {}, {.maxElementSize = 200});
     REQUIRE(model);
