@@ -2,10 +2,14 @@
 // dispatch to the five schemes (Schemes.h); subdivideAdaptive()'s validation; schemeName() and
 // schemeFromName().
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "Schemes.h"
 #include "isolab/geom/Subdivision.h"
@@ -106,6 +110,24 @@ Result<PolygonMeshTopology> checkForScheme(const PolygonMesh& mesh, SubdivisionS
             if (mesh.faceSize(f) != 3)
                 return Result<PolygonMeshTopology>::failure(std::string(schemeName(scheme)) + " subdivision needs a triangle mesh: face " + std::to_string(f) +
                                                             " has " + std::to_string(mesh.faceSize(f)) + " vertices");
+    }
+    if (needsTriangles(scheme) && levels > 0) {
+        // Two triangles on the same three vertices (a closed pair, back to back) share all their
+        // edges: the triangle schemes join the new edge vertices of both the same way, so the
+        // refined mesh would use those edges three and four times (found by fuzz_meshes).
+        std::vector<std::pair<std::array<std::uint32_t, 3>, std::size_t>> sorted(mesh.faceCount());
+        for (std::size_t f = 0; f < mesh.faceCount(); ++f) {
+            const auto face = mesh.face(f);
+            std::array<std::uint32_t, 3> v{face[0], face[1], face[2]};
+            std::sort(v.begin(), v.end());
+            sorted[f] = {v, f};
+        }
+        std::sort(sorted.begin(), sorted.end());
+        for (std::size_t k = 1; k < sorted.size(); ++k)
+            if (sorted[k].first == sorted[k - 1].first)
+                return Result<PolygonMeshTopology>::failure(std::string(schemeName(scheme)) + " subdivision cannot refine faces " +
+                                                            std::to_string(sorted[k - 1].second) + " and " + std::to_string(sorted[k].second) +
+                                                            ": two triangles on the same three vertices, back to back (the result would not be manifold)");
     }
     return topology;
 }

@@ -151,6 +151,25 @@ TEST_CASE("subdivide: bad input is refused with a message", "[subdivision][error
         CHECK_FALSE(estimateSubdivision(cube, SubdivisionScheme::Loop, 1));
         CHECK_FALSE(limitSurface(cube, SubdivisionScheme::Loop, {}));
     }
+    SECTION("two triangles back to back (a closed pair, found by fuzz_meshes)") {
+        PolygonMesh pair;
+        pair.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}};
+        pair.faceVertices = {0, 1, 2, 0, 2, 1};
+        pair.faceStarts = {0, 3, 6};
+        REQUIRE(checkPolygonMesh(pair));  // a closed 2-manifold, if a flat one
+        for (const auto scheme : {SubdivisionScheme::Loop, SubdivisionScheme::Butterfly, SubdivisionScheme::Sqrt3}) {
+            const auto r = subdivide(pair, scheme, levels(1));
+            CAPTURE(schemeName(scheme));
+            REQUIRE_FALSE(r);
+            CHECK_THAT(r.errorText(), Catch::Contains("faces 0 and 1") && Catch::Contains("same three vertices"));
+        }
+        // Catmull-Clark gives each face its own face point: a valid mesh. Doo-Sabin refuses the
+        // valence-2 vertices (their vertex faces would have two sides).
+        const auto cc = subdivide(pair, SubdivisionScheme::CatmullClark, levels(1));
+        REQUIRE(cc);
+        CHECK(checkPolygonMesh(*cc));
+        CHECK_THAT(subdivide(pair, SubdivisionScheme::DooSabin, levels(1)).errorText(), Catch::Contains("valence 2"));
+    }
     SECTION("a crease on an edge that does not exist") {
         auto o = levels(1);
         o.creases = {{0, 7, 2}};
