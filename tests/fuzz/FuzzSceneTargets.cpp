@@ -6,6 +6,7 @@
 // where there are none, so each must fail with a message naming the mesh file). A document that
 // loads is then checked (plugin::checkScene; its curves and surfaces read as NURBS), walked (plugin::walkScene) and built for rendering
 // (the ray tracer's buildDocumentScene): each must succeed or fail with a message that names the node.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -52,6 +53,16 @@ void expectNamed(const Result<T>& r, const std::string& name, const char* what) 
 
 /// What every consumer does with a scene that loaded: check, walk, build for the ray tracer.
 void readScene(const plugin::Scene& scene) {
+    // A loaded mesh's colours (scene format 3, inline or from a mesh file): one per vertex, finite
+    // (inline ones may pass 1: a scene keeps what it was given, SceneFileTest's "outside [0, 1]").
+    for (const plugin::NodeId id : scene.nodeIds()) {
+        const auto& mesh = scene.node(id).mesh;
+        if (!mesh || mesh->colours.empty()) continue;
+        if (mesh->colours.size() != mesh->positions.size()) violation("a loaded mesh's colours are not one per vertex");
+        for (const auto& c : mesh->colours)
+            for (const float x : c)
+                if (!std::isfinite(x)) violation("a loaded mesh has a colour that is not finite");
+    }
     const Status checked = plugin::checkScene(scene);
     if (!checked) {
         for (const auto& d : checked.diagnostics())
