@@ -348,13 +348,9 @@ private:
         if (m_options.memoryBudgetBytes == 0) return Ok{};
         const double bytes = bytesFor(static_cast<double>(nodeCount), static_cast<double>(linkTotal));
         if (bytes <= static_cast<double>(m_options.memoryBudgetBytes)) return Ok{};
-        const auto text = [](double b) {
-            const bool mib = b >= 10.0 * (1 << 20);
-            return std::to_string(static_cast<std::uint64_t>(std::ceil(b / (mib ? 1 << 20 : 1 << 10)))) + (mib ? " MiB" : " KiB");
-        };
         return Result<Ok>::failure("the hierarchy (" + what + ": " + std::to_string(nodeCount) + " nodes, " + std::to_string(linkTotal) +
-                                   " links) needs an estimated " + text(bytes) + ", beyond the memory budget of " +
-                                   text(static_cast<double>(m_options.memoryBudgetBytes)) + ": raise bfEpsilon or minArea, or give a larger budget");
+                                   " links) needs an estimated " + byteText(bytes) + ", beyond the memory budget of " +
+                                   byteText(static_cast<double>(m_options.memoryBudgetBytes)) + ": raise bfEpsilon or minArea, or give a larger budget");
     }
 
     /// Whether @p other has corners strictly on both sides of @p plane's plane.

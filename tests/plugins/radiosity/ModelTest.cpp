@@ -113,6 +113,10 @@ TEST_CASE("A model beyond the memory budget is refused with its estimate", "[rad
     auto r = buildModel({boxSurface(1000)}, {}, {.maxElementSize = 0.5, .memoryBudgetBytes = 64u << 20});
     REQUIRE_FALSE(r);
     CHECK_THAT(r.errorText(), Catch::Contains("elements") && Catch::Contains("MiB") && Catch::Contains("budget"));
+    // A small budget in KiB, not "0 MiB".
+    auto small = buildModel({boxSurface(1000)}, {}, {.maxElementSize = 60, .memoryBudgetBytes = 100 << 10});
+    REQUIRE_FALSE(small);
+    CHECK_THAT(small.errorText(), Catch::Contains("KiB, beyond the memory budget of 100 KiB") && !Catch::Contains("0 MiB"));
 }
 
 TEST_CASE("Visibility sees past the end points' own triangles and is blocked between", "[radiosity][visibility]") {
