@@ -183,6 +183,10 @@ Result<RunOutput> runSolve(const ParameterValues& values, Context& context) {
     options.minArea = values.getDouble("min-area");
     options.ambient = values.getBool("ambient");
     options.substructure = values.getBool("substructure");
+    if (options.substructure && options.method != SolverMethod::Progressive)
+        context.warn("--substructure applies to the progressive solver only; the " + values.getString("solver") + " solver ignores it", kId);
+    else if (options.substructure && options.formFactors == FormFactorMethod::Hemicube)
+        context.warn("--substructure shoots from the patches with ray-cast form factors: the hemicube is not used", kId);
     options.threads = static_cast<int>(values.getInt("threads"));
     volume::MemoryBudget budget;
     if (values.has("max-memory")) {

@@ -119,3 +119,17 @@ TEST_CASE("radiosity: bad input gives a clear message, exit status 3 and no file
     const auto usage = test::runCli({"radiosity", kCornell.string(), "--solver", "magic"});
     CHECK(usage.status == 2);
 }
+
+TEST_CASE("radiosity: --substructure warns where it does not apply", "[radiosity][cli]") {
+    test::TempDir dir;
+    const auto hierarchical = test::runCli({"radiosity", kCornell.string(), "--substructure", "--element-size", "200", "-o", (dir / "h.ply").string()});
+    INFO(hierarchical.err);
+    CHECK(hierarchical.status == 0);
+    CHECK_THAT(hierarchical.err, Catch::Contains("applies to the progressive solver only") && Catch::Contains("hierarchical"));
+    const auto hemicube = test::runCli({"radiosity", kCornell.string(), "--solver", "progressive", "--substructure", "--form-factors", "hemicube",
+                                        "--element-size", "200", "-o", (dir / "p.ply").string()});
+    INFO(hemicube.err);
+    CHECK(hemicube.status == 0);
+    CHECK_THAT(hemicube.err, Catch::Contains("the hemicube is not used"));
+    CHECK(fs::exists(dir / "p.ply"));
+}
