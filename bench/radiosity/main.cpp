@@ -21,8 +21,8 @@
 //                   [--method all|progressive|substructured|hierarchical] [--bf-epsilon E] [--calibrate]
 //
 // --bf-epsilon sets hierarchical's BF threshold (default the solver's, 0.1); --calibrate prints,
-// for each size, the element count and hierarchical's leaves, links and time at a few thresholds. Exit codes: 0 done, 1 a solve failed,
-// 2 bad arguments.
+// for each size, the element count and hierarchical's leaves, links and time at a few thresholds.
+// Exit codes: 0 done, 1 a solve failed, 2 bad arguments.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
