@@ -8,7 +8,7 @@ add_library(isolab_radiosity_core STATIC
   src/Solver.cpp src/Hierarchical.cpp src/CornellBox.cpp src/Bake.cpp src/FinalGather.cpp)
 target_include_directories(isolab_radiosity_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isolab_radiosity_core PUBLIC isolab_raytracer_core isolab::plugin_api isolab::geom
-  PRIVATE Eigen3::Eigen isolab_warnings)
+  PRIVATE isolab::volume Eigen3::Eigen isolab_warnings)
 set_target_properties(isolab_radiosity_core PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 isolab_forbid_gui_links(isolab_radiosity_core)

@@ -47,6 +47,7 @@
 #include "FormFactors.h"
 #include "isolab/geom/Parallel.h"
 #include "isolab/plugin/Algorithm.h"
+#include "isolab/volume/MemoryBudget.h"
 
 namespace isolab::radiosity {
 
@@ -349,8 +350,8 @@ private:
         const double bytes = bytesFor(static_cast<double>(nodeCount), static_cast<double>(linkTotal));
         if (bytes <= static_cast<double>(m_options.memoryBudgetBytes)) return Ok{};
         return Result<Ok>::failure("the hierarchy (" + what + ": " + std::to_string(nodeCount) + " nodes, " + std::to_string(linkTotal) +
-                                   " links) needs an estimated " + byteText(bytes) + ", beyond the memory budget of " +
-                                   byteText(static_cast<double>(m_options.memoryBudgetBytes)) + ": raise bfEpsilon or minArea, or give a larger budget");
+                                   " links) needs an estimated " + volume::formatBytes(static_cast<std::uint64_t>(bytes)) + ", beyond the memory budget of " +
+                                   volume::formatBytes(m_options.memoryBudgetBytes) + ": raise bfEpsilon or minArea, or give a larger budget");
     }
 
     /// Whether @p other has corners strictly on both sides of @p plane's plane.

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <unordered_map>
 
+#include "isolab/volume/MemoryBudget.h"
+
 namespace isolab::radiosity {
 
 namespace {
@@ -146,11 +148,6 @@ Rgb Model::emittedPower() const {
     return sum;
 }
 
-std::string byteText(double bytes) {
-    const bool mib = bytes >= 10.0 * (1 << 20);
-    return std::to_string(static_cast<std::uint64_t>(std::ceil(bytes / (mib ? 1 << 20 : 1 << 10)))) + (mib ? " MiB" : " KiB");
-}
-
 std::size_t modelBytes(std::size_t elements) {
     // Element (88 B), about half a point per element (24 B), the BVH (its boxes, nodes, order and
     // the leaf-order triangles, about 180 B) and the solvers' per-element vectors (B, unshot,
@@ -231,8 +228,8 @@ Result<Model> buildModel(std::vector<Surface> surfaces, std::vector<PointSource>
     if (options.memoryBudgetBytes > 0 && estimate * static_cast<double>(modelBytes(1)) > static_cast<double>(options.memoryBudgetBytes))
         return R::failure("about " + std::to_string(static_cast<std::uint64_t>(estimate)) + " elements of at most " +
                           std::to_string(options.maxElementSize) + " mm would need about " +
-                          byteText(estimate * static_cast<double>(modelBytes(1))) + ", beyond the memory budget of " +
-                          byteText(static_cast<double>(options.memoryBudgetBytes)) + ": give a larger element size or a larger budget");
+                          volume::formatBytes(static_cast<std::uint64_t>(estimate * static_cast<double>(modelBytes(1)))) + ", beyond the memory budget of " +
+                          volume::formatBytes(options.memoryBudgetBytes) + ": give a larger element size or a larger budget");
     if (estimate > 4.0e9) return R::failure("about " + std::to_string(estimate) + " elements: beyond 2^32; give a larger element size");
     model.surfaces = std::move(surfaces);
     model.sources = std::move(sources);

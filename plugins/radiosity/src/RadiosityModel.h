@@ -132,8 +132,6 @@ struct MeshingOptions {
 
 /// Bytes a model of @p elements elements takes (with its visibility BVH).
 std::size_t modelBytes(std::size_t elements);
-/// A byte count for messages: whole KiB below 10 MiB, whole MiB above (rounded up).
-std::string byteText(double bytes);
 
 /// The model of @p surfaces: checks the materials (reflectance in [0, 1), emission >= 0, all
 /// finite) and the meshes (finite positions, indices in range; triangles of zero area are left out

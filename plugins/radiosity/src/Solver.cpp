@@ -15,6 +15,7 @@
 #include "Hierarchical.h"
 #include "isolab/geom/Parallel.h"
 #include "isolab/plugin/Algorithm.h"
+#include "isolab/volume/MemoryBudget.h"
 
 namespace isolab::radiosity {
 
@@ -383,7 +384,7 @@ Result<Solution> solveDirect(const Model& model, const Visibility& visibility, c
     const std::size_t n = model.size();
     if (options.memoryBudgetBytes > 0 && n * n * 8 + formFactorMatrixBytes(n) > options.memoryBudgetBytes)
         return Result<Solution>::failure("the direct solve of " + std::to_string(n) + " elements needs about " +
-                                         byteText(static_cast<double>(n) * static_cast<double>(n) * 12) + ", beyond the memory budget");
+                                         volume::formatBytes(static_cast<std::uint64_t>(n) * n * 12) + ", beyond the memory budget");
     auto begun = matrixStart(model, visibility, options);
     if (!begun) return Result<Solution>::failureFrom(begun);
     const FormFactorMatrix& matrix = begun->matrix;
@@ -471,7 +472,7 @@ Result<FormFactorMatrix> formFactorMatrix(const Model& model, const Visibility& 
     const std::size_t n = model.size();
     const double bytes = static_cast<double>(n) * static_cast<double>(n) * sizeof(float);
     if ((options.memoryBudgetBytes > 0 && bytes > static_cast<double>(options.memoryBudgetBytes)) || bytes > 64.0 * (1ull << 30))
-        return R::failure("the form factor matrix of " + std::to_string(n) + " elements needs " + byteText(bytes) +
+        return R::failure("the form factor matrix of " + std::to_string(n) + " elements needs " + volume::formatBytes(static_cast<std::uint64_t>(bytes)) +
                           ", beyond the memory budget: use the progressive or hierarchical solver, or a larger element size");
     FormFactorMatrix m;
     m.n = n;
@@ -570,7 +571,7 @@ Result<Solution> solveAdaptive(Model& model, const SolveOptions& options, int pa
         if (marked.empty()) break;
         if (options.memoryBudgetBytes > 0 && modelBytes(model.size() + 3 * marked.size()) > options.memoryBudgetBytes)
             return Result<Solution>::failure("adaptive subdivision would need about " +
-                                             byteText(static_cast<double>(modelBytes(model.size() + 3 * marked.size()))) + ", beyond the memory budget: fewer passes, a larger threshold or a larger budget");
+                                             volume::formatBytes(modelBytes(model.size() + 3 * marked.size())) + ", beyond the memory budget: fewer passes, a larger threshold or a larger budget");
         splitElements(model, marked);
         visibility = std::make_unique<Visibility>(model);
         solution = solve(model, *visibility, options);
