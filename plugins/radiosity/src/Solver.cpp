@@ -209,6 +209,19 @@ Result<Solution> solveSouthwell(const Model& model, const Visibility& visibility
     return std::move(begun->solution);
 }
 
+/// Progressive refinement's ambient term (Cohen et al. 1988): the unshot power @p unshotPower
+/// (sum A B_unshot) spread evenly over the model and reflected without end, 1 / (1 - rho_mean) times.
+Rgb ambientOf(const Model& model, const Rgb& unshotPower) {
+    double area = 0;
+    Rgb rhoArea;
+    for (std::size_t i = 0; i < model.size(); ++i) {
+        area += model.elements[i].area;
+        rhoArea += model.reflectance(i) * model.elements[i].area;
+    }
+    const Rgb rhoMean = rhoArea / area;
+    return Rgb{1 / (1 - rhoMean.r), 1 / (1 - rhoMean.g), 1 / (1 - rhoMean.b)} * (unshotPower / area);
+}
+
 /// Progressive refinement: shoot the unshot radiosity of the brightest element to every other.
 Result<Solution> solveProgressive(const Model& model, const Visibility& visibility, const SolveOptions& options, const Start& s) {
     const std::size_t n = model.size();
@@ -216,14 +229,6 @@ Result<Solution> solveProgressive(const Model& model, const Visibility& visibili
     out.method = solverMethodName(options.method);
     out.radiosity = s.source;
     std::vector<Rgb> unshot = s.source;
-    double totalArea = 0;
-    Rgb rhoArea;
-    for (std::size_t i = 0; i < n; ++i) {
-        totalArea += model.elements[i].area;
-        rhoArea += model.reflectance(i) * model.elements[i].area;
-    }
-    const Rgb rhoMean = rhoArea / totalArea;
-    const Rgb overall{1 / (1 - rhoMean.r), 1 / (1 - rhoMean.g), 1 / (1 - rhoMean.b)};
     const bool hemicubeMethod = options.formFactors == FormFactorMethod::Hemicube;
     std::optional<Hemicube> hemicube;
     std::vector<Triangle> tris;
@@ -277,10 +282,9 @@ Result<Solution> solveProgressive(const Model& model, const Visibility& visibili
     out.residual = powerNorm(model, unshot) / s.power;
     out.converged = out.residual <= options.tolerance;
     if (options.ambient) {
-        // Cohen et al. 1988: the unshot radiosity spread evenly and reflected without end.
-        Rgb unshotArea;
-        for (std::size_t i = 0; i < n; ++i) unshotArea += unshot[i] * model.elements[i].area;
-        out.ambient = overall * (unshotArea / totalArea);
+        Rgb unshotPower;
+        for (std::size_t i = 0; i < n; ++i) unshotPower += unshot[i] * model.elements[i].area;
+        out.ambient = ambientOf(model, unshotPower);
     }
     return out;
 }
@@ -367,15 +371,9 @@ Result<Solution> solveProgressivePatches(const Model& model, const Visibility& v
     out.residual = unshotPower() / s.power;
     out.converged = out.residual <= options.tolerance;
     if (options.ambient) {
-        double totalArea = 0;
-        Rgb rhoArea, unshotArea;
-        for (std::size_t i = 0; i < n; ++i) {
-            totalArea += model.elements[i].area;
-            rhoArea += model.reflectance(i) * model.elements[i].area;
-        }
-        for (const Patch& p : patches) unshotArea += p.unshot * p.area;
-        const Rgb rhoMean = rhoArea / totalArea;
-        out.ambient = Rgb{1 / (1 - rhoMean.r), 1 / (1 - rhoMean.g), 1 / (1 - rhoMean.b)} * (unshotArea / totalArea);
+        Rgb left;
+        for (const Patch& p : patches) left += p.unshot * p.area;
+        out.ambient = ambientOf(model, left);
     }
     return out;
 }
