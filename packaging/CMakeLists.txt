@@ -80,7 +80,7 @@ foreach(src IN LISTS man_sources)
 endforeach()
 isolab_gzip_copy(${CMAKE_CURRENT_SOURCE_DIR}/changelog ${gen}/changelog.gz)
 
-# PNG icons rendered from the SVG: librsvg's rsvg-convert (scripts/setup --packaging), else ImageMagick.
+# PNG icons rendered from the SVG: librsvg's rsvg-convert (scripts/setup), else ImageMagick.
 set(ISOLAB_ICON_SIZES 16 22 24 32 48 64 128 256)
 set(icon_svg ${CMAKE_CURRENT_SOURCE_DIR}/icons/isolab.svg)
 find_program(ISOLAB_RSVG_CONVERT rsvg-convert)

@@ -17,3 +17,4 @@ add_subdirectory(subdivision)  # subdivision surfaces and curves (issue 13)
 # DESIGN.md "Boundaries": the plugin API is Qt- and VTK-free.
 isolab_forbid_gui_links(isolab_plugin_api)
 add_subdirectory(radiosity)  # diffuse inter-reflection of the scene (issue 14)
+add_subdirectory(animation)  # the scene in time: skeletons, motion capture, IK, skinning, cloth (issue 15)

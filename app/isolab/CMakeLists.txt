@@ -47,6 +47,7 @@ add_library(isolab_app_ui STATIC
   docks/CsgEditor.cpp
   docks/SplineEditor.cpp
   docks/SubdivisionEditor.cpp
+  docks/TimelineDock.cpp
   window/MainWindow.cpp
   window/MainWindowFiles.cpp
   window/MainWindowLayout.cpp

@@ -11,6 +11,7 @@
 # and for the scene readers: ninja fuzz_scenes; afl-fuzz -i tests/fuzz/corpus-scene ... fuzz_scenes @@
 # and for the STEP/IGES readers: ninja fuzz_step; afl-fuzz -i tests/fuzz/corpus-step -t 10000 ... fuzz_step @@
 #   (OCCT itself is Debian's build, not instrumented: AFL sees and ASan checks our wrapper only)
+# and for the BVH reader: ninja fuzz_bvh; afl-fuzz -i tests/fuzz/corpus-bvh ... fuzz_bvh @@
 add_library(isolab_fuzz_targets STATIC FuzzTargets.cpp)
 target_link_libraries(isolab_fuzz_targets PUBLIC isolab::volume isolab::geom PRIVATE isolab_warnings)
 
@@ -29,12 +30,17 @@ target_link_libraries(isolab_fuzz_scene_targets PUBLIC isolab::plugin_api isolab
 add_library(isolab_fuzz_step_targets STATIC FuzzStepTargets.cpp)
 target_link_libraries(isolab_fuzz_step_targets PUBLIC isolab::splines_exchange isolab_fuzz_mesh_targets PRIVATE isolab_warnings)
 
+# The BVH motion capture reader and what reads a motion after it (plugins/animation's core: FK,
+# playback, the writer, IK): fuzz_bvh, corpus in corpus-bvh/. writeFuzzInput lives with the mesh target.
+add_library(isolab_fuzz_bvh_targets STATIC FuzzBvhTargets.cpp)
+target_link_libraries(isolab_fuzz_bvh_targets PUBLIC isolab_animation_core isolab_fuzz_mesh_targets PRIVATE isolab_warnings)
+
 add_executable(test_fuzz_corpus FuzzCorpusTest.cpp)
 target_link_libraries(test_fuzz_corpus PRIVATE isolab_test_main isolab_fuzz_targets isolab_fuzz_mesh_targets isolab_fuzz_scene_targets
-  isolab_fuzz_step_targets isolab_warnings)
+  isolab_fuzz_step_targets isolab_fuzz_bvh_targets isolab_warnings)
 target_compile_definitions(test_fuzz_corpus PRIVATE ISOLAB_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
   ISOLAB_FUZZ_MESH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-mesh" ISOLAB_FUZZ_SCENE_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-scene"
-  ISOLAB_FUZZ_STEP_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-step")
+  ISOLAB_FUZZ_STEP_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-step" ISOLAB_FUZZ_BVH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-bvh")
 catch_discover_tests(test_fuzz_corpus EXTRA_ARGS --warn NoTests TEST_PREFIX "fuzz: " PROPERTIES LABELS "fuzz")
 
 option(ISOLAB_FUZZ "Build the fuzz_readers harness (AFL++ afl-g++, or clang libFuzzer)" OFF)
@@ -59,4 +65,6 @@ if(ISOLAB_FUZZ)
   isolab_fuzzer(fuzz_scenes isolab_fuzz_scene_targets isolab::fuzz::runSceneOne)
   # The STEP/IGES readers: `ninja fuzz_step` (libgeom and the splines exchange library; OCCT linked).
   isolab_fuzzer(fuzz_step isolab_fuzz_step_targets isolab::fuzz::runStepOne)
+  # The BVH reader: `ninja fuzz_bvh` (libgeom and the animation plugin's core only).
+  isolab_fuzzer(fuzz_bvh isolab_fuzz_bvh_targets isolab::fuzz::runBvhOne)
 endif()

@@ -46,3 +46,7 @@ TEST_CASE("fuzz scene corpus: every stored input is read or rejected with a mess
 TEST_CASE("fuzz STEP/IGES corpus: every stored input is read or rejected with a message naming the file", "[fuzz]") {
     replayCorpus(ISOLAB_FUZZ_STEP_CORPUS, isolab::fuzz::runStepOne);
 }
+
+TEST_CASE("fuzz BVH corpus: every stored input is read or rejected with a message naming the file", "[fuzz]") {
+    replayCorpus(ISOLAB_FUZZ_BVH_CORPUS, isolab::fuzz::runBvhOne);
+}

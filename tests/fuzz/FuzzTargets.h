@@ -42,4 +42,13 @@ int runSceneOne(const uint8_t* data, std::size_t size, const std::filesystem::pa
 std::string stepFileNameFor(uint8_t selector);
 int runStepOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
 
+/// The BVH target (FuzzBvhTargets.cpp, the animation plugin's core): the first byte picks the read
+/// limits (bit 0: nesting depth 4, bit 1: 64 KiB of frames), the rest is a .bvh file, read from the
+/// file and from memory (they must agree). A failure must name the file; a success must hold a valid
+/// hierarchy in file order (parents before children, one root), one finite unit rotation per joint
+/// in every frame, finite translations, and survive playback, the writer (read back with the same
+/// joints and frames) and a few IK steps with finite results.
+std::string bvhFileNameFor(uint8_t selector);
+int runBvhOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
+
 }  // namespace isolab::fuzz

@@ -27,3 +27,5 @@ add_subdirectory(raytracer)
 add_subdirectory(splines)
 # test_radiosity: the radiosity plugin (issue 14).
 add_subdirectory(radiosity)
+# test_animation: the animation plugin (issue 15).
+add_subdirectory(animation)

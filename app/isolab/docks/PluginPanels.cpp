@@ -19,6 +19,7 @@
 #include "SplineEditor.h"
 #include "views/SurfaceView.h"
 #include "SubdivisionEditor.h"
+#include "TimelineDock.h"
 #include "PluginPanelsDetail.h"
 #include "SceneDock.h"
 #include "isolab/builtin/BuiltinAlgorithms.h"
@@ -164,6 +165,10 @@ PluginPanels::PluginPanels(QMainWindow* window, Document& document, SurfaceView*
     m_sceneDock = new SceneDock(*this, window);
     window->addDockWidget(Qt::LeftDockWidgetArea, m_sceneDock);
     m_sceneDock->hide();
+    m_timeline = new TimelineDock(*this, window);
+    window->addDockWidget(Qt::BottomDockWidgetArea, m_timeline);
+    m_timeline->hide();
+    connect(m_timeline, &TimelineDock::timeChanged, this, &PluginPanels::setTime);
     // A click on a model in the 3-D view selects its node (and so opens its editor dock).
     if (view)
         connect(view, &SurfaceView::modelClicked, this, [this](int id) {

@@ -53,6 +53,7 @@ namespace isolab::app {
 class CsgEditor;
 class SplineEditor;
 class SubdivisionEditor;
+class TimelineDock;
 class Document;
 class SceneDock;
 class SurfaceView;
@@ -115,6 +116,11 @@ public:
     SplineEditor* splineEditor() const { return m_splineEditor; }
     /// The "Subdivision" dock (SubdivisionEditor.h): the cage, creases and corners of a subdivision node.
     SubdivisionEditor* subdivisionEditor() const { return m_subdivisionEditor; }
+    /// The "Timeline" dock (TimelineDock.h): the scene time, playback and keys; created hidden.
+    TimelineDock* timeline() const { return m_timeline; }
+    /// The time the 3-D view shows the scene at (its animation nodes evaluated there, SceneTime.h).
+    double time() const { return m_time; }
+    void setTime(double seconds);
     /// Shows @p mesh (in the node's own coordinates) on @p id's model instead of its mesh, the
     /// scene unchanged (a CSG edit's preview); nullptr ends it.
     void setLivePreview(plugin::NodeId id, std::shared_ptr<const geom::TriangleMesh> mesh);
@@ -251,6 +257,8 @@ private:
     CsgEditor* m_csgEditor = nullptr;
     SplineEditor* m_splineEditor = nullptr;
     SubdivisionEditor* m_subdivisionEditor = nullptr;
+    TimelineDock* m_timeline = nullptr;
+    double m_time = 0;
     QAction* m_openSceneAction = nullptr;
     QAction* m_saveSceneAction = nullptr;
     std::map<std::string, plugin::NodeId> m_previews;  ///< algorithm id -> its preview's node

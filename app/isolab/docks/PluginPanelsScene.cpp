@@ -7,11 +7,13 @@
 #include <QUndoStack>
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
 #include "views/SurfaceView.h"
 #include "PluginPanelsDetail.h"
+#include "TimelineDock.h"
 #include "core/SceneDocument.h"
 #include "isolab/geom/MeshTransform.h"
 #include "isolab/plugin/Command.h"
@@ -167,13 +169,20 @@ const geom::TriangleMesh* PluginPanels::shownMesh(NodeId id) const {
     return it == m_shown.end() ? nullptr : it->second;
 }
 
+void PluginPanels::setTime(double seconds) {
+    if (seconds == m_time || !std::isfinite(seconds)) return;
+    m_time = seconds;
+    if (m_timeline && m_timeline->time() != seconds) m_timeline->setTime(seconds);
+    if (!m_scene.findByType("animation").empty()) syncModels();
+}
+
 void PluginPanels::syncModels() {
-    // The view shows the scene at time 0, as the renderers render it (SceneTime.h): a scene with
-    // animation nodes is evaluated first (payloads are shared, not copied). One whose tracks fail
-    // is drawn as stored: the app refuses such scenes as they come in (checkScene).
+    // The view shows the scene at the timeline's time, as the renderers render it (SceneTime.h): a
+    // scene with animation nodes is evaluated first (payloads are shared, not copied). One whose
+    // tracks fail is drawn as stored: the app refuses such scenes as they come in (checkScene).
     std::optional<Scene> evaluated;
     if (!m_scene.findByType("animation").empty())
-        if (auto atTime = sceneAtTime(m_scene, 0)) evaluated = std::move(*atTime);
+        if (auto atTime = sceneAtTime(m_scene, m_time)) evaluated = std::move(*atTime);
     const Scene& scene = evaluated ? *evaluated : m_scene;
     std::map<NodeId, const geom::TriangleMesh*> next;
     std::map<NodeId, bool> nextUnlit;

@@ -316,6 +316,7 @@ RenderRequest RenderDock::currentRequest() const {
     request.view = m_view ? std::optional<RenderView>(renderViewFromCamera(m_view->camera())) : std::nullopt;
     request.background = linearFromSrgb(kViewBackground);
     request.headlightWhenUnlit = true;  // as VTK's light that follows the camera
+    request.time = m_time;
     return request;
 }
 

@@ -78,6 +78,9 @@ public:
     void setRenderSize(int width, int height);  ///< also stops matching the view
     /// The size the next render has (the 3-D view's pixel size when matching it).
     QSize renderSize() const;
+    /// The scene time renders are made at (the Timeline dock's; SceneTime.h).
+    void setTime(double seconds) { m_time = seconds; }
+    double time() const { return m_time; }
     /// 1 to 4: N×N samples per pixel.
     void setSamplesPerAxis(int n);
     int samplesPerAxis() const;
@@ -118,6 +121,7 @@ signals:
     void renderFinished(bool ok);
 
 private:
+    double m_time = 0;
     void refreshRenderers();
     void updateSizeControls();
     void setBusy(bool busy);

@@ -13,6 +13,7 @@
 #include <algorithm>
 
 #include "CsgEditor.h"
+#include "TimelineDock.h"
 #include "SplineEditor.h"
 #include "SubdivisionEditor.h"
 #include "PluginPanels.h"
@@ -289,6 +290,7 @@ void SceneDock::onSelectionChanged() {
     m_panels.setHighlightedNode(id);
     updateButtons();
     const bool single = m_selectionOrder.size() == 1;
+    if (TimelineDock* timeline = m_panels.timeline()) timeline->setNode(single ? id : kNoNode);
     // A csg node selected alone opens in the "CSG node" dock.
     if (CsgEditor* csg = m_panels.csgEditor()) {
         const Node* node = single ? m_panels.scene()->find(id) : nullptr;

@@ -36,6 +36,7 @@
 #include "MainWindowDetail.h"
 #include "docks/PluginPanels.h"
 #include "docks/RenderDock.h"
+#include "docks/TimelineDock.h"
 #include "docks/CsgEditor.h"
 #include "docks/SplineEditor.h"
 #include "docks/SubdivisionEditor.h"
@@ -124,6 +125,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     m_renderDock = new RenderDock(m_document, m_surfaceView, plugin::sharedPluginHost().registry(), this);
     addDockWidget(Qt::LeftDockWidgetArea, m_renderDock);
     m_renderDock->hide();
+    // Renders show the scene at the Timeline dock's time, as the 3-D view does.
+    connect(m_pluginPanels->timeline(), &TimelineDock::timeChanged, m_renderDock, &RenderDock::setTime);
 
     buildMenus();
     setLayoutMode(ViewLayout::Grid2x2, 0);
@@ -355,6 +358,7 @@ void MainWindow::buildMenus() {
     viewMenu->addAction(m_pluginPanels->splineEditor()->toggleViewAction());
     viewMenu->addAction(m_pluginPanels->subdivisionEditor()->toggleViewAction());
     viewMenu->addAction(m_renderDock->toggleViewAction());
+    viewMenu->addAction(m_pluginPanels->timeline()->toggleViewAction());
     m_hidePatientAction = viewMenu->addAction(tr("&Hide patient details"), this, [this](bool on) { setPatientDetailsHidden(on); });
     m_hidePatientAction->setCheckable(true);
     m_hidePatientAction->setChecked(m_hidePatient);

@@ -116,8 +116,12 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                      {text("property", "transform").withHelp("the parent's property it animates: a number, a 3-vector or transform"),
                       doubleList("times", std::vector<double>{0.0}).withUnits("s").withHelp("key times, strictly increasing"),
                       doubleList("values", std::vector<double>{}).withHelp("the keys' values one after another (1, 3 or 16 numbers per key)"),
-                      choice("interpolation", {"step", "linear"}, "linear")
-                          .withHelp("between keys; transforms blend by translation, rotation (slerp) and stretch")},
+                      choice("interpolation", {"step", "linear", "catmull-rom", "kochanek-bartels", "bezier"}, "linear")
+                          .withHelp("between keys; transforms blend by translation, rotation (slerp; squad for the cubic kinds) and stretch"),
+                      doubleList("tcb", std::vector<double>{})
+                          .withHelp("kochanek-bartels: tension, continuity and bias, 3 numbers for every key or 3 per key (default 0, 0, 0: Catmull-Rom)"),
+                      doubleList("tangents", std::vector<double>{})
+                          .withHelp("bezier: the keys' handles as slopes per second, per key the in slopes then the out slopes (empty: Catmull-Rom's)")},
                      NodePayload::None, false});
     types.push_back({"material", "Material", "Surface reflectance (Phong terms and radiosity emission)",
                      {colour("diffuse", Vec3{0.8, 0.8, 0.8}), colour("specular", Vec3{0, 0, 0}),

@@ -4,7 +4,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <tuple>
 
+#include "isolab/geom/Bezier.h"
+#include "isolab/plugin/NodeType.h"
+#include "isolab/plugin/Parameter.h"
 #include "isolab/plugin/SceneQuery.h"
 
 namespace isolab::plugin {
@@ -84,14 +89,18 @@ Mat3 rotationOf(const Quat& q) {
             2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
 }
 
-Quat slerp(Quat a, Quat b, double u) {
-    double dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-    if (dot < 0) {  // the shorter arc
+double dot4(const Quat& a, const Quat& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]; }
+
+/// Slerp, along the shorter arc unless @p shorterArc is false (squad's outer and inner blends must
+/// follow the quaternions as given, or the curve jumps where a blend flips).
+Quat slerp(Quat a, Quat b, double u, bool shorterArc = true) {
+    double dot = dot4(a, b);
+    if (shorterArc && dot < 0) {  // the shorter arc
         for (double& c : b) c = -c;
         dot = -dot;
     }
     Quat out;
-    if (dot > 1 - 1e-12) {
+    if (std::abs(dot) > 1 - 1e-12) {
         for (int i = 0; i < 4; ++i) out[i] = a[i] + u * (b[i] - a[i]);
     } else {
         const double theta = std::acos(dot), s = std::sin(theta);
@@ -101,6 +110,77 @@ Quat slerp(Quat a, Quat b, double u) {
     const double n = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3]);
     for (double& c : out) c /= n;
     return out;
+}
+
+Quat conjugate(const Quat& q) { return {q[0], -q[1], -q[2], -q[3]}; }
+
+Quat multiply(const Quat& a, const Quat& b) {
+    return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+            a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+
+/// log of a unit quaternion (cos θ, n sin θ): the pure quaternion (0, n θ).
+Quat logUnit(const Quat& q) {
+    const double s = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (s < 1e-15) return {0, 0, 0, 0};
+    const double k = std::atan2(s, q[0]) / s;
+    return {0, q[1] * k, q[2] * k, q[3] * k};
+}
+
+/// exp of a pure quaternion (0, v): (cos |v|, v / |v| sin |v|).
+Quat expPure(const Quat& v) {
+    const double a = std::sqrt(v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+    if (a < 1e-15) return {1, v[1], v[2], v[3]};
+    const double k = std::sin(a) / a;
+    return {std::cos(a), v[1] * k, v[2] * k, v[3] * k};
+}
+
+/// Shoemake's squad through unit quaternions @p q (consecutive ones made to share a hemisphere
+/// first): between keys k and k+1 at u.
+Quat squad(std::vector<Quat> q, std::size_t k, double u) {
+    for (std::size_t i = 1; i < q.size(); ++i)
+        if (dot4(q[i - 1], q[i]) < 0)
+            for (double& c : q[i]) c = -c;
+    const auto inner = [&q](std::size_t i) -> Quat {
+        if (i == 0 || i + 1 == q.size()) return q[i];
+        const Quat inv = conjugate(q[i]);
+        const Quat a = logUnit(multiply(inv, q[i + 1])), b = logUnit(multiply(inv, q[i - 1]));
+        return multiply(q[i], expPure({0, -(a[1] + b[1]) / 4, -(a[2] + b[2]) / 4, -(a[3] + b[3]) / 4}));
+    };
+    return slerp(slerp(q[k], q[k + 1], u, false), slerp(inner(k), inner(k + 1), u, false), 2 * u * (1 - u), false);
+}
+
+/// Keys of width numbers each, at strictly increasing times: the in and out slopes (value per
+/// second) of every key, by Kochanek-Bartels (tcb: 3 per key; empty is Catmull-Rom).
+std::pair<std::vector<double>, std::vector<double>> keySlopes(const std::vector<double>& times, const std::vector<double>& values,
+                                                              std::size_t w, const std::vector<double>& tcb) {
+    const std::size_t n = times.size();
+    std::vector<double> in(n * w, 0.0), out(n * w, 0.0);
+    if (n < 2) return {in, out};
+    for (std::size_t k = 0; k < n; ++k) {
+        // The intervals before and after key k; at the ends the key is mirrored.
+        const double dtIn = k > 0 ? times[k] - times[k - 1] : times[1] - times[0];
+        const double dtOut = k + 1 < n ? times[k + 1] - times[k] : times[n - 1] - times[n - 2];
+        const double tension = tcb.empty() ? 0 : tcb[3 * k], continuity = tcb.empty() ? 0 : tcb[3 * k + 1], bias = tcb.empty() ? 0 : tcb[3 * k + 2];
+        const double scale = 2 / (dtIn + dtOut);
+        const double outIn = (1 - tension) * (1 - continuity) * (1 + bias) / 2, outOut = (1 - tension) * (1 + continuity) * (1 - bias) / 2;
+        const double inIn = (1 - tension) * (1 + continuity) * (1 + bias) / 2, inOut = (1 - tension) * (1 - continuity) * (1 - bias) / 2;
+        for (std::size_t i = 0; i < w; ++i) {
+            const double v = values[k * w + i];
+            const double dIn = k > 0 ? v - values[(k - 1) * w + i] : values[w + i] - values[i];
+            const double dOut = k + 1 < n ? values[(k + 1) * w + i] - v : v - values[(n - 2) * w + i];
+            out[k * w + i] = (outIn * dIn + outOut * dOut) * scale;
+            in[k * w + i] = (inIn * dIn + inOut * dOut) * scale;
+        }
+    }
+    return {in, out};
+}
+
+/// The cubic segment from key k to k+1 at u: Bezier control points from the values and slopes.
+void cubicSegment(const double* a, const double* b, const double* outA, const double* inB, double dt, double u, std::size_t w, double* result) {
+    const double b0 = geom::bernstein(0, 3, u), b1 = geom::bernstein(1, 3, u), b2 = geom::bernstein(2, 3, u), b3 = geom::bernstein(3, 3, u);
+    for (std::size_t i = 0; i < w; ++i)
+        result[i] = b0 * a[i] + b1 * (a[i] + outA[i] * dt / 3) + b2 * (b[i] - inB[i] * dt / 3) + b3 * b[i];
 }
 
 /// One key's transform split into translation, handedness, rotation and stretch.
@@ -134,7 +214,62 @@ std::vector<double> blendTransforms(const double* a, const double* b, double u) 
     return out;
 }
 
+/// A cubic kind on transform keys: translation and stretch along the kind's curve, rotation by squad.
+std::vector<double> cubicTransforms(const AnimationTrack& track, std::size_t k, double u) {
+    const std::size_t n = track.times.size();
+    std::vector<double> parts(n * 12);  // translation, then the stretch's nine entries
+    std::vector<Quat> rotations(n);
+    double handedness = 1;
+    for (std::size_t i = 0; i < n; ++i) {
+        const TransformParts p = split(track.values.data() + i * 16);
+        std::copy(p.translation.begin(), p.translation.end(), parts.begin() + i * 12);
+        std::copy(p.stretch.begin(), p.stretch.end(), parts.begin() + i * 12 + 3);
+        rotations[i] = p.rotation;
+        if (i == k) handedness = p.handedness;
+    }
+    const auto [in, out] = keySlopes(track.times, parts, 12, track.interpolation == TrackInterpolation::KochanekBartels ? track.tcb : std::vector<double>{});
+    std::array<double, 12> blended;
+    cubicSegment(parts.data() + k * 12, parts.data() + (k + 1) * 12, out.data() + k * 12, in.data() + (k + 1) * 12, track.times[k + 1] - track.times[k], u, 12,
+                 blended.data());
+    Mat3 s;
+    std::copy(blended.begin() + 3, blended.end(), s.begin());
+    const Mat3 linear = multiply(rotationOf(squad(rotations, k, u)), s);
+    std::vector<double> result(16, 0.0);
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) result[i * 4 + j] = handedness * linear[i * 3 + j];
+        result[i * 4 + 3] = blended[i];
+    }
+    result[15] = 1;
+    return result;
+}
+
+/// The spec of @p property of the core node type @p type (nullptr: not a core type's, or no such property).
+const ParameterSpec* corePropertySpec(const std::string& type, const std::string& property) {
+    static const std::vector<NodeTypeSpec> types = coreNodeTypes();
+    for (const NodeTypeSpec& t : types) {
+        if (t.type != type) continue;
+        for (const ParameterSpec& p : t.properties)
+            if (p.name == property) return &p;
+    }
+    return nullptr;
+}
+
+bool isCubic(TrackInterpolation i) {
+    return i == TrackInterpolation::CatmullRom || i == TrackInterpolation::KochanekBartels || i == TrackInterpolation::Bezier;
+}
+
 }  // namespace
+
+const char* interpolationName(TrackInterpolation interpolation) {
+    switch (interpolation) {
+        case TrackInterpolation::Step: return "step";
+        case TrackInterpolation::Linear: return "linear";
+        case TrackInterpolation::CatmullRom: return "catmull-rom";
+        case TrackInterpolation::KochanekBartels: return "kochanek-bartels";
+        case TrackInterpolation::Bezier: return "bezier";
+    }
+    return "linear";
+}
 
 Result<AnimationTrack> trackFromNode(const Scene& scene, const Node& node) {
     using R = Result<AnimationTrack>;
@@ -154,9 +289,12 @@ Result<AnimationTrack> trackFromNode(const Scene& scene, const Node& node) {
     if (!interpolation) return R::failureFrom(interpolation);
     if (property->empty()) return bad<AnimationTrack>(node, "property 'property' must name the property of its parent it animates");
     track.property = *property;
-    if (*interpolation == "step") track.interpolation = TrackInterpolation::Step;
-    else if (*interpolation != "linear")
-        return bad<AnimationTrack>(node, "unknown interpolation '" + *interpolation + "' (step or linear)");
+    bool known = false;
+    for (auto kind : {TrackInterpolation::Step, TrackInterpolation::Linear, TrackInterpolation::CatmullRom, TrackInterpolation::KochanekBartels,
+                      TrackInterpolation::Bezier})
+        if (*interpolation == interpolationName(kind)) track.interpolation = kind, known = true;
+    if (!known)
+        return bad<AnimationTrack>(node, "unknown interpolation '" + *interpolation + "' (step, linear, catmull-rom, kochanek-bartels or bezier)");
     if (times->empty()) return bad<AnimationTrack>(node, "property 'times' needs at least one key");
     for (std::size_t i = 0; i < times->size(); ++i) {
         if (!std::isfinite((*times)[i])) return bad<AnimationTrack>(node, "property 'times' must be finite");
@@ -183,11 +321,43 @@ Result<AnimationTrack> trackFromNode(const Scene& scene, const Node& node) {
             const Value key = std::vector<double>(values->begin() + k * 16, values->begin() + (k + 1) * 16);
             if (std::string problem = transformProblem(key); !problem.empty())
                 return bad<AnimationTrack>(node, "key " + std::to_string(k) + ": " + problem);
-            if (k > 0 && track.interpolation == TrackInterpolation::Linear &&
+            if (k > 0 && track.interpolation != TrackInterpolation::Step &&
                 split(values->data() + (k - 1) * 16).handedness != split(values->data() + k * 16).handedness)
                 return bad<AnimationTrack>(node, "keys " + std::to_string(k - 1) + " and " + std::to_string(k) +
                                                      " differ in handedness (one mirrors) and cannot be blended: use step interpolation");
         }
+    // Kochanek-Bartels' tension, continuity and bias; Bezier's handles.
+    auto tcb = listProperty(node, "tcb");
+    auto tangents = listProperty(node, "tangents");
+    if (!tcb) return R::failureFrom(tcb);
+    if (!tangents) return R::failureFrom(tangents);
+    const std::size_t keys = times->size();
+    for (double v : *tcb)
+        if (!std::isfinite(v)) return bad<AnimationTrack>(node, "property 'tcb' must be finite");
+    for (double v : *tangents)
+        if (!std::isfinite(v)) return bad<AnimationTrack>(node, "property 'tangents' must be finite");
+    if (!tcb->empty()) {
+        if (track.interpolation != TrackInterpolation::KochanekBartels)
+            return bad<AnimationTrack>(node, "property 'tcb' (tension, continuity, bias) applies to kochanek-bartels interpolation only");
+        if (tcb->size() == 3) {
+            for (std::size_t k = 0; k < keys; ++k) track.tcb.insert(track.tcb.end(), tcb->begin(), tcb->end());
+        } else if (tcb->size() == 3 * keys) {
+            track.tcb = *tcb;
+        } else {
+            return bad<AnimationTrack>(node, "property 'tcb' must hold 3 numbers (tension, continuity, bias) for every key, or 3 per key (" +
+                                                 std::to_string(keys) + " keys), not " + std::to_string(tcb->size()));
+        }
+    }
+    if (!tangents->empty()) {
+        if (track.interpolation != TrackInterpolation::Bezier)
+            return bad<AnimationTrack>(node, "property 'tangents' (the keys' handles) applies to bezier interpolation only");
+        if (track.width == 16)
+            return bad<AnimationTrack>(node, "property 'tangents' cannot hold a transform's handles: a transform's bezier keys take Catmull-Rom slopes and squad");
+        if (tangents->size() != 2 * track.width * keys)
+            return bad<AnimationTrack>(node, "property 'tangents' must hold " + std::to_string(2 * track.width) + " numbers per key (in slopes, then out slopes; " +
+                                                 std::to_string(keys) + " keys), not " + std::to_string(tangents->size()));
+        track.tangents = *tangents;
+    }
     track.times = std::move(*times);
     track.values = std::move(*values);
     return track;
@@ -202,15 +372,32 @@ Result<Value> trackValueAt(const Scene& scene, const AnimationTrack& track, doub
         k = keys - 1;
     } else if (time > track.times.front()) {
         k = static_cast<std::size_t>(std::upper_bound(track.times.begin(), track.times.end(), time) - track.times.begin()) - 1;
-        if (track.interpolation == TrackInterpolation::Linear) u = (time - track.times[k]) / (track.times[k + 1] - track.times[k]);
+        if (track.interpolation != TrackInterpolation::Step) u = (time - track.times[k]) / (track.times[k + 1] - track.times[k]);
     }
     const double* a = track.values.data() + k * w;
     std::vector<double> out(a, a + w);
     if (u > 0) {
         const double* b = a + w;
-        if (w == 16) out = blendTransforms(a, b, u);
-        else
+        if (isCubic(track.interpolation) && w == 16) {
+            out = cubicTransforms(track, k, u);
+        } else if (isCubic(track.interpolation)) {
+            std::vector<double> in, outSlopes;
+            if (track.interpolation == TrackInterpolation::Bezier && !track.tangents.empty()) {
+                in.resize(keys * w), outSlopes.resize(keys * w);
+                for (std::size_t key = 0; key < keys; ++key)
+                    for (std::size_t i = 0; i < w; ++i) {
+                        in[key * w + i] = track.tangents[key * 2 * w + i];
+                        outSlopes[key * w + i] = track.tangents[key * 2 * w + w + i];
+                    }
+            } else {
+                std::tie(in, outSlopes) = keySlopes(track.times, track.values, w, track.tcb);
+            }
+            cubicSegment(a, b, outSlopes.data() + k * w, in.data() + (k + 1) * w, track.times[k + 1] - track.times[k], u, w, out.data());
+        } else if (w == 16) {
+            out = blendTransforms(a, b, u);
+        } else {
             for (std::size_t i = 0; i < w; ++i) out[i] = a[i] + u * (b[i] - a[i]);
+        }
     }
     const Node* target = scene.find(track.target);
     const Value* current = target ? target->property(track.property) : nullptr;
@@ -243,6 +430,15 @@ Result<Scene> sceneAtTime(const Scene& scene, double time) {
         if (!track) return Result<Scene>::failureFrom(track);
         auto value = trackValueAt(scene, *track, time);
         if (!value) return Result<Scene>::failureFrom(value);
+        // A core type's property keeps its range at every time (a cubic curve may overshoot).
+        if (const ParameterSpec* spec = corePropertySpec(scene.node(track->target).type, track->property))
+            if (auto checked = checkParameterValue(*spec, *value); !checked) {
+                std::string message = checked.diagnostics().front().message;
+                if (message.rfind("parameter ", 0) == 0) message.replace(0, 10, "property ");
+                char at[64];
+                std::snprintf(at, sizeof at, " at %g s", time);
+                return Result<Scene>::failure(message + at + " (animated by " + describeNode(scene.node(id)) + ")", describeNode(scene.node(track->target)));
+            }
         if (auto set = out.setProperty(track->target, track->property, std::move(*value)); !set) return Result<Scene>::failureFrom(set);
     }
     if (auto ok = checkScene(out); !ok) return Result<Scene>::failureFrom(ok);

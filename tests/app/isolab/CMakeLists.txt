@@ -16,7 +16,7 @@ endif()
 # The plugin panels' test loads the primitives plugin and its ui module from the build's plugin folder;
 # the render dock's test the ray tracer's scene renderer; the radiosity panel's test the radiosity
 # plugin and its ui module.
-foreach(plugin primitives primitives_ui sweeps sweeps_ui raytracer radiosity radiosity_ui)
+foreach(plugin primitives primitives_ui sweeps sweeps_ui raytracer radiosity radiosity_ui animation animation_ui)
   if(TARGET isolab_plugin_${plugin})
     add_dependencies(test_app isolab_plugin_${plugin})
   endif()

@@ -110,7 +110,25 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"subdivision.curve", {{"points", "0,0,0,10,0,10,20,0,0,30,0,10"}, {"scheme", "four-point"}, {"levels", "2"}}},
         // The radiosity plugin: the Cornell box document scene, baked into a coloured PLY.
         {"radiosity.solve", {{"input", (scenes / "cornell-box.scene.json").string()}, {"solver", "gauss-seidel"}, {"element-size", "200"}}},
+        // The animation plugin: a two-joint arm (written below) as a keyed figure, the ball skinned
+        // to it, IK on the figure, a small cloth dropped on a floor.
+        {"animation.mocap", {{"input", (dir / "arm.bvh").string()}, {"up", "y"}, {"fps", "10"}}},
+        {"animation.skin", {{"input", mesh.string()}, {"motion", (dir / "arm.bvh").string()}, {"up", "y"}, {"time", "0.5"}}},
+        {"animation.ik", {{"input", (dir / "arm.scene.json").string()}, {"effector", "Elbow_End"}, {"target", "30,60,10"}, {"time", "0.5"}}},
+        {"animation.cloth", {{"input", (dir / "ball.scene.json").string()}, {"particles", "5"}, {"size", "50"}, {"frames", "4"}}},
     };
+    writeText(dir / "ball.scene.json", R"({"format": "isolab-scene", "version": 1, "root": 1, "next_id": 3, "nodes": [
+        {"id": 1, "type": "group", "name": "Scene", "children": [2]},
+        {"id": 2, "type": "primitive", "name": "ball", "properties": {"shape": "sphere", "radius": 20.0}}]})");
+    writeText(dir / "arm.bvh", "HIERARCHY\nROOT Shoulder\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                               " JOINT Elbow\n {\n  OFFSET 50 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 50 0 0\n  }\n }\n}\n"
+                               "MOTION\nFrames: 2\nFrame Time: 1\n0 0 0 0 0 0 0 0 0\n0 0 0 0 0 0 90 0 0\n");
+    {
+        const auto figure = test::runProcess(ISOLAB_CLI, {"mocap", (dir / "arm.bvh").string(), "--up", "y", "-o", (dir / "arm.scene.json").string()},
+                                             {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+        INFO(figure.err);
+        REQUIRE(figure.status == 0);
+    }
     writeText(dir / "cube.obj", "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n"
                                 "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
     for (const char* file : {"sphere.step", "sphere.igs"}) {
@@ -133,7 +151,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         const auto parameters = algorithm->parameters();
         const std::string ext = splineExtensions.count(id)                           ? splineExtensions.at(id)
                                 : id == "raytracer.render" || id == "volume.slice" ? ".png"
-                                : id == "volume.info" || id == "subdivision.curve"  ? ".json"
+                                : id == "volume.info" || id == "subdivision.curve" || id == "animation.mocap" || id == "animation.ik" ? ".json"
                                 : id == "subdivision.surface"                       ? ".obj"
                                                                                     : ".ply";
         const auto gui = dir / (id + ".gui" + ext), cli = dir / (id + ".cli" + ext);

@@ -147,7 +147,7 @@ TEST_CASE("Scene time: bad tracks are refused naming the animation node", "[scen
           where + "property 'times' needs at least one key");
     CHECK(errorOf(sceneAtTime(track({{"property", std::string("radius")}, {"times", std::vector<double>{0}}, {"values", std::vector<double>{1}},
                                      {"interpolation", std::string("cubic")}}),
-                              0)) == where + "unknown interpolation 'cubic' (step or linear)");
+                              0)) == where + "unknown interpolation 'cubic' (step, linear, catmull-rom, kochanek-bartels or bezier)");
     std::vector<double> singular = matrixOf(geom::Transform{});
     singular[5] = 0;
     std::vector<double> bad = keys({geom::Transform{}});
@@ -167,7 +167,7 @@ TEST_CASE("Scene time: keys that land outside a property's range fail at the nod
     const Scene glass = animated("material", {}, {{"property", std::string("transparency")}, {"times", std::vector<double>{0, 1}},
                                                   {"values", std::vector<double>{0, 2}}});
     CHECK(sceneAtTime(glass, 0.25));
-    CHECK(errorOf(sceneAtTime(glass, 1)) == "material 'target' (node 2): property 'transparency' must lie in [0, 1]");
+    CHECK(errorOf(sceneAtTime(glass, 1)) == "material 'target' (node 2): property 'transparency' 2 is outside the range [0, 1] at 1 s (animated by animation 'track' (node 3))");
     CHECK(checkScene(glass));  // the track itself is well formed
 
     // Two tracks of one property: the second is refused.

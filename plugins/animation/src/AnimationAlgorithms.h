@@ -1,0 +1,17 @@
+#pragma once
+/// @file AnimationAlgorithms.h
+/// @brief The animation plugin's algorithms (one file each): animation.mocap (verb `mocap`),
+/// animation.skin (verb `skin`), animation.cloth (verb `cloth`), animation.ik (verb `ik`).
+
+#include <memory>
+
+#include "isolab/plugin/Algorithm.h"
+
+namespace isolab::animation {
+
+std::unique_ptr<plugin::Algorithm> makeMocapAlgorithm();
+std::unique_ptr<plugin::Algorithm> makeSkinAlgorithm();
+std::unique_ptr<plugin::Algorithm> makeClothAlgorithm();
+std::unique_ptr<plugin::Algorithm> makeIkAlgorithm();
+
+}  // namespace isolab::animation

@@ -1,0 +1,190 @@
+// animation.skin (verb `skin`): a mesh bound to a BVH skeleton by automatic weights and posed at a
+// time t (or at every key of a span, as a numbered sequence) by linear-blend or dual-quaternion
+// skinning. Parameter table at the top, then the run.
+#include "AnimationAlgorithms.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "Bvh.h"
+#include "Skinning.h"
+#include "isolab/plugin/Command.h"
+#include "isolab/plugin/Registry.h"
+#include "isolab/volume/MemoryBudget.h"
+
+namespace isolab::animation {
+
+using namespace plugin;
+
+namespace {
+
+constexpr const char* kId = "animation.skin";
+
+std::vector<ParameterSpec> skinParameters() {
+    return {
+        param::path("input", PathRole::Input).withExtensions({".ply", ".stl", ".obj", ".off"})
+            .withHelp("the mesh to skin, in the skeleton's rest (bind) pose, mm, in the scene frame `mocap` gives the figure (same --scale/--height/--up)"),
+        param::path("motion", PathRole::Input).withExtensions({".bvh"}).withHelp("the BVH file whose skeleton and motion move the mesh"),
+        param::path("output", PathRole::Output).withExtensions({".ply", ".stl", ".obj", ".off"}).withShortName('o').makeOptional()
+            .withHelp("the mesh posed at --time (written atomically)"),
+        param::path("sequence", PathRole::Output).makeOptional()
+            .withHelp("a folder: the mesh posed at every key from --start to --end at --fps, as frame_0000.ply, frame_0001.ply, ..."),
+        param::real("time", 0.0).withMinimum(0).withUnits("s").withHelp("--output: the time of the pose, from the motion's first frame"),
+        param::real("start", 0.0).withMinimum(0).withUnits("s").withHelp("--sequence: the first time"),
+        param::real("end", 0.0).withMinimum(0).withUnits("s").withHelp("--sequence: the last time (0: the motion's last frame)"),
+        param::real("fps", 30.0).withRange(0, 1000, true).withUnits("1/s").withHelp("--sequence: frames per second"),
+        param::choice("method", {"dual-quaternion", "linear-blend"}, "dual-quaternion")
+            .withHelp("dual-quaternion skinning (keeps a twisted limb's volume) or linear blend skinning"),
+        param::choice("weights", {"heat", "distance"}, "heat")
+            .withHelp("automatic weights: heat diffusion over the surface (Baran & Popovic 2007) or inverse distance to the bones"),
+        param::integer("influences", 4).withRange(1, 4).withHelp("bones per vertex at most"),
+        param::real("falloff", 2.0).withRange(0, 16, true).withHelp("distance weights: the power of 1 / distance"),
+        param::real("scale", 0.0).withMinimum(0).withUnits("mm per unit").withHelp("mm per BVH unit, as for mocap (0: from --height, or 1)"),
+        param::real("height", 0.0).withMinimum(0).withUnits("mm").withHelp("the skeleton's rest height, as for mocap (0: use --scale)"),
+        param::choice("up", {"z", "y"}, "z").withHelp("the skeleton's up axis in the mesh's frame, as for mocap"),
+        param::integer("threads", 0).withRange(0, 1024).withHelp("worker threads (0: all cores)"),
+        param::text("max-memory").makeOptional().withHelp("memory budget for the heat weights' solve, e.g. 2G (default: available physical memory)"),
+        param::boolean("add-to-scene", false).withHelp("add the mesh posed at --time to the document (one undo step)"),
+    };
+}
+
+AlgorithmInfo skinInfo() {
+    return {.id = kId, .label = "Skin mesh",
+            .summary = "Binds a mesh to a BVH skeleton by automatic weights and poses it by dual-quaternion or linear blend skinning.",
+            .category = "Animation", .verb = "skin", .positionals = {"input"},
+            .details = "The bones are the segments from each joint to its children in the rest pose; a vertex follows up to four of them.\n"
+                       "JSON keys: input, motion, vertices, bones, method, weights, time_s, frames, max_displacement_mm, output, sequence."};
+}
+
+/// The skeleton's world-from-joint transforms of @p pose in the mesh's frame: up turn, mm.
+std::vector<geom::Transform> worldTransforms(const Skeleton& skeleton, const Pose& pose, const geom::Transform& frame) {
+    std::vector<geom::Transform> out = forwardKinematics(skeleton, pose);
+    for (auto& t : out) t = frame * t;
+    return out;
+}
+
+struct Rig {
+    std::vector<BoneSegment> segments;  ///< in the mesh's frame, mm
+    std::vector<int> joints;            ///< the joint each segment moves with
+};
+
+Rig rigOf(const Skeleton& skeleton, const geom::Transform& frame) {
+    Rig rig;
+    const auto world = worldTransforms(skeleton, skeleton.restPose(), frame);
+    for (int j = 0; j < static_cast<int>(skeleton.size()); ++j) {
+        if (skeleton.joint(j).endSite) continue;
+        const geom::Point3 from = world[static_cast<std::size_t>(j)](geom::Point3{0, 0, 0});
+        for (int c : skeleton.children(j)) {
+            const geom::Point3 to = world[static_cast<std::size_t>(c)](geom::Point3{0, 0, 0});
+            if (!(geom::length(to - from) > 1e-6)) continue;
+            rig.segments.push_back({from, to});
+            rig.joints.push_back(j);
+        }
+    }
+    return rig;
+}
+
+Result<RunOutput> runSkin(const ParameterValues& values, Context& context) {
+    using R = Result<RunOutput>;
+    if (!context.registry()) return R::failure("no registry to read meshes with", kId);
+    const std::string input = values.getString("input"), motionPath = values.getString("motion");
+    if (!values.has("output") && !values.has("sequence") && !values.getBool("add-to-scene"))
+        return R::failure({parameterError("output", "is required (or --sequence, or --add-to-scene): where the skinned mesh goes", kId)});
+    auto mesh = context.registry()->readMesh(input, context);
+    if (!mesh) return R::failureFrom(mesh);
+    auto motion = readBvh(motionPath);
+    if (!motion) return R::failureFrom(motion);
+    for (const auto& d : motion.diagnostics()) context.warn(d.location + ": " + d.message, kId);
+    const Skeleton& skeleton = motion->skeleton;
+    const double rest = restHeight(skeleton);
+    const double mm = values.getDouble("scale") > 0 ? values.getDouble("scale") : values.getDouble("height") > 0 && rest > 0 ? values.getDouble("height") / rest : 1.0;
+    const geom::Transform frame = (values.getString("up") == "z" ? geom::Transform::rotateX(M_PI / 2) : geom::Transform{}) * geom::Transform::scale(mm);
+    const Rig rig = rigOf(skeleton, frame);
+    if (rig.segments.empty()) return R::failure(motionPath + ": the skeleton has no bone of non-zero length to bind to", kId);
+
+    WeightOptions weights;
+    weights.method = values.getString("weights") == "heat" ? WeightMethod::Heat : WeightMethod::Distance;
+    weights.maxInfluences = static_cast<int>(values.getInt("influences"));
+    weights.falloff = values.getDouble("falloff");
+    if (values.has("max-memory")) {
+        auto bytes = volume::parseMemorySize(values.getString("max-memory"));
+        if (!bytes) return R::failure({parameterError("max-memory", bytes.errorText(), kId)});
+        weights.maxMemoryBytes = static_cast<std::size_t>(*bytes);
+    } else {
+        weights.maxMemoryBytes = static_cast<std::size_t>(volume::availablePhysicalMemory());
+    }
+    if (!context.progress(0.1, "weights")) return R::failure({cancelledDiagnostic(kId)});
+    auto binding = automaticWeights(*mesh, rig.segments, weights);
+    if (!binding) return R::failureFrom(binding);
+    if (!context.progress(0.5, "skinning")) return R::failure({cancelledDiagnostic(kId)});
+
+    SkinOptions skin;
+    skin.method = values.getString("method") == "dual-quaternion" ? SkinningMethod::DualQuaternion : SkinningMethod::LinearBlend;
+    skin.threads = static_cast<int>(values.getInt("threads"));
+    const auto bind = worldTransforms(skeleton, skeleton.restPose(), frame);
+    const auto posedAt = [&](double t) -> Result<geom::TriangleMesh> {
+        const auto now = worldTransforms(skeleton, poseAt(*motion, t), frame);
+        std::vector<geom::Transform> perBone;
+        perBone.reserve(rig.joints.size());
+        for (int j : rig.joints) perBone.push_back(now[static_cast<std::size_t>(j)] * bind[static_cast<std::size_t>(j)].inverse());
+        return skinMesh(*mesh, *binding, perBone, skin);
+    };
+
+    RunOutput out;
+    out.report["input"] = input;
+    out.report["motion"] = motionPath;
+    out.report["vertices"] = static_cast<std::int64_t>(mesh->vertexCount());
+    out.report["bones"] = static_cast<std::int64_t>(rig.segments.size());
+    out.report["method"] = values.getString("method");
+    out.report["weights"] = values.getString("weights");
+    const double t = values.getDouble("time");
+    auto posed = posedAt(t);
+    if (!posed) return R::failureFrom(posed);
+    double moved = 0;
+    for (std::size_t v = 0; v < mesh->vertexCount(); ++v) {
+        const auto &a = mesh->positions[v], &b = posed->positions[v];
+        moved = std::max(moved, static_cast<double>(std::hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2])));
+    }
+    out.report["time_s"] = t;
+    out.report["max_displacement_mm"] = moved;
+    if (values.has("output")) {
+        const std::filesystem::path output = values.getString("output");
+        if (auto ok = context.registry()->writeMesh(*posed, output, context); !ok) return R::failureFrom(ok);
+        out.report["output"] = output.string();
+        out.files.push_back(output);
+    }
+    if (values.has("sequence")) {
+        const std::filesystem::path folder = values.getString("sequence");
+        std::error_code ec;
+        std::filesystem::create_directories(folder, ec);
+        if (ec) return R::failure("cannot make the folder: " + ec.message(), folder.string());
+        const double start = values.getDouble("start");
+        const double end = values.getDouble("end") > 0 ? std::min(values.getDouble("end"), motion->durationSeconds()) : motion->durationSeconds();
+        if (start > end) return R::failure({parameterError("start", "lies after the end of the motion (" + std::to_string(end) + " s)", kId)});
+        const auto frames = static_cast<std::size_t>(std::floor((end - start) * values.getDouble("fps") + 1e-9)) + 1;
+        for (std::size_t f = 0; f < frames; ++f) {
+            if (!context.progress(0.5 + 0.5 * static_cast<double>(f) / static_cast<double>(frames), "frame " + std::to_string(f)))
+                return R::failure({cancelledDiagnostic(kId)});
+            auto posedFrame = posedAt(start + static_cast<double>(f) / values.getDouble("fps"));
+            if (!posedFrame) return R::failureFrom(posedFrame);
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%04zu.ply", f);
+            if (auto ok = context.registry()->writeMesh(*posedFrame, folder / name, context); !ok) return R::failureFrom(ok);
+            out.files.push_back(folder / name);
+        }
+        out.report["sequence"] = folder.string();
+        out.report["frames"] = static_cast<std::int64_t>(frames);
+    }
+    if (values.getBool("add-to-scene")) {
+        auto shared = std::make_shared<const geom::TriangleMesh>(std::move(*posed));
+        out.command = std::make_unique<AddNodeCommand>(singleNode("mesh", std::filesystem::path(input).stem().string() + " skinned", {{"source", Value(std::string(kId))}}, std::move(shared)));
+    }
+    context.progress(1.0, "done");
+    return out;
+}
+
+}  // namespace
+
+std::unique_ptr<Algorithm> makeSkinAlgorithm() { return makeAlgorithm(skinInfo(), skinParameters(), runSkin); }
+
+}  // namespace isolab::animation

@@ -1,0 +1,249 @@
+// The animation verbs as a user runs them (isolab-cli mocap, skin): a CMU capture becomes a scene
+// whose joint nodes, evaluated at any time t (sceneAtTime), stand where forward kinematics of the
+// BVH puts the joints; the ray tracer renders it at two times and the figure has moved; a cylinder
+// skinned to a two-bone BVH arm bends with it; bad files and options fail with exit status 2 or 3
+// and a message, writing nothing.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "Bvh.h"
+#include "FigureScene.h"
+#include "PngImage.h"
+#include "RunProcess.h"
+#include "TempDir.h"
+#include "isolab/geom/MeshIO.h"
+#include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
+#include "isolab/plugin/SceneTime.h"
+
+using namespace isolab;
+using namespace isolab::animation;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const std::filesystem::path kCmu = "/usr/share/assimp/models/BVH/01_01.bvh";
+
+test::ProcessRun cli(const std::vector<std::string>& args) { return test::runProcess(ISOLAB_CLI, args); }
+
+/// The world position (mm) of the scene node named @p name at time @p t.
+geom::Point3 nodePosition(const plugin::Scene& scene, const std::string& name, double t) {
+    auto at = plugin::sceneAtTime(scene, t);
+    REQUIRE(at);
+    for (plugin::NodeId id : at->nodeIds())
+        if (at->node(id).name == name && at->node(id).type == "group") {
+            auto world = plugin::worldTransform(*at, id);
+            REQUIRE(world);
+            return (*world)(geom::Point3{0, 0, 0});
+        }
+    FAIL("no node " << name);
+    return {};
+}
+
+/// A two-joint arm along +x: shoulder at the origin, elbow at 50, wrist end site at 100; the elbow
+/// bends 90 degrees about z over one second (two frames).
+const char* kArm = R"(HIERARCHY
+ROOT Shoulder
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Elbow
+  {
+    OFFSET 50 0 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    End Site
+    {
+      OFFSET 50 0 0
+    }
+  }
+}
+MOTION
+Frames: 2
+Frame Time: 1
+0 0 0 0 0 0 0 0 0
+0 0 0 0 0 0 90 0 0
+)";
+
+}  // namespace
+
+TEST_CASE("mocap verb: a CMU capture becomes keyed joint nodes that stand where forward kinematics puts them", "[animation][mocap][cli]") {
+    REQUIRE(std::filesystem::exists(kCmu));  // assimp-testmodels (scripts/setup)
+    test::TempDir dir;
+    const auto scenePath = dir.path() / "walk.scene.json";
+    const auto run = cli({"mocap", kCmu.string(), "-o", scenePath.string(), "--height", "1750", "--fps", "30", "--end", "4"});
+    INFO(run.err);
+    REQUIRE(run.status == 0);
+    const auto report = nlohmann::json::parse(run.out);
+    CHECK(report["frames"] == 2752);
+    CHECK_THAT(report["frame_rate_hz"].get<double>(), WithinAbs(1 / 0.0083333, 1e-6));  // the file's "Frame Time: .0083333"
+    CHECK_THAT(report["end_s"].get<double>(), WithinAbs(4, 1e-9));
+    CHECK(report["keys"].get<int>() == report["keyed_joints"].get<int>() * 121);
+    CHECK_THAT(report["height_mm"].get<double>(), WithinAbs(1750, 1e-6));
+
+    auto scene = plugin::loadScene(scenePath);
+    REQUIRE(scene);
+    auto motion = readBvh(kCmu);
+    REQUIRE(motion);
+    const double mm = 1750 / restHeight(motion->skeleton);
+    // At keys (exact) and between them (slerped between keys 1/30 s apart: within a few mm).
+    for (double t : {0.0, 1.0, 2.5, 3.0 + 1.0 / 60}) {
+        const auto fk = jointWorldPositions(motion->skeleton, poseAt(*motion, t));
+        const double tolerance = std::abs(t * 30 - std::round(t * 30)) < 1e-9 ? 1e-6 * 1750 : 10.0;
+        for (const char* name : {"Hips", "LeftHand", "RightFoot", "Head"}) {
+            const auto j = motion->skeleton.find(name);
+            REQUIRE(j);
+            const geom::Point3 p = fk[static_cast<std::size_t>(*j)];
+            const geom::Point3 want{p.x * mm, -p.z * mm, p.y * mm};  // BVH's +y up turned onto +z
+            const geom::Point3 got = nodePosition(*scene, name, t);
+            CAPTURE(t, name);
+            CHECK_THAT(got.x, WithinAbs(want.x, tolerance));
+            CHECK_THAT(got.y, WithinAbs(want.y, tolerance));
+            CHECK_THAT(got.z, WithinAbs(want.z, tolerance));
+        }
+    }
+    // The figure stands: the head is above the feet at every key.
+    CHECK(nodePosition(*scene, "Head", 2).z > nodePosition(*scene, "LeftFoot", 2).z + 1000);
+
+    // The ray tracer renders the scene at two times; the figure has walked between them.
+    const auto a = dir.path() / "a.png", b = dir.path() / "b.png";
+    for (const auto& [time, png] : {std::pair{"0", a}, std::pair{"3.5", b}}) {
+        const auto render = cli({"render", scenePath.string(), "-o", png.string(), "--width", "160", "--height", "120", "--time", time});
+        INFO(render.err);
+        REQUIRE(render.status == 0);
+    }
+    test::PngImage imageA, imageB;
+    std::string error;
+    REQUIRE(test::readPngImage(a, imageA, error));
+    REQUIRE(test::readPngImage(b, imageB, error));
+    REQUIRE(imageA.width == 160);
+    std::size_t differing = 0, lit = 0;
+    for (std::size_t i = 0; i < imageA.rgba.size(); i += 4) {
+        differing += imageA.rgba[i] != imageB.rgba[i] ? 1 : 0;
+        lit += imageA.rgba[i] != imageA.rgba[0] ? 1 : 0;
+    }
+    CHECK(lit > 100);        // the figure is in view
+    CHECK(differing > 100);  // and moved
+}
+
+TEST_CASE("mocap verb: bad files and options fail with a message and write nothing", "[animation][mocap][cli]") {
+    test::TempDir dir;
+    const auto truncated = dir.path() / "short.bvh";
+    {
+        std::ofstream f(truncated);
+        f << std::string(kArm).substr(0, std::string(kArm).size() - 20);
+    }
+    const auto out = dir.path() / "out.scene.json";
+    const auto bad = cli({"mocap", truncated.string(), "-o", out.string()});
+    CHECK(bad.status == 3);
+    CHECK_THAT(bad.err, Contains("short.bvh"));
+    CHECK_FALSE(std::filesystem::exists(out));
+    const auto missing = cli({"mocap", (dir.path() / "none.bvh").string(), "-o", out.string()});
+    CHECK(missing.status != 0);
+    const auto negative = cli({"mocap", kCmu.string(), "-o", out.string(), "--fps", "-3"});
+    CHECK(negative.status == 2);
+    CHECK_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("skin verb: a cylinder on a two-bone arm bends with the elbow, its far end following the wrist", "[animation][skinning][cli]") {
+    test::TempDir dir;
+    const auto arm = dir.path() / "arm.bvh";
+    {
+        std::ofstream f(arm);
+        f << kArm;
+    }
+    // A cylinder of radius 5 along x from 0 to 100 (the arm in its rest pose, y up as the file).
+    geom::TriangleMesh tube;
+    const int rings = 41, segments = 16;
+    for (int r = 0; r < rings; ++r)
+        for (int s = 0; s < segments; ++s) {
+            const double a = 2 * M_PI * s / segments;
+            tube.positions.push_back({static_cast<float>(100.0 * r / (rings - 1)), static_cast<float>(5 * std::cos(a)), static_cast<float>(5 * std::sin(a))});
+        }
+    for (std::uint32_t r = 0; r + 1 < rings; ++r)
+        for (std::uint32_t s = 0; s < segments; ++s) {
+            const std::uint32_t p = r * segments + s, q = r * segments + (s + 1) % segments;
+            tube.triangles.push_back({p, q, q + segments});
+            tube.triangles.push_back({p, q + segments, p + segments});
+        }
+    const auto input = dir.path() / "tube.ply", output = dir.path() / "bent.ply";
+    REQUIRE(geom::writeMesh(tube, input));
+    const auto run = cli({"skin", input.string(), "--motion", arm.string(), "--up", "y", "--time", "1", "-o", output.string()});
+    INFO(run.err);
+    REQUIRE(run.status == 0);
+    const auto report = nlohmann::json::parse(run.out);
+    CHECK(report["bones"] == 2);
+    auto bent = geom::readMesh(output);
+    REQUIRE(bent);
+    REQUIRE(bent->vertexCount() == tube.vertexCount());
+    // The far ring follows the forearm turned 90 degrees about z at the elbow: x -> 50, y -> x - 50.
+    for (int s = 0; s < segments; ++s) {
+        const auto& p = bent->positions[static_cast<std::size_t>((rings - 1) * segments + s)];
+        const auto& q = tube.positions[static_cast<std::size_t>((rings - 1) * segments + s)];
+        CHECK_THAT(p[0], WithinAbs(50 - q[1], 0.05));
+        CHECK_THAT(p[1], WithinAbs(q[0] - 50, 0.05));
+    }
+    // The near ring stays with the upper arm (heat weights leave it a trace of the forearm's, under 1e-4).
+    CHECK_THAT(bent->positions[0][0], WithinAbs(0, 1e-2));
+    // A sequence of the whole motion at 4 frames per second: frames 0 to 4.
+    const auto seq = dir.path() / "seq";
+    const auto sequence = cli({"skin", input.string(), "--motion", arm.string(), "--up", "y", "--sequence", seq.string(), "--fps", "4", "--weights", "distance",
+                               "--method", "linear-blend"});
+    INFO(sequence.err);
+    REQUIRE(sequence.status == 0);
+    CHECK(nlohmann::json::parse(sequence.out)["frames"] == 5);
+    CHECK(std::filesystem::exists(seq / "frame_0004.ply"));
+    // No destination: a usage error.
+    CHECK(cli({"skin", input.string(), "--motion", arm.string()}).status == 2);
+}
+
+TEST_CASE("ik verb: a figure's arm reaches a target at a time t, keyed there, the rest of the motion unchanged", "[animation][ik][cli]") {
+    test::TempDir dir;
+    const auto arm = dir.path() / "arm.bvh", figure = dir.path() / "arm.scene.json", posed = dir.path() / "posed.scene.json";
+    {
+        std::ofstream f(arm);
+        f << kArm;
+    }
+    REQUIRE(cli({"mocap", arm.string(), "--up", "y", "-o", figure.string()}).status == 0);
+    auto before = plugin::loadScene(figure);
+    REQUIRE(before);
+    CHECK_THAT(nodePosition(*before, "Elbow_End", 0.5).x, WithinAbs(50 + 50 * std::cos(M_PI / 4), 1e-6));  // half way: the elbow at 45 degrees
+
+    // The wrist (the end site) to (30, 60, 10): both joints turn.
+    const auto run = cli({"ik", figure.string(), "--effector", "Elbow_End", "--joints", "2", "--target", "30,60,10", "--time", "0.5", "-o", posed.string()});
+    INFO(run.err);
+    REQUIRE(run.status == 0);
+    const auto report = nlohmann::json::parse(run.out);
+    CHECK(report["converged"] == true);
+    CHECK(report["joints"] == "Shoulder, Elbow");
+    CHECK_THAT(report["reach_mm"].get<double>(), WithinAbs(100, 1e-9));
+    auto after = plugin::loadScene(posed);
+    REQUIRE(after);
+    const geom::Point3 wrist = nodePosition(*after, "Elbow_End", 0.5);
+    CHECK(std::hypot(wrist.x - 30, wrist.y - 60, wrist.z - 10) < 0.5);
+    // The forearm keeps its length; the keys at 0 and 1 s are as they were.
+    const geom::Point3 elbow = nodePosition(*after, "Elbow", 0.5);
+    CHECK_THAT(std::hypot(wrist.x - elbow.x, wrist.y - elbow.y, wrist.z - elbow.z), WithinAbs(50, 1e-6));
+    for (double t : {0.0, 1.0}) {
+        const geom::Point3 a = nodePosition(*before, "Elbow_End", t), b = nodePosition(*after, "Elbow_End", t);
+        CHECK(std::hypot(a.x - b.x, a.y - b.y, a.z - b.z) < 1e-9);
+    }
+
+    // Out of reach: stretched toward the target, not converged, a warning; CCD as well.
+    const auto far = cli({"ik", figure.string(), "--effector", "Elbow_End", "--target", "0,300,0", "--method", "ccd", "-o", posed.string()});
+    REQUIRE(far.status == 0);
+    CHECK(nlohmann::json::parse(far.out)["converged"] == false);
+    CHECK_THAT(nlohmann::json::parse(far.out)["error_mm"].get<double>(), WithinAbs(200, 0.5));
+    CHECK_THAT(far.err, Contains("from the target"));
+    // No such joint, too long a chain: a clear error.
+    const auto missing = cli({"ik", figure.string(), "--effector", "Knee", "--target", "0,0,0", "-o", posed.string()});
+    CHECK(missing.status == 3);
+    CHECK_THAT(missing.err, Contains("no node named 'Knee'"));
+    const auto tooLong = cli({"ik", figure.string(), "--effector", "Elbow_End", "--joints", "5", "--target", "0,0,0", "-o", posed.string()});
+    CHECK(tooLong.status == 3);
+    CHECK_THAT(tooLong.err, Contains("joint(s) above it"));
+}

@@ -1,0 +1,110 @@
+// Editing animation keys as commands (SceneKeys.h): the first key makes the track, later keys
+// insert in time order or replace, the scene at t follows, every step undoes, the last key's
+// deletion removes the track, and what cannot be keyed is refused naming the node.
+#include <catch2/catch.hpp>
+
+#include "SceneNodes.h"
+#include "isolab/geom/Transform.h"
+#include "isolab/plugin/Command.h"
+#include "isolab/plugin/SceneKeys.h"
+#include "isolab/plugin/SceneQuery.h"
+#include "isolab/plugin/SceneTime.h"
+
+using namespace isolab;
+using namespace isolab::plugin;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+
+Scene sphereScene() {
+    Scene scene;
+    REQUIRE(scene.reset({test::sceneNode(1, "group", "Scene", {}, {2}),
+                         test::sceneNode(2, "primitive", "ball", {{"shape", std::string("sphere")}, {"radius", 4.0}, {"resolution", std::int64_t{16}}})},
+                        1, 10));
+    return scene;
+}
+
+void key(UndoStack& undo, Scene& scene, const std::string& property, double t) {
+    auto command = setKeyCommand(scene, 2, property, t);
+    REQUIRE(command);
+    REQUIRE(undo.push(std::move(*command)));
+}
+
+double radiusAt(const Scene& scene, double t) {
+    auto at = sceneAtTime(scene, t);
+    REQUIRE(at);
+    return std::get<double>(*at->node(2).property("radius"));
+}
+
+}  // namespace
+
+TEST_CASE("Scene keys: keys set from the stored value make a track that the scene follows, each one undoable", "[scene][time][keys]") {
+    Scene scene = sphereScene();
+    UndoStack undo(scene);
+    const auto keyable = keyableProperties(scene, 2);
+    REQUIRE(keyable.size() >= 3);
+    CHECK(keyable.front() == "transform");
+    CHECK(std::find(keyable.begin(), keyable.end(), "radius") != keyable.end());
+    CHECK(std::find(keyable.begin(), keyable.end(), "shape") == keyable.end());  // text
+
+    key(undo, scene, "radius", 0);
+    const NodeId track = trackOf(scene, 2, "radius");
+    REQUIRE(track != kNoNode);
+    CHECK(scene.node(track).parent == 2);
+    CHECK(keyTimes(scene, 2, "radius") == std::vector<double>{0});
+
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(2, "radius", Value(8.0))));
+    key(undo, scene, "radius", 2);
+    CHECK(keyTimes(scene, 2, "radius") == std::vector<double>{0, 2});
+    CHECK_THAT(radiusAt(scene, 1), WithinAbs(6, 1e-12));  // two keys: Catmull-Rom is the straight line
+
+    // A key between the two, inserted in time order; one at an existing time replaces it.
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(2, "radius", Value(5.0))));
+    key(undo, scene, "radius", 1);
+    CHECK(keyTimes(scene, 2, "radius") == std::vector<double>{0, 1, 2});
+    CHECK_THAT(radiusAt(scene, 1), WithinAbs(5, 1e-12));
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(2, "radius", Value(7.0))));
+    key(undo, scene, "radius", 2 + 1e-9);
+    CHECK(keyTimes(scene, 2, "radius") == std::vector<double>{0, 1, 2});
+    CHECK_THAT(radiusAt(scene, 2), WithinAbs(7, 1e-12));
+    undo.undo();
+    CHECK_THAT(radiusAt(scene, 2), WithinAbs(8, 1e-12));
+
+    // Deleting keys; the last one takes the track with it, and undo brings it back.
+    auto del = deleteKeyCommand(scene, 2, "radius", 1);
+    REQUIRE(del);
+    REQUIRE(undo.push(std::move(*del)));
+    CHECK(keyTimes(scene, 2, "radius") == std::vector<double>{0, 2});
+    for (double t : {0.0, 2.0}) {
+        auto d = deleteKeyCommand(scene, 2, "radius", t);
+        REQUIRE(d);
+        REQUIRE(undo.push(std::move(*d)));
+    }
+    CHECK(trackOf(scene, 2, "radius") == kNoNode);
+    undo.undo();
+    CHECK(keyTimes(scene, 2, "radius") == std::vector<double>{2});
+}
+
+TEST_CASE("Scene keys: a transform key without a stored transform is the identity, and transforms blend by squad", "[scene][time][keys]") {
+    Scene scene = sphereScene();
+    UndoStack undo(scene);
+    key(undo, scene, "transform", 0);
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(2, "transform", Value(transformValue(geom::Transform::translate({10, 0, 0}))))));
+    key(undo, scene, "transform", 1);
+    auto half = sceneAtTime(scene, 0.5);
+    REQUIRE(half);
+    CHECK_THAT(std::get<std::vector<double>>(*half->node(2).property("transform"))[3], WithinAbs(5, 1e-12));
+}
+
+TEST_CASE("Scene keys: what cannot be keyed is refused naming the node", "[scene][time][keys]") {
+    Scene scene = sphereScene();
+    auto text = setKeyCommand(scene, 2, "shape", 0);
+    REQUIRE_FALSE(text);
+    CHECK(text.diagnostics().front().location == "primitive 'ball' (node 2)");
+    CHECK(text.diagnostics().front().message == "property 'shape' is not a number, 3-vector or list of numbers, so it cannot be keyed");
+    CHECK_FALSE(setKeyCommand(scene, 2, "radius", std::nan("")));
+    CHECK_FALSE(setKeyCommand(scene, 99, "radius", 0));
+    auto none = deleteKeyCommand(scene, 2, "radius", 0);
+    REQUIRE_FALSE(none);
+    CHECK(none.diagnostics().front().message == "property 'radius' has no key at 0.000000 s");
+}
