@@ -1,7 +1,8 @@
 #pragma once
 /// @file AnimationAlgorithms.h
 /// @brief The animation plugin's algorithms (one file each): animation.mocap (verb `mocap`),
-/// animation.skin (verb `skin`), animation.cloth (verb `cloth`), animation.ik (verb `ik`).
+/// animation.skin (verb `skin`), animation.cloth (verb `cloth`), animation.ik (verb `ik`),
+/// animation.animate (verb `animate`).
 
 #include <memory>
 
@@ -13,5 +14,6 @@ std::unique_ptr<plugin::Algorithm> makeMocapAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeSkinAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeClothAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeIkAlgorithm();
+std::unique_ptr<plugin::Algorithm> makeAnimateAlgorithm();
 
 }  // namespace isolab::animation

@@ -9,6 +9,7 @@ void registerAnimation(isolab::plugin::Registrar& registrar) {
     registrar.addAlgorithm(isolab::animation::makeSkinAlgorithm());
     registrar.addAlgorithm(isolab::animation::makeClothAlgorithm());
     registrar.addAlgorithm(isolab::animation::makeIkAlgorithm());
+    registrar.addAlgorithm(isolab::animation::makeAnimateAlgorithm());
 }
 }  // namespace
 

@@ -71,8 +71,10 @@ void addCameraAndLight(Scene& scene, const Motion& motion, const FigureOptions& 
     const double distance = 2.3 * size;
     AddNodeCommand camera(singleNode("camera", "camera", {{"position", Value(eye)}, {"target", Value(centre)}, {"up", Value(up)}, {"fov", Value(35.0)},
                                                            {"near", Value(distance / 100)}, {"far", Value(distance * 10)}}));
-    const Vec3 down = options.zUp ? Vec3{0.3, 0.5, -1} : Vec3{0.3, -1, -0.5};
-    AddNodeCommand light(singleNode("light", "sun", {{"kind", Value(std::string("directional"))}, {"direction", Value(down)}, {"intensity", Value(1.0)}}));
+    // A point light above the camera, bright enough there (intensity is the irradiance at 1000 mm).
+    const Vec3 lamp = options.zUp ? Vec3{eye[0] + 0.5 * size, eye[1], eye[2] + 1.5 * size} : Vec3{eye[0] + 0.5 * size, eye[1] + 1.5 * size, eye[2]};
+    const double reach = std::hypot(lamp[0] - centre[0], lamp[1] - centre[1], lamp[2] - centre[2]) / 1000;
+    AddNodeCommand light(singleNode("light", "lamp", {{"kind", Value(std::string("point"))}, {"position", Value(lamp)}, {"intensity", Value(0.6 * reach * reach)}}));
     (void)camera.redo(scene);
     (void)light.redo(scene);
 }

@@ -9,6 +9,7 @@ void registerAnimationUi(isolab::plugin::UiRegistrar& registrar) {
     registrar.addPanel(std::make_unique<isolab::spec::AlgorithmPanelFactory>("animation.skin", QObject::tr("Skin mesh")));
     registrar.addPanel(std::make_unique<isolab::spec::AlgorithmPanelFactory>("animation.cloth", QObject::tr("Cloth")));
     registrar.addPanel(std::make_unique<isolab::spec::AlgorithmPanelFactory>("animation.ik", QObject::tr("Inverse kinematics")));
+    registrar.addPanel(std::make_unique<isolab::spec::AlgorithmPanelFactory>("animation.animate", QObject::tr("Render animation")));
 }
 }  // namespace
 

@@ -116,6 +116,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"animation.skin", {{"input", mesh.string()}, {"motion", (dir / "arm.bvh").string()}, {"up", "y"}, {"time", "0.5"}}},
         {"animation.ik", {{"input", (dir / "arm.scene.json").string()}, {"effector", "Elbow_End"}, {"target", "30,60,10"}, {"time", "0.5"}}},
         {"animation.cloth", {{"input", (dir / "ball.scene.json").string()}, {"particles", "5"}, {"size", "50"}, {"frames", "4"}}},
+        {"animation.animate", {{"input", (dir / "arm.scene.json").string()}, {"fps", "4"}, {"width", "32"}, {"height", "24"}}},
     };
     writeText(dir / "ball.scene.json", R"({"format": "isolab-scene", "version": 1, "root": 1, "next_id": 3, "nodes": [
         {"id": 1, "type": "group", "name": "Scene", "children": [2]},
@@ -151,6 +152,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         const auto parameters = algorithm->parameters();
         const std::string ext = splineExtensions.count(id)                           ? splineExtensions.at(id)
                                 : id == "raytracer.render" || id == "volume.slice" ? ".png"
+                                : id == "animation.animate"                         ? ".mp4"
                                 : id == "volume.info" || id == "subdivision.curve" || id == "animation.mocap" || id == "animation.ik" ? ".json"
                                 : id == "subdivision.surface"                       ? ".obj"
                                                                                     : ".ply";
