@@ -10,12 +10,15 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # FFmpeg's libraries (Debian's libavformat-dev, libavcodec-dev, libswscale-dev): VideoWriter.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ISOLAB_FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavformat libavcodec libswscale libavutil)
-target_link_libraries(isolab_animation_core PUBLIC isolab::geom isolab::plugin_api PRIVATE Eigen3::Eigen PkgConfig::ISOLAB_FFMPEG isolab_warnings)
+# tinygltf (Debian's shared library; TINYGLTF_IMPLEMENTATION is never defined here): GltfExport.
+find_package(TinyGLTF REQUIRED)
+target_link_libraries(isolab_animation_core PUBLIC isolab::geom isolab::plugin_api
+  PRIVATE Eigen3::Eigen PkgConfig::ISOLAB_FFMPEG TinyGLTF::TinyGLTF isolab_warnings)
 set_target_properties(isolab_animation_core PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 isolab_forbid_gui_links(isolab_animation_core)
 
-isolab_add_plugin(animation SOURCES src/AnimationPlugin.cpp src/MocapAlgorithm.cpp src/SkinAlgorithm.cpp src/ClothAlgorithm.cpp src/IkAlgorithm.cpp src/AnimateAlgorithm.cpp
+isolab_add_plugin(animation SOURCES src/AnimationPlugin.cpp src/MocapAlgorithm.cpp src/SkinAlgorithm.cpp src/ClothAlgorithm.cpp src/IkAlgorithm.cpp src/AnimateAlgorithm.cpp src/GltfAlgorithm.cpp
   LINKS isolab_animation_core isolab::volume
   UI_SOURCES ui/AnimationUi.cpp
   UI_LINKS isolab::plugin_shared_ui)

@@ -2,7 +2,7 @@
 /// @file AnimationAlgorithms.h
 /// @brief The animation plugin's algorithms (one file each): animation.mocap (verb `mocap`),
 /// animation.skin (verb `skin`), animation.cloth (verb `cloth`), animation.ik (verb `ik`),
-/// animation.animate (verb `animate`).
+/// animation.animate (verb `animate`), animation.gltf (verb `gltf`).
 
 #include <memory>
 
@@ -15,5 +15,6 @@ std::unique_ptr<plugin::Algorithm> makeSkinAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeClothAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeIkAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeAnimateAlgorithm();
+std::unique_ptr<plugin::Algorithm> makeGltfAlgorithm();
 
 }  // namespace isolab::animation

@@ -10,6 +10,7 @@ void registerAnimation(isolab::plugin::Registrar& registrar) {
     registrar.addAlgorithm(isolab::animation::makeClothAlgorithm());
     registrar.addAlgorithm(isolab::animation::makeIkAlgorithm());
     registrar.addAlgorithm(isolab::animation::makeAnimateAlgorithm());
+    registrar.addAlgorithm(isolab::animation::makeGltfAlgorithm());
 }
 }  // namespace
 

@@ -26,7 +26,7 @@ struct PressureProjector::Impl {
     int componentCount = 0;
     SparseMatrix matrix;
     std::unique_ptr<Eigen::SimplicialLDLT<SparseMatrix>> ldlt;
-    std::unique_ptr<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>>> cg;
+    std::unique_ptr<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>> cg;
     std::vector<double> phiOfCell;    // the last solution, per cell, to warm-start CG
 
     bool build(const MacGrid& grid, bool useDirect, std::string& error);
@@ -121,7 +121,7 @@ bool PressureProjector::Impl::build(const MacGrid& grid, bool useDirect, std::st
             return false;
         }
     } else {
-        cg = std::make_unique<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>>>();
+        cg = std::make_unique<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>>();
         cg->compute(matrix);
         if (cg->info() != Eigen::Success) {
             error = "fluid: the incomplete Cholesky preconditioner failed";

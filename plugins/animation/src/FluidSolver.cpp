@@ -190,7 +190,10 @@ Result<StableFluidSolver> StableFluidSolver::create(MacGrid grid, const StableFl
 }
 
 Status StableFluidSolver::substep(double dt) {
-    advect(m_grid, m_dye, dt, m_options.advection);
+    // The dye is advected only once something has been put in it.
+    std::vector<double> none;
+    const bool dyeActive = std::any_of(m_dye.begin(), m_dye.end(), [](double d) { return d != 0; });
+    advect(m_grid, dyeActive ? m_dye : none, dt, m_options.advection);
     addBodyForce(m_grid, m_options.gravity, dt);
     diffuse(m_grid, m_options.viscosity, dt);
     if (!m_grid.allFinite()) return Status::failure(detail::divergedMessage(m_stepCount, m_time, "non-finite velocity"));

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "Bvh.h"
+#include "FigureRig.h"
 #include "FigureScene.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/SceneFile.h"
@@ -113,10 +114,7 @@ Result<RunOutput> runMocap(const ParameterValues& values, Context& context) {
 
     FigureOptions options;
     options.name = std::filesystem::path(input).stem().string();
-    const double rest = restHeight(motion->skeleton);
-    options.mmPerUnit = values.getDouble("scale") > 0 ? values.getDouble("scale")
-                        : values.getDouble("height") > 0 && rest > 0 ? values.getDouble("height") / rest
-                                                                     : 1.0;
+    options.mmPerUnit = figureScale(values.getDouble("scale"), values.getDouble("height"), motion->skeleton);
     options.zUp = values.getString("up") == "z";
     options.keysPerSecond = values.getDouble("fps");
     options.startSeconds = values.getDouble("start");

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "Bvh.h"
+#include "FigureRig.h"
 #include "Skinning.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/Registry.h"
@@ -56,34 +57,6 @@ AlgorithmInfo skinInfo() {
                        "JSON keys: input, motion, vertices, bones, method, weights, time_s, frames, max_displacement_mm, output, sequence."};
 }
 
-/// The skeleton's world-from-joint transforms of @p pose in the mesh's frame: up turn, mm.
-std::vector<geom::Transform> worldTransforms(const Skeleton& skeleton, const Pose& pose, const geom::Transform& frame) {
-    std::vector<geom::Transform> out = forwardKinematics(skeleton, pose);
-    for (auto& t : out) t = frame * t;
-    return out;
-}
-
-struct Rig {
-    std::vector<BoneSegment> segments;  ///< in the mesh's frame, mm
-    std::vector<int> joints;            ///< the joint each segment moves with
-};
-
-Rig rigOf(const Skeleton& skeleton, const geom::Transform& frame) {
-    Rig rig;
-    const auto world = worldTransforms(skeleton, skeleton.restPose(), frame);
-    for (int j = 0; j < static_cast<int>(skeleton.size()); ++j) {
-        if (skeleton.joint(j).endSite) continue;
-        const geom::Point3 from = world[static_cast<std::size_t>(j)](geom::Point3{0, 0, 0});
-        for (int c : skeleton.children(j)) {
-            const geom::Point3 to = world[static_cast<std::size_t>(c)](geom::Point3{0, 0, 0});
-            if (!(geom::length(to - from) > 1e-6)) continue;
-            rig.segments.push_back({from, to});
-            rig.joints.push_back(j);
-        }
-    }
-    return rig;
-}
-
 Result<RunOutput> runSkin(const ParameterValues& values, Context& context) {
     using R = Result<RunOutput>;
     if (!context.registry()) return R::failure("no registry to read meshes with", kId);
@@ -96,10 +69,9 @@ Result<RunOutput> runSkin(const ParameterValues& values, Context& context) {
     if (!motion) return R::failureFrom(motion);
     for (const auto& d : motion.diagnostics()) context.warn(d.location + ": " + d.message, kId);
     const Skeleton& skeleton = motion->skeleton;
-    const double rest = restHeight(skeleton);
-    const double mm = values.getDouble("scale") > 0 ? values.getDouble("scale") : values.getDouble("height") > 0 && rest > 0 ? values.getDouble("height") / rest : 1.0;
-    const geom::Transform frame = (values.getString("up") == "z" ? geom::Transform::rotateX(M_PI / 2) : geom::Transform{}) * geom::Transform::scale(mm);
-    const Rig rig = rigOf(skeleton, frame);
+    const double mm = figureScale(values.getDouble("scale"), values.getDouble("height"), skeleton);
+    const geom::Transform frame = sceneFromSkeleton(mm, values.getString("up") == "z");
+    const FigureRig rig = figureRig(skeleton, frame);
     if (rig.segments.empty()) return R::failure(motionPath + ": the skeleton has no bone of non-zero length to bind to", kId);
 
     WeightOptions weights;
@@ -121,9 +93,9 @@ Result<RunOutput> runSkin(const ParameterValues& values, Context& context) {
     SkinOptions skin;
     skin.method = values.getString("method") == "dual-quaternion" ? SkinningMethod::DualQuaternion : SkinningMethod::LinearBlend;
     skin.threads = static_cast<int>(values.getInt("threads"));
-    const auto bind = worldTransforms(skeleton, skeleton.restPose(), frame);
+    const auto bind = sceneJointTransforms(skeleton, skeleton.restPose(), frame);
     const auto posedAt = [&](double t) -> Result<geom::TriangleMesh> {
-        const auto now = worldTransforms(skeleton, poseAt(*motion, t), frame);
+        const auto now = sceneJointTransforms(skeleton, poseAt(*motion, t), frame);
         std::vector<geom::Transform> perBone;
         perBone.reserve(rig.joints.size());
         for (int j : rig.joints) perBone.push_back(now[static_cast<std::size_t>(j)] * bind[static_cast<std::size_t>(j)].inverse());

@@ -117,6 +117,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"animation.ik", {{"input", (dir / "arm.scene.json").string()}, {"effector", "Elbow_End"}, {"target", "30,60,10"}, {"time", "0.5"}}},
         {"animation.cloth", {{"input", (dir / "ball.scene.json").string()}, {"particles", "5"}, {"size", "50"}, {"frames", "4"}}},
         {"animation.animate", {{"input", (dir / "arm.scene.json").string()}, {"fps", "4"}, {"width", "32"}, {"height", "24"}}},
+        {"animation.gltf", {{"input", (dir / "arm.bvh").string()}, {"mesh", mesh.string()}, {"up", "y"}, {"fps", "4"}}},
     };
     writeText(dir / "ball.scene.json", R"({"format": "isolab-scene", "version": 1, "root": 1, "next_id": 3, "nodes": [
         {"id": 1, "type": "group", "name": "Scene", "children": [2]},
@@ -153,6 +154,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         const std::string ext = splineExtensions.count(id)                           ? splineExtensions.at(id)
                                 : id == "raytracer.render" || id == "volume.slice" ? ".png"
                                 : id == "animation.animate"                         ? ".mp4"
+                                : id == "animation.gltf"                            ? ".glb"
                                 : id == "volume.info" || id == "subdivision.curve" || id == "animation.mocap" || id == "animation.ik" ? ".json"
                                 : id == "subdivision.surface"                       ? ".obj"
                                                                                     : ".ply";
