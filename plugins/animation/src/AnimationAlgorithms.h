@@ -2,7 +2,8 @@
 /// @file AnimationAlgorithms.h
 /// @brief The animation plugin's algorithms (one file each): animation.mocap (verb `mocap`),
 /// animation.skin (verb `skin`), animation.cloth (verb `cloth`), animation.ik (verb `ik`),
-/// animation.animate (verb `animate`), animation.gltf (verb `gltf`).
+/// animation.animate (verb `animate`), animation.gltf (verb `gltf`),
+/// animation.fluid (verb `fluid`).
 
 #include <memory>
 
@@ -16,5 +17,6 @@ std::unique_ptr<plugin::Algorithm> makeClothAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeIkAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeAnimateAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeGltfAlgorithm();
+std::unique_ptr<plugin::Algorithm> makeFluidAlgorithm();
 
 }  // namespace isolab::animation

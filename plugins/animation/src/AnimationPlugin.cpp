@@ -11,6 +11,7 @@ void registerAnimation(isolab::plugin::Registrar& registrar) {
     registrar.addAlgorithm(isolab::animation::makeIkAlgorithm());
     registrar.addAlgorithm(isolab::animation::makeAnimateAlgorithm());
     registrar.addAlgorithm(isolab::animation::makeGltfAlgorithm());
+    registrar.addAlgorithm(isolab::animation::makeFluidAlgorithm());
 }
 }  // namespace
 

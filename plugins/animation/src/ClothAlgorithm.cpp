@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "Cloth.h"
+#include "MeshSequence.h"
 #include "isolab/geom/MeshTransform.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/Registry.h"
@@ -54,7 +55,7 @@ std::vector<ParameterSpec> clothParameters() {
             .withHelp("the last frame's mesh (written atomically)"),
         param::path("sequence", PathRole::Output).makeOptional().withHelp("a folder: every frame as frame_0000.ply, frame_0001.ply, ..."),
         param::text("max-memory").makeOptional().withHelp("memory budget for the baked frames, e.g. 512M (default: available physical memory)"),
-        param::boolean("add-to-scene", false).withHelp("add the last frame to the document as a mesh node (one undo step)"),
+        param::boolean("add-to-scene", false).withHelp("add the baked frames to the document: a group of meshes shown one at a time, scrubbed in the Timeline (one undo step)"),
     };
 }
 
@@ -242,8 +243,13 @@ Result<RunOutput> runCloth(const ParameterValues& values, Context& context) {
         out.report["sequence"] = folder.string();
     }
     if (values.getBool("add-to-scene")) {
-        auto shared = std::make_shared<const geom::TriangleMesh>(std::move(last));
-        out.command = std::make_unique<AddNodeCommand>(singleNode("mesh", "cloth", {{"source", Value(std::string(kId))}}, std::move(shared)));
+        // The whole bake, one frame shown at a time: scrub it in the Timeline.
+        std::vector<geom::TriangleMesh> meshes;
+        meshes.reserve(cache.frameCount());
+        for (std::size_t f = 0; f < cache.frameCount(); ++f) meshes.push_back(cache.mesh(f, 1000));
+        auto tree = meshSequenceTree("cloth", std::move(meshes), 0, bake.framesPerSecond, kId);
+        if (!tree) return R::failureFrom(tree);
+        out.command = std::make_unique<AddNodeCommand>(std::move(*tree));
     }
     out.report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     context.progress(1.0, "done");

@@ -8,6 +8,7 @@
 
 #include "Bvh.h"
 #include "FigureRig.h"
+#include "MeshSequence.h"
 #include "Skinning.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/Registry.h"
@@ -31,9 +32,9 @@ std::vector<ParameterSpec> skinParameters() {
         param::path("sequence", PathRole::Output).makeOptional()
             .withHelp("a folder: the mesh posed at every key from --start to --end at --fps, as frame_0000.ply, frame_0001.ply, ..."),
         param::real("time", 0.0).withMinimum(0).withUnits("s").withHelp("--output: the time of the pose, from the motion's first frame"),
-        param::real("start", 0.0).withMinimum(0).withUnits("s").withHelp("--sequence: the first time"),
-        param::real("end", 0.0).withMinimum(0).withUnits("s").withHelp("--sequence: the last time (0: the motion's last frame)"),
-        param::real("fps", 30.0).withRange(0, 1000, true).withUnits("1/s").withHelp("--sequence: frames per second"),
+        param::real("start", 0.0).withMinimum(0).withUnits("s").withHelp("--sequence and --add-to-scene: the first time"),
+        param::real("end", 0.0).withMinimum(0).withUnits("s").withHelp("--sequence and --add-to-scene: the last time (0: the motion's last frame)"),
+        param::real("fps", 30.0).withRange(0, 1000, true).withUnits("1/s").withHelp("--sequence and --add-to-scene: frames per second"),
         param::choice("method", {"dual-quaternion", "linear-blend"}, "dual-quaternion")
             .withHelp("dual-quaternion skinning (keeps a twisted limb's volume) or linear blend skinning"),
         param::choice("weights", {"heat", "distance"}, "heat")
@@ -45,7 +46,8 @@ std::vector<ParameterSpec> skinParameters() {
         param::choice("up", {"z", "y"}, "z").withHelp("the skeleton's up axis in the mesh's frame, as for mocap"),
         param::integer("threads", 0).withRange(0, 1024).withHelp("worker threads (0: all cores)"),
         param::text("max-memory").makeOptional().withHelp("memory budget for the heat weights' solve, e.g. 2G (default: available physical memory)"),
-        param::boolean("add-to-scene", false).withHelp("add the mesh posed at --time to the document (one undo step)"),
+        param::boolean("add-to-scene", false)
+            .withHelp("add the mesh posed at every frame from --start to --end at --fps to the document, one frame shown at a time (one undo step)"),
     };
 }
 
@@ -148,8 +150,27 @@ Result<RunOutput> runSkin(const ParameterValues& values, Context& context) {
         out.report["frames"] = static_cast<std::int64_t>(frames);
     }
     if (values.getBool("add-to-scene")) {
-        auto shared = std::make_shared<const geom::TriangleMesh>(std::move(*posed));
-        out.command = std::make_unique<AddNodeCommand>(singleNode("mesh", std::filesystem::path(input).stem().string() + " skinned", {{"source", Value(std::string(kId))}}, std::move(shared)));
+        // The mesh posed at every frame from start to end at fps, one shown at a time (the Timeline scrubs it).
+        const double start = values.getDouble("start"), fps = values.getDouble("fps");
+        const double end = values.getDouble("end") > 0 ? std::min(values.getDouble("end"), motion->durationSeconds()) : motion->durationSeconds();
+        if (start > end) return R::failure({parameterError("start", "lies after the end of the motion (" + std::to_string(end) + " s)", kId)});
+        const auto frames = static_cast<std::size_t>(std::floor((end - start) * fps + 1e-9)) + 1;
+        const double bytes = static_cast<double>(frames) * static_cast<double>(mesh->vertexCount() * 24 + mesh->triangleCount() * 12);
+        if (bytes > static_cast<double>(weights.maxMemoryBytes))
+            return R::failure(std::to_string(frames) + " posed frames need " + volume::formatBytes(static_cast<std::uint64_t>(bytes)) +
+                                  ", over the memory budget: lower --fps or shorten --start/--end",
+                              kId);
+        std::vector<geom::TriangleMesh> meshes;
+        for (std::size_t f = 0; f < frames; ++f) {
+            if (!context.progress(0.5 + 0.5 * static_cast<double>(f) / static_cast<double>(frames), "posing frame " + std::to_string(f)))
+                return R::failure({cancelledDiagnostic(kId)});
+            auto pose = posedAt(start + static_cast<double>(f) / fps);
+            if (!pose) return R::failureFrom(pose);
+            meshes.push_back(std::move(*pose));
+        }
+        auto tree = meshSequenceTree(std::filesystem::path(input).stem().string() + " skinned", std::move(meshes), start, fps, kId);
+        if (!tree) return R::failureFrom(tree);
+        out.command = std::make_unique<AddNodeCommand>(std::move(*tree));
     }
     context.progress(1.0, "done");
     return out;

@@ -21,8 +21,10 @@ std::optional<std::vector<double>> keyNumbers(const Node& node, const std::strin
     const Value* v = node.property(property);
     if (!v) {
         if (property == "transform") return transformValue(geom::Transform{});
+        if (property == "visible") return std::vector<double>{1.0};
         return std::nullopt;
     }
+    if (const auto* b = std::get_if<bool>(v)) return std::vector<double>{*b ? 1.0 : 0.0};
     if (const auto* d = std::get_if<double>(v)) return std::vector<double>{*d};
     if (const auto* i = std::get_if<std::int64_t>(v)) return std::vector<double>{static_cast<double>(*i)};
     if (const auto* p = std::get_if<Vec3>(v)) return std::vector<double>{(*p)[0], (*p)[1], (*p)[2]};
@@ -55,8 +57,9 @@ std::vector<std::string> keyableProperties(const Scene& scene, NodeId id) {
     const Node& node = scene.node(id);
     if (node.type == "animation") return out;
     out.push_back("transform");
+    out.push_back("visible");
     for (const auto& [key, value] : node.properties)
-        if (key != "transform" && keyNumbers(node, key)) out.push_back(key);
+        if (key != "transform" && key != "visible" && keyNumbers(node, key)) out.push_back(key);
     return out;
 }
 

@@ -304,8 +304,22 @@ Result<AnimationTrack> trackFromNode(const Scene& scene, const Node& node) {
         if (!std::isfinite(v)) return bad<AnimationTrack>(node, "property 'values' must be finite");
     // The width from the property's kind: what the target holds now, else what the keys imply.
     const Value* current = target.property(track.property);
-    if (current && (std::holds_alternative<bool>(*current) || std::holds_alternative<std::string>(*current) ||
-                    std::holds_alternative<NodeRef>(*current)))
+    // True/false properties ("visible" even where the node leaves it at its default) switch at
+    // their keys: values 0 or 1, always as step interpolation.
+    track.boolean = (current && std::holds_alternative<bool>(*current)) || (!current && track.property == "visible");
+    if (track.boolean) {
+        for (double v : *values)
+            if (v != 0 && v != 1) return bad<AnimationTrack>(node, "property '" + track.property + "' is true or false: its keys are 0 or 1");
+        if (values->size() != times->size())
+            return bad<AnimationTrack>(node, "property 'values' must hold 1 number(s) per key (" + std::to_string(times->size()) + " keys), not " +
+                                                 std::to_string(values->size()));
+        track.width = 1;
+        track.interpolation = TrackInterpolation::Step;
+        track.times = std::move(*times);
+        track.values = std::move(*values);
+        return track;
+    }
+    if (current && (std::holds_alternative<std::string>(*current) || std::holds_alternative<NodeRef>(*current)))
         return bad<AnimationTrack>(node, "property '" + track.property + "' of " + describeNode(target) + " is " + valueKindName(*current) +
                                              ", which cannot be animated");
     if (track.property == "transform") track.width = 16;
@@ -399,6 +413,7 @@ Result<Value> trackValueAt(const Scene& scene, const AnimationTrack& track, doub
             for (std::size_t i = 0; i < w; ++i) out[i] = a[i] + u * (b[i] - a[i]);
         }
     }
+    if (track.boolean) return Value(out[0] >= 0.5);
     const Node* target = scene.find(track.target);
     const Value* current = target ? target->property(track.property) : nullptr;
     if (w == 16 || (current && std::holds_alternative<std::vector<double>>(*current))) return Value(out);

@@ -118,6 +118,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"animation.cloth", {{"input", (dir / "ball.scene.json").string()}, {"particles", "5"}, {"size", "50"}, {"frames", "4"}}},
         {"animation.animate", {{"input", (dir / "arm.scene.json").string()}, {"fps", "4"}, {"width", "32"}, {"height", "24"}}},
         {"animation.gltf", {{"input", (dir / "arm.bvh").string()}, {"mesh", mesh.string()}, {"up", "y"}, {"fps", "4"}}},
+        {"animation.fluid", {{"input", (dir / "ball.scene.json").string()}, {"tank", "200,100,150"}, {"cell", "25"}, {"liquid", "75,100,100"}, {"frames", "3"}}},
     };
     writeText(dir / "ball.scene.json", R"({"format": "isolab-scene", "version": 1, "root": 1, "next_id": 3, "nodes": [
         {"id": 1, "type": "group", "name": "Scene", "children": [2]},

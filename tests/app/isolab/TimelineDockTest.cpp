@@ -2,7 +2,8 @@
 // sphere selected in the Scene dock move its model in the 3-D view as the time changes (the
 // model's bounds follow the keyed transform exactly), every key edit is one undo step, the
 // interpolation is set on the track, and playback wraps when looping and stops at the end when
-// not. With ISOLAB_TEST_SCREENSHOT_DIR set it saves the window (docs/screenshots/timeline.png).
+// not; a CMU capture opened from its mocap scene walks in the 3-D view as the time changes. With
+// ISOLAB_TEST_SCREENSHOT_DIR set it saves the window (docs/screenshots/timeline.png, the figure).
 #include <catch2/catch.hpp>
 
 #include <QAction>
@@ -10,9 +11,13 @@
 #include <QDockWidget>
 #include <QUndoStack>
 
+#include <array>
+#include <cmath>
 #include <cstdlib>
 
 #include "GuiTestSupport.h"
+#include "RunProcess.h"
+#include "TempDir.h"
 #include "docks/PluginPanels.h"
 #include "docks/SceneDock.h"
 #include "docks/TimelineDock.h"
@@ -123,6 +128,51 @@ TEST_CASE("Timeline dock: keys move the selected model with the time, each edit 
         timeline->setNode(ball);
         timeline->setTime(1.2);
         view.resetCamera();
+        test::settle();
+        w.window.captureWindow().save(QString(shots) + "/timeline-keys.png");
+    }
+}
+
+TEST_CASE("Timeline dock: a motion-captured figure opened from its scene file plays in the 3-D view", "[.gui]") {
+    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
+    test::guiApplication();
+    test::TempDir dir;
+    const auto figure = dir / "walk.scene.json";
+    const auto made = test::runProcess(ISOLAB_CLI, {"mocap", "/usr/share/assimp/models/BVH/01_01.bvh", "--height", "1750", "--end", "4", "-o", figure.string()},
+                                       {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+    INFO(made.err);
+    REQUIRE(made.status == 0);
+    test::PanelsWindow w(1600, 1000);
+    REQUIRE(w.panels->openScene(figure.string()));
+    app::TimelineDock* timeline = w.panels->timeline();
+    timeline->toggleViewAction()->trigger();
+    test::settle();
+    CHECK(timeline->startTime() == 0);
+    CHECK(timeline->endTime() == Approx(4));  // the keys' range
+    // The head's joint sphere: where it is at 0 s and at 3 s (the subject walks toward the camera).
+    plugin::NodeId head = plugin::kNoNode;
+    for (plugin::NodeId id : w.panels->scene()->nodeIds())
+        if (w.panels->scene()->node(id).name == "Head joint") head = id;
+    REQUIRE(head != plugin::kNoNode);
+    app::SurfaceView& view = *w.window.surfaceView();
+    const auto centre = [&] {
+        test::settle();
+        auto b = view.modelBounds(static_cast<int>(head));
+        REQUIRE(b);
+        return std::array<double, 3>{((*b)[0] + (*b)[1]) / 2, ((*b)[2] + (*b)[3]) / 2, ((*b)[4] + (*b)[5]) / 2};
+    };
+    timeline->setTime(0);
+    const auto before = centre();
+    timeline->setTime(3);
+    const auto after = centre();
+    CAPTURE(before, after);
+    CHECK(std::hypot(after[0] - before[0], after[1] - before[1]) > 500);  // walked more than half a metre
+    CHECK(before[2] > 1400);  // the head stands about 1.6 m up (+z) at both times
+    CHECK(after[2] > 1400);
+    if (const char* shots = std::getenv("ISOLAB_TEST_SCREENSHOT_DIR")) {
+        w.window.setLayoutMode(app::ViewLayout::Single, 3);
+        REQUIRE(w.window.lookThroughSceneCamera());
+        timeline->setTime(2);
         test::settle();
         w.window.captureWindow().save(QString(shots) + "/timeline.png");
     }

@@ -14,6 +14,8 @@
 #include "TempDir.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/plugin/SceneFile.h"
+#include "isolab/plugin/SceneQuery.h"
+#include "isolab/plugin/SceneTime.h"
 
 using namespace isolab;
 using Catch::Matchers::Contains;
@@ -80,4 +82,38 @@ TEST_CASE("cloth verb: a divergent step is reported and nothing is written, bad 
     CHECK(cli({"cloth", "--floor", "0", "--mass", "-1", "-o", out.string()}).status == 2);
     CHECK(cli({"cloth", "--floor", "0"}).status == 2);  // nowhere to put the result
     CHECK_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("cloth verb: added to the document, the bake is a mesh sequence with exactly one frame shown at any time", "[animation][cloth][cli]") {
+    test::TempDir dir;
+    const auto doc = sphereScene(dir.path());
+    const auto frames = dir.path() / "frames";
+    const auto run = cli({"cloth", "--scene", doc.string(), "--add-to-scene", "--size", "600", "--particles", "9", "--frames", "7", "--fps", "6",
+                          "--sequence", frames.string()});
+    INFO(run.err);
+    REQUIRE(run.status == 0);
+    auto scene = plugin::loadScene(doc);
+    REQUIRE(scene);
+    std::vector<plugin::NodeId> meshes;
+    for (plugin::NodeId id : scene->nodeIds())
+        if (scene->node(id).type == "mesh") meshes.push_back(id);
+    REQUIRE(meshes.size() == 7);
+    for (int k = 0; k < 7; ++k) {
+        const double t = k / 6.0 + 0.01;
+        auto at = plugin::sceneAtTime(*scene, t);
+        REQUIRE(at);
+        std::vector<plugin::NodeId> shown;
+        for (plugin::NodeId id : meshes)
+            if (plugin::shownInScene(*at, id)) shown.push_back(id);
+        CAPTURE(k);
+        REQUIRE(shown.size() == 1);
+        // The frame shown is the sequence's frame k.
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%04d.ply", k);
+        auto file = geom::readMesh(frames / name);
+        REQUIRE(file);
+        const auto& shownMesh = *at->node(shown.front()).mesh;
+        REQUIRE(shownMesh.vertexCount() == file->vertexCount());
+        for (std::size_t v = 0; v < file->vertexCount(); v += 5) CHECK_THAT(shownMesh.positions[v][2], WithinAbs(file->positions[v][2], 1e-3));
+    }
 }

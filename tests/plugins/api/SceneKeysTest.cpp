@@ -108,3 +108,29 @@ TEST_CASE("Scene keys: what cannot be keyed is refused naming the node", "[scene
     REQUIRE_FALSE(none);
     CHECK(none.diagnostics().front().message == "property 'radius' has no key at 0.000000 s");
 }
+
+TEST_CASE("Scene keys: visibility is keyed as 0 or 1 and switches at its keys, whatever the interpolation", "[scene][time][keys]") {
+    Scene scene = sphereScene();
+    UndoStack undo(scene);
+    key(undo, scene, "visible", 1);  // visible (its default) from 1 s
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(2, "visible", Value(false))));
+    key(undo, scene, "visible", 2);
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(2, "visible", Value(true))));
+    key(undo, scene, "visible", 3);
+    const auto visibleAt = [&scene](double t) {
+        auto at = sceneAtTime(scene, t);
+        REQUIRE(at);
+        return std::get<bool>(*at->node(2).property("visible"));
+    };
+    CHECK(visibleAt(0));  // before the first key: the first value
+    CHECK(visibleAt(1.99));
+    CHECK_FALSE(visibleAt(2));
+    CHECK_FALSE(visibleAt(2.999));
+    CHECK(visibleAt(3));
+    // A track of another value than 0 or 1 is refused.
+    const NodeId track = trackOf(scene, 2, "visible");
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(track, "values", Value(std::vector<double>{1, 0.5, 1}))));
+    auto bad = sceneAtTime(scene, 0);
+    REQUIRE_FALSE(bad);
+    CHECK(bad.diagnostics().front().message == "property 'visible' is true or false: its keys are 0 or 1");
+}

@@ -26,15 +26,15 @@ inline constexpr double kKeyTimeTolerance = 1e-6;
 /// The node's animation child that animates @p property, or kNoNode.
 NodeId trackOf(const Scene& scene, NodeId node, const std::string& property);
 
-/// The properties of @p node that can be keyed: "transform" first, then its numbers, whole
-/// numbers, 3-vectors and lists of numbers, by name.
+/// The properties of @p node that can be keyed: "transform" and "visible" first, then its
+/// numbers, whole numbers, true/false values, 3-vectors and lists of numbers, by name.
 std::vector<std::string> keyableProperties(const Scene& scene, NodeId node);
 
 /// The key times of @p node's @p property (empty: not animated).
 std::vector<double> keyTimes(const Scene& scene, NodeId node, const std::string& property);
 
 /// A command that keys @p property of @p node at @p time with the property's stored value
-/// (transform: the identity when the node has none). Fails, naming the node, for a missing node,
+/// (transform: the identity when the node has none; visible: true; true/false as 1 or 0). Fails, naming the node, for a missing node,
 /// a property that cannot be animated or a non-finite time; the command itself changes nothing
 /// when its redo fails.
 Result<std::unique_ptr<Command>> setKeyCommand(const Scene& scene, NodeId node, const std::string& property, double time);

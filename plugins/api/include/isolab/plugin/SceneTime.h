@@ -39,8 +39,10 @@
 ///   rotation whose angular velocity is continuous through evenly spaced keys (through unevenly
 ///   spaced ones its direction is, its speed scales with the intervals: squad's parameter is u, not
 ///   seconds). TCB and tangents do not apply to it; "tangents" are refused for transforms.
-/// - A whole-number property stays whole (rounded to nearest); text and true/false are not
-///   animated (refused, naming the node).
+/// - A whole-number property stays whole (rounded to nearest). A true/false property ("visible"
+///   whether or not the node stores it) switches at its keys: values 0 or 1, always step
+///   interpolation (a baked mesh sequence shows one frame's node at a time this way). Text and
+///   node references are not animated (refused, naming the node).
 /// The evaluated scene must pass checkScene: a key outside a property's range is reported for the
 /// node it lands on.
 
@@ -67,6 +69,7 @@ struct AnimationTrack {
     TrackInterpolation interpolation = TrackInterpolation::Linear;
     std::vector<double> tcb;       ///< kochanek-bartels: tension, continuity, bias of every key (3 per key)
     std::vector<double> tangents;  ///< bezier: per key, width in slopes then width out slopes (empty: automatic)
+    bool boolean = false;          ///< a true/false property: keys 0 or 1, step
 };
 
 /// The name of an interpolation as the "interpolation" property spells it ("catmull-rom", ...).
