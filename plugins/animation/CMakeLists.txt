@@ -3,7 +3,7 @@
 # skeletons and forward kinematics, BVH motion capture, inverse kinematics, skinning, cloth, and
 # figures as scene nodes. The plugin module adds the verbs; the ui module (ui/) their panels.
 file(GLOB animation_core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(FILTER animation_core_sources EXCLUDE REGEX "(Plugin|Algorithm)\\.cpp$")
+list(FILTER animation_core_sources EXCLUDE REGEX "(Plugin|Algorithm|AlgorithmSupport)\\.cpp$")
 add_library(isolab_animation_core STATIC ${animation_core_sources})
 target_include_directories(isolab_animation_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -19,6 +19,7 @@ set_target_properties(isolab_animation_core PROPERTIES POSITION_INDEPENDENT_CODE
 isolab_forbid_gui_links(isolab_animation_core)
 
 isolab_add_plugin(animation SOURCES src/AnimationPlugin.cpp src/MocapAlgorithm.cpp src/SkinAlgorithm.cpp src/ClothAlgorithm.cpp src/IkAlgorithm.cpp src/AnimateAlgorithm.cpp src/GltfAlgorithm.cpp src/FluidAlgorithm.cpp
+  src/AlgorithmSupport.cpp
   LINKS isolab_animation_core isolab::volume
   UI_SOURCES ui/AnimationUi.cpp
   UI_LINKS isolab::plugin_shared_ui)

@@ -96,15 +96,9 @@ Result<RunOutput> runAnimate(const ParameterValues& values, Context& context) {
     if (!values.has("output") && !values.has("sequence"))
         return R::failure({parameterError("output", "is required (or --sequence): where the frames go", kId)});
     std::optional<Scene> loaded;
-    const Scene* scene = nullptr;
-    if (values.has("input")) {
-        auto read = loadScene(values.getString("input"), context.registry() ? &context.registry()->nodeTypes() : nullptr);
-        if (!read) return R::failureFrom(read);
-        loaded = std::move(*read);
-        scene = &*loaded;
-    } else {
-        scene = context.scene();
-    }
+    auto chosen = inputScene(values, context, loaded);
+    if (!chosen) return R::failureFrom(chosen);
+    const Scene* scene = *chosen;
     if (!scene) return R::failure({parameterError("input", "is required: a document scene file, or the document (--scene DOC.json)", kId)});
     const SceneRenderer* renderer = context.registry() ? context.registry()->sceneRenderer(values.getString("renderer")) : nullptr;
     if (!renderer) {

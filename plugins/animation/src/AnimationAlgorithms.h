@@ -5,9 +5,16 @@
 /// animation.animate (verb `animate`), animation.gltf (verb `gltf`),
 /// animation.fluid (verb `fluid`).
 
+#include <cstddef>
+#include <filesystem>
+#include <functional>
 #include <memory>
+#include <optional>
+#include <string>
 
+#include "isolab/geom/TriangleMesh.h"
 #include "isolab/plugin/Algorithm.h"
+#include "isolab/plugin/Scene.h"
 
 namespace isolab::animation {
 
@@ -18,5 +25,16 @@ std::unique_ptr<plugin::Algorithm> makeIkAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeAnimateAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeGltfAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeFluidAlgorithm();
+
+// Shared by the verbs (AlgorithmSupport.cpp).
+
+/// The scene a verb works on: the "input" scene file (loaded into @p holder, types from the
+/// registry), else the document (nullptr when there is none).
+Result<const plugin::Scene*> inputScene(const plugin::ParameterValues& values, plugin::Context& context, std::optional<plugin::Scene>& holder);
+
+/// Writes @p count meshes, made by @p frame(k), into @p folder as frame_0000.ply, ... (the folder
+/// made if missing), with progress from @p from to @p to; the files join @p out.
+Status writeMeshFrames(const std::filesystem::path& folder, std::size_t count, const std::function<geom::TriangleMesh(std::size_t)>& frame,
+                       plugin::Context& context, plugin::RunOutput& out, double from, double to, const std::string& algorithmId);
 
 }  // namespace isolab::animation

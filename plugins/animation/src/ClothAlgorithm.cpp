@@ -132,15 +132,9 @@ Result<RunOutput> runCloth(const ParameterValues& values, Context& context) {
     if (!values.has("output") && !values.has("sequence") && !values.getBool("add-to-scene"))
         return R::failure({parameterError("output", "is required (or --sequence, or --add-to-scene): where the cloth goes", kId)});
     std::optional<Scene> loaded;
-    const Scene* scene = nullptr;
-    if (values.has("input")) {
-        auto read = loadScene(values.getString("input"), context.registry() ? &context.registry()->nodeTypes() : nullptr);
-        if (!read) return R::failureFrom(read);
-        loaded = std::move(*read);
-        scene = &*loaded;
-    } else {
-        scene = context.scene();
-    }
+    auto chosen = inputScene(values, context, loaded);
+    if (!chosen) return R::failureFrom(chosen);
+    const Scene* scene = *chosen;
     const double thickness = values.getDouble("thickness") * kMetresPerMm, friction = values.getDouble("friction");
     Obstacles obstacles;
     if (scene) {
@@ -227,21 +221,10 @@ Result<RunOutput> runCloth(const ParameterValues& values, Context& context) {
         out.report["output"] = output.string();
         out.files.push_back(output);
     }
-    if (values.has("sequence")) {
-        const std::filesystem::path folder = values.getString("sequence");
-        std::error_code ec;
-        std::filesystem::create_directories(folder, ec);
-        if (ec) return R::failure("cannot make the folder: " + ec.message(), folder.string());
-        for (std::size_t f = 0; f < cache.frameCount(); ++f) {
-            if (!context.progress(0.9 + 0.1 * static_cast<double>(f) / static_cast<double>(cache.frameCount()), "writing frame " + std::to_string(f)))
-                return R::failure({cancelledDiagnostic(kId)});
-            char name[32];
-            std::snprintf(name, sizeof name, "frame_%04zu.ply", f);
-            if (auto ok = context.registry()->writeMesh(cache.mesh(f, 1000), folder / name, context); !ok) return R::failureFrom(ok);
-            out.files.push_back(folder / name);
-        }
-        out.report["sequence"] = folder.string();
-    }
+    if (values.has("sequence"))
+        if (auto ok = writeMeshFrames(values.getString("sequence"), cache.frameCount(), [&cache](std::size_t f) { return cache.mesh(f, 1000); }, context, out, 0.9, 1.0, kId);
+            !ok)
+            return R::failureFrom(ok);
     if (values.getBool("add-to-scene")) {
         // The whole bake, one frame shown at a time: scrub it in the Timeline.
         std::vector<geom::TriangleMesh> meshes;

@@ -97,15 +97,9 @@ Result<RunOutput> runFluid(const ParameterValues& values, Context& context) {
     if (!values.has("output") && !values.has("sequence") && !values.getBool("add-to-scene"))
         return R::failure({parameterError("output", "is required (or --sequence, or --add-to-scene): where the surfaces go", kId)});
     std::optional<Scene> loaded;
-    const Scene* scene = nullptr;
-    if (values.has("input")) {
-        auto read = loadScene(values.getString("input"), context.registry() ? &context.registry()->nodeTypes() : nullptr);
-        if (!read) return R::failureFrom(read);
-        loaded = std::move(*read);
-        scene = &*loaded;
-    } else {
-        scene = context.scene();
-    }
+    auto chosen = inputScene(values, context, loaded);
+    if (!chosen) return R::failureFrom(chosen);
+    const Scene* scene = *chosen;
     std::size_t budget = volume::availablePhysicalMemory();
     if (values.has("max-memory")) {
         auto bytes = volume::parseMemorySize(values.getString("max-memory"));
@@ -226,19 +220,10 @@ Result<RunOutput> runFluid(const ParameterValues& values, Context& context) {
         out.report["output"] = output.string();
         out.files.push_back(output);
     }
-    if (values.has("sequence")) {
-        const std::filesystem::path folder = values.getString("sequence");
-        std::error_code ec;
-        std::filesystem::create_directories(folder, ec);
-        if (ec) return R::failure("cannot make the folder: " + ec.message(), folder.string());
-        for (std::size_t f = 0; f < surfaces.size(); ++f) {
-            char name[32];
-            std::snprintf(name, sizeof name, "frame_%04zu.ply", f);
-            if (auto ok = context.registry()->writeMesh(surfaces[f], folder / name, context); !ok) return R::failureFrom(ok);
-            out.files.push_back(folder / name);
-        }
-        out.report["sequence"] = folder.string();
-    }
+    if (values.has("sequence"))
+        if (auto ok = writeMeshFrames(values.getString("sequence"), surfaces.size(), [&surfaces](std::size_t f) { return surfaces[f]; }, context, out, 0.95, 1.0, kId);
+            !ok)
+            return R::failureFrom(ok);
     if (values.getBool("add-to-scene")) {
         auto tree = meshSequenceTree("liquid", std::move(surfaces), 0, fps, kId);
         if (!tree) return R::failureFrom(tree);

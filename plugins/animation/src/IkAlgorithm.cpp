@@ -63,15 +63,9 @@ Result<NodeId> nodeNamed(const Scene& scene, const std::string& name) {
 Result<RunOutput> runIk(const ParameterValues& values, Context& context) {
     using R = Result<RunOutput>;
     std::optional<Scene> loaded;
-    const Scene* scene = nullptr;
-    if (values.has("input")) {
-        auto read = loadScene(values.getString("input"), context.registry() ? &context.registry()->nodeTypes() : nullptr);
-        if (!read) return R::failureFrom(read);
-        loaded = std::move(*read);
-        scene = &*loaded;
-    } else {
-        scene = context.scene();
-    }
+    auto chosen = inputScene(values, context, loaded);
+    if (!chosen) return R::failureFrom(chosen);
+    const Scene* scene = *chosen;
     if (!scene) return R::failure({parameterError("input", "is required: a scene file, or the document (--scene DOC.json)", kId)});
     if (!values.has("output") && !values.getBool("add-to-scene"))
         return R::failure({parameterError("output", "is required (or --add-to-scene): where the keyed pose goes", kId)});

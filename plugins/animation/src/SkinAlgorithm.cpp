@@ -127,30 +127,8 @@ Result<RunOutput> runSkin(const ParameterValues& values, Context& context) {
         out.report["output"] = output.string();
         out.files.push_back(output);
     }
-    if (values.has("sequence")) {
-        const std::filesystem::path folder = values.getString("sequence");
-        std::error_code ec;
-        std::filesystem::create_directories(folder, ec);
-        if (ec) return R::failure("cannot make the folder: " + ec.message(), folder.string());
-        const double start = values.getDouble("start");
-        const double end = values.getDouble("end") > 0 ? std::min(values.getDouble("end"), motion->durationSeconds()) : motion->durationSeconds();
-        if (start > end) return R::failure({parameterError("start", "lies after the end of the motion (" + std::to_string(end) + " s)", kId)});
-        const auto frames = static_cast<std::size_t>(std::floor((end - start) * values.getDouble("fps") + 1e-9)) + 1;
-        for (std::size_t f = 0; f < frames; ++f) {
-            if (!context.progress(0.5 + 0.5 * static_cast<double>(f) / static_cast<double>(frames), "frame " + std::to_string(f)))
-                return R::failure({cancelledDiagnostic(kId)});
-            auto posedFrame = posedAt(start + static_cast<double>(f) / values.getDouble("fps"));
-            if (!posedFrame) return R::failureFrom(posedFrame);
-            char name[32];
-            std::snprintf(name, sizeof name, "frame_%04zu.ply", f);
-            if (auto ok = context.registry()->writeMesh(*posedFrame, folder / name, context); !ok) return R::failureFrom(ok);
-            out.files.push_back(folder / name);
-        }
-        out.report["sequence"] = folder.string();
-        out.report["frames"] = static_cast<std::int64_t>(frames);
-    }
-    if (values.getBool("add-to-scene")) {
-        // The mesh posed at every frame from start to end at fps, one shown at a time (the Timeline scrubs it).
+    if (values.has("sequence") || values.getBool("add-to-scene")) {
+        // The mesh posed at every frame from start to end at fps.
         const double start = values.getDouble("start"), fps = values.getDouble("fps");
         const double end = values.getDouble("end") > 0 ? std::min(values.getDouble("end"), motion->durationSeconds()) : motion->durationSeconds();
         if (start > end) return R::failure({parameterError("start", "lies after the end of the motion (" + std::to_string(end) + " s)", kId)});
@@ -162,15 +140,22 @@ Result<RunOutput> runSkin(const ParameterValues& values, Context& context) {
                               kId);
         std::vector<geom::TriangleMesh> meshes;
         for (std::size_t f = 0; f < frames; ++f) {
-            if (!context.progress(0.5 + 0.5 * static_cast<double>(f) / static_cast<double>(frames), "posing frame " + std::to_string(f)))
+            if (!context.progress(0.5 + 0.4 * static_cast<double>(f) / static_cast<double>(frames), "posing frame " + std::to_string(f)))
                 return R::failure({cancelledDiagnostic(kId)});
             auto pose = posedAt(start + static_cast<double>(f) / fps);
             if (!pose) return R::failureFrom(pose);
             meshes.push_back(std::move(*pose));
         }
-        auto tree = meshSequenceTree(std::filesystem::path(input).stem().string() + " skinned", std::move(meshes), start, fps, kId);
-        if (!tree) return R::failureFrom(tree);
-        out.command = std::make_unique<AddNodeCommand>(std::move(*tree));
+        out.report["frames"] = static_cast<std::int64_t>(frames);
+        if (values.has("sequence"))
+            if (auto ok = writeMeshFrames(values.getString("sequence"), frames, [&meshes](std::size_t f) { return meshes[f]; }, context, out, 0.9, 1.0, kId); !ok)
+                return R::failureFrom(ok);
+        if (values.getBool("add-to-scene")) {
+            // One frame shown at a time: the Timeline scrubs it.
+            auto tree = meshSequenceTree(std::filesystem::path(input).stem().string() + " skinned", std::move(meshes), start, fps, kId);
+            if (!tree) return R::failureFrom(tree);
+            out.command = std::make_unique<AddNodeCommand>(std::move(*tree));
+        }
     }
     context.progress(1.0, "done");
     return out;
