@@ -18,6 +18,11 @@ struct ClothSimulation::Workspace {
 
     std::vector<geom::Vector3> force;  ///< N
 
+    // Position-based: each spring's per-sweep stiffness k' for pbdKPrimeIterations sweeps (made
+    // once; the springs never change, the sweep count only through setOptions).
+    std::vector<double> pbdKPrime;
+    int pbdKPrimeIterations = 0;
+
     // Implicit Euler: per-spring h·∂f/∂v + h²·∂f/∂x blocks (as the symmetric K of ∂f_a/∂x_b), and
     // the conjugate-gradient vectors.
     std::vector<detail::Sym3> springBlocks;

@@ -325,9 +325,13 @@ void ClothSimulation::stepPositionBased() {
         s.velocities[i] = (s.velocities[i] + m_options.gravity * h) * decay;
         s.positions[i] += s.velocities[i] * h;
     }
-    std::vector<double> kPrime(s.springs.size());
-    for (std::size_t k = 0; k < s.springs.size(); ++k)
-        kPrime[k] = 1.0 - std::pow(1.0 - s.springs[k].pbdStiffness, 1.0 / iterations);
+    std::vector<double>& kPrime = m_work->pbdKPrime;
+    if (m_work->pbdKPrimeIterations != iterations || kPrime.size() != s.springs.size()) {
+        kPrime.resize(s.springs.size());
+        for (std::size_t k = 0; k < s.springs.size(); ++k) kPrime[k] = 1.0 - std::pow(1.0 - s.springs[k].pbdStiffness, 1.0 / iterations);
+        m_work->pbdKPrimeIterations = iterations;
+    }
+    const bool obstacles = !m_colliders.planes.empty() || !m_colliders.spheres.empty() || !m_colliders.meshes.empty();
     for (int it = 0; it < iterations; ++it) {
         // Alternate the sweep direction: a chain then converges from both ends alike.
         const bool forward = it % 2 == 0;
@@ -343,7 +347,7 @@ void ClothSimulation::stepPositionBased() {
             s.positions[sp.a] -= correction * wa;
             s.positions[sp.b] += correction * wb;
         }
-        resolveObstacles();
+        if (obstacles) resolveObstacles();
     }
 }
 
