@@ -121,6 +121,20 @@ public:
     bool isSolid(int i, int j, int k) const;
     /// True when the face separates a solid (or a wall) from anything: its velocity is fixed at 0.
     bool isSolidFace(int axis, int i, int j, int k) const;
+    /// Whether face (axis, i, j, k), open (not solid), has a Fluid cell on either side.
+    bool touchesFluid(int axis, int i, int j, int k) const;
+    /// Calls f(axis, i, j, k, faceIndex) for every open face (not isSolidFace), axis by axis, x
+    /// fastest. @p f may change the faces' velocities, not the cell types.
+    template <class F>
+    void forEachOpenFace(F&& f) const {
+        for (int a = 0; a < dimension(); ++a) {
+            const auto d = faceDims(a);
+            for (int k = 0; k < d[2]; ++k)
+                for (int j = 0; j < d[1]; ++j)
+                    for (int i = 0; i < d[0]; ++i)
+                        if (!isSolidFace(a, i, j, k)) f(a, i, j, k, faceIndex(a, i, j, k));
+        }
+    }
 
     /// Marks the cells whose mask value is non-zero as Solid and the others Fluid. @p mask has
     /// cellCount() entries, x fastest. Fails on a wrong size.

@@ -194,20 +194,10 @@ Status FlipSolver::substep(double dt) {
     m_lastProjection = *projection;
 
     // The velocity is known on faces next to liquid; extend it into the air.
-    const auto& types = m_grid.cellTypes();
-    for (int a = 0; a < dims; ++a) {
-        const auto d = m_grid.faceDims(a);
-        valid[a].assign(m_grid.faces(a).size(), 0);
-        for (int k = 0; k < d[2]; ++k)
-            for (int j = 0; j < d[1]; ++j)
-                for (int i = 0; i < d[0]; ++i) {
-                    if (m_grid.isSolidFace(a, i, j, k)) continue;
-                    std::array<int, 3> lo{i, j, k};
-                    lo[a] -= 1;
-                    if (types[m_grid.cellIndex(lo[0], lo[1], lo[2])] == CellType::Fluid || types[m_grid.cellIndex(i, j, k)] == CellType::Fluid)
-                        valid[a][m_grid.faceIndex(a, i, j, k)] = 1;
-                }
-    }
+    for (int a = 0; a < dims; ++a) valid[a].assign(m_grid.faces(a).size(), 0);
+    m_grid.forEachOpenFace([&](int a, int i, int j, int k, std::size_t fi) {
+        if (m_grid.touchesFluid(a, i, j, k)) valid[a][fi] = 1;
+    });
     extrapolate(m_grid, valid, m_options.extrapolationLayers);
 
     // Grid-to-particle: FLIP adds the grid's change, PIC takes the grid's value.

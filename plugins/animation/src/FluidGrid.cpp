@@ -101,6 +101,12 @@ bool MacGrid::isSolidFace(int axis, int i, int j, int k) const {
     return isSolid(lo[0], lo[1], lo[2]) || isSolid(i, j, k);
 }
 
+bool MacGrid::touchesFluid(int axis, int i, int j, int k) const {
+    std::array<int, 3> lo{i, j, k};
+    lo[axis] -= 1;
+    return m_types[cellIndex(lo[0], lo[1], lo[2])] == CellType::Fluid || m_types[cellIndex(i, j, k)] == CellType::Fluid;
+}
+
 Status MacGrid::setSolidMask(std::span<const std::uint8_t> mask) {
     if (mask.size() != m_types.size())
         return Status::failure("fluid grid: the solid mask has " + std::to_string(mask.size()) + " entries, the grid " +

@@ -205,21 +205,12 @@ Result<ProjectionReport> PressureProjector::project(MacGrid& grid, double dt, co
     std::fill(im.phiOfCell.begin(), im.phiOfCell.end(), 0.0);
     for (int r = 0; r < rows; ++r) im.phiOfCell[im.cellOfRow[std::size_t(r)]] = phi[r];
 
-    const auto& labels = grid.cellTypes();
-    for (int a = 0; a < grid.dimension(); ++a) {
-        const auto d = grid.faceDims(a);
-        auto& f = grid.faces(a);
-        for (int k = 0; k < d[2]; ++k)
-            for (int j = 0; j < d[1]; ++j)
-                for (int i = 0; i < d[0]; ++i) {
-                    if (grid.isSolidFace(a, i, j, k)) continue;
-                    std::array<int, 3> lo{i, j, k};
-                    lo[a] -= 1;
-                    const std::size_t cl = grid.cellIndex(lo[0], lo[1], lo[2]), cr = grid.cellIndex(i, j, k);
-                    if (labels[cl] != CellType::Fluid && labels[cr] != CellType::Fluid) continue;
-                    f[grid.faceIndex(a, i, j, k)] -= (im.phiOfCell[cr] - im.phiOfCell[cl]) / h;
-                }
-    }
+    grid.forEachOpenFace([&](int a, int i, int j, int k, std::size_t fi) {
+        if (!grid.touchesFluid(a, i, j, k)) return;
+        std::array<int, 3> lo{i, j, k};
+        lo[a] -= 1;
+        grid.faces(a)[fi] -= (im.phiOfCell[grid.cellIndex(i, j, k)] - im.phiOfCell[grid.cellIndex(lo[0], lo[1], lo[2])]) / h;
+    });
     m_pressure.resize(grid.cellCount());
     const double scale = options.density / dt;
     for (std::size_t c = 0; c < m_pressure.size(); ++c) m_pressure[c] = im.phiOfCell[c] * scale;

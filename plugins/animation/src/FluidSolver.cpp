@@ -60,23 +60,16 @@ void advect(MacGrid& grid, std::vector<double>& dye, double dt, AdvectionScheme 
     const bool maccormack = scheme == AdvectionScheme::MacCormack;
     // Forward semi-Lagrangian step into `grid`, remembering the stencil bounds for the limiter.
     std::array<std::vector<double>, 3> lo, hi;
-    for (int a = 0; a < grid.dimension(); ++a) {
-        const auto d = grid.faceDims(a);
-        auto& f = grid.faces(a);
-        if (maccormack) {
-            lo[a].assign(f.size(), 0.0);
-            hi[a].assign(f.size(), 0.0);
+    if (maccormack)
+        for (int a = 0; a < grid.dimension(); ++a) {
+            lo[a].assign(grid.faces(a).size(), 0.0);
+            hi[a].assign(grid.faces(a).size(), 0.0);
         }
-        for (int k = 0; k < d[2]; ++k)
-            for (int j = 0; j < d[1]; ++j)
-                for (int i = 0; i < d[0]; ++i) {
-                    if (grid.isSolidFace(a, i, j, k)) continue;
-                    const std::size_t fi = grid.faceIndex(a, i, j, k);
-                    double l = 0, u = 0;
-                    f[fi] = old.sampleComponent(a, traceBack(old, facePosition(grid, a, i, j, k), dtOverH), l, u);
-                    if (maccormack) { lo[a][fi] = l; hi[a][fi] = u; }
-                }
-    }
+    grid.forEachOpenFace([&](int a, int i, int j, int k, std::size_t fi) {
+        double l = 0, u = 0;
+        grid.faces(a)[fi] = old.sampleComponent(a, traceBack(old, facePosition(grid, a, i, j, k), dtOverH), l, u);
+        if (maccormack) lo[a][fi] = l, hi[a][fi] = u;
+    });
     std::vector<double> dyeOld;
     std::vector<double> dyeLo, dyeHi;
     if (!dye.empty()) {
@@ -98,19 +91,11 @@ void advect(MacGrid& grid, std::vector<double>& dye, double dt, AdvectionScheme 
     // velocity), and correct by half the round-trip error; out-of-bounds results fall back to the
     // clamped value so the scheme stays unconditionally stable.
     const MacGrid forward = grid;
-    for (int a = 0; a < grid.dimension(); ++a) {
-        const auto d = grid.faceDims(a);
+    grid.forEachOpenFace([&](int a, int i, int j, int k, std::size_t fi) {
         auto& f = grid.faces(a);
-        for (int k = 0; k < d[2]; ++k)
-            for (int j = 0; j < d[1]; ++j)
-                for (int i = 0; i < d[0]; ++i) {
-                    if (grid.isSolidFace(a, i, j, k)) continue;
-                    const std::size_t fi = grid.faceIndex(a, i, j, k);
-                    const double back = forward.sampleComponent(a, traceBack(old, facePosition(grid, a, i, j, k), -dtOverH));
-                    const double corrected = f[fi] + 0.5 * (old.faces(a)[fi] - back);
-                    f[fi] = std::clamp(corrected, lo[a][fi], hi[a][fi]);
-                }
-    }
+        const double back = forward.sampleComponent(a, traceBack(old, facePosition(grid, a, i, j, k), -dtOverH));
+        f[fi] = std::clamp(f[fi] + 0.5 * (old.faces(a)[fi] - back), lo[a][fi], hi[a][fi]);
+    });
     if (!dye.empty()) {
         const std::vector<double> dyeForward = dye;
         for (int k = 0; k < grid.nz(); ++k)
@@ -137,34 +122,18 @@ void diffuse(MacGrid& grid, double viscosity, double dt) {
     const double alpha = viscosity * (dt / cycles) / (h * h);
     for (int cycle = 0; cycle < cycles; ++cycle) {
         const MacGrid old = grid;
-        for (int a = 0; a < dims; ++a) {
-            const auto d = grid.faceDims(a);
-            auto& f = grid.faces(a);
-            for (int k = 0; k < d[2]; ++k)
-                for (int j = 0; j < d[1]; ++j)
-                    for (int i = 0; i < d[0]; ++i) {
-                        if (grid.isSolidFace(a, i, j, k)) continue;
-                        const double c = old.face(a, i, j, k);
-                        double lap = old.faceWithGhosts(a, i - 1, j, k) + old.faceWithGhosts(a, i + 1, j, k) +
-                                     old.faceWithGhosts(a, i, j - 1, k) + old.faceWithGhosts(a, i, j + 1, k) - 4 * c;
-                        if (dims == 3) lap += old.faceWithGhosts(a, i, j, k - 1) + old.faceWithGhosts(a, i, j, k + 1) - 2 * c;
-                        f[grid.faceIndex(a, i, j, k)] = c + alpha * lap;
-                    }
-        }
+        grid.forEachOpenFace([&](int a, int i, int j, int k, std::size_t fi) {
+            const double c = old.face(a, i, j, k);
+            double lap = old.faceWithGhosts(a, i - 1, j, k) + old.faceWithGhosts(a, i + 1, j, k) + old.faceWithGhosts(a, i, j - 1, k) +
+                         old.faceWithGhosts(a, i, j + 1, k) - 4 * c;
+            if (dims == 3) lap += old.faceWithGhosts(a, i, j, k - 1) + old.faceWithGhosts(a, i, j, k + 1) - 2 * c;
+            grid.faces(a)[fi] = c + alpha * lap;
+        });
     }
 }
 
 void addBodyForce(MacGrid& grid, const geom::Vector3& acceleration, double dt) {
-    for (int a = 0; a < grid.dimension(); ++a) {
-        const double dv = acceleration[a] * dt;
-        if (dv == 0) continue;
-        const auto d = grid.faceDims(a);
-        auto& f = grid.faces(a);
-        for (int k = 0; k < d[2]; ++k)
-            for (int j = 0; j < d[1]; ++j)
-                for (int i = 0; i < d[0]; ++i)
-                    if (!grid.isSolidFace(a, i, j, k)) f[grid.faceIndex(a, i, j, k)] += dv;
-    }
+    grid.forEachOpenFace([&](int a, int, int, int, std::size_t fi) { grid.faces(a)[fi] += acceleration[a] * dt; });
 }
 
 bool finite3(const geom::Vector3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }

@@ -215,21 +215,30 @@ std::vector<double> blendTransforms(const double* a, const double* b, double u) 
 }
 
 /// A cubic kind on transform keys: translation and stretch along the kind's curve, rotation by squad.
-std::vector<double> cubicTransforms(const AnimationTrack& track, std::size_t k, double u) {
-    const std::size_t n = track.times.size();
-    std::vector<double> parts(n * 12);  // translation, then the stretch's nine entries
-    std::vector<Quat> rotations(n);
+/// The segment from key k to k+1 depends on keys k-1 to k+2 only (their slopes and squad's inner
+/// quaternions), so only those are decomposed.
+std::vector<double> cubicTransforms(const AnimationTrack& track, std::size_t key, double u) {
+    const std::size_t n = track.times.size(), first = key > 0 ? key - 1 : 0, last = std::min(n - 1, key + 2), window = last - first + 1;
+    const std::size_t k = key - first;
+    std::vector<double> parts(window * 12);  // translation, then the stretch's nine entries
+    std::vector<Quat> rotations(window);
+    const std::vector<double> times(track.times.begin() + static_cast<std::ptrdiff_t>(first), track.times.begin() + static_cast<std::ptrdiff_t>(last + 1));
     double handedness = 1;
-    for (std::size_t i = 0; i < n; ++i) {
-        const TransformParts p = split(track.values.data() + i * 16);
-        std::copy(p.translation.begin(), p.translation.end(), parts.begin() + i * 12);
-        std::copy(p.stretch.begin(), p.stretch.end(), parts.begin() + i * 12 + 3);
+    for (std::size_t i = 0; i < window; ++i) {
+        const TransformParts p = split(track.values.data() + (first + i) * 16);
+        std::copy(p.translation.begin(), p.translation.end(), parts.begin() + static_cast<std::ptrdiff_t>(i * 12));
+        std::copy(p.stretch.begin(), p.stretch.end(), parts.begin() + static_cast<std::ptrdiff_t>(i * 12 + 3));
         rotations[i] = p.rotation;
         if (i == k) handedness = p.handedness;
     }
-    const auto [in, out] = keySlopes(track.times, parts, 12, track.interpolation == TrackInterpolation::KochanekBartels ? track.tcb : std::vector<double>{});
+    std::vector<double> tcb;
+    if (track.interpolation == TrackInterpolation::KochanekBartels && !track.tcb.empty())
+        tcb.assign(track.tcb.begin() + static_cast<std::ptrdiff_t>(3 * first), track.tcb.begin() + static_cast<std::ptrdiff_t>(3 * (last + 1)));
+    // At a window end that is not the track's, keySlopes would mirror the key; the slopes used
+    // (at k and k+1) never come from a window end unless it is the track's own.
+    const auto [in, out] = keySlopes(times, parts, 12, tcb);
     std::array<double, 12> blended;
-    cubicSegment(parts.data() + k * 12, parts.data() + (k + 1) * 12, out.data() + k * 12, in.data() + (k + 1) * 12, track.times[k + 1] - track.times[k], u, 12,
+    cubicSegment(parts.data() + k * 12, parts.data() + (k + 1) * 12, out.data() + k * 12, in.data() + (k + 1) * 12, times[k + 1] - times[k], u, 12,
                  blended.data());
     Mat3 s;
     std::copy(blended.begin() + 3, blended.end(), s.begin());
@@ -330,13 +339,16 @@ Result<AnimationTrack> trackFromNode(const Scene& scene, const Node& node) {
     if (track.width == 0 || values->size() != times->size() * track.width)
         return bad<AnimationTrack>(node, "property 'values' must hold " + std::to_string(track.width == 0 ? 1 : track.width) + " number(s) per key (" +
                                              std::to_string(times->size()) + " keys), not " + std::to_string(values->size()));
+    // A key mirrors when its linear part's determinant is negative (the sign polar decomposition's
+    // rotation would carry): no decomposition is needed to tell.
+    const auto mirrors = [](const double* m) { return det({m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]}) < 0; };
     if (track.width == 16)
         for (std::size_t k = 0; k < times->size(); ++k) {
             const Value key = std::vector<double>(values->begin() + k * 16, values->begin() + (k + 1) * 16);
             if (std::string problem = transformProblem(key); !problem.empty())
                 return bad<AnimationTrack>(node, "key " + std::to_string(k) + ": " + problem);
             if (k > 0 && track.interpolation != TrackInterpolation::Step &&
-                split(values->data() + (k - 1) * 16).handedness != split(values->data() + k * 16).handedness)
+                mirrors(values->data() + (k - 1) * 16) != mirrors(values->data() + k * 16))
                 return bad<AnimationTrack>(node, "keys " + std::to_string(k - 1) + " and " + std::to_string(k) +
                                                      " differ in handedness (one mirrors) and cannot be blended: use step interpolation");
         }

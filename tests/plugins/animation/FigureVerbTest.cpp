@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "AnimationTestSupport.h"
 #include "Bvh.h"
 #include "FigureScene.h"
 #include "PngImage.h"
@@ -47,27 +48,7 @@ geom::Point3 nodePosition(const plugin::Scene& scene, const std::string& name, d
 
 /// A two-joint arm along +x: shoulder at the origin, elbow at 50, wrist end site at 100; the elbow
 /// bends 90 degrees about z over one second (two frames).
-const char* kArm = R"(HIERARCHY
-ROOT Shoulder
-{
-  OFFSET 0 0 0
-  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
-  JOINT Elbow
-  {
-    OFFSET 50 0 0
-    CHANNELS 3 Zrotation Xrotation Yrotation
-    End Site
-    {
-      OFFSET 50 0 0
-    }
-  }
-}
-MOTION
-Frames: 2
-Frame Time: 1
-0 0 0 0 0 0 0 0 0
-0 0 0 0 0 0 90 0 0
-)";
+const std::string kArm = test::armBvh();
 
 }  // namespace
 
@@ -135,7 +116,7 @@ TEST_CASE("mocap verb: bad files and options fail with a message and write nothi
     const auto truncated = dir.path() / "short.bvh";
     {
         std::ofstream f(truncated);
-        f << std::string(kArm).substr(0, std::string(kArm).size() - 20);
+        f << kArm.substr(0, kArm.size() - 20);
     }
     const auto out = dir.path() / "out.scene.json";
     const auto bad = cli({"mocap", truncated.string(), "-o", out.string()});
@@ -157,19 +138,8 @@ TEST_CASE("skin verb: a cylinder on a two-bone arm bends with the elbow, its far
         f << kArm;
     }
     // A cylinder of radius 5 along x from 0 to 100 (the arm in its rest pose, y up as the file).
-    geom::TriangleMesh tube;
     const int rings = 41, segments = 16;
-    for (int r = 0; r < rings; ++r)
-        for (int s = 0; s < segments; ++s) {
-            const double a = 2 * M_PI * s / segments;
-            tube.positions.push_back({static_cast<float>(100.0 * r / (rings - 1)), static_cast<float>(5 * std::cos(a)), static_cast<float>(5 * std::sin(a))});
-        }
-    for (std::uint32_t r = 0; r + 1 < rings; ++r)
-        for (std::uint32_t s = 0; s < segments; ++s) {
-            const std::uint32_t p = r * segments + s, q = r * segments + (s + 1) % segments;
-            tube.triangles.push_back({p, q, q + segments});
-            tube.triangles.push_back({p, q + segments, p + segments});
-        }
+    const geom::TriangleMesh tube = test::tube(0, 100, 5, rings, segments);
     const auto input = dir.path() / "tube.ply", output = dir.path() / "bent.ply";
     REQUIRE(geom::writeMesh(tube, input));
     const auto run = cli({"skin", input.string(), "--motion", arm.string(), "--up", "y", "--time", "1", "-o", output.string()});

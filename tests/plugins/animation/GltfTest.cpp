@@ -9,6 +9,7 @@
 
 #include <tiny_gltf.h>
 
+#include "AnimationTestSupport.h"
 #include "Bvh.h"
 #include "FigureRig.h"
 #include "GltfExport.h"
@@ -20,45 +21,11 @@ using Catch::Matchers::WithinAbs;
 
 namespace {
 
-const char* kArm = R"(HIERARCHY
-ROOT Shoulder
-{
-  OFFSET 0 0 0
-  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
-  JOINT Elbow
-  {
-    OFFSET 50 0 0
-    CHANNELS 3 Zrotation Xrotation Yrotation
-    End Site
-    {
-      OFFSET 50 0 0
-    }
-  }
-}
-MOTION
-Frames: 2
-Frame Time: 1
-10 0 0 0 0 0 0 0 0
-10 5 0 30 0 0 90 20 0
-)";
+/// The two-joint arm, its root moving and both joints turning between its two frames.
+const std::string kArm = test::armBvh("10 0 0 0 0 0 0 0 0\n10 5 0 30 0 0 90 20 0\n");
 
-/// A tube of radius 5 along x from 0 to 100 mm (the arm in its rest pose, +y up).
-geom::TriangleMesh tube() {
-    geom::TriangleMesh m;
-    const int rings = 21, segments = 12;
-    for (int r = 0; r < rings; ++r)
-        for (int s = 0; s < segments; ++s) {
-            const double a = 2 * M_PI * s / segments;
-            m.positions.push_back({static_cast<float>(10 + 100.0 * r / (rings - 1)), static_cast<float>(5 * std::cos(a)), static_cast<float>(5 * std::sin(a))});
-        }
-    for (std::uint32_t r = 0; r + 1 < rings; ++r)
-        for (std::uint32_t s = 0; s < segments; ++s) {
-            const std::uint32_t p = r * segments + s, q = r * segments + (s + 1) % segments;
-            m.triangles.push_back({p, q, q + segments});
-            m.triangles.push_back({p, q + segments, p + segments});
-        }
-    return m;
-}
+/// A tube of radius 5 along x from 10 to 110 mm (the arm in its rest pose, +y up).
+geom::TriangleMesh tube() { return test::tube(10, 100, 5, 21, 12); }
 
 template <class T>
 std::vector<T> accessorData(const tinygltf::Model& model, int index, int components) {

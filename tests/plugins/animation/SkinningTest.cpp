@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "AnimationTestSupport.h"
 #include "Skinning.h"
 
 using namespace isolab;
@@ -18,22 +19,7 @@ constexpr double kRadius = 10, kLength = 100;
 constexpr int kRings = 51, kSegments = 32;  // rings every 2 mm along x
 
 /// An open cylinder along x from 0 to 100 mm, radius 10, with outward normals.
-geom::TriangleMesh cylinder() {
-    geom::TriangleMesh m;
-    for (int r = 0; r < kRings; ++r)
-        for (int s = 0; s < kSegments; ++s) {
-            const double a = 2 * M_PI * s / kSegments, x = kLength * r / (kRings - 1);
-            m.positions.push_back({static_cast<float>(x), static_cast<float>(kRadius * std::cos(a)), static_cast<float>(kRadius * std::sin(a))});
-            m.normals.push_back({0, static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a))});
-        }
-    for (std::uint32_t r = 0; r + 1 < kRings; ++r)
-        for (std::uint32_t s = 0; s < kSegments; ++s) {
-            const std::uint32_t a = r * kSegments + s, b = r * kSegments + (s + 1) % kSegments, c = a + kSegments, d = b + kSegments;
-            m.triangles.push_back({a, b, d});
-            m.triangles.push_back({a, d, c});
-        }
-    return m;
-}
+geom::TriangleMesh cylinder() { return test::tube(0, kLength, kRadius, kRings, kSegments); }
 
 const std::vector<BoneSegment> kBones{{{0, 0, 0}, {50, 0, 0}}, {{50, 0, 0}, {100, 0, 0}}};
 
