@@ -40,7 +40,8 @@
 // Medians of --runs runs (5); the machine is shared, so the ratios are the figures.
 //
 //   bench_animation [--runs N] [--steps N] [--implicit-steps N] [--iterations N] [--frames N]
-//                   [--only cloth|skin]
+//                   [--only cloth|skin|fluid]
+// Fluid: FluidBench.cpp (stable fluids and FLIP steps per second, our pressure solve against Eigen's).
 // Exit codes: 0 done, 1 a simulation or skinning failed, 2 bad arguments.
 #include <algorithm>
 #include <chrono>
@@ -79,7 +80,8 @@ struct Options {
     int implicitSteps = 60;
     int iterations = 20;
     int frames = 20;
-    bool cloth = true, skin = true;
+    bool cloth = true, skin = true, fluid = true;
+    bool runsGiven = false;  // the fluid section's default is 3 runs
 };
 
 std::optional<Options> parse(int argc, char** argv) {
@@ -88,16 +90,17 @@ std::optional<Options> parse(int argc, char** argv) {
         const std::string a = argv[i];
         if (i + 1 >= argc) return std::nullopt;
         const char* v = argv[++i];
-        if (a == "--runs") o.runs = std::max(1, std::atoi(v));
+        if (a == "--runs") o.runs = std::max(1, std::atoi(v)), o.runsGiven = true;
         else if (a == "--steps") o.steps = std::max(1, std::atoi(v));
         else if (a == "--implicit-steps") o.implicitSteps = std::max(1, std::atoi(v));
         else if (a == "--iterations") o.iterations = std::max(1, std::atoi(v));
         else if (a == "--frames") o.frames = std::max(1, std::atoi(v));
         else if (a == "--only") {
             const std::string w = v;
-            if (w != "cloth" && w != "skin") return std::nullopt;
+            if (w != "cloth" && w != "skin" && w != "fluid") return std::nullopt;
             o.cloth = w == "cloth";
             o.skin = w == "skin";
+            o.fluid = w == "fluid";
         } else
             return std::nullopt;
     }
@@ -474,13 +477,18 @@ void runSkinning(const Options& o) {
 
 }  // namespace
 
+namespace isolab::bench {
+void runFluidBench(int runs);  // FluidBench.cpp
+}
+
 int main(int argc, char** argv) {
     const auto options = parse(argc, argv);
     if (!options) {
-        std::fprintf(stderr, "usage: bench_animation [--runs N] [--steps N] [--implicit-steps N] [--iterations N] [--frames N] [--only cloth|skin]\n");
+        std::fprintf(stderr, "usage: bench_animation [--runs N] [--steps N] [--implicit-steps N] [--iterations N] [--frames N] [--only cloth|skin|fluid]\n");
         return 2;
     }
     if (options->cloth) runCloth(*options);
     if (options->skin) runSkinning(*options);
+    if (options->fluid) isolab::bench::runFluidBench(options->runsGiven ? options->runs : 3);
     return 0;
 }
