@@ -105,15 +105,85 @@ Result<std::unique_ptr<Command>> setKeyCommand(const Scene& scene, NodeId id, co
                                                                     " keys, not " + std::to_string(width) + " per key: fix or delete the track first");
     const auto at = std::lower_bound(times.begin(), times.end(), time - kKeyTimeTolerance);
     const auto k = static_cast<std::size_t>(at - times.begin());
+    const std::size_t n = times.size();
+    auto macro = std::make_unique<MacroCommand>("Set key");
     if (at != times.end() && std::abs(*at - time) <= kKeyTimeTolerance) {
         std::copy(numbers->begin(), numbers->end(), values.begin() + static_cast<std::ptrdiff_t>(k * width));
     } else {
         times.insert(at, time);
         values.insert(values.begin() + static_cast<std::ptrdiff_t>(k * width), numbers->begin(), numbers->end());
+        // Per-key lists grow with the keys, so the track stays valid: a new key's tension,
+        // continuity and bias are 0 (Catmull-Rom's), its Bezier handles the secant slope through
+        // its neighbours (one-sided at the ends).
+        if (std::vector<double> tcb = listOf(scene.node(track), "tcb"); tcb.size() == 3 * n) {
+            tcb.insert(tcb.begin() + static_cast<std::ptrdiff_t>(3 * k), 3, 0.0);
+            macro->add(std::make_unique<SetPropertyCommand>(track, "tcb", Value(tcb)));
+        }
+        if (std::vector<double> tangents = listOf(scene.node(track), "tangents"); tangents.size() == 2 * width * n) {
+            const std::size_t lo = k > 0 ? k - 1 : k, hi = k + 1 < times.size() ? k + 1 : k;
+            std::vector<double> slope(2 * width, 0.0);
+            for (std::size_t i = 0; i < width && hi > lo; ++i)
+                slope[i] = slope[width + i] = (values[hi * width + i] - values[lo * width + i]) / (times[hi] - times[lo]);
+            tangents.insert(tangents.begin() + static_cast<std::ptrdiff_t>(2 * width * k), slope.begin(), slope.end());
+            macro->add(std::make_unique<SetPropertyCommand>(track, "tangents", Value(tangents)));
+        }
     }
-    auto macro = std::make_unique<MacroCommand>("Set key");
     macro->add(std::make_unique<SetPropertyCommand>(track, "times", Value(times)));
     macro->add(std::make_unique<SetPropertyCommand>(track, "values", Value(values)));
+    return R(std::move(macro));
+}
+
+Result<std::unique_ptr<Command>> moveKeyCommand(const Scene& scene, NodeId id, const std::string& property, double from, double to,
+                                                const std::vector<double>& value) {
+    using R = Result<std::unique_ptr<Command>>;
+    if (!scene.contains(id)) return R::failure("there is no node " + std::to_string(id) + " to move a key of", "scene");
+    if (!std::isfinite(to)) return bad<std::unique_ptr<Command>>(scene.node(id), "a key's time must be a finite number of seconds");
+    const NodeId track = trackOf(scene, id, property);
+    const Node* animation = track == kNoNode ? nullptr : &scene.node(track);
+    std::vector<double> times = animation ? listOf(*animation, "times") : std::vector<double>{};
+    const auto at = std::find_if(times.begin(), times.end(), [from](double t) { return std::abs(t - from) <= kKeyTimeTolerance; });
+    if (at == times.end())
+        return bad<std::unique_ptr<Command>>(scene.node(id), "property '" + property + "' has no key at " + std::to_string(from) + " s");
+    const std::size_t n = times.size(), k = static_cast<std::size_t>(at - times.begin());
+    for (std::size_t j = 0; j < n; ++j)
+        if (j != k && std::abs(times[j] - to) <= kKeyTimeTolerance)
+            return bad<std::unique_ptr<Command>>(scene.node(id), "property '" + property + "' already has a key at " + std::to_string(to) + " s");
+    std::vector<double> values = listOf(*animation, "values");
+    if (values.size() % n != 0)
+        return bad<std::unique_ptr<Command>>(*animation, "its keys hold " + std::to_string(values.size()) + " numbers for " + std::to_string(n) + " keys");
+    const std::size_t width = values.size() / n;
+    if (!value.empty()) {
+        if (value.size() != width)
+            return bad<std::unique_ptr<Command>>(scene.node(id), "a key of property '" + property + "' holds " + std::to_string(width) + " numbers, not " +
+                                                                    std::to_string(value.size()));
+        for (double v : value)
+            if (!std::isfinite(v)) return bad<std::unique_ptr<Command>>(scene.node(id), "a key's value must be finite");
+        std::copy(value.begin(), value.end(), values.begin() + static_cast<std::ptrdiff_t>(k * width));
+    }
+    // Where the key lands among the others, then each per-key list rotated to match.
+    times[k] = to;
+    std::size_t dest = 0;
+    for (std::size_t j = 0; j < n; ++j)
+        if (j != k && times[j] < to) ++dest;
+    const auto moveBlock = [&](std::vector<double>& list, std::size_t stride) {
+        if (list.size() != n * stride || dest == k) return;
+        const auto first = list.begin();
+        const auto s = static_cast<std::ptrdiff_t>(stride);
+        const auto kk = static_cast<std::ptrdiff_t>(k), dd = static_cast<std::ptrdiff_t>(dest);
+        if (dest < k) std::rotate(first + dd * s, first + kk * s, first + (kk + 1) * s);
+        else std::rotate(first + kk * s, first + (kk + 1) * s, first + (dd + 1) * s);
+    };
+    moveBlock(times, 1);
+    moveBlock(values, width);
+    auto macro = std::make_unique<MacroCommand>("Move key");
+    macro->add(std::make_unique<SetPropertyCommand>(track, "times", Value(times)));
+    macro->add(std::make_unique<SetPropertyCommand>(track, "values", Value(values)));
+    for (const auto& [key, stride] : {std::pair{"tcb", std::size_t(3)}, std::pair{"tangents", 2 * width}}) {
+        std::vector<double> list = listOf(*animation, key);
+        if (list.size() != n * stride || dest == k) continue;  // one set for every key (or none): nothing moves
+        moveBlock(list, stride);
+        macro->add(std::make_unique<SetPropertyCommand>(track, key, Value(list)));
+    }
     return R(std::move(macro));
 }
 
@@ -128,9 +198,16 @@ Result<std::unique_ptr<Command>> deleteKeyCommand(const Scene& scene, NodeId id,
     if (times.size() == 1) return R(std::make_unique<RemoveNodeCommand>(track));
     std::vector<double> values = listOf(scene.node(track), "values");
     const std::size_t width = values.size() / times.size(), k = static_cast<std::size_t>(at - times.begin());
+    const std::size_t n = times.size();
     times.erase(at);
     values.erase(values.begin() + static_cast<std::ptrdiff_t>(k * width), values.begin() + static_cast<std::ptrdiff_t>((k + 1) * width));
     auto macro = std::make_unique<MacroCommand>("Delete key");
+    for (const auto& [list, stride] : {std::pair{"tcb", std::size_t(3)}, std::pair{"tangents", 2 * width}}) {
+        std::vector<double> perKey = listOf(scene.node(track), list);
+        if (perKey.size() != n * stride) continue;
+        perKey.erase(perKey.begin() + static_cast<std::ptrdiff_t>(k * stride), perKey.begin() + static_cast<std::ptrdiff_t>((k + 1) * stride));
+        macro->add(std::make_unique<SetPropertyCommand>(track, list, Value(perKey)));
+    }
     macro->add(std::make_unique<SetPropertyCommand>(track, "times", Value(times)));
     macro->add(std::make_unique<SetPropertyCommand>(track, "values", Value(values)));
     return R(std::move(macro));

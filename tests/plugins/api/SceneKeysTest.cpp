@@ -3,6 +3,9 @@
 // deletion removes the track, and what cannot be keyed is refused naming the node.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <limits>
+
 #include "SceneNodes.h"
 #include "isolab/geom/Transform.h"
 #include "isolab/plugin/Command.h"
@@ -32,6 +35,7 @@ void key(UndoStack& undo, Scene& scene, const std::string& property, double t) {
 
 double radiusAt(const Scene& scene, double t) {
     auto at = sceneAtTime(scene, t);
+    INFO((at ? std::string() : at.errorText()));
     REQUIRE(at);
     return std::get<double>(*at->node(2).property("radius"));
 }
@@ -133,4 +137,76 @@ TEST_CASE("Scene keys: visibility is keyed as 0 or 1 and switches at its keys, w
     auto bad = sceneAtTime(scene, 0);
     REQUIRE_FALSE(bad);
     CHECK(bad.diagnostics().front().message == "property 'visible' is true or false: its keys are 0 or 1");
+}
+
+TEST_CASE("Scene keys: a moved key takes its value, handles and parameters along past other keys, and undoes", "[scene][time][keys]") {
+    Scene scene = sphereScene();
+    UndoStack undo(scene);
+    for (auto [t, r] : {std::pair{0.0, 1.0}, std::pair{1.0, 2.0}, std::pair{2.0, 3.0}}) {
+        REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(2, "radius", Value(r))));
+        key(undo, scene, "radius", t);
+    }
+    const NodeId track = trackOf(scene, 2, "radius");
+    // Per-key Bezier handles (in, out) and TCB triples, so that the reordering can be seen.
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(track, "tangents", Value(std::vector<double>{10, 11, 20, 21, 30, 31}))));
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(track, "interpolation", Value(std::string("bezier")))));
+    const std::size_t before = undo.count();
+
+    // The first key (value 1) moves past both others to 3 s with a new value 5.
+    auto move = moveKeyCommand(scene, 2, "radius", 0, 3, {5});
+    REQUIRE(move);
+    REQUIRE(undo.push(std::move(*move)));
+    CHECK(undo.count() == before + 1);
+    const Node& moved = scene.node(track);
+    CHECK(std::get<std::vector<double>>(*moved.property("times")) == std::vector<double>{1, 2, 3});
+    CHECK(std::get<std::vector<double>>(*moved.property("values")) == std::vector<double>{2, 3, 5});
+    CHECK(std::get<std::vector<double>>(*moved.property("tangents")) == std::vector<double>{20, 21, 30, 31, 10, 11});
+    CHECK_THAT(radiusAt(scene, 3), WithinAbs(5, 1e-12));
+
+    // Backwards past one key, the value kept.
+    auto back = moveKeyCommand(scene, 2, "radius", 2, 0.5);
+    REQUIRE(back);
+    REQUIRE(undo.push(std::move(*back)));
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("times")) == std::vector<double>{0.5, 1, 3});
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("values")) == std::vector<double>{3, 2, 5});
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("tangents")) == std::vector<double>{30, 31, 20, 21, 10, 11});
+
+    REQUIRE(undo.undo());
+    REQUIRE(undo.undo());
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("times")) == std::vector<double>{0, 1, 2});
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("values")) == std::vector<double>{1, 2, 3});
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("tangents")) == std::vector<double>{10, 11, 20, 21, 30, 31});
+
+    // Refused, naming the node: no key there, onto another key, a non-finite time or value, a wrong width.
+    const auto refused = [&](double from, double to, std::vector<double> value, const std::string& words) {
+        auto r = moveKeyCommand(scene, 2, "radius", from, to, value);
+        REQUIRE_FALSE(r);
+        CHECK_THAT(r.errorText(), Catch::Matchers::Contains(words));
+    };
+    refused(0.7, 1.5, {}, "has no key at");
+    refused(0, 1, {}, "already has a key at");
+    refused(0, std::nan(""), {}, "finite");
+    refused(0, 0.5, {std::numeric_limits<double>::infinity()}, "finite");
+    refused(0, 0.5, {1, 2}, "holds 1 numbers, not 2");
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("times")) == std::vector<double>{0, 1, 2});
+
+    // Kochanek-Bartels parameters per key travel with their key too.
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(track, "tangents", Value(std::vector<double>{}))));
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(track, "interpolation", Value(std::string("kochanek-bartels")))));
+    REQUIRE(undo.push(std::make_unique<SetPropertyCommand>(track, "tcb", Value(std::vector<double>{0.1, 0, 0, 0.2, 0, 0, 0.3, 0, 0}))));
+    auto kb = moveKeyCommand(scene, 2, "radius", 1, 2.5);
+    REQUIRE(kb);
+    REQUIRE(undo.push(std::move(*kb)));
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("tcb")) == std::vector<double>{0.1, 0, 0, 0.3, 0, 0, 0.2, 0, 0});
+    CHECK_THAT(radiusAt(scene, 2.5), WithinAbs(2, 1e-12));
+
+    // Setting a key between others and deleting one keep the per-key lists one entry a key.
+    key(undo, scene, "radius", 1.5);
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("tcb")).size() == 12);
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("tcb"))[3] == 0);  // the new key's, Catmull-Rom's
+    auto gone = deleteKeyCommand(scene, 2, "radius", 0);
+    REQUIRE(gone);
+    REQUIRE(undo.push(std::move(*gone)));
+    CHECK(std::get<std::vector<double>>(*scene.node(track).property("tcb")) == std::vector<double>{0, 0, 0, 0.3, 0, 0, 0.2, 0, 0});
+    CHECK(checkScene(scene));
 }

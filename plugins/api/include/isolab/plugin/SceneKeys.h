@@ -43,6 +43,14 @@ Result<std::unique_ptr<Command>> setKeyCommand(const Scene& scene, NodeId node, 
 Result<std::unique_ptr<Command>> setKeyCommand(const Scene& scene, NodeId node, const std::string& property, double time,
                                                const std::vector<double>& value);
 
+/// A command that moves the key of @p property of @p node at @p from to @p to seconds, with its
+/// value replaced by @p value when that is not empty (as many finite numbers as the key holds).
+/// The key keeps its own Kochanek-Bartels parameters and Bezier handles when it passes other keys:
+/// every per-key list of the track is reordered with it. Fails, changing nothing, when there is no
+/// key at @p from, @p to is not finite or another key already sits at @p to.
+Result<std::unique_ptr<Command>> moveKeyCommand(const Scene& scene, NodeId node, const std::string& property, double from, double to,
+                                                const std::vector<double>& value = {});
+
 /// A command that deletes the key of @p property of @p node at @p time (fails when there is none).
 Result<std::unique_ptr<Command>> deleteKeyCommand(const Scene& scene, NodeId node, const std::string& property, double time);
 
