@@ -124,7 +124,7 @@ std::string pluginsHelp() {
            "Lists the loaded plugins (name, version, API version, verbs, algorithms) and those skipped, as JSON.\n\n"
            "JSON keys: api_version, search_path, builtin {algorithms [{id, verb, parameters}], verbs, node_types, importers,\n"
            "exporters}, plugins [{name, version, api_version, path, description, verbs, algorithms [{id, verb, parameters}],\n"
-           "node_types, importers, exporters, renderers}], failed [{path, name, reason}].\n"
+           "node_types, importers, exporters, renderers, video_exporters}], failed [{path, name, reason}].\n"
            "Plugins are searched in $ISOLAB_PLUGIN_PATH (colon-separated), ~/.local/share/isolab/plugins and\n"
            "<install prefix>/lib/isolab/plugins.\n";
 }

@@ -110,7 +110,8 @@ Result<ParameterValues> parameterValuesFromJson(const json& j, const std::vector
 namespace {
 json contributionJson(const Contribution& c) {
     return {{"algorithms", c.algorithms}, {"verbs", c.verbs}, {"node_types", c.nodeTypes},
-            {"importers", c.importers},   {"exporters", c.exporters}, {"renderers", c.renderers}};
+            {"importers", c.importers},   {"exporters", c.exporters}, {"renderers", c.renderers},
+            {"video_exporters", c.videoExporters}};
 }
 }  // namespace
 

@@ -208,6 +208,7 @@ std::string pluginReport(const PluginHost& host) {
         list("importers", p.contribution.importers);
         list("exporters", p.contribution.exporters);
         list("renderers", p.contribution.renderers);
+        list("video exporters", p.contribution.videoExporters);
     }
     if (!host.failed().empty()) {
         s << "\nSkipped (" << host.failed().size() << "):\n";

@@ -88,6 +88,7 @@ Status Registry::add(Registrar&& r) {
     for (const auto& e : r.m_meshExporters) checkIo("mesh exporter", e.id, e.extensions, static_cast<bool>(e.write));
     for (const auto& i : r.m_sceneImporters) checkIo("scene importer", i.id, i.extensions, static_cast<bool>(i.read));
     for (const auto& e : r.m_sceneExporters) checkIo("scene exporter", e.id, e.extensions, static_cast<bool>(e.write));
+    for (const auto& v : r.m_videoExporters) checkIo("video exporter", v.id, v.extensions, static_cast<bool>(v.open));
     for (const auto& s : r.m_sceneRenderers) {
         claimId("scene renderer", s.id);
         if (!s.render) problem("scene renderer '" + s.id + "' has no function");
@@ -113,6 +114,7 @@ Status Registry::add(Registrar&& r) {
     adopt("scene importer", r.m_sceneImporters, m_sceneImporters);
     adopt("scene exporter", r.m_sceneExporters, m_sceneExporters);
     adopt("scene renderer", r.m_sceneRenderers, m_sceneRenderers);
+    adopt("video exporter", r.m_videoExporters, m_videoExporters);
     return Ok{};
 }
 
@@ -166,6 +168,8 @@ Contribution Registry::contributionOf(const std::string& plugin) const {
         if (mine("scene exporter", e.id)) c.exporters.push_back(e.id);
     for (const auto& s : m_sceneRenderers)
         if (mine("scene renderer", s.id)) c.renderers.push_back(s.id);
+    for (const auto& v : m_videoExporters)
+        if (mine("video exporter", v.id)) c.videoExporters.push_back(v.id);
     return c;
 }
 
@@ -173,6 +177,7 @@ const MeshImporter* Registry::meshImporterFor(const std::filesystem::path& path)
 const MeshExporter* Registry::meshExporterFor(const std::filesystem::path& path) const { return firstMatching(m_meshExporters, path); }
 const SceneImporter* Registry::sceneImporterFor(const std::filesystem::path& path) const { return firstMatching(m_sceneImporters, path); }
 const SceneExporter* Registry::sceneExporterFor(const std::filesystem::path& path) const { return firstMatching(m_sceneExporters, path); }
+const VideoExporter* Registry::videoExporterFor(const std::filesystem::path& path) const { return firstMatching(m_videoExporters, path); }
 
 const SceneRenderer* Registry::sceneRenderer(const std::string& id) const {
     for (const auto& s : m_sceneRenderers)
@@ -205,6 +210,7 @@ void Registry::clear() {
     m_sceneImporters.clear();
     m_sceneExporters.clear();
     m_sceneRenderers.clear();
+    m_videoExporters.clear();
     m_owners.clear();
 }
 

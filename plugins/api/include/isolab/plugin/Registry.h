@@ -1,7 +1,7 @@
 #pragma once
 /// @file Registry.h
 /// @brief Everything the loaded plugins offer: algorithms (and their CLI verbs), node types,
-/// importers and exporters. A plugin adds to a Registrar during registration; the host commits it
+/// importers and exporters, scene renderers, video exporters. A plugin adds to a Registrar during registration; the host commits it
 /// to the Registry all or nothing, so a plugin that fails half-way leaves no trace.
 
 #include <filesystem>
@@ -14,6 +14,7 @@
 #include "isolab/plugin/IO.h"
 #include "isolab/plugin/NodeType.h"
 #include "isolab/plugin/SceneRenderer.h"
+#include "isolab/plugin/VideoExporter.h"
 
 namespace isolab::plugin {
 
@@ -30,6 +31,7 @@ public:
     void addSceneImporter(SceneImporter importer) { m_sceneImporters.push_back(std::move(importer)); }
     void addSceneExporter(SceneExporter exporter) { m_sceneExporters.push_back(std::move(exporter)); }
     void addSceneRenderer(SceneRenderer renderer) { m_sceneRenderers.push_back(std::move(renderer)); }
+    void addVideoExporter(VideoExporter exporter) { m_videoExporters.push_back(std::move(exporter)); }
 
 private:
     friend class Registry;
@@ -41,11 +43,12 @@ private:
     std::vector<SceneImporter> m_sceneImporters;
     std::vector<SceneExporter> m_sceneExporters;
     std::vector<SceneRenderer> m_sceneRenderers;
+    std::vector<VideoExporter> m_videoExporters;
 };
 
 /// What a plugin contributed, by id (for the plugin report).
 struct Contribution {
-    std::vector<std::string> algorithms, verbs, nodeTypes, importers, exporters, renderers;
+    std::vector<std::string> algorithms, verbs, nodeTypes, importers, exporters, renderers, videoExporters;
 };
 
 class Registry {
@@ -68,7 +71,7 @@ public:
     /// The plugin that registered an algorithm, node type, importer or exporter id ("" if none).
     std::string ownerOf(const std::string& id) const;
     /// The same for one kind: "algorithm", "node type", "mesh importer", "mesh exporter",
-    /// "scene importer", "scene exporter", "scene renderer".
+    /// "scene importer", "scene exporter", "scene renderer", "video exporter".
     std::string ownerOf(const std::string& kind, const std::string& id) const;
     Contribution contributionOf(const std::string& plugin) const;
 
@@ -86,6 +89,10 @@ public:
     /// Renderers in registration order (the first is the default), or by id (nullptr if none).
     const std::vector<SceneRenderer>& sceneRenderers() const { return m_sceneRenderers; }
     const SceneRenderer* sceneRenderer(const std::string& id) const;
+    /// The first registered video exporter whose extensions match the file name, or nullptr; all
+    /// of them in registration order.
+    const VideoExporter* videoExporterFor(const std::filesystem::path& path) const;
+    const std::vector<VideoExporter>& videoExporters() const { return m_videoExporters; }
 
     /// Reads a mesh with the importer for its extension (fails naming the file when there is none).
     Result<geom::TriangleMesh> readMesh(const std::filesystem::path& path, Context& context) const;
@@ -106,6 +113,7 @@ private:
     std::vector<SceneImporter> m_sceneImporters;
     std::vector<SceneExporter> m_sceneExporters;
     std::vector<SceneRenderer> m_sceneRenderers;
+    std::vector<VideoExporter> m_videoExporters;
     std::vector<Owned> m_owners;
     std::vector<std::string> m_reservedVerbs;
 };

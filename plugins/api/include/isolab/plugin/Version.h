@@ -10,7 +10,7 @@
 namespace isolab::plugin {
 
 inline constexpr std::uint32_t kApiVersionMajor = 1;
-inline constexpr std::uint32_t kApiVersionMinor = 3;  // 1.1: scene renderers (SceneRenderer.h); 1.2: Context::setReportJson, parameterError; 1.3: spline curves and surfaces (SceneQuery.h curveFromNode, surfaceFromNode; the core "surface" type)
+inline constexpr std::uint32_t kApiVersionMinor = 4;  // 1.1: scene renderers (SceneRenderer.h); 1.2: Context::setReportJson, parameterError; 1.3: spline curves and surfaces (SceneQuery.h curveFromNode, surfaceFromNode; the core "surface" type); 1.4: video exporters (VideoExporter.h)
 /// The major version, the number that must match ("API version 1").
 inline constexpr std::uint32_t kApiVersion = kApiVersionMajor;
 
