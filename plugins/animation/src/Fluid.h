@@ -28,7 +28,12 @@
 /// nothing is allocated. A step whose velocities become non-finite, or whose CFL number
 /// (max |u|·dt/h per substep) exceeds the limit, fails with "the fluid diverged at step k, t = ... s
 /// (reason): reduce the time step" and the state stays at the last good step.
+///
+/// Threads. The solvers' loops run on geom::parallelFor (`threads`, 0: every core) over fixed
+/// chunks; sums (CG's dot products, particle-to-grid weights) are added per chunk in chunk order,
+/// so the state after any number of steps is the same bit for bit on any number of threads.
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -38,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include "isolab/geom/Parallel.h"
 #include "isolab/geom/Point3.h"
 #include "isolab/geom/Result.h"
 #include "isolab/geom/Vector3.h"
@@ -135,6 +141,28 @@ public:
                         if (!isSolidFace(a, i, j, k)) f(a, i, j, k, faceIndex(a, i, j, k));
         }
     }
+    /// forEachOpenFace on up to @p threads workers (0: every core), rows of faces (fixed j, k) a
+    /// task: @p f must write only what face (axis, i, j, k) owns and read nothing another call writes.
+    template <class F>
+    void forEachOpenFaceParallel(int threads, F&& f) const {
+        for (int a = 0; a < dimension(); ++a) {
+            const auto d = faceDims(a);
+            geom::ParallelOptions options;
+            options.threads = threads;
+            options.grain = std::max<std::int64_t>(1, 4096 / d[0]);
+            geom::parallelFor(
+                std::int64_t(d[1]) * d[2],
+                [&](std::int64_t r0, std::int64_t r1) {
+                    for (std::int64_t r = r0; r < r1; ++r) {
+                        const int j = int(r % d[1]), k = int(r / d[1]);
+                        for (int i = 0; i < d[0]; ++i)
+                            if (!isSolidFace(a, i, j, k)) f(a, i, j, k, faceIndex(a, i, j, k));
+                    }
+                    return true;
+                },
+                options);
+        }
+    }
 
     /// Marks the cells whose mask value is non-zero as Solid and the others Fluid. @p mask has
     /// cellCount() entries, x fastest. Fails on a wrong size.
@@ -158,15 +186,15 @@ public:
 
     /// ∇·u of a cell, 1/s.
     double divergence(int i, int j, int k) const;
-    /// The largest |∇·u| over Fluid cells, 1/s.
-    double maxAbsDivergence() const;
-    /// The largest |component| over all faces, m/s (the CFL speed).
-    double maxFaceSpeed() const;
+    /// The largest |∇·u| over Fluid cells, 1/s. @p threads: workers (0: every core).
+    double maxAbsDivergence(int threads = 1) const;
+    /// The largest |component| over all faces, m/s (the CFL speed); NaN if any is not finite.
+    double maxFaceSpeed(int threads = 1) const;
     /// False if any face velocity is NaN or infinite.
-    bool allFinite() const;
+    bool allFinite(int threads = 1) const;
 
     /// Sets the velocity of every solid face (walls and obstacles) to zero.
-    void enforceSolidFaces();
+    void enforceSolidFaces(int threads = 1);
 
 private:
     explicit MacGrid(const FluidGridSpec& spec);
@@ -183,7 +211,7 @@ private:
 enum class PressureSolver : std::uint8_t {
     Auto,               ///< Direct in 2D, ConjugateGradient in 3D (where LDLT's fill-in is large)
     Direct,             ///< Eigen SimplicialLDLT, factorised once per domain (cell labels)
-    ConjugateGradient,  ///< Eigen ConjugateGradient with IncompleteCholesky, warm-started
+    ConjugateGradient,  ///< conjugate gradients, block-Jacobi incomplete Cholesky (Eigen's per block), warm-started
 };
 
 struct ProjectionOptions {
@@ -191,6 +219,7 @@ struct ProjectionOptions {
     PressureSolver solver = PressureSolver::Auto;
     double tolerance = 1e-8;     ///< CG: relative residual |Ap − b| / |b|
     int maxIterations = 2000;    ///< CG iterations
+    int threads = 0;             ///< workers (0: every core); the LDLT solve itself is serial
 };
 
 struct ProjectionReport {
@@ -254,6 +283,7 @@ struct StableFluidOptions {
     AdvectionScheme advection = AdvectionScheme::MacCormack;
     ProjectionOptions projection{};
     FluidStepLimits limits{};
+    int threads = 0;  ///< workers (0: every core, >= 0); overrides projection.threads
 };
 
 /// Stam's splitting per substep: advect (u and the passive dye), add body forces, diffuse
@@ -309,6 +339,7 @@ struct FlipOptions {
     int extrapolationLayers = 3;         ///< cells of velocity extrapolated into air
     ProjectionOptions projection{};
     FluidStepLimits limits{};
+    int threads = 0;                     ///< workers (0: every core, >= 0); overrides projection.threads
 };
 
 /// Particles carry position and velocity; each substep: particle-to-grid (trilinear weights per face

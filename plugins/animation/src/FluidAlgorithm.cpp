@@ -46,7 +46,7 @@ std::vector<ParameterSpec> fluidParameters() {
             .withHelp("the last frame's liquid surface (written atomically)"),
         param::path("sequence", PathRole::Output).makeOptional().withHelp("a folder: every frame's surface as frame_0000.ply, frame_0001.ply, ..."),
         param::text("max-memory").makeOptional().withHelp("memory budget for the grid, the particles and the surfaces, e.g. 2G (default: available physical memory)"),
-        param::integer("threads", 0).withRange(0, 1024).withHelp("surface extraction threads (0: all cores)"),
+        param::integer("threads", 0).withRange(0, 1024).withHelp("threads of the solver and the surface extraction (0: all cores); the result does not depend on it"),
         param::boolean("add-to-scene", false)
             .withHelp("add the frames' surfaces to the document, one shown at a time, scrubbed in the Timeline (one undo step)"),
     };
@@ -154,6 +154,7 @@ Result<RunOutput> runFluid(const ParameterValues& values, Context& context) {
     FlipOptions options;
     options.gravity = {0, 0, -9.81};
     options.flipRatio = values.getDouble("flip-ratio");
+    options.threads = static_cast<int>(values.getInt("threads"));
     auto solver = FlipSolver::create(std::move(*grid), options);
     if (!solver) return R::failureFrom(solver);
     const std::size_t particles = solver->addLiquidBox(spec.origin, {spec.origin.x + liquid[0] * kMetresPerMm, spec.origin.y + liquid[1] * kMetresPerMm,

@@ -4,8 +4,10 @@
 // back the change (FLIP) blended with the grid velocity itself (PIC). And the particle splat that
 // turns the liquid into a scalar grid for the isosurface engine.
 #include "Fluid.h"
+#include "FluidParallel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -18,59 +20,115 @@ namespace {
 bool finite3(const geom::Vector3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 /// Particle-to-grid: the trilinear-weighted average of the particles' velocity component on each
-/// face. @p valid marks faces that received any weight.
+/// face. @p valid marks faces that received any weight. The particles are cut into slabs of cells
+/// along the grid's last axis (fixed by the grid, not by the threads), a slab a task; each slab
+/// sums its particles, in index order, into a buffer of its face layers and one more on each side,
+/// and the buffers are added face by face in slab order: the same sums on any number of threads,
+/// without atomics on doubles.
 void particlesToGrid(MacGrid& grid, const std::vector<geom::Point3>& positions, const std::vector<geom::Vector3>& velocities,
-                     std::array<std::vector<std::uint8_t>, 3>& valid) {
+                     std::array<std::vector<std::uint8_t>, 3>& valid, int threads) {
     const int dims = grid.dimension();
+    const int slabAxis = dims - 1;
+    const int layers = grid.size(slabAxis);
+    const int thickness = std::max(2, (layers + 31) / 32);
+    const int slabs = (layers + thickness - 1) / thickness;
+    // The particles of each slab, in index order (a counting sort).
+    std::vector<int> slabOf(positions.size());
+    detail::forEachChunk(threads, std::int64_t(positions.size()), [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t p = b; p < e; ++p) {
+            const double g = grid.toGrid(positions[std::size_t(p)])[slabAxis];
+            slabOf[std::size_t(p)] = std::clamp(int(std::floor(g)) / thickness, 0, slabs - 1);
+        }
+    });
+    std::vector<std::size_t> start(std::size_t(slabs) + 1, 0);
+    for (int s : slabOf) ++start[std::size_t(s) + 1];
+    for (int s = 0; s < slabs; ++s) start[std::size_t(s) + 1] += start[std::size_t(s)];
+    std::vector<std::uint32_t> order(positions.size());
+    {
+        std::vector<std::size_t> next(start.begin(), start.end() - 1);
+        for (std::size_t p = 0; p < positions.size(); ++p) order[next[std::size_t(slabOf[p])]++] = std::uint32_t(p);
+    }
+
     for (int a = 0; a < dims; ++a) {
         const auto d = grid.faceDims(a);
+        const std::size_t plane = dims == 3 ? std::size_t(d[0]) * std::size_t(d[1]) : std::size_t(d[0]);
+        const int faceLayers = d[slabAxis];
+        auto layerLo = [&](int s) { return std::max(0, s * thickness - 1); };
+        auto layerHi = [&](int s) { return std::min(faceLayers, (s + 1) * thickness + 1); };
+        std::vector<std::vector<double>> weight(static_cast<std::size_t>(slabs)), sum(static_cast<std::size_t>(slabs));
+        detail::forEachChunk(threads, slabs, [&](std::int64_t s0, std::int64_t s1) {
+            for (int s = int(s0); s < int(s1); ++s) {
+                const int lo = layerLo(s);
+                const std::size_t size = plane * std::size_t(layerHi(s) - lo);
+                auto& w = weight[std::size_t(s)];
+                auto& f = sum[std::size_t(s)];
+                w.assign(size, 0.0);
+                f.assign(size, 0.0);
+                for (std::size_t o = start[std::size_t(s)]; o < start[std::size_t(s) + 1]; ++o) {
+                    const std::size_t p = order[o];
+                    const auto g = grid.toGrid(positions[p]);
+                    std::array<int, 3> i0{0, 0, 0};
+                    std::array<double, 3> t{0, 0, 0};
+                    for (int b = 0; b < dims; ++b) {
+                        const double x = g[b] - (b == a ? 0.0 : 0.5);
+                        i0[b] = int(std::floor(x));
+                        t[b] = x - i0[b];
+                    }
+                    const double v = velocities[p][a];
+                    for (int c = 0; c < (dims == 2 ? 4 : 8); ++c) {
+                        const std::array<int, 3> n{i0[0] + (c & 1), i0[1] + ((c >> 1) & 1), dims == 3 ? i0[2] + ((c >> 2) & 1) : 0};
+                        if (n[0] < 0 || n[1] < 0 || n[2] < 0 || n[0] >= d[0] || n[1] >= d[1] || n[2] >= d[2]) continue;
+                        const double wc = ((c & 1) ? t[0] : 1 - t[0]) * ((c & 2) ? t[1] : 1 - t[1]) * (dims == 3 ? ((c & 4) ? t[2] : 1 - t[2]) : 1.0);
+                        const std::size_t local = grid.faceIndex(a, n[0], n[1], n[2]) - plane * std::size_t(lo);
+                        w[local] += wc;
+                        f[local] += wc * v;
+                    }
+                }
+            }
+        }, 1);
         auto& f = grid.faces(a);
-        std::vector<double> weight(f.size(), 0.0);
-        std::fill(f.begin(), f.end(), 0.0);
-        for (std::size_t p = 0; p < positions.size(); ++p) {
-            const auto g = grid.toGrid(positions[p]);
-            std::array<int, 3> i0{0, 0, 0};
-            std::array<double, 3> t{0, 0, 0};
-            for (int b = 0; b < dims; ++b) {
-                const double s = g[b] - (b == a ? 0.0 : 0.5);
-                i0[b] = int(std::floor(s));
-                t[b] = s - i0[b];
-            }
-            const double v = velocities[p][a];
-            for (int c = 0; c < (dims == 2 ? 4 : 8); ++c) {
-                const int i = i0[0] + (c & 1), j = i0[1] + ((c >> 1) & 1), k = dims == 3 ? i0[2] + ((c >> 2) & 1) : 0;
-                if (i < 0 || j < 0 || k < 0 || i >= d[0] || j >= d[1] || k >= d[2]) continue;
-                const double w = ((c & 1) ? t[0] : 1 - t[0]) * ((c & 2) ? t[1] : 1 - t[1]) * (dims == 3 ? ((c & 4) ? t[2] : 1 - t[2]) : 1.0);
-                const std::size_t fi = grid.faceIndex(a, i, j, k);
-                weight[fi] += w;
-                f[fi] += w * v;
-            }
-        }
         valid[a].assign(f.size(), 0);
-        for (std::size_t fi = 0; fi < f.size(); ++fi)
-            if (weight[fi] > 1e-9) {
-                f[fi] /= weight[fi];
-                valid[a][fi] = 1;
-            } else {
-                f[fi] = 0;
+        detail::forEachChunk(threads, faceLayers, [&](std::int64_t l0, std::int64_t l1) {
+            for (int layer = int(l0); layer < int(l1); ++layer) {
+                const int sFirst = std::max(0, (layer - 1) / thickness - 1), sLast = std::min(slabs - 1, (layer + 1) / thickness);
+                for (std::size_t x = 0; x < plane; ++x) {
+                    const std::size_t fi = plane * std::size_t(layer) + x;
+                    double w = 0, v = 0;
+                    for (int s = sFirst; s <= sLast; ++s)
+                        if (layer >= layerLo(s) && layer < layerHi(s)) {
+                            const std::size_t local = fi - plane * std::size_t(layerLo(s));
+                            w += weight[std::size_t(s)][local];
+                            v += sum[std::size_t(s)][local];
+                        }
+                    if (w > 1e-9) {
+                        f[fi] = v / w;
+                        valid[a][fi] = 1;
+                    } else {
+                        f[fi] = 0;
+                    }
+                }
             }
+        }, 1);
     }
     if (dims == 2) valid[2].assign(grid.faces(2).size(), 0);
 }
 
 /// Extends the velocity from valid faces into the others, one layer of face neighbours at a time
 /// (the average of the valid neighbours), so that particles near the surface sample sensible values.
-void extrapolate(MacGrid& grid, std::array<std::vector<std::uint8_t>, 3>& valid, int layers) {
+void extrapolate(MacGrid& grid, std::array<std::vector<std::uint8_t>, 3>& valid, int layers, int threads) {
     const int dims = grid.dimension();
     for (int a = 0; a < dims; ++a) {
         const auto d = grid.faceDims(a);
         auto& f = grid.faces(a);
         auto& ok = valid[a];
         for (int layer = 0; layer < layers; ++layer) {
+            // A face is written only when it was not valid, from valid neighbours only: the rows
+            // of a layer run side by side.
             std::vector<std::uint8_t> next = ok;
-            bool changed = false;
-            for (int k = 0; k < d[2]; ++k)
-                for (int j = 0; j < d[1]; ++j)
+            std::atomic<bool> changed{false};
+            detail::forEachChunk(threads, std::int64_t(d[1]) * d[2], [&](std::int64_t r0, std::int64_t r1) {
+                for (std::int64_t r = r0; r < r1; ++r) {
+                    const int j = int(r % d[1]), k = int(r / d[1]);
                     for (int i = 0; i < d[0]; ++i) {
                         const std::size_t fi = grid.faceIndex(a, i, j, k);
                         if (ok[fi] || grid.isSolidFace(a, i, j, k)) continue;
@@ -86,20 +144,23 @@ void extrapolate(MacGrid& grid, std::array<std::vector<std::uint8_t>, 3>& valid,
                         if (count > 0) {
                             f[fi] = sum / count;
                             next[fi] = 1;
-                            changed = true;
+                            changed.store(true, std::memory_order_relaxed);
                         }
                     }
+                }
+            }, std::max<std::int64_t>(1, detail::kFluidChunk / d[0]));
             ok.swap(next);
             if (!changed) break;
         }
     }
-    grid.enforceSolidFaces();
+    grid.enforceSolidFaces(threads);
 }
 
 }  // namespace
 
 FlipSolver::FlipSolver(MacGrid grid, const FlipOptions& options) : m_grid(std::move(grid)), m_options(options) {
     m_options.projection.density = options.density;
+    m_options.projection.threads = options.threads;
     labelCells();
 }
 
@@ -110,6 +171,7 @@ Result<FlipSolver> FlipSolver::create(MacGrid grid, const FlipOptions& options) 
     if (options.particlesPerAxis < 1 || options.particlesPerAxis > 4) return R::failure("FLIP: particlesPerAxis must be in 1..4");
     if (options.extrapolationLayers < 1) return R::failure("FLIP: extrapolationLayers must be >= 1");
     if (!finite3(options.gravity)) return R::failure("FLIP: gravity is not finite");
+    if (options.threads < 0) return R::failure("FLIP: threads must be >= 0 (0: every core)");
     if (auto s = detail::validateLimits(options.limits); !s) return R::failureFrom(s);
     const double bytes = estimateFluidMemoryBytes(grid.spec().cells, int(std::pow(options.particlesPerAxis, grid.dimension())));
     if (bytes > double(grid.spec().memoryBudgetBytes))
@@ -177,17 +239,21 @@ std::size_t FlipSolver::liquidCellCount() const {
 }
 
 Status FlipSolver::substep(double dt) {
+    const int threads = m_options.threads;
     std::array<std::vector<std::uint8_t>, 3> valid;
-    particlesToGrid(m_grid, m_positions, m_velocities, valid);
+    particlesToGrid(m_grid, m_positions, m_velocities, valid, threads);
     labelCells();
-    m_grid.enforceSolidFaces();
+    m_grid.enforceSolidFaces(threads);
     MacGrid old = m_grid;
-    extrapolate(old, valid, m_options.extrapolationLayers);
+    extrapolate(old, valid, m_options.extrapolationLayers, threads);
 
     const int dims = m_grid.dimension();
     for (int a = 0; a < dims; ++a) {
         const double dv = m_options.gravity[a] * dt;
-        for (auto& v : m_grid.faces(a)) v += dv;
+        auto& f = m_grid.faces(a);
+        detail::forEachChunk(threads, std::int64_t(f.size()), [&](std::int64_t b, std::int64_t e) {
+            for (std::int64_t x = b; x < e; ++x) f[std::size_t(x)] += dv;
+        });
     }
     auto projection = m_projector.project(m_grid, dt, m_options.projection);
     if (!projection) return Status::failureFrom(projection);
@@ -195,48 +261,53 @@ Status FlipSolver::substep(double dt) {
 
     // The velocity is known on faces next to liquid; extend it into the air.
     for (int a = 0; a < dims; ++a) valid[a].assign(m_grid.faces(a).size(), 0);
-    m_grid.forEachOpenFace([&](int a, int i, int j, int k, std::size_t fi) {
+    m_grid.forEachOpenFaceParallel(threads, [&](int a, int i, int j, int k, std::size_t fi) {
         if (m_grid.touchesFluid(a, i, j, k)) valid[a][fi] = 1;
     });
-    extrapolate(m_grid, valid, m_options.extrapolationLayers);
+    extrapolate(m_grid, valid, m_options.extrapolationLayers, threads);
 
-    // Grid-to-particle: FLIP adds the grid's change, PIC takes the grid's value.
+    // Grid-to-particle: FLIP adds the grid's change, PIC takes the grid's value. Then RK2 through
+    // the divergence-free grid velocity; particles stay inside the domain and a particle that would
+    // end in a solid cell stays where it was. Each particle is its own: chunks side by side.
     const double ratio = m_options.flipRatio;
-    for (std::size_t p = 0; p < m_positions.size(); ++p) {
-        const auto g = m_grid.toGrid(m_positions[p]);
-        const geom::Vector3 picV = m_grid.velocityAtGrid(g);
-        const geom::Vector3 flipV = m_velocities[p] + (picV - old.velocityAtGrid(g));
-        m_velocities[p] = flipV * ratio + picV * (1 - ratio);
-    }
-
-    // RK2 through the divergence-free grid velocity; particles stay inside the domain and a particle
-    // that would end in a solid cell stays where it was.
     const double dtOverH = dt / m_grid.cellSize();
     const double eps = 1e-4;
-    for (auto& position : m_positions) {
-        const auto g = m_grid.toGrid(position);
-        const geom::Vector3 v1 = m_grid.velocityAtGrid(g);
-        const std::array<double, 3> mid{g[0] + 0.5 * dtOverH * v1.x, g[1] + 0.5 * dtOverH * v1.y, g[2] + 0.5 * dtOverH * v1.z};
-        const geom::Vector3 v2 = m_grid.velocityAtGrid(mid);
-        std::array<double, 3> end{g[0] + dtOverH * v2.x, g[1] + dtOverH * v2.y, dims == 3 ? g[2] + dtOverH * v2.z : 0.5};
-        for (int a = 0; a < dims; ++a) end[a] = std::clamp(end[a], eps, m_grid.size(a) - eps);
-        const int i = std::min(int(end[0]), m_grid.nx() - 1), j = std::min(int(end[1]), m_grid.ny() - 1),
-                  k = dims == 3 ? std::min(int(end[2]), m_grid.nz() - 1) : 0;
-        if (m_grid.cellType(i, j, k) == CellType::Solid) continue;
-        position = m_grid.fromGrid(end);
-        if (dims == 2) position.z = m_grid.origin().z + 0.5 * m_grid.cellSize();
-    }
+    detail::forEachChunk(threads, std::int64_t(m_positions.size()), [&](std::int64_t b, std::int64_t e) {
+        for (std::size_t p = std::size_t(b); p < std::size_t(e); ++p) {
+            const auto g = m_grid.toGrid(m_positions[p]);
+            const geom::Vector3 picV = m_grid.velocityAtGrid(g);
+            const geom::Vector3 flipV = m_velocities[p] + (picV - old.velocityAtGrid(g));
+            m_velocities[p] = flipV * ratio + picV * (1 - ratio);
+        }
+        for (std::size_t p = std::size_t(b); p < std::size_t(e); ++p) {
+            geom::Point3& position = m_positions[p];
+            const auto g = m_grid.toGrid(position);
+            const geom::Vector3 v1 = m_grid.velocityAtGrid(g);
+            const std::array<double, 3> mid{g[0] + 0.5 * dtOverH * v1.x, g[1] + 0.5 * dtOverH * v1.y, g[2] + 0.5 * dtOverH * v1.z};
+            const geom::Vector3 v2 = m_grid.velocityAtGrid(mid);
+            std::array<double, 3> end{g[0] + dtOverH * v2.x, g[1] + dtOverH * v2.y, dims == 3 ? g[2] + dtOverH * v2.z : 0.5};
+            for (int a = 0; a < dims; ++a) end[a] = std::clamp(end[a], eps, m_grid.size(a) - eps);
+            const int i = std::min(int(end[0]), m_grid.nx() - 1), j = std::min(int(end[1]), m_grid.ny() - 1),
+                      k = dims == 3 ? std::min(int(end[2]), m_grid.nz() - 1) : 0;
+            if (m_grid.cellType(i, j, k) == CellType::Solid) continue;
+            position = m_grid.fromGrid(end);
+            if (dims == 2) position.z = m_grid.origin().z + 0.5 * m_grid.cellSize();
+        }
+    });
     return Ok{};
 }
 
 Status FlipSolver::step(double dt) {
     auto maxParticleSpeed = [&] {
-        double m = 0;
-        for (const auto& v : m_velocities) {
-            if (!finite3(v)) return std::numeric_limits<double>::quiet_NaN();
-            m = std::max({m, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
-        }
-        return m;
+        return detail::maxOverChunks(m_options.threads, std::int64_t(m_velocities.size()), [&](std::int64_t b, std::int64_t e) {
+            double m = 0;
+            for (std::size_t p = std::size_t(b); p < std::size_t(e); ++p) {
+                const geom::Vector3& v = m_velocities[p];
+                if (!finite3(v)) return std::numeric_limits<double>::quiet_NaN();
+                m = std::max({m, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+            }
+            return m;
+        });
     };
     auto plan = detail::planSubsteps(m_grid, maxParticleSpeed(), dt, m_options.limits, m_stepCount, m_time);
     if (!plan) return Status::failureFrom(plan);
@@ -254,7 +325,7 @@ Status FlipSolver::step(double dt) {
     for (int s = 0; s < substeps; ++s) {
         if (auto status = substep(sub); !status) return restore(status);
         const double speed = maxParticleSpeed();
-        if (!std::isfinite(speed) || !m_grid.allFinite())
+        if (!std::isfinite(speed) || !m_grid.allFinite(m_options.threads))
             return restore(Status::failure(detail::divergedMessage(m_stepCount, m_time, "non-finite velocity")));
         const double cfl = speed * sub / m_grid.cellSize();
         if (cfl > m_options.limits.maxCfl)

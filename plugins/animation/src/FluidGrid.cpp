@@ -2,6 +2,7 @@
 // ghost values at the walls, trilinear sampling, divergence, solid cells; and the step limits shared
 // by the solvers.
 #include "Fluid.h"
+#include "FluidParallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -212,43 +213,60 @@ double MacGrid::divergence(int i, int j, int k) const {
     return d / m_spec.cellSize;
 }
 
-double MacGrid::maxAbsDivergence() const {
-    double m = 0;
-    for (int k = 0; k < m_n[2]; ++k)
-        for (int j = 0; j < m_n[1]; ++j)
+// A maximum is the same whatever the order, but the chunks are the fixed ones all the same.
+double MacGrid::maxAbsDivergence(int threads) const {
+    const std::int64_t rows = std::int64_t(m_n[1]) * m_n[2];
+    return detail::maxOverChunks(threads, rows, [&](std::int64_t r0, std::int64_t r1) {
+        double m = 0;
+        for (std::int64_t r = r0; r < r1; ++r) {
+            const int j = int(r % m_n[1]), k = int(r / m_n[1]);
             for (int i = 0; i < m_n[0]; ++i)
                 if (m_types[cellIndex(i, j, k)] == CellType::Fluid) m = std::max(m, std::abs(divergence(i, j, k)));
-    return m;
-}
-
-double MacGrid::maxFaceSpeed() const {
-    double m = 0;
-    for (int a = 0; a < dimension(); ++a)
-        for (double v : m_faces[a]) {
-            if (!std::isfinite(v)) return std::numeric_limits<double>::quiet_NaN();
-            m = std::max(m, std::abs(v));
         }
+        return m;
+    }, std::max<std::int64_t>(1, detail::kFluidChunk / m_n[0]));
+}
+
+double MacGrid::maxFaceSpeed(int threads) const {
+    double m = 0;
+    for (int a = 0; a < dimension(); ++a) {
+        const std::vector<double>& f = m_faces[a];
+        m = std::max(m, detail::maxOverChunks(threads, std::int64_t(f.size()), [&](std::int64_t b, std::int64_t e) {
+            double c = 0;
+            for (std::int64_t x = b; x < e; ++x) {
+                if (!std::isfinite(f[std::size_t(x)])) return std::numeric_limits<double>::quiet_NaN();
+                c = std::max(c, std::abs(f[std::size_t(x)]));
+            }
+            return c;
+        }));
+        if (std::isnan(m)) return m;
+    }
     return m;
 }
 
-bool MacGrid::allFinite() const {
-    for (const auto& f : m_faces)
-        for (double v : f)
+bool MacGrid::allFinite(int threads) const {
+    // maxFaceSpeed is NaN exactly when a face is not finite; the z faces of a 2D grid count too.
+    if (std::isnan(maxFaceSpeed(threads))) return false;
+    if (is2D())
+        for (double v : m_faces[2])
             if (!std::isfinite(v)) return false;
     return true;
 }
 
-void MacGrid::enforceSolidFaces() {
+void MacGrid::enforceSolidFaces(int threads) {
     for (int a = 0; a < 3; ++a) {
         const auto& d = m_faceDims[a];
         if (is2D() && a == 2) {
             std::fill(m_faces[2].begin(), m_faces[2].end(), 0.0);
             continue;
         }
-        for (int k = 0; k < d[2]; ++k)
-            for (int j = 0; j < d[1]; ++j)
+        detail::forEachChunk(threads, std::int64_t(d[1]) * d[2], [&](std::int64_t r0, std::int64_t r1) {
+            for (std::int64_t r = r0; r < r1; ++r) {
+                const int j = int(r % d[1]), k = int(r / d[1]);
                 for (int i = 0; i < d[0]; ++i)
                     if (isSolidFace(a, i, j, k)) m_faces[a][faceIndex(a, i, j, k)] = 0;
+            }
+        }, std::max<std::int64_t>(1, detail::kFluidChunk / d[0]));
     }
 }
 

@@ -1,129 +1,279 @@
 // Pressure projection on the MAC grid (Bridson & Müller-Fischer 2007, section 4): the discrete
 // Poisson equation over Fluid cells with Neumann conditions at solid faces and p = 0 in Air cells
 // (the ghost-fluid free surface of order one), solved by Eigen's SimplicialLDLT (factorised once per
-// set of cell labels) or by ConjugateGradient with IncompleteCholesky.
-#include "Fluid.h"
+// set of cell labels, serial) or by our conjugate gradients with a block-Jacobi incomplete Cholesky
+// preconditioner on geom::parallelFor (FluidPoisson.h).
+#include "FluidPoisson.h"
 
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "FluidParallel.h"
 
 namespace isolab::animation {
 
-using SparseMatrix = Eigen::SparseMatrix<double>;
+using detail::SparseMatrix;
 
 struct PressureProjector::Impl {
     std::vector<CellType> labels;     // the labels the matrix was built for
     std::array<int, 3> dims{0, 0, 0};
     bool direct = false;
-    std::vector<int> rowOfCell;       // -1 outside Fluid cells
-    std::vector<std::size_t> cellOfRow;
-    std::vector<int> componentOfRow;  // closed components (no Air neighbour) have their rhs mean removed
-    std::vector<int> closedComponents;
-    int componentCount = 0;
-    SparseMatrix matrix;
+    detail::PoissonSystem system;
     std::unique_ptr<Eigen::SimplicialLDLT<SparseMatrix>> ldlt;
-    std::unique_ptr<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>> cg;
+    std::unique_ptr<detail::BlockIcConjugateGradient> cg;
     std::vector<double> phiOfCell;    // the last solution, per cell, to warm-start CG
 
-    bool build(const MacGrid& grid, bool useDirect, std::string& error);
+    bool build(const MacGrid& grid, bool useDirect, int threads, std::string& error);
 };
 
 namespace {
 
 constexpr std::array<std::array<int, 3>, 6> neighbourSteps{{{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}}};
 
+/// Rows per preconditioner block at least, and blocks at most: a block's triangular solves are
+/// serial, so there must be a few for the workers, but each cut drops couplings and costs CG
+/// iterations. Fixed by the matrix size alone, so the iterates do not depend on the thread count.
+constexpr Eigen::Index kMinBlockRows = 32768;
+constexpr Eigen::Index kMaxBlocks = 16;
+
 }  // namespace
 
-bool PressureProjector::Impl::build(const MacGrid& grid, bool useDirect, std::string& error) {
-    const int nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+namespace detail {
+
+void assemblePoisson(const MacGrid& grid, PoissonSystem& system) {
+    const int nx = grid.nx(), ny = grid.ny();
     const int neighbours = 2 * grid.dimension();
-    labels = grid.cellTypes();
-    dims = {nx, ny, nz};
-    direct = useDirect;
-    rowOfCell.assign(grid.cellCount(), -1);
-    cellOfRow.clear();
+    const auto& labels = grid.cellTypes();
+    system.rowOfCell.assign(grid.cellCount(), -1);
+    system.cellOfRow.clear();
     for (std::size_t c = 0; c < labels.size(); ++c)
         if (labels[c] == CellType::Fluid) {
-            rowOfCell[c] = int(cellOfRow.size());
-            cellOfRow.push_back(c);
+            system.rowOfCell[c] = int(system.cellOfRow.size());
+            system.cellOfRow.push_back(c);
         }
-    const int rows = int(cellOfRow.size());
+    const int rows = int(system.cellOfRow.size());
     auto cellIjk = [&](std::size_t c) {
         return std::array<int, 3>{int(c % std::size_t(nx)), int((c / std::size_t(nx)) % std::size_t(ny)), int(c / (std::size_t(nx) * std::size_t(ny)))};
     };
 
     // Connected components of Fluid cells; a component without an Air neighbour is closed (pure
     // Neumann: the pressure is fixed up to a constant, which the pinned first cell removes).
-    componentOfRow.assign(std::size_t(rows), -1);
-    closedComponents.clear();
-    componentCount = 0;
+    system.componentOfRow.assign(std::size_t(rows), -1);
+    system.closedComponent.clear();
+    system.componentCount = 0;
     std::vector<int> stack;
     std::vector<int> pinnedRows;
     for (int r0 = 0; r0 < rows; ++r0) {
-        if (componentOfRow[std::size_t(r0)] >= 0) continue;
-        const int comp = componentCount++;
+        if (system.componentOfRow[std::size_t(r0)] >= 0) continue;
+        const int comp = system.componentCount++;
         bool open = false;
-        componentOfRow[std::size_t(r0)] = comp;
+        system.componentOfRow[std::size_t(r0)] = comp;
         stack.assign(1, r0);
         while (!stack.empty()) {
             const int r = stack.back();
             stack.pop_back();
-            const auto ijk = cellIjk(cellOfRow[std::size_t(r)]);
+            const auto ijk = cellIjk(system.cellOfRow[std::size_t(r)]);
             for (int n = 0; n < neighbours; ++n) {
                 const int i = ijk[0] + neighbourSteps[std::size_t(n)][0], j = ijk[1] + neighbourSteps[std::size_t(n)][1],
                           k = ijk[2] + neighbourSteps[std::size_t(n)][2];
                 if (grid.isSolid(i, j, k)) continue;
                 const std::size_t c = grid.cellIndex(i, j, k);
                 if (labels[c] == CellType::Air) { open = true; continue; }
-                const int rn = rowOfCell[c];
-                if (componentOfRow[std::size_t(rn)] < 0) {
-                    componentOfRow[std::size_t(rn)] = comp;
+                const int rn = system.rowOfCell[c];
+                if (system.componentOfRow[std::size_t(rn)] < 0) {
+                    system.componentOfRow[std::size_t(rn)] = comp;
                     stack.push_back(rn);
                 }
             }
         }
-        closedComponents.push_back(open ? 0 : 1);
+        system.closedComponent.push_back(open ? 0 : 1);
         if (!open) pinnedRows.push_back(r0);
     }
 
     std::vector<Eigen::Triplet<double>> triplets;
     triplets.reserve(std::size_t(rows) * std::size_t(neighbours + 1));
     for (int r = 0; r < rows; ++r) {
-        const auto ijk = cellIjk(cellOfRow[std::size_t(r)]);
+        const auto ijk = cellIjk(system.cellOfRow[std::size_t(r)]);
         double diagonal = 0;
         for (int n = 0; n < neighbours; ++n) {
             const int i = ijk[0] + neighbourSteps[std::size_t(n)][0], j = ijk[1] + neighbourSteps[std::size_t(n)][1],
                       k = ijk[2] + neighbourSteps[std::size_t(n)][2];
             if (grid.isSolid(i, j, k)) continue;
             diagonal += 1;
-            const int rn = rowOfCell[grid.cellIndex(i, j, k)];
+            const int rn = system.rowOfCell[grid.cellIndex(i, j, k)];
             if (rn >= 0) triplets.emplace_back(r, rn, -1.0);
         }
         triplets.emplace_back(r, r, diagonal);
     }
     for (int r : pinnedRows) triplets.emplace_back(r, r, 1.0);
-    matrix.resize(rows, rows);
-    matrix.setFromTriplets(triplets.begin(), triplets.end());
-    matrix.makeCompressed();
+    system.matrix.resize(rows, rows);
+    system.matrix.setFromTriplets(triplets.begin(), triplets.end());
+    system.matrix.makeCompressed();
+}
 
+void poissonRightHandSide(const MacGrid& grid, const PoissonSystem& system, Eigen::VectorXd& rhs, int threads) {
+    const double h = grid.cellSize();
+    const Eigen::Index rows = Eigen::Index(system.cellOfRow.size());
+    rhs.resize(rows);
+    const std::size_t nx = std::size_t(grid.nx()), ny = std::size_t(grid.ny());
+    // φ = Δt p / ρ; u_new = u* − ∇φ on every face next to a Fluid cell; Σ over a cell's faces of the
+    // new flux is zero ⇔ Σ_nb (φ_c − φ_nb) = −h Σ (u*_out) = −h² ∇·u*.
+    forEachChunk(threads, rows, [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t r = b; r < e; ++r) {
+            const std::size_t c = system.cellOfRow[std::size_t(r)];
+            rhs[r] = -h * h * grid.divergence(int(c % nx), int((c / nx) % ny), int(c / (nx * ny)));
+        }
+    });
+    // One pass in row order: the component sums are the same on any number of threads.
+    std::vector<double> sum(std::size_t(system.componentCount), 0.0);
+    std::vector<int> count(std::size_t(system.componentCount), 0);
+    for (Eigen::Index r = 0; r < rows; ++r) {
+        sum[std::size_t(system.componentOfRow[std::size_t(r)])] += rhs[r];
+        count[std::size_t(system.componentOfRow[std::size_t(r)])] += 1;
+    }
+    for (Eigen::Index r = 0; r < rows; ++r) {
+        const int comp = system.componentOfRow[std::size_t(r)];
+        if (system.closedComponent[std::size_t(comp)]) rhs[r] -= sum[std::size_t(comp)] / count[std::size_t(comp)];
+    }
+}
+
+BlockIcConjugateGradient::BlockIcConjugateGradient() = default;
+BlockIcConjugateGradient::~BlockIcConjugateGradient() = default;
+BlockIcConjugateGradient::BlockIcConjugateGradient(BlockIcConjugateGradient&&) noexcept = default;
+BlockIcConjugateGradient& BlockIcConjugateGradient::operator=(BlockIcConjugateGradient&&) noexcept = default;
+
+bool BlockIcConjugateGradient::compute(const SparseMatrix& matrix, int threads) {
+    m_matrix = &matrix;
+    m_blocks.clear();
+    const Eigen::Index rows = matrix.rows();
+    const Eigen::Index count = std::clamp<Eigen::Index>(rows / kMinBlockRows, 1, kMaxBlocks);
+    m_blocks.resize(std::size_t(count));
+    for (Eigen::Index b = 0; b < count; ++b) {
+        m_blocks[std::size_t(b)].begin = rows * b / count;
+        m_blocks[std::size_t(b)].size = rows * (b + 1) / count - rows * b / count;
+    }
+    std::vector<std::uint8_t> ok(m_blocks.size(), 0);
+    // The factorisations are independent: one block a task (the block bounds do not depend on it).
+    forEachChunk(threads, std::int64_t(m_blocks.size()), [&](std::int64_t b0, std::int64_t b1) {
+        for (std::int64_t b = b0; b < b1; ++b) {
+            Block& block = m_blocks[std::size_t(b)];
+            const SparseMatrix sub = matrix.block(block.begin, block.begin, block.size, block.size);
+            block.factor = std::make_unique<Factor>();
+            block.factor->compute(sub);
+            ok[std::size_t(b)] = block.factor->info() == Eigen::Success;
+        }
+    }, 1);
+    return std::all_of(ok.begin(), ok.end(), [](std::uint8_t v) { return v != 0; });
+}
+
+void BlockIcConjugateGradient::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, int threads) const {
+    forEachChunk(threads, std::int64_t(m_blocks.size()), [&](std::int64_t b0, std::int64_t b1) {
+        for (std::int64_t b = b0; b < b1; ++b) {
+            const Block& block = m_blocks[std::size_t(b)];
+            z.segment(block.begin, block.size) = block.factor->solve(r.segment(block.begin, block.size));
+        }
+    }, 1);
+}
+
+BlockIcConjugateGradient::Report BlockIcConjugateGradient::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int maxIterations,
+                                                                 int threads) const {
+    // Hestenes & Stiefel's preconditioned CG as Eigen's conjugate_gradient() has it (the same stop:
+    // |r|² < tolerance²·|b|²), with the loops fused so that each pass over the vectors does one
+    // chunked product or update and its dot product.
+    const SparseMatrix& A = *m_matrix;
+    const std::int64_t n = A.rows();
+    Report report;
+    // The matrix is symmetric: column i is row i, so y_i is a dot product of column i with x.
+    auto multiplyDot = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) {
+        return sumOverChunks(threads, n, [&](std::int64_t b0, std::int64_t b1) {
+            double dot = 0;
+            for (std::int64_t i = b0; i < b1; ++i) {
+                double s = 0;
+                for (SparseMatrix::InnerIterator it(A, Eigen::Index(i)); it; ++it) s += it.value() * v[it.index()];
+                y[i] = s;
+                dot += s * v[i];
+            }
+            return dot;
+        });
+    };
+    auto dot = [&](const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+        return sumOverChunks(threads, n, [&](std::int64_t b0, std::int64_t b1) {
+            double s = 0;
+            for (std::int64_t i = b0; i < b1; ++i) s += u[i] * v[i];
+            return s;
+        });
+    };
+    const double rhsNorm2 = dot(b, b);
+    if (rhsNorm2 == 0) {
+        x.setZero();
+        report.converged = true;
+        return report;
+    }
+    const double threshold = std::max(tolerance * tolerance * rhsNorm2, std::numeric_limits<double>::min());
+    Eigen::VectorXd r(n), p(n), z(n), q(n);
+    multiplyDot(x, q);
+    forEachChunk(threads, n, [&](std::int64_t b0, std::int64_t b1) {
+        for (std::int64_t i = b0; i < b1; ++i) r[i] = b[i] - q[i];
+    });
+    double residualNorm2 = dot(r, r);
+    if (residualNorm2 < threshold) {
+        report.residual = std::sqrt(residualNorm2 / rhsNorm2);
+        report.converged = true;
+        return report;
+    }
+    precondition(r, p, threads);
+    double absNew = dot(r, p);
+    int i = 0;
+    while (i < maxIterations) {
+        const double alpha = absNew / multiplyDot(p, q);
+        residualNorm2 = sumOverChunks(threads, n, [&](std::int64_t b0, std::int64_t b1) {
+            double s = 0;
+            for (std::int64_t k = b0; k < b1; ++k) {
+                x[k] += alpha * p[k];
+                r[k] -= alpha * q[k];
+                s += r[k] * r[k];
+            }
+            return s;
+        });
+        ++i;
+        if (residualNorm2 < threshold) break;
+        precondition(r, z, threads);
+        const double absOld = absNew;
+        absNew = dot(r, z);
+        const double beta = absNew / absOld;
+        forEachChunk(threads, n, [&](std::int64_t b0, std::int64_t b1) {
+            for (std::int64_t k = b0; k < b1; ++k) p[k] = z[k] + beta * p[k];
+        });
+    }
+    report.iterations = i;
+    report.residual = std::sqrt(residualNorm2 / rhsNorm2);
+    report.converged = residualNorm2 < threshold;
+    return report;
+}
+
+}  // namespace detail
+
+bool PressureProjector::Impl::build(const MacGrid& grid, bool useDirect, int threads, std::string& error) {
+    labels = grid.cellTypes();
+    dims = {grid.nx(), grid.ny(), grid.nz()};
+    direct = useDirect;
+    detail::assemblePoisson(grid, system);
     ldlt.reset();
     cg.reset();
-    if (rows == 0) return true;
+    if (system.cellOfRow.empty()) return true;
     if (direct) {
         ldlt = std::make_unique<Eigen::SimplicialLDLT<SparseMatrix>>();
-        ldlt->compute(matrix);
+        ldlt->compute(system.matrix);
         if (ldlt->info() != Eigen::Success) {
             error = "fluid: the pressure matrix could not be factorised";
             return false;
         }
     } else {
-        cg = std::make_unique<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>>();
-        cg->compute(matrix);
-        if (cg->info() != Eigen::Success) {
+        cg = std::make_unique<detail::BlockIcConjugateGradient>();
+        if (!cg->compute(system.matrix, threads)) {
             error = "fluid: the incomplete Cholesky preconditioner failed";
             return false;
         }
@@ -145,17 +295,18 @@ Result<ProjectionReport> PressureProjector::project(MacGrid& grid, double dt, co
         return Result<ProjectionReport>::failure("fluid: the solver tolerance must be positive and maxIterations >= 1");
 
     Impl& im = *m_impl;
+    const int threads = options.threads;
     ProjectionReport report;
-    grid.enforceSolidFaces();
-    report.maxDivergenceBefore = grid.maxAbsDivergence();
+    grid.enforceSolidFaces(threads);
+    report.maxDivergenceBefore = grid.maxAbsDivergence(threads);
 
     const bool useDirect = options.solver == PressureSolver::Direct || (options.solver == PressureSolver::Auto && grid.is2D());
     const std::array<int, 3> dims{grid.nx(), grid.ny(), grid.nz()};
-    if (im.labels == grid.cellTypes() && im.dims == dims && im.direct == useDirect && (im.ldlt || im.cg || im.cellOfRow.empty())) {
+    if (im.labels == grid.cellTypes() && im.dims == dims && im.direct == useDirect && (im.ldlt || im.cg || im.system.cellOfRow.empty())) {
         report.reusedFactorisation = true;
     } else {
         std::string error;
-        if (!im.build(grid, useDirect, error)) {
+        if (!im.build(grid, useDirect, threads, error)) {
             im.labels.clear();
             return Result<ProjectionReport>::failure(error);
         }
@@ -163,38 +314,20 @@ Result<ProjectionReport> PressureProjector::project(MacGrid& grid, double dt, co
     if (im.phiOfCell.size() != grid.cellCount()) im.phiOfCell.assign(grid.cellCount(), 0.0);
 
     const double h = grid.cellSize();
-    const int rows = int(im.cellOfRow.size());
-    // φ = Δt p / ρ; u_new = u* − ∇φ on every face next to a Fluid cell; Σ over a cell's faces of the
-    // new flux is zero ⇔ Σ_nb (φ_c − φ_nb) = −h Σ (u*_out) = −h² ∇·u*.
-    Eigen::VectorXd rhs(rows), phi(rows);
-    for (int r = 0; r < rows; ++r) {
-        const std::size_t c = im.cellOfRow[std::size_t(r)];
-        const int i = int(c % std::size_t(grid.nx())), j = int((c / std::size_t(grid.nx())) % std::size_t(grid.ny())),
-                  k = int(c / (std::size_t(grid.nx()) * std::size_t(grid.ny())));
-        rhs[r] = -h * h * grid.divergence(i, j, k);
-        phi[r] = im.phiOfCell[c];
-    }
+    const detail::PoissonSystem& system = im.system;
+    const std::int64_t rows = std::int64_t(system.cellOfRow.size());
+    Eigen::VectorXd rhs, phi(rows);
     if (rows > 0) {
-        std::vector<double> sum(std::size_t(im.componentCount), 0.0);
-        std::vector<int> count(std::size_t(im.componentCount), 0);
-        for (int r = 0; r < rows; ++r) {
-            sum[std::size_t(im.componentOfRow[std::size_t(r)])] += rhs[r];
-            count[std::size_t(im.componentOfRow[std::size_t(r)])] += 1;
-        }
-        for (int r = 0; r < rows; ++r) {
-            const int comp = im.componentOfRow[std::size_t(r)];
-            if (im.closedComponents[std::size_t(comp)]) rhs[r] -= sum[std::size_t(comp)] / count[std::size_t(comp)];
-        }
+        detail::poissonRightHandSide(grid, system, rhs, threads);
+        for (std::int64_t r = 0; r < rows; ++r) phi[r] = im.phiOfCell[system.cellOfRow[std::size_t(r)]];
         if (im.direct) {
             phi = im.ldlt->solve(rhs);
-            report.residual = rhs.norm() > 0 ? (im.matrix * phi - rhs).norm() / rhs.norm() : 0;
+            report.residual = rhs.norm() > 0 ? (system.matrix * phi - rhs).norm() / rhs.norm() : 0;
         } else {
-            im.cg->setTolerance(options.tolerance);
-            im.cg->setMaxIterations(options.maxIterations);
-            phi = im.cg->solveWithGuess(rhs, phi);
-            report.iterations = int(im.cg->iterations());
-            report.residual = im.cg->error();
-            if (im.cg->info() != Eigen::Success && !(report.residual <= 10 * options.tolerance))
+            const auto solved = im.cg->solve(rhs, phi, options.tolerance, options.maxIterations, threads);
+            report.iterations = solved.iterations;
+            report.residual = solved.residual;
+            if (!solved.converged && !(report.residual <= 10 * options.tolerance))
                 return Result<ProjectionReport>::failure("fluid: the pressure solve did not converge (relative residual " +
                                                          std::to_string(report.residual) + " after " + std::to_string(report.iterations) +
                                                          " iterations)");
@@ -203,9 +336,11 @@ Result<ProjectionReport> PressureProjector::project(MacGrid& grid, double dt, co
     }
 
     std::fill(im.phiOfCell.begin(), im.phiOfCell.end(), 0.0);
-    for (int r = 0; r < rows; ++r) im.phiOfCell[im.cellOfRow[std::size_t(r)]] = phi[r];
+    detail::forEachChunk(threads, rows, [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t r = b; r < e; ++r) im.phiOfCell[system.cellOfRow[std::size_t(r)]] = phi[r];
+    });
 
-    grid.forEachOpenFace([&](int a, int i, int j, int k, std::size_t fi) {
+    grid.forEachOpenFaceParallel(threads, [&](int a, int i, int j, int k, std::size_t fi) {
         if (!grid.touchesFluid(a, i, j, k)) return;
         std::array<int, 3> lo{i, j, k};
         lo[a] -= 1;
@@ -213,8 +348,10 @@ Result<ProjectionReport> PressureProjector::project(MacGrid& grid, double dt, co
     });
     m_pressure.resize(grid.cellCount());
     const double scale = options.density / dt;
-    for (std::size_t c = 0; c < m_pressure.size(); ++c) m_pressure[c] = im.phiOfCell[c] * scale;
-    report.maxDivergenceAfter = grid.maxAbsDivergence();
+    detail::forEachChunk(threads, std::int64_t(m_pressure.size()), [&](std::int64_t b, std::int64_t e) {
+        for (std::int64_t c = b; c < e; ++c) m_pressure[std::size_t(c)] = im.phiOfCell[std::size_t(c)] * scale;
+    });
+    report.maxDivergenceAfter = grid.maxAbsDivergence(threads);
     return report;
 }
 

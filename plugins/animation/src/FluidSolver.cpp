@@ -3,6 +3,7 @@
 // Rossignac 2008, "An unconditionally stable MacCormack method"), body forces, explicit viscosity
 // sub-cycled to its stability limit, and the pressure projection.
 #include "Fluid.h"
+#include "FluidParallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -53,8 +54,21 @@ double sampleCells(const MacGrid& grid, const std::vector<double>& values, const
     return result;
 }
 
-/// Self-advection of the velocity of @p grid over dt (and of @p dye, if not empty).
-void advect(MacGrid& grid, std::vector<double>& dye, double dt, AdvectionScheme scheme) {
+/// Calls f(i, j, k, cell) for every non-solid cell, rows of cells a task on up to @p threads workers.
+template <class F>
+void forEachOpenCell(const MacGrid& grid, int threads, F&& f) {
+    detail::forEachChunk(threads, std::int64_t(grid.ny()) * grid.nz(), [&](std::int64_t r0, std::int64_t r1) {
+        for (std::int64_t r = r0; r < r1; ++r) {
+            const int j = int(r % grid.ny()), k = int(r / grid.ny());
+            for (int i = 0; i < grid.nx(); ++i)
+                if (grid.cellType(i, j, k) != CellType::Solid) f(i, j, k, grid.cellIndex(i, j, k));
+        }
+    }, std::max<std::int64_t>(1, detail::kFluidChunk / grid.nx()));
+}
+
+/// Self-advection of the velocity of @p grid over dt (and of @p dye, if not empty). Every face and
+/// cell is written from the old fields alone, so the rows run side by side.
+void advect(MacGrid& grid, std::vector<double>& dye, double dt, AdvectionScheme scheme, int threads) {
     const MacGrid old = grid;
     const double dtOverH = dt / grid.cellSize();
     const bool maccormack = scheme == AdvectionScheme::MacCormack;
@@ -65,7 +79,7 @@ void advect(MacGrid& grid, std::vector<double>& dye, double dt, AdvectionScheme 
             lo[a].assign(grid.faces(a).size(), 0.0);
             hi[a].assign(grid.faces(a).size(), 0.0);
         }
-    grid.forEachOpenFace([&](int a, int i, int j, int k, std::size_t fi) {
+    grid.forEachOpenFaceParallel(threads, [&](int a, int i, int j, int k, std::size_t fi) {
         double l = 0, u = 0;
         grid.faces(a)[fi] = old.sampleComponent(a, traceBack(old, facePosition(grid, a, i, j, k), dtOverH), l, u);
         if (maccormack) lo[a][fi] = l, hi[a][fi] = u;
@@ -76,14 +90,10 @@ void advect(MacGrid& grid, std::vector<double>& dye, double dt, AdvectionScheme 
         dyeOld = dye;
         dyeLo.assign(dye.size(), 0.0);
         dyeHi.assign(dye.size(), 0.0);
-        for (int k = 0; k < grid.nz(); ++k)
-            for (int j = 0; j < grid.ny(); ++j)
-                for (int i = 0; i < grid.nx(); ++i) {
-                    const std::size_t c = grid.cellIndex(i, j, k);
-                    if (grid.cellType(i, j, k) == CellType::Solid) continue;
-                    const std::array<double, 3> p{i + 0.5, j + 0.5, grid.is2D() ? 0.5 : k + 0.5};
-                    dye[c] = sampleCells(grid, dyeOld, traceBack(old, p, dtOverH), dyeLo[c], dyeHi[c]);
-                }
+        forEachOpenCell(grid, threads, [&](int i, int j, int k, std::size_t c) {
+            const std::array<double, 3> p{i + 0.5, j + 0.5, grid.is2D() ? 0.5 : k + 0.5};
+            dye[c] = sampleCells(grid, dyeOld, traceBack(old, p, dtOverH), dyeLo[c], dyeHi[c]);
+        });
     }
     if (!maccormack) return;
 
@@ -91,29 +101,25 @@ void advect(MacGrid& grid, std::vector<double>& dye, double dt, AdvectionScheme 
     // velocity), and correct by half the round-trip error; out-of-bounds results fall back to the
     // clamped value so the scheme stays unconditionally stable.
     const MacGrid forward = grid;
-    grid.forEachOpenFace([&](int a, int i, int j, int k, std::size_t fi) {
+    grid.forEachOpenFaceParallel(threads, [&](int a, int i, int j, int k, std::size_t fi) {
         auto& f = grid.faces(a);
         const double back = forward.sampleComponent(a, traceBack(old, facePosition(grid, a, i, j, k), -dtOverH));
         f[fi] = std::clamp(f[fi] + 0.5 * (old.faces(a)[fi] - back), lo[a][fi], hi[a][fi]);
     });
     if (!dye.empty()) {
         const std::vector<double> dyeForward = dye;
-        for (int k = 0; k < grid.nz(); ++k)
-            for (int j = 0; j < grid.ny(); ++j)
-                for (int i = 0; i < grid.nx(); ++i) {
-                    if (grid.cellType(i, j, k) == CellType::Solid) continue;
-                    const std::size_t c = grid.cellIndex(i, j, k);
-                    const std::array<double, 3> p{i + 0.5, j + 0.5, grid.is2D() ? 0.5 : k + 0.5};
-                    double l, u;
-                    const double back = sampleCells(grid, dyeForward, traceBack(old, p, -dtOverH), l, u);
-                    dye[c] = std::clamp(dye[c] + 0.5 * (dyeOld[c] - back), dyeLo[c], dyeHi[c]);
-                }
+        forEachOpenCell(grid, threads, [&](int i, int j, int k, std::size_t c) {
+            const std::array<double, 3> p{i + 0.5, j + 0.5, grid.is2D() ? 0.5 : k + 0.5};
+            double l, u;
+            const double back = sampleCells(grid, dyeForward, traceBack(old, p, -dtOverH), l, u);
+            dye[c] = std::clamp(dye[c] + 0.5 * (dyeOld[c] - back), dyeLo[c], dyeHi[c]);
+        });
     }
 }
 
 /// Explicit diffusion u += ν Δt ∇²u, sub-cycled so that ν Δt / h² <= 0.9 / (2 · dimension); the
 /// Laplacian uses the wall ghosts (no-slip or free-slip, moving lids).
-void diffuse(MacGrid& grid, double viscosity, double dt) {
+void diffuse(MacGrid& grid, double viscosity, double dt, int threads) {
     if (viscosity <= 0) return;
     const double h = grid.cellSize();
     const int dims = grid.dimension();
@@ -122,7 +128,7 @@ void diffuse(MacGrid& grid, double viscosity, double dt) {
     const double alpha = viscosity * (dt / cycles) / (h * h);
     for (int cycle = 0; cycle < cycles; ++cycle) {
         const MacGrid old = grid;
-        grid.forEachOpenFace([&](int a, int i, int j, int k, std::size_t fi) {
+        grid.forEachOpenFaceParallel(threads, [&](int a, int i, int j, int k, std::size_t fi) {
             const double c = old.face(a, i, j, k);
             double lap = old.faceWithGhosts(a, i - 1, j, k) + old.faceWithGhosts(a, i + 1, j, k) + old.faceWithGhosts(a, i, j - 1, k) +
                          old.faceWithGhosts(a, i, j + 1, k) - 4 * c;
@@ -132,8 +138,8 @@ void diffuse(MacGrid& grid, double viscosity, double dt) {
     }
 }
 
-void addBodyForce(MacGrid& grid, const geom::Vector3& acceleration, double dt) {
-    grid.forEachOpenFace([&](int a, int, int, int, std::size_t fi) { grid.faces(a)[fi] += acceleration[a] * dt; });
+void addBodyForce(MacGrid& grid, const geom::Vector3& acceleration, double dt, int threads) {
+    grid.forEachOpenFaceParallel(threads, [&](int a, int, int, int, std::size_t fi) { grid.faces(a)[fi] += acceleration[a] * dt; });
 }
 
 bool finite3(const geom::Vector3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
@@ -143,6 +149,7 @@ bool finite3(const geom::Vector3& v) { return std::isfinite(v.x) && std::isfinit
 StableFluidSolver::StableFluidSolver(MacGrid grid, const StableFluidOptions& options)
     : m_grid(std::move(grid)), m_options(options), m_dye(m_grid.cellCount(), 0.0) {
     m_options.projection.density = options.density;
+    m_options.projection.threads = options.threads;
     for (auto& t : m_grid.cellTypes())
         if (t != CellType::Solid) t = CellType::Fluid;
     m_grid.enforceSolidFaces();
@@ -154,6 +161,7 @@ Result<StableFluidSolver> StableFluidSolver::create(MacGrid grid, const StableFl
     if (!(options.viscosity >= 0) || !std::isfinite(options.viscosity))
         return R::failure("stable fluid: the viscosity must be >= 0 and finite (m²/s), got " + std::to_string(options.viscosity));
     if (!finite3(options.gravity)) return R::failure("stable fluid: gravity is not finite");
+    if (options.threads < 0) return R::failure("stable fluid: threads must be >= 0 (0: every core)");
     if (auto s = detail::validateLimits(options.limits); !s) return R::failureFrom(s);
     return StableFluidSolver(std::move(grid), options);
 }
@@ -162,10 +170,11 @@ Status StableFluidSolver::substep(double dt) {
     // The dye is advected only once something has been put in it.
     std::vector<double> none;
     const bool dyeActive = std::any_of(m_dye.begin(), m_dye.end(), [](double d) { return d != 0; });
-    advect(m_grid, dyeActive ? m_dye : none, dt, m_options.advection);
-    addBodyForce(m_grid, m_options.gravity, dt);
-    diffuse(m_grid, m_options.viscosity, dt);
-    if (!m_grid.allFinite()) return Status::failure(detail::divergedMessage(m_stepCount, m_time, "non-finite velocity"));
+    const int threads = m_options.threads;
+    advect(m_grid, dyeActive ? m_dye : none, dt, m_options.advection, threads);
+    addBodyForce(m_grid, m_options.gravity, dt, threads);
+    diffuse(m_grid, m_options.viscosity, dt, threads);
+    if (!m_grid.allFinite(threads)) return Status::failure(detail::divergedMessage(m_stepCount, m_time, "non-finite velocity"));
     auto projection = m_projector.project(m_grid, dt, m_options.projection);
     if (!projection) return Status::failureFrom(projection);
     m_lastProjection = *projection;
@@ -173,7 +182,7 @@ Status StableFluidSolver::substep(double dt) {
 }
 
 Status StableFluidSolver::step(double dt) {
-    auto plan = detail::planSubsteps(m_grid, m_grid.maxFaceSpeed(), dt, m_options.limits, m_stepCount, m_time);
+    auto plan = detail::planSubsteps(m_grid, m_grid.maxFaceSpeed(m_options.threads), dt, m_options.limits, m_stepCount, m_time);
     if (!plan) return Status::failureFrom(plan);
     const int substeps = *plan;
     const double sub = dt / substeps;
@@ -186,8 +195,10 @@ Status StableFluidSolver::step(double dt) {
     };
     for (int s = 0; s < substeps; ++s) {
         if (auto status = substep(sub); !status) return restore(status);
-        if (!m_grid.allFinite()) return restore(Status::failure(detail::divergedMessage(m_stepCount, m_time, "non-finite velocity")));
-        const double cfl = m_grid.maxFaceSpeed() * sub / m_grid.cellSize();
+        const double speed = m_grid.maxFaceSpeed(m_options.threads);
+        if (!std::isfinite(speed) || !m_grid.allFinite(m_options.threads))
+            return restore(Status::failure(detail::divergedMessage(m_stepCount, m_time, "non-finite velocity")));
+        const double cfl = speed * sub / m_grid.cellSize();
         if (cfl > m_options.limits.maxCfl)
             return restore(Status::failure(detail::divergedMessage(m_stepCount, m_time,
                                                                    "CFL number " + std::to_string(cfl) + " over the limit " +

@@ -5,7 +5,6 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -421,35 +420,74 @@ TEST_CASE("fluid: divergence stops the step, says so, and keeps the last good st
     }
 }
 
-TEST_CASE("fluid benchmark: steps per second", "[.][fluid-bench]") {
-    auto median = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v[v.size() / 2]; };
-    auto timeIt = [&](auto&& stepOnce, int steps) {
-        std::vector<double> rates;
-        for (int run = 0; run < 3; ++run) {
-            const auto t0 = std::chrono::steady_clock::now();
-            for (int s = 0; s < steps; ++s) stepOnce();
-            rates.push_back(steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-        }
-        return median(rates);
-    };
-    for (const std::array<int, 3> cells : {std::array<int, 3>{256, 256, 1}, std::array<int, 3>{64, 64, 64}}) {
-        MacGrid grid = makeGrid(cells, 1.0 / cells[0]);
-        StableFluidOptions options;
-        options.viscosity = 1e-4;
-        auto solver = StableFluidSolver::create(std::move(grid), options);
-        REQUIRE(solver);
-        randomise(solver->grid(), 3);
-        REQUIRE(solver->step(0.001));  // factorise
-        const double rate = timeIt([&] { REQUIRE(solver->step(0.001)); }, cells[2] == 1 ? 10 : 3);
-        WARN("stable fluids " << cells[0] << "x" << cells[1] << "x" << cells[2] << ": " << rate << " steps/s (CG iterations "
-                              << solver->lastProjection().iterations << ")");
-        MacGrid liquidGrid = makeGrid(cells, 1.0 / cells[0]);
-        auto flip = FlipSolver::create(std::move(liquidGrid), {});
-        REQUIRE(flip);
-        flip->addLiquidBox({0, 0, 0}, {0.4, 0.8, 1});
-        REQUIRE(flip->step(0.001));
-        const double flipRate = timeIt([&] { REQUIRE(flip->step(0.001)); }, cells[2] == 1 ? 10 : 3);
-        WARN("FLIP " << cells[0] << "x" << cells[1] << "x" << cells[2] << " (" << flip->positions().size() << " particles): " << flipRate
-                     << " steps/s");
+namespace {
+
+/// A stable-fluids run on @p threads workers: a random start, dye, an obstacle, viscosity.
+StableFluidSolver stableRun(std::array<int, 3> cells, PressureSolver pressure, int threads, int steps, double dt = 0.02) {
+    MacGrid grid = makeGrid(cells, 1.0 / cells[0], WallType::NoSlip);
+    grid.addSolid([&](const Point3& p) { return std::hypot(p.x - 0.3, p.y - 0.4) - 0.1; });
+    StableFluidOptions options;
+    options.viscosity = 1e-3;
+    options.gravity = {0, -1, 0};
+    options.projection.solver = pressure;
+    options.threads = threads;
+    auto solver = StableFluidSolver::create(std::move(grid), options);
+    REQUIRE(solver);
+    randomise(solver->grid(), 11);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (auto& d : solver->dye()) d = u(rng);
+    for (int s = 0; s < steps; ++s) REQUIRE(solver->step(dt));
+    return std::move(*solver);
+}
+
+}  // namespace
+
+TEST_CASE("fluid threads: 1 and 2 threads give the same bits", "[fluid]") {
+    SECTION("stable fluids, 2D, MacCormack, CG over two preconditioner blocks") {
+        // 256 x 256 = 65536 rows: two incomplete Cholesky blocks, 16 chunks per dot product.
+        const auto one = stableRun({256, 256, 1}, PressureSolver::ConjugateGradient, 1, 2, 0.002);
+        const auto two = stableRun({256, 256, 1}, PressureSolver::ConjugateGradient, 2, 2, 0.002);
+        REQUIRE(one.lastProjection().iterations > 5);
+        CHECK(one.lastProjection().iterations == two.lastProjection().iterations);
+        for (int a = 0; a < 2; ++a) CHECK(one.grid().faces(a) == two.grid().faces(a));
+        CHECK(one.dye() == two.dye());
+        CHECK(one.pressure() == two.pressure());
+        CHECK(one.grid().maxFaceSpeed() > 0.1);  // the flow is alive: the comparison is not of zeros
+    }
+    SECTION("stable fluids, 2D, the direct solver") {
+        const auto one = stableRun({96, 80, 1}, PressureSolver::Direct, 1, 4);
+        const auto two = stableRun({96, 80, 1}, PressureSolver::Direct, 2, 4);
+        for (int a = 0; a < 2; ++a) CHECK(one.grid().faces(a) == two.grid().faces(a));
+        CHECK(one.dye() == two.dye());
+    }
+    SECTION("stable fluids, 3D") {
+        const auto one = stableRun({24, 20, 18}, PressureSolver::Auto, 1, 4);
+        const auto two = stableRun({24, 20, 18}, PressureSolver::Auto, 2, 4);
+        REQUIRE(one.lastProjection().iterations > 5);
+        for (int a = 0; a < 3; ++a) CHECK(one.grid().faces(a) == two.grid().faces(a));
+        CHECK(one.dye() == two.dye());
+        CHECK(one.pressure() == two.pressure());
+    }
+    SECTION("FLIP, 2D and 3D dam breaks") {
+        const bool threeD = GENERATE(false, true);
+        CAPTURE(threeD);
+        auto run = [&](int threads) {
+            MacGrid grid = makeGrid(threeD ? std::array<int, 3>{24, 20, 16} : std::array<int, 3>{80, 64, 1}, 0.01);
+            FlipOptions options;
+            options.threads = threads;
+            auto solver = FlipSolver::create(std::move(grid), options);
+            REQUIRE(solver);
+            solver->addLiquidBox({0, 0, 0}, {0.1, 0.15, 0.1});
+            for (int s = 0; s < 15; ++s) REQUIRE(solver->step(0.005));
+            return std::move(*solver);
+        };
+        const auto one = run(1), two = run(2);
+        CHECK(one.positions() == two.positions());
+        CHECK(one.velocities() == two.velocities());
+        for (int a = 0; a < one.grid().dimension(); ++a) CHECK(one.grid().faces(a) == two.grid().faces(a));
+        double fastest = 0;
+        for (const auto& v : one.velocities()) fastest = std::max(fastest, geom::length(v));
+        CHECK(fastest > 0.3);  // falling: about g t = 0.7 m/s
     }
 }

@@ -1,0 +1,77 @@
+#pragma once
+/// @file FluidPoisson.h
+/// @brief The pressure projection's linear algebra (internal; Eigen, so not in Fluid.h): the
+/// Poisson matrix of a grid's Fluid cells and the preconditioned conjugate gradients that solve it
+/// on geom::parallelFor, deterministic on any number of threads. bench_animation times it against
+/// Eigen's ConjugateGradient on the same system.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCore>
+
+#include "Fluid.h"
+
+namespace isolab::animation::detail {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+/// The discrete Poisson equation Σ_nb (φ_c − φ_nb) = b_c over the Fluid cells of a grid: one row
+/// per Fluid cell in cell order, Neumann at solid faces, φ = 0 in Air cells; each closed component
+/// (no Air neighbour) has its first row pinned (+1 on the diagonal) so the matrix is definite.
+struct PoissonSystem {
+    std::vector<int> rowOfCell;          ///< -1 outside Fluid cells
+    std::vector<std::size_t> cellOfRow;
+    std::vector<int> componentOfRow;
+    std::vector<std::uint8_t> closedComponent;  ///< per component: 1 when it has no Air neighbour
+    int componentCount = 0;
+    SparseMatrix matrix;                 ///< symmetric positive definite, both triangles stored
+};
+
+/// Builds the system for the current cell labels of @p grid.
+void assemblePoisson(const MacGrid& grid, PoissonSystem& system);
+
+/// The right-hand side −h² ∇·u* per row, with each closed component's mean removed (its
+/// compatibility condition). @p threads: workers (0: every core).
+void poissonRightHandSide(const MacGrid& grid, const PoissonSystem& system, Eigen::VectorXd& rhs, int threads);
+
+/// Conjugate gradients preconditioned by block-Jacobi incomplete Cholesky: the rows are cut into
+/// contiguous blocks (as many as the size asks for, never as the thread count does) and each
+/// diagonal block gets Eigen's IncompleteCholesky (Lin & Moré 1999, zero fill, natural order), so
+/// the blocks' triangular solves run side by side. Matrix-vector products, updates and dot
+/// products run on fixed chunks; the dot products add their chunks in order.
+class BlockIcConjugateGradient {
+public:
+    BlockIcConjugateGradient();
+    ~BlockIcConjugateGradient();
+    BlockIcConjugateGradient(BlockIcConjugateGradient&&) noexcept;
+    BlockIcConjugateGradient& operator=(BlockIcConjugateGradient&&) noexcept;
+
+    /// Factorises the blocks of @p matrix (kept by reference: it must outlive the solver), one
+    /// block a task on up to @p threads workers. @return false if a block's factorisation fails.
+    bool compute(const SparseMatrix& matrix, int threads);
+
+    struct Report {
+        int iterations = 0;
+        double residual = 0;  ///< |b − Ax| / |b|
+        bool converged = false;
+    };
+    /// Solves Ax = b from the guess in @p x until |b − Ax| < tolerance·|b| or maxIterations.
+    Report solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int maxIterations, int threads) const;
+
+    int blockCount() const { return int(m_blocks.size()); }
+
+private:
+    using Factor = Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>;
+    struct Block {
+        Eigen::Index begin = 0, size = 0;
+        std::unique_ptr<Factor> factor;
+    };
+    void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, int threads) const;
+    const SparseMatrix* m_matrix = nullptr;
+    std::vector<Block> m_blocks;
+};
+
+}  // namespace isolab::animation::detail
