@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
 
 #include "Ik.h"
 #include "isolab/plugin/Command.h"
@@ -28,12 +31,15 @@ std::vector<ParameterSpec> ikParameters() {
         param::path("input", PathRole::Input).withExtensions({".json"}).makeOptional()
             .withHelp("a scene file with the figure (as `mocap` writes it); without it, the document (--scene DOC.json)"),
         param::text("effector").withHelp("the joint node (by name) whose origin reaches the target, e.g. LeftHand or an end site such as LeftHand_End"),
+        param::nodeRef("figure", "group").makeOptional().withHelp("look for the effector under this group only (a scene with several figures)"),
         param::integer("joints", 2).withRange(1, 64).withHelp("how many joints turn: the effector's parent and that many minus one above it"),
         param::vec3("target").withUnits("mm").withHelp("the point the effector reaches, in scene coordinates"),
         param::real("time", 0.0).withUnits("s").withHelp("the time the pose is solved at and keyed"),
         param::choice("method", {"dls", "ccd"}, "dls").withHelp("damped least squares (smooth, all joints together) or cyclic coordinate descent (joint by joint)"),
         param::real("tolerance", 0.5).withMinimum(0, true).withUnits("mm").withHelp("stop when the effector is this close to the target"),
         param::integer("max-iterations", 500).withRange(1, 100000).withHelp("DLS steps or CCD sweeps at most"),
+        param::text("limits", "").withHelp("joint limits, degrees about the joint's z, x and y axes (its Z X Y order), min and max each: "
+                                            "'JOINT zmin zmax xmin xmax ymin ymax; ...'; they replace a joint's 'joint_limits' property"),
         param::real("damping", 0.0).withMinimum(0).withUnits("mm").withHelp("DLS damping (0: a hundredth of the chain's reach)"),
         param::path("output", PathRole::Output).withExtensions({".json"}).withShortName('o').makeOptional()
             .withHelp("write the scene with the keyed pose (written atomically)"),
@@ -47,17 +53,67 @@ AlgorithmInfo ikInfo() {
             .category = "Animation", .verb = "ik", .positionals = {"input"},
             .details = "The joints' transforms must be rigid (rotation and translation). A target out of reach leaves the chain stretched toward it\n"
                        "(converged false, error the distance left).\n"
-                       "JSON keys: effector, joints [names, chain root first], method, converged, iterations, error_mm, reach_mm, output."};
+                       "Joint limits: a joint node's 'joint_limits' property (six numbers: zmin zmax xmin xmax ymin ymax, degrees, the Euler angles of its\n"
+                       "local rotation in Z X Y order) or --limits; the middle (x) range acts as at most [-90, 90]. The pose always satisfies them.\n"
+                       "JSON keys: effector, joints [names, chain root first], method, limited_joints, converged, iterations, error_mm, reach_mm, output."};
 }
 
-/// The first node named @p name that is not an animation node.
-Result<NodeId> nodeNamed(const Scene& scene, const std::string& name) {
+/// The node named @p name that is not an animation node, under @p within (kNoNode: anywhere).
+Result<NodeId> nodeNamed(const Scene& scene, const std::string& name, NodeId within) {
     std::vector<NodeId> found;
+    const auto inside = [&](NodeId id) {
+        for (NodeId n = id; n != kNoNode; n = scene.node(n).parent)
+            if (n == within) return true;
+        return within == kNoNode;
+    };
     for (NodeId id : scene.nodeIds())
-        if (scene.node(id).name == name && scene.node(id).type != "animation") found.push_back(id);
-    if (found.empty()) return Result<NodeId>::failure("the scene has no node named '" + name + "'", kId);
-    if (found.size() > 1) return Result<NodeId>::failure(std::to_string(found.size()) + " nodes are named '" + name + "': rename them apart", kId);
+        if (scene.node(id).name == name && scene.node(id).type != "animation" && inside(id)) found.push_back(id);
+    const std::string where = within == kNoNode ? "the scene" : describeNode(scene.node(within));
+    if (found.empty()) return Result<NodeId>::failure(where + " has no node named '" + name + "'", kId);
+    if (found.size() > 1)
+        return Result<NodeId>::failure(std::to_string(found.size()) + " nodes of " + where + " are named '" + name + "': rename them apart or give --figure", kId);
     return found.front();
+}
+
+/// Limits as degrees (zmin zmax xmin xmax ymin ymax) into the solver's form (ranges in the Z X Y
+/// order the chain's joints use), checked.
+Result<JointLimit> limitFrom(const std::vector<double>& six, const std::string& joint) {
+    using R = Result<JointLimit>;
+    if (six.size() != 6) return R::failure("joint " + joint + ": limits are six numbers (zmin zmax xmin xmax ymin ymax, degrees), not " + std::to_string(six.size()), kId);
+    JointLimit limit;
+    for (int a = 0; a < 3; ++a) {
+        const double lo = six[static_cast<std::size_t>(2 * a)], hi = six[static_cast<std::size_t>(2 * a + 1)];
+        if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi || lo < -180 || hi > 180)
+            return R::failure("joint " + joint + ": each limit is a range min <= max within [-180, 180] degrees", kId);
+        limit.minDegrees[static_cast<std::size_t>(a)] = lo;
+        limit.maxDegrees[static_cast<std::size_t>(a)] = hi;
+    }
+    return limit;
+}
+
+/// --limits "JOINT zmin zmax xmin xmax ymin ymax; ...", by joint name.
+Result<std::map<std::string, JointLimit>> parseLimits(const std::string& text) {
+    using R = Result<std::map<std::string, JointLimit>>;
+    std::map<std::string, JointLimit> out;
+    std::istringstream entries(text);
+    std::string entry;
+    while (std::getline(entries, entry, ';')) {
+        std::istringstream words(entry);
+        std::string name;
+        if (!(words >> name)) continue;
+        std::vector<double> numbers;
+        std::string word;
+        while (words >> word) {
+            char* end = nullptr;
+            const double v = std::strtod(word.c_str(), &end);
+            if (end == word.c_str() || *end) return R::failure({parameterError("limits", "'" + word + "' (joint " + name + ") is not a number", kId)});
+            numbers.push_back(v);
+        }
+        auto limit = limitFrom(numbers, name);
+        if (!limit) return R::failure({parameterError("limits", limit.errorText(), kId)});
+        out[name] = *limit;
+    }
+    return out;
 }
 
 Result<RunOutput> runIk(const ParameterValues& values, Context& context) {
@@ -72,7 +128,12 @@ Result<RunOutput> runIk(const ParameterValues& values, Context& context) {
     const double time = values.getDouble("time");
     auto evaluated = sceneAtTime(*scene, time);
     if (!evaluated) return R::failureFrom(evaluated);
-    auto effector = nodeNamed(*evaluated, values.getString("effector"));
+    const NodeId within = values.has("figure") ? values.getNodeRef("figure").id : kNoNode;
+    if (within != kNoNode && !evaluated->contains(within))
+        return R::failure({parameterError("figure", "node " + std::to_string(within) + " is not in the scene", kId)});
+    auto limitsGiven = parseLimits(values.getString("limits"));
+    if (!limitsGiven) return R::failureFrom(limitsGiven);
+    auto effector = nodeNamed(*evaluated, values.getString("effector"), within);
     if (!effector) return R::failureFrom(effector);
 
     // The chain, root first: the effector and its `joints` ancestors (never the scene's root).
@@ -92,6 +153,8 @@ Result<RunOutput> runIk(const ParameterValues& values, Context& context) {
 
     Skeleton skeleton;
     Pose pose;
+    IkOptions options;
+    int limited = 0;
     for (std::size_t i = 0; i < chain.size(); ++i) {
         const Node& node = evaluated->node(chain[i]);
         auto local = localTransform(node);
@@ -113,12 +176,30 @@ Result<RunOutput> runIk(const ParameterValues& values, Context& context) {
         skeleton.addJoint(joint);
         pose.rotations.push_back(Quaternion::fromRotationMatrix(l));
         if (i == 0) pose.rootTranslation = joint.offset;
+        // The moving joints' limits: --limits first, else the node's own property.
+        if (i + 1 == chain.size()) continue;
+        if (auto given = limitsGiven->find(node.name); given != limitsGiven->end()) {
+            options.limits.push_back(given->second);
+        } else if (const Value* stored = node.property("joint_limits")) {
+            const auto* six = std::get_if<std::vector<double>>(stored);
+            auto limit = limitFrom(six ? *six : std::vector<double>{}, node.name);
+            if (!limit) return R::failure(describeNode(node) + ": property 'joint_limits': " + limit.errorText(), kId);
+            options.limits.push_back(*limit);
+        } else {
+            continue;
+        }
+        options.limits.back().joint = static_cast<int>(i);
+        ++limited;
+    }
+    for (const auto& [name, limit] : *limitsGiven) {
+        bool turning = false;
+        for (std::size_t i = 0; i + 1 < chain.size(); ++i) turning = turning || evaluated->node(chain[i]).name == name;
+        if (!turning) context.warn("--limits names '" + name + "', which is not one of the joints that turn: ignored", kId);
     }
     std::vector<int> indices(chain.size());
     for (std::size_t i = 0; i < chain.size(); ++i) indices[i] = static_cast<int>(i);
     const Vec3 t = values.getVec3("target");
     const geom::Point3 target = base->inverse()(geom::Point3{t[0], t[1], t[2]});
-    IkOptions options;
     options.tolerance = values.getDouble("tolerance");
     options.maxIterations = static_cast<int>(values.getInt("max-iterations"));
     const double reach = chainReach(skeleton, pose, indices);
@@ -149,6 +230,7 @@ Result<RunOutput> runIk(const ParameterValues& values, Context& context) {
     for (std::size_t i = 0; i + 1 < chain.size(); ++i) joints += (i ? ", " : "") + skeleton.joint(static_cast<int>(i)).name;
     out.report["joints"] = joints;
     out.report["method"] = values.getString("method");
+    out.report["limited_joints"] = static_cast<std::int64_t>(limited);
     out.report["converged"] = solved->converged;
     out.report["iterations"] = static_cast<std::int64_t>(solved->iterations);
     out.report["error_mm"] = solved->error;

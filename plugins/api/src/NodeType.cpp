@@ -39,7 +39,12 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
     std::vector<NodeTypeSpec> types;
     // Renderers take a node's material from its own "material" reference, else its nearest ancestor's.
     const auto material = [] { return nodeRef("material", "material").makeOptional().withHelp("its material (else the nearest ancestor's)"); };
-    types.push_back({"group", "Group", "Groups nodes under one transform", {material()}, NodePayload::None, true});
+    // A figure's joints are groups; inverse kinematics (animation.ik, the Pose dock) keeps their
+    // turns within "joint_limits".
+    types.push_back({"group", "Group", "Groups nodes under one transform",
+                     {material(), doubleList("joint_limits").makeOptional().withHelp(
+                                      "a joint's limits for inverse kinematics: zmin zmax xmin xmax ymin ymax, degrees (Euler angles in Z X Y order)")},
+                     NodePayload::None, true});
     types.push_back({"volume", "Volume", "A voxel volume with its patient geometry, read from a file or DICOM folder",
                      {path("path", PathRole::Input).withHelp("the volume file or DICOM folder"),
                       text("series", "").withHelp("DICOM SeriesInstanceUID (empty: the largest series)"),

@@ -17,6 +17,7 @@
 #include "RunProcess.h"
 #include "TempDir.h"
 #include "isolab/geom/MeshIO.h"
+#include "isolab/plugin/Command.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
 #include "isolab/plugin/SceneTime.h"
@@ -216,4 +217,73 @@ TEST_CASE("ik verb: a figure's arm reaches a target at a time t, keyed there, th
     const auto tooLong = cli({"ik", figure.string(), "--effector", "Elbow_End", "--joints", "5", "--target", "0,0,0", "-o", posed.string()});
     CHECK(tooLong.status == 3);
     CHECK_THAT(tooLong.err, Contains("joint(s) above it"));
+}
+
+TEST_CASE("ik verb: joint limits from --limits or a joint's joint_limits property hold the pose", "[animation][ik][cli]") {
+    test::TempDir dir;
+    const auto arm = dir.path() / "arm.bvh", figure = dir.path() / "arm.scene.json", posed = dir.path() / "posed.scene.json";
+    {
+        std::ofstream f(arm);
+        f << kArm;
+    }
+    REQUIRE(cli({"mocap", arm.string(), "--up", "y", "-o", figure.string()}).status == 0);
+    const auto ik = [&](const std::string& scene, std::vector<std::string> extra) {
+        std::vector<std::string> args{"ik", scene, "--effector", "Elbow_End", "--joints", "2", "--target", "50,50,0", "--method", "ccd", "-o", posed.string()};
+        args.insert(args.end(), extra.begin(), extra.end());
+        return cli(args);
+    };
+
+    // The shoulder held still: only the elbow turns, 90 degrees, and the wrist still reaches (50, 50, 0).
+    const auto held = ik(figure.string(), {"--limits", "Shoulder 0 0 0 0 0 0"});
+    INFO(held.err);
+    REQUIRE(held.status == 0);
+    CHECK(nlohmann::json::parse(held.out)["limited_joints"] == 1);
+    CHECK(nlohmann::json::parse(held.out)["converged"] == true);
+    auto after = plugin::loadScene(posed);
+    REQUIRE(after);
+    const geom::Point3 elbow = nodePosition(*after, "Elbow", 0), wrist = nodePosition(*after, "Elbow_End", 0);
+    CHECK(std::hypot(elbow.x - 50, elbow.y, elbow.z) < 1e-9);  // the shoulder did not turn
+    CHECK(std::hypot(wrist.x - 50, wrist.y - 50, wrist.z) < 0.5);
+
+    // The elbow may bend 30 degrees at most (about its z axis): the wrist stops on that bound.
+    const auto bound = ik(figure.string(), {"--limits", "Shoulder 0 0 0 0 0 0; Elbow 0 30 0 0 0 0"});
+    REQUIRE(bound.status == 0);
+    CHECK(nlohmann::json::parse(bound.out)["converged"] == false);
+    after = plugin::loadScene(posed);
+    REQUIRE(after);
+    const geom::Point3 stopped = nodePosition(*after, "Elbow_End", 0);
+    CHECK_THAT(stopped.x, WithinAbs(50 + 50 * std::cos(M_PI / 6), 1e-6));
+    CHECK_THAT(stopped.y, WithinAbs(50 * std::sin(M_PI / 6), 1e-6));
+
+    // The same limits stored on the joints, as the Pose dock reads them.
+    auto scene = plugin::loadScene(figure);
+    REQUIRE(scene);
+    for (plugin::NodeId id : scene->nodeIds()) {
+        const std::string& name = scene->node(id).name;
+        if (scene->node(id).type != "group" || (name != "Shoulder" && name != "Elbow")) continue;
+        const std::vector<double> limits = name == "Shoulder" ? std::vector<double>{0, 0, 0, 0, 0, 0} : std::vector<double>{0, 30, 0, 0, 0, 0};
+        REQUIRE(plugin::SetPropertyCommand(id, "joint_limits", plugin::Value(limits)).redo(*scene));
+    }
+    const auto limited = dir.path() / "limited.scene.json";
+    REQUIRE(plugin::saveScene(*scene, limited));
+    const auto stored = ik(limited.string(), {});
+    INFO(stored.err);
+    REQUIRE(stored.status == 0);
+    CHECK(nlohmann::json::parse(stored.out)["limited_joints"] == 2);
+    after = plugin::loadScene(posed);
+    REQUIRE(after);
+    CHECK_THAT(nodePosition(*after, "Elbow_End", 0).y, WithinAbs(50 * std::sin(M_PI / 6), 1e-6));
+
+    // Bad limits: a clear message, nothing written.
+    std::filesystem::remove(posed);
+    for (const auto& [limits, words] : std::vector<std::pair<std::string, std::string>>{
+             {"Elbow 0 30 0 0", "six numbers"}, {"Elbow 30 0 0 0 0 0", "min <= max"}, {"Elbow 0 200 0 0 0 0", "[-180, 180]"}, {"Elbow 0 x 0 0 0 0", "not a number"}}) {
+        const auto bad = ik(figure.string(), {"--limits", limits});
+        CHECK(bad.status != 0);
+        CHECK_THAT(bad.err, Contains(words));
+        CHECK_FALSE(std::filesystem::exists(posed));
+    }
+    const auto stranger = ik(figure.string(), {"--limits", "Knee 0 0 0 0 0 0"});
+    CHECK(stranger.status == 0);
+    CHECK_THAT(stranger.err, Contains("not one of the joints that turn"));
 }
