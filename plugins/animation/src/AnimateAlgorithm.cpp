@@ -6,9 +6,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <random>
+#include <optional>
 
 #include "VideoWriter.h"
+#include "isolab/geom/AtomicFolder.h"
 #include "isolab/geom/PngFile.h"
 #include "isolab/plugin/Registry.h"
 #include "isolab/plugin/SceneFile.h"
@@ -49,47 +50,6 @@ AlgorithmInfo animateInfo() {
             .details = "Each frame is the scene at its time (its animation nodes evaluated there) through the scene's first camera.\n"
                        "JSON keys: frames, start_s, end_s, fps, width, height, renderer, codec, rays, seconds, output, sequence."};
 }
-
-/// PNG files written under a temporary folder beside the target and moved in at the end.
-class SequenceFolder {
-public:
-    explicit SequenceFolder(std::filesystem::path target) : m_target(std::move(target)) {
-        std::random_device random;
-        std::string name = ".";
-        name += m_target.filename().string();
-        name += ".partial-";
-        name += std::to_string(random() % 1000000);
-        m_temporary = m_target.parent_path() / name;
-    }
-    ~SequenceFolder() {
-        std::error_code ec;
-        if (!m_done) std::filesystem::remove_all(m_temporary, ec);
-    }
-    Status open() {
-        std::error_code ec;
-        std::filesystem::create_directories(m_temporary, ec);
-        if (ec) return Status::failure("cannot make a folder beside it: " + ec.message(), m_target.string());
-        return Ok{};
-    }
-    const std::filesystem::path& temporary() const { return m_temporary; }
-    /// Moves every file in; files of the same name there are replaced.
-    Status commit() {
-        std::error_code ec;
-        std::filesystem::create_directories(m_target, ec);
-        if (ec) return Status::failure("cannot make the folder: " + ec.message(), m_target.string());
-        for (const auto& entry : std::filesystem::directory_iterator(m_temporary)) {
-            std::filesystem::rename(entry.path(), m_target / entry.path().filename(), ec);
-            if (ec) return Status::failure("cannot move " + entry.path().filename().string() + " in: " + ec.message(), m_target.string());
-        }
-        std::filesystem::remove(m_temporary, ec);
-        m_done = true;
-        return Ok{};
-    }
-
-private:
-    std::filesystem::path m_target, m_temporary;
-    bool m_done = false;
-};
 
 Result<RunOutput> runAnimate(const ParameterValues& values, Context& context) {
     using R = Result<RunOutput>;
@@ -132,7 +92,7 @@ Result<RunOutput> runAnimate(const ParameterValues& values, Context& context) {
         if (!opened) return R::failureFrom(opened);
         video = std::move(*opened);
     }
-    std::optional<SequenceFolder> folder;
+    std::optional<AtomicFolder> folder;  // the PNGs, moved in only when every frame is written
     if (values.has("sequence")) {
         folder.emplace(values.getString("sequence"));
         if (auto ok = folder->open(); !ok) return R::failureFrom(ok);
@@ -154,7 +114,7 @@ Result<RunOutput> runAnimate(const ParameterValues& values, Context& context) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%04lld.png", static_cast<long long>(f));
             geom::PngImage png{.width = image->width, .height = image->height, .channels = 4, .pixels = std::move(image->rgba)};
-            if (auto ok = geom::writePng(png, folder->temporary() / name); !ok) return R::failureFrom(ok);
+            if (auto ok = geom::writePng(png, folder->temporaryPath() / name); !ok) return R::failureFrom(ok);
         }
     }
     RunOutput out;

@@ -1,6 +1,7 @@
 // The animation plugin's entry point: the scene in time (course notes: human figure animation,
 // cloth modelling and fluid simulation).
 #include "AnimationAlgorithms.h"
+#include "VideoExport.h"
 #include "isolab/plugin/Plugin.h"
 
 namespace {
@@ -12,6 +13,7 @@ void registerAnimation(isolab::plugin::Registrar& registrar) {
     registrar.addAlgorithm(isolab::animation::makeAnimateAlgorithm());
     registrar.addAlgorithm(isolab::animation::makeGltfAlgorithm());
     registrar.addAlgorithm(isolab::animation::makeFluidAlgorithm());
+    registrar.addVideoExporter(isolab::animation::makeVideoExporter());
 }
 }  // namespace
 

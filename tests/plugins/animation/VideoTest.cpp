@@ -1,7 +1,8 @@
 // Video export (VideoWriter.h, isolab-cli animate) read back by FFmpeg's own demuxer and decoder:
 // every frame comes back, at the size and rate written, within 30 dB PSNR of what was rendered;
 // bad sizes and formats fail with nothing left behind; the animate verb renders a moving sphere
-// into a PNG sequence and a video that hold the same frames.
+// into a PNG sequence and a video that hold the same frames; the plugin's video exporter (plugin API
+// 1.4) writes the same videos for hosts that reach it only through the registry.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,80 +10,24 @@
 
 #include <nlohmann/json.hpp>
 
-extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-#include <libswscale/swscale.h>
-}
-
 #include "PngImage.h"
 #include "RunProcess.h"
 #include "SceneNodes.h"
 #include "TempDir.h"
+#include "VideoDecoder.h"
 #include "VideoWriter.h"
 #include "isolab/geom/Transform.h"
+#include "isolab/plugin/PluginHost.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
 
 using namespace isolab;
 using namespace isolab::animation;
+using isolab::test::Decoded;
+using isolab::test::decode;
 using Catch::Matchers::Contains;
 
 namespace {
-
-struct Decoded {
-    int width = 0, height = 0;
-    double fps = 0;
-    std::string codec;
-    std::vector<std::vector<std::uint8_t>> frames;  ///< RGBA
-};
-
-/// Every frame of the video at @p path, decoded by FFmpeg and converted to RGBA.
-Decoded decode(const std::filesystem::path& path) {
-    Decoded out;
-    AVFormatContext* format = nullptr;
-    REQUIRE(avformat_open_input(&format, path.c_str(), nullptr, nullptr) == 0);
-    REQUIRE(avformat_find_stream_info(format, nullptr) >= 0);
-    const AVCodec* codec = nullptr;
-    const int stream = av_find_best_stream(format, AVMEDIA_TYPE_VIDEO, -1, -1, &codec, 0);
-    REQUIRE(stream >= 0);
-    AVCodecContext* context = avcodec_alloc_context3(codec);
-    REQUIRE(avcodec_parameters_to_context(context, format->streams[stream]->codecpar) >= 0);
-    REQUIRE(avcodec_open2(context, codec, nullptr) == 0);
-    out.width = context->width;
-    out.height = context->height;
-    out.codec = codec->name;
-    out.fps = av_q2d(format->streams[stream]->avg_frame_rate);
-    AVPacket* packet = av_packet_alloc();
-    AVFrame* frame = av_frame_alloc();
-    SwsContext* scale = nullptr;
-    const auto drain = [&] {
-        while (avcodec_receive_frame(context, frame) == 0) {
-            scale = sws_getCachedContext(scale, frame->width, frame->height, static_cast<AVPixelFormat>(frame->format), frame->width, frame->height,
-                                         AV_PIX_FMT_RGBA, SWS_BICUBIC, nullptr, nullptr, nullptr);
-            std::vector<std::uint8_t> rgba(static_cast<std::size_t>(frame->width) * frame->height * 4);
-            std::uint8_t* dst[1] = {rgba.data()};
-            const int stride[1] = {4 * frame->width};
-            sws_scale(scale, frame->data, frame->linesize, 0, frame->height, dst, stride);
-            out.frames.push_back(std::move(rgba));
-        }
-    };
-    while (av_read_frame(format, packet) >= 0) {
-        if (packet->stream_index == stream) {
-            REQUIRE(avcodec_send_packet(context, packet) == 0);
-            drain();
-        }
-        av_packet_unref(packet);
-    }
-    avcodec_send_packet(context, nullptr);
-    drain();
-    sws_freeContext(scale);
-    av_frame_free(&frame);
-    av_packet_free(&packet);
-    avcodec_free_context(&context);
-    avformat_close_input(&format);
-    return out;
-}
 
 /// PSNR in dB over the RGB channels.
 double psnr(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
@@ -213,4 +158,64 @@ TEST_CASE("animate verb: a moving sphere rendered into a PNG sequence and a vide
     CHECK(bad.status == 2);
     CHECK_THAT(bad.err, Contains("raytracer.whitted"));
     CHECK_FALSE(std::filesystem::exists(dir.path() / "x.mp4"));
+}
+
+TEST_CASE("Video exporter: the loaded animation plugin's exporter writes what FFmpeg reads back, and discards what is not finished", "[animation][video]") {
+    plugin::PluginHost host;  // declared first: every sink below is gone before the plugin is unloaded
+    REQUIRE(host.loadPlugin(ISOLAB_ANIMATION_PLUGIN));
+    CHECK(host.loaded().front().contribution.videoExporters == std::vector<std::string>{"animation.ffmpeg"});
+    CHECK_THAT(plugin::pluginReport(host), Contains("video exporters: animation.ffmpeg"));
+    for (const char* extension : {".mp4", ".mkv", ".mov", ".avi", ".webm"}) CHECK(host.registry().videoExporterFor(std::string("clip") + extension));
+    CHECK(host.registry().videoExporterFor("clip.gif") == nullptr);
+
+    test::TempDir dir;
+    const plugin::VideoExporter* exporter = host.registry().videoExporterFor(dir.path() / "moving.MP4");
+    REQUIRE(exporter);
+    plugin::Context context;
+    const auto frameOf = [](int k) {
+        plugin::RenderedImage image;
+        image.width = 96;
+        image.height = 64;
+        image.rgba = testFrame(96, 64, k);
+        return image;
+    };
+    {
+        auto sink = exporter->open(dir.path() / "moving.MP4", {.width = 96, .height = 64, .framesPerSecond = 10, .quality = 18}, context);
+        REQUIRE(sink);
+        for (int k = 0; k < 6; ++k) REQUIRE((*sink)->addFrame(frameOf(k)));
+        plugin::RenderedImage transposed = frameOf(0);
+        std::swap(transposed.width, transposed.height);  // the same bytes, the wrong shape
+        const auto refused = (*sink)->addFrame(transposed);
+        REQUIRE_FALSE(refused);
+        CHECK_THAT(refused.errorText(), Contains("a frame of 64 x 96 for a 96 x 64 video"));
+        REQUIRE((*sink)->finish());
+        CHECK_FALSE((*sink)->codec().empty());  // libx264, or FFmpeg's mpeg4 where x264 is missing
+    }
+    const Decoded back = decode(dir.path() / "moving.MP4");
+    CHECK(back.width == 96);
+    CHECK(back.height == 64);
+    REQUIRE(back.frames.size() == 6);
+    for (int k = 0; k < 6; ++k) CHECK(psnr(back.frames[static_cast<std::size_t>(k)], testFrame(96, 64, k)) > 30);
+
+    // Odd sizes are refused at open; a sink destroyed unfinished leaves nothing.
+    const auto odd = exporter->open(dir.path() / "odd.mp4", {.width = 95, .height = 64}, context);
+    REQUIRE_FALSE(odd);
+    CHECK_THAT(odd.errorText(), Contains("even, positive width and height"));
+    {
+        auto abandoned = exporter->open(dir.path() / "abandoned.mkv", {.width = 96, .height = 64}, context);
+        REQUIRE(abandoned);
+        REQUIRE((*abandoned)->addFrame(frameOf(0)));
+    }
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(dir.path())) names.push_back(entry.path().filename().string());
+    CHECK(names == std::vector<std::string>{"moving.MP4"});
+
+    // isolab-cli plugins lists it under the plugin.
+    const auto run = test::runProcess(ISOLAB_CLI, {"plugins"});
+    REQUIRE(run.status == 0);
+    bool listed = false;
+    const auto report = nlohmann::json::parse(run.out);
+    for (const auto& p : report["plugins"])
+        if (p["name"] == "animation") listed = p["video_exporters"] == std::vector<std::string>{"animation.ffmpeg"};
+    CHECK(listed);
 }
