@@ -51,6 +51,7 @@ QJsonObject viewToJson(const SessionState& s) {
         measurements.append(QJsonObject{{"kind", m.kind == Measurement::Kind::Distance ? "distance" : "angle"}, {"pointsMm", points}});
     }
     root["measurements"] = measurements;
+    if (s.timeSeconds != 0) root["time"] = s.timeSeconds;  // only where something is animated (version 1 files never have it)
     return root;
 }
 
@@ -79,6 +80,10 @@ Status viewFromJson(const QJsonObject& root, SessionState& s) {
         if (!s.camera.valid) return R::failure("camera needs position, focalPoint and viewUp");
         s.camera.viewAngleDegrees = c["viewAngleDegrees"].toDouble(30);
         s.camera.parallelScale = c["parallelScale"].toDouble(1);
+    }
+    if (root.contains("time")) {
+        if (!root["time"].isDouble()) return R::failure("time must be a number of seconds");
+        s.timeSeconds = root["time"].toDouble();
     }
     for (const auto& value : root["measurements"].toArray()) {
         const QJsonObject o = value.toObject();

@@ -6,7 +6,7 @@
 /// document's scene (the volume node, its isosurface layers with their meshes, every plugin node),
 /// the meshes in sidecar files in the folder "<session file name>.payload" beside it, and the view
 /// state in its "workspace" object: {"session_version": 2, "windowLevel", "crosshairMm", "camera",
-/// "layout", "focusView", "oblique", "measurements"}. The JSON and each sidecar are written
+/// "layout", "focusView", "oblique", "measurements", "time"}. The JSON and each sidecar are written
 /// atomically, the JSON last, so a failed save leaves the old session whole.
 ///
 /// Version 1 ({"format": "isolab-session", "version": 1}, before the one document): the data path,
@@ -45,6 +45,8 @@ struct SessionState {
     std::array<double, 2> obliqueAnglesDegrees{0, 0};  ///< about the view's vertical, horizontal axis
     std::vector<SurfaceLayer> surfaces;  ///< version 1: levels only (re-extracted); version 2: read from the scene, with meshes
     std::vector<Measurement> measurements;
+    /// The scene time the views show (the Timeline dock's), seconds; "time" in the workspace.
+    double timeSeconds = 0;
     /// The document's scene (version 2; MainWindow::sessionState() fills it). Without one, writing
     /// makes it from dataPath, seriesUid, volumeIndex and surfaces (layers without a mesh are
     /// extracted when the session is opened). Reading a version 1 file leaves it null.

@@ -17,6 +17,7 @@
 #include "core/Document.h"
 #include "CsgEditor.h"
 #include "SplineEditor.h"
+#include "docks/PoseEditor.h"
 #include "views/SurfaceView.h"
 #include "SubdivisionEditor.h"
 #include "TimelineDock.h"
@@ -169,6 +170,9 @@ PluginPanels::PluginPanels(QMainWindow* window, Document& document, SurfaceView*
     window->addDockWidget(Qt::BottomDockWidgetArea, m_timeline);
     m_timeline->hide();
     connect(m_timeline, &TimelineDock::timeChanged, this, &PluginPanels::setTime);
+    m_poseEditor = new PoseEditor(*this, view, window);
+    window->addDockWidget(Qt::LeftDockWidgetArea, m_poseEditor);
+    m_poseEditor->hide();
     // A click on a model in the 3-D view selects its node (and so opens its editor dock).
     if (view)
         connect(view, &SurfaceView::modelClicked, this, [this](int id) {

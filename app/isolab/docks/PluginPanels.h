@@ -54,6 +54,7 @@ class CsgEditor;
 class SplineEditor;
 class SubdivisionEditor;
 class TimelineDock;
+class PoseEditor;
 class Document;
 class SceneDock;
 class SurfaceView;
@@ -118,6 +119,8 @@ public:
     SubdivisionEditor* subdivisionEditor() const { return m_subdivisionEditor; }
     /// The "Timeline" dock (TimelineDock.h): the scene time, playback and keys; created hidden.
     TimelineDock* timeline() const { return m_timeline; }
+    /// The "Pose" dock (PoseEditor.h): inverse kinematics on a figure picked in the 3-D view.
+    PoseEditor* poseEditor() const { return m_poseEditor; }
     /// The time the 3-D view shows the scene at (its animation nodes evaluated there, SceneTime.h).
     double time() const { return m_time; }
     void setTime(double seconds);
@@ -258,6 +261,7 @@ private:
     SplineEditor* m_splineEditor = nullptr;
     SubdivisionEditor* m_subdivisionEditor = nullptr;
     TimelineDock* m_timeline = nullptr;
+    PoseEditor* m_poseEditor = nullptr;
     double m_time = 0;
     QAction* m_openSceneAction = nullptr;
     QAction* m_saveSceneAction = nullptr;

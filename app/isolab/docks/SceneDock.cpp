@@ -13,6 +13,7 @@
 #include <algorithm>
 
 #include "CsgEditor.h"
+#include "PoseEditor.h"
 #include "TimelineDock.h"
 #include "SplineEditor.h"
 #include "SubdivisionEditor.h"
@@ -318,6 +319,16 @@ void SceneDock::onSelectionChanged() {
         if (isSubdivision) {
             subdivision->show();
             subdivision->raise();
+        }
+    }
+    // A figure's joint or bone selected alone opens the figure in the "Pose" dock (its joints
+    // drawn over the view, draggable by inverse kinematics).
+    if (PoseEditor* pose = m_panels.poseEditor()) {
+        const NodeId figure = single ? figureOf(*m_panels.scene(), id) : kNoNode;
+        pose->setNode(figure == kNoNode ? kNoNode : id);
+        if (figure != kNoNode) {
+            pose->show();
+            pose->raise();
         }
     }
     // Selecting a node a panel made opens it in that panel.

@@ -220,7 +220,10 @@ SplineEditor::SplineEditor(PluginPanels& panels, SurfaceView* view, QWidget* par
         else reload();
     });
     if (m_view) {
-        connect(m_view, &SurfaceView::controlPointPressed, this, [this](int index) { selectPoint(index); });
+        // The overlay is shared with the other editors (Subdivision, Pose): only this dock's own net is its to select.
+        connect(m_view, &SurfaceView::controlPointPressed, this, [this](int index) {
+            if (m_net) selectPoint(index);
+        });
         connect(m_view, &SurfaceView::controlPointDragged, this, [this](int index, double x, double y, double z) { onDragged(index, {x, y, z}); });
         connect(m_view, &SurfaceView::controlPointReleased, this, [this](int index, double x, double y, double z) { onReleased(index, {x, y, z}); });
     }

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "docks/CurveEditor.h"
 #include "docks/PluginPanels.h"
 #include "isolab/plugin/SceneKeys.h"
 #include "isolab/plugin/SceneQuery.h"
@@ -114,6 +115,8 @@ TimelineDock::TimelineDock(PluginPanels& panels, QWidget* parent) : QDockWidget(
     statusRow->addWidget(m_keysLabel, 1);
     statusRow->addWidget(m_status);
     layout->addLayout(statusRow);
+    m_curves = new CurveEditor(body);
+    layout->addWidget(m_curves, 1);
     setWidget(body);
 
     m_timer = new QTimer(this);
@@ -129,7 +132,9 @@ TimelineDock::TimelineDock(PluginPanels& panels, QWidget* parent) : QDockWidget(
     });
     for (QDoubleSpinBox* box : {m_startBox, m_endBox})
         connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double) {
-            if (!m_updating) setTime(m_time);
+            if (m_updating) return;
+            setTime(m_time);
+            updateKeys();
         });
     connect(m_previous, &QToolButton::clicked, this, [this] { previousKey(); });
     connect(m_next, &QToolButton::clicked, this, [this] { nextKey(); });
@@ -140,6 +145,16 @@ TimelineDock::TimelineDock(PluginPanels& panels, QWidget* parent) : QDockWidget(
     });
     connect(m_interpolation, &QComboBox::currentTextChanged, this, [this](const QString& name) {
         if (!m_updating) (void)setInterpolation(name.toStdString());
+    });
+    connect(m_curves, &CurveEditor::keyMoved, this, [this](double from, double to, std::vector<double> value) { (void)moveKey(from, to, value); });
+    connect(m_curves, &CurveEditor::timeClicked, this, [this](double t) { setTime(t); });
+    connect(m_curves, &CurveEditor::keyRequested, this, [this](double t) {
+        setTime(t);
+        (void)setKey();
+    });
+    connect(m_curves, &CurveEditor::deleteRequested, this, [this](double t) {
+        setTime(t);
+        (void)deleteKey();
     });
     connect(&m_panels, &PluginPanels::sceneChanged, this, &TimelineDock::onSceneChanged);
     onSceneChanged();
@@ -160,6 +175,7 @@ void TimelineDock::setTime(double seconds) {
     m_slider->setValue(span > 0 ? static_cast<int>(std::lround((t - startTime()) / span * kSliderSteps)) : 0);
     m_timeBox->setValue(t);
     m_updating = false;
+    m_curves->setTime(t);
     if (changed) emit timeChanged(t);
 }
 
@@ -245,6 +261,23 @@ Status TimelineDock::deleteKey() {
     return Ok{};
 }
 
+Status TimelineDock::moveKey(double from, double to, const std::vector<double>& value) {
+    if (m_node == kNoNode) return Status::failure("select a node in the Scene dock to move its keys");
+    auto command = moveKeyCommand(*m_panels.scene(), m_node, property(), from, to, value);
+    if (!command) {
+        showStatus(QString::fromStdString(command.diagnostics().front().message));
+        updateKeys();  // the curve editor drops the drag
+        return Status::failureFrom(command);
+    }
+    if (auto ok = m_panels.push(std::move(*command)); !ok) {
+        showStatus(QString::fromStdString(ok.diagnostics().front().message));
+        updateKeys();
+        return ok;
+    }
+    showStatus(tr("Moved the key of %1 from %2 s to %3 s").arg(QString::fromStdString(property())).arg(from, 0, 'f', 3).arg(to, 0, 'f', 3));
+    return Ok{};
+}
+
 bool TimelineDock::previousKey() {
     const auto k = keys();
     for (auto it = k.rbegin(); it != k.rend(); ++it)
@@ -318,6 +351,10 @@ void TimelineDock::updateKeys() {
         for (double t : k) times << QString::number(t, 'g', 6);
         m_keysLabel->setText(tr("%n key(s) of %1: %2 s", nullptr, static_cast<int>(k.size())).arg(QString::fromStdString(property()), times.join(", ")));
     }
+    std::optional<AnimationTrack> shown;
+    if (track != kNoNode)
+        if (auto read = trackFromNode(*m_panels.scene(), m_panels.scene()->node(track))) shown = std::move(*read);
+    m_curves->setTrack(*m_panels.scene(), std::move(shown), startTime(), endTime(), m_time);
     m_updating = false;
 }
 

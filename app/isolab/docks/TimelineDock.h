@@ -7,7 +7,8 @@
 /// stored value at the current time), Delete key, the previous and next key, and the track's
 /// interpolation (step, linear, Catmull-Rom, Kochanek-Bartels, Bezier). Every key edit is one undo
 /// step (SceneKeys.h through PluginPanels::push); the keys live in the scene, so scene files and
-/// sessions keep them. The 3-D view and the Render dock show the scene at the dock's time.
+/// sessions keep them. Below, the curve editor (CurveEditor.h) draws the property's track and
+/// moves its keys by dragging. The 3-D view and the Render dock show the scene at the dock's time.
 
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -29,6 +30,7 @@ class QToolButton;
 
 namespace isolab::app {
 
+class CurveEditor;
 class PluginPanels;
 
 class TimelineDock : public QDockWidget {
@@ -59,6 +61,11 @@ public:
     /// Key edits of the node's property at the current time (one undo step each).
     Status setKey();
     Status deleteKey();
+    /// Moves the key at @p from to @p to, with @p value (empty: its own) (one undo step; the curve
+    /// editor's drag).
+    Status moveKey(double from, double to, const std::vector<double>& value = {});
+    /// The curve editor below the controls.
+    CurveEditor* curves() const { return m_curves; }
     /// Moves to the previous or next key of the node's property (false: none that way).
     bool previousKey();
     bool nextKey();
@@ -96,6 +103,7 @@ private:
     QToolButton* m_next = nullptr;
     QLabel* m_keysLabel = nullptr;
     QLabel* m_status = nullptr;
+    CurveEditor* m_curves = nullptr;
     QTimer* m_timer = nullptr;
     QElapsedTimer m_clock;
 };

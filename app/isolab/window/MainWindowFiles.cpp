@@ -337,6 +337,7 @@ void MainWindow::applyView(const SessionState& session) {
     sliceView(2)->setObliqueAngles(session.obliqueAnglesDegrees[0], session.obliqueAnglesDegrees[1]);
     setObliqueView(session.oblique);
     if (session.camera.valid) m_surfaceView->setCamera(session.camera);
+    if (m_pluginPanels) m_pluginPanels->setTime(session.timeSeconds);
 }
 
 SessionState MainWindow::sessionState() const {
@@ -346,6 +347,7 @@ SessionState MainWindow::sessionState() const {
         s.camera = m_surfaceView->camera();
         s.layout = m_maximised ? m_layoutBeforeMaximise : m_layout;
         s.focusView = m_focusView;
+        if (m_pluginPanels) s.timeSeconds = m_pluginPanels->time();
         auto scene = std::make_shared<plugin::Scene>(m_document.scene().detachedCopy());
         s.scene = std::move(scene);
         return s;
@@ -362,6 +364,7 @@ SessionState MainWindow::sessionState() const {
     s.obliqueAnglesDegrees = sliceView(2)->obliqueAngles();
     s.surfaces = m_document.surfaces();
     s.measurements = m_document.measurements();
+    if (m_pluginPanels) s.timeSeconds = m_pluginPanels->time();
     auto scene = std::make_shared<plugin::Scene>(m_document.scene().detachedCopy());
     (void)redactScene(*scene);
     s.scene = std::move(scene);
@@ -415,6 +418,7 @@ Status MainWindow::openSceneFile(plugin::Scene file, const std::string& scenePat
             m_maximised = false;
             setLayoutMode(view->layout, view->focusView);
             if (view->camera.valid) m_surfaceView->setCamera(view->camera);
+            m_pluginPanels->setTime(view->timeSeconds);
         }
         return Ok{};
     }
