@@ -8,6 +8,9 @@
 namespace isolab::animation {
 namespace {
 
+/// The most a DLS step turns one joint, radians.
+constexpr double kMaxTurn = 0.5;
+
 using geom::Point3;
 using geom::Vector3;
 
@@ -114,13 +117,16 @@ public:
             for (int i = 0; i < 3; ++i) jjt(i, i) += std::max(lambda2, 1e-12 * std::max(1.0, reach * reach));
             const geom::Vec3d y = jjt.inverse() * e.vec();
             // Jᵀ y for joint k: the components (e_a × r) · y = e_a · (r × y), i.e. the vector r × y.
-            std::vector<Quaternion> deltas(moving);
+            // Kept as rotation vectors and scaled before they become quaternions: near a stretched
+            // chain the undamped direction along it makes |Jᵀ y| tens of radians, and a quaternion
+            // of such a turn has lost its size modulo 4π, so halving it would not shorten the step.
+            std::vector<Vector3> omegas(moving, Vector3{0, 0, 0});
             double largest = 0;
             for (std::size_t k = 0; k < moving; ++k) {
                 const Vector3 omega = geom::cross(r[k], Vector3(y));
                 if (!finite(omega)) continue;
                 largest = std::max(largest, geom::length(omega));
-                deltas[k] = Quaternion::fromRotationVector(omega);
+                omegas[k] = omega;
             }
             ++out.iterations;
             const double before = out.error;
@@ -137,9 +143,11 @@ public:
             // until the error drops, so the iteration is monotone and settles instead of oscillating.
             const std::vector<Quaternion> saved = m_pose.rotations;
             bool improved = false;
+            // No joint turns more than kMaxTurn in one step (Buss's clamping of the joint change).
+            const double first = std::min(1.0, kMaxTurn / largest);
             for (int halving = 0; halving < 12 && !improved; ++halving) {
-                const double scale = std::ldexp(1.0, -halving);
-                for (std::size_t k = 0; k < moving; ++k) rotateWorld(k, slerp(Quaternion{}, deltas[k], scale), f);
+                const double scale = first * std::ldexp(1.0, -halving);
+                for (std::size_t k = 0; k < moving; ++k) rotateWorld(k, Quaternion::fromRotationVector(omegas[k] * scale), f);
                 const ChainFrames trial = frames();
                 const double e2 = error(trial);
                 if (e2 < before) {

@@ -248,3 +248,27 @@ TEST_CASE("IK: the CMU skeleton's left arm reaches a pose of its own", "[animati
         }
     }
 }
+
+TEST_CASE("IK: a straight chain bends to reach a target inside its reach", "[animation][ik]") {
+    // Shoulder at the origin, elbow 100 along x, wrist 100 beyond: straight at rest, so both
+    // joints' lever arms are parallel and only a bend can bring the wrist nearer the shoulder.
+    Skeleton s;
+    s.addJoint(makeJoint("shoulder", -1, {0, 0, 0}));
+    s.addJoint(makeJoint("elbow", 0, {100, 0, 0}));
+    s.addJoint(makeJoint("wrist", 1, {100, 0, 0}, true));
+    const std::vector<int> chain{0, 1, 2};
+    for (const Point3 target : {Point3{100, 0, 120}, Point3{50, 30, 0}, Point3{-60, 0, 0}}) {
+        for (const auto& solver : kSolvers) {
+            CAPTURE(solver.name, target.x, target.y, target.z);
+            IkOptions options;
+            options.tolerance = 1e-3;
+            options.maxIterations = 3000;
+            options.damping = 2;
+            const auto result = solver.solve(s, s.restPose(), chain, target, options);
+            REQUIRE(result);
+            CAPTURE(result->iterations, result->error);
+            CHECK(result->converged);
+            CHECK(isolab::geom::distance(jointWorldPositions(s, result->pose)[2], target) <= 1e-3);
+        }
+    }
+}
