@@ -73,15 +73,26 @@ struct ParticleSystem {
     /// #F triangles over the particles (counter-clockwise), or empty (a cable): the output mesh and
     /// point–triangle self-collision use them.
     std::vector<std::array<std::uint32_t, 3>> triangles;
+    /// Per spring, its colour for position-based dynamics: no two springs of one colour share a
+    /// particle, so a colour's constraints are projected in parallel (Gauss–Seidel colour by colour).
+    /// The builders fill it; empty, the simulation colours the springs itself (colourSprings).
+    std::vector<std::uint32_t> springColours;
 
     std::size_t size() const { return positions.size(); }
     bool isPinned(std::size_t i) const { return inverseMasses[i] == 0; }
 };
 
 /// Checks sizes, finite values, inverse masses >= 0, spring indices and rest lengths > 0, stiffness
-/// and damping finite and >= 0, pbdStiffness in [0, 1], triangle indices. The message names the
-/// first offender ("spring 12: stiffness is not finite").
+/// and damping finite and >= 0, pbdStiffness in [0, 1], triangle indices, and that springColours
+/// (when given) has one colour per spring with no two springs of a colour on one particle. The
+/// message names the first offender ("spring 12: stiffness is not finite").
 Status validateParticleSystem(const ParticleSystem& system);
+
+/// A greedy colouring of the springs (first fit in spring order: each spring takes the lowest
+/// colour that neither of its particles has yet), at most 2·degree − 1 colours. For a mesh cloth,
+/// whose springs have no pattern to exploit; a grid has its own 12-colour partition
+/// (makeGridCloth). Spring indices must be valid.
+std::vector<std::uint32_t> colourSprings(const ParticleSystem& system);
 
 /// Total mass of the free (unpinned) particles, kg.
 double freeMass(const ParticleSystem& system);
@@ -104,7 +115,9 @@ struct GridClothOptions {
 constexpr std::uint32_t gridIndex(int nx, int i, int j) { return static_cast<std::uint32_t>(i + nx * j); }
 /// Builds the grid: structural springs between row and column neighbours, shear springs on both
 /// diagonals of each cell, bend springs between particles two apart along rows and columns;
-/// triangles split each cell along its (i, j)–(i+1, j+1) diagonal.
+/// triangles split each cell along its (i, j)–(i+1, j+1) diagonal. The springs get 12 colours, two
+/// per direction of each family (by the parity of i, j, or of i/2, j/2 for bend springs): as few
+/// as a particle has springs, and of even sizes.
 Result<ParticleSystem> makeGridCloth(const GridClothOptions& options);
 
 /// A cable (chain) of particleCount particles from start to end, rest length `length` (>= the
@@ -213,9 +226,9 @@ enum class Integrator : std::uint8_t {
     /// large time steps, dissipative.
     ImplicitEuler,
     /// Position-based dynamics (Müller et al. 2007): springs become distance constraints with
-    /// pbdStiffness, projected by Gauss–Seidel (the N/m stiffness and the spring damping are not
-    /// used; airDamping damps); unconditionally stable, the cloth stretches less with more
-    /// iterations or smaller steps.
+    /// pbdStiffness, projected by Gauss–Seidel colour by colour (ParticleSystem::springColours; the
+    /// N/m stiffness and the spring damping are not used; airDamping damps); unconditionally
+    /// stable, the cloth stretches less with more iterations or smaller steps.
     PositionBased,
     /// Symplectic (semi-implicit) Euler: the explicit reference; stable only for h < 2/ω_max.
     SymplecticEuler,
@@ -255,6 +268,10 @@ struct ClothSolverOptions {
     int collisionIterations = 2;         ///< obstacle passes per step (>= 1)
     SelfCollisionOptions selfCollision;
     DivergenceLimits limits;
+    /// Worker threads (geom::parallelFor): n > 0 at most n, 0 every core. The result does not
+    /// depend on it, to the bit: every sum is made in an order fixed by the system alone.
+    /// Self-collision runs on the calling thread.
+    int threads = 0;
 };
 
 /// Energies of the free particles, J. Gravitational energy is −Σ m g · x (zero at the origin);
@@ -313,11 +330,14 @@ private:
     ClothSimulation(ParticleSystem system, ClothColliders colliders, ClothSolverOptions options);
 
     void stepImplicit();
-    /// Solves A Δv = b (Workspace: springBlocks, inverseDiagonal, rhs → dv) by filtered PCG.
+    /// Solves A Δv = b (Workspace: springBlocks, diagonal, preconditioner, rhs → dv) by filtered PCG.
     void solveFiltered();
     void stepPositionBased();
     void stepSymplectic();
-    /// Sums spring, damping, gravity and drag forces into m_force (N).
+    /// Per spring, in parallel: its force on particle a (Workspace::springForce), with
+    /// @p jacobians its block J of A, with @p velocityTerm h² K (v_b − v_a) (stepImplicit).
+    void computeSpringTerms(bool jacobians, bool velocityTerm);
+    /// Sums spring, damping, gravity and drag forces into Workspace::force (N).
     void computeForces();
     /// Keeps the particles out of the obstacles (positions), recording the contacts of the step.
     void resolveObstacles();
@@ -325,7 +345,8 @@ private:
     void resolveSelfCollisions();
     /// Obstacle and self-collision passes, then the velocity response (normal and friction).
     void resolveCollisions(bool positionBased);
-    std::string divergenceReason() const;
+    /// Why the step diverged, or "" (its sums are in parallel, over the workspace's partial sums).
+    std::string divergenceReason();
 
     ParticleSystem m_system;
     ClothColliders m_colliders;

@@ -50,6 +50,7 @@ std::vector<ParameterSpec> clothParameters() {
         param::real("thickness", 5.0).withMinimum(0).withUnits("mm").withHelp("the distance kept from objects (and, with self-collision, between layers)"),
         param::real("friction", 0.3).withMinimum(0).withHelp("Coulomb friction against objects"),
         param::boolean("self-collision", false).withHelp("keep the cloth's layers apart (slower)"),
+        param::integer("threads", 0).withRange(0, 1024).withHelp("solver threads (0: all cores; the result is the same on any number)"),
         param::real("floor").withUnits("mm").makeOptional().withHelp("a floor plane at this height (z)"),
         param::path("output", PathRole::Output).withExtensions({".ply", ".stl", ".obj", ".off"}).withShortName('o').makeOptional()
             .withHelp("the last frame's mesh (written atomically)"),
@@ -178,6 +179,7 @@ Result<RunOutput> runCloth(const ParameterValues& values, Context& context) {
     const std::string integrator = values.getString("integrator");
     solver.integrator = integrator == "implicit" ? Integrator::ImplicitEuler : integrator == "position-based" ? Integrator::PositionBased : Integrator::SymplecticEuler;
     solver.airDamping = values.getDouble("air-damping");
+    solver.threads = static_cast<int>(values.getInt("threads"));
     solver.selfCollision.enabled = values.getBool("self-collision");
     solver.selfCollision.thickness = std::min(thickness > 0 ? thickness : 0.005, 0.9 * size * kMetresPerMm / (n - 1));
     BakeOptions bake;

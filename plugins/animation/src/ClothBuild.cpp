@@ -1,6 +1,7 @@
 // Cloth: the particle system's validation, energies, spring forces and the builders (grid, cable,
 // triangle mesh). Provot 1995 for the structural / shear / bend spring families.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <map>
 #include <string>
@@ -33,6 +34,16 @@ bool makesSprings(const SpringParameters& p) { return p.enabled && (p.stiffness 
 void addSpring(ParticleSystem& s, std::uint32_t a, std::uint32_t b, const SpringParameters& p, SpringKind kind) {
     const double rest = geom::distance(s.positions[a], s.positions[b]);
     s.springs.push_back({a, b, rest, p.stiffness, p.damping, p.pbdStiffness, kind});
+}
+
+/// The grid's 12-colour partition: a particle has up to 12 springs, so none has fewer. Springs of
+/// one family and direction that start at rows or columns of one parity never meet (two apart
+/// for the bend springs: the parity of i/2 or j/2).
+enum GridColour : std::uint32_t { Right = 0, Up = 2, Diagonal = 4, AntiDiagonal = 6, BendRight = 8, BendUp = 10 };
+void addGridSpring(ParticleSystem& s, std::uint32_t a, std::uint32_t b, const SpringParameters& p, SpringKind kind,
+                   std::uint32_t colour) {
+    addSpring(s, a, b, p, kind);
+    s.springColours.push_back(colour);
 }
 
 Status checkMass(double totalMass) {
@@ -87,7 +98,42 @@ Status validateParticleSystem(const ParticleSystem& s) {
                 return Status::failure("vertex index " + std::to_string(v) + " is out of range (" + std::to_string(n) +
                                            " particles)",
                                        "triangle " + std::to_string(t));
+    if (s.springColours.empty()) return Ok{};
+    if (s.springColours.size() != s.springs.size())
+        return Status::failure(std::to_string(s.springColours.size()) + " spring colours for " + std::to_string(s.springs.size()) +
+                               " springs");
+    // Two springs of one colour on one particle: the same (particle, colour) twice.
+    std::vector<std::uint64_t> ends;
+    ends.reserve(2 * s.springs.size());
+    for (std::size_t k = 0; k < s.springs.size(); ++k)
+        for (const std::uint64_t p : {s.springs[k].a, s.springs[k].b}) ends.push_back(p << 32 | s.springColours[k]);
+    std::sort(ends.begin(), ends.end());
+    if (const auto twice = std::adjacent_find(ends.begin(), ends.end()); twice != ends.end())
+        return Status::failure("two springs of colour " + std::to_string(*twice & 0xffffffffu) + " share particle " +
+                               std::to_string(*twice >> 32) + " (a colour's springs are projected at once)");
     return Ok{};
+}
+
+std::vector<std::uint32_t> colourSprings(const ParticleSystem& s) {
+    // Per particle, a bit for each colour its springs have so far.
+    std::vector<std::vector<std::uint64_t>> taken(s.size());
+    std::vector<std::uint32_t> colours(s.springs.size());
+    for (std::size_t k = 0; k < s.springs.size(); ++k) {
+        std::vector<std::uint64_t>&ta = taken[s.springs[k].a], &tb = taken[s.springs[k].b];
+        std::size_t word = 0;
+        std::uint64_t used = 0;
+        for (;; ++word) {
+            used = (word < ta.size() ? ta[word] : 0) | (word < tb.size() ? tb[word] : 0);
+            if (~used != 0) break;
+        }
+        const int bit = std::countr_one(used);
+        for (std::vector<std::uint64_t>* t : {&ta, &tb}) {
+            if (t->size() <= word) t->resize(word + 1, 0);
+            (*t)[word] |= std::uint64_t{1} << bit;
+        }
+        colours[k] = static_cast<std::uint32_t>(64 * word + static_cast<std::size_t>(bit));
+    }
+    return colours;
 }
 
 double freeMass(const ParticleSystem& s) {
@@ -187,17 +233,18 @@ Result<ParticleSystem> makeGridCloth(const GridClothOptions& o) {
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
             const std::uint32_t p = gridIndex(nx, i, j);
+            const auto pi = static_cast<std::uint32_t>(i % 2), pj = static_cast<std::uint32_t>(j % 2);
             if (makesSprings(o.structural)) {
-                if (i + 1 < nx) addSpring(s, p, gridIndex(nx, i + 1, j), o.structural, SpringKind::Structural);
-                if (j + 1 < ny) addSpring(s, p, gridIndex(nx, i, j + 1), o.structural, SpringKind::Structural);
+                if (i + 1 < nx) addGridSpring(s, p, gridIndex(nx, i + 1, j), o.structural, SpringKind::Structural, Right + pi);
+                if (j + 1 < ny) addGridSpring(s, p, gridIndex(nx, i, j + 1), o.structural, SpringKind::Structural, Up + pj);
             }
             if (makesSprings(o.shear) && i + 1 < nx && j + 1 < ny) {
-                addSpring(s, p, gridIndex(nx, i + 1, j + 1), o.shear, SpringKind::Shear);
-                addSpring(s, gridIndex(nx, i + 1, j), gridIndex(nx, i, j + 1), o.shear, SpringKind::Shear);
+                addGridSpring(s, p, gridIndex(nx, i + 1, j + 1), o.shear, SpringKind::Shear, Diagonal + pi);
+                addGridSpring(s, gridIndex(nx, i + 1, j), gridIndex(nx, i, j + 1), o.shear, SpringKind::Shear, AntiDiagonal + pi);
             }
             if (makesSprings(o.bend)) {
-                if (i + 2 < nx) addSpring(s, p, gridIndex(nx, i + 2, j), o.bend, SpringKind::Bend);
-                if (j + 2 < ny) addSpring(s, p, gridIndex(nx, i, j + 2), o.bend, SpringKind::Bend);
+                if (i + 2 < nx) addGridSpring(s, p, gridIndex(nx, i + 2, j), o.bend, SpringKind::Bend, BendRight + static_cast<std::uint32_t>(i / 2 % 2));
+                if (j + 2 < ny) addGridSpring(s, p, gridIndex(nx, i, j + 2), o.bend, SpringKind::Bend, BendUp + static_cast<std::uint32_t>(j / 2 % 2));
             }
         }
     for (int j = 0; j + 1 < ny; ++j)
@@ -257,6 +304,7 @@ Result<ParticleSystem> makeCable(const CableOptions& o) {
         if (makesSprings(o.bend))
             s.springs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 2), 2 * segment,
                                  o.bend.stiffness, o.bend.damping, o.bend.pbdStiffness, SpringKind::Bend});
+    s.springColours = colourSprings(s);  // first fit along the chain: segments by parity, bend springs by that of i/2
     return s;
 }
 
@@ -323,6 +371,7 @@ Result<ParticleSystem> makeClothFromMesh(const geom::TriangleMesh& mesh, const M
                 if (opposite[i] != opposite[j] && geom::distance(s.positions[opposite[i]], s.positions[opposite[j]]) > 0)
                     addSpring(s, opposite[i], opposite[j], o.bend, SpringKind::Bend);
     }
+    s.springColours = colourSprings(s);
     Result<ParticleSystem> result(std::move(s));
     if (nonManifold > 0)
         result.addWarning(std::to_string(nonManifold) + " non-manifold edges (three or more triangles): bend springs join every pair");

@@ -233,8 +233,9 @@ void ClothSimulation::resolveObstacles() {
         w.contactPush[i] += push;
         w.contactFriction[i] = friction;
     };
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s.isPinned(i)) continue;
+    // Each particle on its own (the obstacles are static): a parallel loop.
+    detail::parallelEach(s.size(), m_options.threads, detail::kParticleGrain, [&](std::size_t i) {
+        if (s.isPinned(i)) return;
         Point3& x = s.positions[i];
         for (const PlaneCollider& plane : m_colliders.planes) {
             const Vector3 n = geom::normalized(plane.normal);
@@ -281,7 +282,7 @@ void ClothSimulation::resolveObstacles() {
                 }
             }
         }
-    }
+    });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -441,14 +442,15 @@ void ClothSimulation::resolveCollisions(bool positionBased) {
         }
     }
     if (positionBased)
-        for (std::size_t i = 0; i < s.size(); ++i)
+        detail::parallelEach(s.size(), m_options.threads, detail::kParticleGrain, [&](std::size_t i) {
             if (!s.isPinned(i)) s.velocities[i] = (s.positions[i] - w.startPositions[i]) / h;
+        });
     if (!any) return;
 
     // Obstacles: no velocity into the surface; Coulomb friction takes up to μ times the normal
     // velocity change from the tangential velocity (position-based: the push-out over h).
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (!w.inContact[i]) continue;
+    detail::parallelEach(s.size(), m_options.threads, detail::kParticleGrain, [&](std::size_t i) {
+        if (!w.inContact[i]) return;
         Vector3& v = s.velocities[i];
         const Vector3 n = w.contactNormal[i];
         const double vn = geom::dot(v, n);
@@ -457,11 +459,11 @@ void ClothSimulation::resolveCollisions(bool positionBased) {
             v -= n * vn;
             normalChange = -vn;
         }
-        if (positionBased) continue;  // friction acted on the positions (resolveObstacles)
+        if (positionBased) return;  // friction acted on the positions (resolveObstacles)
         const Vector3 tangential = v - n * geom::dot(v, n);
         const double vt = geom::length(tangential);
         if (vt > 0) v -= tangential * (std::min(vt, w.contactFriction[i] * normalChange) / vt);
-    }
+    });
 
     // Self contacts (velocity-level integrators): no approaching relative normal velocity, friction on
     // the relative tangential velocity, both as impulses weighted by the inverse masses.

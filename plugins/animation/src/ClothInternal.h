@@ -3,11 +3,13 @@
 /// @brief The scratch state ClothSimulation keeps between steps (shared by ClothSolver.cpp and
 /// ClothCollision.cpp; not part of the public API).
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
 
 #include "Cloth.h"
+#include "isolab/geom/Parallel.h"
 
 namespace isolab::animation {
 
@@ -18,14 +20,41 @@ struct ClothSimulation::Workspace {
 
     std::vector<geom::Vector3> force;  ///< N
 
-    // Position-based: each spring's per-sweep stiffness k' for pbdKPrimeIterations sweeps (made
-    // once; the springs never change, the sweep count only through setOptions).
-    std::vector<double> pbdKPrime;
-    int pbdKPrimeIterations = 0;
+    /// The springs at each particle (CSR over the particles, each row in spring order). The
+    /// integrators gather a particle's spring terms through it rather than scatter each spring
+    /// into both ends: one worker sums a particle's terms, always in the same order, with no race.
+    struct Incidence {
+        std::uint32_t spring = 0;
+        std::uint32_t other = 0;  ///< the spring's other particle
+        bool atA = false;         ///< the particle is the spring's a (its force is +springForce)
+    };
+    std::vector<std::uint32_t> incidenceStart;
+    std::vector<Incidence> incidence;
+    void buildIncidence(const ParticleSystem& system);
+    std::vector<geom::Vector3> springForce;  ///< per spring: its force on a (N)
+    std::vector<double> partialSums;         ///< per fixed chunk (detail::sumOverChunks)
 
-    // Implicit Euler: per-spring h·∂f/∂v + h²·∂f/∂x blocks (as the symmetric K of ∂f_a/∂x_b), and
-    // the conjugate-gradient vectors.
+    // Position-based: the springs as distance constraints, grouped by colour (no two of a colour
+    // share a particle), without those that cannot move (both ends pinned, pbdStiffness 0). The
+    // share of the correction each end takes, k' w / (w_a + w_b), is made for pbdIterations
+    // sweeps (k' = 1 − (1 − k)^(1/N)) and remade only when that changes.
+    struct PbdConstraint {
+        std::uint32_t a = 0, b = 0;
+        double restLength = 0;     ///< m
+        double moveA = 0, moveB = 0;
+    };
+    std::vector<PbdConstraint> pbdConstraints;
+    std::vector<std::uint32_t> pbdSpring;        ///< per constraint, its spring
+    std::vector<std::uint32_t> pbdColourStart;   ///< (colours + 1) offsets into pbdConstraints
+    int pbdIterations = 0;                       ///< the sweep count moveA/moveB are made for
+    /// The constraints by colour (the system's colours, or colourSprings'), each colour in spring order.
+    void buildPbdConstraints(const ParticleSystem& system);
+
+    // Implicit Euler: per-spring h·∂f/∂v + h²·∂f/∂x blocks (as the symmetric K of ∂f_a/∂x_b) and
+    // h² K (v_b − v_a), per particle A's diagonal block, and the conjugate-gradient vectors.
     std::vector<detail::Sym3> springBlocks;
+    std::vector<geom::Vector3> springKv;
+    std::vector<detail::Sym3> diagonal;
     std::vector<geom::Vector3> rhs, dv, residual, direction, product, precondResidual;
     std::vector<detail::Sym3> preconditioner;  ///< per particle: the inverse of A's diagonal block
 
@@ -54,6 +83,43 @@ struct ClothSimulation::Workspace {
 };
 
 namespace detail {
+
+// The work of one chunk of the parallel loops: enough to outweigh a task (a few hundred ns), few
+// enough that two workers share a 100 × 100 cloth's loops evenly.
+inline constexpr std::int64_t kParticleGrain = 512;
+inline constexpr std::int64_t kSpringGrain = 1024;
+inline constexpr std::int64_t kConstraintGrain = 512;
+/// The fixed chunk of the sums: their partial sums, one per chunk, are added in chunk order, so a
+/// sum has the same bits on any number of threads.
+inline constexpr std::size_t kSumChunk = 512;
+
+/// Calls f(i) for every i in [0, count), in chunks of at most @p grain on up to @p threads workers
+/// (geom::parallelFor); f writes only what index i owns.
+template <class F>
+void parallelEach(std::size_t count, int threads, std::int64_t grain, F&& f) {
+    geom::parallelFor(
+        static_cast<std::int64_t>(count),
+        [&](std::int64_t begin, std::int64_t end) {
+            for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) f(i);
+            return true;
+        },
+        geom::ParallelOptions{.threads = threads, .grain = grain, .progress = {}});
+}
+
+/// The sum of chunk(begin, end) over the fixed chunks [c·kSumChunk, (c+1)·kSumChunk) of
+/// [0, count), run in parallel and added in chunk order (@p partial holds the partial sums).
+/// chunk may also write what its indices own: the loops of a solver fuse with their dot products.
+template <class Chunk>
+double sumOverChunks(std::size_t count, int threads, std::vector<double>& partial, Chunk&& chunk) {
+    const std::size_t chunks = (count + kSumChunk - 1) / kSumChunk;
+    partial.resize(chunks);
+    parallelEach(chunks, threads, 1, [&](std::size_t c) {
+        partial[c] = chunk(c * kSumChunk, std::min(count, (c + 1) * kSumChunk));
+    });
+    double sum = 0;
+    for (const double p : partial) sum += p;
+    return sum;
+}
 
 /// Whether @p b is in the sorted CSR row @p a.
 inline bool inRow(const std::vector<std::uint32_t>& start, const std::vector<std::uint32_t>& items, std::uint32_t a,

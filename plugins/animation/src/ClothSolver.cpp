@@ -1,6 +1,8 @@
-// Cloth: the time integrators. Implicit backward Euler after Baraff & Witkin 1998 (one Newton step,
-// full 3×3 spring Jacobians, modified preconditioned conjugate gradient with constraint filtering);
-// position-based dynamics after Müller et al. 2007; symplectic Euler as the explicit reference.
+// Cloth: the simulation's set-up, the spring forces, position-based dynamics after Müller et al. 2007
+// (Gauss–Seidel colour by colour), symplectic Euler as the explicit reference, the step and its
+// divergence test. The implicit integrator is in ClothImplicit.cpp. Every loop is parallel
+// (geom::parallelFor) and gives the same bits on any number of threads: each index writes only
+// what it owns, particles gather their springs' terms, sums go by fixed chunks.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -44,6 +46,7 @@ Status checkOptions(const ClothSolverOptions& o) {
     }
     if (!(o.limits.maxStrain > 0) || !(o.limits.maxRmsSpeed > 0))
         return fail("the divergence limits must be > 0 (infinity turns a test off)");
+    if (o.threads < 0) return fail("threads must be >= 0 (0: every core), not " + std::to_string(o.threads));
     return Ok{};
 }
 
@@ -89,22 +92,52 @@ void buildAdjacency(const ParticleSystem& s, Accept accept, std::vector<std::uin
     }
 }
 
-double dotAll(const std::vector<Vector3>& a, const std::vector<Vector3>& b) {
-    double sum = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) sum += geom::dot(a[i], b[i]);
-    return sum;
-}
-
-/// The inverse of a symmetric positive definite 3×3 matrix (adjugate over determinant).
-detail::Sym3 inverse(const detail::Sym3& m) {
-    const double cxx = m.yy * m.zz - m.yz * m.yz, cxy = m.xz * m.yz - m.xy * m.zz, cxz = m.xy * m.yz - m.xz * m.yy;
-    const double det = m.xx * cxx + m.xy * cxy + m.xz * cxz;
-    const double inv = 1.0 / det;
-    return {cxx * inv, cxy * inv, cxz * inv, (m.xx * m.zz - m.xz * m.xz) * inv, (m.xy * m.xz - m.xx * m.yz) * inv,
-            (m.xx * m.yy - m.xy * m.xy) * inv};
-}
-
 }  // namespace
+
+void ClothSimulation::Workspace::buildIncidence(const ParticleSystem& s) {
+    std::vector<std::uint32_t>& start = incidenceStart;
+    start.assign(s.size() + 1, 0);
+    for (const Spring& sp : s.springs) {
+        ++start[sp.a + 1];
+        ++start[sp.b + 1];
+    }
+    for (std::size_t i = 0; i < s.size(); ++i) start[i + 1] += start[i];
+    incidence.resize(start.back());
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < s.springs.size(); ++k) {
+        const Spring& sp = s.springs[k];
+        const auto spring = static_cast<std::uint32_t>(k);
+        incidence[fill[sp.a]++] = {spring, sp.b, true};
+        incidence[fill[sp.b]++] = {spring, sp.a, false};
+    }
+}
+
+void ClothSimulation::Workspace::buildPbdConstraints(const ParticleSystem& s) {
+    const std::vector<std::uint32_t> colours = s.springColours.empty() ? colourSprings(s) : s.springColours;
+    // The colours in use, in order: any ids validateParticleSystem accepted become 0, 1, 2, ...
+    std::vector<std::uint32_t> palette = colours;
+    std::sort(palette.begin(), palette.end());
+    palette.erase(std::unique(palette.begin(), palette.end()), palette.end());
+    const auto colourOf = [&](std::size_t k) {
+        return static_cast<std::size_t>(std::lower_bound(palette.begin(), palette.end(), colours[k]) - palette.begin());
+    };
+    const auto moves = [&](const Spring& sp) { return sp.pbdStiffness > 0 && s.inverseMasses[sp.a] + s.inverseMasses[sp.b] > 0; };
+    pbdColourStart.assign(palette.size() + 1, 0);
+    for (std::size_t k = 0; k < s.springs.size(); ++k)
+        if (moves(s.springs[k])) ++pbdColourStart[colourOf(k) + 1];
+    for (std::size_t c = 0; c < palette.size(); ++c) pbdColourStart[c + 1] += pbdColourStart[c];
+    pbdSpring.resize(pbdColourStart.back());
+    pbdConstraints.resize(pbdColourStart.back());
+    std::vector<std::uint32_t> fill(pbdColourStart.begin(), pbdColourStart.end() - 1);
+    for (std::size_t k = 0; k < s.springs.size(); ++k) {
+        const Spring& sp = s.springs[k];
+        if (!moves(sp)) continue;
+        const std::uint32_t slot = fill[colourOf(k)]++;
+        pbdSpring[slot] = static_cast<std::uint32_t>(k);
+        pbdConstraints[slot] = {sp.a, sp.b, sp.restLength, 0, 0};
+    }
+    pbdIterations = 0;  // moveA, moveB not made yet
+}
 
 ClothSimulation::ClothSimulation(ParticleSystem system, ClothColliders colliders, ClothSolverOptions options)
     : m_system(std::move(system)), m_colliders(std::move(colliders)), m_options(options),
@@ -117,8 +150,13 @@ ClothSimulation::ClothSimulation(ParticleSystem system, ClothColliders colliders
     w.force.resize(n);
     for (auto* v : {&w.rhs, &w.dv, &w.residual, &w.direction, &w.product, &w.precondResidual})
         v->resize(n);
+    w.springForce.resize(m_system.springs.size());
     w.springBlocks.resize(m_system.springs.size());
+    w.springKv.resize(m_system.springs.size());
+    w.diagonal.resize(n);
     w.preconditioner.resize(n);
+    w.buildIncidence(m_system);
+    w.buildPbdConstraints(m_system);
     w.inContact.assign(n, 0);
     w.contactNormal.assign(n, Vector3{});
     w.contactPush.assign(n, 0.0);
@@ -159,193 +197,109 @@ Status ClothSimulation::setOptions(const ClothSolverOptions& options) {
     return Ok{};
 }
 
-void ClothSimulation::computeForces() {
+void ClothSimulation::computeSpringTerms(bool jacobians, bool velocityTerm) {
+    // Each spring writes only its own slots; the particles gather them (Workspace::Incidence).
     const ParticleSystem& s = m_system;
-    std::vector<Vector3>& f = m_work->force;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s.isPinned(i)) {
-            f[i] = {};
-            continue;
+    Workspace& w = *m_work;
+    const double h = m_options.timeStep;
+    detail::parallelEach(s.springs.size(), m_options.threads, detail::kSpringGrain, [&](std::size_t k) {
+        const Spring& sp = s.springs[k];
+        const Point3 &xa = s.positions[sp.a], &xb = s.positions[sp.b];
+        w.springForce[k] = detail::springForce(xa, xb, s.velocities[sp.a], s.velocities[sp.b], sp);
+        if (!jacobians) return;
+        const detail::Sym3 K = detail::springStiffnessJacobian(xa, xb, sp.restLength, sp.stiffness, true);
+        // h² ∂f/∂x v0 (first Newton iteration only): row a gets K (v_b − v_a), row b the opposite.
+        if (velocityTerm) w.springKv[k] = K * (s.velocities[sp.b] - s.velocities[sp.a]) * (h * h);
+        detail::Sym3 J{h * h * K.xx, h * h * K.xy, h * h * K.xz, h * h * K.yy, h * h * K.yz, h * h * K.zz};
+        if (sp.damping > 0) {
+            const Vector3 u = geom::normalized(xb - xa);
+            const double c = h * sp.damping;
+            J.xx += c * u.x * u.x; J.xy += c * u.x * u.y; J.xz += c * u.x * u.z;
+            J.yy += c * u.y * u.y; J.yz += c * u.y * u.z; J.zz += c * u.z * u.z;
         }
-        const double m = 1.0 / s.inverseMasses[i];
-        f[i] = m_options.gravity * m - s.velocities[i] * (m_options.airDamping * m);
-    }
-    for (const Spring& sp : s.springs) {
-        const Vector3 fa = detail::springForce(s.positions[sp.a], s.positions[sp.b], s.velocities[sp.a], s.velocities[sp.b], sp);
-        f[sp.a] += fa;
-        f[sp.b] -= fa;
-    }
+        w.springBlocks[k] = J;
+    });
+}
+
+void ClothSimulation::computeForces() {
+    computeSpringTerms(false, false);
+    const ParticleSystem& s = m_system;
+    Workspace& w = *m_work;
+    detail::parallelEach(s.size(), m_options.threads, detail::kParticleGrain, [&](std::size_t i) {
+        Vector3 f;
+        if (!s.isPinned(i)) {
+            const double m = 1.0 / s.inverseMasses[i];
+            f = m_options.gravity * m - s.velocities[i] * (m_options.airDamping * m);
+        }
+        for (std::uint32_t e = w.incidenceStart[i]; e < w.incidenceStart[i + 1]; ++e) {
+            const Workspace::Incidence& in = w.incidence[e];
+            if (in.atA) f += w.springForce[in.spring];
+            else f -= w.springForce[in.spring];
+        }
+        w.force[i] = f;
+    });
 }
 
 void ClothSimulation::stepSymplectic() {
     computeForces();
     const double h = m_options.timeStep;
     ParticleSystem& s = m_system;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s.isPinned(i)) continue;
+    detail::parallelEach(s.size(), m_options.threads, detail::kParticleGrain, [&](std::size_t i) {
+        if (s.isPinned(i)) return;
         s.velocities[i] += m_work->force[i] * (h * s.inverseMasses[i]);
         s.positions[i] += s.velocities[i] * h;
-    }
-}
-
-void ClothSimulation::stepImplicit() {
-    // Baraff & Witkin (1998), equation (6) with one Newton step:
-    //   (M − h ∂f/∂v − h² ∂f/∂x) Δv = h (f0 + h ∂f/∂x v0),   x1 = x0 + h (v0 + Δv).
-    // Each spring s from a to b contributes K_s = ∂f_a/∂x_b (∂f_a/∂x_a = −K_s) and D_s = c u uᵀ; the
-    // matrix A is applied without assembling it: (A y)_a = m_a (1 + h γ) y_a + Σ_s J_s (y_a − y_b)
-    // with J_s = h D_s + h² K_s. Compressed springs use the definite K (Cloth.h) so A stays positive
-    // definite and CG converges. Further Newton iterations (newtonIterations > 1) solve the same
-    // backward Euler equations g(v) = M (v − v0) − h f(x0 + h v, v) = 0 more exactly, linearised
-    // about the current iterate: A_k δ = −g(v_k).
-    ParticleSystem& s = m_system;
-    Workspace& w = *m_work;
-    const std::size_t n = s.size();
-    const double h = m_options.timeStep;
-    const double drag = 1.0 + h * m_options.airDamping;
-    m_stats.cgIterations = 0;
-    m_stats.cgConverged = true;
-
-    std::vector<Vector3>& b = w.rhs;
-    std::vector<detail::Sym3> diagonal(n);
-    for (int newton = 0; newton < m_options.newtonIterations; ++newton) {
-        if (newton > 0)
-            for (std::size_t i = 0; i < n; ++i)
-                if (!s.isPinned(i)) s.positions[i] = w.startPositions[i] + s.velocities[i] * h;
-        computeForces();
-        for (std::size_t i = 0; i < n; ++i) {
-            b[i] = w.force[i] * h;
-            if (newton > 0 && !s.isPinned(i)) b[i] -= (s.velocities[i] - w.startVelocities[i]) / s.inverseMasses[i];
-            const double m = s.isPinned(i) ? 1.0 : drag / s.inverseMasses[i];
-            diagonal[i] = {m, 0, 0, m, 0, m};
-        }
-        for (std::size_t k = 0; k < s.springs.size(); ++k) {
-            const Spring& sp = s.springs[k];
-            const detail::Sym3 K =
-                detail::springStiffnessJacobian(s.positions[sp.a], s.positions[sp.b], sp.restLength, sp.stiffness, true);
-            if (newton == 0) {
-                // h² ∂f/∂x v0: row a gets K (v_b − v_a), row b the opposite.
-                const Vector3 kv = K * (s.velocities[sp.b] - s.velocities[sp.a]) * (h * h);
-                b[sp.a] += kv;
-                b[sp.b] -= kv;
-            }
-            detail::Sym3 J{h * h * K.xx, h * h * K.xy, h * h * K.xz, h * h * K.yy, h * h * K.yz, h * h * K.zz};
-            if (sp.damping > 0) {
-                const Vector3 u = geom::normalized(s.positions[sp.b] - s.positions[sp.a]);
-                const double c = h * sp.damping;
-                J.xx += c * u.x * u.x; J.xy += c * u.x * u.y; J.xz += c * u.x * u.z;
-                J.yy += c * u.y * u.y; J.yz += c * u.y * u.z; J.zz += c * u.z * u.z;
-            }
-            w.springBlocks[k] = J;
-            for (const std::uint32_t p : {sp.a, sp.b}) {
-                detail::Sym3& d = diagonal[p];
-                d.xx += J.xx; d.xy += J.xy; d.xz += J.xz; d.yy += J.yy; d.yz += J.yz; d.zz += J.zz;
-            }
-        }
-        for (std::size_t i = 0; i < n; ++i) w.preconditioner[i] = inverse(diagonal[i]);
-        solveFiltered();
-        for (std::size_t i = 0; i < n; ++i)
-            if (!s.isPinned(i)) s.velocities[i] += w.dv[i];
-    }
-    for (std::size_t i = 0; i < n; ++i)
-        if (!s.isPinned(i)) s.positions[i] = w.startPositions[i] + s.velocities[i] * h;
-}
-
-void ClothSimulation::solveFiltered() {
-    // The modified preconditioned conjugate gradient of Baraff & Witkin, section 5.3, with the
-    // inverse of A's 3×3 diagonal blocks as P (they use the scalar diagonal; the blocks keep the
-    // springs' directions and take fewer iterations on stiff cloth). Their filter: a pinned particle's three degrees of freedom are constrained
-    // (S = 0) with the prescribed velocity change z = 0 (its velocity is and stays zero).
-    const ParticleSystem& s = m_system;
-    Workspace& w = *m_work;
-    const std::size_t n = s.size();
-    const double drag = 1.0 + m_options.timeStep * m_options.airDamping;
-    const auto filter = [&](std::vector<Vector3>& v) {
-        for (std::size_t i = 0; i < n; ++i)
-            if (s.isPinned(i)) v[i] = {};
-    };
-    const auto applyA = [&](const std::vector<Vector3>& y, std::vector<Vector3>& out) {
-        for (std::size_t i = 0; i < n; ++i) out[i] = y[i] * (s.isPinned(i) ? 1.0 : drag / s.inverseMasses[i]);
-        for (std::size_t k = 0; k < s.springs.size(); ++k) {
-            const Spring& sp = s.springs[k];
-            const Vector3 jy = w.springBlocks[k] * (y[sp.a] - y[sp.b]);
-            out[sp.a] += jy;
-            out[sp.b] -= jy;
-        }
-    };
-    std::vector<Vector3>& b = w.rhs;
-    std::vector<Vector3>& dv = w.dv;
-    std::vector<Vector3>& r = w.residual;
-    std::vector<Vector3>& c = w.direction;
-    std::vector<Vector3>& q = w.product;
-    std::vector<Vector3>& sv = w.precondResidual;
-    std::fill(dv.begin(), dv.end(), Vector3{});
-    filter(b);
-    for (std::size_t i = 0; i < n; ++i) sv[i] = w.preconditioner[i] * b[i];
-    const double delta0 = dotAll(b, sv);
-    r = b;  // b − A·0, filtered
-    for (std::size_t i = 0; i < n; ++i) c[i] = sv[i];
-    filter(c);
-    double deltaNew = dotAll(r, c);
-    const double stop = m_options.cgTolerance * m_options.cgTolerance * delta0;
-    int iteration = 0;
-    while (deltaNew > stop && iteration < m_options.cgMaxIterations) {
-        applyA(c, q);
-        filter(q);
-        const double cq = dotAll(c, q);
-        if (!(cq > 0)) break;  // A is positive definite on the free space; only round-off gets here
-        const double alpha = deltaNew / cq;
-        for (std::size_t i = 0; i < n; ++i) {
-            dv[i] += c[i] * alpha;
-            r[i] -= q[i] * alpha;
-            sv[i] = w.preconditioner[i] * r[i];
-        }
-        const double deltaOld = deltaNew;
-        deltaNew = dotAll(r, sv);
-        const double beta = deltaNew / deltaOld;
-        for (std::size_t i = 0; i < n; ++i) c[i] = sv[i] + c[i] * beta;
-        filter(c);
-        ++iteration;
-    }
-    m_stats.cgIterations += iteration;
-    m_stats.cgConverged = m_stats.cgConverged && deltaNew <= stop;
+    });
 }
 
 void ClothSimulation::stepPositionBased() {
     // Müller et al. (2007), algorithm 1: predict p = x + h v (external forces and drag only), project
     // the distance constraints |p_a − p_b| = l0 with stiffness k' = 1 − (1 − k)^(1/N) so the result
     // after N Gauss–Seidel sweeps does not depend on N, keep p out of the obstacles, then v = (p − x)/h
-    // (resolveCollisions and step() do the last part).
+    // (resolveCollisions and step() do the last part). A sweep goes colour by colour: a colour's
+    // constraints share no particle, so they are projected at once, in parallel, and the sweep
+    // is the serial Gauss–Seidel sweep over the springs in colour order, on any number of threads.
     ParticleSystem& s = m_system;
-    const std::size_t n = s.size();
+    Workspace& w = *m_work;
     const double h = m_options.timeStep;
-    const int iterations = m_options.pbdIterations;
+    const int iterations = m_options.pbdIterations, threads = m_options.threads;
     const double decay = std::exp(-m_options.airDamping * h);
-    for (std::size_t i = 0; i < n; ++i) {
-        if (s.isPinned(i)) continue;
+    detail::parallelEach(s.size(), threads, detail::kParticleGrain, [&](std::size_t i) {
+        if (s.isPinned(i)) return;
         s.velocities[i] = (s.velocities[i] + m_options.gravity * h) * decay;
         s.positions[i] += s.velocities[i] * h;
+    });
+    if (w.pbdIterations != iterations) {
+        for (std::size_t c = 0; c < w.pbdConstraints.size(); ++c) {
+            const Spring& sp = s.springs[w.pbdSpring[c]];
+            const double kPrime = 1.0 - std::pow(1.0 - sp.pbdStiffness, 1.0 / iterations);
+            const double wa = s.inverseMasses[sp.a], wb = s.inverseMasses[sp.b];
+            w.pbdConstraints[c].moveA = kPrime * wa / (wa + wb);
+            w.pbdConstraints[c].moveB = kPrime * wb / (wa + wb);
+        }
+        w.pbdIterations = iterations;
     }
-    std::vector<double>& kPrime = m_work->pbdKPrime;
-    if (m_work->pbdKPrimeIterations != iterations || kPrime.size() != s.springs.size()) {
-        kPrime.resize(s.springs.size());
-        for (std::size_t k = 0; k < s.springs.size(); ++k) kPrime[k] = 1.0 - std::pow(1.0 - s.springs[k].pbdStiffness, 1.0 / iterations);
-        m_work->pbdKPrimeIterations = iterations;
-    }
+    const Workspace::PbdConstraint* constraints = w.pbdConstraints.data();
+    const auto project = [&](std::size_t c) {
+        // One square root and one divide: the correction d (l − l0)/l, shared by the ends as moveA : moveB.
+        const Workspace::PbdConstraint& k = constraints[c];
+        Point3 &pa = s.positions[k.a], &pb = s.positions[k.b];
+        const Vector3 d = pa - pb;
+        const double l = geom::length(d);
+        if (!(l > 0)) return;
+        const double stretch = (l - k.restLength) / l;
+        pa -= d * (stretch * k.moveA);
+        pb += d * (stretch * k.moveB);
+    };
+    const std::size_t colours = w.pbdColourStart.size() - 1;
     const bool obstacles = !m_colliders.planes.empty() || !m_colliders.spheres.empty() || !m_colliders.meshes.empty();
     for (int it = 0; it < iterations; ++it) {
-        // Alternate the sweep direction: a chain then converges from both ends alike.
+        // Alternate the colour order (symmetric Gauss–Seidel): a chain then converges from both ends alike.
         const bool forward = it % 2 == 0;
-        for (std::size_t kk = 0; kk < s.springs.size(); ++kk) {
-            const std::size_t k = forward ? kk : s.springs.size() - 1 - kk;
-            const Spring& sp = s.springs[k];
-            const double wa = s.inverseMasses[sp.a], wb = s.inverseMasses[sp.b];
-            if (wa + wb == 0 || kPrime[k] == 0) continue;
-            const Vector3 d = s.positions[sp.a] - s.positions[sp.b];
-            const double l = geom::length(d);
-            if (!(l > 0)) continue;
-            const Vector3 correction = d * (kPrime[k] * (l - sp.restLength) / (l * (wa + wb)));
-            s.positions[sp.a] -= correction * wa;
-            s.positions[sp.b] += correction * wb;
+        for (std::size_t cc = 0; cc < colours; ++cc) {
+            const std::size_t colour = forward ? cc : colours - 1 - cc;
+            const std::size_t begin = w.pbdColourStart[colour];
+            detail::parallelEach(w.pbdColourStart[colour + 1] - begin, threads, detail::kConstraintGrain,
+                                 [&](std::size_t c) { project(begin + c); });
         }
         if (obstacles) resolveObstacles();
     }
@@ -389,27 +343,43 @@ Status ClothSimulation::advance(int steps) {
     return Ok{};
 }
 
-std::string ClothSimulation::divergenceReason() const {
+std::string ClothSimulation::divergenceReason() {
+    // The sums in parallel, by fixed chunks; the message (rare) from a serial look for the first offender.
     const ParticleSystem& s = m_system;
-    double kinetic = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        const Point3& p = s.positions[i];
-        const Vector3& v = s.velocities[i];
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-            return "particle " + std::to_string(i) + " has a non-finite position";
-        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-            return "particle " + std::to_string(i) + " has a non-finite velocity";
-        if (!s.isPinned(i)) kinetic += 0.5 * geom::lengthSquared(v) / s.inverseMasses[i];
-    }
+    const int threads = m_options.threads;
+    std::vector<double>& partial = m_work->partialSums;
+    const auto finite = [](const auto& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); };
+    const double kinetic = detail::sumOverChunks(s.size(), threads, partial, [&](std::size_t begin, std::size_t end) {
+        double sum = 0;
+        bool bad = false;
+        for (std::size_t i = begin; i < end; ++i) {
+            bad = bad || !finite(s.positions[i]) || !finite(s.velocities[i]);
+            if (!s.isPinned(i)) sum += 0.5 * geom::lengthSquared(s.velocities[i]) / s.inverseMasses[i];
+        }
+        return bad ? std::numeric_limits<double>::quiet_NaN() : sum;
+    });
+    if (!std::isfinite(kinetic))
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            if (!finite(s.positions[i])) return "particle " + std::to_string(i) + " has a non-finite position";
+            if (!finite(s.velocities[i])) return "particle " + std::to_string(i) + " has a non-finite velocity";
+        }
     const double bound = 0.5 * freeMass(s) * m_options.limits.maxRmsSpeed * m_options.limits.maxRmsSpeed;
     if (!std::isfinite(kinetic) || kinetic > bound)
         return "kinetic energy " + number(kinetic) + " J over the bound " + number(bound) + " J";
-    for (std::size_t k = 0; k < s.springs.size(); ++k) {
+    const auto strain = [&](std::size_t k) {
         const Spring& sp = s.springs[k];
-        const double strain = std::abs(geom::distance(s.positions[sp.a], s.positions[sp.b]) - sp.restLength) / sp.restLength;
-        if (!(strain <= m_options.limits.maxStrain))
-            return "spring " + std::to_string(k) + " strained by " + number(strain) + ", over " + number(m_options.limits.maxStrain);
-    }
+        return std::abs(geom::distance(s.positions[sp.a], s.positions[sp.b]) - sp.restLength) / sp.restLength;
+    };
+    const double over = detail::sumOverChunks(s.springs.size(), threads, partial, [&](std::size_t begin, std::size_t end) {
+        double count = 0;
+        for (std::size_t k = begin; k < end; ++k)
+            if (!(strain(k) <= m_options.limits.maxStrain)) ++count;
+        return count;
+    });
+    if (over > 0)
+        for (std::size_t k = 0; k < s.springs.size(); ++k)
+            if (const double e = strain(k); !(e <= m_options.limits.maxStrain))
+                return "spring " + std::to_string(k) + " strained by " + number(e) + ", over " + number(m_options.limits.maxStrain);
     return {};
 }
 

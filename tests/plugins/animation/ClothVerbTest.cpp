@@ -43,7 +43,7 @@ TEST_CASE("cloth verb: a cloth dropped on a sphere drapes over it and rests on i
     const auto scene = sphereScene(dir.path());
     const auto draped = dir.path() / "draped.ply", frames = dir.path() / "frames";
     const auto run = cli({"cloth", scene.string(), "--size", "800", "--particles", "21", "--frames", "49", "--fps", "24", "--substeps", "8",
-                          "--thickness", "5", "-o", draped.string(), "--sequence", frames.string()});
+                          "--thickness", "5", "--threads", "2", "-o", draped.string(), "--sequence", frames.string()});
     INFO(run.err);
     REQUIRE(run.status == 0);
     const auto report = nlohmann::json::parse(run.out);
