@@ -18,7 +18,7 @@ set_target_properties(isolab_animation_core PROPERTIES POSITION_INDEPENDENT_CODE
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 isolab_forbid_gui_links(isolab_animation_core)
 
-isolab_add_plugin(animation SOURCES src/AnimationPlugin.cpp src/MocapAlgorithm.cpp src/SkinAlgorithm.cpp src/ClothAlgorithm.cpp src/IkAlgorithm.cpp src/AnimateAlgorithm.cpp src/GltfAlgorithm.cpp src/FluidAlgorithm.cpp
+isolab_add_plugin(animation SOURCES src/AnimationPlugin.cpp src/MocapAlgorithm.cpp src/SkinAlgorithm.cpp src/ClothAlgorithm.cpp src/IkAlgorithm.cpp src/AnimateAlgorithm.cpp src/GltfAlgorithm.cpp src/FluidAlgorithm.cpp src/SmokeAlgorithm.cpp
   src/AlgorithmSupport.cpp
   LINKS isolab_animation_core isolab::volume
   UI_SOURCES ui/AnimationUi.cpp

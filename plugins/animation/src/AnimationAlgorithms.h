@@ -3,7 +3,7 @@
 /// @brief The animation plugin's algorithms (one file each): animation.mocap (verb `mocap`),
 /// animation.skin (verb `skin`), animation.cloth (verb `cloth`), animation.ik (verb `ik`),
 /// animation.animate (verb `animate`), animation.gltf (verb `gltf`),
-/// animation.fluid (verb `fluid`).
+/// animation.fluid (verb `fluid`), animation.smoke (verb `smoke`).
 
 #include <cstddef>
 #include <filesystem>
@@ -18,6 +18,11 @@
 
 namespace isolab::animation {
 
+class MacGrid;
+
+/// The verbs take millimetres, the fluid solvers metres.
+inline constexpr double kMetresPerMm = 0.001;
+
 std::unique_ptr<plugin::Algorithm> makeMocapAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeSkinAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeClothAlgorithm();
@@ -25,6 +30,7 @@ std::unique_ptr<plugin::Algorithm> makeIkAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeAnimateAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeGltfAlgorithm();
 std::unique_ptr<plugin::Algorithm> makeFluidAlgorithm();
+std::unique_ptr<plugin::Algorithm> makeSmokeAlgorithm();
 
 // Shared by the verbs (AlgorithmSupport.cpp).
 
@@ -36,5 +42,13 @@ Result<const plugin::Scene*> inputScene(const plugin::ParameterValues& values, p
 /// made if missing), with progress from @p from to @p to; the files join @p out.
 Status writeMeshFrames(const std::filesystem::path& folder, std::size_t count, const std::function<geom::TriangleMesh(std::size_t)>& frame,
                        plugin::Context& context, plugin::RunOutput& out, double from, double to, const std::string& algorithmId);
+
+/// The "max-memory" option in bytes, or the available physical memory when it is not given.
+Result<std::size_t> memoryBudgetOption(const plugin::ParameterValues& values, const std::string& algorithmId);
+
+/// Marks the cells of @p grid (metres; the scene in mm) inside the visible objects of @p scene at
+/// t = 0 as Solid: sphere and box primitives exactly, other meshes by their bounding boxes (with a
+/// warning each). No scene: nothing. @return the number of cells marked.
+Result<std::size_t> markSceneObstacles(const plugin::Scene* scene, MacGrid& grid, plugin::Context& context, const std::string& algorithmId);
 
 }  // namespace isolab::animation

@@ -13,6 +13,7 @@ void registerAnimation(isolab::plugin::Registrar& registrar) {
     registrar.addAlgorithm(isolab::animation::makeAnimateAlgorithm());
     registrar.addAlgorithm(isolab::animation::makeGltfAlgorithm());
     registrar.addAlgorithm(isolab::animation::makeFluidAlgorithm());
+    registrar.addAlgorithm(isolab::animation::makeSmokeAlgorithm());
     registrar.addVideoExporter(isolab::animation::makeVideoExporter());
 }
 }  // namespace

@@ -39,6 +39,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -164,6 +165,25 @@ public:
         }
     }
 
+    /// Calls f(i, j, k, cellIndex) for every cell, rows of cells (fixed j, k) a task on up to
+    /// @p threads workers: @p f must write only what its cell owns.
+    template <class F>
+    void forEachCellParallel(int threads, F&& f) const {
+        geom::ParallelOptions options;
+        options.threads = threads;
+        options.grain = std::max<std::int64_t>(1, 4096 / m_n[0]);
+        geom::parallelFor(
+            std::int64_t(m_n[1]) * m_n[2],
+            [&](std::int64_t r0, std::int64_t r1) {
+                for (std::int64_t r = r0; r < r1; ++r) {
+                    const int j = int(r % m_n[1]), k = int(r / m_n[1]);
+                    for (int i = 0; i < m_n[0]; ++i) f(i, j, k, cellIndex(i, j, k));
+                }
+                return true;
+            },
+            options);
+    }
+
     /// Marks the cells whose mask value is non-zero as Solid and the others Fluid. @p mask has
     /// cellCount() entries, x fastest. Fails on a wrong size.
     Status setSolidMask(std::span<const std::uint8_t> mask);
@@ -276,6 +296,27 @@ enum class AdvectionScheme : std::uint8_t {
     MacCormack,      ///< Selle et al. 2008: a forward and a backward semi-Lagrangian step, the error corrected, clamped to the stencil's extrema (second order)
 };
 
+/// Smoke's body forces (Fedkiw, Stam & Jensen 2001, "Visual simulation of smoke", section 3):
+/// buoyancy f = densityAcceleration·s + temperatureAcceleration·T per unit mass, with s the dye
+/// (smoke density) and T the temperature above the ambient, and vorticity confinement
+/// f = ε h (N × ω), N = ∇|ω| / |∇|ω||, which gives back the small swirls numerical dissipation
+/// takes away.
+struct SmokeForces {
+    geom::Vector3 densityAcceleration{0, 0, 0};      ///< m/s² per unit dye: −α·up (smoke is heavier than air)
+    geom::Vector3 temperatureAcceleration{0, 0, 0};  ///< m/s² per unit temperature: β·up (hot air rises)
+    double vorticityConfinement = 0;                 ///< ε, dimensionless (>= 0; 0: off)
+};
+
+/// Cells held at a dye and temperature, their faces at an inflow velocity, every substep (before
+/// advection, so the inflow is projected with the rest).
+struct FluidSource {
+    std::vector<std::uint8_t> cells;  ///< per cell (cellCount() entries, x fastest): non-zero inside
+    double dye = 1;                   ///< dimensionless (>= 0)
+    double temperature = 0;           ///< above the ambient (>= 0)
+    /// m/s held on the faces of the source's cells (an inflow); none: the flow passes through.
+    std::optional<geom::Vector3> velocity;
+};
+
 struct StableFluidOptions {
     double density = 1000;                 ///< ρ, kg/m³ (> 0)
     double viscosity = 0;                  ///< ν, kinematic, m²/s (>= 0)
@@ -284,6 +325,7 @@ struct StableFluidOptions {
     ProjectionOptions projection{};
     FluidStepLimits limits{};
     int threads = 0;  ///< workers (0: every core, >= 0); overrides projection.threads
+    SmokeForces smoke{};
 };
 
 /// Stam's splitting per substep: advect (u and the passive dye), add body forces, diffuse
@@ -305,6 +347,12 @@ public:
     /// A passive scalar per cell (dimensionless: smoke density), advected with the flow.
     std::vector<double>& dye() { return m_dye; }
     const std::vector<double>& dye() const { return m_dye; }
+    /// The temperature above the ambient per cell, advected like the dye (buoyancy's T).
+    std::vector<double>& temperature() { return m_temperature; }
+    const std::vector<double>& temperature() const { return m_temperature; }
+    /// Sets (or, with no cells, removes) the source. Fails on a mask of the wrong size or a
+    /// negative or non-finite value.
+    Status setSource(FluidSource source);
     const std::vector<double>& pressure() const { return m_projector.pressure(); }  ///< Pa
     const StableFluidOptions& options() const { return m_options; }
     double time() const { return m_time; }  ///< s
@@ -319,6 +367,8 @@ private:
     StableFluidOptions m_options;
     PressureProjector m_projector;
     std::vector<double> m_dye;
+    std::vector<double> m_temperature;
+    FluidSource m_source;
     double m_time = 0;
     std::uint64_t m_stepCount = 0;
     int m_lastSubsteps = 0;
@@ -419,6 +469,11 @@ Result<FluidScalarGrid> particleDensityGrid(std::span<const geom::Point3> partic
 Result<FluidScalarGrid> particleDensityGrid(const FlipSolver& solver, const DensityGridOptions& options = {});
 
 namespace detail {
+/// Holds the source's cells at its dye and temperature and the faces of its cells at its velocity.
+void applySource(MacGrid& grid, const FluidSource& source, std::vector<double>& dye, std::vector<double>& temperature, int threads);
+/// Adds buoyancy and vorticity confinement (SmokeForces) over dt to the open faces.
+void addSmokeForces(MacGrid& grid, const SmokeForces& forces, const std::vector<double>& dye, const std::vector<double>& temperature, double dt,
+                    int threads);
 /// Checks a time step and a grid against the limits: the number of substeps for dt, or a failure.
 Result<int> planSubsteps(const MacGrid& grid, double maxSpeed, double dt, const FluidStepLimits& limits,
                          std::uint64_t stepCount, double time);

@@ -28,7 +28,6 @@ using namespace plugin;
 namespace {
 
 constexpr const char* kId = "animation.fluid";
-constexpr double kMetresPerMm = 0.001;
 
 std::vector<ParameterSpec> fluidParameters() {
     return {
@@ -61,36 +60,6 @@ AlgorithmInfo fluidInfo() {
                        "JSON keys: cells, particles, obstacle_cells, frames, liquid_cells_first, liquid_cells_last, volume_first_mm3, volume_last_mm3, seconds."};
 }
 
-/// Signed distance (m) of a uniformly scaled sphere or box primitive in its world frame; nullopt
-/// for other nodes.
-std::optional<std::function<double(const geom::Point3&)>> exactObstacle(const Node& node, const geom::Transform& world) {
-    if (node.type != "primitive" || node.mesh) return std::nullopt;
-    auto shape = textProperty(node, "shape", "sphere");
-    if (!shape) return std::nullopt;
-    const geom::Transform inverse = world.inverse();
-    const geom::Mat3d l = world.linear();
-    const double scale = std::hypot(l(0, 0), l(1, 0), l(2, 0));
-    if (*shape == "sphere") {
-        auto radius = realProperty(node, "radius", 1.0);
-        if (!radius) return std::nullopt;
-        const double r = *radius;
-        return [inverse, r, scale](const geom::Point3& p) {
-            const geom::Point3 q = inverse(geom::Point3{p.x / kMetresPerMm, p.y / kMetresPerMm, p.z / kMetresPerMm});
-            return (std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z) - r) * scale * kMetresPerMm;
-        };
-    }
-    if (*shape == "box") {
-        const Value* size = node.property("size");
-        const Vec3 s = size && std::holds_alternative<Vec3>(*size) ? std::get<Vec3>(*size) : Vec3{1, 1, 1};
-        return [inverse, s](const geom::Point3& p) {
-            const geom::Point3 q = inverse(geom::Point3{p.x / kMetresPerMm, p.y / kMetresPerMm, p.z / kMetresPerMm});
-            const double d = std::max({std::abs(q.x) - s[0] / 2, std::abs(q.y) - s[1] / 2, std::abs(q.z) - s[2] / 2});
-            return d;  // the sign is what marks cells
-        };
-    }
-    return std::nullopt;
-}
-
 Result<RunOutput> runFluid(const ParameterValues& values, Context& context) {
     using R = Result<RunOutput>;
     const auto t0 = std::chrono::steady_clock::now();
@@ -100,12 +69,9 @@ Result<RunOutput> runFluid(const ParameterValues& values, Context& context) {
     auto chosen = inputScene(values, context, loaded);
     if (!chosen) return R::failureFrom(chosen);
     const Scene* scene = *chosen;
-    std::size_t budget = volume::availablePhysicalMemory();
-    if (values.has("max-memory")) {
-        auto bytes = volume::parseMemorySize(values.getString("max-memory"));
-        if (!bytes) return R::failure({parameterError("max-memory", bytes.errorText(), kId)});
-        budget = *bytes;
-    }
+    auto memory = memoryBudgetOption(values, kId);
+    if (!memory) return R::failureFrom(memory);
+    const std::size_t budget = *memory;
     const Vec3 tank = values.getVec3("tank"), origin = values.getVec3("origin"), liquid = values.getVec3("liquid");
     const double cell = values.getDouble("cell");
     FluidGridSpec spec;
@@ -122,35 +88,9 @@ Result<RunOutput> runFluid(const ParameterValues& values, Context& context) {
     if (!grid) return R::failureFrom(grid);
 
     // Obstacles: spheres and boxes exactly, other objects by their bounding boxes.
-    std::size_t obstacleCells = 0;
-    if (scene) {
-        auto evaluated = sceneAtTime(*scene, 0);
-        if (!evaluated) return R::failureFrom(evaluated);
-        for (NodeId id : evaluated->nodeIds()) {
-            const Node& node = evaluated->node(id);
-            if (!shownInScene(*evaluated, id) || node.type == "volume" || node.type == "group" || node.type == "animation") continue;
-            auto world = worldTransform(*evaluated, id);
-            if (!world) return R::failureFrom(world);
-            if (auto exact = exactObstacle(node, *world)) {
-                obstacleCells += grid->addSolid(*exact);
-                continue;
-            }
-            if (!node.mesh || node.mesh->vertexCount() == 0) continue;
-            double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-            for (const auto& p : node.mesh->positions) {
-                const geom::Point3 q = (*world)(geom::Point3{p[0], p[1], p[2]});
-                const double c[3] = {q.x, q.y, q.z};
-                for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], c[k]), hi[k] = std::max(hi[k], c[k]);
-            }
-            context.warn(describeNode(node) + " is an obstacle by its bounding box", kId);
-            obstacleCells += grid->addSolid([lo, hi](const geom::Point3& p) {
-                const double c[3] = {p.x / kMetresPerMm, p.y / kMetresPerMm, p.z / kMetresPerMm};
-                double d = -1e300;
-                for (int k = 0; k < 3; ++k) d = std::max({d, lo[k] - c[k], c[k] - hi[k]});
-                return d;
-            });
-        }
-    }
+    auto obstacles = markSceneObstacles(scene, *grid, context, kId);
+    if (!obstacles) return R::failureFrom(obstacles);
+    const std::size_t obstacleCells = *obstacles;
     FlipOptions options;
     options.gravity = {0, 0, -9.81};
     options.flipRatio = values.getDouble("flip-ratio");

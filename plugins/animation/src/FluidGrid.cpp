@@ -17,8 +17,10 @@ std::string formatBytes(double bytes) {
     char buffer[64];
     if (bytes >= double(1 << 30))
         std::snprintf(buffer, sizeof buffer, "%.1f GiB", bytes / double(1 << 30));
-    else
+    else if (bytes >= double(1 << 20))
         std::snprintf(buffer, sizeof buffer, "%.1f MiB", bytes / double(1 << 20));
+    else
+        std::snprintf(buffer, sizeof buffer, "%.1f KiB", bytes / 1024.0);
     return buffer;
 }
 

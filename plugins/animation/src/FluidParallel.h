@@ -37,25 +37,27 @@ inline void forEachChunk(int threads, std::int64_t count, const std::function<vo
         options);
 }
 
+/// partial(begin, end) of every chunk of forEachChunk, by chunk index.
+inline std::vector<double> partialsOverChunks(int threads, std::int64_t count, const std::function<double(std::int64_t, std::int64_t)>& partial,
+                                              std::int64_t chunk = kFluidChunk) {
+    std::vector<double> partials(std::size_t(std::max<std::int64_t>(0, (count + chunk - 1) / chunk)), 0.0);
+    forEachChunk(threads, count, [&](std::int64_t b, std::int64_t e) { partials[std::size_t(b / chunk)] = partial(b, e); }, chunk);
+    return partials;
+}
+
 /// Σ partial(begin, end) over the chunks of forEachChunk, added in chunk order.
 inline double sumOverChunks(int threads, std::int64_t count, const std::function<double(std::int64_t, std::int64_t)>& partial,
                             std::int64_t chunk = kFluidChunk) {
-    if (count <= 0) return 0;
-    std::vector<double> sums(std::size_t((count + chunk - 1) / chunk), 0.0);
-    forEachChunk(threads, count, [&](std::int64_t b, std::int64_t e) { sums[std::size_t(b / chunk)] = partial(b, e); }, chunk);
     double total = 0;
-    for (double s : sums) total += s;
+    for (double s : partialsOverChunks(threads, count, partial, chunk)) total += s;
     return total;
 }
 
 /// max partial(begin, end) over the chunks (0 for none); NaN when any chunk gives NaN.
 inline double maxOverChunks(int threads, std::int64_t count, const std::function<double(std::int64_t, std::int64_t)>& partial,
                             std::int64_t chunk = kFluidChunk) {
-    if (count <= 0) return 0;
-    std::vector<double> maxima(std::size_t((count + chunk - 1) / chunk), 0.0);
-    forEachChunk(threads, count, [&](std::int64_t b, std::int64_t e) { maxima[std::size_t(b / chunk)] = partial(b, e); }, chunk);
     double m = 0;
-    for (double v : maxima) {
+    for (double v : partialsOverChunks(threads, count, partial, chunk)) {
         if (std::isnan(v)) return std::numeric_limits<double>::quiet_NaN();
         m = std::max(m, v);
     }

@@ -57,18 +57,21 @@ double sampleCells(const MacGrid& grid, const std::vector<double>& values, const
 /// Calls f(i, j, k, cell) for every non-solid cell, rows of cells a task on up to @p threads workers.
 template <class F>
 void forEachOpenCell(const MacGrid& grid, int threads, F&& f) {
-    detail::forEachChunk(threads, std::int64_t(grid.ny()) * grid.nz(), [&](std::int64_t r0, std::int64_t r1) {
-        for (std::int64_t r = r0; r < r1; ++r) {
-            const int j = int(r % grid.ny()), k = int(r / grid.ny());
-            for (int i = 0; i < grid.nx(); ++i)
-                if (grid.cellType(i, j, k) != CellType::Solid) f(i, j, k, grid.cellIndex(i, j, k));
-        }
-    }, std::max<std::int64_t>(1, detail::kFluidChunk / grid.nx()));
+    grid.forEachCellParallel(threads, [&](int i, int j, int k, std::size_t c) {
+        if (grid.cellTypes()[c] != CellType::Solid) f(i, j, k, c);
+    });
 }
 
-/// Self-advection of the velocity of @p grid over dt (and of @p dye, if not empty). Every face and
-/// cell is written from the old fields alone, so the rows run side by side.
-void advect(MacGrid& grid, std::vector<double>& dye, double dt, AdvectionScheme scheme, int threads) {
+/// A cell-centred scalar being advected: its values, the start, and MacCormack's limiter bounds.
+struct AdvectedScalar {
+    std::vector<double>* values;
+    std::vector<double> old, lo, hi;
+};
+
+/// Self-advection of the velocity of @p grid over dt, and of the cell-centred @p scalars (dye,
+/// temperature) with it. Every face and cell is written from the old fields alone, so the rows
+/// run side by side.
+void advect(MacGrid& grid, const std::vector<std::vector<double>*>& scalars, double dt, AdvectionScheme scheme, int threads) {
     const MacGrid old = grid;
     const double dtOverH = dt / grid.cellSize();
     const bool maccormack = scheme == AdvectionScheme::MacCormack;
@@ -84,17 +87,13 @@ void advect(MacGrid& grid, std::vector<double>& dye, double dt, AdvectionScheme 
         grid.faces(a)[fi] = old.sampleComponent(a, traceBack(old, facePosition(grid, a, i, j, k), dtOverH), l, u);
         if (maccormack) lo[a][fi] = l, hi[a][fi] = u;
     });
-    std::vector<double> dyeOld;
-    std::vector<double> dyeLo, dyeHi;
-    if (!dye.empty()) {
-        dyeOld = dye;
-        dyeLo.assign(dye.size(), 0.0);
-        dyeHi.assign(dye.size(), 0.0);
+    std::vector<AdvectedScalar> fields;
+    for (std::vector<double>* values : scalars) fields.push_back({values, *values, std::vector<double>(values->size()), std::vector<double>(values->size())});
+    if (!fields.empty())
         forEachOpenCell(grid, threads, [&](int i, int j, int k, std::size_t c) {
-            const std::array<double, 3> p{i + 0.5, j + 0.5, grid.is2D() ? 0.5 : k + 0.5};
-            dye[c] = sampleCells(grid, dyeOld, traceBack(old, p, dtOverH), dyeLo[c], dyeHi[c]);
+            const auto from = traceBack(old, {i + 0.5, j + 0.5, grid.is2D() ? 0.5 : k + 0.5}, dtOverH);
+            for (auto& f : fields) (*f.values)[c] = sampleCells(grid, f.old, from, f.lo[c], f.hi[c]);
         });
-    }
     if (!maccormack) return;
 
     // Backward step: trace the forward result back to the start (forward in time through the old
@@ -106,13 +105,17 @@ void advect(MacGrid& grid, std::vector<double>& dye, double dt, AdvectionScheme 
         const double back = forward.sampleComponent(a, traceBack(old, facePosition(grid, a, i, j, k), -dtOverH));
         f[fi] = std::clamp(f[fi] + 0.5 * (old.faces(a)[fi] - back), lo[a][fi], hi[a][fi]);
     });
-    if (!dye.empty()) {
-        const std::vector<double> dyeForward = dye;
+    if (!fields.empty()) {
+        std::vector<std::vector<double>> forwards;
+        for (const auto& f : fields) forwards.push_back(*f.values);
         forEachOpenCell(grid, threads, [&](int i, int j, int k, std::size_t c) {
-            const std::array<double, 3> p{i + 0.5, j + 0.5, grid.is2D() ? 0.5 : k + 0.5};
-            double l, u;
-            const double back = sampleCells(grid, dyeForward, traceBack(old, p, -dtOverH), l, u);
-            dye[c] = std::clamp(dye[c] + 0.5 * (dyeOld[c] - back), dyeLo[c], dyeHi[c]);
+            const auto to = traceBack(old, {i + 0.5, j + 0.5, grid.is2D() ? 0.5 : k + 0.5}, -dtOverH);
+            for (std::size_t s = 0; s < fields.size(); ++s) {
+                auto& f = fields[s];
+                double l, u;
+                const double back = sampleCells(grid, forwards[s], to, l, u);
+                (*f.values)[c] = std::clamp((*f.values)[c] + 0.5 * (f.old[c] - back), f.lo[c], f.hi[c]);
+            }
         });
     }
 }
@@ -147,7 +150,7 @@ bool finite3(const geom::Vector3& v) { return std::isfinite(v.x) && std::isfinit
 }  // namespace
 
 StableFluidSolver::StableFluidSolver(MacGrid grid, const StableFluidOptions& options)
-    : m_grid(std::move(grid)), m_options(options), m_dye(m_grid.cellCount(), 0.0) {
+    : m_grid(std::move(grid)), m_options(options), m_dye(m_grid.cellCount(), 0.0), m_temperature(m_grid.cellCount(), 0.0) {
     m_options.projection.density = options.density;
     m_options.projection.threads = options.threads;
     for (auto& t : m_grid.cellTypes())
@@ -162,17 +165,24 @@ Result<StableFluidSolver> StableFluidSolver::create(MacGrid grid, const StableFl
         return R::failure("stable fluid: the viscosity must be >= 0 and finite (m²/s), got " + std::to_string(options.viscosity));
     if (!finite3(options.gravity)) return R::failure("stable fluid: gravity is not finite");
     if (options.threads < 0) return R::failure("stable fluid: threads must be >= 0 (0: every core)");
+    if (!finite3(options.smoke.densityAcceleration) || !finite3(options.smoke.temperatureAcceleration))
+        return R::failure("stable fluid: the buoyancy accelerations must be finite");
+    if (!(options.smoke.vorticityConfinement >= 0) || !std::isfinite(options.smoke.vorticityConfinement))
+        return R::failure("stable fluid: the vorticity confinement must be >= 0 and finite");
     if (auto s = detail::validateLimits(options.limits); !s) return R::failureFrom(s);
     return StableFluidSolver(std::move(grid), options);
 }
 
 Status StableFluidSolver::substep(double dt) {
-    // The dye is advected only once something has been put in it.
-    std::vector<double> none;
-    const bool dyeActive = std::any_of(m_dye.begin(), m_dye.end(), [](double d) { return d != 0; });
     const int threads = m_options.threads;
-    advect(m_grid, dyeActive ? m_dye : none, dt, m_options.advection, threads);
+    if (!m_source.cells.empty()) detail::applySource(m_grid, m_source, m_dye, m_temperature, threads);
+    // A scalar is advected only once something has been put in it.
+    std::vector<std::vector<double>*> scalars;
+    for (auto* s : {&m_dye, &m_temperature})
+        if (std::any_of(s->begin(), s->end(), [](double d) { return d != 0; })) scalars.push_back(s);
+    advect(m_grid, scalars, dt, m_options.advection, threads);
     addBodyForce(m_grid, m_options.gravity, dt, threads);
+    detail::addSmokeForces(m_grid, m_options.smoke, m_dye, m_temperature, dt, threads);
     diffuse(m_grid, m_options.viscosity, dt, threads);
     if (!m_grid.allFinite(threads)) return Status::failure(detail::divergedMessage(m_stepCount, m_time, "non-finite velocity"));
     auto projection = m_projector.project(m_grid, dt, m_options.projection);
@@ -187,10 +197,11 @@ Status StableFluidSolver::step(double dt) {
     const int substeps = *plan;
     const double sub = dt / substeps;
     const MacGrid savedGrid = m_grid;
-    const std::vector<double> savedDye = m_dye;
+    const std::vector<double> savedDye = m_dye, savedTemperature = m_temperature;
     auto restore = [&](const Status& failure) {
         m_grid = savedGrid;
         m_dye = savedDye;
+        m_temperature = savedTemperature;
         return failure;
     };
     for (int s = 0; s < substeps; ++s) {
@@ -207,6 +218,17 @@ Status StableFluidSolver::step(double dt) {
     m_lastSubsteps = substeps;
     m_time += dt;
     ++m_stepCount;
+    return Ok{};
+}
+
+Status StableFluidSolver::setSource(FluidSource source) {
+    if (!source.cells.empty() && source.cells.size() != m_grid.cellCount())
+        return Status::failure("stable fluid: the source mask has " + std::to_string(source.cells.size()) + " entries, the grid " +
+                               std::to_string(m_grid.cellCount()) + " cells");
+    if (!(source.dye >= 0) || !std::isfinite(source.dye) || !(source.temperature >= 0) || !std::isfinite(source.temperature))
+        return Status::failure("stable fluid: the source's dye and temperature must be >= 0 and finite");
+    if (source.velocity && !finite3(*source.velocity)) return Status::failure("stable fluid: the source velocity is not finite");
+    m_source = std::move(source);
     return Ok{};
 }
 

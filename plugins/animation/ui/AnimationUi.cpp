@@ -12,6 +12,7 @@ void registerAnimationUi(isolab::plugin::UiRegistrar& registrar) {
     registrar.addPanel(std::make_unique<isolab::spec::AlgorithmPanelFactory>("animation.animate", QObject::tr("Render animation")));
     registrar.addPanel(std::make_unique<isolab::spec::AlgorithmPanelFactory>("animation.gltf", QObject::tr("Export figure (glTF)")));
     registrar.addPanel(std::make_unique<isolab::spec::AlgorithmPanelFactory>("animation.fluid", QObject::tr("Liquid")));
+    registrar.addPanel(std::make_unique<isolab::spec::AlgorithmPanelFactory>("animation.smoke", QObject::tr("Smoke")));
 }
 }  // namespace
 

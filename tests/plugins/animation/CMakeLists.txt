@@ -2,7 +2,7 @@
 # skinning and cloth of plugins/animation against analytic truth.
 find_package(assimp REQUIRED)
 find_package(TinyGLTF REQUIRED)
-isolab_test_suite(animation LINKS isolab_animation_core assimp::assimp PkgConfig::ISOLAB_FFMPEG TinyGLTF::TinyGLTF)
+isolab_test_suite(animation LINKS isolab_animation_core isolab::volume assimp::assimp PkgConfig::ISOLAB_FFMPEG TinyGLTF::TinyGLTF)
 target_compile_definitions(test_animation PRIVATE ISOLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_animation isolab_plugin_animation isolab_plugin_raytracer isolab-cli)
 target_compile_definitions(test_animation PRIVATE ISOLAB_CLI="$<TARGET_FILE:isolab-cli>"
