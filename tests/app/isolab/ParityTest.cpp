@@ -119,6 +119,8 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"animation.animate", {{"input", (dir / "arm.scene.json").string()}, {"fps", "4"}, {"width", "32"}, {"height", "24"}}},
         {"animation.gltf", {{"input", (dir / "arm.bvh").string()}, {"mesh", mesh.string()}, {"up", "y"}, {"fps", "4"}}},
         {"animation.fluid", {{"input", (dir / "ball.scene.json").string()}, {"tank", "200,100,150"}, {"cell", "25"}, {"liquid", "75,100,100"}, {"frames", "3"}}},
+        {"animation.smoke", {{"input", (dir / "ball.scene.json").string()}, {"cells", "12,10,14"}, {"cell", "10"}, {"source-radius", "25"},
+                             {"source-centre", "60,50,30"}, {"vorticity", "0.2"}, {"frames", "3"}}},
     };
     writeText(dir / "ball.scene.json", R"({"format": "isolab-scene", "version": 1, "root": 1, "next_id": 3, "nodes": [
         {"id": 1, "type": "group", "name": "Scene", "children": [2]},
@@ -156,6 +158,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
                                 : id == "raytracer.render" || id == "volume.slice" ? ".png"
                                 : id == "animation.animate"                         ? ".mp4"
                                 : id == "animation.gltf"                            ? ".glb"
+                                : id == "animation.smoke"                           ? ".nrrd"
                                 : id == "volume.info" || id == "subdivision.curve" || id == "animation.mocap" || id == "animation.ik" ? ".json"
                                 : id == "subdivision.surface"                       ? ".obj"
                                                                                     : ".ply";
