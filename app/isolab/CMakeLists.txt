@@ -59,6 +59,7 @@ add_library(isolab_app_ui STATIC
   docks/PluginPanelsScene.cpp
   docks/RenderDock.cpp
   docks/SceneDock.cpp
+  docks/AnimationExport.cpp
   window/UndoCommands.cpp
   views/SliceView.h
   views/SliceViewPipeline.h
@@ -74,7 +75,8 @@ add_library(isolab_app_ui STATIC
   docks/PluginPanels.h
   docks/PluginPanelsDetail.h
   docks/SceneDock.h
-  docks/RenderDock.h)
+  docks/RenderDock.h
+  docks/AnimationExport.h)
 set_target_properties(isolab_app_ui PROPERTIES AUTOMOC ON)
 target_link_libraries(isolab_app_ui PUBLIC isolab_app_core isolab_app_vtk isolab::plugin_ui Qt5::Widgets ${isolab_app_vtk_modules}
   PRIVATE isolab::builtin isolab::plugin_shared_ui isolab_warnings)  # the built-in algorithms and their generated panels

@@ -3,6 +3,8 @@
 // libswscale), every frame as RGBA, to check what a video writer wrote. Link PkgConfig::ISOLAB_FFMPEG.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -46,10 +48,16 @@ inline Decoded decode(const std::filesystem::path& path) {
         while (avcodec_receive_frame(context, frame) == 0) {
             scale = sws_getCachedContext(scale, frame->width, frame->height, static_cast<AVPixelFormat>(frame->format), frame->width, frame->height,
                                          AV_PIX_FMT_RGBA, SWS_BICUBIC, nullptr, nullptr, nullptr);
-            std::vector<std::uint8_t> rgba(static_cast<std::size_t>(frame->width) * frame->height * 4);
-            std::uint8_t* dst[1] = {rgba.data()};
-            const int stride[1] = {4 * frame->width};
-            sws_scale(scale, frame->data, frame->linesize, 0, frame->height, dst, stride);
+            // swscale's SIMD paths write whole blocks: rows padded to 64 bytes and a spare row, so a
+            // width that is not a multiple of 16 (a 3-D view's) never writes past the buffer.
+            const std::size_t row = static_cast<std::size_t>(frame->width) * 4, stride = (row + 63) / 64 * 64;
+            std::vector<std::uint8_t> padded(stride * static_cast<std::size_t>(frame->height + 1));
+            std::uint8_t* dst[1] = {padded.data()};
+            const int strides[1] = {static_cast<int>(stride)};
+            sws_scale(scale, frame->data, frame->linesize, 0, frame->height, dst, strides);
+            std::vector<std::uint8_t> rgba(row * static_cast<std::size_t>(frame->height));
+            for (int y = 0; y < frame->height; ++y)
+                std::copy_n(padded.begin() + static_cast<std::ptrdiff_t>(stride * y), row, rgba.begin() + static_cast<std::ptrdiff_t>(row * y));
             out.frames.push_back(std::move(rgba));
         }
     };

@@ -27,6 +27,7 @@
 #include "core/PatientInfo.h"
 #include "core/Settings.h"
 #include "core/SurfaceSource.h"
+#include "docks/AnimationExport.h"
 #include "docks/DicomInfoPanel.h"
 #include "docks/GeometryReportPanel.h"
 #include "docks/MeasurementPanel.h"
@@ -127,6 +128,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     m_renderDock->hide();
     // Renders show the scene at the Timeline dock's time, as the 3-D view does.
     connect(m_pluginPanels->timeline(), &TimelineDock::timeChanged, m_renderDock, &RenderDock::setTime);
+    m_animationExport = new AnimationExport(*m_pluginPanels, *m_surfaceView, this);
 
     buildMenus();
     setLayoutMode(ViewLayout::Grid2x2, 0);
@@ -246,6 +248,7 @@ void MainWindow::buildMenus() {
         if (m_surfacePanel->selectedId()) exportDialog(m_surfacePanel->selectedId());
     })->setShortcut(tr("Ctrl+E"));
     fileMenu->addAction(tr("Save View Screens&hot…"), this, &MainWindow::viewScreenshotDialog)->setShortcut(tr("Ctrl+Shift+S"));
+    fileMenu->addAction(m_animationExport->action());
     fileMenu->addSeparator();
     fileMenu->addAction(tr("&Quit"), qApp, &QApplication::quit)->setShortcut(QKeySequence::Quit);
 

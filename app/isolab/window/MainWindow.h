@@ -32,6 +32,7 @@ class QUndoStack;
 
 namespace isolab::app {
 
+class AnimationExport;
 class DicomInfoPanel;
 class GeometryReportPanel;
 class MeasurementPanel;
@@ -140,6 +141,8 @@ public:
     DicomInfoPanel* dicomInfoPanel() const { return m_infoPanel; }
     PluginPanels* pluginPanels() const { return m_pluginPanels; }
     RenderDock* renderDock() const { return m_renderDock; }
+    /// File > Export Animation: the 3-D view at the Timeline's times as a video and/or PNG frames.
+    AnimationExport* animationExport() const { return m_animationExport; }
     /// Render > Compare: the 3-D view alone (1×1) with the render dock beside it, as wide, and a
     /// ray-traced render of the same scene from the same camera at the view's pixel size.
     void compareRender();
@@ -243,6 +246,7 @@ private:
     DicomInfoPanel* m_infoPanel = nullptr;
     PluginPanels* m_pluginPanels = nullptr;
     RenderDock* m_renderDock = nullptr;
+    AnimationExport* m_animationExport = nullptr;
     QAction* m_hidePatientAction = nullptr;
     QAction* m_obliqueAction = nullptr;
     bool m_hidePatient = false;

@@ -6,6 +6,9 @@ add_executable(test_app ${sources})
 # isolab-view's scene readers are linked for it.
 target_link_libraries(test_app PRIVATE isolab_test_main isolab_app_core isolab_app_vtk isolab_app_ui isolab_raytracer_core
   isolab_view_core Qt5::Gui Qt5::Test isolab_warnings)
+# AnimationExportTest reads its video back with FFmpeg's own decoder (tests/support/VideoDecoder.h;
+# the libraries the animation plugin found).
+target_link_libraries(test_app PRIVATE PkgConfig::ISOLAB_FFMPEG)
 # The widget tests ([.gui], hidden from discovery) run in a second test_app process under Xvfb.
 vtk_module_autoinit(TARGETS test_app MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingFreeType)
 add_dependencies(test_app isolab isolab-synth isolab-cli)
