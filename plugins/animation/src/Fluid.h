@@ -148,40 +148,19 @@ public:
     void forEachOpenFaceParallel(int threads, F&& f) const {
         for (int a = 0; a < dimension(); ++a) {
             const auto d = faceDims(a);
-            geom::ParallelOptions options;
-            options.threads = threads;
-            options.grain = std::max<std::int64_t>(1, 4096 / d[0]);
-            geom::parallelFor(
-                std::int64_t(d[1]) * d[2],
-                [&](std::int64_t r0, std::int64_t r1) {
-                    for (std::int64_t r = r0; r < r1; ++r) {
-                        const int j = int(r % d[1]), k = int(r / d[1]);
-                        for (int i = 0; i < d[0]; ++i)
-                            if (!isSolidFace(a, i, j, k)) f(a, i, j, k, faceIndex(a, i, j, k));
-                    }
-                    return true;
-                },
-                options);
+            forEachRowParallel(threads, d, [&](int j, int k) {
+                for (int i = 0; i < d[0]; ++i)
+                    if (!isSolidFace(a, i, j, k)) f(a, i, j, k, faceIndex(a, i, j, k));
+            });
         }
     }
-
     /// Calls f(i, j, k, cellIndex) for every cell, rows of cells (fixed j, k) a task on up to
     /// @p threads workers: @p f must write only what its cell owns.
     template <class F>
     void forEachCellParallel(int threads, F&& f) const {
-        geom::ParallelOptions options;
-        options.threads = threads;
-        options.grain = std::max<std::int64_t>(1, 4096 / m_n[0]);
-        geom::parallelFor(
-            std::int64_t(m_n[1]) * m_n[2],
-            [&](std::int64_t r0, std::int64_t r1) {
-                for (std::int64_t r = r0; r < r1; ++r) {
-                    const int j = int(r % m_n[1]), k = int(r / m_n[1]);
-                    for (int i = 0; i < m_n[0]; ++i) f(i, j, k, cellIndex(i, j, k));
-                }
-                return true;
-            },
-            options);
+        forEachRowParallel(threads, m_n, [&](int j, int k) {
+            for (int i = 0; i < m_n[0]; ++i) f(i, j, k, cellIndex(i, j, k));
+        });
     }
 
     /// Marks the cells whose mask value is non-zero as Solid and the others Fluid. @p mask has
@@ -217,6 +196,20 @@ public:
     void enforceSolidFaces(int threads = 1);
 
 private:
+    /// Calls row(j, k) for the d[1] × d[2] rows of d[0] entries, about 4096 entries a task.
+    template <class Row>
+    static void forEachRowParallel(int threads, const std::array<int, 3>& d, Row&& row) {
+        geom::ParallelOptions options;
+        options.threads = threads;
+        options.grain = std::max<std::int64_t>(1, 4096 / d[0]);
+        geom::parallelFor(
+            std::int64_t(d[1]) * d[2],
+            [&](std::int64_t r0, std::int64_t r1) {
+                for (std::int64_t r = r0; r < r1; ++r) row(int(r % d[1]), int(r / d[1]));
+                return true;
+            },
+            options);
+    }
     explicit MacGrid(const FluidGridSpec& spec);
     FluidGridSpec m_spec;
     std::array<int, 3> m_n{};
@@ -288,6 +281,10 @@ struct FluidStepLimits {
     double maxCfl = 5.0;
 };
 
+namespace detail {
+class ImplicitViscosity;  // FluidPoisson.h
+}
+
 // ---------------------------------------------------------------------------------------------
 // Stable fluids: a single phase filling every non-solid cell (smoke, water in a closed box)
 
@@ -317,19 +314,25 @@ struct FluidSource {
     std::optional<geom::Vector3> velocity;
 };
 
+enum class ViscosityScheme : std::uint8_t {
+    Explicit,  ///< forward Euler, sub-cycled so that ν·Δt/h² stays under 0.9/(2·dimension)
+    Implicit,  ///< backward Euler per velocity component, solved by the projection's CG: no sub-cycles
+};
+
 struct StableFluidOptions {
     double density = 1000;                 ///< ρ, kg/m³ (> 0)
     double viscosity = 0;                  ///< ν, kinematic, m²/s (>= 0)
     geom::Vector3 gravity{0, -9.81, 0};    ///< body force per unit mass, m/s²
     AdvectionScheme advection = AdvectionScheme::MacCormack;
+    ViscosityScheme viscosityScheme = ViscosityScheme::Explicit;
     ProjectionOptions projection{};
     FluidStepLimits limits{};
     int threads = 0;  ///< workers (0: every core, >= 0); overrides projection.threads
     SmokeForces smoke{};
 };
 
-/// Stam's splitting per substep: advect (u and the passive dye), add body forces, diffuse
-/// (explicit, sub-cycled so that ν·Δt/h² stays under 1/(2·dimension)), then project.
+/// Stam's splitting per substep: hold the source, advect (u, the dye and the temperature), add body
+/// forces, diffuse (ViscosityScheme), then project.
 class StableFluidSolver {
 public:
     /// Fails on invalid options (density <= 0, viscosity < 0, non-finite values, targetCfl or
@@ -369,6 +372,7 @@ private:
     std::vector<double> m_dye;
     std::vector<double> m_temperature;
     FluidSource m_source;
+    std::shared_ptr<detail::ImplicitViscosity> m_viscosity;  // made on the first implicit step
     double m_time = 0;
     std::uint64_t m_stepCount = 0;
     int m_lastSubsteps = 0;

@@ -33,8 +33,10 @@ double estimateFluidMemoryBytes(const std::array<int, 3>& cells, int particlesPe
     // Three face arrays and up to three copies of them in the solvers (advection, FLIP's old grid,
     // the last good state): 4 × 3 × 8 bytes; dye and its copies 3 × 8; labels 1; pressure, the
     // right-hand side, CG's vectors and the index map ~ 8 × 8; the matrix and its preconditioner
-    // (7 entries of 12 bytes, twice) ~ 170.
-    const double perCell = 96 + 24 + 1 + 64 + 170;
+    // (7 entries of 12 bytes, twice) ~ 170; smoke's temperature and its copies 24, vorticity
+    // confinement's cell fields (centre velocity, ω, force, |ω|) 80; FLIP's slab buffers of
+    // particle-to-grid (weights and sums of one axis, up to twice the faces) 32.
+    const double perCell = 96 + 24 + 1 + 64 + 170 + 24 + 80 + 32;
     // Particles: position and velocity (48 bytes) and a copy for the last good state.
     return n * perCell + n * double(particlesPerCell) * 96;
 }

@@ -74,4 +74,25 @@ private:
     std::vector<Block> m_blocks;
 };
 
+/// Backward-Euler viscosity (I − νΔt∇²) u_new = u per velocity component (FluidViscosity.cpp),
+/// the matrices and their preconditioners kept while νΔt/h² and the solid cells stay the same.
+class ImplicitViscosity {
+public:
+    /// Diffuses the open faces of @p grid over dt (CG to the relative residual @p tolerance).
+    Status diffuse(MacGrid& grid, double viscosity, double dt, double tolerance, int threads);
+
+private:
+    struct Axis {
+        std::vector<int> rowOfFace;  // -1 for solid faces
+        std::vector<std::size_t> faceOfRow;
+        Eigen::VectorXd wallRhs;     // the moving no-slip walls' ghost terms
+        SparseMatrix matrix;
+        BlockIcConjugateGradient cg;
+    };
+    bool build(const MacGrid& grid, int axis, double alpha, int threads);
+    std::array<Axis, 3> m_axes;  // never moved: each cg points at its matrix
+    double m_alpha = -1;
+    std::vector<CellType> m_labels;
+};
+
 }  // namespace isolab::animation::detail

@@ -4,6 +4,7 @@
 // sub-cycled to its stability limit, and the pressure projection.
 #include "Fluid.h"
 #include "FluidParallel.h"
+#include "FluidPoisson.h"
 
 #include <algorithm>
 #include <cmath>
@@ -183,7 +184,12 @@ Status StableFluidSolver::substep(double dt) {
     advect(m_grid, scalars, dt, m_options.advection, threads);
     addBodyForce(m_grid, m_options.gravity, dt, threads);
     detail::addSmokeForces(m_grid, m_options.smoke, m_dye, m_temperature, dt, threads);
-    diffuse(m_grid, m_options.viscosity, dt, threads);
+    if (m_options.viscosityScheme == ViscosityScheme::Implicit) {
+        if (!m_viscosity) m_viscosity = std::make_shared<detail::ImplicitViscosity>();
+        if (auto ok = m_viscosity->diffuse(m_grid, m_options.viscosity, dt, 1e-10, threads); !ok) return ok;
+    } else {
+        diffuse(m_grid, m_options.viscosity, dt, threads);
+    }
     if (!m_grid.allFinite(threads)) return Status::failure(detail::divergedMessage(m_stepCount, m_time, "non-finite velocity"));
     auto projection = m_projector.project(m_grid, dt, m_options.projection);
     if (!projection) return Status::failureFrom(projection);

@@ -37,6 +37,8 @@ std::vector<ParameterSpec> smokeParameters() {
         param::integer("frames", 48).withRange(1, 100000).withHelp("frames, the initial state included"),
         param::real("fps", 24.0).withRange(0, 1000, true).withUnits("1/s").withHelp("frames per second"),
         param::real("viscosity", 0.0).withMinimum(0).withUnits("mm^2/s").withHelp("kinematic viscosity (air: 15)"),
+        param::boolean("implicit-viscosity", false)
+            .withHelp("viscosity by backward Euler (one sparse solve a step, stable at any viscosity) instead of explicit sub-steps"),
         param::real("buoyancy", 1000.0).withMinimum(0).withUnits("mm/s^2").withHelp("upward acceleration per unit temperature (hot smoke rises)"),
         param::real("weight", 0.0).withMinimum(0).withUnits("mm/s^2").withHelp("downward acceleration per unit density (heavy smoke sinks)"),
         param::real("vorticity", 0.0).withMinimum(0).withHelp("vorticity confinement epsilon (0: off; 0.1 to 0.5 keeps small swirls)"),
@@ -186,6 +188,7 @@ Result<RunOutput> runSmoke(const ParameterValues& values, Context& context) {
     StableFluidOptions options;
     options.density = 1.2;  // air, kg/m³: only scales the pressure
     options.viscosity = values.getDouble("viscosity") * kMetresPerMm * kMetresPerMm;
+    options.viscosityScheme = values.getBool("implicit-viscosity") ? ViscosityScheme::Implicit : ViscosityScheme::Explicit;
     options.gravity = {0, 0, 0};  // the smoke's weight and lift are the buoyancy terms
     options.threads = static_cast<int>(values.getInt("threads"));
     options.smoke.temperatureAcceleration[upAxis] = values.getDouble("buoyancy") * kMetresPerMm;

@@ -139,7 +139,10 @@ TEST_CASE("stable fluids: lid-driven cavity at Re = 100 matches Ghia, Ghia & Shi
     const std::vector<double> ghiaV{0.00000,  -0.05906, -0.07391, -0.08864, -0.10313, -0.16914, -0.22445, -0.24533, 0.05454,
                                     0.17527,  0.17507,  0.16077,  0.12317,  0.10890,  0.10091,  0.09233,  0.00000};
 
-    // A unit square, lid speed 1 m/s, ν = 0.01 m²/s: Re = U L / ν = 100.
+    // A unit square, lid speed 1 m/s, ν = 0.01 m²/s: Re = U L / ν = 100; viscosity explicit
+    // (two sub-cycles a step here) or implicit (one CG solve per component).
+    const auto viscosity = GENERATE(ViscosityScheme::Explicit, ViscosityScheme::Implicit);
+    CAPTURE(int(viscosity));
     const int n = 64;
     FluidGridSpec spec;
     spec.cells = {n, n, 1};
@@ -152,6 +155,7 @@ TEST_CASE("stable fluids: lid-driven cavity at Re = 100 matches Ghia, Ghia & Shi
     options.viscosity = 0.01;
     options.gravity = {0, 0, 0};
     options.advection = AdvectionScheme::MacCormack;
+    options.viscosityScheme = viscosity;
     auto solver = StableFluidSolver::create(std::move(*grid), options);
     REQUIRE(solver);
     const double dt = 0.01;
@@ -179,7 +183,7 @@ TEST_CASE("stable fluids: lid-driven cavity at Re = 100 matches Ghia, Ghia & Shi
         maxErrorV = std::max(maxErrorV, std::abs(v - ghiaV[i]));
     }
     CAPTURE(maxErrorU, maxErrorV);
-    WARN("cavity Re=100, " << n << "^2, t = " << solver->time() << " s: max |u - Ghia| = " << maxErrorU << ", max |v - Ghia| = " << maxErrorV);
+    WARN("cavity Re=100, " << (viscosity == ViscosityScheme::Implicit ? "implicit" : "explicit") << " viscosity, " << n << "^2, t = " << solver->time() << " s: max |u - Ghia| = " << maxErrorU << ", max |v - Ghia| = " << maxErrorV);
     CHECK(maxErrorU < 0.02);
     CHECK(maxErrorV < 0.02);
 }
@@ -423,7 +427,8 @@ TEST_CASE("fluid: divergence stops the step, says so, and keeps the last good st
 namespace {
 
 /// A stable-fluids run on @p threads workers: a random start, dye, an obstacle, viscosity.
-StableFluidSolver stableRun(std::array<int, 3> cells, PressureSolver pressure, int threads, int steps, double dt = 0.02) {
+StableFluidSolver stableRun(std::array<int, 3> cells, PressureSolver pressure, int threads, int steps, double dt = 0.02,
+                            ViscosityScheme viscosity = ViscosityScheme::Explicit) {
     MacGrid grid = makeGrid(cells, 1.0 / cells[0], WallType::NoSlip);
     grid.addSolid([&](const Point3& p) { return std::hypot(p.x - 0.3, p.y - 0.4) - 0.1; });
     StableFluidOptions options;
@@ -431,6 +436,7 @@ StableFluidSolver stableRun(std::array<int, 3> cells, PressureSolver pressure, i
     options.gravity = {0, -1, 0};
     options.projection.solver = pressure;
     options.threads = threads;
+    options.viscosityScheme = viscosity;
     auto solver = StableFluidSolver::create(std::move(grid), options);
     REQUIRE(solver);
     randomise(solver->grid(), 11);
@@ -461,9 +467,11 @@ TEST_CASE("fluid threads: 1 and 2 threads give the same bits", "[fluid]") {
         for (int a = 0; a < 2; ++a) CHECK(one.grid().faces(a) == two.grid().faces(a));
         CHECK(one.dye() == two.dye());
     }
-    SECTION("stable fluids, 3D") {
-        const auto one = stableRun({24, 20, 18}, PressureSolver::Auto, 1, 4);
-        const auto two = stableRun({24, 20, 18}, PressureSolver::Auto, 2, 4);
+    SECTION("stable fluids, 3D, explicit and implicit viscosity") {
+        const auto viscosity = GENERATE(ViscosityScheme::Explicit, ViscosityScheme::Implicit);
+        CAPTURE(int(viscosity));
+        const auto one = stableRun({24, 20, 18}, PressureSolver::Auto, 1, 4, 0.02, viscosity);
+        const auto two = stableRun({24, 20, 18}, PressureSolver::Auto, 2, 4, 0.02, viscosity);
         REQUIRE(one.lastProjection().iterations > 5);
         for (int a = 0; a < 3; ++a) CHECK(one.grid().faces(a) == two.grid().faces(a));
         CHECK(one.dye() == two.dye());
