@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "isolab/geom/Srgb.h"
 #include "views/SurfaceView.h"
 #include "PluginPanelsDetail.h"
 #include "TimelineDock.h"
@@ -186,6 +187,7 @@ void PluginPanels::syncModels() {
     const Scene& scene = evaluated ? *evaluated : m_scene;
     std::map<NodeId, const geom::TriangleMesh*> next;
     std::map<NodeId, bool> nextUnlit;
+    std::map<NodeId, std::array<double, 3>> nextColour;
     std::map<NodeId, Placed> placed;
     std::map<NodeId, DisplayMesh> display;
     for (NodeId id : scene.nodeIds()) {
@@ -232,20 +234,28 @@ void PluginPanels::syncModels() {
         const bool unlit = baked && *baked;
         next[id] = mesh;
         nextUnlit[id] = unlit;
+        // Its material's diffuse colour (its own or an ancestor's, at the time shown, as the
+        // renderers take it), else the palette's; the node selected in the Scene dock is drawn in
+        // a lighter shade of it.
+        std::array<double, 3> colour = modelColour(id);
+        if (auto material = effectiveMaterial(scene, id); material && *material)
+            if (const Value* diffuse = (*material)->property("diffuse"); diffuse && std::holds_alternative<Vec3>(*diffuse))
+                for (int c = 0; c < 3; ++c) colour[c] = geom::srgbFromLinear(std::get<Vec3>(*diffuse)[c]);
+        if (id == m_highlighted)
+            for (double& c : colour) c += (1.0 - c) * 0.6;
+        nextColour[id] = colour;
         auto it = m_shown.find(id);
         auto wasUnlit = m_shownUnlit.find(id);
-        if (it == m_shown.end() || it->second != mesh || wasUnlit == m_shownUnlit.end() || wasUnlit->second != unlit) {
-            // The node selected in the Scene dock is drawn in a lighter shade of its colour.
-            std::array<double, 3> colour = modelColour(id);
-            if (id == m_highlighted)
-                for (double& c : colour) c += (1.0 - c) * 0.6;
+        auto wasColour = m_shownColour.find(id);
+        if (it == m_shown.end() || it->second != mesh || wasUnlit == m_shownUnlit.end() || wasUnlit->second != unlit ||
+            wasColour == m_shownColour.end() || wasColour->second != colour)
             m_view->setModelMesh(static_cast<int>(id), *mesh, colour, unlit);
-        }
     }
     for (const auto& [id, mesh] : m_shown)
         if (!next.count(id)) m_view->removeModelMesh(static_cast<int>(id));
     m_shown = std::move(next);
     m_shownUnlit = std::move(nextUnlit);
+    m_shownColour = std::move(nextColour);
     m_placed = std::move(placed);
     m_display = std::move(display);
 }

@@ -49,7 +49,8 @@ AlgorithmInfo mocapInfo() {
                        "--time and `render --time` show the figure at any time. A file whose header declares fewer frames than it holds is read\n"
                        "whole, with a warning; one with more declared than present is refused as truncated.\n"
                        "JSON keys: input, joints, keyed_joints, frames, frame_rate_hz, duration_s, keys, start_s, end_s, bones, scale_mm_per_unit,\n"
-                       "height_mm, retarget_target, retarget_matched, retarget_unmatched, retarget_root_scale, output."};
+                       "height_mm, retarget_target, retarget_matched, retarget_unmatched, retarget_root_scale, retarget_corrected (joints whose rest bones\n"
+                       "point another way than the motion's: turned to point where its bones point), output."};
 }
 
 /// A camera in front of the figure and a light over it, framing every joint over the keyed span.
@@ -104,6 +105,7 @@ Result<RunOutput> runMocap(const ParameterValues& values, Context& context) {
         out.report["retarget_matched"] = static_cast<std::int64_t>(moved->matched.size());
         out.report["retarget_unmatched"] = static_cast<std::int64_t>(moved->unmatched.size());
         out.report["retarget_root_scale"] = moved->rootScale;
+        out.report["retarget_corrected"] = static_cast<std::int64_t>(moved->corrected);
         Motion retargeted;
         retargeted.skeleton = target->skeleton;
         retargeted.frameTimeSeconds = motion->frameTimeSeconds;

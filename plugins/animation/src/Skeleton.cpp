@@ -4,6 +4,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include <Eigen/Dense>
+
 namespace isolab::animation {
 namespace {
 
@@ -225,6 +227,39 @@ double restHipHeight(const Skeleton& skeleton) {
     return points[static_cast<std::size_t>(skeleton.root())].y - lo->y;
 }
 
+namespace {
+
+/// The rotation that best turns each pair's first direction onto its second (unit vectors): the
+/// shortest arc for one pair, Kabsch's least-squares rotation for more, the identity for none (or
+/// when the directions do not fix a rotation, all of them on one line).
+Quaternion restAlignment(const std::vector<std::pair<geom::Vector3, geom::Vector3>>& pairs) {
+    if (pairs.empty()) return {};
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    for (const auto& [from, to] : pairs) h += Eigen::Vector3d(from.x, from.y, from.z) * Eigen::Vector3d(to.x, to.y, to.z).transpose();
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const bool oneLine = svd.singularValues()(1) < 1e-9 * std::max(1.0, svd.singularValues()(0));
+    if (pairs.size() == 1 || oneLine) {
+        // Shortest arc from the mean first direction to the mean second one.
+        geom::Vector3 a{0, 0, 0}, b{0, 0, 0};
+        for (const auto& [from, to] : pairs) a = a + from, b = b + to;
+        if (geom::length(a) < 1e-12 || geom::length(b) < 1e-12) return {};
+        a = geom::normalized(a), b = geom::normalized(b);
+        const geom::Vector3 axis = geom::cross(a, b);
+        const double c = std::clamp(geom::dot(a, b), -1.0, 1.0);
+        if (geom::length(axis) < 1e-12) return c > 0 ? Quaternion{} : Quaternion::fromAxisAngle(geom::anyPerpendicular(a), M_PI);
+        return Quaternion::fromAxisAngle(axis, std::acos(c));
+    }
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+    const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
+    geom::Mat3d m;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) m(i, j) = r(i, j);
+    return Quaternion::fromRotationMatrix(m).normalized();
+}
+
+}  // namespace
+
 Result<RetargetResult> retarget(const Skeleton& source, std::span<const Pose> frames, const Skeleton& target) {
     if (auto ok = source.checkHierarchy(); !ok) return Result<RetargetResult>::failure("source skeleton: " + ok.errorText());
     if (auto ok = target.checkHierarchy(); !ok) return Result<RetargetResult>::failure("target skeleton: " + ok.errorText());
@@ -252,6 +287,30 @@ Result<RetargetResult> retarget(const Skeleton& source, std::span<const Pose> fr
     if (out.rootScale == 0) out.rootScale = ratio(restHeight(target), restHeight(source));
     if (out.rootScale == 0) out.rootScale = 1;
 
+    // Rest-pose correction. In a BVH rest pose every joint's world rotation is the identity and a
+    // bone points along its child's offset, so two skeletons' rest poses differ (a T-pose against
+    // an A-pose) by how their bones point. For each matched joint, C turns the target's rest bone
+    // directions onto the source's (the children matched by name: one pair by the shortest arc,
+    // several by the best fit, Kabsch's), and the target joint's world rotation is the source's
+    // times C, so that its bones point where the source's do. Same rest directions: C = 1, and the
+    // local rotations are copied exactly.
+    std::vector<Quaternion> correction(target.size());
+    for (std::size_t t = 0; t < target.size(); ++t) {
+        if (mapping[t] < 0) continue;
+        const int s = static_cast<int>(mapping[t]);
+        std::vector<std::pair<geom::Vector3, geom::Vector3>> pairs;  // (target, source) rest bone directions
+        for (int tc : target.children(static_cast<int>(t)))
+            for (int sc : source.children(s)) {
+                const Joint& a = target.joints()[static_cast<std::size_t>(tc)];
+                const Joint& b = source.joints()[static_cast<std::size_t>(sc)];
+                const bool same = a.name == b.name || (a.endSite && b.endSite);
+                if (same && geom::length(a.offset) > 0 && geom::length(b.offset) > 0)
+                    pairs.push_back({geom::normalized(a.offset), geom::normalized(b.offset)});
+            }
+        correction[t] = restAlignment(pairs);
+        out.corrected += correction[t].w < 1 - 1e-12 ? 1 : 0;
+    }
+
     const Pose rest = target.restPose();
     out.frames.reserve(frames.size());
     for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -261,8 +320,23 @@ Result<RetargetResult> retarget(const Skeleton& source, std::span<const Pose> fr
                                                    " rotations for " + std::to_string(source.size()) + " joints");
         Pose pose = rest;
         pose.rootTranslation = in.rootTranslation * out.rootScale;
-        for (std::size_t t = 0; t < target.size(); ++t)
-            if (mapping[t] >= 0) pose.rotations[t] = in.rotations[static_cast<std::size_t>(mapping[t])];
+        if (out.corrected == 0) {  // the rest poses agree: the local rotations, exactly
+            for (std::size_t t = 0; t < target.size(); ++t)
+                if (mapping[t] >= 0) pose.rotations[t] = in.rotations[static_cast<std::size_t>(mapping[t])];
+            out.frames.push_back(std::move(pose));
+            continue;
+        }
+        const std::vector<Quaternion> sourceWorld = jointWorldRotations(source, in);
+        std::vector<Quaternion> world(target.size());  // the target's, parents before children
+        for (std::size_t t = 0; t < target.size(); ++t) {
+            const int parent = target.joints()[t].parent;
+            const Quaternion parentWorld = parent < 0 ? Quaternion{} : world[static_cast<std::size_t>(parent)];
+            if (mapping[t] >= 0) {
+                const Quaternion wanted = sourceWorld[static_cast<std::size_t>(mapping[t])] * correction[t];
+                pose.rotations[t] = (parentWorld.conjugate() * wanted).normalized();
+            }
+            world[t] = (parentWorld * pose.rotations[t]).normalized();
+        }
         out.frames.push_back(std::move(pose));
     }
     return out;

@@ -141,13 +141,17 @@ struct RetargetResult {
     /// Factor applied to the source root translation: target / source hip height, else target /
     /// source height, else 1 (when a skeleton is flat or the ratio is not finite).
     double rootScale = 1;
+    /// Matched joints whose rest bones point another way than the source's (corrected).
+    int corrected = 0;
 };
 
-/// Retargets @p frames of @p source onto @p target by joint names: the local rotations of joints
-/// with the same name are copied, the root translation is scaled by RetargetResult::rootScale.
-/// The copy is meaningful when both skeletons share a rest orientation (T-pose to T-pose); no
-/// rest-pose correction is made. End sites are not matched (they have no rotation). Fails when
-/// either skeleton is invalid or a source pose has the wrong number of rotations.
+/// Retargets @p frames of @p source onto @p target by joint names, the root translation scaled by
+/// RetargetResult::rootScale. Each matched joint's bones point where the source's do: its world
+/// rotation is the source joint's times the rotation that turns its rest bone directions (its
+/// children of the same names, or its end site) onto the source's; where the rest poses agree
+/// that is the source's local rotation, copied. Unmatched joints keep their rest rotation (so
+/// their children follow their parents). End sites are not matched (they have no rotation).
+/// Fails when either skeleton is invalid or a source pose has the wrong number of rotations.
 Result<RetargetResult> retarget(const Skeleton& source, std::span<const Pose> frames, const Skeleton& target);
 
 }  // namespace isolab::animation

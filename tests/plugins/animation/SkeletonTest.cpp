@@ -289,3 +289,45 @@ TEST_CASE("retarget: rotations copied by name, root translation scaled by hip he
         CHECK_THAT(retarget(source, bad, target).errorText(), Catch::Contains("frame 1"));
     }
 }
+
+TEST_CASE("retarget: a T-pose motion on an A-pose skeleton points the target's bones where the source's point", "[animation][retarget]") {
+    // The same arm twice: straight out along +x (T-pose) in the source, hanging along -y (A-pose,
+    // longer bones) in the target.
+    const auto arm = [](Vector3 bone) {
+        Skeleton s;
+        s.addJoint(makeJoint("Chest", -1, {0, 0, 0}));
+        s.addJoint(makeJoint("Shoulder", 0, {1, 0, 0}));
+        s.addJoint(makeJoint("Elbow", 1, bone));
+        Joint end = makeJoint("Elbow_End", 2, bone);
+        end.endSite = true;
+        end.channels.clear();
+        s.addJoint(end);
+        return s;
+    };
+    const Skeleton source = arm({1, 0, 0}), target = arm({0, -1.5, 0});
+    std::mt19937 rng(11);
+    std::vector<Pose> frames;
+    for (int f = 0; f < 5; ++f) {
+        Pose p = source.restPose();
+        for (auto& q : p.rotations) q = randomRotation(rng);
+        frames.push_back(p);
+    }
+    auto result = retarget(source, frames, target);
+    REQUIRE(result);
+    CHECK(result->corrected == 2);  // the shoulder and the elbow; the chest's bone agrees
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+        const auto a = jointWorldPositions(source, frames[f]);
+        const auto b = jointWorldPositions(target, result->frames[f]);
+        for (int bone : {2, 3}) {  // upper arm (shoulder to elbow), forearm (elbow to end)
+            const Vector3 da = isolab::geom::normalized(a[static_cast<std::size_t>(bone)] - a[static_cast<std::size_t>(bone - 1)]);
+            const Vector3 db = isolab::geom::normalized(b[static_cast<std::size_t>(bone)] - b[static_cast<std::size_t>(bone - 1)]);
+            CHECK(isolab::geom::length(da - db) < 1e-9);
+        }
+        for (const auto& q : result->frames[f].rotations) CHECK(q.norm() == Approx(1).margin(1e-12));
+    }
+    // The rest pose maps to the source's rest bones: the hanging arm is raised to the T.
+    auto still = retarget(source, std::vector<Pose>{source.restPose()}, target);
+    REQUIRE(still);
+    const auto raised = jointWorldPositions(target, still->frames[0]);
+    checkNear(raised[3], Point3{1 + 1.5 + 1.5, 0, 0}, 1e-12);
+}
