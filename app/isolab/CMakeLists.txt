@@ -48,6 +48,8 @@ add_library(isolab_app_ui STATIC
   docks/SplineEditor.cpp
   docks/SubdivisionEditor.cpp
   docks/TimelineDock.cpp
+  docks/CurveEditor.cpp
+  docks/PoseEditor.cpp
   window/MainWindow.cpp
   window/MainWindowFiles.cpp
   window/MainWindowLayout.cpp

@@ -37,6 +37,7 @@
 #include "MainWindowDetail.h"
 #include "docks/PluginPanels.h"
 #include "docks/RenderDock.h"
+#include "docks/PoseEditor.h"
 #include "docks/TimelineDock.h"
 #include "docks/CsgEditor.h"
 #include "docks/SplineEditor.h"
@@ -362,6 +363,7 @@ void MainWindow::buildMenus() {
     viewMenu->addAction(m_pluginPanels->subdivisionEditor()->toggleViewAction());
     viewMenu->addAction(m_renderDock->toggleViewAction());
     viewMenu->addAction(m_pluginPanels->timeline()->toggleViewAction());
+    viewMenu->addAction(m_pluginPanels->poseEditor()->toggleViewAction());
     m_hidePatientAction = viewMenu->addAction(tr("&Hide patient details"), this, [this](bool on) { setPatientDetailsHidden(on); });
     m_hidePatientAction->setCheckable(true);
     m_hidePatientAction->setChecked(m_hidePatient);
