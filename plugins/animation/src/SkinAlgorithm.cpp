@@ -12,6 +12,7 @@
 #include "Skinning.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/plugin/Registry.h"
+#include "isolab/plugin/SceneQuery.h"
 #include "isolab/volume/MemoryBudget.h"
 
 namespace isolab::animation {
@@ -24,8 +25,10 @@ constexpr const char* kId = "animation.skin";
 
 std::vector<ParameterSpec> skinParameters() {
     return {
-        param::path("input", PathRole::Input).withExtensions({".ply", ".stl", ".obj", ".off"})
+        param::path("input", PathRole::Input).withExtensions({".ply", ".stl", ".obj", ".off"}).makeOptional()
             .withHelp("the mesh to skin, in the skeleton's rest (bind) pose, mm, in the scene frame `mocap` gives the figure (same --scale/--height/--up)"),
+        param::nodeRef("node", "mesh").makeOptional()
+            .withHelp("instead of a file: a mesh node of the document (--scene DOC.json), placed by its transforms: a model made in the app, an isosurface"),
         param::path("motion", PathRole::Input).withExtensions({".bvh"}).withHelp("the BVH file whose skeleton and motion move the mesh"),
         param::path("output", PathRole::Output).withExtensions({".ply", ".stl", ".obj", ".off"}).withShortName('o').makeOptional()
             .withHelp("the mesh posed at --time (written atomically)"),
@@ -62,10 +65,25 @@ AlgorithmInfo skinInfo() {
 Result<RunOutput> runSkin(const ParameterValues& values, Context& context) {
     using R = Result<RunOutput>;
     if (!context.registry()) return R::failure("no registry to read meshes with", kId);
-    const std::string input = values.getString("input"), motionPath = values.getString("motion");
+    const std::string motionPath = values.getString("motion");
+    if (values.has("input") == values.has("node"))
+        return R::failure({parameterError("input", "or --node is needed, not both: the mesh file or the document's mesh node to skin", kId)});
     if (!values.has("output") && !values.has("sequence") && !values.getBool("add-to-scene"))
         return R::failure({parameterError("output", "is required (or --sequence, or --add-to-scene): where the skinned mesh goes", kId)});
-    auto mesh = context.registry()->readMesh(input, context);
+    // The mesh as it stands in the scene (a node's payload placed by its and its ancestors'
+    // transforms), or the file's.
+    std::string input;
+    Result<geom::TriangleMesh> mesh = Result<geom::TriangleMesh>::failure("no mesh", kId);
+    if (values.has("node")) {
+        const NodeId id = values.getNodeRef("node").id;
+        if (!context.scene() || !context.scene()->contains(id))
+            return R::failure({parameterError("node", "node " + std::to_string(id) + " is not in the document (give it with --scene DOC.json)", kId)});
+        input = describeNode(context.scene()->node(id));
+        mesh = worldMesh(*context.scene(), id);
+    } else {
+        input = values.getString("input");
+        mesh = context.registry()->readMesh(input, context);
+    }
     if (!mesh) return R::failureFrom(mesh);
     auto motion = readBvh(motionPath);
     if (!motion) return R::failureFrom(motion);

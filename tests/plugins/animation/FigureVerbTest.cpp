@@ -170,6 +170,39 @@ TEST_CASE("skin verb: a cylinder on a two-bone arm bends with the elbow, its far
     CHECK(std::filesystem::exists(seq / "frame_0004.ply"));
     // No destination: a usage error.
     CHECK(cli({"skin", input.string(), "--motion", arm.string()}).status == 2);
+
+    // The same tube as a mesh node of a document, moved by its group's transform: skinned where it
+    // stands, as the file was (the group puts it back where the file has it).
+    plugin::Scene doc;
+    plugin::NodeTree group = plugin::singleNode("group", "placed", {{"transform", plugin::Value(plugin::transformValue(geom::Transform::translate({10, 0, 0})))}});
+    REQUIRE(plugin::AddNodeCommand(std::move(group), doc.rootId()).redo(doc));
+    plugin::NodeId placed = plugin::kNoNode;
+    for (plugin::NodeId id : doc.nodeIds())
+        if (doc.node(id).name == "placed") placed = id;
+    geom::TriangleMesh shifted = tube;
+    for (auto& p : shifted.positions) p[0] -= 10;
+    REQUIRE(plugin::AddNodeCommand(plugin::singleNode("mesh", "tube", {}, std::make_shared<const geom::TriangleMesh>(shifted)), placed).redo(doc));
+    plugin::NodeId meshId = plugin::kNoNode;
+    for (plugin::NodeId id : doc.nodeIds())
+        if (doc.node(id).type == "mesh") meshId = id;
+    const auto docPath = dir.path() / "doc.json", fromNode = dir.path() / "from-node.ply";
+    REQUIRE(plugin::saveScene(doc, docPath));
+    const auto byNode = cli({"skin", "--scene", docPath.string(), "--node", std::to_string(meshId), "--motion", arm.string(), "--up", "y", "--time", "1",
+                             "-o", fromNode.string()});
+    INFO(byNode.err);
+    REQUIRE(byNode.status == 0);
+    auto same = geom::readMesh(fromNode);
+    REQUIRE(same);
+    REQUIRE(same->vertexCount() == bent->vertexCount());
+    double worst = 0;
+    for (std::size_t v = 0; v < same->vertexCount(); ++v)
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(same->positions[v][c]) - double(bent->positions[v][c])));
+    CHECK(worst < 1e-3);
+    // Both a file and a node, or a node that is not there: usage errors.
+    CHECK(cli({"skin", input.string(), "--scene", docPath.string(), "--node", std::to_string(meshId), "--motion", arm.string(), "-o", fromNode.string()}).status == 2);
+    const auto missing = cli({"skin", "--scene", docPath.string(), "--node", "999", "--motion", arm.string(), "-o", fromNode.string()});
+    CHECK(missing.status != 0);
+    CHECK_THAT(missing.err, Contains("not in the document"));
 }
 
 TEST_CASE("ik verb: a figure's arm reaches a target at a time t, keyed there, the rest of the motion unchanged", "[animation][ik][cli]") {
