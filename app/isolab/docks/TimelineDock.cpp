@@ -111,6 +111,7 @@ TimelineDock::TimelineDock(PluginPanels& panels, QWidget* parent) : QDockWidget(
     layout->addLayout(keysRow);
     auto* statusRow = new QHBoxLayout;
     m_keysLabel = new QLabel(body);
+    m_keysLabel->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     m_status = new QLabel(body);
     statusRow->addWidget(m_keysLabel, 1);
     statusRow->addWidget(m_status);
@@ -347,8 +348,12 @@ void TimelineDock::updateKeys() {
     } else if (k.empty()) {
         m_keysLabel->setText(tr("%1 of %2 has no keys.").arg(QString::fromStdString(property()), QString::fromStdString(describeNode(m_panels.scene()->node(m_node)))));
     } else {
+        // A captured motion has hundreds of keys: the first few, then how many more (a long line
+        // would widen the dock and the window with it).
+        constexpr std::size_t kListed = 8;
         QStringList times;
-        for (double t : k) times << QString::number(t, 'g', 6);
+        for (std::size_t i = 0; i < std::min(k.size(), kListed); ++i) times << QString::number(k[i], 'g', 6);
+        if (k.size() > kListed) times << tr("… %1").arg(QString::number(k.back(), 'g', 6));
         m_keysLabel->setText(tr("%n key(s) of %1: %2 s", nullptr, static_cast<int>(k.size())).arg(QString::fromStdString(property()), times.join(", ")));
     }
     std::optional<AnimationTrack> shown;

@@ -19,6 +19,7 @@
 #include "RunProcess.h"
 #include "TempDir.h"
 #include "docks/PluginPanels.h"
+#include "docks/PoseEditor.h"
 #include "docks/SceneDock.h"
 #include "docks/TimelineDock.h"
 #include "isolab/geom/Transform.h"
@@ -175,5 +176,17 @@ TEST_CASE("Timeline dock: a motion-captured figure opened from its scene file pl
         timeline->setTime(2);
         test::settle();
         w.window.captureWindow().save(QString(shots) + "/timeline.png");
+        // The Pose dock on the same figure: its joints over the view, the left hand the effector.
+        plugin::NodeId hand = plugin::kNoNode;
+        for (plugin::NodeId id : w.panels->scene()->nodeIds())
+            if (w.panels->scene()->node(id).name == "LeftHand" && w.panels->scene()->node(id).type == "group") hand = id;
+        REQUIRE(hand != plugin::kNoNode);
+        w.sceneDock->show();
+        w.sceneDock->selectNode(hand);
+        test::settle();
+        REQUIRE(w.panels->poseEditor()->effector() == hand);
+        w.panels->poseEditor()->setChainLength(3);
+        test::settle();
+        w.window.captureWindow().save(QString(shots) + "/pose.png");
     }
 }
