@@ -17,8 +17,9 @@
 // detail::poissonRightHandSide of the 64³ random field), both from a zero guess to the relative
 // residual 1e-8; the table gives the factorisation and the solve separately, the iterations, and
 // the true residual |b - Ax| / |b| each reached. Eigen is built without OpenMP here, so it runs on
-// one thread; ours on 1 and 2. Ours preconditions by block-Jacobi incomplete Cholesky (Eigen's
-// factor per block of rows), so it needs a few more iterations for blocks that solve side by side.
+// one thread; ours on 1 and 2, preconditioned by block-Jacobi MIC(0) (what the projection uses)
+// and, for comparison, by Eigen's IncompleteCholesky per block: the cut blocks cost the latter
+// some iterations over Eigen's single factor, which MIC(0) wins back several times over.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -133,31 +134,43 @@ void runPressurePeer(int runs) {
     Eigen::VectorXd eigenX;
     const double eigenSolveMs = medianMs(runs, [&] { eigenX = eigen.solve(rhs); });
 
-    detail::BlockIcConjugateGradient ours;
-    double oursFactorMs[2], oursSolveMs[2];
-    detail::BlockIcConjugateGradient::Report report[2];
-    Eigen::VectorXd oursX[2];
-    for (int t = 0; t < 2; ++t) {
-        oursFactorMs[t] = medianMs(runs, [&] {
-            if (!ours.compute(system.matrix, t + 1)) fail("our block incomplete Cholesky failed");
-        });
-        oursSolveMs[t] = medianMs(runs, [&] {
-            oursX[t] = Eigen::VectorXd::Zero(rhs.size());
-            report[t] = ours.solve(rhs, oursX[t], tolerance, maxIterations, t + 1);
-        });
-        if (!report[t].converged) fail("our CG did not converge");
-    }
+    struct Row {
+        std::string label;
+        double factorMs, solveMs, residual;
+        int iterations;
+        Eigen::VectorXd x;
+    };
+    std::vector<Row> rows;
+    using Factor = detail::BlockIcConjugateGradient::Factor;
+    for (const Factor factor : {Factor::ModifiedIncompleteCholesky, Factor::EigenIncompleteCholesky})
+        for (int t = 1; t <= 2; ++t) {
+            detail::BlockIcConjugateGradient ours;
+            Row row;
+            row.factorMs = medianMs(runs, [&] {
+                if (!ours.compute(system.matrix, t, factor)) fail("our block preconditioner failed");
+            });
+            detail::BlockIcConjugateGradient::Report report;
+            row.solveMs = medianMs(runs, [&] {
+                row.x = Eigen::VectorXd::Zero(rhs.size());
+                report = ours.solve(rhs, row.x, tolerance, maxIterations, t);
+            });
+            if (!report.converged) fail("our CG did not converge");
+            row.iterations = report.iterations;
+            row.residual = trueResidual(system.matrix, row.x, rhs);
+            row.label = std::string("ours, ") + std::to_string(ours.blockCount()) + (factor == Factor::ModifiedIncompleteCholesky ? " MIC(0)" : " Eigen IC") +
+                        " blocks (" + std::to_string(t) + (t > 1 ? " threads)" : " thread)");
+            rows.push_back(std::move(row));
+        }
     std::printf("\npressure solve: the Poisson matrix of a %s random field (%lld rows), zero guess, relative residual %.0e; median of %d runs\n",
                 name(cells).c_str(), static_cast<long long>(system.matrix.rows()), tolerance, runs);
     std::printf("%-44s %10s %10s %10s %12s %14s\n", "solver", "factor ms", "solve ms", "iterations", "residual", "Eigen/ours solve");
     std::printf("%-44s %10.1f %10.1f %10lld %12.2e %14s\n", "Eigen CG + IncompleteCholesky (1 thread)", eigenFactorMs, eigenSolveMs,
                 static_cast<long long>(eigen.iterations()), trueResidual(system.matrix, eigenX, rhs), "1.00");
-    for (int t = 0; t < 2; ++t) {
-        const std::string label = "ours, " + std::to_string(ours.blockCount()) + " IC blocks (" + std::to_string(t + 1) + (t ? " threads)" : " thread)");
-        std::printf("%-44s %10.1f %10.1f %10d %12.2e %14.2f\n", label.c_str(), oursFactorMs[t], oursSolveMs[t], report[t].iterations,
-                    trueResidual(system.matrix, oursX[t], rhs), eigenSolveMs / oursSolveMs[t]);
-    }
-    std::printf("(Eigen/ours > 1: ours is faster. The same bits on 1 and 2 threads: %s)\n", oursX[0] == oursX[1] ? "yes" : "NO");
+    for (const Row& row : rows)
+        std::printf("%-44s %10.1f %10.1f %10d %12.2e %14.2f\n", row.label.c_str(), row.factorMs, row.solveMs, row.iterations, row.residual,
+                    eigenSolveMs / row.solveMs);
+    std::printf("(Eigen/ours > 1: ours is faster. The same bits on 1 and 2 threads: %s; the projection uses MIC(0).)\n",
+                rows[0].x == rows[1].x && rows[2].x == rows[3].x ? "yes" : "NO");
 }
 
 }  // namespace

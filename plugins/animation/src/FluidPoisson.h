@@ -39,9 +39,11 @@ void poissonRightHandSide(const MacGrid& grid, const PoissonSystem& system, Eige
 
 /// Conjugate gradients preconditioned by block-Jacobi incomplete Cholesky: the rows are cut into
 /// contiguous blocks (as many as the size asks for, never as the thread count does) and each
-/// diagonal block gets Eigen's IncompleteCholesky (Lin & Moré 1999, zero fill, natural order), so
-/// the blocks' triangular solves run side by side. Matrix-vector products, updates and dot
-/// products run on fixed chunks; the dot products add their chunks in order.
+/// diagonal block gets its own factor, so the blocks' triangular solves run side by side: the
+/// modified incomplete Cholesky MIC(0) of zero fill (Gustafsson 1978; Bridson & Müller-Fischer
+/// 2007, section 4.3: the dropped fill, times τ = 0.97, moved onto the diagonal, one number a row),
+/// or Eigen's IncompleteCholesky (Lin & Moré 1999, natural order). Matrix-vector products, updates
+/// and dot products run on fixed chunks; the dot products add their chunks in order.
 class BlockIcConjugateGradient {
 public:
     BlockIcConjugateGradient();
@@ -49,9 +51,11 @@ public:
     BlockIcConjugateGradient(BlockIcConjugateGradient&&) noexcept;
     BlockIcConjugateGradient& operator=(BlockIcConjugateGradient&&) noexcept;
 
+    enum class Factor : std::uint8_t { ModifiedIncompleteCholesky, EigenIncompleteCholesky };
+
     /// Factorises the blocks of @p matrix (kept by reference: it must outlive the solver), one
     /// block a task on up to @p threads workers. @return false if a block's factorisation fails.
-    bool compute(const SparseMatrix& matrix, int threads);
+    bool compute(const SparseMatrix& matrix, int threads, Factor factor = Factor::ModifiedIncompleteCholesky);
 
     struct Report {
         int iterations = 0;
@@ -64,14 +68,18 @@ public:
     int blockCount() const { return int(m_blocks.size()); }
 
 private:
-    using Factor = Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>;
+    using EigenFactor = Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>;
     struct Block {
         Eigen::Index begin = 0, size = 0;
-        std::unique_ptr<Factor> factor;
+        std::unique_ptr<EigenFactor> eigen;  // EigenIncompleteCholesky only
     };
+    bool factorMic(const Block& block);
+    void applyMic(const Block& block, const Eigen::VectorXd& r, Eigen::VectorXd& z) const;
     void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, int threads) const;
     const SparseMatrix* m_matrix = nullptr;
     std::vector<Block> m_blocks;
+    Factor m_factor = Factor::ModifiedIncompleteCholesky;
+    std::vector<double> m_precon;  // MIC(0): 1/sqrt(e) per row
 };
 
 /// Backward-Euler viscosity (I − νΔt∇²) u_new = u per velocity component (FluidViscosity.cpp),

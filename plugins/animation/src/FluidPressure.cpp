@@ -145,8 +145,9 @@ BlockIcConjugateGradient::~BlockIcConjugateGradient() = default;
 BlockIcConjugateGradient::BlockIcConjugateGradient(BlockIcConjugateGradient&&) noexcept = default;
 BlockIcConjugateGradient& BlockIcConjugateGradient::operator=(BlockIcConjugateGradient&&) noexcept = default;
 
-bool BlockIcConjugateGradient::compute(const SparseMatrix& matrix, int threads) {
+bool BlockIcConjugateGradient::compute(const SparseMatrix& matrix, int threads, Factor factor) {
     m_matrix = &matrix;
+    m_factor = factor;
     m_blocks.clear();
     const Eigen::Index rows = matrix.rows();
     const Eigen::Index count = std::clamp<Eigen::Index>(rows / kMinBlockRows, 1, kMaxBlocks);
@@ -155,25 +156,79 @@ bool BlockIcConjugateGradient::compute(const SparseMatrix& matrix, int threads) 
         m_blocks[std::size_t(b)].begin = rows * b / count;
         m_blocks[std::size_t(b)].size = rows * (b + 1) / count - rows * b / count;
     }
+    m_precon.assign(factor == Factor::ModifiedIncompleteCholesky ? std::size_t(rows) : 0, 0.0);
     std::vector<std::uint8_t> ok(m_blocks.size(), 0);
     // The factorisations are independent: one block a task (the block bounds do not depend on it).
     forEachChunk(threads, std::int64_t(m_blocks.size()), [&](std::int64_t b0, std::int64_t b1) {
         for (std::int64_t b = b0; b < b1; ++b) {
             Block& block = m_blocks[std::size_t(b)];
+            if (factor == Factor::ModifiedIncompleteCholesky) {
+                ok[std::size_t(b)] = factorMic(block);
+                continue;
+            }
             const SparseMatrix sub = matrix.block(block.begin, block.begin, block.size, block.size);
-            block.factor = std::make_unique<Factor>();
-            block.factor->compute(sub);
-            ok[std::size_t(b)] = block.factor->info() == Eigen::Success;
+            block.eigen = std::make_unique<EigenFactor>();
+            block.eigen->compute(sub);
+            ok[std::size_t(b)] = block.eigen->info() == Eigen::Success;
         }
     }, 1);
     return std::all_of(ok.begin(), ok.end(), [](std::uint8_t v) { return v != 0; });
+}
+
+bool BlockIcConjugateGradient::factorMic(const Block& block) {
+    // Bridson & Müller-Fischer's MIC(0) written for any symmetric M-matrix (here the Poisson matrix,
+    // rows in cell order, so a cell's lower neighbours come first): e_r = A_rr − Σ_c (A_rc p_c)² −
+    // τ Σ_c A_rc p_c² Σ_{m > c, m ≠ r} A_cm over the lower neighbours c of r in the block, and the
+    // safety net e_r = A_rr where e_r < σ A_rr.
+    constexpr double tau = 0.97, sigma = 0.25;
+    const SparseMatrix& A = *m_matrix;
+    const Eigen::Index b0 = block.begin, b1 = block.begin + block.size;
+    for (Eigen::Index r = b0; r < b1; ++r) {
+        double diagonal = 0;
+        for (SparseMatrix::InnerIterator it(A, r); it; ++it)
+            if (it.index() == r) diagonal = it.value();
+        double e = diagonal;
+        for (SparseMatrix::InnerIterator it(A, r); it; ++it) {
+            const Eigen::Index c = it.index();
+            if (c >= r || c < b0) continue;
+            const double arc = it.value(), pc = m_precon[std::size_t(c)];
+            double others = 0;
+            for (SparseMatrix::InnerIterator jt(A, c); jt; ++jt)
+                if (jt.index() > c && jt.index() != r && jt.index() < b1) others += jt.value();
+            e -= (arc * pc) * (arc * pc) + tau * arc * others * pc * pc;
+        }
+        if (e < sigma * diagonal) e = diagonal;
+        if (!(e > 0) || !std::isfinite(e)) return false;
+        m_precon[std::size_t(r)] = 1 / std::sqrt(e);
+    }
+    return true;
+}
+
+void BlockIcConjugateGradient::applyMic(const Block& block, const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
+    // L = (E⁻¹ + strictly lower A) E with E = diag(p): solve L q = r forwards, then Lᵀ z = q backwards.
+    const SparseMatrix& A = *m_matrix;
+    const Eigen::Index b0 = block.begin, b1 = block.begin + block.size;
+    for (Eigen::Index i = b0; i < b1; ++i) {
+        double t = r[i];
+        for (SparseMatrix::InnerIterator it(A, i); it; ++it)
+            if (it.index() < i && it.index() >= b0) t -= it.value() * m_precon[std::size_t(it.index())] * z[it.index()];
+        z[i] = t * m_precon[std::size_t(i)];
+    }
+    for (Eigen::Index i = b1 - 1; i >= b0; --i) {
+        double t = z[i];
+        const double pi = m_precon[std::size_t(i)];
+        for (SparseMatrix::InnerIterator it(A, i); it; ++it)
+            if (it.index() > i && it.index() < b1) t -= it.value() * pi * z[it.index()];
+        z[i] = t * pi;
+    }
 }
 
 void BlockIcConjugateGradient::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, int threads) const {
     forEachChunk(threads, std::int64_t(m_blocks.size()), [&](std::int64_t b0, std::int64_t b1) {
         for (std::int64_t b = b0; b < b1; ++b) {
             const Block& block = m_blocks[std::size_t(b)];
-            z.segment(block.begin, block.size) = block.factor->solve(r.segment(block.begin, block.size));
+            if (m_factor == Factor::ModifiedIncompleteCholesky) applyMic(block, r, z);
+            else z.segment(block.begin, block.size) = block.eigen->solve(r.segment(block.begin, block.size));
         }
     }, 1);
 }
