@@ -1,8 +1,12 @@
 #include "isolab/geom/AtomicFolder.h"
 
+#include <cerrno>
+#include <cstring>
 #include <random>
 #include <string>
 #include <system_error>
+
+#include <unistd.h>
 
 namespace isolab {
 
@@ -18,8 +22,11 @@ AtomicFolder::~AtomicFolder() {
 Status AtomicFolder::open() {
     const std::string where = m_target.string();
     std::error_code ec;
-    if (std::filesystem::exists(m_target, ec) && !std::filesystem::is_directory(m_target, ec))
-        return Status::failure("is a file, not a folder", where);
+    if (std::filesystem::exists(m_target, ec)) {
+        if (!std::filesystem::is_directory(m_target, ec)) return Status::failure("is a file, not a folder", where);
+        // Checked now: commit() moving the files into a read-only folder would fail after the work.
+        if (::access(m_target.c_str(), W_OK) != 0) return Status::failure("cannot write into this folder: " + std::string(std::strerror(errno)), where);
+    }
     std::filesystem::path parent = m_target.parent_path();
     if (parent.empty()) parent = ".";
     // The outermost missing ancestor: what a discard must take away again.
