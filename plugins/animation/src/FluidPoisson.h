@@ -80,6 +80,11 @@ private:
     std::vector<Block> m_blocks;
     Factor m_factor = Factor::ModifiedIncompleteCholesky;
     std::vector<double> m_precon;  // MIC(0): 1/sqrt(e) per row
+    // MIC(0)'s triangular factors without the matrix's branches: per row, the in-block neighbours
+    // below (A_rc·p_c) and above (A_mr·p_r), contiguous, so a solve streams them.
+    std::vector<std::int64_t> m_lowerStart, m_upperStart;
+    std::vector<int> m_lowerIndex, m_upperIndex;
+    std::vector<double> m_lowerValue, m_upperValue;
 };
 
 /// Backward-Euler viscosity (I − νΔt∇²) u_new = u per velocity component (FluidViscosity.cpp),

@@ -172,7 +172,28 @@ bool BlockIcConjugateGradient::compute(const SparseMatrix& matrix, int threads, 
             ok[std::size_t(b)] = block.eigen->info() == Eigen::Success;
         }
     }, 1);
-    return std::all_of(ok.begin(), ok.end(), [](std::uint8_t v) { return v != 0; });
+    if (!std::all_of(ok.begin(), ok.end(), [](std::uint8_t v) { return v != 0; })) return false;
+    if (factor == Factor::ModifiedIncompleteCholesky) {
+        m_lowerStart.assign(std::size_t(rows) + 1, 0);
+        m_upperStart.assign(std::size_t(rows) + 1, 0);
+        m_lowerIndex.clear(), m_upperIndex.clear(), m_lowerValue.clear(), m_upperValue.clear();
+        for (const Block& block : m_blocks)
+            for (Eigen::Index r = block.begin; r < block.begin + block.size; ++r) {
+                for (SparseMatrix::InnerIterator it(matrix, r); it; ++it) {
+                    const Eigen::Index c = it.index();
+                    if (c < r && c >= block.begin) {
+                        m_lowerIndex.push_back(int(c));
+                        m_lowerValue.push_back(it.value() * m_precon[std::size_t(c)]);
+                    } else if (c > r && c < block.begin + block.size) {
+                        m_upperIndex.push_back(int(c));
+                        m_upperValue.push_back(it.value() * m_precon[std::size_t(r)]);
+                    }
+                }
+                m_lowerStart[std::size_t(r) + 1] = std::int64_t(m_lowerIndex.size());
+                m_upperStart[std::size_t(r) + 1] = std::int64_t(m_upperIndex.size());
+            }
+    }
+    return true;
 }
 
 bool BlockIcConjugateGradient::factorMic(const Block& block) {
@@ -206,20 +227,18 @@ bool BlockIcConjugateGradient::factorMic(const Block& block) {
 
 void BlockIcConjugateGradient::applyMic(const Block& block, const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
     // L = (E⁻¹ + strictly lower A) E with E = diag(p): solve L q = r forwards, then Lᵀ z = q backwards.
-    const SparseMatrix& A = *m_matrix;
     const Eigen::Index b0 = block.begin, b1 = block.begin + block.size;
     for (Eigen::Index i = b0; i < b1; ++i) {
         double t = r[i];
-        for (SparseMatrix::InnerIterator it(A, i); it; ++it)
-            if (it.index() < i && it.index() >= b0) t -= it.value() * m_precon[std::size_t(it.index())] * z[it.index()];
+        for (std::int64_t e = m_lowerStart[std::size_t(i)]; e < m_lowerStart[std::size_t(i) + 1]; ++e)
+            t -= m_lowerValue[std::size_t(e)] * z[m_lowerIndex[std::size_t(e)]];
         z[i] = t * m_precon[std::size_t(i)];
     }
     for (Eigen::Index i = b1 - 1; i >= b0; --i) {
         double t = z[i];
-        const double pi = m_precon[std::size_t(i)];
-        for (SparseMatrix::InnerIterator it(A, i); it; ++it)
-            if (it.index() > i && it.index() < b1) t -= it.value() * pi * z[it.index()];
-        z[i] = t * pi;
+        for (std::int64_t e = m_upperStart[std::size_t(i)]; e < m_upperStart[std::size_t(i) + 1]; ++e)
+            t -= m_upperValue[std::size_t(e)] * z[m_upperIndex[std::size_t(e)]];
+        z[i] = t * m_precon[std::size_t(i)];
     }
 }
 
