@@ -75,6 +75,8 @@ std::optional<AnimationExportSettings> askSettings(QWidget* parent, const Animat
         box->setRange(1, 8192);
         box->setSuffix(" px");
     }
+    width->setObjectName("exportWidth");
+    height->setObjectName("exportHeight");
     width->setValue(defaults.size.width());
     height->setValue(defaults.size.height());
     auto* sizeRow = new QHBoxLayout;
@@ -83,6 +85,7 @@ std::optional<AnimationExportSettings> askSettings(QWidget* parent, const Animat
     const auto pathRow = [&](const QString& value, bool folder) {
         auto* row = new QHBoxLayout;
         auto* edit = new QLineEdit(value, &dialog);
+        edit->setObjectName(folder ? "exportFolder" : "exportVideo");
         auto* browse = new QPushButton(QObject::tr("Browse…"), &dialog);
         row->addWidget(edit, 1);
         row->addWidget(browse);

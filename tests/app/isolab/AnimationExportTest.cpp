@@ -7,8 +7,13 @@
 #include <catch2/catch.hpp>
 
 #include <QAction>
+#include <QApplication>
+#include <QDialog>
+#include <QDoubleSpinBox>
 #include <QMenuBar>
 #include <QProgressDialog>
+#include <QSpinBox>
+#include <QTimer>
 
 #include <cmath>
 #include <cstdio>
@@ -205,6 +210,25 @@ TEST_CASE("Export animation: the 3-D view's frames of a keyed sphere as a video 
         CHECK(framesSeen == 3);
         CHECK(panels.time() == 0.4);
         CHECK(std::filesystem::is_empty(dir.path()));
+    }
+
+    SECTION("File > Export Animation opens its dialog with the defaults; Cancel there exports nothing") {
+        QString shown;
+        std::vector<double> values;
+        QTimer::singleShot(0, [&] {
+            auto* dialog = qobject_cast<QDialog*>(QApplication::activeModalWidget());
+            if (!dialog) return;
+            shown = dialog->objectName();
+            for (const char* name : {"exportStart", "exportEnd", "exportFps"}) values.push_back(dialog->findChild<QDoubleSpinBox*>(name)->value());
+            for (const char* name : {"exportWidth", "exportHeight"}) values.push_back(dialog->findChild<QSpinBox*>(name)->value());
+            dialog->reject();
+        });
+        exporter->action()->trigger();
+        CHECK(shown == "animationExportDialog");
+        CHECK(values == std::vector<double>{0, 0.9, 24, double(settings.size.width()), double(settings.size.height())});
+        CHECK(framesSeen == 0);
+        CHECK(std::filesystem::is_empty(dir.path()));
+        CHECK(w.errors.isEmpty());
     }
 
     SECTION("bad settings each say what is wrong and write nothing") {

@@ -68,12 +68,10 @@ TEST_CASE("Registry: duplicate video exporter ids, missing extensions and functi
     for (const auto& d : status.diagnostics()) all += d.message + "\n";
     CAPTURE(all);
     CHECK(status.diagnostics().size() == 6);
-    CHECK_THAT(all, Catch::Contains("video exporter id 'video.mp4' is already registered by 'video-one'"));
-    CHECK_THAT(all, Catch::Contains("video exporter id 'video-two.twice' is registered twice"));
-    CHECK_THAT(all, Catch::Contains("video exporter 'video-two.none' lists no extensions"));
-    CHECK_THAT(all, Catch::Contains("extension '.MP4' must be lower case"));
-    CHECK_THAT(all, Catch::Contains("video exporter 'video-two.nofn' has no function"));
-    CHECK_THAT(all, Catch::Contains("video exporter id 'Bad Id' is invalid"));
+    for (const char* expected : {"video exporter id 'video.mp4' is already registered by 'video-one'", "video exporter id 'video-two.twice' is registered twice",
+                                 "video exporter 'video-two.none' lists no extensions", "extension '.MP4' must be lower case",
+                                 "video exporter 'video-two.nofn' has no function", "video exporter id 'Bad Id' is invalid"})
+        CHECK_THAT(all, Catch::Contains(expected));
     // Nothing of the refused registration is kept, not even its valid exporter.
     CHECK(registry.videoExporters().size() == 1);
     CHECK(registry.videoExporterFor("a.mkv") == nullptr);
