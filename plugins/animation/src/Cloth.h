@@ -330,7 +330,7 @@ private:
     ClothSimulation(ParticleSystem system, ClothColliders colliders, ClothSolverOptions options);
 
     void stepImplicit();
-    /// Solves A Δv = b (Workspace: springBlocks, diagonal, preconditioner, rhs → dv) by filtered PCG.
+    /// Solves A Δv = b (Workspace: diagonal, rowBlocks, preconditioner, rhs → dv) by filtered PCG.
     void solveFiltered();
     void stepPositionBased();
     void stepSymplectic();

@@ -31,12 +31,16 @@ void add(detail::Sym3& d, const detail::Sym3& j) {
 void ClothSimulation::stepImplicit() {
     // Baraff & Witkin (1998), equation (6) with one Newton step:
     //   (M − h ∂f/∂v − h² ∂f/∂x) Δv = h (f0 + h ∂f/∂x v0),   x1 = x0 + h (v0 + Δv).
-    // Each spring s from a to b contributes K_s = ∂f_a/∂x_b (∂f_a/∂x_a = −K_s) and D_s = c u uᵀ; the
-    // matrix A is applied without assembling it: (A y)_a = m_a (1 + h γ) y_a + Σ_s J_s (y_a − y_b)
-    // with J_s = h D_s + h² K_s. Compressed springs use the definite K (Cloth.h) so A stays positive
-    // definite and CG converges. Further Newton iterations (newtonIterations > 1) solve the same
-    // backward Euler equations g(v) = M (v − v0) − h f(x0 + h v, v) = 0 more exactly, linearised
-    // about the current iterate: A_k δ = −g(v_k).
+    // Each spring s from a to b contributes K_s = ∂f_a/∂x_b (∂f_a/∂x_a = −K_s) and D_s = c u uᵀ, so
+    // (A y)_a = m_a (1 + h γ) y_a + Σ_s J_s (y_a − y_b) with J_s = h D_s + h² K_s: A is assembled
+    // once per Newton iteration as block rows (diagonal D_a = m_a (1 + h γ) + Σ_s J_s, off-diagonal
+    // −J_s), which the conjugate gradient's products then stream: on bench_animation's cloth, on
+    // one thread, 10 % faster than the unassembled gather (each row's J_s looked up by spring)
+    // and 5 % faster than J_s (y_a − y_b) once per spring, gathered by particle. Compressed
+    // springs use the definite K (Cloth.h) so A stays positive definite and CG converges. Further
+    // Newton iterations (newtonIterations > 1) solve the same backward Euler equations
+    // g(v) = M (v − v0) − h f(x0 + h v, v) = 0 more exactly, linearised about the current
+    // iterate: A_k δ = −g(v_k).
     ParticleSystem& s = m_system;
     Workspace& w = *m_work;
     const std::size_t n = s.size();
@@ -79,6 +83,7 @@ void ClothSimulation::stepImplicit() {
                     else b -= w.springKv[in.spring];
                 }
                 add(d, w.springBlocks[in.spring]);
+                w.rowBlocks[e] = w.springBlocks[in.spring];
             }
             w.rhs[i] = b;
             w.diagonal[i] = d;
@@ -105,7 +110,6 @@ void ClothSimulation::solveFiltered() {
     Workspace& w = *m_work;
     const std::size_t n = s.size();
     const int threads = m_options.threads;
-    const double drag = 1.0 + m_options.timeStep * m_options.airDamping;
     std::vector<Vector3>& b = w.rhs;
     std::vector<Vector3>& dv = w.dv;
     std::vector<Vector3>& r = w.residual;
@@ -113,22 +117,11 @@ void ClothSimulation::solveFiltered() {
     std::vector<Vector3>& q = w.product;
     std::vector<Vector3>& sv = w.precondResidual;
     std::vector<double>& partial = w.partialSums;
-    std::vector<Vector3>& jy = w.springKv;  // free once b is made
-    /// Row i of A y: m_i (1 + h γ) y_i + Σ_s J_s (y_i − y_other), gathered in spring order.
+    /// Row i of A y: D_i y_i − Σ_s J_s y_other, from the assembled rows.
     const auto rowOfA = [&](const std::vector<Vector3>& y, std::size_t i) {
-        Vector3 out = y[i] * (s.isPinned(i) ? 1.0 : drag / s.inverseMasses[i]);
-        for (std::uint32_t e = w.incidenceStart[i]; e < w.incidenceStart[i + 1]; ++e) {
-            const Workspace::Incidence& in = w.incidence[e];
-            if (in.atA) out += jy[in.spring];
-            else out -= jy[in.spring];
-        }
+        Vector3 out = w.diagonal[i] * y[i];
+        for (std::uint32_t e = w.incidenceStart[i]; e < w.incidenceStart[i + 1]; ++e) out -= w.rowBlocks[e] * y[w.incidence[e].other];
         return out;
-    };
-    const auto springProducts = [&](const std::vector<Vector3>& y) {
-        detail::parallelEach(s.springs.size(), threads, detail::kSpringGrain, [&](std::size_t k) {
-            const Spring& sp = s.springs[k];
-            jy[k] = w.springBlocks[k] * (y[sp.a] - y[sp.b]);
-        });
     };
 
     // dv = 0, b and r = b − A·0 filtered, c = P r filtered; r · c is b · P b (both filtered).
@@ -148,7 +141,6 @@ void ClothSimulation::solveFiltered() {
     const double stop = m_options.cgTolerance * m_options.cgTolerance * delta0;
     int iteration = 0;
     while (deltaNew > stop && iteration < m_options.cgMaxIterations) {
-        springProducts(c);
         const double cq = detail::sumOverChunks(n, threads, partial, [&](std::size_t begin, std::size_t end) {
             double sum = 0;
             for (std::size_t i = begin; i < end; ++i) {

@@ -50,11 +50,12 @@ struct ClothSimulation::Workspace {
     /// The constraints by colour (the system's colours, or colourSprings'), each colour in spring order.
     void buildPbdConstraints(const ParticleSystem& system);
 
-    // Implicit Euler: per-spring h·∂f/∂v + h²·∂f/∂x blocks (as the symmetric K of ∂f_a/∂x_b) and
-    // h² K (v_b − v_a), per particle A's diagonal block, and the conjugate-gradient vectors.
+    // Implicit Euler: per-spring h·∂f/∂v + h²·∂f/∂x blocks J (as the symmetric K of ∂f_a/∂x_b) and
+    // h² K (v_b − v_a); A assembled as block rows, the diagonal per particle and the off-diagonal
+    // blocks −J in incidence's order (rowBlocks holds J); the conjugate-gradient vectors.
     std::vector<detail::Sym3> springBlocks;
     std::vector<geom::Vector3> springKv;
-    std::vector<detail::Sym3> diagonal;
+    std::vector<detail::Sym3> diagonal, rowBlocks;
     std::vector<geom::Vector3> rhs, dv, residual, direction, product, precondResidual;
     std::vector<detail::Sym3> preconditioner;  ///< per particle: the inverse of A's diagonal block
 

@@ -156,6 +156,7 @@ ClothSimulation::ClothSimulation(ParticleSystem system, ClothColliders colliders
     w.diagonal.resize(n);
     w.preconditioner.resize(n);
     w.buildIncidence(m_system);
+    w.rowBlocks.resize(w.incidence.size());
     w.buildPbdConstraints(m_system);
     w.inContact.assign(n, 0);
     w.contactNormal.assign(n, Vector3{});
