@@ -26,9 +26,15 @@
 //   stretch after the last run. They agree between our PBD and Bullet's as the iterations grow; at
 //   few iterations Bullet stretches less, as its link projection (PSolve_Links: the correction
 //   (l0^2 - l^2) / (l0^2 + l^2) along the link, no square root) pulls a link stretched far past
-//   l0 back by more than l - l0.
-//   Both cloth solvers are single-threaded (ours has no threads option; Bullet's default soft-body
-//   solver runs on the calling thread), so there is no cloth scaling to report.
+//   l0 back by more than l - l0. Ours sweeps colour by colour (the grid's 12 spring colours, each
+//   colour's constraints at once): from one pinned edge a sweep carries a correction a few springs
+//   on, not across the cloth as a sweep in spring order did, so at 20 iterations the mean stretch
+//   is 1.39 % where the serial sweep had 0.89 %; 25 coloured sweeps give 0.80 %.
+//   Threads: ours on 1 and on 2 (ClothSolverOptions::threads; the same particles to the bit on
+//   either), Bullet's default soft-body solver (btDefaultSoftBodySolver) on the calling thread
+//   only. So PBD / Bullet is given for each of our thread counts against Bullet's one thread, and
+//   the scaling is ours on 2 threads over ours on 1. Each run times PBD on 1 thread, Bullet, PBD
+//   on 2, then the implicit integrator on 1 and on 2.
 //
 // Skinning: a cylinder of 1000 rings x 100 vertices (10^5 vertices, 2 10^5 triangles, with normals),
 // radius 30 mm, 500 mm long, on a chain of 10 bones along it, distance weights (4 influences); each
@@ -129,12 +135,13 @@ ParticleSystem gridCloth() {
     return std::move(*cloth);
 }
 
-ClothSimulation clothSimulation(const ParticleSystem& cloth, Integrator integrator, int iterations) {
+ClothSimulation clothSimulation(const ParticleSystem& cloth, Integrator integrator, int iterations, int threads) {
     ClothSolverOptions o;
     o.integrator = integrator;
     o.timeStep = kTimeStep;
     o.gravity = {0, 0, kGravity};
     o.pbdIterations = iterations;
+    o.threads = threads;
     auto sim = ClothSimulation::create(cloth, {}, o);
     if (!sim) fail(sim.errorText());
     return std::move(*sim);
@@ -242,72 +249,91 @@ ClothShape shapeOf(const std::vector<geom::Point3>& positions, const ParticleSys
 }
 
 struct ClothRow {
+    ClothRow(const char* rowName, int rowThreads, int rowSteps) : name(rowName), threads(rowThreads), steps(rowSteps) {}
     const char* name = "";
+    int threads = 1;
     int steps = 0;
-    double stepsPerSecond = 0;  ///< median
+    std::vector<double> stepsPerSecond;  ///< one per run
     ClothShape shape;
     double cgIterationsPerStep = 0;
+    std::vector<geom::Point3> positions;  ///< after the last run
+    double median() const { return bench::median(stepsPerSecond); }
 };
+
+/// One run of our cloth on row.threads threads: a new simulation (built untimed), row.steps steps.
+void timeOurs(ClothRow& row, const ParticleSystem& cloth, Integrator integrator, int iterations) {
+    ClothSimulation sim = clothSimulation(cloth, integrator, iterations, row.threads);
+    long cg = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < row.steps; ++k) {
+        if (auto st = sim.step(); !st) fail(std::string(row.name) + ": " + st.errorText());
+        cg += sim.lastStepStats().cgIterations;
+    }
+    row.stepsPerSecond.push_back(row.steps / seconds(t0));
+    row.positions = sim.state().positions;
+    row.shape = shapeOf(row.positions, cloth);
+    row.cgIterationsPerStep = double(cg) / row.steps;
+}
+
+/// The load average (/proc/loadavg's first three fields), or "" where there is none: the machine is shared.
+std::string loadAverage() {
+    std::FILE* f = std::fopen("/proc/loadavg", "r");
+    if (!f) return "";
+    double l1 = 0, l5 = 0, l15 = 0;
+    const bool read = std::fscanf(f, "%lf %lf %lf", &l1, &l5, &l15) == 3;
+    std::fclose(f);
+    char text[64] = "";
+    if (read) std::snprintf(text, sizeof text, "%.2f %.2f %.2f", l1, l5, l15);
+    return text;
+}
 
 void runCloth(const Options& o) {
     const ParticleSystem cloth = gridCloth();
-    ClothRow ours, bullet, implicit;
-    ours.name = "Isolab PBD", bullet.name = "Bullet soft body", implicit.name = "Isolab implicit";
-    ours.steps = bullet.steps = o.steps;
-    implicit.steps = o.implicitSteps;
-    std::vector<double> oursSps, bulletSps, implicitSps;
+    ClothRow pbd1{"Isolab PBD", 1, o.steps}, pbd2{"Isolab PBD", 2, o.steps}, bullet{"Bullet soft body", 1, o.steps};
+    ClothRow implicit1{"Isolab implicit", 1, o.implicitSteps}, implicit2{"Isolab implicit", 2, o.implicitSteps};
+    const std::string loadBefore = loadAverage();
     for (int r = 0; r < o.runs; ++r) {
-        {
-            ClothSimulation sim = clothSimulation(cloth, Integrator::PositionBased, o.iterations);
-            const auto t0 = std::chrono::steady_clock::now();
-            for (int k = 0; k < o.steps; ++k)
-                if (auto st = sim.step(); !st) fail("Isolab PBD: " + st.errorText());
-            oursSps.push_back(o.steps / seconds(t0));
-            ours.shape = shapeOf(sim.state().positions, cloth);
-        }
+        timeOurs(pbd1, cloth, Integrator::PositionBased, o.iterations);
         {
             BulletCloth sim(cloth, o.iterations);
             const auto t0 = std::chrono::steady_clock::now();
             for (int k = 0; k < o.steps; ++k) sim.step();
-            bulletSps.push_back(o.steps / seconds(t0));
+            bullet.stepsPerSecond.push_back(o.steps / seconds(t0));
             bullet.shape = shapeOf(sim.positions(), cloth);
         }
+        timeOurs(pbd2, cloth, Integrator::PositionBased, o.iterations);
     }
     for (int r = 0; r < o.runs; ++r) {
-        ClothSimulation sim = clothSimulation(cloth, Integrator::ImplicitEuler, o.iterations);
-        long cg = 0;
-        const auto t0 = std::chrono::steady_clock::now();
-        for (int k = 0; k < o.implicitSteps; ++k) {
-            if (auto st = sim.step(); !st) fail("Isolab implicit: " + st.errorText());
-            cg += sim.lastStepStats().cgIterations;
-        }
-        implicitSps.push_back(o.implicitSteps / seconds(t0));
-        implicit.shape = shapeOf(sim.state().positions, cloth);
-        implicit.cgIterationsPerStep = double(cg) / o.implicitSteps;
+        timeOurs(implicit1, cloth, Integrator::ImplicitEuler, o.iterations);
+        timeOurs(implicit2, cloth, Integrator::ImplicitEuler, o.iterations);
     }
-    ours.stepsPerSecond = bench::median(oursSps);
-    bullet.stepsPerSecond = bench::median(bulletSps);
-    implicit.stepsPerSecond = bench::median(implicitSps);
+    const bool same = pbd1.positions == pbd2.positions && implicit1.positions == implicit2.positions;
 
-    std::printf("Cloth %d x %d particles (%zu springs), h = 1/240 s, %d PBD iterations, from rest; median of %d runs, 1 thread\n", kGrid,
-                kGrid, cloth.springs.size(), o.iterations, o.runs);
-    std::printf("Bullet %s (%s), btSoftRigidDynamicsWorld, piterations %d\n", ISOLAB_BENCH_BULLET_MODULE,
-                sizeof(btScalar) == 8 ? "double" : "float", o.iterations);
-    std::printf("%-18s %6s %10s %9s | %10s %10s %8s %8s | %s\n", "solver", "steps", "steps/s", "ms/step", "lowest z", "mean z",
-                "stretch", "(max)", "ratio");
+    std::printf("Cloth %d x %d particles (%zu springs), h = 1/240 s, %d PBD iterations, from rest; median of %d runs; load average %s before, %s after\n",
+                kGrid, kGrid, cloth.springs.size(), o.iterations, o.runs, loadBefore.c_str(), loadAverage().c_str());
+    std::printf("Bullet %s (%s), btSoftRigidDynamicsWorld, piterations %d, single-threaded (btDefaultSoftBodySolver)\n",
+                ISOLAB_BENCH_BULLET_MODULE, sizeof(btScalar) == 8 ? "double" : "float", o.iterations);
+    std::printf("%-18s %7s %6s %10s %9s | %10s %10s %8s %8s | %s\n", "solver", "threads", "steps", "steps/s", "ms/step", "lowest z",
+                "mean z", "stretch", "(max)", "ratio");
     const auto row = [](const ClothRow& c, const std::string& ratio) {
-        std::printf("%-18s %6d %10.1f %9.3f | %8.4f m %8.4f m %7.2f%% %7.1f%% | %s\n", c.name, c.steps, c.stepsPerSecond,
-                    1000 / c.stepsPerSecond, c.shape.lowestZ, c.shape.meanZ, 100 * c.shape.meanStretch, 100 * c.shape.maxStretch,
-                    ratio.c_str());
+        std::printf("%-18s %7d %6d %10.1f %9.3f | %8.4f m %8.4f m %7.2f%% %7.1f%% | %s\n", c.name, c.threads, c.steps, c.median(),
+                    1000 / c.median(), c.shape.lowestZ, c.shape.meanZ, 100 * c.shape.meanStretch, 100 * c.shape.maxStretch, ratio.c_str());
     };
-    char text[128];
-    std::snprintf(text, sizeof text, "Isolab PBD / Bullet = %.2f (steps/s; > 1: we are faster)", ours.stepsPerSecond / bullet.stepsPerSecond);
-    row(ours, text);
+    char text[160];
+    std::snprintf(text, sizeof text, "Isolab PBD / Bullet = %.2f (steps/s; > 1: we are faster)", pbd1.median() / bullet.median());
+    row(pbd1, text);
+    std::snprintf(text, sizeof text, "Isolab PBD / Bullet = %.2f; 2-thread scaling %.2f", pbd2.median() / bullet.median(),
+                  pbd2.median() / pbd1.median());
+    row(pbd2, text);
     row(bullet, "");
-    std::snprintf(text, sizeof text, "implicit / Isolab PBD = %.3f (steps/s), %.1f CG iterations/step", implicit.stepsPerSecond / ours.stepsPerSecond,
-                  implicit.cgIterationsPerStep);
-    row(implicit, text);
-    std::printf("Cloth threads: both solvers are single-threaded (no 2-thread figure).\n\n");
+    std::snprintf(text, sizeof text, "implicit / Isolab PBD = %.3f (1 thread each), %.1f CG iterations/step", implicit1.median() / pbd1.median(),
+                  implicit1.cgIterationsPerStep);
+    row(implicit1, text);
+    std::snprintf(text, sizeof text, "2-thread scaling %.2f", implicit2.median() / implicit1.median());
+    row(implicit2, text);
+    std::printf("Cloth threads: ours gives the same particles on 1 and 2 threads: %s. Bullet's soft body has no threads.\n\n",
+                same ? "yes" : "NO (a bug)");
+    if (!same) fail("the cloth's particles differ between 1 and 2 threads");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,7 +1,8 @@
 # bench_animation: the animation plugin's cloth and skinning side by side with peers (issue 15,
-# "Speed"): a 100 x 100 cloth, steps per second of our position-based integrator against Bullet's
-# soft bodies (btSoftRigidDynamicsWorld, btSoftBodyHelpers::CreatePatch) at the same step, iteration
-# count, springs, masses, gravity and pins, our implicit integrator for reference; and skinning of a
+# "Speed"): a 100 x 100 cloth, steps per second of our position-based integrator on 1 and 2 threads
+# against Bullet's single-threaded soft bodies (btSoftRigidDynamicsWorld, btSoftBodyHelpers::CreatePatch)
+# at the same step, iteration count, springs, masses, gravity and pins, our implicit integrator on 1
+# and 2 threads for reference; and skinning of a
 # 10^5-vertex mesh per frame (LBS and DQS on 1 and 2 threads) against a plain single-threaded LBS
 # written with Eigen. Built only when Bullet is found (Debian's libbullet-dev; scripts/setup --peers),
 # through pkg-config: Bullet's CMake config gives paths relative to BULLET_ROOT_DIR. The
