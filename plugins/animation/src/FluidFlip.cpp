@@ -78,6 +78,7 @@ void particlesToGrid(MacGrid& grid, const std::vector<geom::Point3>& positions, 
                     for (int c = 0; c < (dims == 2 ? 4 : 8); ++c) {
                         const std::array<int, 3> n{i0[0] + (c & 1), i0[1] + ((c >> 1) & 1), dims == 3 ? i0[2] + ((c >> 2) & 1) : 0};
                         if (n[0] < 0 || n[1] < 0 || n[2] < 0 || n[0] >= d[0] || n[1] >= d[1] || n[2] >= d[2]) continue;
+                        if (n[slabAxis] < lo || n[slabAxis] >= layerHi(s)) continue;  // only a particle outside the domain reaches past its slab
                         const double wc = ((c & 1) ? t[0] : 1 - t[0]) * ((c & 2) ? t[1] : 1 - t[1]) * (dims == 3 ? ((c & 4) ? t[2] : 1 - t[2]) : 1.0);
                         const std::size_t local = grid.faceIndex(a, n[0], n[1], n[2]) - plane * std::size_t(lo);
                         w[local] += wc;
