@@ -10,6 +10,7 @@
 #include <functional>
 
 #include "core/SplineEditing.h"
+#include "docks/EditorDockBody.h"
 #include "docks/PluginPanels.h"
 #include "docks/TimelineDock.h"
 #include "isolab/plugin/Parameter.h"
@@ -50,20 +51,17 @@ NodeId figureOf(const Scene& scene, NodeId id) {
 PoseEditor::PoseEditor(PluginPanels& panels, SurfaceView* view, QWidget* parent)
     : QDockWidget(tr("Pose"), parent), m_panels(panels), m_view(view) {
     setObjectName("poseDock");
-    auto* content = new QWidget(this);
-    auto* layout = new QVBoxLayout(content);
-    layout->setContentsMargins(4, 4, 4, 4);
-    m_hint = new QLabel(tr("Select a figure, or click one of its bones in the 3-D view: its joints are drawn there. "
-                           "Drag a joint and release it: the joints above it turn to reach that point (inverse kinematics), "
-                           "keyed at the Timeline's time."),
-                        content);
-    m_hint->setWordWrap(true);
-    m_form = new QWidget(content);
-    auto* form = new QFormLayout(m_form);
-    form->setContentsMargins(0, 0, 0, 0);
-    m_summary = new QLabel(m_form);
-    m_summary->setObjectName("poseSummary");
-    m_summary->setWordWrap(true);
+    const EditorDockBody body = makeEditorDockBody(this,
+                                                   tr("Select a figure, or click one of its bones in the 3-D view: its joints are drawn there. "
+                                                      "Drag a joint and release it: the joints above it turn to reach that point (inverse "
+                                                      "kinematics), keyed at the Timeline's time."),
+                                                   "pose");
+    m_hint = body.hint;
+    m_form = body.form;
+    m_summary = body.summary;
+    m_status = body.status;
+    m_status->setStyleSheet({});  // results, not only errors
+    QFormLayout* form = body.formLayout;
     m_effectorLabel = new QLabel(tr("none: press a joint in the 3-D view"), m_form);
     m_effectorLabel->setObjectName("poseEffector");
     m_chain = new QSpinBox(m_form);
@@ -78,20 +76,12 @@ PoseEditor::PoseEditor(PluginPanels& panels, SurfaceView* view, QWidget* parent)
     m_method->setToolTip(tr("DLS turns the chain's joints together, smoothly; CCD one joint at a time from the effector up"));
     auto* limits = new QLabel(tr("Joint limits: a joint's 'joint_limits' property (Scene dock), degrees zmin zmax xmin xmax ymin ymax."), m_form);
     limits->setWordWrap(true);
-    m_status = new QLabel(m_form);
-    m_status->setObjectName("poseStatus");
-    m_status->setWordWrap(true);
-    form->addRow(m_summary);
     form->addRow(tr("Effector"), m_effectorLabel);
     form->addRow(tr("Joints that turn"), m_chain);
     form->addRow(tr("Method"), m_method);
     form->addRow(limits);
     form->addRow(m_status);
-    layout->addWidget(m_hint);
-    layout->addWidget(m_form, 1);
-    layout->addStretch(1);
-    setWidget(content);
-    m_form->hide();
+    body.layout->addStretch(1);
 
     connect(&m_panels, &PluginPanels::sceneChanged, this, [this] {
         if (m_figure == kNoNode) return;

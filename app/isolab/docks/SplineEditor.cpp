@@ -17,6 +17,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "EditorDockBody.h"
 #include "PluginPanels.h"
 #include "isolab/plugin/SceneDisplay.h"
 #include "isolab/plugin/SceneQuery.h"
@@ -62,20 +63,15 @@ std::vector<double> shownKnots(const plugin::Node& node, const char* key, const 
 SplineEditor::SplineEditor(PluginPanels& panels, SurfaceView* view, QWidget* parent)
     : QDockWidget(tr("Spline"), parent), m_panels(panels), m_view(view) {
     setObjectName("splineEditorDock");
-    auto* content = new QWidget(this);
-    auto* layout = new QVBoxLayout(content);
-    layout->setContentsMargins(4, 4, 4, 4);
-    m_hint = new QLabel(tr("Select a curve or surface in the Scene dock to edit it: drag its control points in the 3-D view, "
-                           "or edit them, the weights, degree and knots here. Make one with Plugins > Splines."),
-                        content);
-    m_hint->setWordWrap(true);
-    m_form = new QWidget(content);
-    auto* form = new QFormLayout(m_form);
-    form->setContentsMargins(0, 0, 0, 0);
-
-    m_summary = new QLabel(m_form);
-    m_summary->setObjectName("splineSummary");
-    m_summary->setWordWrap(true);
+    const EditorDockBody body = makeEditorDockBody(this,
+                                                   tr("Select a curve or surface in the Scene dock to edit it: drag its control points in the "
+                                                      "3-D view, or edit them, the weights, degree and knots here. Make one with Plugins > Splines."),
+                                                   "spline");
+    m_hint = body.hint;
+    m_form = body.form;
+    m_summary = body.summary;
+    m_status = body.status;
+    QFormLayout* form = body.formLayout;
 
     m_showPolygon = new QCheckBox(tr("Control net"), m_form);
     m_showPolygon->setObjectName("splineShowNet");
@@ -162,12 +158,6 @@ SplineEditor::SplineEditor(PluginPanels& panels, SurfaceView* view, QWidget* par
     ops2->addWidget(toNurbs);
     ops2->addStretch(1);
 
-    m_status = new QLabel(m_form);
-    m_status->setObjectName("splineStatus");
-    m_status->setWordWrap(true);
-    m_status->setStyleSheet("color: #d04030");
-
-    form->addRow(m_summary);
     form->addRow(tr("Show"), shows);
     form->addRow(tr("Joins"), joins);
     form->addRow(m_table);
@@ -178,10 +168,6 @@ SplineEditor::SplineEditor(PluginPanels& panels, SurfaceView* view, QWidget* par
     form->addRow(tr("Knot"), ops);
     form->addRow(ops2);
     form->addRow(m_status);
-    layout->addWidget(m_hint);
-    layout->addWidget(m_form, 1);
-    setWidget(content);
-    m_form->hide();
 
     for (QCheckBox* box : {m_showPolygon, m_showKnots, m_showComb}) connect(box, &QCheckBox::toggled, this, [this] { updateOverlay(); });
     connect(m_combScale, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { updateOverlay(); });

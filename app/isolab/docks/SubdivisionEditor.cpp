@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "EditorDockBody.h"
 #include "PluginPanels.h"
 #include "core/SplineEditing.h"
 #include "isolab/geom/MeshIO.h"
@@ -38,19 +39,15 @@ QString number(double v) { return QString::number(v, 'g', 6); }
 SubdivisionEditor::SubdivisionEditor(PluginPanels& panels, SurfaceView* view, QWidget* parent)
     : QDockWidget(tr("Subdivision"), parent), m_panels(panels), m_view(view) {
     setObjectName("subdivisionEditorDock");
-    auto* content = new QWidget(this);
-    auto* layout = new QVBoxLayout(content);
-    layout->setContentsMargins(4, 4, 4, 4);
-    m_hint = new QLabel(tr("Select a mesh made by the Subdivision surface panel in the Scene dock: its control cage is drawn over it, "
-                           "and clicking a cage edge or vertex there creases it or makes it a corner."),
-                        content);
-    m_hint->setWordWrap(true);
-    m_form = new QWidget(content);
-    auto* form = new QFormLayout(m_form);
-    form->setContentsMargins(0, 0, 0, 0);
-    m_summary = new QLabel(m_form);
-    m_summary->setObjectName("subdivisionSummary");
-    m_summary->setWordWrap(true);
+    const EditorDockBody body = makeEditorDockBody(this,
+                                                   tr("Select a mesh made by the Subdivision surface panel in the Scene dock: its control cage is "
+                                                      "drawn over it, and clicking a cage edge or vertex there creases it or makes it a corner."),
+                                                   "subdivision");
+    m_hint = body.hint;
+    m_form = body.form;
+    m_summary = body.summary;
+    m_status = body.status;
+    QFormLayout* form = body.formLayout;
     m_sharpness = new QDoubleSpinBox(m_form);
     m_sharpness->setObjectName("subdivisionSharpness");
     m_sharpness->setRange(0.1, 10);
@@ -65,20 +62,11 @@ SubdivisionEditor::SubdivisionEditor(PluginPanels& panels, SurfaceView* view, QW
     m_remove->setToolTip(tr("Remove the selected crease or corner (one undo step)"));
     auto* hint = new QLabel(tr("Click a cage edge in the 3-D view to crease it, a cage vertex to make it a corner; click again to remove."), m_form);
     hint->setWordWrap(true);
-    m_status = new QLabel(m_form);
-    m_status->setObjectName("subdivisionStatus");
-    m_status->setWordWrap(true);
-    m_status->setStyleSheet("color: #d04030");
-    form->addRow(m_summary);
     form->addRow(tr("Sharpness"), m_sharpness);
     form->addRow(hint);
     form->addRow(m_list);
     form->addRow(QString(), m_remove);
     form->addRow(m_status);
-    layout->addWidget(m_hint);
-    layout->addWidget(m_form, 1);
-    setWidget(content);
-    m_form->hide();
 
     connect(m_remove, &QPushButton::clicked, this, [this] {
         const int row = m_list->currentRow();

@@ -31,6 +31,7 @@
 #include "docks/PluginPanels.h"
 #include "docks/SceneDock.h"
 #include "views/SurfaceView.h"
+#include "isolab/plugin/Command.h"
 #include "isolab/plugin/Scene.h"
 #include "isolab/plugin/ui/ParameterForm.h"
 #include "isolab/volume/VolumeIO.h"
@@ -151,6 +152,20 @@ struct PanelsWindow {
         REQUIRE(sceneDock);
     }
 };
+
+/// Adds a sphere primitive of @p radius about the origin to @p w's scene and selects it in the
+/// shown Scene dock (so the Timeline and the editors take it); its node id.
+inline plugin::NodeId addSelectedBall(PanelsWindow& w, double radius, std::int64_t resolution = 24) {
+    REQUIRE(w.panels->push(std::make_unique<plugin::AddNodeCommand>(plugin::singleNode(
+        "primitive", "ball",
+        {{"shape", plugin::Value(std::string("sphere"))}, {"radius", plugin::Value(radius)}, {"resolution", plugin::Value(resolution)}}))));
+    settle();
+    const plugin::NodeId ball = w.panels->scene()->findByType("primitive").back();
+    w.sceneDock->show();
+    w.sceneDock->selectNode(ball);
+    settle();
+    return ball;
+}
 
 /// The fixture of the scene-editing tests (TEST_CASE_METHOD): the window @c w (a PanelsWindow or
 /// a test's own kind of one) and what the tests reach through it: its plugin panels, 3-D view,

@@ -58,13 +58,7 @@ TEST_CASE("Curve editor: a dragged key moves in time and value as one undo step,
     app::TimelineDock* timeline = panels.timeline();
     timeline->toggleViewAction()->trigger();
     REQUIRE(test::waitUntil([&] { return timeline->isVisible(); }));
-    REQUIRE(panels.push(std::make_unique<plugin::AddNodeCommand>(plugin::singleNode(
-        "primitive", "ball", {{"shape", plugin::Value(std::string("sphere"))}, {"radius", plugin::Value(10.0)}, {"resolution", plugin::Value(std::int64_t{16})}}))));
-    test::settle();
-    const plugin::NodeId ball = panels.scene()->findByType("primitive").front();
-    w.sceneDock->show();
-    w.sceneDock->selectNode(ball);
-    test::settle();
+    const plugin::NodeId ball = test::addSelectedBall(w, 10, 16);
     REQUIRE(timeline->node() == ball);
     timeline->setProperty("radius");
     REQUIRE(timeline->property() == "radius");

@@ -44,13 +44,7 @@ TEST_CASE("Timeline dock: keys move the selected model with the time, each edit 
     REQUIRE(test::waitUntil([&] { return timeline->isVisible(); }));
 
     // A sphere of radius 10 about the origin.
-    REQUIRE(panels.push(std::make_unique<plugin::AddNodeCommand>(plugin::singleNode(
-        "primitive", "ball", {{"shape", plugin::Value(std::string("sphere"))}, {"radius", plugin::Value(10.0)}, {"resolution", plugin::Value(std::int64_t{24})}}))));
-    test::settle();
-    const plugin::NodeId ball = panels.scene()->findByType("primitive").front();
-    w.sceneDock->show();
-    w.sceneDock->selectNode(ball);
-    test::settle();
+    const plugin::NodeId ball = test::addSelectedBall(w, 10);
     REQUIRE(timeline->node() == ball);
     CHECK(timeline->property() == "transform");
     CHECK(timeline->keys().empty());
