@@ -36,9 +36,9 @@ void addSpring(ParticleSystem& s, std::uint32_t a, std::uint32_t b, const Spring
     s.springs.push_back({a, b, rest, p.stiffness, p.damping, p.pbdStiffness, kind});
 }
 
-/// The grid's 12-colour partition: a particle has up to 12 springs, so none has fewer. Springs of
-/// one family and direction that start at rows or columns of one parity never meet (two apart
-/// for the bend springs: the parity of i/2 or j/2).
+/// The grid's 12-colour partition, as few colours as there can be (an inner particle has 12
+/// springs), two per family and direction: springs of one family and direction that start on
+/// columns (rows) of one parity never share a particle; bend springs, two long, by that of i/2 (j/2).
 enum GridColour : std::uint32_t { Right = 0, Up = 2, Diagonal = 4, AntiDiagonal = 6, BendRight = 8, BendUp = 10 };
 void addGridSpring(ParticleSystem& s, std::uint32_t a, std::uint32_t b, const SpringParameters& p, SpringKind kind,
                    std::uint32_t colour) {
@@ -119,7 +119,8 @@ std::vector<std::uint32_t> colourSprings(const ParticleSystem& s) {
     std::vector<std::vector<std::uint64_t>> taken(s.size());
     std::vector<std::uint32_t> colours(s.springs.size());
     for (std::size_t k = 0; k < s.springs.size(); ++k) {
-        std::vector<std::uint64_t>&ta = taken[s.springs[k].a], &tb = taken[s.springs[k].b];
+        std::vector<std::uint64_t>& ta = taken[s.springs[k].a];
+        std::vector<std::uint64_t>& tb = taken[s.springs[k].b];
         std::size_t word = 0;
         std::uint64_t used = 0;
         for (;; ++word) {

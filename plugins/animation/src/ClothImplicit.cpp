@@ -60,23 +60,13 @@ void ClothSimulation::stepImplicit() {
         // − M (v − v0) on the later ones) and A's diagonal block M (1 + h γ) + Σ J.
         detail::parallelEach(n, threads, detail::kParticleGrain, [&](std::size_t i) {
             const bool pinned = s.isPinned(i);
-            Vector3 f;
-            if (!pinned) {
-                const double m = 1.0 / s.inverseMasses[i];
-                f = m_options.gravity * m - s.velocities[i] * (m_options.airDamping * m);
-            }
-            const std::uint32_t begin = w.incidenceStart[i], end = w.incidenceStart[i + 1];
-            for (std::uint32_t e = begin; e < end; ++e) {
-                const Workspace::Incidence& in = w.incidence[e];
-                if (in.atA) f += w.springForce[in.spring];
-                else f -= w.springForce[in.spring];
-            }
+            const Vector3 f = w.particleForce(s, m_options, i);
             w.force[i] = f;
             Vector3 b = f * h;
             if (newton > 0 && !pinned) b -= (s.velocities[i] - w.startVelocities[i]) / s.inverseMasses[i];
             const double m = pinned ? 1.0 : drag / s.inverseMasses[i];
             detail::Sym3 d{m, 0, 0, m, 0, m};
-            for (std::uint32_t e = begin; e < end; ++e) {
+            for (std::uint32_t e = w.incidenceStart[i]; e < w.incidenceStart[i + 1]; ++e) {
                 const Workspace::Incidence& in = w.incidence[e];
                 if (newton == 0) {
                     if (in.atA) b += w.springKv[in.spring];

@@ -32,6 +32,20 @@ struct ClothSimulation::Workspace {
     std::vector<Incidence> incidence;
     void buildIncidence(const ParticleSystem& system);
     std::vector<geom::Vector3> springForce;  ///< per spring: its force on a (N)
+    /// Particle i's force (N): gravity and drag (none on a pinned particle), then its springs' in
+    /// spring order (springForce made).
+    geom::Vector3 particleForce(const ParticleSystem& s, const ClothSolverOptions& o, std::size_t i) const {
+        geom::Vector3 f;
+        if (!s.isPinned(i)) {
+            const double m = 1.0 / s.inverseMasses[i];
+            f = o.gravity * m - s.velocities[i] * (o.airDamping * m);
+        }
+        for (std::uint32_t e = incidenceStart[i]; e < incidenceStart[i + 1]; ++e) {
+            if (incidence[e].atA) f += springForce[incidence[e].spring];
+            else f -= springForce[incidence[e].spring];
+        }
+        return f;
+    }
     std::vector<double> partialSums;         ///< per fixed chunk (detail::sumOverChunks)
 
     // Position-based: the springs as distance constraints, grouped by colour (no two of a colour

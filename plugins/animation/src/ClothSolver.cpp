@@ -226,19 +226,8 @@ void ClothSimulation::computeForces() {
     computeSpringTerms(false, false);
     const ParticleSystem& s = m_system;
     Workspace& w = *m_work;
-    detail::parallelEach(s.size(), m_options.threads, detail::kParticleGrain, [&](std::size_t i) {
-        Vector3 f;
-        if (!s.isPinned(i)) {
-            const double m = 1.0 / s.inverseMasses[i];
-            f = m_options.gravity * m - s.velocities[i] * (m_options.airDamping * m);
-        }
-        for (std::uint32_t e = w.incidenceStart[i]; e < w.incidenceStart[i + 1]; ++e) {
-            const Workspace::Incidence& in = w.incidence[e];
-            if (in.atA) f += w.springForce[in.spring];
-            else f -= w.springForce[in.spring];
-        }
-        w.force[i] = f;
-    });
+    detail::parallelEach(s.size(), m_options.threads, detail::kParticleGrain,
+                         [&](std::size_t i) { w.force[i] = w.particleForce(s, m_options, i); });
 }
 
 void ClothSimulation::stepSymplectic() {
