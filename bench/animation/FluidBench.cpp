@@ -2,7 +2,8 @@
 // pressure solve side by side with Eigen's (issue 15, "Speed"; DESIGN.md, "Performance").
 //
 // Steps per second, medians of --runs runs (3), on 1 and 2 threads (StableFluidOptions::threads,
-// FlipOptions::threads), and the 2-thread scaling ratio:
+// FlipOptions::threads) in alternating runs (a change of the shared machine's load falls on both),
+// and the 2-thread scaling ratio:
 //   - stable fluids (MacCormack advection, viscosity 1e-4 m²/s, gravity, the default pressure
 //     solver: LDLT in 2D, our CG in 3D) on a unit square of 256 x 256 cells and a unit cube of
 //     64 x 64 x 64, free-slip walls, from a random velocity (uniform in [-1, 1] m/s per face, made
@@ -18,8 +19,9 @@
 // residual 1e-8; the table gives the factorisation and the solve separately, the iterations, and
 // the true residual |b - Ax| / |b| each reached. Eigen is built without OpenMP here, so it runs on
 // one thread; ours on 1 and 2, preconditioned by block-Jacobi MIC(0) (what the projection uses)
-// and, for comparison, by Eigen's IncompleteCholesky per block: the cut blocks cost the latter
-// some iterations over Eigen's single factor, which MIC(0) wins back several times over.
+// and, for comparison, by Eigen's IncompleteCholesky per block (the cut blocks cost iterations
+// over Eigen's single factor; MIC(0) wins some back and is one number a row). Each run times every
+// solver in turn.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -66,44 +68,49 @@ std::string name(const std::array<int, 3>& c) {
     return c[2] == 1 ? std::to_string(c[0]) + "x" + std::to_string(c[1]) : std::to_string(c[0]) + "x" + std::to_string(c[1]) + "x" + std::to_string(c[2]);
 }
 
-/// Steps per second, the median of @p runs runs of @p steps steps of a simulation made by @p make.
+/// Steps per second on 1 and 2 threads, the medians of @p runs runs of @p steps steps of the
+/// simulations made by @p make(threads); the runs alternate 1 and 2 threads, so that a change in
+/// the machine's load falls on both.
 template <class Make>
-double stepsPerSecond(int runs, int steps, const Make& make) {
-    auto solver = make();
-    if (auto ok = solver.step(0.001); !ok) fail(ok.errorText());
-    const double ms = medianMs(runs, [&] {
-        for (int s = 0; s < steps; ++s)
-            if (auto ok = solver.step(0.001); !ok) fail(ok.errorText());
-    });
-    return steps / (ms / 1000);
+std::array<double, 2> stepsPerSecond(int runs, int steps, const Make& make) {
+    auto one = make(1), two = make(2);
+    std::array<std::vector<double>, 2> rates;
+    for (auto* solver : {&one, &two})
+        if (auto ok = solver->step(0.001); !ok) fail(ok.errorText());  // factorises
+    for (int r = 0; r < runs; ++r)
+        for (int t = 0; t < 2; ++t) {
+            auto& solver = t == 0 ? one : two;
+            const auto t0 = std::chrono::steady_clock::now();
+            for (int s = 0; s < steps; ++s)
+                if (auto ok = solver.step(0.001); !ok) fail(ok.errorText());
+            rates[std::size_t(t)].push_back(steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+    return {median(rates[0]), median(rates[1])};
 }
 
 void runSolvers(int runs) {
-    std::printf("\nfluid: steps per second (median of %d runs), dt = 1 ms\n", runs);
+    std::printf("\nfluid: steps per second (median of %d runs, 1 and 2 threads alternating), dt = 1 ms\n", runs);
     std::printf("%-34s %12s %12s %10s\n", "solver, grid", "1 thread", "2 threads", "2T / 1T");
     for (const std::array<int, 3> cells : {std::array<int, 3>{256, 256, 1}, std::array<int, 3>{64, 64, 64}}) {
         const int steps = cells[2] == 1 ? 10 : 3;
-        double stable[2], flip[2];
         std::size_t particles = 0;
-        for (int t = 0; t < 2; ++t) {
-            stable[t] = stepsPerSecond(runs, steps, [&] {
-                StableFluidOptions options;
-                options.viscosity = 1e-4;
-                options.threads = t + 1;
-                auto solver = StableFluidSolver::create(unitGrid(cells), options);
-                if (!solver) fail(solver.errorText());
-                randomise(solver->grid());
-                return std::move(*solver);
-            });
-            flip[t] = stepsPerSecond(runs, steps, [&] {
-                FlipOptions options;
-                options.threads = t + 1;
-                auto solver = FlipSolver::create(unitGrid(cells), options);
-                if (!solver) fail(solver.errorText());
-                particles = solver->addLiquidBox({0, 0, 0}, {0.4, 0.8, 1});
-                return std::move(*solver);
-            });
-        }
+        const auto stable = stepsPerSecond(runs, steps, [&](int threads) {
+            StableFluidOptions options;
+            options.viscosity = 1e-4;
+            options.threads = threads;
+            auto solver = StableFluidSolver::create(unitGrid(cells), options);
+            if (!solver) fail(solver.errorText());
+            randomise(solver->grid());
+            return std::move(*solver);
+        });
+        const auto flip = stepsPerSecond(runs, steps, [&](int threads) {
+            FlipOptions options;
+            options.threads = threads;
+            auto solver = FlipSolver::create(unitGrid(cells), options);
+            if (!solver) fail(solver.errorText());
+            particles = solver->addLiquidBox({0, 0, 0}, {0.4, 0.8, 1});
+            return std::move(*solver);
+        });
         const std::string pressure = cells[2] == 1 ? "LDLT" : "CG";
         std::printf("%-34s %12.2f %12.2f %10.2f\n", ("stable fluids " + name(cells) + " (" + pressure + ")").c_str(), stable[0], stable[1], stable[1] / stable[0]);
         std::printf("%-34s %12.2f %12.2f %10.2f\n", ("FLIP " + name(cells) + " (" + std::to_string(particles) + " particles)").c_str(), flip[0], flip[1],
@@ -126,51 +133,57 @@ void runPressurePeer(int runs) {
 
     using EigenCg = Eigen::ConjugateGradient<detail::SparseMatrix, Eigen::Lower | Eigen::Upper,
                                              Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>;
-    EigenCg eigen;
-    const double eigenFactorMs = medianMs(runs, [&] { eigen.compute(system.matrix); });
-    if (eigen.info() != Eigen::Success) fail("Eigen's incomplete Cholesky failed");
-    eigen.setTolerance(tolerance);
-    eigen.setMaxIterations(maxIterations);
-    Eigen::VectorXd eigenX;
-    const double eigenSolveMs = medianMs(runs, [&] { eigenX = eigen.solve(rhs); });
-
+    using Factor = detail::BlockIcConjugateGradient::Factor;
     struct Row {
         std::string label;
-        double factorMs, solveMs, residual;
-        int iterations;
+        std::vector<double> factorMs, solveMs;
+        int iterations = 0;
         Eigen::VectorXd x;
     };
-    std::vector<Row> rows;
-    using Factor = detail::BlockIcConjugateGradient::Factor;
-    for (const Factor factor : {Factor::ModifiedIncompleteCholesky, Factor::EigenIncompleteCholesky})
-        for (int t = 1; t <= 2; ++t) {
-            detail::BlockIcConjugateGradient ours;
-            Row row;
-            row.factorMs = medianMs(runs, [&] {
-                if (!ours.compute(system.matrix, t, factor)) fail("our block preconditioner failed");
-            });
-            detail::BlockIcConjugateGradient::Report report;
-            row.solveMs = medianMs(runs, [&] {
+    // Row 0 is Eigen's; then ours by preconditioner and threads. Each run times every row in turn.
+    EigenCg eigen;
+    eigen.setTolerance(tolerance);
+    eigen.setMaxIterations(maxIterations);
+    std::vector<detail::BlockIcConjugateGradient> ours(4);
+    const Factor factors[4] = {Factor::ModifiedIncompleteCholesky, Factor::ModifiedIncompleteCholesky, Factor::EigenIncompleteCholesky, Factor::EigenIncompleteCholesky};
+    std::vector<Row> rows(5);
+    for (int r = 0; r < runs; ++r)
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            Row& row = rows[k];
+            const int threads = k == 0 ? 1 : 1 + int((k - 1) % 2);
+            auto t0 = std::chrono::steady_clock::now();
+            if (k == 0) {
+                eigen.compute(system.matrix);
+                if (eigen.info() != Eigen::Success) fail("Eigen's incomplete Cholesky failed");
+            } else if (!ours[k - 1].compute(system.matrix, threads, factors[k - 1])) {
+                fail("our block preconditioner failed");
+            }
+            row.factorMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+            t0 = std::chrono::steady_clock::now();
+            if (k == 0) {
+                row.x = eigen.solve(rhs);
+                row.iterations = int(eigen.iterations());
+            } else {
                 row.x = Eigen::VectorXd::Zero(rhs.size());
-                report = ours.solve(rhs, row.x, tolerance, maxIterations, t);
-            });
-            if (!report.converged) fail("our CG did not converge");
-            row.iterations = report.iterations;
-            row.residual = trueResidual(system.matrix, row.x, rhs);
-            row.label = std::string("ours, ") + std::to_string(ours.blockCount()) + (factor == Factor::ModifiedIncompleteCholesky ? " MIC(0)" : " Eigen IC") +
-                        " blocks (" + std::to_string(t) + (t > 1 ? " threads)" : " thread)");
-            rows.push_back(std::move(row));
+                const auto report = ours[k - 1].solve(rhs, row.x, tolerance, maxIterations, threads);
+                if (!report.converged) fail("our CG did not converge");
+                row.iterations = report.iterations;
+            }
+            row.solveMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+            row.label = k == 0 ? std::string("Eigen CG + IncompleteCholesky (1 thread)")
+                               : std::string("ours, ") + std::to_string(ours[k - 1].blockCount()) +
+                                     (factors[k - 1] == Factor::ModifiedIncompleteCholesky ? " MIC(0)" : " Eigen IC") + " blocks (" + std::to_string(threads) +
+                                     (threads > 1 ? " threads)" : " thread)");
         }
     std::printf("\npressure solve: the Poisson matrix of a %s random field (%lld rows), zero guess, relative residual %.0e; median of %d runs\n",
                 name(cells).c_str(), static_cast<long long>(system.matrix.rows()), tolerance, runs);
     std::printf("%-44s %10s %10s %10s %12s %14s\n", "solver", "factor ms", "solve ms", "iterations", "residual", "Eigen/ours solve");
-    std::printf("%-44s %10.1f %10.1f %10lld %12.2e %14s\n", "Eigen CG + IncompleteCholesky (1 thread)", eigenFactorMs, eigenSolveMs,
-                static_cast<long long>(eigen.iterations()), trueResidual(system.matrix, eigenX, rhs), "1.00");
+    const double eigenSolveMs = median(rows[0].solveMs);
     for (const Row& row : rows)
-        std::printf("%-44s %10.1f %10.1f %10d %12.2e %14.2f\n", row.label.c_str(), row.factorMs, row.solveMs, row.iterations, row.residual,
-                    eigenSolveMs / row.solveMs);
+        std::printf("%-44s %10.1f %10.1f %10d %12.2e %14.2f\n", row.label.c_str(), median(row.factorMs), median(row.solveMs), row.iterations,
+                    trueResidual(system.matrix, row.x, rhs), eigenSolveMs / median(row.solveMs));
     std::printf("(Eigen/ours > 1: ours is faster. The same bits on 1 and 2 threads: %s; the projection uses MIC(0).)\n",
-                rows[0].x == rows[1].x && rows[2].x == rows[3].x ? "yes" : "NO");
+                rows[1].x == rows[2].x && rows[3].x == rows[4].x ? "yes" : "NO");
 }
 
 }  // namespace
