@@ -1,10 +1,13 @@
 // The fluid verb as a user runs it: a dam break in a tank, its surface each frame from the
 // isosurface engine, closed and holding the liquid's volume, the front reaching the far wall; a
-// sphere in the scene is an obstacle the liquid stays out of; bad options fail writing nothing.
+// sphere in the scene is an obstacle the liquid stays out of; bad options fail writing nothing;
+// the thread count changes nothing.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include <nlohmann/json.hpp>
 
@@ -76,4 +79,20 @@ TEST_CASE("fluid verb: bad tanks and liquids fail with a message and write nothi
     CHECK(cli({"fluid", "--tank", "400,200,300", "--cell", "20", "--max-memory", "1K", "-o", out.string()}).status == 3);  // over the budget
     CHECK(cli({"fluid", "--tank", "400,200,300", "--cell", "20"}).status == 2);                                 // nowhere to write
     CHECK_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("fluid verb: 1 and 2 threads write the same surface, byte for byte", "[animation][fluid][cli]") {
+    test::TempDir dir;
+    std::string bytes[2];
+    for (int t = 1; t <= 2; ++t) {
+        const auto out = dir.path() / ("threads" + std::to_string(t) + ".ply");
+        const auto run = cli({"fluid", "--tank", "300,150,200", "--cell", "20", "--liquid", "120,150,150", "--frames", "5", "--fps", "12", "--threads",
+                              std::to_string(t), "-o", out.string()});
+        INFO(run.err);
+        REQUIRE(run.status == 0);
+        std::ifstream in(out, std::ios::binary);
+        bytes[t - 1].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    CHECK(bytes[0].size() > 1000);
+    CHECK(bytes[0] == bytes[1]);
 }
