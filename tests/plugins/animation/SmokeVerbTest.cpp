@@ -93,7 +93,7 @@ TEST_CASE("smoke: a closed box without a source keeps its smoke, stays divergenc
     CHECK(solver->grid().maxAbsDivergence() == solver->lastProjection().maxDivergenceAfter);
 }
 
-TEST_CASE("smoke verb: a plume rises round a sphere it never enters; the volumes read back; 1 and 2 threads write the same bytes", "[animation][fluid][smoke][cli]") {
+TEST_CASE("smoke verb: a plume rises round a sphere it never enters, the volumes read back, and 1 and 2 threads write the same bytes", "[animation][fluid][smoke][cli]") {
     test::TempDir dir;
     // A sphere of radius 50 mm at (120, 120, 180), over the emitter (a sphere of 40 mm at z = 50).
     plugin::Scene scene;
