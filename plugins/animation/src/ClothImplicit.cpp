@@ -35,8 +35,10 @@ void ClothSimulation::stepImplicit() {
     // (A y)_a = m_a (1 + h γ) y_a + Σ_s J_s (y_a − y_b) with J_s = h D_s + h² K_s: A is assembled
     // once per Newton iteration as block rows (diagonal D_a = m_a (1 + h γ) + Σ_s J_s, off-diagonal
     // −J_s), which the conjugate gradient's products then stream: on bench_animation's cloth, on
-    // one thread, 10 % faster than the unassembled gather (each row's J_s looked up by spring)
-    // and 5 % faster than J_s (y_a − y_b) once per spring, gathered by particle. Compressed
+    // one thread, 10 % faster (best of 15) than the unassembled gather (each row's J_s looked up
+    // by spring) and 5 % faster than J_s (y_a − y_b) once per spring, gathered by particle. A
+    // gather makes each spring's product twice where scattering it into both ends made it once:
+    // one thread is about 20 % slower than that serial scatter, two 1.3 times faster. Compressed
     // springs use the definite K (Cloth.h) so A stays positive definite and CG converges. Further
     // Newton iterations (newtonIterations > 1) solve the same backward Euler equations
     // g(v) = M (v − v0) − h f(x0 + h v, v) = 0 more exactly, linearised about the current
