@@ -110,7 +110,7 @@ Result<std::map<std::string, JointLimit>> parseLimits(const std::string& text) {
             numbers.push_back(v);
         }
         auto limit = limitFrom(numbers, name);
-        if (!limit) return R::failure({parameterError("limits", limit.errorText(), kId)});
+        if (!limit) return R::failure({parameterError("limits", limit.diagnostics().front().message, kId)});
         out[name] = *limit;
     }
     return out;
@@ -183,7 +183,7 @@ Result<RunOutput> runIk(const ParameterValues& values, Context& context) {
         } else if (const Value* stored = node.property("joint_limits")) {
             const auto* six = std::get_if<std::vector<double>>(stored);
             auto limit = limitFrom(six ? *six : std::vector<double>{}, node.name);
-            if (!limit) return R::failure(describeNode(node) + ": property 'joint_limits': " + limit.errorText(), kId);
+            if (!limit) return R::failure(describeNode(node) + ": property 'joint_limits': " + limit.diagnostics().front().message, kId);
             options.limits.push_back(*limit);
         } else {
             continue;
