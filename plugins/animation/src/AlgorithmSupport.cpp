@@ -5,6 +5,8 @@
 
 #include "AnimationAlgorithms.h"
 #include "Fluid.h"
+#include "MeshSequence.h"
+#include "isolab/plugin/Command.h"
 #include "isolab/plugin/Registry.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
@@ -55,6 +57,23 @@ Result<const Scene*> inputScene(const ParameterValues& values, Context& context,
     if (!read) return Result<const Scene*>::failureFrom(read);
     holder = std::move(*read);
     return &*holder;
+}
+
+Status emitMeshFrames(const ParameterValues& values, std::size_t count, const std::function<geom::TriangleMesh(std::size_t, bool last)>& frame,
+                      const std::string& name, double start, double fps, double from, Context& context, RunOutput& out, const std::string& algorithmId) {
+    const bool toScene = values.getBool("add-to-scene");
+    if (values.has("sequence"))
+        if (auto ok = writeMeshFrames(values.getString("sequence"), count, [&](std::size_t f) { return frame(f, !toScene); }, context, out, from, 1.0, algorithmId);
+            !ok)
+            return ok;
+    if (!toScene) return Ok{};
+    std::vector<geom::TriangleMesh> meshes;
+    meshes.reserve(count);
+    for (std::size_t f = 0; f < count; ++f) meshes.push_back(frame(f, true));
+    auto tree = meshSequenceTree(name, std::move(meshes), start, fps, algorithmId);
+    if (!tree) return Status::failureFrom(tree);
+    out.command = std::make_unique<AddNodeCommand>(std::move(*tree));
+    return Ok{};
 }
 
 Status writeMeshFrames(const std::filesystem::path& folder, std::size_t count, const std::function<geom::TriangleMesh(std::size_t)>& frame, Context& context,

@@ -43,6 +43,15 @@ Result<const plugin::Scene*> inputScene(const plugin::ParameterValues& values, p
 Status writeMeshFrames(const std::filesystem::path& folder, std::size_t count, const std::function<geom::TriangleMesh(std::size_t)>& frame,
                        plugin::Context& context, plugin::RunOutput& out, double from, double to, const std::string& algorithmId);
 
+/// What the verbs that make a mesh per frame (cloth, fluid, skin) do with their @p count frames:
+/// --sequence writes them (writeMeshFrames, progress from @p from to 1), --add-to-scene makes them
+/// the verb's command: a mesh sequence named @p name from @p start s at @p fps that the Timeline
+/// plays one frame at a time. @p frame(k, last) makes frame k; @p last says it is not asked for
+/// again, so a verb holding its frames may move it out.
+Status emitMeshFrames(const plugin::ParameterValues& values, std::size_t count, const std::function<geom::TriangleMesh(std::size_t, bool last)>& frame,
+                      const std::string& name, double start, double fps, double from, plugin::Context& context, plugin::RunOutput& out,
+                      const std::string& algorithmId);
+
 /// The "max-memory" option in bytes, or the available physical memory when it is not given.
 Result<std::size_t> memoryBudgetOption(const plugin::ParameterValues& values, const std::string& algorithmId);
 

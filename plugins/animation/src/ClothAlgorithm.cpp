@@ -9,9 +9,7 @@
 #include <cstdio>
 
 #include "Cloth.h"
-#include "MeshSequence.h"
 #include "isolab/geom/MeshTransform.h"
-#include "isolab/plugin/Command.h"
 #include "isolab/plugin/Registry.h"
 #include "isolab/plugin/SceneDisplay.h"
 #include "isolab/plugin/SceneFile.h"
@@ -223,19 +221,10 @@ Result<RunOutput> runCloth(const ParameterValues& values, Context& context) {
         out.report["output"] = output.string();
         out.files.push_back(output);
     }
-    if (values.has("sequence"))
-        if (auto ok = writeMeshFrames(values.getString("sequence"), cache.frameCount(), [&cache](std::size_t f) { return cache.mesh(f, 1000); }, context, out, 0.9, 1.0, kId);
-            !ok)
-            return R::failureFrom(ok);
-    if (values.getBool("add-to-scene")) {
-        // The whole bake, one frame shown at a time: scrub it in the Timeline.
-        std::vector<geom::TriangleMesh> meshes;
-        meshes.reserve(cache.frameCount());
-        for (std::size_t f = 0; f < cache.frameCount(); ++f) meshes.push_back(cache.mesh(f, 1000));
-        auto tree = meshSequenceTree("cloth", std::move(meshes), 0, bake.framesPerSecond, kId);
-        if (!tree) return R::failureFrom(tree);
-        out.command = std::make_unique<AddNodeCommand>(std::move(*tree));
-    }
+    // The whole bake, one frame shown at a time: scrub it in the Timeline.
+    const auto frame = [&cache](std::size_t f, bool) { return cache.mesh(f, 1000); };
+    if (auto ok = emitMeshFrames(values, cache.frameCount(), frame, "cloth", 0, bake.framesPerSecond, 0.9, context, out, kId); !ok)
+        return R::failureFrom(ok);
     out.report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     context.progress(1.0, "done");
     return out;

@@ -11,8 +11,6 @@
 
 #include "Fluid.h"
 #include "isolab/geom/MeshMetrics.h"
-#include "MeshSequence.h"
-#include "isolab/plugin/Command.h"
 #include "isolab/plugin/Registry.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
@@ -161,15 +159,8 @@ Result<RunOutput> runFluid(const ParameterValues& values, Context& context) {
         out.report["output"] = output.string();
         out.files.push_back(output);
     }
-    if (values.has("sequence"))
-        if (auto ok = writeMeshFrames(values.getString("sequence"), surfaces.size(), [&surfaces](std::size_t f) { return surfaces[f]; }, context, out, 0.95, 1.0, kId);
-            !ok)
-            return R::failureFrom(ok);
-    if (values.getBool("add-to-scene")) {
-        auto tree = meshSequenceTree("liquid", std::move(surfaces), 0, fps, kId);
-        if (!tree) return R::failureFrom(tree);
-        out.command = std::make_unique<AddNodeCommand>(std::move(*tree));
-    }
+    const auto surface = [&surfaces](std::size_t f, bool last) { return last ? std::move(surfaces[f]) : surfaces[f]; };
+    if (auto ok = emitMeshFrames(values, surfaces.size(), surface, "liquid", 0, fps, 0.95, context, out, kId); !ok) return R::failureFrom(ok);
     out.report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     context.progress(1.0, "done");
     return out;

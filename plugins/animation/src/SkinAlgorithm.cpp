@@ -8,9 +8,7 @@
 
 #include "Bvh.h"
 #include "FigureRig.h"
-#include "MeshSequence.h"
 #include "Skinning.h"
-#include "isolab/plugin/Command.h"
 #include "isolab/plugin/Registry.h"
 #include "isolab/plugin/SceneQuery.h"
 #include "isolab/volume/MemoryBudget.h"
@@ -165,15 +163,10 @@ Result<RunOutput> runSkin(const ParameterValues& values, Context& context) {
             meshes.push_back(std::move(*pose));
         }
         out.report["frames"] = static_cast<std::int64_t>(frames);
-        if (values.has("sequence"))
-            if (auto ok = writeMeshFrames(values.getString("sequence"), frames, [&meshes](std::size_t f) { return meshes[f]; }, context, out, 0.9, 1.0, kId); !ok)
-                return R::failureFrom(ok);
-        if (values.getBool("add-to-scene")) {
-            // One frame shown at a time: the Timeline scrubs it.
-            auto tree = meshSequenceTree(std::filesystem::path(input).stem().string() + " skinned", std::move(meshes), start, fps, kId);
-            if (!tree) return R::failureFrom(tree);
-            out.command = std::make_unique<AddNodeCommand>(std::move(*tree));
-        }
+        // In the scene: named after the mesh node or file.
+        const std::string name = (values.has("node") ? context.scene()->node(values.getNodeRef("node").id).name : std::filesystem::path(input).stem().string()) + " skinned";
+        const auto posedFrame = [&meshes](std::size_t f, bool last) { return last ? std::move(meshes[f]) : meshes[f]; };
+        if (auto ok = emitMeshFrames(values, frames, posedFrame, name, start, fps, 0.9, context, out, kId); !ok) return R::failureFrom(ok);
     }
     context.progress(1.0, "done");
     return out;
