@@ -5,7 +5,8 @@
 # link for a reason of their own. Qt- and VTK-free (checked below).
 add_library(isolab_builtin STATIC
   src/VolumeParameters.cpp src/VolumeAlgorithms.cpp src/ImplicitAlgorithm.cpp
-  src/ImplicitSpec.cpp src/VolumeInfoJson.cpp)
+  src/ImplicitSpec.cpp src/VolumeInfoJson.cpp src/SegmentationAlgorithms.cpp
+  src/DicomNetworkAlgorithms.cpp)
 add_library(isolab::builtin ALIAS isolab_builtin)
 target_include_directories(isolab_builtin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # isolab::plugin_shared: the one spec reader (the implicit spec).

@@ -194,15 +194,26 @@ std::unique_ptr<Algorithm> sliceAlgorithm() {
 }  // namespace
 
 std::unique_ptr<Algorithm> implicitAlgorithm();  // ImplicitAlgorithm.cpp
+void registerSegmentationAlgorithms(Registrar& registrar);  // SegmentationAlgorithms.cpp
+std::vector<std::string> segmentationVerbs();
+void registerDicomNetworkAlgorithms(Registrar& registrar);  // DicomNetworkAlgorithms.cpp
+std::vector<std::string> dicomNetworkVerbs();
 
 void registerBuiltinAlgorithms(Registrar& registrar) {
     registrar.addAlgorithm(infoAlgorithm());
     registrar.addAlgorithm(isoAlgorithm());
     registrar.addAlgorithm(sliceAlgorithm());
     registrar.addAlgorithm(implicitAlgorithm());
+    registerSegmentationAlgorithms(registrar);
+    registerDicomNetworkAlgorithms(registrar);
 }
 
-std::vector<std::string> builtinVerbs() { return {"info", "iso", "slice", "implicit"}; }
+std::vector<std::string> builtinVerbs() {
+    std::vector<std::string> verbs{"info", "iso", "slice", "implicit"};
+    for (const auto& v : segmentationVerbs()) verbs.push_back(v);
+    for (const auto& v : dicomNetworkVerbs()) verbs.push_back(v);
+    return verbs;
+}
 
 std::vector<std::string> fixedCliVerbs() { return {"help", "plugins", "run"}; }
 
