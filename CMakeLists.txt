@@ -36,7 +36,8 @@ find_package(nlohmann_json 3 REQUIRED)
 # CLI11 (libcli11-dev): isolab-cli's command-line parsing, header-only; its options are generated from the
 # algorithms' parameter tables (app/isolab-cli/CommandLine.h).
 find_package(CLI11 2.1 CONFIG REQUIRED)
-find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta ITKIOGDCM)
+find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta ITKIOGDCM
+  ITKRegionGrowing ITKConnectedComponents ITKBinaryMathematicalMorphology ITKDistanceMap)
 find_package(GDCM 3 REQUIRED)
 find_package(OpenMesh REQUIRED)
 # OpenVDB's FindOpenVDB defines TBB::tbb itself unless TBB's config was loaded first (VTK loads it too).
@@ -48,7 +49,7 @@ if(ISOLAB_BUILD_APP OR ISOLAB_BUILD_BENCH)
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonDataModel CommonExecutionModel FiltersCore ImagingCore IOImage
     RenderingCore RenderingOpenGL2 RenderingImage RenderingAnnotation InteractionStyle
-    InteractionWidgets GUISupportQt RenderingFreeType)
+    InteractionWidgets GUISupportQt RenderingFreeType RenderingVolume RenderingVolumeOpenGL2)
 endif()
 
 add_subdirectory(libgeom)
