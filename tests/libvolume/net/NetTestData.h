@@ -1,0 +1,39 @@
+#pragma once
+// The PACS the network tests share: one Orthanc started once per test run and filled with three
+// data-synth series in two studies of two patients, and what the tests compare against.
+#include <filesystem>
+#include <string>
+
+#include "OrthancServer.h"
+#include "isolab/volume/VolumeIO.h"
+
+namespace isolab::test {
+
+struct SeriesTruth {
+    std::string patientId, patientName, studyUid, studyDescription, seriesUid, seriesDescription, modality;
+    int seriesNumber = 0;
+    int slices = 0;
+    std::filesystem::path folder;  ///< the files as written (and uploaded)
+    std::string studyDate = {};    ///< YYYYMMDD, added to the files when set
+};
+
+struct SharedPacs {
+    OrthancServer server;
+    TempDir data;
+    SeriesTruth ct, mr, other;  ///< ct and mr: one study of ISOLAB0001; other: ISOLAB0002
+    std::string error;          ///< why it is not ready (empty: ready)
+};
+
+/// The shared, filled Orthanc (started on first use); REQUIREs it is ready.
+SharedPacs& sharedPacs();
+
+/// Writes a data-synth series (sphere, int16, anisotropic) as DICOM into @p truth.folder.
+void writeSeries(SeriesTruth& truth, int slices, double radiusMm);
+
+/// REQUIREs that @p folder reads back to the same voxels and geometry as @p truth.folder.
+void requireSameVolume(const std::filesystem::path& folder, const SeriesTruth& truth);
+
+/// Whether @p folder is absent or empty (a failed retrieve left nothing).
+bool emptyFolder(const std::filesystem::path& folder);
+
+}  // namespace isolab::test
