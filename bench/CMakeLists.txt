@@ -4,6 +4,7 @@
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(load)
 add_subdirectory(reslice)
+add_subdirectory(dvr)
 add_subdirectory(iso_large)
 add_subdirectory(iso_sparse)
 add_subdirectory(mesh)

@@ -7,7 +7,8 @@
 
 set(isolab_app_vtk_modules
   VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingAnnotation
-  VTK::RenderingFreeType VTK::InteractionStyle VTK::InteractionWidgets VTK::GUISupportQt)
+  VTK::RenderingFreeType VTK::InteractionStyle VTK::InteractionWidgets VTK::GUISupportQt
+  VTK::RenderingVolume VTK::RenderingVolumeOpenGL2)
 
 add_library(isolab_app_core STATIC
   core/BackgroundJob.cpp
@@ -22,6 +23,7 @@ add_library(isolab_app_core STATIC
   core/SplineEditing.cpp
   core/SurfaceSource.cpp
   core/ViewerState.cpp
+  core/VolumeRenderingSettings.cpp
   core/BackgroundJob.h
   core/Document.h)
 set_target_properties(isolab_app_core PROPERTIES AUTOMOC ON)
@@ -30,7 +32,7 @@ target_link_libraries(isolab_app_core PUBLIC isolab::volume isolab::plugin_api Q
   PRIVATE nlohmann_json::nlohmann_json isolab_warnings)
 target_compile_definitions(isolab_app_core PRIVATE ISOLAB_VERSION="${PROJECT_VERSION}")
 
-add_library(isolab_app_vtk STATIC vtk/VtkAdaptors.cpp)
+add_library(isolab_app_vtk STATIC vtk/VtkAdaptors.cpp vtk/VtkVolumeAdaptor.cpp)
 target_include_directories(isolab_app_vtk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isolab_app_vtk PUBLIC isolab::volume VTK::CommonCore VTK::CommonDataModel PRIVATE isolab_warnings)
 
@@ -40,6 +42,9 @@ add_library(isolab_app_ui STATIC
   views/SliceViewOverlays.cpp
   views/SliceOverlay.cpp
   views/SurfaceView.cpp
+  views/VolumeRendering.cpp
+  docks/TransferFunctionEditor.cpp
+  docks/VolumeRenderingDock.cpp
   docks/DicomInfoPanel.cpp
   docks/GeometryReportPanel.cpp
   docks/MeasurementPanel.cpp
@@ -67,6 +72,9 @@ add_library(isolab_app_ui STATIC
   views/SliceViewPipeline.h
   views/SliceOverlay.h
   views/SurfaceView.h
+  views/VolumeRendering.h
+  docks/TransferFunctionEditor.h
+  docks/VolumeRenderingDock.h
   docks/DicomInfoPanel.h
   docks/GeometryReportPanel.h
   docks/MeasurementPanel.h

@@ -52,6 +52,11 @@ QJsonObject viewToJson(const SessionState& s) {
     }
     root["measurements"] = measurements;
     if (s.timeSeconds != 0) root["time"] = s.timeSeconds;  // only where something is animated (version 1 files never have it)
+    if (!s.volumeRendering.empty()) {
+        QJsonObject rendering;
+        for (const auto& [key, settings] : s.volumeRendering) rendering[QString::fromStdString(key)] = volumeRenderingToJson(settings);
+        root["volumeRendering"] = rendering;
+    }
     return root;
 }
 
@@ -84,6 +89,12 @@ Status viewFromJson(const QJsonObject& root, SessionState& s) {
     if (root.contains("time")) {
         if (!root["time"].isDouble()) return R::failure("time must be a number of seconds");
         s.timeSeconds = root["time"].toDouble();
+    }
+    const QJsonObject rendering = root["volumeRendering"].toObject();
+    for (auto it = rendering.begin(); it != rendering.end(); ++it) {
+        auto settings = volumeRenderingFromJson(it.value().toObject());
+        if (!settings) return R::failure(settings.errorText() + " (dataset " + it.key().toStdString() + ")");
+        s.volumeRendering[it.key().toStdString()] = std::move(*settings);
     }
     for (const auto& value : root["measurements"].toArray()) {
         const QJsonObject o = value.toObject();

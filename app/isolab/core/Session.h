@@ -17,12 +17,14 @@
 #include <QString>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "ViewerState.h"
+#include "VolumeRenderingSettings.h"
 #include "isolab/geom/Result.h"
 #include "isolab/plugin/Scene.h"
 
@@ -47,6 +49,9 @@ struct SessionState {
     std::vector<Measurement> measurements;
     /// The scene time the views show (the Timeline dock's), seconds; "time" in the workspace.
     double timeSeconds = 0;
+    /// The 3-D view's volume rendering of every dataset seen, by datasetKey (Document.h);
+    /// "volumeRendering" in the workspace, absent in older sessions (then the defaults).
+    std::map<std::string, VolumeRenderingSettings> volumeRendering;
     /// The document's scene (version 2; MainWindow::sessionState() fills it). Without one, writing
     /// makes it from dataPath, seriesUid, volumeIndex and surfaces (layers without a mesh are
     /// extracted when the session is opened). Reading a version 1 file leaves it null.

@@ -7,6 +7,7 @@
 
 #include "core/Document.h"
 #include "core/PatientInfo.h"
+#include "isolab/volume/RegularGrid.h"
 
 namespace isolab::app {
 
@@ -67,6 +68,7 @@ QList<ReportRow> geometryReportRows(const LoadedData& data) {
     rows.append({"slice spacing (mm)", number(r.nominalSliceSpacingMm, 6)});
     rows.append({"tilt (degrees)", number(r.tiltDegrees, 4), std::abs(r.tiltDegrees) > 1e-3});
     rows.append({"per-slice positions", g.isAffine() ? QStringLiteral("no (affine grid)") : QStringLiteral("yes (%1 slices)").arg(g.slicePositionsMm.size())});
+    rows.append({"volume rendering", QString::fromStdString(volume::regularGridPlan(v).description), !g.isAffine()});
     if (r.gaps.empty()) {
         rows.append({"gaps", QStringLiteral("none")});
     } else {

@@ -66,6 +66,7 @@ struct SurfaceView::Pipeline {
     int dragging = -1;
     std::optional<QPointF> pressedAt;  ///< a left press the camera got, to tell a click from a turn
     geom::Point3 dragStart;
+    std::unique_ptr<VolumeRendering> volume;  ///< last: destroyed before the renderer it draws in
 };
 
 namespace {
@@ -238,6 +239,7 @@ SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), m_pipeline(std::mak
     p.cameraCopy->SetCallback([](vtkObject*, unsigned long, void* self, void*) { static_cast<SurfaceView*>(self)->syncOverlayCamera(); });
     p.renderer->AddObserver(vtkCommand::StartEvent, p.cameraCopy);
     p.widget->installEventFilter(this);
+    p.volume = std::make_unique<VolumeRendering>(p.renderer, p.renderWindow->GetInteractor());
     resetCamera();
 }
 
@@ -580,6 +582,13 @@ void SurfaceView::resetCamera() {
         }
         first = false;
     }
+    if (p.volume && p.volume->status().shown) {
+        const auto b = p.volume->status().boundsMm;
+        for (int i = 0; i < 3; ++i) {
+            bounds[2 * i] = first ? b[2 * i] : std::min(bounds[2 * i], b[2 * i]);
+            bounds[2 * i + 1] = first ? b[2 * i + 1] : std::max(bounds[2 * i + 1], b[2 * i + 1]);
+        }
+    }
     const double centre[3] = {0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5])};
     // From the front: the camera is anterior (-P, i.e. -y in LPS) of the centre, superior (+z) up.
     camera->SetFocalPoint(centre);
@@ -594,6 +603,29 @@ void SurfaceView::render() {
     if (p.widget->isVisible()) p.renderWindow->Render();
     else p.widget->update();
 }
+
+Status SurfaceView::setRenderedVolume(std::shared_ptr<const volume::Volume> volume) {
+    auto& p = *m_pipeline;
+    const bool wasEmpty = visibleSurfaceCount() == 0 && p.models.empty() && !p.volume->status().shown;
+    auto ok = p.volume->setVolume(std::move(volume));
+    if (wasEmpty && p.volume->status().shown && !p.cameraLocked) resetCamera();
+    p.renderer->ResetCameraClippingRange();
+    render();
+    return ok;
+}
+
+void SurfaceView::setVolumeRendering(const VolumeRenderingSettings& settings) {
+    auto& p = *m_pipeline;
+    const bool wasEmpty = visibleSurfaceCount() == 0 && p.models.empty() && !p.volume->status().shown;
+    p.volume->setSettings(settings);
+    if (wasEmpty && p.volume->status().shown && !p.cameraLocked) resetCamera();
+    p.renderer->ResetCameraClippingRange();
+    render();
+}
+
+VolumeRenderingStatus SurfaceView::volumeRenderingStatus() const { return m_pipeline->volume->status(); }
+
+void SurfaceView::setVolumeInteracting(bool on) { m_pipeline->volume->setInteracting(on); }
 
 QImage SurfaceView::grabImage() {
     m_pipeline->renderWindow->Render();

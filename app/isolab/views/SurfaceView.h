@@ -13,6 +13,7 @@
 
 #include "core/SplineEditing.h"
 #include "core/ViewerState.h"
+#include "views/VolumeRendering.h"
 #include "isolab/geom/TriangleMesh.h"
 
 namespace isolab::app {
@@ -75,6 +76,17 @@ public:
     static constexpr double kPickTolerance = 8;
     /// The model drawn at @p widgetPos (the front-most), or -1 (background, an isosurface layer).
     int modelAt(QPointF widgetPos) const;
+
+    /// Direct volume rendering (VolumeRendering.h) of @p volume in this view, on its patient
+    /// geometry, composited by depth with the surfaces and models; null removes it. The camera is
+    /// reset when it is the first thing shown. Fails (nothing shown) when a gapped series cannot be
+    /// resampled.
+    Status setRenderedVolume(std::shared_ptr<const volume::Volume> volume);
+    /// What the volume rendering shows (off until settings.enabled).
+    void setVolumeRendering(const VolumeRenderingSettings& settings);
+    VolumeRenderingStatus volumeRenderingStatus() const;
+    /// Interactive quality as while the camera moves (the trackball style's interaction events).
+    void setVolumeInteracting(bool on);
 
     QImage grabImage();
     QWidget* renderWidget() const;

@@ -37,6 +37,7 @@
 #include "MainWindowDetail.h"
 #include "docks/PluginPanels.h"
 #include "docks/RenderDock.h"
+#include "docks/VolumeRenderingDock.h"
 #include "docks/PoseEditor.h"
 #include "docks/TimelineDock.h"
 #include "docks/CsgEditor.h"
@@ -130,6 +131,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     // Renders show the scene at the Timeline dock's time, as the 3-D view does.
     connect(m_pluginPanels->timeline(), &TimelineDock::timeChanged, m_renderDock, &RenderDock::setTime);
     m_animationExport = new AnimationExport(*m_pluginPanels, *m_surfaceView, this);
+    // Direct volume rendering (View > Volume rendering; hidden at first): its settings drive the 3-D view.
+    m_volumeRenderingDock = new VolumeRenderingDock(m_undoStack, this);
+    addDockWidget(Qt::RightDockWidgetArea, m_volumeRenderingDock);
+    m_volumeRenderingDock->hide();
+    connect(m_volumeRenderingDock, &VolumeRenderingDock::settingsChanged, this, [this](const VolumeRenderingSettings& s) {
+        m_surfaceView->setVolumeRendering(s);
+        m_volumeRenderingDock->showStatus(m_surfaceView->volumeRenderingStatus());
+    });
+    connect(m_volumeRenderingDock, &VolumeRenderingDock::settingsPreviewed, m_surfaceView, &SurfaceView::setVolumeRendering);
 
     buildMenus();
     setLayoutMode(ViewLayout::Grid2x2, 0);
@@ -362,6 +372,7 @@ void MainWindow::buildMenus() {
     viewMenu->addAction(m_pluginPanels->splineEditor()->toggleViewAction());
     viewMenu->addAction(m_pluginPanels->subdivisionEditor()->toggleViewAction());
     viewMenu->addAction(m_renderDock->toggleViewAction());
+    viewMenu->addAction(m_volumeRenderingDock->toggleViewAction());
     viewMenu->addAction(m_pluginPanels->timeline()->toggleViewAction());
     viewMenu->addAction(m_pluginPanels->poseEditor()->toggleViewAction());
     m_hidePatientAction = viewMenu->addAction(tr("&Hide patient details"), this, [this](bool on) { setPatientDetailsHidden(on); });

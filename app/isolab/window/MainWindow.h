@@ -41,6 +41,7 @@ class RenderDock;
 class SliceView;
 class SurfacePanel;
 class SurfaceView;
+class VolumeRenderingDock;
 enum class SliceTool;
 
 class MainWindow : public QMainWindow {
@@ -141,6 +142,8 @@ public:
     DicomInfoPanel* dicomInfoPanel() const { return m_infoPanel; }
     PluginPanels* pluginPanels() const { return m_pluginPanels; }
     RenderDock* renderDock() const { return m_renderDock; }
+    /// View > Volume rendering: the 3-D view's direct volume rendering, per dataset, undoable.
+    VolumeRenderingDock* volumeRenderingDock() const { return m_volumeRenderingDock; }
     /// File > Export Animation: the 3-D view at the Timeline's times as a video and/or PNG frames.
     AnimationExport* animationExport() const { return m_animationExport; }
     /// Render > Compare: the 3-D view alone (1×1) with the render dock beside it, as wide, and a
@@ -246,6 +249,7 @@ private:
     DicomInfoPanel* m_infoPanel = nullptr;
     PluginPanels* m_pluginPanels = nullptr;
     RenderDock* m_renderDock = nullptr;
+    VolumeRenderingDock* m_volumeRenderingDock = nullptr;
     AnimationExport* m_animationExport = nullptr;
     QAction* m_hidePatientAction = nullptr;
     QAction* m_obliqueAction = nullptr;

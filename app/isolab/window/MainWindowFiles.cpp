@@ -29,6 +29,7 @@
 #include "docks/SurfacePanel.h"
 #include "views/SliceView.h"
 #include "views/SurfaceView.h"
+#include "docks/VolumeRenderingDock.h"
 #include "UndoCommands.h"
 #include "docks/PluginPanels.h"
 #include "isolab/plugin/SceneQuery.h"
@@ -301,6 +302,9 @@ void MainWindow::showVolume() {
         view->setContours({});
     }
     m_surfaceView->setSurfaces({});
+    if (auto ok = m_surfaceView->setRenderedVolume(m_document.volumePayload()); !ok)
+        m_statusText->setText(tr("No volume rendering: %1").arg(QString::fromStdString(ok.errorText())));
+    m_volumeRenderingDock->setDataset(datasetKey(loaded), loaded.defaults.ct, stats.p1, stats.p99);
     m_surfaceView->resetCamera();
     updatePatientDisplay();
     m_surfacePanel->setSurfaces({}, stats.min, stats.max, loaded.defaults.ct);
@@ -338,6 +342,7 @@ void MainWindow::applyView(const SessionState& session) {
     setObliqueView(session.oblique);
     if (session.camera.valid) m_surfaceView->setCamera(session.camera);
     if (m_pluginPanels) m_pluginPanels->setTime(session.timeSeconds);
+    m_volumeRenderingDock->restoreAll(session.volumeRendering);
 }
 
 SessionState MainWindow::sessionState() const {
@@ -364,6 +369,7 @@ SessionState MainWindow::sessionState() const {
     s.obliqueAnglesDegrees = sliceView(2)->obliqueAngles();
     s.surfaces = m_document.surfaces();
     s.measurements = m_document.measurements();
+    s.volumeRendering = m_volumeRenderingDock->allSettings();
     if (m_pluginPanels) s.timeSeconds = m_pluginPanels->time();
     auto scene = std::make_shared<plugin::Scene>(m_document.scene().detachedCopy());
     (void)redactScene(*scene);

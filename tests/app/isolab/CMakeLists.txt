@@ -6,6 +6,8 @@ add_executable(test_app ${sources})
 # isolab-view's scene readers are linked for it.
 target_link_libraries(test_app PRIVATE isolab_test_main isolab_app_core isolab_app_vtk isolab_app_ui isolab_raytracer_core
   isolab_view_core Qt5::Gui Qt5::Test isolab_warnings)
+# VolumeRenderingTest renders data-synth phantoms (spheres on anisotropic, tilted and gapped grids).
+target_link_libraries(test_app PRIVATE isolab::synth)
 # AnimationExportTest reads its video back with FFmpeg's own decoder (tests/support/VideoDecoder.h;
 # the libraries the animation plugin found).
 target_link_libraries(test_app PRIVATE PkgConfig::ISOLAB_FFMPEG)

@@ -1,0 +1,206 @@
+#include "VolumeRendering.h"
+
+#include <vtkCallbackCommand.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkCommand.h>
+#include <vtkImageData.h>
+#include <vtkInteractorObserver.h>
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPlane.h>
+#include <vtkPlaneCollection.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkSmartVolumeMapper.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "vtk/VtkVolumeAdaptor.h"
+
+namespace isolab::app {
+
+struct VolumeRendering::Pipeline {
+    vtkRenderer* renderer = nullptr;
+    vtkSmartPointer<vtkInteractorObserver> style;
+    vtkNew<vtkVolume> volume;
+    vtkNew<vtkSmartVolumeMapper> mapper;
+    vtkNew<vtkVolumeProperty> property;
+    vtkNew<vtkColorTransferFunction> colour;
+    vtkNew<vtkPiecewiseFunction> opacity;
+    vtkNew<vtkPiecewiseFunction> gradient;
+    vtkNew<vtkPlaneCollection> planes;
+    vtkNew<vtkCallbackCommand> interaction;
+    unsigned long startTag = 0, endTag = 0;
+    std::shared_ptr<const volume::Volume> pending;  ///< set, not yet converted (converted once first shown)
+    std::optional<VtkVolumeImage> image;
+    std::string error;
+    VolumeRenderingSettings settings;
+    bool interacting = false;
+    double fullSampleDistance = 1;
+};
+
+VolumeRendering::VolumeRendering(vtkRenderer* renderer, vtkRenderWindowInteractor* interactor) : m_pipeline(std::make_unique<Pipeline>()) {
+    auto& p = *m_pipeline;
+    p.renderer = renderer;
+    p.property->SetColor(p.colour);
+    p.property->SetScalarOpacity(p.opacity);
+    p.property->SetInterpolationTypeToLinear();
+    p.volume->SetMapper(p.mapper);
+    p.volume->SetProperty(p.property);
+    p.volume->VisibilityOff();
+    p.volume->PickableOff();
+    p.mapper->SetRequestedRenderModeToDefault();  // GPU ray cast where supported, else the CPU ray caster
+    // Our own interactive quality (setInteracting) decides the sample distance, not the render time.
+    p.mapper->InteractiveAdjustSampleDistancesOff();
+    p.mapper->AutoAdjustSampleDistancesOff();
+    renderer->AddVolume(p.volume);
+    if (interactor && interactor->GetInteractorStyle()) {
+        p.style = interactor->GetInteractorStyle();
+        p.interaction->SetClientData(this);
+        p.interaction->SetCallback([](vtkObject*, unsigned long event, void* self, void*) {
+            auto* rendering = static_cast<VolumeRendering*>(self);
+            rendering->setInteracting(event == vtkCommand::StartInteractionEvent);
+            if (event == vtkCommand::EndInteractionEvent && rendering->m_pipeline->volume->GetVisibility())
+                if (auto* window = rendering->m_pipeline->renderer->GetRenderWindow()) window->Render();  // full quality again
+        });
+        p.startTag = p.style->AddObserver(vtkCommand::StartInteractionEvent, p.interaction);
+        p.endTag = p.style->AddObserver(vtkCommand::EndInteractionEvent, p.interaction);
+    }
+}
+
+VolumeRendering::~VolumeRendering() {
+    auto& p = *m_pipeline;
+    if (p.style) {
+        p.style->RemoveObserver(p.startTag);
+        p.style->RemoveObserver(p.endTag);
+    }
+    p.renderer->RemoveVolume(p.volume);
+}
+
+Status VolumeRendering::setVolume(std::shared_ptr<const volume::Volume> volume) {
+    auto& p = *m_pipeline;
+    p.image.reset();
+    p.error.clear();
+    p.mapper->RemoveAllInputs();
+    p.pending = std::move(volume);
+    apply();
+    if (!p.error.empty()) return Status::failure(p.error);
+    return Ok{};
+}
+
+void VolumeRendering::setSettings(const VolumeRenderingSettings& settings) {
+    m_pipeline->settings = settings;
+    apply();
+}
+
+const VolumeRenderingSettings& VolumeRendering::settings() const { return m_pipeline->settings; }
+
+void VolumeRendering::setInteracting(bool on) {
+    auto& p = *m_pipeline;
+    p.interacting = on && p.settings.interactiveQuality;
+    p.mapper->SetSampleDistance(static_cast<float>(p.fullSampleDistance * (p.interacting ? p.settings.interactiveFactor : 1.0)));
+}
+
+void VolumeRendering::apply() {
+    auto& p = *m_pipeline;
+    const auto& s = p.settings;
+    // The conversion (a resampling for a gapped series) waits until the rendering is first shown.
+    if (s.enabled && p.pending) {
+        auto image = vtkImageFromVolume(std::move(p.pending));
+        p.pending.reset();
+        if (image) {
+            p.image = std::move(*image);
+            p.mapper->SetInputData(p.image->image);
+            p.volume->SetUserMatrix(p.image->patientFromImage);
+        } else {
+            p.error = image.errorText();
+        }
+    }
+    p.volume->SetVisibility(s.enabled && p.image.has_value());
+    p.colour->RemoveAllPoints();
+    p.opacity->RemoveAllPoints();
+    for (const auto& point : s.points) {
+        p.colour->AddRGBPoint(point.value, point.colour[0], point.colour[1], point.colour[2]);
+        p.opacity->AddPoint(point.value, point.opacity);
+    }
+    p.gradient->RemoveAllPoints();
+    for (const auto& point : s.gradientOpacity) p.gradient->AddPoint(point.magnitude, point.opacity);
+    if (s.gradientOpacity.empty()) {
+        p.property->DisableGradientOpacityOn();
+    } else {
+        p.property->SetGradientOpacity(p.gradient);
+        p.property->DisableGradientOpacityOff();
+    }
+    // Shading is a composite-mode effect; MIP and MinIP show the extreme value's colour as it is.
+    p.property->SetShade(s.shading && s.mode == VolumeRenderMode::Composite);
+    p.property->SetAmbient(s.ambient);
+    p.property->SetDiffuse(s.diffuse);
+    p.property->SetSpecular(s.specular);
+    p.property->SetSpecularPower(s.specularPower);
+    switch (s.mode) {
+    case VolumeRenderMode::Composite: p.mapper->SetBlendModeToComposite(); break;
+    case VolumeRenderMode::MaximumIntensity: p.mapper->SetBlendModeToMaximumIntensity(); break;
+    case VolumeRenderMode::MinimumIntensity: p.mapper->SetBlendModeToMinimumIntensity(); break;
+    }
+    // The crop box and the clip planes, all in world (LPS mm) coordinates: the box as six planes so
+    // that it is a box in the patient even when the grid is sheared.
+    p.planes->RemoveAllItems();
+    auto addPlane = [&](const std::array<double, 3>& origin, const std::array<double, 3>& normal) {
+        vtkNew<vtkPlane> plane;
+        plane->SetOrigin(origin[0], origin[1], origin[2]);
+        plane->SetNormal(normal[0], normal[1], normal[2]);
+        p.planes->AddItem(plane);
+    };
+    if (s.cropping)
+        for (int axis = 0; axis < 3; ++axis) {
+            std::array<double, 3> low{0, 0, 0}, high{0, 0, 0}, up{0, 0, 0}, down{0, 0, 0};
+            low[axis] = s.cropMm[2 * axis];
+            high[axis] = s.cropMm[2 * axis + 1];
+            up[axis] = 1;
+            down[axis] = -1;
+            addPlane(low, up);
+            addPlane(high, down);
+        }
+    for (const auto& plane : s.clipPlanes) addPlane(plane.originMm, plane.normal);
+    if (p.planes->GetNumberOfItems() > 0) p.mapper->SetClippingPlanes(p.planes);
+    else p.mapper->RemoveAllClippingPlanes();
+
+    double distance = s.sampleDistanceMm;
+    if (!(distance > 0) && p.image) {
+        const auto& spacing = p.image->voxels->geometry.spacingMm;
+        distance = 0.5 * std::min({spacing[0], spacing[1], spacing[2]});
+    }
+    p.fullSampleDistance = distance > 0 ? distance : 1;
+    setInteracting(p.interacting);
+}
+
+VolumeRenderingStatus VolumeRendering::status() const {
+    const auto& p = *m_pipeline;
+    VolumeRenderingStatus s;
+    s.hasVolume = p.image.has_value() || p.pending != nullptr;
+    s.error = p.error;
+    s.shown = p.volume->GetVisibility() != 0;
+    switch (p.mapper->GetLastUsedRenderMode()) {
+    case vtkSmartVolumeMapper::GPURenderMode: s.mapper = "GPU ray cast"; break;
+    case vtkSmartVolumeMapper::RayCastRenderMode: s.mapper = "CPU ray cast"; break;
+    case vtkSmartVolumeMapper::OSPRayRenderMode: s.mapper = "OSPRay"; break;
+    default: s.mapper = "none yet"; break;
+    }
+    if (p.image) {
+        s.resampled = p.image->resampled;
+        s.gridDescription = p.image->gridDescription;
+        p.volume->GetBounds(s.boundsMm.data());
+    }
+    s.sampleDistanceMm = p.mapper->GetSampleDistance();
+    s.interacting = p.interacting;
+    return s;
+}
+
+vtkVolume* VolumeRendering::prop() const { return m_pipeline->volume; }
+
+}  // namespace isolab::app
