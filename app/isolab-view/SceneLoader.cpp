@@ -174,7 +174,7 @@ private:
         } else if (n.type == "mesh") {
             warn(n, "a mesh node without triangles");
         } else if (n.type != "group" && n.type != "light" && n.type != "camera" && n.type != "material" && n.type != "animation" &&
-                   n.type != "overlay") {  // (a volume overlay is a colour wash on slices: nothing in 3-D)
+                   n.type != "overlay" && n.type != "labelmap") {  // (overlays and label maps are drawn on slices: nothing in 3-D)
             warn(n, "isolab-view cannot draw nodes of type '" + n.type + "': skipped");
         }
         return Ok{};

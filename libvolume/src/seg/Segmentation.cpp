@@ -59,6 +59,30 @@ Status checkLabelMap(const Volume& image, const Volume& labels) {
     return Ok{};
 }
 
+Result<Volume> asLabelMap(const Volume& read, const Volume& image, const MemoryBudget& budget) {
+    if (read.isColour()) return Result<Volume>::failure("a colour image is not a label map");
+    auto labels = Volume::allocate(read.dims(), ScalarType::UInt16, budget);
+    if (!labels) return labels;
+    labels->geometry = read.geometry;
+    labels->metadata = read.metadata;
+    Label* out = labels->dataAs<Label>();
+    const int64_t n = read.voxelCount();
+    const int64_t bad = read.visit([&](const auto* v) -> int64_t {
+        for (int64_t i = 0; i < n; ++i) {
+            const double x = static_cast<double>(v[i]);
+            if (!(x >= 0 && x <= 65535 && x == std::floor(x))) return i;
+            out[i] = static_cast<Label>(x);
+        }
+        return -1;
+    });
+    if (bad >= 0)
+        return Result<Volume>::failure("voxel " + std::to_string(bad) + " holds " + std::to_string(read.visit([&](const auto* v) {
+                                           return static_cast<double>(v[bad]);
+                                       })) + ", not a label (labels are integers 0 to 65535)");
+    if (auto ok = checkLabelMap(image, *labels); !ok) return Result<Volume>::failureFrom(ok);
+    return labels;
+}
+
 Result<Volume> editable(const Volume& labels, const MemoryBudget& budget) {
     auto copy = Volume::allocate(labels.dims(), labels.scalarType(), budget);
     if (!copy) return copy;
@@ -128,6 +152,26 @@ int64_t paint(Volume& labels, const Brush& brush, Label label, Overwrite overwri
         }
     }
     return changed;
+}
+
+std::optional<Voxel> nearestVoxel(const Volume& volume, const Vec3d& patientMm) {
+    const auto& g = volume.geometry;
+    const auto& d = volume.dims();
+    if (d[0] <= 0 || d[1] <= 0 || d[2] <= 0) return std::nullopt;
+    const Vec3d normal = g.sliceNormal();
+    // The slices' positions along the normal increase or decrease with k: nearest by scan (few hundred).
+    int64_t best = 0;
+    double bestDistance = std::numeric_limits<double>::infinity();
+    for (int64_t k = 0; k < d[2]; ++k) {
+        const double h = std::abs(dot(patientMm - g.patientFromVoxel(0, 0, static_cast<double>(k)), normal));
+        if (h < bestDistance) bestDistance = h, best = k;
+    }
+    const double step = d[2] > 1 ? std::abs(dot(g.jacobian(best, d[2]).column(2), normal)) : g.spacingMm[2];
+    if (bestDistance > 0.5 * step + 1e-9) return std::nullopt;
+    const Vec3d rel = patientMm - g.patientFromVoxel(0, 0, static_cast<double>(best));
+    const double u = dot(rel, g.direction.column(0)) / g.spacingMm[0], v = dot(rel, g.direction.column(1)) / g.spacingMm[1];
+    if (u < -0.5 || v < -0.5 || u > static_cast<double>(d[0]) - 0.5 || v > static_cast<double>(d[1]) - 0.5) return std::nullopt;
+    return Voxel{std::clamp<int64_t>(std::lround(u), 0, d[0] - 1), std::clamp<int64_t>(std::lround(v), 0, d[1] - 1), best};
 }
 
 std::vector<Label> labelsPresent(const Volume& labels) {

@@ -56,6 +56,12 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                       text("series", "").withHelp("DICOM SeriesInstanceUID of the dose"),
                       integer("volume_index", 0).withRange(0, 1000000).withHelp("which 3-D volume of a 4-D file (0: the first)")},
                      NodePayload::Volume, false});
+    // A volume's segmentation: a uint16 label map of its parent volume's geometry (Segmentation.h).
+    types.push_back({"labelmap", "Label map", "The segments of its parent volume: a label per voxel, drawn over the slices in the segments' colours; not drawn in 3-D",
+                     {text("segments", "[]").withHelp("the segments, a JSON array of {label, name, colour [r, g, b] display sRGB in [0, 1], visible}"),
+                      real("opacity", 0.5).withRange(0, 1).withHelp("the segments' fill over the slices"),
+                      path("path", PathRole::Input).makeOptional().withHelp("the file the voxels were read from or saved to (a session's sidecar)")},
+                     NodePayload::Volume, false});
     types.push_back({"mesh", "Mesh", "A triangle mesh in LPS mm (from a file, an isosurface or an algorithm)",
                      {text("source", "").withHelp("where it came from: a file path or the algorithm id"),
                       nodeRef("material", "material").makeOptional().withHelp("the material of faces with material 0")},

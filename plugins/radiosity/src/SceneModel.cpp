@@ -20,7 +20,7 @@ Vector3 vectorOf(const Vec3& v) { return {v[0], v[1], v[2]}; }
 
 /// Nodes that stand for no surface: skipped without a word.
 bool silent(const std::string& type) {
-    return type == "group" || type == "material" || type == "camera" || type == "animation" || type == "overlay" || type == "light" ||
+    return type == "group" || type == "material" || type == "camera" || type == "animation" || type == "overlay" || type == "labelmap" || type == "light" ||
            type == "curve";
 }
 

@@ -83,7 +83,8 @@ public:
         const Transform& world = item.world;
         const Material* material = item.material ? materialOf(*item.material) : nullptr;
         const std::string& type = n.type;
-        if (type == "group" || type == "camera" || type == "material" || type == "animation" || type == "overlay") {
+        if (type == "group" || type == "camera" || type == "material" || type == "animation" || type == "overlay" ||
+            type == "labelmap") {
         } else if (type == "primitive" || type == "raytracer.plane" || type == "raytracer.polygon" || type == "raytracer.quadric") {
             addObject(std::make_shared<Transformed>(exactShape(n), world, material));
         } else if (type == "csg") {

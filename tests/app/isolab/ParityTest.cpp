@@ -94,6 +94,10 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"volume.iso", {{"input", (data / "sphere-48.nii.gz").string()}, {"level", "0.5"}, {"smooth", "2"}, {"largest", "true"}}},
         {"volume.slice", {{"input", (data / "sphere-48.nii.gz").string()}, {"axis", "coronal"}, {"window", "1"}, {"wl", "0.5"}}},
         {"volume.implicit", {{"spec", (dir / "two.implicit.json").string()}, {"resolution", "1"}}},
+        // Segmentation: a grown segment, measured and meshed from the label map written below.
+        {"volume.segment", {{"input", (data / "sphere-48.nii.gz").string()}, {"tool", "grow"}, {"seed", "0,0,0"}, {"lower", "500"}, {"upper", "2000"}, {"label", "3"}}},
+        {"volume.segment_stats", {{"input", (data / "sphere-48.nii.gz").string()}, {"labels", (dir / "labels.nrrd").string()}}},
+        {"volume.segment_surfaces", {{"input", (dir / "labels.nrrd").string()}, {"label", "2"}, {"smooth", "4"}}},
         // The splines plugin: STEP outputs compared without their header (stepData); the file verbs
         // and the edits read the sphere written below (the edits also act on --node, a scene node,
         // which this file mode leaves aside).
@@ -134,6 +138,13 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         INFO(figure.err);
         REQUIRE(figure.status == 0);
     }
+    {
+        const auto labels = test::runProcess(ISOLAB_CLI, {"segment", (data / "sphere-48.nii.gz").string(), "--lower", "500", "--upper", "2000",
+                                                          "--label", "2", "-o", (dir / "labels.nrrd").string()},
+                                             {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+        INFO(labels.err);
+        REQUIRE(labels.status == 0);
+    }
     writeText(dir / "cube.obj", "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n"
                                 "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
     for (const char* file : {"sphere.step", "sphere.igs"}) {
@@ -158,8 +169,8 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
                                 : id == "raytracer.render" || id == "volume.slice" ? ".png"
                                 : id == "animation.animate"                         ? ".mp4"
                                 : id == "animation.gltf"                            ? ".glb"
-                                : id == "animation.smoke"                           ? ".nrrd"
-                                : id == "volume.info" || id == "subdivision.curve" || id == "animation.mocap" || id == "animation.ik" ? ".json"
+                                : id == "animation.smoke" || id == "volume.segment" ? ".nrrd"
+                                : id == "volume.info" || id == "volume.segment_stats" || id == "subdivision.curve" || id == "animation.mocap" || id == "animation.ik" ? ".json"
                                 : id == "subdivision.surface"                       ? ".obj"
                                                                                     : ".ply";
         const auto gui = dir / (id + ".gui" + ext), cli = dir / (id + ".cli" + ext);

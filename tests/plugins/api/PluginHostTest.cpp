@@ -134,7 +134,7 @@ TEST_CASE("PluginHost: the search path puts ISOLAB_PLUGIN_PATH first, then the u
 
 TEST_CASE("PluginHost: the core registers the scene node types and OBJ/PLY/STL IO", "[plugins][host]") {
     PluginHost host;
-    const std::vector<std::string> core{"group", "volume", "overlay", "mesh", "primitive", "csg", "sweep", "curve", "surface", "light", "camera", "animation", "material"};
+    const std::vector<std::string> core{"group", "volume", "overlay", "labelmap", "mesh", "primitive", "csg", "sweep", "curve", "surface", "light", "camera", "animation", "material"};
     for (const std::string& type : core) CHECK(host.registry().nodeTypes().find(type) != nullptr);
     CHECK(host.registry().meshImporterFor("a/b.PLY") != nullptr);
     CHECK(host.registry().meshExporterFor("x.stl") != nullptr);

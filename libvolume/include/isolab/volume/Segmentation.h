@@ -33,6 +33,11 @@ Result<Volume> makeLabelMap(const Volume& image, const MemoryBudget& budget = {}
 /// the failure says what differs.
 Status checkLabelMap(const Volume& image, const Volume& labels);
 
+/// A label map read from a file (any integer type; ITK-SNAP and Slicer write uint8, int16...) as
+/// uint16 for @p image: fails when a value is negative, above 65535 or not an integer, or when the
+/// geometry differs from the image's (checkLabelMap).
+Result<Volume> asLabelMap(const Volume& read, const Volume& image, const MemoryBudget& budget = {});
+
 /// A copy of @p labels with its own voxel buffer (label maps share voxels on copy): the map an
 /// edit changes while the caller keeps the old one for undo.
 Result<Volume> editable(const Volume& labels, const MemoryBudget& budget = {});
@@ -63,6 +68,11 @@ int64_t paint(Volume& labels, const Brush& brush, Label label, Overwrite overwri
               std::optional<Label> onlyLabel = std::nullopt);
 
 using Voxel = std::array<int64_t, 3>;
+
+/// The voxel whose centre is nearest @p patientMm (the nearest slice along the slice normal, then
+/// the nearest sample in it; exact on tilted and gapped grids); nullopt when the point lies more
+/// than half a voxel outside the volume.
+std::optional<Voxel> nearestVoxel(const Volume& volume, const Vec3d& patientMm);
 
 /// Connected threshold region growing (itk::ConnectedThresholdImageFilter, face connectivity):
 /// the voxels in [lower, upper] connected to a seed. Fails when a seed is outside the volume.
