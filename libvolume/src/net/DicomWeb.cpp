@@ -42,6 +42,21 @@ int onProgress(void* user, curl_off_t total, curl_off_t now, curl_off_t, curl_of
     return net::reportProgress(*transfer.options, fraction, "downloading") ? 0 : 1;  // non-zero aborts
 }
 
+/// "host:port" of @p url (the scheme's default port when it names none), for messages.
+std::string hostPortOf(const std::string& url) {
+    std::unique_ptr<CURLU, decltype(&curl_url_cleanup)> parsed(curl_url(), &curl_url_cleanup);
+    char* host = nullptr;
+    char* port = nullptr;
+    std::string text = url;
+    if (parsed && curl_url_set(parsed.get(), CURLUPART_URL, url.c_str(), 0) == CURLUE_OK &&
+        curl_url_get(parsed.get(), CURLUPART_HOST, &host, 0) == CURLUE_OK &&
+        curl_url_get(parsed.get(), CURLUPART_PORT, &port, CURLU_DEFAULT_PORT) == CURLUE_OK)
+        text = std::string(host) + ":" + port;
+    curl_free(host);
+    curl_free(port);
+    return text;
+}
+
 /// One GET of @p url with @p accept; the failure names the URL and curl's reason.
 Result<HttpResponse> httpGet(const DicomWebServer& server, const std::string& url, const std::string& accept, const char* what,
                              const NetworkOptions& options) {
@@ -83,7 +98,7 @@ Result<HttpResponse> httpGet(const DicomWebServer& server, const std::string& ur
     if (code != CURLE_OK) {
         const std::string reason = error[0] ? error : curl_easy_strerror(code);
         if (code == CURLE_COULDNT_CONNECT || code == CURLE_COULDNT_RESOLVE_HOST)
-            return R::failure(std::string(what) + ": cannot connect to " + url + ": " + reason);
+            return R::failure(std::string(what) + ": cannot connect to " + hostPortOf(url) + " (" + curl_easy_strerror(code) + ")");
         if (code == CURLE_PARTIAL_FILE || code == CURLE_RECV_ERROR || code == CURLE_GOT_NOTHING)
             return R::failure(std::string(what) + ": the server stopped in the middle of the transfer: " + reason);
         return R::failure(std::string(what) + " " + url + " failed: " + reason);

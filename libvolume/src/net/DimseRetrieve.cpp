@@ -101,6 +101,7 @@ Result<RetrievedSeries> getSeries(const DicomNode& node, const std::string& stud
         T_ASC_PresentationContextID messagePresId = 0;
         DcmDataset* detail = nullptr;
         cond = DIMSE_receiveCommand(assoc->get(), DIMSE_NONBLOCKING, timeout, &messagePresId, &message, &detail);
+        const std::string comment = detail ? net::stringOf(*detail, DCM_ErrorComment) : std::string();
         delete detail;
         if (cond.bad()) {
             assoc->markBroken();
@@ -147,7 +148,8 @@ Result<RetrievedSeries> getSeries(const DicomNode& node, const std::string& stud
         }
         if (response.DimseStatus != STATUS_Success)
             return R::failure(retrieveFailure("C-GET", node, response.DimseStatus, response.NumberOfFailedSubOperations,
-                                              DU_cgetStatusString(response.DimseStatus)));
+                                              DU_cgetStatusString(response.DimseStatus)) +
+                              (comment.empty() ? "" : ": " + comment));
         break;
     }
     if (received == 0) return R::failureFrom(noInstances("C-GET", node, seriesUid));
@@ -207,6 +209,7 @@ Result<RetrievedSeries> moveSeries(const DicomNode& node, const std::string& stu
     DcmDataset* identifiers = nullptr;
     const OFCondition cond = DIMSE_moveUser(assoc->get(), *presId, &request, &keys, &moveCallback, &context, DIMSE_NONBLOCKING,
                                             net::timeoutSecondsOf(options), nullptr, nullptr, nullptr, &response, &detail, &identifiers);
+    const std::string comment = detail ? net::stringOf(*detail, DCM_ErrorComment) : std::string();
     delete detail;
     delete identifiers;
     if (cond.bad()) {
@@ -216,7 +219,8 @@ Result<RetrievedSeries> moveSeries(const DicomNode& node, const std::string& stu
     if (context.cancelSent || net::cancelRequested(options)) return R::failure("C-MOVE cancelled");
     if (response.DimseStatus != STATUS_Success)
         return R::failure(retrieveFailure("C-MOVE", node, response.DimseStatus, response.NumberOfFailedSubOperations,
-                                          DU_cmoveStatusString(response.DimseStatus)));
+                                          DU_cmoveStatusString(response.DimseStatus)) +
+                          (comment.empty() ? "" : ": " + comment));
     // The peer answers the C-MOVE once its C-STORE sub-operations are done; the receiver has
     // renamed each file before it answered the C-STORE, so the count is final here.
     const std::size_t expected = response.NumberOfCompletedSubOperations;

@@ -128,8 +128,13 @@ TEST_CASE("isolab-cli: every registered algorithm's --help lists each of its par
     std::vector<json> algorithms(listed["builtin"]["algorithms"].begin(), listed["builtin"]["algorithms"].end());
     std::vector<std::string> builtinIds;
     for (const auto& a : algorithms) builtinIds.push_back(a["id"]);
-    CHECK(builtinIds == std::vector<std::string>{"volume.info", "volume.iso", "volume.slice", "volume.implicit"});
-    CHECK(listed["builtin"]["verbs"] == json::array({"info", "iso", "slice", "implicit"}));
+    // The volume algorithms first; the segmentation and DICOM network ones follow (their own files).
+    REQUIRE(builtinIds.size() >= 4);
+    CHECK(std::vector<std::string>(builtinIds.begin(), builtinIds.begin() + 4) ==
+          std::vector<std::string>{"volume.info", "volume.iso", "volume.slice", "volume.implicit"});
+    const json verbs = listed["builtin"]["verbs"];
+    REQUIRE(verbs.size() == builtinIds.size());
+    CHECK(json(std::vector<json>(verbs.begin(), verbs.begin() + 4)) == json::array({"info", "iso", "slice", "implicit"}));
     for (const auto& plugin : listed["plugins"])
         for (const auto& a : plugin["algorithms"]) algorithms.push_back(a);
     const auto top = cli({"--help"});

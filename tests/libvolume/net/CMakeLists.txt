@@ -10,5 +10,8 @@ if(NOT ISOLAB_ORTHANC_PROGRAM OR NOT ISOLAB_ORTHANC_DICOMWEB_PLUGIN)
 endif()
 find_package(CURL REQUIRED)
 isolab_test_suite(net LINKS isolab::volume isolab::synth CURL::libcurl)
+# NetCliTest runs isolab-cli's network verbs against the same server.
+add_dependencies(test_net isolab-cli)
 target_compile_definitions(test_net PRIVATE ISOLAB_ORTHANC="${ISOLAB_ORTHANC_PROGRAM}"
-                                            ISOLAB_ORTHANC_DICOMWEB="${ISOLAB_ORTHANC_DICOMWEB_PLUGIN}")
+                                            ISOLAB_ORTHANC_DICOMWEB="${ISOLAB_ORTHANC_DICOMWEB_PLUGIN}"
+                                            ISOLAB_CLI="$<TARGET_FILE:isolab-cli>")
