@@ -1,5 +1,7 @@
 #include "VolumeRendering.h"
 
+#include <vtkActor.h>
+#include <vtkActorCollection.h>
 #include <vtkCallbackCommand.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
@@ -42,11 +44,15 @@ struct VolumeRendering::Pipeline {
     VolumeRenderingSettings settings;
     bool interacting = false;
     double fullSampleDistance = 1;
+    bool depthPeelingBefore = false;
+    vtkNew<vtkCallbackCommand> peeling;
+    unsigned long peelingTag = 0;
 };
 
 VolumeRendering::VolumeRendering(vtkRenderer* renderer, vtkRenderWindowInteractor* interactor) : m_pipeline(std::make_unique<Pipeline>()) {
     auto& p = *m_pipeline;
     p.renderer = renderer;
+    p.depthPeelingBefore = renderer->GetUseDepthPeeling() != 0;
     p.property->SetColor(p.colour);
     p.property->SetScalarOpacity(p.opacity);
     p.property->SetInterpolationTypeToLinear();
@@ -59,6 +65,32 @@ VolumeRendering::VolumeRendering(vtkRenderer* renderer, vtkRenderWindowInteracto
     p.mapper->InteractiveAdjustSampleDistancesOff();
     p.mapper->AutoAdjustSampleDistancesOff();
     renderer->AddVolume(p.volume);
+    // Before each render: translucent surfaces (a skin layer) and the volume in depth order.
+    p.peeling->SetClientData(m_pipeline.get());
+    p.peeling->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
+        auto& q = *static_cast<Pipeline*>(data);
+        bool translucent = false;
+        if (q.volume->GetVisibility()) {
+            vtkActorCollection* actors = q.renderer->GetActors();
+            vtkCollectionSimpleIterator it;
+            actors->InitTraversal(it);
+            while (vtkActor* actor = actors->GetNextActor(it))
+                if (actor->GetVisibility() && actor->HasTranslucentPolygonalGeometry()) translucent = true;
+        }
+        // (Dual) depth peeling with the volume peeled too, only then: it renders the volume once per
+        // peel. Otherwise the renderer as it was.
+        q.renderer->SetUseDepthPeeling(translucent || q.depthPeelingBefore);
+        q.renderer->SetUseDepthPeelingForVolumes(translucent);
+        if (translucent) {
+            if (auto* window = q.renderer->GetRenderWindow()) {
+                window->SetAlphaBitPlanes(1);
+                window->SetMultiSamples(0);
+            }
+            q.renderer->SetMaximumNumberOfPeels(8);
+            q.renderer->SetOcclusionRatio(0);
+        }
+    });
+    p.peelingTag = renderer->AddObserver(vtkCommand::StartEvent, p.peeling);
     if (interactor && interactor->GetInteractorStyle()) {
         p.style = interactor->GetInteractorStyle();
         p.interaction->SetClientData(this);
@@ -79,6 +111,7 @@ VolumeRendering::~VolumeRendering() {
         p.style->RemoveObserver(p.startTag);
         p.style->RemoveObserver(p.endTag);
     }
+    p.renderer->RemoveObserver(p.peelingTag);
     p.renderer->RemoveVolume(p.volume);
 }
 

@@ -368,6 +368,31 @@ TEST_CASE("VolumeRendering: opaque surfaces and the volume hide each other by de
     CHECK(greenish(image.pixel(corner)));
 }
 
+TEST_CASE("VolumeRendering: a translucent surface in front of the volume tints it, one behind does not", "[.gui]") {
+    ViewFixture f;
+    const auto volume = phantomSphere({.radiusMm = 20, .dims = {72, 72, 40}, .spacingMm = {0.8, 0.8, 1.5}});
+    REQUIRE(f.view.setRenderedVolume(volume));
+    f.view.setVolumeRendering(opaqueSettings());
+    f.lookFrom({0, 0, 0}, {0, -1, 0});
+    // Half-transparent green layers: one in front of the patient's right half, one behind the left.
+    app::SurfaceLayer front, back;
+    front.id = 1, back.id = 2;
+    front.colour = back.colour = {0, 1, 0};
+    front.opacity = back.opacity = 0.5;
+    front.mesh = std::make_shared<const geom::TriangleMesh>(quad(-40, -60, 0, -60, 60));
+    back.mesh = std::make_shared<const geom::TriangleMesh>(quad(40, 0, 60, -60, 60));
+    f.view.setSurfaces({front, back});
+    f.lookFrom({0, 0, 0}, {0, -1, 0});
+    const QImage image = f.grab();
+    saveShot(image, "volume-rendering-translucent.png");
+    const QRgb tinted = image.pixel(f.pixelOf({-8, 0, 0})), plain = image.pixel(f.pixelOf({8, 0, 0}));
+    CAPTURE(qRed(tinted), qGreen(tinted), qBlue(tinted), qRed(plain), qGreen(plain), qBlue(plain));
+    CHECK(qGreen(tinted) > qRed(tinted) + 40);  // the layer over the white volume
+    CHECK(qRed(tinted) > 60);                    // and the volume through it
+    CHECK(std::abs(qGreen(plain) - qRed(plain)) < 12);  // the volume hides the layer behind it
+    CHECK(qRed(plain) > 200);
+}
+
 TEST_CASE("VolumeRendering: the crop box and a clip plane cut the volume in patient mm", "[.gui]") {
     ViewFixture f;
     const auto volume = phantomSphere({.radiusMm = 20, .dims = {72, 72, 40}, .spacingMm = {0.8, 0.8, 1.5}});
