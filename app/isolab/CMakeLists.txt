@@ -17,6 +17,7 @@ add_library(isolab_app_core STATIC
   core/Document.cpp
   core/PatientInfo.cpp
   core/SceneDocument.cpp
+  core/LabelMapDocument.cpp
   core/SliceNavigation.cpp
   core/Session.cpp
   core/Settings.cpp
@@ -41,10 +42,13 @@ add_library(isolab_app_ui STATIC
   views/SliceViewInteraction.cpp
   views/SliceViewOverlays.cpp
   views/SliceOverlay.cpp
+  views/SliceLabels.cpp
   views/SurfaceView.cpp
   views/VolumeRendering.cpp
   docks/TransferFunctionEditor.cpp
   docks/VolumeRenderingDock.cpp
+  docks/SegmentEditor.cpp
+  docks/SegmentEditorTools.cpp
   docks/DicomInfoPanel.cpp
   docks/GeometryReportPanel.cpp
   docks/MeasurementPanel.cpp
@@ -71,6 +75,7 @@ add_library(isolab_app_ui STATIC
   views/SliceView.h
   views/SliceViewPipeline.h
   views/SliceOverlay.h
+  views/SliceLabels.h
   views/SurfaceView.h
   views/VolumeRendering.h
   docks/TransferFunctionEditor.h

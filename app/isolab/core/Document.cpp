@@ -139,6 +139,11 @@ void Document::attachVolumePayload() {
     (void)m_scene.setVolume(volume, m_volumePayload);
 }
 
+Status Document::attachLabelMapPayload() {
+    if (!hasVolume()) return Ok{};
+    return attachLabelMapFile(m_scene, volumeNode(), volume());
+}
+
 void Document::syncLayers() {
     std::vector<SurfaceLayer> layers;
     if (const NodeId volume = volumeNode(); volume != kNoNode)
@@ -154,6 +159,7 @@ void Document::syncLayers() {
         emit surfacesChanged();
     }
     syncOverlay();
+    syncLabelMap();
 }
 
 NodeId Document::overlayNode() const {
@@ -176,6 +182,26 @@ void Document::syncOverlay() {
     m_overlay = std::move(voxels);
     m_overlayVisible = visible;
     emit overlayChanged();
+}
+
+NodeId Document::labelMapNode() const { return app::labelMapNode(m_scene, volumeNode()); }
+
+void Document::syncLabelMap() {
+    const NodeId node = labelMapNode();
+    std::shared_ptr<const volume::Volume> voxels = node == kNoNode ? nullptr : m_scene.node(node).volume;
+    // A map that is not the volume's (dims) is not shown: opening a session over other data.
+    if (voxels && hasVolume() && voxels->dims() != volume().dims()) voxels = nullptr;
+    const bool visible = node == kNoNode || plugin::shownInScene(m_scene, node);
+    std::vector<SegmentInfo> segments = segmentsOf(m_scene, node);
+    double opacity = 0.5;
+    if (node != kNoNode)
+        if (const auto* o = m_scene.node(node).property("opacity"); o && std::holds_alternative<double>(*o)) opacity = std::get<double>(*o);
+    if (voxels == m_labelMap && visible == m_labelMapVisible && segments == m_segments && opacity == m_labelOpacity) return;
+    m_labelMap = std::move(voxels);
+    m_labelMapVisible = visible;
+    m_segments = std::move(segments);
+    m_labelOpacity = opacity;
+    emit labelMapChanged();
 }
 
 const SurfaceLayer* Document::findSurface(int id) const {

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "DisplayDefaults.h"
+#include "LabelMapDocument.h"
 #include "ViewerState.h"
 #include "isolab/geom/Result.h"
 #include "isolab/geom/TriangleMesh.h"
@@ -103,6 +104,9 @@ public:
     /// Gives the volume node the payload when it names the loaded data and has none (a scene or
     /// session opened after the volume was loaded).
     void attachVolumePayload();
+    /// Reads the label map node's voxels from its "path" (a session's sidecar) when it has none.
+    /// The error names the file; nothing changes then.
+    Status attachLabelMapPayload();
 
     // Isosurfaces (the volume node's mesh children), in display order; a layer's id is its node's.
     const std::vector<SurfaceLayer>& surfaces() const { return m_surfaces; }
@@ -127,6 +131,16 @@ public:
     /// Whether the overlay node names series @p series of @p folder (a node without a series names any).
     bool overlayNodeNames(const std::filesystem::path& folder, const std::string& series) const;
 
+    // The segmentation (LabelMapDocument.h): a "labelmap" child of the volume node, its voxels as
+    // payload. Edited through SetLabelsCommand on the undo stack.
+    plugin::NodeId labelMapNode() const;
+    /// The label map's voxels (null: no label map node, or no voxels yet).
+    std::shared_ptr<const volume::Volume> labelMap() const { return m_labelMap; }
+    /// The label map node's segments, opacity and visibility.
+    const std::vector<SegmentInfo>& segments() const { return m_segments; }
+    double labelOpacity() const { return m_labelOpacity; }
+    bool labelMapShown() const { return m_labelMap && m_labelMapVisible; }
+
     const WindowLevel& windowLevel() const { return m_windowLevel; }
     void setWindowLevel(const WindowLevel& wl);
 
@@ -145,6 +159,8 @@ signals:
     void crosshairChanged();
     /// The overlay node, its voxels or its visibility changed.
     void overlayChanged();
+    /// The label map's voxels, segments, opacity or visibility changed.
+    void labelMapChanged();
 
 private:
     plugin::NodeId freshNodeId();
@@ -152,6 +168,7 @@ private:
     /// (overlayChanged when its voxels or visibility differ).
     void syncLayers();
     void syncOverlay();
+    void syncLabelMap();
     /// Scene edits made inside one Document call: the layers are read once, at the end.
     struct Batch {
         explicit Batch(Document& d) : document(d) { ++document.m_batch; }
@@ -169,6 +186,10 @@ private:
     std::vector<SurfaceLayer> m_surfaces;
     std::shared_ptr<const volume::Volume> m_overlay;
     bool m_overlayVisible = true;
+    std::shared_ptr<const volume::Volume> m_labelMap;
+    std::vector<SegmentInfo> m_segments;
+    double m_labelOpacity = 0.5;
+    bool m_labelMapVisible = true;
     std::vector<Measurement> m_measurements;
     WindowLevel m_windowLevel;
     Vec3d m_crosshairMm;

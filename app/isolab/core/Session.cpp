@@ -6,6 +6,7 @@
 #include <QJsonObject>
 #include <QSaveFile>
 
+#include "LabelMapDocument.h"
 #include "SceneDocument.h"
 #include "isolab/plugin/SceneFile.h"
 #include "isolab/plugin/SceneQuery.h"
@@ -194,14 +195,51 @@ plugin::Scene sessionScene(const SessionState& s) {
     return scene;
 }
 
+namespace {
+
+/// Writes each label map's voxels to its sidecar beside the session (named by their hash, so a file
+/// the old session names is never overwritten) and names it in the node's "path".
+Status writeLabelMapSidecars(plugin::Scene& scene, const std::filesystem::path& session, std::vector<std::string>& written) {
+    for (plugin::NodeId id : scene.nodeIds()) {
+        const plugin::Node& node = scene.node(id);
+        if (node.type != "labelmap" || !node.volume) continue;
+        const std::string name = labelMapSidecarName(session, *node.volume);
+        const std::filesystem::path file = session.parent_path() / name;
+        std::error_code ec;
+        if (!std::filesystem::exists(file, ec))
+            if (auto ok = writeLabelMapFile(*node.volume, file); !ok) return ok;
+        written.push_back(name);
+        (void)scene.setProperty(id, "path", plugin::Value(name));
+    }
+    return Ok{};
+}
+
+/// Deletes the session's label map sidecars that it no longer names.
+void removeStaleLabelMaps(const std::filesystem::path& session, const std::vector<std::string>& keep) {
+    std::error_code ec;
+    const std::string prefix = session.filename().string() + ".labels-";
+    const std::filesystem::path folder = session.has_parent_path() ? session.parent_path() : std::filesystem::path(".");
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind(prefix, 0) != 0 || name.size() < 5 || name.substr(name.size() - 5) != ".nrrd") continue;
+        if (std::find(keep.begin(), keep.end(), name) == keep.end()) std::filesystem::remove(entry.path(), ec);
+    }
+}
+
+}  // namespace
+
 Status writeSessionFile(const SessionState& session, const QString& path) {
-    const plugin::Scene scene = session.scene ? session.scene->detachedCopy() : sessionScene(session);
+    plugin::Scene scene = session.scene ? session.scene->detachedCopy() : sessionScene(session);
+    std::vector<std::string> labelFiles;
+    if (auto ok = writeLabelMapSidecars(scene, path.toStdString(), labelFiles); !ok) return ok;
     QJsonObject workspace = viewToJson(session);
     workspace["session_version"] = kSessionVersion;
     plugin::SceneWriteOptions options;
     options.meshSidecars = true;
     options.workspace = QJsonDocument(workspace).toJson(QJsonDocument::Compact).toStdString();
-    return plugin::saveScene(scene, path.toStdString(), options);
+    auto saved = plugin::saveScene(scene, path.toStdString(), options);
+    if (saved) removeStaleLabelMaps(path.toStdString(), labelFiles);
+    return saved;
 }
 
 Status writeSessionV1File(const SessionState& session, const QString& path) {
@@ -242,6 +280,13 @@ Result<SessionState> sessionFromScene(plugin::SceneFileContents contents, const 
         s.volumeIndex = volume->volumeIndex;
         (void)scene.setProperty(volumes.front(), "path", plugin::Value(s.dataPath));
         for (plugin::NodeId child : scene.node(volumes.front()).children) {
+            // A label map's sidecar is the session folder's.
+            if (const plugin::Node& n = scene.node(child); n.type == "labelmap") {
+                if (const auto* p = n.property("path"); p && std::holds_alternative<std::string>(*p)) {
+                    const std::filesystem::path sidecar(std::get<std::string>(*p));
+                    if (sidecar.is_relative()) (void)scene.setProperty(child, "path", plugin::Value((file.parent_path() / sidecar).string()));
+                }
+            }
             if (!isLayerNode(scene, child)) continue;
             auto layer = layerFromNode(scene, child);
             if (!layer) return R::failure(layer.errorText(), where);

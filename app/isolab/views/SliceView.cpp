@@ -71,6 +71,8 @@ SliceView::SliceView(volume::SliceAxis axis, QWidget* parent)
     p.imageActor->VisibilityOff();
     p.renderer->AddViewProp(p.imageActor);
     p.overlay.init(p.renderer);
+    p.labels.init(p.renderer);
+    p.brushCircle.init(p.renderer, 1, 1, 1, 1.0);
 
     p.crosshairLines.init(p.renderer, 0.25, 0.85, 1.0, 1.0);
     p.measurementLines.init(p.renderer, 1.0, 0.85, 0.2, 2.0);

@@ -28,10 +28,13 @@
 #include "core/ViewerState.h"
 #include "isolab/volume/MarchingSquares.h"
 #include "isolab/volume/SliceImage.h"
+#include "SliceLabels.h"
 
 namespace isolab::app {
 
-enum class SliceTool { Navigate, Distance, Angle };
+/// Navigate, the measurement tools, and the segmentation tools: Paint and Erase drag a brush
+/// (paintStroke), Seed clicks a seed point (seedPicked).
+enum class SliceTool { Navigate, Distance, Angle, Paint, Erase, Seed };
 
 /// An isosurface contour to draw: the level, the line colour (RGB in [0, 1]) and the face saddle
 /// rule of the surface's method (MC33: the asymptotic decider, so contour and surface agree).
@@ -112,6 +115,18 @@ public:
     /// The overlay's value at a pixel of slice() (NaN outside it or without an overlay).
     double overlayValueAt(int x, int y) const;
 
+    /// A label map drawn over the slices (its own exact geometry, nearest voxel), the segments in
+    /// @p colours shown at @p opacity with opaque outlines; nullptr removes it.
+    void setLabels(const volume::Volume* labels, const std::vector<LabelColour>& colours, double opacity);
+    /// The label shown at a pixel of slice() (0: none).
+    volume::Label labelAt(int x, int y) const;
+    /// Pixels of the current slice that show a segment.
+    int64_t labelledPixels() const;
+    /// The unit normal of the slice plane (towards the viewer's back: right × down).
+    Vec3d planeNormal() const;
+    /// The brush circle's radius (Paint and Erase tools), mm on the slice.
+    void setBrushRadiusMm(double radius);
+
     /// Renders now and returns the view's pixels (the OpenGL framebuffer, not QWidget::grab).
     QImage grabImage();
     /// The OpenGL child that shows the slice (for placing grabImage() in a window capture).
@@ -130,6 +145,11 @@ signals:
     void measurementCompleted(const isolab::app::Measurement& m);
     /// The oblique plane was turned by the mouse or the keys.
     void obliqueAnglesChanged(double aboutVerticalDegrees, double aboutHorizontalDegrees);
+    /// Paint and Erase tools: a left press (phase 0), each move while pressed (1) and the release
+    /// (2), at patient point @p p on the slice with the slice's normal.
+    void paintStroke(const isolab::geom::Vec3d& p, const isolab::geom::Vec3d& normal, int phase);
+    /// Seed tool: a left click at patient point @p p.
+    void seedPicked(const isolab::geom::Vec3d& p);
     /// Any mouse press: this view becomes the current one.
     void activated();
 
@@ -145,6 +165,7 @@ private:
     void updateCrosshairLines();
     void updateContours();
     void updateMeasurementGeometry();
+    void updateBrushCircle();
     void probeAt(const QPointF& position);
     bool handleMouse(QEvent* event);
     /// World (screen mm, y up) of a slice pixel (x right, y down) and back.

@@ -19,7 +19,9 @@ namespace isolab::app {
 void SliceView::setTool(SliceTool tool) {
     m_pipeline->tool = tool;
     m_pipeline->pendingPoints.clear();
+    m_pipeline->painting = false;
     updateMeasurementGeometry();
+    updateBrushCircle();
     m_pipeline->widget->setCursor(tool == SliceTool::Navigate ? Qt::ArrowCursor : Qt::CrossCursor);
     render();
 }
@@ -98,6 +100,19 @@ bool SliceView::handleMouse(QEvent* event) {
         emit activated();
         p.widget->setFocus();
         if (p.dragButton != Qt::NoButton) return true;
+        if (mouse->button() == Qt::LeftButton && (p.tool == SliceTool::Paint || p.tool == SliceTool::Erase || p.tool == SliceTool::Seed)) {
+            if (const auto q = patientAtWidget(pos)) {
+                if (p.tool == SliceTool::Seed) {
+                    emit seedPicked(*q);
+                } else {
+                    p.painting = true;
+                    p.dragButton = Qt::LeftButton;
+                    p.brushAt = *q;
+                    emit paintStroke(*q, planeNormal(), 0);
+                }
+            }
+            return true;
+        }
         if (mouse->button() == Qt::LeftButton && p.tool != SliceTool::Navigate) {
             if (const auto q = patientAtWidget(pos)) {
                 p.pendingPoints.push_back(*q);
@@ -127,6 +142,14 @@ bool SliceView::handleMouse(QEvent* event) {
     case QEvent::MouseMove: {
         const QPointF delta = pos - p.lastPosition;
         p.lastPosition = pos;
+        if (p.tool == SliceTool::Paint || p.tool == SliceTool::Erase) {
+            p.brushAt = patientAtWidget(pos);
+            updateBrushCircle();
+            if (p.painting && p.brushAt) emit paintStroke(*p.brushAt, planeNormal(), 1);
+            probeAt(pos);
+            render();
+            return true;
+        }
         if (p.dragButton == Qt::NoButton) {
             probeAt(pos);
             if (mouse->modifiers() & Qt::ShiftModifier) {
@@ -164,6 +187,12 @@ bool SliceView::handleMouse(QEvent* event) {
         if (mouse->button() != p.dragButton) return true;
         const auto button = p.dragButton;
         p.dragButton = Qt::NoButton;
+        if (p.painting) {
+            p.painting = false;
+            const auto q = patientAtWidget(pos);
+            emit paintStroke(q ? *q : (p.brushAt ? *p.brushAt : Vec3d{}), planeNormal(), 2);
+            return true;
+        }
         if (p.rotating) {
             p.rotating = false;
             return true;

@@ -36,9 +36,54 @@ bool SliceView::overlayShown() const {
 
 double SliceView::overlayValueAt(int x, int y) const { return m_pipeline->overlay.valueAt(x, y); }
 
+void SliceView::setLabels(const volume::Volume* labels, const std::vector<LabelColour>& colours, double opacity) {
+    m_pipeline->labels.setLabels(labels, colours, opacity);
+    updateOverlays();
+    render();
+}
+
+volume::Label SliceView::labelAt(int x, int y) const { return m_pipeline->labels.labelAt(x, y); }
+int64_t SliceView::labelledPixels() const { return m_pipeline->labels.labelledPixels(); }
+
+Vec3d SliceView::planeNormal() const {
+    const auto& p = *m_pipeline;
+    if (!p.slice) return {0, 0, 1};
+    return geom::normalized(geom::cross(p.slice->rightMm, p.slice->downMm));
+}
+
+void SliceView::setBrushRadiusMm(double radius) {
+    m_pipeline->brushRadiusMm = std::max(radius, 0.0);
+    updateBrushCircle();
+    render();
+}
+
+void SliceView::updateBrushCircle() {
+    auto& p = *m_pipeline;
+    const bool brush = p.tool == SliceTool::Paint || p.tool == SliceTool::Erase;
+    if (!brush || !p.brushAt || !p.slice) {
+        p.brushCircle.actor->VisibilityOff();
+        return;
+    }
+    const auto& s = *p.slice;
+    const Vec3d d = *p.brushAt - s.originMm;
+    const auto c = worldOfPixel(geom::dot(d, s.rightMm) / s.pixelSizeMm, geom::dot(d, s.downMm) / s.pixelSizeMm);
+    std::vector<std::array<double, 3>> circle;
+    constexpr int kSegments = 48;
+    for (int i = 0; i <= kSegments; ++i) {
+        const double a = 2 * 3.14159265358979323846 * i / kSegments;
+        circle.push_back({c[0] + p.brushRadiusMm * std::cos(a), c[1] + p.brushRadiusMm * std::sin(a), kMeasurementZ});
+    }
+    p.brushCircle.mapper->SetInputData(polyDataFromPolylines({circle}));
+    p.brushCircle.actor->GetProperty()->SetColor(p.tool == SliceTool::Erase ? 1.0 : 1.0, p.tool == SliceTool::Erase ? 0.4 : 1.0,
+                                                 p.tool == SliceTool::Erase ? 0.4 : 1.0);
+    p.brushCircle.actor->VisibilityOn();
+}
+
 void SliceView::updateOverlays() {
     auto& p = *m_pipeline;
     p.overlay.update(p.slice && p.imageValid ? &*p.slice : nullptr);
+    p.labels.update(p.slice && p.imageValid ? &*p.slice : nullptr);
+    updateBrushCircle();
     updateCrosshairLines();
     updateContours();
     updateMeasurementGeometry();

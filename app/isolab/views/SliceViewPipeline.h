@@ -27,6 +27,7 @@
 
 #include "core/SliceNavigation.h"
 #include "SliceOverlay.h"
+#include "SliceLabels.h"
 #include "SliceView.h"
 
 namespace isolab::app {
@@ -82,6 +83,11 @@ struct SliceView::Pipeline {
     std::optional<volume::Volume> volume;
     std::optional<volume::SliceImage> slice;
     SliceOverlay overlay;
+    SliceLabels labels;
+    detail::LineLayer brushCircle;
+    double brushRadiusMm = 5;
+    std::optional<Vec3d> brushAt;  // the cursor on the slice (Paint and Erase tools)
+    bool painting = false;
     SliceRange range;
     int index = 0;
     double window = 1, level = 0;

@@ -38,6 +38,7 @@
 #include "docks/PluginPanels.h"
 #include "docks/RenderDock.h"
 #include "docks/VolumeRenderingDock.h"
+#include "docks/SegmentEditor.h"
 #include "docks/PoseEditor.h"
 #include "docks/TimelineDock.h"
 #include "docks/CsgEditor.h"
@@ -140,6 +141,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
         m_volumeRenderingDock->showStatus(m_surfaceView->volumeRenderingStatus());
     });
     connect(m_volumeRenderingDock, &VolumeRenderingDock::settingsPreviewed, m_surfaceView, &SurfaceView::setVolumeRendering);
+
+    // Segmentation (View > Segmentation; hidden at first): the volume's label map and its tools.
+    m_segmentEditor = new SegmentEditor(m_document, *m_pluginPanels, m_sliceViews, this);
+    addDockWidget(Qt::RightDockWidgetArea, m_segmentEditor);
+    m_segmentEditor->hide();
+    connect(m_segmentEditor, &SegmentEditor::toolRequested, this, [this](SliceTool tool) { setTool(tool); });
 
     buildMenus();
     setLayoutMode(ViewLayout::Grid2x2, 0);
@@ -307,9 +314,12 @@ void MainWindow::buildMenus() {
     })->setShortcut(QKeySequence(QStringLiteral("F7")));
     viewMenu->addSeparator();
     m_toolGroup = new QActionGroup(this);
-    const std::array<std::tuple<SliceTool, QString, QString>, 3> tools{{{SliceTool::Navigate, tr("&Navigate"), QStringLiteral("N")},
+    const std::array<std::tuple<SliceTool, QString, QString>, 6> tools{{{SliceTool::Navigate, tr("&Navigate"), QStringLiteral("N")},
                                                                          {SliceTool::Distance, tr("Measure &distance"), QStringLiteral("M")},
-                                                                         {SliceTool::Angle, tr("Measure an&gle"), QStringLiteral("G")}}};
+                                                                         {SliceTool::Angle, tr("Measure an&gle"), QStringLiteral("G")},
+                                                                         {SliceTool::Paint, tr("Paint segment (&brush)"), QStringLiteral("B")},
+                                                                         {SliceTool::Erase, tr("&Erase segment"), QStringLiteral("Shift+B")},
+                                                                         {SliceTool::Seed, tr("Grow segment from a c&lick"), QStringLiteral("Shift+G")}}};
     for (const auto& [tool, text, shortcut] : tools) {
         auto* action = viewMenu->addAction(text, this, [this, tool = tool] { setTool(tool); });
         action->setCheckable(true);
@@ -373,6 +383,7 @@ void MainWindow::buildMenus() {
     viewMenu->addAction(m_pluginPanels->subdivisionEditor()->toggleViewAction());
     viewMenu->addAction(m_renderDock->toggleViewAction());
     viewMenu->addAction(m_volumeRenderingDock->toggleViewAction());
+    viewMenu->addAction(m_segmentEditor->toggleViewAction());
     viewMenu->addAction(m_pluginPanels->timeline()->toggleViewAction());
     viewMenu->addAction(m_pluginPanels->poseEditor()->toggleViewAction());
     m_hidePatientAction = viewMenu->addAction(tr("&Hide patient details"), this, [this](bool on) { setPatientDetailsHidden(on); });

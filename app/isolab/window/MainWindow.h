@@ -42,6 +42,7 @@ class SliceView;
 class SurfacePanel;
 class SurfaceView;
 class VolumeRenderingDock;
+class SegmentEditor;
 enum class SliceTool;
 
 class MainWindow : public QMainWindow {
@@ -144,6 +145,7 @@ public:
     RenderDock* renderDock() const { return m_renderDock; }
     /// View > Volume rendering: the 3-D view's direct volume rendering, per dataset, undoable.
     VolumeRenderingDock* volumeRenderingDock() const { return m_volumeRenderingDock; }
+    SegmentEditor* segmentEditor() const { return m_segmentEditor; }
     /// File > Export Animation: the 3-D view at the Timeline's times as a video and/or PNG frames.
     AnimationExport* animationExport() const { return m_animationExport; }
     /// Render > Compare: the 3-D view alone (1×1) with the render dock beside it, as wide, and a
@@ -250,6 +252,7 @@ private:
     PluginPanels* m_pluginPanels = nullptr;
     RenderDock* m_renderDock = nullptr;
     VolumeRenderingDock* m_volumeRenderingDock = nullptr;
+    SegmentEditor* m_segmentEditor = nullptr;
     AnimationExport* m_animationExport = nullptr;
     QAction* m_hidePatientAction = nullptr;
     QAction* m_obliqueAction = nullptr;

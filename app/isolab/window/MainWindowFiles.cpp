@@ -259,6 +259,8 @@ void MainWindow::onLoaded(const std::filesystem::path& path, const Result<Loaded
     if (scene) {
         ISOLAB_CHECK(m_document.scene().restore(scene->state).ok());  // checked when it was read; the undo stack starts here
         m_document.attachVolumePayload();
+        if (auto labels = m_document.attachLabelMapPayload(); !labels)
+            reportError(tr("Cannot read the segmentation"), QString::fromStdString(labels.errorText()));
         if (scene->view) applyView(*scene->view);
         else if (remembered) m_document.setWindowLevel(*remembered);
         extractMissingLayers();
@@ -443,6 +445,8 @@ Status MainWindow::openSceneFile(plugin::Scene file, const std::string& scenePat
     if (m_document.hasVolume() && !loading() && m_document.volumeNodeMatches(file.node(volumeId))) {
         // The open volume: the scene is replaced at once (one undo step; a session starts the undo stack again).
         (void)file.setVolume(volumeId, m_document.volumePayload());
+        if (auto labels = attachLabelMapFile(file, volumeId, m_document.volume(), std::filesystem::path(scenePath).parent_path()); !labels)
+            notes.push_back({Severity::Warning, labels.errorText() + " (the segmentation stays without voxels)", scenePath});
         cancelSurfaceJobs();
         if (auto ok = m_pluginPanels->replaceScene(file.state(), text); !ok) return ok;
         if (view) {
