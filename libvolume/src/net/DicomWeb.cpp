@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <mutex>
 #include <random>
@@ -146,37 +148,28 @@ Result<json> qido(const DicomWebServer& server, const std::string& path, const s
     return parsed;
 }
 
-/// The first value of @p tag ("0020000D") in a DICOM JSON object, as text ("" when absent).
-std::string textOf(const json& object, const char* tag) {
-    const auto it = object.find(tag);
+/// Every value of @p tag in a DICOM JSON object (PS3.18 F.2), backslash-separated, as a C-FIND
+/// match gives them: strings, numbers, and person names by their alphabetic group.
+std::string textOf(const json& object, std::uint32_t tag) {
+    char key[9];
+    std::snprintf(key, sizeof key, "%08X", tag);
+    const auto it = object.find(key);
     if (it == object.end() || !it->is_object()) return {};
-    const auto value = it->find("Value");
-    if (value == it->end() || !value->is_array() || value->empty()) return {};
-    const json& first = (*value)[0];
-    if (first.is_string()) return first.get<std::string>();
-    if (first.is_number_integer()) return std::to_string(first.get<long long>());
-    if (first.is_number()) return std::to_string(first.get<double>());
-    if (first.is_object() && first.contains("Alphabetic") && first["Alphabetic"].is_string()) return first["Alphabetic"].get<std::string>();
-    return {};
-}
-
-std::vector<std::string> textsOf(const json& object, const char* tag) {
-    std::vector<std::string> out;
-    const auto it = object.find(tag);
-    if (it == object.end() || !it->is_object() || !it->contains("Value") || !(*it)["Value"].is_array()) return out;
-    for (const auto& v : (*it)["Value"])
-        if (v.is_string()) out.push_back(v.get<std::string>());
-    return out;
-}
-
-int numberOf(const json& object, const char* tag) {
-    const std::string text = textOf(object, tag);
-    if (text.empty()) return -1;
-    try {
-        return std::stoi(text);
-    } catch (...) {
-        return -1;
+    const auto values = it->find("Value");
+    if (values == it->end() || !values->is_array()) return {};
+    std::string text;
+    for (const json& v : *values) {
+        if (!text.empty()) text += '\\';
+        if (v.is_string()) text += v.get<std::string>();
+        else if (v.is_number_integer()) text += std::to_string(v.get<long long>());
+        else if (v.is_number()) text += std::to_string(v.get<double>());
+        else if (v.is_object() && v.contains("Alphabetic") && v["Alphabetic"].is_string()) text += v["Alphabetic"].get<std::string>();
     }
+    return text;
+}
+
+net::AttributeText attributesOf(const json& object) {
+    return [&object](std::uint32_t tag) { return textOf(object, tag); };
 }
 
 }  // namespace
@@ -190,21 +183,9 @@ Result<std::vector<RemoteStudy>> qidoStudies(const DicomWebServer& server, const
                       options);
     if (!found) return Result<std::vector<RemoteStudy>>::failureFrom(found);
     std::vector<RemoteStudy> studies;
-    for (const auto& o : *found) {
-        if (!o.is_object()) continue;
-        RemoteStudy s;
-        s.patientName = textOf(o, "00100010");
-        s.patientId = textOf(o, "00100020");
-        s.studyUid = textOf(o, "0020000D");
-        s.studyDate = textOf(o, "00080020");
-        s.studyDescription = textOf(o, "00081030");
-        s.accessionNumber = textOf(o, "00080050");
-        s.modalities = textsOf(o, "00080061");
-        s.seriesCount = numberOf(o, "00201206");
-        s.instanceCount = numberOf(o, "00201208");
-        studies.push_back(std::move(s));
-    }
-    std::sort(studies.begin(), studies.end(), [](const auto& a, const auto& b) { return a.studyUid < b.studyUid; });
+    for (const auto& o : *found)
+        if (o.is_object()) studies.push_back(net::studyFrom(attributesOf(o)));
+    net::sortStudies(studies);
     return studies;
 }
 
@@ -216,21 +197,9 @@ Result<std::vector<RemoteSeries>> qidoSeries(const DicomWebServer& server, const
                       options);
     if (!found) return Result<std::vector<RemoteSeries>>::failureFrom(found);
     std::vector<RemoteSeries> series;
-    for (const auto& o : *found) {
-        if (!o.is_object()) continue;
-        RemoteSeries s;
-        s.studyUid = textOf(o, "0020000D");
-        if (s.studyUid.empty()) s.studyUid = query.studyUid;
-        s.seriesUid = textOf(o, "0020000E");
-        s.modality = textOf(o, "00080060");
-        s.seriesDescription = textOf(o, "0008103E");
-        s.seriesNumber = numberOf(o, "00200011");
-        s.instanceCount = numberOf(o, "00201209");
-        series.push_back(std::move(s));
-    }
-    std::sort(series.begin(), series.end(), [](const auto& a, const auto& b) {
-        return a.studyUid != b.studyUid ? a.studyUid < b.studyUid : a.seriesNumber != b.seriesNumber ? a.seriesNumber < b.seriesNumber : a.seriesUid < b.seriesUid;
-    });
+    for (const auto& o : *found)
+        if (o.is_object()) series.push_back(net::seriesFrom(attributesOf(o), query.studyUid));
+    net::sortSeries(series);
     return series;
 }
 

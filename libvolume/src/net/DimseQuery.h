@@ -18,8 +18,6 @@ Result<std::vector<std::unique_ptr<DcmDataset>>> runFind(const DicomNode& node, 
 
 /// An element's value as text (all values, backslash-separated), empty when absent.
 std::string stringOf(DcmItem& item, const DcmTagKey& tag);
-/// An IS element as a number, -1 when absent or not a number.
-int intOf(DcmItem& item, const DcmTagKey& tag);
 /// "0xA700".
 std::string statusHex(unsigned short status);
 

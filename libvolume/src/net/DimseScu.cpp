@@ -56,16 +56,6 @@ std::string stringOf(DcmItem& item, const DcmTagKey& tag) {
     return value.c_str();
 }
 
-int intOf(DcmItem& item, const DcmTagKey& tag) {
-    const std::string text = stringOf(item, tag);
-    if (text.empty()) return -1;
-    try {
-        return std::stoi(text);
-    } catch (...) {
-        return -1;
-    }
-}
-
 namespace {
 
 struct FindContext {
@@ -129,19 +119,8 @@ namespace {
 
 void putKey(DcmDataset& keys, const DcmTagKey& tag, const std::string& value) { keys.putAndInsertString(tag, value.c_str()); }
 
-std::vector<std::string> splitValues(const std::string& text) {
-    std::vector<std::string> out;
-    std::string current;
-    for (char c : text) {
-        if (c == '\\') {
-            if (!current.empty()) out.push_back(current);
-            current.clear();
-        } else {
-            current += c;
-        }
-    }
-    if (!current.empty()) out.push_back(current);
-    return out;
+net::AttributeText attributesOf(DcmDataset& match) {
+    return [&match](std::uint32_t tag) { return net::stringOf(match, DcmTagKey(static_cast<Uint16>(tag >> 16), static_cast<Uint16>(tag & 0xFFFF))); };
 }
 
 }  // namespace
@@ -161,20 +140,8 @@ Result<std::vector<RemoteStudy>> findStudies(const DicomNode& node, const DicomQ
     auto matches = net::runFind(node, keys, options);
     if (!matches) return Result<std::vector<RemoteStudy>>::failureFrom(matches);
     std::vector<RemoteStudy> studies;
-    for (auto& m : *matches) {
-        RemoteStudy s;
-        s.patientName = net::stringOf(*m, DCM_PatientName);
-        s.patientId = net::stringOf(*m, DCM_PatientID);
-        s.studyUid = net::stringOf(*m, DCM_StudyInstanceUID);
-        s.studyDate = net::stringOf(*m, DCM_StudyDate);
-        s.studyDescription = net::stringOf(*m, DCM_StudyDescription);
-        s.accessionNumber = net::stringOf(*m, DCM_AccessionNumber);
-        s.modalities = splitValues(net::stringOf(*m, DCM_ModalitiesInStudy));
-        s.seriesCount = net::intOf(*m, DCM_NumberOfStudyRelatedSeries);
-        s.instanceCount = net::intOf(*m, DCM_NumberOfStudyRelatedInstances);
-        studies.push_back(std::move(s));
-    }
-    std::sort(studies.begin(), studies.end(), [](const auto& a, const auto& b) { return a.studyUid < b.studyUid; });
+    for (auto& m : *matches) studies.push_back(net::studyFrom(attributesOf(*m)));
+    net::sortStudies(studies);
     return studies;
 }
 
@@ -193,19 +160,8 @@ Result<std::vector<RemoteSeries>> findSeries(const DicomNode& node, const DicomQ
     auto matches = net::runFind(node, keys, options);
     if (!matches) return Result<std::vector<RemoteSeries>>::failureFrom(matches);
     std::vector<RemoteSeries> series;
-    for (auto& m : *matches) {
-        RemoteSeries s;
-        s.studyUid = net::stringOf(*m, DCM_StudyInstanceUID);
-        s.seriesUid = net::stringOf(*m, DCM_SeriesInstanceUID);
-        s.modality = net::stringOf(*m, DCM_Modality);
-        s.seriesDescription = net::stringOf(*m, DCM_SeriesDescription);
-        s.seriesNumber = net::intOf(*m, DCM_SeriesNumber);
-        s.instanceCount = net::intOf(*m, DCM_NumberOfSeriesRelatedInstances);
-        series.push_back(std::move(s));
-    }
-    std::sort(series.begin(), series.end(), [](const auto& a, const auto& b) {
-        return a.studyUid != b.studyUid ? a.studyUid < b.studyUid : a.seriesNumber != b.seriesNumber ? a.seriesNumber < b.seriesNumber : a.seriesUid < b.seriesUid;
-    });
+    for (auto& m : *matches) series.push_back(net::seriesFrom(attributesOf(*m), query.studyUid));
+    net::sortSeries(series);
     return series;
 }
 

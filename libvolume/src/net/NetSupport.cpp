@@ -30,6 +30,71 @@ std::string safeFileName(const std::string& text) {
     return out;
 }
 
+namespace {
+
+std::vector<std::string> splitValues(const std::string& text) {
+    std::vector<std::string> out;
+    std::string current;
+    for (char c : text + '\\') {
+        if (c != '\\') {
+            current += c;
+            continue;
+        }
+        if (!current.empty()) out.push_back(current);
+        current.clear();
+    }
+    return out;
+}
+
+/// An IS value as a number, -1 when absent or not a number.
+int countOf(const std::string& text) {
+    if (text.empty()) return -1;
+    try {
+        return std::stoi(text);
+    } catch (...) {
+        return -1;
+    }
+}
+
+}  // namespace
+
+RemoteStudy studyFrom(const AttributeText& text) {
+    RemoteStudy s;
+    s.patientName = text(0x00100010);
+    s.patientId = text(0x00100020);
+    s.studyUid = text(0x0020000D);
+    s.studyDate = text(0x00080020);
+    s.studyDescription = text(0x00081030);
+    s.accessionNumber = text(0x00080050);
+    s.modalities = splitValues(text(0x00080061));
+    s.seriesCount = countOf(text(0x00201206));
+    s.instanceCount = countOf(text(0x00201208));
+    return s;
+}
+
+RemoteSeries seriesFrom(const AttributeText& text, const std::string& studyUid) {
+    RemoteSeries s;
+    s.studyUid = text(0x0020000D);
+    if (s.studyUid.empty()) s.studyUid = studyUid;
+    s.seriesUid = text(0x0020000E);
+    s.modality = text(0x00080060);
+    s.seriesDescription = text(0x0008103E);
+    s.seriesNumber = countOf(text(0x00200011));
+    s.instanceCount = countOf(text(0x00201209));
+    return s;
+}
+
+void sortStudies(std::vector<RemoteStudy>& studies) {
+    std::sort(studies.begin(), studies.end(), [](const auto& a, const auto& b) { return a.studyUid < b.studyUid; });
+}
+
+void sortSeries(std::vector<RemoteSeries>& series) {
+    std::sort(series.begin(), series.end(), [](const auto& a, const auto& b) {
+        if (a.studyUid != b.studyUid) return a.studyUid < b.studyUid;
+        return a.seriesNumber != b.seriesNumber ? a.seriesNumber < b.seriesNumber : a.seriesUid < b.seriesUid;
+    });
+}
+
 Result<StagingFolder> StagingFolder::create(const fs::path& destination) {
     std::error_code ec;
     fs::create_directories(destination, ec);

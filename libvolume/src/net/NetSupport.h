@@ -2,8 +2,11 @@
 // What the DIMSE and DICOMweb code share, free of DCMTK and libcurl: the staging folder a retrieve
 // writes into (renamed into place on success, removed otherwise), cancel and progress checks, and
 // the names of received files.
+#include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "isolab/volume/DicomNetwork.h"
 
@@ -21,6 +24,15 @@ int timeoutSecondsOf(const NetworkOptions& options);
 
 /// A UID (or any text from the peer) made safe as a file name: only [0-9A-Za-z._-] kept.
 std::string safeFileName(const std::string& text);
+
+/// An attribute of one match, by tag (0x0020000D), as text: every value, backslash-separated; empty
+/// when absent. The one view of a C-FIND match and of a QIDO-RS JSON object the records are made from.
+using AttributeText = std::function<std::string(std::uint32_t tag)>;
+RemoteStudy studyFrom(const AttributeText& text);
+RemoteSeries seriesFrom(const AttributeText& text, const std::string& studyUid = {});
+/// Studies by UID; series by study, number, UID (a stable order whatever the peer sends).
+void sortStudies(std::vector<RemoteStudy>& studies);
+void sortSeries(std::vector<RemoteSeries>& series);
 
 /// A hidden folder destination/.isolab-partial-XXXX that a retrieve writes into. commit() renames
 /// it to destination/NAME (replacing an existing one); without a commit it is removed with what is

@@ -158,11 +158,65 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
     writeText(dir / "two.implicit.json", R"({"level": 0.5, "sources": [
         {"type": "point", "centre": [-4, 0, 0], "radius": 8, "kernel": "metaball"},
         {"type": "point", "centre": [4, 0, 0], "radius": 6, "kernel": "wyvill"}]})");
+    // The DICOM network algorithms write nothing without a peer, and this test starts none (their
+    // runs against a real Orthanc are tests/libvolume/net, isolab-cli's included). What both front
+    // ends must share here is the failure: the same closed port (1: nothing listens there), the
+    // same message, exit 3 from the CLI. pacs-receive listens on its port and fails for lack of a
+    // sender (or, if the port is taken, for that) the same way from both.
+    const auto dicomFolder = dir / "dicom-series";
+    {
+        const auto made = test::runProcess(ISOLAB_SYNTH, {"sphere", "-o", dicomFolder.string(), "--format", "dicom", "--dims", "8,8,2"});
+        INFO(made.err);
+        REQUIRE(made.status == 0);
+    }
+    const std::map<std::string, std::string> closedPeer{{"host", "127.0.0.1"}, {"port", "1"}, {"aet", "PACS"}, {"timeout", "5"}};
+    const auto withPeer = [&](std::map<std::string, std::string> own) {
+        own.insert(closedPeer.begin(), closedPeer.end());
+        return own;
+    };
+    const std::string closedUrl = "http://127.0.0.1:1/dicom-web";
+    const std::map<std::string, std::map<std::string, std::string>> networkSamples = {
+        {"dicom.echo", withPeer({})},
+        {"dicom.find", withPeer({{"level", "series"}, {"modality", "CT"}})},
+        {"dicom.get", withPeer({{"series-uid", "2.25.1"}, {"output", (dir / "pacs-get").string()}})},
+        {"dicom.move", withPeer({{"series-uid", "2.25.1"}, {"receive-port", "47113"}, {"output", (dir / "pacs-move").string()}})},
+        {"dicom.store", withPeer({{"input", dicomFolder.string()}})},
+        {"dicom.receive", {{"port", "47114"}, {"count", "1"}, {"timeout", "1"}, {"output", (dir / "pacs-receive").string()}}},
+        {"dicomweb.find", {{"url", closedUrl}, {"patient-id", "ISOLAB0001"}, {"timeout", "5"}}},
+        {"dicomweb.get", {{"url", closedUrl}, {"study-uid", "2.25.1"}, {"series-uid", "2.25.1.1"}, {"output", (dir / "web-get").string()},
+                          {"timeout", "5"}}},
+    };
+    // A sample's values parsed by the algorithm's table, and the same values as CLI options.
+    const auto parseSample = [](const std::vector<plugin::ParameterSpec>& parameters, const std::map<std::string, std::string>& sample,
+                                plugin::ParameterValues& values, std::vector<std::string>& args) {
+        for (const auto& [name, text] : sample) {
+            const plugin::ParameterSpec* spec = plugin::findParameter(parameters, name);
+            REQUIRE(spec);
+            auto value = plugin::parseParameterValue(*spec, text);
+            INFO(value.errorText());
+            REQUIRE(value);
+            values.set(name, *value);
+            args.push_back("--" + name + "=" + text);
+        }
+    };
     const plugin::Registry& registry = w.panels->registry();
-    int compared = 0;
+    int compared = 0, networkCompared = 0;
     for (const plugin::Algorithm* algorithm : registry.algorithms()) {
         const std::string id = algorithm->info().id;
         CAPTURE(id);
+        if (networkSamples.count(id)) {
+            const auto parameters = algorithm->parameters();
+            plugin::ParameterValues values;
+            std::vector<std::string> args{"run", id};
+            parseSample(parameters, networkSamples.at(id), values, args);
+            auto ran = w.panels->runQuietly(id, values);
+            REQUIRE_FALSE(ran);
+            const auto run = test::runProcess(ISOLAB_CLI, args, {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+            CHECK(run.status == 3);
+            CHECK_THAT(run.err, Catch::Contains(ran.errorText()));
+            ++networkCompared;
+            continue;
+        }
         REQUIRE(samples.count(id));
         const auto parameters = algorithm->parameters();
         const std::string ext = splineExtensions.count(id)                           ? splineExtensions.at(id)
@@ -177,15 +231,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
 
         plugin::ParameterValues values;
         std::vector<std::string> args{"run", id, "--output=" + cli.string()};
-        for (const auto& [name, text] : samples.at(id)) {
-            const plugin::ParameterSpec* spec = plugin::findParameter(parameters, name);
-            REQUIRE(spec);
-            auto value = plugin::parseParameterValue(*spec, text);
-            INFO(value.errorText());
-            REQUIRE(value);
-            values.set(name, *value);
-            args.push_back("--" + name + "=" + text);
-        }
+        parseSample(parameters, samples.at(id), values, args);
         if (cliExtras.count(id)) args.insert(args.end(), cliExtras.at(id).begin(), cliExtras.at(id).end());
         values.set("output", plugin::Value(gui.string()));
         auto ran = w.panels->run(id, values);
@@ -202,5 +248,6 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         ++compared;
     }
     CHECK(compared == static_cast<int>(samples.size()));
+    CHECK(networkCompared == static_cast<int>(networkSamples.size()));
     CHECK(w.errors.isEmpty());
 }

@@ -10,16 +10,11 @@
 
 using namespace isolab;
 using namespace isolab::volume;
+using isolab::test::generous;
 using isolab::test::sharedPacs;
 namespace fs = std::filesystem;
 
 namespace {
-
-NetworkOptions generous() {
-    NetworkOptions options;
-    options.timeoutSeconds = 60;
-    return options;
-}
 
 DicomWebServer web(const std::string& url) {
     DicomWebServer server;
@@ -60,16 +55,7 @@ TEST_CASE("qidoSeries: the series of a study with modality, description, number 
     const auto series = qidoSeries(web(pacs.server.dicomWebUrl() + "/"), query, generous());
     INFO(series.errorText());
     REQUIRE(series);
-    REQUIRE(series->size() == 2);
-    for (const auto* truth : {&pacs.ct, &pacs.mr}) {
-        const auto it = std::find_if(series->begin(), series->end(), [&](const RemoteSeries& s) { return s.seriesUid == truth->seriesUid; });
-        REQUIRE(it != series->end());
-        CHECK(it->studyUid == truth->studyUid);
-        CHECK(it->modality == truth->modality);
-        CHECK(it->seriesDescription == truth->seriesDescription);
-        CHECK(it->seriesNumber == truth->seriesNumber);
-        CHECK(it->instanceCount == truth->slices);
-    }
+    test::requireSharedStudySeries(*series, pacs);
 }
 
 TEST_CASE("wadoSeries: WADO-RS writes the series, which reads back to the same voxels and geometry", "[net][dicomweb]") {

@@ -13,18 +13,9 @@
 
 using namespace isolab;
 using namespace isolab::volume;
+using isolab::test::generous;
 using isolab::test::sharedPacs;
 namespace fs = std::filesystem;
-
-namespace {
-
-NetworkOptions generous() {
-    NetworkOptions options;
-    options.timeoutSeconds = 60;  // never hit in a passing run; a failing one never hangs
-    return options;
-}
-
-}  // namespace
 
 TEST_CASE("dicomEcho: Orthanc answers a C-ECHO", "[net][dimse]") {
     auto& pacs = sharedPacs();
@@ -89,16 +80,7 @@ TEST_CASE("findSeries: the series of a study with modality, description, number 
     const auto series = findSeries(pacs.server.node(), query, generous());
     INFO(series.errorText());
     REQUIRE(series);
-    REQUIRE(series->size() == 2);
-    for (const auto* truth : {&pacs.ct, &pacs.mr}) {
-        const auto it = std::find_if(series->begin(), series->end(), [&](const RemoteSeries& s) { return s.seriesUid == truth->seriesUid; });
-        REQUIRE(it != series->end());
-        CHECK(it->studyUid == truth->studyUid);
-        CHECK(it->modality == truth->modality);
-        CHECK(it->seriesDescription == truth->seriesDescription);
-        CHECK(it->seriesNumber == truth->seriesNumber);
-        CHECK(it->instanceCount == truth->slices);
-    }
+    test::requireSharedStudySeries(*series, pacs);
     query.modality = "MR";
     const auto mr = findSeries(pacs.server.node(), query, generous());
     REQUIRE(mr);
@@ -109,8 +91,7 @@ TEST_CASE("findSeries: the series of a study with modality, description, number 
 TEST_CASE("findStudies: a query the peer refuses fails on its DIMSE status, not as an empty list", "[net][dimse]") {
     // This Orthanc answers C-FIND only for the modalities it knows (ISOLAB), not STRANGER.
     test::OrthancServer strict({.alwaysAllowFind = false});
-    INFO(strict.startError());
-    REQUIRE(strict.running());
+    test::requireRunning(strict);
     const auto refused = findStudies(strict.node("STRANGER"), {}, generous());
     REQUIRE_FALSE(refused);
     CHECK_THAT(refused.errorText(), Catch::Contains("127.0.0.1:" + std::to_string(strict.dicomPort())));
@@ -186,8 +167,7 @@ TEST_CASE("getSeries and moveSeries: cancel after the first instance leaves noth
 
 TEST_CASE("getSeries: a server killed in the middle of the transfer fails and leaves nothing", "[net][dimse]") {
     test::OrthancServer doomed;
-    INFO(doomed.startError());
-    REQUIRE(doomed.running());
+    test::requireRunning(doomed);
     test::TempDir data;
     test::SeriesTruth big{"ISOLAB0003", "Doomed^Patient", "2.25.7003", "Doomed", "2.25.7003.1", "big", "CT", 1, 0, data / "big", ""};
     test::writeSeries(big, 40, 14);
@@ -207,8 +187,7 @@ TEST_CASE("getSeries: a server killed in the middle of the transfer fails and le
 
 TEST_CASE("storeFiles: C-STORE to Orthanc, then C-FIND finds the series", "[net][dimse]") {
     test::OrthancServer fresh;
-    INFO(fresh.startError());
-    REQUIRE(fresh.running());
+    test::requireRunning(fresh);
     test::TempDir data;
     test::SeriesTruth sent{"ISOLAB0004", "Stored^Patient", "2.25.7004", "Stored", "2.25.7004.1", "stored", "CT", 3, 0, data / "s", ""};
     test::writeSeries(sent, 5, 8);

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 
@@ -75,6 +76,31 @@ void requireSameVolume(const fs::path& folder, const SeriesTruth& truth) {
     CHECK(a.geometry.slicePositionsMm == b.geometry.slicePositionsMm);
     REQUIRE(a.sizeBytes() == b.sizeBytes());
     CHECK(std::memcmp(a.data(), b.data(), a.sizeBytes()) == 0);
+}
+
+volume::NetworkOptions generous() {
+    volume::NetworkOptions options;
+    options.timeoutSeconds = 60;
+    return options;
+}
+
+void requireRunning(const OrthancServer& server) {
+    INFO(server.startError());
+    REQUIRE(server.running());
+}
+
+void requireSharedStudySeries(const std::vector<volume::RemoteSeries>& series, const SharedPacs& pacs) {
+    REQUIRE(series.size() == 2);
+    for (const auto* truth : {&pacs.ct, &pacs.mr}) {
+        CAPTURE(truth->seriesUid);
+        const auto it = std::find_if(series.begin(), series.end(), [&](const volume::RemoteSeries& s) { return s.seriesUid == truth->seriesUid; });
+        REQUIRE(it != series.end());
+        CHECK(it->studyUid == truth->studyUid);
+        CHECK(it->modality == truth->modality);
+        CHECK(it->seriesDescription == truth->seriesDescription);
+        CHECK(it->seriesNumber == truth->seriesNumber);
+        CHECK(it->instanceCount == truth->slices);
+    }
 }
 
 bool emptyFolder(const fs::path& folder) {

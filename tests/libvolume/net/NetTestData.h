@@ -5,6 +5,7 @@
 #include <string>
 
 #include "OrthancServer.h"
+#include "isolab/volume/DicomNetwork.h"
 #include "isolab/volume/VolumeIO.h"
 
 namespace isolab::test {
@@ -32,6 +33,15 @@ void writeSeries(SeriesTruth& truth, int slices, double radiusMm);
 
 /// REQUIREs that @p folder reads back to the same voxels and geometry as @p truth.folder.
 void requireSameVolume(const std::filesystem::path& folder, const SeriesTruth& truth);
+
+/// Waits long enough never to be hit in a passing run, so that a failing one never hangs.
+volume::NetworkOptions generous();
+
+/// REQUIREs that @p server started (its log's tail otherwise).
+void requireRunning(const OrthancServer& server);
+
+/// REQUIREs that @p series are the CT and MR series of the shared study, with every field right.
+void requireSharedStudySeries(const std::vector<volume::RemoteSeries>& series, const SharedPacs& pacs);
 
 /// Whether @p folder is absent or empty (a failed retrieve left nothing).
 bool emptyFolder(const std::filesystem::path& folder);
