@@ -6,6 +6,7 @@
 #include <QColorDialog>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -213,6 +214,24 @@ void SegmentEditor::buildUi() {
     surfaces->setToolTip(tr("Adds a mesh per segment to the scene; neighbouring segments share their boundary exactly"));
     connect(surfaces, &QPushButton::clicked, this, [this] { makeSurfaces(m_smoothing->value()); });
     outForm->addRow(surfaces);
+    auto* exportRow = new QHBoxLayout();
+    auto* exportLabels = new QPushButton(tr("Export label map…"), output);
+    exportLabels->setToolTip(tr("NIfTI, NRRD or MetaImage, or a DICOM SEG of the series (.dcm)"));
+    connect(exportLabels, &QPushButton::clicked, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export label map"), QString(),
+                                                          tr("DICOM SEG (*.dcm);;NIfTI (*.nii.gz *.nii);;NRRD (*.nrrd);;MetaImage (*.mha)"));
+        if (!path.isEmpty()) (void)exportLabelMap(path);
+    });
+    auto* exportMeshes = new QPushButton(tr("Export surfaces…"), output);
+    connect(exportMeshes, &QPushButton::clicked, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export segment surfaces"), QString(), tr("Meshes (*.stl *.ply *.obj)"));
+        if (!path.isEmpty()) (void)exportSurfaces(path, m_smoothing->value());
+    });
+    exportRow->addWidget(exportLabels);
+    exportRow->addWidget(exportMeshes);
+    outForm->addRow(exportRow);
+    m_anonymise = new QCheckBox(tr("Anonymise DICOM SEG (always when patient details are hidden)"), output);
+    outForm->addRow(m_anonymise);
     m_opacity = new QDoubleSpinBox(output);
     m_opacity->setRange(0, 1);
     m_opacity->setSingleStep(0.1);

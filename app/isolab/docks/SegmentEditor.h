@@ -68,7 +68,10 @@ public:
     bool fillBetween();
     /// Adds one mesh node per segment (with its colour) to the scene, smoothing iterations as set.
     bool makeSurfaces(int smoothing = 10);
+    /// NIfTI, NRRD or MetaImage by extension, or ".dcm": a DICOM SEG of the image (the segments'
+    /// names and colours; anonymised when asked or when patient details are hidden).
     Status exportLabelMap(const QString& path);
+    void setAnonymiseExports(bool on);
     /// Writes one mesh per segment: @p path for a single segment, else "<stem>-<label><ext>".
     Status exportSurfaces(const QString& path, int smoothing = 10);
     /// Paint (0) or erase (1) in the slice views; -1: the Navigate tool again.
@@ -126,6 +129,7 @@ private:
     QDoubleSpinBox* m_morphRadius = nullptr;
     QSpinBox* m_smoothing = nullptr;
     QDoubleSpinBox* m_opacity = nullptr;
+    QCheckBox* m_anonymise = nullptr;
     QProgressBar* m_progress = nullptr;
     QPushButton* m_cancel = nullptr;
     QLabel* m_statusLabel = nullptr;

@@ -7,10 +7,12 @@
 #include <filesystem>
 
 #include "core/SceneDocument.h"
+#include "core/Settings.h"
 #include "docks/PluginPanels.h"
 #include "docks/SegmentEditor.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/plugin/Command.h"
+#include "isolab/volume/DicomSeg.h"
 #include "isolab/volume/LabelSurfaces.h"
 #include "isolab/volume/VolumeIO.h"
 
@@ -258,9 +260,19 @@ bool SegmentEditor::makeSurfaces(int smoothing) {
     return true;
 }
 
+void SegmentEditor::setAnonymiseExports(bool on) { m_anonymise->setChecked(on); }
+
 Status SegmentEditor::exportLabelMap(const QString& path) {
-    if (!m_document.labelMap()) return Status::failure("there is no segmentation to export");
-    auto ok = volume::writeVolume(*m_document.labelMap(), path.toStdString());
+    if (!m_document.labelMap() || !m_document.volumePayload()) return Status::failure("there is no segmentation to export");
+    Status ok = Ok{};
+    if (path.endsWith(QStringLiteral(".dcm"), Qt::CaseInsensitive)) {
+        volume::DicomSegOptions options;
+        for (const auto& s : m_document.segments()) options.segments.push_back({s.label, s.name, s.colour});
+        options.anonymise = m_anonymise->isChecked() || hidePatientDetails();
+        ok = volume::writeDicomSeg(*m_document.labelMap(), *m_document.volumePayload(), path.toStdString(), options);
+    } else {
+        ok = volume::writeVolume(*m_document.labelMap(), path.toStdString());
+    }
     setStatus(ok ? tr("Label map written to %1").arg(path) : QString::fromStdString(ok.errorText()));
     return ok;
 }

@@ -11,6 +11,7 @@
 #include "isolab/geom/MeshIO.h"
 #include "isolab/plugin/Command.h"
 #include "isolab/spec/MeshOutput.h"
+#include "isolab/volume/DicomSeg.h"
 #include "isolab/volume/LabelSurfaces.h"
 #include "isolab/volume/Segmentation.h"
 
@@ -321,14 +322,49 @@ std::unique_ptr<Algorithm> surfacesAlgorithm() {
     return makeAlgorithm(std::move(info), concat({{input}, own, volumeChoiceParameters(), resourceParameters()}), &runSurfaces);
 }
 
+// --- DICOM SEG -------------------------------------------------------------------------------------
+
+const char* kExportId = "volume.segment_export";
+
+Result<RunOutput> runExport(const ParameterValues& values, Context& context) {
+    auto loaded = loadImageAndLabels(values, context, kExportId);
+    if (!loaded) return failed(loaded);
+    volume::DicomSegOptions options;
+    options.anonymise = values.getBool("anonymise");
+    options.seriesDescription = values.getString("description");
+    const fs::path out = values.getString("output");
+    context.progress(0.5, "DICOM SEG");
+    if (auto ok = volume::writeDicomSeg(loaded->labels, loaded->image, out, options); !ok) return failed(ok);
+    json segments = json::array();
+    for (const auto& s : volume::segmentStatistics(loaded->image, loaded->labels)) segments.push_back(statisticsJson(s));
+    return reportOutput(context, json{{"output", out.string()}, {"anonymised", options.anonymise}, {"segments", segments}});
+}
+
+std::unique_ptr<Algorithm> exportAlgorithm() {
+    AlgorithmInfo info{kExportId, "Export DICOM SEG", "Writes a label map as a DICOM Segmentation of its image (binary SEG, one segment per label).",
+                       "Segmentation", "segment-export", {"input"},
+                       "Each frame carries its own ImagePositionPatient, so tilted and gapped series keep their geometry. The\n"
+                       "image's patient, study and frame of reference are kept, or with --anonymise replaced (patient name\n"
+                       "\"Anonymous\", a new ID and study; the frame of reference kept).\n"
+                       "JSON keys: output, anonymised, segments [{label, voxels, volume_mm3, volume_ml, ...}]."};
+    std::vector<ParameterSpec> own{
+        labelsParameter(true),
+        param::path("output", PathRole::Output).withShortName('o').withExtensions({".dcm"}).withHelp("the DICOM SEG file to write"),
+        param::boolean("anonymise", false).withHelp("replace the patient's name and ID and the study (derived series for sharing)"),
+        param::text("description", std::string("Segmentation")).withHelp("the SeriesDescription")};
+    return makeAlgorithm(std::move(info), concat({{volumeInputParameter()}, own, volumeChoiceParameters(), resourceParameters()}),
+                         &runExport);
+}
+
 }  // namespace
 
 void registerSegmentationAlgorithms(Registrar& registrar) {
     registrar.addAlgorithm(segmentAlgorithm());
     registrar.addAlgorithm(statsAlgorithm());
     registrar.addAlgorithm(surfacesAlgorithm());
+    registrar.addAlgorithm(exportAlgorithm());
 }
 
-std::vector<std::string> segmentationVerbs() { return {"segment", "segment-stats", "segment-surfaces"}; }
+std::vector<std::string> segmentationVerbs() { return {"segment", "segment-stats", "segment-surfaces", "segment-export"}; }
 
 }  // namespace isolab::builtin

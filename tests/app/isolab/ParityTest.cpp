@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <sstream>
 #include <iterator>
 #include <map>
 
@@ -37,6 +38,20 @@ void writeText(const std::filesystem::path& path, const std::string& text) { std
 std::string stepData(const std::string& bytes) {
     const auto header = bytes.find("HEADER;"), end = bytes.find("ENDSEC;", header);
     return header == std::string::npos || end == std::string::npos ? bytes : bytes.substr(0, header) + bytes.substr(end);
+}
+
+/// A DICOM file's elements as DCMTK's dcmdump prints them, all values in full, without the UIDs,
+/// dates and times each write makes afresh (and their group lengths).
+std::string dicomContent(const std::filesystem::path& file) {
+    const auto dump = test::runProcess("dcmdump", {"-q", "+L", file.string()});
+    REQUIRE(dump.status == 0);
+    std::istringstream lines(dump.out);
+    std::string line, kept;
+    while (std::getline(lines, line))
+        if (line.find(") UI ") == std::string::npos && line.find(") DA ") == std::string::npos && line.find(") TM ") == std::string::npos &&
+            line.find(") DT ") == std::string::npos && line.find(") UL ") == std::string::npos)
+            kept += line + "\n";
+    return kept;
 }
 
 }  // namespace
@@ -98,6 +113,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"volume.segment", {{"input", (data / "sphere-48.nii.gz").string()}, {"tool", "grow"}, {"seed", "0,0,0"}, {"lower", "500"}, {"upper", "2000"}, {"label", "3"}}},
         {"volume.segment_stats", {{"input", (data / "sphere-48.nii.gz").string()}, {"labels", (dir / "labels.nrrd").string()}}},
         {"volume.segment_surfaces", {{"input", (dir / "labels.nrrd").string()}, {"label", "2"}, {"smooth", "4"}}},
+        {"volume.segment_export", {{"input", (data / "sphere-48.nii.gz").string()}, {"labels", (dir / "labels.nrrd").string()}, {"description", "parity"}}},
         // The splines plugin: STEP outputs compared without their header (stepData); the file verbs
         // and the edits read the sphere written below (the edits also act on --node, a scene node,
         // which this file mode leaves aside).
@@ -226,6 +242,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
                                 : id == "animation.smoke" || id == "volume.segment" ? ".nrrd"
                                 : id == "volume.info" || id == "volume.segment_stats" || id == "subdivision.curve" || id == "animation.mocap" || id == "animation.ik" ? ".json"
                                 : id == "subdivision.surface"                       ? ".obj"
+                                : id == "volume.segment_export"                     ? ".dcm"
                                                                                     : ".ply";
         const auto gui = dir / (id + ".gui" + ext), cli = dir / (id + ".cli" + ext);
 
@@ -244,6 +261,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         REQUIRE(std::filesystem::exists(cli));
         CHECK(std::filesystem::file_size(gui) > 0);
         if (ext == ".step") CHECK(stepData(bytesOf(gui)) == stepData(bytesOf(cli)));
+        else if (ext == ".dcm") CHECK(dicomContent(gui) == dicomContent(cli));
         else CHECK(bytesOf(gui) == bytesOf(cli));
         ++compared;
     }

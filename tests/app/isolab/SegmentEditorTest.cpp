@@ -10,6 +10,7 @@
 #include <map>
 
 #include "GuiTestSupport.h"
+#include "RunProcess.h"
 #include "TestSupport.h"
 #include "core/LabelMapDocument.h"
 #include "docks/SegmentEditor.h"
@@ -158,6 +159,15 @@ TEST_CASE("Segmentation dock: threshold, brush, grow and surfaces, each one undo
     auto back = volume::asLabelMap(read->volume, doc.volume());
     REQUIRE(back);
     CHECK(countOf(*back, 3) == countOf(*doc.labelMap(), 3));
+    // As DICOM SEG: with patient details hidden, anonymised.
+    window.setPatientDetailsHidden(true);
+    const auto segPath = dir / "labels.dcm";
+    REQUIRE(editor->exportLabelMap(QString::fromStdString(segPath.string())));
+    window.setPatientDetailsHidden(false);
+    const auto dump = test::runProcess("dcmdump", {"-q", "+P", "PatientName", "+P", "Modality", "+P", "NumberOfFrames", segPath.string()});
+    REQUIRE(dump.status == 0);
+    CHECK_THAT(dump.out, Catch::Contains("[Anonymous^]"));
+    CHECK_THAT(dump.out, Catch::Contains("[SEG]"));
     REQUIRE(editor->exportSurfaces(QString::fromStdString((dir / "seg.stl").string()), 2));
     CHECK(std::filesystem::exists(dir / "seg-2.stl"));
     CHECK(std::filesystem::exists(dir / "seg-3.stl"));
