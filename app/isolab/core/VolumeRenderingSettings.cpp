@@ -69,10 +69,26 @@ std::optional<VolumeRenderingSettings> volumeRenderingPreset(const std::string& 
     return s;
 }
 
-VolumeRenderingSettings defaultVolumeRendering(bool ct, double lo, double hi) {
+VolumeRenderingSettings defaultVolumeRendering(bool ct, double lo, double hi, const std::optional<std::array<double, 6>>& boundsMm) {
     auto s = volumeRenderingPreset(ct ? "CT bone" : "MR default", lo, hi);
     s->enabled = false;
+    if (boundsMm) s->cropMm = *boundsMm;
     return *s;
+}
+
+std::array<double, 6> volumeBoundsMm(const volume::Volume& volume) {
+    std::array<double, 6> b{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+    const auto& d = volume.dims();
+    for (int64_t k = 0; k < d[2]; k += std::max<int64_t>(1, d[2] - 1))
+        for (int64_t j : {int64_t{0}, d[1] - 1})
+            for (int64_t i : {int64_t{0}, d[0] - 1}) {
+                const auto p = volume.geometry.patientFromVoxel(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
+                for (int a = 0; a < 3; ++a) {
+                    b[2 * a] = std::min(b[2 * a], p[a]);
+                    b[2 * a + 1] = std::max(b[2 * a + 1], p[a]);
+                }
+            }
+    return b;
 }
 
 TransferPoint evaluateTransfer(const std::vector<TransferPoint>& points, double value) {

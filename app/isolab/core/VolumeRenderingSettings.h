@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "isolab/geom/Result.h"
+#include "isolab/volume/Volume.h"
 
 namespace isolab::app {
 
@@ -73,8 +74,13 @@ bool isCtPreset(const std::string& name);
 /// in HU. nullopt for an unknown name.
 std::optional<VolumeRenderingSettings> volumeRenderingPreset(const std::string& name, double rangeLow, double rangeHigh,
                                                              const VolumeRenderingSettings& base = {});
-/// Default settings of a dataset: off, CT bone for CT, MR default otherwise.
-VolumeRenderingSettings defaultVolumeRendering(bool ct, double rangeLow, double rangeHigh);
+/// Default settings of a dataset: off, CT bone for CT, MR default otherwise; the crop box
+/// @p boundsMm (the volume's, volumeBoundsMm) when given.
+VolumeRenderingSettings defaultVolumeRendering(bool ct, double rangeLow, double rangeHigh,
+                                               const std::optional<std::array<double, 6>>& boundsMm = std::nullopt);
+/// The LPS bounds (xmin, xmax, ymin, ymax, zmin, zmax, mm) of @p volume's voxel centres, on its
+/// true geometry (the corners of every slice, for per-slice positions).
+std::array<double, 6> volumeBoundsMm(const volume::Volume& volume);
 
 /// The scalar transfer function at @p value: opacity and colour interpolated linearly between
 /// points, clamped outside them.

@@ -181,14 +181,15 @@ VolumeRenderingDock::VolumeRenderingDock(QUndoStack* undoStack, QWidget* parent)
     setDataset({}, true, -1000, 2000);
 }
 
-void VolumeRenderingDock::setDataset(const std::string& key, bool ct, double low, double high) {
+void VolumeRenderingDock::setDataset(const std::string& key, bool ct, double low, double high, const std::optional<std::array<double, 6>>& boundsMm) {
     if (!m_key.empty()) m_saved[m_key] = m_settings;
     m_key = key;
     m_ct = ct;
     m_low = low;
     m_high = high > low ? high : low + 1;
+    m_bounds = boundsMm;
     const auto it = m_saved.find(key);
-    m_settings = it != m_saved.end() ? it->second : defaultVolumeRendering(ct, m_low, m_high);
+    m_settings = it != m_saved.end() ? it->second : defaultVolumeRendering(ct, m_low, m_high, m_bounds);
     syncWidgets();
     emit settingsChanged(m_settings);
 }
@@ -236,7 +237,7 @@ std::map<std::string, VolumeRenderingSettings> VolumeRenderingDock::allSettings(
 void VolumeRenderingDock::restoreAll(const std::map<std::string, VolumeRenderingSettings>& all) {
     m_saved = all;
     const auto it = all.find(m_key);
-    m_settings = it != all.end() ? it->second : defaultVolumeRendering(m_ct, m_low, m_high);
+    m_settings = it != all.end() ? it->second : defaultVolumeRendering(m_ct, m_low, m_high, m_bounds);
     syncWidgets();
     emit settingsChanged(m_settings);
 }

@@ -31,9 +31,10 @@ class VolumeRenderingDock : public QDockWidget {
 public:
     VolumeRenderingDock(QUndoStack* undoStack, QWidget* parent = nullptr);
 
-    /// The dataset shown: its saved settings, else defaultVolumeRendering (no undo step). The MR
-    /// presets spread over @p low..@p high (the 1st–99th percentile), as do the curve editors.
-    void setDataset(const std::string& key, bool ct, double low, double high);
+    /// The dataset shown: its saved settings, else defaultVolumeRendering (no undo step; the crop
+    /// box @p boundsMm). The MR presets spread over @p low..@p high (the 1st–99th percentile), as do
+    /// the curve editors.
+    void setDataset(const std::string& key, bool ct, double low, double high, const std::optional<std::array<double, 6>>& boundsMm = std::nullopt);
     const std::string& datasetKey() const { return m_key; }
     const VolumeRenderingSettings& settings() const { return m_settings; }
 
@@ -74,6 +75,7 @@ private:
     std::string m_key;
     bool m_ct = true;
     double m_low = 0, m_high = 1;
+    std::optional<std::array<double, 6>> m_bounds;
     VolumeRenderingSettings m_settings;
     std::map<std::string, VolumeRenderingSettings> m_saved;
     bool m_syncing = false;

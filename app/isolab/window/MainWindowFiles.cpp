@@ -306,7 +306,7 @@ void MainWindow::showVolume() {
     m_surfaceView->setSurfaces({});
     if (auto ok = m_surfaceView->setRenderedVolume(m_document.volumePayload()); !ok)
         m_statusText->setText(tr("No volume rendering: %1").arg(QString::fromStdString(ok.errorText())));
-    m_volumeRenderingDock->setDataset(datasetKey(loaded), loaded.defaults.ct, stats.p1, stats.p99);
+    m_volumeRenderingDock->setDataset(datasetKey(loaded), loaded.defaults.ct, stats.p1, stats.p99, volumeBoundsMm(loaded.loaded.volume));
     m_surfaceView->resetCamera();
     updatePatientDisplay();
     m_surfacePanel->setSurfaces({}, stats.min, stats.max, loaded.defaults.ct);

@@ -131,6 +131,14 @@ struct ViewFixture : GuiFirst {
     }
 };
 
+/// A 20 mm sphere about the origin (72 × 72 × 40 voxels of 0.8 × 0.8 × 1.5 mm) rendered opaque
+/// (opaqueSettings), seen from the front.
+void showOpaqueSphere(ViewFixture& f) {
+    REQUIRE(f.view.setRenderedVolume(phantomSphere({.radiusMm = 20, .dims = {72, 72, 40}, .spacingMm = {0.8, 0.8, 1.5}})));
+    f.view.setVolumeRendering(opaqueSettings());
+    f.lookFrom({0, 0, 0}, {0, -1, 0});
+}
+
 app::SurfaceLayer layerOf(const volume::Volume& v, double level, bool visible) {
     auto surface = app::extractSurface(v, level);
     REQUIRE(surface);
@@ -206,6 +214,17 @@ TEST_CASE("VolumeRendering: presets and settings survive the session file", "[ap
         CHECK(*back == *preset);
     }
     CHECK_FALSE(app::volumeRenderingPreset("CT brain stem", 0, 1));
+    // The default crop box is the volume's extent in LPS mm (here a tilted grid's, sheared in y).
+    auto tilted = synth::sphere({.radiusMm = 10, .dims = {32, 30, 20}, .spacingMm = {0.5, 0.6, 2}, .tiltDegrees = 30});
+    REQUIRE(tilted);
+    const auto& g = tilted->volume.geometry;
+    const auto bounds = app::volumeBoundsMm(tilted->volume);
+    CHECK(bounds[0] == Approx(g.originMm.x));
+    CHECK(bounds[1] == Approx(g.originMm.x + 31 * 0.5));
+    const double yA = g.patientFromVoxel(0, 0, 0).y, yB = g.patientFromVoxel(0, 29, 19).y, yC = g.patientFromVoxel(0, 29, 0).y;
+    CHECK(bounds[2] == Approx(std::min({yA, yB, yC})));
+    CHECK(bounds[3] == Approx(std::max({yA, yB, yC})));
+    CHECK(app::defaultVolumeRendering(true, 0, 1, bounds).cropMm == bounds);
     // MR presets follow the data's range; CT ones are in HU.
     CHECK(app::volumeRenderingPreset("MR default", 10, 500)->points.back().value == 500);
     CHECK(app::volumeRenderingPreset("CT bone", 10, 500)->points.back().value == 3071);
@@ -347,10 +366,7 @@ TEST_CASE("VolumeRendering: MIP shows the colour of the phantom's maximum at the
 
 TEST_CASE("VolumeRendering: opaque surfaces and the volume hide each other by depth", "[.gui]") {
     ViewFixture f;
-    const auto volume = phantomSphere({.radiusMm = 20, .dims = {72, 72, 40}, .spacingMm = {0.8, 0.8, 1.5}});
-    REQUIRE(f.view.setRenderedVolume(volume));
-    f.view.setVolumeRendering(opaqueSettings());
-    f.lookFrom({0, 0, 0}, {0, -1, 0});
+    showOpaqueSphere(f);
     // In front (anterior, nearer the camera): the patient's right half, drawn on the image's left.
     f.view.setModelMesh(7, quad(-40, -60, 0, -60, 60), {0, 1, 0});
     // Behind (posterior): a wall the whole volume stands in front of.
@@ -370,10 +386,7 @@ TEST_CASE("VolumeRendering: opaque surfaces and the volume hide each other by de
 
 TEST_CASE("VolumeRendering: a translucent surface in front of the volume tints it, one behind does not", "[.gui]") {
     ViewFixture f;
-    const auto volume = phantomSphere({.radiusMm = 20, .dims = {72, 72, 40}, .spacingMm = {0.8, 0.8, 1.5}});
-    REQUIRE(f.view.setRenderedVolume(volume));
-    f.view.setVolumeRendering(opaqueSettings());
-    f.lookFrom({0, 0, 0}, {0, -1, 0});
+    showOpaqueSphere(f);
     // Half-transparent green layers: one in front of the patient's right half, one behind the left.
     app::SurfaceLayer front, back;
     front.id = 1, back.id = 2;
@@ -395,9 +408,7 @@ TEST_CASE("VolumeRendering: a translucent surface in front of the volume tints i
 
 TEST_CASE("VolumeRendering: the crop box and a clip plane cut the volume in patient mm", "[.gui]") {
     ViewFixture f;
-    const auto volume = phantomSphere({.radiusMm = 20, .dims = {72, 72, 40}, .spacingMm = {0.8, 0.8, 1.5}});
-    REQUIRE(f.view.setRenderedVolume(volume));
-    f.lookFrom({0, 0, 0}, {0, -1, 0});
+    showOpaqueSphere(f);
     f.view.setVolumeRendering(VolumeRenderingSettings{});
     const QImage background = f.grab();
     const QPoint c = f.pixelOf({0, 0, 0});
