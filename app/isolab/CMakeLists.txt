@@ -50,6 +50,7 @@ add_library(isolab_app_ui STATIC
   docks/SegmentEditor.cpp
   docks/SegmentEditorTools.cpp
   docks/DicomInfoPanel.cpp
+  docks/PacsDialog.cpp
   docks/GeometryReportPanel.cpp
   docks/MeasurementPanel.cpp
   docks/SurfacePanel.cpp

@@ -28,6 +28,7 @@
 #include "core/Settings.h"
 #include "core/SurfaceSource.h"
 #include "docks/AnimationExport.h"
+#include "docks/PacsDialog.h"
 #include "docks/DicomInfoPanel.h"
 #include "docks/GeometryReportPanel.h"
 #include "docks/MeasurementPanel.h"
@@ -250,6 +251,12 @@ void MainWindow::buildMenus() {
     auto* fileMenu = menuBar()->addMenu(tr("&File"));
     fileMenu->addAction(tr("&Open…"), this, &MainWindow::openFileDialog)->setShortcut(QKeySequence::Open);
     fileMenu->addAction(tr("Open &DICOM folder…"), this, &MainWindow::openDicomDialog)->setShortcut(tr("Ctrl+D"));
+    fileMenu->addAction(tr("Open from &PACS…"), this, [this] {
+        PacsDialog dialog(this);
+        QString retrieved;
+        connect(&dialog, &PacsDialog::seriesRetrieved, this, [&retrieved](const QString& folder) { retrieved = folder; });
+        if (dialog.exec() == QDialog::Accepted && !retrieved.isEmpty()) openPath(retrieved);
+    });
     fileMenu->addAction(tr("Open &RT Dose over the CT…"), this, [this] {
         const QString folder = QFileDialog::getExistingDirectory(this, tr("Open the DICOM folder holding the RT dose"));
         if (!folder.isEmpty()) openDoseOverlay(folder.toStdString());

@@ -44,3 +44,5 @@ target_compile_definitions(test_app PRIVATE
 # One Xvfb-backed test at a time: xvfb-run -a picks a free display number, but two starting at
 # once can pick the same one.
 catch_discover_tests(test_app EXTRA_ARGS --warn NoTests TEST_PREFIX "app: " PROPERTIES LABELS "app" RESOURCE_LOCK "xvfb")
+# File ▸ Open from PACS against a real Orthanc (its own suite: the fixture of tests/libvolume/net).
+add_subdirectory(pacs)
