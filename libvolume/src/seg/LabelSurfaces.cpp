@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <unordered_map>
 
 #include "isolab/geom/MeshNormals.h"
 
@@ -12,9 +11,9 @@ namespace isolab::volume {
 
 namespace {
 
-/// One boundary face between the voxel below (low) and above (high) it along an axis.
+/// One boundary face between the voxel below (low) and above (high) it along an axis (its corners,
+/// counter-clockwise seen from +axis in index space, are kept apart as slots).
 struct Face {
-    std::array<int64_t, 4> corners;  ///< corner ids, counter-clockwise seen from +axis (index space)
     int64_t lowVoxel, highVoxel;     ///< linear voxel indices, -1 outside the volume
     Label low, high;
 };
@@ -78,13 +77,40 @@ Result<std::vector<LabelSurface>> labelSurfaces(const Volume& labels, const Labe
         return labels.index(i, j, k);
     };
 
-    // 1. The faces between different labels (at least one side wanted).
+    // 1. The faces between different labels (at least one side wanted), voxel layer by layer. The
+    // faces of voxel layer k touch corner layers k and k + 1 only: each corner gets its slot (its
+    // index in cornerIds) from a dense map of those two layers, in the order corners first appear.
     std::vector<Face> faces;
+    std::vector<std::array<uint32_t, 4>> faceSlots;
+    std::vector<int64_t> cornerIds;
+    constexpr uint32_t kUnset = 0xffffffffu;
+    const int64_t layerCorners = grid.cx * grid.cy;
+    if (auto ok = budget.check(static_cast<uint64_t>(2 * layerCorners), sizeof(uint32_t), "the segment surfaces"); !ok) return Out::failureFrom(ok);
+    std::array<std::vector<uint32_t>, 2> layerSlots{std::vector<uint32_t>(static_cast<std::size_t>(layerCorners), kUnset),
+                                                    std::vector<uint32_t>(static_cast<std::size_t>(layerCorners), kUnset)};
+    auto slotOf = [&](int64_t ci, int64_t cj, int64_t ck) {
+        uint32_t& slot = layerSlots[static_cast<std::size_t>(ck & 1)][static_cast<std::size_t>(ci + grid.cx * cj)];
+        if (slot == kUnset) {
+            slot = static_cast<uint32_t>(cornerIds.size());
+            cornerIds.push_back(grid.corner(ci, cj, ck));
+        }
+        return slot;
+    };
     for (int64_t k = -1; k < d[2]; ++k) {
         if (options.progress && !options.progress(0.4 * static_cast<double>(k + 1) / static_cast<double>(d[2] + 1)))
             return Out::failure("cancelled");
+        // Corner layer k + 1 is new: its map is the one layer k - 1 used.
+        std::fill(layerSlots[static_cast<std::size_t>((k + 1) & 1)].begin(), layerSlots[static_cast<std::size_t>((k + 1) & 1)].end(), kUnset);
         for (int64_t j = -1; j < d[1]; ++j) {
+            const bool interiorRow = k >= 0 && j >= 0 && k + 1 < d[2] && j + 1 < d[1];
+            const Label* row = interiorRow ? v + labels.index(0, j, k) : nullptr;
+            const int64_t dy = d[0], dz = d[0] * d[1];
             for (int64_t i = -1; i < d[0]; ++i) {
+                // The common case first: a voxel with its three forward neighbours inside and equal.
+                if (interiorRow && i >= 0 && i + 1 < d[0]) {
+                    const Label x = row[i];
+                    if (row[i + 1] == x && row[i + dy] == x && row[i + dz] == x) continue;
+                }
                 const Label here = labelAt(i, j, k);
                 for (int axis = 0; axis < 3; ++axis) {
                     std::array<int64_t, 3> p{i, j, k}, q = p;
@@ -101,32 +127,24 @@ Result<std::vector<LabelSurface>> labelSurfaces(const Volume& labels, const Labe
                     f.highVoxel = voxelAt(q[0], q[1], q[2]);
                     // Corners: along axis at q[axis]; (0,0), (1,0), (1,1), (0,1) in (b, c).
                     static constexpr int kOffsets[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+                    std::array<uint32_t, 4> slots{};
                     for (int n = 0; n < 4; ++n) {
                         std::array<int64_t, 3> cc{};
                         cc[axis] = q[axis];
                         cc[b] = p[b] + kOffsets[n][0];
                         cc[c] = p[c] + kOffsets[n][1];
-                        f.corners[static_cast<std::size_t>(n)] = grid.corner(cc[0], cc[1], cc[2]);
+                        slots[static_cast<std::size_t>(n)] = slotOf(cc[0], cc[1], cc[2]);
                     }
                     faces.push_back(f);
+                    faceSlots.push_back(slots);
                 }
             }
         }
     }
     if (auto ok = budget.check(faces.size() * 3, sizeof(Face), "the segment surfaces"); !ok) return Out::failureFrom(ok);
+    layerSlots = {};
 
     // 2. One position per corner, shared by all segments.
-    std::vector<int64_t> cornerIds;
-    cornerIds.reserve(faces.size() * 4);
-    for (const auto& f : faces) cornerIds.insert(cornerIds.end(), f.corners.begin(), f.corners.end());
-    std::sort(cornerIds.begin(), cornerIds.end());
-    cornerIds.erase(std::unique(cornerIds.begin(), cornerIds.end()), cornerIds.end());
-    auto slot = [&](int64_t id) {
-        return static_cast<uint32_t>(std::lower_bound(cornerIds.begin(), cornerIds.end(), id) - cornerIds.begin());
-    };
-    std::vector<std::array<uint32_t, 4>> faceSlots(faces.size());
-    for (std::size_t n = 0; n < faces.size(); ++n)
-        for (int c = 0; c < 4; ++c) faceSlots[n][static_cast<std::size_t>(c)] = slot(faces[n].corners[static_cast<std::size_t>(c)]);
     std::vector<Vec3d> index(cornerIds.size()), home(cornerIds.size());  // continuous voxel coordinates
     for (std::size_t s = 0; s < cornerIds.size(); ++s) {
         const auto c = grid.cornerIndex(cornerIds[s]);
@@ -178,33 +196,47 @@ Result<std::vector<LabelSurface>> labelSurfaces(const Volume& labels, const Labe
     const bool mirrored = labels.geometry.jacobian(0, d[2]).determinant() < 0;
 
     // 4. Each segment's mesh: a vertex per (corner, face-connected part of the segment there).
-    std::unordered_map<Label, std::size_t> meshOf;
+    std::vector<int> meshOf(65536, -1);
     std::vector<LabelSurface> out;
-    std::vector<std::unordered_map<uint64_t, uint32_t>> vertexOf;
     auto meshFor = [&](Label l) -> std::size_t {
-        auto it = meshOf.find(l);
-        if (it != meshOf.end()) return it->second;
-        meshOf[l] = out.size();
-        out.push_back({l, {}});
-        vertexOf.emplace_back();
-        return out.size() - 1;
+        if (meshOf[l] < 0) {
+            meshOf[l] = static_cast<int>(out.size());
+            out.push_back({l, {}});
+        }
+        return static_cast<std::size_t>(meshOf[l]);
     };
+    // The vertices made at each corner: a short list per corner slot (label, component, mesh vertex).
+    struct CornerVertex {
+        Label label;
+        uint8_t component;
+        uint32_t vertex;
+        uint32_t next;
+    };
+    constexpr uint32_t kNone = 0xffffffffu;
+    std::vector<uint32_t> firstAt(cornerIds.size(), kNone);
+    std::vector<CornerVertex> cornerVertices;
+    cornerVertices.reserve(cornerIds.size() * 2);
     auto vertex = [&](std::size_t m, uint32_t s, Label l, int64_t voxel) -> uint32_t {
         // The 2x2x2 voxels around the corner and which of them carry l.
         const auto c = grid.cornerIndex(cornerIds[s]);
         unsigned mask = 0;
         int self = 0;
+        const bool inside = c[0] >= 1 && c[1] >= 1 && c[2] >= 1 && c[0] < d[0] && c[1] < d[1] && c[2] < d[2];
+        const int64_t base = inside ? labels.index(c[0] - 1, c[1] - 1, c[2] - 1) : -1;
         for (int b = 0; b < 8; ++b) {
             const int64_t i = c[0] - 1 + (b & 1), j = c[1] - 1 + ((b >> 1) & 1), k = c[2] - 1 + ((b >> 2) & 1);
-            if (labelAt(i, j, k) == l) mask |= 1u << b;
-            if (voxelAt(i, j, k) == voxel && voxel >= 0) self = b;
+            const int64_t n = inside ? base + (b & 1) + ((b >> 1) & 1) * d[0] + ((b >> 2) & 1) * d[0] * d[1] : voxelAt(i, j, k);
+            if (n >= 0 && v[n] == l) mask |= 1u << b;
+            if (n == voxel && voxel >= 0) self = b;
         }
-        const int component = componentOf(mask, self);
-        const uint64_t key = (static_cast<uint64_t>(s) << 3) | static_cast<uint64_t>(component);
-        auto& map = vertexOf[m];
-        auto [it, inserted] = map.emplace(key, static_cast<uint32_t>(out[m].mesh.positions.size()));
-        if (inserted) out[m].mesh.positions.push_back(patient[s]);
-        return it->second;
+        const auto component = static_cast<uint8_t>(componentOf(mask, self));
+        for (uint32_t e = firstAt[s]; e != kNone; e = cornerVertices[e].next)
+            if (cornerVertices[e].label == l && cornerVertices[e].component == component) return cornerVertices[e].vertex;
+        const auto made = static_cast<uint32_t>(out[m].mesh.positions.size());
+        out[m].mesh.positions.push_back(patient[s]);
+        cornerVertices.push_back({l, component, made, firstAt[s]});
+        firstAt[s] = static_cast<uint32_t>(cornerVertices.size() - 1);
+        return made;
     };
     for (std::size_t n = 0; n < faces.size(); ++n) {
         if (options.progress && n % 65536 == 0 && !options.progress(0.8 + 0.2 * static_cast<double>(n) / static_cast<double>(faces.size())))
