@@ -97,6 +97,7 @@ void sortSeries(std::vector<RemoteSeries>& series) {
 
 Result<StagingFolder> StagingFolder::create(const fs::path& destination) {
     std::error_code ec;
+    const bool existed = fs::exists(destination, ec);
     fs::create_directories(destination, ec);
     if (ec || !fs::is_directory(destination))
         return Result<StagingFolder>::failure("cannot create the folder: " + (ec ? ec.message() : std::string("not a folder")),
@@ -104,13 +105,16 @@ Result<StagingFolder> StagingFolder::create(const fs::path& destination) {
     std::random_device device;
     for (int attempt = 0; attempt < 16; ++attempt) {
         const fs::path path = destination / (".isolab-partial-" + std::to_string(device() % 1000000000u));
-        if (fs::create_directory(path, ec)) return StagingFolder(destination, path);
+        if (fs::create_directory(path, ec)) return StagingFolder(destination, path, !existed);
     }
     return Result<StagingFolder>::failure("cannot create a temporary folder: " + ec.message(), destination.string());
 }
 
 StagingFolder::StagingFolder(StagingFolder&& other) noexcept
-    : m_destination(std::move(other.m_destination)), m_path(std::move(other.m_path)), m_committed(other.m_committed) {
+    : m_destination(std::move(other.m_destination)),
+      m_path(std::move(other.m_path)),
+      m_createdDestination(other.m_createdDestination),
+      m_committed(other.m_committed) {
     other.m_committed = true;  // the moved-from object removes nothing
 }
 
@@ -118,6 +122,7 @@ StagingFolder::~StagingFolder() {
     if (m_committed || m_path.empty()) return;
     std::error_code ec;
     fs::remove_all(m_path, ec);
+    if (m_createdDestination && fs::is_empty(m_destination, ec)) fs::remove(m_destination, ec);
 }
 
 std::vector<fs::path> filesIn(const fs::path& folder) {

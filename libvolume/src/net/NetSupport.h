@@ -36,7 +36,8 @@ void sortSeries(std::vector<RemoteSeries>& series);
 
 /// A hidden folder destination/.isolab-partial-XXXX that a retrieve writes into. commit() renames
 /// it to destination/NAME (replacing an existing one); without a commit it is removed with what is
-/// in it, so a failed or cancelled retrieve leaves the destination as it was.
+/// in it (and the destination too when it made it), so a failed or cancelled retrieve leaves the
+/// destination as it was.
 class StagingFolder {
 public:
     static Result<StagingFolder> create(const std::filesystem::path& destination);
@@ -50,9 +51,10 @@ public:
     Result<RetrievedSeries> commit(const std::string& name);
 
 private:
-    StagingFolder(std::filesystem::path destination, std::filesystem::path path)
-        : m_destination(std::move(destination)), m_path(std::move(path)) {}
+    StagingFolder(std::filesystem::path destination, std::filesystem::path path, bool createdDestination)
+        : m_destination(std::move(destination)), m_path(std::move(path)), m_createdDestination(createdDestination) {}
     std::filesystem::path m_destination, m_path;
+    bool m_createdDestination = false;  ///< removed again (when empty) if nothing is committed
     bool m_committed = false;
 };
 

@@ -182,7 +182,27 @@ TEST_CASE("getSeries: a server killed in the middle of the transfer fails and le
     const auto got = getSeries(doomed.node(), big.studyUid, big.seriesUid, data / "dest", options);
     REQUIRE_FALSE(got);
     CHECK_THAT(got.errorText(), Catch::Contains("127.0.0.1:" + std::to_string(doomed.dicomPort())));
-    CHECK(test::emptyFolder(data / "dest"));
+    CHECK_FALSE(fs::exists(data / "dest"));  // made for the retrieve, removed with it
+}
+
+TEST_CASE("moveSeries: a server killed in the middle of the transfer fails and leaves nothing", "[net][dimse]") {
+    test::OrthancServer doomed;
+    test::requireRunning(doomed);
+    test::TempDir data;
+    test::SeriesTruth big{"ISOLAB0006", "Doomed^Patient", "2.25.7006", "Doomed", "2.25.7006.1", "big", "CT", 1, 0, data / "big", ""};
+    test::writeSeries(big, 40, 14);
+    std::string error;
+    REQUIRE(doomed.upload(big.folder, error));
+    fs::create_directories(data / "dest");
+    NetworkOptions options = generous();
+    options.progress = [&](double fraction, const char*) {
+        if (fraction > 0) doomed.kill();  // once an instance has gone to our receiver
+        return true;
+    };
+    const auto moved = moveSeries(doomed.node(), big.studyUid, big.seriesUid, {"ISOLAB", doomed.modalityPort()}, data / "dest", options);
+    REQUIRE_FALSE(moved);
+    CHECK_THAT(moved.errorText(), Catch::Contains("127.0.0.1:" + std::to_string(doomed.dicomPort())));
+    CHECK(test::emptyFolder(data / "dest"));  // it was there before: kept, empty
 }
 
 TEST_CASE("storeFiles: C-STORE to Orthanc, then C-FIND finds the series", "[net][dimse]") {
