@@ -44,11 +44,13 @@ std::optional<VolumeRenderingSettings> volumeRenderingPreset(const std::string& 
     const double r = hi - lo;
     using C = std::array<double, 3>;
     if (name == "CT bone") {
-        // 3D Slicer's "CT-Bone" (its presets.xml), opacities per unit length as there.
-        s.points = {{-3024, 0, C{0, 0, 0}}, {-16.4, 0, C{0.73, 0.25, 0.30}}, {641, 0.72, C{0.91, 0.82, 0.55}}, {3071, 0.71, C{1, 1, 1}}};
+        // After 3D Slicer's "CT-Bone", its ramp started above soft tissue (150 HU) so that the
+        // skeleton shows through the body rather than behind a red haze of muscle.
+        s.points = {{-1024, 0, C{0, 0, 0}}, {150, 0, C{0.73, 0.25, 0.30}}, {300, 0.3, C{0.91, 0.82, 0.55}}, {700, 0.7, C{1, 0.97, 0.9}},
+                    {3071, 0.8, C{1, 1, 1}}};
     } else if (name == "CT soft tissue") {
-        s.points = {{-1024, 0, C{0, 0, 0}}, {-220, 0, C{0.55, 0.25, 0.15}}, {-100, 0.06, C{0.88, 0.72, 0.45}}, {40, 0.35, C{0.80, 0.33, 0.26}},
-                    {120, 0.45, C{0.90, 0.55, 0.45}}, {300, 0.70, C{1, 0.96, 0.88}}, {3071, 0.80, C{1, 1, 1}}};
+        s.points = {{-1024, 0, C{0, 0, 0}}, {-220, 0, C{0.55, 0.25, 0.15}}, {-100, 0.02, C{0.88, 0.72, 0.45}}, {40, 0.08, C{0.80, 0.33, 0.26}},
+                    {120, 0.15, C{0.90, 0.55, 0.45}}, {300, 0.60, C{1, 0.96, 0.88}}, {3071, 0.80, C{1, 1, 1}}};
         s.gradientOpacity = {{0, 0.3}, {40, 1}};
     } else if (name == "CT lung") {
         s.points = {{-1024, 0, C{0, 0, 0}}, {-950, 0, C{0.25, 0.15, 0.15}}, {-780, 0.12, C{0.85, 0.55, 0.48}}, {-550, 0.25, C{1, 0.82, 0.72}},
@@ -56,7 +58,8 @@ std::optional<VolumeRenderingSettings> volumeRenderingPreset(const std::string& 
     } else if (name == "CT MIP") {
         s.mode = VolumeRenderMode::MaximumIntensity;
         s.shading = false;
-        s.points = {{-200, 0, C{0, 0, 0}}, {1300, 1, C{1, 1, 1}}};
+        // Opaque grey from soft tissue up: the brightest voxel along each ray, on black.
+        s.points = {{-200, 0, C{0, 0, 0}}, {100, 1, C{0.2, 0.2, 0.2}}, {1300, 1, C{1, 1, 1}}};
     } else if (name == "MR default") {
         s.points = {{lo, 0, C{0, 0, 0}}, {lo + 0.15 * r, 0, C{0.45, 0.25, 0.20}}, {lo + 0.5 * r, 0.3, C{0.90, 0.70, 0.60}}, {hi, 0.8, C{1, 1, 1}}};
     } else if (name == "MR MIP") {

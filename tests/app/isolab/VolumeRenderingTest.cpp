@@ -228,7 +228,9 @@ TEST_CASE("VolumeRendering: presets and settings survive the session file", "[ap
     // MR presets follow the data's range; CT ones are in HU.
     CHECK(app::volumeRenderingPreset("MR default", 10, 500)->points.back().value == 500);
     CHECK(app::volumeRenderingPreset("CT bone", 10, 500)->points.back().value == 3071);
-    CHECK(app::evaluateTransfer(app::volumeRenderingPreset("CT MIP", 0, 1)->points, 550).opacity == Approx(0.5));
+    const auto mip = app::evaluateTransfer(app::volumeRenderingPreset("CT MIP", 0, 1)->points, 700);
+    CHECK(mip.opacity == Approx(1));
+    CHECK(mip.colour[1] == Approx(0.6));
 
     VolumeRenderingSettings edited = *app::volumeRenderingPreset("CT soft tissue", 0, 1);
     edited.enabled = true;
