@@ -17,10 +17,14 @@ namespace {
 // their own colour (uBackFromFront: in the front's). Lighting is the ambient + diffuse + Phong
 // specular model of the course with the scene's lights (point or directional, up to kMaxLights,
 // given in view space) or, without any, a light above-left of the eye.
+// Gamma-correct: lighting is computed in linear light and the result written sRGB-encoded by the
+// fragment shader itself (so the offscreen RGBA8 target and any default framebuffer, sRGB-capable
+// or not, hold the same bytes; GL_FRAMEBUFFER_SRGB stays off). Material and default colours are
+// linear; vAlbedo carries the albedo sRGB-encoded and is decoded before lighting.
 // A mesh with vertex colours (uVertexColours) takes its albedo from them, interpolated across each
-// triangle: their 8-bit sRGB encoding, what the file holds and the app's 3-D view shows. An unlit
-// mesh (uUnlit: baked radiosity) shows its albedo as it is on front faces (and on back faces when
-// they take the front's colour).
+// triangle in their 8-bit sRGB encoding, what the file holds and the app's 3-D view shows. An unlit
+// mesh (uUnlit: baked radiosity) shows those bytes as they are on front faces (and on back faces
+// when they take the front's colour).
 constexpr const char* kVertexShader = R"(
 layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;
@@ -38,13 +42,14 @@ out vec3 vViewNormal;
 out vec3 vAlbedo;
 out vec3 vFrontLit;
 out vec3 vBackLit;
+vec3 srgbFromLinear(vec3 c);
 vec3 frontLit(vec3 n, vec3 p, vec3 albedo);
 vec3 backLit(vec3 n, vec3 p, vec3 albedo);
 void main() {
     vec4 p = uViewFromWorld * vec4(aPosition, 1.0);
     vViewPosition = p.xyz;
     vViewNormal = mat3(uViewFromWorld) * aNormal;  // the view matrix is rigid
-    vAlbedo = uVertexColours != 0 ? aColour : uFrontColour;
+    vAlbedo = uVertexColours != 0 ? aColour : srgbFromLinear(uFrontColour);
 #if SHADING == 1
     vec3 n = normalize(vViewNormal);
     vFrontLit = frontLit(n, p.xyz, vAlbedo);
@@ -60,6 +65,15 @@ void main() {
 constexpr const char* kShadeFunction = R"(
 uniform int uLightCount;
 uniform vec4 uLights[MAX_LIGHTS];
+// The sRGB transfer function (IEC 61966-2-1), as geom::srgbFromLinear and geom::linearFromSrgb.
+vec3 srgbFromLinear(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+vec3 linearFromSrgb(vec3 e) {
+    e = clamp(e, 0.0, 1.0);
+    return mix(e / 12.92, pow((e + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), e));
+}
 uniform vec3 uLightColours[MAX_LIGHTS];
 vec3 shade(vec3 n, vec3 p, vec3 albedo) {
     vec3 v = uOrthographic != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-p);
@@ -81,9 +95,11 @@ vec3 shade(vec3 n, vec3 p, vec3 albedo) {
     }
     return c;
 }
-// The colour of a front face with normal n, and of a back face lit with normal n.
-vec3 frontLit(vec3 n, vec3 p, vec3 albedo) { return uUnlit != 0 ? albedo : shade(n, p, albedo); }
+// The linear colour of a lit front face with normal n and sRGB-encoded albedo, and of a back face lit
+// with normal n; whether a face shows its encoded albedo unlit instead.
+vec3 frontLit(vec3 n, vec3 p, vec3 albedo) { return shade(n, p, linearFromSrgb(albedo)); }
 vec3 backLit(vec3 n, vec3 p, vec3 albedo) { return uBackFromFront != 0 ? frontLit(n, p, albedo) : shade(n, p, uBackColour); }
+bool drawnUnlit(bool front) { return uUnlit != 0 && (front || uBackFromFront != 0); }
 )";
 
 constexpr const char* kFragmentShader = R"(
@@ -98,9 +114,15 @@ uniform int uOrthographic;
 uniform int uUnlit;
 uniform int uBackFromFront;
 out vec4 fragColour;
+vec3 srgbFromLinear(vec3 c);
 vec3 frontLit(vec3 n, vec3 p, vec3 albedo);
 vec3 backLit(vec3 n, vec3 p, vec3 albedo);
+bool drawnUnlit(bool front);
 void main() {
+    if (drawnUnlit(gl_FrontFacing)) {
+        fragColour = vec4(vAlbedo, 1.0);
+        return;
+    }
 #if SHADING == 0
     // Tangents of the face's plane; their cross product points towards the eye on either side.
     vec3 n = normalize(cross(dFdx(vViewPosition), dFdy(vViewPosition)));
@@ -111,7 +133,7 @@ void main() {
     vec3 n = normalize(vViewNormal);
     vec3 c = gl_FrontFacing ? frontLit(n, vViewPosition, vAlbedo) : backLit(-n, vViewPosition, vAlbedo);
 #endif
-    fragColour = vec4(min(c, vec3(1.0)), 1.0);
+    fragColour = vec4(srgbFromLinear(c), 1.0);
 }
 )";
 
@@ -122,6 +144,7 @@ uniform mat4 uClipFromView;
 void main() { gl_Position = uClipFromView * uViewFromWorld * vec4(aPosition, 1.0); }
 )";
 
+// uColour is sRGB-encoded already (encodedColour), so that the hidden-line fill equals the clear.
 constexpr const char* kLineFragmentShader = R"(#version 330 core
 uniform vec3 uColour;
 out vec4 fragColour;
@@ -172,6 +195,13 @@ void setMatrices(unsigned program, const OrbitCamera& camera, float aspect) {
     gl::UniformMatrix4fv(gl::GetUniformLocation(program, "uViewFromWorld"), 1, GL_FALSE, camera.viewFromWorld().m.data());
     gl::UniformMatrix4fv(gl::GetUniformLocation(program, "uClipFromView"), 1, GL_FALSE,
                          camera.clipFromView(aspect).m.data());
+}
+
+/// A linear colour sRGB-encoded, as the framebuffer holds it.
+std::array<float, 3> encodedColour(const std::array<float, 3>& linear) {
+    std::array<float, 3> e{};
+    for (std::size_t i = 0; i < 3; ++i) e[i] = static_cast<float>(geom::srgbFromLinear(linear[i]));
+    return e;
 }
 
 }  // namespace
@@ -286,7 +316,8 @@ void Renderer::drawTriangles(const SurfaceUniforms* surface) const {
 void Renderer::draw(const OrbitCamera& camera, int width, int height, const RenderSettings& settings) const {
     const float aspect = height > 0 ? static_cast<float>(width) / static_cast<float>(height) : 1.0f;
     gl::Viewport(0, 0, width, height);
-    gl::ClearColor(kBackgroundColour[0], kBackgroundColour[1], kBackgroundColour[2], 1.0f);
+    const std::array<float, 3> background = encodedColour(kBackgroundColour);
+    gl::ClearColor(background[0], background[1], background[2], 1.0f);
     gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     gl::Disable(GL_CULL_FACE);
     gl::Enable(GL_DEPTH_TEST);
@@ -332,7 +363,7 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
     if (settings.mode == DrawMode::HiddenLine) {
         // Hidden-line removal by the z-buffer (course notes 1.1.5): fill the faces in the background
         // colour, pushed slightly back, then draw the edges with the depth test.
-        gl::Uniform3fv(colour, 1, kBackgroundColour.data());
+        gl::Uniform3fv(colour, 1, background.data());
         gl::PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
         gl::Enable(GL_POLYGON_OFFSET_FILL);
         gl::PolygonOffset(1.0f, 1.0f);
@@ -342,7 +373,8 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
     } else {
         gl::Disable(GL_DEPTH_TEST);  // see-through: every edge
     }
-    gl::Uniform3fv(colour, 1, kLineColour.data());
+    const std::array<float, 3> line = encodedColour(kLineColour);
+    gl::Uniform3fv(colour, 1, line.data());
     gl::PolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     drawTriangles();
     gl::PolygonMode(GL_FRONT_AND_BACK, GL_FILL);

@@ -23,11 +23,12 @@ struct RenderSettings {
     bool distinctBackFaces = true;
 };
 
-/// Colours (linear 0..1) the tests and users can rely on.
-inline constexpr std::array<float, 3> kBackgroundColour{0.10f, 0.11f, 0.14f};
-inline constexpr std::array<float, 3> kFrontColour{0.70f, 0.76f, 0.86f};  ///< pale blue-grey
-inline constexpr std::array<float, 3> kBackColour{0.85f, 0.35f, 0.15f};   ///< orange
-inline constexpr std::array<float, 3> kLineColour{0.95f, 0.95f, 0.80f};
+/// Colours (linear 0..1) the tests and users can rely on. Lighting is computed in linear light and
+/// written sRGB-encoded (geom::srgbFromLinear), so these show as the encoded values noted.
+inline constexpr std::array<float, 3> kBackgroundColour{0.0100f, 0.0116f, 0.0174f};  ///< shows 0.10, 0.11, 0.14
+inline constexpr std::array<float, 3> kFrontColour{0.4480f, 0.5382f, 0.7106f};       ///< pale blue-grey
+inline constexpr std::array<float, 3> kBackColour{0.6921f, 0.1005f, 0.0196f};        ///< orange
+inline constexpr std::array<float, 3> kLineColour{0.8900f, 0.8900f, 0.6038f};
 
 /// A scene light for the shader: position (w = 1) or the direction towards it (w = 0), in world
 /// coordinates, and its colour times intensity.

@@ -21,6 +21,7 @@
 #include "ViewTestSupport.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/Primitives.h"
+#include "isolab/geom/Srgb.h"
 #include "isolab/geom/VertexCache.h"
 
 using namespace isolab::test::view;
@@ -243,24 +244,28 @@ TEST_CASE("isolab-view: a PLY file's vertex colours are drawn, lit, their sRGB b
     const double centreX = s.stats["centre"][0].get<double>(), halfWidth = s.stats["ortho_half_height"].get<double>();
     const auto at = [&](const Image& image, float x) { return image.at(int(200 + (x - centreX) / halfWidth * 200), 200); };
     using isolab::test::swatchX;
-    // Lit by the headlight: the face straight on, so every swatch's colour is its albedo times one
-    // factor (ambient and diffuse; the highlight is elsewhere). The grey's albedo is its code 128,
-    // as the file holds it and the app's 3-D view draws it, not the linear 0.216.
+    // Lit by the headlight, in linear light, written sRGB-encoded: the face straight on (view-space
+    // normal +z, orthographic eye +z), so every swatch's linear colour is its linear albedo (the
+    // file's bytes decoded) times the ambient + diffuse factor f, plus the same faint highlight h.
+    // Lighting the bytes instead (no gamma) would give red 199 and grey 100 where these give 229, 114.
+    const double nl = 1 / std::sqrt(0.4 * 0.4 + 0.5 * 0.5 + 1.0);  // n . l, l = normalize(-0.4, 0.5, 1)
+    const double f = 0.15 + 0.75 * nl, h = 0.45 * std::pow(nl, 40.0);  // r . v = 2 (n . l) - n . l
+    const auto shown = [&](double linearAlbedo) { return 255 * geom::srgbFromLinear(linearAlbedo * f + h); };
     const auto red = at(s.image, swatchX(isolab::test::kRedSwatch)), green = at(s.image, swatchX(isolab::test::kGreenSwatch));
     const auto grey = at(s.image, swatchX(isolab::test::kGreySwatch));
-    CAPTURE(red, green, grey);
-    CHECK(red[0] > 150);
+    CAPTURE(red, green, grey, f, h);
+    CHECK(red[0] == Approx(shown(1.0)).margin(2));
     CHECK(red[1] == red[2]);
-    CHECK(red[1] < 10);
+    CHECK(red[1] == Approx(shown(0.0)).margin(2));
     CHECK(green[1] == Approx(red[0]).margin(1));
     CHECK(green[0] < 10);
-    CHECK(grey[0] == Approx(128.0 * red[0] / 255).margin(2));
+    CHECK(grey[0] == Approx(shown(geom::linearFromSrgbByte(128))).margin(2));  // the grey's albedo: code 128
     CHECK((grey[0] == grey[1] && grey[1] == grey[2]));
-    int previous = -1;  // the ramp, interpolated
+    int previous = -1;  // the ramp, interpolated in the file's bytes, then decoded and lit
     for (const float t : {0.1f, 0.3f, 0.5f, 0.7f, 0.9f}) {
         const auto c = at(s.image, swatchX(isolab::test::kRampSwatch, t));
         CAPTURE(t, c);
-        CHECK(c[0] == Approx(255 * t * red[0] / 255).margin(12));
+        CHECK(c[0] == Approx(shown(geom::linearFromSrgb(t))).margin(12));
         CHECK(c[0] > previous);
         previous = c[0];
     }
