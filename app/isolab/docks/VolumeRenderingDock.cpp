@@ -87,10 +87,12 @@ VolumeRenderingDock::VolumeRenderingDock(QUndoStack* undoStack, QWidget* parent)
     top->addRow(m_shading);
     layout->addLayout(top);
 
-    layout->addWidget(new QLabel(tr("Opacity and colour (drag, double-click adds, right-click removes)")));
+    auto* curveLabel = new QLabel(tr("Opacity and colour: drag a point, double-click to add one (on a point: its colour), right-click to remove"));
+    curveLabel->setWordWrap(true);
+    layout->addWidget(curveLabel);
     m_scalarEditor = new TransferFunctionEditor(true);
     layout->addWidget(m_scalarEditor);
-    m_gradientOn = new QCheckBox(tr("Gradient opacity (by gradient magnitude, per mm)"));
+    m_gradientOn = new QCheckBox(tr("Gradient opacity (by gradient, per mm)"));
     layout->addWidget(m_gradientOn);
     m_gradientEditor = new TransferFunctionEditor(false);
     m_gradientEditor->setMinimumHeight(70);
@@ -262,12 +264,8 @@ void VolumeRenderingDock::syncWidgets() {
     m_preset->setCurrentIndex(found != names.end() ? static_cast<int>(found - names.begin()) : static_cast<int>(names.size()));
     m_mode->setCurrentIndex(m_mode->findData(static_cast<int>(s.mode)));
     m_shading->setChecked(s.shading);
-    // The curve shows the data's range, widened to the points inside the usual CT window.
-    double low = m_ct ? -1024 : m_low, high = m_ct ? 3071 : m_high;
-    if (m_ct)
-        for (const auto& p : s.points)
-            if (p.opacity > 0 || p.value > -1024) low = std::max(-1024.0, std::min(low, p.value));
-    m_scalarEditor->setRange(low, high);
+    // CT: air to dense bone (points beyond are drawn at the edge); else the data's 1st–99th percentile.
+    m_scalarEditor->setRange(m_ct ? -1024 : m_low, m_ct ? 1500 : m_high);
     m_scalarEditor->setPoints(s.points);
     m_gradientOn->setChecked(!s.gradientOpacity.empty());
     m_gradientEditor->setEnabled(!s.gradientOpacity.empty());
