@@ -59,7 +59,13 @@ std::string rejectionText(const DicomNode& node, const T_ASC_RejectParameters& r
 
 }  // namespace
 
-Result<Association> Association::open(const DicomNode& node, const std::vector<std::string>& services,
+bool isUncompressed(const std::string& transferSyntax) {
+    for (const char* uid : uncompressedTransferSyntaxes())
+        if (transferSyntax == uid) return true;
+    return false;
+}
+
+Result<Association> Association::open(const DicomNode& node, const std::vector<ProposedContext>& services,
                                       const std::vector<std::string>& storageAsScp, const NetworkOptions& options) {
     using R = Result<Association>;
     const std::string peer = endpointOf(node);
@@ -88,7 +94,12 @@ Result<Association> Association::open(const DicomNode& node, const std::vector<s
     std::vector<const char*> ts(syntaxes.begin(), syntaxes.end());
     T_ASC_PresentationContextID id = 1;
     for (const auto& service : services) {
-        ASC_addPresentationContext(params, id, service.c_str(), ts.data(), static_cast<int>(ts.size()));
+        if (service.transferSyntax.empty()) {
+            ASC_addPresentationContext(params, id, service.abstractSyntax.c_str(), ts.data(), static_cast<int>(ts.size()));
+        } else {
+            const char* one[] = {service.transferSyntax.c_str()};
+            ASC_addPresentationContext(params, id, service.abstractSyntax.c_str(), one, 1);
+        }
         id += 2;
     }
     for (const auto& storage : storageAsScp) {
@@ -141,8 +152,11 @@ Association::~Association() {
     if (m_net) ASC_dropNetwork(&m_net);
 }
 
-Result<unsigned char> Association::contextFor(const std::string& abstractSyntax, const char* what) const {
-    const T_ASC_PresentationContextID id = ASC_findAcceptedPresentationContextID(m_assoc, abstractSyntax.c_str());
+Result<unsigned char> Association::contextFor(const std::string& abstractSyntax, const std::string& what,
+                                              const std::string& transferSyntax) const {
+    const T_ASC_PresentationContextID id =
+        transferSyntax.empty() ? ASC_findAcceptedPresentationContextID(m_assoc, abstractSyntax.c_str())
+                               : ASC_findAcceptedPresentationContextID(m_assoc, abstractSyntax.c_str(), transferSyntax.c_str());
     if (id == 0)
         return Result<unsigned char>::failure(endpointOf(m_node) + " (" + m_node.calledAeTitle + ") does not offer " + what);
     return id;

@@ -24,19 +24,33 @@ const std::vector<const char*>& uncompressedTransferSyntaxes();
 /// Turns DCMTK's own logging to stderr down to fatal messages (once; every entry point calls it).
 void quietDcmtkLogging();
 
+/// A presentation context to propose: an abstract syntax with one transfer syntax (a compressed
+/// file sent as it is), or with the uncompressed ones when none is named.
+struct ProposedContext {
+    ProposedContext(std::string abstract, std::string transfer = {})  // NOLINT: implicit from a UID
+        : abstractSyntax(std::move(abstract)), transferSyntax(std::move(transfer)) {}
+    ProposedContext(const char* abstract) : abstractSyntax(abstract) {}  // NOLINT
+    std::string abstractSyntax;
+    std::string transferSyntax;
+};
+
+/// Whether @p transferSyntax is one of uncompressedTransferSyntaxes().
+bool isUncompressed(const std::string& transferSyntax);
+
 class Association {
 public:
-    /// Connects to @p node and proposes @p services (abstract syntaxes, as SCU) and
-    /// @p storageAsScp (storage SOP classes we accept instances of on this association, C-GET).
-    static Result<Association> open(const DicomNode& node, const std::vector<std::string>& services,
+    /// Connects to @p node and proposes @p services (as SCU) and @p storageAsScp (storage SOP
+    /// classes we accept instances of on this association, C-GET).
+    static Result<Association> open(const DicomNode& node, const std::vector<ProposedContext>& services,
                                     const std::vector<std::string>& storageAsScp, const NetworkOptions& options);
     Association(Association&& other) noexcept;
     Association& operator=(Association&&) = delete;
     ~Association();  ///< releases a healthy association, aborts a broken one
 
     T_ASC_Association* get() const { return m_assoc; }
-    /// The accepted presentation context id for @p abstractSyntax, or 0 (the message names the peer).
-    Result<unsigned char> contextFor(const std::string& abstractSyntax, const char* what) const;
+    /// The accepted presentation context for @p abstractSyntax (and @p transferSyntax when named);
+    /// the failure names the peer and @p what.
+    Result<unsigned char> contextFor(const std::string& abstractSyntax, const std::string& what, const std::string& transferSyntax = {}) const;
     /// After a failure in the middle of an exchange: abort instead of release.
     void markBroken() { m_broken = true; }
     unsigned short nextMessageId();

@@ -209,20 +209,26 @@ Result<std::size_t> storeFiles(const DicomNode& node, const std::vector<fs::path
     using R = Result<std::size_t>;
     if (files.empty()) return R::failure("no files to send");
     std::vector<StoreItem> items;
-    std::vector<std::string> classes;
+    // One context per SOP class for the uncompressed files, one per (class, syntax) for compressed
+    // ones: those are sent as they are, never decompressed here.
+    std::vector<net::ProposedContext> contexts;
     for (const auto& file : files) {
         auto item = storeItemOf(file);
         if (!item) return R::failureFrom(item);
-        if (std::find(classes.begin(), classes.end(), item->sopClass) == classes.end()) classes.push_back(item->sopClass);
+        const std::string ts = net::isUncompressed(item->transferSyntax) ? std::string() : item->transferSyntax;
+        if (std::none_of(contexts.begin(), contexts.end(), [&](const auto& c) { return c.abstractSyntax == item->sopClass && c.transferSyntax == ts; }))
+            contexts.emplace_back(item->sopClass, ts);
         items.push_back(std::move(*item));
         if (net::cancelRequested(options)) return R::failure("C-STORE cancelled");
     }
-    auto assoc = Association::open(node, classes, {}, options);
+    auto assoc = Association::open(node, contexts, {}, options);
     if (!assoc) return R::failureFrom(assoc);
     std::size_t sent = 0;
     for (const auto& item : items) {
         if (!net::reportProgress(options, static_cast<double>(sent) / items.size(), "sending")) return R::failure("C-STORE cancelled after " + std::to_string(sent) + " instances");
-        auto presId = assoc->contextFor(item.sopClass, ("storage of SOP class " + item.sopClass).c_str());
+        const bool compressed = !net::isUncompressed(item.transferSyntax);
+        auto presId = assoc->contextFor(item.sopClass, "storage of SOP class " + item.sopClass + (compressed ? " in " + item.transferSyntax : ""),
+                                        compressed ? item.transferSyntax : std::string());
         if (!presId) return R::failure(item.file.string() + ": " + presId.errorText());
         T_DIMSE_C_StoreRQ request{};
         request.MessageID = assoc->nextMessageId();

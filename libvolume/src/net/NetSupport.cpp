@@ -1,6 +1,11 @@
 #include "net/NetSupport.h"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <cmath>
 #include <random>
 
@@ -95,6 +100,28 @@ void sortSeries(std::vector<RemoteSeries>& series) {
     });
 }
 
+namespace {
+
+/// Staging folders .isolab-partial-PID-N whose process no longer runs (a retrieve killed by a
+/// signal, e.g. Ctrl+C on isolab-cli) are removed; a running retrieve's folder is left alone.
+void removeStaleStagingFolders(const fs::path& destination) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(destination, ec)) {
+        const std::string name = entry.path().filename().string();
+        const std::string prefix = ".isolab-partial-";
+        if (name.rfind(prefix, 0) != 0 || !entry.is_directory()) continue;
+        const std::size_t dash = name.find('-', prefix.size());
+        if (dash == std::string::npos) continue;
+        const pid_t pid = static_cast<pid_t>(std::strtol(name.substr(prefix.size(), dash - prefix.size()).c_str(), nullptr, 10));
+        if (pid <= 0 || (::kill(pid, 0) != 0 && errno == ESRCH)) {
+            std::error_code ignored;
+            fs::remove_all(entry.path(), ignored);
+        }
+    }
+}
+
+}  // namespace
+
 Result<StagingFolder> StagingFolder::create(const fs::path& destination) {
     std::error_code ec;
     const bool existed = fs::exists(destination, ec);
@@ -102,9 +129,11 @@ Result<StagingFolder> StagingFolder::create(const fs::path& destination) {
     if (ec || !fs::is_directory(destination))
         return Result<StagingFolder>::failure("cannot create the folder: " + (ec ? ec.message() : std::string("not a folder")),
                                               destination.string());
+    removeStaleStagingFolders(destination);
     std::random_device device;
+    const std::string prefix = ".isolab-partial-" + std::to_string(::getpid()) + "-";
     for (int attempt = 0; attempt < 16; ++attempt) {
-        const fs::path path = destination / (".isolab-partial-" + std::to_string(device() % 1000000000u));
+        const fs::path path = destination / (prefix + std::to_string(device() % 1000000000u));
         if (fs::create_directory(path, ec)) return StagingFolder(destination, path, !existed);
     }
     return Result<StagingFolder>::failure("cannot create a temporary folder: " + ec.message(), destination.string());

@@ -128,8 +128,15 @@ bool StoreReceiver::Impl::accept(T_ASC_Association* assoc) {
         fail(std::string("rejected an association from '") + calling + "' calling '" + called + "', not " + options.aeTitle);
         return false;
     }
+    // Uncompressed first (preferred when the sender offers it); the compressed syntaxes libvolume's
+    // reader (GDCM) decodes are taken too, and files are kept as they arrive.
     const auto& ts = net::uncompressedTransferSyntaxes();
     std::vector<const char*> syntaxes(ts.begin(), ts.end());
+    for (const char* compressed : {UID_JPEGProcess14SV1TransferSyntax, UID_JPEGProcess14TransferSyntax, UID_JPEGLSLosslessTransferSyntax,
+                                   UID_RLELosslessTransferSyntax, UID_JPEG2000LosslessOnlyTransferSyntax, UID_JPEGProcess1TransferSyntax,
+                                   UID_JPEGProcess2_4TransferSyntax, UID_JPEGLSLossyTransferSyntax, UID_JPEG2000TransferSyntax,
+                                   UID_DeflatedExplicitVRLittleEndianTransferSyntax})
+        syntaxes.push_back(compressed);
     const char* verification[] = {UID_VerificationSOPClass};
     ASC_acceptContextsWithPreferredTransferSyntaxes(assoc->params, verification, 1, syntaxes.data(), static_cast<int>(syntaxes.size()));
     ASC_acceptContextsWithPreferredTransferSyntaxes(assoc->params, dcmAllStorageSOPClassUIDs, numberOfDcmAllStorageSOPClassUIDs,

@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <fstream>
+#include <iterator>
 
 #include "NetTestData.h"
 #include "isolab/volume/DicomNetwork.h"
@@ -106,6 +108,8 @@ TEST_CASE("getSeries: C-GET writes the series, which reads back to the same voxe
     int progressCalls = 0;
     NetworkOptions options = generous();
     options.progress = [&](double, const char*) { return ++progressCalls > 0; };
+    // The staging folder of a retrieve whose process is gone (killed by a signal) is cleared away.
+    fs::create_directories(out / "cache" / ".isolab-partial-999999999-1" / "x");
     // Without the study UID: looked up with a C-FIND first.
     const auto got = getSeries(pacs.server.node(), "", pacs.mr.seriesUid, out / "cache", options);
     INFO(got.errorText());
@@ -264,6 +268,34 @@ TEST_CASE("StoreReceiver: stores what is sent, each file complete, and rejects a
     // Only the renamed files: no temporary one left.
     for (const auto& entry : fs::directory_iterator(data / "in")) CHECK(entry.path().extension() == ".dcm");
     test::requireSameVolume(data / "in", sent);
+}
+
+TEST_CASE("storeFiles and StoreReceiver: a JPEG-lossless file is sent and received as it is", "[net][dimse]") {
+    test::TempDir data;
+    test::SeriesTruth plain{"ISOLAB0007", "Jpeg^Patient", "2.25.7007", "Jpeg", "2.25.7007.1", "jpeg", "CT", 1, 0, data / "plain", ""};
+    test::writeSeries(plain, 4, 8);
+    fs::create_directories(data / "jpeg");
+    for (const auto& f : fs::directory_iterator(plain.folder)) {
+        const std::string command = "dcmcjpeg '" + f.path().string() + "' '" + (data / "jpeg" / f.path().filename()).string() + "'";
+        REQUIRE(std::system(command.c_str()) == 0);
+    }
+    const int port = test::freePort();
+    auto receiver = StoreReceiver::start({port, "RECEIVER", data / "in", 60});
+    REQUIRE(receiver);
+    auto files = dicomFilesUnder(data / "jpeg");
+    REQUIRE(files);
+    const auto stored = storeFiles({"127.0.0.1", port, "RECEIVER", "SENDER"}, *files, generous());
+    INFO(stored.errorText());
+    REQUIRE(stored);
+    REQUIRE((*receiver)->waitFor(4, 60));
+    (*receiver)->stop();
+    // Kept compressed (JPEG lossless, process 14 SV1) and decoded to the same voxels.
+    for (const auto& f : (*receiver)->files()) {
+        std::ifstream in(f, std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        CHECK(bytes.find("1.2.840.10008.1.2.4.70") != std::string::npos);
+    }
+    test::requireSameVolume(data / "in", plain);
 }
 
 TEST_CASE("StoreReceiver: a port already taken is a clear failure", "[net][dimse]") {

@@ -86,8 +86,9 @@ Result<std::vector<RemoteStudy>> findStudies(const DicomNode& node, const DicomQ
 /// C-FIND, Study Root, SERIES level (query.studyUid narrows it to one study).
 Result<std::vector<RemoteSeries>> findSeries(const DicomNode& node, const DicomQuery& query, const NetworkOptions& options = {});
 
-/// C-GET of one series (the instances come back on the same association) into
-/// destination/SeriesInstanceUID (created; an existing one is replaced only on success).
+/// C-GET of one series (the instances come back on the same association, in an uncompressed
+/// transfer syntax) into destination/SeriesInstanceUID (created; an existing one is replaced only
+/// on success). A staging folder left by a retrieve whose process was killed is removed.
 /// An empty @p studyUid is looked up with a SERIES-level C-FIND first.
 Result<RetrievedSeries> getSeries(const DicomNode& node, const std::string& studyUid, const std::string& seriesUid,
                                   const std::filesystem::path& destination, const NetworkOptions& options = {});
@@ -105,7 +106,8 @@ Result<RetrievedSeries> moveSeries(const DicomNode& node, const std::string& stu
                                    const NetworkOptions& options = {});
 
 /// C-STORE of @p files (DICOM Part 10 files) on one association. Every file is read first: one that
-/// is not DICOM fails the call before anything is sent. Returns the number sent.
+/// is not DICOM fails the call before anything is sent. Compressed files are sent in their own
+/// transfer syntax (the peer must accept it). Returns the number sent.
 Result<std::size_t> storeFiles(const DicomNode& node, const std::vector<std::filesystem::path>& files,
                                const NetworkOptions& options = {});
 /// The regular files under @p folder (recursively, sorted, DICOMDIR left out), for storeFiles.
@@ -118,9 +120,11 @@ struct ReceiverOptions {
     double timeoutSeconds = 30;          ///< a peer silent this long inside an association is aborted
 };
 
-/// A C-STORE SCP (and C-ECHO) running in its own thread until stop() or destruction. Each instance
-/// is written to a temporary name in the folder and renamed when complete; an association aborted
-/// in the middle leaves no partial file.
+/// A C-STORE SCP (and C-ECHO) running in its own thread until stop() or destruction, one
+/// association at a time. It prefers uncompressed transfer syntaxes and also takes JPEG, JPEG-LS,
+/// JPEG 2000, RLE and deflate, keeping each file as it arrives. Each instance is written to a
+/// temporary name in the folder and renamed when complete; an association aborted in the middle
+/// leaves no partial file.
 class StoreReceiver {
 public:
     /// Binds the port (the failure names it when it is taken) and starts listening.
