@@ -5,7 +5,9 @@
 //   vtk     the same vtkSmartVolumeMapper, transfer functions, sample distance, user matrix and
 //           camera in a plain vtkRenderWindow of the same size
 // alternating runs in one process; prints JSON: the median frames per second of each, the ratio
-// isolab / vtk, and which path vtkSmartVolumeMapper took (GPU ray cast or CPU ray cast).
+// isolab / vtk, which path vtkSmartVolumeMapper took (GPU ray cast or CPU ray cast), and the
+// view's rate while the camera moves (interactive quality: vtkSmartVolumeMapper's interactive
+// sample-distance adjustment at the interactor's 15/s, and 4 × the sample distance).
 // Run under Xvfb:  xvfb-run -a -s "-screen 0 1600x1000x24" build/release/bin/bench_dvr
 //
 //   bench_dvr [--runs N] [--frames N] [--size W H] [--dims X Y Z]
@@ -101,7 +103,9 @@ int main(int argc, char** argv) {
                  static_cast<long long>(dims[1]), static_cast<long long>(dims[2]), std::chrono::duration<double>(Clock::now() - t0).count());
     app::VolumeRenderingSettings settings = *app::volumeRenderingPreset("CT bone", -1000, 2000);
     settings.enabled = true;
-    settings.interactiveQuality = false;  // full quality every frame, as the plain mapper
+    // Full quality every frame, as the plain mapper (Azimuth() fires no interaction events);
+    // setVolumeInteracting() below measures the interactive quality.
+    settings.interactiveQuality = true;
 
     // Isolab's 3-D view.
     app::SurfaceView view;
@@ -168,6 +172,15 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "bench_dvr: run %d: isolab %.2f fps, vtk %.2f fps\n", r + 1, isolabFps.back(), vtkFps.back());
     }
     const double isolab = bench::median(isolabFps), plain = bench::median(vtkFps);
+    // The view while the camera moves, as the trackball style drives it: the interactor's desired
+    // update rate (15/s) and the interactive quality (the sample distance times 4).
+    view.setVolumeInteracting(true);
+    const double stillRate = isolabWindow->GetDesiredUpdateRate();
+    isolabWindow->SetDesiredUpdateRate(15);
+    std::vector<double> movingFps;
+    for (int r = 0; r < runs; ++r) movingFps.push_back(framesPerSecond(isolabWindow, isolabCamera, frames, [&] { view.render(); }));
+    isolabWindow->SetDesiredUpdateRate(stillRate);
+    view.setVolumeInteracting(false);
     const auto after = view.volumeRenderingStatus();
     // "OpenGL renderer string: llvmpipe (LLVM 15.0.6, 256 bits)" from VTK's report.
     std::string gl = plainWindow->ReportCapabilities() ? plainWindow->ReportCapabilities() : "";
@@ -176,9 +189,10 @@ int main(int argc, char** argv) {
     std::printf("{\n  \"volume\": [%lld, %lld, %lld], \"scalar_type\": \"int16\", \"preset\": \"CT bone\",\n"
                 "  \"pixels\": [%d, %d], \"sample_distance_mm\": %.3f, \"runs\": %d, \"frames_per_run\": %d,\n"
                 "  \"isolab_mapper\": \"%s\", \"vtk_mapper\": \"%s\", \"renderer\": \"%s\",\n"
-                "  \"isolab_fps\": %.3f, \"vtk_fps\": %.3f, \"ratio_isolab_over_vtk\": %.3f\n}\n",
+                "  \"isolab_fps\": %.3f, \"vtk_fps\": %.3f, \"ratio_isolab_over_vtk\": %.3f,\n"
+                "  \"isolab_fps_while_moving\": %.3f\n}\n",
                 static_cast<long long>(dims[0]), static_cast<long long>(dims[1]), static_cast<long long>(dims[2]), isolabPixels[0],
                 isolabPixels[1], status.sampleDistanceMm, runs, frames, after.mapper.c_str(), modeName(mapper->GetLastUsedRenderMode()),
-                gl.c_str(), isolab, plain, plain > 0 ? isolab / plain : 0);
+                gl.c_str(), isolab, plain, plain > 0 ? isolab / plain : 0, bench::median(movingFps));
     return 0;
 }

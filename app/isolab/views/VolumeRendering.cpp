@@ -61,9 +61,12 @@ VolumeRendering::VolumeRendering(vtkRenderer* renderer, vtkRenderWindowInteracto
     p.volume->VisibilityOff();
     p.volume->PickableOff();
     p.mapper->SetRequestedRenderModeToDefault();  // GPU ray cast where supported, else the CPU ray caster
-    // Our own interactive quality (setInteracting) decides the sample distance, not the render time.
-    p.mapper->InteractiveAdjustSampleDistancesOff();
+    // Still renders at full quality (the sample distance set, every pixel a ray). While the camera
+    // moves (the interactor's DesiredUpdateRate, 15/s, at or above InteractiveUpdateRate) the GPU
+    // mapper may trade pixels for time (vtkSmartVolumeMapper's InteractiveAdjustSampleDistances,
+    // on with interactiveQuality), and setInteracting() lengthens the sample distance.
     p.mapper->AutoAdjustSampleDistancesOff();
+    p.mapper->SetInteractiveUpdateRate(1.0);
     renderer->AddVolume(p.volume);
     // Before each render: translucent surfaces (a skin layer) and the volume in depth order.
     p.peeling->SetClientData(m_pipeline.get());
@@ -203,6 +206,7 @@ void VolumeRendering::apply() {
     if (p.planes->GetNumberOfItems() > 0) p.mapper->SetClippingPlanes(p.planes);
     else p.mapper->RemoveAllClippingPlanes();
 
+    p.mapper->SetInteractiveAdjustSampleDistances(s.interactiveQuality);
     double distance = s.sampleDistanceMm;
     if (!(distance > 0) && p.image) {
         const auto& spacing = p.image->voxels->geometry.spacingMm;
