@@ -57,8 +57,9 @@ struct VolumeRenderingSettings {
     bool cropping = false;
     std::array<double, 6> cropMm{-100, 100, -100, 100, -100, 100};  ///< xmin, xmax, ymin, ymax, zmin, zmax (LPS mm)
     std::vector<ClipPlane> clipPlanes;
-    /// Lower quality while the camera moves: the sample distance times interactiveFactor, full
-    /// quality when it stops (and vtkSmartVolumeMapper's InteractiveUpdateRate).
+    /// Lower quality while the camera moves: the sample distance times interactiveFactor and
+    /// vtkSmartVolumeMapper's interactive adjustment (fewer rays at the interactor's update rate),
+    /// full quality when it stops.
     bool interactiveQuality = true;
     double interactiveFactor = 4;
     double sampleDistanceMm = 0;  ///< 0: half the smallest voxel spacing
