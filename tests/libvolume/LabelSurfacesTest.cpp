@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "SegmentationGrids.h"
 #include "TestSupport.h"
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/volume/LabelSurfaces.h"
@@ -18,25 +19,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// A label map on a grid of @p spacing, tilt and gaps, labelled by f(patient position).
+/// A label map on a grid of @p spacing, tilt (the slice step along the tilted axis) and gaps,
+/// labelled by f(patient position).
 volume::Volume labelGrid(volume::Dims dims, std::array<double, 3> spacing, double tiltDegrees, const std::vector<int64_t>& gaps,
                          const std::function<Label(const Vec3d&)>& f) {
-    const int64_t full = dims[2];
-    dims[2] = full - static_cast<int64_t>(gaps.size());
-    auto v = volume::Volume::allocate(dims, volume::ScalarType::UInt16);
-    REQUIRE(v);
-    auto& g = v->geometry;
-    g.spacingMm = spacing;
-    const double t = tiltDegrees * kPi / 180;
-    g.direction = geom::Mat3d::fromColumns({1, 0, 0}, {0, 1, 0}, geom::normalized(Vec3d{0, std::sin(t), std::cos(t)}));
-    g.originMm = {-0.5 * spacing[0] * double(dims[0] - 1), -0.5 * spacing[1] * double(dims[1] - 1), -0.5 * spacing[2] * double(full - 1)};
-    g.originMm.y -= 0.5 * double(full - 1) * g.spacingMm[2] * std::sin(t);  // the middle slice centred
-    if (!gaps.empty())
-        for (int64_t k = 0; k < full; ++k)
-            if (std::find(gaps.begin(), gaps.end(), k) == gaps.end())
-                g.slicePositionsMm.push_back(g.originMm + g.direction.column(2) * (g.spacingMm[2] * double(k)));
-    test::fillFromPatient<uint16_t>(*v, [&](const Vec3d& p) { return double(f(p)); });
-    return std::move(*v);
+    return test::segmentationGrid<uint16_t>(dims, spacing, tiltDegrees, gaps, [&](const Vec3d& p) { return double(f(p)); });
 }
 
 /// A sphere (label 1) cut by the plane x = 0 into label 1 (x < 0) and 2, with a ball of label 3

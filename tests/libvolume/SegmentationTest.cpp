@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "SegmentationGrids.h"
 #include "TestSupport.h"
 #include "isolab/volume/Segmentation.h"
 
@@ -16,28 +17,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// An int16 volume of @p dims with @p spacing (mm), tilt (degrees, about the row axis) and gaps
-/// (slices removed from a regular grid), filled by f(patient position).
 volume::Volume grid(volume::Dims dims, std::array<double, 3> spacing, double tiltDegrees, const std::vector<int64_t>& gaps,
                     const std::function<double(const Vec3d&)>& f) {
-    const int64_t full = dims[2];
-    dims[2] = full - static_cast<int64_t>(gaps.size());
-    auto v = volume::Volume::allocate(dims, volume::ScalarType::Int16);
-    REQUIRE(v);
-    auto& g = v->geometry;
-    g.spacingMm = spacing;
-    const double t = tiltDegrees * kPi / 180;
-    g.direction = geom::Mat3d::fromColumns({1, 0, 0}, {0, 1, 0}, geom::normalized(Vec3d{0, std::sin(t), std::cos(t)}));
-    g.originMm = {-0.5 * spacing[0] * double(dims[0] - 1), -0.5 * spacing[1] * double(dims[1] - 1), -0.5 * spacing[2] * double(full - 1)};
-    if (std::abs(t) > 0) g.spacingMm[2] = spacing[2] / std::cos(t);  // the step along the tilted axis
-    g.originMm.y -= 0.5 * double(full - 1) * g.spacingMm[2] * std::sin(t);  // the middle slice centred
-    if (!gaps.empty()) {
-        for (int64_t k = 0; k < full; ++k)
-            if (std::find(gaps.begin(), gaps.end(), k) == gaps.end())
-                g.slicePositionsMm.push_back(g.originMm + g.direction.column(2) * (g.spacingMm[2] * double(k)));
-    }
-    test::fillFromPatient<int16_t>(*v, f);
-    return std::move(*v);
+    return test::segmentationGrid<int16_t>(dims, spacing, tiltDegrees, gaps, f);
 }
 
 volume::Volume labelsOf(const volume::Volume& image) {

@@ -204,14 +204,6 @@ std::unique_ptr<Algorithm> segmentAlgorithm() {
 
 // --- statistics ------------------------------------------------------------------------------------
 
-Status writeJsonFile(const json& j, const fs::path& path) {
-    AtomicFile file(path);
-    if (auto ok = file.open(); !ok) return ok;
-    const std::string text = j.dump(2) + "\n";
-    file.write(text.data(), text.size());
-    return file.commit();
-}
-
 Result<RunOutput> runStats(const ParameterValues& values, Context& context) {
     auto loaded = loadImageAndLabels(values, context, kStatsId);
     if (!loaded) return failed(loaded);

@@ -23,15 +23,6 @@ namespace {
 
 const char* kInfoId = "volume.info";
 
-/// Writes @p j indented, atomically (a failure leaves an existing file as it was).
-Status writeJsonFile(const json& j, const fs::path& path) {
-    AtomicFile file(path);
-    if (auto ok = file.open(); !ok) return ok;
-    const std::string text = j.dump(2) + "\n";
-    file.write(text.data(), text.size());
-    return file.commit();
-}
-
 Result<RunOutput> runInfo(const ParameterValues& values, Context& context) {
     auto options = readOptionsOf(values, context, kInfoId);
     if (!options) return Result<RunOutput>::failureFrom(options);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <climits>
 
+#include "isolab/geom/AtomicFile.h"
 #include "isolab/geom/MeshIO.h"
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/spec/MeshOutput.h"
@@ -134,6 +135,14 @@ Result<double> writeMeshOutput(const geom::TriangleMesh& mesh, const ParameterVa
     if (!format) return Result<double>::failure({parameterError("output", format.errorText(), owner)});
     if (auto ok = geom::writeMesh(mesh, output, *format); !ok) return Result<double>::failure(ok.errorText());
     return secondsSince(start);
+}
+
+Status writeJsonFile(const json& j, const std::filesystem::path& path) {
+    AtomicFile file(path);
+    if (auto ok = file.open(); !ok) return ok;
+    const std::string text = j.dump(2) + "\n";
+    file.write(text.data(), text.size());
+    return file.commit();
 }
 
 Result<RunOutput> reportOutput(Context& context, const json& report) {

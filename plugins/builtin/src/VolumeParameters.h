@@ -49,6 +49,8 @@ nlohmann::json meshReportJson(const geom::TriangleMesh& mesh);
 /// Writes @p mesh to the "output" parameter's file when it is given (format from its extension);
 /// the seconds it took (0 without one), or the failure naming the file.
 Result<double> writeMeshOutput(const geom::TriangleMesh& mesh, const ParameterValues& values, const std::string& owner);
+/// Writes @p j indented, atomically (a failure leaves an existing file as it was).
+Status writeJsonFile(const nlohmann::json& j, const std::filesystem::path& path);
 /// The run's output with @p report as the context's JSON report.
 Result<plugin::RunOutput> reportOutput(plugin::Context& context, const nlohmann::json& report);
 /// "add-to-scene": also add the mesh to the document (the app's Preview; isolab-cli --scene FILE).
