@@ -77,7 +77,7 @@ std::vector<NodeTypeSpec> coreNodeTypes() {
                       integer("resolution", 32).withRange(3, 4096).withHelp("segments around"), material()},
                      NodePayload::None, true});
     types.push_back({"csg", "CSG", "A constructive solid geometry operation on its children, in order (course notes 8.2)",
-                     {choice("operation", {"union", "intersection", "difference"}, "union"),
+                     {choice("operation", {"union", "merge", "intersection", "difference"}, "union"),
                       real("voxel_size", 0.5).withMinimum(0, true).withUnits("mm").withHelp("level-set resolution for polygon CSG"), material()},
                      NodePayload::None, true});
     types.push_back({"sweep", "Sweep", "A swept surface: the first child is the cross-section curve, the second the path (course notes 8.1)",

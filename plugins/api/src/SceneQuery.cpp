@@ -277,7 +277,7 @@ std::string csgOperationName(geom::CsgOperation operation) {
 }
 
 std::optional<geom::CsgOperation> parseCsgOperation(const std::string& name) {
-    if (name == "union") return geom::CsgOperation::Union;
+    if (name == "union" || name == "merge") return geom::CsgOperation::Union;  // the same solid
     if (name == "intersection") return geom::CsgOperation::Intersection;
     if (name == "difference") return geom::CsgOperation::Difference;
     return std::nullopt;
@@ -291,7 +291,7 @@ Result<CsgOperands> csgOperands(const Scene& scene, NodeId id) {
     auto op = textProperty(*n, "operation", "union");
     if (!op) return R::failureFrom(op);
     const auto operation = parseCsgOperation(*op);
-    if (!operation) return bad<CsgOperands>(*n, "unknown CSG operation '" + *op + "' (union, intersection or difference)");
+    if (!operation) return bad<CsgOperands>(*n, "unknown CSG operation '" + *op + "' (union, merge, intersection or difference)");
     CsgOperands out;
     out.operation = *operation;
     for (NodeId c : n->children)

@@ -51,4 +51,38 @@ void CsgShape::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& 
     }
 }
 
+SurfaceUnion::SurfaceUnion(std::vector<ShapePtr> operands) : m_operands(std::move(operands)) {
+    ISOLAB_CHECK(!m_operands.empty());
+    for (const ShapePtr& s : m_operands) {
+        ISOLAB_CHECK(s && s->isSolid());
+        m_bounds.extend(s->bounds());
+    }
+}
+
+void SurfaceUnion::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const {
+    const std::size_t first = out.size();
+    for (const ShapePtr& s : m_operands) {
+        const std::size_t before = out.size();
+        s->intersectAll(ray, tMin, out);  // each operand's own list is sorted
+        std::inplace_merge(out.begin() + static_cast<std::ptrdiff_t>(first), out.begin() + static_cast<std::ptrdiff_t>(before), out.end(),
+                           [](const Crossing& a, const Crossing& b) { return a.t < b.t; });
+    }
+}
+
+std::optional<Crossing> SurfaceUnion::intersectFirst(const Ray& ray, double tMin) const {
+    std::optional<Crossing> nearest;
+    Ray bounded = ray;
+    for (const ShapePtr& s : m_operands) {
+        auto c = s->intersectFirst(bounded, tMin);
+        if (!c) continue;
+        nearest = c;
+        bounded.tMax = c->t;  // the next operand must be nearer
+    }
+    return nearest;
+}
+
+bool SurfaceUnion::contains(const Point3& p) const {
+    return std::any_of(m_operands.begin(), m_operands.end(), [&](const ShapePtr& s) { return s->contains(p); });
+}
+
 }  // namespace isolab::raytracer

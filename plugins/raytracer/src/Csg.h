@@ -10,7 +10,8 @@
 
 namespace isolab::raytracer {
 
-/// The four operations of 8.2: union, intersection, A − B and B − A.
+/// The four operations of 8.2: union, intersection, A − B and B − A. Union is the solid's outer
+/// boundary only: POV-Ray's merge (its union is SurfaceUnion).
 enum class CsgOp { Union, Intersection, Difference, ReverseDifference };
 
 /// Whether a point is in the result, given whether it is in A and in B.
@@ -35,6 +36,24 @@ public:
 private:
     CsgOp m_op;
     ShapePtr m_a, m_b;
+    Aabb m_bounds;
+};
+
+/// POV-Ray's union of solids: every operand's whole surface, the parts inside other operands too
+/// (seen through a transparent operand), where merge (CsgShape with CsgOp::Union) keeps only the
+/// outer boundary. Inside it is the union's inside; as a CSG operand use the merge (a crossing list
+/// with inner surfaces would confuse the in/out state machine).
+class SurfaceUnion final : public Shape {
+public:
+    /// Every operand must be a solid (contract).
+    explicit SurfaceUnion(std::vector<ShapePtr> operands);
+    void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    std::optional<Crossing> intersectFirst(const Ray& ray, double tMin) const override;
+    Aabb bounds() const override { return m_bounds; }
+    bool contains(const Point3& p) const override;
+
+private:
+    std::vector<ShapePtr> m_operands;
     Aabb m_bounds;
 };
 

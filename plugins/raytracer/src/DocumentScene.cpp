@@ -88,7 +88,7 @@ public:
         } else if (type == "primitive" || type == "raytracer.plane" || type == "raytracer.polygon" || type == "raytracer.quadric") {
             addObject(std::make_shared<Transformed>(exactShape(n), world, material));
         } else if (type == "csg") {
-            addObject(std::make_shared<Transformed>(csgShape(n), world, material));
+            addObject(std::make_shared<Transformed>(csgSurfaces(n), world, material));
         } else if (type == "surface") {
             // Exact: the control points in scene coordinates (worldSurface, the same placement as
             // item.world), intersected by Newton's method (NurbsShape.h); a mesh payload is ignored.
@@ -243,6 +243,20 @@ private:
     ShapePtr csgShape(const Node& n) {
         const CsgOperands csg = take(csgOperands(m_scene, n.id));
         return fold(csg.operands, toCsgOp(csg.operation));
+    }
+
+    /// A csg node drawn as a whole: a union (not a merge) is POV-Ray's, every operand's surface
+    /// (SurfaceUnion), unions among its operands too; as an operand it is the merge (csgShape).
+    ShapePtr csgSurfaces(const Node& n) {
+        const CsgOperands csg = take(csgOperands(m_scene, n.id));
+        if (text(n, "operation", "union") != "union" || csg.operands.size() < 2) return csgShape(n);
+        std::vector<ShapePtr> surfaces;
+        for (NodeId child : csg.operands) {
+            const Node& c = m_scene.node(child);
+            surfaces.push_back(c.type == "csg" ? std::make_shared<Transformed>(csgSurfaces(c), take(localTransform(c)), ownMaterialOf(c))
+                                               : operand(child));
+        }
+        return std::make_shared<SurfaceUnion>(std::move(surfaces));
     }
 
     void light(const LightDesc& l) {

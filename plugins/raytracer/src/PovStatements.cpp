@@ -191,7 +191,7 @@ Node Parser::object() {
             n = *it->second.object;
         }
     } else {  // union, intersection, difference, merge
-        n.type = type == "merge" ? "union" : type;
+        n.type = type;  // a merge stays one: its union draws inner surfaces, the merge does not
     }
     const bool csg = type == "union" || type == "intersection" || type == "difference" || type == "merge";
     while (!accept("}")) {

@@ -213,15 +213,21 @@ public:
             if (!mesh) fail(path + "/file", mesh.errorText());
             if (mesh->triangleCount() == 0) fail(path + "/file", "the mesh has no triangles");
             shape = std::make_shared<MeshShape>(*mesh);
-        } else if (type == "union" || type == "intersection" || type == "difference" || type == "reverse_difference") {
+        } else if (type == "union" || type == "merge" || type == "intersection" || type == "difference" || type == "reverse_difference") {
             allow({"children"});
             const json& ch = j.contains("children") ? j.at("children") : json();
             if (!ch.is_array() || ch.size() < 2) fail(path + "/children", "must be an array of at least 2 objects");
-            const CsgOp op = type == "union" ? CsgOp::Union : type == "intersection" ? CsgOp::Intersection
+            const CsgOp op = type == "union" || type == "merge" ? CsgOp::Union : type == "intersection" ? CsgOp::Intersection
                            : type == "difference" ? CsgOp::Difference : CsgOp::ReverseDifference;
-            shape = object(ch[0], path + "/children/0", scene, true);
-            for (std::size_t i = 1; i < ch.size(); ++i)
-                shape = std::make_shared<CsgShape>(op, shape, object(ch[i], path + "/children/" + std::to_string(i), scene, true));
+            if (type == "union" && !mustBeSolid) {  // drawn as a whole: POV-Ray's union, every operand's surface
+                std::vector<ShapePtr> operands;
+                for (std::size_t i = 0; i < ch.size(); ++i) operands.push_back(object(ch[i], path + "/children/" + std::to_string(i), scene, true));
+                shape = std::make_shared<SurfaceUnion>(std::move(operands));
+            } else {
+                shape = object(ch[0], path + "/children/0", scene, true);
+                for (std::size_t i = 1; i < ch.size(); ++i)
+                    shape = std::make_shared<CsgShape>(op, shape, object(ch[i], path + "/children/" + std::to_string(i), scene, true));
+            }
         } else {
             fail(path + "/type", "unknown object type '" + type + "'");
         }

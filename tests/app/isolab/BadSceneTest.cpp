@@ -86,7 +86,7 @@ std::vector<BadScene> badScenes() {
          "property 'transparency' must lie in [0, 1]", 2},
         {"an unknown CSG operation",
          [] { return sceneOf({2}, {node(2, "csg", "cut", {{"operation", std::string("xor")}}, {3, 4}), node(3, "primitive", "a"), node(4, "primitive", "b")}); },
-         "unknown CSG operation 'xor' (union, intersection or difference)", 2, true},
+         "unknown CSG operation 'xor' (union, merge, intersection or difference)", 2, true},
         {"a CSG node without operands",
          [] { return sceneOf({2}, {node(2, "csg", "cut", {{"operation", std::string("difference")}}, {3}), node(3, "light", "lamp")}); },
          "a CSG node needs operands (children)", 2, true},

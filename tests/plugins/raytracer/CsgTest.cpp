@@ -85,3 +85,30 @@ TEST_CASE("csg: the cut face of a sphere minus a box has the box's flipped norma
     CHECK(hemi.contains({0, 0, -0.5}));
     CHECK_FALSE(hemi.contains({0, 0, 0.5}));
 }
+
+TEST_CASE("csg: POV-Ray's union keeps every operand's surface, the merge only the boundary", "[raytracer][csg]") {
+    // Along the ray (t = x + 5): A from 3.5 to 5.5, B from 4.5 to 6.5; their union's boundary is 3.5
+    // and 6.5 (the merge), the union itself also crosses B's entry at 4.5 and A's exit at 5.5, inside
+    // the other sphere, as POV-Ray draws them through a transparent operand.
+    checkInterval(run(CsgOp::Union), 3.5, 6.5);
+    const SurfaceUnion u({sphereAt(-0.5), sphereAt(0.5)});
+    std::vector<Crossing> all;
+    u.intersectAll(Ray{{-5, 0, 0}, {1, 0, 0}}, 0, all);
+    REQUIRE(all.size() == 4);
+    const double t[4] = {3.5, 4.5, 5.5, 6.5};
+    const bool entering[4] = {true, true, false, false};
+    for (int i = 0; i < 4; ++i) {
+        CAPTURE(i);
+        CHECK(all[i].t == Approx(t[i]));
+        CHECK(all[i].entering == entering[i]);
+    }
+    // The first crossing beyond each surface is the next one, so a transparent ray sees all four.
+    for (int i = 0; i < 4; ++i) {
+        const auto first = u.intersectFirst(Ray{{-5, 0, 0}, {1, 0, 0}}, i == 0 ? 0.0 : t[i - 1] + 1e-9);
+        REQUIRE(first);
+        CHECK(first->t == Approx(t[i]));
+    }
+    CHECK(u.contains({0, 0, 0}));
+    CHECK(u.contains({-1.2, 0, 0}));
+    CHECK_FALSE(u.contains({0, 1.2, 0}));
+}

@@ -37,6 +37,9 @@ TEST_CASE("pov import: the imported document renders the same image as the .pov 
         cylinder { <2.8, -1, 1>, <2.8, 1, 1>, 0.3 open pigment { color rgb <0, 1, 1> } }
         polygon { 4, <-3, -1, 2>, <-1, -1, 2>, <-1, 1, 2>, <-3, 1, 2> pigment { color rgb <1, 0.5, 0> } }
         sphere { <-0.9, -0.5, -1.8>, 0.4 pigment { color rgb <1, 1, 1> } finish { reflection 0.6 } }
+        // A transparent union shows its inner surfaces (POV-Ray's union), a merge does not.
+        union { sphere { <-2.3, 1.7, -1>, 0.55 } sphere { <-1.6, 1.7, -1>, 0.55 } pigment { color rgbt <1, 0.6, 0.3, 0.6> } finish { phong 0.6 } }
+        merge { sphere { <1.4, 1.7, -1>, 0.55 } sphere { <2.1, 1.7, -1>, 0.55 } pigment { color rgbt <0.3, 0.6, 1, 0.6> } finish { phong 0.6 } }
     )";
     auto direct = parseScenePov(pov, ".");
     INFO(firstError(direct.diagnostics()));
@@ -45,6 +48,7 @@ TEST_CASE("pov import: the imported document renders the same image as the .pov 
     auto tree = importPovText(pov, ".", "scene", context);
     INFO(firstError(tree.diagnostics()));
     REQUIRE(tree);
+    for (const auto& w : context.warnings()) UNSCOPED_INFO(w.text());
     CHECK(context.warnings().empty());
     REQUIRE(plugin::checkTreeShape(*tree));
     Scene scene;
@@ -58,10 +62,10 @@ TEST_CASE("pov import: the imported document renders the same image as the .pov 
     auto reloaded = plugin::sceneFromJson(plugin::sceneToJson(scene), "doc", &types);
     INFO(firstError(reloaded.diagnostics()));
     REQUIRE(reloaded);
-    CHECK(reloaded->findByType("primitive").size() == 7);  // two spheres, two cylinders, cone, box, torus
+    CHECK(reloaded->findByType("primitive").size() == 11);  // six spheres, two cylinders, cone, box, torus
     CHECK(reloaded->findByType("raytracer.plane").size() == 1);
     CHECK(reloaded->findByType("raytracer.polygon").size() == 1);
-    CHECK(reloaded->findByType("csg").size() == 1);
+    CHECK(reloaded->findByType("csg").size() == 3);
     for (NodeId id : reloaded->findByType("primitive")) CHECK(reloaded->node(id).mesh);
 
     const int w = 80, h = 60;  // 4:3, POV-Ray's default aspect the import assumes

@@ -74,7 +74,7 @@ TEST_CASE("pov: primitives translate with POV-Ray's argument order", "[raytracer
     REQUIRE(parseScenePov("camera { location <0, 0, -5> } sphere { 0, 1 } torus { 2, 0.25 } polygon { 3, <0,0,0>, <1,0,0>, <0,1,0> }", "."));
 }
 
-TEST_CASE("pov: transforms keep their order, CSG nests and merge is a union", "[raytracer][pov]") {
+TEST_CASE("pov: transforms keep their order, CSG nests and merge stays a merge", "[raytracer][pov]") {
     const json s = translated(R"(
         difference {
           sphere { <0, 0, 0>, 1 }
@@ -86,7 +86,7 @@ TEST_CASE("pov: transforms keep their order, CSG nests and merge is a union", "[
     const json& d = s["objects"][0];
     CHECK(d["type"] == "difference");
     REQUIRE(d["children"].size() == 2);
-    CHECK(d["children"][1]["type"] == "union");
+    CHECK(d["children"][1]["type"] == "merge");
     CHECK(d["children"][1]["children"].size() == 2);
     CHECK(d["transform"] == json::parse(R"([{"rotate": [10, 20, 30]}, {"translate": [1, 0, 0]}])"));
     CHECK_FALSE(d.contains("material"));

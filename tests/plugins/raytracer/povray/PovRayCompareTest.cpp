@@ -410,3 +410,17 @@ TEST_CASE("raytracer matches POV-Ray 3.7: facing mirrors cut off by max_trace_le
                         {"sphere { <0.3, 0.8, 1>, 0.8 $M }", "pigment { color rgb <0.9, 0.25, 0.2> } finish { phong 0.6 }"},
                         {"sphere { <-1, 0.5, -0.8>, 0.5 $M }", "pigment { color rgbf <0.2, 0.5, 0.9, 0.7> } interior { ior 1.2 }"}}});
 }
+
+TEST_CASE("raytracer matches POV-Ray 3.7: a transparent union shows its inner surfaces, a merge does not", "[raytracer][povray]") {
+    // Two pairs of overlapping filtering spheres: the union (left) filters the light again at each
+    // operand's surface inside the other, so its overlap is darker; the merge (right) has no inner
+    // surfaces. A renderer that draws the union as a merge fails the left pair.
+    compareWithPovray({"union_merge",
+                       std::string("camera { location <0, 1.5, -6> look_at <0, 0.8, 0> right x*4/3 angle 55 }\n") + kLights +
+                           "global_settings { assumed_gamma 1.0 max_trace_level 12 }\nbackground { color rgb <0.3, 0.4, 0.6> }\n",
+                       {{"plane { y, 0 $M }", "pigment { color rgb <0.9, 0.85, 0.7> }"},
+                        {"union { sphere { <-2.1, 1, 0>, 0.8 } sphere { <-1.1, 1, 0>, 0.8 } $M }",
+                         "pigment { color rgbf <1, 0.6, 0.3, 0.7> } finish { ambient 0.1 diffuse 0.3 phong 0.5 phong_size 60 }"},
+                        {"merge { sphere { <1.1, 1, 0>, 0.8 } sphere { <2.1, 1, 0>, 0.8 } $M }",
+                         "pigment { color rgbf <0.3, 0.6, 1, 0.7> } finish { ambient 0.1 diffuse 0.3 phong 0.5 phong_size 60 }"}}});
+}

@@ -14,8 +14,11 @@
 ///   csg or sweep node are used through it whatever their own flag says.
 /// - "material" is absent, a reference to no node (none), or a reference to a "material" node; a
 ///   node without one takes its nearest ancestor's.
-/// - A csg node's operation is union, intersection or difference, folded left over its operands: its
-///   children in order, less material, light, camera and animation nodes; it needs at least one operand.
+/// - A csg node's operation is union, merge, intersection or difference, folded left over its
+///   operands: its children in order, less material, light, camera and animation nodes; it needs at
+///   least one operand. Union and merge are the same solid (geom::CsgOperation::Union); drawn, a
+///   union shows every operand's surface (POV-Ray's union: inner ones seen through transparent
+///   operands), a merge only the outer boundary.
 /// - csg and sweep nodes own their children (operands, section and path): walkScene does not list
 ///   them as drawables of their own.
 /// - Properties are read typed or as a scene file without a type table keeps them (a 3-vector may
