@@ -43,6 +43,7 @@ add_library(isolab_app_ui STATIC
   views/SliceViewOverlays.cpp
   views/SliceOverlay.cpp
   views/SliceLabels.cpp
+  views/OrientationMarker.cpp
   views/SurfaceView.cpp
   views/VolumeRendering.cpp
   docks/TransferFunctionEditor.cpp

@@ -10,30 +10,25 @@
 #include <vtkActor.h>
 #include <vtkCellData.h>
 #include <vtkPolyData.h>
-#include <vtkAnnotatedCubeActor.h>
-#include <vtkAxesActor.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
 #include <vtkPoints.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkPointData.h>
-#include <vtkCaptionActor2D.h>
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkNew.h>
-#include <vtkOrientationMarkerWidget.h>
 #include <vtkPolyDataMapper.h>
-#include <vtkPropAssembly.h>
 #include <vtkPropPicker.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
-#include <vtkTextProperty.h>
 #include <vtkSmartPointer.h>
 
 #include <map>
 #include <optional>
 
+#include "OrientationMarker.h"
 #include "vtk/VtkAdaptors.h"
 
 namespace isolab::app {
@@ -44,10 +39,7 @@ struct SurfaceView::Pipeline {
     vtkNew<vtkRenderer> renderer;
     vtkNew<vtkPolyDataMapper> mapper;
     vtkNew<vtkActor> actor;
-    vtkNew<vtkAnnotatedCubeActor> cube;
-    vtkNew<vtkAxesActor> axes;
-    vtkNew<vtkPropAssembly> orientation;
-    vtkNew<vtkOrientationMarkerWidget> marker;
+    OrientationMarker marker;
     struct Layer {
         vtkSmartPointer<vtkActor> actor;
         const geom::TriangleMesh* mesh = nullptr;
@@ -172,49 +164,10 @@ SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), m_pipeline(std::mak
     p.actor->VisibilityOff();
     p.renderer->AddActor(p.actor);
 
-    // LPS: +x left, +y posterior, +z superior.
-    p.cube->SetXPlusFaceText("L");
-    p.cube->SetXMinusFaceText("R");
-    p.cube->SetYPlusFaceText("P");
-    p.cube->SetYMinusFaceText("A");
-    p.cube->SetZPlusFaceText("S");
-    p.cube->SetZMinusFaceText("I");
-    p.cube->SetFaceTextScale(0.6);
-    p.cube->GetCubeProperty()->SetColor(0.25, 0.35, 0.55);
-    p.cube->GetTextEdgesProperty()->SetColor(0.9, 0.9, 0.9);
-    p.cube->GetXPlusFaceProperty()->SetColor(1.0, 0.45, 0.45);
-    p.cube->GetXMinusFaceProperty()->SetColor(1.0, 0.45, 0.45);
-    p.cube->GetYPlusFaceProperty()->SetColor(0.5, 1.0, 0.5);
-    p.cube->GetYMinusFaceProperty()->SetColor(0.5, 1.0, 0.5);
-    p.cube->GetZPlusFaceProperty()->SetColor(0.55, 0.7, 1.0);
-    p.cube->GetZMinusFaceProperty()->SetColor(0.55, 0.7, 1.0);
-
-    // Axes from the cube's centre towards +L, +P, +S, so the front view shows more than the A face.
-    p.axes->SetXAxisLabelText("L");
-    p.axes->SetYAxisLabelText("P");
-    p.axes->SetZAxisLabelText("S");
-    p.axes->SetTotalLength(1.5, 1.5, 1.5);
-    p.axes->SetShaftTypeToCylinder();
-    p.axes->SetCylinderRadius(0.03);
-    p.axes->SetConeRadius(0.12);
-    for (auto* caption : {p.axes->GetXAxisCaptionActor2D(), p.axes->GetYAxisCaptionActor2D(), p.axes->GetZAxisCaptionActor2D()}) {
-        caption->GetCaptionTextProperty()->SetFontSize(16);
-        caption->GetCaptionTextProperty()->BoldOn();
-        caption->GetCaptionTextProperty()->ShadowOn();
-        caption->GetCaptionTextProperty()->ItalicOff();
-    }
-    p.orientation->AddPart(p.cube);
-    p.orientation->AddPart(p.axes);
-
     vtkNew<vtkInteractorStyleTrackballCamera> style;
     if (auto* interactor = p.renderWindow->GetInteractor()) {
         interactor->SetInteractorStyle(style);
-        p.marker->SetOrientationMarker(p.orientation);
-        p.marker->SetInteractor(interactor);
-        p.marker->SetDefaultRenderer(p.renderer);
-        p.marker->SetViewport(0.0, 0.0, 0.3, 0.3);
-        p.marker->SetEnabled(1);
-        p.marker->InteractiveOff();
+        p.marker.attach(interactor, p.renderer);
     }
 
     // The overlay layer (the orientation marker has layer 1).
@@ -245,6 +198,7 @@ SurfaceView::SurfaceView(QWidget* parent) : QWidget(parent), m_pipeline(std::mak
 
 void SurfaceView::syncOverlayCamera() const {
     auto& p = *m_pipeline;
+    p.marker.update(p.renderer);
     if (p.overlay.empty()) return;
     vtkCamera* own = p.overlayRenderer->GetActiveCamera();
     own->DeepCopy(p.renderer->GetActiveCamera());
@@ -420,7 +374,7 @@ bool SurfaceView::eventFilter(QObject* watched, QEvent* event) {
 }
 
 SurfaceView::~SurfaceView() {
-    m_pipeline->marker->SetEnabled(0);
+    m_pipeline->marker.detach();
 }
 
 void SurfaceView::setSurface(const geom::TriangleMesh* mesh) {

@@ -107,6 +107,7 @@ protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
+    /// Before each render: the orientation marker follows the view, the edit overlay the camera.
     void syncOverlayCamera() const;
     struct Pipeline;
     std::unique_ptr<Pipeline> m_pipeline;
