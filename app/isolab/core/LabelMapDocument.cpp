@@ -112,23 +112,6 @@ void SetLabelsCommand::undo(plugin::Scene& scene) {
     if (m_segments) (void)scene.setProperty(m_id, "segments", m_oldSegments ? std::optional<plugin::Value>(*m_oldSegments) : std::nullopt);
 }
 
-Status writeLabelMapFile(const volume::Volume& labels, const std::filesystem::path& file) {
-    if (labels.geometry.isAffine()) return volume::writeVolume(labels, file);
-    volume::Volume unit = labels;  // shares the voxels
-    unit.geometry = {};
-    return volume::writeVolume(unit, file);
-}
-
-Result<volume::Volume> readLabelMapFile(const std::filesystem::path& file, const volume::Volume& image) {
-    auto read = volume::readVolume(file);
-    if (!read) return Result<volume::Volume>::failureFrom(read);
-    // A gapped image's map was saved on a unit grid: it takes the image's geometry back.
-    if (!image.geometry.isAffine()) read->volume.geometry = image.geometry;
-    auto labels = volume::asLabelMap(read->volume, image);
-    if (!labels) return Result<volume::Volume>::failure(file.string() + ": " + labels.errorText());
-    return labels;
-}
-
 Status attachLabelMapFile(plugin::Scene& scene, NodeId volumeNode, const volume::Volume& image, const std::filesystem::path& folder) {
     const NodeId node = labelMapNode(scene, volumeNode);
     if (node == kNoNode || scene.node(node).volume) return Ok{};
@@ -136,7 +119,7 @@ Status attachLabelMapFile(plugin::Scene& scene, NodeId volumeNode, const volume:
     if (!path || !std::holds_alternative<std::string>(*path)) return Ok{};
     std::filesystem::path file(std::get<std::string>(*path));
     if (file.is_relative() && !folder.empty()) file = folder / file;
-    auto labels = readLabelMapFile(file, image);
+    auto labels = volume::readLabelMap(file, image);
     if (!labels) return Status::failureFrom(labels);
     (void)scene.setVolume(node, std::make_shared<const volume::Volume>(std::move(*labels)));
     return Ok{};

@@ -5,7 +5,8 @@
 /// the segments' names, colours and visibility in its "segments" property (JSON text), the fill
 /// opacity in "opacity". Every edit replaces the payload through SetLabelsCommand (one undo step,
 /// the old map kept: label maps are shared, never changed in place). Sessions save the voxels in a
-/// sidecar file named by the node's "path". Qt-free.
+/// sidecar file named by the node's "path" (volume::writeLabelMap: NRRD, on a unit grid for a gapped
+/// image). Qt-free.
 
 #include <array>
 #include <filesystem>
@@ -62,13 +63,6 @@ private:
     std::optional<std::string> m_segments, m_oldSegments;
     std::string m_text;
 };
-
-/// A label map's sidecar file (NRRD, written atomically): with the image's geometry when it is
-/// affine; for a gapped image (which no file format here holds) the voxels on a unit grid, the
-/// geometry coming back from the image when read. readLabelMapFile checks the dims and gives the
-/// map @p image's geometry.
-Status writeLabelMapFile(const volume::Volume& labels, const std::filesystem::path& file);
-Result<volume::Volume> readLabelMapFile(const std::filesystem::path& file, const volume::Volume& image);
 
 /// Gives the label map child of @p volumeNode its voxels from its "path" (relative paths are
 /// @p folder's) when it has none; nothing to do without one. Fails naming the file (the scene

@@ -207,7 +207,7 @@ Status writeLabelMapSidecars(plugin::Scene& scene, const std::filesystem::path& 
         const std::filesystem::path file = session.parent_path() / name;
         std::error_code ec;
         if (!std::filesystem::exists(file, ec))
-            if (auto ok = writeLabelMapFile(*node.volume, file); !ok) return ok;
+            if (auto ok = volume::writeLabelMap(*node.volume, file); !ok) return ok;
         written.push_back(name);
         (void)scene.setProperty(id, "path", plugin::Value(name));
     }

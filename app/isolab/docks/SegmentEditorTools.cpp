@@ -271,7 +271,14 @@ Status SegmentEditor::exportLabelMap(const QString& path) {
         options.anonymise = m_anonymise->isChecked() || hidePatientDetails();
         ok = volume::writeDicomSeg(*m_document.labelMap(), *m_document.volumePayload(), path.toStdString(), options);
     } else {
-        ok = volume::writeVolume(*m_document.labelMap(), path.toStdString());
+        bool unitGrid = false;
+        ok = volume::writeLabelMap(*m_document.labelMap(), path.toStdString(), &unitGrid);
+        if (ok && unitGrid) {
+            setStatus(tr("Label map written to %1 on the voxel grid: the series has gaps, which the format cannot hold "
+                         "(it takes the series' geometry when opened with it; DICOM SEG keeps every slice's position)")
+                          .arg(path));
+            return ok;
+        }
     }
     setStatus(ok ? tr("Label map written to %1").arg(path) : QString::fromStdString(ok.errorText()));
     return ok;

@@ -8,6 +8,8 @@
 #include <limits>
 #include <map>
 
+#include "isolab/volume/VolumeIO.h"
+
 namespace isolab::volume {
 
 namespace {
@@ -80,6 +82,30 @@ Result<Volume> asLabelMap(const Volume& read, const Volume& image, const MemoryB
                                            return static_cast<double>(v[bad]);
                                        })) + ", not a label (labels are integers 0 to 65535)");
     if (auto ok = checkLabelMap(image, *labels); !ok) return Result<Volume>::failureFrom(ok);
+    return labels;
+}
+
+Status writeLabelMap(const Volume& labels, const std::filesystem::path& path, bool* unitGrid) {
+    if (unitGrid) *unitGrid = !labels.geometry.isAffine();
+    if (labels.geometry.isAffine()) return writeVolume(labels, path);
+    Volume unit = labels;  // shares the voxels
+    unit.geometry = {};
+    return writeVolume(unit, path);
+}
+
+Result<Volume> readLabelMap(const std::filesystem::path& path, const Volume& image, const MemoryBudget& budget) {
+    ReadOptions options;
+    options.budget = budget;
+    auto read = readVolume(path, options);
+    if (!read) return Result<Volume>::failureFrom(read);
+    // A gapped image's map was written on a unit grid: it takes the image's geometry back.
+    if (!image.geometry.isAffine() && read->volume.geometry.isAffine() && read->volume.dims() == image.dims()) {
+        const auto& g = read->volume.geometry;
+        const bool unit = g.spacingMm == std::array<double, 3>{1, 1, 1} && norm(g.originMm) < 1e-6;
+        if (unit) read->volume.geometry = image.geometry;
+    }
+    auto labels = asLabelMap(read->volume, image, budget);
+    if (!labels) return Result<Volume>::failure(path.string() + ": " + labels.errorText());
     return labels;
 }
 

@@ -71,12 +71,8 @@ Result<Loaded> loadImageAndLabels(const ParameterValues& values, Context& contex
     Loaded out{std::move(image->volume), {}};
     if (values.has("labels")) {
         const fs::path path = values.getString("labels");
-        volume::ReadOptions labelOptions;
-        labelOptions.budget = options->budget;
-        auto read = volume::readVolume(path, labelOptions);
-        if (!read) return Result<Loaded>::failureFrom(read);
-        auto labels = volume::asLabelMap(read->volume, out.image, options->budget);
-        if (!labels) return Result<Loaded>::failure(path.string() + ": " + labels.errorText());
+        auto labels = volume::readLabelMap(path, out.image, options->budget);
+        if (!labels) return Result<Loaded>::failureFrom(labels);
         out.labels = std::move(*labels);
     } else {
         auto labels = volume::makeLabelMap(out.image, options->budget);
@@ -155,7 +151,8 @@ Result<RunOutput> runSegment(const ParameterValues& values, Context& context) {
     }
     context.progress(0.8, "writing");
     const fs::path out = values.getString("output");
-    if (auto ok = volume::writeVolume(labels, out); !ok) return failed(ok);
+    bool unitGrid = false;
+    if (auto ok = volume::writeLabelMap(labels, out, &unitGrid); !ok) return failed(ok);
     const auto stats = volume::segmentStatistics(image, labels, label);
     json present = json::array();
     for (auto l : volume::labelsPresent(labels)) present.push_back(l);
@@ -164,7 +161,12 @@ Result<RunOutput> runSegment(const ParameterValues& values, Context& context) {
            {"changed_voxels", changed},
            {"segment", stats.empty() ? json(nullptr) : statisticsJson(stats[0])},
            {"labels_present", present},
-           {"output", out.string()}};
+           {"output", out.string()},
+           {"warnings", json::array()}};
+    if (unitGrid)
+        j["warnings"].push_back("the image's slices are uneven (gaps), which " + out.extension().string() +
+                                " cannot hold: the label map is written on the voxel grid (unit spacing) and takes the image's "
+                                "geometry when read with it (--labels); segment-export writes a DICOM SEG with every slice's position");
     return reportOutput(context, j);
 }
 
@@ -176,9 +178,10 @@ std::unique_ptr<Algorithm> segmentAlgorithm() {
                        "erase (a ball of --radius mm at --centre; with --plane-normal a disc of one slice), keep-largest,\n"
                        "remove-small (--min-voxels), open and close (a ball of --radius mm), fill-between (shape-based\n"
                        "interpolation of the slices between drawn ones). Positions are patient LPS mm. The label map is the\n"
-                       "image's geometry, uint16, written as NIfTI, NRRD or MetaImage by extension.\n"
+                       "image's geometry, uint16, written as NIfTI, NRRD or MetaImage by extension (a gapped series' map on the\n"
+                       "voxel grid, with a warning: it takes the image's geometry when read with it).\n"
                        "JSON keys: tool, label, changed_voxels, segment {label, voxels, volume_mm3, volume_ml, mean, min, max,\n"
-                       "stddev, centroid_mm, first_voxel, last_voxel}, labels_present, output."};
+                       "stddev, centroid_mm, first_voxel, last_voxel}, labels_present, output, warnings."};
     std::vector<ParameterSpec> own{
         labelsParameter(false),
         param::path("output", PathRole::Output)
@@ -253,8 +256,17 @@ Result<RunOutput> runSurfaces(const ParameterValues& values, Context& context) {
     const fs::path labelsPath = values.getString("input");
     auto read = volume::readVolume(labelsPath, *options);
     if (!read) return failed(read);
-    auto labels = volume::asLabelMap(read->volume, read->volume, options->budget);
-    if (!labels) return Result<RunOutput>::failure(labelsPath.string() + ": " + labels.errorText());
+    Result<volume::Volume> labels = Result<volume::Volume>::failure("no label map");
+    if (values.has("image")) {
+        // The image's geometry (a gapped series' map is stored on the voxel grid).
+        auto image = volume::readVolume(values.getString("image"), *options);
+        if (!image) return failed(image);
+        labels = volume::readLabelMap(labelsPath, image->volume, options->budget);
+        if (!labels) return failed(labels);
+    } else {
+        labels = volume::asLabelMap(read->volume, read->volume, options->budget);
+        if (!labels) return Result<RunOutput>::failure(labelsPath.string() + ": " + labels.errorText());
+    }
     volume::LabelSurfaceOptions surfaceOptions;
     if (values.has("label")) surfaceOptions.labels = {static_cast<volume::Label>(values.getInt("label"))};
     surfaceOptions.smoothingIterations = static_cast<int>(values.getInt("smooth"));
@@ -307,6 +319,9 @@ std::unique_ptr<Algorithm> surfacesAlgorithm() {
             .withHelp("the mesh file (several segments: one file each, the label appended to the name)")
             .makeOptional(),
         param::integer("smooth", 10).withRange(0, 1000).withHelp("smoothing iterations (0: the voxel boundaries)"),
+        param::path("image", PathRole::Input)
+            .withHelp("the image the map belongs to: its geometry is used (needed for a gapped series' map)")
+            .makeOptional(),
         addToSceneParameter()};
     ParameterSpec input = param::path("input", PathRole::Input)
                               .withLabel("Label map")

@@ -139,12 +139,31 @@ TEST_CASE("segment refuses bad input clearly and writes nothing", "[cli][segment
     r = cli({"segment-stats", image.string(), "--labels", floats.string()});
     CHECK(r.status == 3);
     CHECK_THAT(r.err, Catch::Contains("not a label"));
-    // A gapped series: NIfTI cannot hold its geometry, said so; nothing written.
-    const auto gapped = synth(dir, "gapped", {"--format", "dicom", "--missing", "10,11"});
-    r = cli({"segment", gapped.string(), "--lower", "500", "--upper", "5000", "-o", out.string()});
-    CHECK(r.status == 3);
-    CHECK_THAT(r.err, Catch::Contains("out.nii.gz"));
-    CHECK_FALSE(std::filesystem::exists(out));
     r = cli({"segment-surfaces", (dir / "missing.nii").string()});
     CHECK(r.status == 3);
+}
+
+TEST_CASE("segment keeps a gapped series' geometry through a voxel-grid label map and DICOM SEG", "[cli][segmentation]") {
+    test::TempDir dir;
+    const auto gapped = synth(dir, "gapped", {"--format", "dicom", "--missing", "14,15,16"});
+    const auto labels = dir / "gapped.nrrd";
+    const json seg = ok({"segment", gapped.string(), "--lower", "500", "--upper", "5000", "-o", labels.string()});
+    REQUIRE(seg["warnings"].size() == 1);
+    CHECK_THAT(seg["warnings"][0].get<std::string>(), Catch::Contains("voxel grid"));
+    // Read back with the series: the same voxels and the true volume (the gap's slices measured).
+    const json stats = ok({"segment-stats", gapped.string(), "--labels", labels.string()});
+    CHECK(stats["segments"][0]["voxels"] == seg["segment"]["voxels"]);
+    CHECK(stats["segments"][0]["volume_mm3"].get<double>() == Approx(seg["segment"]["volume_mm3"].get<double>()));
+    // Its surface on the series' geometry encloses that volume exactly (unsmoothed).
+    const json surface = ok({"segment-surfaces", labels.string(), "--image", gapped.string(), "--smooth", "0"});
+    CHECK(surface["segments"][0]["watertight"] == true);
+    CHECK(surface["segments"][0]["volume_mm3"].get<double>() == Approx(stats["segments"][0]["volume_mm3"].get<double>()).epsilon(1e-4));
+    // As DICOM SEG: every frame at its slice's own position (DCMTK's dcmdump lists them).
+    const auto dcm = dir / "gapped-seg.dcm";
+    ok({"segment-export", gapped.string(), "--labels", labels.string(), "-o", dcm.string()});
+    const auto dump = test::runProcess("dcmdump", {"-q", "+P", "ImagePositionPatient", dcm.string()});
+    REQUIRE(dump.status == 0);
+    const json info = ok({"info", gapped.string()});
+    CHECK(info["geometry"]["gaps"].size() == 1);
+    CHECK(dump.out.find("ImagePositionPatient") != std::string::npos);
 }

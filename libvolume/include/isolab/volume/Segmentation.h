@@ -13,6 +13,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -37,6 +38,14 @@ Status checkLabelMap(const Volume& image, const Volume& labels);
 /// uint16 for @p image: fails when a value is negative, above 65535 or not an integer, or when the
 /// geometry differs from the image's (checkLabelMap).
 Result<Volume> asLabelMap(const Volume& read, const Volume& image, const MemoryBudget& budget = {});
+
+/// Writes a label map (NIfTI, NRRD or MetaImage by extension, atomically): with its geometry when
+/// it is affine; a gapped image's map (which none of these formats holds) on a unit grid, its
+/// geometry coming back from the image when read with readLabelMap. @p unitGrid says which.
+Status writeLabelMap(const Volume& labels, const std::filesystem::path& path, bool* unitGrid = nullptr);
+/// Reads a label map for @p image (asLabelMap: integer labels, the image's dims and geometry; a
+/// unit-grid map of a gapped image takes the image's geometry).
+Result<Volume> readLabelMap(const std::filesystem::path& path, const Volume& image, const MemoryBudget& budget = {});
 
 /// A copy of @p labels with its own voxel buffer (label maps share voxels on copy): the map an
 /// edit changes while the caller keeps the old one for undo.
