@@ -12,6 +12,7 @@
 # and for the STEP/IGES readers: ninja fuzz_step; afl-fuzz -i tests/fuzz/corpus-step -t 10000 ... fuzz_step @@
 #   (OCCT itself is Debian's build, not instrumented: AFL sees and ASan checks our wrapper only)
 # and for the BVH reader: ninja fuzz_bvh; afl-fuzz -i tests/fuzz/corpus-bvh ... fuzz_bvh @@
+# and for the DICOMweb parsers: ninja fuzz_net; afl-fuzz -i tests/fuzz/corpus-net ... fuzz_net @@
 add_library(isolab_fuzz_targets STATIC FuzzTargets.cpp)
 target_link_libraries(isolab_fuzz_targets PUBLIC isolab::volume isolab::geom PRIVATE isolab_warnings)
 
@@ -35,12 +36,19 @@ target_link_libraries(isolab_fuzz_step_targets PUBLIC isolab::splines_exchange i
 add_library(isolab_fuzz_bvh_targets STATIC FuzzBvhTargets.cpp)
 target_link_libraries(isolab_fuzz_bvh_targets PUBLIC isolab_animation_core isolab_fuzz_mesh_targets PRIVATE isolab_warnings)
 
+# The DICOMweb parsers (libvolume/src/net: WADO-RS multipart/related, QIDO-RS JSON to records):
+# fuzz_net, corpus in corpus-net/. The internal header net/DicomWebParse.h is in libvolume/src.
+add_library(isolab_fuzz_net_targets STATIC FuzzNetTargets.cpp)
+target_include_directories(isolab_fuzz_net_targets PRIVATE ${PROJECT_SOURCE_DIR}/libvolume/src)
+target_link_libraries(isolab_fuzz_net_targets PUBLIC isolab::volume PRIVATE nlohmann_json::nlohmann_json isolab_warnings)
+
 add_executable(test_fuzz_corpus FuzzCorpusTest.cpp)
 target_link_libraries(test_fuzz_corpus PRIVATE isolab_test_main isolab_fuzz_targets isolab_fuzz_mesh_targets isolab_fuzz_scene_targets
-  isolab_fuzz_step_targets isolab_fuzz_bvh_targets isolab_warnings)
+  isolab_fuzz_step_targets isolab_fuzz_bvh_targets isolab_fuzz_net_targets isolab_warnings)
 target_compile_definitions(test_fuzz_corpus PRIVATE ISOLAB_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
   ISOLAB_FUZZ_MESH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-mesh" ISOLAB_FUZZ_SCENE_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-scene"
-  ISOLAB_FUZZ_STEP_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-step" ISOLAB_FUZZ_BVH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-bvh")
+  ISOLAB_FUZZ_STEP_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-step" ISOLAB_FUZZ_BVH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-bvh"
+  ISOLAB_FUZZ_NET_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-net")
 catch_discover_tests(test_fuzz_corpus EXTRA_ARGS --warn NoTests TEST_PREFIX "fuzz: " PROPERTIES LABELS "fuzz")
 
 option(ISOLAB_FUZZ "Build the fuzz_readers harness (AFL++ afl-g++, or clang libFuzzer)" OFF)
@@ -67,4 +75,6 @@ if(ISOLAB_FUZZ)
   isolab_fuzzer(fuzz_step isolab_fuzz_step_targets isolab::fuzz::runStepOne)
   # The BVH reader: `ninja fuzz_bvh` (libgeom and the animation plugin's core only).
   isolab_fuzzer(fuzz_bvh isolab_fuzz_bvh_targets isolab::fuzz::runBvhOne)
+  # The DICOMweb parsers: `ninja fuzz_net` (libvolume).
+  isolab_fuzzer(fuzz_net isolab_fuzz_net_targets isolab::fuzz::runNetOne)
 endif()

@@ -50,3 +50,7 @@ TEST_CASE("fuzz STEP/IGES corpus: every stored input is read or rejected with a 
 TEST_CASE("fuzz BVH corpus: every stored input is read or rejected with a message naming the file", "[fuzz]") {
     replayCorpus(ISOLAB_FUZZ_BVH_CORPUS, isolab::fuzz::runBvhOne);
 }
+
+TEST_CASE("fuzz DICOMweb corpus: every multipart body and QIDO-RS answer is parsed or refused with a message", "[fuzz]") {
+    replayCorpus(ISOLAB_FUZZ_NET_CORPUS, isolab::fuzz::runNetOne);
+}

@@ -51,4 +51,11 @@ int runStepOne(const uint8_t* data, std::size_t size, const std::filesystem::pat
 std::string bvhFileNameFor(uint8_t selector);
 int runBvhOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
 
+/// The DICOMweb target (FuzzNetTargets.cpp, libvolume's DICOMweb parsers, no network): the first
+/// byte picks a WADO-RS multipart body (its Content-Type the input's first line, or one of a few
+/// fixed ones) or a QIDO-RS JSON answer at the study or series level. A failure must carry an error
+/// with a message; a success must hold parts within the input, in order, and records with the UIDs
+/// the JSON gives. No files: @p scratchDir is not used.
+int runNetOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
+
 }  // namespace isolab::fuzz

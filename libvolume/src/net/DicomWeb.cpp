@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "isolab/volume/DicomNetwork.h"
+#include "net/DicomWebParse.h"
 #include "net/NetSupport.h"
 
 namespace isolab::volume {
@@ -129,11 +130,12 @@ std::string serviceRoot(const DicomWebServer& server) {
     return url;
 }
 
-/// GET of @p path with the query's keys, "key=value" pairs in @p params; the JSON array.
-Result<json> qido(const DicomWebServer& server, const std::string& path, const std::vector<std::pair<std::string, std::string>>& params,
-                  const NetworkOptions& options) {
-    if (server.url.empty()) return Result<json>::failure("no DICOMweb URL given");
-    std::string url = serviceRoot(server) + path;
+/// GET of @p path with the query's keys, "key=value" pairs in @p params; the answer's body (empty
+/// for 204 No Content). @p url is set to the URL asked, for messages.
+Result<std::string> qido(const DicomWebServer& server, const std::string& path, const std::vector<std::pair<std::string, std::string>>& params,
+                         const NetworkOptions& options, std::string& url) {
+    if (server.url.empty()) return Result<std::string>::failure("no DICOMweb URL given");
+    url = serviceRoot(server) + path;
     char separator = '?';
     for (const auto& [key, value] : params) {
         if (value.empty()) continue;
@@ -141,10 +143,16 @@ Result<json> qido(const DicomWebServer& server, const std::string& path, const s
         separator = '&';
     }
     auto response = httpGet(server, url, "application/dicom+json", "QIDO-RS", options);
-    if (!response) return Result<json>::failureFrom(response);
-    if (response->status == 204 || response->body.empty()) return json::array();
-    json parsed = json::parse(response->body, nullptr, false);
-    if (parsed.is_discarded() || !parsed.is_array()) return Result<json>::failure("QIDO-RS " + url + ": the answer is not a JSON array");
+    if (!response) return Result<std::string>::failureFrom(response);
+    if (response->status == 204) return std::string();
+    return std::move(response->body);
+}
+
+/// A QIDO-RS body as its JSON array (an empty body: an empty array).
+Result<json> qidoArray(const std::string& body) {
+    if (body.empty()) return json::array();
+    json parsed = json::parse(body, nullptr, false);
+    if (parsed.is_discarded() || !parsed.is_array()) return Result<json>::failure("the answer is not a JSON array");
     return parsed;
 }
 
@@ -174,32 +182,54 @@ net::AttributeText attributesOf(const json& object) {
 
 }  // namespace
 
-Result<std::vector<RemoteStudy>> qidoStudies(const DicomWebServer& server, const DicomQuery& query, const NetworkOptions& options) {
-    auto found = qido(server, "/studies",
-                      {{"PatientID", query.patientId}, {"PatientName", query.patientName}, {"StudyInstanceUID", query.studyUid},
-                       {"StudyDate", query.studyDate}, {"AccessionNumber", query.accessionNumber}, {"ModalitiesInStudy", query.modality},
-                       {"includefield", "00081030"}, {"includefield", "00201206"}, {"includefield", "00201208"},
-                       {"includefield", "00080061"}},
-                      options);
+namespace net {
+
+Result<std::vector<RemoteStudy>> studiesFromQidoJson(const std::string& body) {
+    auto found = qidoArray(body);
     if (!found) return Result<std::vector<RemoteStudy>>::failureFrom(found);
     std::vector<RemoteStudy> studies;
     for (const auto& o : *found)
-        if (o.is_object()) studies.push_back(net::studyFrom(attributesOf(o)));
-    net::sortStudies(studies);
+        if (o.is_object()) studies.push_back(studyFrom(attributesOf(o)));
+    sortStudies(studies);
+    return studies;
+}
+
+Result<std::vector<RemoteSeries>> seriesFromQidoJson(const std::string& body, const std::string& studyUid) {
+    auto found = qidoArray(body);
+    if (!found) return Result<std::vector<RemoteSeries>>::failureFrom(found);
+    std::vector<RemoteSeries> series;
+    for (const auto& o : *found)
+        if (o.is_object()) series.push_back(seriesFrom(attributesOf(o), studyUid));
+    sortSeries(series);
+    return series;
+}
+
+}  // namespace net
+
+Result<std::vector<RemoteStudy>> qidoStudies(const DicomWebServer& server, const DicomQuery& query, const NetworkOptions& options) {
+    std::string url;
+    auto body = qido(server, "/studies",
+                     {{"PatientID", query.patientId}, {"PatientName", query.patientName}, {"StudyInstanceUID", query.studyUid},
+                      {"StudyDate", query.studyDate}, {"AccessionNumber", query.accessionNumber}, {"ModalitiesInStudy", query.modality},
+                      {"includefield", "00081030"}, {"includefield", "00201206"}, {"includefield", "00201208"},
+                      {"includefield", "00080061"}},
+                     options, url);
+    if (!body) return Result<std::vector<RemoteStudy>>::failureFrom(body);
+    auto studies = net::studiesFromQidoJson(*body);
+    if (!studies) return Result<std::vector<RemoteStudy>>::failure("QIDO-RS " + url + ": " + studies.errorText());
     return studies;
 }
 
 Result<std::vector<RemoteSeries>> qidoSeries(const DicomWebServer& server, const DicomQuery& query, const NetworkOptions& options) {
     const std::string path = query.studyUid.empty() ? "/series" : "/studies/" + escaped(query.studyUid) + "/series";
-    auto found = qido(server, path,
-                      {{"PatientID", query.patientId}, {"Modality", query.modality}, {"includefield", "0008103E"},
-                       {"includefield", "00200011"}, {"includefield", "00201209"}, {"includefield", "0020000D"}},
-                      options);
-    if (!found) return Result<std::vector<RemoteSeries>>::failureFrom(found);
-    std::vector<RemoteSeries> series;
-    for (const auto& o : *found)
-        if (o.is_object()) series.push_back(net::seriesFrom(attributesOf(o), query.studyUid));
-    net::sortSeries(series);
+    std::string url;
+    auto body = qido(server, path,
+                     {{"PatientID", query.patientId}, {"Modality", query.modality}, {"includefield", "0008103E"},
+                      {"includefield", "00200011"}, {"includefield", "00201209"}, {"includefield", "0020000D"}},
+                     options, url);
+    if (!body) return Result<std::vector<RemoteSeries>>::failureFrom(body);
+    auto series = net::seriesFromQidoJson(*body, query.studyUid);
+    if (!series) return Result<std::vector<RemoteSeries>>::failure("QIDO-RS " + url + ": " + series.errorText());
     return series;
 }
 
