@@ -98,8 +98,7 @@ PacsDialog::PacsDialog(QWidget* parent) : QDialog(parent) {
 }
 
 PacsDialog::~PacsDialog() {
-    m_cancel = true;
-    if (m_worker.joinable()) m_worker.join();
+    m_cancel = true;  // the network call returns; m_job (destroyed first) waits for it
 }
 
 void PacsDialog::buildUi() {
@@ -279,20 +278,18 @@ void PacsDialog::setBusy(bool busy) {
 
 void PacsDialog::startJob(const QString& what, std::function<std::pair<QString, std::function<void()>>()> work) {
     if (busy()) return;
-    if (m_worker.joinable()) m_worker.join();
     m_cancel = false;
-    m_done = false;
     setBusy(true);
     m_status->setText(what);
-    m_worker = std::thread([this, work = std::move(work)] {
+    // The app's worker (BackgroundJob): the Finish runs on the GUI thread; Cancel goes through
+    // m_cancel, which the network calls watch, so a cancelled call still reports.
+    m_job.start(what, [this, work = std::move(work)](JobContext&) -> BackgroundJob::Finish {
         auto [error, then] = work();
-        m_done = true;
-        QMetaObject::invokeMethod(this, [this, error = error, then = then] { jobDone(error, then); }, Qt::QueuedConnection);
+        return [this, error = error, then = then] { jobDone(error, then); };
     });
 }
 
 void PacsDialog::jobDone(const QString& error, const std::function<void()>& then) {
-    if (m_worker.joinable()) m_worker.join();
     setBusy(false);
     if (!error.isEmpty()) {
         m_status->setText(error);

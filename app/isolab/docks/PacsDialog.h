@@ -7,9 +7,9 @@
 
 #include <atomic>
 #include <functional>
-#include <thread>
 #include <vector>
 
+#include "core/BackgroundJob.h"
 #include "isolab/volume/DicomNetwork.h"
 
 class QComboBox;
@@ -51,7 +51,7 @@ public:
     PacsNode currentNode() const;
     void setCurrentNode(const PacsNode& node);
     /// Whether a query or retrieve is running.
-    bool busy() const { return m_worker.joinable() && !m_done; }
+    bool busy() const { return m_job.isRunning(); }
 
 public slots:
     void search();           ///< studies matching the patient fields
@@ -100,9 +100,8 @@ private:
     QPushButton* m_retrieveButton = nullptr;
     QPushButton* m_cancelButton = nullptr;
 
-    std::thread m_worker;
     std::atomic<bool> m_cancel{false};
-    std::atomic<bool> m_done{true};
+    BackgroundJob m_job;  // last: destroyed (its thread joined) first
 };
 
 }  // namespace isolab::app
