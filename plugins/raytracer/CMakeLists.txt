@@ -9,6 +9,9 @@ add_library(isolab_raytracer_core STATIC
 target_include_directories(isolab_raytracer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # isolab::plugin_shared: the one transform dialect of the JSON scene (SpecTransform.h).
 target_link_libraries(isolab_raytracer_core PUBLIC isolab::plugin_api PRIVATE isolab::plugin_shared isolab_warnings)
+# sqrt, pow and friends without errno (the tracer never reads it): a plain sqrtsd on the hot paths,
+# and dead normal arithmetic of any-hit queries can be dropped.
+target_compile_options(isolab_raytracer_core PRIVATE -fno-math-errno)
 find_package(Threads REQUIRED)
 target_link_libraries(isolab_raytracer_core PUBLIC Threads::Threads)
 set_target_properties(isolab_raytracer_core PROPERTIES POSITION_INDEPENDENT_CODE ON

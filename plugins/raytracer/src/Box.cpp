@@ -43,5 +43,6 @@ void Box::crossings(const Ray& ray, double tMin, Out& out) const {
 
 template void Box::crossings(const Ray&, double, std::vector<Crossing>&) const;
 template void Box::crossings(const Ray&, double, FirstCrossing&) const;
+template void Box::crossings(const Ray&, double, AnyCrossing&) const;
 
 }  // namespace isolab::raytracer

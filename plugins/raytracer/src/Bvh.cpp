@@ -31,7 +31,7 @@ struct Builder {
     std::vector<BvhNode>& nodes;
     std::vector<std::uint8_t>& axes;
     std::uint32_t maxLeaf;
-    int depth = 0;
+    bool sahLeaves = true;
 
     void build(std::uint32_t nodeIndex, std::uint32_t begin, std::uint32_t end, int level) {
         Aabb box, centroidBox;
@@ -84,7 +84,7 @@ struct Builder {
         }
         // Leaf cost: one box test saved against intersecting every primitive.
         if (bestAxis < 0 || bestCost >= box.surfaceArea() * count) {
-            if (count <= 4 * maxLeaf || bestAxis < 0) return makeLeaf();
+            if (bestAxis < 0 || (sahLeaves && count <= 4 * maxLeaf)) return makeLeaf();
         }
         const double lo = centroidBox.min[bestAxis], extent = centroidBox.max[bestAxis] - lo;
         auto* mid = std::partition(prims.data() + begin, prims.data() + end, [&](std::uint32_t p) {
@@ -108,7 +108,7 @@ struct Builder {
 
 }  // namespace
 
-void Bvh::build(const std::vector<Aabb>& boxes, std::uint32_t maxLeafSize) {
+void Bvh::build(const std::vector<Aabb>& boxes, std::uint32_t maxLeafSize, bool sahLeaves) {
     m_nodes.clear();
     m_axes.clear();
     m_flat.clear();
@@ -121,7 +121,7 @@ void Bvh::build(const std::vector<Aabb>& boxes, std::uint32_t maxLeafSize) {
     m_nodes.reserve(2 * boxes.size());
     m_nodes.emplace_back();
     m_axes.push_back(0);
-    Builder builder{boxes, {}, m_primitives, m_nodes, m_axes, std::max<std::uint32_t>(1, maxLeafSize)};
+    Builder builder{boxes, {}, m_primitives, m_nodes, m_axes, std::max<std::uint32_t>(1, maxLeafSize), sahLeaves};
     builder.centres.reserve(boxes.size());
     for (const auto& b : boxes) builder.centres.push_back(b.centre());
     builder.build(0, 0, static_cast<std::uint32_t>(boxes.size()), 0);

@@ -26,8 +26,11 @@ struct BvhNode {
 
 class Bvh {
 public:
-    /// Builds over @p boxes (finite, non-empty); leaves hold at most @p maxLeafSize primitives.
-    void build(const std::vector<Aabb>& boxes, std::uint32_t maxLeafSize = 4);
+    /// Builds over @p boxes (finite, non-empty); leaves hold at most @p maxLeafSize primitives, or up
+    /// to 4× that where the SAH finds no cheaper split (@p sahLeaves). Without @p sahLeaves every
+    /// node above maxLeafSize is split (for primitives that cost far more than a box test: the scene's
+    /// objects, each then tested only when the ray meets its own box).
+    void build(const std::vector<Aabb>& boxes, std::uint32_t maxLeafSize = 4, bool sahLeaves = true);
     const std::vector<BvhNode>& nodes() const { return m_nodes; }
     const std::vector<std::uint32_t>& primitives() const { return m_primitives; }
     bool empty() const { return m_nodes.empty(); }

@@ -70,5 +70,6 @@ void Cone::crossings(const Ray& ray, double tMin, Out& out) const {
 
 template void Cone::crossings(const Ray&, double, std::vector<Crossing>&) const;
 template void Cone::crossings(const Ray&, double, FirstCrossing&) const;
+template void Cone::crossings(const Ray&, double, AnyCrossing&) const;
 
 }  // namespace isolab::raytracer

@@ -51,6 +51,11 @@ void CsgShape::intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& 
     }
 }
 
+void CsgShape::collectMaterials(std::vector<const Material*>& out) const {
+    m_a->collectMaterials(out);
+    m_b->collectMaterials(out);
+}
+
 SurfaceUnion::SurfaceUnion(std::vector<ShapePtr> operands) : m_operands(std::move(operands)) {
     ISOLAB_CHECK(!m_operands.empty());
     for (const ShapePtr& s : m_operands) {
@@ -79,6 +84,14 @@ std::optional<Crossing> SurfaceUnion::intersectFirst(const Ray& ray, double tMin
         bounded.tMax = c->t;  // the next operand must be nearer
     }
     return nearest;
+}
+
+bool SurfaceUnion::occluded(const Ray& ray, double tMin) const {
+    return std::any_of(m_operands.begin(), m_operands.end(), [&](const ShapePtr& s) { return s->occluded(ray, tMin); });
+}
+
+void SurfaceUnion::collectMaterials(std::vector<const Material*>& out) const {
+    for (const ShapePtr& s : m_operands) s->collectMaterials(out);
 }
 
 bool SurfaceUnion::contains(const Point3& p) const {

@@ -30,6 +30,7 @@ public:
     /// Both operands must be solids (contract; the scene reader checks it first).
     CsgShape(CsgOp op, ShapePtr a, ShapePtr b);
     void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
+    void collectMaterials(std::vector<const Material*>& out) const override;
     Aabb bounds() const override { return m_bounds; }
     bool contains(const Point3& p) const override { return csgInside(m_op, m_a->contains(p), m_b->contains(p)); }
 
@@ -49,6 +50,8 @@ public:
     explicit SurfaceUnion(std::vector<ShapePtr> operands);
     void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
     std::optional<Crossing> intersectFirst(const Ray& ray, double tMin) const override;
+    bool occluded(const Ray& ray, double tMin) const override;
+    void collectMaterials(std::vector<const Material*>& out) const override;
     Aabb bounds() const override { return m_bounds; }
     bool contains(const Point3& p) const override;
 

@@ -22,5 +22,6 @@ void Disc::crossings(const Ray& ray, double tMin, Out& out) const {
 
 template void Disc::crossings(const Ray&, double, std::vector<Crossing>&) const;
 template void Disc::crossings(const Ray&, double, FirstCrossing&) const;
+template void Disc::crossings(const Ray&, double, AnyCrossing&) const;
 
 }  // namespace isolab::raytracer

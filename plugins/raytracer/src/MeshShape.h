@@ -22,7 +22,7 @@ public:
     std::optional<Crossing> intersectFirst(const Ray& ray, double tMin) const override;
     /// Any hit (shadow rays): whether some triangle is crossed within (tMin, ray.tMax); stops at the
     /// first one found.
-    bool occluded(const Ray& ray, double tMin) const;
+    bool occluded(const Ray& ray, double tMin) const override;
     Aabb bounds() const override { return m_bounds; }
     /// Parity of the crossings of a ray along +x (closed meshes).
     bool contains(const Point3& p) const override;

@@ -20,5 +20,6 @@ void Plane::crossings(const Ray& ray, double tMin, Out& out) const {
 
 template void Plane::crossings(const Ray&, double, std::vector<Crossing>&) const;
 template void Plane::crossings(const Ray&, double, FirstCrossing&) const;
+template void Plane::crossings(const Ray&, double, AnyCrossing&) const;
 
 }  // namespace isolab::raytracer

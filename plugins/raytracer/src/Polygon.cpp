@@ -47,5 +47,6 @@ void Polygon::crossings(const Ray& ray, double tMin, Out& out) const {
 
 template void Polygon::crossings(const Ray&, double, std::vector<Crossing>&) const;
 template void Polygon::crossings(const Ray&, double, FirstCrossing&) const;
+template void Polygon::crossings(const Ray&, double, AnyCrossing&) const;
 
 }  // namespace isolab::raytracer

@@ -5,6 +5,7 @@
 /// solids can be a CSG operand; place them with Transformed.
 
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include "Shape.h"
@@ -26,7 +27,19 @@ struct FirstCrossing {
     }
 };
 
-/// Declares a primitive's intersectAll and intersectFirst over one templated crossings() body.
+/// A crossing sink that only notes that one was pushed (any hit): the crossing it is given is
+/// dropped, so where crossings() is inlined the compiler drops the normal's arithmetic too.
+struct AnyCrossing {
+    bool hit = false;
+    void push_back(const Crossing&) { hit = true; }
+};
+
+/// Whether a sink wants only the nearest crossing (the primitives may stop after it).
+template <class Out>
+inline constexpr bool kFirstOnly = std::is_same_v<Out, FirstCrossing> || std::is_same_v<Out, AnyCrossing>;
+
+/// Declares a primitive's intersectAll, intersectFirst and occluded over one templated crossings()
+/// body.
 #define ISOLAB_RT_PRIMITIVE_INTERSECTS                                                            \
     void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override { \
         crossings(ray, tMin, out);                                                              \
@@ -35,6 +48,11 @@ struct FirstCrossing {
         FirstCrossing first;                                                                    \
         crossings(ray, tMin, first);                                                            \
         return first.first;                                                                     \
+    }                                                                                           \
+    bool occluded(const Ray& ray, double tMin) const override {                                 \
+        AnyCrossing any;                                                                        \
+        crossings(ray, tMin, any);                                                              \
+        return any.hit;                                                                         \
     }
 
 /// The half-space N·P <= d (3.3.5; POV-Ray's plane): its boundary plane has the unit normal N, which

@@ -38,5 +38,6 @@ void Quadric::crossings(const Ray& ray, double tMin, Out& out) const {
 
 template void Quadric::crossings(const Ray&, double, std::vector<Crossing>&) const;
 template void Quadric::crossings(const Ray&, double, FirstCrossing&) const;
+template void Quadric::crossings(const Ray&, double, AnyCrossing&) const;
 
 }  // namespace isolab::raytracer

@@ -9,6 +9,8 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <optional>
+#include <thread>
 
 #include "isolab/geom/Parallel.h"
 
@@ -33,6 +35,13 @@ Aabb RenderScene::boundedExtent() const {
 }
 
 void RenderScene::prepare() {
+    std::vector<const Material*> materials;
+    for (Object& o : m_objects) {
+        materials.clear();
+        o.shape->collectMaterials(materials);
+        materials.push_back(o.material ? o.material : &defaultMaterial);  // where a crossing has none
+        o.opaque = std::all_of(materials.begin(), materials.end(), [](const Material* m) { return m->transmit <= 0; });
+    }
     std::vector<Aabb> boxes;
     m_bounded.clear();
     m_unbounded.clear();
@@ -46,7 +55,7 @@ void RenderScene::prepare() {
             m_unbounded.push_back(i);
         }
     }
-    m_bvh.build(boxes, 2);
+    m_bvh.build(boxes, 1, false);  // an object costs far more than a box test
 }
 
 std::optional<Crossing> RenderScene::intersect(const Ray& ray, double tMin) const {
@@ -75,11 +84,11 @@ std::optional<Crossing> RenderScene::intersect(const Ray& ray, double tMin) cons
 
 bool RenderScene::occluded(const Ray& ray, double tMin) const {
     for (std::uint32_t i : m_unbounded)
-        if (m_objects[i].shape->intersectFirst(ray, tMin)) return true;
+        if (m_objects[i].shape->occluded(ray, tMin)) return true;
     bool hit = false;
     double tMax = ray.tMax;
     m_bvh.traverse(ray, tMin, tMax, [&](std::uint32_t p, double&) {
-        hit = m_objects[m_bounded[p]].shape->intersectFirst(ray, tMin).has_value();
+        hit = m_objects[m_bounded[p]].shape->occluded(ray, tMin);
         return !hit;
     });
     return hit;
@@ -90,6 +99,7 @@ Rgb RenderScene::shadowTransmittance(const Ray& ray, double tMin, std::uint32_t*
     // Any hit for opaque surfaces; a transmitting first crossing lets the light through, filtered by
     // every crossing of that object along the segment (their order does not matter).
     auto pass = [&](const Object& o, Rgb& filtered) {
+        if (o.opaque) return !o.shape->occluded(ray, tMin);  // any hit, no normal
         const auto first = o.shape->intersectFirst(ray, tMin);
         if (!first) return true;
         const Material* m = first->material ? first->material : o.material;
@@ -166,8 +176,20 @@ Vector3 reflect(const Vector3& d, const Vector3& n) { return d - n * (2 * dot(d,
 
 }  // namespace
 
-Rgb trace(const RenderScene& scene, const Ray& ray, int depth, std::uint64_t& rays) {
-    ++rays;
+RayCounts& RayCounts::operator+=(const RayCounts& o) {
+    primary += o.primary;
+    reflected += o.reflected;
+    refracted += o.refracted;
+    shadow += o.shadow;
+    saved += o.saved;
+    return *this;
+}
+
+namespace {
+
+/// The colour seen along @p ray (already counted by the caller), @p weight its share of the pixel
+/// (POV-Ray's ray weight, for adaptive depth control).
+Rgb shade(const RenderScene& scene, const Ray& ray, int depth, double weight, RayCounts& counts) {
     const auto hit = scene.intersect(ray, 0);
     if (!hit) return scene.background;
     const Material& m = hit->material ? *hit->material : scene.defaultMaterial;
@@ -193,7 +215,7 @@ Rgb trace(const RenderScene& scene, const Ray& ray, int depth, std::uint64_t& ra
         const Vector3 l = toLight / distance;
         const double nl = dot(n, l);
         if (nl <= 0) continue;
-        ++rays;
+        ++counts.shadow;
         Ray shadow{p, l, distance};
         const Rgb arriving = light.colour * scene.shadowTransmittance(shadow, eps, &blockers[li]);
         if (arriving.r <= 0 && arriving.g <= 0 && arriving.b <= 0) continue;
@@ -211,6 +233,15 @@ Rgb trace(const RenderScene& scene, const Ray& ray, int depth, std::uint64_t& ra
     }
     Rgb result = local * (1 - m.transmit) + highlights;
     if (depth >= scene.maxTraceLevel) return result;
+    // A secondary ray of weight @p w, counted in @p kind; under POV-Ray's ADC bailout it is black.
+    auto secondary = [&](const Ray& next, double w, std::uint64_t& kind) {
+        if (w < scene.adcBailout) {
+            ++counts.saved;
+            return Rgb{};
+        }
+        ++kind;
+        return shade(scene, next, depth + 1, w, counts);
+    };
     bool totalInternalReflection = false;
     if (m.transmit > 0) {
         // Snell (course notes 1.1): η = η₁/η₂, entering when the ray opposes the outward normal.
@@ -218,16 +249,34 @@ Rgb trace(const RenderScene& scene, const Ray& ray, int depth, std::uint64_t& ra
         const double eta = entering ? 1 / m.ior : m.ior;
         const double cosI = -dot(n, d);
         const double k = 1 - eta * eta * (1 - cosI * cosI);
+        const Rgb transmittance = m.transmittance();
+        // POV-Ray weighs the transmitted ray by the filter colour's largest channel, TIR included.
+        const double w = weight * std::max({std::abs(transmittance.r), std::abs(transmittance.g), std::abs(transmittance.b)});
         if (k < 0) {  // total internal reflection: POV-Ray adds the reflected ray unfiltered and no finish reflection
             totalInternalReflection = true;
-            result += trace(scene, {p + n * eps, reflect(d, n)}, depth + 1, rays);
+            result += secondary({p + n * eps, reflect(d, n)}, w, counts.reflected);
         } else {
             const Vector3 t = d * eta + n * (eta * cosI - std::sqrt(k));
-            result += trace(scene, {p - n * eps, normalized(t)}, depth + 1, rays) * m.transmittance();
+            result += secondary({p - n * eps, normalized(t)}, w, counts.refracted) * transmittance;
         }
     }
-    if (m.reflection > 0 && !totalInternalReflection) result += trace(scene, {p + n * eps, reflect(d, n)}, depth + 1, rays) * m.reflection;
+    if (m.reflection > 0 && !totalInternalReflection)
+        result += secondary({p + n * eps, reflect(d, n)}, weight * m.reflection, counts.reflected) * m.reflection;
     return result;
+}
+
+}  // namespace
+
+Rgb trace(const RenderScene& scene, const Ray& ray, int depth, RayCounts& counts) {
+    ++counts.primary;
+    return shade(scene, ray, depth, 1.0, counts);
+}
+
+Rgb trace(const RenderScene& scene, const Ray& ray, int depth, std::uint64_t& rays) {
+    RayCounts counts;
+    const Rgb c = trace(scene, ray, depth, counts);
+    rays += counts.total();
+    return c;
 }
 
 std::uint8_t linearToSrgb8(double v) {
@@ -268,6 +317,53 @@ double colourDistance(const Rgb& a, const Rgb& b) {
     return std::abs(c(a.r) - c(b.r)) + std::abs(c(a.g) - c(b.g)) + std::abs(c(a.b) - c(b.b));
 }
 
+/// Adaptive antialiasing: the corner samples on the tiles' edges (the rows y = 16k and the columns
+/// x = 16k, and the image's last row and column), each traced by the first tile that needs it and
+/// read by its neighbour, so every corner of the image is traced once (16×16 tiles that traced their
+/// own 17×17 corners cast 13% more camera rays). A tile's inner corners are its own.
+class EdgeCorners {
+public:
+    EdgeCorners(int width, int height, int tilesX, int tilesY)
+        : m_width(width), m_height(height), m_rows(static_cast<std::size_t>(tilesY + 1) * static_cast<std::size_t>(width + 1)),
+          m_columns(static_cast<std::size_t>(tilesX + 1) * static_cast<std::size_t>(height + 1)),
+          m_slots(std::make_unique<Slot[]>(m_rows + m_columns)) {}
+
+    /// The colour at corner (x, y), computed by @p trace unless a tile already did (or is doing) it;
+    /// inner corners of a tile (not on an edge) are traced every time.
+    template <class Trace>
+    Rgb at(int x, int y, const Trace& trace) {
+        Slot* slot = find(x, y);
+        if (!slot) return trace();
+        std::uint8_t state = slot->state.load(std::memory_order_acquire);
+        if (state == kEmpty && slot->state.compare_exchange_strong(state, kTracing, std::memory_order_acq_rel)) {
+            slot->colour = trace();
+            slot->state.store(kReady, std::memory_order_release);
+            return slot->colour;
+        }
+        // Another tile is tracing it (one ray's time): wait rather than cast it twice.
+        while (slot->state.load(std::memory_order_acquire) != kReady) std::this_thread::yield();
+        return slot->colour;
+    }
+
+private:
+    static constexpr std::uint8_t kEmpty = 0, kTracing = 1, kReady = 2;
+    struct Slot {
+        std::atomic<std::uint8_t> state{kEmpty};
+        Rgb colour;
+    };
+    Slot* find(int x, int y) {
+        auto edge = [](int v, int last) { return v == last ? (last + kTile - 1) / kTile : (v % kTile == 0 ? v / kTile : -1); };
+        if (const int row = edge(y, m_height); row >= 0)
+            return &m_slots[static_cast<std::size_t>(row) * static_cast<std::size_t>(m_width + 1) + static_cast<std::size_t>(x)];
+        if (const int column = edge(x, m_width); column >= 0)
+            return &m_slots[m_rows + static_cast<std::size_t>(column) * static_cast<std::size_t>(m_height + 1) + static_cast<std::size_t>(y)];
+        return nullptr;
+    }
+    int m_width, m_height;
+    std::size_t m_rows, m_columns;
+    std::unique_ptr<Slot[]> m_slots;
+};
+
 }  // namespace
 
 Image render(const RenderScene& scene, const RenderOptions& options, RenderStats& stats) {
@@ -279,16 +375,20 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
     const int tilesX = (options.width + kTile - 1) / kTile, tilesY = (options.height + kTile - 1) / kTile;
     const int tiles = tilesX * tilesY;
     const int n = std::max(1, options.samplesPerAxis);
-    std::atomic<std::uint64_t> totalRays{0};
     std::mutex tileMutex;  // serialises options.onTile
+    std::mutex countsMutex;
+    RayCounts totalCounts;
 
     const CameraFrame frame(scene.camera, options.width, options.height);
     const bool adaptive = options.adaptive && n > 1;
-    std::atomic<std::uint64_t> totalPrimary{0}, totalSupersampled{0};
+    std::optional<EdgeCorners> edgeCorners;
+    if (adaptive) edgeCorners.emplace(options.width, options.height, tilesX, tilesY);
+    std::atomic<std::uint64_t> totalSupersampled{0};
 
     // Tiles [first, last), one chunk of geom::parallelFor (oneTBB) on one thread.
     auto renderTiles = [&](std::int64_t first, std::int64_t last) {
-        std::uint64_t rays = 0, primary = 0, supersampled = 0;
+        RayCounts counts;
+        std::uint64_t supersampled = 0;
         std::vector<Rgb> corners;  // adaptive: the (tile + 1)² corner samples of one tile
         // Stratified: one jittered sample in each of the N×N sub-squares.
         auto supersample = [&](int x, int y) {
@@ -297,9 +397,8 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
             for (int sy = 0; sy < n; ++sy)
                 for (int sx = 0; sx < n; ++sx) {
                     const double px = x + (sx + rng.next()) / n, py = y + (sy + rng.next()) / n;
-                    sum += trace(scene, frame.ray(px, py), 1, rays);
+                    sum += trace(scene, frame.ray(px, py), 1, counts);
                 }
-            primary += static_cast<std::uint64_t>(n * n);
             ++supersampled;
             return sum * (1.0 / (n * n));
         };
@@ -314,8 +413,8 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
                 corners.resize(static_cast<std::size_t>(cw) * static_cast<std::size_t>(y1 - y0 + 1));
                 for (int y = y0; y <= y1; ++y)
                     for (int x = x0; x <= x1; ++x)
-                        corners[static_cast<std::size_t>((y - y0) * cw + (x - x0))] = trace(scene, frame.ray(x, y), 1, rays);
-                primary += corners.size();
+                        corners[static_cast<std::size_t>((y - y0) * cw + (x - x0))] =
+                            edgeCorners->at(x, y, [&] { return trace(scene, frame.ray(x, y), 1, counts); });
                 for (int y = y0; y < y1; ++y)
                     for (int x = x0; x < x1; ++x) {
                         const Rgb* c0 = &corners[static_cast<std::size_t>((y - y0) * cw + (x - x0))];
@@ -331,8 +430,7 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
                 for (int y = y0; y < y1; ++y)
                     for (int x = x0; x < x1; ++x) {
                         if (n == 1) {
-                            pixel(x, y) = trace(scene, frame.ray(x + 0.5, y + 0.5), 1, rays);
-                            ++primary;
+                            pixel(x, y) = trace(scene, frame.ray(x + 0.5, y + 0.5), 1, counts);
                         } else {
                             pixel(x, y) = supersample(x, y);
                         }
@@ -343,8 +441,10 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
                 options.onTile(image, x0, y0, std::min(x0 + kTile, options.width), std::min(y0 + kTile, options.height));
             }
         }
-        totalRays.fetch_add(rays);
-        totalPrimary.fetch_add(primary);
+        {
+            const std::lock_guard lock(countsMutex);
+            totalCounts += counts;
+        }
         totalSupersampled.fetch_add(supersampled);
         return true;
     };
@@ -355,8 +455,9 @@ Image render(const RenderScene& scene, const RenderOptions& options, RenderStats
     parallel.progress = options.progress;
     const bool finished = geom::parallelFor(tiles, renderTiles, parallel);
     if (options.progress && finished) options.progress(1.0);
-    stats.rays = totalRays.load();
-    stats.primaryRays = totalPrimary.load();
+    stats.counts = totalCounts;
+    stats.rays = totalCounts.total();
+    stats.primaryRays = totalCounts.primary;
     stats.supersampledPixels = totalSupersampled.load();
     stats.cancelled = !finished;
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

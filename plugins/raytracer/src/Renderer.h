@@ -3,8 +3,9 @@
 /// @brief Whitted ray tracing (course notes 1.1, Figures 12–13): a scene of placed shapes with
 /// Phong materials and point lights; per hit, ambient + diffuse (Lambert) + Phong specular from each
 /// unshadowed light, plus recursively traced reflection and refraction (Snell, total internal
-/// reflection) to a depth limit. Pixels are averaged over an N×N stratified (jittered) pattern,
-/// everywhere or adaptively (only where the pixel's corner samples differ); shadow rays stop at the
+/// reflection) to a depth limit and POV-Ray's adaptive depth control. Pixels are averaged over an N×N stratified (jittered) pattern,
+/// everywhere or adaptively (only where the pixel's corner samples differ, each corner traced once
+/// for the tiles that share it); shadow rays stop at the
 /// first opaque blocker and try the light's last blocker first (a per-thread shadow cache);
 /// tiles are rendered on all cores. Colours are linear RGB; toSrgb8 makes the 8-bit image that
 /// geom::writePng writes.
@@ -72,6 +73,10 @@ public:
     Rgb background{0, 0, 0};
     Rgb ambientLight{1, 1, 1};
     int maxTraceLevel = 5;
+    /// POV-Ray's adaptive depth control (adc_bailout, its default 1/255): a reflected or refracted
+    /// ray whose weight (the product of the reflection and transmittance factors, largest channel,
+    /// along its path from the camera) is below this is not traced and adds black. 0 traces all.
+    double adcBailout = 1.0 / 255;
     Material defaultMaterial;
 
     /// Adds a world-space object; @p material is used where the shape's crossings carry none.
@@ -100,6 +105,7 @@ private:
     struct Object {
         ShapePtr shape;
         const Material* material;
+        bool opaque = false;  ///< every material of its crossings is opaque: shadow rays ask occluded()
     };
     std::vector<Object> m_objects;
     std::vector<std::shared_ptr<const Material>> m_materials;
@@ -135,10 +141,22 @@ struct RenderOptions {
     std::function<void(const Image& image, int x0, int y0, int x1, int y1)> onTile;
 };
 
+/// The rays one trace casts, by kind (POV-Ray's statistics list the same kinds apart).
+struct RayCounts {
+    std::uint64_t primary = 0;    ///< camera rays
+    std::uint64_t reflected = 0;  ///< mirror rays, total internal reflection included
+    std::uint64_t refracted = 0;
+    std::uint64_t shadow = 0;     ///< one per lit point and light facing it
+    std::uint64_t saved = 0;      ///< reflected and refracted rays not cast (RenderScene::adcBailout)
+    std::uint64_t total() const { return primary + reflected + refracted + shadow; }
+    RayCounts& operator+=(const RayCounts& o);
+};
+
 struct RenderStats {
     double seconds = 0;
     std::uint64_t rays = 0;         ///< primary, shadow, reflected and refracted
     std::uint64_t primaryRays = 0;  ///< camera rays only
+    RayCounts counts;               ///< every ray cast, by kind (counts.total() == rays)
     std::uint64_t supersampledPixels = 0;  ///< pixels given the N×N pattern (N > 1; all unless adaptive)
     bool cancelled = false;
 };
@@ -146,7 +164,10 @@ struct RenderStats {
 /// The camera ray through image position (px, py) in pixels (0, 0 the top-left corner).
 Ray primaryRay(const Camera& camera, int width, int height, double px, double py);
 
-/// Whitted's recursive trace; @p rays counts every ray cast.
+/// Whitted's recursive trace of @p ray (weight 1, counted as a primary ray); @p counts gets every
+/// ray cast, by kind.
+Rgb trace(const RenderScene& scene, const Ray& ray, int depth, RayCounts& counts);
+/// The same; @p rays counts every ray cast.
 Rgb trace(const RenderScene& scene, const Ray& ray, int depth, std::uint64_t& rays);
 
 /// Renders the scene; on cancel the image is incomplete and stats.cancelled is set.

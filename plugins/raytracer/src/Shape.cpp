@@ -130,6 +130,11 @@ std::optional<Crossing> Transformed::intersectFirst(const Ray& ray, double tMin)
     return toParent(*c);
 }
 
+void Transformed::collectMaterials(std::vector<const Material*>& out) const {
+    if (m_material) out.push_back(m_material);
+    m_shape->collectMaterials(out);
+}
+
 int solveQuadratic(double a, double b, double c, double& t0, double& t1) {
     if (a == 0) {
         if (b == 0) return 0;

@@ -81,6 +81,11 @@ public:
     virtual void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const = 0;
     /// The nearest crossing with tMin < t < ray.tMax (default: the first of intersectAll).
     virtual std::optional<Crossing> intersectFirst(const Ray& ray, double tMin) const;
+    /// Any hit (shadow rays): whether some crossing lies in (tMin, ray.tMax), without its normal
+    /// (default: intersectFirst).
+    virtual bool occluded(const Ray& ray, double tMin) const { return intersectFirst(ray, tMin).has_value(); }
+    /// Appends the materials this shape gives its crossings (its parts' too); a leaf gives none.
+    virtual void collectMaterials(std::vector<const Material*>&) const {}
     /// The bounds in object coordinates.
     virtual Aabb bounds() const = 0;
     /// Whether the shape encloses a volume (it can then be a CSG operand).
@@ -100,6 +105,8 @@ public:
     Transformed(ShapePtr shape, const Transform& parentFromObject, const Material* material = nullptr);
     void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
     std::optional<Crossing> intersectFirst(const Ray& ray, double tMin) const override;
+    bool occluded(const Ray& ray, double tMin) const override { return m_shape->occluded(toObject(ray), tMin); }
+    void collectMaterials(std::vector<const Material*>& out) const override;
     Aabb bounds() const override { return m_bounds; }
     bool isSolid() const override { return m_shape->isSolid(); }
     bool contains(const Point3& p) const override { return m_shape->contains(m_objectFromParent(p)); }

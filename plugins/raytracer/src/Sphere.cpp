@@ -24,12 +24,13 @@ void Sphere::crossings(const Ray& ray, double tMin, Out& out) const {
     const double t0 = tc - h, t1 = tc + h;
     if (t0 > tMin && t0 < ray.tMax) {
         out.push_back({t0, Normal3(ray.at(t0).fromOrigin() / m_radius), true, nullptr});
-        if constexpr (std::is_same_v<Out, FirstCrossing>) return;  // the nearest: no second normal
+        if constexpr (kFirstOnly<Out>) return;  // the nearest: no second normal
     }
     if (h > 0) addCrossing(out, t1, tMin, ray.tMax, Normal3(ray.at(t1).fromOrigin() / m_radius), false);
 }
 
 template void Sphere::crossings(const Ray&, double, std::vector<Crossing>&) const;
 template void Sphere::crossings(const Ray&, double, FirstCrossing&) const;
+template void Sphere::crossings(const Ray&, double, AnyCrossing&) const;
 
 }  // namespace isolab::raytracer

@@ -88,5 +88,6 @@ void Superquadric::crossings(const Ray& ray, double tMin, Out& out) const {
 
 template void Superquadric::crossings(const Ray&, double, std::vector<Crossing>&) const;
 template void Superquadric::crossings(const Ray&, double, FirstCrossing&) const;
+template void Superquadric::crossings(const Ray&, double, AnyCrossing&) const;
 
 }  // namespace isolab::raytracer

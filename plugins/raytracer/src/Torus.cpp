@@ -70,7 +70,7 @@ void Torus::crossings(const Ray& ray, double tMin, Out& out) const {
     // The quartic is negative inside the solid: its sign at lo says whether the first root enters.
     const bool startsInside = evaluatePolynomial(c, 5, lo) < 0;
     double roots[4];
-    const int count = polynomialRoots(c, 5, lo, hi, roots, std::is_same_v<Out, FirstCrossing> ? 1 : 4);
+    const int count = polynomialRoots(c, 5, lo, hi, roots, kFirstOnly<Out> ? 1 : 4);
     for (int i = 0; i < count; ++i) {
         const double t = (tc + roots[i]) / len;
         if (!(t > tMin && t < ray.tMax)) continue;
@@ -80,5 +80,6 @@ void Torus::crossings(const Ray& ray, double tMin, Out& out) const {
 
 template void Torus::crossings(const Ray&, double, std::vector<Crossing>&) const;
 template void Torus::crossings(const Ray&, double, FirstCrossing&) const;
+template void Torus::crossings(const Ray&, double, AnyCrossing&) const;
 
 }  // namespace isolab::raytracer

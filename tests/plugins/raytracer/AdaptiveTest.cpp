@@ -54,8 +54,10 @@ TEST_CASE("adaptive supersampling casts far fewer rays and differs from full N×
 
     CHECK(fullStats.primaryRays == std::uint64_t{w} * h * n * n);
     CHECK(fullStats.supersampledPixels == std::uint64_t{w} * h);
-    // Corners: (16 + 1)² per 16×16 tile (4 × 3 tiles), plus N² for each supersampled pixel.
-    CHECK(adaptiveStats.primaryRays == 12u * 17 * 17 + adaptiveStats.supersampledPixels * n * n);
+    // Every pixel corner once (the tiles share their edges' corners), plus N² for each supersampled
+    // pixel; no secondary rays in this scene.
+    CHECK(adaptiveStats.primaryRays == std::uint64_t{w + 1} * (h + 1) + adaptiveStats.supersampledPixels * n * n);
+    CHECK(adaptiveStats.rays == adaptiveStats.primaryRays);
     CHECK(adaptiveStats.supersampledPixels > 0);
     CHECK(adaptiveStats.primaryRays * 4 < fullStats.primaryRays);
 

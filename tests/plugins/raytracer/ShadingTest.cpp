@@ -218,3 +218,40 @@ TEST_CASE("pov shading: total internal reflection adds the reflected ray unfilte
     CHECK(c.g == Approx(1.0).margin(1e-12));
     CHECK(c.r == Approx(0.0).margin(1e-12));
 }
+
+TEST_CASE("pov shading: rays are counted by kind, and adaptive depth control stops rays of weight under adc_bailout", "[raytracer][shading][pov]") {
+    // Two facing mirrors (reflection ρ) with a lit floor-less gap: a ray between them bounces until
+    // the depth limit, its weight ρ^k after k bounces. With ρ = 0.5 and bailout 1/255, POV-Ray traces
+    // bounces while 0.5^k >= 1/255, i.e. k <= 7, and the 8th is saved.
+    auto mirrorScene = [](double bailout) {
+        RenderScene scene;
+        scene.maxTraceLevel = 20;
+        scene.adcBailout = bailout;
+        scene.lights.push_back({{0, 0, 0}, {1, 1, 1}});
+        auto mirror = matte({1, 1, 1}, 0.1, 0.5);
+        mirror->reflection = 0.5;
+        scene.add(std::make_shared<Box>(Point3{-10, -10, -2}, Point3{10, 10, -1}), mirror);
+        scene.add(std::make_shared<Box>(Point3{-10, -10, 1}, Point3{10, 10, 2}), mirror);
+        scene.prepare();
+        return scene;
+    };
+    const Ray ray{{0, 0, 0}, {0, 0, 1}};
+    RayCounts full, bailed;
+    const Rgb all = trace(mirrorScene(0), ray, 1, full);
+    const Rgb cut = trace(mirrorScene(1.0 / 255), ray, 1, bailed);
+    CHECK(full.primary == 1);
+    CHECK(full.reflected == 19);  // depth 1 (the camera ray) to the limit 20
+    CHECK(full.refracted == 0);
+    CHECK(full.shadow == 20);     // every hit faces the light at the origin
+    CHECK(full.saved == 0);
+    CHECK(bailed.reflected == 7);
+    CHECK(bailed.shadow == 8);
+    CHECK(bailed.saved == 1);
+    std::uint64_t rays = 0;
+    (void)trace(mirrorScene(0), ray, 1, rays);
+    CHECK(rays == full.total());
+    // What the cut-off ray would add is its weight 0.5^8 times its radiance: each hit's own light
+    // (ambient 0.1 + diffuse 0.5 · N·L 1) plus half the next one's, at most 0.6 / (1 − 0.5).
+    CHECK(all.r - cut.r > 0);
+    CHECK(all.r - cut.r <= std::pow(0.5, 8) * 1.2 + 1e-12);
+}
