@@ -2,7 +2,8 @@
 // POV-Ray 3.7 (`povray`, a child process), the same antialiasing and thread count. Prints
 // JSON: per scene the median seconds of 3 runs for each, Isolab's Mrays/s, the time ratio
 // povray/isolab and the image difference (mean absolute difference per channel in 0..255, the
-// fraction of pixels with a channel differing by more than 16). POV-Ray writes binary PPM (+FP)
+// fraction of pixels with a channel differing by more than 16, the PSNR over the 8-bit channels),
+// and the ray counts of both by kind (isolab_counts beside povray_counts). POV-Ray writes binary PPM (+FP)
 // with sRGB file gamma, matching Isolab's sRGB-encoded output.
 //
 // Antialiasing (--aa N, default 3) is adaptive on both, POV-Ray's method 1 (+AM1 +R<N> +A<T>: a
@@ -11,6 +12,10 @@
 // per pixel on both (-A). Defaults: 800x600, 2 threads, threshold 0.3 (POV-Ray's default).
 //
 //   bench_raytrace [--width W] [--height H] [--threads N] [--runs N] [--aa N] [--threshold T] [--keep DIR]
+//                  [--scene NAME] [--profile N]
+//
+// --scene NAME runs that scene only; --profile N renders it (or every scene) N times with Isolab alone,
+// POV-Ray not started, and prints the render seconds: a steady load to run under `perf record`.
 //
 // Exit codes: 0 done, 1 a render or read failed, 2 povray not on PATH or bad arguments.
 
@@ -221,7 +226,7 @@ std::optional<geom::PngImage> readPpm(const fs::path& path, std::string& error) 
 
 nlohmann::json compareImages(const geom::PngImage& a, const geom::PngImage& b) {
     if (a.width != b.width || a.height != b.height) return {{"error", "image sizes differ"}};
-    double sum = 0;
+    double sum = 0, sumSquares = 0;
     std::size_t differing = 0;
     const std::size_t pixels = a.pixels.size() / 3;
     for (std::size_t i = 0; i < pixels; ++i) {
@@ -229,11 +234,14 @@ nlohmann::json compareImages(const geom::PngImage& a, const geom::PngImage& b) {
         for (std::size_t c = 0; c < 3; ++c) {
             const int d = std::abs(int(a.pixels[3 * i + c]) - int(b.pixels[3 * i + c]));
             sum += d;
+            sumSquares += static_cast<double>(d) * d;
             worst = std::max(worst, d);
         }
         if (worst > 16) ++differing;
     }
-    return {{"mean_abs_diff", round3(sum / static_cast<double>(a.pixels.size()))},
+    const double mse = sumSquares / static_cast<double>(a.pixels.size());
+    return {{"psnr_db", mse > 0 ? round3(10 * std::log10(255.0 * 255.0 / mse)) : 999.0},
+            {"mean_abs_diff", round3(sum / static_cast<double>(a.pixels.size()))},
             {"fraction_over_16", round6(static_cast<double>(differing) / static_cast<double>(pixels))}};
 }
 
@@ -267,8 +275,10 @@ double povrayTraceSeconds(const fs::path& log) {
     return -1;
 }
 
-/// POV-Ray's render statistics: "Pixels: P Samples: S ..." and "Rays: R ..." (its camera rays are
-/// P + S; R counts every ray).
+/// POV-Ray's render statistics: "Pixels: P Samples: S ...", "Rays: R Saved: A" and the counts by
+/// kind. Its camera rays are P + S; R is those plus the reflected and refracted ones, shadow rays
+/// apart ("Shadow Ray Tests", of which "Shadow Cache Hits" were answered by its shadow cache);
+/// "Saved" are the rays adaptive depth control did not trace.
 nlohmann::json povrayCounts(const fs::path& log) {
     std::ifstream in(log);
     std::string line;
@@ -282,15 +292,52 @@ nlohmann::json povrayCounts(const fs::path& log) {
             return std::nullopt;
         }
     };
+    // "Label:  N" lines of its statistics, and the key each goes to.
+    const std::pair<const char*, const char*> labels[] = {
+        {"Shadow Ray Tests:", "shadow_ray_tests"}, {"Shadow Cache Hits:", "shadow_cache_hits"},
+        {"Reflected Rays:", "reflected"}, {"Refracted Rays:", "refracted"}, {"Transmitted Rays:", "transmitted"},
+        {"Internal Reflected Rays:", "internal_reflected"}};
     while (std::getline(in, line)) {
         if (line.rfind("Pixels:", 0) == 0) {
             if (auto p = number(line, "Pixels:")) out["pixels"] = *p;
             if (auto s = number(line, "Samples:")) out["samples"] = *s;
         } else if (line.rfind("Rays:", 0) == 0) {
             if (auto r = number(line, "Rays:")) out["rays"] = *r;
+            if (auto saved = number(line, "Saved:")) out["saved"] = *saved;
+        } else {
+            for (const auto& [label, key] : labels)
+                if (line.rfind(label, 0) == 0)
+                    if (auto v = number(line, label)) out[key] = *v;
         }
     }
     return out;
+}
+
+/// --profile: Isolab alone renders each selected scene @p times times (parsed once); prints the
+/// median render seconds. Exit 1 when a scene does not parse.
+template <class Selected>
+int profileIsolab(const Selected& selected, const rt::RenderOptions& options, int times) {
+    nlohmann::json scenes = nlohmann::json::array();
+    for (const Scene& scene : kScenes) {
+        if (!selected(scene)) continue;
+        auto parsed = rt::parseScenePov(scene.text, fs::current_path());
+        if (!parsed) {
+            std::cout << nlohmann::json{{"scene", scene.name}, {"error", parsed.errorText()}}.dump() << '\n';
+            return 1;
+        }
+        std::vector<double> seconds, cpu;
+        rt::RenderStats stats;
+        for (int r = 0; r < times; ++r) {
+            const double cpu0 = processCpuSeconds();
+            rt::render(**parsed, options, stats);
+            cpu.push_back(processCpuSeconds() - cpu0);
+            seconds.push_back(stats.seconds);
+        }
+        scenes.push_back({{"scene", scene.name}, {"isolab_render_seconds", round6(median(seconds))},
+                          {"isolab_cpu_seconds", round6(median(cpu))}, {"isolab_rays", stats.rays}});
+    }
+    std::cout << nlohmann::json{{"bench", "raytrace"}, {"profile", times}, {"scenes", scenes}}.dump(2) << '\n';
+    return 0;
 }
 
 int usage(const std::string& message) {
@@ -304,12 +351,20 @@ int main(int argc, char** argv) {
     int width = 800, height = 600, threads = 2, runs = 3, aa = 3;
     double threshold = 0.3;
     std::optional<fs::path> keep;
+    std::optional<std::string> onlyScene;
+    int profile = 0;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         if (i + 1 >= argc) return usage("missing value after " + arg);
         const std::string value = argv[++i];
         if (arg == "--keep") {
             keep = value;
+            continue;
+        }
+        if (arg == "--scene") {
+            if (std::none_of(std::begin(kScenes), std::end(kScenes), [&](const Scene& s) { return value == s.name; }))
+                return usage("unknown scene " + value);
+            onlyScene = value;
             continue;
         }
         if (arg == "--threshold") {
@@ -332,10 +387,21 @@ int main(int argc, char** argv) {
         else if (arg == "--height") height = number;
         else if (arg == "--threads") threads = number;
         else if (arg == "--runs") runs = number;
+        else if (arg == "--profile") profile = number;
         else if (arg == "--aa" && number <= 9) aa = number;
         else if (arg == "--aa") return usage("--aa must be in [1, 9] (POV-Ray's Antialias_Depth)");
-        else return usage("unknown option " + arg + " (--width, --height, --threads, --runs, --aa, --threshold, --keep)");
+        else return usage("unknown option " + arg + " (--width, --height, --threads, --runs, --aa, --threshold, --keep, --scene, --profile)");
     }
+
+    rt::RenderOptions options;
+    options.width = width;
+    options.height = height;
+    options.threads = threads;
+    options.samplesPerAxis = aa;
+    options.adaptive = aa > 1;
+    options.adaptiveThreshold = threshold;
+    auto selected = [&](const Scene& scene) { return !onlyScene || *onlyScene == scene.name; };
+    if (profile > 0) return profileIsolab(selected, options, profile);
 
     const auto povray = findOnPath("povray");
     if (!povray)
@@ -353,6 +419,7 @@ int main(int argc, char** argv) {
     nlohmann::json scenes = nlohmann::json::array();
     int status = 0;
     for (const Scene& scene : kScenes) {
+        if (!selected(scene)) continue;
         const std::string base = scene.name;
         const fs::path pov = dir / (base + ".pov");
         std::ofstream(pov) << scene.text;
@@ -370,6 +437,7 @@ int main(int argc, char** argv) {
         // The two alternate run by run, so a shared machine's changing load falls on both alike.
         std::vector<double> ours, renderOnly, ourCpu, theirs, theirTrace, theirCpu;
         std::uint64_t rays = 0, primaryRays = 0, supersampled = 0;
+        rt::RayCounts counts;
         std::optional<geom::PngImage> ourImage;
         for (int r = 0; r < runs && !entry.contains("error"); ++r) {
             // Isolab, in process: parse + BVH + render, as `isolab-cli render` does.
@@ -380,13 +448,6 @@ int main(int argc, char** argv) {
                 entry["error"] = "isolab: " + parsed.errorText();
                 break;
             }
-            rt::RenderOptions options;
-            options.width = width;
-            options.height = height;
-            options.threads = threads;
-            options.samplesPerAxis = aa;
-            options.adaptive = aa > 1;
-            options.adaptiveThreshold = threshold;
             rt::RenderStats stats;
             const rt::Image image = rt::render(**parsed, options, stats);
             ours.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
@@ -395,6 +456,7 @@ int main(int argc, char** argv) {
             rays = stats.rays;
             primaryRays = stats.primaryRays;
             supersampled = stats.supersampledPixels;
+            counts = stats.counts;
             if (r == 0) {
                 ourImage = rt::toSrgb8(image);
                 if (auto written = geom::writePng(*ourImage, dir / (base + ".isolab.png")); !written)
@@ -430,6 +492,10 @@ int main(int argc, char** argv) {
         entry["isolab_primary_rays"] = primaryRays;
         entry["isolab_supersampled_pixels"] = supersampled;
         entry["povray_counts"] = povrayCounts(dir / (base + ".povray.log"));
+        // The same kinds as POV-Ray's statistics: "rays" without the shadow rays, which it counts apart.
+        entry["isolab_counts"] = {{"camera", counts.primary}, {"reflected", counts.reflected}, {"refracted", counts.refracted},
+                                  {"rays", counts.primary + counts.reflected + counts.refracted}, {"shadow", counts.shadow},
+                                  {"saved", counts.saved}};
         entry["isolab_mrays_per_s"] = round3(static_cast<double>(rays) / renderSeconds / 1e6);
         entry["povray_seconds"] = round6(theirsMedian);
         entry["isolab_cpu_seconds"] = round6(median(ourCpu));
