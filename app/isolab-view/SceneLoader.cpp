@@ -128,10 +128,30 @@ private:
         ++m_out.objects;
     }
 
+    /// A csg union is drawn as its operands, each with its own placement and material (POV-Ray's
+    /// union keeps the inner surfaces; merge is the one boundary): the ray tracer's picture. Their
+    /// visible flags are the CSG editor's hiding and are ignored, as the renderers ignore them.
+    Status visitUnionOperands(const plugin::SceneItem& item) {
+        for (NodeId child : item.node.children) {
+            const Node& c = m_scene.node(child);
+            if (!plugin::isCsgOperand(c)) continue;
+            auto local = plugin::localTransform(c);
+            if (!local) return Status::failureFrom(local);
+            auto own = plugin::ownMaterial(m_scene, c);
+            if (!own) return Status::failureFrom(own);
+            if (auto ok = visit(plugin::SceneItem{c, item.world * *local, *own ? *own : item.material}); !ok) return ok;
+            if (c.type != "group") continue;
+            for (NodeId member : c.children)  // a group operand: the union of its (visible) members
+                if (auto ok = plugin::walkScene(m_scene, [this](const plugin::SceneItem& i) { return visit(i); }, member); !ok) return ok;
+        }
+        return Ok{};
+    }
+
     /// Draws one visible node (walkScene places it, gives its material and skips the operands of
     /// csg and sweep nodes).
     Status visit(const plugin::SceneItem& item) {
         const Node& n = item.node;
+        if (plugin::isCsgUnion(n)) return visitUnionOperands(item);
         const geom::Transform& world = item.world;
         const std::optional<Colour> colour = item.material ? std::optional<Colour>(diffuseOf(*item.material)) : std::nullopt;
 

@@ -171,7 +171,9 @@ CsgEditor::CsgEditor(PluginPanels& panels, QWidget* parent) : QDockWidget(tr("CS
     form->setContentsMargins(0, 0, 0, 0);
     m_operation = new QComboBox(m_form);
     m_operation->setObjectName("csgOperation");
-    m_operation->addItems({"union", "intersection", "difference"});
+    m_operation->addItems({"union", "merge", "intersection", "difference"});
+    m_operation->setToolTip(tr("union keeps every operand's surface (a transparent union shows the inner ones); merge is the one "
+                               "boundary of the same solid, without inner surfaces (POV-Ray's union and merge)"));
     m_voxel = new QDoubleSpinBox(m_form);
     m_voxel->setObjectName("csgVoxel");
     m_voxel->setDecimals(4);
@@ -359,6 +361,8 @@ void CsgEditor::loadFromNode() {
     updateButtons();
 }
 
+std::string CsgEditor::operationName() const { return m_operation->currentText().toStdString(); }
+
 geom::CsgOperation CsgEditor::operation() const { return parseCsgOperation(m_operation->currentText().toStdString()).value_or(geom::CsgOperation::Union); }
 
 double CsgEditor::voxelSize() const { return m_voxel->value(); }
@@ -393,7 +397,8 @@ void CsgEditor::requestPreview() {
     if (m_loading || m_node == kNoNode || !m_loaded) return;
     const std::uint64_t generation = ++m_generation;
     m_pendingJob = nullptr;
-    const bool unchanged = csgOperationName(operation()) == textOf(*m_loaded, "operation", "union") &&
+    // (union and merge are the same solid, so the same mesh: only the views draw them apart)
+    const bool unchanged = operation() == parseCsgOperation(textOf(*m_loaded, "operation", "union")) &&
                            voxelSize() == realOf(*m_loaded, "voxel_size", 0.5) && m_order == operandIds(*m_panels.scene(), m_node);
     if (unchanged) {  // back to the node's own values: its mesh is the preview
         m_panels.setLivePreview(m_node, nullptr);
@@ -492,7 +497,7 @@ Status CsgEditor::apply() {
     Scene scratch = detachedCopy(scene);
     scratch.setNodeTypes(&m_panels.nodeTypes());
     const Node& node = scene.node(id);
-    if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(id, "operation", Value(csgOperationName(op)))); !ok) return ok;
+    if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(id, "operation", Value(operationName()))); !ok) return ok;
     if (auto ok = applyTo(scratch, std::make_unique<SetPropertyCommand>(id, "voxel_size", Value(voxel))); !ok) return ok;
     for (NodeId c : m_order)  // the operands at the end in the form's order (materials etc. stay first)
         if (auto ok = applyTo(scratch, std::make_unique<MoveNodeCommand>(c, id)); !ok) return ok;

@@ -88,6 +88,8 @@ public:
 
     /// The form's values (changing them starts a preview).
     geom::CsgOperation operation() const;
+    /// The operation as the node stores it: union, merge, intersection or difference.
+    std::string operationName() const;
     double voxelSize() const;
     void setOperation(geom::CsgOperation operation);
     void setVoxelSize(double mm);

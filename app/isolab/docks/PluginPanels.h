@@ -268,7 +268,7 @@ private:
     std::map<std::string, plugin::NodeId> m_previews;  ///< algorithm id -> its preview's node
     std::map<plugin::NodeId, const geom::TriangleMesh*> m_shown;
     std::map<plugin::NodeId, bool> m_shownUnlit;  ///< whether each shown model was drawn unlit (baked_lighting)
-    std::map<plugin::NodeId, std::array<double, 3>> m_shownColour;  ///< the colour each shown model was drawn in
+    std::map<plugin::NodeId, std::array<double, 4>> m_shownColour;  ///< the colour and opacity each shown model was drawn in
     ErrorReporter m_reportError;
     DocumentHooks m_documentHooks;
     bool m_running = false;

@@ -187,7 +187,7 @@ void PluginPanels::syncModels() {
     const Scene& scene = evaluated ? *evaluated : m_scene;
     std::map<NodeId, const geom::TriangleMesh*> next;
     std::map<NodeId, bool> nextUnlit;
-    std::map<NodeId, std::array<double, 3>> nextColour;
+    std::map<NodeId, std::array<double, 4>> nextColour;
     std::map<NodeId, Placed> placed;
     std::map<NodeId, DisplayMesh> display;
     for (NodeId id : scene.nodeIds()) {
@@ -195,7 +195,7 @@ void PluginPanels::syncModels() {
         // Curves and surfaces without a payload are drawn as SceneDisplay.h makes them (kept while
         // their properties stay as they are).
         const geom::TriangleMesh* payload = node.mesh.get();
-        if (!payload && hasDisplayMesh(node.type) && shownInScene(scene, id)) {
+        if (!payload && hasDisplayMesh(node.type) && shownInViews(scene, id)) {
             auto known = m_display.find(id);
             if (known != m_display.end() && known->second.properties == node.properties) {
                 display[id] = known->second;
@@ -205,7 +205,9 @@ void PluginPanels::syncModels() {
             if (display.count(id)) payload = display[id].mesh.get();
         }
         // The isosurface layers are the window's surfaces, drawn with their own colours.
-        if (!payload || isLayerNode(scene, id) || !shownInScene(scene, id)) continue;
+        // A csg union is drawn as its operands (POV-Ray's union: a transparent one shows the
+        // inner surfaces; a merge is its one boundary), as the ray tracer renders it.
+        if (!payload || isLayerNode(scene, id) || !shownInViews(scene, id)) continue;
         auto live = m_livePreview.find(id);
         const bool previewed = live != m_livePreview.end();
         const geom::TriangleMesh* mesh = previewed ? live->second.mesh.get() : payload;
@@ -237,19 +239,24 @@ void PluginPanels::syncModels() {
         // Its material's diffuse colour (its own or an ancestor's, at the time shown, as the
         // renderers take it), else the palette's; the node selected in the Scene dock is drawn in
         // a lighter shade of it.
-        std::array<double, 3> colour = modelColour(id);
-        if (auto material = effectiveMaterial(scene, id); material && *material)
+        // A transparent material is drawn with opacity 1 - transparency (the view sorts
+        // translucent geometry by depth peeling).
+        const std::array<double, 3> base = modelColour(id);
+        std::array<double, 4> colour{base[0], base[1], base[2], 1.0};
+        if (auto material = effectiveMaterial(scene, id); material && *material) {
             if (const Value* diffuse = (*material)->property("diffuse"); diffuse && std::holds_alternative<Vec3>(*diffuse))
                 for (int c = 0; c < 3; ++c) colour[c] = geom::srgbFromLinear(std::get<Vec3>(*diffuse)[c]);
+            if (auto desc = materialFromNode(**material)) colour[3] = std::clamp(1.0 - desc->transparency, 0.0, 1.0);
+        }
         if (id == m_highlighted)
-            for (double& c : colour) c += (1.0 - c) * 0.6;
+            for (int c = 0; c < 3; ++c) colour[c] += (1.0 - colour[c]) * 0.6;
         nextColour[id] = colour;
         auto it = m_shown.find(id);
         auto wasUnlit = m_shownUnlit.find(id);
         auto wasColour = m_shownColour.find(id);
         if (it == m_shown.end() || it->second != mesh || wasUnlit == m_shownUnlit.end() || wasUnlit->second != unlit ||
             wasColour == m_shownColour.end() || wasColour->second != colour)
-            m_view->setModelMesh(static_cast<int>(id), *mesh, colour, unlit);
+            m_view->setModelMesh(static_cast<int>(id), *mesh, {colour[0], colour[1], colour[2]}, unlit, colour[3]);
     }
     for (const auto& [id, mesh] : m_shown)
         if (!next.count(id)) m_view->removeModelMesh(static_cast<int>(id));

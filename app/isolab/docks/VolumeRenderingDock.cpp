@@ -102,7 +102,7 @@ VolumeRenderingDock::VolumeRenderingDock(QUndoStack* undoStack, QWidget* parent)
     auto* cropGroup = new QGroupBox(tr("Crop and clip (LPS mm)"));
     auto* crop = new QGridLayout(cropGroup);
     m_crop = new QCheckBox(tr("Crop box"));
-    crop->addWidget(m_crop, 0, 0, 1, 3);
+    crop->addWidget(m_crop, 0, 0);
     const char* axes[3] = {"x (R→L)", "y (A→P)", "z (I→S)"};
     for (int a = 0; a < 3; ++a) {
         crop->addWidget(new QLabel(QString::fromUtf8(axes[a])), a + 1, 0);
@@ -115,14 +115,25 @@ VolumeRenderingDock::VolumeRenderingDock(QUndoStack* undoStack, QWidget* parent)
             crop->addWidget(box, a + 1, side + 1);
         }
     }
-    m_clipAxis = new QComboBox;
-    for (const auto& choice : kClipChoices) m_clipAxis->addItem(QString::fromUtf8(choice.text));
-    m_clipPosition = new QDoubleSpinBox;
-    m_clipPosition->setRange(-5000, 5000);
-    m_clipPosition->setDecimals(1);
-    m_clipPosition->setSuffix(QStringLiteral(" mm"));
-    crop->addWidget(m_clipAxis, 4, 0, 1, 2);
-    crop->addWidget(m_clipPosition, 4, 2);
+    m_cropHandles = new QCheckBox(tr("Drag in the 3-D view"));
+    m_cropHandles->setObjectName(QStringLiteral("cropHandles"));
+    m_cropHandles->setToolTip(tr("Show the crop box's handles in the 3-D view: drag a face to move it, the centre to move the box"));
+    crop->addWidget(m_cropHandles, 0, 1, 1, 2);
+    // Up to three axis clip planes (the GPU ray caster takes eight planes, the crop box six of them).
+    for (std::size_t row = 0; row < kClipRows; ++row) {
+        auto* axis = new QComboBox;
+        axis->setObjectName(QStringLiteral("clipAxis%1").arg(row));
+        for (const auto& choice : kClipChoices) axis->addItem(QString::fromUtf8(choice.text));
+        auto* position = new QDoubleSpinBox;
+        position->setObjectName(QStringLiteral("clipPosition%1").arg(row));
+        position->setRange(-5000, 5000);
+        position->setDecimals(1);
+        position->setSuffix(QStringLiteral(" mm"));
+        m_clipAxis[row] = axis;
+        m_clipPosition[row] = position;
+        crop->addWidget(axis, 4 + static_cast<int>(row), 0, 1, 2);
+        crop->addWidget(position, 4 + static_cast<int>(row), 2);
+    }
     layout->addWidget(cropGroup);
 
     auto* quality = new QFormLayout;
@@ -175,8 +186,12 @@ VolumeRenderingDock::VolumeRenderingDock(QUndoStack* undoStack, QWidget* parent)
     connect(m_crop, &QCheckBox::toggled, this, [this] { editFromWidgets(tr("Volume crop box")); });
     for (auto* box : m_cropBox)
         connect(box, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this] { editFromWidgets(tr("Volume crop box"), kCropBox); });
-    connect(m_clipAxis, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this] { editFromWidgets(tr("Volume clip plane")); });
-    connect(m_clipPosition, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this] { editFromWidgets(tr("Volume clip plane"), kClip); });
+    for (std::size_t row = 0; row < kClipRows; ++row) {
+        connect(m_clipAxis[row], QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this] { editFromWidgets(tr("Volume clip plane")); });
+        connect(m_clipPosition[row], QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+                [this, row] { editFromWidgets(tr("Volume clip plane"), kClip + static_cast<int>(row) * 16); });
+    }
+    connect(m_cropHandles, &QCheckBox::toggled, this, &VolumeRenderingDock::cropHandlesToggled);
     connect(m_interactive, &QCheckBox::toggled, this, [this] { editFromWidgets(tr("Volume interactive quality")); });
     connect(m_interactiveFactor, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
             [this] { editFromWidgets(tr("Volume interactive quality"), kQuality); });
@@ -272,19 +287,24 @@ void VolumeRenderingDock::syncWidgets() {
     m_gradientEditor->setPoints(gradientAsPoints(s.gradientOpacity));
     m_crop->setChecked(s.cropping);
     for (std::size_t i = 0; i < 6; ++i) m_cropBox[i]->setValue(s.cropMm[i]);
-    int clip = 0;
-    double position = 0;
-    if (!s.clipPlanes.empty()) {
-        const auto& plane = s.clipPlanes.front();
+    // The axis planes fill the rows in order; any others (oblique ones from a session, or more
+    // than the rows) are kept as they are.
+    std::size_t row = 0;
+    for (const auto& plane : s.clipPlanes) {
+        if (row == kClipRows) break;
         for (int c = 1; c < static_cast<int>(kClipChoices.size()); ++c)
             if (kClipChoices[static_cast<std::size_t>(c)].normal == plane.normal) {
-                clip = c;
                 const auto& n = plane.normal;
-                position = n[0] != 0 ? plane.originMm[0] : n[1] != 0 ? plane.originMm[1] : plane.originMm[2];
+                m_clipAxis[row]->setCurrentIndex(c);
+                m_clipPosition[row]->setValue(n[0] != 0 ? plane.originMm[0] : n[1] != 0 ? plane.originMm[1] : plane.originMm[2]);
+                ++row;
+                break;
             }
     }
-    m_clipAxis->setCurrentIndex(clip);
-    m_clipPosition->setValue(position);
+    for (; row < kClipRows; ++row) {
+        m_clipAxis[row]->setCurrentIndex(0);
+        m_clipPosition[row]->setValue(0);
+    }
     m_interactive->setChecked(s.interactiveQuality);
     m_interactiveFactor->setValue(s.interactiveFactor);
     m_syncing = false;
@@ -298,21 +318,36 @@ VolumeRenderingSettings VolumeRenderingDock::fromWidgets() const {
     if (!s.gradientOpacity.empty()) s.gradientOpacity = pointsAsGradient(m_gradientEditor->points());
     s.cropping = m_crop->isChecked();
     for (std::size_t i = 0; i < 6; ++i) s.cropMm[i] = m_cropBox[i]->value();
-    const int clip = m_clipAxis->currentIndex();
+    // The rows' planes, then the planes the rows do not show (see syncWidgets).
     std::vector<ClipPlane> rest;
-    if (s.clipPlanes.size() > 1) rest.assign(s.clipPlanes.begin() + 1, s.clipPlanes.end());
+    std::size_t shown = 0;
+    for (const auto& plane : s.clipPlanes) {
+        const bool axis = std::any_of(kClipChoices.begin() + 1, kClipChoices.end(), [&](const ClipChoice& c) { return c.normal == plane.normal; });
+        if (axis && shown < kClipRows) ++shown;
+        else rest.push_back(plane);
+    }
     s.clipPlanes.clear();
-    if (clip > 0) {
+    for (std::size_t row = 0; row < kClipRows; ++row) {
+        const int clip = m_clipAxis[row]->currentIndex();
+        if (clip <= 0) continue;
         ClipPlane plane;
         plane.normal = kClipChoices[static_cast<std::size_t>(clip)].normal;
         for (std::size_t a = 0; a < 3; ++a)
-            if (plane.normal[a] != 0) plane.originMm[a] = m_clipPosition->value();
+            if (plane.normal[a] != 0) plane.originMm[a] = m_clipPosition[row]->value();
         s.clipPlanes.push_back(plane);
     }
     s.clipPlanes.insert(s.clipPlanes.end(), rest.begin(), rest.end());
     s.interactiveQuality = m_interactive->isChecked();
     s.interactiveFactor = m_interactiveFactor->value();
     return s;
+}
+
+void VolumeRenderingDock::cropBoxDragged(const std::array<double, 6>& boundsMm, bool final) {
+    VolumeRenderingSettings s = m_settings;
+    s.cropping = true;
+    s.cropMm = boundsMm;
+    if (final) changeSettings(s, tr("Volume crop box"), kNoMerge);
+    else emit settingsPreviewed(s);
 }
 
 void VolumeRenderingDock::editFromWidgets(const QString& text, int mergeId) {

@@ -2,7 +2,8 @@
 /// @file VolumeRenderingDock.h
 /// @brief The "Volume rendering" dock: on/off, presets (CT bone, CT soft tissue, CT lung, CT MIP,
 /// MR default, MR MIP), render mode (composite, MIP, MinIP), shading, the scalar opacity and colour
-/// curve and the gradient opacity (TransferFunctionEditor), a crop box and a clip plane in LPS mm,
+/// curve and the gradient opacity (TransferFunctionEditor), a crop box (typed, or dragged by its
+/// handles in the 3-D view) and up to three axis clip planes in LPS mm,
 /// and the interactive quality. It keeps the settings of every dataset seen (by datasetKey) for the
 /// session file, and every change is a step on the window's undo stack (drags of a curve merge).
 
@@ -59,12 +60,19 @@ public:
     TransferFunctionEditor* scalarEditor() const { return m_scalarEditor; }
     TransferFunctionEditor* gradientEditor() const { return m_gradientEditor; }
     QComboBox* presetBox() const { return m_preset; }
+    /// "Drag in the 3-D view": the crop box's handles shown in the 3-D view (cropHandlesToggled).
+    QCheckBox* cropHandlesBox() const { return m_cropHandles; }
+    /// The crop box dragged in the 3-D view: @p final false while dragging (the view follows, no
+    /// undo step), true on release (one undo step, "Volume crop box"). Turns cropping on.
+    void cropBoxDragged(const std::array<double, 6>& boundsMm, bool final);
 
 signals:
     /// The settings shown changed (any cause: an edit, an undo, another dataset, a session).
     void settingsChanged(const VolumeRenderingSettings& settings);
     /// A curve is being dragged: the view follows without an undo step.
     void settingsPreviewed(const VolumeRenderingSettings& settings);
+    /// The crop box handles in the 3-D view were switched on or off.
+    void cropHandlesToggled(bool on);
 
 private:
     void syncWidgets();
@@ -89,8 +97,10 @@ private:
     TransferFunctionEditor* m_gradientEditor = nullptr;
     QCheckBox* m_crop = nullptr;
     std::array<QDoubleSpinBox*, 6> m_cropBox{};
-    QComboBox* m_clipAxis = nullptr;
-    QDoubleSpinBox* m_clipPosition = nullptr;
+    static constexpr std::size_t kClipRows = 3;
+    std::array<QComboBox*, kClipRows> m_clipAxis{};
+    std::array<QDoubleSpinBox*, kClipRows> m_clipPosition{};
+    QCheckBox* m_cropHandles = nullptr;
     QCheckBox* m_interactive = nullptr;
     QDoubleSpinBox* m_interactiveFactor = nullptr;
     QLabel* m_status = nullptr;

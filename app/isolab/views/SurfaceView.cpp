@@ -1,5 +1,7 @@
 #include "SurfaceView.h"
 
+#include <QPointer>
+
 #include <QMouseEvent>
 #include <QVBoxLayout>
 
@@ -428,7 +430,7 @@ void SurfaceView::setSurfaces(const std::vector<SurfaceLayer>& layers) {
     render();
 }
 
-void SurfaceView::setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour, bool unlit) {
+void SurfaceView::setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour, bool unlit, double opacity) {
     auto& p = *m_pipeline;
     const bool wasEmpty = visibleSurfaceCount() == 0 && p.models.empty();
     auto& actor = p.models[id];
@@ -442,6 +444,7 @@ void SurfaceView::setModelMesh(int id, const geom::TriangleMesh& mesh, std::arra
     }
     actor->GetMapper()->SetInputDataObject(polyDataFromMesh(mesh));
     styleColours(actor, mesh, colour, unlit);
+    actor->GetProperty()->SetOpacity(std::clamp(opacity, 0.0, 1.0));
     actor->SetVisibility(!mesh.triangles.empty());
     if (wasEmpty && !p.cameraLocked) resetCamera();
     p.renderer->ResetCameraClippingRange();
@@ -461,6 +464,11 @@ std::vector<int> SurfaceView::modelIds() const {
     std::vector<int> ids;
     for (const auto& [id, actor] : m_pipeline->models) ids.push_back(id);
     return ids;
+}
+
+double SurfaceView::modelOpacity(int id) const {
+    auto it = m_pipeline->models.find(id);
+    return it == m_pipeline->models.end() ? -1.0 : it->second->GetProperty()->GetOpacity();
 }
 
 long long SurfaceView::modelTriangleCount(int id) const {
@@ -580,6 +588,18 @@ void SurfaceView::setVolumeRendering(const VolumeRenderingSettings& settings) {
 VolumeRenderingStatus SurfaceView::volumeRenderingStatus() const { return m_pipeline->volume->status(); }
 
 void SurfaceView::setVolumeInteracting(bool on) { m_pipeline->volume->setInteracting(on); }
+
+void SurfaceView::setCropHandles(bool on) {
+    QPointer<SurfaceView> self(this);
+    m_pipeline->volume->setCropHandles(on, [self](const std::array<double, 6>& bounds, bool final) {
+        if (self) emit self->cropBoxDragged(bounds, final);
+    });
+    render();
+}
+
+bool SurfaceView::cropHandlesShown() const { return m_pipeline->volume->cropHandlesShown(); }
+
+std::array<double, 6> SurfaceView::cropHandlesBounds() const { return m_pipeline->volume->cropHandlesBounds(); }
 
 QImage SurfaceView::grabImage() {
     m_pipeline->renderWindow->Render();

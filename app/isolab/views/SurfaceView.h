@@ -44,13 +44,16 @@ public:
     /// (their sRGB encoding, interpolated across each triangle) instead of @p colour; with
     /// @p unlit as well (a mesh node's baked_lighting) it is drawn without lighting, so each
     /// vertex shows its colour as it is. @p unlit does nothing for a mesh without colours.
-    void setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour, bool unlit = false);
+    /// @p opacity below 1 draws it translucent (a transparent material), depth-sorted with the rest.
+    void setModelMesh(int id, const geom::TriangleMesh& mesh, std::array<double, 3> colour, bool unlit = false, double opacity = 1.0);
     /// Removes the model @p id (nothing when there is none).
     void removeModelMesh(int id);
     /// The models shown, by id.
     std::vector<int> modelIds() const;
     /// Triangles of the model @p id as drawn (VTK polygons), or -1 when it is not shown.
     long long modelTriangleCount(int id) const;
+    /// Opacity of the model @p id as drawn, or -1 when it is not shown.
+    double modelOpacity(int id) const;
     /// Bounds (xmin, xmax, ymin, ymax, zmin, zmax, LPS mm) of the model @p id as drawn; nullopt when
     /// it is not shown.
     std::optional<std::array<double, 6>> modelBounds(int id) const;
@@ -87,6 +90,11 @@ public:
     VolumeRenderingStatus volumeRenderingStatus() const;
     /// Interactive quality as while the camera moves (the trackball style's interaction events).
     void setVolumeInteracting(bool on);
+    /// The volume rendering's crop box handles (VolumeRendering::setCropHandles): drags are
+    /// reported by cropBoxDragged.
+    void setCropHandles(bool on);
+    bool cropHandlesShown() const;
+    std::array<double, 6> cropHandlesBounds() const;
 
     QImage grabImage();
     QWidget* renderWidget() const;
@@ -102,6 +110,8 @@ signals:
     void overlayLinePressed(int index);
     /// A left click (press and release without moving) on the model @p id (setModelMesh's id).
     void modelClicked(int id);
+    /// The crop box's handles were dragged: its LPS bounds, @p final on release.
+    void cropBoxDragged(const std::array<double, 6>& boundsMm, bool final);
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;

@@ -2,6 +2,8 @@
 
 #include <vtkActor.h>
 #include <vtkActorCollection.h>
+#include <vtkBoxRepresentation.h>
+#include <vtkBoxWidget2.h>
 #include <vtkCallbackCommand.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
@@ -11,6 +13,9 @@
 #include <vtkPiecewiseFunction.h>
 #include <vtkPlane.h>
 #include <vtkPlaneCollection.h>
+#include <vtkPoints.h>
+#include <vtkProperty.h>
+#include <vtkPolyData.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
@@ -26,6 +31,11 @@
 
 namespace isolab::app {
 
+namespace {
+/// vtkOpenGLGPUVolumeRayCastMapper's clipping planes (its shader's in_clippingPlanes[49]).
+constexpr int kMaximumPlanes = 8;
+}  // namespace
+
 struct VolumeRendering::Pipeline {
     vtkRenderer* renderer = nullptr;
     vtkSmartPointer<vtkInteractorObserver> style;
@@ -37,6 +47,14 @@ struct VolumeRendering::Pipeline {
     vtkNew<vtkPiecewiseFunction> gradient;
     vtkNew<vtkPlaneCollection> planes;
     vtkNew<vtkCallbackCommand> interaction;
+    // The crop box's handles (setCropHandles).
+    vtkRenderWindowInteractor* interactor = nullptr;
+    vtkSmartPointer<vtkBoxWidget2> box;
+    vtkNew<vtkBoxRepresentation> boxShape;
+    vtkNew<vtkCallbackCommand> boxMoved;
+    bool handles = false, dragging = false;
+    CropEdited cropEdited;
+    std::string planeWarning;  ///< clip planes over the ray caster's limit (status().error)
     unsigned long startTag = 0, endTag = 0;
     std::shared_ptr<const volume::Volume> pending;  ///< set, not yet converted (converted once first shown)
     std::optional<VtkVolumeImage> image;
@@ -94,6 +112,26 @@ VolumeRendering::VolumeRendering(vtkRenderer* renderer, vtkRenderWindowInteracto
         }
     });
     p.peelingTag = renderer->AddObserver(vtkCommand::StartEvent, p.peeling);
+    p.interactor = interactor;
+    if (interactor) {
+        p.box = vtkSmartPointer<vtkBoxWidget2>::New();
+        p.box->SetInteractor(interactor);
+        p.box->SetCurrentRenderer(renderer);
+        p.box->SetRepresentation(p.boxShape);
+        p.box->RotationEnabledOff();  // the box stays axis-aligned in LPS, as the settings hold it
+        p.boxShape->SetPlaceFactor(1.0);
+        p.boxShape->OutlineCursorWiresOff();
+        p.boxShape->GetOutlineProperty()->SetColor(1.0, 0.8, 0.2);
+        p.boxMoved->SetClientData(this);
+        p.boxMoved->SetCallback([](vtkObject*, unsigned long event, void* self, void*) {
+            auto& q = *static_cast<VolumeRendering*>(self)->m_pipeline;
+            const bool final = event == vtkCommand::EndInteractionEvent;
+            q.dragging = !final;
+            if (q.cropEdited) q.cropEdited(static_cast<VolumeRendering*>(self)->cropHandlesBounds(), final);
+        });
+        p.box->AddObserver(vtkCommand::InteractionEvent, p.boxMoved);
+        p.box->AddObserver(vtkCommand::EndInteractionEvent, p.boxMoved);
+    }
     if (interactor && interactor->GetInteractorStyle()) {
         p.style = interactor->GetInteractorStyle();
         p.interaction->SetClientData(this);
@@ -114,6 +152,7 @@ VolumeRendering::~VolumeRendering() {
         p.style->RemoveObserver(p.startTag);
         p.style->RemoveObserver(p.endTag);
     }
+    if (p.box) p.box->SetEnabled(0);
     p.renderer->RemoveObserver(p.peelingTag);
     p.renderer->RemoveVolume(p.volume);
 }
@@ -192,6 +231,9 @@ void VolumeRendering::apply() {
         plane->SetNormal(normal[0], normal[1], normal[2]);
         p.planes->AddItem(plane);
     };
+    // Only the box's faces that cut the volume become planes: the GPU ray caster takes eight in all.
+    std::array<double, 6> bounds{-1e300, 1e300, -1e300, 1e300, -1e300, 1e300};
+    if (p.image) p.volume->GetBounds(bounds.data());
     if (s.cropping)
         for (int axis = 0; axis < 3; ++axis) {
             std::array<double, 3> low{0, 0, 0}, high{0, 0, 0}, up{0, 0, 0}, down{0, 0, 0};
@@ -199,10 +241,17 @@ void VolumeRendering::apply() {
             high[axis] = s.cropMm[2 * axis + 1];
             up[axis] = 1;
             down[axis] = -1;
-            addPlane(low, up);
-            addPlane(high, down);
+            if (low[axis] > bounds[2 * axis]) addPlane(low, up);
+            if (high[axis] < bounds[2 * axis + 1]) addPlane(high, down);
         }
-    for (const auto& plane : s.clipPlanes) addPlane(plane.originMm, plane.normal);
+    std::size_t dropped = 0;
+    for (const auto& plane : s.clipPlanes) {
+        if (p.planes->GetNumberOfItems() < kMaximumPlanes) addPlane(plane.originMm, plane.normal);
+        else ++dropped;
+    }
+    p.planeWarning = dropped == 0 ? std::string()
+                                  : std::to_string(dropped) + " clip plane(s) not applied: the ray caster takes " +
+                                        std::to_string(kMaximumPlanes) + " planes, crop box faces included";
     if (p.planes->GetNumberOfItems() > 0) p.mapper->SetClippingPlanes(p.planes);
     else p.mapper->RemoveAllClippingPlanes();
 
@@ -214,13 +263,53 @@ void VolumeRendering::apply() {
     }
     p.fullSampleDistance = distance > 0 ? distance : 1;
     setInteracting(p.interacting);
+    placeCropHandles();
+}
+
+void VolumeRendering::setCropHandles(bool on, CropEdited edited) {
+    auto& p = *m_pipeline;
+    p.handles = on;
+    p.cropEdited = std::move(edited);
+    placeCropHandles();
+}
+
+bool VolumeRendering::cropHandlesShown() const { return m_pipeline->box && m_pipeline->box->GetEnabled() != 0; }
+
+std::array<double, 6> VolumeRendering::cropHandlesBounds() const {
+    // The hexahedron's corners (the handles lie outside the box's faces only as spheres).
+    vtkNew<vtkPolyData> shape;
+    m_pipeline->boxShape->GetPolyData(shape);
+    std::array<double, 6> b{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+    for (vtkIdType i = 0; i < std::min<vtkIdType>(8, shape->GetNumberOfPoints()); ++i) {
+        double x[3];
+        shape->GetPoint(i, x);
+        for (int a = 0; a < 3; ++a) {
+            b[static_cast<std::size_t>(2 * a)] = std::min(b[static_cast<std::size_t>(2 * a)], x[a]);
+            b[static_cast<std::size_t>(2 * a + 1)] = std::max(b[static_cast<std::size_t>(2 * a + 1)], x[a]);
+        }
+    }
+    return b;
+}
+
+void VolumeRendering::placeCropHandles() {
+    auto& p = *m_pipeline;
+    if (!p.box) return;
+    const bool show = p.handles && p.settings.enabled && p.settings.cropping && p.volume->GetVisibility();
+    if (show && !p.dragging) {
+        std::array<double, 6> b = p.settings.cropMm;
+        p.boxShape->PlaceWidget(b.data());
+    }
+    if (show != (p.box->GetEnabled() != 0)) {
+        if (!show) p.dragging = false;
+        p.box->SetEnabled(show ? 1 : 0);
+    }
 }
 
 VolumeRenderingStatus VolumeRendering::status() const {
     const auto& p = *m_pipeline;
     VolumeRenderingStatus s;
     s.hasVolume = p.image.has_value() || p.pending != nullptr;
-    s.error = p.error;
+    s.error = p.error.empty() ? p.planeWarning : p.error;
     s.shown = p.volume->GetVisibility() != 0;
     switch (p.mapper->GetLastUsedRenderMode()) {
     case vtkSmartVolumeMapper::GPURenderMode: s.mapper = "GPU ray cast"; break;

@@ -7,6 +7,7 @@
 /// caster stops at the opaque geometry's depth buffer). VTK types stay in the .cpp.
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,10 +54,24 @@ public:
     /// times interactiveFactor; off restores full quality. Nothing when interactiveQuality is off.
     void setInteracting(bool on);
     VolumeRenderingStatus status() const;
+
+    /// Called with the crop box's LPS bounds while its handles are dragged (@p final false) and on
+    /// release (true).
+    using CropEdited = std::function<void(const std::array<double, 6>& boundsMm, bool final)>;
+    /// The crop box's handles in the 3-D view (a vtkBoxWidget2 without rotation, so the box stays
+    /// the axis-aligned LPS box the settings hold): shown while @p on, the rendering is shown and
+    /// cropping is on, placed at the settings' crop box whenever they change (not while dragged).
+    /// Nothing without an interactor.
+    void setCropHandles(bool on, CropEdited edited);
+    /// Whether the handles are shown now.
+    bool cropHandlesShown() const;
+    /// The box the handles show (LPS mm bounds).
+    std::array<double, 6> cropHandlesBounds() const;
     vtkVolume* prop() const;
 
 private:
     void apply();
+    void placeCropHandles();
     struct Pipeline;
     std::unique_ptr<Pipeline> m_pipeline;
 };

@@ -142,6 +142,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
         m_volumeRenderingDock->showStatus(m_surfaceView->volumeRenderingStatus());
     });
     connect(m_volumeRenderingDock, &VolumeRenderingDock::settingsPreviewed, m_surfaceView, &SurfaceView::setVolumeRendering);
+    connect(m_volumeRenderingDock, &VolumeRenderingDock::cropHandlesToggled, m_surfaceView, &SurfaceView::setCropHandles);
+    connect(m_surfaceView, &SurfaceView::cropBoxDragged, m_volumeRenderingDock, &VolumeRenderingDock::cropBoxDragged);
 
     // Segmentation (View > Segmentation; hidden at first): the volume's label map and its tools.
     m_segmentEditor = new SegmentEditor(m_document, *m_pluginPanels, m_sliceViews, this);

@@ -283,6 +283,31 @@ std::optional<geom::CsgOperation> parseCsgOperation(const std::string& name) {
     return std::nullopt;
 }
 
+bool isCsgUnion(const Node& node) {
+    if (node.type != "csg") return false;
+    const auto op = textProperty(node, "operation", "union");
+    return op && *op == "union";
+}
+
+namespace {
+
+/// Shown with its ancestors, where an operand of a union is shown with its union.
+bool visibleForViews(const Scene& scene, const Node& n) {
+    const Node* parent = n.parent == kNoNode ? nullptr : scene.find(n.parent);
+    if (parent && isCsgUnion(*parent) && isCsgOperand(n)) return visibleForViews(scene, *parent);
+    if (parent && parent->type == "csg" && isCsgOperand(n)) return false;
+    const Value* v = n.property("visible");
+    if (const auto* b = v ? std::get_if<bool>(v) : nullptr; b && !*b) return false;
+    return !parent || visibleForViews(scene, *parent);
+}
+
+}  // namespace
+
+bool shownInViews(const Scene& scene, NodeId id) {
+    const Node* n = scene.find(id);
+    return n && !isCsgUnion(*n) && visibleForViews(scene, *n);
+}
+
 Result<CsgOperands> csgOperands(const Scene& scene, NodeId id) {
     using R = Result<CsgOperands>;
     const Node* n = scene.find(id);

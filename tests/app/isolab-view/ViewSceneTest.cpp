@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ColourSwatches.h"
+#include <tuple>
 #include "RunProcess.h"
 #include "TempDir.h"
 #include "ViewTestSupport.h"
@@ -580,6 +581,38 @@ TEST_CASE("isolab-view scene: mesh payloads are drawn as they are, a misplaced p
     CHECK(run.err.find("'stray preview'") != std::string::npos);
     CHECK(run.err.find("'ico ball'") == std::string::npos);
     CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+}
+
+TEST_CASE("isolab-view scene: a csg union is drawn as its operands, a merge as its payload", "[view][scene][csg]") {
+    // POV-Ray's union keeps every operand's surface (a transparent one shows the inner ones); merge
+    // is the solid's one boundary. The payload here is a box, unlike either operand, so the
+    // triangle count tells which was drawn.
+    REQUIRE_XVFB();
+    TempDir dir;
+    const auto boxMesh = std::make_shared<const geom::TriangleMesh>(geom::box({.halfX = 9, .halfY = 4, .halfZ = 4}));
+    const auto left = std::make_shared<const geom::TriangleMesh>(geom::icosphere({.radius = 6, .level = 2}));
+    const auto right = std::make_shared<const geom::TriangleMesh>(geom::icosphere({.radius = 5, .level = 1}));
+    for (const std::string operation : {"union", "merge"}) {
+        plugin::Scene s;
+        const plugin::NodeId csg = add(s, s.rootId(), "csg", "pair", {{"operation", operation}});
+        s.setMesh(csg, boxMesh);
+        for (const auto& [name, mesh, x] : {std::tuple{"left", left, -4.0}, std::tuple{"right", right, 4.0}}) {
+            const plugin::NodeId id = add(s, csg, "mesh", name, {{"transform", translation(x, 0, 0)}, {"visible", false}});
+            s.setMesh(id, mesh);
+        }
+        const auto doc = dir / (operation + ".json");
+        REQUIRE(plugin::saveScene(s, doc));
+        ProcessRun run;
+        const Snapshot snap = viewScene(doc, {}, dir, operation + ".png", &run);
+        CAPTURE(operation, run.err);
+        if (operation == "union") {
+            CHECK(snap.stats["triangles"].get<std::size_t>() == left->triangleCount() + right->triangleCount());
+            CHECK(snap.stats["objects"].get<int>() == 2);
+        } else {
+            CHECK(snap.stats["triangles"].get<std::size_t>() == boxMesh->triangleCount());
+            CHECK(snap.stats["objects"].get<int>() == 1);
+        }
+    }
 }
 
 TEST_CASE("isolab-view scene: the scene's lights shade the view, a headlight without any", "[view][scene]") {

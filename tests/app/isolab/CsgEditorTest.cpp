@@ -421,3 +421,71 @@ TEST_CASE_METHOD(Fixture, "CsgEditor: operands under transformed groups keep the
     settle();
     CHECK(scene == combined);
 }
+
+TEST_CASE_METHOD(Fixture, "CsgEditor: a transparent union is drawn as its operands, a merge as one boundary", "[.gui]") {
+    const NodeId a = w.sphere(10, {0, 0, 0});
+    const NodeId b = w.sphere(10, {12, 0, 0});
+    // Glass (transparency 0.6) on the union; b has its own opaque red, which wins on b (as the
+    // ray tracer takes a child's material over its parent's).
+    plugin::NodeTree glass = plugin::singleNode("material", "Glass", {{"diffuse", plugin::Vec3{0.2, 0.4, 0.9}}, {"transparency", 0.6}});
+    auto addGlass = std::make_unique<plugin::AddNodeCommand>(glass);
+    auto* glassAdder = addGlass.get();
+    REQUIRE(panels.push(std::move(addGlass)));
+    const NodeId glassId = glassAdder->nodeId();
+    plugin::NodeTree red = plugin::singleNode("material", "Red", {{"diffuse", plugin::Vec3{1, 0, 0}}});
+    auto addRed = std::make_unique<plugin::AddNodeCommand>(red);
+    auto* redAdder = addRed.get();
+    REQUIRE(panels.push(std::move(addRed)));
+    REQUIRE(panels.push(std::make_unique<plugin::SetPropertyCommand>(b, "material", plugin::Value(plugin::NodeRef{redAdder->nodeId()}))));
+    settle();
+
+    auto made = w.csg->combine({a, b}, geom::CsgOperation::Union);
+    REQUIRE(made);
+    const NodeId c = *made;
+    REQUIRE(panels.push(std::make_unique<plugin::SetPropertyCommand>(c, "material", plugin::Value(plugin::NodeRef{glassId}))));
+    settle();
+    CHECK(text(scene.node(c), "operation") == "union");
+    // The union's payload is the one solid (what exports write): two spheres less their lens.
+    REQUIRE(scene.node(c).mesh);
+    const double solid = 2 * sphereVolume(10) - lensVolume(10, 10, 12);
+    CHECK(std::abs(geom::enclosedVolumeMm3(*scene.node(c).mesh) - solid) < 0.03 * solid);
+    // The view draws both operands whole (the inner surfaces of a transparent union show), not the
+    // payload: a in the union's glass, b in its own opaque red.
+    CHECK_FALSE(hasModel(view, c));
+    REQUIRE(hasModel(view, a));
+    REQUIRE(hasModel(view, b));
+    CHECK(view.modelTriangleCount(a) == static_cast<long long>(scene.node(a).mesh->triangleCount()));
+    CHECK(view.modelOpacity(a) == Approx(0.4));
+    CHECK(view.modelOpacity(b) == Approx(1.0));
+    CHECK_FALSE(visible(scene.node(a)));  // hidden as operands all the same
+
+    // Merge in the editor: the same solid, so no new mesh is computed, and the view draws the one
+    // boundary in the glass.
+    w.sceneDock->selectNode(c);
+    REQUIRE(w.csg->node() == c);
+    auto* operation = w.csg->findChild<QComboBox*>("csgOperation");
+    REQUIRE(operation);
+    REQUIRE(operation->findText("merge") >= 0);
+    const auto payload = scene.node(c).mesh;
+    operation->setCurrentText("merge");
+    w.waitPreview();
+    CHECK_FALSE(panels.livePreviewOf(c));
+    REQUIRE(w.csg->apply());
+    settle();
+    CHECK(text(scene.node(c), "operation") == "merge");
+    CHECK(w.csg->operationName() == "merge");
+    CHECK(hasModel(view, c));
+    CHECK_FALSE(hasModel(view, a));
+    CHECK_FALSE(hasModel(view, b));
+    CHECK(view.modelOpacity(c) == Approx(0.4));
+    CHECK(view.modelTriangleCount(c) == static_cast<long long>(payload->triangleCount()));
+
+    // Undo: a union again, drawn as its operands.
+    undo.undo();
+    settle();
+    CHECK(text(scene.node(c), "operation") == "union");
+    CHECK_FALSE(hasModel(view, c));
+    CHECK(hasModel(view, a));
+    CHECK(hasModel(view, b));
+    if (const char* shots = std::getenv("ISOLAB_TEST_SCREENSHOT_DIR")) w.window.captureWindow().save(QString(shots) + "/csg-union.png");
+}

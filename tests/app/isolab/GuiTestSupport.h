@@ -136,14 +136,19 @@ inline std::filesystem::path writeSphereVolume(const std::filesystem::path& dir,
 
 /// A shown main window with the plugins loaded from the build (ISOLAB_PLUGIN_PATH, set before the
 /// shared plugin host loads) and the plugin panels' error dialogs collected in @c errors.
-struct PanelsWindow {
+/// The application and the plugin path, made before the window (a base is built before members).
+struct GuiApplicationFirst {
+    GuiApplicationFirst() {
+        ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
+        guiApplication();
+    }
+};
+struct PanelsWindow : GuiApplicationFirst {
     app::MainWindow window;
     app::PluginPanels* panels = nullptr;
     app::SceneDock* sceneDock = nullptr;
     QStringList errors;
     explicit PanelsWindow(int width = 1400, int height = 900) {
-        ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
-        guiApplication();
         showWindow(window, width, height);
         panels = window.pluginPanels();
         REQUIRE(panels);
@@ -180,10 +185,9 @@ struct PanelsFixture {
 };
 
 /// A shown 1200 × 850 main window that has opened @p path and extracted its default surface.
-struct OpenWindow {
+struct OpenWindow : GuiApplicationFirst {
     app::MainWindow window;
     explicit OpenWindow(const std::filesystem::path& path) {
-        guiApplication();
         showWindow(window);
         openVolume(window, path);
         REQUIRE(waitUntil([&] { return !window.surfaceJobsRunning() && !window.document().surfaces().empty(); }));

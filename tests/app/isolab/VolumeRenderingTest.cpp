@@ -10,6 +10,8 @@
 #include <catch2/catch.hpp>
 
 #include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QImage>
 #include <QSignalSpy>
 #include <QUndoStack>
@@ -525,17 +527,23 @@ TEST_CASE("VolumeRendering: the transfer function editor adds, drags and removes
     CHECK(edited.count() == 3);
 }
 
-TEST_CASE("VolumeRendering: in the window presets and on/off are undo steps and come back from a session", "[.gui]") {
-    ::setenv("ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR, 1);
-    test::guiApplication();
+namespace {
+/// The main window on a sphere volume with the Volume rendering dock shown.
+struct DockWindow {
     test::TempDir dir;
-    const auto path = test::writeSphereVolume(dir.path());
-    test::OpenWindow w(path);
-    app::VolumeRenderingDock* dock = w.window.volumeRenderingDock();
-    REQUIRE(dock);
-    dock->show();
+    test::OpenWindow w{test::writeSphereVolume(dir.path())};
+    app::VolumeRenderingDock& dock = *w.window.volumeRenderingDock();
+    DockWindow() { dock.show(); }
+};
+}  // namespace
+
+TEST_CASE("VolumeRendering: in the window presets and on/off are undo steps and come back from a session", "[.gui]") {
+    DockWindow d;
+    test::OpenWindow& w = d.w;
+    app::VolumeRenderingDock* dock = &d.dock;
     QUndoStack& undo = *w.window.undoStack();
     app::SurfaceView& view = *w.window.surfaceView();
+    const std::filesystem::path& dir = d.dir.path();
     CHECK_FALSE(dock->settings().enabled);
     CHECK_FALSE(dock->settings().preset.empty());  // the dataset's default preset
     const auto before = dock->settings();
@@ -578,4 +586,76 @@ TEST_CASE("VolumeRendering: in the window presets and on/off are undo steps and 
     CHECK(again.volumeRenderingDock()->settings() == lung);
     CHECK(again.surfaceView()->volumeRenderingStatus().shown);
     CHECK(again.volumeRenderingDock()->datasetKey() == dock->datasetKey());
+}
+
+TEST_CASE("VolumeRendering: the crop box is dragged by its handles in the 3-D view, clip planes by rows, each an undo step", "[.gui]") {
+    DockWindow d;
+    test::OpenWindow& w = d.w;
+    app::VolumeRenderingDock* dock = &d.dock;
+    QUndoStack& undo = *w.window.undoStack();
+    app::SurfaceView& view = *w.window.surfaceView();
+    dock->setRenderingEnabled(true);
+    REQUIRE(view.volumeRenderingStatus().shown);
+    // Cropping on, the box a little inside the volume's bounds.
+    const auto bounds = view.volumeRenderingStatus().boundsMm;
+    VolumeRenderingSettings s = dock->settings();
+    s.cropping = true;
+    for (int a = 0; a < 3; ++a) {
+        s.cropMm[static_cast<std::size_t>(2 * a)] = bounds[static_cast<std::size_t>(2 * a)] + 2;
+        s.cropMm[static_cast<std::size_t>(2 * a + 1)] = bounds[static_cast<std::size_t>(2 * a + 1)] - 2;
+    }
+    dock->changeSettings(s, "crop");
+    CHECK_FALSE(view.cropHandlesShown());
+
+    // The handles: shown at the settings' box.
+    dock->cropHandlesBox()->click();
+    test::settle();
+    REQUIRE(view.cropHandlesShown());
+    for (std::size_t i = 0; i < 6; ++i) CHECK(view.cropHandlesBounds()[i] == Approx(s.cropMm[i]).margin(1e-9));
+
+    // Drag the +x (patient left) face's handle 12 mm towards the centre, as the camera shows x.
+    const auto& b = s.cropMm;
+    const geom::Point3 face{b[1], (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
+    const geom::Point3 inward{b[1] - 12, face.y, face.z};
+    const int steps = undo.count();
+    test::gui::drag(view.renderWidget(), view.widgetPosition(face), view.widgetPosition(inward), Qt::LeftButton);
+    test::settle();
+    const auto dragged = dock->settings().cropMm;
+    CAPTURE(dragged[0], dragged[1], b[1]);
+    CHECK(undo.count() == steps + 1);
+    CHECK(undo.undoText().toStdString() == "Volume crop box");
+    CHECK(dragged[1] == Approx(b[1] - 12).margin(1.0));
+    for (std::size_t i : {0, 2, 3, 4, 5}) CHECK(dragged[i] == Approx(b[i]).margin(1e-6));
+    saveShot(w.window.captureWindow(), "volume-rendering-crop-handles.png");
+    undo.undo();
+    test::settle();
+    CHECK(dock->settings().cropMm == b);
+    CHECK(view.cropHandlesBounds()[1] == Approx(b[1]).margin(1e-9));  // the handles follow the undo
+
+    // Clip planes in two rows: keep x ≥ 0 and z ≤ 5, one undo step each (and one for the position).
+    auto* axis0 = dock->findChild<QComboBox*>("clipAxis0");
+    auto* axis1 = dock->findChild<QComboBox*>("clipAxis1");
+    auto* position1 = dock->findChild<QDoubleSpinBox*>("clipPosition1");
+    REQUIRE(axis0);
+    REQUIRE(axis1);
+    REQUIRE(position1);
+    const int before = undo.index();  // (the crop drag undone: the next step replaces it)
+    axis0->setCurrentIndex(1);   // keep x ≥
+    axis1->setCurrentIndex(6);   // keep z ≤
+    position1->setValue(5);
+    CHECK(undo.index() == before + 3);
+    const auto& planes = dock->settings().clipPlanes;
+    REQUIRE(planes.size() == 2);
+    CHECK(planes[0].normal == std::array<double, 3>{1, 0, 0});
+    CHECK(planes[1].normal == std::array<double, 3>{0, 0, -1});
+    CHECK(planes[1].originMm[2] == 5);
+    CHECK(view.volumeRenderingStatus().error.empty());
+    undo.undo();
+    undo.undo();
+    REQUIRE(dock->settings().clipPlanes.size() == 1);
+    CHECK(axis1->currentIndex() == 0);  // the rows follow the undo
+
+    // Off: the handles go.
+    dock->cropHandlesBox()->click();
+    CHECK_FALSE(view.cropHandlesShown());
 }

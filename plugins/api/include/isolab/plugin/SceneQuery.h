@@ -127,6 +127,17 @@ struct CsgOperands {
 Result<CsgOperands> csgOperands(const Scene& scene, NodeId csg);
 std::string csgOperationName(geom::CsgOperation operation);
 std::optional<geom::CsgOperation> parseCsgOperation(const std::string& name);
+/// A csg node whose operation is "union": POV-Ray's union keeps every operand's surface, inner
+/// ones included (a transparent union shows them), where "merge" is the one boundary of the solid.
+/// Both are the same solid, so its mesh payload (what exports write) is the boolean union; the
+/// views draw its operands instead (shownInViews).
+bool isCsgUnion(const Node& node);
+/// Whether the views draw this node's mesh: it is shown in the scene (shownInScene), or it is an
+/// operand of a csg union that is itself drawn or an operand of a drawn union (the CSG editor
+/// hides operands, and that flag is ignored there, as the renderers ignore it). Never a csg union
+/// itself (its operands stand for it) nor an operand of another csg (its owner's mesh
+/// stands for it).
+bool shownInViews(const Scene& scene, NodeId id);
 
 // --- walking and checking ---
 
