@@ -239,10 +239,9 @@ void sampleScalar(const Volume& volume, SliceImage& image, int threads) {
         if (alongAxis >= 0) {
             const ColumnMap columns = columnMap(v0[alongAxis], step[alongAxis], volume.dims()[static_cast<std::size_t>(alongAxis)], image.width);
             volume.visit([&](const auto* data) {
-                // About 1 ns a pixel on one core: below a few megapixels, a second worker costs
-                // more than it saves (bench/reslice: 512² axial 0.25 ms on one thread, 1.7 ms on two
-                // std::threads).
-                constexpr std::size_t kPixelsPerThread = std::size_t(2) << 20;
+                // About 1 ns a pixel on one core. The bands run on the TBB pool (no thread start),
+                // so from 128 Ki pixels on a second worker pays: a 512² slice takes two.
+                constexpr std::size_t kPixelsPerThread = std::size_t(1) << 17;
                 const int n = std::min(threadCount(threads, image.height), static_cast<int>(std::max<std::size_t>(1, count / kPixelsPerThread)));
                 forRowBands(image.height, n, [&](int y0, int y1) {
                     std::vector<float> line;  // the band's scratch row
