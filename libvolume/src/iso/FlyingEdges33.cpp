@@ -103,12 +103,14 @@ public:
             const double c = std::ceil(m_level);
             m_threshold = static_cast<int64_t>(std::clamp(c, -9.0e18, 9.0e18));
         }
-        const auto& g = volume.geometry;
+        const bool whole = seams && seams->whole;
+        const auto& g = whole ? *seams->whole : volume.geometry;
+        const int64_t first = whole ? seams->firstSlice : 0, slices = whole ? seams->wholeSlices : m_nz;
         m_slicePositions.resize(u(m_nz));
         m_jacobianInverseT.resize(u(m_nz));
         for (int64_t k = 0; k < m_nz; ++k) {
-            m_slicePositions[u(k)] = g.patientFromVoxel(0, 0, double(k));
-            m_jacobianInverseT[u(k)] = g.jacobian(k, m_nz).inverse().transposed();
+            m_slicePositions[u(k)] = g.patientFromVoxel(0, 0, double(first + k));
+            m_jacobianInverseT[u(k)] = g.jacobian(first + k, slices).inverse().transposed();
         }
         m_rowStep = g.direction.column(0) * g.spacingMm[0];
         m_columnStep = g.direction.column(1) * g.spacingMm[1];

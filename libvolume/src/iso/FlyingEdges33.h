@@ -19,6 +19,12 @@ struct Mc33Slab {
     /// Filled: (slab-local edge id (i + nx·(j + ny·k))·3 + axis, vertex) for the x and y edge
     /// vertices of slice 0 and of slice nz - 1.
     std::vector<std::pair<uint64_t, uint32_t>> firstPlane, lastPlane;
+    /// Optional: the whole volume's geometry, the slab's first slice in it and its slice count.
+    /// Positions and gradient Jacobians then come from the whole volume at slice firstSlice + k,
+    /// bit for bit the in-memory ones (a gapped volume's seam slices keep their central
+    /// differences across the seam). Null: the slab's own geometry.
+    const VolumeGeometry* whole = nullptr;
+    int64_t firstSlice = 0, wholeSlices = 0;
 };
 
 /// extractIsosurface with MC33 on a slab (see above); fails like extractIsosurface.
