@@ -6,7 +6,7 @@
 add_library(isolab_builtin STATIC
   src/VolumeParameters.cpp src/VolumeAlgorithms.cpp src/ImplicitAlgorithm.cpp
   src/ImplicitSpec.cpp src/VolumeInfoJson.cpp src/SegmentationAlgorithms.cpp
-  src/DicomNetworkAlgorithms.cpp)
+  src/DicomNetworkAlgorithms.cpp src/PieceAlgorithms.cpp)
 add_library(isolab::builtin ALIAS isolab_builtin)
 target_include_directories(isolab_builtin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # isolab::plugin_shared: the one spec reader (the implicit spec).

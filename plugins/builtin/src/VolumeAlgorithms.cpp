@@ -69,7 +69,15 @@ std::string levelText(double level) {
     return s.str();
 }
 
+}  // namespace
+
+ParameterSpec pieceParameter();  // PieceAlgorithms.cpp
+Result<RunOutput> runIsoPiece(const ParameterValues& values, Context& context, const std::string& owner);
+
+namespace {
+
 Result<RunOutput> runIso(const ParameterValues& values, Context& context) {
+    if (values.has("piece")) return runIsoPiece(values, context, kIsoId);
     const fs::path path = values.getString("input");
     const double level = values.getDouble("level");
     auto post = postOptionsOf(values, kIsoId);
@@ -107,6 +115,9 @@ std::unique_ptr<Algorithm> isoAlgorithm() {
                        "A volume larger than --max-memory is streamed from disk in slabs (uncompressed .nii, raw .nrrd/.nhdr,\n"
                        "raw .mha/.mhd) with the same result as in memory. Post-processing runs after extraction: --largest,\n"
                        "then --smooth, then --decimate; each keeps a watertight mesh watertight.\n"
+                       "--piece I/N writes piece I of N (I from 0) as a piece file for 'merge', reading only its slices of a\n"
+                       "raw file; its JSON keys: piece {index, count}, layers, dims, level, method, triangles, vertices,\n"
+                       "shared_vertices, output, seconds {extract, write}.\n"
                        "JSON keys: level, method, streamed, triangles, vertices, area_mm2, volume_mm3, watertight, manifold,\n"
                        "components, boundary_edges, euler_characteristic, centroid_mm, postprocess, seconds {load, extract, write},\n"
                        "output, warnings."};
@@ -115,7 +126,7 @@ std::unique_ptr<Algorithm> isoAlgorithm() {
         meshOutputParameter(),
         param::choice("method", {"mc33", "mc"}, "mc33")
             .withHelp("mc33: Marching Cubes 33 (the topology of the trilinear interpolant); mc: Lorensen & Cline"),
-        param::boolean("normals", true).withHelp("gradient normals on the vertices"), addToSceneParameter()};
+        param::boolean("normals", true).withHelp("gradient normals on the vertices"), addToSceneParameter(), pieceParameter()};
     return makeAlgorithm(std::move(info),
                          concat({{volumeInputParameter()}, own, volumeChoiceParameters(), resourceParameters(), postProcessingParameters()}),
                          &runIso);
@@ -189,6 +200,8 @@ void registerSegmentationAlgorithms(Registrar& registrar);  // SegmentationAlgor
 std::vector<std::string> segmentationVerbs();
 void registerDicomNetworkAlgorithms(Registrar& registrar);  // DicomNetworkAlgorithms.cpp
 std::vector<std::string> dicomNetworkVerbs();
+std::unique_ptr<Algorithm> mergeAlgorithm();  // PieceAlgorithms.cpp
+std::vector<std::string> pieceVerbs();
 
 void registerBuiltinAlgorithms(Registrar& registrar) {
     registrar.addAlgorithm(infoAlgorithm());
@@ -197,12 +210,14 @@ void registerBuiltinAlgorithms(Registrar& registrar) {
     registrar.addAlgorithm(implicitAlgorithm());
     registerSegmentationAlgorithms(registrar);
     registerDicomNetworkAlgorithms(registrar);
+    registrar.addAlgorithm(mergeAlgorithm());
 }
 
 std::vector<std::string> builtinVerbs() {
     std::vector<std::string> verbs{"info", "iso", "slice", "implicit"};
     for (const auto& v : segmentationVerbs()) verbs.push_back(v);
     for (const auto& v : dicomNetworkVerbs()) verbs.push_back(v);
+    for (const auto& v : pieceVerbs()) verbs.push_back(v);
     return verbs;
 }
 

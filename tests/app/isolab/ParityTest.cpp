@@ -109,6 +109,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"volume.iso", {{"input", (data / "sphere-48.nii.gz").string()}, {"level", "0.5"}, {"smooth", "2"}, {"largest", "true"}}},
         {"volume.slice", {{"input", (data / "sphere-48.nii.gz").string()}, {"axis", "coronal"}, {"window", "1"}, {"wl", "0.5"}}},
         {"volume.implicit", {{"spec", (dir / "two.implicit.json").string()}, {"resolution", "1"}}},
+        {"volume.merge", {{"input", (dir / "pieces").string()}}},
         // Segmentation: a grown segment, measured and meshed from the label map written below.
         {"volume.segment", {{"input", (data / "sphere-48.nii.gz").string()}, {"tool", "grow"}, {"seed", "0,0,0"}, {"lower", "500"}, {"upper", "2000"}, {"label", "3"}}},
         {"volume.segment_stats", {{"input", (data / "sphere-48.nii.gz").string()}, {"labels", (dir / "labels.nrrd").string()}}},
@@ -160,6 +161,15 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
                                              {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
         INFO(labels.err);
         REQUIRE(labels.status == 0);
+    }
+    // volume.merge stitches the pieces of `iso --piece`: two of the sphere.
+    std::filesystem::create_directories(dir / "pieces");
+    for (const char* piece : {"0/2", "1/2"}) {
+        const auto made = test::runProcess(ISOLAB_CLI, {"iso", (data / "sphere-48.nii.gz").string(), "--level", "0.5", "--piece", piece, "-o",
+                                                        (dir / "pieces" / (std::string("p") + piece[0] + ".ply")).string()},
+                                           {{"ISOLAB_PLUGIN_PATH", ISOLAB_PLUGIN_DIR}});
+        INFO(made.err);
+        REQUIRE(made.status == 0);
     }
     writeText(dir / "cube.obj", "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n"
                                 "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
