@@ -58,10 +58,17 @@ void Torus::crossings(const Ray& ray, double tMin, Out& out) const {
     lo = std::max(lo, tMin * len - tc);
     if (ray.tMax < kInfinity) hi = std::min(hi, ray.tMax * len - tc);
     if (!(lo < hi)) return;
+    // Within the slab the torus lies in the ring R − r <= ρ <= R + r about the axis; ρ² along the
+    // chord is convex in s, so the chord misses the ring when both ends are inside the hole, or when
+    // its point nearest the axis is outside the ring.
+    auto rho2 = [&](double s) { return (o.x + s * d.x) * (o.x + s * d.x) + (o.y + s * d.y) * (o.y + s * d.y); };
+    const double inner = std::max(0.0, m_major - slab), outer = m_major + slab;
+    if (std::max(rho2(lo), rho2(hi)) < inner * inner) return;
+    const double dxy = d.x * d.x + d.y * d.y;
+    if (dxy > 0 && rho2(std::clamp(-(o.x * d.x + o.y * d.y) / dxy, lo, hi)) > outer * outer) return;
     const double R2 = m_major * m_major;
     const double k = dot(o, d);
     const double g = dot(o, o) + R2 - m_minor * m_minor;
-    const double dxy = d.x * d.x + d.y * d.y;
     const double c[5]{g * g - 4 * R2 * (o.x * o.x + o.y * o.y),
                                 4 * k * g - 8 * R2 * (o.x * d.x + o.y * d.y),
                                 4 * k * k + 2 * g - 4 * R2 * dxy,
