@@ -13,6 +13,7 @@
 #   (OCCT itself is Debian's build, not instrumented: AFL sees and ASan checks our wrapper only)
 # and for the BVH reader: ninja fuzz_bvh; afl-fuzz -i tests/fuzz/corpus-bvh ... fuzz_bvh @@
 # and for the DICOMweb parsers: ninja fuzz_net; afl-fuzz -i tests/fuzz/corpus-net ... fuzz_net @@
+# and for the isosurface piece files: ninja fuzz_pieces; afl-fuzz -i tests/fuzz/corpus-pieces ... fuzz_pieces @@
 add_library(isolab_fuzz_targets STATIC FuzzTargets.cpp)
 target_link_libraries(isolab_fuzz_targets PUBLIC isolab::volume isolab::geom PRIVATE isolab_warnings)
 
@@ -42,13 +43,18 @@ add_library(isolab_fuzz_net_targets STATIC FuzzNetTargets.cpp)
 target_include_directories(isolab_fuzz_net_targets PRIVATE ${PROJECT_SOURCE_DIR}/libvolume/src)
 target_link_libraries(isolab_fuzz_net_targets PUBLIC isolab::volume PRIVATE nlohmann_json::nlohmann_json isolab_warnings)
 
+# The isosurface piece files (libvolume's readPieceFile, IsoPieces.h): fuzz_pieces, corpus in
+# corpus-pieces/. writeFuzzInput lives with the mesh target.
+add_library(isolab_fuzz_piece_targets STATIC FuzzPieceTargets.cpp)
+target_link_libraries(isolab_fuzz_piece_targets PUBLIC isolab::volume isolab_fuzz_mesh_targets PRIVATE isolab_warnings)
+
 add_executable(test_fuzz_corpus FuzzCorpusTest.cpp)
 target_link_libraries(test_fuzz_corpus PRIVATE isolab_test_main isolab_fuzz_targets isolab_fuzz_mesh_targets isolab_fuzz_scene_targets
-  isolab_fuzz_step_targets isolab_fuzz_bvh_targets isolab_fuzz_net_targets isolab_warnings)
+  isolab_fuzz_step_targets isolab_fuzz_bvh_targets isolab_fuzz_net_targets isolab_fuzz_piece_targets isolab_warnings)
 target_compile_definitions(test_fuzz_corpus PRIVATE ISOLAB_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
   ISOLAB_FUZZ_MESH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-mesh" ISOLAB_FUZZ_SCENE_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-scene"
   ISOLAB_FUZZ_STEP_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-step" ISOLAB_FUZZ_BVH_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-bvh"
-  ISOLAB_FUZZ_NET_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-net")
+  ISOLAB_FUZZ_NET_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-net" ISOLAB_FUZZ_PIECE_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus-pieces")
 catch_discover_tests(test_fuzz_corpus EXTRA_ARGS --warn NoTests TEST_PREFIX "fuzz: " PROPERTIES LABELS "fuzz")
 
 option(ISOLAB_FUZZ "Build the fuzz_readers harness (AFL++ afl-g++, or clang libFuzzer)" OFF)
@@ -77,4 +83,6 @@ if(ISOLAB_FUZZ)
   isolab_fuzzer(fuzz_bvh isolab_fuzz_bvh_targets isolab::fuzz::runBvhOne)
   # The DICOMweb parsers: `ninja fuzz_net` (libvolume).
   isolab_fuzzer(fuzz_net isolab_fuzz_net_targets isolab::fuzz::runNetOne)
+  # The isosurface piece files: `ninja fuzz_pieces` (libvolume).
+  isolab_fuzzer(fuzz_pieces isolab_fuzz_piece_targets isolab::fuzz::runPieceOne)
 endif()

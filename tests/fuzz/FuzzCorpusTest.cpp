@@ -54,3 +54,7 @@ TEST_CASE("fuzz BVH corpus: every stored input is read or rejected with a messag
 TEST_CASE("fuzz DICOMweb corpus: every multipart body and QIDO-RS answer is parsed or refused with a message", "[fuzz]") {
     replayCorpus(ISOLAB_FUZZ_NET_CORPUS, isolab::fuzz::runNetOne);
 }
+
+TEST_CASE("fuzz piece corpus: every stored piece file is read or rejected with a message naming the file", "[fuzz]") {
+    replayCorpus(ISOLAB_FUZZ_PIECE_CORPUS, isolab::fuzz::runPieceOne);
+}

@@ -58,4 +58,9 @@ int runBvhOne(const uint8_t* data, std::size_t size, const std::filesystem::path
 /// the JSON gives. No files: @p scratchDir is not used.
 int runNetOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
 
+/// The piece file target (FuzzPieceTargets.cpp, libvolume's readPieceFile): the first byte is
+/// ignored, the rest is a piece file. A failure must name the file; a piece that reads must be
+/// self-consistent, write and read back the same, and merge alone or be refused with a message.
+int runPieceOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
+
 }  // namespace isolab::fuzz
