@@ -43,9 +43,9 @@ bool isAmbiguous(int mask, const std::array<int, 4>& q) {
     return in(q[0]) == in(q[2]) && in(q[1]) == in(q[3]) && in(q[0]) != in(q[1]);
 }
 
-/// Small union-find over at most 32 elements.
+/// Small union-find over at most 64 elements.
 struct UnionFind {
-    std::array<int8_t, 32> parent{};
+    std::array<int8_t, 64> parent{};
     explicit UnionFind(int n) { for (int i = 0; i < n; ++i) parent[u(i)] = static_cast<int8_t>(i); }
     int find(int x) {
         while (parent[u(x)] != x) x = parent[u(x)] = parent[u(parent[u(x)])];
@@ -268,75 +268,205 @@ unsigned mc33FaceBits(int mask, const std::array<double, 8>& f) {
     return bits;
 }
 
+namespace {
+
+/// A slice z = t of the interior sweep, with u = 1 − t kept apart so that events within rounding of
+/// either end stay distinct (values from 2^-100 to 2^100 put saddles there).
+struct SweepEvent {
+    double t = 0, u = 1;
+    int source = -2;  ///< the square corner crossing zero there, kSweepBoundary (t = 0, 1) or kSweepSaddle
+    /// The slice can join what neither neighbouring interval joins (several corners at zero, the
+    /// saddle test zero at a corner's crossing, a double root): looked at on its own.
+    bool special = false;
+};
+constexpr int kSweepBoundary = -2, kSweepSaddle = -1;
+
+/// Roots in (0, 1) of the slice saddle test Q(t) = p0·p2 − p1·p3 = qa·t² + qb·t + qc, with
+/// p_r = (1 − t)·lo_r + t·hi_r; q1 = Q(1). Near its vertex Q is evaluated in product form, whose
+/// accuracy does not suffer from the cancellation in b² − 4ac: a saddle within 1e-6 of the level
+/// makes two roots a few 1e-9 apart there. Roots close to 0 or 1 come from Vieta (products qc / qa
+/// in t, q1 / qa in u = 1 − t), so a root at 2^-80 from a face keeps its distance.
+int saddleRoots(double qa, double qb, double qc, double q1, const std::array<double, 4>& lo, const std::array<double, 4>& hi,
+                std::array<SweepEvent, 2>& out) {
+    std::array<double, 2> r{};
+    int n = 0;
+    if (qa == 0) {
+        if (qb == 0) return 0;
+        r[0] = -qc / qb;
+        n = 1;
+    } else {
+        const double vertex = -qb / (2 * qa);
+        if (vertex > -0.5 && vertex < 1.5) {
+            std::array<double, 4> p{};
+            for (int s = 0; s < 4; ++s) p[u(s)] = (1 - vertex) * lo[u(s)] + vertex * hi[u(s)];
+            const double d = -(p[0] * p[2] - p[1] * p[3]) / qa;
+            if (!(d >= 0)) return 0;
+            const double h = std::sqrt(d);
+            r = {vertex - h, vertex + h};
+            n = h == 0 ? 1 : 2;
+        } else {
+            const double disc = qb * qb - 4 * qa * qc;
+            if (!(disc >= 0)) return 0;
+            const double w = -0.5 * (qb + (qb >= 0 ? std::sqrt(disc) : -std::sqrt(disc)));
+            if (w == 0) return 0;
+            r = {std::min(w / qa, qc / w), std::max(w / qa, qc / w)};
+            n = 2;
+        }
+    }
+    int kept = 0;
+    for (int i = 0; i < n; ++i) {
+        double t = r[u(i)], w = 1 - t;
+        const double other = n == 2 ? r[u(1 - i)] : 0.0;
+        if (n == 2 && std::abs(t) < 0.25 && std::abs(other) >= 0.25) t = qc / qa / other, w = 1 - t;
+        if (n == 2 && std::abs(w) < 0.25 && std::abs(1 - other) >= 0.25) w = q1 / qa / (1 - other), t = 1 - w;
+        if (n == 1 && qa == 0 && std::abs(w) < 0.25) w = q1 / qb, t = 1 - w;  // linear: Q = q1 − qb·u
+        if (t > 0.0 && w > 0.0) out[u(kept++)] = {t, w, kSweepSaddle, n == 1 && qa != 0};
+    }
+    return kept;
+}
+
+}  // namespace
+
 std::array<int8_t, 8> mc33InteriorComponents(const std::array<double, 8>& f, double sign) {
     // Slices z = t are squares with corners s = 0..3 at cube corners (0, 1, 3, 2) + 4t; each corner
-    // value is linear in t and the slice's saddle test ad − bc is quadratic in t.
+    // value is linear in t and the slice's saddle test Q = p0·p2 − p1·p3 is quadratic in t. The
+    // set's slice topology is constant between events (a corner value or Q crossing zero): the
+    // sweep looks at every event slice and at one slice inside every interval, joining consecutive
+    // slices through corners in both. Event slices matter for the closed set, which can join there
+    // alone (a body saddle exactly at the level; two corners reaching it together). Their zeros stay
+    // exact: corner values at a corner's own crossing come from a 2×2 determinant, and a root of Q
+    // at a corner crossing where Q is exactly zero is that crossing (Vieta gives the other root).
     static constexpr std::array<int, 4> kSquare{0, 1, 3, 2};
-    std::array<double, 4> a{}, slope{};
+    const bool closed = sign > 0;
+    double largest = 0;
+    for (double v : f) largest = std::max(largest, std::abs(v));
+    // Products of up to four values must stay in range: past 2^±200 a power-of-two scale (exact) brings them back.
+    const int scale = std::isfinite(largest) && largest > 0 && (largest > 0x1p200 || largest < 0x1p-200) ? -std::ilogb(largest) : 0;
+    std::array<double, 4> lo{}, hi{};
     for (int s = 0; s < 4; ++s) {
-        a[u(s)] = sign * f[u(kSquare[u(s)])];
-        slope[u(s)] = sign * f[u(kSquare[u(s)] + 4)] - a[u(s)];
+        lo[u(s)] = sign * f[u(kSquare[u(s)])];
+        hi[u(s)] = sign * f[u(kSquare[u(s)] + 4)];
+        if (scale != 0) lo[u(s)] = std::ldexp(lo[u(s)], scale), hi[u(s)] = std::ldexp(hi[u(s)], scale);
     }
-    std::array<double, 8> events{};
+    auto in = [closed](double p) { return closed ? p >= 0 : p > 0; };
+    auto saddleTest = [](const std::array<double, 4>& p) { return p[0] * p[2] - p[1] * p[3]; };
+
+    std::array<SweepEvent, 10> events{};
     int eventCount = 0;
-    events[u(eventCount++)] = 0.0;
-    events[u(eventCount++)] = 1.0;
-    auto addEvent = [&](double t) {
-        if (t > 0.0 && t < 1.0 && std::isfinite(t)) events[u(eventCount++)] = t;
-    };
+    events[u(eventCount++)] = {0.0, 1.0, kSweepBoundary};
+    events[u(eventCount++)] = {1.0, 0.0, kSweepBoundary};
     for (int s = 0; s < 4; ++s)
-        if (slope[u(s)] != 0) addEvent(-a[u(s)] / slope[u(s)]);
+        if ((lo[u(s)] < 0 && hi[u(s)] > 0) || (lo[u(s)] > 0 && hi[u(s)] < 0)) {
+            const double t = lo[u(s)] / (lo[u(s)] - hi[u(s)]), w = hi[u(s)] / (hi[u(s)] - lo[u(s)]);
+            if (t > 0.0 && w > 0.0) events[u(eventCount++)] = {t, w, s};
+        }
+    // Corner values on an event's slice, up to a positive factor.
+    auto sliceValues = [&](const SweepEvent& e, std::array<double, 4>& p) {
+        if (e.source >= 0) {
+            // At t = lo_c / (lo_c − hi_c): p_r · (lo_c − hi_c) = lo_c·hi_r − lo_r·hi_c, zero for r = c.
+            const int c = e.source;
+            const double orientation = lo[u(c)] > hi[u(c)] ? 1.0 : -1.0;
+            for (int r = 0; r < 4; ++r) p[u(r)] = orientation * (lo[u(c)] * hi[u(r)] - lo[u(r)] * hi[u(c)]);
+        } else {
+            for (int r = 0; r < 4; ++r) p[u(r)] = e.u * lo[u(r)] + e.t * hi[u(r)];
+            if (e.source == kSweepBoundary) p = e.t == 0.0 ? lo : hi;
+        }
+    };
+
+    // The saddle test's coefficients and its roots in (0, 1).
+    std::array<double, 4> slope{};
+    for (int s = 0; s < 4; ++s) slope[u(s)] = hi[u(s)] - lo[u(s)];
     const double qa = slope[0] * slope[2] - slope[1] * slope[3];
-    const double qb = a[0] * slope[2] + a[2] * slope[0] - a[1] * slope[3] - a[3] * slope[1];
-    const double qc = a[0] * a[2] - a[1] * a[3];
-    if (qa != 0) {
-        const double disc = qb * qb - 4 * qa * qc;
-        if (disc >= 0) {
-            const double r = std::sqrt(disc);
-            // Numerically stable pair of roots.
-            const double w = -0.5 * (qb + (qb >= 0 ? r : -r));
-            if (w != 0) {
-                addEvent(w / qa);
-                addEvent(qc / w);
-            } else {
-                addEvent(0.0);
-            }
-        }
-    } else if (qb != 0) {
-        addEvent(-qc / qb);
-    }
-    for (int n = 1; n < eventCount; ++n)  // insertion sort: at most 8 events
-        for (int m = n; m > 0 && events[u(m)] < events[u(m - 1)]; --m) std::swap(events[u(m)], events[u(m - 1)]);
-    const int intervals = eventCount - 1;
-    UnionFind uf(4 * intervals);
-    std::array<bool, 4> previous{}, first{}, last{};
-    for (int iv = 0; iv < intervals; ++iv) {
-        const double t = 0.5 * (events[u(iv)] + events[u(iv + 1)]);
+    const double qb = lo[0] * slope[2] + lo[2] * slope[0] - lo[1] * slope[3] - lo[3] * slope[1];
+    const double qc = saddleTest(lo);
+    const double q1 = saddleTest(hi);
+    const bool saddleAlwaysZero = qa == 0 && qb == 0 && qc == 0 && q1 == 0;
+    std::array<SweepEvent, 2> saddles{};
+    const int rootCount = saddleRoots(qa, qb, qc, q1, lo, hi, saddles);
+    std::array<bool, 2> keep{true, true};
+    const int cornerEvents = eventCount;
+    for (int n = 2; n < cornerEvents; ++n) {
         std::array<double, 4> p{};
-        std::array<bool, 4> in{};
-        for (int s = 0; s < 4; ++s) {
-            p[u(s)] = a[u(s)] + slope[u(s)] * t;
-            in[u(s)] = p[u(s)] > 0;
+        sliceValues(events[u(n)], p);
+        bool seen = false;  // corners crossing together: one slice
+        for (int m = 2; m < n; ++m)
+            if (events[u(m)].t == events[u(n)].t && events[u(m)].u == events[u(n)].u) seen = events[u(m)].special = true;
+        if (seen || saddleTest(p) != 0) continue;
+        events[u(n)].special = true;
+        if (rootCount == 0) continue;
+        // Q vanishes exactly at this crossing: the nearer computed root is it.
+        const double tc = events[u(n)].t;
+        int nearest = -1;
+        for (int r = 0; r < rootCount; ++r)
+            if (keep[u(r)] && (nearest < 0 || std::abs(saddles[u(r)].t - tc) < std::abs(saddles[u(nearest)].t - tc))) nearest = r;
+        if (nearest < 0) continue;
+        keep[u(nearest)] = false;
+        // A double root there when Q'(tc) = 2·qa·tc + qb is zero too (scaled by lo_c − hi_c, exact).
+        const int c = events[u(n)].source;
+        const bool doubleRoot = 2 * qa * lo[u(c)] + qb * (lo[u(c)] - hi[u(c)]) == 0;
+        if (doubleRoot && rootCount == 2) keep[u(1 - nearest)] = false;
+        if (rootCount == 2 && keep[u(1 - nearest)] && qa != 0) {
+            const double other = qc / (qa * tc);  // Vieta: the product of the roots is qc / qa
+            if (other > 0.0 && other < 1.0) saddles[u(1 - nearest)] = {other, 1 - other, kSweepSaddle};
+            else keep[u(1 - nearest)] = false;
         }
+    }
+    for (int r = 0; r < rootCount; ++r)
+        if (keep[u(r)]) events[u(eventCount++)] = saddles[u(r)];
+
+    // Sort by t, then by u downwards (ties in t near 1); merge equal slices, keeping the exact kind.
+    auto before = [](const SweepEvent& a, const SweepEvent& b) { return a.t < b.t || (a.t == b.t && a.u > b.u); };
+    for (int n = 1; n < eventCount; ++n)
+        for (int m = n; m > 0 && before(events[u(m)], events[u(m - 1)]); --m) std::swap(events[u(m)], events[u(m - 1)]);
+    int unique = 0;
+    for (int n = 0; n < eventCount; ++n) {
+        SweepEvent& last = events[u(unique > 0 ? unique - 1 : 0)];
+        if (unique > 0 && events[u(n)].t == last.t && events[u(n)].u == last.u) {
+            const bool special = last.special || events[u(n)].special || last.source != events[u(n)].source;
+            if (last.source == kSweepSaddle || events[u(n)].source == kSweepBoundary) last = events[u(n)];
+            last.special = special;
+            continue;
+        }
+        events[u(unique++)] = events[u(n)];
+    }
+
+    UnionFind uf(4 * (2 * unique - 1));
+    std::array<bool, 4> previous{};
+    int slice = 0;
+    auto addSlice = [&](const std::array<double, 4>& p, bool saddleAtZero) {
+        const int base = 4 * slice;
+        std::array<bool, 4> inside{};
+        for (int s = 0; s < 4; ++s) inside[u(s)] = in(p[u(s)]);
         for (int s = 0; s < 4; ++s)
-            if (in[u(s)] && in[u((s + 1) % 4)]) uf.unite(4 * iv + s, 4 * iv + (s + 1) % 4);
-        // Asymptotic decider within the slice.
-        if (in[0] && in[2] && !in[1] && !in[3] && p[0] * p[2] > p[1] * p[3]) uf.unite(4 * iv, 4 * iv + 2);
-        if (in[1] && in[3] && !in[0] && !in[2] && p[1] * p[3] > p[0] * p[2]) uf.unite(4 * iv + 1, 4 * iv + 3);
-        if (iv > 0)
+            if (inside[u(s)] && inside[u((s + 1) % 4)]) uf.unite(base + s, base + (s + 1) % 4);
+        // Asymptotic decider within the slice: the saddle value has the sign of ±Q.
+        const double q = saddleAtZero || saddleAlwaysZero ? 0.0 : saddleTest(p);
+        if (inside[0] && inside[2] && !inside[1] && !inside[3] && in(q)) uf.unite(base, base + 2);
+        if (inside[1] && inside[3] && !inside[0] && !inside[2] && in(-q)) uf.unite(base + 1, base + 3);
+        if (slice > 0)
             for (int s = 0; s < 4; ++s)
-                if (in[u(s)] && previous[u(s)]) uf.unite(4 * (iv - 1) + s, 4 * iv + s);
-        if (iv == 0) first = in;
-        last = in;
-        previous = in;
+                if (inside[u(s)] && previous[u(s)]) uf.unite(base - 4 + s, base + s);
+        previous = inside;
+        ++slice;
+    };
+    for (int n = 0; n < unique; ++n) {
+        std::array<double, 4> p{};
+        // Other event slices join only what a neighbouring interval joins too (the open set never more).
+        if (events[u(n)].source == kSweepBoundary || (closed && events[u(n)].special)) {
+            sliceValues(events[u(n)], p);
+            addSlice(p, events[u(n)].source == kSweepSaddle);
+        }
+        if (n + 1 == unique) break;
+        const double t = 0.5 * (events[u(n)].t + events[u(n + 1)].t), w = 0.5 * (events[u(n)].u + events[u(n + 1)].u);
+        for (int r = 0; r < 4; ++r) p[u(r)] = w * lo[u(r)] + t * hi[u(r)];
+        addSlice(p, false);
     }
     std::array<int8_t, 8> label{};
     label.fill(-1);
+    const int top = 4 * (slice - 1);
     for (int s = 0; s < 4; ++s) {
-        const int bottom = kSquare[u(s)], top = bottom + 4;
-        // A corner whose value rounds onto an event keeps its own label (its face patch still joins it).
-        if (sign * f[u(bottom)] > 0) label[u(bottom)] = static_cast<int8_t>(first[u(s)] ? uf.find(s) : 32 + bottom);
-        if (sign * f[u(top)] > 0) label[u(top)] = static_cast<int8_t>(last[u(s)] ? uf.find(4 * (intervals - 1) + s) : 32 + top);
+        if (in(lo[u(s)])) label[u(kSquare[u(s)])] = static_cast<int8_t>(uf.find(s));
+        if (in(hi[u(s)])) label[u(kSquare[u(s)] + 4)] = static_cast<int8_t>(uf.find(top + s));
     }
     return label;
 }

@@ -12,9 +12,11 @@
 // 7.4.2, 10.1.2, 12.1.2, 13.5.2 and their complements) is decided per cell by tracing the
 // connectivity of the interpolant's inside (and outside) region through the cube slice by slice:
 // each z-slice is bilinear, so its components are labelled by the square corners they contain and
-// only change where a corner value or the slice's saddle value crosses the level. This is the
-// role of Chernyaev's interior test, without its case-specific formulas (the source of the errors
-// Custodio et al. list). Lewiner et al. 2003 describe the tabulate-then-test implementation.
+// only change where a corner value or the slice's saddle value crosses the level (the sweep looks
+// at each such event slice and between them; ties are decided as at level − ε, see
+// mc33InteriorComponents). This is the role of Chernyaev's interior test, without its
+// case-specific formulas (the source of the errors Custodio et al. list). Lewiner et al. 2003
+// describe the tabulate-then-test implementation.
 //
 // Corner c of a cube sits at (c & 1, (c >> 1) & 1, (c >> 2) & 1); edges as in CaseTable.h.
 // Vertex references in triangles: 0..11 the vertex on that cube edge, 12 + s extra vertex s.
@@ -69,18 +71,18 @@ struct Mc33AmbiguousFace {
     std::array<uint8_t, 4> q{};
 };
 
-/// A corner value relative to the level, as every MC33 face and interior test sees it: a value
-/// equal to the level (inside) is nudged just above it, so products keep its side.
-inline double mc33RelativeValue(double value, double level) {
-    // Far below any data resolution, yet a positive normal double whose products do not underflow.
-    const double d = value - level;
-    return d == 0 ? 1e-9 * std::max(1.0, std::abs(level)) * 1e-3 : d;
-}
+/// A corner value relative to the level, as every MC33 face and interior test sees it. Ties are
+/// resolved as the limit of the surface at level − ε, ε → 0+ (a sample equal to the level lies an
+/// infinitesimal amount inside): the value is kept exact, and each test below decides its own
+/// exact zeros by that limit, so no finite nudge competes with genuine small values.
+inline double mc33RelativeValue(double value, double level) { return value - level; }
 
 /// MC33's face rule, the asymptotic decider (Nielson & Hamann 1991) on relative values: on a face
-/// whose diagonal corners agree, the inside corners (fa, fc) are joined through the face when the
-/// bilinear saddle is inside, i.e. fa·fc >= fb·fd for the outside corners (fb, fd). Ties join; a
-/// NaN corner (outside) separates. Marching squares uses it so slice contours match the surface.
+/// whose diagonal corners agree, the inside corners (fa, fc ≥ 0) are joined through the face when
+/// the bilinear saddle is inside, i.e. fa·fc >= fb·fd for the outside corners (fb, fd < 0). A tie
+/// joins: at level − ε the products differ by ε(fa + fc − fb − fd) > 0. An inside corner at the
+/// level (0) separates, as in the limit; a NaN corner (outside) separates. Marching squares uses it
+/// so slice contours match the surface.
 inline bool mc33FaceJoined(double fa, double fc, double fb, double fd) { return fa * fc >= fb * fd; }
 
 class Mc33Table {
@@ -105,8 +107,7 @@ private:
 
 const Mc33Table& mc33Table();
 
-/// Corner values relative to the level with zeros moved just inside (the convention "a sample
-/// equal to the level is inside"), so every decision below sees strict signs.
+/// Corner values relative to the level (mc33RelativeValue): exact, zeros kept.
 void mc33Relative(const std::array<double, 8>& values, double level, std::array<double, 8>& f);
 
 /// Face decisions of a cell (bit per ambiguous face) by the asymptotic decider: the inside corners
@@ -126,8 +127,11 @@ struct Mc33Counters {
 const Mc33Polygons& mc33Polygonise(const Mc33Config& config, const std::array<double, 8>& f, Mc33Polygons& scratch,
                                    Mc33Counters& counters);
 
-/// Connectivity of {sign·f > 0} inside the cube, as a label per corner (-1 for corners not in it),
-/// by the slice sweep described above.
+/// Connectivity inside the cube of the inside region (sign > 0: the closed set {f >= 0}) or of the
+/// outside one (sign < 0: the open set {f < 0}), as a label per corner (-1 for corners not in it),
+/// by the slice sweep described above. These two sets are the limits of {f > −ε} and {f < −ε}
+/// as ε → 0+ (for a compact semi-algebraic set, small open neighbourhoods have its components), so
+/// a body saddle or a corner exactly at the level is decided as at level − ε.
 std::array<int8_t, 8> mc33InteriorComponents(const std::array<double, 8>& f, double sign);
 
 }  // namespace isolab::volume::detail

@@ -9,7 +9,21 @@
 /// direction, tilt, per-slice positions), take normals from the volume gradient (central
 /// differences through the true voxel-to-patient Jacobian) and wind triangles counter-clockwise
 /// seen from outside (outside = values below the level). Samples equal to the level count as
-/// inside and never produce degenerate triangles. The reference table is derived from face rules
+/// inside and never produce degenerate triangles.
+///
+/// Ties (integer CT at an integer level puts many samples exactly on it): every decision is that of
+/// the surface at level − ε in the limit ε → 0+, as if each sample at the level lay an
+/// infinitesimal amount inside. Corner classes: value >= level. MC33 face tests: a saddle exactly at
+/// the level joins the inside corners (at level − ε it lies above). MC33 interior tests: the inside
+/// region is the closed set {interpolant >= level}, the outside the open set {interpolant < level}
+/// (the limits of both sides at level − ε), so a body saddle or several corners exactly at the
+/// level are decided alike. The mesh at the level thus has the topology, and on the same grid edges
+/// the same triangles, as the mesh at level − ε for any ε too small to pass a sample or a critical
+/// value; on every path (in memory with any thread count, streamed, pieces; the sparse path runs
+/// the reference table, whose cases depend on the corner classes alone). A vertex on an edge from a
+/// sample at the level sits a thousandth of the edge from that sample, so no two vertices coincide.
+///
+/// The reference table is derived from face rules
 /// so that neighbouring cubes always agree (watertight wherever the surface is closed); MC33
 /// additionally resolves face and interior ambiguities as the trilinear interpolant does, so each
 /// connected component has the interpolant's topology.
