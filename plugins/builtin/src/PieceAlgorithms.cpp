@@ -72,7 +72,7 @@ Result<RunOutput> runIsoPiece(const ParameterValues& values, Context& context, c
 namespace {
 
 Result<RunOutput> runMerge(const ParameterValues& values, Context& context) {
-    const fs::path input = values.getString("input");
+    const fs::path input = values.getString("pieces");
     const auto start = Clock::now();
     auto files = volume::pieceFilesOf({input});
     if (!files) return failed(files);
@@ -94,14 +94,15 @@ Result<RunOutput> runMerge(const ParameterValues& values, Context& context) {
 std::unique_ptr<Algorithm> mergeAlgorithm() {
     AlgorithmInfo info{kMergeId, "Merge Isosurface Pieces",
                        "Stitches the piece files of 'iso --piece I/N' into the mesh one 'iso' run makes (the same triangles, watertight).",
-                       "Volume", "merge", {"input"},
-                       "INPUT is a folder of piece files (every .ply in it), one piece file, or a quoted pattern such as\n"
+                       "Volume", "merge", {"pieces"},
+                       "PIECES is a folder of piece files (every .ply in it), one piece file, or a quoted pattern such as\n"
                        "'pieces/piece-*.ply'. The pieces must be every piece 0 to N-1 of one extraction: the same volume\n"
                        "(dims and geometry), level and method; a missing, repeated or foreign piece is refused, naming it.\n"
                        "JSON keys: triangles, vertices, area_mm2, volume_mm3, watertight, manifold, components, boundary_edges,\n"
                        "euler_characteristic, centroid_mm, pieces, seconds {merge, write}, output."};
     std::vector<ParameterSpec> parameters{
-        param::path("input", PathRole::Input).withLabel("Pieces").withHelp("a folder of piece files, a piece file, or a quoted pattern ('piece-*.ply')"),
+        // Not "input": the application fills that in with the open volume's file.
+        param::path("pieces", PathRole::Input).withLabel("Pieces").withHelp("a folder of piece files, a piece file, or a quoted pattern ('piece-*.ply')"),
         meshOutputParameter(), addToSceneParameter()};
     return makeAlgorithm(std::move(info), std::move(parameters), &runMerge);
 }

@@ -109,7 +109,7 @@ TEST_CASE("GUI/CLI parity: every registered algorithm writes the same file from 
         {"volume.iso", {{"input", (data / "sphere-48.nii.gz").string()}, {"level", "0.5"}, {"smooth", "2"}, {"largest", "true"}}},
         {"volume.slice", {{"input", (data / "sphere-48.nii.gz").string()}, {"axis", "coronal"}, {"window", "1"}, {"wl", "0.5"}}},
         {"volume.implicit", {{"spec", (dir / "two.implicit.json").string()}, {"resolution", "1"}}},
-        {"volume.merge", {{"input", (dir / "pieces").string()}}},
+        {"volume.merge", {{"pieces", (dir / "pieces").string()}}},
         // Segmentation: a grown segment, measured and meshed from the label map written below.
         {"volume.segment", {{"input", (data / "sphere-48.nii.gz").string()}, {"tool", "grow"}, {"seed", "0,0,0"}, {"lower", "500"}, {"upper", "2000"}, {"label", "3"}}},
         {"volume.segment_stats", {{"input", (data / "sphere-48.nii.gz").string()}, {"labels", (dir / "labels.nrrd").string()}}},
