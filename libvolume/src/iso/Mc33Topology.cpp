@@ -327,7 +327,7 @@ int saddleRoots(double qa, double qb, double qc, double q1, const std::array<dou
 
 }  // namespace
 
-std::array<int8_t, 8> mc33InteriorComponents(const std::array<double, 8>& f, double sign) {
+void mc33InteriorComponents(const std::array<double, 8>& f, std::array<int8_t, 8>& insideLabels, std::array<int8_t, 8>& outsideLabels) {
     // Slices z = t are squares with corners s = 0..3 at cube corners (0, 1, 3, 2) + 4t; each corner
     // value is linear in t and the slice's saddle test Q = p0·p2 − p1·p3 is quadratic in t. The
     // set's slice topology is constant between events (a corner value or Q crossing zero): the
@@ -336,19 +336,18 @@ std::array<int8_t, 8> mc33InteriorComponents(const std::array<double, 8>& f, dou
     // alone (a body saddle exactly at the level; two corners reaching it together). Their zeros stay
     // exact: corner values at a corner's own crossing come from a 2×2 determinant, and a root of Q
     // at a corner crossing where Q is exactly zero is that crossing (Vieta gives the other root).
+    // Events do not depend on the side, so both sets are swept at once over the same slices.
     static constexpr std::array<int, 4> kSquare{0, 1, 3, 2};
-    const bool closed = sign > 0;
     double largest = 0;
     for (double v : f) largest = std::max(largest, std::abs(v));
     // Products of up to four values must stay in range: past 2^±200 a power-of-two scale (exact) brings them back.
     const int scale = std::isfinite(largest) && largest > 0 && (largest > 0x1p200 || largest < 0x1p-200) ? -std::ilogb(largest) : 0;
     std::array<double, 4> lo{}, hi{};
     for (int s = 0; s < 4; ++s) {
-        lo[u(s)] = sign * f[u(kSquare[u(s)])];
-        hi[u(s)] = sign * f[u(kSquare[u(s)] + 4)];
+        lo[u(s)] = f[u(kSquare[u(s)])];
+        hi[u(s)] = f[u(kSquare[u(s)] + 4)];
         if (scale != 0) lo[u(s)] = std::ldexp(lo[u(s)], scale), hi[u(s)] = std::ldexp(hi[u(s)], scale);
     }
-    auto in = [closed](double p) { return closed ? p >= 0 : p > 0; };
     auto saddleTest = [](const std::array<double, 4>& p) { return p[0] * p[2] - p[1] * p[3]; };
 
     std::array<SweepEvent, 10> events{};
@@ -430,45 +429,58 @@ std::array<int8_t, 8> mc33InteriorComponents(const std::array<double, 8>& f, dou
         events[u(unique++)] = events[u(n)];
     }
 
-    UnionFind uf(4 * (2 * unique - 1));
-    std::array<bool, 4> previous{};
-    int slice = 0;
-    auto addSlice = [&](const std::array<double, 4>& p, bool saddleAtZero) {
-        const int base = 4 * slice;
-        std::array<bool, 4> inside{};
-        for (int s = 0; s < 4; ++s) inside[u(s)] = in(p[u(s)]);
+    // One slice into one set's sweep: the closed inside {f >= 0} or the open outside {f < 0}. The
+    // bilinear saddle value has the sign of Q = p0·p2 − p1·p3 for the diagonal (0, 2), of −Q for (1, 3).
+    struct Sweep {
+        bool closed;
+        UnionFind uf;
+        std::array<bool, 4> previous{};
+        int slice = 0;
+    };
+    const int slices = 2 * unique - 1;
+    std::array<Sweep, 2> sweeps{Sweep{true, UnionFind(4 * slices)}, Sweep{false, UnionFind(4 * slices)}};
+    auto addSlice = [](Sweep& sweep, const std::array<double, 4>& p, double q) {
+        const int base = 4 * sweep.slice;
+        std::array<bool, 4> in{};
+        for (int s = 0; s < 4; ++s) in[u(s)] = sweep.closed ? p[u(s)] >= 0 : p[u(s)] < 0;
         for (int s = 0; s < 4; ++s)
-            if (inside[u(s)] && inside[u((s + 1) % 4)]) uf.unite(base + s, base + (s + 1) % 4);
-        // Asymptotic decider within the slice: the saddle value has the sign of ±Q.
-        const double q = saddleAtZero || saddleAlwaysZero ? 0.0 : saddleTest(p);
-        if (inside[0] && inside[2] && !inside[1] && !inside[3] && in(q)) uf.unite(base, base + 2);
-        if (inside[1] && inside[3] && !inside[0] && !inside[2] && in(-q)) uf.unite(base + 1, base + 3);
-        if (slice > 0)
+            if (in[u(s)] && in[u((s + 1) % 4)]) sweep.uf.unite(base + s, base + (s + 1) % 4);
+        if (in[0] && in[2] && !in[1] && !in[3] && (sweep.closed ? q >= 0 : q > 0)) sweep.uf.unite(base, base + 2);
+        if (in[1] && in[3] && !in[0] && !in[2] && (sweep.closed ? q <= 0 : q < 0)) sweep.uf.unite(base + 1, base + 3);
+        if (sweep.slice > 0)
             for (int s = 0; s < 4; ++s)
-                if (inside[u(s)] && previous[u(s)]) uf.unite(base - 4 + s, base + s);
-        previous = inside;
-        ++slice;
+                if (in[u(s)] && sweep.previous[u(s)]) sweep.uf.unite(base - 4 + s, base + s);
+        sweep.previous = in;
+        ++sweep.slice;
     };
     for (int n = 0; n < unique; ++n) {
+        const SweepEvent& e = events[u(n)];
         std::array<double, 4> p{};
         // Other event slices join only what a neighbouring interval joins too (the open set never more).
-        if (events[u(n)].source == kSweepBoundary || (closed && events[u(n)].special)) {
-            sliceValues(events[u(n)], p);
-            addSlice(p, events[u(n)].source == kSweepSaddle);
+        if (e.source == kSweepBoundary || e.special) {
+            sliceValues(e, p);
+            const double q = e.source == kSweepSaddle || saddleAlwaysZero ? 0.0 : saddleTest(p);
+            addSlice(sweeps[0], p, q);
+            if (e.source == kSweepBoundary) addSlice(sweeps[1], p, q);
         }
         if (n + 1 == unique) break;
-        const double t = 0.5 * (events[u(n)].t + events[u(n + 1)].t), w = 0.5 * (events[u(n)].u + events[u(n + 1)].u);
+        const double t = 0.5 * (e.t + events[u(n + 1)].t), w = 0.5 * (e.u + events[u(n + 1)].u);
         for (int r = 0; r < 4; ++r) p[u(r)] = w * lo[u(r)] + t * hi[u(r)];
-        addSlice(p, false);
+        const double q = saddleAlwaysZero ? 0.0 : saddleTest(p);
+        addSlice(sweeps[0], p, q);
+        addSlice(sweeps[1], p, q);
     }
-    std::array<int8_t, 8> label{};
-    label.fill(-1);
-    const int top = 4 * (slice - 1);
-    for (int s = 0; s < 4; ++s) {
-        if (in(lo[u(s)])) label[u(kSquare[u(s)])] = static_cast<int8_t>(uf.find(s));
-        if (in(hi[u(s)])) label[u(kSquare[u(s)] + 4)] = static_cast<int8_t>(uf.find(top + s));
+    for (int side = 0; side < 2; ++side) {
+        Sweep& sweep = sweeps[u(side)];
+        auto& label = side == 0 ? insideLabels : outsideLabels;
+        auto in = [&sweep](double v) { return sweep.closed ? v >= 0 : v < 0; };
+        label.fill(-1);
+        const int top = 4 * (sweep.slice - 1);
+        for (int s = 0; s < 4; ++s) {
+            if (in(lo[u(s)])) label[u(kSquare[u(s)])] = static_cast<int8_t>(sweep.uf.find(s));
+            if (in(hi[u(s)])) label[u(kSquare[u(s)] + 4)] = static_cast<int8_t>(sweep.uf.find(top + s));
+        }
     }
-    return label;
 }
 
 const Mc33Polygons& mc33Polygonise(const Mc33Config& config, const std::array<double, 8>& f, Mc33Polygons& scratch,
@@ -477,8 +489,9 @@ const Mc33Polygons& mc33Polygonise(const Mc33Config& config, const std::array<do
     ++counters.interiorTests;
     // Boundary patches that the interpolant joins through the interior, inside and outside.
     UnionFind wanted(8);
-    for (double sign : {1.0, -1.0}) {
-        const auto label = mc33InteriorComponents(f, sign);
+    std::array<std::array<int8_t, 8>, 2> labels{};
+    mc33InteriorComponents(f, labels[0], labels[1]);
+    for (const auto& label : labels) {
         for (int c = 0; c < 8; ++c)
             for (int d = c + 1; d < 8; ++d)
                 if (label[u(c)] >= 0 && label[u(c)] == label[u(d)]) wanted.unite(config.cornerPatch[u(c)], config.cornerPatch[u(d)]);

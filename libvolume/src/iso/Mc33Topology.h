@@ -127,11 +127,11 @@ struct Mc33Counters {
 const Mc33Polygons& mc33Polygonise(const Mc33Config& config, const std::array<double, 8>& f, Mc33Polygons& scratch,
                                    Mc33Counters& counters);
 
-/// Connectivity inside the cube of the inside region (sign > 0: the closed set {f >= 0}) or of the
-/// outside one (sign < 0: the open set {f < 0}), as a label per corner (-1 for corners not in it),
-/// by the slice sweep described above. These two sets are the limits of {f > −ε} and {f < −ε}
-/// as ε → 0+ (for a compact semi-algebraic set, small open neighbourhoods have its components), so
-/// a body saddle or a corner exactly at the level is decided as at level − ε.
-std::array<int8_t, 8> mc33InteriorComponents(const std::array<double, 8>& f, double sign);
+/// Connectivity inside the cube of the inside region (the closed set {f >= 0}) and of the outside
+/// one (the open set {f < 0}), as a label per corner (-1 for corners not in the set), by the slice
+/// sweep described above. These two sets are the limits of {f > −ε} and {f < −ε} as ε → 0+ (a
+/// compact semi-algebraic set has the components of its small open neighbourhoods), so a body
+/// saddle or a corner exactly at the level is decided as at level − ε.
+void mc33InteriorComponents(const std::array<double, 8>& f, std::array<int8_t, 8>& insideLabels, std::array<int8_t, 8>& outsideLabels);
 
 }  // namespace isolab::volume::detail
