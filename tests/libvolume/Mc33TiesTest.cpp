@@ -5,7 +5,7 @@
 // in double, with ε so small that no sample and no critical value of the interpolant lies in
 // [level − ε, level) (checked by asking again at ε / 16): there every test is strict. Both meshes
 // cut the same grid edges, so on the dense path they must be the same triangles, index for index;
-// the streamed and sparse paths must have the same topology (components, per-component Euler
+// the streamed, pieces and sparse paths must have the same topology (components, per-component Euler
 // characteristic, watertightness).
 #include <catch2/catch.hpp>
 
@@ -17,6 +17,7 @@
 #include "MeshComponents.h"
 #include "TempDir.h"
 #include "isolab/geom/MeshMetrics.h"
+#include "isolab/volume/IsoPieces.h"
 #include "isolab/volume/MarchingCubes.h"
 #include "isolab/volume/Sparse.h"
 #include "isolab/volume/StreamedIso.h"
@@ -135,6 +136,20 @@ void checkTiesResolvedInside(const Volume& v, double level, double eps) {
         auto streamed = volume::streamedIsosurface(path, isoOptions(at, 2), {.slabLayers = 2});
         REQUIRE(streamed);
         CHECK(topologyOf(*streamed) == expected);
+    }
+
+    // In pieces (slabs a farm extracts apart), merged.
+    for (double at : {level, level - eps}) {
+        CAPTURE(at == level);
+        std::vector<volume::IsoPiece> pieces;
+        for (int64_t piece = 0; piece < 3; ++piece) {
+            auto made = volume::extractPiece(v, isoOptions(at, 1), piece, 3);
+            REQUIRE(made);
+            pieces.push_back(std::move(*made));
+        }
+        auto merged = volume::mergePieces(std::move(pieces));
+        REQUIRE(merged);
+        CHECK(topologyOf(*merged) == expected);
     }
 
     // The sparse (OpenVDB) path runs the reference marching cubes: its own table, the same rule.
