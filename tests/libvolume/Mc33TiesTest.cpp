@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -245,4 +246,18 @@ TEST_CASE("mc33 ties: values from 2^-100 to 2^100, many exactly at the level", "
         return r == 0 ? 0.0 : (r == 1 ? 1.0 : -1.0) * std::ldexp(1.0, exponents[rng() % exponents.size()]);
     });
     checkTiesResolvedInside(v, 0.0, std::ldexp(1.0, -400));
+}
+
+TEST_CASE("mc33 ties: NaN and infinite voxels among samples at the level still give a closed mesh", "[libvolume][iso][mc33][ties]") {
+    const unsigned seed = GENERATE(16u, 17u, 18u);
+    CAPTURE(seed);
+    std::mt19937 rng(seed);
+    const double inf = std::numeric_limits<double>::infinity();
+    const std::array<double, 6> choices{-1.0, 0.0, 1.0, std::nan(""), inf, -inf};
+    const Volume v = makeGrid({12, 11, 10}, ScalarType::Float32, -1, [&](int64_t, int64_t, int64_t) { return choices[rng() % (rng() % 4 ? 3 : 6)]; });
+    const auto one = dense(v, 0.0, 1);
+    const auto topology = geom::analyseTopology(one);
+    CHECK(topology.watertight());
+    CHECK(topology.manifold());
+    CHECK(dense(v, 0.0, 2).triangles == one.triangles);
 }
