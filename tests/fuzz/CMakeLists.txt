@@ -23,9 +23,13 @@ target_link_libraries(isolab_fuzz_mesh_targets PUBLIC isolab::geom PRIVATE isola
 
 # The scene readers and what reads a scene after them (plugin API, ray tracer core): fuzz_scenes,
 # corpus in corpus-scene/.
-add_library(isolab_fuzz_scene_targets STATIC FuzzSceneTargets.cpp)
+# A label map node's segments are read as the application reads them: its LabelMapDocument.cpp
+# (Qt-free) is built in, so the harness needs no app build.
+add_library(isolab_fuzz_scene_targets STATIC FuzzSceneTargets.cpp ${PROJECT_SOURCE_DIR}/app/isolab/core/LabelMapDocument.cpp)
+target_include_directories(isolab_fuzz_scene_targets PRIVATE ${PROJECT_SOURCE_DIR}/app/isolab)
 # writeFuzzInput lives with the mesh target (libgeom only).
-target_link_libraries(isolab_fuzz_scene_targets PUBLIC isolab::plugin_api isolab_raytracer_core isolab_fuzz_mesh_targets PRIVATE isolab_warnings)
+target_link_libraries(isolab_fuzz_scene_targets PUBLIC isolab::plugin_api isolab::volume isolab_raytracer_core isolab_fuzz_mesh_targets
+  PRIVATE nlohmann_json::nlohmann_json isolab_warnings)
 
 # The STEP and IGES readers (plugins/splines' exchange library over OCCT): fuzz_step, corpus in
 # corpus-step/. writeFuzzInput lives with the mesh target.

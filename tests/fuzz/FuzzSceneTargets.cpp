@@ -6,14 +6,18 @@
 // where there are none, so each must fail with a message naming the mesh file). A document that
 // loads is then checked (plugin::checkScene; its curves and surfaces read as NURBS), walked (plugin::walkScene) and built for rendering
 // (the ray tracer's buildDocumentScene): each must succeed or fail with a message that names the node.
+// Label map nodes' segments text is read as the application reads it (LabelMapDocument.cpp, built in),
+// in loaded documents and, as the fifth kind, alone.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 
 #include "DocumentScene.h"
 #include "FuzzTargets.h"
 #include "PovImport.h"
+#include "core/LabelMapDocument.h"
 #include "SceneJson.h"
 #include "isolab/plugin/Algorithm.h"
 #include "isolab/plugin/NodeType.h"
@@ -25,7 +29,7 @@ namespace isolab::fuzz {
 namespace fs = std::filesystem;
 
 namespace {
-const char* const kSceneNames[] = {"in.json", "untyped.json", "in.pov", "raytrace.json"};
+const char* const kSceneNames[] = {"in.json", "untyped.json", "in.pov", "raytrace.json", "segments.json"};
 constexpr std::size_t kSceneKinds = sizeof kSceneNames / sizeof kSceneNames[0];
 
 [[noreturn]] void violation(const std::string& detail) {
@@ -51,8 +55,34 @@ void expectNamed(const Result<T>& r, const std::string& name, const char* what) 
     if (!name.empty() && text.find(name) == std::string::npos) violation(std::string(what) + ": message does not name " + name + ": " + text);
 }
 
+/// A label map's segments text as the application reads it (LabelMapDocument.h): unique labels
+/// 1..65535, colours in [0, 1], and the text written back reads the same; or a failure with a message.
+void readSegmentsText(const std::string& text) {
+    auto segments = app::segmentsFromText(text);
+    if (!segments) {
+        if (segments.errorText().empty()) violation("segmentsFromText failed without a message");
+        return;
+    }
+    std::set<volume::Label> labels;
+    for (const auto& s : *segments) {
+        if (s.label < 1 || !labels.insert(s.label).second) violation("segmentsFromText: a label 0 or listed twice");
+        for (double c : s.colour)
+            if (!(c >= 0 && c <= 1)) violation("segmentsFromText: a colour outside [0, 1]");
+    }
+    auto again = app::segmentsFromText(app::segmentsToText(*segments));
+    if (!again || *again != *segments) violation("segmentsToText does not read back as the same segments");
+}
+
+/// Every label map node's segments.
+void readSegments(const plugin::Scene& scene) {
+    for (const plugin::NodeId id : scene.findByType("labelmap"))
+        if (const plugin::Value* text = scene.node(id).property("segments"); text && std::holds_alternative<std::string>(*text))
+            readSegmentsText(std::get<std::string>(*text));
+}
+
 /// What every consumer does with a scene that loaded: check, walk, build for the ray tracer.
 void readScene(const plugin::Scene& scene) {
+    readSegments(scene);
     // A loaded mesh's colours (scene format 3, inline or from a mesh file): one per vertex, finite
     // (inline ones may pass 1: a scene keeps what it was given, SceneFileTest's "outside [0, 1]").
     for (const plugin::NodeId id : scene.nodeIds()) {
@@ -119,8 +149,10 @@ int runSceneOne(const uint8_t* data, std::size_t size, const fs::path& scratchDi
             scene.assignIds(nodes);
             if (scene.insertTree(std::move(nodes), scene.rootId())) readScene(scene);
         }
-    } else {
+    } else if (kind == 3) {
         expectNamed(raytracer::readSceneJson(path), "", "readSceneJson");
+    } else {  // a label map node's "segments" text alone
+        readSegmentsText(std::string(reinterpret_cast<const char*>(data + 1), size - 1));
     }
     return 0;
 }

@@ -6,6 +6,7 @@
 
 #include "isolab/geom/MeshIO.h"
 #include "isolab/volume/MemoryBudget.h"
+#include "isolab/volume/Segmentation.h"
 #include "isolab/volume/VolumeIO.h"
 
 namespace isolab::fuzz {
@@ -60,6 +61,16 @@ int runOne(const uint8_t* data, std::size_t size, const fs::path& scratchDir) {
         if (text.empty()) violation("readVolume", "failure without a message");
         if (text.find("in.") == std::string::npos && text.find("dicom") == std::string::npos)
             violation("readVolume", "message does not name the file: " + text);
+        return 0;
+    }
+    // The same file as a label map of the image it is (a session's label map sidecar, a map
+    // ITK-SNAP or Slicer wrote): uint16 labels on the image's grid, or a failure with a message.
+    if (name != "dicom/in.dcm") {
+        auto labels = volume::readLabelMap(path, result->volume, options.budget);
+        if (!labels && labels.errorText().empty()) violation("readLabelMap", "failure without a message");
+        if (labels && (labels->scalarType() != volume::ScalarType::UInt16 || labels->dims() != result->volume.dims()))
+            violation("readLabelMap", "a label map that is not uint16 on the image's grid");
+        if (labels && !volume::checkLabelMap(result->volume, *labels)) violation("readLabelMap", "a label map checkLabelMap refuses");
     }
     return 0;
 }

@@ -30,9 +30,10 @@ int runMeshOne(const uint8_t* data, std::size_t size, const std::filesystem::pat
 
 /// The scene target (FuzzSceneTargets.cpp, the plugin API and the ray tracer's core): the first byte
 /// picks a typed or untyped "isolab-scene" document (read by loadSceneFile, mesh file references
-/// in the input's folder), a POV-Ray-subset file or a ray tracer JSON scene; a document that loads
-/// is checked, walked and built for rendering. Failures must name the file or the node (and a
-/// refused mesh file reference the mesh file).
+/// in the input's folder), a POV-Ray-subset file, a ray tracer JSON scene or a label map's segments
+/// text alone; a document that loads is checked, walked and built for rendering, and its label map
+/// nodes' segments read as the application reads them (LabelMapDocument.cpp). Failures must name
+/// the file or the node (and a refused mesh file reference the mesh file).
 std::string sceneFileNameFor(uint8_t selector);
 int runSceneOne(const uint8_t* data, std::size_t size, const std::filesystem::path& scratchDir);
 
