@@ -2,8 +2,8 @@
 // files `isolab-cli iso --piece` writes and `isolab-cli merge` reads. The first byte is ignored (a
 // selector, as in the other targets); the rest is the file. A failure must name the file; a piece
 // that reads must be self-consistent (a key and a normal per vertex, indices in range, finite
-// positions, its extent that of piece I of N), write back and read again to the same piece, and
-// merge alone (a 1-piece split) or be refused naming what is missing.
+// positions, its extent that of piece I of N, its header read alone agreeing), write back and read
+// again to the same piece, and merge alone (a 1-piece split) or be refused naming what is missing.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -47,6 +47,9 @@ int runPieceOne(const uint8_t* data, std::size_t size, const fs::path& scratchDi
         return 0;
     }
     checkPiece(*read);
+    auto header = volume::readPieceHeader(path);
+    if (!header || header->info.vertices != read->mesh.positions.size() || header->info.triangles != read->mesh.triangles.size())
+        violation("the header of a piece that reads disagrees with it");
     const fs::path again = scratchDir / "again.ply";
     if (!volume::writePieceFile(*read, again)) violation("a piece that reads does not write");
     auto back = volume::readPieceFile(again);

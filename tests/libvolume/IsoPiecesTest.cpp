@@ -365,6 +365,13 @@ TEST_CASE("readPieceFile: truncated, damaged and foreign files fail naming the f
         CHECK(back->mesh.positions == piece->mesh.positions);
         CHECK(back->mesh.normals == piece->mesh.normals);
         CHECK(back->mesh.triangles == piece->mesh.triangles);
+        // The header alone: the counts, no mesh.
+        auto header = volume::readPieceHeader(good);
+        REQUIRE(header);
+        CHECK(header->info.vertices == piece->mesh.vertexCount());
+        CHECK(header->info.triangles == piece->mesh.triangleCount());
+        CHECK(header->info.geometryHash == piece->info.geometryHash);
+        CHECK(header->mesh.positions.empty());
         // Any PLY reader opens it as a mesh (the keys are extra properties).
         auto asMesh = geom::readMesh(good);
         REQUIRE(asMesh);
@@ -380,6 +387,10 @@ TEST_CASE("readPieceFile: truncated, damaged and foreign files fail naming the f
         CHECK_THAT(read.errorText(), Contains(reason));
     };
     fails(bytes.substr(0, bytes.size() - 7), "truncated");
+    {
+        test::writeBytes(dir / "cut.ply", bytes.substr(0, bytes.size() - 7));
+        CHECK_THAT(volume::readPieceHeader(dir / "cut.ply").errorText(), Contains("truncated"));
+    }
     fails(bytes.substr(0, bytes.find("end_header") + 4), "truncated");
     fails(bytes.substr(0, bytes.size() / 2), "truncated");
     fails(bytes + "x", "data after");

@@ -184,7 +184,10 @@ Status writePieceFile(const IsoPiece& piece, const fs::path& path) {
     return file.commit();
 }
 
-Result<IsoPiece> readPieceFile(const fs::path& path) {
+namespace {
+
+/// readPieceFile, or with @p body false readPieceHeader.
+Result<IsoPiece> readPiece(const fs::path& path, bool body) {
     using R = Result<IsoPiece>;
     const std::string where = path.string();
     std::error_code ec;
@@ -263,14 +266,18 @@ Result<IsoPiece> readPieceFile(const fs::path& path) {
 
     // Sizes against the file before allocating anything.
     const std::size_t stride = vertexBytes(info.normals);
-    const uint64_t body = fileSize - headerBytes;
+    const uint64_t bodyBytes = fileSize - headerBytes;
     const auto vertices = static_cast<uint64_t>(vertexCount[0]), faces = static_cast<uint64_t>(faceCount[0]);
     if (vertices >= std::numeric_limits<uint32_t>::max()) return bad("more than 4 billion vertices");
-    if (vertices > body / stride || faces > body / kFaceBytes || vertices * stride + faces * kFaceBytes > body)
+    if (vertices > bodyBytes / stride || faces > bodyBytes / kFaceBytes || vertices * stride + faces * kFaceBytes > bodyBytes)
         return R::failure("truncated: the header promises " + std::to_string(vertices) + " vertices and " + std::to_string(faces) + " triangles (" +
-                              std::to_string(vertices * stride + faces * kFaceBytes) + " bytes), the file holds " + std::to_string(body) + " bytes after it",
+                              std::to_string(vertices * stride + faces * kFaceBytes) + " bytes), the file holds " + std::to_string(bodyBytes) + " bytes after it",
                           where);
-    if (vertices * stride + faces * kFaceBytes < body) return R::failure("data after the last triangle (not a piece file as written?)", where);
+    if (vertices * stride + faces * kFaceBytes < bodyBytes) return R::failure("data after the last triangle (not a piece file as written?)", where);
+    info.vertices = vertices;
+    info.triangles = faces;
+    piece.source = where;
+    if (!body) return piece;
 
     if (std::fseek(file.get(), static_cast<long>(headerBytes), SEEK_SET) != 0) return R::failure("cannot read the vertices", where);
     auto& m = piece.mesh;
@@ -314,9 +321,14 @@ Result<IsoPiece> readPieceFile(const fs::path& path) {
         return {};
     });
     if (!error.empty()) return R::failure(error, where);
-    piece.source = where;
     return piece;
 }
+
+}  // namespace
+
+Result<IsoPiece> readPieceFile(const fs::path& path) { return readPiece(path, true); }
+
+Result<IsoPiece> readPieceHeader(const fs::path& path) { return readPiece(path, false); }
 
 Result<std::vector<fs::path>> pieceFilesOf(const std::vector<fs::path>& paths) {
     using R = Result<std::vector<fs::path>>;
@@ -345,20 +357,6 @@ Result<std::vector<fs::path>> pieceFilesOf(const std::vector<fs::path>& paths) {
     }
     if (files.empty()) return R::failure("no piece files given");
     return files;
-}
-
-Result<geom::TriangleMesh> mergePieceFiles(const std::vector<fs::path>& paths) {
-    using R = Result<geom::TriangleMesh>;
-    auto files = pieceFilesOf(paths);
-    if (!files) return R::failureFrom(files);
-    std::vector<IsoPiece> pieces;
-    pieces.reserve(files->size());
-    for (const auto& f : *files) {
-        auto piece = readPieceFile(f);
-        if (!piece) return R::failureFrom(piece);
-        pieces.push_back(std::move(*piece));
-    }
-    return mergePieces(std::move(pieces));
 }
 
 }  // namespace isolab::volume

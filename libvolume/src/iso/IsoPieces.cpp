@@ -13,6 +13,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <unordered_map>
 
@@ -80,6 +81,8 @@ Result<IsoPiece> pieceFromSlab(const Volume& slab, const void* below, const void
     auto mesh = detail::mc33Slab(slab, options, seams);
     if (!mesh) return R::failureFrom(mesh);
     piece.mesh = std::move(*mesh);
+    info.vertices = piece.mesh.positions.size();
+    info.triangles = piece.mesh.triangles.size();
     piece.keys.assign(piece.mesh.positions.size(), kUnsharedVertex);
     const uint64_t sliceEdges = 3u * static_cast<uint64_t>(dims[0]) * static_cast<uint64_t>(dims[1]);
     // Slab-local edge ids (slice 0 of the slab is slice c0) to global ones.
@@ -112,7 +115,8 @@ Result<PieceExtent> pieceExtent(const Dims& dims, int64_t index, int64_t count) 
 
 Result<std::pair<int64_t, int64_t>> parsePieceSpec(std::string_view text) {
     using R = Result<std::pair<int64_t, int64_t>>;
-    const std::string quoted = "'" + std::string(text) + "'";
+    std::string quoted = "'";  // appended, not "'" + ...: GCC 12's -Wrestrict misfires on that
+    quoted.append(text).append("'");
     const auto slash = text.find('/');
     auto number = [](std::string_view s, int64_t& out) {
         if (s.empty() || s.size() > 12 || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; })) return false;
@@ -206,11 +210,15 @@ Result<IsoPiece> extractPiece(const fs::path& path, const ReadOptions& read, con
     return piece;
 }
 
-Result<TriangleMesh> mergePieces(std::vector<IsoPiece> pieces) {
+namespace {
+
+/// Merges the pieces whose headers (info and source; the meshes may be empty) are @p pieces, sorted
+/// by index: the set is checked first, then load(i) gives piece i's mesh and keys, one at a time
+/// (a piece from memory or read from its file), and each is welded onto the one below and released.
+Result<TriangleMesh> mergeSorted(const std::vector<IsoPiece>& pieces, const std::function<Result<IsoPiece>(std::size_t)>& load) {
     using R = Result<TriangleMesh>;
     if (pieces.empty()) return R::failure("no pieces to merge");
-    std::sort(pieces.begin(), pieces.end(), [](const IsoPiece& a, const IsoPiece& b) { return a.info.index < b.info.index; });
-    const PieceInfo first = pieces.front().info;  // a copy: the pieces are released as they are merged
+    const PieceInfo& first = pieces.front().info;
     const int64_t count = first.count;
     std::vector<std::string> sources(static_cast<std::size_t>(std::max<int64_t>(count, 1)));
     for (const auto& p : pieces)
@@ -230,8 +238,6 @@ Result<TriangleMesh> mergePieces(std::vector<IsoPiece> pieces) {
         if (info.normals != first.normals) return R::failure(who + " has " + (info.normals ? "" : "no ") + "normals, " + named(first) + (first.normals ? " has" : " has none"));
         auto extent = pieceExtent(info.dims, info.index, info.count);
         if (!extent || *extent != info.extent) return R::failure(who + " does not hold the cube layers of piece " + std::to_string(info.index) + " of " + std::to_string(count));
-        if (p.keys.size() != p.mesh.positions.size() || (info.normals && p.mesh.normals.size() != p.mesh.positions.size()))
-            return R::failure(who + " has a key and a normal for some vertices only");
     }
     for (std::size_t i = 1; i < pieces.size(); ++i)
         if (pieces[i].info.index == pieces[i - 1].info.index)
@@ -264,8 +270,8 @@ Result<TriangleMesh> mergePieces(std::vector<IsoPiece> pieces) {
 
     uint64_t vertexTotal = 0, triangleTotal = 0;
     for (const auto& p : pieces) {
-        vertexTotal += p.mesh.positions.size();
-        triangleTotal += p.mesh.triangles.size();
+        vertexTotal += p.info.vertices;
+        triangleTotal += p.info.triangles;
     }
     if (vertexTotal >= std::numeric_limits<uint32_t>::max()) return R::failure("the merged isosurface has more than 4 billion vertices");
     TriangleMesh mesh;
@@ -275,8 +281,16 @@ Result<TriangleMesh> mergePieces(std::vector<IsoPiece> pieces) {
     const uint64_t sliceEdges = 3u * static_cast<uint64_t>(first.dims[0]) * static_cast<uint64_t>(first.dims[1]);
     // The vertices of the slice shared with the next piece, by key: each must be met again there.
     std::unordered_map<uint64_t, uint32_t> previousTop;
-    for (auto& p : pieces) {
-        const PieceInfo& info = p.info;
+    for (std::size_t n = 0; n < pieces.size(); ++n) {
+        const PieceInfo& info = pieces[n].info;
+        auto loaded = load(n);
+        if (!loaded) return R::failureFrom(loaded);
+        IsoPiece& p = *loaded;
+        if (p.info.index != info.index || p.info.extent != info.extent || p.info.geometryHash != info.geometryHash || p.info.normals != info.normals ||
+            p.mesh.positions.size() != info.vertices || p.mesh.triangles.size() != info.triangles)
+            return R::failure(named(info) + " changed while it was merged");
+        if (p.keys.size() != p.mesh.positions.size() || (info.normals && p.mesh.normals.size() != p.mesh.positions.size()))
+            return R::failure(named(info) + " has a key and a normal for some vertices only");
         std::vector<uint32_t> remap(p.mesh.positions.size());
         std::unordered_map<uint64_t, uint32_t> top;
         for (std::size_t v = 0; v < p.mesh.positions.size(); ++v) {
@@ -303,10 +317,41 @@ Result<TriangleMesh> mergePieces(std::vector<IsoPiece> pieces) {
                               std::to_string(info.extent.firstLayer) + " is only in piece " + std::to_string(info.index - 1) +
                               " (pieces of different data?)");
         for (const auto& t : p.mesh.triangles) mesh.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
-        p = IsoPiece{};  // release memory early
         previousTop = std::move(top);
     }
     return mesh;
+}
+
+}  // namespace
+
+Result<TriangleMesh> mergePieces(std::vector<IsoPiece> pieces) {
+    for (auto& p : pieces) {
+        p.info.vertices = p.mesh.positions.size();
+        p.info.triangles = p.mesh.triangles.size();
+    }
+    std::sort(pieces.begin(), pieces.end(), [](const IsoPiece& a, const IsoPiece& b) { return a.info.index < b.info.index; });
+    std::vector<IsoPiece> headers(pieces.size());
+    for (std::size_t n = 0; n < pieces.size(); ++n) {
+        headers[n].info = pieces[n].info;
+        headers[n].source = pieces[n].source;
+    }
+    return mergeSorted(headers, [&pieces](std::size_t n) -> Result<IsoPiece> { return std::move(pieces[n]); });
+}
+
+Result<TriangleMesh> mergePieceFiles(const std::vector<fs::path>& paths) {
+    using R = Result<TriangleMesh>;
+    auto files = pieceFilesOf(paths);
+    if (!files) return R::failureFrom(files);
+    // Headers first (the set is checked before anything big is read), then one piece at a time.
+    std::vector<IsoPiece> headers;
+    headers.reserve(files->size());
+    for (const auto& f : *files) {
+        auto header = readPieceHeader(f);
+        if (!header) return R::failureFrom(header);
+        headers.push_back(std::move(*header));
+    }
+    std::stable_sort(headers.begin(), headers.end(), [](const IsoPiece& a, const IsoPiece& b) { return a.info.index < b.info.index; });
+    return mergeSorted(headers, [&headers](std::size_t n) { return readPieceFile(headers[n].source); });
 }
 
 }  // namespace isolab::volume

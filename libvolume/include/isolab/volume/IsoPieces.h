@@ -65,6 +65,7 @@ struct PieceInfo {
     /// NaN: mergePieces reports a level outside the whole range as extractIsosurface does.
     std::array<double, 2> range{0, 0};
     uint64_t geometryHash = 0;   ///< fingerprint of the whole volume's geometry (geometryFingerprint)
+    uint64_t vertices = 0, triangles = 0;  ///< the piece's counts (readPieceHeader gives them without the mesh)
 };
 
 /// One extracted piece: its mesh (LPS mm) and, for each vertex, its key: the global grid edge
@@ -106,13 +107,18 @@ Status writePieceFile(const IsoPiece& piece, const std::filesystem::path& path);
 /// indices out of range, non-finite positions, keys that are not edges of the piece's shared slices.
 Result<IsoPiece> readPieceFile(const std::filesystem::path& path);
 
+/// The header of a piece file: the piece's info (and source) with an empty mesh, checked as
+/// readPieceFile checks it, the file's length included; nothing else is read.
+Result<IsoPiece> readPieceHeader(const std::filesystem::path& path);
+
 /// Stitches the pieces of one extraction (any order) into one mesh. Fails with a message when they
 /// do not belong together (different count, dims, geometry, level, method or normals; a piece
 /// missing or given twice; the vertices of a shared slice not the same on both sides) and, as
 /// extractIsosurface, when the level is outside the whole data range or every voxel is NaN.
 Result<geom::TriangleMesh> mergePieces(std::vector<IsoPiece> pieces);
 
-/// The piece files of @p paths, read and merged. A folder stands for the piece files in it (every
+/// The piece files of @p paths, read and merged: their headers first (the set is checked before
+/// any mesh is read), then one piece at a time, so memory holds the merged mesh and one piece. A folder stands for the piece files in it (every
 /// `.ply` file in it must be one); a name whose last part holds `*` or `?` for the files it matches
 /// there. Failures name the file.
 Result<geom::TriangleMesh> mergePieceFiles(const std::vector<std::filesystem::path>& paths);
