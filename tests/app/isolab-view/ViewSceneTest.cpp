@@ -584,9 +584,8 @@ TEST_CASE("isolab-view scene: mesh payloads are drawn as they are, a misplaced p
 }
 
 TEST_CASE("isolab-view scene: a csg union is drawn as its operands, a merge as its payload", "[view][scene][csg]") {
-    // POV-Ray's union keeps every operand's surface (a transparent one shows the inner ones); merge
-    // is the solid's one boundary. The payload here is a box, unlike either operand, so the
-    // triangle count tells which was drawn.
+    // POV-Ray's union keeps every operand's surface, merge is the solid's one boundary. The payload
+    // here is a box, unlike either operand, so the triangle count tells which was drawn.
     REQUIRE_XVFB();
     TempDir dir;
     const auto boxMesh = std::make_shared<const geom::TriangleMesh>(geom::box({.halfX = 9, .halfY = 4, .halfZ = 4}));
