@@ -24,6 +24,9 @@ struct NamedMesh {
     /// Drawn without lighting: its vertex colours are final radiance (a scene mesh node's
     /// baked_lighting). Only meaningful for a mesh with vertex colours.
     bool unlit = false;
+    /// 1 − its material's transparency: below 1 it is blended over what lies behind it, drawn after
+    /// the opaque meshes, farthest first (a transparent union shows its operands' inner surfaces).
+    float opacity = 1.0f;
 };
 
 /// What the geometry engine is sent per frame for one solid draw of every mesh (indexed triangles).

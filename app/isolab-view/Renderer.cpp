@@ -113,6 +113,7 @@ uniform vec3 uBackColour;
 uniform int uOrthographic;
 uniform int uUnlit;
 uniform int uBackFromFront;
+uniform float uOpacity;
 out vec4 fragColour;
 vec3 srgbFromLinear(vec3 c);
 vec3 frontLit(vec3 n, vec3 p, vec3 albedo);
@@ -120,7 +121,7 @@ vec3 backLit(vec3 n, vec3 p, vec3 albedo);
 bool drawnUnlit(bool front);
 void main() {
     if (drawnUnlit(gl_FrontFacing)) {
-        fragColour = vec4(vAlbedo, 1.0);
+        fragColour = vec4(vAlbedo, uOpacity);
         return;
     }
 #if SHADING == 0
@@ -133,7 +134,7 @@ void main() {
     vec3 n = normalize(vViewNormal);
     vec3 c = gl_FrontFacing ? frontLit(n, vViewPosition, vAlbedo) : backLit(-n, vViewPosition, vAlbedo);
 #endif
-    fragColour = vec4(srgbFromLinear(c), 1.0);
+    fragColour = vec4(srgbFromLinear(c), uOpacity);
 }
 )";
 
@@ -296,19 +297,50 @@ void Renderer::upload(const MeshSet& set) {
         }
         gl::BindVertexArray(0);
         g.indexCount = static_cast<int>(mesh.triangles.size() * 3);
+        g.opacity = std::clamp(named.opacity, 0.0f, 1.0f);
+        if (!mesh.positions.empty()) {
+            std::array<float, 3> lo = mesh.positions.front(), hi = lo;
+            for (const auto& p : mesh.positions)
+                for (std::size_t a = 0; a < 3; ++a) {
+                    lo[a] = std::min(lo[a], p[a]);
+                    hi[a] = std::max(hi[a], p[a]);
+                }
+            for (std::size_t a = 0; a < 3; ++a) g.centre[a] = 0.5f * (lo[a] + hi[a]);
+        }
         m_meshes.push_back(g);
     }
 }
 
-void Renderer::drawTriangles(const SurfaceUniforms* surface) const {
+void Renderer::drawMesh(const GpuMesh& m, const SurfaceUniforms* surface) const {
+    if (surface) {
+        gl::Uniform3fv(surface->frontColour, 1, m.hasColour ? m.colour.data() : kFrontColour.data());
+        gl::Uniform1i(surface->vertexColours, m.vertexColours ? 1 : 0);
+        gl::Uniform1i(surface->unlit, m.unlit ? 1 : 0);
+        gl::Uniform1f(surface->opacity, m.opacity);
+    }
+    gl::BindVertexArray(m.vao);
+    gl::DrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
+}
+
+void Renderer::drawTriangles(const SurfaceUniforms* surface, const float* viewFromWorld) const {
+    std::vector<std::pair<float, const GpuMesh*>> translucent;
     for (const auto& m : m_meshes) {
-        if (surface) {
-            gl::Uniform3fv(surface->frontColour, 1, m.hasColour ? m.colour.data() : kFrontColour.data());
-            gl::Uniform1i(surface->vertexColours, m.vertexColours ? 1 : 0);
-            gl::Uniform1i(surface->unlit, m.unlit ? 1 : 0);
+        if (viewFromWorld && m.opacity < 1.0f) {
+            // Depth along the view direction (column-major: z = row 2); farther is more negative.
+            const float* v = viewFromWorld;
+            translucent.emplace_back(v[2] * m.centre[0] + v[6] * m.centre[1] + v[10] * m.centre[2] + v[14], &m);
+            continue;
         }
-        gl::BindVertexArray(m.vao);
-        gl::DrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
+        drawMesh(m, surface);
+    }
+    if (!translucent.empty()) {
+        std::stable_sort(translucent.begin(), translucent.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        gl::Enable(GL_BLEND);
+        gl::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        gl::DepthMask(GL_FALSE);
+        for (const auto& [depth, m] : translucent) drawMesh(*m, surface);
+        gl::DepthMask(GL_TRUE);
+        gl::Disable(GL_BLEND);
     }
     gl::BindVertexArray(0);
 }
@@ -329,7 +361,7 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
         gl::UseProgram(program);
         setMatrices(program, camera, aspect);
         const SurfaceUniforms surface{gl::GetUniformLocation(program, "uFrontColour"), gl::GetUniformLocation(program, "uVertexColours"),
-                                      gl::GetUniformLocation(program, "uUnlit")};
+                                      gl::GetUniformLocation(program, "uUnlit"), gl::GetUniformLocation(program, "uOpacity")};
         gl::Uniform3fv(gl::GetUniformLocation(program, "uBackColour"), 1, kBackColour.data());
         // Without a distinct back colour the back faces take each mesh's front colour too.
         gl::Uniform1i(gl::GetUniformLocation(program, "uBackFromFront"), settings.distinctBackFaces ? 0 : 1);
@@ -352,7 +384,7 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
         gl::Uniform4fv(gl::GetUniformLocation(program, "uLights"), kMaxLights, positions.data());
         gl::Uniform3fv(gl::GetUniformLocation(program, "uLightColours"), kMaxLights, colours.data());
         gl::PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-        drawTriangles(&surface);
+        drawTriangles(&surface, v.m.data());
         gl::UseProgram(0);
         return;
     }

@@ -69,14 +69,19 @@ private:
         std::array<float, 3> colour{};
         bool vertexColours = false;
         bool unlit = false;
+        float opacity = 1.0f;
+        std::array<float, 3> centre{};  ///< of its bounds, for the back-to-front order of translucent meshes
     };
     /// The per-mesh uniforms of the solid programs.
     struct SurfaceUniforms {
-        int frontColour = -1, vertexColours = -1, unlit = -1;
+        int frontColour = -1, vertexColours = -1, unlit = -1, opacity = -1;
     };
     /// Draws every mesh; with @p surface, each mesh's own colour (or the default), whether it has
-    /// vertex colours and whether it is unlit are set first.
-    void drawTriangles(const SurfaceUniforms* surface = nullptr) const;
+    /// vertex colours, whether it is unlit and its opacity are set first, and with @p viewFromWorld
+    /// too the translucent meshes are drawn after the opaque ones, farthest first, blended, without
+    /// writing depth.
+    void drawTriangles(const SurfaceUniforms* surface = nullptr, const float* viewFromWorld = nullptr) const;
+    void drawMesh(const GpuMesh& m, const SurfaceUniforms* surface) const;
     std::vector<SceneLight> m_lights;
     unsigned m_programs[3] = {0, 0, 0};  ///< by Shading
     unsigned m_lineProgram = 0;

@@ -124,7 +124,8 @@ private:
         if (!(world == geom::Transform{})) geom::transformMesh(mesh, world);
         // Vertex colours that are baked radiosity (a mesh node's baked_lighting) are drawn unlit.
         const bool unlit = mesh.hasColours() && take(plugin::boolProperty(n, "baked_lighting", false));
-        m_out.meshes.push_back({"'" + n.name + "' (" + n.type + ", node " + std::to_string(n.id) + ")", std::move(mesh), colour, framed, unlit});
+        m_out.meshes.push_back({"'" + n.name + "' (" + n.type + ", node " + std::to_string(n.id) + ")", std::move(mesh), colour, framed, unlit,
+                                m_opacity});
         ++m_out.objects;
     }
 
@@ -152,6 +153,10 @@ private:
     Status visit(const plugin::SceneItem& item) {
         const Node& n = item.node;
         if (plugin::isCsgUnion(n)) return visitUnionOperands(item);
+        // Its material's transparency (as the 3-D view draws it): 1 − transparency of opacity.
+        m_opacity = 1.0f;
+        if (item.material)
+            if (auto desc = plugin::materialFromNode(*item.material)) m_opacity = static_cast<float>(std::clamp(1.0 - desc->transparency, 0.0, 1.0));
         const geom::Transform& world = item.world;
         const std::optional<Colour> colour = item.material ? std::optional<Colour>(diffuseOf(*item.material)) : std::nullopt;
 
@@ -462,6 +467,7 @@ private:
     std::map<std::uint64_t, std::string> m_pointers;
     std::vector<PlaneToDraw> m_planes;
     LoadedScene m_out;
+    float m_opacity = 1.0f;  ///< the opacity of the node visit() draws now (its material's)
 };
 
 bool isMeshExtension(const std::string& ext) { return ext == ".ply" || ext == ".stl" || ext == ".obj" || ext == ".off"; }
