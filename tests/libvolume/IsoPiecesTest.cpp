@@ -155,7 +155,7 @@ TEST_CASE("pieceExtent: the cube layers are shared out once, in order, and too m
     CHECK_FALSE(volume::pieceExtent(dims, 0, 0));
 }
 
-TEST_CASE("parsePieceSpec: I/N with I from 0; anything else fails naming the text", "[libvolume][iso][pieces]") {
+TEST_CASE("parsePieceSpec: I/N with I from 0, anything else fails naming the text", "[libvolume][iso][pieces]") {
     auto ok = volume::parsePieceSpec("2/7");
     REQUIRE(ok);
     CHECK(ok->first == 2);
@@ -261,7 +261,7 @@ TEST_CASE("extractPiece: more pieces than cube layers, the reference method and 
     CHECK_THAT(volume::extractPiece(v, options, 0, 2).errorText(), Contains("not a finite number"));
 }
 
-TEST_CASE("mergePieces: a level outside the data range fails as extractIsosurface does; empty pieces are fine", "[libvolume][iso][pieces]") {
+TEST_CASE("mergePieces: a level outside the data range fails as extractIsosurface does, empty pieces are fine", "[libvolume][iso][pieces]") {
     const auto v = test::sphereOnGrid(test::kSphereGrids[0]);
     volume::IsoOptions options;
     options.level = 5000;
