@@ -239,8 +239,8 @@ void PluginPanels::syncModels() {
         // Its material's diffuse colour (its own or an ancestor's, at the time shown, as the
         // renderers take it), else the palette's; the node selected in the Scene dock is drawn in
         // a lighter shade of it.
-        // A transparent material is drawn with opacity 1 - transparency (the view sorts
-        // translucent geometry by depth peeling).
+        // A transparent material is drawn with opacity 1 - transparency (VTK's translucent pass;
+        // depth peeling while a volume is rendered with it).
         const std::array<double, 3> base = modelColour(id);
         std::array<double, 4> colour{base[0], base[1], base[2], 1.0};
         if (auto material = effectiveMaterial(scene, id); material && *material) {

@@ -14,6 +14,7 @@
 #include <memory>
 #include <sstream>
 
+#include "io/FileNames.h"
 #include "isolab/geom/AtomicFile.h"
 #include "isolab/volume/IsoPieces.h"
 
@@ -346,9 +347,8 @@ Result<std::vector<fs::path>> pieceFilesOf(const std::vector<fs::path>& paths) {
         for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
             if (!it->is_regular_file(ec)) continue;
             const std::string entry = it->path().filename().string();
-            std::string lower = it->path().extension().string();
-            std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-            if (pattern ? ::fnmatch(name.c_str(), entry.c_str(), FNM_PERIOD) == 0 : lower == ".ply") found.push_back(it->path());
+            if (pattern ? ::fnmatch(name.c_str(), entry.c_str(), FNM_PERIOD) == 0 : detail::endsWith(detail::lowerName(entry), ".ply"))
+                found.push_back(it->path());
         }
         if (ec) return R::failure("cannot list the folder: " + ec.message(), folder.string());
         if (found.empty()) return R::failure(pattern ? "no file matches" : "the folder holds no .ply piece files", path.string());

@@ -2,6 +2,7 @@
 // -o piece-I.ply` writes piece I of N (I from 0, an MPI rank or array task id), and volume.merge
 // (`isolab-cli merge PIECES -o OUT`) stitches the piece files into the mesh one `iso` run makes.
 #include "VolumeParameters.h"
+#include "isolab/plugin/IO.h"
 #include "isolab/volume/IsoPieces.h"
 
 namespace isolab::builtin {
@@ -35,9 +36,7 @@ Result<RunOutput> runIsoPiece(const ParameterValues& values, Context& context, c
     if (values.getBool("add-to-scene")) return R::failure({parameterError("piece", "a piece is not added to the scene: merge the pieces", owner)});
     if (!values.has("output")) return R::failure({parameterError("output", "a piece needs -o PIECE.ply", owner)});
     const fs::path out = values.getString("output");
-    std::string extension = out.extension().string();
-    for (auto& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (extension != ".ply") return R::failure({parameterError("output", "a piece file is a .ply file, not '" + out.filename().string() + "'", owner)});
+    if (lowerExtension(out) != ".ply") return R::failure({parameterError("output", "a piece file is a .ply file, not '" + out.filename().string() + "'", owner)});
     auto read = readOptionsOf(values, context, owner);
     if (!read) return R::failureFrom(read);
     volume::IsoOptions iso;
