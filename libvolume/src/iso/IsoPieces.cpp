@@ -150,25 +150,46 @@ uint64_t geometryFingerprint(const VolumeGeometry& g) {
 Result<IsoPiece> extractPiece(const Volume& volume, const IsoOptions& options, int64_t index, int64_t count) {
     using R = Result<IsoPiece>;
     if (volume.empty()) return R::failure("no volume to extract from");
-    const Dims dims = volume.dims();
+    if (auto extent = checkedExtent(volume.dims(), options, index, count); !extent) return R::failureFrom(extent);
+    if (auto reason = detail::degenerateSliceReason(volume)) return R::failure(*reason);
+    return extractPiece(volume, 0, volume.geometry, volume.dims(), options, index, count);
+}
+
+Result<IsoPiece> extractPiece(const Volume& slices, int64_t firstSlice, const VolumeGeometry& whole, const Dims& dims,
+                              const IsoOptions& options, int64_t index, int64_t count) {
+    using R = Result<IsoPiece>;
+    if (slices.empty()) return R::failure("no volume to extract from");
     auto extent = checkedExtent(dims, options, index, count);
     if (!extent) return R::failureFrom(extent);
-    if (auto reason = detail::degenerateSliceReason(volume)) return R::failure(*reason);
+    const Dims held = slices.dims();
     const int64_t c0 = extent->firstLayer, c1 = extent->endLayer;
-    const std::size_t sliceBytes = static_cast<std::size_t>(dims[0] * dims[1]) * bytesPerVoxel(volume.scalarType());
-    auto slab = Volume::allocate({dims[0], dims[1], c1 - c0 + 1}, volume.scalarType(), options.budget);
+    const int64_t need0 = std::max<int64_t>(c0 - 1, 0), need1 = std::min<int64_t>(c1 + 1, dims[2] - 1);
+    if (held[0] != dims[0] || held[1] != dims[1] || firstSlice < 0 || firstSlice > need0 || firstSlice + held[2] - 1 < need1)
+        return R::failure("piece " + std::to_string(index) + " of " + std::to_string(count) + " needs slices " + std::to_string(need0) + ".." +
+                          std::to_string(need1) + " of " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
+                          ", but holds slices " + std::to_string(firstSlice) + ".." + std::to_string(firstSlice + held[2] - 1) + " of " +
+                          std::to_string(held[0]) + "x" + std::to_string(held[1]) + " samples");
+    if (!whole.isAffine() && static_cast<int64_t>(whole.slicePositionsMm.size()) != dims[2])
+        return R::failure("the geometry has " + std::to_string(whole.slicePositionsMm.size()) + " slice positions for " + std::to_string(dims[2]) + " slices");
+    for (int64_t k = c0; k <= c1; ++k)
+        if (std::abs(whole.jacobian(k, dims[2]).determinant()) < 1e-12)
+            return R::failure("the voxel geometry is degenerate at slice " + std::to_string(k));
+    const std::size_t sliceBytes = static_cast<std::size_t>(dims[0] * dims[1]) * bytesPerVoxel(slices.scalarType());
+    auto slab = Volume::allocate({dims[0], dims[1], c1 - c0 + 1}, slices.scalarType(), options.budget);
     if (!slab) return R::failureFrom(slab);
-    const auto* bytes = static_cast<const std::byte*>(volume.data());
-    std::memcpy(slab->data(), bytes + sliceBytes * static_cast<std::size_t>(c0), slab->sizeBytes());
-    slab->geometry = volume.geometry;
-    if (!volume.geometry.isAffine()) {
-        const auto& all = volume.geometry.slicePositionsMm;
+    // Slice k of the whole volume is slice k - firstSlice of the slices held.
+    const auto* bytes = static_cast<const std::byte*>(slices.data());
+    auto slice = [&](int64_t k) { return bytes + sliceBytes * static_cast<std::size_t>(k - firstSlice); };
+    std::memcpy(slab->data(), slice(c0), slab->sizeBytes());
+    slab->geometry = whole;
+    if (!whole.isAffine()) {
+        const auto& all = whole.slicePositionsMm;
         slab->geometry.slicePositionsMm.assign(all.begin() + c0, all.begin() + c1 + 1);
     }
-    slab->geometry.originMm = volume.geometry.slicePosition(c0, dims[2]);
-    const void* below = c0 > 0 ? bytes + sliceBytes * static_cast<std::size_t>(c0 - 1) : nullptr;
-    const void* above = c1 + 1 < dims[2] ? bytes + sliceBytes * static_cast<std::size_t>(c1 + 1) : nullptr;
-    return pieceFromSlab(*slab, below, above, volume.geometry, dims, options, index, count, *extent);
+    slab->geometry.originMm = whole.slicePosition(c0, dims[2]);
+    const void* below = c0 > 0 ? slice(c0 - 1) : nullptr;
+    const void* above = c1 + 1 < dims[2] ? slice(c1 + 1) : nullptr;
+    return pieceFromSlab(*slab, below, above, whole, dims, options, index, count, *extent);
 }
 
 Result<IsoPiece> extractPiece(const RawVolumeLayout& layout, const IsoOptions& options, int64_t index, int64_t count) {

@@ -88,6 +88,14 @@ uint64_t geometryFingerprint(const VolumeGeometry& geometry);
 /// the pieces are merged).
 Result<IsoPiece> extractPiece(const Volume& volume, const IsoOptions& options, int64_t index, int64_t count);
 
+/// The same from the slices one process holds (ParaView's ghosted update extent): @p slices holds
+/// slices firstSlice, firstSlice + 1, ... of a volume of @p dims whose geometry is @p whole (the
+/// geometry of @p slices is not used). It must hold the piece's slices firstLayer..endLayer and, where
+/// they exist, the ghost slice each side; the piece is then bit for bit the one extractPiece(volume,
+/// ...) makes of the whole volume. Fails like it, and when the slices held do not cover the piece.
+Result<IsoPiece> extractPiece(const Volume& slices, int64_t firstSlice, const VolumeGeometry& whole, const Dims& dims,
+                              const IsoOptions& options, int64_t index, int64_t count);
+
 /// The same from a raw file's layout (readRawVolumeLayout), reading only the piece's slices and its
 /// two ghost slices. Fails as readRawSlices does on a file cut short (naming the slice).
 Result<IsoPiece> extractPiece(const RawVolumeLayout& layout, const IsoOptions& options, int64_t index, int64_t count);
