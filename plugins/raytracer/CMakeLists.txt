@@ -3,7 +3,7 @@
 add_library(isolab_raytracer_core STATIC
   src/PolynomialRoots.cpp src/Shape.cpp src/Plane.cpp src/Polygon.cpp src/Disc.cpp src/Sphere.cpp
   src/Cylinder.cpp src/Cone.cpp src/Torus.cpp src/Box.cpp src/Quadric.cpp src/Superquadric.cpp
-  src/MeshShape.cpp src/NurbsShape.cpp src/Bvh.cpp src/Csg.cpp src/Renderer.cpp src/SceneJson.cpp src/PovParser.cpp
+  src/MeshShape.cpp src/MeshBvh.cpp src/MeshBvhTraversal.cpp src/NurbsShape.cpp src/Bvh.cpp src/Csg.cpp src/Renderer.cpp src/SceneJson.cpp src/PovParser.cpp
   src/RenderAlgorithm.cpp src/DocumentScene.cpp src/PovImport.cpp
   src/PovLexer.cpp src/PovExpressions.cpp src/PovStatements.cpp)
 target_include_directories(isolab_raytracer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -8,11 +8,6 @@
 
 namespace isolab::raytracer {
 
-namespace {
-
-constexpr int kBins = 16;
-
-/// The nearest float <= / >= v.
 float roundDown(double v) {
     float f = static_cast<float>(v);
     if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
@@ -23,6 +18,10 @@ float roundUp(double v) {
     if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
     return f;
 }
+
+namespace {
+
+constexpr int kBins = 16;
 
 struct Builder {
     const std::vector<Aabb>& boxes;

@@ -18,6 +18,10 @@
 
 namespace isolab::raytracer {
 
+/// The nearest float <= / >= @p v (boxes rounded outwards; NaN stays NaN).
+float roundDown(double v);
+float roundUp(double v);
+
 struct BvhNode {
     Aabb box;
     std::uint32_t offset = 0;  ///< leaf: first index into primitives(); inner: the right child

@@ -1,14 +1,14 @@
 #pragma once
 /// @file MeshShape.h
-/// @brief A triangle mesh as a ray-traced shape: Möller–Trumbore ray/triangle tests (1997) under a
-/// binned SAH BVH. Closest-hit queries shrink the ray; all-hit queries (CSG) collect every triangle
+/// @brief A triangle mesh as a ray-traced shape under its own 4-wide BVH (MeshBvh.h: watertight
+/// float tests select the triangles, Möller–Trumbore in double gives t). Closest-hit queries shrink the ray; all-hit queries (CSG) collect every triangle
 /// crossing, entering where the geometric normal (counter-clockwise winding, outward) opposes the
 /// ray. Shading uses the interpolated corner normals (TriangleMesh::cornerNormals, at creases) or
 /// vertex normals when the mesh has them.
 
 #include <array>
 
-#include "Bvh.h"
+#include "MeshBvh.h"
 #include "Shape.h"
 #include "isolab/geom/TriangleMesh.h"
 
@@ -26,22 +26,13 @@ public:
     Aabb bounds() const override { return m_bounds; }
     /// Parity of the crossings of a ray along +x (closed meshes).
     bool contains(const Point3& p) const override;
-    std::size_t triangleCount() const { return m_triangles.size(); }
+    std::size_t triangleCount() const { return m_bvh.triangleCount(); }
 
 private:
-    /// The vertices as the mesh stores them (float: 40 bytes a triangle); the tests subtract them in
-    /// double, which is exact for floats, so the arithmetic is that of double vertices.
-    struct Triangle {
-        float a[3], b[3], c[3];
-        std::uint32_t index;  ///< the mesh's triangle index
-    };
-    /// Möller–Trumbore: t, barycentric u, v when the ray crosses triangle @p tri within (tMin, tMax).
-    static bool hitTriangle(const Triangle& tri, const Ray& ray, double tMin, double tMax, double& t, double& u, double& v);
-    Crossing makeCrossing(const Triangle& tri, const Ray& ray, double t, double u, double v) const;
+    Crossing makeCrossing(const MeshBvh::Hit& hit, const Ray& ray) const;
 
-    std::vector<Triangle> m_triangles;  ///< in the BVH's leaf order (Bvh::traverseLeafOrder)
-    std::vector<std::array<Normal3, 3>> m_vertexNormals;  ///< by original triangle index, or empty
-    Bvh m_bvh;
+    MeshBvh m_bvh;
+    std::vector<std::array<Normal3, 3>> m_vertexNormals;  ///< by triangle index, or empty
     Aabb m_bounds;
 };
 

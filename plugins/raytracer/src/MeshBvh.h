@@ -1,0 +1,80 @@
+#pragma once
+/// @file MeshBvh.h
+/// @brief A triangle mesh's own 4-wide BVH: the binary binned-SAH tree of Bvh.h collapsed to
+/// nodes of four children whose float boxes sit side by side (SoA) and are slab-tested at once, and
+/// leaves of packets of four triangles (SoA float vertices) tested at once with the watertight
+/// ray/triangle test of Woop, Benthin and Wald ("Watertight ray/triangle intersection", JCGT 2013).
+/// Children are visited nearest entry first; deferred subtrees entered beyond a closer hit are
+/// dropped. Float boxes are rounded outwards and the slab test's exit grows by 1 + 2γ₃ (Ize,
+/// "Robust BVH ray traversal", JCGT 2013; pbrt-v3 3.9.2), so no box the ray meets is missed.
+///
+/// The float tests only select candidates: a candidate's t, u, v come from Möller–Trumbore (1997) in
+/// double on the same float vertices, and the double t decides against (tMin, tMax), so hits lie
+/// where the double-precision tracer put them while shared edges and vertices never let a ray through.
+
+#include <cstdint>
+#include <vector>
+
+#include "Bvh.h"
+#include "Shape.h"
+#include "isolab/geom/TriangleMesh.h"
+
+namespace isolab::raytracer {
+
+class MeshBvh {
+public:
+    /// One triangle's hit: the mesh's triangle index, t (units of |D|) and the barycentric weights u
+    /// (of corner 1) and v (of corner 2).
+    struct Hit {
+        std::uint32_t triangle = 0;
+        double t = 0, u = 0, v = 0;
+    };
+
+    /// Builds over every triangle of @p mesh (the positions are copied into the leaves).
+    explicit MeshBvh(const geom::TriangleMesh& mesh);
+
+    /// The nearest hit with tMin < t < ray.tMax.
+    bool closest(const Ray& ray, double tMin, Hit& hit) const;
+    /// Whether some triangle is crossed with tMin < t < ray.tMax (stops at the first found).
+    bool any(const Ray& ray, double tMin) const;
+    /// Appends every hit with tMin < t < ray.tMax, in no particular order.
+    void all(const Ray& ray, double tMin, std::vector<Hit>& out) const;
+
+    /// Corner @p k (0..2) of the mesh's triangle @p triangle as the leaves store it.
+    Point3 corner(std::uint32_t triangle, int k) const;
+    std::size_t triangleCount() const { return m_slotOf.size(); }
+    std::size_t nodeCount() const { return m_nodes.size(); }
+    std::size_t packetCount() const { return m_packets.size(); }
+
+    /// Child references: a leaf sets kLeaf, holds its first packet in the low 27 bits and its packet
+    /// count − 1 in bits 27..30; kEmpty marks an unused child slot (its box is empty).
+    static constexpr std::uint32_t kLeaf = 0x80000000u, kEmpty = 0xFFFFFFFFu;
+    static constexpr int kCountShift = 27;
+    static constexpr std::uint32_t kOffsetMask = (1u << kCountShift) - 1;
+
+    /// Four children's boxes, bounds[min/max][axis][child], and their references.
+    struct alignas(64) Node {
+        float bounds[2][3][4];
+        std::uint32_t child[4];
+    };
+    /// Four triangles, vertex[corner][axis][lane]; a lane without a triangle holds NaN (never hit)
+    /// and id kEmpty.
+    struct alignas(16) Packet {
+        float vertex[3][3][4];
+        std::uint32_t id[4];
+    };
+
+private:
+    template <class Leaf>
+    void walk(const Ray& ray, double tMin, Leaf&& leaf) const;
+    std::uint32_t collapse(const std::vector<BvhNode>& binary, const std::vector<std::uint32_t>& order, std::uint32_t node,
+                           const std::vector<Aabb>& boxes, const geom::TriangleMesh& mesh);
+    std::uint32_t leafRange(const std::vector<std::uint32_t>& order, std::uint32_t begin, std::uint32_t end, const std::vector<Aabb>& boxes,
+                            const geom::TriangleMesh& mesh);
+
+    std::vector<Node> m_nodes;  ///< m_nodes[0] is the root
+    std::vector<Packet> m_packets;
+    std::vector<std::uint32_t> m_slotOf;  ///< per mesh triangle: packet × 4 + lane
+};
+
+}  // namespace isolab::raytracer
