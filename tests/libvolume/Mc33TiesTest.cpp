@@ -153,19 +153,20 @@ void checkTiesResolvedInside(const Volume& v, double level, double eps) {
         CHECK(topologyOf(*merged) == expected);
     }
 
-    // The sparse (OpenVDB) path runs the reference marching cubes: its own table, the same rule.
+    // The reference marching cubes: its own table, the same rule.
     auto referenceTruth = volume::marchingCubes(v, isoOptions(level - eps, 1));
     REQUIRE(referenceTruth);
     auto referenceAt = volume::marchingCubes(v, isoOptions(level, 1));
     REQUIRE(referenceAt);
     CHECK(referenceAt->triangles == referenceTruth->triangles);
+    // The sparse (OpenVDB) path runs the engine's MC33 cells: the same topology.
     auto sparse = volume::toSparse(v, {});
     REQUIRE(sparse);
     for (double at : {level, level - eps}) {
         CAPTURE(at == level);
         auto mesh = volume::sparseIsosurface(*sparse, isoOptions(at, 2));
         REQUIRE(mesh);
-        CHECK(topologyOf(*mesh) == topologyOf(*referenceTruth));
+        CHECK(topologyOf(*mesh) == expected);
     }
 }
 

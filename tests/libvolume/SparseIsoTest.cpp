@@ -33,11 +33,13 @@ volume::Volume phantom(volume::Dims dims, std::array<double, 3> spacing, const g
     return std::move(*v);
 }
 
-geom::TriangleMesh dense(const volume::Volume& v, double level) {
+/// The dense engine's surface (MC33 by default, or the reference table).
+geom::TriangleMesh dense(const volume::Volume& v, double level, volume::IsoMethod method = volume::IsoMethod::MC33) {
     volume::IsoOptions options;
     options.level = level;
     options.threads = 1;
-    auto mesh = volume::marchingCubes(v, options);
+    options.method = method;
+    auto mesh = volume::extractIsosurface(v, options);
     REQUIRE(mesh);
     return std::move(*mesh);
 }
@@ -49,13 +51,14 @@ geom::Mat3d tiltedDirection() {
 
 }  // namespace
 
-TEST_CASE("sparseIsosurface: with tolerance 0 it is the dense marching-cubes surface", "[libvolume][sparse]") {
+TEST_CASE("sparseIsosurface: with tolerance 0 it is the dense engine's surface (MC33 and the reference table)", "[libvolume][sparse]") {
     const auto spacing = GENERATE(std::array<double, 3>{1, 1, 1}, std::array<double, 3>{0.6, 0.7, 1.8});
     const bool tilt = GENERATE(false, true);
     const int threads = GENERATE(1, 2);
-    CAPTURE(spacing, tilt, threads);
+    const auto method = GENERATE(volume::IsoMethod::MC33, volume::IsoMethod::MarchingCubes);
+    CAPTURE(spacing, tilt, threads, method == volume::IsoMethod::MC33);
     const auto v = phantom({61, 53, 47}, spacing, tilt ? tiltedDirection() : geom::Mat3d{});
-    const auto reference = dense(v, 500);
+    const auto reference = dense(v, 500, method);
     REQUIRE(reference.triangleCount() > 1000);
     auto grid = volume::toSparse(v, {.background = 0.0, .tolerance = 0});
     REQUIRE(grid);
@@ -67,6 +70,7 @@ TEST_CASE("sparseIsosurface: with tolerance 0 it is the dense marching-cubes sur
     volume::IsoOptions options;
     options.level = 500;
     options.threads = threads;
+    options.method = method;
     auto mesh = volume::sparseIsosurface(*grid, options);
     REQUIRE(mesh);
     const auto diff = test::compareMeshes(reference, *mesh);
@@ -121,8 +125,20 @@ TEST_CASE("toSparse: tolerance drops near-background voxels, the surface keeps i
     // Snapping noise to the background changes no inside/outside decision at level 500.
     CHECK(b->triangleCount() == a->triangleCount());
     CHECK(geom::surfaceAreaMm2(*b) == Approx(geom::surfaceAreaMm2(*a)).epsilon(0.01));
-    CHECK_FALSE(test::compareMeshes(*a, *b, 1e-6).identical());  // but vertices did move
-    CHECK(test::compareMeshes(*a, *b, 0.02).unmatchedVertices == 0);
+    // The cut edges at 500 run between ramp samples (hundreds), which keep their values: the same
+    // vertices; the normals move where a gradient reads a snapped sample.
+    const auto same = test::compareMeshes(*a, *b, 1e-6);
+    CHECK(same.identical());
+    CHECK(same.maxNormalDifference > 1e-4);
+    // Near the background the snapped samples are edge ends: the vertices move, a fraction of a voxel.
+    options.level = 20;
+    a = volume::sparseIsosurface(*exact, options);
+    b = volume::sparseIsosurface(*tolerant, options);
+    REQUIRE(a);
+    REQUIRE(b);
+    CHECK(b->triangleCount() == a->triangleCount());
+    CHECK_FALSE(test::compareMeshes(*a, *b, 1e-6).identical());
+    CHECK(test::compareMeshes(*a, *b, 0.5).unmatchedVertices == 0);
 
     options.level = 4;  // within the tolerance of the background
     auto refused = volume::sparseIsosurface(*tolerant, options);
@@ -172,4 +188,95 @@ TEST_CASE("levelSetFromMesh: narrow-band signed distance of an isosurface", "[li
     CHECK(geom::analyseTopology(*peer).watertight());
     CHECK(geom::surfaceAreaMm2(*peer) == Approx(geom::surfaceAreaMm2(mesh)).epsilon(0.02));
     CHECK(geom::enclosedVolumeMm3(*peer) == Approx(geom::enclosedVolumeMm3(mesh)).epsilon(0.02));
+}
+
+namespace {
+
+/// int16 samples in {-1, 0, 1} (at level 0 a third of them tie) inside a ball, -1 outside it, on a
+/// grid three blocks wide: cells of every MC33 case, many ambiguous, on block seams too.
+volume::Volume tiedBall(unsigned seed, int zeroPercent) {
+    auto v = volume::Volume::allocate({29, 27, 26}, volume::ScalarType::Int16);
+    REQUIRE(v);
+    v->geometry.spacingMm = {0.8, 0.9, 1.7};
+    std::mt19937 rng(seed);
+    auto* data = v->dataAs<int16_t>();
+    for (int64_t k = 0; k < 26; ++k)
+        for (int64_t j = 0; j < 27; ++j)
+            for (int64_t i = 0; i < 29; ++i) {
+                const double r = std::hypot(double(i) - 14, double(j) - 13, double(k) - 12.5);
+                const int roll = static_cast<int>(rng() % 100);
+                data[v->index(i, j, k)] = r > 10 ? int16_t(-1) : roll < zeroPercent ? int16_t(0) : int16_t(roll % 2 ? 1 : -1);
+            }
+    return std::move(*v);
+}
+
+}  // namespace
+
+TEST_CASE("sparseIsosurface: ties at the level give the dense MC33 triangles, closed and manifold", "[libvolume][sparse][ties]") {
+    const unsigned seed = GENERATE(1u, 2u, 3u);
+    const int zeroPercent = GENERATE(34, 60);
+    CAPTURE(seed, zeroPercent);
+    const auto v = tiedBall(seed, zeroPercent);
+    volume::IsoStatistics denseStats, sparseStats;
+    volume::IsoOptions options;
+    options.level = 0;
+    options.threads = 1;
+    options.statistics = &denseStats;
+    auto reference = volume::extractIsosurface(v, options);
+    REQUIRE(reference);
+    REQUIRE(denseStats.ambiguousCells > 0);
+    auto grid = volume::toSparse(v, {.background = -1.0});
+    REQUIRE(grid);
+    options.statistics = &sparseStats;
+    geom::TriangleMesh first;
+    for (int threads : {1, 2}) {
+        CAPTURE(threads);
+        options.threads = threads;
+        auto mesh = volume::sparseIsosurface(*grid, options);
+        REQUIRE(mesh);
+        const auto diff = test::compareMeshes(*reference, *mesh);
+        INFO(diff.text());
+        CHECK(diff.identical());
+        CHECK(diff.maxNormalDifference < 1e-5);
+        const auto topology = geom::analyseTopology(*mesh);
+        CHECK(topology.watertight());
+        CHECK(topology.manifold());
+        CHECK(sparseStats.ambiguousCells == denseStats.ambiguousCells);
+        CHECK(sparseStats.interiorTests == denseStats.interiorTests);
+        CHECK(sparseStats.tunnels == denseStats.tunnels);
+        CHECK(sparseStats.interiorVertices == denseStats.interiorVertices);
+        // The same mesh, index for index, for every thread count.
+        if (threads == 1) first = *mesh;
+        else {
+            CHECK(mesh->positions == first.positions);
+            CHECK(mesh->triangles == first.triangles);
+        }
+    }
+}
+
+TEST_CASE("sparseIsosurface: a narrow-band level set gives a closed surface that reports its blocks", "[libvolume][sparse]") {
+    auto v = volume::Volume::allocate({40, 40, 40}, volume::ScalarType::Float32);
+    REQUIRE(v);
+    v->geometry.spacingMm = {1, 1, 1};
+    const Vec3d c{19.3, 20.1, 18.7};
+    test::fillFromPatient<float>(*v, [&](const Vec3d& p) { return 11.0 - geom::norm(p - c); });
+    const auto mesh = dense(*v, 0);
+    auto sdf = volume::levelSetFromMesh(mesh, 0.5, 3);
+    REQUIRE(sdf);
+    volume::IsoOptions options;
+    options.level = 0;
+    volume::SparseIsoStatistics stats;
+    auto surface = volume::sparseIsosurface(*sdf, options, &stats);
+    REQUIRE(surface);
+    const auto topology = geom::analyseTopology(*surface);
+    CHECK(topology.watertight());
+    CHECK(topology.manifold());
+    CHECK(topology.components == 1);
+    // The level set is negative inside: the surface faces inward, its area that of the sphere.
+    CHECK(geom::surfaceAreaMm2(*surface) == Approx(4 * M_PI * 11 * 11).epsilon(0.02));
+    CHECK(geom::enclosedVolumeMm3(*surface) == Approx(-4.0 / 3.0 * M_PI * 11 * 11 * 11).epsilon(0.02));
+    CHECK(stats.blocks >= stats.activeBlocks);
+    CHECK(stats.activeBlocks > 0);
+    CHECK(stats.activeBlocks * 8 * 8 * 8 < sdf->leafCount() * 8 * 8 * 8 * 2);
+    CHECK(stats.workingBytes > 0);
 }

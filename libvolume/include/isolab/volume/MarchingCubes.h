@@ -19,8 +19,8 @@
 /// (the limits of both sides at level − ε), so a body saddle or several corners exactly at the
 /// level are decided alike. The mesh at the level thus has the topology, and on the same grid edges
 /// the same triangles, as the mesh at level − ε for any ε too small to pass a sample or a critical
-/// value; on every path (in memory with any thread count, streamed, pieces; the sparse path runs
-/// the reference table, whose cases depend on the corner classes alone). A vertex on an edge from a
+/// value; on every path (in memory with any thread count, streamed, pieces, and the sparse path,
+/// which runs the same cells over an OpenVDB grid's leaves: Sparse.h). A vertex on an edge from a
 /// sample at the level sits a thousandth of the edge from that sample, so no two vertices coincide.
 ///
 /// The reference table is derived from face rules

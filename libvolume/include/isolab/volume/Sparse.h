@@ -59,11 +59,23 @@ private:
 /// non-finite background. Float64 samples are held as float32.
 Result<SparseVolume> toSparse(const Volume& volume, const SparseOptions& options = {});
 
-/// Isosurface of a sparse grid by Isolab's marching cubes over the active leaves (vertices in LPS
-/// mm, gradient normals, outward winding, welded). Equal to marchingCubes on the dense volume when
-/// the tolerance is 0. Fails like marchingCubes, and when the level is within the tolerance of the
-/// background (the surface would run through dropped voxels).
+/// What sparseIsosurface visited and held.
+struct SparseIsoStatistics {
+    uint64_t blocks = 0;        ///< 8³ blocks of points read (around the leaves, tiles' rims dropped)
+    uint64_t activeBlocks = 0;  ///< blocks with at least one vertex
+    uint64_t workingBytes = 0;  ///< working memory besides the grid and the output mesh
+};
+
+/// Isosurface of a sparse grid by the dense engine's cells (options.method: Marching Cubes 33 by
+/// default, or the reference table) over 8³ blocks around the leaves, read straight from the leaf
+/// buffers; vertices in LPS mm, gradient normals, outward winding, welded. With tolerance 0 it is
+/// the surface extractIsosurface (same method) gives on the dense volume, ties at the level
+/// included (MarchingCubes.h: decided as at level − ε), for any thread count. Fails like
+/// extractIsosurface, and when the level is within the tolerance of the background (the surface
+/// would run through dropped voxels). Assumes, as grids made by toSparse and narrow-band level sets
+/// ensure, that inactive voxels lie on the background's side of the level.
 Result<geom::TriangleMesh> sparseIsosurface(const SparseVolume& grid, const IsoOptions& options);
+Result<geom::TriangleMesh> sparseIsosurface(const SparseVolume& grid, const IsoOptions& options, SparseIsoStatistics* statistics);
 
 /// The peer: openvdb::tools::volumeToMesh (dual contouring on the same grid), quads split into
 /// triangles, wound outward for Isolab's convention (inside ≥ level). adaptivity in [0, 1].
