@@ -1,0 +1,6 @@
+# The filters: VTK 9.2 (ParaView's) on the outside, Isolab's cores inside.
+vtk_module_add_module(Isolab::ParaViewFilters
+  CLASSES vtkIsolabVolumeReader vtkIsolabIsosurface vtkIsolabMergePieces vtkIsolabMeshReport
+  SOURCES IsolabVtkConvert.cxx
+  PRIVATE_HEADERS IsolabVtkConvert.h)
+vtk_module_link(Isolab::ParaViewFilters PRIVATE isolab_cores)
