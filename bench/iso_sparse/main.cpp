@@ -1,22 +1,36 @@
-// bench_iso_sparse: Isolab's sparse path (marching cubes over the active leaves of an OpenVDB grid)
-// against openvdb::tools::volumeToMesh on the same grid, side by side in one process.
+// bench_iso_sparse: Isolab's sparse path (the MC33 cells of the dense engine over the leaves of an
+// OpenVDB grid) against openvdb::tools::volumeToMesh (adaptivity 0) on the same grid, side by side
+// in one process, on three grids:
 //
-// Data: the data-synth CT torso (512×512×400 int16 by default), background air (-1000 HU),
-// tolerance 0, level -550 (body minus lungs). Reports, for both, the median time of several runs,
-// triangles, watertightness, the minimum triangle angle and the distance of their vertices to the
-// dense marching-cubes reference surface (sampled from a narrow-band level set of the reference,
-// made with levelSetFromMesh), and the ratios.
+//  ct-band   the data-synth CT torso (512×512×400 int16 by default) thresholded to a narrow band:
+//            values clamped to [level − 50, level + 50] HU, background level − 50, tolerance 0, so
+//            only the band and the body's interior are active (the interior as leaf tiles);
+//  blend     a level set of a large implicit blend (Wyvill points along a helix of blobs, polygonised
+//            in a narrow band, then openvdb::tools::meshToLevelSet at --voxel mm, 3 voxels each
+//            side), negated so that inside is ≥ 0, Isolab's convention;
+//  ct        the torso as it is (background air, −1000 HU, tolerance 0): not sparse inside the body.
 //
-//   bench_iso_sparse [--dims X Y Z] [--runs N] [--threads N] [--level L]
+// Times are medians of --runs runs. The peer's time is its volumeToMesh call alone (without the
+// conversion to Isolab's mesh); Isolab's is the whole extraction to a welded mesh, timed without
+// normals (volumeToMesh computes none: the like-for-like ratio) and with them. Memory: the grid's
+// (OpenVDB memUsage), Isolab's working memory besides grid and mesh (SparseIsoStatistics), and the
+// peak resident growth of each extraction (VmHWM after /proc/self/clear_refs), output included.
+// For the ct cases the dense engine (extractIsosurface, MC33) on the dense volume is timed too, and
+// the sparse mesh checked against it (identical counts).
+//
+//   bench_iso_sparse [--dims X Y Z] [--runs N] [--threads N] [--level L] [--voxel MM] [--blobs N] [--case NAME]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
+#include "isolab/geom/ImplicitField.h"
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/synth/Phantom.h"
+#include "isolab/volume/ImplicitPolygonise.h"
 #include "isolab/volume/MarchingCubes.h"
 #include "isolab/volume/Sparse.h"
 
@@ -36,42 +50,127 @@ double medianSeconds(int runs, F&& f) {
     return t[t.size() / 2];
 }
 
-double minAngleDegrees(const geom::TriangleMesh& m) {
-    double best = 180;
-    for (const auto& t : m.triangles) {
-        geom::Vec3d p[3];
-        for (int c = 0; c < 3; ++c) p[c] = {m.positions[t[std::size_t(c)]][0], m.positions[t[std::size_t(c)]][1], m.positions[t[std::size_t(c)]][2]};
-        for (int c = 0; c < 3; ++c) {
-            const geom::Vec3d a = p[(c + 1) % 3] - p[c], b = p[(c + 2) % 3] - p[c];
-            const double na = geom::norm(a), nb = geom::norm(b);
-            if (na == 0 || nb == 0) return 0;
-            best = std::min(best, geom::degreesFromRadians(std::acos(std::clamp(geom::dot(a, b) / (na * nb), -1.0, 1.0))));
-        }
-    }
-    return best;
+/// A field of /proc/self/status in bytes (VmRSS, VmHWM), 0 when unreadable.
+uint64_t statusBytes(const char* key) {
+    std::ifstream in("/proc/self/status");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind(key, 0) == 0) return std::stoull(line.substr(line.find(':') + 1)) * 1024;
+    return 0;
 }
 
-struct Quality {
-    double maxDistance = 0, meanDistance = 0;
+/// Peak resident growth while f runs: the high-water mark is reset to the current resident size first.
+template <class F>
+uint64_t peakGrowthBytes(F&& f) {
+    { std::ofstream("/proc/self/clear_refs") << "5"; }
+    const uint64_t before = statusBytes("VmRSS:");
+    f();
+    const uint64_t peak = statusBytes("VmHWM:");
+    return peak > before ? peak - before : 0;
+}
+
+struct Row {
+    double seconds = 0;
+    uint64_t peakBytes = 0;
+    geom::TriangleMesh mesh;
 };
 
-Quality distanceTo(const volume::SparseVolume& referenceSdf, const geom::TriangleMesh& m) {
-    Quality q;
-    for (const auto& p : m.positions) {
-        const double d = std::abs(referenceSdf.sampleAtPatient({p[0], p[1], p[2]}));
-        q.maxDistance = std::max(q.maxDistance, d);
-        q.meanDistance += d;
+void printMesh(const char* name, const Row& r, const char* extra) {
+    const auto t = geom::analyseTopology(r.mesh);
+    std::printf("    \"%s\": {\"seconds\": %.4f, \"triangles\": %zu, \"vertices\": %zu, \"watertight\": %s, \"manifold\": %s, \"area_mm2\": %.0f, "
+                "\"peak_memory\": \"%s\"%s},\n",
+                name, r.seconds, r.mesh.triangleCount(), r.mesh.vertexCount(), t.watertight() ? "true" : "false", t.manifold() ? "true" : "false",
+                geom::surfaceAreaMm2(r.mesh), volume::formatBytes(r.peakBytes).c_str(), extra);
+}
+
+/// Both extractors on one grid; the dense engine too when a dense volume is given. Prints one case.
+bool runCase(const char* name, const std::string& description, const volume::SparseVolume& grid, double level, const volume::Volume* dense, int runs,
+             int threads, bool last) {
+    volume::IsoOptions iso;
+    iso.level = level;
+    iso.threads = threads;
+    iso.normals = false;
+    Row ours, oursNormals, peer, engine;
+    volume::SparseIsoStatistics stats;
+    std::string error;
+    auto extract = [&](Row& row, bool normals) {
+        iso.normals = normals;
+        row.peakBytes = peakGrowthBytes([&] {
+            auto m = volume::sparseIsosurface(grid, iso, &stats);
+            if (!m) error = m.errorText();
+            else row.mesh = std::move(*m);
+        });
+        row.seconds = medianSeconds(runs, [&] { (void)volume::sparseIsosurface(grid, iso); });
+    };
+    extract(ours, false);
+    extract(oursNormals, true);
+    peer.peakBytes = peakGrowthBytes([&] {
+        auto m = volume::openvdbVolumeToMesh(grid, level, 0);
+        if (!m) error = m.errorText();
+        else peer.mesh = std::move(*m);
+    });
+    {
+        std::vector<double> t;
+        for (int r = 0; r < runs; ++r) {
+            double s = 0;
+            (void)volume::openvdbVolumeToMesh(grid, level, 0, &s);
+            t.push_back(s);
+        }
+        std::sort(t.begin(), t.end());
+        peer.seconds = t[t.size() / 2];
     }
-    q.meanDistance /= double(std::max<std::size_t>(1, m.positions.size()));
-    return q;
+    if (!error.empty()) {
+        std::fprintf(stderr, "%s: %s\n", name, error.c_str());
+        return false;
+    }
+    if (dense) {
+        iso.normals = false;
+        engine.peakBytes = peakGrowthBytes([&] { engine.mesh = *volume::extractIsosurface(*dense, iso); });
+        engine.seconds = medianSeconds(runs, [&] { (void)volume::extractIsosurface(*dense, iso); });
+    }
+    std::printf("  \"%s\": {\n    \"volume\": \"%s\", \"level\": %g,\n", name, description.c_str(), level);
+    std::printf("    \"grid\": {\"dims\": [%lld, %lld, %lld], \"active_voxels\": %llu, \"leaves\": %llu, \"memory\": \"%s\"%s%s%s, \"blocks\": %llu, "
+                "\"blocks_with_surface\": %llu},\n",
+                (long long)grid.dims()[0], (long long)grid.dims()[1], (long long)grid.dims()[2], (unsigned long long)grid.activeVoxelCount(),
+                (unsigned long long)grid.leafCount(), volume::formatBytes(grid.memoryBytes()).c_str(), dense ? ", \"dense\": \"" : "",
+                dense ? volume::formatBytes(dense->sizeBytes()).c_str() : "", dense ? "\"" : "", (unsigned long long)stats.blocks,
+                (unsigned long long)stats.activeBlocks);
+    const std::string working = ", \"working_memory\": \"" + volume::formatBytes(stats.workingBytes) + "\"";
+    printMesh("isolab_sparse", ours, working.c_str());
+    printMesh("isolab_sparse_normals", oursNormals, "");
+    printMesh("openvdb_volumeToMesh", peer, "");
+    if (dense) printMesh("isolab_dense_mc33", engine, "");
+    std::printf("    \"ratios\": {\"openvdb_over_isolab_time\": %.2f, \"openvdb_over_isolab_normals_time\": %.2f, \"triangles_isolab_over_openvdb\": %.3f",
+                peer.seconds / ours.seconds, peer.seconds / oursNormals.seconds, double(ours.mesh.triangleCount()) / double(peer.mesh.triangleCount()));
+    if (dense)
+        std::printf(", \"dense_over_sparse_time\": %.2f, \"isolab_identical_counts_to_dense\": %s", engine.seconds / ours.seconds,
+                    ours.mesh.triangleCount() == engine.mesh.triangleCount() && ours.mesh.vertexCount() == engine.mesh.vertexCount() ? "true" : "false");
+    std::printf("}\n  }%s\n", last ? "" : ",");
+    return true;
+}
+
+/// Wyvill point sources along a helix whose neighbours overlap (one connected blob chain), in the
+/// positive octant with a margin, so the level set's index coordinates are positive.
+geom::ImplicitField helixBlend(int blobs) {
+    std::vector<geom::ImplicitNode> sources;
+    for (int b = 0; b < blobs; ++b) {
+        const double a = 0.35 * b, z = 20 + 0.9 * b;
+        geom::ImplicitSource s;
+        s.kernel = geom::ImplicitKernel::Wyvill;
+        s.centreMm = {70 + 45 * std::cos(a), 70 + 45 * std::sin(a), z};
+        s.radiusMm = 9 + 3 * std::sin(1.7 * b);
+        sources.push_back(geom::ImplicitNode::leaf(s));
+    }
+    return geom::ImplicitField(geom::ImplicitNode::combine(geom::ImplicitOp::Sum, std::move(sources)), 0.5);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
     volume::Dims dims{512, 512, 400};
-    int runs = 5, threads = 2;
-    double level = -550;
+    int runs = 5, threads = 2, blobs = 160;
+    double level = -550, voxel = 0.15;
+    std::string only;
     for (int a = 1; a < argc; ++a) {
         const std::string arg = argv[a];
         if (arg == "--dims" && a + 3 < argc) {
@@ -79,10 +178,17 @@ int main(int argc, char** argv) {
         } else if (arg == "--runs" && a + 1 < argc) runs = std::max(1, std::atoi(argv[++a]));
         else if (arg == "--threads" && a + 1 < argc) threads = std::atoi(argv[++a]);
         else if (arg == "--level" && a + 1 < argc) level = std::atof(argv[++a]);
+        else if (arg == "--voxel" && a + 1 < argc) voxel = std::atof(argv[++a]);
+        else if (arg == "--blobs" && a + 1 < argc) blobs = std::max(1, std::atoi(argv[++a]));
+        else if (arg == "--case" && a + 1 < argc) only = argv[++a];
         else {
-            std::fprintf(stderr, "usage: bench_iso_sparse [--dims X Y Z] [--runs N] [--threads N] [--level L]\n");
+            std::fprintf(stderr, "usage: bench_iso_sparse [--dims X Y Z] [--runs N] [--threads N] [--level L] [--voxel MM] [--blobs N] [--case ct-band|blend|ct]\n");
             return 2;
         }
+    }
+    if (!(voxel > 0) || dims[0] < 16 || dims[1] < 16 || dims[2] < 16) {
+        std::fprintf(stderr, "--voxel needs a positive size in mm, --dims at least 16 each\n");
+        return 2;
     }
     auto options = synth::defaultOptions("ct-torso");
     options.dims = dims;
@@ -93,47 +199,52 @@ int main(int argc, char** argv) {
         return 3;
     }
     const auto& v = phantom->volume;
-    volume::IsoOptions iso;
-    iso.level = level;
-    iso.threads = threads;
-
-    auto reference = volume::marchingCubes(v, iso);
-    if (!reference) return 3;
-    const double denseSeconds = medianSeconds(runs, [&] { (void)volume::marchingCubes(v, iso); });
-
-    std::optional<volume::SparseVolume> grid;
-    const double buildSeconds = medianSeconds(std::max(1, runs / 2), [&] { grid = *volume::toSparse(v, {.background = -1000.0, .tolerance = 0}); });
-
-    geom::TriangleMesh ours, peer;
-    const double oursSeconds = medianSeconds(runs, [&] { ours = *volume::sparseIsosurface(*grid, iso); });
-    const double peerSeconds = medianSeconds(runs, [&] { peer = *volume::openvdbVolumeToMesh(*grid, level, 0); });
-
-    const double voxel = std::min({v.geometry.spacingMm[0], v.geometry.spacingMm[1], v.geometry.spacingMm[2]}) / 2;
-    auto sdf = volume::levelSetFromMesh(*reference, voxel, 4, false);  // unsigned: lungs inside the body confuse no sign
-    if (!sdf) {
-        std::fprintf(stderr, "%s\n", sdf.errorText().c_str());
-        return 3;
+    const std::string ctName = "ct-torso " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + " int16";
+    std::printf("{\n  \"threads\": %d, \"runs\": %d,\n", threads, runs);
+    bool ok = true;
+    const std::vector<std::string> all{"ct-band", "blend", "ct"};
+    if (!only.empty() && std::find(all.begin(), all.end(), only) == all.end()) {
+        std::fprintf(stderr, "--case: one of ct-band, blend, ct\n");
+        return 2;
     }
-    const auto qo = distanceTo(*sdf, ours), qp = distanceTo(*sdf, peer);
-    const auto to = geom::analyseTopology(ours), tp = geom::analyseTopology(peer);
-    const double ao = minAngleDegrees(ours), ap = minAngleDegrees(peer);
-    std::printf("{\n  \"volume\": \"ct-torso %lldx%lldx%lld int16\", \"level\": %g, \"threads\": %d, \"runs\": %d,\n", (long long)dims[0],
-                (long long)dims[1], (long long)dims[2], level, threads, runs);
-    std::printf("  \"grid\": {\"build_seconds\": %.3f, \"active_voxels\": %llu, \"leaves\": %llu, \"memory\": \"%s\", \"dense\": \"%s\"},\n", buildSeconds,
-                (unsigned long long)grid->activeVoxelCount(), (unsigned long long)grid->leafCount(), volume::formatBytes(grid->memoryBytes()).c_str(),
-                volume::formatBytes(v.sizeBytes()).c_str());
-    std::printf("  \"dense_marching_cubes\": {\"seconds\": %.3f, \"triangles\": %zu},\n", denseSeconds, reference->triangleCount());
-    auto row = [&](const char* name, double s, const geom::TriangleMesh& m, const geom::MeshTopology& t, double angle, const Quality& q, bool last) {
-        std::printf("  \"%s\": {\"seconds\": %.3f, \"triangles\": %zu, \"vertices\": %zu, \"watertight\": %s, \"manifold\": %s, \"min_angle_deg\": %.4f, "
-                    "\"max_distance_mm\": %.4f, \"mean_distance_mm\": %.5f, \"area_mm2\": %.0f}%s\n",
-                    name, s, m.triangleCount(), m.vertexCount(), t.watertight() ? "true" : "false", t.manifold() ? "true" : "false", angle, q.maxDistance,
-                    q.meanDistance, geom::surfaceAreaMm2(m), last ? "" : ",");
-    };
-    row("isolab_sparse", oursSeconds, ours, to, ao, qo, false);
-    row("openvdb_volumeToMesh", peerSeconds, peer, tp, ap, qp, false);
-    std::printf("  \"ratios\": {\"time_isolab_over_openvdb\": %.2f, \"triangles_isolab_over_openvdb\": %.2f, \"isolab_sparse_over_dense_time\": %.2f, "
-                "\"isolab_identical_counts_to_dense\": %s}\n}\n",
-                oursSeconds / peerSeconds, double(ours.triangleCount()) / double(peer.triangleCount()), oursSeconds / denseSeconds,
-                ours.triangleCount() == reference->triangleCount() && ours.vertexCount() == reference->vertexCount() ? "true" : "false");
-    return 0;
+    auto wanted = [&](const char* c) { return only.empty() || only == c; };
+    auto isLast = [&](const char* c) { return !only.empty() || std::string(c) == "ct"; };
+
+    if (wanted("ct-band")) {
+        const double band = 50;
+        volume::Volume clamped = v;
+        auto* data = clamped.dataAs<int16_t>();
+        for (int64_t n = 0; n < clamped.voxelCount(); ++n) data[n] = int16_t(std::clamp<double>(data[n], level - band, level + band));
+        auto grid = volume::toSparse(clamped, {.background = level - band, .tolerance = 0});
+        if (!grid) return 3;
+        ok = runCase("ct-band", ctName + " clamped to level ± 50 HU", *grid, level, &clamped, runs, threads, isLast("ct-band")) && ok;
+    }
+    if (wanted("blend")) {
+        const auto field = helixBlend(blobs);
+        volume::PolygoniseOptions polygonise;
+        polygonise.resolutionMm = 0.5;
+        polygonise.narrowBand = true;
+        polygonise.normals = false;
+        auto surface = volume::polygoniseImplicit(field, polygonise);
+        if (!surface) {
+            std::fprintf(stderr, "blend: %s\n", surface.errorText().c_str());
+            return 3;
+        }
+        auto sdf = volume::levelSetFromMesh(*surface, voxel, 3);
+        if (!sdf) {
+            std::fprintf(stderr, "blend: %s\n", sdf.errorText().c_str());
+            return 3;
+        }
+        const auto density = volume::negated(*sdf);
+        char description[160];
+        std::snprintf(description, sizeof description, "level set of a %d-blob Wyvill blend, %g mm voxels, 3 voxels each side", blobs, voxel);
+        ok = runCase("blend", description, density, 0, nullptr, runs, threads, isLast("blend")) && ok;
+    }
+    if (wanted("ct")) {
+        auto grid = volume::toSparse(v, {.background = -1000.0, .tolerance = 0});
+        if (!grid) return 3;
+        ok = runCase("ct", ctName + " as it is (air background)", *grid, level, &v, runs, threads, isLast("ct")) && ok;
+    }
+    std::printf("}\n");
+    return ok ? 0 : 3;
 }

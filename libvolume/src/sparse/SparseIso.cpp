@@ -73,7 +73,7 @@ struct BlockOutput {
 /// Per-task scratch: the gathered samples, inside flags and the edge → reference table of a block.
 struct Scratch {
     std::array<float, kCube * kCube * kCube> samples{};
-    std::array<uint8_t, kPoints * kPoints * kPoints> inside{};
+    std::array<uint16_t, kPoints * kPoints> rows{};  ///< inside flags, bit x of rows[y + 9z]
     std::array<uint32_t, kPoints * kPoints * kPoints * 3> edgeRef{};
     std::array<uint32_t, kPoints * kPoints * kPoints * 3> stamp{};
     uint32_t generation = 0;
@@ -108,15 +108,20 @@ public:
         // Points of the block's cells and edges that lie in the grid: [0, extent) per axis.
         int extent[3];
         for (int a = 0; a < 3; ++a) extent[a] = static_cast<int>(std::min<int64_t>(kPoints, m_n[a] - s.o[u(a)]));
-        int insideCount = 0;
-        for (int z = 0; z < extent[2]; ++z)
-            for (int y = 0; y < extent[1]; ++y)
-                for (int x = 0; x < extent[0]; ++x) {
-                    const uint8_t in = static_cast<double>(sample(s, x, y, z)) >= m_level ? 1 : 0;  // NaN is outside
-                    s.inside[u(point(x, y, z))] = in;
-                    insideCount += in;
+        // Inside flags as rows of bits along x (bit x of rows[y + 9z]), 0 outside the grid.
+        uint16_t any = 0, all = 0x1ff;
+        for (int z = 0; z < kPoints; ++z)
+            for (int y = 0; y < kPoints; ++y) {
+                uint16_t row = 0;
+                if (z < extent[2] && y < extent[1]) {
+                    const float* values = &s.samples[u(1 + kCube * ((y + 1) + kCube * (z + 1)))];
+                    for (int x = 0; x < extent[0]; ++x) row = static_cast<uint16_t>(row | uint16_t(static_cast<double>(values[x]) >= m_level) << x);  // NaN is outside
+                    any |= row;
+                    all &= row | static_cast<uint16_t>(~((1u << extent[0]) - 1));
                 }
-        if (insideCount == 0 || insideCount == extent[0] * extent[1] * extent[2]) return;
+                s.rows[u(y + kPoints * z)] = row;
+            }
+        if (any == 0 || all == 0x1ff) return;
         if (++s.generation == 0) {
             s.stamp.fill(0);
             s.generation = 1;
@@ -190,23 +195,30 @@ private:
 
     void emitOwnedVertices(Scratch& s, BlockOutput& out, const int extent[3]) const {
         Vec3d p, n;
-        const int ez = std::min(8, extent[2]), ey = std::min(8, extent[1]), ex = std::min(8, extent[0]);
+        auto emit = [&](int x, int y, int z, int axis) {
+            edgeVertex(s, x, y, z, axis, p, n);
+            const uint32_t id = store(out, p, n);
+            const auto at = u(slot(x, y, z, axis));
+            s.edgeRef[at] = id;
+            s.stamp[at] = s.generation;
+            if (x == 0 || y == 0 || z == 0) out.exports.push_back((uint64_t(edgeCode(x, y, z, axis)) << 32) | id);
+        };
+        auto forBits = [](unsigned bits, auto&& f) {
+            while (bits) {
+                f(std::countr_zero(bits));
+                bits &= bits - 1;
+            }
+        };
+        const int ez = std::min(8, extent[2]), ey = std::min(8, extent[1]);
+        const unsigned points = (1u << std::min(8, extent[0])) - 1, xEdges = (1u << std::min(8, extent[0] - 1)) - 1;
         for (int z = 0; z < ez; ++z)
-            for (int y = 0; y < ey; ++y)
-                for (int x = 0; x < ex; ++x) {
-                    const uint8_t here = s.inside[u(point(x, y, z))];
-                    for (int axis = 0; axis < 3; ++axis) {
-                        const int x2 = x + (axis == 0), y2 = y + (axis == 1), z2 = z + (axis == 2);
-                        if ((axis == 0 && x2 >= extent[0]) || (axis == 1 && y2 >= extent[1]) || (axis == 2 && z2 >= extent[2])) continue;
-                        if (here == s.inside[u(point(x2, y2, z2))]) continue;
-                        edgeVertex(s, x, y, z, axis, p, n);
-                        const uint32_t id = store(out, p, n);
-                        const auto at = u(slot(x, y, z, axis));
-                        s.edgeRef[at] = id;
-                        s.stamp[at] = s.generation;
-                        if (x == 0 || y == 0 || z == 0) out.exports.push_back((uint64_t(edgeCode(x, y, z, axis)) << 32) | id);
-                    }
-                }
+            for (int y = 0; y < ey; ++y) {
+                const unsigned row = s.rows[u(y + kPoints * z)];
+                forBits((row ^ (row >> 1)) & xEdges, [&](int x) { emit(x, y, z, 0); });
+                if (y + 1 < extent[1]) forBits((row ^ s.rows[u(y + 1 + kPoints * z)]) & points, [&](int x) { emit(x, y, z, 1); });
+                if (z + 1 < extent[2]) forBits((row ^ s.rows[u(y + kPoints * (z + 1))]) & points, [&](int x) { emit(x, y, z, 2); });
+            }
+        std::sort(out.exports.begin(), out.exports.end());
     }
 
     /// The reference of the vertex on cell edge e of the cell at block point (x, y, z).
@@ -225,14 +237,19 @@ private:
     }
 
     void emitCells(Scratch& s, BlockOutput& out, const int extent[3], Counters& counters) const {
-        const int ez = std::min(8, extent[2] - 1), ey = std::min(8, extent[1] - 1), ex = std::min(8, extent[0] - 1);
+        const int ez = std::min(8, extent[2] - 1), ey = std::min(8, extent[1] - 1);
+        const unsigned cells = (1u << std::min(8, extent[0] - 1)) - 1;
         detail::Mc33Counters mc33;
         for (int z = 0; z < ez; ++z)
-            for (int y = 0; y < ey; ++y)
-                for (int x = 0; x < ex; ++x) {
-                    int mask = 0;
-                    for (int c = 0; c < 8; ++c) mask |= s.inside[u(point(x + (c & 1), y + ((c >> 1) & 1), z + ((c >> 2) & 1)))] << c;
-                    if (mask == 0 || mask == 255) continue;
+            for (int y = 0; y < ey; ++y) {
+                const unsigned r0 = s.rows[u(y + kPoints * z)], r1 = s.rows[u(y + 1 + kPoints * z)];
+                const unsigned r2 = s.rows[u(y + kPoints * (z + 1))], r3 = s.rows[u(y + 1 + kPoints * (z + 1))];
+                const unsigned anyIn = r0 | r1 | r2 | r3, allIn = r0 & r1 & r2 & r3;
+                unsigned active = (anyIn | (anyIn >> 1)) & ~(allIn & (allIn >> 1)) & cells;
+                while (active) {
+                    const int x = std::countr_zero(active);
+                    active &= active - 1;
+                    const int mask = int((r0 >> x) & 3u) | int((r1 >> x) & 3u) << 2 | int((r2 >> x) & 3u) << 4 | int((r3 >> x) & 3u) << 6;
                     if (!m_mc33) {
                         const auto& entry = m_reference[u(mask)];
                         for (int t = 0; t < entry.triangleCount; ++t) {
@@ -266,6 +283,7 @@ private:
                         out.triangles.push_back({id(tri[0]), id(tri[1]), id(tri[2])});
                     }
                 }
+            }
         counters.tests += mc33.interiorTests;
         counters.tunnels += mc33.tunnels;
     }

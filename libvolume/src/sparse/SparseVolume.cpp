@@ -11,6 +11,7 @@
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 
@@ -100,7 +101,7 @@ Result<SparseVolume> toSparse(const Volume& volume, const SparseOptions& options
     return SparseVolume(std::move(impl));
 }
 
-Result<TriangleMesh> openvdbVolumeToMesh(const SparseVolume& sparse, double level, double adaptivity) {
+Result<TriangleMesh> openvdbVolumeToMesh(const SparseVolume& sparse, double level, double adaptivity, double* volumeToMeshSeconds) {
     using R = Result<TriangleMesh>;
     const auto& impl = sparse.impl();
     if (!impl.grid) return R::failure("no sparse grid to extract from");
@@ -108,13 +109,28 @@ Result<TriangleMesh> openvdbVolumeToMesh(const SparseVolume& sparse, double leve
     std::vector<openvdb::Vec3I> triangles;
     std::vector<openvdb::Vec4I> quads;
     try {
+        const auto start = std::chrono::steady_clock::now();
         openvdb::tools::volumeToMesh(*impl.grid, points, triangles, quads, level, std::clamp(adaptivity, 0.0, 1.0));
+        if (volumeToMeshSeconds) *volumeToMeshSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     } catch (const std::exception& e) {
         return R::failure(std::string("OpenVDB volumeToMesh failed: ") + e.what());
     }
     // volumeToMesh treats values below the level as inside (level sets); ours is the other side,
     // so the windings are reversed to face outward.
     return detail::meshFromPolygons(points, triangles, quads, true);
+}
+
+SparseVolume negated(const SparseVolume& sparse) {
+    const auto& impl = sparse.impl();
+    auto out = std::make_unique<SparseVolume::Impl>(impl);
+    if (impl.grid) {
+        // Values and background together: tools::foreach over all values, tiles and inactive ones too.
+        out->grid = impl.grid->deepCopy();
+        for (auto it = out->grid->tree().beginValueAll(); it; ++it) it.setValue(-*it);
+        out->grid->tree().root().setBackground(-impl.grid->background(), false);
+    }
+    out->background = -impl.background;
+    return SparseVolume(std::move(out));
 }
 
 Result<SparseVolume> levelSetFromMesh(const TriangleMesh& mesh, double voxelSizeMm, double halfWidthVoxels, bool signedDistance) {

@@ -79,7 +79,12 @@ Result<geom::TriangleMesh> sparseIsosurface(const SparseVolume& grid, const IsoO
 
 /// The peer: openvdb::tools::volumeToMesh (dual contouring on the same grid), quads split into
 /// triangles, wound outward for Isolab's convention (inside ≥ level). adaptivity in [0, 1].
-Result<geom::TriangleMesh> openvdbVolumeToMesh(const SparseVolume& grid, double level, double adaptivity = 0);
+/// @param volumeToMeshSeconds  optional: the time of the OpenVDB call alone (without the conversion)
+Result<geom::TriangleMesh> openvdbVolumeToMesh(const SparseVolume& grid, double level, double adaptivity = 0, double* volumeToMeshSeconds = nullptr);
+
+/// A level set's sign turned over (every value and the background negated): a narrow-band signed
+/// distance, negative inside, becomes a density, inside ≥ 0, Isolab's convention.
+SparseVolume negated(const SparseVolume& grid);
 
 /// Narrow-band signed distance (mm, negative inside) of a closed mesh (openvdb::tools::meshToLevelSet)
 /// on a grid of cubic voxels of voxelSizeMm, halfWidthVoxels either side of the surface; with
