@@ -41,18 +41,19 @@ void requirePlugin() {
     REQUIRE(fs::exists(fs::path(ISOLAB_PYTHON3_PARAVIEW_DIR) / "paraview/simple.py"));
 }
 
-/// A data-synth volume with the surface through every z-slab of 4 pieces, noise for ambiguous cells.
-const fs::path& phantom() {
+/// A data-synth volume with the surface through every z-slab of 4 pieces, noise for ambiguous cells:
+/// a NIfTI file (read out of core, slab by slab) or a DICOM series with gantry tilt and two missing
+/// slices (read whole; its exact slice positions reach the isosurface through the field data).
+fs::path phantom(bool dicom) {
     static test::TempDir dir;
-    static const fs::path path = [] {
-        const fs::path p = dir / "ellipsoid.nii";
-        auto r = test::runProcess(ISOLAB_SYNTH, {"ellipsoid", "-o", p.string(), "--dims", "46,42,37", "--spacing", "0.9,1.1,1.4",
-                                                 "--radii", "18,19,24", "--noise", "40"});
-        INFO(r.err);
-        REQUIRE(r.status == 0);
-        return p;
-    }();
-    return path;
+    const fs::path p = dir / (dicom ? "ellipsoid-dicom" : "ellipsoid.nii");
+    if (fs::exists(p)) return p;
+    std::vector<std::string> args = {"ellipsoid", "-o", p.string(), "--dims", "46,42,37", "--spacing", "0.9,1.1,1.4", "--radii", "18,19,24", "--noise", "40"};
+    if (dicom) args.insert(args.end(), {"--format", "dicom", "--tilt", "12", "--missing", "9,20"});
+    auto r = test::runProcess(ISOLAB_SYNTH, args);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    return p;
 }
 
 }  // namespace
@@ -71,16 +72,16 @@ TEST_CASE("paraview plugin: links ParaView's VTK 9.2 and Isolab's VTK-free cores
 
 TEST_CASE("paraview plugin: pvbatch over MPI merges to the one-process isolab-cli iso mesh", "[paraview]") {
     requirePlugin();
-    const int ranks = GENERATE(1, 2, 4);
-    CAPTURE(ranks);
+    const auto [dicom, ranks] = GENERATE(std::pair{false, 1}, std::pair{false, 2}, std::pair{false, 4}, std::pair{true, 3});
+    CAPTURE(dicom, ranks);
     test::TempDir dir;
     const double level = 500;
     const fs::path reference = dir / "reference.ply", merged = dir / "merged.ply";
-    auto cli = test::runProcess(ISOLAB_CLI, {"iso", phantom().string(), "--level", "500", "-o", reference.string()});
+    auto cli = test::runProcess(ISOLAB_CLI, {"iso", phantom(dicom).string(), "--level", "500", "-o", reference.string()});
     INFO(cli.err);
     REQUIRE(cli.status == 0);
     const auto cliReport = nlohmann::json::parse(cli.out);
-    auto run = runPvbatch(ranks, {phantom().string(), std::to_string(level), merged.string()});
+    auto run = runPvbatch(ranks, {phantom(dicom).string(), std::to_string(level), merged.string()});
     INFO(run.out + run.err);
     REQUIRE(run.status == 0);
     // Every rank extracted a piece with triangles in it.
