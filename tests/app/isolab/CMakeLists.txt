@@ -44,5 +44,11 @@ target_compile_definitions(test_app PRIVATE
 # One Xvfb-backed test at a time: xvfb-run -a picks a free display number, but two starting at
 # once can pick the same one.
 catch_discover_tests(test_app EXTRA_ARGS --warn NoTests TEST_PREFIX "app: " PROPERTIES LABELS "app" RESOURCE_LOCK "xvfb")
+# The widget tests' process runs alone: its synthetic mouse drags and waits for renders are
+# timing-sensitive on a loaded machine (CTest runs every other test in parallel). The property is
+# set after the discovered tests are defined (an include file run after catch's).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_app_serial.cmake
+  "set_tests_properties(\"app:SliceView: widget tests pass under Xvfb\" PROPERTIES RUN_SERIAL TRUE)\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/test_app_serial.cmake)
 # File ▸ Open from PACS against a real Orthanc (its own suite: the fixture of tests/libvolume/net).
 add_subdirectory(pacs)

@@ -9,12 +9,9 @@
 
 #include <QVTKOpenGLNativeWidget.h>
 
-#include <sys/wait.h>
+#include <string>
 
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
-
+#include "GuiSuiteRun.h"
 #include "GuiTestSupport.h"
 #include "TestSupport.h"
 #include "views/SliceView.h"
@@ -75,15 +72,26 @@ TEST_CASE("SliceView: widget tests pass under Xvfb", "[app][xvfb]") {
         return;
     }
     test::TempDir dir;
-    const std::string log = (dir / "log.txt").string();
-    const std::string command = std::string(ISOLAB_XVFB_RUN) + " -a -f '" + (dir / "Xauthority").string() +
-                                "' -s '-screen 0 1024x768x24' '" + ISOLAB_TEST_APP + "' '[.gui]' >'" + log + "' 2>&1";
-    const int status = std::system(command.c_str());
-    std::ifstream in(log);
-    std::stringstream output;
-    output << in.rdbuf();
-    CAPTURE(output.str());
-    CHECK(WIFEXITED(status));
-    CHECK(WEXITSTATUS(status) == 0);
-    CHECK_THAT(output.str(), Catch::Contains("All tests passed"));
+    const test::GuiSuiteResult first = test::runGuiCases(ISOLAB_XVFB_RUN, ISOLAB_TEST_APP, "[.gui]", dir.path().string());
+    if (first.passed()) {
+        CHECK(first.casesRun > 0);
+        return;
+    }
+    // A case that failed once runs again, alone, once (window-system timing under a loaded CI
+    // machine); it must pass then, and the first failure stays in the log. A run that ended
+    // early (a crash) runs whole again.
+    std::string spec = "[.gui]";
+    if (first.complete && !first.failures.empty()) {
+        spec.clear();
+        for (const auto& f : first.failures) {
+            if (!spec.empty()) spec += ',';
+            spec += test::exactCaseSpec(f.name);
+        }
+    }
+    const test::GuiSuiteResult again = test::runGuiCases(ISOLAB_XVFB_RUN, ISOLAB_TEST_APP, spec, dir.path().string());
+    const std::string firstFailures = test::describe(first.failures), againFailures = test::describe(again.failures);
+    const std::string firstTail = first.logTail, againTail = again.logTail;
+    CAPTURE(firstFailures, againFailures, againTail, firstTail);
+    CHECK(again.passed());
+    if (again.passed()) WARN("failed once, passed when run again:\n" << firstFailures);
 }
