@@ -14,16 +14,20 @@
 // conversion to Isolab's mesh); Isolab's is the whole extraction to a welded mesh, timed without
 // normals (volumeToMesh computes none: the like-for-like ratio) and with them. Memory: the grid's
 // (OpenVDB memUsage), Isolab's working memory besides grid and mesh (SparseIsoStatistics), and the
-// peak resident growth of each extraction (VmHWM after /proc/self/clear_refs), output included.
+// peak heap growth of each extraction (operator new counted), output included.
 // For the ct cases the dense engine (extractIsosurface, MC33) on the dense volume is timed too, and
 // the sparse mesh checked against it (identical counts).
 //
 //   bench_iso_sparse [--dims X Y Z] [--runs N] [--threads N] [--level L] [--voxel MM] [--blobs N] [--case NAME]
+#include <malloc.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <cstdlib>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -50,23 +54,33 @@ double medianSeconds(int runs, F&& f) {
     return t[t.size() / 2];
 }
 
-/// A field of /proc/self/status in bytes (VmRSS, VmHWM), 0 when unreadable.
-uint64_t statusBytes(const char* key) {
-    std::ifstream in("/proc/self/status");
-    std::string line;
-    while (std::getline(in, line))
-        if (line.rfind(key, 0) == 0) return std::stoull(line.substr(line.find(':') + 1)) * 1024;
-    return 0;
+// Heap accounting: every operator new of the process (Isolab's, OpenVDB's, the standard
+// library's) counted by its usable size, so an extraction's peak working memory is measured alike
+// for both extractors, output included.
+std::atomic<uint64_t> g_heapNow{0}, g_heapPeak{0};
+
+void* counted(void* p) {
+    if (!p) throw std::bad_alloc();
+    const uint64_t now = g_heapNow.fetch_add(malloc_usable_size(p), std::memory_order_relaxed) + malloc_usable_size(p);
+    uint64_t peak = g_heapPeak.load(std::memory_order_relaxed);
+    while (now > peak && !g_heapPeak.compare_exchange_weak(peak, now, std::memory_order_relaxed)) {
+    }
+    return p;
 }
 
-/// Peak resident growth while f runs: the high-water mark is reset to the current resident size first.
+void uncounted(void* p) {
+    if (!p) return;
+    g_heapNow.fetch_sub(malloc_usable_size(p), std::memory_order_relaxed);
+    std::free(p);
+}
+
+/// Peak heap growth while f runs.
 template <class F>
 uint64_t peakGrowthBytes(F&& f) {
-    { std::ofstream("/proc/self/clear_refs") << "5"; }
-    const uint64_t before = statusBytes("VmRSS:");
+    const uint64_t before = g_heapNow.load();
+    g_heapPeak.store(before);
     f();
-    const uint64_t peak = statusBytes("VmHWM:");
-    return peak > before ? peak - before : 0;
+    return g_heapPeak.load() - before;
 }
 
 struct Row {
@@ -166,6 +180,21 @@ geom::ImplicitField helixBlend(int blobs) {
 
 }  // namespace
 
+void* operator new(std::size_t n) { return counted(std::malloc(std::max<std::size_t>(n, 1))); }
+void* operator new[](std::size_t n) { return counted(std::malloc(std::max<std::size_t>(n, 1))); }
+void* operator new(std::size_t n, std::align_val_t a) {
+    return counted(std::aligned_alloc(std::size_t(a), (std::max<std::size_t>(n, 1) + std::size_t(a) - 1) / std::size_t(a) * std::size_t(a)));
+}
+void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+void operator delete(void* p) noexcept { uncounted(p); }
+void operator delete[](void* p) noexcept { uncounted(p); }
+void operator delete(void* p, std::size_t) noexcept { uncounted(p); }
+void operator delete[](void* p, std::size_t) noexcept { uncounted(p); }
+void operator delete(void* p, std::align_val_t) noexcept { uncounted(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { uncounted(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { uncounted(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { uncounted(p); }
+
 int main(int argc, char** argv) {
     volume::Dims dims{512, 512, 400};
     int runs = 5, threads = 2, blobs = 160;
@@ -190,18 +219,6 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "--voxel needs a positive size in mm, --dims at least 16 each\n");
         return 2;
     }
-    auto options = synth::defaultOptions("ct-torso");
-    options.dims = dims;
-    options.spacingMm = {400.0 / double(dims[0]), 400.0 / double(dims[1]), 1.0};
-    auto phantom = synth::ctTorso(options);
-    if (!phantom) {
-        std::fprintf(stderr, "%s\n", phantom.errorText().c_str());
-        return 3;
-    }
-    const auto& v = phantom->volume;
-    const std::string ctName = "ct-torso " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + " int16";
-    std::printf("{\n  \"threads\": %d, \"runs\": %d,\n", threads, runs);
-    bool ok = true;
     const std::vector<std::string> all{"ct-band", "blend", "ct"};
     if (!only.empty() && std::find(all.begin(), all.end(), only) == all.end()) {
         std::fprintf(stderr, "--case: one of ct-band, blend, ct\n");
@@ -209,6 +226,22 @@ int main(int argc, char** argv) {
     }
     auto wanted = [&](const char* c) { return only.empty() || only == c; };
     auto isLast = [&](const char* c) { return !only.empty() || std::string(c) == "ct"; };
+    auto options = synth::defaultOptions("ct-torso");
+    options.dims = dims;
+    options.spacingMm = {400.0 / double(dims[0]), 400.0 / double(dims[1]), 1.0};
+    Result<synth::Phantom> phantom = Result<synth::Phantom>::failure("not made");
+    if (wanted("ct-band") || wanted("ct")) {
+        phantom = synth::ctTorso(options);
+        if (!phantom) {
+            std::fprintf(stderr, "%s\n", phantom.errorText().c_str());
+            return 3;
+        }
+    }
+    const volume::Volume empty;
+    const auto& v = phantom ? phantom->volume : empty;
+    const std::string ctName = "ct-torso " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + " int16";
+    std::printf("{\n  \"threads\": %d, \"runs\": %d,\n", threads, runs);
+    bool ok = true;
 
     if (wanted("ct-band")) {
         const double band = 50;

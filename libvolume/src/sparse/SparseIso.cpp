@@ -309,23 +309,62 @@ private:
 };
 
 /// The blocks that can hold a cut edge (see the top of the file), sorted, without those whose
-/// points all lie in tiles or the background on one side of the level.
+/// points all lie on one side of the level. A block reads the points [o, o + 8], which lie in the
+/// leaves (or tiles, or background) at o + 8·{0, 1}³: each leaf tells the eight blocks below it
+/// which sides of the level the values they read from it take (one pass over its buffer), the
+/// others are read as one value each.
 std::vector<BlockKey> candidateBlocks(const SparseVolume::Impl& impl, double level, const int64_t n[3], int threads) {
-    std::vector<BlockKey> blocks;
-    auto add = [&](int32_t bx, int32_t by, int32_t bz) {
-        for (int c = 0; c < 8; ++c) {
-            const BlockKey key{bx - (c & 1), by - ((c >> 1) & 1), bz - ((c >> 2) & 1)};
-            if (key.x < 0 || key.y < 0 || key.z < 0 || int64_t(key.x) * 8 >= n[0] || int64_t(key.y) * 8 >= n[1] || int64_t(key.z) * 8 >= n[2]) continue;
-            blocks.push_back(key);
-        }
+    constexpr uint8_t kBelow = 1, kAbove = 2;
+    struct Push {
+        BlockKey key;
+        uint8_t sides = 0;      // kBelow | kAbove of the values seen
+        uint8_t neighbours = 0; // bit c: the leaf at o + 8·c told its sides
     };
     const auto& tree = impl.grid->tree();
-    blocks.reserve(tree.leafCount() * 2);
-    for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
-        if (leaf->isEmpty()) continue;
-        const auto o = leaf->origin();
-        add(o.x() >> 3, o.y() >> 3, o.z() >> 3);
-    }
+    std::vector<const openvdb::FloatTree::LeafNodeType*> leaves;
+    leaves.reserve(tree.leafCount());
+    for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) leaves.push_back(leaf.getLeaf());
+    std::vector<Push> pushes(leaves.size() * 8);
+    geom::ParallelOptions parallel;
+    parallel.threads = threads;
+    parallel.grain = 256;
+    const float levelF = static_cast<float>(level);
+    const bool exactInFloat = double(levelF) == level;
+    geom::parallelFor(static_cast<int64_t>(leaves.size()), [&](int64_t begin, int64_t end) {
+        for (int64_t l = begin; l < end; ++l) {
+            const float* data = leaves[u(l)]->buffer().data();
+            auto inside = [&](float v) { return exactInFloat ? v >= levelF : static_cast<double>(v) >= level; };  // NaN is outside
+            auto sidesOf = [](int above, int count) { return uint8_t((above > 0 ? kAbove : 0) | (above < count ? kBelow : 0)); };
+            // Region c: the leaf's voxels with coordinate 0 along the axes of c's bits, the part
+            // the block at -8 along those axes reads (OpenVDB's leaf offset: x << 6 | y << 3 | z).
+            std::array<uint8_t, 8> sides{};
+            int above = 0;
+            for (int v = 0; v < 512; ++v) above += inside(data[v]);
+            sides[0] = sidesOf(above, 512);
+            int x0 = 0, y0 = 0, z0 = 0, xy = 0, xz = 0, yz = 0;
+            for (int a = 0; a < 8; ++a) {
+                for (int b = 0; b < 8; ++b) {
+                    x0 += inside(data[(a << 3) | b]);
+                    y0 += inside(data[(a << 6) | b]);
+                    z0 += inside(data[(a << 6) | (b << 3)]);
+                }
+                xy += inside(data[a]);
+                xz += inside(data[a << 3]);
+                yz += inside(data[a << 6]);
+            }
+            sides[1] = sidesOf(x0, 64), sides[2] = sidesOf(y0, 64), sides[4] = sidesOf(z0, 64);
+            sides[3] = sidesOf(xy, 8), sides[5] = sidesOf(xz, 8), sides[6] = sidesOf(yz, 8), sides[7] = sidesOf(inside(data[0]), 1);
+            const auto o = leaves[u(l)]->origin();
+            for (int c = 0; c < 8; ++c) {
+                Push& p = pushes[u(l * 8 + c)];
+                p.key = {(o.x() >> 3) - (c & 1), (o.y() >> 3) - ((c >> 1) & 1), (o.z() >> 3) - ((c >> 2) & 1)};
+                p.sides = sides[u(c)];
+                p.neighbours = uint8_t(1u << c);
+            }
+        }
+        return true;
+    }, parallel);
+    // Rims of active tiles (their interiors are constant): candidates, their values read below.
     for (auto it = tree.cbeginValueOn(); it; ++it) {
         if (!it.isTileValue()) continue;
         openvdb::CoordBBox box;
@@ -334,35 +373,44 @@ std::vector<BlockKey> candidateBlocks(const SparseVolume::Impl& impl, double lev
         for (int32_t z = a.z(); z <= b.z(); ++z)
             for (int32_t y = a.y(); y <= b.y(); ++y)
                 for (int32_t x = a.x(); x <= b.x(); ++x)
-                    if (x == a.x() || x == b.x() || y == a.y() || y == b.y() || z == a.z() || z == b.z()) add(x, y, z);
+                    if (x == a.x() || x == b.x() || y == a.y() || y == b.y() || z == a.z() || z == b.z())
+                        for (int c = 0; c < 8; ++c) pushes.push_back({{x - (c & 1), y - ((c >> 1) & 1), z - ((c >> 2) & 1)}, 0, 0});
     }
-    std::sort(blocks.begin(), blocks.end());
-    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
-    // A block reads the points [o, o + 8]: the leaves at o + 8·{0, 1}³.
-    std::vector<uint8_t> keep(blocks.size(), 0);
-    geom::ParallelOptions parallel;
-    parallel.threads = threads;
+    auto outside = [&](const BlockKey& k) {
+        return k.x < 0 || k.y < 0 || k.z < 0 || int64_t(k.x) * 8 >= n[0] || int64_t(k.y) * 8 >= n[1] || int64_t(k.z) * 8 >= n[2];
+    };
+    pushes.erase(std::remove_if(pushes.begin(), pushes.end(), [&](const Push& p) { return outside(p.key); }), pushes.end());
+    std::sort(pushes.begin(), pushes.end(), [](const Push& a, const Push& b) { return a.key < b.key; });
+    std::vector<Push> merged;
+    merged.reserve(pushes.size() / 4);
+    for (const Push& p : pushes) {
+        if (!merged.empty() && merged.back().key == p.key) {
+            merged.back().sides |= p.sides;
+            merged.back().neighbours |= p.neighbours;
+        } else {
+            merged.push_back(p);
+        }
+    }
+    pushes = {};
+    // The neighbours no leaf stands for: a tile's value or the background.
     parallel.grain = 4096;
-    geom::parallelFor(static_cast<int64_t>(blocks.size()), [&](int64_t begin, int64_t end) {
+    geom::parallelFor(static_cast<int64_t>(merged.size()), [&](int64_t begin, int64_t end) {
         Accessor accessor = impl.grid->getConstAccessor();
         for (int64_t b = begin; b < end; ++b) {
-            const BlockKey& key = blocks[u(b)];
-            bool leaf = false, below = false, above = false;
-            for (int c = 0; c < 8 && !leaf; ++c) {
-                const int64_t x = (int64_t(key.x) + (c & 1)) * 8, y = (int64_t(key.y) + ((c >> 1) & 1)) * 8, z = (int64_t(key.z) + ((c >> 2) & 1)) * 8;
+            Push& p = merged[u(b)];
+            for (int c = 0; c < 8 && p.sides != (kBelow | kAbove); ++c) {
+                if ((p.neighbours >> c) & 1u) continue;
+                const int64_t x = (int64_t(p.key.x) + (c & 1)) * 8, y = (int64_t(p.key.y) + ((c >> 1) & 1)) * 8, z = (int64_t(p.key.z) + ((c >> 2) & 1)) * 8;
                 if (x >= n[0] || y >= n[1] || z >= n[2]) continue;
-                const openvdb::Coord o{int(x), int(y), int(z)};
-                if (accessor.probeConstLeaf(o)) leaf = true;
-                else (double(accessor.getValue(o)) >= level ? above : below) = true;
+                p.sides |= double(accessor.getValue(openvdb::Coord{int(x), int(y), int(z)})) >= level ? kAbove : kBelow;
             }
-            keep[u(b)] = leaf || (below && above);
         }
         return true;
     }, parallel);
-    std::size_t kept = 0;
-    for (std::size_t b = 0; b < blocks.size(); ++b)
-        if (keep[b]) blocks[kept++] = blocks[b];
-    blocks.resize(kept);
+    std::vector<BlockKey> blocks;
+    blocks.reserve(merged.size());
+    for (const Push& p : merged)
+        if (p.sides == (kBelow | kAbove)) blocks.push_back(p.key);
     return blocks;
 }
 
