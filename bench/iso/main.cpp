@@ -10,12 +10,17 @@
 // Runs alternate between the methods; medians are reported, with ratios to the peers.
 //
 //   bench_iso [--runs N] [--dims X Y Z] [--noise SIGMA] [--skip-vtk-mc]
+//   bench_iso --profile clean|noisy [--runs N] [--threads T] [--dims X Y Z]
+//
+// --profile runs only Isolab's MC33 engine N times in this process (no fork, no peers), for
+// `perf record` (where the time goes); it prints the median time of the extraction.
 //
 // Volumes: a data-synth CT torso (int16 HU) and the same with Gaussian noise (default sigma 100 HU),
 // both at the torso's suggested level (−550 HU: body surface and lungs).
 
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -205,6 +210,41 @@ void printVolume(const char* name, const volume::Volume& v, double level, int ru
     std::printf("}\n    }%s\n", last ? "" : ",");
 }
 
+/// The CT torso phantom of the bench, clean or with noise.
+isolab::Result<synth::Phantom> torso(const volume::Dims& dims, double noise) {
+    synth::PhantomOptions options;
+    options.dims = dims;
+    options.spacingMm = {0.8, 0.8, 1.0};
+    options.type = volume::ScalarType::Int16;
+    options.noiseSigma = noise;
+    return synth::ctTorso(options);
+}
+
+/// --profile: the MC33 engine alone, repeated in this process.
+int profile(const volume::Dims& dims, double noise, int runs, int threads) {
+    auto phantom = torso(dims, noise);
+    if (!phantom) {
+        std::fprintf(stderr, "bench_iso: %s\n", phantom.errorText().c_str());
+        return 3;
+    }
+    // Process CPU time besides wall time: on a loaded machine it is what the extraction itself
+    // spent, not the time it waited for a core.
+    auto cpuSeconds = [] {
+        timespec t{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+        return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+    };
+    std::vector<double> seconds, cpu;
+    for (int r = 0; r < runs; ++r) {
+        const double c0 = cpuSeconds();
+        seconds.push_back(runIsolab(phantom->volume, phantom->suggestedLevel, threads, volume::IsoMethod::MC33).seconds);
+        cpu.push_back(cpuSeconds() - c0);
+    }
+    std::printf("{\"benchmark\": \"iso-profile\", \"noise\": %g, \"threads\": %d, \"runs\": %d, \"median_seconds\": %.4f, "
+                "\"median_cpu_seconds\": %.4f}\n", noise, threads, runs, median(seconds), median(cpu));
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -212,6 +252,8 @@ int main(int argc, char** argv) {
     volume::Dims dims{512, 512, 400};
     double noise = 100;
     bool vtkMc = true;
+    std::string profileCase;
+    int threads = 2;
     for (int a = 1; a < argc; ++a) {
         const std::string arg = argv[a];
         if (arg == "--runs" && a + 1 < argc) runs = std::max(1, std::atoi(argv[++a]));
@@ -219,10 +261,20 @@ int main(int argc, char** argv) {
             for (int i = 0; i < 3; ++i) dims[static_cast<std::size_t>(i)] = std::atoll(argv[++a]);
         } else if (arg == "--noise" && a + 1 < argc) noise = std::atof(argv[++a]);
         else if (arg == "--skip-vtk-mc") vtkMc = false;
+        else if (arg == "--profile" && a + 1 < argc) profileCase = argv[++a];
+        else if (arg == "--threads" && a + 1 < argc) threads = std::max(1, std::atoi(argv[++a]));
         else {
-            std::fprintf(stderr, "usage: bench_iso [--runs N] [--dims X Y Z] [--noise SIGMA] [--skip-vtk-mc]\n");
+            std::fprintf(stderr, "usage: bench_iso [--runs N] [--dims X Y Z] [--noise SIGMA] [--skip-vtk-mc]\n"
+                                 "       bench_iso --profile clean|noisy [--runs N] [--threads T] [--dims X Y Z]\n");
             return 2;
         }
+    }
+    if (!profileCase.empty()) {
+        if (profileCase != "clean" && profileCase != "noisy") {
+            std::fprintf(stderr, "bench_iso: --profile takes clean or noisy, not '%s'\n", profileCase.c_str());
+            return 2;
+        }
+        return profile(dims, profileCase == "clean" ? 0.0 : noise, runs, threads);
     }
     std::printf("{\n  \"benchmark\": \"iso\",\n  \"hardware_threads\": %u,\n  \"vtk_smp_backend\": \"%s\",\n  \"runs\": %d,\n  \"volumes\": {\n",
                 std::thread::hardware_concurrency(), vtkSmpBackend(), runs);
@@ -236,12 +288,7 @@ int main(int argc, char** argv) {
         (void)volume::extractIsosurface(*tiny, warm);
     }
     for (int pass = 0; pass < 2; ++pass) {
-        synth::PhantomOptions options;
-        options.dims = dims;
-        options.spacingMm = {0.8, 0.8, 1.0};
-        options.type = volume::ScalarType::Int16;
-        options.noiseSigma = pass == 0 ? 0.0 : noise;
-        auto phantom = synth::ctTorso(options);
+        auto phantom = torso(dims, pass == 0 ? 0.0 : noise);
         if (!phantom) {
             std::fprintf(stderr, "bench_iso: %s\n", phantom.errorText().c_str());
             return 3;

@@ -30,6 +30,10 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include "iso/LevelCheck.h"
 #include "iso/CaseTable.h"
@@ -83,6 +87,24 @@ bool forEachSlice(int threads, int64_t count, Work&& work, const IsoOptions& opt
     }, parallel);
 }
 
+/// Sizes an output array to n elements, asking Linux for transparent huge pages first (the
+/// system's "madvise" mode): the zero-filling resize then takes a page fault per 2 MiB instead
+/// of per 4 KiB, a large part of the time left when the mesh is written once.
+template <class V>
+void resizeOutput(V& v, uint64_t n) {
+    v.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const std::size_t bytes = v.capacity() * sizeof(typename V::value_type);
+    if (bytes >= (std::size_t(4) << 20)) {
+        const auto page = static_cast<uintptr_t>(sysconf(_SC_PAGESIZE));
+        const auto begin = (reinterpret_cast<uintptr_t>(v.data()) + page - 1) / page * page;
+        const auto end = (reinterpret_cast<uintptr_t>(v.data()) + bytes) / page * page;
+        if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+    }
+#endif
+    v.resize(n);
+}
+
 template <class T>
 class FlyingEdges33 {
 public:
@@ -117,19 +139,23 @@ public:
         const auto rows = u(m_ny * m_nz);
         m_trims.resize(rows);
         m_counts.resize(rows);
+        // Pass 1's inside flags, kept for passes 2 and 4 (a bit a voxel), so the voxels are read
+        // once; without room for them the later passes classify the rows again.
+        if (options.budget.check(uint64_t(rows) * uint64_t(m_words), 8, "the isosurface's inside flags")) m_bits.resize(rows * u(m_words));
     }
 
     // --- pass 1 ---
     void classifySlice(int64_t k) {
-        std::vector<uint64_t> bits(u(m_words));
+        std::vector<uint64_t> scratch(m_bits.empty() ? u(m_words) : 0);
         for (int64_t j = 0; j < m_ny; ++j) {
-            makeBits(j, k, bits.data());
+            uint64_t* bits = m_bits.empty() ? scratch.data() : &m_bits[u(rowIndex(j, k) * m_words)];
+            makeBits(j, k, bits);
             RowTrim& trim = m_trims[u(rowIndex(j, k))];
             trim.first = static_cast<int32_t>(m_nx);
             trim.last = 0;
             uint32_t cuts = 0;
             for (int64_t w = 0; w < m_words; ++w) {
-                const uint64_t x = xCuts(bits.data(), w);
+                const uint64_t x = xCuts(bits, w);
                 if (!x) continue;
                 if (trim.first == m_nx) trim.first = static_cast<int32_t>(64 * w + std::countr_zero(x));
                 trim.last = static_cast<int32_t>(64 * w + 63 - std::countl_zero(x) + 1);
@@ -146,23 +172,30 @@ public:
     void walkSlice(int64_t k, IsoStatistics& stats) {
         const bool hasUpper = k + 1 < m_nz;
         const auto W = u(m_words);
-        // Rolling bitsets: rows j and j+1 of slices k and k+1.
-        std::vector<uint64_t> storage(4 * W, 0);
-        uint64_t* low[2] = {storage.data(), storage.data() + W};
-        uint64_t* high[2] = {storage.data() + 2 * W, storage.data() + 3 * W};
-        makeBits(0, k, low[0]);
-        if (hasUpper) makeBits(0, k + 1, high[0]);
+        // Rows j and j+1 of slices k and k+1: pass 1's bitsets, or (when the budget refused
+        // them) rolling ones made again from the voxels.
+        const bool stored = !m_bits.empty();
+        std::vector<uint64_t> storage(stored ? 0 : 4 * W, 0);
+        uint64_t* low[2] = {storage.data(), storage.data() + (stored ? 0 : W)};
+        uint64_t* high[2] = {storage.data() + (stored ? 0 : 2 * W), storage.data() + (stored ? 0 : 3 * W)};
+        if (!stored) {
+            makeBits(0, k, low[0]);
+            if (hasUpper) makeBits(0, k + 1, high[0]);
+        }
         detail::Mc33Polygons scratch;
         detail::Mc33Counters counters;
         for (int64_t j = 0; j < m_ny; ++j) {
             const bool hasNext = j + 1 < m_ny;
-            uint64_t* b00 = low[j & 1];
-            uint64_t* b10 = low[(j + 1) & 1];
-            uint64_t* b01 = high[j & 1];
-            uint64_t* b11 = high[(j + 1) & 1];
-            if (hasNext) {
-                makeBits(j + 1, k, b10);
-                if (hasUpper) makeBits(j + 1, k + 1, b11);
+            const uint64_t *b00, *b10, *b01, *b11;
+            if (stored) {
+                b00 = storedBits(j, k), b10 = hasNext ? storedBits(j + 1, k) : nullptr;
+                b01 = hasUpper ? storedBits(j, k + 1) : nullptr, b11 = hasNext && hasUpper ? storedBits(j + 1, k + 1) : nullptr;
+            } else {
+                b00 = low[j & 1], b10 = low[(j + 1) & 1], b01 = high[j & 1], b11 = high[(j + 1) & 1];
+                if (hasNext) {
+                    makeBits(j + 1, k, low[(j + 1) & 1]);
+                    if (hasUpper) makeBits(j + 1, k + 1, high[(j + 1) & 1]);
+                }
             }
             const int64_t r = rowIndex(j, k);
             if constexpr (Generate) {
@@ -199,6 +232,7 @@ public:
 
 private:
     int64_t rowIndex(int64_t j, int64_t k) const { return j + m_ny * k; }
+    const uint64_t* storedBits(int64_t j, int64_t k) const { return &m_bits[u(rowIndex(j, k) * m_words)]; }
     const T* row(int64_t j, int64_t k) const { return m_data + m_nx * (j + m_ny * k); }
 
     bool inside(T v) const {
@@ -322,7 +356,7 @@ private:
                 } else {
                     const uint16_t cut = cuts[u(mask)];
                     auto has = [cut](int e) { return uint64_t((cut >> e) & 1u); };
-                    std::array<uint32_t, 12 + detail::kMc33MaxExtras> ids{};
+                    std::array<uint32_t, 12 + detail::kMc33MaxExtras> ids;  // 0..11 and the extras set below
                     ids[0] = uint32_t(cx[0]), ids[1] = uint32_t(cx[1]), ids[2] = uint32_t(cx[2]), ids[3] = uint32_t(cx[3]);
                     ids[4] = uint32_t(cy[0]), ids[5] = uint32_t(cy[0] + has(4)), ids[6] = uint32_t(cy[1]), ids[7] = uint32_t(cy[1] + has(6));
                     ids[8] = uint32_t(cz[0]), ids[9] = uint32_t(cz[0] + has(8)), ids[10] = uint32_t(cz[1]), ids[11] = uint32_t(cz[1] + has(10));
@@ -354,6 +388,14 @@ private:
     /// Gradient at a grid point in patient space (central differences, one-sided at the border;
     /// a slab's halo slices count as inside the border), the formula the reference uses.
     Vec3d gradient(int64_t i, int64_t j, int64_t k) const {
+        if (i > 0 && i + 1 < m_nx && j > 0 && j + 1 < m_ny && k > 0 && k + 1 < m_nz) {
+            // Away from the bounds every difference is central and the slab's slices are
+            // contiguous: gridGradient's arithmetic ((v+ - v-) / 2, then J^-T), without its clamps.
+            const T* p = m_data + i + m_nx * (j + m_ny * k);
+            const int64_t sz = m_nx * m_ny;
+            auto central = [](T lo, T hi) { return (static_cast<double>(hi) - static_cast<double>(lo)) / 2.0; };
+            return m_jacobianInverseT[u(k)] * Vec3d{central(p[-1], p[1]), central(p[-m_nx], p[m_nx]), central(p[-sz], p[sz])};
+        }
         auto at = [&](int64_t a, int64_t b, int64_t c) { return static_cast<double>(m_slices[u(c + 1)][a + m_nx * b]); };
         return detail::gridGradient(at, m_bounds, m_jacobianInverseT[u(k)], i, j, k);
     }
@@ -437,6 +479,7 @@ private:
     std::vector<Vec3d> m_slicePositions;
     std::vector<Mat3d> m_jacobianInverseT;
     Vec3d m_rowStep, m_columnStep;
+    std::vector<uint64_t> m_bits;  ///< inside flags, m_words a row (rowIndex order), or empty
     std::vector<RowTrim> m_trims;
     std::vector<RowCounts> m_counts;
     std::vector<uint64_t> m_vertexBase, m_triangleBase;
@@ -475,9 +518,9 @@ Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options, detai
             error = ok.errorText();
             return;
         }
-        mesh.positions.resize(vertices);
-        if (options.normals) mesh.normals.resize(vertices);
-        mesh.triangles.resize(triangles);
+        resizeOutput(mesh.positions, vertices);
+        if (options.normals) resizeOutput(mesh.normals, vertices);
+        resizeOutput(mesh.triangles, triangles);
         engine.setOutput(&mesh);
         cancel = !forEachSlice(threads, dims[2], [&](int64_t k) {
             IsoStatistics local;
