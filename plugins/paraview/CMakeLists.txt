@@ -39,20 +39,26 @@ include(cmake/ParaViewSdk.cmake)
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python ParaView 5.11 is built for")
 find_package(ParaView 5.11 REQUIRED)
 
-include(GNUInstallDirs)
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
-set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
-set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
-# Installed beside ParaView's own plugins' folder, in a private one: lib/isolab/paraview.
+# lib/isolab/paraview/IsolabParaView/ in the build folder and under the prefix (/usr/lib/isolab is
+# Isolab's private library folder, packaging/CMakeLists.txt): the plugin, its filter module and
+# libisolab_cores.so side by side, found through RUNPATH $ORIGIN once installed.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 set(ISOLAB_PARAVIEW_PLUGIN_SUBDIR "isolab/paraview")
+set(ISOLAB_PARAVIEW_PLUGIN_DIR "lib/${ISOLAB_PARAVIEW_PLUGIN_SUBDIR}/IsolabParaView")
+set(CMAKE_INSTALL_RPATH "$ORIGIN")
 
 paraview_plugin_scan(
   PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
   PROVIDES_PLUGINS plugins
   ENABLE_BY_DEFAULT ON)
 paraview_plugin_build(
-  RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
-  LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  RUNTIME_DESTINATION bin
+  LIBRARY_DESTINATION lib
   LIBRARY_SUBDIRECTORY "${ISOLAB_PARAVIEW_PLUGIN_SUBDIR}"
+  INSTALL_HEADERS OFF
   PLUGINS ${plugins}
   AUTOLOAD ${plugins})
+
+include(cmake/Package.cmake)  # the optional Debian package isolab-paraview
