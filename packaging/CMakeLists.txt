@@ -331,11 +331,7 @@ install(CODE [[
 # --- CPack ---------------------------------------------------------------------------------------
 set(CPACK_GENERATOR "DEB;TGZ")
 set(CPACK_PACKAGE_NAME isolab)
-set(CPACK_PACKAGE_VENDOR "Isolab")
-# The maintainer in the .deb's control file. The project has no public address yet; lintian's
-# bogus-mail-host is overridden for the default only (packaging/lintian-notes.md).
-set(ISOLAB_PACKAGE_MAINTAINER "Isolab developers <isolab@localhost>" CACHE STRING "Maintainer: field of the .deb")
-set(CPACK_PACKAGE_CONTACT "${ISOLAB_PACKAGE_MAINTAINER}")
+include(DebianPackage.cmake)  # vendor, maintainer, Debian file name, section, xz, shlibdeps, stripping
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "medical volume viewer with exact patient geometry")
 set(CPACK_PACKAGE_DESCRIPTION
@@ -348,20 +344,12 @@ The package holds the Qt/VTK application isolab, the headless command
 line isolab-cli (geometry reports, isosurfaces, slices; JSON output),
 isolab-synth (phantoms with analytic truth) and the plugins shipped with
 Isolab.")
-set(CPACK_STRIP_FILES ON)
 set(CPACK_PACKAGE_FILE_NAME "isolab-${PROJECT_VERSION}-linux-${CMAKE_SYSTEM_PROCESSOR}")
 
-# Debian: prefix /usr (CPack's default for DEB), name isolab_<version>_<arch>.deb.
-set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
-set(CPACK_DEBIAN_PACKAGE_SECTION science)
-set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
-set(CPACK_DEBIAN_COMPRESSION_TYPE xz)
-set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
-# Depends: exactly what dpkg-shlibdeps finds in the linked libraries. The run-time pieces that are
-# not linked come with those: Qt's xcb platform plugin is in libqt5gui5; libGL.so.1 (libgl1) pulls
+# Depends (dpkg-shlibdeps, DebianPackage.cmake): the run-time pieces that are not linked come with the
+# linked libraries: Qt's xcb platform plugin is in libqt5gui5; libGL.so.1 (libgl1) pulls
 # libglx-mesa0 and with it libgl1-mesa-dri, Mesa's llvmpipe software renderer; libqt5gui5 pulls
 # fontconfig and a font. So nothing is added by hand (docs/packaging.md, "Dependencies").
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Only for `isolab PATH --screenshot OUT.png` on machines without a display (xvfb-run).
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "xvfb, xauth")
 

@@ -20,9 +20,7 @@ install(FILES "${ISOLAB_PACKAGING_DIR}/lintian-overrides-paraview" DESTINATION s
 set(ISOLAB_VERSION "${PROJECT_VERSION}" CACHE STRING "Isolab's version (the main tree's), the package's")
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME isolab-paraview)
-set(CPACK_PACKAGE_VENDOR "Isolab")
-set(ISOLAB_PACKAGE_MAINTAINER "Isolab developers <isolab@localhost>" CACHE STRING "Maintainer: field of the .deb")
-set(CPACK_PACKAGE_CONTACT "${ISOLAB_PACKAGE_MAINTAINER}")
+include("${ISOLAB_PACKAGING_DIR}/DebianPackage.cmake")  # as the isolab packages: maintainer, section, shlibdeps...
 set(CPACK_PACKAGE_VERSION "${ISOLAB_VERSION}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "")
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "Isolab filters for ParaView
@@ -33,13 +31,6 @@ MPI (pvbatch, pvserver) with pieces that meet exactly, the merge of the
 pieces into the one-process mesh and the mesh report (watertight,
 manifold, area, volume) as a table.")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
-set(CPACK_STRIP_FILES ON)
-set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
-set(CPACK_DEBIAN_PACKAGE_SECTION science)
-set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
-set(CPACK_DEBIAN_COMPRESSION_TYPE xz)
-set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS "${CMAKE_BINARY_DIR}/${ISOLAB_PARAVIEW_PLUGIN_DIR}" "${ISOLAB_BUILD_DIR}/lib/paraview")
 # The run-time components only: not the filter module's client-server wrapping archive ("development").
 set(CPACK_INSTALL_CMAKE_PROJECTS "${CMAKE_BINARY_DIR};IsolabParaView;runtime;/" "${CMAKE_BINARY_DIR};IsolabParaView;Unspecified;/")
