@@ -196,7 +196,7 @@ struct Rates {
 }  // namespace
 
 int main(int argc, char** argv) {
-    int dims[3] = {500, 500, 470}, width = 1024, height = 768, threads = 2, runs = 3, split = 1;
+    int dims[3] = {500, 500, 470}, width = 1024, height = 768, threads = 2, runs = 3, split = 1, bvhWidth = 0;
     std::string caseName = "2m";
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
@@ -229,7 +229,8 @@ int main(int argc, char** argv) {
         else if (arg == "--threads") threads = number[0];
         else if (arg == "--runs") runs = number[0];
         else if (arg == "--split") split = number[0];
-        else return usage("unknown option " + arg + " (--case, --dims, --split, --width, --height, --threads, --runs)");
+        else if (arg == "--bvh-width") bvhWidth = number[0];
+        else return usage("unknown option " + arg + " (--case, --dims, --split, --width, --height, --threads, --runs, --bvh-width)");
     }
 
     // The isosurface.
@@ -254,7 +255,8 @@ int main(int argc, char** argv) {
 
     // Isolab's BVH.
     auto t0 = Clock::now();
-    const rt::MeshShape shape(*mesh);
+    if (bvhWidth != 0 && bvhWidth != 4 && bvhWidth != 8) return usage("--bvh-width must be 4 or 8");
+    const rt::MeshShape shape(*mesh, bvhWidth);
     const double isolabBuild = std::chrono::duration<double>(Clock::now() - t0).count();
 
     // Embree's, from the same vertices and triangles.
@@ -480,6 +482,11 @@ int main(int argc, char** argv) {
         {"primary_rays", pixels},
         {"shadow_rays", isoTiming.shadowRays},
         {"bounce_rays", isoTiming.bounceRays},
+        {"isolab_bvh",
+         {{"width", shape.bvh().width()},
+          {"nodes", shape.bvh().nodeCount()},
+          {"packets", shape.bvh().packetCount()},
+          {"triangles_per_packet", round3(static_cast<double>(triangleCount) / static_cast<double>(std::max<std::size_t>(1, shape.bvh().packetCount())))}}},
         {"build_seconds", {{"isolab", round3(isolabBuild)}, {"embree", round3(embreeBuild)}, {"ratio_isolab_over_embree", round3(isolabBuild / embreeBuild)}}},
         {"mrays_per_s_median", {{"isolab", isoRates.json()}, {"embree", embRates.json()}}},
         {"ratio_embree_over_isolab", Rates::ratio(embRates, isoRates)},
@@ -498,5 +505,6 @@ int main(int argc, char** argv) {
                    "the three passes together; build seconds apart (not in any rate); mrays_per_cpu_s: over the "
                    "process's CPU seconds (both threads), less sensitive to other load"}};
     std::cout << report.dump(2) << '\n';
+
     return 0;
 }

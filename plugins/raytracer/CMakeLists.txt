@@ -12,6 +12,14 @@ target_link_libraries(isolab_raytracer_core PUBLIC isolab::plugin_api PRIVATE is
 # sqrt, pow and friends without errno (the tracer never reads it): a plain sqrtsd on the hot paths,
 # and dead normal arithmetic of any-hit queries can be dropped.
 target_compile_options(isolab_raytracer_core PRIVATE -fno-math-errno)
+# The triangle BVH's walk: no contraction into FMAs (the watertight test relies on exactly
+# antisymmetric edge functions); an 8-wide AVX2 variant on x86-64, chosen at run time.
+set_source_files_properties(src/MeshBvhTraversal.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  target_sources(isolab_raytracer_core PRIVATE src/MeshBvhTraversalAvx2.cpp)
+  set_source_files_properties(src/MeshBvhTraversalAvx2.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  target_compile_definitions(isolab_raytracer_core PRIVATE ISOLAB_RT_AVX2=1)
+endif()
 find_package(Threads REQUIRED)
 target_link_libraries(isolab_raytracer_core PUBLIC Threads::Threads)
 set_target_properties(isolab_raytracer_core PROPERTIES POSITION_INDEPENDENT_CODE ON

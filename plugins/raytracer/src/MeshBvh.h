@@ -1,12 +1,13 @@
 #pragma once
 /// @file MeshBvh.h
-/// @brief A triangle mesh's own 4-wide BVH: the binary binned-SAH tree of Bvh.h collapsed to
-/// nodes of four children whose float boxes sit side by side (SoA) and are slab-tested at once, and
-/// leaves of packets of four triangles (SoA float vertices) tested at once with the watertight
-/// ray/triangle test of Woop, Benthin and Wald ("Watertight ray/triangle intersection", JCGT 2013).
-/// Children are visited nearest entry first; deferred subtrees entered beyond a closer hit are
-/// dropped. Float boxes are rounded outwards and the slab test's exit grows by 1 + 2γ₃ (Ize,
-/// "Robust BVH ray traversal", JCGT 2013; pbrt-v3 3.9.2), so no box the ray meets is missed.
+/// @brief A triangle mesh's own wide BVH: the binary binned-SAH tree of Bvh.h collapsed to nodes of
+/// W children (4, or 8 where the CPU has AVX2: checked at run time) whose float boxes sit side by
+/// side (SoA) and are slab-tested at once, and leaves of packets of four triangles (SoA float
+/// vertices) tested at once with the watertight ray/triangle test of Woop, Benthin and Wald
+/// ("Watertight ray/triangle intersection", JCGT 2013). Children are visited nearest entry first;
+/// deferred subtrees entered beyond a closer hit are dropped. Float boxes are rounded outwards and
+/// the slab test's exit grows by 1 + 2γ₃ (Ize, "Robust BVH ray traversal", JCGT 2013; pbrt-v3
+/// 3.9.2), so no box the ray meets is missed.
 ///
 /// The float tests only select candidates: a candidate's t, u, v come from Möller–Trumbore (1997) in
 /// double on the same float vertices, and the double t decides against (tMin, tMax), so hits lie
@@ -30,8 +31,14 @@ public:
         double t = 0, u = 0, v = 0;
     };
 
-    /// Builds over every triangle of @p mesh (the positions are copied into the leaves).
-    explicit MeshBvh(const geom::TriangleMesh& mesh);
+    /// Builds over every triangle of @p mesh (the positions are copied into the leaves) with nodes
+    /// of @p width children: 4, 8 (used only where the CPU runs AVX2, else 4), or 0 for the widest
+    /// the CPU runs. @throw std::length_error over 2^28 triangles.
+    explicit MeshBvh(const geom::TriangleMesh& mesh, int width = 0);
+    /// The children per node in use: 4 or 8.
+    int width() const { return m_width; }
+    /// Whether this build and CPU run the 8-wide (AVX2) traversal.
+    static bool wide8Available();
 
     /// The nearest hit with tMin < t < ray.tMax.
     bool closest(const Ray& ray, double tMin, Hit& hit) const;
@@ -43,7 +50,7 @@ public:
     /// Corner @p k (0..2) of the mesh's triangle @p triangle as the leaves store it.
     Point3 corner(std::uint32_t triangle, int k) const;
     std::size_t triangleCount() const { return m_slotOf.size(); }
-    std::size_t nodeCount() const { return m_nodes.size(); }
+    std::size_t nodeCount() const { return m_width == 8 ? m_nodes8.size() : m_nodes4.size(); }
     std::size_t packetCount() const { return m_packets.size(); }
 
     /// Child references: a leaf sets kLeaf, holds its first packet in the low 27 bits and its packet
@@ -52,10 +59,11 @@ public:
     static constexpr int kCountShift = 27;
     static constexpr std::uint32_t kOffsetMask = (1u << kCountShift) - 1;
 
-    /// Four children's boxes, bounds[min/max][axis][child], and their references.
+    /// W children's boxes, bounds[min/max][axis][child], and their references.
+    template <int W>
     struct alignas(64) Node {
-        float bounds[2][3][4];
-        std::uint32_t child[4];
+        float bounds[2][3][W];
+        std::uint32_t child[W];
     };
     /// Four triangles, vertex[corner][axis][lane]; a lane without a triangle holds NaN (never hit)
     /// and id kEmpty.
@@ -65,14 +73,17 @@ public:
     };
 
 private:
-    template <class Leaf>
-    void walk(const Ray& ray, double tMin, Leaf&& leaf) const;
-    std::uint32_t collapse(const std::vector<BvhNode>& binary, const std::vector<std::uint32_t>& order, std::uint32_t node,
-                           const std::vector<Aabb>& boxes, const geom::TriangleMesh& mesh);
-    std::uint32_t leafRange(const std::vector<std::uint32_t>& order, std::uint32_t begin, std::uint32_t end, const std::vector<Aabb>& boxes,
-                            const geom::TriangleMesh& mesh);
+    struct BinaryTree;
+    template <int W>
+    std::uint32_t collapse(std::vector<Node<W>>& nodes, const BinaryTree& binary, std::uint32_t node, const std::vector<Aabb>& boxes,
+                           const geom::TriangleMesh& mesh);
+    template <int W>
+    std::uint32_t leafRange(std::vector<Node<W>>& nodes, const std::vector<std::uint32_t>& order, std::uint32_t begin, std::uint32_t end,
+                            const std::vector<Aabb>& boxes, const geom::TriangleMesh& mesh);
 
-    std::vector<Node> m_nodes;  ///< m_nodes[0] is the root
+    int m_width = 4;
+    std::vector<Node<4>> m_nodes4;  ///< width 4: [0] is the root
+    std::vector<Node<8>> m_nodes8;  ///< width 8: [0] is the root
     std::vector<Packet> m_packets;
     std::vector<std::uint32_t> m_slotOf;  ///< per mesh triangle: packet × 4 + lane
 };

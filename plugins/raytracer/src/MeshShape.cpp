@@ -6,7 +6,7 @@
 
 namespace isolab::raytracer {
 
-MeshShape::MeshShape(const geom::TriangleMesh& mesh) : m_bvh(mesh) {
+MeshShape::MeshShape(const geom::TriangleMesh& mesh, int bvhWidth) : m_bvh(mesh, bvhWidth) {
     for (const auto& t : mesh.triangles)
         for (const std::uint32_t v : t) {
             const auto& p = mesh.positions[v];

@@ -17,7 +17,8 @@ namespace isolab::raytracer {
 class MeshShape final : public Shape {
 public:
     /// @p mesh should be closed and outward-oriented to be used as a CSG operand.
-    explicit MeshShape(const geom::TriangleMesh& mesh);
+    /// @p bvhWidth: children per BVH node, 4, 8 or 0 for the widest the CPU runs (MeshBvh).
+    explicit MeshShape(const geom::TriangleMesh& mesh, int bvhWidth = 0);
     void intersectAll(const Ray& ray, double tMin, std::vector<Crossing>& out) const override;
     std::optional<Crossing> intersectFirst(const Ray& ray, double tMin) const override;
     /// Any hit (shadow rays): whether some triangle is crossed within (tMin, ray.tMax); stops at the
@@ -27,6 +28,7 @@ public:
     /// Parity of the crossings of a ray along +x (closed meshes).
     bool contains(const Point3& p) const override;
     std::size_t triangleCount() const { return m_bvh.triangleCount(); }
+    const MeshBvh& bvh() const { return m_bvh; }
 
 private:
     Crossing makeCrossing(const MeshBvh::Hit& hit, const Ray& ray) const;

@@ -1,0 +1,41 @@
+// The 8-wide triangle BVH's queries (MeshBvhWalk.h with W = 8) for AVX2 (CMake adds this file on
+// x86-64 only): called only where the CPU reports AVX2 (MeshBvh::wide8Available). Only the code
+// defined below the target pragma is AVX2 code; the library headers are included first, so inline
+// functions they define (std::vector's growth, geom's vector algebra), which the linker may merge
+// with other files' copies, stay baseline code.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <immintrin.h>
+#include <limits>
+#include <vector>
+
+#include "MeshBvh.h"
+
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#include "MeshBvhWalk.h"
+
+namespace isolab::raytracer::detail {
+
+bool cpuRunsAvx2() {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2");
+}
+
+bool closestWide8(const MeshBvh::Node<8>* nodes, const MeshBvh::Packet* packets, const Ray& ray, double tMin, MeshBvh::Hit& hit) {
+    return closestHit<8>(nodes, packets, ray, tMin, hit);
+}
+
+bool anyWide8(const MeshBvh::Node<8>* nodes, const MeshBvh::Packet* packets, const Ray& ray, double tMin) {
+    return anyHit<8>(nodes, packets, ray, tMin);
+}
+
+void allWide8(const MeshBvh::Node<8>* nodes, const MeshBvh::Packet* packets, const Ray& ray, double tMin, std::vector<MeshBvh::Hit>& out) {
+    allHits<8>(nodes, packets, ray, tMin, out);
+}
+
+}  // namespace isolab::raytracer::detail
+
+#pragma GCC pop_options
