@@ -74,7 +74,7 @@ const std::array<uint16_t, 256>& cutEdges() {
     return table;
 }
 
-/// Runs work(k) for every slice k in [0, count), a slice a task (geom::parallelFor, oneTBB), with
+/// Runs work(k) for every work unit k in [0, count) (a slice or a tile of rows; geom::parallelFor, oneTBB), with
 /// progress in [from, to] reported from the calling thread; false when cancelled.
 template <class Work>
 bool forEachSlice(int threads, int64_t count, Work&& work, const IsoOptions& options, double from, double to) {
@@ -167,7 +167,34 @@ public:
         }
     }
 
-    // --- passes 2 and 4 share the walk over a slice ---
+    // --- passes 2 and 4 share the walk over rows ---
+    /// Work units of passes 2 and 4: tiles of rows when pass 1's bitsets are kept (every row is
+    /// then independent), else slices (rolling bitsets). A slab with seam lists walks by slices
+    /// too, so that one thread appends a seam slice's vertices in order.
+    bool tiled() const { return !m_bits.empty() && !m_seams; }
+    int64_t workUnits() const { return tiled() ? tilesY() * ((m_nz + kTileSlices - 1) / kTileSlices) : m_nz; }
+
+    template <bool Generate>
+    void walk(int64_t unit, IsoStatistics& stats) {
+        if (!tiled()) return walkSlice<Generate>(unit, stats);
+        // A tile of kTileRows × kTileSlices rows: the gradients' neighbouring rows and slices are
+        // read while still in cache, instead of once per slice walk (a slice's surface samples
+        // outgrow the L2 cache).
+        const int64_t j0 = (unit % tilesY()) * kTileRows, k0 = (unit / tilesY()) * kTileSlices;
+        const int64_t j1 = std::min(j0 + kTileRows, m_ny), k1 = std::min(k0 + kTileSlices, m_nz);
+        detail::Mc33Polygons scratch;
+        detail::Mc33Counters counters;
+        for (int64_t k = k0; k < k1; ++k) {
+            const bool hasUpper = k + 1 < m_nz;
+            for (int64_t j = j0; j < j1; ++j) {
+                const bool hasNext = j + 1 < m_ny;
+                rowWork<Generate>(j, k, storedBits(j, k), hasNext ? storedBits(j + 1, k) : nullptr, hasUpper ? storedBits(j, k + 1) : nullptr,
+                                  hasNext && hasUpper ? storedBits(j + 1, k + 1) : nullptr, scratch, counters, stats);
+            }
+        }
+        addCounters<Generate>(counters, stats);
+    }
+
     template <bool Generate>
     void walkSlice(int64_t k, IsoStatistics& stats) {
         const bool hasUpper = k + 1 < m_nz;
@@ -197,20 +224,9 @@ public:
                     if (hasUpper) makeBits(j + 1, k + 1, high[(j + 1) & 1]);
                 }
             }
-            const int64_t r = rowIndex(j, k);
-            if constexpr (Generate) {
-                emitRowVertices(j, k, b00, hasNext ? b10 : nullptr, hasUpper ? b01 : nullptr);
-            } else {
-                RowCounts& c = m_counts[u(r)];
-                c.y = hasNext ? countDifferences(b00, b10) : 0;
-                c.z = hasUpper ? countDifferences(b00, b01) : 0;
-            }
-            if (hasNext && hasUpper) cellRow<Generate>(j, k, b00, b10, b01, b11, scratch, counters, stats);
+            rowWork<Generate>(j, k, b00, b10, b01, b11, scratch, counters, stats);
         }
-        if constexpr (Generate) {
-            stats.interiorTests += counters.interiorTests;
-            stats.tunnels += counters.tunnels;
-        }
+        addCounters<Generate>(counters, stats);
     }
 
     /// Prefix sums; returns false when the mesh would not fit 32-bit indices.
@@ -231,6 +247,33 @@ public:
     void setOutput(TriangleMesh* mesh) { m_mesh = mesh; }
 
 private:
+    static constexpr int64_t kTileRows = 16, kTileSlices = 16;
+    int64_t tilesY() const { return (m_ny + kTileRows - 1) / kTileRows; }
+
+    /// Row (j, k)'s part of pass 2 (its y and z edge counts, its cells' triangles) or pass 4 (its
+    /// vertices and its cells' triangles); b10, b01, b11 are ignored past the grid.
+    template <bool Generate>
+    void rowWork(int64_t j, int64_t k, const uint64_t* b00, const uint64_t* b10, const uint64_t* b01, const uint64_t* b11,
+                 detail::Mc33Polygons& scratch, detail::Mc33Counters& counters, IsoStatistics& stats) {
+        const bool hasNext = j + 1 < m_ny, hasUpper = k + 1 < m_nz;
+        if constexpr (Generate) {
+            emitRowVertices(j, k, b00, hasNext ? b10 : nullptr, hasUpper ? b01 : nullptr);
+        } else {
+            RowCounts& c = m_counts[u(rowIndex(j, k))];
+            c.y = hasNext ? countDifferences(b00, b10) : 0;
+            c.z = hasUpper ? countDifferences(b00, b01) : 0;
+        }
+        if (hasNext && hasUpper) cellRow<Generate>(j, k, b00, b10, b01, b11, scratch, counters, stats);
+    }
+
+    template <bool Generate>
+    static void addCounters(const detail::Mc33Counters& counters, IsoStatistics& stats) {
+        if constexpr (Generate) {
+            stats.interiorTests += counters.interiorTests;
+            stats.tunnels += counters.tunnels;
+        }
+    }
+
     int64_t rowIndex(int64_t j, int64_t k) const { return j + m_ny * k; }
     const uint64_t* storedBits(int64_t j, int64_t k) const { return &m_bits[u(rowIndex(j, k) * m_words)]; }
     const T* row(int64_t j, int64_t k) const { return m_data + m_nx * (j + m_ny * k); }
@@ -503,9 +546,9 @@ Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options, detai
         FlyingEdges33<T> engine(volume, data, options, seams);
         cancel = !forEachSlice(threads, dims[2], [&](int64_t k) { engine.classifySlice(k); }, options, 0.0, 0.15);
         if (cancel) return;
-        cancel = !forEachSlice(threads, dims[2], [&](int64_t k) {
+        cancel = !forEachSlice(threads, engine.workUnits(), [&](int64_t unit) {
             IsoStatistics unused;
-            engine.template walkSlice<false>(k, unused);
+            engine.template walk<false>(unit, unused);
         }, options, 0.15, 0.5);
         if (cancel) return;
         uint64_t vertices = 0, triangles = 0;
@@ -522,9 +565,9 @@ Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options, detai
         if (options.normals) resizeOutput(mesh.normals, vertices);
         resizeOutput(mesh.triangles, triangles);
         engine.setOutput(&mesh);
-        cancel = !forEachSlice(threads, dims[2], [&](int64_t k) {
+        cancel = !forEachSlice(threads, engine.workUnits(), [&](int64_t unit) {
             IsoStatistics local;
-            engine.template walkSlice<true>(k, local);
+            engine.template walk<true>(unit, local);
             ambiguous += local.ambiguousCells;
             tests += local.interiorTests;
             tunnels += local.tunnels;
