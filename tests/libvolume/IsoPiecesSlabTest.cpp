@@ -72,5 +72,5 @@ TEST_CASE("extractPiece from held slices: a missing ghost slice or a wrong slice
     CHECK_THAT(noGhost.errorText(), Contains("needs slices 8..19") && Contains("holds slices 9..19"));
     auto wrongSize = volume::extractPiece(slicesOf(v, 8, 12), 8, v.geometry, {20, 19, 20}, options, 1, 2);
     REQUIRE_FALSE(wrongSize);
-    CHECK_THAT(wrongSize.errorText(), Contains("20x20 samples"));
+    CHECK_THAT(wrongSize.errorText(), Contains("have 20x20 samples, the volume 20x19"));
 }

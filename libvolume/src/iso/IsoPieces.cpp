@@ -159,26 +159,35 @@ Result<IsoPiece> extractPiece(const Volume& slices, int64_t firstSlice, const Vo
                               const IsoOptions& options, int64_t index, int64_t count) {
     using R = Result<IsoPiece>;
     if (slices.empty()) return R::failure("no volume to extract from");
+    const Dims held = slices.dims();
+    if (held[0] != dims[0] || held[1] != dims[1])
+        return R::failure("the slices held have " + std::to_string(held[0]) + "x" + std::to_string(held[1]) + " samples, the volume " +
+                          std::to_string(dims[0]) + "x" + std::to_string(dims[1]));
+    return extractPiece(slices.data(), slices.scalarType(), firstSlice, held[2], whole, dims, options, index, count);
+}
+
+Result<IsoPiece> extractPiece(const void* slices, ScalarType type, int64_t firstSlice, int64_t sliceCount, const VolumeGeometry& whole,
+                              const Dims& dims, const IsoOptions& options, int64_t index, int64_t count) {
+    using R = Result<IsoPiece>;
+    if (!slices || sliceCount < 1) return R::failure("no volume to extract from");
     auto extent = checkedExtent(dims, options, index, count);
     if (!extent) return R::failureFrom(extent);
-    const Dims held = slices.dims();
     const int64_t c0 = extent->firstLayer, c1 = extent->endLayer;
     const int64_t need0 = std::max<int64_t>(c0 - 1, 0), need1 = std::min<int64_t>(c1 + 1, dims[2] - 1);
-    if (held[0] != dims[0] || held[1] != dims[1] || firstSlice < 0 || firstSlice > need0 || firstSlice + held[2] - 1 < need1)
+    if (firstSlice < 0 || firstSlice > need0 || firstSlice + sliceCount - 1 < need1)
         return R::failure("piece " + std::to_string(index) + " of " + std::to_string(count) + " needs slices " + std::to_string(need0) + ".." +
                           std::to_string(need1) + " of " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
-                          ", but holds slices " + std::to_string(firstSlice) + ".." + std::to_string(firstSlice + held[2] - 1) + " of " +
-                          std::to_string(held[0]) + "x" + std::to_string(held[1]) + " samples");
+                          ", but holds slices " + std::to_string(firstSlice) + ".." + std::to_string(firstSlice + sliceCount - 1));
     if (!whole.isAffine() && static_cast<int64_t>(whole.slicePositionsMm.size()) != dims[2])
         return R::failure("the geometry has " + std::to_string(whole.slicePositionsMm.size()) + " slice positions for " + std::to_string(dims[2]) + " slices");
     for (int64_t k = c0; k <= c1; ++k)
         if (std::abs(whole.jacobian(k, dims[2]).determinant()) < 1e-12)
             return R::failure("the voxel geometry is degenerate at slice " + std::to_string(k));
-    const std::size_t sliceBytes = static_cast<std::size_t>(dims[0] * dims[1]) * bytesPerVoxel(slices.scalarType());
-    auto slab = Volume::allocate({dims[0], dims[1], c1 - c0 + 1}, slices.scalarType(), options.budget);
+    const std::size_t sliceBytes = static_cast<std::size_t>(dims[0] * dims[1]) * bytesPerVoxel(type);
+    auto slab = Volume::allocate({dims[0], dims[1], c1 - c0 + 1}, type, options.budget);
     if (!slab) return R::failureFrom(slab);
     // Slice k of the whole volume is slice k - firstSlice of the slices held.
-    const auto* bytes = static_cast<const std::byte*>(slices.data());
+    const auto* bytes = static_cast<const std::byte*>(slices);
     auto slice = [&](int64_t k) { return bytes + sliceBytes * static_cast<std::size_t>(k - firstSlice); };
     std::memcpy(slab->data(), slice(c0), slab->sizeBytes());
     slab->geometry = whole;

@@ -96,6 +96,11 @@ Result<IsoPiece> extractPiece(const Volume& volume, const IsoOptions& options, i
 Result<IsoPiece> extractPiece(const Volume& slices, int64_t firstSlice, const VolumeGeometry& whole, const Dims& dims,
                               const IsoOptions& options, int64_t index, int64_t count);
 
+/// The slices held as a buffer someone else owns (a ParaView rank's image data, not copied first):
+/// @p sliceCount whole slices of @p type, x fastest, the first being slice @p firstSlice.
+Result<IsoPiece> extractPiece(const void* slices, ScalarType type, int64_t firstSlice, int64_t sliceCount, const VolumeGeometry& whole,
+                              const Dims& dims, const IsoOptions& options, int64_t index, int64_t count);
+
 /// The same from a raw file's layout (readRawVolumeLayout), reading only the piece's slices and its
 /// two ghost slices. Fails as readRawSlices does on a file cut short (naming the slice).
 Result<IsoPiece> extractPiece(const RawVolumeLayout& layout, const IsoOptions& options, int64_t index, int64_t count);

@@ -140,8 +140,8 @@ Result<VolumeGeometry> wholeGeometryOf(vtkImageData* image, const int wholeExten
     return g;
 }
 
-Result<volume::Volume> slicesOf(vtkImageData* image, const int wholeExtent[6], const volume::MemoryBudget& budget) {
-    using R = Result<volume::Volume>;
+Result<HeldSlices> heldSlicesOf(vtkImageData* image, const int wholeExtent[6]) {
+    using R = Result<HeldSlices>;
     auto* scalars = image->GetPointData()->GetScalars();
     if (!scalars && image->GetPointData()->GetNumberOfArrays() > 0) scalars = image->GetPointData()->GetArray(0);
     if (!scalars) return R::failure("the image has no point scalars to contour");
@@ -155,12 +155,10 @@ Result<volume::Volume> slicesOf(vtkImageData* image, const int wholeExtent[6], c
     if (e[0] != wholeExtent[0] || e[1] != wholeExtent[1] || e[2] != wholeExtent[2] || e[3] != wholeExtent[3] || e[4] > e[5])
         return R::failure("the input holds extent " + std::to_string(e[0]) + ".." + std::to_string(e[1]) + " " + std::to_string(e[2]) + ".." +
                           std::to_string(e[3]) + " " + std::to_string(e[4]) + ".." + std::to_string(e[5]) + ", not whole rows and slices of the whole extent");
-    auto v = volume::Volume::allocate({e[1] - e[0] + 1, e[3] - e[2] + 1, e[5] - e[4] + 1}, *type, budget);
-    if (!v) return R::failureFrom(v);
-    if (static_cast<uint64_t>(scalars->GetNumberOfValues()) != static_cast<uint64_t>(v->voxelCount()))
-        return R::failure("the scalars hold " + std::to_string(scalars->GetNumberOfValues()) + " values for " + std::to_string(v->voxelCount()) + " points");
-    std::memcpy(v->data(), scalars->GetVoidPointer(0), v->sizeBytes());
-    return v;
+    const uint64_t points = uint64_t(e[1] - e[0] + 1) * uint64_t(e[3] - e[2] + 1) * uint64_t(e[5] - e[4] + 1);
+    if (static_cast<uint64_t>(scalars->GetNumberOfValues()) != points)
+        return R::failure("the scalars hold " + std::to_string(scalars->GetNumberOfValues()) + " values for " + std::to_string(points) + " points");
+    return HeldSlices{scalars->GetVoidPointer(0), *type, e[4] - wholeExtent[4], e[5] - e[4] + 1};
 }
 
 void meshToPolyData(const geom::TriangleMesh& mesh, vtkPolyData* out) {

@@ -43,10 +43,17 @@ void setImageGeometry(vtkInformation* outInfo, const volume::VolumeGeometry& geo
 /// wholeExtent's minimum becomes voxel 0).
 Result<volume::VolumeGeometry> wholeGeometryOf(vtkImageData* image, const int wholeExtent[6]);
 
-/// The slices [extent z0, z1] that @p image holds, as a Volume (full x and y of the whole extent
-/// required: the caller requested them). Fails naming the reason on a scalar type Isolab does not
-/// have, several components, a missing scalar array or an extent short of the whole rows.
-Result<volume::Volume> slicesOf(vtkImageData* image, const int wholeExtent[6], const volume::MemoryBudget& budget);
+/// The whole slices an image holds, in place (its scalars' buffer, not copied).
+struct HeldSlices {
+    const void* data = nullptr;
+    volume::ScalarType type = volume::ScalarType::UInt8;
+    int64_t firstSlice = 0, sliceCount = 0;  ///< slice indices of the whole volume (0: wholeExtent's z minimum)
+};
+
+/// The slices [extent z0, z1] that @p image holds (full x and y of the whole extent required: the
+/// caller requested them). Fails naming the reason on a scalar type Isolab does not have, several
+/// components, a missing scalar array or an extent short of the whole rows.
+Result<HeldSlices> heldSlicesOf(vtkImageData* image, const int wholeExtent[6]);
 
 /// A triangle mesh as poly data (float points, normals when present).
 void meshToPolyData(const geom::TriangleMesh& mesh, vtkPolyData* out);

@@ -98,14 +98,12 @@ int vtkIsolabIsosurface::RequestData(vtkInformation*, vtkInformationVector** inp
     options.level = Level;
     options.normals = ComputeNormals;
     options.threads = Threads;
-    auto slices = isolab::paraview::slicesOf(input, whole, options.budget);
-    if (!slices) {
-        vtkErrorMacro(<< slices.errorText());
+    auto held = isolab::paraview::heldSlicesOf(input, whole);
+    if (!held) {
+        vtkErrorMacro(<< held.errorText());
         return 0;
     }
-    int held[6];
-    input->GetExtent(held);
-    auto piece = iv::extractPiece(*slices, held[4] - whole[4], *geometry, dims, options, p->first, p->second);
+    auto piece = iv::extractPiece(held->data, held->type, held->firstSlice, held->sliceCount, *geometry, dims, options, p->first, p->second);
     if (!piece) {
         vtkErrorMacro(<< piece.errorText());
         return 0;
