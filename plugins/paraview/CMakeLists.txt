@@ -42,6 +42,7 @@ find_package(ParaView 5.11 REQUIRED)
 # lib/isolab/paraview/IsolabParaView/ in the build folder and under the prefix (/usr/lib/isolab is
 # Isolab's private library folder, packaging/CMakeLists.txt): the plugin, its filter module and
 # libisolab_cores.so side by side, found through RUNPATH $ORIGIN once installed.
+include(GNUInstallDirs)  # paraview_plugin_build wants its variables (headers are not installed)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
