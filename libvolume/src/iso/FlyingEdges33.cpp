@@ -561,9 +561,17 @@ Result<TriangleMesh> mc33(const Volume& volume, const IsoOptions& options, detai
             error = ok.errorText();
             return;
         }
-        resizeOutput(mesh.positions, vertices);
-        if (options.normals) resizeOutput(mesh.normals, vertices);
-        resizeOutput(mesh.triangles, triangles);
+        // The three arrays are zero-filled (and their pages faulted in) at once, one a task.
+        geom::ParallelOptions allocate;
+        allocate.threads = threads;
+        geom::parallelFor(3, [&](int64_t a0, int64_t a1) {
+            for (int64_t a = a0; a < a1; ++a) {
+                if (a == 0) resizeOutput(mesh.positions, vertices);
+                else if (a == 1 && options.normals) resizeOutput(mesh.normals, vertices);
+                else if (a == 2) resizeOutput(mesh.triangles, triangles);
+            }
+            return true;
+        }, allocate);
         engine.setOutput(&mesh);
         cancel = !forEachSlice(threads, engine.workUnits(), [&](int64_t unit) {
             IsoStatistics local;
