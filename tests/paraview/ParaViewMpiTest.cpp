@@ -108,6 +108,33 @@ TEST_CASE("paraview plugin: pvbatch over MPI merges to the one-process isolab-cl
     CHECK(report["watertight"].get<double>() == 1);
     CHECK(report["triangles"].get<double>() == double(a->triangles.size()));
     CHECK(report["volume_mm3"].get<double>() == Approx(cliReport["volume_mm3"].get<double>()).epsilon(1e-9));
+
+    // The reader's geometry is isolab-cli info's: dims, spacing, origin, direction (LPS mm) in the
+    // field data and on the image itself, and the geometry report's lines.
+    auto info = test::runProcess(ISOLAB_CLI, {"info", phantom(dicom).string()});
+    REQUIRE(info.status == 0);
+    const auto expected = nlohmann::json::parse(info.out);
+    const auto& g = report["geometry"];
+    const auto isolabGeometry = g["isolab"].get<std::vector<double>>();
+    REQUIRE(isolabGeometry.size() == 15);
+    const auto wholeExtent = g["whole_extent"].get<std::vector<int>>();
+    for (int a = 0; a < 3; ++a) {
+        CAPTURE(a);
+        CHECK(wholeExtent[std::size_t(2 * a + 1)] - wholeExtent[std::size_t(2 * a)] + 1 == expected["dims"][a].get<int>());
+        CHECK(isolabGeometry[std::size_t(a)] == Approx(expected["spacing"][a].get<double>()).epsilon(1e-12));
+        CHECK(isolabGeometry[std::size_t(3 + a)] == Approx(expected["origin"][a].get<double>()).margin(1e-9));
+        CHECK(g["image_spacing"][a].get<double>() == isolabGeometry[std::size_t(a)]);
+        CHECK(g["image_origin"][a].get<double>() == isolabGeometry[std::size_t(3 + a)]);
+        for (int r = 0; r < 3; ++r) {
+            // info lists the direction's columns (the unit steps of i, j, k); the field data is row-major.
+            CHECK(isolabGeometry[std::size_t(6 + 3 * r + a)] == Approx(expected["direction"][a][r].get<double>()).margin(1e-12));
+            CHECK(g["image_direction"][3 * r + a].get<double>() == isolabGeometry[std::size_t(6 + 3 * r + a)]);
+        }
+    }
+    CHECK(g["slice_positions"].get<bool>() == dicom);  // the gapped series keeps its exact positions
+    const std::string lines = g["report"].dump();
+    CHECK_THAT(lines, Contains("spacing_mm") && Contains("origin_lps_mm") && Contains("direction"));
+    if (dicom) CHECK_THAT(lines, Contains("uniform no") && Contains("gaps 2") && Contains("tilt 12"));
 }
 
 TEST_CASE("paraview plugin: a volume that does not exist is a clear error and a non-zero exit", "[paraview]") {

@@ -11,6 +11,7 @@ import time
 
 from paraview.simple import LoadPlugin, OpenDataFile, UpdatePipeline
 from paraview import servermanager
+from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline
 from vtkmodules.vtkIOPLY import vtkPLYWriter
 from vtkmodules.vtkParallelCore import vtkMultiProcessController
 
@@ -54,6 +55,18 @@ if rank == 0:
     table = report.GetClientSideObject().GetOutputDataObject(0)
     row = {table.GetColumnName(c): table.GetValue(0, c).ToDouble() for c in range(table.GetNumberOfColumns())}
     row["ranks"] = ranks
+    # What the reader said about the geometry (rank 0's slab carries the whole volume's).
+    image = reader.GetClientSideObject().GetOutputDataObject(0)
+    fd = image.GetFieldData()
+    g = fd.GetArray("IsolabGeometry")
+    lines = fd.GetAbstractArray("IsolabGeometryReport")
+    row["geometry"] = {
+        "isolab": [g.GetValue(i) for i in range(g.GetNumberOfValues())],
+        "image_spacing": list(image.GetSpacing()), "image_origin": list(image.GetOrigin()),
+        "image_direction": [image.GetDirectionMatrix().GetElement(r, c) for r in range(3) for c in range(3)],
+        "whole_extent": list(reader.GetClientSideObject().GetOutputInformation(0).Get(vtkStreamingDemandDrivenPipeline.WHOLE_EXTENT())),
+        "slice_positions": fd.GetArray("IsolabSlicePositions") is not None,
+        "report": [lines.GetValue(i) for i in range(lines.GetNumberOfValues())]}
     with open(out + ".json", "w") as f:
         json.dump(row, f)
     print(json.dumps(row), flush=True)
