@@ -28,6 +28,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -98,8 +99,8 @@ void printMesh(const char* name, const Row& r, const char* extra) {
 }
 
 /// Both extractors on one grid; the dense engine too when a dense volume is given. Prints one case.
-bool runCase(const char* name, const std::string& description, const volume::SparseVolume& grid, double level, const volume::Volume* dense, int runs,
-             int threads, bool last) {
+bool runCase(const char* name, const std::string& description, const volume::SparseVolume& grid, double buildSeconds, double level,
+             const volume::Volume* dense, int runs, int threads, bool last) {
     volume::IsoOptions iso;
     iso.level = level;
     iso.threads = threads;
@@ -143,9 +144,9 @@ bool runCase(const char* name, const std::string& description, const volume::Spa
         engine.seconds = medianSeconds(runs, [&] { (void)volume::extractIsosurface(*dense, iso); });
     }
     std::printf("  \"%s\": {\n    \"volume\": \"%s\", \"level\": %g,\n", name, description.c_str(), level);
-    std::printf("    \"grid\": {\"dims\": [%lld, %lld, %lld], \"active_voxels\": %llu, \"leaves\": %llu, \"memory\": \"%s\"%s%s%s, \"blocks\": %llu, "
+    std::printf("    \"grid\": {\"build_seconds\": %.4f, \"dims\": [%lld, %lld, %lld], \"active_voxels\": %llu, \"leaves\": %llu, \"memory\": \"%s\"%s%s%s, \"blocks\": %llu, "
                 "\"blocks_with_surface\": %llu},\n",
-                (long long)grid.dims()[0], (long long)grid.dims()[1], (long long)grid.dims()[2], (unsigned long long)grid.activeVoxelCount(),
+                buildSeconds, (long long)grid.dims()[0], (long long)grid.dims()[1], (long long)grid.dims()[2], (unsigned long long)grid.activeVoxelCount(),
                 (unsigned long long)grid.leafCount(), volume::formatBytes(grid.memoryBytes()).c_str(), dense ? ", \"dense\": \"" : "",
                 dense ? volume::formatBytes(dense->sizeBytes()).c_str() : "", dense ? "\"" : "", (unsigned long long)stats.blocks,
                 (unsigned long long)stats.activeBlocks);
@@ -248,9 +249,9 @@ int main(int argc, char** argv) {
         volume::Volume clamped = v;
         auto* data = clamped.dataAs<int16_t>();
         for (int64_t n = 0; n < clamped.voxelCount(); ++n) data[n] = int16_t(std::clamp<double>(data[n], level - band, level + band));
-        auto grid = volume::toSparse(clamped, {.background = level - band, .tolerance = 0});
-        if (!grid) return 3;
-        ok = runCase("ct-band", ctName + " clamped to level ± 50 HU", *grid, level, &clamped, runs, threads, isLast("ct-band")) && ok;
+        std::optional<volume::SparseVolume> grid;
+        const double build = medianSeconds(runs, [&] { grid = *volume::toSparse(clamped, {.background = level - band, .tolerance = 0}); });
+        ok = runCase("ct-band", ctName + " clamped to level ± 50 HU", *grid, build, level, &clamped, runs, threads, isLast("ct-band")) && ok;
     }
     if (wanted("blend")) {
         const auto field = helixBlend(blobs);
@@ -263,7 +264,9 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "blend: %s\n", surface.errorText().c_str());
             return 3;
         }
+        const auto start = std::chrono::steady_clock::now();
         auto sdf = volume::levelSetFromMesh(*surface, voxel, 3);
+        const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!sdf) {
             std::fprintf(stderr, "blend: %s\n", sdf.errorText().c_str());
             return 3;
@@ -271,12 +274,12 @@ int main(int argc, char** argv) {
         const auto density = volume::negated(*sdf);
         char description[160];
         std::snprintf(description, sizeof description, "level set of a %d-blob Wyvill blend, %g mm voxels, 3 voxels each side", blobs, voxel);
-        ok = runCase("blend", description, density, 0, nullptr, runs, threads, isLast("blend")) && ok;
+        ok = runCase("blend", description, density, build, 0, nullptr, runs, threads, isLast("blend")) && ok;
     }
     if (wanted("ct")) {
-        auto grid = volume::toSparse(v, {.background = -1000.0, .tolerance = 0});
-        if (!grid) return 3;
-        ok = runCase("ct", ctName + " as it is (air background)", *grid, level, &v, runs, threads, isLast("ct")) && ok;
+        std::optional<volume::SparseVolume> grid;
+        const double build = medianSeconds(runs, [&] { grid = *volume::toSparse(v, {.background = -1000.0, .tolerance = 0}); });
+        ok = runCase("ct", ctName + " as it is (air background)", *grid, build, level, &v, runs, threads, isLast("ct")) && ok;
     }
     std::printf("}\n");
     return ok ? 0 : 3;

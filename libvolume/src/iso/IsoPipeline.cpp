@@ -93,7 +93,7 @@ Result<IsoPipelineResult> isosurfacePipeline(const Volume& volume, const IsoPipe
         return R::failure("a 2-D image not placed in patient space (no ImagePositionPatient/ImageOrientationPatient) has no isosurface");
     const auto start = Clock::now();
     IsoPipelineResult out;
-    auto mesh = extractIsosurface(volume, isoWithProgress(options, 0, extractShare(options.post)));
+    auto mesh = extractIsosurfaceAlong(volume, isoWithProgress(options, 0, extractShare(options.post)), options.path, &out.path);
     if (!mesh) return R::failureFrom(mesh);
     out.mesh = std::move(*mesh);
     if (auto ok = finish(out, options); !ok) return R::failureFrom(ok);
@@ -120,7 +120,11 @@ Result<IsoPipelineResult> isosurfacePipeline(const std::filesystem::path& path, 
     IsoPipelineResult out;
     const double share = extractShare(options.post);
     if (auto layout = streamingLayout(path, read)) {
+        if (options.path == IsoPath::Sparse)
+            return R::failure(path.string() + ": the sparse path needs the volume in memory, and it is over the memory budget (it would be streamed in slabs)");
         out.streamed = true;
+        out.path.forced = options.path == IsoPath::Dense;
+        out.path.line = "isosurface path: dense, streamed from the file in slabs (the volume is over the memory budget)";
         out.warnings = layout->warnings;
         IsoOptions iso = isoWithProgress(options, 0, share);
         iso.budget = read.budget;
@@ -141,7 +145,7 @@ Result<IsoPipelineResult> isosurfacePipeline(const std::filesystem::path& path, 
         IsoOptions iso = isoWithProgress(options, options.progress ? 0.3 * share : 0, options.progress ? 0.7 * share : share);
         iso.budget = read.budget;
         iso.threads = read.threads;
-        auto mesh = extractIsosurface(loaded->volume, iso);
+        auto mesh = extractIsosurfaceAlong(loaded->volume, iso, options.path, &out.path);
         if (!mesh) return R::failure(path.string() + ": " + mesh.errorText());
         out.mesh = std::move(*mesh);
     }

@@ -77,7 +77,11 @@ Result<RunOutput> runIsoPiece(const ParameterValues& values, Context& context, c
 namespace {
 
 Result<RunOutput> runIso(const ParameterValues& values, Context& context) {
-    if (values.has("piece")) return runIsoPiece(values, context, kIsoId);
+    if (values.has("piece")) {
+        if (values.getString("path") == "sparse")
+            return Result<RunOutput>::failure({parameterError("path", "pieces are extracted on the dense engine (--path sparse needs the whole volume)", kIsoId)});
+        return runIsoPiece(values, context, kIsoId);
+    }
     const fs::path path = values.getString("input");
     const double level = values.getDouble("level");
     auto post = postOptionsOf(values, kIsoId);
@@ -90,6 +94,8 @@ Result<RunOutput> runIso(const ParameterValues& values, Context& context) {
     iso.level = level;
     iso.method = values.getString("method") == "mc" ? volume::IsoMethod::MarchingCubes : volume::IsoMethod::MC33;
     iso.normals = values.getBool("normals");
+    const std::string pathName = values.getString("path");
+    pipeline.path = pathName == "dense" ? volume::IsoPath::Dense : pathName == "sparse" ? volume::IsoPath::Sparse : volume::IsoPath::Auto;
     pipeline.progress = progressOf(context);
     // A volume over the memory budget is streamed from disk in slabs (uncompressed NIfTI, NRRD raw,
     // MetaImage raw); everything else is read whole.
@@ -102,6 +108,12 @@ Result<RunOutput> runIso(const ParameterValues& values, Context& context) {
     j["level"] = level;
     j["method"] = iso.method == volume::IsoMethod::MC33 ? "mc33" : "mc";
     j["streamed"] = result->streamed;
+    j["path"] = {{"asked", pathName},
+                 {"taken", volume::isoPathName(result->path.taken)},
+                 {"active_bricks_percent", 100 * result->path.activeBrickFraction},
+                 {"sampled_bricks", result->path.sampledBricks},
+                 {"report", result->path.line}};
+    if (result->path.taken == volume::IsoPath::Sparse) j["path"]["grid_bytes"] = result->path.gridBytes;
     j["postprocess"] = postReportJson(result->post);
     j["seconds"] = {{"load", result->loadSeconds}, {"extract", result->extractSeconds}, {"write", *writeSeconds}};
     if (values.has("output")) j["output"] = values.getString("output");
@@ -118,7 +130,9 @@ std::unique_ptr<Algorithm> isoAlgorithm() {
                        "--piece I/N writes piece I of N (I from 0) as a piece file for 'merge', reading only its slices of a\n"
                        "raw file; its JSON keys: piece {index, count}, layers, dims, level, method, triangles, vertices,\n"
                        "shared_vertices, output, seconds {extract, write}.\n"
-                       "JSON keys: level, method, streamed, triangles, vertices, area_mm2, volume_mm3, watertight, manifold,\n"
+                       "--path chooses the engine (the same triangles either way); the report's 'path' says which ran and why.\n"
+                       "JSON keys: level, method, streamed, path {asked, taken, active_bricks_percent, sampled_bricks, report, grid_bytes},\n"
+                       "triangles, vertices, area_mm2, volume_mm3, watertight, manifold,\n"
                        "components, boundary_edges, euler_characteristic, centroid_mm, postprocess, seconds {load, extract, write},\n"
                        "output, warnings."};
     std::vector<ParameterSpec> own{
@@ -126,7 +140,10 @@ std::unique_ptr<Algorithm> isoAlgorithm() {
         meshOutputParameter(),
         param::choice("method", {"mc33", "mc"}, "mc33")
             .withHelp("mc33: Marching Cubes 33 (the topology of the trilinear interpolant); mc: Lorensen & Cline"),
-        param::boolean("normals", true).withHelp("gradient normals on the vertices"), addToSceneParameter(), pieceParameter()};
+        param::boolean("normals", true).withHelp("gradient normals on the vertices"),
+        param::choice("path", {"auto", "dense", "sparse"}, "auto")
+            .withHelp("dense: the MC33 engine; sparse: the same cells over an OpenVDB grid of the volume (the same triangles); auto: the faster (dense in memory)"),
+        addToSceneParameter(), pieceParameter()};
     return makeAlgorithm(std::move(info),
                          concat({{volumeInputParameter()}, own, volumeChoiceParameters(), resourceParameters(), postProcessingParameters()}),
                          &runIso);

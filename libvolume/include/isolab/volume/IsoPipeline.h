@@ -2,7 +2,8 @@
 /// @file IsoPipeline.h
 /// @brief The one isosurface pipeline behind `isolab-cli iso`, `isolab-cli run isolab.isosurface`
 /// and the application's surfaces: extract (Marching Cubes 33 by default, streamed from disk in
-/// slabs when a file's volume is over the memory budget), then keep the largest connected component,
+/// slabs when a file's volume is over the memory budget, else on the dense engine or the sparse
+/// OpenVDB path as IsoPipelineOptions::path says), then keep the largest connected component,
 /// smooth (Taubin) and decimate (quadric), in that order. Every front end calls these functions,
 /// so the same options give the same triangles everywhere.
 
@@ -48,8 +49,38 @@ struct MeshPostReport {
     std::optional<Decimate> decimate;
 };
 
+/// Which engine extracts a volume held in memory: the dense MC33 engine (extractIsosurface) or the
+/// sparse path (the volume copied into an OpenVDB grid, toSparse, then sparseIsosurface: Sparse.h).
+/// Both give the same triangles (float32 samples: a float64 volume, or int32 beyond ±2^24, is
+/// held as float32 on the sparse path).
+enum class IsoPath { Auto, Dense, Sparse };
+
+const char* isoPathName(IsoPath path);  ///< "auto", "dense", "sparse"
+
+/// What the path choice saw and took.
+struct IsoPathReport {
+    IsoPath taken = IsoPath::Dense;
+    bool forced = false;               ///< chosen by the caller, not by Auto
+    double activeBrickFraction = 0;    ///< estimated share of 8³ bricks whose samples straddle the level
+    uint64_t sampledBricks = 0;        ///< bricks the estimate read (a regular subset, at most 4096)
+    uint64_t gridBytes = 0;            ///< sparse: the OpenVDB grid's memory
+    std::string line;                  ///< for the user: "isosurface path: dense (...)"
+};
+
+/// Estimates the share of 8³ bricks (cells [8b, 8b + 8), their 9³ samples) whose samples lie on
+/// both sides of @p level, from a regular subset of at most @p maxBricks bricks; @p sampled gets
+/// how many were read.
+double estimateActiveBrickFraction(const Volume& volume, double level, uint64_t* sampled = nullptr, uint64_t maxBricks = 4096);
+
+/// Extracts with the path asked for, and says which it took and why in @p report. Auto takes the
+/// dense engine for a volume in memory: copying it into a grid costs more than the dense engine's
+/// whole pass (bench_iso_sparse: about 3x), however few bricks are active; the estimate is
+/// reported. Fails like extractIsosurface (the dense engine's checks run first on every path).
+Result<geom::TriangleMesh> extractIsosurfaceAlong(const Volume& volume, const IsoOptions& options, IsoPath path, IsoPathReport* report = nullptr);
+
 struct IsoPipelineOptions {
     IsoOptions iso;  ///< level, method, threads, normals, budget (its progress is set by the pipeline)
+    IsoPath path = IsoPath::Auto;  ///< a volume in memory: dense or sparse engine (streamed: always dense)
     MeshPostOptions post;
     /// Fraction done of the whole pipeline and the stage ("reading", "extracting", "largest
     /// component", "smoothing", "decimating"); return false to cancel.
@@ -59,6 +90,7 @@ struct IsoPipelineOptions {
 struct IsoPipelineResult {
     geom::TriangleMesh mesh;
     bool streamed = false;              ///< extracted slab by slab from the file
+    IsoPathReport path;                 ///< the engine that extracted it and why
     std::vector<std::string> warnings;  ///< the reader's and the geometry report's
     MeshPostReport post;
     double loadSeconds = 0, extractSeconds = 0;  ///< extractSeconds includes post-processing
