@@ -8,17 +8,6 @@
 
 namespace isolab::raytracer {
 
-float roundDown(double v) {
-    float f = static_cast<float>(v);
-    if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-    return f;
-}
-float roundUp(double v) {
-    float f = static_cast<float>(v);
-    if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-    return f;
-}
-
 namespace {
 
 constexpr int kBins = 16;

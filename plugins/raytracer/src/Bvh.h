@@ -4,7 +4,9 @@
 /// MacDonald and Booth 1990), over any primitives given by their boxes: the scene's objects and a
 /// mesh's triangles. Traversal is front-to-back with a stack, so closest-hit queries shrink tMax.
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "Shape.h"
@@ -19,8 +21,16 @@
 namespace isolab::raytracer {
 
 /// The nearest float <= / >= @p v (boxes rounded outwards; NaN stays NaN).
-float roundDown(double v);
-float roundUp(double v);
+inline float roundDown(double v) {
+    float f = static_cast<float>(v);
+    if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+    return f;
+}
+inline float roundUp(double v) {
+    float f = static_cast<float>(v);
+    if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    return f;
+}
 
 struct BvhNode {
     Aabb box;

@@ -15,6 +15,7 @@
 
 #pragma GCC push_options
 #pragma GCC target("avx2")
+#define ISOLAB_RT_WALK_AVX2 1
 #include "MeshBvhWalk.h"
 
 namespace isolab::raytracer::detail {

@@ -38,26 +38,26 @@ template <>
 struct Lanes<4> {
     using F = float __attribute__((vector_size(16)));
     using I = std::int32_t __attribute__((vector_size(16)));
+    using Unaligned = float __attribute__((vector_size(16), aligned(4), may_alias));
 };
 template <>
 struct Lanes<8> {
     using F = float __attribute__((vector_size(32)));
     using I = std::int32_t __attribute__((vector_size(32)));
+    using Unaligned = float __attribute__((vector_size(32), aligned(4), may_alias));
 };
 using F4 = Lanes<4>::F;
 using I4 = Lanes<4>::I;
 
 template <int W>
 typename Lanes<W>::F splat(float x) {
-    typename Lanes<W>::F v;
-    for (int i = 0; i < W; ++i) v[i] = x;
-    return v;
+    if constexpr (W == 4) return F4{x, x, x, x};  // one broadcast (a lane loop becomes inserts)
+    else return typename Lanes<8>::F{x, x, x, x, x, x, x, x};
 }
+/// An unaligned vector load (through memcpy GCC copies via the stack).
 template <int W>
 typename Lanes<W>::F load(const float* p) {
-    typename Lanes<W>::F v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
+    return *reinterpret_cast<const typename Lanes<W>::Unaligned*>(p);
 }
 /// min/max that return @p b when either is NaN (minps/maxps): a NaN slab distance (0 × ∞) drops out.
 template <class V>
@@ -76,7 +76,7 @@ int bits(I4 m) {
 #endif
 }
 [[maybe_unused]] int bits(Lanes<8>::I m) {
-#if defined(__AVX__)
+#if defined(ISOLAB_RT_WALK_AVX2)  // a target pragma does not define __AVX__
     return _mm256_movemask_ps(reinterpret_cast<__m256>(m));
 #else
     int b = 0;
@@ -108,26 +108,29 @@ struct RayData {
 template <int W>
 RayData<W> prepare(const Ray& ray) {
     RayData<W> r;
-    const double o[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
-    const double d[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
-    float of[3];
+    // In float (one divide for the three inverses): the slab test's error bound assumes a float
+    // inverse of the float direction, and any shear is watertight as long as every triangle of the
+    // ray uses the same one.
+    const float o[3] = {static_cast<float>(ray.origin.x), static_cast<float>(ray.origin.y), static_cast<float>(ray.origin.z)};
+    const float d[3] = {static_cast<float>(ray.direction.x), static_cast<float>(ray.direction.y), static_cast<float>(ray.direction.z)};
+    const F4 inverse = F4{1, 1, 1, 1} / F4{d[0], d[1], d[2], 1};
     for (int a = 0; a < 3; ++a) {
-        of[a] = static_cast<float>(o[a]);
-        r.origin[a] = splat<W>(of[a]);
-        const float inv = static_cast<float>(1 / d[a]);
-        r.inverse[a] = splat<W>(inv);
-        r.nearSide[a] = std::signbit(inv) ? 1 : 0;
+        r.origin[a] = splat<W>(o[a]);
+        r.inverse[a] = splat<W>(inverse[a]);
+        r.nearSide[a] = std::signbit(inverse[a]) ? 1 : 0;
     }
-    r.kz = std::abs(d[0]) >= std::abs(d[1]) ? (std::abs(d[0]) >= std::abs(d[2]) ? 0 : 2) : (std::abs(d[1]) >= std::abs(d[2]) ? 1 : 2);
-    r.kx = (r.kz + 1) % 3;
-    r.ky = (r.kx + 1) % 3;
+    const float ax = std::abs(d[0]), ay = std::abs(d[1]), az = std::abs(d[2]);
+    r.kz = ax >= ay ? (ax >= az ? 0 : 2) : (ay >= az ? 1 : 2);
+    r.kx = r.kz == 2 ? 0 : r.kz + 1;
+    r.ky = r.kx == 2 ? 0 : r.kx + 1;
     if (d[r.kz] < 0) std::swap(r.kx, r.ky);
-    r.ox = splat<4>(of[r.kx]);
-    r.oy = splat<4>(of[r.ky]);
-    r.oz = splat<4>(of[r.kz]);
-    r.sx = splat<4>(static_cast<float>(d[r.kx] / d[r.kz]));
-    r.sy = splat<4>(static_cast<float>(d[r.ky] / d[r.kz]));
-    r.sz = splat<4>(static_cast<float>(1 / d[r.kz]));
+    r.ox = splat<4>(o[r.kx]);
+    r.oy = splat<4>(o[r.ky]);
+    r.oz = splat<4>(o[r.kz]);
+    const float sz = inverse[r.kz];
+    r.sx = splat<4>(d[r.kx] * sz);
+    r.sy = splat<4>(d[r.ky] * sz);
+    r.sz = splat<4>(sz);
     return r;
 }
 
@@ -142,7 +145,7 @@ float edgeInDouble(float x1, float y1, float x2, float y2) {
 
 /// The lanes of @p p that the ray crosses with a float t in (tLow, tHigh) (Woop et al. 2013).
 template <int W>
-int packetCandidates(const MeshBvh::Packet& p, const RayData<W>& r, F4 tLow, F4 tHigh) {
+[[gnu::always_inline]] inline int packetCandidates(const MeshBvh::Packet& p, const RayData<W>& r, F4 tLow, F4 tHigh) {
     const F4 az = load<4>(p.vertex[0][r.kz]) - r.oz, bz = load<4>(p.vertex[1][r.kz]) - r.oz, cz = load<4>(p.vertex[2][r.kz]) - r.oz;
     const F4 ax = load<4>(p.vertex[0][r.kx]) - r.ox - r.sx * az, ay = load<4>(p.vertex[0][r.ky]) - r.oy - r.sy * az;
     const F4 bx = load<4>(p.vertex[1][r.kx]) - r.ox - r.sx * bz, by = load<4>(p.vertex[1][r.ky]) - r.oy - r.sy * bz;
@@ -158,9 +161,13 @@ int packetCandidates(const MeshBvh::Packet& p, const RayData<W>& r, F4 tLow, F4 
             }
     }
     const I4 outside = ((u < zero) | (v < zero) | (w < zero)) & ((u > zero) | (v > zero) | (w > zero));
+    // t = T / det without the divide: T and det with det's sign taken off, compared against the
+    // bounds scaled by |det| (det = 0 or NaN fails both).
     const F4 det = u + v + w;
-    const F4 t = (u * az + v * bz + w * cz) * r.sz / det;
-    return bits(~outside & (det != zero) & (t > tLow) & (t < tHigh));
+    const I4 sign = reinterpret_cast<I4>(det) & std::numeric_limits<std::int32_t>::min();
+    const F4 absDet = reinterpret_cast<F4>(reinterpret_cast<I4>(det) ^ sign);
+    const F4 scaledT = reinterpret_cast<F4>(reinterpret_cast<I4>((u * az + v * bz + w * cz) * r.sz) ^ sign);
+    return bits(~outside & (absDet > zero) & (scaledT > tLow * absDet) & (scaledT < tHigh * absDet));
 }
 
 /// Möller–Trumbore in double on lane @p lane of @p p (the same arithmetic as the tests' brute
@@ -181,8 +188,8 @@ bool exactHit(const MeshBvh::Packet& p, int lane, const Ray& ray, double& t, dou
     return true;
 }
 
-/// Every child the ray meets is fetched while the nearest is tested: the walk waits on memory more
-/// than it computes.
+/// Every deferred child is fetched while the nearest is tested: the walk waits on memory more than
+/// it computes.
 template <int W>
 void prefetch(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, std::uint32_t ref) {
     if (ref == MeshBvh::kEmpty) return;
@@ -202,6 +209,7 @@ void walk(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const R
     const float tMinF = roundDown(tMin);
     const F4 tLow = splat<4>(tMinF > 0 ? kLooseLow * tMinF : 2 * tMinF);
     float tMaxF = roundUp(ray.tMax);
+    const F tMinV = splat<W>(tMinF);
     // Depth: at most 61 binary levels plus the quarters of oversized leaves, W − 1 deferred each.
     constexpr int kStack = (W - 1) * 80;
     std::uint32_t stack[kStack];
@@ -211,10 +219,11 @@ void walk(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const R
     for (;;) {
         if (!(current & MeshBvh::kLeaf)) {
             const MeshBvh::Node<W>& n = nodes[current];
-            F t0 = splat<W>(tMinF), exit = splat<W>(std::numeric_limits<float>::infinity());
+            // A NaN exit on the first axis stays NaN and leaves only tMax: conservative.
+            F t0 = tMinV, exit = (load<W>(n.bounds[1 - r.nearSide[0]][0]) - r.origin[0]) * r.inverse[0];
             for (int a = 0; a < 3; ++a) {
                 t0 = vmax((load<W>(n.bounds[r.nearSide[a]][a]) - r.origin[a]) * r.inverse[a], t0);
-                exit = vmin((load<W>(n.bounds[1 - r.nearSide[a]][a]) - r.origin[a]) * r.inverse[a], exit);
+                if (a > 0) exit = vmin((load<W>(n.bounds[1 - r.nearSide[a]][a]) - r.origin[a]) * r.inverse[a], exit);
             }
             const F t1 = vmin(exit * kExitGrowth, splat<W>(tMaxF));
             int mask = bits(I(t0 <= t1));
@@ -226,7 +235,6 @@ void walk(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const R
                     const int i = std::countr_zero(static_cast<unsigned>(mask));
                     child[k] = n.child[i];
                     entry[k] = t0[i];
-                    prefetch<W>(nodes, packets, child[k]);
                     // Insertion by entry, nearest first.
                     for (int j = k; j > 0 && entry[j] < entry[j - 1]; --j) {
                         std::swap(entry[j], entry[j - 1]);
@@ -234,6 +242,7 @@ void walk(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const R
                     }
                 }
                 for (int j = k - 1; j > 0; --j) {
+                    prefetch<W>(nodes, packets, child[j]);
                     stack[top] = child[j];
                     stackEntry[top++] = entry[j];
                 }
