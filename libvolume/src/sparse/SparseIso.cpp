@@ -365,7 +365,9 @@ std::vector<BlockKey> candidateBlocks(const SparseVolume::Impl& impl, double lev
         return true;
     }, parallel);
     // Rims of active tiles (their interiors are constant): candidates, their values read below.
-    for (auto it = tree.cbeginValueOn(); it; ++it) {
+    auto it = tree.cbeginValueOn();
+    it.setMaxDepth(it.getLeafDepth() - 1);  // tiles only, not every active voxel of the leaves
+    for (; it; ++it) {
         if (!it.isTileValue()) continue;
         openvdb::CoordBBox box;
         it.getBoundingBox(box);
