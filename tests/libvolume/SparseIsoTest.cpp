@@ -252,6 +252,14 @@ TEST_CASE("sparseIsosurface: ties at the level give the dense MC33 triangles, cl
             CHECK(mesh->triangles == first.triangles);
         }
     }
+    // Without normals (a block then reads only the 8 leaves its points lie in): the same mesh.
+    options.normals = false;
+    options.statistics = nullptr;
+    auto bare = volume::sparseIsosurface(*grid, options);
+    REQUIRE(bare);
+    CHECK_FALSE(bare->hasNormals());
+    CHECK(bare->positions == first.positions);
+    CHECK(bare->triangles == first.triangles);
 }
 
 TEST_CASE("sparseIsosurface: a narrow-band level set gives a closed surface that reports its blocks", "[libvolume][sparse]") {

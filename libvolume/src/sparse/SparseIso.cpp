@@ -137,15 +137,17 @@ private:
     static float sample(const Scratch& s, int x, int y, int z) { return s.samples[u((x + 1) + kCube * ((y + 1) + kCube * (z + 1)))]; }
 
     void gather(Accessor& accessor, Scratch& s) const {
-        for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
+        // Without normals no gradient reads the samples at o - 1 and o + 9: the 8 leaves at o + 8·{0, 1}³.
+        const int from = m_normals ? -1 : 0;
+        for (int dz = from; dz <= 1; ++dz)
+            for (int dy = from; dy <= 1; ++dy)
+                for (int dx = from; dx <= 1; ++dx) {
                     // Leaf-local range [lo, hi) per axis and the cube index of leaf-local 0.
                     const int d[3] = {dx, dy, dz};
                     int lo[3], hi[3], base[3];
                     for (int a = 0; a < 3; ++a) {
                         lo[a] = d[a] < 0 ? 7 : 0;
-                        hi[a] = d[a] > 0 ? 2 : 8;
+                        hi[a] = d[a] > 0 ? (m_normals ? 2 : 1) : 8;
                         base[a] = d[a] < 0 ? -7 : d[a] == 0 ? 1 : 9;
                     }
                     const openvdb::Coord origin(int(s.o[0] + 8 * dx), int(s.o[1] + 8 * dy), int(s.o[2] + 8 * dz));
@@ -382,7 +384,11 @@ std::vector<BlockKey> candidateBlocks(const SparseVolume::Impl& impl, double lev
         return k.x < 0 || k.y < 0 || k.z < 0 || int64_t(k.x) * 8 >= n[0] || int64_t(k.y) * 8 >= n[1] || int64_t(k.z) * 8 >= n[2];
     };
     pushes.erase(std::remove_if(pushes.begin(), pushes.end(), [&](const Push& p) { return outside(p.key); }), pushes.end());
-    std::sort(pushes.begin(), pushes.end(), [](const Push& a, const Push& b) { return a.key < b.key; });
+    // Sorted by (z, y, x), through one 64-bit key where the block coordinates fit 21 bits each.
+    auto packed = [](const BlockKey& k) { return uint64_t(uint32_t(k.z)) << 42 | uint64_t(uint32_t(k.y)) << 21 | uint64_t(uint32_t(k.x)); };
+    const bool packable = n[0] < (int64_t(8) << 21) && n[1] < (int64_t(8) << 21) && n[2] < (int64_t(8) << 21);
+    if (packable) std::sort(pushes.begin(), pushes.end(), [&](const Push& a, const Push& b) { return packed(a.key) < packed(b.key); });
+    else std::sort(pushes.begin(), pushes.end(), [](const Push& a, const Push& b) { return a.key < b.key; });
     std::vector<Push> merged;
     merged.reserve(pushes.size() / 4);
     for (const Push& p : pushes) {
