@@ -171,11 +171,4 @@ std::uint32_t MeshBvh::collapse(std::vector<Node<W>>& nodes, const BinaryTree& b
     return index;
 }
 
-Point3 MeshBvh::corner(std::uint32_t triangle, int k) const {
-    const std::uint32_t slot = m_slotOf[triangle];
-    const Packet& p = m_packets[slot / 4];
-    const std::uint32_t lane = slot % 4;
-    return {p.vertex[k][0][lane], p.vertex[k][1][lane], p.vertex[k][2][lane]};
-}
-
 }  // namespace isolab::raytracer

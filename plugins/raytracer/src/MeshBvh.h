@@ -28,6 +28,7 @@ public:
     /// (of corner 1) and v (of corner 2).
     struct Hit {
         std::uint32_t triangle = 0;
+        std::uint32_t slot = 0;  ///< where the leaves hold it: packet × 4 + lane
         double t = 0, u = 0, v = 0;
     };
 
@@ -48,7 +49,12 @@ public:
     void all(const Ray& ray, double tMin, std::vector<Hit>& out) const;
 
     /// Corner @p k (0..2) of the mesh's triangle @p triangle as the leaves store it.
-    Point3 corner(std::uint32_t triangle, int k) const;
+    Point3 corner(std::uint32_t triangle, int k) const { return cornerAt(m_slotOf[triangle], k); }
+    /// The same by the hit's slot (no look-up).
+    Point3 cornerAt(std::uint32_t slot, int k) const {
+        const Packet& p = m_packets[slot / 4];
+        return {p.vertex[k][0][slot % 4], p.vertex[k][1][slot % 4], p.vertex[k][2][slot % 4]};
+    }
     std::size_t triangleCount() const { return m_slotOf.size(); }
     std::size_t nodeCount() const { return m_width == 8 ? m_nodes8.size() : m_nodes4.size(); }
     std::size_t packetCount() const { return m_packets.size(); }

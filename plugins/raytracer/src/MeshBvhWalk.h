@@ -198,10 +198,11 @@ void prefetch(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, std
     for (std::size_t b = 0; b < std::max(sizeof(MeshBvh::Packet), sizeof(MeshBvh::Node<W>)); b += 64) __builtin_prefetch(p + b);
 }
 
-/// Front-to-back traversal; accept(id, t, u, v, tMaxF) gets every candidate whose double t exceeds
-/// tMin (the caller checks its upper bound), may lower the float bound tMaxF that prunes the rest, and
-/// returns false to stop.
-template <int W, class Accept>
+/// Traversal; accept(hit, tMaxF) gets every candidate whose double t exceeds tMin (the caller checks
+/// its upper bound), may lower the float bound tMaxF that prunes the rest, and returns false to stop.
+/// kNearestFirst: children in order of entry (closest hit); else in slot order (any and all hits,
+/// whose bound never falls).
+template <int W, bool kNearestFirst, class Accept>
 void walk(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const Ray& ray, double tMin, Accept&& accept) {
     using F = typename Lanes<W>::F;
     using I = typename Lanes<W>::I;
@@ -227,6 +228,10 @@ void walk(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const R
             }
             const F t1 = vmin(exit * kExitGrowth, splat<W>(tMaxF));
             int mask = bits(I(t0 <= t1));
+            if (mask && !(mask & (mask - 1))) {  // one child met, the common case deep in the tree
+                current = n.child[std::countr_zero(static_cast<unsigned>(mask))];
+                continue;
+            }
             if (mask) {
                 std::uint32_t child[W];
                 float entry[W];
@@ -236,7 +241,7 @@ void walk(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const R
                     child[k] = n.child[i];
                     entry[k] = t0[i];
                     // Insertion by entry, nearest first.
-                    for (int j = k; j > 0 && entry[j] < entry[j - 1]; --j) {
+                    for (int j = k; kNearestFirst && j > 0 && entry[j] < entry[j - 1]; --j) {
                         std::swap(entry[j], entry[j - 1]);
                         std::swap(child[j], child[j - 1]);
                     }
@@ -256,7 +261,7 @@ void walk(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const R
                 for (int lanes = packetCandidates<W>(packet, r, tLow, splat<4>(tMaxF * kLooseHigh)); lanes; lanes &= lanes - 1) {
                     const int lane = std::countr_zero(static_cast<unsigned>(lanes));
                     double t = 0, u = 0, v = 0;
-                    if (exactHit(packet, lane, ray, t, u, v) && t > tMin && !accept(packet.id[lane], t, u, v, tMaxF)) return;
+                    if (exactHit(packet, lane, ray, t, u, v) && t > tMin && !accept(MeshBvh::Hit{packet.id[lane], 4 * p + static_cast<std::uint32_t>(lane), t, u, v}, tMaxF)) return;
                 }
             }
         }
@@ -272,12 +277,12 @@ template <int W>
 bool closestHit(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const Ray& ray, double tMin, MeshBvh::Hit& hit) {
     double best = ray.tMax;
     bool found = false;
-    walk<W>(nodes, packets, ray, tMin, [&](std::uint32_t id, double t, double u, double v, float& tMaxF) {
-        if (t < best) {
-            best = t;
-            hit = {id, t, u, v};
+    walk<W, true>(nodes, packets, ray, tMin, [&](const MeshBvh::Hit& h, float& tMaxF) {
+        if (h.t < best) {
+            best = h.t;
+            hit = h;
             found = true;
-            tMaxF = roundUp(t);
+            tMaxF = roundUp(h.t);
         }
         return true;
     });
@@ -287,8 +292,8 @@ bool closestHit(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, c
 template <int W>
 bool anyHit(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const Ray& ray, double tMin) {
     bool found = false;
-    walk<W>(nodes, packets, ray, tMin, [&](std::uint32_t, double t, double, double, float&) {
-        found = t < ray.tMax;
+    walk<W, false>(nodes, packets, ray, tMin, [&](const MeshBvh::Hit& h, float&) {
+        found = h.t < ray.tMax;
         return !found;
     });
     return found;
@@ -296,8 +301,8 @@ bool anyHit(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const
 
 template <int W>
 void allHits(const MeshBvh::Node<W>* nodes, const MeshBvh::Packet* packets, const Ray& ray, double tMin, std::vector<MeshBvh::Hit>& out) {
-    walk<W>(nodes, packets, ray, tMin, [&](std::uint32_t id, double t, double u, double v, float&) {
-        if (t < ray.tMax) out.push_back({id, t, u, v});
+    walk<W, false>(nodes, packets, ray, tMin, [&](const MeshBvh::Hit& h, float&) {
+        if (h.t < ray.tMax) out.push_back(h);
         return true;
     });
 }

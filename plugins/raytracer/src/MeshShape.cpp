@@ -27,8 +27,8 @@ MeshShape::MeshShape(const geom::TriangleMesh& mesh, int bvhWidth) : m_bvh(mesh,
 }
 
 Crossing MeshShape::makeCrossing(const MeshBvh::Hit& hit, const Ray& ray) const {
-    const Point3 a = m_bvh.corner(hit.triangle, 0);
-    const Normal3 geometric = geom::normalized(geom::normalFromCross(m_bvh.corner(hit.triangle, 1) - a, m_bvh.corner(hit.triangle, 2) - a));
+    const Point3 a = m_bvh.cornerAt(hit.slot, 0);
+    const Normal3 geometric = geom::normalized(geom::normalFromCross(m_bvh.cornerAt(hit.slot, 1) - a, m_bvh.cornerAt(hit.slot, 2) - a));
     Normal3 n = geometric;
     if (!m_vertexNormals.empty()) {
         const auto& vn = m_vertexNormals[hit.triangle];
