@@ -106,7 +106,7 @@ struct RayData {
 };
 
 template <int W>
-RayData<W> prepare(const Ray& ray) {
+[[gnu::always_inline]] inline RayData<W> prepare(const Ray& ray) {
     RayData<W> r;
     // In float (one divide for the three inverses): the slab test's error bound assumes a float
     // inverse of the float direction, and any shear is watertight as long as every triangle of the
