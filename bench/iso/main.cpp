@@ -276,7 +276,11 @@ int main(int argc, char** argv) {
         }
         return profile(dims, profileCase == "clean" ? 0.0 : noise, runs, threads);
     }
-    std::printf("{\n  \"benchmark\": \"iso\",\n  \"hardware_threads\": %u,\n  \"vtk_smp_backend\": \"%s\",\n  \"runs\": %d,\n  \"volumes\": {\n",
+    // Like with like: Isolab's default output (IsoOptions::normals) has gradient normals, and the
+    // VTK filters are asked for them too (ComputeNormalsOn; no gradients, no scalars).
+    std::printf("{\n  \"benchmark\": \"iso\",\n  \"hardware_threads\": %u,\n  \"vtk_smp_backend\": \"%s\",\n  \"runs\": %d,\n"
+                "  \"outputs\": \"positions, triangles and gradient normals for every method (vtk: ComputeNormalsOn, "
+                "ComputeGradientsOff, ComputeScalarsOff)\",\n  \"volumes\": {\n",
                 std::thread::hardware_concurrency(), vtkSmpBackend(), runs);
     {
         // Build MC33's configuration table once, as an application would, before the children fork.
