@@ -1,5 +1,6 @@
-// bench_raytrace_embree: Isolab's triangle BVH (MeshShape: binned SAH, front-to-back traversal,
-// SSE2 two-child slab tests on float boxes, Möller–Trumbore in double) against Embree 3 (RTC_BUILD_QUALITY_HIGH, rtcIntersect1/rtcOccluded1)
+// bench_raytrace_embree: Isolab's triangle BVH (MeshShape over MeshBvh: the binned-SAH tree collapsed
+// to 8-wide nodes with AVX2 where the CPU has it, else 4-wide SSE2; leaves of 4-triangle packets,
+// watertight float tests, t from Möller–Trumbore in double) against Embree 3 (RTC_BUILD_QUALITY_HIGH, rtcIntersect1/rtcOccluded1)
 // on the same isosurface and the same rays, in one process. The surface is the synthetic CT torso
 // (isolab-synth) through MC33; the default grid, 500×500×470, gives 2.1M triangles. Per run:
 // primary rays from a pinhole camera, one per pixel, then one shadow ray to a point light from each
@@ -11,6 +12,12 @@
 // (hit against miss, or hit distances differing by more than 1e-4 relative; shadow verdicts).
 //
 //   bench_raytrace_embree [--case 2m|10m] [--dims X Y Z] [--split K] [--width W] [--height H] [--threads N] [--runs N]
+//                         [--bvh-width 4|8]
+//
+// --bvh-width picks Isolab's node width (default: 8 where the CPU runs AVX2, else 4; 8 without AVX2
+// runs 4); the JSON's isolab_bvh says which ran, with its node and packet counts. Under load the wall
+// ratios move by ±15 %: for a steadier CPU-time ratio per pass, count perf samples per thread (each
+// pass runs on its own 2 threads, Isolab's then Embree's; bench/README.md).
 //
 // --case 2m (default) is the 500×500×470 torso (2.1M triangles); --case 10m the 545×545×512 one with
 // every triangle split into 4 at its edge midpoints (10M triangles, the same surface). --split K
