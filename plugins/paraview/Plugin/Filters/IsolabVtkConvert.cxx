@@ -251,6 +251,74 @@ Result<volume::IsoPiece> pieceFromPolyData(vtkPolyData* data) {
     return piece;
 }
 
+namespace {
+constexpr std::size_t kPackedWords = 16;  // packPiece's header, 8 bytes each
+}
+
+std::vector<char> packPiece(const volume::IsoPiece& piece) {
+    const auto& i = piece.info;
+    const auto& m = piece.mesh;
+    const bool normals = m.hasNormals();
+    auto bits = [](double x) { uint64_t b; std::memcpy(&b, &x, 8); return b; };
+    const uint64_t header[kPackedWords] = {uint64_t(i.index), uint64_t(i.count), uint64_t(i.dims[0]), uint64_t(i.dims[1]), uint64_t(i.dims[2]),
+                                           uint64_t(i.extent.firstLayer), uint64_t(i.extent.endLayer), uint64_t(i.method), uint64_t(i.normals),
+                                           bits(i.level), bits(i.range[0]), bits(i.range[1]), i.geometryHash, m.positions.size(),
+                                           m.triangles.size(), uint64_t(normals)};
+    const std::size_t v = m.positions.size(), t = m.triangles.size();
+    std::vector<char> out(sizeof header + v * 12 * (normals ? 2 : 1) + t * 12 + v * 8);
+    char* at = out.data();
+    auto put = [&](const void* data, std::size_t n) { if (n) std::memcpy(at, data, n); at += n; };
+    put(header, sizeof header);
+    put(m.positions.data(), v * 12);
+    if (normals) put(m.normals.data(), v * 12);
+    put(m.triangles.data(), t * 12);
+    put(piece.keys.data(), v * 8);
+    return out;
+}
+
+Result<volume::IsoPiece> unpackPiece(const char* bytes, std::size_t size, const std::string& source) {
+    using R = Result<volume::IsoPiece>;
+    uint64_t h[kPackedWords];
+    if (size < sizeof h) return R::failure(source + ": " + std::to_string(size) + " bytes, not a piece");
+    std::memcpy(h, bytes, sizeof h);
+    const uint64_t v = h[13], t = h[14];
+    const bool normals = h[15] != 0;
+    // The counts first, against the size (no allocation from an unchecked count).
+    if (v >= (uint64_t(1) << 32) || t >= (uint64_t(1) << 34) || size != sizeof h + v * 12 * (normals ? 2 : 1) + t * 12 + v * 8)
+        return R::failure(source + ": " + std::to_string(size) + " bytes do not hold " + std::to_string(v) + " vertices and " + std::to_string(t) + " triangles");
+    volume::IsoPiece piece;
+    auto& i = piece.info;
+    auto real = [](uint64_t b) { double x; std::memcpy(&x, &b, 8); return x; };
+    i.index = int64_t(h[0]);
+    i.count = int64_t(h[1]);
+    i.dims = {int64_t(h[2]), int64_t(h[3]), int64_t(h[4])};
+    i.extent = {int64_t(h[5]), int64_t(h[6])};
+    i.method = static_cast<volume::IsoMethod>(h[7]);
+    i.normals = h[8] != 0;
+    i.level = real(h[9]);
+    i.range = {real(h[10]), real(h[11])};
+    i.geometryHash = h[12];
+    i.vertices = v;
+    i.triangles = t;
+    const char* at = bytes + sizeof h;
+    auto get = [&](void* data, std::size_t n) { if (n) std::memcpy(data, at, n); at += n; };
+    piece.mesh.positions.resize(v);
+    get(piece.mesh.positions.data(), v * 12);
+    if (normals) {
+        piece.mesh.normals.resize(v);
+        get(piece.mesh.normals.data(), v * 12);
+    }
+    piece.mesh.triangles.resize(t);
+    get(piece.mesh.triangles.data(), t * 12);
+    piece.keys.resize(v);
+    get(piece.keys.data(), v * 8);
+    for (const auto& tri : piece.mesh.triangles)
+        for (uint32_t c : tri)
+            if (c >= v) return R::failure(source + ": a triangle names vertex " + std::to_string(c) + " of " + std::to_string(v));
+    piece.source = source;
+    return piece;
+}
+
 Result<geom::TriangleMesh> meshFromPolyData(vtkPolyData* data) {
     using R = Result<geom::TriangleMesh>;
     geom::TriangleMesh mesh;

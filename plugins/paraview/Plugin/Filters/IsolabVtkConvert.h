@@ -67,6 +67,14 @@ bool isPiece(vtkPolyData* data);
 /// The piece that pieceToPolyData wrote. Fails when the arrays are missing or inconsistent.
 Result<volume::IsoPiece> pieceFromPolyData(vtkPolyData* data);
 
+/// A piece as bytes for another rank of the same machine type (native byte order): its info, then
+/// positions, normals, triangles and keys as they are. Sent with MPI instead of the poly data,
+/// whose serialisation (VTK's legacy writer and reader) costs several times the merge itself.
+std::vector<char> packPiece(const volume::IsoPiece& piece);
+
+/// The piece packPiece made. Fails when the bytes are cut short or hold more than the counts say.
+Result<volume::IsoPiece> unpackPiece(const char* bytes, std::size_t size, const std::string& source);
+
 /// The triangles of @p data as an indexed mesh (points shared as they are). Fails on polygons
 /// other than triangles and on strips.
 Result<geom::TriangleMesh> meshFromPolyData(vtkPolyData* data);

@@ -5,8 +5,7 @@
 #include <vtkMultiProcessController.h>
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
-#include <vtkSmartPointer.h>
-
+#include <optional>
 #include <vector>
 
 #include "IsolabVtkConvert.h"
@@ -29,30 +28,53 @@ int vtkIsolabMergePieces::RequestData(vtkInformation*, vtkInformationVector** in
     auto* input = vtkPolyData::GetData(inputVector[0]->GetInformationObject(0));
     auto* output = vtkPolyData::GetData(outputVector->GetInformationObject(0));
     if (!input || !output) return 0;
-    std::vector<vtkSmartPointer<vtkDataObject>> gathered;
-    const int ranks = Controller ? Controller->GetNumberOfProcesses() : 1;
-    if (ranks > 1) {
-        // Every rank sends, rank 0 merges (a collective call: every rank runs this filter).
-        vtkNew<vtkPolyData> local;
-        local->ShallowCopy(input);
-        if (!Controller->Gather(local, gathered, 0)) {
-            vtkErrorMacro("gathering the pieces on rank 0 failed");
-            return 0;
-        }
-        if (Controller->GetLocalProcessId() != 0) return 1;
-    } else {
-        gathered.emplace_back(input);
-    }
     std::vector<isolab::volume::IsoPiece> pieces;
-    for (auto& object : gathered) {
-        auto* data = vtkPolyData::SafeDownCast(object);
-        if (!isolab::paraview::isPiece(data)) continue;  // a rank without a piece
-        auto piece = isolab::paraview::pieceFromPolyData(data);
+    std::optional<isolab::volume::IsoPiece> local;
+    if (isolab::paraview::isPiece(input)) {  // else a rank without a piece
+        auto piece = isolab::paraview::pieceFromPolyData(input);
         if (!piece) {
             vtkErrorMacro(<< piece.errorText());
             return 0;
         }
-        pieces.push_back(std::move(*piece));
+        local = std::move(*piece);
+    }
+    const int ranks = Controller ? Controller->GetNumberOfProcesses() : 1;
+    if (ranks > 1) {
+        // Every rank sends its piece's bytes, rank 0 merges (collective calls: every rank runs this).
+        const std::vector<char> bytes = local ? isolab::paraview::packPiece(*local) : std::vector<char>{};
+        const bool root = Controller->GetLocalProcessId() == 0;
+        vtkIdType length = static_cast<vtkIdType>(bytes.size());
+        std::vector<vtkIdType> lengths(root ? ranks : 0), offsets(root ? ranks : 0);
+        if (!Controller->Gather(&length, lengths.data(), 1, 0)) {
+            vtkErrorMacro("gathering the pieces' sizes on rank 0 failed");
+            return 0;
+        }
+        std::vector<char> all;
+        if (root) {
+            vtkIdType total = 0;
+            for (int r = 0; r < ranks; ++r) {
+                offsets[std::size_t(r)] = total;
+                total += lengths[std::size_t(r)];
+            }
+            all.resize(static_cast<std::size_t>(total));
+        }
+        if (!Controller->GatherV(bytes.data(), all.data(), length, lengths.data(), offsets.data(), 0)) {
+            vtkErrorMacro("gathering the pieces on rank 0 failed");
+            return 0;
+        }
+        if (!root) return 1;
+        for (int r = 0; r < ranks; ++r) {
+            if (lengths[std::size_t(r)] == 0) continue;
+            auto piece = isolab::paraview::unpackPiece(all.data() + offsets[std::size_t(r)], static_cast<std::size_t>(lengths[std::size_t(r)]),
+                                                       "the piece of rank " + std::to_string(r));
+            if (!piece) {
+                vtkErrorMacro(<< piece.errorText());
+                return 0;
+            }
+            pieces.push_back(std::move(*piece));
+        }
+    } else if (local) {
+        pieces.push_back(std::move(*local));
     }
     if (pieces.empty()) {
         vtkErrorMacro("no isosurface pieces to merge (the input is not vtkIsolabIsosurface's output)");
