@@ -76,6 +76,8 @@ struct Scratch {
     std::array<uint16_t, kPoints * kPoints> rows{};  ///< inside flags, bit x of rows[y + 9z]
     std::array<uint32_t, kPoints * kPoints * kPoints * 3> edgeRef{};
     std::array<uint32_t, kPoints * kPoints * kPoints * 3> stamp{};
+    std::array<Vec3d, kPoints * kPoints * kPoints> gradients{};
+    std::array<uint32_t, kPoints * kPoints * kPoints> gradientStamp{};
     uint32_t generation = 0;
     std::array<int64_t, 3> o{};  ///< the block's first point
     detail::Mc33Polygons polygons;
@@ -124,6 +126,7 @@ public:
         if (any == 0 || all == 0x1ff) return;
         if (++s.generation == 0) {
             s.stamp.fill(0);
+            s.gradientStamp.fill(0);
             s.generation = 1;
         }
         emitOwnedVertices(s, out, extent);
@@ -171,7 +174,7 @@ private:
 
     /// The dense engine's vertex on the edge from block point p along axis (FlyingEdges33.cpp's
     /// edgeVertex: positions from the slice origins and the row and column steps).
-    void edgeVertex(const Scratch& s, int x, int y, int z, int axis, Vec3d& position, Vec3d& normal) const {
+    void edgeVertex(Scratch& s, int x, int y, int z, int axis, Vec3d& position, Vec3d& normal) const {
         const int x2 = x + (axis == 0), y2 = y + (axis == 1), z2 = z + (axis == 2);
         const double va = static_cast<double>(sample(s, x, y, z)), vb = static_cast<double>(sample(s, x2, y2, z2));
         const double t = detail::edgeParameter(m_level, va, vb);
@@ -183,10 +186,15 @@ private:
 
     Vec3d gridPoint(int64_t i, int64_t j, int64_t k) const { return m_slicePositions[u(k)] + m_rowStep * double(i) + m_columnStep * double(j); }
 
-    Vec3d gradient(const Scratch& s, int x, int y, int z) const {
+    /// The gradient at block point (x, y, z) in [0, 8]³, computed once per block (up to six edges share it).
+    const Vec3d& gradient(Scratch& s, int x, int y, int z) const {
+        const auto at = u(point(x, y, z));
+        if (s.gradientStamp[at] == s.generation) return s.gradients[at];
         const int64_t ox = s.o[0], oy = s.o[1], oz = s.o[2];
-        auto at = [&](int64_t a, int64_t b, int64_t c) { return static_cast<double>(sample(s, int(a - ox), int(b - oy), int(c - oz))); };
-        return detail::gridGradient(at, m_bounds, m_jacobianInverseT[u(oz + z)], ox + x, oy + y, oz + z);
+        auto value = [&](int64_t a, int64_t b, int64_t c) { return static_cast<double>(sample(s, int(a - ox), int(b - oy), int(c - oz))); };
+        s.gradients[at] = detail::gridGradient(value, m_bounds, m_jacobianInverseT[u(oz + z)], ox + x, oy + y, oz + z);
+        s.gradientStamp[at] = s.generation;
+        return s.gradients[at];
     }
 
     uint32_t store(BlockOutput& out, const Vec3d& p, const Vec3d& n) const {
@@ -290,7 +298,7 @@ private:
         counters.tunnels += mc33.tunnels;
     }
 
-    uint32_t emitExtraVertex(const Scratch& s, BlockOutput& out, int x, int y, int z, const detail::Mc33Extra& extra) const {
+    uint32_t emitExtraVertex(Scratch& s, BlockOutput& out, int x, int y, int z, const detail::Mc33Extra& extra) const {
         Vec3d p, n;
         detail::mc33ExtraVertex(extra, [&](int e, Vec3d& ep, Vec3d& en) {
             const int corner = detail::kEdgeCorners[u(e)][0];
