@@ -39,6 +39,7 @@
 #include "iso/CaseTable.h"
 #include "iso/FlyingEdges33.h"
 #include "iso/GridVertex.h"
+#include "iso/Mc33Cell.h"
 #include "iso/Mc33Topology.h"
 #include "isolab/geom/Parallel.h"
 #include "isolab/volume/MarchingCubes.h"
@@ -381,18 +382,10 @@ private:
                 active &= active - 1;
                 const int mask = bit(b00, i) | bit(b00, i + 1) << 1 | bit(b10, i) << 2 | bit(b10, i + 1) << 3 | bit(b01, i) << 4 |
                                  bit(b01, i + 1) << 5 | bit(b11, i) << 6 | bit(b11, i + 1) << 7;
-                const detail::Mc33Polygons* polygons;
-                std::array<double, 8> f{};
-                if (m_table.isSimple(mask)) {
-                    polygons = &m_table.config(mask, 0).discs;
-                } else {
-                    std::array<double, 8> values{};
-                    for (int c = 0; c < 8; ++c) values[u(c)] = static_cast<double>(rows[c >> 1][i + (c & 1)]);
-                    detail::mc33Relative(values, m_level, f);
-                    const auto& config = m_table.config(mask, detail::mc33FaceBits(mask, f));
-                    polygons = &detail::mc33Polygonise(config, f, scratch, counters);
-                    if constexpr (Generate) ++stats.ambiguousCells;
-                }
+                bool ambiguous = false;
+                const detail::Mc33Polygons* polygons = &detail::mc33CellPolygons(
+                    m_table, mask, m_level, [&](int c) { return static_cast<double>(rows[c >> 1][i + (c & 1)]); }, scratch, counters, ambiguous);
+                if constexpr (Generate) stats.ambiguousCells += ambiguous ? 1 : 0;
                 if constexpr (!Generate) {
                     triangles += polygons->triangleCount;
                     extras += polygons->extraCount;
@@ -488,25 +481,15 @@ private:
     }
 
     void emitExtraVertex(uint64_t id, int64_t i, int64_t j, int64_t k, const detail::Mc33Extra& extra) {
-        Vec3d mean, meanNormal, p, n, anchorP, anchorN;
-        int count = 0;
-        for (int e = 0; e < 12; ++e) {
-            if (!((extra.meanEdges >> e) & 1u) && e != extra.anchorEdge) continue;
-            const int corner = detail::kEdgeCorners[u(e)][0];
-            edgeVertex(i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1), e / 4, p, n);
-            if (e == extra.anchorEdge) anchorP = p, anchorN = n;
-            if ((extra.meanEdges >> e) & 1u) {
-                mean = mean + p;
-                meanNormal = meanNormal + n;
-                ++count;
-            }
-        }
-        mean = mean / double(count);
-        if (extra.anchorEdge >= 0) {
-            store(id, (anchorP + mean) * 0.5, anchorN);
-        } else {
-            store(id, mean, geom::normalized(meanNormal));
-        }
+        Vec3d position, normal;
+        detail::mc33ExtraVertex(
+            extra,
+            [&](int e, Vec3d& p, Vec3d& n) {
+                const int corner = detail::kEdgeCorners[u(e)][0];
+                edgeVertex(i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1), e / 4, p, n);
+            },
+            position, normal);
+        store(id, position, normal);
     }
 
     const Volume& m_volume;

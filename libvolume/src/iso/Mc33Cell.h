@@ -1,7 +1,7 @@
 #pragma once
-// Internal: one MC33 cell as FlyingEdges33.cpp decides and places it (its cellRow and
-// emitExtraVertex), for the paths that walk cells themselves (the sparse path), so that their
-// triangles and interior vertices are the engine's.
+// Internal: one MC33 cell's polygons and interior vertex, decided and placed once for every path
+// that walks cells (the dense engine's cellRow and emitExtraVertex in FlyingEdges33.cpp, the sparse
+// path's blocks), so that their triangles and interior vertices are the same.
 #include "iso/Mc33Topology.h"
 #include "isolab/geom/Math.h"
 
