@@ -5,9 +5,11 @@
 
 #include <cmath>
 
+#include "MeshCompare.h"
 #include "TestSupport.h"
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/volume/ImplicitPolygonise.h"
+#include "isolab/volume/MarchingCubes.h"
 
 using namespace isolab;
 using geom::ImplicitField;
@@ -57,6 +59,24 @@ double radiusError(const geom::TriangleMesh& mesh, Vec3d centre, double r) {
 /// Marching cubes on a sampled smooth field misplaces the surface by O(h²) and cuts creases by
 /// O(h): the volume error allowed is a mean surface displacement of h/10 over the area.
 double volumeTolerance(const geom::TriangleMesh& mesh, double h) { return geom::surfaceAreaMm2(mesh) * h / 10; }
+
+/// A segment metaball, a Blinn ellipsoid and a Wyvill sphere summed: one blobby genus-0 surface.
+ImplicitField molecule() {
+    geom::ImplicitSource segment;
+    segment.shape = geom::SourceShape::Segment;
+    segment.startMm = {-10, 0, 0};
+    segment.endMm = {10, 0, 0};
+    segment.radiusMm = 6;
+    segment.kernel = ImplicitKernel::Metaball;
+    geom::ImplicitSource ellipsoid;
+    ellipsoid.shape = geom::SourceShape::Ellipsoid;
+    ellipsoid.centreMm = {10, 0, 0};
+    ellipsoid.axesMm = {4, 9, 5};
+    ellipsoid.kernel = ImplicitKernel::Blinn;
+    return ImplicitField(ImplicitNode::combine(ImplicitOp::Sum, {ImplicitNode::leaf(segment), ImplicitNode::leaf(ellipsoid),
+                                                                  sphere({-10, 0, 0}, 9, ImplicitKernel::Wyvill)}),
+                         0.4);
+}
 
 }  // namespace
 
@@ -175,20 +195,7 @@ TEST_CASE("polygoniseImplicit: the narrow band samples a thin diagonal capsule s
 }
 
 TEST_CASE("polygoniseImplicit: a blobby molecule is one closed surface in the narrow band too", "[libvolume][implicit][openvdb]") {
-    geom::ImplicitSource segment;
-    segment.shape = geom::SourceShape::Segment;
-    segment.startMm = {-10, 0, 0};
-    segment.endMm = {10, 0, 0};
-    segment.radiusMm = 6;
-    segment.kernel = ImplicitKernel::Metaball;
-    geom::ImplicitSource ellipsoid;
-    ellipsoid.shape = geom::SourceShape::Ellipsoid;
-    ellipsoid.centreMm = {10, 0, 0};
-    ellipsoid.axesMm = {4, 9, 5};
-    ellipsoid.kernel = ImplicitKernel::Blinn;
-    const ImplicitField field(ImplicitNode::combine(ImplicitOp::Sum, {ImplicitNode::leaf(segment), ImplicitNode::leaf(ellipsoid),
-                                                                       sphere({-10, 0, 0}, 9, ImplicitKernel::Wyvill)}),
-                              0.4);
+    const ImplicitField field = molecule();
     const auto dense = polygonise(field, 0.4, false);
     const auto band = polygonise(field, 0.4, true);
     for (const auto* m : {&dense, &band}) {
@@ -197,8 +204,82 @@ TEST_CASE("polygoniseImplicit: a blobby molecule is one closed surface in the na
         CHECK(t.components == 1);
         CHECK(t.eulerCharacteristic == 2);
     }
-    // Two extraction methods (marching cubes; OpenVDB's dual polygoniser) on the same samples.
+    // Two cell tables (the dense path's reference marching cubes; the band's Marching Cubes 33) on the same samples.
     CHECK(geom::enclosedVolumeMm3(band) == Approx(geom::enclosedVolumeMm3(dense)).margin(volumeTolerance(dense, 0.4)));
+}
+
+TEST_CASE("polygoniseImplicit: the narrow band is the Marching Cubes 33 surface of the dense samples", "[libvolume][implicit][openvdb]") {
+    // A ring of eight distance capsules (a polygonal torus: genus 1) and the blobby molecule (genus 0).
+    std::vector<ImplicitNode> links;
+    const double ringRadius = 12, tube = 3;
+    for (int s = 0; s < 8; ++s) {
+        geom::ImplicitSource link;
+        link.shape = geom::SourceShape::Segment;
+        link.startMm = {ringRadius * std::cos(s * kPi / 4), ringRadius * std::sin(s * kPi / 4), 1.3};
+        link.endMm = {ringRadius * std::cos((s + 1) * kPi / 4), ringRadius * std::sin((s + 1) * kPi / 4), 1.3};
+        link.radiusMm = tube;
+        link.kernel = ImplicitKernel::Distance;
+        links.push_back(ImplicitNode::leaf(link));
+    }
+    const int shape = GENERATE(0, 1, 2);
+    const bool ring = shape == 0;
+    const double h = GENERATE(0.5, 0.37);
+    CAPTURE(shape, h);
+    // And a capsule of radius 0.3 h along a face diagonal through grid points: every face it
+    // crosses is ambiguous (inside at two opposite corners), where Marching Cubes 33 separates the
+    // corners by the face's saddle value: a string of beads, where the reference table joins them.
+    geom::ImplicitSource diagonal;
+    diagonal.shape = geom::SourceShape::Segment;
+    diagonal.startMm = Vec3d{-20, -20, 0} * h;
+    diagonal.endMm = Vec3d{20.4, 20.4, 0} * h;
+    diagonal.radiusMm = 0.3 * h;
+    diagonal.kernel = ImplicitKernel::Distance;
+    const ImplicitField field = ring ? ImplicitField(ImplicitNode::combine(ImplicitOp::Union, std::move(links)), 0)
+                                : shape == 1 ? molecule() : ImplicitField(ImplicitNode::leaf(diagonal), 0);
+    volume::PolygoniseStats stats;
+    const auto band = polygonise(field, h, true, &stats);
+    auto bounds = field.bounds();
+    REQUIRE(bounds);
+    auto samples = volume::sampleImplicitField(field, *bounds, h);
+    REQUIRE(samples);
+    CHECK(stats.gridDims == std::array<int64_t, 3>{samples->dims()[0], samples->dims()[1], samples->dims()[2]});
+    volume::IsoOptions iso;
+    iso.level = field.level();
+    iso.normals = false;
+    iso.method = volume::IsoMethod::MC33;
+    volume::IsoStatistics met;
+    iso.statistics = &met;
+    auto dense = volume::extractIsosurface(*samples, iso);
+    REQUIRE(dense);
+    INFO("ambiguous cells " << met.ambiguousCells << ", interior tests " << met.interiorTests);
+    if (shape == 2) {
+        CHECK(met.ambiguousCells > 40);
+        // The test can tell the tables apart: the reference one joins the beads.
+        iso.method = volume::IsoMethod::MarchingCubes;
+        auto joined = volume::extractIsosurface(*samples, iso);
+        REQUIRE(joined);
+        CHECK_FALSE(test::compareMeshes(*joined, band).identical());
+    }
+    const auto diff = test::compareMeshes(*dense, band);
+    INFO(diff.text());
+    CHECK(diff.identical());
+    const auto t = geom::analyseTopology(band);
+    CHECK(t.watertight());
+    CHECK(t.manifold());
+    if (shape == 2) {
+        CHECK(t.components > 40);
+        CHECK(t.eulerCharacteristic == 2 * int64_t(t.components));
+    } else {
+        CHECK(t.components == 1);
+        CHECK(t.eulerCharacteristic == (ring ? 0 : 2));
+    }
+    if (ring) {
+        // The mitred tube along the octagon (pi r^2 per mm of perimeter), less at each joint its two
+        // outer mitre corners, tan(theta/2) 2r^3/3 each, plus the ball's wedge of angle theta, 2 theta r^3/3.
+        const double chord = 2 * ringRadius * std::sin(kPi / 8), theta = kPi / 4, r3 = tube * tube * tube;
+        const double truth = kPi * tube * tube * 8 * chord - 8 * (4.0 / 3.0 * std::tan(theta / 2) * r3 - 2.0 / 3.0 * theta * r3);
+        CHECK(geom::enclosedVolumeMm3(band) == Approx(truth).margin(volumeTolerance(band, h)));
+    }
 }
 
 TEST_CASE("polygoniseImplicit: bad fields and options fail with a message", "[libvolume][implicit]") {
@@ -210,6 +291,12 @@ TEST_CASE("polygoniseImplicit: bad fields and options fail with a message", "[li
     auto empty = volume::polygoniseImplicit(ImplicitField(sphere({0, 0, 0}, 5, ImplicitKernel::Wyvill), 2.0));
     REQUIRE_FALSE(empty);
     CHECK_THAT(empty.errorText(), Catch::Contains("empty"));
+    // Near the level on the coarse grid (peak 1 between the samples) but no sample reaches it.
+    volume::PolygoniseOptions band;
+    band.narrowBand = true;
+    auto missed = volume::polygoniseImplicit(ImplicitField(sphere({0.25, 0.25, 0.25}, 5, ImplicitKernel::Wyvill), 0.99), band);
+    REQUIRE_FALSE(missed);
+    CHECK_THAT(missed.errorText(), Catch::Contains("narrow band") && Catch::Contains("empty"));
     options.resolutionMm = 0.01;
     options.budget.bytes = 1 << 20;
     auto big = volume::polygoniseImplicit(ImplicitField(sphere({0, 0, 0}, 50, ImplicitKernel::Wyvill), 0.5), options);

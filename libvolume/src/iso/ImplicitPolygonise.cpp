@@ -1,4 +1,5 @@
-// Implicit fields to meshes: dense sampling + marching cubes, or a sparse narrow band in OpenVDB;
+// Implicit fields to meshes: dense sampling + marching cubes, or a sparse narrow band in an OpenVDB
+// grid meshed by sparseIsosurface (Marching Cubes 33);
 // a volume's isosurface as a signed distance field (MC mesh -> OpenVDB level set).
 #include "isolab/volume/ImplicitPolygonise.h"
 
@@ -11,12 +12,12 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
-#include <openvdb/tools/VolumeToMesh.h>
 
 #include "isolab/geom/MeshMetrics.h"
 #include "isolab/geom/Parallel.h"
 #include "isolab/volume/MarchingCubes.h"
-#include "iso/PolygonSoup.h"
+#include "isolab/volume/Sparse.h"
+#include "sparse/SparseImpl.h"
 
 namespace isolab::volume {
 namespace {
@@ -27,6 +28,7 @@ using geom::TriangleMesh;
 
 constexpr int kPadVoxels = 2;
 constexpr int kBlock = 8;  // OpenVDB leaf size (FloatTree::LeafNodeType::DIM)
+constexpr const char* kEmptyBand = "the field never reaches the level in the narrow band: the surface is empty";
 
 void initialiseOpenVdb() {
     static std::once_flag once;
@@ -63,6 +65,15 @@ Result<IndexBox> indexBox(const Bounds& b, double h, int pad) {
         box.hi[static_cast<std::size_t>(a)] = static_cast<int64_t>(hi);
     }
     return box;
+}
+
+/// A float strictly below the level (outside) or at or above it (inside), about max(1, |level|) away.
+float besideLevel(double level, bool inside) {
+    const double step = std::max(1.0, std::abs(level));
+    const float toward = inside ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+    float v = static_cast<float>(inside ? level + step : level - step);
+    while (inside ? double(v) < level : double(v) >= level) v = std::nextafter(v, toward);
+    return v;
 }
 
 /// Outward unit normal from the field gradient (central differences, step h/2): the field
@@ -168,53 +179,67 @@ Result<TriangleMesh> polygoniseNarrowBand(const ImplicitField& field, const Boun
     if (bandBlocks.empty()) return R::failure("the field never reaches the level on the coarse grid: the surface is empty (finer --resolution?)");
     if (auto ok = options.budget.check(static_cast<uint64_t>(bandBlocks.size()), sizeof(Leaf), "the narrow band"); !ok) return R::failureFrom(ok);
 
-    // Stored value: level - field, so that inside is negative as in an OpenVDB level set.
-    const float background = 1.0f;
-    FloatGrid::Ptr grid = FloatGrid::create(background);
-    grid->setTransform(openvdb::math::Transform::createLinearTransform(h));
+    // Stored value: the field itself, in float as sampleImplicitField stores it, in an index space
+    // that starts at the first block's corner (voxel 8·b0), so that sparseIsosurface (inside >= level,
+    // points [0, dims)) meets the very samples the dense grid holds. Outside the band: the
+    // background, below the level; blocks deep inside: inactive leaf-sized tiles above it. The
+    // band's dilation keeps those tiles from touching the background, so every cut edge has an end
+    // in a leaf, as sparseIsosurface's block selection needs.
+    const float outsideValue = besideLevel(level, false), insideValue = besideLevel(level, true);
+    FloatGrid::Ptr grid = FloatGrid::create(outsideValue);
+    auto blockOrigin = [](const std::array<int64_t, 3>& blk) {
+        return Coord(static_cast<int>(blk[0] * kBlock), static_cast<int>(blk[1] * kBlock), static_cast<int>(blk[2] * kBlock));
+    };
     std::vector<Leaf*> leaves(bandBlocks.size(), nullptr);
+    std::vector<char> reaches(bandBlocks.size(), 0);  // a sample of the block at or above the level
     parallelRanges(static_cast<int64_t>(bandBlocks.size()), options.threads, [&](int64_t begin, int64_t end) {
         for (int64_t n = begin; n < end; ++n) {
-            const auto& blk = bandBlocks[static_cast<std::size_t>(n)];
-            const Coord origin(static_cast<int>((b0[0] + blk[0]) * kBlock), static_cast<int>((b0[1] + blk[1]) * kBlock),
-                               static_cast<int>((b0[2] + blk[2]) * kBlock));
-            auto* leaf = new Leaf(origin, background, false);
+            const Coord origin = blockOrigin(bandBlocks[static_cast<std::size_t>(n)]);
+            auto* leaf = new Leaf(origin, outsideValue, false);
             for (int k = 0; k < kBlock; ++k)
                 for (int j = 0; j < kBlock; ++j)
                     for (int i = 0; i < kBlock; ++i) {
                         const Coord c = origin.offsetBy(i, j, k);
-                        const double f = field.value(geom::Vec3d{double(c.x()), double(c.y()), double(c.z())} * h);
-                        leaf->setValueOn(c, static_cast<float>(level - f));
+                        const geom::Vec3d p{double(b0[0] * kBlock + c.x()), double(b0[1] * kBlock + c.y()), double(b0[2] * kBlock + c.z())};
+                        const float f = static_cast<float>(field.value(p * h));
+                        leaf->setValueOn(c, f);
+                        if (double(f) >= level) reaches[static_cast<std::size_t>(n)] = 1;
                     }
             leaves[static_cast<std::size_t>(n)] = leaf;
         }
     });
     auto& tree = grid->tree();
     for (Leaf* leaf : leaves) tree.addLeaf(leaf);  // the tree owns them now
-    // Blocks deep inside become inactive leaf-sized tiles of value -background (level 1: the tiles
-    // of the lowest internal nodes cover one 8³ block each).
+    // Level 1: the tiles of the lowest internal nodes cover one 8³ block each.
+    bool anyInside = std::any_of(reaches.begin(), reaches.end(), [](char r) { return r != 0; });
     for (int64_t z = 0; z < nb[2]; ++z)
         for (int64_t y = 0; y < nb[1]; ++y)
             for (int64_t x = 0; x < nb[0]; ++x)
-                if (!band[blockIndex(x, y, z)] && state[blockIndex(x, y, z)] == Inside)
-                    tree.addTile(1, Coord(static_cast<int>((b0[0] + x) * kBlock), static_cast<int>((b0[1] + y) * kBlock),
-                                          static_cast<int>((b0[2] + z) * kBlock)),
-                                 -background, false);
+                if (!band[blockIndex(x, y, z)] && state[blockIndex(x, y, z)] == Inside) {
+                    tree.addTile(1, blockOrigin({x, y, z}), insideValue, false);
+                    anyInside = true;
+                }
     if (stats) {
         stats->gridDims = {box->dim(0), box->dim(1), box->dim(2)};
         stats->activeBlocks = static_cast<int64_t>(bandBlocks.size());
         stats->samples = nodeCount + static_cast<int64_t>(bandBlocks.size()) * kBlock * kBlock * kBlock;
     }
 
-    std::vector<openvdb::Vec3s> points;
-    std::vector<openvdb::Vec3I> triangles;
-    std::vector<openvdb::Vec4I> quads;
-    openvdb::tools::volumeToMesh(*grid, points, triangles, quads, 0.0, 0.0);
-    if (points.size() >= std::numeric_limits<uint32_t>::max()) return R::failure("the surface has more than 4 billion vertices");
+    if (!anyInside) return R::failure(kEmptyBand);
 
-    // volumeToMesh winds polygons counter-clockwise seen from the positive (outside) side, as we do.
-    TriangleMesh mesh = detail::meshFromPolygons(points, triangles, quads, false);
-    if (mesh.triangles.empty()) return R::failure("the field never reaches the level in the narrow band: the surface is empty");
+    VolumeGeometry geometry;
+    geometry.spacingMm = {h, h, h};
+    geometry.originMm = geom::Vec3d{double(b0[0] * kBlock), double(b0[1] * kBlock), double(b0[2] * kBlock)} * h;
+    const SparseVolume sparse = sparseVolumeFromGrid(std::move(grid), {nb[0] * kBlock, nb[1] * kBlock, nb[2] * kBlock}, geometry);
+    IsoOptions iso;
+    iso.level = level;
+    iso.threads = options.threads;
+    iso.normals = false;  // the field's own gradient below
+    iso.budget = options.budget;
+    auto extracted = sparseIsosurface(sparse, iso);
+    if (!extracted) return R::failureFrom(extracted);
+    TriangleMesh mesh = std::move(*extracted);
+    if (mesh.triangles.empty()) return R::failure(kEmptyBand);
     const geom::MeshTopology topology = geom::analyseTopology(mesh);
     if (!topology.watertight())
         return R::failure("the narrow-band mesh is not watertight (" + std::to_string(topology.boundaryEdges) + " boundary, " +

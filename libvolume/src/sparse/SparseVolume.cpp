@@ -66,6 +66,16 @@ openvdb::math::Transform::Ptr transformOf(const VolumeGeometry& g) {
 }  // namespace
 }  // namespace detail
 
+SparseVolume sparseVolumeFromGrid(openvdb::FloatGrid::Ptr grid, const Dims& dims, const VolumeGeometry& geometry) {
+    auto impl = std::make_unique<SparseVolume::Impl>();
+    grid->setTransform(detail::transformOf(geometry));
+    impl->background = grid->background();
+    impl->grid = std::move(grid);
+    impl->dims = dims;
+    impl->geometry = geometry;
+    return SparseVolume(std::move(impl));
+}
+
 Result<SparseVolume> toSparse(const Volume& volume, const SparseOptions& options) {
     using R = Result<SparseVolume>;
     if (volume.empty()) return R::failure("no volume to make sparse");

@@ -1,9 +1,9 @@
 #pragma once
 /// @file ImplicitPolygonise.h
 /// @brief Polygonising implicit fields (geom/ImplicitField.h) with the project's isosurface engine,
-/// densely on a grid or sparsely in a narrow band (OpenVDB), and blending them with a volume's
-/// isosurface seen as a signed distance field (course notes 8.3.1 and 8.3.2; exercise 8.3.3.2:
-/// an implicit surface converted to voxels, and voxels seen as an implicit surface).
+/// densely on a grid or sparsely in a narrow band (an OpenVDB grid, sparse MC33), and blending them
+/// with a volume's isosurface seen as a signed distance field (course notes 8.3.1 and 8.3.2;
+/// exercise 8.3.3.2: an implicit surface converted to voxels, and voxels seen as an implicit surface).
 ///
 /// The sample grid is axis-aligned in LPS with cubic voxels of resolutionMm, aligned to multiples
 /// of the resolution, and padded by two voxels beyond ImplicitField::bounds(), so the surface never
@@ -23,13 +23,15 @@ namespace isolab::volume {
 struct PolygoniseOptions {
     double resolutionMm = 0.5;  ///< voxel size of the sample grid, mm (> 0)
     /// Sample only blocks of 8³ voxels near the surface into an OpenVDB grid and mesh them with
-    /// openvdb::tools::volumeToMesh, instead of a dense grid and marchingCubes. Memory and time then
-    /// grow with the surface area rather than the bounding volume. Features smaller than about one
-    /// block (8 voxels) that cross no edge of the coarse block lattice and lie far from other
-    /// surface may be missed, the usual limit of hierarchical sampling.
+    /// sparseIsosurface (Sparse.h: Marching Cubes 33 over the leaves; where the band covers the
+    /// surface, the extractIsosurface mesh of the same samples), instead of a dense grid and
+    /// marchingCubes. Memory and time then grow with the surface area rather than the bounding
+    /// volume. Features smaller than about one block (8 voxels) that cross no edge of the coarse
+    /// block lattice and lie far from other surface may be missed, the usual limit of hierarchical
+    /// sampling.
     bool narrowBand = false;
     int threads = 0;            ///< 0: all cores
-    bool normals = true;        ///< vertex normals (dense: field gradient; narrow band: area-weighted)
+    bool normals = true;        ///< vertex normals (dense: the sampled grid's gradient; narrow band: the field's gradient)
     MemoryBudget budget;        ///< checked before the grid is allocated
 };
 
