@@ -1,5 +1,5 @@
-// Implicit fields to meshes: dense sampling + marching cubes, or a sparse narrow band in an OpenVDB
-// grid meshed by sparseIsosurface (Marching Cubes 33);
+// Implicit fields to meshes: dense sampling + Marching Cubes 33 (extractIsosurface), or a sparse
+// narrow band in an OpenVDB grid meshed by sparseIsosurface (the same MC33 cells);
 // a volume's isosurface as a signed distance field (MC mesh -> OpenVDB level set).
 #include "isolab/volume/ImplicitPolygonise.h"
 
@@ -103,7 +103,7 @@ Result<TriangleMesh> polygoniseDense(const ImplicitField& field, const Bounds& b
     iso.threads = options.threads;
     iso.normals = options.normals;
     iso.budget = options.budget;
-    return marchingCubes(*sampled, iso);
+    return extractIsosurface(*sampled, iso);  // Marching Cubes 33, as the narrow band
 }
 
 Result<TriangleMesh> polygoniseNarrowBand(const ImplicitField& field, const Bounds& bounds, const PolygoniseOptions& options,
@@ -258,7 +258,7 @@ Result<TriangleMesh> polygoniseNarrowBand(const ImplicitField& field, const Boun
 }
 
 /// A float32 copy of the volume with one NaN voxel all around (NaN counts as outside in
-/// marchingCubes), so that its isosurface is closed where it reaches the volume's border.
+/// extractIsosurface), so that its isosurface is closed where it reaches the volume's border.
 Result<Volume> padWithNaN(const Volume& volume, const MemoryBudget& budget) {
     const Dims& d = volume.dims();
     auto padded = Volume::allocate({d[0] + 2, d[1] + 2, d[2] + 2}, ScalarType::Float32, budget);
@@ -368,7 +368,7 @@ Result<std::shared_ptr<const geom::DistanceFunction>> volumeDistanceField(const 
     iso.threads = options.threads;
     iso.normals = false;
     iso.budget = options.budget;
-    auto mesh = marchingCubes(*padded, iso);
+    auto mesh = extractIsosurface(*padded, iso);
     if (!mesh) return R::failureFrom(mesh);
     if (mesh->triangles.empty()) return R::failure("the volume's isosurface is empty at this level");
 

@@ -24,8 +24,8 @@ struct PolygoniseOptions {
     double resolutionMm = 0.5;  ///< voxel size of the sample grid, mm (> 0)
     /// Sample only blocks of 8³ voxels near the surface into an OpenVDB grid and mesh them with
     /// sparseIsosurface (Sparse.h: Marching Cubes 33 over the leaves; where the band covers the
-    /// surface, the extractIsosurface mesh of the same samples), instead of a dense grid and
-    /// marchingCubes. Memory and time then grow with the surface area rather than the bounding
+    /// surface, the dense grid's mesh), instead of a dense grid meshed by extractIsosurface (also
+    /// Marching Cubes 33). Memory and time then grow with the surface area rather than the bounding
     /// volume. Features smaller than about one block (8 voxels) that cross no edge of the coarse
     /// block lattice and lie far from other surface may be missed, the usual limit of hierarchical
     /// sampling.
@@ -62,10 +62,10 @@ struct VolumeDistanceOptions {
 };
 
 /// The isosurface of @p volume at options.level as a signed distance field (mm, positive inside),
-/// usable as an ImplicitOp::External leaf. The surface is extracted by marchingCubes (closed at the
+/// usable as an ImplicitOp::External leaf. The surface is extracted by extractIsosurface (MC33; closed at the
 /// volume border: voxels outside the volume count as outside), then converted to a narrow-band
 /// level set by openvdb::tools::meshToLevelSet; beyond the band the distance is clamped to ±band.
-/// Fails like marchingCubes (NaN-only volume, level outside the data range...).
+/// Fails like extractIsosurface (NaN-only volume, level outside the data range...).
 Result<std::shared_ptr<const geom::DistanceFunction>> volumeDistanceField(const Volume& volume, const VolumeDistanceOptions& options);
 
 /// The volume's isosurface (at @p volumeLevel) united with the field's surface: max, or with
