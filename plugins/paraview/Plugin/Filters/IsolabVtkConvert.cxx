@@ -360,8 +360,10 @@ std::vector<std::string> geometryReportLines(const volume::Volume& v) {
     double dir[9];
     for (int i = 0; i < 9; ++i) dir[i] = g.direction(i / 3, i % 3);
     lines.push_back("direction (rows) " + vec(dir, 9));
-    lines.push_back(std::string("uniform ") + (r.uniform ? "yes" : "no") + ", nominal slice spacing " + vec(&r.nominalSliceSpacingMm, 1) + " mm, tilt " +
-                    vec(&r.tiltDegrees, 1) + " degrees");
+    // The nominal (median) slice spacing comes from slice positions (DICOM); a file with one affine
+    // grid has none beyond spacing_mm.
+    const std::string nominal = r.nominalSliceSpacingMm > 0 ? ", nominal slice spacing " + vec(&r.nominalSliceSpacingMm, 1) + " mm" : "";
+    lines.push_back(std::string("uniform ") + (r.uniform ? "yes" : "no") + nominal + ", tilt " + vec(&r.tiltDegrees, 1) + " degrees");
     lines.push_back(g.isAffine() ? std::string("slices on one affine grid") : "per-slice positions: " + std::to_string(g.slicePositionsMm.size()));
     if (!r.gaps.empty()) lines.push_back("gaps " + std::to_string(r.gaps.size()));
     if (!r.orientationSource.empty()) lines.push_back("orientation from " + r.orientationSource);
