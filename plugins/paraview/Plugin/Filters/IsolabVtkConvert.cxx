@@ -56,7 +56,7 @@ std::string vec(const double* v, int n) {
     std::string s;
     char b[40];
     for (int i = 0; i < n; ++i) {
-        std::snprintf(b, sizeof b, "%s%.9g", i ? " " : "", v[i]);
+        std::snprintf(b, sizeof b, "%s%.9g", i ? " " : "", v[i] + 0.0);  // + 0.0: -0 prints as 0
         s += b;
     }
     return s;
