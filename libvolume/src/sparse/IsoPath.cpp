@@ -67,11 +67,10 @@ std::string percent(double fraction) {
     return buffer;
 }
 
-/// Whether every sample is a float32 exactly (the sparse grid's type).
-bool exactInFloat(const Volume& volume) {
-    if (volume.scalarType() == ScalarType::Float64) return false;
-    if (volume.scalarType() != ScalarType::Int32) return true;
-    const auto range = volume.range();
+/// Whether every sample of a volume of @p type and @p range is a float32 exactly (the sparse grid's type).
+bool exactInFloat(ScalarType type, const std::array<double, 2>& range) {
+    if (type == ScalarType::Float64) return false;
+    if (type != ScalarType::Int32) return true;
     return std::abs(range[0]) <= 16777216.0 && std::abs(range[1]) <= 16777216.0;
 }
 
@@ -96,6 +95,14 @@ Result<geom::TriangleMesh> extractIsosurfaceAlong(const Volume& volume, const Is
     if (auto reason = detail::invalidIsoInputReason(volume, options.level)) return R::failure(*reason);
     if (auto reason = detail::degenerateSliceReason(volume)) return R::failure(*reason);
     if (auto reason = detail::emptySurfaceReason(volume, options.level)) return R::failure(*reason);
+    // Per-slice positions (uneven slices, gaps) have no one grid transform: the dense engine
+    // places each slice where it lies.
+    if (!volume.geometry.isAffine()) {
+        r.taken = IsoPath::Dense;
+        r.line = "isosurface path: dense (the sparse path was asked for, but the slices have per-slice positions, which an OpenVDB grid cannot hold)";
+        if (report) *report = r;
+        return extractIsosurface(volume, options);
+    }
     const auto range = volume.range();
     // The background (inactive voxels) must lie off the level: the minimum, or the maximum when
     // the level is the minimum. A volume all at the level has no surface but around NaN voxels:
@@ -106,13 +113,15 @@ Result<geom::TriangleMesh> extractIsosurfaceAlong(const Volume& volume, const Is
         if (report) *report = r;
         return extractIsosurface(volume, options);
     }
+    // At tolerance 0 the grid may hold every voxel as a float32 (leaves are whole 8³ buffers).
+    if (auto ok = options.budget.check(static_cast<uint64_t>(volume.voxelCount()), sizeof(float), "the sparse grid"); !ok) return R::failureFrom(ok);
     const double background = range[0] < options.level ? range[0] : range[1];
     auto grid = toSparse(volume, {.background = background, .tolerance = 0});
     if (!grid) return R::failure("the sparse path: " + grid.errorText());
     r.taken = IsoPath::Sparse;
     r.gridBytes = grid->memoryBytes();
     r.line = "isosurface path: sparse (asked for; OpenVDB grid of " + formatBytes(r.gridBytes) + ", " + estimate +
-             (exactInFloat(volume) ? "" : "; samples held as float32") + ")";
+             (exactInFloat(volume.scalarType(), range) ? "" : "; samples held as float32") + ")";
     if (report) *report = r;
     return sparseIsosurface(*grid, options);
 }

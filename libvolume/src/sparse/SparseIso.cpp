@@ -276,7 +276,6 @@ private:
                     }, s.polygons, mc33, ambiguous);
                     counters.ambiguous += ambiguous ? 1 : 0;
                     std::array<uint32_t, 12 + detail::kMc33MaxExtras> ids{};
-                    for (int e = 0; e < 12; ++e) ids[u(e)] = kForeign;  // filled on first use
                     std::array<bool, 12> known{};
                     for (int v = 0; v < polygons->extraCount; ++v) ids[u(12 + v)] = emitExtraVertex(s, out, x, y, z, polygons->extras[u(v)]);
                     counters.interior += polygons->extraCount;
