@@ -119,8 +119,12 @@ std::uint32_t MeshBvh::leafRange(std::vector<Node<W>>& nodes, const std::vector<
         }
         return index;
     }
-    const auto first = static_cast<std::uint32_t>(m_packets.size());
     const std::uint32_t packets = (count + 3) / 4;
+    // Leaves of one triangle take a packet each: the packet offsets can outgrow their bits before
+    // the triangle count does.
+    if (m_packets.size() + packets - 1 > kOffsetMask)
+        throw std::length_error("MeshBvh: more than " + std::to_string(std::size_t{kOffsetMask} + 1) + " triangle packets");
+    const auto first = static_cast<std::uint32_t>(m_packets.size());
     for (std::uint32_t p = 0; p < packets; ++p) {
         Packet packet{};
         for (int lane = 0; lane < 4; ++lane) {

@@ -34,7 +34,7 @@ public:
 
     /// Builds over every triangle of @p mesh (the positions are copied into the leaves) with nodes
     /// of @p width children: 4, 8 (used only where the CPU runs AVX2, else 4), or 0 for the widest
-    /// the CPU runs. @throw std::length_error over 2^28 triangles.
+    /// the CPU runs. @throw std::length_error over 2^28 triangles or 2^27 triangle packets.
     explicit MeshBvh(const geom::TriangleMesh& mesh, int width = 0);
     /// The children per node in use: 4 or 8.
     int width() const { return m_width; }

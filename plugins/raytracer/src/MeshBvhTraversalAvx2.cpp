@@ -13,17 +13,22 @@
 
 #include "MeshBvh.h"
 
+namespace isolab::raytracer::detail {
+
+// Above the target pragma: it runs on every CPU, so it must be baseline code.
+bool cpuRunsAvx2() {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2");
+}
+
+}  // namespace isolab::raytracer::detail
+
 #pragma GCC push_options
 #pragma GCC target("avx2")
 #define ISOLAB_RT_WALK_AVX2 1
 #include "MeshBvhWalk.h"
 
 namespace isolab::raytracer::detail {
-
-bool cpuRunsAvx2() {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2");
-}
 
 bool closestWide8(const MeshBvh::Node<8>* nodes, const MeshBvh::Packet* packets, const Ray& ray, double tMin, MeshBvh::Hit& hit) {
     return closestHit<8>(nodes, packets, ray, tMin, hit);
