@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "RunProcess.h"
+
 namespace isolab::test {
 
 struct GuiCaseFailure {
@@ -59,8 +61,8 @@ inline GuiSuiteResult runGuiCases(const std::string& xvfbRun, const std::string&
     GuiSuiteResult result;
     const std::string log = dir + "/log.txt", report = dir + "/report.xml";
     std::remove(report.c_str());
-    const std::string command = xvfbRun + " -a -f '" + dir + "/Xauthority' -s '-screen 0 1024x768x24' '" + testApp + "' '" + spec + "' -r xml -o '" +
-                                report + "' >'" + log + "' 2>&1";
+    const std::string command = shellQuote(xvfbRun) + " -a -f " + shellQuote(dir + "/Xauthority") + " -s '-screen 0 1024x768x24' " + shellQuote(testApp) +
+                                " " + shellQuote(spec) + " -r xml -o " + shellQuote(report) + " >" + shellQuote(log) + " 2>&1";
     result.status = std::system(command.c_str());
 
     std::ifstream logIn(log);
@@ -104,8 +106,7 @@ inline std::string exactCaseSpec(const std::string& name) {
     std::string spec;
     for (char c : name) {
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != ' ') spec += '\\';
-        if (c == '\'') spec += "'\\''";  // the shell's single quotes around the spec
-        else spec += c;
+        spec += c;
     }
     return spec;
 }

@@ -30,14 +30,17 @@ int vtkIsolabMergePieces::RequestData(vtkInformation*, vtkInformationVector** in
     if (!input || !output) return 0;
     std::vector<isolab::volume::IsoPiece> pieces;
     std::optional<isolab::volume::IsoPiece> local;
+    bool failed = false;  // this rank's piece is unreadable: it still takes part in the collectives below
     if (isolab::paraview::isPiece(input)) {  // else a rank without a piece
         auto piece = isolab::paraview::pieceFromPolyData(input);
         if (!piece) {
             vtkErrorMacro(<< piece.errorText());
-            return 0;
+            failed = true;
+        } else {
+            local = std::move(*piece);
         }
-        local = std::move(*piece);
     }
+    if (failed && (!Controller || Controller->GetNumberOfProcesses() <= 1)) return 0;
     const int ranks = Controller ? Controller->GetNumberOfProcesses() : 1;
     if (ranks > 1) {
         // Every rank sends its piece's bytes, rank 0 merges (collective calls: every rank runs this).
@@ -62,7 +65,8 @@ int vtkIsolabMergePieces::RequestData(vtkInformation*, vtkInformationVector** in
             vtkErrorMacro("gathering the pieces on rank 0 failed");
             return 0;
         }
-        if (!root) return 1;
+        // (rank 0's merge then names the piece a failed rank did not send)
+        if (!root || failed) return failed ? 0 : 1;
         for (int r = 0; r < ranks; ++r) {
             if (lengths[std::size_t(r)] == 0) continue;
             auto piece = isolab::paraview::unpackPiece(all.data() + offsets[std::size_t(r)], static_cast<std::size_t>(lengths[std::size_t(r)]),
